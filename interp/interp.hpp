@@ -1,0 +1,456 @@
+// evomotion interp: the genome language.
+//
+// The contract of the interp layer. It knows nothing of physics, GL or Guile:
+// genomes are flat postfix arrays over a registry of protected primitives and
+// named input slots that the host supplies. Everything random takes an Rng as
+// its first argument; nothing here keeps hidden state.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <functional>
+#include <stdexcept>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace evo {
+
+// ---------------------------------------------------------------------------
+// Errors
+// ---------------------------------------------------------------------------
+
+/// An error in text the user supplied: where it is and what was expected there.
+class ParseError : public std::runtime_error {
+ public:
+  /// Builds "FILE:LINE:COL: MESSAGE" (FILE omitted when empty; LINE/COL are 1-based).
+  ParseError(std::string file, int line, int column, std::string message);
+  /// The file name given to the reader, or empty.
+  const std::string& file() const { return file_; }
+  /// 1-based line of the offending text.
+  int line() const { return line_; }
+  /// 1-based column (in characters, not bytes) of the offending text.
+  int column() const { return column_; }
+  /// The message without the location prefix.
+  const std::string& message() const { return message_; }
+
+ private:
+  std::string file_;
+  int line_;
+  int column_;
+  std::string message_;
+};
+
+/// A misuse of the API (bad option, unknown name, inconsistent sizes).
+class UsageError : public std::invalid_argument {
+ public:
+  using std::invalid_argument::invalid_argument;
+};
+
+// ---------------------------------------------------------------------------
+// Random numbers
+// ---------------------------------------------------------------------------
+
+/// What a random stream is used for; part of the key that names a stream.
+enum class Purpose : uint32_t {
+  Init = 1,       ///< generation 0: creating individuals
+  Breed = 2,      ///< selection and variation of one child
+  Regenerate = 3, ///< fresh genomes for oversized children
+  Experiment = 4, ///< anything a user or test asks for
+};
+
+/// The one engine type: xoshiro256** seeded through SplitMix64.
+/// Satisfies UniformRandomBitGenerator, but use the member draws below:
+/// they are defined bit-for-bit here, unlike std:: distributions.
+class Rng {
+ public:
+  using result_type = uint64_t;
+  /// An engine seeded from a single 64-bit value.
+  explicit Rng(uint64_t seed = 0);
+  /// The stream named by (run seed, generation, individual index, purpose).
+  /// Streams are derived, not stateful: the same key always gives the same stream.
+  static Rng stream(uint64_t seed, uint64_t generation, uint64_t index, Purpose purpose);
+  /// Next 64 random bits.
+  uint64_t next();
+  /// Same as next(), for <random> compatibility.
+  uint64_t operator()() { return next(); }
+  static constexpr uint64_t min() { return 0; }
+  static constexpr uint64_t max() { return ~uint64_t{0}; }
+  /// Uniform double in [0, 1), 53 random bits.
+  double uniform();
+  /// Uniform double in [lo, hi).
+  double uniform(double lo, double hi);
+  /// Uniform integer in [0, n); n must be > 0. Unbiased (rejection).
+  uint64_t below(uint64_t n);
+  /// True with probability p.
+  bool chance(double p);
+  /// Standard normal draw (Box-Muller, deterministic).
+  double normal();
+
+ private:
+  uint64_t s_[4];
+};
+
+// ---------------------------------------------------------------------------
+// Primitives and operator sets
+// ---------------------------------------------------------------------------
+
+/// Every primitive the interpreter knows. Semantics are in docs/interp.md.
+enum class Op : uint8_t {
+  Add,   ///< (+ a b)
+  Sub,   ///< (- a b)
+  Mul,   ///< (* a b)
+  Div,   ///< (/ a b): protected; 1 when |b| < kDivEpsilon
+  Abs,   ///< (abs a)
+  Iflz,  ///< (iflz c a b): a if c < 0, else b
+  Gt,    ///< (> a b): 1 if a > b, else 0
+  Lt,    ///< (< a b): 1 if a < b, else 0
+  Sin,   ///< (sin a), optional
+  Cos,   ///< (cos a), optional
+  Min,   ///< (min a b), optional
+  Max,   ///< (max a b), optional
+  Neg,   ///< (neg a), optional
+  Count_ ///< number of primitives; not a primitive
+};
+
+/// Divisors with magnitude below this make (/ a b) return 1.
+inline constexpr double kDivEpsilon = 1e-9;
+/// Every intermediate and final value is clamped to [-kValueLimit, kValueLimit].
+inline constexpr double kValueLimit = 1e12;
+
+/// A registry entry: a primitive's name, arity and opcode.
+struct Primitive {
+  Op op;             ///< opcode
+  std::string name;  ///< canonical name as read and printed, e.g. "iflz"
+  int arity;         ///< number of arguments, 1..3
+};
+
+/// The registry of all built-in primitives, indexed by Op.
+const std::vector<Primitive>& primitives();
+/// The registry entry of one opcode.
+const Primitive& primitive(Op op);
+/// Applies a primitive to its arguments with the protected, clamped semantics.
+/// `args` holds arity(op) finite values. The result is finite.
+double apply(Op op, const double* args);
+
+/// A chosen set of primitives, the input slots the host supplies, and the
+/// range of ephemeral random constants.
+struct OperatorSet {
+  std::vector<Op> ops;              ///< primitives allowed (in generation and reading)
+  std::vector<std::string> inputs;  ///< input slot names, canonical text, e.g. "time" or "(pos y root)"
+  double const_min = -5.0;          ///< lower bound of ephemeral constants
+  double const_max = 5.0;           ///< upper bound of ephemeral constants
+  double const_share = 0.5;         ///< chance a terminal is a constant rather than an input (if inputs exist)
+
+  /// True if `op` is in the set.
+  bool has(Op op) const;
+  /// The input slot index of a canonical name, or -1.
+  int input_index(std::string_view name) const;
+};
+
+/// The thesis's set (appendix E): + - * / abs iflz > <, constants in [-5, 5].
+OperatorSet thesis_operators(std::vector<std::string> inputs = {});
+/// Builds a set from primitive names. An unknown name throws UsageError listing the known ones.
+OperatorSet make_operator_set(const std::vector<std::string>& names, std::vector<std::string> inputs = {},
+                              double const_min = -5.0, double const_max = 5.0);
+/// Looks up a primitive by name; returns false if unknown.
+bool find_primitive(std::string_view name, Op* out);
+
+// ---------------------------------------------------------------------------
+// Genomes
+// ---------------------------------------------------------------------------
+
+/// What a node is.
+enum class NodeKind : uint8_t {
+  Const,  ///< a constant: `value`
+  Input,  ///< an input slot: `slot`
+  Apply,  ///< a primitive applied to the `arity(op)` subtrees before it
+};
+
+/// One node of a postfix genome. A node's subtree occupies the `length`
+/// nodes ending at it: [i - length + 1, i].
+struct Node {
+  double value = 0.0;    ///< Const: the constant
+  uint32_t length = 1;   ///< size of the subtree rooted here, this node included
+  uint16_t slot = 0;     ///< Input: slot index into OperatorSet::inputs
+  NodeKind kind = NodeKind::Const;
+  Op op = Op::Add;       ///< Apply: the primitive
+
+  /// Number of children (0 for terminals).
+  int arity() const;
+  /// Structural equality; constants compare by bit pattern.
+  bool operator==(const Node& o) const;
+  bool operator!=(const Node& o) const { return !(*this == o); }
+};
+
+/// A genome: a flat postfix array of nodes. The root is the last node.
+/// Invariants: non-empty, lengths consistent. S-expression text exists only
+/// at the reader/printer edge.
+struct Genome {
+  std::vector<Node> nodes;
+
+  /// Number of nodes.
+  size_t size() const { return nodes.size(); }
+  /// Depth: a single terminal has depth 1.
+  int depth() const;
+  /// Structural equality.
+  bool operator==(const Genome& o) const { return nodes == o.nodes; }
+  bool operator!=(const Genome& o) const { return !(*this == o); }
+  /// Index of the first node of the subtree rooted at i.
+  size_t subtree_begin(size_t i) const { return i + 1 - nodes[i].length; }
+  /// Throws UsageError if lengths/arity are inconsistent or a slot is outside `ops.inputs`.
+  void validate(const OperatorSet& ops) const;
+};
+
+/// A constant genome.
+Genome constant_genome(double value);
+/// Recomputes every node's `length` from arities (after manual edits).
+void recompute_lengths(Genome& g);
+
+/// A structural hash of a genome (stable across runs and machines).
+uint64_t hash(const Genome& g);
+
+// ---------------------------------------------------------------------------
+// Reader and printer
+// ---------------------------------------------------------------------------
+
+/// Options for reading S-expression text.
+struct ReadOptions {
+  std::string file;        ///< file name for error messages, or empty
+  int max_depth = 1000;    ///< deeper nesting is an error
+  int first_line = 1;      ///< line number of the text's first character (for embedded text)
+  int first_column = 1;    ///< column of the text's first character
+};
+
+/// A generic S-expression datum with its source position.
+struct Datum {
+  enum class Kind : uint8_t { List, Symbol, Number };
+  Kind kind = Kind::Symbol;
+  std::string text;            ///< Symbol: the name; Number: the literal as written
+  double number = 0.0;         ///< Number: the value (finite)
+  std::vector<Datum> items;    ///< List: the elements
+  int line = 0;                ///< 1-based line where the datum starts
+  int column = 0;              ///< 1-based column where the datum starts
+};
+
+/// Reads every datum in `text` (numbers, symbols, lists, `;` comments).
+/// Throws ParseError on unbalanced parentheses, bad numbers, non-finite
+/// numbers, invalid UTF-8 or nesting deeper than `opt.max_depth`. Never
+/// recurses on the input's nesting.
+std::vector<Datum> read_data(std::string_view text, const ReadOptions& opt = {});
+
+/// Converts one datum into a genome over `ops`. Throws ParseError (positioned
+/// at the datum) on unknown operators or inputs, wrong arity, or constants
+/// outside [-kValueLimit, kValueLimit].
+Genome datum_to_genome(const Datum& d, const OperatorSet& ops, const std::string& file = {});
+
+/// Reads exactly one genome from `text`. Trailing data is an error.
+Genome read_genome(std::string_view text, const OperatorSet& ops, const ReadOptions& opt = {});
+
+/// Prints a number in the canonical form: shortest text that reads back to the same double.
+std::string format_number(double v);
+/// Prints a genome in canonical text, e.g. "(+ (abs (pos y root)) 2.5)".
+/// Iterative: never recurses on the genome's depth.
+std::string print_genome(const Genome& g, const OperatorSet& ops);
+
+// ---------------------------------------------------------------------------
+// Evaluation
+// ---------------------------------------------------------------------------
+
+/// The reference evaluator: a plain recursive walk over the tree.
+/// `inputs` holds one value per input slot; non-finite inputs count as 0 and
+/// inputs are clamped like every value. The result is finite.
+double eval_reference(const Genome& g, const double* inputs);
+
+/// A genome compiled once into a flat program and evaluated by a tight loop.
+/// Gives bit-for-bit the same results as eval_reference. A Program owns scratch
+/// space: use one Program per thread.
+class Program {
+ public:
+  Program() = default;
+  /// Compiles `g`.
+  explicit Program(const Genome& g);
+  /// Evaluates on `inputs` (one value per slot). The result is finite.
+  double eval(const double* inputs) const;
+  /// Number of instructions.
+  size_t size() const { return code_.size(); }
+
+ private:
+  struct Instr {
+    double value;     // PushConst value
+    uint32_t arg;     // PushInput slot
+    uint8_t code;     // opcode (Op values, then push codes)
+  };
+  std::vector<Instr> code_;
+  mutable std::vector<double> stack_;
+};
+
+// ---------------------------------------------------------------------------
+// Generation and limits
+// ---------------------------------------------------------------------------
+
+/// The thesis's GrowthLimitType.
+enum class LimitType : uint8_t { Size, Depth };
+
+/// Size or depth limit with the thesis's buffer (4.0.4.4).
+struct Limits {
+  LimitType type = LimitType::Size;  ///< what is limited
+  int max = 200;                     ///< MaxNodeGrowth: nodes (Size) or levels (Depth)
+  double buffer = 0.10;              ///< children may exceed `max` by this share
+  /// The hard bound a child must satisfy: floor(max * (1 + buffer)).
+  int bound() const;
+  /// True if `g` is within bound().
+  bool admits(const Genome& g) const;
+};
+
+/// Grow method: any node may be chosen until the limit, then terminals.
+/// `limit` is nodes (Size) or depth (Depth). Result never exceeds it.
+Genome grow(Rng& rng, const OperatorSet& ops, LimitType type, int limit);
+/// Full method: functions until the limit is reached, then terminals.
+Genome full(Rng& rng, const OperatorSet& ops, LimitType type, int limit);
+/// A random terminal (constant or input).
+Node random_terminal(Rng& rng, const OperatorSet& ops);
+/// Ramped half-and-half: individual `index` of `count` gets limit
+/// min_limit + index % (max_limit - min_limit + 1), full for even index and grow for odd.
+Genome ramped(Rng& rng, const OperatorSet& ops, LimitType type, int min_limit, int max_limit, size_t index);
+
+// ---------------------------------------------------------------------------
+// Variation
+// ---------------------------------------------------------------------------
+
+/// Subtree crossover: swaps a random subtree of `a` with one of `b`.
+/// `internal_bias` is the chance of choosing a function node where there is one (Koza's 90%).
+std::pair<Genome, Genome> crossover(Rng& rng, const Genome& a, const Genome& b, double internal_bias = 0.9);
+/// Point mutation of one random node: a function becomes another of the same arity,
+/// a constant is perturbed (normal, sd 10% of the constant range) or redrawn, an input becomes another input.
+Genome point_mutation(Rng& rng, const Genome& g, const OperatorSet& ops);
+/// Subtree (branch) mutation: a random subtree is replaced by a grown one of at most
+/// `max_subtree` nodes.
+Genome subtree_mutation(Rng& rng, const Genome& g, const OperatorSet& ops, int max_subtree = 15);
+
+/// What to do with a child that breaks the limits.
+enum class OversizePolicy : uint8_t {
+  Koza,        ///< replace it with a copy of a parent
+  Regenerate,  ///< replace it with a fresh random genome
+  Mixed,       ///< thesis 5.5: Regenerate with probability `regenerate_share`, else Koza
+};
+
+// ---------------------------------------------------------------------------
+// Controllers
+// ---------------------------------------------------------------------------
+
+/// One genome per named degree of freedom, in order.
+struct Controller {
+  std::vector<std::string> dofs;  ///< DOF names
+  std::vector<Genome> genomes;    ///< one per DOF, same order
+  bool operator==(const Controller& o) const { return dofs == o.dofs && genomes == o.genomes; }
+  bool operator!=(const Controller& o) const { return !(*this == o); }
+};
+
+/// A structural hash of a controller (DOF names and genomes).
+uint64_t hash(const Controller& c);
+/// A random controller: each DOF's genome by ramped half-and-half from `rng`.
+Controller random_controller(Rng& rng, const std::vector<std::string>& dofs, const OperatorSet& ops,
+                             const Limits& limits, size_t index = 0);
+
+// ---------------------------------------------------------------------------
+// Breeding
+// ---------------------------------------------------------------------------
+
+/// How parents are chosen.
+enum class Selection : uint8_t { Tournament, Roulette };
+
+/// Settings of one breeding step. Defaults follow the thesis (5.3.2).
+struct BreedOptions {
+  Selection selection = Selection::Tournament;
+  int tournament = 10;              ///< tournament size
+  double crossover_rate = 0.9;      ///< chance a child comes from crossover (else reproduction)
+  double mutation_rate = 0.1;       ///< chance, per child DOF genome, of mutation after crossover
+  double subtree_mutation_share = 0.5; ///< share of mutations that are subtree (else point)
+  int elitism = 1;                  ///< best individuals copied unchanged
+  Limits limits;                    ///< size/depth limit with buffer
+  OversizePolicy oversize = OversizePolicy::Mixed;
+  double regenerate_share = 0.5;    ///< Mixed: share handled by Regenerate
+  int init_min = 2;                 ///< Regenerate: ramp bounds for fresh genomes (depth)
+  int init_max = 6;
+};
+
+/// Counts of what a breed step did, for statistics.
+struct BreedStats {
+  size_t crossovers = 0, reproductions = 0, mutations = 0;
+  size_t oversize_koza = 0, oversize_regenerated = 0;
+};
+
+/// One generation of breeding: returns the next population of the same size.
+/// Child i draws only from Rng::stream(seed, generation, i, Purpose::Breed),
+/// so the result is independent of thread count or evaluation order.
+/// Higher fitness is better; NaN and -inf rank worst and are never chosen as elite.
+std::vector<Controller> breed(uint64_t seed, uint64_t generation, const std::vector<Controller>& pop,
+                              const std::vector<double>& fitness, const OperatorSet& ops,
+                              const BreedOptions& opt, BreedStats* stats = nullptr);
+/// Tournament selection: index of the best of `size` uniform draws (NaN worst).
+size_t tournament_select(Rng& rng, const std::vector<double>& fitness, int size);
+/// Roulette selection over fitness shifted to be non-negative (NaN weight 0).
+size_t roulette_select(Rng& rng, const std::vector<double>& fitness);
+/// Index of the best fitness (NaN worst); 0 for all-NaN.
+size_t best_index(const std::vector<double>& fitness);
+
+// ---------------------------------------------------------------------------
+// Simplifier
+// ---------------------------------------------------------------------------
+
+/// What simplify() did.
+struct SimplifyResult {
+  Genome genome;            ///< the simplified genome (same value on every input)
+  size_t removed = 0;       ///< nodes removed
+  double intron_share = 0;  ///< removed / original size
+};
+
+/// Folds constant subtrees and removes identities: x*1, x+0, x-0, x/1,
+/// (abs (abs x)), iflz with a constant condition, and the like. The result
+/// evaluates to exactly the same value as `g` on every input.
+SimplifyResult simplify(const Genome& g);
+
+// ---------------------------------------------------------------------------
+// Controller files (.gp)
+// ---------------------------------------------------------------------------
+
+/// A controller file's contents: see docs/gp-format.md. Example:
+///   (controller (creature sims) (operators + - * / abs iflz > <) (constants -5 5)
+///     (dof left-shoulder-z (* (abs (pos y root)) 2))
+///     (meta (fitness 3.21) (generation 42) (seed 7)))
+struct ControllerFile {
+  std::string creature;                 ///< (creature NAME)
+  std::vector<std::string> operators;   ///< (operators NAME...), primitive names
+  double const_min = -5.0;              ///< (constants LO HI), optional
+  double const_max = 5.0;
+  Controller controller;                ///< the (dof NAME GENOME) forms, in order
+  /// (meta (KEY VALUE...)...): keys in order, values as canonical datum text.
+  std::vector<std::pair<std::string, std::string>> meta;
+};
+
+/// Maps a creature name to its input slot names; throws UsageError if unknown.
+using InputResolver = std::function<std::vector<std::string>(const std::string& creature)>;
+
+/// Reads a .gp file's text. Errors (ParseError) carry file, line and column:
+/// missing or repeated forms, unknown forms, duplicate DOFs, bad genomes.
+ControllerFile read_controller_file(std::string_view text, const InputResolver& inputs_for,
+                                    const ReadOptions& opt = {});
+/// The operator set a controller file declares, with `inputs` as slots.
+OperatorSet file_operator_set(const ControllerFile& f, std::vector<std::string> inputs);
+/// Writes canonical .gp text; read_controller_file(write_controller_file(f)) == f.
+std::string write_controller_file(const ControllerFile& f, const OperatorSet& ops);
+
+// ---------------------------------------------------------------------------
+// Files
+// ---------------------------------------------------------------------------
+
+/// Writes `contents` to `path` without ever leaving a partial file: write to a
+/// temporary name in the same directory, fsync, rename, fsync the directory.
+/// Throws std::runtime_error naming the path on failure.
+void write_file_atomic(const std::string& path, std::string_view contents);
+/// Reads a whole file; throws std::runtime_error naming the path on failure.
+std::string read_file(const std::string& path);
+
+}  // namespace evo

@@ -1,0 +1,21 @@
+# Tests mirror sources: tests/<layer>/test_<concept>.cpp, one Catch2 (v2) executable per layer.
+find_package(Catch2 REQUIRED)
+include(Catch)
+
+add_library(evo_test_main STATIC test_main.cpp)
+target_link_libraries(evo_test_main PUBLIC Catch2::Catch2)
+target_compile_definitions(evo_test_main PUBLIC
+  EVO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  EVO_SHARED_DATA="${CMAKE_SOURCE_DIR}/../shared/data")
+
+file(GLOB EVO_TEST_INTERP CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/interp/*.cpp)
+add_executable(test-interp ${EVO_TEST_INTERP})
+target_link_libraries(test-interp PRIVATE evo_interp evo_test_main)
+catch_discover_tests(test-interp DISCOVERY_MODE PRE_TEST TEST_PREFIX "interp: ")
+
+if(TARGET evo_sim)
+  file(GLOB EVO_TEST_SIM CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/sim/*.cpp)
+  add_executable(test-sim ${EVO_TEST_SIM})
+  target_link_libraries(test-sim PRIVATE evo_sim evo_test_main)
+  catch_discover_tests(test-sim DISCOVERY_MODE PRE_TEST TEST_PREFIX "sim: ")
+endif()
