@@ -353,6 +353,26 @@ uint64_t hash(const Controller& c);
 /// A random controller: each DOF's genome by ramped half-and-half from `rng`.
 Controller random_controller(Rng& rng, const std::vector<std::string>& dofs, const OperatorSet& ops,
                              const Limits& limits, size_t index = 0);
+/// As above with explicit ramp depths: each DOF's genome is fresh_genome(rng, ops, limits,
+/// min_depth, max_depth, index). Throws UsageError on an empty or duplicated DOF list.
+Controller random_controller(Rng& rng, const std::vector<std::string>& dofs, const OperatorSet& ops,
+                             const Limits& limits, size_t index, int min_depth, int max_depth);
+/// A fresh genome within limits.max (so limits.admits() holds): ramped half-and-half over
+/// depths [min_depth, max_depth] (capped at limits.max for a Depth limit); if that has more
+/// than limits.max nodes under a Size limit, grown within limits.max nodes instead.
+/// Used for initialisation and regeneration. Throws UsageError on bad bounds.
+Genome fresh_genome(Rng& rng, const OperatorSet& ops, const Limits& limits, int min_depth, int max_depth,
+                    size_t index);
+/// Homologous crossover (4.0.4.3): DOF d of `a` is crossed only with DOF d of `b`, by subtree
+/// crossover, for every DOF. `first` is `a` carrying material from `b`, `second` the reverse.
+/// Throws UsageError unless both DOF lists are equal (and match their genome counts).
+std::pair<Controller, Controller> crossover(Rng& rng, const Controller& a, const Controller& b,
+                                            double internal_bias = 0.9);
+/// Mutates each DOF genome independently with probability `rate`: subtree mutation (at most
+/// `max_subtree` new nodes) with probability `subtree_share`, else point mutation. Adds the
+/// number of mutated genomes to *mutations when given.
+Controller mutate(Rng& rng, const Controller& c, const OperatorSet& ops, double rate,
+                  double subtree_share = 0.5, int max_subtree = 15, size_t* mutations = nullptr);
 
 // ---------------------------------------------------------------------------
 // Breeding
