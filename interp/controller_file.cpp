@@ -1,0 +1,244 @@
+// Controller files (.gp): one (controller ...) form. See docs/gp-format.md.
+#include "interp/interp.hpp"
+
+#include <cmath>
+
+namespace evo {
+namespace {
+
+/// Throws a ParseError positioned at `d`.
+[[noreturn]] void fail_at(const std::string& file, const Datum& d, const std::string& message) {
+  throw ParseError(file, d.line, d.column, message);
+}
+
+/// Canonical text of a datum: single spaces, numbers via format_number. Iterative.
+std::string datum_text(const Datum& root) {
+  std::string out;
+  struct Item {
+    const Datum* d;  // nullptr: a pending ")"
+    bool space;
+  };
+  std::vector<Item> stack{{&root, false}};
+  while (!stack.empty()) {
+    Item it = stack.back();
+    stack.pop_back();
+    if (!it.d) {
+      out += ')';
+      continue;
+    }
+    if (it.space) out += ' ';
+    const Datum& d = *it.d;
+    if (d.kind == Datum::Kind::Number) {
+      out += format_number(d.number);
+    } else if (d.kind == Datum::Kind::Symbol) {
+      out += d.text;
+    } else {
+      out += '(';
+      stack.push_back({nullptr, false});
+      for (size_t i = d.items.size(); i-- > 0;) stack.push_back({&d.items[i], i > 0});
+    }
+  }
+  return out;
+}
+
+/// Canonical text of items [from, end) of a list, joined by single spaces.
+std::string items_text(const Datum& list, size_t from) {
+  std::string r;
+  for (size_t i = from; i < list.items.size(); ++i) {
+    if (i > from) r += ' ';
+    r += datum_text(list.items[i]);
+  }
+  return r;
+}
+
+/// True if `s` reads back as exactly one symbol with the same text.
+bool is_symbol_text(const std::string& s) {
+  try {
+    auto data = read_data(s);
+    return data.size() == 1 && data[0].kind == Datum::Kind::Symbol && data[0].text == s;
+  } catch (const ParseError&) {
+    return false;
+  }
+}
+
+/// All primitive names, space separated.
+std::string all_primitive_names() {
+  std::string r;
+  for (const auto& p : primitives()) {
+    if (!r.empty()) r += ' ';
+    r += p.name;
+  }
+  return r;
+}
+
+/// Names a datum for messages.
+std::string describe(const Datum& d) {
+  switch (d.kind) {
+    case Datum::Kind::List: return "a list";
+    case Datum::Kind::Number: return "the number " + d.text;
+    default: return "the symbol " + d.text;
+  }
+}
+
+/// Requires `d` to be a symbol and returns its text.
+const std::string& expect_symbol(const std::string& file, const Datum& d, const std::string& what) {
+  if (d.kind != Datum::Kind::Symbol) fail_at(file, d, "expected " + what + ", found " + describe(d));
+  return d.text;
+}
+
+}  // namespace
+
+ControllerFile read_controller_file(std::string_view text, const InputResolver& inputs_for, const ReadOptions& opt) {
+  const std::string& file = opt.file;
+  std::vector<Datum> data = read_data(text, opt);
+  if (data.empty())
+    throw ParseError(file, opt.first_line, opt.first_column, "expected a (controller ...) form, found no data");
+  const Datum& top = data[0];
+  if (top.kind != Datum::Kind::List || top.items.empty() || top.items[0].kind != Datum::Kind::Symbol ||
+      top.items[0].text != "controller")
+    fail_at(file, top, "expected a (controller ...) form, found " + describe(top));
+  if (data.size() > 1)
+    fail_at(file, data[1], "trailing data after the controller form: expected end of input, found " + describe(data[1]));
+
+  ControllerFile f;
+  const Datum* creature_form = nullptr;
+  const Datum* operators_form = nullptr;
+  const Datum* constants_form = nullptr;
+  const Datum* meta_form = nullptr;
+  std::vector<const Datum*> dof_names;    // name datum of each dof, in order
+  std::vector<const Datum*> dof_genomes;  // genome datum of each dof, in order
+  auto once = [&](const Datum*& slot, const Datum& form, const std::string& name) {
+    if (slot)
+      fail_at(file, form, "repeated (" + name + " ...) form; the first is at line " + std::to_string(slot->line) +
+                              ", column " + std::to_string(slot->column));
+    slot = &form;
+  };
+
+  for (size_t i = 1; i < top.items.size(); ++i) {
+    const Datum& form = top.items[i];
+    if (form.kind != Datum::Kind::List || form.items.empty() || form.items[0].kind != Datum::Kind::Symbol)
+      fail_at(file, form, "expected a form such as (creature NAME) or (dof NAME GENOME), found " + describe(form));
+    const std::string& head = form.items[0].text;
+    size_t nargs = form.items.size() - 1;
+    if (head == "creature") {
+      once(creature_form, form, head);
+      if (nargs != 1) fail_at(file, form, "(creature NAME) takes one name, got " + std::to_string(nargs));
+      f.creature = expect_symbol(file, form.items[1], "a creature name");
+    } else if (head == "operators") {
+      once(operators_form, form, head);
+      if (nargs == 0) fail_at(file, form, "(operators NAME...) needs at least one operator name");
+      for (size_t k = 1; k < form.items.size(); ++k) {
+        const Datum& d = form.items[k];
+        const std::string& name = expect_symbol(file, d, "an operator name");
+        Op op;
+        if (!find_primitive(name, &op))
+          fail_at(file, d, "unknown operator " + name + "; known operators: " + all_primitive_names());
+        for (const auto& seen : f.operators)
+          if (seen == name) fail_at(file, d, "operator " + name + " listed twice");
+        f.operators.push_back(name);
+      }
+    } else if (head == "constants") {
+      once(constants_form, form, head);
+      if (nargs != 2) fail_at(file, form, "(constants LO HI) takes two numbers, got " + std::to_string(nargs));
+      for (size_t k = 1; k <= 2; ++k) {
+        const Datum& d = form.items[k];
+        if (d.kind != Datum::Kind::Number) fail_at(file, d, "expected a number, found " + describe(d));
+        if (!(std::fabs(d.number) <= kValueLimit))
+          fail_at(file, d, "constant bound " + d.text + " is outside [-" + format_number(kValueLimit) + ", " +
+                               format_number(kValueLimit) + "]");
+      }
+      f.const_min = form.items[1].number;
+      f.const_max = form.items[2].number;
+      if (f.const_min > f.const_max)
+        fail_at(file, form.items[1], "(constants LO HI) needs LO <= HI, got " + form.items[1].text + " > " +
+                                         form.items[2].text);
+    } else if (head == "dof") {
+      if (nargs != 2) fail_at(file, form, "(dof NAME GENOME) takes a name and a genome, got " + std::to_string(nargs) + " item(s)");
+      const Datum& name_d = form.items[1];
+      const std::string& name = expect_symbol(file, name_d, "a DOF name");
+      for (size_t k = 0; k < f.controller.dofs.size(); ++k)
+        if (f.controller.dofs[k] == name)
+          fail_at(file, name_d, "duplicate dof " + name + "; first defined at line " +
+                                    std::to_string(dof_names[k]->line) + ", column " +
+                                    std::to_string(dof_names[k]->column));
+      f.controller.dofs.push_back(name);
+      dof_names.push_back(&name_d);
+      dof_genomes.push_back(&form.items[2]);
+    } else if (head == "meta") {
+      once(meta_form, form, head);
+      for (size_t k = 1; k < form.items.size(); ++k) {
+        const Datum& e = form.items[k];
+        if (e.kind != Datum::Kind::List || e.items.empty() || e.items[0].kind != Datum::Kind::Symbol)
+          fail_at(file, e, "expected a meta entry (KEY VALUE...), found " + describe(e));
+        f.meta.emplace_back(e.items[0].text, items_text(e, 1));
+      }
+    } else {
+      fail_at(file, form.items[0],
+              "unknown form (" + head + " ...); expected creature, operators, constants, dof or meta");
+    }
+  }
+
+  if (!creature_form) fail_at(file, top, "missing (creature NAME) in the controller");
+  if (!operators_form) fail_at(file, top, "missing (operators NAME...) in the controller");
+  if (dof_genomes.empty()) fail_at(file, top, "expected at least one (dof NAME GENOME) in the controller");
+  if (!inputs_for) throw UsageError("read_controller_file: no InputResolver given");
+
+  std::vector<std::string> inputs;
+  try {
+    inputs = inputs_for(f.creature);
+  } catch (const UsageError& e) {
+    fail_at(file, creature_form->items[1], "unknown creature " + f.creature + ": " + e.what());
+  }
+  OperatorSet ops = file_operator_set(f, std::move(inputs));
+  for (const Datum* g : dof_genomes) f.controller.genomes.push_back(datum_to_genome(*g, ops, file));
+  return f;
+}
+
+OperatorSet file_operator_set(const ControllerFile& f, std::vector<std::string> inputs) {
+  return make_operator_set(f.operators, std::move(inputs), f.const_min, f.const_max);
+}
+
+std::string write_controller_file(const ControllerFile& f, const OperatorSet& ops) {
+  const Controller& c = f.controller;
+  if (!is_symbol_text(f.creature)) throw UsageError("write_controller_file: bad creature name \"" + f.creature + "\"");
+  if (f.operators.empty()) throw UsageError("write_controller_file: no operators");
+  if (c.dofs.empty()) throw UsageError("write_controller_file: no DOFs");
+  if (c.dofs.size() != c.genomes.size())
+    throw UsageError("write_controller_file: " + std::to_string(c.dofs.size()) + " DOF names but " +
+                     std::to_string(c.genomes.size()) + " genomes");
+  std::string out = "(controller\n  (creature " + f.creature + ")\n  (operators";
+  for (const auto& name : f.operators) {
+    Op op;
+    if (!find_primitive(name, &op)) throw UsageError("write_controller_file: unknown operator " + name);
+    out += ' ';
+    out += name;
+  }
+  out += ")\n  (constants " + format_number(f.const_min) + " " + format_number(f.const_max) + ")";
+  for (size_t i = 0; i < c.dofs.size(); ++i) {
+    if (!is_symbol_text(c.dofs[i])) throw UsageError("write_controller_file: bad DOF name \"" + c.dofs[i] + "\"");
+    for (size_t k = 0; k < i; ++k)
+      if (c.dofs[k] == c.dofs[i]) throw UsageError("write_controller_file: duplicate DOF " + c.dofs[i]);
+    out += "\n  (dof " + c.dofs[i] + " " + print_genome(c.genomes[i], ops) + ")";
+  }
+  if (!f.meta.empty()) {
+    out += "\n  (meta";
+    for (const auto& [key, value] : f.meta) {
+      if (!is_symbol_text(key)) throw UsageError("write_controller_file: bad meta key \"" + key + "\"");
+      std::string canonical;
+      try {
+        Datum wrapper;
+        wrapper.kind = Datum::Kind::List;
+        wrapper.items = read_data(value);
+        canonical = items_text(wrapper, 0);
+      } catch (const ParseError& e) {
+        throw UsageError("write_controller_file: meta " + key + " value is not readable: " + e.what());
+      }
+      out += " (" + key + (canonical.empty() ? "" : " " + canonical) + ")";
+    }
+    out += ")";
+  }
+  out += ")\n";
+  return out;
+}
+
+}  // namespace evo

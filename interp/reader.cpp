@@ -1,0 +1,396 @@
+// The S-expression reader: text -> Datum -> Genome. See docs/gp-format.md.
+//
+// Both stages are iterative (explicit stacks), so hostile nesting gives a
+// ParseError rather than a stack overflow.
+#include "interp/interp.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+#include <system_error>
+
+namespace evo {
+namespace {
+
+/// A position in the text: byte offset plus 1-based line and column (in code points).
+struct Pos {
+  size_t offset = 0;
+  int line = 1;
+  int column = 1;
+};
+
+/// True for the bytes the reader treats as whitespace.
+bool is_space(unsigned char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
+
+/// True for bytes that end an atom.
+bool is_delimiter(unsigned char c) { return is_space(c) || c == '(' || c == ')' || c == ';'; }
+
+/// True for the ASCII control characters the reader rejects (all but whitespace).
+bool is_bad_control(unsigned char c) { return (c < 0x20 && !is_space(c)) || c == 0x7f; }
+
+/// True if `s` matches sign? (digits ('.' digits?)? | '.' digits) ([eE] sign? digits)?.
+bool valid_number_syntax(std::string_view s) {
+  size_t i = 0, n = s.size();
+  auto digits = [&] {
+    size_t start = i;
+    while (i < n && s[i] >= '0' && s[i] <= '9') ++i;
+    return i - start;
+  };
+  if (i < n && (s[i] == '+' || s[i] == '-')) ++i;
+  size_t int_digits = digits();
+  size_t frac_digits = 0;
+  if (i < n && s[i] == '.') {
+    ++i;
+    frac_digits = digits();
+  }
+  if (int_digits + frac_digits == 0) return false;
+  if (i < n && (s[i] == 'e' || s[i] == 'E')) {
+    ++i;
+    if (i < n && (s[i] == '+' || s[i] == '-')) ++i;
+    if (digits() == 0) return false;
+  }
+  return i == n;
+}
+
+/// True if an atom is meant as a number: after any leading + - . characters comes a digit.
+/// Such atoms must then be valid numbers; everything else is a symbol.
+bool looks_numeric(std::string_view s) {
+  size_t i = 0;
+  while (i < s.size() && (s[i] == '+' || s[i] == '-' || s[i] == '.')) ++i;
+  return i < s.size() && s[i] >= '0' && s[i] <= '9';
+}
+
+/// The character-level scanner: decodes and validates UTF-8 and tracks positions.
+class Scanner {
+ public:
+  /// A scanner over `text`; the first character sits at opt.first_line/first_column.
+  Scanner(std::string_view text, const ReadOptions& opt) : text_(text), opt_(opt) {
+    pos_.line = opt.first_line;
+    pos_.column = opt.first_column;
+  }
+
+  /// True at end of text.
+  bool done() const { return pos_.offset >= text_.size(); }
+  /// The current byte (only when !done()).
+  unsigned char peek() const { return static_cast<unsigned char>(text_[pos_.offset]); }
+  /// The current position.
+  const Pos& pos() const { return pos_; }
+  /// The text between two offsets.
+  std::string_view slice(size_t from, size_t to) const { return text_.substr(from, to - from); }
+
+  /// Throws a ParseError at `p`.
+  [[noreturn]] void fail(const Pos& p, const std::string& message) const {
+    throw ParseError(opt_.file, p.line, p.column, message);
+  }
+
+  /// Moves past one character (a whole UTF-8 sequence), validating it.
+  void advance() {
+    unsigned char c = peek();
+    if (c < 0x80) {
+      if (is_bad_control(c)) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, "unexpected control character U+%04X", static_cast<unsigned>(c));
+        fail(pos_, buf);
+      }
+      ++pos_.offset;
+      if (c == '\n') {
+        ++pos_.line;
+        pos_.column = 1;
+      } else {
+        ++pos_.column;
+      }
+      return;
+    }
+    size_t len = utf8_length(pos_.offset);
+    pos_.offset += len;
+    ++pos_.column;
+  }
+
+ private:
+  /// Length of the valid UTF-8 sequence starting at `at` (lead byte >= 0x80), or throws.
+  size_t utf8_length(size_t at) const {
+    auto byte = [&](size_t k) -> int {
+      return at + k < text_.size() ? static_cast<unsigned char>(text_[at + k]) : -1;
+    };
+    int b0 = byte(0);
+    size_t len = 0;
+    int lo = 0x80, hi = 0xBF;  // allowed range of the second byte
+    if (b0 >= 0xC2 && b0 <= 0xDF) {
+      len = 2;
+    } else if (b0 >= 0xE0 && b0 <= 0xEF) {
+      len = 3;
+      if (b0 == 0xE0) lo = 0xA0;  // no overlong forms
+      if (b0 == 0xED) hi = 0x9F;  // no surrogates
+    } else if (b0 >= 0xF0 && b0 <= 0xF4) {
+      len = 4;
+      if (b0 == 0xF0) lo = 0x90;  // no overlong forms
+      if (b0 == 0xF4) hi = 0x8F;  // nothing above U+10FFFF
+    } else {
+      bad(b0, b0 >= 0x80 && b0 <= 0xBF ? "unexpected continuation byte"
+                                       : (b0 == 0xC0 || b0 == 0xC1) ? "overlong encoding"
+                                                                    : "byte never valid in UTF-8");
+    }
+    for (size_t k = 1; k < len; ++k) {
+      int b = byte(k);
+      if (b < 0) bad(b0, "truncated sequence at end of input");
+      int l = k == 1 ? lo : 0x80, h = k == 1 ? hi : 0xBF;
+      if (b < l || b > h) {
+        if (k == 1 && b >= 0x80 && b <= 0xBF)
+          bad(b0, b0 == 0xED ? "encoded surrogate" : (b0 == 0xF4 ? "code point above U+10FFFF" : "overlong encoding"));
+        bad(b0, "truncated sequence");
+      }
+    }
+    return len;
+  }
+
+  /// Throws the invalid-UTF-8 error for the sequence at the current position.
+  [[noreturn]] void bad(int b0, const char* why) const {
+    char buf[128];
+    std::snprintf(buf, sizeof buf, "invalid UTF-8 (%s; byte 0x%02X at byte offset %zu)", why, b0, pos_.offset);
+    fail(pos_, buf);
+  }
+
+  std::string_view text_;
+  const ReadOptions& opt_;
+  Pos pos_;
+};
+
+/// Result of reading: the data and where the text ended.
+struct ReadResult {
+  std::vector<Datum> data;
+  Pos end;
+};
+
+/// Turns one atom's text into a Number or Symbol datum (or throws at `at`).
+Datum make_atom(const Scanner& s, std::string_view text, const Pos& at) {
+  Datum d;
+  d.line = at.line;
+  d.column = at.column;
+  d.text = std::string(text);
+  if (!looks_numeric(text)) {
+    d.kind = Datum::Kind::Symbol;
+    return d;
+  }
+  d.kind = Datum::Kind::Number;
+  if (!valid_number_syntax(text))
+    s.fail(at, "bad number " + d.text + ": expected digits with an optional sign, decimal point and exponent");
+  std::string_view body = text;
+  if (body.front() == '+') body.remove_prefix(1);
+  double v = 0.0;
+  auto r = std::from_chars(body.data(), body.data() + body.size(), v);
+  if (r.ec == std::errc::result_out_of_range || (r.ec == std::errc() && !std::isfinite(v)))
+    s.fail(at, "number " + d.text + " is out of range (expected a finite double)");
+  if (r.ec != std::errc() || r.ptr != body.data() + body.size())
+    s.fail(at, "bad number " + d.text);
+  d.number = v;
+  return d;
+}
+
+/// The iterative reader behind read_data.
+ReadResult read_all(std::string_view text, const ReadOptions& opt) {
+  Scanner s(text, opt);
+  ReadResult out;
+  std::vector<Datum> open;  // lists not yet closed, outermost first
+  auto emit = [&](Datum&& d) {
+    if (open.empty())
+      out.data.push_back(std::move(d));
+    else
+      open.back().items.push_back(std::move(d));
+  };
+  while (!s.done()) {
+    unsigned char c = s.peek();
+    Pos at = s.pos();
+    if (is_space(c)) {
+      s.advance();
+    } else if (c == ';') {
+      while (!s.done() && s.peek() != '\n') s.advance();
+    } else if (c == '(') {
+      if (static_cast<long>(open.size()) >= static_cast<long>(opt.max_depth))
+        s.fail(at, "nesting deeper than the limit of " + std::to_string(opt.max_depth) + " levels");
+      Datum d;
+      d.kind = Datum::Kind::List;
+      d.line = at.line;
+      d.column = at.column;
+      open.push_back(std::move(d));
+      s.advance();
+    } else if (c == ')') {
+      if (open.empty()) s.fail(at, "unexpected \")\": no list is open here");
+      Datum d = std::move(open.back());
+      open.pop_back();
+      s.advance();
+      emit(std::move(d));
+    } else {
+      size_t from = at.offset;
+      while (!s.done() && !is_delimiter(s.peek())) s.advance();
+      emit(make_atom(s, s.slice(from, s.pos().offset), at));
+    }
+  }
+  if (!open.empty()) {
+    const Datum& d = open.back();
+    Pos p;
+    p.line = d.line;
+    p.column = d.column;
+    s.fail(p, "unclosed \"(\" opened at line " + std::to_string(d.line) + ", column " +
+                  std::to_string(d.column) + ": expected \")\" before end of input");
+  }
+  out.end = s.pos();
+  return out;
+}
+
+/// The operator names of a set, space separated.
+std::string list_operators(const OperatorSet& ops) {
+  std::string r;
+  for (Op op : ops.ops) {
+    if (!r.empty()) r += ' ';
+    r += primitive(op).name;
+  }
+  return r.empty() ? "(none)" : r;
+}
+
+/// Up to `limit` input names of a set, preferring those whose text starts with `prefix`.
+std::string list_inputs(const OperatorSet& ops, const std::string& prefix, size_t limit = 12) {
+  std::vector<const std::string*> chosen;
+  for (const auto& in : ops.inputs)
+    if (!prefix.empty() && in.compare(0, prefix.size(), prefix) == 0 && chosen.size() < limit) chosen.push_back(&in);
+  for (const auto& in : ops.inputs)
+    if ((prefix.empty() || in.compare(0, prefix.size(), prefix) != 0) && chosen.size() < limit) chosen.push_back(&in);
+  if (chosen.empty()) return "(none)";
+  std::string r;
+  for (const auto* in : chosen) {
+    if (!r.empty()) r += ", ";
+    r += *in;
+  }
+  if (ops.inputs.size() > chosen.size()) r += ", ... (" + std::to_string(ops.inputs.size()) + " in all)";
+  return r;
+}
+
+/// Canonical text of a flat list of symbols/numbers, or empty if an item is a list.
+std::string flat_list_text(const Datum& d) {
+  std::string r = "(";
+  for (size_t i = 0; i < d.items.size(); ++i) {
+    const Datum& it = d.items[i];
+    if (it.kind == Datum::Kind::List) return {};
+    if (i) r += ' ';
+    r += it.kind == Datum::Kind::Number ? format_number(it.number) : it.text;
+  }
+  return r + ")";
+}
+
+/// True for the symbols people use for non-finite numbers.
+bool is_nonfinite_spelling(const std::string& s) {
+  std::string l;
+  for (char c : s) l += static_cast<char>(c >= 'A' && c <= 'Z' ? c - 'A' + 'a' : c);
+  if (!l.empty() && (l[0] == '+' || l[0] == '-')) l.erase(0, 1);
+  return l == "nan" || l == "inf" || l == "infinity" || l == "inf.0" || l == "nan.0";
+}
+
+}  // namespace
+
+std::vector<Datum> read_data(std::string_view text, const ReadOptions& opt) { return read_all(text, opt).data; }
+
+Genome datum_to_genome(const Datum& root, const OperatorSet& ops, const std::string& file) {
+  auto fail = [&](const Datum& d, const std::string& msg) -> void { throw ParseError(file, d.line, d.column, msg); };
+  Genome g;
+  struct Frame {
+    const Datum* d;     // an application list
+    size_t next;        // next argument item to visit (1-based items)
+    size_t start;       // g.nodes.size() when the frame began
+    Op op;
+  };
+  std::vector<Frame> stack;
+
+  // Emits a terminal for `d`, or pushes a frame for an application.
+  auto visit = [&](const Datum& d) {
+    Node n;
+    if (d.kind == Datum::Kind::Number) {
+      if (!(std::fabs(d.number) <= kValueLimit))
+        fail(d, "constant " + d.text + " is outside [-" + format_number(kValueLimit) + ", " +
+                    format_number(kValueLimit) + "]");
+      n.kind = NodeKind::Const;
+      n.value = d.number;
+      g.nodes.push_back(n);
+      return;
+    }
+    if (d.kind == Datum::Kind::Symbol) {
+      int slot = ops.input_index(d.text);
+      if (slot >= 0) {
+        n.kind = NodeKind::Input;
+        n.slot = static_cast<uint16_t>(slot);
+        g.nodes.push_back(n);
+        return;
+      }
+      Op op;
+      if (find_primitive(d.text, &op))
+        fail(d, "operator " + d.text + " used as a terminal: expected (" + d.text + " ...) with " +
+                    std::to_string(primitive(op).arity) + " argument(s), a number or an input");
+      std::string hint = is_nonfinite_spelling(d.text) ? " (non-finite numbers are not allowed)" : "";
+      fail(d, "unknown input " + d.text + hint + "; known inputs: " + list_inputs(ops, ""));
+    }
+    // A list.
+    if (d.items.empty()) fail(d, "empty list: expected an operator application or an input");
+    const Datum& head = d.items[0];
+    Op op;
+    if (head.kind == Datum::Kind::Symbol && find_primitive(head.text, &op) && ops.has(op)) {
+      int arity = primitive(op).arity;
+      int got = static_cast<int>(d.items.size()) - 1;
+      if (got != arity)
+        fail(d, head.text + " expects " + std::to_string(arity) + " argument" + (arity == 1 ? "" : "s") +
+                    ", got " + std::to_string(got));
+      stack.push_back(Frame{&d, 1, g.nodes.size(), op});
+      return;
+    }
+    std::string text = flat_list_text(d);
+    if (!text.empty()) {
+      int slot = ops.input_index(text);
+      if (slot >= 0) {
+        n.kind = NodeKind::Input;
+        n.slot = static_cast<uint16_t>(slot);
+        g.nodes.push_back(n);
+        return;
+      }
+    }
+    if (head.kind != Datum::Kind::Symbol)
+      fail(head, "expected an operator at the head of the list; operators: " + list_operators(ops));
+    // Does the head look like the start of some input name, e.g. "(pos ..."?
+    std::string prefix = "(" + head.text + " ";
+    bool input_like = false;
+    for (const auto& in : ops.inputs)
+      if (in.compare(0, prefix.size(), prefix) == 0 || in == "(" + head.text + ")") input_like = true;
+    if (input_like)
+      fail(d, "unknown input " + (text.empty() ? std::string("(" + head.text + " ...)") : text) +
+                  "; known inputs: " + list_inputs(ops, prefix));
+    std::string note = find_primitive(head.text, &op) ? " (not in this operator set)" : "";
+    fail(head, "unknown operator " + head.text + note + "; operators: " + list_operators(ops));
+  };
+
+  visit(root);
+  while (!stack.empty()) {
+    Frame& f = stack.back();
+    if (f.next < f.d->items.size()) {
+      const Datum& child = f.d->items[f.next++];
+      visit(child);  // may push (invalidating f)
+      continue;
+    }
+    Node n;
+    n.kind = NodeKind::Apply;
+    n.op = f.op;
+    n.length = static_cast<uint32_t>(g.nodes.size() - f.start + 1);
+    g.nodes.push_back(n);
+    stack.pop_back();
+  }
+  return g;
+}
+
+Genome read_genome(std::string_view text, const OperatorSet& ops, const ReadOptions& opt) {
+  ReadResult r = read_all(text, opt);
+  if (r.data.empty()) throw ParseError(opt.file, r.end.line, r.end.column, "expected a genome, found end of input");
+  if (r.data.size() > 1) {
+    const Datum& extra = r.data[1];
+    throw ParseError(opt.file, extra.line, extra.column,
+                     "trailing data after the genome: expected end of input, found " +
+                         (extra.kind == Datum::Kind::List ? std::string("a list") : extra.text));
+  }
+  return datum_to_genome(r.data[0], ops, opt.file);
+}
+
+}  // namespace evo
