@@ -1,0 +1,227 @@
+// One generation of breeding: elitism, selection, homologous crossover, mutation and the
+// size/depth limits with the thesis's oversize policies (5.5). See docs/evolution.md.
+//
+// Stream keys: the bred slots after the elites are cut into fixed units of two slots
+// (the last unit has one slot when the count is odd). The unit whose first slot is s draws
+// every selection, crossover, mutation and policy coin from
+// Rng::stream(seed, generation, s, Purpose::Breed); a regenerated genome for DOF d of the
+// child in slot c draws from Rng::stream(seed, generation, c * dofs + d, Purpose::Regenerate).
+// No unit reads another unit's draws, so the result is a pure function of
+// (seed, generation, pop, fitness, ops, opt): independent of thread count and order.
+#include "interp/interp.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <numeric>
+#include <string>
+
+namespace evo {
+namespace {
+
+/// Largest subtree a breeding subtree mutation grows (the subtree_mutation default).
+constexpr int kBreedMaxSubtree = 15;
+/// Koza's chance of cutting at a function node in crossover.
+constexpr double kInternalBias = 0.9;
+
+/// True if fitness `x` ranks strictly ahead of `y`: higher is better, NaN is below everything
+/// (including -inf) and equal to another NaN.
+bool fitter(double x, double y) {
+  if (std::isnan(x)) return false;
+  if (std::isnan(y)) return true;
+  return x > y;
+}
+
+/// True if an individual with fitness `f` may be an elite: neither NaN nor -inf.
+bool elite_eligible(double f) { return !std::isnan(f) && f != -std::numeric_limits<double>::infinity(); }
+
+/// Throws UsageError unless `p` is a probability.
+void require_probability(double p, const char* name) {
+  if (!(p >= 0.0 && p <= 1.0)) throw UsageError(std::string("breed: ") + name + " must be in [0, 1]");
+}
+
+/// Throws UsageError on any inconsistent breed() argument.
+void validate(const std::vector<Controller>& pop, const std::vector<double>& fitness, const BreedOptions& opt) {
+  if (pop.empty()) throw UsageError("breed: empty population");
+  if (fitness.size() != pop.size())
+    throw UsageError("breed: " + std::to_string(fitness.size()) + " fitness values for " +
+                     std::to_string(pop.size()) + " individuals");
+  if (opt.tournament < 1) throw UsageError("breed: tournament size must be >= 1");
+  require_probability(opt.crossover_rate, "crossover_rate");
+  require_probability(opt.mutation_rate, "mutation_rate");
+  require_probability(opt.subtree_mutation_share, "subtree_mutation_share");
+  require_probability(opt.regenerate_share, "regenerate_share");
+  if (opt.elitism < 0 || static_cast<size_t>(opt.elitism) > pop.size())
+    throw UsageError("breed: elitism must be in [0, population size]");
+  if (opt.limits.max < 1) throw UsageError("breed: limits.max must be >= 1");
+  if (!(opt.limits.buffer >= 0.0) || !std::isfinite(opt.limits.buffer))
+    throw UsageError("breed: limits.buffer must be finite and >= 0");
+  if (opt.init_min < 1 || opt.init_max < opt.init_min)
+    throw UsageError("breed: need 1 <= init_min <= init_max");
+  for (const Controller& c : pop) {
+    if (c.dofs != pop.front().dofs) throw UsageError("breed: individuals have different DOF lists");
+    if (c.genomes.size() != c.dofs.size()) throw UsageError("breed: a controller's genome count differs from its DOFs");
+    for (const Genome& g : c.genomes)
+      if (g.nodes.empty()) throw UsageError("breed: empty genome");
+  }
+}
+
+/// Index of the parent chosen by the configured selection method.
+size_t select(Rng& rng, const std::vector<double>& fitness, const BreedOptions& opt) {
+  return opt.selection == Selection::Tournament ? tournament_select(rng, fitness, opt.tournament)
+                                                : roulette_select(rng, fitness);
+}
+
+/// Breeds the unit of `count` (1 or 2) slots starting at `slot` into out[slot...].
+void breed_unit(uint64_t seed, uint64_t generation, size_t slot, size_t count, const std::vector<Controller>& pop,
+                const std::vector<double>& fitness, const OperatorSet& ops, const BreedOptions& opt,
+                std::vector<Controller>& out, BreedStats& st) {
+  Rng rng = Rng::stream(seed, generation, slot, Purpose::Breed);
+  Controller children[2];
+  const Controller* parents[2] = {nullptr, nullptr};
+  if (rng.chance(opt.crossover_rate)) {
+    const size_t a = select(rng, fitness, opt);
+    const size_t b = select(rng, fitness, opt);
+    auto kids = crossover(rng, pop[a], pop[b], kInternalBias);
+    children[0] = std::move(kids.first);
+    children[1] = std::move(kids.second);
+    parents[0] = &pop[a];
+    parents[1] = &pop[b];
+    ++st.crossovers;
+  } else {
+    for (size_t k = 0; k < count; ++k) {
+      const size_t p = select(rng, fitness, opt);
+      children[k] = pop[p];
+      parents[k] = &pop[p];
+      ++st.reproductions;
+    }
+  }
+  const size_t dofs = pop.front().dofs.size();
+  for (size_t k = 0; k < count; ++k) {
+    Controller child = mutate(rng, children[k], ops, opt.mutation_rate, opt.subtree_mutation_share,
+                              kBreedMaxSubtree, &st.mutations);
+    for (size_t d = 0; d < dofs; ++d) {
+      if (opt.limits.admits(child.genomes[d])) continue;
+      const bool regenerate = opt.oversize == OversizePolicy::Regenerate ||
+                              (opt.oversize == OversizePolicy::Mixed && rng.chance(opt.regenerate_share));
+      const Genome& parent = parents[k]->genomes[d];
+      // Koza falls back to a fresh genome only if the parent itself breaks the limit,
+      // which happens only when the population handed in already did.
+      if (!regenerate && opt.limits.admits(parent)) {
+        child.genomes[d] = parent;
+        ++st.oversize_koza;
+      } else {
+        const uint64_t key = (slot + k) * dofs + d;
+        Rng fresh = Rng::stream(seed, generation, key, Purpose::Regenerate);
+        child.genomes[d] = fresh_genome(fresh, ops, opt.limits, opt.init_min, opt.init_max, key);
+        ++st.oversize_regenerated;
+      }
+    }
+    out[slot + k] = std::move(child);
+  }
+}
+
+}  // namespace
+
+size_t best_index(const std::vector<double>& fitness) {
+  if (fitness.empty()) throw UsageError("best_index: no fitness values");
+  size_t best = 0;
+  for (size_t i = 1; i < fitness.size(); ++i)
+    if (fitter(fitness[i], fitness[best])) best = i;
+  return best;
+}
+
+size_t tournament_select(Rng& rng, const std::vector<double>& fitness, int size) {
+  if (fitness.empty()) throw UsageError("tournament_select: no fitness values");
+  if (size < 1) throw UsageError("tournament_select: size must be >= 1");
+  const size_t n = fitness.size();
+  const size_t k = static_cast<size_t>(size);
+  if (k >= n) return best_index(fitness);  // everyone competes; no draw needed
+  // k distinct contestants, uniformly: Floyd's algorithm for small k, else partial Fisher-Yates.
+  std::vector<size_t> contestants;
+  contestants.reserve(k);
+  if (k * 4 < n) {
+    for (size_t j = n - k; j < n; ++j) {
+      const size_t t = static_cast<size_t>(rng.below(j + 1));
+      const bool taken = std::find(contestants.begin(), contestants.end(), t) != contestants.end();
+      contestants.push_back(taken ? j : t);
+    }
+  } else {
+    std::vector<size_t> idx(n);
+    std::iota(idx.begin(), idx.end(), size_t{0});
+    for (size_t i = 0; i < k; ++i) std::swap(idx[i], idx[i + static_cast<size_t>(rng.below(n - i))]);
+    contestants.assign(idx.begin(), idx.begin() + static_cast<std::ptrdiff_t>(k));
+  }
+  size_t best = contestants.front();
+  for (size_t c : contestants)
+    if (fitter(fitness[c], fitness[best]) || (!fitter(fitness[best], fitness[c]) && c < best)) best = c;
+  return best;
+}
+
+size_t roulette_select(Rng& rng, const std::vector<double>& fitness) {
+  if (fitness.empty()) throw UsageError("roulette_select: no fitness values");
+  const size_t n = fitness.size();
+  const double inf = std::numeric_limits<double>::infinity();
+  // +inf outranks everything: the wheel is just the +inf individuals.
+  std::vector<size_t> pool;
+  for (size_t i = 0; i < n; ++i)
+    if (fitness[i] == inf) pool.push_back(i);
+  if (!pool.empty()) return pool[rng.below(pool.size())];
+  double lo = 0.0;
+  for (double f : fitness)
+    if (std::isfinite(f)) lo = std::min(lo, f);
+  std::vector<double> w(n, 0.0);
+  double total = 0.0;
+  for (size_t i = 0; i < n; ++i)
+    if (std::isfinite(fitness[i])) total += (w[i] = fitness[i] - lo);
+  if (!std::isfinite(total)) {  // huge spreads: the same proportions, scaled down
+    total = 0.0;
+    const double s = 0.5 / static_cast<double>(n);
+    for (size_t i = 0; i < n; ++i)
+      if (std::isfinite(fitness[i])) total += (w[i] = fitness[i] * s - lo * s);
+  }
+  if (total > 0.0) {
+    const double r = rng.uniform() * total;
+    double acc = 0.0;
+    size_t last = n;
+    for (size_t i = 0; i < n; ++i) {
+      if (w[i] <= 0.0) continue;
+      acc += w[i];
+      last = i;
+      if (r < acc) return i;
+    }
+    return last;  // rounding left r at the very end of the wheel
+  }
+  // No weight anywhere (all equal, or nothing finite): uniform over the best class present.
+  for (size_t i = 0; i < n; ++i)
+    if (std::isfinite(fitness[i])) pool.push_back(i);
+  if (pool.empty())
+    for (size_t i = 0; i < n; ++i)
+      if (!std::isnan(fitness[i])) pool.push_back(i);
+  if (pool.empty()) return static_cast<size_t>(rng.below(n));
+  return pool[rng.below(pool.size())];
+}
+
+std::vector<Controller> breed(uint64_t seed, uint64_t generation, const std::vector<Controller>& pop,
+                              const std::vector<double>& fitness, const OperatorSet& ops, const BreedOptions& opt,
+                              BreedStats* stats) {
+  validate(pop, fitness, opt);
+  const size_t n = pop.size();
+  std::vector<Controller> out(n);
+  BreedStats st;
+
+  // Elites: best first, ties by lower index; NaN and -inf are never elite.
+  std::vector<size_t> order;
+  for (size_t i = 0; i < n; ++i)
+    if (elite_eligible(fitness[i])) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) { return fitter(fitness[x], fitness[y]); });
+  const size_t elites = std::min(order.size(), static_cast<size_t>(opt.elitism));
+  for (size_t e = 0; e < elites; ++e) out[e] = pop[order[e]];
+
+  for (size_t slot = elites; slot < n; slot += 2)
+    breed_unit(seed, generation, slot, std::min<size_t>(2, n - slot), pop, fitness, ops, opt, out, st);
+  if (stats) *stats = st;
+  return out;
+}
+
+}  // namespace evo

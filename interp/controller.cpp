@@ -1,0 +1,98 @@
+// Controllers: one genome per DOF (thesis 4.0.4.3). Random initialisation and the
+// homologous controller-level operators that breed() is built from. See docs/evolution.md.
+#include "interp/interp.hpp"
+
+#include <algorithm>
+#include <set>
+#include <string>
+
+namespace evo {
+namespace {
+
+/// Default ramp depths of random_controller (Koza's ramped half-and-half, as BreedOptions).
+constexpr int kInitMinDepth = 2;
+constexpr int kInitMaxDepth = 6;
+/// Ramped attempts fresh_genome makes before falling back to a grown genome.
+constexpr int kFreshAttempts = 4;
+
+/// Throws UsageError unless `c` has one genome per DOF.
+void require_shape(const Controller& c, const char* what) {
+  if (c.dofs.size() != c.genomes.size())
+    throw UsageError(std::string(what) + ": controller has " + std::to_string(c.dofs.size()) + " DOFs but " +
+                     std::to_string(c.genomes.size()) + " genomes");
+}
+
+}  // namespace
+
+Genome fresh_genome(Rng& rng, const OperatorSet& ops, const Limits& limits, int min_depth, int max_depth,
+                    size_t index) {
+  if (limits.max < 1) throw UsageError("fresh_genome: limits.max must be >= 1");
+  if (min_depth < 1 || max_depth < min_depth)
+    throw UsageError("fresh_genome: need 1 <= min_depth <= max_depth, got " + std::to_string(min_depth) + ".." +
+                     std::to_string(max_depth));
+  int hi = max_depth, lo = min_depth;
+  if (limits.type == LimitType::Depth) {
+    hi = std::min(hi, limits.max);
+    lo = std::min(lo, hi);
+  }
+  for (int attempt = 0; attempt < kFreshAttempts; ++attempt) {
+    Genome g = ramped(rng, ops, LimitType::Depth, lo, hi, index);
+    const int measure = limits.type == LimitType::Size ? static_cast<int>(g.size()) : g.depth();
+    if (measure <= limits.max) return g;
+  }
+  return grow(rng, ops, limits.type, limits.max);
+}
+
+Controller random_controller(Rng& rng, const std::vector<std::string>& dofs, const OperatorSet& ops,
+                             const Limits& limits, size_t index, int min_depth, int max_depth) {
+  if (dofs.empty()) throw UsageError("random_controller: no DOFs");
+  std::set<std::string> seen;
+  for (const std::string& d : dofs)
+    if (!seen.insert(d).second) throw UsageError("random_controller: duplicate DOF '" + d + "'");
+  Controller c;
+  c.dofs = dofs;
+  c.genomes.reserve(dofs.size());
+  for (size_t d = 0; d < dofs.size(); ++d)
+    c.genomes.push_back(fresh_genome(rng, ops, limits, min_depth, max_depth, index));
+  return c;
+}
+
+Controller random_controller(Rng& rng, const std::vector<std::string>& dofs, const OperatorSet& ops,
+                             const Limits& limits, size_t index) {
+  return random_controller(rng, dofs, ops, limits, index, kInitMinDepth, kInitMaxDepth);
+}
+
+std::pair<Controller, Controller> crossover(Rng& rng, const Controller& a, const Controller& b,
+                                            double internal_bias) {
+  require_shape(a, "crossover");
+  require_shape(b, "crossover");
+  if (a.dofs != b.dofs) throw UsageError("crossover: controllers have different DOF lists");
+  std::pair<Controller, Controller> out;
+  out.first.dofs = a.dofs;
+  out.second.dofs = b.dofs;
+  out.first.genomes.reserve(a.genomes.size());
+  out.second.genomes.reserve(b.genomes.size());
+  for (size_t d = 0; d < a.genomes.size(); ++d) {
+    auto [x, y] = crossover(rng, a.genomes[d], b.genomes[d], internal_bias);
+    out.first.genomes.push_back(std::move(x));
+    out.second.genomes.push_back(std::move(y));
+  }
+  return out;
+}
+
+Controller mutate(Rng& rng, const Controller& c, const OperatorSet& ops, double rate, double subtree_share,
+                  int max_subtree, size_t* mutations) {
+  require_shape(c, "mutate");
+  if (!(rate >= 0.0 && rate <= 1.0)) throw UsageError("mutate: rate must be in [0, 1]");
+  if (!(subtree_share >= 0.0 && subtree_share <= 1.0))
+    throw UsageError("mutate: subtree_share must be in [0, 1]");
+  Controller out = c;
+  for (Genome& g : out.genomes) {
+    if (!rng.chance(rate)) continue;
+    g = rng.chance(subtree_share) ? subtree_mutation(rng, g, ops, max_subtree) : point_mutation(rng, g, ops);
+    if (mutations) ++*mutations;
+  }
+  return out;
+}
+
+}  // namespace evo
