@@ -1,0 +1,387 @@
+// evomotion sim: the simulator layer on ODE.
+//
+// The contract of the sim layer. Definitions (WorldDef, CreatureDef, SceneDef,
+// EpisodeDef) are plain immutable descriptions with documented defaults; all
+// mutable physics state lives inside run_episode and never escapes (in the
+// style of MuJoCo's mjModel/mjData). sim links interp and ODE only: no Guile,
+// no GL. See docs/sim.md for the derivations, thresholds and determinism rules.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <memory>
+#include <span>
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "interp/interp.hpp"
+
+namespace evo::sim {
+
+// ---------------------------------------------------------------------------
+// Small value types
+// ---------------------------------------------------------------------------
+
+/// A 3-vector in world or body coordinates (metres, Y up).
+struct Vec3 {
+  double x = 0.0, y = 0.0, z = 0.0;
+  /// Component by index 0..2 (x, y, z).
+  double operator[](int i) const { return i == 0 ? x : i == 1 ? y : z; }
+  /// Bitwise equality (so NaN equals itself): what determinism checks need.
+  bool operator==(const Vec3& o) const;
+  bool operator!=(const Vec3& o) const { return !(*this == o); }
+};
+
+/// A unit quaternion in ODE's order (w, x, y, z); identity by default.
+struct Quat {
+  double w = 1.0, x = 0.0, y = 0.0, z = 0.0;
+  /// Bitwise equality.
+  bool operator==(const Quat& o) const;
+  bool operator!=(const Quat& o) const { return !(*this == o); }
+};
+
+/// The quaternion of a rotation by `radians` about the unit `axis`.
+Quat axis_angle(Vec3 axis, double radians);
+
+// ---------------------------------------------------------------------------
+// World
+// ---------------------------------------------------------------------------
+
+/// World and contact settings. Defaults are the thesis's appendix F.
+struct WorldDef {
+  Vec3 gravity{0.0, -9.81, 0.0};        ///< gravity (m/s^2), -9.81 on Y
+  double step = 0.009;                  ///< simulation step (s)
+  double linear_damping = 0.0001;       ///< dWorldSetLinearDamping
+  double angular_damping = 0.005;       ///< dWorldSetAngularDamping
+  double max_angular_speed = 200.0;     ///< dWorldSetMaxAngularSpeed (rad/s), clamps every body
+  double contact_max_correcting_vel = 0.1;  ///< dWorldSetContactMaxCorrectingVel (m/s)
+  double contact_surface_layer = 0.001; ///< dWorldSetContactSurfaceLayer (m)
+  double cfm = 1e-5;                    ///< dWorldSetCFM
+  double erp = 0.4;                     ///< dWorldSetERP
+
+  // Contact surface (dSurfaceParameters). Appendix F sets the mode to
+  // dContactBounce only, so soft_cfm/soft_erp are inert unless the two
+  // flags below switch dContactSoftCFM / dContactSoftERP on.
+  double mu = -1.0;                     ///< friction; negative means dInfinity (the default)
+  double mu2 = 0.0;                     ///< second friction (used only with dContactMu2, never set)
+  double bounce = 0.05;                 ///< restitution
+  double bounce_vel = 0.5;              ///< minimum incoming speed for a bounce (m/s)
+  double soft_cfm = 0.001;              ///< contact CFM (only with soft_cfm_on)
+  double soft_erp = 0.6;                ///< contact ERP (only with soft_erp_on)
+  bool soft_cfm_on = false;             ///< add dContactSoftCFM to the mode (appendix F: off)
+  bool soft_erp_on = false;             ///< add dContactSoftERP to the mode (appendix F: off)
+  int max_contacts_per_pair = 4;        ///< contact points generated per geom pair (1..16)
+  bool self_collision = false;          ///< also collide creature bodies not joined by a joint
+};
+
+/// Throws evo::UsageError if a setting is non-finite or out of range.
+void validate(const WorldDef& w);
+
+// ---------------------------------------------------------------------------
+// Creatures
+// ---------------------------------------------------------------------------
+
+/// One rigid box of a creature.
+struct BodyDef {
+  std::string name;              ///< unique name, used in sensor names, e.g. "left-forearm"
+  Vec3 size{1.0, 1.0, 1.0};      ///< full box extents along the body's x, y, z (m)
+  double density = 1.0;          ///< mass per unit volume; mass = density * size.x * size.y * size.z
+  Vec3 position;                 ///< initial centre in world coordinates (before the scene's offset)
+  Quat orientation;              ///< initial orientation in world coordinates
+  int parent = -1;               ///< index of the parent body in the hierarchy, -1 for the root
+};
+
+/// Joint kinds. Ball joints are never used (thesis 4.0.6: their limits misbehave).
+enum class JointType : uint8_t {
+  Hinge,      ///< one axis (dJointCreateHinge)
+  Universal,  ///< two perpendicular axes (dJointCreateUniversal)
+};
+
+/// Canonical name of a joint type: "hinge" or "universal".
+std::string_view joint_type_name(JointType t);
+
+/// A joint between a parent body (body1) and a child body (body2). Anchor and
+/// axes are world coordinates in the initial pose. Angles are ODE's: 0 in the
+/// initial pose, positive for a right-handed rotation of body2 about the axis.
+struct JointDef {
+  std::string name;                  ///< unique name, used in sensor names, e.g. "left-shoulder"
+  JointType type = JointType::Hinge; ///< hinge or universal
+  int body1 = -1;                    ///< parent body index
+  int body2 = -1;                    ///< child body index
+  Vec3 anchor;                       ///< joint centre (world, initial pose)
+  Vec3 axis[2] = {{0, 1, 0}, {0, 0, 1}};  ///< axis 1 (fixed to body1) and axis 2 (fixed to body2; universal only)
+  std::string axis_label[2] = {"y", "z"}; ///< names of the axes in sensor names: "(angle z left-shoulder)"
+  double lo[2] = {-0.5, -0.5};       ///< lower stop per axis (radians, >= -pi)
+  double hi[2] = {0.5, 0.5};         ///< upper stop per axis (radians, <= pi)
+  /// Number of axes: 1 for a hinge, 2 for a universal joint.
+  int axes() const { return type == JointType::Hinge ? 1 : 2; }
+};
+
+/// One actuated degree of freedom: one axis of one joint, driven by one genome.
+struct DofDef {
+  std::string name;  ///< unique name, the controller's DOF name, e.g. "left-shoulder-z"
+  int joint = -1;    ///< joint index
+  int axis = 0;      ///< which axis of the joint: 0, or 1 for a universal joint's second axis
+};
+
+/// A creature: bodies, joints, ordered DOFs and motor settings.
+/// Motor law (docs/sim.md): each step the DOF's genome value v is read as a
+/// target angle in radians, clamped to [lo + stop_margin, hi - stop_margin];
+/// the joint's velocity motor gets dParamVel = motor_gain * (target - angle),
+/// bounded by dParamFMax = motor_fmax.
+struct CreatureDef {
+  std::string name = "creature";   ///< name used by controller files: (creature NAME)
+  std::vector<BodyDef> bodies;     ///< bodies; the hierarchy is given by BodyDef::parent
+  std::vector<JointDef> joints;    ///< joints
+  std::vector<DofDef> dofs;        ///< actuated DOFs in controller order
+  int root = 0;                    ///< index of the root body (constraints and records use it)
+  double motor_gain = 10.0;        ///< velocity motor gain (1/s): speed per radian of error
+  double motor_fmax = 20.0;        ///< velocity motor torque limit (N m), dParamFMax
+  double stop_margin = 0.01;       ///< targets stay this far (radians) inside the stops
+
+  /// The DOF names in order (what a Controller must list).
+  std::vector<std::string> dof_names() const;
+  /// The sensor input names in canonical text, in the order run_episode fills
+  /// the input array: "time", then "(pos x B)" "(pos y B)" "(pos z B)" for each
+  /// body B in order, then "(angle L J)" for each DOF (L its axis label, J its joint).
+  std::vector<std::string> inputs() const;
+  /// Height of the root body: its box extent along its own Y axis.
+  double body_height() const;
+  /// Total mass: sum of density * volume.
+  double total_mass() const;
+  /// Index of a body by name, or -1.
+  int body_index(std::string_view name) const;
+  /// Index of a joint by name, or -1.
+  int joint_index(std::string_view name) const;
+  /// Index of a DOF by name, or -1.
+  int dof_index(std::string_view name) const;
+};
+
+/// Throws evo::UsageError naming the problem if `c` is inconsistent (indices,
+/// names, non-positive sizes or densities, stops outside [-pi, pi] or crossed,
+/// non-finite numbers, a universal joint's axes not perpendicular).
+void validate(const CreatureDef& c);
+
+/// Karl Sims' five-box creature (thesis 4.0.6.1, Table 4.1, appendix C): a
+/// body and two 2-segment arms, facing +Z, Y up, resting on the plane y = 0.
+/// Bodies: root, left-upper-arm, left-forearm, right-upper-arm, right-forearm.
+/// Joints: left-shoulder, left-elbow, right-shoulder, right-elbow.
+/// DOFs: left-shoulder-z left-shoulder-y left-elbow right-shoulder-z right-shoulder-y right-elbow.
+/// Named "sims". Derivation of every number: docs/sim.md.
+CreatureDef sims_creature();
+
+// ---------------------------------------------------------------------------
+// Scenes
+// ---------------------------------------------------------------------------
+
+/// The environment: a ground plane, optionally a balance beam, optionally a target.
+struct SceneDef {
+  enum class Kind : uint8_t {
+    Ground,  ///< walk task: the plane y = 0 is the floor
+    Beam,    ///< balance task: a raised beam; any contact with the plane ends the run
+  };
+  Kind kind = Kind::Ground;       ///< which task
+  Vec3 creature_offset;           ///< added to every body's initial position
+  // Beam (Kind::Beam): an axis-aligned box along Z whose top is at beam_height.
+  double beam_width = 0.6;        ///< beam extent along X (m)
+  double beam_height = 1.0;       ///< height of the beam's top face above the plane (m)
+  double beam_length = 30.0;      ///< beam extent along Z (m)
+  double beam_start_z = -5.0;     ///< Z of the beam's rear end (m)
+  bool has_target = false;        ///< whether `target` is used
+  Vec3 target;                    ///< a target point (records track the root's distance to it)
+};
+
+/// The walk scene: the ground plane, no target.
+SceneDef ground_scene();
+/// The balance-beam scene for `c`: the beam under the creature, which starts
+/// on it (creature_offset.y = beam_height). Beam defaults as in SceneDef.
+SceneDef beam_scene(const CreatureDef& c);
+/// Throws evo::UsageError if the scene's numbers are non-finite or out of range.
+void validate(const SceneDef& s);
+
+// ---------------------------------------------------------------------------
+// Episodes
+// ---------------------------------------------------------------------------
+
+/// How long a run lasts and when it ends early (thesis 5.2), plus the health guard.
+/// Constraints end a run early without failing it (unless constraints_fail);
+/// the health guard ends it as failed.
+struct EpisodeDef {
+  int max_steps = 2500;               ///< appendix D MaxSimSteps
+
+  bool max_height_on = true;          ///< end if root Y > max_height_factor * body height
+  double max_height_factor = 2.0;     ///< "over twice its body's height"
+
+  bool inactivity_on = true;          ///< every inactivity_period steps, end if the root moved less
+  int inactivity_period = 100;        ///< steps between checks
+  double inactivity_min_move = 0.02;  ///< metres of root displacement (3-D distance) per period
+
+  bool forward_on = true;             ///< end if (body Z axis . world Z) < forward_min
+  double forward_min = 0.2;           ///< thesis: 0.2 (allows sideways, not backwards)
+
+  bool horizontal_on = true;          ///< end if (body Y axis . world Y) < horizontal_min
+  double horizontal_min = 0.3;        ///< about 72.5 degrees of tilt
+
+  bool ground_contact_on = true;      ///< beam scene: end on any creature contact with the plane
+
+  bool constraints_fail = false;      ///< thesis 5.2's first variant: a constraint exit also fails the run
+
+  // Health guard: always on. Ends the run as failed.
+  double max_abs_position = 1000.0;   ///< |any body coordinate| above this: out-of-bounds (m)
+  double max_linear_speed = 100.0;    ///< any body's speed above this: too-fast (m/s)
+  double max_angular_speed = 1000.0;  ///< any body's angular speed above this: too-fast (rad/s)
+  bool fail_on_saturated_output = true; ///< a genome value with |v| >= output_limit (or non-finite) fails: bad-output
+  double output_limit = evo::kValueLimit; ///< interp clamps to +-kValueLimit, so reaching it means overflow
+
+  /// Channels to record each step into RunRecord::traces, by name: any input
+  /// name ("time", "(pos y root)", "(angle z left-shoulder)"), "(output DOF)"
+  /// (the genome value), "(target DOF)" (the clamped target angle), or
+  /// "(up root)" / "(forward root)" (the two dot products). Unknown: UsageError.
+  std::vector<std::string> trace;
+};
+
+/// Throws evo::UsageError if a threshold is non-finite or out of range.
+void validate(const EpisodeDef& e);
+
+/// Everything a run depends on besides the controller.
+struct TaskDef {
+  WorldDef world;        ///< physics settings
+  CreatureDef creature;  ///< the figure
+  SceneDef scene;        ///< the environment
+  EpisodeDef episode;    ///< length, constraints, guard
+};
+
+/// The Sims creature walking on the ground plane with all defaults.
+TaskDef walk_task();
+/// The Sims creature on the balance beam with all defaults.
+TaskDef beam_task();
+
+// ---------------------------------------------------------------------------
+// Results
+// ---------------------------------------------------------------------------
+
+/// Why a run ended.
+enum class ExitReason : uint8_t {
+  Completed,      ///< ran max_steps
+  MaxHeight,      ///< root above max_height_factor * body height
+  Inactive,       ///< moved less than inactivity_min_move in a period
+  Backwards,      ///< forward direction below forward_min
+  Horizontal,     ///< up direction below horizontal_min
+  GroundContact,  ///< beam scene: touched the plane
+  BadOutput,      ///< health: a genome value was non-finite or saturated (failed)
+  NonFinite,      ///< health: a body's state became non-finite (failed)
+  OutOfBounds,    ///< health: a body left max_abs_position (failed)
+  TooFast,        ///< health: a body exceeded a speed limit (failed)
+};
+
+/// Canonical name: "completed", "max-height", "inactive", "backwards",
+/// "horizontal", "ground-contact", "bad-output", "non-finite", "out-of-bounds", "too-fast".
+std::string_view exit_reason_name(ExitReason r);
+/// Inverse of exit_reason_name; returns false if unknown.
+bool find_exit_reason(std::string_view name, ExitReason* out);
+/// All exit reasons in enum order.
+std::span<const ExitReason> exit_reasons();
+
+/// One recorded channel: its name and one value per step.
+struct Trace {
+  std::string name;            ///< the channel name as given in EpisodeDef::trace
+  std::vector<double> values;  ///< value after each step (size = RunRecord::steps)
+  bool operator==(const Trace& o) const;  ///< bitwise on values
+};
+
+/// What a run produced. A pure function of (task, controller).
+struct RunRecord {
+  int steps = 0;                    ///< steps taken (dWorldStep calls)
+  ExitReason exit = ExitReason::Completed;  ///< why it ended
+  bool failed = false;              ///< health guard fired (or a constraint with constraints_fail)
+  Vec3 start_pos;                   ///< root position at step 0
+  Vec3 final_pos;                   ///< root position at the end
+  Vec3 max_pos;                     ///< per-axis maximum of the root position (step 0 included)
+  Vec3 min_pos;                     ///< per-axis minimum of the root position (step 0 included)
+  double min_forward = 1.0;         ///< minimum of (body Z axis . world Z) over the run
+  double min_up = 1.0;              ///< minimum of (body Y axis . world Y) over the run
+  double energy = 0.0;              ///< sum over steps and DOFs of |joint torque * joint rate| * dt (J)
+  std::vector<int> ground_contacts; ///< per body: steps in which it touched the ground plane
+  double final_target_distance = 0.0; ///< root-to-target distance at the end (0 without a target)
+  double min_target_distance = 0.0;   ///< minimum root-to-target distance (0 without a target)
+  uint64_t trajectory_hash = 0;     ///< hash of the bit patterns of every body's position and quaternion at every step
+  std::vector<Trace> traces;        ///< the channels EpisodeDef::trace asked for
+  /// Bitwise equality of every field.
+  bool operator==(const RunRecord& o) const;
+  bool operator!=(const RunRecord& o) const { return !(*this == o); }
+};
+
+// ---------------------------------------------------------------------------
+// Frames
+// ---------------------------------------------------------------------------
+
+/// One body's pose in world coordinates.
+struct BodyTransform {
+  Vec3 position;     ///< centre
+  Quat orientation;  ///< orientation
+};
+
+/// Receives a run as it happens (like Box2D's b2Draw): the viewer and the BVH
+/// writer implement it. Called on the thread running the episode.
+class FrameSink {
+ public:
+  virtual ~FrameSink() = default;
+  /// Before the first frame: the creature (bodies in BodyTransform order) and scene.
+  virtual void begin(const CreatureDef& creature, const SceneDef& scene) = 0;
+  /// A frame: step 0 is the initial pose, then one per dWorldStep (steps + 1 frames in all).
+  /// `time` = step * WorldDef::step. `bodies` has one entry per CreatureDef body.
+  virtual void frame(int step, double time, std::span<const BodyTransform> bodies) = 0;
+  /// After the last frame, with the finished record.
+  virtual void end(const RunRecord& record) = 0;
+};
+
+// ---------------------------------------------------------------------------
+// Running
+// ---------------------------------------------------------------------------
+
+/// Throws evo::UsageError unless `c` lists exactly the creature's DOFs in
+/// order, with one genome each whose input slots fit the creature's inputs.
+void check_controller(const CreatureDef& creature, const evo::Controller& c);
+
+/// Runs one episode in a fresh ODE world and returns its record. Deterministic:
+/// the same arguments give a bitwise-identical record on any thread. Throws
+/// evo::UsageError for invalid definitions or a controller that does not fit;
+/// physical blow-ups never throw: they end the run as failed. Thread-safe.
+RunRecord run_episode(const WorldDef& world, const CreatureDef& creature, const SceneDef& scene,
+                      const EpisodeDef& episode, const evo::Controller& controller,
+                      FrameSink* sink = nullptr);
+/// run_episode on a bundled task.
+RunRecord run_episode(const TaskDef& task, const evo::Controller& controller, FrameSink* sink = nullptr);
+
+/// A pool of worker threads that maps controllers to run records. Each worker
+/// owns its ODE thread data; each episode its own world and threading
+/// implementation. Results are indexed by individual and independent of the
+/// thread count and of the order in which jobs run.
+class Evaluator {
+ public:
+  /// Starts `threads` workers (0: std::thread::hardware_concurrency(), at least 1).
+  explicit Evaluator(unsigned threads = 0);
+  /// Stops and joins the workers.
+  ~Evaluator();
+  Evaluator(const Evaluator&) = delete;
+  Evaluator& operator=(const Evaluator&) = delete;
+  /// Number of worker threads.
+  unsigned threads() const;
+  /// Runs every controller on `task`; record i belongs to controllers[i].
+  /// Controllers are checked first (UsageError naming the index); an exception
+  /// thrown in a job is rethrown here (the lowest index wins). Calls are serialised.
+  std::vector<RunRecord> evaluate(const TaskDef& task, std::span<const evo::Controller> controllers);
+  /// Same, on pointers (no copies; for a cache that evaluates only its misses).
+  std::vector<RunRecord> evaluate(const TaskDef& task, std::span<const evo::Controller* const> controllers);
+
+ private:
+  struct Pool;
+  std::unique_ptr<Pool> pool_;
+};
+
+// ---------------------------------------------------------------------------
+// BVH import and export (sim/bvh_reader.cpp, sim/bvh_writer.cpp)
+// ---------------------------------------------------------------------------
+
+}  // namespace evo::sim
