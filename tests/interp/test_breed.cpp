@@ -1,0 +1,398 @@
+// Breeding: selection, elitism, the NaN rule, limits and oversize policies, stream keys.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "interp/interp.hpp"
+
+using namespace evo;
+
+namespace {
+
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+const double kInf = std::numeric_limits<double>::infinity();
+
+/// The DOFs of the test creature.
+const std::vector<std::string> kDofs = {"left-elbow", "right-elbow", "neck"};
+
+/// Thesis operators over one input slot per DOF.
+OperatorSet test_ops() { return thesis_operators({"in-left-elbow", "in-right-elbow", "in-neck"}); }
+
+/// A population of `n` random controllers within `limits`.
+std::vector<Controller> population(size_t n, const OperatorSet& ops, const Limits& limits, uint64_t seed = 1) {
+  std::vector<Controller> pop;
+  for (size_t i = 0; i < n; ++i) {
+    Rng rng = Rng::stream(seed, 0, i, Purpose::Init);
+    pop.push_back(random_controller(rng, kDofs, ops, limits, i));
+  }
+  return pop;
+}
+
+/// Fitness values 0, 1, ..., n-1 shuffled deterministically (a permutation via a stride).
+std::vector<double> spread_fitness(size_t n) {
+  std::vector<double> f(n);
+  for (size_t i = 0; i < n; ++i) f[i] = static_cast<double>((i * 7 + 3) % n);
+  return f;
+}
+
+/// True if every genome of every controller satisfies `limits`.
+bool all_admitted(const std::vector<Controller>& pop, const Limits& limits) {
+  for (const Controller& c : pop)
+    for (const Genome& g : c.genomes)
+      if (!limits.admits(g)) return false;
+  return true;
+}
+
+}  // namespace
+
+TEST_CASE("best_index ranks NaN below everything, ties to the lower index", "[breed][selection]") {
+  CHECK(best_index({1.0, 3.0, 2.0}) == 1);
+  CHECK(best_index({kNaN, -1.0, -1.0}) == 1);
+  CHECK(best_index({kNaN, -kInf}) == 1);
+  CHECK(best_index({-kInf, kNaN}) == 0);
+  CHECK(best_index({kNaN, kNaN}) == 0);
+  CHECK(best_index({2.0, kInf, kNaN}) == 1);
+  CHECK(best_index({5.0, 5.0}) == 0);
+  CHECK_THROWS_AS(best_index({}), UsageError);
+}
+
+TEST_CASE("tournament of the whole population always picks the best", "[breed][selection]") {
+  const std::vector<double> f = {3.0, -2.0, 9.0, kNaN, 9.0, 1.0};
+  for (uint64_t s = 0; s < 200; ++s) {
+    Rng rng(s);
+    REQUIRE(tournament_select(rng, f, 6) == 2);
+    REQUIRE(tournament_select(rng, f, 100) == 2);
+  }
+  // A large but partial tournament (the Fisher-Yates path) picks the best most of the time.
+  std::vector<double> big(40);
+  for (size_t i = 0; i < big.size(); ++i) big[i] = static_cast<double>(i);
+  int top = 0;
+  for (uint64_t s = 0; s < 1000; ++s) {
+    Rng rng(s);
+    const size_t w = tournament_select(rng, big, 39);
+    REQUIRE(w >= 38);  // 39 distinct of 40: only the best can be missing
+    top += w == 39 ? 1 : 0;
+  }
+  CHECK(top > 950);  // 39/40 expected
+}
+
+TEST_CASE("tournaments draw distinct contestants uniformly", "[breed][selection]") {
+  const std::vector<double> f = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 11, 12, 13, 14, 15, 16, 17, 18, 19};
+  std::vector<int> wins(f.size(), 0);
+  const int trials = 20000;
+  for (int s = 0; s < trials; ++s) {
+    Rng rng(static_cast<uint64_t>(s));
+    ++wins[tournament_select(rng, f, 2)];
+  }
+  // Size 2 without replacement: individual i wins with probability i / C(20, 2) = i / 190.
+  CHECK(wins[0] == 0);
+  for (size_t i = 1; i < f.size(); ++i) {
+    INFO("individual " << i);
+    const double expected = trials * static_cast<double>(i) / 190.0;
+    CHECK(std::abs(wins[i] - expected) < 0.2 * expected + 40);
+  }
+  Rng rng(0);
+  CHECK_THROWS_AS(tournament_select(rng, f, 0), UsageError);
+  CHECK_THROWS_AS(tournament_select(rng, {}, 2), UsageError);
+}
+
+TEST_CASE("NaN never wins a tournament or the roulette against a finite value", "[breed][nan]") {
+  std::vector<double> f(12, -1.0);
+  f[0] = kNaN;
+  for (uint64_t s = 0; s < 2000; ++s) {
+    Rng rng(s);
+    const int size = 2 + static_cast<int>(s % 11);
+    REQUIRE(tournament_select(rng, f, size) != 0);
+    REQUIRE(roulette_select(rng, f) != 0);
+  }
+  // A size-1 tournament has no opponent, so there NaN can be drawn; that is the only way.
+  int drawn = 0;
+  for (uint64_t s = 0; s < 1200; ++s) {
+    Rng rng(s);
+    drawn += tournament_select(rng, f, 1) == 0 ? 1 : 0;
+  }
+  CHECK(drawn > 50);
+  CHECK(drawn < 150);
+}
+
+TEST_CASE("roulette picks in proportion to fitness", "[breed][selection]") {
+  const std::vector<double> f = {1.0, 2.0, 3.0, 4.0};
+  std::vector<int> hits(4, 0);
+  const int trials = 20000;
+  for (int s = 0; s < trials; ++s) {
+    Rng rng(static_cast<uint64_t>(s));
+    ++hits[roulette_select(rng, f)];
+  }
+  for (size_t i = 0; i < 4; ++i) {
+    INFO("individual " << i);
+    CHECK(std::abs(hits[i] / static_cast<double>(trials) - (i + 1) / 10.0) < 0.02);
+  }
+  // Negative fitness is shifted so the worst has weight 0: {-1, 0, 1} -> {0, 1, 2}.
+  std::vector<int> shifted(3, 0);
+  for (int s = 0; s < 6000; ++s) {
+    Rng rng(static_cast<uint64_t>(s));
+    ++shifted[roulette_select(rng, {-1.0, 0.0, 1.0})];
+  }
+  CHECK(shifted[0] == 0);
+  CHECK(std::abs(shifted[2] / 6000.0 - 2.0 / 3.0) < 0.03);
+  // Nothing to weigh: uniform over the finite ones; +inf takes the whole wheel.
+  for (uint64_t s = 0; s < 200; ++s) {
+    Rng rng(s);
+    REQUIRE(roulette_select(rng, {kNaN, 2.0, 2.0, -kInf}) != 0);
+    REQUIRE(roulette_select(rng, {kNaN, 2.0, 2.0, -kInf}) != 3);
+    REQUIRE(roulette_select(rng, {1.0, kInf, 5.0}) == 1);
+  }
+}
+
+TEST_CASE("breed keeps the population size and the elites", "[breed][elitism]") {
+  const OperatorSet ops = test_ops();
+  BreedOptions opt;
+  for (size_t n : {size_t{1}, size_t{2}, size_t{7}, size_t{20}}) {
+    const auto pop = population(n, ops, opt.limits);
+    const auto f = spread_fitness(n);
+    for (int elitism : {0, 1, 3}) {
+      if (static_cast<size_t>(elitism) > n) continue;
+      opt.elitism = elitism;
+      const auto next = breed(42, 1, pop, f, ops, opt);
+      REQUIRE(next.size() == n);
+      for (const Controller& c : next) REQUIRE(c.dofs == kDofs);
+      // Elites in rank order: fitness n-1, n-2, ... sit in the first slots, unchanged.
+      for (int e = 0; e < elitism; ++e) {
+        const double want = static_cast<double>(n - 1 - static_cast<size_t>(e));
+        const size_t idx = static_cast<size_t>(std::find(f.begin(), f.end(), want) - f.begin());
+        REQUIRE(next[static_cast<size_t>(e)] == pop[idx]);
+      }
+    }
+  }
+}
+
+TEST_CASE("elitism breaks ties by lower index and never picks NaN or -inf", "[breed][elitism][nan]") {
+  const OperatorSet ops = test_ops();
+  const auto pop = population(6, ops, Limits{});
+  BreedOptions opt;
+  opt.elitism = 2;
+  auto next = breed(1, 1, pop, {1.0, 5.0, 2.0, 5.0, kNaN, 0.0}, ops, opt);
+  CHECK(next[0] == pop[1]);
+  CHECK(next[1] == pop[3]);
+
+  // One NaN, all others -1: the NaN individual is never an elite.
+  std::vector<double> f(6, -1.0);
+  f[0] = kNaN;
+  opt.elitism = 1;
+  next = breed(1, 1, pop, f, ops, opt);
+  CHECK(next[0] == pop[1]);
+  opt.elitism = 6;  // only the five finite individuals qualify; the last slot is bred
+  next = breed(1, 1, pop, f, ops, opt);
+  for (size_t i = 0; i < 5; ++i) CHECK(next[i] == pop[i + 1]);
+
+  // -inf and NaN are never elite even when nothing else is left.
+  opt.elitism = 2;
+  next = breed(3, 1, pop, {-kInf, kNaN, -kInf, kNaN, 7.0, -kInf}, ops, opt);
+  CHECK(next[0] == pop[4]);
+  BreedStats st;
+  opt.crossover_rate = 0.0;
+  opt.mutation_rate = 0.0;
+  breed(3, 1, pop, {-kInf, kNaN, -kInf, kNaN, 7.0, -kInf}, ops, opt, &st);
+  CHECK(st.reproductions == 5);  // one elite, five bred slots
+}
+
+TEST_CASE("breed is a pure function of (seed, generation)", "[breed][determinism]") {
+  const OperatorSet ops = test_ops();
+  BreedOptions opt;
+  opt.mutation_rate = 0.3;
+  const auto pop = population(30, ops, opt.limits);
+  const auto f = spread_fitness(30);
+  const auto a = breed(9, 4, pop, f, ops, opt);
+  breed(123, 77, pop, f, ops, opt);  // no hidden state carries over between calls
+  CHECK(a == breed(9, 4, pop, f, ops, opt));
+  CHECK(a != breed(9, 5, pop, f, ops, opt));
+  CHECK(a != breed(10, 4, pop, f, ops, opt));
+}
+
+TEST_CASE("breed statistics count crossovers, reproductions and mutations", "[breed][stats]") {
+  const OperatorSet ops = test_ops();
+  BreedOptions opt;
+  opt.elitism = 2;
+  const auto pop = population(11, ops, opt.limits);
+  const auto f = spread_fitness(11);
+  BreedStats st;
+  opt.crossover_rate = 1.0;
+  opt.mutation_rate = 0.0;
+  breed(5, 1, pop, f, ops, opt, &st);
+  CHECK(st.crossovers == 5);  // 9 bred slots: four pairs and a single
+  CHECK(st.reproductions == 0);
+  CHECK(st.mutations == 0);
+
+  opt.crossover_rate = 0.0;
+  opt.mutation_rate = 1.0;
+  breed(5, 1, pop, f, ops, opt, &st);
+  CHECK(st.crossovers == 0);
+  CHECK(st.reproductions == 9);
+  CHECK(st.mutations == 9 * kDofs.size());
+
+  // Reproduction alone, no mutation: every child is a copy of an individual.
+  opt.mutation_rate = 0.0;
+  const auto copies = breed(5, 1, pop, f, ops, opt, &st);
+  for (const Controller& c : copies) CHECK(std::find(pop.begin(), pop.end(), c) != pop.end());
+  // ... and with a whole-population tournament, a copy of the best.
+  opt.tournament = 11;
+  for (const Controller& c : breed(5, 1, pop, f, ops, opt)) CHECK(c == pop[best_index(f)]);
+}
+
+TEST_CASE("limits hold after breeding under every oversize policy", "[breed][limits]") {
+  const OperatorSet ops = test_ops();
+  BreedOptions opt;
+  opt.limits = Limits{LimitType::Size, 20, 0.1};  // bound 22
+  opt.mutation_rate = 0.5;
+  opt.tournament = 3;
+  opt.init_min = 2;
+  opt.init_max = 4;
+  REQUIRE(opt.limits.bound() == 22);
+  const auto start = population(40, ops, opt.limits);
+  REQUIRE(all_admitted(start, opt.limits));
+
+  auto run = [&](OversizePolicy policy) {
+    opt.oversize = policy;
+    BreedStats total;
+    auto pop = start;
+    for (uint64_t gen = 1; gen <= 8; ++gen) {
+      std::vector<double> f(pop.size());
+      for (size_t i = 0; i < pop.size(); ++i) f[i] = static_cast<double>(pop[i].genomes[0].size());  // reward bloat
+      BreedStats st;
+      pop = breed(17, gen, pop, f, ops, opt, &st);
+      REQUIRE(pop.size() == start.size());
+      REQUIRE(all_admitted(pop, opt.limits));
+      total.oversize_koza += st.oversize_koza;
+      total.oversize_regenerated += st.oversize_regenerated;
+    }
+    return total;
+  };
+  const BreedStats koza = run(OversizePolicy::Koza);
+  CHECK(koza.oversize_koza > 0);
+  CHECK(koza.oversize_regenerated == 0);
+  const BreedStats regen = run(OversizePolicy::Regenerate);
+  CHECK(regen.oversize_koza == 0);
+  CHECK(regen.oversize_regenerated > 0);
+  const BreedStats mixed = run(OversizePolicy::Mixed);
+  CHECK(mixed.oversize_koza > 0);
+  CHECK(mixed.oversize_regenerated > 0);
+
+  // The same under a depth limit.
+  opt.limits = Limits{LimitType::Depth, 4, 0.1};  // bound 4
+  auto pop = population(30, ops, opt.limits);
+  REQUIRE(all_admitted(pop, opt.limits));
+  opt.oversize = OversizePolicy::Mixed;
+  BreedStats st;
+  for (uint64_t gen = 1; gen <= 5; ++gen) {
+    pop = breed(2, gen, pop, spread_fitness(30), ops, opt, &st);
+    REQUIRE(all_admitted(pop, opt.limits));
+  }
+}
+
+TEST_CASE("Koza's policy restores the parent's genome for the oversized DOF", "[breed][limits]") {
+  // Identical parents of single constant nodes 0.5 (a value no random draw gives), a limit
+  // of one node, reproduction and subtree mutation of every DOF: a grown replacement that
+  // breaks the limit is undone to the parent's genome (Koza) or replaced by a fresh one.
+  const OperatorSet ops = test_ops();
+  BreedOptions opt;
+  opt.limits = Limits{LimitType::Size, 1, 0.1};  // bound 1
+  opt.crossover_rate = 0.0;
+  opt.mutation_rate = 1.0;
+  opt.subtree_mutation_share = 1.0;
+  opt.elitism = 0;
+  const Genome marker = constant_genome(0.5);
+  Controller parent;
+  parent.dofs = kDofs;
+  parent.genomes.assign(kDofs.size(), marker);
+  const std::vector<Controller> pop(30, parent);
+  auto count_marker = [&](const std::vector<Controller>& next) {
+    size_t n = 0;
+    for (const Controller& c : next)
+      for (const Genome& g : c.genomes) {
+        REQUIRE(g.size() == 1);
+        n += g == marker ? 1 : 0;
+      }
+    return n;
+  };
+  BreedStats st;
+  opt.oversize = OversizePolicy::Koza;
+  auto next = breed(4, 1, pop, std::vector<double>(30, 1.0), ops, opt, &st);
+  CHECK(st.mutations == 90);
+  CHECK(st.oversize_koza > 20);
+  CHECK(st.oversize_regenerated == 0);
+  CHECK(count_marker(next) == st.oversize_koza);
+  opt.oversize = OversizePolicy::Regenerate;
+  next = breed(4, 1, pop, std::vector<double>(30, 1.0), ops, opt, &st);
+  CHECK(st.oversize_regenerated > 20);
+  CHECK(st.oversize_koza == 0);
+  CHECK(count_marker(next) == 0);
+}
+
+TEST_CASE("homologous crossover never moves a genome between DOFs", "[breed][homology]") {
+  // DOF d's genomes use only input slot d and no constants, so a genome (or any part of
+  // one) that changed DOF would show a foreign slot.
+  OperatorSet ops = test_ops();
+  ops.const_share = 0.0;
+  BreedOptions opt;
+  opt.crossover_rate = 1.0;
+  opt.mutation_rate = 0.0;
+  opt.oversize = OversizePolicy::Koza;
+  opt.tournament = 3;
+  std::vector<Controller> pop;
+  for (size_t i = 0; i < 24; ++i) {
+    Controller c;
+    c.dofs = kDofs;
+    for (size_t d = 0; d < kDofs.size(); ++d) {
+      OperatorSet own = ops;
+      own.inputs = {ops.inputs[d]};
+      Rng rng = Rng::stream(1, 0, i * 10 + d, Purpose::Init);
+      Genome g = fresh_genome(rng, own, opt.limits, 2, 5, i);
+      for (Node& n : g.nodes)
+        if (n.kind == NodeKind::Input) n.slot = static_cast<uint16_t>(d);
+      c.genomes.push_back(std::move(g));
+    }
+    pop.push_back(std::move(c));
+  }
+  size_t changed = 0;
+  for (uint64_t gen = 1; gen <= 5; ++gen) {
+    const auto next = breed(8, gen, pop, spread_fitness(pop.size()), ops, opt);
+    for (const Controller& c : next)
+      for (size_t d = 0; d < kDofs.size(); ++d)
+        for (const Node& n : c.genomes[d].nodes) {
+          REQUIRE(n.kind != NodeKind::Const);
+          if (n.kind == NodeKind::Input) REQUIRE(n.slot == d);
+        }
+    for (size_t i = 0; i < next.size(); ++i) changed += std::find(pop.begin(), pop.end(), next[i]) == pop.end();
+    pop = next;
+  }
+  CHECK(changed > 50);  // crossover really produced new controllers
+}
+
+TEST_CASE("breed validates its inputs", "[breed][validation]") {
+  const OperatorSet ops = test_ops();
+  const auto pop = population(4, ops, Limits{});
+  const std::vector<double> f = {1, 2, 3, 4};
+  BreedOptions opt;
+  CHECK_THROWS_AS(breed(1, 1, {}, {}, ops, opt), UsageError);
+  CHECK_THROWS_AS(breed(1, 1, pop, {1, 2, 3}, ops, opt), UsageError);
+  auto bad = [&](auto edit) {
+    BreedOptions o;
+    edit(o);
+    return breed(1, 1, pop, f, ops, o);
+  };
+  CHECK_THROWS_AS(bad([](BreedOptions& o) { o.tournament = 0; }), UsageError);
+  CHECK_THROWS_AS(bad([](BreedOptions& o) { o.crossover_rate = 1.1; }), UsageError);
+  CHECK_THROWS_AS(bad([](BreedOptions& o) { o.mutation_rate = -0.1; }), UsageError);
+  CHECK_THROWS_AS(bad([](BreedOptions& o) { o.subtree_mutation_share = kNaN; }), UsageError);
+  CHECK_THROWS_AS(bad([](BreedOptions& o) { o.regenerate_share = 2.0; }), UsageError);
+  CHECK_THROWS_AS(bad([](BreedOptions& o) { o.elitism = -1; }), UsageError);
+  CHECK_THROWS_AS(bad([](BreedOptions& o) { o.elitism = 5; }), UsageError);
+  CHECK_THROWS_AS(bad([](BreedOptions& o) { o.init_min = 4; o.init_max = 3; }), UsageError);
+  CHECK_NOTHROW(bad([](BreedOptions& o) { o.selection = Selection::Roulette; }));
+  auto mixed = pop;
+  mixed[2].dofs = {"other", "dofs", "here"};
+  CHECK_THROWS_AS(breed(1, 1, mixed, f, ops, opt), UsageError);
+}
