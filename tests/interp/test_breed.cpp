@@ -31,10 +31,12 @@ std::vector<Controller> population(size_t n, const OperatorSet& ops, const Limit
   return pop;
 }
 
-/// Fitness values 0, 1, ..., n-1 shuffled deterministically (a permutation via a stride).
+/// Fitness values 0, 1, ..., n-1 shuffled deterministically: a stride of 13, a permutation
+/// for every n that 13 does not divide.
 std::vector<double> spread_fitness(size_t n) {
+  REQUIRE(n % 13 != 0);
   std::vector<double> f(n);
-  for (size_t i = 0; i < n; ++i) f[i] = static_cast<double>((i * 7 + 3) % n);
+  for (size_t i = 0; i < n; ++i) f[i] = static_cast<double>((i * 13 + 3) % n);
   return f;
 }
 
@@ -238,8 +240,10 @@ TEST_CASE("breed statistics count crossovers, reproductions and mutations", "[br
   const auto copies = breed(5, 1, pop, f, ops, opt, &st);
   for (const Controller& c : copies) CHECK(std::find(pop.begin(), pop.end(), c) != pop.end());
   // ... and with a whole-population tournament, a copy of the best.
+  // (The two elites are the best and the second best.)
   opt.tournament = 11;
-  for (const Controller& c : breed(5, 1, pop, f, ops, opt)) CHECK(c == pop[best_index(f)]);
+  const auto best = breed(5, 1, pop, f, ops, opt);
+  for (size_t i = 0; i < best.size(); ++i) CHECK((best[i] == pop[best_index(f)]) == (i != 1));
 }
 
 TEST_CASE("limits hold after breeding under every oversize policy", "[breed][limits]") {

@@ -98,7 +98,7 @@ TEST_CASE("crossover children contain parts of both parents", "[variation][cross
     CHECK((a_in_c1 > 0) == !root_cut);
     both_in_first += a_in_c1 > 0 ? 1 : 0;
   }
-  CHECK(both_in_first > 400);
+  CHECK(both_in_first > 350);  // a's root is the cut with probability .9 / 5: 410 expected
 }
 
 TEST_CASE("crossover is deterministic per seed and varies across seeds", "[variation][crossover]") {
