@@ -405,6 +405,9 @@ struct BreedStats {
 /// One generation of breeding: returns the next population of the same size.
 /// Child i draws only from Rng::stream(seed, generation, i, Purpose::Breed),
 /// so the result is independent of thread count or evaluation order.
+/// (Slots after the elites are bred in fixed pairs: both children of a pair, whose first
+/// slot is i, draw from stream i; regenerated genomes from their own Regenerate streams.
+/// See docs/evolution.md.)
 /// Higher fitness is better; NaN and -inf rank worst and are never chosen as elite.
 std::vector<Controller> breed(uint64_t seed, uint64_t generation, const std::vector<Controller>& pop,
                               const std::vector<double>& fitness, const OperatorSet& ops,
