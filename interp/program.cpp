@@ -3,6 +3,10 @@
 // bit for bit (checked by tests/interp/test_program.cpp).
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#if defined(__SSE2__)
+#include <emmintrin.h>
+#endif
 
 #include "interp/interp.hpp"
 
@@ -15,6 +19,57 @@ inline double clamp_value(double v) { return v < -kValueLimit ? -kValueLimit : (
 
 /// An input or constant as the evaluators see it: non-finite -> 0, then clamped.
 inline double sanitize(double x) { return std::isfinite(x) ? clamp_value(x) : 0.0; }
+
+// Branch-free forms of the primitives for the compiled loop. GCC turns the
+// plain ternaries above into data-dependent jumps, which mispredict on every
+// other evaluation; with SSE2 the same functions are written with min/max/
+// compare-and-mask instructions. Each has exactly the value of its plain
+// counterpart in apply() for every finite argument (and every input, for
+// fast_sanitize); test_program.cpp checks this bit for bit.
+#if defined(__SSE2__)
+/// SSE2 minsd: a < b ? a : b.
+inline double min_sd(double a, double b) { return _mm_cvtsd_f64(_mm_min_sd(_mm_set_sd(a), _mm_set_sd(b))); }
+/// SSE2 maxsd: a > b ? a : b.
+inline double max_sd(double a, double b) { return _mm_cvtsd_f64(_mm_max_sd(_mm_set_sd(a), _mm_set_sd(b))); }
+/// `cond_mask ? x : 0.0` where cond_mask is an all-ones/all-zeros compare result.
+inline double and_sd(__m128d cond_mask, double x) { return _mm_cvtsd_f64(_mm_and_pd(cond_mask, _mm_set_sd(x))); }
+/// clamp_value without branches.
+inline double fast_clamp(double v) { return max_sd(-kValueLimit, min_sd(kValueLimit, v)); }
+/// sanitize without branches: |x| <= DBL_MAX is false exactly for inf and NaN.
+inline double fast_sanitize(double x) {
+  const __m128d finite = _mm_cmple_sd(_mm_set_sd(std::fabs(x)), _mm_set_sd(std::numeric_limits<double>::max()));
+  return and_sd(finite, fast_clamp(x));
+}
+/// a > b ? 1.0 : 0.0 without branches.
+inline double fast_gt(double a, double b) { return and_sd(_mm_cmpgt_sd(_mm_set_sd(a), _mm_set_sd(b)), 1.0); }
+/// a < b ? 1.0 : 0.0 without branches.
+inline double fast_lt(double a, double b) { return and_sd(_mm_cmplt_sd(_mm_set_sd(a), _mm_set_sd(b)), 1.0); }
+/// Protected division without branches: the quotient is computed even for a
+/// tiny divisor (inf/NaN are harmless there) and then masked out.
+inline double fast_div(double a, double b) {
+  const __m128d tiny = _mm_cmplt_sd(_mm_set_sd(std::fabs(b)), _mm_set_sd(kDivEpsilon));
+  const __m128d q = _mm_set_sd(fast_clamp(a / b));
+  return _mm_cvtsd_f64(_mm_or_pd(_mm_and_pd(tiny, _mm_set_sd(1.0)), _mm_andnot_pd(tiny, q)));
+}
+/// c < 0 ? a : b without branches.
+inline double fast_iflz(double c, double a, double b) {
+  const __m128d neg = _mm_cmplt_sd(_mm_set_sd(c), _mm_setzero_pd());
+  return _mm_cvtsd_f64(_mm_or_pd(_mm_and_pd(neg, _mm_set_sd(a)), _mm_andnot_pd(neg, _mm_set_sd(b))));
+}
+/// (min a b): b < a ? b : a, i.e. minsd(b, a).
+inline double fast_min(double a, double b) { return min_sd(b, a); }
+/// (max a b): a < b ? b : a, i.e. maxsd(b, a).
+inline double fast_max(double a, double b) { return max_sd(b, a); }
+#else
+inline double fast_clamp(double v) { return clamp_value(v); }
+inline double fast_sanitize(double x) { return sanitize(x); }
+inline double fast_gt(double a, double b) { return a > b ? 1.0 : 0.0; }
+inline double fast_lt(double a, double b) { return a < b ? 1.0 : 0.0; }
+inline double fast_div(double a, double b) { return std::fabs(b) < kDivEpsilon ? 1.0 : clamp_value(a / b); }
+inline double fast_iflz(double c, double a, double b) { return c < 0.0 ? a : b; }
+inline double fast_min(double a, double b) { return b < a ? b : a; }
+inline double fast_max(double a, double b) { return a < b ? b : a; }
+#endif
 
 /// Value of the subtree rooted at node i (recursion bounded by the genome's depth).
 double eval_node(const Genome& g, size_t i, const double* inputs) {
@@ -149,67 +204,115 @@ Program::Program(const Genome& g) {
 double Program::eval(const double* in) const {
   const Instr* ip = code_.data();
   const Instr* const end = ip + code_.size();
+  if (ip == end) return 0.0;
   double* sp = stack_.data();
   double tos = 0.0;
-#define EVO_BINARY(OP, EXPR_A_B)                                                         \
-  case static_cast<uint8_t>(Op::OP): {                                                   \
-    const double a = *--sp, b = tos;                                                     \
-    tos = EXPR_A_B;                                                                      \
-    break;                                                                               \
-  }                                                                                      \
-  case fused(binary_index(Op::OP), RC): {                                                \
-    const double a = tos, b = ip->value;                                                 \
-    tos = EXPR_A_B;                                                                      \
-    break;                                                                               \
-  }                                                                                      \
-  case fused(binary_index(Op::OP), RI): {                                                \
-    const double a = tos, b = sanitize(in[ip->arg]);                                     \
-    tos = EXPR_A_B;                                                                      \
-    break;                                                                               \
-  }                                                                                      \
-  case fused(binary_index(Op::OP), LC): {                                                \
-    const double a = ip->value, b = tos;                                                 \
-    tos = EXPR_A_B;                                                                      \
-    break;                                                                               \
-  }                                                                                      \
-  case fused(binary_index(Op::OP), LI): {                                                \
-    const double a = sanitize(in[ip->arg]), b = tos;                                     \
-    tos = EXPR_A_B;                                                                      \
-    break;                                                                               \
-  }
+  // Dispatch: with GCC/Clang, threaded code (computed goto) so every handler
+  // has its own indirect jump and the branch predictor sees per-op history;
+  // otherwise a plain switch. EVO_AT names a handler, EVO_NEXT moves on.
+#if defined(__GNUC__)
+#define EVO_AT(label, code) label:
+#define EVO_NEXT                   \
+  if (++ip == end) return tos;     \
+  goto* kTable[ip->code]
+#define EVO_BLOCK(OP)                                                                               \
+  &&OP##_s, &&OP##_rc, &&OP##_ri, &&OP##_lc, &&OP##_li
+  // Order: Op values (binary ops jump to their stack handler), the two pushes,
+  // then the fused codes of kBinary in order, RC RI LC LI each.
+  static const void* const kTable[] = {
+      &&Add_s, &&Sub_s, &&Mul_s, &&Div_s, &&Abs_s, &&Iflz_s, &&Gt_s, &&Lt_s, &&Sin_s, &&Cos_s, &&Min_s, &&Max_s,
+      &&Neg_s, &&push_const, &&push_input,
+      &&Add_rc, &&Add_ri, &&Add_lc, &&Add_li, &&Sub_rc, &&Sub_ri, &&Sub_lc, &&Sub_li,
+      &&Mul_rc, &&Mul_ri, &&Mul_lc, &&Mul_li, &&Div_rc, &&Div_ri, &&Div_lc, &&Div_li,
+      &&Gt_rc, &&Gt_ri, &&Gt_lc, &&Gt_li, &&Lt_rc, &&Lt_ri, &&Lt_lc, &&Lt_li,
+      &&Min_rc, &&Min_ri, &&Min_lc, &&Min_li, &&Max_rc, &&Max_ri, &&Max_lc, &&Max_li,
+  };
+  static_assert(sizeof(kTable) / sizeof(kTable[0]) == kFusedBase + 4 * kBinaryCount);
+#undef EVO_BLOCK
+  goto* kTable[ip->code];
+#else
+#define EVO_AT(label, code) case code:
+#define EVO_NEXT break
   for (; ip != end; ++ip) {
     switch (ip->code) {
-      case kPushConst:
+#endif
+// The stack form and the four fused forms of one binary primitive. The
+// expressions must give exactly the values of apply() in operators.cpp.
+#define EVO_BINARY(OP, EXPR_A_B)                                      \
+  EVO_AT(OP##_s, static_cast<uint8_t>(Op::OP)) {                      \
+    const double a = *--sp, b = tos;                                  \
+    tos = EXPR_A_B;                                                   \
+    EVO_NEXT;                                                         \
+  }                                                                   \
+  EVO_AT(OP##_rc, fused(binary_index(Op::OP), RC)) {                  \
+    const double a = tos, b = ip->value;                              \
+    tos = EXPR_A_B;                                                   \
+    EVO_NEXT;                                                         \
+  }                                                                   \
+  EVO_AT(OP##_ri, fused(binary_index(Op::OP), RI)) {                  \
+    const double a = tos, b = fast_sanitize(in[ip->arg]);             \
+    tos = EXPR_A_B;                                                   \
+    EVO_NEXT;                                                         \
+  }                                                                   \
+  EVO_AT(OP##_lc, fused(binary_index(Op::OP), LC)) {                  \
+    const double a = ip->value, b = tos;                              \
+    tos = EXPR_A_B;                                                   \
+    EVO_NEXT;                                                         \
+  }                                                                   \
+  EVO_AT(OP##_li, fused(binary_index(Op::OP), LI)) {                  \
+    const double a = fast_sanitize(in[ip->arg]), b = tos;             \
+    tos = EXPR_A_B;                                                   \
+    EVO_NEXT;                                                         \
+  }
+      EVO_AT(push_const, kPushConst) {
         *sp++ = tos;
         tos = ip->value;
-        break;
-      case kPushInput:
-        *sp++ = tos;
-        tos = sanitize(in[ip->arg]);
-        break;
-      // The expressions below must match apply() in operators.cpp exactly.
-      EVO_BINARY(Add, clamp_value(a + b))
-      EVO_BINARY(Sub, clamp_value(a - b))
-      EVO_BINARY(Mul, clamp_value(a * b))
-      EVO_BINARY(Div, std::fabs(b) < kDivEpsilon ? 1.0 : clamp_value(a / b))
-      EVO_BINARY(Gt, a > b ? 1.0 : 0.0)
-      EVO_BINARY(Lt, a < b ? 1.0 : 0.0)
-      EVO_BINARY(Min, b < a ? b : a)
-      EVO_BINARY(Max, a < b ? b : a)
-      case static_cast<uint8_t>(Op::Abs): tos = std::fabs(tos); break;
-      case static_cast<uint8_t>(Op::Neg): tos = -tos; break;
-      case static_cast<uint8_t>(Op::Sin): tos = std::sin(tos); break;
-      case static_cast<uint8_t>(Op::Cos): tos = std::cos(tos); break;
-      case static_cast<uint8_t>(Op::Iflz): {
-        const double b = tos, a = *--sp, c = *--sp;
-        tos = c < 0.0 ? a : b;
-        break;
+        EVO_NEXT;
       }
+      EVO_AT(push_input, kPushInput) {
+        *sp++ = tos;
+        tos = fast_sanitize(in[ip->arg]);
+        EVO_NEXT;
+      }
+      EVO_BINARY(Add, fast_clamp(a + b))
+      EVO_BINARY(Sub, fast_clamp(a - b))
+      EVO_BINARY(Mul, fast_clamp(a * b))
+      EVO_BINARY(Div, fast_div(a, b))
+      EVO_BINARY(Gt, fast_gt(a, b))
+      EVO_BINARY(Lt, fast_lt(a, b))
+      EVO_BINARY(Min, fast_min(a, b))
+      EVO_BINARY(Max, fast_max(a, b))
+      EVO_AT(Abs_s, static_cast<uint8_t>(Op::Abs)) {
+        tos = std::fabs(tos);
+        EVO_NEXT;
+      }
+      EVO_AT(Neg_s, static_cast<uint8_t>(Op::Neg)) {
+        tos = -tos;
+        EVO_NEXT;
+      }
+      EVO_AT(Sin_s, static_cast<uint8_t>(Op::Sin)) {
+        tos = std::sin(tos);
+        EVO_NEXT;
+      }
+      EVO_AT(Cos_s, static_cast<uint8_t>(Op::Cos)) {
+        tos = std::cos(tos);
+        EVO_NEXT;
+      }
+      EVO_AT(Iflz_s, static_cast<uint8_t>(Op::Iflz)) {
+        const double b = tos, a = sp[-1], c = sp[-2];
+        sp -= 2;
+        tos = fast_iflz(c, a, b);
+        EVO_NEXT;
+      }
+#if !defined(__GNUC__)
       default: break;  // unreachable: the compiler emits only the codes above
     }
   }
-#undef EVO_BINARY
   return tos;
+#endif
+#undef EVO_BINARY
+#undef EVO_AT
+#undef EVO_NEXT
 }
 
 }  // namespace evo
