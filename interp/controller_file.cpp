@@ -233,7 +233,7 @@ std::string write_controller_file(const ControllerFile& f, const OperatorSet& op
       } catch (const ParseError& e) {
         throw UsageError("write_controller_file: meta " + key + " value is not readable: " + e.what());
       }
-      out += " (" + key + (canonical.empty() ? "" : " " + canonical) + ")";
+      out += "\n    (" + key + (canonical.empty() ? "" : " " + canonical) + ")";
     }
     out += ")";
   }

@@ -1,0 +1,382 @@
+// Tests of .gp controller files: reading, writing, errors and golden files.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "interp/interp.hpp"
+
+using namespace evo;
+
+namespace {
+
+/// Input names of the Sims creature in the order sim::CreatureDef::inputs() documents:
+/// time, (pos x|y|z BODY) per body, then (angle AXIS JOINT) per DOF. A local stand-in:
+/// the interp tests do not link the simulator.
+std::vector<std::string> sims_inputs() {
+  std::vector<std::string> r{"time"};
+  for (const char* body : {"root", "left-upper-arm", "left-forearm", "right-upper-arm", "right-forearm"})
+    for (const char* axis : {"x", "y", "z"}) r.push_back(std::string("(pos ") + axis + " " + body + ")");
+  for (const char* a : {"(angle z left-shoulder)", "(angle y left-shoulder)", "(angle z left-elbow)",
+                        "(angle z right-shoulder)", "(angle y right-shoulder)", "(angle z right-elbow)"})
+    r.push_back(a);
+  return r;
+}
+
+/// The resolver the tests use: knows "sims" and "stick" (one input, "time").
+std::vector<std::string> resolve(const std::string& creature) {
+  if (creature == "sims") return sims_inputs();
+  if (creature == "stick") return {"time"};
+  throw UsageError("unknown creature '" + creature + "'; known creatures: sims stick");
+}
+
+/// The path of a file under tests/data.
+std::string data_path(const std::string& name) { return std::string(EVO_TEST_DATA) + "/" + name; }
+
+/// Reads a .gp text expecting a ParseError; returns it.
+ParseError file_error(std::string_view text, const std::string& file = "bad.gp") {
+  ReadOptions opt;
+  opt.file = file;
+  try {
+    read_controller_file(text, resolve, opt);
+  } catch (const ParseError& e) {
+    return e;
+  }
+  FAIL("expected a ParseError for: " << std::string(text));
+  throw;  // unreachable
+}
+
+/// Checks a ParseError's position and that its message contains `part`.
+void check_error(const ParseError& e, int line, int column, const std::string& part) {
+  INFO("error: " << e.what());
+  CHECK(e.line() == line);
+  CHECK(e.column() == column);
+  CHECK_THAT(e.message(), Catch::Contains(part));
+}
+
+/// Field-by-field equality of two controller files.
+void check_same(const ControllerFile& a, const ControllerFile& b) {
+  CHECK(a.creature == b.creature);
+  CHECK(a.operators == b.operators);
+  CHECK(a.const_min == b.const_min);
+  CHECK(a.const_max == b.const_max);
+  CHECK(a.controller.dofs == b.controller.dofs);
+  CHECK(a.controller == b.controller);
+  CHECK(a.meta == b.meta);
+}
+
+/// The canonical text of a datum (numbers via format_number), for comparing meta values.
+std::string canonical(const Datum& d) {
+  if (d.kind == Datum::Kind::Number) return format_number(d.number);
+  if (d.kind == Datum::Kind::Symbol) return d.text;
+  std::string r = "(";
+  for (size_t i = 0; i < d.items.size(); ++i) r += (i ? " " : "") + canonical(d.items[i]);
+  return r + ")";
+}
+
+const char* const kSmall =
+    "(controller\n"
+    "  (creature stick)\n"
+    "  (operators + abs)\n"
+    "  (dof hip (+ time 1))\n"
+    "  (dof knee (abs 2)))\n";
+
+}  // namespace
+
+TEST_CASE("read_controller_file reads every form", "[controller_file]") {
+  ControllerFile f = read_controller_file(
+      "; comments allowed\n"
+      "(controller\n"
+      "  (creature sims)\n"
+      "  (operators + - * / abs iflz > <)\n"
+      "  (constants -2 3.5)\n"
+      "  (dof left-shoulder-z (* (abs (pos y root)) 2))\n"
+      "  (dof left-shoulder-y 0.5)\n"
+      "  (meta (fitness 3.21) (generation 42) (seed 7) (parents 12 40) (empty)))\n",
+      resolve);
+  CHECK(f.creature == "sims");
+  CHECK(f.operators == std::vector<std::string>{"+", "-", "*", "/", "abs", "iflz", ">", "<"});
+  CHECK(f.const_min == -2.0);
+  CHECK(f.const_max == 3.5);
+  REQUIRE(f.controller.dofs == std::vector<std::string>{"left-shoulder-z", "left-shoulder-y"});
+  REQUIRE(f.controller.genomes.size() == 2);
+  OperatorSet ops = file_operator_set(f, sims_inputs());
+  CHECK(print_genome(f.controller.genomes[0], ops) == "(* (abs (pos y root)) 2)");
+  CHECK(print_genome(f.controller.genomes[1], ops) == "0.5");
+  using KV = std::pair<std::string, std::string>;
+  CHECK(f.meta == std::vector<KV>{{"fitness", "3.21"}, {"generation", "42"}, {"seed", "7"}, {"parents", "12 40"},
+                                  {"empty", ""}});
+  CHECK(ops.has(Op::Iflz));
+  CHECK_FALSE(ops.has(Op::Sin));
+  CHECK(ops.const_min == -2.0);
+  CHECK(ops.const_max == 3.5);
+}
+
+TEST_CASE("constants default to [-5, 5]; forms may come in any order", "[controller_file]") {
+  ControllerFile f = read_controller_file("(controller (dof a (abs time)) (operators abs) (creature stick))", resolve);
+  CHECK(f.const_min == -5.0);
+  CHECK(f.const_max == 5.0);
+  CHECK(f.meta.empty());
+  REQUIRE(f.controller.genomes.size() == 1);
+  CHECK(f.controller.genomes[0].size() == 2);
+}
+
+TEST_CASE("write then read gives the same controller file", "[controller_file]") {
+  ControllerFile f = read_controller_file(kSmall, resolve);
+  f.meta = {{"fitness", "-1.5"}, {"parents", "3 4"}, {"tag", "(a (b 2))"}};
+  f.const_min = -0.25;
+  OperatorSet ops = file_operator_set(f, resolve("stick"));
+  std::string text = write_controller_file(f, ops);
+  CHECK(text ==
+        "(controller\n"
+        "  (creature stick)\n"
+        "  (operators + abs)\n"
+        "  (constants -0.25 5)\n"
+        "  (dof hip (+ time 1))\n"
+        "  (dof knee (abs 2))\n"
+        "  (meta\n"
+        "    (fitness -1.5)\n"
+        "    (parents 3 4)\n"
+        "    (tag (a (b 2)))))\n");
+  ControllerFile back = read_controller_file(text, resolve);
+  check_same(back, f);
+  CHECK(write_controller_file(back, ops) == text);
+}
+
+TEST_CASE("round trip of random controllers", "[controller_file]") {
+  OperatorSet ops = thesis_operators(sims_inputs());
+  std::vector<std::string> dofs{"left-shoulder-z", "left-shoulder-y", "left-elbow",
+                                "right-shoulder-z", "right-shoulder-y", "right-elbow"};
+  Limits limits;
+  for (uint64_t seed = 0; seed < 200; ++seed) {
+    Rng rng(seed);
+    ControllerFile f;
+    f.creature = "sims";
+    f.operators = {"+", "-", "*", "/", "abs", "iflz", ">", "<"};
+    f.controller = random_controller(rng, dofs, ops, limits, seed);
+    f.meta = {{"seed", format_number(static_cast<double>(seed))}};
+    std::string text = write_controller_file(f, ops);
+    ControllerFile back = read_controller_file(text, resolve);
+    INFO(text);
+    REQUIRE(back.controller == f.controller);
+    REQUIRE(back.meta == f.meta);
+    REQUIRE(write_controller_file(back, ops) == text);
+  }
+}
+
+TEST_CASE("write_controller_file canonicalises meta values and rejects bad ones", "[controller_file]") {
+  ControllerFile f = read_controller_file(kSmall, resolve);
+  OperatorSet ops = file_operator_set(f, resolve("stick"));
+  f.meta = {{"fitness", "  3.210 "}};
+  ControllerFile back = read_controller_file(write_controller_file(f, ops), resolve);
+  REQUIRE(back.meta.size() == 1);
+  CHECK(back.meta[0].second == "3.21");
+  f.meta = {{"broken", "(a"}};
+  CHECK_THROWS_AS(write_controller_file(f, ops), UsageError);
+  f.meta = {{"two words", "1"}};
+  CHECK_THROWS_AS(write_controller_file(f, ops), UsageError);
+  f.meta.clear();
+  f.controller.dofs.push_back("extra");  // no genome for it
+  CHECK_THROWS_AS(write_controller_file(f, ops), UsageError);
+  f.controller.dofs.pop_back();
+  f.controller.dofs[1] = "hip";  // duplicate
+  CHECK_THROWS_AS(write_controller_file(f, ops), UsageError);
+}
+
+TEST_CASE("hand-edited file with comments, tabs and CRLF", "[controller_file]") {
+  std::string text =
+      "; edited by hand\r\n"
+      "(controller\t; the form\r\n"
+      "\t(creature stick)\r\n"
+      "\t(operators + abs) ; few\r\n"
+      "\t(dof hip\r\n"
+      "\t\t(+   time\t1.0))\r\n"
+      "\t(dof knee (abs 2)))\r\n";
+  ControllerFile f = read_controller_file(text, resolve);
+  ControllerFile small = read_controller_file(kSmall, resolve);
+  check_same(f, small);
+  // Errors in such a file are positioned in characters on the right line.
+  std::string bad = text;
+  bad.replace(bad.find("(abs 2)"), 7, "(abs 2 3)");
+  check_error(file_error(bad), 7, 12, "abs expects 1 argument, got 2");
+}
+
+TEST_CASE("controller file errors carry file, line and column", "[controller_file][errors]") {
+  SECTION("empty file or not a controller form") {
+    check_error(file_error("; nothing\n"), 1, 1, "expected a (controller ...) form");
+    check_error(file_error("\n  (creature sims)"), 2, 3, "expected a (controller ...) form");
+    check_error(file_error("controller"), 1, 1, "expected a (controller ...) form");
+  }
+  SECTION("trailing data after the controller form") {
+    check_error(file_error(std::string(kSmall) + "\n(dof x 1)\n"), 7, 1, "trailing data after the controller form");
+  }
+  SECTION("unknown form") {
+    auto e = file_error("(controller\n  (creature stick)\n  (operator + abs)\n  (dof hip 1))");
+    check_error(e, 3, 4, "unknown form (operator ...)");
+    CHECK_THAT(e.message(), Catch::Contains("creature, operators, constants, dof or meta"));
+    CHECK(e.file() == "bad.gp");
+    CHECK_THAT(std::string(e.what()), Catch::StartsWith("bad.gp:3:4: "));
+    check_error(file_error("(controller (creature stick) (operators abs) 7 (dof a 1))"), 1, 46, "expected a form");
+  }
+  SECTION("repeated creature or operators") {
+    check_error(file_error("(controller\n (creature stick)\n (creature sims)\n (operators abs)\n (dof a 1))"), 3, 2,
+                "repeated (creature ...) form; the first is at line 2, column 2");
+    check_error(file_error("(controller (creature stick) (operators abs)\n   (operators +) (dof a 1))"), 2, 4,
+                "repeated (operators ...)");
+    check_error(file_error("(controller (creature stick) (operators abs) (constants 0 1)\n (constants 0 1) (dof a 1))"),
+                2, 2, "repeated (constants ...)");
+  }
+  SECTION("duplicate dof") {
+    check_error(file_error("(controller (creature stick) (operators abs)\n  (dof hip 1)\n  (dof hip 2))"), 3, 8,
+                "duplicate dof hip; first defined at line 2, column 8");
+  }
+  SECTION("missing forms") {
+    check_error(file_error("\n(controller (operators abs) (dof a 1))"), 2, 1, "missing (creature NAME)");
+    check_error(file_error("(controller (creature stick) (dof a 1))"), 1, 1, "missing (operators NAME...)");
+    check_error(file_error("(controller (creature stick) (operators abs))"), 1, 1, "at least one (dof NAME GENOME)");
+  }
+  SECTION("unknown operator name in (operators ...)") {
+    auto e = file_error("(controller (creature stick)\n  (operators + abz -) (dof a 1))");
+    check_error(e, 2, 16, "unknown operator abz");
+    CHECK_THAT(e.message(), Catch::Contains("abs iflz > < sin cos min max neg"));
+    check_error(file_error("(controller (creature stick) (operators + +) (dof a 1))"), 1, 43, "operator + listed twice");
+    check_error(file_error("(controller (creature stick) (operators) (dof a 1))"), 1, 30, "at least one operator");
+    check_error(file_error("(controller (creature stick) (operators 1) (dof a 1))"), 1, 41, "expected an operator name");
+  }
+  SECTION("unknown creature") {
+    auto e = file_error("(controller\n  (creature robot)\n  (operators abs)\n  (dof a 1))");
+    check_error(e, 2, 13, "unknown creature robot");
+    CHECK_THAT(e.message(), Catch::Contains("known creatures: sims stick"));
+    check_error(file_error("(controller (creature 3) (operators abs) (dof a 1))"), 1, 23, "expected a creature name");
+    check_error(file_error("(controller (creature a b) (operators abs) (dof a 1))"), 1, 13, "takes one name");
+  }
+  SECTION("bad genomes are positioned inside the file") {
+    check_error(file_error("(controller (creature sims) (operators + abs)\n"
+                           "  (dof a\n"
+                           "     (+ time\n"
+                           "        (abs (pos y rooot)))))"),
+                4, 14, "unknown input (pos y rooot)");
+    // The stick creature has no (pos ...) inputs at all, so "pos" reads as an operator.
+    check_error(file_error("(controller (creature stick) (operators + abs)\n"
+                           "  (dof a\n"
+                           "     (+ time\n"
+                           "        (abs (pos y root)))))"),
+                4, 15, "unknown operator pos; operators: + abs");
+    // An operator known to evo but not declared by the file.
+    check_error(file_error("(controller (creature stick) (operators + abs)\n  (dof a (* time 2)))"), 2, 11,
+                "unknown operator * (not in this operator set); operators: + abs");
+    check_error(file_error("(controller (creature stick) (operators abs)\n  (dof a (abs 1e13)))"), 2, 15, "outside");
+    check_error(file_error("(controller (creature stick) (operators abs)\n  (dof a))"), 2, 3, "takes a name and a genome");
+    check_error(file_error("(controller (creature stick) (operators abs)\n  (dof (a) 1))"), 2, 8, "expected a DOF name");
+  }
+  SECTION("bad constants") {
+    check_error(file_error("(controller (creature stick) (operators abs) (constants 1) (dof a 1))"), 1, 46,
+                "(constants LO HI) takes two numbers");
+    check_error(file_error("(controller (creature stick) (operators abs) (constants 1 x) (dof a 1))"), 1, 59,
+                "expected a number");
+    check_error(file_error("(controller (creature stick) (operators abs) (constants 2 1) (dof a 1))"), 1, 57,
+                "LO <= HI");
+    check_error(file_error("(controller (creature stick) (operators abs) (constants 0 2e12) (dof a 1))"), 1, 59,
+                "outside");
+  }
+  SECTION("bad meta entries") {
+    check_error(file_error("(controller (creature stick) (operators abs) (dof a 1)\n (meta fitness))"), 2, 8,
+                "expected a meta entry (KEY VALUE...)");
+  }
+  SECTION("reader errors keep the file name") {
+    auto e = file_error("(controller (creature stick)\n  (operators abs)", "walker.gp");
+    check_error(e, 1, 1, "unclosed");
+    CHECK(e.file() == "walker.gp");
+  }
+}
+
+TEST_CASE("golden file: sims-walker.gp", "[controller_file][golden]") {
+  std::string path = data_path("sims-walker.gp");
+  ReadOptions opt;
+  opt.file = path;
+  ControllerFile f = read_controller_file(read_file(path), resolve, opt);
+  CHECK(f.creature == "sims");
+  REQUIRE(f.controller.dofs == std::vector<std::string>{"left-shoulder-z", "left-shoulder-y", "left-elbow",
+                                                        "right-shoulder-z", "right-shoulder-y", "right-elbow"});
+  std::vector<std::string> inputs = sims_inputs();
+  OperatorSet ops = file_operator_set(f, inputs);
+
+  // The meta values survive as canonical text.
+  std::map<std::string, std::string> first;
+  for (const auto& [k, v] : f.meta) first.emplace(k, v);
+  CHECK(first["fitness"] == "3.21");
+  CHECK(first["generation"] == "42");
+  CHECK(first["parents"] == "12 40");
+  CHECK(first["note"] == "hand-written walker");
+
+  // Every (expect (inputs (NAME VALUE)...) (outputs (DOF VALUE)...)) entry holds.
+  int expectations = 0;
+  for (const auto& [key, value] : f.meta) {
+    if (key != "expect") continue;
+    ++expectations;
+    INFO("expect " << value);
+    auto parts = read_data(value);
+    REQUIRE(parts.size() == 2);
+    REQUIRE(parts[0].items.at(0).text == "inputs");
+    REQUIRE(parts[1].items.at(0).text == "outputs");
+    std::vector<double> in(inputs.size(), 0.0);
+    for (size_t i = 1; i < parts[0].items.size(); ++i) {
+      const Datum& pair = parts[0].items[i];
+      REQUIRE(pair.items.size() == 2);
+      int slot = ops.input_index(canonical(pair.items[0]));
+      REQUIRE(slot >= 0);
+      in[static_cast<size_t>(slot)] = pair.items[1].number;
+    }
+    REQUIRE(parts[1].items.size() == f.controller.dofs.size() + 1);
+    for (size_t i = 1; i < parts[1].items.size(); ++i) {
+      const Datum& pair = parts[1].items[i];
+      REQUIRE(pair.items.at(0).text == f.controller.dofs[i - 1]);
+      double got = eval_reference(f.controller.genomes[i - 1], in.data());
+      INFO("dof " << f.controller.dofs[i - 1]);
+      CHECK(got == Approx(pair.items.at(1).number).margin(1e-12));
+      CHECK(Program(f.controller.genomes[i - 1]).eval(in.data()) == got);
+    }
+  }
+  CHECK(expectations == 2);
+
+  // The canonical rewrite matches the checked-in golden text, and reads back the same.
+  std::string canonical_text = write_controller_file(f, ops);
+  CHECK(canonical_text == read_file(data_path("sims-walker.canonical.gp")));
+  check_same(read_controller_file(canonical_text, resolve), f);
+
+  // The same file with CRLF line ends reads identically.
+  std::string crlf;
+  for (char c : read_file(path)) {
+    if (c == '\n') crlf += '\r';
+    crlf += c;
+  }
+  check_same(read_controller_file(crlf, resolve), f);
+}
+
+TEST_CASE("golden file errors point into the file", "[controller_file][golden]") {
+  std::string path = data_path("sims-walker.gp");
+  std::string text = read_file(path);
+  // Misspell an input deep inside the file: the error names the file, line and column.
+  size_t at = text.find("(pos z root)");
+  REQUIRE(at != std::string::npos);
+  text.replace(at, 12, "(pos z rooot)");
+  int line = 1, column = 1;
+  for (size_t i = 0; i < at; ++i) {
+    if (text[i] == '\n') {
+      ++line;
+      column = 1;
+    } else {
+      ++column;
+    }
+  }
+  ReadOptions opt;
+  opt.file = path;
+  try {
+    read_controller_file(text, resolve, opt);
+    FAIL("no error");
+  } catch (const ParseError& e) {
+    CHECK(e.file() == path);
+    check_error(e, line, column, "unknown input (pos z rooot)");
+  }
+}
