@@ -70,7 +70,7 @@ bool mutable_node(const Node& n, const OperatorSet& ops) {
       return false;
     }
     case NodeKind::Input:
-      return ops.inputs.size() >= 2 || n.slot >= ops.inputs.size();
+      return ops.inputs.size() >= 2 || (!ops.inputs.empty() && n.slot >= ops.inputs.size());
     case NodeKind::Const:
       return ops.const_max > ops.const_min || n.value != ops.const_min;
   }
@@ -132,6 +132,7 @@ std::pair<Genome, Genome> crossover(Rng& rng, const Genome& a, const Genome& b, 
 
 Genome point_mutation(Rng& rng, const Genome& g, const OperatorSet& ops) {
   require_nonempty(g, "point_mutation");
+  if (!(ops.const_min <= ops.const_max)) throw UsageError("point_mutation: const_min > const_max");
   size_t candidates = 0;
   for (const Node& n : g.nodes) candidates += mutable_node(n, ops) ? 1 : 0;
   Genome out = g;
