@@ -1,0 +1,150 @@
+// Tests of evaluation: the compiled Program against the reference tree walk.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstring>
+#include <limits>
+#include <string>
+#include <vector>
+
+#include "interp/interp.hpp"
+
+using namespace evo;
+
+namespace {
+
+/// All primitives with `n` input slots.
+OperatorSet all_ops(int n) {
+  std::vector<std::string> names, inputs;
+  for (const Primitive& p : primitives()) names.push_back(p.name);
+  for (int i = 0; i < n; ++i) inputs.push_back("in" + std::to_string(i));
+  return make_operator_set(names, inputs, -5.0, 5.0);
+}
+
+/// True if the two doubles have the same bit pattern.
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+/// A random input value: ordinary, huge, tiny, zero, or non-finite.
+double random_input(Rng& rng) {
+  switch (rng.below(10)) {
+    case 0: return rng.uniform(-1e15, 1e15);
+    case 1: return std::numeric_limits<double>::quiet_NaN();
+    case 2: return rng.chance(0.5) ? std::numeric_limits<double>::infinity() : -std::numeric_limits<double>::infinity();
+    case 3: return rng.uniform(-1e-9, 1e-9);
+    case 4: return rng.chance(0.5) ? 0.0 : -0.0;
+    case 5: return rng.uniform(-1e300, 1e300) * 1e8;  // overflows to inf sometimes
+    default: return rng.uniform(-10.0, 10.0);
+  }
+}
+
+/// Builds a genome from postfix nodes.
+Genome make(std::vector<Node> nodes) {
+  Genome g;
+  g.nodes = std::move(nodes);
+  recompute_lengths(g);
+  return g;
+}
+Node C(double v) {
+  Node n;
+  n.kind = NodeKind::Const;
+  n.value = v;
+  return n;
+}
+Node I(uint16_t s) {
+  Node n;
+  n.kind = NodeKind::Input;
+  n.slot = s;
+  return n;
+}
+Node A(Op op) {
+  Node n;
+  n.kind = NodeKind::Apply;
+  n.op = op;
+  return n;
+}
+
+}  // namespace
+
+TEST_CASE("evaluation of hand-written genomes", "[interp][program]") {
+  const double in[3] = {2.0, -3.0, std::numeric_limits<double>::quiet_NaN()};
+  struct Case {
+    Genome g;
+    double expect;
+  };
+  const Case cases[] = {
+      {make({C(2.5)}), 2.5},
+      {make({I(1)}), -3.0},
+      {make({I(2)}), 0.0},                                          // NaN input counts as 0
+      {make({I(0), I(1), A(Op::Sub)}), 5.0},                        // (- a b) = a - b
+      {make({C(1.0), I(0), A(Op::Sub)}), -1.0},                     // fused left constant
+      {make({I(1), I(0), A(Op::Div)}), -1.5},                       // fused left input
+      {make({I(0), C(0.0), A(Op::Div)}), 1.0},                      // protected
+      {make({I(1), C(1.0), C(2.0), A(Op::Iflz)}), 1.0},             // (iflz c a b): c < 0 -> a
+      {make({I(0), C(1.0), C(2.0), A(Op::Iflz)}), 2.0},
+      {make({I(0), I(1), A(Op::Gt), I(0), I(1), A(Op::Lt), A(Op::Sub)}), 1.0},
+      {make({C(1e7), C(1e7), A(Op::Mul), C(-1.0), A(Op::Mul)}), -kValueLimit},  // clamped intermediate
+      {make({I(1), A(Op::Abs), A(Op::Neg), I(0), A(Op::Max)}), 2.0},
+      {make({I(1), I(0), A(Op::Min), C(3.0), A(Op::Add)}), 0.0},
+      {make({C(1e300)}), kValueLimit},                              // out-of-range constant clamps
+  };
+  for (const Case& c : cases) {
+    INFO("size " << c.g.size());
+    CHECK(eval_reference(c.g, in) == c.expect);
+    CHECK(Program(c.g).eval(in) == c.expect);
+  }
+  const double inf_in[1] = {std::numeric_limits<double>::infinity()};
+  CHECK(eval_reference(make({I(0)}), inf_in) == 0.0);  // non-finite inputs count as 0
+  CHECK(Program(make({I(0)})).eval(inf_in) == 0.0);
+  const double big_in[1] = {-1e20};
+  CHECK(Program(make({I(0)})).eval(big_in) == -kValueLimit);
+  CHECK(Program().eval(in) == 0.0);
+  CHECK(Program().size() == 0);
+}
+
+TEST_CASE("compiled and reference agree bit for bit on random genomes", "[interp][program]") {
+  const OperatorSet ops = all_ops(12);
+  Rng rng = Rng::stream(77, 0, 0, Purpose::Experiment);
+  std::vector<double> in(12);
+  size_t big = 0;
+  for (size_t i = 0; i < 12000; ++i) {
+    Genome g;
+    switch (i % 3) {
+      case 0: g = ramped(rng, ops, LimitType::Depth, 1, 8, i); break;
+      case 1: g = ramped(rng, ops, LimitType::Size, 1, 260, i); break;
+      default: g = full(rng, ops, LimitType::Size, 150 + static_cast<int>(rng.below(100))); break;
+    }
+    big += g.size() >= 200;
+    const Program p(g);
+    REQUIRE(p.size() <= g.size());
+    for (int k = 0; k < 4; ++k) {
+      for (double& x : in) x = random_input(rng);
+      const double r = eval_reference(g, in.data());
+      const double c = p.eval(in.data());
+      INFO("genome " << i << " size " << g.size());
+      REQUIRE(std::isfinite(r));
+      REQUIRE(std::fabs(r) <= kValueLimit);
+      REQUIRE(same_bits(r, c));
+    }
+  }
+  CHECK(big > 1000);  // sizes up to and beyond 200 nodes were covered
+}
+
+TEST_CASE("a Program can be evaluated repeatedly and copied", "[interp][program]") {
+  const OperatorSet ops = all_ops(3);
+  Rng rng(4);
+  const Genome g = full(rng, ops, LimitType::Depth, 6);
+  const Program p(g);
+  const Program q = p;  // owns its own scratch
+  const double in[3] = {0.5, -2.0, 7.0};
+  const double first = p.eval(in);
+  for (int i = 0; i < 10; ++i) {
+    REQUIRE(same_bits(p.eval(in), first));
+    REQUIRE(same_bits(q.eval(in), first));
+  }
+}
+
+TEST_CASE("Program rejects inconsistent genomes", "[interp][program]") {
+  Genome bad;
+  bad.nodes = {C(1.0), A(Op::Add)};
+  CHECK_THROWS_AS(Program(bad), UsageError);
+}
