@@ -400,3 +400,32 @@ TEST_CASE("breed validates its inputs", "[breed][validation]") {
   mixed[2].dofs = {"other", "dofs", "here"};
   CHECK_THROWS_AS(breed(1, 1, mixed, f, ops, opt), UsageError);
 }
+
+TEST_CASE("a bred pair draws only from the stream of its first slot", "[breed][determinism]") {
+  // Rebuild the unit at slots 3 and 4 by hand from Rng::stream(seed, generation, 3, Breed),
+  // following the documented draw order: crossover coin, two selections, homologous
+  // crossover, then each child's mutation.
+  const OperatorSet ops = test_ops();
+  BreedOptions opt;
+  opt.elitism = 1;  // units start at slots 1, 3, 5, ...
+  opt.tournament = 4;
+  opt.mutation_rate = 0.3;
+  opt.limits = Limits{LimitType::Size, 100000, 0.1};  // no oversize events
+  const auto pop = population(12, ops, Limits{});
+  const auto f = spread_fitness(12);
+  bool crossed = false;
+  for (uint64_t gen = 6; gen < 40 && !crossed; ++gen) {
+    const auto bred = breed(21, gen, pop, f, ops, opt);
+    Rng rng = Rng::stream(21, gen, 3, Purpose::Breed);
+    if (!rng.chance(opt.crossover_rate)) continue;
+    crossed = true;
+    const size_t a = tournament_select(rng, f, opt.tournament);
+    const size_t b = tournament_select(rng, f, opt.tournament);
+    auto [c1, c2] = crossover(rng, pop[a], pop[b]);
+    const Controller m1 = mutate(rng, c1, ops, opt.mutation_rate, opt.subtree_mutation_share, 15);
+    const Controller m2 = mutate(rng, c2, ops, opt.mutation_rate, opt.subtree_mutation_share, 15);
+    CHECK(bred[3] == m1);
+    CHECK(bred[4] == m2);
+  }
+  CHECK(crossed);
+}
