@@ -105,6 +105,15 @@ constexpr int kBinaryCount = 8;
 /// Fused variant offsets within a binary op's block of four codes.
 enum Variant : uint8_t { RC = 0, RI = 1, LC = 2, LI = 3 };
 
+/// Control flow for lazy iflz: pop the condition, skip `arg` instructions if it is not negative.
+constexpr uint8_t kJumpIfNotNeg = kFusedBase + 4 * kBinaryCount;
+/// Control flow for lazy iflz: skip `arg` instructions.
+constexpr uint8_t kJump = kJumpIfNotNeg + 1;
+/// An iflz whose two branches together compile to at least this many
+/// instructions is evaluated lazily (only the chosen branch runs); smaller
+/// ones use the branch-free select over both values.
+constexpr size_t kLazyIflz = 6;
+
 /// Index of `op` in kBinary, or -1 if it is not binary.
 constexpr int binary_index(Op op) {
   for (int i = 0; i < kBinaryCount; ++i)
@@ -175,6 +184,26 @@ Program::Program(const Genome& g) {
         code_.push_back(ins);
       }
       segs.push_back({left.start, false});
+    } else if (n.op == Op::Iflz) {
+      const Seg b_seg = segs.back();
+      segs.pop_back();
+      const Seg a_seg = segs.back();
+      segs.pop_back();
+      const Seg c_seg = segs.back();
+      segs.pop_back();
+      const size_t a_len = b_seg.start - a_seg.start, b_len = code_.size() - b_seg.start;
+      if (a_len + b_len >= kLazyIflz) {
+        // [c][a][b] -> [c][jnn a_len+1][a][jmp b_len][b]: jumps are relative,
+        // so they stay valid when this segment is moved later.
+        Instr jnn{0.0, static_cast<uint32_t>(a_len + 1), kJumpIfNotNeg};
+        Instr jmp{0.0, static_cast<uint32_t>(b_len), kJump};
+        code_.insert(code_.begin() + static_cast<std::ptrdiff_t>(b_seg.start), jmp);
+        code_.insert(code_.begin() + static_cast<std::ptrdiff_t>(a_seg.start), jnn);
+      } else {
+        ins.code = static_cast<uint8_t>(n.op);
+        code_.push_back(ins);
+      }
+      segs.push_back({c_seg.start, false});
     } else {
       size_t start = code_.size();
       for (int j = 0; j < k; ++j) {
@@ -193,6 +222,10 @@ Program::Program(const Genome& g) {
   for (const Instr& i : code_) {
     if (i.code == kPushConst || i.code == kPushInput) {
       ++depth;
+    } else if (i.code == kJumpIfNotNeg || i.code == kJump) {
+      // jnn pops the condition; at jmp the then-branch's value is dropped
+      // from the count, since the else-branch (scanned next) runs instead.
+      --depth;
     } else if (i.code < kOpCount) {
       depth -= static_cast<size_t>(primitive(static_cast<Op>(i.code)).arity - 1);
     }
@@ -226,8 +259,9 @@ double Program::eval(const double* in) const {
       &&Mul_rc, &&Mul_ri, &&Mul_lc, &&Mul_li, &&Div_rc, &&Div_ri, &&Div_lc, &&Div_li,
       &&Gt_rc, &&Gt_ri, &&Gt_lc, &&Gt_li, &&Lt_rc, &&Lt_ri, &&Lt_lc, &&Lt_li,
       &&Min_rc, &&Min_ri, &&Min_lc, &&Min_li, &&Max_rc, &&Max_ri, &&Max_lc, &&Max_li,
+      &&jump_if_not_neg, &&jump,
   };
-  static_assert(sizeof(kTable) / sizeof(kTable[0]) == kFusedBase + 4 * kBinaryCount);
+  static_assert(sizeof(kTable) / sizeof(kTable[0]) == kJump + 1);
 #undef EVO_BLOCK
   goto* kTable[ip->code];
 #else
@@ -296,6 +330,16 @@ double Program::eval(const double* in) const {
       }
       EVO_AT(Cos_s, static_cast<uint8_t>(Op::Cos)) {
         tos = std::cos(tos);
+        EVO_NEXT;
+      }
+      EVO_AT(jump_if_not_neg, kJumpIfNotNeg) {
+        const double c = tos;
+        tos = *--sp;
+        if (!(c < 0.0)) ip += ip->arg;
+        EVO_NEXT;
+      }
+      EVO_AT(jump, kJump) {
+        ip += ip->arg;
         EVO_NEXT;
       }
       EVO_AT(Iflz_s, static_cast<uint8_t>(Op::Iflz)) {

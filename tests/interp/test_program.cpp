@@ -115,7 +115,10 @@ TEST_CASE("compiled and reference agree bit for bit on random genomes", "[interp
     }
     big += g.size() >= 200;
     const Program p(g);
-    REQUIRE(p.size() <= g.size());
+    // Fusing removes instructions; only a lazy iflz adds two (its jumps).
+    size_t iflz = 0;
+    for (const Node& n : g.nodes) iflz += n.kind == NodeKind::Apply && n.op == Op::Iflz;
+    REQUIRE(p.size() <= g.size() + 2 * iflz);
     for (int k = 0; k < 4; ++k) {
       for (double& x : in) x = random_input(rng);
       const double r = eval_reference(g, in.data());
