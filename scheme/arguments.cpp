@@ -1,0 +1,82 @@
+// scheme/arguments.cpp: argument predicates and conversions (see arguments.hpp).
+#include "scheme/arguments.hpp"
+
+#include "scheme/boundary.hpp"
+
+#include <cstdlib>
+#include <memory>
+
+namespace evo::guile {
+
+bool is_name(SCM x) { return scm_is_string(x) || scm_is_symbol(x); }
+
+bool is_list_of(SCM x, bool (*pred)(SCM)) {
+  if (scm_ilength(x) < 0) return false;  // improper or circular
+  for (; scm_is_pair(x); x = SCM_CDR(x))
+    if (!pred(SCM_CAR(x))) return false;
+  return true;
+}
+
+bool is_real(SCM x) { return scm_is_real(x); }
+
+bool is_real_sequence(SCM x) {
+  if (scm_is_vector(x)) {
+    const size_t n = scm_c_vector_length(x);
+    for (size_t i = 0; i < n; ++i)
+      if (!scm_is_real(scm_c_vector_ref(x, i))) return false;
+    return true;
+  }
+  return is_list_of(x, is_real);
+}
+
+bool is_u64(SCM x) { return scm_is_exact_integer(x) && scm_is_unsigned_integer(x, 0, UINT64_MAX); }
+
+bool is_int_in(SCM x, int lo, int hi) { return scm_is_exact_integer(x) && scm_is_signed_integer(x, lo, hi); }
+
+bool is_symbol(SCM x) { return scm_is_symbol(x); }
+
+bool is_procedure(SCM x) { return scm_is_true(scm_procedure_p(x)); }
+
+std::string to_string(SCM name) {
+  SCM str = scm_is_symbol(name) ? scm_symbol_to_string(name) : name;
+  size_t len = 0;
+  std::unique_ptr<char, void (*)(void*)> bytes(scm_to_utf8_stringn(str, &len), std::free);
+  return std::string(bytes.get(), len);
+}
+
+std::vector<std::string> to_strings(SCM list) {
+  std::vector<std::string> out;
+  for (; scm_is_pair(list); list = SCM_CDR(list)) out.push_back(to_string(SCM_CAR(list)));
+  return out;
+}
+
+std::vector<double> to_doubles(SCM sequence) {
+  std::vector<double> out;
+  if (scm_is_vector(sequence)) {
+    const size_t n = scm_c_vector_length(sequence);
+    for (size_t i = 0; i < n; ++i) out.push_back(scm_to_double(scm_c_vector_ref(sequence, i)));
+    return out;
+  }
+  for (; scm_is_pair(sequence); sequence = SCM_CDR(sequence)) out.push_back(scm_to_double(SCM_CAR(sequence)));
+  return out;
+}
+
+uint64_t to_u64(SCM x) { return scm_to_uint64(x); }
+
+int to_int(SCM x) { return scm_to_int(x); }
+
+double to_double(SCM x) { return scm_to_double(x); }
+
+SCM make_string_list(const std::vector<std::string>& names) {
+  SCM out = SCM_EOL;
+  for (auto it = names.rbegin(); it != names.rend(); ++it) out = scm_cons(make_string(*it), out);
+  return out;
+}
+
+SCM make_symbol_list(const std::vector<std::string>& names) {
+  SCM out = SCM_EOL;
+  for (auto it = names.rbegin(); it != names.rend(); ++it) out = scm_cons(make_symbol(*it), out);
+  return out;
+}
+
+}  // namespace evo::guile

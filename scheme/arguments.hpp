@@ -1,0 +1,53 @@
+// scheme/arguments.hpp: checking and converting primitive arguments.
+//
+// Two kinds of function, used at two different moments (see boundary.hpp):
+//   - is_* predicates never raise and never allocate C++ objects: combine them with require()
+//     at the top of a primitive, before guarded();
+//   - to_* conversions build C++ values from arguments already checked; call them only inside a
+//     guarded body. They throw C++ exceptions (UsageError), never Scheme errors.
+#pragma once
+
+#include <libguile.h>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace evo::guile {
+
+/// True for a string or a symbol.
+bool is_name(SCM x);
+/// True for a proper list (possibly empty) whose elements all satisfy `pred`.
+bool is_list_of(SCM x, bool (*pred)(SCM));
+/// True for a real number (exact or inexact).
+bool is_real(SCM x);
+/// True for a proper list or a vector of real numbers.
+bool is_real_sequence(SCM x);
+/// True for an exact integer in [0, 2^64).
+bool is_u64(SCM x);
+/// True for an exact integer in [lo, hi].
+bool is_int_in(SCM x, int lo, int hi);
+/// True for a symbol.
+bool is_symbol(SCM x);
+/// True for a procedure.
+bool is_procedure(SCM x);
+
+/// The text of a string or symbol (checked by is_name), as UTF-8.
+std::string to_string(SCM name);
+/// The texts of a list of names (checked by is_list_of(x, is_name)).
+std::vector<std::string> to_strings(SCM list);
+/// The values of a list or vector of reals (checked by is_real_sequence).
+std::vector<double> to_doubles(SCM sequence);
+/// An exact integer checked by is_u64.
+uint64_t to_u64(SCM x);
+/// An integer checked by is_int_in.
+int to_int(SCM x);
+/// A real checked by is_real.
+double to_double(SCM x);
+
+/// The list of Scheme strings for `names`. Never raises (see boundary.hpp).
+SCM make_string_list(const std::vector<std::string>& names);
+/// The list of Scheme symbols for `names`. Never raises.
+SCM make_symbol_list(const std::vector<std::string>& names);
+
+}  // namespace evo::guile

@@ -1,0 +1,265 @@
+// scheme/controller_glue.cpp: the <controller> foreign object, .gp files, and its primitives.
+#include "scheme/arguments.hpp"
+#include "scheme/boundary.hpp"
+#include "scheme/glue.hpp"
+
+#include <optional>
+#include <set>
+
+namespace evo::guile {
+namespace {
+
+SCM g_type = SCM_BOOL_F;
+
+/// Deletes the box of a collected <controller>.
+void finalize(SCM obj) { delete static_cast<ControllerBox*>(scm_foreign_object_ref(obj, 0)); }
+
+/// True for (KEY . VALUE-TEXT) with a name key and a string value: a prepared meta entry.
+bool is_meta_entry(SCM x) { return scm_is_pair(x) && is_name(SCM_CAR(x)) && scm_is_string(SCM_CDR(x)); }
+
+/// The (key, text) pairs of a checked meta list.
+std::vector<std::pair<std::string, std::string>> to_meta(SCM list) {
+  std::vector<std::pair<std::string, std::string>> out;
+  for (; scm_is_pair(list); list = SCM_CDR(list))
+    out.emplace_back(to_string(SCM_CAR(SCM_CAR(list))), to_string(SCM_CDR(SCM_CAR(list))));
+  return out;
+}
+
+/// The index of `dof` in `c`; throws UsageError naming the known DOFs.
+size_t dof_index(const Controller& c, const std::string& dof) {
+  for (size_t i = 0; i < c.dofs.size(); ++i)
+    if (c.dofs[i] == dof) return i;
+  std::string known;
+  for (const auto& d : c.dofs) known += (known.empty() ? "" : " ") + d;
+  throw UsageError("no DOF " + dof + " in this controller; its DOFs: " + known);
+}
+
+/// The ControllerFile that writes `box`.
+ControllerFile file_of(const ControllerBox& box) {
+  ControllerFile f;
+  f.creature = box.creature;
+  for (Op op : box.ops->ops) f.operators.push_back(primitive(op).name);
+  f.const_min = box.ops->const_min;
+  f.const_max = box.ops->const_max;
+  f.controller = box.controller;
+  f.meta = box.meta;
+  return f;
+}
+
+/// Throws UsageError unless `g` can be a genome of a controller over `ops`.
+void require_compatible(const GenomeBox& g, const OperatorSet& ops, const std::string& dof) {
+  if (g.ops->inputs != ops.inputs)
+    throw UsageError("the genome for DOF " + dof + " has other input names than the controller's operator set");
+  for (const Node& n : g.genome.nodes)
+    if (n.kind == NodeKind::Apply && !ops.has(n.op))
+      throw UsageError("the genome for DOF " + dof + " uses " + primitive(n.op).name +
+                       ", which is not in the controller's operator set");
+}
+
+/// (%make-controller DOFS GENOMES CREATURE META)
+SCM prim_make(SCM dofs, SCM genomes, SCM creature, SCM meta) {
+  const char* subr = "make-controller";
+  require(is_list_of(dofs, is_name), dofs, 1, subr, "list of DOF names");
+  require(is_list_of(genomes, is_genome), genomes, 2, subr, "list of genomes");
+  require(is_name(creature), creature, 3, subr, "creature name");
+  require(is_list_of(meta, is_meta_entry), meta, 4, subr, "list of (KEY . TEXT) pairs");
+  return guarded(subr, [&] {
+    ControllerBox box;
+    box.controller.dofs = to_strings(dofs);
+    if (box.controller.dofs.empty()) throw UsageError("a controller needs at least one DOF");
+    std::set<std::string> seen;
+    for (const auto& d : box.controller.dofs)
+      if (!seen.insert(d).second) throw UsageError("DOF " + d + " is given twice");
+    size_t i = 0;
+    for (SCM g = genomes; scm_is_pair(g); g = SCM_CDR(g), ++i) {
+      const GenomeBox& gb = genome_of(SCM_CAR(g));
+      if (!box.ops) box.ops = gb.ops;
+      else if (!same_operator_set(*gb.ops, *box.ops))
+        throw UsageError("the genome for DOF " + box.controller.dofs[i] +
+                         " has another operator set than the first genome; a controller has one operator set");
+      box.controller.genomes.push_back(gb.genome);
+    }
+    if (box.controller.genomes.size() != box.controller.dofs.size())
+      throw UsageError(std::to_string(box.controller.dofs.size()) + " DOF names but " +
+                       std::to_string(box.controller.genomes.size()) + " genomes");
+    box.creature = to_string(creature);
+    box.meta = to_meta(meta);
+    return wrap_controller(std::move(box));
+  });
+}
+
+/// (%read-controller FILE RESOLVER): RESOLVER is #f (the creature registry), a list of input
+/// names, or a procedure from a creature name (a symbol) to a list of input names.
+SCM prim_read(SCM path, SCM resolver) {
+  const char* subr = "read-controller";
+  require(scm_is_string(path), path, 1, subr, "string");
+  require(scm_is_false(resolver) || is_list_of(resolver, is_name) || is_procedure(resolver), resolver, 2, subr,
+          "#f, list of input names or procedure");
+  return guarded(subr, [&](Frame& frame) {
+    const std::string file = to_string(path);
+    std::optional<std::vector<std::string>> resolved;  // the resolver runs once; its answer is reused
+    InputResolver inputs_for = [&](const std::string& creature) {
+      if (scm_is_false(resolver)) {
+        resolved = creature_inputs(creature);
+      } else if (!is_procedure(resolver)) {
+        resolved = to_strings(resolver);
+      } else {
+        SCM answer = frame.call(resolver, scm_list_1(make_symbol(creature)));
+        if (!is_list_of(answer, is_name))
+          throw UsageError("the #:inputs procedure must return a list of input names for creature " + creature);
+        resolved = to_strings(answer);
+      }
+      return *resolved;
+    };
+    ReadOptions opt;
+    opt.file = file;
+    ControllerFile f = read_controller_file(read_file(file), inputs_for, opt);
+    ControllerBox box;
+    box.ops = std::make_shared<const OperatorSet>(file_operator_set(f, resolved.value_or(std::vector<std::string>{})));
+    box.controller = std::move(f.controller);
+    box.creature = std::move(f.creature);
+    box.meta = std::move(f.meta);
+    return wrap_controller(std::move(box));
+  });
+}
+
+/// (%controller->string C META): the canonical .gp text, with META as its metadata.
+SCM prim_to_string(SCM c, SCM meta) {
+  const char* subr = "controller->string";
+  require(is_controller(c), c, 1, subr, "controller");
+  require(is_list_of(meta, is_meta_entry), meta, 2, subr, "list of (KEY . TEXT) pairs");
+  return guarded(subr, [&] {
+    const ControllerBox& box = controller_of(c);
+    ControllerFile f = file_of(box);
+    f.meta = to_meta(meta);
+    return make_string(write_controller_file(f, *box.ops));
+  });
+}
+
+/// (%write-controller C FILE META): writes the .gp file atomically.
+SCM prim_write(SCM c, SCM path, SCM meta) {
+  const char* subr = "write-controller";
+  require(is_controller(c), c, 1, subr, "controller");
+  require(scm_is_string(path), path, 2, subr, "string");
+  require(is_list_of(meta, is_meta_entry), meta, 3, subr, "list of (KEY . TEXT) pairs");
+  return guarded(subr, [&] {
+    const ControllerBox& box = controller_of(c);
+    ControllerFile f = file_of(box);
+    f.meta = to_meta(meta);
+    write_file_atomic(to_string(path), write_controller_file(f, *box.ops));
+    return SCM_UNSPECIFIED;
+  });
+}
+
+/// (%controller? X)
+SCM prim_p(SCM x) { return scm_from_bool(is_controller(x)); }
+
+/// (%controller-genome C DOF)
+SCM prim_genome(SCM c, SCM dof) {
+  const char* subr = "controller-genome";
+  require(is_controller(c), c, 1, subr, "controller");
+  require(is_name(dof), dof, 2, subr, "DOF name");
+  return guarded(subr, [&] {
+    const ControllerBox& box = controller_of(c);
+    return wrap_genome(box.controller.genomes[dof_index(box.controller, to_string(dof))], box.ops);
+  });
+}
+
+/// (%controller-set-genome C DOF G): a new controller.
+SCM prim_set_genome(SCM c, SCM dof, SCM g) {
+  const char* subr = "controller-set-genome";
+  require(is_controller(c), c, 1, subr, "controller");
+  require(is_name(dof), dof, 2, subr, "DOF name");
+  require(is_genome(g), g, 3, subr, "genome");
+  return guarded(subr, [&] {
+    ControllerBox box = controller_of(c);
+    const std::string name = to_string(dof);
+    const size_t i = dof_index(box.controller, name);
+    const GenomeBox& gb = genome_of(g);
+    require_compatible(gb, *box.ops, name);
+    box.controller.genomes[i] = gb.genome;
+    return wrap_controller(std::move(box));
+  });
+}
+
+/// (%controller-dofs C): DOF names, as symbols.
+SCM prim_dofs(SCM c) {
+  require(is_controller(c), c, 1, "controller-dofs", "controller");
+  return guarded("controller-dofs", [&] { return make_symbol_list(controller_of(c).controller.dofs); });
+}
+
+/// (%controller-meta C): ((KEY . TEXT) ...) with string keys and canonical value text.
+SCM prim_meta(SCM c) {
+  require(is_controller(c), c, 1, "controller-meta", "controller");
+  return guarded("controller-meta", [&] {
+    SCM out = SCM_EOL;
+    const auto& meta = controller_of(c).meta;
+    for (auto it = meta.rbegin(); it != meta.rend(); ++it)
+      out = scm_cons(scm_cons(make_string(it->first), make_string(it->second)), out);
+    return out;
+  });
+}
+
+/// (%controller-hash C)
+SCM prim_hash(SCM c) {
+  require(is_controller(c), c, 1, "controller-hash", "controller");
+  return guarded("controller-hash", [&] { return scm_from_uint64(hash(controller_of(c).controller)); });
+}
+
+/// (%controller-creature C): a symbol.
+SCM prim_creature(SCM c) {
+  require(is_controller(c), c, 1, "controller-creature", "controller");
+  return guarded("controller-creature", [&] { return make_symbol(controller_of(c).creature); });
+}
+
+/// (%controller-operators C)
+SCM prim_operators(SCM c) {
+  require(is_controller(c), c, 1, "controller-operators", "controller");
+  return guarded("controller-operators", [&] { return wrap_operator_set(controller_of(c).ops); });
+}
+
+/// (%controller=? A B): same creature, DOFs, genomes and operator set (metadata aside).
+SCM prim_equal(SCM a, SCM b) {
+  require(is_controller(a), a, 1, "controller=?", "controller");
+  require(is_controller(b), b, 2, "controller=?", "controller");
+  const ControllerBox& x = controller_of(a);
+  const ControllerBox& y = controller_of(b);
+  return scm_from_bool(x.controller == y.controller && x.creature == y.creature && same_operator_set(*x.ops, *y.ops));
+}
+
+}  // namespace
+
+bool is_controller(SCM x) { return is_instance(x, g_type); }
+
+const ControllerBox& controller_of(SCM x) { return *static_cast<ControllerBox*>(scm_foreign_object_ref(x, 0)); }
+
+SCM wrap_controller(ControllerBox box) {
+  size_t bytes = sizeof(ControllerBox);
+  for (const auto& g : box.controller.genomes) bytes += g.nodes.size() * sizeof(Node);
+  auto* heap = new ControllerBox(std::move(box));
+  scm_gc_register_allocation(bytes);
+  return scm_make_foreign_object_1(g_type, heap);
+}
+
+void init_controller_glue() {
+  if (scm_is_false(g_type))
+    g_type = scm_permanent_object(scm_make_foreign_object_type(
+        scm_from_utf8_symbol("controller"), scm_list_1(scm_from_utf8_symbol("box")), finalize));
+  scm_c_define("<controller>", g_type);
+  scm_c_export("<controller>", nullptr);
+  define_primitive("%make-controller", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_make));
+  define_primitive("%read-controller", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_read));
+  define_primitive("%write-controller", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_write));
+  define_primitive("%controller->string", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_to_string));
+  define_primitive("%controller?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_p));
+  define_primitive("%controller-genome", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_genome));
+  define_primitive("%controller-set-genome", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_set_genome));
+  define_primitive("%controller-dofs", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_dofs));
+  define_primitive("%controller-meta", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_meta));
+  define_primitive("%controller-hash", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_hash));
+  define_primitive("%controller-creature", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature));
+  define_primitive("%controller-operators", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_operators));
+  define_primitive("%controller=?", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_equal));
+}
+
+}  // namespace evo::guile

@@ -1,0 +1,141 @@
+;;; (evomotion controllers): controllers (one genome per named DOF, one operator set, a
+;;; creature name and metadata) and their .gp files (docs/gp-format.md).
+;;;
+;;; Controllers are immutable values: controller-set-genome returns a new controller.
+;;; Metadata is an alist ((KEY . VALUE) ...) with symbol keys; VALUE is a number, a symbol,
+;;; or a list of them for several values: (fitness . 3.21), (parents 12 40).
+(define-module (evomotion controllers)
+  #:use-module (evomotion primitives)
+  #:use-module (evomotion errors)
+  #:use-module (evomotion operators)
+  #:use-module ((oop goops) #:select (define-method))
+  #:export (make-controller
+            controller?
+            read-controller
+            write-controller
+            controller->string
+            controller-genome
+            controller-set-genome
+            controller-dofs
+            controller-meta
+            controller-hash
+            controller-creature
+            controller-operators
+            controller=?)
+  #:re-export (<controller>))
+
+(define (meta-datum->text subr datum)
+  "The .gp text of one metadata datum (a number, a symbol or a list of them)."
+  (cond ((and (number? datum) (exact? datum) (not (integer? datum)))
+         (meta-datum->text subr (exact->inexact datum)))
+        ((or (and (real? datum) (not (nan? datum)) (not (inf? datum))) (symbol? datum))
+         (call-with-output-string (lambda (port) (write datum port))))
+        ((list? datum)
+         (string-append "(" (string-join (map (lambda (d) (meta-datum->text subr d)) datum) " ") ")"))
+        (else (raise-usage-error subr "metadata values must be finite numbers, symbols or lists of them, not ~s"
+                                 datum))))
+
+(define (meta->texts subr alist)
+  "ALIST as the ((KEY-STRING . VALUE-TEXT) ...) pairs the primitives take."
+  (unless (and (list? alist) (and-map pair? alist))
+    (raise-usage-error subr "#:meta must be an alist ((KEY . VALUE) ...), not ~s" alist))
+  (map (lambda (entry)
+         (let ((key (car entry)) (value (cdr entry)))
+           (unless (symbol? key) (raise-usage-error subr "metadata keys must be symbols, not ~s" key))
+           (cons (symbol->string key)
+                 (if (list? value)
+                     (string-join (map (lambda (d) (meta-datum->text subr d)) value) " ")
+                     (meta-datum->text subr value)))))
+       alist))
+
+(define (text->meta-value text)
+  "The metadata value whose .gp text is TEXT: the datum itself when it is a single
+non-list datum, else the list of data."
+  (let ((data (call-with-input-string text
+                (lambda (port)
+                  (let loop ((acc '()))
+                    (let ((d (read port)))
+                      (if (eof-object? d) (reverse acc) (loop (cons d acc)))))))))
+    (if (and (= (length data) 1) (not (list? (car data)))) (car data) data)))
+
+(define (merge-meta old new)
+  "OLD (key . text) pairs with NEW's entries replacing those with the same key, new keys last."
+  (append (map (lambda (entry) (or (assoc (car entry) new) entry)) old)
+          (filter (lambda (entry) (not (assoc (car entry) old))) new)))
+
+(define* (make-controller dofs+genomes #:key (creature 'sims) (meta '()))
+  "A controller from an alist ((DOF-NAME . GENOME) ...), DOF names being symbols, for the
+creature named #:creature, with metadata #:meta. All genomes must share one operator set."
+  (unless (and (list? dofs+genomes) (and-map pair? dofs+genomes))
+    (throw 'wrong-type-arg "make-controller" "Wrong type argument in position ~A (expecting ~A): ~S"
+           (list 1 "alist ((DOF . GENOME) ...)" dofs+genomes) (list dofs+genomes)))
+  (%make-controller (map car dofs+genomes) (map cdr dofs+genomes) creature
+                    (meta->texts "make-controller" meta)))
+
+(define (controller? obj)
+  "True if OBJ is a controller."
+  (%controller? obj))
+
+(define* (read-controller file #:key (inputs #f))
+  "Read the .gp controller FILE. Its (creature NAME) form names the input slots: by default
+they come from creature-inputs; #:inputs may instead be a list of input names, or a procedure
+from the creature name (a symbol) to such a list. Bad text raises an evomotion-parse-error
+with the file, line and column."
+  (%read-controller file
+                    (cond ((not inputs) #f)
+                          ((procedure? inputs) (lambda (creature) (map input->string (inputs creature))))
+                          ((list? inputs) (map input->string inputs))
+                          (else (throw 'wrong-type-arg "read-controller"
+                                       "Wrong type argument in position ~A (expecting ~A): ~S"
+                                       (list "#:inputs" "list or procedure" inputs) (list inputs))))))
+
+(define* (write-controller controller file #:key (meta '()))
+  "Write CONTROLLER to FILE as canonical .gp text, atomically (a temporary file, fsync'd and
+renamed: FILE is never left half written). #:meta entries are added to the controller's own
+metadata, replacing entries with the same key."
+  (%write-controller controller file
+                     (merge-meta (%controller-meta controller) (meta->texts "write-controller" meta))))
+
+(define* (controller->string controller #:key (meta '()))
+  "The canonical .gp text of CONTROLLER, with #:meta merged as for write-controller."
+  (%controller->string controller
+                       (merge-meta (%controller-meta controller) (meta->texts "controller->string" meta))))
+
+(define (controller-genome controller dof)
+  "The genome of DOF (a symbol) in CONTROLLER."
+  (%controller-genome controller dof))
+
+(define (controller-set-genome controller dof genome)
+  "A new controller: CONTROLLER with GENOME for DOF. GENOME must use the controller's input
+names and only its primitives."
+  (%controller-set-genome controller dof genome))
+
+(define (controller-dofs controller)
+  "The DOF names of CONTROLLER, as symbols, in order."
+  (%controller-dofs controller))
+
+(define (controller-meta controller)
+  "The metadata of CONTROLLER: ((KEY . VALUE) ...), in file order."
+  (map (lambda (entry) (cons (string->symbol (car entry)) (text->meta-value (cdr entry))))
+       (%controller-meta controller)))
+
+(define (controller-hash controller)
+  "A structural hash of CONTROLLER's DOF names and genomes: an exact integer."
+  (%controller-hash controller))
+
+(define (controller-creature controller)
+  "The creature name of CONTROLLER, a symbol."
+  (%controller-creature controller))
+
+(define (controller-operators controller)
+  "The operator set of CONTROLLER's genomes."
+  (%controller-operators controller))
+
+(define (controller=? a b)
+  "True if controllers A and B have the same creature, operator set, DOFs and genomes
+(metadata aside)."
+  (%controller=? a b))
+
+(define-method (write (controller <controller>) port)
+  "Write CONTROLLER as #<controller CREATURE DOF...>."
+  (format port "#<controller ~a ~a>" (%controller-creature controller) (%controller-dofs controller)))

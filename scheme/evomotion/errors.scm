@@ -1,0 +1,100 @@
+;;; (evomotion errors): the conditions raised at the C++/Scheme boundary.
+;;;
+;;; Every C++ error reaches Scheme as a throw with one of three keys and scm-error style
+;;; arguments (SUBR FORMAT FORMAT-ARGS DATA):
+;;;   evomotion-parse-error  bad text; DATA is (FILE LINE COLUMN WHAT), FILE #f when none
+;;;   evomotion-usage-error  API misuse (bad option, unknown name, inconsistent sizes)
+;;;   evomotion-error        any other C++ failure (I/O, ...)
+;;; The accessors below take either an exception object (as `guard' or
+;;; `with-exception-handler' give it) or the list (KEY . ARGS) a `catch' handler receives
+;;; as its rest argument.
+(define-module (evomotion errors)
+  #:use-module (ice-9 exceptions)
+  #:export (evomotion-error-keys
+            evomotion-error?
+            evomotion-parse-error?
+            evomotion-usage-error?
+            evomotion-error-message
+            parse-error-file
+            parse-error-line
+            parse-error-column
+            parse-error-what
+            raise-usage-error))
+
+(define evomotion-error-keys
+  ;; The three condition keys, most specific first.
+  '(evomotion-parse-error evomotion-usage-error evomotion-error))
+
+(define (condition-parts obj)
+  "Return the key and the throw arguments of OBJ, an exception object or a (KEY . ARGS)
+list, as two values; #f and '() for anything else."
+  (cond ((and (pair? obj) (symbol? (car obj))) (values (car obj) (cdr obj)))
+        ((exception? obj)
+         (values (exception-kind obj) (exception-args obj)))
+        (else (values #f '()))))
+
+(define (condition-key obj)
+  "The throw key of OBJ, or #f."
+  (call-with-values (lambda () (condition-parts obj)) (lambda (key args) key)))
+
+(define (condition-args obj)
+  "The throw arguments of OBJ, or '()."
+  (call-with-values (lambda () (condition-parts obj)) (lambda (key args) args)))
+
+(define (evomotion-error? obj)
+  "True if OBJ (an exception object or a (KEY . ARGS) list) is any evomotion condition."
+  (and (memq (condition-key obj) evomotion-error-keys) #t))
+
+(define (evomotion-parse-error? obj)
+  "True if OBJ is an evomotion-parse-error condition (bad genome or .gp text)."
+  (eq? (condition-key obj) 'evomotion-parse-error))
+
+(define (evomotion-usage-error? obj)
+  "True if OBJ is an evomotion-usage-error condition (a misuse of the API)."
+  (eq? (condition-key obj) 'evomotion-usage-error))
+
+(define (evomotion-error-message obj)
+  "The message of an evomotion condition OBJ, as printed at the REPL after the procedure name,
+e.g. \"genome:1:4: unknown operator foo; known operators: ...\"."
+  (let ((args (condition-args obj)))
+    (unless (and (evomotion-error? obj) (= (length args) 4))
+      (error "evomotion-error-message: not an evomotion condition:" obj))
+    (apply format #f (cadr args) (or (caddr args) '()))))
+
+(define (parse-data obj)
+  "The (FILE LINE COLUMN WHAT) data of a parse error OBJ."
+  (unless (evomotion-parse-error? obj)
+    (error "not an evomotion-parse-error condition:" obj))
+  (list-ref (condition-args obj) 3))
+
+(define (parse-error-file obj)
+  "The file name of parse error OBJ (\"genome\" for string->genome), or #f."
+  (car (parse-data obj)))
+
+(define (parse-error-line obj)
+  "The 1-based line of the offending text of parse error OBJ."
+  (cadr (parse-data obj)))
+
+(define (parse-error-column obj)
+  "The 1-based column (in characters) of the offending text of parse error OBJ."
+  (caddr (parse-data obj)))
+
+(define (parse-error-what obj)
+  "The message of parse error OBJ without its FILE:LINE:COLUMN prefix."
+  (cadddr (parse-data obj)))
+
+(define (raise-usage-error subr message . args)
+  "Raise an evomotion-usage-error from Scheme code, in procedure SUBR (a string or #f), with
+MESSAGE formatted by `format' with ARGS."
+  (throw 'evomotion-usage-error subr "~A" (list (apply format #f message args)) #f))
+
+(define (print-evomotion-error port key args default-printer)
+  "Print an evomotion condition as \"In procedure SUBR: MESSAGE\"."
+  (if (and (list? args) (= (length args) 4) (string? (cadr args)))
+      (begin
+        (when (car args) (format port "In procedure ~a: " (car args)))
+        (apply format port (cadr args) (or (caddr args) '())))
+      (default-printer)))
+
+(for-each (lambda (key) (set-exception-printer! key print-evomotion-error))
+          evomotion-error-keys)

@@ -1,0 +1,209 @@
+// scheme/genome_glue.cpp: the <genome> foreign object and its primitives.
+#include "scheme/arguments.hpp"
+#include "scheme/boundary.hpp"
+#include "scheme/glue.hpp"
+
+#include <algorithm>
+
+namespace evo::guile {
+namespace {
+
+SCM g_type = SCM_BOOL_F;
+
+/// Deletes the box of a collected <genome>.
+void finalize(SCM obj) { delete static_cast<GenomeBox*>(scm_foreign_object_ref(obj, 0)); }
+
+/// The stream every Scheme-level random draw uses: named by the seed alone.
+Rng experiment_rng(SCM seed) { return Rng::stream(to_u64(seed), 0, 0, Purpose::Experiment); }
+
+/// 'size or 'depth.
+LimitType to_limit_type(SCM sym) {
+  const std::string name = to_string(sym);
+  if (name == "size") return LimitType::Size;
+  if (name == "depth") return LimitType::Depth;
+  throw UsageError("#:limit-type must be size or depth, not " + name);
+}
+
+/// (%string->genome TEXT OPS)
+SCM prim_read(SCM text, SCM ops) {
+  const char* subr = "string->genome";
+  require(scm_is_string(text), text, 1, subr, "string");
+  require(is_operator_set(ops), ops, 2, subr, "operator-set");
+  return guarded(subr, [&] {
+    ReadOptions opt;
+    opt.file = "genome";
+    const SharedOps& set = operator_set_of(ops);
+    return wrap_genome(read_genome(to_string(text), *set, opt), set);
+  });
+}
+
+/// (%genome->string G)
+SCM prim_print(SCM g) {
+  require(is_genome(g), g, 1, "genome->string", "genome");
+  return guarded("genome->string", [&] {
+    const GenomeBox& box = genome_of(g);
+    return make_string(print_genome(box.genome, *box.ops));
+  });
+}
+
+/// (%genome? X)
+SCM prim_p(SCM x) { return scm_from_bool(is_genome(x)); }
+
+/// (%genome-size G)
+SCM prim_size(SCM g) {
+  require(is_genome(g), g, 1, "genome-size", "genome");
+  return scm_from_size_t(genome_of(g).genome.size());
+}
+
+/// (%genome-depth G)
+SCM prim_depth(SCM g) {
+  require(is_genome(g), g, 1, "genome-depth", "genome");
+  return guarded("genome-depth", [&] { return scm_from_int(genome_of(g).genome.depth()); });
+}
+
+/// (%genome-operators G): the operator set the genome was read or made with.
+SCM prim_operators(SCM g) {
+  require(is_genome(g), g, 1, "genome-operators", "genome");
+  return guarded("genome-operators", [&] { return wrap_operator_set(genome_of(g).ops); });
+}
+
+/// (%genome-eval G INPUTS)
+SCM prim_eval(SCM g, SCM inputs) {
+  const char* subr = "genome-eval";
+  require(is_genome(g), g, 1, subr, "genome");
+  require(is_real_sequence(inputs), inputs, 2, subr, "list or vector of numbers");
+  return guarded(subr, [&] {
+    const GenomeBox& box = genome_of(g);
+    const std::vector<double> values = to_doubles(inputs);
+    if (values.size() != box.ops->inputs.size())
+      throw UsageError("expected " + std::to_string(box.ops->inputs.size()) + " input values (one per input of the genome's operator set), got " +
+                       std::to_string(values.size()));
+    return scm_from_double(Program(box.genome).eval(values.data()));
+  });
+}
+
+/// (%genome-simplify G)
+SCM prim_simplify(SCM g) {
+  require(is_genome(g), g, 1, "genome-simplify", "genome");
+  return guarded("genome-simplify", [&] {
+    const GenomeBox& box = genome_of(g);
+    return wrap_genome(simplify(box.genome).genome, box.ops);
+  });
+}
+
+/// (%genome-intron-share G)
+SCM prim_intron_share(SCM g) {
+  require(is_genome(g), g, 1, "genome-intron-share", "genome");
+  return guarded("genome-intron-share", [&] { return scm_from_double(simplify(genome_of(g).genome).intron_share); });
+}
+
+/// (%genome-hash G)
+SCM prim_hash(SCM g) {
+  require(is_genome(g), g, 1, "genome-hash", "genome");
+  return guarded("genome-hash", [&] { return scm_from_uint64(hash(genome_of(g).genome)); });
+}
+
+/// (%genome=? A B): same nodes over the same input names.
+SCM prim_equal(SCM a, SCM b) {
+  require(is_genome(a), a, 1, "genome=?", "genome");
+  require(is_genome(b), b, 2, "genome=?", "genome");
+  const GenomeBox& x = genome_of(a);
+  const GenomeBox& y = genome_of(b);
+  return scm_from_bool(x.genome == y.genome && x.ops->inputs == y.ops->inputs);
+}
+
+/// (%random-genome OPS SEED METHOD LIMIT-TYPE LIMIT INDEX)
+SCM prim_random(SCM ops, SCM seed, SCM method, SCM limit_type, SCM limit, SCM index) {
+  const char* subr = "random-genome";
+  require(is_operator_set(ops), ops, 1, subr, "operator-set");
+  require(is_u64(seed), seed, 2, subr, "non-negative exact integer");
+  require(scm_is_symbol(method), method, 3, subr, "symbol");
+  require(scm_is_symbol(limit_type), limit_type, 4, subr, "symbol");
+  require(is_int_in(limit, 1, 1 << 20), limit, 5, subr, "positive exact integer");
+  require(scm_is_false(index) || is_u64(index), index, 6, subr, "#f or non-negative exact integer");
+  return guarded(subr, [&] {
+    const SharedOps& set = operator_set_of(ops);
+    Rng rng = experiment_rng(seed);
+    const LimitType type = to_limit_type(limit_type);
+    const int n = to_int(limit);
+    const std::string how = to_string(method);
+    if (how == "grow") return wrap_genome(grow(rng, *set, type, n), set);
+    if (how == "full") return wrap_genome(full(rng, *set, type, n), set);
+    if (how == "ramped") {
+      const size_t i = scm_is_false(index) ? static_cast<size_t>(rng.below(1u << 20)) : static_cast<size_t>(to_u64(index));
+      return wrap_genome(ramped(rng, *set, type, std::min(2, n), n, i), set);
+    }
+    throw UsageError("#:method must be grow, full or ramped, not " + how);
+  });
+}
+
+/// (%genome-crossover A B SEED INTERNAL-BIAS): two values.
+SCM prim_crossover(SCM a, SCM b, SCM seed, SCM bias) {
+  const char* subr = "genome-crossover";
+  require(is_genome(a), a, 1, subr, "genome");
+  require(is_genome(b), b, 2, subr, "genome");
+  require(is_u64(seed), seed, 3, subr, "non-negative exact integer");
+  require(is_real(bias), bias, 4, subr, "real");
+  return guarded(subr, [&] {
+    const GenomeBox& x = genome_of(a);
+    const GenomeBox& y = genome_of(b);
+    if (x.ops->inputs != y.ops->inputs) throw UsageError("the two genomes have different input names");
+    Rng rng = experiment_rng(seed);
+    auto children = crossover(rng, x.genome, y.genome, to_double(bias));
+    return scm_values(scm_list_2(wrap_genome(std::move(children.first), x.ops), wrap_genome(std::move(children.second), y.ops)));
+  });
+}
+
+/// (%genome-mutate G SEED KIND MAX-SUBTREE)
+SCM prim_mutate(SCM g, SCM seed, SCM kind, SCM max_subtree) {
+  const char* subr = "genome-mutate";
+  require(is_genome(g), g, 1, subr, "genome");
+  require(is_u64(seed), seed, 2, subr, "non-negative exact integer");
+  require(scm_is_symbol(kind), kind, 3, subr, "symbol");
+  require(is_int_in(max_subtree, 1, 1 << 20), max_subtree, 4, subr, "positive exact integer");
+  return guarded(subr, [&] {
+    const GenomeBox& box = genome_of(g);
+    Rng rng = experiment_rng(seed);
+    const std::string how = to_string(kind);
+    if (how == "point") return wrap_genome(point_mutation(rng, box.genome, *box.ops), box.ops);
+    if (how == "subtree") return wrap_genome(subtree_mutation(rng, box.genome, *box.ops, to_int(max_subtree)), box.ops);
+    throw UsageError("#:kind must be point or subtree, not " + how);
+  });
+}
+
+}  // namespace
+
+bool is_genome(SCM x) { return is_instance(x, g_type); }
+
+const GenomeBox& genome_of(SCM x) { return *static_cast<GenomeBox*>(scm_foreign_object_ref(x, 0)); }
+
+SCM wrap_genome(Genome genome, SharedOps ops) {
+  const size_t bytes = sizeof(GenomeBox) + genome.nodes.size() * sizeof(Node);
+  auto* box = new GenomeBox{std::move(genome), std::move(ops)};
+  scm_gc_register_allocation(bytes);  // lets the collector see the C++ heap it keeps alive
+  return scm_make_foreign_object_1(g_type, box);
+}
+
+void init_genome_glue() {
+  if (scm_is_false(g_type))
+    g_type = scm_permanent_object(scm_make_foreign_object_type(scm_from_utf8_symbol("genome"),
+                                                               scm_list_1(scm_from_utf8_symbol("box")), finalize));
+  scm_c_define("<genome>", g_type);
+  scm_c_export("<genome>", nullptr);
+  define_primitive("%string->genome", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_read));
+  define_primitive("%genome->string", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_print));
+  define_primitive("%genome?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_p));
+  define_primitive("%genome-size", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_size));
+  define_primitive("%genome-depth", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_depth));
+  define_primitive("%genome-operators", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_operators));
+  define_primitive("%genome-eval", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_eval));
+  define_primitive("%genome-simplify", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_simplify));
+  define_primitive("%genome-intron-share", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_intron_share));
+  define_primitive("%genome-hash", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_hash));
+  define_primitive("%genome=?", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_equal));
+  define_primitive("%random-genome", 6, 0, 0, reinterpret_cast<scm_t_subr>(prim_random));
+  define_primitive("%genome-crossover", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_crossover));
+  define_primitive("%genome-mutate", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_mutate));
+}
+
+}  // namespace evo::guile

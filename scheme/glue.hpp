@@ -1,0 +1,89 @@
+// scheme/glue.hpp: what the *_glue.cpp files share: the wrapped C++ values, their Guile
+// foreign-object types and the init function of each file.
+//
+// Each wrapped value is immutable once wrapped: primitives return new objects rather than
+// changing one, so a value seen from Scheme never changes under it. A foreign object holds
+// one pointer to a heap "box"; its finalizer deletes the box.
+#pragma once
+
+#include <libguile.h>
+
+#include "interp/interp.hpp"
+
+#include <memory>
+#include <string>
+#include <utility>
+#include <vector>
+
+namespace evo::guile {
+
+/// An operator set as Scheme sees it: shared, so genomes read with it can keep it.
+using SharedOps = std::shared_ptr<const OperatorSet>;
+
+/// The C++ value behind a Scheme <operator-set>.
+struct OperatorSetBox {
+  SharedOps ops;  ///< never null
+};
+
+/// The C++ value behind a Scheme <genome>: the genome and the operator set it was read or made
+/// with, so printing and evaluation know its input names.
+struct GenomeBox {
+  Genome genome;  ///< the postfix genome
+  SharedOps ops;  ///< never null
+};
+
+/// The C++ value behind a Scheme <controller>: one genome per DOF over one operator set, the
+/// creature it drives and its metadata, i.e. exactly what a .gp file holds.
+struct ControllerBox {
+  Controller controller;  ///< DOF names and genomes
+  SharedOps ops;          ///< the operator set of every genome; never null
+  std::string creature;   ///< the creature name, e.g. "sims"
+  std::vector<std::pair<std::string, std::string>> meta;  ///< (key, canonical value text)
+};
+
+/// Defines the primitive `name` in the current module (the one calling load-extension) and
+/// exports it.
+void define_primitive(const char* name, int required, int optional, int rest, scm_t_subr fn);
+
+/// True if `x` is an instance of the foreign-object type `type` (exactly; no subclasses).
+bool is_instance(SCM x, SCM type);
+
+/// True if `x` is a <genome>.
+bool is_genome(SCM x);
+/// The box of a checked <genome>.
+const GenomeBox& genome_of(SCM x);
+/// Wraps a genome and its operator set in a new <genome>. Callable inside a guarded body.
+SCM wrap_genome(Genome genome, SharedOps ops);
+
+/// True if `x` is an <operator-set>.
+bool is_operator_set(SCM x);
+/// The operator set of a checked <operator-set>.
+const SharedOps& operator_set_of(SCM x);
+/// Wraps an operator set in a new <operator-set>. Callable inside a guarded body.
+SCM wrap_operator_set(SharedOps ops);
+/// True if two operator sets agree on primitives, input names and constant range.
+bool same_operator_set(const OperatorSet& a, const OperatorSet& b);
+
+/// True if `x` is a <controller>.
+bool is_controller(SCM x);
+/// The box of a checked <controller>.
+const ControllerBox& controller_of(SCM x);
+/// Wraps a controller in a new <controller>. Callable inside a guarded body.
+SCM wrap_controller(ControllerBox box);
+
+/// The input slot names of a creature, by name. THE one registry of creature inputs: the sim
+/// integration replaces its body by sim's CreatureDef::inputs(). Throws UsageError if unknown.
+std::vector<std::string> creature_inputs(const std::string& creature);
+/// The creature names creature_inputs() knows.
+std::vector<std::string> known_creatures();
+
+/// Creates the <operator-set> type (once) and defines its primitives.
+void init_operators_glue();
+/// Creates the <genome> type (once) and defines its primitives.
+void init_genome_glue();
+/// Creates the <controller> type (once) and defines its primitives.
+void init_controller_glue();
+/// Defines the creature-input primitives (%creature-inputs, %known-creatures).
+void init_creature_inputs();
+
+}  // namespace evo::guile
