@@ -19,3 +19,8 @@ if(TARGET evo_sim)
   target_link_libraries(test-sim PRIVATE evo_sim evo_test_main)
   catch_discover_tests(test-sim DISCOVERY_MODE PRE_TEST TEST_PREFIX "sim: ")
 endif()
+
+# The (evomotion) module and the evomotion executable: SRFI-64 tests in tests/scheme/.
+if(TARGET evomotion)
+  add_subdirectory(scheme)
+endif()
