@@ -159,7 +159,7 @@ Genome ramped(Rng& rng, const OperatorSet& ops, LimitType type, int min_limit, i
     throw UsageError("ramped: need 1 <= min_limit <= max_limit, got " + std::to_string(min_limit) + ", " +
                      std::to_string(max_limit));
   const size_t span = static_cast<size_t>(max_limit - min_limit) + 1;
-  const int limit = min_limit + static_cast<int>(index % span);
+  const int limit = min_limit + static_cast<int>((index / 2) % span);
   return index % 2 == 0 ? full(rng, ops, type, limit) : grow(rng, ops, type, limit);
 }
 

@@ -311,8 +311,9 @@ Genome grow(Rng& rng, const OperatorSet& ops, LimitType type, int limit);
 Genome full(Rng& rng, const OperatorSet& ops, LimitType type, int limit);
 /// A random terminal (constant or input).
 Node random_terminal(Rng& rng, const OperatorSet& ops);
-/// Ramped half-and-half: individual `index` of `count` gets limit
-/// min_limit + index % (max_limit - min_limit + 1), full for even index and grow for odd.
+/// Ramped half-and-half (Koza): individual `index` gets limit
+/// min_limit + (index / 2) % (max_limit - min_limit + 1), full for even index and grow for odd,
+/// so every limit of the ramp gets both methods in equal shares.
 Genome ramped(Rng& rng, const OperatorSet& ops, LimitType type, int min_limit, int max_limit, size_t index);
 
 // ---------------------------------------------------------------------------

@@ -1,6 +1,8 @@
 // Tests of random generation and limits.
 #include <catch2/catch.hpp>
 
+#include <set>
+
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -171,8 +173,16 @@ TEST_CASE("grow makes varied shapes", "[interp][generate]") {
 
 TEST_CASE("ramped half-and-half", "[interp][generate]") {
   const OperatorSet ops = set_of({"+", "-", "*", "/", "abs", "iflz", ">", "<"}, 4);
+  // Every depth of an even-length ramp gets full trees (full trees reach their limit exactly);
+  // keying the depth by index alone would give full trees only at depths 2 and 4 of 2..5.
+  std::set<int> full_depths;
+  for (size_t index = 0; index < 8; index += 2) {
+    Rng r(index);
+    full_depths.insert(ramped(r, ops, LimitType::Depth, 2, 5, index).depth());
+  }
+  CHECK(full_depths == std::set<int>{2, 3, 4, 5});
   for (size_t index = 0; index < 40; ++index) {
-    const int limit = 2 + static_cast<int>(index % 5);  // min 2, max 6
+    const int limit = 2 + static_cast<int>((index / 2) % 5);  // min 2, max 6
     Rng a(index), b(index);
     const Genome r = ramped(a, ops, LimitType::Depth, 2, 6, index);
     const Genome e = index % 2 == 0 ? full(b, ops, LimitType::Depth, limit) : grow(b, ops, LimitType::Depth, limit);

@@ -103,7 +103,8 @@ TEST_CASE("crossover children contain parts of both parents", "[variation][cross
 
 TEST_CASE("crossover is deterministic per seed and varies across seeds", "[variation][crossover]") {
   const OperatorSet ops = test_ops();
-  const Genome a = random_genome(1, ops), b = random_genome(2, ops);
+  const Genome a = random_genome(8, ops), b = random_genome(9, ops);  // depth 5, full and grow
+  REQUIRE(a.size() > 10);
   Rng r1(7), r2(7);
   CHECK(crossover(r1, a, b) == crossover(r2, a, b));
   size_t distinct = 0;
