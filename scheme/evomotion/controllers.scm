@@ -83,7 +83,14 @@ from the creature name (a symbol) to such a list. Bad text raises an evomotion-p
 with the file, line and column."
   (%read-controller file
                     (cond ((not inputs) #f)
-                          ((procedure? inputs) (lambda (creature) (map input->string (inputs creature))))
+                          ((procedure? inputs)
+                           (lambda (creature)
+                             (let ((names (inputs creature)))
+                               (unless (list? names)
+                                 (raise-usage-error "read-controller"
+                                                    "the #:inputs procedure must return a list of input names, not ~s"
+                                                    names))
+                               (map input->string names))))
                           ((list? inputs) (map input->string inputs))
                           (else (throw 'wrong-type-arg "read-controller"
                                        "Wrong type argument in position ~A (expecting ~A): ~S"

@@ -1,0 +1,93 @@
+;;; Controllers and .gp files.
+(use-modules (srfi srfi-64) (ice-9 textual-ports) (evomotion) (harness))
+
+(test-begin "controllers")
+
+(define walker-file (data-file "sims-walker.gp"))
+(define walker (read-controller walker-file))
+
+(test-group "read"
+  (test-assert (controller? walker))
+  (test-equal '(left-shoulder-z left-shoulder-y left-elbow right-shoulder-z right-shoulder-y right-elbow)
+    (controller-dofs walker))
+  (test-equal 'sims (controller-creature walker))
+  (test-equal "(* (abs (pos y root)) 0.25)" (genome->string (controller-genome walker 'left-shoulder-y)))
+  (test-equal 3.21 (assq-ref (controller-meta walker) 'fitness))
+  (test-equal '(12 40) (assq-ref (controller-meta walker) 'parents))
+  (test-equal "genome evaluates with the creature's inputs" 2.0
+    (let* ((g (controller-genome walker 'right-shoulder-y))
+           (names (operator-set-inputs (genome-operators g))))
+      ;; (+ (> (pos x root) 0) (< (pos z root) -1)) with x = 0.2 and z = -2
+      (genome-eval g (map (lambda (n) (cond ((equal? n '(pos x root)) 0.2)
+                                            ((equal? n '(pos z root)) -2)
+                                            (else 0)))
+                          names))))
+  (test-assert "matches its canonical rewrite"
+    (controller=? walker (read-controller (data-file "sims-walker.canonical.gp")))))
+
+(test-group "write and read back"
+  (let ((file (temp-file "walker.gp")))
+    (write-controller walker file #:meta '((fitness . 4.5) (generation . 7) (note . 1/4)))
+    (let ((back (read-controller file)))
+      (test-assert (controller=? walker back))
+      (test-equal (controller-hash walker) (controller-hash back))
+      (test-equal 4.5 (assq-ref (controller-meta back) 'fitness))
+      (test-equal 7 (assq-ref (controller-meta back) 'generation))
+      (test-equal 0.25 (assq-ref (controller-meta back) 'note))
+      (test-equal "other entries kept" '(12 40) (assq-ref (controller-meta back) 'parents))
+      (test-equal "text is canonical" (controller->string back) (call-with-input-file file get-string-all))))
+  (test-equal "unwritable meta value" 'evomotion-usage-error
+    (car (condition-of (lambda () (write-controller walker (temp-file "x.gp") #:meta '((name . "str")))))))
+  (test-equal "unwritable directory" 'evomotion-error
+    (car (condition-of (lambda () (write-controller walker "/nonexistent-dir/x.gp"))))))
+
+(test-group "make and set"
+  (let* ((a (string->genome "(+ time 1)"))
+         (b (string->genome "(abs (pos x root))"))
+         (c (make-controller `((hip . ,a) (knee . ,b)) #:meta '((seed . 3)))))
+    (test-equal '(hip knee) (controller-dofs c))
+    (test-assert (genome=? b (controller-genome c 'knee)))
+    (test-equal '((seed . 3)) (controller-meta c))
+    (let ((d (controller-set-genome c 'knee a)))
+      (test-assert "new controller" (genome=? a (controller-genome d 'knee)))
+      (test-assert "old one unchanged" (genome=? b (controller-genome c 'knee)))
+      (test-assert (not (= (controller-hash c) (controller-hash d)))))
+    (test-equal "unknown DOF" 'evomotion-usage-error
+      (car (condition-of (lambda () (controller-genome c 'elbow)))))
+    (test-equal "genome over other inputs" 'evomotion-usage-error
+      (car (condition-of (lambda () (controller-set-genome c 'hip (string->genome "x" (operator-set '(+) #:inputs '(x)))))))))
+  (test-equal "duplicate DOF" 'evomotion-usage-error
+    (car (condition-of (lambda () (make-controller `((a . ,(string->genome "1")) (a . ,(string->genome "2")))))))))
+
+(test-group "input resolvers"
+  (test-equal "a list" '(time)
+    (let ((file (temp-file "tiny.gp")))
+      (call-with-output-file file
+        (lambda (p) (display "(controller (creature robot) (operators + -) (dof a (+ time 1)))" p)))
+      (operator-set-inputs (controller-operators (read-controller file #:inputs '(time))))))
+  (test-equal "a procedure, given the creature name" '(robot)
+    (let ((file (temp-file "tiny.gp")) (seen '()))
+      (call-with-output-file file
+        (lambda (p) (display "(controller (creature robot) (operators + -) (dof a (+ time 1)))" p)))
+      (read-controller file #:inputs (lambda (creature) (set! seen (cons creature seen)) '(time)))
+      seen))
+  (test-equal "unknown creature in the registry" 'evomotion-parse-error
+    (let ((file (temp-file "tiny.gp")))
+      (call-with-output-file file
+        (lambda (p) (display "(controller (creature robot) (operators + -) (dof a (+ time 1)))" p)))
+      (car (condition-of (lambda () (read-controller file)))))))
+
+(test-group "bad files"
+  (let* ((file (temp-file "bad.gp"))
+         (_ (call-with-output-file file
+              (lambda (p) (display "(controller (creature sims)\n  (operators + -)\n  (dof a (* time 2)))" p))))
+         (c (condition-of (lambda () (read-controller file)))))
+    (test-equal 'evomotion-parse-error (car c))
+    (test-equal file (parse-error-file c))
+    (test-equal 3 (parse-error-line c))
+    (test-equal "at the operator *" 11 (parse-error-column c))
+    (test-assert (string-contains (parse-error-what c) "*")))
+  (test-equal "missing file" 'evomotion-error
+    (car (condition-of (lambda () (read-controller "/nonexistent/x.gp"))))))
+
+(test-exit "controllers")
