@@ -16,6 +16,11 @@
 #include "interp/interp.hpp"
 #include "sim/sim.hpp"
 
+namespace tinyxml2 {
+class XMLDocument;
+class XMLElement;
+}  // namespace tinyxml2
+
 namespace evo::xml {
 
 /// A remark about a file that did not stop it from loading (a discarded operator, a
@@ -134,5 +139,32 @@ Controller read_controller_xml(std::string_view text, const std::string& file, c
 /// read_controller_xml on a file's contents; std::runtime_error if it cannot be read.
 Controller read_controller_xml_file(const std::string& path, const OperatorSet& ops, const XmlCreature& creature,
                                     std::vector<Warning>* warnings = nullptr);
+
+// ---------------------------------------------------------------------------
+// Shared by both readers (scheme/xml_document.cpp); not for other callers
+// ---------------------------------------------------------------------------
+
+namespace detail {
+
+/// Parses `text` into `doc`. Throws ParseError at tinyxml2's error line on malformed XML,
+/// nesting deeper than kMaxElementDepth, or a document without exactly one root element.
+void parse_document(tinyxml2::XMLDocument& doc, std::string_view text, const std::string& file);
+/// `s` without leading and trailing spaces, tabs, CRs and LFs.
+std::string_view trim(std::string_view s);
+/// The text of a leaf element (its text children joined, comments skipped), trimmed; *line
+/// gets the line of its first non-space character (the element's line if it is empty).
+/// Throws ParseError if the element has child elements.
+std::string leaf_text(const tinyxml2::XMLElement* e, const std::string& file, int* line);
+/// 1-based line of an element's start tag.
+int line_of(const tinyxml2::XMLElement* e);
+/// Parses a decimal integer (optional leading '+' or '-', digits only); false if it is not one
+/// or does not fit.
+bool parse_integer(std::string_view s, long long* out);
+/// Parses a finite real number in C syntax (optional leading '+'); false otherwise.
+bool parse_real(std::string_view s, double* out);
+/// ASCII upper case of `s`.
+std::string upper(std::string_view s);
+
+}  // namespace detail
 
 }  // namespace evo::xml

@@ -1,0 +1,133 @@
+// evomotion xml: loading a document with tinyxml2 and reading leaf values, shared by the
+// configuration and controller readers.
+#include <tinyxml2.h>
+
+#include <charconv>
+#include <cmath>
+#include <string>
+
+#include "scheme/xml.hpp"
+
+namespace evo::xml {
+
+std::string Warning::text() const {
+  std::string s;
+  if (!file.empty()) s += file + ":";
+  s += std::to_string(line) + ": " + message;
+  return s;
+}
+
+namespace detail {
+
+namespace {
+
+/// A short description of a tinyxml2 parse error.
+std::string describe(tinyxml2::XMLError e) {
+  using namespace tinyxml2;
+  switch (e) {
+    case XML_ERROR_PARSING_ELEMENT: return "bad element";
+    case XML_ERROR_PARSING_ATTRIBUTE: return "bad attribute";
+    case XML_ERROR_PARSING_TEXT: return "bad text";
+    case XML_ERROR_PARSING_CDATA: return "bad CDATA section";
+    case XML_ERROR_PARSING_COMMENT: return "bad comment";
+    case XML_ERROR_PARSING_DECLARATION: return "bad declaration";
+    case XML_ERROR_PARSING_UNKNOWN: return "bad markup";
+    case XML_ERROR_EMPTY_DOCUMENT: return "empty document";
+    case XML_ERROR_MISMATCHED_ELEMENT: return "end tag does not match the open element";
+    case XML_ELEMENT_DEPTH_EXCEEDED:
+      return "elements nested more than " + std::to_string(kMaxElementDepth) +
+             " levels deep (tinyxml2's limit; a genome deeper than " + std::to_string(kMaxXmlGenomeDepth) + ")";
+    default: return XMLDocument::ErrorIDToName(e);
+  }
+}
+
+}  // namespace
+
+void parse_document(tinyxml2::XMLDocument& doc, std::string_view text, const std::string& file) {
+  const tinyxml2::XMLError e = doc.Parse(text.data(), text.size());
+  if (e != tinyxml2::XML_SUCCESS) {
+    std::string msg = "malformed XML: " + describe(e);
+    // tinyxml2's detail follows "Line number=N: " in ErrorStr(), e.g. "XMLElement name=h".
+    const std::string full = doc.ErrorStr() ? doc.ErrorStr() : "";
+    const size_t at = full.find("Line number=");
+    if (at != std::string::npos) {
+      const size_t colon = full.find(": ", at);
+      if (colon != std::string::npos && colon + 2 < full.size()) msg += " (" + full.substr(colon + 2) + ")";
+    }
+    throw ParseError(file, doc.ErrorLineNum() > 0 ? doc.ErrorLineNum() : 1, 1, msg);
+  }
+  const tinyxml2::XMLElement* root = doc.RootElement();
+  if (!root) throw ParseError(file, 1, 1, "malformed XML: no root element");
+  if (const tinyxml2::XMLElement* extra = root->NextSiblingElement())
+    throw ParseError(file, extra->GetLineNum(), 1,
+                     std::string("malformed XML: a second root element <") + extra->Name() + "> after <" +
+                         root->Name() + ">");
+}
+
+std::string_view trim(std::string_view s) {
+  const char* ws = " \t\r\n";
+  const size_t b = s.find_first_not_of(ws);
+  if (b == std::string_view::npos) return {};
+  const size_t e = s.find_last_not_of(ws);
+  return s.substr(b, e - b + 1);
+}
+
+std::string leaf_text(const tinyxml2::XMLElement* e, const std::string& file, int* line) {
+  std::string raw;
+  int first_line = 0;
+  for (const tinyxml2::XMLNode* n = e->FirstChild(); n; n = n->NextSibling()) {
+    if (const tinyxml2::XMLElement* child = n->ToElement())
+      throw ParseError(file, child->GetLineNum(), 1,
+                       std::string(e->Name()) + ": expected a value, got an element <" + child->Name() + ">");
+    if (const tinyxml2::XMLText* t = n->ToText()) {
+      const char* v = t->Value();
+      if (first_line == 0 && !trim(v).empty()) {
+        // tinyxml2 records a text node's line after skipping leading white space only in
+        // some modes; count any remaining leading newlines ourselves.
+        first_line = t->GetLineNum();
+        for (const char* p = v; *p == ' ' || *p == '\t' || *p == '\r' || *p == '\n'; ++p)
+          if (*p == '\n') ++first_line;
+      }
+      raw += v;
+    }
+  }
+  if (line) *line = first_line > 0 ? first_line : e->GetLineNum();
+  return std::string(trim(raw));
+}
+
+int line_of(const tinyxml2::XMLElement* e) { return e->GetLineNum(); }
+
+bool parse_integer(std::string_view s, long long* out) {
+  if (s.empty()) return false;
+  if (s.front() == '+') s.remove_prefix(1);
+  if (s.empty() || s.front() == '+') return false;
+  const char* end = s.data() + s.size();
+  long long v = 0;
+  const auto r = std::from_chars(s.data(), end, v);
+  if (r.ec != std::errc() || r.ptr != end) return false;
+  *out = v;
+  return true;
+}
+
+bool parse_real(std::string_view s, double* out) {
+  if (s.empty()) return false;
+  if (s.front() == '+') s.remove_prefix(1);
+  if (s.empty() || s.front() == '+' || s.front() == ' ') return false;
+  const char* end = s.data() + s.size();
+  double v = 0;
+  const auto r = std::from_chars(s.data(), end, v, std::chars_format::general);
+  if (r.ec != std::errc() || r.ptr != end || !std::isfinite(v)) return false;
+  *out = v;
+  return true;
+}
+
+std::string upper(std::string_view s) {
+  std::string r(s);
+  for (char& c : r)
+    if (c >= 'a' && c <= 'z') c = static_cast<char>(c - 'a' + 'A');
+  return r;
+}
+
+}  // namespace detail
+
+}  // namespace evo::xml
