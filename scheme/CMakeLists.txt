@@ -44,7 +44,8 @@ target_compile_definitions(evomotion PRIVATE
   EVO_BUILD_EXTENSION="$<TARGET_FILE:guile-evomotion>"
   EVO_INSTALLED_EXTENSION="${EVO_INSTALLED_EXTENSION}"
   EVO_BUILD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
-  EVO_BUILD_SCHEME_DIR="${CMAKE_BINARY_DIR}/scheme")
+  EVO_BUILD_SCHEME_DIR="${CMAKE_BINARY_DIR}/scheme"
+  EVO_INSTALLED_SCHEME_DIR="${EVO_GUILE_SITE_DIR}")
 # The build-tree module names the build-tree extension, so build it with the executable.
 add_dependencies(evomotion guile-evomotion)
 

@@ -52,10 +52,15 @@ SCM report_fatal(void*, SCM key, SCM args) {
 /// Guile's main: everything that follows scm_boot_guile.
 void inner_main(void*, int argc, char** argv) {
   register_extension();
-  if (running_from_build_tree()) {
-    SCM load_path = scm_c_lookup("%load-path");
-    scm_variable_set_x(load_path, scm_cons(scm_from_utf8_string(EVO_BUILD_SCHEME_DIR), scm_variable_ref(load_path)));
-  }
+  // From the build tree: the build tree's modules first. Installed: the installed modules,
+  // after whatever GUILE_LOAD_PATH and Guile's own site directories give.
+  SCM load_path = scm_c_lookup("%load-path");
+  SCM dirs = scm_variable_ref(load_path);
+  if (running_from_build_tree())
+    dirs = scm_cons(scm_from_utf8_string(EVO_BUILD_SCHEME_DIR), dirs);
+  else
+    dirs = scm_append(scm_list_2(dirs, scm_list_1(scm_from_utf8_string(EVO_INSTALLED_SCHEME_DIR))));
+  scm_variable_set_x(load_path, dirs);
   scm_set_program_arguments(argc, argv, nullptr);
   SCM status = scm_c_catch(SCM_BOOL_T, run_main, nullptr, report_fatal, nullptr, nullptr, nullptr);
   std::exit(scm_is_integer(status) && scm_is_signed_integer(status, 0, 255) ? scm_to_int(status) : 0);

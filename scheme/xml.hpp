@@ -164,6 +164,11 @@ bool parse_integer(std::string_view s, long long* out);
 bool parse_real(std::string_view s, double* out);
 /// ASCII upper case of `s`.
 std::string upper(std::string_view s);
+/// Maps an appendix D / E operator symbol to a primitive, case-insensitively: GT and LT are
+/// > and <; any other primitive goes by its interp name (ABS, IFLZ, SIN...). False if unknown.
+bool symbol_primitive(std::string_view symbol, Op* op);
+/// The appendix B / D symbol of a primitive: + - * / GT LT, or its upper-cased name (ABS, IFLZ).
+std::string primitive_symbol(Op op);
 
 }  // namespace detail
 

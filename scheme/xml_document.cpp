@@ -128,6 +128,22 @@ std::string upper(std::string_view s) {
   return r;
 }
 
+bool symbol_primitive(std::string_view symbol, Op* op) {
+  const std::string u = upper(symbol);
+  if (u == "GT") return find_primitive(">", op);
+  if (u == "LT") return find_primitive("<", op);
+  std::string lower(symbol);
+  for (char& c : lower)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  return find_primitive(lower, op);
+}
+
+std::string primitive_symbol(Op op) {
+  if (op == Op::Gt) return "GT";
+  if (op == Op::Lt) return "LT";
+  return upper(primitive(op).name);
+}
+
 }  // namespace detail
 
 }  // namespace evo::xml
