@@ -383,5 +383,180 @@ class Evaluator {
 // ---------------------------------------------------------------------------
 // BVH import and export (sim/bvh_reader.cpp, sim/bvh_writer.cpp)
 // ---------------------------------------------------------------------------
+// Rules, file subset and the limits sidecar format: docs/sim.md, "BVH import and export".
+
+/// A BVH channel.
+enum class BvhChannel : uint8_t { Xposition, Yposition, Zposition, Xrotation, Yrotation, Zrotation };
+
+/// The channel's name as written in a BVH file, e.g. "Zrotation".
+std::string_view bvh_channel_name(BvhChannel c);
+/// True for Xrotation, Yrotation and Zrotation.
+bool bvh_is_rotation(BvhChannel c);
+/// The axis of a channel: 0 for X, 1 for Y, 2 for Z.
+int bvh_channel_axis(BvhChannel c);
+
+/// One ROOT or JOINT of a BVH hierarchy.
+struct BvhJoint {
+  std::string name;                  ///< as written after ROOT/JOINT (inner spaces kept as single spaces)
+  int parent = -1;                   ///< index of the parent joint, -1 for the root
+  Vec3 offset;                       ///< OFFSET: position relative to the parent joint (file units)
+  std::vector<BvhChannel> channels;  ///< CHANNELS in file order
+  bool has_end_site = false;         ///< whether an End Site block is present
+  Vec3 end_site;                     ///< the End Site's OFFSET (valid if has_end_site)
+  int line = 0;                      ///< 1-based line of the ROOT/JOINT keyword
+};
+
+/// A BVH file: hierarchy (joints in file order, parents before children) and motion.
+struct BvhSkeleton {
+  std::vector<BvhJoint> joints;  ///< joints[0] is the ROOT
+  int frames = 0;                ///< "Frames:" (equal to the rows present)
+  double frame_time = 0.0;       ///< "Frame Time:" in seconds (> 0)
+  std::vector<double> motion;    ///< frames * channel_count() values, row-major, in channel order
+
+  /// Total number of channels over all joints (values per motion row).
+  int channel_count() const;
+  /// Index of the joint named `name`, or -1.
+  int joint_index(std::string_view name) const;
+  /// Indices of the children of joint `j`, in file order.
+  std::vector<int> children(int j) const;
+};
+
+/// Reads BVH text. Throws evo::ParseError with `file`, line and column for:
+/// an empty file, unknown keywords, missing or unbalanced braces, bad or
+/// non-finite numbers, bad channel names, a CHANNELS count that disagrees with
+/// the names, duplicate joint names, nesting deeper than 1000, a "Frames:"
+/// count exceeding the rows present, a row with too few or too many values,
+/// and trailing text. Accepts LF and CRLF line ends, spaces and tabs. Iterative
+/// (never recurses on the input's nesting).
+BvhSkeleton read_bvh(std::string_view text, const std::string& file = {});
+/// Reads a .bvh file (read_file + read_bvh with the path as the file name).
+BvhSkeleton read_bvh_file(const std::string& path);
+
+/// Serialises a skeleton as BVH text: tab-indented hierarchy, numbers in the
+/// shortest form that reads back to the same double, Frame Time with at least
+/// 12 significant digits. read_bvh(write_bvh(s)) == s (names, offsets, motion).
+/// Throws evo::UsageError on a non-finite number, an inconsistent hierarchy or
+/// a motion array whose size is not frames * channel_count().
+std::string write_bvh(const BvhSkeleton& s);
+
+/// The quaternion of BVH Euler angles in degrees: `order` names the three
+/// rotation axes in channel order (e.g. "ZXY" for Zrotation Xrotation
+/// Yrotation) and R = R_order[0](deg[0]) * R_order[1](deg[1]) * R_order[2](deg[2]),
+/// each a right-handed rotation about a parent-frame axis applied to column
+/// vectors (the BVH convention). Throws evo::UsageError for a bad order.
+Quat bvh_euler_to_quat(std::string_view order, const double deg[3]);
+/// The inverse of bvh_euler_to_quat: fills deg[3] with the angles (degrees) in
+/// `order`; the middle angle lies in [-90, 90], the others in [-180, 180]. At
+/// gimbal lock (middle angle +-90) the third angle is 0. `q` need not be unit.
+void bvh_quat_to_euler(const Quat& q, std::string_view order, double deg[3]);
+
+/// Joint limits for building a creature from BVH: the sidecar file's contents.
+/// Format (S-expressions, degrees, BVH's sign convention: positive is a
+/// right-handed rotation of the child about the parent's axis):
+///   (limits (default -30 30)
+///     (joint LeftKnee (x 0 120))
+///     (joint LeftHip (z -10 30) (x -90 30))
+///     (joint LeftCollar))
+/// A joint absent from the file gets `default` on every rotation channel; a
+/// listed joint gets exactly the axes it lists (the others are locked); an axis
+/// given (0 0) is locked. Joint names match BVH names exactly.
+struct JointLimits {
+  /// One axis range of a listed joint.
+  struct Range {
+    int axis = 0;               ///< 0 x, 1 y, 2 z
+    double lo = 0.0, hi = 0.0;  ///< degrees, lo <= hi, within [-180, 180]
+    int line = 0, column = 0;   ///< where the range was written
+  };
+  /// One (joint NAME RANGE...) form.
+  struct Joint {
+    std::string name;           ///< BVH joint name
+    std::vector<Range> ranges;  ///< in file order, at most one per axis
+    int line = 0, column = 0;   ///< where the form starts
+  };
+  std::vector<Joint> joints;   ///< listed joints, in file order, names unique
+  double default_lo = -30.0;   ///< (default LO HI) in degrees; -30 if absent
+  double default_hi = 30.0;    ///< upper default in degrees; 30 if absent
+  std::string file;            ///< file name for error messages
+  /// The entry for a joint name, or nullptr.
+  const Joint* find(std::string_view name) const;
+};
+
+/// Reads a limits sidecar (see JointLimits). Throws evo::ParseError with line
+/// and column on a bad form, unknown key, axis other than x/y/z, repeated
+/// joint or axis, non-numeric or out-of-range degrees, or lo > hi.
+JointLimits read_joint_limits(std::string_view text, const std::string& file = {});
+/// Reads a limits sidecar file.
+JointLimits read_joint_limits_file(const std::string& path);
+
+/// How bvh_to_creature builds boxes (docs/sim.md, "BVH import and export").
+struct BvhCreatureOptions {
+  std::string name = "bvh";      ///< CreatureDef::name
+  double scale = 0.0;            ///< file units to metres; 0: auto (figure height > 10 units: centimetres, 0.01; else 1)
+  double thickness_ratio = 0.25; ///< box cross-section as a fraction of its length
+  double min_thickness = 0.02;   ///< smallest box extent (m)
+  double density = 1000.0;       ///< every box's density (kg/m^3, about a human's)
+  double lift = 0.0;             ///< gap between the lowest box corner and y = 0 (m)
+};
+
+/// Builds a creature from a skeleton: one box per BVH joint (the segment the
+/// joint moves), one ODE joint per non-root BVH joint on its rotation channels
+/// (1 free channel: hinge; 2 or 3: universal on the two widest, ties to the
+/// earlier channel), named from lower-cased BVH names ("lefthip", DOF
+/// "lefthip-z"). Throws evo::ParseError (at the sidecar's line) for a limits
+/// entry naming an unknown joint, the root, or an axis the joint has no channel
+/// for; evo::UsageError if the result does not validate.
+CreatureDef bvh_to_creature(const BvhSkeleton& skeleton, const JointLimits& limits,
+                            const BvhCreatureOptions& options = {});
+/// Reads both files and builds the creature; the name defaults to the BVH file's stem.
+/// An empty `limits_path` means no sidecar (defaults everywhere).
+CreatureDef bvh_to_creature_file(const std::string& bvh_path, const std::string& limits_path,
+                                 BvhCreatureOptions options = {});
+
+/// BVH export settings.
+struct BvhWriteOptions {
+  int stride = 1;                  ///< write frames 0, k, 2k, ... (k >= 1); Frame Time = k * step
+  std::string rotation_order = "ZXY"; ///< the three rotation channels of every joint, in order
+  double step = 0.0;               ///< simulation step (s); 0: time / step of the frames (WorldDef's default if only frame 0 arrives)
+};
+
+/// A FrameSink that records a run and writes it as BVH at end(): ROOT (the
+/// creature's root body, at its centre) with Xposition Yposition Zposition and
+/// three rotations, every other body a JOINT at its joint anchor with three
+/// rotations, an End Site on every leaf, Y up, metres. Rotations are each
+/// body's rotation since the initial pose relative to its parent's. Non-finite
+/// values throw std::runtime_error at frame() or end(), and no file is written.
+/// The file is written with evo::write_file_atomic (never partial).
+class BvhWriter : public FrameSink {
+ public:
+  /// Writes to `path` at end(); an empty path keeps the text in memory only.
+  explicit BvhWriter(std::string path, BvhWriteOptions options = {});
+  /// Builds the hierarchy from the creature's initial pose (UsageError if it is not a tree).
+  void begin(const CreatureDef& creature, const SceneDef& scene) override;
+  /// Records frame `step` if step % stride == 0; `time` gives the step length.
+  void frame(int step, double time, std::span<const BodyTransform> bodies) override;
+  /// Writes the file.
+  void end(const RunRecord& record) override;
+  /// The skeleton and motion recorded so far (complete after end()).
+  const BvhSkeleton& skeleton() const { return skel_; }
+  /// The BVH text written at end().
+  const std::string& text() const { return text_; }
+
+ private:
+  std::string path_;             ///< output file ("" for memory only)
+  BvhWriteOptions opt_;          ///< stride, rotation order, step
+  BvhSkeleton skel_;             ///< hierarchy from begin(), motion from frame()
+  std::string text_;             ///< the BVH text, set by end()
+  std::vector<int> order_;       ///< BVH joint index -> body index (depth-first from the root)
+  std::vector<int> parent_body_; ///< per BVH joint: the parent's body index, -1 for the root
+  std::vector<Quat> rest_;       ///< per body: its initial orientation
+  double step_length_ = 0.0;     ///< simulation step (s), from options or the first frame after step 0
+  int last_step_ = -1;           ///< the last step received (steps must increase)
+  bool begun_ = false;           ///< begin() has run
+};
+
+/// Replays `controller` on `task` with run_episode and writes the run to `path`
+/// as BVH through a BvhWriter; returns the run's record.
+RunRecord export_bvh(const TaskDef& task, const evo::Controller& controller, const std::string& path,
+                     const BvhWriteOptions& options = {});
 
 }  // namespace evo::sim
