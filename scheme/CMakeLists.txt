@@ -7,6 +7,7 @@
 #   - build/bin/evomotion, which links the glue statically and registers it with
 #     scm_c_register_extension under the very path strings the module asks for, so the same
 #     load-extension call finds it without dlopen.
+include(${CMAKE_CURRENT_SOURCE_DIR}/xml.cmake)
 pkg_check_modules(GUILE REQUIRED IMPORTED_TARGET guile-3.0)
 pkg_get_variable(GUILE_PC_SITEDIR guile-3.0 sitedir)
 pkg_get_variable(GUILE_PC_EXTENSIONDIR guile-3.0 extensiondir)
