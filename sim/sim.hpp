@@ -103,7 +103,8 @@ std::string_view joint_type_name(JointType t);
 
 /// A joint between a parent body (body1) and a child body (body2). Anchor and
 /// axes are world coordinates in the initial pose. Angles are ODE's: 0 in the
-/// initial pose, positive for a right-handed rotation of body2 about the axis.
+/// initial pose, positive for a right-handed rotation of body1 relative to body2
+/// about the axis (so the child turns left-handed about the axis relative to the parent).
 struct JointDef {
   std::string name;                  ///< unique name, used in sensor names, e.g. "left-shoulder"
   JointType type = JointType::Hinge; ///< hinge or universal
@@ -353,6 +354,47 @@ RunRecord run_episode(const WorldDef& world, const CreatureDef& creature, const 
                       FrameSink* sink = nullptr);
 /// run_episode on a bundled task.
 RunRecord run_episode(const TaskDef& task, const evo::Controller& controller, FrameSink* sink = nullptr);
+
+/// Wall-clock split of runs, for benchmarks. Not part of RunRecord: timing is
+/// not deterministic. Accumulates over the runs it is passed to.
+struct StepTiming {
+  long steps = 0;                  ///< dWorldStep calls timed
+  double total_seconds = 0.0;      ///< time in the step loop (sensors, genomes, motors, collision, step, records)
+  double world_step_seconds = 0.0; ///< of which inside dWorldStep
+};
+
+/// run_episode, also accumulating wall-clock timing into `*timing` (two clock
+/// reads per step more). Same record as run_episode.
+RunRecord run_episode_timed(const TaskDef& task, const evo::Controller& controller, StepTiming* timing,
+                            FrameSink* sink = nullptr);
+
+/// What ODE reports about a built world, read back from the ODE objects
+/// (dBodyGetMass, dJointGetType, dJointGet*Param, ...): for tests and diagnostics.
+struct BuildReport {
+  /// One body as built.
+  struct Body {
+    std::string name;  ///< BodyDef::name
+    double mass;       ///< dBodyGetMass
+    Vec3 position;     ///< dBodyGetPosition (scene offset applied)
+    Vec3 size;         ///< dGeomBoxGetLengths
+  };
+  /// One joint as built.
+  struct Joint {
+    std::string name;    ///< JointDef::name
+    JointType type;      ///< from dJointGetType
+    Vec3 anchor;         ///< dJointGet*Anchor
+    Vec3 axis[2];        ///< dJointGet*Axis / Axis1, Axis2 (world)
+    double lo[2], hi[2]; ///< dParamLoStop/HiStop (and 2)
+    double fmax[2];      ///< dParamFMax (and 2)
+    double angle[2];     ///< current angles (0 in the initial pose)
+  };
+  std::vector<Body> bodies;    ///< in CreatureDef order
+  std::vector<Joint> joints;   ///< in CreatureDef order
+  int environment_geoms = 0;   ///< plane, plus the beam in the beam scene
+};
+
+/// Builds the world for (world, creature, scene) without stepping it and reports what ODE holds.
+BuildReport inspect_build(const WorldDef& world, const CreatureDef& creature, const SceneDef& scene);
 
 /// A pool of worker threads that maps controllers to run records. Each worker
 /// owns its ODE thread data; each episode its own world and threading

@@ -1,0 +1,71 @@
+// Controller binding: checking a controller against a creature, trace channels.
+#include "sim/binding.hpp"
+
+#include <string>
+
+namespace evo::sim {
+
+void check_controller(const CreatureDef& creature, const evo::Controller& c) {
+  const std::vector<std::string> want = creature.dof_names();
+  auto list = [](const std::vector<std::string>& v) {
+    std::string s;
+    for (const std::string& n : v) s += (s.empty() ? "" : " ") + n;
+    return s;
+  };
+  if (c.dofs != want)
+    throw evo::UsageError("controller DOFs (" + list(c.dofs) + ") do not match creature '" + creature.name +
+                          "' DOFs (" + list(want) + ")");
+  if (c.genomes.size() != c.dofs.size())
+    throw evo::UsageError("controller has " + std::to_string(c.genomes.size()) + " genomes for " +
+                          std::to_string(c.dofs.size()) + " DOFs");
+  evo::OperatorSet slots;
+  slots.inputs = creature.inputs();
+  for (size_t i = 0; i < c.genomes.size(); ++i) {
+    try {
+      c.genomes[i].validate(slots);
+    } catch (const evo::UsageError& e) {
+      throw evo::UsageError("controller DOF '" + c.dofs[i] + "': " + e.what());
+    }
+  }
+}
+
+namespace detail {
+
+std::vector<Channel> resolve_trace(const CreatureDef& c, const std::vector<std::string>& inputs,
+                                   const std::vector<std::string>& names) {
+  std::vector<Channel> out;
+  out.reserve(names.size());
+  for (const std::string& n : names) {
+    bool found = false;
+    for (size_t i = 0; i < inputs.size() && !found; ++i)
+      if (inputs[i] == n) {
+        out.push_back({ChannelKind::Input, static_cast<int>(i)});
+        found = true;
+      }
+    for (size_t d = 0; d < c.dofs.size() && !found; ++d) {
+      if (n == "(output " + c.dofs[d].name + ")") {
+        out.push_back({ChannelKind::Output, static_cast<int>(d)});
+        found = true;
+      } else if (n == "(target " + c.dofs[d].name + ")") {
+        out.push_back({ChannelKind::Target, static_cast<int>(d)});
+        found = true;
+      }
+    }
+    if (!found && n == "(up " + c.bodies.at(static_cast<size_t>(c.root)).name + ")") {
+      out.push_back({ChannelKind::Up, 0});
+      found = true;
+    }
+    if (!found && n == "(forward " + c.bodies.at(static_cast<size_t>(c.root)).name + ")") {
+      out.push_back({ChannelKind::Forward, 0});
+      found = true;
+    }
+    if (!found)
+      throw evo::UsageError("EpisodeDef::trace: unknown channel '" + n +
+                            "' (an input name, (output DOF), (target DOF), (up ROOT) or (forward ROOT))");
+  }
+  return out;
+}
+
+}  // namespace detail
+
+}  // namespace evo::sim

@@ -1,0 +1,49 @@
+// The hard constraints (thesis 5.2) and episode validation.
+#include "sim/constraints.hpp"
+
+#include <string>
+
+namespace evo::sim {
+
+namespace {
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw evo::UsageError("EpisodeDef: " + what);
+}
+
+}  // namespace
+
+void validate(const EpisodeDef& e) {
+  require(e.max_steps >= 0 && e.max_steps <= 100000000, "max_steps must be in [0, 1e8]");
+  require(std::isfinite(e.max_height_factor) && e.max_height_factor > 0, "max_height_factor must be positive");
+  require(e.inactivity_period >= 1, "inactivity_period must be >= 1");
+  require(std::isfinite(e.inactivity_min_move) && e.inactivity_min_move >= 0, "inactivity_min_move must be >= 0");
+  require(std::isfinite(e.forward_min) && e.forward_min >= -1 && e.forward_min <= 1, "forward_min must be in [-1, 1]");
+  require(std::isfinite(e.horizontal_min) && e.horizontal_min >= -1 && e.horizontal_min <= 1,
+          "horizontal_min must be in [-1, 1]");
+  require(std::isfinite(e.max_abs_position) && e.max_abs_position > 0, "max_abs_position must be positive");
+  require(std::isfinite(e.max_linear_speed) && e.max_linear_speed > 0, "max_linear_speed must be positive");
+  require(std::isfinite(e.max_angular_speed) && e.max_angular_speed > 0, "max_angular_speed must be positive");
+  require(e.output_limit > 0 && !std::isnan(e.output_limit), "output_limit must be positive");
+}
+
+namespace detail {
+
+ExitReason check_constraints(const EpisodeDef& e, const ConstraintView& s, double last_check[3]) {
+  if (e.ground_contact_on && s.beam && s.ground_touched) return ExitReason::GroundContact;
+  if (e.max_height_on && s.root[1] - s.floor_y > e.max_height_factor * s.body_height) return ExitReason::MaxHeight;
+  if (e.forward_on && s.forward < e.forward_min) return ExitReason::Backwards;
+  if (e.horizontal_on && s.up < e.horizontal_min) return ExitReason::Horizontal;
+  if (e.inactivity_on && s.steps % e.inactivity_period == 0) {
+    const double dx = s.root[0] - last_check[0], dy = s.root[1] - last_check[1], dz = s.root[2] - last_check[2];
+    last_check[0] = s.root[0];
+    last_check[1] = s.root[1];
+    last_check[2] = s.root[2];
+    if (dx * dx + dy * dy + dz * dz < e.inactivity_min_move * e.inactivity_min_move) return ExitReason::Inactive;
+  }
+  return ExitReason::Completed;
+}
+
+}  // namespace detail
+
+}  // namespace evo::sim

@@ -1,0 +1,214 @@
+// Creatures: queries, validation and Karl Sims' five-box creature.
+#include <cmath>
+#include <numbers>
+#include <set>
+#include <string>
+
+#include "sim/sim.hpp"
+
+namespace evo::sim {
+
+namespace {
+
+constexpr double kPi = std::numbers::pi;
+constexpr double deg(double d) { return d * kPi / 180.0; }
+
+bool finite(Vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+double norm(Vec3 a) { return std::sqrt(dot(a, a)); }
+
+void require(bool ok, const std::string& what) {
+  if (!ok) throw evo::UsageError("CreatureDef: " + what);
+}
+
+}  // namespace
+
+Quat axis_angle(Vec3 axis, double radians) {
+  const double n = norm(axis);
+  if (!(n > 0.0) || !std::isfinite(n) || !std::isfinite(radians)) return Quat{};
+  const double s = std::sin(radians / 2.0) / n;
+  return Quat{std::cos(radians / 2.0), axis.x * s, axis.y * s, axis.z * s};
+}
+
+std::string_view joint_type_name(JointType t) { return t == JointType::Hinge ? "hinge" : "universal"; }
+
+std::vector<std::string> CreatureDef::dof_names() const {
+  std::vector<std::string> out;
+  out.reserve(dofs.size());
+  for (const DofDef& d : dofs) out.push_back(d.name);
+  return out;
+}
+
+std::vector<std::string> CreatureDef::inputs() const {
+  std::vector<std::string> out;
+  out.reserve(1 + 3 * bodies.size() + dofs.size());
+  out.push_back("time");
+  for (const BodyDef& b : bodies)
+    for (const char* axis : {"x", "y", "z"}) out.push_back(std::string("(pos ") + axis + " " + b.name + ")");
+  for (const DofDef& d : dofs) {
+    const JointDef& j = joints.at(static_cast<size_t>(d.joint));
+    out.push_back("(angle " + j.axis_label[d.axis] + " " + j.name + ")");
+  }
+  return out;
+}
+
+double CreatureDef::body_height() const { return bodies.at(static_cast<size_t>(root)).size.y; }
+
+double CreatureDef::total_mass() const {
+  double m = 0.0;
+  for (const BodyDef& b : bodies) m += b.density * b.size.x * b.size.y * b.size.z;
+  return m;
+}
+
+int CreatureDef::body_index(std::string_view n) const {
+  for (size_t i = 0; i < bodies.size(); ++i)
+    if (bodies[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
+int CreatureDef::joint_index(std::string_view n) const {
+  for (size_t i = 0; i < joints.size(); ++i)
+    if (joints[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
+int CreatureDef::dof_index(std::string_view n) const {
+  for (size_t i = 0; i < dofs.size(); ++i)
+    if (dofs[i].name == n) return static_cast<int>(i);
+  return -1;
+}
+
+namespace {
+
+// Names appear inside S-expression sensor names: no spaces, parentheses or ';'.
+bool good_name(const std::string& s) {
+  if (s.empty()) return false;
+  for (char c : s)
+    if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '(' || c == ')' || c == ';' || c == '"') return false;
+  return true;
+}
+
+}  // namespace
+
+void validate(const CreatureDef& c) {
+  const int nb = static_cast<int>(c.bodies.size());
+  require(nb >= 1, "needs at least one body");
+  require(c.root >= 0 && c.root < nb, "root index " + std::to_string(c.root) + " out of range");
+  require(std::isfinite(c.motor_gain) && c.motor_gain >= 0.0 && c.motor_gain <= 1e6, "motor_gain must be in [0, 1e6]");
+  require(std::isfinite(c.motor_fmax) && c.motor_fmax >= 0.0 && c.motor_fmax <= 1e9, "motor_fmax must be in [0, 1e9]");
+  require(std::isfinite(c.stop_margin) && c.stop_margin >= 0.0 && c.stop_margin < 0.5, "stop_margin must be in [0, 0.5)");
+  std::set<std::string> names;
+  for (int i = 0; i < nb; ++i) {
+    const BodyDef& b = c.bodies[static_cast<size_t>(i)];
+    const std::string at = "body " + std::to_string(i) + " '" + b.name + "': ";
+    require(good_name(b.name), at + "name must be non-empty without spaces, parentheses, ';' or '\"'");
+    require(names.insert(b.name).second, at + "duplicate body name");
+    require(finite(b.size) && b.size.x > 0 && b.size.y > 0 && b.size.z > 0, at + "size must be finite and positive");
+    require(std::isfinite(b.density) && b.density > 0, at + "density must be finite and positive");
+    require(finite(b.position), at + "position must be finite");
+    const Quat& q = b.orientation;
+    const double qn = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+    require(std::isfinite(qn) && std::fabs(qn - 1.0) < 1e-6, at + "orientation must be a unit quaternion");
+    require(b.parent >= -1 && b.parent < nb && b.parent != i, at + "parent index out of range");
+  }
+  names.clear();
+  const int nj = static_cast<int>(c.joints.size());
+  for (int i = 0; i < nj; ++i) {
+    const JointDef& j = c.joints[static_cast<size_t>(i)];
+    const std::string at = "joint " + std::to_string(i) + " '" + j.name + "': ";
+    require(good_name(j.name), at + "name must be non-empty without spaces, parentheses, ';' or '\"'");
+    require(names.insert(j.name).second, at + "duplicate joint name");
+    require(j.body1 >= 0 && j.body1 < nb && j.body2 >= 0 && j.body2 < nb && j.body1 != j.body2,
+            at + "body indices out of range or equal");
+    require(finite(j.anchor), at + "anchor must be finite");
+    for (int a = 0; a < j.axes(); ++a) {
+      const std::string ax = at + "axis " + std::to_string(a + 1) + ": ";
+      require(finite(j.axis[a]) && norm(j.axis[a]) > 1e-9, ax + "must be finite and non-zero");
+      require(good_name(j.axis_label[a]), ax + "label must be a plain name");
+      require(std::isfinite(j.lo[a]) && std::isfinite(j.hi[a]) && j.lo[a] >= -kPi && j.hi[a] <= kPi,
+              ax + "stops must lie in [-pi, pi]");
+      require(j.hi[a] - j.lo[a] >= 2.0 * c.stop_margin, ax + "stops crossed or narrower than twice stop_margin");
+    }
+    if (j.type == JointType::Universal)
+      require(std::fabs(dot(j.axis[0], j.axis[1])) <= 1e-9 * norm(j.axis[0]) * norm(j.axis[1]),
+              at + "universal axes must be perpendicular");
+  }
+  names.clear();
+  std::set<std::pair<int, int>> used;
+  for (size_t i = 0; i < c.dofs.size(); ++i) {
+    const DofDef& d = c.dofs[i];
+    const std::string at = "dof " + std::to_string(i) + " '" + d.name + "': ";
+    require(good_name(d.name), at + "name must be non-empty without spaces, parentheses, ';' or '\"'");
+    require(names.insert(d.name).second, at + "duplicate DOF name");
+    require(d.joint >= 0 && d.joint < nj, at + "joint index out of range");
+    require(d.axis >= 0 && d.axis < c.joints[static_cast<size_t>(d.joint)].axes(), at + "axis index out of range");
+    require(used.insert({d.joint, d.axis}).second, at + "joint axis already driven by another DOF");
+  }
+}
+
+// The derivation of every number below is in docs/sim.md ("The Sims creature").
+CreatureDef sims_creature() {
+  constexpr double kShoulder = 0.6;   // appendix C: shoulder OFFSET 0 -+0.6 0 from the body centre
+  constexpr double kSegment = 1.0;    // appendix C: elbow and End Site OFFSETs of length 1
+  constexpr double kBodyHeight = 2.0; // appendix C root starts at Y = 2 = appendix A's characterHeight
+  constexpr double kBodyDepth = 1.2;  // not in the thesis: a square footprint, as wide as deep
+  constexpr double kArmThick = 0.4;   // not in the thesis: arm cross-section 0.4 x 0.4
+  constexpr double kCentreY = kBodyHeight / 2.0;  // resting on the plane y = 0
+
+  CreatureDef c;
+  c.name = "sims";
+  c.root = 0;
+  c.motor_gain = 10.0;
+  c.motor_fmax = 20.0;
+  c.stop_margin = 0.01;
+  c.bodies.push_back({"root", {2 * kShoulder, kBodyHeight, kBodyDepth}, 0.5, {0, kCentreY, 0}, {}, -1});
+  // Facing +Z with Y up, the creature's left is +X.
+  for (int side = 0; side < 2; ++side) {
+    const double s = side == 0 ? 1.0 : -1.0;  // +1 left, -1 right
+    const std::string n = side == 0 ? "left" : "right";
+    const int upper = static_cast<int>(c.bodies.size());
+    c.bodies.push_back({n + "-upper-arm", {kSegment, kArmThick, kArmThick}, 0.25,
+                        {s * (kShoulder + kSegment / 2), kCentreY, 0}, {}, 0});
+    c.bodies.push_back({n + "-forearm", {kSegment, kArmThick, kArmThick}, 0.25,
+                        {s * (kShoulder + 1.5 * kSegment), kCentreY, 0}, {}, upper});
+    JointDef shoulder;
+    shoulder.name = n + "-shoulder";
+    shoulder.type = JointType::Universal;
+    shoulder.body1 = 0;
+    shoulder.body2 = upper;
+    shoulder.anchor = {s * kShoulder, kCentreY, 0};
+    // Mirrored axes: a positive z angle raises the arm, a positive y angle swings
+    // it forward (+Z). ODE's angle is body1's rotation relative to body2, so the
+    // axes point opposite to the child's rotation (docs/sim.md).
+    shoulder.axis[0] = {0, 0, -s};
+    shoulder.axis[1] = {0, s, 0};
+    shoulder.axis_label[0] = "z";
+    shoulder.axis_label[1] = "y";
+    shoulder.lo[0] = deg(-45);
+    shoulder.hi[0] = deg(45);
+    shoulder.lo[1] = deg(0);
+    shoulder.hi[1] = deg(70);
+    JointDef elbow;
+    elbow.name = n + "-elbow";
+    elbow.type = JointType::Hinge;
+    elbow.body1 = upper;
+    elbow.body2 = upper + 1;
+    elbow.anchor = {s * (kShoulder + kSegment), kCentreY, 0};
+    elbow.axis[0] = {0, s, 0};  // a positive angle bends the forearm forward, never backwards
+    elbow.axis[1] = {0, 0, 0};
+    elbow.axis_label[0] = "y";
+    elbow.axis_label[1] = "";
+    elbow.lo[0] = deg(0);
+    elbow.hi[0] = deg(45);
+    elbow.lo[1] = elbow.hi[1] = 0;
+    const int js = static_cast<int>(c.joints.size());
+    c.joints.push_back(shoulder);
+    c.joints.push_back(elbow);
+    c.dofs.push_back({n + "-shoulder-z", js, 0});
+    c.dofs.push_back({n + "-shoulder-y", js, 1});
+    c.dofs.push_back({n + "-elbow", js + 1, 0});
+  }
+  return c;
+}
+
+}  // namespace evo::sim

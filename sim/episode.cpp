@@ -1,0 +1,553 @@
+// The episode runner: builds one ODE world from the definitions, drives the
+// creature with the controller, checks constraints and the health guard, and
+// fills the run record. All mutable physics state lives in an Episode object
+// on the stack of run_episode.
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <string>
+#include <vector>
+
+#include "sim/binding.hpp"
+#include "sim/constraints.hpp"
+#include "sim/ode_world.hpp"
+#include "sim/sim.hpp"
+
+namespace evo::sim {
+
+namespace {
+
+using namespace detail;
+
+constexpr int kMaxContacts = 16;
+
+// A cheap, deterministic 64-bit mix of one double's bit pattern into a hash.
+inline uint64_t mix(uint64_t h, double v) {
+  uint64_t bits;
+  std::memcpy(&bits, &v, sizeof bits);
+  h ^= bits;
+  h *= 0x9E3779B97F4A7C15ull;
+  return h ^ (h >> 29);
+}
+
+// How one DOF reaches ODE.
+struct DofLink {
+  dJointID joint;
+  bool hinge;
+  int axis;          // 0 or 1
+  int joint_index;   // index into the per-joint angle array
+  double lo, hi;     // stops
+};
+
+class Episode {
+ public:
+  Episode(const WorldDef& w, const CreatureDef& c, const SceneDef& s, const EpisodeDef& e, FrameSink* sink)
+      : wd_(w), cd_(c), sd_(s), ed_(e), sink_(sink) {
+    build_world();
+    build_creature();
+    build_scene();
+    inputs_.assign(c.inputs().size(), 0.0);
+    outputs_.assign(c.dofs.size(), 0.0);
+    targets_.assign(c.dofs.size(), 0.0);
+    channels_ = resolve_trace(c, c.inputs(), e.trace);
+    touched_.assign(c.bodies.size(), 0);
+    transforms_.resize(c.bodies.size());
+  }
+
+  /// Runs the episode with `ctl` (already checked against the creature).
+  RunRecord run(const evo::Controller& ctl, StepTiming* timing);
+  /// Reads back what ODE holds.
+  BuildReport report() const;
+
+ private:
+  void build_world();
+  void build_creature();
+  void build_scene();
+  static void near_env(void* data, dGeomID a, dGeomID b);
+  static void near_self(void* data, dGeomID a, dGeomID b);
+  void add_contacts(dGeomID a, dGeomID b);
+  void read_sensors(int step);
+  double joint_energy() const;
+  uint64_t hash_state(uint64_t h) const;
+  ExitReason health() const;
+  void emit_frame(int step);
+
+  const WorldDef& wd_;
+  const CreatureDef& cd_;
+  const SceneDef& sd_;
+  const EpisodeDef& ed_;
+  FrameSink* sink_;
+
+  // Owned ODE handles; destroyed in reverse order: geoms, spaces, joints,
+  // bodies, contact group, world, threading implementation.
+  Threading threading_;
+  World world_;
+  JointGroup contact_group_;
+  std::vector<Body> bodies_;
+  std::vector<Joint> joints_;
+  Space creature_space_;
+  Space env_space_;
+  std::vector<Geom> geoms_;
+  Geom plane_;
+  Geom beam_;
+
+  std::vector<dJointFeedback> feedback_;  // one per joint, stable addresses
+  std::vector<DofLink> dofs_;
+  std::vector<evo::Program> programs_;
+  std::vector<double> inputs_, outputs_, targets_;
+  std::vector<double> joint_angles_;      // 2 per joint
+  std::vector<Channel> channels_;
+  std::vector<unsigned char> touched_;    // per body: touched the plane this step
+  std::vector<BodyTransform> transforms_;
+  std::array<dContact, kMaxContacts> contacts_{};
+  dSurfaceParameters surface_{};
+  int contacts_per_pair_ = 4;
+};
+
+void Episode::build_world() {
+  threading_.reset(dThreadingAllocateSelfThreadedImplementation());
+  world_.reset(dWorldCreate());
+  dWorldID w = world_.get();
+  dWorldSetStepThreadingImplementation(w, dThreadingImplementationGetFunctions(threading_.get()), threading_.get());
+  dWorldSetGravity(w, wd_.gravity.x, wd_.gravity.y, wd_.gravity.z);
+  dWorldSetLinearDamping(w, wd_.linear_damping);
+  dWorldSetAngularDamping(w, wd_.angular_damping);
+  dWorldSetMaxAngularSpeed(w, wd_.max_angular_speed);
+  dWorldSetContactMaxCorrectingVel(w, wd_.contact_max_correcting_vel);
+  dWorldSetContactSurfaceLayer(w, wd_.contact_surface_layer);
+  dWorldSetCFM(w, wd_.cfm);
+  dWorldSetERP(w, wd_.erp);
+  dWorldSetAutoDisableFlag(w, 0);
+  contact_group_.reset(dJointGroupCreate(0));
+  creature_space_.reset(dSimpleSpaceCreate(nullptr));
+  env_space_.reset(dSimpleSpaceCreate(nullptr));
+  dSpaceSetCleanup(creature_space_.get(), 0);
+  dSpaceSetCleanup(env_space_.get(), 0);
+
+  surface_.mode = dContactBounce;
+  if (wd_.soft_cfm_on) surface_.mode |= dContactSoftCFM;
+  if (wd_.soft_erp_on) surface_.mode |= dContactSoftERP;
+  surface_.mu = wd_.mu < 0 ? dInfinity : wd_.mu;
+  surface_.mu2 = wd_.mu2;
+  surface_.bounce = wd_.bounce;
+  surface_.bounce_vel = wd_.bounce_vel;
+  surface_.soft_cfm = wd_.soft_cfm;
+  surface_.soft_erp = wd_.soft_erp;
+  contacts_per_pair_ = wd_.max_contacts_per_pair;
+}
+
+void Episode::build_creature() {
+  dWorldID w = world_.get();
+  const Vec3 off = sd_.creature_offset;
+  bodies_.reserve(cd_.bodies.size());
+  geoms_.reserve(cd_.bodies.size());
+  for (size_t i = 0; i < cd_.bodies.size(); ++i) {
+    const BodyDef& bd = cd_.bodies[i];
+    bodies_.emplace_back(dBodyCreate(w));
+    dBodyID b = bodies_.back().get();
+    dMass m;
+    dMassSetBox(&m, bd.density, bd.size.x, bd.size.y, bd.size.z);
+    dBodySetMass(b, &m);
+    dBodySetPosition(b, bd.position.x + off.x, bd.position.y + off.y, bd.position.z + off.z);
+    const dQuaternion q = {bd.orientation.w, bd.orientation.x, bd.orientation.y, bd.orientation.z};
+    dBodySetQuaternion(b, q);
+    geoms_.emplace_back(dCreateBox(creature_space_.get(), bd.size.x, bd.size.y, bd.size.z));
+    dGeomSetBody(geoms_.back().get(), b);
+    // Creature geoms carry 1 + body index; environment geoms carry null.
+    dGeomSetData(geoms_.back().get(), reinterpret_cast<void*>(static_cast<uintptr_t>(i + 1)));
+  }
+  feedback_.assign(cd_.joints.size(), dJointFeedback{});
+  joint_angles_.assign(2 * cd_.joints.size(), 0.0);
+  joints_.reserve(cd_.joints.size());
+  for (size_t i = 0; i < cd_.joints.size(); ++i) {
+    const JointDef& jd = cd_.joints[i];
+    const bool hinge = jd.type == JointType::Hinge;
+    joints_.emplace_back(hinge ? dJointCreateHinge(w, nullptr) : dJointCreateUniversal(w, nullptr));
+    dJointID j = joints_.back().get();
+    dJointAttach(j, bodies_[static_cast<size_t>(jd.body1)].get(), bodies_[static_cast<size_t>(jd.body2)].get());
+    const Vec3 a{jd.anchor.x + off.x, jd.anchor.y + off.y, jd.anchor.z + off.z};
+    if (hinge) {
+      dJointSetHingeAnchor(j, a.x, a.y, a.z);
+      dJointSetHingeAxis(j, jd.axis[0].x, jd.axis[0].y, jd.axis[0].z);
+      dJointSetHingeParam(j, dParamLoStop, jd.lo[0]);
+      dJointSetHingeParam(j, dParamHiStop, jd.hi[0]);
+      dJointSetHingeParam(j, dParamFMax, cd_.motor_fmax);
+      dJointSetHingeParam(j, dParamVel, 0.0);
+    } else {
+      dJointSetUniversalAnchor(j, a.x, a.y, a.z);
+      dJointSetUniversalAxis1(j, jd.axis[0].x, jd.axis[0].y, jd.axis[0].z);
+      dJointSetUniversalAxis2(j, jd.axis[1].x, jd.axis[1].y, jd.axis[1].z);
+      dJointSetUniversalParam(j, dParamLoStop, jd.lo[0]);
+      dJointSetUniversalParam(j, dParamHiStop, jd.hi[0]);
+      dJointSetUniversalParam(j, dParamLoStop2, jd.lo[1]);
+      dJointSetUniversalParam(j, dParamHiStop2, jd.hi[1]);
+      dJointSetUniversalParam(j, dParamFMax, cd_.motor_fmax);
+      dJointSetUniversalParam(j, dParamFMax2, cd_.motor_fmax);
+      dJointSetUniversalParam(j, dParamVel, 0.0);
+      dJointSetUniversalParam(j, dParamVel2, 0.0);
+    }
+    dJointSetFeedback(j, &feedback_[i]);
+  }
+  dofs_.reserve(cd_.dofs.size());
+  for (const DofDef& d : cd_.dofs) {
+    const JointDef& jd = cd_.joints[static_cast<size_t>(d.joint)];
+    dofs_.push_back({joints_[static_cast<size_t>(d.joint)].get(), jd.type == JointType::Hinge, d.axis, d.joint,
+                     jd.lo[d.axis], jd.hi[d.axis]});
+  }
+}
+
+void Episode::build_scene() {
+  plane_.reset(dCreatePlane(env_space_.get(), 0, 1, 0, 0));
+  dGeomSetData(plane_.get(), nullptr);
+  if (sd_.kind == SceneDef::Kind::Beam) {
+    beam_.reset(dCreateBox(env_space_.get(), sd_.beam_width, sd_.beam_height, sd_.beam_length));
+    dGeomSetPosition(beam_.get(), 0.0, sd_.beam_height / 2, sd_.beam_start_z + sd_.beam_length / 2);
+    dGeomSetData(beam_.get(), nullptr);
+  }
+}
+
+void Episode::add_contacts(dGeomID a, dGeomID b) {
+  const int n = dCollide(a, b, contacts_per_pair_, &contacts_[0].geom, sizeof(dContact));
+  if (n <= 0) return;
+  dWorldID w = world_.get();
+  dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
+  for (int i = 0; i < n; ++i) {
+    contacts_[static_cast<size_t>(i)].surface = surface_;
+    dJointID c = dJointCreateContact(w, contact_group_.get(), &contacts_[static_cast<size_t>(i)]);
+    dJointAttach(c, ba, bb);
+  }
+  const bool plane = a == plane_.get() || b == plane_.get();
+  if (plane) {
+    const uintptr_t tag = reinterpret_cast<uintptr_t>(dGeomGetData(a == plane_.get() ? b : a));
+    if (tag > 0) touched_[tag - 1] = 1;
+  }
+}
+
+void Episode::near_env(void* data, dGeomID a, dGeomID b) { static_cast<Episode*>(data)->add_contacts(a, b); }
+
+void Episode::near_self(void* data, dGeomID a, dGeomID b) {
+  dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
+  if (ba && bb && dAreConnected(ba, bb)) return;
+  static_cast<Episode*>(data)->add_contacts(a, b);
+}
+
+void Episode::read_sensors(int step) {
+  double* in = inputs_.data();
+  in[kTimeSlot] = step * wd_.step;
+  const int nb = static_cast<int>(bodies_.size());
+  for (int i = 0; i < nb; ++i) {
+    const dReal* p = dBodyGetPosition(bodies_[static_cast<size_t>(i)].get());
+    in[pos_slot(i, 0)] = p[0];
+    in[pos_slot(i, 1)] = p[1];
+    in[pos_slot(i, 2)] = p[2];
+  }
+  for (size_t j = 0; j < joints_.size(); ++j) {
+    dJointID jt = joints_[j].get();
+    if (cd_.joints[j].type == JointType::Hinge) {
+      joint_angles_[2 * j] = dJointGetHingeAngle(jt);
+    } else {
+      dJointGetUniversalAngles(jt, &joint_angles_[2 * j], &joint_angles_[2 * j + 1]);
+    }
+  }
+  for (size_t d = 0; d < dofs_.size(); ++d)
+    in[angle_slot(nb, static_cast<int>(d))] =
+        joint_angles_[2 * static_cast<size_t>(dofs_[d].joint_index) + static_cast<size_t>(dofs_[d].axis)];
+}
+
+// |joint torque x joint rate| summed over DOFs (the power of this step).
+// The torque a joint applies to its child about the joint's anchor is
+// t2 - (anchor - com2) x f2 from ODE's joint feedback; its component along a
+// DOF's axis is that DOF's motor (and stop) torque.
+double Episode::joint_energy() const {
+  double power = 0.0;
+  for (const DofLink& d : dofs_) {
+    const dJointFeedback& fb = feedback_[static_cast<size_t>(d.joint_index)];
+    dVector3 anchor, axis;
+    double rate;
+    if (d.hinge) {
+      dJointGetHingeAnchor2(d.joint, anchor);
+      dJointGetHingeAxis(d.joint, axis);
+      rate = dJointGetHingeAngleRate(d.joint);
+    } else {
+      dJointGetUniversalAnchor2(d.joint, anchor);
+      if (d.axis == 0) {
+        dJointGetUniversalAxis1(d.joint, axis);
+        rate = dJointGetUniversalAngle1Rate(d.joint);
+      } else {
+        dJointGetUniversalAxis2(d.joint, axis);
+        rate = dJointGetUniversalAngle2Rate(d.joint);
+      }
+    }
+    const dReal* c = dBodyGetPosition(dJointGetBody(d.joint, 1));
+    const double r[3] = {anchor[0] - c[0], anchor[1] - c[1], anchor[2] - c[2]};
+    const double* f = fb.f2;
+    const double t[3] = {fb.t2[0] - (r[1] * f[2] - r[2] * f[1]), fb.t2[1] - (r[2] * f[0] - r[0] * f[2]),
+                         fb.t2[2] - (r[0] * f[1] - r[1] * f[0])};
+    const double torque = t[0] * axis[0] + t[1] * axis[1] + t[2] * axis[2];
+    power += std::fabs(torque * rate);
+  }
+  return power;
+}
+
+uint64_t Episode::hash_state(uint64_t h) const {
+  for (const Body& b : bodies_) {
+    const dReal* p = dBodyGetPosition(b.get());
+    const dReal* q = dBodyGetQuaternion(b.get());
+    h = mix(h, p[0]);
+    h = mix(h, p[1]);
+    h = mix(h, p[2]);
+    h = mix(h, q[0]);
+    h = mix(h, q[1]);
+    h = mix(h, q[2]);
+    h = mix(h, q[3]);
+  }
+  return h;
+}
+
+ExitReason Episode::health() const {
+  for (const Body& b : bodies_) {
+    dBodyID id = b.get();
+    const ExitReason r = body_health(dBodyGetPosition(id), dBodyGetQuaternion(id), dBodyGetLinearVel(id),
+                                     dBodyGetAngularVel(id), ed_);
+    if (r != ExitReason::Completed) return r;
+  }
+  return ExitReason::Completed;
+}
+
+void Episode::emit_frame(int step) {
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    const dReal* p = dBodyGetPosition(bodies_[i].get());
+    const dReal* q = dBodyGetQuaternion(bodies_[i].get());
+    transforms_[i] = {{p[0], p[1], p[2]}, {q[0], q[1], q[2], q[3]}};
+  }
+  sink_->frame(step, step * wd_.step, transforms_);
+}
+
+BuildReport Episode::report() const {
+  BuildReport r;
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    dMass m;
+    dBodyGetMass(bodies_[i].get(), &m);
+    const dReal* p = dBodyGetPosition(bodies_[i].get());
+    dVector3 len;
+    dGeomBoxGetLengths(geoms_[i].get(), len);
+    r.bodies.push_back({cd_.bodies[i].name, m.mass, {p[0], p[1], p[2]}, {len[0], len[1], len[2]}});
+  }
+  for (size_t i = 0; i < joints_.size(); ++i) {
+    dJointID j = joints_[i].get();
+    BuildReport::Joint o{};
+    o.name = cd_.joints[i].name;
+    dVector3 a, x1, x2 = {0, 0, 0, 0};
+    if (dJointGetType(j) == dJointTypeHinge) {
+      o.type = JointType::Hinge;
+      dJointGetHingeAnchor(j, a);
+      dJointGetHingeAxis(j, x1);
+      o.lo[0] = dJointGetHingeParam(j, dParamLoStop);
+      o.hi[0] = dJointGetHingeParam(j, dParamHiStop);
+      o.fmax[0] = dJointGetHingeParam(j, dParamFMax);
+      o.angle[0] = dJointGetHingeAngle(j);
+    } else {
+      o.type = JointType::Universal;
+      dJointGetUniversalAnchor(j, a);
+      dJointGetUniversalAxis1(j, x1);
+      dJointGetUniversalAxis2(j, x2);
+      o.lo[0] = dJointGetUniversalParam(j, dParamLoStop);
+      o.hi[0] = dJointGetUniversalParam(j, dParamHiStop);
+      o.lo[1] = dJointGetUniversalParam(j, dParamLoStop2);
+      o.hi[1] = dJointGetUniversalParam(j, dParamHiStop2);
+      o.fmax[0] = dJointGetUniversalParam(j, dParamFMax);
+      o.fmax[1] = dJointGetUniversalParam(j, dParamFMax2);
+      dJointGetUniversalAngles(j, &o.angle[0], &o.angle[1]);
+    }
+    o.anchor = {a[0], a[1], a[2]};
+    o.axis[0] = {x1[0], x1[1], x1[2]};
+    o.axis[1] = {x2[0], x2[1], x2[2]};
+    r.joints.push_back(o);
+  }
+  r.environment_geoms = dSpaceGetNumGeoms(env_space_.get());
+  return r;
+}
+
+RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
+  using Clock = std::chrono::steady_clock;
+  const Clock::time_point loop_start = timing ? Clock::now() : Clock::time_point{};
+  programs_.reserve(ctl.genomes.size());
+  for (const evo::Genome& g : ctl.genomes) programs_.emplace_back(g);
+  RunRecord rec;
+  rec.ground_contacts.assign(cd_.bodies.size(), 0);
+  rec.traces.reserve(ed_.trace.size());
+  for (const std::string& n : ed_.trace) {
+    rec.traces.push_back({n, {}});
+    rec.traces.back().values.reserve(static_cast<size_t>(ed_.max_steps));
+  }
+  dBodyID root = bodies_[static_cast<size_t>(cd_.root)].get();
+  const dReal* rp = dBodyGetPosition(root);
+  const dReal* rr = dBodyGetRotation(root);
+  rec.start_pos = rec.final_pos = rec.max_pos = rec.min_pos = {rp[0], rp[1], rp[2]};
+  rec.min_forward = rr[10];
+  rec.min_up = rr[5];
+  auto target_distance = [&](const dReal* p) {
+    const double dx = p[0] - sd_.target.x, dy = p[1] - sd_.target.y, dz = p[2] - sd_.target.z;
+    return std::sqrt(dx * dx + dy * dy + dz * dz);
+  };
+  if (sd_.has_target) rec.final_target_distance = rec.min_target_distance = target_distance(rp);
+
+  uint64_t h = hash_state(0xcbf29ce484222325ull);
+  if (sink_) {
+    sink_->begin(cd_, sd_);
+    emit_frame(0);
+  }
+  double last_check[3] = {rp[0], rp[1], rp[2]};
+  const double floor_y = sd_.creature_offset.y;
+  const double body_height = cd_.body_height();
+  const bool beam = sd_.kind == SceneDef::Kind::Beam;
+  const double dt = wd_.step;
+  const double gain = cd_.motor_gain, margin = cd_.stop_margin;
+  const size_t ndof = dofs_.size();
+  const int nb = static_cast<int>(bodies_.size());
+  ExitReason exit = ExitReason::Completed;
+  bool failed = false;
+  double energy = 0.0;
+
+  for (int k = 0; k < ed_.max_steps; ++k) {
+    read_sensors(k);
+    // Controller: one compiled genome per DOF, value read as radians.
+    bool bad = false;
+    for (size_t d = 0; d < ndof; ++d) {
+      double v = programs_[d].eval(inputs_.data());
+      if (!std::isfinite(v)) {
+        if (ed_.fail_on_saturated_output) bad = true;
+        v = 0.0;
+      } else if (ed_.fail_on_saturated_output && std::fabs(v) >= ed_.output_limit) {
+        bad = true;
+      }
+      outputs_[d] = v;
+      targets_[d] = target_angle(v, dofs_[d].lo, dofs_[d].hi, margin);
+    }
+    if (bad) {
+      exit = ExitReason::BadOutput;
+      failed = true;
+      break;
+    }
+    for (size_t c = 0; c < channels_.size(); ++c) {
+      const Channel& ch = channels_[c];
+      double v = 0.0;
+      switch (ch.kind) {
+        case ChannelKind::Input: v = inputs_[static_cast<size_t>(ch.index)]; break;
+        case ChannelKind::Output: v = outputs_[static_cast<size_t>(ch.index)]; break;
+        case ChannelKind::Target: v = targets_[static_cast<size_t>(ch.index)]; break;
+        case ChannelKind::Up: v = rr[5]; break;
+        case ChannelKind::Forward: v = rr[10]; break;
+      }
+      rec.traces[c].values.push_back(v);
+    }
+    // Motors: velocity toward the target, bounded by FMax (set at build).
+    for (size_t d = 0; d < ndof; ++d) {
+      const DofLink& l = dofs_[d];
+      const double vel = gain * (targets_[d] - inputs_[static_cast<size_t>(angle_slot(nb, static_cast<int>(d)))]);
+      if (l.hinge)
+        dJointSetHingeParam(l.joint, dParamVel, vel);
+      else
+        dJointSetUniversalParam(l.joint, l.axis == 0 ? dParamVel : dParamVel2, vel);
+    }
+    // Collide: creature against environment (and itself if asked).
+    dJointGroupEmpty(contact_group_.get());
+    std::fill(touched_.begin(), touched_.end(), 0);
+    dSpaceCollide2(reinterpret_cast<dGeomID>(creature_space_.get()), reinterpret_cast<dGeomID>(env_space_.get()),
+                   this, &Episode::near_env);
+    if (wd_.self_collision) dSpaceCollide(creature_space_.get(), this, &Episode::near_self);
+
+    if (timing) {
+      const Clock::time_point t0 = Clock::now();
+      dWorldStep(world_.get(), dt);
+      timing->world_step_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+      ++timing->steps;
+    } else {
+      dWorldStep(world_.get(), dt);
+    }
+    rec.steps = k + 1;
+
+    const ExitReason hr = health();
+    if (hr != ExitReason::Completed) {
+      exit = hr;
+      failed = true;
+      break;
+    }
+    h = hash_state(h);
+    energy += joint_energy() * dt;
+    rec.final_pos = {rp[0], rp[1], rp[2]};
+    rec.max_pos = {std::max(rec.max_pos.x, rp[0]), std::max(rec.max_pos.y, rp[1]), std::max(rec.max_pos.z, rp[2])};
+    rec.min_pos = {std::min(rec.min_pos.x, rp[0]), std::min(rec.min_pos.y, rp[1]), std::min(rec.min_pos.z, rp[2])};
+    const double forward = rr[10], up = rr[5];
+    rec.min_forward = std::min(rec.min_forward, forward);
+    rec.min_up = std::min(rec.min_up, up);
+    if (sd_.has_target) {
+      rec.final_target_distance = target_distance(rp);
+      rec.min_target_distance = std::min(rec.min_target_distance, rec.final_target_distance);
+    }
+    bool ground = false;
+    for (size_t i = 0; i < touched_.size(); ++i)
+      if (touched_[i]) {
+        ++rec.ground_contacts[i];
+        ground = true;
+      }
+    if (sink_) emit_frame(k + 1);
+    const ConstraintView view{k + 1, rp, floor_y, body_height, forward, up, ground, beam};
+    const ExitReason cr = check_constraints(ed_, view, last_check);
+    if (cr != ExitReason::Completed) {
+      exit = cr;
+      failed = ed_.constraints_fail;
+      break;
+    }
+  }
+  if (timing) timing->total_seconds += std::chrono::duration<double>(Clock::now() - loop_start).count();
+  rec.exit = exit;
+  rec.failed = failed;
+  rec.energy = energy;
+  rec.trajectory_hash = h;
+  if (sink_) sink_->end(rec);
+  return rec;
+}
+
+}  // namespace
+
+RunRecord run_episode(const WorldDef& world, const CreatureDef& creature, const SceneDef& scene,
+                      const EpisodeDef& episode, const evo::Controller& controller, FrameSink* sink) {
+  validate(world);
+  validate(creature);
+  validate(scene);
+  validate(episode);
+  check_controller(creature, controller);
+  ensure_ode_thread();
+  Episode ep(world, creature, scene, episode, sink);
+  return ep.run(controller, nullptr);
+}
+
+RunRecord run_episode_timed(const TaskDef& t, const evo::Controller& controller, StepTiming* timing,
+                            FrameSink* sink) {
+  validate(t.world);
+  validate(t.creature);
+  validate(t.scene);
+  validate(t.episode);
+  check_controller(t.creature, controller);
+  ensure_ode_thread();
+  Episode ep(t.world, t.creature, t.scene, t.episode, sink);
+  return ep.run(controller, timing);
+}
+
+BuildReport inspect_build(const WorldDef& world, const CreatureDef& creature, const SceneDef& scene) {
+  validate(world);
+  validate(creature);
+  validate(scene);
+  ensure_ode_thread();
+  const EpisodeDef episode;
+  Episode ep(world, creature, scene, episode, nullptr);
+  return ep.report();
+}
+
+RunRecord run_episode(const TaskDef& task, const evo::Controller& controller, FrameSink* sink) {
+  return run_episode(task.world, task.creature, task.scene, task.episode, controller, sink);
+}
+
+}  // namespace evo::sim

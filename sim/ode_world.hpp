@@ -1,0 +1,39 @@
+// Internal to sim/: ODE initialisation and RAII ownership of ODE handles.
+// Never included outside sim/*.cpp.
+#pragma once
+
+#include <ode/ode.h>
+
+#include <memory>
+#include <type_traits>
+
+namespace evo::sim::detail {
+
+/// Initialises ODE once per process (dInitODE2(0), std::call_once) and
+/// allocates ODE's per-thread data for the calling thread (idempotent).
+void ensure_ode_thread();
+/// Releases the calling thread's ODE data (worker threads, on exit).
+void release_ode_thread();
+
+/// Deleters for each ODE handle kind.
+struct WorldDeleter { void operator()(dxWorld* w) const { dWorldDestroy(w); } };
+struct SpaceDeleter { void operator()(dxSpace* s) const { dSpaceDestroy(s); } };
+struct BodyDeleter { void operator()(dxBody* b) const { dBodyDestroy(b); } };
+struct GeomDeleter { void operator()(dxGeom* g) const { dGeomDestroy(g); } };
+struct JointDeleter { void operator()(dxJoint* j) const { dJointDestroy(j); } };
+struct JointGroupDeleter { void operator()(dxJointGroup* g) const { dJointGroupDestroy(g); } };
+struct ThreadingDeleter {
+  void operator()(dxThreadingImplementation* t) const { dThreadingFreeImplementation(t); }
+};
+
+/// Owning handles. Declare them in the order world-threading first, geoms
+/// last, so that destruction runs geoms, spaces, joints, bodies, world, threading.
+using World = std::unique_ptr<dxWorld, WorldDeleter>;
+using Space = std::unique_ptr<dxSpace, SpaceDeleter>;
+using Body = std::unique_ptr<dxBody, BodyDeleter>;
+using Geom = std::unique_ptr<dxGeom, GeomDeleter>;
+using Joint = std::unique_ptr<dxJoint, JointDeleter>;
+using JointGroup = std::unique_ptr<dxJointGroup, JointGroupDeleter>;
+using Threading = std::unique_ptr<dxThreadingImplementation, ThreadingDeleter>;
+
+}  // namespace evo::sim::detail
