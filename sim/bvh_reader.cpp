@@ -6,6 +6,7 @@
 // depth never reaches the C++ stack. Format subset and errors: docs/sim.md.
 #include <charconv>
 #include <cmath>
+#include <cstdlib>
 #include <set>
 #include <string>
 #include <system_error>
@@ -112,7 +113,12 @@ class Cursor {
   int tok_line_ = 0;
 };
 
-std::string quoted(std::string_view s) { return "'" + std::string(s) + "'"; }
+std::string quoted(std::string_view s) {
+  std::string q(1, '\'');  // appended piecewise: GCC 12 warns falsely (-Wrestrict) on "'" + std::string
+  q.append(s);
+  q.push_back('\'');
+  return q;
+}
 
 // Parses a finite double; throws at the token on a bad or non-finite number.
 double parse_number(const Cursor& cur, int line, const Token& t, const char* what) {
@@ -123,8 +129,9 @@ double parse_number(const Cursor& cur, int line, const Token& t, const char* wha
   if (s.empty() || s[0] == '+' || p != s.data() + s.size() || (ec != std::errc() && ec != std::errc::result_out_of_range))
     cur.fail(line, t.column, std::string("bad number ") + quoted(t.text) + " in " + what);
   if (ec == std::errc::result_out_of_range) {
+    // from_chars leaves v untouched: strtod tells overflow (HUGE_VAL) from underflow (harmless, ~0).
+    v = std::strtod(std::string(s).c_str(), nullptr);
     if (std::fabs(v) > 1.0) cur.fail(line, t.column, "number " + quoted(t.text) + " is out of range in " + what);
-    v = 0.0;  // underflow to zero is harmless
   }
   if (!std::isfinite(v)) cur.fail(line, t.column, "non-finite number " + quoted(t.text) + " in " + what);
   return v;
