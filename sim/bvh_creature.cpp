@@ -22,7 +22,8 @@ Vec3 mul(Vec3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
 double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 double norm(Vec3 a) { return std::sqrt(dot(a, a)); }
 Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-Vec3 axis_vec(int a) { return {a == 0 ? 1.0 : 0.0, a == 1 ? 1.0 : 0.0, a == 2 ? 1.0 : 0.0}; }
+// Minus the unit vector of axis a (0 x, 1 y, 2 z), without negative zeros.
+Vec3 neg_axis(int a) { return {a == 0 ? -1.0 : 0.0, a == 1 ? -1.0 : 0.0, a == 2 ? -1.0 : 0.0}; }
 
 // Rotation matrix with columns (X, Y, Z) to a unit quaternion (Shepperd's method).
 Quat matrix_quat(Vec3 X, Vec3 Y, Vec3 Z) {
@@ -233,7 +234,7 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, 
       // Every channel locked: a hinge with stops +-stop_margin and no DOF (nearly rigid).
       const int a = first_axis < 0 ? 0 : first_axis;
       jd.type = JointType::Hinge;
-      jd.axis[0] = mul(axis_vec(a), -1.0);
+      jd.axis[0] = neg_axis(a);
       jd.axis[1] = {0, 0, 0};
       jd.axis_label[0] = kAxisName[a];
       jd.axis_label[1] = "";
@@ -245,7 +246,7 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, 
       for (int k = 0; k < 2; ++k) {
         if (k < static_cast<int>(free.size())) {
           const Free& f = free[static_cast<size_t>(k)];
-          jd.axis[k] = mul(axis_vec(f.axis), -1.0);
+          jd.axis[k] = neg_axis(f.axis);
           jd.axis_label[k] = kAxisName[f.axis];
           jd.lo[k] = f.lo * kPi / 180.0;
           jd.hi[k] = f.hi * kPi / 180.0;

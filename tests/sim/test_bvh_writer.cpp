@@ -1,0 +1,307 @@
+// BVH export: hierarchy and motion conventions, round trips, stride, non-finite refusal, assimp.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <cstdlib>
+#include <filesystem>
+#include <limits>
+#include <numbers>
+#include <string>
+#include <unistd.h>
+#include <vector>
+
+#include "sim/sim.hpp"
+
+using namespace evo::sim;
+namespace fs = std::filesystem;
+
+namespace {
+
+const std::string kMocap = std::string(EVO_SHARED_DATA) + "/mocapbank-walk.bvh";
+const std::string kMocapLimits = std::string(EVO_TEST_DATA) + "/mocapbank-walk.limits";
+const std::string kThesis = std::string(EVO_TEST_DATA) + "/thesis-sims.bvh";
+constexpr double kPi = std::numbers::pi;
+
+// A fresh directory under the system temp dir, removed at scope exit.
+struct TempDir {
+  fs::path path;
+  TempDir() {
+    path = fs::temp_directory_path() / ("evo-bvh-test-" + std::to_string(::getpid()) + "-" + std::to_string(counter()++));
+    fs::create_directories(path);
+  }
+  ~TempDir() {
+    std::error_code ec;
+    fs::remove_all(path, ec);
+  }
+  std::string file(const std::string& name) const { return (path / name).string(); }
+  static int& counter() {
+    static int n = 0;
+    return n;
+  }
+};
+
+evo::Controller controller_for(const CreatureDef& c, const char* genome) {
+  const evo::OperatorSet ops = evo::thesis_operators(c.inputs());
+  evo::Controller k;
+  k.dofs = c.dof_names();
+  for (size_t i = 0; i < k.dofs.size(); ++i) k.genomes.push_back(evo::read_genome(genome, ops));
+  return k;
+}
+
+// assimp's verdict on a file: true if `assimp info FILE -s` exits 0. Skips (WARN) without assimp.
+bool assimp_accepts(const std::string& path, bool* have_assimp) {
+  *have_assimp = std::system("command -v assimp > /dev/null 2>&1") == 0;
+  if (!*have_assimp) {
+    WARN("assimp not found: skipping assimp validation (tools/install-deps installs assimp-utils)");
+    return true;
+  }
+  const std::string cmd = "assimp info '" + path + "' -s > /dev/null 2>&1";
+  return std::system(cmd.c_str()) == 0;
+}
+
+Quat qmul(const Quat& a, const Quat& b) {
+  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+}
+
+// The rest pose of a creature as frame transforms.
+std::vector<BodyTransform> rest_pose(const CreatureDef& c) {
+  std::vector<BodyTransform> t;
+  for (const BodyDef& b : c.bodies) t.push_back({b.position, b.orientation});
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("an exported run reads back with the creature's hierarchy and exact frame count", "[sim][bvh]") {
+  TempDir dir;
+  TaskDef t = walk_task();
+  t.episode.max_steps = 120;
+  t.episode.inactivity_on = false;
+  const std::string path = dir.file("sims.bvh");
+  const RunRecord r = export_bvh(t, controller_for(t.creature, "(* 0.5 (abs (pos y root)))"), path);
+  REQUIRE(fs::exists(path));
+  const BvhSkeleton s = read_bvh_file(path);
+  const CreatureDef& c = t.creature;
+  REQUIRE(s.joints.size() == c.bodies.size());
+  CHECK(s.frames == r.steps + 1);
+  CHECK(s.frame_time == t.world.step);
+  // Depth-first from the root, children in body order: here the body order itself.
+  for (size_t i = 0; i < s.joints.size(); ++i) {
+    const BvhJoint& j = s.joints[i];
+    CHECK(j.name == c.bodies[i].name);
+    CHECK(j.parent == c.bodies[i].parent);
+    CHECK(j.channels.size() == (i == 0 ? 6u : 3u));
+    CHECK(j.has_end_site == s.children(static_cast<int>(i)).empty());
+  }
+  CHECK(s.joints[0].channels == std::vector<BvhChannel>{BvhChannel::Xposition, BvhChannel::Yposition,
+                                                        BvhChannel::Zposition, BvhChannel::Zrotation,
+                                                        BvhChannel::Xrotation, BvhChannel::Yrotation});
+  // Offsets: joint anchors relative to the parent's anchor (the root's centre for the root).
+  CHECK(s.joints[0].offset == Vec3{0, 0, 0});
+  CHECK(s.joints[1].offset.x == Approx(0.6).margin(1e-9));   // shoulder: 0.6 from the body centre
+  CHECK(s.joints[2].offset.x == Approx(1.0).margin(1e-9));   // elbow: 1 along the upper arm
+  CHECK(s.joints[2].end_site.x == Approx(1.0).margin(1e-9)); // the forearm's far end
+  CHECK(s.joints[4].offset.x == Approx(-1.0).margin(1e-9));
+  // Frame 0 is the rest pose: the root's centre and no rotation anywhere.
+  CHECK(s.motion[1] == Approx(c.bodies[0].position.y).margin(1e-9));
+  for (int k = 3; k < s.channel_count(); ++k) CHECK(s.motion[static_cast<size_t>(k)] == Approx(0).margin(1e-9));
+  // The last frame's root position is the record's final position.
+  const size_t last = static_cast<size_t>(s.frames - 1) * static_cast<size_t>(s.channel_count());
+  CHECK(s.motion[last] == r.final_pos.x);
+  CHECK(s.motion[last + 1] == r.final_pos.y);
+  CHECK(s.motion[last + 2] == r.final_pos.z);
+  bool have = false;
+  CHECK(assimp_accepts(path, &have));
+}
+
+TEST_CASE("BVH -> creature -> BVH keeps the hierarchy", "[sim][bvh]") {
+  TempDir dir;
+  const BvhSkeleton src = read_bvh_file(kMocap);
+  TaskDef t = walk_task();
+  t.creature = bvh_to_creature_file(kMocap, kMocapLimits);
+  t.episode.max_steps = 30;
+  t.episode.max_height_on = false;
+  const std::string path = dir.file("walk.bvh");
+  const RunRecord r = export_bvh(t, controller_for(t.creature, "0"), path);
+  const BvhSkeleton s = read_bvh_file(path);
+  REQUIRE(s.joints.size() == src.joints.size());
+  CHECK(s.frames == r.steps + 1);
+  for (size_t i = 0; i < s.joints.size(); ++i) {
+    INFO(src.joints[i].name);
+    std::string lower = src.joints[i].name;
+    for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+    CHECK(s.joints[i].name == lower);
+    CHECK(s.joints[i].parent == src.joints[i].parent);
+    CHECK(s.joints[i].has_end_site == src.joints[i].has_end_site);
+    if (i > 0 && src.joints[i].parent != 0) {  // the root joint moves to the centre of the hips box
+      CHECK(s.joints[i].offset.x == Approx(src.joints[i].offset.x * 0.01).margin(1e-9));
+      CHECK(s.joints[i].offset.y == Approx(src.joints[i].offset.y * 0.01).margin(1e-9));
+      CHECK(s.joints[i].offset.z == Approx(src.joints[i].offset.z * 0.01).margin(1e-9));
+    }
+    if (src.joints[i].has_end_site) {
+      CHECK(s.joints[i].end_site.x == Approx(src.joints[i].end_site.x * 0.01).margin(1e-9));
+      CHECK(s.joints[i].end_site.y == Approx(src.joints[i].end_site.y * 0.01).margin(1e-9));
+      CHECK(s.joints[i].end_site.z == Approx(src.joints[i].end_site.z * 0.01).margin(1e-9));
+    }
+  }
+  bool have = false;
+  CHECK(assimp_accepts(path, &have));
+}
+
+TEST_CASE("write_bvh and read_bvh round-trip exactly", "[sim][bvh]") {
+  const BvhSkeleton a = read_bvh_file(kThesis);
+  const std::string text = write_bvh(a);
+  const BvhSkeleton b = read_bvh(text);
+  REQUIRE(b.joints.size() == a.joints.size());
+  for (size_t i = 0; i < a.joints.size(); ++i) {
+    CHECK(b.joints[i].name == a.joints[i].name);
+    CHECK(b.joints[i].parent == a.joints[i].parent);
+    CHECK(b.joints[i].offset == a.joints[i].offset);
+    CHECK(b.joints[i].channels == a.joints[i].channels);
+    CHECK(b.joints[i].end_site == a.joints[i].end_site);
+  }
+  CHECK(b.frames == a.frames);
+  CHECK(b.frame_time == a.frame_time);
+  CHECK(b.motion == a.motion);
+  CHECK(text.find("Frame Time: 0.00900000000000\n") != std::string::npos);  // 12 significant digits
+  const BvhSkeleton m = read_bvh_file(kMocap);
+  const BvhSkeleton m2 = read_bvh(write_bvh(m));
+  CHECK(m2.motion == m.motion);
+  CHECK(m2.frame_time == m.frame_time);
+  BvhSkeleton bad = a;
+  bad.motion[5] = std::numeric_limits<double>::quiet_NaN();
+  CHECK_THROWS_AS(write_bvh(bad), evo::UsageError);
+  bad = a;
+  bad.motion.pop_back();
+  CHECK_THROWS_AS(write_bvh(bad), evo::UsageError);
+}
+
+TEST_CASE("rotations are each body's rotation relative to its parent, in ZXY order", "[sim][bvh]") {
+  const CreatureDef c = sims_creature();
+  BvhWriter w("");
+  w.begin(c, ground_scene());
+  std::vector<BodyTransform> f = rest_pose(c);
+  w.frame(0, 0.0, f);
+  // Frame 1: the whole creature turned 30 degrees about Y and moved; the left
+  // upper arm turned a further 20 degrees about Z, its forearm moving with it.
+  const Quat yaw = axis_angle({0, 1, 0}, 30 * kPi / 180);
+  const Quat arm = qmul(yaw, axis_angle({0, 0, 1}, 20 * kPi / 180));
+  for (BodyTransform& b : f) b.orientation = yaw;
+  f[1].orientation = arm;
+  f[2].orientation = arm;
+  f[0].position = {0.25, 1.5, -2.0};
+  w.frame(1, 0.009, f);
+  w.end(RunRecord{});
+  const BvhSkeleton& s = w.skeleton();
+  REQUIRE(s.frames == 2);
+  const double* row = &s.motion[static_cast<size_t>(s.channel_count())];
+  CHECK(row[0] == 0.25);
+  CHECK(row[1] == 1.5);
+  CHECK(row[2] == -2.0);
+  // Root: Zrotation Xrotation Yrotation = 0 0 30.
+  CHECK(row[3] == Approx(0).margin(1e-12));
+  CHECK(row[4] == Approx(0).margin(1e-12));
+  CHECK(row[5] == Approx(30).margin(1e-12));
+  // Left upper arm relative to the root: Z 20.
+  CHECK(row[6] == Approx(20).margin(1e-12));
+  CHECK(row[7] == Approx(0).margin(1e-12));
+  CHECK(row[8] == Approx(0).margin(1e-12));
+  // Forearm relative to the upper arm: nothing.
+  for (int k = 9; k < 12; ++k) CHECK(row[k] == Approx(0).margin(1e-12));
+  // Right arm relative to the root: nothing.
+  for (int k = 12; k < 18; ++k) CHECK(row[k] == Approx(0).margin(1e-12));
+  // Reading the angles back through the channel order gives the same relative rotation.
+  const Quat back = bvh_euler_to_quat("ZXY", row + 6);
+  const Quat rel = axis_angle({0, 0, 1}, 20 * kPi / 180);
+  CHECK(std::fabs(back.w * rel.w + back.x * rel.x + back.y * rel.y + back.z * rel.z) == Approx(1.0).margin(1e-14));
+  // Another order is honoured in the channel names and values.
+  BvhWriteOptions o;
+  o.rotation_order = "YXZ";
+  BvhWriter w2("", o);
+  w2.begin(c, ground_scene());
+  w2.frame(0, 0.0, f);
+  w2.end(RunRecord{});
+  CHECK(w2.skeleton().joints[1].channels ==
+        std::vector<BvhChannel>{BvhChannel::Yrotation, BvhChannel::Xrotation, BvhChannel::Zrotation});
+  CHECK(w2.skeleton().motion[3] == Approx(30).margin(1e-12));  // the root's Yrotation, first of three
+  CHECK(w2.skeleton().motion[8] == Approx(20).margin(1e-12));  // the left upper arm's Zrotation, last of three
+  CHECK_THROWS_AS(BvhWriter("", BvhWriteOptions{1, "XYQ"}), evo::UsageError);
+}
+
+TEST_CASE("the frame stride writes every k-th frame and scales Frame Time", "[sim][bvh]") {
+  TempDir dir;
+  TaskDef t = walk_task();
+  t.episode.max_steps = 100;
+  t.episode.inactivity_on = false;
+  const evo::Controller k = controller_for(t.creature, "(* 0.3 (abs (pos y root)))");
+  BvhWriteOptions o;
+  o.stride = 7;
+  const std::string p7 = dir.file("s7.bvh"), p1 = dir.file("s1.bvh");
+  const RunRecord r7 = export_bvh(t, k, p7, o);
+  const RunRecord r1 = export_bvh(t, k, p1);
+  REQUIRE(r1 == r7);  // the writer does not change the run
+  const BvhSkeleton s7 = read_bvh_file(p7), s1 = read_bvh_file(p1);
+  CHECK(s1.frames == r1.steps + 1);
+  CHECK(s7.frames == r7.steps / 7 + 1);
+  CHECK(s7.frame_time == 7 * t.world.step);
+  // Frame i of the strided file is frame 7i of the full one.
+  const size_t n = static_cast<size_t>(s1.channel_count());
+  for (size_t i = 0; i < static_cast<size_t>(s7.frames); ++i)
+    for (size_t c = 0; c < n; ++c) REQUIRE(s7.motion[i * n + c] == s1.motion[7 * i * n + c]);
+  // Frame Time has at least 12 significant digits in the text.
+  const std::string text = evo::read_file(p7);
+  const size_t at = text.find("Frame Time: ");
+  REQUIRE(at != std::string::npos);
+  const std::string ft = text.substr(at + 12, text.find('\n', at) - at - 12);
+  int digits = 0;
+  bool leading = true;
+  for (char ch : ft) {
+    if (ch == 'e' || ch == 'E') break;
+    if (ch < '0' || ch > '9') continue;
+    if (ch != '0') leading = false;
+    if (!leading) ++digits;
+  }
+  CHECK(digits >= 12);
+  CHECK_THROWS_AS(BvhWriter("", BvhWriteOptions{0}), evo::UsageError);
+  bool have = false;
+  CHECK(assimp_accepts(p7, &have));
+}
+
+TEST_CASE("non-finite poses are refused and no file is written", "[sim][bvh]") {
+  TempDir dir;
+  const CreatureDef c = sims_creature();
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  for (int which = 0; which < 3; ++which) {
+    const std::string path = dir.file("nan" + std::to_string(which) + ".bvh");
+    BvhWriter w(path);
+    w.begin(c, ground_scene());
+    std::vector<BodyTransform> f = rest_pose(c);
+    w.frame(0, 0.0, f);
+    if (which == 0) f[2].position.y = nan;
+    if (which == 1) f[3].orientation.x = std::numeric_limits<double>::infinity();
+    if (which == 2) f[0].orientation = {0, 0, 0, 0};
+    CHECK_THROWS_AS(w.frame(1, 0.009, f), std::runtime_error);
+    CHECK_FALSE(fs::exists(path));
+  }
+  // A finite run through the same writer writes its file.
+  const std::string ok = dir.file("ok.bvh");
+  BvhWriter w(ok);
+  w.begin(c, ground_scene());
+  w.frame(0, 0.0, rest_pose(c));
+  w.end(RunRecord{});
+  CHECK(fs::exists(ok));
+  CHECK(read_bvh_file(ok).frames == 1);
+  CHECK(read_bvh_file(ok).frame_time == WorldDef{}.step);
+}
+
+TEST_CASE("assimp rejects a broken file (so its verdict means something)", "[sim][bvh]") {
+  TempDir dir;
+  const std::string good = dir.file("good.bvh"), bad = dir.file("bad.bvh");
+  evo::write_file_atomic(good, evo::read_file(kThesis));
+  evo::write_file_atomic(bad, "HIERARCHY\nROOT a\n{\nOFFSET 0 0 0\n");
+  bool have = false;
+  CHECK(assimp_accepts(good, &have));
+  if (have) CHECK_FALSE(assimp_accepts(bad, &have));
+  CHECK(assimp_accepts(kMocap, &have));
+}
