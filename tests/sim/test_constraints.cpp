@@ -1,0 +1,189 @@
+// The hard constraints of thesis 5.2, each triggered by a hand-written
+// controller, each switchable, and a controller that completes the run.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+
+#include "sim/sim.hpp"
+#include "sim_test_support.hpp"
+
+using namespace evo::sim;
+using sim_test::constant_controller;
+using sim_test::gait;
+
+TEST_CASE("an alternating gait walks the whole run without an exit", "[sim][constraints]") {
+  const TaskDef t = walk_task();
+  const RunRecord r = run_episode(t, gait(t.creature, 7, -0.5, 3.14, false));
+  CHECK(r.exit == ExitReason::Completed);
+  CHECK_FALSE(r.failed);
+  CHECK(r.steps == 2500);
+  CHECK(r.final_pos.z > 5.0);  // it walks toward +Z
+  CHECK(r.max_pos.z >= r.final_pos.z);
+  CHECK(r.min_pos.y <= r.start_pos.y);
+  CHECK(r.min_forward >= 0.2);
+  CHECK(r.min_up >= 0.3);
+  CHECK(r.energy > 0.0);
+  CHECK(r.ground_contacts[2] > 0);  // the left forearm pushes on the ground
+}
+
+TEST_CASE("inactivity: a still creature ends at the first check", "[sim][constraints]") {
+  TaskDef t = walk_task();
+  const RunRecord r = run_episode(t, constant_controller(t.creature, 0.0));
+  CHECK(r.exit == ExitReason::Inactive);
+  CHECK(r.steps == 100);
+  CHECK_FALSE(r.failed);
+  CHECK(exit_reason_name(r.exit) == "inactive");
+
+  t.episode.inactivity_period = 37;
+  CHECK(run_episode(t, constant_controller(t.creature, 0.0)).steps == 37);
+
+  t.episode.inactivity_on = false;
+  t.episode.max_steps = 300;
+  const RunRecord off = run_episode(t, constant_controller(t.creature, 0.0));
+  CHECK(off.exit == ExitReason::Completed);
+  CHECK(off.steps == 300);
+
+  // The walker moves more than a metre in some periods: a 1 m threshold stops it.
+  t = walk_task();
+  t.episode.inactivity_min_move = 1.0;
+  const RunRecord walker = run_episode(t, gait(t.creature, 7, -0.5, 3.14, false));
+  CHECK(walker.exit == ExitReason::Inactive);
+  CHECK(walker.steps % 100 == 0);
+}
+
+TEST_CASE("max height: root above the factor times the body height", "[sim][constraints]") {
+  TaskDef t = walk_task();
+  const evo::Controller walker = gait(t.creature, 7, -0.5, 3.14, false);
+  const RunRecord normal = run_episode(t, walker);
+  REQUIRE(normal.max_pos.y > 1.1);  // the walker lifts its body a little
+  REQUIRE(normal.max_pos.y < 2.0 * t.creature.body_height());
+  t.episode.max_height_factor = 0.55;  // 1.1 m above the floor
+  const RunRecord r = run_episode(t, walker);
+  CHECK(r.exit == ExitReason::MaxHeight);
+  CHECK(r.steps < 2500);
+  CHECK(r.final_pos.y > 1.1);
+  CHECK_FALSE(r.failed);
+  t.episode.max_height_on = false;
+  CHECK(run_episode(t, walker).exit == ExitReason::Completed);
+
+  // The height counts from the surface the creature starts on: on the beam
+  // (top at 1 m) the same threshold is 1 m higher.
+  TaskDef b = beam_task();
+  b.episode.inactivity_on = false;
+  b.episode.max_steps = 200;
+  b.episode.max_height_factor = 0.55;
+  CHECK(run_episode(b, constant_controller(b.creature, 0.0)).exit == ExitReason::Completed);
+  b.episode.max_height_factor = 0.45;  // 0.9 m above the beam: the resting root is at 1 m
+  const RunRecord high = run_episode(b, constant_controller(b.creature, 0.0));
+  CHECK(high.exit == ExitReason::MaxHeight);
+  CHECK(high.steps == 1);
+}
+
+TEST_CASE("forward direction: a creature that turns away ends as backwards", "[sim][constraints]") {
+  TaskDef t = walk_task();
+  // Out-of-phase by a quarter period with oscillating elbows: it turns.
+  const evo::Controller turner = gait(t.creature, 12, -0.7, 1.57, true);
+  const RunRecord r = run_episode(t, turner);
+  CHECK(r.exit == ExitReason::Backwards);
+  CHECK(r.min_forward < 0.2);
+  CHECK(r.min_forward > 0.1);  // it ends at the first step below the threshold
+  CHECK_FALSE(r.failed);
+  t.episode.forward_min = -1.0;  // never
+  const RunRecord on = run_episode(t, turner);
+  CHECK(on.exit != ExitReason::Backwards);
+  CHECK(on.steps > r.steps);
+  CHECK(on.min_forward < r.min_forward);
+  t.episode.forward_min = 0.2;
+  t.episode.forward_on = false;
+  CHECK(run_episode(t, turner).exit != ExitReason::Backwards);
+}
+
+TEST_CASE("horizontal: a creature that tips over ends as horizontal", "[sim][constraints]") {
+  TaskDef t = walk_task();
+  // A quarter period out of phase, slow and without elbows: it tips over.
+  const evo::Controller tipper = gait(t.creature, 3, -0.5, 1.57, false);
+  const RunRecord r = run_episode(t, tipper);
+  CHECK(r.exit == ExitReason::Horizontal);
+  CHECK(r.min_up < 0.3);
+  CHECK_FALSE(r.failed);
+  t.episode.horizontal_on = false;
+  const RunRecord off = run_episode(t, tipper);
+  CHECK(off.exit != ExitReason::Horizontal);
+  CHECK(off.min_up < r.min_up);
+
+  // A rolled start (80 degrees about Z) is horizontal at once; 60 degrees is not.
+  auto rolled = [](double deg) {
+    TaskDef u = walk_task();
+    const Quat q = axis_angle({0, 0, 1}, deg * M_PI / 180.0);
+    u.creature = sims_creature();
+    for (BodyDef& b : u.creature.bodies) b.orientation = q;
+    u.creature.joints.clear();  // a single free box per body is enough for the check
+    u.creature.dofs.clear();
+    u.creature.bodies.resize(1);
+    u.scene.creature_offset = {0, 2, 0};
+    u.episode.max_steps = 5;
+    evo::Controller none;
+    return run_episode(u, none);
+  };
+  const RunRecord r80 = rolled(80);
+  CHECK(r80.exit == ExitReason::Horizontal);
+  CHECK(r80.steps == 1);
+  CHECK(rolled(60).exit == ExitReason::Completed);
+}
+
+TEST_CASE("constraints_fail turns a constraint exit into a failure", "[sim][constraints]") {
+  TaskDef t = walk_task();
+  t.episode.constraints_fail = true;
+  const RunRecord r = run_episode(t, constant_controller(t.creature, 0.0));
+  CHECK(r.exit == ExitReason::Inactive);
+  CHECK(r.failed);
+}
+
+TEST_CASE("balance beam: resting on the beam is fine, falling off is ground contact", "[sim][constraints][beam]") {
+  TaskDef t = beam_task();
+  const RunRecord still = run_episode(t, constant_controller(t.creature, 0.0));
+  CHECK(still.exit == ExitReason::Inactive);
+  for (int n : still.ground_contacts) CHECK(n == 0);
+  CHECK(still.final_pos.y == Approx(2.0).margin(0.01));  // on the 1 m beam
+
+  // Started beside the beam's edge, the creature tips off and touches the ground.
+  t.scene.creature_offset.x = 0.8;
+  const RunRecord fall = run_episode(t, constant_controller(t.creature, 0.0));
+  CHECK(fall.exit == ExitReason::GroundContact);
+  CHECK_FALSE(fall.failed);
+  CHECK(exit_reason_name(fall.exit) == "ground-contact");
+  int touching = 0;
+  for (int n : fall.ground_contacts) touching += n;
+  CHECK(touching >= 1);
+  CHECK(fall.steps < 100);
+
+  // Switched off, the run goes on with the contacts counted.
+  t.episode.ground_contact_on = false;
+  t.episode.inactivity_on = false;
+  t.episode.max_steps = 300;
+  const RunRecord on = run_episode(t, constant_controller(t.creature, 0.0));
+  CHECK(on.exit != ExitReason::GroundContact);
+  CHECK(on.steps > fall.steps);
+  int later = 0;
+  for (int n : on.ground_contacts) later += n;
+  CHECK(later > touching);
+
+  // On the ground scene, ground contact is normal.
+  TaskDef g = walk_task();
+  const RunRecord walk = run_episode(g, gait(g.creature, 7, -0.5, 3.14, false));
+  CHECK(walk.exit == ExitReason::Completed);
+  CHECK(walk.ground_contacts[0] + walk.ground_contacts[2] > 0);
+}
+
+TEST_CASE("target distance is tracked when the scene has a target", "[sim][constraints]") {
+  TaskDef t = walk_task();
+  t.scene.has_target = true;
+  t.scene.target = {0, 1, 20};
+  const RunRecord r = run_episode(t, gait(t.creature, 7, -0.5, 3.14, false));
+  CHECK(r.min_target_distance <= r.final_target_distance);
+  CHECK(r.final_target_distance < 20.0 - 5.0);
+  const double dx = r.final_pos.x, dy = r.final_pos.y - 1, dz = r.final_pos.z - 20;
+  CHECK(r.final_target_distance == Approx(std::sqrt(dx * dx + dy * dy + dz * dz)));
+  const RunRecord none = run_episode(walk_task(), gait(t.creature, 7, -0.5, 3.14, false));
+  CHECK(none.final_target_distance == 0.0);
+}
