@@ -70,7 +70,8 @@ struct ThesisConfig {
 };
 
 /// Reads an appendix D configuration from `text`; `file` names it in messages.
-/// Throws ParseError (file, line, column 1) on malformed XML, a wrong root element, a value
+/// Throws ParseError (file, line; column 1 except for a mismatched end tag, which gets its
+/// own column) on malformed XML, a wrong root element, a value
 /// of the wrong type or out of range, an unknown GrowthLimitType, a repeated element or an
 /// empty operator set. Unknown or misplaced operator symbols, unknown elements and missing
 /// elements are warnings (see docs/xml.md).
@@ -147,7 +148,8 @@ Controller read_controller_xml_file(const std::string& path, const OperatorSet& 
 namespace detail {
 
 /// Parses `text` into `doc`. Throws ParseError at tinyxml2's error line on malformed XML,
-/// nesting deeper than kMaxElementDepth, or a document without exactly one root element.
+/// nesting deeper than kMaxElementDepth, or a document without exactly one root element; a
+/// mismatched end tag is located exactly (line and column) by a scan of the raw text.
 void parse_document(tinyxml2::XMLDocument& doc, std::string_view text, const std::string& file);
 /// `s` without leading and trailing spaces, tabs, CRs and LFs.
 std::string_view trim(std::string_view s);

@@ -5,6 +5,7 @@
 #include <charconv>
 #include <cmath>
 #include <string>
+#include <vector>
 
 #include "scheme/xml.hpp"
 
@@ -41,6 +42,93 @@ std::string describe(tinyxml2::XMLError e) {
   }
 }
 
+/// Where an end tag first fails to match its start tag, found by a small scan of the raw
+/// text (tinyxml2 reports the line of the open element instead). Returns false if the scan
+/// finds no such end tag.
+bool find_mismatched_end_tag(std::string_view t, int* line, int* column, std::string* message) {
+  struct Open {
+    std::string name;
+    int line;
+  };
+  std::vector<Open> open;
+  int ln = 1;
+  size_t line_start = 0;
+  auto col_at = [&](size_t at) {
+    int c = 1;
+    for (size_t k = line_start; k < at; ++k)
+      if ((static_cast<unsigned char>(t[k]) & 0xC0) != 0x80) ++c;  // count code points, not bytes
+    return c;
+  };
+  // Advances i to just past `end`, counting lines; false if `end` never comes.
+  auto skip_past = [&](size_t& i, std::string_view end) {
+    const size_t at = t.find(end, i);
+    const size_t stop = at == std::string_view::npos ? t.size() : at + end.size();
+    for (; i < stop; ++i)
+      if (t[i] == '\n') ++ln, line_start = i + 1;
+    return at != std::string_view::npos;
+  };
+  auto name_at = [&](size_t i) {
+    size_t e = i;
+    while (e < t.size() && t[e] != '>' && t[e] != '/' && t[e] != ' ' && t[e] != '\t' && t[e] != '\r' &&
+           t[e] != '\n')
+      ++e;
+    return std::string(t.substr(i, e - i));
+  };
+  size_t i = 0;
+  while (i < t.size()) {
+    if (t[i] == '\n') {
+      ++ln, line_start = ++i;
+      continue;
+    }
+    if (t[i] != '<') {
+      ++i;
+      continue;
+    }
+    const std::string_view rest = t.substr(i);
+    if (rest.starts_with("<!--")) {
+      if (!skip_past(i, "-->")) return false;
+    } else if (rest.starts_with("<![CDATA[")) {
+      if (!skip_past(i, "]]>")) return false;
+    } else if (rest.starts_with("<?")) {
+      if (!skip_past(i, "?>")) return false;
+    } else if (rest.starts_with("<!")) {
+      if (!skip_past(i, ">")) return false;
+    } else if (rest.starts_with("</")) {
+      const std::string name = name_at(i + 2);
+      if (open.empty() || open.back().name != name) {
+        *line = ln;
+        *column = col_at(i);
+        *message = open.empty() ? "end tag </" + name + "> without a start tag"
+                                : "end tag </" + name + "> does not match <" + open.back().name +
+                                      "> (opened at line " + std::to_string(open.back().line) + ")";
+        return true;
+      }
+      open.pop_back();
+      if (!skip_past(i, ">")) return false;
+    } else {
+      const int start_line = ln;
+      const std::string name = name_at(i + 1);
+      // Find the tag's '>' outside quoted attribute values.
+      char quote = 0;
+      size_t k = i + 1;
+      for (; k < t.size(); ++k) {
+        if (t[k] == '\n') ++ln, line_start = k + 1;
+        if (quote) {
+          if (t[k] == quote) quote = 0;
+        } else if (t[k] == '"' || t[k] == '\'') {
+          quote = t[k];
+        } else if (t[k] == '>') {
+          break;
+        }
+      }
+      if (k == t.size()) return false;
+      if (t[k - 1] != '/') open.push_back({name, start_line});
+      i = k + 1;
+    }
+  }
+  return false;
+}
+
 }  // namespace
 
 void parse_document(tinyxml2::XMLDocument& doc, std::string_view text, const std::string& file) {
@@ -54,7 +142,11 @@ void parse_document(tinyxml2::XMLDocument& doc, std::string_view text, const std
       const size_t colon = full.find(": ", at);
       if (colon != std::string::npos && colon + 2 < full.size()) msg += " (" + full.substr(colon + 2) + ")";
     }
-    throw ParseError(file, doc.ErrorLineNum() > 0 ? doc.ErrorLineNum() : 1, 1, msg);
+    int line = doc.ErrorLineNum() > 0 ? doc.ErrorLineNum() : 1, column = 1;
+    std::string exact;
+    if (e == tinyxml2::XML_ERROR_MISMATCHED_ELEMENT && find_mismatched_end_tag(text, &line, &column, &exact))
+      msg = "malformed XML: " + exact;
+    throw ParseError(file, line, column, msg);
   }
   const tinyxml2::XMLElement* root = doc.RootElement();
   if (!root) throw ParseError(file, 1, 1, "malformed XML: no root element");
@@ -81,13 +173,8 @@ std::string leaf_text(const tinyxml2::XMLElement* e, const std::string& file, in
                        std::string(e->Name()) + ": expected a value, got an element <" + child->Name() + ">");
     if (const tinyxml2::XMLText* t = n->ToText()) {
       const char* v = t->Value();
-      if (first_line == 0 && !trim(v).empty()) {
-        // tinyxml2 records a text node's line after skipping leading white space only in
-        // some modes; count any remaining leading newlines ourselves.
-        first_line = t->GetLineNum();
-        for (const char* p = v; *p == ' ' || *p == '\t' || *p == '\r' || *p == '\n'; ++p)
-          if (*p == '\n') ++first_line;
-      }
+      // tinyxml2 records a text node's line after skipping its leading white space.
+      if (first_line == 0 && !trim(v).empty()) first_line = t->GetLineNum();
       raw += v;
     }
   }
