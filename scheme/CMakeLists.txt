@@ -27,7 +27,7 @@ add_library(evo_scheme_glue OBJECT
   extension.cpp
   ${EVO_SCHEME_GLUE})
 set_target_properties(evo_scheme_glue PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(evo_scheme_glue PUBLIC evo_interp PkgConfig::GUILE)
+target_link_libraries(evo_scheme_glue PUBLIC evo_interp evo_sim PkgConfig::GUILE)
 target_compile_definitions(evo_scheme_glue PRIVATE EVO_VERSION="${PROJECT_VERSION}")
 
 # The extension, for plain guile.

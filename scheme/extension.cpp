@@ -7,6 +7,7 @@
 
 #include "scheme/boundary.hpp"
 #include "scheme/glue.hpp"
+#include "scheme/sim_glue.hpp"
 
 namespace evo::guile {
 
@@ -30,6 +31,9 @@ void init_extension() {
   init_genome_glue();
   init_controller_glue();
   init_creature_inputs();
+  init_task_glue();
+  init_run_glue();
+  init_population_glue();
   define_primitive("%evomotion-extension-version", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_version));
 }
 

@@ -1,0 +1,227 @@
+// scheme/population_glue.cpp: populations for the evolve loop of (evomotion evolve).
+//
+// A population is a Scheme vector of <controller>s sharing one operator set. Randomness comes
+// only from streams named by (seed, generation, index, purpose) (interp's Rng::stream), so a
+// population depends on nothing but its seed, generation and parents: this is what makes runs
+// resumable bit for bit (docs/scheme.md, "Checkpoints").
+#include "scheme/arguments.hpp"
+#include "scheme/boundary.hpp"
+#include "scheme/glue.hpp"
+#include "scheme/sim_glue.hpp"
+
+#include <cmath>
+#include <limits>
+
+namespace evo::guile {
+namespace {
+
+/// True for (SYMBOL . VALUE).
+bool is_option_entry(SCM x) { return scm_is_pair(x) && scm_is_symbol(SCM_CAR(x)); }
+
+/// An option value as a real; throws UsageError otherwise.
+double real_option(const std::string& key, SCM v) {
+  if (!scm_is_real(v)) throw UsageError("#:" + key + " must be a real number");
+  const double d = scm_to_double(v);
+  if (!std::isfinite(d)) throw UsageError("#:" + key + " must be finite");
+  return d;
+}
+
+/// An option value as an int in [lo, hi]; throws UsageError otherwise.
+int int_option(const std::string& key, SCM v, int lo, int hi) {
+  if (!is_int_in(v, lo, hi))
+    throw UsageError("#:" + key + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return scm_to_int(v);
+}
+
+/// A probability option.
+double share_option(const std::string& key, SCM v) {
+  const double d = real_option(key, v);
+  if (d < 0.0 || d > 1.0) throw UsageError("#:" + key + " must be in [0, 1]");
+  return d;
+}
+
+/// BreedOptions from an alist of (KEY . VALUE); keys as evolve's keywords.
+BreedOptions breed_options(SCM alist) {
+  BreedOptions o;
+  for (SCM s = alist; scm_is_pair(s); s = SCM_CDR(s)) {
+    const std::string key = to_string(SCM_CAR(SCM_CAR(s)));
+    SCM v = SCM_CDR(SCM_CAR(s));
+    if (key == "tournament") o.tournament = int_option(key, v, 1, 1 << 20);
+    else if (key == "crossover") o.crossover_rate = share_option(key, v);
+    else if (key == "mutation") o.mutation_rate = share_option(key, v);
+    else if (key == "subtree-mutation-share") o.subtree_mutation_share = share_option(key, v);
+    else if (key == "elitism") o.elitism = int_option(key, v, 0, 1 << 20);
+    else if (key == "max-size") o.limits.max = int_option(key, v, 1, 1 << 20);
+    else if (key == "buffer") o.limits.buffer = real_option(key, v);
+    else if (key == "regenerate-share") o.regenerate_share = share_option(key, v);
+    else if (key == "init-min") o.init_min = int_option(key, v, 1, 100);
+    else if (key == "init-max") o.init_max = int_option(key, v, 1, 100);
+    else if (key == "limit") {
+      const std::string t = is_name(v) ? to_string(v) : "";
+      if (t == "size") o.limits.type = LimitType::Size;
+      else if (t == "depth") o.limits.type = LimitType::Depth;
+      else throw UsageError("#:limit must be size or depth");
+    } else if (key == "oversize") {
+      const std::string t = is_name(v) ? to_string(v) : "";
+      if (t == "koza") o.oversize = OversizePolicy::Koza;
+      else if (t == "regenerate") o.oversize = OversizePolicy::Regenerate;
+      else if (t == "mixed") o.oversize = OversizePolicy::Mixed;
+      else throw UsageError("#:oversize must be koza, regenerate or mixed");
+    } else if (key == "selection") {
+      const std::string t = is_name(v) ? to_string(v) : "";
+      if (t == "tournament") o.selection = Selection::Tournament;
+      else if (t == "roulette") o.selection = Selection::Roulette;
+      else throw UsageError("#:selection must be tournament or roulette");
+    } else {
+      throw UsageError("unknown breeding option " + key);
+    }
+  }
+  if (o.init_min > o.init_max) throw UsageError("#:init-min must not exceed #:init-max");
+  return o;
+}
+
+/// The vector of controllers for `cs`, all over `ops` for `creature`. Never raises.
+SCM wrap_population(std::vector<Controller>& cs, const SharedOps& ops, const std::string& creature) {
+  SCM out = scm_c_make_vector(cs.size(), SCM_BOOL_F);
+  for (size_t i = 0; i < cs.size(); ++i) {
+    ControllerBox box;
+    box.controller = std::move(cs[i]);
+    box.ops = ops;
+    box.creature = creature;
+    scm_c_vector_set_x(out, i, wrap_controller(std::move(box)));
+  }
+  return out;
+}
+
+/// (%random-controllers SEED FIRST COUNT DOFS OPS CREATURE OPTIONS): individuals FIRST ..
+/// FIRST+COUNT-1 of generation 0, each from Rng::stream(SEED, 0, i, Init), by ramped
+/// half-and-half over depths [init-min, init-max] within the limits.
+SCM prim_random_controllers(SCM seed, SCM first, SCM count, SCM dofs, SCM ops, SCM creature, SCM options) {
+  const char* subr = "random-controllers";
+  require(is_u64(seed), seed, 1, subr, "non-negative integer");
+  require(is_int_in(first, 0, 1 << 30), first, 2, subr, "index");
+  require(is_int_in(count, 0, 1 << 24), count, 3, subr, "count");
+  require(is_list_of(dofs, is_name), dofs, 4, subr, "list of DOF names");
+  require(is_operator_set(ops), ops, 5, subr, "operator-set");
+  require(is_name(creature), creature, 6, subr, "creature name");
+  require(is_list_of(options, is_option_entry), options, 7, subr, "alist of options");
+  return guarded(subr, [&] {
+    const BreedOptions o = breed_options(options);
+    const std::vector<std::string> names = to_strings(dofs);
+    const SharedOps& set = operator_set_of(ops);
+    std::vector<Controller> cs;
+    const int n = to_int(count);
+    const size_t from = static_cast<size_t>(to_int(first));
+    for (int k = 0; k < n; ++k) {
+      const size_t i = from + static_cast<size_t>(k);
+      Rng rng = Rng::stream(to_u64(seed), 0, i, Purpose::Init);
+      cs.push_back(random_controller(rng, names, *set, o.limits, i, o.init_min, o.init_max));
+    }
+    return wrap_population(cs, set, to_string(creature));
+  });
+}
+
+/// (%breed SEED GENERATION POP FITNESS OPTIONS): two values, the next population (a vector)
+/// and the breeding counts as an alist. FITNESS is a vector of reals (NaN and -inf worst).
+SCM prim_breed(SCM seed, SCM generation, SCM pop, SCM fitness, SCM options) {
+  const char* subr = "breed";
+  require(is_u64(seed), seed, 1, subr, "non-negative integer");
+  require(is_u64(generation), generation, 2, subr, "non-negative integer");
+  require(scm_is_vector(pop) && scm_c_vector_length(pop) > 0, pop, 3, subr, "non-empty vector of controllers");
+  const size_t n = scm_c_vector_length(pop);
+  for (size_t i = 0; i < n; ++i) require(is_controller(scm_c_vector_ref(pop, i)), pop, 3, subr, "vector of controllers");
+  require(scm_is_vector(fitness) && scm_c_vector_length(fitness) == n && is_real_sequence(fitness), fitness, 4, subr,
+          "vector of reals, one per individual");
+  require(is_list_of(options, is_option_entry), options, 5, subr, "alist of options");
+  return guarded(subr, [&] {
+    const BreedOptions o = breed_options(options);
+    const ControllerBox& first = controller_of(scm_c_vector_ref(pop, 0));
+    std::vector<Controller> parents;
+    parents.reserve(n);
+    for (size_t i = 0; i < n; ++i) {
+      const ControllerBox& b = controller_of(scm_c_vector_ref(pop, i));
+      if (!same_operator_set(*b.ops, *first.ops))
+        throw UsageError("individual " + std::to_string(i) + " has another operator set than individual 0");
+      parents.push_back(b.controller);
+    }
+    std::vector<double> f = to_doubles(fitness);
+    BreedStats stats;
+    std::vector<Controller> next = breed(to_u64(seed), to_u64(generation), parents, f, *first.ops, o, &stats);
+    SCM out = wrap_population(next, first.ops, first.creature);
+    auto entry = [](const char* k, size_t v) { return scm_cons(scm_from_utf8_symbol(k), scm_from_size_t(v)); };
+    SCM counts = scm_list_5(entry("crossovers", stats.crossovers), entry("reproductions", stats.reproductions),
+                            entry("mutations", stats.mutations), entry("oversize-koza", stats.oversize_koza),
+                            entry("oversize-regenerated", stats.oversize_regenerated));
+    return scm_values(scm_list_2(out, counts));
+  });
+}
+
+/// (%string->controller TEXT OPS FILE): a controller from .gp text, over the operator set OPS
+/// (the text's operators and constants must agree with it). FILE names the text in errors.
+SCM prim_string_controller(SCM text, SCM ops, SCM file) {
+  const char* subr = "string->controller";
+  require(scm_is_string(text), text, 1, subr, "string");
+  require(is_operator_set(ops), ops, 2, subr, "operator-set");
+  require(scm_is_string(file), file, 3, subr, "string");
+  return guarded(subr, [&] {
+    const SharedOps& set = operator_set_of(ops);
+    ReadOptions opt;
+    opt.file = to_string(file);
+    ControllerFile f = read_controller_file(to_string(text), [&](const std::string&) { return set->inputs; }, opt);
+    OperatorSet declared = file_operator_set(f, set->inputs);
+    declared.const_share = set->const_share;
+    if (!same_operator_set(declared, *set))
+      throw UsageError(opt.file + ": the controller's operators or constants differ from the task's operator set");
+    ControllerBox box;
+    box.controller = std::move(f.controller);
+    box.ops = set;
+    box.creature = std::move(f.creature);
+    box.meta = std::move(f.meta);
+    return wrap_controller(std::move(box));
+  });
+}
+
+/// (%controller-size C): the total number of nodes over its genomes.
+SCM prim_controller_size(SCM c) {
+  require(is_controller(c), c, 1, "controller-size", "controller");
+  size_t n = 0;
+  for (const auto& g : controller_of(c).controller.genomes) n += g.size();
+  return scm_from_size_t(n);
+}
+
+/// (%write-file-atomic PATH TEXT)
+SCM prim_write_file_atomic(SCM path, SCM text) {
+  require(scm_is_string(path), path, 1, "write-file-atomic", "string");
+  require(scm_is_string(text), text, 2, "write-file-atomic", "string");
+  return guarded("write-file-atomic", [&] {
+    write_file_atomic(to_string(path), to_string(text));
+    return SCM_UNSPECIFIED;
+  });
+}
+
+/// (%operator-set-with-constant-share OPS SHARE): OPS with another chance that a terminal is
+/// a constant (0: inputs only, as in Koza's symbolic regression).
+SCM prim_with_share(SCM ops, SCM share) {
+  require(is_operator_set(ops), ops, 1, "operator-set-with-constant-share", "operator-set");
+  require(is_real(share), share, 2, "operator-set-with-constant-share", "real in [0, 1]");
+  return guarded("operator-set-with-constant-share", [&] {
+    const double s = to_double(share);
+    if (!(s >= 0.0 && s <= 1.0)) throw UsageError("the constant share must be in [0, 1]");
+    OperatorSet set = *operator_set_of(ops);
+    set.const_share = s;
+    return wrap_operator_set(std::make_shared<const OperatorSet>(std::move(set)));
+  });
+}
+
+}  // namespace
+
+void init_population_glue() {
+  define_primitive("%random-controllers", 7, 0, 0, reinterpret_cast<scm_t_subr>(prim_random_controllers));
+  define_primitive("%breed", 5, 0, 0, reinterpret_cast<scm_t_subr>(prim_breed));
+  define_primitive("%string->controller", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_string_controller));
+  define_primitive("%controller-size", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_controller_size));
+  define_primitive("%write-file-atomic", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_write_file_atomic));
+  define_primitive("%operator-set-with-constant-share", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_with_share));
+}
+
+}  // namespace evo::guile

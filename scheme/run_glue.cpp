@@ -1,0 +1,461 @@
+// scheme/run_glue.cpp: the <run-record> and <evaluator> foreign objects: simulation from Scheme.
+//
+// (%simulate C DEF) runs one episode on the Guile thread. An <evaluator> owns a sim::Evaluator
+// (a pool of worker threads) and a run-record cache for one task definition; (%evaluate EV
+// CONTROLLERS PROGRESS) simulates a whole population with Guile mode released
+// (scm_without_guile) while the workers run, so other Guile threads and the collector carry on.
+// The simulation never calls Scheme: PROGRESS, if a procedure, is called on the Guile thread
+// between chunks of jobs. SIGINT, once (%catch-interrupts #t) has installed the handler, only
+// sets a flag; %evaluate checks it between chunks and returns #f when it is set.
+#include "scheme/arguments.hpp"
+#include "scheme/boundary.hpp"
+#include "scheme/glue.hpp"
+#include "scheme/sim_glue.hpp"
+
+#include <atomic>
+#include <cmath>
+#include <csignal>
+#include <exception>
+#include <unordered_map>
+
+namespace evo::guile {
+namespace {
+
+SCM g_run_type = SCM_BOOL_F;
+SCM g_evaluator_type = SCM_BOOL_F;
+
+/// Set by the SIGINT handler; cleared by %clear-interrupt.
+std::atomic<bool> g_interrupted{false};
+/// The SIGINT disposition before %catch-interrupts installed ours.
+struct sigaction g_old_sigint;
+/// Whether our handler is installed.
+bool g_catching = false;
+
+/// The SIGINT handler: async-signal-safe, only sets the flag. A second Ctrl-C while the flag
+/// is still set restores the previous disposition, so a third one acts as it would have.
+extern "C" void on_sigint(int) {
+  if (g_interrupted.exchange(true)) sigaction(SIGINT, &g_old_sigint, nullptr);
+}
+
+/// Deletes the box of a collected <run-record>.
+void finalize_run(SCM obj) { delete static_cast<RunBox*>(scm_foreign_object_ref(obj, 0)); }
+
+/// One cached run: the controller it belongs to (to verify a hash hit) and its record.
+struct CacheEntry {
+  Controller controller;
+  sim::RunRecord record;
+};
+
+/// The C++ value behind a Scheme <evaluator>.
+struct EvaluatorBox {
+  sim::TaskDef task;          ///< the task every run uses
+  sim::Evaluator evaluator;   ///< the worker threads
+  /// Records of the controllers seen in the previous call (and the current one), by hash.
+  std::unordered_multimap<uint64_t, CacheEntry> cache;
+  size_t hits = 0;            ///< cache hits over the evaluator's life
+  size_t simulated = 0;       ///< episodes run over its life
+  /// Builds the pool.
+  EvaluatorBox(sim::TaskDef t, unsigned threads) : task(std::move(t)), evaluator(threads) {}
+};
+
+/// Deletes the box of a collected <evaluator> (joins its workers).
+void finalize_evaluator(SCM obj) { delete static_cast<EvaluatorBox*>(scm_foreign_object_ref(obj, 0)); }
+
+bool is_evaluator(SCM x) { return is_instance(x, g_evaluator_type); }
+EvaluatorBox& evaluator_of(SCM x) { return *static_cast<EvaluatorBox*>(scm_foreign_object_ref(x, 0)); }
+
+/// A Scheme vector #(x y z). Never raises.
+SCM vec3_to_scm(const sim::Vec3& v) {
+  SCM out = scm_c_make_vector(3, SCM_BOOL_F);
+  scm_c_vector_set_x(out, 0, scm_from_double(v.x));
+  scm_c_vector_set_x(out, 1, scm_from_double(v.y));
+  scm_c_vector_set_x(out, 2, scm_from_double(v.z));
+  return out;
+}
+
+/// The accessor primitives: one template per field, (%run-FIELD RUN).
+template <SCM (*Get)(const RunBox&)>
+SCM run_accessor(SCM run) {
+  require(is_run(run), run, 1, "run-record accessor", "run-record");
+  return guarded("run-record accessor", [&] { return Get(run_of(run)); });
+}
+
+SCM get_steps(const RunBox& b) { return scm_from_int(b.record.steps); }
+SCM get_exit(const RunBox& b) { return make_symbol(sim::exit_reason_name(b.record.exit)); }
+SCM get_failed(const RunBox& b) { return scm_from_bool(b.record.failed); }
+SCM get_start(const RunBox& b) { return vec3_to_scm(b.record.start_pos); }
+SCM get_final(const RunBox& b) { return vec3_to_scm(b.record.final_pos); }
+SCM get_max(const RunBox& b) { return vec3_to_scm(b.record.max_pos); }
+SCM get_min(const RunBox& b) { return vec3_to_scm(b.record.min_pos); }
+SCM get_min_forward(const RunBox& b) { return scm_from_double(b.record.min_forward); }
+SCM get_min_up(const RunBox& b) { return scm_from_double(b.record.min_up); }
+SCM get_energy(const RunBox& b) { return scm_from_double(b.record.energy); }
+SCM get_contacts(const RunBox& b) {
+  SCM out = SCM_EOL;
+  for (auto it = b.record.ground_contacts.rbegin(); it != b.record.ground_contacts.rend(); ++it)
+    out = scm_cons(scm_from_int(*it), out);
+  return out;
+}
+SCM get_final_target(const RunBox& b) { return scm_from_double(b.record.final_target_distance); }
+SCM get_min_target(const RunBox& b) { return scm_from_double(b.record.min_target_distance); }
+SCM get_hash(const RunBox& b) { return scm_from_uint64(b.record.trajectory_hash); }
+SCM get_max_steps(const RunBox& b) { return scm_from_int(b.max_steps); }
+SCM get_body_height(const RunBox& b) { return scm_from_double(b.body_height); }
+SCM get_offset(const RunBox& b) { return vec3_to_scm(b.offset); }
+SCM get_trace_names(const RunBox& b) {
+  SCM out = SCM_EOL;
+  for (auto it = b.record.traces.rbegin(); it != b.record.traces.rend(); ++it) out = scm_cons(make_string(it->name), out);
+  return out;
+}
+
+/// (%run-trace RUN NAME): the values of channel NAME as a vector, or #f if not recorded.
+SCM prim_run_trace(SCM run, SCM name) {
+  require(is_run(run), run, 1, "run-trace", "run-record");
+  require(is_name(name), name, 2, "run-trace", "channel name");
+  return guarded("run-trace", [&]() -> SCM {
+    const std::string n = to_string(name);
+    for (const auto& t : run_of(run).record.traces)
+      if (t.name == n) {
+        SCM out = scm_c_make_vector(t.values.size(), SCM_BOOL_F);
+        for (size_t i = 0; i < t.values.size(); ++i) scm_c_vector_set_x(out, i, scm_from_double(t.values[i]));
+        return out;
+      }
+    return SCM_BOOL_F;
+  });
+}
+
+/// (%run? X)
+SCM prim_run_p(SCM x) { return scm_from_bool(is_run(x)); }
+
+/// (%run=? A B): bitwise equality of the records and their task facts.
+SCM prim_run_equal(SCM a, SCM b) {
+  require(is_run(a), a, 1, "run=?", "run-record");
+  require(is_run(b), b, 2, "run=?", "run-record");
+  const RunBox& x = run_of(a);
+  const RunBox& y = run_of(b);
+  return scm_from_bool(x.record == y.record && x.max_steps == y.max_steps && x.body_height == y.body_height &&
+                       x.offset == y.offset);
+}
+
+/// A finite real from a settings value; throws UsageError otherwise.
+double real_field(const std::string& key, SCM v) {
+  if (!scm_is_real(v)) throw UsageError("make-run-record: " + key + " must be a real number");
+  return scm_to_double(v);
+}
+
+/// A #(x y z) or (x y z) from a settings value.
+sim::Vec3 vec3_field(const std::string& key, SCM v) {
+  if (!is_real_sequence(v)) throw UsageError("make-run-record: " + key + " must be #(x y z)");
+  std::vector<double> d = to_doubles(v);
+  if (d.size() != 3) throw UsageError("make-run-record: " + key + " must have three numbers");
+  return {d[0], d[1], d[2]};
+}
+
+/// True for (SYMBOL . VALUE).
+bool is_field_entry(SCM x) { return scm_is_pair(x) && scm_is_symbol(SCM_CAR(x)); }
+
+/// (%make-run-record FIELDS): a run record built from an alist, for tests and experiments.
+/// Unlisted fields keep RunRecord's defaults; max-steps defaults to 2500 and body-height to 2
+/// (the walk task's).
+SCM prim_make_run(SCM fields) {
+  require(is_list_of(fields, is_field_entry), fields, 1, "make-run-record", "alist of (SYMBOL . VALUE)");
+  return guarded("make-run-record", [&] {
+    RunBox b;
+    b.max_steps = 2500;
+    b.body_height = 2.0;
+    for (SCM f = fields; scm_is_pair(f); f = SCM_CDR(f)) {
+      const std::string key = to_string(SCM_CAR(SCM_CAR(f)));
+      SCM v = SCM_CDR(SCM_CAR(f));
+      if (key == "steps") {
+        if (!is_int_in(v, 0, 1 << 30)) throw UsageError("make-run-record: steps must be a non-negative integer");
+        b.record.steps = scm_to_int(v);
+      } else if (key == "exit-reason") {
+        if (!is_name(v) || !sim::find_exit_reason(to_string(v), &b.record.exit))
+          throw UsageError("make-run-record: unknown exit-reason");
+      } else if (key == "failed") {
+        b.record.failed = scm_is_true(v);
+      } else if (key == "start-position") {
+        b.record.start_pos = vec3_field(key, v);
+      } else if (key == "final-position") {
+        b.record.final_pos = vec3_field(key, v);
+      } else if (key == "max-position") {
+        b.record.max_pos = vec3_field(key, v);
+      } else if (key == "min-position") {
+        b.record.min_pos = vec3_field(key, v);
+      } else if (key == "min-forward") {
+        b.record.min_forward = real_field(key, v);
+      } else if (key == "min-up") {
+        b.record.min_up = real_field(key, v);
+      } else if (key == "energy") {
+        b.record.energy = real_field(key, v);
+      } else if (key == "ground-contacts") {
+        if (!is_list_of(v, [](SCM x) { return scm_is_exact_integer(x) != 0; }))
+          throw UsageError("make-run-record: ground-contacts must be a list of integers");
+        for (SCM c = v; scm_is_pair(c); c = SCM_CDR(c)) {
+          if (!is_int_in(SCM_CAR(c), 0, 1 << 30)) throw UsageError("make-run-record: bad ground-contacts count");
+          b.record.ground_contacts.push_back(scm_to_int(SCM_CAR(c)));
+        }
+      } else if (key == "final-target-distance") {
+        b.record.final_target_distance = real_field(key, v);
+      } else if (key == "min-target-distance") {
+        b.record.min_target_distance = real_field(key, v);
+      } else if (key == "max-steps") {
+        if (!is_int_in(v, 1, 1 << 30)) throw UsageError("make-run-record: max-steps must be a positive integer");
+        b.max_steps = scm_to_int(v);
+      } else if (key == "body-height") {
+        b.body_height = real_field(key, v);
+      } else if (key == "scene-offset") {
+        b.offset = vec3_field(key, v);
+      } else {
+        throw UsageError("make-run-record: unknown field " + key);
+      }
+    }
+    return wrap_run(std::move(b));
+  });
+}
+
+/// Throws UsageError unless controller `c` fits the task's creature.
+void check_fits(const sim::TaskDef& task, const ControllerBox& c) {
+  if (c.ops->inputs != task.creature.inputs())
+    throw UsageError("the controller's operator set has other input names than creature " + task.creature.name +
+                     " offers");
+  sim::check_controller(task.creature, c.controller);
+}
+
+/// (%simulate C DEF): one episode on this thread.
+SCM prim_simulate(SCM c, SCM def) {
+  require(is_controller(c), c, 1, "simulate", "controller");
+  require(is_task_def(def), def, 2, "simulate", "task definition");
+  return guarded("simulate", [&] {
+    const sim::TaskDef& task = task_def_of(def).def;
+    check_fits(task, controller_of(c));
+    return wrap_run(run_box(task, sim::run_episode(task, controller_of(c).controller)));
+  });
+}
+
+/// (%export-bvh C DEF FILE STRIDE): replays C and writes FILE; returns the run record.
+SCM prim_export_bvh(SCM c, SCM def, SCM file, SCM stride) {
+  require(is_controller(c), c, 1, "export-bvh", "controller");
+  require(is_task_def(def), def, 2, "export-bvh", "task definition");
+  require(scm_is_string(file), file, 3, "export-bvh", "string");
+  require(is_int_in(stride, 1, 1000000), stride, 4, "export-bvh", "positive integer");
+  return guarded("export-bvh", [&] {
+    const sim::TaskDef& task = task_def_of(def).def;
+    check_fits(task, controller_of(c));
+    sim::BvhWriteOptions opt;
+    opt.stride = to_int(stride);
+    return wrap_run(run_box(task, sim::export_bvh(task, controller_of(c).controller, to_string(file), opt)));
+  });
+}
+
+/// (%make-evaluator DEF THREADS): THREADS 0 means one per core.
+SCM prim_make_evaluator(SCM def, SCM threads) {
+  require(is_task_def(def), def, 1, "make-evaluator", "task definition");
+  require(is_int_in(threads, 0, 1024), threads, 2, "make-evaluator", "thread count (0..1024)");
+  return guarded("make-evaluator", [&] {
+    auto* box = new EvaluatorBox(task_def_of(def).def, static_cast<unsigned>(to_int(threads)));
+    return scm_make_foreign_object_1(g_evaluator_type, box);
+  });
+}
+
+/// What one scm_without_guile call runs: a chunk of jobs, exceptions kept for later.
+struct Chunk {
+  EvaluatorBox* box;
+  std::span<const Controller* const> jobs;
+  std::vector<sim::RunRecord> out;
+  std::exception_ptr error;
+};
+
+/// Runs a chunk outside Guile mode. Never throws (scm_without_guile is C).
+void* run_chunk(void* data) {
+  auto* chunk = static_cast<Chunk*>(data);
+  try {
+    chunk->out = chunk->box->evaluator.evaluate(chunk->box->task, chunk->jobs);
+  } catch (...) {
+    chunk->error = std::current_exception();
+  }
+  return nullptr;
+}
+
+/// (%evaluate EV CONTROLLERS PROGRESS): a vector of run records, one per controller of the
+/// vector CONTROLLERS, or #f if SIGINT arrived. Identical controllers (by hash, verified by
+/// equality) are simulated once; records of the previous call are reused. PROGRESS is #f or
+/// a procedure (DONE TOTAL) called between chunks.
+SCM prim_evaluate(SCM ev, SCM controllers, SCM progress) {
+  const char* subr = "evaluate";
+  require(is_evaluator(ev), ev, 1, subr, "evaluator");
+  require(scm_is_vector(controllers), controllers, 2, subr, "vector of controllers");
+  const size_t n = scm_c_vector_length(controllers);
+  for (size_t i = 0; i < n; ++i)
+    require(is_controller(scm_c_vector_ref(controllers, i)), controllers, 2, subr, "vector of controllers");
+  require(scm_is_false(progress) || is_procedure(progress), progress, 3, subr, "procedure or #f");
+  return guarded(subr, [&](Frame& frame) -> SCM {
+    EvaluatorBox& box = evaluator_of(ev);
+    std::vector<const ControllerBox*> pop(n);
+    for (size_t i = 0; i < n; ++i) {
+      pop[i] = &controller_of(scm_c_vector_ref(controllers, i));
+      if (i == 0 || pop[i]->ops != pop[i - 1]->ops) check_fits(box.task, *pop[i]);
+    }
+    // Resolve each individual to a cached record or a job (the first of equal controllers).
+    std::vector<const sim::RunRecord*> found(n, nullptr);
+    std::vector<long> job_of(n, -1);
+    std::vector<const Controller*> jobs;
+    std::unordered_multimap<uint64_t, size_t> pending;  // hash -> job index
+    std::vector<uint64_t> hashes(n);
+    for (size_t i = 0; i < n; ++i) {
+      const Controller& c = pop[i]->controller;
+      const uint64_t h = hashes[i] = hash(c);
+      auto [lo, hi] = box.cache.equal_range(h);
+      for (auto it = lo; it != hi && !found[i]; ++it)
+        if (it->second.controller == c) found[i] = &it->second.record;
+      if (found[i]) {
+        ++box.hits;
+        continue;
+      }
+      auto [plo, phi] = pending.equal_range(h);
+      for (auto it = plo; it != phi && job_of[i] < 0; ++it)
+        if (*jobs[it->second] == c) job_of[i] = static_cast<long>(it->second);
+      if (job_of[i] >= 0) {
+        ++box.hits;
+        continue;
+      }
+      job_of[i] = static_cast<long>(jobs.size());
+      pending.emplace(h, jobs.size());
+      jobs.push_back(&c);
+    }
+    // Simulate the jobs in chunks; between chunks: SIGINT check and progress.
+    std::vector<sim::RunRecord> records;
+    records.reserve(jobs.size());
+    const size_t chunk_size = std::max<size_t>(4 * box.evaluator.threads(), std::max<size_t>(1, jobs.size() / 20));
+    for (size_t start = 0; start < jobs.size(); start += chunk_size) {
+      if (g_interrupted.load()) return SCM_BOOL_F;
+      Chunk chunk{&box, std::span<const Controller* const>(jobs).subspan(start, std::min(chunk_size, jobs.size() - start)),
+                  {}, nullptr};
+      scm_without_guile(run_chunk, &chunk);
+      if (chunk.error) std::rethrow_exception(chunk.error);
+      for (auto& r : chunk.out) records.push_back(std::move(r));
+      box.simulated += chunk.out.size();
+      if (scm_is_true(progress))
+        frame.call(progress, scm_list_2(scm_from_size_t(records.size()), scm_from_size_t(jobs.size())));
+    }
+    if (g_interrupted.load()) return SCM_BOOL_F;
+    SCM out = scm_c_make_vector(n, SCM_BOOL_F);
+    for (size_t i = 0; i < n; ++i) {
+      const sim::RunRecord& r = found[i] ? *found[i] : records[static_cast<size_t>(job_of[i])];
+      scm_c_vector_set_x(out, i, wrap_run(run_box(box.task, r)));
+    }
+    // The new cache: exactly this call's controllers (elites and clones recur in the next call).
+    std::unordered_multimap<uint64_t, CacheEntry> next;
+    for (size_t i = 0; i < n; ++i) {
+      const Controller& c = pop[i]->controller;
+      auto [lo, hi] = next.equal_range(hashes[i]);
+      bool present = false;
+      for (auto it = lo; it != hi && !present; ++it) present = it->second.controller == c;
+      if (!present)
+        next.emplace(hashes[i],
+                     CacheEntry{c, found[i] ? *found[i] : records[static_cast<size_t>(job_of[i])]});
+    }
+    box.cache = std::move(next);
+    return out;
+  });
+}
+
+/// (%evaluator-stats EV): ((hits . N) (simulated . N) (threads . N) (cached . N)).
+SCM prim_evaluator_stats(SCM ev) {
+  require(is_evaluator(ev), ev, 1, "evaluator-stats", "evaluator");
+  EvaluatorBox& b = evaluator_of(ev);
+  return scm_list_4(scm_cons(scm_from_utf8_symbol("hits"), scm_from_size_t(b.hits)),
+                    scm_cons(scm_from_utf8_symbol("simulated"), scm_from_size_t(b.simulated)),
+                    scm_cons(scm_from_utf8_symbol("threads"), scm_from_uint(b.evaluator.threads())),
+                    scm_cons(scm_from_utf8_symbol("cached"), scm_from_size_t(b.cache.size())));
+}
+
+/// (%catch-interrupts ON): installs (#t) or removes (#f) the SIGINT flag handler; clears the flag.
+SCM prim_catch_interrupts(SCM on) {
+  g_interrupted.store(false);
+  if (scm_is_true(on) && !g_catching) {
+    struct sigaction sa {};
+    sa.sa_handler = on_sigint;
+    sigemptyset(&sa.sa_mask);
+    sigaction(SIGINT, &sa, &g_old_sigint);
+    g_catching = true;
+  } else if (scm_is_false(on) && g_catching) {
+    sigaction(SIGINT, &g_old_sigint, nullptr);
+    g_catching = false;
+  }
+  return SCM_UNSPECIFIED;
+}
+
+/// (%interrupted?): whether SIGINT arrived since %catch-interrupts.
+SCM prim_interrupted() { return scm_from_bool(g_interrupted.load()); }
+
+/// (%raise-interrupt): sets the flag as SIGINT would (for tests and hooks).
+SCM prim_raise_interrupt() {
+  g_interrupted.store(true);
+  return SCM_UNSPECIFIED;
+}
+
+/// Defines a one-argument accessor primitive.
+void define_accessor(const char* name, scm_t_subr fn) { define_primitive(name, 1, 0, 0, fn); }
+
+}  // namespace
+
+bool is_run(SCM x) { return is_instance(x, g_run_type); }
+const RunBox& run_of(SCM x) { return *static_cast<RunBox*>(scm_foreign_object_ref(x, 0)); }
+SCM wrap_run(RunBox box) {
+  auto* heap = new RunBox(std::move(box));
+  return scm_make_foreign_object_1(g_run_type, heap);
+}
+
+RunBox run_box(const sim::TaskDef& task, sim::RunRecord record) {
+  RunBox b;
+  b.record = std::move(record);
+  b.max_steps = task.episode.max_steps;
+  b.body_height = task.creature.body_height();
+  b.offset = task.scene.creature_offset;
+  return b;
+}
+
+void init_run_glue() {
+  if (scm_is_false(g_run_type)) {
+    g_run_type = scm_permanent_object(scm_make_foreign_object_type(
+        scm_from_utf8_symbol("run-record"), scm_list_1(scm_from_utf8_symbol("box")), finalize_run));
+    g_evaluator_type = scm_permanent_object(scm_make_foreign_object_type(
+        scm_from_utf8_symbol("evaluator"), scm_list_1(scm_from_utf8_symbol("box")), finalize_evaluator));
+  }
+  scm_c_define("<run-record>", g_run_type);
+  scm_c_export("<run-record>", nullptr);
+  auto acc = [](SCM (*f)(SCM)) { return reinterpret_cast<scm_t_subr>(f); };
+  define_accessor("%run-steps", acc(run_accessor<get_steps>));
+  define_accessor("%run-exit-reason", acc(run_accessor<get_exit>));
+  define_accessor("%run-failed?", acc(run_accessor<get_failed>));
+  define_accessor("%run-start-position", acc(run_accessor<get_start>));
+  define_accessor("%run-final-position", acc(run_accessor<get_final>));
+  define_accessor("%run-max-position", acc(run_accessor<get_max>));
+  define_accessor("%run-min-position", acc(run_accessor<get_min>));
+  define_accessor("%run-min-forward", acc(run_accessor<get_min_forward>));
+  define_accessor("%run-min-up", acc(run_accessor<get_min_up>));
+  define_accessor("%run-energy", acc(run_accessor<get_energy>));
+  define_accessor("%run-ground-contacts", acc(run_accessor<get_contacts>));
+  define_accessor("%run-final-target-distance", acc(run_accessor<get_final_target>));
+  define_accessor("%run-min-target-distance", acc(run_accessor<get_min_target>));
+  define_accessor("%run-trajectory-hash", acc(run_accessor<get_hash>));
+  define_accessor("%run-max-steps", acc(run_accessor<get_max_steps>));
+  define_accessor("%run-body-height", acc(run_accessor<get_body_height>));
+  define_accessor("%run-scene-offset", acc(run_accessor<get_offset>));
+  define_accessor("%run-trace-names", acc(run_accessor<get_trace_names>));
+  define_primitive("%run-trace", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_run_trace));
+  define_primitive("%run?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_run_p));
+  define_primitive("%run=?", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_run_equal));
+  define_primitive("%make-run-record", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_make_run));
+  define_primitive("%simulate", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_simulate));
+  define_primitive("%export-bvh", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_export_bvh));
+  define_primitive("%make-evaluator", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_make_evaluator));
+  define_primitive("%evaluate", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_evaluate));
+  define_primitive("%evaluator-stats", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_evaluator_stats));
+  define_primitive("%catch-interrupts", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_catch_interrupts));
+  define_primitive("%interrupted?", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_interrupted));
+  define_primitive("%raise-interrupt", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_raise_interrupt));
+}
+
+}  // namespace evo::guile

@@ -1,0 +1,74 @@
+// scheme/sim_glue.hpp: what the simulator-facing glue files share (task_glue.cpp, run_glue.cpp,
+// population_glue.cpp, xml_glue.cpp): the wrapped sim values and their init functions.
+//
+// Like glue.hpp's boxes, every wrapped value is immutable once wrapped: primitives that
+// "change" a creature or task definition return a new object.
+#pragma once
+
+#include <libguile.h>
+
+#include "scheme/glue.hpp"
+#include "sim/sim.hpp"
+
+#include <string>
+
+namespace evo::guile {
+
+/// The C++ value behind a Scheme <creature>: a validated creature definition.
+struct CreatureBox {
+  sim::CreatureDef def;  ///< the figure
+};
+
+/// The C++ value behind a Scheme <task-def>: everything a run depends on besides the
+/// controller (the Scheme <task> record adds the operators, fitness and style points).
+struct TaskDefBox {
+  sim::TaskDef def;  ///< world, creature, scene, episode
+};
+
+/// The C++ value behind a Scheme <run-record>: a run's record plus the few task facts the
+/// thesis's fitness reads alongside it (MaxSimSteps, the root's height, the scene offset).
+struct RunBox {
+  sim::RunRecord record;     ///< what the run produced
+  int max_steps = 0;         ///< EpisodeDef::max_steps of the task that ran
+  double body_height = 0.0;  ///< CreatureDef::body_height() of the figure
+  sim::Vec3 offset;          ///< SceneDef::creature_offset (the beam lifts the figure)
+};
+
+/// True if `x` is a <creature>.
+bool is_creature(SCM x);
+/// The box of a checked <creature>.
+const CreatureBox& creature_of(SCM x);
+/// Wraps a creature in a new <creature>. Callable inside a guarded body.
+SCM wrap_creature(sim::CreatureDef def);
+
+/// True if `x` is a <task-def>.
+bool is_task_def(SCM x);
+/// The box of a checked <task-def>.
+const TaskDefBox& task_def_of(SCM x);
+/// Wraps a task definition in a new <task-def>. Callable inside a guarded body.
+SCM wrap_task_def(sim::TaskDef def);
+
+/// True if `x` is a <run-record>.
+bool is_run(SCM x);
+/// The box of a checked <run-record>.
+const RunBox& run_of(SCM x);
+/// Wraps a run record in a new <run-record>. Callable inside a guarded body.
+SCM wrap_run(RunBox box);
+/// The RunBox of `record` produced on `task`.
+RunBox run_box(const sim::TaskDef& task, sim::RunRecord record);
+
+/// Makes `def` known to creature_inputs() and known_creatures() under its name, so .gp files
+/// naming it can be read (the built-in "sims" is always known). A later definition with the
+/// same name replaces the earlier one.
+void register_creature(const sim::CreatureDef& def);
+/// The registered creature named `name`; throws UsageError listing the known names.
+sim::CreatureDef registered_creature(const std::string& name);
+
+/// Creates the <creature> and <task-def> types (once) and defines their primitives.
+void init_task_glue();
+/// Creates the <run-record> and <evaluator> types (once) and defines simulation primitives.
+void init_run_glue();
+/// Defines the population primitives: random populations, breeding, .gp text, atomic writes.
+void init_population_glue();
+
+}  // namespace evo::guile

@@ -1,0 +1,300 @@
+// scheme/task_glue.cpp: the <creature> and <task-def> foreign objects and their primitives.
+//
+// A <task-def> is sim's TaskDef (world, creature, scene, episode). It is changed only through
+// (%task-def-with DEF SETTINGS), which returns a new definition; SETTINGS is an alist whose
+// keys are listed in docs/scheme.md ("Task settings") and in settings_of() below.
+#include "scheme/arguments.hpp"
+#include "scheme/boundary.hpp"
+#include "scheme/glue.hpp"
+#include "scheme/sim_glue.hpp"
+
+#include <cmath>
+
+namespace evo::guile {
+namespace {
+
+SCM g_creature_type = SCM_BOOL_F;
+SCM g_task_type = SCM_BOOL_F;
+
+/// Deletes the box of a collected <creature>.
+void finalize_creature(SCM obj) { delete static_cast<CreatureBox*>(scm_foreign_object_ref(obj, 0)); }
+/// Deletes the box of a collected <task-def>.
+void finalize_task(SCM obj) { delete static_cast<TaskDefBox*>(scm_foreign_object_ref(obj, 0)); }
+
+/// A Scheme vector #(x y z). Never raises.
+SCM vec3_to_scm(const sim::Vec3& v) {
+  SCM out = scm_c_make_vector(3, SCM_BOOL_F);
+  scm_c_vector_set_x(out, 0, scm_from_double(v.x));
+  scm_c_vector_set_x(out, 1, scm_from_double(v.y));
+  scm_c_vector_set_x(out, 2, scm_from_double(v.z));
+  return out;
+}
+
+/// The value of setting `key` as a finite real; throws UsageError otherwise.
+double real_setting(const std::string& key, SCM v) {
+  if (!scm_is_real(v)) throw UsageError("task setting " + key + " must be a real number");
+  const double d = scm_to_double(v);
+  if (!std::isfinite(d)) throw UsageError("task setting " + key + " must be finite");
+  return d;
+}
+
+/// The value of setting `key` as an int in [lo, hi]; throws UsageError otherwise.
+int int_setting(const std::string& key, SCM v, int lo, int hi) {
+  if (!is_int_in(v, lo, hi))
+    throw UsageError("task setting " + key + " must be an integer in [" + std::to_string(lo) + ", " +
+                     std::to_string(hi) + "]");
+  return scm_to_int(v);
+}
+
+/// A #(x y z) vector or (x y z) list of finite reals; throws UsageError otherwise.
+sim::Vec3 vec3_setting(const std::string& key, SCM v) {
+  if (!is_real_sequence(v)) throw UsageError("task setting " + key + " must be #(x y z)");
+  std::vector<double> d = to_doubles(v);
+  if (d.size() != 3) throw UsageError("task setting " + key + " must have three numbers");
+  for (double x : d)
+    if (!std::isfinite(x)) throw UsageError("task setting " + key + " must be finite");
+  return {d[0], d[1], d[2]};
+}
+
+/// Applies one (KEY . VALUE) setting to `t`.
+void apply_setting(sim::TaskDef& t, const std::string& key, SCM v) {
+  sim::EpisodeDef& e = t.episode;
+  if (key == "max-steps") {
+    e.max_steps = int_setting(key, v, 1, 100000000);
+  } else if (key == "gravity") {
+    if (scm_is_real(v)) t.world.gravity = {0.0, real_setting(key, v), 0.0};
+    else t.world.gravity = vec3_setting(key, v);
+  } else if (key == "step") {
+    t.world.step = real_setting(key, v);
+  } else if (key == "creature") {
+    if (!is_creature(v)) throw UsageError("task setting creature must be a creature");
+    t.creature = creature_of(v).def;
+    if (t.scene.kind == sim::SceneDef::Kind::Beam) {
+      sim::SceneDef s = sim::beam_scene(t.creature);
+      s.beam_width = t.scene.beam_width;
+      s.beam_length = t.scene.beam_length;
+      s.beam_start_z = t.scene.beam_start_z;
+      s.beam_height = t.scene.beam_height;
+      s.creature_offset.y = t.scene.beam_height;
+      s.has_target = t.scene.has_target;
+      s.target = t.scene.target;
+      t.scene = s;
+    }
+  } else if (key == "scene") {
+    const std::string kind = is_name(v) ? to_string(v) : "";
+    if (kind == "ground") t.scene = sim::ground_scene();
+    else if (kind == "beam") t.scene = sim::beam_scene(t.creature);
+    else throw UsageError("task setting scene must be ground or beam");
+  } else if (key == "beam-height") {
+    t.scene.beam_height = real_setting(key, v);
+    if (t.scene.kind == sim::SceneDef::Kind::Beam) t.scene.creature_offset.y = t.scene.beam_height;
+  } else if (key == "beam-width") {
+    t.scene.beam_width = real_setting(key, v);
+  } else if (key == "target") {
+    t.scene.has_target = scm_is_true(v);
+    if (t.scene.has_target) t.scene.target = vec3_setting(key, v);
+  } else if (key == "max-height") {
+    e.max_height_on = scm_is_true(v);
+    if (e.max_height_on) e.max_height_factor = real_setting(key, v);
+  } else if (key == "inactivity") {
+    e.inactivity_on = scm_is_true(v);
+    if (e.inactivity_on) {
+      if (scm_ilength(v) != 2) throw UsageError("task setting inactivity must be #f or (PERIOD MIN-MOVE)");
+      e.inactivity_period = int_setting(key, SCM_CAR(v), 1, 100000000);
+      e.inactivity_min_move = real_setting(key, SCM_CADR(v));
+    }
+  } else if (key == "forward") {
+    e.forward_on = scm_is_true(v);
+    if (e.forward_on) e.forward_min = real_setting(key, v);
+  } else if (key == "horizontal") {
+    e.horizontal_on = scm_is_true(v);
+    if (e.horizontal_on) e.horizontal_min = real_setting(key, v);
+  } else if (key == "ground-contact") {
+    e.ground_contact_on = scm_is_true(v);
+  } else if (key == "constraints-fail") {
+    e.constraints_fail = scm_is_true(v);
+  } else if (key == "trace") {
+    if (!is_list_of(v, is_name)) throw UsageError("task setting trace must be a list of channel names");
+    e.trace = to_strings(v);
+  } else {
+    throw UsageError("unknown task setting " + key +
+                     "; known: max-steps gravity step creature scene beam-height beam-width target max-height "
+                     "inactivity forward horizontal ground-contact constraints-fail trace");
+  }
+}
+
+/// The full settings alist of `t` (every key apply_setting knows but creature). Never raises.
+SCM settings_of(const sim::TaskDef& t) {
+  const sim::EpisodeDef& e = t.episode;
+  auto entry = [](const char* key, SCM v) { return scm_cons(scm_from_utf8_symbol(key), v); };
+  SCM trace = SCM_EOL;
+  for (auto it = e.trace.rbegin(); it != e.trace.rend(); ++it) trace = scm_cons(make_string(*it), trace);
+  SCM items[] = {
+      entry("max-steps", scm_from_int(e.max_steps)),
+      entry("gravity", vec3_to_scm(t.world.gravity)),
+      entry("step", scm_from_double(t.world.step)),
+      entry("scene", scm_from_utf8_symbol(t.scene.kind == sim::SceneDef::Kind::Beam ? "beam" : "ground")),
+      entry("beam-height", scm_from_double(t.scene.beam_height)),
+      entry("beam-width", scm_from_double(t.scene.beam_width)),
+      entry("target", t.scene.has_target ? vec3_to_scm(t.scene.target) : SCM_BOOL_F),
+      entry("max-height", e.max_height_on ? scm_from_double(e.max_height_factor) : SCM_BOOL_F),
+      entry("inactivity", e.inactivity_on ? scm_list_2(scm_from_int(e.inactivity_period),
+                                                       scm_from_double(e.inactivity_min_move))
+                                          : SCM_BOOL_F),
+      entry("forward", e.forward_on ? scm_from_double(e.forward_min) : SCM_BOOL_F),
+      entry("horizontal", e.horizontal_on ? scm_from_double(e.horizontal_min) : SCM_BOOL_F),
+      entry("ground-contact", scm_from_bool(e.ground_contact_on)),
+      entry("constraints-fail", scm_from_bool(e.constraints_fail)),
+      entry("trace", trace),
+  };
+  SCM out = SCM_EOL;
+  for (size_t i = sizeof items / sizeof items[0]; i-- > 0;) out = scm_cons(items[i], out);
+  return out;
+}
+
+/// True for an alist of (SYMBOL . VALUE).
+bool is_settings_entry(SCM x) { return scm_is_pair(x) && scm_is_symbol(SCM_CAR(x)); }
+
+/// (%sims-creature)
+SCM prim_sims_creature() { return guarded("sims-creature", [&] { return wrap_creature(sim::sims_creature()); }); }
+
+/// (%bvh->creature FILE LIMITS-FILE-OR-#f NAME-OR-#f): reads a BVH hierarchy (and limits) and
+/// registers the creature by name.
+SCM prim_bvh_creature(SCM file, SCM limits, SCM name) {
+  const char* subr = "bvh->creature";
+  require(scm_is_string(file), file, 1, subr, "string");
+  require(scm_is_false(limits) || scm_is_string(limits), limits, 2, subr, "string or #f");
+  require(scm_is_false(name) || is_name(name), name, 3, subr, "name or #f");
+  return guarded(subr, [&] {
+    sim::BvhCreatureOptions opt;
+    sim::CreatureDef def;
+    if (scm_is_false(name)) {
+      def = sim::bvh_to_creature_file(to_string(file), scm_is_false(limits) ? "" : to_string(limits));
+    } else {
+      opt.name = to_string(name);
+      def = sim::bvh_to_creature_file(to_string(file), scm_is_false(limits) ? "" : to_string(limits), opt);
+      def.name = opt.name;
+    }
+    sim::validate(def);
+    register_creature(def);
+    return wrap_creature(std::move(def));
+  });
+}
+
+/// (%creature? X)
+SCM prim_creature_p(SCM x) { return scm_from_bool(is_creature(x)); }
+
+/// (%creature-name CR): a symbol.
+SCM prim_creature_name(SCM c) {
+  require(is_creature(c), c, 1, "creature-name", "creature");
+  return guarded("creature-name", [&] { return make_symbol(creature_of(c).def.name); });
+}
+
+/// (%creature-dofs CR): DOF names as symbols.
+SCM prim_creature_dofs(SCM c) {
+  require(is_creature(c), c, 1, "creature-dofs", "creature");
+  return guarded("creature-dofs", [&] { return make_symbol_list(creature_of(c).def.dof_names()); });
+}
+
+/// (%creature-bodies CR): body names as symbols.
+SCM prim_creature_bodies(SCM c) {
+  require(is_creature(c), c, 1, "creature-bodies", "creature");
+  return guarded("creature-bodies", [&] {
+    std::vector<std::string> names;
+    for (const auto& b : creature_of(c).def.bodies) names.push_back(b.name);
+    return make_symbol_list(names);
+  });
+}
+
+/// (%creature-mass CR)
+SCM prim_creature_mass(SCM c) {
+  require(is_creature(c), c, 1, "creature-mass", "creature");
+  return scm_from_double(creature_of(c).def.total_mass());
+}
+
+/// (%creature-height CR): the root body's height.
+SCM prim_creature_height(SCM c) {
+  require(is_creature(c), c, 1, "creature-height", "creature");
+  return scm_from_double(creature_of(c).def.body_height());
+}
+
+/// (%walk-task-def) and (%beam-task-def)
+SCM prim_walk_task() { return guarded("walk-task", [&] { return wrap_task_def(sim::walk_task()); }); }
+SCM prim_beam_task() { return guarded("balance-task", [&] { return wrap_task_def(sim::beam_task()); }); }
+
+/// (%task-def? X)
+SCM prim_task_p(SCM x) { return scm_from_bool(is_task_def(x)); }
+
+/// (%task-def-with DEF SETTINGS): a new definition with SETTINGS applied in order, validated.
+SCM prim_task_with(SCM def, SCM settings) {
+  const char* subr = "task-with";
+  require(is_task_def(def), def, 1, subr, "task definition");
+  require(is_list_of(settings, is_settings_entry), settings, 2, subr, "alist of (SYMBOL . VALUE)");
+  return guarded(subr, [&] {
+    sim::TaskDef t = task_def_of(def).def;
+    for (SCM s = settings; scm_is_pair(s); s = SCM_CDR(s))
+      apply_setting(t, to_string(SCM_CAR(SCM_CAR(s))), SCM_CDR(SCM_CAR(s)));
+    sim::validate(t.world);
+    sim::validate(t.creature);
+    sim::validate(t.scene);
+    sim::validate(t.episode);
+    return wrap_task_def(std::move(t));
+  });
+}
+
+/// (%task-def-settings DEF): the full settings alist.
+SCM prim_task_settings(SCM def) {
+  require(is_task_def(def), def, 1, "task-settings", "task definition");
+  return guarded("task-settings", [&] { return settings_of(task_def_of(def).def); });
+}
+
+/// (%task-def-creature DEF)
+SCM prim_task_creature(SCM def) {
+  require(is_task_def(def), def, 1, "task-creature", "task definition");
+  return guarded("task-creature", [&] { return wrap_creature(task_def_of(def).def.creature); });
+}
+
+}  // namespace
+
+bool is_creature(SCM x) { return is_instance(x, g_creature_type); }
+const CreatureBox& creature_of(SCM x) { return *static_cast<CreatureBox*>(scm_foreign_object_ref(x, 0)); }
+SCM wrap_creature(sim::CreatureDef def) {
+  auto* box = new CreatureBox{std::move(def)};
+  return scm_make_foreign_object_1(g_creature_type, box);
+}
+
+bool is_task_def(SCM x) { return is_instance(x, g_task_type); }
+const TaskDefBox& task_def_of(SCM x) { return *static_cast<TaskDefBox*>(scm_foreign_object_ref(x, 0)); }
+SCM wrap_task_def(sim::TaskDef def) {
+  auto* box = new TaskDefBox{std::move(def)};
+  return scm_make_foreign_object_1(g_task_type, box);
+}
+
+void init_task_glue() {
+  if (scm_is_false(g_creature_type)) {
+    g_creature_type = scm_permanent_object(scm_make_foreign_object_type(
+        scm_from_utf8_symbol("creature"), scm_list_1(scm_from_utf8_symbol("box")), finalize_creature));
+    g_task_type = scm_permanent_object(scm_make_foreign_object_type(
+        scm_from_utf8_symbol("task-def"), scm_list_1(scm_from_utf8_symbol("box")), finalize_task));
+  }
+  scm_c_define("<creature>", g_creature_type);
+  scm_c_export("<creature>", nullptr);
+  scm_c_define("<task-def>", g_task_type);
+  scm_c_export("<task-def>", nullptr);
+  define_primitive("%sims-creature", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_sims_creature));
+  define_primitive("%bvh->creature", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_bvh_creature));
+  define_primitive("%creature?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_p));
+  define_primitive("%creature-name", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_name));
+  define_primitive("%creature-dofs", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_dofs));
+  define_primitive("%creature-bodies", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_bodies));
+  define_primitive("%creature-mass", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_mass));
+  define_primitive("%creature-height", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_height));
+  define_primitive("%walk-task-def", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_walk_task));
+  define_primitive("%beam-task-def", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_beam_task));
+  define_primitive("%task-def?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_task_p));
+  define_primitive("%task-def-with", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_task_with));
+  define_primitive("%task-def-settings", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_task_settings));
+  define_primitive("%task-def-creature", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_task_creature));
+}
+
+}  // namespace evo::guile
