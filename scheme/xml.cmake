@@ -13,8 +13,10 @@ set_target_properties(evo_xml PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # test-xml: Catch2 v2 tests in tests/xml/. evo_test_main is defined later (tests/ is added
 # after scheme/); target_link_libraries resolves target names at generate time, so naming it
-# here is fine.
+# here is fine. enable_testing() here too: the top level enables testing only after adding
+# scheme/, and without it this directory gets no CTestTestfile for ctest to find test-xml in.
 if(EVO_BUILD_TESTS)
+  enable_testing()
   find_package(Catch2 REQUIRED)
   include(Catch)
   file(GLOB EVO_TEST_XML CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/tests/xml/test_*.cpp)

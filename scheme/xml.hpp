@@ -127,10 +127,11 @@ void write_controller_xml_file(const std::string& path, const Controller& c, con
 
 /// Reads every CONTROLLER of an appendix B file. Genomes are built over `ops`: their
 /// functions must be in it and their sensors must name its inputs. Throws ParseError (file,
-/// line, column 1) on malformed XML, nesting deeper than kMaxElementDepth, a wrong root, an
-/// unknown Type or Function, a Function that does not fit its Type, a missing or extra
-/// child, a bad Value, Axis or Joint, a sensor that is not an input of `ops`, a repeated
-/// field, or a missing or duplicated DOF name.
+/// line, column as for read_thesis_config) on malformed XML, nesting deeper than
+/// kMaxElementDepth, a wrong root, an unknown Type or Function, a Function that does not fit
+/// its Type or is not in `ops`, a missing or extra child, a bad Value, Axis or Joint, a
+/// sensor that is not an input of `ops`, a repeated field, or a missing or duplicated DOF
+/// name. Irrelevant fields, unknown elements and Parent or Size mismatches are warnings.
 ControllerXmlFile read_controllers_xml(std::string_view text, const std::string& file, const OperatorSet& ops,
                                        const XmlCreature& creature);
 /// As read_controllers_xml, but the file must hold exactly one CONTROLLER (else ParseError);

@@ -202,7 +202,7 @@ TEST_CASE("an operator under the wrong arity group is discarded with a warning",
   CHECK(line == line_of(text, "> ABS <"));
 }
 
-TEST_CASE("operator symbols are case-insensitive; GT LT > < map to the comparisons; repeats warn", "[config]") {
+TEST_CASE("operator symbols are case-insensitive, GT LT > < map to the comparisons, repeats warn", "[config]") {
   std::string text = replaced(example_text(), "<BinaryOperator> / </BinaryOperator>",
                               "<BinaryOperator>gt</BinaryOperator><BinaryOperator>&lt;</BinaryOperator>"
                               "<BinaryOperator> > </BinaryOperator>");
@@ -263,7 +263,7 @@ TEST_CASE("missing elements take documented defaults and each is named in a warn
   }
 }
 
-TEST_CASE("unknown elements are ignored with a warning; DEPTH is read in any case", "[config]") {
+TEST_CASE("unknown elements are ignored with a warning, DEPTH is read in any case", "[config]") {
   std::string text = replaced(example_text(), "<GrowthLimitType> SIZE <", "<GrowthLimitType> depth <");
   text = replaced(text, "<Other>", "<Other>\n<Seed>7</Seed>");
   const ThesisConfig c = read_thesis_config(text);
