@@ -172,6 +172,8 @@ int open_joint(Cursor& cur, BvhSkeleton& s, const Token& keyword, int parent, st
     name += cur.take().text;
   }
   if (name.empty()) cur.fail(line, keyword.column, std::string(keyword.text) + " needs a name");
+  if (name.find_first_of("{}") != std::string::npos)
+    cur.fail(line, keyword.column, "joint name " + quoted(name) + " contains a brace");
   if (!names.insert(name).second) cur.fail(line, keyword.column, "duplicate joint name " + quoted(name));
   if (cur.left_on_line() == 0) {
     if (!cur.more()) cur.fail(cur.lines_read(), cur.end_column(), "unexpected end of file: expected '{' after " +

@@ -22,10 +22,8 @@ using namespace detail;
 
 constexpr int kMaxContacts = 16;
 
-// A cheap, deterministic 64-bit mix of one double's bit pattern into a hash.
-inline uint64_t mix(uint64_t h, double v) {
-  uint64_t bits;
-  std::memcpy(&bits, &v, sizeof bits);
+// A cheap, deterministic 64-bit mix of one word into a hash.
+inline uint64_t mix(uint64_t h, uint64_t bits) {
   h ^= bits;
   h *= 0x9E3779B97F4A7C15ull;
   return h ^ (h >> 29);
@@ -64,7 +62,7 @@ class Episode {
   void build_world();
   void build_creature();
   void build_scene();
-  static void near_env(void* data, dGeomID a, dGeomID b);
+  void collide_environment();
   static void near_self(void* data, dGeomID a, dGeomID b);
   void add_contacts(dGeomID a, dGeomID b);
   void read_sensors(int step);
@@ -97,11 +95,13 @@ class Episode {
   std::vector<evo::Program> programs_;
   std::vector<double> inputs_, outputs_, targets_;
   std::vector<double> joint_angles_;      // 2 per joint
+  std::vector<unsigned char> driven_;     // 2 per joint: the axis is a DOF
   std::vector<Channel> channels_;
   std::vector<unsigned char> touched_;    // per body: touched the plane this step
   std::vector<BodyTransform> transforms_;
   std::array<dContact, kMaxContacts> contacts_{};
   dSurfaceParameters surface_{};
+  dReal beam_aabb_[6] = {0, 0, 0, 0, 0, 0};
   int contacts_per_pair_ = 4;
 };
 
@@ -190,7 +190,9 @@ void Episode::build_creature() {
     dJointSetFeedback(j, &feedback_[i]);
   }
   dofs_.reserve(cd_.dofs.size());
+  driven_.assign(2 * cd_.joints.size(), 0);
   for (const DofDef& d : cd_.dofs) {
+    driven_[2 * static_cast<size_t>(d.joint) + static_cast<size_t>(d.axis)] = 1;
     const JointDef& jd = cd_.joints[static_cast<size_t>(d.joint)];
     dofs_.push_back({joints_[static_cast<size_t>(d.joint)].get(), jd.type == JointType::Hinge, d.axis, d.joint,
                      jd.lo[d.axis], jd.hi[d.axis]});
@@ -204,6 +206,7 @@ void Episode::build_scene() {
     beam_.reset(dCreateBox(env_space_.get(), sd_.beam_width, sd_.beam_height, sd_.beam_length));
     dGeomSetPosition(beam_.get(), 0.0, sd_.beam_height / 2, sd_.beam_start_z + sd_.beam_length / 2);
     dGeomSetData(beam_.get(), nullptr);
+    dGeomGetAABB(beam_.get(), beam_aabb_);
   }
 }
 
@@ -224,7 +227,23 @@ void Episode::add_contacts(dGeomID a, dGeomID b) {
   }
 }
 
-void Episode::near_env(void* data, dGeomID a, dGeomID b) { static_cast<Episode*>(data)->add_contacts(a, b); }
+// Creature against environment. The environment is one plane and at most one
+// static box, so a direct loop does what dSpaceCollide2 would (same pairs, in
+// body order) without its bookkeeping: every box is tested against the plane
+// (the box-plane test is cheaper than an AABB test), and against the beam only
+// when their AABBs overlap.
+void Episode::collide_environment() {
+  for (const Geom& g : geoms_) add_contacts(g.get(), plane_.get());
+  if (!beam_) return;
+  for (const Geom& g : geoms_) {
+    dReal box[6];
+    dGeomGetAABB(g.get(), box);
+    if (box[0] > beam_aabb_[1] || box[1] < beam_aabb_[0] || box[2] > beam_aabb_[3] || box[3] < beam_aabb_[2] ||
+        box[4] > beam_aabb_[5] || box[5] < beam_aabb_[4])
+      continue;
+    add_contacts(g.get(), beam_.get());
+  }
+}
 
 void Episode::near_self(void* data, dGeomID a, dGeomID b) {
   dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
@@ -258,49 +277,62 @@ void Episode::read_sensors(int step) {
 // |joint torque x joint rate| summed over DOFs (the power of this step).
 // The torque a joint applies to its child about the joint's anchor is
 // t2 - (anchor - com2) x f2 from ODE's joint feedback; its component along a
-// DOF's axis is that DOF's motor (and stop) torque.
+// DOF's world axis is that DOF's motor (and stop) torque. The rate about an
+// axis is axis . (w1 - w2), as in dJointGetHingeAngleRate.
 double Episode::joint_energy() const {
   double power = 0.0;
-  for (const DofLink& d : dofs_) {
-    const dJointFeedback& fb = feedback_[static_cast<size_t>(d.joint_index)];
-    dVector3 anchor, axis;
-    double rate;
-    if (d.hinge) {
-      dJointGetHingeAnchor2(d.joint, anchor);
-      dJointGetHingeAxis(d.joint, axis);
-      rate = dJointGetHingeAngleRate(d.joint);
+  for (size_t j = 0; j < joints_.size(); ++j) {
+    dJointID jt = joints_[j].get();
+    const bool hinge = cd_.joints[j].type == JointType::Hinge;
+    dVector3 anchor, axis[2];
+    if (hinge) {
+      dJointGetHingeAnchor2(jt, anchor);
+      dJointGetHingeAxis(jt, axis[0]);
     } else {
-      dJointGetUniversalAnchor2(d.joint, anchor);
-      if (d.axis == 0) {
-        dJointGetUniversalAxis1(d.joint, axis);
-        rate = dJointGetUniversalAngle1Rate(d.joint);
-      } else {
-        dJointGetUniversalAxis2(d.joint, axis);
-        rate = dJointGetUniversalAngle2Rate(d.joint);
-      }
+      dJointGetUniversalAnchor2(jt, anchor);
+      dJointGetUniversalAxis1(jt, axis[0]);
+      dJointGetUniversalAxis2(jt, axis[1]);
     }
-    const dReal* c = dBodyGetPosition(dJointGetBody(d.joint, 1));
+    dBodyID b1 = dJointGetBody(jt, 0), b2 = dJointGetBody(jt, 1);
+    const dReal* c = dBodyGetPosition(b2);
+    const dReal* w1 = dBodyGetAngularVel(b1);
+    const dReal* w2 = dBodyGetAngularVel(b2);
+    const dJointFeedback& fb = feedback_[j];
     const double r[3] = {anchor[0] - c[0], anchor[1] - c[1], anchor[2] - c[2]};
     const double* f = fb.f2;
     const double t[3] = {fb.t2[0] - (r[1] * f[2] - r[2] * f[1]), fb.t2[1] - (r[2] * f[0] - r[0] * f[2]),
                          fb.t2[2] - (r[0] * f[1] - r[1] * f[0])};
-    const double torque = t[0] * axis[0] + t[1] * axis[1] + t[2] * axis[2];
-    power += std::fabs(torque * rate);
+    const double dw[3] = {w1[0] - w2[0], w1[1] - w2[1], w1[2] - w2[2]};
+    const int axes = hinge ? 1 : 2;
+    for (int a = 0; a < axes; ++a) {
+      if (!driven_[2 * j + static_cast<size_t>(a)]) continue;
+      const double* x = axis[a];
+      const double torque = t[0] * x[0] + t[1] * x[1] + t[2] * x[2];
+      const double rate = dw[0] * x[0] + dw[1] * x[1] + dw[2] * x[2];
+      power += std::fabs(torque * rate);
+    }
   }
   return power;
 }
 
+// Per body, the 7 words (position, quaternion) are folded by independent odd
+// multipliers (each a bijection, so any bit change shows) and then mixed into
+// the running hash: one dependent mix per body keeps this cheap.
 uint64_t Episode::hash_state(uint64_t h) const {
+  static constexpr uint64_t kOdd[7] = {0x9E3779B97F4A7C15ull, 0xC2B2AE3D27D4EB4Full, 0x165667B19E3779F9ull,
+                                       0xD6E8FEB86659FD93ull, 0xFF51AFD7ED558CCDull, 0xC4CEB9FE1A85EC53ull,
+                                       0x94D049BB133111EBull};
   for (const Body& b : bodies_) {
     const dReal* p = dBodyGetPosition(b.get());
     const dReal* q = dBodyGetQuaternion(b.get());
-    h = mix(h, p[0]);
-    h = mix(h, p[1]);
-    h = mix(h, p[2]);
-    h = mix(h, q[0]);
-    h = mix(h, q[1]);
-    h = mix(h, q[2]);
-    h = mix(h, q[3]);
+    const double v[7] = {p[0], p[1], p[2], q[0], q[1], q[2], q[3]};
+    uint64_t fold = 0;
+    for (int i = 0; i < 7; ++i) {
+      uint64_t bits;
+      std::memcpy(&bits, &v[i], sizeof bits);
+      fold += (bits ^ (bits >> 31)) * kOdd[i];
+    }
+    h = mix(h, fold);
   }
   return h;
 }
@@ -454,8 +486,7 @@ RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
     // Collide: creature against environment (and itself if asked).
     dJointGroupEmpty(contact_group_.get());
     std::fill(touched_.begin(), touched_.end(), 0);
-    dSpaceCollide2(reinterpret_cast<dGeomID>(creature_space_.get()), reinterpret_cast<dGeomID>(env_space_.get()),
-                   this, &Episode::near_env);
+    collide_environment();
     if (wd_.self_collision) dSpaceCollide(creature_space_.get(), this, &Episode::near_self);
 
     if (timing) {
