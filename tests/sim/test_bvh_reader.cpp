@@ -252,6 +252,7 @@ TEST_CASE("every bad BVH gives a ParseError with its line", "[sim][bvh]") {
     check_error(with_line(1, "HIERARCH"), 1, "expected HIERARCHY");
     check_error(with_line(6, "  JOINT"), 6, "needs a name");
     check_error(with_line(6, "  JOINT Hips"), 6, "duplicate joint name 'Hips'");
+    check_error(with_line(6, "  JOINT Le{g"), 6, "contains a brace");
     check_error(with_line(10, "    End"), 10, "expected 'Site'");
     check_error(with_line(9, "    OFFSET 0 0 0"), 9, "second OFFSET");
     check_error(with_line(9, "<del>"), 13, "has no CHANNELS");
