@@ -60,6 +60,11 @@ set(EVO_SCHEME_SOURCES
   evomotion/operators.scm
   evomotion/genomes.scm
   evomotion/controllers.scm
+  evomotion/runs.scm
+  evomotion/fitness.scm
+  evomotion/tasks.scm
+  evomotion/checkpoints.scm
+  evomotion/evolve.scm
   evomotion/main.scm)
 foreach(src ${EVO_SCHEME_SOURCES})
   configure_file(${src} ${CMAKE_BINARY_DIR}/scheme/${src} COPYONLY)

@@ -1,0 +1,95 @@
+;;; (evomotion fitness): fitness functions and style points.
+;;;
+;;; A fitness function is a procedure (lambda (run phase) ...) returning a real number, higher
+;;; is better. Style points (Gritz's name for soft penalties) are a list of named procedures
+;;; ((NAME . (lambda (run) PENALTY)) ...); evolve adds PHASE times their sum to the fitness, so
+;;; they are phased in over the run, and records each term per generation. The phase comes
+;;; from the task's phase procedure (lambda (generation generations) ...), by default
+;;; gritz-phase, equation 4.2.
+;;;
+;;; Appendix A's function is split the same way: thesis-base-fitness (the distance) plus
+;;; thesis-style-points (failure, height, axis, direction, early exit), and equals
+;;; thesis-fitness for every run and phase.
+(define-module (evomotion fitness)
+  #:use-module (evomotion runs)
+  #:export (map-range
+            gritz-phase
+            constant-phase
+            thesis-fitness
+            thesis-base-fitness
+            thesis-style-points
+            thesis-terms
+            score))
+
+(define (map-range value in-high in-low out-high out-low)
+  "The thesis's UTIL::mapValues: the linear map taking IN-LOW to OUT-LOW and IN-HIGH to
+OUT-HIGH, applied to VALUE (not clamped: values outside the input range map outside the
+output range). E.g. (map-range 10 20 0 4 0) is 2."
+  (+ out-low (* (- value in-low) (/ (- out-high out-low) (- in-high in-low)))))
+
+(define (gritz-phase generation generations)
+  "Gritz's phase factor (equation 4.2): (sqrt (/ GENERATION GENERATIONS)), GENERATION
+counting from 0 and GENERATIONS the run's total, so style points weigh 0 in generation 0 and
+almost 1 in the last. 1 when GENERATIONS is 0."
+  (if (<= generations 0)
+      1.0
+      (sqrt (exact->inexact (/ generation generations)))))
+
+(define (constant-phase value)
+  "A phase procedure that always gives VALUE (e.g. (constant-phase 1) for full style points
+from the first generation)."
+  (lambda (generation generations) value))
+
+(define (relative run position)
+  "POSITION (a vector) minus the run's scene offset, as a list (X Y Z): positions as if the
+figure had started on the plane y = 0 (the beam task lifts it)."
+  (let ((offset (run-scene-offset run)))
+    (map (lambda (i) (- (vector-ref position i) (vector-ref offset i))) '(0 1 2))))
+
+(define (thesis-terms run)
+  "Appendix A's penalties for RUN as an alist of negative numbers (or 0):
+  failed      -5 for a failed run, else 0
+  height      -(map-range maxY characterHeight+1 characterHeight 1 0)
+  axis        -|(map-range maxX 20 -20 1 -1)|
+  direction   -(map-range fdir 1 -1 0 1), fdir the run's min-forward
+  early-exit  -(1 - steps/maxSteps)
+For a failed run only `failed' counts (the others are 0), as in appendix A. Positions are
+relative to the scene offset."
+  (if (run-failed? run)
+      '((failed . -5) (height . 0) (axis . 0) (direction . 0) (early-exit . 0))
+      (let* ((max (relative run (run-max-position run)))
+             (max-x (car max))
+             (max-y (cadr max))
+             (h (run-body-height run))
+             (height (map-range max-y (+ h 1) h 1 0))
+             (axis (abs (map-range max-x 20 -20 1 -1)))
+             (direction (map-range (run-min-forward run) 1 -1 0 1))
+             (early-exit (- 1 (/ (exact->inexact (run-steps run)) (run-max-steps run)))))
+        `((failed . 0) (height . ,(- height)) (axis . ,(- axis))
+          (direction . ,(- direction)) (early-exit . ,(- early-exit))))))
+
+(define (thesis-base-fitness run phase)
+  "Appendix A's base fitness: the root's final Z (relative to the scene offset) mapped from
+[0, 20] to [0, 4]; 0 for a failed run. PHASE is not used."
+  (if (run-failed? run)
+      0
+      (map-range (list-ref (relative run (run-final-position run)) 2) 20 0 4 0)))
+
+(define thesis-style-points
+  ;; Appendix A's penalties as style points: ((NAME . (lambda (run) PENALTY)) ...).
+  (map (lambda (name) (cons name (lambda (run) (assq-ref (thesis-terms run) name))))
+       '(failed height axis direction early-exit)))
+
+(define (thesis-fitness run phase)
+  "Appendix A's fitness function in one: (thesis-base-fitness RUN PHASE) plus PHASE times the
+sum of the thesis-terms of RUN. A failed run scores -5 * PHASE."
+  (+ (thesis-base-fitness run phase)
+     (* phase (apply + (map cdr (thesis-terms run))))))
+
+(define (score fitness style-points run phase)
+  "Scores RUN: returns two values, (FITNESS RUN PHASE) plus PHASE times the sum of the style
+points' penalties, and the alist ((NAME . PENALTY) ...) of the raw (unphased) penalties."
+  (let* ((base (fitness run phase))
+         (terms (map (lambda (sp) (cons (car sp) ((cdr sp) run))) style-points)))
+    (values (if (null? terms) base (+ base (* phase (apply + (map cdr terms)))))
+            terms)))

@@ -1,0 +1,160 @@
+;;; (evomotion runs): run records, what one simulated episode produced.
+;;;
+;;; A run record is an immutable value made by `simulate' (or by `make-run-record', for tests
+;;; and experiments). Positions are the root body's, in world coordinates (metres, Y up, the
+;;; figure facing +Z), as vectors #(X Y Z). Besides the simulator's record a run carries three
+;;; facts of the task it ran on, which the thesis's fitness reads: run-max-steps,
+;;; run-body-height and run-scene-offset.
+(define-module (evomotion runs)
+  #:use-module (evomotion primitives)
+  #:use-module ((oop goops) #:select (define-method))
+  #:export (run-record?
+            run-steps
+            run-exit-reason
+            run-failed?
+            run-start-position
+            run-final-position
+            run-max-position
+            run-min-position
+            run-min-forward
+            run-min-up
+            run-energy
+            run-ground-contacts
+            run-final-target-distance
+            run-min-target-distance
+            run-trajectory-hash
+            run-trace
+            run-trace-names
+            run-max-steps
+            run-body-height
+            run-scene-offset
+            run=?
+            make-run-record
+            exit-reasons)
+  #:re-export (<run-record>))
+
+(define (run-record? obj)
+  "True if OBJ is a run record."
+  (%run? obj))
+
+(define (run-steps run)
+  "The number of simulation steps RUN took."
+  (%run-steps run))
+
+(define (run-exit-reason run)
+  "Why RUN ended, a symbol: completed, max-height, inactive, backwards, horizontal,
+ground-contact (constraint exits), or bad-output, non-finite, out-of-bounds, too-fast (the
+health guard, which fails the run)."
+  (%run-exit-reason run))
+
+(define (run-failed? run)
+  "True if RUN failed: the health guard fired (or a constraint, when the task's
+constraints-fail setting is on)."
+  (%run-failed? run))
+
+(define (run-start-position run)
+  "The root's position at step 0, #(X Y Z)."
+  (%run-start-position run))
+
+(define (run-final-position run)
+  "The root's position at the end of RUN, #(X Y Z)."
+  (%run-final-position run))
+
+(define (run-max-position run)
+  "The per-axis maximum of the root's position over RUN (step 0 included), #(X Y Z)."
+  (%run-max-position run))
+
+(define (run-min-position run)
+  "The per-axis minimum of the root's position over RUN (step 0 included), #(X Y Z)."
+  (%run-min-position run))
+
+(define (run-min-forward run)
+  "The minimum over RUN of the root's Z axis dotted with the world's Z axis (1: always facing
+forward, -1: facing backwards at some point). Appendix A's getMinDirection().m_z."
+  (%run-min-forward run))
+
+(define (run-min-up run)
+  "The minimum over RUN of the root's Y axis dotted with the world's Y axis (1: upright)."
+  (%run-min-up run))
+
+(define (run-energy run)
+  "The work of the motors over RUN: the sum over steps and DOFs of |torque * joint rate| * dt,
+in joules."
+  (%run-energy run))
+
+(define (run-ground-contacts run)
+  "Per body of the creature, in order: the number of steps in which it touched the ground
+plane."
+  (%run-ground-contacts run))
+
+(define (run-final-target-distance run)
+  "The root's distance to the scene's target at the end (0 when the scene has no target)."
+  (%run-final-target-distance run))
+
+(define (run-min-target-distance run)
+  "The minimum distance of the root to the scene's target (0 when there is no target)."
+  (%run-min-target-distance run))
+
+(define (run-trajectory-hash run)
+  "A hash of every body's position and orientation at every step: equal hashes mean
+bit-identical runs (on the same machine kind)."
+  (%run-trajectory-hash run))
+
+(define (run-trace run channel)
+  "The values of CHANNEL at each step, as a vector, if the task recorded it (its #:trace
+setting), else #f. CHANNEL is a name such as \"(pos y root)\", '(pos y root), 'time,
+\"(output left-elbow)\" or \"(up root)\"."
+  (%run-trace run (if (pair? channel)
+                      (call-with-output-string (lambda (port) (display channel port)))
+                      channel)))
+
+(define (run-trace-names run)
+  "The channel names RUN recorded, as strings."
+  (%run-trace-names run))
+
+(define (run-max-steps run)
+  "The max-steps setting of the task RUN ran on (appendix A's MaxSimSteps)."
+  (%run-max-steps run))
+
+(define (run-body-height run)
+  "The height of the root body of the creature RUN simulated (appendix A's characterHeight)."
+  (%run-body-height run))
+
+(define (run-scene-offset run)
+  "The offset the scene added to the creature's start, #(X Y Z): #(0 1 0) on the default
+beam, #(0 0 0) on the ground."
+  (%run-scene-offset run))
+
+(define (run=? a b)
+  "True if run records A and B are bitwise equal in every field."
+  (%run=? a b))
+
+(define exit-reasons
+  ;; Every exit reason, in the simulator's order.
+  '(completed max-height inactive backwards horizontal ground-contact
+              bad-output non-finite out-of-bounds too-fast))
+
+(define* (make-run-record #:key steps exit-reason (failed #f) start-position final-position
+                          max-position min-position min-forward min-up energy ground-contacts
+                          final-target-distance min-target-distance max-steps body-height
+                          scene-offset)
+  "A run record made by hand, for testing fitness functions: every field not given keeps the
+simulator's default (0 steps, completed, not failed, positions #(0 0 0), min-forward and
+min-up 1, energy 0), with #:max-steps 2500 and #:body-height 2 (the walk task's) unless given.
+Positions are #(X Y Z) vectors or (X Y Z) lists."
+  (%make-run-record
+   (filter cdr
+           `((steps . ,steps) (exit-reason . ,exit-reason) (failed . ,failed)
+             (start-position . ,start-position) (final-position . ,final-position)
+             (max-position . ,max-position) (min-position . ,min-position)
+             (min-forward . ,min-forward) (min-up . ,min-up) (energy . ,energy)
+             (ground-contacts . ,ground-contacts)
+             (final-target-distance . ,final-target-distance)
+             (min-target-distance . ,min-target-distance)
+             (max-steps . ,max-steps) (body-height . ,body-height)
+             (scene-offset . ,scene-offset)))))
+
+(define-method (write (run <run-record>) port)
+  "Write RUN as #<run-record STEPS EXIT-REASON FINAL-POSITION>."
+  (format port "#<run-record ~a steps ~a~a ~a>" (%run-steps run) (%run-exit-reason run)
+          (if (%run-failed? run) " failed" "") (%run-final-position run)))

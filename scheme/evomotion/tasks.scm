@@ -1,0 +1,315 @@
+;;; (evomotion tasks): creatures, tasks, and running a controller on a task.
+;;;
+;;; A task is an immutable value: a simulator definition (world, creature, scene, episode
+;;; length and constraints: a <task-def>) plus what evolution needs on the Scheme side: the
+;;; operator set, the fitness function (lambda (run phase) ...), the style points
+;;; ((NAME . (lambda (run) PENALTY)) ...) and the phase procedure (lambda (gen gens) ...).
+;;; walk-task and balance-task are thesis 6.1 and 6.2; make-task builds others and task-with
+;;; derives one task from another. An expression task (make-expression-task) has no physics:
+;;; its fitness receives the controller itself, for symbolic regression (examples/quartic.scm).
+;;;
+;;; Tasks are registered by name (register-task!) so that resume can find a checkpointed
+;;; run's fitness code again: see docs/scheme.md, "Checkpoints".
+(define-module (evomotion tasks)
+  #:use-module (evomotion primitives)
+  #:use-module (evomotion errors)
+  #:use-module (evomotion operators)
+  #:use-module (evomotion controllers)
+  #:use-module (evomotion runs)
+  #:use-module (evomotion fitness)
+  #:use-module (srfi srfi-1)
+  #:use-module (srfi srfi-9)
+  #:use-module (srfi srfi-9 gnu)
+  #:use-module ((oop goops) #:select (define-method))
+  #:export (sims-creature
+            bvh->creature
+            creature?
+            creature-name
+            creature-dofs
+            creature-bodies
+            creature-mass
+            creature-height
+            task?
+            make-task
+            make-expression-task
+            task-with
+            task-name
+            task-kind
+            task-def
+            task-creature
+            task-creature-name
+            task-dofs
+            task-operators
+            task-fitness
+            task-style-points
+            task-phase
+            task-evaluate
+            task-settings
+            task-max-steps
+            walk-task
+            balance-task
+            register-task!
+            find-task
+            registered-tasks
+            simulate
+            export-bvh
+            random-controller
+            evolution-options)
+  #:re-export (<creature>))
+
+;;; Creatures
+
+(define (sims-creature)
+  "Karl Sims' five-box creature (thesis 4.0.6.1): a body and two two-segment arms, six DOFs."
+  (%sims-creature))
+
+(define* (bvh->creature file #:key (limits #f) (name #f))
+  "A creature built from the hierarchy of the BVH FILE: one box per BVH joint, one hinge or
+universal joint per non-root joint (docs/sim.md, \"BVH import and export\"). #:limits names a
+joint-limits sidecar file; #:name the creature (default: the file's stem). The creature is
+registered by name, so .gp files naming it can be read."
+  (%bvh->creature file limits name))
+
+(define (creature? obj)
+  "True if OBJ is a creature."
+  (%creature? obj))
+
+(define (creature-name creature)
+  "The name of CREATURE, a symbol (what .gp files write in (creature NAME))."
+  (%creature-name creature))
+
+(define (creature-dofs creature)
+  "The degrees of freedom of CREATURE, as symbols in controller order."
+  (%creature-dofs creature))
+
+(define (creature-bodies creature)
+  "The body names of CREATURE, as symbols, root first."
+  (%creature-bodies creature))
+
+(define (creature-mass creature)
+  "The total mass of CREATURE."
+  (%creature-mass creature))
+
+(define (creature-height creature)
+  "The height of CREATURE's root body (appendix A's characterHeight)."
+  (%creature-height creature))
+
+(define-method (write (creature <creature>) port)
+  "Write CREATURE as #<creature NAME, N DOFs>."
+  (format port "#<creature ~a, ~a DOFs>" (%creature-name creature) (length (%creature-dofs creature))))
+
+;;; Tasks
+
+(define-record-type <task>
+  (%make-task name kind def creature-name dofs operators fitness style-points phase evaluate)
+  task?
+  (name task-name)                  ; a symbol, or #f
+  (kind task-kind)                  ; 'simulation or 'expression
+  (def task-def)                    ; a <task-def>, or #f for an expression task
+  (creature-name task-creature-name); a symbol
+  (dofs task-dofs)                  ; symbols
+  (operators task-operators)        ; an <operator-set> over the creature's inputs
+  (fitness task-fitness)            ; (lambda (run phase) ...)
+  (style-points task-style-points)  ; ((NAME . (lambda (run) ...)) ...)
+  (phase task-phase)                ; (lambda (generation generations) ...)
+  (evaluate task-evaluate))         ; expression tasks: (lambda (controller) record)
+
+(set-record-type-printer! <task>
+  (lambda (task port)
+    (format port "#<task ~a ~a~a>" (or (task-name task) "(unnamed)") (task-creature-name task)
+            (if (task-def task) (format #f ", ~a steps" (task-max-steps task)) ""))))
+
+(define (task-creature task)
+  "The creature of the simulation task TASK."
+  (%task-def-creature (task-def task)))
+
+(define (task-settings task)
+  "The simulator settings of TASK as an alist: max-steps, gravity, step, scene, beam-height,
+beam-width, target, max-height, inactivity, forward, horizontal, ground-contact,
+constraints-fail, trace. '() for an expression task."
+  (if (task-def task) (%task-def-settings (task-def task)) '()))
+
+(define (task-max-steps task)
+  "The episode length of TASK in simulation steps."
+  (assq-ref (task-settings task) 'max-steps))
+
+(define constraint-defaults
+  ;; Each constraint's setting when it is named without a threshold (thesis 5.2).
+  '((max-height . 2.0) (inactivity . (100 0.02)) (forward . 0.2) (horizontal . 0.3)
+    (ground-contact . #t)))
+
+(define (constraint-settings constraints)
+  "The settings alist for #:constraints: 'all (every constraint at its thesis threshold),
+'none, or a list whose items are a constraint name (max-height inactivity forward horizontal
+ground-contact) or (NAME . THRESHOLD), e.g. '(max-height (forward . 0.5) (inactivity 50 0.01));
+constraints not listed are off."
+  (cond ((eq? constraints 'all) constraint-defaults)
+        ((eq? constraints 'none) (map (lambda (c) (cons (car c) #f)) constraint-defaults))
+        ((list? constraints)
+         (let ((given (map (lambda (item)
+                             (let ((name (if (pair? item) (car item) item)))
+                               (unless (assq name constraint-defaults)
+                                 (raise-usage-error "make-task" "unknown constraint ~s; known: ~s" name
+                                                    (map car constraint-defaults)))
+                               (if (pair? item) item (assq name constraint-defaults))))
+                           constraints)))
+           (map (lambda (c) (or (assq (car c) given) (cons (car c) #f))) constraint-defaults)))
+        (else (raise-usage-error "make-task" "#:constraints must be 'all, 'none or a list, not ~s"
+                                 constraints))))
+
+(define (task-operator-set ops inputs subr)
+  "The operator set for a task whose creature offers INPUTS (strings): OPS may be an operator
+set (its primitives and constants are kept, its inputs replaced by INPUTS) or a list of
+primitive names."
+  (cond ((operator-set? ops)
+         (if (equal? (map input->string (operator-set-inputs ops)) inputs)
+             ops
+             (operator-set (operator-set-names ops) #:constants (operator-set-constants ops)
+                           #:inputs inputs)))
+        ((list? ops) (operator-set ops #:inputs inputs))
+        (else (raise-usage-error subr "#:operators must be an operator set or a list of names, not ~s" ops))))
+
+(define registry (make-hash-table))
+
+(define (register-task! task . name)
+  "Register TASK under NAME (a symbol; default the task's own name) so that resume finds it
+by the name a checkpoint records. Returns TASK."
+  (let ((key (if (pair? name) (car name) (task-name task))))
+    (unless (symbol? key) (raise-usage-error "register-task!" "a task name must be a symbol, not ~s" key))
+    (hashq-set! registry key task)
+    task))
+
+(define (find-task name)
+  "The task registered under NAME, or #f."
+  (hashq-ref registry name #f))
+
+(define (registered-tasks)
+  "The names of every registered task."
+  (hash-map->list (lambda (k v) k) registry))
+
+(define* (make-task #:key (name #f) (creature (sims-creature)) (scene 'ground) (max-steps 2500)
+                    (constraints 'all) (constraints-fail #f) (gravity -9.81) (target #f) (trace '())
+                    (operators '(+ - * / abs iflz > <)) (fitness thesis-base-fitness)
+                    (style-points thesis-style-points) (phase gritz-phase) (settings '()))
+  "A simulation task: CREATURE in SCENE ('ground or 'beam) for at most MAX-STEPS steps with
+the #:constraints (see docs/scheme.md: 'all, 'none or a list such as '(max-height (forward .
+0.5))), #:gravity (Y acceleration, or #(X Y Z)), #:target #(X Y Z) or #f, #:trace channel
+names to record; #:operators an operator set or a list of primitive names (the creature's
+inputs are added); #:fitness (lambda (run phase) ...), #:style-points ((NAME . (lambda (run)
+PENALTY)) ...), #:phase (lambda (generation generations) ...). #:settings is a raw settings
+alist applied last (keys as task-settings). With a #:name the task is also registered."
+  (let* ((base (%task-def-with (if (eq? scene 'beam) (%beam-task-def) (%walk-task-def))
+                               `((creature . ,creature) (scene . ,scene))))
+         (def (%task-def-with base
+                              (append `((max-steps . ,max-steps) (gravity . ,gravity) (target . ,target)
+                                        (trace . ,(map (lambda (t) (if (pair? t) (input->string t) t)) trace))
+                                        (constraints-fail . ,constraints-fail))
+                                      (constraint-settings constraints)
+                                      settings)))
+         (inputs (%creature-inputs creature))
+         (task (%make-task name 'simulation def (%creature-name creature) (%creature-dofs creature)
+                           (task-operator-set operators inputs "make-task")
+                           fitness style-points phase #f)))
+    (when name (register-task! task))
+    task))
+
+(define* (make-expression-task #:key (name #f) (inputs '(x)) (dofs '(f))
+                               (operators '(+ - * /)) (constants '(-5 5)) (constant-share 0.5)
+                               fitness (style-points '()) (phase gritz-phase))
+  "A task without physics: each individual is a controller with one genome per DOF in #:dofs
+over the input names #:inputs, and #:fitness is (lambda (controller phase) ...): it receives
+the controller itself (evaluate its genomes with genome-eval). #:operators are primitive
+names, #:constants the constant range and #:constant-share the chance that a terminal is a
+constant (0: inputs only). With a #:name the task is also registered."
+  (unless (procedure? fitness)
+    (raise-usage-error "make-expression-task" "#:fitness must be a procedure (lambda (controller phase) ...)"))
+  (let* ((ops (%operator-set-with-constant-share
+               (operator-set operators #:constants constants #:inputs inputs) constant-share))
+         (task (%make-task name 'expression #f 'expression dofs ops fitness style-points phase
+                           (lambda (controller) controller))))
+    (when name (register-task! task))
+    task))
+
+(define unchanged (list 'unchanged))
+
+(define* (task-with task #:key (name unchanged) (creature unchanged) (scene unchanged)
+                    (max-steps unchanged) (constraints unchanged) (constraints-fail unchanged)
+                    (gravity unchanged) (target unchanged) (trace unchanged)
+                    (operators unchanged) (fitness unchanged) (style-points unchanged)
+                    (phase unchanged) (settings '()))
+  "A new task: TASK with the given fields changed (same keywords as make-task), e.g.
+(task-with walk-task #:max-steps 500). The name is kept unless #:name is given; a derived task
+is not registered (register-task! it under a new name if a checkpointed run must find it)."
+  (define (pick value old) (if (eq? value unchanged) old value))
+  (if (eq? (task-kind task) 'expression)
+      (%make-task (pick name (task-name task)) 'expression #f 'expression (task-dofs task)
+                  (task-operators task) (pick fitness (task-fitness task))
+                  (pick style-points (task-style-points task)) (pick phase (task-phase task))
+                  (task-evaluate task))
+      (let* ((def (task-def task))
+             (def (if (eq? creature unchanged) def (%task-def-with def `((creature . ,creature)))))
+             (def (if (eq? scene unchanged) def (%task-def-with def `((scene . ,scene)))))
+             (changes (append
+                       (if (eq? max-steps unchanged) '() `((max-steps . ,max-steps)))
+                       (if (eq? gravity unchanged) '() `((gravity . ,gravity)))
+                       (if (eq? target unchanged) '() `((target . ,target)))
+                       (if (eq? trace unchanged) '()
+                           `((trace . ,(map (lambda (t) (if (pair? t) (input->string t) t)) trace))))
+                       (if (eq? constraints-fail unchanged) '() `((constraints-fail . ,constraints-fail)))
+                       (if (eq? constraints unchanged) '() (constraint-settings constraints))
+                       settings))
+             (def (%task-def-with def changes))
+             (cr (%task-def-creature def))
+             (inputs (%creature-inputs cr)))
+        (%make-task (pick name (task-name task)) 'simulation def (%creature-name cr) (%creature-dofs cr)
+                    (task-operator-set (pick operators (task-operators task)) inputs "task-with")
+                    (pick fitness (task-fitness task)) (pick style-points (task-style-points task))
+                    (pick phase (task-phase task)) #f))))
+
+(define walk-task
+  ;; Thesis 6.1: the Sims creature on the ground plane, 2500 steps, every constraint of 5.2,
+  ;; appendix A's fitness with its style points phased in by gritz-phase.
+  (make-task #:name 'walk-task))
+
+(define balance-task
+  ;; Thesis 6.2: the Sims creature on a 0.6 m wide beam 1 m above the plane; touching the
+  ;; plane ends the run. Appendix A's fitness, positions taken relative to the beam top.
+  (make-task #:name 'balance-task #:scene 'beam))
+
+;;; Running
+
+(define (check-simulation-task task subr)
+  "Raise a usage error unless TASK is a simulation task."
+  (unless (and (task? task) (task-def task))
+    (raise-usage-error subr "needs a simulation task, not ~s" task)))
+
+(define (simulate controller task)
+  "Run CONTROLLER on TASK once and return the run record. Deterministic: the same controller
+and task give a bitwise-identical record."
+  (check-simulation-task task "simulate")
+  (%simulate controller (task-def task)))
+
+(define* (export-bvh controller task file #:key (stride 1))
+  "Replay CONTROLLER on TASK and write the motion to FILE as BVH (every #:stride-th step);
+returns the run record."
+  (check-simulation-task task "export-bvh")
+  (%export-bvh controller (task-def task) file stride))
+
+(define* (evolution-options #:key (tournament 10) (crossover 0.9) (mutation 0.1) (limit 'size)
+                            (max-size 200) (oversize 'mixed) (elitism 1) (selection 'tournament)
+                            (init-min 2) (init-max 6) #:allow-other-keys)
+  "The breeding options alist for the given evolve keywords (the others are ignored)."
+  `((tournament . ,tournament) (crossover . ,crossover) (mutation . ,mutation) (limit . ,limit)
+    (max-size . ,max-size) (oversize . ,oversize) (elitism . ,elitism) (selection . ,selection)
+    (init-min . ,init-min) (init-max . ,init-max)))
+
+(define* (random-controller task #:key (seed 0) (index 0) (limit 'size) (max-size 200)
+                            (init-min 2) (init-max 6))
+  "A random controller for TASK's creature and operator set: individual #:index of generation 0
+of a run with #:seed (ramped half-and-half over depths #:init-min..#:init-max, within
+#:max-size nodes per genome, or depth with #:limit 'depth)."
+  (vector-ref (%random-controllers seed index 1 (task-dofs task) (task-operators task)
+                                   (task-creature-name task)
+                                   (evolution-options #:limit limit #:max-size max-size
+                                                      #:init-min init-min #:init-max init-max))
+              0))
