@@ -1,0 +1,31 @@
+;;; examples/hand-seed.scm: read an evolved controller, edit one genome by hand, save it, and
+;;; seed a new run with the edited controller.
+;;;
+;;;   build/bin/evomotion examples/hand-seed.scm [--pop N] [--generations N] [--out DIR]
+(use-modules (evomotion) (ice-9 getopt-long))
+
+(define options
+  (getopt-long (command-line) '((pop (value #t)) (generations (value #t)) (out (value #t)))))
+(define (number-option name default)
+  (let ((v (option-ref options name #f))) (if v (string->number v) default)))
+(define out (option-ref options 'out "out/hand-seed"))
+(define task (task-with walk-task #:max-steps 1500))
+
+;; A short run gives a controller to start from (or read one: (read-controller "best.gp")).
+(define first-run (evolve task #:pop (number-option 'pop 100) #:generations 3 #:seed 7 #:progress #f))
+(define evolved (result-best first-run))
+
+;; Swing both shoulders with a hand-written oscillator on the time input.
+(define swing (string->genome "(iflz (- (abs (- time (* 2 (/ time 2)))) 0.5) 0.8 -0.8)"))
+(define edited (controller-set-genome (controller-set-genome evolved 'left-shoulder-y swing)
+                                      'right-shoulder-y swing))
+(ensure-directory out)
+(write-controller edited (string-append out "/seed.gp") #:meta '((note . hand-edited)))
+(format #t "edited seed: ~a~%" (genome->string (controller-genome edited 'left-shoulder-y)))
+(format #t "seed fitness: ~,4f~%" (thesis-fitness (simulate edited task) 1.0))
+
+;; Seed a new run: the read-back file enters generation 0 next to random individuals.
+(define result
+  (evolve task #:pop (number-option 'pop 100) #:generations (number-option 'generations 8)
+          #:seeds (list (read-controller (string-append out "/seed.gp"))) #:out out))
+(format #t "seeded run's best: ~,4f~%" (result-best-fitness result))

@@ -1,0 +1,37 @@
+;;; examples/walk.scm: the default run (thesis 6.1). The Sims creature learns to move along +Z
+;;; on the ground plane, scored by appendix A's fitness with its style points phased in.
+;;;
+;;;   build/bin/evomotion examples/walk.scm [--pop N] [--generations N] [--seed N]
+;;;                                         [--max-steps N] [--threads N] [--out DIR]
+;;;
+;;; The defaults are small, so that `make run' finishes in well under two minutes on two
+;;; cores; the thesis's own run is --pop 500 --generations 50. Writes DIR/best.gp, best.bvh,
+;;; stats.tsv and DIR/checkpoints/ (resume it with (resume "DIR/checkpoints")).
+(use-modules (evomotion) (ice-9 getopt-long))
+
+(define options
+  (getopt-long (command-line)
+               '((pop (value #t)) (generations (value #t)) (seed (value #t))
+                 (max-steps (value #t)) (threads (value #t)) (out (value #t)))))
+
+(define (number-option name default)
+  (let ((v (option-ref options name #f)))
+    (if v (string->number v) default)))
+
+(define out (option-ref options 'out "out/walk"))
+
+(define task (task-with walk-task #:max-steps (number-option 'max-steps 2500)))
+
+(define result
+  (evolve task
+          #:pop (number-option 'pop 200)
+          #:generations (number-option 'generations 15)
+          #:seed (number-option 'seed 1)
+          #:threads (number-option 'threads 0)
+          #:checkpoint (string-append out "/checkpoints")
+          #:out out))
+
+(let ((run (result-best-run result)))
+  (format #t "best fitness ~,4f: ~a steps, ended ~a, final position ~a~%"
+          (result-best-fitness result) (run-steps run) (run-exit-reason run) (run-final-position run)))
+(format #t "wrote ~a/best.gp, ~a/best.bvh and ~a/stats.tsv~%" out out out)
