@@ -113,7 +113,7 @@ TEST_CASE("read_controller_file reads every form", "[controller_file]") {
   CHECK(ops.const_max == 3.5);
 }
 
-TEST_CASE("constants default to [-5, 5]; forms may come in any order", "[controller_file]") {
+TEST_CASE("constants default to -5..5 and forms may come in any order", "[controller_file]") {
   ControllerFile f = read_controller_file("(controller (dof a (abs time)) (operators abs) (creature stick))", resolve);
   CHECK(f.const_min == -5.0);
   CHECK(f.const_max == 5.0);

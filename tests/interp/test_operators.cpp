@@ -112,7 +112,7 @@ TEST_CASE("iflz chooses its second argument when the first is negative", "[inter
   CHECK(ap3(Op::Iflz, -std::numeric_limits<double>::denorm_min(), 10.0, 20.0) == 10.0);
 }
 
-TEST_CASE("sin and cos stay in [-1, 1] for big arguments", "[interp][operators]") {
+TEST_CASE("sin and cos stay within -1..1 for big arguments", "[interp][operators]") {
   CHECK(ap1(Op::Sin, 0.0) == 0.0);
   CHECK(ap1(Op::Cos, 0.0) == 1.0);
   CHECK(ap1(Op::Sin, 1.0) == std::sin(1.0));

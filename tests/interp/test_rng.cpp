@@ -73,7 +73,7 @@ TEST_CASE("streams are reproducible and independent", "[interp][rng]") {
   CHECK(std::fabs(matching / n - 32.0) < 0.5);
 }
 
-TEST_CASE("uniform draws lie in [0, 1) and [lo, hi)", "[interp][rng]") {
+TEST_CASE("uniform draws lie in 0..1 (half-open) and lo..hi", "[interp][rng]") {
   Rng r(5);
   double sum = 0;
   const int n = 200000;

@@ -190,7 +190,7 @@ TEST_CASE("the mocap walk becomes a 19-box creature with the sidecar's joints", 
   CHECK(bottom > -0.05);  // the lowest box corner is exactly at 0 (feet are tilted boxes)
 }
 
-TEST_CASE("three channels keep the two widest ranges; no sidecar means the default everywhere", "[sim][bvh]") {
+TEST_CASE("three channels keep the two widest ranges and no sidecar means the default everywhere", "[sim][bvh]") {
   const BvhSkeleton s = read_bvh_file(kMocap);
   const CreatureDef all = bvh_to_creature(s, JointLimits{});
   CHECK(all.dofs.size() == 36);  // 18 joints x 2 (ties go to the first two channels: z, x)
