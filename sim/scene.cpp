@@ -1,4 +1,5 @@
 // Scenes (ground plane, balance beam, target) and bundled tasks.
+#include <algorithm>
 #include <cmath>
 #include <string>
 
@@ -18,12 +19,30 @@ bool finite(Vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::is
 
 SceneDef ground_scene() { return SceneDef{}; }
 
-SceneDef beam_scene(const CreatureDef&) {
-  // The Sims creature's lowest point is y = 0 in its definition, so lifting
-  // it by the beam's height puts it on the beam's top face.
+namespace {
+
+// The lowest y of any corner of any of the creature's boxes, in its definition.
+double lowest_point(const CreatureDef& c) {
+  double low = INFINITY;
+  for (const BodyDef& b : c.bodies) {
+    const Quat& q = b.orientation;
+    // Row 1 (the y row) of the rotation matrix of q.
+    const double r10 = 2 * (q.x * q.y + q.w * q.z), r11 = 1 - 2 * (q.x * q.x + q.z * q.z),
+                 r12 = 2 * (q.y * q.z - q.w * q.x);
+    const double half = std::fabs(r10) * b.size.x / 2 + std::fabs(r11) * b.size.y / 2 + std::fabs(r12) * b.size.z / 2;
+    low = std::min(low, b.position.y - half);
+  }
+  return std::isfinite(low) ? low : 0.0;
+}
+
+}  // namespace
+
+SceneDef beam_scene(const CreatureDef& c) {
+  // Lift the creature so that its lowest point rests on the beam's top face
+  // (for the Sims creature, whose lowest point is y = 0: by the beam height).
   SceneDef s;
   s.kind = SceneDef::Kind::Beam;
-  s.creature_offset = {0.0, s.beam_height, 0.0};
+  s.creature_offset = {0.0, s.beam_height - lowest_point(c), 0.0};
   return s;
 }
 

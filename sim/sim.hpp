@@ -196,7 +196,8 @@ struct SceneDef {
 /// The walk scene: the ground plane, no target.
 SceneDef ground_scene();
 /// The balance-beam scene for `c`: the beam under the creature, which starts
-/// on it (creature_offset.y = beam_height). Beam defaults as in SceneDef.
+/// on it (creature_offset.y lifts the creature's lowest box corner to
+/// beam_height; for the Sims creature that is beam_height). Beam defaults as in SceneDef.
 SceneDef beam_scene(const CreatureDef& c);
 /// Throws evo::UsageError if the scene's numbers are non-finite or out of range.
 void validate(const SceneDef& s);
