@@ -54,7 +54,7 @@ struct Evaluator::Pool {
       std::lock_guard<std::mutex> lk(m);
       if (--running == 0) done.notify_all();
     }
-    detail::release_ode_thread();
+    // ODE releases this thread's data itself at thread exit (dInitODE2(0)).
   }
 };
 

@@ -11,9 +11,9 @@ namespace evo::sim::detail {
 
 /// Initialises ODE once per process (dInitODE2(0), std::call_once) and
 /// allocates ODE's per-thread data for the calling thread (idempotent).
+/// With init flags 0, ODE frees a thread's data itself when the thread exits;
+/// dCleanupODEAllDataForThread must then never be called (odeinit.h).
 void ensure_ode_thread();
-/// Releases the calling thread's ODE data (worker threads, on exit).
-void release_ode_thread();
 
 /// Deleters for each ODE handle kind.
 struct WorldDeleter { void operator()(dxWorld* w) const { dWorldDestroy(w); } };

@@ -50,8 +50,6 @@ void ensure_ode_thread() {
   dAllocateODEDataForThread(dAllocateMaskAll);
 }
 
-void release_ode_thread() { dCleanupODEAllDataForThread(); }
-
 }  // namespace detail
 
 }  // namespace evo::sim

@@ -162,3 +162,34 @@ TEST_CASE("the frame sink sees every state and the same record", "[sim][binding]
   // Watching does not change the run.
   CHECK(run_episode(t, c) == r);
 }
+
+TEST_CASE("self-collision skips jointed pairs and stops a folded arm at the body", "[sim][binding]") {
+  TaskDef t = walk_task();
+  t.episode.max_steps = 200;
+  t.episode.inactivity_on = false;
+  TaskDef s = t;
+  s.world.self_collision = true;
+  // At rest only jointed pairs touch (the upper arms' ends lie on the body's
+  // side faces): skipping them leaves the run bit-identical.
+  const evo::Controller still = constant_controller(t.creature, 0.0);
+  CHECK(run_episode(s, still) == run_episode(t, still));
+  // Table 4.1's stops keep the Sims arms clear of the body and of each other.
+  // Widened (shoulder y to 109 degrees, elbow to 86), folded arms cross in
+  // front of the body: with self-collision they are stopped, without they pass.
+  for (TaskDef* u : {&t, &s}) {
+    for (int j : {0, 2}) u->creature.joints[static_cast<size_t>(j)].hi[1] = 1.9;
+    for (int j : {1, 3}) u->creature.joints[static_cast<size_t>(j)].hi[0] = 1.5;
+    u->episode.trace = {"(angle y left-elbow)", "(pos x left-forearm)", "(pos z left-forearm)", "(angle y left-shoulder)"};
+  }
+  const evo::Controller fold = sim_test::controller(t.creature, {"0", "1.9", "1.5", "0", "1.9", "1.5"});
+  const RunRecord free = run_episode(t, fold);
+  const RunRecord hit = run_episode(s, fold);
+  CHECK(free.trajectory_hash != hit.trajectory_hash);
+  CHECK_FALSE(hit.failed);
+  // Free, the left shoulder reaches its target and the left forearm crosses the
+  // body's mid-plane; blocked, the shoulder stops short and the forearm stays on its side.
+  CHECK(free.traces[3].values.back() > 1.8);
+  CHECK(hit.traces[3].values.back() < 1.6);
+  CHECK(free.traces[1].values.back() < 0.0);
+  CHECK(hit.traces[1].values.back() > 0.2);
+}
