@@ -4,7 +4,7 @@
 ;;;   build/bin/evomotion examples/balance.scm [--pop N] [--generations N] [--seed N]
 ;;;                                            [--max-steps N] [--out DIR]
 ;;; Add --loose for the thesis's "reduced constraints" variation (only ground contact).
-(use-modules (evomotion) (ice-9 getopt-long))
+(use-modules (evomotion) (ice-9 getopt-long) (ice-9 format))
 
 (define options
   (getopt-long (command-line)

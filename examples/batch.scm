@@ -2,7 +2,7 @@
 ;;; writes a results table, out/batch/results.tsv, one row per run.
 ;;;
 ;;;   build/bin/evomotion examples/batch.scm [--pop N] [--generations N] [--seeds N] [--out DIR]
-(use-modules (evomotion) (ice-9 getopt-long) (srfi srfi-1))
+(use-modules (evomotion) (ice-9 getopt-long) (ice-9 format) (srfi srfi-1))
 
 (define options
   (getopt-long (command-line)

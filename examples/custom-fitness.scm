@@ -6,7 +6,7 @@
 ;;; per generation (result-history, stats.tsv).
 ;;;
 ;;;   build/bin/evomotion examples/custom-fitness.scm [--pop N] [--generations N] [--out DIR]
-(use-modules (evomotion) (ice-9 getopt-long))
+(use-modules (evomotion) (ice-9 getopt-long) (ice-9 format))
 
 (define options
   (getopt-long (command-line) '((pop (value #t)) (generations (value #t)) (out (value #t)))))

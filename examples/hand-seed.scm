@@ -2,7 +2,7 @@
 ;;; seed a new run with the edited controller.
 ;;;
 ;;;   build/bin/evomotion examples/hand-seed.scm [--pop N] [--generations N] [--out DIR]
-(use-modules (evomotion) (ice-9 getopt-long))
+(use-modules (evomotion) (ice-9 getopt-long) (ice-9 format))
 
 (define options
   (getopt-long (command-line) '((pop (value #t)) (generations (value #t)) (out (value #t)))))

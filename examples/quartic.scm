@@ -7,7 +7,7 @@
 ;;; reports how many found the exact solution (every error below 1e-9).
 ;;;
 ;;;   build/bin/evomotion examples/quartic.scm [--runs N] [--pop N] [--generations N]
-(use-modules (evomotion) (ice-9 getopt-long))
+(use-modules (evomotion) (ice-9 getopt-long) (ice-9 format))
 
 (define options
   (getopt-long (command-line) '((runs (value #t)) (pop (value #t)) (generations (value #t)))))

@@ -7,7 +7,7 @@
 ;;; The defaults are small, so that `make run' finishes in well under two minutes on two
 ;;; cores; the thesis's own run is --pop 500 --generations 50. Writes DIR/best.gp, best.bvh,
 ;;; stats.tsv and DIR/checkpoints/ (resume it with (resume "DIR/checkpoints")).
-(use-modules (evomotion) (ice-9 getopt-long))
+(use-modules (evomotion) (ice-9 getopt-long) (ice-9 format))
 
 (define options
   (getopt-long (command-line)

@@ -28,6 +28,7 @@
   #:use-module (srfi srfi-9)
   #:use-module (srfi srfi-9 gnu)
   #:use-module (srfi srfi-11)
+  #:use-module (ice-9 format)
   #:export (evolve
             resume
             result?
@@ -48,7 +49,8 @@
             write-result
             fitness-error?
             fitness-error-generation
-            fitness-error-index))
+            fitness-error-index
+            interrupt-evolution))
 
 (define-record-type <result>
   (make-result task settings generation population fitness history best best-fitness best-run
@@ -104,6 +106,14 @@ fitness function or style point raises during evolve."
            (list (format #f "the fitness function failed on individual ~a of generation ~a: ~a"
                          index generation (string-trim-right what)))
            (list 'fitness-error generation index key args))))
+
+;;; Interrupts
+
+(define (interrupt-evolution)
+  "Ask the running evolve (or resume) to stop at its next evaluation boundary, exactly as
+Ctrl-C does: it returns its result so far, with result-interrupted? true, and keeps its last
+checkpoint. Callable from an #:on-generation hook or another thread."
+  (%raise-interrupt))
 
 ;;; Settings
 

@@ -1,0 +1,158 @@
+;;; evolve: determinism, checkpoints and resume, fitness errors and NaN, seeds, interrupts,
+;;; output files, expression tasks.
+(use-modules (srfi srfi-64) (srfi srfi-1) (ice-9 textual-ports) (evomotion) (evomotion primitives) (harness))
+
+(test-begin "evolve")
+
+(define task (task-with walk-task #:max-steps 200))
+
+(define (quiet thunk)
+  "THUNK's value, with its output captured; returns (VALUE . OUTPUT)."
+  (let* ((value #f)
+         (output (with-output-to-string (lambda () (set! value (thunk))))))
+    (cons value output)))
+
+(define* (run #:key (seed 3) (threads 1) (generations 4) (checkpoint #f) (on-generation #f) (pop 24)
+              (task task) (seeds '()))
+  (car (quiet (lambda ()
+                (evolve task #:pop pop #:generations generations #:seed seed #:threads threads
+                        #:checkpoint checkpoint #:on-generation on-generation #:seeds seeds)))))
+
+(define (same-result? a b)
+  (and (equal? (result-history a) (result-history b))
+       (string=? (controller->string (result-best a)) (controller->string (result-best b)))
+       (equal? (result-fitness a) (result-fitness b))))
+
+(define one-thread (run #:threads 1))
+
+(test-group "results"
+  (test-assert (result? one-thread))
+  (test-assert (result-complete? one-thread))
+  (test-assert (not (result-interrupted? one-thread)))
+  (test-equal 3 (result-generation one-thread))
+  (test-equal '(0 1 2 3) (map (lambda (e) (assq-ref e 'generation)) (result-history one-thread)))
+  (test-equal 24 (vector-length (result-population one-thread)))
+  (test-equal "the best's fitness is the last entry's best"
+    (assq-ref (last (result-history one-thread)) 'best) (result-best-fitness one-thread))
+  (test-equal "and is the maximum of the last generation"
+    (apply max (vector->list (result-fitness one-thread))) (result-best-fitness one-thread))
+  (test-equal "it is appendix A's fitness of its run at the last phase"
+    (result-best-fitness one-thread)
+    (thesis-fitness (simulate (result-best one-thread) task) (gritz-phase 3 4)))
+  (test-assert (run=? (result-best-run one-thread) (simulate (result-best one-thread) task)))
+  (test-equal "the best carries its metadata" 3 (assq-ref (controller-meta (result-best one-thread)) 'generation))
+  (let ((entry (car (result-history one-thread))))
+    (test-equal '(generation best mean median mean-size distinct invalid phase best-index terms) (map car entry))
+    (test-equal "phase 0 in generation 0" 0.0 (assq-ref entry 'phase))
+    (test-equal '(failed height axis direction early-exit) (map car (assq-ref entry 'terms)))
+    (test-assert (<= (assq-ref entry 'distinct) 24))
+    (test-assert (>= (assq-ref entry 'best) (assq-ref entry 'mean)))))
+
+(test-group "determinism"
+  (test-assert "threads 1 and 2 give the same run" (same-result? one-thread (run #:threads 2)))
+  (test-assert "another seed gives another run" (not (same-result? one-thread (run #:seed 4)))))
+
+(test-group "checkpoints and resume"
+  (let* ((dir-a (temp-file "straight"))
+         (dir-b (temp-file "stopped"))
+         (straight (run #:generations 6 #:checkpoint dir-a #:threads 2))
+         (stopped (run #:generations 6 #:checkpoint dir-b
+                       #:on-generation (lambda (e) (and (= (assq-ref e 'generation) 2) 'stop))))
+         (resumed (car (quiet (lambda () (resume dir-b))))))
+    (test-assert "stopped after generation 2" (and (not (result-complete? stopped)) (= 2 (result-generation stopped))))
+    (test-equal "the last 3 checkpoints are kept"
+      '("checkpoint-000005.scm" "checkpoint-000004.scm" "checkpoint-000003.scm")
+      (map basename (checkpoint-files dir-a)))
+    (test-assert "6 straight = 3, resume, 3 more (history, best text, fitness)" (same-result? straight resumed))
+    (test-assert (result-complete? resumed))
+    ;; Corrupt the newest checkpoint of the stopped run: resume says so and uses the previous.
+    (let* ((files (checkpoint-files dir-a))
+           (newest (car files))
+           (text (call-with-input-file newest get-string-all)))
+      (call-with-output-file newest (lambda (port) (display (substring text 0 200) port)))
+      (let ((again (quiet (lambda () (resume dir-a)))))
+        (test-assert "says it cannot use the newest" (string-contains (cdr again) "cannot use"))
+        (test-assert "and names the previous" (string-contains (cdr again) "checkpoint-000004.scm"))
+        (test-assert "and still ends as the straight run" (same-result? straight (car again)))))
+    (test-equal "an empty directory" 'evomotion-error
+      (car (condition-of (lambda () (resume (temp-file "nothing"))))))))
+
+(test-group "interrupts"
+  (let* ((dir (temp-file "interrupted"))
+         (out (quiet (lambda ()
+                       (evolve task #:pop 24 #:generations 5 #:seed 3 #:threads 1 #:checkpoint dir
+                               #:on-generation (lambda (e) (when (= (assq-ref e 'generation) 1) (interrupt-evolution)) #f)))))
+         (r (car out)))
+    (test-assert (result-interrupted? r))
+    (test-equal "stops at the next boundary" 1 (result-generation r))
+    (test-assert (string-contains (cdr out) "interrupted"))
+    (test-equal "the checkpoint is kept" "checkpoint-000001.scm" (basename (car (checkpoint-files dir))))
+    (test-assert "resuming it ends as an uninterrupted run"
+      (same-result? (run #:generations 5) (car (quiet (lambda () (resume dir))))))))
+
+(test-group "fitness errors and NaN"
+  (let* ((calls 0)
+         (bad (task-with task #:fitness (lambda (r p) (set! calls (+ calls 1))
+                                          (if (and (> p 0) (= calls 30)) (error "boom") 1.0))))
+         (dir (temp-file "errors"))
+         (c (condition-of (lambda () (run #:task bad #:checkpoint dir)))))
+    (test-assert "an evomotion-error" (evomotion-error? c))
+    (test-assert (fitness-error? c))
+    (test-equal "in generation 1" 1 (fitness-error-generation c))
+    (test-equal "of individual 5 (the 30th call)" 5 (fitness-error-index c))
+    (test-assert "the message names the individual"
+      (string-contains (evomotion-error-message c) "individual 5 of generation 1"))
+    (test-assert "and the cause" (string-contains (evomotion-error-message c) "boom"))
+    (test-equal "the checkpoint of generation 0 is intact" '("checkpoint-000000.scm")
+      (map basename (checkpoint-files dir))))
+  (let* ((weird (task-with task #:style-points '()
+                           #:fitness (lambda (r p)
+                                       (let ((x (vector-ref (run-final-position r) 0)))
+                                         (cond ((> x 0.001) +nan.0) ((< x -0.001) 'not-a-number)
+                                               (else (run-min-up r)))))))
+         (out (quiet (lambda () (evolve weird #:pop 24 #:generations 2 #:seed 3 #:threads 1))))
+         (r (car out))
+         (entry (car (result-history r))))
+    (test-assert "NaN and non-numbers are reported" (string-contains (cdr out) "not a finite real"))
+    (test-assert "and counted" (> (assq-ref entry 'invalid) 0))
+    (test-assert "they count as the worst" (every (lambda (f) (or (inf? f) (<= f 1.0))) (vector->list (result-fitness r))))
+    (test-assert "the best is a finite number" (and (real? (result-best-fitness r)) (finite? (result-best-fitness r))))))
+
+(test-group "seeds"
+  (let* ((seed (make-controller (map (lambda (d) (cons d (string->genome "0.25"))) (creature-dofs (sims-creature)))))
+         (r (run #:seeds (list seed) #:generations 1)))
+    (test-assert "a seed enters generation 0 at index 0" (controller=? seed (vector-ref (result-population r) 0))))
+  (test-equal "a seed for another creature" 'evomotion-usage-error
+    (car (condition-of (lambda () (run #:seeds (list (make-controller `((hip . ,(string->genome "1")))))))))))
+
+(test-group "cache"
+  (let ((ev (%make-evaluator (task-def task) 2))
+        (pop (list->vector (map (lambda (i) (random-controller task #:seed 1 #:index (quotient i 2))) (iota 10)))))
+    (let ((records (%evaluate ev pop #f)))
+      (test-equal "clones are simulated once" 5 (assq-ref (%evaluator-stats ev) 'simulated))
+      (test-assert (run=? (vector-ref records 0) (vector-ref records 1)))
+      (%evaluate ev pop #f)
+      (test-equal "records are kept for the next generation" 5 (assq-ref (%evaluator-stats ev) 'simulated))
+      (test-assert "and are the same records" (run=? (vector-ref records 2) (simulate (vector-ref pop 2) task))))))
+
+(test-group "output files"
+  (let* ((dir (temp-file "out"))
+         (r (car (quiet (lambda () (evolve task #:pop 16 #:generations 2 #:seed 2 #:threads 1 #:out dir))))))
+    (test-assert (controller=? (result-best r) (read-controller (string-append dir "/best.gp"))))
+    (test-assert (file-exists? (string-append dir "/best.bvh")))
+    (let ((lines (string-split (string-trim-right (call-with-input-file (string-append dir "/stats.tsv") get-string-all))
+                               #\newline)))
+      (test-equal "a header and one row per generation" 3 (length lines))
+      (test-equal "generation" (car (string-split (car lines) #\tab))))))
+
+(test-group "expression tasks"
+  (let* ((points '(-1.0 -0.5 0.0 0.5 1.0))
+         (square (make-expression-task #:inputs '(x) #:operators '(+ - *) #:constant-share 0
+                                       #:fitness (lambda (c phase)
+                                                   (- (apply + (map (lambda (x) (abs (- (genome-eval (controller-genome c 'f) (list x))
+                                                                                        (* x x))))
+                                                                    points))))))
+         (r (car (quiet (lambda () (evolve square #:pop 100 #:generations 10 #:seed 1 #:max-size 30))))))
+    (test-assert "finds x^2 exactly" (= 0 (result-best-fitness r)))))
+
+(test-exit "evolve")

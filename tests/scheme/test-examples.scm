@@ -1,0 +1,42 @@
+;;; The examples run, at tiny sizes, in the evomotion executable, and write what they promise.
+(use-modules (srfi srfi-64) (ice-9 textual-ports) (evomotion) (harness))
+
+(test-begin "examples")
+
+(define examples-dir (string-append (dirname (dirname (data-file "x"))) "/../examples"))
+
+(define (example name . args)
+  "Run examples/NAME with ARGS in the evomotion executable: (STATUS . OUTPUT)."
+  (run-command (string-join (append (list (evomotion-binary) (string-append examples-dir "/" name)) args
+                                    '("2>&1"))
+                            " ")))
+
+(let* ((out (temp-file "walk"))
+       (r (example "walk.scm" "--pop" "12" "--generations" "2" "--max-steps" "150" "--threads" "2" "--out" out)))
+  (test-equal "walk.scm succeeds" 0 (car r))
+  (test-assert "one progress line per generation" (string-contains (cdr r) "gen   1"))
+  (for-each (lambda (f) (test-assert (string-append "walk.scm writes " f) (file-exists? (string-append out "/" f))))
+            '("best.gp" "best.bvh" "stats.tsv" "checkpoints/checkpoint-000001.scm"))
+  (test-equal "best.gp reads back as a Sims controller" 'sims
+    (controller-creature (read-controller (string-append out "/best.gp"))))
+  (test-equal "its checkpoints resume to the same best"
+    (controller->string (read-controller (string-append out "/best.gp")))
+    (controller->string (result-best (let ((r #f))
+                                       (with-output-to-string
+                                         (lambda () (set! r (resume (string-append out "/checkpoints")))))
+                                       r)))))
+
+(let ((r (example "quartic.scm" "--runs" "2" "--pop" "300" "--generations" "20")))
+  (test-equal "quartic.scm succeeds" 0 (car r))
+  (test-assert "and finds the exact solution" (string-contains (cdr r) "exact solution found in 2 of 2 runs")))
+
+(for-each
+ (lambda (name)
+   (let* ((out (temp-file name))
+          (r (example name "--pop" "10" "--generations" "2" "--out" out)))
+     (test-equal (string-append name " succeeds") 0 (car r))
+     (test-assert (string-append name " writes stats")
+       (or (file-exists? (string-append out "/stats.tsv")) (file-exists? (string-append out "/results.tsv"))))))
+ '("balance.scm" "custom-fitness.scm" "hand-seed.scm" "batch.scm"))
+
+(test-exit "examples")

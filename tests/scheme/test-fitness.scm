@@ -1,0 +1,89 @@
+;;; Appendix A's fitness, map-range and the phase, on run records made by hand.
+(use-modules (srfi srfi-64) (srfi srfi-11) (evomotion) (harness))
+
+(test-begin "fitness")
+
+(test-group "map-range (UTIL::mapValues)"
+  (test-equal 2 (map-range 10 20 0 4 0))
+  (test-equal "low end" 0 (map-range 0 20 0 4 0))
+  (test-equal "not clamped above" 8 (map-range 40 20 0 4 0))
+  (test-equal "not clamped below" -1 (map-range -5 20 0 4 0))
+  (test-equal "reversed output range" 1/4 (map-range 1/2 1 -1 0 1))
+  (test-equal "symmetric range" 0 (map-range 0 20 -20 1 -1)))
+
+(test-group "gritz-phase (equation 4.2)"
+  (test-equal 0.0 (gritz-phase 0 50))
+  (test-approximate 0.5 (gritz-phase 25 100) 1e-15)
+  (test-approximate (sqrt 0.98) (gritz-phase 49 50) 1e-15)
+  (test-equal 1.0 (gritz-phase 3 0))
+  (test-equal 0.7 ((constant-phase 0.7) 3 10)))
+
+;; Not failed; final z 10 (base 2); max y 2.5 with body height 2 (height 0.5); max x 4
+;; (axis 0.2); min-forward 0.5 (direction 0.25); 1250 of 2500 steps (early exit 0.5).
+(define run
+  (make-run-record #:steps 1250 #:final-position #(1 1 10) #:max-position #(4 2.5 10)
+                   #:min-forward 0.5 #:max-steps 2500 #:body-height 2))
+
+(test-group "appendix A on a crafted record"
+  (test-equal "base fitness" 2.0 (thesis-base-fitness run 0.5))
+  (let ((terms (thesis-terms run)))
+    (test-equal 0 (assq-ref terms 'failed))
+    (test-approximate -0.5 (assq-ref terms 'height) 1e-12)
+    (test-approximate -0.2 (assq-ref terms 'axis) 1e-12)
+    (test-approximate -0.25 (assq-ref terms 'direction) 1e-12)
+    (test-approximate -0.5 (assq-ref terms 'early-exit) 1e-12))
+  (test-approximate "fitness = 2 - 1.45 * phase" 1.275 (thesis-fitness run 0.5) 1e-12)
+  (test-approximate "phase 0: distance only" 2.0 (thesis-fitness run 0) 1e-12)
+  (test-approximate "phase 1" 0.55 (thesis-fitness run 1) 1e-12))
+
+(test-group "appendix A's special cases"
+  (test-equal "failed run: 0 + -5 * phase" -1.25
+    (thesis-fitness (make-run-record #:failed #t #:final-position #(0 0 15) #:steps 3) 0.25))
+  (test-approximate "off axis both ways: |axis|" -1.5
+    (assq-ref (thesis-terms (make-run-record #:max-position #(-30 1 0) #:steps 2500)) 'axis) 1e-12)
+  (test-approximate "staying low is a bonus (maxY below the body height)" 1.0
+    (assq-ref (thesis-terms (make-run-record #:max-position #(0 1 0) #:steps 2500)) 'height) 1e-12)
+  (test-approximate "facing backwards at some point: direction 1" -1.0
+    (assq-ref (thesis-terms (make-run-record #:min-forward -1 #:steps 2500)) 'direction) 1e-12)
+  (test-approximate "a full run has no early-exit penalty" 0.0
+    (assq-ref (thesis-terms (make-run-record #:steps 2500)) 'early-exit) 1e-12)
+  (test-approximate "positions relative to the scene offset (the beam)" 2.0
+    (thesis-base-fitness (make-run-record #:final-position #(0 1 10) #:scene-offset #(0 1 0)) 1)
+    1e-12)
+  (test-approximate "height on the beam measured from its top" -0.5
+    (assq-ref (thesis-terms (make-run-record #:max-position #(0 3.5 0) #:scene-offset #(0 1 0)
+                                             #:steps 2500))
+              'height)
+    1e-12))
+
+(test-group "style points"
+  (test-equal '(failed height axis direction early-exit) (map car thesis-style-points))
+  (let-values (((total terms) (score thesis-base-fitness thesis-style-points run 0.5)))
+    (test-equal "base + phased style points = appendix A" (thesis-fitness run 0.5) total)
+    (test-equal (map car thesis-style-points) (map car terms)))
+  (let-values (((total terms) (score (lambda (r p) 10) `((a . ,(lambda (r) -2)) (b . ,(lambda (r) -4))) run 0.5)))
+    (test-equal "user style points are phased" 7.0 total)
+    (test-equal '((a . -2) (b . -4)) terms))
+  (let-values (((total terms) (score (lambda (r p) (* 3 p)) '() run 0.5)))
+    (test-equal "no style points: the fitness alone" 1.5 total)
+    (test-equal '() terms)))
+
+(test-group "run records"
+  (test-equal 1250 (run-steps run))
+  (test-equal 'completed (run-exit-reason run))
+  (test-equal #f (run-failed? run))
+  (test-equal #(1.0 1.0 10.0) (run-final-position run))
+  (test-equal #(0.0 0.0 0.0) (run-min-position run))
+  (test-equal 1.0 (run-min-up run))
+  (test-equal 2500 (run-max-steps run))
+  (test-equal 'too-fast (run-exit-reason (make-run-record #:exit-reason 'too-fast)))
+  (test-equal '(3 0 1) (run-ground-contacts (make-run-record #:ground-contacts '(3 0 1))))
+  (test-assert (run=? run (make-run-record #:steps 1250 #:final-position '(1 1 10) #:max-position '(4 2.5 10)
+                                           #:min-forward 0.5)))
+  (test-assert (not (run=? run (make-run-record #:steps 1251))))
+  (test-equal "unknown exit reason" 'evomotion-usage-error
+    (car (condition-of (lambda () (make-run-record #:exit-reason 'flew-away)))))
+  (test-equal "bad position" 'evomotion-usage-error
+    (car (condition-of (lambda () (make-run-record #:final-position #(1 2)))))))
+
+(test-exit "fitness")
