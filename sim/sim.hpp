@@ -25,23 +25,26 @@ namespace evo::sim {
 
 /// A 3-vector in world or body coordinates (metres, Y up).
 struct Vec3 {
-  double x = 0.0, y = 0.0, z = 0.0;
+  double x = 0.0, y = 0.0, z = 0.0;  ///< components
   /// Component by index 0..2 (x, y, z).
   double operator[](int i) const { return i == 0 ? x : i == 1 ? y : z; }
   /// Bitwise equality (so NaN equals itself): what determinism checks need.
   bool operator==(const Vec3& o) const;
+  /// Bitwise inequality.
   bool operator!=(const Vec3& o) const { return !(*this == o); }
 };
 
 /// A unit quaternion in ODE's order (w, x, y, z); identity by default.
 struct Quat {
-  double w = 1.0, x = 0.0, y = 0.0, z = 0.0;
+  double w = 1.0, x = 0.0, y = 0.0, z = 0.0;  ///< scalar part, then vector part
   /// Bitwise equality.
   bool operator==(const Quat& o) const;
+  /// Bitwise inequality.
   bool operator!=(const Quat& o) const { return !(*this == o); }
 };
 
-/// The quaternion of a rotation by `radians` about the unit `axis`.
+/// The quaternion of a rotation by `radians` about `axis` (normalised here;
+/// a zero or non-finite input gives the identity).
 Quat axis_angle(Vec3 axis, double radians);
 
 // ---------------------------------------------------------------------------
@@ -311,6 +314,7 @@ struct RunRecord {
   std::vector<Trace> traces;        ///< the channels EpisodeDef::trace asked for
   /// Bitwise equality of every field.
   bool operator==(const RunRecord& o) const;
+  /// Some field differs in its bits.
   bool operator!=(const RunRecord& o) const { return !(*this == o); }
 };
 
@@ -328,6 +332,7 @@ struct BodyTransform {
 /// writer implement it. Called on the thread running the episode.
 class FrameSink {
  public:
+  /// Sinks are used through pointers to this base.
   virtual ~FrameSink() = default;
   /// Before the first frame: the creature (bodies in BodyTransform order) and scene.
   virtual void begin(const CreatureDef& creature, const SceneDef& scene) = 0;
@@ -407,7 +412,9 @@ class Evaluator {
   explicit Evaluator(unsigned threads = 0);
   /// Stops and joins the workers.
   ~Evaluator();
+  /// Not copyable: it owns threads.
   Evaluator(const Evaluator&) = delete;
+  /// Not copyable: it owns threads.
   Evaluator& operator=(const Evaluator&) = delete;
   /// Number of worker threads.
   unsigned threads() const;
@@ -419,8 +426,8 @@ class Evaluator {
   std::vector<RunRecord> evaluate(const TaskDef& task, std::span<const evo::Controller* const> controllers);
 
  private:
-  struct Pool;
-  std::unique_ptr<Pool> pool_;
+  struct Pool;                 // workers, job queue and synchronisation (evaluator.cpp)
+  std::unique_ptr<Pool> pool_; // the pool
 };
 
 // ---------------------------------------------------------------------------
