@@ -27,7 +27,7 @@ add_library(evo_scheme_glue OBJECT
   extension.cpp
   ${EVO_SCHEME_GLUE})
 set_target_properties(evo_scheme_glue PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(evo_scheme_glue PUBLIC evo_interp evo_sim PkgConfig::GUILE)
+target_link_libraries(evo_scheme_glue PUBLIC evo_interp evo_sim evo_xml PkgConfig::GUILE)
 target_compile_definitions(evo_scheme_glue PRIVATE EVO_VERSION="${PROJECT_VERSION}")
 
 # The extension, for plain guile.
@@ -65,6 +65,7 @@ set(EVO_SCHEME_SOURCES
   evomotion/tasks.scm
   evomotion/checkpoints.scm
   evomotion/evolve.scm
+  evomotion/experiment.scm
   evomotion/main.scm)
 foreach(src ${EVO_SCHEME_SOURCES})
   configure_file(${src} ${CMAKE_BINARY_DIR}/scheme/${src} COPYONLY)

@@ -21,4 +21,5 @@
    (evomotion fitness)
    (evomotion tasks)
    (evomotion checkpoints)
-   (evomotion evolve)))
+   (evomotion evolve)
+   (evomotion experiment)))

@@ -34,6 +34,7 @@ void init_extension() {
   init_task_glue();
   init_run_glue();
   init_population_glue();
+  init_xml_glue();
   define_primitive("%evomotion-extension-version", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_version));
 }
 

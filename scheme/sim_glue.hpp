@@ -70,5 +70,7 @@ void init_task_glue();
 void init_run_glue();
 /// Defines the population primitives: random populations, breeding, .gp text, atomic writes.
 void init_population_glue();
+/// Defines the XML primitives: the appendix D config, appendix B controllers.
+void init_xml_glue();
 
 }  // namespace evo::guile

@@ -4,6 +4,7 @@
 ;;;   evomotion                    a REPL with (evomotion) loaded (readline on a terminal)
 ;;;   evomotion FILE.scm ARGS...   run a script; (command-line) is (FILE ARGS...)
 ;;;   evomotion -c EXPR            evaluate EXPR and exit
+;;;   evomotion --config FILE.xml --out DIR [--resume]   the thesis experiment (4.0.9)
 ;;;   evomotion --help | --version
 ;;; An uncaught error in a script or -c prints its message on stderr and exits with status 1.
 (define-module (evomotion main)
@@ -18,6 +19,8 @@ Evolve motion controllers by genetic programming, scripted from Guile.
   (no arguments)       start a Guile REPL with the (evomotion) module loaded
   FILE.scm [ARG...]    run a Scheme script; (command-line) gives (FILE.scm ARG...)
   -c EXPR              evaluate the Scheme expression(s) EXPR and exit
+  --config FILE.xml --out DIR [--resume]
+                       run the thesis's experiment from an appendix D config into DIR
   -h, --help           show this help and exit
   -v, --version        show the version and exit
 
@@ -99,10 +102,16 @@ status."
       (if (= (length args) 2)
           (run-expression (cadr args))
           (fail-usage "-c takes exactly one expression argument")))
-     ;; The thesis's command-line experiment, `--config FILE.xml --out DIR' (issue 4), goes
-     ;; here: parse both options, then run the configured evolve from (evomotion).
+     ;; The thesis's command-line experiment (4.0.9): (evomotion experiment).
      ((string=? (car args) "--config")
-      (fail-usage "--config FILE.xml --out DIR is not implemented yet"))
+      (let ((resume? (and (member "--resume" args) #t))
+            (args (delete "--resume" args)))
+        (if (and (= (length args) 4) (string=? (caddr args) "--out"))
+            (run-reporting-errors
+             (lambda ()
+               ((module-ref (resolve-interface '(evomotion experiment)) 'run-config-experiment)
+                (cadr args) (cadddr args) #:resume? resume?)))
+            (fail-usage "usage: --config FILE.xml --out DIR [--resume]"))))
      ((and (> (string-length (car args)) 1) (char=? (string-ref (car args) 0) #\-))
       (fail-usage "unknown option ~a" (car args)))
      (else (run-script (car args) (cdr args))))))
