@@ -54,7 +54,8 @@
     (test-equal 0 (car r))
     (test-assert (string-prefix? "evomotion 0." (cdr r))))
   (test-equal "unknown option" 2 (car (evomotion "--frobnicate")))
-  (test-equal "--config is reserved, not yet implemented" 2 (car (evomotion "--config" "x.xml" "--out" "d"))))
+  (test-equal "--config with a missing file is an error" 1 (car (evomotion "--config" "x.xml" "--out" "d")))
+  (test-equal "--config without --out is a usage error" 2 (car (evomotion "--config" "x.xml"))))
 
 (test-group "REPL on a pipe"
   (let ((r (run-command (string-append "echo '(display 42)' | " (quote-arg (evomotion-binary))))))
