@@ -1,0 +1,39 @@
+// evomotion viewer/plot: fitness-history plots and text sparklines (target evo_plot).
+//
+// No GL, no Guile, no GLFW: the scheme layer links this for (plot-history ...) and the
+// progress line's sparkline, and it works on any machine. The SVG writer is the project's
+// own (a few hundred bytes of markup per series). See docs/viewer.md.
+#pragma once
+
+#include <span>
+#include <string>
+#include <vector>
+
+namespace evo::viewer {
+
+/// One generation of an evolve run's history.
+struct HistoryPoint {
+  int generation = 0;      ///< generation number
+  double best = 0.0;       ///< best fitness (non-finite: no valid individual; not drawn)
+  double mean = 0.0;       ///< mean fitness of the valid individuals
+  double median = 0.0;     ///< median fitness of the valid individuals
+  double mean_size = 0.0;  ///< mean genome size (nodes per controller)
+};
+
+/// An SVG document (width x height pixels) with two panels over the generations: best, mean
+/// and median fitness on top, mean genome size below, with axes, ticks and a legend.
+/// Non-finite values leave gaps. Throws evo::UsageError for an empty history or a size
+/// below 200 x 150.
+std::string history_svg(std::span<const HistoryPoint> history, int width = 800, int height = 500,
+                        const std::string& title = "fitness history");
+
+/// Writes history_svg() to `path` atomically (evo::write_file_atomic).
+void plot_history(std::span<const HistoryPoint> history, const std::string& path, int width = 800,
+                  int height = 500, const std::string& title = "fitness history");
+
+/// A UTF-8 sparkline of `values`, one block character (U+2581..U+2588, "▁" to "█") per value
+/// scaled between the finite minimum and maximum (all equal: the middle block). A non-finite
+/// value is a space. With `width` > 0 only the last `width` values are drawn.
+std::string sparkline(std::span<const double> values, size_t width = 0);
+
+}  // namespace evo::viewer
