@@ -24,3 +24,16 @@ endif()
 if(TARGET evomotion)
   add_subdirectory(scheme)
 endif()
+
+# The viewer: GL tests run under a virtual X server (xvfb-run -a, Mesa llvmpipe) through the
+# test's emulator, which ctest uses both to list the tests and to run them.
+if(TARGET evo_viewer)
+  file(GLOB EVO_TEST_VIEWER CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/viewer/*.cpp)
+  add_executable(test-viewer ${EVO_TEST_VIEWER})
+  target_link_libraries(test-viewer PRIVATE evo_viewer evo_plot evo_test_main PkgConfig::STB)
+  find_program(EVO_XVFB_RUN xvfb-run)
+  if(EVO_XVFB_RUN)
+    set_target_properties(test-viewer PROPERTIES CROSSCOMPILING_EMULATOR "${EVO_XVFB_RUN};-a")
+  endif()
+  catch_discover_tests(test-viewer DISCOVERY_MODE PRE_TEST TEST_PREFIX "viewer: ")
+endif()

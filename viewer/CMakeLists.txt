@@ -10,7 +10,7 @@ target_link_libraries(evo_plot PUBLIC evo_interp)
 set_target_properties(evo_plot PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 pkg_check_modules(GLFW3 IMPORTED_TARGET glfw3)
-pkg_check_modules(STB IMPORTED_TARGET stb)
+pkg_check_modules(STB IMPORTED_TARGET GLOBAL stb)
 find_package(OpenGL)
 if(NOT GLFW3_FOUND OR NOT STB_FOUND OR NOT OPENGL_FOUND OR NOT TARGET evo_sim)
   message(WARNING "viewer: evo_viewer not built (needs evo_sim, glfw3, stb and OpenGL: tools/install-deps)")

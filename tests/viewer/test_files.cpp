@@ -1,0 +1,81 @@
+// Files: PNG snapshots (decoded with stb_image) and clips (counted with ffprobe).
+#include <catch2/catch.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <memory>
+
+#include "stb_image.h"
+#include "viewer_test_support.hpp"
+
+using namespace evo::viewer;
+
+namespace {
+
+/// The standard output of a shell command.
+std::string command_output(const std::string& cmd) {
+  std::unique_ptr<FILE, int (*)(FILE*)> p(popen(cmd.c_str(), "r"), pclose);
+  std::string out;
+  char buf[256];
+  while (p && std::fgets(buf, sizeof buf, p.get())) out += buf;
+  return out;
+}
+
+/// The number of video frames ffprobe decodes from `path`.
+int ffprobe_frames(const std::string& path) {
+  const std::string out = command_output(
+      "ffprobe -v error -count_frames -select_streams v:0 -show_entries stream=nb_read_frames -of csv=p=0 '" + path +
+      "'");
+  return out.empty() ? -1 : std::stoi(out);
+}
+
+}  // namespace
+
+TEST_CASE("a PNG snapshot decodes to the requested size with the creature at its centre", "[viewer]") {
+  const std::string dir = viewer_test::scratch_dir("snapshot");
+  const auto task = viewer_test::short_walk(200);
+  const std::string path = dir + "/frame.png";
+  const evo::sim::RunRecord r = snapshot(task, viewer_test::walker(task), path, 320, 200, 100);
+  CHECK(r.steps == 200);
+  int w = 0, h = 0, n = 0;
+  std::unique_ptr<unsigned char, void (*)(void*)> px(stbi_load(path.c_str(), &w, &h, &n, 3), stbi_image_free);
+  REQUIRE(px);
+  CHECK(w == 320);
+  CHECK(h == 200);
+  CHECK(n == 3);
+  // The framing camera looks at the root: the middle pixel (top-down rows) is the blue root box.
+  const unsigned char* mid = px.get() + (100 * 320 + 160) * 3;
+  CHECK(int(mid[2]) > int(mid[0]) + 30);
+  // A step past the end is clamped to the last frame, not an error.
+  CHECK_NOTHROW(snapshot(task, viewer_test::walker(task), dir + "/last.png", 64, 48, 100000));
+  CHECK_THROWS_AS(snapshot(task, viewer_test::walker(task), dir + "/bad.png", 0, 48, 0), evo::UsageError);
+}
+
+TEST_CASE("a recorded mp4 clip has one frame per 1/fps of simulated time", "[viewer]") {
+  const std::string dir = viewer_test::scratch_dir("clip");
+  const auto task = viewer_test::short_walk(200);  // 1.8 s
+  const std::string path = dir + "/walk.mp4";
+  record(task, viewer_test::walker(task), path, 160, 120, 25);
+  CHECK(ffprobe_frames(path) == 46);  // floor(1.8 * 25) + 1
+  const std::string size = command_output("ffprobe -v error -select_streams v:0 -show_entries stream=width,height "
+                                          "-of csv=p=0 '" + path + "'");
+  CHECK(size == "160,120\n");
+}
+
+TEST_CASE("a recorded GIF clip has the same frame count rule", "[viewer]") {
+  const std::string dir = viewer_test::scratch_dir("gif");
+  const auto task = viewer_test::short_walk(100);  // 0.9 s
+  const std::string path = dir + "/walk.gif";
+  record(task, viewer_test::walker(task), path, 96, 64, 10);
+  CHECK(ffprobe_frames(path) == 10);  // floor(0.9 * 10) + 1
+}
+
+TEST_CASE("record reports an ffmpeg failure as an exception", "[viewer]") {
+  const auto task = viewer_test::short_walk(20);
+  try {
+    record(task, viewer_test::walker(task), "/nonexistent-dir/x/clip.mp4", 64, 48, 10);
+    FAIL("record did not throw");
+  } catch (const std::runtime_error& e) {
+    CHECK(std::string(e.what()).find("ffmpeg") != std::string::npos);
+  }
+}

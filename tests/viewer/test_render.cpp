@@ -1,0 +1,149 @@
+// Rendering a scripted run offscreen and reading the pixels back.
+#include <catch2/catch.hpp>
+
+#include "viewer_test_support.hpp"
+
+using namespace evo::viewer;
+using viewer_test::pixel_distance;
+
+namespace {
+
+/// Options without the overlay (so text never covers what a test looks at).
+RenderOptions plain(bool bodies = true) {
+  RenderOptions o;
+  o.overlay = false;
+  o.bodies = bodies;
+  return o;
+}
+
+}  // namespace
+
+TEST_CASE("a replay keeps one frame per step plus the initial pose", "[viewer]") {
+  const auto task = viewer_test::short_walk(120);
+  const Recording rec = replay(task, viewer_test::walker(task));
+  CHECK(rec.frame_count() == rec.record.steps + 1);
+  CHECK(rec.record.steps == 120);
+  CHECK(rec.frames[0].size() == task.creature.bodies.size());
+  CHECK(rec.root_position(rec.frame_count() - 1) == rec.record.final_pos);
+  CHECK(rec.step == task.world.step);
+}
+
+TEST_CASE("clip frames are sampled by time", "[viewer]") {
+  Recording rec;
+  rec.step = 0.009;
+  rec.frames.resize(201);  // 200 steps: 1.8 s
+  CHECK(clip_frame_count(rec, 25) == 46);
+  CHECK(clip_frame_count(rec, 10) == 19);
+  CHECK(frame_at_time(rec, 0.0) == 0);
+  CHECK(frame_at_time(rec, 1.0 / 25) == 4);   // 0.04 s / 0.009 s = 4.44
+  CHECK(frame_at_time(rec, 0.1) == 11);       // 11.1
+  CHECK(frame_at_time(rec, 99.0) == 200);     // clamped to the last frame
+  CHECK_THROWS_AS(clip_frame_count(rec, 0), evo::UsageError);
+}
+
+TEST_CASE("the camera projects its target to the centre of the image", "[viewer]") {
+  Camera cam;
+  cam.target = {1.0, 0.5, 3.0};
+  double x = 0, y = 0;
+  REQUIRE(cam.project(cam.target, 640, 360, &x, &y));
+  CHECK(x == Approx(320).margin(1e-6));
+  CHECK(y == Approx(180).margin(1e-6));
+  // A point above the target projects above the centre (y counts from the bottom).
+  REQUIRE(cam.project({1.0, 1.0, 3.0}, 640, 360, &x, &y));
+  CHECK(y > 180);
+  // Behind the eye: not projected.
+  const evo::sim::Vec3 e = cam.eye();
+  CHECK_FALSE(cam.project({2 * e.x - cam.target.x, 2 * e.y - cam.target.y, 2 * e.z - cam.target.z}, 640, 360, &x, &y));
+}
+
+TEST_CASE("the creature is drawn where its simulated root position projects", "[viewer]") {
+  const auto task = viewer_test::short_walk(300);
+  const Recording rec = replay(task, viewer_test::walker(task));
+  const int w = 320, h = 240;
+  for (int frame : {0, 150, 300}) {
+    // A camera off to the side, not centred on the root, so the projection itself is tested.
+    Camera cam = framing_camera(rec, 0);
+    cam.yaw = 0.3;
+    cam.pitch = 0.5;
+    cam.target = {0.3, 0.4, 1.0};
+    const Image with = render_image(rec, frame, cam, w, h, plain(true));
+    const Image without = render_image(rec, frame, cam, w, h, plain(false));
+    const evo::sim::Vec3 root = rec.root_position(frame);
+    double px = 0, py = 0;
+    REQUIRE(cam.project(root, w, h, &px, &py));
+    const auto at_root = with.at(int(px), int(py));
+    INFO("frame " << frame << " root pixel " << px << " " << py);
+    CHECK(pixel_distance(at_root, without.at(int(px), int(py))) > 60);
+    CHECK(int(at_root[2]) > int(at_root[0]) + 30);  // the root box is blue
+    // 1.5 m above the root there is no body: the two images agree there.
+    REQUIRE(cam.project({root.x, root.y + 1.5, root.z}, w, h, &px, &py));
+    CHECK(with.at(int(px), int(py)) == without.at(int(px), int(py)));
+  }
+}
+
+TEST_CASE("pixels change between frames of a moving run and not between renders of one frame", "[viewer]") {
+  const auto task = viewer_test::short_walk(300);
+  const Recording rec = replay(task, viewer_test::walker(task));
+  const Camera cam = framing_camera(rec, 0);
+  const Image a = render_image(rec, 0, cam, 200, 150, plain());
+  const Image a2 = render_image(rec, 0, cam, 200, 150, plain());
+  const Image b = render_image(rec, 250, cam, 200, 150, plain());
+  CHECK(a.rgb == a2.rgb);
+  size_t changed = 0;
+  for (int y = 0; y < a.height; ++y)
+    for (int x = 0; x < a.width; ++x) changed += pixel_distance(a.at(x, y), b.at(x, y)) > 30;
+  CHECK(changed > size_t(a.width * a.height / 100));
+  // The top row is sky: the background colour.
+  CHECK(viewer_test::pixel_distance(a.at(100, 149), kBackground) <= 3);
+}
+
+TEST_CASE("the overlay draws text in the top-left corner", "[viewer]") {
+  const auto task = viewer_test::short_walk(50);
+  const Recording rec = replay(task, viewer_test::walker(task));
+  const Camera cam = framing_camera(rec, 50);
+  RenderOptions with;
+  with.caption.task = "walk";
+  with.caption.generation = 7;
+  with.caption.has_fitness = true;
+  with.caption.fitness = 1.25;
+  with.caption.terms = {{"height", -0.5}};
+  const Image text = render_image(rec, 50, cam, 320, 240, with);
+  const Image none = render_image(rec, 50, cam, 320, 240, plain());
+  int bright = 0, differ = 0;
+  for (int y = 240 - 60; y < 240; ++y)
+    for (int x = 0; x < 160; ++x) {
+      differ += pixel_distance(text.at(x, y), none.at(x, y)) > 30;
+      bright += text.at(x, y)[0] > 240 && text.at(x, y)[1] > 240 && text.at(x, y)[2] > 240;
+    }
+  CHECK(differ > 200);
+  CHECK(bright > 20);  // white glyph pixels
+  const auto lines = overlay_lines(with.caption, rec, 50);
+  REQUIRE(lines.size() == 4);
+  CHECK(lines[0] == "task walk   generation 7");
+  CHECK(lines[1] == "fitness 1.2500   style points: height -0.500");
+  CHECK(lines[2] == "step 50 / 50   t 0.45 s");
+  CHECK(lines[3] == "exit completed");
+}
+
+TEST_CASE("the beam scene and a target are drawn", "[viewer]") {
+  evo::sim::TaskDef task = evo::sim::beam_task();
+  task.episode.max_steps = 20;
+  task.scene.has_target = true;
+  task.scene.target = {0.0, 1.5, 4.0};
+  const Recording rec = replay(task, sim_test::constant_controller(task.creature, 0.0));
+  Camera cam = framing_camera(rec, 0);
+  cam.distance = 9;
+  RenderOptions scene_only = plain(false);
+  scene_only.trail = false;
+  RenderOptions nothing = scene_only;
+  nothing.scene = false;
+  const Image with = render_image(rec, 0, cam, 320, 240, scene_only);
+  const Image without = render_image(rec, 0, cam, 320, 240, nothing);
+  double px = 0, py = 0;
+  // The beam's top face in front of the creature, and the target's diamond.
+  REQUIRE(cam.project({0.0, task.scene.beam_height - 0.05, 2.0}, 320, 240, &px, &py));
+  CHECK(pixel_distance(with.at(int(px), int(py)), without.at(int(px), int(py))) > 60);
+  REQUIRE(cam.project(task.scene.target, 320, 240, &px, &py));
+  const auto t = with.at(int(px), int(py));
+  CHECK(int(t[0]) > int(t[1]) + 60);  // red
+}
