@@ -1,0 +1,3 @@
+(controller (creature sims) (operators + abs)
+  (dof a 1)
+  (dof a 2))

@@ -1,0 +1,3 @@
+(controller
+  (operators + abs)
+  (dof a 1))

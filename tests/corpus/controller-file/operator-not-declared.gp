@@ -1,0 +1,2 @@
+(controller (creature sims) (operators + abs)
+  (dof a (* 1 2)))

@@ -1,0 +1,4 @@
+(controller
+  (creature octopus)
+  (operators + abs)
+  (dof a 1))

@@ -1,0 +1,3 @@
+(controller (creature sims) (operators +)
+  (dof a 1)
+  (colour blue))

@@ -1,0 +1,3 @@
+(controller (creature sims)
+  (operators + sqrt)
+  (dof a 1))

@@ -1,0 +1,2 @@
+(+	(abs time)
+	(* 2	(angle z left-shoulder)))

@@ -1,0 +1,2 @@
+(+ (abs time)
+   (* 2 (pos y root)

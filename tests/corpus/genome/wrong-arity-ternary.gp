@@ -1,0 +1,1 @@
+(iflz time 1)
