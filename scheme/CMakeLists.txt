@@ -29,6 +29,11 @@ add_library(evo_scheme_glue OBJECT
 set_target_properties(evo_scheme_glue PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(evo_scheme_glue PUBLIC evo_interp evo_sim evo_xml PkgConfig::GUILE)
 target_compile_definitions(evo_scheme_glue PRIVATE EVO_VERSION="${PROJECT_VERSION}")
+# The viewer's primitives (viewer_glue.cpp): viewer/ is configured after scheme/, so the
+# guards are generator expressions; without evo_viewer or evo_plot the primitives say so.
+target_link_libraries(evo_scheme_glue PUBLIC $<TARGET_NAME_IF_EXISTS:evo_plot> $<TARGET_NAME_IF_EXISTS:evo_viewer>)
+target_compile_definitions(evo_scheme_glue PRIVATE $<$<TARGET_EXISTS:evo_plot>:EVO_WITH_PLOT>
+                                                   $<$<TARGET_EXISTS:evo_viewer>:EVO_WITH_VIEWER>)
 
 # The extension, for plain guile.
 add_library(guile-evomotion MODULE $<TARGET_OBJECTS:evo_scheme_glue>)
@@ -66,6 +71,7 @@ set(EVO_SCHEME_SOURCES
   evomotion/checkpoints.scm
   evomotion/evolve.scm
   evomotion/experiment.scm
+  evomotion/viewer.scm
   evomotion/main.scm)
 foreach(src ${EVO_SCHEME_SOURCES})
   configure_file(${src} ${CMAKE_BINARY_DIR}/scheme/${src} COPYONLY)

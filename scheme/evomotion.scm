@@ -22,4 +22,5 @@
    (evomotion tasks)
    (evomotion checkpoints)
    (evomotion evolve)
-   (evomotion experiment)))
+   (evomotion experiment)
+   (evomotion viewer)))

@@ -1,0 +1,192 @@
+;;; (evomotion viewer): seeing controllers: the live window, PNG snapshots, clips and plots.
+;;;
+;;;   (view c walk-task)                                   ; a window beside the REPL
+;;;   (snapshot c walk-task "frame.png" #:step 400)        ; one frame as a PNG
+;;;   (record c walk-task "walk.mp4" #:width 1280 #:height 720 #:fps 30)
+;;;   (plot-history result "fitness.svg")                  ; best/mean/median fitness, size
+;;;   (sparkline '(1 2 4 8))                               ; "▁▂▄█"
+;;;
+;;; The window runs in the viewer's own thread (C++, no Scheme there): `view' hands it
+;;; the controllers as C++ values and returns at once, so the REPL stays usable; closing the
+;;; window never ends the REPL. The overlay's fitness and style points are computed here, on
+;;; the Guile thread, with the task's own fitness procedures. Without a display, `view',
+;;; `snapshot' and `record' raise an evomotion-error saying so (run under xvfb-run -a for
+;;; files). See docs/viewer.md.
+(define-module (evomotion viewer)
+  #:use-module (evomotion primitives)
+  #:use-module (evomotion config)
+  #:use-module (evomotion errors)
+  #:use-module (evomotion controllers)
+  #:use-module (evomotion tasks)
+  #:use-module (evomotion fitness)
+  #:use-module (srfi srfi-1)
+  #:use-module (srfi srfi-11)
+  #:export (view
+            view-population
+            view-close
+            view-status
+            show-now
+            snapshot
+            record
+            plot-history
+            sparkline))
+
+;; The viewer primitives have their own init function (scheme/viewer_glue.cpp); define them
+;; into (evomotion primitives) next to the others.
+(eval-when (expand load eval)
+  (save-module-excursion
+   (lambda ()
+     (set-current-module (resolve-module '(evomotion primitives)))
+     (load-extension (or (getenv "EVOMOTION_EXTENSION") %evomotion-extension) "evomotion_init_viewer"))))
+
+;;; Captions: what the overlay says about a controller
+
+(define (meta-ref controller key)
+  "The metadata value KEY of CONTROLLER, or #f."
+  (let ((entry (assq key (controller-meta controller))))
+    (and entry (cdr entry))))
+
+(define (name->string x)
+  "X (a symbol, string or #f) as a string; #f is the empty string."
+  (cond ((not x) "") ((symbol? x) (symbol->string x)) ((string? x) x)
+        (else (call-with-output-string (lambda (p) (display x p))))))
+
+(define* (caption controller task #:key generation fitness terms (label "") (phase 1.0))
+  "The caption list (TASK GENERATION FITNESS TERMS LABEL) the primitives take. Without
+#:fitness, the fitness and style-point terms are computed by running CONTROLLER on TASK and
+scoring the run with the task's fitness at PHASE (1.0: style points in full)."
+  (let-values (((f t) (if fitness
+                          (values fitness (or terms '()))
+                          (score (task-fitness task) (task-style-points task) (simulate controller task)
+                                 phase))))
+    (let ((g (or generation (meta-ref controller 'generation))))
+      (list (name->string (task-name task))
+            (and (exact-integer? g) (>= g 0) g)
+            (and (real? f) f)
+            (filter (lambda (p) (and (pair? p) (real? (cdr p)))) t)
+            (name->string label)))))
+
+(define (check-task task subr)
+  "Raise a usage error unless TASK is a simulation task."
+  (unless (and (task? task) (task-def task))
+    (raise-usage-error subr "needs a simulation task, not ~s" task)))
+
+;;; The live window
+
+(define* (view controllers task #:key generation fitness terms (label "") (index 0))
+  "Show CONTROLLERS (a controller, or a list or vector of them, e.g. the best N of a
+population, best first) playing TASK in the live window, and return at once: the window
+runs in its own thread and the REPL stays usable. Keys: space pause, . and , single-step,
+r restart, - and + slower and faster, n and p next and previous controller, f follow,
+c reset the camera, h help, q or Esc close. The mouse orbits (drag), pans (right or
+shift-drag) and zooms (wheel). The overlay shows the task, the generation (#:generation or
+the controller's metadata), the fitness with its style-point terms (#:fitness and #:terms,
+or computed by running the controller), the step and the exit reason. Raises an
+evomotion-error without a display."
+  (check-task task "view")
+  (let* ((cs (cond ((controller? controllers) (list controllers))
+                   ((vector? controllers) (vector->list controllers))
+                   (else controllers))))
+    (unless (and (list? cs) (pair? cs) (every controller? cs))
+      (raise-usage-error "view" "needs a controller or a non-empty list of controllers, not ~s" controllers))
+   (let ((single? (null? (cdr cs))))
+    (%view cs (task-def task)
+           (map (lambda (c i)
+                  (caption c task #:generation generation
+                           #:fitness (and single? fitness) #:terms (and single? terms)
+                           #:label (if single? label
+                                       (format #f "~a~a of ~a" (if (string-null? (name->string label)) "best "
+                                                                   (string-append (name->string label) " "))
+                                               (+ i 1) (length cs)))))
+                cs (iota (length cs)))
+           index))))
+
+(define (finite-real? x)
+  "True for a real number that is neither infinite nor NaN."
+  (and (real? x) (not (inf? x)) (not (nan? x))))
+
+(define* (view-population population fitness task #:key (best 5) generation)
+  "View the BEST fittest controllers of POPULATION (a vector or list) whose fitness values are
+FITNESS (same order; non-finite values count as worst), best first; n cycles through them."
+  (let* ((pop (if (vector? population) (vector->list population) population))
+         (fit (if (vector? fitness) (vector->list fitness) fitness))
+         (ranked (sort (map cons fit pop)
+                       (lambda (a b)
+                         (let ((x (car a)) (y (car b)))
+                           (cond ((not (finite-real? x)) #f)
+                                 ((not (finite-real? y)) #t)
+                                 (else (> x y)))))))
+         (top (list-head ranked (min best (length ranked)))))
+    (view (map cdr top) task #:generation generation)))
+
+(define (view-close)
+  "Close the live window if it is open (the REPL and any run go on)."
+  (%view-close))
+
+(define (view-status)
+  "The live window's state: an alist with open, entry, entries, frame, paused and speed."
+  (%view-status))
+
+(define show-now-warned? #f)  ; #t once show-now has warned about a missing display
+
+(define* (show-now controller task #:key generation fitness terms (label ""))
+  "Show CONTROLLER on TASK in the live window now, replacing what it shows (opening it if it
+was closed), and return #t; for an evolve loop's #:view. Never raises for a missing display:
+it warns once on the current error port and returns #f."
+  (catch 'evomotion-error
+    (lambda ()
+      (view controller task #:generation generation #:fitness fitness #:terms terms #:label label)
+      #t)
+    (lambda (key subr message args . rest)
+      (unless show-now-warned?
+        (set! show-now-warned? #t)
+        (format (current-error-port) "warning: no viewer: ~a~%" (apply format #f message args)))
+      #f)))
+
+;;; Files
+
+(define* (snapshot controller task file #:key (step 0) (width 640) (height 360) generation fitness terms
+                   (label "") (overlay #t))
+  "Replay CONTROLLER on TASK and write simulation step #:step (clamped to the run's last
+step) to FILE as a #:width x #:height PNG, the camera looking at the root. With #:overlay #f
+the picture has no text. Returns the run record. Works without a screen under xvfb-run -a."
+  (check-task task "snapshot")
+  (%snapshot controller (task-def task) file width height step
+             (if overlay
+                 (caption controller task #:generation generation #:fitness fitness #:terms terms #:label label)
+                 (list "" #f #f '() ""))))
+
+(define* (record controller task file #:key (width 1280) (height 720) (fps 30) generation fitness terms
+                 (label "") (overlay #t))
+  "Replay CONTROLLER on TASK and write a clip to FILE by piping raw frames to ffmpeg: one
+frame per 1/#:fps seconds of simulated time (steps are 0.009 s). .mp4 is H.264, .gif gets
+a palette. Returns the run record. Works without a screen under xvfb-run -a."
+  (check-task task "record")
+  (%record controller (task-def task) file width height fps
+           (if overlay
+               (caption controller task #:generation generation #:fitness fitness #:terms terms #:label label)
+               (list "" #f #f '() ""))))
+
+;;; Plots
+
+(define (history-of result)
+  "The history of RESULT (an evolve result, or already a list of history alists)."
+  (if (list? result)
+      result
+      ;; Looked up at call time: (evomotion evolve) may use this module (for #:view).
+      ((eval 'result-history (resolve-module '(evomotion evolve))) result)))
+
+(define* (plot-history result file #:key (width 800) (height 500) (title "fitness history"))
+  "Write an SVG plot of RESULT's history (an evolve result, or its result-history) to FILE:
+best, mean and median fitness over the generations on top, mean genome size below."
+  (let* ((h (history-of result))
+         (col (lambda (key) (map (lambda (e) (exact->inexact (or (assq-ref e key) 0))) h))))
+    (when (null? h) (raise-usage-error "plot-history" "the history is empty"))
+    (%plot-history file (map (lambda (e) (assq-ref e 'generation)) h) (col 'best) (col 'mean) (col 'median)
+                   (col 'mean-size) width height title)))
+
+(define* (sparkline values #:key (width 0))
+  "A string of block characters (\"▁\" to \"█\"), one per number in VALUES (a list or
+vector), scaled between their minimum and maximum; non-finite values are spaces. With
+#:width N only the last N values are drawn. E.g. for a progress line's best fitness."
+  (%sparkline (if (vector? values) values (map exact->inexact values)) width))
