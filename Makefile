@@ -3,8 +3,11 @@ BUILD ?= build
 TYPE  ?= Release
 JOBS  ?= $(shell nproc)
 CMAKE_FLAGS ?=
+# The sanitizer tree, the fuzzing time per target (s); see docs/reliability.md.
+ASAN_BUILD ?= build-asan
+FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build run test bench sanitize clean
+.PHONY: all deps configure build run test unit bench sanitize fuzz clean
 
 all: build
 
@@ -21,16 +24,28 @@ build: configure
 run: build
 	bash tools/run-main $(BUILD)
 
-# Every test.
-test: build
+# Every test, as CI runs it: the suite on the normal build, the suite again under ASan+UBSan,
+# then each fuzzer for FUZZ_SECONDS.
+test: unit sanitize fuzz
+
+# The suite on the normal build only (ctest in $(BUILD)).
+unit: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 bench: build
 	bash tools/run-bench $(BUILD)
 
-# The whole test suite under ASan+UBSan, in its own build tree.
-sanitize:
-	$(MAKE) test BUILD=build-asan TYPE=Debug CMAKE_FLAGS=-DEVO_SANITIZE=ON
+# The whole test suite under ASan+UBSan, in its own build tree: -O1 with debug info, no
+# benchmarks (it shares nothing with the normal build, so it builds only what the tests run).
+sanitize: deps
+	cmake -S . -B $(ASAN_BUILD) -DCMAKE_BUILD_TYPE=Debug -DCMAKE_CXX_FLAGS=-O1 -DEVO_SANITIZE=ON \
+	  -DEVO_BUILD_BENCH=OFF $(CMAKE_FLAGS)
+	cmake --build $(ASAN_BUILD) -j $(JOBS)
+	cd $(ASAN_BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# Every libFuzzer target for FUZZ_SECONDS, in build-fuzz/ (clang): tools/fuzz.
+fuzz: deps
+	bash tools/fuzz $(FUZZ_SECONDS)
 
 clean:
-	rm -rf $(BUILD) build-asan
+	rm -rf $(BUILD) $(ASAN_BUILD) build-fuzz
