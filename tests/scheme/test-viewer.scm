@@ -1,0 +1,47 @@
+;;; (evomotion viewer) without a display: sparklines, the history plot, and the clear error
+;;; view, snapshot and record give when no display is set. (The GL paths are tested by
+;;; test-viewer under xvfb-run.)
+(use-modules (srfi srfi-64) (evomotion) (harness) (ice-9 textual-ports))
+
+(test-begin "viewer")
+
+(test-group "sparkline"
+  (test-equal "\u2581\u2582\u2583\u2584\u2585\u2586\u2587\u2588" (sparkline '(0 1 2 3 4 5 6 7)))
+  (test-equal "a vector, non-finite as a space" "\u2581 \u2588" (sparkline (vector 0.0 +nan.0 2.0)))
+  (test-equal "the last #:width values" 2 (string-length (sparkline '(1 2 3) #:width 2))))
+
+(test-group "plot-history"
+  (let ((history (map (lambda (g)
+                        `((generation . ,g) (best . ,(* 1.0 g)) (mean . 0.5) (median . 0.25)
+                          (mean-size . ,(+ 10.0 g)) (terms . ())))
+                      (iota 5)))
+        (file "viewer-plot.svg"))
+    (plot-history history file #:title "test")
+    (let ((svg (call-with-input-file file get-string-all)))
+      (test-assert "an SVG document" (string-prefix? "<?xml" svg))
+      (test-assert "four series" (= 4 (length (filter (lambda (s) (string-prefix? "polyline" s))
+                                                      (string-split svg #\<)))))
+      (test-assert "the title" (string-contains svg ">test<")))
+    (test-error "an empty history" 'evomotion-usage-error (plot-history '() file))))
+
+(test-group "no display"
+  (let ((display (getenv "DISPLAY"))
+        (task (task-with walk-task #:max-steps 20)))
+    (unsetenv "DISPLAY")
+    (unsetenv "WAYLAND_DISPLAY")
+    (let ((c (random-controller task #:seed 1)))
+      (test-equal "view raises an evomotion-error naming DISPLAY" #t
+        (catch 'evomotion-error
+          (lambda () (view c task) #f)
+          (lambda (key subr message args . rest)
+            (and (string-contains (apply format #f message args) "DISPLAY is not set") #t))))
+      (test-error "snapshot too" 'evomotion-error (snapshot c task "never.png"))
+      (test-error "record too" 'evomotion-error (record c task "never.mp4"))
+      (test-equal "show-now returns #f instead" #f
+        (let ((shown #t))
+          (with-error-to-string (lambda () (set! shown (show-now c task))))
+          shown))
+      (test-error "view checks its arguments first" 'evomotion-usage-error (view 5 task)))
+    (when display (setenv "DISPLAY" display))))
+
+(test-exit "viewer")
