@@ -35,6 +35,7 @@ void init_extension() {
   init_run_glue();
   init_population_glue();
   init_xml_glue();
+  init_profile_glue();
   define_primitive("%evomotion-extension-version", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_version));
 }
 

@@ -106,6 +106,8 @@ SCM prim_random_controllers(SCM seed, SCM first, SCM count, SCM dofs, SCM ops, S
   require(is_name(creature), creature, 6, subr, "creature name");
   require(is_list_of(options, is_option_entry), options, 7, subr, "alist of options");
   return guarded(subr, [&] {
+    Profile* prof = active_profile();
+    const ScopedSeconds timer(prof ? &prof->breed_seconds : nullptr);
     const BreedOptions o = breed_options(options);
     const std::vector<std::string> names = to_strings(dofs);
     const SharedOps& set = operator_set_of(ops);
@@ -134,6 +136,8 @@ SCM prim_breed(SCM seed, SCM generation, SCM pop, SCM fitness, SCM options) {
           "vector of reals, one per individual");
   require(is_list_of(options, is_option_entry), options, 5, subr, "alist of options");
   return guarded(subr, [&] {
+    Profile* prof = active_profile();
+    const ScopedSeconds timer(prof ? &prof->breed_seconds : nullptr);
     const BreedOptions o = breed_options(options);
     const ControllerBox& first = controller_of(scm_c_vector_ref(pop, 0));
     std::vector<Controller> parents;

@@ -291,6 +291,9 @@ SCM prim_evaluate(SCM ev, SCM controllers, SCM progress) {
   require(scm_is_false(progress) || is_procedure(progress), progress, 3, subr, "procedure or #f");
   return guarded(subr, [&](Frame& frame) -> SCM {
     EvaluatorBox& box = evaluator_of(ev);
+    Profile* prof = active_profile();
+    const ScopedSeconds timer(prof ? &prof->evaluate_seconds : nullptr);
+    box.evaluator.set_timing(prof != nullptr);
     std::vector<const ControllerBox*> pop(n);
     for (size_t i = 0; i < n; ++i) {
       pop[i] = &controller_of(scm_c_vector_ref(controllers, i));
@@ -310,6 +313,7 @@ SCM prim_evaluate(SCM ev, SCM controllers, SCM progress) {
         if (it->second.controller == c) found[i] = &it->second.record;
       if (found[i]) {
         ++box.hits;
+        if (prof) ++prof->cache_hits;
         continue;
       }
       auto [plo, phi] = pending.equal_range(h);
@@ -317,6 +321,7 @@ SCM prim_evaluate(SCM ev, SCM controllers, SCM progress) {
         if (*jobs[it->second] == c) job_of[i] = static_cast<long>(it->second);
       if (job_of[i] >= 0) {
         ++box.hits;
+        if (prof) ++prof->duplicate_hits;
         continue;
       }
       job_of[i] = static_cast<long>(jobs.size());
@@ -331,12 +336,27 @@ SCM prim_evaluate(SCM ev, SCM controllers, SCM progress) {
       if (g_interrupted.load()) return SCM_BOOL_F;
       Chunk chunk{&box, std::span<const Controller* const>(jobs).subspan(start, std::min(chunk_size, jobs.size() - start)),
                   {}, nullptr};
-      scm_without_guile(run_chunk, &chunk);
+      {
+        const ScopedSeconds simulating(prof ? &prof->simulate_seconds : nullptr);
+        scm_without_guile(run_chunk, &chunk);
+      }
       if (chunk.error) std::rethrow_exception(chunk.error);
       for (auto& r : chunk.out) records.push_back(std::move(r));
       box.simulated += chunk.out.size();
       if (scm_is_true(progress))
         frame.call(progress, scm_list_2(scm_from_size_t(records.size()), scm_from_size_t(jobs.size())));
+    }
+    if (prof) {
+      const sim::EvaluatorTiming t = box.evaluator.timing();
+      prof->evaluated += n;
+      prof->simulated += jobs.size();
+      prof->threads = box.evaluator.threads();
+      prof->workers.steps.steps += t.steps.steps;
+      prof->workers.steps.total_seconds += t.steps.total_seconds;
+      prof->workers.steps.world_step_seconds += t.steps.world_step_seconds;
+      prof->workers.steps.genome_seconds += t.steps.genome_seconds;
+      prof->workers.episode_seconds += t.episode_seconds;
+      prof->workers.episodes += t.episodes;
     }
     if (g_interrupted.load()) return SCM_BOOL_F;
     SCM out = scm_c_make_vector(n, SCM_BOOL_F);

@@ -64,6 +64,41 @@ void register_creature(const sim::CreatureDef& def);
 /// The registered creature named `name`; throws UsageError listing the known names.
 sim::CreatureDef registered_creature(const std::string& name);
 
+/// Wall-clock counters of the evolve loop's C++ side, gathered between (%profile-start!) and
+/// (%profile-stop!): for benchmarks (bench/thesis-run), never part of a run record. Touched
+/// only on the Guile thread that calls the primitives (profile_glue.cpp).
+struct Profile {
+  double evaluate_seconds = 0.0;  ///< inside %evaluate: cache, simulation, wrapping the records
+  double simulate_seconds = 0.0;  ///< of which with Guile released, waiting for the workers
+  double breed_seconds = 0.0;     ///< inside %breed and %random-controllers
+  size_t evaluated = 0;           ///< individuals passed to %evaluate
+  size_t simulated = 0;           ///< of which simulated
+  size_t cache_hits = 0;          ///< of which found in the cache (the previous call's records)
+  size_t duplicate_hits = 0;      ///< of which identical to an earlier individual of the same call
+  unsigned threads = 0;           ///< worker threads of the last evaluator used
+  sim::EvaluatorTiming workers;   ///< the workers' own split of the simulations
+};
+
+/// The counters being gathered, or null when no profile is running.
+Profile* active_profile();
+
+/// Adds the wall-clock time of its own lifetime to `*seconds` (nothing when it is null).
+class ScopedSeconds {
+ public:
+  /// Starts timing into `seconds` (may be null).
+  explicit ScopedSeconds(double* seconds);
+  /// Adds the elapsed time.
+  ~ScopedSeconds();
+  /// Not copyable: one timer, one addition.
+  ScopedSeconds(const ScopedSeconds&) = delete;
+  /// Not copyable.
+  ScopedSeconds& operator=(const ScopedSeconds&) = delete;
+
+ private:
+  double* seconds_;  ///< where to add, or null
+  double start_;     ///< steady-clock seconds at construction
+};
+
 /// Creates the <creature> and <task-def> types (once) and defines their primitives.
 void init_task_glue();
 /// Creates the <run-record> and <evaluator> types (once) and defines simulation primitives.
@@ -72,5 +107,7 @@ void init_run_glue();
 void init_population_glue();
 /// Defines the XML primitives: the appendix D config, appendix B controllers.
 void init_xml_glue();
+/// Defines the profile primitives: %profile-start!, %profile-stop!, %profile.
+void init_profile_glue();
 
 }  // namespace evo::guile

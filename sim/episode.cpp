@@ -445,6 +445,7 @@ RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
   for (int k = 0; k < ed_.max_steps; ++k) {
     read_sensors(k);
     // Controller: one compiled genome per DOF, value read as radians.
+    const Clock::time_point genome_start = timing ? Clock::now() : Clock::time_point{};
     bool bad = false;
     for (size_t d = 0; d < ndof; ++d) {
       double v = programs_[d].eval(inputs_.data());
@@ -457,6 +458,7 @@ RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
       outputs_[d] = v;
       targets_[d] = target_angle(v, dofs_[d].lo, dofs_[d].hi, margin);
     }
+    if (timing) timing->genome_seconds += std::chrono::duration<double>(Clock::now() - genome_start).count();
     if (bad) {
       exit = ExitReason::BadOutput;
       failed = true;

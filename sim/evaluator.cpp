@@ -3,6 +3,7 @@
 // individual's slot, so the outcome does not depend on which thread ran what.
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <condition_variable>
 #include <exception>
 #include <mutex>
@@ -32,6 +33,9 @@ struct Evaluator::Pool {
   std::exception_ptr* errors = nullptr;
   std::atomic<size_t> next{0};
 
+  bool timed = false;       // set_timing: time every episode into `timing`
+  EvaluatorTiming timing;   // summed over workers, under m
+
   void work() {
     detail::ensure_ode_thread();
     uint64_t seen = 0;
@@ -42,16 +46,32 @@ struct Evaluator::Pool {
         if (stop) break;
         seen = batch;
       }
+      EvaluatorTiming mine;
       for (;;) {
         const size_t i = next.fetch_add(1, std::memory_order_relaxed);
         if (i >= count) break;
         try {
-          out[i] = run_episode(*task, *controllers[i]);
+          if (timed) {
+            const auto t0 = std::chrono::steady_clock::now();
+            out[i] = run_episode_timed(*task, *controllers[i], &mine.steps);
+            mine.episode_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+            ++mine.episodes;
+          } else {
+            out[i] = run_episode(*task, *controllers[i]);
+          }
         } catch (...) {
           errors[i] = std::current_exception();
         }
       }
       std::lock_guard<std::mutex> lk(m);
+      if (timed) {
+        timing.steps.steps += mine.steps.steps;
+        timing.steps.total_seconds += mine.steps.total_seconds;
+        timing.steps.world_step_seconds += mine.steps.world_step_seconds;
+        timing.steps.genome_seconds += mine.steps.genome_seconds;
+        timing.episode_seconds += mine.episode_seconds;
+        timing.episodes += mine.episodes;
+      }
       if (--running == 0) done.notify_all();
     }
     // ODE releases this thread's data itself at thread exit (dInitODE2(0)).
@@ -74,6 +94,17 @@ Evaluator::~Evaluator() {
 }
 
 unsigned Evaluator::threads() const { return static_cast<unsigned>(pool_->workers.size()); }
+
+void Evaluator::set_timing(bool on) {
+  std::lock_guard<std::mutex> lk(pool_->m);
+  pool_->timed = on;
+  pool_->timing = EvaluatorTiming{};
+}
+
+EvaluatorTiming Evaluator::timing() const {
+  std::lock_guard<std::mutex> lk(pool_->m);
+  return pool_->timing;
+}
 
 std::vector<RunRecord> Evaluator::evaluate(const TaskDef& task, std::span<const evo::Controller> controllers) {
   std::vector<const evo::Controller*> ptrs;

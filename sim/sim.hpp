@@ -367,9 +367,10 @@ struct StepTiming {
   long steps = 0;                  ///< dWorldStep calls timed
   double total_seconds = 0.0;      ///< time in the step loop (sensors, genomes, motors, collision, step, records)
   double world_step_seconds = 0.0; ///< of which inside dWorldStep
+  double genome_seconds = 0.0;     ///< of which evaluating the controller's genomes
 };
 
-/// run_episode, also accumulating wall-clock timing into `*timing` (two clock
+/// run_episode, also accumulating wall-clock timing into `*timing` (four clock
 /// reads per step more). Same record as run_episode.
 RunRecord run_episode_timed(const TaskDef& task, const evo::Controller& controller, StepTiming* timing,
                             FrameSink* sink = nullptr);
@@ -402,6 +403,14 @@ struct BuildReport {
 /// Builds the world for (world, creature, scene) without stepping it and reports what ODE holds.
 BuildReport inspect_build(const WorldDef& world, const CreatureDef& creature, const SceneDef& scene);
 
+/// Wall-clock split of an Evaluator's work since Evaluator::set_timing(true), summed over its
+/// workers: for benchmarks, never part of a RunRecord.
+struct EvaluatorTiming {
+  StepTiming steps;              ///< the step loops of every episode
+  double episode_seconds = 0.0;  ///< whole episodes: checks, world build and teardown, step loop
+  long episodes = 0;             ///< episodes run
+};
+
 /// A pool of worker threads that maps controllers to run records. Each worker
 /// owns its ODE thread data; each episode its own world and threading
 /// implementation. Results are indexed by individual and independent of the
@@ -424,6 +433,11 @@ class Evaluator {
   std::vector<RunRecord> evaluate(const TaskDef& task, std::span<const evo::Controller> controllers);
   /// Same, on pointers (no copies; for a cache that evaluates only its misses).
   std::vector<RunRecord> evaluate(const TaskDef& task, std::span<const evo::Controller* const> controllers);
+  /// Switches wall-clock timing of the workers' episodes on or off (for benchmarks) and
+  /// clears what timing() has gathered. Records are the same either way. Not during evaluate.
+  void set_timing(bool on);
+  /// What the workers measured since set_timing(true), summed over workers.
+  EvaluatorTiming timing() const;
 
  private:
   struct Pool;                 // workers, job queue and synchronisation (evaluator.cpp)
