@@ -21,9 +21,13 @@ void validate(const EpisodeDef& e) {
   require(std::isfinite(e.forward_min) && e.forward_min >= -1 && e.forward_min <= 1, "forward_min must be in [-1, 1]");
   require(std::isfinite(e.horizontal_min) && e.horizontal_min >= -1 && e.horizontal_min <= 1,
           "horizontal_min must be in [-1, 1]");
-  require(std::isfinite(e.max_abs_position) && e.max_abs_position > 0, "max_abs_position must be positive");
-  require(std::isfinite(e.max_linear_speed) && e.max_linear_speed > 0, "max_linear_speed must be positive");
-  require(std::isfinite(e.max_angular_speed) && e.max_angular_speed > 0, "max_angular_speed must be positive");
+  // The guard's bounds are capped so that a state it accepts stays far from overflow.
+  require(std::isfinite(e.max_abs_position) && e.max_abs_position > 0 && e.max_abs_position <= 1e6,
+          "max_abs_position must be in (0, 1e6]");
+  require(std::isfinite(e.max_linear_speed) && e.max_linear_speed > 0 && e.max_linear_speed <= 1e6,
+          "max_linear_speed must be in (0, 1e6]");
+  require(std::isfinite(e.max_angular_speed) && e.max_angular_speed > 0 && e.max_angular_speed <= 1e6,
+          "max_angular_speed must be in (0, 1e6]");
   require(e.output_limit > 0 && !std::isnan(e.output_limit), "output_limit must be positive");
 }
 

@@ -14,6 +14,8 @@ constexpr double kPi = std::numbers::pi;
 constexpr double deg(double d) { return d * kPi / 180.0; }
 
 bool finite(Vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool within(Vec3 v, double lim) { return finite(v) && std::fabs(v.x) <= lim && std::fabs(v.y) <= lim && std::fabs(v.z) <= lim; }
+bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; }
 double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 double norm(Vec3 a) { return std::sqrt(dot(a, a)); }
 
@@ -94,8 +96,8 @@ void validate(const CreatureDef& c) {
   const int nb = static_cast<int>(c.bodies.size());
   require(nb >= 1, "needs at least one body");
   require(c.root >= 0 && c.root < nb, "root index " + std::to_string(c.root) + " out of range");
-  require(std::isfinite(c.motor_gain) && c.motor_gain >= 0.0 && c.motor_gain <= 1e6, "motor_gain must be in [0, 1e6]");
-  require(std::isfinite(c.motor_fmax) && c.motor_fmax >= 0.0 && c.motor_fmax <= 1e9, "motor_fmax must be in [0, 1e9]");
+  require(in(c.motor_gain, 0.0, 1e4), "motor_gain must be in [0, 1e4]");
+  require(in(c.motor_fmax, 0.0, 1e6), "motor_fmax must be in [0, 1e6]");
   require(std::isfinite(c.stop_margin) && c.stop_margin >= 0.0 && c.stop_margin < 0.5, "stop_margin must be in [0, 0.5)");
   std::set<std::string> names;
   for (int i = 0; i < nb; ++i) {
@@ -103,9 +105,11 @@ void validate(const CreatureDef& c) {
     const std::string at = "body " + std::to_string(i) + " '" + b.name + "': ";
     require(good_name(b.name), at + "name must be non-empty without spaces, parentheses, ';' or '\"'");
     require(names.insert(b.name).second, at + "duplicate body name");
-    require(finite(b.size) && b.size.x > 0 && b.size.y > 0 && b.size.z > 0, at + "size must be finite and positive");
-    require(std::isfinite(b.density) && b.density > 0, at + "density must be finite and positive");
-    require(finite(b.position), at + "position must be finite");
+    require(in(b.size.x, 0.01, 1000) && in(b.size.y, 0.01, 1000) && in(b.size.z, 0.01, 1000),
+            at + "size must be within [0.01, 1000] on each axis");
+    require(in(b.density, 1e-3, 1e3), at + "density must be within [1e-3, 1e3]");
+    require(in(b.density * b.size.x * b.size.y * b.size.z, 1e-6, 1e9), at + "mass must be within [1e-6, 1e9]");
+    require(within(b.position, 1e4), at + "position must be finite and within 1e4 of the origin");
     const Quat& q = b.orientation;
     const double qn = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
     require(std::isfinite(qn) && std::fabs(qn - 1.0) < 1e-6, at + "orientation must be a unit quaternion");
@@ -120,7 +124,7 @@ void validate(const CreatureDef& c) {
     require(names.insert(j.name).second, at + "duplicate joint name");
     require(j.body1 >= 0 && j.body1 < nb && j.body2 >= 0 && j.body2 < nb && j.body1 != j.body2,
             at + "body indices out of range or equal");
-    require(finite(j.anchor), at + "anchor must be finite");
+    require(within(j.anchor, 1e4), at + "anchor must be finite and within 1e4 of the origin");
     for (int a = 0; a < j.axes(); ++a) {
       const std::string ax = at + "axis " + std::to_string(a + 1) + ": ";
       require(finite(j.axis[a]) && norm(j.axis[a]) > 1e-9, ax + "must be finite and non-zero");

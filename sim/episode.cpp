@@ -54,6 +54,14 @@ class Episode {
   }
 
   /// Runs the episode with `ctl` (already checked against the creature).
+  ~Episode() {
+    // After an OdeFault the self-threaded implementation still lists the
+    // interrupted job and asserts if freed: leak that one small object.
+    if (faulted_) (void)threading_.release();
+  }
+  Episode(const Episode&) = delete;
+  Episode& operator=(const Episode&) = delete;
+
   RunRecord run(const evo::Controller& ctl, StepTiming* timing);
   /// Reads back what ODE holds.
   BuildReport report() const;
@@ -102,6 +110,7 @@ class Episode {
   std::array<dContact, kMaxContacts> contacts_{};
   dSurfaceParameters surface_{};
   dReal beam_aabb_[6] = {0, 0, 0, 0, 0, 0};
+  bool faulted_ = false;  // an OdeFault interrupted a step
   int contacts_per_pair_ = 4;
 };
 
@@ -485,23 +494,29 @@ RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
       else
         dJointSetUniversalParam(l.joint, l.axis == 0 ? dParamVel : dParamVel2, vel);
     }
-    // Collide: creature against environment (and itself if asked).
-    dJointGroupEmpty(contact_group_.get());
-    std::fill(touched_.begin(), touched_.end(), 0);
-    collide_environment();
-    if (wd_.self_collision) dSpaceCollide(creature_space_.get(), this, &Episode::near_self);
-
-    if (timing) {
-      const Clock::time_point t0 = Clock::now();
-      dWorldStep(world_.get(), dt);
-      timing->world_step_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-      ++timing->steps;
-    } else {
-      dWorldStep(world_.get(), dt);
+    // Collide: creature against environment (and itself if asked), then step.
+    // An ODE internal error (OdeFault) ends the run like a non-finite state;
+    // this world is discarded afterwards and never stepped again.
+    bool fault = false;
+    try {
+      dJointGroupEmpty(contact_group_.get());
+      std::fill(touched_.begin(), touched_.end(), 0);
+      collide_environment();
+      if (wd_.self_collision) dSpaceCollide(creature_space_.get(), this, &Episode::near_self);
+      if (timing) {
+        const Clock::time_point t0 = Clock::now();
+        dWorldStep(world_.get(), dt);
+        timing->world_step_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+        ++timing->steps;
+      } else {
+        dWorldStep(world_.get(), dt);
+      }
+    } catch (const OdeFault&) {
+      fault = faulted_ = true;
     }
     rec.steps = k + 1;
 
-    const ExitReason hr = health();
+    const ExitReason hr = fault ? ExitReason::NonFinite : health();
     if (hr != ExitReason::Completed) {
       exit = hr;
       failed = true;

@@ -5,11 +5,20 @@
 #include <ode/ode.h>
 
 #include <memory>
+#include <stdexcept>
 #include <type_traits>
 
 namespace evo::sim::detail {
 
-/// Initialises ODE once per process (dInitODE2(0), std::call_once) and
+/// Thrown by the ODE error and debug handlers that ensure_ode_thread installs:
+/// ODE's own reaction to an internal error (a NaN quaternion, a singular
+/// matrix) is abort(). run_episode catches it and ends the run as non-finite.
+struct OdeFault : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+/// Initialises ODE once per process (dInitODE2(0), std::call_once, which also
+/// installs the OdeFault-throwing error and debug handlers) and
 /// allocates ODE's per-thread data for the calling thread (idempotent).
 /// With init flags 0, ODE frees a thread's data itself when the thread exits;
 /// dCleanupODEAllDataForThread must then never be called (odeinit.h).

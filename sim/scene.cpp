@@ -13,8 +13,6 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw evo::UsageError("SceneDef: " + what);
 }
 
-bool finite(Vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-
 }  // namespace
 
 SceneDef ground_scene() { return SceneDef{}; }
@@ -48,13 +46,15 @@ SceneDef beam_scene(const CreatureDef& c) {
 
 void validate(const SceneDef& s) {
   require(s.kind == SceneDef::Kind::Ground || s.kind == SceneDef::Kind::Beam, "unknown scene kind");
-  require(finite(s.creature_offset), "creature_offset must be finite");
-  require(finite(s.target), "target must be finite");
+  auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
+  auto within = [&](Vec3 v, double lim) { return in(v.x, -lim, lim) && in(v.y, -lim, lim) && in(v.z, -lim, lim); };
+  require(within(s.creature_offset, 1e4), "creature_offset must be finite and within 1e4 on each axis");
+  require(within(s.target, 1e9), "target must be finite and within 1e9 on each axis");
   if (s.kind == SceneDef::Kind::Beam) {
-    require(std::isfinite(s.beam_width) && s.beam_width > 0, "beam_width must be positive");
-    require(std::isfinite(s.beam_height) && s.beam_height > 0, "beam_height must be positive");
-    require(std::isfinite(s.beam_length) && s.beam_length > 0, "beam_length must be positive");
-    require(std::isfinite(s.beam_start_z), "beam_start_z must be finite");
+    require(in(s.beam_width, 1e-3, 1e4), "beam_width must be in [1e-3, 1e4]");
+    require(in(s.beam_height, 1e-3, 1e4), "beam_height must be in [1e-3, 1e4]");
+    require(in(s.beam_length, 1e-3, 1e4), "beam_length must be in [1e-3, 1e4]");
+    require(in(s.beam_start_z, -1e4, 1e4), "beam_start_z must be in [-1e4, 1e4]");
   }
 }
 

@@ -1,5 +1,7 @@
 // World settings: validation and ODE's process-wide and per-thread set-up.
 #include <cmath>
+#include <cstdarg>
+#include <cstdio>
 #include <mutex>
 #include <string>
 
@@ -14,38 +16,54 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw evo::UsageError("WorldDef: " + what);
 }
 
-bool finite(Vec3 v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
-
 }  // namespace
 
+// The accepted ranges keep ODE away from overflow inside a single step (a
+// finite but absurd setting such as a density of 1e-300 makes ODE abort the
+// process on a NaN quaternion). docs/sim.md lists them.
 void validate(const WorldDef& w) {
-  require(finite(w.gravity), "gravity must be finite");
-  require(std::isfinite(w.step) && w.step > 0.0 && w.step <= 1.0, "step must be in (0, 1] seconds");
-  require(std::isfinite(w.linear_damping) && w.linear_damping >= 0.0 && w.linear_damping <= 1.0,
-          "linear_damping must be in [0, 1]");
-  require(std::isfinite(w.angular_damping) && w.angular_damping >= 0.0 && w.angular_damping <= 1.0,
-          "angular_damping must be in [0, 1]");
-  require(std::isfinite(w.max_angular_speed) && w.max_angular_speed > 0.0, "max_angular_speed must be > 0");
-  require(std::isfinite(w.contact_max_correcting_vel) && w.contact_max_correcting_vel >= 0.0,
-          "contact_max_correcting_vel must be >= 0");
-  require(std::isfinite(w.contact_surface_layer) && w.contact_surface_layer >= 0.0,
-          "contact_surface_layer must be >= 0");
-  require(std::isfinite(w.cfm) && w.cfm >= 0.0 && w.cfm <= 1.0, "cfm must be in [0, 1]");
-  require(std::isfinite(w.erp) && w.erp >= 0.0 && w.erp <= 1.0, "erp must be in [0, 1]");
-  require(!std::isnan(w.mu) && w.mu != INFINITY, "mu must be finite (negative means dInfinity)");
-  require(std::isfinite(w.mu2) && w.mu2 >= 0.0, "mu2 must be >= 0");
-  require(std::isfinite(w.bounce) && w.bounce >= 0.0 && w.bounce <= 1.0, "bounce must be in [0, 1]");
-  require(std::isfinite(w.bounce_vel) && w.bounce_vel >= 0.0, "bounce_vel must be >= 0");
-  require(std::isfinite(w.soft_cfm) && w.soft_cfm >= 0.0, "soft_cfm must be >= 0");
-  require(std::isfinite(w.soft_erp) && w.soft_erp >= 0.0 && w.soft_erp <= 1.0, "soft_erp must be in [0, 1]");
+  auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
+  require(in(w.gravity.x, -1e3, 1e3) && in(w.gravity.y, -1e3, 1e3) && in(w.gravity.z, -1e3, 1e3),
+          "gravity components must be finite and within [-1e3, 1e3]");
+  require(in(w.step, 1e-4, 0.05), "step must be in [1e-4, 0.05] seconds");
+  require(in(w.linear_damping, 0.0, 1.0), "linear_damping must be in [0, 1]");
+  require(in(w.angular_damping, 0.0, 1.0), "angular_damping must be in [0, 1]");
+  require(in(w.max_angular_speed, 1e-6, 1e6), "max_angular_speed must be in [1e-6, 1e6]");
+  require(in(w.contact_max_correcting_vel, 0.0, 1e6), "contact_max_correcting_vel must be in [0, 1e6]");
+  require(in(w.contact_surface_layer, 0.0, 1.0), "contact_surface_layer must be in [0, 1]");
+  require(in(w.cfm, 1e-10, 1.0), "cfm must be in [1e-10, 1] (0 makes redundant constraints singular)");
+  require(in(w.erp, 0.0, 1.0), "erp must be in [0, 1]");
+  require(w.mu < 0.0 || in(w.mu, 0.0, 1e9), "mu must be negative (dInfinity) or in [0, 1e9]");
+  require(in(w.mu2, 0.0, 1e9), "mu2 must be in [0, 1e9]");
+  require(in(w.bounce, 0.0, 1.0), "bounce must be in [0, 1]");
+  require(in(w.bounce_vel, 0.0, 1e6), "bounce_vel must be in [0, 1e6]");
+  require(in(w.soft_cfm, 0.0, 1.0), "soft_cfm must be in [0, 1]");
+  require(in(w.soft_erp, 0.0, 1.0), "soft_erp must be in [0, 1]");
   require(w.max_contacts_per_pair >= 1 && w.max_contacts_per_pair <= 16, "max_contacts_per_pair must be in 1..16");
 }
 
 namespace detail {
 
+namespace {
+
+// ODE calls this for internal errors and failed assertions and would abort()
+// if it returned. Throwing unwinds out of dWorldStep (ODE is C++ built with
+// unwind tables) to run_episode, which discards the world.
+[[noreturn]] void ode_fault(int errnum, const char* msg, va_list ap) {
+  char text[512];
+  std::vsnprintf(text, sizeof text, msg, ap);
+  throw OdeFault("ODE error " + std::to_string(errnum) + ": " + text);
+}
+
+}  // namespace
+
 void ensure_ode_thread() {
   static std::once_flag once;
-  std::call_once(once, [] { dInitODE2(0); });
+  std::call_once(once, [] {
+    dInitODE2(0);
+    dSetErrorHandler(&ode_fault);
+    dSetDebugHandler(&ode_fault);
+  });
   // Idempotent: ODE allocates only what the thread does not have yet.
   dAllocateODEDataForThread(dAllocateMaskAll);
 }

@@ -47,21 +47,23 @@ TEST_CASE("a genome at the interp clamp (1e12) fails the run as bad-output", "[s
 }
 
 TEST_CASE("absurd physics ends as failed with a reason, without a crash", "[sim][health]") {
-  SECTION("huge gravity") {
+  SECTION("the strongest gravity accepted, pointing up") {
     TaskDef t = walk_task();
-    t.world.gravity = {0, -1e9, 0};
+    t.world.gravity = {0, 1e3, 0};
+    t.episode.max_height_on = false;
     const RunRecord r = run_episode(t, constant_controller(t.creature, 0.0));
     CHECK(r.failed);
-    CHECK((r.exit == ExitReason::TooFast || r.exit == ExitReason::OutOfBounds || r.exit == ExitReason::NonFinite));
-    CHECK(r.steps == 1);
+    CHECK(r.exit == ExitReason::TooFast);  // 9 m/s more each step: past 100 m/s at step 12
+    CHECK(r.steps == 12);
     CHECK(std::isfinite(r.final_pos.y));
+    CHECK(r.final_pos.y > 5.0);
   }
   SECTION("feather-weight creature with enormous motors") {
     TaskDef t = walk_task();
-    for (BodyDef& b : t.creature.bodies) b.density = 1e-9;
-    t.creature.motor_fmax = 1e9;
-    t.creature.motor_gain = 1e6;
-    t.world.max_angular_speed = 1e12;
+    for (BodyDef& b : t.creature.bodies) b.density = 1e-3;  // the lightest accepted
+    t.creature.motor_fmax = 1e6;                             // the strongest accepted
+    t.creature.motor_gain = 1e4;
+    t.world.max_angular_speed = 1e6;
     t.episode.max_steps = 500;
     const RunRecord r = run_episode(t, gait(t.creature, 7, -0.5, 3.14, true));
     CHECK(r.failed);
@@ -83,6 +85,62 @@ TEST_CASE("absurd physics ends as failed with a reason, without a crash", "[sim]
   // The process carries on: a normal run afterwards is unaffected.
   const TaskDef t = walk_task();
   CHECK(run_episode(t, gait(t.creature, 7, -0.5, 3.14, false)).exit == ExitReason::Completed);
+}
+
+TEST_CASE("settings at the edges of the accepted ranges never abort the process", "[sim][health]") {
+  // Each combination of extremes runs (ending as it may) instead of letting
+  // ODE assert on a NaN; a density of 1e-300, for instance, would abort, and
+  // is refused. The (density, scale) pairs keep every mass inside [1e-6, 1e6].
+  const TaskDef base = walk_task();
+  const evo::Controller strong = gait(base.creature, 7, -0.5, 3.14, true);
+  int runs = 0;
+  const std::pair<double, double> bodies[] = {{1e-3, 0.3}, {1e-3, 4.0}, {1e3, 0.03}, {1e3, 4.0}};
+  for (const auto& [density, scale] : bodies)
+      for (double fmax : {0.0, 1e6})
+        for (double step : {1e-4, 0.05})
+          for (double cfm : {1e-10, 1.0}) {
+            TaskDef t = base;
+            for (BodyDef& b : t.creature.bodies) {
+              b.density = density;
+              b.size = {b.size.x * scale, b.size.y * scale, b.size.z * scale};
+              b.position = {b.position.x * scale, b.position.y * scale, b.position.z * scale};
+            }
+            for (JointDef& j : t.creature.joints)
+              j.anchor = {j.anchor.x * scale, j.anchor.y * scale, j.anchor.z * scale};
+            t.creature.motor_fmax = fmax;
+            t.creature.motor_gain = 1e4;
+            t.world.step = step;
+            t.world.gravity = {1e3, -1e3, 1e3};
+            t.world.max_angular_speed = 1e6;
+            t.world.cfm = cfm;
+            t.world.erp = 1;
+            t.episode.max_steps = 20;
+            t.episode.max_abs_position = 1e6;
+            t.episode.max_linear_speed = 1e6;
+            t.episode.max_angular_speed = 1e6;
+            const RunRecord r = run_episode(t, strong);
+            CHECK(std::isfinite(r.final_pos.x + r.final_pos.y + r.final_pos.z + r.energy));
+            ++runs;
+          }
+  CHECK(runs == 32);
+  TaskDef t = base;
+  for (BodyDef& b : t.creature.bodies) b.density = 1e-300;
+  CHECK_THROWS_WITH(run_episode(t, strong), Contains("density"));
+  t = base;
+  t.creature.bodies[0].size.x = 1e-200;
+  CHECK_THROWS_WITH(run_episode(t, strong), Contains("size"));
+  t = base;
+  for (BodyDef& b : t.creature.bodies) b.size = {0.01, 0.01, 0.01};
+  CHECK_THROWS_WITH(run_episode(t, strong), Contains("mass"));
+  t = base;
+  t.scene.creature_offset.x = 1e300;
+  CHECK_THROWS_WITH(run_episode(t, strong), Contains("creature_offset"));
+  t = base;
+  t.world.gravity.y = -1e300;
+  CHECK_THROWS_WITH(run_episode(t, strong), Contains("gravity"));
+  t = base;
+  t.world.cfm = 0;
+  CHECK_THROWS_WITH(run_episode(t, strong), Contains("cfm"));
 }
 
 TEST_CASE("non-finite or out-of-range settings are refused before ODE sees them", "[sim][health]") {
