@@ -78,7 +78,8 @@ struct WorldDef {
   bool self_collision = false;          ///< also collide creature bodies not joined by a joint
 };
 
-/// Throws evo::UsageError if a setting is non-finite or out of range.
+/// Throws evo::UsageError if a setting is non-finite or outside its accepted
+/// range (e.g. step [1e-4, 0.05], cfm [1e-10, 1], |gravity| <= 1e3; docs/sim.md).
 void validate(const WorldDef& w);
 
 // ---------------------------------------------------------------------------
@@ -163,8 +164,10 @@ struct CreatureDef {
 };
 
 /// Throws evo::UsageError naming the problem if `c` is inconsistent (indices,
-/// names, non-positive sizes or densities, stops outside [-pi, pi] or crossed,
-/// non-finite numbers, a universal joint's axes not perpendicular).
+/// names, stops outside [-pi, pi] or crossed, a universal joint's axes not
+/// perpendicular) or outside the accepted ranges that keep ODE finite (size
+/// [0.01, 1000], density [1e-3, 1e3], mass [1e-6, 1e9], positions within 1e4,
+/// motor_gain <= 1e4, motor_fmax <= 1e6; docs/sim.md).
 void validate(const CreatureDef& c);
 
 /// Karl Sims' five-box creature (thesis 4.0.6.1, Table 4.1, appendix C): a
