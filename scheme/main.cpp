@@ -7,6 +7,8 @@
 
 #include <libguile.h>
 
+#include <clocale>
+
 #include <cstdlib>
 #include <cstring>
 #include <unistd.h>
@@ -73,6 +75,10 @@ int main(int argc, char** argv) {
   // Modules run interpreted unless the user asks for auto-compilation: no compiler chatter on
   // stderr and no cache writes in the home directory for a command-line tool.
   setenv("GUILE_AUTO_COMPILE", "0", 0);
+  // The user's locale for text (so ports are UTF-8 where the terminal is), but C numbers:
+  // genome text, checkpoints and tables must read back the same under any locale.
+  std::setlocale(LC_ALL, "");
+  std::setlocale(LC_NUMERIC, "C");
   scm_boot_guile(argc, argv, inner_main, nullptr);
   return 0;  // not reached
 }

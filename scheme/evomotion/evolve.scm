@@ -24,6 +24,7 @@
   #:use-module (evomotion fitness)
   #:use-module (evomotion tasks)
   #:use-module (evomotion checkpoints)
+  #:use-module (evomotion viewer)
   #:use-module (srfi srfi-1)
   #:use-module (srfi srfi-9)
   #:use-module (srfi srfi-9 gnu)
@@ -210,13 +211,24 @@ best individual (its raw penalty)."
            (when (= done total) (format port "\r~a\r" (make-string (+ width 20) #\space)))
            (force-output port)))))
 
-(define (progress-line entry seconds port)
-  "Print the progress line of one generation."
-  (format port "gen ~3d  best ~9,4f  mean ~9,4f  size ~6,1f  distinct ~4d~a  ~,2fs~%"
+(define (best-sparkline history port)
+  "A sparkline of the best fitness over the last 20 generations of HISTORY: block characters
+on a UTF-8 PORT, their ASCII look-alikes otherwise."
+  (let ((s (sparkline (map (lambda (e) (assq-ref e 'best)) history) #:width 20)))
+    (if (string-ci=? (or (port-encoding port) "") "UTF-8")
+        s
+        (string-map (lambda (c)
+                      (let ((i (string-index "\u2581\u2582\u2583\u2584\u2585\u2586\u2587\u2588" c)))
+                        (if i (string-ref "_.,-=+*#" i) c)))
+                    s))))
+
+(define (progress-line entry history seconds port)
+  "Print the progress line of one generation, ending with a sparkline of the best fitness."
+  (format port "gen ~3d  best ~9,4f  mean ~9,4f  size ~6,1f  distinct ~4d~a  ~,2fs  ~a~%"
           (assq-ref entry 'generation) (assq-ref entry 'best) (assq-ref entry 'mean)
           (assq-ref entry 'mean-size) (assq-ref entry 'distinct)
           (if (zero? (assq-ref entry 'invalid)) "" (format #f "  invalid ~a" (assq-ref entry 'invalid)))
-          seconds)
+          seconds (best-sparkline history port))
   (force-output port))
 
 ;;; The loop
@@ -266,7 +278,7 @@ fitness values become -inf.0 and are reported on the current output port."
      (task-operators task) "best")))
 
 (define (run-loop task settings generation population history checkpoint-dir on-generation
-                  threads progress? keep)
+                  threads progress? keep view?)
   "Evolve from GENERATION (whose POPULATION is not evaluated yet) to the last generation."
   (let* ((generations (assq-ref settings 'generations))
          (seed (assq-ref settings 'seed))
@@ -285,7 +297,11 @@ fitness values become -inf.0 and are reported on the current output port."
                      (best (assq-ref entry 'best-index))
                      (state (list g pop fitness (vector-ref records best) entry)))
                 (when progress?
-                  (progress-line entry (/ (- (get-internal-real-time) start) 1.0 internal-time-units-per-second) out))
+                  (progress-line entry history
+                                 (/ (- (get-internal-real-time) start) 1.0 internal-time-units-per-second) out))
+                (when (and view? (task-def task))
+                  (show-now (best-controller pop fitness entry task settings) task
+                            #:generation g #:fitness (assq-ref entry 'best) #:terms (assq-ref entry 'terms)))
                 (let ((hook (and on-generation (on-generation entry))))
                   (when checkpoint-dir
                     (write-checkpoint checkpoint-dir #:task-name (task-name task)
@@ -346,7 +362,7 @@ SEEDS .. POP-1, individual i drawn from the stream (seed, 0, i, Init)."
 (define* (evolve task #:key (pop 500) (generations 50) (seed 1) (threads 0) (tournament 10)
                  (crossover 0.9) (mutation 0.1) (limit 'size) (max-size 200) (oversize 'mixed)
                  (elitism 1) (selection 'tournament) (init-min 2) (init-max 6) (seeds '())
-                 (checkpoint #f) (keep 3) (on-generation #f) (out #f) (progress #t))
+                 (checkpoint #f) (keep 3) (on-generation #f) (out #f) (progress #t) (view #f))
   "Evolve controllers for TASK and return a result (result-best, result-best-fitness,
 result-history, ...). #:pop individuals for #:generations generations from #:seed; #:threads
 simulation workers (0: one per core; results do not depend on it); breeding by #:selection
@@ -357,7 +373,8 @@ over depths #:init-min..#:init-max, after the controllers in #:seeds. #:checkpoi
 a checkpoint per generation (the newest #:keep kept; see resume). #:on-generation is called
 with each generation's history entry; returning 'stop ends the run. #:out DIR writes best.gp,
 best.bvh (simulation tasks) and stats.tsv at the end. #:progress #f silences the progress
-lines."
+lines. #:view #t shows each generation's best in the live viewer window (show-now) while the
+run goes on; closing the window does not stop the run."
   (unless (task? task) (raise-usage-error "evolve" "not a task: ~s" task))
   (unless (and (integer? pop) (> pop 0)) (raise-usage-error "evolve" "#:pop must be a positive integer"))
   (unless (and (integer? generations) (> generations 0))
@@ -374,17 +391,18 @@ lines."
     (let ((result (with-interrupts
                    (lambda ()
                      (run-loop task settings 0 (initial-population task settings seeds) '() checkpoint
-                               on-generation threads progress keep)))))
+                               on-generation threads progress keep view)))))
       (when out (write-result result out))
       result)))
 
 (define* (resume dir #:key (task #f) (threads 0) (on-generation #f) (out #f) (progress #t) (keep 3)
-                 (generations #f))
+                 (generations #f) (view #f))
   "Continue the run checkpointed in DIR and return its result, exactly as the uninterrupted run
 would have ended. The task is the one registered under the name the checkpoint records
 (walk-task, balance-task, or any registered with register-task!), with the checkpoint's task
 settings applied; #:task gives it explicitly instead. If the newest checkpoint cannot be read,
-resume says so and uses the previous one. #:generations extends (or shortens) the run."
+resume says so and uses the previous one. #:generations extends (or shortens) the run.
+#:view #t as in evolve."
   (let loop ((files (checkpoint-files dir)))
     (when (null? files)
       (throw 'evomotion-error "resume" "~A" (list (format #f "no readable checkpoint in ~a" dir)) #f))
@@ -421,7 +439,7 @@ resume says so and uses the previous one. #:generations extends (or shortens) th
                          (rescore-final t settings g pop fitness history)
                          (run-loop t settings (+ g 1)
                                    (%breed (assq-ref settings 'seed) g pop fitness (breed-options settings))
-                                   history dir on-generation threads progress keep))))))
+                                   history dir on-generation threads progress keep view))))))
             (when out (write-result result out))
             result)))))
 

@@ -155,4 +155,20 @@
          (r (car (quiet (lambda () (evolve square #:pop 100 #:generations 10 #:seed 1 #:max-size 30))))))
     (test-assert "finds x^2 exactly" (= 0 (result-best-fitness r)))))
 
+(test-group "progress lines and #:view"
+  (let* ((q (quiet (lambda ()
+                     (with-error-to-string
+                      (lambda ()
+                        (unsetenv "DISPLAY")
+                        (evolve task #:pop 12 #:generations 3 #:seed 2 #:threads 1 #:view #t))))))
+         (lines (filter (lambda (l) (string-prefix? "gen " l)) (string-split (cdr q) #\newline))))
+    (test-equal "one progress line per generation" 3 (length lines))
+    (test-assert "each ends with a sparkline as long as the history so far"
+      (every (lambda (line n)
+               (let ((spark (last (string-split line #\space))))
+                 (= n (string-length spark))))
+             lines '(1 2 3)))
+    (test-assert "without a display, #:view warns and the run still completes"
+      (string-contains (car q) "no viewer"))))
+
 (test-exit "evolve")
