@@ -33,8 +33,22 @@ Genome fresh_genome(Rng& rng, const OperatorSet& ops, const Limits& limits, int 
   int hi = max_depth, lo = min_depth;
   if (limits.type == LimitType::Depth) {
     hi = std::min(hi, limits.max);
-    lo = std::min(lo, hi);
+  } else {
+    // Under a size limit, a depth-d full tree can hold up to (a^d - 1) / (a - 1) nodes for
+    // maximum arity a: cap the depth so that no attempt builds more than 64 times the limit
+    // (depth 50 would otherwise build 2^50 nodes before the size check rejects it).
+    int arity = 1;
+    for (Op op : ops.ops) arity = std::max(arity, primitive(op).arity);
+    const double budget = 64.0 * limits.max;
+    int cap = 1;
+    for (double nodes = 1, level = 1; cap < hi; ++cap) {
+      level *= arity;
+      nodes += level;
+      if (nodes > budget) break;
+    }
+    hi = std::min(hi, cap);
   }
+  lo = std::min(lo, hi);
   for (int attempt = 0; attempt < kFreshAttempts; ++attempt) {
     Genome g = ramped(rng, ops, LimitType::Depth, lo, hi, index);
     const int measure = limits.type == LimitType::Size ? static_cast<int>(g.size()) : g.depth();

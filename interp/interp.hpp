@@ -359,8 +359,9 @@ Controller random_controller(Rng& rng, const std::vector<std::string>& dofs, con
 Controller random_controller(Rng& rng, const std::vector<std::string>& dofs, const OperatorSet& ops,
                              const Limits& limits, size_t index, int min_depth, int max_depth);
 /// A fresh genome within limits.max (so limits.admits() holds): ramped half-and-half over
-/// depths [min_depth, max_depth] (capped at limits.max for a Depth limit); if that has more
-/// than limits.max nodes under a Size limit, grown within limits.max nodes instead.
+/// depths [min_depth, max_depth] (capped at limits.max for a Depth limit; under a Size limit
+/// capped where a full tree could exceed 64 * limits.max nodes); if that has more than
+/// limits.max nodes under a Size limit, grown within limits.max nodes instead.
 /// Used for initialisation and regeneration. Throws UsageError on bad bounds.
 Genome fresh_genome(Rng& rng, const OperatorSet& ops, const Limits& limits, int min_depth, int max_depth,
                     size_t index);

@@ -1,6 +1,7 @@
 // Breeding: selection, elitism, the NaN rule, limits and oversize policies, stream keys.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <string>
@@ -428,4 +429,26 @@ TEST_CASE("a bred pair draws only from the stream of its first slot", "[breed][d
     CHECK(bred[4] == m2);
   }
   CHECK(crossed);
+}
+
+TEST_CASE("fresh genomes with a deep ramp under a small size limit stay cheap and fit", "[breed][init]") {
+  // Depth 50 full trees would hold 3^50 nodes: the ramp must be capped before building them.
+  const OperatorSet ops = thesis_operators({"time", "(pos y root)"});
+  Limits limits;
+  limits.type = LimitType::Size;
+  limits.max = 50;
+  for (size_t i = 0; i < 40; ++i) {
+    Rng rng = Rng::stream(5, 0, i, Purpose::Init);
+    const Genome g = fresh_genome(rng, ops, limits, 12, 50, i);
+    REQUIRE(g.size() <= 50);
+    g.validate(ops);
+  }
+  // The default ramp (depths 2..6 under size 200) is not capped: full trees reach depth 6.
+  limits.max = 200;
+  int deepest = 0;
+  for (size_t i = 0; i < 40; i += 2) {
+    Rng rng = Rng::stream(5, 0, i, Purpose::Init);
+    deepest = std::max(deepest, fresh_genome(rng, ops, limits, 2, 6, i).depth());
+  }
+  CHECK(deepest == 6);
 }
