@@ -6,34 +6,12 @@
 #include <set>
 
 #include "interp/interp.hpp"
+#include "tests/interp/genome_builders.hpp"
 
 using namespace evo;
+using namespace evo::test;
 
 namespace {
-Node C(double v) {
-  Node n;
-  n.kind = NodeKind::Const;
-  n.value = v;
-  return n;
-}
-Node I(uint16_t s) {
-  Node n;
-  n.kind = NodeKind::Input;
-  n.slot = s;
-  return n;
-}
-Node A(Op op) {
-  Node n;
-  n.kind = NodeKind::Apply;
-  n.op = op;
-  return n;
-}
-Genome make(std::vector<Node> nodes) {
-  Genome g;
-  g.nodes = std::move(nodes);
-  recompute_lengths(g);
-  return g;
-}
 /// (+ (abs in1) 2.5)
 Genome sample() { return make({I(1), A(Op::Abs), C(2.5), A(Op::Add)}); }
 }  // namespace

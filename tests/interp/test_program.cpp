@@ -8,8 +8,10 @@
 #include <vector>
 
 #include "interp/interp.hpp"
+#include "tests/interp/genome_builders.hpp"
 
 using namespace evo;
+using namespace evo::test;
 
 namespace {
 
@@ -37,31 +39,6 @@ double random_input(Rng& rng) {
   }
 }
 
-/// Builds a genome from postfix nodes.
-Genome make(std::vector<Node> nodes) {
-  Genome g;
-  g.nodes = std::move(nodes);
-  recompute_lengths(g);
-  return g;
-}
-Node C(double v) {
-  Node n;
-  n.kind = NodeKind::Const;
-  n.value = v;
-  return n;
-}
-Node I(uint16_t s) {
-  Node n;
-  n.kind = NodeKind::Input;
-  n.slot = s;
-  return n;
-}
-Node A(Op op) {
-  Node n;
-  n.kind = NodeKind::Apply;
-  n.op = op;
-  return n;
-}
 
 }  // namespace
 

@@ -7,34 +7,12 @@
 #include <vector>
 
 #include "interp/interp.hpp"
+#include "tests/interp/genome_builders.hpp"
 
 using namespace evo;
+using namespace evo::test;
 
 namespace {
-Node C(double v) {
-  Node n;
-  n.kind = NodeKind::Const;
-  n.value = v;
-  return n;
-}
-Node I(uint16_t s) {
-  Node n;
-  n.kind = NodeKind::Input;
-  n.slot = s;
-  return n;
-}
-Node A(Op op) {
-  Node n;
-  n.kind = NodeKind::Apply;
-  n.op = op;
-  return n;
-}
-Genome make(std::vector<Node> nodes) {
-  Genome g;
-  g.nodes = std::move(nodes);
-  recompute_lengths(g);
-  return g;
-}
 /// x = (sin in0), a non-trivial subtree that is never folded.
 std::vector<Node> x() { return {I(0), A(Op::Sin)}; }
 /// y = (- in1 in2), another one.
