@@ -2,9 +2,12 @@
 #include "interp/interp.hpp"
 
 #include <cerrno>
+#include <chrono>
+#include <cstdlib>
 #include <fcntl.h>
 #include <sys/stat.h>
 #include <system_error>
+#include <thread>
 #include <unistd.h>
 
 namespace evo {
@@ -67,6 +70,11 @@ void write_file_atomic(const std::string& path, std::string_view contents) {
   int rc = ::close(fd);
   fd = -1;
   if (rc != 0) abandon(errno, "closing " + tmp);
+  // Test hook of tools/kill-test (docs/reliability.md): EVO_TEST_RENAME_DELAY_MS=N sleeps N ms
+  // here, the temporary complete and not yet renamed, so that a SIGKILL can land mid-write.
+  // Unset (always, outside that test) it does nothing.
+  if (const char* delay = std::getenv("EVO_TEST_RENAME_DELAY_MS"))
+    std::this_thread::sleep_for(std::chrono::milliseconds(std::atol(delay)));
   if (::rename(tmp.c_str(), path.c_str()) != 0) abandon(errno, "renaming " + tmp);
   // Make the rename durable. The file is already in place, so a failure here
   // is reported but leaves no temporary behind.

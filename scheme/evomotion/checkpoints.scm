@@ -8,12 +8,14 @@
 ;;;   (fitness #(F ...)) (history ENTRY ...)
 ;;;   (controller ...) ...        ; the population of generation G, as .gp forms, in order
 ;;;   (end N)                     ; N controllers: a truncated file is detected
-;;; Files are written atomically (temporary file, fsync, rename); the newest KEEP are kept.
+;;; Files are written atomically (temporary file, fsync, rename); the newest KEEP are kept, and
+;;; temporaries left by a writer killed before its rename are deleted at the next write.
 (define-module (evomotion checkpoints)
   #:use-module (evomotion primitives)
   #:use-module (evomotion errors)
   #:use-module (evomotion controllers)
   #:use-module (ice-9 textual-ports)
+  #:use-module ((ice-9 ftw) #:select (scandir))
   #:use-module (srfi srfi-1)
   #:export (checkpoint-version
             write-checkpoint
@@ -49,6 +51,15 @@
                           (cons entry acc)
                           acc))))))))
 
+(define (stale-temporaries dir)
+  "The temporary files in DIR that checkpoint writes killed before their rename left behind
+(CHECKPOINT.tmp.PID.N, see %write-file-atomic), full paths. They are never read as checkpoints
+(their names do not end in .scm); write-checkpoint deletes them so that they do not pile up."
+  (filter-map (lambda (f)
+                (and (string-prefix? "checkpoint-" f) (string-contains f ".scm.tmp.")
+                     (string-append dir "/" f)))
+              (or (scandir dir) '())))
+
 (define (write-form form port)
   "Write FORM on its own line."
   (write form port)
@@ -74,7 +85,8 @@ checkpoints. POPULATION is a vector of controllers, FITNESS a vector of reals."
                   (for-each (lambda (c) (display (controller->string c) port)) (vector->list population))
                   (write-form `(end ,(vector-length population)) port)))))
     (%write-file-atomic (string-append dir "/" (checkpoint-name generation)) text)
-    (for-each delete-file (drop (checkpoint-files dir) (min keep (length (checkpoint-files dir)))))))
+    (for-each delete-file (drop (checkpoint-files dir) (min keep (length (checkpoint-files dir)))))
+    (for-each (lambda (f) (false-if-exception (delete-file f))) (stale-temporaries dir))))
 
 (define (skip-whitespace-and-comments port)
   "Advance PORT past whitespace and ; comments."

@@ -1,0 +1,46 @@
+;;; tests/scheme/kill-run.scm: one segment of the kill test (tools/kill-test), run by the real
+;;; executable:
+;;;
+;;;   evomotion tests/scheme/kill-run.scm --dir DIR [--pop N] [--generations N]
+;;;                                       [--max-steps N] [--seed N] [--threads N]
+;;;
+;;; A small walk-task evolution with checkpoints in DIR/checkpoints and its best.gp, best.bvh
+;;; and stats.tsv in DIR/out. If DIR/checkpoints holds a checkpoint it resumes from it (as a
+;;; user would after a crash); otherwise (a first start, or a kill before the first checkpoint
+;;; was renamed into place) it starts the run from scratch. The first line printed says which.
+;;; Not named test-*.scm: it is a helper, not a test file of its own.
+(use-modules (evomotion) (ice-9 getopt-long) (ice-9 format))
+
+(define options
+  (getopt-long (command-line)
+               '((dir (value #t) (required? #t)) (pop (value #t)) (generations (value #t))
+                 (max-steps (value #t)) (seed (value #t)) (threads (value #t)))))
+
+(define (number-option name default)
+  "The numeric command-line option NAME, or DEFAULT when it is absent."
+  (let ((v (option-ref options name #f)))
+    (if v (string->number v) default)))
+
+(define dir (option-ref options 'dir #f))
+(define checkpoints (string-append dir "/checkpoints"))
+(define out (string-append dir "/out"))
+
+(define result
+  (let ((existing (checkpoint-files checkpoints)))
+    (if (null? existing)
+        (begin
+          (format #t "kill-run: start~%")
+          (force-output)
+          (evolve (task-with walk-task #:max-steps (number-option 'max-steps 1000))
+                  #:pop (number-option 'pop 100)
+                  #:generations (number-option 'generations 10)
+                  #:seed (number-option 'seed 1)
+                  #:threads (number-option 'threads 0)
+                  #:checkpoint checkpoints
+                  #:out out))
+        (begin
+          (format #t "kill-run: resume from ~a~%" (basename (car existing)))
+          (force-output)
+          (resume checkpoints #:threads (number-option 'threads 0) #:out out)))))
+
+(format #t "kill-run: done, best fitness ~,6f~%" (result-best-fitness result))
