@@ -6,6 +6,7 @@
 // health guard ends it), prints:
 //   us_per_step_N              wall time per simulated step, one thread
 //   outside_worldstep_share_N  share of the step loop spent outside dWorldStep
+//   genome_share_N             of the step loop, the share spent evaluating the genomes
 //   evals_per_sec_1thread_N    episodes per second with an Evaluator of 1 thread
 //   evals_per_sec_2threads_N   the same with 2 threads
 //   efficiency_2threads_N      evals_per_sec_2 / (2 * evals_per_sec_1)
@@ -14,6 +15,7 @@
 // Every figure is one `name: value unit` line.
 //
 //   bench-sim [--controllers N] [--steps N]
+//   bench-sim --calibrate     only the calibration line (bench/thesis-run prints it beside its run)
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -102,6 +104,7 @@ void run_size(const evo::sim::TaskDef& task, const evo::OperatorSet& ops, int no
   std::printf("failed_runs_%d: %ld runs\n", nodes, failed);
   std::printf("us_per_step_%d: %.2f us\n", nodes, us_per_step);
   std::printf("outside_worldstep_share_%d: %.1f %%\n", nodes, 100.0 * outside);
+  std::printf("genome_share_%d: %.1f %%\n", nodes, 100.0 * timing.genome_seconds / timing.total_seconds);
   std::printf("evals_per_sec_1thread_%d: %.1f evals/s\n", nodes, eps[0]);
   std::printf("evals_per_sec_2threads_%d: %.1f evals/s\n", nodes, eps[1]);
   std::printf("efficiency_2threads_%d: %.1f %%\n", nodes, 100.0 * eps[1] / (2.0 * eps[0]));
@@ -113,9 +116,15 @@ void run_size(const evo::sim::TaskDef& task, const evo::OperatorSet& ops, int no
 int main(int argc, char** argv) {
   size_t count = 40;
   int steps = 2500;
-  for (int i = 1; i + 1 < argc; i += 2) {
-    if (std::strcmp(argv[i], "--controllers") == 0) count = std::stoul(argv[i + 1]);
-    else if (std::strcmp(argv[i], "--steps") == 0) steps = std::stoi(argv[i + 1]);
+  for (int i = 1; i < argc; ++i) {
+    if (std::strcmp(argv[i], "--calibrate") == 0) {  // only the calibration (bench/thesis-run)
+      std::printf("hardware_threads: %u threads\n", std::thread::hardware_concurrency());
+      std::printf("calibration_efficiency_2threads: %.1f %%\n", 100.0 * calibration_efficiency(400'000'000));
+      return 0;
+    }
+    if (i + 1 >= argc) break;
+    if (std::strcmp(argv[i], "--controllers") == 0) count = std::stoul(argv[++i]);
+    else if (std::strcmp(argv[i], "--steps") == 0) steps = std::stoi(argv[++i]);
   }
   evo::sim::TaskDef task = evo::sim::walk_task();
   task.episode.max_steps = steps;

@@ -78,7 +78,58 @@ SCM prim_eval(SCM g, SCM inputs) {
     if (values.size() != box.ops->inputs.size())
       throw UsageError("expected " + std::to_string(box.ops->inputs.size()) + " input values (one per input of the genome's operator set), got " +
                        std::to_string(values.size()));
-    return scm_from_double(Program(box.genome).eval(values.data()));
+    // One evaluation: the tree walk, which agrees with Program bit for bit
+    // (tests/interp/test_program.cpp) and costs no compilation.
+    return scm_from_double(eval_reference(box.genome, values.data()));
+  });
+}
+
+/// (%genome-eval-rows G ROWS): an f64vector of G's values on each row of ROWS, a list or
+/// vector of input lists or vectors (one number per input slot each). Compiled once for all
+/// rows; one allocation for the result.
+SCM prim_eval_rows(SCM g, SCM rows) {
+  const char* subr = "genome-eval-rows";
+  require(is_genome(g), g, 1, subr, "genome");
+  require(scm_is_vector(rows) || scm_is_true(scm_list_p(rows)), rows, 2, subr, "list or vector of input rows");
+  const bool vec = scm_is_vector(rows);
+  const size_t n = vec ? scm_c_vector_length(rows) : scm_to_size_t(scm_length(rows));
+  {
+    SCM r = rows;
+    for (size_t i = 0; i < n; ++i) {
+      SCM row = vec ? scm_c_vector_ref(rows, i) : SCM_CAR(r);
+      if (!vec) r = SCM_CDR(r);
+      require(is_real_sequence(row), rows, 2, subr, "list or vector of input rows (lists or vectors of numbers)");
+    }
+  }
+  return guarded(subr, [&] {
+    const GenomeBox& box = genome_of(g);
+    const size_t slots = box.ops->inputs.size();
+    std::vector<double> in;
+    std::vector<double> values(n);
+    const Program program(box.genome);
+    SCM r = rows;
+    for (size_t i = 0; i < n; ++i) {
+      SCM row = vec ? scm_c_vector_ref(rows, i) : SCM_CAR(r);
+      if (!vec) r = SCM_CDR(r);
+      in.clear();  // the row's numbers (checked above), into one reused buffer
+      if (scm_is_vector(row)) {
+        for (size_t k = 0; k < scm_c_vector_length(row); ++k) in.push_back(scm_to_double(scm_c_vector_ref(row, k)));
+      } else {
+        for (SCM c = row; scm_is_pair(c); c = SCM_CDR(c)) in.push_back(scm_to_double(SCM_CAR(c)));
+      }
+      if (in.size() != slots)
+        throw UsageError("row " + std::to_string(i) + ": expected " + std::to_string(slots) +
+                         " input values (one per input of the genome's operator set), got " + std::to_string(in.size()));
+      values[i] = program.eval(in.data());
+    }
+    SCM out = scm_make_f64vector(scm_from_size_t(n), scm_from_double(0.0));
+    scm_t_array_handle handle;
+    size_t len = 0;
+    ssize_t inc = 1;
+    double* elems = scm_f64vector_writable_elements(out, &handle, &len, &inc);
+    for (size_t i = 0; i < n; ++i) elems[static_cast<ssize_t>(i) * inc] = values[i];
+    scm_array_handle_release(&handle);
+    return out;
   });
 }
 
@@ -197,6 +248,7 @@ void init_genome_glue() {
   define_primitive("%genome-depth", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_depth));
   define_primitive("%genome-operators", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_operators));
   define_primitive("%genome-eval", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_eval));
+  define_primitive("%genome-eval-rows", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_eval_rows));
   define_primitive("%genome-simplify", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_simplify));
   define_primitive("%genome-intron-share", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_intron_share));
   define_primitive("%genome-hash", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_hash));

@@ -15,6 +15,7 @@
             genome-depth
             genome-operators
             genome-eval
+            genome-eval-rows
             genome-simplify
             genome-intron-share
             genome-hash
@@ -55,6 +56,13 @@ whose line and column (see parse-error-line, parse-error-column) point into TEXT
 genome's operator set (in the order of operator-set-inputs). The result is always finite:
 division is protected and every value is clamped."
   (%genome-eval genome inputs))
+
+(define (genome-eval-rows genome rows)
+  "An f64vector (SRFI 4) of GENOME's values on each row of ROWS, a list or vector of input
+lists or vectors (each as for genome-eval): (genome-eval-rows g '((1) (2))) holds
+(genome-eval g '(1)) and (genome-eval g '(2)), computed in one call, for fitness cases
+(bench/quartic.scm)."
+  (%genome-eval-rows genome rows))
 
 (define (genome-simplify genome)
   "A simplified copy of GENOME: constant subtrees folded and identities removed. It evaluates

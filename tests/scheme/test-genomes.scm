@@ -37,6 +37,19 @@
   (test-equal "wrong input count is a usage error" 'evomotion-usage-error
     (car (condition-of (lambda () (genome-eval (string->genome "x" xy) '(1)))))))
 
+(test-group "eval-rows"
+  (let ((g (string->genome "(+ (* x 2) (/ (pos y root) x))" xy))
+        (rows '((2 -3) (0 5) (-1.5 0.25) (1e300 -1e300))))
+    (test-equal "one value per row, each genome-eval's"
+      (map (lambda (r) (genome-eval g r)) rows) (f64vector->list (genome-eval-rows g rows)))
+    (test-equal "vector of vectors" (genome-eval-rows g rows)
+      (genome-eval-rows g (list->vector (map list->vector rows))))
+    (test-equal "no rows" 0 (f64vector-length (genome-eval-rows g '()))))
+  (test-equal "a row of the wrong length is a usage error" 'evomotion-usage-error
+    (car (condition-of (lambda () (genome-eval-rows (string->genome "x" xy) '((1 2) (1)))))))
+  (test-equal "a row that is not numbers is a wrong-type-arg" 'wrong-type-arg
+    (car (condition-of (lambda () (genome-eval-rows (string->genome "x" xy) '((1 a))))))))
+
 (test-group "simplify"
   (let* ((g (string->genome "(+ (* x 1) (+ 2 3))" xy))
          (s (genome-simplify g)))
