@@ -71,5 +71,5 @@
 (define seconds (/ (- (get-internal-real-time) start) 1.0 internal-time-units-per-second))
 (format #t "evomotion_runs: ~a runs~%" runs)
 (format #t "evomotion_solved: ~a runs~%" solved)
-(format #t "evomotion_success_rate: ~,1f %~%" (* 100.0 (/ solved runs)))
+(format #t "evomotion_success_rate: ~,1f %~%" (if (zero? runs) 0.0 (* 100.0 (/ solved runs))))
 (format #t "evomotion_in_process_seconds: ~,2f s~%" seconds)
