@@ -13,7 +13,11 @@ if(EVO_SANITIZE)
   # ignore the collector's deliberate "leaks".
   execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so
                   OUTPUT_VARIABLE EVO_LIBASAN OUTPUT_STRIP_TRAILING_WHITESPACE)
-  list(APPEND EVO_SCHEME_TEST_ENV LD_PRELOAD=${EVO_LIBASAN} ASAN_OPTIONS=detect_leaks=0)
+  # libstdc++ too: otherwise ASan's __cxa_throw interceptor finds no real __cxa_throw (guile
+  # loads libstdc++ only later, with the extension) and aborts at the first C++ throw.
+  execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so
+                  OUTPUT_VARIABLE EVO_LIBSTDCXX OUTPUT_STRIP_TRAILING_WHITESPACE)
+  list(APPEND EVO_SCHEME_TEST_ENV "LD_PRELOAD=${EVO_LIBASAN} ${EVO_LIBSTDCXX}" ASAN_OPTIONS=detect_leaks=0)
 endif()
 
 file(GLOB EVO_SCHEME_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test-*.scm)
