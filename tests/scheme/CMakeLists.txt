@@ -34,3 +34,25 @@ add_test(NAME "scheme: test-genomes (in evomotion)"
          WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
 set_tests_properties("scheme: test-genomes (in evomotion)" PROPERTIES
   ENVIRONMENT "${EVO_SCHEME_TEST_ENV};GUILE_LOAD_PATH=${CMAKE_CURRENT_SOURCE_DIR}")
+
+# The kill test (tools/kill-test, docs/reliability.md): the evomotion executable SIGKILLed at 5
+# seeded moments of a checkpointed run (one in the middle of a checkpoint write) and resumed
+# after each; best.gp, best.bvh, stats.tsv and the last checkpoint must equal the uninterrupted
+# run's byte for byte. About 15 s (20 s under ASan).
+add_test(NAME "kill test: 5 SIGKILLs and resumes end exactly as the uninterrupted run"
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tools/kill-test $<TARGET_FILE:evomotion>)
+set_tests_properties("kill test: 5 SIGKILLs and resumes end exactly as the uninterrupted run"
+                     PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+
+# The Scheme boundary leak check (tools/leak-check): 1,000 errors of each kind both ways under
+# valgrind --leak-check=full, suppressions in tests/valgrind.supp. valgrind needs the
+# uninstrumented executable, so the normal tree only. About 45 s.
+find_program(VALGRIND_EXECUTABLE valgrind)
+if(NOT EVO_SANITIZE AND VALGRIND_EXECUTABLE)
+  add_test(NAME "leak check: 1000 errors each way through the Scheme boundary leak no C++ memory"
+           COMMAND bash ${CMAKE_SOURCE_DIR}/tools/leak-check $<TARGET_FILE:evomotion> 1000)
+  set_tests_properties("leak check: 1000 errors each way through the Scheme boundary leak no C++ memory"
+                       PROPERTIES TIMEOUT 900)
+elseif(NOT EVO_SANITIZE)
+  message(STATUS "valgrind not found: the Scheme boundary leak check (tools/leak-check) is not registered")
+endif()
