@@ -35,5 +35,13 @@ if(TARGET evo_viewer)
   if(EVO_XVFB_RUN)
     set_target_properties(test-viewer PROPERTIES CROSSCOMPILING_EMULATOR "${EVO_XVFB_RUN};-a")
   endif()
-  catch_discover_tests(test-viewer DISCOVERY_MODE PRE_TEST TEST_PREFIX "viewer: ")
+  if(EVO_SANITIZE)
+    # Mesa's GL driver (llvmpipe) is dlclose'd at exit and leaves a few allocations behind,
+    # reported with no module to suppress them by; the viewer's own leaks are covered by the
+    # non-GL tests. ASan's memory-error checks stay on.
+    catch_discover_tests(test-viewer DISCOVERY_MODE PRE_TEST TEST_PREFIX "viewer: "
+                         PROPERTIES ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  else()
+    catch_discover_tests(test-viewer DISCOVERY_MODE PRE_TEST TEST_PREFIX "viewer: ")
+  endif()
 endif()
