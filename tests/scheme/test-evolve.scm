@@ -118,6 +118,29 @@
     (test-assert "they count as the worst" (every (lambda (f) (or (inf? f) (<= f 1.0))) (vector->list (result-fitness r))))
     (test-assert "the best is a finite number" (and (real? (result-best-fitness r)) (finite? (result-best-fitness r))))))
 
+(test-group "+inf.0, -inf.0, NaN and non-numbers are never the best"
+  ;; Individual k of each generation scores by k mod 5: +nan.0, +inf.0, -inf.0, a symbol, or a
+  ;; finite number (run-min-up). +inf.0 would win any comparison if it were kept.
+  (let* ((calls 0)
+         (odd (task-with task #:style-points '()
+                         #:fitness (lambda (r p)
+                                     (let ((k (modulo calls 5)))
+                                       (set! calls (+ calls 1))
+                                       (case k
+                                         ((0) +nan.0) ((1) +inf.0) ((2) -inf.0) ((3) 'not-a-number)
+                                         (else (run-min-up r)))))))
+         (out (quiet (lambda () (evolve odd #:pop 25 #:generations 2 #:seed 4 #:threads 1))))
+         (r (car out))
+         (entry (car (result-history r))))
+    (test-equal "every invalid value is counted in generation 0" 20 (assq-ref entry 'invalid))
+    (test-assert "and reported" (string-contains (cdr out) "not a finite real"))
+    (test-assert "the best fitness is finite" (finite? (result-best-fitness r)))
+    (test-equal "it is the largest finite fitness of the last generation"
+      (apply max (filter finite? (vector->list (result-fitness r))))
+      (result-best-fitness r))
+    (test-assert "all the others count as the worst"
+      (= 20 (count (lambda (f) (eqv? f -inf.0)) (vector->list (result-fitness r)))))))
+
 (test-group "seeds"
   (let* ((seed (make-controller (map (lambda (d) (cons d (string->genome "0.25"))) (creature-dofs (sims-creature)))))
          (r (run #:seeds (list seed) #:generations 1)))
