@@ -39,7 +39,7 @@
   (compile
    '(lambda (controller phase)
       "Minus the sum of absolute errors of CONTROLLER's genome; notes a success (20 hits)."
-      (let ((vs (genome-eval-rows (controller-genome controller 'f) inputs)))
+      (let ((vs (controller-eval-rows controller 'f inputs)))
         (let loop ((i 0) (sum 0.0) (hits 0))
           (if (= i 20)
               (begin (when (= hits 20) (set! solved-this-run #t)) (- sum))

@@ -84,52 +84,84 @@ SCM prim_eval(SCM g, SCM inputs) {
   });
 }
 
+/// Checks that `rows` is a list or vector of input rows (lists or vectors of numbers) and
+/// returns its length; raises wrong-type-arg for argument `pos` of `subr` otherwise. A plain C
+/// check: call it only where no C++ object with a destructor is live.
+size_t require_rows(SCM rows, int pos, const char* subr) {
+  require(scm_is_vector(rows) || scm_is_true(scm_list_p(rows)), rows, pos, subr, "list or vector of input rows");
+  const bool vec = scm_is_vector(rows);
+  const size_t n = vec ? scm_c_vector_length(rows) : scm_to_size_t(scm_length(rows));
+  SCM r = rows;
+  for (size_t i = 0; i < n; ++i) {
+    SCM row = vec ? scm_c_vector_ref(rows, i) : SCM_CAR(r);
+    if (!vec) r = SCM_CDR(r);
+    require(is_real_sequence(row), rows, pos, subr, "list or vector of input rows (lists or vectors of numbers)");
+  }
+  return n;
+}
+
+/// An f64vector of `genome`'s values on each of the `n` checked rows of `rows`, each with
+/// `slots` numbers. Compiled once for all rows; one Scheme allocation for the result. Throws
+/// UsageError for a row of the wrong length. Called inside a guarded body.
+SCM eval_rows(const Genome& genome, size_t slots, SCM rows, size_t n) {
+  const bool vec = scm_is_vector(rows);
+  std::vector<double> in;
+  std::vector<double> values(n);
+  const Program program(genome);
+  SCM r = rows;
+  for (size_t i = 0; i < n; ++i) {
+    SCM row = vec ? scm_c_vector_ref(rows, i) : SCM_CAR(r);
+    if (!vec) r = SCM_CDR(r);
+    in.clear();  // the row's numbers (checked), into one reused buffer
+    if (scm_is_vector(row)) {
+      for (size_t k = 0; k < scm_c_vector_length(row); ++k) in.push_back(scm_to_double(scm_c_vector_ref(row, k)));
+    } else {
+      for (SCM c = row; scm_is_pair(c); c = SCM_CDR(c)) in.push_back(scm_to_double(SCM_CAR(c)));
+    }
+    if (in.size() != slots)
+      throw UsageError("row " + std::to_string(i) + ": expected " + std::to_string(slots) +
+                       " input values (one per input of the genome's operator set), got " + std::to_string(in.size()));
+    values[i] = program.eval(in.data());
+  }
+  SCM out = scm_make_f64vector(scm_from_size_t(n), scm_from_double(0.0));
+  scm_t_array_handle handle;
+  size_t len = 0;
+  ssize_t inc = 1;
+  double* elems = scm_f64vector_writable_elements(out, &handle, &len, &inc);
+  for (size_t i = 0; i < n; ++i) elems[static_cast<ssize_t>(i) * inc] = values[i];
+  scm_array_handle_release(&handle);
+  return out;
+}
+
 /// (%genome-eval-rows G ROWS): an f64vector of G's values on each row of ROWS, a list or
-/// vector of input lists or vectors (one number per input slot each). Compiled once for all
-/// rows; one allocation for the result.
+/// vector of input lists or vectors (one number per input slot each).
 SCM prim_eval_rows(SCM g, SCM rows) {
   const char* subr = "genome-eval-rows";
   require(is_genome(g), g, 1, subr, "genome");
-  require(scm_is_vector(rows) || scm_is_true(scm_list_p(rows)), rows, 2, subr, "list or vector of input rows");
-  const bool vec = scm_is_vector(rows);
-  const size_t n = vec ? scm_c_vector_length(rows) : scm_to_size_t(scm_length(rows));
-  {
-    SCM r = rows;
-    for (size_t i = 0; i < n; ++i) {
-      SCM row = vec ? scm_c_vector_ref(rows, i) : SCM_CAR(r);
-      if (!vec) r = SCM_CDR(r);
-      require(is_real_sequence(row), rows, 2, subr, "list or vector of input rows (lists or vectors of numbers)");
-    }
-  }
+  const size_t n = require_rows(rows, 2, subr);
   return guarded(subr, [&] {
     const GenomeBox& box = genome_of(g);
-    const size_t slots = box.ops->inputs.size();
-    std::vector<double> in;
-    std::vector<double> values(n);
-    const Program program(box.genome);
-    SCM r = rows;
-    for (size_t i = 0; i < n; ++i) {
-      SCM row = vec ? scm_c_vector_ref(rows, i) : SCM_CAR(r);
-      if (!vec) r = SCM_CDR(r);
-      in.clear();  // the row's numbers (checked above), into one reused buffer
-      if (scm_is_vector(row)) {
-        for (size_t k = 0; k < scm_c_vector_length(row); ++k) in.push_back(scm_to_double(scm_c_vector_ref(row, k)));
-      } else {
-        for (SCM c = row; scm_is_pair(c); c = SCM_CDR(c)) in.push_back(scm_to_double(SCM_CAR(c)));
-      }
-      if (in.size() != slots)
-        throw UsageError("row " + std::to_string(i) + ": expected " + std::to_string(slots) +
-                         " input values (one per input of the genome's operator set), got " + std::to_string(in.size()));
-      values[i] = program.eval(in.data());
-    }
-    SCM out = scm_make_f64vector(scm_from_size_t(n), scm_from_double(0.0));
-    scm_t_array_handle handle;
-    size_t len = 0;
-    ssize_t inc = 1;
-    double* elems = scm_f64vector_writable_elements(out, &handle, &len, &inc);
-    for (size_t i = 0; i < n; ++i) elems[static_cast<ssize_t>(i) * inc] = values[i];
-    scm_array_handle_release(&handle);
-    return out;
+    return eval_rows(box.genome, box.ops->inputs.size(), rows, n);
+  });
+}
+
+/// (%controller-eval-rows C DOF ROWS): what (%genome-eval-rows (%controller-genome C DOF) ROWS)
+/// returns, bit for bit, evaluated on the controller's own genome: no genome copy, no new
+/// finalized <genome> per call (for fitness functions of expression tasks).
+SCM prim_controller_eval_rows(SCM c, SCM dof, SCM rows) {
+  const char* subr = "controller-eval-rows";
+  require(is_controller(c), c, 1, subr, "controller");
+  require(is_name(dof), dof, 2, subr, "DOF name");
+  const size_t n = require_rows(rows, 3, subr);
+  return guarded(subr, [&] {
+    const ControllerBox& box = controller_of(c);
+    const std::string name = to_string(dof);
+    const auto& dofs = box.controller.dofs;
+    for (size_t i = 0; i < dofs.size(); ++i)
+      if (dofs[i] == name) return eval_rows(box.controller.genomes[i], box.ops->inputs.size(), rows, n);
+    std::string known;
+    for (const auto& d : dofs) known += (known.empty() ? "" : " ") + d;
+    throw UsageError("no DOF " + name + " in this controller; its DOFs: " + known);
   });
 }
 
@@ -249,6 +281,7 @@ void init_genome_glue() {
   define_primitive("%genome-operators", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_operators));
   define_primitive("%genome-eval", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_eval));
   define_primitive("%genome-eval-rows", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_eval_rows));
+  define_primitive("%controller-eval-rows", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_controller_eval_rows));
   define_primitive("%genome-simplify", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_simplify));
   define_primitive("%genome-intron-share", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_intron_share));
   define_primitive("%genome-hash", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_hash));

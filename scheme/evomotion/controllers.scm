@@ -15,6 +15,7 @@
             write-controller
             controller->string
             controller-genome
+            controller-eval-rows
             controller-set-genome
             controller-dofs
             controller-meta
@@ -111,6 +112,13 @@ metadata, replacing entries with the same key."
 (define (controller-genome controller dof)
   "The genome of DOF (a symbol) in CONTROLLER."
   (%controller-genome controller dof))
+
+(define (controller-eval-rows controller dof rows)
+  "An f64vector (SRFI 4) of the values of CONTROLLER's genome for DOF (a symbol) on each row of
+ROWS, a list or vector of input lists or vectors: bit for bit what
+(genome-eval-rows (controller-genome CONTROLLER DOF) ROWS) returns, without making a genome
+object per call. For the fitness functions of expression tasks (bench/quartic.scm)."
+  (%controller-eval-rows controller dof rows))
 
 (define (controller-set-genome controller dof genome)
   "A new controller: CONTROLLER with GENOME for DOF. GENOME must use the controller's input

@@ -59,6 +59,27 @@
   (test-equal "duplicate DOF" 'evomotion-usage-error
     (car (condition-of (lambda () (make-controller `((a . ,(string->genome "1")) (a . ,(string->genome "2")))))))))
 
+(test-group "eval-rows"
+  (let* ((ops (operator-set '(+ - * /) #:inputs '(x y)))
+         (f (string->genome "(+ (* x 2) (/ y x))" ops))
+         (g (string->genome "(- (* x x) (* y 3))" ops))
+         (c (make-controller `((f . ,f) (g . ,g))))
+         (rows '((2 -3) (0 5) (-1.5 0.25) (1e300 -1e300))))
+    (test-equal "bit for bit genome-eval-rows of controller-genome, per DOF"
+      (list (genome-eval-rows f rows) (genome-eval-rows g rows))
+      (list (controller-eval-rows c 'f rows) (controller-eval-rows c 'g rows)))
+    (test-equal "vector of vectors" (controller-eval-rows c 'g rows)
+      (controller-eval-rows c 'g (list->vector (map list->vector rows))))
+    (test-equal "no rows" 0 (f64vector-length (controller-eval-rows c 'f '())))
+    (test-equal "unknown DOF" 'evomotion-usage-error
+      (car (condition-of (lambda () (controller-eval-rows c 'h rows)))))
+    (test-equal "a row of the wrong length is a usage error" 'evomotion-usage-error
+      (car (condition-of (lambda () (controller-eval-rows c 'f '((1 2) (1)))))))
+    (test-equal "a row that is not numbers is a wrong-type-arg" 'wrong-type-arg
+      (car (condition-of (lambda () (controller-eval-rows c 'f '((1 a)))))))
+    (test-equal "not a controller" 'wrong-type-arg
+      (car (condition-of (lambda () (controller-eval-rows f 'f rows)))))))
+
 (test-group "input resolvers"
   (test-equal "a list" '(time)
     (let ((file (temp-file "tiny.gp")))
