@@ -273,6 +273,12 @@ class Program {
   explicit Program(const Genome& g);
   /// Evaluates on `inputs` (one value per slot). The result is finite.
   double eval(const double* inputs) const;
+  /// Evaluates on `n` rows of inputs: row r starts at `inputs + r * stride` and its value goes
+  /// to `out[r]`. Bit for bit eval() of each row (the same operations on each row, in the same
+  /// order), but instruction by instruction over blocks of rows, so the dispatch is paid once
+  /// per instruction and block instead of once per instruction and row. A program with a lazy
+  /// iflz (whose branch depends on the row) falls back to eval() per row.
+  void eval_rows(const double* inputs, size_t stride, size_t n, double* out) const;
   /// Number of instructions.
   size_t size() const { return code_.size(); }
 
@@ -284,6 +290,8 @@ class Program {
   };
   std::vector<Instr> code_;
   mutable std::vector<double> stack_;
+  mutable std::vector<double> rows_;  // eval_rows' scratch: one block of rows per stack slot
+  bool jumps_ = false;                // the code holds a lazy iflz's jumps
 };
 
 // ---------------------------------------------------------------------------

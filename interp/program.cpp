@@ -193,6 +193,7 @@ Program::Program(const Genome& g) {
       segs.pop_back();
       const size_t a_len = b_seg.start - a_seg.start, b_len = code_.size() - b_seg.start;
       if (a_len + b_len >= kLazyIflz) {
+        jumps_ = true;
         // [c][a][b] -> [c][jnn a_len+1][a][jmp b_len][b]: jumps are relative,
         // so they stay valid when this segment is moved later.
         Instr jnn{0.0, static_cast<uint32_t>(a_len + 1), kJumpIfNotNeg};
@@ -357,6 +358,149 @@ double Program::eval(const double* in) const {
 #undef EVO_BINARY
 #undef EVO_AT
 #undef EVO_NEXT
+}
+
+#if defined(__SSE2__)
+namespace {
+
+// Packed (two-row) forms of the branch-free primitives above: each lane gets exactly the
+// value the scalar form gives (the same SSE2 operation, packed instead of scalar).
+inline __m128d p_clamp(__m128d v) { return _mm_max_pd(_mm_set1_pd(-kValueLimit), _mm_min_pd(_mm_set1_pd(kValueLimit), v)); }
+inline __m128d p_fabs(__m128d x) { return _mm_andnot_pd(_mm_set1_pd(-0.0), x); }
+inline __m128d p_sanitize(__m128d x) {
+  const __m128d finite = _mm_cmple_pd(p_fabs(x), _mm_set1_pd(std::numeric_limits<double>::max()));
+  return _mm_and_pd(finite, p_clamp(x));
+}
+inline __m128d p_div(__m128d a, __m128d b) {
+  const __m128d tiny = _mm_cmplt_pd(p_fabs(b), _mm_set1_pd(kDivEpsilon));
+  const __m128d q = p_clamp(_mm_div_pd(a, b));
+  return _mm_or_pd(_mm_and_pd(tiny, _mm_set1_pd(1.0)), _mm_andnot_pd(tiny, q));
+}
+inline __m128d p_gt(__m128d a, __m128d b) { return _mm_and_pd(_mm_cmpgt_pd(a, b), _mm_set1_pd(1.0)); }
+inline __m128d p_lt(__m128d a, __m128d b) { return _mm_and_pd(_mm_cmplt_pd(a, b), _mm_set1_pd(1.0)); }
+inline __m128d p_iflz(__m128d c, __m128d a, __m128d b) {
+  const __m128d neg = _mm_cmplt_pd(c, _mm_setzero_pd());
+  return _mm_or_pd(_mm_and_pd(neg, a), _mm_andnot_pd(neg, b));
+}
+inline __m128d p_add(__m128d a, __m128d b) { return p_clamp(_mm_add_pd(a, b)); }
+inline __m128d p_sub(__m128d a, __m128d b) { return p_clamp(_mm_sub_pd(a, b)); }
+inline __m128d p_mul(__m128d a, __m128d b) { return p_clamp(_mm_mul_pd(a, b)); }
+inline __m128d p_min(__m128d a, __m128d b) { return _mm_min_pd(b, a); }  // fast_min: minsd(b, a)
+inline __m128d p_max(__m128d a, __m128d b) { return _mm_max_pd(b, a); }  // fast_max: maxsd(b, a)
+
+}  // namespace
+#endif
+
+void Program::eval_rows(const double* in, size_t stride, size_t n, double* out) const {
+  if (code_.empty()) {
+    std::fill(out, out + n, 0.0);
+    return;
+  }
+#if defined(__SSE2__)
+  if (jumps_) {
+#endif
+    for (size_t r = 0; r < n; ++r) out[r] = eval(in + r * stride);
+    return;
+#if defined(__SSE2__)
+  }
+  // Rows go in blocks of kBlock: first the sanitised input columns of the block (one column
+  // per slot used, padded with zeros to the block size), then every stack slot holds one
+  // block of rows, `t` counting the live slots. Each instruction is applied to the whole
+  // block two rows at a time with the packed forms of eval()'s expressions; the padding rows
+  // compute harmless finite values that are never copied out.
+  constexpr size_t kBlock = 32;
+  size_t slots = 0;
+  for (const Instr& ins : code_) {
+    const bool reads = ins.code == kPushInput || (ins.code >= kFusedBase && ins.code < kJumpIfNotNeg &&
+                                                  ((ins.code - kFusedBase) % 4 == RI || (ins.code - kFusedBase) % 4 == LI));
+    if (reads) slots = std::max<size_t>(slots, ins.arg + 1);
+  }
+  rows_.resize((slots + stack_.size() + 1) * kBlock);
+  double* const cols = rows_.data();
+  double* const base = cols + slots * kBlock;
+  for (size_t first = 0; first < n; first += kBlock) {
+    const size_t m = std::min(kBlock, n - first);
+    const double* const rows = in + first * stride;
+    for (size_t k = 0; k < slots; ++k) {
+      double* const col = cols + k * kBlock;
+      for (size_t r = 0; r < m; ++r) col[r] = fast_sanitize(rows[r * stride + k]);
+      std::fill(col + m, col + kBlock, 0.0);
+    }
+    const size_t mm = (m + 1) & ~size_t{1};  // rows computed: m rounded up to a pair
+    size_t t = 0;
+    for (const Instr& ins : code_) {
+      double* const top = t > 0 ? base + (t - 1) * kBlock : base;  // the top slot (unused when t == 0)
+      const double* const col = cols + static_cast<size_t>(ins.arg) * kBlock;  // only read by input codes
+      // The stack form and the four fused forms of one binary primitive (packed form F).
+#define EVO_ROWS_BINARY(OP, F)                                                                     \
+  case static_cast<uint8_t>(Op::OP): {                                                             \
+    double* const x = top - kBlock;                                                                \
+    for (size_t r = 0; r < mm; r += 2) _mm_storeu_pd(x + r, F(_mm_loadu_pd(x + r), _mm_loadu_pd(top + r))); \
+    --t;                                                                                           \
+    break;                                                                                         \
+  }                                                                                                \
+  case fused(binary_index(Op::OP), RC):                                                            \
+    for (size_t r = 0; r < mm; r += 2) _mm_storeu_pd(top + r, F(_mm_loadu_pd(top + r), _mm_set1_pd(ins.value))); \
+    break;                                                                                         \
+  case fused(binary_index(Op::OP), RI):                                                            \
+    for (size_t r = 0; r < mm; r += 2) _mm_storeu_pd(top + r, F(_mm_loadu_pd(top + r), _mm_loadu_pd(col + r))); \
+    break;                                                                                         \
+  case fused(binary_index(Op::OP), LC):                                                            \
+    for (size_t r = 0; r < mm; r += 2) _mm_storeu_pd(top + r, F(_mm_set1_pd(ins.value), _mm_loadu_pd(top + r))); \
+    break;                                                                                         \
+  case fused(binary_index(Op::OP), LI):                                                            \
+    for (size_t r = 0; r < mm; r += 2) _mm_storeu_pd(top + r, F(_mm_loadu_pd(col + r), _mm_loadu_pd(top + r))); \
+    break;
+      switch (ins.code) {
+        case kPushConst: {
+          double* const x = base + t * kBlock;
+          for (size_t r = 0; r < mm; ++r) x[r] = ins.value;
+          ++t;
+          break;
+        }
+        case kPushInput: {
+          double* const x = base + t * kBlock;
+          std::copy(col, col + mm, x);
+          ++t;
+          break;
+        }
+        EVO_ROWS_BINARY(Add, p_add)
+        EVO_ROWS_BINARY(Sub, p_sub)
+        EVO_ROWS_BINARY(Mul, p_mul)
+        EVO_ROWS_BINARY(Div, p_div)
+        EVO_ROWS_BINARY(Gt, p_gt)
+        EVO_ROWS_BINARY(Lt, p_lt)
+        EVO_ROWS_BINARY(Min, p_min)
+        EVO_ROWS_BINARY(Max, p_max)
+        case static_cast<uint8_t>(Op::Abs):
+          for (size_t r = 0; r < mm; ++r) top[r] = std::fabs(top[r]);
+          break;
+        case static_cast<uint8_t>(Op::Neg):
+          for (size_t r = 0; r < mm; ++r) top[r] = -top[r];
+          break;
+        case static_cast<uint8_t>(Op::Sin):
+          for (size_t r = 0; r < mm; ++r) top[r] = std::sin(top[r]);
+          break;
+        case static_cast<uint8_t>(Op::Cos):
+          for (size_t r = 0; r < mm; ++r) top[r] = std::cos(top[r]);
+          break;
+        case static_cast<uint8_t>(Op::Iflz): {
+          double* const c = top - 2 * kBlock;
+          const double* const a = top - kBlock;
+          for (size_t r = 0; r < mm; r += 2)
+            _mm_storeu_pd(c + r, p_iflz(_mm_loadu_pd(c + r), _mm_loadu_pd(a + r), _mm_loadu_pd(top + r)));
+          t -= 2;
+          break;
+        }
+        default:
+          // Only the jumps of a lazy iflz are left, and those programs take eval() above.
+          throw UsageError("Program::eval_rows: unexpected instruction");
+      }
+#undef EVO_ROWS_BINARY
+    }
+    std::copy(base, base + m, out + first);
+  }
+#endif
 }
 
 }  // namespace evo

@@ -101,28 +101,30 @@ size_t require_rows(SCM rows, int pos, const char* subr) {
 }
 
 /// An f64vector of `genome`'s values on each of the `n` checked rows of `rows`, each with
-/// `slots` numbers. Compiled once for all rows; one Scheme allocation for the result. Throws
+/// `slots` numbers. Compiled once and evaluated over all rows at once (Program::eval_rows,
+/// bit for bit Program::eval per row); one Scheme allocation for the result. Throws
 /// UsageError for a row of the wrong length. Called inside a guarded body.
 SCM eval_rows(const Genome& genome, size_t slots, SCM rows, size_t n) {
   const bool vec = scm_is_vector(rows);
-  std::vector<double> in;
-  std::vector<double> values(n);
-  const Program program(genome);
+  std::vector<double> in;  // the rows' numbers (checked), row after row
+  in.reserve(n * slots);
   SCM r = rows;
   for (size_t i = 0; i < n; ++i) {
     SCM row = vec ? scm_c_vector_ref(rows, i) : SCM_CAR(r);
     if (!vec) r = SCM_CDR(r);
-    in.clear();  // the row's numbers (checked), into one reused buffer
+    const size_t before = in.size();
     if (scm_is_vector(row)) {
       for (size_t k = 0; k < scm_c_vector_length(row); ++k) in.push_back(scm_to_double(scm_c_vector_ref(row, k)));
     } else {
       for (SCM c = row; scm_is_pair(c); c = SCM_CDR(c)) in.push_back(scm_to_double(SCM_CAR(c)));
     }
-    if (in.size() != slots)
+    if (in.size() - before != slots)
       throw UsageError("row " + std::to_string(i) + ": expected " + std::to_string(slots) +
-                       " input values (one per input of the genome's operator set), got " + std::to_string(in.size()));
-    values[i] = program.eval(in.data());
+                       " input values (one per input of the genome's operator set), got " +
+                       std::to_string(in.size() - before));
   }
+  std::vector<double> values(n);
+  if (n > 0) Program(genome).eval_rows(in.data(), slots, n, values.data());
   SCM out = scm_make_f64vector(scm_from_size_t(n), scm_from_double(0.0));
   scm_t_array_handle handle;
   size_t len = 0;

@@ -109,6 +109,44 @@ TEST_CASE("compiled and reference agree bit for bit on random genomes", "[interp
   CHECK(big > 1000);  // sizes up to and beyond 200 nodes were covered
 }
 
+TEST_CASE("eval_rows agrees with eval bit for bit on every row", "[interp][program]") {
+  const OperatorSet ops = all_ops(3);
+  Rng rng = Rng::stream(78, 0, 0, Purpose::Experiment);
+  size_t lazy = 0, batched = 0;
+  for (size_t i = 0; i < 3000; ++i) {
+    Genome g;
+    switch (i % 3) {
+      case 0: g = ramped(rng, ops, LimitType::Depth, 1, 8, i); break;
+      case 1: g = ramped(rng, ops, LimitType::Size, 1, 260, i); break;
+      default: g = full(rng, ops, LimitType::Size, 150 + static_cast<int>(rng.below(100))); break;
+    }
+    const Program p(g);
+    // Row counts below, at and above one block (32), odd and even (the packed path computes
+    // rows in pairs), with a stride wider than the inputs.
+    const size_t n = (i % 4 == 0) ? 1 : (i % 4 == 1) ? 32 : (i % 4 == 2) ? 20 : 71;
+    const size_t stride = 4;
+    std::vector<double> in(n * stride);
+    for (double& x : in) x = random_input(rng);
+    std::vector<double> out(n, 123.0);
+    p.eval_rows(in.data(), stride, n, out.data());
+    bool has_lazy = false;
+    for (size_t r = 0; r < n; ++r) {
+      INFO("genome " << i << " size " << g.size() << " row " << r);
+      REQUIRE(same_bits(out[r], p.eval(in.data() + r * stride)));
+      REQUIRE(same_bits(out[r], eval_reference(g, in.data() + r * stride)));
+    }
+    for (const Node& nd : g.nodes) has_lazy |= nd.kind == NodeKind::Apply && nd.op == Op::Iflz;
+    (has_lazy ? lazy : batched) += 1;
+  }
+  CHECK(batched > 500);  // both the batched path and programs with iflz were covered
+  CHECK(lazy > 500);
+  std::vector<double> none(1, 5.0);
+  Program().eval_rows(nullptr, 1, 1, none.data());
+  CHECK(none[0] == 0.0);  // the empty program is 0 on every row, as eval()
+  Program(make({I(0)})).eval_rows(nullptr, 1, 0, none.data());  // no rows: nothing read or written
+  CHECK(none[0] == 0.0);
+}
+
 TEST_CASE("a Program can be evaluated repeatedly and copied", "[interp][program]") {
   const OperatorSet ops = all_ops(3);
   Rng rng(4);
