@@ -4,8 +4,11 @@
 // limit, thesis operator set over the Sims creature's inputs) on full-length walk-task runs
 // (the hard constraints are switched off so that every run lasts max_steps unless the
 // health guard ends it), prints:
-//   us_per_step_N              wall time per simulated step, one thread
-//   outside_worldstep_share_N  share of the step loop spent outside dWorldStep
+//   us_per_step_N              wall time per simulated step, one thread, untimed runs
+//   outside_worldstep_share_N  1 - (dWorldStep time per step, from timed runs) / us_per_step_N
+//   outside_worldstep_share_timed_runs_N  the same within the timed runs, whose own clock
+//                              reads (four per step) count as outside time
+//   clock_read_ns              the cost of one steady_clock::now(), for judging the above
 //   genome_share_N             of the step loop, the share spent evaluating the genomes
 //   evals_per_sec_1thread_N    episodes per second with an Evaluator of 1 thread
 //   evals_per_sec_2threads_N   the same with 2 threads
@@ -14,8 +17,10 @@
 //   calibration_efficiency_2threads  the same ratio for a pure integer loop
 // Every figure is one `name: value unit` line.
 //
-//   bench-sim [--controllers N] [--steps N]
+//   bench-sim [--controllers N] [--steps N] [--rounds N]   (best of N passes, default 3)
+//   bench-sim --calibrate                                 (only the calibration)
 //   bench-sim --calibrate     only the calibration line (bench/thesis-run prints it beside its run)
+#include <algorithm>
 #include <chrono>
 #include <cstdint>
 #include <cstdio>
@@ -55,24 +60,30 @@ uint64_t busy(uint64_t iterations, uint64_t seed) {
   return x;
 }
 
-/// Efficiency of two threads doing `iterations` each against one thread doing it once.
-double calibration_efficiency(uint64_t iterations) {
+/// Efficiency of two threads doing `iterations` each against one thread doing it once, each
+/// side the best of `rounds` alternating passes (as the episode throughput below).
+double calibration_efficiency(uint64_t iterations, int rounds = 3) {
   volatile uint64_t sink = 0;
-  auto t0 = Clock::now();
-  sink = sink + busy(iterations, 1);
-  const double one = seconds_since(t0);
-  uint64_t r[2] = {0, 0};
-  t0 = Clock::now();
-  std::thread a([&] { r[0] = busy(iterations, 2); });
-  std::thread b([&] { r[1] = busy(iterations, 3); });
-  a.join();
-  b.join();
-  const double two = seconds_since(t0);
-  sink = sink + r[0] + r[1];
+  double one = 0, two = 0;
+  for (int round = 0; round < rounds; ++round) {
+    auto t0 = Clock::now();
+    sink = sink + busy(iterations, 1 + round);
+    const double t1 = seconds_since(t0);
+    uint64_t r[2] = {0, 0};
+    t0 = Clock::now();
+    std::thread a([&] { r[0] = busy(iterations, 2 + round); });
+    std::thread b([&] { r[1] = busy(iterations, 3 + round); });
+    a.join();
+    b.join();
+    const double t2 = seconds_since(t0);
+    sink = sink + r[0] + r[1];
+    one = round == 0 ? t1 : std::min(one, t1);
+    two = round == 0 ? t2 : std::min(two, t2);
+  }
   return one / two;  // 2 * work in `two` seconds vs 1 * work in `one`: (2/two) / (2 * 1/one)
 }
 
-void run_size(const evo::sim::TaskDef& task, const evo::OperatorSet& ops, int nodes, size_t count) {
+void run_size(const evo::sim::TaskDef& task, const evo::OperatorSet& ops, int nodes, size_t count, int rounds) {
   std::vector<evo::Controller> controllers;
   size_t genome_nodes = 0;
   for (size_t i = 0; i < count; ++i) {
@@ -81,29 +92,57 @@ void run_size(const evo::sim::TaskDef& task, const evo::OperatorSet& ops, int no
   }
   const double mean_nodes = double(genome_nodes) / double(count * task.creature.dofs.size());
 
-  // Per-step split, one thread.
+  // Per-step split, one thread: the best of `rounds` passes (the machine is a shared VM, so a
+  // pass can be slowed by others; the fastest pass is the closest to the code's own cost).
   evo::sim::StepTiming timing;
   long failed = 0;
-  for (const auto& c : controllers) failed += evo::sim::run_episode_timed(task, c, &timing).failed ? 1 : 0;
-  const double us_per_step = 1e6 * timing.total_seconds / double(timing.steps);
-  const double outside = 1.0 - timing.world_step_seconds / timing.total_seconds;
+  for (int round = 0; round < rounds; ++round) {
+    evo::sim::StepTiming pass;
+    failed = 0;
+    for (const auto& c : controllers) failed += evo::sim::run_episode_timed(task, c, &pass).failed ? 1 : 0;
+    if (round == 0 || pass.total_seconds < timing.total_seconds) timing = pass;
+  }
+  // The step's true cost comes from untimed runs (the timed ones read the clock four times a
+  // step); dWorldStep's share is its timed cost over that. Best of `rounds` passes again.
+  double untimed = 0;
+  long untimed_steps = 0;
+  for (int round = 0; round < rounds; ++round) {
+    long steps = 0;
+    auto t0 = Clock::now();
+    for (const auto& c : controllers) steps += evo::sim::run_episode(task, c).steps;
+    const double t = seconds_since(t0);
+    if (round == 0 || t < untimed) untimed = t;
+    untimed_steps = steps;
+  }
+  const double us_per_step = 1e6 * untimed / double(untimed_steps);
+  const double world_us = 1e6 * timing.world_step_seconds / double(timing.steps);
+  const double outside = 1.0 - world_us / us_per_step;
+  const double timed_outside = 1.0 - timing.world_step_seconds / timing.total_seconds;
 
-  // Throughput with 1 and 2 worker threads.
+  // Throughput with 1 and 2 worker threads: passes alternate 1, 2, 1, 2, ... and the best of
+  // each is kept, so that a slow moment of the machine does not land on one side only.
   double eps[2] = {0, 0};
   uint64_t hash[2] = {0, 0};
-  for (unsigned t = 1; t <= 2; ++t) {
-    evo::sim::Evaluator ev(t);
-    auto t0 = Clock::now();
-    const auto records = ev.evaluate(task, controllers);
-    eps[t - 1] = double(count) / seconds_since(t0);
-    for (const auto& r : records) hash[t - 1] = hash[t - 1] * 1099511628211ull ^ r.trajectory_hash;
+  for (int round = 0; round < rounds; ++round) {
+    for (unsigned t = 1; t <= 2; ++t) {
+      evo::sim::Evaluator ev(t);
+      auto t0 = Clock::now();
+      const auto records = ev.evaluate(task, controllers);
+      eps[t - 1] = std::max(eps[t - 1], double(count) / seconds_since(t0));
+      uint64_t h = 0;
+      for (const auto& r : records) h = h * 1099511628211ull ^ r.trajectory_hash;
+      if (round == 0) hash[t - 1] = h;
+      else if (h != hash[t - 1]) hash[t - 1] = ~hash[t - 1];  // a pass disagreeing with the first
+    }
   }
 
   std::printf("mean_genome_nodes_%d: %.1f nodes\n", nodes, mean_nodes);
   std::printf("steps_simulated_%d: %ld steps\n", nodes, timing.steps);
   std::printf("failed_runs_%d: %ld runs\n", nodes, failed);
   std::printf("us_per_step_%d: %.2f us\n", nodes, us_per_step);
+  std::printf("worldstep_us_per_step_%d: %.2f us\n", nodes, world_us);
   std::printf("outside_worldstep_share_%d: %.1f %%\n", nodes, 100.0 * outside);
+  std::printf("outside_worldstep_share_timed_runs_%d: %.1f %%\n", nodes, 100.0 * timed_outside);
   std::printf("genome_share_%d: %.1f %%\n", nodes, 100.0 * timing.genome_seconds / timing.total_seconds);
   std::printf("evals_per_sec_1thread_%d: %.1f evals/s\n", nodes, eps[0]);
   std::printf("evals_per_sec_2threads_%d: %.1f evals/s\n", nodes, eps[1]);
@@ -116,15 +155,17 @@ void run_size(const evo::sim::TaskDef& task, const evo::OperatorSet& ops, int no
 int main(int argc, char** argv) {
   size_t count = 40;
   int steps = 2500;
+  int rounds = 3;
   for (int i = 1; i < argc; ++i) {
     if (std::strcmp(argv[i], "--calibrate") == 0) {  // only the calibration (bench/thesis-run)
       std::printf("hardware_threads: %u threads\n", std::thread::hardware_concurrency());
-      std::printf("calibration_efficiency_2threads: %.1f %%\n", 100.0 * calibration_efficiency(400'000'000));
+      std::printf("calibration_efficiency_2threads: %.1f %%\n", 100.0 * calibration_efficiency(200'000'000));
       return 0;
     }
     if (i + 1 >= argc) break;
     if (std::strcmp(argv[i], "--controllers") == 0) count = std::stoul(argv[++i]);
     else if (std::strcmp(argv[i], "--steps") == 0) steps = std::stoi(argv[++i]);
+    else if (std::strcmp(argv[i], "--rounds") == 0) rounds = std::max(1, std::stoi(argv[++i]));
   }
   evo::sim::TaskDef task = evo::sim::walk_task();
   task.episode.max_steps = steps;
@@ -135,9 +176,17 @@ int main(int argc, char** argv) {
   const evo::OperatorSet ops = evo::thesis_operators(task.creature.inputs());
 
   std::printf("hardware_threads: %u threads\n", std::thread::hardware_concurrency());
-  std::printf("calibration_efficiency_2threads: %.1f %%\n", 100.0 * calibration_efficiency(400'000'000));
-  run_size(task, ops, 50, count);
-  run_size(task, ops, 200, count);
-  std::printf("calibration_efficiency_2threads_after: %.1f %%\n", 100.0 * calibration_efficiency(400'000'000));
+  std::printf("calibration_efficiency_2threads: %.1f %%\n", 100.0 * calibration_efficiency(200'000'000));
+  {
+    const int n = 10'000'000;
+    auto t0 = Clock::now();
+    Clock::rep acc = 0;
+    for (int i = 0; i < n; ++i) acc += Clock::now().time_since_epoch().count() & 1;
+    const double ns = 1e9 * seconds_since(t0) / n;
+    std::printf("clock_read_ns: %.1f ns%s\n", ns, acc < 0 ? " " : "");
+  }
+  run_size(task, ops, 50, count, rounds);
+  run_size(task, ops, 200, count, rounds);
+  std::printf("calibration_efficiency_2threads_after: %.1f %%\n", 100.0 * calibration_efficiency(200'000'000));
   return 0;
 }
