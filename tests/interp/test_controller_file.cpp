@@ -6,23 +6,13 @@
 #include <string>
 
 #include "interp/interp.hpp"
+#include "tests/interp/sims_inputs.hpp"
 
 using namespace evo;
+using evo::test::sims_inputs;
 
 namespace {
 
-/// Input names of the Sims creature in the order sim::CreatureDef::inputs() documents:
-/// time, (pos x|y|z BODY) per body, then (angle AXIS JOINT) per DOF. A local stand-in:
-/// the interp tests do not link the simulator.
-std::vector<std::string> sims_inputs() {
-  std::vector<std::string> r{"time"};
-  for (const char* body : {"root", "left-upper-arm", "left-forearm", "right-upper-arm", "right-forearm"})
-    for (const char* axis : {"x", "y", "z"}) r.push_back(std::string("(pos ") + axis + " " + body + ")");
-  for (const char* a : {"(angle z left-shoulder)", "(angle y left-shoulder)", "(angle z left-elbow)",
-                        "(angle z right-shoulder)", "(angle y right-shoulder)", "(angle z right-elbow)"})
-    r.push_back(a);
-  return r;
-}
 
 /// The resolver the tests use: knows "sims" and "stick" (one input, "time").
 std::vector<std::string> resolve(const std::string& creature) {

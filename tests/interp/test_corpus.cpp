@@ -8,9 +8,11 @@
 #include <vector>
 
 #include "interp/interp.hpp"
+#include "tests/interp/sims_inputs.hpp"
 #include "tests/corpus/corpus_check.hpp"
 
 using namespace evo;
+using evo::test::sims_inputs;
 
 namespace {
 
@@ -20,17 +22,6 @@ OperatorSet corpus_ops() {
                            {"time", "(pos y root)", "(angle z left-shoulder)"});
 }
 
-/// Input names of the Sims creature in CreatureDef::inputs() order (a local stand-in: the
-/// interp tests do not link the simulator).
-std::vector<std::string> sims_inputs() {
-  std::vector<std::string> r{"time"};
-  for (const char* body : {"root", "left-upper-arm", "left-forearm", "right-upper-arm", "right-forearm"})
-    for (const char* axis : {"x", "y", "z"}) r.push_back(std::string("(pos ") + axis + " " + body + ")");
-  for (const char* a : {"(angle z left-shoulder)", "(angle y left-shoulder)", "(angle z left-elbow)",
-                        "(angle z right-shoulder)", "(angle y right-shoulder)", "(angle z right-elbow)"})
-    r.push_back(a);
-  return r;
-}
 
 /// Knows the creature "sims"; UsageError for any other, as read_controller_file expects.
 std::vector<std::string> resolve(const std::string& creature) {
