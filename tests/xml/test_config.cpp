@@ -313,16 +313,7 @@ TEST_CASE("mutated configs either load or raise ParseError, never anything else"
   int loaded = 0, rejected = 0;
   const std::string alphabet = "<>/!-?= \t\r\n\"'&;0123456789.eE+-abcXYZ";
   for (int i = 0; i < 3000; ++i) {
-    std::string t = base;
-    const int edits = 1 + static_cast<int>(rng.below(4));
-    for (int k = 0; k < edits; ++k) {
-      const size_t at = rng.below(t.size());
-      switch (rng.below(3)) {
-        case 0: t[at] = alphabet[rng.below(alphabet.size())]; break;
-        case 1: t.erase(at, 1 + rng.below(8)); break;
-        default: t.insert(at, 1, alphabet[rng.below(alphabet.size())]); break;
-      }
-    }
+    const std::string t = xml_test::mutated(rng, base, alphabet, 4);
     try {
       read_thesis_config(t);
       ++loaded;

@@ -11,6 +11,22 @@
 
 namespace xml_test {
 
+/// `base` with 1..max_edits random edits: a character replaced by one of `alphabet`, 1..8
+/// characters erased, or one of `alphabet` inserted (for the mutation-fuzz loops).
+inline std::string mutated(evo::Rng& rng, const std::string& base, const std::string& alphabet, int max_edits) {
+  std::string t = base;
+  const int edits = 1 + static_cast<int>(rng.below(static_cast<uint64_t>(max_edits)));
+  for (int k = 0; k < edits; ++k) {
+    const size_t at = rng.below(t.size());
+    switch (rng.below(3)) {
+      case 0: t[at] = alphabet[rng.below(alphabet.size())]; break;
+      case 1: t.erase(at, 1 + rng.below(8)); break;
+      default: t.insert(at, 1, alphabet[rng.below(alphabet.size())]); break;
+    }
+  }
+  return t;
+}
+
 /// The ParseError `f` throws; fails the test if it throws nothing or something else.
 inline evo::ParseError parse_error(const std::function<void()>& f) {
   try {
