@@ -111,6 +111,12 @@ void apply_setting(sim::TaskDef& t, const std::string& key, SCM v) {
     if (e.horizontal_on) e.horizontal_min = real_setting(key, v);
   } else if (key == "ground-contact") {
     e.ground_contact_on = scm_is_true(v);
+  } else if (key == "friction") {
+    t.world.mu = scm_is_false(v) ? -1.0 : real_setting(key, v);
+  } else if (key == "motor-gain") {
+    t.creature.motor_gain = real_setting(key, v);
+  } else if (key == "motor-fmax") {
+    t.creature.motor_fmax = real_setting(key, v);
   } else if (key == "constraints-fail") {
     e.constraints_fail = scm_is_true(v);
   } else if (key == "trace") {
@@ -119,7 +125,7 @@ void apply_setting(sim::TaskDef& t, const std::string& key, SCM v) {
   } else {
     throw UsageError("unknown task setting " + key +
                      "; known: max-steps gravity step creature scene beam-height beam-width target max-height "
-                     "inactivity forward horizontal ground-contact constraints-fail trace");
+                     "inactivity forward horizontal ground-contact friction motor-gain motor-fmax constraints-fail trace");
   }
 }
 
@@ -144,6 +150,9 @@ SCM settings_of(const sim::TaskDef& t) {
       entry("forward", e.forward_on ? scm_from_double(e.forward_min) : SCM_BOOL_F),
       entry("horizontal", e.horizontal_on ? scm_from_double(e.horizontal_min) : SCM_BOOL_F),
       entry("ground-contact", scm_from_bool(e.ground_contact_on)),
+      entry("friction", t.world.mu < 0 ? SCM_BOOL_F : scm_from_double(t.world.mu)),
+      entry("motor-gain", scm_from_double(t.creature.motor_gain)),
+      entry("motor-fmax", scm_from_double(t.creature.motor_fmax)),
       entry("constraints-fail", scm_from_bool(e.constraints_fail)),
       entry("trace", trace),
   };

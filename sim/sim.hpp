@@ -82,6 +82,18 @@ struct WorldDef {
 /// range (e.g. step [1e-4, 0.05], cfm [1e-10, 1], |gravity| <= 1e3; docs/sim.md).
 void validate(const WorldDef& w);
 
+/// Counts of ODE's non-fatal messages (dMessage), e.g. "LCP internal error, s <= 0", which
+/// dWorldStep's solver reports for a degenerate pivot with finite friction and then carries
+/// on. sim installs a handler that counts them instead of printing them (set the environment
+/// variable EVO_ODE_MESSAGES to print them to stderr as well); they never change a run.
+struct OdeMessageCounts {
+  uint64_t thread = 0;   ///< messages raised on the calling thread
+  uint64_t process = 0;  ///< messages raised on every thread of the process
+};
+
+/// The message counts so far (initialises ODE on the calling thread if needed).
+OdeMessageCounts ode_message_counts();
+
 // ---------------------------------------------------------------------------
 // Creatures
 // ---------------------------------------------------------------------------

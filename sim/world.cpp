@@ -2,6 +2,10 @@
 #include <cmath>
 #include <cstdarg>
 #include <cstdio>
+#include <atomic>
+#include <cstdint>
+#include <cstdio>
+#include <cstdlib>
 #include <mutex>
 #include <string>
 
@@ -55,6 +59,23 @@ namespace {
   throw OdeFault("ODE error " + std::to_string(errnum) + ": " + text);
 }
 
+thread_local std::uint64_t t_messages = 0;
+std::atomic<std::uint64_t> g_messages{0};
+const bool g_print_messages = std::getenv("EVO_ODE_MESSAGES") != nullptr;
+
+// ODE calls this for non-fatal messages, e.g. "LCP internal error, s <= 0", which dWorldStep's
+// Dantzig solver reports for a degenerate pivot with finite friction and then carries on. They
+// are counted, not printed (docs/sim.md, "ODE messages"), unless EVO_ODE_MESSAGES is set.
+void ode_message(int errnum, const char* msg, va_list ap) {
+  ++t_messages;
+  g_messages.fetch_add(1, std::memory_order_relaxed);
+  if (g_print_messages) {
+    char text[512];
+    std::vsnprintf(text, sizeof text, msg, ap);
+    std::fprintf(stderr, "ODE message %d: %s\n", errnum, text);
+  }
+}
+
 }  // namespace
 
 void ensure_ode_thread() {
@@ -63,11 +84,17 @@ void ensure_ode_thread() {
     dInitODE2(0);
     dSetErrorHandler(&ode_fault);
     dSetDebugHandler(&ode_fault);
+    dSetMessageHandler(&ode_message);
   });
   // Idempotent: ODE allocates only what the thread does not have yet.
   dAllocateODEDataForThread(dAllocateMaskAll);
 }
 
 }  // namespace detail
+
+OdeMessageCounts ode_message_counts() {
+  detail::ensure_ode_thread();
+  return {detail::t_messages, detail::g_messages.load(std::memory_order_relaxed)};
+}
 
 }  // namespace evo::sim

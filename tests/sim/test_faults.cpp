@@ -11,6 +11,8 @@
 #include <string>
 #include <vector>
 
+#include <ode/ode.h>
+
 #include "sim/sim.hpp"
 #include "sim_test_support.hpp"
 
@@ -199,4 +201,19 @@ TEST_CASE("faults: 10000 random controllers run without a crash, each with a val
   CHECK(seen.count(ExitReason::BadOutput) == 1);  // the wide constants really saturate
   CHECK(seen.size() >= 3);                        // and the runs end in several different ways
   CHECK(failed > 0);
+}
+
+TEST_CASE("faults: ODE's non-fatal messages are counted per thread and process, not fatal", "[sim][faults]") {
+  const OdeMessageCounts before = ode_message_counts();
+  dMessage(3, "test message %d", 1);
+  dMessage(3, "test message %d", 2);
+  const OdeMessageCounts after = ode_message_counts();
+  CHECK(after.thread == before.thread + 2);
+  CHECK(after.process >= before.process + 2);
+  // A run after a message is unaffected: the same controller gives the same record.
+  const TaskDef t = walk_task();
+  const RunRecord a = run_episode(t, constant_controller(t.creature, 0.3));
+  dMessage(3, "test message %d", 3);
+  const RunRecord b = run_episode(t, constant_controller(t.creature, 0.3));
+  CHECK(a == b);
 }
