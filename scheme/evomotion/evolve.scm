@@ -20,6 +20,7 @@
   #:use-module (evomotion errors)
   #:use-module (evomotion operators)
   #:use-module (evomotion controllers)
+  #:use-module (evomotion genomes)
   #:use-module (evomotion runs)
   #:use-module (evomotion fitness)
   #:use-module (evomotion tasks)
@@ -32,6 +33,7 @@
   #:use-module (ice-9 format)
   #:export (evolve
             resume
+            controller-intron-share
             result?
             result-best
             result-best-fitness
@@ -120,13 +122,43 @@ checkpoint. Callable from an #:on-generation hook or another thread."
 
 (define setting-keys
   '(pop generations seed tournament crossover mutation limit max-size oversize elitism
-        selection init-min init-max))
+        selection init-min init-max dynamic-min))
 
 (define (breed-options settings)
-  "The breeding options alist of SETTINGS."
-  (filter (lambda (entry) (memq (car entry) '(tournament crossover mutation limit max-size oversize
-                                                elitism selection init-min init-max)))
-          settings))
+  "The breeding options alist of SETTINGS, as the primitives take them: #:limit 'dynamic is
+a size limit at #:max-size (generation 0; see generation-breed-options for the others)."
+  (map (lambda (entry) (if (equal? entry '(limit . dynamic)) '(limit . size) entry))
+       (filter (lambda (entry) (memq (car entry) '(tournament crossover mutation limit max-size oversize
+                                                     elitism selection init-min init-max)))
+               settings)))
+
+(define (largest-genome-size controller)
+  "The node count of CONTROLLER's largest genome."
+  (apply max (map (lambda (dof) (genome-size (controller-genome controller dof)))
+                  (controller-dofs controller))))
+
+(define (dynamic-limit settings best)
+  "The size limit #:limit 'dynamic breeds the next generation under, given the current
+generation's BEST controller: the size of its largest genome, at least #:dynamic-min and at
+most #:max-size (Silva & Costa's heavy dynamic limit, adapted: docs/evolution.md)."
+  (min (assq-ref settings 'max-size)
+       (max (or (assq-ref settings 'dynamic-min) 1) (largest-genome-size best))))
+
+(define (generation-breed-options settings population entry)
+  "The breeding options for the generation after the one of POPULATION, whose history ENTRY
+names its best: breed-options, with #:limit 'dynamic's size limit set from that best."
+  (let ((options (breed-options settings)))
+    (if (eq? (assq-ref settings 'limit) 'dynamic)
+        (cons (cons 'max-size (dynamic-limit settings (vector-ref population (assq-ref entry 'best-index))))
+              (alist-delete 'max-size options))
+        options)))
+
+(define (controller-intron-share controller)
+  "The share of CONTROLLER's nodes, over all its genomes, that genome-simplify removes (0 to 1)."
+  (let* ((genomes (map (lambda (dof) (controller-genome controller dof)) (controller-dofs controller)))
+         (size (apply + (map genome-size genomes)))
+         (kept (apply + (map (lambda (g) (genome-size (genome-simplify g))) genomes))))
+    (if (zero? size) 0.0 (exact->inexact (/ (- size kept) size)))))
 
 ;;; Statistics
 
@@ -157,8 +189,8 @@ is valid."
     (for-each (lambda (c) (hashv-set! seen (controller-hash c) #t)) (vector->list population))
     (hash-count (const #t) seen)))
 
-(define (generation-entry generation population fitness terms phase invalid)
-  "The history entry of one generation."
+(define (generation-entry generation population fitness terms phase invalid limit)
+  "The history entry of one generation, bred under the size or depth LIMIT."
   (let* ((valid (sort (filter valid-fitness? (vector->list fitness)) <))
          (n (length valid))
          (best (best-index fitness))
@@ -172,14 +204,19 @@ is valid."
       (invalid . ,invalid)
       (phase . ,(exact->inexact phase))
       (best-index . ,best)
+      (best-size . ,(%controller-size (vector-ref population best)))
+      (best-introns . ,(controller-intron-share (vector-ref population best)))
+      (limit . ,limit)
       (terms . ,(vector-ref terms best)))))
 
 (define (history->tsv history)
   "The history as TSV text: a header line, then one row per generation: generation, best,
-mean, median, mean-size, distinct, invalid, phase, then one column per style-point term of the
+mean, median, mean-size, distinct, invalid, phase, best-size, best-introns (the share of the
+best controller's nodes that genome-simplify removes), limit (the size or depth limit the
+generation was bred under), then one column per style-point term of the
 best individual (its raw penalty)."
   (let* ((term-names (if (null? history) '() (map car (assq-ref (car history) 'terms))))
-         (columns '(generation best mean median mean-size distinct invalid phase)))
+         (columns '(generation best mean median mean-size distinct invalid phase best-size best-introns limit)))
     (call-with-output-string
       (lambda (port)
         (display (string-join (map symbol->string (append columns term-names)) "\t") port)
@@ -277,22 +314,22 @@ fitness values become -inf.0 and are reported on the current output port."
                                     ,@(if (task-name task) `((task . ,(task-name task))) '())))
      (task-operators task) "best")))
 
-(define (run-loop task settings generation population history checkpoint-dir on-generation
+(define (run-loop task settings generation population limit history checkpoint-dir on-generation
                   threads progress? keep view?)
-  "Evolve from GENERATION (whose POPULATION is not evaluated yet) to the last generation."
+  "Evolve from GENERATION (whose POPULATION, bred under the size or depth LIMIT, is not
+evaluated yet) to the last generation."
   (let* ((generations (assq-ref settings 'generations))
          (seed (assq-ref settings 'seed))
-         (options (breed-options settings))
          (evaluator (and (task-def task) (%make-evaluator (task-def task) threads)))
          (out (current-output-port))
          (bar (and progress? (progress-bar out))))
-    (let loop ((g generation) (pop population) (history history) (last #f))
+    (let loop ((g generation) (pop population) (limit limit) (history history) (last #f))
       (let* ((start (get-internal-real-time))
              (records (evaluate-population task evaluator pop bar)))
         (if (not records)
             (finish task settings last history #f #t checkpoint-dir)
             (let-values (((fitness terms phase invalid) (score-population task records g generations)))
-              (let* ((entry (generation-entry g pop fitness terms phase invalid))
+              (let* ((entry (generation-entry g pop fitness terms phase invalid limit))
                      (history (append history (list entry)))
                      (best (assq-ref entry 'best-index))
                      (state (list g pop fitness (vector-ref records best) entry)))
@@ -312,7 +349,9 @@ fitness values become -inf.0 and are reported on the current output port."
                         ((%interrupted?) (finish task settings state history #f #t checkpoint-dir))
                         ((eq? hook 'stop) (finish task settings state history #f #f checkpoint-dir))
                         (else
-                         (loop (+ g 1) (%breed seed g pop fitness options) history state)))))))))))
+                         (let ((options (generation-breed-options settings pop entry)))
+                           (loop (+ g 1) (%breed seed g pop fitness options) (assq-ref options 'max-size)
+                                 history state))))))))))))
 
 (define (finish task settings state history complete? interrupted? checkpoint-dir)
   "The result of a run whose last evaluated generation is STATE (G POP FITNESS BEST-RUN ENTRY),
@@ -361,13 +400,16 @@ SEEDS .. POP-1, individual i drawn from the stream (seed, 0, i, Init)."
 
 (define* (evolve task #:key (pop 500) (generations 50) (seed 1) (threads 0) (tournament 10)
                  (crossover 0.9) (mutation 0.1) (limit 'size) (max-size 200) (oversize 'mixed)
-                 (elitism 1) (selection 'tournament) (init-min 2) (init-max 6) (seeds '())
-                 (checkpoint #f) (keep 3) (on-generation #f) (out #f) (progress #t) (view #f))
+                 (elitism 1) (selection 'tournament) (init-min 2) (init-max 6) (dynamic-min 20)
+                 (seeds '()) (checkpoint #f) (keep 3) (on-generation #f) (out #f) (progress #t)
+                 (view #f))
   "Evolve controllers for TASK and return a result (result-best, result-best-fitness,
 result-history, ...). #:pop individuals for #:generations generations from #:seed; #:threads
 simulation workers (0: one per core; results do not depend on it); breeding by #:selection
 ('tournament of #:tournament, or 'roulette), #:crossover and #:mutation rates, #:elitism best
-copied, size (#:limit 'size) or depth ('depth) limit #:max-size, oversized children handled by
+copied, size (#:limit 'size) or depth ('depth) limit #:max-size, or 'dynamic: a size limit
+that follows the size of each generation's best (its largest genome, at least #:dynamic-min,
+at most #:max-size; Silva & Costa 2005, docs/evolution.md), oversized children handled by
 #:oversize ('koza, 'regenerate or 'mixed, thesis 5.5); generation 0 by ramped half-and-half
 over depths #:init-min..#:init-max, after the controllers in #:seeds. #:checkpoint DIR writes
 a checkpoint per generation (the newest #:keep kept; see resume). #:on-generation is called
@@ -379,19 +421,24 @@ run goes on; closing the window does not stop the run."
   (unless (and (integer? pop) (> pop 0)) (raise-usage-error "evolve" "#:pop must be a positive integer"))
   (unless (and (integer? generations) (> generations 0))
     (raise-usage-error "evolve" "#:generations must be a positive integer"))
+  (unless (memq limit '(size depth dynamic))
+    (raise-usage-error "evolve" "#:limit must be 'size, 'depth or 'dynamic, not ~s" limit))
+  (unless (and (integer? dynamic-min) (exact? dynamic-min) (>= dynamic-min 1))
+    (raise-usage-error "evolve" "#:dynamic-min must be a positive integer, not ~s" dynamic-min))
   (check-seeds task seeds)
   (let ((settings `((pop . ,pop) (generations . ,generations) (seed . ,seed)
                     ,@(evolution-options #:tournament tournament #:crossover crossover #:mutation mutation
                                          #:limit limit #:max-size max-size #:oversize oversize
                                          #:elitism elitism #:selection selection
-                                         #:init-min init-min #:init-max init-max))))
+                                         #:init-min init-min #:init-max init-max)
+                    ,@(if (eq? limit 'dynamic) `((dynamic-min . ,dynamic-min)) '()))))
     (when checkpoint
       (ensure-directory checkpoint)
       (for-each delete-file (checkpoint-files checkpoint)))
     (let ((result (with-interrupts
                    (lambda ()
-                     (run-loop task settings 0 (initial-population task settings seeds) '() checkpoint
-                               on-generation threads progress keep view)))))
+                     (run-loop task settings 0 (initial-population task settings seeds) max-size '()
+                               checkpoint on-generation threads progress keep view)))))
       (when out (write-result result out))
       result)))
 
@@ -437,9 +484,11 @@ resume says so and uses the previous one. #:generations extends (or shortens) th
                    (lambda ()
                      (if (>= (+ g 1) (assq-ref settings 'generations))
                          (rescore-final t settings g pop fitness history)
-                         (run-loop t settings (+ g 1)
-                                   (%breed (assq-ref settings 'seed) g pop fitness (breed-options settings))
-                                   history dir on-generation threads progress keep view))))))
+                         (let ((options (generation-breed-options settings pop (last history))))
+                           (run-loop t settings (+ g 1)
+                                     (%breed (assq-ref settings 'seed) g pop fitness options)
+                                     (assq-ref options 'max-size)
+                                     history dir on-generation threads progress keep view)))))))
             (when out (write-result result out))
             result)))))
 

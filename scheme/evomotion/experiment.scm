@@ -39,8 +39,9 @@ controller; warnings (size or parent mismatches) are printed on the current outp
   (%write-controller-xml controller file))
 
 (define (config->task config)
-  "The walk task with CONFIG's operators, gravity and max-steps, registered as 'config-task."
-  (let ((task (task-with walk-task #:name 'config-task #:operators (assq-ref config 'operators)
+  "thesis-walk-task (the thesis's physics, appendix F) with CONFIG's operators, gravity and
+max-steps, registered as 'config-task."
+  (let ((task (task-with thesis-walk-task #:name 'config-task #:operators (assq-ref config 'operators)
                          #:gravity (assq-ref config 'gravity) #:max-steps (assq-ref config 'max-steps))))
     (register-task! task)))
 

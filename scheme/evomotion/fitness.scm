@@ -9,7 +9,9 @@
 ;;;
 ;;; Appendix A's function is split the same way: thesis-base-fitness (the distance) plus
 ;;; thesis-style-points (failure, height, axis, direction, early exit), and equals
-;;; thesis-fitness for every run and phase.
+;;; thesis-fitness for every run and phase. default-style-points, which walk-task and
+;;; balance-task use, are the same terms with one fix (docs/tuning.md): the height term is a
+;;; penalty only, never a bonus.
 (define-module (evomotion fitness)
   #:use-module (evomotion runs)
   #:export (map-range
@@ -19,6 +21,9 @@
             thesis-base-fitness
             thesis-style-points
             thesis-terms
+            default-terms
+            default-style-points
+            default-fitness
             score))
 
 (define (map-range value in-high in-low out-high out-low)
@@ -93,3 +98,24 @@ points' penalties, and the alist ((NAME . PENALTY) ...) of the raw (unphased) pe
          (terms (map (lambda (sp) (cons (car sp) ((cdr sp) run))) style-points)))
     (values (if (null? terms) base (+ base (* phase (apply + (map cdr terms)))))
             terms)))
+
+(define (default-terms run)
+  "thesis-terms of RUN with one change (docs/tuning.md, \"Fitness\"): the height term is at
+most 0. Appendix A maps the root's maximum height from [characterHeight, characterHeight + 1]
+to a penalty in [0, 1]; the thesis dropped its creature from characterHeight, but ours starts
+resting on the plane (root centre at half the body height), so taken literally the term turns
+into a bonus of up to 1 for staying low. Here it only penalises rising above characterHeight."
+  (map (lambda (term) (if (eq? (car term) 'height) (cons 'height (min 0 (cdr term))) term))
+       (thesis-terms run)))
+
+(define default-style-points
+  ;; The style points of walk-task and balance-task: default-terms as
+  ;; ((NAME . (lambda (run) PENALTY)) ...), named as in thesis-style-points.
+  (map (lambda (name) (cons name (lambda (run) (assq-ref (default-terms run) name))))
+       '(failed height axis direction early-exit)))
+
+(define (default-fitness run phase)
+  "thesis-base-fitness plus PHASE times the sum of the default-terms of RUN: what evolve
+scores for walk-task and balance-task, in one procedure."
+  (+ (thesis-base-fitness run phase)
+     (* phase (apply + (map cdr (default-terms run))))))

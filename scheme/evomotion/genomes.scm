@@ -25,9 +25,9 @@
             genome-mutate)
   #:re-export (<genome>))
 
-(define* (string->genome text #:optional (ops thesis-operators))
+(define* (string->genome text #:optional (ops default-operators))
   "Read the genome in TEXT (one S-expression, e.g. \"(* (abs (pos y root)) 2)\") over the
-operator set OPS (default thesis-operators). Bad text raises an evomotion-parse-error
+operator set OPS (default default-operators, walk-task's). Bad text raises an evomotion-parse-error
 whose line and column (see parse-error-line, parse-error-column) point into TEXT."
   (%string->genome text ops))
 

@@ -14,6 +14,7 @@
             operator-set-constants
             operator-set=?
             thesis-operators
+            default-operators
             known-operators
             creature-inputs
             known-creatures
@@ -81,6 +82,11 @@ e.g. (creature-inputs 'sims). An unknown name raises an evomotion-usage-error."
 ;; The thesis's operator set (appendix E): + - * / abs iflz > <, constants in [-5, 5], over
 ;; the Sims creature's inputs.
 (define thesis-operators (%thesis-operators (%creature-inputs "sims")))
+
+;; evomotion's default operator set, walk-task's and balance-task's: the thesis's plus sin and
+;; cos (docs/tuning.md, "Operators"), constants in [-5, 5], over the Sims creature's inputs.
+(define default-operators
+  (operator-set '(+ - * / abs iflz > < sin cos) #:inputs (%creature-inputs "sims")))
 
 (define-method (write (ops <operator-set>) port)
   "Write OPS as #<operator-set + - ..., N inputs>."

@@ -48,6 +48,10 @@
             task-max-steps
             walk-task
             balance-task
+            thesis-walk-task
+            thesis-balance-task
+            default-operator-names
+            thesis-operator-names
             register-task!
             find-task
             registered-tasks
@@ -187,22 +191,38 @@ by the name a checkpoint records. Returns TASK."
   "The names of every registered task."
   (hash-map->list (lambda (k v) k) registry))
 
+(define default-operator-names
+  ;; The primitives of make-task's default operator set: the thesis's (appendix E) plus sin
+  ;; and cos, which give evolution an oscillator of the time input in one node
+  ;; (docs/tuning.md, "Operators").
+  '(+ - * / abs iflz > < sin cos))
+
+(define thesis-operator-names
+  ;; Appendix E's primitives, as the thesis ran them.
+  '(+ - * / abs iflz > <))
+
 (define* (make-task #:key (name #f) (creature (sims-creature)) (scene 'ground) (max-steps 2500)
                     (constraints 'all) (constraints-fail #f) (gravity -9.81) (target #f) (trace '())
-                    (operators '(+ - * / abs iflz > <)) (fitness thesis-base-fitness)
-                    (style-points thesis-style-points) (phase gritz-phase) (settings '()))
+                    (friction 1.0) (motor-gain 20.0) (motor-fmax 50.0)
+                    (operators default-operator-names) (fitness thesis-base-fitness)
+                    (style-points default-style-points) (phase gritz-phase) (settings '()))
   "A simulation task: CREATURE in SCENE ('ground or 'beam) for at most MAX-STEPS steps with
 the #:constraints (see docs/scheme.md: 'all, 'none or a list such as '(max-height (forward .
 0.5))), #:gravity (Y acceleration, or #(X Y Z)), #:target #(X Y Z) or #f, #:trace channel
-names to record; #:operators an operator set or a list of primitive names (the creature's
-inputs are added); #:fitness (lambda (run phase) ...), #:style-points ((NAME . (lambda (run)
-PENALTY)) ...), #:phase (lambda (generation generations) ...). #:settings is a raw settings
-alist applied last (keys as task-settings). With a #:name the task is also registered."
+names to record; #:friction the Coulomb friction of every contact (#f: infinite, appendix
+F's dInfinity), #:motor-gain and #:motor-fmax the creature's joint motors (docs/tuning.md
+gives the reasons for the defaults 1.0, 20 and 50); #:operators an operator set or a list of
+primitive names (the creature's inputs are added); #:fitness (lambda (run phase) ...),
+#:style-points ((NAME . (lambda (run) PENALTY)) ...), #:phase (lambda (generation
+generations) ...). #:settings is a raw settings alist applied last (keys as task-settings).
+With a #:name the task is also registered."
   (let* ((base (%task-def-with (if (eq? scene 'beam) (%beam-task-def) (%walk-task-def))
                                `((creature . ,creature) (scene . ,scene))))
          (def (%task-def-with base
                               (append `((max-steps . ,max-steps) (gravity . ,gravity) (target . ,target)
                                         (trace . ,(map (lambda (t) (if (pair? t) (input->string t) t)) trace))
+                                        (friction . ,friction) (motor-gain . ,motor-gain)
+                                        (motor-fmax . ,motor-fmax)
                                         (constraints-fail . ,constraints-fail))
                                       (constraint-settings constraints)
                                       settings)))
@@ -235,6 +255,7 @@ constant (0: inputs only). With a #:name the task is also registered."
 (define* (task-with task #:key (name unchanged) (creature unchanged) (scene unchanged)
                     (max-steps unchanged) (constraints unchanged) (constraints-fail unchanged)
                     (gravity unchanged) (target unchanged) (trace unchanged)
+                    (friction unchanged) (motor-gain unchanged) (motor-fmax unchanged)
                     (operators unchanged) (fitness unchanged) (style-points unchanged)
                     (phase unchanged) (settings '()))
   "A new task: TASK with the given fields changed (same keywords as make-task), e.g.
@@ -256,6 +277,9 @@ is not registered (register-task! it under a new name if a checkpointed run must
                        (if (eq? trace unchanged) '()
                            `((trace . ,(map (lambda (t) (if (pair? t) (input->string t) t)) trace))))
                        (if (eq? constraints-fail unchanged) '() `((constraints-fail . ,constraints-fail)))
+                       (if (eq? friction unchanged) '() `((friction . ,friction)))
+                       (if (eq? motor-gain unchanged) '() `((motor-gain . ,motor-gain)))
+                       (if (eq? motor-fmax unchanged) '() `((motor-fmax . ,motor-fmax)))
                        (if (eq? constraints unchanged) '() (constraint-settings constraints))
                        settings))
              (def (%task-def-with def changes))
@@ -267,14 +291,28 @@ is not registered (register-task! it under a new name if a checkpointed run must
                     (pick phase (task-phase task)) #f))))
 
 (define walk-task
-  ;; Thesis 6.1: the Sims creature on the ground plane, 2500 steps, every constraint of 5.2,
-  ;; appendix A's fitness with its style points phased in by gritz-phase.
+  ;; Thesis 6.1 with evomotion's tuned defaults (docs/tuning.md): the Sims creature on the
+  ;; ground plane, 2500 steps, every constraint of 5.2, friction 1, motors gain 20 and FMax
+  ;; 50, the thesis's operators plus sin and cos; appendix A's fitness with the height term
+  ;; a penalty only (default-style-points), phased in by gritz-phase.
   (make-task #:name 'walk-task))
 
 (define balance-task
-  ;; Thesis 6.2: the Sims creature on a 0.6 m wide beam 1 m above the plane; touching the
-  ;; plane ends the run. Appendix A's fitness, positions taken relative to the beam top.
+  ;; Thesis 6.2 with the same defaults: the Sims creature on a 0.6 m wide beam 1 m above the
+  ;; plane; touching the plane ends the run. Positions are taken relative to the beam top.
   (make-task #:name 'balance-task #:scene 'beam))
+
+(define thesis-walk-task
+  ;; Thesis 6.1 exactly as the thesis set it up: appendix F's infinite friction, Table 4.1's
+  ;; motors (gain 10, FMax 20), appendix E's operators and appendix A's style points taken
+  ;; literally. For reproducing the thesis; it barely moves (docs/tuning.md).
+  (make-task #:name 'thesis-walk-task #:friction #f #:motor-gain 10.0 #:motor-fmax 20.0
+             #:operators thesis-operator-names #:style-points thesis-style-points))
+
+(define thesis-balance-task
+  ;; Thesis 6.2 as the thesis set it up (see thesis-walk-task).
+  (make-task #:name 'thesis-balance-task #:scene 'beam #:friction #f #:motor-gain 10.0
+             #:motor-fmax 20.0 #:operators thesis-operator-names #:style-points thesis-style-points))
 
 ;;; Running
 

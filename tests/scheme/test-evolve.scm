@@ -36,13 +36,13 @@
     (assq-ref (last (result-history one-thread)) 'best) (result-best-fitness one-thread))
   (test-equal "and is the maximum of the last generation"
     (apply max (vector->list (result-fitness one-thread))) (result-best-fitness one-thread))
-  (test-equal "it is appendix A's fitness of its run at the last phase"
+  (test-equal "it is the default fitness of its run at the last phase"
     (result-best-fitness one-thread)
-    (thesis-fitness (simulate (result-best one-thread) task) (gritz-phase 3 4)))
+    (default-fitness (simulate (result-best one-thread) task) (gritz-phase 3 4)))
   (test-assert (run=? (result-best-run one-thread) (simulate (result-best one-thread) task)))
   (test-equal "the best carries its metadata" 3 (assq-ref (controller-meta (result-best one-thread)) 'generation))
   (let ((entry (car (result-history one-thread))))
-    (test-equal '(generation best mean median mean-size distinct invalid phase best-index terms) (map car entry))
+    (test-equal '(generation best mean median mean-size distinct invalid phase best-index best-size best-introns limit terms) (map car entry))
     (test-equal "phase 0 in generation 0" 0.0 (assq-ref entry 'phase))
     (test-equal '(failed height axis direction early-exit) (map car (assq-ref entry 'terms)))
     (test-assert (<= (assq-ref entry 'distinct) 24))
@@ -51,6 +51,41 @@
 (test-group "determinism"
   (test-assert "threads 1 and 2 give the same run" (same-result? one-thread (run #:threads 2)))
   (test-assert "another seed gives another run" (not (same-result? one-thread (run #:seed 4)))))
+
+(test-group "dynamic size limit (Silva & Costa) and the intron report"
+  (define (dyn . args)
+    (car (quiet (lambda () (apply evolve task #:pop 24 #:seed 3 #:threads 1 #:limit 'dynamic
+                                  #:dynamic-min 8 args)))))
+  (let* ((r (dyn #:generations 5))
+         (history (result-history r))
+         (max-genome (lambda (c) (apply max (map (lambda (d) (genome-size (controller-genome c d)))
+                                               (controller-dofs c))))))
+    (test-equal "generation 0 is drawn under #:max-size" 200 (assq-ref (car history) 'limit))
+    (test-assert "later generations are bred under the dynamic limit, at least #:dynamic-min"
+      (every (lambda (e) (<= 8 (assq-ref e 'limit) 200)) (cdr history)))
+    (test-assert "it follows the best: below the fixed limit here"
+      (any (lambda (e) (< (assq-ref e 'limit) 200)) (cdr history)))
+    (test-assert "every genome of the last generation fits its limit with the 10% buffer"
+      (every (lambda (c) (<= (max-genome c) (floor (* 1.1 (assq-ref (last history) 'limit)))))
+             (vector->list (result-population r))))
+    (test-assert "a fixed-limit run records its limit in every generation"
+      (every (lambda (e) (= 200 (assq-ref e 'limit))) (result-history (run #:generations 2))))
+    (test-assert "best-introns is a share"
+      (every (lambda (e) (<= 0 (assq-ref e 'best-introns) 1)) history))
+    (test-equal "and is the simplifier's share of the best controller"
+      (controller-intron-share (result-best r)) (assq-ref (last history) 'best-introns))
+    (test-equal "best-size is the best controller's node count"
+      (apply + (map (lambda (d) (genome-size (controller-genome (result-best r) d))) (controller-dofs (result-best r))))
+      (assq-ref (last history) 'best-size))
+    (let* ((dir (temp-file "dynamic"))
+           (stopped (dyn #:generations 5 #:checkpoint dir
+                         #:on-generation (lambda (e) (and (= (assq-ref e 'generation) 1) 'stop))))
+           (resumed (car (quiet (lambda () (resume dir))))))
+      (test-assert "resume continues the dynamic limit exactly" (same-result? r resumed))))
+  (test-equal "an unknown #:limit is refused" 'evomotion-usage-error
+    (car (condition-of (lambda () (evolve task #:pop 4 #:generations 1 #:limit 'elastic)))))
+  (test-equal "a bad #:dynamic-min is refused" 'evomotion-usage-error
+    (car (condition-of (lambda () (evolve task #:pop 4 #:generations 1 #:limit 'dynamic #:dynamic-min 0))))))
 
 (test-group "checkpoints and resume"
   (let* ((dir-a (temp-file "straight"))

@@ -1,5 +1,5 @@
 ;;; Appendix A's fitness, map-range and the phase, on run records made by hand.
-(use-modules (srfi srfi-64) (srfi srfi-11) (evomotion) (harness))
+(use-modules (srfi srfi-64) (srfi srfi-1) (srfi srfi-11) (evomotion) (harness))
 
 (test-begin "fitness")
 
@@ -67,6 +67,26 @@
   (let-values (((total terms) (score (lambda (r p) (* 3 p)) '() run 0.5)))
     (test-equal "no style points: the fitness alone" 1.5 total)
     (test-equal '() terms)))
+
+(test-group "default-terms: appendix A with the height term a penalty only"
+  (test-approximate "staying low is no bonus" 0.0
+    (assq-ref (default-terms (make-run-record #:max-position #(0 1 0) #:steps 2500)) 'height) 1e-12)
+  (test-approximate "rising above the body height is penalised as in appendix A" -0.5
+    (assq-ref (default-terms run) 'height) 1e-12)
+  (test-equal "the other terms are appendix A's"
+    (alist-delete 'height (thesis-terms run)) (alist-delete 'height (default-terms run)))
+  (test-equal "a failed run scores only the failure"
+    (thesis-terms (make-run-record #:exit-reason 'non-finite #:failed #t))
+    (default-terms (make-run-record #:exit-reason 'non-finite #:failed #t)))
+  (test-equal "style points list the same terms in the same order"
+    (map car thesis-style-points) (map car default-style-points))
+  (let ((low (make-run-record #:final-position #(0 1 5) #:max-position #(0 1 5) #:steps 2500
+                              #:max-steps 2500 #:body-height 2)))
+    (test-approximate "default-fitness of a complete low run is its base" 1.0
+      (default-fitness low 0.5) 1e-12)
+    (test-assert "thesis-fitness rewards the same low run more" (> (thesis-fitness low 0.5) (default-fitness low 0.5)))
+    (let-values (((f terms) (score thesis-base-fitness default-style-points low 0.5)))
+      (test-approximate "score with default-style-points is default-fitness" (default-fitness low 0.5) f 1e-12))))
 
 (test-group "run records"
   (test-equal 1250 (run-steps run))

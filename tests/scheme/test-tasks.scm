@@ -104,4 +104,41 @@
       (test-assert "same run as simulate" (run=? run (simulate a short-walk)))
       (test-assert "a BVH file" (string-prefix? "HIERARCHY" (call-with-input-file file get-string-all))))))
 
+(test-group "tuned defaults and the thesis's tasks (docs/tuning.md)"
+  (let ((s (task-settings walk-task)))
+    (test-equal 1.0 (assq-ref s 'friction))
+    (test-equal 20.0 (assq-ref s 'motor-gain))
+    (test-equal 50.0 (assq-ref s 'motor-fmax)))
+  (test-equal '(+ - * / abs iflz > < sin cos) (operator-set-names (task-operators walk-task)))
+  (test-equal (operator-set-names (task-operators walk-task)) (operator-set-names (task-operators balance-task)))
+  (test-assert (operator-set=? default-operators (task-operators walk-task)))
+  (test-eq default-style-points (task-style-points walk-task))
+  (let ((s (task-settings thesis-walk-task)))
+    (test-equal "appendix F's infinite friction" #f (assq-ref s 'friction))
+    (test-equal 10.0 (assq-ref s 'motor-gain))
+    (test-equal 20.0 (assq-ref s 'motor-fmax)))
+  (test-assert (operator-set=? thesis-operators (task-operators thesis-walk-task)))
+  (test-eq thesis-style-points (task-style-points thesis-walk-task))
+  (test-eq 'beam (assq-ref (task-settings thesis-balance-task) 'scene))
+  (test-eq thesis-walk-task (find-task 'thesis-walk-task))
+  (let ((t (task-with walk-task #:friction 0.5 #:motor-gain 5 #:motor-fmax 7)))
+    (test-equal 0.5 (assq-ref (task-settings t) 'friction))
+    (test-equal 5.0 (assq-ref (task-settings t) 'motor-gain))
+    (test-equal 7.0 (assq-ref (task-settings t) 'motor-fmax)))
+  (test-equal "friction #f is infinite" #f (assq-ref (task-settings (task-with walk-task #:friction #f)) 'friction))
+  (test-equal "a negative fmax is refused" 'evomotion-usage-error
+    (car (condition-of (lambda () (task-with walk-task #:motor-fmax -1)))))
+  (test-equal "a non-number friction is refused" 'evomotion-usage-error
+    (car (condition-of (lambda () (task-with walk-task #:friction 'sticky)))))
+  ;; The same constant controller on the same task: friction and motors change the motion.
+  (let* ((c (make-controller (map (lambda (d) (cons d (string->genome "(* 0.7 (sin (* 8 time)))")))
+                                  (creature-dofs (sims-creature)))))
+         (short (task-with walk-task #:max-steps 300 #:constraints 'none)))
+    (test-assert "friction changes the run"
+      (not (equal? (run-final-position (simulate c short))
+                   (run-final-position (simulate c (task-with short #:friction #f))))))
+    (test-assert "the motors change the run"
+      (not (equal? (run-final-position (simulate c short))
+                   (run-final-position (simulate c (task-with short #:motor-fmax 5))))))))
+
 (test-exit "tasks")
