@@ -36,10 +36,12 @@ struct ConstraintView {
   double up;            ///< body Y axis . world Y
   bool ground_touched;  ///< the creature touched the ground plane in this step
   bool beam;            ///< the scene is the balance beam
+  double beam_end_z;    ///< beam scene: Z of the beam's far end
 };
 
-/// Checks the hard constraints in a fixed order (ground contact, max height,
-/// backwards, horizontal, inactivity). `last_check` is the root position at the
+/// Checks the hard constraints in a fixed order (ground contact, then the beam
+/// crossing, which ends a beam run as done, then max height, backwards,
+/// horizontal, inactivity). `last_check` is the root position at the
 /// previous inactivity check and is updated at each check. Returns Completed if
 /// the run goes on.
 ExitReason check_constraints(const EpisodeDef& e, const ConstraintView& s, double last_check[3]);

@@ -443,6 +443,7 @@ RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
   const double floor_y = sd_.creature_offset.y;
   const double body_height = cd_.body_height();
   const bool beam = sd_.kind == SceneDef::Kind::Beam;
+  const double beam_end_z = sd_.beam_start_z + sd_.beam_length;
   const double dt = wd_.step;
   const double gain = cd_.motor_gain, margin = cd_.stop_margin;
   const size_t ndof = dofs_.size();
@@ -541,7 +542,7 @@ RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
         ground = true;
       }
     if (sink_) emit_frame(k + 1);
-    const ConstraintView view{k + 1, rp, floor_y, body_height, forward, up, ground, beam};
+    const ConstraintView view{k + 1, rp, floor_y, body_height, forward, up, ground, beam, beam_end_z};
     const ExitReason cr = check_constraints(ed_, view, last_check);
     if (cr != ExitReason::Completed) {
       exit = cr;

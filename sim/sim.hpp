@@ -203,10 +203,10 @@ struct SceneDef {
   Kind kind = Kind::Ground;       ///< which task
   Vec3 creature_offset;           ///< added to every body's initial position
   // Beam (Kind::Beam): an axis-aligned box along Z whose top is at beam_height.
-  double beam_width = 0.6;        ///< beam extent along X (m)
+  double beam_width = 2.0;        ///< beam extent along X (m): the narrowest the arms still reach (docs/tuning.md)
   double beam_height = 1.0;       ///< height of the beam's top face above the plane (m)
-  double beam_length = 30.0;      ///< beam extent along Z (m)
-  double beam_start_z = -5.0;     ///< Z of the beam's rear end (m)
+  double beam_length = 12.0;      ///< beam extent along Z (m)
+  double beam_start_z = -2.0;     ///< Z of the beam's rear end (m): the far end is at z = 10
   bool has_target = false;        ///< whether `target` is used
   Vec3 target;                    ///< a target point (records track the root's distance to it)
 };
@@ -293,10 +293,12 @@ enum class ExitReason : uint8_t {
   NonFinite,      ///< health: a body's state became non-finite (failed)
   OutOfBounds,    ///< health: a body left max_abs_position (failed)
   TooFast,        ///< health: a body exceeded a speed limit (failed)
+  Crossed,        ///< beam scene: the root passed the beam's far end; the task is done (not failed)
 };
 
 /// Canonical name: "completed", "max-height", "inactive", "backwards",
-/// "horizontal", "ground-contact", "bad-output", "non-finite", "out-of-bounds", "too-fast".
+/// "horizontal", "ground-contact", "bad-output", "non-finite", "out-of-bounds", "too-fast",
+/// "crossed".
 std::string_view exit_reason_name(ExitReason r);
 /// Inverse of exit_reason_name; returns false if unknown.
 bool find_exit_reason(std::string_view name, ExitReason* out);

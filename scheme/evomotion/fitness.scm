@@ -100,13 +100,19 @@ points' penalties, and the alist ((NAME . PENALTY) ...) of the raw (unphased) pe
             terms)))
 
 (define (default-terms run)
-  "thesis-terms of RUN with one change (docs/tuning.md, \"Fitness\"): the height term is at
-most 0. Appendix A maps the root's maximum height from [characterHeight, characterHeight + 1]
+  "thesis-terms of RUN with two changes (docs/tuning.md, \"Fitness\"). A run that crossed
+the beam (exit reason crossed) finished its task, so its early exit costs nothing. The height
+term is at most 0. Appendix A maps the root's maximum height from [characterHeight, characterHeight + 1]
 to a penalty in [0, 1]; the thesis dropped its creature from characterHeight, but ours starts
 resting on the plane (root centre at half the body height), so taken literally the term turns
 into a bonus of up to 1 for staying low. Here it only penalises rising above characterHeight."
-  (map (lambda (term) (if (eq? (car term) 'height) (cons 'height (min 0 (cdr term))) term))
-       (thesis-terms run)))
+  (let ((crossed (eq? (run-exit-reason run) 'crossed)))
+    (map (lambda (term)
+           (case (car term)
+             ((height) (cons 'height (min 0 (cdr term))))
+             ((early-exit) (if crossed '(early-exit . 0) term))
+             (else term)))
+         (thesis-terms run))))
 
 (define default-style-points
   ;; The style points of walk-task and balance-task: default-terms as

@@ -43,8 +43,9 @@
 
 (define (run-exit-reason run)
   "Why RUN ended, a symbol: completed, max-height, inactive, backwards, horizontal,
-ground-contact (constraint exits), or bad-output, non-finite, out-of-bounds, too-fast (the
-health guard, which fails the run)."
+ground-contact (constraint exits), bad-output, non-finite, out-of-bounds, too-fast (the
+health guard, which fails the run), or crossed (a beam run whose root passed the beam's far
+end: the task is done)."
   (%run-exit-reason run))
 
 (define (run-failed? run)
@@ -132,7 +133,7 @@ beam, #(0 0 0) on the ground."
 (define exit-reasons
   ;; Every exit reason, in the simulator's order.
   '(completed max-height inactive backwards horizontal ground-contact
-              bad-output non-finite out-of-bounds too-fast))
+              bad-output non-finite out-of-bounds too-fast crossed))
 
 (define* (make-run-record #:key steps exit-reason (failed #f) start-position final-position
                           max-position min-position min-forward min-up energy ground-contacts

@@ -75,6 +75,15 @@
     (assq-ref (default-terms run) 'height) 1e-12)
   (test-equal "the other terms are appendix A's"
     (alist-delete 'height (thesis-terms run)) (alist-delete 'height (default-terms run)))
+  (test-approximate "a run that crossed the beam is not charged for ending early" 0.0
+    (assq-ref (default-terms (make-run-record #:exit-reason 'crossed #:steps 1000 #:max-steps 2500)) 'early-exit)
+    1e-12)
+  (test-approximate "appendix A charges it" -0.6
+    (assq-ref (thesis-terms (make-run-record #:exit-reason 'crossed #:steps 1000 #:max-steps 2500)) 'early-exit)
+    1e-12)
+  (test-approximate "any other early exit is charged as in appendix A" -0.6
+    (assq-ref (default-terms (make-run-record #:exit-reason 'inactive #:steps 1000 #:max-steps 2500)) 'early-exit)
+    1e-12)
   (test-equal "a failed run scores only the failure"
     (thesis-terms (make-run-record #:exit-reason 'non-finite #:failed #t))
     (default-terms (make-run-record #:exit-reason 'non-finite #:failed #t)))

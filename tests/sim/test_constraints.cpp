@@ -146,8 +146,8 @@ TEST_CASE("balance beam: resting on the beam is fine, falling off is ground cont
   for (int n : still.ground_contacts) CHECK(n == 0);
   CHECK(still.final_pos.y == Approx(2.0).margin(0.01));  // on the 1 m beam
 
-  // Started beside the beam's edge, the creature tips off and touches the ground.
-  t.scene.creature_offset.x = 0.8;
+  // Started with its centre beyond the beam's edge, the creature tips off and touches the ground.
+  t.scene.creature_offset.x = t.scene.beam_width / 2 + 0.3;
   const RunRecord fall = run_episode(t, constant_controller(t.creature, 0.0));
   CHECK(fall.exit == ExitReason::GroundContact);
   CHECK_FALSE(fall.failed);
@@ -186,4 +186,25 @@ TEST_CASE("target distance is tracked when the scene has a target", "[sim][const
   CHECK(r.final_target_distance == Approx(std::sqrt(dx * dx + dy * dy + dz * dz)));
   const RunRecord none = run_episode(walk_task(), gait(t.creature, 7, -0.5, 3.14, false));
   CHECK(none.final_target_distance == 0.0);
+}
+
+TEST_CASE("balance beam: passing the far end ends the run as crossed, not failed", "[sim][constraints][beam]") {
+  TaskDef t = beam_task();
+  const double end = t.scene.beam_start_z + t.scene.beam_length;
+  CHECK(end == Approx(10.0));
+  t.scene.creature_offset.z = end + 0.01;  // the root starts just past the end
+  const RunRecord past = run_episode(t, constant_controller(t.creature, 0.0));
+  CHECK(past.exit == ExitReason::Crossed);
+  CHECK(exit_reason_name(past.exit) == "crossed");
+  CHECK_FALSE(past.failed);
+  CHECK(past.steps == 1);
+
+  t.scene.creature_offset.z = end - 1.0;  // a metre short of it: resting there never crosses
+  const RunRecord short_of = run_episode(t, constant_controller(t.creature, 0.0));
+  CHECK(short_of.exit == ExitReason::Inactive);
+
+  // The ground scene has no beam end: far along +Z is just far.
+  TaskDef g = walk_task();
+  g.scene.creature_offset.z = end + 5.0;
+  CHECK(run_episode(g, constant_controller(g.creature, 0.0)).exit == ExitReason::Inactive);
 }
