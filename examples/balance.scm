@@ -1,4 +1,4 @@
-;;; examples/balance.scm: the balance test (thesis 6.2). The creature starts on a 0.6 m wide
+;;; examples/balance.scm: the balance test (thesis 6.2). The creature starts on a 2 m wide
 ;;; beam 1 m above the plane and must move along it; touching the plane ends the run.
 ;;;
 ;;;   build/bin/evomotion examples/balance.scm [--pop N] [--generations N] [--seed N]
