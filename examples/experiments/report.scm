@@ -95,9 +95,9 @@
                      #:y-label "fitness")
         (plot-series (string-append img-dir "/fig-5-1-diversity.svg") (iota n)
                      `(("koza" . ,(take koza-d n)) ("regenerate" . ,(take regen-d n)))
-                     #:title "distinct controllers per generation (of 500), mean over the seeds"
+                     #:title "distinct controllers per generation (of 100), mean over the seeds"
                      #:y-label "distinct controllers")
-        (format #t "~%#### Oversize policies (seeds ~a koza, ~a regenerate)~%~%" (present 'koza) (present 'regenerate))
+        (format #t "~%#### Oversize policies (population 100 x 50 generations; seeds ~a koza, ~a regenerate)~%~%" (present 'koza) (present 'regenerate))
         (format #t "| generation | koza mean fitness | regenerate mean fitness | koza best | regenerate best | koza distinct | regenerate distinct |~%")
         (format #t "|---|---|---|---|---|---|---|~%")
         (for-each (lambda (g)
@@ -109,7 +109,7 @@
         (walk-table 'regenerate "regenerate: the best of each seed")))))
 
 (define (dynamic-section)
-  (let ((fixed (column 'walk 'mean-size)) (dyn (column 'dynamic 'mean-size))
+  (let ((fixed (column 'regenerate 'mean-size)) (dyn (column 'dynamic 'mean-size))
         (dyn-limit (column 'dynamic 'limit)))
     (when (and fixed dyn)
       (let ((n (min (length fixed) (length dyn))))
@@ -119,7 +119,7 @@
                        ("dynamic: the per-genome limit" . ,(take dyn-limit n)))
                      #:title "bloat: mean controller size (6 genomes), fixed against dynamic limit"
                      #:y-label "nodes")
-        (format #t "~%#### Fixed limit 200 against #:limit 'dynamic (same seeds, oversize 'mixed)~%~%")
+        (format #t "~%#### Fixed limit 200 against #:limit 'dynamic (population 100, oversize 'regenerate, the same seeds)~%~%")
         (format #t "| seeds | limit | mean controller size, gen 49 | best controller size | best's intron share | median final Z (m) | mean best fitness |~%")
         (format #t "|---|---|---|---|---|---|---|~%")
         (for-each (lambda (kind label)
@@ -130,14 +130,17 @@
                               (* 100 (mean (map (lambda (s) (ref (summary kind s) 'best-introns)) have)))
                               (median (map (lambda (s) (ref (summary kind s) 'final-z)) have))
                               (mean (map (lambda (s) (ref (summary kind s) 'best-fitness)) have)))))
-                  '(walk dynamic) '("size 200" "dynamic"))
+                  '(regenerate dynamic) '("size 200" "dynamic"))
         (walk-table 'dynamic "dynamic limit: the best of each seed")))))
 
 (define (intron-section)
-  (let ((walk (column 'walk 'best-introns)) (dyn (column 'dynamic 'best-introns)))
+  (let ((walk (column 'walk 'best-introns)) (fixed (column 'regenerate 'best-introns))
+        (dyn (column 'dynamic 'best-introns)))
     (when walk
       (plot-series (string-append img-dir "/introns.svg") (iota (length walk))
-                   `(("fixed limit 200" . ,walk) ,@(if dyn `(("dynamic limit" . ,(take dyn (min (length dyn) (length walk))))) '()))
+                   `(("walk-task, population 500" . ,walk)
+                     ,@(if fixed `(("population 100, fixed limit 200" . ,(take fixed (min (length fixed) (length walk))))) '())
+                     ,@(if dyn `(("population 100, dynamic limit" . ,(take dyn (min (length dyn) (length walk))))) '()))
                    #:title "share of the best controller's nodes that simplification removes (introns)"
                    #:y-label "intron share")
       (format #t "~%#### Introns in the best controller (mean over the walk seeds)~%~%| generation | intron share |~%|---|---|~%")

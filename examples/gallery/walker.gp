@@ -1,0 +1,15 @@
+(controller
+  (creature sims)
+  (operators + - * / abs iflz > < sin cos)
+  (constants -5 5)
+  (dof left-shoulder-z (iflz -4.145337157040884 -2.5721744367800454 (iflz (pos y root) (iflz (iflz -1.9299682146692154 -2.5721744367800454 -3.402485829681352) -2.5721744367800454 -3.402485829681352) -3.402485829681352)))
+  (dof left-shoulder-y (pos y left-forearm))
+  (dof left-elbow (iflz (iflz (pos y left-upper-arm) (iflz (pos y left-upper-arm) (pos z root) (pos y left-forearm)) (pos y left-forearm)) (pos z left-upper-arm) (pos y left-forearm)))
+  (dof right-shoulder-z (angle z left-shoulder))
+  (dof right-shoulder-y (cos (cos (cos (< (< (cos (cos (cos (cos (< (> (pos z left-forearm) (pos z right-forearm)) (> (cos (< (cos (< (< (cos (pos z right-forearm)) (sin -0.2562011613206625)) (cos (abs (sin -0.2562011613206625))))) -0.2562011613206625)) (cos (cos (< (cos (cos -1.915077683574844)) (cos (cos (sin -0.2562011613206625)))))))))))) (pos y left-forearm)) (cos (< (< (cos (< (< (cos (cos (cos (cos (< (< (cos -1.915077683574844) (cos -0.2562011613206625)) (> (cos (/ (< (cos -1.915077683574844) (cos (pos z right-forearm))) (> (pos z left-forearm) (pos z right-forearm)))) (cos (cos (cos -0.2562011613206625))))))))) (pos y left-forearm)) (sin -0.2562011613206625))) (sin -0.2562011613206625)) (cos (< (cos (cos (< (< (cos -1.915077683574844) (cos -0.2562011613206625)) (cos (cos (< (< -1.915077683574844 (sin -0.2562011613206625)) (cos (< (cos (sin -0.2562011613206625)) (< (< (sin -0.2562011613206625) (cos -0.2562011613206625)) (sin -0.2562011613206625)))))))))) (> (pos z left-forearm) (pos z right-forearm)))))))))))
+  (dof right-elbow (/ (/ (/ (/ (pos x left-forearm) 4.872849194879796) -3.3638257772549043) 4.872849194879796) (/ (/ -3.0256079046386626 4.872849194879796) 4.570183043059746)))
+  (meta
+    (fitness 4.093747979455556)
+    (generation 49)
+    (seed 1)
+    (task walk-task)))

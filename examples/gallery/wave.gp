@@ -1,0 +1,15 @@
+(controller
+  (creature sims)
+  (operators + - * / abs iflz > < sin cos)
+  (constants -5 5)
+  (dof left-shoulder-z (+ (+ (> (* (* (pos x left-forearm) 2.3321039063135194) (> (+ 3.0920882230042466 (pos y left-upper-arm)) (iflz (cos 1.562783073386572) (- -2.4564707356841864 (pos x root)) (sin (* (cos time) (abs (abs 4.700690628197892))))))) (iflz (cos 1.562783073386572) (- -2.4564707356841864 (pos x root)) (sin (* (iflz (iflz (angle y right-shoulder) (pos x left-upper-arm) -0.19634874805783387) (+ (pos x root) 2.7143263907324764) (- (pos z root) (pos z left-upper-arm))) (abs (cos (> (pos x root) time))))))) (> (iflz (iflz (pos z left-upper-arm) (angle z right-shoulder) 0.05649577531213534) (+ 3.0920882230042466 (pos y left-upper-arm)) (abs 1.5490444239814405)) (cos (abs -1.825494912994782)))) (* (cos (cos (cos (> (pos x root) time)))) (> (* (cos time) (iflz (pos x root) (pos x right-forearm) (angle y right-shoulder))) (- (> (iflz (/ -1.3082561128739059 (pos z left-upper-arm)) (+ 3.0920882230042466 (pos y left-upper-arm)) (abs 1.5490444239814405)) (cos (abs -1.825494912994782))) (/ -1.3082561128739059 (pos z left-upper-arm)))))))
+  (dof left-shoulder-y (+ (angle y left-shoulder) (+ (iflz (+ (+ (+ -2.239113710079118 (pos x root)) (abs -4.385821759353487)) (+ (* 2.4605553225618904 time) (+ (* 2.4605553225618904 time) (pos z right-forearm)))) (> (< (+ (* (pos x left-upper-arm) -3.6936747963802583) (abs -4.385821759353487)) (- -3.6365176925465024 1.5835455330963875)) (cos (+ (+ -3.150582372321934 (abs -4.385821759353487)) (< (* (sin (/ (+ -2.239113710079118 (pos x root)) (iflz time -3.0450337711652296 4.9506800702331315))) (pos z right-forearm)) (cos (pos x right-forearm)))))) (cos (* 3.007888106518031 (sin (cos (+ (* 2.4605553225618904 (* 2.4605553225618904 time)) (+ (* 2.4605553225618904 time) (pos z right-forearm)))))))) (sin (abs 0.30326058144057555)))))
+  (dof left-elbow (iflz (/ (pos z root) -1.2265206636253723) (< (- (+ -0.47347901411905546 (pos y left-upper-arm)) (/ 1.6004287480756787 (< (iflz (< (/ (pos z root) -1.2265206636253723) (abs (pos z left-upper-arm))) (< (sin (- (+ -0.47347901411905546 (pos y left-upper-arm)) (/ 1.6004287480756787 (pos y left-forearm)))) (sin (- (+ -0.47347901411905546 (pos y left-upper-arm)) (/ 1.6004287480756787 (pos y left-forearm))))) (abs (angle y left-shoulder))) (+ (pos z right-upper-arm) 0.9781871168754481)))) (pos y left-forearm)) (abs (angle y left-shoulder))))
+  (dof right-shoulder-z (/ (> (* -1.8948459257172123 0.8375281037543907) 4.710065677230814) -1.8948459257172123))
+  (dof right-shoulder-y (iflz (sin (abs (pos z left-forearm))) (+ (> (pos z left-forearm) (* -3.744767746915806 2.4662096285992607)) (* (< time -4.440500154163479) (abs (pos z left-forearm)))) (sin (/ 1.522218949598372 (angle y right-elbow)))))
+  (dof right-elbow (* -1.8464354863096655 time))
+  (meta
+    (fitness 2.3698463527272278)
+    (generation 14)
+    (seed 1)
+    (task wave-task)))

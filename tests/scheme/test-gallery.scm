@@ -1,0 +1,49 @@
+;;; The gallery (docs/gallery.md) replays bit for bit from its files: each examples/gallery/*.gp
+;;; controller, simulated on its task, gives the trajectory hash and final position recorded
+;;; when it was evolved, and its fitness metadata is the score of that replay.
+(use-modules (srfi srfi-64) (srfi srfi-11) (evomotion) (harness))
+
+(test-begin "gallery")
+
+(define gallery
+  ;; tests/data -> the source tree's examples/gallery
+  (string-append (dirname (dirname (or (getenv "EVO_TEST_DATA") "tests/data"))) "/examples/gallery"))
+(define (gallery-file name) (string-append gallery "/" name))
+
+(define (meta-of c key) (assq-ref (controller-meta c) key))
+
+(define (check-replay name task expected-hash expected-z)
+  "Replay gallery file NAME on TASK; return its run."
+  (let* ((c (read-controller (gallery-file name)))
+         (run (simulate c task)))
+    (test-equal (string-append name ": trajectory hash") expected-hash (run-trajectory-hash run))
+    (test-equal (string-append name ": final Z") expected-z (vector-ref (run-final-position run) 2))
+    (test-assert (string-append name ": a second replay is identical") (run=? run (simulate c task)))
+    run))
+
+(define (fitness-at task run generation generations)
+  "RUN's score on TASK at GENERATION of GENERATIONS."
+  (let-values (((f terms) (score (task-fitness task) (task-style-points task) run
+                                 ((task-phase task) generation generations))))
+    f))
+
+(test-group "the walker (walk-task, seed 1, 500 x 50)"
+  (let* ((c (read-controller (gallery-file "walker.gp")))
+         (run (check-replay "walker.gp" walk-task 9595815544363212968 20.889070791204027)))
+    (test-eq 'completed (run-exit-reason run))
+    (test-assert "it walks more than 5 body lengths (10 m) along +Z" (> (vector-ref (run-final-position run) 2) 10))
+    (test-equal "its fitness metadata is the replay's score at generation 49 of 50"
+      (meta-of c 'fitness) (fitness-at walk-task run 49 50))))
+
+(load (gallery-file "wave-task.scm"))
+
+(test-group "the wave (wave-task, seed 1, 200 x 15)"
+  (let* ((c (read-controller (gallery-file "wave.gp")))
+         (run (check-replay "wave.gp" wave-task 2322949708112081651 -0.4734029441410642)))
+    (test-eq 'completed (run-exit-reason run))
+    (test-assert "the hand travels more than 20 m up and down" (> (hand-travel run) 20))
+    (test-assert "the body stays within half a metre" (< (drift run) 0.5))
+    (test-equal "its fitness metadata is the replay's score at generation 14 of 15"
+      (meta-of c 'fitness) (fitness-at wave-task run 14 15))))
+
+(test-exit "gallery")
