@@ -1,5 +1,5 @@
 // scheme/viewer_glue.cpp: the viewer's primitives: %view, %view-close, %view-status,
-// %snapshot, %record (evo_viewer), %plot-history and %sparkline (evo_plot).
+// %snapshot, %record (evo_viewer), %plot-history, %plot-series and %sparkline (evo_plot).
 //
 // Boundary (boundary.hpp): every argument is type-checked with plain predicates before any
 // C++ object exists; the C++ body runs under guarded(); all Scheme data is converted into C++
@@ -61,6 +61,9 @@ bool is_real_list(SCM x) { return scm_ilength(x) >= 0 && is_list_of(x, is_real);
 
 /// True for a string.
 bool is_string(SCM x) { return scm_is_string(x); }
+
+/// True for a (LABEL . YS) pair: LABEL a string or symbol, YS a list or vector of reals.
+bool is_series(SCM x) { return scm_is_pair(x) && is_name(SCM_CAR(x)) && is_real_sequence(SCM_CDR(x)); }
 
 #ifdef EVO_WITH_VIEWER
 /// The C++ caption of a checked caption list.
@@ -208,6 +211,38 @@ SCM prim_plot_history(SCM file, SCM gens, SCM best, SCM mean, SCM median, SCM si
   });
 }
 
+/// (%plot-series FILE XS SERIES TITLE X-LABEL Y-LABEL WIDTH HEIGHT): the SVG line plot of
+/// SERIES, a list of (LABEL . YS). Only the types are checked here: the counts, the lengths,
+/// the size and finite x values are checked by viewer::series_svg (usage errors).
+SCM prim_plot_series(SCM file, SCM xs, SCM series, SCM title, SCM x_label, SCM y_label, SCM width, SCM height) {
+  require(scm_is_string(file), file, 1, "plot-series", "file name");
+  require(is_real_sequence(xs), xs, 2, "plot-series", "list or vector of reals");
+  require(is_list_of(series, is_series), series, 3, "plot-series", "list of (label . reals)");
+  require(is_string(title), title, 4, "plot-series", "title string");
+  require(is_string(x_label), x_label, 5, "plot-series", "x label string");
+  require(is_string(y_label), y_label, 6, "plot-series", "y label string");
+  require(is_int_in(width, 1, 100000), width, 7, "plot-series", "width");
+  require(is_int_in(height, 1, 100000), height, 8, "plot-series", "height");
+  return guarded("plot-series", [&] {
+#ifdef EVO_WITH_PLOT
+    std::vector<viewer::Series> lines;
+    for (SCM s = series; scm_is_pair(s); s = SCM_CDR(s))
+      lines.push_back({to_string(SCM_CAAR(s)), to_doubles(SCM_CDAR(s))});
+    viewer::SeriesPlotOptions o;
+    o.width = to_int(width);
+    o.height = to_int(height);
+    o.title = to_string(title);
+    o.x_label = to_string(x_label);
+    o.y_label = to_string(y_label);
+    viewer::plot_series(to_string(file), to_doubles(xs), lines, o);
+    return SCM_UNSPECIFIED;
+#else
+    throw UsageError("this evomotion was built without evo_plot");
+    return SCM_UNSPECIFIED;
+#endif
+  });
+}
+
 /// (%sparkline VALUES WIDTH): a string of block characters, one per value (the last WIDTH).
 SCM prim_sparkline(SCM values, SCM width) {
   require(is_real_sequence(values), values, 1, "sparkline", "list or vector of reals");
@@ -242,6 +277,7 @@ void init_viewer_glue() {
   define_primitive("%snapshot", 7, 0, 0, reinterpret_cast<scm_t_subr>(prim_snapshot));
   define_primitive("%record", 7, 0, 0, reinterpret_cast<scm_t_subr>(prim_record));
   define_primitive("%plot-history", 9, 0, 0, reinterpret_cast<scm_t_subr>(prim_plot_history));
+  define_primitive("%plot-series", 8, 0, 0, reinterpret_cast<scm_t_subr>(prim_plot_series));
   define_primitive("%sparkline", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_sparkline));
 }
 

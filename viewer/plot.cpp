@@ -1,4 +1,4 @@
-// viewer/plot.cpp: the fitness-history SVG writer and the text sparkline.
+// viewer/plot.cpp: the fitness-history and series SVG writers and the text sparkline.
 #include "viewer/plot.hpp"
 
 #include "interp/interp.hpp"
@@ -67,8 +67,8 @@ void finite_range(const std::vector<std::vector<double>>& series, double* lo, do
   *hi += pad;
 }
 
-/// Axes, grid lines and tick labels of a panel.
-void axes(std::ostringstream& out, const Panel& p, const std::string& ylabel, bool xlabels) {
+/// Axes, grid lines and tick labels of a panel; with `whole_x` the x ticks are whole numbers.
+void axes(std::ostringstream& out, const Panel& p, const std::string& ylabel, bool xlabels, bool whole_x) {
   out << "<rect x=\"" << num(p.left) << "\" y=\"" << num(p.top) << "\" width=\"" << num(p.width)
       << "\" height=\"" << num(p.height) << "\" fill=\"#fbfbfb\" stroke=\"#888\"/>\n";
   const double ys = tick_step(p.y1 - p.y0, 5);
@@ -78,7 +78,7 @@ void axes(std::ostringstream& out, const Panel& p, const std::string& ylabel, bo
     out << "<text x=\"" << num(p.left - 6) << "\" y=\"" << num(p.py(y) + 4)
         << "\" text-anchor=\"end\">" << num(y) << "</text>\n";
   }
-  const double xs = std::max(1.0, tick_step(p.x1 - p.x0, 8));
+  const double xs = whole_x ? std::max(1.0, tick_step(p.x1 - p.x0, 8)) : tick_step(p.x1 - p.x0, 8);
   for (double x = std::ceil(p.x0 / xs) * xs; x <= p.x1 + 1e-9; x += xs) {
     out << "<line x1=\"" << num(p.px(x)) << "\" x2=\"" << num(p.px(x)) << "\" y1=\"" << num(p.top + p.height)
         << "\" y2=\"" << num(p.top + p.height + 4) << "\" stroke=\"#888\"/>\n";
@@ -91,8 +91,9 @@ void axes(std::ostringstream& out, const Panel& p, const std::string& ylabel, bo
       << "</text>\n";
 }
 
-/// A series as polylines (a non-finite value breaks the line) with a dot per point.
-void series(std::ostringstream& out, const Panel& p, std::span<const HistoryPoint> h, const std::vector<double>& v,
+/// The values `v` over `x` (one x per value) as polylines (a non-finite value breaks the line), with
+/// a dot per point when there are 60 or fewer. `dash` is empty or a stroke-dasharray attribute.
+void series(std::ostringstream& out, const Panel& p, std::span<const double> x, std::span<const double> v,
             const char* colour, const char* dash) {
   std::string points;
   auto flush = [&] {
@@ -106,9 +107,9 @@ void series(std::ostringstream& out, const Panel& p, std::span<const HistoryPoin
       flush();
       continue;
     }
-    points += num(p.px(h[i].generation)) + "," + num(p.py(v[i])) + " ";
+    points += num(p.px(x[i])) + "," + num(p.py(v[i])) + " ";
     if (v.size() <= 60)
-      out << "<circle cx=\"" << num(p.px(h[i].generation)) << "\" cy=\"" << num(p.py(v[i]))
+      out << "<circle cx=\"" << num(p.px(x[i])) << "\" cy=\"" << num(p.py(v[i]))
           << "\" r=\"2.5\" fill=\"" << colour << "\"/>\n";
   }
   flush();
@@ -119,8 +120,9 @@ void series(std::ostringstream& out, const Panel& p, std::span<const HistoryPoin
 std::string history_svg(std::span<const HistoryPoint> history, int width, int height, const std::string& title) {
   if (history.empty()) throw UsageError("plot-history: the history is empty");
   if (width < 200 || height < 150) throw UsageError("plot-history: the size must be at least 200 x 150");
-  std::vector<double> best, mean, median, size;
+  std::vector<double> gens, best, mean, median, size;
   for (const HistoryPoint& p : history) {
+    gens.push_back(p.generation);
     best.push_back(p.best);
     mean.push_back(p.mean);
     median.push_back(p.median);
@@ -144,14 +146,14 @@ std::string history_svg(std::span<const HistoryPoint> history, int width, int he
       << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n"
       << "<text x=\"" << num(width / 2.0) << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">" << escape(title)
       << "</text>\n";
-  axes(out, fit, "fitness", false);
-  axes(out, sz, "mean size", true);
+  axes(out, fit, "fitness", false, true);
+  axes(out, sz, "mean size", true, true);
   out << "<text x=\"" << num(left + fit.width / 2) << "\" y=\"" << num(height - 6.0)
       << "\" text-anchor=\"middle\">generation</text>\n";
-  series(out, fit, history, median, "#2ca02c", " stroke-dasharray=\"2 3\"");
-  series(out, fit, history, mean, "#ff7f0e", " stroke-dasharray=\"6 3\"");
-  series(out, fit, history, best, "#1f77b4", "");
-  series(out, sz, history, size, "#7f4fbf", "");
+  series(out, fit, gens, median, "#2ca02c", " stroke-dasharray=\"2 3\"");
+  series(out, fit, gens, mean, "#ff7f0e", " stroke-dasharray=\"6 3\"");
+  series(out, fit, gens, best, "#1f77b4", "");
+  series(out, sz, gens, size, "#7f4fbf", "");
   const char* names[] = {"best", "mean", "median"};
   const char* colours[] = {"#1f77b4", "#ff7f0e", "#2ca02c"};
   for (int i = 0; i < 3; ++i) {
@@ -167,6 +169,78 @@ std::string history_svg(std::span<const HistoryPoint> history, int width, int he
 void plot_history(std::span<const HistoryPoint> history, const std::string& path, int width, int height,
                   const std::string& title) {
   write_file_atomic(path, history_svg(history, width, height, title));
+}
+
+std::string series_svg(std::span<const double> x, std::span<const Series> series_list, const SeriesPlotOptions& o) {
+  if (series_list.empty()) throw UsageError("plot-series: there are no series");
+  if (series_list.size() > max_series)
+    throw UsageError("plot-series: at most " + std::to_string(max_series) + " series, not " +
+                     std::to_string(series_list.size()));
+  if (x.empty()) throw UsageError("plot-series: there are no x values");
+  for (const Series& s : series_list)
+    if (s.y.size() != x.size())
+      throw UsageError("plot-series: series \"" + s.label + "\" has " + std::to_string(s.y.size()) +
+                       " values for " + std::to_string(x.size()) + " x values");
+  if (o.width < 200 || o.height < 150) throw UsageError("plot-series: the size must be at least 200 x 150");
+  bool whole = true;
+  for (double v : x) {
+    if (!std::isfinite(v)) throw UsageError("plot-series: the x values must be finite");
+    whole = whole && v == std::floor(v);
+  }
+
+  auto [lo, hi] = std::minmax_element(x.begin(), x.end());
+  double x0 = *lo, x1 = *hi;
+  if (x1 - x0 < 1e-12) x0 -= 0.5, x1 += 0.5;
+  std::vector<std::vector<double>> ys;
+  for (const Series& s : series_list) ys.push_back(s.y);
+  const double left = 70, right = 20, top = 40, bottom = 40;
+  Panel p{left, top, o.width - left - right, o.height - top - bottom, x0, x1, 0, 1};
+  finite_range(ys, &p.y0, &p.y1);
+
+  static const char* const colours[max_series] = {"#1f77b4", "#ff7f0e", "#2ca02c", "#d62728",
+                                                  "#9467bd", "#8c564b", "#e377c2", "#7f7f7f"};
+  static const char* const dashes[max_series] = {
+      "", " stroke-dasharray=\"6 3\"", " stroke-dasharray=\"2 3\"", " stroke-dasharray=\"8 3 2 3\"",
+      " stroke-dasharray=\"4 4\"", " stroke-dasharray=\"10 4\"", " stroke-dasharray=\"1 2\"",
+      " stroke-dasharray=\"6 2 2 2 2 2\""};
+
+  std::ostringstream out;
+  out << "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n"
+      << "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"" << o.width << "\" height=\"" << o.height
+      << "\" viewBox=\"0 0 " << o.width << " " << o.height << "\" font-family=\"sans-serif\" font-size=\"12\">\n"
+      << "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>\n";
+  if (!o.title.empty())
+    out << "<text x=\"" << num(o.width / 2.0) << "\" y=\"22\" text-anchor=\"middle\" font-size=\"15\">"
+        << escape(o.title) << "</text>\n";
+  axes(out, p, o.y_label, true, whole);
+  out << "<text x=\"" << num(left + p.width / 2) << "\" y=\"" << num(o.height - 6.0) << "\" text-anchor=\"middle\">"
+      << escape(o.x_label) << "</text>\n";
+  for (size_t i = series_list.size(); i-- > 0;)  // the first series drawn last, on top
+    series(out, p, x, series_list[i].y, colours[i], dashes[i]);
+
+  // The legend: one row per series in the panel's top left corner, on a translucent box
+  // about as wide as the longest label.
+  size_t longest = 0;
+  for (const Series& s : series_list) longest = std::max(longest, s.label.size());
+  const double row = 16, lx = left + 8, ly = top + 8;
+  out << "<rect x=\"" << num(lx) << "\" y=\"" << num(ly) << "\" width=\""
+      << num(34 + 7.0 * static_cast<double>(std::min<size_t>(longest, 60))) << "\" height=\""
+      << num(row * static_cast<double>(series_list.size()) + 6) << "\" fill=\"white\" fill-opacity=\"0.8\""
+      << " stroke=\"#ccc\"/>\n";
+  for (size_t i = 0; i < series_list.size(); ++i) {
+    const double rx = lx + 6, ry = ly + row * static_cast<double>(i + 1);
+    out << "<line x1=\"" << num(rx) << "\" x2=\"" << num(rx + 18) << "\" y1=\"" << num(ry - 4) << "\" y2=\""
+        << num(ry - 4) << "\" stroke=\"" << colours[i] << "\" stroke-width=\"2\"" << dashes[i] << "/>"
+        << "<text x=\"" << num(rx + 22) << "\" y=\"" << num(ry) << "\">" << escape(series_list[i].label)
+        << "</text>\n";
+  }
+  out << "</svg>\n";
+  return out.str();
+}
+
+void plot_series(const std::string& path, std::span<const double> x, std::span<const Series> series_list,
+                 const SeriesPlotOptions& o) {
+  write_file_atomic(path, series_svg(x, series_list, o));
 }
 
 std::string sparkline(std::span<const double> values, size_t width) {

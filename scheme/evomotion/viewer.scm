@@ -4,6 +4,7 @@
 ;;;   (snapshot c walk-task "frame.png" #:step 400)        ; one frame as a PNG
 ;;;   (record c walk-task "walk.mp4" #:width 1280 #:height 720 #:fps 30)
 ;;;   (plot-history result "fitness.svg")                  ; best/mean/median fitness, size
+;;;   (plot-series "runs.svg" gens `(("seed 1" . ,b1) ("seed 2" . ,b2)))  ; any lines
 ;;;   (sparkline '(1 2 4 8))                               ; "▁▂▄█"
 ;;;
 ;;; The window runs in the viewer's own thread (C++, no Scheme there): `view' hands it
@@ -29,6 +30,7 @@
             snapshot
             record
             plot-history
+            plot-series
             sparkline))
 
 ;; The viewer primitives have their own init function (scheme/viewer_glue.cpp); define them
@@ -184,6 +186,15 @@ best, mean and median fitness over the generations on top, mean genome size belo
     (when (null? h) (raise-usage-error "plot-history" "the history is empty"))
     (%plot-history file (map (lambda (e) (assq-ref e 'generation)) h) (col 'best) (col 'mean) (col 'median)
                    (col 'mean-size) width height title)))
+
+(define* (plot-series file xs series #:key (title "") (x-label "generation") (y-label "")
+                      (width 800) (height 450))
+  "Write an SVG line plot to FILE: each of SERIES, a list of (LABEL . YS), as one line over
+XS, with its own colour and dash pattern and LABEL (a string or symbol) in the legend. XS
+and each YS are lists or vectors of reals (exact numbers are converted), each YS as long as
+XS; a non-finite y leaves a gap. At most 8 series; XS must be finite; the size at least
+200 x 150. E.g. the best fitness of several runs over the generations."
+  (%plot-series file xs series title x-label y-label width height))
 
 (define* (sparkline values #:key (width 0))
   "A string of block characters (\"▁\" to \"█\"), one per number in VALUES (a list or

@@ -24,6 +24,27 @@
       (test-assert "the title" (string-contains svg ">test<")))
     (test-error "an empty history" 'evomotion-usage-error (plot-history '() file))))
 
+(test-group "plot-series"
+  (let ((file "viewer-series.svg")
+        (xs (iota 5)))
+    (plot-series file xs `(("seed 1" . ,(map (lambda (x) (* x x)) xs))   ; exact numbers
+                           (seed-2 . #(1.0 +nan.0 2.5 3.0 3.5)))          ; a symbol, a vector
+                 #:title "runs" #:y-label "best")
+    (let ((svg (call-with-input-file file get-string-all)))
+      (test-assert "an SVG document" (string-prefix? "<?xml" svg))
+      (test-assert "three lines (the NaN splits one)"
+        (= 3 (length (filter (lambda (s) (string-prefix? "polyline" s)) (string-split svg #\<)))))
+      (test-assert "the labels" (and (string-contains svg ">seed 1<") (string-contains svg ">seed-2<")))
+      (test-assert "the title and axis labels"
+        (and (string-contains svg ">runs<") (string-contains svg ">best<") (string-contains svg ">generation<"))))
+    (test-error "no series" 'evomotion-usage-error (plot-series file xs '()))
+    (test-error "a series of the wrong length" 'evomotion-usage-error (plot-series file xs '(("a" 1 2 3))))
+    (test-error "nine series" 'evomotion-usage-error
+                (plot-series file xs (map (lambda (i) (cons (number->string i) xs)) (iota 9))))
+    (test-error "too small" 'evomotion-usage-error (plot-series file xs `(("a" . ,xs)) #:width 100))
+    (test-error "a non-finite x" 'evomotion-usage-error
+                (plot-series file '(0 1 +inf.0) '(("a" 1 2 3))))))
+
 (test-group "no display"
   (let ((display (getenv "DISPLAY"))
         (task (task-with walk-task #:max-steps 20)))
