@@ -41,7 +41,7 @@ void require_probability(double p, const char* name) {
 }
 
 /// Throws UsageError on any inconsistent breed() argument.
-void validate(const std::vector<Controller>& pop, const std::vector<double>& fitness, const BreedOptions& opt) {
+void validate(const std::vector<const Controller*>& pop, const std::vector<double>& fitness, const BreedOptions& opt) {
   if (pop.empty()) throw UsageError("breed: empty population");
   if (fitness.size() != pop.size())
     throw UsageError("breed: " + std::to_string(fitness.size()) + " fitness values for " +
@@ -58,8 +58,10 @@ void validate(const std::vector<Controller>& pop, const std::vector<double>& fit
     throw UsageError("breed: limits.buffer must be finite and >= 0");
   if (opt.init_min < 1 || opt.init_max < opt.init_min)
     throw UsageError("breed: need 1 <= init_min <= init_max");
-  for (const Controller& c : pop) {
-    if (c.dofs != pop.front().dofs) throw UsageError("breed: individuals have different DOF lists");
+  for (const Controller* p : pop) {
+    if (!p) throw UsageError("breed: null individual");
+    const Controller& c = *p;
+    if (c.dofs != pop.front()->dofs) throw UsageError("breed: individuals have different DOF lists");
     if (c.genomes.size() != c.dofs.size()) throw UsageError("breed: a controller's genome count differs from its DOFs");
     for (const Genome& g : c.genomes)
       if (g.nodes.empty()) throw UsageError("breed: empty genome");
@@ -73,7 +75,7 @@ size_t select(Rng& rng, const std::vector<double>& fitness, const BreedOptions& 
 }
 
 /// Breeds the unit of `count` (1 or 2) slots starting at `slot` into out[slot...].
-void breed_unit(uint64_t seed, uint64_t generation, size_t slot, size_t count, const std::vector<Controller>& pop,
+void breed_unit(uint64_t seed, uint64_t generation, size_t slot, size_t count, const std::vector<const Controller*>& pop,
                 const std::vector<double>& fitness, const OperatorSet& ops, const BreedOptions& opt,
                 std::vector<Controller>& out, BreedStats& st) {
   Rng rng = Rng::stream(seed, generation, slot, Purpose::Breed);
@@ -82,21 +84,21 @@ void breed_unit(uint64_t seed, uint64_t generation, size_t slot, size_t count, c
   if (rng.chance(opt.crossover_rate)) {
     const size_t a = select(rng, fitness, opt);
     const size_t b = select(rng, fitness, opt);
-    auto kids = crossover(rng, pop[a], pop[b], kInternalBias);
+    auto kids = crossover(rng, *pop[a], *pop[b], kInternalBias);
     children[0] = std::move(kids.first);
     children[1] = std::move(kids.second);
-    parents[0] = &pop[a];
-    parents[1] = &pop[b];
+    parents[0] = pop[a];
+    parents[1] = pop[b];
     ++st.crossovers;
   } else {
     for (size_t k = 0; k < count; ++k) {
       const size_t p = select(rng, fitness, opt);
-      children[k] = pop[p];
-      parents[k] = &pop[p];
+      children[k] = *pop[p];
+      parents[k] = pop[p];
       ++st.reproductions;
     }
   }
-  const size_t dofs = pop.front().dofs.size();
+  const size_t dofs = pop.front()->dofs.size();
   for (size_t k = 0; k < count; ++k) {
     Controller child = mutate(rng, children[k], ops, opt.mutation_rate, opt.subtree_mutation_share,
                               kBreedMaxSubtree, &st.mutations);
@@ -205,6 +207,14 @@ size_t roulette_select(Rng& rng, const std::vector<double>& fitness) {
 std::vector<Controller> breed(uint64_t seed, uint64_t generation, const std::vector<Controller>& pop,
                               const std::vector<double>& fitness, const OperatorSet& ops, const BreedOptions& opt,
                               BreedStats* stats) {
+  std::vector<const Controller*> view(pop.size());
+  for (size_t i = 0; i < pop.size(); ++i) view[i] = &pop[i];
+  return breed_from(seed, generation, view, fitness, ops, opt, stats);
+}
+
+std::vector<Controller> breed_from(uint64_t seed, uint64_t generation, const std::vector<const Controller*>& pop,
+                              const std::vector<double>& fitness, const OperatorSet& ops, const BreedOptions& opt,
+                              BreedStats* stats) {
   validate(pop, fitness, opt);
   const size_t n = pop.size();
   std::vector<Controller> out(n);
@@ -216,7 +226,7 @@ std::vector<Controller> breed(uint64_t seed, uint64_t generation, const std::vec
     if (elite_eligible(fitness[i])) order.push_back(i);
   std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) { return fitter(fitness[x], fitness[y]); });
   const size_t elites = std::min(order.size(), static_cast<size_t>(opt.elitism));
-  for (size_t e = 0; e < elites; ++e) out[e] = pop[order[e]];
+  for (size_t e = 0; e < elites; ++e) out[e] = *pop[order[e]];
 
   for (size_t slot = elites; slot < n; slot += 2)
     breed_unit(seed, generation, slot, std::min<size_t>(2, n - slot), pop, fitness, ops, opt, out, st);

@@ -422,6 +422,11 @@ struct BreedStats {
 std::vector<Controller> breed(uint64_t seed, uint64_t generation, const std::vector<Controller>& pop,
                               const std::vector<double>& fitness, const OperatorSet& ops,
                               const BreedOptions& opt, BreedStats* stats = nullptr);
+/// breed() over parents held elsewhere (`pop[i]` is individual i, never null): no copy of
+/// the population is made. The same result as breed() for the same individuals.
+std::vector<Controller> breed_from(uint64_t seed, uint64_t generation, const std::vector<const Controller*>& pop,
+                              const std::vector<double>& fitness, const OperatorSet& ops,
+                              const BreedOptions& opt, BreedStats* stats = nullptr);
 /// Tournament selection: index of the best of `size` uniform draws (NaN worst).
 size_t tournament_select(Rng& rng, const std::vector<double>& fitness, int size);
 /// Roulette selection over fitness shifted to be non-negative (NaN weight 0).

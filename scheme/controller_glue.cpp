@@ -9,10 +9,20 @@
 namespace evo::guile {
 namespace {
 
-SCM g_type = SCM_BOOL_F;
+// A <controller> is a view without a finalizer: slot 0 points at its ControllerBox, slot 1
+// holds the finalized controller-store object that owns the box (a struct's slots are
+// scanned by the collector, so the view keeps its store alive). One store holds a whole bred
+// population: one finalizer and one scm_gc_register_allocation per generation, not 500.
+SCM g_type = SCM_BOOL_F;        ///< <controller>: slots (box store), no finalizer
+SCM g_store_type = SCM_BOOL_F;  ///< controller-store: slot (ControllerStore*), finalized
 
-/// Deletes the box of a collected <controller>.
-void finalize(SCM obj) { delete static_cast<ControllerBox*>(scm_foreign_object_ref(obj, 0)); }
+/// The boxes of one store, never resized once wrapped (views point into it).
+struct ControllerStore {
+  std::vector<ControllerBox> boxes;
+};
+
+/// Deletes the boxes of a collected store (no view of it is reachable any more).
+void finalize_store(SCM obj) { delete static_cast<ControllerStore*>(scm_foreign_object_ref(obj, 0)); }
 
 /// True for (KEY . VALUE-TEXT) with a name key and a string value: a prepared meta entry.
 bool is_meta_entry(SCM x) { return scm_is_pair(x) && is_name(SCM_CAR(x)) && scm_is_string(SCM_CDR(x)); }
@@ -231,20 +241,37 @@ SCM prim_equal(SCM a, SCM b) {
 
 bool is_controller(SCM x) { return is_instance(x, g_type); }
 
-const ControllerBox& controller_of(SCM x) { return *static_cast<ControllerBox*>(scm_foreign_object_ref(x, 0)); }
+const ControllerBox& controller_of(SCM x) { return *static_cast<const ControllerBox*>(scm_foreign_object_ref(x, 0)); }
+
+SCM wrap_controllers(std::vector<ControllerBox> boxes) {
+  size_t bytes = sizeof(ControllerStore) + boxes.size() * sizeof(ControllerBox);
+  for (const auto& b : boxes)
+    for (const auto& g : b.controller.genomes) bytes += g.nodes.size() * sizeof(Node);
+  const size_t n = boxes.size();
+  auto* heap = new ControllerStore{std::move(boxes)};
+  SCM store = scm_make_foreign_object_1(g_store_type, heap);
+  scm_gc_register_allocation(bytes);
+  SCM out = scm_c_make_vector(n, SCM_BOOL_F);
+  for (size_t i = 0; i < n; ++i)
+    scm_c_vector_set_x(out, i, scm_make_foreign_object_2(g_type, &heap->boxes[i], SCM_UNPACK_POINTER(store)));
+  scm_remember_upto_here_1(store);
+  return out;
+}
 
 SCM wrap_controller(ControllerBox box) {
-  size_t bytes = sizeof(ControllerBox);
-  for (const auto& g : box.controller.genomes) bytes += g.nodes.size() * sizeof(Node);
-  auto* heap = new ControllerBox(std::move(box));
-  scm_gc_register_allocation(bytes);
-  return scm_make_foreign_object_1(g_type, heap);
+  std::vector<ControllerBox> one;
+  one.push_back(std::move(box));
+  return scm_c_vector_ref(wrap_controllers(std::move(one)), 0);
 }
 
 void init_controller_glue() {
-  if (scm_is_false(g_type))
+  if (scm_is_false(g_type)) {
     g_type = scm_permanent_object(scm_make_foreign_object_type(
-        scm_from_utf8_symbol("controller"), scm_list_1(scm_from_utf8_symbol("box")), finalize));
+        scm_from_utf8_symbol("controller"), scm_list_2(scm_from_utf8_symbol("box"), scm_from_utf8_symbol("store")),
+        nullptr));
+    g_store_type = scm_permanent_object(scm_make_foreign_object_type(
+        scm_from_utf8_symbol("controller-store"), scm_list_1(scm_from_utf8_symbol("boxes")), finalize_store));
+  }
   scm_c_define("<controller>", g_type);
   scm_c_export("<controller>", nullptr);
   define_primitive("%make-controller", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_make));

@@ -3,7 +3,9 @@
 //
 // Each wrapped value is immutable once wrapped: primitives return new objects rather than
 // changing one, so a value seen from Scheme never changes under it. A foreign object holds
-// one pointer to a heap "box"; its finalizer deletes the box.
+// one pointer to a heap "box"; its finalizer deletes the box. Controllers are the exception:
+// a <controller> has no finalizer and points into a finalized store that it keeps alive,
+// one store per wrapped population (wrap_controllers).
 #pragma once
 
 #include <libguile.h>
@@ -70,6 +72,10 @@ bool is_controller(SCM x);
 const ControllerBox& controller_of(SCM x);
 /// Wraps a controller in a new <controller>. Callable inside a guarded body.
 SCM wrap_controller(ControllerBox box);
+/// Wraps controllers in a new Scheme vector of <controller>s, all views into one finalized
+/// store (one finalizer and one registered allocation for the lot). Callable inside a
+/// guarded body.
+SCM wrap_controllers(std::vector<ControllerBox> boxes);
 
 /// The input slot names of a creature, by name. THE one registry of creature inputs: the sim
 /// integration replaces its body by sim's CreatureDef::inputs(). Throws UsageError if unknown.

@@ -80,17 +80,16 @@ BreedOptions breed_options(SCM alist) {
   return o;
 }
 
-/// The vector of controllers for `cs`, all over `ops` for `creature`. Never raises.
+/// The vector of controllers for `cs`, all over `ops` for `creature`, views into one store.
+/// Never raises.
 SCM wrap_population(std::vector<Controller>& cs, const SharedOps& ops, const std::string& creature) {
-  SCM out = scm_c_make_vector(cs.size(), SCM_BOOL_F);
+  std::vector<ControllerBox> boxes(cs.size());
   for (size_t i = 0; i < cs.size(); ++i) {
-    ControllerBox box;
-    box.controller = std::move(cs[i]);
-    box.ops = ops;
-    box.creature = creature;
-    scm_c_vector_set_x(out, i, wrap_controller(std::move(box)));
+    boxes[i].controller = std::move(cs[i]);
+    boxes[i].ops = ops;
+    boxes[i].creature = creature;
   }
-  return out;
+  return wrap_controllers(std::move(boxes));
 }
 
 /// (%random-controllers SEED FIRST COUNT DOFS OPS CREATURE OPTIONS): individuals FIRST ..
@@ -140,17 +139,16 @@ SCM prim_breed(SCM seed, SCM generation, SCM pop, SCM fitness, SCM options) {
     const ScopedSeconds timer(prof ? &prof->breed_seconds : nullptr);
     const BreedOptions o = breed_options(options);
     const ControllerBox& first = controller_of(scm_c_vector_ref(pop, 0));
-    std::vector<Controller> parents;
-    parents.reserve(n);
+    std::vector<const Controller*> parents(n);  // read in place: POP keeps them alive
     for (size_t i = 0; i < n; ++i) {
       const ControllerBox& b = controller_of(scm_c_vector_ref(pop, i));
-      if (!same_operator_set(*b.ops, *first.ops))
+      if (b.ops != first.ops && !same_operator_set(*b.ops, *first.ops))
         throw UsageError("individual " + std::to_string(i) + " has another operator set than individual 0");
-      parents.push_back(b.controller);
+      parents[i] = &b.controller;
     }
     std::vector<double> f = to_doubles(fitness);
     BreedStats stats;
-    std::vector<Controller> next = breed(to_u64(seed), to_u64(generation), parents, f, *first.ops, o, &stats);
+    std::vector<Controller> next = breed_from(to_u64(seed), to_u64(generation), parents, f, *first.ops, o, &stats);
     SCM out = wrap_population(next, first.ops, first.creature);
     auto entry = [](const char* k, size_t v) { return scm_cons(scm_from_utf8_symbol(k), scm_from_size_t(v)); };
     SCM counts = scm_list_5(entry("crossovers", stats.crossovers), entry("reproductions", stats.reproductions),

@@ -452,3 +452,26 @@ TEST_CASE("fresh genomes with a deep ramp under a small size limit stay cheap an
   }
   CHECK(deepest == 6);
 }
+
+TEST_CASE("breed_from over parents held elsewhere equals breed over a copy", "[breed][determinism]") {
+  const OperatorSet ops = test_ops();
+  auto pop = population(40, ops, Limits{});
+  std::vector<double> f(pop.size());
+  for (size_t i = 0; i < f.size(); ++i) f[i] = static_cast<double>((i * 7) % 11);
+  BreedOptions opt;
+  opt.elitism = 2;
+  for (uint64_t g = 1; g <= 5; ++g) {
+    std::vector<const Controller*> view;
+    for (const auto& c : pop) view.push_back(&c);
+    BreedStats a, b;
+    const auto copied = breed(9, g, pop, f, ops, opt, &a);
+    const auto viewed = breed_from(9, g, view, f, ops, opt, &b);
+    REQUIRE(copied == viewed);
+    CHECK(a.crossovers == b.crossovers);
+    CHECK(a.mutations == b.mutations);
+    CHECK(copied != pop);  // a real generation, not the parents handed back
+    pop = copied;
+  }
+  std::vector<const Controller*> with_null = {&pop[0], nullptr};
+  CHECK_THROWS_AS(breed_from(9, 1, with_null, {1, 2}, ops, opt), UsageError);
+}

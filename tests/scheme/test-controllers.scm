@@ -111,4 +111,20 @@
   (test-equal "missing file" 'evomotion-error
     (car (condition-of (lambda () (read-controller "/nonexistent/x.gp"))))))
 
+;; A bred or random population is one store of controllers, each controller a view into it:
+;; a controller kept after its population vector is dropped keeps the store alive.
+(test-group "a population's controllers outlive its vector"
+  (let* ((ops (task-operators (make-expression-task #:inputs '(x) #:dofs '(f) #:constant-share 0
+                                                    #:fitness (lambda (c phase) 0))))
+         (make-pop (lambda () ((@ (evomotion primitives) %random-controllers) 5 0 200 '(f) ops 'expression '())))
+         (kept (vector-ref (make-pop) 123))
+         (text (controller->string kept)))
+    (do ((i 0 (+ i 1))) ((= i 5))
+      (make-pop)
+      (make-list 100000 i)
+      (gc))
+    (test-equal "its text is unchanged after collections" text (controller->string kept))
+    (test-assert "it equals the same individual drawn again" (controller=? kept (vector-ref (make-pop) 123)))
+    (test-equal (controller-hash (vector-ref (make-pop) 123)) (controller-hash kept))))
+
 (test-exit "controllers")
