@@ -27,8 +27,8 @@
 (define (target x)
   "The quartic x^4 + x^3 + x^2 + x."
   (+ (* x x x x) (* x x x) (* x x) x))
-(define targets (list->f64vector (map target points)))
-(define inputs (map list points))
+;; The 20 cases, checked and converted once (not once per evaluation).
+(define cases (make-fitness-cases (map list points) #:targets (map target points)))
 
 ;; Set when some individual of the current run hits all 20 points.
 (define solved-this-run #f)
@@ -36,15 +36,17 @@
 (define fitness
   ;; Compiled here (scripts are interpreted; evomotion's modules are compiled with
   ;; GUILE_AUTO_COMPILE=1, which bench/vs-deap sets): DEAP's fitness is Python bytecode too.
+  ;; controller-abs-error sums |value - target| over the cases in order, bit for bit the
+  ;; Scheme loop (+ sum (abs (- v t))) from 0.0, and counts the hits (error <= 0.01).
   (compile
    '(lambda (controller phase)
       "Minus the sum of absolute errors of CONTROLLER's genome; notes a success (20 hits)."
-      (let ((vs (controller-eval-rows controller 'f inputs)))
-        (let loop ((i 0) (sum 0.0) (hits 0))
-          (if (= i 20)
-              (begin (when (= hits 20) (set! solved-this-run #t)) (- sum))
-              (let ((e (abs (- (f64vector-ref vs i) (f64vector-ref targets i)))))
-                (loop (+ i 1) (+ sum e) (if (<= e 0.01) (+ hits 1) hits)))))))
+      (call-with-values (lambda () (controller-abs-error controller 'f cases #:hit 0.01))
+        (lambda (error hits)
+          (when (= hits 20) (set! solved-this-run #t))
+          ;; (- 0.0 error), not (- error): generic negation makes -0.0 of a perfect 0.0,
+          ;; where the former Scheme loop's unboxed negation gave 0.0 - sum = 0.0.
+          (- 0.0 error))))
    #:env (current-module)))
 
 (define quartic

@@ -4,14 +4,45 @@
 #include "scheme/glue.hpp"
 
 #include <algorithm>
+#include <cmath>
 
 namespace evo::guile {
 namespace {
 
 SCM g_type = SCM_BOOL_F;
+SCM g_cases_type = SCM_BOOL_F;
 
 /// Deletes the box of a collected <genome>.
 void finalize(SCM obj) { delete static_cast<GenomeBox*>(scm_foreign_object_ref(obj, 0)); }
+
+/// The C++ value behind a Scheme <fitness-cases>: rows of input values packed once, for
+/// evaluating many genomes on the same cases without converting Scheme rows per call.
+struct FitnessCasesBox {
+  size_t slots = 0;              ///< input values per row
+  size_t rows = 0;               ///< number of rows (> 0)
+  std::vector<double> inputs;    ///< row after row
+  std::vector<double> targets;   ///< one per row when has_targets
+  bool has_targets = false;
+};
+
+/// Deletes the box of a collected <fitness-cases>.
+void finalize_cases(SCM obj) { delete static_cast<FitnessCasesBox*>(scm_foreign_object_ref(obj, 0)); }
+
+/// True if `x` is a <fitness-cases>.
+bool is_fitness_cases(SCM x) { return is_instance(x, g_cases_type); }
+
+/// The box of a checked <fitness-cases>.
+const FitnessCasesBox& fitness_cases_of(SCM x) {
+  return *static_cast<const FitnessCasesBox*>(scm_foreign_object_ref(x, 0));
+}
+
+/// Wraps fitness cases in a new <fitness-cases>. Callable inside a guarded body.
+SCM wrap_fitness_cases(FitnessCasesBox box) {
+  const size_t bytes = sizeof(FitnessCasesBox) + (box.inputs.size() + box.targets.size()) * sizeof(double);
+  auto* heap = new FitnessCasesBox(std::move(box));
+  scm_gc_register_allocation(bytes);
+  return scm_make_foreign_object_1(g_cases_type, heap);
+}
 
 /// The stream every Scheme-level random draw uses: named by the seed alone.
 Rng experiment_rng(SCM seed) { return Rng::stream(to_u64(seed), 0, 0, Purpose::Experiment); }
@@ -100,11 +131,9 @@ size_t require_rows(SCM rows, int pos, const char* subr) {
   return n;
 }
 
-/// An f64vector of `genome`'s values on each of the `n` checked rows of `rows`, each with
-/// `slots` numbers. Compiled once and evaluated over all rows at once (Program::eval_rows,
-/// bit for bit Program::eval per row); one Scheme allocation for the result. Throws
-/// UsageError for a row of the wrong length. Called inside a guarded body.
-SCM eval_rows(const Genome& genome, size_t slots, SCM rows, size_t n) {
+/// The numbers of the `n` checked rows of `rows`, row after row, each with `slots` numbers.
+/// Throws UsageError for a row of another length. Called inside a guarded body.
+std::vector<double> pack_rows(SCM rows, size_t n, size_t slots) {
   const bool vec = scm_is_vector(rows);
   std::vector<double> in;  // the rows' numbers (checked), row after row
   in.reserve(n * slots);
@@ -123,8 +152,20 @@ SCM eval_rows(const Genome& genome, size_t slots, SCM rows, size_t n) {
                        " input values (one per input of the genome's operator set), got " +
                        std::to_string(in.size() - before));
   }
+  return in;
+}
+
+/// `genome`'s values on the `n` packed rows `in` of `slots` numbers each: compiled once and
+/// evaluated over all rows at once (Program::eval_rows, bit for bit Program::eval per row).
+std::vector<double> values_on(const Genome& genome, const std::vector<double>& in, size_t slots, size_t n) {
   std::vector<double> values(n);
   if (n > 0) Program(genome).eval_rows(in.data(), slots, n, values.data());
+  return values;
+}
+
+/// A new f64vector holding `values`: one Scheme allocation. Never raises.
+SCM to_f64vector(const std::vector<double>& values) {
+  const size_t n = values.size();
   SCM out = scm_make_f64vector(scm_from_size_t(n), scm_from_double(0.0));
   scm_t_array_handle handle;
   size_t len = 0;
@@ -135,12 +176,41 @@ SCM eval_rows(const Genome& genome, size_t slots, SCM rows, size_t n) {
   return out;
 }
 
+/// Throws UsageError unless `cases` rows have `slots` values each (the genome's input count).
+void require_width(const FitnessCasesBox& cases, size_t slots) {
+  if (cases.slots != slots)
+    throw UsageError("the fitness cases have " + std::to_string(cases.slots) + " input values per row; the genome's operator set has " +
+                     std::to_string(slots) + " inputs");
+}
+
+/// An f64vector of `genome`'s values on ROWS: a <fitness-cases> (already packed) or `n`
+/// checked Scheme rows, each with `slots` numbers. Called inside a guarded body.
+SCM eval_rows(const Genome& genome, size_t slots, SCM rows, size_t n) {
+  if (is_fitness_cases(rows)) {
+    const FitnessCasesBox& cases = fitness_cases_of(rows);
+    require_width(cases, slots);
+    return to_f64vector(values_on(genome, cases.inputs, slots, cases.rows));
+  }
+  return to_f64vector(values_on(genome, pack_rows(rows, n, slots), slots, n));
+}
+
+/// The genome of DOF `dof` (a checked name) in `box`; throws UsageError naming the known DOFs.
+const Genome& dof_genome(const ControllerBox& box, SCM dof) {
+  const std::string name = to_string(dof);
+  const auto& dofs = box.controller.dofs;
+  for (size_t i = 0; i < dofs.size(); ++i)
+    if (dofs[i] == name) return box.controller.genomes[i];
+  std::string known;
+  for (const auto& d : dofs) known += (known.empty() ? "" : " ") + d;
+  throw UsageError("no DOF " + name + " in this controller; its DOFs: " + known);
+}
+
 /// (%genome-eval-rows G ROWS): an f64vector of G's values on each row of ROWS, a list or
-/// vector of input lists or vectors (one number per input slot each).
+/// vector of input lists or vectors (one number per input slot each), or a <fitness-cases>.
 SCM prim_eval_rows(SCM g, SCM rows) {
   const char* subr = "genome-eval-rows";
   require(is_genome(g), g, 1, subr, "genome");
-  const size_t n = require_rows(rows, 2, subr);
+  const size_t n = is_fitness_cases(rows) ? 0 : require_rows(rows, 2, subr);
   return guarded(subr, [&] {
     const GenomeBox& box = genome_of(g);
     return eval_rows(box.genome, box.ops->inputs.size(), rows, n);
@@ -154,16 +224,70 @@ SCM prim_controller_eval_rows(SCM c, SCM dof, SCM rows) {
   const char* subr = "controller-eval-rows";
   require(is_controller(c), c, 1, subr, "controller");
   require(is_name(dof), dof, 2, subr, "DOF name");
-  const size_t n = require_rows(rows, 3, subr);
+  const size_t n = is_fitness_cases(rows) ? 0 : require_rows(rows, 3, subr);
   return guarded(subr, [&] {
     const ControllerBox& box = controller_of(c);
-    const std::string name = to_string(dof);
-    const auto& dofs = box.controller.dofs;
-    for (size_t i = 0; i < dofs.size(); ++i)
-      if (dofs[i] == name) return eval_rows(box.controller.genomes[i], box.ops->inputs.size(), rows, n);
-    std::string known;
-    for (const auto& d : dofs) known += (known.empty() ? "" : " ") + d;
-    throw UsageError("no DOF " + name + " in this controller; its DOFs: " + known);
+    return eval_rows(dof_genome(box, dof), box.ops->inputs.size(), rows, n);
+  });
+}
+
+/// (%make-fitness-cases ROWS TARGETS): the checked rows packed once, with TARGETS (#f or one
+/// real per row).
+SCM prim_make_fitness_cases(SCM rows, SCM targets) {
+  const char* subr = "make-fitness-cases";
+  const size_t n = require_rows(rows, 1, subr);
+  require(scm_is_false(targets) || is_real_sequence(targets), targets, 2, subr, "#f or list or vector of reals");
+  return guarded(subr, [&] {
+    if (n == 0) throw UsageError("no fitness cases: ROWS is empty");
+    SCM first = scm_is_vector(rows) ? scm_c_vector_ref(rows, 0) : SCM_CAR(rows);
+    FitnessCasesBox box;
+    box.slots = scm_is_vector(first) ? scm_c_vector_length(first) : scm_to_size_t(scm_length(first));
+    box.rows = n;
+    box.inputs = pack_rows(rows, n, box.slots);
+    if (scm_is_true(targets)) {
+      box.targets = to_doubles(targets);
+      if (box.targets.size() != n)
+        throw UsageError(std::to_string(box.targets.size()) + " targets for " + std::to_string(n) + " rows");
+      box.has_targets = true;
+    }
+    return wrap_fitness_cases(std::move(box));
+  });
+}
+
+/// (%fitness-cases? X)
+SCM prim_fitness_cases_p(SCM x) { return scm_from_bool(is_fitness_cases(x)); }
+
+/// (%fitness-cases-count CASES): the number of rows.
+SCM prim_fitness_cases_count(SCM cases) {
+  require(is_fitness_cases(cases), cases, 1, "fitness-cases-count", "fitness-cases");
+  return scm_from_size_t(fitness_cases_of(cases).rows);
+}
+
+/// (%controller-abs-error C DOF CASES HIT): two values, the sum of |value - target| over the
+/// cases in row order (added one by one from 0.0, as a Scheme loop would) and the number of
+/// cases with |value - target| <= HIT. The values are those of %controller-eval-rows.
+SCM prim_controller_abs_error(SCM c, SCM dof, SCM cases, SCM hit) {
+  const char* subr = "controller-abs-error";
+  require(is_controller(c), c, 1, subr, "controller");
+  require(is_name(dof), dof, 2, subr, "DOF name");
+  require(is_fitness_cases(cases), cases, 3, subr, "fitness-cases");
+  require(is_real(hit), hit, 4, subr, "real");
+  return guarded(subr, [&] {
+    const ControllerBox& box = controller_of(c);
+    const FitnessCasesBox& fc = fitness_cases_of(cases);
+    if (!fc.has_targets) throw UsageError("the fitness cases have no targets (make-fitness-cases #:targets)");
+    const size_t slots = box.ops->inputs.size();
+    require_width(fc, slots);
+    const std::vector<double> values = values_on(dof_genome(box, dof), fc.inputs, slots, fc.rows);
+    const double threshold = to_double(hit);
+    double sum = 0.0;
+    size_t hits = 0;
+    for (size_t i = 0; i < fc.rows; ++i) {
+      const double e = std::fabs(values[i] - fc.targets[i]);
+      sum += e;
+      if (e <= threshold) ++hits;
+    }
+    return scm_values(scm_list_2(scm_from_double(sum), scm_from_size_t(hits)));
   });
 }
 
@@ -275,6 +399,11 @@ void init_genome_glue() {
                                                                scm_list_1(scm_from_utf8_symbol("box")), finalize));
   scm_c_define("<genome>", g_type);
   scm_c_export("<genome>", nullptr);
+  if (scm_is_false(g_cases_type))
+    g_cases_type = scm_permanent_object(scm_make_foreign_object_type(
+        scm_from_utf8_symbol("fitness-cases"), scm_list_1(scm_from_utf8_symbol("box")), finalize_cases));
+  scm_c_define("<fitness-cases>", g_cases_type);
+  scm_c_export("<fitness-cases>", nullptr);
   define_primitive("%string->genome", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_read));
   define_primitive("%genome->string", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_print));
   define_primitive("%genome?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_p));
@@ -284,6 +413,10 @@ void init_genome_glue() {
   define_primitive("%genome-eval", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_eval));
   define_primitive("%genome-eval-rows", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_eval_rows));
   define_primitive("%controller-eval-rows", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_controller_eval_rows));
+  define_primitive("%make-fitness-cases", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_make_fitness_cases));
+  define_primitive("%fitness-cases?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_fitness_cases_p));
+  define_primitive("%fitness-cases-count", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_fitness_cases_count));
+  define_primitive("%controller-abs-error", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_controller_abs_error));
   define_primitive("%genome-simplify", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_simplify));
   define_primitive("%genome-intron-share", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_intron_share));
   define_primitive("%genome-hash", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_hash));

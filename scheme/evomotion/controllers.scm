@@ -16,6 +16,7 @@
             controller->string
             controller-genome
             controller-eval-rows
+            controller-abs-error
             controller-set-genome
             controller-dofs
             controller-meta
@@ -115,10 +116,22 @@ metadata, replacing entries with the same key."
 
 (define (controller-eval-rows controller dof rows)
   "An f64vector (SRFI 4) of the values of CONTROLLER's genome for DOF (a symbol) on each row of
-ROWS, a list or vector of input lists or vectors: bit for bit what
+ROWS, a list or vector of input lists or vectors or fitness cases (make-fitness-cases): bit
+for bit what
 (genome-eval-rows (controller-genome CONTROLLER DOF) ROWS) returns, without making a genome
 object per call. For the fitness functions of expression tasks (bench/quartic.scm)."
   (%controller-eval-rows controller dof rows))
+
+(define* (controller-abs-error controller dof cases #:key (hit 0))
+  "Two values for the genome of DOF (a symbol) in CONTROLLER on the fitness CASES, which must
+have targets (make-fitness-cases #:targets): the sum of the absolute errors |value - target|
+over the rows, added in row order from 0.0, and the number of rows whose absolute error is
+at most #:hit (Koza's hits). The values are those controller-eval-rows gives, and the sum is
+bit for bit the one a Scheme loop adding (abs (- value target)) row by row computes, so
+minus it is Koza's standardised fitness:
+  (call-with-values (lambda () (controller-abs-error c 'f cases #:hit 0.01))
+    (lambda (error hits) (- error)))"
+  (%controller-abs-error controller dof cases hit))
 
 (define (controller-set-genome controller dof genome)
   "A new controller: CONTROLLER with GENOME for DOF. GENOME must use the controller's input

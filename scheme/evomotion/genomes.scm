@@ -16,6 +16,9 @@
             genome-operators
             genome-eval
             genome-eval-rows
+            make-fitness-cases
+            fitness-cases?
+            fitness-cases-count
             genome-simplify
             genome-intron-share
             genome-hash
@@ -23,7 +26,7 @@
             random-genome
             genome-crossover
             genome-mutate)
-  #:re-export (<genome>))
+  #:re-export (<genome> <fitness-cases>))
 
 (define* (string->genome text #:optional (ops thesis-operators))
   "Read the genome in TEXT (one S-expression, e.g. \"(* (abs (pos y root)) 2)\") over the
@@ -59,10 +62,28 @@ division is protected and every value is clamped."
 
 (define (genome-eval-rows genome rows)
   "An f64vector (SRFI 4) of GENOME's values on each row of ROWS, a list or vector of input
-lists or vectors (each as for genome-eval): (genome-eval-rows g '((1) (2))) holds
+lists or vectors (each as for genome-eval), or fitness cases (make-fitness-cases):
+(genome-eval-rows g '((1) (2))) holds
 (genome-eval g '(1)) and (genome-eval g '(2)), computed in one call, for fitness cases
 (bench/quartic.scm)."
   (%genome-eval-rows genome rows))
+
+(define* (make-fitness-cases rows #:key (targets #f))
+  "Fitness cases: ROWS (a non-empty list or vector of input lists or vectors, all of one
+length, each as for genome-eval) checked and converted once, with #:targets (a list or vector
+of reals, one per row) if given. Pass the result as ROWS to genome-eval-rows and
+controller-eval-rows (the same values as for the Scheme rows, without converting them per
+call), and to controller-abs-error, which needs the targets. Create it once, outside the
+fitness function (bench/quartic.scm)."
+  (%make-fitness-cases rows targets))
+
+(define (fitness-cases? obj)
+  "True if OBJ is a fitness-cases object (make-fitness-cases)."
+  (%fitness-cases? obj))
+
+(define (fitness-cases-count cases)
+  "The number of rows of the fitness cases CASES."
+  (%fitness-cases-count cases))
 
 (define (genome-simplify genome)
   "A simplified copy of GENOME: constant subtrees folded and identities removed. It evaluates

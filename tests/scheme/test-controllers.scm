@@ -80,6 +80,51 @@
     (test-equal "not a controller" 'wrong-type-arg
       (car (condition-of (lambda () (controller-eval-rows f 'f rows)))))))
 
+;; controller-abs-error against the Scheme loop it replaces (bench/quartic.scm's former
+;; fitness): the same sum bit for bit (eqv?) and the same hit count, over random genomes.
+(test-group "controller-abs-error"
+  (let* ((task (make-expression-task #:inputs '(x) #:dofs '(f) #:operators '(+ - * /) #:constant-share 0.3
+                                     #:fitness (lambda (c phase) 0)))
+         (ops (task-operators task))
+         (points (map (lambda (i) (- (* 2.0 (/ i 19)) 1)) (iota 20)))
+         (targets (map (lambda (x) (+ (* x x x x) (* x x x) (* x x) x)) points))
+         (cases (make-fitness-cases (map list points) #:targets targets))
+         (pop ((@ (evomotion primitives) %random-controllers) 11 0 200 '(f) ops 'expression '()))
+         (by-loop (lambda (c hit)
+                    (let ((vs (controller-eval-rows c 'f (map list points))))
+                      (let loop ((i 0) (ts targets) (sum 0.0) (hits 0))
+                        (if (null? ts)
+                            (list sum hits)
+                            (let ((e (abs (- (f64vector-ref vs i) (car ts)))))
+                              (loop (+ i 1) (cdr ts) (+ sum e) (if (<= e hit) (+ hits 1) hits))))))))
+         (by-primitive (lambda (c hit)
+                         (call-with-values (lambda () (controller-abs-error c 'f cases #:hit hit)) list)))
+         (mismatches (lambda (hit)
+                       (let loop ((i 0) (bad 0))
+                         (if (= i (vector-length pop))
+                             bad
+                             (let ((c (vector-ref pop i)))
+                               (loop (+ i 1) (if (equal? (by-loop c hit) (by-primitive c hit)) bad (+ bad 1)))))))))
+    (test-equal "the Scheme loop's sum and hits for 200 random controllers, hit 0.01" 0 (mismatches 0.01))
+    (test-equal "the same with hit 0.5" 0 (mismatches 0.5))
+    (test-assert "some controllers hit some but not all points at 0.5"
+      (let loop ((i 0))
+        (and (< i (vector-length pop))
+             (let ((h (cadr (by-primitive (vector-ref pop i) 0.5))))
+               (or (< 0 h 20) (loop (+ i 1)))))))
+    (let ((exact (make-controller (list (cons 'f (string->genome "(+ (+ (+ (* (* (* x x) x) x) (* (* x x) x)) (* x x)) x)" ops)))
+                                  #:creature 'expression)))
+      (test-equal "the quartic in the targets' own order of operations: error 0, 20 hits" '(0.0 20) (by-primitive exact 0)))
+    (test-equal "without targets: a usage error" 'evomotion-usage-error
+      (car (condition-of (lambda () (controller-abs-error (vector-ref pop 0) 'f (make-fitness-cases '((1))))))))
+    (test-equal "unknown DOF" 'evomotion-usage-error
+      (car (condition-of (lambda () (controller-abs-error (vector-ref pop 0) 'g cases)))))
+    (test-equal "rows, not fitness cases: a wrong-type-arg" 'wrong-type-arg
+      (car (condition-of (lambda () (controller-abs-error (vector-ref pop 0) 'f (map list points))))))
+    (test-equal "fitness cases in controller-eval-rows: the same values as the rows"
+      (controller-eval-rows (vector-ref pop 3) 'f (map list points))
+      (controller-eval-rows (vector-ref pop 3) 'f cases))))
+
 (test-group "input resolvers"
   (test-equal "a list" '(time)
     (let ((file (temp-file "tiny.gp")))

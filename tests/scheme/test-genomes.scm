@@ -50,6 +50,31 @@
   (test-equal "a row that is not numbers is a wrong-type-arg" 'wrong-type-arg
     (car (condition-of (lambda () (genome-eval-rows (string->genome "x" xy) '((1 a))))))))
 
+(test-group "fitness cases"
+  (let* ((g (string->genome "(+ (* x 2) (/ (pos y root) x))" xy))
+         (rows '((2 -3) (0 5) (-1.5 0.25) (1e300 -1e300)))
+         (cases (make-fitness-cases rows))
+         (vcases (make-fitness-cases (list->vector (map list->vector rows)) #:targets #(1 2 3 4))))
+    (test-assert (fitness-cases? cases))
+    (test-assert "a list of rows is not fitness cases" (not (fitness-cases? rows)))
+    (test-equal 4 (fitness-cases-count cases))
+    (test-equal "genome-eval-rows on fitness cases: the same f64vector as on the rows"
+      (genome-eval-rows g rows) (genome-eval-rows g cases))
+    (test-equal "vector rows and targets" (genome-eval-rows g rows) (genome-eval-rows g vcases))
+    (test-equal "rows of the wrong width for the genome are a usage error" 'evomotion-usage-error
+      (car (condition-of (lambda () (genome-eval-rows (string->genome "x" xy)
+                                                      (make-fitness-cases '((1 2 3))))))))
+    (test-equal "rows of different lengths are a usage error" 'evomotion-usage-error
+      (car (condition-of (lambda () (make-fitness-cases '((1 2) (1)))))))
+    (test-equal "no rows is a usage error" 'evomotion-usage-error
+      (car (condition-of (lambda () (make-fitness-cases '())))))
+    (test-equal "one target per row" 'evomotion-usage-error
+      (car (condition-of (lambda () (make-fitness-cases rows #:targets '(1 2))))))
+    (test-equal "targets must be numbers" 'wrong-type-arg
+      (car (condition-of (lambda () (make-fitness-cases rows #:targets '(1 2 3 x))))))
+    (test-equal "rows must be numbers" 'wrong-type-arg
+      (car (condition-of (lambda () (make-fitness-cases '((1 a)))))))))
+
 (test-group "simplify"
   (let* ((g (string->genome "(+ (* x 1) (+ 2 3))" xy))
          (s (genome-simplify g)))
