@@ -7,7 +7,6 @@
 
 namespace evo {
 
-int Node::arity() const { return kind == NodeKind::Apply ? primitive(op).arity : 0; }
 
 bool Node::operator==(const Node& o) const {
   if (kind != o.kind || length != o.length) return false;

@@ -128,6 +128,18 @@ struct Primitive {
 
 /// The registry of all built-in primitives, indexed by Op.
 const std::vector<Primitive>& primitives();
+/// The arity of `op`, as primitive(op).arity, without the registry lookup (for per-node
+/// loops); -1 for an invalid opcode (primitive(op) throws for it).
+constexpr int arity_of(Op op) {
+  switch (op) {
+    case Op::Abs: case Op::Sin: case Op::Cos: case Op::Neg: return 1;
+    case Op::Add: case Op::Sub: case Op::Mul: case Op::Div: case Op::Gt: case Op::Lt: case Op::Min: case Op::Max:
+      return 2;
+    case Op::Iflz: return 3;
+    case Op::Count_: break;
+  }
+  return -1;
+}
 /// The registry entry of one opcode.
 const Primitive& primitive(Op op);
 /// Applies a primitive to its arguments with the protected, clamped semantics.
@@ -177,12 +189,18 @@ struct Node {
   NodeKind kind = NodeKind::Const;
   Op op = Op::Add;       ///< Apply: the primitive
 
-  /// Number of children (0 for terminals).
+  /// Number of children (0 for terminals); throws UsageError for an invalid opcode.
   int arity() const;
   /// Structural equality; constants compare by bit pattern.
   bool operator==(const Node& o) const;
   bool operator!=(const Node& o) const { return !(*this == o); }
 };
+
+inline int Node::arity() const {
+  if (kind != NodeKind::Apply) return 0;
+  const int k = arity_of(op);
+  return k >= 0 ? k : primitive(op).arity;  // an invalid opcode: primitive() throws
+}
 
 /// A genome: a flat postfix array of nodes. The root is the last node.
 /// Invariants: non-empty, lengths consistent. S-expression text exists only

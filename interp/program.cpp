@@ -160,7 +160,7 @@ Program::Program(const Genome& g) {
         continue;
       case NodeKind::Apply: break;
     }
-    const int k = primitive(n.op).arity;
+    const int k = n.arity();
     if (segs.size() < static_cast<size_t>(k)) throw UsageError("Program: inconsistent genome (arity underflow)");
     const int b = binary_index(n.op);
     if (b >= 0) {

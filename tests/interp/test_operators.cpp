@@ -32,6 +32,7 @@ TEST_CASE("registry lists every primitive once, indexed by opcode", "[interp][op
     CHECK(static_cast<size_t>(reg[i].op) == i);
     CHECK(reg[i].name == names[i]);
     CHECK(reg[i].arity == arities[i]);
+    CHECK(arity_of(reg[i].op) == reg[i].arity);  // the registry-free arity agrees
     CHECK(&primitive(reg[i].op) == &reg[i]);
     Op op = Op::Count_;
     CHECK(find_primitive(names[i], &op));
@@ -42,6 +43,11 @@ TEST_CASE("registry lists every primitive once, indexed by opcode", "[interp][op
   CHECK_FALSE(find_primitive("", &op));
   CHECK_FALSE(find_primitive("ABS", &op));
   CHECK_THROWS_AS(primitive(Op::Count_), UsageError);
+  CHECK(arity_of(Op::Count_) == -1);
+  Node bad;
+  bad.kind = NodeKind::Apply;
+  bad.op = Op::Count_;
+  CHECK_THROWS_AS(bad.arity(), UsageError);  // an invalid opcode still throws, as before
 }
 
 TEST_CASE("arithmetic is clamped to the value limit", "[interp][operators]") {
