@@ -9,8 +9,10 @@
 #include "scheme/glue.hpp"
 #include "scheme/sim_glue.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <unordered_set>
 
 namespace evo::guile {
 namespace {
@@ -215,9 +217,42 @@ SCM prim_with_share(SCM ops, SCM share) {
   });
 }
 
+/// True for a finite flonum (an inexact real that is not an infinity or NaN).
+bool is_finite_flonum(SCM x) { return SCM_REALP(x) && std::isfinite(SCM_REAL_VALUE(x)); }
+
+/// (%sort-fitness VALUES): the list VALUES of finite flonums sorted ascending, stably:
+/// exactly (sort VALUES <), without a Scheme call per comparison.
+SCM prim_sort_fitness(SCM values) {
+  require(is_list_of(values, is_finite_flonum), values, 1, "sort-fitness", "list of finite inexact reals");
+  return guarded("sort-fitness", [&] {
+    std::vector<double> v;
+    for (SCM s = values; scm_is_pair(s); s = SCM_CDR(s)) v.push_back(SCM_REAL_VALUE(SCM_CAR(s)));
+    std::stable_sort(v.begin(), v.end());  // operator<, as Scheme's <; equal values keep their order
+    SCM out = SCM_EOL;
+    for (auto it = v.rbegin(); it != v.rend(); ++it) out = scm_cons(scm_from_double(*it), out);
+    return out;
+  });
+}
+
+/// (%controllers-distinct-count POP): the number of distinct controller hashes in the vector POP.
+SCM prim_distinct_count(SCM pop) {
+  const char* subr = "controllers-distinct-count";
+  require(scm_is_vector(pop), pop, 1, subr, "vector of controllers");
+  const size_t n = scm_c_vector_length(pop);
+  for (size_t i = 0; i < n; ++i) require(is_controller(scm_c_vector_ref(pop, i)), pop, 1, subr, "vector of controllers");
+  return guarded(subr, [&] {
+    std::unordered_set<uint64_t> seen;
+    seen.reserve(n);
+    for (size_t i = 0; i < n; ++i) seen.insert(hash(controller_of(scm_c_vector_ref(pop, i)).controller));
+    return scm_from_size_t(seen.size());
+  });
+}
+
 }  // namespace
 
 void init_population_glue() {
+  define_primitive("%sort-fitness", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_sort_fitness));
+  define_primitive("%controllers-distinct-count", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_distinct_count));
   define_primitive("%random-controllers", 7, 0, 0, reinterpret_cast<scm_t_subr>(prim_random_controllers));
   define_primitive("%breed", 5, 0, 0, reinterpret_cast<scm_t_subr>(prim_breed));
   define_primitive("%string->controller", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_string_controller));

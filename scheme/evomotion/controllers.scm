@@ -21,6 +21,7 @@
             controller-dofs
             controller-meta
             controller-hash
+            controllers-distinct-count
             controller-creature
             controller-operators
             controller=?)
@@ -150,6 +151,11 @@ names and only its primitives."
 (define (controller-hash controller)
   "A structural hash of CONTROLLER's DOF names and genomes: an exact integer."
   (%controller-hash controller))
+
+(define (controllers-distinct-count controllers)
+  "The number of distinct controller-hash values among the vector CONTROLLERS (a population):
+what counting them in a hash table gives, in one call (evolve's distinct statistic)."
+  (%controllers-distinct-count controllers))
 
 (define (controller-creature controller)
   "The creature name of CONTROLLER, a symbol."

@@ -152,14 +152,12 @@ is valid."
                 (if (and (valid-fitness? f) (or (not best) (> f (vector-ref fitness best)))) i best))))))
 
 (define (distinct-count population)
-  "The number of structurally distinct controllers in POPULATION."
-  (let ((seen (make-hash-table)))
-    (for-each (lambda (c) (hashv-set! seen (controller-hash c) #t)) (vector->list population))
-    (hash-count (const #t) seen)))
+  "The number of structurally distinct controllers in POPULATION (by controller-hash)."
+  (controllers-distinct-count population))
 
 (define (generation-entry generation population fitness terms phase invalid)
   "The history entry of one generation."
-  (let* ((valid (sort (filter valid-fitness? (vector->list fitness)) <))
+  (let* ((valid (sort-fitness (filter valid-fitness? (vector->list fitness))))
          (n (length valid))
          (best (best-index fitness))
          (sizes (map %controller-size (vector->list population))))

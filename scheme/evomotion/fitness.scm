@@ -11,6 +11,7 @@
 ;;; thesis-style-points (failure, height, axis, direction, early exit), and equals
 ;;; thesis-fitness for every run and phase.
 (define-module (evomotion fitness)
+  #:use-module (evomotion primitives)
   #:use-module (evomotion runs)
   #:export (map-range
             gritz-phase
@@ -19,7 +20,8 @@
             thesis-base-fitness
             thesis-style-points
             thesis-terms
-            score))
+            score
+            sort-fitness))
 
 (define (map-range value in-high in-low out-high out-low)
   "The thesis's UTIL::mapValues: the linear map taking IN-LOW to OUT-LOW and IN-HIGH to
@@ -93,3 +95,9 @@ points' penalties, and the alist ((NAME . PENALTY) ...) of the raw (unphased) pe
          (terms (map (lambda (sp) (cons (car sp) ((cdr sp) run))) style-points)))
     (values (if (null? terms) base (+ base (* phase (apply + (map cdr terms)))))
             terms)))
+
+(define (sort-fitness values)
+  "The list VALUES of finite inexact reals (fitness values) sorted ascending: exactly
+(sort VALUES <), equal values in their original order, but in C++ rather than with one Scheme
+call of < per comparison (evolve's median)."
+  (%sort-fitness values))

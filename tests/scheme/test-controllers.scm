@@ -125,6 +125,22 @@
       (controller-eval-rows (vector-ref pop 3) 'f (map list points))
       (controller-eval-rows (vector-ref pop 3) 'f cases))))
 
+(test-group "controllers-distinct-count"
+  (let* ((ops (task-operators (make-expression-task #:inputs '(x) #:dofs '(f) #:fitness (lambda (c p) 0))))
+         (pop ((@ (evomotion primitives) %random-controllers) 4 0 60 '(f) ops 'expression '()))
+         (with-copies (list->vector (append (vector->list pop) (vector->list pop)
+                                            (list (vector-ref pop 0)))))
+         (by-table (lambda (v)
+                     (let ((seen (make-hash-table)))
+                       (for-each (lambda (c) (hashv-set! seen (controller-hash c) #t)) (vector->list v))
+                       (hash-count (const #t) seen)))))
+    (test-equal "the hash-table count" (by-table pop) (controllers-distinct-count pop))
+    (test-equal "copies count once" (by-table pop) (controllers-distinct-count with-copies))
+    (test-assert "random controllers are mostly distinct" (> (controllers-distinct-count pop) 30))
+    (test-equal 0 (controllers-distinct-count #()))
+    (test-equal "not controllers: a wrong-type-arg" 'wrong-type-arg
+      (car (condition-of (lambda () (controllers-distinct-count (vector (vector-ref pop 0) 1))))))))
+
 (test-group "input resolvers"
   (test-equal "a list" '(time)
     (let ((file (temp-file "tiny.gp")))

@@ -86,4 +86,21 @@
   (test-equal "bad position" 'evomotion-usage-error
     (car (condition-of (lambda () (make-run-record #:final-position #(1 2)))))))
 
+(test-group "sort-fitness"
+  (let* ((values (append '(0.0 -0.0 1.5 -2.25 0.0 1.5 -0.0 1e300 -1e300)
+                         (map (lambda (i) (exact->inexact (/ (- (modulo (* i 7919) 1000) 500) 7))) (iota 500))))
+         (sorted (sort-fitness values)))
+    (test-equal "exactly (sort VALUES <), signed zeros in their original order" (sort values <) sorted)
+    (test-assert "the zeros' signs as sort leaves them (equal? tells 0.0 from -0.0)"
+      (equal? (filter zero? (sort values <)) (filter zero? sorted)))
+    (test-assert "ascending" (apply <= sorted))
+    (test-equal "the input is not changed" 509 (length values))
+    (test-equal '() (sort-fitness '())))
+  (test-equal "an exact number is a wrong-type-arg" 'wrong-type-arg
+    (car (condition-of (lambda () (sort-fitness '(1.0 2))))))
+  (test-equal "NaN is a wrong-type-arg" 'wrong-type-arg
+    (car (condition-of (lambda () (sort-fitness (list 1.0 +nan.0))))))
+  (test-equal "an infinity is a wrong-type-arg" 'wrong-type-arg
+    (car (condition-of (lambda () (sort-fitness (list 1.0 -inf.0)))))))
+
 (test-exit "fitness")
