@@ -244,16 +244,21 @@ fitness values become -inf.0 and are reported on the current output port."
          (phase ((task-phase task) generation generations))
          (fitness (make-vector n -inf.0))
          (terms (make-vector n '()))
-         (invalid '()))
-    (do ((i 0 (+ i 1))) ((= i n))
-      (let-values (((f t) (catch #t
-                            (lambda () (score (task-fitness task) (task-style-points task)
-                                              (vector-ref records i) phase))
-                            (lambda (key . args) (raise-fitness-error generation i key args)))))
-        (vector-set! terms i t)
-        (if (valid-fitness? f)
-            (vector-set! fitness i (exact->inexact f))
-            (set! invalid (cons (cons i f) invalid)))))
+         (invalid '())
+         (current 0))                   ; the individual being scored, for the error message
+    ;; One catch around the loop rather than one per individual (a catch allocates a prompt
+    ;; and two closures): an error still names the individual whose fitness raised it.
+    (catch #t
+      (lambda ()
+        (let ((fit (task-fitness task)) (style (task-style-points task)))
+          (do ((i 0 (+ i 1))) ((= i n))
+            (set! current i)
+            (let-values (((f t) (score fit style (vector-ref records i) phase)))
+              (vector-set! terms i t)
+              (if (valid-fitness? f)
+                  (vector-set! fitness i (exact->inexact f))
+                  (set! invalid (cons (cons i f) invalid)))))))
+      (lambda (key . args) (raise-fitness-error generation current key args)))
     (unless (null? invalid)
       (let ((first (last invalid)))
         (format #t "warning: generation ~a: ~a individual~:p with a fitness that is not a finite real, counted as the worst (first: individual ~a: ~s)~%"

@@ -91,10 +91,11 @@ sum of the thesis-terms of RUN. A failed run scores -5 * PHASE."
 (define (score fitness style-points run phase)
   "Scores RUN: returns two values, (FITNESS RUN PHASE) plus PHASE times the sum of the style
 points' penalties, and the alist ((NAME . PENALTY) ...) of the raw (unphased) penalties."
-  (let* ((base (fitness run phase))
-         (terms (map (lambda (sp) (cons (car sp) ((cdr sp) run))) style-points)))
-    (values (if (null? terms) base (+ base (* phase (apply + (map cdr terms)))))
-            terms)))
+  (let ((base (fitness run phase)))
+    (if (null? style-points)
+        (values base '())
+        (let ((terms (map (lambda (sp) (cons (car sp) ((cdr sp) run))) style-points)))
+          (values (+ base (* phase (apply + (map cdr terms)))) terms)))))
 
 (define (sort-fitness values)
   "The list VALUES of finite inexact reals (fitness values) sorted ascending: exactly
