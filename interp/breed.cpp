@@ -100,7 +100,7 @@ void breed_unit(uint64_t seed, uint64_t generation, size_t slot, size_t count, c
   }
   const size_t dofs = pop.front()->dofs.size();
   for (size_t k = 0; k < count; ++k) {
-    Controller child = mutate(rng, children[k], ops, opt.mutation_rate, opt.subtree_mutation_share,
+    Controller child = mutate(rng, std::move(children[k]), ops, opt.mutation_rate, opt.subtree_mutation_share,
                               kBreedMaxSubtree, &st.mutations);
     for (size_t d = 0; d < dofs; ++d) {
       if (opt.limits.admits(child.genomes[d])) continue;

@@ -97,10 +97,16 @@ std::pair<Controller, Controller> crossover(Rng& rng, const Controller& a, const
 Controller mutate(Rng& rng, const Controller& c, const OperatorSet& ops, double rate, double subtree_share,
                   int max_subtree, size_t* mutations) {
   require_shape(c, "mutate");
+  return mutate(rng, Controller(c), ops, rate, subtree_share, max_subtree, mutations);
+}
+
+Controller mutate(Rng& rng, Controller&& c, const OperatorSet& ops, double rate, double subtree_share,
+                  int max_subtree, size_t* mutations) {
+  require_shape(c, "mutate");
   if (!(rate >= 0.0 && rate <= 1.0)) throw UsageError("mutate: rate must be in [0, 1]");
   if (!(subtree_share >= 0.0 && subtree_share <= 1.0))
     throw UsageError("mutate: subtree_share must be in [0, 1]");
-  Controller out = c;
+  Controller out = std::move(c);
   for (Genome& g : out.genomes) {
     if (!rng.chance(rate)) continue;
     g = rng.chance(subtree_share) ? subtree_mutation(rng, g, ops, max_subtree) : point_mutation(rng, g, ops);

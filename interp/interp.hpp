@@ -401,6 +401,10 @@ std::pair<Controller, Controller> crossover(Rng& rng, const Controller& a, const
 /// number of mutated genomes to *mutations when given.
 Controller mutate(Rng& rng, const Controller& c, const OperatorSet& ops, double rate,
                   double subtree_share = 0.5, int max_subtree = 15, size_t* mutations = nullptr);
+/// The same on a controller given up by the caller: mutated in place and returned, without
+/// the copy (the same draws and result as the overload above).
+Controller mutate(Rng& rng, Controller&& c, const OperatorSet& ops, double rate,
+                  double subtree_share = 0.5, int max_subtree = 15, size_t* mutations = nullptr);
 
 // ---------------------------------------------------------------------------
 // Breeding

@@ -228,7 +228,7 @@ Program::Program(const Genome& g) {
       // from the count, since the else-branch (scanned next) runs instead.
       --depth;
     } else if (i.code < kOpCount) {
-      depth -= static_cast<size_t>(primitive(static_cast<Op>(i.code)).arity - 1);
+      depth -= static_cast<size_t>(arity_of(static_cast<Op>(i.code)) - 1);  // valid: compiled from checked nodes
     }
     max_depth = std::max(max_depth, depth);
   }

@@ -475,3 +475,21 @@ TEST_CASE("breed_from over parents held elsewhere equals breed over a copy", "[b
   std::vector<const Controller*> with_null = {&pop[0], nullptr};
   CHECK_THROWS_AS(breed_from(9, 1, with_null, {1, 2}, ops, opt), UsageError);
 }
+
+TEST_CASE("mutate on a controller given up equals mutate on a copy", "[breed][mutation]") {
+  const OperatorSet ops = test_ops();
+  const auto pop = population(30, ops, Limits{});
+  size_t changed = 0;
+  for (size_t i = 0; i < pop.size(); ++i) {
+    Rng a = Rng::stream(5, 1, i, Purpose::Breed), b = Rng::stream(5, 1, i, Purpose::Breed);
+    size_t ma = 0, mb = 0;
+    const Controller copied = mutate(a, pop[i], ops, 0.5, 0.5, 15, &ma);
+    Controller given = pop[i];
+    const Controller moved = mutate(b, std::move(given), ops, 0.5, 0.5, 15, &mb);
+    REQUIRE(copied == moved);
+    CHECK(ma == mb);
+    CHECK(a.next() == b.next());  // the same number of draws
+    changed += copied != pop[i];
+  }
+  CHECK(changed > 5);  // rate 0.5 really mutates
+}
