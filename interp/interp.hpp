@@ -288,7 +288,11 @@ class Program {
  public:
   Program() = default;
   /// Compiles `g`.
-  explicit Program(const Genome& g);
+  explicit Program(const Genome& g) { compile(g); }
+  /// Compiles `g` into this program, replacing its code and reusing its buffers, for one
+  /// Program evaluating many genomes in turn: the same code as Program(g). If it throws
+  /// (an inconsistent genome), the program is left empty.
+  void compile(const Genome& g);
   /// Evaluates on `inputs` (one value per slot). The result is finite.
   double eval(const double* inputs) const;
   /// Evaluates on `n` rows of inputs: row r starts at `inputs + r * stride` and its value goes
@@ -306,7 +310,14 @@ class Program {
     uint32_t arg;     // PushInput slot
     uint8_t code;     // opcode (Op values, then push codes)
   };
+  struct Seg {
+    size_t start;   // first instruction of the subtree's code
+    bool terminal;  // the segment is a single push
+  };
+  /// compile() without the clean-up on a throw.
+  void compile_into(const Genome& g);
   std::vector<Instr> code_;
+  std::vector<Seg> segs_;  // compile()'s scratch: the pending subtrees
   mutable std::vector<double> stack_;
   mutable std::vector<double> rows_;  // eval_rows' scratch: one block of rows per stack slot
   bool jumps_ = false;                // the code holds a lazy iflz's jumps

@@ -131,16 +131,26 @@ double eval_reference(const Genome& g, const double* inputs) {
   return eval_node(g, g.nodes.size() - 1, inputs);
 }
 
-Program::Program(const Genome& g) {
+void Program::compile(const Genome& g) {
+  try {
+    compile_into(g);
+  } catch (...) {
+    code_.clear();
+    stack_.clear();
+    jumps_ = false;
+    throw;
+  }
+}
+
+void Program::compile_into(const Genome& g) {
   // One postfix pass. Each pending subtree is a contiguous segment of code_;
   // for a binary node with a terminal child the terminal's push is removed and
   // the op becomes a fused instruction. Evaluation has no side effects, so
   // evaluating the right operand before the left one changes nothing.
-  struct Seg {
-    size_t start;   // first instruction of the subtree's code
-    bool terminal;  // the segment is a single push
-  };
-  std::vector<Seg> segs;
+  code_.clear();
+  jumps_ = false;
+  std::vector<Seg>& segs = segs_;
+  segs.clear();
   segs.reserve(64);
   code_.reserve(g.nodes.size());
   for (const Node& n : g.nodes) {

@@ -155,11 +155,23 @@ std::vector<double> pack_rows(SCM rows, size_t n, size_t slots) {
   return in;
 }
 
-/// `genome`'s values on the `n` packed rows `in` of `slots` numbers each: compiled once and
-/// evaluated over all rows at once (Program::eval_rows, bit for bit Program::eval per row).
+/// `genome`'s values on the `n` packed rows `in` of `slots` numbers each, into `values`:
+/// compiled once and evaluated over all rows at once (Program::eval_rows, bit for bit
+/// Program::eval per row). One Program per thread is recompiled for each genome, so its
+/// buffers are reused rather than allocated per call.
+void values_on(const Genome& genome, const std::vector<double>& in, size_t slots, size_t n,
+               std::vector<double>& values) {
+  thread_local Program program;
+  values.resize(n);
+  if (n == 0) return;
+  program.compile(genome);
+  program.eval_rows(in.data(), slots, n, values.data());
+}
+
+/// values_on() into a new vector.
 std::vector<double> values_on(const Genome& genome, const std::vector<double>& in, size_t slots, size_t n) {
-  std::vector<double> values(n);
-  if (n > 0) Program(genome).eval_rows(in.data(), slots, n, values.data());
+  std::vector<double> values;
+  values_on(genome, in, slots, n, values);
   return values;
 }
 
@@ -278,7 +290,8 @@ SCM prim_controller_abs_error(SCM c, SCM dof, SCM cases, SCM hit) {
     if (!fc.has_targets) throw UsageError("the fitness cases have no targets (make-fitness-cases #:targets)");
     const size_t slots = box.ops->inputs.size();
     require_width(fc, slots);
-    const std::vector<double> values = values_on(dof_genome(box, dof), fc.inputs, slots, fc.rows);
+    thread_local std::vector<double> values;  // reused: no allocation per call
+    values_on(dof_genome(box, dof), fc.inputs, slots, fc.rows, values);
     const double threshold = to_double(hit);
     double sum = 0.0;
     size_t hits = 0;

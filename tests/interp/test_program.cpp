@@ -166,3 +166,37 @@ TEST_CASE("Program rejects inconsistent genomes", "[interp][program]") {
   bad.nodes = {C(1.0), A(Op::Add)};
   CHECK_THROWS_AS(Program(bad), UsageError);
 }
+
+TEST_CASE("one Program recompiled genome after genome agrees with a fresh Program each", "[interp][program]") {
+  const OperatorSet ops = all_ops(3);
+  Rng rng = Rng::stream(91, 0, 0, Purpose::Experiment);
+  Program reused;
+  size_t checked = 0;
+  for (size_t i = 0; i < 2000; ++i) {
+    // Sizes going up and down, with and without iflz's lazy jumps, so buffers grow and shrink.
+    const Genome g = (i % 2 == 0) ? ramped(rng, ops, LimitType::Size, 1, 260, i)
+                                  : ramped(rng, ops, LimitType::Depth, 1, 5, i);
+    reused.compile(g);
+    const Program fresh(g);
+    REQUIRE(reused.size() == fresh.size());
+    const size_t n = 1 + i % 40, stride = 3;
+    std::vector<double> in(n * stride);
+    for (double& x : in) x = random_input(rng);
+    std::vector<double> a(n), b(n);
+    reused.eval_rows(in.data(), stride, n, a.data());
+    fresh.eval_rows(in.data(), stride, n, b.data());
+    for (size_t r = 0; r < n; ++r) {
+      INFO("genome " << i << " row " << r);
+      REQUIRE(same_bits(a[r], b[r]));
+      REQUIRE(same_bits(reused.eval(in.data() + r * stride), eval_reference(g, in.data() + r * stride)));
+      ++checked;
+    }
+  }
+  CHECK(checked > 30000);
+  Genome bad;
+  bad.nodes = {C(1.0), A(Op::Add)};
+  CHECK_THROWS_AS(reused.compile(bad), UsageError);
+  CHECK(reused.size() == 0);  // left empty after the throw
+  const double in[3] = {1, 2, 3};
+  CHECK(reused.eval(in) == 0.0);
+}
