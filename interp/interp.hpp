@@ -128,6 +128,18 @@ struct Primitive {
 
 /// The registry of all built-in primitives, indexed by Op.
 const std::vector<Primitive>& primitives();
+/// The arity of `op`, as primitive(op).arity, without the registry lookup (for per-node
+/// loops); -1 for an invalid opcode (primitive(op) throws for it).
+constexpr int arity_of(Op op) {
+  switch (op) {
+    case Op::Abs: case Op::Sin: case Op::Cos: case Op::Neg: return 1;
+    case Op::Add: case Op::Sub: case Op::Mul: case Op::Div: case Op::Gt: case Op::Lt: case Op::Min: case Op::Max:
+      return 2;
+    case Op::Iflz: return 3;
+    case Op::Count_: break;
+  }
+  return -1;
+}
 /// The registry entry of one opcode.
 const Primitive& primitive(Op op);
 /// Applies a primitive to its arguments with the protected, clamped semantics.
@@ -177,12 +189,18 @@ struct Node {
   NodeKind kind = NodeKind::Const;
   Op op = Op::Add;       ///< Apply: the primitive
 
-  /// Number of children (0 for terminals).
+  /// Number of children (0 for terminals); throws UsageError for an invalid opcode.
   int arity() const;
   /// Structural equality; constants compare by bit pattern.
   bool operator==(const Node& o) const;
   bool operator!=(const Node& o) const { return !(*this == o); }
 };
+
+inline int Node::arity() const {
+  if (kind != NodeKind::Apply) return 0;
+  const int k = arity_of(op);
+  return k >= 0 ? k : primitive(op).arity;  // an invalid opcode: primitive() throws
+}
 
 /// A genome: a flat postfix array of nodes. The root is the last node.
 /// Invariants: non-empty, lengths consistent. S-expression text exists only
@@ -270,7 +288,11 @@ class Program {
  public:
   Program() = default;
   /// Compiles `g`.
-  explicit Program(const Genome& g);
+  explicit Program(const Genome& g) { compile(g); }
+  /// Compiles `g` into this program, replacing its code and reusing its buffers, for one
+  /// Program evaluating many genomes in turn: the same code as Program(g). If it throws
+  /// (an inconsistent genome), the program is left empty.
+  void compile(const Genome& g);
   /// Evaluates on `inputs` (one value per slot). The result is finite.
   double eval(const double* inputs) const;
   /// Evaluates on `n` rows of inputs: row r starts at `inputs + r * stride` and its value goes
@@ -288,7 +310,14 @@ class Program {
     uint32_t arg;     // PushInput slot
     uint8_t code;     // opcode (Op values, then push codes)
   };
+  struct Seg {
+    size_t start;   // first instruction of the subtree's code
+    bool terminal;  // the segment is a single push
+  };
+  /// compile() without the clean-up on a throw.
+  void compile_into(const Genome& g);
   std::vector<Instr> code_;
+  std::vector<Seg> segs_;  // compile()'s scratch: the pending subtrees
   mutable std::vector<double> stack_;
   mutable std::vector<double> rows_;  // eval_rows' scratch: one block of rows per stack slot
   bool jumps_ = false;                // the code holds a lazy iflz's jumps
@@ -383,6 +412,10 @@ std::pair<Controller, Controller> crossover(Rng& rng, const Controller& a, const
 /// number of mutated genomes to *mutations when given.
 Controller mutate(Rng& rng, const Controller& c, const OperatorSet& ops, double rate,
                   double subtree_share = 0.5, int max_subtree = 15, size_t* mutations = nullptr);
+/// The same on a controller given up by the caller: mutated in place and returned, without
+/// the copy (the same draws and result as the overload above).
+Controller mutate(Rng& rng, Controller&& c, const OperatorSet& ops, double rate,
+                  double subtree_share = 0.5, int max_subtree = 15, size_t* mutations = nullptr);
 
 // ---------------------------------------------------------------------------
 // Breeding
@@ -420,6 +453,11 @@ struct BreedStats {
 /// See docs/evolution.md.)
 /// Higher fitness is better; NaN and -inf rank worst and are never chosen as elite.
 std::vector<Controller> breed(uint64_t seed, uint64_t generation, const std::vector<Controller>& pop,
+                              const std::vector<double>& fitness, const OperatorSet& ops,
+                              const BreedOptions& opt, BreedStats* stats = nullptr);
+/// breed() over parents held elsewhere (`pop[i]` is individual i, never null): no copy of
+/// the population is made. The same result as breed() for the same individuals.
+std::vector<Controller> breed_from(uint64_t seed, uint64_t generation, const std::vector<const Controller*>& pop,
                               const std::vector<double>& fitness, const OperatorSet& ops,
                               const BreedOptions& opt, BreedStats* stats = nullptr);
 /// Tournament selection: index of the best of `size` uniform draws (NaN worst).

@@ -131,16 +131,26 @@ double eval_reference(const Genome& g, const double* inputs) {
   return eval_node(g, g.nodes.size() - 1, inputs);
 }
 
-Program::Program(const Genome& g) {
+void Program::compile(const Genome& g) {
+  try {
+    compile_into(g);
+  } catch (...) {
+    code_.clear();
+    stack_.clear();
+    jumps_ = false;
+    throw;
+  }
+}
+
+void Program::compile_into(const Genome& g) {
   // One postfix pass. Each pending subtree is a contiguous segment of code_;
   // for a binary node with a terminal child the terminal's push is removed and
   // the op becomes a fused instruction. Evaluation has no side effects, so
   // evaluating the right operand before the left one changes nothing.
-  struct Seg {
-    size_t start;   // first instruction of the subtree's code
-    bool terminal;  // the segment is a single push
-  };
-  std::vector<Seg> segs;
+  code_.clear();
+  jumps_ = false;
+  std::vector<Seg>& segs = segs_;
+  segs.clear();
   segs.reserve(64);
   code_.reserve(g.nodes.size());
   for (const Node& n : g.nodes) {
@@ -160,7 +170,7 @@ Program::Program(const Genome& g) {
         continue;
       case NodeKind::Apply: break;
     }
-    const int k = primitive(n.op).arity;
+    const int k = n.arity();
     if (segs.size() < static_cast<size_t>(k)) throw UsageError("Program: inconsistent genome (arity underflow)");
     const int b = binary_index(n.op);
     if (b >= 0) {
@@ -228,7 +238,7 @@ Program::Program(const Genome& g) {
       // from the count, since the else-branch (scanned next) runs instead.
       --depth;
     } else if (i.code < kOpCount) {
-      depth -= static_cast<size_t>(primitive(static_cast<Op>(i.code)).arity - 1);
+      depth -= static_cast<size_t>(arity_of(static_cast<Op>(i.code)) - 1);  // valid: compiled from checked nodes
     }
     max_depth = std::max(max_depth, depth);
   }

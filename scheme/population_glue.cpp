@@ -9,8 +9,10 @@
 #include "scheme/glue.hpp"
 #include "scheme/sim_glue.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <unordered_set>
 
 namespace evo::guile {
 namespace {
@@ -80,17 +82,16 @@ BreedOptions breed_options(SCM alist) {
   return o;
 }
 
-/// The vector of controllers for `cs`, all over `ops` for `creature`. Never raises.
+/// The vector of controllers for `cs`, all over `ops` for `creature`, views into one store.
+/// Never raises.
 SCM wrap_population(std::vector<Controller>& cs, const SharedOps& ops, const std::string& creature) {
-  SCM out = scm_c_make_vector(cs.size(), SCM_BOOL_F);
+  std::vector<ControllerBox> boxes(cs.size());
   for (size_t i = 0; i < cs.size(); ++i) {
-    ControllerBox box;
-    box.controller = std::move(cs[i]);
-    box.ops = ops;
-    box.creature = creature;
-    scm_c_vector_set_x(out, i, wrap_controller(std::move(box)));
+    boxes[i].controller = std::move(cs[i]);
+    boxes[i].ops = ops;
+    boxes[i].creature = creature;
   }
-  return out;
+  return wrap_controllers(std::move(boxes));
 }
 
 /// (%random-controllers SEED FIRST COUNT DOFS OPS CREATURE OPTIONS): individuals FIRST ..
@@ -140,17 +141,16 @@ SCM prim_breed(SCM seed, SCM generation, SCM pop, SCM fitness, SCM options) {
     const ScopedSeconds timer(prof ? &prof->breed_seconds : nullptr);
     const BreedOptions o = breed_options(options);
     const ControllerBox& first = controller_of(scm_c_vector_ref(pop, 0));
-    std::vector<Controller> parents;
-    parents.reserve(n);
+    std::vector<const Controller*> parents(n);  // read in place: POP keeps them alive
     for (size_t i = 0; i < n; ++i) {
       const ControllerBox& b = controller_of(scm_c_vector_ref(pop, i));
-      if (!same_operator_set(*b.ops, *first.ops))
+      if (b.ops != first.ops && !same_operator_set(*b.ops, *first.ops))
         throw UsageError("individual " + std::to_string(i) + " has another operator set than individual 0");
-      parents.push_back(b.controller);
+      parents[i] = &b.controller;
     }
     std::vector<double> f = to_doubles(fitness);
     BreedStats stats;
-    std::vector<Controller> next = breed(to_u64(seed), to_u64(generation), parents, f, *first.ops, o, &stats);
+    std::vector<Controller> next = breed_from(to_u64(seed), to_u64(generation), parents, f, *first.ops, o, &stats);
     SCM out = wrap_population(next, first.ops, first.creature);
     auto entry = [](const char* k, size_t v) { return scm_cons(scm_from_utf8_symbol(k), scm_from_size_t(v)); };
     SCM counts = scm_list_5(entry("crossovers", stats.crossovers), entry("reproductions", stats.reproductions),
@@ -217,9 +217,42 @@ SCM prim_with_share(SCM ops, SCM share) {
   });
 }
 
+/// True for a finite flonum (an inexact real that is not an infinity or NaN).
+bool is_finite_flonum(SCM x) { return SCM_REALP(x) && std::isfinite(SCM_REAL_VALUE(x)); }
+
+/// (%sort-fitness VALUES): the list VALUES of finite flonums sorted ascending, stably:
+/// exactly (sort VALUES <), without a Scheme call per comparison.
+SCM prim_sort_fitness(SCM values) {
+  require(is_list_of(values, is_finite_flonum), values, 1, "sort-fitness", "list of finite inexact reals");
+  return guarded("sort-fitness", [&] {
+    std::vector<double> v;
+    for (SCM s = values; scm_is_pair(s); s = SCM_CDR(s)) v.push_back(SCM_REAL_VALUE(SCM_CAR(s)));
+    std::stable_sort(v.begin(), v.end());  // operator<, as Scheme's <; equal values keep their order
+    SCM out = SCM_EOL;
+    for (auto it = v.rbegin(); it != v.rend(); ++it) out = scm_cons(scm_from_double(*it), out);
+    return out;
+  });
+}
+
+/// (%controllers-distinct-count POP): the number of distinct controller hashes in the vector POP.
+SCM prim_distinct_count(SCM pop) {
+  const char* subr = "controllers-distinct-count";
+  require(scm_is_vector(pop), pop, 1, subr, "vector of controllers");
+  const size_t n = scm_c_vector_length(pop);
+  for (size_t i = 0; i < n; ++i) require(is_controller(scm_c_vector_ref(pop, i)), pop, 1, subr, "vector of controllers");
+  return guarded(subr, [&] {
+    std::unordered_set<uint64_t> seen;
+    seen.reserve(n);
+    for (size_t i = 0; i < n; ++i) seen.insert(hash(controller_of(scm_c_vector_ref(pop, i)).controller));
+    return scm_from_size_t(seen.size());
+  });
+}
+
 }  // namespace
 
 void init_population_glue() {
+  define_primitive("%sort-fitness", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_sort_fitness));
+  define_primitive("%controllers-distinct-count", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_distinct_count));
   define_primitive("%random-controllers", 7, 0, 0, reinterpret_cast<scm_t_subr>(prim_random_controllers));
   define_primitive("%breed", 5, 0, 0, reinterpret_cast<scm_t_subr>(prim_breed));
   define_primitive("%string->controller", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_string_controller));

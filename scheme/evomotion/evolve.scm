@@ -184,14 +184,12 @@ is valid."
                 (if (and (valid-fitness? f) (or (not best) (> f (vector-ref fitness best)))) i best))))))
 
 (define (distinct-count population)
-  "The number of structurally distinct controllers in POPULATION."
-  (let ((seen (make-hash-table)))
-    (for-each (lambda (c) (hashv-set! seen (controller-hash c) #t)) (vector->list population))
-    (hash-count (const #t) seen)))
+  "The number of structurally distinct controllers in POPULATION (by controller-hash)."
+  (controllers-distinct-count population))
 
 (define (generation-entry generation population fitness terms phase invalid limit)
   "The history entry of one generation, bred under the size or depth LIMIT."
-  (let* ((valid (sort (filter valid-fitness? (vector->list fitness)) <))
+  (let* ((valid (sort-fitness (filter valid-fitness? (vector->list fitness))))
          (n (length valid))
          (best (best-index fitness))
          (sizes (map %controller-size (vector->list population))))
@@ -283,16 +281,21 @@ fitness values become -inf.0 and are reported on the current output port."
          (phase ((task-phase task) generation generations))
          (fitness (make-vector n -inf.0))
          (terms (make-vector n '()))
-         (invalid '()))
-    (do ((i 0 (+ i 1))) ((= i n))
-      (let-values (((f t) (catch #t
-                            (lambda () (score (task-fitness task) (task-style-points task)
-                                              (vector-ref records i) phase))
-                            (lambda (key . args) (raise-fitness-error generation i key args)))))
-        (vector-set! terms i t)
-        (if (valid-fitness? f)
-            (vector-set! fitness i (exact->inexact f))
-            (set! invalid (cons (cons i f) invalid)))))
+         (invalid '())
+         (current 0))                   ; the individual being scored, for the error message
+    ;; One catch around the loop rather than one per individual (a catch allocates a prompt
+    ;; and two closures): an error still names the individual whose fitness raised it.
+    (catch #t
+      (lambda ()
+        (let ((fit (task-fitness task)) (style (task-style-points task)))
+          (do ((i 0 (+ i 1))) ((= i n))
+            (set! current i)
+            (let-values (((f t) (score fit style (vector-ref records i) phase)))
+              (vector-set! terms i t)
+              (if (valid-fitness? f)
+                  (vector-set! fitness i (exact->inexact f))
+                  (set! invalid (cons (cons i f) invalid)))))))
+      (lambda (key . args) (raise-fitness-error generation current key args)))
     (unless (null? invalid)
       (let ((first (last invalid)))
         (format #t "warning: generation ~a: ~a individual~:p with a fitness that is not a finite real, counted as the worst (first: individual ~a: ~s)~%"

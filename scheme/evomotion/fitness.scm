@@ -13,6 +13,7 @@
 ;;; balance-task use, are the same terms with one fix (docs/tuning.md): the height term is a
 ;;; penalty only, never a bonus.
 (define-module (evomotion fitness)
+  #:use-module (evomotion primitives)
   #:use-module (evomotion runs)
   #:export (map-range
             gritz-phase
@@ -24,7 +25,8 @@
             default-terms
             default-style-points
             default-fitness
-            score))
+            score
+            sort-fitness))
 
 (define (map-range value in-high in-low out-high out-low)
   "The thesis's UTIL::mapValues: the linear map taking IN-LOW to OUT-LOW and IN-HIGH to
@@ -94,10 +96,17 @@ sum of the thesis-terms of RUN. A failed run scores -5 * PHASE."
 (define (score fitness style-points run phase)
   "Scores RUN: returns two values, (FITNESS RUN PHASE) plus PHASE times the sum of the style
 points' penalties, and the alist ((NAME . PENALTY) ...) of the raw (unphased) penalties."
-  (let* ((base (fitness run phase))
-         (terms (map (lambda (sp) (cons (car sp) ((cdr sp) run))) style-points)))
-    (values (if (null? terms) base (+ base (* phase (apply + (map cdr terms)))))
-            terms)))
+  (let ((base (fitness run phase)))
+    (if (null? style-points)
+        (values base '())
+        (let ((terms (map (lambda (sp) (cons (car sp) ((cdr sp) run))) style-points)))
+          (values (+ base (* phase (apply + (map cdr terms)))) terms)))))
+
+(define (sort-fitness values)
+  "The list VALUES of finite inexact reals (fitness values) sorted ascending: exactly
+(sort VALUES <), equal values in their original order, but in C++ rather than with one Scheme
+call of < per comparison (evolve's median)."
+  (%sort-fitness values))
 
 (define (default-terms run)
   "thesis-terms of RUN with two changes (docs/tuning.md, \"Fitness\"). A run that crossed
