@@ -37,6 +37,7 @@
     (if (odd? n) (list-ref s (quotient n 2)) (/ (+ (list-ref s (- (quotient n 2) 1)) (list-ref s (quotient n 2))) 2))))
 (define (mean xs) (/ (apply + xs) (length xs)))
 (define (ref a k) (assq-ref a k))
+(define (int x) (inexact->exact (round x)))  ; Guile's ~,0f prints "27.", so round to ~d
 
 (define (walk-table kind title)
   (let ((have (present kind)))
@@ -46,15 +47,15 @@
     (for-each
      (lambda (s)
        (let* ((m (summary kind s)) (q (ref m 'quarters)) (z (ref m 'final-z)))
-         (format #t "| ~a | ~,2f | ~,2f | ~a | ~a | ~{~,2f~^ / ~} | ~,0f% | ~,3f | ~,0f |~%"
+         (format #t "| ~a | ~,2f | ~,2f | ~a | ~a | ~{~,2f~^ / ~} | ~d% | ~,3f | ~d |~%"
                  s z (/ z body-length) (ref m 'exit) (ref m 'steps) q
-                 (if (> z 0) (* 100 (/ (fourth q) z)) 0) (ref m 'best-fitness) (ref m 'wall-seconds))))
+                 (int (if (> z 0) (* 100 (/ (fourth q) z)) 0)) (ref m 'best-fitness) (int (ref m 'wall-seconds)))))
      have)
     (unless (null? have)
       (let ((zs (map (lambda (s) (ref (summary kind s) 'final-z)) have)))
-        (format #t "~%Median final Z over ~a seed~:p: **~,2f m = ~,2f body lengths**; total wall time ~,0f s.~%"
+        (format #t "~%Median final Z over ~a seed~:p: **~,2f m = ~,2f body lengths**; total wall time ~d s.~%"
                 (length have) (median zs) (/ (median zs) body-length)
-                (apply + (map (lambda (s) (ref (summary kind s) 'wall-seconds)) have)))))
+                (int (apply + (map (lambda (s) (ref (summary kind s) 'wall-seconds)) have))))))
     (let ((missing (lset-difference = seeds have)))
       (unless (null? missing) (format #t "~%Not run (or not finished): seeds ~a.~%" missing)))))
 
@@ -66,9 +67,9 @@
     (for-each
      (lambda (s)
        (let ((m (summary 'balance s)))
-         (format #t "| ~a | ~a | ~,2f | ~,2f | ~a | ~a | ~,3f | ~,0f |~%" s
+         (format #t "| ~a | ~a | ~,2f | ~,2f | ~a | ~a | ~,3f | ~d |~%" s
                  (if (eq? (ref m 'exit) 'crossed) "**yes**" "no") (ref m 'max-z) (ref m 'final-z)
-                 (ref m 'exit) (ref m 'steps) (ref m 'best-fitness) (ref m 'wall-seconds))))
+                 (ref m 'exit) (ref m 'steps) (ref m 'best-fitness) (int (ref m 'wall-seconds)))))
      have)
     (format #t "~%Crossed in ~a of ~a seeds.~%" (count (lambda (s) (eq? (ref (summary 'balance s) 'exit) 'crossed)) have)
             (length have))))
@@ -124,10 +125,10 @@
         (format #t "|---|---|---|---|---|---|---|~%")
         (for-each (lambda (kind label)
                     (let ((have (present kind)))
-                      (format #t "| ~a | ~a | ~,1f | ~,1f | ~,0f% | ~,2f | ~,3f |~%" have label
+                      (format #t "| ~a | ~a | ~,1f | ~,1f | ~d% | ~,2f | ~,3f |~%" have label
                               (mean (map (lambda (s) (ref (summary kind s) 'mean-size)) have))
                               (mean (map (lambda (s) (ref (summary kind s) 'best-size)) have))
-                              (* 100 (mean (map (lambda (s) (ref (summary kind s) 'best-introns)) have)))
+                              (int (* 100 (mean (map (lambda (s) (ref (summary kind s) 'best-introns)) have))))
                               (median (map (lambda (s) (ref (summary kind s) 'final-z)) have))
                               (mean (map (lambda (s) (ref (summary kind s) 'best-fitness)) have)))))
                   '(regenerate dynamic) '("size 200" "dynamic"))
@@ -144,7 +145,7 @@
                    #:title "share of the best controller's nodes that simplification removes (introns)"
                    #:y-label "intron share")
       (format #t "~%#### Introns in the best controller (mean over the walk seeds)~%~%| generation | intron share |~%|---|---|~%")
-      (for-each (lambda (g) (when (< g (length walk)) (format #t "| ~a | ~,0f% |~%" g (* 100 (list-ref walk g)))))
+      (for-each (lambda (g) (when (< g (length walk)) (format #t "| ~a | ~d% |~%" g (int (* 100 (list-ref walk g))))))
                 '(0 5 10 20 30 40 49)))))
 
 (walk-table 'walk "Walk: (evolve walk-task) at population 500 x 50 generations")
