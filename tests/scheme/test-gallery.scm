@@ -1,7 +1,7 @@
 ;;; The gallery (docs/gallery.md) replays bit for bit from its files: each examples/gallery/*.gp
 ;;; controller, simulated on its task, gives the trajectory hash and final position recorded
 ;;; when it was evolved, and its fitness metadata is the score of that replay.
-(use-modules (srfi srfi-64) (srfi srfi-11) (evomotion) (harness))
+(use-modules (srfi srfi-64) (srfi srfi-1) (srfi srfi-11) (evomotion) (harness))
 
 (test-begin "gallery")
 
@@ -34,6 +34,14 @@
     (test-assert "it walks more than 5 body lengths (10 m) along +Z" (> (vector-ref (run-final-position run) 2) 10))
     (test-equal "its fitness metadata is the replay's score at generation 49 of 50"
       (meta-of c 'fitness) (fitness-at walk-task run 49 50))))
+
+(test-group "the beam crossing (balance-task, seed 1, 500 x 50)"
+  (let* ((c (read-controller (gallery-file "beam.gp")))
+         (run (check-replay "beam.gp" balance-task 735396530371389211 10.001972988097833)))
+    (test-eq "it crosses the whole beam" 'crossed (run-exit-reason run))
+    (test-assert "without touching the ground" (every zero? (run-ground-contacts run)))
+    (test-equal "its fitness metadata is the replay's score at generation 49 of 50"
+      (meta-of c 'fitness) (fitness-at balance-task run 49 50))))
 
 (load (gallery-file "wave-task.scm"))
 

@@ -1,0 +1,15 @@
+(controller
+  (creature sims)
+  (operators + - * / abs iflz > < sin cos)
+  (constants -5 5)
+  (dof left-shoulder-z (+ (/ (cos 3.0128950422815373) (- (pos y left-forearm) -3.0679647955052793)) (sin (abs (abs (+ (/ (+ -1.3309989044987847 (angle y left-elbow)) (cos 3.732531640329306)) (- (pos y left-forearm) -3.0679647955052793)))))))
+  (dof left-shoulder-y (- (abs (iflz (- (+ 2.227623180488365 (- (cos 3.759807424989294) (iflz 0.651309280901442 -2.675853087809487 (angle y right-elbow)))) (iflz 0.651309280901442 -4.571371976871098 (angle y right-elbow))) (< -1.6113058248714451 time) (abs (angle y right-shoulder)))) (angle y right-elbow)))
+  (dof left-elbow (- (+ (angle z right-shoulder) -2.147614767080168) -3.610391795255099))
+  (dof right-shoulder-z (+ (iflz (sin (* (iflz (pos y right-upper-arm) (pos x right-upper-arm) (pos x right-forearm)) (* -4.493694807872648 4.343801236857949))) (- (iflz -1.8107204712196836 -2.8969255042620157 (pos x left-upper-arm)) (iflz (pos y right-upper-arm) (pos x right-upper-arm) (pos x right-forearm))) (* (iflz (pos y right-upper-arm) (pos x right-upper-arm) (pos x right-forearm)) (iflz (sin -4.103936557697984) (< (angle z left-shoulder) (pos x right-forearm)) (cos -4.693758403605748)))) (> (> (* (abs (pos x root)) (< 2.6777396459683755 -2.2481298585046794)) (> (+ (angle y left-shoulder) (pos x left-upper-arm)) (sin -3.946924090080588))) (sin (* (iflz (pos y right-upper-arm) (pos x right-upper-arm) (pos x right-forearm)) (* -4.493694807872648 4.343801236857949))))))
+  (dof right-shoulder-y (* (> (/ (angle z right-shoulder) (sin 2.7613538936784607)) (iflz (cos (iflz (< 4.707832919246652 3.618745511981171) (cos (iflz (< 4.707832919246652 3.618745511981171) (abs (pos x left-upper-arm)) (iflz (pos y root) (pos z left-forearm) -2.160020219736667))) (iflz (pos y root) (pos z left-forearm) -2.160020219736667))) -3.5141557972074375 (- (/ (abs (sin 2.7613538936784607)) (cos (- -0.6139642538620604 (cos 2.957352303231663)))) -2.160020219736667))) (iflz (cos (iflz (< 4.707832919246652 3.618745511981171) (* -0.9321001368330926 -3.5141557972074375) (iflz (pos y root) (pos z left-forearm) -2.160020219736667))) (/ (< (angle y right-shoulder) 0.6393354110828096) (< (- (pos y right-forearm) 4.939883521300967) (* -0.8787786712769865 1.8824989357329986))) -0.6953912829651356)))
+  (dof right-elbow (* (< (< (abs (abs (angle y left-shoulder))) 4.828773973054414) 2.6777601764713923) (< -1.2114262531195328 -3.700727734842333)))
+  (meta
+    (fitness 1.9882302278897315)
+    (generation 49)
+    (seed 1)
+    (task balance-task)))
