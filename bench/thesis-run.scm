@@ -2,8 +2,11 @@
 ;;; timed. Run by bench/thesis-run (which adds the core calibration) or directly:
 ;;;
 ;;;   build/bin/evomotion bench/thesis-run.scm [--pop N] [--generations N] [--threads N] [--seed N]
+;;;                                            [--task thesis|walk]
 ;;;
-;;; walk-task (its hard constraints on, at most 2500 steps), population 500, 50 generations,
+;;; thesis-walk-task, the thesis's own setup (its hard constraints on, at most 2500 steps;
+;;; --task walk runs the tuned walk-task instead, whose walkers survive longer and so cost more
+;;; steps: docs/tuning.md), population 500, 50 generations,
 ;;; tournament 10, crossover 0.9, mutation 0.1, size limit 200, 2 simulation threads. Prints
 ;;; `name: value unit` lines. Shares of time are of the run's 2-core capacity (threads x wall):
 ;;; the workers' time split into dWorldStep, genome evaluation, the rest of the step loop and the
@@ -15,7 +18,8 @@
 
 (define options
   (getopt-long (command-line)
-               '((pop (value #t)) (generations (value #t)) (threads (value #t)) (seed (value #t)))))
+               '((pop (value #t)) (generations (value #t)) (threads (value #t)) (seed (value #t))
+                 (task (value #t)))))
 (define (number-option name default)
   "The numeric command-line option NAME, or DEFAULT."
   (let ((v (option-ref options name #f))) (if v (string->number v) default)))
@@ -40,11 +44,12 @@
 (define generation-seconds '())  ; wall time of each generation, newest first
 (define last-mark #f)
 
+(format #t "task: ~a name~%" (if (equal? (option-ref options 'task "thesis") "walk") 'walk-task 'thesis-walk-task))
 (%profile-start!)
 (define start (now))
 (set! last-mark start)
 (define result
-  (evolve walk-task #:pop pop #:generations generations #:seed seed #:threads threads
+  (evolve (if (equal? (option-ref options 'task "thesis") "walk") walk-task thesis-walk-task) #:pop pop #:generations generations #:seed seed #:threads threads
           #:tournament 10 #:crossover 0.9 #:mutation 0.1 #:limit 'size #:max-size 200
           #:progress #f
           #:on-generation (lambda (entry)
