@@ -22,7 +22,7 @@
 (ensure-directory out)
 (write-controller edited (string-append out "/seed.gp") #:meta '((note . hand-edited)))
 (format #t "edited seed: ~a~%" (genome->string (controller-genome edited 'left-shoulder-y)))
-(format #t "seed fitness: ~,4f~%" (thesis-fitness (simulate edited task) 1.0))
+(format #t "seed fitness: ~,4f~%" (default-fitness (simulate edited task) 1.0))
 
 ;; Seed a new run: the read-back file enters generation 0 next to random individuals.
 (define result

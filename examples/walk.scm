@@ -1,5 +1,6 @@
 ;;; examples/walk.scm: the default run (thesis 6.1). The Sims creature learns to move along +Z
-;;; on the ground plane, scored by appendix A's fitness with its style points phased in.
+;;; on the ground plane, scored by appendix A's fitness with default-style-points phased in (the
+;;; tuned defaults of docs/tuning.md; thesis-walk-task is the thesis's own setup).
 ;;;
 ;;;   build/bin/evomotion examples/walk.scm [--pop N] [--generations N] [--seed N]
 ;;;                                         [--max-steps N] [--threads N] [--out DIR]
