@@ -82,23 +82,25 @@
            (map (lambda (g) (mean (map (lambda (t) (exact->inexact (ref (list-ref t g) key))) tables)))
                 (iota n))))))
 
-(define (policy-section)
-  (let ((koza (column 'koza 'mean)) (regen (column 'regenerate 'mean))
-        (koza-d (column 'koza 'distinct)) (regen-d (column 'regenerate 'distinct))
-        (koza-b (column 'koza 'best)) (regen-b (column 'regenerate 'best)))
+(define (policy-section koza-kind regen-kind pop suffix)
+  "Figure 5.1 from the runs KOZA-KIND-N and REGEN-KIND-N (population POP); plots named with SUFFIX."
+  (let ((koza (column koza-kind 'mean)) (regen (column regen-kind 'mean))
+        (koza-d (column koza-kind 'distinct)) (regen-d (column regen-kind 'distinct))
+        (koza-b (column koza-kind 'best)) (regen-b (column regen-kind 'best)))
     (when (and koza regen)
       (let ((n (min (length koza) (length regen))))
-        (plot-series (string-append img-dir "/fig-5-1-mean-fitness.svg") (iota n)
+        (plot-series (format #f "~a/fig-5-1-mean-fitness~a.svg" img-dir suffix) (iota n)
                      `(("koza: mean fitness" . ,(take koza n)) ("regenerate: mean fitness" . ,(take regen n))
                        ("koza: best" . ,(take koza-b n)) ("regenerate: best" . ,(take regen-b n)))
-                     #:title (format #f "Figure 5.1 again: fitness per generation, mean of ~a and ~a seeds"
-                                     (length (present 'koza)) (length (present 'regenerate)))
+                     #:title (format #f "Figure 5.1 again, population ~a: fitness per generation, mean of ~a and ~a seeds"
+                                     pop (length (present koza-kind)) (length (present regen-kind)))
                      #:y-label "fitness")
-        (plot-series (string-append img-dir "/fig-5-1-diversity.svg") (iota n)
+        (plot-series (format #f "~a/fig-5-1-diversity~a.svg" img-dir suffix) (iota n)
                      `(("koza" . ,(take koza-d n)) ("regenerate" . ,(take regen-d n)))
-                     #:title "distinct controllers per generation (of 100), mean over the seeds"
+                     #:title (format #f "distinct controllers per generation (of ~a), mean over the seeds" pop)
                      #:y-label "distinct controllers")
-        (format #t "~%#### Oversize policies (population 100 x 50 generations; seeds ~a koza, ~a regenerate)~%~%" (present 'koza) (present 'regenerate))
+        (format #t "~%#### Oversize policies (population ~a x 50 generations; seeds ~a koza, ~a regenerate)~%~%"
+                pop (present koza-kind) (present regen-kind))
         (format #t "| generation | koza mean fitness | regenerate mean fitness | koza best | regenerate best | koza distinct | regenerate distinct |~%")
         (format #t "|---|---|---|---|---|---|---|~%")
         (for-each (lambda (g)
@@ -106,8 +108,11 @@
                       (format #t "| ~a | ~,3f | ~,3f | ~,3f | ~,3f | ~,1f | ~,1f |~%" g (list-ref koza g) (list-ref regen g)
                               (list-ref koza-b g) (list-ref regen-b g) (list-ref koza-d g) (list-ref regen-d g))))
                   '(0 1 2 3 5 10 15 20 25 30 35 40 45 49))
-        (walk-table 'koza "koza: the best of each seed")
-        (walk-table 'regenerate "regenerate: the best of each seed")))))
+        (let ((first-diff (find (lambda (g) (not (= (list-ref koza g) (list-ref regen g)))) (iota n))))
+          (format #t "~%The two policies' mean fitness is identical up to generation ~a.~%"
+                  (if first-diff (- first-diff 1) (- n 1))))
+        (walk-table koza-kind (format #f "koza, population ~a: the best of each seed" pop))
+        (walk-table regen-kind (format #f "regenerate, population ~a: the best of each seed" pop))))))
 
 (define (dynamic-section)
   (let ((fixed (column 'regenerate 'mean-size)) (dyn (column 'dynamic 'mean-size))
@@ -150,6 +155,7 @@
 
 (walk-table 'walk "Walk: (evolve walk-task) at population 500 x 50 generations")
 (balance-table)
-(policy-section)
+(policy-section 'koza500 'regenerate500 500 "-500")
+(policy-section 'koza 'regenerate 100 "-100")
 (dynamic-section)
 (intron-section)
