@@ -112,7 +112,15 @@ void apply_setting(sim::TaskDef& t, const std::string& key, SCM v) {
   } else if (key == "ground-contact") {
     e.ground_contact_on = scm_is_true(v);
   } else if (key == "friction") {
-    t.world.mu = scm_is_false(v) ? -1.0 : real_setting(key, v);
+    // #f is infinite friction (WorldDef::mu < 0, appendix F's dInfinity); a number must be a
+    // real friction coefficient, so a negative one is refused rather than read as infinite.
+    if (scm_is_false(v)) {
+      t.world.mu = -1.0;
+    } else {
+      const double mu = real_setting(key, v);
+      if (mu < 0.0) throw UsageError("task setting friction must be #f (infinite) or a number >= 0");
+      t.world.mu = mu;
+    }
   } else if (key == "motor-gain") {
     t.creature.motor_gain = real_setting(key, v);
   } else if (key == "motor-fmax") {

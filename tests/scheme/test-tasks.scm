@@ -128,6 +128,9 @@
   (test-equal "friction #f is infinite" #f (assq-ref (task-settings (task-with walk-task #:friction #f)) 'friction))
   (test-equal "a negative fmax is refused" 'evomotion-usage-error
     (car (condition-of (lambda () (task-with walk-task #:motor-fmax -1)))))
+  (test-equal "a negative friction is refused, not read as infinite" 'evomotion-usage-error
+    (car (condition-of (lambda () (task-with walk-task #:friction -1)))))
+  (test-equal "zero friction is allowed" 0.0 (assq-ref (task-settings (task-with walk-task #:friction 0)) 'friction))
   (test-equal "a non-number friction is refused" 'evomotion-usage-error
     (car (condition-of (lambda () (task-with walk-task #:friction 'sticky)))))
   ;; The same constant controller on the same task: friction and motors change the motion.
