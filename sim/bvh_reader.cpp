@@ -4,6 +4,7 @@
 // tokens (spaces, tabs, a CR before the LF) with 1-based character columns.
 // The hierarchy is parsed with an explicit stack of open blocks, so nesting
 // depth never reaches the C++ stack. Format subset and errors: docs/sim.md.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdlib>
@@ -344,7 +345,11 @@ void read_motion(Cursor& cur, BvhSkeleton& s) {
   const int nch = s.channel_count();
   if (s.frames > 0 && nch == 0) cur.fail(frames_line, frames_tok.column, "motion rows given for a hierarchy with no channels");
   s.motion.clear();
-  s.motion.reserve(static_cast<size_t>(s.frames) * static_cast<size_t>(nch));
+  // Reserve what the header promises only up to a bound: a file may claim 1e8 frames of 18
+  // channels (12.7 GB) and hold three rows. Beyond the bound the vector grows with the rows
+  // the file really has, and a short file fails below with "the file ends after ...".
+  constexpr size_t kReserveCap = size_t{1} << 20;  // values (8 MB)
+  s.motion.reserve(std::min(static_cast<size_t>(s.frames) * static_cast<size_t>(nch), kReserveCap));
   int rows = 0;
   LineReader& lines = cur.raw();
   while (lines.next()) {

@@ -222,6 +222,11 @@ TEST_CASE("every bad BVH gives a ParseError with its line", "[sim][bvh]") {
     const evo::ParseError e = error_of(with_line(17, "Frames: 3"));
     CHECK(e.line() == 17);
     CHECK(e.message().find("says 3 but the file ends after 2 motion rows") != std::string::npos);
+    // A header promising the most frames allowed, with two rows present: a clean ParseError,
+    // not an attempt to reserve frames x channels values up front (a fuzzer found 12.7 GB).
+    const evo::ParseError huge = error_of(with_line(17, "Frames: 100000000"));
+    CHECK(huge.line() == 17);
+    CHECK(huge.message().find("says 100000000 but the file ends after 2 motion rows") != std::string::npos);
     check_error(with_line(17, "Frames: -1"), 17, "bad frame count");
     check_error(with_line(17, "Frames 2"), 17, "expected 'Frames:'");
   }
