@@ -203,7 +203,7 @@ struct SceneDef {
   Kind kind = Kind::Ground;       ///< which task
   Vec3 creature_offset;           ///< added to every body's initial position
   // Beam (Kind::Beam): an axis-aligned box along Z whose top is at beam_height.
-  double beam_width = 2.0;        ///< beam extent along X (m): the narrowest the arms still reach (docs/tuning.md)
+  double beam_width = 2.0;        ///< beam extent along X (m): about the narrowest the arms still reach (docs/tuning.md)
   double beam_height = 1.0;       ///< height of the beam's top face above the plane (m)
   double beam_length = 12.0;      ///< beam extent along Z (m)
   double beam_start_z = -2.0;     ///< Z of the beam's rear end (m): the far end is at z = 10
