@@ -4,6 +4,7 @@ project(evomotion VERSION 0.1.0 LANGUAGES C CXX)
 # Layers and what they may link (enforced by the targets below):
 #   interp  - the standard library only
 #   sim     - interp + ODE
+#   cluster - sim + MPI
 #   scheme  - everything + Guile
 #   viewer  - sim + GLFW/OpenGL
 
@@ -53,6 +54,7 @@ if(EVO_FUZZ)
   add_subdirectory(tests/fuzz)
   return()
 endif()
+add_subdirectory(cluster)
 if(EXISTS ${CMAKE_SOURCE_DIR}/scheme/CMakeLists.txt)
   add_subdirectory(scheme)
 endif()

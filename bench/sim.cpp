@@ -125,7 +125,7 @@ void run_size(const evo::sim::TaskDef& task, const evo::OperatorSet& ops, int no
   uint64_t hash[2] = {0, 0};
   for (int round = 0; round < rounds; ++round) {
     for (unsigned t = 1; t <= 2; ++t) {
-      evo::sim::Evaluator ev(t);
+      evo::sim::ThreadBackend ev(t);
       auto t0 = Clock::now();
       const auto records = ev.evaluate(task, controllers);
       eps[t - 1] = std::max(eps[t - 1], double(count) / seconds_since(t0));

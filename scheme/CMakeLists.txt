@@ -43,8 +43,8 @@ set_target_properties(guile-evomotion PROPERTIES PREFIX "lib" OUTPUT_NAME guile-
 set(EVO_INSTALLED_EXTENSION "${EVO_GUILE_EXTENSION_DIR}/libguile-evomotion${CMAKE_SHARED_MODULE_SUFFIX}")
 
 # The executable: the same glue, linked in.
-add_executable(evomotion main.cpp $<TARGET_OBJECTS:evo_scheme_glue>)
-target_link_libraries(evomotion PRIVATE evo_scheme_glue)
+add_executable(evomotion main.cpp cluster_main.cpp $<TARGET_OBJECTS:evo_scheme_glue>)
+target_link_libraries(evomotion PRIVATE evo_scheme_glue evo_cluster)
 target_compile_definitions(evomotion PRIVATE
   EVO_VERSION="${PROJECT_VERSION}"
   EVO_BUILD_EXTENSION="$<TARGET_FILE:guile-evomotion>"

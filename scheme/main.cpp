@@ -3,6 +3,7 @@
 // It boots Guile, registers the statically linked extension (so the module's load-extension
 // needs no dlopen), points %load-path at the build tree's modules when it runs from the build
 // tree, and hands the command line to (evomotion main), where the modes live (docs/scheme.md).
+#include "scheme/cluster_main.hpp"
 #include "scheme/extension.hpp"
 
 #include <libguile.h>
@@ -72,6 +73,8 @@ void inner_main(void*, int argc, char** argv) {
 
 /// Starts Guile with the (evomotion) modules; see docs/scheme.md for the modes.
 int main(int argc, char** argv) {
+  // Under mpirun or srun, ranks other than 0 evaluate episodes and never boot Guile.
+  if (const int status = evo::guile::start_cluster(&argc, &argv); status >= 0) return status;
   // Modules run interpreted unless the user asks for auto-compilation: no compiler chatter on
   // stderr and no cache writes in the home directory for a command-line tool.
   setenv("GUILE_AUTO_COMPILE", "0", 0);

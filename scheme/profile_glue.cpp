@@ -45,6 +45,9 @@ SCM prim_profile() {
   auto real = [](const char* k, double v) { return scm_cons(scm_from_utf8_symbol(k), scm_from_double(v)); };
   auto count = [](const char* k, size_t v) { return scm_cons(scm_from_utf8_symbol(k), scm_from_size_t(v)); };
   SCM out = SCM_EOL;
+  // The backend's own counters, as (backend-NAME . NUMBER).
+  for (auto it = p.backend.rbegin(); it != p.backend.rend(); ++it)
+    out = scm_cons(scm_cons(make_symbol("backend-" + it->first), scm_from_double(it->second)), out);
   out = scm_cons(real("worker-genome-seconds", p.workers.steps.genome_seconds), out);
   out = scm_cons(real("worker-world-step-seconds", p.workers.steps.world_step_seconds), out);
   out = scm_cons(real("worker-step-loop-seconds", p.workers.steps.total_seconds), out);

@@ -16,7 +16,7 @@
 #include <cmath>
 #include <csignal>
 #include <exception>
-#include <unordered_map>
+#include <memory>
 
 namespace evo::guile {
 namespace {
@@ -40,22 +40,13 @@ extern "C" void on_sigint(int) {
 /// Deletes the box of a collected <run-record>.
 void finalize_run(SCM obj) { delete static_cast<RunBox*>(scm_foreign_object_ref(obj, 0)); }
 
-/// One cached run: the controller it belongs to (to verify a hash hit) and its record.
-struct CacheEntry {
-  Controller controller;
-  sim::RunRecord record;
-};
-
-/// The C++ value behind a Scheme <evaluator>.
+/// The C++ value behind a Scheme <evaluator>: the population evaluator (task, backend, the
+/// previous call's records).
 struct EvaluatorBox {
-  sim::TaskDef task;          ///< the task every run uses
-  sim::Evaluator evaluator;   ///< the worker threads
-  /// Records of the controllers seen in the previous call (and the current one), by hash.
-  std::unordered_multimap<uint64_t, CacheEntry> cache;
-  size_t hits = 0;            ///< cache hits over the evaluator's life
-  size_t simulated = 0;       ///< episodes run over its life
-  /// Builds the pool.
-  EvaluatorBox(sim::TaskDef t, unsigned threads) : task(std::move(t)), evaluator(threads) {}
+  sim::PopulationEvaluator evaluator;  ///< the evaluation policy over the backend
+  /// Evaluates `t` on `backend`.
+  EvaluatorBox(sim::TaskDef t, std::shared_ptr<sim::EvaluationBackend> backend)
+      : evaluator(std::move(t), std::move(backend)) {}
 };
 
 /// Deletes the box of a collected <evaluator> (joins its workers).
@@ -248,39 +239,48 @@ SCM prim_export_bvh(SCM c, SCM def, SCM file, SCM stride) {
   });
 }
 
-/// (%make-evaluator DEF THREADS): THREADS 0 means one per core.
+/// (%make-evaluator DEF THREADS): THREADS 0 means one per core (or, under MPI, see docs/cluster.md).
 SCM prim_make_evaluator(SCM def, SCM threads) {
   require(is_task_def(def), def, 1, "make-evaluator", "task definition");
   require(is_int_in(threads, 0, 1024), threads, 2, "make-evaluator", "thread count (0..1024)");
   return guarded("make-evaluator", [&] {
-    auto* box = new EvaluatorBox(task_def_of(def).def, static_cast<unsigned>(to_int(threads)));
+    auto* box = new EvaluatorBox(task_def_of(def).def, make_backend(static_cast<unsigned>(to_int(threads))));
     return scm_make_foreign_object_1(g_evaluator_type, box);
   });
 }
 
-/// What one scm_without_guile call runs: a chunk of jobs, exceptions kept for later.
-struct Chunk {
-  EvaluatorBox* box;
-  std::span<const Controller* const> jobs;
-  std::vector<sim::RunRecord> out;
+/// What one scm_without_guile call does to the population evaluator: begin a call, or wait
+/// for it a slice of time, or cancel it. Exceptions are kept for the Guile side.
+struct Slice {
+  enum class What { Begin, Wait, Cancel } what;
+  sim::PopulationEvaluator* evaluator;
+  std::span<const Controller* const> population;  // Begin
+  size_t done = 0;                                // Wait: jobs finished so far
   std::exception_ptr error;
 };
 
-/// Runs a chunk outside Guile mode. Never throws (scm_without_guile is C).
-void* run_chunk(void* data) {
-  auto* chunk = static_cast<Chunk*>(data);
+/// How long one wait slice lasts: Ctrl-C and the progress procedure are seen this often.
+constexpr long kSliceMs = 100;
+
+/// Runs a slice outside Guile mode. Never throws (scm_without_guile is C).
+void* run_slice(void* data) {
+  auto* s = static_cast<Slice*>(data);
   try {
-    chunk->out = chunk->box->evaluator.evaluate(chunk->box->task, chunk->jobs);
+    switch (s->what) {
+      case Slice::What::Begin: s->evaluator->begin(s->population); break;
+      case Slice::What::Wait: s->done = s->evaluator->wait(kSliceMs); break;
+      case Slice::What::Cancel: s->evaluator->cancel(); break;
+    }
   } catch (...) {
-    chunk->error = std::current_exception();
+    s->error = std::current_exception();
   }
   return nullptr;
 }
 
 /// (%evaluate EV CONTROLLERS PROGRESS): a vector of run records, one per controller of the
-/// vector CONTROLLERS, or #f if SIGINT arrived. Identical controllers (by hash, verified by
-/// equality) are simulated once; records of the previous call are reused. PROGRESS is #f or
-/// a procedure (DONE TOTAL) called between chunks.
+/// vector CONTROLLERS, or #f if SIGINT arrived. The population evaluator simulates equal
+/// controllers once and reuses the previous call's records (sim::PopulationEvaluator). PROGRESS
+/// is #f or a procedure (DONE TOTAL) called on this thread while the jobs run.
 SCM prim_evaluate(SCM ev, SCM controllers, SCM progress) {
   const char* subr = "evaluate";
   require(is_evaluator(ev), ev, 1, subr, "evaluator");
@@ -291,103 +291,86 @@ SCM prim_evaluate(SCM ev, SCM controllers, SCM progress) {
   require(scm_is_false(progress) || is_procedure(progress), progress, 3, subr, "procedure or #f");
   return guarded(subr, [&](Frame& frame) -> SCM {
     EvaluatorBox& box = evaluator_of(ev);
+    sim::PopulationEvaluator& pe = box.evaluator;
     Profile* prof = active_profile();
     const ScopedSeconds timer(prof ? &prof->evaluate_seconds : nullptr);
-    box.evaluator.set_timing(prof != nullptr);
-    std::vector<const ControllerBox*> pop(n);
+    pe.backend().set_timing(prof != nullptr);
+    std::vector<const Controller*> pop(n);
     for (size_t i = 0; i < n; ++i) {
-      pop[i] = &controller_of(scm_c_vector_ref(controllers, i));
-      if (i == 0 || pop[i]->ops != pop[i - 1]->ops) check_fits(box.task, *pop[i]);
+      const ControllerBox& c = controller_of(scm_c_vector_ref(controllers, i));
+      if (i == 0 || c.ops != controller_of(scm_c_vector_ref(controllers, i - 1)).ops) check_fits(pe.task(), c);
+      pop[i] = &c.controller;
     }
-    // Resolve each individual to a cached record or a job (the first of equal controllers).
-    std::vector<const sim::RunRecord*> found(n, nullptr);
-    std::vector<long> job_of(n, -1);
-    std::vector<const Controller*> jobs;
-    std::unordered_multimap<uint64_t, size_t> pending;  // hash -> job index
-    std::vector<uint64_t> hashes(n);
-    for (size_t i = 0; i < n; ++i) {
-      const Controller& c = pop[i]->controller;
-      const uint64_t h = hashes[i] = hash(c);
-      auto [lo, hi] = box.cache.equal_range(h);
-      for (auto it = lo; it != hi && !found[i]; ++it)
-        if (it->second.controller == c) found[i] = &it->second.record;
-      if (found[i]) {
-        ++box.hits;
-        if (prof) ++prof->cache_hits;
-        continue;
+    const sim::EvaluationStats before = pe.stats();
+    auto slice = [&](Slice::What what) {
+      Slice s{what, &pe, pop, 0, nullptr};
+      scm_without_guile(run_slice, &s);
+      if (s.error) std::rethrow_exception(s.error);
+      return s.done;
+    };
+    slice(Slice::What::Begin);
+    // The call is cancelled if anything below leaves early (an interrupt, a raising PROGRESS).
+    struct CancelOnExit {
+      sim::PopulationEvaluator& pe;
+      bool armed = true;
+      ~CancelOnExit() {
+        if (armed) pe.cancel();
       }
-      auto [plo, phi] = pending.equal_range(h);
-      for (auto it = plo; it != phi && job_of[i] < 0; ++it)
-        if (*jobs[it->second] == c) job_of[i] = static_cast<long>(it->second);
-      if (job_of[i] >= 0) {
-        ++box.hits;
-        if (prof) ++prof->duplicate_hits;
-        continue;
+    } guard{pe};
+    const size_t total = pe.jobs();
+    size_t reported = 0;
+    {
+      const ScopedSeconds simulating(prof ? &prof->simulate_seconds : nullptr);
+      for (size_t done = 0; done < total;) {
+        if (g_interrupted.load()) {
+          slice(Slice::What::Cancel);
+          guard.armed = false;
+          return SCM_BOOL_F;
+        }
+        done = slice(Slice::What::Wait);
+        if (scm_is_true(progress) && done > reported) {
+          reported = done;
+          frame.call(progress, scm_list_2(scm_from_size_t(done), scm_from_size_t(total)));
+        }
       }
-      job_of[i] = static_cast<long>(jobs.size());
-      pending.emplace(h, jobs.size());
-      jobs.push_back(&c);
     }
-    // Simulate the jobs in chunks; between chunks: SIGINT check and progress.
-    std::vector<sim::RunRecord> records;
-    records.reserve(jobs.size());
-    const size_t chunk_size = std::max<size_t>(4 * box.evaluator.threads(), std::max<size_t>(1, jobs.size() / 20));
-    for (size_t start = 0; start < jobs.size(); start += chunk_size) {
-      if (g_interrupted.load()) return SCM_BOOL_F;
-      Chunk chunk{&box, std::span<const Controller* const>(jobs).subspan(start, std::min(chunk_size, jobs.size() - start)),
-                  {}, nullptr};
-      {
-        const ScopedSeconds simulating(prof ? &prof->simulate_seconds : nullptr);
-        scm_without_guile(run_chunk, &chunk);
-      }
-      if (chunk.error) std::rethrow_exception(chunk.error);
-      for (auto& r : chunk.out) records.push_back(std::move(r));
-      box.simulated += chunk.out.size();
-      if (scm_is_true(progress))
-        frame.call(progress, scm_list_2(scm_from_size_t(records.size()), scm_from_size_t(jobs.size())));
-    }
+    guard.armed = false;
+    std::vector<sim::RunRecord> records = pe.finish();
     if (prof) {
-      const sim::EvaluatorTiming t = box.evaluator.timing();
+      const sim::EvaluationStats after = pe.stats();
       prof->evaluated += n;
-      prof->simulated += jobs.size();
-      prof->threads = box.evaluator.threads();
-      prof->workers.steps.steps += t.steps.steps;
-      prof->workers.steps.total_seconds += t.steps.total_seconds;
-      prof->workers.steps.world_step_seconds += t.steps.world_step_seconds;
-      prof->workers.steps.genome_seconds += t.steps.genome_seconds;
-      prof->workers.episode_seconds += t.episode_seconds;
-      prof->workers.episodes += t.episodes;
+      prof->simulated += after.simulated - before.simulated;
+      prof->cache_hits += after.cache_hits - before.cache_hits;
+      prof->duplicate_hits += after.duplicate_hits - before.duplicate_hits;
+      prof->threads = pe.backend().parallelism();
+      prof->workers += pe.backend().timing();
+      prof->backend = pe.backend().counters();
     }
     if (g_interrupted.load()) return SCM_BOOL_F;
     SCM out = scm_c_make_vector(n, SCM_BOOL_F);
-    for (size_t i = 0; i < n; ++i) {
-      const sim::RunRecord& r = found[i] ? *found[i] : records[static_cast<size_t>(job_of[i])];
-      scm_c_vector_set_x(out, i, wrap_run(run_box(box.task, r)));
-    }
-    // The new cache: exactly this call's controllers (elites and clones recur in the next call).
-    std::unordered_multimap<uint64_t, CacheEntry> next;
-    for (size_t i = 0; i < n; ++i) {
-      const Controller& c = pop[i]->controller;
-      auto [lo, hi] = next.equal_range(hashes[i]);
-      bool present = false;
-      for (auto it = lo; it != hi && !present; ++it) present = it->second.controller == c;
-      if (!present)
-        next.emplace(hashes[i],
-                     CacheEntry{c, found[i] ? *found[i] : records[static_cast<size_t>(job_of[i])]});
-    }
-    box.cache = std::move(next);
+    for (size_t i = 0; i < n; ++i) scm_c_vector_set_x(out, i, wrap_run(run_box(pe.task(), std::move(records[i]))));
     return out;
   });
 }
 
-/// (%evaluator-stats EV): ((hits . N) (simulated . N) (threads . N) (cached . N)).
+/// (%evaluator-stats EV): ((hits . N) (simulated . N) (threads . N) (cached . N) (backend . TEXT)
+/// COUNTER ...), the COUNTERs being the backend's own (NAME . NUMBER) pairs.
 SCM prim_evaluator_stats(SCM ev) {
   require(is_evaluator(ev), ev, 1, "evaluator-stats", "evaluator");
-  EvaluatorBox& b = evaluator_of(ev);
-  return scm_list_4(scm_cons(scm_from_utf8_symbol("hits"), scm_from_size_t(b.hits)),
-                    scm_cons(scm_from_utf8_symbol("simulated"), scm_from_size_t(b.simulated)),
-                    scm_cons(scm_from_utf8_symbol("threads"), scm_from_uint(b.evaluator.threads())),
-                    scm_cons(scm_from_utf8_symbol("cached"), scm_from_size_t(b.cache.size())));
+  return guarded("evaluator-stats", [&] {
+    sim::PopulationEvaluator& pe = evaluator_of(ev).evaluator;
+    const sim::EvaluationStats s = pe.stats();
+    SCM extra = SCM_EOL;
+    const auto counters = pe.backend().counters();
+    for (auto it = counters.rbegin(); it != counters.rend(); ++it)
+      extra = scm_cons(scm_cons(make_symbol(it->first), scm_from_double(it->second)), extra);
+    SCM base = scm_list_5(scm_cons(scm_from_utf8_symbol("hits"), scm_from_size_t(s.cache_hits + s.duplicate_hits)),
+                          scm_cons(scm_from_utf8_symbol("simulated"), scm_from_size_t(s.simulated)),
+                          scm_cons(scm_from_utf8_symbol("threads"), scm_from_uint(pe.backend().parallelism())),
+                          scm_cons(scm_from_utf8_symbol("cached"), scm_from_size_t(s.cached)),
+                          scm_cons(scm_from_utf8_symbol("backend"), make_string(pe.backend().describe())));
+    return scm_append(scm_list_2(base, extra));
+  });
 }
 
 /// (%catch-interrupts ON): installs (#t) or removes (#f) the SIGINT flag handler; clears the flag.
@@ -419,6 +402,40 @@ SCM prim_raise_interrupt() {
 void define_accessor(const char* name, scm_t_subr fn) { define_primitive(name, 1, 0, 0, fn); }
 
 }  // namespace
+
+namespace {
+BackendFactory& backend_factory() {
+  static BackendFactory f;
+  return f;
+}
+}  // namespace
+
+namespace {
+std::function<void(const std::string&)>& checkpoint_observer() {
+  static std::function<void(const std::string&)> f;
+  return f;
+}
+
+/// (%checkpoint-written PATH): tells the checkpoint observer, if any, that PATH is complete.
+SCM prim_checkpoint_written(SCM path) {
+  require(scm_is_string(path), path, 1, "checkpoint-written", "string");
+  return guarded("checkpoint-written", [&] {
+    if (checkpoint_observer()) checkpoint_observer()(to_string(path));
+    return SCM_UNSPECIFIED;
+  });
+}
+}  // namespace
+
+void set_checkpoint_observer(std::function<void(const std::string&)> observer) {
+  checkpoint_observer() = std::move(observer);
+}
+
+void set_backend_factory(BackendFactory factory) { backend_factory() = std::move(factory); }
+
+std::shared_ptr<sim::EvaluationBackend> make_backend(unsigned threads) {
+  if (backend_factory()) return backend_factory()(threads);
+  return std::make_shared<sim::ThreadBackend>(threads);
+}
 
 bool is_run(SCM x) { return is_instance(x, g_run_type); }
 const RunBox& run_of(SCM x) { return *static_cast<RunBox*>(scm_foreign_object_ref(x, 0)); }
@@ -473,6 +490,7 @@ void init_run_glue() {
   define_primitive("%make-evaluator", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_make_evaluator));
   define_primitive("%evaluate", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_evaluate));
   define_primitive("%evaluator-stats", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_evaluator_stats));
+  define_primitive("%checkpoint-written", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_checkpoint_written));
   define_primitive("%catch-interrupts", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_catch_interrupts));
   define_primitive("%interrupted?", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_interrupted));
   define_primitive("%raise-interrupt", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_raise_interrupt));

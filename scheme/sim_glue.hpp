@@ -10,6 +10,10 @@
 #include "scheme/glue.hpp"
 #include "sim/sim.hpp"
 
+#include <functional>
+#include <utility>
+#include <vector>
+#include <memory>
 #include <string>
 
 namespace evo::guile {
@@ -64,6 +68,19 @@ void register_creature(const sim::CreatureDef& def);
 /// The registered creature named `name`; throws UsageError listing the known names.
 sim::CreatureDef registered_creature(const std::string& name);
 
+/// Makes the backend a new <evaluator> runs its episodes on, given evolve's #:threads.
+using BackendFactory = std::function<std::shared_ptr<sim::EvaluationBackend>(unsigned threads)>;
+/// Replaces the backend factory (the default makes a sim::ThreadBackend of `threads` threads).
+/// The executable installs the MPI backend's factory when it runs as rank 0 of an MPI job
+/// (docs/cluster.md). Call before any evaluator is made; an empty function restores the default.
+void set_backend_factory(BackendFactory factory);
+/// A backend from the current factory.
+std::shared_ptr<sim::EvaluationBackend> make_backend(unsigned threads);
+
+/// Called with the path of each checkpoint once it is completely written ((%checkpoint-written
+/// PATH)); the executable under MPI uses it for the message printed if the job dies.
+void set_checkpoint_observer(std::function<void(const std::string&)> observer);
+
 /// Wall-clock counters of the evolve loop's C++ side, gathered between (%profile-start!) and
 /// (%profile-stop!): for benchmarks (bench/thesis-run), never part of a run record. Touched
 /// only on the Guile thread that calls the primitives (profile_glue.cpp).
@@ -77,6 +94,9 @@ struct Profile {
   size_t duplicate_hits = 0;      ///< of which identical to an earlier individual of the same call
   unsigned threads = 0;           ///< worker threads of the last evaluator used
   sim::EvaluatorTiming workers;   ///< the workers' own split of the simulations
+  /// The backend's own counters after the last %evaluate (EvaluationBackend::counters, e.g.
+  /// the MPI backend's bytes and rank-0 seconds, cumulative over the backend's life).
+  std::vector<std::pair<std::string, double>> backend;
 };
 
 /// The counters being gathered, or null when no profile is running.

@@ -25,6 +25,25 @@ if(TARGET evomotion)
   add_subdirectory(scheme)
 endif()
 
+# The cluster (docs/cluster.md): the MPI backend through the real executable under mpirun
+# (tools/mpi-test): the same evolution bit-identical at 1 to 4 ranks and against the thread
+# backend, a worker SIGKILLed mid-run and resumed on another rank count, a mismatched build
+# refused. Open MPI runs as root here only with the two ALLOW variables; 2 cores need
+# --oversubscribe (the script passes it). Not under the sanitizers: Open MPI's own
+# allocations at MPI_Init are not ours to fix, and the records are checked bit for bit anyway.
+if(TARGET evo_cluster AND TARGET evomotion)
+  add_executable(test-cluster-impostor cluster/impostor.cpp)
+  target_link_libraries(test-cluster-impostor PRIVATE evo_cluster)
+  if(NOT EVO_SANITIZE)
+    add_test(NAME "cluster: the same evolution at 1-4 ranks, a killed worker resumed, a foreign build refused"
+             COMMAND bash ${CMAKE_SOURCE_DIR}/tools/mpi-test $<TARGET_FILE:evomotion>
+                     $<TARGET_FILE:test-cluster-impostor>)
+    set_tests_properties("cluster: the same evolution at 1-4 ranks, a killed worker resumed, a foreign build refused"
+                         PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE
+                         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+  endif()
+endif()
+
 # The viewer: GL tests run under a virtual X server (xvfb-run -a, Mesa llvmpipe) through the
 # test's emulator, which ctest uses both to list the tests and to run them.
 if(TARGET evo_viewer)

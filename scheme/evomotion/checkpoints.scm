@@ -85,6 +85,7 @@ checkpoints. POPULATION is a vector of controllers, FITNESS a vector of reals."
                   (for-each (lambda (c) (display (controller->string c) port)) (vector->list population))
                   (write-form `(end ,(vector-length population)) port)))))
     (%write-file-atomic (string-append dir "/" (checkpoint-name generation)) text)
+    (%checkpoint-written (string-append dir "/" (checkpoint-name generation)))
     (for-each delete-file (drop (checkpoint-files dir) (min keep (length (checkpoint-files dir)))))
     (for-each (lambda (f) (false-if-exception (delete-file f))) (stale-temporaries dir))))
 

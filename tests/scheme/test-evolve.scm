@@ -191,7 +191,16 @@
       (test-assert (run=? (vector-ref records 0) (vector-ref records 1)))
       (%evaluate ev pop #f)
       (test-equal "records are kept for the next generation" 5 (assq-ref (%evaluator-stats ev) 'simulated))
-      (test-assert "and are the same records" (run=? (vector-ref records 2) (simulate (vector-ref pop 2) task))))))
+      (test-assert "and are the same records" (run=? (vector-ref records 2) (simulate (vector-ref pop 2) task)))
+      (test-equal "the backend is the thread pool" "2 threads" (assq-ref (%evaluator-stats ev) 'backend))
+      (test-equal "5 clones, then all 10 from the cache" 15 (assq-ref (%evaluator-stats ev) 'hits))
+      (let ((progress '()))
+        (%evaluate ev (list->vector (map (lambda (i) (random-controller task #:seed 9 #:index i)) (iota 6)))
+                   (lambda (done total) (set! progress (cons (cons done total) progress))))
+        (test-assert "progress is reported as jobs finish, ending with all of them"
+          (and (pair? progress) (equal? (car progress) '(6 . 6))
+               (let loop ((p (reverse progress)) (last 0))
+                 (or (null? p) (and (> (caar p) last) (loop (cdr p) (caar p)))))))))))
 
 (test-group "output files"
   (let* ((dir (temp-file "out"))

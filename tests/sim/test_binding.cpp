@@ -39,7 +39,7 @@ TEST_CASE("a controller whose DOFs do not match the creature is refused clearly"
   in.slot = 21;
   c.genomes[2].nodes = {in};
   CHECK_NOTHROW(check_controller(t.creature, c));
-  Evaluator ev(2);
+  ThreadBackend ev(2);
   c.dofs[5] = "right-knee";
   const std::vector<evo::Controller> pop = {constant_controller(t.creature, 0.0), c};
   CHECK_THROWS_WITH(ev.evaluate(t, pop), Contains("controller 1") && Contains("right-knee"));

@@ -38,7 +38,7 @@ TEST_CASE("records are bit-identical for 1, 2 and 8 threads and any order", "[si
   pop.push_back(sim_test::gait(t.creature, 7, -0.5, 3.14, false));
   pop.push_back(sim_test::gait(t.creature, 12, -0.7, 1.57, true));
 
-  Evaluator one(1), two(2), eight(8);
+  ThreadBackend one(1), two(2), eight(8);
   CHECK(one.threads() == 1);
   CHECK(eight.threads() == 8);
   const std::vector<RunRecord> a = one.evaluate(t, pop);
@@ -92,7 +92,7 @@ TEST_CASE("the trajectory hash sees a one-ulp change", "[sim][determinism]") {
 }
 
 TEST_CASE("the evaluator is reusable, handles empty input and rethrows job errors", "[sim][determinism]") {
-  Evaluator ev(3);
+  ThreadBackend ev(3);
   TaskDef t = walk_task();
   t.episode.max_steps = 50;
   CHECK(ev.evaluate(t, std::vector<evo::Controller>{}).empty());
@@ -105,6 +105,6 @@ TEST_CASE("the evaluator is reusable, handles empty input and rethrows job error
   CHECK_THROWS_AS(ev.evaluate(t, pop), evo::UsageError);
   t.episode.trace.clear();
   CHECK(ev.evaluate(t, pop) == first);
-  Evaluator def;
+  ThreadBackend def;
   CHECK(def.threads() >= 1);
 }

@@ -15,7 +15,7 @@ TEST_CASE("evaluator timing changes no record and counts episodes and steps", "[
   const std::vector<evo::Controller> pop = {sim_test::gait(t.creature, 7, -0.5, 3.14, false),
                                             sim_test::gait(t.creature, 12, -0.7, 1.57, true),
                                             sim_test::constant_controller(t.creature, 0.2)};
-  Evaluator ev(2);
+  ThreadBackend ev(2);
   const std::vector<RunRecord> plain = ev.evaluate(t, pop);
   CHECK(ev.timing().episodes == 0);  // off by default
 

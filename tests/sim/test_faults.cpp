@@ -170,7 +170,7 @@ TEST_CASE("faults: 10000 random controllers run without a crash, each with a val
   const std::vector<std::string> dofs = walk.creature.dof_names();
   evo::Limits limits;
   limits.max = 60;
-  Evaluator evaluator(2);
+  ThreadBackend evaluator(2);
   std::set<ExitReason> seen;
   size_t total = 0, failed = 0;
   for (uint64_t seed = 1; seed <= 10; ++seed) {

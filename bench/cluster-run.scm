@@ -1,0 +1,51 @@
+;;; bench/cluster-run.scm: one timed evolution (the thesis's run by default: thesis-walk-task,
+;;; population 500, 50 generations) through evolve, on whatever backend the executable has:
+;;; the thread backend, or the MPI backend under mpirun (docs/cluster.md). Run by
+;;; bench/cluster-run, which runs it both ways, interleaved, and models larger clusters:
+;;;
+;;;   build/bin/evomotion bench/cluster-run.scm [--pop N] [--generations N] [--threads N] [--seed N]
+;;;
+;;; Prints `name: value unit` lines. rank0_serial_seconds is the wall time during which no
+;;; episode can run: breeding, fitness lambdas, statistics, checkpoints and the glue of
+;;; %evaluate (wall minus the time %evaluate waits for episodes).
+(use-modules (evomotion) (ice-9 getopt-long) (ice-9 format)
+             ((evomotion primitives) #:select (%profile-start! %profile-stop! %profile)))
+
+(define options
+  (getopt-long (command-line)
+               '((pop (value #t)) (generations (value #t)) (threads (value #t)) (seed (value #t)))))
+(define (number-option name default)
+  "The numeric command-line option NAME, or DEFAULT."
+  (let ((v (option-ref options name #f))) (if v (string->number v) default)))
+
+(define (now) (/ (get-internal-real-time) 1.0 internal-time-units-per-second))
+(define (figure name value unit) (format #t "~a: ~a ~a~%" name value unit))
+
+(%profile-start!)
+(define start (now))
+(define result
+  (evolve thesis-walk-task #:pop (number-option 'pop 500) #:generations (number-option 'generations 50)
+          #:seed (number-option 'seed 1) #:threads (number-option 'threads 2) #:progress #f))
+(define wall (- (now) start))
+(%profile-stop!)
+(define p (%profile))
+(define (p-ref key) (or (assq-ref p key) 0))
+(define simulated (p-ref 'simulated))
+(define (per-episode x) (if (zero? simulated) 0 (/ x simulated)))
+
+(figure "wall_time" (format #f "~,2f" wall) "s")
+(figure "generations" (+ 1 (result-generation result)) "generations")
+(figure "evaluations" (p-ref 'evaluated) "evals")
+(figure "simulated_episodes" simulated "episodes")
+(figure "episodes_per_second" (format #f "~,2f" (/ simulated wall)) "episodes/s")
+(figure "rank0_serial_seconds" (format #f "~,3f" (- wall (p-ref 'simulate-seconds))) "s")
+(figure "breed_seconds" (format #f "~,3f" (p-ref 'breed-seconds)) "s")
+(figure "local_episode_seconds" (format #f "~,3f" (p-ref 'worker-episode-seconds)) "s")
+(figure "local_episodes" (p-ref 'episodes) "episodes")
+(figure "bytes_sent_per_episode" (format #f "~,1f" (per-episode (p-ref 'backend-bytes-sent))) "B")
+(figure "bytes_received_per_episode" (format #f "~,1f" (per-episode (p-ref 'backend-bytes-received))) "B")
+(figure "rank0_exchange_us_per_episode" (format #f "~,2f" (* 1e6 (per-episode (p-ref 'backend-root-seconds)))) "us")
+(figure "rank0_exchange_seconds" (format #f "~,3f" (p-ref 'backend-root-seconds)) "s")
+(figure "episodes_on_workers" (inexact->exact (round (p-ref 'backend-jobs-remote))) "episodes")
+(figure "episodes_on_rank0" (inexact->exact (round (p-ref 'backend-jobs-local))) "episodes")
+(figure "best_fitness" (format #f "~,6f" (result-best-fitness result)) "")

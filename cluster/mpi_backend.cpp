@@ -1,0 +1,356 @@
+// Rank 0's backend: dynamic load balancing of a batch's jobs over the worker ranks (and rank
+// 0's own threads). Jobs go out in chunks, guided self-scheduling style (a chunk is about a
+// quarter of the remaining jobs per slot, at most 16 and at least 1, so chunks shrink toward
+// the end of a batch and the last ones balance the ranks), with two chunks in flight per
+// worker so a worker's next chunk is already there when it finishes one. Which rank runs which
+// job never matters: a record is a pure function of (task, controller).
+#include <mpi.h>
+
+#include <algorithm>
+#include <chrono>
+#include <condition_variable>
+#include <cstdio>
+#include <list>
+#include <mutex>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "cluster/cluster.hpp"
+#include "cluster/protocol.hpp"
+
+namespace evo::cluster {
+
+using namespace detail;
+using Clock = std::chrono::steady_clock;
+
+struct MpiBackend::State {
+  Place place;
+  Options options;
+  std::unique_ptr<sim::ThreadBackend> local;  // rank 0's own threads, if any
+  bool stopped = false;
+
+  std::mutex mpi;                 // every MPI call of rank 0 (MPI_THREAD_SERIALIZED)
+  std::mutex m;                   // the batch slot
+  std::condition_variable free;   // signalled when a batch ends
+  bool active = false;
+
+  // Per worker rank (index = rank; 0 unused).
+  std::vector<int> in_flight;
+  std::vector<uint64_t> worker_task;  // task version each worker holds (0: none)
+
+  // The task: its wire form, versioned by content.
+  std::string task_bytes;
+  uint64_t task_version = 0;
+
+  // The batch.
+  uint64_t batch = 0;
+  const sim::TaskDef* task = nullptr;
+  std::span<const evo::Controller* const> jobs;
+  sim::RunRecord* out = nullptr;
+  size_t next = 0;     // next job to hand out
+  size_t done = 0;     // jobs whose records are in
+  std::vector<std::string> errors;  // per job: "" or the error text
+  bool local_busy = false;
+  size_t local_first = 0, local_count = 0;
+
+  struct Send {
+    MPI_Request request;
+    std::string buffer;
+  };
+  std::list<Send> sends;  // Isends in progress (their buffers must live until complete)
+  std::string recv_buf, scratch;
+  Traffic traffic;
+
+  int workers() const { return place.size - 1; }
+
+  void isend(std::string buffer, int dest, int tag) {
+    traffic.bytes_sent += buffer.size();
+    ++traffic.messages;
+    sends.push_back(Send{MPI_REQUEST_NULL, std::move(buffer)});
+    Send& s = sends.back();
+    MPI_Isend(s.buffer.data(), static_cast<int>(s.buffer.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD, &s.request);
+  }
+
+  void reap_sends() {
+    for (auto it = sends.begin(); it != sends.end();) {
+      int flag = 0;
+      MPI_Test(&it->request, &flag, MPI_STATUS_IGNORE);
+      it = flag ? sends.erase(it) : std::next(it);
+    }
+  }
+
+  size_t chunk_size(size_t slots) const {
+    if (options.chunk > 0) return options.chunk;
+    const size_t remaining = jobs.size() - next;
+    return std::clamp<size_t>(remaining / (4 * std::max<size_t>(1, slots)), 1, 16);
+  }
+
+  unsigned slots() const {
+    return static_cast<unsigned>(workers()) * options.worker_threads + options.root_threads;
+  }
+
+  void send_chunk(int w) {
+    const size_t n = std::min(chunk_size(slots()) * options.worker_threads, jobs.size() - next);
+    if (worker_task[w] != task_version) {
+      std::string t;
+      put_u64(t, task_version);
+      t += task_bytes;
+      isend(std::move(t), w, kTask);
+      worker_task[w] = task_version;
+    }
+    std::string msg;
+    put_u64(msg, batch);
+    put_u64(msg, task_version);
+    put_u64(msg, next);
+    put_u64(msg, n);
+    for (size_t i = next; i < next + n; ++i) {
+      scratch.clear();
+      sim::encode(scratch, *jobs[i]);
+      put_bytes(msg, scratch);
+    }
+    isend(std::move(msg), w, kChunk);
+    ++in_flight[w];
+    traffic.jobs_remote += n;
+    next += n;
+  }
+
+  /// Receives one result message announced by `st`; true if it belonged to this batch.
+  void take_result(const MPI_Status& st) {
+    receive(st, recv_buf);
+    traffic.bytes_received += recv_buf.size();
+    ++traffic.messages;
+    --in_flight[st.MPI_SOURCE];
+    Cursor c{recv_buf};
+    const uint64_t b = c.u64();
+    const uint64_t first = c.u64();
+    const uint64_t count = c.u64();
+    if (b != batch || !active) return;  // a cancelled batch's records: dropped
+    for (uint64_t i = first; i < first + count; ++i) {
+      const uint8_t ok = c.u8();
+      std::string_view bytes = c.bytes();
+      if (ok)
+        out[i] = sim::decode_run_record(bytes);
+      else
+        errors[i] = std::string(bytes);
+    }
+    done += count;
+  }
+
+  /// One round of the exchange; true if anything happened.
+  bool pump() {
+    const auto t0 = Clock::now();
+    bool moved = false;
+    reap_sends();
+    for (;;) {
+      int flag = 0;
+      MPI_Status st;
+      MPI_Iprobe(MPI_ANY_SOURCE, kResult, MPI_COMM_WORLD, &flag, &st);
+      if (!flag) break;
+      take_result(st);
+      moved = true;
+    }
+    if (local_busy) {
+      try {
+        if (local->wait(0) == local_count) {
+          local_busy = false;
+          done += local_count;
+          moved = true;
+        }
+      } catch (const std::exception& e) {
+        local_busy = false;
+        for (size_t i = local_first; i < local_first + local_count; ++i) errors[i] = std::string("rank 0: ") + e.what();
+        done += local_count;
+        moved = true;
+      }
+    }
+    if (active) {
+      for (int w = 1; w <= workers() && next < jobs.size(); ++w)
+        while (in_flight[w] < 2 && next < jobs.size()) {
+          send_chunk(w);
+          moved = true;
+        }
+      if (local && !local_busy && next < jobs.size()) {
+        local_first = next;
+        local_count = std::min(chunk_size(slots()) * options.root_threads, jobs.size() - next);
+        local->start(*task, jobs.subspan(local_first, local_count), out + local_first);
+        local_busy = true;
+        traffic.jobs_local += local_count;
+        next += local_count;
+        moved = true;
+      }
+    }
+    traffic.root_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+    return moved;
+  }
+
+  void end_batch(std::unique_lock<std::mutex>& lk) {
+    active = false;
+    task = nullptr;
+    jobs = {};
+    out = nullptr;
+    lk.unlock();
+    free.notify_all();
+  }
+};
+
+MpiBackend::MpiBackend(Place place, Options options) : state_(std::make_unique<State>()) {
+  State& s = *state_;
+  s.place = place;
+  s.options = options;
+  if (place.rank != 0) throw std::logic_error("MpiBackend: only rank 0 makes the backend");
+  if (options.root_threads > 0) s.local = std::make_unique<sim::ThreadBackend>(options.root_threads);
+  s.in_flight.assign(static_cast<size_t>(place.size), 0);
+  s.worker_task.assign(static_cast<size_t>(place.size), 0);
+  const std::string mine = build_identity();
+  std::string theirs;
+  std::lock_guard<std::mutex> lk(s.mpi);
+  for (int w = 1; w < place.size; ++w) {
+    MPI_Status st;
+    MPI_Probe(w, kHello, MPI_COMM_WORLD, &st);
+    receive(st, theirs);
+    const bool ok = theirs == mine;
+    std::string verdict(1, ok ? 1 : 0);
+    if (!ok) verdict += "rank 0 runs another build";
+    send(verdict, w, kVerdict);
+    if (!ok) {
+      std::fprintf(stderr,
+                   "evomotion: rank %d runs another build of evomotion than rank 0; every rank must run the same "
+                   "binary (results would differ).\n  rank 0: %s\n  rank %d: %s\n",
+                   w, mine.c_str(), w, theirs.c_str());
+      std::fflush(stderr);
+      MPI_Abort(MPI_COMM_WORLD, 3);
+    }
+  }
+}
+
+MpiBackend::~MpiBackend() { stop(); }
+
+std::string MpiBackend::describe() const {
+  const State& s = *state_;
+  std::string d = std::to_string(s.place.size) + " ranks (" + std::to_string(s.workers()) + " workers x " +
+                  std::to_string(s.options.worker_threads) + (s.options.worker_threads == 1 ? " thread" : " threads");
+  if (s.options.root_threads > 0)
+    d += ", rank 0 x " + std::to_string(s.options.root_threads) + (s.options.root_threads == 1 ? " thread" : " threads");
+  return d + ")";
+}
+
+unsigned MpiBackend::parallelism() const { return std::max(1u, state_->slots()); }
+
+void MpiBackend::start(const sim::TaskDef& task, std::span<const evo::Controller* const> jobs, sim::RunRecord* out) {
+  State& s = *state_;
+  std::unique_lock<std::mutex> lk(s.m);
+  s.free.wait(lk, [&] { return !s.active; });
+  if (s.stopped) throw evo::UsageError("MpiBackend::start: the workers have been stopped");
+  if (jobs.empty()) return;
+  if (!out) throw evo::UsageError("MpiBackend::start: no output array");
+  std::string bytes;
+  sim::encode(bytes, task);
+  if (bytes != s.task_bytes) {
+    s.task_bytes = std::move(bytes);
+    ++s.task_version;
+  }
+  if (s.workers() == 0 && !s.local) s.local = std::make_unique<sim::ThreadBackend>(1);
+  s.active = true;
+  ++s.batch;
+  s.task = &task;
+  s.jobs = jobs;
+  s.out = out;
+  s.next = 0;
+  s.done = 0;
+  s.errors.assign(jobs.size(), std::string());
+  std::lock_guard<std::mutex> mpi(s.mpi);
+  s.pump();  // hand out the first chunks at once
+}
+
+size_t MpiBackend::wait(long timeout_ms) {
+  State& s = *state_;
+  std::unique_lock<std::mutex> lk(s.m);
+  if (!s.active) return s.done;
+  const auto deadline = Clock::now() + std::chrono::milliseconds(std::max(0L, timeout_ms));
+  auto idle = std::chrono::microseconds(10);
+  for (;;) {
+    bool moved;
+    {
+      std::lock_guard<std::mutex> mpi(s.mpi);
+      moved = s.pump();
+    }
+    if (s.done >= s.jobs.size()) break;
+    if (Clock::now() >= deadline) return s.done;
+    if (moved) {
+      idle = std::chrono::microseconds(10);
+    } else {
+      std::this_thread::sleep_for(idle);
+      idle = std::min(idle * 2, std::chrono::microseconds(500));
+    }
+  }
+  const size_t n = s.done;
+  std::string first_error;
+  for (const std::string& e : s.errors)
+    if (!e.empty()) {
+      first_error = e;
+      break;
+    }
+  s.errors.clear();
+  s.end_batch(lk);
+  if (!first_error.empty()) throw std::runtime_error(first_error);
+  return n;
+}
+
+void MpiBackend::cancel() {
+  State& s = *state_;
+  std::unique_lock<std::mutex> lk(s.m);
+  if (!s.active) return;
+  s.next = s.jobs.size();
+  if (s.local_busy) {
+    s.local->cancel();
+    s.local_busy = false;
+  }
+  s.end_batch(lk);  // chunks still out are dropped when their records arrive
+}
+
+void MpiBackend::set_timing(bool on) {
+  if (state_->local) state_->local->set_timing(on);
+}
+
+sim::EvaluatorTiming MpiBackend::timing() const {
+  return state_->local ? state_->local->timing() : sim::EvaluatorTiming{};
+}
+
+Traffic MpiBackend::traffic() const { return state_->traffic; }
+
+std::vector<std::pair<std::string, double>> MpiBackend::counters() const {
+  const Traffic t = state_->traffic;
+  return {{"bytes-sent", static_cast<double>(t.bytes_sent)},
+          {"bytes-received", static_cast<double>(t.bytes_received)},
+          {"messages", static_cast<double>(t.messages)},
+          {"jobs-remote", static_cast<double>(t.jobs_remote)},
+          {"jobs-local", static_cast<double>(t.jobs_local)},
+          {"root-seconds", t.root_seconds}};
+}
+
+void MpiBackend::stop() {
+  State& s = *state_;
+  cancel();
+  std::lock_guard<std::mutex> lk(s.m);
+  if (s.stopped) return;
+  s.stopped = true;
+  int finalized = 0;
+  MPI_Finalized(&finalized);
+  if (finalized) return;
+  std::lock_guard<std::mutex> mpi(s.mpi);
+  // Drain what cancelled batches left out, so no worker is blocked sending a record nobody
+  // receives, then tell every worker to stop.
+  for (int w = 1; w <= s.workers(); ++w)
+    while (s.in_flight[w] > 0) {
+      MPI_Status st;
+      MPI_Probe(w, kResult, MPI_COMM_WORLD, &st);
+      s.take_result(st);
+    }
+  for (auto& snd : s.sends) MPI_Wait(&snd.request, MPI_STATUS_IGNORE);
+  s.sends.clear();
+  const std::string empty;
+  for (int w = 1; w <= s.workers(); ++w) send(empty, w, kStop);
+}
+
+}  // namespace evo::cluster

@@ -1,0 +1,134 @@
+// The population evaluator: the evaluation policy every driver shares (the Guile glue, C++
+// drivers, benchmarks), over any EvaluationBackend. Equal controllers are simulated once per
+// call and the previous call's records are reused; identity is by hash, verified by equality,
+// so a hash collision can never give an individual another's record.
+#include <algorithm>
+#include <unordered_map>
+#include <utility>
+
+#include "sim/sim.hpp"
+
+namespace evo::sim {
+
+PopulationEvaluator::PopulationEvaluator(TaskDef task, std::shared_ptr<EvaluationBackend> backend)
+    : task_(std::move(task)), backend_(std::move(backend)) {
+  if (!backend_) throw evo::UsageError("PopulationEvaluator: no backend");
+  check_batch(task_, {});
+}
+
+PopulationEvaluator::~PopulationEvaluator() { cancel(); }
+
+void PopulationEvaluator::begin(std::span<const evo::Controller* const> population) {
+  if (active_) throw evo::UsageError("PopulationEvaluator::begin: a call is in progress");
+  check_batch(task_, population);
+  const size_t n = population.size();
+  population_.assign(population.begin(), population.end());
+  hashes_.resize(n);
+  cached_.assign(n, -1);
+  job_of_.assign(n, -1);
+  jobs_.clear();
+  std::unordered_multimap<uint64_t, size_t> pending;  // hash -> job index
+  auto by_hash = [](const std::pair<uint64_t, Entry>& e, uint64_t h) { return e.first < h; };
+  for (size_t i = 0; i < n; ++i) {
+    const evo::Controller& c = *population_[i];
+    const uint64_t h = hashes_[i] = hash(c);
+    for (auto it = std::lower_bound(cache_.begin(), cache_.end(), h, by_hash); it != cache_.end() && it->first == h;
+         ++it)
+      if (it->second.controller == c) {
+        cached_[i] = it - cache_.begin();
+        break;
+      }
+    if (cached_[i] >= 0) {
+      ++stats_.cache_hits;
+      continue;
+    }
+    auto [lo, hi] = pending.equal_range(h);
+    for (auto it = lo; it != hi && job_of_[i] < 0; ++it)
+      if (*jobs_[it->second] == c) job_of_[i] = static_cast<long>(it->second);
+    if (job_of_[i] >= 0) {
+      ++stats_.duplicate_hits;
+      continue;
+    }
+    job_of_[i] = static_cast<long>(jobs_.size());
+    pending.emplace(h, jobs_.size());
+    jobs_.push_back(&c);
+  }
+  stats_.evaluated += n;
+  records_.assign(jobs_.size(), RunRecord{});
+  active_ = true;
+  if (!jobs_.empty()) {
+    try {
+      backend_->start(task_, jobs_, records_.data());
+    } catch (...) {
+      active_ = false;
+      throw;
+    }
+  }
+}
+
+size_t PopulationEvaluator::wait(long timeout_ms) {
+  if (!active_) throw evo::UsageError("PopulationEvaluator::wait: no call in progress");
+  if (jobs_.empty()) return 0;
+  try {
+    return backend_->wait(timeout_ms);
+  } catch (...) {
+    active_ = false;  // the backend's batch is over; the cache stays the previous call's
+    throw;
+  }
+}
+
+void PopulationEvaluator::cancel() {
+  if (!active_) return;
+  backend_->cancel();
+  active_ = false;
+}
+
+std::vector<RunRecord> PopulationEvaluator::finish() {
+  if (!active_) throw evo::UsageError("PopulationEvaluator::finish: no call in progress");
+  active_ = false;
+  const size_t n = population_.size();
+  stats_.simulated += jobs_.size();
+  std::vector<RunRecord> out(n);
+  for (size_t i = 0; i < n; ++i)
+    out[i] = cached_[i] >= 0 ? cache_[static_cast<size_t>(cached_[i])].second.record
+                             : records_[static_cast<size_t>(job_of_[i])];
+  // The new cache: exactly this call's distinct controllers, sorted by hash (stable, so equal
+  // hashes keep population order and the first of equal controllers is the one kept).
+  std::vector<size_t> order(n);
+  for (size_t i = 0; i < n; ++i) order[i] = i;
+  std::stable_sort(order.begin(), order.end(), [&](size_t a, size_t b) { return hashes_[a] < hashes_[b]; });
+  std::vector<std::pair<uint64_t, Entry>> next;
+  next.reserve(n);
+  for (size_t k = 0; k < n; ++k) {
+    const size_t i = order[k];
+    const evo::Controller& c = *population_[i];
+    bool present = false;
+    for (size_t j = next.size(); j-- > 0 && next[j].first == hashes_[i] && !present;)
+      present = next[j].second.controller == c;
+    if (!present) next.push_back({hashes_[i], Entry{c, out[i]}});
+  }
+  cache_ = std::move(next);
+  stats_.cached = cache_.size();
+  population_.clear();
+  jobs_.clear();
+  records_.clear();
+  return out;
+}
+
+std::vector<RunRecord> PopulationEvaluator::evaluate(std::span<const evo::Controller* const> population) {
+  begin(population);
+  while (wait(1000) < jobs()) {
+  }
+  return finish();
+}
+
+std::vector<RunRecord> PopulationEvaluator::evaluate(std::span<const evo::Controller> population) {
+  std::vector<const evo::Controller*> ptrs;
+  ptrs.reserve(population.size());
+  for (const evo::Controller& c : population) ptrs.push_back(&c);
+  return evaluate(std::span<const evo::Controller* const>(ptrs));
+}
+
+EvaluationStats PopulationEvaluator::stats() const { return stats_; }
+
+}  // namespace evo::sim
