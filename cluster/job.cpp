@@ -30,7 +30,7 @@ std::shared_ptr<MpiBackend>& backend_slot() {
 }
 
 /// The abnormal-end message, kept ready for the signal handler (no allocation there).
-char g_message[8192] = "evomotion: the MPI job is ending (a rank died or the job was cancelled); "
+char g_message[8192] = "\nevomotion: the MPI job is ending (a rank died or the job was cancelled); "
                        "no checkpoint had been written yet\n";
 volatile sig_atomic_t g_message_len = 0;
 
@@ -115,7 +115,7 @@ std::shared_ptr<MpiBackend> install(Place place, Options options) {
 }
 
 void note_checkpoint(const std::string& path) {
-  const std::string msg = "evomotion: the MPI job is ending (a rank died or the job was cancelled); the last "
+  const std::string msg = "\nevomotion: the MPI job is ending (a rank died or the job was cancelled); the last "
                           "complete checkpoint is " +
                           path + "\nevomotion: resume it on any number of ranks with (resume \"" +
                           path.substr(0, path.rfind('/') == std::string::npos ? 0 : path.rfind('/')) + "\")\n";

@@ -137,10 +137,11 @@ struct MpiBackend::State {
     done += count;
   }
 
-  /// One round of the exchange; true if anything happened.
+  /// One round of the exchange; true if anything happened. Only the MPI side (sends,
+  /// receives, encoding, decoding) counts into traffic.root_seconds.
   bool pump() {
-    const auto t0 = Clock::now();
     bool moved = false;
+    auto t0 = Clock::now();
     reap_sends();
     for (;;) {
       int flag = 0;
@@ -150,6 +151,13 @@ struct MpiBackend::State {
       take_result(st);
       moved = true;
     }
+    if (active)
+      for (int w = 1; w <= workers() && next < jobs.size(); ++w)
+        while (in_flight[w] < 2 && next < jobs.size()) {
+          send_chunk(w);
+          moved = true;
+        }
+    traffic.root_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     if (local_busy) {
       try {
         if (local->wait(0) == local_count) {
@@ -164,23 +172,15 @@ struct MpiBackend::State {
         moved = true;
       }
     }
-    if (active) {
-      for (int w = 1; w <= workers() && next < jobs.size(); ++w)
-        while (in_flight[w] < 2 && next < jobs.size()) {
-          send_chunk(w);
-          moved = true;
-        }
-      if (local && !local_busy && next < jobs.size()) {
-        local_first = next;
-        local_count = std::min(chunk_size(slots()) * options.root_threads, jobs.size() - next);
-        local->start(*task, jobs.subspan(local_first, local_count), out + local_first);
-        local_busy = true;
-        traffic.jobs_local += local_count;
-        next += local_count;
-        moved = true;
-      }
+    if (active && local && !local_busy && next < jobs.size()) {
+      local_first = next;
+      local_count = std::min(chunk_size(slots()) * options.root_threads, jobs.size() - next);
+      local->start(*task, jobs.subspan(local_first, local_count), out + local_first);
+      local_busy = true;
+      traffic.jobs_local += local_count;
+      next += local_count;
+      moved = true;
     }
-    traffic.root_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
     return moved;
   }
 
