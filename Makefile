@@ -7,7 +7,7 @@ CMAKE_FLAGS ?=
 ASAN_BUILD ?= build-asan
 FUZZ_SECONDS ?= 60
 
-.PHONY: all deps configure build run test unit bench sanitize fuzz clean
+.PHONY: all deps configure build run test unit bench bench-counts bench-publish sanitize fuzz clean
 
 all: build
 
@@ -32,8 +32,19 @@ test: unit sanitize fuzz
 unit: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
+# The benchmark programs' figures (bench/README.md says how to read them).
 bench: build
 	bash tools/run-bench $(BUILD)
+
+# Instruction counts of the hot paths under callgrind (bench/counts), which load does not move.
+bench-counts: build
+	bash bench/counts --build $(BUILD)
+
+# Runs the benchmarks NAMES (default all), saves their output in bench/results/ and
+# regenerates bench/README.md's tables from it (bench/publish, bench/tables.py).
+NAMES ?=
+bench-publish: build
+	bash bench/publish --build $(BUILD) $(NAMES)
 
 # The whole test suite under ASan+UBSan, in its own build tree: -O1 with debug info, no
 # benchmarks (it shares nothing with the normal build, so it builds only what the tests run).

@@ -19,7 +19,7 @@
 (define options
   (getopt-long (command-line)
                '((pop (value #t)) (generations (value #t)) (threads (value #t)) (seed (value #t))
-                 (task (value #t)))))
+                 (task (value #t)) (floor-sample (value #t)) (floor-reps (value #t)))))
 (define (number-option name default)
   "The numeric command-line option NAME, or DEFAULT."
   (let ((v (option-ref options name #f))) (if v (string->number v) default)))
@@ -28,6 +28,17 @@
 (define generations (number-option 'generations 50))
 (define threads (number-option 'threads 2))
 (define seed (number-option 'seed 1))
+(define floor-sample (number-option 'floor-sample 20))  ; controllers replayed for the floor
+(define floor-reps (number-option 'floor-reps 5))       ; repetitions of that replay
+(for-each (lambda (name value)
+            (unless (and (exact-integer? value) (if (eq? name 'seed) (>= value 0) (positive? value)))
+              (format (current-error-port) "thesis-run: --~a expects a ~a integer, got ~s~%" name
+                      (if (eq? name 'seed) "non-negative" "positive")
+                      (option-ref options name #f))
+              (exit 2)))
+          '(pop generations threads seed floor-sample floor-reps)
+          (list pop generations threads seed floor-sample floor-reps))
+(define task (if (equal? (option-ref options 'task "thesis") "walk") walk-task thesis-walk-task))
 
 (define (now)
   "Wall-clock seconds."
@@ -37,19 +48,44 @@
   "Print one `name: value unit` line."
   (format #t "~a: ~a ~a~%" name value unit))
 
-(define (percent part whole)
-  "PART as a percentage of WHOLE, two decimals."
-  (format #f "~,2f" (if (zero? whole) 0.0 (* 100.0 (/ part whole)))))
+(define bug-reported #f)  ; set when a share lies outside 0-100%: the exit status becomes 1
+
+(define (share name part whole)
+  "Print the share PART of WHOLE as NAME in %, unless it lies outside 0-100%: a part measured
+larger than its whole (or negative) is a bug in the measurement, reported on stderr instead."
+  (let ((s (if (zero? whole) 0.0 (* 100.0 (/ part whole)))))
+    (if (and (>= s 0.0) (<= s 100.0))
+        (figure name (format #f "~,2f" s) "%")
+        (begin
+          (format (current-error-port)
+                  "thesis-run: bug: share ~a is ~,2f%, outside 0-100% (part ~a of whole ~a); not printed~%"
+                  name s part whole)
+          (set! bug-reported #t)))))
+
+(define (median xs)
+  "The median of the list of reals XS (the mean of the middle two for an even count)."
+  (let* ((v (list->vector (sort xs <))) (n (vector-length v)))
+    (if (odd? n)
+        (vector-ref v (quotient n 2))
+        (/ (+ (vector-ref v (- (quotient n 2) 1)) (vector-ref v (quotient n 2))) 2))))
+
+(define (spread name xs unit decimals)
+  "Print NAME_median, NAME_min, NAME_max and NAME_reps of the list of reals XS."
+  (let ((fmt (lambda (x) (format #f "~,vf" decimals x))))
+    (figure (string-append name "_median") (fmt (median xs)) unit)
+    (figure (string-append name "_min") (fmt (apply min xs)) unit)
+    (figure (string-append name "_max") (fmt (apply max xs)) unit)
+    (figure (string-append name "_reps") (length xs) "reps")))
 
 (define generation-seconds '())  ; wall time of each generation, newest first
 (define last-mark #f)
 
-(format #t "task: ~a name~%" (if (equal? (option-ref options 'task "thesis") "walk") 'walk-task 'thesis-walk-task))
+(format #t "task: ~a name~%" (if (eq? task walk-task) 'walk-task 'thesis-walk-task))
 (%profile-start!)
 (define start (now))
 (set! last-mark start)
 (define result
-  (evolve (if (equal? (option-ref options 'task "thesis") "walk") walk-task thesis-walk-task) #:pop pop #:generations generations #:seed seed #:threads threads
+  (evolve task #:pop pop #:generations generations #:seed seed #:threads threads
           #:tournament 10 #:crossover 0.9 #:mutation 0.1 #:limit 'size #:max-size 200
           #:progress #f
           #:on-generation (lambda (entry)
@@ -91,19 +127,50 @@
 (figure "mean_steps_per_episode" (format #f "~,1f" (if (zero? (p-ref 'simulated)) 0 (/ steps (p-ref 'simulated)))) "steps")
 (figure "fitness_cache_hits" (p-ref 'cache-hits) "evals")
 (figure "duplicate_hits" (p-ref 'duplicate-hits) "evals")
-(figure "cache_hit_share" (percent (+ (p-ref 'cache-hits) (p-ref 'duplicate-hits)) (p-ref 'evaluated)) "%")
+(share "cache_hit_share" (+ (p-ref 'cache-hits) (p-ref 'duplicate-hits)) (p-ref 'evaluated))
 (figure "us_per_step_in_loop" (format #f "~,2f" (if (zero? steps) 0 (/ (* 1e6 loop-seconds) steps))) "us")
-(figure "outside_worldstep_share_of_step_loop" (percent (- loop-seconds world-step) loop-seconds) "%")
+(share "outside_worldstep_share_of_step_loop" (- loop-seconds world-step) loop-seconds)
 ;; Shares of the 2-core capacity.
-(figure "share_physics_worldstep" (percent world-step capacity) "%")
-(figure "share_genome_evaluation" (percent genome capacity) "%")
-(figure "share_step_loop_other" (percent (- loop-seconds world-step genome) capacity) "%")
-(figure "share_episode_setup" (percent (- episode loop-seconds) capacity) "%")
-(figure "share_workers_idle_while_simulating" (percent (- (* (p-ref 'threads) simulate) episode) capacity) "%")
-(figure "share_breeding" (percent (* (p-ref 'threads) breed) capacity) "%")
-(figure "share_scheme" (percent (* (p-ref 'threads) guile-rest) capacity) "%")
-(figure "share_evaluate_glue" (percent (* (p-ref 'threads) glue) capacity) "%")
-(figure "breeding_and_scheme_share_of_wall" (percent (+ breed guile-rest glue) wall) "%")
-(figure "worker_utilisation" (percent episode capacity) "%")
+(share "share_physics_worldstep" world-step capacity)
+(share "share_genome_evaluation" genome capacity)
+(share "share_step_loop_other" (- loop-seconds world-step genome) capacity)
+(share "share_episode_setup" (- episode loop-seconds) capacity)
+(share "share_workers_idle_while_simulating" (- (* (p-ref 'threads) simulate) episode) capacity)
+(share "share_breeding" (* (p-ref 'threads) breed) capacity)
+(share "share_scheme" (* (p-ref 'threads) guile-rest) capacity)
+(share "share_evaluate_glue" (* (p-ref 'threads) glue) capacity)
+(share "breeding_and_scheme_share_of_wall" (+ breed guile-rest glue) wall)
+(share "worker_utilisation" episode capacity)
 (figure "mean_generation_seconds" (format #f "~,2f" (/ wall (length generation-seconds))) "s")
-(figure "best_fitness" (format #f "~,4f" (result-best-fitness result)) "")
+(figure "best_fitness" (format #f "~,4f" (result-best-fitness result)) "fitness")
+
+;;; The physics floor: the least time the run's steps could take on THREADS cores if nothing
+;;; but the simulation ran and the threads scaled perfectly, at the per-step cost measured in
+;;; this process right after the run: FLOOR-SAMPLE controllers of the final population (evenly
+;;; spaced through it) replayed with `simulate` on this thread, FLOOR-REPS times, timing off.
+;;; The cost is whole episodes (world build, step loop, teardown) over their steps. The ratio
+;;; wall / floor is what the run paid on top of its simulation: breeding, Scheme, the glue,
+;;; idle workers, and the load of the machine (the calibration before and after shows it).
+(define floor-controllers
+  (let* ((population (result-population result))
+         (n (vector-length population))
+         (k (min floor-sample n)))
+    (map (lambda (i) (vector-ref population (quotient (* i n) k))) (iota k))))
+(define floor-passes                      ; (seconds . steps), one per repetition
+  (map (lambda (rep)
+         (let loop ((cs floor-controllers) (seconds 0.0) (replayed 0))
+           (if (null? cs)
+               (cons seconds replayed)
+               (let* ((t0 (now)) (run (simulate (car cs) task)) (t (- (now) t0)))
+                 (loop (cdr cs) (+ seconds t) (+ replayed (run-steps run)))))))
+       (iota floor-reps)))
+(define floor-costs (map (lambda (p) (/ (car p) (max 1 (cdr p)))) floor-passes))  ; s per step
+(define floor-steps (cdar floor-passes))
+(figure "floor_sample_controllers" (length floor-controllers) "controllers")
+(figure "floor_sample_mean_steps_per_episode"
+        (format #f "~,1f" (/ floor-steps (max 1 (length floor-controllers)))) "steps")
+(spread "floor_us_per_step" (map (lambda (c) (* 1e6 c)) floor-costs) "us" 2)
+(define (floor-of cost) (/ (* steps cost) (p-ref 'threads)))
+(spread "physics_floor_seconds" (map floor-of floor-costs) "s" 1)
+(spread "wall_over_physics_floor" (map (lambda (c) (/ wall (floor-of c))) floor-costs) "x" 2)
+(when bug-reported (exit 1))
