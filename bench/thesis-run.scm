@@ -107,11 +107,11 @@ larger than its whole (or negative) is a bug in the measurement, reported on std
 (define loop-seconds (p-ref 'worker-step-loop-seconds))
 (define world-step (p-ref 'worker-world-step-seconds))
 (define genome (p-ref 'worker-genome-seconds))
-(define simulate (p-ref 'simulate-seconds))
+(define simulating (p-ref 'simulate-seconds))
 (define evaluate (p-ref 'evaluate-seconds))
 (define breed (p-ref 'breed-seconds))
 (define guile-rest (- wall evaluate breed))           ; fitness, statistics, the loop itself
-(define glue (- evaluate simulate))                    ; cache lookups, wrapping the records
+(define glue (- evaluate simulating))                    ; cache lookups, wrapping the records
 (define steps (p-ref 'steps))
 
 (figure "pop" pop "individuals")
@@ -135,13 +135,14 @@ larger than its whole (or negative) is a bug in the measurement, reported on std
 (share "share_genome_evaluation" genome capacity)
 (share "share_step_loop_other" (- loop-seconds world-step genome) capacity)
 (share "share_episode_setup" (- episode loop-seconds) capacity)
-(share "share_workers_idle_while_simulating" (- (* (p-ref 'threads) simulate) episode) capacity)
+(share "share_workers_idle_while_simulating" (- (* (p-ref 'threads) simulating) episode) capacity)
 (share "share_breeding" (* (p-ref 'threads) breed) capacity)
 (share "share_scheme" (* (p-ref 'threads) guile-rest) capacity)
 (share "share_evaluate_glue" (* (p-ref 'threads) glue) capacity)
 (share "breeding_and_scheme_share_of_wall" (+ breed guile-rest glue) wall)
 (share "worker_utilisation" episode capacity)
 (figure "mean_generation_seconds" (format #f "~,2f" (/ wall (length generation-seconds))) "s")
+(spread "generation_seconds" (reverse generation-seconds) "s" 2)
 (figure "best_fitness" (format #f "~,4f" (result-best-fitness result)) "fitness")
 
 ;;; The physics floor: the least time the run's steps could take on THREADS cores if nothing
