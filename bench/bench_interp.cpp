@@ -17,7 +17,8 @@
 //   bench-interp [--nodes N] [--genomes N] [--steps N] [--reps N] [--pop N]
 //
 // --nodes runs one genome size instead of 50 and 200. Every figure is printed with its median,
-// minimum, maximum and repetition count (bench/spread.hpp). The work done is printed too
+// minimum, maximum and repetition count (bench/spread.hpp), in wall time and, as *_cpu_*, in
+// the thread's CPU time (which leaves out the time the machine's other processes held the core). The work done is printed too
 // (nodes_evaluated_N, breed_children), so that bench/counts can turn callgrind's instruction
 // counts into instructions per node and per child.
 #include <chrono>
@@ -49,13 +50,14 @@ struct Settings {
   int pop = 500;                    ///< breeding population
 };
 
-/// Wall-clock seconds of one call of `f`.
+/// Wall-clock and thread-CPU seconds of one call of `f`.
 template <class F>
-double seconds(F&& f) {
+evo::bench::Elapsed seconds(F&& f) {
+  const double c0 = evo::bench::thread_cpu_seconds();
   const auto t0 = std::chrono::steady_clock::now();
   f();
   const auto t1 = std::chrono::steady_clock::now();
-  return std::chrono::duration<double>(t1 - t0).count();
+  return {std::chrono::duration<double>(t1 - t0).count(), evo::bench::thread_cpu_seconds() - c0};
 }
 
 /// Input vectors for every step: smooth signals plus a few large values.
@@ -113,9 +115,9 @@ void bench_size(const Settings& s, int nodes) {
       }
     sum_reference = sum;
   };
-  Spread compiled, reference, speedup;
+  Spread compiled, reference, speedup, compiled_cpu, reference_cpu, speedup_cpu;
   for (int r = 0; r < s.reps; ++r) {  // interleaved, the order alternating
-    double c = 0, ref = 0;
+    evo::bench::Elapsed c, ref;
     if (r % 2 == 0) {
       c = seconds(run_compiled);
       ref = seconds(run_reference);
@@ -123,9 +125,12 @@ void bench_size(const Settings& s, int nodes) {
       ref = seconds(run_reference);
       c = seconds(run_compiled);
     }
-    compiled.add(c * 1e9 / evaluated_nodes);
-    reference.add(ref * 1e9 / evaluated_nodes);
-    speedup.add(ref / c);
+    compiled.add(c.wall * 1e9 / evaluated_nodes);
+    reference.add(ref.wall * 1e9 / evaluated_nodes);
+    speedup.add(ref.wall / c.wall);
+    compiled_cpu.add(c.cpu * 1e9 / evaluated_nodes);
+    reference_cpu.add(ref.cpu * 1e9 / evaluated_nodes);
+    speedup_cpu.add(ref.cpu / c.cpu);
   }
   const std::string n = std::to_string(nodes);
   evo::bench::print_value("mean_genome_nodes_" + n, double(total_nodes) / s.genomes, "nodes", 1);
@@ -133,6 +138,9 @@ void bench_size(const Settings& s, int nodes) {
   evo::bench::print_spread("compiled_ns_per_node_" + n, compiled, "ns", 2);
   evo::bench::print_spread("reference_ns_per_node_" + n, reference, "ns", 2);
   evo::bench::print_spread("speedup_" + n, speedup, "x", 2);
+  evo::bench::print_spread("compiled_cpu_ns_per_node_" + n, compiled_cpu, "ns", 2);
+  evo::bench::print_spread("reference_cpu_ns_per_node_" + n, reference_cpu, "ns", 2);
+  evo::bench::print_spread("speedup_cpu_" + n, speedup_cpu, "x", 2);
   std::printf("checksum_%d: %.17g %s\n", nodes, sum_compiled, sum_compiled == sum_reference ? "agree" : "DISAGREE");
 }
 
@@ -153,12 +161,13 @@ void bench_breed(const Settings& s) {
     pop.push_back(std::move(c));
     fitness.push_back(rng.uniform(-10.0, 10.0));
   }
-  Spread per_child;
+  Spread per_child, per_child_cpu;
   size_t child_nodes = 0;
   for (int r = 0; r < s.reps; ++r) {
     std::vector<evo::Controller> children;
-    const double t = seconds([&] { children = evo::breed(7, 1, pop, fitness, ops, opt); });
-    per_child.add(1e6 * t / double(children.size()));
+    const evo::bench::Elapsed t = seconds([&] { children = evo::breed(7, 1, pop, fitness, ops, opt); });
+    per_child.add(1e6 * t.wall / double(children.size()));
+    per_child_cpu.add(1e6 * t.cpu / double(children.size()));
     child_nodes = 0;
     for (const evo::Controller& c : children)
       for (const evo::Genome& g : c.genomes) child_nodes += g.size();
@@ -167,6 +176,7 @@ void bench_breed(const Settings& s) {
   evo::bench::print_value("breed_mean_parent_nodes", double(parent_nodes) / (s.pop * dofs.size()), "nodes", 1);
   evo::bench::print_value("breed_mean_child_nodes", double(child_nodes) / (s.pop * dofs.size()), "nodes", 1);
   evo::bench::print_spread("breed_us_per_child", per_child, "us", 3);
+  evo::bench::print_spread("breed_cpu_us_per_child", per_child_cpu, "us", 3);
 }
 
 }  // namespace
@@ -180,7 +190,7 @@ int main(int argc, char** argv) {
     else if (std::strcmp(argv[i], "--steps") == 0) s.steps = int(evo::bench::int_option(argc, argv, i, 1, 1000000, kUsage));
     else if (std::strcmp(argv[i], "--reps") == 0) s.reps = int(evo::bench::int_option(argc, argv, i, 1, 1000, kUsage));
     else if (std::strcmp(argv[i], "--pop") == 0) s.pop = int(evo::bench::int_option(argc, argv, i, 2, 1000000, kUsage));
-    else evo::bench::usage_error(std::string("unknown option '") + argv[i] + "'", kUsage);
+    else evo::bench::usage_error(std::string("unknown option '").append(argv[i]).append("'"), kUsage);
   }
   if (s.genomes % kGroup != 0)
     evo::bench::usage_error("--genomes expects a multiple of " + std::to_string(kGroup) + ", got " +

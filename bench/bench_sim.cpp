@@ -14,6 +14,8 @@
 //   - one round of the busy-loop calibration (a pure integer loop on 1, then 2 threads).
 // Shares and ratios are computed within a repetition, then summarised over the repetitions:
 //   us_per_step_N                 wall time per step, whole episodes, one thread, timing off
+//   cpu_us_per_step_N             the same in the thread's CPU time (leaves out the time other
+//                                 processes held the core)
 //   step_loop_us_per_step_timed_N the step loop per step with timing on (4 clock reads a step)
 //   worldstep_us_per_step_N       of which inside dWorldStep
 //   outside_worldstep_share_N     1 - dWorldStep / step loop, both from the same timed runs
@@ -130,7 +132,7 @@ struct Subject {
   uint64_t hash = 0;   ///< combined trajectory hash of the first pass
   long other_records = 0;     ///< passes (1 or 2 workers) whose records differ from the first pass's
   bool steps_agree = true;    ///< timed and untimed passes simulated the same steps
-  Spread us_per_step, loop_us_timed, world_us, outside, genome, timed_over_untimed;
+  Spread us_per_step, cpu_us_per_step, loop_us_timed, world_us, outside, genome, timed_over_untimed;
   Spread eps1, eps2, efficiency, calibration, vs_calibration;
   std::string name(const std::string& figure) const { return prefix + figure + "_" + std::to_string(nodes); }
 };
@@ -166,7 +168,7 @@ struct Workers {
 /// One repetition of every measurement of `s`.
 void measure(Subject& s, Workers& w, int rep) {
   // Step split: each controller timed and untimed back to back on the same worker.
-  double untimed = 0, timed_episode = 0, loop = 0, world = 0, genome = 0;
+  double untimed = 0, untimed_cpu = 0, timed_episode = 0, loop = 0, world = 0, genome = 0;
   long untimed_steps = 0, timed_steps = 0;
   std::vector<evo::sim::RunRecord> records;
   for (size_t i = 0; i < s.controllers.size(); ++i) {
@@ -183,9 +185,11 @@ void measure(Subject& s, Workers& w, int rep) {
         genome += et.steps.genome_seconds;
         timed_steps += et.steps.steps;
       } else {      // on this thread: the episode alone, no hand-over to a worker either
+        const double c0 = evo::bench::thread_cpu_seconds();
         const auto t0 = Clock::now();
         evo::sim::RunRecord r = evo::sim::run_episode(s.task, s.controllers[i]);
         untimed += seconds_since(t0);
+        untimed_cpu += evo::bench::thread_cpu_seconds() - c0;
         untimed_steps += r.steps;
         records.push_back(std::move(r));
       }
@@ -196,6 +200,7 @@ void measure(Subject& s, Workers& w, int rep) {
   if (timed_steps != untimed_steps) s.steps_agree = false;
   const double steps = double(std::max(1L, untimed_steps));
   s.us_per_step.add(1e6 * untimed / steps);
+  s.cpu_us_per_step.add(1e6 * untimed_cpu / steps);
   s.loop_us_timed.add(1e6 * loop / steps);
   s.world_us.add(1e6 * world / steps);
   s.outside.add(loop > 0 ? 1.0 - world / loop : 0.0);
@@ -227,6 +232,7 @@ void print_subject(const Subject& s) {
   evo::bench::print_count(s.name("steps_simulated"), s.steps, "steps");
   evo::bench::print_count(s.name("failed_runs"), s.failed, "runs");
   evo::bench::print_spread(s.name("us_per_step"), s.us_per_step, "us", 2);
+  evo::bench::print_spread(s.name("cpu_us_per_step"), s.cpu_us_per_step, "us", 2);
   evo::bench::print_spread(s.name("step_loop_us_per_step_timed"), s.loop_us_timed, "us", 2);
   evo::bench::print_spread(s.name("worldstep_us_per_step"), s.world_us, "us", 2);
   evo::bench::print_share(s.name("outside_worldstep_share"), s.outside);
@@ -306,7 +312,7 @@ int main(int argc, char** argv) {
     else if (a == "--limits") limits_file = evo::bench::string_option(argc, argv, i, kUsage);
     else if (a == "--creature-controllers") creature_count = evo::bench::int_option(argc, argv, i, 2, 100000, kUsage);
     else if (a == "--creature-steps") creature_steps = evo::bench::int_option(argc, argv, i, 1, 10'000'000, kUsage);
-    else evo::bench::usage_error("unknown option '" + a + "'", kUsage);
+    else evo::bench::usage_error(std::string("unknown option '").append(a).append("'"), kUsage);
   }
   if (!limits_file.empty() && creature_file.empty()) evo::bench::usage_error("--limits needs --creature", kUsage);
   if (calibrate_only) {
@@ -374,8 +380,9 @@ int main(int argc, char** argv) {
       for (size_t i = 0; i + 1 < subjects.size(); i += 2) {
         const Subject& b = subjects[i];
         const Subject& c = subjects[i + 1];
-        const std::string n = "_" + std::to_string(b.nodes);
+        const std::string n = std::string(1, '_').append(std::to_string(b.nodes));
         evo::bench::print_spread("creature_over_box_us_per_step" + n, ratio(c.us_per_step, b.us_per_step), "x", 1);
+        evo::bench::print_spread("creature_over_box_cpu_us_per_step" + n, ratio(c.cpu_us_per_step, b.cpu_us_per_step), "x", 1);
         evo::bench::print_spread("creature_over_box_worldstep_us_per_step" + n, ratio(c.world_us, b.world_us), "x", 1);
         evo::bench::print_spread("creature_over_box_step_loop_us_per_step_timed" + n, ratio(c.loop_us_timed, b.loop_us_timed), "x", 1);
       }

@@ -16,6 +16,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <ctime>
 #include <string>
 #include <vector>
 
@@ -40,6 +41,21 @@ struct Spread {
     const size_t n = v.size();
     return n % 2 ? v[n / 2] : 0.5 * (v[n / 2 - 1] + v[n / 2]);
   }
+};
+
+/// CPU seconds the calling thread has used (CLOCK_THREAD_CPUTIME_ID). Unlike wall time it
+/// does not count the time the thread waited for a core while other processes ran; it still
+/// counts what they cost it (caches, memory bandwidth, the other hyperthread).
+inline double thread_cpu_seconds() {
+  timespec t{};
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &t);
+  return double(t.tv_sec) + 1e-9 * double(t.tv_nsec);
+}
+
+/// Wall and thread-CPU seconds of one call of `f`.
+struct Elapsed {
+  double wall = 0.0;  ///< steady_clock seconds
+  double cpu = 0.0;   ///< CPU seconds of the calling thread
 };
 
 /// Set once a share was out of range; main returns exit_status().

@@ -44,11 +44,17 @@ SUMMARY = [
      "program_eval_instructions_per_node_50", "<= 2.5 ns", ("<=", 2.5)),
     ("Program::eval, 200-node genomes (ns/node)", "bench-interp", "compiled_ns_per_node_200",
      "program_eval_instructions_per_node_200", "-", None),
+    ("Program::eval, 50-node genomes, thread CPU time (ns/node)", "bench-interp", "compiled_cpu_ns_per_node_50",
+     "program_eval_instructions_per_node_50", "<= 2.5 ns", ("<=", 2.5)),
     ("compiled over tree walk, 50 nodes", "bench-interp", "speedup_50", None, ">= 1x", (">=", 1.0)),
     ("compiled over tree walk, 200 nodes", "bench-interp", "speedup_200", None, ">= 1.5x", (">=", 1.5)),
     ("breeding, per child (thesis settings, pop 500)", "bench-interp", "breed_us_per_child",
      "breed_instructions_per_child", "-", None),
+    ("breeding, per child, thread CPU time", "bench-interp", "breed_cpu_us_per_child",
+     "breed_instructions_per_child", "-", None),
     ("step, 50-node genomes, whole episodes (us/step)", "bench-sim", "us_per_step_50", None, "<= 12 us",
+     ("<=", 12.0)),
+    ("step, 50-node genomes, thread CPU time (us/step)", "bench-sim", "cpu_us_per_step_50", None, "<= 12 us",
      ("<=", 12.0)),
     ("step loop outside dWorldStep, 50-node genomes (share)", "bench-sim", "outside_worldstep_share_50",
      "outside_worldstep_instruction_share_50", "<= 10%", ("<=", 10.0)),
@@ -63,11 +69,16 @@ SUMMARY = [
      ">= 90%", (">=", 90.0)),
     ("humanoid step, 50-node genomes (us/step)", "bench-sim-creature", "creature_us_per_step_50", None, "-",
      None),
-    ("humanoid over five-box, per step", "bench-sim-creature", "creature_over_box_us_per_step_50", None, "-",
-     None),
+    ("humanoid step, 50-node genomes, thread CPU time (us/step)", "bench-sim-creature",
+     "creature_cpu_us_per_step_50", None, "-", None),
+    ("humanoid over five-box, per step (wall)", "bench-sim-creature", "creature_over_box_us_per_step_50", None,
+     "-", None),
+    ("humanoid over five-box, per step (thread CPU)", "bench-sim-creature", "creature_over_box_cpu_us_per_step_50",
+     None, "-", None),
     ("humanoid step loop outside dWorldStep (share)", "bench-sim-creature", "creature_outside_worldstep_share_50",
      "creature_outside_worldstep_instruction_share_50", "-", None),
-    ("thesis-run wall time (min)", "thesis-run", "wall_time_minutes", None, "<= 5 min", ("<=", 5.0)),
+    ("thesis-run wall time (min)", "thesis-run", "wall_time_minutes", None, "<= 5 min (pop 500 x 50 only)",
+     ("<=", 5.0)),
     ("thesis-run wall over its physics floor", "thesis-run", "wall_over_physics_floor", None, "-", None),
     ("thesis-run breeding + Scheme, share of the wall time", "thesis-run", "breeding_and_scheme_share_of_wall",
      None, "<= 2%", ("<=", 2.0)),
@@ -168,7 +179,12 @@ def render(results):
         wall = figs.text(fig) if (figs and fig) else "-"
         instr = counts.text(cfig) if (counts and cfig) else "-"
         date = files[key][0].get("date", "-") if key in files else "-"
-        rows.append([label, wall, instr, target, judge(figs, fig, test) if fig else "-", f"{key} ({date})"])
+        command = files[key][0].get("command", "") if key in files else ""
+        if "only" in target and ("--pop" in command or "--generations" in command):
+            verdict = "- (a smaller run)"
+        else:
+            verdict = judge(figs, fig, test) if fig else "-"
+        rows.append([label, wall, instr, target, verdict, f"{key} ({date})"])
     out += table(rows, ["figure", "wall: median (min-max, reps)", "instructions (callgrind)", "target",
                         "met?", "from"])
     for key, title in FILES:
