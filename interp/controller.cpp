@@ -52,9 +52,15 @@ Genome fresh_genome(Rng& rng, const OperatorSet& ops, const Limits& limits, int 
   for (int attempt = 0; attempt < kFreshAttempts; ++attempt) {
     Genome g = ramped(rng, ops, LimitType::Depth, lo, hi, index);
     const int measure = limits.type == LimitType::Size ? static_cast<int>(g.size()) : g.depth();
-    if (measure <= limits.max) return g;
+    if (measure <= limits.max && limits.admits(g)) return g;
   }
-  return grow(rng, ops, limits.type, limits.max);
+  Genome g = grow(rng, ops, limits.type, limits.max);
+  if (limits.admits(g)) return g;
+  // Only past kMaxGenomeDepth (a size limit above it over mostly unary operators): a terminal.
+  Genome t;
+  t.nodes.push_back(random_terminal(rng, ops));
+  recompute_lengths(t);
+  return t;
 }
 
 Controller random_controller(Rng& rng, const std::vector<std::string>& dofs, const OperatorSet& ops,

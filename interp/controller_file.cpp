@@ -2,6 +2,8 @@
 #include "interp/interp.hpp"
 
 #include <cmath>
+#include <unordered_map>
+#include <unordered_set>
 
 namespace evo {
 namespace {
@@ -11,7 +13,20 @@ namespace {
   throw ParseError(file, d.line, d.column, message);
 }
 
-/// Canonical text of a datum: single spaces, numbers via format_number. Iterative.
+/// Canonical text of a number datum: an integer written with digits only keeps every digit
+/// (sign and leading zeros dropped), so that a seed such as 2^64 - 1 in the metadata reads back
+/// exactly; any other number is format_number's shortest text.
+std::string number_text(const Datum& d) {
+  std::string_view t = d.text;
+  const bool negative = !t.empty() && t.front() == '-';
+  if (!t.empty() && (t.front() == '-' || t.front() == '+')) t.remove_prefix(1);
+  if (t.empty() || t.find_first_not_of("0123456789") != std::string_view::npos) return format_number(d.number);
+  const size_t first = t.find_first_not_of('0');
+  if (first == std::string_view::npos) return "0";
+  return (negative ? "-" : "") + std::string(t.substr(first));
+}
+
+/// Canonical text of a datum: single spaces, numbers via number_text. Iterative.
 std::string datum_text(const Datum& root) {
   std::string out;
   struct Item {
@@ -29,7 +44,7 @@ std::string datum_text(const Datum& root) {
     if (it.space) out += ' ';
     const Datum& d = *it.d;
     if (d.kind == Datum::Kind::Number) {
-      out += format_number(d.number);
+      out += number_text(d);
     } else if (d.kind == Datum::Kind::Symbol) {
       out += d.text;
     } else {
@@ -107,6 +122,7 @@ ControllerFile read_controller_file(std::string_view text, const InputResolver& 
   const Datum* meta_form = nullptr;
   std::vector<const Datum*> dof_names;    // name datum of each dof, in order
   std::vector<const Datum*> dof_genomes;  // genome datum of each dof, in order
+  std::unordered_map<std::string, size_t> dof_index;  // DOF name -> its index
   auto once = [&](const Datum*& slot, const Datum& form, const std::string& name) {
     if (slot)
       fail_at(file, form, "repeated (" + name + " ...) form; the first is at line " + std::to_string(slot->line) +
@@ -156,11 +172,12 @@ ControllerFile read_controller_file(std::string_view text, const InputResolver& 
       if (nargs != 2) fail_at(file, form, "(dof NAME GENOME) takes a name and a genome, got " + std::to_string(nargs) + " item(s)");
       const Datum& name_d = form.items[1];
       const std::string& name = expect_symbol(file, name_d, "a DOF name");
-      for (size_t k = 0; k < f.controller.dofs.size(); ++k)
-        if (f.controller.dofs[k] == name)
-          fail_at(file, name_d, "duplicate dof " + name + "; first defined at line " +
-                                    std::to_string(dof_names[k]->line) + ", column " +
-                                    std::to_string(dof_names[k]->column));
+      // A hash of the names seen: linear in the DOF count (40,000 DOFs read in well under a second).
+      auto [seen, fresh] = dof_index.emplace(name, dof_names.size());
+      if (!fresh)
+        fail_at(file, name_d, "duplicate dof " + name + "; first defined at line " +
+                                  std::to_string(dof_names[seen->second]->line) + ", column " +
+                                  std::to_string(dof_names[seen->second]->column));
       f.controller.dofs.push_back(name);
       dof_names.push_back(&name_d);
       dof_genomes.push_back(&form.items[2]);
@@ -214,16 +231,27 @@ std::string write_controller_file(const ControllerFile& f, const OperatorSet& op
     out += name;
   }
   out += ")\n  (constants " + format_number(f.const_min) + " " + format_number(f.const_max) + ")";
+  std::unordered_set<std::string_view> seen;
+  seen.reserve(c.dofs.size());
   for (size_t i = 0; i < c.dofs.size(); ++i) {
     if (!is_symbol_text(c.dofs[i])) throw UsageError("write_controller_file: bad DOF name \"" + c.dofs[i] + "\"");
-    for (size_t k = 0; k < i; ++k)
-      if (c.dofs[k] == c.dofs[i]) throw UsageError("write_controller_file: duplicate DOF " + c.dofs[i]);
+    if (!seen.insert(c.dofs[i]).second) throw UsageError("write_controller_file: duplicate DOF " + c.dofs[i]);
+    // Refuse what the reader would refuse: the file must read back.
+    const int depth = c.genomes[i].depth();
+    if (depth > kMaxGenomeDepth)
+      throw UsageError("write_controller_file: the genome of DOF " + c.dofs[i] + " is " + std::to_string(depth) +
+                       " levels deep; a .gp file holds genomes of at most " + std::to_string(kMaxGenomeDepth) +
+                       " levels, so it could not be read back");
     out += "\n  (dof " + c.dofs[i] + " " + print_genome(c.genomes[i], ops) + ")";
   }
   if (!f.meta.empty()) {
     out += "\n  (meta";
     for (const auto& [key, value] : f.meta) {
       if (!is_symbol_text(key)) throw UsageError("write_controller_file: bad meta key \"" + key + "\"");
+      // A ';' would start a comment: the rest of the value would silently not be read back.
+      if (value.find(';') != std::string::npos || value.find('"') != std::string::npos)
+        throw UsageError("write_controller_file: meta " + key + " value \"" + value +
+                         "\" holds a ';' or '\"', which a .gp file cannot hold; use plain symbols and numbers");
       std::string canonical;
       try {
         Datum wrapper;

@@ -88,9 +88,34 @@ void write_file_atomic(const std::string& path, std::string_view contents) {
 }
 
 std::string read_file(const std::string& path) {
-  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC);
+  // O_NONBLOCK: opening a FIFO with no writer would otherwise block here forever; it is then
+  // refused by the type check below. Regular files ignore the flag.
+  int fd = ::open(path.c_str(), O_RDONLY | O_CLOEXEC | O_NONBLOCK);
   if (fd < 0) fail("read", path, errno);
+  struct stat st {};
+  if (::fstat(fd, &st) != 0) {
+    int err = errno;
+    ::close(fd);
+    fail("read", path, err);
+  }
+  if (!S_ISREG(st.st_mode)) {
+    ::close(fd);
+    const char* kind = S_ISDIR(st.st_mode)    ? "a directory"
+                       : S_ISFIFO(st.st_mode) ? "a FIFO"
+                       : S_ISCHR(st.st_mode)  ? "a character device"
+                       : S_ISBLK(st.st_mode)  ? "a block device"
+                       : S_ISSOCK(st.st_mode) ? "a socket"
+                                              : "not a regular file";
+    throw std::runtime_error("cannot read " + path + ": " + kind + "; expected a regular file");
+  }
+  auto too_big = [&] {
+    ::close(fd);
+    throw std::runtime_error("cannot read " + path + ": larger than the limit of " +
+                             std::to_string(kMaxReadFileBytes >> 20) + " MiB");
+  };
+  if (static_cast<unsigned long long>(st.st_size) > kMaxReadFileBytes) too_big();
   std::string out;
+  out.reserve(static_cast<size_t>(st.st_size));
   char buf[65536];
   for (;;) {
     ssize_t n = ::read(fd, buf, sizeof buf);
@@ -101,6 +126,7 @@ std::string read_file(const std::string& path) {
       fail("read", path, err);
     }
     if (n == 0) break;
+    if (out.size() + static_cast<size_t>(n) > kMaxReadFileBytes) too_big();  // grew while read
     out.append(buf, static_cast<size_t>(n));
   }
   ::close(fd);

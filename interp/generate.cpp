@@ -129,7 +129,9 @@ int Limits::bound() const {
 
 bool Limits::admits(const Genome& g) const {
   const long v = type == LimitType::Size ? static_cast<long>(g.size()) : static_cast<long>(g.depth());
-  return v <= bound();
+  if (v > bound()) return false;
+  // Only a bound past kMaxGenomeDepth can admit a genome too deep to write: check it then.
+  return bound() <= kMaxGenomeDepth || g.depth() <= kMaxGenomeDepth;
 }
 
 Node random_terminal(Rng& rng, const OperatorSet& ops) {

@@ -236,10 +236,16 @@ uint64_t hash(const Genome& g);
 /// Options for reading S-expression text.
 struct ReadOptions {
   std::string file;        ///< file name for error messages, or empty
-  int max_depth = 1000;    ///< deeper nesting is an error
+  int max_depth = 1000;    ///< deeper nesting is an error (kMaxGenomeDepth fits inside)
   int first_line = 1;      ///< line number of the text's first character (for embedded text)
   int first_column = 1;    ///< column of the text's first character
 };
+
+/// The deepest genome evomotion writes: a genome of this depth nests depth-1 lists, which fit
+/// in a `.gp` file's (controller (dof NAME GENOME)) inside the default ReadOptions::max_depth
+/// with a level to spare. write_controller_file refuses deeper genomes; breeding treats them as
+/// oversized (Limits::admits), so every file a run writes reads back.
+inline constexpr int kMaxGenomeDepth = 998;
 
 /// A generic S-expression datum with its source position.
 struct Datum {
@@ -337,7 +343,8 @@ struct Limits {
   double buffer = 0.10;              ///< children may exceed `max` by this share
   /// The hard bound a child must satisfy: floor(max * (1 + buffer)).
   int bound() const;
-  /// True if `g` is within bound().
+  /// True if `g` is within bound() and, whatever the limit, no deeper than kMaxGenomeDepth
+  /// (checked only where bound() exceeds it: a smaller size or depth bound implies it).
   bool admits(const Genome& g) const;
 };
 
@@ -521,7 +528,11 @@ std::string write_controller_file(const ControllerFile& f, const OperatorSet& op
 /// temporary name in the same directory, fsync, rename, fsync the directory.
 /// Throws std::runtime_error naming the path on failure.
 void write_file_atomic(const std::string& path, std::string_view contents);
-/// Reads a whole file; throws std::runtime_error naming the path on failure.
+/// The largest file read_file reads: 256 MiB.
+inline constexpr size_t kMaxReadFileBytes = size_t{256} << 20;
+/// Reads a whole regular file of at most kMaxReadFileBytes; throws std::runtime_error naming
+/// the path on failure, for a missing file, a directory, a FIFO, a device (it never blocks
+/// on a FIFO nor reads /dev/zero without end) or a larger file.
 std::string read_file(const std::string& path);
 
 }  // namespace evo

@@ -94,6 +94,10 @@ OperatorSet make_operator_set(const std::vector<std::string>& names, std::vector
   if (!std::isfinite(const_min) || !std::isfinite(const_max) || const_min > const_max)
     throw UsageError("make_operator_set: constant range [" + std::to_string(const_min) + ", " +
                      std::to_string(const_max) + "] is not a finite interval");
+  if (std::fabs(const_min) > kValueLimit || std::fabs(const_max) > kValueLimit)
+    throw UsageError("constant range [" + format_number(const_min) + ", " + format_number(const_max) +
+                     "] is outside [-" + format_number(kValueLimit) + ", " + format_number(kValueLimit) +
+                     "]: constants beyond the value limit could not be written to a .gp file and read back");
   if (inputs.size() > 65536) throw UsageError("make_operator_set: more than 65536 input slots");
   OperatorSet set;
   for (const std::string& name : names) {

@@ -188,6 +188,9 @@ Datum make_atom(const Scanner& s, std::string_view text, const Pos& at) {
 
 /// The iterative reader behind read_data.
 ReadResult read_all(std::string_view text, const ReadOptions& opt) {
+  // A UTF-8 byte order mark at the start is accepted and skipped (as BVH and XML readers do);
+  // the first character after it is at the first line and column.
+  if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
   Scanner s(text, opt);
   ReadResult out;
   std::vector<Datum> open;  // lists not yet closed, outermost first
@@ -222,7 +225,11 @@ ReadResult read_all(std::string_view text, const ReadOptions& opt) {
     } else {
       size_t from = at.offset;
       while (!s.done() && !is_delimiter(s.peek())) s.advance();
-      emit(make_atom(s, s.slice(from, s.pos().offset), at));
+      const std::string_view atom = s.slice(from, s.pos().offset);
+      // Name an invisible byte order mark instead of printing it inside a symbol.
+      if (atom.find("\xEF\xBB\xBF") != std::string_view::npos)
+        s.fail(at, "a byte order mark (U+FEFF) inside the text; it is accepted only at the very start");
+      emit(make_atom(s, atom, at));
     }
   }
   if (!open.empty()) {

@@ -6,6 +6,7 @@
 
 #include <cstdint>
 #include <exception>
+#include <string>
 
 namespace evo::guile {
 namespace {
@@ -31,7 +32,7 @@ SCM error_args(const char* subr, std::string_view message, SCM data) {
 /// Runs the body and turns any exception into `out`. All C++ objects of the body (and the
 /// caught exception) are destroyed when this function returns; it never raises itself.
 __attribute__((noinline)) SCM capture(const char* subr, BodyFn body, void* closure, Raised* out) noexcept {
-  Frame frame;
+  Frame frame(subr);
   try {
     return body(closure, frame);
   } catch (const SchemeRaised&) {
@@ -61,20 +62,57 @@ __attribute__((noinline)) SCM capture(const char* subr, BodyFn body, void* closu
   return SCM_UNSPECIFIED;
 }
 
-/// The body of Frame::call's scm_c_catch.
+/// The state of one Frame::call: on the C stack, where the collector sees its SCM fields.
 struct CallData {
   SCM proc;
   SCM args;
+  Frame* frame;
+  SCM result = SCM_UNSPECIFIED;
+  bool throwing = false;  ///< an exception is on its way to Frame::call's catch
 };
 
-SCM call_body(void* data) {
+/// Runs when control leaves the callback non-locally (dynwind unwind handler, not on a normal
+/// return). A throw to Frame::call's own catch is expected; anything else is an escape by
+/// abort-to-prompt that would jump over the C++ frames of the guarded body: stop it here by
+/// raising an error, which Frame::call's catch (still on the dynamic stack) receives.
+void on_unwind(void* data) {
   auto* d = static_cast<CallData*>(data);
-  return scm_apply_0(d->proc, d->args);
+  if (d->throwing) return;
+  const char* subr = d->frame->subr() ? d->frame->subr() : "evomotion";
+  scm_throw(g_keys.usage,
+            error_args(subr,
+                       std::string("a non-local exit (an escape continuation or abort-to-prompt) from a Scheme "
+                                   "procedure called by ") +
+                           subr + " is not supported: return a value or raise an exception instead",
+                       SCM_BOOL_F));
 }
 
-SCM call_handler(void* frame, SCM key, SCM args) {
-  static_cast<Frame*>(frame)->record(key, args);
+/// The body of Frame::call's scm_c_catch: the callback inside a non-rewindable dynwind.
+SCM call_body(void* data) {
+  auto* d = static_cast<CallData*>(data);
+  scm_dynwind_begin(static_cast<scm_t_dynwind_flags>(0));  // not rewindable: re-entry is an error
+  scm_dynwind_unwind_handler(on_unwind, d, static_cast<scm_t_wind_flags>(0));
+  SCM result = scm_apply_0(d->proc, d->args);
+  scm_dynwind_end();
+  return result;
+}
+
+/// Marks the throw that is about to unwind to Frame::call's catch (pre-unwind handler).
+SCM call_pre_unwind(void* data, SCM, SCM) {
+  static_cast<CallData*>(data)->throwing = true;
   return SCM_UNSPECIFIED;
+}
+
+SCM call_handler(void* data, SCM key, SCM args) {
+  static_cast<CallData*>(data)->frame->record(key, args);
+  return SCM_UNSPECIFIED;
+}
+
+/// The continuation barrier's body: the catch around the callback.
+void* barrier_body(void* data) {
+  auto* d = static_cast<CallData*>(data);
+  d->result = scm_c_catch(SCM_BOOL_T, call_body, d, call_handler, d, call_pre_unwind, d);
+  return nullptr;
 }
 
 /// True if `s` is well-formed UTF-8 (RFC 3629: no overlong forms, no surrogates).
@@ -129,10 +167,12 @@ void init_boundary() {
 }
 
 SCM Frame::call(SCM proc, SCM args) {
-  CallData data{proc, args};
-  SCM result = scm_c_catch(SCM_BOOL_T, call_body, &data, call_handler, this, nullptr, nullptr);
+  CallData data{proc, args, this};
+  // The barrier makes continuations that would enter or leave the callback an error; the
+  // catch inside it receives every exception, so the barrier itself never reports one.
+  scm_c_with_continuation_barrier(barrier_body, &data);
   if (raised_) throw SchemeRaised{};
-  return result;
+  return data.result;
 }
 
 SCM run_guarded(const char* subr, BodyFn body, void* closure) {

@@ -50,9 +50,22 @@ struct SchemeRaised {};
 /// garbage collector sees its SCM fields), never on the heap.
 class Frame {
  public:
-  /// Applies `proc` to the list `args` under scm_c_catch. If Scheme raises, the exception is
-  /// kept here and SchemeRaised is thrown, so the C++ frames in between unwind normally.
+  /// A frame of the guarded body of public procedure `subr` (named in errors).
+  explicit Frame(const char* subr = nullptr) : subr_(subr) {}
+  /// Applies `proc` to the list `args` under scm_c_catch, inside a continuation barrier. If
+  /// Scheme raises, the exception is kept here and SchemeRaised is thrown, so the C++ frames in
+  /// between unwind normally. Control may leave `proc` only by returning or raising:
+  /// - re-entering a continuation captured inside `proc` after it returned, or leaving it by
+  ///   invoking a continuation captured outside, is Guile's continuation-barrier error
+  ///   (misc-error "invoking continuation would cross continuation barrier"), never a jump
+  ///   into or over C++ frames;
+  /// - an escape by abort-to-prompt (call/ec, escape continuations, prompts) is stopped where
+  ///   it leaves `proc` and becomes an evomotion-usage-error of `subr` ("a non-local exit ...
+  ///   is not supported"), raised like any other error after the C++ frames are gone, so
+  ///   nothing leaks.
   SCM call(SCM proc, SCM args);
+  /// The public procedure this frame belongs to (or nullptr).
+  const char* subr() const { return subr_; }
   /// True once a Scheme callback has raised.
   bool scheme_raised() const { return raised_; }
   /// The key of the pending Scheme exception (as a catch handler sees it).
@@ -67,6 +80,7 @@ class Frame {
   }
 
  private:
+  const char* subr_ = nullptr;
   bool raised_ = false;
   SCM key_ = SCM_BOOL_F;
   SCM args_ = SCM_EOL;

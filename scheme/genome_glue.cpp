@@ -109,9 +109,11 @@ SCM prim_eval(SCM g, SCM inputs) {
     if (values.size() != box.ops->inputs.size())
       throw UsageError("expected " + std::to_string(box.ops->inputs.size()) + " input values (one per input of the genome's operator set), got " +
                        std::to_string(values.size()));
-    // One evaluation: the tree walk, which agrees with Program bit for bit
-    // (tests/interp/test_program.cpp) and costs no compilation.
-    return scm_from_double(eval_reference(box.genome, values.data()));
+    // One evaluation by the compiled Program, which never recurses (a genome 200,000 levels
+    // deep evaluates; the recursive eval_reference overflowed the C stack) and agrees with
+    // the reference walk bit for bit (tests/interp/test_program.cpp).
+    const Program program(box.genome);
+    return scm_from_double(program.eval(values.data()));
   });
 }
 

@@ -11,6 +11,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <limits>
 #include <unordered_set>
 
@@ -203,6 +204,22 @@ SCM prim_write_file_atomic(SCM path, SCM text) {
   });
 }
 
+/// (%text-checksum TEXT): the FNV-1a 64 hash of TEXT's UTF-8 bytes as 16 hex digits (the
+/// checksum a checkpoint carries of its own text).
+SCM prim_text_checksum(SCM text) {
+  require(scm_is_string(text), text, 1, "text-checksum", "string");
+  return guarded("text-checksum", [&] {
+    uint64_t h = 0xcbf29ce484222325ULL;
+    for (unsigned char c : to_string(text)) {
+      h ^= c;
+      h *= 0x100000001b3ULL;
+    }
+    char hex[17];
+    std::snprintf(hex, sizeof hex, "%016llx", static_cast<unsigned long long>(h));
+    return make_string(hex);
+  });
+}
+
 /// (%operator-set-with-constant-share OPS SHARE): OPS with another chance that a terminal is
 /// a constant (0: inputs only, as in Koza's symbolic regression).
 SCM prim_with_share(SCM ops, SCM share) {
@@ -258,6 +275,7 @@ void init_population_glue() {
   define_primitive("%string->controller", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_string_controller));
   define_primitive("%controller-size", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_controller_size));
   define_primitive("%write-file-atomic", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_write_file_atomic));
+  define_primitive("%text-checksum", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_text_checksum));
   define_primitive("%operator-set-with-constant-share", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_with_share));
 }
 

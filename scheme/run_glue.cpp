@@ -35,6 +35,9 @@ bool g_catching = false;
 /// is still set restores the previous disposition, so a third one acts as it would have.
 extern "C" void on_sigint(int) {
   if (g_interrupted.exchange(true)) sigaction(SIGINT, &g_old_sigint, nullptr);
+  // Then (release: whoever sees it sees the flag above too) running episodes stop at their
+  // next step; %evaluate discards their records.
+  sim::set_episode_interrupt(true);
 }
 
 /// Deletes the box of a collected <run-record>.
@@ -393,6 +396,7 @@ SCM prim_evaluator_stats(SCM ev) {
 /// (%catch-interrupts ON): installs (#t) or removes (#f) the SIGINT flag handler; clears the flag.
 SCM prim_catch_interrupts(SCM on) {
   g_interrupted.store(false);
+  sim::set_episode_interrupt(false);
   if (scm_is_true(on) && !g_catching) {
     struct sigaction sa {};
     sa.sa_handler = on_sigint;
@@ -412,6 +416,7 @@ SCM prim_interrupted() { return scm_from_bool(g_interrupted.load()); }
 /// (%raise-interrupt): sets the flag as SIGINT would (for tests and hooks).
 SCM prim_raise_interrupt() {
   g_interrupted.store(true);
+  sim::set_episode_interrupt(true);
   return SCM_UNSPECIFIED;
 }
 

@@ -130,10 +130,20 @@ void apply_setting(sim::TaskDef& t, const std::string& key, SCM v) {
   } else if (key == "trace") {
     if (!is_list_of(v, is_name)) throw UsageError("task setting trace must be a list of channel names");
     e.trace = to_strings(v);
+  } else if (key == "episode-seconds") {
+    // A wall-clock budget per episode: past it the run ends failed as out-of-time.
+    if (scm_is_false(v)) {
+      e.wall_seconds = 0.0;
+    } else {
+      const double s = real_setting(key, v);
+      if (!(s > 0.0)) throw UsageError("task setting episode-seconds must be #f (no budget) or a number of seconds > 0");
+      e.wall_seconds = s;
+    }
   } else {
     throw UsageError("unknown task setting " + key +
                      "; known: max-steps gravity step creature scene beam-height beam-width target max-height "
-                     "inactivity forward horizontal ground-contact friction motor-gain motor-fmax constraints-fail trace");
+                     "inactivity forward horizontal ground-contact friction motor-gain motor-fmax constraints-fail trace "
+                     "episode-seconds");
   }
 }
 
@@ -163,6 +173,7 @@ SCM settings_of(const sim::TaskDef& t) {
       entry("motor-fmax", scm_from_double(t.creature.motor_fmax)),
       entry("constraints-fail", scm_from_bool(e.constraints_fail)),
       entry("trace", trace),
+      entry("episode-seconds", e.wall_seconds > 0 ? scm_from_double(e.wall_seconds) : SCM_BOOL_F),
   };
   SCM out = SCM_EOL;
   for (size_t i = sizeof items / sizeof items[0]; i-- > 0;) out = scm_cons(items[i], out);

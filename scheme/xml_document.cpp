@@ -4,6 +4,7 @@
 
 #include <charconv>
 #include <cmath>
+#include <cstring>
 #include <string>
 #include <vector>
 
@@ -129,9 +130,69 @@ bool find_mismatched_end_tag(std::string_view t, int* line, int* column, std::st
   return false;
 }
 
+/// The most attributes an element may have. evomotion's XML formats use at most a few;
+/// tinyxml2's attribute handling is quadratic (100,000 attributes on one element took 55 s).
+constexpr size_t kMaxAttributes = 256;
+
+/// Throws a ParseError at the first start tag with more than kMaxAttributes attributes (its
+/// '=' signs outside quoted values), before tinyxml2 sees the text. Linear in the text.
+void check_attribute_counts(std::string_view t, const std::string& file) {
+  int line = 1;
+  size_t i = 0;
+  auto skip_past = [&](std::string_view end) {
+    const size_t at = t.find(end, i);
+    const size_t stop = at == std::string_view::npos ? t.size() : at + end.size();
+    for (; i < stop; ++i)
+      if (t[i] == '\n') ++line;
+  };
+  while (i < t.size()) {
+    if (t[i] == '\n') ++line;
+    if (t[i] != '<') {
+      ++i;
+      continue;
+    }
+    const std::string_view rest = t.substr(i);
+    if (rest.starts_with("<!--")) {
+      skip_past("-->");
+    } else if (rest.starts_with("<![CDATA[")) {
+      skip_past("]]>");
+    } else if (rest.starts_with("<?")) {
+      skip_past("?>");
+    } else if (rest.starts_with("<!") || rest.starts_with("</")) {
+      skip_past(">");
+    } else {
+      const int start_line = line;
+      size_t name_end = i + 1;
+      while (name_end < t.size() && !std::strchr(" \t\r\n/>", t[name_end])) ++name_end;
+      size_t attributes = 0;
+      char quote = 0;
+      size_t k = i + 1;
+      for (; k < t.size(); ++k) {
+        const char c = t[k];
+        if (c == '\n') ++line;
+        if (quote) {
+          if (c == quote) quote = 0;
+        } else if (c == '"' || c == '\'') {
+          quote = c;
+        } else if (c == '=') {
+          if (++attributes > kMaxAttributes)
+            throw ParseError(file, start_line, 1,
+                             "element <" + std::string(t.substr(i + 1, name_end - i - 1)) + "> has more than " +
+                                 std::to_string(kMaxAttributes) +
+                                 " attributes; evomotion's XML formats use a few per element");
+        } else if (c == '>') {
+          break;
+        }
+      }
+      i = k + 1;
+    }
+  }
+}
+
 }  // namespace
 
 void parse_document(tinyxml2::XMLDocument& doc, std::string_view text, const std::string& file) {
+  check_attribute_counts(text, file);
   const tinyxml2::XMLError e = doc.Parse(text.data(), text.size());
   if (e != tinyxml2::XML_SUCCESS) {
     std::string msg = "malformed XML: " + describe(e);

@@ -29,6 +29,7 @@ void validate(const EpisodeDef& e) {
   require(std::isfinite(e.max_angular_speed) && e.max_angular_speed > 0 && e.max_angular_speed <= 1e6,
           "max_angular_speed must be in (0, 1e6]");
   require(e.output_limit > 0 && !std::isnan(e.output_limit), "output_limit must be positive");
+  require(std::isfinite(e.wall_seconds) && e.wall_seconds >= 0, "wall_seconds must be finite and >= 0");
 }
 
 namespace detail {

@@ -95,6 +95,10 @@ bool good_name(const std::string& s) {
 void validate(const CreatureDef& c) {
   const int nb = static_cast<int>(c.bodies.size());
   require(nb >= 1, "needs at least one body");
+  require(c.joints.size() <= kMaxCreatureJoints,
+          "has " + std::to_string(c.joints.size()) + " joints; evomotion simulates figures of at most " +
+              std::to_string(kMaxCreatureJoints) +
+              " (dWorldStep costs O(rows^3): a 400-joint chain takes seconds per step)");
   require(c.root >= 0 && c.root < nb, "root index " + std::to_string(c.root) + " out of range");
   require(in(c.motor_gain, 0.0, 1e4), "motor_gain must be in [0, 1e4]");
   require(in(c.motor_fmax, 0.0, 1e6), "motor_fmax must be in [0, 1e6]");

@@ -2,6 +2,7 @@
 // creature with the controller, checks constraints and the health guard, and
 // fills the run record. All mutable physics state lives in an Episode object
 // on the stack of run_episode.
+#include <atomic>
 #include <array>
 #include <chrono>
 #include <cmath>
@@ -452,7 +453,17 @@ RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
   bool failed = false;
   double energy = 0.0;
 
+  // Ctrl-C and the wall-clock budget, checked before every step (docs/reliability.md).
+  const bool budget = ed_.wall_seconds > 0;
+  const Clock::time_point deadline =
+      budget ? Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(ed_.wall_seconds))
+             : Clock::time_point{};
   for (int k = 0; k < ed_.max_steps; ++k) {
+    if (episode_interrupt_requested() || (budget && Clock::now() > deadline)) {
+      exit = episode_interrupt_requested() ? ExitReason::Interrupted : ExitReason::OutOfTime;
+      failed = true;
+      break;
+    }
     read_sensors(k);
     // Controller: one compiled genome per DOF, value read as radians.
     const Clock::time_point genome_start = timing ? Clock::now() : Clock::time_point{};
@@ -560,6 +571,16 @@ RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
 }
 
 }  // namespace
+
+namespace {
+/// set_episode_interrupt's flag: one lock-free atomic, so a signal handler may set it.
+std::atomic<bool> g_episode_interrupt{false};
+static_assert(std::atomic<bool>::is_always_lock_free);
+}  // namespace
+
+void set_episode_interrupt(bool on) { g_episode_interrupt.store(on, std::memory_order_release); }
+
+bool episode_interrupt_requested() { return g_episode_interrupt.load(std::memory_order_acquire); }
 
 RunRecord run_episode(const WorldDef& world, const CreatureDef& creature, const SceneDef& scene,
                       const EpisodeDef& episode, const evo::Controller& controller, FrameSink* sink) {

@@ -10,10 +10,11 @@ namespace {
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-constexpr std::array<ExitReason, 11> kReasons = {
+constexpr std::array<ExitReason, 13> kReasons = {
     ExitReason::Completed, ExitReason::MaxHeight,   ExitReason::Inactive,  ExitReason::Backwards,
     ExitReason::Horizontal, ExitReason::GroundContact, ExitReason::BadOutput, ExitReason::NonFinite,
-    ExitReason::OutOfBounds, ExitReason::TooFast, ExitReason::Crossed,
+    ExitReason::OutOfBounds, ExitReason::TooFast, ExitReason::Crossed, ExitReason::OutOfTime,
+    ExitReason::Interrupted,
 };
 
 }  // namespace
@@ -37,6 +38,8 @@ std::string_view exit_reason_name(ExitReason r) {
     case ExitReason::OutOfBounds: return "out-of-bounds";
     case ExitReason::TooFast: return "too-fast";
     case ExitReason::Crossed: return "crossed";
+    case ExitReason::OutOfTime: return "out-of-time";
+    case ExitReason::Interrupted: return "interrupted";
   }
   return "unknown";
 }

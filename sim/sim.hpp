@@ -179,8 +179,12 @@ struct CreatureDef {
 /// names, stops outside [-pi, pi] or crossed, a universal joint's axes not
 /// perpendicular) or outside the accepted ranges that keep ODE finite (size
 /// [0.01, 1000], density [1e-3, 1e3], mass [1e-6, 1e9], positions within 1e4,
-/// motor_gain <= 1e4, motor_fmax <= 1e6; docs/sim.md).
+/// motor_gain <= 1e4, motor_fmax <= 1e6, at most kMaxCreatureJoints joints; docs/sim.md).
 void validate(const CreatureDef& c);
+
+/// The most joints a creature may have: dWorldStep costs O(rows^3), so a 100-joint figure
+/// already costs tens of milliseconds per step and a 400-joint chain 8-9 s (issue 19).
+inline constexpr size_t kMaxCreatureJoints = 100;
 
 /// Karl Sims' five-box creature (thesis 4.0.6.1, Table 4.1, appendix C): a
 /// body and two 2-segment arms, facing +Z, Y up, resting on the plane y = 0.
@@ -247,6 +251,11 @@ struct EpisodeDef {
 
   bool constraints_fail = false;      ///< thesis 5.2's first variant: a constraint exit also fails the run
 
+  /// A wall-clock budget per episode in seconds (0: none). An episode still running past it
+  /// ends failed with ExitReason::OutOfTime: the one exit that depends on the machine, so a
+  /// run that ends so is a flagged result, never a reproducible one (docs/reliability.md).
+  double wall_seconds = 0.0;
+
   // Health guard: always on. Ends the run as failed.
   double max_abs_position = 1000.0;   ///< |any body coordinate| above this: out-of-bounds (m)
   double max_linear_speed = 100.0;    ///< any body's speed above this: too-fast (m/s)
@@ -294,11 +303,13 @@ enum class ExitReason : uint8_t {
   OutOfBounds,    ///< health: a body left max_abs_position (failed)
   TooFast,        ///< health: a body exceeded a speed limit (failed)
   Crossed,        ///< beam scene: the root passed the beam's far end; the task is done (not failed)
+  OutOfTime,      ///< the episode outran EpisodeDef::wall_seconds (failed; depends on the machine)
+  Interrupted,    ///< set_episode_interrupt(true) stopped it (failed; Ctrl-C: the record is discarded)
 };
 
 /// Canonical name: "completed", "max-height", "inactive", "backwards",
 /// "horizontal", "ground-contact", "bad-output", "non-finite", "out-of-bounds", "too-fast",
-/// "crossed".
+/// "crossed", "out-of-time", "interrupted".
 std::string_view exit_reason_name(ExitReason r);
 /// Inverse of exit_reason_name; returns false if unknown.
 bool find_exit_reason(std::string_view name, ExitReason* out);
@@ -377,6 +388,13 @@ RunRecord run_episode(const WorldDef& world, const CreatureDef& creature, const 
                       FrameSink* sink = nullptr);
 /// run_episode on a bundled task.
 RunRecord run_episode(const TaskDef& task, const evo::Controller& controller, FrameSink* sink = nullptr);
+
+/// Asks every running episode (in any thread) to stop at its next step, ending it failed with
+/// ExitReason::Interrupted; false lets episodes run again. Async-signal-safe (one lock-free
+/// atomic store): a SIGINT handler may call it. The caller discards interrupted records.
+void set_episode_interrupt(bool on);
+/// Whether set_episode_interrupt(true) is in force.
+bool episode_interrupt_requested();
 
 /// Wall-clock split of runs, for benchmarks. Not part of RunRecord: timing is
 /// not deterministic. Accumulates over the runs it is passed to.

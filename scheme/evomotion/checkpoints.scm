@@ -1,20 +1,24 @@
 ;;; (evomotion checkpoints): the checkpoint files of an evolution run.
 ;;;
 ;;; A checkpoint is a versioned S-expression text file, DIR/checkpoint-GGGGGG.scm for the
-;;; generation G it was written after. It is a sequence of top-level forms (format in
-;;; docs/scheme.md, "Checkpoint format"):
+;;; generation G it was written after (six digits at least; names sort by the number). It is a
+;;; sequence of top-level forms (format in docs/scheme.md, "Checkpoint format"):
 ;;;   (evomotion-checkpoint 1)
 ;;;   (task NAME) (task-settings ALIST) (settings ALIST) (generation G)
 ;;;   (fitness #(F ...)) (history ENTRY ...)
 ;;;   (controller ...) ...        ; the population of generation G, as .gp forms, in order
+;;;   (checksum "HEX")            ; FNV-1a 64 of every byte before this form
 ;;;   (end N)                     ; N controllers: a truncated file is detected
 ;;; Files are written atomically (temporary file, fsync, rename); the newest KEEP are kept, and
-;;; temporaries left by a writer killed before its rename are deleted at the next write.
+;;; temporaries left by a writer killed before its rename are deleted at the next write, once
+;;; the process that wrote them is gone. A run holds DIR/evomotion.lock (its PID) while it
+;;; runs: a second run on the same directory is refused (docs/scheme.md, "Checkpoints").
 (define-module (evomotion checkpoints)
   #:use-module (evomotion primitives)
   #:use-module (evomotion errors)
   #:use-module (evomotion controllers)
   #:use-module (ice-9 textual-ports)
+  #:use-module (ice-9 regex)
   #:use-module ((ice-9 ftw) #:select (scandir))
   #:use-module (srfi srfi-1)
   #:export (checkpoint-version
@@ -22,7 +26,11 @@
             read-checkpoint
             checkpoint-files
             checkpoint-ref
-            ensure-directory))
+            checkpoint-header
+            ensure-directory
+            check-checkpoint-directory
+            claim-checkpoint-directory
+            call-with-checkpoint-lock))
 
 (define checkpoint-version 1)
 
@@ -36,41 +44,142 @@
   "The file name of the checkpoint of GENERATION."
   (format #f "checkpoint-~6,'0d.scm" generation))
 
+(define checkpoint-name-rx (make-regexp "^checkpoint-([0-9]+)\\.scm$"))
+
+(define (checkpoint-generation name)
+  "The generation in the checkpoint file NAME (a base name), or #f if NAME is not one."
+  (let ((m (regexp-exec checkpoint-name-rx name)))
+    (and m (string->number (match:substring m 1)))))
+
+(define (directory-entries dir)
+  "The entries of DIR, or '() if it cannot be listed."
+  (or (false-if-exception (scandir dir)) '()))
+
 (define (checkpoint-files dir)
-  "The checkpoint files in DIR, full paths, newest (highest generation) first."
+  "The checkpoint files in DIR, full paths, newest (highest generation, by number: generation
+1,000,000 sorts after 999,999) first."
   (if (not (file-exists? dir))
       '()
-      (let ((dirp (opendir dir)))
-        (let loop ((acc '()))
-          (let ((entry (readdir dirp)))
-            (if (eof-object? entry)
-                (begin
-                  (closedir dirp)
-                  (map (lambda (f) (string-append dir "/" f)) (sort acc string>?)))
-                (loop (if (and (string-prefix? "checkpoint-" entry) (string-suffix? ".scm" entry))
-                          (cons entry acc)
-                          acc))))))))
+      (map (lambda (entry) (string-append dir "/" (cdr entry)))
+           (sort (filter-map (lambda (f) (let ((g (checkpoint-generation f))) (and g (cons g f))))
+                             (directory-entries dir))
+                 (lambda (a b) (> (car a) (car b)))))))
+
+(define (process-alive? pid)
+  "True if a process PID exists (signal 0 reaches it, or it exists but is not ours)."
+  (catch 'system-error
+    (lambda () (kill pid 0) #t)
+    (lambda args (= (system-error-errno args) EPERM))))
+
+(define stale-temporary-rx (make-regexp "^checkpoint-[0-9]+\\.scm\\.tmp\\.([0-9]+)\\.[0-9]+$"))
 
 (define (stale-temporaries dir)
   "The temporary files in DIR that checkpoint writes killed before their rename left behind
-(CHECKPOINT.tmp.PID.N, see %write-file-atomic), full paths. They are never read as checkpoints
-(their names do not end in .scm); write-checkpoint deletes them so that they do not pile up."
+(CHECKPOINT.tmp.PID.N, see %write-file-atomic) whose process PID is gone, full paths. They are
+never read as checkpoints; write-checkpoint deletes them so that they do not pile up. A
+temporary of a live process (another run's write in flight) is never touched."
   (filter-map (lambda (f)
-                (and (string-prefix? "checkpoint-" f) (string-contains f ".scm.tmp.")
-                     (string-append dir "/" f)))
-              (or (scandir dir) '())))
+                (let ((m (regexp-exec stale-temporary-rx f)))
+                  (and m
+                       (let ((pid (string->number (match:substring m 1))))
+                         (and (not (= pid (getpid))) (not (process-alive? pid))))
+                       (string-append dir "/" f))))
+              (directory-entries dir)))
+
+;;; The directory: validation, the lock, refusing to reuse it
+
+(define (check-checkpoint-directory dir subr what)
+  "Raise a usage error of SUBR unless DIR (the value of WHAT, e.g. \"#:checkpoint\") is a
+non-empty path that is a directory or does not exist yet."
+  (require-argument subr (string? dir) (string-append what " must be a directory name (a string)") dir)
+  (require-argument subr (not (string-null? dir)) (string-append what " must not be empty") dir)
+  (when (and (file-exists? dir) (not (eq? (stat:type (stat dir)) 'directory)))
+    (raise-usage-error subr "~a ~s exists and is not a directory" what dir)))
+
+(define lock-name "evomotion.lock")
+
+(define (process-start-time pid)
+  "The start time of process PID (field 22 of /proc/PID/stat), a string, or #f."
+  (false-if-exception
+   (let* ((text (call-with-input-file (format #f "/proc/~a/stat" pid) get-string-all))
+          (fields (string-tokenize (substring text (+ 1 (string-rindex text #\)))))))
+     (list-ref fields 19))))
+
+(define (lock-owner text)
+  "The (PID START) of a lock file's TEXT, or #f if it is not a lock's text."
+  (let ((words (string-tokenize text)))
+    (and (pair? words) (string->number (car words))
+         (list (string->number (car words)) (and (pair? (cdr words)) (cadr words))))))
+
+(define (lock-held? owner)
+  "True if the process named by OWNER (PID START) is alive and is the process that took it."
+  (and owner (process-alive? (car owner))
+       (let ((now (process-start-time (car owner))))
+         (or (not now) (not (cadr owner)) (string=? now (cadr owner))))))
+
+(define (acquire-lock dir subr)
+  "Take DIR's lock for this process; raise a usage error of SUBR naming the holder if another
+live process holds it. A lock left by a process that is gone (killed) is taken over."
+  (let ((path (string-append dir "/" lock-name))
+        (text (format #f "~a ~a~%" (getpid) (or (process-start-time (getpid)) ""))))
+    (let loop ((attempt 0))
+      (let ((port (catch 'system-error
+                    (lambda () (open path (logior O_WRONLY O_CREAT O_EXCL)))
+                    (lambda args
+                      (unless (= (system-error-errno args) EEXIST) (apply throw args))
+                      #f))))
+        (if port
+            (begin (display text port) (close-port port) path)
+            (let ((owner (lock-owner (or (false-if-exception (call-with-input-file path get-string-all)) ""))))
+              (cond ((lock-held? owner)
+                     (raise-usage-error subr "~a is in use: the run of process ~a holds its lock ~a; wait for it to end, or choose another directory"
+                                        dir (car owner) path))
+                    ((>= attempt 3) (raise-usage-error subr "cannot take the lock ~a" path))
+                    (else (false-if-exception (delete-file path)) (loop (+ attempt 1))))))))))
+
+(define (release-lock path)
+  "Delete the lock file PATH if this process holds it."
+  (let ((owner (lock-owner (or (false-if-exception (call-with-input-file path get-string-all)) ""))))
+    (when (and owner (= (car owner) (getpid)))
+      (false-if-exception (delete-file path)))))
+
+(define (call-with-checkpoint-lock dir subr thunk)
+  "Call THUNK holding the lock of the checkpoint directory DIR (created if missing); SUBR names
+the public procedure in the error when another live run holds it. The lock is released
+however THUNK exits."
+  (ensure-directory dir)
+  (let ((path (acquire-lock dir subr)))
+    (dynamic-wind (lambda () #f) thunk
+                  (lambda ()
+                    (hash-remove! superseded dir)   ; a claim lasts for one run only
+                    (release-lock path)))))
+
+;; Directories whose checkpoints the user asked to replace (#:overwrite #t): DIR -> the files,
+;; deleted by the first write-checkpoint of the new run, so that until the new run has a
+;; checkpoint of its own the old run can still be resumed.
+(define superseded (make-hash-table))
+
+(define (claim-checkpoint-directory dir subr overwrite?)
+  "Check that a new run may write its checkpoints into DIR: raise a usage error of SUBR if DIR
+holds checkpoints already, saying how to resume them or choose another directory, unless
+OVERWRITE? (then they are deleted once the new run has written its first checkpoint)."
+  (let ((existing (checkpoint-files dir)))
+    (cond ((null? existing) (hash-remove! superseded dir))
+          (overwrite? (hash-set! superseded dir existing))
+          (else
+           (raise-usage-error subr "~a already holds the checkpoints of a run (~a file~:p, newest ~a); continue it with (resume ~s), choose another directory, or pass #:overwrite #t to replace them"
+                              dir (length existing) (basename (car existing)) dir)))))
+
+;;; Writing
 
 (define (write-form form port)
   "Write FORM on its own line."
   (write form port)
   (newline port))
 
-(define* (write-checkpoint dir #:key task-name task-settings settings generation fitness history
-                           population (keep 3))
-  "Write the checkpoint of GENERATION into DIR atomically and delete all but the newest KEEP
-checkpoints. POPULATION is a vector of controllers, FITNESS a vector of reals."
-  (ensure-directory dir)
-  (let ((text (call-with-output-string
+(define (checkpoint-text task-name task-settings settings generation fitness history population)
+  "The complete text of a checkpoint, with its checksum and (end N) forms."
+  (let ((body (call-with-output-string
                 (lambda (port)
                   (display ";;; evomotion checkpoint (docs/scheme.md, \"Checkpoint format\")\n" port)
                   (write-form `(evomotion-checkpoint ,checkpoint-version) port)
@@ -82,11 +191,34 @@ checkpoints. POPULATION is a vector of controllers, FITNESS a vector of reals."
                   (display "(history" port)
                   (for-each (lambda (entry) (newline port) (display "  " port) (write entry port)) history)
                   (display ")\n" port)
-                  (for-each (lambda (c) (display (controller->string c) port)) (vector->list population))
-                  (write-form `(end ,(vector-length population)) port)))))
-    (%write-file-atomic (string-append dir "/" (checkpoint-name generation)) text)
-    (for-each delete-file (drop (checkpoint-files dir) (min keep (length (checkpoint-files dir)))))
+                  (for-each (lambda (c) (display (controller->string c) port)) (vector->list population))))))
+    (string-append body
+                   (call-with-output-string
+                     (lambda (port)
+                       (write-form `(checksum ,(%text-checksum body)) port)
+                       (write-form `(end ,(vector-length population)) port))))))
+
+(define* (write-checkpoint dir #:key task-name task-settings settings generation fitness history
+                           population (keep 3))
+  "Write the checkpoint of GENERATION into DIR atomically, then delete the checkpoints the user
+asked to replace (claim-checkpoint-directory), all but the newest KEEP (an integer >= 1), and
+temporaries of writers that are gone. POPULATION is a vector of controllers, FITNESS a vector
+of reals."
+  (require-argument "write-checkpoint" (and (exact-integer? keep) (>= keep 1))
+                    "#:keep must be an integer >= 1 (the newest checkpoints kept)" keep)
+  (ensure-directory dir)
+  (let ((path (string-append dir "/" (checkpoint-name generation))))
+    (%write-file-atomic path (checkpoint-text task-name task-settings settings generation fitness history
+                                              population))
+    (let ((old (hash-ref superseded dir)))
+      (when old
+        (for-each (lambda (f) (unless (string=? f path) (false-if-exception (delete-file f)))) old)
+        (hash-remove! superseded dir)))
+    (let ((files (checkpoint-files dir)))
+      (for-each delete-file (drop files (min keep (length files)))))
     (for-each (lambda (f) (false-if-exception (delete-file f))) (stale-temporaries dir))))
+
+;;; Reading
 
 (define (skip-whitespace-and-comments port)
   "Advance PORT past whitespace and ; comments."
@@ -96,15 +228,77 @@ checkpoints. POPULATION is a vector of controllers, FITNESS a vector of reals."
           ((char=? c #\;) (get-line port) (skip-whitespace-and-comments port))
           (else #t))))
 
-(define (read-checkpoint file controller-reader)
+(define (alist? x)
+  "True for a list of pairs with symbol keys."
+  (and (list? x) (every (lambda (e) (and (pair? e) (symbol? (car e)))) x)))
+
+(define (count? x lo)
+  "True for an exact integer >= LO."
+  (and (exact-integer? x) (>= x lo)))
+
+(define (check-contents cp fail dofs)
+  "Call FAIL with a reason unless the checkpoint alist CP is consistent: types and ranges of
+its settings, generation, fitness and history, and every controller's DOFs equal to DOFS
+(when given)."
+  (let* ((settings (assq-ref cp 'settings))
+         (pop (and (alist? settings) (assq-ref settings 'pop)))
+         (g (assq-ref cp 'generation))
+         (fitness (assq-ref cp 'fitness))
+         (history (assq-ref cp 'history))
+         (population (assq-ref cp 'population)))
+    (unless (or (symbol? (assq-ref cp 'task)) (not (assq-ref cp 'task)))
+      (fail "the task name ~s is not a symbol" (assq-ref cp 'task)))
+    (unless (alist? (assq-ref cp 'task-settings)) (fail "the task settings are not an alist"))
+    (unless (alist? settings) (fail "the settings are not an alist"))
+    (for-each (lambda (key lo)
+                (unless (count? (assq-ref settings key) lo)
+                  (fail "setting ~a is ~s, not an integer >= ~a" key (assq-ref settings key) lo)))
+              '(pop generations seed max-size tournament) '(1 1 0 1 1))
+    (let ((elitism (assq-ref settings 'elitism)))
+      (unless (and (count? elitism 0) (<= elitism pop))
+        (fail "setting elitism is ~s, not an integer in [0, pop ~a]" elitism pop)))
+    (for-each (lambda (key)
+                (let ((v (assq-ref settings key)))
+                  (unless (and (real? v) (<= 0 v 1)) (fail "setting ~a is ~s, not a rate in [0, 1]" key v))))
+              '(crossover mutation))
+    (unless (memq (assq-ref settings 'limit) '(size depth dynamic))
+      (fail "setting limit is ~s, not size, depth or dynamic" (assq-ref settings 'limit)))
+    (unless (count? g 0) (fail "the generation is ~s, not an integer >= 0" g))
+    (unless (= (vector-length population) pop)
+      (fail "~a controllers but a population of ~a" (vector-length population) pop))
+    (unless (and (vector? fitness) (= (vector-length fitness) pop)
+                 (every (lambda (f) (and (real? f) (not (nan? f)))) (vector->list fitness)))
+      (fail "the fitness is not a vector of ~a numbers" pop))
+    (unless (and (list? history) (= (length history) (+ g 1)))
+      (fail "the history has ~a entries, not one per generation 0..~a"
+            (if (list? history) (length history) "no") g))
+    (let loop ((i 0) (entries history))
+      (unless (null? entries)
+        (let ((e (car entries)))
+          (unless (and (alist? e) (eqv? (assq-ref e 'generation) i)
+                       (count? (assq-ref e 'best-index) 0) (< (assq-ref e 'best-index) pop)
+                       (real? (assq-ref e 'best)))
+            (fail "history entry ~a is not an entry of generation ~a with a best-index below ~a" i i pop))
+          (loop (+ i 1) (cdr entries)))))
+    (when dofs
+      (do ((i 0 (+ i 1))) ((= i (vector-length population)))
+        (let ((c (vector-ref population i)))
+          (unless (equal? (controller-dofs c) dofs)
+            (fail "controller ~a has the DOFs ~s, not the task's ~s" i (controller-dofs c) dofs)))))))
+
+(define* (read-checkpoint file controller-reader #:key (dofs #f))
   "Read checkpoint FILE: an alist of its header forms ((task . NAME) (settings . ALIST) ...)
 with (population . VECTOR), the controllers read by (CONTROLLER-READER TEXT) from each
-controller form's exact text. Raises an evomotion-error naming FILE if it is not a complete
-checkpoint of a known version."
+controller form's exact text. Raises an evomotion-error naming FILE if it is not a complete,
+consistent checkpoint of a known version: a regular file whose checksum (when it has one)
+matches, with settings, generation, fitness and history of the right types and sizes, and
+every controller's DOFs equal to DOFS when given."
   (define (fail fmt . args)
     (throw 'evomotion-error "resume" "~A" (list (apply format #f (string-append file ": " fmt) args)) #f))
+  (unless (false-if-exception (eq? (stat:type (stat file)) 'regular))
+    (fail "not a regular file"))
   (let* ((text (catch #t
-                 (lambda () (call-with-input-file file get-string-all))
+                 (lambda () (call-with-input-file file get-string-all #:encoding "UTF-8"))
                  (lambda (key . args) (fail "cannot read the file (~a)" key))))
          (port (open-input-string text)))
     (let loop ((header '()) (controllers '()))
@@ -116,20 +310,47 @@ checkpoint of a known version."
          ((eof-object? form) (fail "truncated: no (end N) form"))
          ((not (pair? form)) (fail "unexpected datum ~s" form))
          ((eq? (car form) 'controller)
-          (loop header (cons (controller-reader (substring text start (ftell port))) controllers)))
+          (loop header (cons (catch #t
+                               (lambda () (controller-reader (substring text start (ftell port))))
+                               (lambda (key . args)
+                                 (fail "controller ~a: ~a" (length controllers)
+                                       (string-trim-right
+                                        (call-with-output-string
+                                          (lambda (p) (print-exception p #f key args)))))))
+                             controllers)))
+         ((eq? (car form) 'checksum)
+          (let ((sum (%text-checksum (substring text 0 start))))
+            (unless (equal? (and (pair? (cdr form)) (cadr form)) sum)
+              (fail "checksum mismatch (the file says ~s, its text gives ~s): the file was changed or damaged"
+                    (and (pair? (cdr form)) (cadr form)) sum))
+            (loop header controllers)))
          ((eq? (car form) 'end)
           (let ((population (list->vector (reverse controllers))))
             (unless (equal? (assq-ref header 'evomotion-checkpoint) checkpoint-version)
               (fail "not a version ~a checkpoint" checkpoint-version))
-            (unless (equal? (cadr form) (vector-length population))
-              (fail "~a controllers but (end ~a)" (vector-length population) (cadr form)))
+            (unless (and (pair? (cdr form)) (equal? (cadr form) (vector-length population)))
+              (fail "~a controllers but ~s" (vector-length population) form))
             (for-each (lambda (key) (unless (assq key header) (fail "no (~a ...) form" key)))
                       '(task task-settings settings generation fitness history))
-            (unless (= (vector-length (assq-ref header 'fitness)) (vector-length population))
-              (fail "the fitness vector and the population differ in size"))
-            (cons (cons 'population population) header)))
+            (let ((cp (cons (cons 'population population) header)))
+              (check-contents cp fail dofs)
+              cp)))
          ((eq? (car form) 'history) (loop (cons (cons 'history (cdr form)) header) controllers))
          (else (loop (cons (cons (car form) (if (pair? (cdr form)) (cadr form) #f)) header) controllers)))))))
+
+(define (checkpoint-header file)
+  "The header forms of checkpoint FILE, ((KEY . VALUE) ...) up to its first controller, read
+without the population (for comparing settings before a resume)."
+  (unless (false-if-exception (eq? (stat:type (stat file)) 'regular))
+    (throw 'evomotion-error "resume" "~A" (list (format #f "~a: not a regular file" file)) #f))
+  (call-with-input-file file
+    (lambda (port)
+      (let loop ((acc '()))
+        (let ((form (read port)))
+          (if (or (eof-object? form) (and (pair? form) (eq? (car form) 'controller)))
+              (reverse acc)
+              (loop (if (pair? form) (cons (cons (car form) (and (pair? (cdr form)) (cadr form))) acc) acc))))))
+    #:encoding "UTF-8"))
 
 (define (checkpoint-ref checkpoint key)
   "The value of KEY in a checkpoint read by read-checkpoint."

@@ -31,8 +31,18 @@
   "The .gp text of one metadata datum (a number, a symbol or a list of them)."
   (cond ((and (number? datum) (exact? datum) (not (integer? datum)))
          (meta-datum->text subr (exact->inexact datum)))
-        ((or (and (real? datum) (not (nan? datum)) (not (inf? datum))) (symbol? datum))
+        ((and (real? datum) (not (nan? datum)) (not (inf? datum)))
          (call-with-output-string (lambda (port) (write datum port))))
+        ((symbol? datum)
+         ;; Only a symbol that `write' prints as its own name, without .gp delimiters or
+         ;; quotes, reads back as itself from the file (walk;v2 would be cut at the ';').
+         (let ((text (symbol->string datum)))
+           (unless (and (not (string-null? text))
+                        (string=? text (call-with-output-string (lambda (port) (write datum port))))
+                        (not (string-any (lambda (c) (memv c '(#\; #\( #\) #\" #\' #\` #\, #\#))) text)))
+             (raise-usage-error subr "the metadata symbol named ~s cannot be written to a .gp file and read back (no spaces, parentheses, ';', quotes or '#')"
+                                text))
+           text))
         ((list? datum)
          (string-append "(" (string-join (map (lambda (d) (meta-datum->text subr d)) datum) " ") ")"))
         (else (raise-usage-error subr "metadata values must be finite numbers, symbols or lists of them, not ~s"
@@ -144,8 +154,12 @@ names and only its primitives."
   (%controller-dofs controller))
 
 (define (controller-meta controller)
-  "The metadata of CONTROLLER: ((KEY . VALUE) ...), in file order."
-  (map (lambda (entry) (cons (string->symbol (car entry)) (text->meta-value (cdr entry))))
+  "The metadata of CONTROLLER: ((KEY . VALUE) ...), in file order. A value whose text Scheme
+cannot read (a hand-written .gp file) is returned as its text, a string."
+  (require-argument "controller-meta" (controller? controller) "the argument must be a controller" controller)
+  (map (lambda (entry)
+         (cons (string->symbol (car entry))
+               (catch #t (lambda () (text->meta-value (cdr entry))) (lambda args (cdr entry)))))
        (%controller-meta controller)))
 
 (define (controller-hash controller)

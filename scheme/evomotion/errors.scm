@@ -10,6 +10,7 @@
 ;;; as its rest argument.
 (define-module (evomotion errors)
   #:use-module (ice-9 exceptions)
+  #:use-module ((ice-9 session) #:select (procedure-arguments))
   #:export (evomotion-error-keys
             evomotion-error?
             evomotion-parse-error?
@@ -19,7 +20,9 @@
             parse-error-line
             parse-error-column
             parse-error-what
-            raise-usage-error))
+            raise-usage-error
+            check-keywords
+            require-argument))
 
 (define evomotion-error-keys
   ;; The three condition keys, most specific first.
@@ -29,7 +32,7 @@
   "Return the key and the throw arguments of OBJ, an exception object or a (KEY . ARGS)
 list, as two values; #f and '() for anything else."
   (cond ((and (pair? obj) (symbol? (car obj))) (values (car obj) (cdr obj)))
-        ((exception? obj)
+        ((false-if-exception (exception? obj))   ; never raises, whatever OBJ is
          (values (exception-kind obj) (exception-args obj)))
         (else (values #f '()))))
 
@@ -87,6 +90,29 @@ e.g. \"genome:1:4: unknown operator foo; known operators: ...\"."
   "Raise an evomotion-usage-error from Scheme code, in procedure SUBR (a string or #f), with
 MESSAGE formatted by `format' with ARGS."
   (throw 'evomotion-usage-error subr "~A" (list (apply format #f message args)) #f))
+
+;;; Argument checks for the public procedures: they name the procedure, the bad value and what
+;;; is accepted (docs/scheme.md, "Errors").
+
+(define (check-keywords subr proc rest)
+  "Raise a usage error of SUBR unless REST, the #:rest list of the define* procedure PROC
+(declared with #:allow-other-keys), is KEYWORD VALUE pairs of PROC's own keywords: an unknown
+keyword is named with the list of valid ones."
+  (let ((valid (map car (or (assq-ref (procedure-arguments proc) 'keyword) '()))))
+    (let loop ((rest rest))
+      (cond ((null? rest) #t)
+            ((not (keyword? (car rest)))
+             (raise-usage-error subr "expected #:KEYWORD VALUE arguments after the required ones, found ~s" (car rest)))
+            ((not (memq (car rest) valid))
+             (raise-usage-error subr "unknown keyword ~s; the keywords of ~a are ~a" (car rest) subr
+                                (string-join (map (lambda (k) (format #f "~s" k)) valid) " ")))
+            ((null? (cdr rest)) (raise-usage-error subr "keyword ~s has no value" (car rest)))
+            (else (loop (cddr rest)))))))
+
+(define (require-argument subr ok? what value)
+  "Raise a usage error of SUBR, \"WHAT, not VALUE\", unless OK? is true; WHAT names the argument
+and what it accepts, e.g. \"#:pop must be a positive integer\"."
+  (unless ok? (raise-usage-error subr "~a, not ~s" what value)))
 
 (define (print-evomotion-error port key args default-printer)
   "Print an evomotion condition as \"In procedure SUBR: MESSAGE\"."

@@ -84,7 +84,7 @@
   "True if OBJ (an exception object or a (KEY . ARGS) list) is the evomotion-error a failing
 fitness function or style point raises during evolve."
   (let ((args (cond ((and (pair? obj) (symbol? (car obj))) (cdr obj))
-                    ((exception? obj) (exception-args obj))
+                    ((false-if-exception (exception? obj)) (exception-args obj))
                     (else '()))))
     (and (evomotion-error? obj) (= (length args) 4) (pair? (list-ref args 3))
          (eq? (car (list-ref args 3)) 'fitness-error))))
@@ -213,6 +213,8 @@ mean, median, mean-size, distinct, invalid, phase, best-size, best-introns (the 
 best controller's nodes that genome-simplify removes), limit (the size or depth limit the
 generation was bred under), then one column per style-point term of the
 best individual (its raw penalty)."
+  (require-argument "history->tsv" (and (list? history) (every history-entry? history))
+                    "the history must be a list of history entries (result-history)" history)
   (let* ((term-names (if (null? history) '() (map car (assq-ref (car history) 'terms))))
          (columns '(generation best mean median mean-size distinct invalid phase best-size best-introns limit)))
     (call-with-output-string
@@ -230,8 +232,15 @@ best individual (its raw penalty)."
            (newline port))
          history)))))
 
+(define (history-entry? e)
+  "True for a history entry: an alist with a generation, a best and its terms."
+  (and (list? e) (every pair? e) (assq 'generation e) (assq 'best e) (list? (assq-ref e 'terms))))
+
 (define (write-stats history file)
   "Write HISTORY as TSV (see history->tsv) to FILE, atomically."
+  (require-argument "write-stats" (and (list? history) (every history-entry? history))
+                    "the history must be a list of history entries (result-history)" history)
+  (require-argument "write-stats" (and (string? file) (not (string-null? file))) "the file must be a file name" file)
   (%write-file-atomic file (history->tsv history)))
 
 ;;; Progress
@@ -378,6 +387,7 @@ or #f when nothing was evaluated."
 
 (define (check-seeds task seeds)
   "Raise a usage error unless every controller in SEEDS fits TASK."
+  (require-argument "evolve" (list? seeds) "#:seeds must be a list of controllers" seeds)
   (for-each (lambda (c)
               (unless (controller? c) (raise-usage-error "evolve" "#:seeds must be controllers, not ~s" c))
               (unless (equal? (controller-dofs c) (task-dofs task))
@@ -405,7 +415,7 @@ SEEDS .. POP-1, individual i drawn from the stream (seed, 0, i, Init)."
                  (crossover 0.9) (mutation 0.1) (limit 'size) (max-size 200) (oversize 'mixed)
                  (elitism 1) (selection 'tournament) (init-min 2) (init-max 6) (dynamic-min 20)
                  (seeds '()) (checkpoint #f) (keep 3) (on-generation #f) (out #f) (progress #t)
-                 (view #f))
+                 (view #f) (overwrite #f) #:allow-other-keys #:rest keywords)
   "Evolve controllers for TASK and return a result (result-best, result-best-fitness,
 result-history, ...). #:pop individuals for #:generations generations from #:seed; #:threads
 simulation workers (0: one per core; results do not depend on it); breeding by #:selection
@@ -415,19 +425,22 @@ that follows the size of each generation's best (its largest genome, at least #:
 at most #:max-size; Silva & Costa 2005, docs/evolution.md), oversized children handled by
 #:oversize ('koza, 'regenerate or 'mixed, thesis 5.5); generation 0 by ramped half-and-half
 over depths #:init-min..#:init-max, after the controllers in #:seeds. #:checkpoint DIR writes
-a checkpoint per generation (the newest #:keep kept; see resume). #:on-generation is called
+a checkpoint per generation (the newest #:keep kept; see resume) into a directory that holds
+no checkpoints yet, which the run locks while it runs; #:overwrite #t replaces the
+checkpoints already there (deleted once the new run has written its first). #:on-generation is called
 with each generation's history entry; returning 'stop ends the run. #:out DIR writes best.gp,
 best.bvh (simulation tasks) and stats.tsv at the end. #:progress #f silences the progress
 lines. #:view #t shows each generation's best in the live viewer window (show-now) while the
 run goes on; closing the window does not stop the run."
-  (unless (task? task) (raise-usage-error "evolve" "not a task: ~s" task))
-  (unless (and (integer? pop) (> pop 0)) (raise-usage-error "evolve" "#:pop must be a positive integer"))
-  (unless (and (integer? generations) (> generations 0))
-    (raise-usage-error "evolve" "#:generations must be a positive integer"))
-  (unless (memq limit '(size depth dynamic))
-    (raise-usage-error "evolve" "#:limit must be 'size, 'depth or 'dynamic, not ~s" limit))
-  (unless (and (integer? dynamic-min) (exact? dynamic-min) (>= dynamic-min 1))
-    (raise-usage-error "evolve" "#:dynamic-min must be a positive integer, not ~s" dynamic-min))
+  ;; Every argument is checked before any work (docs/scheme.md, "Errors").
+  (check-keywords "evolve" evolve keywords)
+  (require-argument "evolve" (task? task) "the first argument must be a task" task)
+  (check-evolve-arguments pop generations seed tournament crossover mutation limit max-size oversize
+                          elitism selection init-min init-max dynamic-min)
+  (check-run-arguments "evolve" threads on-generation out progress keep view)
+  (require-argument "evolve" (boolean? overwrite) "#:overwrite must be #t or #f" overwrite)
+  (when checkpoint (check-checkpoint-directory checkpoint "evolve" "#:checkpoint"))
+  (check-task-name "evolve" task)
   (check-seeds task seeds)
   (let ((settings `((pop . ,pop) (generations . ,generations) (seed . ,seed)
                     ,@(evolution-options #:tournament tournament #:crossover crossover #:mutation mutation
@@ -435,43 +448,132 @@ run goes on; closing the window does not stop the run."
                                          #:elitism elitism #:selection selection
                                          #:init-min init-min #:init-max init-max)
                     ,@(if (eq? limit 'dynamic) `((dynamic-min . ,dynamic-min)) '()))))
-    (when checkpoint
-      (ensure-directory checkpoint)
-      (for-each delete-file (checkpoint-files checkpoint)))
-    (let ((result (with-interrupts
-                   (lambda ()
-                     (run-loop task settings 0 (initial-population task settings seeds) max-size '()
-                               checkpoint on-generation threads progress keep view)))))
+    (let ((result (with-checkpoint-directory checkpoint "evolve"
+                    (lambda ()
+                      (when checkpoint (claim-checkpoint-directory checkpoint "evolve" overwrite))
+                      (with-interrupts
+                       (lambda ()
+                         (run-loop task settings 0 (initial-population task settings seeds) max-size '()
+                                   checkpoint on-generation threads progress keep view)))))))
       (when out (write-result result out))
       result)))
 
+(define (with-checkpoint-directory dir subr thunk)
+  "Call THUNK holding the lock of checkpoint directory DIR, or plainly when DIR is #f."
+  (if dir (call-with-checkpoint-lock dir subr thunk) (thunk)))
+
+(define (check-task-name subr task)
+  "Raise a usage error of SUBR unless TASK's name can be written to and read back from a .gp
+file and a checkpoint (a plain symbol: no spaces, parentheses, ';' or quotes)."
+  (let ((name (task-name task)))
+    (when name
+      (require-argument subr (and (symbol? name) (plain-symbol? name))
+                        "the task's name must be a plain symbol (no spaces, parentheses, ';', quotes or '#')" name))))
+
+(define (plain-symbol? sym)
+  "True if SYM is written by `write' as its own name and that name is a .gp symbol."
+  (let ((text (symbol->string sym)))
+    (and (not (string-null? text))
+         (string=? text (call-with-output-string (lambda (port) (write sym port))))
+         (not (string-any (lambda (c) (memv c '(#\; #\( #\) #\" #\' #\` #\, #\#))) text)))))
+
+(define (exact-in? x lo hi)
+  "True for an exact integer in [LO, HI] (HI #f: no upper bound)."
+  (and (exact-integer? x) (>= x lo) (or (not hi) (<= x hi))))
+
+(define (check-evolve-arguments pop generations seed tournament crossover mutation limit max-size
+                                oversize elitism selection init-min init-max dynamic-min)
+  "Raise a usage error of evolve, naming the keyword, the value and what is accepted, for the
+first breeding setting out of range."
+  (define (need ok? what value) (require-argument "evolve" ok? what value))
+  (need (exact-in? pop 1 #f) "#:pop must be a positive integer" pop)
+  (need (exact-in? generations 1 #f) "#:generations must be a positive integer" generations)
+  (need (exact-in? seed 0 (- (expt 2 64) 1)) "#:seed must be an integer in [0, 2^64)" seed)
+  (need (exact-in? tournament 1 #f) "#:tournament must be a positive integer" tournament)
+  (need (and (real? crossover) (<= 0 crossover 1)) "#:crossover must be a rate in [0, 1]" crossover)
+  (need (and (real? mutation) (<= 0 mutation 1)) "#:mutation must be a rate in [0, 1]" mutation)
+  (need (memq limit '(size depth dynamic)) "#:limit must be 'size, 'depth or 'dynamic" limit)
+  (need (exact-in? max-size 1 #f) "#:max-size must be a positive integer" max-size)
+  (need (or (not (eq? limit 'depth)) (<= max-size %max-genome-depth))
+        (format #f "#:max-size of a depth limit must be at most ~a (the deepest genome a .gp file holds)"
+                %max-genome-depth)
+        max-size)
+  (need (memq oversize '(koza regenerate mixed)) "#:oversize must be 'koza, 'regenerate or 'mixed" oversize)
+  (need (exact-in? elitism 0 pop) (format #f "#:elitism must be an integer in [0, #:pop ~a]" pop) elitism)
+  (need (memq selection '(tournament roulette)) "#:selection must be 'tournament or 'roulette" selection)
+  (need (exact-in? init-min 1 %max-genome-depth)
+        (format #f "#:init-min must be an integer in [1, ~a]" %max-genome-depth) init-min)
+  (need (exact-in? init-max init-min %max-genome-depth)
+        (format #f "#:init-max must be an integer in [#:init-min ~a, ~a]" init-min %max-genome-depth) init-max)
+  (need (exact-in? dynamic-min 1 #f) "#:dynamic-min must be a positive integer" dynamic-min))
+
+(define (check-run-arguments subr threads on-generation out progress keep view)
+  "Raise a usage error of SUBR for the first of the run keywords evolve and resume share that
+is out of range."
+  (define (need ok? what value) (require-argument subr ok? what value))
+  (need (exact-in? threads 0 1024) "#:threads must be an integer in [0, 1024] (0: one per core)" threads)
+  (need (or (not on-generation) (procedure? on-generation)) "#:on-generation must be #f or a procedure"
+        on-generation)
+  (need (or (not out) (and (string? out) (not (string-null? out)))) "#:out must be #f or a directory name"
+        out)
+  (need (boolean? progress) "#:progress must be #t or #f" progress)
+  (need (exact-in? keep 1 #f) "#:keep must be an integer >= 1 (the newest checkpoints kept)" keep)
+  (need (boolean? view) "#:view must be #t or #f" view))
+
+;; The deepest genome a .gp file holds (interp's kMaxGenomeDepth).
+(define %max-genome-depth 998)
+
 (define* (resume dir #:key (task #f) (threads 0) (on-generation #f) (out #f) (progress #t) (keep 3)
-                 (generations #f) (view #f))
+                 (generations #f) (view #f) #:allow-other-keys #:rest keywords)
   "Continue the run checkpointed in DIR and return its result, exactly as the uninterrupted run
 would have ended. The task is the one registered under the name the checkpoint records
 (walk-task, balance-task, or any registered with register-task!), with the checkpoint's task
-settings applied; #:task gives it explicitly instead. If the newest checkpoint cannot be read,
-resume says so and uses the previous one. #:generations extends (or shortens) the run.
-#:view #t as in evolve."
-  (let loop ((files (checkpoint-files dir)))
+settings applied; #:task gives it explicitly instead. If the newest checkpoint cannot be read
+or is inconsistent, resume says why and uses the previous one. #:generations (a positive
+integer) extends (or shortens) the run. #:view #t as in evolve. The run locks DIR while it
+runs."
+  (check-keywords "resume" resume keywords)
+  (check-checkpoint-directory dir "resume" "the checkpoint directory")
+  (require-argument "resume" (or (not task) (task? task)) "#:task must be #f or a task" task)
+  (check-run-arguments "resume" threads on-generation out progress keep view)
+  (require-argument "resume" (or (not generations) (exact-in? generations 1 #f))
+                    "#:generations must be #f (the checkpoint's) or a positive integer" generations)
+  (unless (file-exists? dir)
+    (raise-usage-error "resume" "the checkpoint directory ~s does not exist" dir))
+  (when (null? (checkpoint-files dir))
+    (raise-usage-error "resume" "~s holds no checkpoint files (checkpoint-NNNNNN.scm): nothing to resume" dir))
+  (call-with-checkpoint-lock dir "resume"
+    (lambda () (resume-locked dir task threads on-generation out progress keep generations view))))
+
+(define (resume-locked dir task threads on-generation out progress keep generations view)
+  "resume, once its arguments are checked and DIR is locked."
+  (let loop ((files (checkpoint-files dir)) (reasons '()))
     (when (null? files)
-      (throw 'evomotion-error "resume" "~A" (list (format #f "no readable checkpoint in ~a" dir)) #f))
+      (throw 'evomotion-error "resume" "~A"
+             (list (format #f "no readable checkpoint in ~a:~{~%  ~a~}" dir (reverse reasons))) #f))
     (let* ((file (car files))
-           (header (catch #t
-                     (lambda ()
-                       (let* ((peek (read-checkpoint-header file))
-                              (t (resolve-task task peek)))
-                         (cons t (read-checkpoint file
-                                                  (lambda (text) (%string->controller text (task-operators t) file))))))
-                     (lambda (key . args)
-                       (format #t "resume: cannot use ~a: ~a~%" file
-                               (string-trim-right (call-with-output-string
-                                                    (lambda (port) (print-exception port #f key args)))))
-                       #f))))
+           (peek (catch #t (lambda () (read-checkpoint-header file)) (lambda args #f)))
+           ;; A task that is not registered is not a fault of the file: say so, at once.
+           (t (and peek (resolve-task task peek)))
+           (header (and t
+                        (catch #t
+                          (lambda ()
+                            (cons t (read-checkpoint file
+                                                     (lambda (text) (%string->controller text (task-operators t) file))
+                                                     #:dofs (task-dofs t))))
+                          (lambda (key . args)
+                            (let ((why (string-trim-right (call-with-output-string
+                                                            (lambda (port) (print-exception port #f key args))))))
+                              (format #t "resume: cannot use ~a: ~a~%" file why)
+                              (set! reasons (cons why reasons)))
+                            #f)))))
+      (when (not peek)
+        (format #t "resume: cannot use ~a: its header is unreadable~%" file)
+        (set! reasons (cons (format #f "~a: its header is unreadable" file) reasons)))
       (if (not header)
           (begin
             (unless (null? (cdr files)) (format #t "resume: using the previous checkpoint ~a~%" (cadr files)))
-            (loop (cdr files)))
+            (loop (cdr files) reasons))
           (let* ((t (car header))
                  (cp (cdr header))
                  (settings (let ((s (checkpoint-ref cp 'settings)))
@@ -497,6 +599,7 @@ resume says so and uses the previous one. #:generations extends (or shortens) th
 
 (define (read-checkpoint-header file)
   "The task name and task settings of checkpoint FILE (read from its first forms)."
+  (unless (eq? (stat:type (stat file)) 'regular) (error "not a regular file:" file))
   (call-with-input-file file
     (lambda (port)
       (let loop ((acc '()))
@@ -509,11 +612,11 @@ resume says so and uses the previous one. #:generations extends (or shortens) th
   "The task to resume with: GIVEN, or the one registered under the checkpoint's task name, with
 the checkpoint's task settings applied."
   (let* ((name (assq-ref header 'task))
-         (base (or given (and name (find-task name))
-                   (throw 'evomotion-error "resume" "~A"
-                          (list (format #f "the checkpoint's task ~a is not registered; register-task! it or pass #:task"
-                                        name))
-                          #f))))
+         (base (or given (and (symbol? name) (find-task name))
+                   (raise-usage-error "resume"
+                                      "the checkpoint's task ~s is not registered (registered: ~a); (register-task! TASK '~a) with the task the run used, or pass #:task"
+                                      name (string-join (map symbol->string (sort (registered-tasks) (lambda (a b) (string<? (symbol->string a) (symbol->string b))))) " ")
+                                      name))))
     (if (task-def base)
         (task-with base #:settings (or (assq-ref header 'task-settings) '()))
         base)))
@@ -529,6 +632,12 @@ the checkpoint's task settings applied."
 
 (define (write-result result dir)
   "Write RESULT's best.gp, best.bvh (simulation tasks) and stats.tsv into DIR."
+  (require-argument "write-result" (result? result) "the first argument must be a result (of evolve or resume)"
+                    result)
+  (require-argument "write-result" (and (string? dir) (not (string-null? dir)))
+                    "the second argument must be a directory name" dir)
+  (when (and (file-exists? dir) (not (eq? (stat:type (stat dir)) 'directory)))
+    (raise-usage-error "write-result" "~s exists and is not a directory" dir))
   (ensure-directory dir)
   (write-stats (result-history result) (string-append dir "/stats.tsv"))
   (when (result-best result)

@@ -13,6 +13,7 @@
   #:use-module (evomotion checkpoints)
   #:use-module (evomotion evolve)
   #:use-module (ice-9 format)
+  #:use-module ((srfi srfi-1) #:select (append-map))
   #:export (read-thesis-config
             read-controller-xml
             write-controller-xml
@@ -45,12 +46,51 @@ max-steps, registered as 'config-task."
                          #:gravity (assq-ref config 'gravity) #:max-steps (assq-ref config 'max-steps))))
     (register-task! task)))
 
-(define* (run-config-experiment file out #:key (resume? #f) (threads 0))
+(define (config-differences config header)
+  "The settings in which the appendix D CONFIG differs from a checkpoint's HEADER, as strings
+\"NAME CONFIG-VALUE (checkpoint: VALUE)\"."
+  (let ((settings (or (assq-ref header 'settings) '()))
+        (task-settings (or (assq-ref header 'task-settings) '())))
+    (define (differ name new old)
+      (if (and (real? new) (real? old) (= new old)) '()
+          (if (equal? new old) '() (list (format #f "~a ~s (checkpoint: ~s)" name new old)))))
+    (append
+     (append-map (lambda (key setting)
+                   (differ key (assq-ref config key) (assq-ref settings setting)))
+                 '(population generations tournament crossover mutation limit max-size)
+                 '(pop generations tournament crossover mutation limit max-size))
+     (differ 'max-steps (assq-ref config 'max-steps) (assq-ref task-settings 'max-steps))
+     (let ((g (assq-ref task-settings 'gravity)))
+       (differ 'gravity (assq-ref config 'gravity)
+               (cond ((and (vector? g) (= (vector-length g) 3)) (vector-ref g 1))
+                     ((and (list? g) (= (length g) 3)) (cadr g))
+                     (else g)))))))
+
+(define (check-config-resume file config checkpoints)
+  "Raise a usage error unless CHECKPOINTS holds a run whose settings are CONFIG's: --resume
+continues the checkpointed run with its own settings, so a config that says otherwise is
+refused, naming the differences."
+  (let ((files (checkpoint-files checkpoints)))
+    (when (null? files)
+      (raise-usage-error "--resume" "~a holds no checkpoints to resume" checkpoints))
+    (let ((diffs (config-differences config (checkpoint-header (car files)))))
+      (unless (null? diffs)
+        (raise-usage-error "--resume" "the config ~a differs from the checkpointed run in ~a: ~a; resume with the config the run started with, or start a new run into another --out directory"
+                           file checkpoints (string-join diffs ", "))))))
+
+(define* (run-config-experiment file out #:key (resume? #f) (threads 0) (overwrite? #f))
   "Run the experiment of the appendix D config FILE into the directory OUT (see the module
-comment); returns the result."
+comment); returns the result. Without RESUME?, OUT/checkpoints must hold no checkpoints
+(unless OVERWRITE?, --overwrite); with it, the config must have the checkpointed run's
+settings."
   (let* ((config (read-thesis-config file))
          (task (config->task config))
          (checkpoints (string-append out "/checkpoints")))
+    (if resume?
+        (check-config-resume file config checkpoints)
+        (unless (or overwrite? (null? (checkpoint-files checkpoints)))
+          (raise-usage-error "--config" "~a already holds the checkpoints of a run: add --resume to continue it, --overwrite to replace it, or choose another --out directory"
+                             checkpoints)))
     (for-each (lambda (w) (format #t "warning: ~a~%" w)) (assq-ref config 'warnings))
     (format #t "config ~a: population ~a, ~a generations, operators ~a, ~a steps~%" file
             (assq-ref config 'population) (assq-ref config 'generations) (assq-ref config 'operators)
@@ -61,7 +101,7 @@ comment); returns the result."
                               #:tournament (assq-ref config 'tournament) #:crossover (assq-ref config 'crossover)
                               #:mutation (assq-ref config 'mutation) #:limit (assq-ref config 'limit)
                               #:max-size (assq-ref config 'max-size) #:threads threads
-                              #:checkpoint checkpoints #:out out))))
+                              #:checkpoint checkpoints #:overwrite overwrite? #:out out))))
       (when (result-best result)
         (write-controller-xml (result-best result) (string-append out "/best.xml")))
       (format #t "best fitness ~a; wrote ~a/best.gp, best.xml, best.bvh, stats.tsv~%" (result-best-fitness result) out)

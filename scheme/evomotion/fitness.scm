@@ -15,6 +15,7 @@
 (define-module (evomotion fitness)
   #:use-module (evomotion primitives)
   #:use-module (evomotion runs)
+  #:use-module ((srfi srfi-1) #:select (find))
   #:export (map-range
             gritz-phase
             constant-phase
@@ -95,12 +96,17 @@ sum of the thesis-terms of RUN. A failed run scores -5 * PHASE."
 
 (define (score fitness style-points run phase)
   "Scores RUN: returns two values, (FITNESS RUN PHASE) plus PHASE times the sum of the style
-points' penalties, and the alist ((NAME . PENALTY) ...) of the raw (unphased) penalties."
+points' penalties, and the alist ((NAME . PENALTY) ...) of the raw (unphased) penalties.
+A fitness or penalty that is not a real number is returned as it is (evolve counts it as
+the worst), never added to: whatever the style points, a non-number stays a non-number."
   (let ((base (fitness run phase)))
-    (if (null? style-points)
+    (if (or (null? style-points) (not (real? base)))
         (values base '())
-        (let ((terms (map (lambda (sp) (cons (car sp) ((cdr sp) run))) style-points)))
-          (values (+ base (* phase (apply + (map cdr terms)))) terms)))))
+        (let* ((terms (map (lambda (sp) (cons (car sp) ((cdr sp) run))) style-points))
+               (bad (find (lambda (term) (not (real? (cdr term)))) terms)))
+          (if bad
+              (values (cdr bad) terms)
+              (values (+ base (* phase (apply + (map cdr terms)))) terms))))))
 
 (define (sort-fitness values)
   "The list VALUES of finite inexact reals (fitness values) sorted ascending: exactly

@@ -4,7 +4,7 @@
 ;;;   evomotion                    a REPL with (evomotion) loaded (readline on a terminal)
 ;;;   evomotion FILE.scm ARGS...   run a script; (command-line) is (FILE ARGS...)
 ;;;   evomotion -c EXPR            evaluate EXPR and exit
-;;;   evomotion --config FILE.xml --out DIR [--resume]   the thesis experiment (4.0.9)
+;;;   evomotion --config FILE.xml --out DIR [--resume | --overwrite]   the thesis experiment (4.0.9)
 ;;;   evomotion --help | --version
 ;;; An uncaught error in a script or -c prints its message on stderr and exits with status 1.
 (define-module (evomotion main)
@@ -19,8 +19,10 @@ Evolve motion controllers by genetic programming, scripted from Guile.
   (no arguments)       start a Guile REPL with the (evomotion) module loaded
   FILE.scm [ARG...]    run a Scheme script; (command-line) gives (FILE.scm ARG...)
   -c EXPR              evaluate the Scheme expression(s) EXPR and exit
-  --config FILE.xml --out DIR [--resume]
-                       run the thesis's experiment from an appendix D config into DIR
+  --config FILE.xml --out DIR [--resume | --overwrite]
+                       run the thesis's experiment from an appendix D config into DIR;
+                       --resume continues the run checkpointed there (same config),
+                       --overwrite replaces it
   -h, --help           show this help and exit
   -v, --version        show the version and exit
 
@@ -35,9 +37,10 @@ Documentation: docs/scheme.md.
     user))
 
 (define (quit-status args)
-  "The exit status a (quit ARGS...) or (exit ARGS...) asks for."
+  "The exit status a (quit ARGS...) or (exit ARGS...) asks for: #t or nothing 0, #f 1, an
+integer N the status the shell sees for exit(N), N modulo 256 (so (exit -1) is 255)."
   (cond ((null? args) 0)
-        ((integer? (car args)) (car args))
+        ((exact-integer? (car args)) (modulo (car args) 256))
         ((eq? (car args) #f) 1)
         (else 0)))
 
@@ -105,13 +108,14 @@ status."
      ;; The thesis's command-line experiment (4.0.9): (evomotion experiment).
      ((string=? (car args) "--config")
       (let ((resume? (and (member "--resume" args) #t))
-            (args (delete "--resume" args)))
+            (overwrite? (and (member "--overwrite" args) #t))
+            (args (delete "--overwrite" (delete "--resume" args))))
         (if (and (= (length args) 4) (string=? (caddr args) "--out"))
             (run-reporting-errors
              (lambda ()
                ((module-ref (resolve-interface '(evomotion experiment)) 'run-config-experiment)
-                (cadr args) (cadddr args) #:resume? resume?)))
-            (fail-usage "usage: --config FILE.xml --out DIR [--resume]"))))
+                (cadr args) (cadddr args) #:resume? resume? #:overwrite? overwrite?)))
+            (fail-usage "usage: --config FILE.xml --out DIR [--resume | --overwrite]"))))
      ((and (> (string-length (car args)) 1) (char=? (string-ref (car args) 0) #\-))
       (fail-usage "unknown option ~a" (car args)))
      (else (run-script (car args) (cdr args))))))

@@ -178,6 +178,7 @@ primitive names."
 (define (register-task! task . name)
   "Register TASK under NAME (a symbol; default the task's own name) so that resume finds it
 by the name a checkpoint records. Returns TASK."
+  (unless (task? task) (raise-usage-error "register-task!" "the first argument must be a task, not ~s" task))
   (let ((key (if (pair? name) (car name) (task-name task))))
     (unless (symbol? key) (raise-usage-error "register-task!" "a task name must be a symbol, not ~s" key))
     (hashq-set! registry key task)
@@ -262,6 +263,7 @@ constant (0: inputs only). With a #:name the task is also registered."
 (task-with walk-task #:max-steps 500). The name is kept unless #:name is given; a derived task
 is not registered (register-task! it under a new name if a checkpointed run must find it)."
   (define (pick value old) (if (eq? value unchanged) old value))
+  (unless (task? task) (raise-usage-error "task-with" "the first argument must be a task, not ~s" task))
   (if (eq? (task-kind task) 'expression)
       (%make-task (pick name (task-name task)) 'expression #f 'expression (task-dofs task)
                   (task-operators task) (pick fitness (task-fitness task))
@@ -346,6 +348,7 @@ returns the run record."
   "A random controller for TASK's creature and operator set: individual #:index of generation 0
 of a run with #:seed (ramped half-and-half over depths #:init-min..#:init-max, within
 #:max-size nodes per genome, or depth with #:limit 'depth)."
+  (unless (task? task) (raise-usage-error "random-controller" "the first argument must be a task, not ~s" task))
   (vector-ref (%random-controllers seed index 1 (task-dofs task) (task-operators task)
                                    (task-creature-name task)
                                    (evolution-options #:limit limit #:max-size max-size

@@ -370,3 +370,46 @@ TEST_CASE("golden file errors point into the file", "[controller_file][golden]")
     check_error(e, line, column, "unknown input (pos z rooot)");
   }
 }
+
+TEST_CASE("write_controller_file refuses what the reader would refuse", "[controller_file][faults]") {
+  ControllerFile f = read_controller_file(kSmall, resolve);
+  OperatorSet ops = file_operator_set(f, resolve("stick"));
+  // A genome at kMaxGenomeDepth writes and reads back; one level more is refused on writing.
+  Genome g = constant_genome(1.0);
+  for (int d = 1; d < kMaxGenomeDepth; ++d) {
+    Node n;
+    n.kind = NodeKind::Apply;
+    n.op = Op::Abs;
+    g.nodes.push_back(n);
+  }
+  recompute_lengths(g);
+  REQUIRE(g.depth() == kMaxGenomeDepth);
+  f.controller.genomes[1] = g;
+  CHECK(read_controller_file(write_controller_file(f, ops), resolve).controller == f.controller);
+  f.controller.genomes[1].nodes.push_back(g.nodes.back());
+  recompute_lengths(f.controller.genomes[1]);
+  CHECK_THROWS_WITH(write_controller_file(f, ops), Catch::Contains("DOF knee") && Catch::Contains("999 levels deep"));
+  // A ';' in a meta value would start a comment: refused, never truncated.
+  f = read_controller_file(kSmall, resolve);
+  f.meta = {{"task", "walk;v2"}};
+  CHECK_THROWS_WITH(write_controller_file(f, ops), Catch::Contains("';'"));
+  // Integers keep every digit (2^64 - 1 is not a double); other numbers are canonical.
+  f.meta = {{"seed", "18446744073709551615"}, {"g", "+007"}, {"x", "-0"}, {"f", "2.50"}};
+  const ControllerFile back = read_controller_file(write_controller_file(f, ops), resolve);
+  REQUIRE(back.meta.size() == 4);
+  CHECK(back.meta[0].second == "18446744073709551615");
+  CHECK(back.meta[1].second == "7");
+  CHECK(back.meta[2].second == "0");
+  CHECK(back.meta[3].second == "2.5");
+}
+
+TEST_CASE("a .gp file with 40,000 DOFs reads and writes (linear duplicate checks)", "[controller_file][faults]") {
+  std::string text = "(controller (creature stick) (operators +)";
+  for (int i = 0; i < 40000; ++i) text += " (dof d" + std::to_string(i) + " 1)";
+  const ControllerFile f = read_controller_file(text + ")", resolve);
+  REQUIRE(f.controller.dofs.size() == 40000);
+  const OperatorSet ops = file_operator_set(f, resolve("stick"));
+  CHECK(read_controller_file(write_controller_file(f, ops), resolve).controller == f.controller);
+  const ParseError e = file_error(text + " (dof d39999 2))");
+  CHECK_THAT(e.message(), Catch::Contains("duplicate dof d39999; first defined at line 1"));
+}

@@ -4,6 +4,7 @@
 #include <cstdlib>
 #include <filesystem>
 #include <string>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <vector>
 
@@ -103,4 +104,23 @@ TEST_CASE("read_file of a missing file names the path", "[files]") {
     CHECK_THAT(std::string(e.what()), Catch::Contains("No such file or directory"));
   }
   CHECK_THROWS_WITH(read_file(dir.path.string()), Catch::Contains(dir.path.string()));  // a directory
+}
+
+TEST_CASE("read_file reads only regular files: a FIFO and a device are refused at once, named", "[files]") {
+  TempDir dir;
+  const std::string fifo = (dir.path / "pipe.gp").string();
+  REQUIRE(::mkfifo(fifo.c_str(), 0600) == 0);
+  // Without a writer, opening a FIFO for reading would block forever: this must return.
+  CHECK_THROWS_WITH(read_file(fifo), Catch::Contains(fifo) && Catch::Contains("a FIFO; expected a regular file"));
+  CHECK_THROWS_WITH(read_file("/dev/zero"), Catch::Contains("/dev/zero") && Catch::Contains("a character device"));
+  CHECK_THROWS_WITH(read_file(dir.path.string()), Catch::Contains("a directory"));
+}
+
+TEST_CASE("read_file refuses a file past kMaxReadFileBytes, naming it", "[files]") {
+  TempDir dir;
+  const std::string big = (dir.path / "big.gp").string();
+  // A sparse file: no disk space used.
+  write_file_atomic(big, "");
+  REQUIRE(::truncate(big.c_str(), static_cast<off_t>(kMaxReadFileBytes) + 1) == 0);
+  CHECK_THROWS_WITH(read_file(big), Catch::Contains(big) && Catch::Contains("larger than the limit of 256 MiB"));
 }

@@ -10,8 +10,11 @@
 ;;; Scheme -> C++ -> Scheme: a Scheme procedure called from C++ that throws or raises: the
 ;;; read-controller #:inputs resolver, and the progress procedure %evaluate calls between
 ;;; chunks of simulations (with the evaluator's vectors and worker results alive in C++).
+;;; Escapes: the same callbacks leaving by an escape continuation (call/ec) or abort-to-prompt,
+;;; which the boundary stops and turns into an evomotion-usage-error (scheme/boundary.hpp), so
+;;; the C++ frames in between unwind; before, each escape leaked about 16 KB.
 ;;; Scheme through evolve: a fitness lambda that raises, inside a whole (tiny) evolve.
-(use-modules (srfi srfi-64) (evomotion) (harness)
+(use-modules (srfi srfi-64) (evomotion) (harness) (ice-9 control)
              ((evomotion primitives) #:select (%make-evaluator %evaluate)))
 
 (define count (string->number (or (getenv "EVO_LEAK_COUNT") "1000")))
@@ -54,6 +57,19 @@
                                (with-exception-handler (lambda (e) e)
                                  (lambda () (read-controller walker-file #:inputs (lambda (creature) (raise-exception (list 'boom i)))))
                                  #:unwind? #t)))))
+  (test-equal "an #:inputs resolver escaping by call/ec: a usage error, not an escape" count
+    (times (lambda (i)
+             (let ((c (call/ec (lambda (k)
+                                 (condition-of (lambda () (read-controller walker-file #:inputs (lambda (creature) (k 'escaped)))))))))
+               (and (pair? c) (eq? (car c) 'evomotion-usage-error)
+                    (string-contains (evomotion-error-message c) "non-local exit"))))))
+  (test-equal "an #:inputs resolver aborting to a prompt: a usage error" count
+    (times (lambda (i)
+             (let ((c (call-with-prompt 'leak-tag
+                        (lambda () (condition-of (lambda () (read-controller walker-file
+                                                                             #:inputs (lambda (creature) (abort-to-prompt 'leak-tag i))))))
+                        (lambda (k . args) 'escaped))))
+               (and (pair? c) (eq? (car c) 'evomotion-usage-error))))))
   (let* ((task (task-with walk-task #:max-steps 5))
          (evaluator (%make-evaluator (task-def task) 1))
          (population (list->vector (map (lambda (s) (random-controller task #:seed s)) (iota 4)))))
@@ -63,6 +79,11 @@
       (times (lambda (i)
                (let ((fresh (list->vector (map (lambda (k) (random-controller task #:seed (+ 100 (* 4 i) k))) (iota 4)))))
                  (raises? 'leak-test (lambda () (%evaluate evaluator fresh (lambda (done total) (throw 'leak-test done)))))))))
+    (test-equal "a progress procedure of %evaluate escaping by call/ec: a usage error" count
+      (times (lambda (i)
+               (let ((fresh (list->vector (map (lambda (k) (random-controller task #:seed (+ 100000 (* 4 i) k))) (iota 4)))))
+                 (let ((c (call/ec (lambda (k) (condition-of (lambda () (%evaluate evaluator fresh (lambda (done total) (k 'escaped)))))))))
+                   (and (pair? c) (eq? (car c) 'evomotion-usage-error)))))))
     (test-assert "the evaluator still works afterwards" (vector? (%evaluate evaluator population #f)))))
 
 (test-group "a raising fitness lambda inside evolve"

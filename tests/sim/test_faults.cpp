@@ -217,3 +217,36 @@ TEST_CASE("faults: ODE's non-fatal messages are counted per thread and process, 
   const RunRecord b = run_episode(t, constant_controller(t.creature, 0.3));
   CHECK(a == b);
 }
+
+TEST_CASE("faults: set_episode_interrupt stops an episode at its next step, flagged", "[sim][faults]") {
+  const TaskDef t = walk_task();
+  set_episode_interrupt(true);
+  const RunRecord r = run_episode(t, constant_controller(t.creature, 0.0));
+  set_episode_interrupt(false);
+  check_sound(r, t.episode);
+  CHECK(r.exit == ExitReason::Interrupted);
+  CHECK(r.failed);
+  CHECK(r.steps == 0);
+  CHECK_FALSE(episode_interrupt_requested());
+  CHECK(run_episode(t, constant_controller(t.creature, 0.0)).exit != ExitReason::Interrupted);
+}
+
+TEST_CASE("faults: a wall-clock budget per episode ends a long run as out-of-time", "[sim][faults]") {
+  TaskDef t = walk_task();
+  t.episode.max_steps = 100000000;  // hours of simulation: the budget must end it
+  t.episode.inactivity_on = t.episode.forward_on = t.episode.horizontal_on = t.episode.max_height_on = false;
+  t.episode.wall_seconds = 0.05;
+  const RunRecord r = run_episode(t, constant_controller(t.creature, 0.0));
+  CHECK(r.exit == ExitReason::OutOfTime);
+  CHECK(r.failed);
+  CHECK(r.steps > 0);
+  CHECK(r.steps < t.episode.max_steps);
+  t.episode.wall_seconds = -1;
+  CHECK_THROWS_AS(validate(t.episode), evo::UsageError);
+}
+
+TEST_CASE("faults: a creature past kMaxCreatureJoints is refused, stating the limit", "[sim][faults]") {
+  CreatureDef c = sims_creature();
+  while (c.joints.size() <= kMaxCreatureJoints) c.joints.push_back(c.joints.back());
+  CHECK_THROWS_WITH(validate(c), Catch::Contains("at most " + std::to_string(kMaxCreatureJoints)));
+}

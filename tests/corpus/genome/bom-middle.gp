@@ -1,0 +1,2 @@
+(min time
+  ﻿(neg 1.5))

@@ -1,0 +1,1 @@
+﻿(min time (neg 1.5))
