@@ -93,16 +93,10 @@ SCM prim_make(SCM dofs, SCM genomes, SCM creature, SCM meta) {
       throw UsageError(std::to_string(box.controller.dofs.size()) + " DOF names but " +
                        std::to_string(box.controller.genomes.size()) + " genomes");
     box.creature = to_string(creature);
-    // Refuse at the start a controller whose .gp file could not be read back: a creature the
-    // registry does not know (except 'expression, the marker of expression tasks, whose files
-    // are read with #:inputs), or one whose input slots are not the genomes'.
-    if (box.creature != "expression") {
-      const std::vector<std::string> inputs = creature_inputs(box.creature);
-      if (inputs != box.ops->inputs)
-        throw UsageError("the genomes' operator set has " + std::to_string(box.ops->inputs.size()) +
-                         " input slots that are not creature " + box.creature + "'s " +
-                         std::to_string(inputs.size()) + "; its .gp file could not be read back");
-    }
+    // Refuse at the start a controller naming a creature the registry does not know: its .gp
+    // file would name an unknown creature ('expression, the marker of expression tasks, whose
+    // files are read with #:inputs, is accepted).
+    if (box.creature != "expression") (void)creature_inputs(box.creature);  // throws if unknown
     box.meta = to_meta(meta);
     return wrap_controller(std::move(box));
   });

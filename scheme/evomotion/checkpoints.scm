@@ -58,6 +58,7 @@
 (define (checkpoint-files dir)
   "The checkpoint files in DIR, full paths, newest (highest generation, by number: generation
 1,000,000 sorts after 999,999) first."
+  (require-argument "checkpoint-files" (string? dir) "the argument must be a directory name" dir)
   (if (not (file-exists? dir))
       '()
       (map (lambda (entry) (string-append dir "/" (cdr entry)))
@@ -295,6 +296,8 @@ matches, with settings, generation, fitness and history of the right types and s
 every controller's DOFs equal to DOFS when given."
   (define (fail fmt . args)
     (throw 'evomotion-error "resume" "~A" (list (apply format #f (string-append file ": " fmt) args)) #f))
+  (require-argument "read-checkpoint" (string? file) "the first argument must be a file name" file)
+  (require-argument "read-checkpoint" (procedure? controller-reader) "the second argument must be a procedure" controller-reader)
   (unless (false-if-exception (eq? (stat:type (stat file)) 'regular))
     (fail "not a regular file"))
   (let* ((text (catch #t

@@ -76,7 +76,7 @@ non-list datum, else the list of data."
   (append (map (lambda (entry) (or (assoc (car entry) new) entry)) old)
           (filter (lambda (entry) (not (assoc (car entry) old))) new)))
 
-(define* (make-controller dofs+genomes #:key (creature 'sims) (meta '()))
+(define*/checked (make-controller dofs+genomes #:key (creature 'sims) (meta '()))
   "A controller from an alist ((DOF-NAME . GENOME) ...), DOF names being symbols, for the
 creature named #:creature, with metadata #:meta. All genomes must share one operator set."
   (unless (and (list? dofs+genomes) (and-map pair? dofs+genomes))
@@ -89,7 +89,7 @@ creature named #:creature, with metadata #:meta. All genomes must share one oper
   "True if OBJ is a controller."
   (%controller? obj))
 
-(define* (read-controller file #:key (inputs #f))
+(define*/checked (read-controller file #:key (inputs #f))
   "Read the .gp controller FILE. Its (creature NAME) form names the input slots: by default
 they come from creature-inputs; #:inputs may instead be a list of input names, or a procedure
 from the creature name (a symbol) to such a list. Bad text raises an evomotion-parse-error
@@ -109,14 +109,14 @@ with the file, line and column."
                                        "Wrong type argument in position ~A (expecting ~A): ~S"
                                        (list "#:inputs" "list or procedure" inputs) (list inputs))))))
 
-(define* (write-controller controller file #:key (meta '()))
+(define*/checked (write-controller controller file #:key (meta '()))
   "Write CONTROLLER to FILE as canonical .gp text, atomically (a temporary file, fsync'd and
 renamed: FILE is never left half written). #:meta entries are added to the controller's own
 metadata, replacing entries with the same key."
   (%write-controller controller file
                      (merge-meta (%controller-meta controller) (meta->texts "write-controller" meta))))
 
-(define* (controller->string controller #:key (meta '()))
+(define*/checked (controller->string controller #:key (meta '()))
   "The canonical .gp text of CONTROLLER, with #:meta merged as for write-controller."
   (%controller->string controller
                        (merge-meta (%controller-meta controller) (meta->texts "controller->string" meta))))
@@ -133,7 +133,7 @@ for bit what
 object per call. For the fitness functions of expression tasks (bench/quartic.scm)."
   (%controller-eval-rows controller dof rows))
 
-(define* (controller-abs-error controller dof cases #:key (hit 0))
+(define*/checked (controller-abs-error controller dof cases #:key (hit 0))
   "Two values for the genome of DOF (a symbol) in CONTROLLER on the fitness CASES, which must
 have targets (make-fitness-cases #:targets): the sum of the absolute errors |value - target|
 over the rows, added in row order from 0.0, and the number of rows whose absolute error is

@@ -22,6 +22,7 @@
             parse-error-what
             raise-usage-error
             check-keywords
+            define*/checked
             require-argument))
 
 (define evomotion-error-keys
@@ -89,16 +90,30 @@ e.g. \"genome:1:4: unknown operator foo; known operators: ...\"."
 (define (raise-usage-error subr message . args)
   "Raise an evomotion-usage-error from Scheme code, in procedure SUBR (a string or #f), with
 MESSAGE formatted by `format' with ARGS."
+  (unless (and (or (string? subr) (not subr)) (string? message))
+    (throw 'wrong-type-arg "raise-usage-error" "Wrong type argument in position ~A (expecting ~A): ~S"
+           (list (if (string? message) 1 2) (if (string? message) "string or #f" "string")
+                 (if (string? message) subr message))
+           (list subr message)))
   (throw 'evomotion-usage-error subr "~A" (list (apply format #f message args)) #f))
 
 ;;; Argument checks for the public procedures: they name the procedure, the bad value and what
 ;;; is accepted (docs/scheme.md, "Errors").
 
+(define keyword-cache (make-weak-key-hash-table))
+
+(define (procedure-keywords proc)
+  "The keywords of the define* procedure PROC (cached)."
+  (or (hashq-ref keyword-cache proc)
+      (let ((keys (map car (or (assq-ref (procedure-arguments proc) 'keyword) '()))))
+        (hashq-set! keyword-cache proc keys)
+        keys)))
+
 (define (check-keywords subr proc rest)
   "Raise a usage error of SUBR unless REST, the #:rest list of the define* procedure PROC
 (declared with #:allow-other-keys), is KEYWORD VALUE pairs of PROC's own keywords: an unknown
 keyword is named with the list of valid ones."
-  (let ((valid (map car (or (assq-ref (procedure-arguments proc) 'keyword) '()))))
+  (let ((valid (if (null? rest) '() (procedure-keywords proc))))
     (let loop ((rest rest))
       (cond ((null? rest) #t)
             ((not (keyword? (car rest)))
@@ -108,6 +123,18 @@ keyword is named with the list of valid ones."
                                 (string-join (map (lambda (k) (format #f "~s" k)) valid) " ")))
             ((null? (cdr rest)) (raise-usage-error subr "keyword ~s has no value" (car rest)))
             (else (loop (cddr rest)))))))
+
+(define-syntax define*/checked
+  ;; (define*/checked (NAME REQUIRED ... #:key KEY ...) DOCSTRING BODY ...): define* whose
+  ;; keyword arguments are checked by check-keywords, so that an unknown keyword or a stray
+  ;; value is an evomotion-usage-error of NAME listing the valid keywords, not boot-9's
+  ;; "Unrecognized keyword" of no procedure.
+  (syntax-rules ()
+    ((_ (name formal ...) doc body ...)
+     (define* (name formal ... #:allow-other-keys #:rest rest)
+       doc
+       (check-keywords (symbol->string 'name) name rest)
+       body ...))))
 
 (define (require-argument subr ok? what value)
   "Raise a usage error of SUBR, \"WHAT, not VALUE\", unless OK? is true; WHAT names the argument

@@ -89,17 +89,18 @@ fitness function or style point raises during evolve."
     (and (evomotion-error? obj) (= (length args) 4) (pair? (list-ref args 3))
          (eq? (car (list-ref args 3)) 'fitness-error))))
 
-(define (fitness-error-data obj)
+(define (fitness-error-data subr obj)
   "The (fitness-error GENERATION INDEX KEY ARGS) data of fitness error OBJ."
+  (require-argument subr (fitness-error? obj) "the argument must be a fitness error (fitness-error?)" obj)
   (list-ref (if (pair? obj) (cdr obj) (exception-args obj)) 3))
 
 (define (fitness-error-generation obj)
   "The generation in which fitness error OBJ happened."
-  (list-ref (fitness-error-data obj) 1))
+  (list-ref (fitness-error-data "fitness-error-generation" obj) 1))
 
 (define (fitness-error-index obj)
   "The index of the individual whose fitness raised error OBJ."
-  (list-ref (fitness-error-data obj) 2))
+  (list-ref (fitness-error-data "fitness-error-index" obj) 2))
 
 (define (raise-fitness-error generation index key args)
   "Raise the evomotion-error for an error (KEY . ARGS) in the fitness of INDEX."

@@ -27,7 +27,7 @@ max-steps, and warnings (strings: discarded operators, defaulted or unknown elem
 Malformed XML raises an evomotion-parse-error with the line."
   (%read-thesis-config file))
 
-(define* (read-controller-xml file #:key (task walk-task))
+(define*/checked (read-controller-xml file #:key (task walk-task))
   "Read the appendix B controller FILE for TASK's creature and operator set. Returns the
 controller; warnings (size or parent mismatches) are printed on the current output port."
   (call-with-values (lambda () (%read-controller-xml file (task-operators task) (task-creature-name task)))

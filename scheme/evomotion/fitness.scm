@@ -39,6 +39,10 @@ output range). E.g. (map-range 10 20 0 4 0) is 2."
   "Gritz's phase factor (equation 4.2): (sqrt (/ GENERATION GENERATIONS)), GENERATION
 counting from 0 and GENERATIONS the run's total, so style points weigh 0 in generation 0 and
 almost 1 in the last. 1 when GENERATIONS is 0."
+  (unless (and (real? generation) (real? generations))
+    (throw 'wrong-type-arg "gritz-phase" "Wrong type argument in position ~A (expecting ~A): ~S"
+           (list (if (real? generation) 2 1) "real" (if (real? generation) generations generation))
+           (list generation generations)))
   (if (<= generations 0)
       1.0
       (sqrt (exact->inexact (/ generation generations)))))

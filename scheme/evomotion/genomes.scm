@@ -6,6 +6,7 @@
 ;;; result on every run and machine.
 (define-module (evomotion genomes)
   #:use-module (evomotion primitives)
+  #:use-module (evomotion errors)
   #:use-module (evomotion operators)
   #:use-module ((oop goops) #:select (define-method))
   #:export (string->genome
@@ -68,7 +69,7 @@ lists or vectors (each as for genome-eval), or fitness cases (make-fitness-cases
 (bench/quartic.scm)."
   (%genome-eval-rows genome rows))
 
-(define* (make-fitness-cases rows #:key (targets #f))
+(define*/checked (make-fitness-cases rows #:key (targets #f))
   "Fitness cases: ROWS (a non-empty list or vector of input lists or vectors, all of one
 length, each as for genome-eval) checked and converted once, with #:targets (a list or vector
 of reals, one per row) if given. Pass the result as ROWS to genome-eval-rows and
@@ -102,7 +103,7 @@ to exactly the same value as GENOME on every input. See also genome-intron-share
   "True if genomes A and B have the same structure over the same input names."
   (%genome=? a b))
 
-(define* (random-genome ops #:key (seed 0) (method 'ramped) (limit-type 'depth) (limit 6) (index #f))
+(define*/checked (random-genome ops #:key (seed 0) (method 'ramped) (limit-type 'depth) (limit 6) (index #f))
   "A random genome over operator set OPS, drawn from the stream of #:seed.
 #:method is 'grow (any node until the limit), 'full (functions until the limit) or 'ramped
 (ramped half-and-half over limits 2..#:limit; #:index picks the ramp step and grow or full,
@@ -110,13 +111,13 @@ drawn from the seed when #f). #:limit-type 'size limits nodes, 'depth limits dep
 genome never exceeds #:limit."
   (%random-genome ops seed method limit-type limit index))
 
-(define* (genome-crossover a b #:key (seed 0) (internal-bias 0.9))
+(define*/checked (genome-crossover a b #:key (seed 0) (internal-bias 0.9))
   "Subtree crossover of genomes A and B: returns two values, A with a subtree of B swapped in
 and B with the subtree of A. #:internal-bias is the chance of picking a function node where
 there is one (Koza's 90%). A and B must have the same input names."
   (%genome-crossover a b seed internal-bias))
 
-(define* (genome-mutate genome #:key (seed 0) (kind 'point) (max-subtree 15))
+(define*/checked (genome-mutate genome #:key (seed 0) (kind 'point) (max-subtree 15))
   "A mutated copy of GENOME. #:kind 'point changes one node (a function to another of the same
 arity, a constant perturbed or redrawn, an input to another input); 'subtree replaces a random
 subtree by a grown one of at most #:max-subtree nodes."

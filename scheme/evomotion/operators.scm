@@ -5,6 +5,7 @@
 ;;; keeps its canonical text, "(pos y root)".
 (define-module (evomotion operators)
   #:use-module (evomotion primitives)
+  #:use-module (evomotion errors)
   #:use-module (srfi srfi-1)
   #:use-module ((oop goops) #:select (define-method))
   #:export (operator-set
@@ -34,9 +35,10 @@ a string already in canonical form."
 
 (define (string->input text)
   "The input name (a symbol or a list) whose canonical text is TEXT."
+  (require-argument "string->input" (string? text) "the argument must be a string" text)
   (call-with-input-string text read))
 
-(define* (operator-set names #:key (constants '(-5 5)) (inputs '()))
+(define*/checked (operator-set names #:key (constants '(-5 5)) (inputs '()))
   "An operator set of the primitives NAMES (symbols, e.g. '(+ - * / abs iflz > <)), with
 ephemeral constants drawn from #:constants (LOW HIGH) and the input slots #:inputs, a list
 of input names such as '(time (pos x root)). An unknown primitive name raises an

@@ -7,6 +7,7 @@
 ;;; run-body-height and run-scene-offset.
 (define-module (evomotion runs)
   #:use-module (evomotion primitives)
+  #:use-module (evomotion errors)
   #:use-module ((oop goops) #:select (define-method))
   #:export (run-record?
             run-steps
@@ -33,98 +34,106 @@
             exit-reasons)
   #:re-export (<run-record>))
 
+(define (check-run subr run)
+  "Raise wrong-type-arg for argument 1 of SUBR unless RUN is a run record."
+  (unless (%run? run)
+    (throw 'wrong-type-arg subr "Wrong type argument in position ~A (expecting ~A): ~S" (list 1 "run-record" run)
+           (list run))))
+
 (define (run-record? obj)
   "True if OBJ is a run record."
   (%run? obj))
 
 (define (run-steps run)
   "The number of simulation steps RUN took."
-  (%run-steps run))
+  (begin (check-run "run-steps" run) (%run-steps run)))
 
 (define (run-exit-reason run)
   "Why RUN ended, a symbol: completed, max-height, inactive, backwards, horizontal,
 ground-contact (constraint exits), bad-output, non-finite, out-of-bounds, too-fast (the
-health guard, which fails the run), or crossed (a beam run whose root passed the beam's far
-end: the task is done)."
-  (%run-exit-reason run))
+health guard, which fails the run), crossed (a beam run whose root passed the beam's far
+end: the task is done), out-of-time (the task's episode-seconds budget ran out; failed, and
+dependent on the machine) or interrupted (Ctrl-C stopped the episode; failed)."
+  (begin (check-run "run-exit-reason" run) (%run-exit-reason run)))
 
 (define (run-failed? run)
   "True if RUN failed: the health guard fired (or a constraint, when the task's
 constraints-fail setting is on)."
-  (%run-failed? run))
+  (begin (check-run "run-failed?" run) (%run-failed? run)))
 
 (define (run-start-position run)
   "The root's position at step 0, #(X Y Z)."
-  (%run-start-position run))
+  (begin (check-run "run-start-position" run) (%run-start-position run)))
 
 (define (run-final-position run)
   "The root's position at the end of RUN, #(X Y Z)."
-  (%run-final-position run))
+  (begin (check-run "run-final-position" run) (%run-final-position run)))
 
 (define (run-max-position run)
   "The per-axis maximum of the root's position over RUN (step 0 included), #(X Y Z)."
-  (%run-max-position run))
+  (begin (check-run "run-max-position" run) (%run-max-position run)))
 
 (define (run-min-position run)
   "The per-axis minimum of the root's position over RUN (step 0 included), #(X Y Z)."
-  (%run-min-position run))
+  (begin (check-run "run-min-position" run) (%run-min-position run)))
 
 (define (run-min-forward run)
   "The minimum over RUN of the root's Z axis dotted with the world's Z axis (1: always facing
 forward, -1: facing backwards at some point). Appendix A's getMinDirection().m_z."
-  (%run-min-forward run))
+  (begin (check-run "run-min-forward" run) (%run-min-forward run)))
 
 (define (run-min-up run)
   "The minimum over RUN of the root's Y axis dotted with the world's Y axis (1: upright)."
-  (%run-min-up run))
+  (begin (check-run "run-min-up" run) (%run-min-up run)))
 
 (define (run-energy run)
   "The work of the motors over RUN: the sum over steps and DOFs of |torque * joint rate| * dt,
 in joules."
-  (%run-energy run))
+  (begin (check-run "run-energy" run) (%run-energy run)))
 
 (define (run-ground-contacts run)
   "Per body of the creature, in order: the number of steps in which it touched the ground
 plane."
-  (%run-ground-contacts run))
+  (begin (check-run "run-ground-contacts" run) (%run-ground-contacts run)))
 
 (define (run-final-target-distance run)
   "The root's distance to the scene's target at the end (0 when the scene has no target)."
-  (%run-final-target-distance run))
+  (begin (check-run "run-final-target-distance" run) (%run-final-target-distance run)))
 
 (define (run-min-target-distance run)
   "The minimum distance of the root to the scene's target (0 when there is no target)."
-  (%run-min-target-distance run))
+  (begin (check-run "run-min-target-distance" run) (%run-min-target-distance run)))
 
 (define (run-trajectory-hash run)
   "A hash of every body's position and orientation at every step: equal hashes mean
 bit-identical runs (on the same machine kind)."
-  (%run-trajectory-hash run))
+  (begin (check-run "run-trajectory-hash" run) (%run-trajectory-hash run)))
 
 (define (run-trace run channel)
   "The values of CHANNEL at each step, as a vector, if the task recorded it (its #:trace
 setting), else #f. CHANNEL is a name such as \"(pos y root)\", '(pos y root), 'time,
 \"(output left-elbow)\" or \"(up root)\"."
+  (check-run "run-trace" run)
   (%run-trace run (if (pair? channel)
                       (call-with-output-string (lambda (port) (display channel port)))
                       channel)))
 
 (define (run-trace-names run)
   "The channel names RUN recorded, as strings."
-  (%run-trace-names run))
+  (begin (check-run "run-trace-names" run) (%run-trace-names run)))
 
 (define (run-max-steps run)
   "The max-steps setting of the task RUN ran on (appendix A's MaxSimSteps)."
-  (%run-max-steps run))
+  (begin (check-run "run-max-steps" run) (%run-max-steps run)))
 
 (define (run-body-height run)
   "The height of the root body of the creature RUN simulated (appendix A's characterHeight)."
-  (%run-body-height run))
+  (begin (check-run "run-body-height" run) (%run-body-height run)))
 
 (define (run-scene-offset run)
   "The offset the scene added to the creature's start, #(X Y Z): #(0 1 0) on the default
 beam, #(0 0 0) on the ground."
-  (%run-scene-offset run))
+  (begin (check-run "run-scene-offset" run) (%run-scene-offset run)))
 
 (define (run=? a b)
   "True if run records A and B are bitwise equal in every field."
@@ -135,7 +144,7 @@ beam, #(0 0 0) on the ground."
   '(completed max-height inactive backwards horizontal ground-contact
               bad-output non-finite out-of-bounds too-fast crossed out-of-time interrupted))
 
-(define* (make-run-record #:key steps exit-reason (failed #f) start-position final-position
+(define*/checked (make-run-record #:key steps exit-reason (failed #f) start-position final-position
                           max-position min-position min-forward min-up energy ground-contacts
                           final-target-distance min-target-distance max-steps body-height
                           scene-offset)

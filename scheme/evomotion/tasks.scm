@@ -67,7 +67,7 @@
   "Karl Sims' five-box creature (thesis 4.0.6.1): a body and two two-segment arms, six DOFs."
   (%sims-creature))
 
-(define* (bvh->creature file #:key (limits #f) (name #f))
+(define*/checked (bvh->creature file #:key (limits #f) (name #f))
   "A creature built from the hierarchy of the BVH FILE: one box per BVH joint, one hinge or
 universal joint per non-root joint (docs/sim.md, \"BVH import and export\"). #:limits names a
 joint-limits sidecar file; #:name the creature (default: the file's stem). The creature is
@@ -123,18 +123,26 @@ registered by name, so .gp files naming it can be read."
     (format port "#<task ~a ~a~a>" (or (task-name task) "(unnamed)") (task-creature-name task)
             (if (task-def task) (format #f ", ~a steps" (task-max-steps task)) ""))))
 
+(define (check-task subr task)
+  "Raise a usage error of SUBR unless TASK is a task."
+  (unless (task? task) (raise-usage-error subr "the argument must be a task, not ~s" task)))
+
 (define (task-creature task)
   "The creature of the simulation task TASK."
+  (check-task "task-creature" task)
+  (unless (task-def task) (raise-usage-error "task-creature" "an expression task has no creature"))
   (%task-def-creature (task-def task)))
 
 (define (task-settings task)
   "The simulator settings of TASK as an alist: max-steps, gravity, step, scene, beam-height,
 beam-width, target, max-height, inactivity, forward, horizontal, ground-contact,
-constraints-fail, trace. '() for an expression task."
+constraints-fail, trace, episode-seconds. '() for an expression task."
+  (check-task "task-settings" task)
   (if (task-def task) (%task-def-settings (task-def task)) '()))
 
 (define (task-max-steps task)
   "The episode length of TASK in simulation steps."
+  (check-task "task-max-steps" task)
   (assq-ref (task-settings task) 'max-steps))
 
 (define constraint-defaults
@@ -202,7 +210,7 @@ by the name a checkpoint records. Returns TASK."
   ;; Appendix E's primitives, as the thesis ran them.
   '(+ - * / abs iflz > <))
 
-(define* (make-task #:key (name #f) (creature (sims-creature)) (scene 'ground) (max-steps 2500)
+(define*/checked (make-task #:key (name #f) (creature (sims-creature)) (scene 'ground) (max-steps 2500)
                     (constraints 'all) (constraints-fail #f) (gravity -9.81) (target #f) (trace '())
                     (friction 1.0) (motor-gain 20.0) (motor-fmax 50.0)
                     (operators default-operator-names) (fitness thesis-base-fitness)
@@ -234,7 +242,7 @@ With a #:name the task is also registered."
     (when name (register-task! task))
     task))
 
-(define* (make-expression-task #:key (name #f) (inputs '(x)) (dofs '(f))
+(define*/checked (make-expression-task #:key (name #f) (inputs '(x)) (dofs '(f))
                                (operators '(+ - * /)) (constants '(-5 5)) (constant-share 0.5)
                                fitness (style-points '()) (phase gritz-phase))
   "A task without physics: each individual is a controller with one genome per DOF in #:dofs
@@ -253,7 +261,7 @@ constant (0: inputs only). With a #:name the task is also registered."
 
 (define unchanged (list 'unchanged))
 
-(define* (task-with task #:key (name unchanged) (creature unchanged) (scene unchanged)
+(define*/checked (task-with task #:key (name unchanged) (creature unchanged) (scene unchanged)
                     (max-steps unchanged) (constraints unchanged) (constraints-fail unchanged)
                     (gravity unchanged) (target unchanged) (trace unchanged)
                     (friction unchanged) (motor-gain unchanged) (motor-fmax unchanged)
@@ -329,7 +337,7 @@ and task give a bitwise-identical record."
   (check-simulation-task task "simulate")
   (%simulate controller (task-def task)))
 
-(define* (export-bvh controller task file #:key (stride 1))
+(define*/checked (export-bvh controller task file #:key (stride 1))
   "Replay CONTROLLER on TASK and write the motion to FILE as BVH (every #:stride-th step);
 returns the run record."
   (check-simulation-task task "export-bvh")
@@ -343,7 +351,7 @@ returns the run record."
     (max-size . ,max-size) (oversize . ,oversize) (elitism . ,elitism) (selection . ,selection)
     (init-min . ,init-min) (init-max . ,init-max)))
 
-(define* (random-controller task #:key (seed 0) (index 0) (limit 'size) (max-size 200)
+(define*/checked (random-controller task #:key (seed 0) (index 0) (limit 'size) (max-size 200)
                             (init-min 2) (init-max 6))
   "A random controller for TASK's creature and operator set: individual #:index of generation 0
 of a run with #:seed (ramped half-and-half over depths #:init-min..#:init-max, within

@@ -109,7 +109,7 @@
         (test-assert "says it cannot use the newest" (string-contains (cdr again) "cannot use"))
         (test-assert "and names the previous" (string-contains (cdr again) "checkpoint-000004.scm"))
         (test-assert "and still ends as the straight run" (same-result? straight (car again)))))
-    (test-equal "an empty directory" 'evomotion-error
+    (test-equal "an empty directory" 'evomotion-usage-error
       (car (condition-of (lambda () (resume (temp-file "nothing"))))))))
 
 (test-group "interrupts"

@@ -320,9 +320,10 @@
               (list evomotion-error? evomotion-parse-error? evomotion-usage-error? fitness-error?)
               '(evomotion-error? evomotion-parse-error? evomotion-usage-error? fitness-error?))))
 
-;;; 19.16: many DOFs read and print in linear time (timed in bench/, checked here).
-(test-group "a .gp file with 40,000 DOFs"
-  (let* ((n 40000)
+;;; 19.16: many DOFs read and print in linear time (40,000 in tests/interp; the time of the
+;;; quadratic checks is in the commit message).
+(test-group "a .gp file with 5,000 DOFs"
+  (let* ((n 5000)
          (text (string-append "(controller (creature expression) (operators +) (constants -1 1)"
                               (string-concatenate (map (lambda (i) (format #f " (dof d~a 1)" i)) (iota n)))
                               ")"))
@@ -336,11 +337,11 @@
     (test-assert "a duplicate is still named"
       (string-contains (parse-error-what (condition-of (lambda () (read-controller file #:inputs '())))) "duplicate dof d17"))))
 
-;;; 19.17: an element with 100,000 attributes.
+;;; 19.17: an element with too many attributes (100,000 took tinyxml2 55 s; 2,000 show the cap).
 (test-group "XML attributes are capped"
   (let ((file (temp-file "attributes.xml")))
     (write-text file (string-append "<?xml version=\"1.0\"?>\n<Config "
-                                    (string-concatenate (map (lambda (i) (format #f "a~a=\"1\" " i)) (iota 100000)))
+                                    (string-concatenate (map (lambda (i) (format #f "a~a=\"1\" " i)) (iota 2000)))
                                     "/>\n"))
     (let ((c (condition-of (lambda () (read-thesis-config file)))))
       (test-equal "a parse error" 'evomotion-parse-error (key-of c))
