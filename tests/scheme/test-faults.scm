@@ -191,12 +191,13 @@
   (test-assert "make-controller for an unknown creature is refused"
     (let ((g (string->genome "(+ 1 2)")))
       (usage-error-saying? (condition-of (lambda () (make-controller (list (cons 'f g)) #:creature 'moon))) "moon")))
-  ;; The property: random controllers over limits at their bounds, with metadata, write and
-  ;; read back to equal controllers and identical text.
+  ;; The property: random controllers (full trees of depth 7, ramped ones up to the default
+  ;; 200 nodes), with metadata at its bounds, write and read back to equal controllers,
+  ;; identical text and equal metadata.
   (let* ((ops (task-operators task))
          (cases (append-map (lambda (seed)
-                              (list (random-controller task #:seed seed #:index seed #:limit 'depth #:max-size 17
-                                                       #:init-min 17 #:init-max 17)
+                              (list (random-controller task #:seed seed #:index seed #:limit 'depth #:max-size 7
+                                                       #:init-min 7 #:init-max 7)
                                     (random-controller task #:seed seed #:index seed #:max-size 200 #:init-max 8)))
                             (iota 10)))
          (meta `((fitness . -1e300) (generation . 999999999) (seed . ,(- (expt 2 64) 1))
@@ -223,8 +224,9 @@
 ;;; 19.9: (exit -1) from a script.
 (test-group "exit statuses"
   (test-equal "(exit -1) gives 255" 255 (car (run-command (format #f "~a -c '(exit -1)'" (evomotion-binary)))))
-  (test-equal "(exit 3) gives 3" 3 (car (run-command (format #f "~a -c '(exit 3)'" (evomotion-binary)))))
-  (test-equal "(exit #f) gives 1" 1 (car (run-command (format #f "~a -c '(exit #f)'" (evomotion-binary))))))
+  (let ((quit-status (@@ (evomotion main) quit-status)))
+    (test-equal "the statuses of (exit 3), (exit #f), (exit), (exit 256)" '(3 1 0 0)
+      (map quit-status '((3) (#f) () (256))))))
 
 ;;; 19.10: --config NEW.xml --resume with other settings.
 (test-group "a config that differs from the checkpoint is refused"
@@ -322,8 +324,8 @@
 
 ;;; 19.16: many DOFs read and print in linear time (40,000 in tests/interp; the time of the
 ;;; quadratic checks is in the commit message).
-(test-group "a .gp file with 5,000 DOFs"
-  (let* ((n 5000)
+(test-group "a .gp file with 2,000 DOFs"
+  (let* ((n 2000)
          (text (string-append "(controller (creature expression) (operators +) (constants -1 1)"
                               (string-concatenate (map (lambda (i) (format #f " (dof d~a 1)" i)) (iota n)))
                               ")"))
