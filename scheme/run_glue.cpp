@@ -35,6 +35,9 @@ bool g_catching = false;
 /// is still set restores the previous disposition, so a third one acts as it would have.
 extern "C" void on_sigint(int) {
   if (g_interrupted.exchange(true)) sigaction(SIGINT, &g_old_sigint, nullptr);
+  // Then (release: whoever sees it sees the flag above too) running episodes stop at their
+  // next step; %evaluate discards their records.
+  sim::set_episode_interrupt(true);
 }
 
 /// Deletes the box of a collected <run-record>.
@@ -334,6 +337,9 @@ SCM prim_evaluate(SCM ev, SCM controllers, SCM progress) {
         }
       }
     }
+    // An interrupt that came after the last slice may have cut episodes short (ended
+    // `interrupted`): those records must not enter the cache. The guard abandons the call.
+    if (g_interrupted.load()) return SCM_BOOL_F;
     guard.armed = false;
     std::vector<sim::RunRecord> records = pe.finish();
     if (prof) {
@@ -346,7 +352,6 @@ SCM prim_evaluate(SCM ev, SCM controllers, SCM progress) {
       prof->workers += pe.backend().timing();
       prof->backend = pe.backend().counters();
     }
-    if (g_interrupted.load()) return SCM_BOOL_F;
     SCM out = scm_c_make_vector(n, SCM_BOOL_F);
     for (size_t i = 0; i < n; ++i) scm_c_vector_set_x(out, i, wrap_run(run_box(pe.task(), std::move(records[i]))));
     return out;
@@ -376,6 +381,7 @@ SCM prim_evaluator_stats(SCM ev) {
 /// (%catch-interrupts ON): installs (#t) or removes (#f) the SIGINT flag handler; clears the flag.
 SCM prim_catch_interrupts(SCM on) {
   g_interrupted.store(false);
+  sim::set_episode_interrupt(false);
   if (scm_is_true(on) && !g_catching) {
     struct sigaction sa {};
     sa.sa_handler = on_sigint;
@@ -395,6 +401,7 @@ SCM prim_interrupted() { return scm_from_bool(g_interrupted.load()); }
 /// (%raise-interrupt): sets the flag as SIGINT would (for tests and hooks).
 SCM prim_raise_interrupt() {
   g_interrupted.store(true);
+  sim::set_episode_interrupt(true);
   return SCM_UNSPECIFIED;
 }
 

@@ -25,7 +25,7 @@ static_assert(sizeof(JointDef) == 216, "JointDef changed: list the new field in 
 static_assert(sizeof(DofDef) == 40, "DofDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(CreatureDef) == 136, "CreatureDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneDef) == 96, "SceneDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(EpisodeDef) == 136, "EpisodeDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(EpisodeDef) == 144, "EpisodeDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(RunRecord) == 200, "RunRecord changed: list the new field in wire.cpp's fields()");
 #endif
 
@@ -183,7 +183,7 @@ template <class A>
 void fields(A& a, EpisodeDef& e) {
   a(e.max_steps), a(e.max_height_on), a(e.max_height_factor), a(e.inactivity_on), a(e.inactivity_period);
   a(e.inactivity_min_move), a(e.forward_on), a(e.forward_min), a(e.horizontal_on), a(e.horizontal_min);
-  a(e.ground_contact_on), a(e.constraints_fail), a(e.max_abs_position), a(e.max_linear_speed);
+  a(e.ground_contact_on), a(e.constraints_fail), a(e.wall_seconds), a(e.max_abs_position), a(e.max_linear_speed);
   a(e.max_angular_speed), a(e.fail_on_saturated_output), a(e.output_limit), a(e.trace);
 }
 template <class A>

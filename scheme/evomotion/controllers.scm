@@ -31,8 +31,18 @@
   "The .gp text of one metadata datum (a number, a symbol or a list of them)."
   (cond ((and (number? datum) (exact? datum) (not (integer? datum)))
          (meta-datum->text subr (exact->inexact datum)))
-        ((or (and (real? datum) (not (nan? datum)) (not (inf? datum))) (symbol? datum))
+        ((and (real? datum) (not (nan? datum)) (not (inf? datum)))
          (call-with-output-string (lambda (port) (write datum port))))
+        ((symbol? datum)
+         ;; Only a symbol that `write' prints as its own name, without .gp delimiters or
+         ;; quotes, reads back as itself from the file (walk;v2 would be cut at the ';').
+         (let ((text (symbol->string datum)))
+           (unless (and (not (string-null? text))
+                        (string=? text (call-with-output-string (lambda (port) (write datum port))))
+                        (not (string-any (lambda (c) (memv c '(#\; #\( #\) #\" #\' #\` #\, #\#))) text)))
+             (raise-usage-error subr "the metadata symbol named ~s cannot be written to a .gp file and read back (no spaces, parentheses, ';', quotes or '#')"
+                                text))
+           text))
         ((list? datum)
          (string-append "(" (string-join (map (lambda (d) (meta-datum->text subr d)) datum) " ") ")"))
         (else (raise-usage-error subr "metadata values must be finite numbers, symbols or lists of them, not ~s"
@@ -66,7 +76,7 @@ non-list datum, else the list of data."
   (append (map (lambda (entry) (or (assoc (car entry) new) entry)) old)
           (filter (lambda (entry) (not (assoc (car entry) old))) new)))
 
-(define* (make-controller dofs+genomes #:key (creature 'sims) (meta '()))
+(define*/checked (make-controller dofs+genomes #:key (creature 'sims) (meta '()))
   "A controller from an alist ((DOF-NAME . GENOME) ...), DOF names being symbols, for the
 creature named #:creature, with metadata #:meta. All genomes must share one operator set."
   (unless (and (list? dofs+genomes) (and-map pair? dofs+genomes))
@@ -79,7 +89,7 @@ creature named #:creature, with metadata #:meta. All genomes must share one oper
   "True if OBJ is a controller."
   (%controller? obj))
 
-(define* (read-controller file #:key (inputs #f))
+(define*/checked (read-controller file #:key (inputs #f))
   "Read the .gp controller FILE. Its (creature NAME) form names the input slots: by default
 they come from creature-inputs; #:inputs may instead be a list of input names, or a procedure
 from the creature name (a symbol) to such a list. Bad text raises an evomotion-parse-error
@@ -99,14 +109,14 @@ with the file, line and column."
                                        "Wrong type argument in position ~A (expecting ~A): ~S"
                                        (list "#:inputs" "list or procedure" inputs) (list inputs))))))
 
-(define* (write-controller controller file #:key (meta '()))
+(define*/checked (write-controller controller file #:key (meta '()))
   "Write CONTROLLER to FILE as canonical .gp text, atomically (a temporary file, fsync'd and
 renamed: FILE is never left half written). #:meta entries are added to the controller's own
 metadata, replacing entries with the same key."
   (%write-controller controller file
                      (merge-meta (%controller-meta controller) (meta->texts "write-controller" meta))))
 
-(define* (controller->string controller #:key (meta '()))
+(define*/checked (controller->string controller #:key (meta '()))
   "The canonical .gp text of CONTROLLER, with #:meta merged as for write-controller."
   (%controller->string controller
                        (merge-meta (%controller-meta controller) (meta->texts "controller->string" meta))))
@@ -123,7 +133,7 @@ for bit what
 object per call. For the fitness functions of expression tasks (bench/quartic.scm)."
   (%controller-eval-rows controller dof rows))
 
-(define* (controller-abs-error controller dof cases #:key (hit 0))
+(define*/checked (controller-abs-error controller dof cases #:key (hit 0))
   "Two values for the genome of DOF (a symbol) in CONTROLLER on the fitness CASES, which must
 have targets (make-fitness-cases #:targets): the sum of the absolute errors |value - target|
 over the rows, added in row order from 0.0, and the number of rows whose absolute error is
@@ -144,8 +154,12 @@ names and only its primitives."
   (%controller-dofs controller))
 
 (define (controller-meta controller)
-  "The metadata of CONTROLLER: ((KEY . VALUE) ...), in file order."
-  (map (lambda (entry) (cons (string->symbol (car entry)) (text->meta-value (cdr entry))))
+  "The metadata of CONTROLLER: ((KEY . VALUE) ...), in file order. A value whose text Scheme
+cannot read (a hand-written .gp file) is returned as its text, a string."
+  (require-argument "controller-meta" (controller? controller) "the argument must be a controller" controller)
+  (map (lambda (entry)
+         (cons (string->symbol (car entry))
+               (catch #t (lambda () (text->meta-value (cdr entry))) (lambda args (cdr entry)))))
        (%controller-meta controller)))
 
 (define (controller-hash controller)
