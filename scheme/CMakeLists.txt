@@ -72,6 +72,7 @@ set(EVO_SCHEME_SOURCES
   evomotion/evolve.scm
   evomotion/experiment.scm
   evomotion/viewer.scm
+  evomotion/codegen.scm
   evomotion/main.scm)
 foreach(src ${EVO_SCHEME_SOURCES})
   configure_file(${src} ${CMAKE_BINARY_DIR}/scheme/${src} COPYONLY)

@@ -325,6 +325,29 @@ SCM prim_hash(SCM g) {
   return guarded("genome-hash", [&] { return scm_from_uint64(hash(genome_of(g).genome)); });
 }
 
+/// (%genome-nodes G): G's nodes in postfix order (the root last), for code generation: a
+/// constant as its value (a flonum, bit for bit), an input as (input . SLOT), an application
+/// as the primitive's name (a symbol; its arity gives the number of operands before it).
+SCM prim_nodes(SCM g) {
+  require(is_genome(g), g, 1, "genome-nodes", "genome");
+  SCM input = scm_from_utf8_symbol("input");
+  SCM out = SCM_EOL;
+  const Genome& genome = genome_of(g).genome;
+  for (size_t i = genome.nodes.size(); i-- > 0;) {
+    const Node& n = genome.nodes[i];
+    SCM item = SCM_BOOL_F;
+    switch (n.kind) {
+      case NodeKind::Const: item = scm_from_double(n.value); break;
+      case NodeKind::Input: item = scm_cons(input, scm_from_uint16(n.slot)); break;
+      case NodeKind::Apply:  // a wrapped genome is validated: its opcodes are in the registry
+        item = scm_from_utf8_symbol(primitives()[static_cast<size_t>(n.op)].name.c_str());
+        break;
+    }
+    out = scm_cons(item, out);
+  }
+  return out;
+}
+
 /// (%genome=? A B): same nodes over the same input names.
 SCM prim_equal(SCM a, SCM b) {
   require(is_genome(a), a, 1, "genome=?", "genome");
@@ -433,6 +456,7 @@ void init_genome_glue() {
   define_primitive("%genome-simplify", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_simplify));
   define_primitive("%genome-intron-share", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_intron_share));
   define_primitive("%genome-hash", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_hash));
+  define_primitive("%genome-nodes", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_nodes));
   define_primitive("%genome=?", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_equal));
   define_primitive("%random-genome", 6, 0, 0, reinterpret_cast<scm_t_subr>(prim_random));
   define_primitive("%genome-crossover", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_crossover));

@@ -7,7 +7,8 @@ find_program(GUILE_EXECUTABLE NAMES guile-3.0 guile REQUIRED)
 set(EVO_SCHEME_TEST_ENV
   GUILE_AUTO_COMPILE=0
   EVO_TEST_DATA=${CMAKE_SOURCE_DIR}/tests/data
-  EVOMOTION_BIN=$<TARGET_FILE:evomotion>)
+  EVOMOTION_BIN=$<TARGET_FILE:evomotion>
+  EVO_CC=${CMAKE_C_COMPILER})
 if(EVO_SANITIZE)
   # A plain guile is not instrumented: preload the sanitizer runtime for the extension, and
   # ignore the collector's deliberate "leaks".

@@ -1,0 +1,241 @@
+;;; (evomotion codegen): champions as code. A controller becomes a standalone C function
+;;; (controller->c) or a Scheme procedure (controller->procedure) of its inputs, each giving
+;;; bit for bit the values genome-eval gives for every DOF genome (docs/scheme.md, "Champions
+;;; as code").
+;;;
+;;; Both are made from the genome's nodes (%genome-nodes: constants as flonums, so no value
+;;; passes through text) and follow interp/operators.cpp's semantics exactly: inputs that are
+;;; not finite count as 0, inputs and constants are clamped to [-1e12, 1e12], + - * and the
+;;; quotient are clamped, (/ a b) is 1 when |b| < 1e-9, (min a b) is b < a ? b : a,
+;;; (max a b) is a < b ? b : a, (iflz c a b) is c < 0 ? a : b, > and < give 1 or 0; abs, neg,
+;;; sin and cos are not clamped (their argument already is, and sin and cos are bounded).
+(define-module (evomotion codegen)
+  #:use-module (evomotion primitives)
+  #:use-module (evomotion errors)
+  #:use-module (evomotion operators)
+  #:use-module (evomotion genomes)
+  #:use-module (evomotion controllers)
+  #:use-module (srfi srfi-1)
+  #:use-module (ice-9 format)
+  #:export (controller->c
+            controller->c-string
+            controller->procedure
+            genome-nodes))
+
+(define value-limit 1e12)               ; interp.hpp's kValueLimit
+(define div-epsilon 1e-9)               ; interp.hpp's kDivEpsilon
+
+(define (genome-nodes genome)
+  "GENOME's nodes in postfix order, the root last: a constant as its value (a flonum), an input
+as (input . SLOT), an application as its primitive's name (a symbol), applied to the values
+of the nodes' subtrees before it."
+  (unless (genome? genome)
+    (throw 'wrong-type-arg "genome-nodes" "Wrong type argument in position ~A (expecting ~A): ~S"
+           (list 1 "genome" genome) (list genome)))
+  (%genome-nodes genome))
+
+(define arities
+  '((+ . 2) (- . 2) (* . 2) (/ . 2) (abs . 1) (iflz . 3) (> . 2) (< . 2) (sin . 1) (cos . 1)
+    (min . 2) (max . 2) (neg . 1)))
+
+(define (arity-of op) (assq-ref arities op))
+
+(define (check-controller subr controller)
+  (unless (controller? controller)
+    (throw 'wrong-type-arg subr "Wrong type argument in position ~A (expecting ~A): ~S"
+           (list 1 "controller" controller) (list controller))))
+
+;;; C
+
+(define (c-identifier? s)
+  "True if S is a C identifier (letters, digits and _, not starting with a digit)."
+  (and (string? s) (positive? (string-length s))
+       (not (char-numeric? (string-ref s 0)))
+       (string-every (lambda (c) (or (char=? c #\_) (and (char<? c #\x80) (or (char-alphabetic? c) (char-numeric? c))))) s)))
+
+(define (comment-text s)
+  "S safe inside a C block comment."
+  (let loop ((s s))
+    (let ((i (string-contains s "*/")))
+      (if i (loop (string-append (substring s 0 (+ i 1)) " " (substring s (+ i 1)))) s))))
+
+(define (c-double x)
+  "The C literal of the flonum X: Guile prints the shortest text that reads back to X, which
+is also a valid C double literal; negative values in parentheses."
+  (let ((text (number->string x)))
+    (if (char=? (string-ref text 0) #\-) (string-append "(" text ")") text)))
+
+(define (sanitized x)
+  "X as the evaluators see a constant or an input: 0 unless finite, then clamped."
+  (cond ((or (nan? x) (inf? x)) 0.0)
+        ((< x (- value-limit)) (- value-limit))
+        ((> x value-limit) value-limit)
+        (else x)))
+
+(define (c-helpers prefix)
+  "The static helper functions of a generated file, named PREFIX_*."
+  (format #f "static inline double ~a_clamp(double v) { return v < -1e12 ? -1e12 : (v > 1e12 ? 1e12 : v); }
+static inline double ~:*~a_in(double x) { return isfinite(x) ? ~:*~a_clamp(x) : 0.0; }
+static inline double ~:*~a_div(double a, double b) { return fabs(b) < 1e-9 ? 1.0 : ~:*~a_clamp(a / b); }
+static inline double ~:*~a_min(double a, double b) { return b < a ? b : a; }
+static inline double ~:*~a_max(double a, double b) { return a < b ? b : a; }
+" prefix))
+
+(define (c-expression prefix op args)
+  "The C expression of primitive OP applied to the C expressions ARGS."
+  (define (a i) (list-ref args i))
+  (case op
+    ((+) (format #f "~a_clamp(~a + ~a)" prefix (a 0) (a 1)))
+    ((-) (format #f "~a_clamp(~a - ~a)" prefix (a 0) (a 1)))
+    ((*) (format #f "~a_clamp(~a * ~a)" prefix (a 0) (a 1)))
+    ((/) (format #f "~a_div(~a, ~a)" prefix (a 0) (a 1)))
+    ((abs) (format #f "fabs(~a)" (a 0)))
+    ((iflz) (format #f "~a < 0.0 ? ~a : ~a" (a 0) (a 1) (a 2)))
+    ((>) (format #f "~a > ~a ? 1.0 : 0.0" (a 0) (a 1)))
+    ((<) (format #f "~a < ~a ? 1.0 : 0.0" (a 0) (a 1)))
+    ((sin) (format #f "sin(~a)" (a 0)))
+    ((cos) (format #f "cos(~a)" (a 0)))
+    ((min) (format #f "~a_min(~a, ~a)" prefix (a 0) (a 1)))
+    ((max) (format #f "~a_max(~a, ~a)" prefix (a 0) (a 1)))
+    ((neg) (format #f "-~a" (a 0)))
+    (else (raise-usage-error "controller->c" "unknown primitive ~s" op))))
+
+(define (c-genome-body port prefix nodes out-index)
+  "Write the statements computing NODES (postfix) into outputs[OUT-INDEX]: one local per
+operation, operands being locals, input reads or constants."
+  (let loop ((nodes nodes) (stack '()) (k 0))
+    (if (null? nodes)
+        (format port "    outputs[~a] = ~a;~%" out-index (car stack))
+        (let ((n (car nodes)))
+          (cond ((real? n) (loop (cdr nodes) (cons (c-double (sanitized n)) stack) k))
+                ((pair? n) (loop (cdr nodes) (cons (format #f "~a_in(inputs[~a])" prefix (cdr n)) stack) k))
+                (else
+                 (let* ((arity (arity-of n))
+                        (args (reverse (take stack arity)))
+                        (name (format #f "v~a" k)))
+                   (format port "    const double ~a = ~a;~%" name (c-expression prefix n args))
+                   (loop (cdr nodes) (cons name (drop stack arity)) (+ k 1)))))))))
+
+(define* (controller->c-string controller #:key (name "evomotion_controller"))
+  "The C source controller->c writes for CONTROLLER, as a string."
+  (check-controller "controller->c" controller)
+  (let ((name (if (symbol? name) (symbol->string name) name)))
+    (unless (c-identifier? name)
+      (raise-usage-error "controller->c" "#:name must be a C identifier (letters, digits and _, not starting with a digit), not ~s" name))
+    (let* ((dofs (controller-dofs controller))
+           (ops (controller-operators controller))
+           (inputs (map input->string (operator-set-inputs ops)))
+           (upper (string-upcase name)))
+      (call-with-output-string
+        (lambda (port)
+          (format port "/* ~a: a controller evolved by evomotion (creature ~a), as C.
+ *
+ * Generated by (controller->c ...). Standalone C99: it needs only <math.h> (link with -lm
+ * for sin and cos). ~a(inputs, outputs) reads ~a input values and writes ~a DOF values,
+ * the values genome-eval gives for each DOF genome (radians; the simulator then clamps each
+ * to its joint's range, inside the stops). Bit for bit only when compiled as evomotion is:
+ * without -ffast-math, with -ffp-contract=off and SSE2 doubles (no x87 excess precision),
+ * and with the same libm for sin and cos.
+ *
+ * inputs:~%" (comment-text name) (comment-text (symbol->string (controller-creature controller)))
+                  name (length inputs) (length dofs))
+          (for-each (lambda (i in) (format port " *   [~a] ~a~%" i (comment-text in))) (iota (length inputs)) inputs)
+          (format port " * outputs:~%")
+          (for-each (lambda (i d) (format port " *   [~a] ~a~%" i (comment-text (symbol->string d)))) (iota (length dofs)) dofs)
+          (format port " */
+#include <math.h>
+
+#if defined(__FAST_MATH__)
+#error \"~a: compile without -ffast-math: the protected operators need IEEE arithmetic\"
+#endif
+#if defined(__FLT_EVAL_METHOD__) && __FLT_EVAL_METHOD__ != 0
+#error \"~a: doubles must be evaluated in double precision (SSE2), not with excess precision\"
+#endif
+
+#define ~a_INPUT_COUNT ~a
+#define ~a_OUTPUT_COUNT ~a
+
+" name name upper (length inputs) upper (length dofs))
+          (display (c-helpers name) port)
+          (format port "~%void ~a(const double *inputs, double *outputs) {~%" name)
+          (for-each (lambda (i dof)
+                      (let ((nodes (genome-nodes (controller-genome controller dof))))
+                        (format port "  { /* ~a: ~a nodes */~%" (comment-text (symbol->string dof)) (length nodes))
+                        (c-genome-body port name nodes i)
+                        (format port "  }~%")))
+                    (iota (length dofs)) dofs)
+          (format port "}~%"))))))
+
+(define* (controller->c controller file #:key (name "evomotion_controller"))
+  "Write CONTROLLER as a standalone C function to FILE (atomically): void NAME(const double
+*inputs, double *outputs), reading one value per input of the controller's operator set (in
+the order of operator-set-inputs) and writing one value per DOF (in controller-dofs order),
+bit for bit the values genome-eval gives, when compiled with -ffp-contract=off and without
+-ffast-math. The file needs only <math.h>; NAME_INPUT_COUNT and NAME_OUTPUT_COUNT are
+defined. Returns FILE."
+  (check-controller "controller->c" controller)
+  (unless (string? file)
+    (throw 'wrong-type-arg "controller->c" "Wrong type argument in position ~A (expecting ~A): ~S"
+           (list 2 "file name" file) (list file)))
+  (%write-file-atomic file (controller->c-string controller #:name name))
+  file)
+
+;;; Scheme procedures
+
+(define (scheme-op op args)
+  "The closure computing primitive OP over the closures ARGS (each of the input vector)."
+  (define (clamp v) (cond ((< v (- value-limit)) (- value-limit)) ((> v value-limit) value-limit) (else v)))
+  (define (arg i) (list-ref args i))
+  (case op
+    ((+) (let ((a (arg 0)) (b (arg 1))) (lambda (in) (clamp (+ (a in) (b in))))))
+    ((-) (let ((a (arg 0)) (b (arg 1))) (lambda (in) (clamp (- (a in) (b in))))))
+    ((*) (let ((a (arg 0)) (b (arg 1))) (lambda (in) (clamp (* (a in) (b in))))))
+    ((/) (let ((a (arg 0)) (b (arg 1)))
+           (lambda (in) (let ((x (a in)) (y (b in))) (if (< (abs y) div-epsilon) 1.0 (clamp (/ x y)))))))
+    ((abs) (let ((a (arg 0))) (lambda (in) (abs (a in)))))
+    ((iflz) (let ((c (arg 0)) (a (arg 1)) (b (arg 2))) (lambda (in) (if (< (c in) 0.0) (a in) (b in)))))
+    ((>) (let ((a (arg 0)) (b (arg 1))) (lambda (in) (if (> (a in) (b in)) 1.0 0.0))))
+    ((<) (let ((a (arg 0)) (b (arg 1))) (lambda (in) (if (< (a in) (b in)) 1.0 0.0))))
+    ((sin) (let ((a (arg 0))) (lambda (in) (sin (a in)))))
+    ((cos) (let ((a (arg 0))) (lambda (in) (cos (a in)))))
+    ((min) (let ((a (arg 0)) (b (arg 1))) (lambda (in) (let ((x (a in)) (y (b in))) (if (< y x) y x)))))
+    ((max) (let ((a (arg 0)) (b (arg 1))) (lambda (in) (let ((x (a in)) (y (b in))) (if (< x y) y x)))))
+    ((neg) (let ((a (arg 0))) (lambda (in) (- (a in)))))
+    (else (raise-usage-error "controller->procedure" "unknown primitive ~s" op))))
+
+(define (genome-closure nodes)
+  "The closure of the input vector computing the genome whose postfix nodes are NODES."
+  (let loop ((nodes nodes) (stack '()))
+    (if (null? nodes)
+        (car stack)
+        (let ((n (car nodes)))
+          (cond ((real? n) (let ((v (sanitized n))) (loop (cdr nodes) (cons (lambda (in) v) stack))))
+                ((pair? n) (let ((slot (cdr n))) (loop (cdr nodes) (cons (lambda (in) (vector-ref in slot)) stack))))
+                (else
+                 (let ((arity (arity-of n)))
+                   (loop (cdr nodes) (cons (scheme-op n (reverse (take stack arity))) (drop stack arity))))))))))
+
+(define (controller->procedure controller)
+  "A Scheme procedure of the inputs (a list or vector with one real per input of CONTROLLER's
+operator set, as for genome-eval) returning the list of its DOF values, in controller-dofs
+order: bit for bit the values genome-eval gives for each DOF genome. Made once; each call
+costs no C++ call."
+  (check-controller "controller->procedure" controller)
+  (let* ((n (length (operator-set-inputs (controller-operators controller))))
+         (closures (map (lambda (dof) (genome-closure (genome-nodes (controller-genome controller dof))))
+                        (controller-dofs controller))))
+    (lambda (inputs)
+      (let ((values (cond ((vector? inputs) inputs)
+                          ((list? inputs) (list->vector inputs))
+                          (else (raise-usage-error "controller->procedure"
+                                                   "the inputs must be a list or vector of reals, not ~s" inputs)))))
+        (unless (= (vector-length values) n)
+          (raise-usage-error "controller->procedure" "expected ~a input values (one per input of the controller's operator set), got ~a"
+                             n (vector-length values)))
+        (let ((in (make-vector n 0.0)))
+          (do ((i 0 (+ i 1))) ((= i n))
+            (let ((x (vector-ref values i)))
+              (unless (real? x)
+                (raise-usage-error "controller->procedure" "input ~a is not a real: ~s" i x))
+              (vector-set! in i (sanitized (exact->inexact x)))))
+          (map (lambda (f) (f in)) closures))))))
