@@ -73,6 +73,7 @@ set(EVO_SCHEME_SOURCES
   evomotion/experiment.scm
   evomotion/viewer.scm
   evomotion/codegen.scm
+  evomotion/ablation.scm
   evomotion/main.scm)
 foreach(src ${EVO_SCHEME_SOURCES})
   configure_file(${src} ${CMAKE_BINARY_DIR}/scheme/${src} COPYONLY)

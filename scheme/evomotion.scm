@@ -24,4 +24,5 @@
    (evomotion evolve)
    (evomotion experiment)
    (evomotion viewer)
-   (evomotion codegen)))
+   (evomotion codegen)
+   (evomotion ablation)))
