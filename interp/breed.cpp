@@ -81,6 +81,7 @@ void breed_unit(uint64_t seed, uint64_t generation, size_t slot, size_t count, c
   Rng rng = Rng::stream(seed, generation, slot, Purpose::Breed);
   Controller children[2];
   const Controller* parents[2] = {nullptr, nullptr};
+  Origin origin[2];  // lineage: recorded alongside, never drawn from
   if (rng.chance(opt.crossover_rate)) {
     const size_t a = select(rng, fitness, opt);
     const size_t b = select(rng, fitness, opt);
@@ -89,19 +90,28 @@ void breed_unit(uint64_t seed, uint64_t generation, size_t slot, size_t count, c
     children[1] = std::move(kids.second);
     parents[0] = pop[a];
     parents[1] = pop[b];
+    origin[0].op = origin[1].op = BreedOp::Crossover;
+    origin[0].parents[0] = origin[1].parents[1] = static_cast<int64_t>(a);
+    origin[0].parents[1] = origin[1].parents[0] = static_cast<int64_t>(b);
     ++st.crossovers;
   } else {
     for (size_t k = 0; k < count; ++k) {
       const size_t p = select(rng, fitness, opt);
       children[k] = *pop[p];
       parents[k] = pop[p];
+      origin[k].op = BreedOp::Reproduction;
+      origin[k].parents[0] = static_cast<int64_t>(p);
       ++st.reproductions;
     }
   }
   const size_t dofs = pop.front()->dofs.size();
   for (size_t k = 0; k < count; ++k) {
+    size_t mutated = 0, subtree = 0;
     Controller child = mutate(rng, std::move(children[k]), ops, opt.mutation_rate, opt.subtree_mutation_share,
-                              kBreedMaxSubtree, &st.mutations);
+                              kBreedMaxSubtree, &mutated, &subtree);
+    st.mutations += mutated;
+    origin[k].point_mutations = static_cast<uint32_t>(mutated - subtree);
+    origin[k].subtree_mutations = static_cast<uint32_t>(subtree);
     for (size_t d = 0; d < dofs; ++d) {
       if (opt.limits.admits(child.genomes[d])) continue;
       const bool regenerate = opt.oversize == OversizePolicy::Regenerate ||
@@ -112,14 +122,17 @@ void breed_unit(uint64_t seed, uint64_t generation, size_t slot, size_t count, c
       if (!regenerate && opt.limits.admits(parent)) {
         child.genomes[d] = parent;
         ++st.oversize_koza;
+        ++origin[k].koza;
       } else {
         const uint64_t key = (slot + k) * dofs + d;
         Rng fresh = Rng::stream(seed, generation, key, Purpose::Regenerate);
         child.genomes[d] = fresh_genome(fresh, ops, opt.limits, opt.init_min, opt.init_max, key);
         ++st.oversize_regenerated;
+        ++origin[k].regenerated;
       }
     }
     out[slot + k] = std::move(child);
+    st.origins[slot + k] = origin[k];
   }
 }
 
@@ -219,6 +232,7 @@ std::vector<Controller> breed_from(uint64_t seed, uint64_t generation, const std
   const size_t n = pop.size();
   std::vector<Controller> out(n);
   BreedStats st;
+  st.origins.resize(n);
 
   // Elites: best first, ties by lower index; NaN and -inf are never elite.
   std::vector<size_t> order;
@@ -226,11 +240,15 @@ std::vector<Controller> breed_from(uint64_t seed, uint64_t generation, const std
     if (elite_eligible(fitness[i])) order.push_back(i);
   std::stable_sort(order.begin(), order.end(), [&](size_t x, size_t y) { return fitter(fitness[x], fitness[y]); });
   const size_t elites = std::min(order.size(), static_cast<size_t>(opt.elitism));
-  for (size_t e = 0; e < elites; ++e) out[e] = *pop[order[e]];
+  for (size_t e = 0; e < elites; ++e) {
+    out[e] = *pop[order[e]];
+    st.origins[e].op = BreedOp::Elite;
+    st.origins[e].parents[0] = static_cast<int64_t>(order[e]);
+  }
 
   for (size_t slot = elites; slot < n; slot += 2)
     breed_unit(seed, generation, slot, std::min<size_t>(2, n - slot), pop, fitness, ops, opt, out, st);
-  if (stats) *stats = st;
+  if (stats) *stats = std::move(st);
   return out;
 }
 

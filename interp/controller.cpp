@@ -95,13 +95,13 @@ std::pair<Controller, Controller> crossover(Rng& rng, const Controller& a, const
 }
 
 Controller mutate(Rng& rng, const Controller& c, const OperatorSet& ops, double rate, double subtree_share,
-                  int max_subtree, size_t* mutations) {
+                  int max_subtree, size_t* mutations, size_t* subtree) {
   require_shape(c, "mutate");
-  return mutate(rng, Controller(c), ops, rate, subtree_share, max_subtree, mutations);
+  return mutate(rng, Controller(c), ops, rate, subtree_share, max_subtree, mutations, subtree);
 }
 
 Controller mutate(Rng& rng, Controller&& c, const OperatorSet& ops, double rate, double subtree_share,
-                  int max_subtree, size_t* mutations) {
+                  int max_subtree, size_t* mutations, size_t* subtree) {
   require_shape(c, "mutate");
   if (!(rate >= 0.0 && rate <= 1.0)) throw UsageError("mutate: rate must be in [0, 1]");
   if (!(subtree_share >= 0.0 && subtree_share <= 1.0))
@@ -109,8 +109,10 @@ Controller mutate(Rng& rng, Controller&& c, const OperatorSet& ops, double rate,
   Controller out = std::move(c);
   for (Genome& g : out.genomes) {
     if (!rng.chance(rate)) continue;
-    g = rng.chance(subtree_share) ? subtree_mutation(rng, g, ops, max_subtree) : point_mutation(rng, g, ops);
+    const bool whole_subtree = rng.chance(subtree_share);
+    g = whole_subtree ? subtree_mutation(rng, g, ops, max_subtree) : point_mutation(rng, g, ops);
     if (mutations) ++*mutations;
+    if (subtree && whole_subtree) ++*subtree;
   }
   return out;
 }

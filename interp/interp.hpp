@@ -409,13 +409,15 @@ std::pair<Controller, Controller> crossover(Rng& rng, const Controller& a, const
                                             double internal_bias = 0.9);
 /// Mutates each DOF genome independently with probability `rate`: subtree mutation (at most
 /// `max_subtree` new nodes) with probability `subtree_share`, else point mutation. Adds the
-/// number of mutated genomes to *mutations when given.
+/// number of mutated genomes to *mutations, and of subtree-mutated ones to *subtree, when given.
 Controller mutate(Rng& rng, const Controller& c, const OperatorSet& ops, double rate,
-                  double subtree_share = 0.5, int max_subtree = 15, size_t* mutations = nullptr);
+                  double subtree_share = 0.5, int max_subtree = 15, size_t* mutations = nullptr,
+                  size_t* subtree = nullptr);
 /// The same on a controller given up by the caller: mutated in place and returned, without
 /// the copy (the same draws and result as the overload above).
 Controller mutate(Rng& rng, Controller&& c, const OperatorSet& ops, double rate,
-                  double subtree_share = 0.5, int max_subtree = 15, size_t* mutations = nullptr);
+                  double subtree_share = 0.5, int max_subtree = 15, size_t* mutations = nullptr,
+                  size_t* subtree = nullptr);
 
 // ---------------------------------------------------------------------------
 // Breeding
@@ -439,10 +441,29 @@ struct BreedOptions {
   int init_max = 6;
 };
 
-/// Counts of what a breed step did, for statistics.
+/// How a child of breed() was made.
+enum class BreedOp : uint8_t {
+  Elite,         ///< copied unchanged: one of the best
+  Reproduction,  ///< a copy of a selected parent (then possibly mutated)
+  Crossover,     ///< homologous crossover of two selected parents (then possibly mutated)
+};
+
+/// Where one child of breed() came from: its operator, its parents (indices into the parent
+/// population) and what changed it afterwards. Recording it draws nothing.
+struct Origin {
+  BreedOp op = BreedOp::Reproduction;
+  int64_t parents[2] = {-1, -1};  ///< Crossover: the parent it carries (first) and the donor; else parents[0] only
+  uint32_t point_mutations = 0;   ///< DOF genomes point-mutated
+  uint32_t subtree_mutations = 0; ///< DOF genomes subtree-mutated
+  uint32_t koza = 0;              ///< oversized DOF genomes restored from parents[0] (Koza)
+  uint32_t regenerated = 0;       ///< oversized DOF genomes replaced by fresh ones
+};
+
+/// Counts of what a breed step did, for statistics, and where each child came from.
 struct BreedStats {
   size_t crossovers = 0, reproductions = 0, mutations = 0;
   size_t oversize_koza = 0, oversize_regenerated = 0;
+  std::vector<Origin> origins;  ///< one per child, in population order (lineage)
 };
 
 /// One generation of breeding: returns the next population of the same size.

@@ -156,7 +156,24 @@ SCM prim_breed(SCM seed, SCM generation, SCM pop, SCM fitness, SCM options) {
     SCM counts = scm_list_5(entry("crossovers", stats.crossovers), entry("reproductions", stats.reproductions),
                             entry("mutations", stats.mutations), entry("oversize-koza", stats.oversize_koza),
                             entry("oversize-regenerated", stats.oversize_regenerated));
-    return scm_values(scm_list_2(out, counts));
+    // Lineage: one #(OP PARENT-A PARENT-B POINT SUBTREE KOZA REGENERATED) per child, OP elite,
+    // reproduction or crossover, a missing parent -1.
+    SCM ops_names[3] = {scm_from_utf8_symbol("elite"), scm_from_utf8_symbol("reproduction"),
+                        scm_from_utf8_symbol("crossover")};
+    SCM origins = scm_c_make_vector(n, SCM_BOOL_F);
+    for (size_t i = 0; i < n; ++i) {
+      const Origin& o = stats.origins[i];
+      SCM v = scm_c_make_vector(7, SCM_BOOL_F);
+      scm_c_vector_set_x(v, 0, ops_names[static_cast<size_t>(o.op)]);
+      scm_c_vector_set_x(v, 1, scm_from_int64(o.parents[0]));
+      scm_c_vector_set_x(v, 2, scm_from_int64(o.parents[1]));
+      scm_c_vector_set_x(v, 3, scm_from_uint32(o.point_mutations));
+      scm_c_vector_set_x(v, 4, scm_from_uint32(o.subtree_mutations));
+      scm_c_vector_set_x(v, 5, scm_from_uint32(o.koza));
+      scm_c_vector_set_x(v, 6, scm_from_uint32(o.regenerated));
+      scm_c_vector_set_x(origins, i, v);
+    }
+    return scm_values(scm_list_3(out, counts, origins));
   });
 }
 

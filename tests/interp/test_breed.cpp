@@ -493,3 +493,58 @@ TEST_CASE("mutate on a controller given up equals mutate on a copy", "[breed][mu
   }
   CHECK(changed > 5);  // rate 0.5 really mutates
 }
+
+TEST_CASE("breed reports each child's origin without changing any draw", "[breed][lineage]") {
+  const OperatorSet ops = test_ops();
+  BreedOptions opt;
+  opt.elitism = 2;
+  opt.mutation_rate = 0.3;
+  opt.crossover_rate = 0.7;
+  opt.limits = Limits{LimitType::Size, 12, 0.1};  // small: some children are oversized
+  opt.init_max = 4;
+  const auto pop = population(41, ops, Limits{LimitType::Size, 12, 0.0});
+  const auto f = spread_fitness(41);
+  BreedStats st;
+  const auto with = breed(8, 3, pop, f, ops, opt, &st);
+  CHECK(with == breed(8, 3, pop, f, ops, opt));  // the same children with or without stats
+  REQUIRE(st.origins.size() == pop.size());
+
+  // The elites: the best two, in order.
+  CHECK(st.origins[0].op == BreedOp::Elite);
+  CHECK(st.origins[0].parents[0] == static_cast<int64_t>(best_index(f)));
+  CHECK(st.origins[1].op == BreedOp::Elite);
+  CHECK(with[1] == pop[static_cast<size_t>(st.origins[1].parents[0])]);
+
+  size_t crossovers = 0, reproductions = 0, mutations = 0, koza = 0, regenerated = 0;
+  for (size_t i = 2; i < pop.size(); ++i) {
+    const Origin& o = st.origins[i];
+    mutations += o.point_mutations + o.subtree_mutations;
+    koza += o.koza;
+    regenerated += o.regenerated;
+    if (o.op == BreedOp::Crossover) {
+      ++crossovers;
+      REQUIRE(o.parents[0] >= 0);
+      REQUIRE(o.parents[1] >= 0);
+      // a bred pair shares its parents, each child carrying the other's first parent second
+      if ((i - 2) % 2 == 0 && i + 1 < pop.size()) {
+        CHECK(st.origins[i + 1].op == BreedOp::Crossover);
+        CHECK(st.origins[i + 1].parents[0] == o.parents[1]);
+        CHECK(st.origins[i + 1].parents[1] == o.parents[0]);
+      }
+    } else {
+      REQUIRE(o.op == BreedOp::Reproduction);
+      ++reproductions;
+      CHECK(o.parents[1] == -1);
+      // an untouched reproduction is a copy of its parent
+      if (o.point_mutations + o.subtree_mutations + o.koza + o.regenerated == 0)
+        CHECK(with[i] == pop[static_cast<size_t>(o.parents[0])]);
+    }
+  }
+  CHECK(mutations == st.mutations);
+  CHECK(koza == st.oversize_koza);
+  CHECK(regenerated == st.oversize_regenerated);
+  CHECK(reproductions == st.reproductions);
+  CHECK(crossovers > 0);
+  CHECK(reproductions > 0);
+  CHECK(mutations > 0);
+}
