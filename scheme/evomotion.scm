@@ -23,4 +23,6 @@
    (evomotion checkpoints)
    (evomotion evolve)
    (evomotion experiment)
-   (evomotion viewer)))
+   (evomotion viewer)
+   (evomotion codegen)
+   (evomotion ablation)))
