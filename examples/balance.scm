@@ -23,6 +23,12 @@
   (evolve task #:pop (number-option 'pop 200) #:generations (number-option 'generations 15)
           #:seed (number-option 'seed 1) #:out out))
 
+;; Ctrl-C: outside the REPL the program has already exited (status 130) after the checkpoint;
+;; loaded from the REPL, evolve returns the run so far, which is not a result to report.
+(when (result-interrupted? result)
+  (format #t "interrupted after generation ~a; not reporting a truncated run~%" (result-generation result))
+  (exit 130))
+
 (let ((run (result-best-run result)))
   (format #t "best fitness ~,4f: moved ~,3f m along the beam in ~a steps (~a)~%"
           (result-best-fitness result)

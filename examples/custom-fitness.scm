@@ -34,5 +34,11 @@
   (evolve task #:pop (number-option 'pop 150) #:generations (number-option 'generations 10)
           #:out out))
 
+;; Ctrl-C: outside the REPL the program has already exited (status 130) after the checkpoint;
+;; loaded from the REPL, evolve returns the run so far, which is not a result to report.
+(when (result-interrupted? result)
+  (format #t "interrupted after generation ~a; not reporting a truncated run~%" (result-generation result))
+  (exit 130))
+
 (format #t "best: ~,4f; its style points in the last generation: ~a~%"
         (result-best-fitness result) (result-best-terms result))

@@ -13,10 +13,14 @@
 
 ;; A short run gives a controller to start from (or read one: (read-controller "best.gp")).
 (define first-run (evolve task #:pop (number-option 'pop 100) #:generations 3 #:seed 7 #:progress #f))
+(unless (result-best first-run)   ; interrupted (in the REPL) before generation 0 finished
+  (format #t "interrupted before the first run had a best; stopping~%")
+  (exit 130))
 (define evolved (result-best first-run))
 
-;; Swing both shoulders with a hand-written oscillator on the time input.
-(define swing (string->genome "(iflz (- (abs (- time (* 2 (/ time 2)))) 0.5) 0.8 -0.8)"))
+;; Swing both shoulders with a hand-written oscillator on the time input (seconds): a square
+;; wave between -0.8 and 0.8 rad, switching every 1.05 s (the sign of sin(3 time)).
+(define swing (string->genome "(iflz (sin (* 3 time)) -0.8 0.8)"))
 (define edited (controller-set-genome (controller-set-genome evolved 'left-shoulder-y swing)
                                       'right-shoulder-y swing))
 (ensure-directory out)
@@ -28,4 +32,7 @@
 (define result
   (evolve task #:pop (number-option 'pop 100) #:generations (number-option 'generations 8)
           #:seeds (list (read-controller (string-append out "/seed.gp"))) #:out out))
+(when (result-interrupted? result)
+  (format #t "interrupted; not reporting a truncated run~%")
+  (exit 130))
 (format #t "seeded run's best: ~,4f~%" (result-best-fitness result))

@@ -32,6 +32,12 @@
           #:checkpoint (string-append out "/checkpoints")
           #:out out))
 
+;; Ctrl-C: outside the REPL the program has already exited (status 130) after the checkpoint;
+;; loaded from the REPL, evolve returns the run so far, which is not a result to report.
+(when (result-interrupted? result)
+  (format #t "interrupted after generation ~a; not reporting a truncated run~%" (result-generation result))
+  (exit 130))
+
 (let ((run (result-best-run result)))
   (format #t "best fitness ~,4f: ~a steps, ended ~a, final position ~a~%"
           (result-best-fitness result) (run-steps run) (run-exit-reason run) (run-final-position run)))

@@ -191,6 +191,11 @@ ReadResult read_all(std::string_view text, const ReadOptions& opt) {
   Scanner s(text, opt);
   ReadResult out;
   std::vector<Datum> open;  // lists not yet closed, outermost first
+  // A .gp section form ((dof ...), (meta ...), ...) that starts inside another form rather
+  // than directly in the top-level one: the likeliest place of a missing ")". The first
+  // such list still open there, and where the section starts.
+  Pos suspect_open, suspect_section;
+  std::string suspect_head;
   auto emit = [&](Datum&& d) {
     if (open.empty())
       out.data.push_back(std::move(d));
@@ -222,8 +227,23 @@ ReadResult read_all(std::string_view text, const ReadOptions& opt) {
     } else {
       size_t from = at.offset;
       while (!s.done() && !is_delimiter(s.peek())) s.advance();
-      emit(make_atom(s, s.slice(from, s.pos().offset), at));
+      const std::string_view atom = s.slice(from, s.pos().offset);
+      if (suspect_head.empty() && open.size() >= 3 && open.back().items.empty() &&
+          (atom == "dof" || atom == "meta" || atom == "creature" || atom == "operators" || atom == "constants")) {
+        const Datum& enclosing = open[open.size() - 2];
+        suspect_open.line = enclosing.line;
+        suspect_open.column = enclosing.column;
+        suspect_section.line = open.back().line;
+        suspect_section.column = open.back().column;
+        suspect_head = atom;
+      }
+      emit(make_atom(s, atom, at));
     }
+  }
+  if (!open.empty() && !suspect_head.empty()) {
+    s.fail(suspect_open, "unclosed \"(\": the form opened here is still open where (" + suspect_head +
+                             " starts at line " + std::to_string(suspect_section.line) + ", column " +
+                             std::to_string(suspect_section.column) + "; expected \")\" before it");
   }
   if (!open.empty()) {
     const Datum& d = open.back();

@@ -5,17 +5,33 @@
 #   - libguile-evomotion.so, a Guile extension that (evomotion primitives) loads with
 #     load-extension when the module is used from a plain `guile`;
 #   - build/bin/evomotion, which links the glue statically and registers it with
-#     scm_c_register_extension under the very path strings the module asks for, so the same
+#     scm_c_register_extension under the name (evomotion builtin) gives (evomotion config), so the
 #     load-extension call finds it without dlopen.
 include(${CMAKE_CURRENT_SOURCE_DIR}/xml.cmake)
 pkg_check_modules(GUILE REQUIRED IMPORTED_TARGET guile-3.0)
-pkg_get_variable(GUILE_PC_SITEDIR guile-3.0 sitedir)
-pkg_get_variable(GUILE_PC_EXTENSIONDIR guile-3.0 extensiondir)
+pkg_get_variable(GUILE_EFFECTIVE_VERSION guile-3.0 effective_version)
+include(GNUInstallDirs)
 
-set(EVO_GUILE_SITE_DIR "${GUILE_PC_SITEDIR}" CACHE PATH
-    "Where cmake --install puts the (evomotion) Scheme modules (default: Guile's sitedir)")
-set(EVO_GUILE_EXTENSION_DIR "${GUILE_PC_EXTENSIONDIR}" CACHE PATH
-    "Where cmake --install puts libguile-evomotion (default: Guile's extensiondir)")
+# Install locations, relative to the install prefix (cmake --install --prefix P puts
+# everything under P, and the installed executable finds its modules relative to itself).
+# An absolute path is used as it is.
+set(EVO_GUILE_SITE_DIR "${CMAKE_INSTALL_DATADIR}/guile/site/${GUILE_EFFECTIVE_VERSION}" CACHE PATH
+    "Where cmake --install puts the (evomotion) Scheme modules (relative: to the prefix)")
+set(EVO_GUILE_EXTENSION_DIR "lib/guile/${GUILE_EFFECTIVE_VERSION}/extensions" CACHE PATH
+    "Where cmake --install puts libguile-evomotion (relative: to the prefix)")
+# Absolute forms for the configured prefix (the fallback when the executable is not where it
+# was installed), and the paths from the bin directory and from the site directory, which the
+# executable and (evomotion config) use to find the modules and the extension wherever the
+# prefix was moved to.
+foreach(dir SITE EXTENSION)
+  if(IS_ABSOLUTE "${EVO_GUILE_${dir}_DIR}")
+    set(EVO_ABS_${dir}_DIR "${EVO_GUILE_${dir}_DIR}")
+  else()
+    set(EVO_ABS_${dir}_DIR "${CMAKE_INSTALL_PREFIX}/${EVO_GUILE_${dir}_DIR}")
+  endif()
+endforeach()
+file(RELATIVE_PATH EVO_BIN_TO_SITE "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}" "${EVO_ABS_SITE_DIR}")
+file(RELATIVE_PATH EVO_SITE_TO_EXTENSION "${EVO_ABS_SITE_DIR}" "${EVO_ABS_EXTENSION_DIR}")
 
 # The glue: boundary, foreign-object wrappers, registries. Position independent: it also goes
 # into the shared extension.
@@ -40,24 +56,24 @@ add_library(guile-evomotion MODULE $<TARGET_OBJECTS:evo_scheme_glue>)
 target_link_libraries(guile-evomotion PRIVATE evo_scheme_glue)
 set_target_properties(guile-evomotion PROPERTIES PREFIX "lib" OUTPUT_NAME guile-evomotion)
 
-set(EVO_INSTALLED_EXTENSION "${EVO_GUILE_EXTENSION_DIR}/libguile-evomotion${CMAKE_SHARED_MODULE_SUFFIX}")
+set(EVO_EXTENSION_NAME "libguile-evomotion${CMAKE_SHARED_MODULE_SUFFIX}")
+set(EVO_INSTALLED_EXTENSION "${EVO_ABS_EXTENSION_DIR}/${EVO_EXTENSION_NAME}")
 
 # The executable: the same glue, linked in.
 add_executable(evomotion main.cpp $<TARGET_OBJECTS:evo_scheme_glue>)
 target_link_libraries(evomotion PRIVATE evo_scheme_glue)
 target_compile_definitions(evomotion PRIVATE
   EVO_VERSION="${PROJECT_VERSION}"
-  EVO_BUILD_EXTENSION="$<TARGET_FILE:guile-evomotion>"
-  EVO_INSTALLED_EXTENSION="${EVO_INSTALLED_EXTENSION}"
-  EVO_BUILD_BIN_DIR="${CMAKE_RUNTIME_OUTPUT_DIRECTORY}"
-  EVO_BUILD_SCHEME_DIR="${CMAKE_BINARY_DIR}/scheme"
-  EVO_INSTALLED_SCHEME_DIR="${EVO_GUILE_SITE_DIR}")
+  EVO_BIN_TO_BUILD_SCHEME="../scheme"
+  EVO_BIN_TO_INSTALLED_SCHEME="${EVO_BIN_TO_SITE}"
+  EVO_INSTALLED_SCHEME_DIR="${EVO_ABS_SITE_DIR}")
 # The build-tree module names the build-tree extension, so build it with the executable.
 add_dependencies(evomotion guile-evomotion)
 
 # Scheme sources: copied into build/scheme/ (re-copied when they change), plus
-# (evomotion config), generated twice: naming the build-tree extension for build/scheme/ and
-# the installed one for the installed module.
+# (evomotion config), generated twice: finding the extension at ../lib from build/scheme/, and
+# at the installed extension directory from the installed site directory (each relative to
+# where the module itself was found, so a copied tree or a moved prefix loads its own).
 set(EVO_SCHEME_SOURCES
   evomotion.scm
   evomotion/primitives.scm
@@ -76,15 +92,22 @@ set(EVO_SCHEME_SOURCES
 foreach(src ${EVO_SCHEME_SOURCES})
   configure_file(${src} ${CMAKE_BINARY_DIR}/scheme/${src} COPYONLY)
 endforeach()
-# configure_file fills @VARS@, file(GENERATE) then evaluates the generator expression.
-set(EVO_EXTENSION_FILE "$<TARGET_FILE:guile-evomotion>")
-configure_file(evomotion/config.scm.in ${CMAKE_CURRENT_BINARY_DIR}/build-config.scm.gen @ONLY)
-file(GENERATE OUTPUT ${CMAKE_BINARY_DIR}/scheme/evomotion/config.scm
-     INPUT ${CMAKE_CURRENT_BINARY_DIR}/build-config.scm.gen)
+file(RELATIVE_PATH EVO_EXTENSION_RELATIVE "${CMAKE_BINARY_DIR}/scheme" "${CMAKE_LIBRARY_OUTPUT_DIRECTORY}/${EVO_EXTENSION_NAME}")
+set(EVO_EXTENSION_FILE "${CMAKE_LIBRARY_OUTPUT_DIRECTORY}/${EVO_EXTENSION_NAME}")
+file(RELATIVE_PATH EVO_DOC_RELATIVE "${CMAKE_BINARY_DIR}/scheme" "${CMAKE_SOURCE_DIR}/docs")
+file(RELATIVE_PATH EVO_EXAMPLES_RELATIVE "${CMAKE_BINARY_DIR}/scheme" "${CMAKE_SOURCE_DIR}/examples")
+set(EVO_DOC_DIR "${CMAKE_SOURCE_DIR}/docs")
+set(EVO_EXAMPLES_DIR "${CMAKE_SOURCE_DIR}/examples")
+configure_file(evomotion/config.scm.in ${CMAKE_BINARY_DIR}/scheme/evomotion/config.scm @ONLY)
+set(EVO_EXTENSION_RELATIVE "${EVO_SITE_TO_EXTENSION}/${EVO_EXTENSION_NAME}")
 set(EVO_EXTENSION_FILE "${EVO_INSTALLED_EXTENSION}")
+file(RELATIVE_PATH EVO_DOC_RELATIVE "${EVO_ABS_SITE_DIR}" "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DOCDIR}")
+set(EVO_EXAMPLES_RELATIVE "${EVO_DOC_RELATIVE}/examples")
+set(EVO_DOC_DIR "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DOCDIR}")
+set(EVO_EXAMPLES_DIR "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DOCDIR}/examples")
 configure_file(evomotion/config.scm.in ${CMAKE_CURRENT_BINARY_DIR}/install/evomotion/config.scm @ONLY)
 
-install(TARGETS evomotion RUNTIME DESTINATION bin)
+install(TARGETS evomotion RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS guile-evomotion LIBRARY DESTINATION ${EVO_GUILE_EXTENSION_DIR})
 install(FILES evomotion.scm DESTINATION ${EVO_GUILE_SITE_DIR})
 foreach(src ${EVO_SCHEME_SOURCES})
@@ -94,3 +117,11 @@ foreach(src ${EVO_SCHEME_SOURCES})
 endforeach()
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/install/evomotion/config.scm
         DESTINATION ${EVO_GUILE_SITE_DIR}/evomotion)
+
+# The documentation, the examples and the man page, so that --help, the REPL's greeting and
+# `man evomotion` point at files that exist once installed.
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/docs/ DESTINATION ${CMAKE_INSTALL_DOCDIR}
+        PATTERN "evomotion.1" EXCLUDE)
+install(DIRECTORY ${CMAKE_SOURCE_DIR}/examples/ DESTINATION ${CMAKE_INSTALL_DOCDIR}/examples
+        PATTERN "CMakeLists.txt" EXCLUDE PATTERN "*.cpp" EXCLUDE)
+install(FILES ${CMAKE_SOURCE_DIR}/docs/evomotion.1 DESTINATION ${CMAKE_INSTALL_MANDIR}/man1)

@@ -2,7 +2,9 @@
 #include "scheme/arguments.hpp"
 #include "scheme/boundary.hpp"
 #include "scheme/glue.hpp"
+#include "scheme/sim_glue.hpp"
 
+#include <algorithm>
 #include <optional>
 #include <set>
 
@@ -100,6 +102,61 @@ SCM prim_make(SCM dofs, SCM genomes, SCM creature, SCM meta) {
 
 /// (%read-controller FILE RESOLVER): RESOLVER is #f (the creature registry), a list of input
 /// names, or a procedure from a creature name (a symbol) to a list of input names.
+/// The list of `names`, space separated.
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : " ") + n;
+  return s;
+}
+
+/// Throws a ParseError, positioned in `file`, unless the controller's DOFs are exactly the
+/// registered creature's, in its order: an unknown or repeated-out-of-order DOF at its name,
+/// a missing one at the (controller form. Only for creatures in the registry (known DOFs).
+void check_file_dofs(const std::string& file, std::string_view text, const ControllerFile& f) {
+  const std::vector<std::string> known = known_creatures();
+  if (std::find(known.begin(), known.end(), f.creature) == known.end()) return;
+  const std::vector<std::string> want = registered_creature(f.creature).dof_names();
+  const std::vector<std::string>& have = f.controller.dofs;
+  if (have == want) return;
+  ReadOptions opt;
+  opt.file = file;
+  const std::vector<Datum> data = read_data(text, opt);
+  int top_line = 1, top_column = 1;
+  std::vector<const Datum*> names;  // the NAME datum of each (dof NAME ...), in file order
+  if (!data.empty()) {
+    top_line = data[0].line;
+    top_column = data[0].column;
+    for (const Datum& d : data[0].items)
+      if (d.kind == Datum::Kind::List && d.items.size() >= 2 && d.items[0].kind == Datum::Kind::Symbol &&
+          d.items[0].text == "dof")
+        names.push_back(&d.items[1]);
+  }
+  const std::string dofs = "creature " + f.creature + " has the DOFs " + joined(want);
+  for (size_t i = 0; i < have.size(); ++i)
+    if (std::find(want.begin(), want.end(), have[i]) == want.end()) {
+      const int line = i < names.size() ? names[i]->line : top_line;
+      const int column = i < names.size() ? names[i]->column : top_column;
+      throw ParseError(file, line, column, "unknown DOF " + have[i] + ": " + dofs);
+    }
+  std::vector<std::string> missing;
+  for (const std::string& w : want)
+    if (std::find(have.begin(), have.end(), w) == have.end()) missing.push_back(w);
+  if (!missing.empty())
+    throw ParseError(file, top_line, top_column,
+                     "missing (dof " + missing.front() + " ...)" +
+                         (missing.size() > 1 ? " and " + std::to_string(missing.size() - 1) + " more (" +
+                                                   joined(std::vector<std::string>(missing.begin() + 1, missing.end())) + ")"
+                                             : std::string()) +
+                         ": " + dofs + ", one genome each");
+  for (size_t i = 0; i < have.size(); ++i)
+    if (have[i] != want[i]) {
+      const int line = i < names.size() ? names[i]->line : top_line;
+      const int column = i < names.size() ? names[i]->column : top_column;
+      throw ParseError(file, line, column, "DOF " + have[i] + " is out of order: expected " + want[i] + " here; " +
+                                               dofs + ", in this order");
+    }
+}
+
 SCM prim_read(SCM path, SCM resolver) {
   const char* subr = "read-controller";
   require(scm_is_string(path), path, 1, subr, "string");
@@ -123,7 +180,9 @@ SCM prim_read(SCM path, SCM resolver) {
     };
     ReadOptions opt;
     opt.file = file;
-    ControllerFile f = read_controller_file(read_file(file), inputs_for, opt);
+    const std::string text = read_file(file);
+    ControllerFile f = read_controller_file(text, inputs_for, opt);
+    check_file_dofs(file, text, f);
     ControllerBox box;
     box.ops = std::make_shared<const OperatorSet>(file_operator_set(f, resolved.value_or(std::vector<std::string>{})));
     box.controller = std::move(f.controller);
@@ -188,6 +247,8 @@ SCM prim_set_genome(SCM c, SCM dof, SCM g) {
     const GenomeBox& gb = genome_of(g);
     require_compatible(gb, *box.ops, name);
     box.controller.genomes[i] = gb.genome;
+    // A fitness in the metadata was scored for the old genomes: it would now be wrong.
+    std::erase_if(box.meta, [](const std::pair<std::string, std::string>& e) { return e.first == "fitness"; });
     return wrap_controller(std::move(box));
   });
 }

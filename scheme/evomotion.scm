@@ -4,15 +4,19 @@
 ;;;   (genome->string (string->genome "(+ 1 2)"))
 ;;;
 ;;; The API lives in one submodule per concept, each over the C++ primitives of
-;;; (evomotion primitives); this module's public interface re-exports each submodule's whole
-;;; public interface. To add a concept (tasks, simulation, evolve, checkpoints): write
+;;; (evomotion primitives); this module re-exports every name of each submodule's public
+;;; interface. To add a concept (tasks, simulation, evolve, checkpoints): write
 ;;; scheme/evomotion/CONCEPT.scm (and scheme/CONCEPT_glue.cpp for its primitives), list it in
 ;;; scheme/CMakeLists.txt, and add it to the list below. See docs/scheme.md.
 (define-module (evomotion))
 
+;; Each submodule's public names are imported and re-exported one by one (not module-use! on
+;; the public interface), so the interface lists them: ,apropos and module-map find them.
 (for-each
  (lambda (name)
-   (module-use! (module-public-interface (current-module)) (resolve-interface name)))
+   (let ((interface (resolve-interface name)))
+     (module-use! (current-module) interface)
+     (module-re-export! (current-module) (module-map (lambda (symbol variable) symbol) interface))))
  '((evomotion errors)
    (evomotion operators)
    (evomotion genomes)

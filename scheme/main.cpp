@@ -1,13 +1,19 @@
 // scheme/main.cpp: the evomotion executable.
 //
 // It boots Guile, registers the statically linked extension (so the module's load-extension
-// needs no dlopen), points %load-path at the build tree's modules when it runs from the build
-// tree, and hands the command line to (evomotion main), where the modes live (docs/scheme.md).
+// needs no dlopen), puts the modules found relative to the executable (bin/../scheme in a
+// build tree, bin/../share/guile/site/3.0 in an install prefix; either may have been copied or
+// moved) first on %load-path, and hands the command line to (evomotion main), where the modes
+// live (docs/scheme.md).
 #include "scheme/extension.hpp"
 
 #include <libguile.h>
 
+#include <algorithm>
 #include <clocale>
+#include <cstdio>
+#include <string>
+#include <vector>
 
 #include <cstdlib>
 #include <cstring>
@@ -15,26 +21,81 @@
 
 namespace {
 
+/// The name the built-in extension is registered under; (evomotion builtin) gives it to
+/// (evomotion config).
+constexpr const char* kBuiltinExtension = "evomotion-builtin";
+
 /// The init function in the form scm_c_register_extension wants.
 void init_registered(void*) { evomotion_init_extension(); }
 
-/// Registers the built-in extension under every name a copy of (evomotion config) may ask for:
-/// the build tree's library and the installed one.
-void register_extension() {
-  scm_c_register_extension(EVO_BUILD_EXTENSION, "evomotion_init_extension", init_registered, nullptr);
-  scm_c_register_extension(EVO_INSTALLED_EXTENSION, "evomotion_init_extension", init_registered, nullptr);
+/// Body of (evomotion builtin): %evomotion-builtin-extension, the name to load-extension.
+void init_builtin_module(void*) {
+  scm_c_define("%evomotion-builtin-extension", scm_from_utf8_string(kBuiltinExtension));
+  scm_c_export("%evomotion-builtin-extension", nullptr);
 }
 
-/// True if this process is the executable in the build tree's bin directory.
-bool running_from_build_tree() {
+/// Registers the statically linked extension and the module (evomotion builtin) that tells
+/// (evomotion config) to load it (so no dlopen of a libguile-evomotion happens).
+void register_extension() {
+  scm_c_register_extension(kBuiltinExtension, "evomotion_init_extension", init_registered, nullptr);
+  scm_c_define_module("evomotion builtin", init_builtin_module, nullptr);
+}
+
+/// The directory holding this executable (from /proc/self/exe, symlinks resolved), or "".
+std::string executable_dir() {
   char self[4096];
   const ssize_t n = readlink("/proc/self/exe", self, sizeof self - 1);
-  if (n <= 0) return false;
+  if (n <= 0) return "";
   self[n] = '\0';
   const char* slash = std::strrchr(self, '/');
-  if (!slash) return false;
-  const size_t dir_len = static_cast<size_t>(slash - self);
-  return dir_len == std::strlen(EVO_BUILD_BIN_DIR) && std::strncmp(self, EVO_BUILD_BIN_DIR, dir_len) == 0;
+  return slash ? std::string(self, static_cast<size_t>(slash - self)) : std::string();
+}
+
+/// True if DIR holds the (evomotion) modules.
+bool has_modules(const std::string& dir) {
+  return access((dir + "/evomotion/main.scm").c_str(), R_OK) == 0;
+}
+
+/// Where this executable's modules are: next to it in a build tree (bin/../scheme) or an
+/// install prefix (bin/../share/guile/site/3.0), wherever the tree or prefix was copied or
+/// moved to; "" if neither holds them (then %load-path and the configured install directory
+/// are searched).
+std::string own_module_dir() {
+  const std::string bin = executable_dir();
+  if (bin.empty()) return "";
+  for (const char* relative : {EVO_BIN_TO_BUILD_SCHEME, EVO_BIN_TO_INSTALLED_SCHEME}) {
+    const std::string dir = bin + "/" + relative;
+    if (has_modules(dir)) return dir;
+  }
+  return "";
+}
+
+/// Puts this executable's modules first on %load-path (or, when they are not beside it, the
+/// configured install directory last). Returns the directories searched, for the message when
+/// the modules are missing.
+std::vector<std::string> set_load_path() {
+  SCM load_path = scm_c_lookup("%load-path");
+  SCM dirs = scm_variable_ref(load_path);
+  std::vector<std::string> searched;
+  const std::string bin = executable_dir();
+  if (!bin.empty()) {
+    searched.push_back(bin + "/" + EVO_BIN_TO_BUILD_SCHEME);
+    searched.push_back(bin + "/" + EVO_BIN_TO_INSTALLED_SCHEME);
+  }
+  const std::string own = own_module_dir();
+  if (!own.empty()) {
+    dirs = scm_cons(scm_from_utf8_string(own.c_str()), dirs);
+  } else {
+    dirs = scm_append(scm_list_2(dirs, scm_list_1(scm_from_utf8_string(EVO_INSTALLED_SCHEME_DIR))));
+  }
+  scm_variable_set_x(load_path, dirs);
+  for (SCM d = dirs; scm_is_pair(d); d = scm_cdr(d))
+    if (scm_is_string(scm_car(d))) {
+      char* c = scm_to_utf8_string(scm_car(d));
+      if (std::find(searched.begin(), searched.end(), c) == searched.end()) searched.emplace_back(c);
+      std::free(c);
+    }
+  return searched;
 }
 
 /// Body of the catch around the Scheme entry point: (exit-status (main (command-line))).
@@ -54,15 +115,13 @@ SCM report_fatal(void*, SCM key, SCM args) {
 /// Guile's main: everything that follows scm_boot_guile.
 void inner_main(void*, int argc, char** argv) {
   register_extension();
-  // From the build tree: the build tree's modules first. Installed: the installed modules,
-  // after whatever GUILE_LOAD_PATH and Guile's own site directories give.
-  SCM load_path = scm_c_lookup("%load-path");
-  SCM dirs = scm_variable_ref(load_path);
-  if (running_from_build_tree())
-    dirs = scm_cons(scm_from_utf8_string(EVO_BUILD_SCHEME_DIR), dirs);
-  else
-    dirs = scm_append(scm_list_2(dirs, scm_list_1(scm_from_utf8_string(EVO_INSTALLED_SCHEME_DIR))));
-  scm_variable_set_x(load_path, dirs);
+  const std::vector<std::string> searched = set_load_path();
+  if (scm_is_false(scm_sys_search_load_path(scm_from_utf8_string("evomotion/main.scm")))) {
+    std::fprintf(stderr, "evomotion: cannot find the (evomotion) Scheme modules (evomotion/main.scm); searched:\n");
+    for (const std::string& dir : searched) std::fprintf(stderr, "  %s\n", dir.c_str());
+    std::fprintf(stderr, "Reinstall evomotion (cmake --install), or add the directory holding evomotion.scm to GUILE_LOAD_PATH.\n");
+    std::exit(70);
+  }
   scm_set_program_arguments(argc, argv, nullptr);
   SCM status = scm_c_catch(SCM_BOOL_T, run_main, nullptr, report_fatal, nullptr, nullptr, nullptr);
   std::exit(scm_is_integer(status) && scm_is_signed_integer(status, 0, 255) ? scm_to_int(status) : 0);

@@ -26,6 +26,8 @@ SCM g_evaluator_type = SCM_BOOL_F;
 
 /// Set by the SIGINT handler; cleared by %clear-interrupt.
 std::atomic<bool> g_interrupted{false};
+/// Set by the SIGINT handler only (not by %raise-interrupt): the user pressed Ctrl-C.
+std::atomic<bool> g_signalled{false};
 /// The SIGINT disposition before %catch-interrupts installed ours.
 struct sigaction g_old_sigint;
 /// Whether our handler is installed.
@@ -34,6 +36,7 @@ bool g_catching = false;
 /// The SIGINT handler: async-signal-safe, only sets the flag. A second Ctrl-C while the flag
 /// is still set restores the previous disposition, so a third one acts as it would have.
 extern "C" void on_sigint(int) {
+  g_signalled.store(true);
   if (g_interrupted.exchange(true)) sigaction(SIGINT, &g_old_sigint, nullptr);
 }
 
@@ -233,17 +236,23 @@ SCM prim_simulate(SCM c, SCM def) {
   });
 }
 
-/// (%export-bvh C DEF FILE STRIDE): replays C and writes FILE; returns the run record.
-SCM prim_export_bvh(SCM c, SCM def, SCM file, SCM stride) {
+/// (%export-bvh C DEF FILE STRIDE [FPS]): replays C and writes FILE, every STRIDE-th step or,
+/// with FPS > 0 (STRIDE then 1), at FPS frames per second; returns the run record.
+SCM prim_export_bvh(SCM c, SCM def, SCM file, SCM stride, SCM fps) {
+  if (SCM_UNBNDP(fps)) fps = scm_from_int(0);
   require(is_controller(c), c, 1, "export-bvh", "controller");
   require(is_task_def(def), def, 2, "export-bvh", "task definition");
   require(scm_is_string(file), file, 3, "export-bvh", "string");
   require(is_int_in(stride, 1, 1000000), stride, 4, "export-bvh", "positive integer");
+  require(is_real(fps) && scm_to_double(fps) >= 0 && scm_to_double(fps) <= 10000, fps, 5, "export-bvh",
+          "frame rate in (0, 10000], or 0 for the stride");
+  require(scm_to_double(fps) == 0 || scm_to_int(stride) == 1, fps, 5, "export-bvh", "either #:fps or #:stride, not both");
   return guarded("export-bvh", [&] {
     const sim::TaskDef& task = task_def_of(def).def;
     check_fits(task, controller_of(c));
     sim::BvhWriteOptions opt;
     opt.stride = to_int(stride);
+    opt.fps = to_double(fps);
     return wrap_run(run_box(task, sim::export_bvh(task, controller_of(c).controller, to_string(file), opt)));
   });
 }
@@ -393,6 +402,7 @@ SCM prim_evaluator_stats(SCM ev) {
 /// (%catch-interrupts ON): installs (#t) or removes (#f) the SIGINT flag handler; clears the flag.
 SCM prim_catch_interrupts(SCM on) {
   g_interrupted.store(false);
+  g_signalled.store(false);
   if (scm_is_true(on) && !g_catching) {
     struct sigaction sa {};
     sa.sa_handler = on_sigint;
@@ -408,6 +418,10 @@ SCM prim_catch_interrupts(SCM on) {
 
 /// (%interrupted?): whether SIGINT arrived since %catch-interrupts.
 SCM prim_interrupted() { return scm_from_bool(g_interrupted.load()); }
+
+/// (%interrupt-signalled?): whether the flag was set by SIGINT itself (Ctrl-C) rather than by
+/// %raise-interrupt, since %catch-interrupts.
+SCM prim_interrupt_signalled() { return scm_from_bool(g_signalled.load()); }
 
 /// (%raise-interrupt): sets the flag as SIGINT would (for tests and hooks).
 SCM prim_raise_interrupt() {
@@ -469,13 +483,14 @@ void init_run_glue() {
   define_primitive("%run=?", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_run_equal));
   define_primitive("%make-run-record", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_make_run));
   define_primitive("%simulate", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_simulate));
-  define_primitive("%export-bvh", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_export_bvh));
+  define_primitive("%export-bvh", 4, 1, 0, reinterpret_cast<scm_t_subr>(prim_export_bvh));
   define_primitive("%make-evaluator", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_make_evaluator));
   define_primitive("%evaluate", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_evaluate));
   define_primitive("%evaluator-stats", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_evaluator_stats));
   define_primitive("%catch-interrupts", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_catch_interrupts));
   define_primitive("%interrupted?", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_interrupted));
   define_primitive("%raise-interrupt", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_raise_interrupt));
+  define_primitive("%interrupt-signalled?", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_interrupt_signalled));
 }
 
 }  // namespace evo::guile

@@ -4,11 +4,13 @@
 // Xposition Yposition Zposition and three rotations; every other body a JOINT at
 // the anchor of the joint that attaches it, with three rotations; an End Site on
 // every leaf at the far end of its box; Y up, metres, angles in degrees.
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
 #include <stdexcept>
 #include <string>
+#include <vector>
 
 #include "sim/sim.hpp"
 
@@ -120,6 +122,9 @@ std::string write_bvh(const BvhSkeleton& s) {
 
 BvhWriter::BvhWriter(std::string path, BvhWriteOptions options) : path_(std::move(path)), opt_(std::move(options)) {
   if (opt_.stride < 1) throw evo::UsageError("BvhWriter: stride must be at least 1");
+  if (!(std::isfinite(opt_.fps) && opt_.fps >= 0 && opt_.fps <= 10000))
+    throw evo::UsageError("BvhWriter: fps must be 0 (use the stride) or a frame rate in (0, 10000]");
+  if (opt_.fps > 0 && opt_.stride != 1) throw evo::UsageError("BvhWriter: give either a stride or fps, not both");
   if (!(std::isfinite(opt_.step) && opt_.step >= 0)) throw evo::UsageError("BvhWriter: step must be finite and >= 0");
   const double zero[3] = {0, 0, 0};
   (void)bvh_euler_to_quat(opt_.rotation_order, zero);  // UsageError for a bad order
@@ -175,6 +180,21 @@ void BvhWriter::begin(const CreatureDef& c, const SceneDef& /*scene*/) {
     }
     j.channels.insert(j.channels.end(), rot.begin(), rot.end());
     const std::vector<int>& ch = kids[static_cast<size_t>(b)];
+    if (pj < 0 && ch.size() > 1) {
+      // A root whose children's anchors average to its own centre (the Sims creature's
+      // shoulders at +-0.6 m) gets an End Site at the top of its box: importers that draw a
+      // joint's bone towards the mean of its children (Blender) would otherwise make it
+      // zero-length and warn.
+      Vec3 mean{0, 0, 0};
+      for (int k : ch) {
+        const Vec3 a = anchor[static_cast<size_t>(k)], r = anchor[static_cast<size_t>(b)];
+        mean = {mean.x + (a.x - r.x) / ch.size(), mean.y + (a.y - r.y) / ch.size(), mean.z + (a.z - r.z) / ch.size()};
+      }
+      if (std::sqrt(mean.x * mean.x + mean.y * mean.y + mean.z * mean.z) < 1e-3) {
+        j.has_end_site = true;
+        j.end_site = rotate(bd.orientation, {0, bd.size.y / 2, 0});
+      }
+    }
     if (ch.empty()) {
       // End Site at the box's far end: the anchor mirrored through the centre.
       const Vec3 a = anchor[static_cast<size_t>(b)];
@@ -243,6 +263,22 @@ void BvhWriter::end(const RunRecord& /*record*/) {
   if (!begun_) throw evo::UsageError("BvhWriter: end() before begin()");
   const double step = step_length_ > 0 ? step_length_ : WorldDef{}.step;
   skel_.frame_time = step * opt_.stride;
+  if (opt_.fps > 0 && skel_.frames > 0) {
+    // Every step was recorded (stride 1): keep, for frame k, the step nearest to k / fps.
+    const size_t width = skel_.motion.size() / static_cast<size_t>(skel_.frames);
+    const int last = skel_.frames - 1;
+    const int frames = static_cast<int>(std::floor(last * step * opt_.fps + 1e-9)) + 1;
+    std::vector<double> motion;
+    motion.reserve(static_cast<size_t>(frames) * width);
+    for (int k = 0; k < frames; ++k) {
+      const int f = std::min(last, static_cast<int>(std::lround(k / opt_.fps / step)));
+      const auto row = skel_.motion.begin() + static_cast<std::ptrdiff_t>(static_cast<size_t>(f) * width);
+      motion.insert(motion.end(), row, row + static_cast<std::ptrdiff_t>(width));
+    }
+    skel_.motion = std::move(motion);
+    skel_.frames = frames;
+    skel_.frame_time = 1.0 / opt_.fps;
+  }
   if (!std::isfinite(skel_.frame_time) || !(skel_.frame_time > 0))
     throw std::runtime_error("BVH export: non-finite frame time; no file written");
   text_ = write_bvh(skel_);

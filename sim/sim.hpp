@@ -598,6 +598,11 @@ struct BvhWriteOptions {
   int stride = 1;                  ///< write frames 0, k, 2k, ... (k >= 1); Frame Time = k * step
   std::string rotation_order = "ZXY"; ///< the three rotation channels of every joint, in order
   double step = 0.0;               ///< simulation step (s); 0: time / step of the frames (WorldDef's default if only frame 0 arrives)
+  /// Frames per second of the file (> 0; then stride must be 1), or 0: every stride-th step.
+  /// Frame k shows the simulation step nearest to time k / fps (no interpolation: a pose is
+  /// at most half a step, 4.5 ms, off its time); Frame Time = 1 / fps; frames up to the run's
+  /// last step. E.g. 30 or 24 for a Blender or Houdini scene at that rate.
+  double fps = 0.0;
 };
 
 /// A FrameSink that records a run and writes it as BVH at end(): ROOT (the

@@ -27,6 +27,10 @@ void on_glfw_error(int, const char* description) { g_glfw_error = description ? 
 constexpr const char* kHeadlessHint =
     "; without a screen, run under a virtual X server: xvfb-run -a build/bin/evomotion ...";
 
+/// Stops the shared GL thread (closing its windows and terminating GLFW) and joins it; an
+/// atexit handler, registered once the first GL context exists (see ensure_context).
+void stop_shared_thread() { GlThread::shared().stop(); }
+
 }  // namespace
 
 void require_display() {
@@ -67,6 +71,13 @@ struct GlThread::State {
       glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
       offscreen = glfwCreateWindow(16, 16, "evomotion offscreen", nullptr, nullptr);
       if (!offscreen) throw DisplayError("cannot create an OpenGL context: " + g_glfw_error + kHeadlessHint);
+      // Exit runs atexit handlers in reverse order of registration. Mesa registers its own
+      // (stopping its worker threads) while the first context is made, i.e. just now, after
+      // the static GlThread was constructed: so its handler would run before ~GlThread and
+      // pull Mesa from under a thread that is still drawing (a segfault or bus error at exit
+      // after (view ...)). This handler, registered after Mesa's, stops the thread first.
+      static const bool registered = (std::atexit(stop_shared_thread), true);
+      (void)registered;
     }
     glfwMakeContextCurrent(offscreen);
   }
@@ -144,7 +155,9 @@ GlThread::GlThread() : state_(std::make_unique<State>()) {
   state_->thread = std::thread([s = state_.get()] { s->loop(); });
 }
 
-GlThread::~GlThread() {
+GlThread::~GlThread() { stop(); }
+
+void GlThread::stop() {
   {
     std::lock_guard<std::mutex> lock(state_->mutex);
     state_->quit = true;

@@ -7,6 +7,9 @@
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
+#include <cctype>
+#include <string>
+#include <sys/stat.h>
 #include <cerrno>
 #include <cstdio>
 #include <cstring>
@@ -132,6 +135,25 @@ void check_size(const char* what, int width, int height) {
     throw UsageError(std::string(what) + ": width and height must be in 1..8192");
 }
 
+/// Throws UsageError naming `what` unless the directory `path` would be written into exists.
+void check_directory(const char* what, const std::string& path) {
+  const size_t slash = path.rfind('/');
+  if (slash == std::string::npos) return;
+  const std::string dir = slash == 0 ? "/" : path.substr(0, slash);
+  struct stat st {};
+  if (stat(dir.c_str(), &st) != 0 || !S_ISDIR(st.st_mode))
+    throw UsageError(std::string(what) + ": the directory " + dir + " does not exist (cannot write " + path +
+                     "); create it first, e.g. with ensure-directory");
+}
+
+/// True if `path` ends with `suffix`, ignoring ASCII case.
+bool ends_with_ci(const std::string& path, const std::string& suffix) {
+  if (path.size() < suffix.size()) return false;
+  for (size_t i = 0; i < suffix.size(); ++i)
+    if (std::tolower(static_cast<unsigned char>(path[path.size() - suffix.size() + i])) != suffix[i]) return false;
+  return true;
+}
+
 /// Draws and reads one frame; GL thread only, offscreen context current.
 Image draw_and_read(const Recording& rec, int frame, const Camera& camera, int width, int height,
                     const RenderOptions& options) {
@@ -180,9 +202,16 @@ void write_png(const Image& image, const std::string& path) {
 sim::RunRecord snapshot(const sim::TaskDef& task, const evo::Controller& controller, const std::string& path,
                         int width, int height, int step, const Caption& caption) {
   check_size("snapshot", width, height);
+  if (!ends_with_ci(path, ".png"))
+    throw UsageError("snapshot writes PNG images: the file name must end in .png, not " + path);
+  check_directory("snapshot", path);
   require_display();
   const Recording rec = replay(task, controller);
-  const int frame = std::clamp(step, 0, rec.frame_count() - 1);
+  if (step < 0 || step > rec.frame_count() - 1)
+    throw UsageError("snapshot: step " + std::to_string(step) + " is past the end of the run, which has steps 0.." +
+                     std::to_string(rec.frame_count() - 1) + " (it ended after " + std::to_string(rec.record.steps) +
+                     " steps: " + std::string(sim::exit_reason_name(rec.record.exit)) + ")");
+  const int frame = step;
   RenderOptions opt;
   opt.caption = caption;
   write_png(render_image(rec, frame, framing_camera(rec, frame), width, height, opt), path);
@@ -192,6 +221,7 @@ sim::RunRecord snapshot(const sim::TaskDef& task, const evo::Controller& control
 sim::RunRecord record(const sim::TaskDef& task, const evo::Controller& controller, const std::string& path,
                       int width, int height, double fps, const Caption& caption) {
   check_size("record", width, height);
+  check_directory("record", path);
   require_display();
   const Recording rec = replay(task, controller);
   const int frames = clip_frame_count(rec, fps);

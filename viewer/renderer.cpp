@@ -187,6 +187,40 @@ std::string fixed(double v, int digits) {
 
 }  // namespace
 
+int overlay_text_width(const std::string& line) { return stb_easy_font_width(const_cast<char*>(line.c_str())); }
+
+std::vector<std::string> wrap_overlay_lines(const std::vector<std::string>& lines, int max_width, float scale) {
+  std::vector<std::string> out;
+  const auto fits = [&](const std::string& s) { return overlay_text_width(s) * scale <= max_width; };
+  for (const std::string& line : lines) {
+    if (fits(line)) {
+      out.push_back(line);
+      continue;
+    }
+    // Split into words (runs of spaces are kept with the word after them) and refill.
+    std::vector<std::string> words;
+    size_t i = 0;
+    while (i < line.size()) {
+      size_t j = line.find(' ', line.find_first_not_of(' ', i));
+      if (j == std::string::npos) j = line.size();
+      words.push_back(line.substr(i, j - i));
+      i = j;
+    }
+    std::string current = words.front();
+    for (size_t k = 1; k < words.size(); ++k) {
+      const std::string& w = words[k];
+      if (fits(current + w)) {
+        current += w;
+      } else {
+        out.push_back(current);
+        current = "  " + w.substr(std::min(w.find_first_not_of(' '), w.size()));
+      }
+    }
+    if (!current.empty()) out.push_back(current);
+  }
+  return out;
+}
+
 std::vector<std::string> overlay_lines(const Caption& c, const Recording& rec, int frame) {
   std::vector<std::string> lines;
   std::string head;
@@ -243,7 +277,9 @@ void draw_frame(const Recording& rec, int frame, const Camera& camera, int width
   if (options.overlay) {
     std::vector<std::string> lines = overlay_lines(options.caption, rec, frame);
     lines.insert(lines.end(), options.extra_lines.begin(), options.extra_lines.end());
-    overlay(lines, width, height, std::max(1.0f, std::round(height / 360.0f)));
+    const float scale = std::max(1.0f, std::round(height / 360.0f));
+    // The panel starts 4 px in and pads 6 px each side: the text has width - 20 px.
+    overlay(wrap_overlay_lines(lines, width - 20, scale), width, height, scale);
   }
   glFinish();
 }

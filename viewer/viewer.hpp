@@ -135,6 +135,14 @@ struct Caption {
 /// exit reason. Lines that would be empty are left out.
 std::vector<std::string> overlay_lines(const Caption& caption, const Recording& rec, int frame);
 
+/// The width in pixels of `line` in the overlay's font (stb_easy_font) at scale 1.
+int overlay_text_width(const std::string& line);
+
+/// `lines` word-wrapped so that each fits in `max_width` pixels at `scale` (a word longer
+/// than that stays on a line of its own); continuation lines are indented by two spaces.
+/// What the Renderer draws, so the overlay fits small frames (320 x 180 and up).
+std::vector<std::string> wrap_overlay_lines(const std::vector<std::string>& lines, int max_width, float scale);
+
 /// What a Renderer draws.
 struct RenderOptions {
   bool bodies = true;    ///< the creature's boxes
@@ -173,10 +181,11 @@ void write_png(const Image& image, const std::string& path);
 // Files
 // ---------------------------------------------------------------------------
 
-/// Replays `controller` on `task` and writes simulation frame `step` (clamped to the run's
-/// last frame) as a width x height PNG, the camera framing the root. Returns the run's record.
+/// Replays `controller` on `task` and writes simulation frame `step` (0 .. the run's steps)
+/// as a width x height PNG, the camera framing the root. Returns the run's record.
 /// Throws DisplayError without a display (run under xvfb-run -a), evo::UsageError for a
-/// controller that does not fit or a size outside 1..8192.
+/// controller that does not fit, a size outside 1..8192, a path not ending in .png (any
+/// case), a directory that does not exist, or a step past the run's end.
 sim::RunRecord snapshot(const sim::TaskDef& task, const evo::Controller& controller, const std::string& path,
                         int width, int height, int step, const Caption& caption = {});
 
@@ -185,7 +194,7 @@ sim::RunRecord snapshot(const sim::TaskDef& task, const evo::Controller& control
 /// k showing the run at time k / fps. The format follows the file name (.mp4 as H.264
 /// yuv420p, .gif with a generated palette, anything else by ffmpeg's choice). Returns the
 /// run's record. Throws DisplayError without a display, std::runtime_error if ffmpeg is
-/// missing or fails, evo::UsageError for bad sizes or fps.
+/// missing or fails, evo::UsageError for bad sizes or fps or a directory that does not exist.
 sim::RunRecord record(const sim::TaskDef& task, const evo::Controller& controller, const std::string& path,
                       int width, int height, double fps, const Caption& caption = {});
 
@@ -239,8 +248,11 @@ class GlThread {
   static GlThread& shared();
   /// Starts the thread (GLFW is initialised lazily by the first job or show).
   GlThread();
-  /// Asks the thread to close its windows and stop, and joins it.
+  /// Asks the thread to close its windows and stop, and joins it (stop()).
   ~GlThread();
+  /// Closes the windows, terminates GLFW and joins the thread; later jobs and shows throw
+  /// DisplayError. Idempotent. Called at exit before Mesa's own exit handlers run.
+  void stop();
   GlThread(const GlThread&) = delete;
   GlThread& operator=(const GlThread&) = delete;
 

@@ -136,7 +136,8 @@ minus it is Koza's standardised fitness:
 
 (define (controller-set-genome controller dof genome)
   "A new controller: CONTROLLER with GENOME for DOF. GENOME must use the controller's input
-names and only its primitives."
+names and only its primitives. The metadata is kept except the fitness, which was scored for
+the old genome."
   (%controller-set-genome controller dof genome))
 
 (define (controller-dofs controller)

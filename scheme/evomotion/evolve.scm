@@ -12,9 +12,10 @@
 ;;;   4. the checkpoint, if #:checkpoint DIR;
 ;;;   5. breeding into the next generation (streams named by seed, generation and index).
 ;;; Ctrl-C (SIGINT) during evolve sets a flag, checked between chunks of evaluations and
-;;; between generations: the run stops cleanly at that boundary, keeping the last checkpoint,
-;;; and evolve returns the result so far (result-interrupted? is #t). A second Ctrl-C restores
-;;; the previous SIGINT behaviour.
+;;; between generations: the run stops cleanly at that boundary, keeping the last checkpoint.
+;;; In the REPL evolve then returns the result so far (result-interrupted? is #t); outside it
+;;; (a script, -c, piped input) the program exits with status 130. A second Ctrl-C restores the
+;;; previous SIGINT behaviour. interrupt-evolution stops a run the same way but always returns.
 (define-module (evomotion evolve)
   #:use-module (evomotion primitives)
   #:use-module (evomotion errors)
@@ -49,6 +50,7 @@
             result-settings
             history->tsv
             write-stats
+            read-stats
             write-result
             fitness-error?
             fitness-error-generation
@@ -113,9 +115,10 @@ fitness function or style point raises during evolve."
 ;;; Interrupts
 
 (define (interrupt-evolution)
-  "Ask the running evolve (or resume) to stop at its next evaluation boundary, exactly as
-Ctrl-C does: it returns its result so far, with result-interrupted? true, and keeps its last
-checkpoint. Callable from an #:on-generation hook or another thread."
+  "Ask the running evolve (or resume) to stop at its next evaluation boundary, as Ctrl-C does:
+it returns its result so far, with result-interrupted? true, and keeps its last checkpoint
+(unlike Ctrl-C in a script, it never exits the program). Callable from an #:on-generation
+hook or another thread."
   (%raise-interrupt))
 
 ;;; Settings
@@ -187,8 +190,21 @@ is valid."
   "The number of structurally distinct controllers in POPULATION (by controller-hash)."
   (controllers-distinct-count population))
 
-(define (generation-entry generation population fitness terms phase invalid limit)
-  "The history entry of one generation, bred under the size or depth LIMIT."
+(define (best-run-columns run)
+  "The history columns about the best's run RUN: distance (the root's displacement along +Z
+in metres, relative to the scene), body-lengths (that distance over the root body's height,
+appendix A's characterHeight) and steps; none for an expression task (RUN is not a run
+record)."
+  (if (not (run-record? run))
+      '()
+      (let ((d (- (vector-ref (run-final-position run) 2) (vector-ref (run-start-position run) 2))))
+        `((distance . ,d)
+          (body-lengths . ,(if (zero? (run-body-height run)) 0.0 (/ d (run-body-height run))))
+          (steps . ,(run-steps run))))))
+
+(define (generation-entry generation population fitness terms phase invalid limit records)
+  "The history entry of one generation, bred under the size or depth LIMIT; RECORDS are the
+generation's run records (the best's distance and steps are kept)."
   (let* ((valid (sort-fitness (filter valid-fitness? (vector->list fitness))))
          (n (length valid))
          (best (best-index fitness))
@@ -205,16 +221,28 @@ is valid."
       (best-size . ,(%controller-size (vector-ref population best)))
       (best-introns . ,(controller-intron-share (vector-ref population best)))
       (limit . ,limit)
+      ,@(best-run-columns (vector-ref records best))
       (terms . ,(vector-ref terms best)))))
+
+(define base-columns
+  ;; The stats.tsv columns every history has, in order.
+  '(generation best mean median mean-size distinct invalid phase best-size best-introns limit))
+
+(define run-columns
+  ;; The columns about the best's run, after base-columns (simulation tasks only).
+  '(distance body-lengths steps))
 
 (define (history->tsv history)
   "The history as TSV text: a header line, then one row per generation: generation, best,
 mean, median, mean-size, distinct, invalid, phase, best-size, best-introns (the share of the
 best controller's nodes that genome-simplify removes), limit (the size or depth limit the
-generation was bred under), then one column per style-point term of the
-best individual (its raw penalty)."
+generation was bred under); for simulation tasks distance (the best's displacement along +Z
+in metres), body-lengths (that over the root body's height) and steps (the best's run
+length); then one column per style-point term of the best individual (its raw penalty).
+read-stats reads it back."
   (let* ((term-names (if (null? history) '() (map car (assq-ref (car history) 'terms))))
-         (columns '(generation best mean median mean-size distinct invalid phase best-size best-introns limit)))
+         (columns (append base-columns
+                          (filter (lambda (c) (and (pair? history) (assq c (car history)))) run-columns))))
     (call-with-output-string
       (lambda (port)
         (display (string-join (map symbol->string (append columns term-names)) "\t") port)
@@ -234,17 +262,60 @@ best individual (its raw penalty)."
   "Write HISTORY as TSV (see history->tsv) to FILE, atomically."
   (%write-file-atomic file (history->tsv history)))
 
+(define (read-stats file)
+  "Read the stats.tsv FILE (as write-stats writes it) back into a history: one alist per
+generation with the columns as keys (numbers as written) and the style-point terms under
+'terms. Raises an evomotion-parse-error naming the file and line of a malformed row."
+  (define (fail line fmt . args)
+    (throw 'evomotion-parse-error "read-stats" "~A:~A:1: ~A"
+           (list file line (apply format #f fmt args)) (list file line 1 (apply format #f fmt args))))
+  (let* ((lines (filter (lambda (l) (not (string-null? l)))
+                        (string-split (call-with-input-file file (@ (ice-9 textual-ports) get-string-all)) #\newline)))
+         (header (if (null? lines) (fail 1 "empty file; expected a header line") (map string->symbol (string-split (car lines) #\tab))))
+         (known (append base-columns run-columns)))
+    (unless (equal? (list-head header (min (length header) (length base-columns))) base-columns)
+      (fail 1 "expected the header ~a" (string-join (map symbol->string base-columns) " ")))
+    (map (lambda (line n)
+           (let ((cells (string-split line #\tab)))
+             (unless (= (length cells) (length header))
+               (fail n "expected ~a columns, found ~a" (length header) (length cells)))
+             (let ((values (map (lambda (cell)
+                                  (let ((v (false-if-exception (with-input-from-string cell read))))
+                                    (if (or (real? v) (symbol? v)) v
+                                        (fail n "expected a number, found ~s" cell))))
+                                cells)))
+               (let loop ((h header) (v values) (entry '()) (terms '()))
+                 (cond ((null? h) (reverse (cons (cons 'terms (reverse terms)) entry)))
+                       ((memq (car h) known) (loop (cdr h) (cdr v) (cons (cons (car h) (car v)) entry) terms))
+                       (else (loop (cdr h) (cdr v) entry (cons (cons (car h) (car v)) terms))))))))
+         (cdr lines) (iota (length (cdr lines)) 2))))
+
 ;;; Progress
 
 (define (progress-bar port)
-  "A progress procedure (DONE TOTAL) drawing a bar on PORT, or #f when PORT is not a terminal."
+  "A progress procedure (DONE TOTAL) drawing a bar of the generation's simulations on PORT, or
+#f when PORT is not a terminal."
   (and (false-if-exception (isatty? port))
        (lambda (done total)
          (let* ((width 30) (filled (if (zero? total) width (quotient (* width done) total))))
-           (format port "\r  [~a~a] ~a/~a" (make-string filled #\#) (make-string (- width filled) #\space)
-                   done total)
-           (when (= done total) (format port "\r~a\r" (make-string (+ width 20) #\space)))
+           (format port "\r  simulating [~a~a] ~a/~a runs" (make-string filled #\#)
+                   (make-string (- width filled) #\space) done total)
+           (when (= done total) (format port "\r~a\r" (make-string (+ width 40) #\space)))
            (force-output port)))))
+
+(define (eta g first generations begun)
+  "Seconds left, estimated from the time since BEGUN (when generation FIRST started) over the
+generations FIRST..G done in this call; #f after the last generation."
+  (let ((done (+ 1 (- g first))) (left (- generations g 1)))
+    (and (> left 0)
+         (* left (/ (- (get-internal-real-time) begun) 1.0 internal-time-units-per-second done)))))
+
+(define (duration seconds)
+  "SECONDS as 42s, 3m05s or 1h02m."
+  (let ((s (inexact->exact (round seconds))))
+    (cond ((< s 60) (format #f "~as" s))
+          ((< s 3600) (format #f "~am~2,'0ds" (quotient s 60) (remainder s 60)))
+          (else (format #f "~ah~2,'0dm" (quotient s 3600) (quotient (remainder s 3600) 60))))))
 
 (define (best-sparkline history port)
   "A sparkline of the best fitness over the last 20 generations of HISTORY: block characters
@@ -257,13 +328,34 @@ on a UTF-8 PORT, their ASCII look-alikes otherwise."
                         (if i (string-ref "_.,-=+*#" i) c)))
                     s))))
 
-(define (progress-line entry history seconds port)
-  "Print the progress line of one generation, ending with a sparkline of the best fitness."
-  (format port "gen ~3d  best ~9,4f  mean ~9,4f  size ~6,1f  distinct ~4d~a  ~,2fs  ~a~%"
-          (assq-ref entry 'generation) (assq-ref entry 'best) (assq-ref entry 'mean)
+(define (style-points-note entry history)
+  "A note when the best fitness fell from the previous generation while the best's distance
+did not (so the style points' phase, which grew, lowered it), else \"\"."
+  (let ((previous (and (> (length history) 1) (list-ref history (- (length history) 2)))))
+    (if (and previous
+             (< (assq-ref entry 'best) (assq-ref previous 'best))
+             (> (assq-ref entry 'phase) (assq-ref previous 'phase))
+             (or (not (assq-ref entry 'distance)) (not (assq-ref previous 'distance))
+                 (>= (assq-ref entry 'distance) (assq-ref previous 'distance))))
+        (format #f "  (fell: style points phase in, phase ~,2f)" (assq-ref entry 'phase))
+        "")))
+
+(define (progress-line entry history seconds port generations eta)
+  "Print the progress line of one generation of GENERATIONS: the best's phased fitness, its
+distance (m and body lengths) and steps, the mean, size and distinct count, the time and the
+estimated time left (ETA seconds, or #f), a note when the style points lowered the best, and
+a sparkline of the best fitness."
+  (format port "gen ~3d/~a  best ~9,4f~a  mean ~9,4f  size ~6,1f  distinct ~4d~a  ~,2fs~a~a  ~a~%"
+          (assq-ref entry 'generation) generations (assq-ref entry 'best)
+          (if (assq-ref entry 'distance)
+              (format #f "  ~,2f m (~,1f body lengths) ~a steps" (assq-ref entry 'distance)
+                      (assq-ref entry 'body-lengths) (assq-ref entry 'steps))
+              "")
+          (assq-ref entry 'mean)
           (assq-ref entry 'mean-size) (assq-ref entry 'distinct)
           (if (zero? (assq-ref entry 'invalid)) "" (format #f "  invalid ~a" (assq-ref entry 'invalid)))
-          seconds (best-sparkline history port))
+          seconds (if eta (format #f "  ~a left" (duration eta)) "")
+          (style-points-note entry history) (best-sparkline history port))
   (force-output port))
 
 ;;; The loop
@@ -325,20 +417,23 @@ evaluated yet) to the last generation."
          (seed (assq-ref settings 'seed))
          (evaluator (and (task-def task) (%make-evaluator (task-def task) threads)))
          (out (current-output-port))
-         (bar (and progress? (progress-bar out))))
+         (bar (and progress? (progress-bar out)))
+         (begun (get-internal-real-time)))
     (let loop ((g generation) (pop population) (limit limit) (history history) (last #f))
       (let* ((start (get-internal-real-time))
              (records (evaluate-population task evaluator pop bar)))
         (if (not records)
             (finish task settings last history #f #t checkpoint-dir)
             (let-values (((fitness terms phase invalid) (score-population task records g generations)))
-              (let* ((entry (generation-entry g pop fitness terms phase invalid limit))
+              (let* ((entry (generation-entry g pop fitness terms phase invalid limit records))
                      (history (append history (list entry)))
                      (best (assq-ref entry 'best-index))
                      (state (list g pop fitness (vector-ref records best) entry)))
                 (when progress?
                   (progress-line entry history
-                                 (/ (- (get-internal-real-time) start) 1.0 internal-time-units-per-second) out))
+                                 (/ (- (get-internal-real-time) start) 1.0 internal-time-units-per-second) out
+                                 generations
+                                 (eta g generation generations begun)))
                 (when (and view? (task-def task))
                   (show-now (best-controller pop fitness entry task settings) task
                             #:generation g #:fitness (assq-ref entry 'best) #:terms (assq-ref entry 'terms)))
@@ -360,9 +455,19 @@ evaluated yet) to the last generation."
   "The result of a run whose last evaluated generation is STATE (G POP FITNESS BEST-RUN ENTRY),
 or #f when nothing was evaluated."
   (when interrupted?
+    ;; On its own line: the in-generation bar (or the terminal's ^C) may be on this one.
+    (when (false-if-exception (isatty? (current-output-port))) (newline))
     (format #t "interrupted: stopped~a~a~%"
             (if state (format #f " after generation ~a" (car state)) " before the first generation finished")
-            (if checkpoint-dir (format #f "; checkpoints kept in ~a" checkpoint-dir) "")))
+            (if checkpoint-dir
+                (format #f "; checkpoints kept in ~a (continue with (resume ~s))" checkpoint-dir checkpoint-dir)
+                ""))
+    ;; Ctrl-C outside a REPL (a script, -c, piped input, --config) ends the program here, after
+    ;; the checkpoint, with the shell's status for SIGINT; in the REPL (and for
+    ;; interrupt-evolution) evolve returns the interrupted result.
+    (when (and (%interrupt-signalled?) (batch-mode?))
+      (force-output (current-output-port))
+      (exit 130)))
   (if (not state)
       (make-result task settings #f #f #f history #f #f #f '() #f interrupted?)
       (let* ((g (list-ref state 0)) (pop (list-ref state 1)) (fitness (list-ref state 2))
@@ -383,10 +488,36 @@ or #f when nothing was evaluated."
               (unless (equal? (controller-dofs c) (task-dofs task))
                 (raise-usage-error "evolve" "seed controller DOFs ~s differ from the task's ~s"
                                    (controller-dofs c) (task-dofs task)))
-              (unless (operator-set=? (controller-operators c) (task-operators task))
-                (raise-usage-error "evolve" "a seed controller's operator set differs from the task's: ~s"
-                                   (controller-operators c))))
+              ;; A seed whose genomes use only the task's primitives is re-read over the task's
+              ;; set (initial-population); one using a primitive the task lacks is refused.
+              (let ((extra (lset-difference eq? (controller-primitives c)
+                                            (operator-set-names (task-operators task)))))
+                (unless (null? extra)
+                  (raise-usage-error "evolve" "a seed controller uses ~a, which the task's operators do not have: the seed's operators are ~a, the task's ~a"
+                                     extra (operator-set-names (controller-operators c))
+                                     (operator-set-names (task-operators task))))))
             seeds))
+
+(define (controller-primitives c)
+  "The primitive names C's genomes use, in the order of C's operator set."
+  (let ((used (make-hash-table)))
+    (for-each (lambda (d)
+                (let walk ((x (with-input-from-string (genome->string (controller-genome c d)) read)))
+                  (when (pair? x)
+                    (hashq-set! used (car x) #t)
+                    (for-each walk (cdr x)))))
+              (controller-dofs c))
+    (filter (lambda (name) (hashq-ref used name)) (operator-set-names (controller-operators c)))))
+
+(define (over-task-operators c task)
+  "The seed C with its genomes re-read over TASK's operator set (C's primitives being among
+the task's, check-seeds): its genomes unchanged, its operator set the task's."
+  (if (operator-set=? (controller-operators c) (task-operators task))
+      c
+      (make-controller (map (lambda (d) (cons d (string->genome (genome->string (controller-genome c d))
+                                                                (task-operators task))))
+                            (controller-dofs c))
+                       #:creature (controller-creature c))))
 
 (define (initial-population task settings seeds)
   "Generation 0: the SEEDS (re-read over the task's operator set), then random individuals
@@ -397,7 +528,8 @@ SEEDS .. POP-1, individual i drawn from the stream (seed, 0, i, Init)."
                                       (task-operators task) (task-creature-name task)
                                       (breed-options settings))))
     (list->vector
-     (append (map (lambda (c) (%string->controller (controller->string c #:meta '()) (task-operators task) "seed"))
+     (append (map (lambda (c) (%string->controller (controller->string (over-task-operators c task) #:meta '())
+                                                   (task-operators task) "seed"))
                   (take seeds k))
              (vector->list random)))))
 
@@ -407,18 +539,21 @@ SEEDS .. POP-1, individual i drawn from the stream (seed, 0, i, Init)."
                  (seeds '()) (checkpoint #f) (keep 3) (on-generation #f) (out #f) (progress #t)
                  (view #f))
   "Evolve controllers for TASK and return a result (result-best, result-best-fitness,
-result-history, ...). #:pop individuals for #:generations generations from #:seed; #:threads
-simulation workers (0: one per core; results do not depend on it); breeding by #:selection
-('tournament of #:tournament, or 'roulette), #:crossover and #:mutation rates, #:elitism best
-copied, size (#:limit 'size) or depth ('depth) limit #:max-size, or 'dynamic: a size limit
+result-history, ...). #:pop individuals (default 500) for #:generations generations
+(default 50) from #:seed (1); #:threads simulation workers (0, the default: one per core;
+results do not depend on it); breeding by #:selection ('tournament of #:tournament 10, or
+'roulette), #:crossover 0.9 and #:mutation 0.1 rates, #:elitism 1 best copied, size
+(#:limit 'size) or depth ('depth) limit #:max-size 200, or 'dynamic: a size limit
 that follows the size of each generation's best (its largest genome, at least #:dynamic-min,
 at most #:max-size; Silva & Costa 2005, docs/evolution.md), oversized children handled by
-#:oversize ('koza, 'regenerate or 'mixed, thesis 5.5); generation 0 by ramped half-and-half
-over depths #:init-min..#:init-max, after the controllers in #:seeds. #:checkpoint DIR writes
-a checkpoint per generation (the newest #:keep kept; see resume). #:on-generation is called
-with each generation's history entry; returning 'stop ends the run. #:out DIR writes best.gp,
-best.bvh (simulation tasks) and stats.tsv at the end. #:progress #f silences the progress
-lines. #:view #t shows each generation's best in the live viewer window (show-now) while the
+#:oversize ('koza, 'regenerate or 'mixed, the default; thesis 5.5); generation 0 by ramped
+half-and-half over depths #:init-min 2 .. #:init-max 6, after the controllers in #:seeds.
+#:checkpoint DIR writes a checkpoint per generation (the newest #:keep 3 kept; see resume).
+#:on-generation is called with each generation's history entry; returning 'stop ends the
+run. #:out DIR writes best.gp, best.bvh (simulation tasks), stats.tsv and fitness.svg at the
+end. #:progress #f silences the progress lines. Ctrl-C stops the run after the current
+evaluations, keeping the checkpoint: in the REPL evolve returns the result so far
+(result-interrupted?), in a script the program exits with status 130. #:view #t shows each generation's best in the live viewer window (show-now) while the
 run goes on; closing the window does not stop the run."
   (unless (task? task) (raise-usage-error "evolve" "not a task: ~s" task))
   (unless (and (integer? pop) (> pop 0)) (raise-usage-error "evolve" "#:pop must be a positive integer"))
@@ -528,9 +663,12 @@ the checkpoint's task settings applied."
 ;;; Output files
 
 (define (write-result result dir)
-  "Write RESULT's best.gp, best.bvh (simulation tasks) and stats.tsv into DIR."
+  "Write RESULT's best.gp, best.bvh (simulation tasks, 30 fps), stats.tsv and fitness.svg
+(plot-run, from the stats.tsv read back) into DIR."
   (ensure-directory dir)
   (write-stats (result-history result) (string-append dir "/stats.tsv"))
+  (unless (null? (result-history result))
+    (plot-run dir))
   (when (result-best result)
     (write-controller (result-best result) (string-append dir "/best.gp"))
     (when (task-def (result-task result))

@@ -45,10 +45,16 @@ max-steps, registered as 'config-task."
                          #:gravity (assq-ref config 'gravity) #:max-steps (assq-ref config 'max-steps))))
     (register-task! task)))
 
-(define* (run-config-experiment file out #:key (resume? #f) (threads 0))
+(define* (run-config-experiment file out #:key (resume? #f) (threads 0) (pop #f) (generations #f)
+                                (seed #f))
   "Run the experiment of the appendix D config FILE into the directory OUT (see the module
-comment); returns the result."
-  (let* ((config (read-thesis-config file))
+comment); returns the result. #:pop and #:generations, when given, override the config's
+population and generations, #:seed the seed (default 1); #:threads as in evolve. With
+#:resume? only #:generations and #:threads apply (they extend the run and set the workers)."
+  (let* ((config (let ((c (read-thesis-config file)))
+                   (append (if pop `((population . ,pop)) '())
+                           (if generations `((generations . ,generations)) '())
+                           c)))
          (task (config->task config))
          (checkpoints (string-append out "/checkpoints")))
     (for-each (lambda (w) (format #t "warning: ~a~%" w)) (assq-ref config 'warnings))
@@ -56,11 +62,11 @@ comment); returns the result."
             (assq-ref config 'population) (assq-ref config 'generations) (assq-ref config 'operators)
             (assq-ref config 'max-steps))
     (let ((result (if resume?
-                      (resume checkpoints #:task task #:threads threads #:out out)
+                      (resume checkpoints #:task task #:threads threads #:out out #:generations generations)
                       (evolve task #:pop (assq-ref config 'population) #:generations (assq-ref config 'generations)
                               #:tournament (assq-ref config 'tournament) #:crossover (assq-ref config 'crossover)
                               #:mutation (assq-ref config 'mutation) #:limit (assq-ref config 'limit)
-                              #:max-size (assq-ref config 'max-size) #:threads threads
+                              #:max-size (assq-ref config 'max-size) #:threads threads #:seed (or seed 1)
                               #:checkpoint checkpoints #:out out))))
       (when (result-best result)
         (write-controller-xml (result-best result) (string-append out "/best.xml")))

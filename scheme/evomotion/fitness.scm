@@ -95,9 +95,13 @@ sum of the thesis-terms of RUN. A failed run scores -5 * PHASE."
 
 (define (score fitness style-points run phase)
   "Scores RUN: returns two values, (FITNESS RUN PHASE) plus PHASE times the sum of the style
-points' penalties, and the alist ((NAME . PENALTY) ...) of the raw (unphased) penalties."
+points' penalties, and the alist ((NAME . PENALTY) ...) of the raw (unphased) penalties.
+When FITNESS returns something other than a real, that is the first value and the terms are
+'()."
   (let ((base (fitness run phase)))
-    (if (null? style-points)
+    ;; A fitness that is not a real (NaN, a string, #f) is returned as it is, for evolve to
+    ;; count as the worst; style points cannot repair it.
+    (if (or (null? style-points) (not (real? base)))
         (values base '())
         (let ((terms (map (lambda (sp) (cons (car sp) ((cdr sp) run))) style-points)))
           (values (+ base (* phase (apply + (map cdr terms)))) terms)))))

@@ -1,32 +1,63 @@
 ;;; (evomotion main): the evomotion executable's modes. scheme/main.cpp boots Guile and calls
 ;;; (main (command-line)); the exit status is main's result.
 ;;;
-;;;   evomotion                    a REPL with (evomotion) loaded (readline on a terminal)
+;;;   evomotion                    a REPL with (evomotion) loaded (readline on a terminal);
+;;;                                fed by a pipe, it evaluates the input like a script
 ;;;   evomotion FILE.scm ARGS...   run a script; (command-line) is (FILE ARGS...)
 ;;;   evomotion -c EXPR            evaluate EXPR and exit
-;;;   evomotion --config FILE.xml --out DIR [--resume]   the thesis experiment (4.0.9)
+;;;   evomotion --view FILE.gp [--task NAME]   watch a saved controller until the window closes
+;;;   evomotion --plot DIR... [--out FILE.svg]  plot finished runs from their stats.tsv
+;;;   evomotion --config FILE.xml --out DIR [--resume] [--pop N] [--generations N]
+;;;             [--threads N] [--seed N]     the thesis experiment (4.0.9)
 ;;;   evomotion --help | --version
-;;; An uncaught error in a script or -c prints its message on stderr and exits with status 1.
+;;; An uncaught error in a script, -c or piped input prints its message on stderr and exits
+;;; with status 1; Ctrl-C during evolve ends the program after the checkpoint with status 130.
 (define-module (evomotion main)
   #:use-module (evomotion config)
   #:use-module (ice-9 eval-string)
+  #:use-module (srfi srfi-1)
   #:export (main))
 
-(define usage
-  "Usage: evomotion [OPTION | FILE.scm [ARG...]]
+(define (doc-path file)
+  "FILE (e.g. \"tutorial.md\") in the documentation directory of this evomotion."
+  (string-append %evomotion-doc-dir "/" file))
+
+(define (usage)
+  "The --help text."
+  (string-append "Usage: evomotion [OPTION | FILE.scm [ARG...]]
 Evolve motion controllers by genetic programming, scripted from Guile.
 
-  (no arguments)       start a Guile REPL with the (evomotion) module loaded
+  (no arguments)       start a Guile REPL with the (evomotion) module loaded;
+                       with input from a pipe, evaluate it like a script
   FILE.scm [ARG...]    run a Scheme script; (command-line) gives (FILE.scm ARG...)
   -c EXPR              evaluate the Scheme expression(s) EXPR and exit
-  --config FILE.xml --out DIR [--resume]
-                       run the thesis's experiment from an appendix D config into DIR
+  --view FILE.gp [--task NAME]
+                       replay a saved controller in a window until it is closed; the
+                       task is NAME, else the file's (task NAME), else walk-task
+  --plot DIR... [--out FILE.svg]
+                       plot the best fitness of finished runs (their DIR/stats.tsv)
+                       into FILE.svg (default: DIR/fitness.svg for one run, runs.svg)
+  --config FILE.xml --out DIR [--resume] [--pop N] [--generations N]
+                       [--threads N] [--seed N]
+                       run the thesis's experiment from an appendix D config into DIR;
+                       the options override the config's population and generations,
+                       the simulation threads (0: one per core) and the seed (1)
   -h, --help           show this help and exit
   -v, --version        show the version and exit
 
-An uncaught error in a script or in -c EXPR is printed on stderr and gives exit status 1.
-Documentation: docs/scheme.md.
-")
+An uncaught error in a script, -c EXPR or piped input is printed on stderr and gives exit
+status 1; Ctrl-C during an evolve ends the program after its checkpoint with status 130.
+
+Examples:
+  evomotion -c '(display (run-steps (simulate (random-controller walk-task) walk-task)))'
+  evomotion " %evomotion-examples-dir "/walk.scm
+  evomotion --view run/best.gp
+  evomotion --plot run-a run-b --out runs.svg
+  evomotion --config " %evomotion-examples-dir "/thesis-config.xml --out run --pop 60 --generations 10
+
+Tutorial: " (doc-path "tutorial.md") "
+Reference: " (doc-path "scheme.md") " (also: man evomotion; in the REPL ,describe PROC)
+"))
 
 (define (user-module)
   "The (guile-user) module with (evomotion) in scope: where scripts, -c and the REPL run."
@@ -55,18 +86,44 @@ message on stderr if it raises."
             (print-exception port #f key args)
             1)))))
 
+(define (greeting)
+  "The REPL's one-line greeting."
+  (format #f "evomotion ~a: (evomotion) is loaded. Tutorial: ~a; ,describe PROC for help; ,q to quit."
+          %evomotion-version (doc-path "tutorial.md")))
+
 (define (run-repl)
-  "Start the REPL in (guile-user), with readline when stdin is a terminal."
-  (let ((user (user-module)))
-    (when (isatty? (current-input-port))
-      (catch #t
-        (lambda ()
-          ((module-ref (resolve-interface '(ice-9 readline)) 'activate-readline)))
-        (lambda (key . args)
-          (format (current-error-port) "evomotion: no readline (~a); plain input~%" key))))
-    (set-current-module user)
-    (let ((status ((module-ref (resolve-interface '(ice-9 top-repl)) 'top-repl))))
-      (if (integer? status) status 0))))
+  "Start the REPL in (guile-user), with readline, when stdin is a terminal; otherwise evaluate
+the input like a script (no banner, no prompts; an error stops it with status 1)."
+  (if (not (isatty? (current-input-port)))
+      (run-piped-input)
+      (let ((user (user-module)))
+        (catch #t
+          (lambda ()
+            ((module-ref (resolve-interface '(ice-9 readline)) 'activate-readline)))
+          (lambda (key . args)
+            (format (current-error-port) "evomotion: no readline (~a); plain input~%" key)))
+        (set-current-module user)
+        ;; Guile's banner (version, licence, ",help") gives way to one line saying what is
+        ;; loaded and where the tutorial is; the rest is Guile's top-repl (Ctrl-C interrupts
+        ;; the expression being evaluated, ,q or Ctrl-D quits).
+        (module-set! (resolve-module '(system repl common)) 'repl-welcome
+                     (lambda (repl) (display (greeting)) (newline)))
+        (let ((status ((module-ref (resolve-interface '(ice-9 top-repl)) 'top-repl))))
+          (if (integer? status) status 0)))))
+
+(define (run-piped-input)
+  "Read and evaluate the forms on the current input port in (guile-user), in order, as a
+script would: the first error is printed on stderr and gives status 1."
+  (run-reporting-errors
+   (lambda ()
+     (save-module-excursion
+      (lambda ()
+        (set-current-module (user-module))
+        (let loop ()
+          (let ((form (read (current-input-port))))
+            (unless (eof-object? form)
+              (primitive-eval form)
+              (loop)))))))))
 
 (define (run-script file args)
   "Load the script FILE in (guile-user) with (command-line) = (FILE ARGS...)."
@@ -88,13 +145,110 @@ message on stderr if it raises."
   (format (current-error-port) "Try 'evomotion --help'.~%")
   2)
 
+(define (parse-options args flags valued)
+  "Split the command-line ARGS into (POSITIONAL . OPTIONS): OPTIONS an alist from each option
+given (a string) to #t for FLAGS or to its value for VALUED (both lists of option strings).
+Returns a string, the error message, for an unknown option, a repeated one or a missing value."
+  (let loop ((args args) (positional '()) (options '()))
+    (cond ((null? args) (cons (reverse positional) (reverse options)))
+          ((assoc (car args) options) (format #f "~a is given twice" (car args)))
+          ((member (car args) flags) (loop (cdr args) positional (acons (car args) #t options)))
+          ((member (car args) valued)
+           (if (or (null? (cdr args)) (string-prefix? "--" (cadr args)))
+               (format #f "~a needs a value" (car args))
+               (loop (cddr args) positional (acons (car args) (cadr args) options))))
+          ((and (string-prefix? "-" (car args)) (> (string-length (car args)) 1))
+           (format #f "unknown option ~a" (car args)))
+          (else (loop (cdr args) (cons (car args) positional) options)))))
+
+(define (count-option options name minimum)
+  "The value of option NAME in OPTIONS as an integer of at least MINIMUM, #f when absent, or a
+string (the error message) when it is not such an integer."
+  (let ((text (assoc-ref options name)))
+    (and text
+         (let ((n (string->number text)))
+           (if (and n (exact-integer? n) (>= n minimum))
+               n
+               (format #f "~a must be an integer of at least ~a, not ~s" name minimum text))))))
+
+(define (evomotion-ref module name)
+  "The value of NAME in the public interface of MODULE (looked up when a mode needs it)."
+  (module-ref (resolve-interface module) name))
+
+(define (run-config args)
+  "--config FILE.xml --out DIR [--resume] [--pop N] [--generations N] [--threads N] [--seed N]."
+  (let* ((parsed (parse-options args '("--resume") '("--config" "--out" "--pop" "--generations" "--threads" "--seed")))
+         (usage-line "usage: --config FILE.xml --out DIR [--resume] [--pop N] [--generations N] [--threads N] [--seed N]"))
+    (if (string? parsed)
+        (fail-usage "~a; ~a" parsed usage-line)
+        (let* ((options (cdr parsed))
+               (counts (map (lambda (spec) (cons (car spec) (count-option options (car spec) (cdr spec))))
+                            '(("--pop" . 1) ("--generations" . 1) ("--threads" . 0) ("--seed" . 0))))
+               (bad (find (lambda (c) (string? (cdr c))) counts)))
+          (cond ((pair? (car parsed)) (fail-usage "unexpected argument ~a; ~a" (caar parsed) usage-line))
+                ((not (and (assoc "--config" options) (assoc "--out" options))) (fail-usage usage-line))
+                (bad (fail-usage "~a" (cdr bad)))
+                ((and (assoc "--resume" options)
+                      (any (lambda (o) (assoc o options)) '("--pop" "--seed")))
+                 (fail-usage "--resume continues the checkpointed run: --pop and --seed cannot change it"))
+                (else
+                 (run-reporting-errors
+                  (lambda ()
+                    ((evomotion-ref '(evomotion experiment) 'run-config-experiment)
+                     (assoc-ref options "--config") (assoc-ref options "--out")
+                     #:resume? (and (assoc "--resume" options) #t)
+                     #:threads (or (assoc-ref counts "--threads") 0)
+                     #:pop (assoc-ref counts "--pop") #:generations (assoc-ref counts "--generations")
+                     #:seed (assoc-ref counts "--seed"))))))))))
+
+(define (run-view args)
+  "--view FILE.gp [--task NAME]: replay the controller in the live window until it is closed."
+  (let ((parsed (parse-options args '() '("--task"))))
+    (cond ((string? parsed) (fail-usage "~a; usage: --view FILE.gp [--task NAME]" parsed))
+          ((not (= (length (car parsed)) 1)) (fail-usage "usage: --view FILE.gp [--task NAME]"))
+          (else
+           (run-reporting-errors
+            (lambda ()
+              (let* ((file (caar parsed))
+                     (controller ((evomotion-ref '(evomotion) 'read-controller) file))
+                     (meta ((evomotion-ref '(evomotion) 'controller-meta) controller))
+                     (name (cond ((assoc-ref (cdr parsed) "--task") => string->symbol)
+                                 ((assq-ref meta 'task) => (lambda (t) (if (string? t) (string->symbol t) t)))
+                                 (else 'walk-task)))
+                     (task (or ((evomotion-ref '(evomotion) 'find-task) name)
+                               ((evomotion-ref '(evomotion) 'raise-usage-error) "evomotion --view"
+                                "no task named ~a; known: ~a (a script can register-task! others)"
+                                name (sort ((evomotion-ref '(evomotion) 'registered-tasks))
+                                           (lambda (a b) (string<? (symbol->string a) (symbol->string b))))))))
+                ;; Ctrl-C in the shell closes the window and ends with the status for SIGINT.
+                (sigaction SIGINT
+                  (lambda (signal)
+                    (format #t "~%interrupted: closing the window~%")
+                    ((evomotion-ref '(evomotion) 'view-close))
+                    (throw 'quit 130)))
+                (format #t "viewing ~a on ~a; close the window (q or Esc) or press Ctrl-C to quit~%" file name)
+                (force-output)
+                ((evomotion-ref '(evomotion) 'view) controller task #:label (basename file) #:wait #t))))))))
+
+(define (run-plot args)
+  "--plot DIR... [--out FILE.svg]: plot finished runs from their stats.tsv."
+  (let ((parsed (parse-options args '() '("--out"))))
+    (cond ((string? parsed) (fail-usage "~a; usage: --plot DIR... [--out FILE.svg]" parsed))
+          ((null? (car parsed)) (fail-usage "usage: --plot DIR... [--out FILE.svg]"))
+          (else
+           (run-reporting-errors
+            (lambda ()
+              (let ((file ((evomotion-ref '(evomotion) 'plot-runs) (car parsed)
+                           #:file (assoc-ref (cdr parsed) "--out"))))
+                (format #t "wrote ~a~%" file))))))))
+
 (define (main command-line)
   "Run the mode COMMAND-LINE (the program name, then the arguments) asks for; return the exit
 status."
   (let ((args (if (pair? command-line) (cdr command-line) '())))
     (cond
      ((null? args) (run-repl))
-     ((member (car args) '("-h" "--help")) (display usage) 0)
+     ((member (car args) '("-h" "--help")) (display (usage)) 0)
      ((member (car args) '("-v" "--version"))
       (format #t "evomotion ~a (Guile ~a)~%" %evomotion-version (version))
       0)
@@ -103,15 +257,9 @@ status."
           (run-expression (cadr args))
           (fail-usage "-c takes exactly one expression argument")))
      ;; The thesis's command-line experiment (4.0.9): (evomotion experiment).
-     ((string=? (car args) "--config")
-      (let ((resume? (and (member "--resume" args) #t))
-            (args (delete "--resume" args)))
-        (if (and (= (length args) 4) (string=? (caddr args) "--out"))
-            (run-reporting-errors
-             (lambda ()
-               ((module-ref (resolve-interface '(evomotion experiment)) 'run-config-experiment)
-                (cadr args) (cadddr args) #:resume? resume?)))
-            (fail-usage "usage: --config FILE.xml --out DIR [--resume]"))))
+     ((string=? (car args) "--config") (run-config args))
+     ((string=? (car args) "--view") (run-view (cdr args)))
+     ((string=? (car args) "--plot") (run-plot (cdr args)))
      ((and (> (string-length (car args)) 1) (char=? (string-ref (car args) 0) #\-))
       (fail-usage "unknown option ~a" (car args)))
      (else (run-script (car args) (cdr args))))))

@@ -175,11 +175,23 @@ primitive names."
 
 (define registry (make-hash-table))
 
+(define builtin-task-names
+  ;; The tasks this module defines and registers; make-task and register-task! refuse to
+  ;; replace them (a checkpoint naming walk-task must find walk-task).
+  '(walk-task balance-task thesis-walk-task thesis-balance-task))
+
+(define unset (list 'unset))  ; a keyword's default meaning "not given"
+
 (define (register-task! task . name)
   "Register TASK under NAME (a symbol; default the task's own name) so that resume finds it
-by the name a checkpoint records. Returns TASK."
+by the name a checkpoint records. Returns TASK. The built-in tasks' names cannot be given to
+another task."
   (let ((key (if (pair? name) (car name) (task-name task))))
     (unless (symbol? key) (raise-usage-error "register-task!" "a task name must be a symbol, not ~s" key))
+    (let ((old (hashq-ref registry key #f)))
+      (when (and old (not (eq? old task)) (memq key builtin-task-names))
+        (raise-usage-error "register-task!" "~a is a built-in task and cannot be replaced; register this task under another name"
+                           key)))
     (hashq-set! registry key task)
     task))
 
@@ -204,8 +216,8 @@ by the name a checkpoint records. Returns TASK."
 (define* (make-task #:key (name #f) (creature (sims-creature)) (scene 'ground) (max-steps 2500)
                     (constraints 'all) (constraints-fail #f) (gravity -9.81) (target #f) (trace '())
                     (friction 1.0) (motor-gain 20.0) (motor-fmax 50.0)
-                    (operators default-operator-names) (fitness thesis-base-fitness)
-                    (style-points default-style-points) (phase gritz-phase) (settings '()))
+                    (operators default-operator-names) (fitness #f)
+                    (style-points unset) (phase gritz-phase) (settings '()))
   "A simulation task: CREATURE in SCENE ('ground or 'beam) for at most MAX-STEPS steps with
 the #:constraints (see docs/scheme.md: 'all, 'none or a list such as '(max-height (forward .
 0.5))), #:gravity (Y acceleration, or #(X Y Z)), #:target #(X Y Z) or #f, #:trace channel
@@ -213,10 +225,21 @@ names to record; #:friction the Coulomb friction of every contact (#f: infinite,
 F's dInfinity), #:motor-gain and #:motor-fmax the creature's joint motors (docs/tuning.md
 gives the reasons for the defaults 1.0, 20 and 50); #:operators an operator set or a list of
 primitive names (the creature's inputs are added); #:fitness (lambda (run phase) ...),
-#:style-points ((NAME . (lambda (run) PENALTY)) ...), #:phase (lambda (generation
-generations) ...). #:settings is a raw settings alist applied last (keys as task-settings).
-With a #:name the task is also registered."
-  (let* ((base (%task-def-with (if (eq? scene 'beam) (%beam-task-def) (%walk-task-def))
+default thesis-base-fitness; #:style-points ((NAME . (lambda (run) PENALTY)) ...), added to
+the fitness times the phase: default-style-points when #:fitness is not given, none ('())
+with a #:fitness of your own (pass #:style-points default-style-points to keep them);
+#:phase (lambda (generation generations) ...), default gritz-phase. #:settings is a raw
+settings alist applied last (keys as task-settings). With a #:name the task is also
+registered; the built-in names (walk-task, balance-task, thesis-walk-task,
+thesis-balance-task) are refused."
+  (when (and name (memq name builtin-task-names) (find-task name))
+    (raise-usage-error "make-task" "~a is a built-in task and cannot be replaced; choose another #:name (or derive a task with (task-with ~a ...))"
+                       name name))
+  (let* ((style-points (cond ((not (eq? style-points unset)) style-points)
+                             (fitness '())
+                             (else default-style-points)))
+         (fitness (or fitness thesis-base-fitness))
+         (base (%task-def-with (if (eq? scene 'beam) (%beam-task-def) (%walk-task-def))
                                `((creature . ,creature) (scene . ,scene))))
          (def (%task-def-with base
                               (append `((max-steps . ,max-steps) (gravity . ,gravity) (target . ,target)
@@ -314,6 +337,25 @@ is not registered (register-task! it under a new name if a checkpointed run must
   (make-task #:name 'thesis-balance-task #:scene 'beam #:friction #f #:motor-gain 10.0
              #:motor-fmax 20.0 #:operators thesis-operator-names #:style-points thesis-style-points))
 
+;; Docstrings for the values above, for ,describe and object-documentation.
+(for-each
+ (lambda (entry) (set-object-property! (car entry) 'documentation (cdr entry)))
+ `((,walk-task . "walk-task: thesis 6.1 with evomotion's tuned defaults (docs/tuning.md): the Sims
+creature on the ground plane for 2500 steps (0.009 s each), every constraint of thesis 5.2,
+friction 1, motors gain 20 and FMax 50, the thesis's operators plus sin and cos. Fitness:
+thesis-base-fitness (final +Z distance mapped from [0, 20] m to [0, 4]) plus the phase
+(gritz-phase) times default-style-points. Derive variants with task-with, e.g.
+(task-with walk-task #:max-steps 1000).")
+   (,balance-task . "balance-task: thesis 6.2 with the same defaults as walk-task: the Sims creature on a
+0.6 m wide beam 1 m above the plane; touching the plane ends the run.")
+   (,thesis-walk-task . "thesis-walk-task: thesis 6.1 exactly as the thesis set it up: infinite friction
+(appendix F), Table 4.1's motors (gain 10, FMax 20), appendix E's operators and appendix A's
+style points (thesis-style-points). For reproducing the thesis; it barely moves.")
+   (,thesis-balance-task . "thesis-balance-task: thesis 6.2 as the thesis set it up (see thesis-walk-task).")
+   (,default-operator-names . "default-operator-names: the primitives of make-task's default operator set,
+appendix E's plus sin and cos.")
+   (,thesis-operator-names . "thesis-operator-names: appendix E's primitives, as the thesis ran them.")))
+
 ;;; Running
 
 (define (check-simulation-task task subr)
@@ -327,11 +369,22 @@ and task give a bitwise-identical record."
   (check-simulation-task task "simulate")
   (%simulate controller (task-def task)))
 
-(define* (export-bvh controller task file #:key (stride 1))
-  "Replay CONTROLLER on TASK and write the motion to FILE as BVH (every #:stride-th step);
-returns the run record."
+(define* (export-bvh controller task file #:key (fps unset) (stride unset))
+  "Replay CONTROLLER on TASK and write the motion to FILE as BVH at #:fps frames per second
+(default 30, a rate Blender and Houdini scenes use: frame k is the simulation step nearest to
+time k/fps; steps are 0.009 s), or, with #:stride N instead, every N-th simulation step
+(Frame Time N x 0.009 s; #:stride 1 writes every step). Returns the run record. See
+docs/bvh.md for importing into Blender and Houdini."
   (check-simulation-task task "export-bvh")
-  (%export-bvh controller (task-def task) file stride))
+  (when (and (not (eq? fps unset)) (not (eq? stride unset)))
+    (raise-usage-error "export-bvh" "give #:fps or #:stride, not both (#:fps ~s, #:stride ~s)" fps stride))
+  (unless (or (eq? fps unset) (and (real? fps) (> fps 0) (<= fps 10000)))
+    (raise-usage-error "export-bvh" "#:fps must be a frame rate in (0, 10000], not ~s" fps))
+  (unless (or (eq? stride unset) (and (exact-integer? stride) (>= stride 1)))
+    (raise-usage-error "export-bvh" "#:stride must be a positive integer, not ~s" stride))
+  (if (eq? stride unset)
+      (%export-bvh controller (task-def task) file 1 (if (eq? fps unset) 30 fps))
+      (%export-bvh controller (task-def task) file stride 0)))
 
 (define* (evolution-options #:key (tournament 10) (crossover 0.9) (mutation 0.1) (limit 'size)
                             (max-size 200) (oversize 'mixed) (elitism 1) (selection 'tournament)

@@ -20,17 +20,21 @@
   #:use-module (evomotion controllers)
   #:use-module (evomotion tasks)
   #:use-module (evomotion fitness)
+  #:use-module (evomotion runs)
   #:use-module (srfi srfi-1)
   #:use-module (srfi srfi-11)
   #:export (view
             view-population
             view-close
+            view-wait
             view-status
             show-now
             snapshot
             record
             plot-history
             plot-series
+            plot-run
+            plot-runs
             sparkline))
 
 ;; The viewer primitives have their own init function (scheme/viewer_glue.cpp); define them
@@ -75,7 +79,7 @@ scoring the run with the task's fitness at PHASE (1.0: style points in full)."
 
 ;;; The live window
 
-(define* (view controllers task #:key generation fitness terms (label "") (index 0))
+(define* (view controllers task #:key generation fitness terms (label "") (index 0) (wait #f))
   "Show CONTROLLERS (a controller, or a list or vector of them, e.g. the best N of a
 population, best first) playing TASK in the live window, and return at once: the window
 runs in its own thread and the REPL stays usable. Keys: space pause, . and , single-step,
@@ -83,7 +87,8 @@ r restart, - and + slower and faster, n and p next and previous controller, f fo
 c reset the camera, h help, q or Esc close. The mouse orbits (drag), pans (right or
 shift-drag) and zooms (wheel). The overlay shows the task, the generation (#:generation or
 the controller's metadata), the fitness with its style-point terms (#:fitness and #:terms,
-or computed by running the controller), the step and the exit reason. Raises an
+or computed by running the controller), the step and the exit reason. With #:wait #t, view
+returns only when the window is closed (view-wait), e.g. at the end of a script. Raises an
 evomotion-error without a display."
   (check-task task "view")
   (let* ((cs (cond ((controller? controllers) (list controllers))
@@ -101,7 +106,8 @@ evomotion-error without a display."
                                                                    (string-append (name->string label) " "))
                                                (+ i 1) (length cs)))))
                 cs (iota (length cs)))
-           index))))
+           index)
+    (when wait (view-wait)))))
 
 (define (finite-real? x)
   "True for a real number that is neither infinite nor NaN."
@@ -124,6 +130,20 @@ FITNESS (same order; non-finite values count as worst), best first; n cycles thr
 (define (view-close)
   "Close the live window if it is open (the REPL and any run go on)."
   (%view-close))
+
+(define* (view-wait #:key (timeout #f))
+  "Wait until the live window is closed (q or Esc in the window, its close button, or
+view-close from another thread) and return #t; #f if #:timeout seconds (a non-negative real)
+pass first. Returns #t at once when no window is open. For scripts that end with a view: the
+window closes when the program exits."
+  (unless (or (not timeout) (and (real? timeout) (>= timeout 0)))
+    (raise-usage-error "view-wait" "#:timeout must be #f or a non-negative number of seconds, not ~s" timeout))
+  (let ((deadline (and timeout (+ (get-internal-real-time)
+                                  (* timeout internal-time-units-per-second)))))
+    (let loop ()
+      (cond ((not (assq-ref (%view-status) 'open)) #t)
+            ((and deadline (>= (get-internal-real-time) deadline)) #f)
+            (else (usleep 50000) (loop))))))
 
 (define (view-status)
   "The live window's state: an alist with open, entry, entries, frame, paused and speed."
@@ -149,8 +169,8 @@ it warns once on the current error port and returns #f."
 
 (define* (snapshot controller task file #:key (step 0) (width 640) (height 360) generation fitness terms
                    (label "") (overlay #t))
-  "Replay CONTROLLER on TASK and write simulation step #:step (clamped to the run's last
-step) to FILE as a #:width x #:height PNG, the camera looking at the root. With #:overlay #f
+  "Replay CONTROLLER on TASK and write simulation step #:step (default 0) to FILE as a
+#:width x #:height PNG (default 640 x 360), the camera looking at the root. With #:overlay #f
 the picture has no text. Returns the run record. Works without a screen under xvfb-run -a."
   (check-task task "snapshot")
   (%snapshot controller (task-def task) file width height step
@@ -161,13 +181,24 @@ the picture has no text. Returns the run record. Works without a screen under xv
 (define* (record controller task file #:key (width 1280) (height 720) (fps 30) generation fitness terms
                  (label "") (overlay #t))
   "Replay CONTROLLER on TASK and write a clip to FILE by piping raw frames to ffmpeg: one
-frame per 1/#:fps seconds of simulated time (steps are 0.009 s). .mp4 is H.264, .gif gets
-a palette. Returns the run record. Works without a screen under xvfb-run -a."
+frame per 1/#:fps seconds of simulated time (default 30; steps are 0.009 s), #:width x
+#:height pixels (default 1280 x 720). .mp4 is H.264, .gif gets a palette. Prints a line when
+it starts and one when the file is written. Returns the run record. Works without a screen
+under xvfb-run -a."
   (check-task task "record")
-  (%record controller (task-def task) file width height fps
-           (if overlay
-               (caption controller task #:generation generation #:fitness fitness #:terms terms #:label label)
-               (list "" #f #f '() ""))))
+  (let ((port (current-output-port))
+        (start (get-internal-real-time)))
+    (format port "record: replaying and encoding ~a (~ax~a, ~a fps)...~%" file width height fps)
+    (force-output port)
+    (let ((run (%record controller (task-def task) file width height fps
+                        (if overlay
+                            (caption controller task #:generation generation #:fitness fitness #:terms terms
+                                     #:label label)
+                            (list "" #f #f '() "")))))
+      (format port "record: wrote ~a: ~,1f s of motion (~a steps) in ~,1f s~%" file
+              (* (run-steps run) (assq-ref (task-settings task) 'step)) (run-steps run)
+              (/ (- (get-internal-real-time) start) 1.0 internal-time-units-per-second))
+      run)))
 
 ;;; Plots
 
@@ -195,6 +226,46 @@ and each YS are lists or vectors of reals (exact numbers are converted), each YS
 XS; a non-finite y leaves a gap. At most 8 series; XS must be finite; the size at least
 200 x 150. E.g. the best fitness of several runs over the generations."
   (%plot-series file xs series title x-label y-label width height))
+
+(define (stats-of dir)
+  "The history read back from DIR/stats.tsv (read-stats), with a clear error if it is missing."
+  (let ((file (string-append dir "/stats.tsv")))
+    (unless (file-exists? file)
+      (raise-usage-error "plot-runs" "~a has no stats.tsv (is it a finished run's #:out directory?)" dir))
+    ((eval 'read-stats (resolve-module '(evomotion evolve))) file)))
+
+(define* (plot-run dir #:key (file #f) (width 800) (height 500))
+  "Write the fitness plot of the finished run in DIR (its #:out directory) from DIR/stats.tsv,
+as plot-history draws it, to #:file (default DIR/fitness.svg); returns the file name."
+  (let ((file (or file (string-append dir "/fitness.svg"))))
+    (plot-history (stats-of dir) file #:width width #:height height
+                  #:title (string-append "fitness history: " (basename dir)))
+    file))
+
+(define* (plot-runs dirs #:key (file #f) (width 800) (height 450))
+  "Plot finished runs from their DIR/stats.tsv, for DIRS a list of #:out directories: one run
+as plot-run does (default DIR/fitness.svg), several as their best fitness over the
+generations on one plot, one line per run labelled with its directory (default runs.svg, at
+most 8 runs). Returns the file name written. evomotion --plot DIR... calls this."
+  (unless (and (list? dirs) (pair? dirs) (every string? dirs))
+    (raise-usage-error "plot-runs" "needs a non-empty list of run directories, not ~s" dirs))
+  (if (null? (cdr dirs))
+      (plot-run (car dirs) #:file file)
+      (let* ((histories (map stats-of dirs))
+             (n (apply max (map length histories)))
+             (xs (iota n))
+             (series (map (lambda (dir h)
+                            (cons (basename dir)
+                                  (map (lambda (g)
+                                         (if (< g (length h)) (exact->inexact (assq-ref (list-ref h g) 'best)) +nan.0))
+                                       xs)))
+                          dirs histories))
+             (file (or file "runs.svg")))
+        (when (> (length dirs) 8)
+          (raise-usage-error "plot-runs" "at most 8 runs fit one plot, not ~a" (length dirs)))
+        (plot-series file xs series #:title "best fitness" #:y-label "best fitness"
+                     #:width width #:height height)
+        file)))
 
 (define* (sparkline values #:key (width 0))
   "A string of block characters (\"▁\" to \"█\"), one per number in VALUES (a list or

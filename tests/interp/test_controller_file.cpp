@@ -274,6 +274,19 @@ TEST_CASE("controller file errors carry file, line and column", "[controller_fil
     check_error(file_error("(controller (creature stick) (operators abs) (dof a 1)\n (meta fitness))"), 2, 8,
                 "expected a meta entry (KEY VALUE...)");
   }
+  SECTION("a missing \")\" is reported where the next section starts inside another form") {
+    // The (dof hip ...) line lacks its ")": the (dof knee ...) after it opens inside it.
+    auto e = file_error("(controller\n  (creature stick)\n  (operators + abs)\n  (dof hip (+ 1 (abs time))\n"
+                        "  (dof knee 2)\n  (meta (note x)))\n");
+    check_error(e, 4, 3, "still open where (dof starts at line 5, column 3");
+    // A genome missing its ")" points at that genome, the innermost open form there.
+    check_error(file_error("(controller\n  (creature stick)\n  (operators + abs)\n  (dof hip (+ 1 (abs time)\n"
+                           "  (dof knee 2))\n"),
+                4, 12, "still open where (dof starts at line 5, column 3");
+    // The last section missing its ")": nothing starts inside it; the innermost open form.
+    check_error(file_error("(controller\n  (creature stick)\n  (operators + abs)\n  (dof hip 1)\n  (meta (note x)\n)"),
+                1, 1, "unclosed");
+  }
   SECTION("reader errors keep the file name") {
     auto e = file_error("(controller (creature stick)\n  (operators abs)", "walker.gp");
     check_error(e, 1, 1, "unclosed");

@@ -56,3 +56,31 @@ if(NOT EVO_SANITIZE AND VALGRIND_EXECUTABLE)
 elseif(NOT EVO_SANITIZE)
   message(STATUS "valgrind not found: the Scheme boundary leak check (tools/leak-check) is not registered")
 endif()
+
+# The relocatable build (tests/scheme/install-test.sh): cmake --install to a temporary prefix,
+# the installed and the moved prefix, a copied build tree, and an executable without modules.
+# Not under ASan: its plain-guile checks would need the sanitizer runtime preloaded.
+if(NOT EVO_SANITIZE)
+  add_test(NAME "install: an installed, moved or copied evomotion runs scripts from elsewhere with its own modules"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/install-test.sh ${CMAKE_BINARY_DIR} ${GUILE_EXECUTABLE})
+  set_tests_properties("install: an installed, moved or copied evomotion runs scripts from elsewhere with its own modules"
+                       PROPERTIES TIMEOUT 300)
+endif()
+
+# The viewer at exit and evomotion --view (tests/scheme/view-exit.sh), under a virtual X server.
+find_program(EVO_XVFB_RUN_SCHEME xvfb-run)
+if(EVO_XVFB_RUN_SCHEME AND TARGET evo_viewer)
+  add_test(NAME "viewer exit: scripts ending after view exit 0, view-wait, evomotion --view and Ctrl-C"
+           COMMAND ${EVO_XVFB_RUN_SCHEME} -a bash ${CMAKE_CURRENT_SOURCE_DIR}/view-exit.sh $<TARGET_FILE:evomotion>)
+  set_tests_properties("viewer exit: scripts ending after view exit 0, view-wait, evomotion --view and Ctrl-C"
+                       PROPERTIES TIMEOUT 300 ENVIRONMENT "GUILE_AUTO_COMPILE=0;ASAN_OPTIONS=detect_leaks=0")
+endif()
+
+# docs/bvh.md's Blender recipe (tests/scheme/blender-bvh.sh), when Blender is installed.
+find_program(EVO_BLENDER blender)
+if(EVO_BLENDER)
+  add_test(NAME "blender: export-bvh at 30 and 24 fps imports with the scene rate and one frame per BVH frame"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender-bvh.sh $<TARGET_FILE:evomotion>)
+  set_tests_properties("blender: export-bvh at 30 and 24 fps imports with the scene rate and one frame per BVH frame"
+                       PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+endif()

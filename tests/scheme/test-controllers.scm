@@ -188,4 +188,35 @@
     (test-assert "it equals the same individual drawn again" (controller=? kept (vector-ref (make-pop) 123)))
     (test-equal (controller-hash (vector-ref (make-pop) 123)) (controller-hash kept))))
 
+(test-group "controller-set-genome drops the stale fitness"
+  (let* ((c (make-controller (map (lambda (d) (cons d (string->genome "0.5"))) (creature-dofs (sims-creature)))
+                             #:meta '((fitness . 1.5) (generation . 7))))
+         (edited (controller-set-genome c 'left-elbow (string->genome "(sin time)"))))
+    (test-equal "the original keeps it" 1.5 (assq-ref (controller-meta c) 'fitness))
+    (test-equal "the edited controller has no fitness, the rest is kept" '((generation . 7)) (controller-meta edited))))
+
+(test-group "read-controller checks the DOFs of a known creature, with file and line"
+  (let* ((text (call-with-input-file (data-file "sims-walker.gp") get-string-all))
+         (write-gp (lambda (name text)
+                     (let ((file (temp-file name)))
+                       (call-with-output-file file (lambda (port) (display text port)))
+                       file)))
+         (replace (lambda (text old new)
+                    (let ((at (string-contains text old)))
+                      (string-append (substring text 0 at) new (substring text (+ at (string-length old)))))))
+         (line-of (lambda (text part)
+                    (+ 1 (string-count (substring text 0 (string-contains text part)) #\newline))))
+         (misspelled (replace text "(dof left-elbow" "(dof left-elbo"))
+         (c (condition-of (lambda () (read-controller (write-gp "misspelled.gp" misspelled))))))
+    (test-assert "a misspelled DOF is a parse error" (evomotion-parse-error? c))
+    (test-equal "at the DOF's line" (line-of misspelled "(dof left-elbo") (parse-error-line c))
+    (test-assert "naming it and the creature's DOFs"
+      (and (string-contains (parse-error-what c) "unknown DOF left-elbo")
+           (string-contains (parse-error-what c) "left-shoulder-z left-shoulder-y left-elbow")))
+    (let* ((start (string-contains text "(dof right-elbow"))
+           (missing (string-append (substring text 0 start) ")"))
+           (m (condition-of (lambda () (read-controller (write-gp "missing.gp" missing))))))
+      (test-assert "a missing DOF is a parse error" (evomotion-parse-error? m))
+      (test-assert "naming it" (string-contains (parse-error-what m) "missing (dof right-elbow ...)")))))
+
 (test-exit "controllers")

@@ -42,7 +42,15 @@
   (test-assert (run=? (result-best-run one-thread) (simulate (result-best one-thread) task)))
   (test-equal "the best carries its metadata" 3 (assq-ref (controller-meta (result-best one-thread)) 'generation))
   (let ((entry (car (result-history one-thread))))
-    (test-equal '(generation best mean median mean-size distinct invalid phase best-index best-size best-introns limit terms) (map car entry))
+    (test-equal '(generation best mean median mean-size distinct invalid phase best-index best-size best-introns limit
+                  distance body-lengths steps terms)
+      (map car entry))
+    (let* ((last-entry (last (result-history one-thread)))
+           (run (result-best-run one-thread))
+           (d (- (vector-ref (run-final-position run) 2) (vector-ref (run-start-position run) 2))))
+      (test-equal "the best's distance along +Z" d (assq-ref last-entry 'distance))
+      (test-equal "in body lengths" (/ d (run-body-height run)) (assq-ref last-entry 'body-lengths))
+      (test-equal "and its steps" (run-steps run) (assq-ref last-entry 'steps)))
     (test-equal "phase 0 in generation 0" 0.0 (assq-ref entry 'phase))
     (test-equal '(failed height axis direction early-exit) (map car (assq-ref entry 'terms)))
     (test-assert (<= (assq-ref entry 'distinct) 24))
@@ -180,6 +188,22 @@
   (let* ((seed (make-controller (map (lambda (d) (cons d (string->genome "0.25"))) (creature-dofs (sims-creature)))))
          (r (run #:seeds (list seed) #:generations 1)))
     (test-assert "a seed enters generation 0 at index 0" (controller=? seed (vector-ref (result-population r) 0))))
+  ;; sims-walker.gp uses the thesis's operators, a subset of walk-task's (which add sin, cos).
+  (let* ((walker (read-controller (data-file "sims-walker.gp")))
+         (r (run #:seeds (list walker) #:generations 1)))
+    (test-assert "a seed over a subset of the task's operators is accepted"
+      (operator-set=? (task-operators task) (controller-operators (vector-ref (result-population r) 0))))
+    (test-equal "and enters with its genomes unchanged"
+      (map (lambda (d) (genome->string (controller-genome walker d))) (controller-dofs walker))
+      (map (lambda (d) (genome->string (controller-genome (vector-ref (result-population r) 0) d)))
+           (controller-dofs walker))))
+  (let* ((sine (make-controller (map (lambda (d) (cons d (string->genome "(sin time)"))) (creature-dofs (sims-creature)))))
+         (c (condition-of (lambda () (run #:task (task-with thesis-walk-task #:max-steps 100) #:seeds (list sine))))))
+    (test-equal "a seed using a primitive the task lacks is refused" 'evomotion-usage-error (car c))
+    (test-assert "naming it and both sets"
+      (let ((m (evomotion-error-message c)))
+        (and (string-contains m "uses (sin)") (string-contains m "(+ - * / abs iflz > < sin cos)")
+             (string-contains m "the task's (+ - * / abs iflz > <)")))))
   (test-equal "a seed for another creature" 'evomotion-usage-error
     (car (condition-of (lambda () (run #:seeds (list (make-controller `((hip . ,(string->genome "1")))))))))))
 

@@ -65,4 +65,59 @@
                                        (quote-arg (evomotion-binary))))))
     (test-assert "(evomotion) is loaded" (string-contains (cdr r) "5"))))
 
+(test-group "--help: examples, the tutorial and the reference"
+  (let ((help (cdr (evomotion "--help"))))
+    (test-assert "examples" (string-contains help "Examples:"))
+    (test-assert "the tutorial, a file that exists"
+      (let* ((at (string-contains help "Tutorial: "))
+             (file (substring help (+ at 10) (string-index help #\newline at))))
+        (file-exists? file)))
+    (for-each (lambda (option) (test-assert option (string-contains help option)))
+              '("--view FILE.gp" "--plot DIR" "--pop N" "--generations N" "--threads N" "--seed N"))))
+
+(test-group "piped input runs like a script"
+  (let ((r (run-command (string-append "echo '(display 1) (car 1) (display 2)' | " (quote-arg (evomotion-binary))
+                                       " 2>/dev/null"))))
+    (test-equal "an error exits 1 and stops the input" '(1 . "1") r))
+  (let ((r (run-command (string-append "echo '(display 42)' | " (quote-arg (evomotion-binary)) " 2>&1"))))
+    (test-equal "no banner and no prompt" '(0 . "42") r)))
+
+(test-group "Ctrl-C in a script ends the program after the checkpoint, status 130"
+  (let* ((dir (temp-file "interrupted"))
+         (file (script (string-append "
+(define r (evolve (task-with walk-task #:max-steps 100) #:pop 8 #:generations 5 #:seed 2 #:threads 1
+                  #:checkpoint " (object->string dir) "
+                  #:on-generation (lambda (entry)
+                                    (when (= (assq-ref entry 'generation) 1) (kill (getpid) SIGINT)))))
+(display \"after evolve\")")))
+         (r (evomotion file)))
+    (test-equal "status 130" 130 (car r))
+    (test-assert "the script does not go on" (not (string-contains (cdr r) "after evolve")))
+    (test-assert "it says where the checkpoints are and how to resume"
+      (and (string-contains (cdr r) "interrupted: stopped after generation 1")
+           (string-contains (cdr r) "(resume ")))
+    (test-equal "the checkpoint of generation 1 is kept" "checkpoint-000001.scm"
+      (basename (car (checkpoint-files dir))))))
+
+(test-group "--config options"
+  (let ((config (string-append (or (getenv "EVO_TEST_DATA") "tests/data") "/../../examples/thesis-config.xml")))
+    (test-equal "a bad --pop" 2 (car (evomotion "--config" config "--out" "d" "--pop" "zero")))
+    (test-equal "an unknown option" 2 (car (evomotion "--config" config "--out" "d" "--popsize" "3")))
+    (test-equal "--resume with --seed" 2 (car (evomotion "--config" config "--out" "d" "--resume" "--seed" "3")))
+    (let* ((out (temp-file "config-run"))
+           (r (evomotion "--config" config "--out" out "--pop" "6" "--generations" "2" "--threads" "1" "--seed" "5")))
+      (test-equal "a small run" 0 (car r))
+      (test-assert "with the population and generations given" (string-contains (cdr r) "population 6, 2 generations"))
+      (test-assert "the seed given" (string-contains (call-with-input-file (string-append out "/best.gp") get-string-all)
+                                                     "(seed 5)"))
+      (test-equal "two generations in stats.tsv" 3
+        (length (string-split (string-trim-right (call-with-input-file (string-append out "/stats.tsv") get-string-all))
+                              #\newline)))
+      (test-assert "and the fitness plot" (file-exists? (string-append out "/fitness.svg")))
+      (let* ((svg (temp-file "both.svg"))
+             (p (evomotion "--plot" out out "--out" svg)))
+        (test-equal "--plot of two runs" 0 (car p))
+        (test-assert "writes the SVG" (string-prefix? "<?xml" (call-with-input-file svg get-string-all))))
+      (test-equal "--plot of a directory without stats.tsv" 1 (car (evomotion "--plot" (temp-file "empty")))))))
+
 (test-exit "executable")

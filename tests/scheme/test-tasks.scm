@@ -102,7 +102,30 @@
     (let* ((file (temp-file "walk.bvh"))
            (run (export-bvh a short-walk file)))
       (test-assert "same run as simulate" (run=? run (simulate a short-walk)))
-      (test-assert "a BVH file" (string-prefix? "HIERARCHY" (call-with-input-file file get-string-all))))))
+      (test-assert "a BVH file" (string-prefix? "HIERARCHY" (call-with-input-file file get-string-all))))
+    ;; The frame rate: 30 fps by default, #:fps N, or every #:stride-th step.
+    (let* ((frames (lambda (file)
+                     (let* ((text (call-with-input-file file get-string-all))
+                            (line (lambda (key)
+                                    (let* ((at (+ (string-contains text key) (string-length key)))
+                                           (end (string-index text #\newline at)))
+                                      (string->number (string-trim-both (substring text at end)))))))
+                       (cons (line "Frames:") (line "Frame Time:")))))
+           (steps (run-steps (simulate a short-walk)))
+           (default (temp-file "default.bvh")) (f24 (temp-file "f24.bvh")) (s3 (temp-file "s3.bvh")))
+      (export-bvh a short-walk default)
+      (export-bvh a short-walk f24 #:fps 24)
+      (export-bvh a short-walk s3 #:stride 3)
+      (test-equal "30 fps by default: a frame per 1/30 s up to the last step"
+        (+ 1 (inexact->exact (floor (+ 1e-9 (* steps 0.009 30))))) (car (frames default)))
+      (test-approximate "30 fps by default: Frame Time 1/30" (/ 1.0 30) (cdr (frames default)) 1e-12)
+      (test-approximate "#:fps 24: Frame Time 1/24" (/ 1.0 24) (cdr (frames f24)) 1e-12)
+      (test-equal "#:stride 3: every third step" (+ 1 (quotient steps 3)) (car (frames s3)))
+      (test-approximate "#:stride 3: Frame Time 3 steps" 0.027 (cdr (frames s3)) 1e-12)
+      (test-equal "not both" 'evomotion-usage-error
+        (car (condition-of (lambda () (export-bvh a short-walk f24 #:fps 24 #:stride 2)))))
+      (test-equal "a bad rate" 'evomotion-usage-error
+        (car (condition-of (lambda () (export-bvh a short-walk f24 #:fps 0))))))))
 
 (test-group "tuned defaults and the thesis's tasks (docs/tuning.md)"
   (let ((s (task-settings walk-task)))

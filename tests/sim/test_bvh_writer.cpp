@@ -92,8 +92,13 @@ TEST_CASE("an exported run reads back with the creature's hierarchy and exact fr
     CHECK(j.name == c.bodies[i].name);
     CHECK(j.parent == c.bodies[i].parent);
     CHECK(j.channels.size() == (i == 0 ? 6u : 3u));
-    CHECK(j.has_end_site == s.children(static_cast<int>(i)).empty());
+    // Leaves have an End Site; so has the root, whose symmetric children (the shoulders)
+    // would give it a zero-length bone in Blender.
+    CHECK(j.has_end_site == (s.children(static_cast<int>(i)).empty() || i == 0));
   }
+  CHECK(s.joints[0].end_site.x == Approx(0).margin(1e-12));
+  CHECK(s.joints[0].end_site.y == Approx(c.bodies[0].size.y / 2).margin(1e-12));  // the top of the root box
+  CHECK(s.joints[0].end_site.z == Approx(0).margin(1e-12));
   CHECK(s.joints[0].channels == std::vector<BvhChannel>{BvhChannel::Xposition, BvhChannel::Yposition,
                                                         BvhChannel::Zposition, BvhChannel::Zrotation,
                                                         BvhChannel::Xrotation, BvhChannel::Yrotation});
@@ -227,6 +232,36 @@ TEST_CASE("rotations are each body's rotation relative to its parent, in ZXY ord
   CHECK(w2.skeleton().motion[3] == Approx(30).margin(1e-12));  // the root's Yrotation, first of three
   CHECK(w2.skeleton().motion[8] == Approx(20).margin(1e-12));  // the left upper arm's Zrotation, last of three
   CHECK_THROWS_AS(BvhWriter("", BvhWriteOptions{1, "XYQ"}), evo::UsageError);
+}
+
+TEST_CASE("fps writes frame k as the step nearest to time k / fps, with Frame Time 1 / fps", "[sim][bvh]") {
+  TempDir dir;
+  TaskDef t = walk_task();
+  t.episode.max_steps = 250;
+  t.episode.inactivity_on = false;
+  const evo::Controller k = controller_for(t.creature, "(* 0.3 (abs (pos y root)))");
+  BvhWriteOptions o;
+  o.fps = 30;
+  const std::string p30 = dir.file("f30.bvh"), p1 = dir.file("s1.bvh");
+  const RunRecord r30 = export_bvh(t, k, p30, o);
+  const RunRecord r1 = export_bvh(t, k, p1);
+  REQUIRE(r1 == r30);
+  REQUIRE(r1.steps == 250);
+  const BvhSkeleton s30 = read_bvh_file(p30), s1 = read_bvh_file(p1);
+  CHECK(s30.frame_time == Approx(1.0 / 30).epsilon(1e-10));
+  CHECK(s30.frames == 68);  // 250 steps of 9 ms = 2.25 s: frames at 0, 1/30, ..., 67/30 s
+  const size_t n = static_cast<size_t>(s1.channel_count());
+  for (size_t i = 0; i < static_cast<size_t>(s30.frames); ++i) {
+    const size_t f = static_cast<size_t>(std::lround(i / 30.0 / t.world.step));
+    for (size_t c = 0; c < n; ++c) REQUIRE(s30.motion[i * n + c] == s1.motion[f * n + c]);
+  }
+  BvhWriteOptions both;
+  both.fps = 30;
+  both.stride = 2;
+  CHECK_THROWS_AS(BvhWriter("", both), evo::UsageError);
+  BvhWriteOptions negative;
+  negative.fps = -1;
+  CHECK_THROWS_AS(BvhWriter("", negative), evo::UsageError);
 }
 
 TEST_CASE("the frame stride writes every k-th frame and scales Frame Time", "[sim][bvh]") {

@@ -46,9 +46,25 @@ TEST_CASE("a PNG snapshot decodes to the requested size with the creature at its
   // The framing camera looks at the root: the middle pixel (top-down rows) is the blue root box.
   const unsigned char* mid = px.get() + (100 * 320 + 160) * 3;
   CHECK(int(mid[2]) > int(mid[0]) + 30);
-  // A step past the end is clamped to the last frame, not an error.
-  CHECK_NOTHROW(snapshot(task, viewer_test::walker(task), dir + "/last.png", 64, 48, 100000));
+  // The last step is a frame; a step past the end is refused, as are a file name that is not
+  // .png and a missing directory, before anything is written.
+  CHECK_NOTHROW(snapshot(task, viewer_test::walker(task), dir + "/last.PNG", 64, 48, r.steps));
+  CHECK_THROWS_WITH(snapshot(task, viewer_test::walker(task), dir + "/past.png", 64, 48, r.steps + 1),
+                    Catch::Contains("step 201 is past the end of the run, which has steps 0..200"));
+  CHECK_THROWS_WITH(snapshot(task, viewer_test::walker(task), dir + "/frame.jpg", 64, 48, 0),
+                    Catch::Contains("must end in .png"));
+  CHECK_THROWS_WITH(snapshot(task, viewer_test::walker(task), dir + "/missing/frame.png", 64, 48, 0),
+                    Catch::Contains("the directory " + dir + "/missing does not exist"));
+  CHECK_FALSE(std::ifstream(dir + "/past.png").good());
+  CHECK_FALSE(std::ifstream(dir + "/frame.jpg").good());
   CHECK_THROWS_AS(snapshot(task, viewer_test::walker(task), dir + "/bad.png", 0, 48, 0), evo::UsageError);
+}
+
+TEST_CASE("record into a missing directory says so before simulating", "[viewer]") {
+  const std::string dir = viewer_test::scratch_dir("clip-missing");
+  const auto task = viewer_test::short_walk(50);
+  CHECK_THROWS_WITH(record(task, viewer_test::walker(task), dir + "/no/such/walk.mp4", 64, 48, 25),
+                    Catch::Contains("the directory " + dir + "/no/such does not exist"));
 }
 
 TEST_CASE("a recorded mp4 clip has one frame per 1/fps of simulated time", "[viewer]") {

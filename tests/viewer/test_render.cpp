@@ -1,5 +1,6 @@
 // Rendering a scripted run offscreen and reading the pixels back.
 #include <catch2/catch.hpp>
+#include <sstream>
 
 #include "viewer_test_support.hpp"
 
@@ -123,6 +124,32 @@ TEST_CASE("the overlay draws text in the top-left corner", "[viewer]") {
   CHECK(lines[1] == "fitness 1.2500   style points: height -0.500");
   CHECK(lines[2] == "step 50 / 50   t 0.45 s");
   CHECK(lines[3] == "exit completed");
+}
+
+TEST_CASE("overlay lines are wrapped to fit a 320 x 180 frame, keeping every word", "[viewer]") {
+  const std::vector<std::string> lines = {
+      "task walk-task   generation 49",
+      "fitness 4.0937   style points: failed 0.000 height 0.000 axis -0.012 direction -0.004 early-exit 0.000",
+      "step 1200 / 2500   t 10.80 s"};
+  REQUIRE(overlay_text_width(lines[1]) > 300);  // the case the gallery GIFs clipped
+  const auto wrapped = wrap_overlay_lines(lines, 320 - 20, 1.0f);
+  CHECK(wrapped.size() > lines.size());
+  std::string before, after;
+  for (const auto& l : lines) before += l + " ";
+  for (const auto& l : wrapped) {
+    CHECK(overlay_text_width(l) <= 300);
+    after += l + " ";
+  }
+  const auto words = [](const std::string& s) {
+    std::vector<std::string> w;
+    std::istringstream in(s);
+    for (std::string x; in >> x;) w.push_back(x);
+    return w;
+  };
+  CHECK(words(before) == words(after));
+  CHECK(wrapped.front() == lines.front());  // a line that fits is kept as it is
+  // At scale 2 (720-line frames) the same width holds half as many characters.
+  CHECK(wrap_overlay_lines(lines, 300, 2.0f).size() > wrapped.size());
 }
 
 TEST_CASE("the beam scene and a target are drawn", "[viewer]") {

@@ -1,0 +1,88 @@
+#!/usr/bin/env bash
+# tests/scheme/install-test.sh BUILD_DIR GUILE: the relocatable executable and modules.
+#   1. cmake --install to a prefix: the installed evomotion runs a script from another
+#      directory with its own modules, --help points at installed files, the man page is there,
+#      and a plain guile on the installed modules loads the installed extension;
+#   2. the prefix moved elsewhere still works;
+#   3. a copied build tree (bin/, scheme/, lib/) runs, and a plain guile on the copy's modules
+#      loads the copy's extension, not the original's;
+#   4. an executable without modules says which directories it searched, status 70.
+set -euo pipefail
+build=$(cd "$1" && pwd)
+guile=$2
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/evomotion-install-test.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+unset GUILE_LOAD_PATH EVOMOTION_EXTENSION
+export GUILE_AUTO_COMPILE=0
+
+cmake --install "$build" --prefix "$tmp/prefix" > "$tmp/install.log" || fail "cmake --install: $(cat "$tmp/install.log")"
+mkdir "$tmp/elsewhere"
+cd "$tmp/elsewhere"
+printf '(display (genome->string (genome-simplify (string->genome "(+ 2 3)"))))\n' > script.scm
+module_dir='(display (dirname (dirname (%search-load-path "evomotion/main.scm"))))'
+
+check_executable() {  # EXE PREFIX-OR-TREE: runs a script, uses the modules under the tree
+  local exe=$1 tree=$2
+  [ "$("$exe" script.scm)" = 5 ] || fail "$exe script.scm did not print 5"
+  local dir
+  dir=$("$exe" -c "$module_dir")
+  case "$dir" in "$tree"/*) ;; *) fail "$exe loaded its modules from $dir, not from under $tree" ;; esac
+}
+check_guile() {  # SITE-DIR EXTENSION: a plain guile on SITE-DIR dlopens EXTENSION
+  local site=$1 extension=$2 maps
+  maps=$("$guile" -L "$site" -c '(use-modules (evomotion) (ice-9 textual-ports))
+    (genome-size (string->genome "(+ 1 2)"))
+    (display (call-with-input-file "/proc/self/maps" get-string-all))')
+  grep -qF "$extension" <<<"$maps" || fail "guile -L $site did not load $extension"
+  if grep -F libguile-evomotion <<<"$maps" | grep -vqF "$extension"; then
+    fail "guile -L $site also loaded another libguile-evomotion"
+  fi
+}
+
+# 1. The installed tree.
+p="$tmp/prefix"
+check_executable "$p/bin/evomotion" "$p"
+site=$(dirname "$(dirname "$(find "$p" -name main.scm -path '*evomotion/main.scm')")")
+ext=$(find "$p" -name 'libguile-evomotion.so')
+[ -n "$ext" ] || fail "no libguile-evomotion.so installed"
+check_guile "$site" "$ext"
+help=$("$p/bin/evomotion" --help)
+tutorial=$(sed -n 's/^Tutorial: //p' <<<"$help")
+[ -f "$tutorial" ] || fail "--help names the tutorial $tutorial, which is not installed"
+case "$tutorial" in "$p"/*) ;; *) fail "--help's tutorial $tutorial is not the installed one" ;; esac
+walk=$(grep -o "[^ ]*/walk.scm" <<<"$help" | head -1)
+[ -f "$walk" ] || fail "--help names the example $walk, which is not installed"
+man=$(find "$p" -name evomotion.1)
+[ -n "$man" ] || fail "no man page installed"
+if command -v man > /dev/null; then
+  MANWIDTH=80 man -l "$man" 2> /dev/null | grep -q "evolve motion controllers" || fail "man -l $man does not render"
+  MANPATH="$p/share/man" man -w evomotion > /dev/null 2>&1 || fail "man evomotion does not find the page under $p/share/man"
+fi
+
+# 2. The prefix, moved.
+mv "$p" "$tmp/moved"
+check_executable "$tmp/moved/bin/evomotion" "$tmp/moved"
+check_guile "${site/$p/$tmp/moved}" "${ext/$p/$tmp/moved}"
+
+# 3. A copied build tree.
+c="$tmp/copy"
+mkdir -p "$c/bin" "$c/lib"
+cp "$build/bin/evomotion" "$c/bin/"
+cp -r "$build/scheme" "$c/scheme"
+cp "$build/lib/libguile-evomotion.so" "$c/lib/"
+check_executable "$c/bin/evomotion" "$c"
+"$c/bin/evomotion" --help > /dev/null || fail "the copied tree's --help fails"
+check_guile "$c/scheme" "$c/lib/libguile-evomotion.so"
+
+# 4. No modules anywhere near the executable.
+mkdir -p "$tmp/lonely/bin"
+cp "$build/bin/evomotion" "$tmp/lonely/bin/"
+set +e
+msg=$("$tmp/lonely/bin/evomotion" --help 2>&1)
+status=$?
+set -e
+[ "$status" = 70 ] || fail "an executable without modules exited $status, not 70"
+grep -q "cannot find the (evomotion) Scheme modules" <<<"$msg" || fail "no clear message: $msg"
+grep -qF "$tmp/lonely/bin/../scheme" <<<"$msg" || fail "the message does not list the directories searched: $msg"
+echo "install test: passed"

@@ -1,0 +1,51 @@
+#!/usr/bin/env bash
+# tests/scheme/view-exit.sh EVOMOTION: run under xvfb-run -a. The viewer never crashes the
+# process at exit, and a saved controller can be watched from the shell:
+#   1. a -c or script that ends right after (view ...) exits 0 (5 times: the crash was
+#      "every time under Xvfb" before the GL thread was stopped ahead of Mesa's exit handlers);
+#   2. view-wait: #f after a timeout while the window is open, #t once it is closed;
+#   3. evomotion --view FILE.gp: the window opens and stays until closed; Ctrl-C ends it
+#      cleanly with status 130; a missing file or task is a clear error, status 1.
+set -euo pipefail
+evomotion=$1
+tmp=$(mktemp -d "${TMPDIR:-/tmp}/evomotion-view-exit.XXXXXX")
+trap 'rm -rf "$tmp"' EXIT
+fail() { echo "FAIL: $*" >&2; exit 1; }
+short='(define t (task-with walk-task #:max-steps 300)) (define c (random-controller t #:seed 4))'
+
+for i in 1 2 3 4 5; do
+  set +e
+  "$evomotion" -c "$short (view c t)" > "$tmp/out" 2>&1
+  status=$?
+  set -e
+  [ "$status" = 0 ] || fail "run $i: a -c ending after (view ...) exited $status: $(cat "$tmp/out")"
+done
+printf '%s\n(view c t #:label "script")\n' "$short" > "$tmp/view.scm"
+"$evomotion" "$tmp/view.scm" || fail "a script ending after (view ...) exited $?"
+
+out=$("$evomotion" -c "$short (view c t) (display (view-wait #:timeout 0.3)) (view-close) (display (view-wait))")
+[ "$out" = "#f#t" ] || fail "view-wait gave $out, expected #f (timeout, window open) then #t (closed)"
+
+"$evomotion" -c "$short (write-controller c \"$tmp/c.gp\")"
+"$evomotion" --view "$tmp/c.gp" --task walk-task > "$tmp/view.out" 2>&1 &
+pid=$!
+for _ in $(seq 100); do grep -q "viewing" "$tmp/view.out" && break; sleep 0.1; done
+sleep 1
+kill -0 "$pid" 2> /dev/null || fail "--view exited before its window was closed: $(cat "$tmp/view.out")"
+kill -INT "$pid"
+set +e
+wait "$pid"
+status=$?
+set -e
+[ "$status" = 130 ] || fail "--view after Ctrl-C exited $status, expected 130: $(cat "$tmp/view.out")"
+grep -q "interrupted" "$tmp/view.out" || fail "--view was killed by the signal rather than ending cleanly: $(cat "$tmp/view.out")"
+
+set +e
+"$evomotion" --view "$tmp/missing.gp" 2> "$tmp/err"; s1=$?
+"$evomotion" --view "$tmp/c.gp" --task no-such-task 2> "$tmp/err2"; s2=$?
+"$evomotion" --view 2> /dev/null; s3=$?
+set -e
+[ "$s1" = 1 ] && grep -q "missing.gp" "$tmp/err" || fail "--view of a missing file: status $s1: $(cat "$tmp/err")"
+[ "$s2" = 1 ] && grep -q "no task named no-such-task" "$tmp/err2" || fail "--view --task no-such-task: status $s2: $(cat "$tmp/err2")"
+[ "$s3" = 2 ] || fail "--view without a file: status $s3, expected 2"
+echo "view-exit test: passed"
