@@ -10,3 +10,8 @@ void init_extension();
 
 /// The symbol load-extension looks up: "evomotion_init_extension".
 extern "C" void evomotion_init_extension(void);
+
+/// Stops the viewer's GL thread if it was started (scheme/viewer_glue.cpp); the executable
+/// calls it before exit() so that Mesa's and LLVM's exit-time destructors never run under a
+/// thread that is still drawing.
+extern "C" void evomotion_stop_viewer(void);

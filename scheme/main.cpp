@@ -124,6 +124,9 @@ void inner_main(void*, int argc, char** argv) {
   }
   scm_set_program_arguments(argc, argv, nullptr);
   SCM status = scm_c_catch(SCM_BOOL_T, run_main, nullptr, report_fatal, nullptr, nullptr, nullptr);
+  // The viewer's thread stops before exit(): after (view ...) it may still be drawing, and
+  // exit() destroys Mesa's and LLVM's statics (docs/viewer.md, "At exit").
+  evomotion_stop_viewer();
   std::exit(scm_is_integer(status) && scm_is_signed_integer(status, 0, 255) ? scm_to_int(status) : 0);
 }
 

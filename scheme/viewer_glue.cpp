@@ -285,3 +285,9 @@ void init_viewer_glue() {
 
 /// The symbol (evomotion viewer) asks load-extension for.
 extern "C" void evomotion_init_viewer(void) { evo::guile::init_viewer_glue(); }
+
+extern "C" void evomotion_stop_viewer(void) {
+#ifdef EVO_WITH_VIEWER
+  evo::viewer::stop_gl_thread();
+#endif
+}

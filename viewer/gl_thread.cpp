@@ -5,6 +5,7 @@
 
 #include <GLFW/glfw3.h>
 
+#include <atomic>
 #include <condition_variable>
 #include <csignal>
 #include <cstdlib>
@@ -27,9 +28,12 @@ void on_glfw_error(int, const char* description) { g_glfw_error = description ? 
 constexpr const char* kHeadlessHint =
     "; without a screen, run under a virtual X server: xvfb-run -a build/bin/evomotion ...";
 
+/// The shared GL thread once GlThread::shared() has made it, else null.
+std::atomic<GlThread*> g_shared{nullptr};
+
 /// Stops the shared GL thread (closing its windows and terminating GLFW) and joins it; an
 /// atexit handler, registered once the first GL context exists (see ensure_context).
-void stop_shared_thread() { GlThread::shared().stop(); }
+void stop_shared_thread() { stop_gl_thread(); }
 
 }  // namespace
 
@@ -76,6 +80,9 @@ struct GlThread::State {
       // the static GlThread was constructed: so its handler would run before ~GlThread and
       // pull Mesa from under a thread that is still drawing (a segfault or bus error at exit
       // after (view ...)). This handler, registered after Mesa's, stops the thread first.
+      // It is only a backstop: LLVM (llvmpipe) registers destructors of statics it makes
+      // lazily while compiling shaders, later than this, so the evomotion executable calls
+      // stop_gl_thread() before exit() (scheme/main.cpp).
       static const bool registered = (std::atexit(stop_shared_thread), true);
       (void)registered;
     }
@@ -148,7 +155,12 @@ struct GlThread::State {
 
 GlThread& GlThread::shared() {
   static GlThread thread;
+  g_shared.store(&thread);
   return thread;
+}
+
+void stop_gl_thread() {
+  if (GlThread* t = g_shared.load()) t->stop();
 }
 
 GlThread::GlThread() : state_(std::make_unique<State>()) {

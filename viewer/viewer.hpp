@@ -272,6 +272,12 @@ class GlThread {
   std::unique_ptr<State> state_;  ///< queue, window and playback state, shared with the thread
 };
 
+/// Stops the shared GL thread if it was ever started (closes its windows, terminates GLFW,
+/// joins it); a no-op otherwise. Call it before exit(): Mesa's and LLVM's exit-time
+/// destructors must not run while the thread may still draw. Also registered with atexit
+/// once the first GL context exists, as a backstop for hosts that call exit() directly.
+void stop_gl_thread();
+
 /// Shows `show` in the live window on the shared GL thread and returns at once the window is
 /// up (the REPL stays usable). Throws DisplayError, with a message, without a display.
 void view(Show show);
