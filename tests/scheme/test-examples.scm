@@ -1,5 +1,5 @@
 ;;; The examples run, at tiny sizes, in the evomotion executable, and write what they promise.
-(use-modules (srfi srfi-64) (ice-9 textual-ports) (evomotion) (harness))
+(use-modules (srfi srfi-64) (srfi srfi-1) (ice-9 textual-ports) (evomotion) (harness))
 
 (test-begin "examples")
 
@@ -36,7 +36,16 @@
           (r (example name "--pop" "10" "--generations" "2" "--out" out)))
      (test-equal (string-append name " succeeds") 0 (car r))
      (test-assert (string-append name " writes stats")
-       (or (file-exists? (string-append out "/stats.tsv")) (file-exists? (string-append out "/results.tsv"))))))
+       (or (file-exists? (string-append out "/stats.tsv")) (file-exists? (string-append out "/results.tsv"))))
+     (when (string=? name "batch.scm")
+       ;; The sweep varies something that acts at these sizes: its rows are not all the same.
+       (let* ((rows (cdr (string-split (string-trim-right (call-with-input-file (string-append out "/results.tsv")
+                                                            get-string-all))
+                                       #\newline)))
+              (bests (map (lambda (row) (caddr (string-split row #\tab))) rows)))
+         (test-equal "batch.scm: one row per tournament size and seed" 9 (length rows))
+         (test-assert "batch.scm: the swept setting changes the results"
+           (> (length (delete-duplicates bests)) 1))))))
  '("balance.scm" "custom-fitness.scm" "hand-seed.scm" "batch.scm"))
 
 (test-exit "examples")
