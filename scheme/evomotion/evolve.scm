@@ -52,6 +52,7 @@
             write-stats
             read-stats
             write-result
+            replay
             fitness-error?
             fitness-error-generation
             fitness-error-index
@@ -399,15 +400,68 @@ fitness values become -inf.0 and are reported on the current output port."
   (let ((c (vector-ref population (assq-ref entry 'best-index))))
     (%make-controller-with-meta c entry task settings)))
 
+(define (encode-setting value)
+  "A task setting VALUE as .gp metadata data (numbers, symbols, lists): #t and #f as true
+and false, a vector as (vector X ...), a list of trace channel strings as (trace DATUM ...)."
+  (cond ((eq? value #t) 'true)
+        ((eq? value #f) 'false)
+        ((vector? value) (cons 'vector (vector->list value)))
+        ((and (pair? value) (every string? value))
+         (cons 'trace (map (lambda (s) (with-input-from-string s read)) value)))
+        ((list? value) (cons 'list value))
+        (else value)))
+
+(define (decode-setting datum)
+  "The task setting encode-setting wrote as DATUM."
+  (cond ((eq? datum 'true) #t)
+        ((eq? datum 'false) #f)
+        ((and (pair? datum) (eq? (car datum) 'vector)) (list->vector (cdr datum)))
+        ((and (pair? datum) (eq? (car datum) 'trace)) (map input->string (cdr datum)))
+        ((and (pair? datum) (eq? (car datum) 'list)) (cdr datum))
+        (else datum)))
+
+(define (settings-meta task)
+  "TASK's simulator settings that differ from those of the task registered under its name (all
+of them if none is), as (task-settings (KEY ENCODED) ...) metadata, or '()."
+  (let* ((base (and (task-name task) (find-task (task-name task))))
+         (base-settings (if (and base (task-def base)) (task-settings base) '()))
+         (changed (filter (lambda (e) (not (equal? (assq (car e) base-settings) e))) (task-settings task))))
+    (if (null? changed)
+        '()
+        `((task-settings . ,(map (lambda (e) (list (car e) (encode-setting (cdr e)))) changed))))))
+
 (define (%make-controller-with-meta c entry task settings)
-  "C with (fitness F) (generation G) (seed S) (task NAME) metadata."
+  "C with (fitness F) (generation G) (phase P) (seed S) (task NAME) (task-settings ...)
+metadata: enough for replay to rebuild the task and score the run as evolve did."
   (let ((f (assq-ref entry 'best)))
     (%string->controller
      (controller->string c #:meta `(,@(if (valid-fitness? f) `((fitness . ,f)) '())
                                     (generation . ,(assq-ref entry 'generation))
+                                    (phase . ,(assq-ref entry 'phase))
                                     (seed . ,(assq-ref settings 'seed))
-                                    ,@(if (task-name task) `((task . ,(task-name task))) '())))
+                                    ,@(if (task-name task) `((task . ,(task-name task))) '())
+                                    ,@(if (task-def task) (settings-meta task) '())))
      (task-operators task) "best")))
+
+(define* (replay file #:key (task #f))
+  "Rebuild the task a best.gp FILE (written by evolve's #:out or write-result) was evolved on
+and score the controller as evolve did; returns two values: the fitness and the run record.
+The task is #:task, else the one registered under the file's (task NAME), with the file's
+(task-settings ...) applied; the fitness is scored at the file's (phase P) (1.0 if absent).
+For a file evolve wrote, the fitness equals the file's (fitness F) exactly."
+  (let* ((c (read-controller file))
+         (meta (controller-meta c))
+         (name (assq-ref meta 'task))
+         (base (or task (and name (find-task name))
+                   (raise-usage-error "replay" "~a names the task ~a, which is not registered; register-task! it or pass #:task"
+                                      file name)))
+         (changes (map (lambda (item) (cons (car item) (decode-setting (cadr item))))
+                       (or (assq-ref meta 'task-settings) '())))
+         (t (if (and (pair? changes) (task-def base)) (task-with base #:settings changes) base))
+         (run (if (task-def t) (simulate c t) ((task-evaluate t) c)))
+         (phase (or (assq-ref meta 'phase) 1.0)))
+    (let-values (((f terms) (score (task-fitness t) (task-style-points t) run phase)))
+      (values (if (real? f) (exact->inexact f) f) run))))
 
 (define (run-loop task settings generation population limit history checkpoint-dir on-generation
                   threads progress? keep view?)

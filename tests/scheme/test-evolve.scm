@@ -227,6 +227,24 @@
       (test-equal "a header and one row per generation" 3 (length lines))
       (test-equal "generation" (car (string-split (car lines) #\tab))))))
 
+(test-group "replay: a best.gp of a task-with variant reproduces its fitness"
+  (let* ((dir (temp-file "replay"))
+         (variant (task-with walk-task #:max-steps 250 #:friction 0.8 #:trace '(time (pos y root))))
+         (r (car (quiet (lambda () (evolve variant #:pop 10 #:generations 3 #:seed 2 #:threads 1 #:out dir)))))
+         (meta (controller-meta (read-controller (string-append dir "/best.gp")))))
+    (test-equal "the file records the phase of its generation" (gritz-phase 2 3) (assq-ref meta 'phase))
+    (test-equal "and the settings that differ from walk-task's"
+      '((max-steps 250) (friction 0.8) (trace (trace time (pos y root)))) (assq-ref meta 'task-settings))
+    (call-with-values (lambda () (replay (string-append dir "/best.gp")))
+      (lambda (fitness run)
+        (test-eqv "replay gives the stored fitness exactly" (result-best-fitness r) fitness)
+        (test-eqv "and the fitness in the file" (assq-ref meta 'fitness) fitness)
+        (test-assert "and the same run" (run=? run (result-best-run r)))))
+    (test-equal "an unregistered task is a usage error naming it" 'evomotion-usage-error
+      (let ((file (temp-file "unregistered.gp")))
+        (write-controller (result-best r) file #:meta '((task . no-such-task)))
+        (car (condition-of (lambda () (replay file))))))))
+
 (test-group "expression tasks"
   (let* ((points '(-1.0 -0.5 0.0 0.5 1.0))
          (square (make-expression-task #:inputs '(x) #:operators '(+ - *) #:constant-share 0
