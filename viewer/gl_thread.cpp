@@ -5,6 +5,7 @@
 
 #include <GLFW/glfw3.h>
 
+#include <atomic>
 #include <condition_variable>
 #include <csignal>
 #include <cstdlib>
@@ -26,6 +27,13 @@ void on_glfw_error(int, const char* description) { g_glfw_error = description ? 
 /// What the user can do about a missing display.
 constexpr const char* kHeadlessHint =
     "; without a screen, run under a virtual X server: xvfb-run -a build/bin/evomotion ...";
+
+/// The shared GL thread once GlThread::shared() has made it, else null.
+std::atomic<GlThread*> g_shared{nullptr};
+
+/// Stops the shared GL thread (closing its windows and terminating GLFW) and joins it; an
+/// atexit handler, registered once the first GL context exists (see ensure_context).
+void stop_shared_thread() { stop_gl_thread(); }
 
 }  // namespace
 
@@ -67,6 +75,16 @@ struct GlThread::State {
       glfwWindowHint(GLFW_VISIBLE, GLFW_FALSE);
       offscreen = glfwCreateWindow(16, 16, "evomotion offscreen", nullptr, nullptr);
       if (!offscreen) throw DisplayError("cannot create an OpenGL context: " + g_glfw_error + kHeadlessHint);
+      // Exit runs atexit handlers in reverse order of registration. Mesa registers its own
+      // (stopping its worker threads) while the first context is made, i.e. just now, after
+      // the static GlThread was constructed: so its handler would run before ~GlThread and
+      // pull Mesa from under a thread that is still drawing (a segfault or bus error at exit
+      // after (view ...)). This handler, registered after Mesa's, stops the thread first.
+      // It is only a backstop: LLVM (llvmpipe) registers destructors of statics it makes
+      // lazily while compiling shaders, later than this, so the evomotion executable calls
+      // stop_gl_thread() before exit() (scheme/main.cpp).
+      static const bool registered = (std::atexit(stop_shared_thread), true);
+      (void)registered;
     }
     glfwMakeContextCurrent(offscreen);
   }
@@ -137,14 +155,21 @@ struct GlThread::State {
 
 GlThread& GlThread::shared() {
   static GlThread thread;
+  g_shared.store(&thread);
   return thread;
+}
+
+void stop_gl_thread() {
+  if (GlThread* t = g_shared.load()) t->stop();
 }
 
 GlThread::GlThread() : state_(std::make_unique<State>()) {
   state_->thread = std::thread([s = state_.get()] { s->loop(); });
 }
 
-GlThread::~GlThread() {
+GlThread::~GlThread() { stop(); }
+
+void GlThread::stop() {
   {
     std::lock_guard<std::mutex> lock(state_->mutex);
     state_->quit = true;

@@ -78,16 +78,22 @@ refused, naming the differences."
         (raise-usage-error "--resume" "the config ~a differs from the checkpointed run in ~a: ~a; resume with the config the run started with, or start a new run into another --out directory"
                            file checkpoints (string-join diffs ", "))))))
 
-(define* (run-config-experiment file out #:key (resume? #f) (threads 0) (overwrite? #f))
+(define* (run-config-experiment file out #:key (resume? #f) (threads 0) (overwrite? #f) (pop #f)
+                                (generations #f) (seed #f))
   "Run the experiment of the appendix D config FILE into the directory OUT (see the module
-comment); returns the result. Without RESUME?, OUT/checkpoints must hold no checkpoints
-(unless OVERWRITE?, --overwrite); with it, the config must have the checkpointed run's
-settings."
-  (let* ((config (read-thesis-config file))
+comment); returns the result. #:pop and #:generations, when given, override the config's
+population and generations, #:seed the seed (default 1); #:threads as in evolve. Without
+RESUME?, OUT/checkpoints must hold no checkpoints (unless OVERWRITE?, --overwrite); with it,
+the config must have the checkpointed run's settings, and only #:generations and #:threads
+apply (they extend the run and set the workers)."
+  (let* ((base (read-thesis-config file))
+         (config (append (if pop `((population . ,pop)) '())
+                         (if generations `((generations . ,generations)) '())
+                         base))
          (task (config->task config))
          (checkpoints (string-append out "/checkpoints")))
     (if resume?
-        (check-config-resume file config checkpoints)
+        (check-config-resume file base checkpoints)
         (unless (or overwrite? (null? (checkpoint-files checkpoints)))
           (raise-usage-error "--config" "~a already holds the checkpoints of a run: add --resume to continue it, --overwrite to replace it, or choose another --out directory"
                              checkpoints)))
@@ -96,11 +102,11 @@ settings."
             (assq-ref config 'population) (assq-ref config 'generations) (assq-ref config 'operators)
             (assq-ref config 'max-steps))
     (let ((result (if resume?
-                      (resume checkpoints #:task task #:threads threads #:out out)
+                      (resume checkpoints #:task task #:threads threads #:out out #:generations generations)
                       (evolve task #:pop (assq-ref config 'population) #:generations (assq-ref config 'generations)
                               #:tournament (assq-ref config 'tournament) #:crossover (assq-ref config 'crossover)
                               #:mutation (assq-ref config 'mutation) #:limit (assq-ref config 'limit)
-                              #:max-size (assq-ref config 'max-size) #:threads threads
+                              #:max-size (assq-ref config 'max-size) #:threads threads #:seed (or seed 1)
                               #:checkpoint checkpoints #:overwrite overwrite? #:out out))))
       (when (result-best result)
         (write-controller-xml (result-best result) (string-append out "/best.xml")))
