@@ -4,6 +4,7 @@ project(evomotion VERSION 0.1.0 LANGUAGES C CXX)
 # Layers and what they may link (enforced by the targets below):
 #   interp  - the standard library only
 #   sim     - interp + ODE
+#   gltf    - sim + TinyGLTF
 #   scheme  - everything + Guile
 #   viewer  - sim + GLFW/OpenGL
 
@@ -52,6 +53,10 @@ if(EVO_FUZZ)
   include(${CMAKE_SOURCE_DIR}/scheme/xml.cmake)
   add_subdirectory(tests/fuzz)
   return()
+endif()
+# glTF export (evo_gltf: sim + TinyGLTF), below the scheme layer that offers it.
+if(EXISTS ${CMAKE_SOURCE_DIR}/gltf/CMakeLists.txt)
+  add_subdirectory(gltf)
 endif()
 if(EXISTS ${CMAKE_SOURCE_DIR}/scheme/CMakeLists.txt)
   add_subdirectory(scheme)

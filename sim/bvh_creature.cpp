@@ -138,6 +138,8 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, 
     if (j.has_end_site) targets.push_back(mul(j.end_site, scale));
     BodyDef b;
     b.name = creature_name(j.name);
+    b.source_name = j.name;
+    b.source_origin = P[static_cast<size_t>(i)];
     b.density = opt.density;
     b.parent = j.parent;
     const Vec3 at = P[static_cast<size_t>(i)];
@@ -272,7 +274,10 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, 
       lowest = std::min(lowest, add(b.position, rotate(b.orientation, h)).y);
     }
   const Vec3 shift{0, opt.lift - lowest, 0};
-  for (BodyDef& b : c.bodies) b.position = add(b.position, shift);
+  for (BodyDef& b : c.bodies) {
+    b.position = add(b.position, shift);
+    b.source_origin = add(b.source_origin, shift);
+  }
   for (JointDef& j : c.joints) j.anchor = add(j.anchor, shift);
   validate(c);
   return c;

@@ -165,16 +165,16 @@ CreatureDef sims_creature() {
   c.motor_gain = 10.0;
   c.motor_fmax = 20.0;
   c.stop_margin = 0.01;
-  c.bodies.push_back({"root", {2 * kShoulder, kBodyHeight, kBodyDepth}, 0.5, {0, kCentreY, 0}, {}, -1});
+  c.bodies.push_back({"root", {2 * kShoulder, kBodyHeight, kBodyDepth}, 0.5, {0, kCentreY, 0}, {}, -1, {}, {}});
   // Facing +Z with Y up, the creature's left is +X.
   for (int side = 0; side < 2; ++side) {
     const double s = side == 0 ? 1.0 : -1.0;  // +1 left, -1 right
     const std::string n = side == 0 ? "left" : "right";
     const int upper = static_cast<int>(c.bodies.size());
     c.bodies.push_back({n + "-upper-arm", {kSegment, kArmThick, kArmThick}, 0.25,
-                        {s * (kShoulder + kSegment / 2), kCentreY, 0}, {}, 0});
+                        {s * (kShoulder + kSegment / 2), kCentreY, 0}, {}, 0, {}, {}});
     c.bodies.push_back({n + "-forearm", {kSegment, kArmThick, kArmThick}, 0.25,
-                        {s * (kShoulder + 1.5 * kSegment), kCentreY, 0}, {}, upper});
+                        {s * (kShoulder + 1.5 * kSegment), kCentreY, 0}, {}, upper, {}, {}});
     JointDef shoulder;
     shoulder.name = n + "-shoulder";
     shoulder.type = JointType::Universal;

@@ -106,6 +106,8 @@ struct BodyDef {
   Vec3 position;                 ///< initial centre in world coordinates (before the scene's offset)
   Quat orientation;              ///< initial orientation in world coordinates
   int parent = -1;               ///< index of the parent body in the hierarchy, -1 for the root
+  std::string source_name;       ///< the name in the file the body came from (a BVH joint, "LeftKnee"); empty if none
+  Vec3 source_origin;            ///< with source_name: that joint's initial position (like `position`), where exports pivot the body
 };
 
 /// Joint kinds. Ball joints are never used (thesis 4.0.6: their limits misbehave).

@@ -45,3 +45,9 @@ if(TARGET evo_viewer)
     catch_discover_tests(test-viewer DISCOVERY_MODE PRE_TEST TEST_PREFIX "viewer: ")
   endif()
 endif()
+
+# glTF export: the unit tests (test-gltf), and the outside readers on the files gltf-fixture
+# writes: Blender's glTF importer and the Khronos glTF validator (tests/gltf/CMakeLists.txt).
+if(TARGET evo_gltf)
+  add_subdirectory(gltf)
+endif()
