@@ -5,6 +5,7 @@ project(evomotion VERSION 0.1.0 LANGUAGES C CXX)
 #   interp  - the standard library only
 #   sim     - interp + ODE
 #   cluster - sim + MPI
+#   gltf    - sim + TinyGLTF
 #   scheme  - everything + Guile
 #   viewer  - sim + GLFW/OpenGL
 
@@ -55,6 +56,10 @@ if(EVO_FUZZ)
   return()
 endif()
 add_subdirectory(cluster)
+# glTF export (evo_gltf: sim + TinyGLTF), below the scheme layer that offers it.
+if(EXISTS ${CMAKE_SOURCE_DIR}/gltf/CMakeLists.txt)
+  add_subdirectory(gltf)
+endif()
 if(EXISTS ${CMAKE_SOURCE_DIR}/scheme/CMakeLists.txt)
   add_subdirectory(scheme)
 endif()
