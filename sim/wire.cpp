@@ -20,7 +20,7 @@ static_assert(sizeof(double) == 8 && sizeof(Vec3) == 24 && sizeof(Quat) == 32, "
 // A new field in one of these structs must be added to its fields() list below:
 // these sizes are the tripwire.
 static_assert(sizeof(WorldDef) == 152, "WorldDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(BodyDef) == 128, "BodyDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(BodyDef) == 184, "BodyDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(JointDef) == 216, "JointDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(DofDef) == 40, "DofDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(CreatureDef) == 136, "CreatureDef changed: list the new field in wire.cpp's fields()");
@@ -160,7 +160,8 @@ void fields(A& a, WorldDef& w) {
 }
 template <class A>
 void fields(A& a, BodyDef& b) {
-  a(b.name), a(b.size), a(b.density), a(b.position), a(b.orientation), a(b.parent);
+  a(b.name), a(b.size), a(b.density), a(b.position), a(b.orientation), a(b.parent), a(b.source_name);
+  a(b.source_origin);
 }
 template <class A>
 void fields(A& a, JointDef& j) {
