@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # tests/scheme/blender-bvh.sh EVOMOTION: docs/bvh.md's Blender recipe, run. export-bvh's default
 # 30 fps and #:fps 24 files import into Debian's Blender (with the documented 'rU' work-around)
-# with the scene rate taken from the file, one scene frame per BVH frame and no zero-length
+# with the scene rate taken from the file, one keyframe per BVH frame and no zero-length
 # bone warning.
 set -euo pipefail
 evomotion=$1
@@ -22,11 +22,12 @@ builtins.open = lambda f, mode='r', *a, **k: open_(f, mode.replace('U', ''), *a,
 bpy.ops.import_anim.bvh(filepath='$tmp/$f.bvh', update_scene_fps=True, update_scene_duration=True)
 s = bpy.context.scene
 arm = [o for o in s.objects if o.type == 'ARMATURE'][0]
-print('RESULT', s.render.fps, s.render.fps_base, s.frame_end, len(arm.data.bones))" 2>&1) || fail "blender failed: $out"
+start, end = arm.animation_data.action.frame_range
+print('RESULT', s.render.fps, s.render.fps_base, int(end - start) + 1, len(arm.data.bones))" 2>&1) || fail "blender failed: $out"
   read -r _ fps base end bones < <(grep '^RESULT' <<<"$out") || fail "no result from blender: $out"
   want=$([ "$f" = walk ] && echo 30 || echo 24)
   [ "$fps" = "$want" ] && [ "$base" = 1.0 ] || fail "$f.bvh: the scene rate is $fps/$base, not $want"
-  [ "$end" = "$frames" ] || fail "$f.bvh: the scene ends at frame $end, the file has $frames frames"
+  [ "$end" = "$frames" ] || fail "$f.bvh: the animation has $end frames, the file $frames"
   [ "$bones" = 5 ] || fail "$f.bvh: $bones bones, expected the Sims creature's 5"
   ! grep -q "zero length" <<<"$out" || fail "$f.bvh: Blender warns of a zero-length bone: $(grep "zero length" <<<"$out")"
 done
