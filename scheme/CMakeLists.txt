@@ -9,25 +9,25 @@
 #     load-extension call finds it without dlopen.
 include(${CMAKE_CURRENT_SOURCE_DIR}/xml.cmake)
 pkg_check_modules(GUILE REQUIRED IMPORTED_TARGET guile-3.0)
-pkg_get_variable(GUILE_EFFECTIVE_VERSION guile-3.0 effective_version)
+set(GUILE_EFFECTIVE_VERSION 3.0)  # the guile-3.0 package; its .pc file has no effective_version
 include(GNUInstallDirs)
 
 # Install locations, relative to the install prefix (cmake --install --prefix P puts
 # everything under P, and the installed executable finds its modules relative to itself).
 # An absolute path is used as it is.
-set(EVO_GUILE_SITE_DIR "${CMAKE_INSTALL_DATADIR}/guile/site/${GUILE_EFFECTIVE_VERSION}" CACHE PATH
+set(EVO_INSTALL_SITE_DIR "${CMAKE_INSTALL_DATADIR}/guile/site/${GUILE_EFFECTIVE_VERSION}" CACHE PATH
     "Where cmake --install puts the (evomotion) Scheme modules (relative: to the prefix)")
-set(EVO_GUILE_EXTENSION_DIR "lib/guile/${GUILE_EFFECTIVE_VERSION}/extensions" CACHE PATH
+set(EVO_INSTALL_EXTENSION_DIR "lib/guile/${GUILE_EFFECTIVE_VERSION}/extensions" CACHE PATH
     "Where cmake --install puts libguile-evomotion (relative: to the prefix)")
 # Absolute forms for the configured prefix (the fallback when the executable is not where it
 # was installed), and the paths from the bin directory and from the site directory, which the
 # executable and (evomotion config) use to find the modules and the extension wherever the
 # prefix was moved to.
 foreach(dir SITE EXTENSION)
-  if(IS_ABSOLUTE "${EVO_GUILE_${dir}_DIR}")
-    set(EVO_ABS_${dir}_DIR "${EVO_GUILE_${dir}_DIR}")
+  if(IS_ABSOLUTE "${EVO_INSTALL_${dir}_DIR}")
+    set(EVO_ABS_${dir}_DIR "${EVO_INSTALL_${dir}_DIR}")
   else()
-    set(EVO_ABS_${dir}_DIR "${CMAKE_INSTALL_PREFIX}/${EVO_GUILE_${dir}_DIR}")
+    set(EVO_ABS_${dir}_DIR "${CMAKE_INSTALL_PREFIX}/${EVO_INSTALL_${dir}_DIR}")
   endif()
 endforeach()
 file(RELATIVE_PATH EVO_BIN_TO_SITE "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}" "${EVO_ABS_SITE_DIR}")
@@ -108,15 +108,15 @@ set(EVO_EXAMPLES_DIR "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DOCDIR}/examples")
 configure_file(evomotion/config.scm.in ${CMAKE_CURRENT_BINARY_DIR}/install/evomotion/config.scm @ONLY)
 
 install(TARGETS evomotion RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
-install(TARGETS guile-evomotion LIBRARY DESTINATION ${EVO_GUILE_EXTENSION_DIR})
-install(FILES evomotion.scm DESTINATION ${EVO_GUILE_SITE_DIR})
+install(TARGETS guile-evomotion LIBRARY DESTINATION ${EVO_INSTALL_EXTENSION_DIR})
+install(FILES evomotion.scm DESTINATION ${EVO_INSTALL_SITE_DIR})
 foreach(src ${EVO_SCHEME_SOURCES})
   if(src MATCHES "^evomotion/")
-    install(FILES ${src} DESTINATION ${EVO_GUILE_SITE_DIR}/evomotion)
+    install(FILES ${src} DESTINATION ${EVO_INSTALL_SITE_DIR}/evomotion)
   endif()
 endforeach()
 install(FILES ${CMAKE_CURRENT_BINARY_DIR}/install/evomotion/config.scm
-        DESTINATION ${EVO_GUILE_SITE_DIR}/evomotion)
+        DESTINATION ${EVO_INSTALL_SITE_DIR}/evomotion)
 
 # The documentation, the examples and the man page, so that --help, the REPL's greeting and
 # `man evomotion` point at files that exist once installed.

@@ -103,11 +103,12 @@ the input like a script (no banner, no prompts; an error stops it with status 1)
           (lambda (key . args)
             (format (current-error-port) "evomotion: no readline (~a); plain input~%" key)))
         (set-current-module user)
-        ;; Guile's banner (version, licence, ",help") gives way to one line saying what is
-        ;; loaded and where the tutorial is; the rest is Guile's top-repl (Ctrl-C interrupts
-        ;; the expression being evaluated, ,q or Ctrl-D quits).
-        (module-set! (resolve-module '(system repl common)) 'repl-welcome
-                     (lambda (repl) (display (greeting)) (newline)))
+        ;; One line saying what is loaded and where the tutorial is, then Guile's top-repl
+        ;; with its own banner (which cannot be replaced: (system repl repl) has Guile's
+        ;; repl-welcome compiled in). Ctrl-C interrupts the expression being evaluated; ,q or
+        ;; Ctrl-D quits.
+        (display (greeting))
+        (newline)
         (let ((status ((module-ref (resolve-interface '(ice-9 top-repl)) 'top-repl))))
           (if (integer? status) status 0)))))
 

@@ -16,7 +16,14 @@ fail() { echo "FAIL: $*" >&2; exit 1; }
 unset GUILE_LOAD_PATH EVOMOTION_EXTENSION
 export GUILE_AUTO_COMPILE=0
 
+# Never install outside the temporary prefix: an absolute EVO_INSTALL_*_DIR in the cache would
+# put files into the system (this test may run as root).
+if grep -Eq '^EVO_INSTALL_(SITE|EXTENSION)_DIR:PATH=/' "$build/CMakeCache.txt"; then
+  fail "EVO_INSTALL_SITE_DIR or EVO_INSTALL_EXTENSION_DIR is absolute in $build/CMakeCache.txt; refusing to install"
+fi
 cmake --install "$build" --prefix "$tmp/prefix" > "$tmp/install.log" || fail "cmake --install: $(cat "$tmp/install.log")"
+outside=$(grep -v "^$tmp/prefix/" "$build/install_manifest.txt" || true)
+[ -z "$outside" ] || fail "cmake --install wrote outside the prefix: $outside"
 mkdir "$tmp/elsewhere"
 cd "$tmp/elsewhere"
 printf '(display (genome->string (genome-simplify (string->genome "(+ 2 3)"))))\n' > script.scm

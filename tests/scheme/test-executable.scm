@@ -75,6 +75,15 @@
     (for-each (lambda (option) (test-assert option (string-contains help option)))
               '("--view FILE.gp" "--plot DIR" "--pop N" "--generations N" "--threads N" "--seed N"))))
 
+(test-group "the REPL on a terminal greets with one line naming the tutorial"
+  ;; script(1) gives evomotion a pseudo-terminal; ,q ends the REPL.
+  (when (zero? (system "command -v script > /dev/null"))
+    (let ((r (run-command (string-append "printf ',q\\n' | script -qec " (quote-arg (quote-arg (evomotion-binary)))
+                                         " /dev/null"))))
+      (test-equal "exits 0" 0 (car r))
+      (test-assert "(evomotion) is loaded" (string-contains (cdr r) "(evomotion) is loaded"))
+      (test-assert "and where the tutorial is" (string-contains (cdr r) "tutorial.md")))))
+
 (test-group "piped input runs like a script"
   (let ((r (run-command (string-append "echo '(display 1) (car 1) (display 2)' | " (quote-arg (evomotion-binary))
                                        " 2>/dev/null"))))

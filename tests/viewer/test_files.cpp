@@ -89,7 +89,10 @@ TEST_CASE("a recorded GIF clip has the same frame count rule", "[viewer]") {
 TEST_CASE("record reports an ffmpeg failure as an exception", "[viewer]") {
   const auto task = viewer_test::short_walk(20);
   try {
-    record(task, viewer_test::walker(task), "/nonexistent-dir/x/clip.mp4", 64, 48, 10);
+    // An existing directory, but a format ffmpeg does not know (a missing directory is
+    // refused before ffmpeg starts: see the next test).
+    record(task, viewer_test::walker(task), viewer_test::scratch_dir("clip-bad-format") + "/clip.nosuchformat", 64,
+           48, 10);
     FAIL("record did not throw");
   } catch (const std::runtime_error& e) {
     CHECK(std::string(e.what()).find("ffmpeg") != std::string::npos);
