@@ -27,7 +27,12 @@ add_library(evo_scheme_glue OBJECT
   extension.cpp
   ${EVO_SCHEME_GLUE})
 set_target_properties(evo_scheme_glue PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(evo_scheme_glue PUBLIC evo_interp evo_sim evo_xml PkgConfig::GUILE)
+target_link_libraries(evo_scheme_glue PUBLIC evo_interp evo_sim evo_gltf evo_xml PkgConfig::GUILE)
+# The run report inlines three.js (build/three.min.js, examples/js/loaders/GLTFLoader.js,
+# examples/js/controls/OrbitControls.js) from Debian's libjs-three; $EVOMOTION_THREE_DIR
+# overrides the directory at run time (gltf_glue.cpp, docs/scheme.md).
+set(EVO_THREE_DIR "/usr/share/javascript/three" CACHE PATH "three.js r111 tree the run report inlines")
+target_compile_definitions(evo_scheme_glue PRIVATE EVO_THREE_DIR="${EVO_THREE_DIR}")
 target_compile_definitions(evo_scheme_glue PRIVATE EVO_VERSION="${PROJECT_VERSION}")
 # The viewer's primitives (viewer_glue.cpp): viewer/ is configured after scheme/, so the
 # guards are generator expressions; without evo_viewer or evo_plot the primitives say so.
@@ -72,6 +77,9 @@ set(EVO_SCHEME_SOURCES
   evomotion/evolve.scm
   evomotion/experiment.scm
   evomotion/viewer.scm
+  evomotion/report.scm
+  evomotion/report.js
+  evomotion/report.css
   evomotion/main.scm)
 foreach(src ${EVO_SCHEME_SOURCES})
   configure_file(${src} ${CMAKE_BINARY_DIR}/scheme/${src} COPYONLY)

@@ -23,4 +23,5 @@
    (evomotion checkpoints)
    (evomotion evolve)
    (evomotion experiment)
-   (evomotion viewer)))
+   (evomotion viewer)
+   (evomotion report)))

@@ -36,6 +36,7 @@ void init_extension() {
   init_population_glue();
   init_xml_glue();
   init_profile_glue();
+  init_gltf_glue();
   define_primitive("%evomotion-extension-version", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_version));
 }
 

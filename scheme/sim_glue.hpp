@@ -109,5 +109,7 @@ void init_population_glue();
 void init_xml_glue();
 /// Defines the profile primitives: %profile-start!, %profile-stop!, %profile.
 void init_profile_glue();
+/// Defines the glTF export and run report primitives (gltf_glue.cpp).
+void init_gltf_glue();
 
 }  // namespace evo::guile

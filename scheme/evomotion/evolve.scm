@@ -26,6 +26,7 @@
   #:use-module (evomotion tasks)
   #:use-module (evomotion checkpoints)
   #:use-module (evomotion viewer)
+  #:use-module (evomotion report)
   #:use-module (srfi srfi-1)
   #:use-module (srfi srfi-9)
   #:use-module (srfi srfi-9 gnu)
@@ -417,7 +418,8 @@ at most #:max-size; Silva & Costa 2005, docs/evolution.md), oversized children h
 over depths #:init-min..#:init-max, after the controllers in #:seeds. #:checkpoint DIR writes
 a checkpoint per generation (the newest #:keep kept; see resume). #:on-generation is called
 with each generation's history entry; returning 'stop ends the run. #:out DIR writes best.gp,
-best.bvh (simulation tasks) and stats.tsv at the end. #:progress #f silences the progress
+best.bvh and best.glb (simulation tasks), stats.tsv, run.scm and the run report report.html
+at the end. #:progress #f silences the progress
 lines. #:view #t shows each generation's best in the live viewer window (show-now) while the
 run goes on; closing the window does not stop the run."
   (unless (task? task) (raise-usage-error "evolve" "not a task: ~s" task))
@@ -438,11 +440,12 @@ run goes on; closing the window does not stop the run."
     (when checkpoint
       (ensure-directory checkpoint)
       (for-each delete-file (checkpoint-files checkpoint)))
-    (let ((result (with-interrupts
-                   (lambda ()
-                     (run-loop task settings 0 (initial-population task settings seeds) max-size '()
-                               checkpoint on-generation threads progress keep view)))))
-      (when out (write-result result out))
+    (let* ((start (get-internal-real-time))
+           (result (with-interrupts
+                    (lambda ()
+                      (run-loop task settings 0 (initial-population task settings seeds) max-size '()
+                                checkpoint on-generation threads progress keep view)))))
+      (when out (write-result result out #:seconds (seconds-since start) #:threads (thread-count threads)))
       result)))
 
 (define* (resume dir #:key (task #f) (threads 0) (on-generation #f) (out #f) (progress #t) (keep 3)
@@ -482,6 +485,7 @@ resume says so and uses the previous one. #:generations extends (or shortens) th
                  (pop (checkpoint-ref cp 'population))
                  (fitness (checkpoint-ref cp 'fitness))
                  (history (checkpoint-ref cp 'history))
+                 (start (get-internal-real-time))
                  (result
                   (with-interrupts
                    (lambda ()
@@ -492,7 +496,7 @@ resume says so and uses the previous one. #:generations extends (or shortens) th
                                      (%breed (assq-ref settings 'seed) g pop fitness options)
                                      (assq-ref options 'max-size)
                                      history dir on-generation threads progress keep view)))))))
-            (when out (write-result result out))
+            (when out (write-result result out #:seconds (seconds-since start) #:threads (thread-count threads)))
             result)))))
 
 (define (read-checkpoint-header file)
@@ -527,11 +531,31 @@ the checkpoint's task settings applied."
 
 ;;; Output files
 
-(define (write-result result dir)
-  "Write RESULT's best.gp, best.bvh (simulation tasks) and stats.tsv into DIR."
+(define (seconds-since start)
+  "Wall-clock seconds since START (a get-internal-real-time value)."
+  (exact->inexact (/ (- (get-internal-real-time) start) internal-time-units-per-second)))
+
+(define (thread-count threads)
+  "The simulation threads #:threads THREADS gives (0: one per core)."
+  (if (and (integer? threads) (> threads 0)) threads (current-processor-count)))
+
+(define* (write-result result dir #:key (seconds #f) (threads #f))
+  "Write RESULT's best.gp, best.bvh and best.glb (simulation tasks) and stats.tsv into DIR,
+then run.scm (SECONDS of wall time, THREADS, task and settings) and report.html (the run
+report, docs/scheme.md)."
   (ensure-directory dir)
   (write-stats (result-history result) (string-append dir "/stats.tsv"))
   (when (result-best result)
     (write-controller (result-best result) (string-append dir "/best.gp"))
     (when (task-def (result-task result))
-      (export-bvh (result-best result) (result-task result) (string-append dir "/best.bvh")))))
+      (export-bvh (result-best result) (result-task result) (string-append dir "/best.bvh"))
+      (export-gltf (result-best result) (result-task result) (string-append dir "/best.glb")))
+    (let ((status (cond ((result-interrupted? result) "interrupted") ((result-complete? result) "complete")
+                        (else "stopped early"))))
+      (write-run-info (string-append dir "/run.scm")
+                      `((seconds . ,seconds) (threads . ,threads) (status . ,status)
+                        (task . ,(task-name (result-task result))) (task-settings . ,(task-settings (result-task result)))
+                        (settings . ,(result-settings result))))
+      (write-run-report (string-append dir "/report.html") #:task (result-task result)
+                        #:settings (result-settings result) #:history (result-history result)
+                        #:best (result-best result) #:seconds seconds #:threads threads #:status status))))

@@ -5,6 +5,7 @@
 ;;;   evomotion FILE.scm ARGS...   run a script; (command-line) is (FILE ARGS...)
 ;;;   evomotion -c EXPR            evaluate EXPR and exit
 ;;;   evomotion --config FILE.xml --out DIR [--resume]   the thesis experiment (4.0.9)
+;;;   evomotion --report DIR       write DIR/report.html for the finished run in DIR
 ;;;   evomotion --help | --version
 ;;; An uncaught error in a script or -c prints its message on stderr and exits with status 1.
 (define-module (evomotion main)
@@ -21,6 +22,8 @@ Evolve motion controllers by genetic programming, scripted from Guile.
   -c EXPR              evaluate the Scheme expression(s) EXPR and exit
   --config FILE.xml --out DIR [--resume]
                        run the thesis's experiment from an appendix D config into DIR
+  --report DIR         write DIR/report.html, the run report, for the finished run
+                       whose #:out directory is DIR (stats.tsv, best.gp, run.scm)
   -h, --help           show this help and exit
   -v, --version        show the version and exit
 
@@ -112,6 +115,13 @@ status."
                ((module-ref (resolve-interface '(evomotion experiment)) 'run-config-experiment)
                 (cadr args) (cadddr args) #:resume? resume?)))
             (fail-usage "usage: --config FILE.xml --out DIR [--resume]"))))
+     ((string=? (car args) "--report")
+      (if (= (length args) 2)
+          (run-reporting-errors
+           (lambda ()
+             (format #t "wrote ~a~%"
+                     ((module-ref (resolve-interface '(evomotion report)) 'report-run) (cadr args)))))
+          (fail-usage "usage: --report DIR")))
      ((and (> (string-length (car args)) 1) (char=? (string-ref (car args) 0) #\-))
       (fail-usage "unknown option ~a" (car args)))
      (else (run-script (car args) (cdr args))))))

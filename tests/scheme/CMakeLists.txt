@@ -56,3 +56,16 @@ if(NOT EVO_SANITIZE AND VALGRIND_EXECUTABLE)
 elseif(NOT EVO_SANITIZE)
   message(STATUS "valgrind not found: the Scheme boundary leak check (tools/leak-check) is not registered")
 endif()
+
+# The run report in a real browser (docs/scheme.md, "The run report"): test-report.scm leaves
+# report-run/report.html here; headless Chromium (Debian's chromium, driven by playwright-core
+# from tests/js, installed by the js-tools fixture of tests/gltf) opens it from disk and checks
+# it as a person would (tests/js/check-report.js). The two screenshots it compares are saved as
+# report-run/screenshot-1.png and -2.png. A missing chromium or node fails the test.
+set_tests_properties("scheme: test-report" PROPERTIES FIXTURES_SETUP report-files)
+add_test(NAME "report browser: headless Chromium plays the report from disk: no console error, figure drawn, moving, pause and scrub"
+         COMMAND bash -c "command -v node > /dev/null || { echo 'node not found' >&2; exit 1; }; exec node \"$0\" \"$1/report.html\" \"$1/screenshot\""
+                 ${CMAKE_SOURCE_DIR}/tests/js/check-report.js ${CMAKE_CURRENT_BINARY_DIR}/report-run)
+set_tests_properties("report browser: headless Chromium plays the report from disk: no console error, figure drawn, moving, pause and scrub"
+                     PROPERTIES FIXTURES_REQUIRED "report-files;js-tools" TIMEOUT 180
+                                ENVIRONMENT "NODE_PATH=${CMAKE_BINARY_DIR}/js/node_modules")

@@ -1,0 +1,160 @@
+// The run report's 3D view (docs/scheme.md, "The run report"). (evomotion report) inlines this
+// file after three.js r111, its GLTFLoader and OrbitControls (Debian's libjs-three), and the
+// best motion as base64 GLB in <script id="motion-data">. It plays the glTF's one animation
+// with play/pause, a scrub bar and a speed choice; the camera follows the figure's root.
+// window.evomotionReport tells a test when the view is ready and what it shows.
+(function () {
+  'use strict';
+  var state = { ready: false, error: null, playing: true, time: 0, duration: 0, frames: 0 };
+  window.evomotionReport = state;
+  var data = document.getElementById('motion-data');
+  var view = document.getElementById('view');
+  if (!data || !view) return;
+  function fail(message) {
+    state.error = message;
+    var p = document.createElement('p');
+    p.className = 'error';
+    p.textContent = 'The 3D view cannot be shown: ' + message;
+    view.appendChild(p);
+  }
+  if (!window.THREE || !THREE.GLTFLoader || !THREE.OrbitControls) {
+    fail('three.js is missing from this report.');
+    return;
+  }
+  var text = atob(data.textContent.replace(/\s+/g, ''));
+  var bytes = new Uint8Array(text.length);
+  for (var i = 0; i < text.length; ++i) bytes[i] = text.charCodeAt(i);
+
+  var canvas = document.getElementById('canvas');
+  var renderer;
+  try {
+    renderer = new THREE.WebGLRenderer({ canvas: canvas, antialias: true });
+  } catch (e) {
+    fail('this browser offers no WebGL (' + e.message + ').');
+    return;
+  }
+  renderer.setPixelRatio(window.devicePixelRatio || 1);
+  renderer.gammaOutput = true;  // r111: glTF colours are linear; show them as sRGB
+  renderer.gammaFactor = 2.2;
+  var scene = new THREE.Scene();
+  scene.background = new THREE.Color(0xdde3ea);
+  scene.add(new THREE.HemisphereLight(0xffffff, 0x667788, 0.55));
+  var sun = new THREE.DirectionalLight(0xffffff, 0.6);
+  sun.position.set(3, 10, 4);
+  scene.add(sun);
+  // The floor: the viewer's ground colour with a 1 m grid (the beam scene's beam is in the glTF).
+  var floor = new THREE.Mesh(new THREE.PlaneBufferGeometry(400, 400),
+                             new THREE.MeshLambertMaterial({ color: new THREE.Color(0x9ea89a).convertSRGBToLinear() }));
+  floor.rotation.x = -Math.PI / 2;
+  scene.add(floor);
+  var grid = new THREE.GridHelper(400, 400, 0x4a5548, 0x6d7968);
+  grid.position.y = 0.01;
+  scene.add(grid);
+  var camera = new THREE.PerspectiveCamera(40, 16 / 9, 0.05, 500);
+  var controls = new THREE.OrbitControls(camera, canvas);
+  controls.enableDamping = false;
+
+  var play = document.getElementById('play');
+  var scrub = document.getElementById('scrub');
+  var clock = document.getElementById('clock');
+  var speed = document.getElementById('speed');
+  var mixer = null, root = null, last = null, follow = new THREE.Vector3();
+
+  function resize() {
+    var w = view.clientWidth, h = Math.round(w * 9 / 16);
+    renderer.setSize(w, h, false);
+    canvas.style.width = w + 'px';
+    canvas.style.height = h + 'px';
+    camera.aspect = w / h;
+    camera.updateProjectionMatrix();
+  }
+  window.addEventListener('resize', resize);
+  resize();
+
+  function show(t) {
+    state.time = t;
+    mixer.setTime(t);
+    scrub.value = String(t);
+    clock.textContent = t.toFixed(2) + ' s / ' + state.duration.toFixed(2) + ' s';
+    // Follow the root: move camera and target by the root's displacement.
+    var p = new THREE.Vector3();
+    root.getWorldPosition(p);
+    var d = p.clone().sub(follow);
+    camera.position.add(d);
+    controls.target.add(d);
+    follow.copy(p);
+    controls.update();
+  }
+
+  function setPlaying(on) {
+    state.playing = on;
+    play.textContent = on ? 'Pause' : 'Play';
+    last = null;
+  }
+
+  // Draw only when something changed: a new time while playing, a scrub, a camera move.
+  var dirty = true;
+  controls.addEventListener('change', function () { dirty = true; });
+  function tick(now) {
+    requestAnimationFrame(tick);
+    if (mixer && state.playing) {
+      if (last !== null) {
+        var t = state.time + (now - last) / 1000 * Number(speed.value);
+        show(state.duration > 0 ? t % state.duration : 0);
+        dirty = true;
+      }
+      last = now;
+    }
+    if (dirty) {
+      renderer.render(scene, camera);
+      dirty = false;
+    }
+  }
+
+  new THREE.GLTFLoader().parse(bytes.buffer, '', function (gltf) {
+    scene.add(gltf.scene);
+    var clip = gltf.animations[0];
+    mixer = new THREE.AnimationMixer(gltf.scene);
+    if (clip) mixer.clipAction(clip).play();
+    state.duration = clip ? clip.duration : 0;
+    state.frames = clip && clip.tracks.length ? clip.tracks[0].times.length : 1;
+    root = gltf.scene.children[0];
+    // The root's path on the floor (or the beam): the root joint node's keyed positions.
+    var track = clip && clip.tracks.filter(function (k) { return k.name === root.name + '.position'; })[0];
+    var beam = gltf.scene.getObjectByName('beam');
+    var trailY = beam ? new THREE.Box3().setFromObject(beam).max.y + 0.004 : 0.004;
+    if (track) {
+      var pts = [];
+      for (var k = 0; k < track.times.length; ++k)
+        pts.push(new THREE.Vector3(track.values[3 * k], trailY, track.values[3 * k + 2]));
+      var line = new THREE.Line(new THREE.BufferGeometry().setFromPoints(pts),
+                                new THREE.LineBasicMaterial({ color: 0xd9731a }));
+      scene.add(line);
+    }
+    mixer.setTime(0);
+    gltf.scene.updateMatrixWorld(true);
+    var box = new THREE.Box3().setFromObject(root);
+    var size = box.getSize(new THREE.Vector3()).length();
+    root.getWorldPosition(follow);
+    controls.target.copy(follow);
+    camera.position.copy(follow).add(new THREE.Vector3(0.9, 0.5, 0.8).multiplyScalar(Math.max(size, 1) * 1.3));
+    controls.update();
+    scrub.max = String(state.duration);
+    scrub.step = String(state.frames > 1 ? state.duration / (state.frames - 1) : 0.01);
+    scrub.disabled = false;
+    play.disabled = false;
+    play.addEventListener('click', function () { setPlaying(!state.playing); });
+    scrub.addEventListener('input', function () {
+      setPlaying(false);
+      show(Number(scrub.value));
+      dirty = true;
+    });
+    window.addEventListener('resize', function () { dirty = true; });
+    show(0);
+    state.ready = true;
+    requestAnimationFrame(tick);
+  }, function (e) {
+    console.error(e);
+    fail('the motion could not be read (' + (e && e.message ? e.message : e) + ').');
+  });
+})();

@@ -1,0 +1,139 @@
+// scheme/gltf_glue.cpp: glTF export and the run report's C++ helpers: %export-gltf,
+// %gltf-base64, %base64-file, %series-svg and %three-js-dir.
+//
+// Boundary (boundary.hpp): arguments are type-checked before any C++ object exists; bodies run
+// under guarded(), so a C++ exception becomes a Scheme error naming the public procedure.
+#include "gltf/gltf.hpp"
+#include "scheme/arguments.hpp"
+#include "scheme/boundary.hpp"
+#include "scheme/glue.hpp"
+#include "scheme/sim_glue.hpp"
+
+#ifdef EVO_WITH_PLOT
+#include "viewer/plot.hpp"
+#endif
+
+#include <algorithm>
+#include <cstdlib>
+
+#ifndef EVO_THREE_DIR
+#define EVO_THREE_DIR "/usr/share/javascript/three"
+#endif
+
+namespace evo::guile {
+namespace {
+
+/// Throws UsageError unless controller `c` fits the task's creature.
+void check_fits(const sim::TaskDef& task, const ControllerBox& c) {
+  if (c.ops->inputs != task.creature.inputs())
+    throw UsageError("the controller's operator set has other input names than creature " + task.creature.name +
+                     " offers");
+  sim::check_controller(task.creature, c.controller);
+}
+
+/// True for a real in [1, 1000]: a frame rate.
+bool is_fps(SCM x) { return is_real(x) && to_double(x) >= 1 && to_double(x) <= 1000; }
+
+/// (%export-gltf C DEF FILE FPS): replays C and writes FILE (.glb or .gltf); returns the run record.
+SCM prim_export_gltf(SCM c, SCM def, SCM file, SCM fps) {
+  require(is_controller(c), c, 1, "export-gltf", "controller");
+  require(is_task_def(def), def, 2, "export-gltf", "task definition");
+  require(scm_is_string(file), file, 3, "export-gltf", "file name ending in .glb or .gltf");
+  require(is_fps(fps), fps, 4, "export-gltf", "frame rate in [1, 1000]");
+  return guarded("export-gltf", [&] {
+    const sim::TaskDef& task = task_def_of(def).def;
+    const std::string path = to_string(file);
+    gltf::gltf_binary_for_path(path, "export-gltf");
+    check_fits(task, controller_of(c));
+    gltf::GltfWriteOptions o;
+    o.fps = to_double(fps);
+    return wrap_run(run_box(task, gltf::export_gltf(task, controller_of(c).controller, path, o)));
+  });
+}
+
+/// (%gltf-base64 C DEF FPS): (BASE64 . RUN): the GLB of a replay of C, base64-encoded, and
+/// the run record. Nothing is written.
+SCM prim_gltf_base64(SCM c, SCM def, SCM fps) {
+  require(is_controller(c), c, 1, "gltf-base64", "controller");
+  require(is_task_def(def), def, 2, "gltf-base64", "task definition");
+  require(is_fps(fps), fps, 3, "gltf-base64", "frame rate in [1, 1000]");
+  return guarded("gltf-base64", [&] {
+    const sim::TaskDef& task = task_def_of(def).def;
+    check_fits(task, controller_of(c));
+    gltf::GltfWriteOptions o;
+    o.fps = to_double(fps);
+    sim::RunRecord record;
+    const std::string b64 = gltf::base64(gltf::gltf_bytes(task, controller_of(c).controller, o, &record));
+    SCM text = make_string(b64);
+    return scm_cons(text, wrap_run(run_box(task, std::move(record))));
+  });
+}
+
+/// (%base64-file FILE): the bytes of FILE, base64-encoded (for data: URIs).
+SCM prim_base64_file(SCM file) {
+  require(scm_is_string(file), file, 1, "base64-file", "file name");
+  return guarded("base64-file", [&] { return make_string(gltf::base64(read_file(to_string(file)))); });
+}
+
+/// True for a (LABEL . REALS) pair.
+bool is_series(SCM x) { return scm_is_pair(x) && scm_is_string(SCM_CAR(x)) && is_real_sequence(SCM_CDR(x)); }
+
+/// (%series-svg XS SERIES TITLE X-LABEL Y-LABEL WIDTH HEIGHT): the SVG text of plot-series's
+/// plot (viewer::series_svg), for inlining.
+SCM prim_series_svg(SCM xs, SCM series, SCM title, SCM x_label, SCM y_label, SCM width, SCM height) {
+  require(is_real_sequence(xs), xs, 1, "series-svg", "list or vector of reals");
+  require(is_list_of(series, is_series), series, 2, "series-svg", "list of (label . reals)");
+  require(scm_is_string(title), title, 3, "series-svg", "title string");
+  require(scm_is_string(x_label), x_label, 4, "series-svg", "x label string");
+  require(scm_is_string(y_label), y_label, 5, "series-svg", "y label string");
+  require(is_int_in(width, 1, 100000), width, 6, "series-svg", "width");
+  require(is_int_in(height, 1, 100000), height, 7, "series-svg", "height");
+  return guarded("series-svg", [&] {
+#ifdef EVO_WITH_PLOT
+    std::vector<viewer::Series> lines;
+    for (SCM s = series; scm_is_pair(s); s = SCM_CDR(s))
+      lines.push_back({to_string(SCM_CAAR(s)), to_doubles(SCM_CDAR(s))});
+    viewer::SeriesPlotOptions o;
+    o.width = to_int(width);
+    o.height = to_int(height);
+    o.title = to_string(title);
+    o.x_label = to_string(x_label);
+    o.y_label = to_string(y_label);
+    return make_string(viewer::series_svg(to_doubles(xs), lines, o));
+#else
+    throw UsageError("this evomotion was built without evo_plot");
+    return SCM_UNSPECIFIED;
+#endif
+  });
+}
+
+/// (%root-body-length DEF): the largest extent of the root body's box (m): the "body length"
+/// of docs/experiments.md.
+SCM prim_root_body_length(SCM def) {
+  require(is_task_def(def), def, 1, "root-body-length", "task definition");
+  return guarded("root-body-length", [&] {
+    const sim::CreatureDef& c = task_def_of(def).def.creature;
+    const sim::Vec3 s = c.bodies.at(static_cast<size_t>(c.root)).size;
+    return scm_from_double(std::max({s.x, s.y, s.z}));
+  });
+}
+
+/// (%three-js-dir): where three.js is read from: $EVOMOTION_THREE_DIR, else the directory
+/// found when evomotion was built (Debian's libjs-three: /usr/share/javascript/three).
+SCM prim_three_js_dir() {
+  const char* env = std::getenv("EVOMOTION_THREE_DIR");
+  return make_string(env && *env ? env : EVO_THREE_DIR);
+}
+
+}  // namespace
+
+void init_gltf_glue() {
+  define_primitive("%export-gltf", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_export_gltf));
+  define_primitive("%gltf-base64", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_gltf_base64));
+  define_primitive("%base64-file", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_base64_file));
+  define_primitive("%series-svg", 7, 0, 0, reinterpret_cast<scm_t_subr>(prim_series_svg));
+  define_primitive("%root-body-length", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_root_body_length));
+  define_primitive("%three-js-dir", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_three_js_dir));
+}
+
+}  // namespace evo::guile

@@ -1,0 +1,151 @@
+// node check-report.js REPORT.html SHOT-PREFIX: opens the run report from disk in headless
+// Chromium (Debian's /usr/bin/chromium, or $CHROMIUM; WebGL through SwiftShader), driven by
+// playwright-core, and checks what a person would see:
+//   - the 3D view becomes ready (window.evomotionReport.ready) with no console error, no page
+//     error and no request that leaves the file (the report is self-contained);
+//   - the canvas is not blank: at least 2% of its pixels differ from the page's background
+//     colour, it shows at least 30 distinct colours, and the figure is in view (at least 0.2%
+//     of the pixels each of the root's blue and the other bodies' yellow);
+//   - while playing, two screenshots a second apart differ (the figure moves);
+//   - after Pause, two screenshots half a second apart are identical, and scrubbing to the
+//     middle shows that time.
+// Saves SHOT-PREFIX-1.png and SHOT-PREFIX-2.png (the two playing screenshots of the canvas)
+// for a person to look at. Prints one line per check; exits 1 on the first failure.
+'use strict';
+const fs = require('fs');
+const os = require('os');
+const path = require('path');
+const { chromium } = require('playwright-core');
+
+const [report, prefix] = process.argv.slice(2);
+const t0 = Date.now();
+const at = () => ((Date.now() - t0) / 1000).toFixed(1) + ' s';
+if (!report || !prefix) {
+  console.error('usage: node check-report.js REPORT.html SHOT-PREFIX');
+  process.exit(2);
+}
+
+function fail(message) {
+  console.log('FAIL: ' + message);
+  process.exitCode = 1;
+  throw new Error(message);
+}
+
+// Pixel statistics of a PNG, decoded by the page itself (a 2D canvas).
+async function stats(page, png, background) {
+  return page.evaluate(async ([b64, bg]) => {
+    const img = new Image();
+    img.src = 'data:image/png;base64,' + b64;
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.width;
+    c.height = img.height;
+    const g = c.getContext('2d');
+    g.drawImage(img, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data;
+    let off = 0, blue = 0, yellow = 0;
+    const colours = new Set();
+    for (let i = 0; i < d.length; i += 4) {
+      // The figure: the root box is blue, the other bodies yellow (docs/gltf.md), however lit.
+      if (d[i + 2] > d[i] + 60 && d[i + 2] > d[i + 1] + 30) blue++;
+      if (d[i] > d[i + 2] + 60 && d[i + 1] > d[i + 2] + 50) yellow++;
+      if (Math.abs(d[i] - bg[0]) + Math.abs(d[i + 1] - bg[1]) + Math.abs(d[i + 2] - bg[2]) > 24) off++;
+      colours.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
+    }
+    return { pixels: d.length / 4, off, colours: colours.size, blue, yellow };
+  }, [png.toString('base64'), background]);
+}
+
+async function differing(page, a, b) {
+  return page.evaluate(async ([x, y]) => {
+    const load = async (s) => {
+      const img = new Image();
+      img.src = 'data:image/png;base64,' + s;
+      await img.decode();
+      const c = document.createElement('canvas');
+      c.width = img.width;
+      c.height = img.height;
+      c.getContext('2d').drawImage(img, 0, 0);
+      return c.getContext('2d').getImageData(0, 0, c.width, c.height).data;
+    };
+    const p = await load(x), q = await load(y);
+    if (p.length !== q.length) return -1;
+    let n = 0;
+    for (let i = 0; i < p.length; i += 4)
+      if (p[i] !== q[i] || p[i + 1] !== q[i + 1] || p[i + 2] !== q[i + 2]) n++;
+    return n;
+  }, [a.toString('base64'), b.toString('base64')]);
+}
+
+(async () => {
+  const executablePath = process.env.CHROMIUM || '/usr/bin/chromium';
+  if (!fs.existsSync(executablePath)) fail(`${executablePath} not found (tools/install-deps installs Debian's chromium)`);
+  const userDir = fs.mkdtempSync(path.join(os.tmpdir(), 'evomotion-chromium-'));
+  let context;
+  try {
+    context = await chromium.launchPersistentContext(userDir, {
+      executablePath,
+      headless: true,
+      args: ['--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--no-sandbox', '--disable-background-networking',
+             '--no-first-run'],
+      viewport: { width: 720, height: 640 },
+    });
+    const page = context.pages()[0] || (await context.newPage());
+    const problems = [];
+    page.on('console', (m) => { if (m.type() === 'error') problems.push('console error: ' + m.text()); });
+    page.on('pageerror', (e) => problems.push('page error: ' + e.message));
+    page.on('request', (r) => {
+      const u = r.url();
+      if (!u.startsWith('file:') && !u.startsWith('data:') && !u.startsWith('blob:')) problems.push('request to ' + u);
+    });
+    await page.goto('file://' + path.resolve(report));
+    await page.waitForFunction(() => window.evomotionReport && (window.evomotionReport.ready || window.evomotionReport.error),
+                               null, { timeout: 20000 });
+    const state = await page.evaluate(() => Object.assign({}, window.evomotionReport));
+    if (state.error) fail('the report says: ' + state.error);
+    console.log(`${at()} ready: ${state.frames} keyframes, ${state.duration.toFixed(2)} s of motion`);
+    if (!(state.duration > 0.5)) fail('the motion is shorter than 0.5 s');
+    const canvas = page.locator('#canvas');
+    const background = [0xdd, 0xe3, 0xea];
+    const first = await canvas.screenshot();
+    await page.waitForTimeout(1000);
+    const second = await canvas.screenshot();
+    fs.writeFileSync(prefix + '-1.png', first);
+    fs.writeFileSync(prefix + '-2.png', second);
+    const s = await stats(page, first, background);
+    console.log(`${at()} canvas: ${s.pixels} pixels, ${(100 * s.off / s.pixels).toFixed(1)}% not background, ` +
+                `${s.colours} colours, ${s.blue} blue and ${s.yellow} yellow (the figure)`);
+    if (s.off < 0.02 * s.pixels || s.colours < 30) fail('the canvas is blank');
+    if (s.blue < 0.002 * s.pixels || s.yellow < 0.002 * s.pixels) fail('the figure is not in view');
+    const moved = await differing(page, first, second);
+    console.log(`${at()} playing: ${moved} pixels changed in a second`);
+    if (!(moved > 0.0005 * s.pixels)) fail('two screenshots a second apart are the same while playing');
+
+    await page.click('#play');
+    const paused = await page.evaluate(() => window.evomotionReport.playing);
+    if (paused) fail('Pause did not stop the motion');
+    await page.waitForTimeout(200);
+    const p1 = await canvas.screenshot();
+    await page.waitForTimeout(500);
+    const p2 = await canvas.screenshot();
+    const still = await differing(page, p1, p2);
+    console.log(`${at()} paused: ${still} pixels changed in half a second`);
+    if (still !== 0) fail('the view still changes after Pause');
+    const mid = state.duration / 2;
+    await page.locator('#scrub').fill(String(mid));
+    const t = await page.evaluate(() => window.evomotionReport.time);
+    const clock = await page.textContent('#clock');
+    console.log(`${at()} scrubbed to ${t.toFixed(3)} s: clock "${clock}"`);
+    if (Math.abs(t - mid) > state.duration / Math.max(state.frames - 1, 1) + 1e-6) fail('scrubbing did not move the time');
+    if (problems.length) fail(problems.join('; '));
+    console.log(`${at()} report check passed`);
+  } catch (e) {
+    if (!process.exitCode) {
+      console.log('FAIL: ' + (e && e.message ? e.message : e));
+      process.exitCode = 1;
+    }
+  } finally {
+    if (context) await context.close();
+    fs.rmSync(userDir, { recursive: true, force: true });
+  }
+})();
