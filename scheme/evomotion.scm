@@ -29,4 +29,5 @@
    (evomotion experiment)
    (evomotion viewer)
    (evomotion codegen)
-   (evomotion ablation)))
+   (evomotion ablation)
+   (evomotion report)))

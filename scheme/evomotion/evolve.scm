@@ -27,6 +27,7 @@
   #:use-module (evomotion tasks)
   #:use-module (evomotion checkpoints)
   #:use-module (evomotion viewer)
+  #:use-module (evomotion report)
   #:use-module (srfi srfi-1)
   #:use-module (srfi srfi-9)
   #:use-module (srfi srfi-9 gnu)
@@ -617,10 +618,11 @@ half-and-half over depths #:init-min 2 .. #:init-max 6, after the controllers in
 a directory that holds no checkpoints yet, which the run locks while it runs; #:overwrite #t
 replaces the checkpoints already there (deleted once the new run has written its first).
 #:on-generation is called with each generation's history entry; returning 'stop ends the
-run. #:out DIR writes best.gp, best.bvh (simulation tasks), stats.tsv and fitness.svg at the
-end. #:progress #f silences the progress lines. Ctrl-C stops the run after the current
-evaluations, keeping the checkpoint: in the REPL evolve returns the result so far
-(result-interrupted?), in a script the program exits with status 130. #:view #t shows each generation's best in the live viewer window (show-now) while the
+run. #:out DIR writes best.gp, best.bvh and best.glb (simulation tasks), stats.tsv,
+fitness.svg, run.scm and the run report report.html at the end. #:progress #f silences the
+progress lines. Ctrl-C stops the run after the current evaluations, keeping the checkpoint: in
+the REPL evolve returns the result so far (result-interrupted?), in a script the program exits
+with status 130. #:view #t shows each generation's best in the live viewer window (show-now) while the
 run goes on; closing the window does not stop the run."
   ;; Every argument is checked before any work (docs/scheme.md, "Errors").
   (check-keywords "evolve" evolve keywords)
@@ -638,14 +640,15 @@ run goes on; closing the window does not stop the run."
                                          #:elitism elitism #:selection selection
                                          #:init-min init-min #:init-max init-max)
                     ,@(if (eq? limit 'dynamic) `((dynamic-min . ,dynamic-min)) '()))))
-    (let ((result (with-checkpoint-directory checkpoint "evolve"
-                    (lambda ()
-                      (when checkpoint (claim-checkpoint-directory checkpoint "evolve" overwrite))
-                      (with-interrupts
-                       (lambda ()
-                         (run-loop task settings 0 (initial-population task settings seeds) max-size '()
-                                   checkpoint on-generation threads progress keep view)))))))
-      (when out (write-result result out))
+    (let* ((start (get-internal-real-time))
+           (result (with-checkpoint-directory checkpoint "evolve"
+                     (lambda ()
+                       (when checkpoint (claim-checkpoint-directory checkpoint "evolve" overwrite))
+                       (with-interrupts
+                        (lambda ()
+                          (run-loop task settings 0 (initial-population task settings seeds) max-size '()
+                                    checkpoint on-generation threads progress keep view)))))))
+      (when out (write-result result out #:seconds (seconds-since start) #:threads (thread-count threads)))
       result)))
 
 (define (with-checkpoint-directory dir subr thunk)
@@ -774,6 +777,7 @@ runs."
                  (pop (checkpoint-ref cp 'population))
                  (fitness (checkpoint-ref cp 'fitness))
                  (history (checkpoint-ref cp 'history))
+                 (start (get-internal-real-time))
                  (result
                   (with-interrupts
                    (lambda ()
@@ -784,7 +788,7 @@ runs."
                                      (%breed (assq-ref settings 'seed) g pop fitness options)
                                      (assq-ref options 'max-size)
                                      history dir on-generation threads progress keep view)))))))
-            (when out (write-result result out))
+            (when out (write-result result out #:seconds (seconds-since start) #:threads (thread-count threads)))
             result)))))
 
 (define (read-checkpoint-header file)
@@ -820,9 +824,18 @@ the checkpoint's task settings applied."
 
 ;;; Output files
 
-(define (write-result result dir)
-  "Write RESULT's best.gp, best.bvh (simulation tasks, 30 fps), stats.tsv and fitness.svg
-(plot-run, from the stats.tsv read back) into DIR."
+(define (seconds-since start)
+  "Wall-clock seconds since START (a get-internal-real-time value)."
+  (exact->inexact (/ (- (get-internal-real-time) start) internal-time-units-per-second)))
+
+(define (thread-count threads)
+  "The simulation threads #:threads THREADS gives (0: one per core)."
+  (if (and (integer? threads) (> threads 0)) threads (current-processor-count)))
+
+(define* (write-result result dir #:key (seconds #f) (threads #f))
+  "Write RESULT's best.gp, best.bvh (30 fps) and best.glb (simulation tasks), stats.tsv and
+fitness.svg (plot-run, from the stats.tsv read back) into DIR, then run.scm (SECONDS of wall
+time, THREADS, task and settings) and report.html (the run report, docs/scheme.md)."
   (require-argument "write-result" (result? result) "the first argument must be a result (of evolve or resume)"
                     result)
   (require-argument "write-result" (and (string? dir) (not (string-null? dir)))
@@ -836,4 +849,14 @@ the checkpoint's task settings applied."
   (when (result-best result)
     (write-controller (result-best result) (string-append dir "/best.gp"))
     (when (task-def (result-task result))
-      (export-bvh (result-best result) (result-task result) (string-append dir "/best.bvh")))))
+      (export-bvh (result-best result) (result-task result) (string-append dir "/best.bvh"))
+      (export-gltf (result-best result) (result-task result) (string-append dir "/best.glb")))
+    (let ((status (cond ((result-interrupted? result) "interrupted") ((result-complete? result) "complete")
+                        (else "stopped early"))))
+      (write-run-info (string-append dir "/run.scm")
+                      `((seconds . ,seconds) (threads . ,threads) (status . ,status)
+                        (task . ,(task-name (result-task result))) (task-settings . ,(task-settings (result-task result)))
+                        (settings . ,(result-settings result))))
+      (write-run-report (string-append dir "/report.html") #:task (result-task result)
+                        #:settings (result-settings result) #:history (result-history result)
+                        #:best (result-best result) #:seconds seconds #:threads threads #:status status))))

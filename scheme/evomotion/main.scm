@@ -9,6 +9,7 @@
 ;;;   evomotion --plot DIR... [--out FILE.svg]  plot finished runs from their stats.tsv
 ;;;   evomotion --config FILE.xml --out DIR [--resume | --overwrite] [--pop N] [--generations N]
 ;;;             [--threads N] [--seed N]     the thesis experiment (4.0.9)
+;;;   evomotion --report DIR       write DIR/report.html for the finished run in DIR
 ;;;   evomotion --help | --version
 ;;; An uncaught error in a script, -c or piped input prints its message on stderr and exits
 ;;; with status 1; Ctrl-C during evolve ends the program after the checkpoint with status 130.
@@ -44,6 +45,8 @@ Evolve motion controllers by genetic programming, scripted from Guile.
                        --overwrite replaces it; the options override the config's
                        population and generations, the simulation threads (0: one per
                        core) and the seed (1)
+  --report DIR         write DIR/report.html, the run report, for the finished run
+                       whose #:out directory is DIR (stats.tsv, best.gp, run.scm)
   -h, --help           show this help and exit
   -v, --version        show the version and exit
 
@@ -267,6 +270,13 @@ status."
      ((string=? (car args) "--config") (run-config args))
      ((string=? (car args) "--view") (run-view (cdr args)))
      ((string=? (car args) "--plot") (run-plot (cdr args)))
+     ((string=? (car args) "--report")
+      (if (= (length args) 2)
+          (run-reporting-errors
+           (lambda ()
+             (format #t "wrote ~a~%"
+                     ((module-ref (resolve-interface '(evomotion report)) 'report-run) (cadr args)))))
+          (fail-usage "usage: --report DIR")))
      ((and (> (string-length (car args)) 1) (char=? (string-ref (car args) 0) #\-))
       (fail-usage "unknown option ~a" (car args)))
      (else (run-script (car args) (cdr args))))))
