@@ -74,6 +74,9 @@ set(EVO_SCHEME_SOURCES
   evomotion/viewer.scm
   evomotion/codegen.scm
   evomotion/ablation.scm
+  evomotion/edits.scm
+  evomotion/live.scm
+  evomotion/lineage.scm
   evomotion/main.scm)
 foreach(src ${EVO_SCHEME_SOURCES})
   configure_file(${src} ${CMAKE_BINARY_DIR}/scheme/${src} COPYONLY)

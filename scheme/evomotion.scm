@@ -25,4 +25,6 @@
    (evomotion experiment)
    (evomotion viewer)
    (evomotion codegen)
-   (evomotion ablation)))
+   (evomotion ablation)
+   (evomotion live)
+   (evomotion lineage)))

@@ -66,9 +66,10 @@
   (newline port))
 
 (define* (write-checkpoint dir #:key task-name task-settings settings generation fitness history
-                           population (keep 3))
+                           population (keep 3) (lineage #f))
   "Write the checkpoint of GENERATION into DIR atomically and delete all but the newest KEEP
-checkpoints. POPULATION is a vector of controllers, FITNESS a vector of reals."
+checkpoints. POPULATION is a vector of controllers, FITNESS a vector of reals, LINEAGE the
+run's lineage records (evomotion lineage), written as a (lineage (RECORD ...)) form."
   (ensure-directory dir)
   (let ((text (call-with-output-string
                 (lambda (port)
@@ -82,6 +83,7 @@ checkpoints. POPULATION is a vector of controllers, FITNESS a vector of reals."
                   (display "(history" port)
                   (for-each (lambda (entry) (newline port) (display "  " port) (write entry port)) history)
                   (display ")\n" port)
+                  (when lineage (write-form `(lineage ,lineage) port))
                   (for-each (lambda (c) (display (controller->string c) port)) (vector->list population))
                   (write-form `(end ,(vector-length population)) port)))))
     (%write-file-atomic (string-append dir "/" (checkpoint-name generation)) text)

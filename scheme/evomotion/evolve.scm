@@ -26,6 +26,8 @@
   #:use-module (evomotion tasks)
   #:use-module (evomotion checkpoints)
   #:use-module (evomotion viewer)
+  #:use-module (evomotion edits)
+  #:use-module (evomotion lineage)
   #:use-module (srfi srfi-1)
   #:use-module (srfi srfi-9)
   #:use-module (srfi srfi-9 gnu)
@@ -214,17 +216,19 @@ best controller's nodes that genome-simplify removes), limit (the size or depth 
 generation was bred under), then one column per style-point term of the
 best individual (its raw penalty)."
   (let* ((term-names (if (null? history) '() (map car (assq-ref (car history) 'terms))))
+         (edits? (any (lambda (entry) (assq 'edits entry)) history)) ; runs edited live (evomotion edits)
          (columns '(generation best mean median mean-size distinct invalid phase best-size best-introns limit)))
     (call-with-output-string
       (lambda (port)
-        (display (string-join (map symbol->string (append columns term-names)) "\t") port)
+        (display (string-join (map symbol->string (append columns term-names (if edits? '(edits) '()))) "\t") port)
         (newline port)
         (for-each
          (lambda (entry)
            (display (string-join
                      (map (lambda (v) (call-with-output-string (lambda (p) (write v p))))
                           (append (map (lambda (c) (assq-ref entry c)) columns)
-                                  (map (lambda (t) (or (assq-ref (assq-ref entry 'terms) t) 0)) term-names)))
+                                  (map (lambda (t) (or (assq-ref (assq-ref entry 'terms) t) 0)) term-names)
+                                  (if edits? (list (or (assq-ref entry 'edits) '())) '())))
                      "\t")
                     port)
            (newline port))
@@ -302,59 +306,95 @@ fitness values become -inf.0 and are reported on the current output port."
                 generation (length invalid) (car first) (cdr first))))
     (values fitness terms phase (length invalid))))
 
-(define (best-controller population fitness entry task settings)
-  "The best controller of a generation, with its metadata."
+(define* (best-controller population fitness entry task settings #:optional (lineage #f))
+  "The best controller of a generation, with its metadata (and its index and main line when
+LINEAGE, the run's lineage table, is given)."
   (let ((c (vector-ref population (assq-ref entry 'best-index))))
-    (%make-controller-with-meta c entry task settings)))
+    (%make-controller-with-meta c entry task settings
+                                (if lineage
+                                    (lineage-meta lineage (assq-ref entry 'generation) (assq-ref entry 'best-index))
+                                    '()))))
 
-(define (%make-controller-with-meta c entry task settings)
-  "C with (fitness F) (generation G) (seed S) (task NAME) metadata."
+(define* (%make-controller-with-meta c entry task settings #:optional (more '()))
+  "C with (fitness F) (generation G) (seed S) (task NAME) metadata, then MORE."
   (let ((f (assq-ref entry 'best)))
     (%string->controller
      (controller->string c #:meta `(,@(if (valid-fitness? f) `((fitness . ,f)) '())
                                     (generation . ,(assq-ref entry 'generation))
                                     (seed . ,(assq-ref settings 'seed))
-                                    ,@(if (task-name task) `((task . ,(task-name task))) '())))
+                                    ,@(if (task-name task) `((task . ,(task-name task))) '())
+                                    ,@more))
      (task-operators task) "best")))
 
-(define (run-loop task settings generation population limit history checkpoint-dir on-generation
-                  threads progress? keep view?)
+(define* (run-loop task settings generation population limit history checkpoint-dir on-generation
+                  threads progress? keep view? #:optional (lineage (make-lineage-table)) (origins #f) (initial 0))
   "Evolve from GENERATION (whose POPULATION, bred under the size or depth LIMIT, is not
-evaluated yet) to the last generation."
+evaluated yet) to the last generation. LINEAGE is the run's lineage table, ORIGINS what %breed
+said of POPULATION (#f for generation 0, whose first INITIAL individuals are seeds)."
   (let* ((generations (assq-ref settings 'generations))
          (seed (assq-ref settings 'seed))
          (evaluator (and (task-def task) (%make-evaluator (task-def task) threads)))
          (out (current-output-port))
          (bar (and progress? (progress-bar out))))
-    (let loop ((g generation) (pop population) (limit limit) (history history) (last #f))
+    (let ((live (current-live-hook))) (when live (live 'start task settings generation)))
+    (let loop ((g generation) (pop population) (limit limit) (history history) (last #f) (settings settings)
+               (origins origins))
       (let* ((start (get-internal-real-time))
+             (pop (inject-at task settings g pop))             ; edits: controllers injected at g
              (records (evaluate-population task evaluator pop bar)))
         (if (not records)
             (finish task settings last history #f #t checkpoint-dir)
-            (let-values (((fitness terms phase invalid) (score-population task records g generations)))
-              (let* ((entry (generation-entry g pop fitness terms phase invalid limit))
+            (let-values (((fitness terms phase invalid) (score-population (task-at task settings g) records g generations)))
+              (let* ((entry (with-edits (generation-entry g pop fitness terms phase invalid limit) settings g pop))
                      (history (append history (list entry)))
                      (best (assq-ref entry 'best-index))
-                     (state (list g pop fitness (vector-ref records best) entry)))
+                     (_ (lineage-add! lineage g origins fitness initial (injected-slots settings g (vector-length pop))))
+                     (state (list g pop fitness (vector-ref records best) entry lineage)))
                 (when progress?
                   (progress-line entry history
                                  (/ (- (get-internal-real-time) start) 1.0 internal-time-units-per-second) out))
                 (when (and view? (task-def task))
-                  (show-now (best-controller pop fitness entry task settings) task
+                  (show-now (best-controller pop fitness entry task settings lineage) task
                             #:generation g #:fitness (assq-ref entry 'best) #:terms (assq-ref entry 'terms)))
-                (let ((hook (and on-generation (on-generation entry))))
+                (let* ((hook (and on-generation (on-generation entry)))
+                       (live ((or (current-live-hook) (lambda args '())) 'generation g pop fitness entry))
+                       (settings (if (pair? live) (settings-with-edits settings (map (lambda (e) (cons (+ g 1) e)) live))
+                                     settings)))
                   (when checkpoint-dir
                     (write-checkpoint checkpoint-dir #:task-name (task-name task)
                                       #:task-settings (task-settings task) #:settings settings
                                       #:generation g #:fitness fitness #:history history
-                                      #:population pop #:keep keep))
+                                      #:population pop #:keep keep #:lineage (lineage-records lineage)))
                   (cond ((>= (+ g 1) generations) (finish task settings state history #t #f checkpoint-dir))
                         ((%interrupted?) (finish task settings state history #f #t checkpoint-dir))
-                        ((eq? hook 'stop) (finish task settings state history #f #f checkpoint-dir))
+                        ((or (eq? hook 'stop) (eq? live 'stop)) (finish task settings state history #f #f checkpoint-dir))
                         (else
-                         (let ((options (generation-breed-options settings pop entry)))
-                           (loop (+ g 1) (%breed seed g pop fitness options) (assq-ref options 'max-size)
-                                 history state))))))))))))
+                         (let ((options (generation-breed-options (settings-at settings (+ g 1)) pop entry)))
+                           (call-with-values (lambda () (%breed seed g pop fitness options))
+                             (lambda (next counts origins)
+                               (loop (+ g 1) next (assq-ref options 'max-size) history state settings
+                                     origins))))))))))))))
+
+(define (injected-slots settings g n)
+  "The slots of a population of N that edits of SETTINGS inject into at generation G."
+  (let ((k (count (lambda (e) (eq? (car e) 'inject)) (edits-at settings g))))
+    (map (lambda (j) (- n 1 j)) (iota (min k n)))))
+
+(define (with-edits entry settings g pop)
+  "The history ENTRY of generation G (population POP) with (edits (KEY VALUE) ...) added when
+edits of SETTINGS take effect at G, an injected controller as (inject SLOT HASH); ENTRY itself
+otherwise."
+  (let ((edits (edits-at settings g)) (n (vector-length pop)))
+    (if (null? edits)
+        entry
+        (append entry
+                `((edits . ,(let loop ((edits edits) (k 0))
+                              (cond ((null? edits) '())
+                                    ((eq? (caar edits) 'inject)
+                                     (cons (if (< k n) (list 'inject (- n 1 k) (controller-hash (vector-ref pop (- n 1 k))))
+                                               '(inject dropped))
+                                           (loop (cdr edits) (+ k 1))))
+                                    (else (cons (car edits) (loop (cdr edits) k)))))))))))
 
 (define (finish task settings state history complete? interrupted? checkpoint-dir)
   "The result of a run whose last evaluated generation is STATE (G POP FITNESS BEST-RUN ENTRY),
@@ -368,13 +408,16 @@ or #f when nothing was evaluated."
       (let* ((g (list-ref state 0)) (pop (list-ref state 1)) (fitness (list-ref state 2))
              (entry (list-ref state 4)))
         (make-result task settings g pop fitness history
-                     (best-controller pop fitness entry task settings)
+                     (best-controller pop fitness entry task settings (and (> (length state) 5) (list-ref state 5)))
                      (assq-ref entry 'best) (list-ref state 3) (assq-ref entry 'terms)
                      complete? interrupted?))))
 
 (define (with-interrupts thunk)
-  "Call THUNK with SIGINT caught as a flag (restored afterwards)."
-  (dynamic-wind (lambda () (%catch-interrupts #t)) thunk (lambda () (%catch-interrupts #f))))
+  "Call THUNK with SIGINT caught as a flag (restored afterwards). A live run (start-evolve)
+leaves SIGINT to the REPL: run-stop! stops it."
+  (if (current-live-hook)
+      (thunk)
+      (dynamic-wind (lambda () (%catch-interrupts #t)) thunk (lambda () (%catch-interrupts #f)))))
 
 (define (check-seeds task seeds)
   "Raise a usage error unless every controller in SEEDS fits TASK."
@@ -387,6 +430,15 @@ or #f when nothing was evaluated."
                 (raise-usage-error "evolve" "a seed controller's operator set differs from the task's: ~s"
                                    (controller-operators c))))
             seeds))
+
+(define (check-edits subr edits)
+  "Raise a usage error in SUBR unless EDITS is a list of run edits (GENERATION KEY VALUE)."
+  (unless (list? edits) (raise-usage-error subr "#:edits must be a list of (GENERATION KEY VALUE), not ~s" edits))
+  (for-each (lambda (e)
+              (unless (and (list? e) (= (length e) 3) (integer? (car e)) (exact? (car e)) (>= (car e) 0))
+                (raise-usage-error subr "an edit must be (GENERATION KEY VALUE) with GENERATION >= 0, not ~s" e))
+              (check-edit subr (cadr e) (caddr e)))
+            edits))
 
 (define (initial-population task settings seeds)
   "Generation 0: the SEEDS (re-read over the task's operator set), then random individuals
@@ -405,7 +457,7 @@ SEEDS .. POP-1, individual i drawn from the stream (seed, 0, i, Init)."
                  (crossover 0.9) (mutation 0.1) (limit 'size) (max-size 200) (oversize 'mixed)
                  (elitism 1) (selection 'tournament) (init-min 2) (init-max 6) (dynamic-min 20)
                  (seeds '()) (checkpoint #f) (keep 3) (on-generation #f) (out #f) (progress #t)
-                 (view #f))
+                 (view #f) (edits '()))
   "Evolve controllers for TASK and return a result (result-best, result-best-fitness,
 result-history, ...). #:pop individuals for #:generations generations from #:seed; #:threads
 simulation workers (0: one per core; results do not depend on it); breeding by #:selection
@@ -419,7 +471,9 @@ a checkpoint per generation (the newest #:keep kept; see resume). #:on-generatio
 with each generation's history entry; returning 'stop ends the run. #:out DIR writes best.gp,
 best.bvh (simulation tasks) and stats.tsv at the end. #:progress #f silences the progress
 lines. #:view #t shows each generation's best in the live viewer window (show-now) while the
-run goes on; closing the window does not stop the run."
+run goes on; closing the window does not stop the run. #:edits is a list of run edits
+((GENERATION KEY VALUE) ...), as a live run records them (run-edits; docs/scheme.md, \"Live
+runs\"), applied at their generations: the replay of a run steered live."
   (unless (task? task) (raise-usage-error "evolve" "not a task: ~s" task))
   (unless (and (integer? pop) (> pop 0)) (raise-usage-error "evolve" "#:pop must be a positive integer"))
   (unless (and (integer? generations) (> generations 0))
@@ -429,30 +483,35 @@ run goes on; closing the window does not stop the run."
   (unless (and (integer? dynamic-min) (exact? dynamic-min) (>= dynamic-min 1))
     (raise-usage-error "evolve" "#:dynamic-min must be a positive integer, not ~s" dynamic-min))
   (check-seeds task seeds)
-  (let ((settings `((pop . ,pop) (generations . ,generations) (seed . ,seed)
+  (check-edits "evolve" edits)
+  (let ((settings (settings-with-edits `((pop . ,pop) (generations . ,generations) (seed . ,seed)
                     ,@(evolution-options #:tournament tournament #:crossover crossover #:mutation mutation
                                          #:limit limit #:max-size max-size #:oversize oversize
                                          #:elitism elitism #:selection selection
                                          #:init-min init-min #:init-max init-max)
-                    ,@(if (eq? limit 'dynamic) `((dynamic-min . ,dynamic-min)) '()))))
+                    ,@(if (eq? limit 'dynamic) `((dynamic-min . ,dynamic-min)) '()))
+                                       edits)))
     (when checkpoint
       (ensure-directory checkpoint)
       (for-each delete-file (checkpoint-files checkpoint)))
     (let ((result (with-interrupts
                    (lambda ()
                      (run-loop task settings 0 (initial-population task settings seeds) max-size '()
-                               checkpoint on-generation threads progress keep view)))))
+                               checkpoint on-generation threads progress keep view
+                               (make-lineage-table) #f (min pop (length seeds)))))))
       (when out (write-result result out))
       result)))
 
 (define* (resume dir #:key (task #f) (threads 0) (on-generation #f) (out #f) (progress #t) (keep 3)
-                 (generations #f) (view #f))
+                 (generations #f) (view #f) (edits #f))
   "Continue the run checkpointed in DIR and return its result, exactly as the uninterrupted run
 would have ended. The task is the one registered under the name the checkpoint records
 (walk-task, balance-task, or any registered with register-task!), with the checkpoint's task
 settings applied; #:task gives it explicitly instead. If the newest checkpoint cannot be read,
 resume says so and uses the previous one. #:generations extends (or shortens) the run.
-#:view #t as in evolve."
+#:view #t as in evolve. #:edits, a list of run edits whose start is the checkpoint's own
+(the edits of a later checkpoint of the same run, say), replaces them: replay-run resumes the
+oldest checkpoint with the newest one's edits."
   (let loop ((files (checkpoint-files dir)))
     (when (null? files)
       (throw 'evomotion-error "resume" "~A" (list (format #f "no readable checkpoint in ~a" dir)) #f))
@@ -478,22 +537,34 @@ resume says so and uses the previous one. #:generations extends (or shortens) th
                              (if generations
                                  (cons (cons 'generations generations) (alist-delete 'generations s))
                                  s)))
+                 (settings (if edits (resume-edits file settings edits) settings))
                  (g (checkpoint-ref cp 'generation))
                  (pop (checkpoint-ref cp 'population))
                  (fitness (checkpoint-ref cp 'fitness))
                  (history (checkpoint-ref cp 'history))
+                 (lineage (data->lineage-table (or (checkpoint-ref cp 'lineage) '())))
                  (result
                   (with-interrupts
                    (lambda ()
                      (if (>= (+ g 1) (assq-ref settings 'generations))
-                         (rescore-final t settings g pop fitness history)
-                         (let ((options (generation-breed-options settings pop (last history))))
-                           (run-loop t settings (+ g 1)
-                                     (%breed (assq-ref settings 'seed) g pop fitness options)
-                                     (assq-ref options 'max-size)
-                                     history dir on-generation threads progress keep view)))))))
+                         (rescore-final t settings g pop fitness history lineage)
+                         (let ((options (generation-breed-options (settings-at settings (+ g 1)) pop (last history))))
+                           (call-with-values (lambda () (%breed (assq-ref settings 'seed) g pop fitness options))
+                             (lambda (next counts origins)
+                               (run-loop t settings (+ g 1) next (assq-ref options 'max-size)
+                                         history dir on-generation threads progress keep view
+                                         lineage origins 0)))))))))
             (when out (write-result result out))
             result)))))
+
+(define (resume-edits file settings edits)
+  "SETTINGS with EDITS for its recorded edits, which must begin with those SETTINGS (read from
+checkpoint FILE) records."
+  (check-edits "resume" edits)
+  (let ((own (settings-edits settings)))
+    (unless (and (<= (length own) (length edits)) (equal? own (list-head edits (length own))))
+      (raise-usage-error "resume" "#:edits must begin with the edits checkpoint ~a records: ~s" file own))
+    (settings-with-edits (alist-delete 'edits settings) edits)))
 
 (define (read-checkpoint-header file)
   "The task name and task settings of checkpoint FILE (read from its first forms)."
@@ -518,12 +589,12 @@ the checkpoint's task settings applied."
         (task-with base #:settings (or (assq-ref header 'task-settings) '()))
         base)))
 
-(define (rescore-final task settings g pop fitness history)
+(define* (rescore-final task settings g pop fitness history #:optional (lineage #f))
   "The result of a run that had already finished at checkpoint generation G."
   (let* ((entry (last history))
          (best (vector-ref pop (assq-ref entry 'best-index)))
          (run (if (task-def task) (simulate best task) ((task-evaluate task) best))))
-    (finish task settings (list g pop fitness run entry) history #t #f #f)))
+    (finish task settings (list g pop fitness run entry lineage) history #t #f #f)))
 
 ;;; Output files
 

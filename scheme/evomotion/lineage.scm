@@ -1,0 +1,273 @@
+;;; (evomotion lineage): where every individual came from.
+;;;
+;;; A lineage record is a vector #(GENERATION INDEX OPERATOR PARENT-A PARENT-B POINT SUBTREE
+;;; KOZA REGENERATED FITNESS): individual INDEX of GENERATION was made by OPERATOR (elite,
+;;; reproduction, crossover from breeding; random, seed or injected in generation 0 or by an
+;;; edit) from individuals PARENT-A and PARENT-B of GENERATION - 1 (-1: none; a crossover
+;;; child carries PARENT-A's genomes with material from PARENT-B), then had POINT and SUBTREE
+;;; of its DOF genomes mutated and KOZA and REGENERATED oversized ones replaced (thesis 5.5),
+;;; and scored FITNESS. interp/breed.cpp reports the origins without drawing anything, so
+;;; recording them changes no run.
+;;;
+;;; The evolve loop keeps a lineage table of the records that are ancestors of the current
+;;; population (every other record is dropped each generation, so memory is bounded by the
+;;; ancestry, never by the run's length times its size), writes it into each checkpoint as a
+;;; (lineage (RECORD ...)) form and gives written champions their main line: the chain of
+;;; first parents back to generation 0, with each member's record (metadata key lineage).
+;;; docs/scheme.md, "Lineage".
+(define-module (evomotion lineage)
+  #:use-module (evomotion primitives)
+  #:use-module (evomotion errors)
+  #:use-module (evomotion controllers)
+  #:use-module (evomotion checkpoints)
+  #:use-module (srfi srfi-1)
+  #:use-module (srfi srfi-9)
+  #:use-module (ice-9 format)
+  #:export (make-lineage-table
+            lineage-table?
+            lineage-add!
+            lineage-records
+            lineage-record-count
+            data->lineage-table
+            lineage-main-line
+            lineage-meta
+            lineage-ancestry
+            lineage
+            plot-lineage
+            record-generation record-index record-operator record-parents record-fitness))
+
+(define (record-generation r) (vector-ref r 0))
+(define (record-index r) (vector-ref r 1))
+(define (record-operator r) (vector-ref r 2))
+(define (record-parents r) (filter (lambda (p) (>= p 0)) (list (vector-ref r 3) (vector-ref r 4))))
+(define (record-fitness r) (vector-ref r 9))
+
+(define-record-type <lineage-table>
+  (%make-lineage-table generations)
+  lineage-table?
+  (generations table-generations set-table-generations!))  ; ((G . HASH INDEX->RECORD) ...), newest first
+
+(define (make-lineage-table)
+  "An empty lineage table."
+  (%make-lineage-table '()))
+
+(define (lineage-add! table generation origins fitness initial injected)
+  "Add GENERATION's records to TABLE and drop every record that is no ancestor of it. ORIGINS
+is the vector %breed returned for this generation (#f for a first generation, whose first
+INITIAL individuals are seeds and the rest random), FITNESS its fitness vector, INJECTED the
+slots an edit filled."
+  (let* ((n (vector-length fitness))
+         (h (make-hash-table n)))
+    (do ((i 0 (+ i 1))) ((= i n))
+      (let* ((o (and origins (vector-ref origins i)))
+             (r (cond ((memv i injected) (vector generation i 'injected -1 -1 0 0 0 0 (vector-ref fitness i)))
+                      (o (vector generation i (vector-ref o 0) (vector-ref o 1) (vector-ref o 2) (vector-ref o 3)
+                                 (vector-ref o 4) (vector-ref o 5) (vector-ref o 6) (vector-ref fitness i)))
+                      (else (vector generation i (if (< i initial) 'seed 'random) -1 -1 0 0 0 0 (vector-ref fitness i))))))
+        (hashv-set! h i r)))
+    (set-table-generations! table (prune (cons (cons generation h) (table-generations table))))))
+
+(define (prune generations)
+  "GENERATIONS (newest first) with only the records reachable from the newest one's."
+  (if (null? generations)
+      '()
+      (let loop ((rest (cdr generations)) (live (cdar generations)) (acc (list (car generations))))
+        (if (or (null? rest) (not (= (caar rest) (- (car (car acc)) 1))))
+            (reverse acc)
+            (let* ((older (cdar rest))
+                   (kept (make-hash-table)))
+              (hash-for-each (lambda (i r)
+                               (for-each (lambda (p) (let ((pr (hashv-ref older p #f))) (when pr (hashv-set! kept p pr))))
+                                         (record-parents r)))
+                             live)
+              (if (zero? (hash-count (const #t) kept))
+                  (reverse acc)
+                  (loop (cdr rest) kept (cons (cons (caar rest) kept) acc))))))))
+
+(define (lineage-records table)
+  "Every record TABLE keeps, oldest generation first, by index within a generation."
+  (append-map (lambda (g)
+                (sort (hash-map->list (lambda (i r) r) (cdr g)) (lambda (a b) (< (record-index a) (record-index b)))))
+              (reverse (table-generations table))))
+
+(define (lineage-record-count table)
+  "The number of records TABLE keeps."
+  (apply + (map (lambda (g) (hash-count (const #t) (cdr g))) (table-generations table))))
+
+(define (data->lineage-table records)
+  "A lineage table of RECORDS (as lineage-records gives them, or a checkpoint's lineage form)."
+  (let ((table (make-lineage-table)) (by-gen (make-hash-table)))
+    (for-each (lambda (r)
+                (let ((r (if (vector? r) r (list->vector r))))
+                  (unless (hashv-ref by-gen (record-generation r)) (hashv-set! by-gen (record-generation r) (make-hash-table)))
+                  (hashv-set! (hashv-ref by-gen (record-generation r)) (record-index r) r)))
+              records)
+    (set-table-generations! table (sort (hash-map->list cons by-gen) (lambda (a b) (> (car a) (car b)))))
+    table))
+
+(define (table-ref table g i)
+  (let ((entry (assv g (table-generations table))))
+    (and entry (hashv-ref (cdr entry) i #f))))
+
+(define (lineage-main-line table g i)
+  "The records of individual I of generation G and its first parents back as far as TABLE
+goes, newest first."
+  (let loop ((g g) (i i) (acc '()))
+    (let ((r (table-ref table g i)))
+      (if (not r)
+          (reverse acc)
+          (let ((ps (record-parents r)))
+            (if (null? ps) (reverse (cons r acc)) (loop (- g 1) (car ps) (cons r acc))))))))
+
+(define (lineage-ancestry table g i)
+  "Every record of TABLE that is individual I of generation G or one of its ancestors, newest
+generation first."
+  (let loop ((g g) (wanted (list i)) (acc '()))
+    (let ((rs (filter-map (lambda (k) (table-ref table g k)) (delete-duplicates wanted))))
+      (if (null? rs)
+          acc
+          (loop (- g 1) (append-map record-parents rs)
+                (append acc (sort rs (lambda (a b) (< (record-index a) (record-index b))))))))))
+
+(define (meta-ref c key) (assq-ref (controller-meta c) key))
+
+(define (lineage-meta table g i)
+  "The metadata a champion, individual I of generation G, carries: ((index . I) (lineage
+RECORD ...)) with its main line, each record as a list (a fitness that is not finite as the
+symbol none)."
+  (let ((main (lineage-main-line table g i)))
+    `((index . ,i)
+      ,@(if (null? main)
+            '()
+            `((lineage . ,(map (lambda (r)
+                                 (let ((l (vector->list r)) (f (record-fitness r)))
+                                   (append (list-head l 9)
+                                           (list (if (and (real? f) (not (inf? f)) (not (nan? f))) f 'none)))))
+                               main)))))))
+
+(define* (lineage c #:key (checkpoint #f))
+  "The ancestry of controller C as data: a list of lineage records (vectors #(GENERATION INDEX
+OPERATOR PARENT-A PARENT-B POINT SUBTREE KOZA REGENERATED FITNESS)), C's own first. Without
+#:checkpoint, the main line C's metadata carries (a champion evolve wrote: C and its first
+parents back to generation 0). With #:checkpoint DIR (the run's checkpoint directory), every
+ancestor the newest checkpoint's lineage table keeps (C must be of that checkpoint's
+generation, identified by its generation and index metadata)."
+  (unless (controller? c)
+    (throw 'wrong-type-arg "lineage" "Wrong type argument in position ~A (expecting ~A): ~S"
+           (list 1 "controller" c) (list c)))
+  (if checkpoint
+      (let ((g (meta-ref c 'generation)) (i (meta-ref c 'index)))
+        (unless (and (integer? g) (integer? i))
+          (raise-usage-error "lineage" "the controller has no generation and index metadata"))
+        (let* ((files (checkpoint-files checkpoint))
+               (_ (when (null? files) (raise-usage-error "lineage" "no checkpoint in ~a" checkpoint)))
+               (records (checkpoint-lineage (car files))))
+          (unless records (raise-usage-error "lineage" "~a holds no lineage" (car files)))
+          (let ((ancestry (lineage-ancestry (data->lineage-table records) g i)))
+            (when (null? ancestry)
+              (raise-usage-error "lineage" "individual ~a of generation ~a is not in the lineage of ~a" i g (car files)))
+            ancestry)))
+      (let ((data (meta-ref c 'lineage)))
+        (unless (and (list? data) (every list? data))
+          (raise-usage-error "lineage" "the controller carries no lineage metadata (only champions evolve writes do)"))
+        ;; .gp text prints a whole-number double as an integer: the fitness comes back inexact
+        (map (lambda (l) (let ((v (list->vector l)))
+                           (when (and (real? (record-fitness v)) (exact? (record-fitness v)))
+                             (vector-set! v 9 (exact->inexact (record-fitness v))))
+                           v))
+             data))))
+
+(define (checkpoint-lineage file)
+  "The lineage records of checkpoint FILE, or #f."
+  (call-with-input-file file
+    (lambda (port)
+      (let loop ()
+        (let ((form (read port)))
+          (cond ((eof-object? form) #f)
+                ((and (pair? form) (eq? (car form) 'lineage)) (cadr form))
+                ((and (pair? form) (eq? (car form) 'controller)) #f)
+                (else (loop))))))))
+
+(define (xml-escape s)
+  (string-concatenate
+   (map (lambda (c) (case c ((#\<) "&lt;") ((#\>) "&gt;") ((#\&) "&amp;") (else (string c)))) (string->list s))))
+
+(define operator-colours
+  '((elite . "#000000") (reproduction . "#59a14f") (crossover . "#4e79a7") (random . "#bab0ac")
+    (seed . "#e15759") (injected . "#f28e2b")))
+
+(define* (plot-lineage c file #:key (checkpoint #f) (width 800) (height 500) (title #f))
+  "Draw the ancestry of controller C (as lineage gives it, with the same #:checkpoint) to FILE
+as SVG (atomically): generation across, fitness up, one dot per ancestor coloured by operator,
+a line to each parent (dashed to a crossover's donor), C's main line in bold. Returns FILE."
+  (unless (string? file)
+    (throw 'wrong-type-arg "plot-lineage" "Wrong type argument in position ~A (expecting ~A): ~S"
+           (list 2 "file name" file) (list file)))
+  (unless (and (integer? width) (integer? height) (>= width 200) (>= height 150))
+    (raise-usage-error "plot-lineage" "#:width and #:height must be integers of at least 200 and 150"))
+  (let* ((records (lineage c #:checkpoint checkpoint))
+         (table (data->lineage-table records))
+         (me (car records))
+         (main (lineage-main-line table (record-generation me) (record-index me)))
+         (finite (filter (lambda (f) (and (real? f) (not (inf? f)) (not (nan? f)))) (map record-fitness records)))
+         (flo (if (null? finite) 0.0 (apply min finite)))
+         (fhi (if (null? finite) 1.0 (apply max finite)))
+         (fhi (if (= fhi flo) (+ flo 1.0) fhi))
+         (glo (apply min (map record-generation records)))
+         (ghi (max (+ glo 1) (apply max (map record-generation records))))
+         (left 60) (right 20) (top 40) (bottom 50)
+         (pw (- width left right)) (ph (- height top bottom))
+         (x (lambda (g) (+ left (* pw (/ (- g glo) (- ghi glo))))))
+         (y (lambda (f) (if (and (real? f) (not (inf? f)) (not (nan? f)))
+                            (+ top (* ph (/ (- fhi f) (- fhi flo))))
+                            (+ top ph))))
+         (pos (lambda (r) (cons (x (record-generation r)) (y (record-fitness r)))))
+         (svg
+          (call-with-output-string
+            (lambda (port)
+              (format port "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"~a\" height=\"~a\" viewBox=\"0 0 ~a ~a\" font-family=\"sans-serif\" font-size=\"12\">~%" width height width height)
+              (format port "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>~%")
+              (format port "<text x=\"~a\" y=\"20\" font-size=\"14\">~a</text>~%" left
+                      (xml-escape (or title (format #f "lineage of individual ~a of generation ~a (~a ancestors)"
+                                                    (record-index me) (record-generation me) (- (length records) 1)))))
+              (format port "<line x1=\"~a\" y1=\"~a\" x2=\"~a\" y2=\"~a\" stroke=\"black\"/>~%" left (+ top ph) (+ left pw) (+ top ph))
+              (format port "<line x1=\"~a\" y1=\"~a\" x2=\"~a\" y2=\"~a\" stroke=\"black\"/>~%" left top left (+ top ph))
+              (for-each (lambda (k)
+                          (let ((f (+ flo (* k (/ (- fhi flo) 4)))))
+                            (format port "<text x=\"~a\" y=\"~,1f\" text-anchor=\"end\">~,2f</text>~%" (- left 4) (+ (y f) 4) f)))
+                        (iota 5))
+              (for-each (lambda (k)
+                          (let ((g (+ glo (round (* k (/ (- ghi glo) 5))))))
+                            (format port "<text x=\"~,1f\" y=\"~a\" text-anchor=\"middle\">~a</text>~%" (x g) (+ top ph 16) g)))
+                        (iota 6))
+              (format port "<text x=\"~a\" y=\"~a\" text-anchor=\"middle\">generation</text>~%" (+ left (/ pw 2)) (- height 12))
+              ;; edges
+              (for-each
+               (lambda (r)
+                 (let ((p (pos r)))
+                   (for-each (lambda (parent k)
+                               (let ((pr (table-ref table (- (record-generation r) 1) parent)))
+                                 (when pr
+                                   (let ((q (pos pr)))
+                                     (format port "<line x1=\"~,1f\" y1=\"~,1f\" x2=\"~,1f\" y2=\"~,1f\" stroke=\"#999\" stroke-width=\"0.6\"~a/>~%"
+                                             (car q) (cdr q) (car p) (cdr p) (if (= k 1) " stroke-dasharray=\"3 3\"" ""))))))
+                             (record-parents r) (iota (length (record-parents r))))))
+               records)
+              ;; the main line
+              (format port "<polyline fill=\"none\" stroke=\"#d62728\" stroke-width=\"2\" points=\"~a\"/>~%"
+                      (string-join (map (lambda (r) (let ((p (pos r))) (format #f "~,1f,~,1f" (car p) (cdr p)))) main) " "))
+              (for-each
+               (lambda (r)
+                 (let ((p (pos r)))
+                   (format port "<circle cx=\"~,1f\" cy=\"~,1f\" r=\"2.5\" fill=\"~a\"><title>generation ~a individual ~a: ~a, fitness ~a</title></circle>~%"
+                           (car p) (cdr p) (or (assq-ref operator-colours (record-operator r)) "#888")
+                           (record-generation r) (record-index r) (record-operator r) (record-fitness r))))
+               records)
+              (for-each (lambda (entry k)
+                          (let ((lx (+ left 10 (* k 110))))
+                            (format port "<circle cx=\"~a\" cy=\"~a\" r=\"4\" fill=\"~a\"/><text x=\"~a\" y=\"~a\">~a</text>~%"
+                                    lx (+ top 8) (cdr entry) (+ lx 8) (+ top 12) (car entry))))
+                        operator-colours (iota (length operator-colours)))
+              (format port "</svg>~%")))))
+    (%write-file-atomic file svg)
+    file))
