@@ -105,10 +105,11 @@ the system compiler as evomotion is built (-ffp-contract=off), as bit patterns."
       (lambda (port)
         (for-each (lambda (row) (for-each (lambda (x) (format port "~x " (bits (exact->inexact x)))) row) (newline port))
                   rows)))
-    (let ((status (system* cc "-std=c99" "-O2" "-ffp-contract=off" "-Wall" "-Wextra" "-pedantic" "-Werror"
+    ;; the compiler and the program run without the sanitizer runtime an ASan build preloads
+    (let ((status (system* "env" "-u" "LD_PRELOAD" cc "-std=c99" "-O2" "-ffp-contract=off" "-Wall" "-Wextra" "-pedantic" "-Werror"
                            "-o" exe c-file driver-file "-lm")))
       (test-equal (string-append name ": compiles without a warning") 0 (status:exit-val status)))
-    (let ((status (system (format #f "~a ~a ~a ~a < ~a > ~a" exe (length rows) width
+    (let ((status (system (format #f "env -u LD_PRELOAD ~a ~a ~a ~a < ~a > ~a" exe (length rows) width
                                   (length (controller-dofs controller)) in-file out-file))))
       (test-equal (string-append name ": runs") 0 (status:exit-val status)))
     (map (lambda (line) (map (lambda (h) (string->number h 16)) (string-split line #\space)))
