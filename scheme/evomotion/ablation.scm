@@ -9,7 +9,7 @@
 ;;; the genome's values over the original run, and the genome's first value (frozen); every
 ;;; other DOF keeps its genome. Each variant is simulated on the task (deterministic, like
 ;;; every run) and scored with the task's fitness and style points at #:phase; its distance
-;;; is the root's displacement along +Z. See docs/scheme.md, "Ablation".
+;;; is the root's displacement along +Z. See docs/laboratory.md, "Per-DOF ablation".
 (define-module (evomotion ablation)
   #:use-module (evomotion primitives)
   #:use-module (evomotion errors)

@@ -1,7 +1,7 @@
 ;;; (evomotion codegen): champions as code. A controller becomes a standalone C function
 ;;; (controller->c) or a Scheme procedure (controller->procedure) of its inputs, each giving
-;;; bit for bit the values genome-eval gives for every DOF genome (docs/scheme.md, "Champions
-;;; as code").
+;;; bit for bit the values genome-eval gives for every DOF genome (docs/laboratory.md,
+;;; "Champions as code").
 ;;;
 ;;; Both are made from the genome's nodes (%genome-nodes: constants as flonums, so no value
 ;;; passes through text) and follow interp/operators.cpp's semantics exactly: inputs that are

@@ -3,7 +3,7 @@
 ;;; An edit is a list (GENERATION KEY VALUE): from GENERATION on, KEY has VALUE. A run's edits
 ;;; are kept, in the order they were made, under the key `edits' of its settings alist, so they
 ;;; are written into every checkpoint; evolve (#:edits), resume and replay-run apply them at
-;;; the same generations, so a run steered live ends exactly as its replay (docs/scheme.md,
+;;; the same generations, so a run steered live ends exactly as its replay (docs/laboratory.md,
 ;;; "Live runs"). KEY and VALUE:
 ;;;   mutation RATE, crossover RATE       breeding rates in [0, 1], for the breeding that
 ;;;   tournament SIZE                     makes GENERATION (and every later one)

@@ -472,7 +472,7 @@ with each generation's history entry; returning 'stop ends the run. #:out DIR wr
 best.bvh (simulation tasks) and stats.tsv at the end. #:progress #f silences the progress
 lines. #:view #t shows each generation's best in the live viewer window (show-now) while the
 run goes on; closing the window does not stop the run. #:edits is a list of run edits
-((GENERATION KEY VALUE) ...), as a live run records them (run-edits; docs/scheme.md, \"Live
+((GENERATION KEY VALUE) ...), as a live run records them (run-edits; docs/laboratory.md, \"Live
 runs\"), applied at their generations: the replay of a run steered live."
   (unless (task? task) (raise-usage-error "evolve" "not a task: ~s" task))
   (unless (and (integer? pop) (> pop 0)) (raise-usage-error "evolve" "#:pop must be a positive integer"))

@@ -14,7 +14,7 @@
 ;;; ancestry, never by the run's length times its size), writes it into each checkpoint as a
 ;;; (lineage (RECORD ...)) form and gives written champions their main line: the chain of
 ;;; first parents back to generation 0, with each member's record (metadata key lineage).
-;;; docs/scheme.md, "Lineage".
+;;; docs/laboratory.md, "Lineage".
 (define-module (evomotion lineage)
   #:use-module (evomotion primitives)
   #:use-module (evomotion errors)

@@ -14,7 +14,7 @@
 ;;; and before its checkpoint is written; they take effect at the next generation and are
 ;;; recorded with it (evomotion edits) in every later checkpoint, in the history and in
 ;;; stats.tsv, so resume, replay-run and evolve #:edits repeat the run bit for bit.
-;;; docs/scheme.md, "Live runs".
+;;; docs/laboratory.md, "Live runs".
 (define-module (evomotion live)
   #:use-module (evomotion primitives)
   #:use-module (evomotion errors)
