@@ -92,6 +92,13 @@
   (test-assert "resume from the checkpoint of the second pause ends bit-identical"
     (same-end? live-result (resume middle #:progress #f #:threads 2))))
 
+(let ((middle (temp-file "live-middle-2")))
+  (mkdir middle)
+  (copy-file (format #f "~a/checkpoint-~6,'0d.scm" dir g2) (format #f "~a/checkpoint-~6,'0d.scm" middle g2))
+  (let ((r (start-resume middle #:threads 2)))
+    (test-assert "start-resume gives a live run" (live-run? r))
+    (test-assert "which ends as resume does" (same-end? live-result (run-wait r)))))
+
 (test-group "run-stop!"
   (let* ((r (apply start-evolve task (append '(#:generations 40) settings)))
          (g (run-pause! r))
@@ -118,6 +125,8 @@
     (test-equal 'evomotion-usage-error (car (condition-of (lambda () (run-individual r 12)))))
     (test-equal "nothing invalid was queued" '() (assq-ref (run-status r) 'pending))
     (run-stop! r))
+  (let ((c (condition-of (lambda () (start-resume (temp-file "no-such-run"))))))
+    (test-equal "start-resume names itself" "start-resume" (cadr c)))
   (test-equal 'wrong-type-arg (car (condition-of (lambda () (run-status 'r)))))
   (test-equal 'evomotion-usage-error
     (car (condition-of (lambda () (evolve task #:progress #f #:pop 4 #:generations 2 #:edits '((1 mutation 7))))))))
