@@ -98,6 +98,9 @@ set(EVO_SCHEME_SOURCES
   evomotion/report.scm
   evomotion/report.js
   evomotion/report.css
+  evomotion/edits.scm
+  evomotion/live.scm
+  evomotion/lineage.scm
   evomotion/main.scm)
 foreach(src ${EVO_SCHEME_SOURCES})
   configure_file(${src} ${CMAKE_BINARY_DIR}/scheme/${src} COPYONLY)

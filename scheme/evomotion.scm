@@ -30,4 +30,6 @@
    (evomotion viewer)
    (evomotion codegen)
    (evomotion ablation)
-   (evomotion report)))
+   (evomotion report)
+   (evomotion live)
+   (evomotion lineage)))

@@ -178,8 +178,10 @@ OVERWRITE? (then they are deleted once the new run has written its first checkpo
   (write form port)
   (newline port))
 
-(define (checkpoint-text task-name task-settings settings generation fitness history population)
-  "The complete text of a checkpoint, with its checksum and (end N) forms."
+(define* (checkpoint-text task-name task-settings settings generation fitness history population
+                          #:optional (lineage #f))
+  "The complete text of a checkpoint, with its checksum and (end N) forms; LINEAGE, the run's
+lineage records (evomotion lineage), if any, as a (lineage (RECORD ...)) form."
   (let ((body (call-with-output-string
                 (lambda (port)
                   (display ";;; evomotion checkpoint (docs/scheme.md, \"Checkpoint format\")\n" port)
@@ -192,6 +194,7 @@ OVERWRITE? (then they are deleted once the new run has written its first checkpo
                   (display "(history" port)
                   (for-each (lambda (entry) (newline port) (display "  " port) (write entry port)) history)
                   (display ")\n" port)
+                  (when lineage (write-form `(lineage ,lineage) port))
                   (for-each (lambda (c) (display (controller->string c) port)) (vector->list population))))))
     (string-append body
                    (call-with-output-string
@@ -200,17 +203,18 @@ OVERWRITE? (then they are deleted once the new run has written its first checkpo
                        (write-form `(end ,(vector-length population)) port))))))
 
 (define* (write-checkpoint dir #:key task-name task-settings settings generation fitness history
-                           population (keep 3))
+                           population (keep 3) (lineage #f))
   "Write the checkpoint of GENERATION into DIR atomically, then delete the checkpoints the user
 asked to replace (claim-checkpoint-directory), all but the newest KEEP (an integer >= 1), and
 temporaries of writers that are gone. POPULATION is a vector of controllers, FITNESS a vector
-of reals."
+of reals, LINEAGE the run's lineage records (evomotion lineage), written as a
+(lineage (RECORD ...)) form."
   (require-argument "write-checkpoint" (and (exact-integer? keep) (>= keep 1))
                     "#:keep must be an integer >= 1 (the newest checkpoints kept)" keep)
   (ensure-directory dir)
   (let ((path (string-append dir "/" (checkpoint-name generation))))
     (%write-file-atomic path (checkpoint-text task-name task-settings settings generation fitness history
-                                              population))
+                                              population lineage))
     (%checkpoint-written path)
     (let ((old (hash-ref superseded dir)))
       (when old
