@@ -75,16 +75,20 @@ struct CallData {
 /// return). A throw to Frame::call's own catch is expected; anything else is an escape by
 /// abort-to-prompt that would jump over the C++ frames of the guarded body: stop it here by
 /// raising an error, which Frame::call's catch (still on the dynamic stack) receives.
+/// The arguments of the escape error of `subr`. Its message string is destroyed when this
+/// returns, so the throw that follows jumps over no C++ object (the leak check caught that).
+__attribute__((noinline)) SCM escape_error_args(const char* subr) {
+  const std::string message =
+      std::string("a non-local exit (an escape continuation or abort-to-prompt) from a Scheme procedure called by ") +
+      subr + " is not supported: return a value or raise an exception instead";
+  return error_args(subr, message, SCM_BOOL_F);
+}
+
 void on_unwind(void* data) {
   auto* d = static_cast<CallData*>(data);
   if (d->throwing) return;
-  const char* subr = d->frame->subr() ? d->frame->subr() : "evomotion";
-  scm_throw(g_keys.usage,
-            error_args(subr,
-                       std::string("a non-local exit (an escape continuation or abort-to-prompt) from a Scheme "
-                                   "procedure called by ") +
-                           subr + " is not supported: return a value or raise an exception instead",
-                       SCM_BOOL_F));
+  const SCM args = escape_error_args(d->frame->subr() ? d->frame->subr() : "evomotion");
+  scm_throw(g_keys.usage, args);  // only SCM values are live in this frame
 }
 
 /// The body of Frame::call's scm_c_catch: the callback inside a non-rewindable dynwind.

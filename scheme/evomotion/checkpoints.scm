@@ -287,6 +287,10 @@ its settings, generation, fitness and history, and every controller's DOFs equal
           (unless (equal? (controller-dofs c) dofs)
             (fail "controller ~a has the DOFs ~s, not the task's ~s" i (controller-dofs c) dofs)))))))
 
+(define max-checkpoint-bytes
+  ;; The largest checkpoint read, as for every other file evomotion reads (evo::read_file).
+  (* 256 1024 1024))
+
 (define* (read-checkpoint file controller-reader #:key (dofs #f))
   "Read checkpoint FILE: an alist of its header forms ((task . NAME) (settings . ALIST) ...)
 with (population . VECTOR), the controllers read by (CONTROLLER-READER TEXT) from each
@@ -300,6 +304,8 @@ every controller's DOFs equal to DOFS when given."
   (require-argument "read-checkpoint" (procedure? controller-reader) "the second argument must be a procedure" controller-reader)
   (unless (false-if-exception (eq? (stat:type (stat file)) 'regular))
     (fail "not a regular file"))
+  (when (> (stat:size (stat file)) max-checkpoint-bytes)
+    (fail "larger than the limit of ~a MiB" (quotient max-checkpoint-bytes (* 1024 1024))))
   (let* ((text (catch #t
                  (lambda () (call-with-input-file file get-string-all #:encoding "UTF-8"))
                  (lambda (key . args) (fail "cannot read the file (~a)" key))))
