@@ -184,9 +184,14 @@ def render(results):
             verdict = "- (a smaller run)"
         else:
             verdict = judge(figs, fig, test) if fig else "-"
-        rows.append([label, wall, instr, target, verdict, f"{key} ({date})"])
-    out += table(rows, ["figure", "wall: median (min-max, reps)", "instructions (callgrind)", "target",
-                        "met?", "from"])
+        load = "-"
+        if figs:
+            before = figs.values.get("load_average_before", ("-",))[0].split("/")[0]
+            after = figs.values.get("load_average_after", ("-",))[0].split("/")[0]
+            load = f"{before} / {after}"
+        rows.append([label, wall, instr, target, verdict, load, f"{key} ({date})"])
+    out += table(rows, ["figure", "wall or CPU: median (min-max, reps)", "instructions (callgrind)", "target",
+                        "met?", "load (1-min) before / after", "from"])
     for key, title in FILES:
         if key not in files:
             continue
