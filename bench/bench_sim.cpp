@@ -167,7 +167,7 @@ struct Workers {
 
 /// One repetition of every measurement of `s`.
 void measure(Subject& s, Workers& w, int rep) {
-  // Step split: each controller timed and untimed back to back on the same worker.
+  // Step split: each controller timed (on the worker) and untimed (on this thread), back to back.
   double untimed = 0, untimed_cpu = 0, timed_episode = 0, loop = 0, world = 0, genome = 0;
   long untimed_steps = 0, timed_steps = 0;
   std::vector<evo::sim::RunRecord> records;
