@@ -84,8 +84,12 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, 
   if (n == 0) throw evo::UsageError("bvh_to_creature: the skeleton has no joints");
   if (!(std::isfinite(opt.scale) && opt.scale >= 0.0) || !(std::isfinite(opt.thickness_ratio) && opt.thickness_ratio > 0) ||
       !(std::isfinite(opt.min_thickness) && opt.min_thickness > 0) || !(std::isfinite(opt.density) && opt.density > 0) ||
-      !std::isfinite(opt.lift))
-    throw evo::UsageError("bvh_to_creature: options must be finite, scale >= 0 and thickness and density positive");
+      !std::isfinite(opt.lift) || !(std::isfinite(opt.foot_tolerance) && opt.foot_tolerance >= 0) ||
+      !(std::isfinite(opt.foot_width_ratio) && opt.foot_width_ratio > 0) ||
+      !(std::isfinite(opt.heel_ratio) && opt.heel_ratio >= 0) || !(std::isfinite(opt.strength) && opt.strength >= 0))
+    throw evo::UsageError(
+        "bvh_to_creature: options must be finite, scale >= 0, thickness, density and foot width positive, "
+        "foot tolerance, heel ratio and strength >= 0");
   for (int i = 1; i < n; ++i)
     if (skel.joints[static_cast<size_t>(i)].parent < 0 || skel.joints[static_cast<size_t>(i)].parent >= i)
       throw evo::UsageError("bvh_to_creature: joints must be in file order with parents first");
@@ -109,6 +113,7 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, 
   }
   const double scale = opt.scale > 0 ? opt.scale : (ymax - ymin > 10.0 ? 0.01 : 1.0);
   for (Vec3& p : P) p = mul(p, scale);
+  const double y_low = ymin * scale, figure_height = (ymax - ymin) * scale;
 
   // Every limits entry must name a non-root joint and only axes it has rotation channels for.
   for (const JointLimits::Joint& lj : limits.joints) {
@@ -126,16 +131,55 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, 
     }
   }
 
+  auto named_joint = [&](const std::string& name, int line, int column, const char* what) {
+    const int idx = skel.joint_index(name);
+    if (idx < 0) throw evo::ParseError(limits.file, line, column, "no joint '" + name + "' in the BVH");
+    if (idx == 0)
+      throw evo::ParseError(limits.file, line, column, "'" + name + "' is the ROOT, which cannot be " + what);
+    return idx;
+  };
+  std::vector<double> strength_override(static_cast<size_t>(n), -1.0);
+  for (const JointLimits::Strength& st : limits.strengths)
+    strength_override[static_cast<size_t>(named_joint(st.name, st.line, st.column, "given a strength"))] = st.fmax;
+
+  // Segment ends of every body, relative to its joint (metres).
+  std::vector<std::vector<Vec3>> ends(static_cast<size_t>(n));
+  for (int i = 0; i < n; ++i) {
+    const BvhJoint& j = skel.joints[static_cast<size_t>(i)];
+    for (int k : skel.children(i)) ends[static_cast<size_t>(i)].push_back(mul(skel.joints[static_cast<size_t>(k)].offset, scale));
+    if (j.has_end_site) ends[static_cast<size_t>(i)].push_back(mul(j.end_site, scale));
+  }
+  // Feet: named in the sidecar, else the segments whose joint and lowest end are both near
+  // the rest pose's lowest point (docs/bvh.md, "Feet").
+  std::vector<unsigned char> foot(static_cast<size_t>(n), 0);
+  if (limits.has_feet) {
+    for (const std::string& f : limits.feet)
+      foot[static_cast<size_t>(named_joint(f, limits.feet_line, limits.feet_column, "a foot"))] = 1;
+  } else {
+    const double tol = opt.foot_tolerance * figure_height;
+    for (int i = 1; i < n; ++i) {
+      const std::vector<Vec3>& e = ends[static_cast<size_t>(i)];
+      if (e.empty()) continue;
+      // A zero-length segment (every end at its joint) has nothing to stand on.
+      Vec3 mean{};
+      for (Vec3 t : e) mean = add(mean, t);
+      if (norm(mul(mean, 1.0 / static_cast<double>(e.size()))) < opt.min_thickness) continue;
+      double lowest_end = INFINITY;
+      for (Vec3 t : e) lowest_end = std::min(lowest_end, P[static_cast<size_t>(i)].y + t.y);
+      if (P[static_cast<size_t>(i)].y - y_low <= tol && lowest_end - y_low <= tol) foot[static_cast<size_t>(i)] = 1;
+    }
+  }
+
   CreatureDef c;
   c.name = opt.name;
   c.root = 0;
+  c.stop_fudge = 0.1;  // a rest pose at a stop (straight knees) must not jump (docs/bvh.md)
+  c.motor_gain = 20.0; // evomotion's tuned gain (docs/tuning.md); at 10 a standing figure sways over
   const double ratio = opt.thickness_ratio, tmin = opt.min_thickness;
   // Boxes: body i is the segment joint i moves.
   for (int i = 0; i < n; ++i) {
     const BvhJoint& j = skel.joints[static_cast<size_t>(i)];
-    std::vector<Vec3> targets;  // segment ends relative to the joint (metres)
-    for (int k : skel.children(i)) targets.push_back(mul(skel.joints[static_cast<size_t>(k)].offset, scale));
-    if (j.has_end_site) targets.push_back(mul(j.end_site, scale));
+    const std::vector<Vec3>& targets = ends[static_cast<size_t>(i)];
     BodyDef b;
     b.name = creature_name(j.name);
     b.density = opt.density;
@@ -151,8 +195,37 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, 
       mean = mul(mean, 1.0 / static_cast<double>(targets.size()));
       mean_len /= static_cast<double>(targets.size());
     }
-    const bool spread = i == 0 || (targets.size() > 1 && norm(mean) < 0.5 * mean_len);
-    if (targets.empty()) {
+    // Several ends are spread (an axis-aligned box around them all) unless they agree: their
+    // mean is at least half their mean length and every end lies within the box's
+    // half-thickness of the line to the mean (Chest2's collars and neck, which share one offset).
+    bool agree = targets.size() > 1 && norm(mean) >= 0.5 * mean_len;
+    if (agree) {
+      const Vec3 d = mul(mean, 1.0 / norm(mean));
+      const double half = 0.5 * std::max(tmin, ratio * norm(mean));
+      for (Vec3 t : targets) agree = agree && norm(sub(t, mul(d, dot(t, d)))) <= half;
+    }
+    const bool spread = i == 0 || (targets.size() > 1 && !agree);
+    if (foot[static_cast<size_t>(i)]) {
+      // A flat box on the ground: from the lowest point of the rest pose up to the joint,
+      // along the horizontal direction of the (mean) segment, reaching heel_ratio of its
+      // length behind the joint when the parent is not a foot itself (the heel).
+      const Vec3 dh{mean.x, 0.0, mean.z};
+      const double len = norm(dh);
+      const double heel = foot[static_cast<size_t>(j.parent)] ? 0.0 : opt.heel_ratio * len;
+      const double length = std::max(tmin, len + heel);
+      const double height = std::max(tmin, at.y - y_low);
+      const double width = std::max(tmin, opt.foot_width_ratio * length);
+      const Vec3 dir = len > 1e-12 ? mul(dh, 1.0 / len) : Vec3{0, 0, 1};
+      b.size = {width, height, length};
+      const Vec3 mid = add(at, mul(dir, (len - heel) / 2));
+      b.position = {mid.x, y_low + height / 2, mid.z};
+      // Yaw about Y taking the box's Z axis to dir (X = Y x Z).
+      b.orientation = matrix_quat(cross(Vec3{0, 1, 0}, dir), Vec3{0, 1, 0}, dir);
+      if (j.has_end_site) {
+        b.has_tip = true;
+        b.tip = add(at, mul(j.end_site, scale));
+      }
+    } else if (targets.empty()) {
       b.size = {tmin, tmin, tmin};
       b.position = at;
     } else if (spread) {
@@ -263,6 +336,46 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, 
       c.dofs.push_back({jd.name + "-" + kAxisName[free[k].axis], ji, static_cast<int>(k)});
   }
 
+  // Motor strength: each joint holds strength x the largest gravity torque it can carry: the
+  // subtree it moves at full reach (|its centre of mass - anchor|), or, when that subtree holds
+  // a foot, also the rest of the figure balanced on that foot (docs/bvh.md, "Motor strength").
+  {
+    constexpr double kG = 9.81;  // WorldDef's default gravity
+    const size_t nb = c.bodies.size();
+    std::vector<double> mass(nb);
+    double total = 0;
+    Vec3 moment_all{};
+    for (size_t b = 0; b < nb; ++b) {
+      const BodyDef& bd = c.bodies[b];
+      mass[b] = bd.density * bd.size.x * bd.size.y * bd.size.z;
+      total += mass[b];
+      moment_all = add(moment_all, mul(bd.position, mass[b]));
+    }
+    for (JointDef& jd : c.joints) {
+      const int child = jd.body2;
+      double m_sub = 0;
+      Vec3 moment{};
+      bool has_foot = false;
+      for (size_t b = 0; b < nb; ++b) {
+        int a = static_cast<int>(b);
+        while (a >= 0 && a != child) a = c.bodies[static_cast<size_t>(a)].parent;
+        if (a != child) continue;
+        m_sub += mass[b];
+        moment = add(moment, mul(c.bodies[b].position, mass[b]));
+        has_foot = has_foot || foot[b];
+      }
+      double load = m_sub > 0 ? m_sub * norm(sub(mul(moment, 1.0 / m_sub), jd.anchor)) : 0.0;
+      const double m_rest = total - m_sub;
+      if (has_foot && m_rest > 0)
+        load = std::max(load, m_rest * norm(sub(mul(sub(moment_all, moment), 1.0 / m_rest), jd.anchor)));
+      const double override_fmax = strength_override[static_cast<size_t>(child)];
+      const double f = override_fmax >= 0 ? override_fmax : std::min(1e6, opt.strength * kG * load);
+      jd.fmax[0] = jd.fmax[1] = f;
+    }
+  }
+  for (size_t b = 0; b < c.bodies.size(); ++b)
+    if (foot[b]) c.feet.push_back(static_cast<int>(b));
+
   // Placement: root joint above the origin, lowest box corner at y = lift.
   double lowest = INFINITY;
   for (const BodyDef& b : c.bodies)
@@ -272,7 +385,10 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, 
       lowest = std::min(lowest, add(b.position, rotate(b.orientation, h)).y);
     }
   const Vec3 shift{0, opt.lift - lowest, 0};
-  for (BodyDef& b : c.bodies) b.position = add(b.position, shift);
+  for (BodyDef& b : c.bodies) {
+    b.position = add(b.position, shift);
+    if (b.has_tip) b.tip = add(b.tip, shift);
+  }
   for (JointDef& j : c.joints) j.anchor = add(j.anchor, shift);
   validate(c);
   return c;

@@ -81,9 +81,36 @@ JointLimits read_joint_limits(std::string_view text, const std::string& file) {
         j.ranges.push_back(range);
       }
       out.joints.push_back(std::move(j));
+    } else if (is_list_headed(f, "strength")) {
+      if (f.items.size() != 3 || f.items[1].kind == Datum::Kind::List)
+        fail(file, f, "expected (strength NAME NEWTON-METRES)");
+      JointLimits::Strength st;
+      st.name = f.items[1].text;
+      st.line = f.line;
+      st.column = f.column;
+      for (const JointLimits::Strength& seen : out.strengths)
+        if (seen.name == st.name) fail(file, f.items[1], "strength of " + st.name + " given twice");
+      const Datum& n = f.items[2];
+      if (n.kind != Datum::Kind::Number || !(n.number >= 0.0 && n.number <= 1e6))
+        fail(file, n, "expected a torque limit in newton-metres within [0, 1e6] in (strength NAME N)");
+      st.fmax = n.number;
+      out.strengths.push_back(st);
+    } else if (is_list_headed(f, "feet")) {
+      if (out.has_feet) fail(file, f, "second (feet ...)");
+      out.has_feet = true;
+      out.feet_line = f.line;
+      out.feet_column = f.column;
+      for (size_t k = 1; k < f.items.size(); ++k) {
+        const Datum& n = f.items[k];
+        if (n.kind == Datum::Kind::List || n.kind == Datum::Kind::Number) fail(file, n, "expected a joint name in (feet NAME...)");
+        for (const std::string& seen : out.feet)
+          if (seen == n.text) fail(file, n, "foot " + n.text + " listed twice");
+        out.feet.push_back(n.text);
+      }
     } else {
       const Datum& at = f.kind == Datum::Kind::List && !f.items.empty() ? f.items[0] : f;
-      fail(file, at, "unknown form in (limits ...): expected (default LO HI) or (joint NAME (AXIS LO HI)...)");
+      fail(file, at, "unknown form in (limits ...): expected (default LO HI), (joint NAME (AXIS LO HI)...), "
+                     "(strength NAME N) or (feet NAME...)");
     }
   }
   return out;

@@ -179,7 +179,8 @@ void BvhWriter::begin(const CreatureDef& c, const SceneDef& /*scene*/) {
       // End Site at the box's far end: the anchor mirrored through the centre.
       const Vec3 a = anchor[static_cast<size_t>(b)];
       Vec3 e{2 * (bd.position.x - a.x), 2 * (bd.position.y - a.y), 2 * (bd.position.z - a.z)};
-      if (std::sqrt(e.x * e.x + e.y * e.y + e.z * e.z) < 1e-12) e = rotate(bd.orientation, {0, bd.size.y / 2, 0});
+      if (bd.has_tip) e = {bd.tip.x - a.x, bd.tip.y - a.y, bd.tip.z - a.z};  // a flat foot's End Site
+      else if (std::sqrt(e.x * e.x + e.y * e.y + e.z * e.z) < 1e-12) e = rotate(bd.orientation, {0, bd.size.y / 2, 0});
       j.has_end_site = true;
       j.end_site = e;
     }

@@ -18,6 +18,10 @@ void validate(const EpisodeDef& e) {
   require(std::isfinite(e.max_height_factor) && e.max_height_factor > 0, "max_height_factor must be positive");
   require(e.inactivity_period >= 1, "inactivity_period must be >= 1");
   require(std::isfinite(e.inactivity_min_move) && e.inactivity_min_move >= 0, "inactivity_min_move must be >= 0");
+  require(std::isfinite(e.inactivity_min_move_lengths) && e.inactivity_min_move_lengths >= 0,
+          "inactivity_min_move_lengths must be >= 0");
+  require(std::isfinite(e.fallen_fraction) && e.fallen_fraction > 0 && e.fallen_fraction <= 1,
+          "fallen_fraction must be in (0, 1]");
   require(std::isfinite(e.forward_min) && e.forward_min >= -1 && e.forward_min <= 1, "forward_min must be in [-1, 1]");
   require(std::isfinite(e.horizontal_min) && e.horizontal_min >= -1 && e.horizontal_min <= 1,
           "horizontal_min must be in [-1, 1]");
@@ -36,15 +40,18 @@ namespace detail {
 ExitReason check_constraints(const EpisodeDef& e, const ConstraintView& s, double last_check[3]) {
   if (e.ground_contact_on && s.beam && s.ground_touched) return ExitReason::GroundContact;
   if (s.beam && s.root[2] >= s.beam_end_z) return ExitReason::Crossed;
-  if (e.max_height_on && s.root[1] - s.floor_y > e.max_height_factor * s.body_height) return ExitReason::MaxHeight;
+  if (e.max_height_on && s.root[1] - s.floor_y > e.max_height_factor * s.standing_height) return ExitReason::MaxHeight;
   if (e.forward_on && s.forward < e.forward_min) return ExitReason::Backwards;
   if (e.horizontal_on && s.up < e.horizontal_min) return ExitReason::Horizontal;
+  if (e.fallen_on && (s.root[1] - s.floor_y < e.fallen_fraction * s.standing_height ||
+                      (e.fallen_contact_on && s.nonfoot_touched)))
+    return ExitReason::Fallen;
   if (e.inactivity_on && s.steps % e.inactivity_period == 0) {
     const double dx = s.root[0] - last_check[0], dy = s.root[1] - last_check[1], dz = s.root[2] - last_check[2];
     last_check[0] = s.root[0];
     last_check[1] = s.root[1];
     last_check[2] = s.root[2];
-    if (dx * dx + dy * dy + dz * dz < e.inactivity_min_move * e.inactivity_min_move) return ExitReason::Inactive;
+    if (dx * dx + dy * dy + dz * dz < s.inactivity_min_move * s.inactivity_min_move) return ExitReason::Inactive;
   }
   return ExitReason::Completed;
 }

@@ -31,7 +31,9 @@ struct ConstraintView {
   int steps;            ///< steps taken so far (>= 1)
   const double* root;   ///< root position
   double floor_y;       ///< height of the surface the creature started on
-  double body_height;   ///< CreatureDef::body_height()
+  double standing_height; ///< CreatureDef::standing_height()
+  double inactivity_min_move; ///< the inactivity threshold in metres (EpisodeDef's, or in body lengths)
+  bool nonfoot_touched; ///< a body not among CreatureDef::feet touched the plane or the beam in this step
   double forward;       ///< body Z axis . world Z
   double up;            ///< body Y axis . world Y
   bool ground_touched;  ///< the creature touched the ground plane in this step
@@ -41,7 +43,7 @@ struct ConstraintView {
 
 /// Checks the hard constraints in a fixed order (ground contact, then the beam
 /// crossing, which ends a beam run as done, then max height, backwards,
-/// horizontal, inactivity). `last_check` is the root position at the
+/// horizontal, fallen, inactivity). `last_check` is the root position at the
 /// previous inactivity check and is updated at each check. Returns Completed if
 /// the run goes on.
 ExitReason check_constraints(const EpisodeDef& e, const ConstraintView& s, double last_check[3]);

@@ -1,8 +1,12 @@
 // Creatures: queries, validation and Karl Sims' five-box creature.
+#include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <numbers>
 #include <set>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "sim/sim.hpp"
 
@@ -56,6 +60,103 @@ std::vector<std::string> CreatureDef::inputs() const {
 
 double CreatureDef::body_height() const { return bodies.at(static_cast<size_t>(root)).size.y; }
 
+namespace {
+
+Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+
+// v rotated by the unit quaternion q (exact for the identity: no rounding enters).
+Vec3 rotate(const Quat& q, Vec3 v) {
+  const Vec3 u{q.x, q.y, q.z};
+  const Vec3 c = cross(u, v);
+  const Vec3 t{2 * c.x, 2 * c.y, 2 * c.z};
+  const Vec3 ut = cross(u, t);
+  return {v.x + q.w * t.x + ut.x, v.y + q.w * t.y + ut.y, v.z + q.w * t.z + ut.z};
+}
+
+// The bounding box of every box corner of the rest pose.
+void rest_bounds(const CreatureDef& c, Vec3* lo, Vec3* hi) {
+  *lo = {INFINITY, INFINITY, INFINITY};
+  *hi = {-INFINITY, -INFINITY, -INFINITY};
+  for (const BodyDef& b : c.bodies)
+    for (int corner = 0; corner < 8; ++corner) {
+      const Vec3 h{(corner & 1 ? 0.5 : -0.5) * b.size.x, (corner & 2 ? 0.5 : -0.5) * b.size.y,
+                   (corner & 4 ? 0.5 : -0.5) * b.size.z};
+      const Vec3 r = rotate(b.orientation, h);
+      const Vec3 p{b.position.x + r.x, b.position.y + r.y, b.position.z + r.z};
+      *lo = {std::min(lo->x, p.x), std::min(lo->y, p.y), std::min(lo->z, p.z)};
+      *hi = {std::max(hi->x, p.x), std::max(hi->y, p.y), std::max(hi->z, p.z)};
+    }
+}
+
+}  // namespace
+
+double CreatureDef::standing_height() const {
+  Vec3 lo, hi;
+  rest_bounds(*this, &lo, &hi);
+  return hi.y - lo.y;
+}
+
+double CreatureDef::body_length() const {
+  Vec3 lo, hi;
+  rest_bounds(*this, &lo, &hi);
+  return std::max({hi.x - lo.x, hi.y - lo.y, hi.z - lo.z});
+}
+
+double CreatureDef::joint_fmax(int joint, int axis) const {
+  const double f = joints.at(static_cast<size_t>(joint)).fmax[axis];
+  return f < 0.0 ? motor_fmax : f;
+}
+
+std::string stance_problem(const CreatureDef& c) {
+  if (c.feet.empty()) return "no feet";
+  // The centre of mass, and every foot box corner seen from above (x, z).
+  double m = 0, cx = 0, cz = 0;
+  for (const BodyDef& b : c.bodies) {
+    const double mb = b.density * b.size.x * b.size.y * b.size.z;
+    m += mb;
+    cx += mb * b.position.x;
+    cz += mb * b.position.z;
+  }
+  cx /= m;
+  cz /= m;
+  std::vector<std::pair<double, double>> pts;
+  for (int f : c.feet) {
+    const BodyDef& b = c.bodies.at(static_cast<size_t>(f));
+    for (int corner = 0; corner < 8; ++corner) {
+      const Vec3 h{(corner & 1 ? 0.5 : -0.5) * b.size.x, (corner & 2 ? 0.5 : -0.5) * b.size.y,
+                   (corner & 4 ? 0.5 : -0.5) * b.size.z};
+      const Vec3 r = rotate(b.orientation, h);
+      pts.push_back({b.position.x + r.x, b.position.z + r.z});
+    }
+  }
+  // Convex hull (Andrew's monotone chain), counter-clockwise.
+  std::sort(pts.begin(), pts.end());
+  pts.erase(std::unique(pts.begin(), pts.end()), pts.end());
+  auto turn = [](std::pair<double, double> o, std::pair<double, double> a, std::pair<double, double> b) {
+    return (a.first - o.first) * (b.second - o.second) - (a.second - o.second) * (b.first - o.first);
+  };
+  std::vector<std::pair<double, double>> hull(2 * pts.size());
+  size_t k = 0;
+  for (size_t i = 0; i < pts.size(); ++i) {
+    while (k >= 2 && turn(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    hull[k++] = pts[i];
+  }
+  for (size_t i = pts.size() - 1, t = k + 1; i-- > 0;) {
+    while (k >= t && turn(hull[k - 2], hull[k - 1], pts[i]) <= 0) --k;
+    hull[k++] = pts[i];
+  }
+  hull.resize(k > 1 ? k - 1 : k);
+  bool inside = hull.size() >= 3;
+  for (size_t i = 0; inside && i < hull.size(); ++i)
+    inside = turn(hull[i], hull[(i + 1) % hull.size()], {cx, cz}) >= 0;
+  if (inside) return "";
+  char buf[160];
+  std::snprintf(buf, sizeof buf, "the centre of mass (x %.3f, z %.3f) is outside the support area of the feet", cx, cz);
+  return buf;
+}
+
+bool CreatureDef::is_foot(int b) const { return std::find(feet.begin(), feet.end(), b) != feet.end(); }
+
 double CreatureDef::total_mass() const {
   double m = 0.0;
   for (const BodyDef& b : bodies) m += b.density * b.size.x * b.size.y * b.size.z;
@@ -99,6 +200,7 @@ void validate(const CreatureDef& c) {
   require(in(c.motor_gain, 0.0, 1e4), "motor_gain must be in [0, 1e4]");
   require(in(c.motor_fmax, 0.0, 1e6), "motor_fmax must be in [0, 1e6]");
   require(std::isfinite(c.stop_margin) && c.stop_margin >= 0.0 && c.stop_margin < 0.5, "stop_margin must be in [0, 0.5)");
+  require(in(c.stop_fudge, 0.0, 1.0), "stop_fudge must be in [0, 1]");
   std::set<std::string> names;
   for (int i = 0; i < nb; ++i) {
     const BodyDef& b = c.bodies[static_cast<size_t>(i)];
@@ -110,6 +212,7 @@ void validate(const CreatureDef& c) {
     require(in(b.density, 1e-3, 1e3), at + "density must be within [1e-3, 1e3]");
     require(in(b.density * b.size.x * b.size.y * b.size.z, 1e-6, 1e9), at + "mass must be within [1e-6, 1e9]");
     require(within(b.position, 1e4), at + "position must be finite and within 1e4 of the origin");
+    require(!b.has_tip || within(b.tip, 1e4), at + "tip must be finite and within 1e4 of the origin");
     const Quat& q = b.orientation;
     const double qn = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
     require(std::isfinite(qn) && std::fabs(qn - 1.0) < 1e-6, at + "orientation must be a unit quaternion");
@@ -132,6 +235,8 @@ void validate(const CreatureDef& c) {
       require(std::isfinite(j.lo[a]) && std::isfinite(j.hi[a]) && j.lo[a] >= -kPi && j.hi[a] <= kPi,
               ax + "stops must lie in [-pi, pi]");
       require(j.hi[a] - j.lo[a] >= 2.0 * c.stop_margin, ax + "stops crossed or narrower than twice stop_margin");
+      require(std::isnan(j.fmax[a]) ? false : (j.fmax[a] < 0.0 || in(j.fmax[a], 0.0, 1e6)),
+              ax + "fmax must be negative (the creature's motor_fmax) or in [0, 1e6]");
     }
     if (j.type == JointType::Universal)
       require(std::fabs(dot(j.axis[0], j.axis[1])) <= 1e-9 * norm(j.axis[0]) * norm(j.axis[1]),
@@ -147,6 +252,11 @@ void validate(const CreatureDef& c) {
     require(d.joint >= 0 && d.joint < nj, at + "joint index out of range");
     require(d.axis >= 0 && d.axis < c.joints[static_cast<size_t>(d.joint)].axes(), at + "axis index out of range");
     require(used.insert({d.joint, d.axis}).second, at + "joint axis already driven by another DOF");
+  }
+  for (size_t i = 0; i < c.feet.size(); ++i) {
+    const int f = c.feet[i];
+    require(f >= 0 && f < nb, "foot " + std::to_string(i) + ": body index " + std::to_string(f) + " out of range");
+    require(i == 0 || c.feet[i - 1] < f, "feet must be distinct body indices in ascending order");
   }
 }
 
@@ -165,16 +275,16 @@ CreatureDef sims_creature() {
   c.motor_gain = 10.0;
   c.motor_fmax = 20.0;
   c.stop_margin = 0.01;
-  c.bodies.push_back({"root", {2 * kShoulder, kBodyHeight, kBodyDepth}, 0.5, {0, kCentreY, 0}, {}, -1});
+  c.bodies.push_back({"root", {2 * kShoulder, kBodyHeight, kBodyDepth}, 0.5, {0, kCentreY, 0}, {}, -1, false, {}});
   // Facing +Z with Y up, the creature's left is +X.
   for (int side = 0; side < 2; ++side) {
     const double s = side == 0 ? 1.0 : -1.0;  // +1 left, -1 right
     const std::string n = side == 0 ? "left" : "right";
     const int upper = static_cast<int>(c.bodies.size());
     c.bodies.push_back({n + "-upper-arm", {kSegment, kArmThick, kArmThick}, 0.25,
-                        {s * (kShoulder + kSegment / 2), kCentreY, 0}, {}, 0});
+                        {s * (kShoulder + kSegment / 2), kCentreY, 0}, {}, 0, false, {}});
     c.bodies.push_back({n + "-forearm", {kSegment, kArmThick, kArmThick}, 0.25,
-                        {s * (kShoulder + 1.5 * kSegment), kCentreY, 0}, {}, upper});
+                        {s * (kShoulder + 1.5 * kSegment), kCentreY, 0}, {}, upper, false, {}});
     JointDef shoulder;
     shoulder.name = n + "-shoulder";
     shoulder.type = JointType::Universal;

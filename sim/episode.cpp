@@ -6,6 +6,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <mutex>
 #include <string>
 #include <vector>
 
@@ -21,6 +22,18 @@ namespace {
 using namespace detail;
 
 constexpr int kMaxContacts = 16;
+
+// dWorldQuickStep reorders its constraint rows with ODE's one process-wide generator
+// (dRandInt, state read and set by dRandGetSeed/dRandSetSeed). Every QuickStep in the process
+// runs under this lock with its own episode's generator state swapped in and saved back, so a
+// run's reordering depends only on its own steps: the same record at any thread count.
+std::mutex& quickstep_lock() {
+  static std::mutex m;
+  return m;
+}
+
+// The generator state every episode starts from (ODE's own initial seed is 0).
+constexpr unsigned long kQuickStepSeed = 0;
 
 // A cheap, deterministic 64-bit mix of one word into a hash.
 inline uint64_t mix(uint64_t h, uint64_t bits) {
@@ -73,6 +86,7 @@ class Episode {
   void collide_environment();
   static void near_self(void* data, dGeomID a, dGeomID b);
   void add_contacts(dGeomID a, dGeomID b);
+  void step_world(double dt);
   void read_sensors(int step);
   double joint_energy() const;
   uint64_t hash_state(uint64_t h) const;
@@ -111,7 +125,11 @@ class Episode {
   dSurfaceParameters surface_{};
   dReal beam_aabb_[6] = {0, 0, 0, 0, 0, 0};
   bool faulted_ = false;  // an OdeFault interrupted a step
-  int contacts_per_pair_ = 4;
+  std::vector<int> contacts_per_pair_;    // per body: contact points against the environment
+  int self_contacts_per_pair_ = 4;        // creature against creature (self_collision)
+  bool nonfoot_touched_ = false;          // a non-foot body touched the environment this step
+  unsigned long quickstep_rng_ = kQuickStepSeed;  // this episode's dRand state (QuickStep)
+  bool quick_ = false;                    // step with dWorldQuickStep
 };
 
 void Episode::build_world() {
@@ -128,6 +146,11 @@ void Episode::build_world() {
   dWorldSetCFM(w, wd_.cfm);
   dWorldSetERP(w, wd_.erp);
   dWorldSetAutoDisableFlag(w, 0);
+  quick_ = wd_.uses_quickstep(cd_);
+  if (quick_) {
+    dWorldSetQuickStepNumIterations(w, wd_.quickstep_iterations);
+    dWorldSetQuickStepW(w, wd_.quickstep_w);
+  }
   contact_group_.reset(dJointGroupCreate(0));
   creature_space_.reset(dSimpleSpaceCreate(nullptr));
   env_space_.reset(dSimpleSpaceCreate(nullptr));
@@ -143,7 +166,22 @@ void Episode::build_world() {
   surface_.bounce_vel = wd_.bounce_vel;
   surface_.soft_cfm = wd_.soft_cfm;
   surface_.soft_erp = wd_.soft_erp;
-  contacts_per_pair_ = wd_.max_contacts_per_pair;
+  self_contacts_per_pair_ = wd_.max_contacts_per_pair;
+  const int others = wd_.nonfoot_contacts_per_pair > 0 ? wd_.nonfoot_contacts_per_pair : wd_.max_contacts_per_pair;
+  contacts_per_pair_.assign(cd_.bodies.size(), others);
+  for (int f : cd_.feet) contacts_per_pair_[static_cast<size_t>(f)] = wd_.max_contacts_per_pair;
+}
+
+void Episode::step_world(double dt) {
+  if (!quick_) {
+    dWorldStep(world_.get(), dt);
+    return;
+  }
+  // The lock is released if an OdeFault unwinds out of the step; the world is then discarded.
+  std::lock_guard<std::mutex> hold(quickstep_lock());
+  dRandSetSeed(quickstep_rng_);
+  dWorldQuickStep(world_.get(), dt);
+  quickstep_rng_ = dRandGetSeed();
 }
 
 void Episode::build_creature() {
@@ -181,8 +219,9 @@ void Episode::build_creature() {
       dJointSetHingeAxis(j, jd.axis[0].x, jd.axis[0].y, jd.axis[0].z);
       dJointSetHingeParam(j, dParamLoStop, jd.lo[0]);
       dJointSetHingeParam(j, dParamHiStop, jd.hi[0]);
-      dJointSetHingeParam(j, dParamFMax, cd_.motor_fmax);
+      dJointSetHingeParam(j, dParamFMax, cd_.joint_fmax(static_cast<int>(i), 0));
       dJointSetHingeParam(j, dParamVel, 0.0);
+      if (cd_.stop_fudge != 1.0) dJointSetHingeParam(j, dParamFudgeFactor, cd_.stop_fudge);
     } else {
       dJointSetUniversalAnchor(j, a.x, a.y, a.z);
       dJointSetUniversalAxis1(j, jd.axis[0].x, jd.axis[0].y, jd.axis[0].z);
@@ -191,10 +230,14 @@ void Episode::build_creature() {
       dJointSetUniversalParam(j, dParamHiStop, jd.hi[0]);
       dJointSetUniversalParam(j, dParamLoStop2, jd.lo[1]);
       dJointSetUniversalParam(j, dParamHiStop2, jd.hi[1]);
-      dJointSetUniversalParam(j, dParamFMax, cd_.motor_fmax);
-      dJointSetUniversalParam(j, dParamFMax2, cd_.motor_fmax);
+      dJointSetUniversalParam(j, dParamFMax, cd_.joint_fmax(static_cast<int>(i), 0));
+      dJointSetUniversalParam(j, dParamFMax2, cd_.joint_fmax(static_cast<int>(i), 1));
       dJointSetUniversalParam(j, dParamVel, 0.0);
       dJointSetUniversalParam(j, dParamVel2, 0.0);
+      if (cd_.stop_fudge != 1.0) {
+        dJointSetUniversalParam(j, dParamFudgeFactor, cd_.stop_fudge);
+        dJointSetUniversalParam(j, dParamFudgeFactor2, cd_.stop_fudge);
+      }
     }
     dJointSetFeedback(j, &feedback_[i]);
   }
@@ -220,7 +263,12 @@ void Episode::build_scene() {
 }
 
 void Episode::add_contacts(dGeomID a, dGeomID b) {
-  const int n = dCollide(a, b, contacts_per_pair_, &contacts_[0].geom, sizeof(dContact));
+  const uintptr_t ta = reinterpret_cast<uintptr_t>(dGeomGetData(a));
+  const uintptr_t tb = reinterpret_cast<uintptr_t>(dGeomGetData(b));
+  // Creature geoms carry 1 + body index, environment geoms 0; the environment is always b.
+  const bool env = tb == 0;
+  const int max = env && ta > 0 ? contacts_per_pair_[ta - 1] : self_contacts_per_pair_;
+  const int n = dCollide(a, b, max, &contacts_[0].geom, sizeof(dContact));
   if (n <= 0) return;
   dWorldID w = world_.get();
   dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
@@ -234,6 +282,7 @@ void Episode::add_contacts(dGeomID a, dGeomID b) {
     const uintptr_t tag = reinterpret_cast<uintptr_t>(dGeomGetData(a == plane_.get() ? b : a));
     if (tag > 0) touched_[tag - 1] = 1;
   }
+  if (env && ta > 0 && !cd_.is_foot(static_cast<int>(ta - 1))) nonfoot_touched_ = true;
 }
 
 // Creature against environment. The environment is one plane and at most one
@@ -441,7 +490,10 @@ RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
   }
   double last_check[3] = {rp[0], rp[1], rp[2]};
   const double floor_y = sd_.creature_offset.y;
-  const double body_height = cd_.body_height();
+  const double standing_height = cd_.standing_height();
+  const double inactivity_min_move = ed_.inactivity_min_move_lengths > 0
+                                         ? ed_.inactivity_min_move_lengths * cd_.body_length()
+                                         : ed_.inactivity_min_move;
   const bool beam = sd_.kind == SceneDef::Kind::Beam;
   const double beam_end_z = sd_.beam_start_z + sd_.beam_length;
   const double dt = wd_.step;
@@ -502,15 +554,16 @@ RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
     try {
       dJointGroupEmpty(contact_group_.get());
       std::fill(touched_.begin(), touched_.end(), 0);
+      nonfoot_touched_ = false;
       collide_environment();
       if (wd_.self_collision) dSpaceCollide(creature_space_.get(), this, &Episode::near_self);
       if (timing) {
         const Clock::time_point t0 = Clock::now();
-        dWorldStep(world_.get(), dt);
+        step_world(dt);
         timing->world_step_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
         ++timing->steps;
       } else {
-        dWorldStep(world_.get(), dt);
+        step_world(dt);
       }
     } catch (const OdeFault&) {
       fault = faulted_ = true;
@@ -542,7 +595,8 @@ RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
         ground = true;
       }
     if (sink_) emit_frame(k + 1);
-    const ConstraintView view{k + 1, rp, floor_y, body_height, forward, up, ground, beam, beam_end_z};
+    const ConstraintView view{k + 1, rp, floor_y, standing_height, inactivity_min_move, nonfoot_touched_,
+                              forward, up, ground, beam, beam_end_z};
     const ExitReason cr = check_constraints(ed_, view, last_check);
     if (cr != ExitReason::Completed) {
       exit = cr;
@@ -559,6 +613,13 @@ RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
   return rec;
 }
 
+// The checks between definitions that no single validate() can make.
+void check_fit(const CreatureDef& c, const EpisodeDef& e) {
+  if (e.fallen_on && e.fallen_contact_on && c.feet.empty())
+    throw evo::UsageError("EpisodeDef: the fallen constraint's contact clause needs a creature with feet; '" +
+                          c.name + "' has none (CreatureDef::feet is empty)");
+}
+
 }  // namespace
 
 RunRecord run_episode(const WorldDef& world, const CreatureDef& creature, const SceneDef& scene,
@@ -567,6 +628,7 @@ RunRecord run_episode(const WorldDef& world, const CreatureDef& creature, const 
   validate(creature);
   validate(scene);
   validate(episode);
+  check_fit(creature, episode);
   check_controller(creature, controller);
   ensure_ode_thread();
   Episode ep(world, creature, scene, episode, sink);
@@ -579,6 +641,7 @@ RunRecord run_episode_timed(const TaskDef& t, const evo::Controller& controller,
   validate(t.creature);
   validate(t.scene);
   validate(t.episode);
+  check_fit(t.creature, t.episode);
   check_controller(t.creature, controller);
   ensure_ode_thread();
   Episode ep(t.world, t.creature, t.scene, t.episode, sink);

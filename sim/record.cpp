@@ -10,10 +10,10 @@ namespace {
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-constexpr std::array<ExitReason, 11> kReasons = {
+constexpr std::array<ExitReason, 12> kReasons = {
     ExitReason::Completed, ExitReason::MaxHeight,   ExitReason::Inactive,  ExitReason::Backwards,
     ExitReason::Horizontal, ExitReason::GroundContact, ExitReason::BadOutput, ExitReason::NonFinite,
-    ExitReason::OutOfBounds, ExitReason::TooFast, ExitReason::Crossed,
+    ExitReason::OutOfBounds, ExitReason::TooFast, ExitReason::Crossed, ExitReason::Fallen,
 };
 
 }  // namespace
@@ -37,6 +37,7 @@ std::string_view exit_reason_name(ExitReason r) {
     case ExitReason::OutOfBounds: return "out-of-bounds";
     case ExitReason::TooFast: return "too-fast";
     case ExitReason::Crossed: return "crossed";
+    case ExitReason::Fallen: return "fallen";
   }
   return "unknown";
 }

@@ -51,6 +51,8 @@ Quat axis_angle(Vec3 axis, double radians);
 // World
 // ---------------------------------------------------------------------------
 
+struct CreatureDef;
+
 /// World and contact settings. Defaults are the thesis's appendix F.
 struct WorldDef {
   Vec3 gravity{0.0, -9.81, 0.0};        ///< gravity (m/s^2), -9.81 on Y
@@ -76,6 +78,26 @@ struct WorldDef {
   bool soft_erp_on = false;             ///< add dContactSoftERP to the mode (appendix F: off)
   int max_contacts_per_pair = 4;        ///< contact points generated per geom pair (1..16)
   bool self_collision = false;          ///< also collide creature bodies not joined by a joint
+
+  // Solver and contact rows (docs/sim.md, "Solver choice"). The defaults are the thesis's
+  // exact solver with max_contacts_per_pair everywhere, so the Sims creature is unchanged.
+  /// Which ODE stepper advances the world.
+  enum class Solver : uint8_t {
+    Step,       ///< dWorldStep: exact (Dantzig LCP), O(rows^3)
+    QuickStep,  ///< dWorldQuickStep: iterative (SOR), O(rows x iterations); deterministic by
+                ///< a per-episode generator state swapped in under a process-wide lock
+    Auto,       ///< Step for a creature of at most kAutoStepJoints joints (the Sims creature
+                ///< has 4), QuickStep for larger figures
+  };
+  static constexpr int kAutoStepJoints = 8;  ///< Solver::Auto's threshold (joints)
+  /// Whether a run of `c` uses dWorldQuickStep under this solver setting.
+  bool uses_quickstep(const CreatureDef& c) const;
+  Solver solver = Solver::Step;         ///< the stepper (thesis: dWorldStep)
+  int quickstep_iterations = 100;       ///< dWorldSetQuickStepNumIterations (1..1000), QuickStep only
+  double quickstep_w = 1.3;             ///< dWorldSetQuickStepW, SOR over-relaxation (0, 2), QuickStep only
+  /// Contact points per pair for bodies that are not feet (CreatureDef::feet); 0: max_contacts_per_pair.
+  /// A shin lying on the ground needs fewer points than a foot standing flat.
+  int nonfoot_contacts_per_pair = 0;
 };
 
 /// Throws evo::UsageError if a setting is non-finite or outside its accepted
@@ -106,6 +128,10 @@ struct BodyDef {
   Vec3 position;                 ///< initial centre in world coordinates (before the scene's offset)
   Quat orientation;              ///< initial orientation in world coordinates
   int parent = -1;               ///< index of the parent body in the hierarchy, -1 for the root
+  /// The segment's far end (world, initial pose) when it is not the box's far end: a BVH End
+  /// Site of a foot, whose box is flat. BvhWriter writes it as the End Site of a leaf.
+  bool has_tip = false;
+  Vec3 tip;                      ///< valid if has_tip
 };
 
 /// Joint kinds. Ball joints are never used (thesis 4.0.6: their limits misbehave).
@@ -131,6 +157,9 @@ struct JointDef {
   std::string axis_label[2] = {"y", "z"}; ///< names of the axes in sensor names: "(angle z left-shoulder)"
   double lo[2] = {-0.5, -0.5};       ///< lower stop per axis (radians, >= -pi)
   double hi[2] = {0.5, 0.5};         ///< upper stop per axis (radians, <= pi)
+  /// Motor torque limit per axis (N m, dParamFMax); negative: CreatureDef::motor_fmax.
+  /// BVH creatures set it from the load the joint carries (docs/bvh.md, "Motor strength").
+  double fmax[2] = {-1.0, -1.0};
   /// Number of axes: 1 for a hinge, 2 for a universal joint.
   int axes() const { return type == JointType::Hinge ? 1 : 2; }
 };
@@ -154,8 +183,15 @@ struct CreatureDef {
   std::vector<DofDef> dofs;        ///< actuated DOFs in controller order
   int root = 0;                    ///< index of the root body (constraints and records use it)
   double motor_gain = 10.0;        ///< velocity motor gain (1/s): speed per radian of error
-  double motor_fmax = 20.0;        ///< velocity motor torque limit (N m), dParamFMax
+  double motor_fmax = 20.0;        ///< velocity motor torque limit (N m), dParamFMax, for joints without their own
   double stop_margin = 0.01;       ///< targets stay this far (radians) inside the stops
+  /// dParamFudgeFactor of every joint axis, in [0, 1]: how much of the excess force ODE applies
+  /// for one step when a motor drives a joint away from a stop (ODE's default 1, the Sims
+  /// creature's). BVH creatures use 0.1: their rest pose often sits at a stop (straight knees).
+  double stop_fudge = 1.0;
+  /// Bodies the figure stands on (indices, ascending): the fallen constraint's contact
+  /// clause and foot contacts use them. Empty for the Sims creature (it has no feet).
+  std::vector<int> feet;
 
   /// The DOF names in order (what a Controller must list).
   std::vector<std::string> dof_names() const;
@@ -165,6 +201,17 @@ struct CreatureDef {
   std::vector<std::string> inputs() const;
   /// Height of the root body: its box extent along its own Y axis.
   double body_height() const;
+  /// Standing height: the highest box corner minus the lowest over every body in the
+  /// initial (rest) pose. The max-height and fallen constraints use it; 2 for the Sims creature.
+  double standing_height() const;
+  /// Body length: the largest extent (X, Y or Z) of the rest pose's bounding box of every box
+  /// corner (5.2 m for the Sims creature's arm span, the height for a standing humanoid).
+  /// Reports give distances in it; inactivity can be stated in it.
+  double body_length() const;
+  /// The motor torque limit of axis `axis` of joint `joint` (its own fmax, else motor_fmax).
+  double joint_fmax(int joint, int axis) const;
+  /// Whether body `b` is listed in `feet`.
+  bool is_foot(int b) const;
   /// Total mass: sum of density * volume.
   double total_mass() const;
   /// Index of a body by name, or -1.
@@ -181,6 +228,12 @@ struct CreatureDef {
 /// [0.01, 1000], density [1e-3, 1e3], mass [1e-6, 1e9], positions within 1e4,
 /// motor_gain <= 1e4, motor_fmax <= 1e6; docs/sim.md).
 void validate(const CreatureDef& c);
+
+/// Why `c` cannot stand in its rest pose, or "" if it can: "no feet" (CreatureDef::feet is
+/// empty), or its centre of mass over the ground lies outside the support area (the convex
+/// hull of its feet's box corners seen from above, in X and Z). The stand check of
+/// docs/bvh.md ("Rigs that cannot stand"); a flag, never an exception.
+std::string stance_problem(const CreatureDef& c);
 
 /// Karl Sims' five-box creature (thesis 4.0.6.1, Table 4.1, appendix C): a
 /// body and two 2-segment arms, facing +Z, Y up, resting on the plane y = 0.
@@ -236,6 +289,13 @@ struct EpisodeDef {
   bool inactivity_on = true;          ///< every inactivity_period steps, end if the root moved less
   int inactivity_period = 100;        ///< steps between checks
   double inactivity_min_move = 0.02;  ///< metres of root displacement (3-D distance) per period
+  /// If > 0, the inactivity threshold is this many body lengths (CreatureDef::body_length())
+  /// instead of inactivity_min_move metres: a threshold that belongs to the figure.
+  double inactivity_min_move_lengths = 0.0;
+
+  bool fallen_on = false;             ///< end if root Y - floor < fallen_fraction * standing height
+  double fallen_fraction = 0.4;       ///< fraction of CreatureDef::standing_height() (0, 1]
+  bool fallen_contact_on = false;     ///< with fallen_on: also end if a non-foot body touches the plane or beam
 
   bool forward_on = true;             ///< end if (body Z axis . world Z) < forward_min
   double forward_min = 0.2;           ///< thesis: 0.2 (allows sideways, not backwards)
@@ -294,11 +354,12 @@ enum class ExitReason : uint8_t {
   OutOfBounds,    ///< health: a body left max_abs_position (failed)
   TooFast,        ///< health: a body exceeded a speed limit (failed)
   Crossed,        ///< beam scene: the root passed the beam's far end; the task is done (not failed)
+  Fallen,         ///< root below fallen_fraction of standing height, or a non-foot body touched down
 };
 
 /// Canonical name: "completed", "max-height", "inactive", "backwards",
 /// "horizontal", "ground-contact", "bad-output", "non-finite", "out-of-bounds", "too-fast",
-/// "crossed".
+/// "crossed", "fallen".
 std::string_view exit_reason_name(ExitReason r);
 /// Inverse of exit_reason_name; returns false if unknown.
 bool find_exit_reason(std::string_view name, ExitReason* out);
@@ -555,6 +616,19 @@ struct JointLimits {
     int line = 0, column = 0;   ///< where the form starts
   };
   std::vector<Joint> joints;   ///< listed joints, in file order, names unique
+  /// One (strength NAME NEWTON-METRES) form: the joint's motor torque limit on every axis,
+  /// replacing the one computed from its load.
+  struct Strength {
+    std::string name;           ///< BVH joint name
+    double fmax = 0.0;          ///< N m, in [0, 1e6]
+    int line = 0, column = 0;   ///< where the form starts
+  };
+  std::vector<Strength> strengths;  ///< in file order, names unique
+  /// (feet NAME...): the BVH joints whose segments are the feet, replacing the detection
+  /// from the rest pose. Empty (and has_feet false) when the form is absent.
+  std::vector<std::string> feet;
+  bool has_feet = false;       ///< a (feet ...) form was given (it may list no joint: no feet)
+  int feet_line = 0, feet_column = 0;  ///< where the (feet ...) form starts
   double default_lo = -30.0;   ///< (default LO HI) in degrees; -30 if absent
   double default_hi = 30.0;    ///< upper default in degrees; 30 if absent
   std::string file;            ///< file name for error messages
@@ -577,10 +651,19 @@ struct BvhCreatureOptions {
   double min_thickness = 0.02;   ///< smallest box extent (m)
   double density = 1000.0;       ///< every box's density (kg/m^3, about a human's)
   double lift = 0.0;             ///< gap between the lowest box corner and y = 0 (m)
+  /// Feet: a segment whose joint and lowest end both lie within this fraction of the rest
+  /// pose's height above its lowest point is a foot (unless the sidecar lists (feet ...)).
+  double foot_tolerance = 0.1;
+  double foot_width_ratio = 0.4; ///< a foot box's width as a fraction of its length
+  double heel_ratio = 0.25;      ///< a foot box reaches this fraction of its length behind the ankle
+  /// Motor torque limit of each joint = strength x the largest gravity torque it can carry
+  /// (docs/bvh.md, "Motor strength"); sidecar (strength NAME N) entries override it.
+  double strength = 1.0;
 };
 
 /// Builds a creature from a skeleton: one box per BVH joint (the segment the
-/// joint moves), one ODE joint per non-root BVH joint on its rotation channels
+/// joint moves; feet are flat boxes on the ground, CreatureDef::feet lists them;
+/// each joint's torque limit follows its load), one ODE joint per non-root BVH joint on its rotation channels
 /// (1 free channel: hinge; 2 or 3: universal on the two widest, ties to the
 /// earlier channel), named from lower-cased BVH names ("lefthip", DOF
 /// "lefthip-z"). Throws evo::ParseError (at the sidecar's line) for a limits

@@ -44,6 +44,19 @@ void validate(const WorldDef& w) {
   require(in(w.soft_cfm, 0.0, 1.0), "soft_cfm must be in [0, 1]");
   require(in(w.soft_erp, 0.0, 1.0), "soft_erp must be in [0, 1]");
   require(w.max_contacts_per_pair >= 1 && w.max_contacts_per_pair <= 16, "max_contacts_per_pair must be in 1..16");
+  require(w.nonfoot_contacts_per_pair >= 0 && w.nonfoot_contacts_per_pair <= 16,
+          "nonfoot_contacts_per_pair must be in 0..16 (0: max_contacts_per_pair)");
+  require(w.solver == WorldDef::Solver::Step || w.solver == WorldDef::Solver::QuickStep ||
+              w.solver == WorldDef::Solver::Auto,
+          "unknown solver");
+  require(w.quickstep_iterations >= 1 && w.quickstep_iterations <= 1000, "quickstep_iterations must be in 1..1000");
+  require(std::isfinite(w.quickstep_w) && w.quickstep_w > 0.0 && w.quickstep_w < 2.0,
+          "quickstep_w must be in (0, 2)");
+}
+
+bool WorldDef::uses_quickstep(const CreatureDef& c) const {
+  return solver == Solver::QuickStep ||
+         (solver == Solver::Auto && static_cast<int>(c.joints.size()) > kAutoStepJoints);
 }
 
 namespace detail {

@@ -246,3 +246,157 @@ TEST_CASE("a BVH creature runs an episode with a constant controller", "[sim][bv
   CHECK(std::isfinite(r.final_pos.y));
   CHECK(r.final_pos.y < r.start_pos.y + 0.05);  // it falls or stands, never flies
 }
+
+// ---------------------------------------------------------------------------
+// Scales, feet and motor strength of a BVH figure (issue 12, parts 1 and 2)
+// ---------------------------------------------------------------------------
+
+TEST_CASE("a BVH figure's scales come from its whole rest pose, not the root box", "[sim][bvh][humanoid]") {
+  const CreatureDef c = bvh_to_creature_file(kMocap, kMocapLimits);
+  // The hips box is about 0.1 m tall; the figure about 1.7 m (head End Site to the soles).
+  CHECK(c.body_height() < 0.25);
+  CHECK(c.standing_height() > 1.6);
+  CHECK(c.standing_height() < 1.8);
+  CHECK(c.body_length() == Approx(c.standing_height()));  // arms down: the height is the longest extent
+  // The Sims creature keeps its root box's height (appendix A's characterHeight).
+  const CreatureDef sims = sims_creature();
+  CHECK(sims.standing_height() == 2.0);
+  CHECK(sims.standing_height() == sims.body_height());
+  CHECK(sims.body_length() == Approx(5.2));  // arm span
+  CHECK(sims.feet.empty());
+}
+
+TEST_CASE("the feet are found and stand flat on the ground", "[sim][bvh][humanoid]") {
+  const CreatureDef c = bvh_to_creature_file(kMocap, kMocapLimits);
+  REQUIRE(c.feet == std::vector<int>{c.body_index("leftankle"), c.body_index("rightankle")});
+  for (int f : c.feet) {
+    const BodyDef& b = c.bodies[static_cast<size_t>(f)];
+    INFO(b.name);
+    // Only a yaw: the box's Y axis is world Y, so its bottom face is horizontal, at y = 0.
+    CHECK(b.orientation.x == Approx(0.0).margin(1e-12));
+    CHECK(b.orientation.z == Approx(0.0).margin(1e-12));
+    CHECK(b.position.y - b.size.y / 2 == Approx(0.0).margin(1e-12));
+    // Top at the ankle joint, long (toe to heel) and wide enough to stand on.
+    const JointDef& ankle = c.joints[static_cast<size_t>(f - 1)];
+    REQUIRE(ankle.body2 == f);
+    CHECK(b.position.y + b.size.y / 2 == Approx(ankle.anchor.y).epsilon(1e-12));
+    CHECK(b.size.z > 0.2);
+    CHECK(b.size.x == Approx(0.4 * b.size.z));
+    // The heel reaches behind the ankle: the box's rear end is behind the joint in Z.
+    CHECK(b.position.z - b.size.z / 2 < ankle.anchor.z - 0.03);
+  }
+  // The sidecar can name the feet itself, and (feet) with no joint means none.
+  const BvhSkeleton s = read_bvh_file(kMocap);
+  CHECK(bvh_to_creature(s, read_joint_limits("(limits (feet LeftAnkle))")).feet ==
+        std::vector<int>{c.body_index("leftankle")});
+  CHECK(bvh_to_creature(s, read_joint_limits("(limits (feet))")).feet.empty());
+}
+
+TEST_CASE("motor strength follows the load a joint carries, with sidecar overrides", "[sim][bvh][humanoid]") {
+  const CreatureDef c = bvh_to_creature_file(kMocap, kMocapLimits);
+  auto fmax = [&](const char* j) { return c.joints[static_cast<size_t>(c.joint_index(j))].fmax[0]; };
+  // The ankle holds the whole figure balanced on its foot; the hip a leg or the upper body;
+  // the wrist only a hand.
+  const double g = 9.81, m = c.total_mass();
+  CHECK(fmax("leftankle") > fmax("leftknee"));
+  CHECK(fmax("leftknee") > fmax("leftelbow"));
+  CHECK(fmax("lefthip") > fmax("leftshoulder"));
+  CHECK(fmax("leftshoulder") > fmax("leftwrist"));
+  CHECK(fmax("leftwrist") > 0);
+  // Bounded by the whole weight at the figure's height.
+  for (const JointDef& j : c.joints) CHECK(j.fmax[0] <= m * g * c.standing_height());
+  // The same on both sides (the rig is nearly symmetric).
+  CHECK(fmax("leftankle") == Approx(fmax("rightankle")).epsilon(0.05));
+  // Built as given: ODE's dParamFMax.
+  const BuildReport r = inspect_build(WorldDef{}, c, ground_scene());
+  for (size_t i = 0; i < c.joints.size(); ++i) CHECK(r.joints[i].fmax[0] == c.joints[i].fmax[0]);
+  // Sidecar override and the strength option.
+  const BvhSkeleton s = read_bvh_file(kMocap);
+  const CreatureDef o = bvh_to_creature(s, read_joint_limits("(limits (strength LeftKnee 123.5))"));
+  CHECK(o.joints[static_cast<size_t>(o.joint_index("leftknee"))].fmax[0] == 123.5);
+  BvhCreatureOptions twice;
+  twice.strength = 2.0;
+  const CreatureDef t = bvh_to_creature(s, read_joint_limits("(limits)"), twice);
+  const CreatureDef one = bvh_to_creature(s, read_joint_limits("(limits)"));
+  CHECK(t.joints[3].fmax[0] == Approx(2 * one.joints[3].fmax[0]));
+}
+
+TEST_CASE("strength and feet sidecar errors carry their positions", "[sim][bvh][humanoid]") {
+  auto check = [](const std::string& text, int line, int column, const std::string& what) {
+    const evo::ParseError e = limits_error(text);
+    CHECK(e.line() == line);
+    CHECK(e.column() == column);
+    CHECK_THAT(std::string(e.what()), Catch::Contains(what));
+  };
+  check("(limits (strength LeftKnee))", 1, 9, "(strength NAME NEWTON-METRES)");
+  check("(limits (strength LeftKnee -3))", 1, 28, "within [0, 1e6]");
+  check("(limits (strength A 1)\n (strength A 2))", 2, 12, "given twice");
+  check("(limits (feet A (B)))", 1, 17, "joint name");
+  check("(limits (feet A A))", 1, 17, "listed twice");
+  check("(limits (feet) (feet))", 1, 16, "second (feet");
+  const evo::ParseError unknown = build_error("(limits (strength Tail 3))");
+  CHECK(unknown.line() == 1);
+  CHECK_THAT(std::string(unknown.what()), Catch::Contains("no joint 'Tail'"));
+  const evo::ParseError root = build_error("(limits (feet Hips))");
+  CHECK_THAT(std::string(root.what()), Catch::Contains("ROOT"));
+}
+
+// ---------------------------------------------------------------------------
+// Other rigs (issue 12, part 7)
+// ---------------------------------------------------------------------------
+
+TEST_CASE("a rig in metres with XYZ channels, a chest root and toes stands on four foot boxes", "[sim][bvh][humanoid]") {
+  // tests/data/toe-rig.bvh, made by hand: metres, Xrotation Yrotation Zrotation, ROOT Torso
+  // at the chest, L_Foot and L_Toe (and the right side) below the shins.
+  const CreatureDef c = bvh_to_creature_file(std::string(EVO_TEST_DATA) + "/toe-rig.bvh",
+                                             std::string(EVO_TEST_DATA) + "/toe-rig.limits");
+  CHECK(c.bodies[0].name == "torso");
+  CHECK(c.standing_height() == Approx(1.76));  // metres kept: auto scale sees 1.76 units
+  REQUIRE(c.feet == std::vector<int>{c.body_index("l_foot"), c.body_index("l_toe"), c.body_index("r_foot"),
+                                     c.body_index("r_toe")});
+  for (int f : c.feet) CHECK(c.bodies[static_cast<size_t>(f)].position.y - c.bodies[static_cast<size_t>(f)].size.y / 2 ==
+                             Approx(0.0).margin(1e-12));
+  // The foot's box has a heel, the toe's does not (its parent is a foot).
+  const BodyDef& foot = c.bodies[static_cast<size_t>(c.body_index("l_foot"))];
+  const BodyDef& toe = c.bodies[static_cast<size_t>(c.body_index("l_toe"))];
+  CHECK(foot.size.z == Approx(1.25 * 0.13));
+  CHECK(toe.size.z == Approx(0.06));
+  CHECK(stance_problem(c).empty());
+  // The X channel is the knee's hinge in this channel order too.
+  const JointDef& knee = c.joints[static_cast<size_t>(c.joint_index("l_shin"))];
+  CHECK(knee.type == JointType::Hinge);
+  CHECK(knee.axis_label[0] == "x");
+  // It stands with the all-zero controller (Auto: QuickStep with 100 iterations; friction 1).
+  TaskDef t = walk_task();
+  t.creature = c;
+  t.world.solver = WorldDef::Solver::Auto;
+  t.world.mu = 1.0;
+  t.episode.max_steps = 1000;
+  t.episode.inactivity_on = false;
+  t.episode.fallen_on = t.episode.fallen_contact_on = true;
+  const RunRecord r = run_episode(t, constant_controller(c, "0"));
+  CHECK(r.exit == ExitReason::Completed);
+  CHECK(std::fabs(r.final_pos.y - r.start_pos.y) < 0.02);
+}
+
+TEST_CASE("a rig that cannot stand is flagged, and runs without a crash", "[sim][bvh][humanoid]") {
+  // tests/data/no-feet.bvh: a hanging arm whose wrist and stub are zero-length segments.
+  const CreatureDef c = bvh_to_creature_file(std::string(EVO_TEST_DATA) + "/no-feet.bvh", "");
+  CHECK(c.feet.empty());  // a zero-length segment is never a foot
+  CHECK(stance_problem(c) == "no feet");
+  CHECK(c.bodies[static_cast<size_t>(c.body_index("stub"))].size.x == Approx(0.02));
+  TaskDef t = walk_task();
+  t.creature = c;
+  t.episode.max_steps = 300;
+  t.episode.max_height_on = t.episode.inactivity_on = false;
+  const RunRecord r = run_episode(t, constant_controller(c, "0.3"));
+  CHECK(r.steps > 0);
+  CHECK(std::isfinite(r.final_pos.y));
+  t.episode.fallen_on = t.episode.fallen_contact_on = true;
+  CHECK_THROWS_WITH(run_episode(t, constant_controller(c, "0")), Catch::Contains("needs a creature with feet"));
+  // The mocap humanoid's centre of mass is over its feet; without its left foot it is not.
+  const CreatureDef m = bvh_to_creature_file(kMocap, kMocapLimits);
+  CHECK(stance_problem(m).empty());
+  const CreatureDef one = bvh_to_creature(read_bvh_file(kMocap), read_joint_limits("(limits (feet LeftAnkle))"));
+  CHECK_THAT(stance_problem(one), Catch::Contains("outside the support area"));
+}

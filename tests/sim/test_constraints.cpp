@@ -3,6 +3,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <string>
 
 #include "sim/sim.hpp"
 #include "sim_test_support.hpp"
@@ -207,4 +208,116 @@ TEST_CASE("balance beam: passing the far end ends the run as crossed, not failed
   TaskDef g = walk_task();
   g.scene.creature_offset.z = end + 5.0;
   CHECK(run_episode(g, constant_controller(g.creature, 0.0)).exit == ExitReason::Inactive);
+}
+
+// ---------------------------------------------------------------------------
+// Figure scales in the constraints, and the fallen exit (issue 12, part 1)
+// ---------------------------------------------------------------------------
+
+namespace {
+
+const std::string kMocap = std::string(EVO_SHARED_DATA) + "/mocapbank-walk.bvh";
+const std::string kMocapLimits = std::string(EVO_TEST_DATA) + "/mocapbank-walk.limits";
+
+/// The mocap humanoid on the ground: Auto (QuickStep, 100 iterations), friction 1 (the Scheme
+/// tasks' default).
+TaskDef humanoid_task() {
+  TaskDef t = walk_task();
+  t.creature = bvh_to_creature_file(kMocap, kMocapLimits);
+  t.world.solver = WorldDef::Solver::Auto;
+  t.world.mu = 1.0;
+  return t;
+}
+
+}  // namespace
+
+TEST_CASE("a BVH figure is not ended by max-height: it counts in the figure's standing height", "[sim][constraints][humanoid]") {
+  TaskDef t = humanoid_task();
+  t.episode.max_steps = 50;
+  t.episode.inactivity_on = false;
+  const RunRecord r = run_episode(t, constant_controller(t.creature, 0.0));
+  CHECK(r.exit == ExitReason::Completed);
+  CHECK(r.steps == 50);
+  // And it does fire on the figure's scale: the hips (1.0 m) are above 0.5 standing heights.
+  t.episode.max_height_factor = 0.5;
+  const RunRecord low = run_episode(t, constant_controller(t.creature, 0.0));
+  CHECK(low.exit == ExitReason::MaxHeight);
+  CHECK(low.steps == 1);
+}
+
+TEST_CASE("the all-zero controller keeps the mocap humanoid standing in its rest pose for 22.5 s", "[sim][constraints][humanoid]") {
+  TaskDef t = humanoid_task();
+  t.episode.inactivity_on = false;  // standing still is the point here
+  t.episode.fallen_on = true;
+  t.episode.fallen_contact_on = true;  // only the feet may touch the ground
+  t.episode.trace = {"(pos y hips)"};
+  REQUIRE(t.episode.max_steps == 2500);
+  const RunRecord r = run_episode(t, constant_controller(t.creature, 0.0));
+  CHECK(r.exit == ExitReason::Completed);
+  CHECK(r.steps == 2500);
+  CHECK_FALSE(r.failed);
+  CHECK(r.steps * t.world.step == Approx(22.5));
+  // It stays in its rest pose: the hips move less than 2 cm in any direction.
+  CHECK(std::fabs(r.final_pos.y - r.start_pos.y) < 0.01);
+  CHECK(std::fabs(r.final_pos.x - r.start_pos.x) < 0.02);
+  CHECK(std::fabs(r.final_pos.z - r.start_pos.z) < 0.02);
+  CHECK(r.min_pos.y > r.start_pos.y - 0.01);
+  CHECK(r.min_up > 0.99);
+  // On its feet (all but the first few steps, while it settles), and only its feet.
+  for (size_t b = 0; b < r.ground_contacts.size(); ++b) {
+    INFO(t.creature.bodies[b].name);
+    if (t.creature.is_foot(static_cast<int>(b))) CHECK(r.ground_contacts[b] >= 2490);
+    else CHECK(r.ground_contacts[b] == 0);
+  }
+}
+
+TEST_CASE("fallen: the root below a fraction of the standing height, or a non-foot body down", "[sim][constraints][humanoid]") {
+  TaskDef t = humanoid_task();
+  t.episode.max_steps = 600;
+  t.episode.inactivity_on = false;
+  t.episode.forward_on = false;
+  t.episode.horizontal_on = false;
+  // Motors off: the figure collapses.
+  for (JointDef& j : t.creature.joints) j.fmax[0] = j.fmax[1] = 0.0;
+  const evo::Controller zero = constant_controller(t.creature, 0.0);
+  const RunRecord limp = run_episode(t, zero);
+  REQUIRE(limp.exit == ExitReason::Completed);
+  REQUIRE(limp.min_pos.y < 0.6);
+  t.episode.fallen_on = true;
+  const RunRecord fell = run_episode(t, zero);
+  CHECK(fell.exit == ExitReason::Fallen);
+  CHECK(exit_reason_name(fell.exit) == "fallen");
+  CHECK_FALSE(fell.failed);
+  CHECK(fell.final_pos.y < t.episode.fallen_fraction * t.creature.standing_height());
+  CHECK(fell.steps < limp.steps);
+  // The contact clause: a knee reaches the ground while the hips are still high.
+  t.episode.fallen_fraction = 0.1;
+  const RunRecord kneeling = run_episode(t, zero);
+  CHECK(kneeling.exit == ExitReason::Completed);  // the hips never sink below 0.1 of the height
+  t.episode.fallen_contact_on = true;
+  const RunRecord touched = run_episode(t, zero);
+  CHECK(touched.exit == ExitReason::Fallen);
+  CHECK(touched.steps < 600);
+  CHECK(touched.final_pos.y > 0.3);
+  // A fraction is a fraction; a figure without feet cannot have the contact clause.
+  t.episode.fallen_fraction = 1.5;
+  CHECK_THROWS_WITH(run_episode(t, zero), Catch::Contains("fallen_fraction"));
+  TaskDef s = walk_task();
+  s.episode.fallen_on = s.episode.fallen_contact_on = true;
+  CHECK_THROWS_WITH(run_episode(s, constant_controller(s.creature, 0.0)), Catch::Contains("has none"));
+  // Off by default: the thesis's tasks are unchanged.
+  CHECK_FALSE(EpisodeDef{}.fallen_on);
+}
+
+TEST_CASE("inactivity can be stated in body lengths", "[sim][constraints]") {
+  TaskDef t = walk_task();
+  const evo::Controller walker = gait(t.creature, 7, -0.5, 3.14, false);
+  REQUIRE(run_episode(t, walker).exit == ExitReason::Completed);
+  // A quarter of the Sims creature's 5.2 m: 1.3 m per 100 steps is more than the walker makes.
+  t.episode.inactivity_min_move_lengths = 0.25;
+  const RunRecord r = run_episode(t, walker);
+  CHECK(r.exit == ExitReason::Inactive);
+  CHECK(r.steps % 100 == 0);
+  t.episode.inactivity_min_move_lengths = -1;
+  CHECK_THROWS_WITH(run_episode(t, walker), Catch::Contains("inactivity_min_move_lengths"));
 }

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <numeric>
 #include <set>
+#include <string>
 #include <vector>
 
 #include "sim/sim.hpp"
@@ -107,4 +108,54 @@ TEST_CASE("the evaluator is reusable, handles empty input and rethrows job error
   CHECK(ev.evaluate(t, pop) == first);
   Evaluator def;
   CHECK(def.threads() >= 1);
+}
+
+TEST_CASE("QuickStep humanoid records are bit-identical for 1, 2 and 3 threads", "[sim][determinism][humanoid]") {
+  // dWorldQuickStep reorders rows with ODE's process-wide generator; each episode starts it
+  // from the same state and swaps its own state in and out under a process-wide lock.
+  TaskDef t = walk_task();
+  t.creature = bvh_to_creature_file(std::string(EVO_SHARED_DATA) + "/mocapbank-walk.bvh",
+                                    std::string(EVO_TEST_DATA) + "/mocapbank-walk.limits");
+  t.world.solver = WorldDef::Solver::QuickStep;
+  t.world.mu = 1.0;
+  t.episode.max_steps = 100;
+  t.episode.max_height_on = false;
+  t.episode.inactivity_on = false;
+  t.episode.forward_on = false;
+  t.episode.horizontal_on = false;
+  t.episode.trace = {"(pos y hips)"};
+  const std::vector<evo::Controller> pop = random_population(t.creature, 6, 21);
+  Evaluator one(1), two(2), three(3);
+  const std::vector<RunRecord> a = one.evaluate(t, pop);
+  const std::vector<RunRecord> b = two.evaluate(t, pop);
+  const std::vector<RunRecord> c = three.evaluate(t, pop);
+  std::set<uint64_t> hashes;
+  for (size_t i = 0; i < pop.size(); ++i) {
+    INFO("controller " << i);
+    CHECK(a[i] == b[i]);
+    CHECK(a[i] == c[i]);
+    hashes.insert(a[i].trajectory_hash);
+  }
+  CHECK(hashes.size() > pop.size() / 2);
+  // Every run starts the generator afresh: a run does not depend on the runs before it.
+  CHECK(run_episode(t, pop[4]) == a[4]);
+  CHECK(run_episode(t, pop[4]) == a[4]);
+  // The solver is really in use: dWorldStep gives other bits.
+  TaskDef exact = t;
+  exact.world.solver = WorldDef::Solver::Step;
+  exact.episode.max_steps = 20;
+  TaskDef quick = t;
+  quick.episode.max_steps = 20;
+  CHECK(run_episode(exact, pop[0]).trajectory_hash != run_episode(quick, pop[0]).trajectory_hash);
+  // Auto picks QuickStep for the humanoid (18 joints) and dWorldStep for the Sims creature.
+  TaskDef autos = quick;
+  autos.world.solver = WorldDef::Solver::Auto;
+  CHECK(run_episode(autos, pop[0]) == run_episode(quick, pop[0]));
+  CHECK(autos.world.uses_quickstep(t.creature));
+  CHECK_FALSE(autos.world.uses_quickstep(sims_creature()));
+  TaskDef sims = walk_task(), sims_auto = walk_task();
+  sims.episode.max_steps = sims_auto.episode.max_steps = 300;
+  sims_auto.world.solver = WorldDef::Solver::Auto;
+  const evo::Controller walker = sim_test::gait(sims.creature, 7, -0.5, 3.14, false);
+  CHECK(run_episode(sims_auto, walker) == run_episode(sims, walker));
 }

@@ -18,7 +18,8 @@ TEST_CASE("exit reason names are unique and round-trip", "[sim][record]") {
     REQUIRE(find_exit_reason(n, &back));
     CHECK(back == r);
   }
-  CHECK(names.size() == 11);
+  CHECK(names.size() == 12);
+  CHECK(exit_reason_name(ExitReason::Fallen) == "fallen");
   CHECK(exit_reason_name(ExitReason::GroundContact) == "ground-contact");
   CHECK(exit_reason_name(ExitReason::MaxHeight) == "max-height");
   ExitReason dummy{};

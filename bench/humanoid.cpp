@@ -1,0 +1,203 @@
+// bench-humanoid: the step cost of a BVH humanoid beside the five-box creature, and what each
+// solver choice costs in accuracy (docs/sim.md, "Solver choice").
+//
+//   bench-humanoid [BVH [LIMITS]] [--steps N] [--rounds N]
+//
+// BVH defaults to ../shared/data/mocapbank-walk.bvh and LIMITS to
+// tests/data/mocapbank-walk.limits (run it from the repository root). For each solver
+// configuration (dWorldStep; dWorldQuickStep with 20, 50 and 100 iterations; with 4 contact
+// points per pair for feet and 4, 2 or 1 for the other bodies) it prints, one `name: value unit`
+// line each:
+//   us_per_step_CONFIG      wall time per step of the all-zero controller standing (best of rounds)
+//   cpu_us_per_step_CONFIG  the same in the thread's CPU time (steadier on a busy machine)
+//   stand_root_drop_CONFIG  the root's start height minus its final height after the run (m)
+//   stand_exit_CONFIG       1 if the stand ran all its steps without falling (fallen: root below 0.4 of the standing height or a non-foot body on the ground)
+//   drop_settle_CONFIG      the root height after a 0.3 m drop, holding the rest pose (m)
+//   cpu_us_per_step_fallen_CONFIG  CPU time per step of that passive fall (mostly lying down)
+//   fall_energy_gain_CONFIG the largest rise of mechanical energy (potential + translational
+//                           kinetic, from finite differences of the frames) over its start
+//                           during a passive fall (motors off, up to 1000 steps), as a share of m g h
+// and
+//   us_per_step_sims        the five-box creature (walk-task, dWorldStep), same controller kind
+//   ratio_humanoid_sims_CONFIG  us_per_step_CONFIG / us_per_step_sims (and cpu_ratio_..., CPU time)
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <cstring>
+#include <ctime>
+#include <string>
+#include <vector>
+
+#include "interp/interp.hpp"
+#include "sim/sim.hpp"
+
+namespace {
+
+using namespace evo::sim;
+using Clock = std::chrono::steady_clock;
+
+/// CPU time of the calling thread (s): less sensitive to a busy machine than wall time.
+double thread_seconds() {
+  timespec ts;
+  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
+  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
+}
+
+evo::Controller zero_controller(const CreatureDef& c) {
+  evo::Controller out;
+  out.dofs = c.dof_names();
+  for (size_t i = 0; i < out.dofs.size(); ++i) out.genomes.push_back(evo::constant_genome(0.0));
+  return out;
+}
+
+/// Records every body's position per frame.
+struct Positions : FrameSink {
+  std::vector<std::vector<Vec3>> frames;
+  void begin(const CreatureDef&, const SceneDef&) override {}
+  void frame(int, double, std::span<const BodyTransform> b) override {
+    std::vector<Vec3> f;
+    for (const BodyTransform& t : b) f.push_back(t.position);
+    frames.push_back(std::move(f));
+  }
+  void end(const RunRecord&) override {}
+};
+
+struct Config {
+  std::string name;
+  WorldDef::Solver solver;
+  int iterations;
+  int nonfoot;
+};
+
+TaskDef stand_task(const CreatureDef& c, const Config& k) {
+  TaskDef t = walk_task();
+  t.creature = c;
+  t.world.mu = 1.0;
+  t.world.solver = k.solver;
+  t.world.quickstep_iterations = k.iterations;
+  t.world.nonfoot_contacts_per_pair = k.nonfoot;
+  t.episode.max_height_on = false;
+  t.episode.inactivity_on = false;
+  t.episode.forward_on = false;
+  t.episode.horizontal_on = false;
+  return t;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  std::string bvh = "../shared/data/mocapbank-walk.bvh", limits = "tests/data/mocapbank-walk.limits";
+  int steps = 2500, rounds = 3, positional = 0;
+  for (int i = 1; i < argc; ++i) {
+    if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) steps = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc) rounds = std::atoi(argv[++i]);
+    else if (positional == 0) bvh = argv[i], ++positional;
+    else if (positional == 1) limits = argv[i], ++positional;
+    else {
+      std::fprintf(stderr, "usage: bench-humanoid [BVH [LIMITS]] [--steps N] [--rounds N]\n");
+      return 2;
+    }
+  }
+  if (steps < 1 || rounds < 1) {
+    std::fprintf(stderr, "bench-humanoid: --steps and --rounds must be positive\n");
+    return 2;
+  }
+  const CreatureDef human = bvh_to_creature_file(bvh, limits);
+  const evo::Controller zero = zero_controller(human);
+
+  // The five-box creature with the same controller kind, constraints off.
+  double sims_us = 1e300, sims_cpu = 1e300;
+  {
+    TaskDef t = walk_task();
+    t.episode.max_steps = steps;
+    t.episode.inactivity_on = false;
+    const evo::Controller z = zero_controller(t.creature);
+    for (int r = 0; r < rounds; ++r) {
+      const Clock::time_point t0 = Clock::now();
+      const double c0 = thread_seconds();
+      const RunRecord rec = run_episode(t, z);
+      sims_cpu = std::min(sims_cpu, (thread_seconds() - c0) * 1e6 / rec.steps);
+      sims_us = std::min(sims_us, std::chrono::duration<double>(Clock::now() - t0).count() * 1e6 / rec.steps);
+    }
+  }
+  std::printf("us_per_step_sims: %.2f us\n", sims_us);
+  std::printf("cpu_us_per_step_sims: %.2f us\n", sims_cpu);
+
+  const std::vector<Config> configs = {
+      {"step", WorldDef::Solver::Step, 100, 0},
+      {"quick20", WorldDef::Solver::QuickStep, 20, 0},
+      {"quick50", WorldDef::Solver::QuickStep, 50, 0},
+      {"quick100", WorldDef::Solver::QuickStep, 100, 0},
+      {"quick100_nonfoot2", WorldDef::Solver::QuickStep, 100, 2},
+      {"quick100_nonfoot1", WorldDef::Solver::QuickStep, 100, 1},
+  };
+  double mass = 0;
+  for (const BodyDef& b : human.bodies) mass += b.density * b.size.x * b.size.y * b.size.z;
+  for (const Config& k : configs) {
+    TaskDef t = stand_task(human, k);
+    t.episode.max_steps = steps;
+    t.episode.fallen_on = true;
+    t.episode.fallen_fraction = 0.4;
+    t.episode.fallen_contact_on = true;
+    // dWorldStep on the humanoid costs milliseconds a step: one round of a shorter run does.
+    const int my_rounds = k.solver == WorldDef::Solver::Step ? 1 : rounds;
+    double us = 1e300, cpu = 1e300;
+    RunRecord rec;
+    for (int r = 0; r < my_rounds; ++r) {
+      const Clock::time_point t0 = Clock::now();
+      const double c0 = thread_seconds();
+      rec = run_episode(t, zero);
+      cpu = std::min(cpu, (thread_seconds() - c0) * 1e6 / rec.steps);
+      us = std::min(us, std::chrono::duration<double>(Clock::now() - t0).count() * 1e6 / rec.steps);
+    }
+    std::printf("us_per_step_%s: %.2f us\n", k.name.c_str(), us);
+    std::printf("cpu_us_per_step_%s: %.2f us\n", k.name.c_str(), cpu);
+    std::printf("ratio_humanoid_sims_%s: %.1f x\n", k.name.c_str(), us / sims_us);
+    std::printf("cpu_ratio_humanoid_sims_%s: %.1f x\n", k.name.c_str(), cpu / sims_cpu);
+    std::printf("stand_root_drop_%s: %.4f m\n", k.name.c_str(), rec.start_pos.y - rec.final_pos.y);
+    std::printf("stand_exit_%s: %d (%s after %d steps)\n", k.name.c_str(), rec.exit == ExitReason::Completed ? 1 : 0,
+                std::string(exit_reason_name(rec.exit)).c_str(), rec.steps);
+
+    // Drop: 0.3 m above the ground, holding the rest pose, 300 steps.
+    TaskDef d = stand_task(human, k);
+    d.episode.max_steps = 300;
+    d.scene.creature_offset.y = 0.3;
+    const RunRecord dr = run_episode(d, zero);
+    std::printf("drop_settle_%s: %.4f m (rest %.4f)\n", k.name.c_str(), dr.final_pos.y, rec.start_pos.y);
+
+    // Passive fall: motors off, 300 steps; mechanical energy from the frames.
+    TaskDef p = stand_task(human, k);
+    p.episode.max_steps = std::min(steps, 1000);
+    p.creature.motor_fmax = 0;
+    for (JointDef& j : p.creature.joints) j.fmax[0] = j.fmax[1] = 0;
+    Positions sink;
+    {
+      const double c0 = thread_seconds();
+      const RunRecord pr = run_episode(p, zero, &sink);
+      std::printf("cpu_us_per_step_fallen_%s: %.2f us (lying on the ground after a passive fall, %d steps)\n",
+                  k.name.c_str(), (thread_seconds() - c0) * 1e6 / pr.steps, pr.steps);
+    }
+    const double dt = p.world.step;
+    auto energy = [&](size_t f) {
+      double e = 0;
+      for (size_t b = 0; b < human.bodies.size(); ++b) {
+        const BodyDef& bd = human.bodies[b];
+        const double m = bd.density * bd.size.x * bd.size.y * bd.size.z;
+        const Vec3 a = sink.frames[f - 1][b], c = sink.frames[f + 1][b];
+        const double vx = (c.x - a.x) / (2 * dt), vy = (c.y - a.y) / (2 * dt), vz = (c.z - a.z) / (2 * dt);
+        e += m * 9.81 * sink.frames[f][b].y + 0.5 * m * (vx * vx + vy * vy + vz * vz);
+      }
+      return e;
+    };
+    const double e0 = energy(1);
+    double gain = 0;
+    for (size_t f = 2; f + 1 < sink.frames.size(); ++f) gain = std::max(gain, energy(f) - e0);
+    const double scale = mass * 9.81 * human.standing_height();
+    std::printf("fall_energy_gain_%s: %.4f of m g h (final %.3f)\n", k.name.c_str(), gain / scale,
+                (energy(sink.frames.size() - 2) - e0) / scale);
+    std::fflush(stdout);
+  }
+  return 0;
+}
