@@ -6,6 +6,10 @@ if(TARGET evo_sim)
   add_executable(bench-sim bench_sim.cpp)
   target_link_libraries(bench-sim PRIVATE evo_sim Threads::Threads)
 endif()
+if(TARGET evo_sim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/humanoid.cpp)
+  add_executable(bench-humanoid humanoid.cpp)
+  target_link_libraries(bench-humanoid PRIVATE evo_sim)
+endif()
 # The one test of the benchmarks: they run and print well-formed lines (never a timing check).
 if(EVO_BUILD_TESTS AND TARGET bench-sim)
   add_test(NAME "bench: programs print well-formed name: value unit lines"

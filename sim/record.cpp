@@ -10,11 +10,11 @@ namespace {
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-constexpr std::array<ExitReason, 13> kReasons = {
+constexpr std::array<ExitReason, 14> kReasons = {
     ExitReason::Completed, ExitReason::MaxHeight,   ExitReason::Inactive,  ExitReason::Backwards,
     ExitReason::Horizontal, ExitReason::GroundContact, ExitReason::BadOutput, ExitReason::NonFinite,
     ExitReason::OutOfBounds, ExitReason::TooFast, ExitReason::Crossed, ExitReason::OutOfTime,
-    ExitReason::Interrupted,
+    ExitReason::Interrupted, ExitReason::Fallen,
 };
 
 }  // namespace
@@ -40,6 +40,7 @@ std::string_view exit_reason_name(ExitReason r) {
     case ExitReason::Crossed: return "crossed";
     case ExitReason::OutOfTime: return "out-of-time";
     case ExitReason::Interrupted: return "interrupted";
+    case ExitReason::Fallen: return "fallen";
   }
   return "unknown";
 }

@@ -19,13 +19,13 @@ static_assert(sizeof(double) == 8 && sizeof(Vec3) == 24 && sizeof(Quat) == 32, "
 #if defined(__x86_64__) && defined(__GLIBCXX__)
 // A new field in one of these structs must be added to its fields() list below:
 // these sizes are the tripwire.
-static_assert(sizeof(WorldDef) == 152, "WorldDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(BodyDef) == 184, "BodyDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(JointDef) == 216, "JointDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(WorldDef) == 168, "WorldDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(BodyDef) == 216, "BodyDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(JointDef) == 232, "JointDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(DofDef) == 40, "DofDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(CreatureDef) == 136, "CreatureDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(CreatureDef) == 168, "CreatureDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneDef) == 96, "SceneDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(EpisodeDef) == 144, "EpisodeDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(EpisodeDef) == 168, "EpisodeDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(RunRecord) == 200, "RunRecord changed: list the new field in wire.cpp's fields()");
 #endif
 
@@ -157,15 +157,16 @@ void fields(A& a, WorldDef& w) {
   a(w.contact_max_correcting_vel), a(w.contact_surface_layer), a(w.cfm), a(w.erp);
   a(w.mu), a(w.mu2), a(w.bounce), a(w.bounce_vel), a(w.soft_cfm), a(w.soft_erp);
   a(w.soft_cfm_on), a(w.soft_erp_on), a(w.max_contacts_per_pair), a(w.self_collision);
+  a(w.solver), a(w.quickstep_iterations), a(w.quickstep_w), a(w.nonfoot_contacts_per_pair);
 }
 template <class A>
 void fields(A& a, BodyDef& b) {
   a(b.name), a(b.size), a(b.density), a(b.position), a(b.orientation), a(b.parent), a(b.source_name);
-  a(b.source_origin);
+  a(b.source_origin), a(b.has_tip), a(b.tip);
 }
 template <class A>
 void fields(A& a, JointDef& j) {
-  a(j.name), a(j.type), a(j.body1), a(j.body2), a(j.anchor), a(j.axis), a(j.axis_label), a(j.lo), a(j.hi);
+  a(j.name), a(j.type), a(j.body1), a(j.body2), a(j.anchor), a(j.axis), a(j.axis_label), a(j.lo), a(j.hi), a(j.fmax);
 }
 template <class A>
 void fields(A& a, DofDef& d) {
@@ -174,6 +175,7 @@ void fields(A& a, DofDef& d) {
 template <class A>
 void fields(A& a, CreatureDef& c) {
   a(c.name), a(c.bodies), a(c.joints), a(c.dofs), a(c.root), a(c.motor_gain), a(c.motor_fmax), a(c.stop_margin);
+  a(c.stop_fudge), a(c.feet);
 }
 template <class A>
 void fields(A& a, SceneDef& s) {
@@ -183,7 +185,8 @@ void fields(A& a, SceneDef& s) {
 template <class A>
 void fields(A& a, EpisodeDef& e) {
   a(e.max_steps), a(e.max_height_on), a(e.max_height_factor), a(e.inactivity_on), a(e.inactivity_period);
-  a(e.inactivity_min_move), a(e.forward_on), a(e.forward_min), a(e.horizontal_on), a(e.horizontal_min);
+  a(e.inactivity_min_move), a(e.inactivity_min_move_lengths), a(e.fallen_on), a(e.fallen_fraction),
+  a(e.fallen_contact_on), a(e.forward_on), a(e.forward_min), a(e.horizontal_on), a(e.horizontal_min);
   a(e.ground_contact_on), a(e.constraints_fail), a(e.wall_seconds), a(e.max_abs_position), a(e.max_linear_speed);
   a(e.max_angular_speed), a(e.fail_on_saturated_output), a(e.output_limit), a(e.trace);
 }
