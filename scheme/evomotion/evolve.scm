@@ -717,8 +717,8 @@ the checkpoint's task settings applied."
 ;;; Output files
 
 (define (write-result result dir)
-  "Write RESULT's best.gp, best.bvh (simulation tasks, 30 fps), stats.tsv and fitness.svg
-(plot-run, from the stats.tsv read back) into DIR."
+  "Write RESULT's best.gp, best.bvh (simulation tasks, 30 fps), stats.tsv, fitness.svg and
+fitness.png (plot-run, from the stats.tsv read back) into DIR."
   (ensure-directory dir)
   (write-stats (result-history result) (string-append dir "/stats.tsv"))
   (unless (null? (result-history result))

@@ -234,12 +234,34 @@ XS; a non-finite y leaves a gap. At most 8 series; XS must be finite; the size a
       (raise-usage-error "plot-runs" "~a has no stats.tsv (is it a finished run's #:out directory?)" dir))
     ((eval 'read-stats (resolve-module '(evomotion evolve))) file)))
 
-(define* (plot-run dir #:key (file #f) (width 800) (height 500))
+(define (svg->png svg png)
+  "Convert the SVG file SVG to the PNG file PNG with rsvg-convert (librsvg2-bin), written to a
+temporary name and renamed; #t, or #f with a warning on the error port when rsvg-convert is
+missing or fails."
+  (let* ((tmp (string-append png ".tmp"))
+         (status (false-if-exception (system* "rsvg-convert" "-b" "white" "-o" tmp svg))))
+    (cond ((and status (zero? (status:exit-val status)))
+           (rename-file tmp png)
+           #t)
+          (else
+           (when (file-exists? tmp) (delete-file tmp))
+           (format (current-error-port) "warning: ~a not written: rsvg-convert (Debian package librsvg2-bin, tools/install-deps) ~a~%"
+                   png (if status "failed" "is not installed"))
+           #f))))
+
+(define* (plot-run dir #:key (file #f) (width 800) (height 500) (png #t))
   "Write the fitness plot of the finished run in DIR (its #:out directory) from DIR/stats.tsv,
-as plot-history draws it, to #:file (default DIR/fitness.svg); returns the file name."
+as plot-history draws it, to #:file (default DIR/fitness.svg) and, with #:png #t (the
+default), the same picture as a PNG beside it (fitness.png; needs rsvg-convert, else a
+warning says it was not written); returns the SVG's file name."
   (let ((file (or file (string-append dir "/fitness.svg"))))
     (plot-history (stats-of dir) file #:width width #:height height
                   #:title (string-append "fitness history: " (basename dir)))
+    (when png
+      (svg->png file (string-append (if (string-suffix? ".svg" file)
+                                        (substring file 0 (- (string-length file) 4))
+                                        file)
+                                    ".png")))
     file))
 
 (define* (plot-runs dirs #:key (file #f) (width 800) (height 450))

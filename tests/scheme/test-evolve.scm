@@ -1,6 +1,6 @@
 ;;; evolve: determinism, checkpoints and resume, fitness errors and NaN, seeds, interrupts,
 ;;; output files, expression tasks.
-(use-modules (srfi srfi-64) (srfi srfi-1) (ice-9 textual-ports) (evomotion) (evomotion primitives) (harness))
+(use-modules (srfi srfi-64) (srfi srfi-1) (ice-9 textual-ports) (ice-9 binary-ports) (evomotion) (evomotion primitives) (harness))
 
 (test-begin "evolve")
 
@@ -225,7 +225,29 @@
     (let ((lines (string-split (string-trim-right (call-with-input-file (string-append dir "/stats.tsv") get-string-all))
                                #\newline)))
       (test-equal "a header and one row per generation" 3 (length lines))
-      (test-equal "generation" (car (string-split (car lines) #\tab))))))
+      (test-equal "generation" (car (string-split (car lines) #\tab))))
+    (test-assert "the fitness plot, as SVG" (string-prefix? "<?xml" (call-with-input-file (string-append dir "/fitness.svg")
+                                                                     get-string-all)))
+    (when (zero? (system "command -v rsvg-convert > /dev/null"))
+      (test-equal "and as PNG" '(137 80 78 71)   ; the PNG signature: \x89 P N G
+        (call-with-input-file (string-append dir "/fitness.png")
+          (lambda (p) (list (get-u8 p) (get-u8 p) (get-u8 p) (get-u8 p))) #:binary #t)))
+    (let ((back (read-stats (string-append dir "/stats.tsv"))))
+      (test-equal "read-stats reads stats.tsv back: every column as written"
+        (map (lambda (e) (map (lambda (c) (assq-ref e c))
+                              '(generation best mean median mean-size distinct invalid phase best-size limit
+                                distance body-lengths steps)))
+             (result-history r))
+        (map (lambda (e) (map (lambda (c) (assq-ref e c))
+                              '(generation best mean median mean-size distinct invalid phase best-size limit
+                                distance body-lengths steps)))
+             back))
+      (test-equal "and the terms" (map (lambda (e) (assq-ref e 'terms)) (result-history r))
+        (map (lambda (e) (assq-ref e 'terms)) back)))
+    (test-equal "a malformed stats.tsv is a parse error" 'evomotion-parse-error
+      (let ((bad (temp-file "bad-stats.tsv")))
+        (call-with-output-file bad (lambda (p) (display "generation\tbest\n0\n" p)))
+        (car (condition-of (lambda () (read-stats bad))))))))
 
 (test-group "replay: a best.gp of a task-with variant reproduces its fitness"
   (let* ((dir (temp-file "replay"))
