@@ -53,6 +53,7 @@
             read-stats
             write-result
             replay
+            controller-task
             fitness-error?
             fitness-error-generation
             fitness-error-index
@@ -443,23 +444,28 @@ metadata: enough for replay to rebuild the task and score the run as evolve did.
                                     ,@(if (task-def task) (settings-meta task) '())))
      (task-operators task) "best")))
 
-(define* (replay file #:key (task #f))
-  "Rebuild the task a best.gp FILE (written by evolve's #:out or write-result) was evolved on
-and score the controller as evolve did; returns two values: the fitness and the run record.
-The task is #:task, else the one registered under the file's (task NAME), with the file's
-(task-settings ...) applied; the fitness is scored at the file's (phase P) (1.0 if absent).
-For a file evolve wrote, the fitness equals the file's (fitness F) exactly."
-  (let* ((c (read-controller file))
-         (meta (controller-meta c))
+(define* (controller-task controller #:key (task #f) (who "controller-task"))
+  "The task CONTROLLER (e.g. read from a best.gp) was evolved on: #:task, else the task
+registered under its (task NAME) metadata, with its (task-settings ...) applied. A name that
+is not registered is a usage error (WHO names the procedure)."
+  (let* ((meta (controller-meta controller))
          (name (assq-ref meta 'task))
          (base (or task (and name (find-task name))
-                   (raise-usage-error "replay" "~a names the task ~a, which is not registered; register-task! it or pass #:task"
-                                      file name)))
+                   (raise-usage-error who "the controller names the task ~a, which is not registered; register-task! it or pass #:task"
+                                      name)))
          (changes (map (lambda (item) (cons (car item) (decode-setting (cadr item))))
-                       (or (assq-ref meta 'task-settings) '())))
-         (t (if (and (pair? changes) (task-def base)) (task-with base #:settings changes) base))
+                       (or (assq-ref meta 'task-settings) '()))))
+    (if (and (pair? changes) (task-def base)) (task-with base #:settings changes) base)))
+
+(define* (replay file #:key (task #f))
+  "Rebuild the task a best.gp FILE (written by evolve's #:out or write-result) was evolved on
+(controller-task) and score the controller as evolve did; returns two values: the fitness and
+the run record. The fitness is scored at the file's (phase P) (1.0 if absent); for a file
+evolve wrote it equals the file's (fitness F) exactly."
+  (let* ((c (read-controller file))
+         (t (controller-task c #:task task #:who "replay"))
          (run (if (task-def t) (simulate c t) ((task-evaluate t) c)))
-         (phase (or (assq-ref meta 'phase) 1.0)))
+         (phase (or (assq-ref (controller-meta c) 'phase) 1.0)))
     (let-values (((f terms) (score (task-fitness t) (task-style-points t) run phase)))
       (values (if (real? f) (exact->inexact f) f) run))))
 

@@ -216,11 +216,16 @@ string (the error message) when it is not such an integer."
                      (name (cond ((assoc-ref (cdr parsed) "--task") => string->symbol)
                                  ((assq-ref meta 'task) => (lambda (t) (if (string? t) (string->symbol t) t)))
                                  (else 'walk-task)))
-                     (task (or ((evomotion-ref '(evomotion) 'find-task) name)
-                               ((evomotion-ref '(evomotion) 'raise-usage-error) "evomotion --view"
-                                "no task named ~a; known: ~a (a script can register-task! others)"
-                                name (sort ((evomotion-ref '(evomotion) 'registered-tasks))
-                                           (lambda (a b) (string<? (symbol->string a) (symbol->string b))))))))
+                     (registered (or ((evomotion-ref '(evomotion) 'find-task) name)
+                                     ((evomotion-ref '(evomotion) 'raise-usage-error) "evomotion --view"
+                                      "no task named ~a; known: ~a (a script can register-task! others)"
+                                      name (sort ((evomotion-ref '(evomotion) 'registered-tasks))
+                                                 (lambda (a b) (string<? (symbol->string a) (symbol->string b)))))))
+                     ;; The file's own task settings (a task-with variant's max-steps, ...) apply
+                     ;; to the task it names; --task NAME is taken as it is.
+                     (task (if (assoc-ref (cdr parsed) "--task")
+                               registered
+                               ((evomotion-ref '(evomotion) 'controller-task) controller #:task registered))))
                 ;; Ctrl-C in the shell closes the window and ends with the status for SIGINT.
                 (sigaction SIGINT
                   (lambda (signal)

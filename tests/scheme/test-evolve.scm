@@ -262,6 +262,8 @@
         (test-eqv "replay gives the stored fitness exactly" (result-best-fitness r) fitness)
         (test-eqv "and the fitness in the file" (assq-ref meta 'fitness) fitness)
         (test-assert "and the same run" (run=? run (result-best-run r)))))
+    (test-equal "controller-task rebuilds the variant's settings"
+      (task-settings variant) (task-settings (controller-task (read-controller (string-append dir "/best.gp")))))
     (test-equal "an unregistered task is a usage error naming it" 'evomotion-usage-error
       (let ((file (temp-file "unregistered.gp")))
         (write-controller (result-best r) file #:meta '((task . no-such-task)))
