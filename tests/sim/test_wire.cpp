@@ -74,3 +74,25 @@ TEST_CASE("wire: truncated, padded or corrupt bytes are refused", "[sim][wire]")
   bad.world.step = 5.0;
   CHECK_THROWS_AS(decode_task(bytes_of(bad)), evo::UsageError);
 }
+
+TEST_CASE("wire: a BVH humanoid task on QuickStep round-trips and replays the same run", "[sim][wire][humanoid]") {
+  // Everything a worker rank needs of a humanoid: feet, per-joint FMax, stop fudge, tips, the
+  // solver settings and the fallen constraint must arrive, or its records would differ.
+  TaskDef t = walk_task();
+  t.creature = bvh_to_creature_file(std::string(EVO_SHARED_DATA) + "/mocapbank-walk.bvh",
+                                    std::string(EVO_TEST_DATA) + "/mocapbank-walk.limits");
+  t.world.solver = WorldDef::Solver::QuickStep;
+  t.world.mu = 1.0;
+  t.episode.max_steps = 60;
+  t.episode.fallen_on = true;
+  t.episode.inactivity_on = false;
+  REQUIRE(!t.creature.feet.empty());
+  const std::string b = bytes_of(t);
+  const TaskDef back = decode_task(b);
+  CHECK(bytes_of(back) == b);
+  CHECK(back.creature.feet == t.creature.feet);
+  CHECK(back.world.solver == WorldDef::Solver::QuickStep);
+  CHECK(back.creature.joints[1].fmax[0] == t.creature.joints[1].fmax[0]);
+  const evo::Controller zero = sim_test::constant_controller(t.creature, 0.0);
+  CHECK(run_episode(back, zero) == run_episode(t, zero));
+}
