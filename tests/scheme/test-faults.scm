@@ -322,6 +322,52 @@
               (list evomotion-error? evomotion-parse-error? evomotion-usage-error? fitness-error?)
               '(evomotion-error? evomotion-parse-error? evomotion-usage-error? fitness-error?))))
 
+;;; 19.15, as the issue found it: every public procedure called with bad values. An error that
+;;; names a procedure outside the public interface (struct-vtable, car, eval for boot-9's
+;;; keyword errors) is a failure. Run in a scratch directory: some calls may write files.
+(test-group "bad arguments to every public procedure name a public procedure"
+  (let* ((modules '((evomotion genomes) (evomotion operators) (evomotion controllers) (evomotion tasks)
+                    (evomotion runs) (evomotion fitness) (evomotion evolve) (evomotion checkpoints)
+                    (evomotion errors) (evomotion experiment)))
+         (procedures (append-map (lambda (m)
+                                   (let ((iface (resolve-interface m)) (acc '()))
+                                     (module-for-each (lambda (sym var)
+                                                        (when (procedure? (variable-ref var))
+                                                          (set! acc (cons (cons sym (variable-ref var)) acc))))
+                                                      iface)
+                                     acc))
+                                 modules))
+         (public (map (lambda (p) (symbol->string (car p))) procedures))
+         ;; Not called: they run evolutions, write checkpoints or take any keyword on purpose
+         ;; (evolution-options ignores the keywords it does not know; raise-usage-error names
+         ;; the procedure it is given).
+         (skip '(evolve resume interrupt-evolution ensure-directory write-checkpoint call-with-checkpoint-lock
+                        claim-checkpoint-directory evolution-options raise-usage-error run-config-experiment))
+         (values (list 5 "x" 'sym '() #f -1 1.5 '(1 2)))
+         (calls (append (map list values) (append-map (lambda (a) (map (lambda (b) (list a b)) values)) values)))
+         (scratch (temp-file "scratch"))
+         (here (getcwd))
+         (bad '()))
+    (mkdir scratch)
+    (chdir scratch)
+    (for-each
+     (lambda (entry)
+       (unless (memq (car entry) skip)
+         (for-each
+          (lambda (args)
+            (catch #t
+              (lambda () (apply (cdr entry) args))
+              (lambda (key . rest)
+                (let ((subr (and (pair? rest) (car rest))))
+                  (when (and subr (not (eq? key 'wrong-number-of-args))
+                             (not (member (if (symbol? subr) (symbol->string subr) (format #f "~a" subr)) public)))
+                    (set! bad (cons (list (car entry) args subr) bad)))))))
+          calls)))
+     procedures)
+    (chdir here)
+    (test-assert "more than 100 public procedures were called" (> (length procedures) 100))
+    (test-equal "no error names an internal procedure" '() (delete-duplicates (map (lambda (b) (list (car b) (caddr b))) bad)))))
+
 ;;; 19.16: many DOFs read and print in linear time (40,000 in tests/interp; the time of the
 ;;; quadratic checks is in the commit message).
 (test-group "a .gp file with 2,000 DOFs"
