@@ -18,8 +18,10 @@ TEST_CASE("exit reason names are unique and round-trip", "[sim][record]") {
     REQUIRE(find_exit_reason(n, &back));
     CHECK(back == r);
   }
-  CHECK(names.size() == 11);
+  CHECK(names.size() == 13);
   CHECK(exit_reason_name(ExitReason::GroundContact) == "ground-contact");
+  CHECK(exit_reason_name(ExitReason::OutOfTime) == "out-of-time");
+  CHECK(exit_reason_name(ExitReason::Interrupted) == "interrupted");
   CHECK(exit_reason_name(ExitReason::MaxHeight) == "max-height");
   ExitReason dummy{};
   CHECK_FALSE(find_exit_reason("sideways", &dummy));
