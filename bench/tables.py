@@ -82,10 +82,14 @@ SUMMARY = [
     ("thesis-run wall over its physics floor", "thesis-run", "wall_over_physics_floor", None, "-", None),
     ("thesis-run breeding + Scheme, share of the wall time", "thesis-run", "breeding_and_scheme_share_of_wall",
      None, "<= 2%", ("<=", 2.0)),
-    ("vs-deap, CPU time ratio DEAP / evomotion", "vs-deap", "cpu_time_ratio_deap_over_evomotion", None,
-     ">= 20x", (">=", 20.0)),
-    ("vs-deap, wall time ratio DEAP / evomotion", "vs-deap", "wall_time_ratio_deap_over_evomotion", None,
-     ">= 20x", (">=", 20.0)),
+    ("vs-deap, CPU time ratio DEAP / evomotion, all seeds", "vs-deap", "cpu_time_ratio_deap_over_evomotion",
+     None, ">= 20x", (">=", 20.0)),
+    ("vs-deap, CPU time ratio DEAP / evomotion, per round", "vs-deap",
+     "cpu_time_ratio_deap_over_evomotion_per_round", None, ">= 20x", (">=", 20.0)),
+    ("vs-deap, wall time ratio DEAP / evomotion, per round", "vs-deap",
+     "wall_time_ratio_deap_over_evomotion_per_round", None, ">= 20x", (">=", 20.0)),
+    ("vs-deap, evomotion's success rate (DEAP's in its table)", "vs-deap", "evomotion_success_rate", None,
+     ">= DEAP's", None),
 ]
 
 
@@ -153,6 +157,8 @@ def judge(figs, name, test):
         return "-"
     ok = (lambda x: x <= bound) if op == "<=" else (lambda x: x >= bound)
     worst = hi if op == "<=" else lo
+    if figs.spread(name)[3] == "1":  # a single value, not repeated
+        return "yes" if ok(med) else "**no**"
     return f"median {'yes' if ok(med) else '**no**'}, worst rep {'yes' if ok(worst) else '**no**'}"
 
 
