@@ -38,7 +38,12 @@
               (exit 2)))
           '(pop generations threads seed floor-sample floor-reps)
           (list pop generations threads seed floor-sample floor-reps))
-(define task (if (equal? (option-ref options 'task "thesis") "walk") walk-task thesis-walk-task))
+(define task
+  (let ((name (option-ref options 'task "thesis")))
+    (cond ((equal? name "thesis") thesis-walk-task)
+          ((equal? name "walk") walk-task)
+          (else (format (current-error-port) "thesis-run: --task expects thesis or walk, got ~s~%" name)
+                (exit 2)))))
 
 (define (now)
   "Wall-clock seconds."
