@@ -20,7 +20,6 @@ TEST_CASE("exit reason names are unique and round-trip", "[sim][record]") {
   }
   CHECK(names.size() == 14);
   CHECK(exit_reason_name(ExitReason::Fallen) == "fallen");
-  CHECK(exit_reason_name(ExitReason::OutOfTime) == "out-of-time");
   CHECK(exit_reason_name(ExitReason::GroundContact) == "ground-contact");
   CHECK(exit_reason_name(ExitReason::OutOfTime) == "out-of-time");
   CHECK(exit_reason_name(ExitReason::Interrupted) == "interrupted");
