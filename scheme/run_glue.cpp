@@ -1,12 +1,14 @@
 // scheme/run_glue.cpp: the <run-record> and <evaluator> foreign objects: simulation from Scheme.
 //
-// (%simulate C DEF) runs one episode on the Guile thread. An <evaluator> owns a sim::Evaluator
-// (a pool of worker threads) and a run-record cache for one task definition; (%evaluate EV
-// CONTROLLERS PROGRESS) simulates a whole population with Guile mode released
-// (scm_without_guile) while the workers run, so other Guile threads and the collector carry on.
-// The simulation never calls Scheme: PROGRESS, if a procedure, is called on the Guile thread
-// between chunks of jobs. SIGINT, once (%catch-interrupts #t) has installed the handler, only
-// sets a flag; %evaluate checks it between chunks and returns #f when it is set.
+// (%simulate C DEF) runs one episode on the Guile thread. An <evaluator> owns a
+// sim::PopulationEvaluator (the previous call's records, equal controllers folded) over a
+// backend from the backend factory: a sim::ThreadBackend, or the MPI backend under mpirun.
+// (%evaluate EV CONTROLLERS PROGRESS) starts the population's jobs and waits for them in
+// 100 ms slices with Guile mode released (scm_without_guile), so other Guile threads and the
+// collector carry on. The simulation never calls Scheme: PROGRESS, if a procedure, is called on
+// the Guile thread between slices. SIGINT, once (%catch-interrupts #t) has installed the
+// handler, sets a flag (and stops running episodes at their next step); %evaluate checks it
+// between slices, abandons the call and returns #f.
 #include "scheme/arguments.hpp"
 #include "scheme/boundary.hpp"
 #include "scheme/glue.hpp"

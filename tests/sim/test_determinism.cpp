@@ -125,7 +125,7 @@ TEST_CASE("QuickStep humanoid records are bit-identical for 1, 2 and 3 threads",
   t.episode.horizontal_on = false;
   t.episode.trace = {"(pos y hips)"};
   const std::vector<evo::Controller> pop = random_population(t.creature, 6, 21);
-  Evaluator one(1), two(2), three(3);
+  ThreadBackend one(1), two(2), three(3);
   const std::vector<RunRecord> a = one.evaluate(t, pop);
   const std::vector<RunRecord> b = two.evaluate(t, pop);
   const std::vector<RunRecord> c = three.evaluate(t, pop);

@@ -1,4 +1,4 @@
-// Evaluator timing (for benchmarks): switching it on changes no record, and it counts every
+// Backend timing (for benchmarks): switching it on changes no record, and it counts every
 // episode and step it ran. Only counts are checked here; durations are not (no timing in tests).
 #include <catch2/catch.hpp>
 
