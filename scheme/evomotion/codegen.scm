@@ -157,7 +157,7 @@ operation, operands being locals, input reads or constants."
 
 " name name upper (length inputs) upper (length dofs))
           (display (c-helpers name) port)
-          (format port "~%void ~a(const double *inputs, double *outputs) {~%" name)
+          (format port "~%void ~a(const double *inputs, double *outputs) {~%  (void)inputs; /* genomes that read no input */~%" name)
           (for-each (lambda (i dof)
                       (let ((nodes (genome-nodes (controller-genome controller dof))))
                         (format port "  { /* ~a: ~a nodes */~%" (comment-text (symbol->string dof)) (length nodes))

@@ -161,6 +161,11 @@ the system compiler as evomotion is built (-ffp-contract=off), as bit patterns."
         (equal? '("#include <math.h>")
                 (filter (lambda (l) (string-prefix? "#include" l)) (string-split text #\newline)))))))
 
+(test-group "genomes that read no input"
+  (check-equal "constant" (make-controller `((k . ,(string->genome "(+ 2 (/ 1 0))" (operator-set '(+ /)))))
+                                           #:creature 'expression)
+               '(())))
+
 (test-group "errors"
   (test-equal 'wrong-type-arg (car (condition-of (lambda () (controller->c 42 "x.c")))))
   (test-equal 'wrong-type-arg (car (condition-of (lambda () (controller->c walker 42)))))
