@@ -431,7 +431,7 @@ RunBox run_box(const sim::TaskDef& task, sim::RunRecord record) {
   RunBox b;
   b.record = std::move(record);
   b.max_steps = task.episode.max_steps;
-  b.body_height = task.creature.body_height();
+  b.body_height = task.creature.standing_height();  // the Sims creature's root box height, 2
   b.offset = task.scene.creature_offset;
   return b;
 }

@@ -30,7 +30,7 @@ struct TaskDefBox {
 struct RunBox {
   sim::RunRecord record;     ///< what the run produced
   int max_steps = 0;         ///< EpisodeDef::max_steps of the task that ran
-  double body_height = 0.0;  ///< CreatureDef::body_height() of the figure
+  double body_height = 0.0;  ///< CreatureDef::standing_height() of the figure (2 for Sims: its root box)
   sim::Vec3 offset;          ///< SceneDef::creature_offset (the beam lifts the figure)
 };
 

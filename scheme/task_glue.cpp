@@ -99,10 +99,52 @@ void apply_setting(sim::TaskDef& t, const std::string& key, SCM v) {
   } else if (key == "inactivity") {
     e.inactivity_on = scm_is_true(v);
     if (e.inactivity_on) {
-      if (scm_ilength(v) != 2) throw UsageError("task setting inactivity must be #f or (PERIOD MIN-MOVE)");
+      const long n = scm_ilength(v);
+      const bool lengths = n == 3 && is_name(SCM_CADDR(v)) && to_string(SCM_CADDR(v)) == "body-lengths";
+      if (n != 2 && !lengths)
+        throw UsageError("task setting inactivity must be #f, (PERIOD MIN-MOVE) in metres or "
+                         "(PERIOD MIN-MOVE body-lengths)");
       e.inactivity_period = int_setting(key, SCM_CAR(v), 1, 100000000);
-      e.inactivity_min_move = real_setting(key, SCM_CADR(v));
+      const double move = real_setting(key, SCM_CADR(v));
+      if (move < 0) throw UsageError("task setting inactivity: MIN-MOVE must be >= 0");
+      if (lengths) {
+        e.inactivity_min_move_lengths = move;
+      } else {
+        e.inactivity_min_move = move;
+        e.inactivity_min_move_lengths = 0.0;
+      }
     }
+  } else if (key == "fallen") {
+    // #f, FRACTION, or (FRACTION contact): the root below FRACTION of the standing height, and
+    // with `contact` also a non-foot body touching the plane or the beam.
+    e.fallen_on = scm_is_true(v);
+    e.fallen_contact_on = false;
+    if (e.fallen_on) {
+      SCM frac = v;
+      if (scm_is_pair(v)) {
+        if (scm_ilength(v) != 2 || !is_name(SCM_CADR(v)) || to_string(SCM_CADR(v)) != "contact")
+          throw UsageError("task setting fallen must be #f, a FRACTION of the standing height or (FRACTION contact)");
+        frac = SCM_CAR(v);
+        e.fallen_contact_on = true;
+      }
+      const double f = real_setting(key, frac);
+      if (!(f > 0 && f <= 1)) throw UsageError("task setting fallen: FRACTION must be in (0, 1]");
+      e.fallen_fraction = f;
+    }
+  } else if (key == "solver") {
+    // step, auto, or (quickstep ITERATIONS): docs/sim.md, "Solver choice".
+    if (is_name(v) && to_string(v) == "step") {
+      t.world.solver = sim::WorldDef::Solver::Step;
+    } else if (is_name(v) && to_string(v) == "auto") {
+      t.world.solver = sim::WorldDef::Solver::Auto;
+    } else if (scm_ilength(v) == 2 && is_name(SCM_CAR(v)) && to_string(SCM_CAR(v)) == "quickstep") {
+      t.world.solver = sim::WorldDef::Solver::QuickStep;
+      t.world.quickstep_iterations = int_setting(key, SCM_CADR(v), 1, 1000);
+    } else {
+      throw UsageError("task setting solver must be step, auto or (quickstep ITERATIONS)");
+    }
+  } else if (key == "nonfoot-contacts") {
+    t.world.nonfoot_contacts_per_pair = int_setting(key, v, 0, 16);
   } else if (key == "forward") {
     e.forward_on = scm_is_true(v);
     if (e.forward_on) e.forward_min = real_setting(key, v);
@@ -133,7 +175,8 @@ void apply_setting(sim::TaskDef& t, const std::string& key, SCM v) {
   } else {
     throw UsageError("unknown task setting " + key +
                      "; known: max-steps gravity step creature scene beam-height beam-width target max-height "
-                     "inactivity forward horizontal ground-contact friction motor-gain motor-fmax constraints-fail trace");
+                     "inactivity forward horizontal ground-contact fallen friction motor-gain motor-fmax "
+                     "constraints-fail trace solver nonfoot-contacts");
   }
 }
 
@@ -152,17 +195,27 @@ SCM settings_of(const sim::TaskDef& t) {
       entry("beam-width", scm_from_double(t.scene.beam_width)),
       entry("target", t.scene.has_target ? vec3_to_scm(t.scene.target) : SCM_BOOL_F),
       entry("max-height", e.max_height_on ? scm_from_double(e.max_height_factor) : SCM_BOOL_F),
-      entry("inactivity", e.inactivity_on ? scm_list_2(scm_from_int(e.inactivity_period),
-                                                       scm_from_double(e.inactivity_min_move))
-                                          : SCM_BOOL_F),
+      entry("inactivity", !e.inactivity_on ? SCM_BOOL_F
+                          : e.inactivity_min_move_lengths > 0
+                              ? scm_list_3(scm_from_int(e.inactivity_period),
+                                           scm_from_double(e.inactivity_min_move_lengths),
+                                           scm_from_utf8_symbol("body-lengths"))
+                              : scm_list_2(scm_from_int(e.inactivity_period), scm_from_double(e.inactivity_min_move))),
       entry("forward", e.forward_on ? scm_from_double(e.forward_min) : SCM_BOOL_F),
       entry("horizontal", e.horizontal_on ? scm_from_double(e.horizontal_min) : SCM_BOOL_F),
       entry("ground-contact", scm_from_bool(e.ground_contact_on)),
+      entry("fallen", !e.fallen_on ? SCM_BOOL_F
+                      : e.fallen_contact_on ? scm_list_2(scm_from_double(e.fallen_fraction), scm_from_utf8_symbol("contact"))
+                                            : scm_from_double(e.fallen_fraction)),
       entry("friction", t.world.mu < 0 ? SCM_BOOL_F : scm_from_double(t.world.mu)),
       entry("motor-gain", scm_from_double(t.creature.motor_gain)),
       entry("motor-fmax", scm_from_double(t.creature.motor_fmax)),
       entry("constraints-fail", scm_from_bool(e.constraints_fail)),
       entry("trace", trace),
+      entry("solver", t.world.solver == sim::WorldDef::Solver::Step   ? scm_from_utf8_symbol("step")
+                      : t.world.solver == sim::WorldDef::Solver::Auto ? scm_from_utf8_symbol("auto")
+                          : scm_list_2(scm_from_utf8_symbol("quickstep"), scm_from_int(t.world.quickstep_iterations))),
+      entry("nonfoot-contacts", scm_from_int(t.world.nonfoot_contacts_per_pair)),
   };
   SCM out = SCM_EOL;
   for (size_t i = sizeof items / sizeof items[0]; i-- > 0;) out = scm_cons(items[i], out);
@@ -175,18 +228,22 @@ bool is_settings_entry(SCM x) { return scm_is_pair(x) && scm_is_symbol(SCM_CAR(x
 /// (%sims-creature)
 SCM prim_sims_creature() { return guarded("sims-creature", [&] { return wrap_creature(sim::sims_creature()); }); }
 
-/// (%bvh->creature FILE LIMITS-FILE-OR-#f NAME-OR-#f): reads a BVH hierarchy (and limits) and
-/// registers the creature by name.
-SCM prim_bvh_creature(SCM file, SCM limits, SCM name) {
+/// (%bvh->creature FILE LIMITS-FILE-OR-#f NAME-OR-#f STRENGTH): reads a BVH hierarchy (and
+/// limits) and registers the creature by name.
+SCM prim_bvh_creature(SCM file, SCM limits, SCM name, SCM strength) {
   const char* subr = "bvh->creature";
   require(scm_is_string(file), file, 1, subr, "string");
   require(scm_is_false(limits) || scm_is_string(limits), limits, 2, subr, "string or #f");
   require(scm_is_false(name) || is_name(name), name, 3, subr, "name or #f");
+  require(scm_is_real(strength) && std::isfinite(scm_to_double(strength)) && scm_to_double(strength) >= 0 &&
+              scm_to_double(strength) <= 1e3,
+          strength, 4, subr, "real number in [0, 1000]");
   return guarded(subr, [&] {
     sim::BvhCreatureOptions opt;
+    opt.strength = scm_to_double(strength);
     sim::CreatureDef def;
     if (scm_is_false(name)) {
-      def = sim::bvh_to_creature_file(to_string(file), scm_is_false(limits) ? "" : to_string(limits));
+      def = sim::bvh_to_creature_file(to_string(file), scm_is_false(limits) ? "" : to_string(limits), opt);
     } else {
       opt.name = to_string(name);
       def = sim::bvh_to_creature_file(to_string(file), scm_is_false(limits) ? "" : to_string(limits), opt);
@@ -229,10 +286,27 @@ SCM prim_creature_mass(SCM c) {
   return scm_from_double(creature_of(c).def.total_mass());
 }
 
-/// (%creature-height CR): the root body's height.
+/// (%creature-height CR): the standing height of the rest pose.
 SCM prim_creature_height(SCM c) {
   require(is_creature(c), c, 1, "creature-height", "creature");
-  return scm_from_double(creature_of(c).def.body_height());
+  return scm_from_double(creature_of(c).def.standing_height());
+}
+
+/// (%creature-length CR): the body length of the rest pose.
+SCM prim_creature_length(SCM c) {
+  require(is_creature(c), c, 1, "creature-length", "creature");
+  return scm_from_double(creature_of(c).def.body_length());
+}
+
+/// (%creature-feet CR): the names of the foot bodies, as symbols.
+SCM prim_creature_feet(SCM c) {
+  require(is_creature(c), c, 1, "creature-feet", "creature");
+  return guarded("creature-feet", [&] {
+    const sim::CreatureDef& d = creature_of(c).def;
+    std::vector<std::string> names;
+    for (int f : d.feet) names.push_back(d.bodies[static_cast<size_t>(f)].name);
+    return make_symbol_list(names);
+  });
 }
 
 /// (%walk-task-def) and (%beam-task-def)
@@ -255,6 +329,9 @@ SCM prim_task_with(SCM def, SCM settings) {
     sim::validate(t.creature);
     sim::validate(t.scene);
     sim::validate(t.episode);
+    if (t.episode.fallen_on && t.episode.fallen_contact_on && t.creature.feet.empty())
+      throw UsageError("the fallen setting's contact clause needs a creature with feet; " + t.creature.name +
+                       " has none (use a FRACTION alone)");
     return wrap_task_def(std::move(t));
   });
 }
@@ -299,13 +376,15 @@ void init_task_glue() {
   scm_c_define("<task-def>", g_task_type);
   scm_c_export("<task-def>", nullptr);
   define_primitive("%sims-creature", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_sims_creature));
-  define_primitive("%bvh->creature", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_bvh_creature));
+  define_primitive("%bvh->creature", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_bvh_creature));
   define_primitive("%creature?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_p));
   define_primitive("%creature-name", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_name));
   define_primitive("%creature-dofs", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_dofs));
   define_primitive("%creature-bodies", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_bodies));
   define_primitive("%creature-mass", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_mass));
   define_primitive("%creature-height", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_height));
+  define_primitive("%creature-length", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_length));
+  define_primitive("%creature-feet", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_feet));
   define_primitive("%walk-task-def", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_walk_task));
   define_primitive("%beam-task-def", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_beam_task));
   define_primitive("%task-def?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_task_p));

@@ -43,7 +43,7 @@
 
 (define (run-exit-reason run)
   "Why RUN ended, a symbol: completed, max-height, inactive, backwards, horizontal,
-ground-contact (constraint exits), bad-output, non-finite, out-of-bounds, too-fast (the
+ground-contact, fallen (constraint exits), bad-output, non-finite, out-of-bounds, too-fast (the
 health guard, which fails the run), or crossed (a beam run whose root passed the beam's far
 end: the task is done)."
   (%run-exit-reason run))
@@ -118,7 +118,8 @@ setting), else #f. CHANNEL is a name such as \"(pos y root)\", '(pos y root), 't
   (%run-max-steps run))
 
 (define (run-body-height run)
-  "The height of the root body of the creature RUN simulated (appendix A's characterHeight)."
+  "The standing height of the creature RUN simulated (creature-height: appendix A's
+characterHeight, the root box's height, for the Sims creature)."
   (%run-body-height run))
 
 (define (run-scene-offset run)
@@ -133,7 +134,7 @@ beam, #(0 0 0) on the ground."
 (define exit-reasons
   ;; Every exit reason, in the simulator's order.
   '(completed max-height inactive backwards horizontal ground-contact
-              bad-output non-finite out-of-bounds too-fast crossed))
+              bad-output non-finite out-of-bounds too-fast crossed fallen))
 
 (define* (make-run-record #:key steps exit-reason (failed #f) start-position final-position
                           max-position min-position min-forward min-up energy ground-contacts

@@ -29,6 +29,8 @@
             creature-bodies
             creature-mass
             creature-height
+            creature-length
+            creature-feet
             task?
             make-task
             make-expression-task
@@ -67,12 +69,14 @@
   "Karl Sims' five-box creature (thesis 4.0.6.1): a body and two two-segment arms, six DOFs."
   (%sims-creature))
 
-(define* (bvh->creature file #:key (limits #f) (name #f))
-  "A creature built from the hierarchy of the BVH FILE: one box per BVH joint, one hinge or
-universal joint per non-root joint (docs/sim.md, \"BVH import and export\"). #:limits names a
-joint-limits sidecar file; #:name the creature (default: the file's stem). The creature is
-registered by name, so .gp files naming it can be read."
-  (%bvh->creature file limits name))
+(define* (bvh->creature file #:key (limits #f) (name #f) (strength 1.0))
+  "A creature built from the hierarchy of the BVH FILE: one box per BVH joint (flat boxes on
+the ground for the feet), one hinge or universal joint per non-root joint, each joint's torque
+limit #:strength times the largest gravity torque it carries (docs/bvh.md). #:limits names a
+joint-limits sidecar file (ranges, (strength JOINT N) and (feet JOINT...) entries); #:name the
+creature (default: the file's stem). The creature is registered by name, so .gp files naming
+it can be read."
+  (%bvh->creature file limits name strength))
 
 (define (creature? obj)
   "True if OBJ is a creature."
@@ -95,8 +99,19 @@ registered by name, so .gp files naming it can be read."
   (%creature-mass creature))
 
 (define (creature-height creature)
-  "The height of CREATURE's root body (appendix A's characterHeight)."
+  "The standing height of CREATURE: its rest pose's highest box corner minus its lowest (2 for
+the Sims creature, whose root box is the whole height: appendix A's characterHeight). The
+max-height and fallen constraints and the height style point use it."
   (%creature-height creature))
+
+(define (creature-length creature)
+  "The body length of CREATURE: the largest extent of its rest pose (5.2 m for the Sims
+creature's arm span, the height for a standing humanoid). Distances in body lengths use it."
+  (%creature-length creature))
+
+(define (creature-feet creature)
+  "The bodies CREATURE stands on, as symbols ('() for the Sims creature)."
+  (%creature-feet creature))
 
 (define-method (write (creature <creature>) port)
   "Write CREATURE as #<creature NAME, N DOFs>."
@@ -142,22 +157,31 @@ constraints-fail, trace. '() for an expression task."
   '((max-height . 2.0) (inactivity . (100 0.02)) (forward . 0.2) (horizontal . 0.3)
     (ground-contact . #t)))
 
+(define extra-constraint-defaults
+  ;; evomotion's own constraints: on only when named, never by 'all (the thesis's tasks keep
+  ;; exactly the thesis's constraints). fallen: the root below 0.4 of the standing height.
+  '((fallen . 0.4)))
+
 (define (constraint-settings constraints)
-  "The settings alist for #:constraints: 'all (every constraint at its thesis threshold),
-'none, or a list whose items are a constraint name (max-height inactivity forward horizontal
-ground-contact) or (NAME . THRESHOLD), e.g. '(max-height (forward . 0.5) (inactivity 50 0.01));
-constraints not listed are off."
-  (cond ((eq? constraints 'all) constraint-defaults)
+  "The settings alist for #:constraints: 'all (every constraint of thesis 5.2 at its thesis
+threshold), 'none, or a list whose items are a constraint name (max-height inactivity forward
+horizontal ground-contact fallen) or (NAME . THRESHOLD), e.g. '(max-height (forward . 0.5)
+(inactivity 50 0.01) (fallen 0.5 contact)); constraints not listed are off. fallen is never
+part of 'all."
+  (define known (append constraint-defaults extra-constraint-defaults))
+  (cond ((eq? constraints 'all)
+         (append constraint-defaults (map (lambda (c) (cons (car c) #f)) extra-constraint-defaults)))
+        ((eq? constraints 'none) (map (lambda (c) (cons (car c) #f)) known))
         ((eq? constraints 'none) (map (lambda (c) (cons (car c) #f)) constraint-defaults))
         ((list? constraints)
          (let ((given (map (lambda (item)
                              (let ((name (if (pair? item) (car item) item)))
-                               (unless (assq name constraint-defaults)
+                               (unless (assq name known)
                                  (raise-usage-error "make-task" "unknown constraint ~s; known: ~s" name
-                                                    (map car constraint-defaults)))
-                               (if (pair? item) item (assq name constraint-defaults))))
+                                                    (map car known)))
+                               (if (pair? item) item (assq name known))))
                            constraints)))
-           (map (lambda (c) (or (assq (car c) given) (cons (car c) #f))) constraint-defaults)))
+           (map (lambda (c) (or (assq (car c) given) (cons (car c) #f))) known)))
         (else (raise-usage-error "make-task" "#:constraints must be 'all, 'none or a list, not ~s"
                                  constraints))))
 
@@ -203,7 +227,7 @@ by the name a checkpoint records. Returns TASK."
 
 (define* (make-task #:key (name #f) (creature (sims-creature)) (scene 'ground) (max-steps 2500)
                     (constraints 'all) (constraints-fail #f) (gravity -9.81) (target #f) (trace '())
-                    (friction 1.0) (motor-gain 20.0) (motor-fmax 50.0)
+                    (friction 1.0) (motor-gain 20.0) (motor-fmax 50.0) (solver 'auto)
                     (operators default-operator-names) (fitness thesis-base-fitness)
                     (style-points default-style-points) (phase gritz-phase) (settings '()))
   "A simulation task: CREATURE in SCENE ('ground or 'beam) for at most MAX-STEPS steps with
@@ -211,7 +235,10 @@ the #:constraints (see docs/scheme.md: 'all, 'none or a list such as '(max-heigh
 0.5))), #:gravity (Y acceleration, or #(X Y Z)), #:target #(X Y Z) or #f, #:trace channel
 names to record; #:friction the Coulomb friction of every contact (#f: infinite, appendix
 F's dInfinity), #:motor-gain and #:motor-fmax the creature's joint motors (docs/tuning.md
-gives the reasons for the defaults 1.0, 20 and 50); #:operators an operator set or a list of
+gives the reasons for the defaults 1.0, 20 and 50; a BVH creature's joints carry their own
+torque limits, docs/bvh.md); #:solver 'step (dWorldStep), '(quickstep ITERATIONS) or 'auto
+(dWorldStep for the Sims creature and other figures of at most 8 joints, QuickStep with 100
+iterations for larger ones; docs/sim.md, \"Solver choice\"); #:operators an operator set or a list of
 primitive names (the creature's inputs are added); #:fitness (lambda (run phase) ...),
 #:style-points ((NAME . (lambda (run) PENALTY)) ...), #:phase (lambda (generation
 generations) ...). #:settings is a raw settings alist applied last (keys as task-settings).
@@ -222,7 +249,7 @@ With a #:name the task is also registered."
                               (append `((max-steps . ,max-steps) (gravity . ,gravity) (target . ,target)
                                         (trace . ,(map (lambda (t) (if (pair? t) (input->string t) t)) trace))
                                         (friction . ,friction) (motor-gain . ,motor-gain)
-                                        (motor-fmax . ,motor-fmax)
+                                        (motor-fmax . ,motor-fmax) (solver . ,solver)
                                         (constraints-fail . ,constraints-fail))
                                       (constraint-settings constraints)
                                       settings)))
@@ -256,7 +283,7 @@ constant (0: inputs only). With a #:name the task is also registered."
                     (max-steps unchanged) (constraints unchanged) (constraints-fail unchanged)
                     (gravity unchanged) (target unchanged) (trace unchanged)
                     (friction unchanged) (motor-gain unchanged) (motor-fmax unchanged)
-                    (operators unchanged) (fitness unchanged) (style-points unchanged)
+                    (solver unchanged) (operators unchanged) (fitness unchanged) (style-points unchanged)
                     (phase unchanged) (settings '()))
   "A new task: TASK with the given fields changed (same keywords as make-task), e.g.
 (task-with walk-task #:max-steps 500). The name is kept unless #:name is given; a derived task
@@ -280,6 +307,7 @@ is not registered (register-task! it under a new name if a checkpointed run must
                        (if (eq? friction unchanged) '() `((friction . ,friction)))
                        (if (eq? motor-gain unchanged) '() `((motor-gain . ,motor-gain)))
                        (if (eq? motor-fmax unchanged) '() `((motor-fmax . ,motor-fmax)))
+                       (if (eq? solver unchanged) '() `((solver . ,solver)))
                        (if (eq? constraints unchanged) '() (constraint-settings constraints))
                        settings))
              (def (%task-def-with def changes))

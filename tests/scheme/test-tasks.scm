@@ -62,6 +62,31 @@
   (let ((t (make-task #:name 'test-registered #:max-steps 10)))
     (test-eq (find-task 'test-registered) t)))
 
+(test-group "figures: scales, feet, fallen and the solver (issue 12)"
+  (let ((toe (bvh->creature (data-file "toe-rig.bvh") #:limits (data-file "toe-rig.limits"))))
+    (test-approximate "standing height of the whole rest pose" 1.76 (creature-height toe) 1e-9)
+    (test-approximate 1.76 (creature-length toe) 1e-9)
+    (test-equal '(l_foot l_toe r_foot r_toe) (creature-feet toe))
+    (test-approximate "the Sims creature's arm span" 5.2 (creature-length sims) 1e-9)
+    (test-equal '() (creature-feet sims))
+    (test-equal "a negative strength" 'wrong-type-arg
+      (car (condition-of (lambda () (bvh->creature (data-file "toe-rig.bvh") #:strength -1)))))
+    (let ((t (task-with walk-task #:creature toe #:constraints '(horizontal (fallen 0.4 contact)))))
+      (test-equal '(0.4 contact) (assq-ref (task-settings t) 'fallen))
+      (test-equal "auto: QuickStep for a figure of 14 joints" 'auto (assq-ref (task-settings t) 'solver))))
+  (test-equal "fallen is not part of 'all" #f (assq-ref (task-settings walk-task) 'fallen))
+  (test-equal 'auto (assq-ref (task-settings walk-task) 'solver))
+  (test-equal 0.3 (assq-ref (task-settings (task-with walk-task #:constraints '((fallen . 0.3)))) 'fallen))
+  (test-equal '(quickstep 50) (assq-ref (task-settings (task-with walk-task #:solver '(quickstep 50))) 'solver))
+  (test-equal '(100 0.01 body-lengths)
+    (assq-ref (task-settings (task-with walk-task #:constraints '((inactivity 100 0.01 body-lengths)))) 'inactivity))
+  (test-equal "the contact clause needs feet" 'evomotion-usage-error
+    (car (condition-of (lambda () (task-with walk-task #:constraints '((fallen 0.4 contact)))))))
+  (test-equal "a bad solver" 'evomotion-usage-error
+    (car (condition-of (lambda () (task-with walk-task #:solver 'fast)))))
+  (test-equal "a bad fraction" 'evomotion-usage-error
+    (car (condition-of (lambda () (task-with walk-task #:constraints '((fallen . 2))))))))
+
 (test-group "simulate"
   (let* ((c (random-controller short-walk #:seed 4))
          (a (simulate c short-walk))
