@@ -50,7 +50,7 @@
 
 (define (run-exit-reason run)
   "Why RUN ended, a symbol: completed, max-height, inactive, backwards, horizontal,
-ground-contact (constraint exits), bad-output, non-finite, out-of-bounds, too-fast (the
+ground-contact, fallen (constraint exits), bad-output, non-finite, out-of-bounds, too-fast (the
 health guard, which fails the run), crossed (a beam run whose root passed the beam's far
 end: the task is done), out-of-time (the task's episode-seconds budget ran out; failed, and
 dependent on the machine) or interrupted (Ctrl-C stopped the episode; failed)."
@@ -127,7 +127,8 @@ setting), else #f. CHANNEL is a name such as \"(pos y root)\", '(pos y root), 't
   (begin (check-run "run-max-steps" run) (%run-max-steps run)))
 
 (define (run-body-height run)
-  "The height of the root body of the creature RUN simulated (appendix A's characterHeight)."
+  "The standing height of the creature RUN simulated (creature-height: appendix A's
+characterHeight, the root box's height, for the Sims creature)."
   (begin (check-run "run-body-height" run) (%run-body-height run)))
 
 (define (run-scene-offset run)
@@ -142,7 +143,7 @@ beam, #(0 0 0) on the ground."
 (define exit-reasons
   ;; Every exit reason, in the simulator's order.
   '(completed max-height inactive backwards horizontal ground-contact
-              bad-output non-finite out-of-bounds too-fast crossed out-of-time interrupted))
+              bad-output non-finite out-of-bounds too-fast crossed out-of-time interrupted fallen))
 
 (define*/checked (make-run-record #:key steps exit-reason (failed #f) start-position final-position
                           max-position min-position min-forward min-up energy ground-contacts
