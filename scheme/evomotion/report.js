@@ -121,6 +121,7 @@
     root = gltf.scene.children[0];
     // The root's path on the floor (or the beam): the root joint node's keyed positions.
     var track = clip && clip.tracks.filter(function (k) { return k.name === root.name + '.position'; })[0];
+    gltf.scene.updateMatrixWorld(true);
     var beam = gltf.scene.getObjectByName('beam');
     var trailY = beam ? new THREE.Box3().setFromObject(beam).max.y + 0.004 : 0.004;
     if (track) {
@@ -128,7 +129,7 @@
       for (var k = 0; k < track.times.length; ++k)
         pts.push(new THREE.Vector3(track.values[3 * k], trailY, track.values[3 * k + 2]));
       var line = new THREE.Line(new THREE.BufferGeometry().setFromPoints(pts),
-                                new THREE.LineBasicMaterial({ color: 0xd9731a }));
+                                new THREE.LineBasicMaterial({ color: 0x1f3a93 }));
       scene.add(line);
     }
     mixer.setTime(0);

@@ -226,27 +226,28 @@ history), read up to its first controller."
           ((> m 0) (format #f "~a min ~4,1f s" m r))
           (else (format #f "~,1f s" r)))))
 
-(define* (write-run-report file #:key task settings history best (seconds #f) (threads #f)
+(define* (write-run-report file #:key task (settings '()) (history '()) best (seconds #f) (threads #f)
                            (status #f) (fps 30))
   "Write the run report FILE (HTML, one self-contained file): TASK (a task) evolved with the
 evolve SETTINGS alist, its HISTORY (one alist per generation, as in result-history or
 read-stats), its BEST controller, the wall time SECONDS and THREADS (#f: not recorded) and the
 STATUS text (complete, interrupted, ...). For a simulation task the best controller is
-replayed once for its distance and its motion (glTF at #:fps, inlined with three.js)."
+replayed once for its distance and its motion (glTF at #:fps, inlined with three.js). With no
+HISTORY (the default) it is a replay report of BEST alone: no curves, no run statistics."
   (unless (task? task) (raise-usage-error "write-run-report" "#:task must be a task, not ~s" task))
-  (unless (and (list? history) (pair? history))
-    (raise-usage-error "write-run-report" "#:history must be a non-empty list of generation entries"))
+  (unless (and (list? history) (every pair? history))
+    (raise-usage-error "write-run-report" "#:history must be a list of generation entries (alists)"))
   (unless (controller? best) (raise-usage-error "write-run-report" "#:best must be a controller, not ~s" best))
   (let* ((sim? (task-def task))
          (motion (and sim? (%gltf-base64 best (task-def task) (exact->inexact fps))))
          (run (and motion (cdr motion)))
          (scripts (and sim? (three-scripts)))
-         (last-entry (last history))
+         (last-entry (if (pair? history) (last history) '()))
          (gens (map (lambda (e) (exact->inexact (assq-ref e 'generation))) history))
          (term-names (map car (or (assq-ref last-entry 'terms) '())))
          (task-label (if (task-name task) (symbol->string (task-name task)) "(unnamed task)"))
          (meta (controller-meta best))
-         (fitness (or (assq-ref meta 'fitness) (assq-ref last-entry 'best))))
+         (fitness (or (assq-ref meta 'fitness) (assq-ref last-entry 'best) "-")))
     (define (distance-rows)
       (if (not run)
           '()
@@ -292,9 +293,12 @@ replayed once for its distance and its motion (glTF at #:fps, inlined with three
             "<meta name=\"viewport\" content=\"width=device-width, initial-scale=1\">"
             "<title>evomotion: " (html task-label) "</title><style>" (read-text (data-file "report.css")) "</style></head>\n<body>\n"
             "<h1>" (html task-label) "</h1>"
-            (format #f "<p class=\"lead\">~a generations of ~a, ~a; best fitness ~a</p>\n"
-                    (length history) (html (or (assq-ref settings 'pop) "?")) (html (or status "finished"))
-                    (html (number-text fitness)))
+            (if (pair? history)
+                (format #f "<p class=\"lead\">~a generations of ~a, ~a; best fitness ~a</p>\n"
+                        (length history) (html (or (assq-ref settings 'pop) "?")) (html (or status "finished"))
+                        (html (number-text fitness)))
+                (format #f "<p class=\"lead\">A replay of one controller (fitness ~a); no evolution history</p>\n"
+                        (html (number-text fitness))))
             (if sim?
                 (string-append
                  "<h2>Best motion</h2>"
@@ -318,15 +322,15 @@ replayed once for its distance and its motion (glTF at #:fps, inlined with three
                      ("wall time" . ,(html (if seconds (duration-text seconds) "not recorded")))
                      ("threads" . ,(html (or threads "not recorded")))
                      ("best fitness" . ,(html (number-text fitness)))
-                     ("best found in generation" . ,(html (or (assq-ref meta 'generation) (assq-ref last-entry 'generation))))
+                     ("best found in generation" . ,(html (or (assq-ref meta 'generation) (assq-ref last-entry 'generation) "-")))
                      ("evomotion" . ,(html %evomotion-version))))
             (if (null? settings) "" (string-append "<div><h3>evolve settings</h3>" (table (settings-rows settings)) "</div>"))
             (if (null? (task-settings task)) ""
                 (string-append "<div><h3>task settings</h3>" (table (settings-rows (task-settings task))) "</div>"))
-            "</div>\n<h2>Curves</h2>" (plots)
+            "</div>\n" (if (pair? history) (string-append "<h2>Curves</h2>" (plots)) "")
             "\n<h2>Best controller</h2><p class=\"lead\">Each DOF's genome after genome-simplify (the same function; best.gp holds the genomes as evolved).</p>"
             (program)
-            "\n<footer>Written by evomotion " (html %evomotion-version) ". The motion is the best controller replayed: its glTF (best.glb) is inlined.</footer>\n"
+            "\n<footer>Written by evomotion " (html %evomotion-version) ". The motion is the controller replayed and exported as glTF (for an evolve run: the bytes of best.glb), inlined with three.js r111.</footer>\n"
             (if scripts
                 (string-append
                  (string-concatenate (map (lambda (s) (string-append "<script>" s "\n</script>\n")) scripts))

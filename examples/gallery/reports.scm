@@ -1,0 +1,21 @@
+;;; The gallery's replay reports (docs/gallery.md): one self-contained HTML page per gallery
+;;; controller, each replayed on its task and played in the browser (docs/scheme.md, "The run
+;;; report"). No evolution: a few seconds in all.
+;;;
+;;;   build/bin/evomotion examples/gallery/reports.scm docs/gallery
+(use-modules (evomotion) (srfi srfi-1))
+
+(define here (canonicalize-path (dirname (car (command-line)))))
+(load (string-append here "/wave-task.scm"))
+
+(define out (if (> (length (command-line)) 1) (cadr (command-line)) "docs/gallery"))
+(unless (file-exists? out) (mkdir out))
+
+(for-each
+ (lambda (entry)
+   (let* ((name (car entry)) (task (cdr entry))
+          (file (string-append out "/" name ".html")))
+     (write-run-report file #:task task #:best (read-controller (string-append here "/" name ".gp"))
+                       #:status (string-append "replay of examples/gallery/" name ".gp"))
+     (format #t "wrote ~a~%" file)))
+ `(("walker" . ,walk-task) ("beam" . ,balance-task) ("wave" . ,wave-task)))
