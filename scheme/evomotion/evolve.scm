@@ -537,7 +537,7 @@ the checkpoint's task settings applied."
 
 (define (thread-count threads)
   "The simulation threads #:threads THREADS gives (0: one per core)."
-  (if (and (integer? threads) (> threads 0)) threads (current-processor-count)))
+  (if (and (integer? threads) (> threads 0)) threads ((@ (ice-9 threads) current-processor-count))))
 
 (define* (write-result result dir #:key (seconds #f) (threads #f))
   "Write RESULT's best.gp, best.bvh and best.glb (simulation tasks) and stats.tsv into DIR,

@@ -1,7 +1,7 @@
 ;;; Animation out: export-gltf, the files #:out writes (best.glb, run.scm, report.html),
 ;;; report-run and evomotion --report, and their errors. Leaves report-run/ in the working
 ;;; directory (build/tests/scheme): the run whose report.html the browser test opens.
-(use-modules (srfi srfi-64) (srfi srfi-1) (ice-9 textual-ports) (evomotion) (evomotion primitives) (harness))
+(use-modules (srfi srfi-64) (srfi srfi-1) (ice-9 textual-ports) (ice-9 threads) (evomotion) (evomotion primitives) (harness))
 
 (test-begin "report")
 
@@ -137,5 +137,16 @@
     (let ((c (condition-of (lambda () (report-run bad)))))
       (test-equal "a bad run.scm: a parse error" 'evomotion-parse-error (car c))
       (test-equal "at the bad form's line" 2 (list-ref (list-ref c 4) 1)))))
+
+(test-group "an expression task with #:threads 0"
+  (let* ((dir (temp-file "expr"))
+         (t (make-expression-task #:name 'report-expr #:fitness (lambda (c phase) 1.0))))
+    (quietly (lambda () (evolve t #:pop 4 #:generations 1 #:out dir)))
+    (test-equal "run.scm counts #:threads 0 as one per core" (current-processor-count)
+      (assq-ref (read-run-info (string-append dir "/run.scm")) 'threads))
+    (let ((text (slurp (string-append dir "/report.html"))))
+      (test-assert "a report without a motion" (and (string-contains text "<h1>report-expr</h1>")
+                                                    (not (string-contains text "motion-data"))))
+      (test-assert "but with its program" (string-contains text "<div class=\"dof\">f ")))))
 
 (test-exit "report")
