@@ -88,7 +88,7 @@ async function differing(page, a, b) {
       headless: true,
       args: ['--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--no-sandbox', '--disable-background-networking',
              '--no-first-run'],
-      viewport: { width: 720, height: 640 },
+      viewport: { width: 640, height: 600 },
     });
     const page = context.pages()[0] || (await context.newPage());
     const problems = [];
