@@ -313,7 +313,7 @@ TEST_CASE("a BVH figure's joint nodes carry the BVH names at the BVH joints", "[
   }
 }
 
-TEST_CASE("the beam scene adds the beam as a static box; options turn it off", "[gltf]") {
+TEST_CASE("the beam scene adds the beam as a static box, and an option turns it off", "[gltf]") {
   TaskDef t = beam_task();
   t.episode.max_steps = 30;
   const evo::Controller k = sim_test::constant_controller(t.creature, 0.0);
