@@ -908,7 +908,7 @@ the checkpoint's task settings applied."
 
 (define (thread-count threads)
   "The simulation threads #:threads THREADS gives (0: one per core)."
-  (if (and (integer? threads) (> threads 0)) threads (current-processor-count)))
+  (if (and (integer? threads) (> threads 0)) threads ((@ (ice-9 threads) current-processor-count))))
 
 (define* (write-result result dir #:key (seconds #f) (threads #f))
   "Write RESULT's best.gp, best.bvh (30 fps) and best.glb (simulation tasks), stats.tsv,
