@@ -298,6 +298,15 @@ SCM prim_creature_length(SCM c) {
   return scm_from_double(creature_of(c).def.body_length());
 }
 
+/// (%creature-stance-problem CR): #f if the rest pose can stand, else why not (a string).
+SCM prim_creature_stance(SCM c) {
+  require(is_creature(c), c, 1, "creature-stance-problem", "creature");
+  return guarded("creature-stance-problem", [&] {
+    const std::string why = sim::stance_problem(creature_of(c).def);
+    return why.empty() ? SCM_BOOL_F : make_string(why);
+  });
+}
+
 /// (%creature-feet CR): the names of the foot bodies, as symbols.
 SCM prim_creature_feet(SCM c) {
   require(is_creature(c), c, 1, "creature-feet", "creature");
@@ -385,6 +394,7 @@ void init_task_glue() {
   define_primitive("%creature-height", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_height));
   define_primitive("%creature-length", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_length));
   define_primitive("%creature-feet", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_feet));
+  define_primitive("%creature-stance-problem", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_stance));
   define_primitive("%walk-task-def", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_walk_task));
   define_primitive("%beam-task-def", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_beam_task));
   define_primitive("%task-def?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_task_p));

@@ -31,6 +31,7 @@
             creature-height
             creature-length
             creature-feet
+            creature-stance-problem
             task?
             make-task
             make-expression-task
@@ -112,6 +113,12 @@ creature's arm span, the height for a standing humanoid). Distances in body leng
 (define (creature-feet creature)
   "The bodies CREATURE stands on, as symbols ('() for the Sims creature)."
   (%creature-feet creature))
+
+(define (creature-stance-problem creature)
+  "#f if CREATURE's rest pose can stand (its centre of mass over the support area of its feet),
+else why not, a string: \"no feet\" or where the centre of mass lies (docs/bvh.md, \"Rigs that
+cannot stand\")."
+  (%creature-stance-problem creature))
 
 (define-method (write (creature <creature>) port)
   "Write CREATURE as #<creature NAME, N DOFs>."

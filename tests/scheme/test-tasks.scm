@@ -69,6 +69,8 @@
     (test-equal '(l_foot l_toe r_foot r_toe) (creature-feet toe))
     (test-approximate "the Sims creature's arm span" 5.2 (creature-length sims) 1e-9)
     (test-equal '() (creature-feet sims))
+    (test-equal "the toe rig can stand" #f (creature-stance-problem toe))
+    (test-equal "no feet" (creature-stance-problem (bvh->creature (data-file "no-feet.bvh"))))
     (test-equal "a negative strength" 'wrong-type-arg
       (car (condition-of (lambda () (bvh->creature (data-file "toe-rig.bvh") #:strength -1)))))
     (let ((t (task-with walk-task #:creature toe #:constraints '(horizontal (fallen 0.4 contact)))))
