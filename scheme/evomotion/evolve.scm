@@ -53,7 +53,6 @@
             result-settings
             history->tsv
             write-stats
-            read-stats
             write-result
             replay
             controller-task
@@ -245,7 +244,7 @@ best controller's nodes that genome-simplify removes), limit (the size or depth 
 generation was bred under); for simulation tasks distance (the best's displacement along +Z
 in metres), body-lengths (that over the root body's height) and steps (the best's run
 length); then one column per style-point term of the best individual (its raw penalty).
-read-stats reads it back."
+read-stats (evomotion report) reads it back."
   (require-argument "history->tsv" (and (list? history) (every history-entry? history))
                     "the history must be a list of history entries (result-history)" history)
   (let* ((term-names (if (null? history) '() (map car (assq-ref (car history) 'terms))))
@@ -278,34 +277,6 @@ read-stats reads it back."
                     "the history must be a list of history entries (result-history)" history)
   (require-argument "write-stats" (and (string? file) (not (string-null? file))) "the file must be a file name" file)
   (%write-file-atomic file (history->tsv history)))
-
-(define (read-stats file)
-  "Read the stats.tsv FILE (as write-stats writes it) back into a history: one alist per
-generation with the columns as keys (numbers as written) and the style-point terms under
-'terms. Raises an evomotion-parse-error naming the file and line of a malformed row."
-  (define (fail line fmt . args)
-    (throw 'evomotion-parse-error "read-stats" "~A:~A:1: ~A"
-           (list file line (apply format #f fmt args)) (list file line 1 (apply format #f fmt args))))
-  (let* ((lines (filter (lambda (l) (not (string-null? l)))
-                        (string-split (call-with-input-file file (@ (ice-9 textual-ports) get-string-all)) #\newline)))
-         (header (if (null? lines) (fail 1 "empty file; expected a header line") (map string->symbol (string-split (car lines) #\tab))))
-         (known (append base-columns run-columns)))
-    (unless (equal? (list-head header (min (length header) (length base-columns))) base-columns)
-      (fail 1 "expected the header ~a" (string-join (map symbol->string base-columns) " ")))
-    (map (lambda (line n)
-           (let ((cells (string-split line #\tab)))
-             (unless (= (length cells) (length header))
-               (fail n "expected ~a columns, found ~a" (length header) (length cells)))
-             (let ((values (map (lambda (cell)
-                                  (let ((v (false-if-exception (with-input-from-string cell read))))
-                                    (if (or (real? v) (symbol? v)) v
-                                        (fail n "expected a number, found ~s" cell))))
-                                cells)))
-               (let loop ((h header) (v values) (entry '()) (terms '()))
-                 (cond ((null? h) (reverse (cons (cons 'terms (reverse terms)) entry)))
-                       ((memq (car h) known) (loop (cdr h) (cdr v) (cons (cons (car h) (car v)) entry) terms))
-                       (else (loop (cdr h) (cdr v) entry (cons (cons (car h) (car v)) terms))))))))
-         (cdr lines) (iota (length (cdr lines)) 2))))
 
 ;;; Progress
 
@@ -464,10 +435,12 @@ metadata, enough for replay to rebuild the task and score the run as evolve did,
                                     ,@more))
      (task-operators task) "best")))
 
-(define* (controller-task controller #:key (task #f) (who "controller-task"))
+(define*/checked (controller-task controller #:key (task #f) (who "controller-task"))
   "The task CONTROLLER (e.g. read from a best.gp) was evolved on: #:task, else the task
 registered under its (task NAME) metadata, with its (task-settings ...) applied. A name that
 is not registered is a usage error (WHO names the procedure)."
+  (require-argument who (controller? controller) "the first argument must be a controller" controller)
+  (require-argument who (or (not task) (task? task)) "#:task must be #f or a task" task)
   (let* ((meta (controller-meta controller))
          (name (assq-ref meta 'task))
          (base (or task (and name (find-task name))
@@ -477,11 +450,13 @@ is not registered is a usage error (WHO names the procedure)."
                        (or (assq-ref meta 'task-settings) '()))))
     (if (and (pair? changes) (task-def base)) (task-with base #:settings changes) base)))
 
-(define* (replay file #:key (task #f))
+(define*/checked (replay file #:key (task #f))
   "Rebuild the task a best.gp FILE (written by evolve's #:out or write-result) was evolved on
 (controller-task) and score the controller as evolve did; returns two values: the fitness and
 the run record. The fitness is scored at the file's (phase P) (1.0 if absent); for a file
 evolve wrote it equals the file's (fitness F) exactly."
+  (require-argument "replay" (and (string? file) (not (string-null? file))) "the first argument must be a file name" file)
+  (require-argument "replay" (or (not task) (task? task)) "#:task must be #f or a task" task)
   (let* ((c (read-controller file))
          (t (controller-task c #:task task #:who "replay"))
          (run (if (task-def t) (simulate c t) ((task-evaluate t) c)))

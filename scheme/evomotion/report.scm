@@ -90,32 +90,35 @@ form for anything but (evomotion-run 1) followed by (KEY VALUE) forms."
     #:encoding "UTF-8"))
 
 (define (read-stats file)
-  "The history that stats.tsv FILE records, oldest first: one alist per row with the columns
-as keys (generation best mean median mean-size distinct invalid phase best-size best-introns
-limit), the style-point columns after them collected under 'terms. Raises an
-evomotion-parse-error naming the line and column of a bad header or value."
+  "The history that stats.tsv FILE (write-stats) records, oldest first: one alist per row with
+the columns as keys (generation best mean median mean-size distinct invalid phase best-size
+best-introns limit, then distance body-lengths steps for simulation tasks), the style-point
+columns after them collected under 'terms, and a live run's edits column under 'edits. Raises
+an evomotion-parse-error naming the line and column of a bad header or value."
   (let* ((text (call-with-input-file file get-string-all #:encoding "UTF-8"))
          (lines (filter (lambda (l) (not (string-null? l))) (string-split text #\newline))))
-    (when (null? lines) (parse-fail "report-run" file 1 1 "empty; expected a header line"))
+    (when (null? lines) (parse-fail "read-stats" file 1 1 "empty; expected a header line"))
     (let* ((header (map string->symbol (string-split (car lines) #\tab)))
-           (known '(generation best mean median mean-size distinct invalid phase best-size best-introns limit))
+           (known '(generation best mean median mean-size distinct invalid phase best-size best-introns limit
+                    distance body-lengths steps edits))
            (terms (filter (lambda (c) (not (memq c known))) header)))
       (unless (and (pair? header) (eq? (car header) 'generation))
-        (parse-fail "report-run" file 1 1 "expected a header starting with generation"))
+        (parse-fail "read-stats" file 1 1 "expected a header starting with generation"))
       (let loop ((rows (cdr lines)) (n 2) (acc '()))
         (if (null? rows)
             (reverse acc)
             (let ((fields (string-split (car rows) #\tab)))
               (unless (= (length fields) (length header))
-                (parse-fail "report-run" file n 1 "~a fields, but the header names ~a" (length fields) (length header)))
+                (parse-fail "read-stats" file n 1 "~a fields, but the header names ~a" (length fields) (length header)))
               (let* ((columns
                       (let fields-loop ((fs fields) (col 1) (out '()))
                         (if (null? fs)
                             (reverse out)
                             (let ((v (catch #t (lambda () (with-input-from-string (car fs) read))
-                                       (lambda _ (parse-fail "report-run" file n col "unreadable value ~s" (car fs))))))
-                              (unless (or (number? v) (symbol? v))
-                                (parse-fail "report-run" file n col "expected a number, not ~s" (car fs)))
+                                       (lambda _ (parse-fail "read-stats" file n col "unreadable value ~s" (car fs))))))
+                              (unless (or (number? v) (symbol? v)
+                                          (and (list? v) (eq? (list-ref header (- (length header) (length fs))) 'edits)))
+                                (parse-fail "read-stats" file n col "expected a number, not ~s" (car fs)))
                               (fields-loop (cdr fs) (+ col 1 (string-length (car fs))) (cons v out))))))
                      (row (map cons header columns)))
                 (loop (cdr rows) (+ n 1)

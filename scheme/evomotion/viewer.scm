@@ -232,7 +232,7 @@ XS; a non-finite y leaves a gap. At most 8 series; XS must be finite; the size a
   (let ((file (string-append dir "/stats.tsv")))
     (unless (file-exists? file)
       (raise-usage-error "plot-runs" "~a has no stats.tsv (is it a finished run's #:out directory?)" dir))
-    ((eval 'read-stats (resolve-module '(evomotion evolve))) file)))
+    ((eval 'read-stats (resolve-module '(evomotion report))) file)))
 
 (define (svg->png svg png)
   "Convert the SVG file SVG to the PNG file PNG with rsvg-convert (librsvg2-bin), written to a

@@ -47,7 +47,7 @@
 (define out (string-append (getcwd) "/report-run"))
 (define result
   (quietly (lambda () (evolve task #:pop 6 #:generations 2 #:seed 5 #:threads 1 #:seeds (list walker)
-                              #:checkpoint (string-append out "/checkpoints") #:out out))))
+                              #:checkpoint (string-append out "/checkpoints") #:overwrite #t #:out out))))
 
 (test-group "#:out"
   (for-each (lambda (f) (test-assert (string-append "writes " f) (file-exists? (string-append out "/" f))))
