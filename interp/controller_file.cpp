@@ -14,7 +14,7 @@ namespace {
 }
 
 /// Canonical text of a number datum: an integer written with digits only keeps every digit
-/// (sign and leading zeros dropped), so that a seed such as 2^64 - 1 in the metadata reads back
+/// (leading zeros dropped; the sign kept, "-0" included), so that a seed such as 2^64 - 1 in the metadata reads back
 /// exactly; any other number is format_number's shortest text.
 std::string number_text(const Datum& d) {
   std::string_view t = d.text;
@@ -22,7 +22,7 @@ std::string number_text(const Datum& d) {
   if (!t.empty() && (t.front() == '-' || t.front() == '+')) t.remove_prefix(1);
   if (t.empty() || t.find_first_not_of("0123456789") != std::string_view::npos) return format_number(d.number);
   const size_t first = t.find_first_not_of('0');
-  if (first == std::string_view::npos) return "0";
+  if (first == std::string_view::npos) return negative ? "-0" : "0";  // "-0" reads as -0.0: keep its sign
   return (negative ? "-" : "") + std::string(t.substr(first));
 }
 

@@ -426,3 +426,19 @@ TEST_CASE("a .gp file with 40,000 DOFs reads and writes (linear duplicate checks
   const ParseError e = file_error(text + " (dof d39999 2))");
   CHECK_THAT(e.message(), Catch::Contains("duplicate dof d39999; first defined at line 1"));
 }
+
+TEST_CASE("metadata zeros keep their sign through a write and a read", "[controller_file][faults]") {
+  // The fuzzer's find (tests/corpus/controller-file/fuzz-2aa25d8a18cf): "-0." read as -0.0,
+  // was written "-0" and then read back as the integer text "0", so the round trip changed it.
+  for (const char* zero : {"-0.", "-0", "0", "-00", "0.0", "-0e5"}) {
+    INFO("metadata value " << zero);
+    const std::string text = std::string("(controller (creature stick) (operators + -)\n  (meta (note ") + zero +
+                             "))\n  (dof a time))\n";
+    const ControllerFile f = read_controller_file(text, resolve);
+    const OperatorSet ops = file_operator_set(f, resolve(f.creature));
+    const std::string written = write_controller_file(f, ops);
+    const ControllerFile back = read_controller_file(written, resolve);
+    CHECK(back.meta == f.meta);
+    CHECK(write_controller_file(back, ops) == written);
+  }
+}
