@@ -412,7 +412,7 @@ TEST_CASE("write_controller_file refuses what the reader would refuse", "[contro
   REQUIRE(back.meta.size() == 4);
   CHECK(back.meta[0].second == "18446744073709551615");
   CHECK(back.meta[1].second == "7");
-  CHECK(back.meta[2].second == "0");
+  CHECK(back.meta[2].second == "-0");  // -0.0 keeps its sign (so "-0." reads back the same)
   CHECK(back.meta[3].second == "2.5");
 }
 
