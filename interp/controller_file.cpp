@@ -187,7 +187,12 @@ ControllerFile read_controller_file(std::string_view text, const InputResolver& 
         const Datum& e = form.items[k];
         if (e.kind != Datum::Kind::List || e.items.empty() || e.items[0].kind != Datum::Kind::Symbol)
           fail_at(file, e, "expected a meta entry (KEY VALUE...), found " + describe(e));
-        f.meta.emplace_back(e.items[0].text, items_text(e, 1));
+        std::string value = items_text(e, 1);
+        // write_controller_file refuses a '"' in a value (its text would not read back as
+        // written), so the reader refuses it too: whatever reads must write.
+        if (value.find('"') != std::string::npos)
+          fail_at(file, e, "meta " + e.items[0].text + ": a value cannot hold '\"'; use plain symbols and numbers");
+        f.meta.emplace_back(e.items[0].text, std::move(value));
       }
     } else {
       fail_at(file, form.items[0],

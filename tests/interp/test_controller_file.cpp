@@ -442,3 +442,12 @@ TEST_CASE("metadata zeros keep their sign through a write and a read", "[control
     CHECK(write_controller_file(back, ops) == written);
   }
 }
+
+TEST_CASE("a meta value holding a double quote is refused when read, as it is when written",
+          "[controller_file][faults]") {
+  // The fuzzer's find (tests/corpus/controller-file/fuzz-045463c89e3c): the reader accepted a
+  // '"' token in a meta value that write_controller_file then refused.
+  const ParseError e = file_error("(controller (creature stick) (operators + -)\n  (meta (note a \" b))\n  (dof a time))\n");
+  CHECK(e.line() == 2);
+  CHECK(std::string(e.what()).find("cannot hold") != std::string::npos);
+}
