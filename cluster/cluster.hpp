@@ -85,6 +85,8 @@ class MpiBackend : public sim::EvaluationBackend {
   void start(const sim::TaskDef& task, std::span<const evo::Controller* const> jobs, sim::RunRecord* out) override;
   /// Drives the exchange for up to `timeout_ms`; see sim::EvaluationBackend::wait.
   size_t wait(long timeout_ms) override;
+  /// The leading jobs whose records are in (sim::EvaluationBackend::ready).
+  size_t ready() const override;
   /// Stops handing out jobs; records still arriving for the batch are discarded.
   void cancel() override;
   /// Timing of rank 0's own threads only (workers' episodes are not timed).

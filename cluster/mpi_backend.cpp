@@ -51,6 +51,8 @@ struct MpiBackend::State {
   size_t next = 0;     // next job to hand out
   size_t done = 0;     // jobs whose records are in
   std::vector<std::string> errors;  // per job: "" or the error text
+  std::vector<uint8_t> final_flags;  // per job of the last batch: 1 once its record is in (no error)
+  size_t prefix = 0;                 // leading jobs known final (ready())
   bool local_busy = false;
   size_t local_first = 0, local_count = 0;
 
@@ -129,9 +131,10 @@ struct MpiBackend::State {
     for (uint64_t i = first; i < first + count; ++i) {
       const uint8_t ok = c.u8();
       std::string_view bytes = c.bytes();
-      if (ok)
+      if (ok) {
         out[i] = sim::decode_run_record(bytes);
-      else
+        final_flags[i] = 1;
+      } else
         errors[i] = std::string(bytes);
     }
     done += count;
@@ -161,6 +164,7 @@ struct MpiBackend::State {
     if (local_busy) {
       try {
         if (local->wait(0) == local_count) {
+          std::fill_n(final_flags.begin() + static_cast<long>(local_first), local_count, uint8_t{1});
           local_busy = false;
           done += local_count;
           moved = true;
@@ -242,6 +246,8 @@ void MpiBackend::start(const sim::TaskDef& task, std::span<const evo::Controller
   std::unique_lock<std::mutex> lk(s.m);
   s.free.wait(lk, [&] { return !s.active; });
   if (s.stopped) throw evo::UsageError("MpiBackend::start: the workers have been stopped");
+  s.final_flags.assign(jobs.size(), 0);
+  s.prefix = 0;
   if (jobs.empty()) return;
   if (!out) throw evo::UsageError("MpiBackend::start: no output array");
   std::string bytes;
@@ -295,6 +301,13 @@ size_t MpiBackend::wait(long timeout_ms) {
   s.end_batch(lk);
   if (!first_error.empty()) throw std::runtime_error(first_error);
   return n;
+}
+
+size_t MpiBackend::ready() const {
+  State& s = *state_;
+  std::lock_guard<std::mutex> lk(s.m);
+  while (s.prefix < s.final_flags.size() && s.final_flags[s.prefix]) ++s.prefix;
+  return s.prefix;
 }
 
 void MpiBackend::cancel() {

@@ -55,6 +55,10 @@ SCM prim_profile() {
   out = scm_cons(count("steps", static_cast<size_t>(p.workers.steps.steps)), out);
   out = scm_cons(count("episodes", static_cast<size_t>(p.workers.episodes)), out);
   out = scm_cons(count("threads", p.threads), out);
+  out = scm_cons(real("ready-late-seconds", p.ready_late_seconds), out);
+  out = scm_cons(real("ready-early-seconds", p.ready_early_seconds), out);
+  out = scm_cons(count("scored-late", p.scored_late), out);
+  out = scm_cons(count("scored-early", p.scored_early), out);
   out = scm_cons(count("duplicate-hits", p.duplicate_hits), out);
   out = scm_cons(count("cache-hits", p.cache_hits), out);
   out = scm_cons(count("simulated", p.simulated), out);

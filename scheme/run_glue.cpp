@@ -270,11 +270,15 @@ struct Slice {
   sim::PopulationEvaluator* evaluator;
   std::span<const Controller* const> population;  // Begin
   size_t done = 0;                                // Wait: jobs finished so far
+  long ms = 100;                                  // Wait: the slice's length
   std::exception_ptr error;
 };
 
 /// How long one wait slice lasts: Ctrl-C and the progress procedure are seen this often.
 constexpr long kSliceMs = 100;
+/// The slice with a READY procedure: records are handed on within this of arriving, so that
+/// scoring them overlaps the episodes still running.
+constexpr long kReadySliceMs = 5;
 
 /// Runs a slice outside Guile mode. Never throws (scm_without_guile is C).
 void* run_slice(void* data) {
@@ -282,7 +286,7 @@ void* run_slice(void* data) {
   try {
     switch (s->what) {
       case Slice::What::Begin: s->evaluator->begin(s->population); break;
-      case Slice::What::Wait: s->done = s->evaluator->wait(kSliceMs); break;
+      case Slice::What::Wait: s->done = s->evaluator->wait(s->ms); break;
       case Slice::What::Cancel: s->evaluator->cancel(); break;
     }
   } catch (...) {
@@ -291,18 +295,23 @@ void* run_slice(void* data) {
   return nullptr;
 }
 
-/// (%evaluate EV CONTROLLERS PROGRESS): a vector of run records, one per controller of the
-/// vector CONTROLLERS, or #f if SIGINT arrived. The population evaluator simulates equal
+/// (%evaluate EV CONTROLLERS PROGRESS [READY]): a vector of run records, one per controller of
+/// the vector CONTROLLERS, or #f if SIGINT arrived. The population evaluator simulates equal
 /// controllers once and reuses the previous call's records (sim::PopulationEvaluator). PROGRESS
-/// is #f or a procedure (DONE TOTAL) called on this thread while the jobs run.
-SCM prim_evaluate(SCM ev, SCM controllers, SCM progress) {
+/// is #f or a procedure (DONE TOTAL) called on this thread while the jobs run. READY is #f or a
+/// procedure (START END RECORDS) called on this thread as records arrive, in order and once
+/// per index: entries START..END-1 of the vector RECORDS (the vector returned at the end) are
+/// then final, while later ones may still run; the last call has END = the population size.
+SCM prim_evaluate(SCM ev, SCM controllers, SCM progress, SCM ready) {
   const char* subr = "evaluate";
+  if (SCM_UNBNDP(ready)) ready = SCM_BOOL_F;
   require(is_evaluator(ev), ev, 1, subr, "evaluator");
   require(scm_is_vector(controllers), controllers, 2, subr, "vector of controllers");
   const size_t n = scm_c_vector_length(controllers);
   for (size_t i = 0; i < n; ++i)
     require(is_controller(scm_c_vector_ref(controllers, i)), controllers, 2, subr, "vector of controllers");
   require(scm_is_false(progress) || is_procedure(progress), progress, 3, subr, "procedure or #f");
+  require(scm_is_false(ready) || is_procedure(ready), ready, 4, subr, "procedure or #f");
   return guarded(subr, [&](Frame& frame) -> SCM {
     EvaluatorBox& box = evaluator_of(ev);
     sim::PopulationEvaluator& pe = box.evaluator;
@@ -316,8 +325,9 @@ SCM prim_evaluate(SCM ev, SCM controllers, SCM progress) {
       pop[i] = &c.controller;
     }
     const sim::EvaluationStats before = pe.stats();
+    const bool streaming = scm_is_true(ready);
     auto slice = [&](Slice::What what) {
-      Slice s{what, &pe, pop, 0, nullptr};
+      Slice s{what, &pe, pop, 0, streaming ? kReadySliceMs : kSliceMs, nullptr};
       scm_without_guile(run_slice, &s);
       if (s.error) std::rethrow_exception(s.error);
       return s.done;
@@ -333,8 +343,24 @@ SCM prim_evaluate(SCM ev, SCM controllers, SCM progress) {
     } guard{pe};
     const size_t total = pe.jobs();
     size_t reported = 0;
+    SCM out = scm_c_make_vector(n, SCM_BOOL_F);
+    size_t delivered = 0;  // entries of `out` handed to READY
+    // Hands entries delivered..upto-1 to READY, setting them first from the call in progress
+    // (`early`: episodes still run) or not (after finish(), which set them).
+    auto deliver = [&](size_t upto, bool early) {
+      if (upto <= delivered) return;
+      const ScopedSeconds timing(prof ? (early ? &prof->ready_early_seconds : &prof->ready_late_seconds) : nullptr);
+      if (prof) (early ? prof->scored_early : prof->scored_late) += upto - delivered;
+      if (early)
+        for (size_t i = delivered; i < upto; ++i)
+          scm_c_vector_set_x(out, i, wrap_run(run_box(pe.task(), sim::RunRecord(pe.record(i)))));
+      const size_t from = delivered;
+      delivered = upto;
+      frame.call(ready, scm_list_3(scm_from_size_t(from), scm_from_size_t(upto), out));
+    };
     {
       const ScopedSeconds simulating(prof ? &prof->simulate_seconds : nullptr);
+      if (streaming && total > 0) deliver(pe.ready(), true);  // the cached and repeated ones at the front
       for (size_t done = 0; done < total;) {
         if (g_interrupted.load()) {
           slice(Slice::What::Cancel);
@@ -346,6 +372,7 @@ SCM prim_evaluate(SCM ev, SCM controllers, SCM progress) {
           reported = done;
           frame.call(progress, scm_list_2(scm_from_size_t(done), scm_from_size_t(total)));
         }
+        if (streaming && done < total && !g_interrupted.load()) deliver(pe.ready(), true);
       }
     }
     // An interrupt that came after the last slice may have cut episodes short (ended
@@ -363,8 +390,9 @@ SCM prim_evaluate(SCM ev, SCM controllers, SCM progress) {
       prof->workers += pe.backend().timing();
       prof->backend = pe.backend().counters();
     }
-    SCM out = scm_c_make_vector(n, SCM_BOOL_F);
-    for (size_t i = 0; i < n; ++i) scm_c_vector_set_x(out, i, wrap_run(run_box(pe.task(), std::move(records[i]))));
+    // The records not handed on yet (all of them without READY); deliver() skips those set here.
+    for (size_t i = delivered; i < n; ++i) scm_c_vector_set_x(out, i, wrap_run(run_box(pe.task(), std::move(records[i]))));
+    if (streaming) deliver(n, false);
     return out;
   });
 }
@@ -511,7 +539,7 @@ void init_run_glue() {
   define_primitive("%simulate", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_simulate));
   define_primitive("%export-bvh", 4, 1, 0, reinterpret_cast<scm_t_subr>(prim_export_bvh));
   define_primitive("%make-evaluator", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_make_evaluator));
-  define_primitive("%evaluate", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_evaluate));
+  define_primitive("%evaluate", 3, 1, 0, reinterpret_cast<scm_t_subr>(prim_evaluate));
   define_primitive("%evaluator-stats", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_evaluator_stats));
   define_primitive("%checkpoint-written", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_checkpoint_written));
   define_primitive("%catch-interrupts", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_catch_interrupts));

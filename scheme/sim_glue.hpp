@@ -92,6 +92,10 @@ struct Profile {
   size_t simulated = 0;           ///< of which simulated
   size_t cache_hits = 0;          ///< of which found in the cache (the previous call's records)
   size_t duplicate_hits = 0;      ///< of which identical to an earlier individual of the same call
+  size_t scored_early = 0;        ///< records handed to %evaluate's READY while episodes still ran
+  size_t scored_late = 0;         ///< records handed to READY after the last episode ended
+  double ready_early_seconds = 0.0;  ///< in READY while episodes still ran (overlapped)
+  double ready_late_seconds = 0.0;   ///< in READY after the last episode ended (serial)
   unsigned threads = 0;           ///< worker threads of the last evaluator used
   sim::EvaluatorTiming workers;   ///< the workers' own split of the simulations
   /// The backend's own counters after the last %evaluate (EvaluationBackend::counters, e.g.

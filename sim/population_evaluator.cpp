@@ -55,6 +55,7 @@ void PopulationEvaluator::begin(std::span<const evo::Controller* const> populati
   }
   stats_.evaluated += n;
   records_.assign(jobs_.size(), RunRecord{});
+  ready_ = 0;
   active_ = true;
   if (!jobs_.empty()) {
     try {
@@ -70,11 +71,29 @@ size_t PopulationEvaluator::wait(long timeout_ms) {
   if (!active_) throw evo::UsageError("PopulationEvaluator::wait: no call in progress");
   if (jobs_.empty()) return 0;
   try {
-    return backend_->wait(timeout_ms);
+    const size_t done = backend_->wait(timeout_ms);
+    if (done >= jobs_.size()) ready_ = population_.size();  // for backends that do not track ready()
+    return done;
   } catch (...) {
     active_ = false;  // the backend's batch is over; the cache stays the previous call's
     throw;
   }
+}
+
+size_t PopulationEvaluator::ready() {
+  if (!active_) throw evo::UsageError("PopulationEvaluator::ready: no call in progress");
+  const size_t n = population_.size();
+  if (ready_ == n) return n;
+  // Jobs are numbered in order of first appearance, so an individual's job is known once the
+  // backend's ready prefix passes it; an equal individual's job is an earlier one.
+  const size_t jobs_ready = jobs_.empty() ? 0 : backend_->ready();
+  while (ready_ < n && (cached_[ready_] >= 0 || static_cast<size_t>(job_of_[ready_]) < jobs_ready)) ++ready_;
+  return ready_;
+}
+
+const RunRecord& PopulationEvaluator::record(size_t i) const {
+  if (!active_ || i >= ready_) throw evo::UsageError("PopulationEvaluator::record: individual " + std::to_string(i) + " is not ready");
+  return cached_[i] >= 0 ? cache_[static_cast<size_t>(cached_[i])].second.record : records_[static_cast<size_t>(job_of_[i])];
 }
 
 void PopulationEvaluator::cancel() {

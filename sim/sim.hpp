@@ -544,6 +544,11 @@ class EvaluationBackend {
   /// of the batch finished so far. Once every job has finished the batch is over: an
   /// exception a job threw is rethrown then (the lowest index wins).
   virtual size_t wait(long timeout_ms) = 0;
+  /// The number of leading jobs of the current batch that finished without error: out[i] for
+  /// i below it is final and may be read while the batch still runs (from the thread that
+  /// calls wait). It never decreases during a batch and is at most wait(0). A backend that
+  /// does not track it returns 0, and records are then known only once wait() returned all.
+  virtual size_t ready() const { return 0; }
   /// Abandons the current batch: hands out no more of its jobs and returns once none runs.
   /// Its records are then unspecified. A no-op without a batch.
   virtual void cancel() = 0;
@@ -585,6 +590,8 @@ class ThreadBackend : public EvaluationBackend {
   void start(const TaskDef& task, std::span<const evo::Controller* const> jobs, RunRecord* out) override;
   /// See EvaluationBackend::wait.
   size_t wait(long timeout_ms) override;
+  /// The leading jobs finished without error (EvaluationBackend::ready).
+  size_t ready() const override;
   /// See EvaluationBackend::cancel.
   void cancel() override;
   /// See EvaluationBackend::set_timing.
@@ -648,6 +655,12 @@ class PopulationEvaluator {
   size_t jobs() const { return jobs_.size(); }
   /// The backend's wait: jobs finished so far (rethrows a job's error once all are done).
   size_t wait(long timeout_ms);
+  /// The number of leading individuals of the call whose records are known (cached, or their
+  /// job finished: EvaluationBackend::ready), so that a caller can score them while the rest
+  /// run. Equals the population size once wait() returned jobs(). Never decreases.
+  size_t ready();
+  /// The record of individual `i` < ready() of the call in progress: the one finish() returns.
+  const RunRecord& record(size_t i) const;
   /// Abandons the call (the cache stays the previous call's).
   void cancel();
   /// After wait() returned jobs(): one record per individual of begin()'s population; the
@@ -676,6 +689,7 @@ class PopulationEvaluator {
   std::vector<long> job_of_;                         // per individual: job index, or -1
   std::vector<const evo::Controller*> jobs_;         // distinct uncached controllers
   std::vector<RunRecord> records_;                   // one per job
+  size_t ready_ = 0;                                 // individuals known to ready()
   EvaluationStats stats_;
 };
 

@@ -79,6 +79,12 @@ struct ThreadBackend::Pool {
   std::vector<std::exception_ptr> errors;
   std::atomic<size_t> next{0};      // next job to hand out
   std::atomic<size_t> finished{0};  // jobs finished
+  // Per job: 1 once out[i] is final (finished without error). Read by ready() on the waiting
+  // thread, which alone advances `prefix` (the leading jobs known final) and resets both.
+  std::unique_ptr<std::atomic<uint8_t>[]> final_flags;
+  size_t flags_size = 0;
+  size_t batch_size = 0;  // jobs of the last batch started (kept after it closes)
+  size_t prefix = 0;
 
   bool timed = false;       // set_timing: time every episode into `timing`
   EvaluatorTiming timing;   // summed over workers, under m
@@ -106,6 +112,7 @@ struct ThreadBackend::Pool {
           } else {
             out[i] = run_episode(*task, *jobs[i]);
           }
+          final_flags[i].store(1, std::memory_order_release);
         } catch (...) {
           errors[i] = std::current_exception();
         }
@@ -171,6 +178,8 @@ EvaluatorTiming ThreadBackend::timing() const {
 void ThreadBackend::start(const TaskDef& task, std::span<const evo::Controller* const> jobs, RunRecord* out) {
   std::unique_lock<std::mutex> lk(pool_->m);
   if (pool_->active) throw evo::UsageError("ThreadBackend::start: a batch is already running");
+  pool_->batch_size = 0;
+  pool_->prefix = 0;
   if (jobs.empty()) return;
   if (!out) throw evo::UsageError("ThreadBackend::start: no output array");
   pool_->active = true;
@@ -179,6 +188,12 @@ void ThreadBackend::start(const TaskDef& task, std::span<const evo::Controller* 
   pool_->count = jobs.size();
   pool_->out = out;
   pool_->errors.assign(jobs.size(), nullptr);
+  if (pool_->flags_size < jobs.size()) {
+    pool_->final_flags = std::make_unique<std::atomic<uint8_t>[]>(jobs.size());
+    pool_->flags_size = jobs.size();
+  }
+  for (size_t i = 0; i < jobs.size(); ++i) pool_->final_flags[i].store(0, std::memory_order_relaxed);
+  pool_->batch_size = jobs.size();
   pool_->next.store(0, std::memory_order_relaxed);
   pool_->finished.store(0, std::memory_order_relaxed);
   pool_->running = static_cast<unsigned>(pool_->workers.size());
@@ -202,6 +217,13 @@ size_t ThreadBackend::wait(long timeout_ms) {
   for (const std::exception_ptr& e : errors)
     if (e) std::rethrow_exception(e);
   return n;
+}
+
+size_t ThreadBackend::ready() const {
+  Pool& p = *pool_;
+  // The flags and the prefix outlive the batch until the next start().
+  while (p.prefix < p.batch_size && p.final_flags[p.prefix].load(std::memory_order_acquire)) ++p.prefix;
+  return p.prefix;
 }
 
 void ThreadBackend::cancel() {

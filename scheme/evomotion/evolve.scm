@@ -348,39 +348,61 @@ a sparkline of the best fitness."
 
 ;;; The loop
 
-(define (evaluate-population task evaluator population progress)
-  "The records of POPULATION (a vector), or #f if interrupted."
-  (if (task-def task)
-      (%evaluate evaluator population progress)
-      (list->vector (map (task-evaluate task) (vector->list population)))))
+;;; A generation's records are scored as they arrive (%evaluate's READY procedure), in index
+;;; order, while the later episodes still run: on a cluster rank 0 would otherwise sit idle
+;;; and then score the whole population after the last record (docs/cluster.md, "Overlap").
+;;; The scores are the same either way; only the moment they are computed moves.
 
-(define (score-population task records generation generations)
-  "Three values: the fitness vector, the terms vector and the phase of GENERATION. Invalid
-fitness values become -inf.0 and are reported on the current output port."
-  (let* ((n (vector-length records))
-         (phase ((task-phase task) generation generations))
+(define (make-scorer task generation generations n)
+  "A scorer of the N records of GENERATION on TASK: a procedure (START END RECORDS) that scores
+entries START..END-1 of the vector RECORDS, in order. A fitness that raises is a fitness
+error naming the individual; one that is not a finite real is kept for scorer-results."
+  (let* ((phase ((task-phase task) generation generations))
          (fitness (make-vector n -inf.0))
          (terms (make-vector n '()))
          (invalid '())
-         (current 0))                   ; the individual being scored, for the error message
-    ;; One catch around the loop rather than one per individual (a catch allocates a prompt
-    ;; and two closures): an error still names the individual whose fitness raised it.
-    (catch #t
-      (lambda ()
-        (let ((fit (task-fitness task)) (style (task-style-points task)))
-          (do ((i 0 (+ i 1))) ((= i n))
-            (set! current i)
-            (let-values (((f t) (score fit style (vector-ref records i) phase)))
-              (vector-set! terms i t)
-              (if (valid-fitness? f)
-                  (vector-set! fitness i (exact->inexact f))
-                  (set! invalid (cons (cons i f) invalid)))))))
-      (lambda (key . args) (raise-fitness-error generation current key args)))
+         (scored 0)
+         (fit (task-fitness task))
+         (style (task-style-points task)))
+    (define (feed start end records)
+      (let ((current start))          ; the individual being scored, for the error message
+        ;; One catch per batch of records rather than one per individual (a catch allocates a
+        ;; prompt and two closures): an error still names the individual whose fitness raised it.
+        (catch #t
+          (lambda ()
+            (do ((i start (+ i 1))) ((= i end))
+              (set! current i)
+              (let-values (((f t) (score fit style (vector-ref records i) phase)))
+                (vector-set! terms i t)
+                (if (valid-fitness? f)
+                    (vector-set! fitness i (exact->inexact f))
+                    (set! invalid (cons (cons i f) invalid))))))
+          (lambda (key . args) (raise-fitness-error generation current key args)))
+        (set! scored end)))
+    (lambda (what . args)
+      (case what
+        ((feed) (apply feed args))
+        ((scored) scored)
+        ((results) (values fitness terms phase invalid))))))
+
+(define (scorer-results scorer records generation)
+  "Four values: the fitness vector, the terms vector, the phase and the number of invalid
+fitness values of the generation SCORER scored (the records of RECORDS it has not seen yet
+are scored first). Invalid values become -inf.0 and are reported on the current output port."
+  (let ((done (scorer 'scored)))
+    (when (< done (vector-length records)) (scorer 'feed done (vector-length records) records)))
+  (let-values (((fitness terms phase invalid) (scorer 'results)))
     (unless (null? invalid)
       (let ((first (last invalid)))
         (format #t "warning: generation ~a: ~a individual~:p with a fitness that is not a finite real, counted as the worst (first: individual ~a: ~s)~%"
                 generation (length invalid) (car first) (cdr first))))
     (values fitness terms phase (length invalid))))
+
+(define (evaluate-population task evaluator population progress scorer)
+  "The records of POPULATION (a vector), or #f if interrupted; SCORER scores them as they arrive."
+  (if (task-def task)
+      (%evaluate evaluator population progress (lambda (start end records) (scorer 'feed start end records)))
+      (list->vector (map (task-evaluate task) (vector->list population)))))
 
 (define* (best-controller population fitness entry task settings #:optional (lineage #f))
   "The best controller of a generation, with its metadata (and its index and main line when
@@ -480,10 +502,11 @@ said of POPULATION (#f for generation 0, whose first INITIAL individuals are see
                (origins origins))
       (let* ((start (get-internal-real-time))
              (pop (inject-at task settings g pop))             ; edits: controllers injected at g
-             (records (evaluate-population task evaluator pop bar)))
+             (scorer (make-scorer (task-at task settings g) g generations (vector-length pop)))
+             (records (evaluate-population task evaluator pop bar scorer)))
         (if (not records)
             (finish task settings last history #f #t checkpoint-dir)
-            (let-values (((fitness terms phase invalid) (score-population (task-at task settings g) records g generations)))
+            (let-values (((fitness terms phase invalid) (scorer-results scorer records g)))
               (let* ((entry (with-edits (generation-entry g pop fitness terms phase invalid limit records) settings g pop))
                      (history (append history (list entry)))
                      (best (assq-ref entry 'best-index))

@@ -226,6 +226,36 @@
                (let loop ((p (reverse progress)) (last 0))
                  (or (null? p) (and (> (caar p) last) (loop (cdr p) (caar p)))))))))))
 
+(test-group "records handed on as they arrive"
+  (let* ((ev (%make-evaluator (task-def task) 2))
+         (old (list->vector (map (lambda (i) (random-controller task #:seed 3 #:index i)) (iota 4))))
+         (_ (%evaluate ev old #f))
+         ;; An elite from the last call first, then new ones and a clone.
+         (fresh (map (lambda (i) (random-controller task #:seed 4 #:index i)) (iota 12)))
+         (pop (list->vector (append (list (vector-ref old 1)) fresh (list (car fresh)))))
+         (calls '())
+         (seen-final #t)
+         (records (%evaluate ev pop #f
+                             (lambda (start end records)
+                               (set! calls (cons (cons start end) calls))
+                               ;; every entry handed on is a record already, and the later ones not yet
+                               (do ((i start (+ i 1))) ((= i end))
+                                 (unless (run-record? (vector-ref records i)) (set! seen-final #f))))))
+         (calls (reverse calls)))
+    (test-assert "in order, each index once, ending with the population size"
+      (and (pair? calls) (= 0 (caar calls)) (= (vector-length pop) (cdr (last calls)))
+           (let loop ((c calls))
+             (or (null? (cdr c)) (and (= (cdar c) (caadr c)) (< (caar c) (cdar c)) (loop (cdr c)))))))
+    (test-assert "the entries handed on are records" seen-final)
+    (test-assert "the records are the ones a plain call gives"
+      (let ((plain (%evaluate (%make-evaluator (task-def task) 1) pop #f)))
+        (every (lambda (i) (run=? (vector-ref records i) (vector-ref plain i))) (iota (vector-length pop)))))
+    (test-equal "a READY that is not a procedure is refused" 'wrong-type-arg
+      (car (condition-of (lambda () (%evaluate ev pop #f 'no)))))
+    (let ((c (condition-of (lambda () (%evaluate ev (list->vector fresh) #f (lambda (start end records) (throw 'ready-test start)))))))
+      (test-equal "an error in READY comes out as itself" 'ready-test (car c))
+      (test-assert "and the evaluator still works afterwards" (vector? (%evaluate ev pop #f))))))
+
 (test-group "output files"
   (let* ((dir (temp-file "out"))
          (r (car (quiet (lambda () (evolve task #:pop 16 #:generations 2 #:seed 2 #:threads 1 #:out dir))))))

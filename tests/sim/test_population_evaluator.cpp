@@ -62,14 +62,102 @@ class SerialBackend : public EvaluationBackend {
   size_t episodes = 0;
   size_t batches = 0;
 
- private:
+ protected:
   const TaskDef* task_ = nullptr;
   std::span<const evo::Controller* const> jobs_;
   RunRecord* out_ = nullptr;
   size_t done_ = 0;
 };
 
+/// The serial backend that also says which records are final (EvaluationBackend::ready).
+class ReadySerialBackend : public SerialBackend {
+ public:
+  size_t ready() const override { return done_; }
+};
+
 }  // namespace
+
+TEST_CASE("thread backend: ready() is a growing prefix of final records while the batch runs",
+          "[sim][evaluation]") {
+  TaskDef t = short_task();
+  t.episode.max_steps = 600;
+  const std::vector<evo::Controller> pop = population(t.creature, 24, 7);
+  std::vector<RunRecord> expected;
+  for (const auto& c : pop) expected.push_back(run_episode(t, c));
+  std::vector<const evo::Controller*> jobs;
+  for (const auto& c : pop) jobs.push_back(&c);
+  ThreadBackend backend(2);
+  std::vector<RunRecord> out(jobs.size());
+  backend.start(t, jobs, out.data());
+  size_t ready = 0, checked = 0, seen_partial = 0;
+  for (size_t done = 0; done < jobs.size();) {
+    done = backend.wait(1);
+    const size_t now = backend.ready();
+    CHECK(now >= ready);  // never goes back
+    CHECK(now <= done);   // only finished jobs
+    ready = now;
+    if (ready < jobs.size()) ++seen_partial;
+    for (; checked < ready; ++checked) {  // final while later jobs still run
+      INFO("job " << checked);
+      CHECK(out[checked] == expected[checked]);
+    }
+  }
+  CHECK(backend.ready() == jobs.size());
+  CHECK(seen_partial > 0);
+  // A new batch starts from nothing; an empty one has nothing ready.
+  backend.start(t, std::span<const evo::Controller* const>(jobs).first(0), out.data());
+  CHECK(backend.ready() == 0);
+}
+
+TEST_CASE("population evaluator: ready() and record() hand on records in order, equal to finish()'s",
+          "[sim][evaluation]") {
+  const TaskDef t = short_task();
+  std::vector<evo::Controller> pop = population(t.creature, 5, 51);
+  auto serial = std::make_shared<ReadySerialBackend>();
+  PopulationEvaluator pe(t, serial);
+  const std::vector<RunRecord> first = pe.evaluate(std::span<const evo::Controller>(pop));
+  // Next call: an elite in front (cached), new ones, a clone of a new one.
+  std::vector<evo::Controller> next = {pop[2]};
+  for (const auto& c : population(t.creature, 3, 52)) next.push_back(c);
+  next.push_back(next[1]);
+  std::vector<const evo::Controller*> ptrs;
+  for (const auto& c : next) ptrs.push_back(&c);
+  pe.begin(ptrs);
+  CHECK(pe.ready() == 1);  // the cached elite, before any episode
+  CHECK(pe.record(0) == first[2]);
+  CHECK_THROWS_AS(pe.record(1), evo::UsageError);
+  std::vector<RunRecord> early;
+  size_t last = pe.ready();
+  for (size_t i = 0; i < last; ++i) early.push_back(pe.record(i));
+  while (pe.wait(0) < pe.jobs()) {
+    const size_t r = pe.ready();
+    CHECK(r >= last);
+    CHECK(r < next.size());  // one job per slice: never all before the last wait
+    for (size_t i = last; i < r; ++i) early.push_back(pe.record(i));
+    last = r;
+  }
+  CHECK(pe.ready() == next.size());
+  for (size_t i = last; i < next.size(); ++i) early.push_back(pe.record(i));
+  const std::vector<RunRecord> records = pe.finish();
+  REQUIRE(early.size() == records.size());
+  for (size_t i = 0; i < records.size(); ++i) CHECK(early[i] == records[i]);
+  CHECK(records[4] == records[1]);
+  CHECK_THROWS_AS(pe.ready(), evo::UsageError);  // no call in progress
+}
+
+TEST_CASE("population evaluator: over a backend that does not track ready(), records come at the end",
+          "[sim][evaluation]") {
+  const TaskDef t = short_task();
+  const std::vector<evo::Controller> pop = population(t.creature, 3, 61);
+  std::vector<const evo::Controller*> ptrs;
+  for (const auto& c : pop) ptrs.push_back(&c);
+  PopulationEvaluator pe(t, std::make_shared<SerialBackend>());
+  pe.begin(ptrs);
+  size_t done = 0;
+  while ((done = pe.wait(0)) < pe.jobs()) CHECK(pe.ready() == 0);
+  CHECK(pe.ready() == pop.size());
+  CHECK(pe.finish().size() == pop.size());
+}
 
 TEST_CASE("thread backend: a batch waited for in slices gives the records of run_episode", "[sim][evaluation]") {
   const TaskDef t = short_task();
