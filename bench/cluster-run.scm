@@ -6,8 +6,13 @@
 ;;;   build/bin/evomotion bench/cluster-run.scm [--pop N] [--generations N] [--threads N] [--seed N]
 ;;;
 ;;; Prints `name: value unit` lines. rank0_serial_seconds is the wall time during which no
-;;; episode can run: breeding, fitness lambdas, statistics, checkpoints and the glue of
-;;; %evaluate (wall minus the time %evaluate waits for episodes).
+;;; episode can run: breeding, statistics, checkpoints, the glue of %evaluate before a
+;;; generation's jobs start and after its last one ends, and the fitness lambdas of the records
+;;; that came in with the last episodes (wall minus running-seconds: from each generation's
+;;; jobs starting to the last one seen finished; the records already in are scored meanwhile,
+;;; scoring_overlapped). rank0_outside_wait_seconds is the older, larger figure (wall minus the
+;;; time %evaluate waits): on a machine whose cores all run episodes it also counts the time
+;;; rank 0's thread waits for a core while the episodes it started run.
 (use-modules (evomotion) (ice-9 getopt-long) (ice-9 format)
              ((evomotion primitives) #:select (%profile-start! %profile-stop! %profile)))
 
@@ -39,8 +44,13 @@
 (figure "evaluations" (p-ref 'evaluated) "evals")
 (figure "simulated_episodes" simulated "episodes")
 (figure "episodes_per_second" (format #f "~,2f" (/ simulated wall)) "episodes/s")
-(figure "rank0_serial_seconds" (format #f "~,3f" (- wall (p-ref 'simulate-seconds))) "s")
+(figure "rank0_serial_seconds" (format #f "~,3f" (- wall (p-ref 'running-seconds))) "s")
+(figure "rank0_outside_wait_seconds" (format #f "~,3f" (- wall (p-ref 'simulate-seconds))) "s")
 (figure "breed_seconds" (format #f "~,3f" (p-ref 'breed-seconds)) "s")
+(figure "scored_while_running" (p-ref 'scored-early) "records")
+(figure "scored_after_last_episode" (p-ref 'scored-late) "records")
+(figure "scoring_overlapped_seconds" (format #f "~,3f" (p-ref 'ready-early-seconds)) "s")
+(figure "scoring_serial_seconds" (format #f "~,3f" (p-ref 'ready-late-seconds)) "s")
 (figure "local_episode_seconds" (format #f "~,3f" (p-ref 'worker-episode-seconds)) "s")
 (figure "local_episodes" (p-ref 'episodes) "episodes")
 (figure "bytes_sent_per_remote_episode" (format #f "~,1f" (per-remote (p-ref 'backend-bytes-sent))) "B")

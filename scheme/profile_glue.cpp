@@ -55,6 +55,7 @@ SCM prim_profile() {
   out = scm_cons(count("steps", static_cast<size_t>(p.workers.steps.steps)), out);
   out = scm_cons(count("episodes", static_cast<size_t>(p.workers.episodes)), out);
   out = scm_cons(count("threads", p.threads), out);
+  out = scm_cons(real("running-seconds", p.running_seconds), out);
   out = scm_cons(real("ready-late-seconds", p.ready_late_seconds), out);
   out = scm_cons(real("ready-early-seconds", p.ready_early_seconds), out);
   out = scm_cons(count("scored-late", p.scored_late), out);

@@ -386,6 +386,7 @@ SCM prim_evaluate(SCM ev, SCM controllers, SCM progress, SCM ready) {
       prof->simulated += after.simulated - before.simulated;
       prof->cache_hits += after.cache_hits - before.cache_hits;
       prof->duplicate_hits += after.duplicate_hits - before.duplicate_hits;
+      prof->running_seconds += after.running_seconds - before.running_seconds;
       prof->threads = pe.backend().parallelism();
       prof->workers += pe.backend().timing();
       prof->backend = pe.backend().counters();

@@ -96,6 +96,7 @@ struct Profile {
   size_t scored_late = 0;         ///< records handed to READY after the last episode ended
   double ready_early_seconds = 0.0;  ///< in READY while episodes still ran (overlapped)
   double ready_late_seconds = 0.0;   ///< in READY after the last episode ended (serial)
+  double running_seconds = 0.0;      ///< from each call's jobs starting to the last one seen done
   unsigned threads = 0;           ///< worker threads of the last evaluator used
   sim::EvaluatorTiming workers;   ///< the workers' own split of the simulations
   /// The backend's own counters after the last %evaluate (EvaluationBackend::counters, e.g.

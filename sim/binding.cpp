@@ -5,24 +5,29 @@
 
 namespace evo::sim {
 
-void check_controller(const CreatureDef& creature, const evo::Controller& c) {
-  const std::vector<std::string> want = creature.dof_names();
+void check_controller(const CreatureDef& creature, const evo::Controller& c) { ControllerChecker(creature).check(c); }
+
+ControllerChecker::ControllerChecker(const CreatureDef& creature)
+    : creature_(creature.name), dofs_(creature.dof_names()) {
+  slots_.inputs = creature.inputs();
+}
+
+void ControllerChecker::check(const evo::Controller& c) const {
+  const std::vector<std::string>& want = dofs_;
   auto list = [](const std::vector<std::string>& v) {
     std::string s;
     for (const std::string& n : v) s += (s.empty() ? "" : " ") + n;
     return s;
   };
   if (c.dofs != want)
-    throw evo::UsageError("controller DOFs (" + list(c.dofs) + ") do not match creature '" + creature.name +
+    throw evo::UsageError("controller DOFs (" + list(c.dofs) + ") do not match creature '" + creature_ +
                           "' DOFs (" + list(want) + ")");
   if (c.genomes.size() != c.dofs.size())
     throw evo::UsageError("controller has " + std::to_string(c.genomes.size()) + " genomes for " +
                           std::to_string(c.dofs.size()) + " DOFs");
-  evo::OperatorSet slots;
-  slots.inputs = creature.inputs();
   for (size_t i = 0; i < c.genomes.size(); ++i) {
     try {
-      c.genomes[i].validate(slots);
+      c.genomes[i].validate(slots_);
     } catch (const evo::UsageError& e) {
       throw evo::UsageError("controller DOF '" + c.dofs[i] + "': " + e.what());
     }

@@ -60,6 +60,8 @@ void PopulationEvaluator::begin(std::span<const evo::Controller* const> populati
   if (!jobs_.empty()) {
     try {
       backend_->start(task_, jobs_, records_.data());
+      started_ = std::chrono::steady_clock::now();
+      running_ = true;
     } catch (...) {
       active_ = false;
       throw;
@@ -72,9 +74,13 @@ size_t PopulationEvaluator::wait(long timeout_ms) {
   if (jobs_.empty()) return 0;
   try {
     const size_t done = backend_->wait(timeout_ms);
-    if (done >= jobs_.size()) ready_ = population_.size();  // for backends that do not track ready()
+    if (done >= jobs_.size()) {
+      ready_ = population_.size();  // for backends that do not track ready()
+      stop_clock();
+    }
     return done;
   } catch (...) {
+    stop_clock();
     active_ = false;  // the backend's batch is over; the cache stays the previous call's
     throw;
   }
@@ -96,8 +102,15 @@ const RunRecord& PopulationEvaluator::record(size_t i) const {
   return cached_[i] >= 0 ? cache_[static_cast<size_t>(cached_[i])].second.record : records_[static_cast<size_t>(job_of_[i])];
 }
 
+void PopulationEvaluator::stop_clock() {
+  if (!running_) return;
+  running_ = false;
+  stats_.running_seconds += std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count();
+}
+
 void PopulationEvaluator::cancel() {
   if (!active_) return;
+  stop_clock();
   backend_->cancel();
   active_ = false;
 }

@@ -7,6 +7,7 @@
 // no GL. See docs/sim.md for the derivations, thresholds and determinism rules.
 #pragma once
 
+#include <chrono>
 #include <cstddef>
 #include <cstdint>
 #include <memory>
@@ -442,6 +443,21 @@ class FrameSink {
 /// order, with one genome each whose input slots fit the creature's inputs.
 void check_controller(const CreatureDef& creature, const evo::Controller& c);
 
+/// check_controller with the creature's DOF and input names computed once, for checking many
+/// controllers against one creature (check_batch).
+class ControllerChecker {
+ public:
+  /// Takes the names of `creature` (which need not outlive the checker).
+  explicit ControllerChecker(const CreatureDef& creature);
+  /// Throws evo::UsageError as check_controller(creature, c) does.
+  void check(const evo::Controller& c) const;
+
+ private:
+  std::string creature_;
+  std::vector<std::string> dofs_;
+  evo::OperatorSet slots_;
+};
+
 /// Runs one episode in a fresh ODE world and returns its record. Deterministic:
 /// the same arguments give a bitwise-identical record on any thread. Throws
 /// evo::UsageError for invalid definitions or a controller that does not fit;
@@ -626,6 +642,9 @@ struct EvaluationStats {
   size_t duplicate_hits = 0;  ///< answered by an equal controller earlier in the same call
   size_t simulated = 0;       ///< episodes run on the backend
   size_t cached = 0;          ///< records held now for the next call
+  /// Wall seconds from the start of each call's jobs until wait() saw the last one finish:
+  /// the time episodes could run. What a driver spends outside it is serial (docs/cluster.md).
+  double running_seconds = 0.0;
 };
 
 /// The evaluation policy of an evolution over a backend: one task; in each call, controllers
@@ -674,6 +693,7 @@ class PopulationEvaluator {
   EvaluationStats stats() const;
 
  private:
+  void stop_clock();          // adds the running call's time to stats_.running_seconds
   struct Entry {              // one cached run
     evo::Controller controller;
     RunRecord record;
@@ -690,6 +710,8 @@ class PopulationEvaluator {
   std::vector<const evo::Controller*> jobs_;         // distinct uncached controllers
   std::vector<RunRecord> records_;                   // one per job
   size_t ready_ = 0;                                 // individuals known to ready()
+  std::chrono::steady_clock::time_point started_;    // when the call's jobs were started
+  bool running_ = false;                             // jobs started and not all seen finished
   EvaluationStats stats_;
 };
 

@@ -31,12 +31,13 @@ void check_batch(const TaskDef& task, std::span<const evo::Controller* const> jo
   validate(task.creature);
   validate(task.scene);
   validate(task.episode);
+  const ControllerChecker checker(task.creature);
   for (size_t i = 0; i < jobs.size(); ++i) {
     if (!jobs[i]) throw evo::UsageError("evaluate: job " + std::to_string(i) + " has no controller");
     // Consecutive jobs are usually views of one population: check each distinct object once.
     if (i > 0 && jobs[i] == jobs[i - 1]) continue;
     try {
-      check_controller(task.creature, *jobs[i]);
+      checker.check(*jobs[i]);
     } catch (const evo::UsageError& e) {
       throw evo::UsageError("evaluate: controller " + std::to_string(i) + ": " + e.what());
     }
