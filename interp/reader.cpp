@@ -4,6 +4,7 @@
 // ParseError rather than a stack overflow.
 #include "interp/interp.hpp"
 
+#include <algorithm>
 #include <charconv>
 #include <cmath>
 #include <cstdio>
@@ -199,6 +200,15 @@ ReadResult read_all(std::string_view text, const ReadOptions& opt) {
   // such list still open there, and where the section starts.
   Pos suspect_open, suspect_section;
   std::string suspect_head;
+  // Indentation: a "(" that begins a line at column C while a list opened on an earlier line at
+  // column C or further right is still open contradicts the layout (the list should have been
+  // closed before it). The first such place, its innermost contradicting list, is the likely
+  // place of a missing ")" in any hand-written S-expression (genomes, .gp files, sidecars).
+  // open_max_column[i] is the largest column of open[0..i], so the check is O(1) per line.
+  Pos indent_open, indent_line;
+  bool indent_found = false;
+  std::vector<int> open_max_column;
+  int last_token_line = 0;
   auto emit = [&](Datum&& d) {
     if (open.empty())
       out.data.push_back(std::move(d));
@@ -215,19 +225,33 @@ ReadResult read_all(std::string_view text, const ReadOptions& opt) {
     } else if (c == '(') {
       if (static_cast<long>(open.size()) >= static_cast<long>(opt.max_depth))
         s.fail(at, "nesting deeper than the limit of " + std::to_string(opt.max_depth) + " levels");
+      if (!indent_found && at.line != last_token_line && !open.empty() && open_max_column.back() >= at.column) {
+        // Every open list was opened on an earlier line (this "(" begins its line).
+        size_t k = open.size();
+        while (open[k - 1].column < at.column) --k;
+        indent_open.line = open[k - 1].line;
+        indent_open.column = open[k - 1].column;
+        indent_line = at;
+        indent_found = true;
+      }
+      last_token_line = at.line;
       Datum d;
       d.kind = Datum::Kind::List;
       d.line = at.line;
       d.column = at.column;
+      open_max_column.push_back(open.empty() ? at.column : std::max(open_max_column.back(), at.column));
       open.push_back(std::move(d));
       s.advance();
     } else if (c == ')') {
       if (open.empty()) s.fail(at, "unexpected \")\": no list is open here");
+      last_token_line = at.line;
       Datum d = std::move(open.back());
       open.pop_back();
+      open_max_column.pop_back();
       s.advance();
       emit(std::move(d));
     } else {
+      last_token_line = at.line;
       size_t from = at.offset;
       while (!s.done() && !is_delimiter(s.peek())) s.advance();
       const std::string_view atom = s.slice(from, s.pos().offset);
@@ -250,6 +274,11 @@ ReadResult read_all(std::string_view text, const ReadOptions& opt) {
     s.fail(suspect_open, "unclosed \"(\": the form opened here is still open where (" + suspect_head +
                              " starts at line " + std::to_string(suspect_section.line) + ", column " +
                              std::to_string(suspect_section.column) + "; expected \")\" before it");
+  }
+  if (!open.empty() && indent_found) {
+    s.fail(indent_open, "unclosed \"(\": the form opened here is still open at line " +
+                            std::to_string(indent_line.line) + ", column " + std::to_string(indent_line.column) +
+                            ", where a form starts indented no further than this one; expected \")\" before it");
   }
   if (!open.empty()) {
     const Datum& d = open.back();

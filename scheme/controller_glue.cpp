@@ -104,8 +104,9 @@ SCM prim_make(SCM dofs, SCM genomes, SCM creature, SCM meta) {
   });
 }
 
-/// (%read-controller FILE RESOLVER): RESOLVER is #f (the creature registry), a list of input
-/// names, or a procedure from a creature name (a symbol) to a list of input names.
+/// (%read-controller FILE RESOLVER DOFS): RESOLVER is #f (the creature registry), a list of input
+/// names, or a procedure from a creature name (a symbol) to a list of input names; DOFS is #f
+/// (check against the registered creature the file names, if any) or the DOF names to check.
 /// The list of `names`, space separated.
 std::string joined(const std::vector<std::string>& names) {
   std::string s;
@@ -114,12 +115,20 @@ std::string joined(const std::vector<std::string>& names) {
 }
 
 /// Throws a ParseError, positioned in `file`, unless the controller's DOFs are exactly the
-/// registered creature's, in its order: an unknown or repeated-out-of-order DOF at its name,
-/// a missing one at the (controller form. Only for creatures in the registry (known DOFs).
-void check_file_dofs(const std::string& file, std::string_view text, const ControllerFile& f) {
-  const std::vector<std::string> known = known_creatures();
-  if (std::find(known.begin(), known.end(), f.creature) == known.end()) return;
-  const std::vector<std::string> want = registered_creature(f.creature).dof_names();
+/// creature's, in its order: an unknown or repeated-out-of-order DOF at its name, a missing one
+/// at the (controller form. The creature's DOFs are `given` (a creature the caller named, any
+/// figure, registered or not) or else those of the registered creature the file names; with
+/// neither nothing is checked.
+void check_file_dofs(const std::string& file, std::string_view text, const ControllerFile& f,
+                     const std::optional<std::vector<std::string>>& given) {
+  std::vector<std::string> want;
+  if (given) {
+    want = *given;
+  } else {
+    const std::vector<std::string> known = known_creatures();
+    if (std::find(known.begin(), known.end(), f.creature) == known.end()) return;
+    want = registered_creature(f.creature).dof_names();
+  }
   const std::vector<std::string>& have = f.controller.dofs;
   if (have == want) return;
   ReadOptions opt;
@@ -161,11 +170,12 @@ void check_file_dofs(const std::string& file, std::string_view text, const Contr
     }
 }
 
-SCM prim_read(SCM path, SCM resolver) {
+SCM prim_read(SCM path, SCM resolver, SCM dofs) {
   const char* subr = "read-controller";
   require(scm_is_string(path), path, 1, subr, "string");
   require(scm_is_false(resolver) || is_list_of(resolver, is_name) || is_procedure(resolver), resolver, 2, subr,
           "#f, list of input names or procedure");
+  require(scm_is_false(dofs) || is_list_of(dofs, is_name), dofs, 3, subr, "#f or list of DOF names");
   return guarded(subr, [&](Frame& frame) {
     const std::string file = to_string(path);
     std::optional<std::vector<std::string>> resolved;  // the resolver runs once; its answer is reused
@@ -186,7 +196,8 @@ SCM prim_read(SCM path, SCM resolver) {
     opt.file = file;
     const std::string text = read_file(file);
     ControllerFile f = read_controller_file(text, inputs_for, opt);
-    check_file_dofs(file, text, f);
+    check_file_dofs(file, text, f,
+                    scm_is_false(dofs) ? std::nullopt : std::optional<std::vector<std::string>>(to_strings(dofs)));
     ControllerBox box;
     box.ops = std::make_shared<const OperatorSet>(file_operator_set(f, resolved.value_or(std::vector<std::string>{})));
     box.controller = std::move(f.controller);
@@ -340,7 +351,7 @@ void init_controller_glue() {
   scm_c_define("<controller>", g_type);
   scm_c_export("<controller>", nullptr);
   define_primitive("%make-controller", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_make));
-  define_primitive("%read-controller", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_read));
+  define_primitive("%read-controller", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_read));
   define_primitive("%write-controller", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_write));
   define_primitive("%controller->string", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_to_string));
   define_primitive("%controller?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_p));

@@ -158,8 +158,9 @@ SCM prim_snapshot(SCM c, SCM def, SCM file, SCM width, SCM height, SCM step, SCM
   });
 }
 
-/// (%record C DEF FILE WIDTH HEIGHT FPS CAPTION): write a clip through ffmpeg; returns the run.
-SCM prim_record(SCM c, SCM def, SCM file, SCM width, SCM height, SCM fps, SCM caption) {
+/// (%record C DEF FILE WIDTH HEIGHT FPS CAPTION PROGRESS): write a clip through ffmpeg; returns
+/// the run. PROGRESS is #f or a procedure (DONE TOTAL) of frames, called on this thread.
+SCM prim_record(SCM c, SCM def, SCM file, SCM width, SCM height, SCM fps, SCM caption, SCM progress) {
   require(is_controller(c), c, 1, "record", "controller");
   require(is_task_def(def), def, 2, "record", "task definition");
   require(scm_is_string(file), file, 3, "record", "file name");
@@ -168,13 +169,18 @@ SCM prim_record(SCM c, SCM def, SCM file, SCM width, SCM height, SCM fps, SCM ca
   require(is_real(fps) && scm_to_double(fps) > 0 && scm_to_double(fps) <= 1000, fps, 6, "record",
           "frames per second in (0, 1000]");
   require(is_caption(caption), caption, 7, "record", "caption");
-  return guarded("record", [&] {
+  require(scm_is_false(progress) || is_procedure(progress), progress, 8, "record", "procedure or #f");
+  return guarded("record", [&](Frame& frame) -> SCM {
 #ifdef EVO_WITH_VIEWER
     const sim::TaskDef& task = task_def_of(def).def;
+    viewer::RecordProgress report;
+    if (scm_is_true(progress))
+      report = [&](int done, int total) { frame.call(progress, scm_list_2(scm_from_int(done), scm_from_int(total))); };
     sim::RunRecord r = viewer::record(task, controller_of(c).controller, to_string(file), to_int(width),
-                                      to_int(height), to_double(fps), caption_of(caption));
+                                      to_int(height), to_double(fps), caption_of(caption), report);
     return wrap_run(run_box(task, std::move(r)));
 #else
+    (void)frame;
     no_viewer();
     return SCM_UNSPECIFIED;
 #endif
@@ -275,7 +281,7 @@ void init_viewer_glue() {
   define_primitive("%view-close", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_view_close));
   define_primitive("%view-status", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_view_status));
   define_primitive("%snapshot", 7, 0, 0, reinterpret_cast<scm_t_subr>(prim_snapshot));
-  define_primitive("%record", 7, 0, 0, reinterpret_cast<scm_t_subr>(prim_record));
+  define_primitive("%record", 8, 0, 0, reinterpret_cast<scm_t_subr>(prim_record));
   define_primitive("%plot-history", 9, 0, 0, reinterpret_cast<scm_t_subr>(prim_plot_history));
   define_primitive("%plot-series", 8, 0, 0, reinterpret_cast<scm_t_subr>(prim_plot_series));
   define_primitive("%sparkline", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_sparkline));

@@ -1,7 +1,9 @@
 // Controller binding: checking a controller against a creature, trace channels.
 #include "sim/binding.hpp"
 
+#include <set>
 #include <string>
+#include <vector>
 
 namespace evo::sim {
 
@@ -12,9 +14,25 @@ void check_controller(const CreatureDef& creature, const evo::Controller& c) {
     for (const std::string& n : v) s += (s.empty() ? "" : " ") + n;
     return s;
   };
-  if (c.dofs != want)
-    throw evo::UsageError("controller DOFs (" + list(c.dofs) + ") do not match creature '" + creature.name +
-                          "' DOFs (" + list(want) + ")");
+  if (c.dofs != want) {
+    // Name the first DOF that is wrong: unknown (a misspelling), missing, or out of order.
+    const std::string head = "the controller does not fit creature '" + creature.name + "': ";
+    const std::string tail = "; the creature's DOFs are (" + list(want) + "), the controller's (" + list(c.dofs) + ")";
+    const std::set<std::string> wanted(want.begin(), want.end()), have(c.dofs.begin(), c.dofs.end());
+    for (const std::string& d : c.dofs)
+      if (!wanted.count(d)) throw evo::UsageError(head + "unknown DOF " + d + tail);
+    std::vector<std::string> missing;
+    for (const std::string& w : want)
+      if (!have.count(w)) missing.push_back(w);
+    if (!missing.empty())
+      throw evo::UsageError(head + "missing DOF " + missing.front() +
+                            (missing.size() > 1 ? " and " + std::to_string(missing.size() - 1) + " more" : std::string()) +
+                            tail);
+    for (size_t i = 0; i < c.dofs.size() && i < want.size(); ++i)
+      if (c.dofs[i] != want[i])
+        throw evo::UsageError(head + "DOF " + c.dofs[i] + " is out of order (expected " + want[i] + " there)" + tail);
+    throw evo::UsageError(head + "a DOF is given twice" + tail);
+  }
   if (c.genomes.size() != c.dofs.size())
     throw evo::UsageError("controller has " + std::to_string(c.genomes.size()) + " genomes for " +
                           std::to_string(c.dofs.size()) + " DOFs");

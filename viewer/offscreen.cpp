@@ -7,6 +7,7 @@
 #include <GLFW/glfw3.h>
 
 #include <algorithm>
+#include <chrono>
 #include <cctype>
 #include <string>
 #include <sys/stat.h>
@@ -219,7 +220,7 @@ sim::RunRecord snapshot(const sim::TaskDef& task, const evo::Controller& control
 }
 
 sim::RunRecord record(const sim::TaskDef& task, const evo::Controller& controller, const std::string& path,
-                      int width, int height, double fps, const Caption& caption) {
+                      int width, int height, double fps, const Caption& caption, const RecordProgress& progress) {
   check_size("record", width, height);
   check_directory("record", path);
   require_display();
@@ -238,35 +239,52 @@ sim::RunRecord record(const sim::TaskDef& task, const evo::Controller& controlle
     cmd += "-vf vflip ";
   cmd += shell_quote(path);
 
+  // The frames are drawn on the GL thread in slices of about 100 ms, so that `progress` runs
+  // on this thread between them. The pipe is closed on every way out, also when `progress`
+  // throws (the clip is then incomplete, as after any ffmpeg failure).
+  struct Pipe {
+    FILE* f = nullptr;
+    int close() {
+      const int status = f ? pclose(f) : 0;
+      f = nullptr;
+      return status;
+    }
+    ~Pipe() { close(); }
+  } pipe;
+  // Started from the GL thread, ffmpeg inherits its mask: SIGINT, SIGPIPE and SIGTERM blocked.
+  GlThread::shared().run([&] { pipe.f = popen(cmd.c_str(), "w"); });
+  if (!pipe.f) throw std::runtime_error(std::string("record: cannot start ffmpeg: ") + std::strerror(errno));
+  RenderOptions opt;
+  opt.caption = caption;
+  Camera cam = framing_camera(rec, 0);
   std::string failure;
-  GlThread::shared().run([&] {
-    FILE* pipe = popen(cmd.c_str(), "w");
-    if (!pipe) {
-      failure = std::string("cannot start ffmpeg: ") + std::strerror(errno);
-      return;
-    }
-    RenderOptions opt;
-    opt.caption = caption;
-    Camera cam = framing_camera(rec, 0);
-    for (int k = 0; k < frames; ++k) {
-      const int f = frame_at_time(rec, k / fps);
-      const sim::Vec3 root = rec.root_position(f);
-      cam.target = {root.x, cam.target.y + (root.y - cam.target.y) * 0.1, root.z};  // follow, damped height
-      const Image img = draw_and_read(rec, f, cam, width, height, opt);
-      if (std::fwrite(img.rgb.data(), 1, img.rgb.size(), pipe) != img.rgb.size()) {
-        failure = "ffmpeg stopped reading frames";
-        break;
-      }
-    }
-    const int status = pclose(pipe);
-    if (failure.empty() && status != 0) {
-      if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
-        failure = "ffmpeg was not found (tools/install-deps installs it)";
-      else
-        failure = "ffmpeg failed writing " + path + " (exit status " +
-                  std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")";
-    }
-  });
+  int k = 0;
+  if (progress) progress(0, frames);
+  while (k < frames && failure.empty()) {
+    GlThread::shared().run([&] {
+      const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(100);
+      do {
+        const int f = frame_at_time(rec, k / fps);
+        const sim::Vec3 root = rec.root_position(f);
+        cam.target = {root.x, cam.target.y + (root.y - cam.target.y) * 0.1, root.z};  // follow, damped height
+        const Image img = draw_and_read(rec, f, cam, width, height, opt);
+        if (std::fwrite(img.rgb.data(), 1, img.rgb.size(), pipe.f) != img.rgb.size()) {
+          failure = "ffmpeg stopped reading frames";
+          break;
+        }
+        ++k;
+      } while (k < frames && std::chrono::steady_clock::now() < until);
+    });
+    if (progress && failure.empty()) progress(k, frames);
+  }
+  const int status = pipe.close();
+  if (failure.empty() && status != 0) {
+    if (WIFEXITED(status) && WEXITSTATUS(status) == 127)
+      failure = "ffmpeg was not found (tools/install-deps installs it)";
+    else
+      failure = "ffmpeg failed writing " + path + " (exit status " +
+                std::to_string(WIFEXITED(status) ? WEXITSTATUS(status) : -1) + ")";
+  }
   if (!failure.empty()) throw std::runtime_error("record: " + failure);
   return rec.record;
 }

@@ -189,14 +189,21 @@ void write_png(const Image& image, const std::string& path);
 sim::RunRecord snapshot(const sim::TaskDef& task, const evo::Controller& controller, const std::string& path,
                         int width, int height, int step, const Caption& caption = {});
 
+/// Reports a clip's progress: (frames written so far, frames in all).
+using RecordProgress = std::function<void(int done, int total)>;
+
 /// Replays `controller` on `task` and writes a clip to `path` by piping raw RGB frames to
 /// ffmpeg (`-f rawvideo -pix_fmt rgb24 -s WxH -r FPS -i -`): clip_frame_count() frames, frame
 /// k showing the run at time k / fps. The format follows the file name (.mp4 as H.264
 /// yuv420p, .gif with a generated palette, anything else by ffmpeg's choice). Returns the
 /// run's record. Throws DisplayError without a display, std::runtime_error if ffmpeg is
 /// missing or fails, evo::UsageError for bad sizes or fps or a directory that does not exist.
+/// `progress`, if set, is called on the calling thread with (frames written, frames in all):
+/// once with 0 before the first frame, then after each slice of about 100 ms of drawing,
+/// last with the total. What it throws ends the clip (ffmpeg is closed) and is rethrown.
 sim::RunRecord record(const sim::TaskDef& task, const evo::Controller& controller, const std::string& path,
-                      int width, int height, double fps, const Caption& caption = {});
+                      int width, int height, double fps, const Caption& caption = {},
+                      const RecordProgress& progress = {});
 
 // ---------------------------------------------------------------------------
 // The live window and the GL thread

@@ -40,7 +40,8 @@
 
 (define (run-score task run phase)
   "RUN's fitness on TASK at PHASE (the task's fitness plus its phased style points)."
-  (let-values (((f terms) (score (task-fitness task) (task-style-points task) run phase)))
+  (let-values (((f terms) (score-named "ablate" "a controller (whole or ablated)"
+                                       (task-fitness task) (task-style-points task) run phase)))
     (exact->inexact f)))
 
 (define (outcome task run phase)

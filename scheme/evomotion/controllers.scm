@@ -89,13 +89,21 @@ creature named #:creature, with metadata #:meta. All genomes must share one oper
   "True if OBJ is a controller."
   (%controller? obj))
 
-(define*/checked (read-controller file #:key (inputs #f))
+(define*/checked (read-controller file #:key (inputs #f) (creature #f))
   "Read the .gp controller FILE. Its (creature NAME) form names the input slots: by default
 they come from creature-inputs; #:inputs may instead be a list of input names, or a procedure
-from the creature name (a symbol) to such a list. Bad text raises an evomotion-parse-error
-with the file, line and column."
+from the creature name (a symbol) to such a list. #:creature, a creature (sims-creature,
+bvh->creature; registered or not), gives the inputs instead, and the file's DOFs are checked
+against that creature's. The DOFs are checked, too, when the file names a registered creature:
+an unknown, missing or out-of-order DOF is an evomotion-parse-error at its place in the file.
+Bad text raises an evomotion-parse-error with the file, line and column."
+  (require-argument "read-controller" (or (not creature) (%creature? creature))
+                    "#:creature must be #f or a creature (sims-creature, bvh->creature)" creature)
+  (when (and creature inputs)
+    (raise-usage-error "read-controller" "give #:inputs or #:creature, not both (#:creature gives the inputs)"))
   (%read-controller file
-                    (cond ((not inputs) #f)
+                    (cond (creature (map input->string (%creature-inputs creature)))
+                          ((not inputs) #f)
                           ((procedure? inputs)
                            (lambda (creature)
                              (let ((names (inputs creature)))
@@ -107,7 +115,8 @@ with the file, line and column."
                           ((list? inputs) (map input->string inputs))
                           (else (throw 'wrong-type-arg "read-controller"
                                        "Wrong type argument in position ~A (expecting ~A): ~S"
-                                       (list "#:inputs" "list or procedure" inputs) (list inputs))))))
+                                       (list "#:inputs" "list or procedure" inputs) (list inputs))))
+                    (and creature (%creature-dofs creature))))
 
 (define*/checked (write-controller controller file #:key (meta '()))
   "Write CONTROLLER to FILE as canonical .gp text, atomically (a temporary file, fsync'd and

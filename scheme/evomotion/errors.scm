@@ -113,28 +113,54 @@ MESSAGE formatted by `format' with ARGS."
   "Raise a usage error of SUBR unless REST, the #:rest list of the define* procedure PROC
 (declared with #:allow-other-keys), is KEYWORD VALUE pairs of PROC's own keywords: an unknown
 keyword is named with the list of valid ones."
-  (let ((valid (if (null? rest) '() (procedure-keywords proc))))
+  (let* ((valid (if (null? rest) '() (procedure-keywords proc)))
+         (listed (lambda () (string-join (map (lambda (k) (format #f "~s" k)) valid) " "))))
     (let loop ((rest rest))
       (cond ((null? rest) #t)
             ((not (keyword? (car rest)))
              (raise-usage-error subr "expected #:KEYWORD VALUE arguments after the required ones, found ~s" (car rest)))
             ((not (memq (car rest) valid))
-             (raise-usage-error subr "unknown keyword ~s; the keywords of ~a are ~a" (car rest) subr
-                                (string-join (map (lambda (k) (format #f "~s" k)) valid) " ")))
-            ((null? (cdr rest)) (raise-usage-error subr "keyword ~s has no value" (car rest)))
+             (raise-usage-error subr "unknown keyword ~s; the keywords of ~a are ~a" (car rest) subr (listed)))
+            ((null? (cdr rest))
+             (raise-usage-error subr "keyword ~s has no value; the keywords of ~a are ~a, each followed by its value"
+                                (car rest) subr (listed)))
             (else (loop (cddr rest)))))))
+
+(define (checked-procedure subr doc inner)
+  "The public procedure SUBR (a string): INNER, a lambda* with #:key arguments, behind a check of
+the keyword part of each call (check-keywords) made before INNER is entered, so that boot-9's
+own keyword errors (\"Keyword argument has no value\", \"Unrecognized keyword\", which name no
+procedure or only \"eval\") never arise. DOC, SUBR as its name and INNER's argument list are
+the procedure's properties (,describe, procedure-arguments)."
+  (let* ((arguments (procedure-arguments inner))
+         (required (length (or (assq-ref arguments 'required) '())))
+         (optional (length (or (assq-ref arguments 'optional) '())))
+         (proc (lambda args
+                 ;; The keyword part starts after the required arguments and the optional
+                 ;; ones given (those before the first keyword).
+                 (let skip ((rest args) (k 0))
+                   (cond ((null? rest) #t)
+                         ((< k required) (skip (cdr rest) (+ k 1)))
+                         ((and (< k (+ required optional)) (not (keyword? (car rest)))) (skip (cdr rest) (+ k 1)))
+                         (else (check-keywords subr inner rest))))
+                 (apply inner args))))
+    (set-procedure-property! inner 'name (string->symbol subr))
+    (set-procedure-property! proc 'name (string->symbol subr))
+    (set-procedure-property! proc 'documentation doc)
+    (set-procedure-property! proc 'arglist
+                             (list (or (assq-ref arguments 'required) '()) (or (assq-ref arguments 'optional) '())
+                                   (or (assq-ref arguments 'keyword) '()) #f #f))
+    proc))
 
 (define-syntax define*/checked
   ;; (define*/checked (NAME REQUIRED ... #:key KEY ...) DOCSTRING BODY ...): define* whose
-  ;; keyword arguments are checked by check-keywords, so that an unknown keyword or a stray
-  ;; value is an evomotion-usage-error of NAME listing the valid keywords, not boot-9's
-  ;; "Unrecognized keyword" of no procedure.
+  ;; keyword arguments are checked by check-keywords before the body's own binding of them,
+  ;; so that an unknown keyword, a keyword without a value or a stray value is an
+  ;; evomotion-usage-error of NAME listing the valid keywords, not boot-9's "Unrecognized
+  ;; keyword" or "Keyword argument has no value" of no procedure.
   (syntax-rules ()
     ((_ (name formal ...) doc body ...)
-     (define* (name formal ... #:allow-other-keys #:rest rest)
-       doc
-       (check-keywords (symbol->string 'name) name rest)
-       body ...))))
+     (define name (checked-procedure (symbol->string 'name) doc (lambda* (formal ...) body ...))))))
 
 (define (require-argument subr ok? what value)
   "Raise a usage error of SUBR, \"WHAT, not VALUE\", unless OK? is true; WHAT names the argument

@@ -461,7 +461,8 @@ evolve wrote it equals the file's (fitness F) exactly."
          (t (controller-task c #:task task #:who "replay"))
          (run (if (task-def t) (simulate c t) ((task-evaluate t) c)))
          (phase (or (assq-ref (controller-meta c) 'phase) 1.0)))
-    (let-values (((f terms) (score (task-fitness t) (task-style-points t) run phase)))
+    (let-values (((f terms) (score-named "replay" (format #f "the controller of ~a" file)
+                                         (task-fitness t) (task-style-points t) run phase)))
       (values (if (real? f) (exact->inexact f) f) run))))
 
 (define* (run-loop task settings generation population limit history checkpoint-dir on-generation
@@ -632,7 +633,7 @@ SEEDS .. POP-1, individual i drawn from the stream (seed, 0, i, Init)."
                   (take seeds k))
              (vector->list random)))))
 
-(define* (evolve task #:key (pop 500) (generations 50) (seed 1) (threads 0) (tournament 10)
+(define*/checked (evolve task #:key (pop 500) (generations 50) (seed 1) (threads 0) (tournament 10)
                  (crossover 0.9) (mutation 0.1) (limit 'size) (max-size 200) (oversize 'mixed)
                  (elitism 1) (selection 'tournament) (init-min 2) (init-max 6) (dynamic-min 20)
                  (seeds '()) (checkpoint #f) (keep 3) (on-generation #f) (out #f) (progress #t)
@@ -754,7 +755,7 @@ is out of range."
 ;; The deepest genome a .gp file holds (interp's kMaxGenomeDepth).
 (define %max-genome-depth 998)
 
-(define* (resume dir #:key (task #f) (threads 0) (on-generation #f) (out #f) (progress #t) (keep 3)
+(define*/checked (resume dir #:key (task #f) (threads 0) (on-generation #f) (out #f) (progress #t) (keep 3)
                  (generations #f) (view #f) (edits #f) #:allow-other-keys #:rest keywords)
   "Continue the run checkpointed in DIR and return its result, exactly as the uninterrupted run
 would have ended. The task is the one registered under the name the checkpoint records

@@ -13,7 +13,7 @@
   #:use-module (evomotion checkpoints)
   #:use-module (evomotion evolve)
   #:use-module (ice-9 format)
-  #:use-module ((srfi srfi-1) #:select (append-map))
+  #:use-module ((srfi srfi-1) #:select (append-map find lset=))
   #:export (read-thesis-config
             read-controller-xml
             write-controller-xml
@@ -66,6 +66,28 @@ max-steps, registered as 'config-task."
                      ((and (list? g) (= (length g) 3)) (cadr g))
                      (else g)))))))
 
+(define (checkpoint-operators file)
+  "The operator names of the first controller in checkpoint FILE (its (operators ...) form), as
+symbols, or #f when it has none."
+  (call-with-input-file file
+    (lambda (port)
+      (let loop ()
+        (let ((form (read port)))
+          (cond ((eof-object? form) #f)
+                ((and (pair? form) (eq? (car form) 'controller))
+                 (let ((ops (find (lambda (f) (and (pair? f) (eq? (car f) 'operators))) (cdr form))))
+                   (and ops (cdr ops))))
+                (else (loop))))))
+    #:encoding "UTF-8"))
+
+(define (operator-differences config file)
+  "A list of one string naming the operator sets when CONFIG's operators and those of the
+controllers in checkpoint FILE are not the same set, else '()."
+  (let ((new (assq-ref config 'operators)) (old (checkpoint-operators file)))
+    (if (or (not old) (lset= eq? new old))
+        '()
+        (list (format #f "operators ~a (checkpoint: ~a)" new old)))))
+
 (define (check-config-resume file config checkpoints)
   "Raise a usage error unless CHECKPOINTS holds a run whose settings are CONFIG's: --resume
 continues the checkpointed run with its own settings, so a config that says otherwise is
@@ -73,7 +95,8 @@ refused, naming the differences."
   (let ((files (checkpoint-files checkpoints)))
     (when (null? files)
       (raise-usage-error "--resume" "~a holds no checkpoints to resume" checkpoints))
-    (let ((diffs (config-differences config (checkpoint-header (car files)))))
+    (let ((diffs (append (config-differences config (checkpoint-header (car files)))
+                         (operator-differences config (car files)))))
       (unless (null? diffs)
         (raise-usage-error "--resume" "the config ~a differs from the checkpointed run in ~a: ~a; resume with the config the run started with, or start a new run into another --out directory"
                            file checkpoints (string-join diffs ", "))))))

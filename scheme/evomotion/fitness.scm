@@ -27,6 +27,7 @@
             default-style-points
             default-fitness
             score
+            score-named
             sort-fitness))
 
 (define (map-range value in-high in-low out-high out-low)
@@ -111,6 +112,19 @@ the worst), never added to: whatever the style points, a non-number stays a non-
           (if bad
               (values (cdr bad) terms)
               (values (+ base (* phase (apply + (map cdr terms)))) terms))))))
+
+(define (score-named subr what fitness style-points run phase)
+  "score, for the public procedure SUBR (a string) scoring WHAT (e.g. \"the controller of
+run/best.gp\"): an error that FITNESS or a style point raises becomes an evomotion-error of
+SUBR saying so, \"the fitness function failed on WHAT: MESSAGE\" (exit stays exit)."
+  (catch #t
+    (lambda () (score fitness style-points run phase))
+    (lambda (key . args)
+      (when (eq? key 'quit) (apply throw key args))
+      (throw 'evomotion-error subr "~A"
+             (list (format #f "the fitness function failed on ~a: ~a" what
+                           (string-trim-right (call-with-output-string (lambda (port) (print-exception port #f key args))))))
+             #f))))
 
 (define (sort-fitness values)
   "The list VALUES of finite inexact reals (fitness values) sorted ascending: exactly

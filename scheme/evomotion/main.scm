@@ -90,7 +90,85 @@ message on stderr if it raises."
             (force-output (current-output-port))
             (display "evomotion: " port)
             (print-exception port #f key args)
+            (let ((hint (and (eq? key 'read-error) (unclosed-hint args))))
+              (when hint (format port "evomotion: ~a~%" hint)))
             1)))))
+
+(define (unclosed-hint args)
+  "For the arguments of Guile's read-error \"FILE:L:C: unexpected end of input while searching
+for: )\", a line pointing at the likely unclosed \"(\" of the Scheme file FILE, else #f."
+  (let* ((message (and (pair? args) (pair? (cdr args)) (string? (cadr args)) (cadr args)))
+         (at (and message (string-contains message ": unexpected end of input")))
+         (where (and at (substring message 0 at)))
+         ;; FILE:LINE:COLUMN: the file is everything before the last two colons.
+         (colon (and where (string-rindex where #\:)))
+         (colon2 (and colon (string-rindex where #\: 0 colon)))
+         (file (and colon2 (substring where 0 colon2))))
+    (and file (false-if-exception (eq? 'regular (stat:type (stat file))))
+         (let ((found (false-if-exception (call-with-input-file file unclosed-paren))))
+           (and found
+                (let ((open (car found)) (line (cdr found)))
+                  (if line
+                      (format #f "~a:~a:~a: likely unclosed \"(\": the form opened here is still open at line ~a, column ~a, where a form starts indented no further than this one; expected \")\" before it"
+                              file (car open) (cdr open) (car line) (cdr line))
+                      (format #f "~a:~a:~a: the \"(\" opened here is still open at the end of the file"
+                              file (car open) (cdr open)))))))))
+
+(define (unclosed-paren port)
+  "Scan the Scheme text on PORT (strings, characters and comments skipped) for the likely
+place of a missing \")\": (OPEN . LINE), OPEN the (LINE . COLUMN) of the innermost list still
+open where a line first begins with \"(\" at a column no further right than that list's own
+\"(\" (LINE that place), or of the innermost list open at the end (LINE #f); #f when every
+list is closed. Lines and columns count from 1, as Guile's messages do."
+  (let loop ((line 1) (column 1) (open '()) (token-line 0) (suspect #f))
+    (let ((c (read-char port)))
+      (define (next) (if (eqv? c #\newline) (loop (+ line 1) 1 open token-line suspect)
+                         (loop line (+ column 1) open token-line suspect)))
+      (define (skip-until-newline)
+        (let ((d (read-char port)))
+          (if (or (eof-object? d) (eqv? d #\newline)) (loop (+ line 1) 1 open token-line suspect) (skip-until-newline))))
+      (define (skip-string l col)       ; after the opening quote
+        (let ((d (read-char port)))
+          (cond ((eof-object? d) (and (pair? open) (cons (car open) #f)))
+                ((eqv? d #\\) (read-char port) (skip-string l (+ col 2)))
+                ((eqv? d #\") (loop l (+ col 1) open l suspect))
+                ((eqv? d #\newline) (skip-string (+ l 1) 1))
+                (else (skip-string l (+ col 1))))))
+      (define (skip-block l col depth)  ; inside #| ... |#, which nest
+        (let ((d (read-char port)))
+          (cond ((eof-object? d) (and (pair? open) (cons (car open) #f)))
+                ((and (eqv? d #\|) (eqv? (peek-char port) #\#))
+                 (read-char port)
+                 (if (= depth 1) (loop l (+ col 2) open token-line suspect) (skip-block l (+ col 2) (- depth 1))))
+                ((and (eqv? d #\#) (eqv? (peek-char port) #\|)) (read-char port) (skip-block l (+ col 2) (+ depth 1)))
+                ((eqv? d #\newline) (skip-block (+ l 1) 1 depth))
+                (else (skip-block l (+ col 1) depth)))))
+      (cond ((eof-object? c)
+             (cond ((null? open) #f)
+                   (suspect suspect)
+                   (else (cons (car open) #f))))
+            ((memv c '(#\( #\[))
+             (let ((suspect (or suspect
+                                (and (not (= line token-line))
+                                     (let ((l (find (lambda (o) (>= (cdr o) column)) open)))
+                                       (and l (cons l (cons line column))))))))
+               (loop line (+ column 1) (cons (cons line column) open) line suspect)))
+            ((memv c '(#\) #\]))
+             (loop line (+ column 1) (if (pair? open) (cdr open) open) line suspect))
+            ((eqv? c #\;) (skip-until-newline))
+            ((eqv? c #\") (skip-string line (+ column 1)))
+            ((and (eqv? c #\#) (eqv? (peek-char port) #\|)) (read-char port) (skip-block line (+ column 2) 1))
+            ((and (eqv? c #\#) (eqv? (peek-char port) #\\))
+             ;; A character: #\ and the next character, then the letters of a name (#\space).
+             (read-char port)
+             (read-char port)
+             (let name ((col (+ column 3)))
+               (let ((d (peek-char port)))
+                 (if (and (char? d) (or (char-alphabetic? d) (char-numeric? d)))
+                     (begin (read-char port) (name (+ col 1)))
+                     (loop line col open line suspect)))))
+            ((char-whitespace? c) (next))
+            (else (loop line (+ column 1) open line suspect))))))
 
 (define (greeting)
   "The REPL's one-line greeting."
@@ -109,12 +187,12 @@ the input like a script (no banner, no prompts; an error stops it with status 1)
           (lambda (key . args)
             (format (current-error-port) "evomotion: no readline (~a); plain input~%" key)))
         (set-current-module user)
-        ;; One line saying what is loaded and where the tutorial is, then Guile's top-repl
-        ;; with its own banner (which cannot be replaced: (system repl repl) has Guile's
-        ;; repl-welcome compiled in). Ctrl-C interrupts the expression being evaluated; ,q or
-        ;; Ctrl-D quits.
-        (display (greeting))
-        (newline)
+        ;; One line saying what is loaded and where the tutorial is, in place of Guile's
+        ;; banner: (system repl repl) has repl-welcome inlined, but the banner text it shows
+        ;; is the variable *version* of (system repl common), read when the REPL starts
+        ;; (Guile's own "Enter `,help' for help." follows it). Ctrl-C interrupts the expression
+        ;; being evaluated; ,q or Ctrl-D quits.
+        (module-set! (resolve-module '(system repl common)) '*version* (greeting))
         (let ((status ((module-ref (resolve-interface '(ice-9 top-repl)) 'top-repl))))
           (if (integer? status) status 0)))))
 

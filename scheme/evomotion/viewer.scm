@@ -63,8 +63,9 @@
 scoring the run with the task's fitness at PHASE (1.0: style points in full)."
   (let-values (((f t) (if fitness
                           (values fitness (or terms '()))
-                          (score (task-fitness task) (task-style-points task) (simulate controller task)
-                                 phase))))
+                          (score-named "view" "the controller shown (for its caption)"
+                                       (task-fitness task) (task-style-points task) (simulate controller task)
+                                       phase))))
     (let ((g (or generation (meta-ref controller 'generation))))
       (list (name->string (task-name task))
             (and (exact-integer? g) (>= g 0) g)
@@ -79,7 +80,7 @@ scoring the run with the task's fitness at PHASE (1.0: style points in full)."
 
 ;;; The live window
 
-(define* (view controllers task #:key generation fitness terms (label "") (index 0) (wait #f))
+(define*/checked (view controllers task #:key generation fitness terms (label "") (index 0) (wait #f))
   "Show CONTROLLERS (a controller, or a list or vector of them, e.g. the best N of a
 population, best first) playing TASK in the live window, and return at once: the window
 runs in its own thread and the REPL stays usable. Keys: space pause, . and , single-step,
@@ -113,7 +114,7 @@ evomotion-error without a display."
   "True for a real number that is neither infinite nor NaN."
   (and (real? x) (not (inf? x)) (not (nan? x))))
 
-(define* (view-population population fitness task #:key (best 5) generation)
+(define*/checked (view-population population fitness task #:key (best 5) generation)
   "View the BEST fittest controllers of POPULATION (a vector or list) whose fitness values are
 FITNESS (same order; non-finite values count as worst), best first; n cycles through them."
   (let* ((pop (if (vector? population) (vector->list population) population))
@@ -131,7 +132,7 @@ FITNESS (same order; non-finite values count as worst), best first; n cycles thr
   "Close the live window if it is open (the REPL and any run go on)."
   (%view-close))
 
-(define* (view-wait #:key (timeout #f))
+(define*/checked (view-wait #:key (timeout #f))
   "Wait until the live window is closed (q or Esc in the window, its close button, or
 view-close from another thread) and return #t; #f if #:timeout seconds (a non-negative real)
 pass first. Returns #t at once when no window is open. For scripts that end with a view: the
@@ -151,7 +152,7 @@ window closes when the program exits."
 
 (define show-now-warned? #f)  ; #t once show-now has warned about a missing display
 
-(define* (show-now controller task #:key generation fitness terms (label ""))
+(define*/checked (show-now controller task #:key generation fitness terms (label ""))
   "Show CONTROLLER on TASK in the live window now, replacing what it shows (opening it if it
 was closed), and return #t; for an evolve loop's #:view. Never raises for a missing display:
 it warns once on the current error port and returns #f."
@@ -167,7 +168,7 @@ it warns once on the current error port and returns #f."
 
 ;;; Files
 
-(define* (snapshot controller task file #:key (step 0) (width 640) (height 360) generation fitness terms
+(define*/checked (snapshot controller task file #:key (step 0) (width 640) (height 360) generation fitness terms
                    (label "") (overlay #t))
   "Replay CONTROLLER on TASK and write simulation step #:step (default 0) to FILE as a
 #:width x #:height PNG (default 640 x 360), the camera looking at the root. With #:overlay #f
@@ -178,27 +179,50 @@ the picture has no text. Returns the run record. Works without a screen under xv
                  (caption controller task #:generation generation #:fitness fitness #:terms terms #:label label)
                  (list "" #f #f '() ""))))
 
-(define* (record controller task file #:key (width 1280) (height 720) (fps 30) generation fitness terms
-                 (label "") (overlay #t))
+(define*/checked (record controller task file #:key (width 1280) (height 720) (fps 30) generation fitness terms
+                 (label "") (overlay #t) (progress #t))
   "Replay CONTROLLER on TASK and write a clip to FILE by piping raw frames to ffmpeg: one
 frame per 1/#:fps seconds of simulated time (default 30; steps are 0.009 s), #:width x
-#:height pixels (default 1280 x 720). .mp4 is H.264, .gif gets a palette. Prints a line when
-it starts and one when the file is written. Returns the run record. Works without a screen
+#:height pixels (default 1280 x 720). .mp4 is H.264, .gif gets a palette. With #:progress #t
+(the default) it prints a line when it starts, a bar of the frames encoded so far while it
+works (on a terminal), and a line when the file is written; #:progress #f prints nothing; a
+procedure (DONE TOTAL) is called instead with the frames written and the frames in all, at
+least once at the start and once at the end. Returns the run record. Works without a screen
 under xvfb-run -a."
   (check-task task "record")
-  (let ((port (current-output-port))
-        (start (get-internal-real-time)))
-    (format port "record: replaying and encoding ~a (~ax~a, ~a fps)...~%" file width height fps)
-    (force-output port)
+  (unless (or (boolean? progress) (procedure? progress))
+    (raise-usage-error "record" "#:progress must be #t, #f or a procedure (DONE TOTAL), not ~s" progress))
+  (let* ((port (current-output-port))
+         (start (get-internal-real-time))
+         (talk? (eq? progress #t))
+         (report (cond ((procedure? progress) progress)
+                       (talk? (frame-bar port))
+                       (else #f))))
+    (when talk?
+      (format port "record: replaying and encoding ~a (~ax~a, ~a fps)...~%" file width height fps)
+      (force-output port))
     (let ((run (%record controller (task-def task) file width height fps
                         (if overlay
                             (caption controller task #:generation generation #:fitness fitness #:terms terms
                                      #:label label)
-                            (list "" #f #f '() "")))))
-      (format port "record: wrote ~a: ~,1f s of motion (~a steps) in ~,1f s~%" file
-              (* (run-steps run) (assq-ref (task-settings task) 'step)) (run-steps run)
-              (/ (- (get-internal-real-time) start) 1.0 internal-time-units-per-second))
+                            (list "" #f #f '() ""))
+                        report)))
+      (when talk?
+        (format port "record: wrote ~a: ~,1f s of motion (~a steps) in ~,1f s~%" file
+                (* (run-steps run) (assq-ref (task-settings task) 'step)) (run-steps run)
+                (/ (- (get-internal-real-time) start) 1.0 internal-time-units-per-second)))
       run)))
+
+(define (frame-bar port)
+  "A progress procedure (DONE TOTAL) drawing a bar of a clip's frames on PORT, rewritten in
+place and erased at the end, or #f when PORT is not a terminal."
+  (and (false-if-exception (isatty? port))
+       (lambda (done total)
+         (let* ((width 30) (filled (if (zero? total) width (quotient (* width done) total))))
+           (format port "\r  encoding [~a~a] ~a/~a frames" (make-string filled #\#)
+                   (make-string (- width filled) #\space) done total)
+           (when (= done total) (format port "\r~a\r" (make-string (+ width 40) #\space)))
+           (force-output port)))))
 
 ;;; Plots
 
@@ -209,16 +233,23 @@ under xvfb-run -a."
       ;; Looked up at call time: (evomotion evolve) may use this module (for #:view).
       ((eval 'result-history (resolve-module '(evomotion evolve))) result)))
 
-(define* (plot-history result file #:key (width 800) (height 500) (title "fitness history"))
+(define*/checked (plot-history result file #:key (width 800) (height 500) (title "fitness history"))
   "Write an SVG plot of RESULT's history (an evolve result, or its result-history) to FILE:
 best, mean and median fitness over the generations on top, mean genome size below."
+  (let ((result? (eval 'result? (resolve-module '(evomotion evolve)))))
+    (unless (or (list? result) (result? result))
+      (raise-usage-error "plot-history" "the first argument must be an evolve result or its result-history, not ~s"
+                         result)))
   (let* ((h (history-of result))
          (col (lambda (key) (map (lambda (e) (exact->inexact (or (assq-ref e key) 0))) h))))
     (when (null? h) (raise-usage-error "plot-history" "the history is empty"))
+    (unless (every (lambda (e) (and (list? e) (every pair? e) (real? (assq-ref e 'generation)))) h)
+      (raise-usage-error "plot-history" "the history must be a list of history entries (alists with a generation), not ~s"
+                         result))
     (%plot-history file (map (lambda (e) (assq-ref e 'generation)) h) (col 'best) (col 'mean) (col 'median)
                    (col 'mean-size) width height title)))
 
-(define* (plot-series file xs series #:key (title "") (x-label "generation") (y-label "")
+(define*/checked (plot-series file xs series #:key (title "") (x-label "generation") (y-label "")
                       (width 800) (height 450))
   "Write an SVG line plot to FILE: each of SERIES, a list of (LABEL . YS), as one line over
 XS, with its own colour and dash pattern and LABEL (a string or symbol) in the legend. XS
@@ -249,11 +280,13 @@ missing or fails."
                    png (if status "failed" "is not installed"))
            #f))))
 
-(define* (plot-run dir #:key (file #f) (width 800) (height 500) (png #t))
+(define*/checked (plot-run dir #:key (file #f) (width 800) (height 500) (png #t))
   "Write the fitness plot of the finished run in DIR (its #:out directory) from DIR/stats.tsv,
 as plot-history draws it, to #:file (default DIR/fitness.svg) and, with #:png #t (the
 default), the same picture as a PNG beside it (fitness.png; needs rsvg-convert, else a
 warning says it was not written); returns the SVG's file name."
+  (require-argument "plot-run" (and (string? dir) (not (string-null? dir))) "the first argument must be a run directory" dir)
+  (require-argument "plot-run" (or (not file) (string? file)) "#:file must be #f or a file name" file)
   (let ((file (or file (string-append dir "/fitness.svg"))))
     (plot-history (stats-of dir) file #:width width #:height height
                   #:title (string-append "fitness history: " (basename dir)))
@@ -264,7 +297,7 @@ warning says it was not written); returns the SVG's file name."
                                     ".png")))
     file))
 
-(define* (plot-runs dirs #:key (file #f) (width 800) (height 450))
+(define*/checked (plot-runs dirs #:key (file #f) (width 800) (height 450))
   "Plot finished runs from their DIR/stats.tsv, for DIRS a list of #:out directories: one run
 as plot-run does (default DIR/fitness.svg), several as their best fitness over the
 generations on one plot, one line per run labelled with its directory (default runs.svg, at
@@ -289,8 +322,10 @@ most 8 runs). Returns the file name written. evomotion --plot DIR... calls this.
                      #:width width #:height height)
         file)))
 
-(define* (sparkline values #:key (width 0))
+(define*/checked (sparkline values #:key (width 0))
   "A string of block characters (\"▁\" to \"█\"), one per number in VALUES (a list or
 vector), scaled between their minimum and maximum; non-finite values are spaces. With
 #:width N only the last N values are drawn. E.g. for a progress line's best fitness."
+  (require-argument "sparkline" (or (vector? values) (and (list? values) (every real? values)))
+                    "the first argument must be a list or vector of reals" values)
   (%sparkline (if (vector? values) values (map exact->inexact values)) width))

@@ -181,6 +181,14 @@ TEST_CASE("unbalanced parentheses", "[reader][errors]") {
   check_error(data_error("(+ 1\n  (abs 2)"), 1, 1, "unclosed \"(\" opened at line 1, column 1");
   check_error(data_error("(a (b (c)\n"), 1, 4, "unclosed");
   check_error(data_error("(a (b (c)\n"), 1, 4, "expected \")\"");
+  // A "(" beginning a line no further right than a list still open from an earlier line: that
+  // list is the likely one missing its ")" (not the outermost, which stays open to the end).
+  check_error(data_error("(a (b\n     (c 1)\n   (d 2))"), 1, 4,
+              "still open at line 3, column 4, where a form starts indented no further than this one");
+  check_error(data_error("(define (f x)\n  (let ((y 2))\n    (+ x y)\n(display 1)\n"), 2, 3, "line 4, column 1");
+  check_error(genome_error("(+ (* time\n      (abs time)\n   (- time 1))"), 1, 4, "still open at line 3, column 4");
+  // Deeper lines and the same line are no contradiction; then the outermost open list.
+  check_error(data_error("(a (b (c)\n        (d))"), 1, 1, "opened at line 1, column 1");
   // Unexpected ")".
   check_error(data_error("(a b))"), 1, 6, "unexpected \")\"");
   check_error(data_error("\n  )"), 2, 3, "unexpected \")\"");

@@ -219,4 +219,34 @@
       (test-assert "a missing DOF is a parse error" (evomotion-parse-error? m))
       (test-assert "naming it" (string-contains (parse-error-what m) "missing (dof right-elbow ...)")))))
 
+(test-group "DOFs are checked for any creature given, registered or not (a BVH figure)"
+  (let* ((bvh (bvh->creature (data-file "thesis-sims.bvh") #:limits (data-file "thesis-sims.limits")
+                             #:name 'dof-check-figure))
+         (task (make-task #:creature bvh #:max-steps 20))
+         (dof (symbol->string (cadr (creature-dofs bvh))))
+         (replace (lambda (text old new)
+                    (let ((at (string-contains text old)))
+                      (string-append (substring text 0 at) new (substring text (+ at (string-length old)))))))
+         ;; The file names a creature this process has not registered, as a file from
+         ;; another session may.
+         (text (replace (controller->string (random-controller task #:seed 3))
+                        "(creature dof-check-figure)" "(creature figure-elsewhere)"))
+         (good (temp-file "figure.gp"))
+         (bad (temp-file "figure-misspelled.gp")))
+    (call-with-output-file good (lambda (port) (display text port)))
+    (call-with-output-file bad
+      (lambda (port) (display (replace text (string-append "(dof " dof " ") (string-append "(dof " dof "x ")) port)))
+    (test-equal "the good file reads with #:creature" (creature-dofs bvh)
+      (controller-dofs (read-controller good #:creature bvh)))
+    (let ((c (condition-of (lambda () (read-controller bad #:creature bvh)))))
+      (test-assert "a misspelled DOF is a parse error" (evomotion-parse-error? c))
+      (test-equal "on its line" (+ 1 (string-count (substring text 0 (string-contains text (string-append "(dof " dof " "))) #\newline))
+        (parse-error-line c))
+      (test-assert "naming it" (string-contains (parse-error-what c) (string-append "unknown DOF " dof "x"))))
+    (test-assert "read with #:inputs (no DOFs to check), simulate names the unknown DOF"
+      (let ((c (condition-of (lambda () (simulate (read-controller bad #:inputs (creature-inputs bvh)) task)))))
+        (and (evomotion-error? c) (string-contains (evomotion-error-message c) (string-append "unknown DOF " dof "x")))))
+    (test-equal "#:creature and #:inputs together are refused" 'evomotion-usage-error
+      (car (condition-of (lambda () (read-controller good #:creature bvh #:inputs '())))))))
+
 (test-exit "controllers")

@@ -32,6 +32,20 @@
       (string-contains (cdr r) "In procedure string->genome: genome:1:7: unknown operator foo")))
   (test-equal "-c without its argument" 2 (car (evomotion "-c"))))
 
+(test-group "a script missing a \")\" is pointed at the likely place"
+  ;; Guile says only where the input ended; the hint names the form whose ")" is missing.
+  (let* ((file (script (string-append "(define (f x)\n  (let ((y \"(\") (z #\\())\n    (+ x 1)\n"
+                                      "#| (a block comment ( |#\n(display (f 2))\n(newline)\n")))
+         (r (evomotion-stderr file)))
+    (test-equal "an error exits 1" 1 (car r))
+    (test-assert "Guile's own message" (string-contains (cdr r) "unexpected end of input"))
+    (test-assert "the let on line 2, column 3, still open where line 5 starts at column 1"
+      (string-contains (cdr r) (string-append file ":2:3: likely unclosed \"(\": the form opened here is still open at line 5, column 1"))))
+  (let* ((file (script "(display 1)\n(define (g)\n  (+ 1 2)"))
+         (r (evomotion-stderr file)))
+    (test-assert "without such a line: the form open at the end"
+      (string-contains (cdr r) (string-append file ":2:1: the \"(\" opened here is still open at the end of the file")))))
+
 (test-group "scripts"
   (let ((file (script "(write (command-line)) (display (genome-size (string->genome \"(abs 1)\")))")))
     (test-equal "(command-line) is the script and its arguments"
@@ -82,7 +96,11 @@
                                          " /dev/null"))))
       (test-equal "exits 0" 0 (car r))
       (test-assert "(evomotion) is loaded" (string-contains (cdr r) "(evomotion) is loaded"))
-      (test-assert "and where the tutorial is" (string-contains (cdr r) "tutorial.md")))))
+      (test-assert "and where the tutorial is" (string-contains (cdr r) "tutorial.md"))
+      (test-assert "in place of Guile's banner" (not (string-contains (cdr r) "GNU Guile")))
+      (test-assert "then Guile's help line"
+        (let ((greeting (string-contains (cdr r) "(evomotion) is loaded")) (help (string-contains (cdr r) ",help")))
+          (and greeting help (< greeting help)))))))
 
 (test-group "piped input runs like a script"
   (let ((r (run-command (string-append "echo '(display 1) (car 1) (display 2)' | " (quote-arg (evomotion-binary))

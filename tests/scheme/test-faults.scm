@@ -241,6 +241,30 @@
       (usage-error-saying? (condition-of (lambda () (quiet (lambda () (run-config-experiment config out)))))
                            "--resume" "--overwrite"))))
 
+(test-group "a config whose operators differ from the checkpoint's is refused"
+  ;; The same small run's settings, first as they were, then without ABS.
+  (let* ((example (read-text (string-append (dirname (dirname (data-file "x"))) "/../examples/thesis-config.xml")))
+         (small (fold (lambda (edit text)
+                        (let ((at (string-contains text (car edit))))
+                          (string-append (substring text 0 at) (cdr edit)
+                                         (substring text (+ at (string-length (car edit)))))))
+                      example
+                      '(("<Generations> 5 " . "<Generations> 1 ") ("<PopulationSize> 10 " . "<PopulationSize> 4 ")
+                        ("<MaxSimSteps> 2500 " . "<MaxSimSteps> 20 "))))
+         (same (temp-file "config-same.xml"))
+         (fewer (temp-file "config-fewer.xml"))
+         (out (temp-file "config-operators")))
+    (write-text same small)
+    (let ((at (string-contains small "<UnaryOperator> ABS </UnaryOperator>")))
+      (write-text fewer (string-append (substring small 0 at) (substring small (+ at 36)))))
+    (mkdir out)
+    (quiet (lambda () (run-config-experiment same out #:threads 1)))
+    (test-assert "the same config resumes"
+      (quiet (lambda () (run-config-experiment same out #:resume? #t #:threads 1))))
+    (test-assert "one without abs is refused, naming both operator sets"
+      (usage-error-saying? (condition-of (lambda () (quiet (lambda () (run-config-experiment fewer out #:resume? #t)))))
+                           "differs" "operators (+ - * / iflz) (checkpoint: (+ - * / abs iflz))"))))
+
 ;;; 19.11, 19.12, 15.14: resume validates what it uses and says what is wrong.
 (test-group "resume validates the checkpoint and its arguments"
   (let* ((dir (temp-file "validate"))
@@ -305,6 +329,21 @@
     (test-assert "and reported" (string-contains (cdr out) "not a finite real"))))
 
 ;;; 19.15: public procedures name themselves; the predicates never raise.
+(test-group "a keyword without a value names the public procedure and its keywords"
+  (for-each (lambda (case)
+              (test-assert (car case)
+                (usage-error-saying? (condition-of (cadr case)) (car case) "has no value" (caddr case))))
+            `(("evolve" ,(lambda () (evolve task #:pop)) "#:generations")
+              ("resume" ,(lambda () (resume "x" #:generations)) "#:threads")
+              ("random-controller" ,(lambda () (random-controller task #:seed)) "#:max-size")
+              ("record" ,(lambda () (record (random-controller task) task "x.mp4" #:fps)) "#:width")
+              ("snapshot" ,(lambda () (snapshot (random-controller task) task "x.png" #:step)) "#:height")
+              ("view" ,(lambda () (view (random-controller task) task #:label)) "#:wait")))
+  (test-assert "the checked procedures keep their documentation and keywords"
+    (and (string-contains (procedure-documentation evolve) "#:pop")
+         (assq #:pop (assq-ref ((@ (ice-9 session) procedure-arguments) evolve) 'keyword))
+         (eq? 'record (procedure-name record)))))
+
 (test-group "type errors name the public procedure"
   (for-each (lambda (case)
               (let ((c (condition-of (cadr case))))
@@ -328,7 +367,7 @@
 (test-group "bad arguments to every public procedure name a public procedure"
   (let* ((modules '((evomotion genomes) (evomotion operators) (evomotion controllers) (evomotion tasks)
                     (evomotion runs) (evomotion fitness) (evomotion evolve) (evomotion checkpoints)
-                    (evomotion errors) (evomotion experiment)))
+                    (evomotion errors) (evomotion experiment) (evomotion viewer)))
          (procedures (append-map (lambda (m)
                                    (let ((iface (resolve-interface m)) (acc '()))
                                      (module-for-each (lambda (sym var)
@@ -343,7 +382,8 @@
          ;; the procedure it is given).
          (skip '(evolve resume interrupt-evolution ensure-directory write-checkpoint call-with-checkpoint-lock
                         claim-checkpoint-directory evolution-options raise-usage-error run-config-experiment))
-         (values (list 5 "x" 'sym '() #f -1 1.5 '(1 2)))
+         ;; #:width alone is a keyword without a value (boot-9's "Keyword argument has no value").
+         (values (list 5 "x" 'sym '() #f -1 1.5 '(1 2) #:width))
          (calls (append (map list values) (append-map (lambda (a) (map (lambda (b) (list a b)) values)) values)))
          (scratch (temp-file "scratch"))
          (here (getcwd))
@@ -359,8 +399,10 @@
               (lambda () (apply (cdr entry) args))
               (lambda (key . rest)
                 (let ((subr (and (pair? rest) (car rest))))
-                  (when (and subr (not (eq? key 'wrong-number-of-args))
-                             (not (member (if (symbol? subr) (symbol->string subr) (format #f "~a" subr)) public)))
+                  ;; boot-9's keyword errors name no procedure in compiled code: a failure too.
+                  (when (or (and (eq? key 'keyword-argument-error) (not subr))
+                            (and subr (not (eq? key 'wrong-number-of-args))
+                                 (not (member (if (symbol? subr) (symbol->string subr) (format #f "~a" subr)) public))))
                     (set! bad (cons (list (car entry) args subr) bad)))))))
           calls)))
      procedures)

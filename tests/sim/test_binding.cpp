@@ -20,12 +20,22 @@ TEST_CASE("a controller whose DOFs do not match the creature is refused clearly"
   evo::Controller c = constant_controller(t.creature, 0.0);
   std::swap(c.dofs[0], c.dofs[1]);
   CHECK_THROWS_AS(run_episode(t, c), evo::UsageError);
-  CHECK_THROWS_WITH(run_episode(t, c), Contains("do not match") && Contains("left-shoulder-y left-shoulder-z") &&
-                                           Contains("'sims'"));
+  // The first wrong DOF is named: out of order, missing, unknown (for any creature: the check
+  // uses only the CreatureDef, so BVH figures get it as well).
+  CHECK_THROWS_WITH(run_episode(t, c), Contains("does not fit creature 'sims'") &&
+                                           Contains("DOF left-shoulder-y is out of order (expected left-shoulder-z there)") &&
+                                           Contains("left-shoulder-y left-shoulder-z"));
   c = constant_controller(t.creature, 0.0);
   c.dofs.pop_back();
   c.genomes.pop_back();
-  CHECK_THROWS_WITH(run_episode(t, c), Contains("do not match"));
+  CHECK_THROWS_WITH(run_episode(t, c), Contains("missing DOF right-elbow;"));
+  c = constant_controller(t.creature, 0.0);
+  c.dofs.erase(c.dofs.begin(), c.dofs.begin() + 3);
+  c.genomes.erase(c.genomes.begin(), c.genomes.begin() + 3);
+  CHECK_THROWS_WITH(run_episode(t, c), Contains("missing DOF left-shoulder-z and 2 more;"));
+  c = constant_controller(t.creature, 0.0);
+  c.dofs[4] = "right-shoulder-yy";
+  CHECK_THROWS_WITH(check_controller(t.creature, c), Contains("unknown DOF right-shoulder-yy;"));
   c = constant_controller(t.creature, 0.0);
   c.genomes.pop_back();
   CHECK_THROWS_WITH(run_episode(t, c), Contains("5 genomes for 6 DOFs"));

@@ -4,6 +4,9 @@
 #include <cstdio>
 #include <fstream>
 #include <memory>
+#include <thread>
+#include <utility>
+#include <vector>
 
 #include "stb_image.h"
 #include "viewer_test_support.hpp"
@@ -76,6 +79,43 @@ TEST_CASE("a recorded mp4 clip has one frame per 1/fps of simulated time", "[vie
   const std::string size = command_output("ffprobe -v error -select_streams v:0 -show_entries stream=width,height "
                                           "-of csv=p=0 '" + path + "'");
   CHECK(size == "160,120\n");
+}
+
+TEST_CASE("record reports its progress on the calling thread, from 0 to every frame", "[viewer]") {
+  const std::string dir = viewer_test::scratch_dir("clip-progress");
+  const auto task = viewer_test::short_walk(200);  // 1.8 s: 46 frames at 25 fps
+  std::vector<std::pair<int, int>> calls;
+  const auto caller = std::this_thread::get_id();
+  bool same_thread = true;
+  record(task, viewer_test::walker(task), dir + "/walk.mp4", 160, 120, 25, {}, [&](int done, int total) {
+    calls.emplace_back(done, total);
+    same_thread = same_thread && std::this_thread::get_id() == caller;
+  });
+  REQUIRE(calls.size() >= 2);
+  CHECK(same_thread);
+  CHECK(calls.front() == std::make_pair(0, 46));
+  CHECK(calls.back() == std::make_pair(46, 46));
+  for (size_t i = 1; i < calls.size(); ++i) {
+    CHECK(calls[i].first > calls[i - 1].first);
+    CHECK(calls[i].second == 46);
+  }
+  CHECK(ffprobe_frames(dir + "/walk.mp4") == 46);
+}
+
+TEST_CASE("an exception from record's progress ends the clip and comes back to the caller", "[viewer]") {
+  const std::string dir = viewer_test::scratch_dir("clip-progress-throws");
+  const auto task = viewer_test::short_walk(200);
+  int calls = 0;
+  CHECK_THROWS_WITH(record(task, viewer_test::walker(task), dir + "/walk.mp4", 64, 48, 25, {},
+                           [&](int done, int) {
+                             ++calls;
+                             if (done > 0) throw std::runtime_error("stop here");
+                           }),
+                    "stop here");
+  CHECK(calls == 2);
+  // The GL thread is still usable afterwards.
+  record(task, viewer_test::walker(task), dir + "/again.mp4", 64, 48, 25);
+  CHECK(ffprobe_frames(dir + "/again.mp4") == 46);
 }
 
 TEST_CASE("a recorded GIF clip has the same frame count rule", "[viewer]") {
