@@ -147,10 +147,11 @@ live process holds it. A lock left by a process that is gone (killed) is taken o
 (define (call-with-checkpoint-lock dir subr thunk)
   "Call THUNK holding the lock of the checkpoint directory DIR (created if missing); SUBR names
 the public procedure in the error when another live run holds it. The lock is released
-however THUNK exits."
+however THUNK exits; re-entering THUNK's extent afterwards (a continuation captured inside)
+is a usage error, as the run would write unlocked and release a lock no longer its own."
   (ensure-directory dir)
   (let ((path (acquire-lock dir subr)))
-    (dynamic-wind (lambda () #f) thunk
+    (dynamic-wind ((@@ (evomotion errors) reentry-guard) subr) thunk
                   (lambda ()
                     (hash-remove! superseded dir)   ; a claim lasts for one run only
                     (release-lock path)))))

@@ -162,6 +162,18 @@ the procedure's properties (,describe, procedure-arguments)."
     ((_ (name formal ...) doc body ...)
      (define name (checked-procedure (symbol->string 'name) doc (lambda* (formal ...) body ...))))))
 
+(define (reentry-guard subr)
+  "A before-thunk for dynamic-wind that lets its extent be entered once: entering it again (a
+continuation captured inside, say in a fitness function or an #:on-generation hook, called
+after the extent was left) raises an evomotion-usage-error of SUBR there, in the re-entered
+context, before anything of the finished run runs again."
+  (let ((entered #f))
+    (lambda ()
+      (when entered
+        (raise-usage-error subr "re-entering a continuation captured inside ~a after it returned is not supported (that run has ended and released its checkpoint directory): return a value or raise an exception instead"
+                           subr))
+      (set! entered #t))))
+
 (define (require-argument subr ok? what value)
   "Raise a usage error of SUBR, \"WHAT, not VALUE\", unless OK? is true; WHAT names the argument
 and what it accepts, e.g. \"#:pop must be a positive integer\"."

@@ -569,7 +569,8 @@ or #f when nothing was evaluated."
 leaves SIGINT to the REPL: run-stop! stops it."
   (if (current-live-hook)
       (thunk)
-      (dynamic-wind (lambda () (%catch-interrupts #t)) thunk (lambda () (%catch-interrupts #f)))))
+      (let ((once ((@@ (evomotion errors) reentry-guard) "evolve or resume")))
+        (dynamic-wind (lambda () (once) (%catch-interrupts #t)) thunk (lambda () (%catch-interrupts #f))))))
 
 (define (check-seeds task seeds)
   "Raise a usage error unless every controller in SEEDS fits TASK."

@@ -108,6 +108,47 @@
     (test-assert "and (exit) in a callback is still a quit"
       (eq? 'quit (key-of (condition-of (lambda () (read-controller walker #:inputs (lambda (cr) (exit 3))))))))))
 
+;;; 19.3 for the fitness: it runs in Scheme, with no C++ frame to bar; re-entering a run that
+;;; has returned would run the rest of it again, unlocked, and release a lock no longer its own.
+(define (reenter-run checkpoint)
+  "Evolve with a fitness that captures a continuation, let evolve return, then re-enter it
+once: (CONDITION RETURNS CHECKPOINT-TEXTS-BEFORE)."
+  (let* ((k #f) (returns 0) (texts #f)
+         (t (task-with task #:fitness (lambda (r p) (unless k (call/cc (lambda (c) (set! k c)))) 1.0)))
+         (c (condition-of (lambda ()
+                            (evolve t #:pop 4 #:generations 2 #:seed 5 #:threads 1 #:progress #f
+                                    #:checkpoint checkpoint)
+                            (set! returns (+ returns 1))))))
+    (if (and (not c) (= returns 1))
+        (begin
+          (set! texts (and checkpoint (map read-text (checkpoint-files checkpoint))))
+          (k #f))
+        (list c returns texts))))
+
+(test-group "re-entering a continuation captured in a fitness function is an error"
+  (let* ((dir (temp-file "reenter"))
+         (r (reenter-run dir)))
+    (test-assert "a usage error of evolve saying so"
+      (usage-error-saying? (car r) "re-entering a continuation captured inside evolve" "not supported"))
+    (test-equal "evolve returned once, the re-entry did not return again" 1 (cadr r))
+    (test-equal "the checkpoints are as the run left them" (caddr r) (map read-text (checkpoint-files dir)))
+    (test-assert "no lock is left" (not (file-exists? (string-append dir "/evomotion.lock")))))
+  (test-assert "without a checkpoint directory too"
+    (usage-error-saying? (car (reenter-run #f)) "re-entering a continuation" "not supported")))
+
+(test-group "an error in a fitness function names the public procedure that called it"
+  (let* ((file (temp-file "raising.gp"))
+         (raising (task-with task #:fitness (lambda (r p) (car '())))))
+    (write-controller (random-controller raising) file)
+    (let ((c (condition-of (lambda () (replay file #:task raising)))))
+      (test-assert "replay, the file and the cause"
+        (and (evomotion-error? c) (equal? "replay" (cadr c))
+             (string-contains (evomotion-error-message c) (string-append "the fitness function failed on the controller of " file))
+             (string-contains (evomotion-error-message c) "car"))))
+    (let ((c (condition-of (lambda () (ablate (random-controller raising) raising)))))
+      (test-assert "ablate" (and (evomotion-error? c) (equal? "ablate" (cadr c))
+                                 (string-contains (evomotion-error-message c) "the fitness function failed"))))))
+
 ;;; 19.5, 19.8, 15.3: the checkpoint directory.
 (test-group "a checkpoint directory is never reused silently"
   (let* ((dir (temp-file "reuse"))
