@@ -68,12 +68,12 @@ if(NOT EVO_SANITIZE)
                        PROPERTIES TIMEOUT 300)
 endif()
 
-# The viewer at exit and evomotion --view (tests/scheme/view-exit.sh), under a virtual X server.
+# The viewer at exit, evomotion --view and record's progress (tests/scheme/view-exit.sh), under a virtual X server.
 find_program(EVO_XVFB_RUN_SCHEME xvfb-run)
 if(EVO_XVFB_RUN_SCHEME AND TARGET evo_viewer)
-  add_test(NAME "viewer exit: scripts ending after view exit 0, view-wait, evomotion --view and Ctrl-C"
+  add_test(NAME "viewer exit: scripts ending after view exit 0, view-wait, evomotion --view, Ctrl-C and record progress"
            COMMAND ${EVO_XVFB_RUN_SCHEME} -a bash ${CMAKE_CURRENT_SOURCE_DIR}/view-exit.sh $<TARGET_FILE:evomotion>)
-  set_tests_properties("viewer exit: scripts ending after view exit 0, view-wait, evomotion --view and Ctrl-C"
+  set_tests_properties("viewer exit: scripts ending after view exit 0, view-wait, evomotion --view, Ctrl-C and record progress"
                        PROPERTIES TIMEOUT 300 ENVIRONMENT "GUILE_AUTO_COMPILE=0;ASAN_OPTIONS=detect_leaks=0")
 endif()
 

@@ -5,7 +5,8 @@
 #      "every time under Xvfb" before the GL thread was stopped ahead of Mesa's exit handlers);
 #   2. view-wait: #f after a timeout while the window is open, #t once it is closed;
 #   3. evomotion --view FILE.gp: the window opens and stays until closed; Ctrl-C ends it
-#      cleanly with status 130; a missing file or task is a clear error, status 1.
+#      cleanly with status 130; a missing file or task is a clear error, status 1;
+#   4. record's progress (a procedure, #:progress #f, the frame bar on a terminal).
 set -euo pipefail
 evomotion=$1
 tmp=$(mktemp -d "${TMPDIR:-/tmp}/evomotion-view-exit.XXXXXX")
@@ -48,4 +49,20 @@ set -e
 [ "$s1" = 1 ] && grep -q "missing.gp" "$tmp/err" || fail "--view of a missing file: status $s1: $(cat "$tmp/err")"
 [ "$s2" = 1 ] && grep -q "no task named no-such-task" "$tmp/err2" || fail "--view --task no-such-task: status $s2: $(cat "$tmp/err2")"
 [ "$s3" = 2 ] || fail "--view without a file: status $s3, expected 2"
+# 4. record's progress: a #:progress procedure gets (0 . N) first and (N . N) last; on a
+#    terminal (script(1)) the default prints the frame bar; #:progress #f prints nothing.
+out=$("$evomotion" -c "$short (define calls '())
+  (record c t \"$tmp/p.mp4\" #:width 64 #:height 48 #:fps 10 #:progress (lambda (d n) (set! calls (cons (cons d n) calls))))
+  (let ((n (cdar calls)))
+    (write (list (> n 1) (equal? (car (reverse calls)) (cons 0 n)) (equal? (car calls) (cons n n))
+                 (apply < (map car (reverse calls))) (and-map (lambda (call) (= (cdr call) n)) calls))))")
+[ "$out" = "(#t #t #t #t #t)" ] || fail "record's #:progress procedure: $out, expected (#t #t #t #t #t): from (0 . N) up to (N . N), N frames"
+out=$("$evomotion" -c "$short (record c t \"$tmp/q.mp4\" #:width 64 #:height 48 #:fps 10 #:progress #f)")
+[ -z "$out" ] || fail "record #:progress #f printed: $out"
+if command -v script > /dev/null; then
+  printf '%s\n(record c t "%s" #:width 64 #:height 48 #:fps 10)\n' "$short" "$tmp/r.mp4" > "$tmp/record.scm"
+  script -qec "$evomotion $tmp/record.scm" /dev/null > "$tmp/record.out" 2>&1 || fail "record on a terminal failed: $(cat "$tmp/record.out")"
+  grep -Eq "encoding \[#+\] ([0-9]+)/\1 frames" "$tmp/record.out" || fail "record on a terminal showed no frame bar: $(cat "$tmp/record.out")"
+  grep -q "record: wrote" "$tmp/record.out" || fail "record on a terminal did not say it wrote the file"
+fi
 echo "view-exit test: passed"
