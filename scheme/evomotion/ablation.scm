@@ -72,6 +72,7 @@ that reads back to VALUE, so the constant is VALUE bit for bit."
 
 (define (ablation-baseline a)
   "The original controller's outcome: ((fitness . F) (distance . D) (exit . REASON) (steps . N))."
+  (require-argument "ablation-baseline" (ablation? a) "the argument must be an ablation (of ablate)" a)
   (assq-ref (cdr a) 'baseline))
 
 (define (ablation-dofs a)
@@ -79,9 +80,10 @@ that reads back to VALUE, so the constant is VALUE bit for bit."
 genome-simplify removes), (size . NODES), (rest-angle . A), (mean-output . M),
 (first-output . F), and (rest . OUTCOME), (mean . OUTCOME), (first . OUTCOME), each OUTCOME
 as ablation-baseline's."
+  (require-argument "ablation-dofs" (ablation? a) "the argument must be an ablation (of ablate)" a)
   (assq-ref (cdr a) 'dofs))
 
-(define* (ablate controller task #:key (phase 1.0))
+(define*/checked (ablate controller task #:key (phase 1.0))
   "Per-DOF ablation of CONTROLLER on the simulation TASK: for each DOF, the fitness (the task's
 fitness and style points at #:phase, 1.0 by default: style points in full) and the distance
 (the root's displacement along +Z) when that DOF's genome is replaced by a constant: its rest
@@ -167,7 +169,7 @@ first value; a first row for the original controller."
    (map (lambda (c) (case c ((#\<) "&lt;") ((#\>) "&gt;") ((#\&) "&amp;") ((#\") "&quot;") (else (string c))))
         (string->list s))))
 
-(define* (plot-ablation a file #:key (measure 'distance) (width 800) (height 420) (title #f))
+(define*/checked (plot-ablation a file #:key (measure 'distance) (width 800) (height 420) (title #f))
   "Write a grouped bar chart of ablation A to FILE as SVG (atomically): per DOF, three bars
 (rest angle, mean value, first value) of #:measure ('distance or 'fitness), with the original
 controller's value as a dashed line, and each DOF's intron share under its name. Returns FILE."

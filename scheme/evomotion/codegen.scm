@@ -116,7 +116,7 @@ operation, operands being locals, input reads or constants."
                    (format port "    const double ~a = ~a;~%" name (c-expression prefix n args))
                    (loop (cdr nodes) (cons name (drop stack arity)) (+ k 1)))))))))
 
-(define* (controller->c-string controller #:key (name "evomotion_controller"))
+(define*/checked (controller->c-string controller #:key (name "evomotion_controller"))
   "The C source controller->c writes for CONTROLLER, as a string."
   (check-controller "controller->c" controller)
   (let ((name (if (symbol? name) (symbol->string name) name)))
@@ -166,7 +166,7 @@ operation, operands being locals, input reads or constants."
                     (iota (length dofs)) dofs)
           (format port "}~%"))))))
 
-(define* (controller->c controller file #:key (name "evomotion_controller"))
+(define*/checked (controller->c controller file #:key (name "evomotion_controller"))
   "Write CONTROLLER as a standalone C function to FILE (atomically): void NAME(const double
 *inputs, double *outputs), reading one value per input of the controller's operator set (in
 the order of operator-set-inputs) and writing one value per DOF (in controller-dofs order),

@@ -94,6 +94,9 @@ alist); raise a usage error in SUBR otherwise."
 (define (settings-with-edits settings edits)
   "SETTINGS with EDITS appended to its recorded edits (SETTINGS itself when EDITS is empty, so
 that a run without edits has no edits entry)."
+  (require-argument "settings-with-edits" (and (list? settings) (every pair? settings))
+                    "the settings must be an alist" settings)
+  (require-argument "settings-with-edits" (list? edits) "the edits must be a list of (GENERATION KEY VALUE)" edits)
   (if (null? edits)
       settings
       (append (alist-delete 'edits settings) `((edits . ,(append (settings-edits settings) edits))))))

@@ -36,11 +36,18 @@
             plot-lineage
             record-generation record-index record-operator record-parents record-fitness))
 
-(define (record-generation r) (vector-ref r 0))
-(define (record-index r) (vector-ref r 1))
-(define (record-operator r) (vector-ref r 2))
-(define (record-parents r) (filter (lambda (p) (>= p 0)) (list (vector-ref r 3) (vector-ref r 4))))
-(define (record-fitness r) (vector-ref r 9))
+(define (lineage-record? r)
+  "True for a lineage record: a vector of its 10 fields."
+  (and (vector? r) (= (vector-length r) 10)))
+(define (check-record subr r)
+  (require-argument subr (lineage-record? r) "the argument must be a lineage record (a vector of 10 fields, as lineage gives them)" r))
+(define (record-generation r) (check-record "record-generation" r) (vector-ref r 0))
+(define (record-index r) (check-record "record-index" r) (vector-ref r 1))
+(define (record-operator r) (check-record "record-operator" r) (vector-ref r 2))
+(define (record-parents r)
+  (check-record "record-parents" r)
+  (filter (lambda (p) (>= p 0)) (list (vector-ref r 3) (vector-ref r 4))))
+(define (record-fitness r) (check-record "record-fitness" r) (vector-ref r 9))
 
 (define-record-type <lineage-table>
   (%make-lineage-table generations)
@@ -86,16 +93,22 @@ slots an edit filled."
 
 (define (lineage-records table)
   "Every record TABLE keeps, oldest generation first, by index within a generation."
+  (require-argument "lineage-records" (lineage-table? table) "the argument must be a lineage table" table)
   (append-map (lambda (g)
                 (sort (hash-map->list (lambda (i r) r) (cdr g)) (lambda (a b) (< (record-index a) (record-index b)))))
               (reverse (table-generations table))))
 
 (define (lineage-record-count table)
   "The number of records TABLE keeps."
+  (require-argument "lineage-record-count" (lineage-table? table) "the argument must be a lineage table" table)
   (apply + (map (lambda (g) (hash-count (const #t) (cdr g))) (table-generations table))))
 
 (define (data->lineage-table records)
   "A lineage table of RECORDS (as lineage-records gives them, or a checkpoint's lineage form)."
+  (require-argument "data->lineage-table"
+                    (and (list? records)
+                         (every (lambda (r) (or (lineage-record? r) (and (list? r) (= (length r) 10)))) records))
+                    "the argument must be a list of lineage records (vectors or lists of 10 fields)" records)
   (let ((table (make-lineage-table)) (by-gen (make-hash-table)))
     (for-each (lambda (r)
                 (let ((r (if (vector? r) r (list->vector r))))
@@ -145,7 +158,7 @@ symbol none)."
                                            (list (if (and (real? f) (not (inf? f)) (not (nan? f))) f 'none)))))
                                main)))))))
 
-(define* (lineage c #:key (checkpoint #f))
+(define*/checked (lineage c #:key (checkpoint #f))
   "The ancestry of controller C as data: a list of lineage records (vectors #(GENERATION INDEX
 OPERATOR PARENT-A PARENT-B POINT SUBTREE KOZA REGENERATED FITNESS)), C's own first. Without
 #:checkpoint, the main line C's metadata carries (a champion evolve wrote: C and its first
@@ -196,7 +209,7 @@ generation, identified by its generation and index metadata)."
   '((elite . "#000000") (reproduction . "#59a14f") (crossover . "#4e79a7") (random . "#bab0ac")
     (seed . "#e15759") (injected . "#f28e2b")))
 
-(define* (plot-lineage c file #:key (checkpoint #f) (width 800) (height 500) (title #f))
+(define*/checked (plot-lineage c file #:key (checkpoint #f) (width 800) (height 500) (title #f))
   "Draw the ancestry of controller C (as lineage gives it, with the same #:checkpoint) to FILE
 as SVG (atomically): generation across, fitness up, one dot per ancestor coloured by operator,
 a line to each parent (dashed to a crossover's donor), C's main line in bold. Returns FILE."

@@ -251,7 +251,7 @@ Returns R."
     (let loop () (when (eq? (run-state* r) 'paused) (wait! r) (loop))))
   r)
 
-(define* (run-stop! r #:key (wait #t))
+(define*/checked (run-stop! r #:key (wait #t))
   "Stop live run R at its next generation boundary (its checkpoint of that generation is
 written) and, with #:wait #t (the default), wait for it and return its result (see run-wait)."
   (check-run "run-stop!" r)
@@ -276,7 +276,7 @@ the run ended with an error, raise that error here."
     (set-live-pending! r (append (reverse edits) (live-pending r)))
     (notify! r)))
 
-(define* (run-edit! r #:key (mutation #f) (crossover #f) (tournament #f) (fitness #f) (style-points #f)
+(define*/checked (run-edit! r #:key (mutation #f) (crossover #f) (tournament #f) (fitness #f) (style-points #f)
                     (phase #f))
   "Change live run R from its next generation on: #:mutation and #:crossover rates,
 #:tournament size (the breeding of that generation and later), #:fitness or #:style-points
@@ -370,7 +370,7 @@ the first)."
               acc
               (loop (if (pair? form) (cons (cons (car form) (and (pair? (cdr form)) (cadr form))) acc) acc))))))))
 
-(define* (replay-run dir #:key (task #f) (threads 0) (checkpoint #f) (out #f) (progress #f) (keep 3))
+(define*/checked (replay-run dir #:key (task #f) (threads 0) (checkpoint #f) (out #f) (progress #f) (keep 3))
   "Replay the run checkpointed in DIR from its oldest checkpoint, applying the edits its newest
 checkpoint records: for a run steered live, the same end as the live run, bit for bit. Keep
 every checkpoint (evolve #:keep) to replay from generation 0 (or call evolve with the run's
@@ -398,7 +398,7 @@ directory, required to differ from DIR) or nowhere. Returns the result."
   "The generation of checkpoint FILE, from its name."
   (string->number (substring (basename file) 11 17)))
 
-(define* (replay-individual dir generation index #:key (task #f) (threads 0))
+(define*/checked (replay-individual dir generation index #:key (task #f) (threads 0))
   "Individual INDEX of GENERATION of the run checkpointed in DIR, bit for bit: taken from that
 generation's checkpoint if DIR still holds it, else recomputed by resuming the newest older
 checkpoint (in a scratch directory) with the edits of DIR's newest checkpoint and stopping

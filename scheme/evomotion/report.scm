@@ -31,7 +31,7 @@
 
 ;;; glTF
 
-(define* (export-gltf controller task file #:key (fps 30))
+(define*/checked (export-gltf controller task file #:key (fps 30))
   "Replay CONTROLLER on TASK and write the motion to FILE as glTF 2.0: binary if FILE ends in
 .glb, JSON with the buffer embedded if it ends in .gltf. One joint node per body at the body's
 pivot (BVH figures: named and placed as the BVH's joints; they form a skin), a box mesh node
@@ -58,6 +58,8 @@ up (docs/gltf.md). Returns the run record."
 (define (write-run-info file entries)
   "Write the run file FILE (run.scm): (evomotion-run 1), then one (KEY VALUE) form per entry
 of the alist ENTRIES, atomically."
+  (require-argument "write-run-info" (and (string? file) (not (string-null? file))) "the first argument must be a file name" file)
+  (require-argument "write-run-info" (and (list? entries) (every pair? entries)) "the entries must be an alist" entries)
   (%write-file-atomic
    file
    (call-with-output-string
@@ -229,7 +231,7 @@ history), read up to its first controller."
           ((> m 0) (format #f "~a min ~4,1f s" m r))
           (else (format #f "~,1f s" r)))))
 
-(define* (write-run-report file #:key task (settings '()) (history '()) best (seconds #f) (threads #f)
+(define*/checked (write-run-report file #:key task (settings '()) (history '()) best (seconds #f) (threads #f)
                            (status #f) (fps 30))
   "Write the run report FILE (HTML, one self-contained file): TASK (a task) evolved with the
 evolve SETTINGS alist, its HISTORY (one alist per generation, as in result-history or
@@ -351,7 +353,7 @@ HISTORY (the default) it is a replay report of BEST alone: no curves, no run sta
   (let ((in (lambda (d) (and (file-exists? d) (file-is-directory? d) (let ((f (checkpoint-files d))) (and (pair? f) (car f)))))))
     (or (in (string-append dir "/checkpoints")) (in dir))))
 
-(define* (report-run dir #:key (task #f) (file #f))
+(define*/checked (report-run dir #:key (task #f) (file #f))
   "Write DIR/report.html (or #:file) for the finished run whose #:out directory is DIR: from
 its stats.tsv and best.gp, its run.scm (wall time, threads, task, settings) and, where run.scm
 is absent, its newest checkpoint (in DIR/checkpoints or DIR). The task is the one registered

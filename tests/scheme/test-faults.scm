@@ -408,7 +408,8 @@ once: (CONDITION RETURNS CHECKPOINT-TEXTS-BEFORE)."
 (test-group "bad arguments to every public procedure name a public procedure"
   (let* ((modules '((evomotion genomes) (evomotion operators) (evomotion controllers) (evomotion tasks)
                     (evomotion runs) (evomotion fitness) (evomotion evolve) (evomotion checkpoints)
-                    (evomotion errors) (evomotion experiment) (evomotion viewer)))
+                    (evomotion errors) (evomotion experiment) (evomotion viewer) (evomotion lineage)
+                    (evomotion codegen) (evomotion report) (evomotion ablation) (evomotion edits) (evomotion live)))
          (procedures (append-map (lambda (m)
                                    (let ((iface (resolve-interface m)) (acc '()))
                                      (module-for-each (lambda (sym var)
@@ -422,7 +423,8 @@ once: (CONDITION RETURNS CHECKPOINT-TEXTS-BEFORE)."
          ;; (evolution-options ignores the keywords it does not know; raise-usage-error names
          ;; the procedure it is given).
          (skip '(evolve resume interrupt-evolution ensure-directory write-checkpoint call-with-checkpoint-lock
-                        claim-checkpoint-directory evolution-options raise-usage-error run-config-experiment))
+                        claim-checkpoint-directory evolution-options raise-usage-error run-config-experiment
+                        start-evolve start-resume current-live-hook))
          ;; #:width alone is a keyword without a value (boot-9's "Keyword argument has no value").
          (values (list 5 "x" 'sym '() #f -1 1.5 '(1 2) #:width))
          (calls (append (map list values) (append-map (lambda (a) (map (lambda (b) (list a b)) values)) values)))
