@@ -78,9 +78,10 @@ integer N the status the shell sees for exit(N), N modulo 256 (so (exit -1) is 2
         ((eq? (car args) #f) 1)
         (else 0)))
 
-(define (run-reporting-errors thunk)
+(define* (run-reporting-errors thunk #:optional (text #f))
   "Run THUNK; 0 if it returns, the requested status if it exits, and 1 after printing the
-message on stderr if it raises."
+message on stderr if it raises. TEXT, if given, is the source THUNK reads (-c's expression):
+an unclosed \"(\" in it is then pointed at as in a script file."
   (catch #t
     (lambda () (thunk) 0)
     (lambda (key . args)
@@ -90,29 +91,31 @@ message on stderr if it raises."
             (force-output (current-output-port))
             (display "evomotion: " port)
             (print-exception port #f key args)
-            (let ((hint (and (eq? key 'read-error) (unclosed-hint args))))
+            (let ((hint (and (eq? key 'read-error) (unclosed-hint args text))))
               (when hint (format port "evomotion: ~a~%" hint)))
             1)))))
 
-(define (unclosed-hint args)
+(define* (unclosed-hint args #:optional (text #f))
   "For the arguments of Guile's read-error \"FILE:L:C: unexpected end of input while searching
-for: )\", a line pointing at the likely unclosed \"(\" of the Scheme file FILE, else #f."
+for: )\", a line pointing at the likely unclosed \"(\" of the Scheme file FILE (or, given
+TEXT, of TEXT, named -c), else #f."
   (let* ((message (and (pair? args) (pair? (cdr args)) (string? (cadr args)) (cadr args)))
          (at (and message (string-contains message ": unexpected end of input")))
          (where (and at (substring message 0 at)))
          ;; FILE:LINE:COLUMN: the file is everything before the last two colons.
          (colon (and where (string-rindex where #\:)))
          (colon2 (and colon (string-rindex where #\: 0 colon)))
-         (file (and colon2 (substring where 0 colon2))))
-    (and file (false-if-exception (eq? 'regular (stat:type (stat file))))
-         (let ((found (false-if-exception (call-with-input-file file unclosed-paren))))
+         (file (if text "-c" (and colon2 (substring where 0 colon2)))))
+    (and where file (or text (false-if-exception (eq? 'regular (stat:type (stat file)))))
+         (let ((found (false-if-exception
+                       (if text (call-with-input-string text unclosed-paren) (call-with-input-file file unclosed-paren)))))
            (and found
                 (let ((open (car found)) (line (cdr found)))
                   (if line
                       (format #f "~a:~a:~a: likely unclosed \"(\": the form opened here is still open at line ~a, column ~a, where a form starts indented no further than this one; expected \")\" before it"
                               file (car open) (cdr open) (car line) (cdr line))
-                      (format #f "~a:~a:~a: the \"(\" opened here is still open at the end of the file"
-                              file (car open) (cdr open)))))))))
+                      (format #f "~a:~a:~a: the \"(\" opened here is still open at the end of the ~a"
+                              file (car open) (cdr open) (if text "expression" "file")))))))))
 
 (define (unclosed-paren port)
   "Scan the Scheme text on PORT (strings, characters and comments skipped) for the likely
@@ -222,7 +225,7 @@ script would: the first error is printed on stderr and gives status 1."
 
 (define (run-expression expr)
   "Evaluate the expressions in the string EXPR in (guile-user)."
-  (run-reporting-errors (lambda () (eval-string expr #:module (user-module)))))
+  (run-reporting-errors (lambda () (eval-string expr #:module (user-module))) expr))
 
 (define (fail-usage fmt . args)
   "Print a command-line error and the hint to --help; status 2."

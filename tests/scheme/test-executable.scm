@@ -44,7 +44,10 @@
   (let* ((file (script "(display 1)\n(define (g)\n  (+ 1 2)"))
          (r (evomotion-stderr file)))
     (test-assert "without such a line: the form open at the end"
-      (string-contains (cdr r) (string-append file ":2:1: the \"(\" opened here is still open at the end of the file")))))
+      (string-contains (cdr r) (string-append file ":2:1: the \"(\" opened here is still open at the end of the file"))))
+  (let ((r (evomotion-stderr "-c" "(define (f x)\n  (+ x 1)\n(display (f 1))")))
+    (test-assert "and in -c's expression"
+      (string-contains (cdr r) "-c:1:1: likely unclosed \"(\": the form opened here is still open at line 3, column 1"))))
 
 (test-group "scripts"
   (let ((file (script "(write (command-line)) (display (genome-size (string->genome \"(abs 1)\")))")))
