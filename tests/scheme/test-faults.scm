@@ -108,33 +108,45 @@
     (test-assert "and (exit) in a callback is still a quit"
       (eq? 'quit (key-of (condition-of (lambda () (read-controller walker #:inputs (lambda (cr) (exit 3))))))))))
 
-;;; 19.3 for the fitness: it runs in Scheme, with no C++ frame to bar; re-entering a run that
-;;; has returned would run the rest of it again, unlocked, and release a lock no longer its own.
-(define (reenter-run checkpoint)
-  "Evolve with a fitness that captures a continuation, let evolve return, then re-enter it
-once: (CONDITION RETURNS CHECKPOINT-TEXTS-BEFORE)."
+;;; 19.3 for Scheme callbacks of a run: a fitness function is called from %evaluate (a C++
+;;; frame: Guile's continuation barrier bars re-entry); an #:on-generation hook runs in Scheme,
+;;; with no C++ frame to bar: re-entering a run that has returned would run the rest of it
+;;; again, unlocked, and release a lock no longer its own.
+(define (reenter-run checkpoint where)
+  "Evolve capturing a continuation in the fitness (WHERE 'fitness) or the #:on-generation hook
+('hook), let evolve return, then re-enter it once: (CONDITION RETURNS CHECKPOINT-TEXTS)."
   (let* ((k #f) (returns 0) (texts #f)
-         (t (task-with task #:fitness (lambda (r p) (unless k (call/cc (lambda (c) (set! k c)))) 1.0)))
+         (capture (lambda () (unless k (call/cc (lambda (c) (set! k c))))))
+         (t (if (eq? where 'fitness) (task-with task #:fitness (lambda (r p) (capture) 1.0)) task))
          (c (condition-of (lambda ()
                             (evolve t #:pop 4 #:generations 2 #:seed 5 #:threads 1 #:progress #f
-                                    #:checkpoint checkpoint)
+                                    #:checkpoint checkpoint
+                                    #:on-generation (lambda (entry) (when (eq? where 'hook) (capture)) #t))
                             (set! returns (+ returns 1))))))
     (if (and (not c) (= returns 1))
         (begin
           (set! texts (and checkpoint (map read-text (checkpoint-files checkpoint))))
-          (k #f))
+          (list (condition-of (lambda () (k #f))) returns texts))
         (list c returns texts))))
 
-(test-group "re-entering a continuation captured in a fitness function is an error"
+(test-group "re-entering a continuation captured in a run's callbacks is an error"
   (let* ((dir (temp-file "reenter"))
-         (r (reenter-run dir)))
-    (test-assert "a usage error of evolve saying so"
+         (r (reenter-run dir 'hook)))
+    (test-assert "from the #:on-generation hook: a usage error of evolve saying so"
       (usage-error-saying? (car r) "re-entering a continuation captured inside evolve" "not supported"))
     (test-equal "evolve returned once, the re-entry did not return again" 1 (cadr r))
     (test-equal "the checkpoints are as the run left them" (caddr r) (map read-text (checkpoint-files dir)))
     (test-assert "no lock is left" (not (file-exists? (string-append dir "/evomotion.lock")))))
   (test-assert "without a checkpoint directory too"
-    (usage-error-saying? (car (reenter-run #f)) "re-entering a continuation" "not supported")))
+    (usage-error-saying? (car (reenter-run #f 'hook)) "re-entering a continuation" "not supported"))
+  (let* ((dir (temp-file "reenter-fitness"))
+         (r (reenter-run dir 'fitness)))
+    (test-assert "from the fitness: refused (the continuation barrier of %evaluate or the run's guard)"
+      (and (memq (key-of (car r)) '(misc-error evomotion-usage-error))
+           (or (usage-error-saying? (car r) "not supported")
+               (string-contains (apply format #f (caddr (car r)) (cadddr (car r))) "continuation barrier"))))
+    (test-equal "the fitness re-entry did not return again" 1 (cadr r))
+    (test-equal "and left the checkpoints as they were" (caddr r) (map read-text (checkpoint-files dir)))))
 
 (test-group "an error in a fitness function names the public procedure that called it"
   (let* ((file (temp-file "raising.gp"))
