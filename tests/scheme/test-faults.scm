@@ -108,6 +108,59 @@
     (test-assert "and (exit) in a callback is still a quit"
       (eq? 'quit (key-of (condition-of (lambda () (read-controller walker #:inputs (lambda (cr) (exit 3))))))))))
 
+;;; 19.3 for Scheme callbacks of a run: a fitness function is called from %evaluate (a C++
+;;; frame: Guile's continuation barrier bars re-entry); an #:on-generation hook runs in Scheme,
+;;; with no C++ frame to bar: re-entering a run that has returned would run the rest of it
+;;; again, unlocked, and release a lock no longer its own.
+(define (reenter-run checkpoint where)
+  "Evolve capturing a continuation in the fitness (WHERE 'fitness) or the #:on-generation hook
+('hook), let evolve return, then re-enter it once: (CONDITION RETURNS CHECKPOINT-TEXTS)."
+  (let* ((k #f) (returns 0) (texts #f)
+         (capture (lambda () (unless k (call/cc (lambda (c) (set! k c))))))
+         (t (if (eq? where 'fitness) (task-with task #:fitness (lambda (r p) (capture) 1.0)) task))
+         (c (condition-of (lambda ()
+                            (evolve t #:pop 4 #:generations 2 #:seed 5 #:threads 1 #:progress #f
+                                    #:checkpoint checkpoint
+                                    #:on-generation (lambda (entry) (when (eq? where 'hook) (capture)) #t))
+                            (set! returns (+ returns 1))))))
+    (if (and (not c) (= returns 1))
+        (begin
+          (set! texts (and checkpoint (map read-text (checkpoint-files checkpoint))))
+          (list (condition-of (lambda () (k #f))) returns texts))
+        (list c returns texts))))
+
+(test-group "re-entering a continuation captured in a run's callbacks is an error"
+  (let* ((dir (temp-file "reenter"))
+         (r (reenter-run dir 'hook)))
+    (test-assert "from the #:on-generation hook: a usage error of evolve saying so"
+      (usage-error-saying? (car r) "re-entering a continuation captured inside evolve" "not supported"))
+    (test-equal "evolve returned once, the re-entry did not return again" 1 (cadr r))
+    (test-equal "the checkpoints are as the run left them" (caddr r) (map read-text (checkpoint-files dir)))
+    (test-assert "no lock is left" (not (file-exists? (string-append dir "/evomotion.lock")))))
+  (test-assert "without a checkpoint directory too"
+    (usage-error-saying? (car (reenter-run #f 'hook)) "re-entering a continuation" "not supported"))
+  (let* ((dir (temp-file "reenter-fitness"))
+         (r (reenter-run dir 'fitness)))
+    (test-assert "from the fitness: refused (the continuation barrier of %evaluate or the run's guard)"
+      (and (memq (key-of (car r)) '(misc-error evomotion-usage-error))
+           (or (usage-error-saying? (car r) "not supported")
+               (string-contains (apply format #f (caddr (car r)) (cadddr (car r))) "continuation barrier"))))
+    (test-equal "the fitness re-entry did not return again" 1 (cadr r))
+    (test-equal "and left the checkpoints as they were" (caddr r) (map read-text (checkpoint-files dir)))))
+
+(test-group "an error in a fitness function names the public procedure that called it"
+  (let* ((file (temp-file "raising.gp"))
+         (raising (task-with task #:fitness (lambda (r p) (car '())))))
+    (write-controller (random-controller raising) file)
+    (let ((c (condition-of (lambda () (replay file #:task raising)))))
+      (test-assert "replay, the file and the cause"
+        (and (evomotion-error? c) (equal? "replay" (cadr c))
+             (string-contains (evomotion-error-message c) (string-append "the fitness function failed on the controller of " file))
+             (string-contains (evomotion-error-message c) "car"))))
+    (let ((c (condition-of (lambda () (ablate (random-controller raising) raising)))))
+      (test-assert "ablate" (and (evomotion-error? c) (equal? "ablate" (cadr c))
+                                 (string-contains (evomotion-error-message c) "the fitness function failed"))))))
+
 ;;; 19.5, 19.8, 15.3: the checkpoint directory.
 (test-group "a checkpoint directory is never reused silently"
   (let* ((dir (temp-file "reuse"))
@@ -241,6 +294,30 @@
       (usage-error-saying? (condition-of (lambda () (quiet (lambda () (run-config-experiment config out)))))
                            "--resume" "--overwrite"))))
 
+(test-group "a config whose operators differ from the checkpoint's is refused"
+  ;; The same small run's settings, first as they were, then without ABS.
+  (let* ((example (read-text (string-append (dirname (dirname (data-file "x"))) "/../examples/thesis-config.xml")))
+         (small (fold (lambda (edit text)
+                        (let ((at (string-contains text (car edit))))
+                          (string-append (substring text 0 at) (cdr edit)
+                                         (substring text (+ at (string-length (car edit)))))))
+                      example
+                      '(("<Generations> 5 " . "<Generations> 1 ") ("<PopulationSize> 10 " . "<PopulationSize> 4 ")
+                        ("<MaxSimSteps> 2500 " . "<MaxSimSteps> 20 "))))
+         (same (temp-file "config-same.xml"))
+         (fewer (temp-file "config-fewer.xml"))
+         (out (temp-file "config-operators")))
+    (write-text same small)
+    (let ((at (string-contains small "<UnaryOperator> ABS </UnaryOperator>")))
+      (write-text fewer (string-append (substring small 0 at) (substring small (+ at 36)))))
+    (mkdir out)
+    (quiet (lambda () (run-config-experiment same out #:threads 1)))
+    (test-assert "the same config resumes"
+      (quiet (lambda () (run-config-experiment same out #:resume? #t #:threads 1))))
+    (test-assert "one without abs is refused, naming both operator sets"
+      (usage-error-saying? (condition-of (lambda () (quiet (lambda () (run-config-experiment fewer out #:resume? #t)))))
+                           "differs" "operators (+ - * / iflz) (checkpoint: (+ - * / abs iflz))"))))
+
 ;;; 19.11, 19.12, 15.14: resume validates what it uses and says what is wrong.
 (test-group "resume validates the checkpoint and its arguments"
   (let* ((dir (temp-file "validate"))
@@ -305,6 +382,21 @@
     (test-assert "and reported" (string-contains (cdr out) "not a finite real"))))
 
 ;;; 19.15: public procedures name themselves; the predicates never raise.
+(test-group "a keyword without a value names the public procedure and its keywords"
+  (for-each (lambda (case)
+              (test-assert (car case)
+                (usage-error-saying? (condition-of (cadr case)) (car case) "has no value" (caddr case))))
+            `(("evolve" ,(lambda () (evolve task #:pop)) "#:generations")
+              ("resume" ,(lambda () (resume "x" #:generations)) "#:threads")
+              ("random-controller" ,(lambda () (random-controller task #:seed)) "#:max-size")
+              ("record" ,(lambda () (record (random-controller task) task "x.mp4" #:fps)) "#:width")
+              ("snapshot" ,(lambda () (snapshot (random-controller task) task "x.png" #:step)) "#:height")
+              ("view" ,(lambda () (view (random-controller task) task #:label)) "#:wait")))
+  (test-assert "the checked procedures keep their documentation and keywords"
+    (and (string-contains (procedure-documentation evolve) "#:pop")
+         (assq #:pop (assq-ref ((@ (ice-9 session) procedure-arguments) evolve) 'keyword))
+         (eq? 'record (procedure-name record)))))
+
 (test-group "type errors name the public procedure"
   (for-each (lambda (case)
               (let ((c (condition-of (cadr case))))
@@ -328,7 +420,8 @@
 (test-group "bad arguments to every public procedure name a public procedure"
   (let* ((modules '((evomotion genomes) (evomotion operators) (evomotion controllers) (evomotion tasks)
                     (evomotion runs) (evomotion fitness) (evomotion evolve) (evomotion checkpoints)
-                    (evomotion errors) (evomotion experiment)))
+                    (evomotion errors) (evomotion experiment) (evomotion viewer) (evomotion lineage)
+                    (evomotion codegen) (evomotion report) (evomotion ablation) (evomotion edits) (evomotion live)))
          (procedures (append-map (lambda (m)
                                    (let ((iface (resolve-interface m)) (acc '()))
                                      (module-for-each (lambda (sym var)
@@ -342,8 +435,10 @@
          ;; (evolution-options ignores the keywords it does not know; raise-usage-error names
          ;; the procedure it is given).
          (skip '(evolve resume interrupt-evolution ensure-directory write-checkpoint call-with-checkpoint-lock
-                        claim-checkpoint-directory evolution-options raise-usage-error run-config-experiment))
-         (values (list 5 "x" 'sym '() #f -1 1.5 '(1 2)))
+                        claim-checkpoint-directory evolution-options raise-usage-error run-config-experiment
+                        start-evolve start-resume current-live-hook))
+         ;; #:width alone is a keyword without a value (boot-9's "Keyword argument has no value").
+         (values (list 5 "x" 'sym '() #f -1 1.5 '(1 2) #:width))
          (calls (append (map list values) (append-map (lambda (a) (map (lambda (b) (list a b)) values)) values)))
          (scratch (temp-file "scratch"))
          (here (getcwd))
@@ -359,8 +454,10 @@
               (lambda () (apply (cdr entry) args))
               (lambda (key . rest)
                 (let ((subr (and (pair? rest) (car rest))))
-                  (when (and subr (not (eq? key 'wrong-number-of-args))
-                             (not (member (if (symbol? subr) (symbol->string subr) (format #f "~a" subr)) public)))
+                  ;; boot-9's keyword errors name no procedure in compiled code: a failure too.
+                  (when (or (and (eq? key 'keyword-argument-error) (not subr))
+                            (and subr (not (eq? key 'wrong-number-of-args))
+                                 (not (member (if (symbol? subr) (symbol->string subr) (format #f "~a" subr)) public))))
                     (set! bad (cons (list (car entry) args subr) bad)))))))
           calls)))
      procedures)
