@@ -107,19 +107,48 @@ void breed_unit(uint64_t seed, uint64_t generation, size_t slot, size_t count, c
   const size_t dofs = pop.front()->dofs.size();
   for (size_t k = 0; k < count; ++k) {
     size_t mutated = 0, subtree = 0;
-    Controller child = mutate(rng, std::move(children[k]), ops, opt.mutation_rate, opt.subtree_mutation_share,
-                              kBreedMaxSubtree, &mutated, &subtree);
+    Controller child = std::move(children[k]);
+    if (opt.mutation_scope == MutationScope::Genome) {
+      child = mutate(rng, std::move(child), ops, opt.mutation_rate, opt.subtree_mutation_share, kBreedMaxSubtree,
+                     &mutated, &subtree);
+    } else if (origin[k].op == BreedOp::Crossover && rng.chance(opt.mutation_rate)) {
+      // MutationScope::Child: one DOF genome of a crossover child, drawn uniformly.
+      Genome& g = child.genomes[static_cast<size_t>(rng.below(dofs))];
+      const bool whole_subtree = rng.chance(opt.subtree_mutation_share);
+      g = whole_subtree ? subtree_mutation(rng, g, ops, kBreedMaxSubtree) : point_mutation(rng, g, ops);
+      mutated = 1;
+      subtree = whole_subtree ? 1 : 0;
+    }
     st.mutations += mutated;
     origin[k].point_mutations = static_cast<uint32_t>(mutated - subtree);
     origin[k].subtree_mutations = static_cast<uint32_t>(subtree);
+    if (opt.oversize == OversizePolicy::KozaChild) {
+      // Koza 1992 (thesis 5.5): a child with any oversized genome is discarded whole and
+      // replaced by a copy of the parent it carries, if that parent is within the limits;
+      // else (a population handed in over the limits) its oversized genomes are regenerated.
+      uint32_t over = 0;
+      for (size_t d = 0; d < dofs; ++d)
+        if (!opt.limits.admits(child.genomes[d], parents[k]->genomes[d])) ++over;
+      bool parent_fits = true;
+      for (size_t d = 0; d < dofs && over; ++d)
+        parent_fits = parent_fits && opt.limits.admits(parents[k]->genomes[d], parents[k]->genomes[d]);
+      if (over && parent_fits) {
+        child = *parents[k];
+        st.oversize_koza += over;
+        origin[k].koza = over;
+        out[slot + k] = std::move(child);
+        st.origins[slot + k] = origin[k];
+        continue;
+      }
+    }
     for (size_t d = 0; d < dofs; ++d) {
-      if (opt.limits.admits(child.genomes[d])) continue;
+      if (opt.limits.admits(child.genomes[d], parents[k]->genomes[d])) continue;
       const bool regenerate = opt.oversize == OversizePolicy::Regenerate ||
                               (opt.oversize == OversizePolicy::Mixed && rng.chance(opt.regenerate_share));
       const Genome& parent = parents[k]->genomes[d];
       // Koza falls back to a fresh genome only if the parent itself breaks the limit,
       // which happens only when the population handed in already did.
-      if (!regenerate && opt.limits.admits(parent)) {
+      if (!regenerate && opt.oversize != OversizePolicy::KozaChild && opt.limits.admits(parent, parent)) {
         child.genomes[d] = parent;
         ++st.oversize_koza;
         ++origin[k].koza;

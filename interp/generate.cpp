@@ -127,21 +127,40 @@ int Limits::bound() const {
   return static_cast<int>(std::floor(static_cast<double>(max) * (1.0 + buffer) + 1e-9));
 }
 
-bool Limits::admits(const Genome& g) const {
-  const long v = type == LimitType::Size ? static_cast<long>(g.size()) : static_cast<long>(g.depth());
-  if (v > bound()) return false;
+int Limits::bound(long current) const {
+  if (buffer_of == BufferOf::Limit) return bound();
+  return static_cast<int>(std::floor(static_cast<double>(max) + buffer * static_cast<double>(current) + 1e-9));
+}
+
+long Limits::measure(const Genome& g) const {
+  return type == LimitType::Size ? static_cast<long>(g.size()) : static_cast<long>(g.depth());
+}
+
+namespace {
+
+/// True if `g` is within `limit` and, where `limit` passes kMaxGenomeDepth, no deeper than it.
+bool within(const Genome& g, long v, int limit) {
+  if (v > limit) return false;
   // Only a bound past kMaxGenomeDepth can admit a genome too deep to write: check it then.
-  return bound() <= kMaxGenomeDepth || g.depth() <= kMaxGenomeDepth;
+  return limit <= kMaxGenomeDepth || g.depth() <= kMaxGenomeDepth;
+}
+
+}  // namespace
+
+bool Limits::admits(const Genome& g) const { return within(g, measure(g), bound()); }
+
+bool Limits::admits(const Genome& g, const Genome& parent) const {
+  return within(g, measure(g), buffer_of == BufferOf::Limit ? bound() : bound(measure(parent)));
 }
 
 Node random_terminal(Rng& rng, const OperatorSet& ops) {
   Node n;
-  if (ops.inputs.empty() || rng.chance(ops.const_share)) {
+  if (ops.drawn_count() == 0 || rng.chance(ops.const_share)) {
     n.kind = NodeKind::Const;
     n.value = rng.uniform(ops.const_min, ops.const_max);
   } else {
     n.kind = NodeKind::Input;
-    n.slot = static_cast<uint16_t>(rng.below(ops.inputs.size()));
+    n.slot = ops.drawn_slot(static_cast<size_t>(rng.below(ops.drawn_count())));
   }
   return n;
 }

@@ -154,9 +154,17 @@ struct OperatorSet {
   double const_min = -5.0;          ///< lower bound of ephemeral constants
   double const_max = 5.0;           ///< upper bound of ephemeral constants
   double const_share = 0.5;         ///< chance a terminal is a constant rather than an input (if inputs exist)
+  /// The input slots that generation and point mutation draw, ascending; empty: every slot.
+  /// Reading accepts every slot of `inputs` (a slot left out here is still a sensor), so a
+  /// set can withhold an input from evolution, e.g. "time" for the thesis's terminals (4.0.4.1).
+  std::vector<uint16_t> terminals;
 
   /// True if `op` is in the set.
   bool has(Op op) const;
+  /// How many input slots generation draws: terminals.size(), or inputs.size() if empty.
+  size_t drawn_count() const { return terminals.empty() ? inputs.size() : terminals.size(); }
+  /// The k-th drawn input slot (k < drawn_count()).
+  uint16_t drawn_slot(size_t k) const { return terminals.empty() ? static_cast<uint16_t>(k) : terminals[k]; }
   /// The input slot index of a canonical name, or -1.
   int input_index(std::string_view name) const;
 };
@@ -336,13 +344,29 @@ class Program {
 /// The thesis's GrowthLimitType.
 enum class LimitType : uint8_t { Size, Depth };
 
+/// What the buffer of Limits is a share of.
+enum class BufferOf : uint8_t {
+  Limit,    ///< of `max`: one fixed bound floor(max * (1 + buffer)) (evomotion's default)
+  Current,  ///< of the current size (4.0.4.4, "a percentage based on the current size"): a
+            ///< child genome may reach floor(max + buffer * S), S the size (or depth) of the
+            ///< genome of the same DOF in the parent it carries, before this breeding
+};
+
 /// Size or depth limit with the thesis's buffer (4.0.4.4).
 struct Limits {
   LimitType type = LimitType::Size;  ///< what is limited
   int max = 200;                     ///< MaxNodeGrowth: nodes (Size) or levels (Depth)
   double buffer = 0.10;              ///< children may exceed `max` by this share
-  /// The hard bound a child must satisfy: floor(max * (1 + buffer)).
+  BufferOf buffer_of = BufferOf::Limit;  ///< what `buffer` is a share of
+  /// The hard bound a child must satisfy: floor(max * (1 + buffer)) (BufferOf::Limit).
   int bound() const;
+  /// The bound for a child whose parent genome measures `current` (size or depth, as `type`):
+  /// bound() under BufferOf::Limit, floor(max + buffer * current) under BufferOf::Current.
+  int bound(long current) const;
+  /// admits(g) with bound(measure(parent)) in place of bound(): the check breeding makes.
+  bool admits(const Genome& g, const Genome& parent) const;
+  /// The measure the limit applies to: g's size (Size) or depth (Depth).
+  long measure(const Genome& g) const;
   /// True if `g` is within bound() and, whatever the limit, no deeper than kMaxGenomeDepth
   /// (checked only where bound() exceeds it: a smaller size or depth bound implies it).
   bool admits(const Genome& g) const;
@@ -376,9 +400,23 @@ Genome subtree_mutation(Rng& rng, const Genome& g, const OperatorSet& ops, int m
 
 /// What to do with a child that breaks the limits.
 enum class OversizePolicy : uint8_t {
-  Koza,        ///< replace it with a copy of a parent
-  Regenerate,  ///< replace it with a fresh random genome
-  Mixed,       ///< thesis 5.5: Regenerate with probability `regenerate_share`, else Koza
+  Koza,        ///< evomotion's per-genome Koza: the oversized DOF genome is replaced by the
+               ///< same DOF's genome of the parent the child carries; its other DOFs stay
+  Regenerate,  ///< replace the oversized DOF genome with a fresh random genome (thesis 5.5)
+  Mixed,       ///< evomotion's own: per oversized genome a coin, Regenerate with probability
+               ///< `regenerate_share`, else Koza (per genome)
+  KozaChild,   ///< Koza 1992 as thesis 5.5 describes it: the whole child is discarded and
+               ///< replaced by a copy of the parent it carries (crossover: `first` <- a,
+               ///< `second` <- b; reproduction: the copied parent), mutations included
+};
+
+/// What BreedOptions::mutation_rate is the chance of.
+enum class MutationScope : uint8_t {
+  Genome,  ///< each DOF genome of every bred child (crossover or reproduction) mutates with
+           ///< the rate (evomotion's default)
+  Child,   ///< each child of crossover mutates with the rate, one DOF genome drawn uniformly
+           ///< (thesis 4.0.4.4: mutation "on the newly produced children produced via
+           ///< crossover"; 5.3.2 and appendix D: rate 0.1); children of reproduction stay copies
 };
 
 // ---------------------------------------------------------------------------
@@ -438,7 +476,8 @@ struct BreedOptions {
   Selection selection = Selection::Tournament;
   int tournament = 10;              ///< tournament size
   double crossover_rate = 0.9;      ///< chance a child comes from crossover (else reproduction)
-  double mutation_rate = 0.1;       ///< chance, per child DOF genome, of mutation after crossover
+  double mutation_rate = 0.1;       ///< chance of mutation, per child DOF genome or per child (mutation_scope)
+  MutationScope mutation_scope = MutationScope::Genome; ///< what mutation_rate applies to
   double subtree_mutation_share = 0.5; ///< share of mutations that are subtree (else point)
   int elitism = 1;                  ///< best individuals copied unchanged
   Limits limits;                    ///< size/depth limit with buffer
@@ -462,7 +501,7 @@ struct Origin {
   int64_t parents[2] = {-1, -1};  ///< Crossover: the parent it carries (first) and the donor; else parents[0] only
   uint32_t point_mutations = 0;   ///< DOF genomes point-mutated
   uint32_t subtree_mutations = 0; ///< DOF genomes subtree-mutated
-  uint32_t koza = 0;              ///< oversized DOF genomes restored from parents[0] (Koza)
+  uint32_t koza = 0;              ///< oversized DOF genomes restored from parents[0] (Koza; KozaChild: the whole child was)
   uint32_t regenerated = 0;       ///< oversized DOF genomes replaced by fresh ones
 };
 

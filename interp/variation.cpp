@@ -60,6 +60,13 @@ Genome splice(const Genome& host, size_t end, const Genome& donor, size_t dend) 
   return out;
 }
 
+/// The position of input slot `slot` among the slots `ops` draws, or -1 if it is not one.
+long drawn_position(const OperatorSet& ops, uint16_t slot) {
+  if (ops.terminals.empty()) return slot < ops.inputs.size() ? static_cast<long>(slot) : -1;
+  auto it = std::lower_bound(ops.terminals.begin(), ops.terminals.end(), slot);
+  return it != ops.terminals.end() && *it == slot ? static_cast<long>(it - ops.terminals.begin()) : -1;
+}
+
 /// True if point mutation can change node `n` under `ops`.
 bool mutable_node(const Node& n, const OperatorSet& ops) {
   switch (n.kind) {
@@ -70,7 +77,7 @@ bool mutable_node(const Node& n, const OperatorSet& ops) {
       return false;
     }
     case NodeKind::Input:
-      return ops.inputs.size() >= 2 || (!ops.inputs.empty() && n.slot >= ops.inputs.size());
+      return ops.drawn_count() >= 2 || (ops.drawn_count() == 1 && drawn_position(ops, n.slot) < 0);
     case NodeKind::Const:
       return ops.const_max > ops.const_min || n.value != ops.const_min;
   }
@@ -89,14 +96,15 @@ Node mutate_node(Rng& rng, Node n, const OperatorSet& ops) {
       return n;
     }
     case NodeKind::Input: {
-      const uint64_t count = ops.inputs.size();
-      if (n.slot >= count) {  // a slot outside the set: any valid slot is a change
-        n.slot = static_cast<uint16_t>(rng.below(count));
+      const uint64_t count = ops.drawn_count();
+      const long at = drawn_position(ops, n.slot);
+      if (at < 0) {  // a slot outside the drawn ones: any drawn slot is a change
+        n.slot = ops.drawn_slot(static_cast<size_t>(rng.below(count)));
         return n;
       }
       uint64_t s = rng.below(count - 1);
-      if (s >= n.slot) ++s;
-      n.slot = static_cast<uint16_t>(s);
+      if (s >= static_cast<uint64_t>(at)) ++s;
+      n.slot = ops.drawn_slot(static_cast<size_t>(s));
       return n;
     }
     case NodeKind::Const: {

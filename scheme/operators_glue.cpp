@@ -118,7 +118,7 @@ SCM wrap_operator_set(SharedOps ops) {
 
 bool same_operator_set(const OperatorSet& a, const OperatorSet& b) {
   return a.ops == b.ops && a.inputs == b.inputs && a.const_min == b.const_min && a.const_max == b.const_max &&
-         a.const_share == b.const_share;
+         a.const_share == b.const_share && a.terminals == b.terminals;
 }
 
 void init_operators_glue() {

@@ -56,6 +56,17 @@ BreedOptions breed_options(SCM alist) {
     else if (key == "elitism") o.elitism = int_option(key, v, 0, 1 << 20);
     else if (key == "max-size") o.limits.max = int_option(key, v, 1, 1 << 20);
     else if (key == "buffer") o.limits.buffer = real_option(key, v);
+    else if (key == "buffer-of") {
+      const std::string t = is_name(v) ? to_string(v) : "";
+      if (t == "limit") o.limits.buffer_of = BufferOf::Limit;
+      else if (t == "current") o.limits.buffer_of = BufferOf::Current;
+      else throw UsageError("#:buffer-of must be limit or current");
+    } else if (key == "mutation-scope") {
+      const std::string t = is_name(v) ? to_string(v) : "";
+      if (t == "genome") o.mutation_scope = MutationScope::Genome;
+      else if (t == "child") o.mutation_scope = MutationScope::Child;
+      else throw UsageError("#:mutation-scope must be genome or child");
+    }
     else if (key == "regenerate-share") o.regenerate_share = share_option(key, v);
     else if (key == "init-min") o.init_min = int_option(key, v, 1, 100);
     else if (key == "init-max") o.init_max = int_option(key, v, 1, 100);
@@ -69,7 +80,8 @@ BreedOptions breed_options(SCM alist) {
       if (t == "koza") o.oversize = OversizePolicy::Koza;
       else if (t == "regenerate") o.oversize = OversizePolicy::Regenerate;
       else if (t == "mixed") o.oversize = OversizePolicy::Mixed;
-      else throw UsageError("#:oversize must be koza, regenerate or mixed");
+      else if (t == "koza-child") o.oversize = OversizePolicy::KozaChild;
+      else throw UsageError("#:oversize must be koza-child, koza, regenerate or mixed");
     } else if (key == "selection") {
       const std::string t = is_name(v) ? to_string(v) : "";
       if (t == "tournament") o.selection = Selection::Tournament;
@@ -192,6 +204,7 @@ SCM prim_string_controller(SCM text, SCM ops, SCM file) {
     ControllerFile f = read_controller_file(to_string(text), [&](const std::string&) { return set->inputs; }, opt);
     OperatorSet declared = file_operator_set(f, set->inputs);
     declared.const_share = set->const_share;
+    declared.terminals = set->terminals;
     if (!same_operator_set(declared, *set))
       throw UsageError(opt.file + ": the controller's operators or constants differ from the task's operator set");
     ControllerBox box;
@@ -251,6 +264,38 @@ SCM prim_with_share(SCM ops, SCM share) {
   });
 }
 
+/// (%operator-set-with-terminals OPS NAMES): OPS drawing only the inputs NAMES (canonical
+/// strings, each one of OPS's inputs) in generation and mutation; '() draws every input.
+SCM prim_with_terminals(SCM ops, SCM names) {
+  const char* subr = "operator-set-with-terminals";
+  require(is_operator_set(ops), ops, 1, subr, "operator-set");
+  require(is_list_of(names, is_name), names, 2, subr, "list of input names");
+  return guarded(subr, [&] {
+    OperatorSet set = *operator_set_of(ops);
+    set.terminals.clear();
+    for (const std::string& name : to_strings(names)) {
+      const int slot = set.input_index(name);
+      if (slot < 0) throw UsageError("terminal '" + name + "' is not one of the operator set's inputs");
+      set.terminals.push_back(static_cast<uint16_t>(slot));
+    }
+    std::sort(set.terminals.begin(), set.terminals.end());
+    if (std::adjacent_find(set.terminals.begin(), set.terminals.end()) != set.terminals.end())
+      throw UsageError("a terminal is given twice");
+    return wrap_operator_set(std::make_shared<const OperatorSet>(std::move(set)));
+  });
+}
+
+/// (%operator-set-terminals OPS): the input names OPS draws, as canonical strings.
+SCM prim_terminals(SCM ops) {
+  require(is_operator_set(ops), ops, 1, "operator-set-terminals", "operator-set");
+  return guarded("operator-set-terminals", [&] {
+    const OperatorSet& set = *operator_set_of(ops);
+    std::vector<std::string> names;
+    for (size_t k = 0; k < set.drawn_count(); ++k) names.push_back(set.inputs[set.drawn_slot(k)]);
+    return make_string_list(names);
+  });
+}
+
 /// True for a finite flonum (an inexact real that is not an infinity or NaN).
 bool is_finite_flonum(SCM x) { return SCM_REALP(x) && std::isfinite(SCM_REAL_VALUE(x)); }
 
@@ -294,6 +339,8 @@ void init_population_glue() {
   define_primitive("%write-file-atomic", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_write_file_atomic));
   define_primitive("%text-checksum", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_text_checksum));
   define_primitive("%operator-set-with-constant-share", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_with_share));
+  define_primitive("%operator-set-with-terminals", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_with_terminals));
+  define_primitive("%operator-set-terminals", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_terminals));
 }
 
 }  // namespace evo::guile

@@ -78,18 +78,32 @@ void apply_setting(sim::TaskDef& t, const std::string& key, SCM v) {
       s.creature_offset.y = t.scene.beam_height;
       s.has_target = t.scene.has_target;
       s.target = t.scene.target;
+      s.has_start_height = t.scene.has_start_height;
+      s.start_height = t.scene.start_height;
       t.scene = s;
     }
   } else if (key == "scene") {
     const std::string kind = is_name(v) ? to_string(v) : "";
+    const bool drop = t.scene.has_start_height;  // the start height outlives a change of scene
+    const double start = t.scene.start_height;
     if (kind == "ground") t.scene = sim::ground_scene();
     else if (kind == "beam") t.scene = sim::beam_scene(t.creature);
     else throw UsageError("task setting scene must be ground or beam");
+    t.scene.has_start_height = drop;
+    t.scene.start_height = start;
   } else if (key == "beam-height") {
     t.scene.beam_height = real_setting(key, v);
     if (t.scene.kind == sim::SceneDef::Kind::Beam) t.scene.creature_offset.y = t.scene.beam_height;
   } else if (key == "beam-width") {
     t.scene.beam_width = real_setting(key, v);
+  } else if (key == "start-height") {
+    // #f: the figure starts resting; H: the root's centre starts H m above the floor (a drop).
+    t.scene.has_start_height = scm_is_true(v);
+    if (t.scene.has_start_height) {
+      const double h = real_setting(key, v);
+      if (!(h >= 0.0 && h <= 1e4)) throw UsageError("task setting start-height must be #f or a height in [0, 1e4] m");
+      t.scene.start_height = h;
+    }
   } else if (key == "target") {
     t.scene.has_target = scm_is_true(v);
     if (t.scene.has_target) t.scene.target = vec3_setting(key, v);
@@ -183,7 +197,7 @@ void apply_setting(sim::TaskDef& t, const std::string& key, SCM v) {
     }
   } else {
     throw UsageError("unknown task setting " + key +
-                     "; known: max-steps gravity step creature scene beam-height beam-width target max-height "
+                     "; known: max-steps gravity step creature scene beam-height beam-width start-height target max-height "
                      "inactivity forward horizontal ground-contact fallen friction motor-gain motor-fmax "
                      "constraints-fail trace solver nonfoot-contacts episode-seconds");
   }
@@ -203,6 +217,7 @@ SCM settings_of(const sim::TaskDef& t) {
       entry("beam-height", scm_from_double(t.scene.beam_height)),
       entry("beam-width", scm_from_double(t.scene.beam_width)),
       entry("target", t.scene.has_target ? vec3_to_scm(t.scene.target) : SCM_BOOL_F),
+      entry("start-height", t.scene.has_start_height ? scm_from_double(t.scene.start_height) : SCM_BOOL_F),
       entry("max-height", e.max_height_on ? scm_from_double(e.max_height_factor) : SCM_BOOL_F),
       entry("inactivity", !e.inactivity_on ? SCM_BOOL_F
                           : e.inactivity_min_move_lengths > 0

@@ -171,7 +171,7 @@ class ConfigReader {
     if (cfg_.breed.tournament > cfg_.population)
       warn(c[4] ? c[4]->GetLineNum() : at,
            "TournamentSize " + std::to_string(cfg_.breed.tournament) + " exceeds PopulationSize " +
-               std::to_string(cfg_.population) + " (tournaments draw with replacement)");
+               std::to_string(cfg_.population) + " (tournaments draw without replacement, so each is the whole population)");
   }
 
   /// Reads GeneticOperators into cfg_.operators.

@@ -187,7 +187,9 @@ void Episode::step_world(double dt) {
 
 void Episode::build_creature() {
   dWorldID w = world_.get();
-  const Vec3 off = sd_.creature_offset;
+  Vec3 off = sd_.creature_offset;
+  // A drop start (SceneDef::start_height) lifts every body so that the root starts that high.
+  if (sd_.has_start_height) off.y += sd_.start_height - cd_.bodies.at(static_cast<size_t>(cd_.root)).position.y;
   bodies_.reserve(cd_.bodies.size());
   geoms_.reserve(cd_.bodies.size());
   for (size_t i = 0; i < cd_.bodies.size(); ++i) {

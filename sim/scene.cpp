@@ -50,6 +50,7 @@ void validate(const SceneDef& s) {
   auto within = [&](Vec3 v, double lim) { return in(v.x, -lim, lim) && in(v.y, -lim, lim) && in(v.z, -lim, lim); };
   require(within(s.creature_offset, 1e4), "creature_offset must be finite and within 1e4 on each axis");
   require(within(s.target, 1e9), "target must be finite and within 1e9 on each axis");
+  require(!s.has_start_height || in(s.start_height, 0.0, 1e4), "start_height must be in [0, 1e4]");
   if (s.kind == SceneDef::Kind::Beam) {
     require(in(s.beam_width, 1e-3, 1e4), "beam_width must be in [1e-3, 1e4]");
     require(in(s.beam_height, 1e-3, 1e4), "beam_height must be in [1e-3, 1e4]");

@@ -267,7 +267,13 @@ struct SceneDef {
   double beam_length = 12.0;      ///< beam extent along Z (m)
   double beam_start_z = -2.0;     ///< Z of the beam's rear end (m): the far end is at z = 10
   bool has_target = false;        ///< whether `target` is used
+  bool has_start_height = false;  ///< whether `start_height` is used (else the figure starts resting)
   Vec3 target;                    ///< a target point (records track the root's distance to it)
+  /// With has_start_height: the root body's centre starts this high above the floor (the
+  /// plane, or the beam's top), every body lifted by the same amount, so the figure drops
+  /// (appendix C's frame 0: the Sims creature's root at y = 2, 1 m above its resting height).
+  /// Positions stay relative to the floor (creature_offset), not to the lifted start.
+  double start_height = 2.0;
 };
 
 /// The walk scene: the ground plane, no target.

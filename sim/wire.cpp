@@ -24,7 +24,7 @@ static_assert(sizeof(BodyDef) == 216, "BodyDef changed: list the new field in wi
 static_assert(sizeof(JointDef) == 232, "JointDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(DofDef) == 40, "DofDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(CreatureDef) == 168, "CreatureDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(SceneDef) == 96, "SceneDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(SceneDef) == 104, "SceneDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(EpisodeDef) == 168, "EpisodeDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(RunRecord) == 200, "RunRecord changed: list the new field in wire.cpp's fields()");
 #endif
@@ -180,7 +180,7 @@ void fields(A& a, CreatureDef& c) {
 template <class A>
 void fields(A& a, SceneDef& s) {
   a(s.kind), a(s.creature_offset), a(s.beam_width), a(s.beam_height), a(s.beam_length), a(s.beam_start_z);
-  a(s.has_target), a(s.target);
+  a(s.has_target), a(s.target), a(s.has_start_height), a(s.start_height);
 }
 template <class A>
 void fields(A& a, EpisodeDef& e) {

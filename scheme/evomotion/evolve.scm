@@ -130,14 +130,20 @@ hook or another thread."
 
 (define setting-keys
   '(pop generations seed tournament crossover mutation limit max-size oversize elitism
-        selection init-min init-max dynamic-min))
+        selection init-min init-max dynamic-min mutation-scope buffer-of))
+
+(define breeding-keys
+  ;; The evolve keywords a #:breeding preset may set (thesis-breeding).
+  '(tournament crossover mutation mutation-scope limit max-size buffer-of oversize elitism
+               selection init-min init-max dynamic-min))
 
 (define (breed-options settings)
   "The breeding options alist of SETTINGS, as the primitives take them: #:limit 'dynamic is
 a size limit at #:max-size (generation 0; see generation-breed-options for the others)."
   (map (lambda (entry) (if (equal? entry '(limit . dynamic)) '(limit . size) entry))
        (filter (lambda (entry) (memq (car entry) '(tournament crossover mutation limit max-size oversize
-                                                     elitism selection init-min init-max)))
+                                                     elitism selection init-min init-max
+                                                     mutation-scope buffer-of)))
                settings)))
 
 (define (largest-genome-size controller)
@@ -632,9 +638,21 @@ SEEDS .. POP-1, individual i drawn from the stream (seed, 0, i, Init)."
                   (take seeds k))
              (vector->list random)))))
 
+(define (check-breeding subr breeding)
+  "Raise a usage error of SUBR unless BREEDING is an alist of (KEY . VALUE) over breeding-keys."
+  (require-argument subr (and (list? breeding) (every pair? breeding))
+                    "#:breeding must be an alist of evolve keywords and values, such as thesis-breeding" breeding)
+  (for-each (lambda (entry)
+              (require-argument subr (memq (car entry) breeding-keys)
+                                (format #f "#:breeding: ~s is not a breeding keyword (~a)" (car entry)
+                                        (string-join (map symbol->string breeding-keys) " "))
+                                entry))
+            breeding))
+
 (define* (evolve task #:key (pop 500) (generations 50) (seed 1) (threads 0) (tournament 10)
                  (crossover 0.9) (mutation 0.1) (limit 'size) (max-size 200) (oversize 'mixed)
                  (elitism 1) (selection 'tournament) (init-min 2) (init-max 6) (dynamic-min 20)
+                 (mutation-scope 'genome) (buffer-of 'limit) (breeding '())
                  (seeds '()) (checkpoint #f) (keep 3) (on-generation #f) (out #f) (progress #t)
                  (view #f) (overwrite #f) (edits '()) #:allow-other-keys #:rest keywords)
   "Evolve controllers for TASK and return a result (result-best, result-best-fitness,
@@ -645,7 +663,13 @@ results do not depend on it); breeding by #:selection ('tournament of #:tourname
 (#:limit 'size) or depth ('depth) limit #:max-size 200, or 'dynamic: a size limit
 that follows the size of each generation's best (its largest genome, at least #:dynamic-min,
 at most #:max-size; Silva & Costa 2005, docs/evolution.md), oversized children handled by
-#:oversize ('koza, 'regenerate or 'mixed, the default; thesis 5.5); generation 0 by ramped
+#:oversize ('mixed, the default, evomotion's per-genome coin between 'koza, the parent's genome
+for the oversized DOF, and 'regenerate, a fresh genome; 'koza-child, Koza's whole child
+replaced by a copy of its parent, thesis 5.5), #:mutation-scope ('genome: the rate per DOF
+genome of every bred child, the default; 'child: per child of crossover, one genome), the 10%
+buffer a share of the limit (#:buffer-of 'limit) or of the current size ('current, 4.0.4.4);
+#:breeding an alist of these keywords' values, such as thesis-breeding, for those not given
+(evolve thesis-walk-task #:breeding thesis-breeding); generation 0 by ramped
 half-and-half over depths #:init-min 2 .. #:init-max 6, after the controllers in #:seeds.
 #:checkpoint DIR writes a checkpoint per generation (the newest #:keep 3 kept; see resume) into
 a directory that holds no checkpoints yet, which the run locks while it runs; #:overwrite #t
@@ -662,8 +686,23 @@ runs\"), applied at their generations: the replay of a run steered live."
   ;; Every argument is checked before any work (docs/scheme.md, "Errors").
   (check-keywords "evolve" evolve keywords)
   (require-argument "evolve" (task? task) "the first argument must be a task" task)
+  (check-breeding "evolve" breeding)
+  (let-values (((tournament crossover mutation mutation-scope limit max-size buffer-of oversize elitism
+                            selection init-min init-max dynamic-min)
+                (apply values
+                       (map (lambda (key value)
+                              ;; a keyword given to evolve wins over the #:breeding preset
+                              (if (or (memq (symbol->keyword key) keywords) (not (assq key breeding)))
+                                  value
+                                  (assq-ref breeding key)))
+                            breeding-keys
+                            (list tournament crossover mutation mutation-scope limit max-size buffer-of
+                                  oversize elitism selection init-min init-max dynamic-min)))))
   (check-evolve-arguments pop generations seed tournament crossover mutation limit max-size oversize
                           elitism selection init-min init-max dynamic-min)
+  (require-argument "evolve" (memq mutation-scope '(genome child)) "#:mutation-scope must be 'genome or 'child"
+                    mutation-scope)
+  (require-argument "evolve" (memq buffer-of '(limit current)) "#:buffer-of must be 'limit or 'current" buffer-of)
   (check-run-arguments "evolve" threads on-generation out progress keep view)
   (require-argument "evolve" (boolean? overwrite) "#:overwrite must be #t or #f" overwrite)
   (when checkpoint (check-checkpoint-directory checkpoint "evolve" "#:checkpoint"))
@@ -675,7 +714,10 @@ runs\"), applied at their generations: the replay of a run steered live."
                                          #:limit limit #:max-size max-size #:oversize oversize
                                          #:elitism elitism #:selection selection
                                          #:init-min init-min #:init-max init-max)
-                    ,@(if (eq? limit 'dynamic) `((dynamic-min . ,dynamic-min)) '()))
+                    ,@(if (eq? limit 'dynamic) `((dynamic-min . ,dynamic-min)) '())
+                    ;; recorded only when not the default, so older checkpoints read the same
+                    ,@(if (eq? mutation-scope 'genome) '() `((mutation-scope . ,mutation-scope)))
+                    ,@(if (eq? buffer-of 'limit) '() `((buffer-of . ,buffer-of))))
                                        edits)))
     (let* ((start (get-internal-real-time))
            (result (with-checkpoint-directory checkpoint "evolve"
@@ -687,7 +729,7 @@ runs\"), applied at their generations: the replay of a run steered live."
                                     checkpoint on-generation threads progress keep view
                                     (make-lineage-table) #f (min pop (length seeds)))))))))
       (when out (write-result result out #:seconds (seconds-since start) #:threads (thread-count threads)))
-      result)))
+      result))))
 
 (define (with-checkpoint-directory dir subr thunk)
   "Call THUNK holding the lock of checkpoint directory DIR, or plainly when DIR is #f."
@@ -729,7 +771,8 @@ first breeding setting out of range."
         (format #f "#:max-size of a depth limit must be at most ~a (the deepest genome a .gp file holds)"
                 %max-genome-depth)
         max-size)
-  (need (memq oversize '(koza regenerate mixed)) "#:oversize must be 'koza, 'regenerate or 'mixed" oversize)
+  (need (memq oversize '(koza-child koza regenerate mixed))
+        "#:oversize must be 'koza-child, 'koza, 'regenerate or 'mixed" oversize)
   (need (exact-in? elitism 0 pop) (format #f "#:elitism must be an integer in [0, #:pop ~a]" pop) elitism)
   (need (memq selection '(tournament roulette)) "#:selection must be 'tournament or 'roulette" selection)
   (need (exact-in? init-min 1 %max-genome-depth)

@@ -1,8 +1,9 @@
 ;;; (evomotion experiment): the thesis's XML formats and its command-line experiment (4.0.9).
 ;;;
 ;;;   evomotion --config FILE.xml --out DIR [--resume]
-;;; reads the appendix D configuration, evolves the walk task with its settings through the
-;;; same evolve as scripts, and writes into DIR: best.gp, best.xml (appendix B), best.bvh,
+;;; reads the appendix D configuration, evolves thesis-walk-task with its settings and the rest
+;;; of thesis-breeding (the config's tournament, rates and limit win) through the same evolve
+;;; as scripts, and writes into DIR: best.gp, best.xml (appendix B), best.bvh,
 ;;; stats.tsv and checkpoints/. --resume continues DIR/checkpoints with the same config.
 (define-module (evomotion experiment)
   #:use-module (evomotion primitives)
@@ -103,7 +104,8 @@ apply (they extend the run and set the workers)."
             (assq-ref config 'max-steps))
     (let ((result (if resume?
                       (resume checkpoints #:task task #:threads threads #:out out #:generations generations)
-                      (evolve task #:pop (assq-ref config 'population) #:generations (assq-ref config 'generations)
+                      (evolve task #:breeding thesis-breeding
+                              #:pop (assq-ref config 'population) #:generations (assq-ref config 'generations)
                               #:tournament (assq-ref config 'tournament) #:crossover (assq-ref config 'crossover)
                               #:mutation (assq-ref config 'mutation) #:limit (assq-ref config 'limit)
                               #:max-size (assq-ref config 'max-size) #:threads threads #:seed (or seed 1)

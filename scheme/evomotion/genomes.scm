@@ -8,6 +8,7 @@
   #:use-module (evomotion primitives)
   #:use-module (evomotion errors)
   #:use-module (evomotion operators)
+  #:use-module ((srfi srfi-1) #:select (every list-index))
   #:use-module ((oop goops) #:select (define-method))
   #:export (string->genome
             genome->string
@@ -55,11 +56,42 @@ whose line and column (see parse-error-line, parse-error-column) point into TEXT
   "The operator set GENOME was read or made with."
   (%genome-operators genome))
 
+(define (input-alist? inputs)
+  "True if INPUTS is a non-empty list of (NAME . VALUE) pairs."
+  (and (pair? inputs) (list? inputs) (every pair? inputs)))
+
+(define (inputs-by-name genome alist)
+  "The input vector for GENOME from ALIST ((NAME . VALUE) ...): each named slot gets its
+VALUE, every other slot 0."
+  (let* ((names (%operator-set-inputs (%genome-operators genome)))
+         (values (make-vector (length names) 0)))
+    (let loop ((entries alist) (seen '()))
+      (unless (null? entries)
+        (let* ((entry (car entries))
+               (name (false-if-exception (input->string (car entry))))
+               (slot (and name (list-index (lambda (n) (string=? n name)) names))))
+          (unless slot
+            (raise-usage-error "genome-eval" "~s is not an input of the genome's operator set; its inputs: ~a"
+                               (car entry) (if (null? names) "none" (string-join names " "))))
+          (when (member name seen) (raise-usage-error "genome-eval" "input ~a is given twice" name))
+          (unless (real? (cdr entry))
+            (raise-usage-error "genome-eval" "the value of input ~a must be a real number, not ~s" name (cdr entry)))
+          (vector-set! values slot (cdr entry))
+          (loop (cdr entries) (cons name seen)))))
+    values))
+
 (define* (genome-eval genome #:optional (inputs '()))
-  "The value of GENOME on INPUTS, a list or vector with one number per input slot of the
-genome's operator set (in the order of operator-set-inputs). The result is always finite:
-division is protected and every value is clamped."
-  (%genome-eval genome inputs))
+  "The value of GENOME on INPUTS: a list or vector with one number per input slot of the
+genome's operator set (in the order of operator-set-inputs), or an alist of input names and
+values such as '((time . 0.5) ((pos y root) . 1)), the inputs it does not name 0. Without
+INPUTS (or with '()) every input is 0. The result is always finite: division is protected and
+every value is clamped."
+  (%genome-eval genome
+                (cond ((not (genome? genome)) inputs)  ; the primitive names the wrong argument
+                      ((and (null? inputs) (pair? (%operator-set-inputs (%genome-operators genome))))
+                       (make-vector (length (%operator-set-inputs (%genome-operators genome))) 0))
+                      ((input-alist? inputs) (inputs-by-name genome inputs))
+                      (else inputs))))
 
 (define (genome-eval-rows genome rows)
   "An f64vector (SRFI 4) of GENOME's values on each row of ROWS, a list or vector of input

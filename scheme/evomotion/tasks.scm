@@ -53,6 +53,8 @@
             balance-task
             thesis-walk-task
             thesis-balance-task
+            thesis-beam-width
+            thesis-breeding
             default-operator-names
             thesis-operator-names
             register-task!
@@ -200,17 +202,37 @@ part of 'all."
         (else (raise-usage-error "make-task" "#:constraints must be 'all, 'none or a list, not ~s"
                                  constraints))))
 
-(define (task-operator-set ops inputs subr)
+(define (operator-set-withheld ops)
+  "The input names (strings) of operator set OPS that generation and mutation never draw."
+  (let ((drawn (%operator-set-terminals ops)))
+    (remove (lambda (in) (member in drawn)) (%operator-set-inputs ops))))
+
+(define (task-operator-set ops inputs subr . withheld)
   "The operator set for a task whose creature offers INPUTS (strings): OPS may be an operator
 set (its primitives and constants are kept, its inputs replaced by INPUTS) or a list of
-primitive names."
-  (cond ((operator-set? ops)
-         (if (equal? (map input->string (operator-set-inputs ops)) inputs)
-             ops
-             (operator-set (operator-set-names ops) #:constants (operator-set-constants ops)
-                           #:inputs inputs)))
-        ((list? ops) (operator-set ops #:inputs inputs))
-        (else (raise-usage-error subr "#:operators must be an operator set or a list of names, not ~s" ops))))
+primitive names. WITHHELD, when given, lists the input names (symbols or strings) evolution
+never draws; otherwise an operator set OPS keeps withholding those of its own withheld inputs
+that INPUTS has."
+  (let* ((withheld (if (pair? withheld)
+                       (map input->string (car withheld))
+                       (if (operator-set? ops) (operator-set-withheld ops) '())))
+         (set (cond ((operator-set? ops)
+                     (if (equal? (map input->string (operator-set-inputs ops)) inputs)
+                         ops
+                         (operator-set (operator-set-names ops) #:constants (operator-set-constants ops)
+                                       #:inputs inputs)))
+                    ((list? ops) (operator-set ops #:inputs inputs))
+                    (else (raise-usage-error subr "#:operators must be an operator set or a list of names, not ~s" ops)))))
+    (for-each (lambda (w)
+                (unless (member w inputs)
+                  (raise-usage-error subr "#:withheld names ~a, which is not one of the creature's inputs ~s" w inputs)))
+              withheld)
+    (let ((terminals (if (null? withheld) '() (remove (lambda (in) (member in withheld)) inputs))))
+      (when (and (pair? withheld) (null? terminals))
+        (raise-usage-error subr "#:withheld ~s withholds every input of the creature" withheld))
+      (if (equal? terminals (if (null? (operator-set-withheld set)) '() (%operator-set-terminals set)))
+          set
+          (%operator-set-with-terminals set terminals)))))
 
 (define registry (make-hash-table))
 
@@ -255,19 +277,23 @@ another task."
 
 (define*/checked (make-task #:key (name #f) (creature (sims-creature)) (scene 'ground) (max-steps 2500)
                     (constraints 'all) (constraints-fail #f) (gravity -9.81) (target #f) (trace '())
-                    (friction 1.0) (motor-gain 20.0) (motor-fmax 50.0) (solver 'auto)
-                    (operators default-operator-names) (fitness #f)
+                    (friction 1.0) (motor-gain 20.0) (motor-fmax 50.0) (solver 'auto) (start-height #f)
+                    (operators default-operator-names) (withheld '()) (fitness #f)
                     (style-points unset) (phase gritz-phase) (settings '()))
   "A simulation task: CREATURE in SCENE ('ground or 'beam) for at most MAX-STEPS steps with
 the #:constraints (see docs/scheme.md: 'all, 'none or a list such as '(max-height (forward .
 0.5))), #:gravity (Y acceleration, or #(X Y Z)), #:target #(X Y Z) or #f, #:trace channel
-names to record; #:friction the Coulomb friction of every contact (#f: infinite, appendix
+names to record; #:start-height #f (the figure starts resting on the floor) or the height in
+metres of the root's centre above the floor at the start, from which the figure drops
+(appendix C's frame 0: 2 for the Sims creature, 1 m above its resting height); #:friction the Coulomb friction of every contact (#f: infinite, appendix
 F's dInfinity), #:motor-gain and #:motor-fmax the creature's joint motors (docs/tuning.md
 gives the reasons for the defaults 1.0, 20 and 50; a BVH creature's joints carry their own
 torque limits, docs/bvh.md); #:solver 'step (dWorldStep), '(quickstep ITERATIONS) or 'auto
 (dWorldStep for the Sims creature and other figures of at most 8 joints, QuickStep with 100
 iterations for larger ones; docs/sim.md, \"Solver choice\"); #:operators an operator set or a list of
-primitive names (the creature's inputs are added); #:fitness (lambda (run phase) ...),
+primitive names (the creature's inputs are added); #:withheld the creature inputs evolution
+never draws as terminals (generation and mutation; a genome read from text may still name
+them), e.g. '(time) for the thesis's terminals, positions and angles only (4.0.4.1); #:fitness (lambda (run phase) ...),
 default thesis-base-fitness; #:style-points ((NAME . (lambda (run) PENALTY)) ...), added to
 the fitness times the phase: default-style-points when #:fitness is not given, none ('())
 with a #:fitness of your own (pass #:style-points default-style-points to keep them);
@@ -289,12 +315,13 @@ thesis-balance-task) are refused."
                                         (trace . ,(map (lambda (t) (if (pair? t) (input->string t) t)) trace))
                                         (friction . ,friction) (motor-gain . ,motor-gain)
                                         (motor-fmax . ,motor-fmax) (solver . ,solver)
+                                        (start-height . ,start-height)
                                         (constraints-fail . ,constraints-fail))
                                       (constraint-settings constraints)
                                       settings)))
          (inputs (%creature-inputs creature))
          (task (%make-task name 'simulation def (%creature-name creature) (%creature-dofs creature)
-                           (task-operator-set operators inputs "make-task")
+                           (task-operator-set operators inputs "make-task" withheld)
                            fitness style-points phase #f)))
     (when name (register-task! task))
     task))
@@ -322,8 +349,8 @@ constant (0: inputs only). With a #:name the task is also registered."
                     (max-steps unchanged) (constraints unchanged) (constraints-fail unchanged)
                     (gravity unchanged) (target unchanged) (trace unchanged)
                     (friction unchanged) (motor-gain unchanged) (motor-fmax unchanged)
-                    (solver unchanged) (operators unchanged) (fitness unchanged) (style-points unchanged)
-                    (phase unchanged) (settings '()))
+                    (solver unchanged) (start-height unchanged) (operators unchanged) (withheld unchanged) (fitness unchanged)
+                    (style-points unchanged) (phase unchanged) (settings '()))
   "A new task: TASK with the given fields changed (same keywords as make-task), e.g.
 (task-with walk-task #:max-steps 500). The name is kept unless #:name is given; a derived task
 is not registered (register-task! it under a new name if a checkpointed run must find it)."
@@ -348,13 +375,18 @@ is not registered (register-task! it under a new name if a checkpointed run must
                        (if (eq? motor-gain unchanged) '() `((motor-gain . ,motor-gain)))
                        (if (eq? motor-fmax unchanged) '() `((motor-fmax . ,motor-fmax)))
                        (if (eq? solver unchanged) '() `((solver . ,solver)))
+                       (if (eq? start-height unchanged) '() `((start-height . ,start-height)))
                        (if (eq? constraints unchanged) '() (constraint-settings constraints))
                        settings))
              (def (%task-def-with def changes))
              (cr (%task-def-creature def))
              (inputs (%creature-inputs cr)))
         (%make-task (pick name (task-name task)) 'simulation def (%creature-name cr) (%creature-dofs cr)
-                    (task-operator-set (pick operators (task-operators task)) inputs "task-with")
+                    (task-operator-set (pick operators (task-operators task)) inputs "task-with"
+                                       (if (eq? withheld unchanged)
+                                           (filter (lambda (w) (member w inputs))
+                                                   (operator-set-withheld (task-operators task)))
+                                           withheld))
                     (pick fitness (task-fitness task)) (pick style-points (task-style-points task))
                     (pick phase (task-phase task)) #f))))
 
@@ -366,21 +398,31 @@ is not registered (register-task! it under a new name if a checkpointed run must
   (make-task #:name 'walk-task))
 
 (define balance-task
-  ;; Thesis 6.2 with the same defaults: the Sims creature on a 0.6 m wide beam 1 m above the
-  ;; plane; touching the plane ends the run. Positions are taken relative to the beam top.
+  ;; Thesis 6.2 with the same defaults: the Sims creature on a 2 m wide beam 1 m above the
+  ;; plane (docs/tuning.md, "The beam"); touching the plane ends the run. Positions are taken
+  ;; relative to the beam top.
   (make-task #:name 'balance-task #:scene 'beam))
 
+(define thesis-beam-width
+  ;; The thesis's "thin beam ... reducing the contact area beneath the character" (6.2) gives
+  ;; no width; 0.6 m is ours: half the Sims body's 1.2 m, so the body overhangs on both sides.
+  0.6)
+
 (define thesis-walk-task
-  ;; Thesis 6.1 exactly as the thesis set it up: appendix F's infinite friction, Table 4.1's
-  ;; motors (gain 10, FMax 20), appendix E's operators and appendix A's style points taken
-  ;; literally. For reproducing the thesis; it barely moves (docs/tuning.md).
+  ;; Thesis 6.1 as the thesis set it up: appendix F's physics (infinite friction), appendix
+  ;; E's operators over 4.0.4.1's terminals (positions and angles; the time input withheld),
+  ;; appendix C's drop start (the root at y = 2), appendix A's style points taken literally.
+  ;; The motors (gain 10, FMax 20) are evomotion's choice: the thesis gives none.
   (make-task #:name 'thesis-walk-task #:friction #f #:motor-gain 10.0 #:motor-fmax 20.0
-             #:operators thesis-operator-names #:style-points thesis-style-points))
+             #:operators thesis-operator-names #:withheld '(time) #:start-height 2.0
+             #:style-points thesis-style-points))
 
 (define thesis-balance-task
-  ;; Thesis 6.2 as the thesis set it up (see thesis-walk-task).
+  ;; Thesis 6.2 as the thesis set it up (see thesis-walk-task), on a thin beam
+  ;; (thesis-beam-width, ours) 1 m above the plane.
   (make-task #:name 'thesis-balance-task #:scene 'beam #:friction #f #:motor-gain 10.0
-             #:motor-fmax 20.0 #:operators thesis-operator-names #:style-points thesis-style-points))
+             #:motor-fmax 20.0 #:operators thesis-operator-names #:withheld '(time) #:start-height 2.0
+             #:style-points thesis-style-points #:settings `((beam-width . ,thesis-beam-width))))
 
 ;; Docstrings for the values above, for ,describe and object-documentation.
 (for-each
@@ -392,11 +434,18 @@ thesis-base-fitness (final +Z distance mapped from [0, 20] m to [0, 4]) plus the
 (gritz-phase) times default-style-points. Derive variants with task-with, e.g.
 (task-with walk-task #:max-steps 1000).")
    (,balance-task . "balance-task: thesis 6.2 with the same defaults as walk-task: the Sims creature on a
-0.6 m wide beam 1 m above the plane; touching the plane ends the run.")
-   (,thesis-walk-task . "thesis-walk-task: thesis 6.1 exactly as the thesis set it up: infinite friction
-(appendix F), Table 4.1's motors (gain 10, FMax 20), appendix E's operators and appendix A's
-style points (thesis-style-points). For reproducing the thesis; it barely moves.")
-   (,thesis-balance-task . "thesis-balance-task: thesis 6.2 as the thesis set it up (see thesis-walk-task).")
+2 m wide beam 1 m above the plane; touching the plane ends the run.")
+   (,thesis-walk-task . "thesis-walk-task: thesis 6.1 as the thesis set it up: infinite friction and the
+rest of appendix F, appendix E's operators over the terminals of 4.0.4.1 (positions and angles;
+the time input is withheld), the drop start of appendix C (root at y = 2), every constraint of
+5.2 and appendix A's style points (thesis-style-points). The motors, gain 10 and FMax 20, are
+evomotion's: the thesis gives none. Evolve it with thesis-breeding:
+(evolve thesis-walk-task #:breeding thesis-breeding).")
+   (,thesis-balance-task . "thesis-balance-task: thesis 6.2 as the thesis set it up (see thesis-walk-task),
+on a thin beam 0.6 m wide (thesis-beam-width; the width is evomotion's, the thesis gives none)
+1 m above the plane.")
+   (,thesis-beam-width . "thesis-beam-width: the width of thesis-balance-task's beam, 0.6 m (half the body's
+width; evomotion's choice, thesis 6.2 says only \"thin\").")
    (,default-operator-names . "default-operator-names: the primitives of make-task's default operator set,
 appendix E's plus sin and cos.")
    (,thesis-operator-names . "thesis-operator-names: appendix E's primitives, as the thesis ran them.")))
@@ -438,6 +487,23 @@ docs/bvh.md for importing into Blender and Houdini."
   `((tournament . ,tournament) (crossover . ,crossover) (mutation . ,mutation) (limit . ,limit)
     (max-size . ,max-size) (oversize . ,oversize) (elitism . ,elitism) (selection . ,selection)
     (init-min . ,init-min) (init-max . ,init-max)))
+
+(define thesis-breeding
+  ;; The thesis's breeding as evolve keywords, for (evolve T #:breeding thesis-breeding);
+  ;; docs/evolution.md, "The thesis's breeding", gives the source of each.
+  '((tournament . 10) (crossover . 0.9) (mutation . 0.1) (mutation-scope . child)
+    (limit . size) (max-size . 200) (buffer-of . current) (oversize . koza-child)
+    (elitism . 1) (selection . tournament)))
+
+(set-object-property! thesis-breeding 'documentation
+  "thesis-breeding: the thesis's breeding as an alist of evolve keywords, for
+(evolve thesis-walk-task #:breeding thesis-breeding): tournaments of 10 and crossover 0.9
+(5.3.2), mutation 0.1 (5.3.2, appendix D) per child of crossover, one genome
+(#:mutation-scope 'child; 4.0.4.4), a size limit of 200 nodes per genome (5.3.2, appendix D)
+with the 10% buffer a share of the current size (#:buffer-of 'current; 4.0.4.4), Koza's
+oversize policy, the whole child replaced by a copy of its parent (#:oversize 'koza-child;
+5.5), one elite. The thesis ran its final tests with \"samples of each type\" (5.5): the other
+sample is #:oversize 'regenerate, given beside #:breeding.")
 
 (define*/checked (random-controller task #:key (seed 0) (index 0) (limit 'size) (max-size 200)
                             (init-min 2) (init-max 6))

@@ -548,3 +548,116 @@ TEST_CASE("breed reports each child's origin without changing any draw", "[breed
   CHECK(reproductions > 0);
   CHECK(mutations > 0);
 }
+
+TEST_CASE("KozaChild replaces the whole oversized child by a copy of its parent", "[breed][limits]") {
+  // Parents whose DOF genomes are distinct constants (each within the limit of one node),
+  // reproduction and subtree mutation of every DOF, a limit of one node: every mutated
+  // genome breaks the limit, so every child is a copy of its parent, every genome included
+  // (per-genome Koza restores the same genomes; the difference shows with crossover below).
+  const OperatorSet ops = test_ops();
+  BreedOptions opt;
+  opt.limits = Limits{LimitType::Size, 1, 0.1};
+  opt.crossover_rate = 0.0;
+  opt.mutation_rate = 1.0;
+  opt.subtree_mutation_share = 1.0;
+  opt.elitism = 0;
+  opt.oversize = OversizePolicy::KozaChild;
+  std::vector<Controller> pop;
+  for (int i = 0; i < 10; ++i) {
+    Controller c;
+    c.dofs = kDofs;
+    for (size_t d = 0; d < kDofs.size(); ++d) c.genomes.push_back(constant_genome(0.25 + i + 0.125 * d));
+    pop.push_back(c);
+  }
+  BreedStats st;
+  const auto next = breed(4, 1, pop, spread_fitness(10), ops, opt, &st);
+  for (size_t i = 0; i < next.size(); ++i) {
+    const auto p = static_cast<size_t>(st.origins[i].parents[0]);
+    CHECK(next[i] == pop[p]);
+    CHECK(st.origins[i].koza == 3);
+  }
+  CHECK(st.oversize_koza == 30);
+  CHECK(st.oversize_regenerated == 0);
+}
+
+TEST_CASE("KozaChild discards a crossover child with one oversized genome whole; Koza keeps its other genomes",
+          "[breed][limits]") {
+  // Crossover of large parents under a tight size limit: many children have some genomes
+  // within the limit and some over it. KozaChild children are then exact copies of the
+  // parent they carry; per-genome Koza children mix crossed genomes with restored ones.
+  const OperatorSet ops = test_ops();
+  BreedOptions opt;
+  opt.limits = Limits{LimitType::Size, 200, 0.1};
+  const std::vector<Controller> pop = population(40, ops, opt.limits, 7);
+  opt.limits = Limits{LimitType::Size, 30, 0.0};
+  opt.crossover_rate = 1.0;
+  opt.mutation_rate = 0.0;
+  opt.elitism = 0;
+  auto copies = [&](OversizePolicy policy) {
+    opt.oversize = policy;
+    BreedStats st;
+    const auto next = breed(9, 3, pop, spread_fitness(40), ops, opt, &st);
+    size_t parent_copies = 0, partial = 0;
+    for (size_t i = 0; i < next.size(); ++i) {
+      const Controller& carried = pop[static_cast<size_t>(st.origins[i].parents[0])];
+      if (next[i] == carried) ++parent_copies;
+      else if (st.origins[i].koza > 0) ++partial;
+      if (policy == OversizePolicy::KozaChild && st.origins[i].koza > 0) CHECK(next[i] == carried);
+    }
+    return std::make_pair(parent_copies, partial);
+  };
+  const auto whole = copies(OversizePolicy::KozaChild);
+  const auto per_genome = copies(OversizePolicy::Koza);
+  CHECK(whole.first > per_genome.first);  // whole copies: the flooding of thesis 5.5
+  CHECK(whole.second == 0);
+  CHECK(per_genome.second > 0);
+}
+
+TEST_CASE("MutationScope::Child mutates one genome of a crossover child with the rate", "[breed][mutation]") {
+  const OperatorSet ops = test_ops();
+  BreedOptions opt;
+  opt.mutation_rate = 1.0;
+  opt.mutation_scope = MutationScope::Child;
+  opt.elitism = 0;
+  const std::vector<Controller> pop = population(60, ops, opt.limits, 3);
+  BreedStats st;
+  opt.crossover_rate = 1.0;
+  breed(5, 1, pop, spread_fitness(60), ops, opt, &st);
+  CHECK(st.mutations == 60);  // every child of crossover, one genome each
+  for (const Origin& o : st.origins) CHECK(o.point_mutations + o.subtree_mutations == 1);
+  opt.crossover_rate = 0.0;  // reproduction: copies stay copies
+  const auto next = breed(5, 1, pop, spread_fitness(60), ops, opt, &st);
+  CHECK(st.mutations == 0);
+  for (size_t i = 0; i < next.size(); ++i) CHECK(next[i] == pop[static_cast<size_t>(st.origins[i].parents[0])]);
+  // At rate 0.1 about a tenth of the crossover children mutate, against about 27% of them
+  // (1 - 0.9^3) with the per-genome rate on these three DOFs.
+  opt.crossover_rate = 1.0;
+  opt.mutation_rate = 0.1;
+  size_t mutated = 0;
+  for (uint64_t g = 0; g < 20; ++g) {
+    breed(5, g, pop, spread_fitness(60), ops, opt, &st);
+    mutated += st.mutations;
+  }
+  CHECK(mutated > 1200 * 0.06);
+  CHECK(mutated < 1200 * 0.14);
+}
+
+TEST_CASE("a buffer of the current size bounds a child by its parent's genome", "[breed][limits]") {
+  Limits l{LimitType::Size, 200, 0.1};
+  CHECK(l.bound() == 220);
+  CHECK(l.bound(50) == 220);  // BufferOf::Limit ignores the current size
+  l.buffer_of = BufferOf::Current;
+  CHECK(l.bound(0) == 200);
+  CHECK(l.bound(50) == 205);
+  CHECK(l.bound(200) == 220);
+  CHECK(l.bound(220) == 222);
+  const Genome small = constant_genome(1.0);
+  std::string text = "1";
+  for (int i = 0; i < 101; ++i) text = "(+ 1 " + text + ")";
+  const Genome g = read_genome(text, test_ops());  // 203 nodes
+  REQUIRE(g.size() == 203);
+  CHECK_FALSE(l.admits(g, small));  // a one-node parent: bound 200
+  CHECK(l.admits(g, g));            // a parent of the same size S: bound 200 + S/10
+  l.buffer_of = BufferOf::Limit;
+  CHECK(l.admits(g, small));
+}

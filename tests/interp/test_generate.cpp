@@ -224,3 +224,27 @@ TEST_CASE("generation does not recurse on the limit", "[interp][generate]") {
   const double magnitude = leaf.kind == NodeKind::Input ? 4.0 : std::fabs(leaf.value);
   CHECK(std::fabs(Program(g).eval(in)) == magnitude);
 }
+
+TEST_CASE("terminals: generation and point mutation draw only the listed input slots", "[generate][terminals]") {
+  OperatorSet ops = thesis_operators({"time", "(pos x root)", "(pos y root)", "(angle y left-elbow)"});
+  ops.const_share = 0.0;
+  ops.terminals = {1, 3};  // "time" and "(pos y root)" withheld
+  REQUIRE(ops.drawn_count() == 2);
+  size_t seen[4] = {0, 0, 0, 0};
+  for (uint64_t i = 0; i < 200; ++i) {
+    Rng rng = Rng::stream(3, 0, i, Purpose::Init);
+    Genome g = ramped(rng, ops, LimitType::Depth, 2, 5, i);
+    for (int m = 0; m < 5; ++m) g = point_mutation(rng, g, ops);
+    for (const Node& n : g.nodes)
+      if (n.kind == NodeKind::Input) ++seen[n.slot];
+  }
+  CHECK(seen[0] == 0);
+  CHECK(seen[2] == 0);
+  CHECK(seen[1] > 100);
+  CHECK(seen[3] > 100);
+  // A genome naming a withheld input (read from text) mutates onto a drawn one.
+  const Genome t = read_genome("time", ops);
+  Rng rng = Rng::stream(3, 1, 0, Purpose::Init);
+  const Genome m = point_mutation(rng, t, ops);
+  CHECK((m.nodes[0].slot == 1 || m.nodes[0].slot == 3));
+}

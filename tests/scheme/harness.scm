@@ -8,6 +8,8 @@
   #:use-module (ice-9 textual-ports)
   #:export (test-exit
             condition-of
+            condition-key
+            test-raises
             data-file
             temp-file
             evomotion-binary
@@ -24,6 +26,20 @@
 (define (condition-of thunk)
   "Call THUNK; return (KEY . ARGS) of what it throws, or #f if it returns normally."
   (catch #t (lambda () (thunk) #f) (lambda args args)))
+
+(define (condition-key thunk)
+  "Call THUNK; return the key of what it throws (a symbol such as evomotion-usage-error), or
+'no-error if it returns normally. A non-throw exception (raise-exception of a record) is
+reported under the key Guile's catch gives it (%exception)."
+  (let ((c (condition-of thunk)))
+    (if c (car c) 'no-error)))
+
+;; (test-raises NAME KEY EXPR): a test that passes only if EXPR throws with the condition key
+;; KEY. Guile 3.0.8's SRFI-64 test-error ignores its expected type (any exception passes), so
+;; the suites check the key with this instead; a failure shows the key actually thrown (or
+;; no-error) as the actual value.
+(define-syntax-rule (test-raises name key expr)
+  (test-equal name key (condition-key (lambda () expr))))
 
 (define (data-file name)
   "The path of NAME in tests/data ($EVO_TEST_DATA)."

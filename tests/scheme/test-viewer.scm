@@ -22,7 +22,7 @@
       (test-assert "four series" (= 4 (length (filter (lambda (s) (string-prefix? "polyline" s))
                                                       (string-split svg #\<)))))
       (test-assert "the title" (string-contains svg ">test<")))
-    (test-error "an empty history" 'evomotion-usage-error (plot-history '() file))))
+    (test-raises "an empty history" 'evomotion-usage-error (plot-history '() file))))
 
 (test-group "plot-series"
   (let ((file "viewer-series.svg")
@@ -37,13 +37,13 @@
       (test-assert "the labels" (and (string-contains svg ">seed 1<") (string-contains svg ">seed-2<")))
       (test-assert "the title and axis labels"
         (and (string-contains svg ">runs<") (string-contains svg ">best<") (string-contains svg ">generation<"))))
-    (test-error "no series" 'evomotion-usage-error (plot-series file xs '()))
-    (test-error "a series of the wrong length" 'evomotion-usage-error (plot-series file xs '(("a" 1 2 3))))
-    (test-error "nine series" 'evomotion-usage-error
-                (plot-series file xs (map (lambda (i) (cons (number->string i) xs)) (iota 9))))
-    (test-error "too small" 'evomotion-usage-error (plot-series file xs `(("a" . ,xs)) #:width 100))
-    (test-error "a non-finite x" 'evomotion-usage-error
-                (plot-series file '(0 1 +inf.0) '(("a" 1 2 3))))))
+    (test-raises "no series" 'evomotion-usage-error (plot-series file xs '()))
+    (test-raises "a series of the wrong length" 'evomotion-usage-error (plot-series file xs '(("a" 1 2 3))))
+    (test-raises "nine series" 'evomotion-usage-error
+                 (plot-series file xs (map (lambda (i) (cons (number->string i) xs)) (iota 9))))
+    (test-raises "too small" 'evomotion-usage-error (plot-series file xs `(("a" . ,xs)) #:width 100))
+    (test-raises "a non-finite x" 'evomotion-usage-error
+                 (plot-series file '(0 1 +inf.0) '(("a" 1 2 3))))))
 
 (test-group "no display"
   (let ((display (getenv "DISPLAY"))
@@ -56,13 +56,13 @@
           (lambda () (view c task) #f)
           (lambda (key subr message args . rest)
             (and (string-contains (apply format #f message args) "DISPLAY is not set") #t))))
-      (test-error "snapshot too" 'evomotion-error (snapshot c task "never.png"))
-      (test-error "record too" 'evomotion-error (record c task "never.mp4"))
+      (test-raises "snapshot too" 'evomotion-error (snapshot c task "never.png"))
+      (test-raises "record too" 'evomotion-error (record c task "never.mp4"))
       (test-equal "show-now returns #f instead" #f
         (let ((shown #t))
           (with-error-to-string (lambda () (set! shown (show-now c task))))
           shown))
-      (test-error "view checks its arguments first" 'evomotion-usage-error (view 5 task)))
+      (test-raises "view checks its arguments first" 'evomotion-usage-error (view 5 task)))
     (when display (setenv "DISPLAY" display))))
 
 (test-exit "viewer")
