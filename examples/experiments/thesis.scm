@@ -2,10 +2,11 @@
 ;;; setup (thesis-walk-task, thesis-balance-task, thesis-breeding), docs/experiments.md.
 ;;;
 ;;;   build/bin/evomotion examples/experiments/thesis.scm --runs DIR [--seeds 1,2,3]
-;;;       [--only koza,regenerate,...] [--pop N] [--threads N] [--report-only]
+;;;       [--only koza,regenerate,...] [--pop N] [--generations N] [--threads N] [--report-only]
 ;;;
 ;;; Runs every experiment below for each seed (population 500 x 50 generations unless the
-;;; experiment says otherwise; --pop changes the population of all, for a quick look), each
+;;; experiment says otherwise; --pop and --generations change the size of all but the gens-N
+;;; runs, for a quick look: then say so wherever the figures are quoted), each
 ;;; into DIR/NAME-SEED with checkpoints, so the script can be killed and started again: a
 ;;; finished run (DIR/NAME-SEED/summary.scm) is skipped, an unfinished one resumed from its
 ;;; checkpoints. Then it prints one Markdown row per experiment and seed from every summary
@@ -17,6 +18,7 @@
 (define options
   (getopt-long (command-line)
                '((runs (value #t) (required? #t)) (seeds (value #t)) (only (value #t)) (pop (value #t))
+                 (generations (value #t))
                  (threads (value #t)) (report-only))))
 (define (list-option name default)
   (let ((v (option-ref options name #f)))
@@ -24,6 +26,7 @@
 (define runs-dir (option-ref options 'runs #f))
 (define seeds (list-option 'seeds '(1)))
 (define pop (let ((v (option-ref options 'pop #f))) (if v (string->number v) 500)))
+(define default-generations (let ((v (option-ref options 'generations #f))) (if v (string->number v) 50)))
 (define threads (let ((v (option-ref options 'threads #f))) (if v (string->number v) 0)))
 
 ;;; The tasks of the experiments, registered so that their checkpoints resume.
@@ -78,7 +81,7 @@ little (0 < final Z <= 2 m, one body height) and then stopped (exit inactive): 6
 (define (run-one name section task seed keywords)
   (let* ((dir (string-append runs-dir "/" (symbol->string name) "-" (number->string seed)))
          (checkpoints (string-append dir "/checkpoints"))
-         (generations (or (and (memq #:generations keywords) (cadr (memq #:generations keywords))) 50))
+         (generations (or (and (memq #:generations keywords) (cadr (memq #:generations keywords))) default-generations))
          (start (get-internal-real-time))
          (result (if (and (file-exists? checkpoints) (pair? (checkpoint-files checkpoints)))
                      (resume checkpoints #:task task #:threads threads #:out dir)

@@ -95,6 +95,37 @@
   (test-equal "a bad #:dynamic-min is refused" 'evomotion-usage-error
     (car (condition-of (lambda () (evolve task #:pop 4 #:generations 1 #:limit 'dynamic #:dynamic-min 0))))))
 
+(test-group "thesis-breeding"
+  (let* ((r (car (quiet (lambda () (evolve (task-with thesis-walk-task #:max-steps 100) #:breeding thesis-breeding
+                                           #:pop 16 #:generations 2 #:threads 1)))))
+         (s (result-settings r)))
+    (test-equal 'koza-child (assq-ref s 'oversize))
+    (test-equal 'child (assq-ref s 'mutation-scope))
+    (test-equal 'current (assq-ref s 'buffer-of))
+    (test-equal 10 (assq-ref s 'tournament)))
+  (let ((s (result-settings (car (quiet (lambda () (evolve task #:breeding thesis-breeding #:oversize 'regenerate
+                                                           #:pop 16 #:generations 1 #:threads 1)))))))
+    (test-equal "a keyword given beside #:breeding wins" 'regenerate (assq-ref s 'oversize))
+    (test-equal "and the preset fills the rest" 'child (assq-ref s 'mutation-scope)))
+  (test-equal "the defaults are not recorded (older checkpoints read the same)" #f
+    (assq 'mutation-scope (result-settings one-thread)))
+  (test-raises "an unknown key in #:breeding" 'evomotion-usage-error
+    (evolve task #:breeding '((popsize . 3)) #:pop 4 #:generations 1))
+  (test-raises "#:breeding not an alist" 'evomotion-usage-error (evolve task #:breeding 5 #:pop 4 #:generations 1))
+  (test-raises "a bad #:mutation-scope" 'evomotion-usage-error
+    (evolve task #:mutation-scope 'dof #:pop 4 #:generations 1))
+  (test-raises "a bad #:buffer-of" 'evomotion-usage-error (evolve task #:buffer-of 'max #:pop 4 #:generations 1))
+  (let* ((dir (temp-file "thesis-breeding-checkpoints"))
+         (t (task-with thesis-walk-task #:max-steps 100))
+         (go (lambda (stop)
+               (car (quiet (lambda () (evolve t #:breeding thesis-breeding #:pop 16 #:generations 3 #:threads 1
+                                              #:seed 4 #:checkpoint dir #:overwrite #t
+                                              #:on-generation (lambda (e) (and (= (assq-ref e 'generation) stop) 'stop))))))))
+         (whole (go 99)))
+    (go 1)
+    (test-assert "a resumed thesis-breeding run ends as the uninterrupted one"
+      (same-result? whole (car (quiet (lambda () (resume dir #:task t #:threads 1))))))))
+
 (test-group "checkpoints and resume"
   (let* ((dir-a (temp-file "straight"))
          (dir-b (temp-file "stopped"))

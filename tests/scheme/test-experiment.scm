@@ -38,6 +38,12 @@
     (let ((gp (read-controller (string-append out "/best.gp"))))
       (test-assert "best.xml holds best.gp's controller"
         (controller=? gp (read-controller-xml (string-append out "/best.xml") #:task (config->task (read-thesis-config config-file))))))
+    (let ((settings (assq-ref (checkpoint-header (string-append out "/checkpoints/checkpoint-000004.scm")) 'settings)))
+      (test-equal "--config breeds with thesis-breeding: Koza's whole-child policy" 'koza-child
+        (assq-ref settings 'oversize))
+      (test-equal "mutation per child of crossover" 'child (assq-ref settings 'mutation-scope))
+      (test-equal "the buffer a share of the current size" 'current (assq-ref settings 'buffer-of))
+      (test-equal "the config's own tournament wins" 2 (assq-ref settings 'tournament)))
     (let ((again (run-command (string-append (evomotion-binary) " --config " config-file " --out " out " --resume 2>&1"))))
       (test-equal "--resume of a finished run" 0 (car again))))
   (test-equal "missing --out" 2

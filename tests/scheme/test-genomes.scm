@@ -35,7 +35,17 @@
   (test-equal "no inputs needed for a constant set" 3.0
     (genome-eval (string->genome "(+ 1 2)" (operator-set '(+)))))
   (test-equal "wrong input count is a usage error" 'evomotion-usage-error
-    (car (condition-of (lambda () (genome-eval (string->genome "x" xy) '(1)))))))
+    (car (condition-of (lambda () (genome-eval (string->genome "x" xy) '(1))))))
+  (test-equal "without INPUTS every input is 0 (the default operator set's 22)" 3.0
+    (genome-eval (string->genome "(+ 1 2)")))
+  (test-equal "without INPUTS, an input reads 0" 1.0 (genome-eval (string->genome "(+ time 1)")))
+  (let ((g (string->genome "(+ (* x 2) (abs (pos y root)))" xy)))
+    (test-equal "inputs by name" 7.0 (genome-eval g '((x . 2) ((pos y root) . -3))))
+    (test-equal "by name, in any order, the others 0" 3.0 (genome-eval g '(((pos y root) . -3))))
+    (test-equal "a name as a string" 4.0 (genome-eval g '(("x" . 2))))
+    (test-raises "an unknown name" 'evomotion-usage-error (genome-eval g '((time . 1))))
+    (test-raises "a name twice" 'evomotion-usage-error (genome-eval g '((x . 1) (x . 2))))
+    (test-raises "a value that is not a number" 'evomotion-usage-error (genome-eval g '((x . "2"))))))
 
 (test-group "eval-rows"
   (let ((g (string->genome "(+ (* x 2) (/ (pos y root) x))" xy))

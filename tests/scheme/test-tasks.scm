@@ -1,5 +1,5 @@
 ;;; Creatures, tasks, simulate, export-bvh, random-controller.
-(use-modules (srfi srfi-64) (ice-9 textual-ports) (evomotion) (harness))
+(use-modules (srfi srfi-64) (srfi srfi-1) (ice-9 textual-ports) (evomotion) (evomotion primitives) (harness))
 
 (test-begin "tasks")
 
@@ -173,9 +173,20 @@
     (test-equal "appendix F's infinite friction" #f (assq-ref s 'friction))
     (test-equal 10.0 (assq-ref s 'motor-gain))
     (test-equal 20.0 (assq-ref s 'motor-fmax)))
-  (test-assert (operator-set=? thesis-operators (task-operators thesis-walk-task)))
+  (test-equal (operator-set-names thesis-operators) (operator-set-names (task-operators thesis-walk-task)))
+  (test-equal "the creature's inputs are all readable" (operator-set-inputs thesis-operators)
+    (operator-set-inputs (task-operators thesis-walk-task)))
+  (test-equal "the thesis's terminals: positions and angles, time withheld (4.0.4.1)"
+    (delete "time" (%operator-set-inputs thesis-operators))
+    (%operator-set-terminals (task-operators thesis-walk-task)))
+  (test-equal "appendix C's drop start" 2.0 (assq-ref (task-settings thesis-walk-task) 'start-height))
+  (test-equal "walk-task starts resting" #f (assq-ref (task-settings walk-task) 'start-height))
   (test-eq thesis-style-points (task-style-points thesis-walk-task))
   (test-eq 'beam (assq-ref (task-settings thesis-balance-task) 'scene))
+  (test-equal "a thin beam, narrower than the 1.2 m body" 0.6 (assq-ref (task-settings thesis-balance-task) 'beam-width))
+  (test-equal 2.0 (assq-ref (task-settings thesis-balance-task) 'start-height))
+  (test-equal (%operator-set-terminals (task-operators thesis-walk-task))
+    (%operator-set-terminals (task-operators thesis-balance-task)))
   (test-eq thesis-walk-task (find-task 'thesis-walk-task))
   (let ((t (task-with walk-task #:friction 0.5 #:motor-gain 5 #:motor-fmax 7)))
     (test-equal 0.5 (assq-ref (task-settings t) 'friction))
@@ -199,5 +210,35 @@
     (test-assert "the motors change the run"
       (not (equal? (run-final-position (simulate c short))
                    (run-final-position (simulate c (task-with short #:motor-fmax 5))))))))
+
+(test-group "the thesis's terminals and drop start"
+  (let ((still (make-controller (map (lambda (d) (cons d (string->genome "0" (task-operators thesis-walk-task))))
+                                     (task-dofs thesis-walk-task)))))
+    (let ((drop (simulate still (task-with thesis-walk-task #:max-steps 300)))
+          (rest (simulate still (task-with thesis-walk-task #:max-steps 300 #:start-height #f))))
+      (test-equal "the root starts at y = 2" 2.0 (vector-ref (run-start-position drop) 1))
+      (test-assert "and falls onto the plane" (< (vector-ref (run-final-position drop) 1) 1.01))
+      (test-equal "resting: the root starts at y = 1" 1.0 (vector-ref (run-start-position rest) 1))
+      (test-equal "positions stay relative to the floor" #(0.0 0.0 0.0) (run-scene-offset drop))))
+  (let ((beam (simulate (make-controller (map (lambda (d) (cons d (string->genome "0" (task-operators thesis-balance-task))))
+                                               (task-dofs thesis-balance-task)))
+                        (task-with thesis-balance-task #:max-steps 50))))
+    (test-equal "on the beam, 2 m above its top" 3.0 (vector-ref (run-start-position beam) 1)))
+  (test-assert "random controllers never draw the withheld time input"
+    (not (any (lambda (i) (string-contains (controller->string (random-controller thesis-walk-task #:seed 5 #:index i)) "time"))
+              (iota 40))))
+  (test-assert "walk-task's do"
+    (any (lambda (i) (string-contains (controller->string (random-controller walk-task #:seed 5 #:index i)) "time"))
+         (iota 40)))
+  (test-assert "a genome read from text may still name a withheld input"
+    (genome? (string->genome "(+ time 1)" (task-operators thesis-walk-task))))
+  (test-equal "task-with keeps the withheld inputs across a change of operators"
+    (%operator-set-terminals (task-operators thesis-walk-task))
+    (%operator-set-terminals (task-operators (task-with thesis-walk-task #:operators '(+ - * /)))))
+  (test-equal "#:withheld '() gives every input back"
+    (%operator-set-inputs (task-operators walk-task))
+    (%operator-set-terminals (task-operators (task-with thesis-walk-task #:withheld '()))))
+  (test-raises "an unknown withheld input" 'evomotion-usage-error (task-with walk-task #:withheld '(speed)))
+  (test-raises "a bad start height" 'evomotion-usage-error (task-with walk-task #:start-height -1)))
 
 (test-exit "tasks")
