@@ -116,9 +116,12 @@ SCM wrap_operator_set(SharedOps ops) {
   return scm_make_foreign_object_1(g_type, box);
 }
 
+// The sets' `terminals` (which inputs generation draws) are not compared: a genome means the
+// same under either, and a .gp file does not record them, so a controller a thesis task wrote
+// reads back equal (controller=?). Breeding draws with the population's own set.
 bool same_operator_set(const OperatorSet& a, const OperatorSet& b) {
   return a.ops == b.ops && a.inputs == b.inputs && a.const_min == b.const_min && a.const_max == b.const_max &&
-         a.const_share == b.const_share && a.terminals == b.terminals;
+         a.const_share == b.const_share;
 }
 
 void init_operators_glue() {

@@ -68,15 +68,16 @@
 
 (define (exits-of task population)
   "The exit reasons of POPULATION's replayed runs on TASK, with how many moved forward a
-little (0 < final Z <= 2 m, one body height) and then stopped (exit inactive): 6.1.1's loophole."
+little (0.2 m < final Z <= 2 m: more than a tenth of a body height, at most one body height)
+and then stopped (exit inactive): 6.1.1's loophole; and how many moved forward more than 2 m."
   (let* ((runs (map (lambda (c) (simulate c task)) (vector->list population)))
-         (reasons (delete-duplicates (map run-exit-reason runs))))
+         (reasons (delete-duplicates (map run-exit-reason runs)))
+         (z-of (lambda (run) (- (vector-ref (run-final-position run) 2) (vector-ref (run-scene-offset run) 2)))))
     `((exits . ,(map (lambda (r) (cons r (count (lambda (run) (eq? (run-exit-reason run) r)) runs))) reasons))
       (stopped-early . ,(count (lambda (run)
-                                 (let ((z (- (vector-ref (run-final-position run) 2)
-                                             (vector-ref (run-scene-offset run) 2))))
-                                   (and (eq? (run-exit-reason run) 'inactive) (> z 0) (<= z 2.0))))
-                               runs)))))
+                                 (and (eq? (run-exit-reason run) 'inactive) (> (z-of run) 0.2) (<= (z-of run) 2.0)))
+                               runs))
+      (beyond-2m . ,(count (lambda (run) (> (z-of run) 2.0)) runs)))))
 
 (define (run-one name section task seed keywords)
   (let* ((dir (string-append runs-dir "/" (symbol->string name) "-" (number->string seed)))
@@ -138,7 +139,7 @@ little (0 < final Z <= 2 m, one body height) and then stopped (exit inactive): 6
 
 (define (row s)
   (let ((distinct (assq-ref s 'distinct)) (mean (assq-ref s 'mean)))
-    (format #t "| ~a | ~a | ~a | ~a x ~a | ~,3f | ~,2f | ~,2f | ~,2f | ~a @ ~a | ~{~,2f~^ / ~} | ~a / ~a / ~a | ~,3f / ~,3f | ~{~a ~a~^, ~} | ~a | ~,0f |~%"
+    (format #t "| ~a | ~a | ~a | ~a x ~a | ~,3f | ~,2f | ~,2f | ~,2f | ~a @ ~a | ~{~,2f~^ / ~} | ~a / ~a / ~a | ~,3f / ~,3f | ~{~a ~a~^, ~} | ~a | ~a | ~,1f |~%"
             (assq-ref s 'name) (assq-ref s 'section) (assq-ref s 'seed) (assq-ref s 'pop) (assq-ref s 'generations)
             (assq-ref s 'best-fitness) (assq-ref s 'final-z) (assq-ref s 'max-y) (assq-ref s 'min-forward)
             (assq-ref s 'exit) (assq-ref s 'steps) (assq-ref s 'quarters)
@@ -146,10 +147,10 @@ little (0 < final Z <= 2 m, one body height) and then stopped (exit inactive): 6
             (last distinct)
             (mean-of (take mean (min 10 (length mean)))) (last mean)
             (append-map (lambda (e) (list (car e) (cdr e))) (assq-ref s 'exits))
-            (assq-ref s 'stopped-early) (assq-ref s 'wall-seconds))))
+            (assq-ref s 'stopped-early) (or (assq-ref s 'beyond-2m) "-") (assq-ref s 'wall-seconds))))
 
-(format #t "~%| experiment | thesis | seed | size | best fitness | best's final Z (m) | best's max height (m) | best's min forward | best's exit @ steps | best's Z per quarter (m) | distinct at gen 10 / middle / last | mean fitness, gens 0-9 / last | last generation's exits | moved <= 2 m and stopped | wall (s) |~%")
-(format #t "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|~%")
+(format #t "~%| experiment | thesis | seed | size | best fitness | best's final Z (m) | best's max height (m) | best's min forward | best's exit @ steps | best's Z per quarter (m) | distinct at gen 10 / middle / last | mean fitness, gens 0-9 / last | last generation's exits | moved 0.2-2 m and stopped | moved > 2 m | wall (s) |~%")
+(format #t "|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|---|~%")
 (for-each (lambda (e)
             (for-each (lambda (seed)
                         (let ((s (read-summary (string-append runs-dir "/" (symbol->string (car e)) "-" (number->string seed)))))

@@ -65,7 +65,8 @@ evomotion-usage-error listing the known ones."
   (%operator-set-constants ops))
 
 (define (operator-set=? a b)
-  "True if operator sets A and B have the same primitives, inputs and constant range."
+  "True if operator sets A and B have the same primitives, inputs and constant range (which
+inputs generation draws, a task's #:withheld, is not compared)."
   (%operator-set=? a b))
 
 (define (known-operators)

@@ -551,9 +551,10 @@ TEST_CASE("breed reports each child's origin without changing any draw", "[breed
 
 TEST_CASE("KozaChild replaces the whole oversized child by a copy of its parent", "[breed][limits]") {
   // Parents whose DOF genomes are distinct constants (each within the limit of one node),
-  // reproduction and subtree mutation of every DOF, a limit of one node: every mutated
-  // genome breaks the limit, so every child is a copy of its parent, every genome included
-  // (per-genome Koza restores the same genomes; the difference shows with crossover below).
+  // reproduction and subtree mutation of every DOF, a limit of one node: a child with any
+  // genome grown past one node is a copy of its parent, every genome included (the genomes
+  // that grew a single terminal are not oversized; the difference from per-genome Koza shows
+  // with crossover below).
   const OperatorSet ops = test_ops();
   BreedOptions opt;
   opt.limits = Limits{LimitType::Size, 1, 0.1};
@@ -571,12 +572,17 @@ TEST_CASE("KozaChild replaces the whole oversized child by a copy of its parent"
   }
   BreedStats st;
   const auto next = breed(4, 1, pop, spread_fitness(10), ops, opt, &st);
+  size_t copies = 0, koza = 0;
   for (size_t i = 0; i < next.size(); ++i) {
     const auto p = static_cast<size_t>(st.origins[i].parents[0]);
-    CHECK(next[i] == pop[p]);
-    CHECK(st.origins[i].koza == 3);
+    koza += st.origins[i].koza;
+    if (st.origins[i].koza == 0) continue;
+    CHECK(next[i] == pop[p]);  // mutated genomes of the child that stayed within the limit are dropped too
+    ++copies;
   }
-  CHECK(st.oversize_koza == 30);
+  CHECK(copies >= 8);
+  CHECK(koza == st.oversize_koza);
+  CHECK(st.oversize_koza > 10);
   CHECK(st.oversize_regenerated == 0);
 }
 
