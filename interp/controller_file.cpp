@@ -216,6 +216,22 @@ ControllerFile read_controller_file(std::string_view text, const InputResolver& 
   return f;
 }
 
+std::string canonical_meta_value(const std::string& key, const std::string& value) {
+  if (!is_symbol_text(key)) throw UsageError("write_controller_file: bad meta key \"" + key + "\"");
+  // A ';' would start a comment: the rest of the value would silently not be read back.
+  if (value.find(';') != std::string::npos || value.find('"') != std::string::npos)
+    throw UsageError("write_controller_file: meta " + key + " value \"" + value +
+                     "\" holds a ';' or '\"', which a .gp file cannot hold; use plain symbols and numbers");
+  try {
+    Datum wrapper;
+    wrapper.kind = Datum::Kind::List;
+    wrapper.items = read_data(value);
+    return items_text(wrapper, 0);
+  } catch (const ParseError& e) {
+    throw UsageError("write_controller_file: meta " + key + " value is not readable: " + e.what());
+  }
+}
+
 OperatorSet file_operator_set(const ControllerFile& f, std::vector<std::string> inputs) {
   return make_operator_set(f.operators, std::move(inputs), f.const_min, f.const_max);
 }
@@ -252,20 +268,7 @@ std::string write_controller_file(const ControllerFile& f, const OperatorSet& op
   if (!f.meta.empty()) {
     out += "\n  (meta";
     for (const auto& [key, value] : f.meta) {
-      if (!is_symbol_text(key)) throw UsageError("write_controller_file: bad meta key \"" + key + "\"");
-      // A ';' would start a comment: the rest of the value would silently not be read back.
-      if (value.find(';') != std::string::npos || value.find('"') != std::string::npos)
-        throw UsageError("write_controller_file: meta " + key + " value \"" + value +
-                         "\" holds a ';' or '\"', which a .gp file cannot hold; use plain symbols and numbers");
-      std::string canonical;
-      try {
-        Datum wrapper;
-        wrapper.kind = Datum::Kind::List;
-        wrapper.items = read_data(value);
-        canonical = items_text(wrapper, 0);
-      } catch (const ParseError& e) {
-        throw UsageError("write_controller_file: meta " + key + " value is not readable: " + e.what());
-      }
+      const std::string canonical = canonical_meta_value(key, value);
       out += "\n    (" + key + (canonical.empty() ? "" : " " + canonical) + ")";
     }
     out += ")";

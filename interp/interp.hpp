@@ -538,6 +538,11 @@ ControllerFile read_controller_file(std::string_view text, const InputResolver& 
                                     const ReadOptions& opt = {});
 /// The operator set a controller file declares, with `inputs` as slots.
 OperatorSet file_operator_set(const ControllerFile& f, std::vector<std::string> inputs);
+/// The canonical text of the metadata value `value` of `key`, as write_controller_file writes
+/// it and read_controller_file reads it back; throws UsageError for a key that is not a plain
+/// symbol or a value a .gp file cannot hold (a ';' or '"', unreadable text).
+std::string canonical_meta_value(const std::string& key, const std::string& value);
+
 /// Writes canonical .gp text; read_controller_file(write_controller_file(f)) == f.
 std::string write_controller_file(const ControllerFile& f, const OperatorSet& ops);
 

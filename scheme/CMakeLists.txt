@@ -85,11 +85,18 @@ set(EVO_SCHEME_SOURCES
   evomotion/errors.scm
   evomotion/operators.scm
   evomotion/genomes.scm
+  evomotion/metadata.scm
   evomotion/controllers.scm
   evomotion/runs.scm
   evomotion/fitness.scm
   evomotion/tasks.scm
   evomotion/checkpoints.scm
+  evomotion/statistics.scm
+  evomotion/scoring.scm
+  evomotion/plots.scm
+  evomotion/progress.scm
+  evomotion/provenance.scm
+  evomotion/result.scm
   evomotion/evolve.scm
   evomotion/experiment.scm
   evomotion/viewer.scm

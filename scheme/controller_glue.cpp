@@ -224,6 +224,21 @@ SCM prim_write(SCM c, SCM path, SCM meta) {
   });
 }
 
+/// (%controller-with-meta C META): C with META, ((KEY . TEXT) ...), as its whole metadata,
+/// each value in the canonical text a .gp file would give back (canonical_meta_value): what
+/// writing C with META and reading it back gives, without the text.
+SCM prim_with_meta(SCM c, SCM meta) {
+  const char* subr = "controller-with-meta";
+  require(is_controller(c), c, 1, subr, "controller");
+  require(is_list_of(meta, is_meta_entry), meta, 2, subr, "list of (KEY . TEXT) pairs");
+  return guarded(subr, [&] {
+    ControllerBox box = controller_of(c);
+    box.meta.clear();
+    for (auto& [key, text] : to_meta(meta)) box.meta.emplace_back(key, canonical_meta_value(key, text));
+    return wrap_controller(std::move(box));
+  });
+}
+
 /// (%controller? X)
 SCM prim_p(SCM x) { return scm_from_bool(is_controller(x)); }
 
@@ -343,6 +358,7 @@ void init_controller_glue() {
   define_primitive("%read-controller", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_read));
   define_primitive("%write-controller", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_write));
   define_primitive("%controller->string", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_to_string));
+  define_primitive("%controller-with-meta", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_with_meta));
   define_primitive("%controller?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_p));
   define_primitive("%controller-genome", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_genome));
   define_primitive("%controller-set-genome", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_set_genome));

@@ -8,6 +8,7 @@
   #:use-module (evomotion primitives)
   #:use-module (evomotion errors)
   #:use-module (evomotion operators)
+  #:use-module (evomotion metadata)
   #:use-module ((oop goops) #:select (define-method))
   #:export (make-controller
             controller?
@@ -26,55 +27,6 @@
             controller-operators
             controller=?)
   #:re-export (<controller>))
-
-(define (meta-datum->text subr datum)
-  "The .gp text of one metadata datum (a number, a symbol or a list of them)."
-  (cond ((and (number? datum) (exact? datum) (not (integer? datum)))
-         (meta-datum->text subr (exact->inexact datum)))
-        ((and (real? datum) (not (nan? datum)) (not (inf? datum)))
-         (call-with-output-string (lambda (port) (write datum port))))
-        ((symbol? datum)
-         ;; Only a symbol that `write' prints as its own name, without .gp delimiters or
-         ;; quotes, reads back as itself from the file (walk;v2 would be cut at the ';').
-         (let ((text (symbol->string datum)))
-           (unless (and (not (string-null? text))
-                        (string=? text (call-with-output-string (lambda (port) (write datum port))))
-                        (not (string-any (lambda (c) (memv c '(#\; #\( #\) #\" #\' #\` #\, #\#))) text)))
-             (raise-usage-error subr "the metadata symbol named ~s cannot be written to a .gp file and read back (no spaces, parentheses, ';', quotes or '#')"
-                                text))
-           text))
-        ((list? datum)
-         (string-append "(" (string-join (map (lambda (d) (meta-datum->text subr d)) datum) " ") ")"))
-        (else (raise-usage-error subr "metadata values must be finite numbers, symbols or lists of them, not ~s"
-                                 datum))))
-
-(define (meta->texts subr alist)
-  "ALIST as the ((KEY-STRING . VALUE-TEXT) ...) pairs the primitives take."
-  (unless (and (list? alist) (and-map pair? alist))
-    (raise-usage-error subr "#:meta must be an alist ((KEY . VALUE) ...), not ~s" alist))
-  (map (lambda (entry)
-         (let ((key (car entry)) (value (cdr entry)))
-           (unless (symbol? key) (raise-usage-error subr "metadata keys must be symbols, not ~s" key))
-           (cons (symbol->string key)
-                 (if (list? value)
-                     (string-join (map (lambda (d) (meta-datum->text subr d)) value) " ")
-                     (meta-datum->text subr value)))))
-       alist))
-
-(define (text->meta-value text)
-  "The metadata value whose .gp text is TEXT: the datum itself when it is a single
-non-list datum, else the list of data."
-  (let ((data (call-with-input-string text
-                (lambda (port)
-                  (let loop ((acc '()))
-                    (let ((d (read port)))
-                      (if (eof-object? d) (reverse acc) (loop (cons d acc)))))))))
-    (if (and (= (length data) 1) (not (list? (car data)))) (car data) data)))
-
-(define (merge-meta old new)
-  "OLD (key . text) pairs with NEW's entries replacing those with the same key, new keys last."
-  (append (map (lambda (entry) (or (assoc (car entry) new) entry)) old)
-          (filter (lambda (entry) (not (assoc (car entry) old))) new)))
 
 (define*/checked (make-controller dofs+genomes #:key (creature 'sims) (meta '()))
   "A controller from an alist ((DOF-NAME . GENOME) ...), DOF names being symbols, for the

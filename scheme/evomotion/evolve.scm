@@ -1,4 +1,8 @@
-;;; (evomotion evolve): the evolution loop, its results, resume and output files.
+;;; (evomotion evolve): the evolution loop: evolve, resume and the loop they share. Its parts are
+;;; modules of their own, whose public names this module re-exports: the result record and its
+;;; files (evomotion result), the statistics of a generation (evomotion statistics), scoring
+;;; and fitness errors (evomotion scoring), the progress display and the #:view hook
+;;; (evomotion progress), the metadata of the best and replay (evomotion provenance).
 ;;;
 ;;; One generation (docs/scheme.md, "Evolve"):
 ;;;   1. evaluate: simulation tasks run the population in C++ worker threads with Guile mode
@@ -22,102 +26,46 @@
   #:use-module (evomotion operators)
   #:use-module (evomotion controllers)
   #:use-module (evomotion genomes)
-  #:use-module (evomotion runs)
-  #:use-module (evomotion fitness)
   #:use-module (evomotion tasks)
   #:use-module (evomotion checkpoints)
-  #:use-module (evomotion viewer)
-  #:use-module (evomotion report)
   #:use-module (evomotion edits)
   #:use-module (evomotion lineage)
+  #:use-module (evomotion result)
+  #:use-module (evomotion statistics)
+  #:use-module (evomotion scoring)
+  #:use-module (evomotion progress)
+  #:use-module (evomotion provenance)
   #:use-module (srfi srfi-1)
   #:use-module (srfi srfi-9)
-  #:use-module (srfi srfi-9 gnu)
   #:use-module (srfi srfi-11)
   #:use-module (ice-9 format)
   #:export (evolve
             resume
-            controller-intron-share
-            result?
-            result-best
-            result-best-fitness
-            result-best-run
-            result-best-terms
-            result-history
-            result-population
-            result-fitness
-            result-generation
-            result-complete?
-            result-interrupted?
-            result-task
-            result-settings
-            history->tsv
-            write-stats
-            write-result
-            replay
-            controller-task
-            fitness-error?
-            fitness-error-generation
-            fitness-error-index
-            interrupt-evolution))
+            interrupt-evolution)
+  #:re-export (controller-intron-share
+               result?
+               result-best
+               result-best-fitness
+               result-best-run
+               result-best-terms
+               result-history
+               result-population
+               result-fitness
+               result-generation
+               result-complete?
+               result-interrupted?
+               result-task
+               result-settings
+               history->tsv
+               write-stats
+               write-result
+               replay
+               controller-task
+               fitness-error?
+               fitness-error-generation
+               fitness-error-index))
 
-(define-record-type <result>
-  (make-result task settings generation population fitness history best best-fitness best-run
-               best-terms complete? interrupted?)
-  result?
-  (task result-task)                ; the task evolved
-  (settings result-settings)        ; the evolve settings alist
-  (generation result-generation)    ; the last generation evaluated
-  (population result-population)    ; its population, a vector of controllers
-  (fitness result-fitness)          ; its fitness values, a vector (-inf.0 for invalid ones)
-  (history result-history)          ; one alist per generation, oldest first
-  (best result-best)                ; the best controller of the last generation evaluated
-  (best-fitness result-best-fitness); its fitness
-  (best-run result-best-run)        ; its run record (expression tasks: the controller)
-  (best-terms result-best-terms)    ; its style-point terms ((NAME . PENALTY) ...)
-  (complete? result-complete?)      ; #t if every generation ran
-  (interrupted? result-interrupted?)); #t if Ctrl-C stopped the run
-
-(set-record-type-printer! <result>
-  (lambda (r port)
-    (format port "#<result ~a generation ~a best ~a~a>" (or (task-name (result-task r)) "(unnamed)")
-            (result-generation r) (result-best-fitness r)
-            (cond ((result-interrupted? r) " interrupted") ((result-complete? r) "") (else " stopped")))))
-
-;;; Fitness errors
-
-(define (fitness-error? obj)
-  "True if OBJ (an exception object or a (KEY . ARGS) list) is the evomotion-error a failing
-fitness function or style point raises during evolve."
-  (let ((args (cond ((and (pair? obj) (symbol? (car obj))) (cdr obj))
-                    ((false-if-exception (exception? obj)) (exception-args obj))
-                    (else '()))))
-    (and (evomotion-error? obj) (= (length args) 4) (pair? (list-ref args 3))
-         (eq? (car (list-ref args 3)) 'fitness-error))))
-
-(define (fitness-error-data subr obj)
-  "The (fitness-error GENERATION INDEX KEY ARGS) data of fitness error OBJ."
-  (require-argument subr (fitness-error? obj) "the argument must be a fitness error (fitness-error?)" obj)
-  (list-ref (if (pair? obj) (cdr obj) (exception-args obj)) 3))
-
-(define (fitness-error-generation obj)
-  "The generation in which fitness error OBJ happened."
-  (list-ref (fitness-error-data "fitness-error-generation" obj) 1))
-
-(define (fitness-error-index obj)
-  "The index of the individual whose fitness raised error OBJ."
-  (list-ref (fitness-error-data "fitness-error-index" obj) 2))
-
-(define (raise-fitness-error generation index key args)
-  "Raise the evomotion-error for an error (KEY . ARGS) in the fitness of INDEX."
-  (let ((what (call-with-output-string
-                (lambda (port) (print-exception port #f key args)))))
-    (throw 'evomotion-error "evolve" "~A"
-           (list (format #f "the fitness function failed on individual ~a of generation ~a: ~a"
-                         index generation (string-trim-right what)))
-           (list 'fitness-error generation index key args))))
-
-;;; Interrupts
+;;; Interrupts and settings
 
 (define (interrupt-evolution)
   "Ask the running evolve (or resume) to stop at its next evaluation boundary, as Ctrl-C does:
@@ -125,8 +73,6 @@ it returns its result so far, with result-interrupted? true, and keeps its last 
 (unlike Ctrl-C in a script, it never exits the program). Callable from an #:on-generation
 hook or another thread."
   (%raise-interrupt))
-
-;;; Settings
 
 (define setting-keys
   '(pop generations seed tournament crossover mutation limit max-size oversize elitism
@@ -161,191 +107,6 @@ names its best: breed-options, with #:limit 'dynamic's size limit set from that 
               (alist-delete 'max-size options))
         options)))
 
-(define (controller-intron-share controller)
-  "The share of CONTROLLER's nodes, over all its genomes, that genome-simplify removes (0 to 1)."
-  (let* ((genomes (map (lambda (dof) (controller-genome controller dof)) (controller-dofs controller)))
-         (size (apply + (map genome-size genomes)))
-         (kept (apply + (map (lambda (g) (genome-size (genome-simplify g))) genomes))))
-    (if (zero? size) 0.0 (exact->inexact (/ (- size kept) size)))))
-
-;;; Statistics
-
-(define (valid-fitness? f)
-  "True for a finite real."
-  (and (real? f) (not (nan? f)) (not (inf? f))))
-
-(define (median sorted)
-  "The median of the sorted list SORTED (0 when empty)."
-  (let ((n (length sorted)))
-    (cond ((zero? n) 0.0)
-          ((odd? n) (list-ref sorted (quotient n 2)))
-          (else (/ (+ (list-ref sorted (- (quotient n 2) 1)) (list-ref sorted (quotient n 2))) 2)))))
-
-(define (best-index fitness)
-  "The index of the highest valid fitness in the vector FITNESS (the first on ties); 0 if none
-is valid."
-  (let loop ((i 0) (best #f))
-    (if (= i (vector-length fitness))
-        (or best 0)
-        (let ((f (vector-ref fitness i)))
-          (loop (+ i 1)
-                (if (and (valid-fitness? f) (or (not best) (> f (vector-ref fitness best)))) i best))))))
-
-(define (distinct-count population)
-  "The number of structurally distinct controllers in POPULATION (by controller-hash)."
-  (controllers-distinct-count population))
-
-(define (best-run-columns run)
-  "The history columns about the best's run RUN: distance (the root's displacement along +Z
-in metres, relative to the scene), body-lengths (that distance over the root body's height,
-appendix A's characterHeight) and steps; none for an expression task (RUN is not a run
-record)."
-  (if (not (run-record? run))
-      '()
-      (let ((d (- (vector-ref (run-final-position run) 2) (vector-ref (run-start-position run) 2))))
-        `((distance . ,d)
-          (body-lengths . ,(if (zero? (run-body-height run)) 0.0 (/ d (run-body-height run))))
-          (steps . ,(run-steps run))))))
-
-(define (generation-entry generation population fitness terms phase invalid limit records)
-  "The history entry of one generation, bred under the size or depth LIMIT; RECORDS are the
-generation's run records (the best's distance and steps are kept)."
-  (let* ((valid (sort-fitness (filter valid-fitness? (vector->list fitness))))
-         (n (length valid))
-         (best (best-index fitness))
-         (sizes (map %controller-size (vector->list population))))
-    `((generation . ,generation)
-      (best . ,(if (zero? n) -inf.0 (vector-ref fitness best)))
-      (mean . ,(if (zero? n) 0.0 (/ (apply + valid) n)))
-      (median . ,(exact->inexact (median valid)))
-      (mean-size . ,(exact->inexact (/ (apply + sizes) (length sizes))))
-      (distinct . ,(distinct-count population))
-      (invalid . ,invalid)
-      (phase . ,(exact->inexact phase))
-      (best-index . ,best)
-      (best-size . ,(%controller-size (vector-ref population best)))
-      (best-introns . ,(controller-intron-share (vector-ref population best)))
-      (limit . ,limit)
-      ,@(best-run-columns (vector-ref records best))
-      (terms . ,(vector-ref terms best)))))
-
-(define base-columns
-  ;; The stats.tsv columns every history has, in order.
-  '(generation best mean median mean-size distinct invalid phase best-size best-introns limit))
-
-(define run-columns
-  ;; The columns about the best's run, after base-columns (simulation tasks only).
-  '(distance body-lengths steps))
-
-(define (history->tsv history)
-  "The history as TSV text: a header line, then one row per generation: generation, best,
-mean, median, mean-size, distinct, invalid, phase, best-size, best-introns (the share of the
-best controller's nodes that genome-simplify removes), limit (the size or depth limit the
-generation was bred under); for simulation tasks distance (the best's displacement along +Z
-in metres), body-lengths (that over the root body's height) and steps (the best's run
-length); then one column per style-point term of the best individual (its raw penalty).
-read-stats (evomotion report) reads it back."
-  (require-argument "history->tsv" (and (list? history) (every history-entry? history))
-                    "the history must be a list of history entries (result-history)" history)
-  (let* ((term-names (if (null? history) '() (map car (assq-ref (car history) 'terms))))
-         (edits? (any (lambda (entry) (assq 'edits entry)) history)) ; runs edited live (evomotion edits)
-         (columns (append base-columns
-                          (filter (lambda (c) (and (pair? history) (assq c (car history)))) run-columns))))
-    (call-with-output-string
-      (lambda (port)
-        (display (string-join (map symbol->string (append columns term-names (if edits? '(edits) '()))) "\t") port)
-        (newline port)
-        (for-each
-         (lambda (entry)
-           (display (string-join
-                     (map (lambda (v) (call-with-output-string (lambda (p) (write v p))))
-                          (append (map (lambda (c) (assq-ref entry c)) columns)
-                                  (map (lambda (t) (or (assq-ref (assq-ref entry 'terms) t) 0)) term-names)
-                                  (if edits? (list (or (assq-ref entry 'edits) '())) '())))
-                     "\t")
-                    port)
-           (newline port))
-         history)))))
-
-(define (history-entry? e)
-  "True for a history entry: an alist with a generation, a best and its terms."
-  (and (list? e) (every pair? e) (assq 'generation e) (assq 'best e) (list? (assq-ref e 'terms))))
-
-(define (write-stats history file)
-  "Write HISTORY as TSV (see history->tsv) to FILE, atomically."
-  (require-argument "write-stats" (and (list? history) (every history-entry? history))
-                    "the history must be a list of history entries (result-history)" history)
-  (require-argument "write-stats" (and (string? file) (not (string-null? file))) "the file must be a file name" file)
-  (%write-file-atomic file (history->tsv history)))
-
-;;; Progress
-
-(define (progress-bar port)
-  "A progress procedure (DONE TOTAL) drawing a bar of the generation's simulations on PORT, or
-#f when PORT is not a terminal."
-  (and (false-if-exception (isatty? port))
-       (lambda (done total)
-         (let* ((width 30) (filled (if (zero? total) width (quotient (* width done) total))))
-           (format port "\r  simulating [~a~a] ~a/~a runs" (make-string filled #\#)
-                   (make-string (- width filled) #\space) done total)
-           (when (= done total) (format port "\r~a\r" (make-string (+ width 40) #\space)))
-           (force-output port)))))
-
-(define (eta g first generations begun)
-  "Seconds left, estimated from the time since BEGUN (when generation FIRST started) over the
-generations FIRST..G done in this call; #f after the last generation."
-  (let ((done (+ 1 (- g first))) (left (- generations g 1)))
-    (and (> left 0)
-         (* left (/ (- (get-internal-real-time) begun) 1.0 internal-time-units-per-second done)))))
-
-(define (duration seconds)
-  "SECONDS as 42s, 3m05s or 1h02m."
-  (let ((s (inexact->exact (round seconds))))
-    (cond ((< s 60) (format #f "~as" s))
-          ((< s 3600) (format #f "~am~2,'0ds" (quotient s 60) (remainder s 60)))
-          (else (format #f "~ah~2,'0dm" (quotient s 3600) (quotient (remainder s 3600) 60))))))
-
-(define (best-sparkline history port)
-  "A sparkline of the best fitness over the last 20 generations of HISTORY: block characters
-on a UTF-8 PORT, their ASCII look-alikes otherwise."
-  (let ((s (sparkline (map (lambda (e) (assq-ref e 'best)) history) #:width 20)))
-    (if (string-ci=? (or (port-encoding port) "") "UTF-8")
-        s
-        (string-map (lambda (c)
-                      (let ((i (string-index "\u2581\u2582\u2583\u2584\u2585\u2586\u2587\u2588" c)))
-                        (if i (string-ref "_.,-=+*#" i) c)))
-                    s))))
-
-(define (style-points-note entry history)
-  "A note when the best fitness fell from the previous generation while the best's distance
-did not (so the style points' phase, which grew, lowered it), else \"\"."
-  (let ((previous (and (> (length history) 1) (list-ref history (- (length history) 2)))))
-    (if (and previous
-             (< (assq-ref entry 'best) (assq-ref previous 'best))
-             (> (assq-ref entry 'phase) (assq-ref previous 'phase))
-             (or (not (assq-ref entry 'distance)) (not (assq-ref previous 'distance))
-                 (>= (assq-ref entry 'distance) (assq-ref previous 'distance))))
-        (format #f "  (fell: style points phase in, phase ~,2f)" (assq-ref entry 'phase))
-        "")))
-
-(define (progress-line entry history seconds port generations eta)
-  "Print the progress line of one generation of GENERATIONS: the best's phased fitness, its
-distance (m and body lengths) and steps, the mean, size and distinct count, the time and the
-estimated time left (ETA seconds, or #f), a note when the style points lowered the best, and
-a sparkline of the best fitness."
-  (format port "gen ~3d/~a  best ~9,4f~a  mean ~9,4f  size ~6,1f  distinct ~4d~a  ~,2fs~a~a  ~a~%"
-          (assq-ref entry 'generation) generations (assq-ref entry 'best)
-          (if (assq-ref entry 'distance)
-              (format #f "  ~,2f m (~,1f body lengths) ~a steps" (assq-ref entry 'distance)
-                      (assq-ref entry 'body-lengths) (assq-ref entry 'steps))
-              "")
-          (assq-ref entry 'mean)
-          (assq-ref entry 'mean-size) (assq-ref entry 'distinct)
-          (if (zero? (assq-ref entry 'invalid)) "" (format #f "  invalid ~a" (assq-ref entry 'invalid)))
-          seconds (if eta (format #f "  ~a left" (duration eta)) "")
-          (style-points-note entry history) (best-sparkline history port))
-  (force-output port))
-
 ;;; The loop
 
 (define (evaluate-population task evaluator population progress)
@@ -354,167 +115,104 @@ a sparkline of the best fitness."
       (%evaluate evaluator population progress)
       (list->vector (map (task-evaluate task) (vector->list population)))))
 
-(define (score-population task records generation generations)
-  "Three values: the fitness vector, the terms vector and the phase of GENERATION. Invalid
-fitness values become -inf.0 and are reported on the current output port."
-  (let* ((n (vector-length records))
-         (phase ((task-phase task) generation generations))
-         (fitness (make-vector n -inf.0))
-         (terms (make-vector n '()))
-         (invalid '())
-         (current 0))                   ; the individual being scored, for the error message
-    ;; One catch around the loop rather than one per individual (a catch allocates a prompt
-    ;; and two closures): an error still names the individual whose fitness raised it.
-    (catch #t
-      (lambda ()
-        (let ((fit (task-fitness task)) (style (task-style-points task)))
-          (do ((i 0 (+ i 1))) ((= i n))
-            (set! current i)
-            (let-values (((f t) (score fit style (vector-ref records i) phase)))
-              (vector-set! terms i t)
-              (if (valid-fitness? f)
-                  (vector-set! fitness i (exact->inexact f))
-                  (set! invalid (cons (cons i f) invalid)))))))
-      (lambda (key . args) (raise-fitness-error generation current key args)))
-    (unless (null? invalid)
-      (let ((first (last invalid)))
-        (format #t "warning: generation ~a: ~a individual~:p with a fitness that is not a finite real, counted as the worst (first: individual ~a: ~s)~%"
-                generation (length invalid) (car first) (cdr first))))
-    (values fitness terms phase (length invalid))))
+(define-record-type <loop>
+  ;; What one call of the loop keeps fixed: the task, where and how it reports, the lineage
+  ;; table it fills.
+  (make-loop task checkpoint-dir keep threads on-generation progress? view lineage)
+  loop?
+  (task loop-task)                      ; the task evolved
+  (checkpoint-dir loop-checkpoint-dir)  ; #:checkpoint DIR, or #f
+  (keep loop-keep)                      ; the newest checkpoints kept
+  (threads loop-threads)                ; #:threads
+  (on-generation loop-on-generation)    ; #:on-generation, or #f
+  (progress? loop-progress?)            ; #t: progress lines
+  (view loop-view)                      ; (VIEW BEST TASK G FITNESS TERMS), or #f (#:view)
+  (lineage loop-lineage))               ; the run's lineage table
 
-(define* (best-controller population fitness entry task settings #:optional (lineage #f))
-  "The best controller of a generation, with its metadata (and its index and main line when
-LINEAGE, the run's lineage table, is given)."
-  (let ((c (vector-ref population (assq-ref entry 'best-index))))
-    (%make-controller-with-meta c entry task settings
-                                (if lineage
-                                    (lineage-meta lineage (assq-ref entry 'generation) (assq-ref entry 'best-index))
-                                    '()))))
+(define-record-type <scored>
+  ;; One scored generation: what the result of a run ending there is made of.
+  (make-scored generation population fitness best-run entry)
+  scored?
+  (generation scored-generation)        ; its number
+  (population scored-population)        ; a vector of controllers
+  (fitness scored-fitness)              ; a vector of fitness values (-inf.0 for invalid ones)
+  (best-run scored-best-run)            ; the best's run record (expression tasks: its value)
+  (entry scored-entry))                 ; its history entry
 
-(define (encode-setting value)
-  "A task setting VALUE as .gp metadata data (numbers, symbols, lists): #t and #f as true
-and false, a vector as (vector X ...), a list of trace channel strings as (trace DATUM ...)."
-  (cond ((eq? value #t) 'true)
-        ((eq? value #f) 'false)
-        ((vector? value) (cons 'vector (vector->list value)))
-        ((and (pair? value) (every string? value))
-         (cons 'trace (map (lambda (s) (with-input-from-string s read)) value)))
-        ((list? value) (cons 'list value))
-        (else value)))
+(define-record-type <position>
+  ;; Where the loop is: the next generation to evaluate and what it carries over.
+  (make-position generation population limit history settings origins last)
+  position?
+  (generation position-generation)      ; the generation to evaluate next
+  (population position-population)      ; its population, not evaluated yet
+  (limit position-limit)                ; the size or depth limit it was bred under
+  (history position-history)            ; the history entries so far, oldest first
+  (settings position-settings)          ; the run's settings (with the live edits made so far)
+  (origins position-origins)            ; what %breed said of the population (#f: generation 0)
+  (last position-last))                 ; the last scored generation, or #f
 
-(define (decode-setting datum)
-  "The task setting encode-setting wrote as DATUM."
-  (cond ((eq? datum 'true) #t)
-        ((eq? datum 'false) #f)
-        ((and (pair? datum) (eq? (car datum) 'vector)) (list->vector (cdr datum)))
-        ((and (pair? datum) (eq? (car datum) 'trace)) (map input->string (cdr datum)))
-        ((and (pair? datum) (eq? (car datum) 'list)) (cdr datum))
-        (else datum)))
+(define (view-hook view? task)
+  "The #:view hook of the loop for TASK: the installed generation view (set-generation-view!,
+installed by (evomotion viewer), loaded here on first use) when VIEW? and TASK simulates, else #f."
+  (and view? (task-def task)
+       (or (generation-view)
+           (begin (resolve-interface '(evomotion viewer)) (generation-view)))))
 
-(define (settings-meta task)
-  "TASK's simulator settings that differ from those of the task registered under its name (all
-of them if none is), as (task-settings (KEY ENCODED) ...) metadata, or '()."
-  (let* ((base (and (task-name task) (find-task (task-name task))))
-         (base-settings (if (and base (task-def base)) (task-settings base) '()))
-         (changed (filter (lambda (e) (not (equal? (assq (car e) base-settings) e))) (task-settings task))))
-    (if (null? changed)
-        '()
-        `((task-settings . ,(map (lambda (e) (list (car e) (encode-setting (cdr e)))) changed))))))
-
-(define* (%make-controller-with-meta c entry task settings #:optional (more '()))
-  "C with (fitness F) (generation G) (phase P) (seed S) (task NAME) (task-settings ...)
-metadata, enough for replay to rebuild the task and score the run as evolve did, then MORE."
-  (let ((f (assq-ref entry 'best)))
-    (%string->controller
-     (controller->string c #:meta `(,@(if (valid-fitness? f) `((fitness . ,f)) '())
-                                    (generation . ,(assq-ref entry 'generation))
-                                    (phase . ,(assq-ref entry 'phase))
-                                    (seed . ,(assq-ref settings 'seed))
-                                    ,@(if (task-name task) `((task . ,(task-name task))) '())
-                                    ,@(if (task-def task) (settings-meta task) '())
-                                    ,@more))
-     (task-operators task) "best")))
-
-(define*/checked (controller-task controller #:key (task #f) (who "controller-task"))
-  "The task CONTROLLER (e.g. read from a best.gp) was evolved on: #:task, else the task
-registered under its (task NAME) metadata, with its (task-settings ...) applied. A name that
-is not registered is a usage error (WHO names the procedure)."
-  (require-argument who (controller? controller) "the first argument must be a controller" controller)
-  (require-argument who (or (not task) (task? task)) "#:task must be #f or a task" task)
-  (let* ((meta (controller-meta controller))
-         (name (assq-ref meta 'task))
-         (base (or task (and name (find-task name))
-                   (raise-usage-error who "the controller names the task ~a, which is not registered; register-task! it or pass #:task"
-                                      name)))
-         (changes (map (lambda (item) (cons (car item) (decode-setting (cadr item))))
-                       (or (assq-ref meta 'task-settings) '()))))
-    (if (and (pair? changes) (task-def base)) (task-with base #:settings changes) base)))
-
-(define*/checked (replay file #:key (task #f))
-  "Rebuild the task a best.gp FILE (written by evolve's #:out or write-result) was evolved on
-(controller-task) and score the controller as evolve did; returns two values: the fitness and
-the run record. The fitness is scored at the file's (phase P) (1.0 if absent); for a file
-evolve wrote it equals the file's (fitness F) exactly."
-  (require-argument "replay" (and (string? file) (not (string-null? file))) "the first argument must be a file name" file)
-  (require-argument "replay" (or (not task) (task? task)) "#:task must be #f or a task" task)
-  (let* ((c (read-controller file))
-         (t (controller-task c #:task task #:who "replay"))
-         (run (if (task-def t) (simulate c t) ((task-evaluate t) c)))
-         (phase (or (assq-ref (controller-meta c) 'phase) 1.0)))
-    (let-values (((f terms) (score (task-fitness t) (task-style-points t) run phase)))
-      (values (if (real? f) (exact->inexact f) f) run))))
-
-(define* (run-loop task settings generation population limit history checkpoint-dir on-generation
-                  threads progress? keep view? #:optional (lineage (make-lineage-table)) (origins #f) (initial 0))
-  "Evolve from GENERATION (whose POPULATION, bred under the size or depth LIMIT, is not
-evaluated yet) to the last generation. LINEAGE is the run's lineage table, ORIGINS what %breed
-said of POPULATION (#f for generation 0, whose first INITIAL individuals are seeds)."
-  (let* ((generations (assq-ref settings 'generations))
-         (seed (assq-ref settings 'seed))
-         (evaluator (and (task-def task) (%make-evaluator (task-def task) threads)))
+(define* (run-loop lp start #:optional (initial 0))
+  "Evolve from position START (its generation not evaluated yet) to the last generation, as
+loop LP says; the first INITIAL individuals of generation 0 are seeds."
+  (let* ((task (loop-task lp))
+         (generations (assq-ref (position-settings start) 'generations))
+         (seed (assq-ref (position-settings start) 'seed))
+         (first (position-generation start))
+         (evaluator (and (task-def task) (%make-evaluator (task-def task) (loop-threads lp))))
          (out (current-output-port))
-         (bar (and progress? (progress-bar out)))
+         (bar (and (loop-progress? lp) (progress-bar out)))
+         (lineage (loop-lineage lp))
          (begun (get-internal-real-time)))
-    (let ((live (current-live-hook))) (when live (live 'start task settings generation)))
-    (let loop ((g generation) (pop population) (limit limit) (history history) (last #f) (settings settings)
-               (origins origins))
-      (let* ((start (get-internal-real-time))
-             (pop (inject-at task settings g pop))             ; edits: controllers injected at g
+    (let ((live (current-live-hook))) (when live (live 'start task (position-settings start) first)))
+    (let next ((at start))
+      (let* ((g (position-generation at))
+             (settings (position-settings at))
+             (clock (get-internal-real-time))
+             (pop (inject-at task settings g (position-population at))) ; edits: controllers injected at g
              (records (evaluate-population task evaluator pop bar)))
         (if (not records)
-            (finish task settings last history #f #t checkpoint-dir)
+            (finish lp settings (position-last at) (position-history at) #f #t)
             (let-values (((fitness terms phase invalid) (score-population (task-at task settings g) records g generations)))
-              (let* ((entry (with-edits (generation-entry g pop fitness terms phase invalid limit records) settings g pop))
-                     (history (append history (list entry)))
+              (let* ((entry (with-edits (generation-entry g pop fitness terms phase invalid (position-limit at) records)
+                                        settings g pop))
+                     (history (append (position-history at) (list entry)))
                      (best (assq-ref entry 'best-index))
-                     (_ (lineage-add! lineage g origins fitness initial (injected-slots settings g (vector-length pop))))
-                     (state (list g pop fitness (vector-ref records best) entry lineage)))
-                (when progress?
+                     (_ (lineage-add! lineage g (position-origins at) fitness initial
+                                      (injected-slots settings g (vector-length pop))))
+                     (scored (make-scored g pop fitness (vector-ref records best) entry)))
+                (when (loop-progress? lp)
                   (progress-line entry history
-                                 (/ (- (get-internal-real-time) start) 1.0 internal-time-units-per-second) out
-                                 generations
-                                 (eta g generation generations begun)))
-                (when (and view? (task-def task))
-                  (show-now (best-controller pop fitness entry task settings lineage) task
-                            #:generation g #:fitness (assq-ref entry 'best) #:terms (assq-ref entry 'terms)))
-                (let* ((hook (and on-generation (on-generation entry)))
+                                 (/ (- (get-internal-real-time) clock) 1.0 internal-time-units-per-second) out
+                                 generations (eta g first generations begun)))
+                (when (loop-view lp)
+                  ((loop-view lp) (best-controller pop fitness entry task settings lineage) task
+                   g (assq-ref entry 'best) (assq-ref entry 'terms)))
+                (let* ((hook (and (loop-on-generation lp) ((loop-on-generation lp) entry)))
                        (live ((or (current-live-hook) (lambda args '())) 'generation g pop fitness entry))
                        (settings (if (pair? live) (settings-with-edits settings (map (lambda (e) (cons (+ g 1) e)) live))
                                      settings)))
-                  (when checkpoint-dir
-                    (write-checkpoint checkpoint-dir #:task-name (task-name task)
+                  (when (loop-checkpoint-dir lp)
+                    (write-checkpoint (loop-checkpoint-dir lp) #:task-name (task-name task)
                                       #:task-settings (task-settings task) #:settings settings
                                       #:generation g #:fitness fitness #:history history
-                                      #:population pop #:keep keep #:lineage (lineage-records lineage)))
-                  (cond ((>= (+ g 1) generations) (finish task settings state history #t #f checkpoint-dir))
-                        ((%interrupted?) (finish task settings state history #f #t checkpoint-dir))
-                        ((or (eq? hook 'stop) (eq? live 'stop)) (finish task settings state history #f #f checkpoint-dir))
+                                      #:population pop #:keep (loop-keep lp) #:lineage (lineage-records lineage)))
+                  (cond ((>= (+ g 1) generations) (finish lp settings scored history #t #f))
+                        ((%interrupted?) (finish lp settings scored history #f #t))
+                        ((or (eq? hook 'stop) (eq? live 'stop)) (finish lp settings scored history #f #f))
                         (else
                          (let ((options (generation-breed-options (settings-at settings (+ g 1)) pop entry)))
                            (call-with-values (lambda () (%breed seed g pop fitness options))
-                             (lambda (next counts origins)
-                               (loop (+ g 1) next (assq-ref options 'max-size) history state settings
-                                     origins))))))))))))))
+                             (lambda (children counts origins)
+                               (next (make-position (+ g 1) children (assq-ref options 'max-size) history
+                                                    settings origins scored)))))))))))))))
+
 
 (define (injected-slots settings g n)
   "The slots of a population of N that edits of SETTINGS inject into at generation G."
@@ -537,16 +235,17 @@ otherwise."
                                            (loop (cdr edits) (+ k 1))))
                                     (else (cons (car edits) (loop (cdr edits) k)))))))))))
 
-(define (finish task settings state history complete? interrupted? checkpoint-dir)
-  "The result of a run whose last evaluated generation is STATE (G POP FITNESS BEST-RUN ENTRY),
-or #f when nothing was evaluated."
+(define (finish lp settings scored history complete? interrupted?)
+  "The result of a run of loop LP whose last scored generation is SCORED, or #f when nothing
+was evaluated."
   (when interrupted?
     ;; On its own line: the in-generation bar (or the terminal's ^C) may be on this one.
     (when (false-if-exception (isatty? (current-output-port))) (newline))
     (format #t "interrupted: stopped~a~a~%"
-            (if state (format #f " after generation ~a" (car state)) " before the first generation finished")
-            (if checkpoint-dir
-                (format #f "; checkpoints kept in ~a (continue with (resume ~s))" checkpoint-dir checkpoint-dir)
+            (if scored (format #f " after generation ~a" (scored-generation scored)) " before the first generation finished")
+            (if (loop-checkpoint-dir lp)
+                (format #f "; checkpoints kept in ~a (continue with (resume ~s))" (loop-checkpoint-dir lp)
+                        (loop-checkpoint-dir lp))
                 ""))
     ;; Ctrl-C outside a REPL (a script, -c, piped input, --config) ends the program here, after
     ;; the checkpoint, with the shell's status for SIGINT; in the REPL (and for
@@ -554,14 +253,14 @@ or #f when nothing was evaluated."
     (when (and (%interrupt-signalled?) (batch-mode?))
       (force-output (current-output-port))
       (exit 130)))
-  (if (not state)
-      (make-result task settings #f #f #f history #f #f #f '() #f interrupted?)
-      (let* ((g (list-ref state 0)) (pop (list-ref state 1)) (fitness (list-ref state 2))
-             (entry (list-ref state 4)))
-        (make-result task settings g pop fitness history
-                     (best-controller pop fitness entry task settings (and (> (length state) 5) (list-ref state 5)))
-                     (assq-ref entry 'best) (list-ref state 3) (assq-ref entry 'terms)
-                     complete? interrupted?))))
+  (let ((task (loop-task lp)))
+    (if (not scored)
+        (make-result task settings #f #f #f history #f #f #f '() #f interrupted?)
+        (let ((pop (scored-population scored)) (fitness (scored-fitness scored)) (entry (scored-entry scored)))
+          (make-result task settings (scored-generation scored) pop fitness history
+                       (best-controller pop fitness entry task settings (loop-lineage lp))
+                       (assq-ref entry 'best) (scored-best-run scored) (assq-ref entry 'terms)
+                       complete? interrupted?)))))
 
 (define (with-interrupts thunk)
   "Call THUNK with SIGINT caught as a flag (restored afterwards). A live run (start-evolve)
@@ -569,6 +268,8 @@ leaves SIGINT to the REPL: run-stop! stops it."
   (if (current-live-hook)
       (thunk)
       (dynamic-wind (lambda () (%catch-interrupts #t)) thunk (lambda () (%catch-interrupts #f)))))
+
+;;; evolve
 
 (define (check-seeds task seeds)
   "Raise a usage error unless every controller in SEEDS fits TASK."
@@ -627,8 +328,7 @@ SEEDS .. POP-1, individual i drawn from the stream (seed, 0, i, Init)."
                                       (task-operators task) (task-creature-name task)
                                       (breed-options settings))))
     (list->vector
-     (append (map (lambda (c) (%string->controller (controller->string (over-task-operators c task) #:meta '())
-                                                   (task-operators task) "seed"))
+     (append (map (lambda (c) (%controller-with-meta (over-task-operators c task) '()))
                   (take seeds k))
              (vector->list random)))))
 
@@ -683,9 +383,11 @@ runs\"), applied at their generations: the replay of a run steered live."
                        (when checkpoint (claim-checkpoint-directory checkpoint "evolve" overwrite))
                        (with-interrupts
                         (lambda ()
-                          (run-loop task settings 0 (initial-population task settings seeds) max-size '()
-                                    checkpoint on-generation threads progress keep view
-                                    (make-lineage-table) #f (min pop (length seeds)))))))))
+                          (run-loop (make-loop task checkpoint keep threads on-generation progress
+                                               (view-hook view task) (make-lineage-table))
+                                    (make-position 0 (initial-population task settings seeds) max-size '()
+                                                   settings #f #f)
+                                    (min pop (length seeds)))))))))
       (when out (write-result result out #:seconds (seconds-since start) #:threads (thread-count threads)))
       result)))
 
@@ -752,7 +454,11 @@ is out of range."
   (need (boolean? view) "#:view must be #t or #f" view))
 
 ;; The deepest genome a .gp file holds (interp's kMaxGenomeDepth).
+
+;; The deepest genome a .gp file holds (interp's kMaxGenomeDepth).
 (define %max-genome-depth 998)
+
+;;; resume
 
 (define* (resume dir #:key (task #f) (threads 0) (on-generation #f) (out #f) (progress #t) (keep 3)
                  (generations #f) (view #f) (edits #f) #:allow-other-keys #:rest keywords)
@@ -829,9 +535,10 @@ the newest one's edits."
                          (let ((options (generation-breed-options (settings-at settings (+ g 1)) pop (last history))))
                            (call-with-values (lambda () (%breed (assq-ref settings 'seed) g pop fitness options))
                              (lambda (next counts origins)
-                               (run-loop t settings (+ g 1) next (assq-ref options 'max-size)
-                                         history dir on-generation threads progress keep view
-                                         lineage origins 0)))))))))
+                               (run-loop (make-loop t dir keep threads on-generation progress
+                                                    (view-hook view t) lineage)
+                                         (make-position (+ g 1) next (assq-ref options 'max-size) history
+                                                        settings origins #f))))))))))
             (when out (write-result result out #:seconds (seconds-since start) #:threads (thread-count threads)))
             result)))))
 
@@ -868,14 +575,14 @@ the checkpoint's task settings applied."
         (task-with base #:settings (or (assq-ref header 'task-settings) '()))
         base)))
 
-(define* (rescore-final task settings g pop fitness history #:optional (lineage #f))
+(define (rescore-final task settings g pop fitness history lineage)
   "The result of a run that had already finished at checkpoint generation G."
   (let* ((entry (last history))
          (best (vector-ref pop (assq-ref entry 'best-index)))
          (run (if (task-def task) (simulate best task) ((task-evaluate task) best))))
-    (finish task settings (list g pop fitness run entry lineage) history #t #f #f)))
+    (finish (make-loop task #f 3 0 #f #f #f lineage) settings (make-scored g pop fitness run entry) history #t #f)))
 
-;;; Output files
+;;; Timing
 
 (define (seconds-since start)
   "Wall-clock seconds since START (a get-internal-real-time value)."
@@ -884,32 +591,3 @@ the checkpoint's task settings applied."
 (define (thread-count threads)
   "The simulation threads #:threads THREADS gives (0: one per core)."
   (if (and (integer? threads) (> threads 0)) threads ((@ (ice-9 threads) current-processor-count))))
-
-(define* (write-result result dir #:key (seconds #f) (threads #f))
-  "Write RESULT's best.gp, best.bvh (30 fps) and best.glb (simulation tasks), stats.tsv,
-fitness.svg and fitness.png (plot-run, from the stats.tsv read back) into DIR, then run.scm (SECONDS of wall
-time, THREADS, task and settings) and report.html (the run report, docs/scheme.md)."
-  (require-argument "write-result" (result? result) "the first argument must be a result (of evolve or resume)"
-                    result)
-  (require-argument "write-result" (and (string? dir) (not (string-null? dir)))
-                    "the second argument must be a directory name" dir)
-  (when (and (file-exists? dir) (not (eq? (stat:type (stat dir)) 'directory)))
-    (raise-usage-error "write-result" "~s exists and is not a directory" dir))
-  (ensure-directory dir)
-  (write-stats (result-history result) (string-append dir "/stats.tsv"))
-  (unless (null? (result-history result))
-    (plot-run dir))
-  (when (result-best result)
-    (write-controller (result-best result) (string-append dir "/best.gp"))
-    (when (task-def (result-task result))
-      (export-bvh (result-best result) (result-task result) (string-append dir "/best.bvh"))
-      (export-gltf (result-best result) (result-task result) (string-append dir "/best.glb")))
-    (let ((status (cond ((result-interrupted? result) "interrupted") ((result-complete? result) "complete")
-                        (else "stopped early"))))
-      (write-run-info (string-append dir "/run.scm")
-                      `((seconds . ,seconds) (threads . ,threads) (status . ,status)
-                        (task . ,(task-name (result-task result))) (task-settings . ,(task-settings (result-task result)))
-                        (settings . ,(result-settings result))))
-      (write-run-report (string-append dir "/report.html") #:task (result-task result)
-                        #:settings (result-settings result) #:history (result-history result)
-                        #:best (result-best result) #:seconds seconds #:threads threads #:status status))))

@@ -20,6 +20,7 @@
   #:use-module (evomotion errors)
   #:use-module (evomotion operators)
   #:use-module (evomotion controllers)
+  #:use-module (evomotion metadata)
   #:use-module (evomotion tasks)
   #:use-module (evomotion checkpoints)
   #:use-module (evomotion evolve)
@@ -336,11 +337,9 @@ the first)."
       (unless (and (integer? i) (exact? i) (<= 0 i) (< i (vector-length pop)))
         (raise-usage-error "run-individual" "the index must be an exact integer in [0, ~a), not ~s" (vector-length pop) i))
       (let ((f (vector-ref (live-fitness r) i)))
-        (%string->controller
-         (controller->string (vector-ref pop i)
-                             #:meta `(,@(if (inf? f) '() `((fitness . ,f)))
-                                      (generation . ,(live-generation r)) (index . ,i)))
-         (task-operators (live-task r)) "run-individual")))))
+        (controller-with-meta "run-individual" (vector-ref pop i)
+                              `(,@(if (inf? f) '() `((fitness . ,f)))
+                                (generation . ,(live-generation r)) (index . ,i)))))))
 
 (define (run-best r)
   "The best individual of the last generation live run R scored (see run-individual)."
@@ -438,5 +437,4 @@ record, to simulate, view or record."
       (unless (< index (vector-length population))
         (raise-usage-error "replay-individual" "index ~a is outside the population of ~a" index (vector-length population)))
       (let ((c (vector-ref population index)))
-        (%string->controller (controller->string c #:meta `((generation . ,generation) (index . ,index)))
-                             (controller-operators c) "replay-individual")))))
+        (controller-with-meta "replay-individual" c `((generation . ,generation) (index . ,index)))))))

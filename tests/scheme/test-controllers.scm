@@ -219,4 +219,28 @@
       (test-assert "a missing DOF is a parse error" (evomotion-parse-error? m))
       (test-assert "naming it" (string-contains (parse-error-what m) "missing (dof right-elbow ...)")))))
 
+;; evolve attaches the best's metadata directly (controller-with-meta), not by printing the
+;; controller and reading the text back: the result must be what that round trip gives.
+(test-group "metadata attached directly equals the .gp round trip"
+  (let ((with-meta (@ (evomotion metadata) controller-with-meta))
+        (metas (list '((fitness . 4.5) (generation . 7))
+                     '((fitness . 1e-7) (phase . -0.0) (seed . 18446744073709551615))
+                     '((fitness . 123456789.125) (note . 1/3) (task . walk))
+                     '((task-settings (friction 0.8) (gravity (vector 0 -9.81 0)) (trace (pos y root))))
+                     '((parents 1 2) (big . 1e300) (tiny . 5e-324))
+                     '())))
+    (for-each
+     (lambda (meta)
+       (let ((direct (with-meta "test" walker meta))
+             (round-trip ((@ (evomotion primitives) %string->controller) (controller->string walker #:meta meta)
+                                                                          (controller-operators walker) "test")))
+         (test-equal (format #f "~s: the same .gp text" meta)
+           (controller->string round-trip) (controller->string direct))
+         (test-equal (format #f "~s: the same metadata" meta)
+           (controller-meta round-trip) (controller-meta direct))
+         (test-assert (format #f "~s: the same controller" meta) (controller=? round-trip direct))))
+     metas)
+    (test-equal "an unwritable value is refused as by the writer" 'evomotion-usage-error
+      (car (condition-of (lambda () (with-meta "test" walker '((name . "str")))))))))
+
 (test-exit "controllers")

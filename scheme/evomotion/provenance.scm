@@ -1,0 +1,99 @@
+;;; (evomotion provenance): the metadata a best controller carries (fitness, generation,
+;;; phase, seed, task name and changed task settings, lineage), attached to the controller
+;;; directly, and what reads it back: controller-task and replay. (evomotion evolve)
+;;; re-exports the public names.
+(define-module (evomotion provenance)
+  #:use-module (evomotion errors)
+  #:use-module (evomotion operators)
+  #:use-module (evomotion controllers)
+  #:use-module (evomotion metadata)
+  #:use-module (evomotion fitness)
+  #:use-module (evomotion tasks)
+  #:use-module (evomotion lineage)
+  #:use-module (evomotion statistics)
+  #:use-module (srfi srfi-1)
+  #:use-module (srfi srfi-11)
+  #:export (best-controller
+            controller-task
+            replay))
+
+(define* (best-controller population fitness entry task settings #:optional (lineage #f))
+  "The best controller of a generation (history ENTRY names it), with its provenance metadata
+(best-meta), and its index and main line when LINEAGE, the run's lineage table, is given."
+  (controller-with-meta "evolve" (vector-ref population (assq-ref entry 'best-index))
+                        (best-meta entry task settings
+                                   (if lineage
+                                       (lineage-meta lineage (assq-ref entry 'generation) (assq-ref entry 'best-index))
+                                       '()))))
+
+(define (encode-setting value)
+  "A task setting VALUE as .gp metadata data (numbers, symbols, lists): #t and #f as true
+and false, a vector as (vector X ...), a list of trace channel strings as (trace DATUM ...)."
+  (cond ((eq? value #t) 'true)
+        ((eq? value #f) 'false)
+        ((vector? value) (cons 'vector (vector->list value)))
+        ((and (pair? value) (every string? value))
+         (cons 'trace (map (lambda (s) (with-input-from-string s read)) value)))
+        ((list? value) (cons 'list value))
+        (else value)))
+
+(define (decode-setting datum)
+  "The task setting encode-setting wrote as DATUM."
+  (cond ((eq? datum 'true) #t)
+        ((eq? datum 'false) #f)
+        ((and (pair? datum) (eq? (car datum) 'vector)) (list->vector (cdr datum)))
+        ((and (pair? datum) (eq? (car datum) 'trace)) (map input->string (cdr datum)))
+        ((and (pair? datum) (eq? (car datum) 'list)) (cdr datum))
+        (else datum)))
+
+(define (settings-meta task)
+  "TASK's simulator settings that differ from those of the task registered under its name (all
+of them if none is), as (task-settings (KEY ENCODED) ...) metadata, or '()."
+  (let* ((base (and (task-name task) (find-task (task-name task))))
+         (base-settings (if (and base (task-def base)) (task-settings base) '()))
+         (changed (filter (lambda (e) (not (equal? (assq (car e) base-settings) e))) (task-settings task))))
+    (if (null? changed)
+        '()
+        `((task-settings . ,(map (lambda (e) (list (car e) (encode-setting (cdr e)))) changed))))))
+
+(define* (best-meta entry task settings #:optional (more '()))
+  "The metadata of the best of the generation of history ENTRY: (fitness F) (generation G)
+(phase P) (seed S) (task NAME) (task-settings ...), enough for replay to rebuild the task and
+score the run as evolve did, then MORE."
+  (let ((f (assq-ref entry 'best)))
+    `(,@(if (valid-fitness? f) `((fitness . ,f)) '())
+      (generation . ,(assq-ref entry 'generation))
+      (phase . ,(assq-ref entry 'phase))
+      (seed . ,(assq-ref settings 'seed))
+      ,@(if (task-name task) `((task . ,(task-name task))) '())
+      ,@(if (task-def task) (settings-meta task) '())
+      ,@more)))
+
+(define*/checked (controller-task controller #:key (task #f) (who "controller-task"))
+  "The task CONTROLLER (e.g. read from a best.gp) was evolved on: #:task, else the task
+registered under its (task NAME) metadata, with its (task-settings ...) applied. A name that
+is not registered is a usage error (WHO names the procedure)."
+  (require-argument who (controller? controller) "the first argument must be a controller" controller)
+  (require-argument who (or (not task) (task? task)) "#:task must be #f or a task" task)
+  (let* ((meta (controller-meta controller))
+         (name (assq-ref meta 'task))
+         (base (or task (and name (find-task name))
+                   (raise-usage-error who "the controller names the task ~a, which is not registered; register-task! it or pass #:task"
+                                      name)))
+         (changes (map (lambda (item) (cons (car item) (decode-setting (cadr item))))
+                       (or (assq-ref meta 'task-settings) '()))))
+    (if (and (pair? changes) (task-def base)) (task-with base #:settings changes) base)))
+
+(define*/checked (replay file #:key (task #f))
+  "Rebuild the task a best.gp FILE (written by evolve's #:out or write-result) was evolved on
+(controller-task) and score the controller as evolve did; returns two values: the fitness and
+the run record. The fitness is scored at the file's (phase P) (1.0 if absent); for a file
+evolve wrote it equals the file's (fitness F) exactly."
+  (require-argument "replay" (and (string? file) (not (string-null? file))) "the first argument must be a file name" file)
+  (require-argument "replay" (or (not task) (task? task)) "#:task must be #f or a task" task)
+  (let* ((c (read-controller file))
+         (t (controller-task c #:task task #:who "replay"))
+         (run (if (task-def t) (simulate c t) ((task-evaluate t) c)))
+         (phase (or (assq-ref (controller-meta c) 'phase) 1.0)))
+    (let-values (((f terms) (score (task-fitness t) (task-style-points t) run phase)))
+      (values (if (real? f) (exact->inexact f) f) run))))

@@ -1,0 +1,81 @@
+;;; (evomotion result): what evolve and resume return, and the files write-result makes of it
+;;; (best.gp, best.bvh, best.glb, stats.tsv, fitness.svg and .png, run.scm, report.html).
+;;; (evomotion evolve) re-exports these names.
+(define-module (evomotion result)
+  #:use-module (evomotion errors)
+  #:use-module (evomotion controllers)
+  #:use-module (evomotion tasks)
+  #:use-module (evomotion checkpoints)
+  #:use-module (evomotion report)
+  #:use-module (evomotion plots)
+  #:use-module (evomotion statistics)
+  #:use-module (srfi srfi-9)
+  #:use-module (srfi srfi-9 gnu)
+  #:use-module (ice-9 format)
+  #:export (make-result
+            result?
+            result-best
+            result-best-fitness
+            result-best-run
+            result-best-terms
+            result-history
+            result-population
+            result-fitness
+            result-generation
+            result-complete?
+            result-interrupted?
+            result-task
+            result-settings
+            write-result))
+
+(define-record-type <result>
+  (make-result task settings generation population fitness history best best-fitness best-run
+               best-terms complete? interrupted?)
+  result?
+  (task result-task)                ; the task evolved
+  (settings result-settings)        ; the evolve settings alist
+  (generation result-generation)    ; the last generation evaluated
+  (population result-population)    ; its population, a vector of controllers
+  (fitness result-fitness)          ; its fitness values, a vector (-inf.0 for invalid ones)
+  (history result-history)          ; one alist per generation, oldest first
+  (best result-best)                ; the best controller of the last generation evaluated
+  (best-fitness result-best-fitness); its fitness
+  (best-run result-best-run)        ; its run record (expression tasks: the controller)
+  (best-terms result-best-terms)    ; its style-point terms ((NAME . PENALTY) ...)
+  (complete? result-complete?)      ; #t if every generation ran
+  (interrupted? result-interrupted?)); #t if Ctrl-C stopped the run
+
+(set-record-type-printer! <result>
+  (lambda (r port)
+    (format port "#<result ~a generation ~a best ~a~a>" (or (task-name (result-task r)) "(unnamed)")
+            (result-generation r) (result-best-fitness r)
+            (cond ((result-interrupted? r) " interrupted") ((result-complete? r) "") (else " stopped")))))
+
+(define* (write-result result dir #:key (seconds #f) (threads #f))
+  "Write RESULT's best.gp, best.bvh (30 fps) and best.glb (simulation tasks), stats.tsv,
+fitness.svg and fitness.png (plot-run, from the stats.tsv read back) into DIR, then run.scm (SECONDS of wall
+time, THREADS, task and settings) and report.html (the run report, docs/scheme.md)."
+  (require-argument "write-result" (result? result) "the first argument must be a result (of evolve or resume)"
+                    result)
+  (require-argument "write-result" (and (string? dir) (not (string-null? dir)))
+                    "the second argument must be a directory name" dir)
+  (when (and (file-exists? dir) (not (eq? (stat:type (stat dir)) 'directory)))
+    (raise-usage-error "write-result" "~s exists and is not a directory" dir))
+  (ensure-directory dir)
+  (write-stats (result-history result) (string-append dir "/stats.tsv"))
+  (unless (null? (result-history result))
+    (plot-run dir))
+  (when (result-best result)
+    (write-controller (result-best result) (string-append dir "/best.gp"))
+    (when (task-def (result-task result))
+      (export-bvh (result-best result) (result-task result) (string-append dir "/best.bvh"))
+      (export-gltf (result-best result) (result-task result) (string-append dir "/best.glb")))
+    (let ((status (cond ((result-interrupted? result) "interrupted") ((result-complete? result) "complete")
+                        (else "stopped early"))))
+      (write-run-info (string-append dir "/run.scm")
+                      `((seconds . ,seconds) (threads . ,threads) (status . ,status)
+                        (task . ,(task-name (result-task result))) (task-settings . ,(task-settings (result-task result)))
+                        (settings . ,(result-settings result))))
+      (write-run-report (string-append dir "/report.html") #:task (result-task result)
+                        #:settings (result-settings result) #:history (result-history result)
+                        #:best (result-best result) #:seconds seconds #:threads threads #:status status))))

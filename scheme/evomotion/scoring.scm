@@ -1,0 +1,74 @@
+;;; (evomotion scoring): a generation's fitness, scored on the Guile thread from its run
+;;; records, and the fitness error that names the generation and individual whose fitness
+;;; failed. (evomotion evolve) re-exports the public names.
+(define-module (evomotion scoring)
+  #:use-module (evomotion errors)
+  #:use-module (evomotion fitness)
+  #:use-module (evomotion tasks)
+  #:use-module (evomotion statistics)
+  #:use-module (srfi srfi-1)
+  #:use-module (srfi srfi-11)
+  #:use-module (ice-9 format)
+  #:export (score-population
+            fitness-error?
+            fitness-error-generation
+            fitness-error-index))
+
+(define (fitness-error? obj)
+  "True if OBJ (an exception object or a (KEY . ARGS) list) is the evomotion-error a failing
+fitness function or style point raises during evolve."
+  (let ((args (cond ((and (pair? obj) (symbol? (car obj))) (cdr obj))
+                    ((false-if-exception (exception? obj)) (exception-args obj))
+                    (else '()))))
+    (and (evomotion-error? obj) (= (length args) 4) (pair? (list-ref args 3))
+         (eq? (car (list-ref args 3)) 'fitness-error))))
+
+(define (fitness-error-data subr obj)
+  "The (fitness-error GENERATION INDEX KEY ARGS) data of fitness error OBJ."
+  (require-argument subr (fitness-error? obj) "the argument must be a fitness error (fitness-error?)" obj)
+  (list-ref (if (pair? obj) (cdr obj) (exception-args obj)) 3))
+
+(define (fitness-error-generation obj)
+  "The generation in which fitness error OBJ happened."
+  (list-ref (fitness-error-data "fitness-error-generation" obj) 1))
+
+(define (fitness-error-index obj)
+  "The index of the individual whose fitness raised error OBJ."
+  (list-ref (fitness-error-data "fitness-error-index" obj) 2))
+
+(define (raise-fitness-error generation index key args)
+  "Raise the evomotion-error for an error (KEY . ARGS) in the fitness of INDEX."
+  (let ((what (call-with-output-string
+                (lambda (port) (print-exception port #f key args)))))
+    (throw 'evomotion-error "evolve" "~A"
+           (list (format #f "the fitness function failed on individual ~a of generation ~a: ~a"
+                         index generation (string-trim-right what)))
+           (list 'fitness-error generation index key args))))
+
+(define (score-population task records generation generations)
+  "Three values: the fitness vector, the terms vector and the phase of GENERATION. Invalid
+fitness values become -inf.0 and are reported on the current output port."
+  (let* ((n (vector-length records))
+         (phase ((task-phase task) generation generations))
+         (fitness (make-vector n -inf.0))
+         (terms (make-vector n '()))
+         (invalid '())
+         (current 0))                   ; the individual being scored, for the error message
+    ;; One catch around the loop rather than one per individual (a catch allocates a prompt
+    ;; and two closures): an error still names the individual whose fitness raised it.
+    (catch #t
+      (lambda ()
+        (let ((fit (task-fitness task)) (style (task-style-points task)))
+          (do ((i 0 (+ i 1))) ((= i n))
+            (set! current i)
+            (let-values (((f t) (score fit style (vector-ref records i) phase)))
+              (vector-set! terms i t)
+              (if (valid-fitness? f)
+                  (vector-set! fitness i (exact->inexact f))
+                  (set! invalid (cons (cons i f) invalid)))))))
+      (lambda (key . args) (raise-fitness-error generation current key args)))
+    (unless (null? invalid)
+      (let ((first (last invalid)))
+        (format #t "warning: generation ~a: ~a individual~:p with a fitness that is not a finite real, counted as the worst (first: individual ~a: ~s)~%"
+                generation (length invalid) (car first) (cdr first))))
+    (values fitness terms phase (length invalid))))
