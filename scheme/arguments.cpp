@@ -1,8 +1,10 @@
 // scheme/arguments.cpp: argument predicates and conversions (see arguments.hpp).
 #include "scheme/arguments.hpp"
 
+#include "interp/interp.hpp"
 #include "scheme/boundary.hpp"
 
+#include <cmath>
 #include <cstdlib>
 #include <memory>
 
@@ -37,6 +39,8 @@ bool is_symbol(SCM x) { return scm_is_symbol(x); }
 
 bool is_procedure(SCM x) { return scm_is_true(scm_procedure_p(x)); }
 
+bool is_symbol_entry(SCM x) { return scm_is_pair(x) && scm_is_symbol(SCM_CAR(x)); }
+
 std::string to_string(SCM name) {
   SCM str = scm_is_symbol(name) ? scm_symbol_to_string(name) : name;
   size_t len = 0;
@@ -66,6 +70,19 @@ uint64_t to_u64(SCM x) { return scm_to_uint64(x); }
 int to_int(SCM x) { return scm_to_int(x); }
 
 double to_double(SCM x) { return scm_to_double(x); }
+
+double finite_real(const std::string& label, SCM v) {
+  if (!scm_is_real(v)) throw UsageError(label + " must be a real number");
+  const double d = scm_to_double(v);
+  if (!std::isfinite(d)) throw UsageError(label + " must be finite");
+  return d;
+}
+
+int int_in(const std::string& label, SCM v, int lo, int hi) {
+  if (!is_int_in(v, lo, hi))
+    throw UsageError(label + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+  return scm_to_int(v);
+}
 
 SCM make_string_list(const std::vector<std::string>& names) {
   SCM out = SCM_EOL;

@@ -31,6 +31,8 @@ bool is_int_in(SCM x, int lo, int hi);
 bool is_symbol(SCM x);
 /// True for a procedure.
 bool is_procedure(SCM x);
+/// True for (SYMBOL . VALUE): an entry of a settings, options or fields alist.
+bool is_symbol_entry(SCM x);
 
 /// The text of a string or symbol (checked by is_name), as UTF-8.
 std::string to_string(SCM name);
@@ -44,6 +46,13 @@ uint64_t to_u64(SCM x);
 int to_int(SCM x);
 /// A real checked by is_real.
 double to_double(SCM x);
+
+/// The value `v` named `label` (e.g. "task setting gravity", "#:mutation") as a finite real;
+/// throws UsageError "LABEL must be a real number" or "LABEL must be finite" otherwise.
+double finite_real(const std::string& label, SCM v);
+/// The value `v` named `label` as an int in [lo, hi]; throws UsageError
+/// "LABEL must be an integer in [LO, HI]" otherwise.
+int int_in(const std::string& label, SCM v, int lo, int hi);
 
 /// The list of Scheme strings for `names`. Never raises (see boundary.hpp).
 SCM make_string_list(const std::vector<std::string>& names);

@@ -23,8 +23,6 @@ struct ControllerStore {
   std::vector<ControllerBox> boxes;
 };
 
-/// Deletes the boxes of a collected store (no view of it is reachable any more).
-void finalize_store(SCM obj) { delete static_cast<ControllerStore*>(scm_foreign_object_ref(obj, 0)); }
 
 /// True for (KEY . VALUE-TEXT) with a name key and a string value: a prepared meta entry.
 bool is_meta_entry(SCM x) { return scm_is_pair(x) && is_name(SCM_CAR(x)) && scm_is_string(SCM_CDR(x)); }
@@ -345,29 +343,22 @@ SCM wrap_controller(ControllerBox box) {
 }
 
 void init_controller_glue() {
-  if (scm_is_false(g_type)) {
-    g_type = scm_permanent_object(scm_make_foreign_object_type(
-        scm_from_utf8_symbol("controller"), scm_list_2(scm_from_utf8_symbol("box"), scm_from_utf8_symbol("store")),
-        nullptr));
-    g_store_type = scm_permanent_object(scm_make_foreign_object_type(
-        scm_from_utf8_symbol("controller-store"), scm_list_1(scm_from_utf8_symbol("boxes")), finalize_store));
-  }
-  scm_c_define("<controller>", g_type);
-  scm_c_export("<controller>", nullptr);
-  define_primitive("%make-controller", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_make));
-  define_primitive("%read-controller", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_read));
-  define_primitive("%write-controller", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_write));
-  define_primitive("%controller->string", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_to_string));
-  define_primitive("%controller-with-meta", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_with_meta));
-  define_primitive("%controller?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_p));
-  define_primitive("%controller-genome", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_genome));
-  define_primitive("%controller-set-genome", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_set_genome));
-  define_primitive("%controller-dofs", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_dofs));
-  define_primitive("%controller-meta", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_meta));
-  define_primitive("%controller-hash", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_hash));
-  define_primitive("%controller-creature", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature));
-  define_primitive("%controller-operators", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_operators));
-  define_primitive("%controller=?", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_equal));
+  define_foreign_type(g_type, "controller", {"box", "store"}, nullptr);
+  define_foreign_type(g_store_type, "controller-store", {"boxes"}, delete_box<ControllerStore>, false);
+  define_primitive("%make-controller", prim_make);
+  define_primitive("%read-controller", prim_read);
+  define_primitive("%write-controller", prim_write);
+  define_primitive("%controller->string", prim_to_string);
+  define_primitive("%controller-with-meta", prim_with_meta);
+  define_primitive("%controller?", prim_p);
+  define_primitive("%controller-genome", prim_genome);
+  define_primitive("%controller-set-genome", prim_set_genome);
+  define_primitive("%controller-dofs", prim_dofs);
+  define_primitive("%controller-meta", prim_meta);
+  define_primitive("%controller-hash", prim_hash);
+  define_primitive("%controller-creature", prim_creature);
+  define_primitive("%controller-operators", prim_operators);
+  define_primitive("%controller=?", prim_equal);
 }
 
 }  // namespace evo::guile

@@ -80,8 +80,8 @@ std::vector<std::string> creature_inputs(const std::string& creature) {
 }
 
 void init_creature_inputs() {
-  define_primitive("%creature-inputs", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_inputs));
-  define_primitive("%known-creatures", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_known_creatures));
+  define_primitive("%creature-inputs", prim_creature_inputs);
+  define_primitive("%known-creatures", prim_known_creatures);
 }
 
 }  // namespace evo::guile

@@ -9,11 +9,29 @@
 #include "scheme/glue.hpp"
 #include "scheme/sim_glue.hpp"
 
+#include <iterator>
+#include <string>
+
 namespace evo::guile {
 
-void define_primitive(const char* name, int required, int optional, int rest, scm_t_subr fn) {
-  scm_c_define_gsubr(name, required, optional, rest, fn);
+void define_subr(const char* name, int required, int optional, scm_t_subr fn) {
+  scm_c_define_gsubr(name, required, optional, 0, fn);
   scm_c_export(name, nullptr);
+}
+
+void define_foreign_type(SCM& type, const char* name, std::initializer_list<const char*> slots,
+                         scm_t_struct_finalize finalizer, bool exported) {
+  if (scm_is_false(type)) {
+    SCM slot_list = SCM_EOL;
+    for (auto it = std::rbegin(slots); it != std::rend(slots); ++it)
+      slot_list = scm_cons(scm_from_utf8_symbol(*it), slot_list);
+    type = scm_permanent_object(scm_make_foreign_object_type(scm_from_utf8_symbol(name), slot_list, finalizer));
+  }
+  if (exported) {
+    const std::string binding = std::string("<") + name + ">";
+    scm_c_define(binding.c_str(), type);
+    scm_c_export(binding.c_str(), nullptr);
+  }
 }
 
 bool is_instance(SCM x, SCM type) { return SCM_STRUCTP(x) && scm_is_eq(SCM_STRUCT_VTABLE(x), type); }
@@ -37,7 +55,7 @@ void init_extension() {
   init_xml_glue();
   init_profile_glue();
   init_gltf_glue();
-  define_primitive("%evomotion-extension-version", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_version));
+  define_primitive("%evomotion-extension-version", prim_version);
 }
 
 }  // namespace evo::guile

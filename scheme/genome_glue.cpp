@@ -12,8 +12,6 @@ namespace {
 SCM g_type = SCM_BOOL_F;
 SCM g_cases_type = SCM_BOOL_F;
 
-/// Deletes the box of a collected <genome>.
-void finalize(SCM obj) { delete static_cast<GenomeBox*>(scm_foreign_object_ref(obj, 0)); }
 
 /// The C++ value behind a Scheme <fitness-cases>: rows of input values packed once, for
 /// evaluating many genomes on the same cases without converting Scheme rows per call.
@@ -25,8 +23,6 @@ struct FitnessCasesBox {
   bool has_targets = false;
 };
 
-/// Deletes the box of a collected <fitness-cases>.
-void finalize_cases(SCM obj) { delete static_cast<FitnessCasesBox*>(scm_foreign_object_ref(obj, 0)); }
 
 /// True if `x` is a <fitness-cases>.
 bool is_fitness_cases(SCM x) { return is_instance(x, g_cases_type); }
@@ -432,37 +428,29 @@ SCM wrap_genome(Genome genome, SharedOps ops) {
 }
 
 void init_genome_glue() {
-  if (scm_is_false(g_type))
-    g_type = scm_permanent_object(scm_make_foreign_object_type(scm_from_utf8_symbol("genome"),
-                                                               scm_list_1(scm_from_utf8_symbol("box")), finalize));
-  scm_c_define("<genome>", g_type);
-  scm_c_export("<genome>", nullptr);
-  if (scm_is_false(g_cases_type))
-    g_cases_type = scm_permanent_object(scm_make_foreign_object_type(
-        scm_from_utf8_symbol("fitness-cases"), scm_list_1(scm_from_utf8_symbol("box")), finalize_cases));
-  scm_c_define("<fitness-cases>", g_cases_type);
-  scm_c_export("<fitness-cases>", nullptr);
-  define_primitive("%string->genome", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_read));
-  define_primitive("%genome->string", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_print));
-  define_primitive("%genome?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_p));
-  define_primitive("%genome-size", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_size));
-  define_primitive("%genome-depth", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_depth));
-  define_primitive("%genome-operators", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_operators));
-  define_primitive("%genome-eval", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_eval));
-  define_primitive("%genome-eval-rows", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_eval_rows));
-  define_primitive("%controller-eval-rows", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_controller_eval_rows));
-  define_primitive("%make-fitness-cases", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_make_fitness_cases));
-  define_primitive("%fitness-cases?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_fitness_cases_p));
-  define_primitive("%fitness-cases-count", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_fitness_cases_count));
-  define_primitive("%controller-abs-error", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_controller_abs_error));
-  define_primitive("%genome-simplify", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_simplify));
-  define_primitive("%genome-intron-share", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_intron_share));
-  define_primitive("%genome-hash", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_hash));
-  define_primitive("%genome-nodes", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_nodes));
-  define_primitive("%genome=?", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_equal));
-  define_primitive("%random-genome", 6, 0, 0, reinterpret_cast<scm_t_subr>(prim_random));
-  define_primitive("%genome-crossover", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_crossover));
-  define_primitive("%genome-mutate", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_mutate));
+  define_foreign_type(g_type, "genome", {"box"}, delete_box<GenomeBox>);
+  define_foreign_type(g_cases_type, "fitness-cases", {"box"}, delete_box<FitnessCasesBox>);
+  define_primitive("%string->genome", prim_read);
+  define_primitive("%genome->string", prim_print);
+  define_primitive("%genome?", prim_p);
+  define_primitive("%genome-size", prim_size);
+  define_primitive("%genome-depth", prim_depth);
+  define_primitive("%genome-operators", prim_operators);
+  define_primitive("%genome-eval", prim_eval);
+  define_primitive("%genome-eval-rows", prim_eval_rows);
+  define_primitive("%controller-eval-rows", prim_controller_eval_rows);
+  define_primitive("%make-fitness-cases", prim_make_fitness_cases);
+  define_primitive("%fitness-cases?", prim_fitness_cases_p);
+  define_primitive("%fitness-cases-count", prim_fitness_cases_count);
+  define_primitive("%controller-abs-error", prim_controller_abs_error);
+  define_primitive("%genome-simplify", prim_simplify);
+  define_primitive("%genome-intron-share", prim_intron_share);
+  define_primitive("%genome-hash", prim_hash);
+  define_primitive("%genome-nodes", prim_nodes);
+  define_primitive("%genome=?", prim_equal);
+  define_primitive("%random-genome", prim_random);
+  define_primitive("%genome-crossover", prim_crossover);
+  define_primitive("%genome-mutate", prim_mutate);
 }
 
 }  // namespace evo::guile

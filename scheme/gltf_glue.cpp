@@ -128,12 +128,12 @@ SCM prim_three_js_dir() {
 }  // namespace
 
 void init_gltf_glue() {
-  define_primitive("%export-gltf", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_export_gltf));
-  define_primitive("%gltf-base64", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_gltf_base64));
-  define_primitive("%base64-file", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_base64_file));
-  define_primitive("%series-svg", 7, 0, 0, reinterpret_cast<scm_t_subr>(prim_series_svg));
-  define_primitive("%root-body-length", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_root_body_length));
-  define_primitive("%three-js-dir", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_three_js_dir));
+  define_primitive("%export-gltf", prim_export_gltf);
+  define_primitive("%gltf-base64", prim_gltf_base64);
+  define_primitive("%base64-file", prim_base64_file);
+  define_primitive("%series-svg", prim_series_svg);
+  define_primitive("%root-body-length", prim_root_body_length);
+  define_primitive("%three-js-dir", prim_three_js_dir);
 }
 
 }  // namespace evo::guile

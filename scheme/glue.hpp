@@ -12,8 +12,10 @@
 
 #include "interp/interp.hpp"
 
+#include <initializer_list>
 #include <memory>
 #include <string>
+#include <type_traits>
 #include <utility>
 #include <vector>
 
@@ -43,9 +45,34 @@ struct ControllerBox {
   std::vector<std::pair<std::string, std::string>> meta;  ///< (key, canonical value text)
 };
 
-/// Defines the primitive `name` in the current module (the one calling load-extension) and
-/// exports it.
-void define_primitive(const char* name, int required, int optional, int rest, scm_t_subr fn);
+/// Defines the subr `name` in the current module (the one calling load-extension) and exports
+/// it; define_primitive is the typed front end.
+void define_subr(const char* name, int required, int optional, scm_t_subr fn);
+
+/// Defines the primitive `name` as `fn` in the current module (the one calling
+/// load-extension) and exports it. The arity is `fn`'s parameter count, of which the last
+/// `Optional` are optional (SCM_UNDEFINED when not given): define_primitive("%genome-size", f),
+/// define_primitive<1>("%export-bvh", g). A primitive takes and returns SCM values only.
+template <int Optional = 0, class... Args>
+void define_primitive(const char* name, SCM (*fn)(Args...)) {
+  static_assert((std::is_same_v<Args, SCM> && ...), "a primitive's parameters are all SCM");
+  static_assert(Optional >= 0 && Optional <= static_cast<int>(sizeof...(Args)),
+                "more optional parameters than the primitive has");
+  define_subr(name, static_cast<int>(sizeof...(Args)) - Optional, Optional, reinterpret_cast<scm_t_subr>(fn));
+}
+
+/// The finalizer of a foreign object whose slot 0 holds the `Box*` it owns.
+template <class Box>
+void delete_box(SCM obj) {
+  delete static_cast<Box*>(scm_foreign_object_ref(obj, 0));
+}
+
+/// Makes `type`, once (it stays #f until then; a permanent object after), the foreign-object
+/// type `name` with the slots `slots` and `finalizer` (nullptr: none), and when `exported`
+/// defines and exports it as <name> in the current module (each module loading the extension
+/// gets the binding; the type is the same).
+void define_foreign_type(SCM& type, const char* name, std::initializer_list<const char*> slots,
+                         scm_t_struct_finalize finalizer, bool exported = true);
 
 /// True if `x` is an instance of the foreign-object type `type` (exactly; no subclasses).
 bool is_instance(SCM x, SCM type);

@@ -10,8 +10,6 @@ namespace {
 
 SCM g_type = SCM_BOOL_F;
 
-/// Deletes the box of a collected <operator-set>.
-void finalize(SCM obj) { delete static_cast<OperatorSetBox*>(scm_foreign_object_ref(obj, 0)); }
 
 /// Throws UsageError if an input name repeats.
 void require_distinct_inputs(const std::vector<std::string>& inputs) {
@@ -122,20 +120,16 @@ bool same_operator_set(const OperatorSet& a, const OperatorSet& b) {
 }
 
 void init_operators_glue() {
-  if (scm_is_false(g_type))
-    g_type = scm_permanent_object(scm_make_foreign_object_type(
-        scm_from_utf8_symbol("operator-set"), scm_list_1(scm_from_utf8_symbol("box")), finalize));
-  scm_c_define("<operator-set>", g_type);
-  scm_c_export("<operator-set>", nullptr);
-  define_primitive("%operator-set", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_make));
-  define_primitive("%thesis-operators", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_thesis));
-  define_primitive("%operator-set?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_p));
-  define_primitive("%operator-set-names", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_names));
-  define_primitive("%operator-set-inputs", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_inputs));
-  define_primitive("%operator-set-constants", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_constants));
-  define_primitive("%operator-set-summary", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_summary));
-  define_primitive("%operator-set=?", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_equal));
-  define_primitive("%known-operators", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_known));
+  define_foreign_type(g_type, "operator-set", {"box"}, delete_box<OperatorSetBox>);
+  define_primitive("%operator-set", prim_make);
+  define_primitive("%thesis-operators", prim_thesis);
+  define_primitive("%operator-set?", prim_p);
+  define_primitive("%operator-set-names", prim_names);
+  define_primitive("%operator-set-inputs", prim_inputs);
+  define_primitive("%operator-set-constants", prim_constants);
+  define_primitive("%operator-set-summary", prim_summary);
+  define_primitive("%operator-set=?", prim_equal);
+  define_primitive("%known-operators", prim_known);
 }
 
 }  // namespace evo::guile

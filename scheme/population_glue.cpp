@@ -18,23 +18,11 @@
 namespace evo::guile {
 namespace {
 
-/// True for (SYMBOL . VALUE).
-bool is_option_entry(SCM x) { return scm_is_pair(x) && scm_is_symbol(SCM_CAR(x)); }
-
-/// An option value as a real; throws UsageError otherwise.
-double real_option(const std::string& key, SCM v) {
-  if (!scm_is_real(v)) throw UsageError("#:" + key + " must be a real number");
-  const double d = scm_to_double(v);
-  if (!std::isfinite(d)) throw UsageError("#:" + key + " must be finite");
-  return d;
-}
+/// An option value as a finite real; throws UsageError otherwise.
+double real_option(const std::string& key, SCM v) { return finite_real("#:" + key, v); }
 
 /// An option value as an int in [lo, hi]; throws UsageError otherwise.
-int int_option(const std::string& key, SCM v, int lo, int hi) {
-  if (!is_int_in(v, lo, hi))
-    throw UsageError("#:" + key + " must be an integer in [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
-  return scm_to_int(v);
-}
+int int_option(const std::string& key, SCM v, int lo, int hi) { return int_in("#:" + key, v, lo, hi); }
 
 /// A probability option.
 double share_option(const std::string& key, SCM v) {
@@ -106,7 +94,7 @@ SCM prim_random_controllers(SCM seed, SCM first, SCM count, SCM dofs, SCM ops, S
   require(is_list_of(dofs, is_name), dofs, 4, subr, "list of DOF names");
   require(is_operator_set(ops), ops, 5, subr, "operator-set");
   require(is_name(creature), creature, 6, subr, "creature name");
-  require(is_list_of(options, is_option_entry), options, 7, subr, "alist of options");
+  require(is_list_of(options, is_symbol_entry), options, 7, subr, "alist of options");
   return guarded(subr, [&] {
     Profile* prof = active_profile();
     const ScopedSeconds timer(prof ? &prof->breed_seconds : nullptr);
@@ -136,7 +124,7 @@ SCM prim_breed(SCM seed, SCM generation, SCM pop, SCM fitness, SCM options) {
   for (size_t i = 0; i < n; ++i) require(is_controller(scm_c_vector_ref(pop, i)), pop, 3, subr, "vector of controllers");
   require(scm_is_vector(fitness) && scm_c_vector_length(fitness) == n && is_real_sequence(fitness), fitness, 4, subr,
           "vector of reals, one per individual");
-  require(is_list_of(options, is_option_entry), options, 5, subr, "alist of options");
+  require(is_list_of(options, is_symbol_entry), options, 5, subr, "alist of options");
   return guarded(subr, [&] {
     Profile* prof = active_profile();
     const ScopedSeconds timer(prof ? &prof->breed_seconds : nullptr);
@@ -285,15 +273,15 @@ SCM prim_distinct_count(SCM pop) {
 }  // namespace
 
 void init_population_glue() {
-  define_primitive("%sort-fitness", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_sort_fitness));
-  define_primitive("%controllers-distinct-count", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_distinct_count));
-  define_primitive("%random-controllers", 7, 0, 0, reinterpret_cast<scm_t_subr>(prim_random_controllers));
-  define_primitive("%breed", 5, 0, 0, reinterpret_cast<scm_t_subr>(prim_breed));
-  define_primitive("%string->controller", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_string_controller));
-  define_primitive("%controller-size", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_controller_size));
-  define_primitive("%write-file-atomic", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_write_file_atomic));
-  define_primitive("%text-checksum", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_text_checksum));
-  define_primitive("%operator-set-with-constant-share", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_with_share));
+  define_primitive("%sort-fitness", prim_sort_fitness);
+  define_primitive("%controllers-distinct-count", prim_distinct_count);
+  define_primitive("%random-controllers", prim_random_controllers);
+  define_primitive("%breed", prim_breed);
+  define_primitive("%string->controller", prim_string_controller);
+  define_primitive("%controller-size", prim_controller_size);
+  define_primitive("%write-file-atomic", prim_write_file_atomic);
+  define_primitive("%text-checksum", prim_text_checksum);
+  define_primitive("%operator-set-with-constant-share", prim_with_share);
 }
 
 }  // namespace evo::guile

@@ -76,9 +76,9 @@ ScopedSeconds::~ScopedSeconds() {
 }
 
 void init_profile_glue() {
-  define_primitive("%profile-start!", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_profile_start));
-  define_primitive("%profile-stop!", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_profile_stop));
-  define_primitive("%profile", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_profile));
+  define_primitive("%profile-start!", prim_profile_start);
+  define_primitive("%profile-stop!", prim_profile_stop);
+  define_primitive("%profile", prim_profile);
 }
 
 }  // namespace evo::guile

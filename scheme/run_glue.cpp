@@ -45,8 +45,6 @@ extern "C" void on_sigint(int) {
   sim::set_episode_interrupt(true);
 }
 
-/// Deletes the box of a collected <run-record>.
-void finalize_run(SCM obj) { delete static_cast<RunBox*>(scm_foreign_object_ref(obj, 0)); }
 
 /// The C++ value behind a Scheme <evaluator>: the population evaluator (task, backend, the
 /// previous call's records).
@@ -57,20 +55,9 @@ struct EvaluatorBox {
       : evaluator(std::move(t), std::move(backend)) {}
 };
 
-/// Deletes the box of a collected <evaluator> (joins its workers).
-void finalize_evaluator(SCM obj) { delete static_cast<EvaluatorBox*>(scm_foreign_object_ref(obj, 0)); }
 
 bool is_evaluator(SCM x) { return is_instance(x, g_evaluator_type); }
 EvaluatorBox& evaluator_of(SCM x) { return *static_cast<EvaluatorBox*>(scm_foreign_object_ref(x, 0)); }
-
-/// A Scheme vector #(x y z). Never raises.
-SCM vec3_to_scm(const sim::Vec3& v) {
-  SCM out = scm_c_make_vector(3, SCM_BOOL_F);
-  scm_c_vector_set_x(out, 0, scm_from_double(v.x));
-  scm_c_vector_set_x(out, 1, scm_from_double(v.y));
-  scm_c_vector_set_x(out, 2, scm_from_double(v.z));
-  return out;
-}
 
 /// The accessor primitives: one template per field, (%run-FIELD RUN).
 template <SCM (*Get)(const RunBox&)>
@@ -136,28 +123,17 @@ SCM prim_run_equal(SCM a, SCM b) {
                        x.offset == y.offset);
 }
 
-/// A finite real from a settings value; throws UsageError otherwise.
-double real_field(const std::string& key, SCM v) {
-  if (!scm_is_real(v)) throw UsageError("make-run-record: " + key + " must be a real number");
-  return scm_to_double(v);
-}
+/// A finite real from a fields value; throws UsageError otherwise.
+double real_field(const std::string& key, SCM v) { return finite_real("make-run-record: " + key, v); }
 
-/// A #(x y z) or (x y z) from a settings value.
-sim::Vec3 vec3_field(const std::string& key, SCM v) {
-  if (!is_real_sequence(v)) throw UsageError("make-run-record: " + key + " must be #(x y z)");
-  std::vector<double> d = to_doubles(v);
-  if (d.size() != 3) throw UsageError("make-run-record: " + key + " must have three numbers");
-  return {d[0], d[1], d[2]};
-}
-
-/// True for (SYMBOL . VALUE).
-bool is_field_entry(SCM x) { return scm_is_pair(x) && scm_is_symbol(SCM_CAR(x)); }
+/// A #(x y z) or (x y z) of finite reals from a fields value; throws UsageError otherwise.
+sim::Vec3 vec3_field(const std::string& key, SCM v) { return finite_vec3("make-run-record: " + key, v); }
 
 /// (%make-run-record FIELDS): a run record built from an alist, for tests and experiments.
 /// Unlisted fields keep RunRecord's defaults; max-steps defaults to 2500 and body-height to 2
 /// (the walk task's).
 SCM prim_make_run(SCM fields) {
-  require(is_list_of(fields, is_field_entry), fields, 1, "make-run-record", "alist of (SYMBOL . VALUE)");
+  require(is_list_of(fields, is_symbol_entry), fields, 1, "make-run-record", "alist of (SYMBOL . VALUE)");
   return guarded("make-run-record", [&] {
     RunBox b;
     b.max_steps = 2500;
@@ -421,10 +397,24 @@ SCM prim_raise_interrupt() {
   return SCM_UNSPECIFIED;
 }
 
-/// Defines a one-argument accessor primitive.
-void define_accessor(const char* name, scm_t_subr fn) { define_primitive(name, 1, 0, 0, fn); }
-
 }  // namespace
+
+SCM vec3_to_scm(const sim::Vec3& v) {
+  SCM out = scm_c_make_vector(3, SCM_BOOL_F);
+  scm_c_vector_set_x(out, 0, scm_from_double(v.x));
+  scm_c_vector_set_x(out, 1, scm_from_double(v.y));
+  scm_c_vector_set_x(out, 2, scm_from_double(v.z));
+  return out;
+}
+
+sim::Vec3 finite_vec3(const std::string& label, SCM v) {
+  if (!is_real_sequence(v)) throw UsageError(label + " must be #(x y z)");
+  std::vector<double> d = to_doubles(v);
+  if (d.size() != 3) throw UsageError(label + " must have three numbers");
+  for (double x : d)
+    if (!std::isfinite(x)) throw UsageError(label + " must be finite");
+  return {d[0], d[1], d[2]};
+}
 
 namespace {
 BackendFactory& backend_factory() {
@@ -477,47 +467,40 @@ RunBox run_box(const sim::TaskDef& task, sim::RunRecord record) {
 }
 
 void init_run_glue() {
-  if (scm_is_false(g_run_type)) {
-    g_run_type = scm_permanent_object(scm_make_foreign_object_type(
-        scm_from_utf8_symbol("run-record"), scm_list_1(scm_from_utf8_symbol("box")), finalize_run));
-    g_evaluator_type = scm_permanent_object(scm_make_foreign_object_type(
-        scm_from_utf8_symbol("evaluator"), scm_list_1(scm_from_utf8_symbol("box")), finalize_evaluator));
-  }
-  scm_c_define("<run-record>", g_run_type);
-  scm_c_export("<run-record>", nullptr);
-  auto acc = [](SCM (*f)(SCM)) { return reinterpret_cast<scm_t_subr>(f); };
-  define_accessor("%run-steps", acc(run_accessor<get_steps>));
-  define_accessor("%run-exit-reason", acc(run_accessor<get_exit>));
-  define_accessor("%run-failed?", acc(run_accessor<get_failed>));
-  define_accessor("%run-start-position", acc(run_accessor<get_start>));
-  define_accessor("%run-final-position", acc(run_accessor<get_final>));
-  define_accessor("%run-max-position", acc(run_accessor<get_max>));
-  define_accessor("%run-min-position", acc(run_accessor<get_min>));
-  define_accessor("%run-min-forward", acc(run_accessor<get_min_forward>));
-  define_accessor("%run-min-up", acc(run_accessor<get_min_up>));
-  define_accessor("%run-energy", acc(run_accessor<get_energy>));
-  define_accessor("%run-ground-contacts", acc(run_accessor<get_contacts>));
-  define_accessor("%run-final-target-distance", acc(run_accessor<get_final_target>));
-  define_accessor("%run-min-target-distance", acc(run_accessor<get_min_target>));
-  define_accessor("%run-trajectory-hash", acc(run_accessor<get_hash>));
-  define_accessor("%run-max-steps", acc(run_accessor<get_max_steps>));
-  define_accessor("%run-body-height", acc(run_accessor<get_body_height>));
-  define_accessor("%run-scene-offset", acc(run_accessor<get_offset>));
-  define_accessor("%run-trace-names", acc(run_accessor<get_trace_names>));
-  define_primitive("%run-trace", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_run_trace));
-  define_primitive("%run?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_run_p));
-  define_primitive("%run=?", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_run_equal));
-  define_primitive("%make-run-record", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_make_run));
-  define_primitive("%simulate", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_simulate));
-  define_primitive("%export-bvh", 4, 1, 0, reinterpret_cast<scm_t_subr>(prim_export_bvh));
-  define_primitive("%make-evaluator", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_make_evaluator));
-  define_primitive("%evaluate", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_evaluate));
-  define_primitive("%evaluator-stats", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_evaluator_stats));
-  define_primitive("%checkpoint-written", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_checkpoint_written));
-  define_primitive("%catch-interrupts", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_catch_interrupts));
-  define_primitive("%interrupted?", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_interrupted));
-  define_primitive("%raise-interrupt", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_raise_interrupt));
-  define_primitive("%interrupt-signalled?", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_interrupt_signalled));
+  define_foreign_type(g_run_type, "run-record", {"box"}, delete_box<RunBox>);
+  define_foreign_type(g_evaluator_type, "evaluator", {"box"}, delete_box<EvaluatorBox>, false);
+  define_primitive("%run-steps", run_accessor<get_steps>);
+  define_primitive("%run-exit-reason", run_accessor<get_exit>);
+  define_primitive("%run-failed?", run_accessor<get_failed>);
+  define_primitive("%run-start-position", run_accessor<get_start>);
+  define_primitive("%run-final-position", run_accessor<get_final>);
+  define_primitive("%run-max-position", run_accessor<get_max>);
+  define_primitive("%run-min-position", run_accessor<get_min>);
+  define_primitive("%run-min-forward", run_accessor<get_min_forward>);
+  define_primitive("%run-min-up", run_accessor<get_min_up>);
+  define_primitive("%run-energy", run_accessor<get_energy>);
+  define_primitive("%run-ground-contacts", run_accessor<get_contacts>);
+  define_primitive("%run-final-target-distance", run_accessor<get_final_target>);
+  define_primitive("%run-min-target-distance", run_accessor<get_min_target>);
+  define_primitive("%run-trajectory-hash", run_accessor<get_hash>);
+  define_primitive("%run-max-steps", run_accessor<get_max_steps>);
+  define_primitive("%run-body-height", run_accessor<get_body_height>);
+  define_primitive("%run-scene-offset", run_accessor<get_offset>);
+  define_primitive("%run-trace-names", run_accessor<get_trace_names>);
+  define_primitive("%run-trace", prim_run_trace);
+  define_primitive("%run?", prim_run_p);
+  define_primitive("%run=?", prim_run_equal);
+  define_primitive("%make-run-record", prim_make_run);
+  define_primitive("%simulate", prim_simulate);
+  define_primitive<1>("%export-bvh", prim_export_bvh);
+  define_primitive("%make-evaluator", prim_make_evaluator);
+  define_primitive("%evaluate", prim_evaluate);
+  define_primitive("%evaluator-stats", prim_evaluator_stats);
+  define_primitive("%checkpoint-written", prim_checkpoint_written);
+  define_primitive("%catch-interrupts", prim_catch_interrupts);
+  define_primitive("%interrupted?", prim_interrupted);
+  define_primitive("%raise-interrupt", prim_raise_interrupt);
+  define_primitive("%interrupt-signalled?", prim_interrupt_signalled);
 }
 
 }  // namespace evo::guile

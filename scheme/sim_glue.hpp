@@ -52,6 +52,13 @@ const TaskDefBox& task_def_of(SCM x);
 /// Wraps a task definition in a new <task-def>. Callable inside a guarded body.
 SCM wrap_task_def(sim::TaskDef def);
 
+/// A Scheme vector #(x y z). Never raises.
+SCM vec3_to_scm(const sim::Vec3& v);
+/// The value `v` named `label` (e.g. "task setting gravity") as a vector #(x y z) or a list
+/// (x y z) of finite reals; throws UsageError "LABEL must be #(x y z)", "LABEL must have three
+/// numbers" or "LABEL must be finite" otherwise. Inside a guarded body only.
+sim::Vec3 finite_vec3(const std::string& label, SCM v);
+
 /// True if `x` is a <run-record>.
 bool is_run(SCM x);
 /// The box of a checked <run-record>.

@@ -16,45 +16,15 @@ namespace {
 SCM g_creature_type = SCM_BOOL_F;
 SCM g_task_type = SCM_BOOL_F;
 
-/// Deletes the box of a collected <creature>.
-void finalize_creature(SCM obj) { delete static_cast<CreatureBox*>(scm_foreign_object_ref(obj, 0)); }
-/// Deletes the box of a collected <task-def>.
-void finalize_task(SCM obj) { delete static_cast<TaskDefBox*>(scm_foreign_object_ref(obj, 0)); }
-
-/// A Scheme vector #(x y z). Never raises.
-SCM vec3_to_scm(const sim::Vec3& v) {
-  SCM out = scm_c_make_vector(3, SCM_BOOL_F);
-  scm_c_vector_set_x(out, 0, scm_from_double(v.x));
-  scm_c_vector_set_x(out, 1, scm_from_double(v.y));
-  scm_c_vector_set_x(out, 2, scm_from_double(v.z));
-  return out;
-}
 
 /// The value of setting `key` as a finite real; throws UsageError otherwise.
-double real_setting(const std::string& key, SCM v) {
-  if (!scm_is_real(v)) throw UsageError("task setting " + key + " must be a real number");
-  const double d = scm_to_double(v);
-  if (!std::isfinite(d)) throw UsageError("task setting " + key + " must be finite");
-  return d;
-}
+double real_setting(const std::string& key, SCM v) { return finite_real("task setting " + key, v); }
 
 /// The value of setting `key` as an int in [lo, hi]; throws UsageError otherwise.
-int int_setting(const std::string& key, SCM v, int lo, int hi) {
-  if (!is_int_in(v, lo, hi))
-    throw UsageError("task setting " + key + " must be an integer in [" + std::to_string(lo) + ", " +
-                     std::to_string(hi) + "]");
-  return scm_to_int(v);
-}
+int int_setting(const std::string& key, SCM v, int lo, int hi) { return int_in("task setting " + key, v, lo, hi); }
 
 /// A #(x y z) vector or (x y z) list of finite reals; throws UsageError otherwise.
-sim::Vec3 vec3_setting(const std::string& key, SCM v) {
-  if (!is_real_sequence(v)) throw UsageError("task setting " + key + " must be #(x y z)");
-  std::vector<double> d = to_doubles(v);
-  if (d.size() != 3) throw UsageError("task setting " + key + " must have three numbers");
-  for (double x : d)
-    if (!std::isfinite(x)) throw UsageError("task setting " + key + " must be finite");
-  return {d[0], d[1], d[2]};
-}
+sim::Vec3 vec3_setting(const std::string& key, SCM v) { return finite_vec3("task setting " + key, v); }
 
 /// Applies one (KEY . VALUE) setting to `t`.
 void apply_setting(sim::TaskDef& t, const std::string& key, SCM v) {
@@ -232,9 +202,6 @@ SCM settings_of(const sim::TaskDef& t) {
   return out;
 }
 
-/// True for an alist of (SYMBOL . VALUE).
-bool is_settings_entry(SCM x) { return scm_is_pair(x) && scm_is_symbol(SCM_CAR(x)); }
-
 /// (%sims-creature)
 SCM prim_sims_creature() { return guarded("sims-creature", [&] { return wrap_creature(sim::sims_creature()); }); }
 
@@ -339,7 +306,7 @@ SCM prim_task_p(SCM x) { return scm_from_bool(is_task_def(x)); }
 SCM prim_task_with(SCM def, SCM settings) {
   const char* subr = "task-with";
   require(is_task_def(def), def, 1, subr, "task definition");
-  require(is_list_of(settings, is_settings_entry), settings, 2, subr, "alist of (SYMBOL . VALUE)");
+  require(is_list_of(settings, is_symbol_entry), settings, 2, subr, "alist of (SYMBOL . VALUE)");
   return guarded(subr, [&] {
     sim::TaskDef t = task_def_of(def).def;
     for (SCM s = settings; scm_is_pair(s); s = SCM_CDR(s))
@@ -384,33 +351,25 @@ SCM wrap_task_def(sim::TaskDef def) {
 }
 
 void init_task_glue() {
-  if (scm_is_false(g_creature_type)) {
-    g_creature_type = scm_permanent_object(scm_make_foreign_object_type(
-        scm_from_utf8_symbol("creature"), scm_list_1(scm_from_utf8_symbol("box")), finalize_creature));
-    g_task_type = scm_permanent_object(scm_make_foreign_object_type(
-        scm_from_utf8_symbol("task-def"), scm_list_1(scm_from_utf8_symbol("box")), finalize_task));
-  }
-  scm_c_define("<creature>", g_creature_type);
-  scm_c_export("<creature>", nullptr);
-  scm_c_define("<task-def>", g_task_type);
-  scm_c_export("<task-def>", nullptr);
-  define_primitive("%sims-creature", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_sims_creature));
-  define_primitive("%bvh->creature", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_bvh_creature));
-  define_primitive("%creature?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_p));
-  define_primitive("%creature-name", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_name));
-  define_primitive("%creature-dofs", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_dofs));
-  define_primitive("%creature-bodies", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_bodies));
-  define_primitive("%creature-mass", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_mass));
-  define_primitive("%creature-height", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_height));
-  define_primitive("%creature-length", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_length));
-  define_primitive("%creature-feet", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_feet));
-  define_primitive("%creature-stance-problem", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_stance));
-  define_primitive("%walk-task-def", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_walk_task));
-  define_primitive("%beam-task-def", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_beam_task));
-  define_primitive("%task-def?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_task_p));
-  define_primitive("%task-def-with", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_task_with));
-  define_primitive("%task-def-settings", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_task_settings));
-  define_primitive("%task-def-creature", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_task_creature));
+  define_foreign_type(g_creature_type, "creature", {"box"}, delete_box<CreatureBox>);
+  define_foreign_type(g_task_type, "task-def", {"box"}, delete_box<TaskDefBox>);
+  define_primitive("%sims-creature", prim_sims_creature);
+  define_primitive("%bvh->creature", prim_bvh_creature);
+  define_primitive("%creature?", prim_creature_p);
+  define_primitive("%creature-name", prim_creature_name);
+  define_primitive("%creature-dofs", prim_creature_dofs);
+  define_primitive("%creature-bodies", prim_creature_bodies);
+  define_primitive("%creature-mass", prim_creature_mass);
+  define_primitive("%creature-height", prim_creature_height);
+  define_primitive("%creature-length", prim_creature_length);
+  define_primitive("%creature-feet", prim_creature_feet);
+  define_primitive("%creature-stance-problem", prim_creature_stance);
+  define_primitive("%walk-task-def", prim_walk_task);
+  define_primitive("%beam-task-def", prim_beam_task);
+  define_primitive("%task-def?", prim_task_p);
+  define_primitive("%task-def-with", prim_task_with);
+  define_primitive("%task-def-settings", prim_task_settings);
+  define_primitive("%task-def-creature", prim_task_creature);
 }
 
 }  // namespace evo::guile

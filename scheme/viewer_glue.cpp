@@ -271,14 +271,14 @@ const bool g_registered = [] {
 
 void init_viewer_glue() {
   (void)g_registered;
-  define_primitive("%view", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_view));
-  define_primitive("%view-close", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_view_close));
-  define_primitive("%view-status", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_view_status));
-  define_primitive("%snapshot", 7, 0, 0, reinterpret_cast<scm_t_subr>(prim_snapshot));
-  define_primitive("%record", 7, 0, 0, reinterpret_cast<scm_t_subr>(prim_record));
-  define_primitive("%plot-history", 9, 0, 0, reinterpret_cast<scm_t_subr>(prim_plot_history));
-  define_primitive("%plot-series", 8, 0, 0, reinterpret_cast<scm_t_subr>(prim_plot_series));
-  define_primitive("%sparkline", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_sparkline));
+  define_primitive("%view", prim_view);
+  define_primitive("%view-close", prim_view_close);
+  define_primitive("%view-status", prim_view_status);
+  define_primitive("%snapshot", prim_snapshot);
+  define_primitive("%record", prim_record);
+  define_primitive("%plot-history", prim_plot_history);
+  define_primitive("%plot-series", prim_plot_series);
+  define_primitive("%sparkline", prim_sparkline);
 }
 
 }  // namespace evo::guile

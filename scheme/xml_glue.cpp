@@ -76,9 +76,9 @@ SCM prim_read_xml(SCM file, SCM ops, SCM creature) {
 }  // namespace
 
 void init_xml_glue() {
-  define_primitive("%read-thesis-config", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_read_config));
-  define_primitive("%write-controller-xml", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_write_xml));
-  define_primitive("%read-controller-xml", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_read_xml));
+  define_primitive("%read-thesis-config", prim_read_config);
+  define_primitive("%write-controller-xml", prim_write_xml);
+  define_primitive("%read-controller-xml", prim_read_xml);
 }
 
 }  // namespace evo::guile

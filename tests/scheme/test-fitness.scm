@@ -113,7 +113,17 @@
   (test-equal "unknown exit reason" 'evomotion-usage-error
     (car (condition-of (lambda () (make-run-record #:exit-reason 'flew-away)))))
   (test-equal "bad position" 'evomotion-usage-error
-    (car (condition-of (lambda () (make-run-record #:final-position #(1 2)))))))
+    (car (condition-of (lambda () (make-run-record #:final-position #(1 2))))))
+  ;; Real and position fields must be finite, as the field parser says (it did not check).
+  (for-each
+   (lambda (field)
+     (let ((c (condition-of (lambda () (apply make-run-record field)))))
+       (test-equal (format #f "~s is refused: a usage error" field) 'evomotion-usage-error (car c))
+       (test-assert (format #f "~s: the message says finite" field)
+         (string-contains (call-with-output-string (lambda (p) (write (cdr c) p))) "must be finite"))))
+   '((#:energy +inf.0) (#:min-up +nan.0) (#:body-height -inf.0) (#:min-target-distance +nan.0)
+     (#:final-position #(0 +inf.0 0)) (#:scene-offset (0 0 +nan.0))))
+  (test-equal "a finite energy is kept" 2.5 (run-energy (make-run-record #:energy 2.5))))
 
 (test-group "sort-fitness"
   (let* ((values (append '(0.0 -0.0 1.5 -2.25 0.0 1.5 -0.0 1e300 -1e300)
