@@ -54,6 +54,7 @@
 #include "bench/spread.hpp"
 #include "interp/interp.hpp"
 #include "sim/sim.hpp"
+#include "sim/timing.hpp"
 
 namespace {
 

@@ -18,6 +18,7 @@
 
 #include "cluster/cluster.hpp"
 #include "cluster/protocol.hpp"
+#include "sim/timing.hpp"
 
 namespace evo::cluster {
 

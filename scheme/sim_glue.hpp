@@ -9,6 +9,7 @@
 
 #include "scheme/glue.hpp"
 #include "sim/sim.hpp"
+#include "sim/timing.hpp"
 
 #include <functional>
 #include <utility>

@@ -77,9 +77,9 @@ std::string creature_name(const std::string& bvh) {
 
 const char* kAxisName[3] = {"x", "y", "z"};
 
-}  // namespace
-
-CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, const BvhCreatureOptions& opt) {
+/// Throws UsageError unless the skeleton has joints, in file order with parents first, and the
+/// options are in range.
+void check_input(const BvhSkeleton& skel, const BvhCreatureOptions& opt) {
   const int n = static_cast<int>(skel.joints.size());
   if (n == 0) throw evo::UsageError("bvh_to_creature: the skeleton has no joints");
   if (!(std::isfinite(opt.scale) && opt.scale >= 0.0) || !(std::isfinite(opt.thickness_ratio) && opt.thickness_ratio > 0) ||
@@ -93,8 +93,21 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, 
   for (int i = 1; i < n; ++i)
     if (skel.joints[static_cast<size_t>(i)].parent < 0 || skel.joints[static_cast<size_t>(i)].parent >= i)
       throw evo::UsageError("bvh_to_creature: joints must be in file order with parents first");
+}
 
-  // Rest positions in file units, root at the origin.
+/// The rest pose in metres: every joint's position (the root at the origin), the scale from
+/// file units, the lowest point's height and the figure's height.
+struct RestPose {
+  std::vector<Vec3> at;  ///< joint positions, by joint index
+  double scale;          ///< metres per file unit
+  double y_low;          ///< the height of the lowest joint or end site
+  double height;         ///< from the lowest to the highest joint or end site
+};
+
+/// The rest pose of `skel`, scaled by opt.scale (0: 0.01 when the figure is taller than 10
+/// file units, else 1).
+RestPose rest_pose(const BvhSkeleton& skel, const BvhCreatureOptions& opt) {
+  const int n = static_cast<int>(skel.joints.size());
   std::vector<Vec3> P(static_cast<size_t>(n));
   for (int i = 1; i < n; ++i) {
     const BvhJoint& j = skel.joints[static_cast<size_t>(i)];
@@ -114,8 +127,12 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, 
   const double scale = opt.scale > 0 ? opt.scale : (ymax - ymin > 10.0 ? 0.01 : 1.0);
   for (Vec3& p : P) p = mul(p, scale);
   const double y_low = ymin * scale, figure_height = (ymax - ymin) * scale;
+  return {std::move(P), scale, y_low, figure_height};
+}
 
-  // Every limits entry must name a non-root joint and only axes it has rotation channels for.
+/// Throws ParseError unless every limits entry names a non-root joint and only axes it has
+/// rotation channels for.
+void check_limits(const BvhSkeleton& skel, const JointLimits& limits) {
   for (const JointLimits::Joint& lj : limits.joints) {
     const int idx = skel.joint_index(lj.name);
     if (idx < 0) throw evo::ParseError(limits.file, lj.line, lj.column, "no joint '" + lj.name + "' in the BVH");
@@ -130,31 +147,54 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, 
                               "joint '" + lj.name + "' has no " + std::string(1, static_cast<char>('X' + r.axis)) + "rotation channel");
     }
   }
+}
 
-  auto named_joint = [&](const std::string& name, int line, int column, const char* what) {
-    const int idx = skel.joint_index(name);
-    if (idx < 0) throw evo::ParseError(limits.file, line, column, "no joint '" + name + "' in the BVH");
-    if (idx == 0)
-      throw evo::ParseError(limits.file, line, column, "'" + name + "' is the ROOT, which cannot be " + what);
-    return idx;
-  };
+/// The index of the non-root joint `name` the sidecar names at (line, column) as `what`;
+/// throws ParseError otherwise.
+int named_joint(const BvhSkeleton& skel, const JointLimits& limits, const std::string& name, int line, int column,
+                const char* what) {
+  const int idx = skel.joint_index(name);
+  if (idx < 0) throw evo::ParseError(limits.file, line, column, "no joint '" + name + "' in the BVH");
+  if (idx == 0)
+    throw evo::ParseError(limits.file, line, column, "'" + name + "' is the ROOT, which cannot be " + what);
+  return idx;
+}
+
+/// The sidecar's motor strength (FMax) of each joint, -1 where it gives none.
+std::vector<double> strength_overrides(const BvhSkeleton& skel, const JointLimits& limits) {
+  const int n = static_cast<int>(skel.joints.size());
   std::vector<double> strength_override(static_cast<size_t>(n), -1.0);
   for (const JointLimits::Strength& st : limits.strengths)
-    strength_override[static_cast<size_t>(named_joint(st.name, st.line, st.column, "given a strength"))] = st.fmax;
+    strength_override[static_cast<size_t>(named_joint(skel, limits, st.name, st.line, st.column, "given a strength"))] =
+        st.fmax;
+  return strength_override;
+}
 
-  // Segment ends of every body, relative to its joint (metres).
+/// The segment ends of every body, relative to its joint (metres): its children's offsets,
+/// then its end site.
+std::vector<std::vector<Vec3>> segment_ends(const BvhSkeleton& skel, double scale) {
+  const int n = static_cast<int>(skel.joints.size());
   std::vector<std::vector<Vec3>> ends(static_cast<size_t>(n));
   for (int i = 0; i < n; ++i) {
     const BvhJoint& j = skel.joints[static_cast<size_t>(i)];
     for (int k : skel.children(i)) ends[static_cast<size_t>(i)].push_back(mul(skel.joints[static_cast<size_t>(k)].offset, scale));
     if (j.has_end_site) ends[static_cast<size_t>(i)].push_back(mul(j.end_site, scale));
   }
-  // Feet: named in the sidecar, else the segments whose joint and lowest end are both near
-  // the rest pose's lowest point (docs/bvh.md, "Feet").
+  return ends;
+}
+
+/// Which bodies are feet (1) or not (0): named in the sidecar, else the segments whose joint
+/// and lowest end are both near the rest pose's lowest point (docs/bvh.md, "Feet").
+std::vector<unsigned char> find_feet(const BvhSkeleton& skel, const JointLimits& limits,
+                                     const std::vector<std::vector<Vec3>>& ends, const RestPose& pose,
+                                     const BvhCreatureOptions& opt) {
+  const int n = static_cast<int>(skel.joints.size());
+  const std::vector<Vec3>& P = pose.at;
+  const double y_low = pose.y_low, figure_height = pose.height;
   std::vector<unsigned char> foot(static_cast<size_t>(n), 0);
   if (limits.has_feet) {
     for (const std::string& f : limits.feet)
-      foot[static_cast<size_t>(named_joint(f, limits.feet_line, limits.feet_column, "a foot"))] = 1;
+      foot[static_cast<size_t>(named_joint(skel, limits, f, limits.feet_line, limits.feet_column, "a foot"))] = 1;
   } else {
     const double tol = opt.foot_tolerance * figure_height;
     for (int i = 1; i < n; ++i) {
@@ -169,216 +209,219 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, 
       if (P[static_cast<size_t>(i)].y - y_low <= tol && lowest_end - y_low <= tol) foot[static_cast<size_t>(i)] = 1;
     }
   }
+  return foot;
+}
 
-  CreatureDef c;
-  c.name = opt.name;
-  c.root = 0;
-  c.stop_fudge = 0.1;  // a rest pose at a stop (straight knees) must not jump (docs/bvh.md)
-  c.motor_gain = 20.0; // evomotion's tuned gain (docs/tuning.md); at 10 a standing figure sways over
+/// The box of body i, the segment joint i moves (`targets`: its segment ends).
+BodyDef segment_body(const BvhSkeleton& skel, int i, const RestPose& pose, const std::vector<Vec3>& targets,
+                     const std::vector<unsigned char>& foot, const BvhCreatureOptions& opt) {
+  const std::vector<Vec3>& P = pose.at;
+  const double scale = pose.scale, y_low = pose.y_low;
   const double ratio = opt.thickness_ratio, tmin = opt.min_thickness;
-  // Boxes: body i is the segment joint i moves.
-  for (int i = 0; i < n; ++i) {
-    const BvhJoint& j = skel.joints[static_cast<size_t>(i)];
-    const std::vector<Vec3>& targets = ends[static_cast<size_t>(i)];
-    BodyDef b;
-    b.name = creature_name(j.name);
-    b.source_name = j.name;
-    b.source_origin = P[static_cast<size_t>(i)];
-    b.density = opt.density;
-    b.parent = j.parent;
-    const Vec3 at = P[static_cast<size_t>(i)];
-    Vec3 mean{};
-    double mean_len = 0;
+  const BvhJoint& j = skel.joints[static_cast<size_t>(i)];
+  BodyDef b;
+  b.name = creature_name(j.name);
+  b.source_name = j.name;
+  b.source_origin = P[static_cast<size_t>(i)];
+  b.density = opt.density;
+  b.parent = j.parent;
+  const Vec3 at = P[static_cast<size_t>(i)];
+  Vec3 mean{};
+  double mean_len = 0;
+  for (Vec3 t : targets) {
+    mean = add(mean, t);
+    mean_len += norm(t);
+  }
+  if (!targets.empty()) {
+    mean = mul(mean, 1.0 / static_cast<double>(targets.size()));
+    mean_len /= static_cast<double>(targets.size());
+  }
+  // Several ends are spread (an axis-aligned box around them all) unless they agree: their
+  // mean is at least half their mean length and every end lies within the box's
+  // half-thickness of the line to the mean (Chest2's collars and neck, which share one offset).
+  bool agree = targets.size() > 1 && norm(mean) >= 0.5 * mean_len;
+  if (agree) {
+    const Vec3 d = mul(mean, 1.0 / norm(mean));
+    const double half = 0.5 * std::max(tmin, ratio * norm(mean));
+    for (Vec3 t : targets) agree = agree && norm(sub(t, mul(d, dot(t, d)))) <= half;
+  }
+  const bool spread = i == 0 || (targets.size() > 1 && !agree);
+  if (foot[static_cast<size_t>(i)]) {
+    // A flat box on the ground: from the lowest point of the rest pose up to the joint,
+    // along the horizontal direction of the (mean) segment, reaching heel_ratio of its
+    // length behind the joint when the parent is not a foot itself (the heel).
+    const Vec3 dh{mean.x, 0.0, mean.z};
+    const double len = norm(dh);
+    const double heel = foot[static_cast<size_t>(j.parent)] ? 0.0 : opt.heel_ratio * len;
+    const double length = std::max(tmin, len + heel);
+    const double height = std::max(tmin, at.y - y_low);
+    const double width = std::max(tmin, opt.foot_width_ratio * length);
+    const Vec3 dir = len > 1e-12 ? mul(dh, 1.0 / len) : Vec3{0, 0, 1};
+    b.size = {width, height, length};
+    const Vec3 mid = add(at, mul(dir, (len - heel) / 2));
+    b.position = {mid.x, y_low + height / 2, mid.z};
+    // Yaw about Y taking the box's Z axis to dir (X = Y x Z).
+    b.orientation = matrix_quat(cross(Vec3{0, 1, 0}, dir), Vec3{0, 1, 0}, dir);
+    if (j.has_end_site) {
+      b.has_tip = true;
+      b.tip = add(at, mul(j.end_site, scale));
+    }
+  } else if (targets.empty()) {
+    b.size = {tmin, tmin, tmin};
+    b.position = at;
+  } else if (spread) {
+    // An axis-aligned box around the joint and every segment end.
+    Vec3 lo{}, hi{};
     for (Vec3 t : targets) {
-      mean = add(mean, t);
-      mean_len += norm(t);
+      lo = {std::min(lo.x, t.x), std::min(lo.y, t.y), std::min(lo.z, t.z)};
+      hi = {std::max(hi.x, t.x), std::max(hi.y, t.y), std::max(hi.z, t.z)};
     }
-    if (!targets.empty()) {
-      mean = mul(mean, 1.0 / static_cast<double>(targets.size()));
-      mean_len /= static_cast<double>(targets.size());
-    }
-    // Several ends are spread (an axis-aligned box around them all) unless they agree: their
-    // mean is at least half their mean length and every end lies within the box's
-    // half-thickness of the line to the mean (Chest2's collars and neck, which share one offset).
-    bool agree = targets.size() > 1 && norm(mean) >= 0.5 * mean_len;
-    if (agree) {
-      const Vec3 d = mul(mean, 1.0 / norm(mean));
-      const double half = 0.5 * std::max(tmin, ratio * norm(mean));
-      for (Vec3 t : targets) agree = agree && norm(sub(t, mul(d, dot(t, d)))) <= half;
-    }
-    const bool spread = i == 0 || (targets.size() > 1 && !agree);
-    if (foot[static_cast<size_t>(i)]) {
-      // A flat box on the ground: from the lowest point of the rest pose up to the joint,
-      // along the horizontal direction of the (mean) segment, reaching heel_ratio of its
-      // length behind the joint when the parent is not a foot itself (the heel).
-      const Vec3 dh{mean.x, 0.0, mean.z};
-      const double len = norm(dh);
-      const double heel = foot[static_cast<size_t>(j.parent)] ? 0.0 : opt.heel_ratio * len;
-      const double length = std::max(tmin, len + heel);
-      const double height = std::max(tmin, at.y - y_low);
-      const double width = std::max(tmin, opt.foot_width_ratio * length);
-      const Vec3 dir = len > 1e-12 ? mul(dh, 1.0 / len) : Vec3{0, 0, 1};
-      b.size = {width, height, length};
-      const Vec3 mid = add(at, mul(dir, (len - heel) / 2));
-      b.position = {mid.x, y_low + height / 2, mid.z};
-      // Yaw about Y taking the box's Z axis to dir (X = Y x Z).
-      b.orientation = matrix_quat(cross(Vec3{0, 1, 0}, dir), Vec3{0, 1, 0}, dir);
-      if (j.has_end_site) {
-        b.has_tip = true;
-        b.tip = add(at, mul(j.end_site, scale));
-      }
-    } else if (targets.empty()) {
+    const Vec3 ext = sub(hi, lo);
+    const double floor = std::max(tmin, ratio * std::max({ext.x, ext.y, ext.z}));
+    b.size = {std::max(ext.x, floor), std::max(ext.y, floor), std::max(ext.z, floor)};
+    b.position = add(at, mul(add(lo, hi), 0.5));
+  } else {
+    // A box from the joint toward the (mean) segment end, its Y axis along the segment.
+    const double len = norm(mean);
+    if (len < tmin) {
       b.size = {tmin, tmin, tmin};
-      b.position = at;
-    } else if (spread) {
-      // An axis-aligned box around the joint and every segment end.
-      Vec3 lo{}, hi{};
-      for (Vec3 t : targets) {
-        lo = {std::min(lo.x, t.x), std::min(lo.y, t.y), std::min(lo.z, t.z)};
-        hi = {std::max(hi.x, t.x), std::max(hi.y, t.y), std::max(hi.z, t.z)};
-      }
-      const Vec3 ext = sub(hi, lo);
-      const double floor = std::max(tmin, ratio * std::max({ext.x, ext.y, ext.z}));
-      b.size = {std::max(ext.x, floor), std::max(ext.y, floor), std::max(ext.z, floor)};
-      b.position = add(at, mul(add(lo, hi), 0.5));
+      b.position = add(at, mul(mean, 0.5));
     } else {
-      // A box from the joint toward the (mean) segment end, its Y axis along the segment.
-      const double len = norm(mean);
-      if (len < tmin) {
-        b.size = {tmin, tmin, tmin};
-        b.position = add(at, mul(mean, 0.5));
-      } else {
-        const Vec3 d = mul(mean, 1.0 / len);
-        const double t = std::max(tmin, ratio * len);
-        b.size = {t, len, t};
-        b.position = add(at, mul(mean, 0.5));
-        b.orientation = along(d);
-      }
+      const Vec3 d = mul(mean, 1.0 / len);
+      const double t = std::max(tmin, ratio * len);
+      b.size = {t, len, t};
+      b.position = add(at, mul(mean, 0.5));
+      b.orientation = along(d);
     }
-    c.bodies.push_back(b);
   }
+  return b;
+}
 
-  // Joints and DOFs.
-  for (int i = 1; i < n; ++i) {
-    const BvhJoint& bj = skel.joints[static_cast<size_t>(i)];
-    const JointLimits::Joint* lj = limits.find(bj.name);
-    struct Free {
-      int axis;
-      double lo, hi;  // degrees
-      int order;      // position among the rotation channels
-    };
-    std::vector<Free> free;
-    int first_axis = -1, order = 0;
-    for (BvhChannel ch : bj.channels) {
-      if (!bvh_is_rotation(ch)) continue;
-      const int a = bvh_channel_axis(ch);
-      if (first_axis < 0) first_axis = a;
-      double lo = limits.default_lo, hi = limits.default_hi;
-      if (lj) {
-        lo = hi = 0;
-        for (const JointLimits::Range& r : lj->ranges)
-          if (r.axis == a) {
-            lo = r.lo;
-            hi = r.hi;
-            if (hi > lo && (hi - lo) * kPi / 180.0 < 2 * c.stop_margin)
-              throw evo::ParseError(limits.file, r.line, r.column,
-                                    "range narrower than twice the stop margin; use (" + std::string(kAxisName[a]) +
-                                        " 0 0) to lock the axis");
-          }
-      }
-      if (hi > lo) free.push_back({a, lo, hi, order});
-      ++order;
-    }
-    // Three free channels: keep the two widest (ties: the earlier channel), in channel order.
-    if (free.size() > 2) {
-      std::vector<Free> by_width = free;
-      std::stable_sort(by_width.begin(), by_width.end(),
-                       [](const Free& a, const Free& b) { return a.hi - a.lo > b.hi - b.lo; });
-      by_width.resize(2);
-      std::sort(by_width.begin(), by_width.end(), [](const Free& a, const Free& b) { return a.order < b.order; });
-      free = by_width;
-    }
-    JointDef jd;
-    jd.name = creature_name(bj.name);
-    jd.body1 = bj.parent;
-    jd.body2 = i;
-    jd.anchor = P[static_cast<size_t>(i)];
-    // ODE's angle is body1's rotation relative to body2 about the axis: the axis
-    // points against the BVH channel axis so that ODE's angle is the BVH angle.
-    if (free.empty()) {
-      // Every channel locked: a hinge with stops +-stop_margin and no DOF (nearly rigid).
-      const int a = first_axis < 0 ? 0 : first_axis;
-      jd.type = JointType::Hinge;
-      jd.axis[0] = neg_axis(a);
-      jd.axis[1] = {0, 0, 0};
-      jd.axis_label[0] = kAxisName[a];
-      jd.axis_label[1] = "";
-      jd.lo[0] = -c.stop_margin;
-      jd.hi[0] = c.stop_margin;
-      jd.lo[1] = jd.hi[1] = 0;
-    } else {
-      jd.type = free.size() == 1 ? JointType::Hinge : JointType::Universal;
-      for (int k = 0; k < 2; ++k) {
-        if (k < static_cast<int>(free.size())) {
-          const Free& f = free[static_cast<size_t>(k)];
-          jd.axis[k] = neg_axis(f.axis);
-          jd.axis_label[k] = kAxisName[f.axis];
-          jd.lo[k] = f.lo * kPi / 180.0;
-          jd.hi[k] = f.hi * kPi / 180.0;
-        } else {
-          jd.axis[k] = {0, 0, 0};
-          jd.axis_label[k] = "";
-          jd.lo[k] = jd.hi[k] = 0;
+/// Appends the joint of non-root joint i of `skel` and its DOFs (its free rotation channels,
+/// at most two) to `c`.
+void add_joint(CreatureDef& c, const BvhSkeleton& skel, const JointLimits& limits, int i, const RestPose& pose) {
+  const std::vector<Vec3>& P = pose.at;
+  const BvhJoint& bj = skel.joints[static_cast<size_t>(i)];
+  const JointLimits::Joint* lj = limits.find(bj.name);
+  struct Free {
+    int axis;
+    double lo, hi;  // degrees
+    int order;      // position among the rotation channels
+  };
+  std::vector<Free> free;
+  int first_axis = -1, order = 0;
+  for (BvhChannel ch : bj.channels) {
+    if (!bvh_is_rotation(ch)) continue;
+    const int a = bvh_channel_axis(ch);
+    if (first_axis < 0) first_axis = a;
+    double lo = limits.default_lo, hi = limits.default_hi;
+    if (lj) {
+      lo = hi = 0;
+      for (const JointLimits::Range& r : lj->ranges)
+        if (r.axis == a) {
+          lo = r.lo;
+          hi = r.hi;
+          if (hi > lo && (hi - lo) * kPi / 180.0 < 2 * c.stop_margin)
+            throw evo::ParseError(limits.file, r.line, r.column,
+                                  "range narrower than twice the stop margin; use (" + std::string(kAxisName[a]) +
+                                      " 0 0) to lock the axis");
         }
+    }
+    if (hi > lo) free.push_back({a, lo, hi, order});
+    ++order;
+  }
+  // Three free channels: keep the two widest (ties: the earlier channel), in channel order.
+  if (free.size() > 2) {
+    std::vector<Free> by_width = free;
+    std::stable_sort(by_width.begin(), by_width.end(),
+                     [](const Free& a, const Free& b) { return a.hi - a.lo > b.hi - b.lo; });
+    by_width.resize(2);
+    std::sort(by_width.begin(), by_width.end(), [](const Free& a, const Free& b) { return a.order < b.order; });
+    free = by_width;
+  }
+  JointDef jd;
+  jd.name = creature_name(bj.name);
+  jd.body1 = bj.parent;
+  jd.body2 = i;
+  jd.anchor = P[static_cast<size_t>(i)];
+  // ODE's angle is body1's rotation relative to body2 about the axis: the axis
+  // points against the BVH channel axis so that ODE's angle is the BVH angle.
+  if (free.empty()) {
+    // Every channel locked: a hinge with stops +-stop_margin and no DOF (nearly rigid).
+    const int a = first_axis < 0 ? 0 : first_axis;
+    jd.type = JointType::Hinge;
+    jd.axis[0] = neg_axis(a);
+    jd.axis[1] = {0, 0, 0};
+    jd.axis_label[0] = kAxisName[a];
+    jd.axis_label[1] = "";
+    jd.lo[0] = -c.stop_margin;
+    jd.hi[0] = c.stop_margin;
+    jd.lo[1] = jd.hi[1] = 0;
+  } else {
+    jd.type = free.size() == 1 ? JointType::Hinge : JointType::Universal;
+    for (int k = 0; k < 2; ++k) {
+      if (k < static_cast<int>(free.size())) {
+        const Free& f = free[static_cast<size_t>(k)];
+        jd.axis[k] = neg_axis(f.axis);
+        jd.axis_label[k] = kAxisName[f.axis];
+        jd.lo[k] = f.lo * kPi / 180.0;
+        jd.hi[k] = f.hi * kPi / 180.0;
+      } else {
+        jd.axis[k] = {0, 0, 0};
+        jd.axis_label[k] = "";
+        jd.lo[k] = jd.hi[k] = 0;
       }
     }
-    const int ji = static_cast<int>(c.joints.size());
-    c.joints.push_back(jd);
-    for (size_t k = 0; k < free.size(); ++k)
-      c.dofs.push_back({jd.name + "-" + kAxisName[free[k].axis], ji, static_cast<int>(k)});
   }
+  const int ji = static_cast<int>(c.joints.size());
+  c.joints.push_back(jd);
+  for (size_t k = 0; k < free.size(); ++k)
+    c.dofs.push_back({jd.name + "-" + kAxisName[free[k].axis], ji, static_cast<int>(k)});
+}
 
-  // Motor strength: each joint holds strength x the largest gravity torque it can carry: the
-  // subtree it moves at full reach (|its centre of mass - anchor|), or, when that subtree holds
-  // a foot, also the rest of the figure balanced on that foot (docs/bvh.md, "Motor strength").
-  {
-    constexpr double kG = 9.81;  // WorldDef's default gravity
-    const size_t nb = c.bodies.size();
-    std::vector<double> mass(nb);
-    double total = 0;
-    Vec3 moment_all{};
+/// Sets every joint's motor strength: strength x the largest gravity torque it can carry: the
+/// subtree it moves at full reach (|its centre of mass - anchor|), or, when that subtree holds
+/// a foot, also the rest of the figure balanced on that foot (docs/bvh.md, "Motor strength");
+/// the sidecar's strength where it gives one.
+void set_motor_strength(CreatureDef& c, const std::vector<unsigned char>& foot,
+                        const std::vector<double>& strength_override, const BvhCreatureOptions& opt) {
+  constexpr double kG = 9.81;  // WorldDef's default gravity
+  const size_t nb = c.bodies.size();
+  std::vector<double> mass(nb);
+  double total = 0;
+  Vec3 moment_all{};
+  for (size_t b = 0; b < nb; ++b) {
+    const BodyDef& bd = c.bodies[b];
+    mass[b] = bd.density * bd.size.x * bd.size.y * bd.size.z;
+    total += mass[b];
+    moment_all = add(moment_all, mul(bd.position, mass[b]));
+  }
+  for (JointDef& jd : c.joints) {
+    const int child = jd.body2;
+    double m_sub = 0;
+    Vec3 moment{};
+    bool has_foot = false;
     for (size_t b = 0; b < nb; ++b) {
-      const BodyDef& bd = c.bodies[b];
-      mass[b] = bd.density * bd.size.x * bd.size.y * bd.size.z;
-      total += mass[b];
-      moment_all = add(moment_all, mul(bd.position, mass[b]));
+      int a = static_cast<int>(b);
+      while (a >= 0 && a != child) a = c.bodies[static_cast<size_t>(a)].parent;
+      if (a != child) continue;
+      m_sub += mass[b];
+      moment = add(moment, mul(c.bodies[b].position, mass[b]));
+      has_foot = has_foot || foot[b];
     }
-    for (JointDef& jd : c.joints) {
-      const int child = jd.body2;
-      double m_sub = 0;
-      Vec3 moment{};
-      bool has_foot = false;
-      for (size_t b = 0; b < nb; ++b) {
-        int a = static_cast<int>(b);
-        while (a >= 0 && a != child) a = c.bodies[static_cast<size_t>(a)].parent;
-        if (a != child) continue;
-        m_sub += mass[b];
-        moment = add(moment, mul(c.bodies[b].position, mass[b]));
-        has_foot = has_foot || foot[b];
-      }
-      double load = m_sub > 0 ? m_sub * norm(sub(mul(moment, 1.0 / m_sub), jd.anchor)) : 0.0;
-      const double m_rest = total - m_sub;
-      if (has_foot && m_rest > 0)
-        load = std::max(load, m_rest * norm(sub(mul(sub(moment_all, moment), 1.0 / m_rest), jd.anchor)));
-      const double override_fmax = strength_override[static_cast<size_t>(child)];
-      const double f = override_fmax >= 0 ? override_fmax : std::min(1e6, opt.strength * kG * load);
-      jd.fmax[0] = jd.fmax[1] = f;
-    }
+    double load = m_sub > 0 ? m_sub * norm(sub(mul(moment, 1.0 / m_sub), jd.anchor)) : 0.0;
+    const double m_rest = total - m_sub;
+    if (has_foot && m_rest > 0)
+      load = std::max(load, m_rest * norm(sub(mul(sub(moment_all, moment), 1.0 / m_rest), jd.anchor)));
+    const double override_fmax = strength_override[static_cast<size_t>(child)];
+    const double f = override_fmax >= 0 ? override_fmax : std::min(1e6, opt.strength * kG * load);
+    jd.fmax[0] = jd.fmax[1] = f;
   }
-  for (size_t b = 0; b < c.bodies.size(); ++b)
-    if (foot[b]) c.feet.push_back(static_cast<int>(b));
+}
 
-  // Placement: root joint above the origin, lowest box corner at y = lift.
+/// Moves the figure so that its lowest box corner is at y = lift (the root joint stays above
+/// the origin).
+void place_on_ground(CreatureDef& c, double lift) {
   double lowest = INFINITY;
   for (const BodyDef& b : c.bodies)
     for (int corner = 0; corner < 8; ++corner) {
@@ -386,13 +429,38 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, 
                    (corner & 4 ? 0.5 : -0.5) * b.size.z};
       lowest = std::min(lowest, add(b.position, rotate(b.orientation, h)).y);
     }
-  const Vec3 shift{0, opt.lift - lowest, 0};
+  const Vec3 shift{0, lift - lowest, 0};
   for (BodyDef& b : c.bodies) {
     b.position = add(b.position, shift);
     b.source_origin = add(b.source_origin, shift);
     if (b.has_tip) b.tip = add(b.tip, shift);
   }
   for (JointDef& j : c.joints) j.anchor = add(j.anchor, shift);
+}
+
+}  // namespace
+
+CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, const BvhCreatureOptions& opt) {
+  check_input(skel, opt);
+  const int n = static_cast<int>(skel.joints.size());
+  const RestPose pose = rest_pose(skel, opt);
+  check_limits(skel, limits);
+  const std::vector<double> strength_override = strength_overrides(skel, limits);
+  const std::vector<std::vector<Vec3>> ends = segment_ends(skel, pose.scale);
+  const std::vector<unsigned char> foot = find_feet(skel, limits, ends, pose, opt);
+
+  CreatureDef c;
+  c.name = opt.name;
+  c.root = 0;
+  c.stop_fudge = 0.1;  // a rest pose at a stop (straight knees) must not jump (docs/bvh.md)
+  c.motor_gain = 20.0; // evomotion's tuned gain (docs/tuning.md); at 10 a standing figure sways over
+  for (int i = 0; i < n; ++i)
+    c.bodies.push_back(segment_body(skel, i, pose, ends[static_cast<size_t>(i)], foot, opt));
+  for (int i = 1; i < n; ++i) add_joint(c, skel, limits, i, pose);
+  set_motor_strength(c, foot, strength_override, opt);
+  for (size_t b = 0; b < c.bodies.size(); ++b)
+    if (foot[b]) c.feet.push_back(static_cast<int>(b));
+  place_on_ground(c, opt.lift);
   validate(c);
   return c;
 }

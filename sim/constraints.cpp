@@ -1,5 +1,6 @@
 // The hard constraints (thesis 5.2) and episode validation.
 #include "sim/constraints.hpp"
+#include "sim/checks.hpp"
 
 #include <string>
 
@@ -7,9 +8,7 @@ namespace evo::sim {
 
 namespace {
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw evo::UsageError("EpisodeDef: " + what);
-}
+constexpr detail::DefinitionCheck require{"EpisodeDef"};
 
 }  // namespace
 

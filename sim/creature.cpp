@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "sim/checks.hpp"
 #include "sim/sim.hpp"
 
 namespace evo::sim {
@@ -23,9 +24,7 @@ bool in(double v, double lo, double hi) { return std::isfinite(v) && v >= lo && 
 double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
 double norm(Vec3 a) { return std::sqrt(dot(a, a)); }
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw evo::UsageError("CreatureDef: " + what);
-}
+constexpr detail::DefinitionCheck require{"CreatureDef"};
 
 }  // namespace
 

@@ -15,6 +15,7 @@
 #include "sim/constraints.hpp"
 #include "sim/ode_world.hpp"
 #include "sim/sim.hpp"
+#include "sim/timing.hpp"
 
 namespace evo::sim {
 

@@ -3,15 +3,14 @@
 #include <cmath>
 #include <string>
 
+#include "sim/checks.hpp"
 #include "sim/sim.hpp"
 
 namespace evo::sim {
 
 namespace {
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw evo::UsageError("SceneDef: " + what);
-}
+constexpr detail::DefinitionCheck require{"SceneDef"};
 
 }  // namespace
 

@@ -233,7 +233,7 @@ struct CreatureDef {
 void validate(const CreatureDef& c);
 
 /// The most joints a creature may have: dWorldStep costs O(rows^3), so a 100-joint figure
-/// already costs tens of milliseconds per step and a 400-joint chain 8-9 s (issue 19).
+/// already costs tens of milliseconds per step and a 400-joint chain 8-9 s.
 inline constexpr size_t kMaxCreatureJoints = 100;
 /// Why `c` cannot stand in its rest pose, or "" if it can: "no feet" (CreatureDef::feet is
 /// empty), or its centre of mass over the ground lies outside the support area (the convex
@@ -459,20 +459,6 @@ void set_episode_interrupt(bool on);
 /// Whether set_episode_interrupt(true) is in force.
 bool episode_interrupt_requested();
 
-/// Wall-clock split of runs, for benchmarks. Not part of RunRecord: timing is
-/// not deterministic. Accumulates over the runs it is passed to.
-struct StepTiming {
-  long steps = 0;                  ///< dWorldStep calls timed
-  double total_seconds = 0.0;      ///< time in the step loop (sensors, genomes, motors, collision, step, records)
-  double world_step_seconds = 0.0; ///< of which inside dWorldStep
-  double genome_seconds = 0.0;     ///< of which evaluating the controller's genomes
-};
-
-/// run_episode, also accumulating wall-clock timing into `*timing` (four clock
-/// reads per step more). Same record as run_episode.
-RunRecord run_episode_timed(const TaskDef& task, const evo::Controller& controller, StepTiming* timing,
-                            FrameSink* sink = nullptr);
-
 /// What ODE reports about a built world, read back from the ODE objects
 /// (dBodyGetMass, dJointGetType, dJointGet*Param, ...): for tests and diagnostics.
 struct BuildReport {
@@ -510,15 +496,9 @@ BuildReport inspect_build(const WorldDef& world, const CreatureDef& creature, co
 // of the previous call reused. Records are a pure function of (task, controller), so neither
 // the backend, its parallelism nor the order of jobs changes them.
 
-/// Wall-clock split of a backend's work since set_timing(true), summed over its workers:
-/// for benchmarks, never part of a RunRecord.
-struct EvaluatorTiming {
-  StepTiming steps;              ///< the step loops of every episode
-  double episode_seconds = 0.0;  ///< whole episodes: checks, world build and teardown, step loop
-  long episodes = 0;             ///< episodes run
-  /// Adds another split to this one.
-  EvaluatorTiming& operator+=(const EvaluatorTiming& o);
-};
+/// Wall-clock split of a backend's work (sim/timing.hpp, which defines it): for benchmarks,
+/// never part of a RunRecord.
+struct EvaluatorTiming;
 
 /// Throws evo::UsageError if the task's definitions do not validate, or (naming the job's
 /// index) if a job is null or its controller does not fit the creature.
@@ -594,7 +574,7 @@ class ThreadBackend : public EvaluationBackend {
   using EvaluationBackend::evaluate;
 
  private:
-  struct Pool;                 // workers, job queue and synchronisation (evaluator.cpp)
+  struct Pool;                 // workers, job queue and synchronisation (thread_backend.cpp)
   std::unique_ptr<Pool> pool_; // the pool
 };
 

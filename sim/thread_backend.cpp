@@ -13,6 +13,7 @@
 
 #include "sim/ode_world.hpp"
 #include "sim/sim.hpp"
+#include "sim/timing.hpp"
 
 namespace evo::sim {
 

@@ -10,15 +10,14 @@
 #include <string>
 
 #include "sim/ode_world.hpp"
+#include "sim/checks.hpp"
 #include "sim/sim.hpp"
 
 namespace evo::sim {
 
 namespace {
 
-void require(bool ok, const std::string& what) {
-  if (!ok) throw evo::UsageError("WorldDef: " + what);
-}
+constexpr detail::DefinitionCheck require{"WorldDef"};
 
 }  // namespace
 

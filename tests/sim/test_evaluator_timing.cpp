@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "sim/sim.hpp"
+#include "sim/timing.hpp"
 #include "sim_test_support.hpp"
 
 using namespace evo::sim;
