@@ -7,7 +7,6 @@
 #   - build/bin/evomotion, which links the glue statically and registers it with
 #     scm_c_register_extension under the name (evomotion builtin) gives (evomotion config), so the
 #     load-extension call finds it without dlopen.
-include(${CMAKE_CURRENT_SOURCE_DIR}/xml.cmake)
 pkg_check_modules(GUILE REQUIRED IMPORTED_TARGET guile-3.0)
 set(GUILE_EFFECTIVE_VERSION 3.0)  # the guile-3.0 package; its .pc file has no effective_version
 include(GNUInstallDirs)

@@ -4,7 +4,7 @@
 #include "scheme/boundary.hpp"
 #include "scheme/glue.hpp"
 #include "scheme/sim_glue.hpp"
-#include "scheme/xml.hpp"
+#include "xml/xml.hpp"
 
 namespace evo::guile {
 namespace {

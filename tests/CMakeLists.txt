@@ -23,6 +23,11 @@ if(TARGET evo_sim)
   catch_discover_tests(test-sim DISCOVERY_MODE PRE_TEST TEST_PREFIX "sim: ")
 endif()
 
+file(GLOB EVO_TEST_XML CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/xml/test_*.cpp)
+add_executable(test-xml ${EVO_TEST_XML})
+target_link_libraries(test-xml PRIVATE evo_xml evo_sim evo_test_main)
+catch_discover_tests(test-xml DISCOVERY_MODE PRE_TEST TEST_PREFIX "xml: ")
+
 # The (evomotion) module and the evomotion executable: SRFI-64 tests in tests/scheme/.
 if(TARGET evomotion)
   add_subdirectory(scheme)

@@ -6,7 +6,7 @@
 #include <cstdint>
 #include <string_view>
 
-#include "scheme/xml.hpp"
+#include "xml/xml.hpp"
 
 namespace {
 

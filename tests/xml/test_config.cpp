@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-#include "scheme/xml.hpp"
+#include "xml/xml.hpp"
 #include "tests/xml/xml_test_util.hpp"
 
 using evo::xml::read_thesis_config;

@@ -6,7 +6,7 @@
 #include <unistd.h>
 #include <vector>
 
-#include "scheme/xml.hpp"
+#include "xml/xml.hpp"
 #include "tests/xml/xml_test_util.hpp"
 
 using evo::xml::read_controller_xml;

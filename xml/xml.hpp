@@ -3,9 +3,9 @@
 //   * the configuration file of appendix D (GENETIC-CONFIG-FILE), read into a ThesisConfig;
 //   * the controller file of appendix B (CONTROLLER-FILE), read and written.
 //
-// Part of the scheme layer's C++ side but free of Guile: the target evo_xml links
-// evo_interp, evo_sim (for the creature and world types) and tinyxml2 only, so it can be
-// unit-tested and fuzzed on its own. Both formats, their mappings, defaults and the split
+// A layer of its own (xml/), free of Guile: the target evo_xml links evo_interp, evo_sim
+// (for the creature and world types) and tinyxml2 only, so it is unit-tested and fuzzed on
+// its own; the scheme layer offers it to Scheme (scheme/xml_glue.cpp). Both formats, their mappings, defaults and the split
 // between warnings and errors are documented in docs/xml.md.
 #pragma once
 
@@ -143,7 +143,7 @@ Controller read_controller_xml_file(const std::string& path, const OperatorSet& 
                                     std::vector<Warning>* warnings = nullptr);
 
 // ---------------------------------------------------------------------------
-// Shared by both readers (scheme/xml_document.cpp); not for other callers
+// Shared by both readers (xml/document.cpp); not for other callers
 // ---------------------------------------------------------------------------
 
 namespace detail {

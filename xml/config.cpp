@@ -6,7 +6,7 @@
 #include <string>
 #include <vector>
 
-#include "scheme/xml.hpp"
+#include "xml/xml.hpp"
 
 namespace evo::xml {
 
