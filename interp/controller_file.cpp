@@ -101,11 +101,17 @@ const std::string& expect_symbol(const std::string& file, const Datum& d, const 
   return d.text;
 }
 
-}  // namespace
+/// Fails at `form` if the (NAME ...) form `slot` points to was already read; else records it.
+void read_once(const std::string& file, const Datum*& slot, const Datum& form, const std::string& name) {
+  if (slot)
+    fail_at(file, form, "repeated (" + name + " ...) form; the first is at line " + std::to_string(slot->line) +
+                            ", column " + std::to_string(slot->column));
+  slot = &form;
+}
 
-ControllerFile read_controller_file(std::string_view text, const InputResolver& inputs_for, const ReadOptions& opt) {
-  const std::string& file = opt.file;
-  std::vector<Datum> data = read_data(text, opt);
+/// The one (controller ...) form of a file's data; ParseError for none, another form or
+/// trailing data.
+const Datum& controller_form(const std::string& file, const std::vector<Datum>& data, const ReadOptions& opt) {
   if (data.empty())
     throw ParseError(file, opt.first_line, opt.first_column, "expected a (controller ...) form, found no data");
   const Datum& top = data[0];
@@ -114,86 +120,117 @@ ControllerFile read_controller_file(std::string_view text, const InputResolver& 
     fail_at(file, top, "expected a (controller ...) form, found " + describe(top));
   if (data.size() > 1)
     fail_at(file, data[1], "trailing data after the controller form: expected end of input, found " + describe(data[1]));
+  return top;
+}
+
+/// Reads (operators NAME...) into f.operators.
+void read_operators(const std::string& file, const Datum& form, ControllerFile& f) {
+  const size_t nargs = form.items.size() - 1;
+  if (nargs == 0) fail_at(file, form, "(operators NAME...) needs at least one operator name");
+  for (size_t k = 1; k < form.items.size(); ++k) {
+    const Datum& d = form.items[k];
+    const std::string& name = expect_symbol(file, d, "an operator name");
+    Op op;
+    if (!find_primitive(name, &op))
+      fail_at(file, d, "unknown operator " + name + "; known operators: " + all_primitive_names());
+    for (const auto& seen : f.operators)
+      if (seen == name) fail_at(file, d, "operator " + name + " listed twice");
+    f.operators.push_back(name);
+  }
+}
+
+/// Reads (constants LO HI) into f.const_min and f.const_max.
+void read_constants(const std::string& file, const Datum& form, ControllerFile& f) {
+  const size_t nargs = form.items.size() - 1;
+  if (nargs != 2) fail_at(file, form, "(constants LO HI) takes two numbers, got " + std::to_string(nargs));
+  for (size_t k = 1; k <= 2; ++k) {
+    const Datum& d = form.items[k];
+    if (d.kind != Datum::Kind::Number) fail_at(file, d, "expected a number, found " + describe(d));
+    if (!(std::fabs(d.number) <= kValueLimit))
+      fail_at(file, d, "constant bound " + d.text + " is outside [-" + format_number(kValueLimit) + ", " +
+                           format_number(kValueLimit) + "]");
+  }
+  f.const_min = form.items[1].number;
+  f.const_max = form.items[2].number;
+  if (f.const_min > f.const_max)
+    fail_at(file, form.items[1], "(constants LO HI) needs LO <= HI, got " + form.items[1].text + " > " +
+                                     form.items[2].text);
+}
+
+/// Reads (meta (KEY VALUE...)...) into f.meta, each value as canonical text.
+void read_meta(const std::string& file, const Datum& form, ControllerFile& f) {
+  for (size_t k = 1; k < form.items.size(); ++k) {
+    const Datum& e = form.items[k];
+    if (e.kind != Datum::Kind::List || e.items.empty() || e.items[0].kind != Datum::Kind::Symbol)
+      fail_at(file, e, "expected a meta entry (KEY VALUE...), found " + describe(e));
+    std::string value = items_text(e, 1);
+    // write_controller_file refuses a '"' in a value (its text would not read back as
+    // written), so the reader refuses it too: whatever reads must write.
+    if (value.find('"') != std::string::npos)
+      fail_at(file, e, "meta " + e.items[0].text + ": a value cannot hold '\"'; use plain symbols and numbers");
+    f.meta.emplace_back(e.items[0].text, std::move(value));
+  }
+}
+
+/// The (dof NAME GENOME) forms of a file, in order: their genomes are read once the operator
+/// set is known.
+struct DofForms {
+  std::vector<const Datum*> names;                // name datum of each dof, in order
+  std::vector<const Datum*> genomes;              // genome datum of each dof, in order
+  std::unordered_map<std::string, size_t> index;  // DOF name -> its index
+
+  /// Reads one (dof NAME GENOME) form, its name into f.controller.dofs.
+  void read(const std::string& file, const Datum& form, ControllerFile& f) {
+    const size_t nargs = form.items.size() - 1;
+    if (nargs != 2) fail_at(file, form, "(dof NAME GENOME) takes a name and a genome, got " + std::to_string(nargs) + " item(s)");
+    const Datum& name_d = form.items[1];
+    const std::string& name = expect_symbol(file, name_d, "a DOF name");
+    // A hash of the names seen: linear in the DOF count (40,000 DOFs read in well under a second).
+    auto [seen, fresh] = index.emplace(name, names.size());
+    if (!fresh)
+      fail_at(file, name_d, "duplicate dof " + name + "; first defined at line " +
+                                std::to_string(names[seen->second]->line) + ", column " +
+                                std::to_string(names[seen->second]->column));
+    f.controller.dofs.push_back(name);
+    names.push_back(&name_d);
+    genomes.push_back(&form.items[2]);
+  }
+};
+
+}  // namespace
+
+ControllerFile read_controller_file(std::string_view text, const InputResolver& inputs_for, const ReadOptions& opt) {
+  const std::string& file = opt.file;
+  const std::vector<Datum> data = read_data(text, opt);
+  const Datum& top = controller_form(file, data, opt);
 
   ControllerFile f;
   const Datum* creature_form = nullptr;
   const Datum* operators_form = nullptr;
   const Datum* constants_form = nullptr;
   const Datum* meta_form = nullptr;
-  std::vector<const Datum*> dof_names;    // name datum of each dof, in order
-  std::vector<const Datum*> dof_genomes;  // genome datum of each dof, in order
-  std::unordered_map<std::string, size_t> dof_index;  // DOF name -> its index
-  auto once = [&](const Datum*& slot, const Datum& form, const std::string& name) {
-    if (slot)
-      fail_at(file, form, "repeated (" + name + " ...) form; the first is at line " + std::to_string(slot->line) +
-                              ", column " + std::to_string(slot->column));
-    slot = &form;
-  };
-
+  DofForms dofs;
   for (size_t i = 1; i < top.items.size(); ++i) {
     const Datum& form = top.items[i];
     if (form.kind != Datum::Kind::List || form.items.empty() || form.items[0].kind != Datum::Kind::Symbol)
       fail_at(file, form, "expected a form such as (creature NAME) or (dof NAME GENOME), found " + describe(form));
     const std::string& head = form.items[0].text;
-    size_t nargs = form.items.size() - 1;
     if (head == "creature") {
-      once(creature_form, form, head);
-      if (nargs != 1) fail_at(file, form, "(creature NAME) takes one name, got " + std::to_string(nargs));
+      read_once(file, creature_form, form, head);
+      if (form.items.size() != 2)
+        fail_at(file, form, "(creature NAME) takes one name, got " + std::to_string(form.items.size() - 1));
       f.creature = expect_symbol(file, form.items[1], "a creature name");
     } else if (head == "operators") {
-      once(operators_form, form, head);
-      if (nargs == 0) fail_at(file, form, "(operators NAME...) needs at least one operator name");
-      for (size_t k = 1; k < form.items.size(); ++k) {
-        const Datum& d = form.items[k];
-        const std::string& name = expect_symbol(file, d, "an operator name");
-        Op op;
-        if (!find_primitive(name, &op))
-          fail_at(file, d, "unknown operator " + name + "; known operators: " + all_primitive_names());
-        for (const auto& seen : f.operators)
-          if (seen == name) fail_at(file, d, "operator " + name + " listed twice");
-        f.operators.push_back(name);
-      }
+      read_once(file, operators_form, form, head);
+      read_operators(file, form, f);
     } else if (head == "constants") {
-      once(constants_form, form, head);
-      if (nargs != 2) fail_at(file, form, "(constants LO HI) takes two numbers, got " + std::to_string(nargs));
-      for (size_t k = 1; k <= 2; ++k) {
-        const Datum& d = form.items[k];
-        if (d.kind != Datum::Kind::Number) fail_at(file, d, "expected a number, found " + describe(d));
-        if (!(std::fabs(d.number) <= kValueLimit))
-          fail_at(file, d, "constant bound " + d.text + " is outside [-" + format_number(kValueLimit) + ", " +
-                               format_number(kValueLimit) + "]");
-      }
-      f.const_min = form.items[1].number;
-      f.const_max = form.items[2].number;
-      if (f.const_min > f.const_max)
-        fail_at(file, form.items[1], "(constants LO HI) needs LO <= HI, got " + form.items[1].text + " > " +
-                                         form.items[2].text);
+      read_once(file, constants_form, form, head);
+      read_constants(file, form, f);
     } else if (head == "dof") {
-      if (nargs != 2) fail_at(file, form, "(dof NAME GENOME) takes a name and a genome, got " + std::to_string(nargs) + " item(s)");
-      const Datum& name_d = form.items[1];
-      const std::string& name = expect_symbol(file, name_d, "a DOF name");
-      // A hash of the names seen: linear in the DOF count (40,000 DOFs read in well under a second).
-      auto [seen, fresh] = dof_index.emplace(name, dof_names.size());
-      if (!fresh)
-        fail_at(file, name_d, "duplicate dof " + name + "; first defined at line " +
-                                  std::to_string(dof_names[seen->second]->line) + ", column " +
-                                  std::to_string(dof_names[seen->second]->column));
-      f.controller.dofs.push_back(name);
-      dof_names.push_back(&name_d);
-      dof_genomes.push_back(&form.items[2]);
+      dofs.read(file, form, f);
     } else if (head == "meta") {
-      once(meta_form, form, head);
-      for (size_t k = 1; k < form.items.size(); ++k) {
-        const Datum& e = form.items[k];
-        if (e.kind != Datum::Kind::List || e.items.empty() || e.items[0].kind != Datum::Kind::Symbol)
-          fail_at(file, e, "expected a meta entry (KEY VALUE...), found " + describe(e));
-        std::string value = items_text(e, 1);
-        // write_controller_file refuses a '"' in a value (its text would not read back as
-        // written), so the reader refuses it too: whatever reads must write.
-        if (value.find('"') != std::string::npos)
-          fail_at(file, e, "meta " + e.items[0].text + ": a value cannot hold '\"'; use plain symbols and numbers");
-        f.meta.emplace_back(e.items[0].text, std::move(value));
-      }
+      read_once(file, meta_form, form, head);
+      read_meta(file, form, f);
     } else {
       fail_at(file, form.items[0],
               "unknown form (" + head + " ...); expected creature, operators, constants, dof or meta");
@@ -202,7 +239,7 @@ ControllerFile read_controller_file(std::string_view text, const InputResolver& 
 
   if (!creature_form) fail_at(file, top, "missing (creature NAME) in the controller");
   if (!operators_form) fail_at(file, top, "missing (operators NAME...) in the controller");
-  if (dof_genomes.empty()) fail_at(file, top, "expected at least one (dof NAME GENOME) in the controller");
+  if (dofs.genomes.empty()) fail_at(file, top, "expected at least one (dof NAME GENOME) in the controller");
   if (!inputs_for) throw UsageError("read_controller_file: no InputResolver given");
 
   std::vector<std::string> inputs;
@@ -212,7 +249,7 @@ ControllerFile read_controller_file(std::string_view text, const InputResolver& 
     fail_at(file, creature_form->items[1], "unknown creature " + f.creature + ": " + e.what());
   }
   OperatorSet ops = file_operator_set(f, std::move(inputs));
-  for (const Datum* g : dof_genomes) f.controller.genomes.push_back(datum_to_genome(*g, ops, file));
+  for (const Datum* g : dofs.genomes) f.controller.genomes.push_back(datum_to_genome(*g, ops, file));
   return f;
 }
 
