@@ -23,14 +23,6 @@
 namespace evo::guile {
 namespace {
 
-/// Throws UsageError unless controller `c` fits the task's creature.
-void check_fits(const sim::TaskDef& task, const ControllerBox& c) {
-  if (c.ops->inputs != task.creature.inputs())
-    throw UsageError("the controller's operator set has other input names than creature " + task.creature.name +
-                     " offers");
-  sim::check_controller(task.creature, c.controller);
-}
-
 /// True for a real in [1, 1000]: a frame rate.
 bool is_fps(SCM x) { return is_real(x) && to_double(x) >= 1 && to_double(x) <= 1000; }
 

@@ -189,14 +189,6 @@ SCM prim_make_run(SCM fields) {
   });
 }
 
-/// Throws UsageError unless controller `c` fits the task's creature.
-void check_fits(const sim::TaskDef& task, const ControllerBox& c) {
-  if (c.ops->inputs != task.creature.inputs())
-    throw UsageError("the controller's operator set has other input names than creature " + task.creature.name +
-                     " offers");
-  sim::check_controller(task.creature, c.controller);
-}
-
 /// (%simulate C DEF): one episode on this thread.
 SCM prim_simulate(SCM c, SCM def) {
   require(is_controller(c), c, 1, "simulate", "controller");
@@ -398,6 +390,13 @@ SCM prim_raise_interrupt() {
 }
 
 }  // namespace
+
+void check_fits(const sim::TaskDef& task, const ControllerBox& c) {
+  if (c.ops->inputs != task.creature.inputs())
+    throw UsageError("the controller's operator set has other input names than creature " + task.creature.name +
+                     " offers");
+  sim::check_controller(task.creature, c.controller);
+}
 
 SCM vec3_to_scm(const sim::Vec3& v) {
   SCM out = scm_c_make_vector(3, SCM_BOOL_F);

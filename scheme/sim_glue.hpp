@@ -53,6 +53,9 @@ const TaskDefBox& task_def_of(SCM x);
 /// Wraps a task definition in a new <task-def>. Callable inside a guarded body.
 SCM wrap_task_def(sim::TaskDef def);
 
+/// Throws UsageError unless controller `c` fits the task's creature (its input names and
+/// DOFs). Inside a guarded body only.
+void check_fits(const sim::TaskDef& task, const ControllerBox& c);
 /// A Scheme vector #(x y z). Never raises.
 SCM vec3_to_scm(const sim::Vec3& v);
 /// The value `v` named `label` (e.g. "task setting gravity") as a vector #(x y z) or a list

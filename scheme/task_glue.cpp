@@ -311,10 +311,7 @@ SCM prim_task_with(SCM def, SCM settings) {
     sim::TaskDef t = task_def_of(def).def;
     for (SCM s = settings; scm_is_pair(s); s = SCM_CDR(s))
       apply_setting(t, to_string(SCM_CAR(SCM_CAR(s))), SCM_CDR(SCM_CAR(s)));
-    sim::validate(t.world);
-    sim::validate(t.creature);
-    sim::validate(t.scene);
-    sim::validate(t.episode);
+    sim::validate(t);
     if (t.episode.fallen_on && t.episode.fallen_contact_on && t.creature.feet.empty())
       throw UsageError("the fallen setting's contact clause needs a creature with feet; " + t.creature.name +
                        " has none (use a FRACTION alone)");

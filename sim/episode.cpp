@@ -657,12 +657,16 @@ RunRecord run_episode(const WorldDef& world, const CreatureDef& creature, const 
   return ep.run(controller, nullptr);
 }
 
-RunRecord run_episode_timed(const TaskDef& t, const evo::Controller& controller, StepTiming* timing,
-                            FrameSink* sink) {
+void validate(const TaskDef& t) {
   validate(t.world);
   validate(t.creature);
   validate(t.scene);
   validate(t.episode);
+}
+
+RunRecord run_episode_timed(const TaskDef& t, const evo::Controller& controller, StepTiming* timing,
+                            FrameSink* sink) {
+  validate(t);
   check_fit(t.creature, t.episode);
   check_controller(t.creature, controller);
   ensure_ode_thread();

@@ -343,6 +343,9 @@ struct TaskDef {
   EpisodeDef episode;    ///< length, constraints, guard
 };
 
+/// Throws evo::UsageError unless the task's world, creature, scene and episode each validate.
+void validate(const TaskDef& t);
+
 /// The Sims creature walking on the ground plane with all defaults.
 TaskDef walk_task();
 /// The Sims creature on the balance beam with all defaults.

@@ -28,10 +28,7 @@ EvaluatorTiming& EvaluatorTiming::operator+=(const EvaluatorTiming& o) {
 }
 
 void check_batch(const TaskDef& task, std::span<const evo::Controller* const> jobs) {
-  validate(task.world);
-  validate(task.creature);
-  validate(task.scene);
-  validate(task.episode);
+  validate(task);
   for (size_t i = 0; i < jobs.size(); ++i) {
     if (!jobs[i]) throw evo::UsageError("evaluate: job " + std::to_string(i) + " has no controller");
     // Consecutive jobs are usually views of one population: check each distinct object once.

@@ -241,10 +241,7 @@ void encode(std::string& out, const RunRecord& r) { encode_into(out, r); }
 TaskDef decode_task(std::string_view bytes) {
   TaskDef t = decode_whole<TaskDef>(bytes, "task");
   // A decoded task is used as it is: check it as any task is checked.
-  validate(t.world);
-  validate(t.creature);
-  validate(t.scene);
-  validate(t.episode);
+  validate(t);
   return t;
 }
 
