@@ -1,6 +1,6 @@
 // scheme/boundary.hpp: the one place where C++ and Guile meet.
 //
-// The two rules (DEVELOPERS.md, docs/scheme.md):
+// The two rules (docs/scheme.md, "The boundary"):
 //   1. A Scheme error is a longjmp: it must never jump over a live C++ object with a destructor.
 //   2. No C++ exception may escape into Guile.
 //

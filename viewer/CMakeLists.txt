@@ -1,4 +1,4 @@
-# viewer: draws what sim emits (issue 5). Links evo_sim, GLFW and OpenGL; never Guile.
+# viewer: draws what sim emits. Links evo_sim, GLFW and OpenGL; never Guile.
 #   evo_plot   - fitness-history SVG and text sparklines: no GL, so the scheme layer can
 #                always link it (plot.hpp)
 #   evo_viewer - renderer, offscreen files (PNG, ffmpeg clips), the GL thread and the live

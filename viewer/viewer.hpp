@@ -1,4 +1,4 @@
-// evomotion viewer: draws what the simulator emits (issue 5, thesis 4.0.8).
+// evomotion viewer: draws what the simulator emits (thesis 4.0.8).
 //
 // The contract of the viewer layer. The viewer is a consumer of frames, like the
 // BVH writer: a Recorder (a sim::FrameSink) keeps a replayed run, a Renderer

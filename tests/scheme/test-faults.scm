@@ -1,5 +1,5 @@
-;;; tests/scheme/test-faults.scm: misuse and faults (issue 19, and issue 15's items 3, 12, 14).
-;;; Each case once crashed, lost data or misbehaved silently; each group names its item.
+;;; tests/scheme/test-faults.scm: misuse and faults.
+;;; Each case once crashed, lost data or misbehaved silently.
 ;;; docs/reliability.md lists the promises these tests prove.
 (use-modules (srfi srfi-1) (srfi srfi-64) (ice-9 textual-ports) (ice-9 control) (ice-9 format)
              (ice-9 regex) (ice-9 popen)
@@ -37,7 +37,7 @@
 
 (test-begin "faults")
 
-;;; 19.1: genome-eval of a deep genome recursed on the C stack.
+;;; Genome-eval of a deep genome recursed on the C stack.
 (test-group "a 200,000-deep genome evaluates"
   (let* ((ops (operator-set '(abs sin) #:inputs '(x)))
          (deep (random-genome ops #:method 'full #:limit-type 'depth #:limit 200000)))
@@ -45,12 +45,12 @@
     (test-assert "genome-eval returns a finite value" (real? (genome-eval deep '(0.5))))
     (test-equal "the same as genome-eval-rows" (genome-eval deep '(0.5))
       (f64vector-ref (genome-eval-rows deep '((0.5))) 0))
-    ;; 19.7: a genome deeper than a .gp file holds is refused when written, not lost later.
+    ;; A genome deeper than a .gp file holds is refused when written, not lost later.
     (test-assert "writing it refuses, naming the depth"
       (let ((c (condition-of (lambda () (controller->string (make-controller (list (cons 'f deep)) #:creature 'expression))))))
         (and (eq? (key-of c) 'evomotion-usage-error) (string-contains (message-of c) "200000 levels deep"))))))
 
-;;; 19.2, 19.6, 19.12, 19.13, 15.12: every keyword is checked before any work.
+;;; Every keyword is checked before any work.
 (test-group "keywords are checked before any work"
   (let ((dir (temp-file "keep")))
     (test-assert "#:keep -1" (usage-error-saying? (condition-of (lambda () (tiny #:checkpoint dir #:keep -1))) "#:keep" "-1"))
@@ -78,7 +78,7 @@
     (usage-error-saying? (condition-of (lambda () (random-controller 'walk-task))) "task"))
   (test-equal "in procedure random-controller" "random-controller" (cadr (condition-of (lambda () (random-controller 'walk-task))))))
 
-;;; 19.3, 19.4: continuations and escapes through C++ callbacks.
+;;; Continuations and escapes through C++ callbacks.
 (test-group "continuations through C++ frames"
   (let* ((walker (data-file "sims-walker.gp"))
          (k #f)
@@ -108,7 +108,7 @@
     (test-assert "and (exit) in a callback is still a quit"
       (eq? 'quit (key-of (condition-of (lambda () (read-controller walker #:inputs (lambda (cr) (exit 3))))))))))
 
-;;; 19.5, 19.8, 15.3: the checkpoint directory.
+;;; The checkpoint directory.
 (test-group "a checkpoint directory is never reused silently"
   (let* ((dir (temp-file "reuse"))
          (first (tiny #:checkpoint dir))
@@ -163,7 +163,7 @@
       '("checkpoint-1000000.scm" "checkpoint-999999.scm" "checkpoint-000010.scm")
       (map basename (checkpoint-files dir)))))
 
-;;; 19.7: whatever evomotion writes, it reads back identically; what it cannot write is
+;;; Whatever evomotion writes, it reads back identically; what it cannot write is
 ;;; refused at the start.
 (test-group "what is written reads back"
   (test-assert "constants beyond 1e12 are refused by operator-set"
@@ -221,14 +221,14 @@
       (and (= 998 (genome-depth g))
            (controller=? c (read-controller (let ((f (temp-file "deep.gp"))) (write-text f text) f) #:inputs '()))))))
 
-;;; 19.9: (exit -1) from a script.
+;;; (exit -1) from a script.
 (test-group "exit statuses"
   (test-equal "(exit -1) gives 255" 255 (car (run-command (format #f "~a -c '(exit -1)'" (evomotion-binary)))))
   (let ((quit-status (@@ (evomotion main) quit-status)))
     (test-equal "the statuses of (exit 3), (exit #f), (exit), (exit 256)" '(3 1 0 0)
       (map quit-status '((3) (#f) () (256))))))
 
-;;; 19.10: --config NEW.xml --resume with other settings.
+;;; --config NEW.xml --resume with other settings.
 (test-group "a config that differs from the checkpoint is refused"
   (let* ((config (string-append (dirname (dirname (data-file "x"))) "/../examples/thesis-config.xml"))
          (out (temp-file "config-out"))
@@ -241,7 +241,7 @@
       (usage-error-saying? (condition-of (lambda () (quiet (lambda () (run-config-experiment config out)))))
                            "--resume" "--overwrite"))))
 
-;;; 19.11, 19.12, 15.14: resume validates what it uses and says what is wrong.
+;;; Resume validates what it uses and says what is wrong.
 (test-group "resume validates the checkpoint and its arguments"
   (let* ((dir (temp-file "validate"))
          (straight (tiny #:generations 3))
@@ -295,7 +295,7 @@
               #:checkpoint dir)
       (usage-error-saying? (condition-of (lambda () (quiet (lambda () (resume dir))))) "faults-unregistered-task" "not registered" "register-task!"))))
 
-;;; 19.14: a fitness returning a string counts as the worst, whatever the style points.
+;;; A fitness returning a string counts as the worst, whatever the style points.
 (test-group "non-number fitness with style points"
   (let* ((odd (task-with task #:fitness (lambda (run phase) "not a number")))
          (out (quiet (lambda () (evolve odd #:pop 6 #:generations 2 #:threads 1 #:seed 2))))
@@ -304,7 +304,7 @@
     (test-equal "every individual counted as the worst" 6 (assq-ref (last (result-history r)) 'invalid))
     (test-assert "and reported" (string-contains (cdr out) "not a finite real"))))
 
-;;; 19.15: public procedures name themselves; the predicates never raise.
+;;; Public procedures name themselves; the predicates never raise.
 (test-group "type errors name the public procedure"
   (for-each (lambda (case)
               (let ((c (condition-of (cadr case))))
@@ -322,7 +322,7 @@
               (list evomotion-error? evomotion-parse-error? evomotion-usage-error? fitness-error?)
               '(evomotion-error? evomotion-parse-error? evomotion-usage-error? fitness-error?))))
 
-;;; 19.15, as the issue found it: every public procedure called with bad values. An error that
+;;; Every public procedure called with bad values. An error that
 ;;; names a procedure outside the public interface (struct-vtable, car, eval for boot-9's
 ;;; keyword errors) is a failure. Run in a scratch directory: some calls may write files.
 (test-group "bad arguments to every public procedure name a public procedure"
@@ -368,7 +368,7 @@
     (test-assert "more than 100 public procedures were called" (> (length procedures) 100))
     (test-equal "no error names an internal procedure" '() (delete-duplicates (map (lambda (b) (list (car b) (caddr b))) bad)))))
 
-;;; 19.16: many DOFs read and print in linear time (40,000 in tests/interp; the time of the
+;;; Many DOFs read and print in linear time (40,000 in tests/interp; the time of the
 ;;; quadratic checks is in the commit message).
 (test-group "a .gp file with 2,000 DOFs"
   (let* ((n 2000)
@@ -385,7 +385,7 @@
     (test-assert "a duplicate is still named"
       (string-contains (parse-error-what (condition-of (lambda () (read-controller file #:inputs '())))) "duplicate dof d17"))))
 
-;;; 19.17: an element with too many attributes (100,000 took tinyxml2 55 s; 2,000 show the cap).
+;;; An element with too many attributes (100,000 took tinyxml2 55 s; 2,000 show the cap).
 (test-group "XML attributes are capped"
   (let ((file (temp-file "attributes.xml")))
     (write-text file (string-append "<?xml version=\"1.0\"?>\n<Config "
@@ -396,7 +396,7 @@
       (test-equal "at line 2" 2 (parse-error-line c))
       (test-assert "saying what is wrong" (string-contains (parse-error-what c) "more than 256 attributes")))))
 
-;;; 19.18: figures past a stated size, a wall-clock budget per episode, interrupts.
+;;; Figures past a stated size, a wall-clock budget per episode, interrupts.
 (test-group "costs that amount to a hang"
   (let ((file (temp-file "chain.bvh")))
     (write-text file
@@ -430,7 +430,7 @@
                                                      (task-dofs task)))
                                (task-with task #:constraints 'none)))))
 
-;;; 19.19: FIFOs and devices.
+;;; FIFOs and devices.
 (test-group "only regular files are read"
   (let ((fifo (temp-file "fifo.gp")))
     (mknod fifo 'fifo #o600 0)
@@ -448,7 +448,7 @@
   (let ((c (condition-of (lambda () (read-thesis-config "/dev/zero")))))
     (test-assert "by every reader" (and (evomotion-error? c) (string-contains (message-of c) "/dev/zero")))))
 
-;;; 19.20: a UTF-8 byte order mark.
+;;; A UTF-8 byte order mark.
 (test-group "a byte order mark is accepted everywhere"
   (test-equal "in genome text" "(+ 1 2)" (genome->string (string->genome "\ufeff(+ 1 2)")))
   (let ((file (temp-file "bom.gp")))

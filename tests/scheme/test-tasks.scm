@@ -62,7 +62,7 @@
   (let ((t (make-task #:name 'test-registered #:max-steps 10)))
     (test-eq (find-task 'test-registered) t)))
 
-(test-group "figures: scales, feet, fallen and the solver (issue 12)"
+(test-group "figures: scales, feet, fallen and the solver"
   (let ((toe (bvh->creature (data-file "toe-rig.bvh") #:limits (data-file "toe-rig.limits"))))
     (test-approximate "standing height of the whole rest pose" 1.76 (creature-height toe) 1e-9)
     (test-approximate 1.76 (creature-length toe) 1e-9)

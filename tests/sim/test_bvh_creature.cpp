@@ -248,7 +248,7 @@ TEST_CASE("a BVH creature runs an episode with a constant controller", "[sim][bv
 }
 
 // ---------------------------------------------------------------------------
-// Scales, feet and motor strength of a BVH figure (issue 12, parts 1 and 2)
+// Scales, feet and motor strength of a BVH figure
 // ---------------------------------------------------------------------------
 
 TEST_CASE("a BVH figure's scales come from its whole rest pose, not the root box", "[sim][bvh][humanoid]") {
@@ -342,7 +342,7 @@ TEST_CASE("strength and feet sidecar errors carry their positions", "[sim][bvh][
 }
 
 // ---------------------------------------------------------------------------
-// Other rigs (issue 12, part 7)
+// Other rigs
 // ---------------------------------------------------------------------------
 
 TEST_CASE("a rig in metres with XYZ channels, a chest root and toes stands on four foot boxes", "[sim][bvh][humanoid]") {

@@ -211,7 +211,7 @@ TEST_CASE("balance beam: passing the far end ends the run as crossed, not failed
 }
 
 // ---------------------------------------------------------------------------
-// Figure scales in the constraints, and the fallen exit (issue 12, part 1)
+// Figure scales in the constraints, and the fallen exit
 // ---------------------------------------------------------------------------
 
 namespace {
