@@ -109,10 +109,10 @@ names its best: breed-options, with #:limit 'dynamic's size limit set from that 
 
 ;;; The loop
 
-(define (evaluate-population task evaluator population progress)
-  "The records of POPULATION (a vector), or #f if interrupted."
+(define (evaluate-population task evaluator population progress scorer)
+  "The records of POPULATION (a vector), or #f if interrupted; SCORER scores them as they arrive."
   (if (task-def task)
-      (%evaluate evaluator population progress)
+      (%evaluate evaluator population progress (lambda (start end records) (scorer 'feed start end records)))
       (list->vector (map (task-evaluate task) (vector->list population)))))
 
 (define-record-type <loop>
@@ -176,10 +176,11 @@ loop LP says; the first INITIAL individuals of generation 0 are seeds."
              (settings (position-settings at))
              (clock (get-internal-real-time))
              (pop (inject-at task settings g (position-population at))) ; edits: controllers injected at g
-             (records (evaluate-population task evaluator pop bar)))
+             (scorer (make-scorer (task-at task settings g) g generations (vector-length pop)))
+             (records (evaluate-population task evaluator pop bar scorer)))
         (if (not records)
             (finish lp settings (position-last at) (position-history at) #f #t)
-            (let-values (((fitness terms phase invalid) (score-population (task-at task settings g) records g generations)))
+            (let-values (((fitness terms phase invalid) (scorer-results scorer records g)))
               (let* ((entry (with-edits (generation-entry g pop fitness terms phase invalid (position-limit at) records)
                                         settings g pop))
                      (history (append (position-history at) (list entry)))

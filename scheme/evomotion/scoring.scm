@@ -1,6 +1,6 @@
 ;;; (evomotion scoring): a generation's fitness, scored on the Guile thread from its run
-;;; records, and the fitness error that names the generation and individual whose fitness
-;;; failed. (evomotion evolve) re-exports the public names.
+;;; records as they arrive, and the fitness error that names the generation and individual
+;;; whose fitness failed. (evomotion evolve) re-exports the public names.
 (define-module (evomotion scoring)
   #:use-module (evomotion errors)
   #:use-module (evomotion fitness)
@@ -9,7 +9,8 @@
   #:use-module (srfi srfi-1)
   #:use-module (srfi srfi-11)
   #:use-module (ice-9 format)
-  #:export (score-population
+  #:export (make-scorer
+            scorer-results
             fitness-error?
             fitness-error-generation
             fitness-error-index))
@@ -45,28 +46,50 @@ fitness function or style point raises during evolve."
                          index generation (string-trim-right what)))
            (list 'fitness-error generation index key args))))
 
-(define (score-population task records generation generations)
-  "Three values: the fitness vector, the terms vector and the phase of GENERATION. Invalid
-fitness values become -inf.0 and are reported on the current output port."
-  (let* ((n (vector-length records))
-         (phase ((task-phase task) generation generations))
+;;; A generation's records are scored as they arrive (%evaluate's READY procedure), in index
+;;; order, while the later episodes still run: on a cluster rank 0 would otherwise sit idle
+;;; and then score the whole population after the last record (docs/cluster.md, "Overlap").
+;;; The scores are the same either way; only the moment they are computed moves.
+
+(define (make-scorer task generation generations n)
+  "A scorer of the N records of GENERATION on TASK: a procedure (START END RECORDS) that scores
+entries START..END-1 of the vector RECORDS, in order. A fitness that raises is a fitness
+error naming the individual; one that is not a finite real is kept for scorer-results."
+  (let* ((phase ((task-phase task) generation generations))
          (fitness (make-vector n -inf.0))
          (terms (make-vector n '()))
          (invalid '())
-         (current 0))                   ; the individual being scored, for the error message
-    ;; One catch around the loop rather than one per individual (a catch allocates a prompt
-    ;; and two closures): an error still names the individual whose fitness raised it.
-    (catch #t
-      (lambda ()
-        (let ((fit (task-fitness task)) (style (task-style-points task)))
-          (do ((i 0 (+ i 1))) ((= i n))
-            (set! current i)
-            (let-values (((f t) (score fit style (vector-ref records i) phase)))
-              (vector-set! terms i t)
-              (if (valid-fitness? f)
-                  (vector-set! fitness i (exact->inexact f))
-                  (set! invalid (cons (cons i f) invalid)))))))
-      (lambda (key . args) (raise-fitness-error generation current key args)))
+         (scored 0)
+         (fit (task-fitness task))
+         (style (task-style-points task)))
+    (define (feed start end records)
+      (let ((current start))          ; the individual being scored, for the error message
+        ;; One catch per batch of records rather than one per individual (a catch allocates a
+        ;; prompt and two closures): an error still names the individual whose fitness raised it.
+        (catch #t
+          (lambda ()
+            (do ((i start (+ i 1))) ((= i end))
+              (set! current i)
+              (let-values (((f t) (score fit style (vector-ref records i) phase)))
+                (vector-set! terms i t)
+                (if (valid-fitness? f)
+                    (vector-set! fitness i (exact->inexact f))
+                    (set! invalid (cons (cons i f) invalid))))))
+          (lambda (key . args) (raise-fitness-error generation current key args)))
+        (set! scored end)))
+    (lambda (what . args)
+      (case what
+        ((feed) (apply feed args))
+        ((scored) scored)
+        ((results) (values fitness terms phase invalid))))))
+
+(define (scorer-results scorer records generation)
+  "Four values: the fitness vector, the terms vector, the phase and the number of invalid
+fitness values of the generation SCORER scored (the records of RECORDS it has not seen yet
+are scored first). Invalid values become -inf.0 and are reported on the current output port."
+  (let ((done (scorer 'scored)))
+    (when (< done (vector-length records)) (scorer 'feed done (vector-length records) records)))
+  (let-values (((fitness terms phase invalid) (scorer 'results)))
     (unless (null? invalid)
       (let ((first (last invalid)))
         (format #t "warning: generation ~a: ~a individual~:p with a fitness that is not a finite real, counted as the worst (first: individual ~a: ~s)~%"
