@@ -7,7 +7,6 @@
 #   - build/bin/evomotion, which links the glue statically and registers it with
 #     scm_c_register_extension under the name (evomotion builtin) gives (evomotion config), so the
 #     load-extension call finds it without dlopen.
-include(${CMAKE_CURRENT_SOURCE_DIR}/xml.cmake)
 pkg_check_modules(GUILE REQUIRED IMPORTED_TARGET guile-3.0)
 set(GUILE_EFFECTIVE_VERSION 3.0)  # the guile-3.0 package; its .pc file has no effective_version
 include(GNUInstallDirs)
@@ -85,11 +84,18 @@ set(EVO_SCHEME_SOURCES
   evomotion/errors.scm
   evomotion/operators.scm
   evomotion/genomes.scm
+  evomotion/metadata.scm
   evomotion/controllers.scm
   evomotion/runs.scm
   evomotion/fitness.scm
   evomotion/tasks.scm
   evomotion/checkpoints.scm
+  evomotion/statistics.scm
+  evomotion/scoring.scm
+  evomotion/plots.scm
+  evomotion/progress.scm
+  evomotion/provenance.scm
+  evomotion/result.scm
   evomotion/evolve.scm
   evomotion/experiment.scm
   evomotion/viewer.scm

@@ -23,8 +23,6 @@ struct ControllerStore {
   std::vector<ControllerBox> boxes;
 };
 
-/// Deletes the boxes of a collected store (no view of it is reachable any more).
-void finalize_store(SCM obj) { delete static_cast<ControllerStore*>(scm_foreign_object_ref(obj, 0)); }
 
 /// True for (KEY . VALUE-TEXT) with a name key and a string value: a prepared meta entry.
 bool is_meta_entry(SCM x) { return scm_is_pair(x) && is_name(SCM_CAR(x)) && scm_is_string(SCM_CDR(x)); }
@@ -235,6 +233,21 @@ SCM prim_write(SCM c, SCM path, SCM meta) {
   });
 }
 
+/// (%controller-with-meta C META): C with META, ((KEY . TEXT) ...), as its whole metadata,
+/// each value in the canonical text a .gp file would give back (canonical_meta_value): what
+/// writing C with META and reading it back gives, without the text.
+SCM prim_with_meta(SCM c, SCM meta) {
+  const char* subr = "controller-with-meta";
+  require(is_controller(c), c, 1, subr, "controller");
+  require(is_list_of(meta, is_meta_entry), meta, 2, subr, "list of (KEY . TEXT) pairs");
+  return guarded(subr, [&] {
+    ControllerBox box = controller_of(c);
+    box.meta.clear();
+    for (auto& [key, text] : to_meta(meta)) box.meta.emplace_back(key, canonical_meta_value(key, text));
+    return wrap_controller(std::move(box));
+  });
+}
+
 /// (%controller? X)
 SCM prim_p(SCM x) { return scm_from_bool(is_controller(x)); }
 
@@ -341,28 +354,22 @@ SCM wrap_controller(ControllerBox box) {
 }
 
 void init_controller_glue() {
-  if (scm_is_false(g_type)) {
-    g_type = scm_permanent_object(scm_make_foreign_object_type(
-        scm_from_utf8_symbol("controller"), scm_list_2(scm_from_utf8_symbol("box"), scm_from_utf8_symbol("store")),
-        nullptr));
-    g_store_type = scm_permanent_object(scm_make_foreign_object_type(
-        scm_from_utf8_symbol("controller-store"), scm_list_1(scm_from_utf8_symbol("boxes")), finalize_store));
-  }
-  scm_c_define("<controller>", g_type);
-  scm_c_export("<controller>", nullptr);
-  define_primitive("%make-controller", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_make));
-  define_primitive("%read-controller", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_read));
-  define_primitive("%write-controller", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_write));
-  define_primitive("%controller->string", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_to_string));
-  define_primitive("%controller?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_p));
-  define_primitive("%controller-genome", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_genome));
-  define_primitive("%controller-set-genome", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_set_genome));
-  define_primitive("%controller-dofs", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_dofs));
-  define_primitive("%controller-meta", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_meta));
-  define_primitive("%controller-hash", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_hash));
-  define_primitive("%controller-creature", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature));
-  define_primitive("%controller-operators", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_operators));
-  define_primitive("%controller=?", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_equal));
+  define_foreign_type(g_type, "controller", {"box", "store"}, nullptr);
+  define_foreign_type(g_store_type, "controller-store", {"boxes"}, delete_box<ControllerStore>, false);
+  define_primitive("%make-controller", prim_make);
+  define_primitive("%read-controller", prim_read);
+  define_primitive("%write-controller", prim_write);
+  define_primitive("%controller->string", prim_to_string);
+  define_primitive("%controller-with-meta", prim_with_meta);
+  define_primitive("%controller?", prim_p);
+  define_primitive("%controller-genome", prim_genome);
+  define_primitive("%controller-set-genome", prim_set_genome);
+  define_primitive("%controller-dofs", prim_dofs);
+  define_primitive("%controller-meta", prim_meta);
+  define_primitive("%controller-hash", prim_hash);
+  define_primitive("%controller-creature", prim_creature);
+  define_primitive("%controller-operators", prim_operators);
+  define_primitive("%controller=?", prim_equal);
 }
 
 }  // namespace evo::guile

@@ -23,14 +23,6 @@
 namespace evo::guile {
 namespace {
 
-/// Throws UsageError unless controller `c` fits the task's creature.
-void check_fits(const sim::TaskDef& task, const ControllerBox& c) {
-  if (c.ops->inputs != task.creature.inputs())
-    throw UsageError("the controller's operator set has other input names than creature " + task.creature.name +
-                     " offers");
-  sim::check_controller(task.creature, c.controller);
-}
-
 /// True for a real in [1, 1000]: a frame rate.
 bool is_fps(SCM x) { return is_real(x) && to_double(x) >= 1 && to_double(x) <= 1000; }
 
@@ -128,12 +120,12 @@ SCM prim_three_js_dir() {
 }  // namespace
 
 void init_gltf_glue() {
-  define_primitive("%export-gltf", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_export_gltf));
-  define_primitive("%gltf-base64", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_gltf_base64));
-  define_primitive("%base64-file", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_base64_file));
-  define_primitive("%series-svg", 7, 0, 0, reinterpret_cast<scm_t_subr>(prim_series_svg));
-  define_primitive("%root-body-length", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_root_body_length));
-  define_primitive("%three-js-dir", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_three_js_dir));
+  define_primitive("%export-gltf", prim_export_gltf);
+  define_primitive("%gltf-base64", prim_gltf_base64);
+  define_primitive("%base64-file", prim_base64_file);
+  define_primitive("%series-svg", prim_series_svg);
+  define_primitive("%root-body-length", prim_root_body_length);
+  define_primitive("%three-js-dir", prim_three_js_dir);
 }
 
 }  // namespace evo::guile

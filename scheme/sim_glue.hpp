@@ -9,6 +9,7 @@
 
 #include "scheme/glue.hpp"
 #include "sim/sim.hpp"
+#include "sim/timing.hpp"
 
 #include <functional>
 #include <utility>
@@ -51,6 +52,16 @@ bool is_task_def(SCM x);
 const TaskDefBox& task_def_of(SCM x);
 /// Wraps a task definition in a new <task-def>. Callable inside a guarded body.
 SCM wrap_task_def(sim::TaskDef def);
+
+/// Throws UsageError unless controller `c` fits the task's creature (its input names and
+/// DOFs). Inside a guarded body only.
+void check_fits(const sim::TaskDef& task, const ControllerBox& c);
+/// A Scheme vector #(x y z). Never raises.
+SCM vec3_to_scm(const sim::Vec3& v);
+/// The value `v` named `label` (e.g. "task setting gravity") as a vector #(x y z) or a list
+/// (x y z) of finite reals; throws UsageError "LABEL must be #(x y z)", "LABEL must have three
+/// numbers" or "LABEL must be finite" otherwise. Inside a guarded body only.
+sim::Vec3 finite_vec3(const std::string& label, SCM v);
 
 /// True if `x` is a <run-record>.
 bool is_run(SCM x);

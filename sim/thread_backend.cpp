@@ -13,6 +13,7 @@
 
 #include "sim/ode_world.hpp"
 #include "sim/sim.hpp"
+#include "sim/timing.hpp"
 
 namespace evo::sim {
 
@@ -27,10 +28,7 @@ EvaluatorTiming& EvaluatorTiming::operator+=(const EvaluatorTiming& o) {
 }
 
 void check_batch(const TaskDef& task, std::span<const evo::Controller* const> jobs) {
-  validate(task.world);
-  validate(task.creature);
-  validate(task.scene);
-  validate(task.episode);
+  validate(task);
   const ControllerChecker checker(task.creature);
   for (size_t i = 0; i < jobs.size(); ++i) {
     if (!jobs[i]) throw evo::UsageError("evaluate: job " + std::to_string(i) + " has no controller");
