@@ -402,14 +402,21 @@ void GltfWriter::end(const sim::RunRecord& /*record*/) {
   tinygltf::Scene sc;
   sc.name = c.name;
   sc.nodes.push_back(0);
-  if (opt_.scene_geometry && scene_.kind == sim::SceneDef::Kind::Beam) {
-    tinygltf::Node beam;
-    beam.name = "beam";
-    beam.translation = {0.0, scene_.beam_height / 2, scene_.beam_start_z + scene_.beam_length / 2};
-    beam.mesh = bld.box("beam", {scene_.beam_width, scene_.beam_height, scene_.beam_length},
-                        bld.material("beam", 0.72, 0.52, 0.32));
-    m.nodes.push_back(beam);
-    sc.nodes.push_back(static_cast<int>(m.nodes.size() - 1));
+  // The scene's static boxes, each a node named by its tag (the beam scene's: "beam").
+  if (opt_.scene_geometry && !scene_.boxes.empty()) {
+    std::vector<std::pair<std::string, int>> materials;  // one wood material per tag, named by it
+    for (const sim::SceneBox& b : scene_.boxes) {
+      auto it = std::find_if(materials.begin(), materials.end(), [&](const auto& e) { return e.first == b.tag; });
+      if (it == materials.end()) it = materials.insert(materials.end(), {b.tag, bld.material(b.tag, 0.72, 0.52, 0.32)});
+      const int wood = it->second;
+      tinygltf::Node node;
+      node.name = b.tag;
+      node.translation = vec(b.position);
+      if (b.orientation != sim::Quat{}) node.rotation = rot(normalised(b.orientation));
+      node.mesh = bld.box(b.tag, b.size, wood);
+      m.nodes.push_back(node);
+      sc.nodes.push_back(static_cast<int>(m.nodes.size() - 1));
+    }
   }
   if (opt_.scene_geometry && scene_.has_target) {
     tinygltf::Node target;

@@ -9,8 +9,10 @@
 
 #include <libguile.h>
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
+#include <string_view>
 #include <vector>
 
 namespace evo::guile {
@@ -49,5 +51,41 @@ double to_double(SCM x);
 SCM make_string_list(const std::vector<std::string>& names);
 /// The list of Scheme symbols for `names`. Never raises.
 SCM make_symbol_list(const std::vector<std::string>& names);
+
+/// One row of an enum's symbol table: a value and the symbol Scheme spells it with. Each
+/// enum the glue reads or writes has one such table (as MuJoCo's mj*STRING arrays and
+/// guile-ssh's symbol mappings), so a value is named in one place.
+template <class E>
+struct SymbolName {
+  E value;           ///< the enum value
+  const char* name;  ///< its symbol
+};
+
+/// The symbol of `v` in `table`, or "" if absent.
+template <class E, size_t N>
+const char* symbol_of(const SymbolName<E> (&table)[N], E v) {
+  for (const SymbolName<E>& row : table)
+    if (row.value == v) return row.name;
+  return "";
+}
+
+/// The value named `name` in `table` into `*out`; false if absent.
+template <class E, size_t N>
+bool value_of(const SymbolName<E> (&table)[N], std::string_view name, E* out) {
+  for (const SymbolName<E>& row : table)
+    if (name == row.name) {
+      *out = row.value;
+      return true;
+    }
+  return false;
+}
+
+/// The symbols of `table` for an error message: "a, b or c".
+template <class E, size_t N>
+std::string symbols_of(const SymbolName<E> (&table)[N]) {
+  std::string out;
+  for (size_t i = 0; i < N; ++i) out += (i == 0 ? "" : i + 1 == N ? " or " : ", ") + std::string(table[i].name);
+  return out;
+}
 
 }  // namespace evo::guile

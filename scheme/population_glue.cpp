@@ -12,6 +12,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 #include <limits>
 #include <unordered_set>
 
@@ -43,44 +44,110 @@ double share_option(const std::string& key, SCM v) {
   return d;
 }
 
-/// BreedOptions from an alist of (KEY . VALUE); keys as evolve's keywords.
+/// The symbols of the breeding enums (one table each).
+const SymbolName<LimitType> kLimitNames[] = {{LimitType::Size, "size"}, {LimitType::Depth, "depth"}};
+const SymbolName<OversizePolicy> kOversizeNames[] = {
+    {OversizePolicy::Koza, "koza"}, {OversizePolicy::Regenerate, "regenerate"}, {OversizePolicy::Mixed, "mixed"}};
+const SymbolName<Selection> kSelectionNames[] = {{Selection::Tournament, "tournament"}, {Selection::Roulette, "roulette"}};
+const SymbolName<BreedOp> kBreedOpNames[] = {
+    {BreedOp::Elite, "elite"}, {BreedOp::Reproduction, "reproduction"}, {BreedOp::Crossover, "crossover"}};
+
+/// An enum option named by a symbol of `table`; throws UsageError otherwise.
+template <class E, size_t N>
+E enum_option(const std::string& key, SCM v, const SymbolName<E> (&table)[N]) {
+  E out{};
+  if (!is_name(v) || !value_of(table, to_string(v), &out)) throw UsageError("#:" + key + " must be " + symbols_of(table));
+  return out;
+}
+
+/// One breeding option: its key, whether evolve takes it as a keyword (and records it in a
+/// run's settings), what it accepts, how it sets BreedOptions and how it reads back (the
+/// default: read from BreedOptions{}). The table below is the one place an option is defined:
+/// breed_options, (%breed-option-table), evolution-options and evolve's defaults come from it.
+struct BreedOption {
+  const char* key;  ///< the symbol in an options alist and evolve's keyword
+  bool keyword;     ///< an evolve keyword, recorded in the run's settings
+  const char* doc;  ///< the values it accepts and what they do
+  void (*apply)(BreedOptions& o, const std::string& key, SCM v);  ///< throws UsageError on a bad value
+  SCM (*read)(const BreedOptions& o);                             ///< its value
+};
+
+const BreedOption kBreedOptions[] = {
+    {"tournament", true, "tournament size, an integer >= 1",
+     [](BreedOptions& o, const std::string& k, SCM v) { o.tournament = int_option(k, v, 1, 1 << 20); },
+     [](const BreedOptions& o) { return scm_from_int(o.tournament); }},
+    {"crossover", true, "the chance a child comes from crossover (else reproduction), in [0, 1]",
+     [](BreedOptions& o, const std::string& k, SCM v) { o.crossover_rate = share_option(k, v); },
+     [](const BreedOptions& o) { return scm_from_double(o.crossover_rate); }},
+    {"mutation", true, "the chance, per child DOF genome, of mutation, in [0, 1]",
+     [](BreedOptions& o, const std::string& k, SCM v) { o.mutation_rate = share_option(k, v); },
+     [](const BreedOptions& o) { return scm_from_double(o.mutation_rate); }},
+    {"limit", true, "size or depth: what max-size limits",
+     [](BreedOptions& o, const std::string& k, SCM v) { o.limits.type = enum_option(k, v, kLimitNames); },
+     [](const BreedOptions& o) { return scm_from_utf8_symbol(symbol_of(kLimitNames, o.limits.type)); }},
+    {"max-size", true, "the genome limit, nodes or levels, an integer >= 1",
+     [](BreedOptions& o, const std::string& k, SCM v) { o.limits.max = int_option(k, v, 1, 1 << 20); },
+     [](const BreedOptions& o) { return scm_from_int(o.limits.max); }},
+    {"oversize", true, "koza, regenerate or mixed: what replaces an oversized child genome",
+     [](BreedOptions& o, const std::string& k, SCM v) { o.oversize = enum_option(k, v, kOversizeNames); },
+     [](const BreedOptions& o) { return scm_from_utf8_symbol(symbol_of(kOversizeNames, o.oversize)); }},
+    {"elitism", true, "the best individuals copied unchanged, an integer >= 0",
+     [](BreedOptions& o, const std::string& k, SCM v) { o.elitism = int_option(k, v, 0, 1 << 20); },
+     [](const BreedOptions& o) { return scm_from_int(o.elitism); }},
+    {"selection", true, "tournament or roulette",
+     [](BreedOptions& o, const std::string& k, SCM v) { o.selection = enum_option(k, v, kSelectionNames); },
+     [](const BreedOptions& o) { return scm_from_utf8_symbol(symbol_of(kSelectionNames, o.selection)); }},
+    {"init-min", true, "the least depth of generation 0's and regenerated genomes, in [1, 100]",
+     [](BreedOptions& o, const std::string& k, SCM v) { o.init_min = int_option(k, v, 1, 100); },
+     [](const BreedOptions& o) { return scm_from_int(o.init_min); }},
+    {"init-max", true, "the greatest depth of generation 0's and regenerated genomes, in [1, 100]",
+     [](BreedOptions& o, const std::string& k, SCM v) { o.init_max = int_option(k, v, 1, 100); },
+     [](const BreedOptions& o) { return scm_from_int(o.init_max); }},
+    {"subtree-mutation-share", false, "the share of mutations that are subtree (else point), in [0, 1]",
+     [](BreedOptions& o, const std::string& k, SCM v) { o.subtree_mutation_share = share_option(k, v); },
+     [](const BreedOptions& o) { return scm_from_double(o.subtree_mutation_share); }},
+    {"buffer", false, "the share by which children may exceed max-size (thesis 4.0.4.4)",
+     [](BreedOptions& o, const std::string& k, SCM v) { o.limits.buffer = real_option(k, v); },
+     [](const BreedOptions& o) { return scm_from_double(o.limits.buffer); }},
+    {"regenerate-share", false, "mixed: the share of oversized genomes regenerated (else Koza), in [0, 1]",
+     [](BreedOptions& o, const std::string& k, SCM v) { o.regenerate_share = share_option(k, v); },
+     [](const BreedOptions& o) { return scm_from_double(o.regenerate_share); }},
+};
+
+/// BreedOptions from an alist of (KEY . VALUE), keys as kBreedOptions'.
 BreedOptions breed_options(SCM alist) {
   BreedOptions o;
   for (SCM s = alist; scm_is_pair(s); s = SCM_CDR(s)) {
     const std::string key = to_string(SCM_CAR(SCM_CAR(s)));
     SCM v = SCM_CDR(SCM_CAR(s));
-    if (key == "tournament") o.tournament = int_option(key, v, 1, 1 << 20);
-    else if (key == "crossover") o.crossover_rate = share_option(key, v);
-    else if (key == "mutation") o.mutation_rate = share_option(key, v);
-    else if (key == "subtree-mutation-share") o.subtree_mutation_share = share_option(key, v);
-    else if (key == "elitism") o.elitism = int_option(key, v, 0, 1 << 20);
-    else if (key == "max-size") o.limits.max = int_option(key, v, 1, 1 << 20);
-    else if (key == "buffer") o.limits.buffer = real_option(key, v);
-    else if (key == "regenerate-share") o.regenerate_share = share_option(key, v);
-    else if (key == "init-min") o.init_min = int_option(key, v, 1, 100);
-    else if (key == "init-max") o.init_max = int_option(key, v, 1, 100);
-    else if (key == "limit") {
-      const std::string t = is_name(v) ? to_string(v) : "";
-      if (t == "size") o.limits.type = LimitType::Size;
-      else if (t == "depth") o.limits.type = LimitType::Depth;
-      else throw UsageError("#:limit must be size or depth");
-    } else if (key == "oversize") {
-      const std::string t = is_name(v) ? to_string(v) : "";
-      if (t == "koza") o.oversize = OversizePolicy::Koza;
-      else if (t == "regenerate") o.oversize = OversizePolicy::Regenerate;
-      else if (t == "mixed") o.oversize = OversizePolicy::Mixed;
-      else throw UsageError("#:oversize must be koza, regenerate or mixed");
-    } else if (key == "selection") {
-      const std::string t = is_name(v) ? to_string(v) : "";
-      if (t == "tournament") o.selection = Selection::Tournament;
-      else if (t == "roulette") o.selection = Selection::Roulette;
-      else throw UsageError("#:selection must be tournament or roulette");
-    } else {
-      throw UsageError("unknown breeding option " + key);
+    const BreedOption* row = nullptr;
+    for (const BreedOption& r : kBreedOptions)
+      if (key == r.key) row = &r;
+    if (!row) {
+      std::string known;
+      for (const BreedOption& r : kBreedOptions) known += (known.empty() ? "" : " ") + std::string(r.key);
+      throw UsageError("unknown breeding option " + key + "; known: " + known);
     }
+    row->apply(o, key, v);
   }
   if (o.init_min > o.init_max) throw UsageError("#:init-min must not exceed #:init-max");
   return o;
+}
+
+/// (%breed-option-table): ((KEY DEFAULT KEYWORD? DOC) ...) in table order, DEFAULT from
+/// BreedOptions{}.
+SCM prim_breed_option_table() {
+  return guarded("breed-option-table", [&] {
+    const BreedOptions defaults;
+    SCM out = SCM_EOL;
+    for (size_t i = std::size(kBreedOptions); i-- > 0;) {
+      const BreedOption& r = kBreedOptions[i];
+      out = scm_cons(scm_list_4(scm_from_utf8_symbol(r.key), r.read(defaults), scm_from_bool(r.keyword),
+                                scm_from_utf8_string(r.doc)),
+                     out);
+    }
+    return out;
+  });
 }
 
 /// The vector of controllers for `cs`, all over `ops` for `creature`, views into one store.
@@ -159,13 +226,12 @@ SCM prim_breed(SCM seed, SCM generation, SCM pop, SCM fitness, SCM options) {
                             entry("oversize-regenerated", stats.oversize_regenerated));
     // Lineage: one #(OP PARENT-A PARENT-B POINT SUBTREE KOZA REGENERATED) per child, OP elite,
     // reproduction or crossover, a missing parent -1.
-    SCM ops_names[3] = {scm_from_utf8_symbol("elite"), scm_from_utf8_symbol("reproduction"),
-                        scm_from_utf8_symbol("crossover")};
+
     SCM origins = scm_c_make_vector(n, SCM_BOOL_F);
     for (size_t i = 0; i < n; ++i) {
       const Origin& o = stats.origins[i];
       SCM v = scm_c_make_vector(7, SCM_BOOL_F);
-      scm_c_vector_set_x(v, 0, ops_names[static_cast<size_t>(o.op)]);
+      scm_c_vector_set_x(v, 0, scm_from_utf8_symbol(symbol_of(kBreedOpNames, o.op)));
       scm_c_vector_set_x(v, 1, scm_from_int64(o.parents[0]));
       scm_c_vector_set_x(v, 2, scm_from_int64(o.parents[1]));
       scm_c_vector_set_x(v, 3, scm_from_uint32(o.point_mutations));
@@ -288,6 +354,7 @@ void init_population_glue() {
   define_primitive("%sort-fitness", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_sort_fitness));
   define_primitive("%controllers-distinct-count", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_distinct_count));
   define_primitive("%random-controllers", 7, 0, 0, reinterpret_cast<scm_t_subr>(prim_random_controllers));
+  define_primitive("%breed-option-table", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_breed_option_table));
   define_primitive("%breed", 5, 0, 0, reinterpret_cast<scm_t_subr>(prim_breed));
   define_primitive("%string->controller", 3, 0, 0, reinterpret_cast<scm_t_subr>(prim_string_controller));
   define_primitive("%controller-size", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_controller_size));

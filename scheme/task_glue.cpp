@@ -2,13 +2,14 @@
 //
 // A <task-def> is sim's TaskDef (world, creature, scene, episode). It is changed only through
 // (%task-def-with DEF SETTINGS), which returns a new definition; SETTINGS is an alist whose
-// keys are listed in docs/scheme.md ("Task settings") and in settings_of() below.
+// keys are the rows of kTaskSettings below (docs/scheme.md, "Task settings").
 #include "scheme/arguments.hpp"
 #include "scheme/boundary.hpp"
 #include "scheme/glue.hpp"
 #include "scheme/sim_glue.hpp"
 
 #include <cmath>
+#include <iterator>
 
 namespace evo::guile {
 namespace {
@@ -56,180 +57,362 @@ sim::Vec3 vec3_setting(const std::string& key, SCM v) {
   return {d[0], d[1], d[2]};
 }
 
-/// Applies one (KEY . VALUE) setting to `t`.
-void apply_setting(sim::TaskDef& t, const std::string& key, SCM v) {
-  sim::EpisodeDef& e = t.episode;
-  if (key == "max-steps") {
-    e.max_steps = int_setting(key, v, 1, 100000000);
-  } else if (key == "gravity") {
-    if (scm_is_real(v)) t.world.gravity = {0.0, real_setting(key, v), 0.0};
-    else t.world.gravity = vec3_setting(key, v);
-  } else if (key == "step") {
-    t.world.step = real_setting(key, v);
-  } else if (key == "creature") {
-    if (!is_creature(v)) throw UsageError("task setting creature must be a creature");
-    t.creature = creature_of(v).def;
-    if (t.scene.kind == sim::SceneDef::Kind::Beam) {
-      sim::SceneDef s = sim::beam_scene(t.creature);
-      s.beam_width = t.scene.beam_width;
-      s.beam_length = t.scene.beam_length;
-      s.beam_start_z = t.scene.beam_start_z;
-      s.beam_height = t.scene.beam_height;
-      s.creature_offset.y = t.scene.beam_height;
-      s.has_target = t.scene.has_target;
-      s.target = t.scene.target;
-      t.scene = s;
-    }
-  } else if (key == "scene") {
-    const std::string kind = is_name(v) ? to_string(v) : "";
-    if (kind == "ground") t.scene = sim::ground_scene();
-    else if (kind == "beam") t.scene = sim::beam_scene(t.creature);
-    else throw UsageError("task setting scene must be ground or beam");
-  } else if (key == "beam-height") {
-    t.scene.beam_height = real_setting(key, v);
-    if (t.scene.kind == sim::SceneDef::Kind::Beam) t.scene.creature_offset.y = t.scene.beam_height;
-  } else if (key == "beam-width") {
-    t.scene.beam_width = real_setting(key, v);
-  } else if (key == "target") {
-    t.scene.has_target = scm_is_true(v);
-    if (t.scene.has_target) t.scene.target = vec3_setting(key, v);
-  } else if (key == "max-height") {
-    e.max_height_on = scm_is_true(v);
-    if (e.max_height_on) e.max_height_factor = real_setting(key, v);
-  } else if (key == "inactivity") {
-    e.inactivity_on = scm_is_true(v);
-    if (e.inactivity_on) {
-      const long n = scm_ilength(v);
-      const bool lengths = n == 3 && is_name(SCM_CADDR(v)) && to_string(SCM_CADDR(v)) == "body-lengths";
-      if (n != 2 && !lengths)
-        throw UsageError("task setting inactivity must be #f, (PERIOD MIN-MOVE) in metres or "
-                         "(PERIOD MIN-MOVE body-lengths)");
-      e.inactivity_period = int_setting(key, SCM_CAR(v), 1, 100000000);
-      const double move = real_setting(key, SCM_CADR(v));
-      if (move < 0) throw UsageError("task setting inactivity: MIN-MOVE must be >= 0");
-      if (lengths) {
-        e.inactivity_min_move_lengths = move;
-      } else {
-        e.inactivity_min_move = move;
-        e.inactivity_min_move_lengths = 0.0;
-      }
-    }
-  } else if (key == "fallen") {
-    // #f, FRACTION, or (FRACTION contact): the root below FRACTION of the standing height, and
-    // with `contact` also a non-foot body touching the plane or the beam.
-    e.fallen_on = scm_is_true(v);
-    e.fallen_contact_on = false;
-    if (e.fallen_on) {
-      SCM frac = v;
-      if (scm_is_pair(v)) {
-        if (scm_ilength(v) != 2 || !is_name(SCM_CADR(v)) || to_string(SCM_CADR(v)) != "contact")
-          throw UsageError("task setting fallen must be #f, a FRACTION of the standing height or (FRACTION contact)");
-        frac = SCM_CAR(v);
-        e.fallen_contact_on = true;
-      }
-      const double f = real_setting(key, frac);
-      if (!(f > 0 && f <= 1)) throw UsageError("task setting fallen: FRACTION must be in (0, 1]");
-      e.fallen_fraction = f;
-    }
-  } else if (key == "solver") {
-    // step, auto, or (quickstep ITERATIONS): docs/sim.md, "Solver choice".
-    if (is_name(v) && to_string(v) == "step") {
-      t.world.solver = sim::WorldDef::Solver::Step;
-    } else if (is_name(v) && to_string(v) == "auto") {
-      t.world.solver = sim::WorldDef::Solver::Auto;
-    } else if (scm_ilength(v) == 2 && is_name(SCM_CAR(v)) && to_string(SCM_CAR(v)) == "quickstep") {
-      t.world.solver = sim::WorldDef::Solver::QuickStep;
-      t.world.quickstep_iterations = int_setting(key, SCM_CADR(v), 1, 1000);
-    } else {
-      throw UsageError("task setting solver must be step, auto or (quickstep ITERATIONS)");
-    }
-  } else if (key == "nonfoot-contacts") {
-    t.world.nonfoot_contacts_per_pair = int_setting(key, v, 0, 16);
-  } else if (key == "forward") {
-    e.forward_on = scm_is_true(v);
-    if (e.forward_on) e.forward_min = real_setting(key, v);
-  } else if (key == "horizontal") {
-    e.horizontal_on = scm_is_true(v);
-    if (e.horizontal_on) e.horizontal_min = real_setting(key, v);
-  } else if (key == "ground-contact") {
-    e.ground_contact_on = scm_is_true(v);
-  } else if (key == "friction") {
-    // #f is infinite friction (WorldDef::mu < 0, appendix F's dInfinity); a number must be a
-    // real friction coefficient, so a negative one is refused rather than read as infinite.
-    if (scm_is_false(v)) {
-      t.world.mu = -1.0;
-    } else {
-      const double mu = real_setting(key, v);
-      if (mu < 0.0) throw UsageError("task setting friction must be #f (infinite) or a number >= 0");
-      t.world.mu = mu;
-    }
-  } else if (key == "motor-gain") {
-    t.creature.motor_gain = real_setting(key, v);
-  } else if (key == "motor-fmax") {
-    t.creature.motor_fmax = real_setting(key, v);
-  } else if (key == "constraints-fail") {
-    e.constraints_fail = scm_is_true(v);
-  } else if (key == "trace") {
-    if (!is_list_of(v, is_name)) throw UsageError("task setting trace must be a list of channel names");
-    e.trace = to_strings(v);
-  } else if (key == "episode-seconds") {
-    // A wall-clock budget per episode: past it the run ends failed as out-of-time.
-    if (scm_is_false(v)) {
-      e.wall_seconds = 0.0;
-    } else {
-      const double s = real_setting(key, v);
-      if (!(s > 0.0)) throw UsageError("task setting episode-seconds must be #f (no budget) or a number of seconds > 0");
-      e.wall_seconds = s;
-    }
-  } else {
-    throw UsageError("unknown task setting " + key +
-                     "; known: max-steps gravity step creature scene beam-height beam-width target max-height "
-                     "inactivity forward horizontal ground-contact fallen friction motor-gain motor-fmax "
-                     "constraints-fail trace solver nonfoot-contacts episode-seconds");
-  }
+/// The symbols of WorldDef::Solver (quickstep takes an iteration count: (quickstep N)).
+const SymbolName<sim::WorldDef::Solver> kSolverNames[] = {
+    {sim::WorldDef::Solver::Step, "step"},
+    {sim::WorldDef::Solver::QuickStep, "quickstep"},
+    {sim::WorldDef::Solver::Auto, "auto"},
+};
+
+/// The symbols of SceneEnding::Kind, as scene descriptions spell their clauses.
+const SymbolName<sim::SceneEnding::Kind> kEndingNames[] = {
+    {sim::SceneEnding::Kind::Touch, "touch"},
+    {sim::SceneEnding::Kind::Pass, "pass"},
+};
+
+/// A #(w x y z) unit quaternion; throws UsageError otherwise.
+sim::Quat quat_setting(const std::string& what, SCM v) {
+  if (!is_real_sequence(v)) throw UsageError(what + " must be #(w x y z)");
+  std::vector<double> d = to_doubles(v);
+  if (d.size() != 4) throw UsageError(what + " must have four numbers #(w x y z)");
+  const double n = std::sqrt(d[0] * d[0] + d[1] * d[1] + d[2] * d[2] + d[3] * d[3]);
+  if (!std::isfinite(n) || n == 0) throw UsageError(what + " must be a finite, non-zero quaternion");
+  return {d[0] / n, d[1] / n, d[2] / n, d[3] / n};
 }
 
-/// The full settings alist of `t` (every key apply_setting knows but creature). Never raises.
-SCM settings_of(const sim::TaskDef& t) {
-  const sim::EpisodeDef& e = t.episode;
-  auto entry = [](const char* key, SCM v) { return scm_cons(scm_from_utf8_symbol(key), v); };
-  SCM trace = SCM_EOL;
-  for (auto it = e.trace.rbegin(); it != e.trace.rend(); ++it) trace = scm_cons(make_string(*it), trace);
-  SCM items[] = {
-      entry("max-steps", scm_from_int(e.max_steps)),
-      entry("gravity", vec3_to_scm(t.world.gravity)),
-      entry("step", scm_from_double(t.world.step)),
-      entry("scene", scm_from_utf8_symbol(t.scene.kind == sim::SceneDef::Kind::Beam ? "beam" : "ground")),
-      entry("beam-height", scm_from_double(t.scene.beam_height)),
-      entry("beam-width", scm_from_double(t.scene.beam_width)),
-      entry("target", t.scene.has_target ? vec3_to_scm(t.scene.target) : SCM_BOOL_F),
-      entry("max-height", e.max_height_on ? scm_from_double(e.max_height_factor) : SCM_BOOL_F),
-      entry("inactivity", !e.inactivity_on ? SCM_BOOL_F
-                          : e.inactivity_min_move_lengths > 0
-                              ? scm_list_3(scm_from_int(e.inactivity_period),
-                                           scm_from_double(e.inactivity_min_move_lengths),
-                                           scm_from_utf8_symbol("body-lengths"))
-                              : scm_list_2(scm_from_int(e.inactivity_period), scm_from_double(e.inactivity_min_move))),
-      entry("forward", e.forward_on ? scm_from_double(e.forward_min) : SCM_BOOL_F),
-      entry("horizontal", e.horizontal_on ? scm_from_double(e.horizontal_min) : SCM_BOOL_F),
-      entry("ground-contact", scm_from_bool(e.ground_contact_on)),
-      entry("fallen", !e.fallen_on ? SCM_BOOL_F
-                      : e.fallen_contact_on ? scm_list_2(scm_from_double(e.fallen_fraction), scm_from_utf8_symbol("contact"))
-                                            : scm_from_double(e.fallen_fraction)),
-      entry("friction", t.world.mu < 0 ? SCM_BOOL_F : scm_from_double(t.world.mu)),
-      entry("motor-gain", scm_from_double(t.creature.motor_gain)),
-      entry("motor-fmax", scm_from_double(t.creature.motor_fmax)),
-      entry("constraints-fail", scm_from_bool(e.constraints_fail)),
-      entry("trace", trace),
-      entry("episode-seconds", e.wall_seconds > 0 ? scm_from_double(e.wall_seconds) : SCM_BOOL_F),
-      entry("solver", t.world.solver == sim::WorldDef::Solver::Step   ? scm_from_utf8_symbol("step")
-                      : t.world.solver == sim::WorldDef::Solver::Auto ? scm_from_utf8_symbol("auto")
-                          : scm_list_2(scm_from_utf8_symbol("quickstep"), scm_from_int(t.world.quickstep_iterations))),
-      entry("nonfoot-contacts", scm_from_int(t.world.nonfoot_contacts_per_pair)),
-  };
-  SCM out = SCM_EOL;
-  for (size_t i = sizeof items / sizeof items[0]; i-- > 0;) out = scm_cons(items[i], out);
+/// A #(w x y z) vector. Never raises.
+SCM quat_to_scm(const sim::Quat& q) {
+  SCM out = scm_c_make_vector(4, SCM_BOOL_F);
+  scm_c_vector_set_x(out, 0, scm_from_double(q.w));
+  scm_c_vector_set_x(out, 1, scm_from_double(q.x));
+  scm_c_vector_set_x(out, 2, scm_from_double(q.y));
+  scm_c_vector_set_x(out, 3, scm_from_double(q.z));
   return out;
+}
+
+/// The scene of a description (NAME CLAUSE ...), each CLAUSE (floor HEIGHT),
+/// (box TAG #(SX SY SZ) #(X Y Z) [#(W X Y Z)]), (touch TAG EXIT) or (pass #(X Y Z) #(NX NY NZ)
+/// EXIT) (docs/scheme.md, "Scenes"), placed for `c`; throws UsageError on a malformed one.
+sim::SceneDef scene_from_description(SCM v, const sim::CreatureDef& c) {
+  const std::string form = "task setting scene: ";
+  if (scm_ilength(v) < 1 || !is_name(SCM_CAR(v)))
+    throw UsageError(form + "a scene description must be a list (NAME CLAUSE ...)");
+  sim::SceneDef s;
+  s.name = to_string(SCM_CAR(v));
+  if (s.name == "ground" || s.name == "beam")
+    throw UsageError(form + "ground and beam are the built-in scenes; name a described scene otherwise");
+  for (SCM r = SCM_CDR(v); scm_is_pair(r); r = SCM_CDR(r)) {
+    SCM cl = SCM_CAR(r);
+    const long n = scm_ilength(cl);
+    const std::string head = n >= 1 && is_name(SCM_CAR(cl)) ? to_string(SCM_CAR(cl)) : "";
+    auto arg = [&](int i) { return scm_list_ref(cl, scm_from_int(i)); };
+    auto exit_of = [&](SCM e) {
+      sim::ExitReason r{};
+      if (!is_name(e) || !sim::find_exit_reason(to_string(e), &r) || r == sim::ExitReason::Completed)
+        throw UsageError(form + "an ending's exit must be an exit reason's name other than completed");
+      return r;
+    };
+    if (head == "floor" && n == 2) {
+      s.floor_height = real_setting("scene (floor HEIGHT)", arg(1));
+      s.rest_on_floor = true;
+    } else if (head == "box" && (n == 4 || n == 5) && is_name(arg(1))) {
+      sim::SceneBox b;
+      b.tag = to_string(arg(1));
+      b.size = vec3_setting("scene (box TAG SIZE ...)", arg(2));
+      b.position = vec3_setting("scene (box TAG SIZE POSITION)", arg(3));
+      if (n == 5) b.orientation = quat_setting("task setting scene (box ... ORIENTATION)", arg(4));
+      s.boxes.push_back(b);
+    } else if (head == "touch" && n == 3 && is_name(arg(1))) {
+      sim::SceneEnding e;
+      e.kind = sim::SceneEnding::Kind::Touch;
+      e.tag = to_string(arg(1));
+      e.exit = exit_of(arg(2));
+      s.endings.push_back(e);
+    } else if (head == "pass" && n == 4) {
+      sim::SceneEnding e;
+      e.kind = sim::SceneEnding::Kind::Pass;
+      e.tag.clear();
+      e.point = vec3_setting("scene (pass POINT ...)", arg(1));
+      e.normal = vec3_setting("scene (pass POINT NORMAL EXIT)", arg(2));
+      e.exit = exit_of(arg(3));
+      s.endings.push_back(e);
+    } else {
+      throw UsageError(form + "each clause must be (floor HEIGHT), (box TAG #(SX SY SZ) #(X Y Z) [#(W X Y Z)]), "
+                       "(touch TAG EXIT) or (pass #(X Y Z) #(NX NY NZ) EXIT)");
+    }
+  }
+  sim::place_creature(s, c);
+  sim::validate(s);
+  return s;
+}
+
+/// The description of a described scene (the inverse of scene_from_description). Never raises.
+SCM scene_description(const sim::SceneDef& s) {
+  SCM out = SCM_EOL;
+  auto add = [&](SCM clause) { out = scm_cons(clause, out); };
+  add(make_symbol(s.name));
+  if (s.rest_on_floor) add(scm_list_2(scm_from_utf8_symbol("floor"), scm_from_double(s.floor_height)));
+  for (const sim::SceneBox& b : s.boxes) {
+    SCM box = scm_list_4(scm_from_utf8_symbol("box"), make_symbol(b.tag), vec3_to_scm(b.size), vec3_to_scm(b.position));
+    if (b.orientation != sim::Quat{}) box = scm_append(scm_list_2(box, scm_list_1(quat_to_scm(b.orientation))));
+    add(box);
+  }
+  for (const sim::SceneEnding& e : s.endings) {
+    SCM kind = scm_from_utf8_symbol(symbol_of(kEndingNames, e.kind));
+    SCM exit = make_symbol(sim::exit_reason_name(e.exit));
+    add(e.kind == sim::SceneEnding::Kind::Touch ? scm_list_3(kind, make_symbol(e.tag), exit)
+                                                 : scm_list_4(kind, vec3_to_scm(e.point), vec3_to_scm(e.normal), exit));
+  }
+  return scm_reverse(out);
+}
+
+/// The height and width of the scene's beam (the first box tagged "beam"); without one, the
+/// beam scene's defaults (what task-settings has always reported for a ground scene).
+double beam_height_of(const sim::SceneDef& s) {
+  const sim::SceneBox* b = sim::find_box(s, "beam");
+  return b ? b->size.y : sim::kBeamHeight;
+}
+double beam_width_of(const sim::SceneDef& s) {
+  const sim::SceneBox* b = sim::find_box(s, "beam");
+  return b ? b->size.x : sim::kBeamWidth;
+}
+
+/// One task setting: its key, what it accepts (docs/scheme.md, "Task settings", lists the
+/// same), how it changes a TaskDef and how it reads back. The table below is the one place a
+/// setting is defined: %task-def-with, %task-def-settings, the unknown-key error,
+/// (task-setting-names) and make-task's and task-with's keywords all come from it.
+struct TaskSetting {
+  const char* key;   ///< the symbol in a settings alist and the keyword of make-task and task-with
+  const char* doc;   ///< the values it accepts and what they do
+  void (*apply)(sim::TaskDef& t, const std::string& key, SCM v);  ///< throws UsageError on a bad value
+  SCM (*read)(const sim::TaskDef& t);  ///< its value in %task-def-settings; nullptr: not reported
+};
+
+using sim::TaskDef;
+
+const TaskSetting kTaskSettings[] = {
+    {"max-steps", "an integer in [1, 1e8]: the episode length in steps",
+     [](TaskDef& t, const std::string& k, SCM v) { t.episode.max_steps = int_setting(k, v, 1, 100000000); },
+     [](const TaskDef& t) { return scm_from_int(t.episode.max_steps); }},
+    {"gravity", "a real (Y acceleration) or #(X Y Z), m/s^2",
+     [](TaskDef& t, const std::string& k, SCM v) {
+       t.world.gravity = scm_is_real(v) ? sim::Vec3{0.0, real_setting(k, v), 0.0} : vec3_setting(k, v);
+     },
+     [](const TaskDef& t) { return vec3_to_scm(t.world.gravity); }},
+    {"step", "a real: the simulation step in seconds",
+     [](TaskDef& t, const std::string& k, SCM v) { t.world.step = real_setting(k, v); },
+     [](const TaskDef& t) { return scm_from_double(t.world.step); }},
+    {"creature", "a creature; the scene places it again (sim::place_creature)",
+     [](TaskDef& t, const std::string&, SCM v) {
+       if (!is_creature(v)) throw UsageError("task setting creature must be a creature");
+       t.creature = creature_of(v).def;
+       sim::place_creature(t.scene, t.creature);
+     },
+     nullptr},
+    {"scene", "ground, beam, or a scene description (NAME CLAUSE ...)",
+     [](TaskDef& t, const std::string&, SCM v) {
+       const std::string kind = is_name(v) ? to_string(v) : "";
+       if (kind == "ground") t.scene = sim::ground_scene();
+       else if (kind == "beam") t.scene = sim::beam_scene(t.creature);
+       else if (scm_is_pair(v)) t.scene = scene_from_description(v, t.creature);
+       else throw UsageError("task setting scene must be ground, beam or a scene description (NAME CLAUSE ...)");
+     },
+     [](const TaskDef& t) {
+       const std::string& n = t.scene.name;
+       return n == "ground" || n == "beam" ? make_symbol(n) : scene_description(t.scene);
+     }},
+    {"beam-height", "a real: the height of the boxes tagged beam (their top; the creature stands on it)",
+     [](TaskDef& t, const std::string& k, SCM v) {
+       const double h = real_setting(k, v);
+       if (h != beam_height_of(t.scene)) sim::set_beam_height(t.scene, h, t.creature);
+     },
+     [](const TaskDef& t) { return scm_from_double(beam_height_of(t.scene)); }},
+    {"beam-width", "a real: the X extent of the boxes tagged beam",
+     [](TaskDef& t, const std::string& k, SCM v) {
+       const double w = real_setting(k, v);
+       if (w != beam_width_of(t.scene)) sim::set_beam_width(t.scene, w);
+     },
+     [](const TaskDef& t) { return scm_from_double(beam_width_of(t.scene)); }},
+    {"target", "#f or #(X Y Z): a point records track the root's distance to",
+     [](TaskDef& t, const std::string& k, SCM v) {
+       t.scene.has_target = scm_is_true(v);
+       if (t.scene.has_target) t.scene.target = vec3_setting(k, v);
+     },
+     [](const TaskDef& t) { return t.scene.has_target ? vec3_to_scm(t.scene.target) : SCM_BOOL_F; }},
+    {"max-height", "#f or a FACTOR of the standing height the root must stay under",
+     [](TaskDef& t, const std::string& k, SCM v) {
+       t.episode.max_height_on = scm_is_true(v);
+       if (t.episode.max_height_on) t.episode.max_height_factor = real_setting(k, v);
+     },
+     [](const TaskDef& t) {
+       return t.episode.max_height_on ? scm_from_double(t.episode.max_height_factor) : SCM_BOOL_F;
+     }},
+    {"inactivity", "#f, (PERIOD MIN-MOVE) in metres or (PERIOD MIN-MOVE body-lengths)",
+     [](TaskDef& t, const std::string& key, SCM v) {
+       sim::EpisodeDef& e = t.episode;
+       e.inactivity_on = scm_is_true(v);
+       if (!e.inactivity_on) return;
+       const long n = scm_ilength(v);
+       const bool lengths = n == 3 && is_name(SCM_CADDR(v)) && to_string(SCM_CADDR(v)) == "body-lengths";
+       if (n != 2 && !lengths)
+         throw UsageError("task setting inactivity must be #f, (PERIOD MIN-MOVE) in metres or "
+                          "(PERIOD MIN-MOVE body-lengths)");
+       e.inactivity_period = int_setting(key, SCM_CAR(v), 1, 100000000);
+       const double move = real_setting(key, SCM_CADR(v));
+       if (move < 0) throw UsageError("task setting inactivity: MIN-MOVE must be >= 0");
+       if (lengths) {
+         e.inactivity_min_move_lengths = move;
+       } else {
+         e.inactivity_min_move = move;
+         e.inactivity_min_move_lengths = 0.0;
+       }
+     },
+     [](const TaskDef& t) {
+       const sim::EpisodeDef& e = t.episode;
+       return !e.inactivity_on ? SCM_BOOL_F
+              : e.inactivity_min_move_lengths > 0
+                  ? scm_list_3(scm_from_int(e.inactivity_period), scm_from_double(e.inactivity_min_move_lengths),
+                               scm_from_utf8_symbol("body-lengths"))
+                  : scm_list_2(scm_from_int(e.inactivity_period), scm_from_double(e.inactivity_min_move));
+     }},
+    {"forward", "#f or the least (body Z . world Z) allowed",
+     [](TaskDef& t, const std::string& k, SCM v) {
+       t.episode.forward_on = scm_is_true(v);
+       if (t.episode.forward_on) t.episode.forward_min = real_setting(k, v);
+     },
+     [](const TaskDef& t) { return t.episode.forward_on ? scm_from_double(t.episode.forward_min) : SCM_BOOL_F; }},
+    {"horizontal", "#f or the least (body Y . world Y) allowed",
+     [](TaskDef& t, const std::string& k, SCM v) {
+       t.episode.horizontal_on = scm_is_true(v);
+       if (t.episode.horizontal_on) t.episode.horizontal_min = real_setting(k, v);
+     },
+     [](const TaskDef& t) {
+       return t.episode.horizontal_on ? scm_from_double(t.episode.horizontal_min) : SCM_BOOL_F;
+     }},
+    {"ground-contact", "#t or #f: the scene's touch endings are in force (the beam scene's: touching the plane)",
+     [](TaskDef& t, const std::string&, SCM v) { t.episode.ground_contact_on = scm_is_true(v); },
+     [](const TaskDef& t) { return scm_from_bool(t.episode.ground_contact_on); }},
+    {"fallen", "#f, a FRACTION of the standing height in (0, 1], or (FRACTION contact)",
+     [](TaskDef& t, const std::string& key, SCM v) {
+       // The root below FRACTION of the standing height, and with `contact` also a non-foot
+       // body touching the plane or a scene box.
+       sim::EpisodeDef& e = t.episode;
+       e.fallen_on = scm_is_true(v);
+       e.fallen_contact_on = false;
+       if (!e.fallen_on) return;
+       SCM frac = v;
+       if (scm_is_pair(v)) {
+         if (scm_ilength(v) != 2 || !is_name(SCM_CADR(v)) || to_string(SCM_CADR(v)) != "contact")
+           throw UsageError("task setting fallen must be #f, a FRACTION of the standing height or (FRACTION contact)");
+         frac = SCM_CAR(v);
+         e.fallen_contact_on = true;
+       }
+       const double f = real_setting(key, frac);
+       if (!(f > 0 && f <= 1)) throw UsageError("task setting fallen: FRACTION must be in (0, 1]");
+       e.fallen_fraction = f;
+     },
+     [](const TaskDef& t) {
+       const sim::EpisodeDef& e = t.episode;
+       return !e.fallen_on ? SCM_BOOL_F
+              : e.fallen_contact_on ? scm_list_2(scm_from_double(e.fallen_fraction), scm_from_utf8_symbol("contact"))
+                                    : scm_from_double(e.fallen_fraction);
+     }},
+    {"friction", "#f (infinite, appendix F's dInfinity) or a number >= 0",
+     [](TaskDef& t, const std::string& k, SCM v) {
+       // A number must be a real friction coefficient, so a negative one is refused rather
+       // than read as infinite (WorldDef::mu < 0).
+       if (scm_is_false(v)) {
+         t.world.mu = -1.0;
+         return;
+       }
+       const double mu = real_setting(k, v);
+       if (mu < 0.0) throw UsageError("task setting friction must be #f (infinite) or a number >= 0");
+       t.world.mu = mu;
+     },
+     [](const TaskDef& t) { return t.world.mu < 0 ? SCM_BOOL_F : scm_from_double(t.world.mu); }},
+    {"motor-gain", "a real: the joint motors' gain",
+     [](TaskDef& t, const std::string& k, SCM v) { t.creature.motor_gain = real_setting(k, v); },
+     [](const TaskDef& t) { return scm_from_double(t.creature.motor_gain); }},
+    {"motor-fmax", "a real: the joint motors' force limit",
+     [](TaskDef& t, const std::string& k, SCM v) { t.creature.motor_fmax = real_setting(k, v); },
+     [](const TaskDef& t) { return scm_from_double(t.creature.motor_fmax); }},
+    {"constraints-fail", "#t or #f: a constraint exit also fails the run (thesis 5.2's first variant)",
+     [](TaskDef& t, const std::string&, SCM v) { t.episode.constraints_fail = scm_is_true(v); },
+     [](const TaskDef& t) { return scm_from_bool(t.episode.constraints_fail); }},
+    {"trace", "a list of channel names to record each step",
+     [](TaskDef& t, const std::string&, SCM v) {
+       if (!is_list_of(v, is_name)) throw UsageError("task setting trace must be a list of channel names");
+       t.episode.trace = to_strings(v);
+     },
+     [](const TaskDef& t) { return make_string_list(t.episode.trace); }},
+    {"episode-seconds", "#f (no budget) or seconds > 0 of wall clock per episode (past it: out-of-time)",
+     [](TaskDef& t, const std::string& k, SCM v) {
+       if (scm_is_false(v)) {
+         t.episode.wall_seconds = 0.0;
+         return;
+       }
+       const double s = real_setting(k, v);
+       if (!(s > 0.0)) throw UsageError("task setting episode-seconds must be #f (no budget) or a number of seconds > 0");
+       t.episode.wall_seconds = s;
+     },
+     [](const TaskDef& t) { return t.episode.wall_seconds > 0 ? scm_from_double(t.episode.wall_seconds) : SCM_BOOL_F; }},
+    {"solver", "step, auto or (quickstep ITERATIONS) (docs/sim.md, \"Solver choice\")",
+     [](TaskDef& t, const std::string& k, SCM v) {
+       sim::WorldDef::Solver s{};
+       if (is_name(v) && value_of(kSolverNames, to_string(v), &s) && s != sim::WorldDef::Solver::QuickStep) {
+         t.world.solver = s;
+       } else if (scm_ilength(v) == 2 && is_name(SCM_CAR(v)) && value_of(kSolverNames, to_string(SCM_CAR(v)), &s) &&
+                  s == sim::WorldDef::Solver::QuickStep) {
+         t.world.solver = s;
+         t.world.quickstep_iterations = int_setting(k, SCM_CADR(v), 1, 1000);
+       } else {
+         throw UsageError("task setting solver must be step, auto or (quickstep ITERATIONS)");
+       }
+     },
+     [](const TaskDef& t) {
+       SCM name = scm_from_utf8_symbol(symbol_of(kSolverNames, t.world.solver));
+       return t.world.solver == sim::WorldDef::Solver::QuickStep
+                  ? scm_list_2(name, scm_from_int(t.world.quickstep_iterations))
+                  : name;
+     }},
+    {"nonfoot-contacts", "an integer in [0, 16]: contact points per pair for non-foot bodies (0: as feet)",
+     [](TaskDef& t, const std::string& k, SCM v) { t.world.nonfoot_contacts_per_pair = int_setting(k, v, 0, 16); },
+     [](const TaskDef& t) { return scm_from_int(t.world.nonfoot_contacts_per_pair); }},
+};
+
+/// The keys of kTaskSettings, space-separated, for error messages.
+std::string task_setting_keys() {
+  std::string out;
+  for (const TaskSetting& s : kTaskSettings) out += (out.empty() ? "" : " ") + std::string(s.key);
+  return out;
+}
+
+/// Applies one (KEY . VALUE) setting to `t`.
+void apply_setting(sim::TaskDef& t, const std::string& key, SCM v) {
+  for (const TaskSetting& s : kTaskSettings)
+    if (key == s.key) return s.apply(t, key, v);
+  throw UsageError("unknown task setting " + key + "; known: " + task_setting_keys());
+}
+
+/// The full settings alist of `t`: every setting of kTaskSettings that reads back, in table
+/// order. Never raises.
+SCM settings_of(const sim::TaskDef& t) {
+  SCM out = SCM_EOL;
+  for (size_t i = std::size(kTaskSettings); i-- > 0;)
+    if (kTaskSettings[i].read) out = scm_cons(scm_cons(scm_from_utf8_symbol(kTaskSettings[i].key), kTaskSettings[i].read(t)), out);
+  return out;
+}
+
+/// (%task-setting-table): ((KEY DOC REPORTED?) ...) in table order.
+SCM prim_task_setting_table() {
+  return guarded("task-setting-table", [&] {
+    SCM out = SCM_EOL;
+    for (size_t i = std::size(kTaskSettings); i-- > 0;)
+      out = scm_cons(scm_list_3(scm_from_utf8_symbol(kTaskSettings[i].key), scm_from_utf8_string(kTaskSettings[i].doc),
+                                scm_from_bool(kTaskSettings[i].read != nullptr)),
+                     out);
+    return out;
+  });
 }
 
 /// True for an alist of (SYMBOL . VALUE).
@@ -411,6 +594,7 @@ void init_task_glue() {
   define_primitive("%task-def-with", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_task_with));
   define_primitive("%task-def-settings", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_task_settings));
   define_primitive("%task-def-creature", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_task_creature));
+  define_primitive("%task-setting-table", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_task_setting_table));
 }
 
 }  // namespace evo::guile

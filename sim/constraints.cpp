@@ -39,8 +39,6 @@ void validate(const EpisodeDef& e) {
 namespace detail {
 
 ExitReason check_constraints(const EpisodeDef& e, const ConstraintView& s, double last_check[3]) {
-  if (e.ground_contact_on && s.beam && s.ground_touched) return ExitReason::GroundContact;
-  if (s.beam && s.root[2] >= s.beam_end_z) return ExitReason::Crossed;
   if (e.max_height_on && s.root[1] - s.floor_y > e.max_height_factor * s.standing_height) return ExitReason::MaxHeight;
   if (e.forward_on && s.forward < e.forward_min) return ExitReason::Backwards;
   if (e.horizontal_on && s.up < e.horizontal_min) return ExitReason::Horizontal;

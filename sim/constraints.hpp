@@ -33,17 +33,14 @@ struct ConstraintView {
   double floor_y;       ///< height of the surface the creature started on
   double standing_height; ///< CreatureDef::standing_height()
   double inactivity_min_move; ///< the inactivity threshold in metres (EpisodeDef's, or in body lengths)
-  bool nonfoot_touched; ///< a body not among CreatureDef::feet touched the plane or the beam in this step
+  bool nonfoot_touched; ///< a body not among CreatureDef::feet touched the plane or a scene box in this step
   double forward;       ///< body Z axis . world Z
   double up;            ///< body Y axis . world Y
-  bool ground_touched;  ///< the creature touched the ground plane in this step
-  bool beam;            ///< the scene is the balance beam
-  double beam_end_z;    ///< beam scene: Z of the beam's far end
 };
 
-/// Checks the hard constraints in a fixed order (ground contact, then the beam
-/// crossing, which ends a beam run as done, then max height, backwards,
-/// horizontal, fallen, inactivity). `last_check` is the root position at the
+/// Checks the hard constraints in a fixed order (max height, backwards, horizontal,
+/// fallen, inactivity), after the scene's endings (SceneDef::endings), which the episode
+/// checks first. `last_check` is the root position at the
 /// previous inactivity check and is updated at each check. Returns Completed if
 /// the run goes on.
 ExitReason check_constraints(const EpisodeDef& e, const ConstraintView& s, double last_check[3]);

@@ -86,7 +86,9 @@ class Episode {
   void build_scene();
   void collide_environment();
   static void near_self(void* data, dGeomID a, dGeomID b);
-  void add_contacts(dGeomID a, dGeomID b);
+  /// Adds the contact joints of geoms a and b; true if they touch.
+  bool add_contacts(dGeomID a, dGeomID b);
+  ExitReason check_endings(const dReal* root, bool ground_touched) const;
   void step_world(double dt);
   void read_sensors(int step);
   double joint_energy() const;
@@ -111,7 +113,7 @@ class Episode {
   Space env_space_;
   std::vector<Geom> geoms_;
   Geom plane_;
-  Geom beam_;
+  std::vector<Geom> boxes_;               // SceneDef::boxes, in order
 
   std::vector<dJointFeedback> feedback_;  // one per joint, stable addresses
   std::vector<DofLink> dofs_;
@@ -124,7 +126,9 @@ class Episode {
   std::vector<BodyTransform> transforms_;
   std::array<dContact, kMaxContacts> contacts_{};
   dSurfaceParameters surface_{};
-  dReal beam_aabb_[6] = {0, 0, 0, 0, 0, 0};
+  std::vector<std::array<dReal, 6>> box_aabbs_;  // per scene box (static)
+  std::vector<unsigned char> box_touched_;       // per scene box: touched by the creature this step
+  std::vector<std::vector<size_t>> ending_boxes_;  // per Touch ending: the boxes carrying its tag
   bool faulted_ = false;  // an OdeFault interrupted a step
   std::vector<int> contacts_per_pair_;    // per body: contact points against the environment
   int self_contacts_per_pair_ = 4;        // creature against creature (self_collision)
@@ -255,22 +259,39 @@ void Episode::build_creature() {
 void Episode::build_scene() {
   plane_.reset(dCreatePlane(env_space_.get(), 0, 1, 0, 0));
   dGeomSetData(plane_.get(), nullptr);
-  if (sd_.kind == SceneDef::Kind::Beam) {
-    beam_.reset(dCreateBox(env_space_.get(), sd_.beam_width, sd_.beam_height, sd_.beam_length));
-    dGeomSetPosition(beam_.get(), 0.0, sd_.beam_height / 2, sd_.beam_start_z + sd_.beam_length / 2);
-    dGeomSetData(beam_.get(), nullptr);
-    dGeomGetAABB(beam_.get(), beam_aabb_);
+  boxes_.reserve(sd_.boxes.size());
+  box_aabbs_.resize(sd_.boxes.size());
+  box_touched_.assign(sd_.boxes.size(), 0);
+  for (size_t i = 0; i < sd_.boxes.size(); ++i) {
+    const SceneBox& b = sd_.boxes[i];
+    boxes_.emplace_back(dCreateBox(env_space_.get(), b.size.x, b.size.y, b.size.z));
+    dGeomID g = boxes_.back().get();
+    dGeomSetPosition(g, b.position.x, b.position.y, b.position.z);
+    const Quat& q = b.orientation;
+    if (q != Quat{}) {
+      const dQuaternion dq = {q.w, q.x, q.y, q.z};
+      dGeomSetQuaternion(g, dq);
+    }
+    dGeomSetData(g, nullptr);
+    dGeomGetAABB(g, box_aabbs_[i].data());
+  }
+  for (const SceneEnding& e : sd_.endings) {
+    std::vector<size_t> tagged;
+    if (e.kind == SceneEnding::Kind::Touch)
+      for (size_t i = 0; i < sd_.boxes.size(); ++i)
+        if (sd_.boxes[i].tag == e.tag) tagged.push_back(i);
+    ending_boxes_.push_back(std::move(tagged));
   }
 }
 
-void Episode::add_contacts(dGeomID a, dGeomID b) {
+bool Episode::add_contacts(dGeomID a, dGeomID b) {
   const uintptr_t ta = reinterpret_cast<uintptr_t>(dGeomGetData(a));
   const uintptr_t tb = reinterpret_cast<uintptr_t>(dGeomGetData(b));
   // Creature geoms carry 1 + body index, environment geoms 0; the environment is always b.
   const bool env = tb == 0;
   const int max = env && ta > 0 ? contacts_per_pair_[ta - 1] : self_contacts_per_pair_;
   const int n = dCollide(a, b, max, &contacts_[0].geom, sizeof(dContact));
-  if (n <= 0) return;
+  if (n <= 0) return false;
   dWorldID w = world_.get();
   dBodyID ba = dGeomGetBody(a), bb = dGeomGetBody(b);
   for (int i = 0; i < n; ++i) {
@@ -284,24 +305,46 @@ void Episode::add_contacts(dGeomID a, dGeomID b) {
     if (tag > 0) touched_[tag - 1] = 1;
   }
   if (env && ta > 0 && !cd_.is_foot(static_cast<int>(ta - 1))) nonfoot_touched_ = true;
+  return true;
 }
 
-// Creature against environment. The environment is one plane and at most one
-// static box, so a direct loop does what dSpaceCollide2 would (same pairs, in
-// body order) without its bookkeeping: every box is tested against the plane
-// (the box-plane test is cheaper than an AABB test), and against the beam only
-// when their AABBs overlap.
+// Creature against environment. The environment is one plane and a list of
+// static boxes, so a direct loop does what dSpaceCollide2 would (same pairs) without
+// its bookkeeping: every creature box is tested against the plane (the box-plane test
+// is cheaper than an AABB test), then each scene box in order against every creature
+// box whose AABB overlaps it.
 void Episode::collide_environment() {
   for (const Geom& g : geoms_) add_contacts(g.get(), plane_.get());
-  if (!beam_) return;
-  for (const Geom& g : geoms_) {
-    dReal box[6];
-    dGeomGetAABB(g.get(), box);
-    if (box[0] > beam_aabb_[1] || box[1] < beam_aabb_[0] || box[2] > beam_aabb_[3] || box[3] < beam_aabb_[2] ||
-        box[4] > beam_aabb_[5] || box[5] < beam_aabb_[4])
-      continue;
-    add_contacts(g.get(), beam_.get());
+  if (boxes_.empty()) return;
+  std::fill(box_touched_.begin(), box_touched_.end(), 0);
+  for (size_t i = 0; i < boxes_.size(); ++i) {
+    const std::array<dReal, 6>& a = box_aabbs_[i];
+    for (const Geom& g : geoms_) {
+      dReal box[6];
+      dGeomGetAABB(g.get(), box);
+      if (box[0] > a[1] || box[1] < a[0] || box[2] > a[3] || box[3] < a[2] || box[4] > a[5] || box[5] < a[4])
+        continue;
+      if (add_contacts(g.get(), boxes_[i].get())) box_touched_[i] = 1;
+    }
   }
+}
+
+// The scene's endings after a step, in order: the first that fires, or Completed.
+ExitReason Episode::check_endings(const dReal* root, bool ground_touched) const {
+  for (size_t k = 0; k < sd_.endings.size(); ++k) {
+    const SceneEnding& e = sd_.endings[k];
+    if (e.kind == SceneEnding::Kind::Touch) {
+      if (!ed_.ground_contact_on) continue;
+      bool touched = e.tag == "ground" && ground_touched;
+      for (size_t i : ending_boxes_[k]) touched = touched || box_touched_[i];
+      if (touched) return e.exit;
+    } else {
+      const double d = (root[0] - e.point.x) * e.normal.x + (root[1] - e.point.y) * e.normal.y +
+                       (root[2] - e.point.z) * e.normal.z;
+      if (d >= 0) return e.exit;
+    }
+  }
+  return ExitReason::Completed;
 }
 
 void Episode::near_self(void* data, dGeomID a, dGeomID b) {
@@ -495,8 +538,6 @@ RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
   const double inactivity_min_move = ed_.inactivity_min_move_lengths > 0
                                          ? ed_.inactivity_min_move_lengths * cd_.body_length()
                                          : ed_.inactivity_min_move;
-  const bool beam = sd_.kind == SceneDef::Kind::Beam;
-  const double beam_end_z = sd_.beam_start_z + sd_.beam_length;
   const double dt = wd_.step;
   const double gain = cd_.motor_gain, margin = cd_.stop_margin;
   const size_t ndof = dofs_.size();
@@ -607,8 +648,9 @@ RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
       }
     if (sink_) emit_frame(k + 1);
     const ConstraintView view{k + 1, rp, floor_y, standing_height, inactivity_min_move, nonfoot_touched_,
-                              forward, up, ground, beam, beam_end_z};
-    const ExitReason cr = check_constraints(ed_, view, last_check);
+                              forward, up};
+    ExitReason cr = check_endings(rp, ground);
+    if (cr == ExitReason::Completed) cr = check_constraints(ed_, view, last_check);
     if (cr != ExitReason::Completed) {
       exit = cr;
       failed = ed_.constraints_fail;

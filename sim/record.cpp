@@ -10,12 +10,43 @@ namespace {
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-constexpr std::array<ExitReason, 14> kReasons = {
-    ExitReason::Completed, ExitReason::MaxHeight,   ExitReason::Inactive,  ExitReason::Backwards,
-    ExitReason::Horizontal, ExitReason::GroundContact, ExitReason::BadOutput, ExitReason::NonFinite,
-    ExitReason::OutOfBounds, ExitReason::TooFast, ExitReason::Crossed, ExitReason::OutOfTime,
-    ExitReason::Interrupted, ExitReason::Fallen,
+/// The exit reasons in enum order with their canonical names (what records, files and
+/// Scheme symbols spell): one row per reason.
+struct ExitName {
+  ExitReason reason;
+  std::string_view name;
 };
+constexpr std::array<ExitName, 14> kExitNames = {{
+    {ExitReason::Completed, "completed"},
+    {ExitReason::MaxHeight, "max-height"},
+    {ExitReason::Inactive, "inactive"},
+    {ExitReason::Backwards, "backwards"},
+    {ExitReason::Horizontal, "horizontal"},
+    {ExitReason::GroundContact, "ground-contact"},
+    {ExitReason::BadOutput, "bad-output"},
+    {ExitReason::NonFinite, "non-finite"},
+    {ExitReason::OutOfBounds, "out-of-bounds"},
+    {ExitReason::TooFast, "too-fast"},
+    {ExitReason::Crossed, "crossed"},
+    {ExitReason::OutOfTime, "out-of-time"},
+    {ExitReason::Interrupted, "interrupted"},
+    {ExitReason::Fallen, "fallen"},
+}};
+
+constexpr bool in_enum_order() {
+  for (size_t i = 0; i < kExitNames.size(); ++i)
+    if (static_cast<size_t>(kExitNames[i].reason) != i) return false;
+  return true;
+}
+static_assert(in_enum_order(), "kExitNames lists every exit reason once, in enum order");
+static_assert(static_cast<size_t>(ExitReason::Fallen) + 1 == kExitNames.size(), "a new exit reason needs a row");
+
+constexpr std::array<ExitReason, kExitNames.size()> reasons() {
+  std::array<ExitReason, kExitNames.size()> out{};
+  for (size_t i = 0; i < kExitNames.size(); ++i) out[i] = kExitNames[i].reason;
+  return out;
+}
+constexpr std::array<ExitReason, kExitNames.size()> kReasons = reasons();
 
 }  // namespace
 
@@ -26,29 +57,14 @@ bool Quat::operator==(const Quat& o) const {
 }
 
 std::string_view exit_reason_name(ExitReason r) {
-  switch (r) {
-    case ExitReason::Completed: return "completed";
-    case ExitReason::MaxHeight: return "max-height";
-    case ExitReason::Inactive: return "inactive";
-    case ExitReason::Backwards: return "backwards";
-    case ExitReason::Horizontal: return "horizontal";
-    case ExitReason::GroundContact: return "ground-contact";
-    case ExitReason::BadOutput: return "bad-output";
-    case ExitReason::NonFinite: return "non-finite";
-    case ExitReason::OutOfBounds: return "out-of-bounds";
-    case ExitReason::TooFast: return "too-fast";
-    case ExitReason::Crossed: return "crossed";
-    case ExitReason::OutOfTime: return "out-of-time";
-    case ExitReason::Interrupted: return "interrupted";
-    case ExitReason::Fallen: return "fallen";
-  }
-  return "unknown";
+  const size_t i = static_cast<size_t>(r);
+  return i < kExitNames.size() ? kExitNames[i].name : "unknown";
 }
 
 bool find_exit_reason(std::string_view name, ExitReason* out) {
-  for (ExitReason r : kReasons) {
-    if (exit_reason_name(r) == name) {
-      if (out) *out = r;
+  for (const ExitName& e : kExitNames) {
+    if (e.name == name) {
+      if (out) *out = e.reason;
       return true;
     }
   }

@@ -1,4 +1,4 @@
-// Scenes (ground plane, balance beam, target) and bundled tasks.
+// Scenes (the ground plane, static boxes, endings, a target) and the bundled tasks.
 #include <algorithm>
 #include <cmath>
 #include <string>
@@ -36,25 +36,78 @@ double lowest_point(const CreatureDef& c) {
 }  // namespace
 
 SceneDef beam_scene(const CreatureDef& c) {
-  // Lift the creature so that its lowest point rests on the beam's top face
-  // (for the Sims creature, whose lowest point is y = 0: by the beam height).
   SceneDef s;
-  s.kind = SceneDef::Kind::Beam;
-  s.creature_offset = {0.0, s.beam_height - lowest_point(c), 0.0};
+  s.name = "beam";
+  s.floor_height = kBeamHeight;
+  s.rest_on_floor = true;
+  s.boxes.push_back({"beam", {kBeamWidth, kBeamHeight, kBeamLength}, {0.0, kBeamHeight / 2, kBeamStartZ + kBeamLength / 2}, {}});
+  s.endings.push_back({SceneEnding::Kind::Touch, "ground", {}, {0.0, 0.0, 1.0}, ExitReason::GroundContact});
+  s.endings.push_back({SceneEnding::Kind::Pass, "", {0.0, 0.0, kBeamStartZ + kBeamLength}, {0.0, 0.0, 1.0},
+                       ExitReason::Crossed});
+  place_creature(s, c);
   return s;
 }
 
+void place_creature(SceneDef& s, const CreatureDef& c) {
+  // Lift the creature so that its lowest point rests on the floor (for the Sims creature,
+  // whose lowest point is y = 0: by the floor height).
+  if (s.rest_on_floor) s.creature_offset = {0.0, s.floor_height - lowest_point(c), 0.0};
+}
+
+const SceneBox* find_box(const SceneDef& s, std::string_view tag) {
+  for (const SceneBox& b : s.boxes)
+    if (b.tag == tag) return &b;
+  return nullptr;
+}
+
+void set_beam_height(SceneDef& s, double h, const CreatureDef& c) {
+  require(find_box(s, "beam") != nullptr, "scene " + s.name + " has no box tagged beam");
+  for (SceneBox& b : s.boxes)
+    if (b.tag == "beam") {
+      b.size.y = h;
+      b.position.y = h / 2;
+    }
+  s.floor_height = h;
+  place_creature(s, c);
+}
+
+void set_beam_width(SceneDef& s, double w) {
+  require(find_box(s, "beam") != nullptr, "scene " + s.name + " has no box tagged beam");
+  for (SceneBox& b : s.boxes)
+    if (b.tag == "beam") b.size.x = w;
+}
+
 void validate(const SceneDef& s) {
-  require(s.kind == SceneDef::Kind::Ground || s.kind == SceneDef::Kind::Beam, "unknown scene kind");
   auto in = [](double v, double lo, double hi) { return std::isfinite(v) && v >= lo && v <= hi; };
   auto within = [&](Vec3 v, double lim) { return in(v.x, -lim, lim) && in(v.y, -lim, lim) && in(v.z, -lim, lim); };
+  require(!s.name.empty(), "the scene needs a name");
   require(within(s.creature_offset, 1e4), "creature_offset must be finite and within 1e4 on each axis");
+  require(in(s.floor_height, -1e4, 1e4), "floor_height must be in [-1e4, 1e4]");
   require(within(s.target, 1e9), "target must be finite and within 1e9 on each axis");
-  if (s.kind == SceneDef::Kind::Beam) {
-    require(in(s.beam_width, 1e-3, 1e4), "beam_width must be in [1e-3, 1e4]");
-    require(in(s.beam_height, 1e-3, 1e4), "beam_height must be in [1e-3, 1e4]");
-    require(in(s.beam_length, 1e-3, 1e4), "beam_length must be in [1e-3, 1e4]");
-    require(in(s.beam_start_z, -1e4, 1e4), "beam_start_z must be in [-1e4, 1e4]");
+  require(s.boxes.size() <= 10000, "a scene holds at most 10000 boxes");
+  require(s.endings.size() <= 100, "a scene holds at most 100 endings");
+  for (const SceneBox& b : s.boxes) {
+    require(!b.tag.empty() && b.tag != "ground", "a box's tag must be a name other than ground");
+    require(in(b.size.x, 1e-3, 1e4) && in(b.size.y, 1e-3, 1e4) && in(b.size.z, 1e-3, 1e4),
+            "box " + b.tag + ": each extent must be in [1e-3, 1e4]");
+    require(within(b.position, 1e4), "box " + b.tag + ": position must be finite and within 1e4 on each axis");
+    const Quat& q = b.orientation;
+    const double n = q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z;
+    require(std::isfinite(n) && std::fabs(n - 1.0) <= 1e-9, "box " + b.tag + ": orientation must be a unit quaternion");
+  }
+  for (const SceneEnding& e : s.endings) {
+    require(e.kind == SceneEnding::Kind::Touch || e.kind == SceneEnding::Kind::Pass, "unknown ending kind");
+    bool known = false;
+    for (ExitReason r : exit_reasons()) known = known || r == e.exit;
+    require(known && e.exit != ExitReason::Completed, "an ending's exit must be an exit reason other than completed");
+    if (e.kind == SceneEnding::Kind::Touch) {
+      require(e.tag == "ground" || find_box(s, e.tag) != nullptr,
+              "a touch ending names tag " + e.tag + ", which no box carries (nor is it ground)");
+    } else {
+      require(within(e.point, 1e9), "a pass ending's point must be finite and within 1e9 on each axis");
+      require(within(e.normal, 1e9) && (e.normal.x != 0 || e.normal.y != 0 || e.normal.z != 0),
+              "a pass ending's normal must be finite and not zero");
+    }
   }
 }
 

@@ -253,30 +253,70 @@ CreatureDef sims_creature();
 // Scenes
 // ---------------------------------------------------------------------------
 
-/// The environment: a ground plane, optionally a balance beam, optionally a target.
-struct SceneDef {
+enum class ExitReason : uint8_t;  // Results, below
+
+/// One static box of a scene: the environment is the plane y = 0 plus these boxes.
+struct SceneBox {
+  std::string tag;     ///< what endings and settings call it ("beam", "step"; may repeat; never "ground")
+  Vec3 size;           ///< full extents along the box's own X, Y and Z (m)
+  Vec3 position;       ///< centre (m)
+  Quat orientation;    ///< rotation (identity: axis-aligned), a unit quaternion
+};
+
+/// A rule of a scene that ends a run (as a constraint: failed only with
+/// EpisodeDef::constraints_fail). Endings are checked after every step, in list order,
+/// before the constraints of thesis 5.2.
+struct SceneEnding {
   enum class Kind : uint8_t {
-    Ground,  ///< walk task: the plane y = 0 is the floor
-    Beam,    ///< balance task: a raised beam; any contact with the plane ends the run
+    Touch,  ///< a creature body touched a geom tagged `tag` ("ground": the plane) in this step;
+            ///< in force only while EpisodeDef::ground_contact_on
+    Pass,   ///< the root passed the plane through `point` with normal `normal`:
+            ///< (root - point) . normal >= 0
   };
-  Kind kind = Kind::Ground;       ///< which task
+  Kind kind = Kind::Touch;  ///< which rule
+  std::string tag = "ground";  ///< Touch: the tag touched
+  Vec3 point;               ///< Pass: a point of the plane
+  Vec3 normal{0.0, 0.0, 1.0};  ///< Pass: the plane's normal, pointing to the side that ends the run
+  ExitReason exit{};        ///< the record's exit reason when the rule fires (never Completed)
+};
+
+/// The environment: the ground plane y = 0, static boxes, the rules that end a run there,
+/// optionally a target. ground_scene() and beam_scene() are the two built-in values; a
+/// scene of other boxes (steps, a gap, a slope) is built the same way (docs/sim.md, "Scenes").
+struct SceneDef {
+  std::string name = "ground";    ///< what task settings call it ("ground", "beam" or a user's name)
   Vec3 creature_offset;           ///< added to every body's initial position
-  // Beam (Kind::Beam): an axis-aligned box along Z whose top is at beam_height.
-  double beam_width = 2.0;        ///< beam extent along X (m): about the narrowest the arms still reach (docs/tuning.md)
-  double beam_height = 1.0;       ///< height of the beam's top face above the plane (m)
-  double beam_length = 12.0;      ///< beam extent along Z (m)
-  double beam_start_z = -2.0;     ///< Z of the beam's rear end (m): the far end is at z = 10
+  double floor_height = 0.0;      ///< height of the surface the creature starts on (m)
+  bool rest_on_floor = false;     ///< place_creature lifts the creature's lowest point to floor_height
+  std::vector<SceneBox> boxes;    ///< static boxes, collided in this order
+  std::vector<SceneEnding> endings;  ///< rules that end a run, checked in this order
   bool has_target = false;        ///< whether `target` is used
   Vec3 target;                    ///< a target point (records track the root's distance to it)
 };
 
-/// The walk scene: the ground plane, no target.
+/// The beam scene's defaults: a box tagged "beam" along Z, 2 m wide and 12 m long, its top
+/// 1 m above the plane, from z = -2 to z = 10 (docs/tuning.md gives the width's reason).
+inline constexpr double kBeamWidth = 2.0, kBeamHeight = 1.0, kBeamLength = 12.0, kBeamStartZ = -2.0;
+
+/// The walk scene: the ground plane, no boxes, no endings, no target.
 SceneDef ground_scene();
-/// The balance-beam scene for `c`: the beam under the creature, which starts
-/// on it (creature_offset.y lifts the creature's lowest box corner to
-/// beam_height; for the Sims creature that is beam_height). Beam defaults as in SceneDef.
+/// The balance-beam scene for `c`: a box tagged "beam" (the kBeam* defaults) under the
+/// creature, which starts on it (place_creature, with floor_height the beam's top); touching
+/// the plane ends the run (ground-contact), and so does the root passing z = 10, the beam's
+/// far end (crossed).
 SceneDef beam_scene(const CreatureDef& c);
-/// Throws evo::UsageError if the scene's numbers are non-finite or out of range.
+/// The rule for a scene whose creature changes: with rest_on_floor, creature_offset.y lifts
+/// `c`'s lowest box corner to floor_height (x and z stay 0); otherwise the scene is unchanged.
+void place_creature(SceneDef& s, const CreatureDef& c);
+/// Sets the height of the boxes tagged "beam" (top at `h`, bottom on the plane) and the
+/// floor, then places `c`; throws evo::UsageError if the scene has no box tagged "beam".
+void set_beam_height(SceneDef& s, double h, const CreatureDef& c);
+/// Sets the X extent of the boxes tagged "beam"; throws evo::UsageError if there are none.
+void set_beam_width(SceneDef& s, double w);
+/// The first box tagged `tag`, or nullptr.
+const SceneBox* find_box(const SceneDef& s, std::string_view tag);
+/// Throws evo::UsageError if the scene's numbers are non-finite or out of range, a box's
+/// tag is empty or "ground", or an ending names a tag no geom carries.
 void validate(const SceneDef& s);
 
 // ---------------------------------------------------------------------------
@@ -309,7 +349,7 @@ struct EpisodeDef {
   bool horizontal_on = true;          ///< end if (body Y axis . world Y) < horizontal_min
   double horizontal_min = 0.3;        ///< about 72.5 degrees of tilt
 
-  bool ground_contact_on = true;      ///< beam scene: end on any creature contact with the plane
+  bool ground_contact_on = true;      ///< the scene's Touch endings are in force (the beam scene's: touching the plane ends the run)
 
   bool constraints_fail = false;      ///< thesis 5.2's first variant: a constraint exit also fails the run
 
@@ -359,12 +399,12 @@ enum class ExitReason : uint8_t {
   Inactive,       ///< moved less than inactivity_min_move in a period
   Backwards,      ///< forward direction below forward_min
   Horizontal,     ///< up direction below horizontal_min
-  GroundContact,  ///< beam scene: touched the plane
+  GroundContact,  ///< a Touch ending (beam scene: touched the plane)
   BadOutput,      ///< health: a genome value was non-finite or saturated (failed)
   NonFinite,      ///< health: a body's state became non-finite (failed)
   OutOfBounds,    ///< health: a body left max_abs_position (failed)
   TooFast,        ///< health: a body exceeded a speed limit (failed)
-  Crossed,        ///< beam scene: the root passed the beam's far end; the task is done (not failed)
+  Crossed,        ///< a Pass ending (beam scene: the root passed the beam's far end); the task is done
   OutOfTime,      ///< the episode outran EpisodeDef::wall_seconds (failed; depends on the machine)
   Interrupted,    ///< set_episode_interrupt(true) stopped it (failed; Ctrl-C: the record is discarded)
   Fallen,         ///< root below fallen_fraction of standing height, or a non-foot body touched down

@@ -24,7 +24,9 @@ static_assert(sizeof(BodyDef) == 216, "BodyDef changed: list the new field in wi
 static_assert(sizeof(JointDef) == 232, "JointDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(DofDef) == 40, "DofDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(CreatureDef) == 168, "CreatureDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(SceneDef) == 96, "SceneDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(SceneBox) == 112, "SceneBox changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(SceneEnding) == 96, "SceneEnding changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(SceneDef) == 152, "SceneDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(EpisodeDef) == 168, "EpisodeDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(RunRecord) == 200, "RunRecord changed: list the new field in wire.cpp's fields()");
 #endif
@@ -35,6 +37,8 @@ template <class A> void fields(A& a, BodyDef& b);
 template <class A> void fields(A& a, JointDef& j);
 template <class A> void fields(A& a, DofDef& d);
 template <class A> void fields(A& a, CreatureDef& c);
+template <class A> void fields(A& a, SceneBox& b);
+template <class A> void fields(A& a, SceneEnding& e);
 template <class A> void fields(A& a, SceneDef& s);
 template <class A> void fields(A& a, EpisodeDef& e);
 template <class A> void fields(A& a, TaskDef& t);
@@ -178,8 +182,16 @@ void fields(A& a, CreatureDef& c) {
   a(c.stop_fudge), a(c.feet);
 }
 template <class A>
+void fields(A& a, SceneBox& b) {
+  a(b.tag), a(b.size), a(b.position), a(b.orientation);
+}
+template <class A>
+void fields(A& a, SceneEnding& e) {
+  a(e.kind), a(e.tag), a(e.point), a(e.normal), a(e.exit);
+}
+template <class A>
 void fields(A& a, SceneDef& s) {
-  a(s.kind), a(s.creature_offset), a(s.beam_width), a(s.beam_height), a(s.beam_length), a(s.beam_start_z);
+  a(s.name), a(s.creature_offset), a(s.floor_height), a(s.rest_on_floor), a(s.boxes), a(s.endings);
   a(s.has_target), a(s.target);
 }
 template <class A>

@@ -1,5 +1,5 @@
 // viewer/renderer.cpp: draws one frame of a Recording with fixed-function OpenGL: lit boxes
-// for the bodies, the ground grid or the beam, the target, the root's trail and the text
+// for the bodies, the ground grid and the scene's boxes, the target, the root's trail and the text
 // overlay (stb_easy_font quads). GL 1.x/2.1 only, so Mesa's llvmpipe runs it anywhere.
 #include "viewer/viewer.hpp"
 
@@ -79,15 +79,17 @@ void ground(const sim::Vec3& centre) {
   glEnd();
 }
 
-/// The beam scene: a dimmer floor far below and the lit beam box.
-void beam(const sim::SceneDef& s, const sim::Vec3& centre) {
-  ground(centre);
+/// The scene's static boxes (SceneDef::boxes), lit, in one wood colour.
+void scene_boxes(const sim::SceneDef& s) {
   glEnable(GL_LIGHTING);
   glColor3f(0.72f, 0.52f, 0.32f);
-  glPushMatrix();
-  glTranslated(0.0, s.beam_height / 2, s.beam_start_z + s.beam_length / 2);
-  box(s.beam_width, s.beam_height, s.beam_length);
-  glPopMatrix();
+  for (const sim::SceneBox& b : s.boxes) {
+    glPushMatrix();
+    const Mat4 m = pose_matrix({b.position, b.orientation});
+    glMultMatrixf(m.data());
+    box(b.size.x, b.size.y, b.size.z);
+    glPopMatrix();
+  }
 }
 
 /// The target: a red pole with a diamond on top.
@@ -117,7 +119,7 @@ void trail(const Recording& rec, int frame) {
   }
   glEnd();
   glColor3f(0.45f, 0.35f, 0.25f);
-  const double floor_y = rec.scene.kind == sim::SceneDef::Kind::Beam ? rec.scene.beam_height + 0.003 : 0.003;
+  const double floor_y = rec.scene.floor_height + 0.003;
   glBegin(GL_LINE_STRIP);
   for (int i = 0; i <= frame; ++i) {
     const sim::Vec3 p = rec.root_position(i);
@@ -268,8 +270,8 @@ void draw_frame(const Recording& rec, int frame, const Camera& camera, int width
 
   if (options.scene) {
     const sim::Vec3 centre = rec.root_position(frame);
-    if (rec.scene.kind == sim::SceneDef::Kind::Beam) beam(rec.scene, centre);
-    else ground(centre);
+    ground(centre);
+    scene_boxes(rec.scene);
     if (rec.scene.has_target) target(rec.scene.target);
   }
   if (options.trail && !rec.frames.empty()) trail(rec, frame);

@@ -34,7 +34,7 @@ namespace evo::viewer {
 /// A run kept frame by frame: what a Renderer draws.
 struct Recording {
   sim::CreatureDef creature;  ///< the figure (body sizes, names)
-  sim::SceneDef scene;        ///< ground or beam, target
+  sim::SceneDef scene;        ///< the ground plane, boxes, endings, target
   double step = 0.009;        ///< simulation step (s): frame i is at time i * step
   /// Body poses per frame: frames[i][b] is body b at step i (steps + 1 frames).
   std::vector<std::vector<sim::BodyTransform>> frames;
@@ -146,7 +146,7 @@ std::vector<std::string> wrap_overlay_lines(const std::vector<std::string>& line
 /// What a Renderer draws.
 struct RenderOptions {
   bool bodies = true;    ///< the creature's boxes
-  bool scene = true;     ///< ground grid or beam, and the target
+  bool scene = true;     ///< ground grid, the scene's boxes and the target
   bool trail = true;     ///< the root's path up to the frame
   bool overlay = true;   ///< the text overlay
   Caption caption;       ///< the overlay's data

@@ -22,6 +22,7 @@
             parse-error-what
             raise-usage-error
             check-keywords
+            procedure-keywords
             define*/checked
             require-argument))
 

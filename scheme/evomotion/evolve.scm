@@ -129,16 +129,15 @@ hook or another thread."
 ;;; Settings
 
 (define setting-keys
-  '(pop generations seed tournament crossover mutation limit max-size oversize elitism
-        selection init-min init-max dynamic-min))
+  ;; A run's settings: pop, generations, seed, the breeding options (one table, in C++) and
+  ;; dynamic-min.
+  `(pop generations seed ,@(breed-option-names) dynamic-min))
 
 (define (breed-options settings)
   "The breeding options alist of SETTINGS, as the primitives take them: #:limit 'dynamic is
 a size limit at #:max-size (generation 0; see generation-breed-options for the others)."
   (map (lambda (entry) (if (equal? entry '(limit . dynamic)) '(limit . size) entry))
-       (filter (lambda (entry) (memq (car entry) '(tournament crossover mutation limit max-size oversize
-                                                     elitism selection init-min init-max)))
-               settings)))
+       (filter (lambda (entry) (memq (car entry) (breed-option-names))) settings)))
 
 (define (largest-genome-size controller)
   "The node count of CONTROLLER's largest genome."
@@ -632,9 +631,14 @@ SEEDS .. POP-1, individual i drawn from the stream (seed, 0, i, Init)."
                   (take seeds k))
              (vector->list random)))))
 
-(define* (evolve task #:key (pop 500) (generations 50) (seed 1) (threads 0) (tournament 10)
-                 (crossover 0.9) (mutation 0.1) (limit 'size) (max-size 200) (oversize 'mixed)
-                 (elitism 1) (selection 'tournament) (init-min 2) (init-max 6) (dynamic-min 20)
+(define* (evolve task #:key (pop 500) (generations 50) (seed 1) (threads 0)
+                 ;; The breeding options' defaults come from C++'s BreedOptions (one table).
+                 (tournament (breed-option-default 'tournament)) (crossover (breed-option-default 'crossover))
+                 (mutation (breed-option-default 'mutation)) (limit (breed-option-default 'limit))
+                 (max-size (breed-option-default 'max-size)) (oversize (breed-option-default 'oversize))
+                 (elitism (breed-option-default 'elitism)) (selection (breed-option-default 'selection))
+                 (init-min (breed-option-default 'init-min)) (init-max (breed-option-default 'init-max))
+                 (dynamic-min 20)
                  (seeds '()) (checkpoint #f) (keep 3) (on-generation #f) (out #f) (progress #t)
                  (view #f) (overwrite #f) (edits '()) #:allow-other-keys #:rest keywords)
   "Evolve controllers for TASK and return a result (result-best, result-best-fitness,

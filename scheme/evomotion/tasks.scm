@@ -48,7 +48,15 @@
             task-phase
             task-evaluate
             task-settings
+            task-setting-names
+            task-setting-doc
+            task-scene
             task-max-steps
+            make-scene
+            scene-box
+            touch-ending
+            pass-ending
+            steps-scene
             walk-task
             balance-task
             thesis-walk-task
@@ -61,6 +69,9 @@
             simulate
             export-bvh
             random-controller
+            breed-option-names
+            breed-option-default
+            breed-option-doc
             evolution-options)
   #:re-export (<creature>))
 
@@ -156,11 +167,103 @@ cannot stand\")."
   (%task-def-creature (task-def task)))
 
 (define (task-settings task)
-  "The simulator settings of TASK as an alist: max-steps, gravity, step, scene, beam-height,
-beam-width, target, max-height, inactivity, forward, horizontal, ground-contact,
-constraints-fail, trace, episode-seconds. '() for an expression task."
+  "The simulator settings of TASK as an alist, one entry per task setting but creature
+(task-setting-names; docs/scheme.md, \"Task settings\"). '() for an expression task."
   (check-task "task-settings" task)
   (if (task-def task) (%task-def-settings (task-def task)) '()))
+
+(define task-setting-table
+  ;; ((KEY DOC REPORTED?) ...): the simulator's one table of task settings (task_glue.cpp).
+  (%task-setting-table))
+
+(define (task-setting-names)
+  "The keys of every task setting, in the simulator's table order: the keys of a settings
+alist (make-task's #:settings, task-settings) and keywords of make-task and task-with."
+  (map car task-setting-table))
+
+(define (task-setting-doc key)
+  "What the task setting KEY (a symbol) accepts, a string; #f for an unknown key."
+  (let ((row (assq key task-setting-table)))
+    (and row (cadr row))))
+
+(define (task-scene task)
+  "The scene of the simulation task TASK: ground, beam, or a scene description (see make-scene)."
+  (assq-ref (task-settings task) 'scene))
+
+(define (keyword-settings subr proc rest)
+  "The task settings among the keyword arguments REST of PROC (a define* procedure declared
+with #:allow-other-keys), as (KEY . VALUE) in the order given: a keyword that is not PROC's
+own but names a task setting (task-setting-names) is one. Any other keyword is a usage error
+of SUBR naming the valid ones."
+  (let ((own (procedure-keywords proc))
+        (names (task-setting-names)))
+    (let loop ((rest rest) (out '()))
+      (cond ((null? rest) (reverse out))
+            ((not (keyword? (car rest)))
+             (raise-usage-error subr "expected #:KEYWORD VALUE arguments after the required ones, found ~s" (car rest)))
+            ((null? (cdr rest)) (raise-usage-error subr "keyword ~s has no value" (car rest)))
+            ((memq (car rest) own) (loop (cddr rest) out))
+            ((memq (keyword->symbol (car rest)) names)
+             (let ((key (keyword->symbol (car rest))) (value (cadr rest)))
+               (loop (cddr rest) (cons (cons key (if (eq? key 'trace) (trace-names value) value)) out))))
+            (else
+             (raise-usage-error subr "unknown keyword ~s; the keywords of ~a are ~a, and every task setting: ~a"
+                                (car rest) subr
+                                (string-join (map (lambda (k) (format #f "~s" k)) own) " ")
+                                (string-join (map symbol->string names) " ")))))))
+
+(define (trace-names trace)
+  "TRACE's channel names as strings (inputs such as (pos y root) written out)."
+  (if (list? trace) (map (lambda (t) (if (pair? t) (input->string t) t)) trace) trace))
+
+;;; Scenes
+
+(define* (scene-box tag size position #:key (orientation #f))
+  "A static box of a scene: TAG (a symbol endings and settings name it by; not ground), SIZE
+#(SX SY SZ) its full extents, POSITION #(X Y Z) its centre, #:orientation #(W X Y Z) a
+rotation (default: axis-aligned). A clause of make-scene's #:boxes."
+  (if orientation (list 'box tag size position orientation) (list 'box tag size position)))
+
+(define (touch-ending tag exit)
+  "An ending: a creature body touching a geom tagged TAG (ground: the plane) ends the run
+with the exit reason EXIT (a symbol, e.g. ground-contact), while the task's ground-contact
+setting is #t."
+  (list 'touch tag exit))
+
+(define (pass-ending point normal exit)
+  "An ending: the root passing the plane through POINT #(X Y Z) with normal NORMAL (towards
+the side that ends the run) ends it with the exit reason EXIT (e.g. crossed, as the beam's
+far end does: a success)."
+  (list 'pass point normal exit))
+
+(define* (make-scene name #:key (floor #f) (boxes '()) (endings '()))
+  "A scene description for make-task's #:scene: the ground plane plus #:boxes (scene-box
+values), the #:endings (touch-ending and pass-ending values) checked in order after every
+step, and with #:floor H the creature placed with its lowest point at height H (the top of
+what it starts on), else as its definition stands. NAME is a symbol other than ground and
+beam. The simulator checks the description when a task uses it (docs/scheme.md, \"Scenes\")."
+  (unless (and (symbol? name) (not (memq name '(ground beam))))
+    (raise-usage-error "make-scene" "the name must be a symbol other than ground and beam, not ~s" name))
+  (unless (or (not floor) (real? floor))
+    (raise-usage-error "make-scene" "#:floor must be #f or a height, not ~s" floor))
+  (unless (and (list? boxes) (every (lambda (b) (and (pair? b) (eq? (car b) 'box))) boxes))
+    (raise-usage-error "make-scene" "#:boxes must be a list of scene-box values, not ~s" boxes))
+  (unless (and (list? endings) (every (lambda (e) (and (pair? e) (memq (car e) '(touch pass)))) endings))
+    (raise-usage-error "make-scene" "#:endings must be a list of touch-ending and pass-ending values, not ~s" endings))
+  `(,name ,@(if floor `((floor ,floor)) '()) ,@boxes ,@endings))
+
+(define* (steps-scene #:key (count 5) (rise 0.1) (run 1.0) (width 4.0) (start 1.0))
+  "A flight of #:count steps up along +Z, each #:rise high and #:run deep, #:width wide, the
+first at z = #:start: boxes tagged step, stacked so step k's top is k x rise high. The run
+ends as crossed when the root passes the top step's far edge. An example of a scene made of
+boxes alone (examples/steps.scm)."
+  (make-scene 'steps
+              #:boxes (map (lambda (k)
+                             (let ((h (* (+ k 1) rise)))
+                               (scene-box 'step (vector width h run)
+                                          (vector 0.0 (/ h 2) (+ start (* k run) (/ run 2))))))
+                           (iota count))
+              #:endings (list (pass-ending (vector 0.0 0.0 (+ start (* count run))) #(0.0 0.0 1.0) 'crossed))))
 
 (define (task-max-steps task)
   "The episode length of TASK in simulation steps."
@@ -253,12 +356,13 @@ another task."
   ;; Appendix E's primitives, as the thesis ran them.
   '(+ - * / abs iflz > <))
 
-(define*/checked (make-task #:key (name #f) (creature (sims-creature)) (scene 'ground) (max-steps 2500)
+(define* (make-task #:key (name #f) (creature (sims-creature)) (scene 'ground) (max-steps 2500)
                     (constraints 'all) (constraints-fail #f) (gravity -9.81) (target #f) (trace '())
                     (friction 1.0) (motor-gain 20.0) (motor-fmax 50.0) (solver 'auto)
                     (operators default-operator-names) (fitness #f)
-                    (style-points unset) (phase gritz-phase) (settings '()))
-  "A simulation task: CREATURE in SCENE ('ground or 'beam) for at most MAX-STEPS steps with
+                    (style-points unset) (phase gritz-phase) (settings '()) #:allow-other-keys #:rest rest)
+  "A simulation task: CREATURE in SCENE ('ground, 'beam or a make-scene description) for at
+most MAX-STEPS steps with
 the #:constraints (see docs/scheme.md: 'all, 'none or a list such as '(max-height (forward .
 0.5))), #:gravity (Y acceleration, or #(X Y Z)), #:target #(X Y Z) or #f, #:trace channel
 names to record; #:friction the Coulomb friction of every contact (#f: infinite, appendix
@@ -272,9 +376,11 @@ default thesis-base-fitness; #:style-points ((NAME . (lambda (run) PENALTY)) ...
 the fitness times the phase: default-style-points when #:fitness is not given, none ('())
 with a #:fitness of your own (pass #:style-points default-style-points to keep them);
 #:phase (lambda (generation generations) ...), default gritz-phase. #:settings is a raw
-settings alist applied last (keys as task-settings). With a #:name the task is also
-registered; the built-in names (walk-task, balance-task, thesis-walk-task,
-thesis-balance-task) are refused."
+settings alist applied last (keys as task-settings). Every other task setting is a keyword
+too (task-setting-names, e.g. #:beam-height 0.5 or #:episode-seconds 10), applied after
+#:constraints. With a #:name the task is also registered; the built-in names (walk-task,
+balance-task, thesis-walk-task, thesis-balance-task) are refused."
+  (define extra (keyword-settings "make-task" make-task rest))
   (when (and name (memq name builtin-task-names) (find-task name))
     (raise-usage-error "make-task" "~a is a built-in task and cannot be replaced; choose another #:name (or derive a task with (task-with ~a ...))"
                        name name))
@@ -286,11 +392,12 @@ thesis-balance-task) are refused."
                                `((creature . ,creature) (scene . ,scene))))
          (def (%task-def-with base
                               (append `((max-steps . ,max-steps) (gravity . ,gravity) (target . ,target)
-                                        (trace . ,(map (lambda (t) (if (pair? t) (input->string t) t)) trace))
+                                        (trace . ,(trace-names trace))
                                         (friction . ,friction) (motor-gain . ,motor-gain)
                                         (motor-fmax . ,motor-fmax) (solver . ,solver)
                                         (constraints-fail . ,constraints-fail))
                                       (constraint-settings constraints)
+                                      extra
                                       settings)))
          (inputs (%creature-inputs creature))
          (task (%make-task name 'simulation def (%creature-name creature) (%creature-dofs creature)
@@ -318,16 +425,14 @@ constant (0: inputs only). With a #:name the task is also registered."
 
 (define unchanged (list 'unchanged))
 
-(define*/checked (task-with task #:key (name unchanged) (creature unchanged) (scene unchanged)
-                    (max-steps unchanged) (constraints unchanged) (constraints-fail unchanged)
-                    (gravity unchanged) (target unchanged) (trace unchanged)
-                    (friction unchanged) (motor-gain unchanged) (motor-fmax unchanged)
-                    (solver unchanged) (operators unchanged) (fitness unchanged) (style-points unchanged)
-                    (phase unchanged) (settings '()))
-  "A new task: TASK with the given fields changed (same keywords as make-task), e.g.
-(task-with walk-task #:max-steps 500). The name is kept unless #:name is given; a derived task
+(define* (task-with task #:key (name unchanged) (creature unchanged) (scene unchanged)
+                    (constraints unchanged) (operators unchanged) (fitness unchanged) (style-points unchanged)
+                    (phase unchanged) (settings '()) #:allow-other-keys #:rest rest)
+  "A new task: TASK with the given fields changed (same keywords as make-task: every task
+setting, task-setting-names, is one), e.g. (task-with walk-task #:max-steps 500). The name is kept unless #:name is given; a derived task
 is not registered (register-task! it under a new name if a checkpointed run must find it)."
   (define (pick value old) (if (eq? value unchanged) old value))
+  (define extra (keyword-settings "task-with" task-with rest))
   (unless (task? task) (raise-usage-error "task-with" "the first argument must be a task, not ~s" task))
   (if (eq? (task-kind task) 'expression)
       (%make-task (pick name (task-name task)) 'expression #f 'expression (task-dofs task)
@@ -338,17 +443,8 @@ is not registered (register-task! it under a new name if a checkpointed run must
              (def (if (eq? creature unchanged) def (%task-def-with def `((creature . ,creature)))))
              (def (if (eq? scene unchanged) def (%task-def-with def `((scene . ,scene)))))
              (changes (append
-                       (if (eq? max-steps unchanged) '() `((max-steps . ,max-steps)))
-                       (if (eq? gravity unchanged) '() `((gravity . ,gravity)))
-                       (if (eq? target unchanged) '() `((target . ,target)))
-                       (if (eq? trace unchanged) '()
-                           `((trace . ,(map (lambda (t) (if (pair? t) (input->string t) t)) trace))))
-                       (if (eq? constraints-fail unchanged) '() `((constraints-fail . ,constraints-fail)))
-                       (if (eq? friction unchanged) '() `((friction . ,friction)))
-                       (if (eq? motor-gain unchanged) '() `((motor-gain . ,motor-gain)))
-                       (if (eq? motor-fmax unchanged) '() `((motor-fmax . ,motor-fmax)))
-                       (if (eq? solver unchanged) '() `((solver . ,solver)))
                        (if (eq? constraints unchanged) '() (constraint-settings constraints))
+                       extra
                        settings))
              (def (%task-def-with def changes))
              (cr (%task-def-creature def))
@@ -431,16 +527,40 @@ docs/bvh.md for importing into Blender and Houdini."
       (%export-bvh controller (task-def task) file 1 (if (eq? fps unset) 30 fps))
       (%export-bvh controller (task-def task) file stride 0)))
 
-(define* (evolution-options #:key (tournament 10) (crossover 0.9) (mutation 0.1) (limit 'size)
-                            (max-size 200) (oversize 'mixed) (elitism 1) (selection 'tournament)
-                            (init-min 2) (init-max 6) #:allow-other-keys)
-  "The breeding options alist for the given evolve keywords (the others are ignored)."
-  `((tournament . ,tournament) (crossover . ,crossover) (mutation . ,mutation) (limit . ,limit)
-    (max-size . ,max-size) (oversize . ,oversize) (elitism . ,elitism) (selection . ,selection)
-    (init-min . ,init-min) (init-max . ,init-max)))
+(define breed-option-table
+  ;; ((KEY DEFAULT KEYWORD? DOC) ...): the one table of breeding options (population_glue.cpp),
+  ;; DEFAULT read from the C++ BreedOptions{}.
+  (%breed-option-table))
 
-(define*/checked (random-controller task #:key (seed 0) (index 0) (limit 'size) (max-size 200)
-                            (init-min 2) (init-max 6))
+(define (breed-option-names)
+  "The keys of the breeding options evolve takes as keywords and records in a run's settings,
+in table order."
+  (map car (filter caddr breed-option-table)))
+
+(define (breed-option-default key)
+  "The default of the breeding option KEY (a symbol), from the simulator's BreedOptions."
+  (let ((row (assq key breed-option-table)))
+    (unless row
+      (raise-usage-error "breed-option-default" "unknown breeding option ~s; known: ~a" key
+                         (string-join (map (lambda (r) (symbol->string (car r))) breed-option-table) " ")))
+    (cadr row)))
+
+(define (breed-option-doc key)
+  "What the breeding option KEY accepts, a string; #f for an unknown key."
+  (let ((row (assq key breed-option-table)))
+    (and row (cadddr row))))
+
+(define (evolution-options . keywords)
+  "The breeding options alist for the evolve KEYWORDS (#:KEY VALUE ...; the others are
+ignored): every option of breed-option-names in table order, the value given or the default."
+  (map (lambda (key)
+         (let ((given (memq (symbol->keyword key) keywords)))
+           (cons key (if (and given (pair? (cdr given))) (cadr given) (breed-option-default key)))))
+       (breed-option-names)))
+
+(define*/checked (random-controller task #:key (seed 0) (index 0) (limit (breed-option-default 'limit))
+                            (max-size (breed-option-default 'max-size))
+                            (init-min (breed-option-default 'init-min)) (init-max (breed-option-default 'init-max)))
   "A random controller for TASK's creature and operator set: individual #:index of generation 0
 of a run with #:seed (ramped half-and-half over depths #:init-min..#:init-max, within
 #:max-size nodes per genome, or depth with #:limit 'depth)."

@@ -321,7 +321,7 @@ TEST_CASE("the beam scene adds the beam as a static box, and an option turns it 
   const int beam = node_named(with, "beam");
   REQUIRE(beam >= 0);
   CHECK(with.scenes[0].nodes == std::vector<int>{0, beam});
-  CHECK(with.nodes[static_cast<size_t>(beam)].translation[1] == Approx(t.scene.beam_height / 2));
+  CHECK(with.nodes[static_cast<size_t>(beam)].translation[1] == Approx(evo::sim::kBeamHeight / 2));
   GltfWriteOptions o;
   o.scene_geometry = false;
   CHECK(node_named(load(evo::gltf::gltf_bytes(t, k, o), true), "beam") < 0);

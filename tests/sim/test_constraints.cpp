@@ -148,7 +148,7 @@ TEST_CASE("balance beam: resting on the beam is fine, falling off is ground cont
   CHECK(still.final_pos.y == Approx(2.0).margin(0.01));  // on the 1 m beam
 
   // Started with its centre beyond the beam's edge, the creature tips off and touches the ground.
-  t.scene.creature_offset.x = t.scene.beam_width / 2 + 0.3;
+  t.scene.creature_offset.x = find_box(t.scene, "beam")->size.x / 2 + 0.3;
   const RunRecord fall = run_episode(t, constant_controller(t.creature, 0.0));
   CHECK(fall.exit == ExitReason::GroundContact);
   CHECK_FALSE(fall.failed);
@@ -191,7 +191,7 @@ TEST_CASE("target distance is tracked when the scene has a target", "[sim][const
 
 TEST_CASE("balance beam: passing the far end ends the run as crossed, not failed", "[sim][constraints][beam]") {
   TaskDef t = beam_task();
-  const double end = t.scene.beam_start_z + t.scene.beam_length;
+  const double end = kBeamStartZ + kBeamLength;
   CHECK(end == Approx(10.0));
   t.scene.creature_offset.z = end + 0.01;  // the root starts just past the end
   const RunRecord past = run_episode(t, constant_controller(t.creature, 0.0));

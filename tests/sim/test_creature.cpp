@@ -100,18 +100,18 @@ TEST_CASE("sims creature: ODE masses, geometry, joint types and stops", "[sim][c
 
   const BuildReport beam = inspect_build(WorldDef{}, c, beam_scene(c));
   CHECK(beam.environment_geoms == 2);
-  CHECK(beam.bodies[0].position.y == Approx(1.0 + SceneDef{}.beam_height));
+  CHECK(beam.bodies[0].position.y == Approx(1.0 + kBeamHeight));
 
   // The beam scene puts the creature's lowest corner on the beam, wherever it was defined.
   CreatureDef high = c;
   for (BodyDef& b : high.bodies) b.position.y += 0.5;
-  CHECK(beam_scene(high).creature_offset.y == Approx(SceneDef{}.beam_height - 0.5));
+  CHECK(beam_scene(high).creature_offset.y == Approx(kBeamHeight - 0.5));
   CreatureDef turned = c;
   turned.bodies.resize(1);
   turned.joints.clear();
   turned.dofs.clear();
   turned.bodies[0].orientation = axis_angle({0, 0, 1}, std::numbers::pi / 2);  // lying on its side
-  CHECK(beam_scene(turned).creature_offset.y == Approx(SceneDef{}.beam_height - (1.0 - 0.6)));
+  CHECK(beam_scene(turned).creature_offset.y == Approx(kBeamHeight - (1.0 - 0.6)));
 }
 
 TEST_CASE("sims creature: positive angles raise, swing forward and bend forward", "[sim][creature]") {

@@ -41,6 +41,31 @@ TEST_CASE("wire: a task round-trips to the same bytes and the same runs", "[sim]
   CHECK(run_episode(back, c) == run_episode(t, c));
 }
 
+TEST_CASE("wire: a scene's boxes, tags, orientations and endings round-trip", "[sim][wire][scene]") {
+  TaskDef t = beam_task();
+  t.scene.name = "steps";
+  t.scene.boxes.push_back({"step", {1.0, 0.2, 1.0}, {0.5, 0.1, 3.0}, axis_angle({1, 0, 0}, 0.1)});
+  t.scene.endings.push_back({SceneEnding::Kind::Touch, "step", {}, {0, 0, 1}, ExitReason::Fallen});
+  t.scene.endings.push_back({SceneEnding::Kind::Pass, "", {1, 2, 3}, {0, -1, 0}, ExitReason::Crossed});
+  t.episode.max_steps = 50;
+  const std::string b = bytes_of(t);
+  const TaskDef back = decode_task(b);
+  CHECK(bytes_of(back) == b);
+  CHECK(back.scene.name == "steps");
+  REQUIRE(back.scene.boxes.size() == 2);
+  CHECK(back.scene.boxes[1].tag == "step");
+  CHECK(back.scene.boxes[1].orientation == t.scene.boxes[1].orientation);
+  REQUIRE(back.scene.endings.size() == 4);
+  CHECK(back.scene.endings[2].tag == "step");
+  CHECK(back.scene.endings[2].exit == ExitReason::Fallen);
+  CHECK(back.scene.endings[3].normal == Vec3{0, -1, 0});
+  const evo::Controller c = sim_test::gait(t.creature, 7, -0.5, 3.14, false);
+  CHECK(run_episode(back, c) == run_episode(t, c));
+  // A decoded scene is validated: a touch ending of a tag no box carries is refused.
+  t.scene.endings[2].tag = "lava";
+  CHECK_THROWS_AS(decode_task(bytes_of(t)), evo::UsageError);
+}
+
 TEST_CASE("wire: controllers and run records round-trip bit for bit", "[sim][wire]") {
   TaskDef t = walk_task();
   t.episode.max_steps = 150;

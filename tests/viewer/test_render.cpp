@@ -168,7 +168,7 @@ TEST_CASE("the beam scene and a target are drawn", "[viewer]") {
   const Image without = render_image(rec, 0, cam, 320, 240, nothing);
   double px = 0, py = 0;
   // The beam's top face in front of the creature, and the target's diamond.
-  REQUIRE(cam.project({0.0, task.scene.beam_height - 0.05, 2.0}, 320, 240, &px, &py));
+  REQUIRE(cam.project({0.0, evo::sim::kBeamHeight - 0.05, 2.0}, 320, 240, &px, &py));
   CHECK(pixel_distance(with.at(int(px), int(py)), without.at(int(px), int(py))) > 60);
   REQUIRE(cam.project(task.scene.target, 320, 240, &px, &py));
   const auto t = with.at(int(px), int(py));
