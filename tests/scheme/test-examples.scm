@@ -46,6 +46,14 @@
          (test-equal "batch.scm: one row per tournament size and seed" 9 (length rows))
          (test-assert "batch.scm: the swept setting changes the results"
            (> (length (delete-duplicates bests)) 1))))))
- '("balance.scm" "custom-fitness.scm" "hand-seed.scm" "batch.scm"))
+ '("balance.scm" "custom-fitness.scm" "hand-seed.scm" "batch.scm" "steps.scm"))
+
+;; A scene of boxes alone (examples/steps.scm): the run reports its scene's own endings.
+(let* ((out (temp-file "steps"))
+       (r (example "steps.scm" "--pop" "6" "--generations" "1" "--max-steps" "120" "--out" out)))
+  (test-equal "steps.scm succeeds" 0 (car r))
+  (test-assert "and reports the best run" (string-contains (cdr r) "m up in"))
+  (test-assert "run.scm records the described scene"
+    (string-contains (call-with-input-file (string-append out "/run.scm") get-string-all) "steps-and-gap")))
 
 (test-exit "examples")

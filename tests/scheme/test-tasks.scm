@@ -1,5 +1,5 @@
 ;;; Creatures, tasks, simulate, export-bvh, random-controller.
-(use-modules (srfi srfi-64) (ice-9 textual-ports) (evomotion) (harness))
+(use-modules (srfi srfi-64) (srfi srfi-1) (ice-9 textual-ports) (evomotion) (harness))
 
 (test-begin "tasks")
 
@@ -199,5 +199,113 @@
     (test-assert "the motors change the run"
       (not (equal? (run-final-position (simulate c short))
                    (run-final-position (simulate c (task-with short #:motor-fmax 5))))))))
+
+;;; One table per definition struct: task settings and breeding options come from C++.
+
+(define (message-of thunk)
+  "The formatted message of the evomotion condition THUNK raises, or #f."
+  (let ((c (condition-of thunk)))
+    (and c (pair? (cdr c)) (= (length (cdr c)) 4) (string? (caddr c))
+         (apply format #f (caddr c) (or (cadddr c) '())))))
+
+(test-group "task settings: one table"
+  (let ((names (task-setting-names)))
+    (test-assert "every reported setting is a table key, in table order"
+      (equal? (map car (task-settings walk-task)) (filter (lambda (k) (not (eq? k 'creature))) names)))
+    (test-assert "each has a doc" (every string? (map task-setting-doc names)))
+    (test-equal #f (task-setting-doc 'no-such-setting))
+    (let ((c (condition-of (lambda () (task-with walk-task #:settings '((no-such-setting . 1)))))))
+      (test-equal "an unknown key is a usage error" 'evomotion-usage-error (car c))
+      (test-equal "of the procedure" "task-with" (cadr c))
+      (let ((m (message-of (lambda () (task-with walk-task #:settings '((no-such-setting . 1)))))))
+        (test-assert "naming the key and listing every known key from the table"
+          (and (string-contains m "no-such-setting")
+               (every (lambda (k) (string-contains m (symbol->string k))) names))))))
+  ;; Any setting of the table is a keyword of make-task and task-with.
+  (test-equal 0.5 (assq-ref (task-settings (task-with balance-task #:beam-height 0.5)) 'beam-height))
+  (test-equal 4 (assq-ref (task-settings (make-task #:nonfoot-contacts 4)) 'nonfoot-contacts))
+  (test-equal 10.0 (assq-ref (task-settings (task-with walk-task #:episode-seconds 10.0)) 'episode-seconds))
+  (let ((c (condition-of (lambda () (task-with walk-task #:no-such-keyword 1)))))
+    (test-equal "an unknown keyword" 'evomotion-usage-error (car c))
+    (test-equal "task-with" (cadr c)))
+  (test-equal "a bad value names the setting" 'evomotion-usage-error
+    (car (condition-of (lambda () (task-with walk-task #:max-steps 0))))))
+
+(test-group "breeding options: one table, defaults from C++"
+  (test-equal '(tournament crossover mutation limit max-size oversize elitism selection init-min init-max)
+    (breed-option-names))
+  (test-equal '(10 0.9 0.1 size 200 mixed 1 tournament 2 6) (map breed-option-default (breed-option-names)))
+  (test-assert (string? (breed-option-doc 'buffer)))
+  (test-equal "evolution-options: defaults, then what is given, in table order"
+    '((tournament . 3) (crossover . 0.9) (mutation . 0.1) (limit . depth) (max-size . 200) (oversize . mixed)
+      (elitism . 1) (selection . tournament) (init-min . 2) (init-max . 6))
+    (evolution-options #:limit 'depth #:tournament 3 #:pop 7))
+  (test-equal "an unknown option names the procedure" "breed-option-default"
+    (cadr (condition-of (lambda () (breed-option-default 'no-such-option))))))
+
+;;; Scenes made of boxes, with endings, need no C++.
+
+(define still-controller
+  (make-controller (map (lambda (d) (cons d (string->genome "0"))) (creature-dofs sims))))
+
+(test-group "scenes: the beam is a scene value"
+  (test-equal 'beam (task-scene balance-task))
+  (test-equal 'ground (task-scene walk-task))
+  ;; A described copy of the beam scene runs the same as the built-in one.
+  (let* ((beam (make-scene 'my-beam #:floor 1.0
+                           #:boxes (list (scene-box 'beam #(2.0 1.0 12.0) #(0.0 0.5 4.0)))
+                           #:endings (list (touch-ending 'ground 'ground-contact)
+                                           (pass-ending #(0.0 0.0 10.0) #(0.0 0.0 1.0) 'crossed))))
+         (short-beam (task-with balance-task #:max-steps 300))
+         (mine (task-with short-beam #:scene beam)))
+    (test-equal "the description reads back" beam (task-scene mine))
+    (test-equal "and runs bit for bit as the built-in beam"
+      (run-trajectory-hash (simulate still-controller short-beam))
+      (run-trajectory-hash (simulate still-controller mine)))
+    (test-equal "task-settings round-trip through #:settings (checkpoints, .gp metadata)"
+      (task-settings mine) (task-settings (task-with walk-task #:settings (task-settings mine))))))
+
+(test-group "scenes: steps, a gap and a slope"
+  (let* ((steps (steps-scene #:count 3 #:rise 0.2 #:start 1.0))
+         (task (make-task #:scene steps #:max-steps 200 #:constraints '(max-height))))
+    (test-equal "three boxes tagged step" 3
+      (length (filter (lambda (c) (and (eq? (car c) 'box) (eq? (cadr c) 'step))) (cdr (task-scene task)))))
+    (test-equal "standing still before the steps runs to the end" 'completed
+      (run-exit-reason (simulate still-controller task))))
+  ;; A gap: two platforms, the creature placed over the gap falls to the plane.
+  (let* ((gap (lambda (x) (make-scene 'gap #:floor 0.5
+                                      #:boxes (list (scene-box 'platform #(6.0 0.5 4.0) #(0.0 0.25 0.0))
+                                                    (scene-box 'platform #(6.0 0.5 4.0) (vector 0.0 0.25 (+ 4.0 x))))
+                                      #:endings (list (touch-ending 'ground 'ground-contact)))))
+         (on (make-task #:scene (gap 1.0) #:max-steps 200 #:constraints '(ground-contact)))
+         (r (simulate still-controller on)))
+    (test-equal "on the platform nothing ends the run" 'completed (run-exit-reason r))
+    (test-equal "no contact with the plane" 0 (apply + (run-ground-contacts r))))
+  (let* ((gap (make-scene 'hole #:floor 0.5
+                          #:boxes (list (scene-box 'platform #(6.0 0.5 4.0) #(0.0 0.25 -3.0))
+                                        (scene-box 'platform #(6.0 0.5 4.0) #(0.0 0.25 3.0)))
+                          #:endings (list (touch-ending 'ground 'ground-contact))))
+         (task (make-task #:scene gap #:max-steps 300 #:constraints '(ground-contact)))
+         (r (simulate still-controller task)))
+    (test-equal "over the gap it falls to the plane: ground-contact" 'ground-contact (run-exit-reason r))
+    (test-equal "ground-contact #f switches the touch ending off" 'completed
+      (run-exit-reason (simulate still-controller (task-with task #:ground-contact #f)))))
+  ;; A slope: one turned box.
+  (let* ((slope (make-scene 'slope #:floor 1.0
+                            #:boxes (list (scene-box 'ramp #(6.0 0.2 10.0) #(0.0 0.9 0.0)
+                                                     #:orientation #(0.9990482 -0.0436194 0.0 0.0)))
+                            #:endings (list (touch-ending 'ground 'ground-contact))))
+         (task (make-task #:scene slope #:max-steps 100 #:constraints '(ground-contact) #:friction #f)))
+    (test-equal "a turned box holds the creature up" 'completed (run-exit-reason (simulate still-controller task)))
+    (test-assert "its orientation reads back"
+      (= 5 (length (car (filter (lambda (c) (eq? (car c) 'box)) (cdr (task-scene task))))))))
+  ;; Bad descriptions are usage errors of the procedure, naming what is wrong.
+  (test-equal "make-scene refuses a built-in name" 'evomotion-usage-error
+    (car (condition-of (lambda () (make-scene 'beam)))))
+  (let ((m (message-of (lambda () (make-task #:scene (make-scene 'bad #:endings (list (touch-ending 'lava 'fallen))))))))
+    (test-assert "an ending of a tag no box carries" (and m (string-contains m "lava"))))
+  (let ((m (message-of (lambda ()
+                          (make-task #:scene (make-scene 'bad #:endings (list (touch-ending 'ground 'no-such-exit))))))))
+    (test-assert "an unknown exit name" (and m (string-contains m "exit reason")))))
 
 (test-exit "tasks")
