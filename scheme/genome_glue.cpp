@@ -50,9 +50,9 @@ Rng experiment_rng(SCM seed) { return Rng::stream(to_u64(seed), 0, 0, Purpose::E
 /// 'size or 'depth.
 LimitType to_limit_type(SCM sym) {
   const std::string name = to_string(sym);
-  if (name == "size") return LimitType::Size;
-  if (name == "depth") return LimitType::Depth;
-  throw UsageError("#:limit-type must be size or depth, not " + name);
+  LimitType t{};
+  if (!value_of(kLimitNames, name, &t)) throw UsageError("#:limit-type must be " + symbols_of(kLimitNames) + ", not " + name);
+  return t;
 }
 
 /// (%string->genome TEXT OPS)

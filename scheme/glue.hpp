@@ -11,6 +11,7 @@
 #include <libguile.h>
 
 #include "interp/interp.hpp"
+#include "scheme/arguments.hpp"
 
 #include <memory>
 #include <string>
@@ -91,5 +92,8 @@ void init_genome_glue();
 void init_controller_glue();
 /// Defines the creature-input primitives (%creature-inputs, %known-creatures).
 void init_creature_inputs();
+
+/// The symbols of interp's LimitType (genome limits: #:limit, #:limit-type).
+inline constexpr SymbolName<LimitType> kLimitNames[] = {{LimitType::Size, "size"}, {LimitType::Depth, "depth"}};
 
 }  // namespace evo::guile

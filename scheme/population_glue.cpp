@@ -45,7 +45,6 @@ double share_option(const std::string& key, SCM v) {
 }
 
 /// The symbols of the breeding enums (one table each).
-const SymbolName<LimitType> kLimitNames[] = {{LimitType::Size, "size"}, {LimitType::Depth, "depth"}};
 const SymbolName<OversizePolicy> kOversizeNames[] = {
     {OversizePolicy::Koza, "koza"}, {OversizePolicy::Regenerate, "regenerate"}, {OversizePolicy::Mixed, "mixed"}};
 const SymbolName<Selection> kSelectionNames[] = {{Selection::Tournament, "tournament"}, {Selection::Roulette, "roulette"}};

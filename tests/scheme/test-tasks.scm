@@ -221,6 +221,17 @@
         (test-assert "naming the key and listing every known key from the table"
           (and (string-contains m "no-such-setting")
                (every (lambda (k) (string-contains m (symbol->string k))) names))))))
+  ;; The docs list every setting of the table (docs/scheme.md, "Task settings").
+  (let* ((docs (call-with-input-file (string-append (dirname (dirname (data-file "x"))) "/../docs/scheme.md")
+                 get-string-all))
+         (from (string-contains docs "#### Task settings"))
+         (to (and from (string-contains docs "#### Scenes" from)))
+         (section (and to (substring docs from to))))
+    (test-assert "docs/scheme.md has the Task settings section" section)
+    (for-each (lambda (k)
+                (test-assert (format #f "docs/scheme.md lists the task setting ~a" k)
+                  (and section (string-contains section (format #f "`~a`" k)))))
+              (task-setting-names)))
   ;; Any setting of the table is a keyword of make-task and task-with.
   (test-equal 0.5 (assq-ref (task-settings (task-with balance-task #:beam-height 0.5)) 'beam-height))
   (test-equal 4 (assq-ref (task-settings (make-task #:nonfoot-contacts 4)) 'nonfoot-contacts))
