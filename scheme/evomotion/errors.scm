@@ -105,6 +105,8 @@ MESSAGE formatted by `format' with ARGS."
 
 (define (procedure-keywords proc)
   "The keywords of the define* procedure PROC (cached)."
+  (unless (procedure? proc)
+    (raise-usage-error "procedure-keywords" "the argument must be a procedure, not ~s" proc))
   (or (hashq-ref keyword-cache proc)
       (let ((keys (map car (or (assq-ref (procedure-arguments proc) 'keyword) '()))))
         (hashq-set! keyword-cache proc keys)
