@@ -22,6 +22,7 @@
             parse-error-what
             raise-usage-error
             check-keywords
+            procedure-keywords
             define*/checked
             require-argument))
 
@@ -104,6 +105,8 @@ MESSAGE formatted by `format' with ARGS."
 
 (define (procedure-keywords proc)
   "The keywords of the define* procedure PROC (cached)."
+  (unless (procedure? proc)
+    (raise-usage-error "procedure-keywords" "the argument must be a procedure, not ~s" proc))
   (or (hashq-ref keyword-cache proc)
       (let ((keys (map car (or (assq-ref (procedure-arguments proc) 'keyword) '()))))
         (hashq-set! keyword-cache proc keys)

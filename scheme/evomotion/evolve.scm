@@ -75,22 +75,20 @@ hook or another thread."
   (%raise-interrupt))
 
 (define setting-keys
-  '(pop generations seed tournament crossover mutation limit max-size oversize elitism
-        selection init-min init-max dynamic-min mutation-scope buffer-of))
+  ;; A run's settings: pop, generations, seed, the breeding options (one table, in C++) and
+  ;; dynamic-min.
+  `(pop generations seed ,@(breed-option-names) dynamic-min))
 
 (define breeding-keys
-  ;; The evolve keywords a #:breeding preset may set (thesis-breeding).
-  '(tournament crossover mutation mutation-scope limit max-size buffer-of oversize elitism
-               selection init-min init-max dynamic-min))
+  ;; The evolve keywords a #:breeding preset may set (thesis-breeding): the breeding options
+  ;; and dynamic-min.
+  `(,@(breed-option-names) dynamic-min))
 
 (define (breed-options settings)
   "The breeding options alist of SETTINGS, as the primitives take them: #:limit 'dynamic is
 a size limit at #:max-size (generation 0; see generation-breed-options for the others)."
   (map (lambda (entry) (if (equal? entry '(limit . dynamic)) '(limit . size) entry))
-       (filter (lambda (entry) (memq (car entry) '(tournament crossover mutation limit max-size oversize
-                                                     elitism selection init-min init-max
-                                                     mutation-scope buffer-of)))
-               settings)))
+       (filter (lambda (entry) (memq (car entry) (breed-option-names))) settings)))
 
 (define (largest-genome-size controller)
   "The node count of CONTROLLER's largest genome."
@@ -351,10 +349,15 @@ SEEDS .. POP-1, individual i drawn from the stream (seed, 0, i, Init)."
                                 entry))
             breeding))
 
-(define*/checked (evolve task #:key (pop 500) (generations 50) (seed 1) (threads 0) (tournament 10)
-                 (crossover 0.9) (mutation 0.1) (limit 'size) (max-size 200) (oversize 'mixed)
-                 (elitism 1) (selection 'tournament) (init-min 2) (init-max 6) (dynamic-min 20)
-                 (mutation-scope 'genome) (buffer-of 'limit) (breeding '())
+(define*/checked (evolve task #:key (pop 500) (generations 50) (seed 1) (threads 0)
+                 ;; The breeding options' defaults come from C++'s BreedOptions (one table).
+                 (tournament (breed-option-default 'tournament)) (crossover (breed-option-default 'crossover))
+                 (mutation (breed-option-default 'mutation)) (limit (breed-option-default 'limit))
+                 (max-size (breed-option-default 'max-size)) (oversize (breed-option-default 'oversize))
+                 (elitism (breed-option-default 'elitism)) (selection (breed-option-default 'selection))
+                 (init-min (breed-option-default 'init-min)) (init-max (breed-option-default 'init-max))
+                 (dynamic-min 20) (mutation-scope (breed-option-default 'mutation-scope))
+                 (buffer-of (breed-option-default 'buffer-of)) (breeding '())
                  (seeds '()) (checkpoint #f) (keep 3) (on-generation #f) (out #f) (progress #t)
                  (view #f) (overwrite #f) (edits '()) #:allow-other-keys #:rest keywords)
   "Evolve controllers for TASK and return a result (result-best, result-best-fitness,
@@ -397,7 +400,8 @@ runs\"), applied at their generations: the replay of a run steered live."
                               (if (or (memq (symbol->keyword key) keywords) (not (assq key breeding)))
                                   value
                                   (assq-ref breeding key)))
-                            breeding-keys
+                            '(tournament crossover mutation mutation-scope limit max-size buffer-of oversize elitism
+                              selection init-min init-max dynamic-min)
                             (list tournament crossover mutation mutation-scope limit max-size buffer-of
                                   oversize elitism selection init-min init-max dynamic-min)))))
   (check-evolve-arguments pop generations seed tournament crossover mutation limit max-size oversize
@@ -415,11 +419,9 @@ runs\"), applied at their generations: the replay of a run steered live."
                     ,@(evolution-options #:tournament tournament #:crossover crossover #:mutation mutation
                                          #:limit limit #:max-size max-size #:oversize oversize
                                          #:elitism elitism #:selection selection
-                                         #:init-min init-min #:init-max init-max)
-                    ,@(if (eq? limit 'dynamic) `((dynamic-min . ,dynamic-min)) '())
-                    ;; recorded only when not the default, so older checkpoints read the same
-                    ,@(if (eq? mutation-scope 'genome) '() `((mutation-scope . ,mutation-scope)))
-                    ,@(if (eq? buffer-of 'limit) '() `((buffer-of . ,buffer-of))))
+                                         #:init-min init-min #:init-max init-max
+                                         #:mutation-scope mutation-scope #:buffer-of buffer-of)
+                    ,@(if (eq? limit 'dynamic) `((dynamic-min . ,dynamic-min)) '()))
                                        edits)))
     (let* ((start (get-internal-real-time))
            (result (with-checkpoint-directory checkpoint "evolve"
