@@ -15,6 +15,8 @@
 #include <utility>
 #include <vector>
 
+#include "interp/primitive_table.hpp"
+
 namespace evo {
 
 // ---------------------------------------------------------------------------
@@ -96,21 +98,12 @@ class Rng {
 // Primitives and operator sets
 // ---------------------------------------------------------------------------
 
-/// Every primitive the interpreter knows. Semantics are in docs/interp.md.
+/// Every primitive the interpreter knows, one per row of EVO_PRIMITIVES
+/// (interp/primitive_table.hpp), in the table's order. Semantics are in docs/interp.md.
 enum class Op : uint8_t {
-  Add,   ///< (+ a b)
-  Sub,   ///< (- a b)
-  Mul,   ///< (* a b)
-  Div,   ///< (/ a b): protected; 1 when |b| < kDivEpsilon
-  Abs,   ///< (abs a)
-  Iflz,  ///< (iflz c a b): a if c < 0, else b
-  Gt,    ///< (> a b): 1 if a > b, else 0
-  Lt,    ///< (< a b): 1 if a < b, else 0
-  Sin,   ///< (sin a), optional
-  Cos,   ///< (cos a), optional
-  Min,   ///< (min a b), optional
-  Max,   ///< (max a b), optional
-  Neg,   ///< (neg a), optional
+#define EVO_OP_ENUMERATOR(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE) NAME,
+  EVO_PRIMITIVES(EVO_OP_ENUMERATOR)
+#undef EVO_OP_ENUMERATOR
   Count_ ///< number of primitives; not a primitive
 };
 
@@ -128,17 +121,18 @@ struct Primitive {
 
 /// The registry of all built-in primitives, indexed by Op.
 const std::vector<Primitive>& primitives();
+namespace detail {
+/// Every primitive's arity, indexed by Op.
+inline constexpr int kArity[] = {
+#define EVO_OP_ARITY(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE) ARITY,
+    EVO_PRIMITIVES(EVO_OP_ARITY)
+#undef EVO_OP_ARITY
+};
+}  // namespace detail
 /// The arity of `op`, as primitive(op).arity, without the registry lookup (for per-node
 /// loops); -1 for an invalid opcode (primitive(op) throws for it).
 constexpr int arity_of(Op op) {
-  switch (op) {
-    case Op::Abs: case Op::Sin: case Op::Cos: case Op::Neg: return 1;
-    case Op::Add: case Op::Sub: case Op::Mul: case Op::Div: case Op::Gt: case Op::Lt: case Op::Min: case Op::Max:
-      return 2;
-    case Op::Iflz: return 3;
-    case Op::Count_: break;
-  }
-  return -1;
+  return static_cast<size_t>(op) < static_cast<size_t>(Op::Count_) ? detail::kArity[static_cast<size_t>(op)] : -1;
 }
 /// The registry entry of one opcode.
 const Primitive& primitive(Op op);

@@ -1,22 +1,22 @@
-// evomotion interp: the primitive registry, protected semantics and operator sets.
+// evomotion interp: the primitive registry and apply(), both generated from the primitive
+// table (interp/primitive_table.hpp), and operator sets.
 #include <cmath>
 
 #include "interp/interp.hpp"
+#include "interp/primitive_forms.hpp"
 
 namespace evo {
 
 namespace {
 
-/// Clamps a value to [-kValueLimit, kValueLimit]. The same expression is used
-/// by the compiled Program so both give bit-identical results.
-inline double clamp_value(double v) { return v < -kValueLimit ? -kValueLimit : (v > kValueLimit ? kValueLimit : v); }
+using detail::clamp_value;
 
-/// Builds the registry, indexed by Op.
+/// Builds the registry, indexed by Op: one entry per row of the primitive table.
 std::vector<Primitive> make_registry() {
   return {
-      {Op::Add, "+", 2},   {Op::Sub, "-", 2},   {Op::Mul, "*", 2},     {Op::Div, "/", 2},     {Op::Abs, "abs", 1},
-      {Op::Iflz, "iflz", 3}, {Op::Gt, ">", 2},  {Op::Lt, "<", 2},      {Op::Sin, "sin", 1},   {Op::Cos, "cos", 1},
-      {Op::Min, "min", 2}, {Op::Max, "max", 2}, {Op::Neg, "neg", 1},
+#define EVO_REGISTRY_ENTRY(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE) {Op::NAME, TEXT, ARITY},
+      EVO_PRIMITIVES(EVO_REGISTRY_ENTRY)
+#undef EVO_REGISTRY_ENTRY
   };
 }
 
@@ -53,25 +53,28 @@ bool find_primitive(std::string_view name, Op* out) {
   return false;
 }
 
-double apply(Op op, const double* a) {
+// The arguments a primitive's expressions see, by arity.
+#define EVO_ARGS_1 const double a = args[0]
+#define EVO_ARGS_2 const double a = args[0], b = args[1]
+#define EVO_ARGS_3 const double a = args[0], b = args[1], c = args[2]
+
+double apply(Op op, const double* args) {
   switch (op) {
-    case Op::Add: return clamp_value(a[0] + a[1]);
-    case Op::Sub: return clamp_value(a[0] - a[1]);
-    case Op::Mul: return clamp_value(a[0] * a[1]);
-    case Op::Div: return std::fabs(a[1]) < kDivEpsilon ? 1.0 : clamp_value(a[0] / a[1]);
-    case Op::Abs: return std::fabs(a[0]);
-    case Op::Iflz: return a[0] < 0.0 ? a[1] : a[2];
-    case Op::Gt: return a[0] > a[1] ? 1.0 : 0.0;
-    case Op::Lt: return a[0] < a[1] ? 1.0 : 0.0;
-    case Op::Sin: return std::sin(a[0]);
-    case Op::Cos: return std::cos(a[0]);
-    case Op::Min: return a[1] < a[0] ? a[1] : a[0];
-    case Op::Max: return a[0] < a[1] ? a[1] : a[0];
-    case Op::Neg: return -a[0];
+#define EVO_APPLY_CASE(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE) \
+  case Op::NAME: {                                                          \
+    EVO_ARGS_##ARITY;                                                       \
+    return REF;                                                             \
+  }
+    EVO_PRIMITIVES(EVO_APPLY_CASE)
+#undef EVO_APPLY_CASE
     case Op::Count_: break;
   }
   throw UsageError("apply: invalid opcode " + std::to_string(static_cast<int>(op)));
 }
+
+#undef EVO_ARGS_1
+#undef EVO_ARGS_2
+#undef EVO_ARGS_3
 
 bool OperatorSet::has(Op op) const {
   for (Op o : ops)

@@ -1,75 +1,20 @@
 // evomotion interp: evaluation. eval_reference is the plain recursive tree walk
 // over apply(); Program is a compiled stack machine that must agree with it
-// bit for bit (checked by tests/interp/test_program.cpp).
+// bit for bit (checked by tests/interp/test_program.cpp). Both take every primitive's
+// forms from the primitive table (interp/primitive_table.hpp).
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
-#if defined(__SSE2__)
-#include <emmintrin.h>
-#endif
 
 #include "interp/interp.hpp"
+#include "interp/primitive_forms.hpp"
 
 namespace evo {
 
 namespace {
 
-/// Clamps to [-kValueLimit, kValueLimit]; the same expression as in operators.cpp.
-inline double clamp_value(double v) { return v < -kValueLimit ? -kValueLimit : (v > kValueLimit ? kValueLimit : v); }
-
-/// An input or constant as the evaluators see it: non-finite -> 0, then clamped.
-inline double sanitize(double x) { return std::isfinite(x) ? clamp_value(x) : 0.0; }
-
-// Branch-free forms of the primitives for the compiled loop. GCC turns the
-// plain ternaries above into data-dependent jumps, which mispredict on every
-// other evaluation; with SSE2 the same functions are written with min/max/
-// compare-and-mask instructions. Each has exactly the value of its plain
-// counterpart in apply() for every finite argument (and every input, for
-// fast_sanitize); test_program.cpp checks this bit for bit.
-#if defined(__SSE2__)
-/// SSE2 minsd: a < b ? a : b.
-inline double min_sd(double a, double b) { return _mm_cvtsd_f64(_mm_min_sd(_mm_set_sd(a), _mm_set_sd(b))); }
-/// SSE2 maxsd: a > b ? a : b.
-inline double max_sd(double a, double b) { return _mm_cvtsd_f64(_mm_max_sd(_mm_set_sd(a), _mm_set_sd(b))); }
-/// `cond_mask ? x : 0.0` where cond_mask is an all-ones/all-zeros compare result.
-inline double and_sd(__m128d cond_mask, double x) { return _mm_cvtsd_f64(_mm_and_pd(cond_mask, _mm_set_sd(x))); }
-/// clamp_value without branches.
-inline double fast_clamp(double v) { return max_sd(-kValueLimit, min_sd(kValueLimit, v)); }
-/// sanitize without branches: |x| <= DBL_MAX is false exactly for inf and NaN.
-inline double fast_sanitize(double x) {
-  const __m128d finite = _mm_cmple_sd(_mm_set_sd(std::fabs(x)), _mm_set_sd(std::numeric_limits<double>::max()));
-  return and_sd(finite, fast_clamp(x));
-}
-/// a > b ? 1.0 : 0.0 without branches.
-inline double fast_gt(double a, double b) { return and_sd(_mm_cmpgt_sd(_mm_set_sd(a), _mm_set_sd(b)), 1.0); }
-/// a < b ? 1.0 : 0.0 without branches.
-inline double fast_lt(double a, double b) { return and_sd(_mm_cmplt_sd(_mm_set_sd(a), _mm_set_sd(b)), 1.0); }
-/// Protected division without branches: the quotient is computed even for a
-/// tiny divisor (inf/NaN are harmless there) and then masked out.
-inline double fast_div(double a, double b) {
-  const __m128d tiny = _mm_cmplt_sd(_mm_set_sd(std::fabs(b)), _mm_set_sd(kDivEpsilon));
-  const __m128d q = _mm_set_sd(fast_clamp(a / b));
-  return _mm_cvtsd_f64(_mm_or_pd(_mm_and_pd(tiny, _mm_set_sd(1.0)), _mm_andnot_pd(tiny, q)));
-}
-/// c < 0 ? a : b without branches.
-inline double fast_iflz(double c, double a, double b) {
-  const __m128d neg = _mm_cmplt_sd(_mm_set_sd(c), _mm_setzero_pd());
-  return _mm_cvtsd_f64(_mm_or_pd(_mm_and_pd(neg, _mm_set_sd(a)), _mm_andnot_pd(neg, _mm_set_sd(b))));
-}
-/// (min a b): b < a ? b : a, i.e. minsd(b, a).
-inline double fast_min(double a, double b) { return min_sd(b, a); }
-/// (max a b): a < b ? b : a, i.e. maxsd(b, a).
-inline double fast_max(double a, double b) { return max_sd(b, a); }
-#else
-inline double fast_clamp(double v) { return clamp_value(v); }
-inline double fast_sanitize(double x) { return sanitize(x); }
-inline double fast_gt(double a, double b) { return a > b ? 1.0 : 0.0; }
-inline double fast_lt(double a, double b) { return a < b ? 1.0 : 0.0; }
-inline double fast_div(double a, double b) { return std::fabs(b) < kDivEpsilon ? 1.0 : clamp_value(a / b); }
-inline double fast_iflz(double c, double a, double b) { return c < 0.0 ? a : b; }
-inline double fast_min(double a, double b) { return b < a ? b : a; }
-inline double fast_max(double a, double b) { return a < b ? b : a; }
-#endif
+using namespace detail;  // the value policy and the forms' building blocks
 
 /// Value of the subtree rooted at node i (recursion bounded by the genome's depth).
 double eval_node(const Genome& g, size_t i, const double* inputs) {
@@ -99,9 +44,12 @@ constexpr uint8_t kOpCount = static_cast<uint8_t>(Op::Count_);
 constexpr uint8_t kPushConst = kOpCount;
 constexpr uint8_t kPushInput = kOpCount + 1;
 constexpr uint8_t kFusedBase = kOpCount + 2;
-/// Binary primitives in fused-code order.
-constexpr Op kBinary[] = {Op::Add, Op::Sub, Op::Mul, Op::Div, Op::Gt, Op::Lt, Op::Min, Op::Max};
-constexpr int kBinaryCount = 8;
+/// Number of binary primitives (each has four fused codes).
+constexpr int kBinaryCount = [] {
+  int n = 0;
+  for (int k : kArity) n += k == 2;
+  return n;
+}();
 /// Fused variant offsets within a binary op's block of four codes.
 enum Variant : uint8_t { RC = 0, RI = 1, LC = 2, LI = 3 };
 
@@ -114,14 +62,20 @@ constexpr uint8_t kJump = kJumpIfNotNeg + 1;
 /// ones use the branch-free select over both values.
 constexpr size_t kLazyIflz = 6;
 
-/// Index of `op` in kBinary, or -1 if it is not binary.
+/// Each opcode's index among the binary primitives (in Op order), or -1 if it is not binary.
+constexpr std::array<int, kOpCount> kBinaryIndex = [] {
+  std::array<int, kOpCount> index{};
+  int n = 0;
+  for (size_t i = 0; i < index.size(); ++i) index[i] = kArity[i] == 2 ? n++ : -1;
+  return index;
+}();
+
+/// Index of `op` among the binary primitives, or -1 if it is not binary.
 constexpr int binary_index(Op op) {
-  for (int i = 0; i < kBinaryCount; ++i)
-    if (kBinary[i] == op) return i;
-  return -1;
+  return static_cast<size_t>(op) < kBinaryIndex.size() ? kBinaryIndex[static_cast<size_t>(op)] : -1;
 }
 
-/// The fused code of binary op number `b` (index in kBinary) and a variant.
+/// The fused code of binary op number `b` (binary_index) and a variant.
 constexpr uint8_t fused(int b, Variant v) { return static_cast<uint8_t>(kFusedBase + 4 * b + v); }
 
 }  // namespace
@@ -259,21 +213,25 @@ double Program::eval(const double* in) const {
 #define EVO_NEXT                   \
   if (++ip == end) return tos;     \
   goto* kTable[ip->code]
-#define EVO_BLOCK(OP)                                                                               \
-  &&OP##_s, &&OP##_rc, &&OP##_ri, &&OP##_lc, &&OP##_li
-  // Order: Op values (binary ops jump to their stack handler), the two pushes,
-  // then the fused codes of kBinary in order, RC RI LC LI each.
+  // Order: the Op values' stack handlers, the two pushes, then the fused codes of the binary
+  // primitives in Op order, RC RI LC LI each, then the jumps.
+#define EVO_STACK_LABEL(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE) &&NAME##_s,
+#define EVO_FUSED_LABELS_1(NAME)
+#define EVO_FUSED_LABELS_2(NAME) &&NAME##_rc, &&NAME##_ri, &&NAME##_lc, &&NAME##_li,
+#define EVO_FUSED_LABELS_3(NAME)
+#define EVO_FUSED_LABELS(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE) EVO_FUSED_LABELS_##ARITY(NAME)
   static const void* const kTable[] = {
-      &&Add_s, &&Sub_s, &&Mul_s, &&Div_s, &&Abs_s, &&Iflz_s, &&Gt_s, &&Lt_s, &&Sin_s, &&Cos_s, &&Min_s, &&Max_s,
-      &&Neg_s, &&push_const, &&push_input,
-      &&Add_rc, &&Add_ri, &&Add_lc, &&Add_li, &&Sub_rc, &&Sub_ri, &&Sub_lc, &&Sub_li,
-      &&Mul_rc, &&Mul_ri, &&Mul_lc, &&Mul_li, &&Div_rc, &&Div_ri, &&Div_lc, &&Div_li,
-      &&Gt_rc, &&Gt_ri, &&Gt_lc, &&Gt_li, &&Lt_rc, &&Lt_ri, &&Lt_lc, &&Lt_li,
-      &&Min_rc, &&Min_ri, &&Min_lc, &&Min_li, &&Max_rc, &&Max_ri, &&Max_lc, &&Max_li,
+      EVO_PRIMITIVES(EVO_STACK_LABEL)
+      &&push_const, &&push_input,
+      EVO_PRIMITIVES(EVO_FUSED_LABELS)
       &&jump_if_not_neg, &&jump,
   };
   static_assert(sizeof(kTable) / sizeof(kTable[0]) == kJump + 1);
-#undef EVO_BLOCK
+#undef EVO_STACK_LABEL
+#undef EVO_FUSED_LABELS_1
+#undef EVO_FUSED_LABELS_2
+#undef EVO_FUSED_LABELS_3
+#undef EVO_FUSED_LABELS
   goto* kTable[ip->code];
 #else
 #define EVO_AT(label, code) case code:
@@ -281,34 +239,48 @@ double Program::eval(const double* in) const {
   for (; ip != end; ++ip) {
     switch (ip->code) {
 #endif
-// The stack form and the four fused forms of one binary primitive. The
-// expressions must give exactly the values of apply() in operators.cpp.
-#define EVO_BINARY(OP, EXPR_A_B)                                      \
-  EVO_AT(OP##_s, static_cast<uint8_t>(Op::OP)) {                      \
-    const double a = *--sp, b = tos;                                  \
-    tos = EXPR_A_B;                                                   \
-    EVO_NEXT;                                                         \
-  }                                                                   \
-  EVO_AT(OP##_rc, fused(binary_index(Op::OP), RC)) {                  \
-    const double a = tos, b = ip->value;                              \
-    tos = EXPR_A_B;                                                   \
-    EVO_NEXT;                                                         \
-  }                                                                   \
-  EVO_AT(OP##_ri, fused(binary_index(Op::OP), RI)) {                  \
-    const double a = tos, b = fast_sanitize(in[ip->arg]);             \
-    tos = EXPR_A_B;                                                   \
-    EVO_NEXT;                                                         \
-  }                                                                   \
-  EVO_AT(OP##_lc, fused(binary_index(Op::OP), LC)) {                  \
-    const double a = ip->value, b = tos;                              \
-    tos = EXPR_A_B;                                                   \
-    EVO_NEXT;                                                         \
-  }                                                                   \
-  EVO_AT(OP##_li, fused(binary_index(Op::OP), LI)) {                  \
-    const double a = fast_sanitize(in[ip->arg]), b = tos;             \
-    tos = EXPR_A_B;                                                   \
+// The handlers of one primitive, by arity, with its FAST expression of a, b, c: the stack
+// form, and for a binary primitive the four fused forms.
+#define EVO_HANDLERS_1(NAME, FAST)                                    \
+  EVO_AT(NAME##_s, static_cast<uint8_t>(Op::NAME)) {                  \
+    const double a = tos;                                             \
+    tos = FAST;                                                       \
     EVO_NEXT;                                                         \
   }
+#define EVO_HANDLERS_2(NAME, FAST)                                    \
+  EVO_AT(NAME##_s, static_cast<uint8_t>(Op::NAME)) {                  \
+    const double a = *--sp, b = tos;                                  \
+    tos = FAST;                                                       \
+    EVO_NEXT;                                                         \
+  }                                                                   \
+  EVO_AT(NAME##_rc, fused(binary_index(Op::NAME), RC)) {              \
+    const double a = tos, b = ip->value;                              \
+    tos = FAST;                                                       \
+    EVO_NEXT;                                                         \
+  }                                                                   \
+  EVO_AT(NAME##_ri, fused(binary_index(Op::NAME), RI)) {              \
+    const double a = tos, b = fast_sanitize(in[ip->arg]);             \
+    tos = FAST;                                                       \
+    EVO_NEXT;                                                         \
+  }                                                                   \
+  EVO_AT(NAME##_lc, fused(binary_index(Op::NAME), LC)) {              \
+    const double a = ip->value, b = tos;                              \
+    tos = FAST;                                                       \
+    EVO_NEXT;                                                         \
+  }                                                                   \
+  EVO_AT(NAME##_li, fused(binary_index(Op::NAME), LI)) {              \
+    const double a = fast_sanitize(in[ip->arg]), b = tos;             \
+    tos = FAST;                                                       \
+    EVO_NEXT;                                                         \
+  }
+#define EVO_HANDLERS_3(NAME, FAST)                                    \
+  EVO_AT(NAME##_s, static_cast<uint8_t>(Op::NAME)) {                  \
+    const double a = sp[-2], b = sp[-1], c = tos;                     \
+    sp -= 2;                                                          \
+    tos = FAST;                                                       \
+    EVO_NEXT;                                                         \
+  }
+#define EVO_HANDLERS(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE) EVO_HANDLERS_##ARITY(NAME, FAST)
       EVO_AT(push_const, kPushConst) {
         *sp++ = tos;
         tos = ip->value;
@@ -319,30 +291,7 @@ double Program::eval(const double* in) const {
         tos = fast_sanitize(in[ip->arg]);
         EVO_NEXT;
       }
-      EVO_BINARY(Add, fast_clamp(a + b))
-      EVO_BINARY(Sub, fast_clamp(a - b))
-      EVO_BINARY(Mul, fast_clamp(a * b))
-      EVO_BINARY(Div, fast_div(a, b))
-      EVO_BINARY(Gt, fast_gt(a, b))
-      EVO_BINARY(Lt, fast_lt(a, b))
-      EVO_BINARY(Min, fast_min(a, b))
-      EVO_BINARY(Max, fast_max(a, b))
-      EVO_AT(Abs_s, static_cast<uint8_t>(Op::Abs)) {
-        tos = std::fabs(tos);
-        EVO_NEXT;
-      }
-      EVO_AT(Neg_s, static_cast<uint8_t>(Op::Neg)) {
-        tos = -tos;
-        EVO_NEXT;
-      }
-      EVO_AT(Sin_s, static_cast<uint8_t>(Op::Sin)) {
-        tos = std::sin(tos);
-        EVO_NEXT;
-      }
-      EVO_AT(Cos_s, static_cast<uint8_t>(Op::Cos)) {
-        tos = std::cos(tos);
-        EVO_NEXT;
-      }
+      EVO_PRIMITIVES(EVO_HANDLERS)
       EVO_AT(jump_if_not_neg, kJumpIfNotNeg) {
         const double c = tos;
         tos = *--sp;
@@ -353,53 +302,19 @@ double Program::eval(const double* in) const {
         ip += ip->arg;
         EVO_NEXT;
       }
-      EVO_AT(Iflz_s, static_cast<uint8_t>(Op::Iflz)) {
-        const double b = tos, a = sp[-1], c = sp[-2];
-        sp -= 2;
-        tos = fast_iflz(c, a, b);
-        EVO_NEXT;
-      }
 #if !defined(__GNUC__)
       default: break;  // unreachable: the compiler emits only the codes above
     }
   }
   return tos;
 #endif
-#undef EVO_BINARY
+#undef EVO_HANDLERS
+#undef EVO_HANDLERS_1
+#undef EVO_HANDLERS_2
+#undef EVO_HANDLERS_3
 #undef EVO_AT
 #undef EVO_NEXT
 }
-
-#if defined(__SSE2__)
-namespace {
-
-// Packed (two-row) forms of the branch-free primitives above: each lane gets exactly the
-// value the scalar form gives (the same SSE2 operation, packed instead of scalar).
-inline __m128d p_clamp(__m128d v) { return _mm_max_pd(_mm_set1_pd(-kValueLimit), _mm_min_pd(_mm_set1_pd(kValueLimit), v)); }
-inline __m128d p_fabs(__m128d x) { return _mm_andnot_pd(_mm_set1_pd(-0.0), x); }
-inline __m128d p_sanitize(__m128d x) {
-  const __m128d finite = _mm_cmple_pd(p_fabs(x), _mm_set1_pd(std::numeric_limits<double>::max()));
-  return _mm_and_pd(finite, p_clamp(x));
-}
-inline __m128d p_div(__m128d a, __m128d b) {
-  const __m128d tiny = _mm_cmplt_pd(p_fabs(b), _mm_set1_pd(kDivEpsilon));
-  const __m128d q = p_clamp(_mm_div_pd(a, b));
-  return _mm_or_pd(_mm_and_pd(tiny, _mm_set1_pd(1.0)), _mm_andnot_pd(tiny, q));
-}
-inline __m128d p_gt(__m128d a, __m128d b) { return _mm_and_pd(_mm_cmpgt_pd(a, b), _mm_set1_pd(1.0)); }
-inline __m128d p_lt(__m128d a, __m128d b) { return _mm_and_pd(_mm_cmplt_pd(a, b), _mm_set1_pd(1.0)); }
-inline __m128d p_iflz(__m128d c, __m128d a, __m128d b) {
-  const __m128d neg = _mm_cmplt_pd(c, _mm_setzero_pd());
-  return _mm_or_pd(_mm_and_pd(neg, a), _mm_andnot_pd(neg, b));
-}
-inline __m128d p_add(__m128d a, __m128d b) { return p_clamp(_mm_add_pd(a, b)); }
-inline __m128d p_sub(__m128d a, __m128d b) { return p_clamp(_mm_sub_pd(a, b)); }
-inline __m128d p_mul(__m128d a, __m128d b) { return p_clamp(_mm_mul_pd(a, b)); }
-inline __m128d p_min(__m128d a, __m128d b) { return _mm_min_pd(b, a); }  // fast_min: minsd(b, a)
-inline __m128d p_max(__m128d a, __m128d b) { return _mm_max_pd(b, a); }  // fast_max: maxsd(b, a)
-
-}  // namespace
-#endif
 
 void Program::eval_rows(const double* in, size_t stride, size_t n, double* out) const {
   if (code_.empty()) {
@@ -441,26 +356,61 @@ void Program::eval_rows(const double* in, size_t stride, size_t n, double* out) 
     for (const Instr& ins : code_) {
       double* const top = t > 0 ? base + (t - 1) * kBlock : base;  // the top slot (unused when t == 0)
       const double* const col = cols + static_cast<size_t>(ins.arg) * kBlock;  // only read by input codes
-      // The stack form and the four fused forms of one binary primitive (packed form F).
-#define EVO_ROWS_BINARY(OP, F)                                                                     \
-  case static_cast<uint8_t>(Op::OP): {                                                             \
+      // The cases of one primitive, by arity, with its PACKED expression of a, b, c: the stack
+      // form, and for a binary primitive the four fused forms.
+#define EVO_ROWS_1(NAME, PACKED)                                                                   \
+  case static_cast<uint8_t>(Op::NAME):                                                             \
+    for (size_t r = 0; r < mm; r += 2) {                                                           \
+      const __m128d a = _mm_loadu_pd(top + r);                                                     \
+      _mm_storeu_pd(top + r, PACKED);                                                              \
+    }                                                                                              \
+    break;
+#define EVO_ROWS_2(NAME, PACKED)                                                                   \
+  case static_cast<uint8_t>(Op::NAME): {                                                           \
     double* const x = top - kBlock;                                                                \
-    for (size_t r = 0; r < mm; r += 2) _mm_storeu_pd(x + r, F(_mm_loadu_pd(x + r), _mm_loadu_pd(top + r))); \
+    for (size_t r = 0; r < mm; r += 2) {                                                           \
+      const __m128d a = _mm_loadu_pd(x + r), b = _mm_loadu_pd(top + r);                            \
+      _mm_storeu_pd(x + r, PACKED);                                                                \
+    }                                                                                              \
     --t;                                                                                           \
     break;                                                                                         \
   }                                                                                                \
-  case fused(binary_index(Op::OP), RC):                                                            \
-    for (size_t r = 0; r < mm; r += 2) _mm_storeu_pd(top + r, F(_mm_loadu_pd(top + r), _mm_set1_pd(ins.value))); \
+  case fused(binary_index(Op::NAME), RC):                                                          \
+    for (size_t r = 0; r < mm; r += 2) {                                                           \
+      const __m128d a = _mm_loadu_pd(top + r), b = _mm_set1_pd(ins.value);                         \
+      _mm_storeu_pd(top + r, PACKED);                                                              \
+    }                                                                                              \
     break;                                                                                         \
-  case fused(binary_index(Op::OP), RI):                                                            \
-    for (size_t r = 0; r < mm; r += 2) _mm_storeu_pd(top + r, F(_mm_loadu_pd(top + r), _mm_loadu_pd(col + r))); \
+  case fused(binary_index(Op::NAME), RI):                                                          \
+    for (size_t r = 0; r < mm; r += 2) {                                                           \
+      const __m128d a = _mm_loadu_pd(top + r), b = _mm_loadu_pd(col + r);                          \
+      _mm_storeu_pd(top + r, PACKED);                                                              \
+    }                                                                                              \
     break;                                                                                         \
-  case fused(binary_index(Op::OP), LC):                                                            \
-    for (size_t r = 0; r < mm; r += 2) _mm_storeu_pd(top + r, F(_mm_set1_pd(ins.value), _mm_loadu_pd(top + r))); \
+  case fused(binary_index(Op::NAME), LC):                                                          \
+    for (size_t r = 0; r < mm; r += 2) {                                                           \
+      const __m128d a = _mm_set1_pd(ins.value), b = _mm_loadu_pd(top + r);                         \
+      _mm_storeu_pd(top + r, PACKED);                                                              \
+    }                                                                                              \
     break;                                                                                         \
-  case fused(binary_index(Op::OP), LI):                                                            \
-    for (size_t r = 0; r < mm; r += 2) _mm_storeu_pd(top + r, F(_mm_loadu_pd(col + r), _mm_loadu_pd(top + r))); \
+  case fused(binary_index(Op::NAME), LI):                                                          \
+    for (size_t r = 0; r < mm; r += 2) {                                                           \
+      const __m128d a = _mm_loadu_pd(col + r), b = _mm_loadu_pd(top + r);                          \
+      _mm_storeu_pd(top + r, PACKED);                                                              \
+    }                                                                                              \
     break;
+#define EVO_ROWS_3(NAME, PACKED)                                                                   \
+  case static_cast<uint8_t>(Op::NAME): {                                                           \
+    double* const x = top - 2 * kBlock;                                                            \
+    const double* const y = top - kBlock;                                                          \
+    for (size_t r = 0; r < mm; r += 2) {                                                           \
+      const __m128d a = _mm_loadu_pd(x + r), b = _mm_loadu_pd(y + r), c = _mm_loadu_pd(top + r);   \
+      _mm_storeu_pd(x + r, PACKED);                                                                \
+    }                                                                                              \
+    t -= 2;                                                                                        \
+    break;                                                                                         \
+  }
+#define EVO_ROWS(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE) EVO_ROWS_##ARITY(NAME, PACKED)
       switch (ins.code) {
         case kPushConst: {
           double* const x = base + t * kBlock;
@@ -474,39 +424,15 @@ void Program::eval_rows(const double* in, size_t stride, size_t n, double* out) 
           ++t;
           break;
         }
-        EVO_ROWS_BINARY(Add, p_add)
-        EVO_ROWS_BINARY(Sub, p_sub)
-        EVO_ROWS_BINARY(Mul, p_mul)
-        EVO_ROWS_BINARY(Div, p_div)
-        EVO_ROWS_BINARY(Gt, p_gt)
-        EVO_ROWS_BINARY(Lt, p_lt)
-        EVO_ROWS_BINARY(Min, p_min)
-        EVO_ROWS_BINARY(Max, p_max)
-        case static_cast<uint8_t>(Op::Abs):
-          for (size_t r = 0; r < mm; ++r) top[r] = std::fabs(top[r]);
-          break;
-        case static_cast<uint8_t>(Op::Neg):
-          for (size_t r = 0; r < mm; ++r) top[r] = -top[r];
-          break;
-        case static_cast<uint8_t>(Op::Sin):
-          for (size_t r = 0; r < mm; ++r) top[r] = std::sin(top[r]);
-          break;
-        case static_cast<uint8_t>(Op::Cos):
-          for (size_t r = 0; r < mm; ++r) top[r] = std::cos(top[r]);
-          break;
-        case static_cast<uint8_t>(Op::Iflz): {
-          double* const c = top - 2 * kBlock;
-          const double* const a = top - kBlock;
-          for (size_t r = 0; r < mm; r += 2)
-            _mm_storeu_pd(c + r, p_iflz(_mm_loadu_pd(c + r), _mm_loadu_pd(a + r), _mm_loadu_pd(top + r)));
-          t -= 2;
-          break;
-        }
+        EVO_PRIMITIVES(EVO_ROWS)
         default:
           // Only the jumps of a lazy iflz are left, and those programs take eval() above.
           throw UsageError("Program::eval_rows: unexpected instruction");
       }
-#undef EVO_ROWS_BINARY
+#undef EVO_ROWS
+#undef EVO_ROWS_1
+#undef EVO_ROWS_2
+#undef EVO_ROWS_3
     }
     std::copy(base, base + m, out + first);
   }

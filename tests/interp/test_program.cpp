@@ -1,8 +1,10 @@
 // Tests of evaluation: the compiled Program against the reference tree walk.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <limits>
 #include <string>
 #include <vector>
@@ -145,6 +147,59 @@ TEST_CASE("eval_rows agrees with eval bit for bit on every row", "[interp][progr
   CHECK(none[0] == 0.0);  // the empty program is 0 on every row, as eval()
   Program(make({I(0)})).eval_rows(nullptr, 1, 0, none.data());  // no rows: nothing read or written
   CHECK(none[0] == 0.0);
+}
+
+TEST_CASE("every form of every primitive gives apply()'s value bit for bit", "[interp][program]") {
+  // Each argument of a primitive is given in each of three shapes: an input (a fused operand
+  // of a binary primitive), a constant (fused too) and a non-terminal (min in_i in_i), which
+  // equals in_i and makes the primitive use its stack form. So every handler of every row of
+  // the primitive table (stack, RC, RI, LC, LI) and every eval_rows case is compared with
+  // apply() on the same arguments, for a primitive added later as for the present ones.
+  Rng rng = Rng::stream(79, 0, 0, Purpose::Experiment);
+  const double special[] = {0.0, -0.0, 1.0, -1.0, 1e-9, -1e-9, 5e-10, kValueLimit, -kValueLimit, 1e300, -1e300,
+                            std::numeric_limits<double>::denorm_min(), 0.5, 20.0, -20.0};
+  auto value = [&] { return rng.chance(0.3) ? special[rng.below(std::size(special))] : random_input(rng); };
+  size_t shapes = 0;
+  for (const Primitive& prim : primitives()) {
+    const int k = prim.arity;
+    int shape_count = 1;
+    for (int j = 0; j < k; ++j) shape_count *= 3;
+    for (int trial = 0; trial < 300; ++trial) {
+      double v[3] = {value(), value(), value()};
+      double args[3];
+      for (int j = 0; j < 3; ++j) args[j] = std::isfinite(v[j]) ? std::max(-kValueLimit, std::min(kValueLimit, v[j])) : 0.0;
+      const double expect = apply(prim.op, args);
+      for (int shape = 0; shape < shape_count; ++shape) {
+        std::vector<Node> nodes;
+        int code = shape;
+        for (int j = 0; j < k; ++j, code /= 3) {
+          const uint16_t slot = static_cast<uint16_t>(j);
+          switch (code % 3) {
+            case 0: nodes.push_back(I(slot)); break;
+            case 1: nodes.push_back(C(args[j])); break;
+            default:
+              nodes.push_back(I(slot));
+              nodes.push_back(I(slot));
+              nodes.push_back(A(Op::Min));
+              break;
+          }
+        }
+        nodes.push_back(A(prim.op));
+        const Genome g = make(nodes);
+        const Program p(g);
+        INFO(prim.name << " shape " << shape << " args " << v[0] << " " << v[1] << " " << v[2]);
+        REQUIRE(same_bits(eval_reference(g, v), expect));
+        REQUIRE(same_bits(p.eval(v), expect));
+        // Three rows (odd: the packed path's padding row) of the same arguments.
+        const double rows[9] = {v[0], v[1], v[2], v[0], v[1], v[2], v[0], v[1], v[2]};
+        double out[3] = {7.0, 7.0, 7.0};
+        p.eval_rows(rows, 3, 3, out);
+        for (double o : out) REQUIRE(same_bits(o, expect));
+        ++shapes;
+      }
+    }
+  }
+  CHECK(shapes >= 300 * primitives().size() * 3);
 }
 
 TEST_CASE("a Program can be evaluated repeatedly and copied", "[interp][program]") {
