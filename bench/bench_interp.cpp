@@ -1,5 +1,5 @@
 // bench-interp: nanoseconds per genome node for the compiled Program and the reference tree
-// walk, on random genomes over the full function set, and microseconds per child for one
+// walk, on random genomes over a fixed set of thirteen primitives (kFunctions), and microseconds per child for one
 // generation of breeding.
 //
 // The evaluation workload mimics the simulator: genomes are evaluated in groups of six (one
@@ -41,6 +41,11 @@ constexpr int kGroup = 6;   ///< genomes evaluated per step (one controller)
 constexpr const char* kUsage =
     "bench-interp [--nodes N] [--genomes N (multiple of 6)] [--steps N] [--reps N] [--pop N]";
 
+/// The evaluation workload's function set: the thirteen primitives the published figures
+/// (bench/README.md, bench/HISTORY.md) were measured over, named rather than taken from the
+/// registry, so that a primitive added later does not change the workload under them.
+const std::vector<std::string> kFunctions{"+", "-", "*", "/", "abs", "iflz", ">", "<", "sin", "cos", "min", "max", "neg"};
+
 /// What to run.
 struct Settings {
   std::vector<int> sizes{50, 200};  ///< genome sizes (nodes)
@@ -81,9 +86,7 @@ std::vector<std::string> input_names() {
 /// Runs one size: prints the figures for `nodes`-node genomes.
 void bench_size(const Settings& s, int nodes) {
   evo::Rng rng = evo::Rng::stream(2024, 0, static_cast<uint64_t>(nodes), evo::Purpose::Experiment);
-  std::vector<std::string> all;
-  for (const evo::Primitive& p : evo::primitives()) all.push_back(p.name);
-  const evo::OperatorSet ops = evo::make_operator_set(all, input_names());
+  const evo::OperatorSet ops = evo::make_operator_set(kFunctions, input_names());
 
   std::vector<evo::Genome> genomes;
   std::vector<evo::Program> programs;

@@ -47,5 +47,6 @@
   X(Cos,  "cos",  1, std::cos(a),                                        std::cos(a),        EVO_EACH_LANE(std::cos, a),  false,                     no_rewrite)       \
   X(Min,  "min",  2, b < a ? b : a,                                      fast_min(a, b),     _mm_min_pd(b, a),            n0 && n1,                  rewrite_min_max)  \
   X(Max,  "max",  2, a < b ? b : a,                                      fast_max(a, b),     _mm_max_pd(b, a),            n0 || n1,                  rewrite_min_max)  \
-  X(Neg,  "neg",  1, -a,                                                 -a,                 p_neg(a),                    false,                     rewrite_neg)
+  X(Neg,  "neg",  1, -a,                                                 -a,                 p_neg(a),                    false,                     rewrite_neg)      \
+  X(Tanh, "tanh", 1, std::tanh(a),                                       std::tanh(a),       EVO_EACH_LANE(std::tanh, a), n0,                        no_rewrite)
 // clang-format on

@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <cmath>
+#include <iterator>
 #include <limits>
 
 #include "interp/interp.hpp"
@@ -26,8 +27,9 @@ double ap3(Op op, double a, double b, double c) {
 TEST_CASE("registry lists every primitive once, indexed by opcode", "[interp][operators]") {
   const auto& reg = primitives();
   REQUIRE(reg.size() == static_cast<size_t>(Op::Count_));
-  const char* names[] = {"+", "-", "*", "/", "abs", "iflz", ">", "<", "sin", "cos", "min", "max", "neg"};
-  const int arities[] = {2, 2, 2, 2, 1, 3, 2, 2, 1, 1, 2, 2, 1};
+  const char* names[] = {"+", "-", "*", "/", "abs", "iflz", ">", "<", "sin", "cos", "min", "max", "neg", "tanh"};
+  const int arities[] = {2, 2, 2, 2, 1, 3, 2, 2, 1, 1, 2, 2, 1, 1};
+  REQUIRE(reg.size() == std::size(names));
   for (size_t i = 0; i < reg.size(); ++i) {
     CHECK(static_cast<size_t>(reg[i].op) == i);
     CHECK(reg[i].name == names[i]);
@@ -129,6 +131,32 @@ TEST_CASE("sin and cos stay within -1..1 for big arguments", "[interp][operators
     CHECK(std::fabs(c) <= 1.0);
     CHECK(std::fabs(s * s + c * c - 1.0) < 1e-12);
   }
+}
+
+TEST_CASE("tanh saturates smoothly at -1 and 1", "[interp][operators]") {
+  CHECK(ap1(Op::Tanh, 0.0) == 0.0);
+  CHECK(std::signbit(ap1(Op::Tanh, -0.0)));  // odd: -0 stays -0, which is not negative
+  CHECK(ap1(Op::Tanh, 0.5) == std::tanh(0.5));
+  CHECK(ap1(Op::Tanh, -0.5) == -ap1(Op::Tanh, 0.5));
+  CHECK(ap1(Op::Tanh, 1e-12) == 1e-12);  // linear near 0
+  CHECK(ap1(Op::Tanh, 20.0) == 1.0);     // saturated, never beyond
+  CHECK(ap1(Op::Tanh, kValueLimit) == 1.0);
+  CHECK(ap1(Op::Tanh, -kValueLimit) == -1.0);
+  double last = -1.0;
+  for (double x = -5.0; x <= 5.0; x += 0.125) {  // monotonic and within [-1, 1]
+    const double y = ap1(Op::Tanh, x);
+    CHECK(y >= last);
+    CHECK(std::fabs(y) <= 1.0);
+    last = y;
+  }
+  Op op = Op::Add;
+  CHECK(find_primitive("tanh", &op));
+  CHECK(op == Op::Tanh);
+  CHECK(arity_of(Op::Tanh) == 1);
+  // Appended at the end of the table: the opcodes of the older primitives (hashed, sent over
+  // the wire) did not move.
+  CHECK(static_cast<int>(Op::Neg) == 12);
+  CHECK(static_cast<int>(Op::Tanh) == 13);
 }
 
 TEST_CASE("apply never returns a non-finite value on finite clamped arguments", "[interp][operators]") {

@@ -96,6 +96,12 @@ TEST_CASE("unary and conditional identities", "[interp][simplify]") {
   check_simplifies(make(cat({{I(2)}, y(), y(), {A(Op::Iflz)}})), make(y()));
   check_simplifies(make(cat({x(), {A(Op::Abs)}, x(), y(), {A(Op::Iflz)}})), make(y()));
   check_simplifies(make(cat({{I(0), I(1), A(Op::Gt)}, x(), y(), {A(Op::Iflz)}})), make(y()));
+  // tanh keeps its argument's sign: (abs (tanh (abs x))) -> (tanh (abs x)); a tanh of a
+  // constant folds; a tanh of a possibly negative argument stays under abs.
+  check_simplifies(make(cat({x(), {A(Op::Abs), A(Op::Tanh), A(Op::Abs)}})), make(cat({x(), {A(Op::Abs), A(Op::Tanh)}})));
+  check_simplifies(make({C(0.5), A(Op::Tanh)}), make({C(std::tanh(0.5))}));
+  const Genome signed_tanh = make(cat({x(), {A(Op::Tanh), A(Op::Abs)}}));
+  CHECK(simplify(signed_tanh).genome == signed_tanh);
   // An iflz on a genuine condition stays.
   const Genome real = make(cat({{I(2)}, x(), y(), {A(Op::Iflz)}}));
   CHECK(simplify(real).genome == real);

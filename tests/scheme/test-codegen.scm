@@ -20,7 +20,7 @@
   '("(/ x y)" "(/ x (- y z))" "(* x y)" "(+ x y)" "(- x y)" "(* (* x x) (* y y))"
     "(min x y)" "(max x y)" "(min y x)" "(neg x)" "(abs x)" "(iflz x y z)" "(iflz (neg x) y z)"
     "(> x y)" "(< x y)" "(sin x)" "(cos (* x 1000))" "(/ 1 (- x x))" "(* x -0)" "(+ -0 x)"
-    "(/ (sin x) (cos y))" "(iflz (- x y) (/ z w) (* z w))" "(max (neg x) (min y -0))" "x" "2.5"))
+    "(/ (sin x) (cos y))" "(tanh x)" "(tanh (* x y))" "(iflz (- x y) (/ z w) (* z w))" "(max (neg x) (min y -0))" "x" "2.5"))
 
 (define edge-values
   (list 0.0 -0.0 1e-9 -1e-9 9.999999999999999e-10 1e-10 -5e-10 1e-300 -1e-300 5e-324
