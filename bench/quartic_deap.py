@@ -1,7 +1,7 @@
 #!/usr/bin/python3
 """bench/quartic_deap.py: Koza's quartic symbolic regression with DEAP, for bench/vs-deap.
 
-DEAP's standard gp symbolic-regression setup (examples/gp/symbreg.py: PrimitiveTree,
+DEAP's standard gp symbolic-regression setup (DEAP's own examples/gp/symbreg.py: PrimitiveTree,
 genHalfAndHalf, eaSimple, staticLimit on height 17) with the settings bench/vs-deap compares
 (see bench/README.md, "vs-deap: how the comparison is made fair"):
 
