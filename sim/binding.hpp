@@ -1,21 +1,15 @@
-// Internal to sim/: how a controller binds to a creature (sensor layout,
-// motor mapping, trace channels). Never included outside sim/*.cpp.
+// Internal to sim/: how a controller binds to a creature (motor mapping, trace
+// channels). The sensor layout is CreatureDef::sensors(), and nowhere else. Never included outside sim/*.cpp.
 #pragma once
 
 #include <algorithm>
+#include <span>
 #include <string>
 #include <vector>
 
 #include "sim/sim.hpp"
 
 namespace evo::sim::detail {
-
-/// Slot of "time" in the input array.
-inline constexpr int kTimeSlot = 0;
-/// Slot of "(pos AXIS BODY)": 1 + 3 * body + axis.
-inline int pos_slot(int body, int axis) { return 1 + 3 * body + axis; }
-/// Slot of "(angle L J)" of DOF d.
-inline int angle_slot(int bodies, int dof) { return 1 + 3 * bodies + dof; }
 
 /// The motor mapping: a genome value (radians) to a target angle strictly
 /// inside the stops [lo + margin, hi - margin]. Non-finite values give the
@@ -38,5 +32,10 @@ struct Channel {
 /// Resolves EpisodeDef::trace names; throws evo::UsageError on an unknown one.
 std::vector<Channel> resolve_trace(const CreatureDef& c, const std::vector<std::string>& inputs,
                                    const std::vector<std::string>& names);
+
+/// Each DOF's joint angle, as run_episode's sensors read it, with the creature's bodies
+/// turned to `orientations` (bodies.size() per pose, poses one after another): one row of
+/// dofs.size() angles per pose. Builds one ODE world (sim/episode.cpp).
+std::vector<double> posed_dof_angles(const CreatureDef& c, std::span<const Quat> orientations);
 
 }  // namespace evo::sim::detail

@@ -1,6 +1,7 @@
 // The hard constraints (thesis 5.2) and episode validation.
 #include "sim/constraints.hpp"
 
+#include <cmath>
 #include <string>
 
 namespace evo::sim {
@@ -11,9 +12,32 @@ void require(bool ok, const std::string& what) {
   if (!ok) throw evo::UsageError("EpisodeDef: " + what);
 }
 
+// splitmix64: the push directions' generator (a pure function of seed and push number).
+uint64_t splitmix(uint64_t x) {
+  x += 0x9E3779B97F4A7C15ull;
+  x = (x ^ (x >> 30)) * 0xBF58476D1CE4E5B9ull;
+  x = (x ^ (x >> 27)) * 0x94D049BB133111EBull;
+  return x ^ (x >> 31);
+}
+
 }  // namespace
 
+Vec3 EpisodeDef::push_at(int step, double dt) const {
+  if (!(push_force > 0)) return {};
+  const double t = step * dt;
+  const long n = static_cast<long>(std::floor(t / push_interval));  // pushes started by time t
+  if (n < 1 || t - n * push_interval >= push_duration) return {};
+  const uint64_t r = splitmix(push_seed * 0x100000001B3ull + static_cast<uint64_t>(n));
+  const double angle = static_cast<double>(r >> 11) * 0x1.0p-53 * 2.0 * 3.14159265358979323846;
+  return {push_force * std::cos(angle), 0.0, push_force * std::sin(angle)};
+}
+
 void validate(const EpisodeDef& e) {
+  require(std::isfinite(e.push_force) && e.push_force >= 0 && e.push_force <= 1e5, "push_force must be in [0, 1e5] N");
+  require(std::isfinite(e.push_interval) && e.push_interval > 0 && e.push_interval <= 1e4,
+          "push_interval must be in (0, 1e4] s");
+  require(std::isfinite(e.push_duration) && e.push_duration > 0 && e.push_duration < e.push_interval,
+          "push_duration must be positive and shorter than push_interval");
   require(e.max_steps >= 0 && e.max_steps <= 100000000, "max_steps must be in [0, 1e8]");
   require(std::isfinite(e.max_height_factor) && e.max_height_factor > 0, "max_height_factor must be positive");
   require(e.inactivity_period >= 1, "inactivity_period must be >= 1");

@@ -45,17 +45,89 @@ std::vector<std::string> CreatureDef::dof_names() const {
   return out;
 }
 
-std::vector<std::string> CreatureDef::inputs() const {
-  std::vector<std::string> out;
-  out.reserve(1 + 3 * bodies.size() + dofs.size());
-  out.push_back("time");
-  for (const BodyDef& b : bodies)
-    for (const char* axis : {"x", "y", "z"}) out.push_back(std::string("(pos ") + axis + " " + b.name + ")");
-  for (const DofDef& d : dofs) {
-    const JointDef& j = joints.at(static_cast<size_t>(d.joint));
-    out.push_back("(angle " + j.axis_label[d.axis] + " " + j.name + ")");
+std::vector<Sensor> CreatureDef::sensors() const {
+  std::vector<Sensor> out;
+  out.reserve(1 + 3 * bodies.size() + dofs.size() * (reference.frames > 0 ? 2 : 1) + feet.size() + 12);
+  static constexpr const char* kAxis[3] = {"x", "y", "z"};
+  out.push_back({SensorKind::Time, 0, 0, "time"});
+  for (size_t b = 0; b < bodies.size(); ++b)
+    for (int a = 0; a < 3; ++a)
+      out.push_back({SensorKind::Position, static_cast<int>(b), a,
+                     std::string("(pos ") + kAxis[a] + " " + bodies[b].name + ")"});
+  auto dof_label = [&](size_t d) {
+    const JointDef& j = joints.at(static_cast<size_t>(dofs[d].joint));
+    return j.axis_label[dofs[d].axis] + " " + j.name + ")";
+  };
+  for (size_t d = 0; d < dofs.size(); ++d)
+    out.push_back({SensorKind::Angle, static_cast<int>(d), 0, "(angle " + dof_label(d)});
+  if (balance_sensors) {
+    const std::string& r = bodies.at(static_cast<size_t>(root)).name;
+    for (int f : feet) out.push_back({SensorKind::FootContact, f, 0, "(contact " + bodies.at(static_cast<size_t>(f)).name + ")"});
+    out.push_back({SensorKind::Pitch, 0, 0, "(pitch " + r + ")"});
+    out.push_back({SensorKind::Roll, 0, 0, "(roll " + r + ")"});
+    for (int a = 0; a < 3; ++a) out.push_back({SensorKind::Velocity, 0, a, std::string("(vel ") + kAxis[a] + " " + r + ")"});
+    for (int a = 0; a < 3; ++a) out.push_back({SensorKind::ComOffset, 0, a, std::string("(com ") + kAxis[a] + ")"});
+    for (int a = 0; a < 3; ++a) out.push_back({SensorKind::ComVelocity, 0, a, std::string("(com-vel ") + kAxis[a] + ")"});
+  }
+  if (reference.frames > 0) {
+    out.push_back({SensorKind::Phase, 0, 0, "phase"});
+    for (size_t d = 0; d < dofs.size(); ++d)
+      out.push_back({SensorKind::Reference, static_cast<int>(d), 0, "(ref " + dof_label(d)});
   }
   return out;
+}
+
+std::vector<std::string> CreatureDef::inputs() const {
+  std::vector<std::string> out;
+  for (Sensor& s : sensors()) out.push_back(std::move(s.name));
+  return out;
+}
+
+namespace {
+
+// The frame pair and weight of time t in a clip of n frames (looping: after the last frame
+// comes the first again).
+void clip_position(const ReferenceClip& c, double t, int* f0, int* f1, double* w) {
+  const double d = c.duration();
+  double u = std::fmod(t, d);
+  if (!(u >= 0)) u = u < 0 ? u + d : 0.0;
+  const double x = u / c.frame_time;
+  int f = static_cast<int>(x);
+  if (f >= c.frames) f = c.frames - 1;
+  *f0 = f;
+  *f1 = f + 1 < c.frames ? f + 1 : 0;
+  *w = x - f;
+}
+
+}  // namespace
+
+double ReferenceClip::phase(double t) const {
+  if (frames <= 0) return 0.0;
+  const double d = duration();
+  double u = std::fmod(t, d) / d;
+  if (u < 0) u += 1.0;
+  return u >= 1.0 ? 0.0 : u;
+}
+
+double ReferenceClip::angle(int dof, double t) const {
+  if (frames <= 0) return 0.0;
+  const size_t n = angles.size() / static_cast<size_t>(frames);
+  int f0, f1;
+  double w;
+  clip_position(*this, t, &f0, &f1, &w);
+  const double a = angles[static_cast<size_t>(f0) * n + static_cast<size_t>(dof)];
+  const double b = angles[static_cast<size_t>(f1) * n + static_cast<size_t>(dof)];
+  return a + w * (b - a);
+}
+
+Vec3 ReferenceClip::root_at(double t) const {
+  if (frames <= 0) return {};
+  const double x = std::max(0.0, t / frame_time);
+  if (x >= frames - 1) return root.back();
+  const int f = static_cast<int>(x);
+  const double w = x - f;
+  const Vec3 a = root[static_cast<size_t>(f)], b = root[static_cast<size_t>(f) + 1];
+  return {a.x + w * (b.x - a.x), a.y + w * (b.y - a.y), a.z + w * (b.z - a.z)};
 }
 
 double CreatureDef::body_height() const { return bodies.at(static_cast<size_t>(root)).size.y; }
@@ -261,6 +333,18 @@ void validate(const CreatureDef& c) {
     const int f = c.feet[i];
     require(f >= 0 && f < nb, "foot " + std::to_string(i) + ": body index " + std::to_string(f) + " out of range");
     require(i == 0 || c.feet[i - 1] < f, "feet must be distinct body indices in ascending order");
+  }
+  const ReferenceClip& r = c.reference;
+  if (r.frames != 0 || !r.angles.empty() || !r.root.empty()) {
+    const std::string at = "reference clip '" + r.name + "': ";
+    require(r.frames > 0 && r.frames <= 10000000, at + "frames must be in [1, 1e7]");
+    require(in(r.frame_time, 1e-4, 10.0), at + "frame_time must be in [1e-4, 10] s");
+    require(r.angles.size() == static_cast<size_t>(r.frames) * c.dofs.size(),
+            at + "needs frames x DOFs angles (" + std::to_string(r.frames) + " x " + std::to_string(c.dofs.size()) +
+                "), has " + std::to_string(r.angles.size()));
+    require(r.root.size() == static_cast<size_t>(r.frames), at + "needs one root position per frame");
+    for (double a : r.angles) require(in(a, -2 * kPi, 2 * kPi), at + "angles must be finite radians in [-2 pi, 2 pi]");
+    for (const Vec3& p : r.root) require(within(p, 1e4), at + "root positions must be finite and within 1e4");
   }
 }
 

@@ -59,10 +59,17 @@ class Episode {
     build_world();
     build_creature();
     build_scene();
-    inputs_.assign(c.inputs().size(), 0.0);
+    sensors_ = c.sensors();
+    std::vector<std::string> names;
+    names.reserve(sensors_.size());
+    for (const Sensor& s : sensors_) {
+      names.push_back(s.name);
+      if (s.kind >= SensorKind::FootContact && s.kind <= SensorKind::ComVelocity) balance_ = true;
+    }
+    inputs_.assign(sensors_.size(), 0.0);
     outputs_.assign(c.dofs.size(), 0.0);
     targets_.assign(c.dofs.size(), 0.0);
-    channels_ = resolve_trace(c, c.inputs(), e.trace);
+    channels_ = resolve_trace(c, names, e.trace);
     touched_.assign(c.bodies.size(), 0);
     transforms_.resize(c.bodies.size());
   }
@@ -79,6 +86,15 @@ class Episode {
   RunRecord run(const evo::Controller& ctl, StepTiming* timing);
   /// Reads back what ODE holds.
   BuildReport report() const;
+  /// Poses every body at `q` (one orientation per body) and appends each DOF's angle to `out`.
+  void pose_angles(const Quat* q, std::vector<double>& out) {
+    for (size_t i = 0; i < bodies_.size(); ++i) {
+      const dQuaternion d = {q[i].w, q[i].x, q[i].y, q[i].z};
+      dBodySetQuaternion(bodies_[i].get(), d);
+    }
+    read_sensors(0);
+    for (size_t d = 0; d < dofs_.size(); ++d) out.push_back(dof_angle(d));
+  }
 
  private:
   void build_world();
@@ -89,6 +105,11 @@ class Episode {
   void add_contacts(dGeomID a, dGeomID b);
   void step_world(double dt);
   void read_sensors(int step);
+  void balance_state(double com[3], double com_vel[3], double sup[3], double sup_vel[3]) const;
+  /// The current angle of DOF d (read by read_sensors).
+  double dof_angle(size_t d) const {
+    return joint_angles_[2 * static_cast<size_t>(dofs_[d].joint_index) + static_cast<size_t>(dofs_[d].axis)];
+  }
   double joint_energy() const;
   uint64_t hash_state(uint64_t h) const;
   ExitReason health() const;
@@ -116,6 +137,8 @@ class Episode {
   std::vector<dJointFeedback> feedback_;  // one per joint, stable addresses
   std::vector<DofLink> dofs_;
   std::vector<evo::Program> programs_;
+  std::vector<Sensor> sensors_;           // CreatureDef::sensors(): what each input slot reads
+  bool balance_ = false;                  // some sensor needs the centre of mass and support
   std::vector<double> inputs_, outputs_, targets_;
   std::vector<double> joint_angles_;      // 2 per joint
   std::vector<unsigned char> driven_;     // 2 per joint: the axis is a DOF
@@ -310,16 +333,41 @@ void Episode::near_self(void* data, dGeomID a, dGeomID b) {
   static_cast<Episode*>(data)->add_contacts(a, b);
 }
 
-void Episode::read_sensors(int step) {
-  double* in = inputs_.data();
-  in[kTimeSlot] = step * wd_.step;
-  const int nb = static_cast<int>(bodies_.size());
-  for (int i = 0; i < nb; ++i) {
-    const dReal* p = dBodyGetPosition(bodies_[static_cast<size_t>(i)].get());
-    in[pos_slot(i, 0)] = p[0];
-    in[pos_slot(i, 1)] = p[1];
-    in[pos_slot(i, 2)] = p[2];
+// The centre of mass and the support point (docs/sim.md, "Sensors"): the mean centre of the
+// feet that touched the ground in the last step, else of every foot, else the root's centre;
+// velocities likewise.
+void Episode::balance_state(double com[3], double com_vel[3], double sup[3], double sup_vel[3]) const {
+  double m = 0.0;
+  for (int a = 0; a < 3; ++a) com[a] = com_vel[a] = sup[a] = sup_vel[a] = 0.0;
+  for (size_t i = 0; i < bodies_.size(); ++i) {
+    dMass dm;
+    dBodyGetMass(bodies_[i].get(), &dm);
+    const dReal* p = dBodyGetPosition(bodies_[i].get());
+    const dReal* v = dBodyGetLinearVel(bodies_[i].get());
+    m += dm.mass;
+    for (int a = 0; a < 3; ++a) com[a] += dm.mass * p[a], com_vel[a] += dm.mass * v[a];
   }
+  for (int a = 0; a < 3; ++a) com[a] /= m, com_vel[a] /= m;
+  int n = 0;
+  for (int pass = 0; pass < 2 && n == 0; ++pass)
+    for (int f : cd_.feet) {
+      if (pass == 0 && !touched_[static_cast<size_t>(f)]) continue;
+      const dReal* p = dBodyGetPosition(bodies_[static_cast<size_t>(f)].get());
+      const dReal* v = dBodyGetLinearVel(bodies_[static_cast<size_t>(f)].get());
+      for (int a = 0; a < 3; ++a) sup[a] += p[a], sup_vel[a] += v[a];
+      ++n;
+    }
+  if (n == 0) {
+    const dReal* p = dBodyGetPosition(bodies_[static_cast<size_t>(cd_.root)].get());
+    const dReal* v = dBodyGetLinearVel(bodies_[static_cast<size_t>(cd_.root)].get());
+    for (int a = 0; a < 3; ++a) sup[a] = p[a], sup_vel[a] = v[a];
+    n = 1;
+  }
+  for (int a = 0; a < 3; ++a) sup[a] /= n, sup_vel[a] /= n;
+}
+
+// One pass over the sensor list (CreatureDef::sensors()), one case per kind.
+void Episode::read_sensors(int step) {
   for (size_t j = 0; j < joints_.size(); ++j) {
     dJointID jt = joints_[j].get();
     if (cd_.joints[j].type == JointType::Hinge) {
@@ -328,9 +376,28 @@ void Episode::read_sensors(int step) {
       dJointGetUniversalAngles(jt, &joint_angles_[2 * j], &joint_angles_[2 * j + 1]);
     }
   }
-  for (size_t d = 0; d < dofs_.size(); ++d)
-    in[angle_slot(nb, static_cast<int>(d))] =
-        joint_angles_[2 * static_cast<size_t>(dofs_[d].joint_index) + static_cast<size_t>(dofs_[d].axis)];
+  const double t = step * wd_.step;
+  double com[3], com_vel[3], sup[3], sup_vel[3];
+  if (balance_) balance_state(com, com_vel, sup, sup_vel);
+  dBodyID root = bodies_[static_cast<size_t>(cd_.root)].get();
+  const dReal* rr = dBodyGetRotation(root);
+  double* in = inputs_.data();
+  for (size_t i = 0; i < sensors_.size(); ++i) {
+    const Sensor& s = sensors_[i];
+    switch (s.kind) {
+      case SensorKind::Time: in[i] = t; break;
+      case SensorKind::Position: in[i] = dBodyGetPosition(bodies_[static_cast<size_t>(s.index)].get())[s.axis]; break;
+      case SensorKind::Angle: in[i] = dof_angle(static_cast<size_t>(s.index)); break;
+      case SensorKind::FootContact: in[i] = touched_[static_cast<size_t>(s.index)] ? 1.0 : 0.0; break;
+      case SensorKind::Pitch: in[i] = std::atan2(rr[9], rr[5]); break;   // up axis (rr[1], rr[5], rr[9])
+      case SensorKind::Roll: in[i] = std::atan2(rr[1], rr[5]); break;
+      case SensorKind::Velocity: in[i] = dBodyGetLinearVel(root)[s.axis]; break;
+      case SensorKind::ComOffset: in[i] = com[s.axis] - sup[s.axis]; break;
+      case SensorKind::ComVelocity: in[i] = com_vel[s.axis] - sup_vel[s.axis]; break;
+      case SensorKind::Phase: in[i] = cd_.reference.phase(t); break;
+      case SensorKind::Reference: in[i] = cd_.reference.angle(s.index, t); break;
+    }
+  }
 }
 
 // |joint torque x joint rate| summed over DOFs (the power of this step).
@@ -500,10 +567,12 @@ RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
   const double dt = wd_.step;
   const double gain = cd_.motor_gain, margin = cd_.stop_margin;
   const size_t ndof = dofs_.size();
-  const int nb = static_cast<int>(bodies_.size());
   ExitReason exit = ExitReason::Completed;
   bool failed = false;
   double energy = 0.0;
+  const bool clip = cd_.reference.frames > 0 && ndof > 0;
+  double pose_error = 0.0;
+  long pose_terms = 0;
 
   // Ctrl-C and the wall-clock budget, checked before every step (docs/reliability.md).
   const bool budget = ed_.wall_seconds > 0;
@@ -517,6 +586,12 @@ RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
       break;
     }
     read_sensors(k);
+    if (clip) {
+      double e = 0.0;
+      for (size_t d = 0; d < ndof; ++d) e += std::fabs(dof_angle(d) - cd_.reference.angle(static_cast<int>(d), k * dt));
+      pose_error += e / static_cast<double>(ndof);
+      ++pose_terms;
+    }
     // Controller: one compiled genome per DOF, value read as radians.
     const Clock::time_point genome_start = timing ? Clock::now() : Clock::time_point{};
     bool bad = false;
@@ -552,11 +627,15 @@ RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
     // Motors: velocity toward the target, bounded by FMax (set at build).
     for (size_t d = 0; d < ndof; ++d) {
       const DofLink& l = dofs_[d];
-      const double vel = gain * (targets_[d] - inputs_[static_cast<size_t>(angle_slot(nb, static_cast<int>(d)))]);
+      const double vel = gain * (targets_[d] - dof_angle(d));
       if (l.hinge)
         dJointSetHingeParam(l.joint, dParamVel, vel);
       else
         dJointSetUniversalParam(l.joint, l.axis == 0 ? dParamVel : dParamVel2, vel);
+    }
+    if (ed_.push_force > 0) {
+      const Vec3 f = ed_.push_at(k, dt);
+      if (f.x != 0.0 || f.z != 0.0) dBodyAddForce(root, f.x, f.y, f.z);
     }
     // Collide: creature against environment (and itself if asked), then step.
     // An ODE internal error (OdeFault) ends the run like a non-finite state;
@@ -619,6 +698,10 @@ RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
   rec.exit = exit;
   rec.failed = failed;
   rec.energy = energy;
+  if (clip) {
+    rec.pose_error = pose_terms > 0 ? pose_error / static_cast<double>(pose_terms) : 0.0;
+    rec.reference_final_pos = cd_.reference.root_at(rec.steps * dt);
+  }
   rec.trajectory_hash = h;
   if (sink_) sink_->end(rec);
   return rec;
@@ -678,6 +761,24 @@ BuildReport inspect_build(const WorldDef& world, const CreatureDef& creature, co
   Episode ep(world, creature, scene, episode, nullptr);
   return ep.report();
 }
+
+namespace detail {
+
+std::vector<double> posed_dof_angles(const CreatureDef& c, std::span<const Quat> orientations) {
+  validate(c);
+  ensure_ode_thread();
+  const WorldDef world;
+  const SceneDef scene = ground_scene();
+  const EpisodeDef episode;
+  Episode ep(world, c, scene, episode, nullptr);
+  const size_t nb = c.bodies.size();
+  std::vector<double> out;
+  out.reserve(orientations.size() / nb * c.dofs.size());
+  for (size_t f = 0; f + nb <= orientations.size(); f += nb) ep.pose_angles(&orientations[f], out);
+  return out;
+}
+
+}  // namespace detail
 
 RunRecord run_episode(const TaskDef& task, const evo::Controller& controller, FrameSink* sink) {
   return run_episode(task.world, task.creature, task.scene, task.episode, controller, sink);

@@ -174,6 +174,48 @@ struct DofDef {
   int axis = 0;      ///< which axis of the joint: 0, or 1 for a universal joint's second axis
 };
 
+/// What one sensor input reads (docs/sim.md, "Sensors"). Each kind is one case of the
+/// episode's sensor read and one rule of CreatureDef::sensors().
+enum class SensorKind : uint8_t {
+  Time,         ///< "time": seconds since the start (step x WorldDef::step)
+  Position,     ///< "(pos AXIS BODY)": a body centre's world coordinate (m)
+  Angle,        ///< "(angle LABEL JOINT)": a DOF's joint angle (radians, ODE's)
+  FootContact,  ///< "(contact FOOT)": 1 if the foot touched the ground in the last step, else 0
+  Pitch,        ///< "(pitch ROOT)": lean of the root's up axis toward world +Z (radians)
+  Roll,         ///< "(roll ROOT)": lean of the root's up axis toward world +X (radians)
+  Velocity,     ///< "(vel AXIS ROOT)": the root's linear velocity (m/s)
+  ComOffset,    ///< "(com AXIS)": centre of mass minus the support point (m)
+  ComVelocity,  ///< "(com-vel AXIS)": centre-of-mass velocity minus the support feet's (m/s)
+  Phase,        ///< "phase": time / duration of the reference clip, modulo 1
+  Reference,    ///< "(ref LABEL JOINT)": the reference clip's angle of a DOF at the current time (radians)
+};
+
+/// One entry of a creature's sensor list: what it reads and its input name.
+struct Sensor {
+  SensorKind kind = SensorKind::Time;  ///< what it reads
+  int index = 0;                       ///< body (Position, FootContact), DOF (Angle, Reference); else 0
+  int axis = 0;                        ///< 0 x, 1 y, 2 z (Position, Velocity, ComOffset, ComVelocity); else 0
+  std::string name;                    ///< the input name in canonical text, e.g. "(pos y root)"
+};
+
+/// A motion clip in a creature's own DOFs, read by the "phase" and "(ref L J)" sensors and by
+/// track tasks (reference_clip() makes one from a BVH clip of the creature's skeleton).
+struct ReferenceClip {
+  std::string name;            ///< where it came from (the BVH file's stem); "" for none
+  double frame_time = 0.0;     ///< seconds per frame (> 0 when there are frames)
+  int frames = 0;              ///< number of frames (0: no clip)
+  std::vector<double> angles;  ///< frames x DOFs, row-major: each DOF's ODE joint angle in each frame (radians)
+  std::vector<Vec3> root;      ///< per frame: the root body's centre (world, the creature's own placement)
+  /// The clip's length in seconds (frames x frame_time).
+  double duration() const { return frames * frame_time; }
+  /// Time t as a fraction of the clip, in [0, 1): the clip loops.
+  double phase(double t) const;
+  /// DOF `dof`'s angle at time t: linear between frames, looping after the last.
+  double angle(int dof, double t) const;
+  /// The root's position at time t (linear between frames; clamped to the clip's last frame).
+  Vec3 root_at(double t) const;
+};
+
 /// A creature: bodies, joints, ordered DOFs and motor settings.
 /// Motor law (docs/sim.md): each step the DOF's genome value v is read as a
 /// target angle in radians, clamped to [lo + stop_margin, hi - stop_margin];
@@ -195,12 +237,24 @@ struct CreatureDef {
   /// Bodies the figure stands on (indices, ascending): the fallen constraint's contact
   /// clause and foot contacts use them. Empty for the Sims creature (it has no feet).
   std::vector<int> feet;
+  /// Offer the balance sensors after the thesis's (docs/sim.md, "Sensors"): contact per foot,
+  /// root pitch and roll, root velocity, centre of mass offset and velocity relative to the
+  /// support feet. Off by default: the thesis tasks keep exactly the thesis's terminals.
+  bool balance_sensors = false;
+  /// A reference clip (frames > 0) adds "phase" and "(ref L J)" per DOF after the others.
+  ReferenceClip reference;
 
   /// The DOF names in order (what a Controller must list).
   std::vector<std::string> dof_names() const;
-  /// The sensor input names in canonical text, in the order run_episode fills
-  /// the input array: "time", then "(pos x B)" "(pos y B)" "(pos z B)" for each
-  /// body B in order, then "(angle L J)" for each DOF (L its axis label, J its joint).
+  /// The sensor list, in input-slot order: THE one definition of the input layout, which
+  /// both inputs() and run_episode's sensor read follow. "time", then "(pos x B)" "(pos y B)"
+  /// "(pos z B)" for each body B in order, then "(angle L J)" for each DOF (L its axis label,
+  /// J its joint); with balance_sensors, "(contact F)" per foot, "(pitch R)" "(roll R)",
+  /// "(vel x R)" "(vel y R)" "(vel z R)" (R the root), "(com x)" "(com y)" "(com z)",
+  /// "(com-vel x)" "(com-vel y)" "(com-vel z)"; with a reference clip, "phase" and
+  /// "(ref L J)" per DOF.
+  std::vector<Sensor> sensors() const;
+  /// The sensor input names (sensors()' names), what an OperatorSet's inputs must be.
   std::vector<std::string> inputs() const;
   /// Height of the root body: its box extent along its own Y axis.
   double body_height() const;
@@ -313,6 +367,16 @@ struct EpisodeDef {
 
   bool constraints_fail = false;      ///< thesis 5.2's first variant: a constraint exit also fails the run
 
+  // Pushes (stand tasks, docs/sim.md "Pushes"): every push_interval seconds a horizontal force
+  // of push_force newtons in a direction drawn from push_seed hits the root body's centre
+  // for push_duration seconds. A pure function of the seed and the step: runs stay deterministic.
+  double push_force = 0.0;            ///< N; 0: no pushes
+  double push_interval = 2.0;         ///< seconds from the start to the first push and between pushes
+  double push_duration = 0.2;         ///< seconds each push lasts (< push_interval)
+  uint64_t push_seed = 1;             ///< the directions' seed
+  /// The push force on the root at step `step` (zero between pushes), for this definition.
+  Vec3 push_at(int step, double dt) const;
+
   /// A wall-clock budget per episode in seconds (0: none). An episode still running past it
   /// ends failed with ExitReason::OutOfTime: the one exit that depends on the machine, so a
   /// run that ends so is a flagged result, never a reproducible one (docs/reliability.md).
@@ -403,6 +467,13 @@ struct RunRecord {
   double min_target_distance = 0.0;   ///< minimum root-to-target distance (0 without a target)
   uint64_t trajectory_hash = 0;     ///< hash of the bit patterns of every body's position and quaternion at every step
   std::vector<Trace> traces;        ///< the channels EpisodeDef::trace asked for
+  /// With a reference clip (CreatureDef::reference): the mean over steps and DOFs of
+  /// |joint angle - the clip's angle| (radians), each step's sensors against the clip at that
+  /// step's time; 0 without a clip.
+  double pose_error = 0.0;
+  /// With a reference clip: the clip's root position at the run's end time
+  /// (ReferenceClip::root_at(steps x step)), to set against final_pos; else (0, 0, 0).
+  Vec3 reference_final_pos;
   /// Bitwise equality of every field.
   bool operator==(const RunRecord& o) const;
   /// Some field differs in its bits.
@@ -832,6 +903,15 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skeleton, const JointLimits& limi
 /// An empty `limits_path` means no sidecar (defaults everywhere).
 CreatureDef bvh_to_creature_file(const std::string& bvh_path, const std::string& limits_path,
                                  BvhCreatureOptions options = {});
+
+/// The reference clip of `clip` for `c`, a creature built from the same skeleton
+/// (bvh_to_creature): per frame, the angle each DOF's joint reads with every body turned as in
+/// the frame (its sensors' "(angle L J)" values), and the root body's path, starting where the
+/// creature stands (the clip's displacement since its first frame, in metres at the creature's
+/// scale). The clip loops after its last frame (ReferenceClip::angle). Throws evo::UsageError
+/// naming the joints if the clip's skeleton differs (joints missing, extra, or with another
+/// parent or order), or if the creature was not built from BVH.
+ReferenceClip reference_clip(const CreatureDef& c, const BvhSkeleton& clip, const std::string& name);
 
 /// BVH export settings.
 struct BvhWriteOptions {

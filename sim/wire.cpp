@@ -23,10 +23,11 @@ static_assert(sizeof(WorldDef) == 168, "WorldDef changed: list the new field in 
 static_assert(sizeof(BodyDef) == 216, "BodyDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(JointDef) == 232, "JointDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(DofDef) == 40, "DofDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(CreatureDef) == 168, "CreatureDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(ReferenceClip) == 96, "ReferenceClip changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(CreatureDef) == 272, "CreatureDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneDef) == 96, "SceneDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(EpisodeDef) == 168, "EpisodeDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(RunRecord) == 200, "RunRecord changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(EpisodeDef) == 200, "EpisodeDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(RunRecord) == 232, "RunRecord changed: list the new field in wire.cpp's fields()");
 #endif
 
 // The field lists (defined below, after the two archives that walk them).
@@ -34,6 +35,7 @@ template <class A> void fields(A& a, WorldDef& w);
 template <class A> void fields(A& a, BodyDef& b);
 template <class A> void fields(A& a, JointDef& j);
 template <class A> void fields(A& a, DofDef& d);
+template <class A> void fields(A& a, ReferenceClip& r);
 template <class A> void fields(A& a, CreatureDef& c);
 template <class A> void fields(A& a, SceneDef& s);
 template <class A> void fields(A& a, EpisodeDef& e);
@@ -173,9 +175,13 @@ void fields(A& a, DofDef& d) {
   a(d.name), a(d.joint), a(d.axis);
 }
 template <class A>
+void fields(A& a, ReferenceClip& r) {
+  a(r.name), a(r.frame_time), a(r.frames), a(r.angles), a(r.root);
+}
+template <class A>
 void fields(A& a, CreatureDef& c) {
   a(c.name), a(c.bodies), a(c.joints), a(c.dofs), a(c.root), a(c.motor_gain), a(c.motor_fmax), a(c.stop_margin);
-  a(c.stop_fudge), a(c.feet);
+  a(c.stop_fudge), a(c.feet), a(c.balance_sensors), a(c.reference);
 }
 template <class A>
 void fields(A& a, SceneDef& s) {
@@ -189,6 +195,7 @@ void fields(A& a, EpisodeDef& e) {
   a(e.fallen_contact_on), a(e.forward_on), a(e.forward_min), a(e.horizontal_on), a(e.horizontal_min);
   a(e.ground_contact_on), a(e.constraints_fail), a(e.wall_seconds), a(e.max_abs_position), a(e.max_linear_speed);
   a(e.max_angular_speed), a(e.fail_on_saturated_output), a(e.output_limit), a(e.trace);
+  a(e.push_force), a(e.push_interval), a(e.push_duration), a(e.push_seed);
 }
 template <class A>
 void fields(A& a, TaskDef& t) {
@@ -202,7 +209,7 @@ template <class A>
 void fields(A& a, RunRecord& r) {
   a(r.steps), a(r.exit), a(r.failed), a(r.start_pos), a(r.final_pos), a(r.max_pos), a(r.min_pos);
   a(r.min_forward), a(r.min_up), a(r.energy), a(r.ground_contacts), a(r.final_target_distance);
-  a(r.min_target_distance), a(r.trajectory_hash), a(r.traces);
+  a(r.min_target_distance), a(r.trajectory_hash), a(r.traces), a(r.pose_error), a(r.reference_final_pos);
 }
 template <class A>
 void fields(A& a, evo::Node& n) {

@@ -1,0 +1,136 @@
+// Reference clips: a BVH clip of a creature's own skeleton, turned into the creature's DOF
+// angles frame by frame (what its sensors would read posed as in the clip) and its root path.
+// Rules: docs/sim.md, "Reference clips".
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "sim/binding.hpp"
+#include "sim/sim.hpp"
+
+namespace evo::sim {
+
+namespace {
+
+Vec3 add(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+Vec3 sub(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+Vec3 mul(Vec3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
+double norm(Vec3 a) { return std::sqrt(a.x * a.x + a.y * a.y + a.z * a.z); }
+Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+Vec3 rotate(const Quat& q, Vec3 v) {
+  const Vec3 u{q.x, q.y, q.z};
+  const Vec3 t = mul(cross(u, v), 2.0);
+  return add(add(v, mul(t, q.w)), cross(u, t));
+}
+Quat qmul(const Quat& a, const Quat& b) {
+  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+}
+
+std::string join(const std::vector<std::string>& v) {
+  std::string s;
+  for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
+  return s;
+}
+
+}  // namespace
+
+ReferenceClip reference_clip(const CreatureDef& c, const BvhSkeleton& clip, const std::string& name) {
+  const std::string at = "reference clip '" + name + "' for creature '" + c.name + "': ";
+  validate(c);
+  for (const BodyDef& b : c.bodies)
+    if (b.source_name.empty())
+      throw evo::UsageError(at + "the creature was not built from a BVH skeleton (body '" + b.name + "' has no source joint)");
+  // The same skeleton: the same joints, in the same order, with the same parents.
+  std::vector<std::string> missing, extra, moved;
+  for (const BodyDef& b : c.bodies)
+    if (clip.joint_index(b.source_name) < 0) missing.push_back(b.source_name);
+  for (const BvhJoint& j : clip.joints) {
+    bool found = false;
+    for (const BodyDef& b : c.bodies) found = found || b.source_name == j.name;
+    if (!found) extra.push_back(j.name);
+  }
+  if (missing.empty() && extra.empty())
+    for (size_t i = 0; i < c.bodies.size(); ++i) {
+      const BodyDef& b = c.bodies[i];
+      const int k = clip.joint_index(b.source_name);
+      const int cp = clip.joints[static_cast<size_t>(k)].parent;
+      const std::string want = b.parent < 0 ? "" : c.bodies[static_cast<size_t>(b.parent)].source_name;
+      const std::string have = cp < 0 ? "" : clip.joints[static_cast<size_t>(cp)].name;
+      if (static_cast<size_t>(k) != i || want != have) moved.push_back(b.source_name);
+    }
+  if (!missing.empty() || !extra.empty() || !moved.empty()) {
+    std::string why;
+    if (!missing.empty()) why += "joints missing from the clip: " + join(missing);
+    if (!extra.empty()) why += std::string(why.empty() ? "" : "; ") + "joints the creature lacks: " + join(extra);
+    if (!moved.empty()) why += std::string(why.empty() ? "" : "; ") + "joints with another parent or place: " + join(moved);
+    throw evo::UsageError(at + "the clip's skeleton differs from the creature's (" + why + ")");
+  }
+  if (clip.frames < 1) throw evo::UsageError(at + "the clip has no frames");
+  // File units to metres, from the creature's own rest pose.
+  double scale = 0.0;
+  for (size_t i = 1; i < c.bodies.size() && scale == 0.0; ++i) {
+    const double len = norm(clip.joints[i].offset);
+    const BodyDef& b = c.bodies[i];
+    if (len > 0) scale = norm(sub(b.source_origin, c.bodies[static_cast<size_t>(b.parent)].source_origin)) / len;
+  }
+  if (!(scale > 0) || !std::isfinite(scale)) scale = 1.0;
+
+  const size_t nb = c.bodies.size();
+  const int nch = clip.channel_count();
+  std::vector<int> first(nb, 0);
+  for (size_t i = 1; i < nb; ++i) first[i] = first[i - 1] + static_cast<int>(clip.joints[i - 1].channels.size());
+  std::vector<Quat> poses(static_cast<size_t>(clip.frames) * nb);
+  std::vector<Vec3> root_joint(static_cast<size_t>(clip.frames));
+  for (int f = 0; f < clip.frames; ++f) {
+    const double* row = &clip.motion[static_cast<size_t>(f) * static_cast<size_t>(nch)];
+    std::vector<Quat> world(nb);
+    for (size_t i = 0; i < nb; ++i) {
+      const BvhJoint& j = clip.joints[i];
+      std::string order;
+      double deg[3] = {0, 0, 0};
+      Vec3 pos = j.offset;
+      for (size_t k = 0; k < j.channels.size(); ++k) {
+        const BvhChannel ch = j.channels[k];
+        const double v = row[first[i] + static_cast<int>(k)];
+        if (bvh_is_rotation(ch)) {
+          if (order.size() < 3) deg[order.size()] = v;
+          order += static_cast<char>('X' + bvh_channel_axis(ch));
+        } else if (i == 0) {
+          (bvh_channel_axis(ch) == 0 ? pos.x : bvh_channel_axis(ch) == 1 ? pos.y : pos.z) = v;
+        }
+      }
+      Quat local;
+      if (order.size() == 3) {
+        local = bvh_euler_to_quat(order, deg);
+      } else {
+        for (size_t k = 0; k < order.size(); ++k) {
+          const Vec3 axis{order[k] == 'X' ? 1.0 : 0.0, order[k] == 'Y' ? 1.0 : 0.0, order[k] == 'Z' ? 1.0 : 0.0};
+          local = qmul(local, axis_angle(axis, deg[k] * 3.14159265358979323846 / 180.0));
+        }
+      }
+      world[i] = j.parent < 0 ? local : qmul(world[static_cast<size_t>(j.parent)], local);
+      if (i == 0) root_joint[static_cast<size_t>(f)] = mul(pos, scale);
+      poses[static_cast<size_t>(f) * nb + i] = qmul(world[i], c.bodies[i].orientation);
+    }
+    // The root body's centre: its joint's path plus its rest offset from the joint, turned.
+    const BodyDef& r = c.bodies[static_cast<size_t>(c.root)];
+    root_joint[static_cast<size_t>(f)] = add(root_joint[static_cast<size_t>(f)],
+                                             rotate(world[static_cast<size_t>(c.root)], sub(r.position, r.source_origin)));
+  }
+  ReferenceClip out;
+  out.name = name;
+  out.frame_time = clip.frame_time;
+  out.frames = clip.frames;
+  out.angles = detail::posed_dof_angles(c, poses);
+  // The path starts where the creature stands; the clip's own start is subtracted.
+  const BodyDef& r = c.bodies[static_cast<size_t>(c.root)];
+  const Vec3 start = root_joint[0];
+  out.root.reserve(root_joint.size());
+  for (const Vec3& p : root_joint) out.root.push_back(add(r.position, sub(p, start)));
+  for (double& a : out.angles)
+    if (!std::isfinite(a)) throw evo::UsageError(at + "a pose gives a non-finite joint angle");
+  return out;
+}
+
+}  // namespace evo::sim

@@ -1,0 +1,125 @@
+// Reference clips (sim/reference_clip.cpp): a BVH clip of the creature's own skeleton as the
+// creature's DOF angles per frame, the "phase" and "(ref L J)" sensors, the pose error of a
+// run, and the error naming the joints of a clip whose skeleton differs.
+#include <catch2/catch.hpp>
+
+#include <cmath>
+#include <string>
+#include <vector>
+
+#include "sim/sim.hpp"
+#include "sim_test_support.hpp"
+
+using namespace evo::sim;
+using Catch::Matchers::Contains;
+
+namespace {
+
+const std::string kData = EVO_TEST_DATA;
+
+BvhSkeleton toe_skeleton() { return read_bvh_file(kData + "/toe-rig.bvh"); }
+CreatureDef toe_rig() { return bvh_to_creature_file(kData + "/toe-rig.bvh", kData + "/toe-rig.limits"); }
+
+// The channel index of joint `name`'s rotation about `axis` (0 x, 1 y, 2 z).
+int channel(const BvhSkeleton& s, const std::string& name, int axis) {
+  int at = 0;
+  for (const BvhJoint& j : s.joints) {
+    for (BvhChannel c : j.channels) {
+      if (j.name == name && bvh_is_rotation(c) && bvh_channel_axis(c) == axis) return at;
+      ++at;
+    }
+  }
+  FAIL("no channel");
+  return -1;
+}
+
+}  // namespace
+
+TEST_CASE("reference clip: a frame's joint rotation is the DOF's angle, others stay 0", "[sim][reference]") {
+  const CreatureDef c = toe_rig();
+  BvhSkeleton clip = toe_skeleton();
+  REQUIRE(clip.frames == 2);
+  const int nch = clip.channel_count();
+  clip.motion[static_cast<size_t>(nch + channel(clip, "L_Shin", 0))] = 30.0;  // frame 1: left knee 30 degrees
+  const ReferenceClip r = reference_clip(c, clip, "bent");
+  REQUIRE(r.frames == 2);
+  REQUIRE(r.angles.size() == 2 * c.dofs.size());
+  const int knee = c.dof_index("l_shin-x");
+  REQUIRE(knee >= 0);
+  for (size_t d = 0; d < c.dofs.size(); ++d) {
+    INFO("dof " << c.dofs[d].name);
+    CHECK(std::fabs(r.angles[d]) < 1e-9);  // frame 0 is the rest pose
+    if (static_cast<int>(d) == knee)
+      CHECK(std::fabs(r.angles[c.dofs.size() + d]) == Approx(30.0 * 3.14159265358979323846 / 180).epsilon(1e-9));
+    else
+      CHECK(std::fabs(r.angles[c.dofs.size() + d]) < 1e-9);
+  }
+  // Between frames the angle is linear; after the last frame the clip starts again.
+  const double a1 = r.angles[c.dofs.size() + static_cast<size_t>(knee)];
+  CHECK(r.angle(knee, 0.02) == Approx(a1 / 2).epsilon(1e-12));
+  CHECK(r.angle(knee, 0.04) == Approx(a1).epsilon(1e-12));
+  CHECK(r.angle(knee, 0.08) == Approx(0.0).margin(1e-12));
+  CHECK(r.phase(0.02) == Approx(0.25));
+  CHECK(r.phase(0.1) == Approx(0.25));
+  // The root path starts where the creature stands (no root motion in this clip).
+  CHECK(r.root_at(0.0) == c.bodies[static_cast<size_t>(c.root)].position);
+}
+
+TEST_CASE("reference clip: the ref sensors read the clip; a genome (ref ...) plays it open loop", "[sim][reference]") {
+  TaskDef t = walk_task();
+  t.creature = toe_rig();
+  BvhSkeleton clip = toe_skeleton();
+  const int nch = clip.channel_count();
+  clip.motion[static_cast<size_t>(nch + channel(clip, "L_Shin", 0))] = 30.0;
+  clip.frame_time = 1.0;  // the knee bends over a second, slowly enough for the motors to follow
+  t.creature.reference = reference_clip(t.creature, clip, "bent");
+  const std::vector<std::string> in = t.creature.inputs();
+  const size_t nbase = 1 + 3 * t.creature.bodies.size() + t.creature.dofs.size();
+  REQUIRE(in.size() == nbase + 1 + t.creature.dofs.size());
+  CHECK(in[nbase] == "phase");
+  CHECK(in[nbase + 1 + static_cast<size_t>(t.creature.dof_index("l_shin-x"))] == "(ref x l_shin)");
+  t.world.solver = WorldDef::Solver::QuickStep;
+  t.episode.max_steps = 100;
+  t.episode.inactivity_on = false;
+  t.episode.trace = {"phase", "(ref x l_shin)"};
+  std::vector<std::string> follow;
+  for (const DofDef& d : t.creature.dofs) {
+    const JointDef& j = t.creature.joints[static_cast<size_t>(d.joint)];
+    follow.push_back("(ref " + j.axis_label[d.axis] + " " + j.name + ")");
+  }
+  const RunRecord played = run_episode(t, sim_test::controller(t.creature, follow));
+  const RunRecord held = run_episode(t, sim_test::constant_controller(t.creature, 0.0));
+  const Trace& ref = played.traces[1];
+  CHECK(ref.values[0] == 0.0);
+  CHECK(ref.values[4] != 0.0);  // 0.036 s: on the way to frame 1
+  CHECK(played.traces[0].values[1] == Approx(0.009 / 2.0));
+  CHECK(played.pose_error > 0.0);
+  CHECK(held.pose_error > 0.0);
+  CHECK(played.pose_error < held.pose_error);  // following the clip is closer to it than holding still
+  CHECK(played.reference_final_pos == t.creature.reference.root_at(played.steps * t.world.step));
+  // Without a clip there is no pose error.
+  TaskDef plain = t;
+  plain.creature.reference = {};
+  plain.episode.trace = {};
+  CHECK(run_episode(plain, sim_test::constant_controller(plain.creature, 0.0)).pose_error == 0.0);
+  // The clip travels on the wire.
+  std::string bytes;
+  encode(bytes, t);
+  CHECK(run_episode(decode_task(bytes), sim_test::controller(t.creature, follow)) == played);
+}
+
+TEST_CASE("reference clip: a clip of another skeleton is refused naming the joints", "[sim][reference]") {
+  const CreatureDef c = toe_rig();
+  const BvhSkeleton other = read_bvh_file(kData + "/thesis-sims.bvh");
+  CHECK_THROWS_WITH(reference_clip(c, other, "sims"), Contains("skeleton differs") && Contains("L_Shin"));
+  BvhSkeleton renamed = toe_skeleton();
+  renamed.joints[3].name = "LeftKnee";
+  CHECK_THROWS_WITH(reference_clip(c, renamed, "x"),
+                    Contains("missing from the clip: L_Shin") && Contains("the creature lacks: LeftKnee"));
+  CHECK_THROWS_WITH(reference_clip(sims_creature(), toe_skeleton(), "x"), Contains("not built from a BVH"));
+  // A malformed clip in a creature does not validate.
+  CreatureDef bad = c;
+  bad.reference = reference_clip(c, toe_skeleton(), "rest");
+  bad.reference.angles.pop_back();
+  CHECK_THROWS_AS(validate(bad), evo::UsageError);
+}
