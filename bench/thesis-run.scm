@@ -2,11 +2,12 @@
 ;;; timed. Run by bench/thesis-run (which adds the core calibration) or directly:
 ;;;
 ;;;   build/bin/evomotion bench/thesis-run.scm [--pop N] [--generations N] [--threads N] [--seed N]
-;;;                                            [--task thesis|walk]
+;;;                                            [--task thesis|walk|stand] [--bvh FILE [--limits FILE]]
 ;;;
 ;;; thesis-walk-task, the thesis's own setup (its hard constraints on, at most 2500 steps;
 ;;; --task walk runs the tuned walk-task instead, whose walkers survive longer and so cost more
-;;; steps: docs/tuning.md), population 500, 50 generations,
+;;; steps: docs/tuning.md; --task stand runs stand-task), --bvh FILE puts the BVH figure FILE
+;;; (with the limits sidecar --limits) in the task instead of the Sims creature, population 500, 50 generations,
 ;;; tournament 10, crossover 0.9, mutation 0.1, size limit 200, 2 simulation threads. Prints
 ;;; `name: value unit` lines. Shares of time are of the run's 2-core capacity (threads x wall):
 ;;; the workers' time split into dWorldStep, genome evaluation, the rest of the step loop and the
@@ -19,7 +20,8 @@
 (define options
   (getopt-long (command-line)
                '((pop (value #t)) (generations (value #t)) (threads (value #t)) (seed (value #t))
-                 (task (value #t)) (floor-sample (value #t)) (floor-reps (value #t)))))
+                 (task (value #t)) (floor-sample (value #t)) (floor-reps (value #t))
+                 (bvh (value #t)) (limits (value #t)))))
 (define (number-option name default)
   "The numeric command-line option NAME, or DEFAULT."
   (let ((v (option-ref options name #f))) (if v (string->number v) default)))
@@ -38,12 +40,18 @@
               (exit 2)))
           '(pop generations threads seed floor-sample floor-reps)
           (list pop generations threads seed floor-sample floor-reps))
-(define task
+(define base-task
   (let ((name (option-ref options 'task "thesis")))
     (cond ((equal? name "thesis") thesis-walk-task)
           ((equal? name "walk") walk-task)
-          (else (format (current-error-port) "thesis-run: --task expects thesis or walk, got ~s~%" name)
+          ((equal? name "stand") stand-task)
+          (else (format (current-error-port) "thesis-run: --task expects thesis, walk or stand, got ~s~%" name)
                 (exit 2)))))
+(define task
+  (let ((bvh (option-ref options 'bvh #f)))
+    (if bvh
+        (task-with base-task #:creature (bvh->creature bvh #:limits (option-ref options 'limits #f)))
+        base-task)))
 
 (define (now)
   "Wall-clock seconds."
@@ -85,7 +93,8 @@ larger than its whole (or negative) is a bug in the measurement, reported on std
 (define generation-seconds '())  ; wall time of each generation, newest first
 (define last-mark #f)
 
-(format #t "task: ~a name~%" (if (eq? task walk-task) 'walk-task 'thesis-walk-task))
+(format #t "task: ~a name~%" (task-name task))
+(format #t "creature: ~a name~%" (task-creature-name task))
 (%profile-start!)
 (define start (now))
 (set! last-mark start)

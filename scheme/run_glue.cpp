@@ -98,6 +98,8 @@ SCM get_contacts(const RunBox& b) {
 SCM get_final_target(const RunBox& b) { return scm_from_double(b.record.final_target_distance); }
 SCM get_min_target(const RunBox& b) { return scm_from_double(b.record.min_target_distance); }
 SCM get_hash(const RunBox& b) { return scm_from_uint64(b.record.trajectory_hash); }
+SCM get_pose_error(const RunBox& b) { return scm_from_double(b.record.pose_error); }
+SCM get_reference_final(const RunBox& b) { return vec3_to_scm(b.record.reference_final_pos); }
 SCM get_max_steps(const RunBox& b) { return scm_from_int(b.max_steps); }
 SCM get_body_height(const RunBox& b) { return scm_from_double(b.body_height); }
 SCM get_offset(const RunBox& b) { return vec3_to_scm(b.offset); }
@@ -500,6 +502,8 @@ void init_run_glue() {
   define_accessor("%run-final-target-distance", acc(run_accessor<get_final_target>));
   define_accessor("%run-min-target-distance", acc(run_accessor<get_min_target>));
   define_accessor("%run-trajectory-hash", acc(run_accessor<get_hash>));
+  define_accessor("%run-pose-error", acc(run_accessor<get_pose_error>));
+  define_accessor("%run-reference-final-position", acc(run_accessor<get_reference_final>));
   define_accessor("%run-max-steps", acc(run_accessor<get_max_steps>));
   define_accessor("%run-body-height", acc(run_accessor<get_body_height>));
   define_accessor("%run-scene-offset", acc(run_accessor<get_offset>));

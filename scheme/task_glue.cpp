@@ -8,7 +8,10 @@
 #include "scheme/glue.hpp"
 #include "scheme/sim_glue.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
+#include <string_view>
 
 namespace evo::guile {
 namespace {
@@ -56,6 +59,20 @@ sim::Vec3 vec3_setting(const std::string& key, SCM v) {
   return {d[0], d[1], d[2]};
 }
 
+/// The suffix a creature's name carries while it offers the balance sensors: a controller
+/// file names the creature, and the registry must give back the same input list.
+constexpr std::string_view kBalanceSuffix = "+balance";
+
+/// Switches the balance sensors of `c` on or off, naming and registering it accordingly.
+void set_balance_sensors(sim::CreatureDef& c, bool on) {
+  const bool named = c.name.size() > kBalanceSuffix.size() &&
+                     c.name.compare(c.name.size() - kBalanceSuffix.size(), kBalanceSuffix.size(), kBalanceSuffix) == 0;
+  c.balance_sensors = on;
+  if (on && !named) c.name += kBalanceSuffix;
+  if (!on && named) c.name.resize(c.name.size() - kBalanceSuffix.size());
+  if (on) register_creature(c);
+}
+
 /// Applies one (KEY . VALUE) setting to `t`.
 void apply_setting(sim::TaskDef& t, const std::string& key, SCM v) {
   sim::EpisodeDef& e = t.episode;
@@ -68,7 +85,10 @@ void apply_setting(sim::TaskDef& t, const std::string& key, SCM v) {
     t.world.step = real_setting(key, v);
   } else if (key == "creature") {
     if (!is_creature(v)) throw UsageError("task setting creature must be a creature");
+    const bool balance = t.creature.balance_sensors;
     t.creature = creature_of(v).def;
+    // The task's sensor choice survives a change of figure (stand-task on a BVH humanoid).
+    if (balance && !t.creature.balance_sensors) set_balance_sensors(t.creature, true);
     if (t.scene.kind == sim::SceneDef::Kind::Beam) {
       sim::SceneDef s = sim::beam_scene(t.creature);
       s.beam_width = t.scene.beam_width;
@@ -172,6 +192,29 @@ void apply_setting(sim::TaskDef& t, const std::string& key, SCM v) {
   } else if (key == "trace") {
     if (!is_list_of(v, is_name)) throw UsageError("task setting trace must be a list of channel names");
     e.trace = to_strings(v);
+  } else if (key == "balance-sensors") {
+    if (!scm_is_bool(v)) throw UsageError("task setting balance-sensors must be #t or #f");
+    set_balance_sensors(t.creature, scm_is_true(v));
+  } else if (key == "pushes") {
+    // #f, or (NEWTONS INTERVAL-SECONDS [DURATION-SECONDS]): docs/sim.md, "Pushes".
+    if (scm_is_false(v)) {
+      e.push_force = 0.0;
+    } else {
+      const long n = scm_ilength(v);
+      if (n != 2 && n != 3)
+        throw UsageError("task setting pushes must be #f or (NEWTONS INTERVAL-SECONDS [DURATION-SECONDS])");
+      const double f = real_setting(key, SCM_CAR(v)), i = real_setting(key, SCM_CADR(v));
+      const double d = n == 3 ? real_setting(key, SCM_CADDR(v)) : std::min(0.2, i / 2);
+      if (!(f > 0 && f <= 1e5)) throw UsageError("task setting pushes: NEWTONS must be in (0, 1e5]");
+      if (!(i > 0 && i <= 1e4)) throw UsageError("task setting pushes: INTERVAL-SECONDS must be in (0, 1e4]");
+      if (!(d > 0 && d < i)) throw UsageError("task setting pushes: DURATION-SECONDS must be positive and shorter than the interval");
+      e.push_force = f;
+      e.push_interval = i;
+      e.push_duration = d;
+    }
+  } else if (key == "push-seed") {
+    if (!is_int_in(v, 0, 2147483647)) throw UsageError("task setting push-seed must be an integer in [0, 2147483647]");
+    e.push_seed = static_cast<uint64_t>(scm_to_int(v));
   } else if (key == "episode-seconds") {
     // A wall-clock budget per episode: past it the run ends failed as out-of-time.
     if (scm_is_false(v)) {
@@ -185,7 +228,7 @@ void apply_setting(sim::TaskDef& t, const std::string& key, SCM v) {
     throw UsageError("unknown task setting " + key +
                      "; known: max-steps gravity step creature scene beam-height beam-width target max-height "
                      "inactivity forward horizontal ground-contact fallen friction motor-gain motor-fmax "
-                     "constraints-fail trace solver nonfoot-contacts episode-seconds");
+                     "constraints-fail trace solver nonfoot-contacts episode-seconds balance-sensors pushes push-seed");
   }
 }
 
@@ -226,6 +269,11 @@ SCM settings_of(const sim::TaskDef& t) {
                       : t.world.solver == sim::WorldDef::Solver::Auto ? scm_from_utf8_symbol("auto")
                           : scm_list_2(scm_from_utf8_symbol("quickstep"), scm_from_int(t.world.quickstep_iterations))),
       entry("nonfoot-contacts", scm_from_int(t.world.nonfoot_contacts_per_pair)),
+      entry("balance-sensors", scm_from_bool(t.creature.balance_sensors)),
+      entry("pushes", e.push_force > 0 ? scm_list_3(scm_from_double(e.push_force), scm_from_double(e.push_interval),
+                                                    scm_from_double(e.push_duration))
+                                       : SCM_BOOL_F),
+      entry("push-seed", scm_from_uint64(e.push_seed)),
   };
   SCM out = SCM_EOL;
   for (size_t i = sizeof items / sizeof items[0]; i-- > 0;) out = scm_cons(items[i], out);
@@ -263,6 +311,34 @@ SCM prim_bvh_creature(SCM file, SCM limits, SCM name, SCM strength) {
     register_creature(def);
     return wrap_creature(std::move(def));
   });
+}
+
+/// (%creature-with-clip CR FILE): CR with the BVH clip FILE as its reference clip (the "phase"
+/// and "(ref L J)" sensors), named CR's name + "+" + the file's stem and registered.
+SCM prim_creature_with_clip(SCM c, SCM file) {
+  const char* subr = "track-task";
+  require(is_creature(c), c, 1, subr, "creature");
+  require(scm_is_string(file), file, 2, subr, "string");
+  return guarded(subr, [&] {
+    sim::CreatureDef def = creature_of(c).def;
+    const std::string path = to_string(file);
+    const sim::BvhSkeleton clip = sim::read_bvh_file(path);
+    std::string stem = std::filesystem::path(path).stem().string();
+    for (char& ch : stem)
+      if (ch == ' ' || ch == '\t' || ch == '(' || ch == ')' || ch == ';' || ch == '"') ch = '_';
+    def.reference = sim::reference_clip(def, clip, stem);
+    def.name += "+" + stem;
+    sim::validate(def);
+    register_creature(def);
+    return wrap_creature(std::move(def));
+  });
+}
+
+/// (%creature-clip-seconds CR): the length of CR's reference clip in seconds, or #f.
+SCM prim_creature_clip_seconds(SCM c) {
+  require(is_creature(c), c, 1, "creature-clip-seconds", "creature");
+  const sim::ReferenceClip& r = creature_of(c).def.reference;
+  return r.frames > 0 ? scm_from_double(r.duration()) : SCM_BOOL_F;
 }
 
 /// (%creature? X)
@@ -396,6 +472,8 @@ void init_task_glue() {
   scm_c_export("<task-def>", nullptr);
   define_primitive("%sims-creature", 0, 0, 0, reinterpret_cast<scm_t_subr>(prim_sims_creature));
   define_primitive("%bvh->creature", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_bvh_creature));
+  define_primitive("%creature-with-clip", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_with_clip));
+  define_primitive("%creature-clip-seconds", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_clip_seconds));
   define_primitive("%creature?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_p));
   define_primitive("%creature-name", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_name));
   define_primitive("%creature-dofs", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_dofs));

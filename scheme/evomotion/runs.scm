@@ -24,6 +24,8 @@
             run-final-target-distance
             run-min-target-distance
             run-trajectory-hash
+            run-pose-error
+            run-reference-final-position
             run-trace
             run-trace-names
             run-max-steps
@@ -90,6 +92,16 @@ forward, -1: facing backwards at some point). Appendix A's getMinDirection().m_z
   "The work of the motors over RUN: the sum over steps and DOFs of |torque * joint rate| * dt,
 in joules."
   (begin (check-run "run-energy" run) (%run-energy run)))
+
+(define (run-pose-error run)
+  "On a task whose creature has a reference clip (track-task): the mean over steps and DOFs
+of |joint angle - the clip's angle at that time|, in radians; 0 without a clip."
+  (begin (check-run "run-pose-error" run) (%run-pose-error run)))
+
+(define (run-reference-final-position run)
+  "On a task whose creature has a reference clip: the clip's root position at the run's end
+time (where the clip's root would be), a vector #(X Y Z); #(0 0 0) without a clip."
+  (begin (check-run "run-reference-final-position" run) (%run-reference-final-position run)))
 
 (define (run-ground-contacts run)
   "Per body of the creature, in order: the number of steps in which it touched the ground

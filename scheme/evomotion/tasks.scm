@@ -53,6 +53,12 @@
             balance-task
             thesis-walk-task
             thesis-balance-task
+            stand-task
+            stand-fitness
+            track-task
+            track-fitness
+            track-style-points
+            creature-clip-seconds
             default-operator-names
             thesis-operator-names
             register-task!
@@ -217,7 +223,7 @@ primitive names."
 (define builtin-task-names
   ;; The tasks this module defines and registers; make-task and register-task! refuse to
   ;; replace them (a checkpoint naming walk-task must find walk-task).
-  '(walk-task balance-task thesis-walk-task thesis-balance-task))
+  '(walk-task balance-task thesis-walk-task thesis-balance-task stand-task))
 
 (define unset (list 'unset))  ; a keyword's default meaning "not given"
 
@@ -292,8 +298,9 @@ thesis-balance-task) are refused."
                                         (constraints-fail . ,constraints-fail))
                                       (constraint-settings constraints)
                                       settings)))
-         (inputs (%creature-inputs creature))
-         (task (%make-task name 'simulation def (%creature-name creature) (%creature-dofs creature)
+         (cr (%task-def-creature def))   ; settings may change its sensors (balance-sensors)
+         (inputs (%creature-inputs cr))
+         (task (%make-task name 'simulation def (%creature-name cr) (%creature-dofs cr)
                            (task-operator-set operators inputs "make-task")
                            fitness style-points phase #f)))
     (when name (register-task! task))
@@ -382,6 +389,88 @@ is not registered (register-task! it under a new name if a checkpointed run must
   (make-task #:name 'thesis-balance-task #:scene 'beam #:friction #f #:motor-gain 10.0
              #:motor-fmax 20.0 #:operators thesis-operator-names #:style-points thesis-style-points))
 
+(define (stand-fitness run phase)
+  "stand-task's fitness: 4 times the fraction of the episode the figure stayed up (steps over
+max-steps: a fall or any other early exit ends the run), plus its worst uprightness, the
+minimum over the run of the root's up axis dotted with world Y, when positive (so at most 5);
+0 for a failed run. PHASE is not used."
+  (if (run-failed? run)
+      0
+      (+ (* 4.0 (/ (exact->inexact (run-steps run)) (run-max-steps run)))
+         (max 0.0 (run-min-up run)))))
+
+(define stand-task
+  ;; Stay upright for 22.5 s (2500 steps) under pushes: every 2 s a 40 N horizontal push in a
+  ;; direction drawn from push-seed hits the root for 0.2 s (settings pushes and push-seed);
+  ;; the balance sensors are on; inactivity and forward are off (standing still is the goal,
+  ;; and a push may turn the figure), fallen (root below 0.4 of the standing height) and
+  ;; horizontal end a fall. For a BVH figure: (task-with stand-task #:creature HUMANOID); add
+  ;; #:settings '((fallen 0.4 contact)) to count a knee or hand on the ground as a fall.
+  (make-task #:name 'stand-task #:constraints '(max-height horizontal fallen) #:fitness stand-fitness
+             #:style-points '() #:settings '((balance-sensors . #t) (pushes 40.0 2.0 0.2) (push-seed . 1))))
+
+(define (creature-clip-seconds creature)
+  "The length in seconds of CREATURE's reference clip (a track-task's creature), or #f."
+  (%creature-clip-seconds creature))
+
+(define (track-progress run)
+  "The root's travel over RUN along the clip's travel direction, as a fraction of the clip's
+travel over the same time (horizontal X and Z); 1 when the clip does not travel."
+  (let* ((start (run-start-position run))
+         (final (run-final-position run))
+         (ref (run-reference-final-position run))
+         (cx (- (vector-ref ref 0) (vector-ref start 0)))
+         (cz (- (vector-ref ref 2) (vector-ref start 2)))
+         (len (sqrt (+ (* cx cx) (* cz cz)))))
+    (if (< len 1e-6)
+        1.0
+        (/ (+ (* cx (- (vector-ref final 0) (vector-ref start 0)))
+              (* cz (- (vector-ref final 2) (vector-ref start 2))))
+           (* len len)))))
+
+(define (track-fitness run phase)
+  "track-task's fitness, in [0, 4]: the fraction of the episode survived (not falling) times
+the sum of a pose term, 2 (1 - E / 0.5) for a mean joint error E (run-pose-error, radians)
+clamped to [0, 2], and a progress term, 2 times the root's travel along the clip's as a
+fraction of the clip's over the same time, clamped to [0, 2] (docs/scheme.md, \"Tracking a
+clip\"). 0 for a failed run. PHASE is not used."
+  (if (run-failed? run)
+      0
+      (let ((survived (/ (exact->inexact (run-steps run)) (run-max-steps run)))
+            (pose (* 2.0 (max 0.0 (min 1.0 (- 1.0 (/ (run-pose-error run) 0.5))))))
+            (progress (* 2.0 (max 0.0 (min 1.0 (track-progress run))))))
+        (* survived (+ pose progress)))))
+
+(define track-style-points
+  ;; track-task's style points: default-terms' failed, direction and early-exit penalties.
+  (map (lambda (name) (cons name (lambda (run) (assq-ref (default-terms run) name))))
+       '(failed direction early-exit)))
+
+(define*/checked (track-task clip #:key (creature #f) (limits #f) (seconds #f) (balance #t)
+                     (operators default-operator-names) (fitness track-fitness)
+                     (style-points track-style-points) (phase gritz-phase) (settings '()))
+  "A task to follow the BVH CLIP (a file) with a simulated figure: #:creature (default
+(bvh->creature CLIP #:limits LIMITS)) must have the clip's skeleton (else a usage error names
+the joints that differ). The creature gets the clip as its reference: the inputs \"phase\" and
+(ref AXIS JOINT) for every DOF give the clip's angles at the current time (a genome
+(ref z leftknee) plays the clip open loop), plus the balance sensors unless #:balance is #f.
+The episode lasts #:seconds (default the clip's length, at most 22.5 s); constraints
+max-height, horizontal and fallen (0.4 of the standing height, with the contact clause for
+a figure with feet); fitness track-fitness, style points track-style-points."
+  (unless (string? clip) (raise-usage-error "track-task" "CLIP must be a BVH file name, not ~s" clip))
+  (let* ((figure (or creature (bvh->creature clip #:limits limits)))
+         (_ (unless (creature? figure) (raise-usage-error "track-task" "#:creature must be a creature, not ~s" figure)))
+         (tracked (%creature-with-clip figure clip))
+         (length-s (%creature-clip-seconds tracked))
+         (secs (or seconds (min length-s 22.5)))
+         (_ (unless (and (real? secs) (> secs 0))
+              (raise-usage-error "track-task" "#:seconds must be a positive number, not ~s" secs)))
+         (steps (max 1 (inexact->exact (round (/ secs 0.009)))))
+         (fallen (if (null? (%creature-feet tracked)) '(fallen . 0.4) '(fallen 0.4 contact))))
+    (make-task #:creature tracked #:max-steps steps #:constraints `(max-height horizontal ,fallen)
+               #:operators operators #:fitness fitness #:style-points style-points #:phase phase
+               #:settings (append `((balance-sensors . ,(and balance #t))) settings))))
+
 ;; Docstrings for the values above, for ,describe and object-documentation.
 (for-each
  (lambda (entry) (set-object-property! (car entry) 'documentation (cdr entry)))
@@ -397,6 +486,10 @@ thesis-base-fitness (final +Z distance mapped from [0, 20] m to [0, 4]) plus the
 (appendix F), Table 4.1's motors (gain 10, FMax 20), appendix E's operators and appendix A's
 style points (thesis-style-points). For reproducing the thesis; it barely moves.")
    (,thesis-balance-task . "thesis-balance-task: thesis 6.2 as the thesis set it up (see thesis-walk-task).")
+   (,stand-task . "stand-task: stay upright for 22.5 s (2500 steps) while a 40 N push hits the root for 0.2 s
+every 2 s, in a direction drawn from push-seed (settings pushes (NEWTONS INTERVAL DURATION)
+and push-seed). Balance sensors on; constraints max-height, horizontal and fallen. Fitness:
+stand-fitness. Use (task-with stand-task #:creature HUMANOID) for a BVH figure.")
    (,default-operator-names . "default-operator-names: the primitives of make-task's default operator set,
 appendix E's plus sin and cos.")
    (,thesis-operator-names . "thesis-operator-names: appendix E's primitives, as the thesis ran them.")))

@@ -1,5 +1,5 @@
 ;;; Creatures, tasks, simulate, export-bvh, random-controller.
-(use-modules (srfi srfi-64) (ice-9 textual-ports) (evomotion) (harness))
+(use-modules (srfi srfi-1) (srfi srfi-64) (ice-9 textual-ports) (evomotion) (harness))
 
 (test-begin "tasks")
 
@@ -199,5 +199,53 @@
     (test-assert "the motors change the run"
       (not (equal? (run-final-position (simulate c short))
                    (run-final-position (simulate c (task-with short #:motor-fmax 5))))))))
+
+(test-group "standing and tracking: balance sensors, pushes, track-task (issue 12)"
+  (let* ((toe (bvh->creature (data-file "toe-rig.bvh") #:limits (data-file "toe-rig.limits")))
+         (stand (task-with stand-task #:creature toe #:max-steps 300))
+         (inputs (operator-set-inputs (task-operators stand))))
+    (test-equal "walk-task keeps the thesis's 22 terminals" 22 (length (operator-set-inputs (task-operators walk-task))))
+    (test-equal "stand-task offers the balance sensors" #t (assq-ref (task-settings stand-task) 'balance-sensors))
+    (test-equal '(40.0 2.0 0.2) (assq-ref (task-settings stand-task) 'pushes))
+    (test-assert "the balance sensors carry over to the new figure" (member '(contact l_foot) inputs))
+    (test-assert (member '(com-vel z) inputs))
+    (test-assert (member '(pitch torso) inputs))
+    (test-equal "the figure is renamed for its input list" 'toe-rig+balance (task-creature-name stand))
+    (test-equal "and registered under that name" inputs (creature-inputs 'toe-rig+balance))
+    (let* ((still (make-controller (map (lambda (d) (cons d (string->genome "0" (task-operators stand))))
+                                        (task-dofs stand))))
+           (pushed (simulate still stand))
+           (calm (simulate still (task-with stand #:settings '((pushes . #f))))))
+      (test-assert "the pushes move the figure" (not (= (run-trajectory-hash pushed) (run-trajectory-hash calm))))
+      (test-equal "the same seed, the same run" (run-trajectory-hash pushed) (run-trajectory-hash (simulate still stand)))
+      (test-assert "another seed, another run"
+        (not (= (run-trajectory-hash pushed)
+                (run-trajectory-hash (simulate still (task-with stand #:settings '((push-seed . 7))))))))
+      (test-assert "stand-fitness counts the time stood" (> (stand-fitness calm 1) 3.9)))
+    (test-equal "pushes: a duration as long as the interval" 'evomotion-usage-error
+      (car (condition-of (lambda () (task-with stand #:settings '((pushes 10 1 1))))))))
+  (let* ((clip (data-file "toe-rig.bvh"))
+         (track (track-task clip #:limits (data-file "toe-rig.limits") #:seconds 0.5))
+         (ops (task-operators track))
+         (inputs (operator-set-inputs ops)))
+    (test-equal 56 (task-max-steps track))
+    (test-assert "the clip's phase is an input" (memq 'phase inputs))
+    (test-assert "so are its angles" (member '(ref x l_shin) inputs))
+    (test-approximate 0.08 (creature-clip-seconds (task-creature track)) 1e-12)
+    (let* ((play (make-controller
+                  (map (lambda (d)
+                         (let ((in (find (lambda (i) (and (pair? i) (eq? (car i) 'ref)
+                                                          (eq? d (string->symbol (format #f "~a-~a" (caddr i) (cadr i))))))
+                                         inputs)))
+                           (cons d (string->genome (input->string in) ops))))
+                       (task-dofs track))))
+           (run (simulate play track)))
+      (test-equal "the open-loop player stands through the (still) clip" 56 (run-steps run))
+      (test-assert "its pose error is small" (< (run-pose-error run) 0.05))
+      (test-assert "track-fitness rewards it" (> (track-fitness run 1) 3.0)))
+    (let ((c (condition-of (lambda () (track-task (data-file "thesis-sims.bvh")
+                                                  #:creature (bvh->creature clip #:limits (data-file "toe-rig.limits")))))))
+      (test-equal "a clip of another skeleton" 'evomotion-usage-error (car c))
+      (test-assert "names the joints" (string-contains (format #f "~a" c) "L_Shin")))))
 
 (test-exit "tasks")

@@ -1,0 +1,50 @@
+;;; examples/stand.scm: a BVH figure learns to stay upright for 22.5 s while seeded random
+;;; pushes hit its root (stand-task, docs/scheme.md "Standing and tracking").
+;;;
+;;;   build/bin/evomotion examples/stand.scm --bvh FILE [--limits FILE] [--push N] [--interval S]
+;;;                       [--push-seed N] [--pop N] [--generations N] [--seed N] [--max-steps N]
+;;;                       [--threads N] [--out DIR]
+;;;
+;;; E.g. --bvh ../shared/data/mocapbank-walk.bvh --limits tests/data/mocapbank-walk.limits.
+;;; Writes DIR/best.gp, best.bvh, stats.tsv and DIR/checkpoints/.
+(use-modules (evomotion) (ice-9 getopt-long) (ice-9 format))
+
+(define options
+  (getopt-long (command-line)
+               '((bvh (value #t)) (limits (value #t)) (push (value #t)) (interval (value #t))
+                 (push-seed (value #t)) (pop (value #t)) (generations (value #t)) (seed (value #t))
+                 (max-steps (value #t)) (threads (value #t)) (out (value #t)))))
+
+(define (number-option name default)
+  (let ((v (option-ref options name #f)))
+    (if v (string->number v) default)))
+
+(define bvh (option-ref options 'bvh #f))
+(unless bvh
+  (format (current-error-port) "stand.scm: --bvh FILE is required~%")
+  (exit 2))
+(define out (option-ref options 'out "out/stand"))
+(define figure (bvh->creature bvh #:limits (option-ref options 'limits #f)))
+
+(define task
+  (task-with stand-task #:creature figure #:max-steps (number-option 'max-steps 2500)
+             #:settings `((pushes ,(number-option 'push 40.0) ,(number-option 'interval 2.0))
+                          (push-seed . ,(number-option 'push-seed 1)))))
+
+(define result
+  (evolve task
+          #:pop (number-option 'pop 100)
+          #:generations (number-option 'generations 10)
+          #:seed (number-option 'seed 1)
+          #:threads (number-option 'threads 0)
+          #:checkpoint (string-append out "/checkpoints")
+          #:out out))
+
+(when (result-interrupted? result)
+  (format #t "interrupted after generation ~a; not reporting a truncated run~%" (result-generation result))
+  (exit 130))
+
+(let ((run (result-best-run result)))
+  (format #t "best fitness ~,4f: stood ~,2f s of ~,2f, ended ~a, replay hash ~a~%"
+          (result-best-fitness result) (* 0.009 (run-steps run)) (* 0.009 (run-max-steps run))
+          (run-exit-reason run) (run-trajectory-hash run)))

@@ -1,0 +1,62 @@
+;;; examples/track.scm: a figure follows its BVH clip (track-task, docs/scheme.md "Standing
+;;; and tracking"). Generation 0 is seeded with the open-loop controller that plays the clip
+;;; ((ref AXIS JOINT) on every DOF); evolution adds feedback. The best run is exported as BVH
+;;; for the clip's skeleton, to lay next to the source clip in Blender.
+;;;
+;;;   build/bin/evomotion examples/track.scm --bvh FILE [--limits FILE] [--seconds S] [--pop N]
+;;;                       [--generations N] [--seed N] [--threads N] [--out DIR]
+;;;
+;;; E.g. --bvh ../shared/data/mocapbank-walk.bvh --limits tests/data/mocapbank-walk.limits.
+(use-modules (evomotion) (ice-9 getopt-long) (ice-9 format) (srfi srfi-1))
+
+(define options
+  (getopt-long (command-line)
+               '((bvh (value #t)) (limits (value #t)) (seconds (value #t)) (pop (value #t))
+                 (generations (value #t)) (seed (value #t)) (threads (value #t)) (out (value #t)))))
+
+(define (number-option name default)
+  (let ((v (option-ref options name #f)))
+    (if v (string->number v) default)))
+
+(define bvh (option-ref options 'bvh #f))
+(unless bvh
+  (format (current-error-port) "track.scm: --bvh FILE is required~%")
+  (exit 2))
+(define out (option-ref options 'out "out/track"))
+(define task (track-task bvh #:limits (option-ref options 'limits #f) #:seconds (number-option 'seconds #f)))
+
+;; The open-loop player: every DOF's genome is its (ref AXIS JOINT) input.
+(define (ref-input dof)
+  (find (lambda (input) (and (pair? input) (eq? (car input) 'ref)
+                             (eq? dof (string->symbol (format #f "~a-~a" (caddr input) (cadr input))))))
+        (operator-set-inputs (task-operators task))))
+(define player
+  (make-controller (map (lambda (dof)
+                          (cons dof (string->genome (input->string (ref-input dof)) (task-operators task))))
+                        (task-dofs task))
+                   #:creature (task-creature-name task)))
+
+(define open-loop (simulate player task))
+(format #t "open loop: ~,2f s of ~,2f, ended ~a, mean joint error ~,4f rad~%"
+        (* 0.009 (run-steps open-loop)) (* 0.009 (run-max-steps open-loop)) (run-exit-reason open-loop)
+        (run-pose-error open-loop))
+
+(define result
+  (evolve task
+          #:pop (number-option 'pop 100)
+          #:generations (number-option 'generations 10)
+          #:seed (number-option 'seed 1)
+          #:threads (number-option 'threads 0)
+          #:seeds (list player)
+          #:checkpoint (string-append out "/checkpoints")
+          #:out out))
+
+(when (result-interrupted? result)
+  (format #t "interrupted after generation ~a; not reporting a truncated run~%" (result-generation result))
+  (exit 130))
+
+(let ((run (result-best-run result)))
+  (format #t "best fitness ~,4f: ~,2f s of ~,2f, ended ~a, mean joint error ~,4f rad, travel ~a (clip ~a), replay hash ~a~%"
+          (result-best-fitness result) (* 0.009 (run-steps run)) (* 0.009 (run-max-steps run))
+          (run-exit-reason run) (run-pose-error run) (run-final-position run)
+          (run-reference-final-position run) (run-trajectory-hash run)))
