@@ -6,7 +6,7 @@
 ;;;                       [--threads N] [--out DIR]
 ;;;
 ;;; E.g. --bvh ../shared/data/mocapbank-walk.bvh --limits tests/data/mocapbank-walk.limits.
-;;; Writes DIR/best.gp, best.bvh, stats.tsv and DIR/checkpoints/.
+;;; Generation 0 is seeded with the controller that holds the rest pose. Writes DIR/best.gp, best.bvh, stats.tsv and DIR/checkpoints/.
 (use-modules (evomotion) (ice-9 getopt-long) (ice-9 format))
 
 (define options
@@ -31,8 +31,21 @@
              #:settings `((pushes ,(number-option 'push 40.0) ,(number-option 'interval 2.0))
                           (push-seed . ,(number-option 'push-seed 1)))))
 
+(define (constant-controller value)
+  (make-controller (map (lambda (dof) (cons dof (string->genome (number->string value) (task-operators task))))
+                        (task-dofs task))
+                   #:creature (task-creature-name task)))
+
+;; Generation 0 starts from the controller that holds the rest pose (every genome 0, which
+;; stands unpushed: docs/bvh.md); evolution adds the recovery from pushes.
+(define hold (constant-controller 0))
+(let ((run (simulate hold task)))
+  (format #t "hold the rest pose: stood ~,2f s of ~,2f, ended ~a, replay hash ~a~%"
+          (* 0.009 (run-steps run)) (* 0.009 (run-max-steps run)) (run-exit-reason run) (run-trajectory-hash run)))
+
 (define result
   (evolve task
+          #:seeds (list hold)
           #:pop (number-option 'pop 100)
           #:generations (number-option 'generations 10)
           #:seed (number-option 'seed 1)

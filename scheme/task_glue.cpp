@@ -341,6 +341,17 @@ SCM prim_creature_clip_seconds(SCM c) {
   return r.frames > 0 ? scm_from_double(r.duration()) : SCM_BOOL_F;
 }
 
+/// (%creature-clip-lowest-root CR): the lowest height of the root body's centre over CR's
+/// reference clip, or #f without a clip.
+SCM prim_creature_clip_lowest_root(SCM c) {
+  require(is_creature(c), c, 1, "creature-clip-lowest-root", "creature");
+  const sim::ReferenceClip& r = creature_of(c).def.reference;
+  if (r.frames <= 0) return SCM_BOOL_F;
+  double low = r.root.front().y;
+  for (const sim::Vec3& p : r.root) low = std::min(low, p.y);
+  return scm_from_double(low);
+}
+
 /// (%creature? X)
 SCM prim_creature_p(SCM x) { return scm_from_bool(is_creature(x)); }
 
@@ -474,6 +485,7 @@ void init_task_glue() {
   define_primitive("%bvh->creature", 4, 0, 0, reinterpret_cast<scm_t_subr>(prim_bvh_creature));
   define_primitive("%creature-with-clip", 2, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_with_clip));
   define_primitive("%creature-clip-seconds", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_clip_seconds));
+  define_primitive("%creature-clip-lowest-root", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_clip_lowest_root));
   define_primitive("%creature?", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_p));
   define_primitive("%creature-name", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_name));
   define_primitive("%creature-dofs", 1, 0, 0, reinterpret_cast<scm_t_subr>(prim_creature_dofs));

@@ -455,8 +455,8 @@ the joints that differ). The creature gets the clip as its reference: the inputs
 (ref AXIS JOINT) for every DOF give the clip's angles at the current time (a genome
 (ref z leftknee) plays the clip open loop), plus the balance sensors unless #:balance is #f.
 The episode lasts #:seconds (default the clip's length, at most 22.5 s); constraints
-max-height, horizontal and fallen (0.4 of the standing height, with the contact clause for
-a figure with feet); fitness track-fitness, style points track-style-points."
+max-height, horizontal and fallen (the root below 0.4 of the standing height or 0.8 of the
+clip's lowest root height, whichever is lower; with the contact clause for a figure with feet); fitness track-fitness, style points track-style-points."
   (unless (string? clip) (raise-usage-error "track-task" "CLIP must be a BVH file name, not ~s" clip))
   (let* ((figure (or creature (bvh->creature clip #:limits limits)))
          (_ (unless (creature? figure) (raise-usage-error "track-task" "#:creature must be a creature, not ~s" figure)))
@@ -466,7 +466,10 @@ a figure with feet); fitness track-fitness, style points track-style-points."
          (_ (unless (and (real? secs) (> secs 0))
               (raise-usage-error "track-task" "#:seconds must be a positive number, not ~s" secs)))
          (steps (max 1 (inexact->exact (round (/ secs 0.009)))))
-         (fallen (if (null? (%creature-feet tracked)) '(fallen . 0.4) '(fallen 0.4 contact))))
+         ;; A clip may crouch: the root counts as fallen below 0.4 of the standing height or
+         ;; 0.8 of the clip's own lowest root height, whichever is lower.
+         (fraction (min 0.4 (* 0.8 (/ (%creature-clip-lowest-root tracked) (creature-height tracked)))))
+         (fallen (if (null? (%creature-feet tracked)) `(fallen . ,fraction) `(fallen ,fraction contact))))
     (make-task #:creature tracked #:max-steps steps #:constraints `(max-height horizontal ,fallen)
                #:operators operators #:fitness fitness #:style-points style-points #:phase phase
                #:settings (append `((balance-sensors . ,(and balance #t))) settings))))

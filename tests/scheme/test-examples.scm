@@ -26,6 +26,17 @@
                                          (lambda () (set! r (resume (string-append out "/checkpoints")))))
                                        r)))))
 
+(for-each
+ (lambda (name extra)
+   (let* ((out (temp-file name))
+          (r (apply example name "--bvh" (data-file "toe-rig.bvh") "--limits" (data-file "toe-rig.limits")
+                    "--pop" "6" "--generations" "1" "--threads" "1" "--out" out extra)))
+     (test-equal (string-append name " succeeds") 0 (car r))
+     (test-assert (string-append name " writes its best controller") (file-exists? (string-append out "/best.gp")))
+     (test-assert (string-append name " reports a replay hash") (string-contains (cdr r) "replay hash"))))
+ '("stand.scm" "track.scm")
+ '(("--max-steps" "60") ("--seconds" "0.5")))
+
 (let ((r (example "quartic.scm" "--runs" "2" "--pop" "300" "--generations" "20")))
   (test-equal "quartic.scm succeeds" 0 (car r))
   (test-assert "and finds the exact solution" (string-contains (cdr r) "exact solution found in 2 of 2 runs")))
