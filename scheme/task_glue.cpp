@@ -8,8 +8,11 @@
 #include "scheme/glue.hpp"
 #include "scheme/sim_glue.hpp"
 
+#include <algorithm>
 #include <cmath>
+#include <filesystem>
 #include <iterator>
+#include <string_view>
 
 namespace evo::guile {
 namespace {
@@ -147,6 +150,20 @@ double beam_width_of(const sim::SceneDef& s) {
   return b ? b->size.x : sim::kBeamWidth;
 }
 
+/// The suffix a creature's name carries while it offers the balance sensors: a controller
+/// file names the creature, and the registry must give back the same input list.
+constexpr std::string_view kBalanceSuffix = "+balance";
+
+/// Switches the balance sensors of `c` on or off, naming and registering it accordingly.
+void set_balance_sensors(sim::CreatureDef& c, bool on) {
+  const bool named = c.name.size() > kBalanceSuffix.size() &&
+                     c.name.compare(c.name.size() - kBalanceSuffix.size(), kBalanceSuffix.size(), kBalanceSuffix) == 0;
+  c.balance_sensors = on;
+  if (on && !named) c.name += kBalanceSuffix;
+  if (!on && named) c.name.resize(c.name.size() - kBalanceSuffix.size());
+  if (on) register_creature(c);
+}
+
 /// One task setting: its key, what it accepts (docs/scheme.md, "Task settings", lists the
 /// same), how it changes a TaskDef and how it reads back. The table below is the one place a
 /// setting is defined: %task-def-with, %task-def-settings, the unknown-key error,
@@ -175,7 +192,10 @@ const TaskSetting kTaskSettings[] = {
     {"creature", "a creature; the scene places it again (sim::place_creature)",
      [](TaskDef& t, const std::string&, SCM v) {
        if (!is_creature(v)) throw UsageError("task setting creature must be a creature");
+       const bool balance = t.creature.balance_sensors;
        t.creature = creature_of(v).def;
+       // The task's sensor choice survives a change of figure (stand-task on a BVH humanoid).
+       if (balance && !t.creature.balance_sensors) set_balance_sensors(t.creature, true);
        sim::place_creature(t.scene, t.creature);
      },
      nullptr},
@@ -361,6 +381,44 @@ const TaskSetting kTaskSettings[] = {
     {"nonfoot-contacts", "an integer in [0, 16]: contact points per pair for non-foot bodies (0: as feet)",
      [](TaskDef& t, const std::string& k, SCM v) { t.world.nonfoot_contacts_per_pair = int_setting(k, v, 0, 16); },
      [](const TaskDef& t) { return scm_from_int(t.world.nonfoot_contacts_per_pair); }},
+    {"balance-sensors", "#t or #f: the creature offers the balance inputs (foot contacts, root pitch and roll, velocities, centre of mass)",
+     [](TaskDef& t, const std::string&, SCM v) {
+       if (!scm_is_bool(v)) throw UsageError("task setting balance-sensors must be #t or #f");
+       set_balance_sensors(t.creature, scm_is_true(v));
+     },
+     [](const TaskDef& t) { return scm_from_bool(t.creature.balance_sensors); }},
+    {"pushes", "#f or (NEWTONS INTERVAL-SECONDS [DURATION-SECONDS]): seeded pushes on the root (docs/sim.md, \"Pushes\")",
+     [](TaskDef& t, const std::string& key, SCM v) {
+       sim::EpisodeDef& e = t.episode;
+       if (scm_is_false(v)) {
+         e.push_force = 0.0;
+         return;
+       }
+       const long n = scm_ilength(v);
+       if (n != 2 && n != 3)
+         throw UsageError("task setting pushes must be #f or (NEWTONS INTERVAL-SECONDS [DURATION-SECONDS])");
+       const double f = real_setting(key, SCM_CAR(v)), i = real_setting(key, SCM_CADR(v));
+       const double d = n == 3 ? real_setting(key, SCM_CADDR(v)) : std::min(0.2, i / 2);
+       if (!(f > 0 && f <= 1e5)) throw UsageError("task setting pushes: NEWTONS must be in (0, 1e5]");
+       if (!(i > 0 && i <= 1e4)) throw UsageError("task setting pushes: INTERVAL-SECONDS must be in (0, 1e4]");
+       if (!(d > 0 && d < i))
+         throw UsageError("task setting pushes: DURATION-SECONDS must be positive and shorter than the interval");
+       e.push_force = f;
+       e.push_interval = i;
+       e.push_duration = d;
+     },
+     [](const TaskDef& t) {
+       const sim::EpisodeDef& e = t.episode;
+       return e.push_force > 0 ? scm_list_3(scm_from_double(e.push_force), scm_from_double(e.push_interval),
+                                            scm_from_double(e.push_duration))
+                               : SCM_BOOL_F;
+     }},
+    {"push-seed", "an integer in [0, 2147483647]: the seed of the pushes' directions and times",
+     [](TaskDef& t, const std::string&, SCM v) {
+       if (!is_int_in(v, 0, 2147483647)) throw UsageError("task setting push-seed must be an integer in [0, 2147483647]");
+       t.episode.push_seed = static_cast<uint64_t>(scm_to_int(v));
+     },
+     [](const TaskDef& t) { return scm_from_uint64(t.episode.push_seed); }},
 };
 
 /// The keys of kTaskSettings, space-separated, for error messages.
@@ -427,6 +485,45 @@ SCM prim_bvh_creature(SCM file, SCM limits, SCM name, SCM strength) {
     register_creature(def);
     return wrap_creature(std::move(def));
   });
+}
+
+/// (%creature-with-clip CR FILE): CR with the BVH clip FILE as its reference clip (the "phase"
+/// and "(ref L J)" sensors), named CR's name + "+" + the file's stem and registered.
+SCM prim_creature_with_clip(SCM c, SCM file) {
+  const char* subr = "track-task";
+  require(is_creature(c), c, 1, subr, "creature");
+  require(scm_is_string(file), file, 2, subr, "string");
+  return guarded(subr, [&] {
+    sim::CreatureDef def = creature_of(c).def;
+    const std::string path = to_string(file);
+    const sim::BvhSkeleton clip = sim::read_bvh_file(path);
+    std::string stem = std::filesystem::path(path).stem().string();
+    for (char& ch : stem)
+      if (ch == ' ' || ch == '\t' || ch == '(' || ch == ')' || ch == ';' || ch == '"') ch = '_';
+    def.reference = sim::reference_clip(def, clip, stem);
+    def.name += "+" + stem;
+    sim::validate(def);
+    register_creature(def);
+    return wrap_creature(std::move(def));
+  });
+}
+
+/// (%creature-clip-seconds CR): the length of CR's reference clip in seconds, or #f.
+SCM prim_creature_clip_seconds(SCM c) {
+  require(is_creature(c), c, 1, "creature-clip-seconds", "creature");
+  const sim::ReferenceClip& r = creature_of(c).def.reference;
+  return r.frames > 0 ? scm_from_double(r.duration()) : SCM_BOOL_F;
+}
+
+/// (%creature-clip-lowest-root CR): the lowest height of the root body's centre over CR's
+/// reference clip, or #f without a clip.
+SCM prim_creature_clip_lowest_root(SCM c) {
+  require(is_creature(c), c, 1, "creature-clip-lowest-root", "creature");
+  const sim::ReferenceClip& r = creature_of(c).def.reference;
+  if (r.frames <= 0) return SCM_BOOL_F;
+  double low = r.root.front().y;
+  for (const sim::Vec3& p : r.root) low = std::min(low, p.y);
+  return scm_from_double(low);
 }
 
 /// (%creature? X)
@@ -549,6 +646,9 @@ void init_task_glue() {
   define_foreign_type(g_task_type, "task-def", {"box"}, delete_box<TaskDefBox>);
   define_primitive("%sims-creature", prim_sims_creature);
   define_primitive("%bvh->creature", prim_bvh_creature);
+  define_primitive("%creature-with-clip", prim_creature_with_clip);
+  define_primitive("%creature-clip-seconds", prim_creature_clip_seconds);
+  define_primitive("%creature-clip-lowest-root", prim_creature_clip_lowest_root);
   define_primitive("%creature?", prim_creature_p);
   define_primitive("%creature-name", prim_creature_name);
   define_primitive("%creature-dofs", prim_creature_dofs);
