@@ -416,11 +416,17 @@ runs\"), applied at their generations: the replay of a run steered live."
   (check-seeds task seeds)
   (check-edits "evolve" edits)
   (let ((settings (settings-with-edits `((pop . ,pop) (generations . ,generations) (seed . ,seed)
-                    ,@(evolution-options #:tournament tournament #:crossover crossover #:mutation mutation
-                                         #:limit limit #:max-size max-size #:oversize oversize
-                                         #:elitism elitism #:selection selection
-                                         #:init-min init-min #:init-max init-max
-                                         #:mutation-scope mutation-scope #:buffer-of buffer-of)
+                    ,@(remove (lambda (entry)
+                                ;; the thesis preset's two options are recorded only when not
+                                ;; the default, so the settings of other runs (and their
+                                ;; checkpoints) read as before they existed
+                                (and (memq (car entry) '(mutation-scope buffer-of))
+                                     (equal? (cdr entry) (breed-option-default (car entry)))))
+                              (evolution-options #:tournament tournament #:crossover crossover #:mutation mutation
+                                                 #:limit limit #:max-size max-size #:oversize oversize
+                                                 #:elitism elitism #:selection selection
+                                                 #:init-min init-min #:init-max init-max
+                                                 #:mutation-scope mutation-scope #:buffer-of buffer-of))
                     ,@(if (eq? limit 'dynamic) `((dynamic-min . ,dynamic-min)) '()))
                                        edits)))
     (let* ((start (get-internal-real-time))

@@ -25,7 +25,8 @@
     (test-assert (member '(angle y left-elbow) in))
     (test-assert (member '(angle z right-shoulder) in))
     (test-assert (not (member '(angle z left-elbow) in))))
-  (test-equal '(sims) (known-creatures))
+  ;; stand-task's creature, the Sims creature with the balance sensors, registers itself.
+  (test-equal '(sims sims+balance) (known-creatures))
   (test-equal 'evomotion-usage-error (car (condition-of (lambda () (creature-inputs 'octopus))))))
 
 (test-group "unknown operator names"
