@@ -24,6 +24,7 @@
             check-keywords
             procedure-keywords
             define*/checked
+            define*/checked-also
             require-argument))
 
 (define evomotion-error-keys
@@ -112,11 +113,12 @@ MESSAGE formatted by `format' with ARGS."
         (hashq-set! keyword-cache proc keys)
         keys)))
 
-(define (check-keywords subr proc rest)
+(define* (check-keywords subr proc rest #:optional (also '()))
   "Raise a usage error of SUBR unless REST, the #:rest list of the define* procedure PROC
-(declared with #:allow-other-keys), is KEYWORD VALUE pairs of PROC's own keywords: an unknown
-keyword is named with the list of valid ones."
-  (let* ((valid (if (null? rest) '() (procedure-keywords proc)))
+(declared with #:allow-other-keys), is KEYWORD VALUE pairs of PROC's own keywords or of the
+keywords ALSO: an unknown keyword is named with the list of valid ones."
+  (let* ((own (if (null? rest) '() (procedure-keywords proc)))
+         (valid (append own (filter (lambda (k) (not (memq k own))) (if (null? rest) '() also))))
          (listed (lambda () (string-join (map (lambda (k) (format #f "~s" k)) valid) " "))))
     (let loop ((rest rest))
       (cond ((null? rest) #t)
@@ -129,7 +131,7 @@ keyword is named with the list of valid ones."
                                 (car rest) subr (listed)))
             (else (loop (cddr rest)))))))
 
-(define (checked-procedure subr doc inner)
+(define* (checked-procedure subr doc inner #:optional (also (lambda () '())))
   "The public procedure SUBR (a string): INNER, a lambda* with #:key arguments, behind a check of
 the keyword part of each call (check-keywords) made before INNER is entered, so that boot-9's
 own keyword errors (\"Keyword argument has no value\", \"Unrecognized keyword\", which name no
@@ -145,7 +147,7 @@ the procedure's properties (,describe, procedure-arguments)."
                    (cond ((null? rest) #t)
                          ((< k required) (skip (cdr rest) (+ k 1)))
                          ((and (< k (+ required optional)) (not (keyword? (car rest)))) (skip (cdr rest) (+ k 1)))
-                         (else (check-keywords subr inner rest))))
+                         (else (check-keywords subr inner rest (also)))))
                  (apply inner args))))
     (set-procedure-property! inner 'name (string->symbol subr))
     (set-procedure-property! proc 'name (string->symbol subr))
@@ -154,6 +156,14 @@ the procedure's properties (,describe, procedure-arguments)."
                              (list (or (assq-ref arguments 'required) '()) (or (assq-ref arguments 'optional) '())
                                    (or (assq-ref arguments 'keyword) '()) #f #f))
     proc))
+
+(define-syntax define*/checked-also
+  ;; (define*/checked-also (NAME REQUIRED ... #:key KEY ...) ALSO DOCSTRING BODY ...):
+  ;; define*/checked whose keyword check also accepts the keywords the thunk ALSO returns (for
+  ;; make-task and task-with, every task setting is a keyword; the body takes them from #:rest).
+  (syntax-rules ()
+    ((_ (name formal ...) also doc body ...)
+     (define name (checked-procedure (symbol->string 'name) doc (lambda* (formal ...) body ...) also)))))
 
 (define-syntax define*/checked
   ;; (define*/checked (NAME REQUIRED ... #:key KEY ...) DOCSTRING BODY ...): define* whose

@@ -189,6 +189,10 @@ cannot stand\")."
 alist (make-task's #:settings, task-settings) and keywords of make-task and task-with."
   (map car task-setting-table))
 
+(define (setting-keywords)
+  "The task settings as keywords: what make-task and task-with accept besides their own."
+  (map symbol->keyword (task-setting-names)))
+
 (define (task-setting-doc key)
   "What the task setting KEY (a symbol) accepts, a string; #f for an unknown key."
   (let ((row (assq key task-setting-table)))
@@ -403,11 +407,12 @@ another task."
   ;; Appendix E's primitives, as the thesis ran them.
   '(+ - * / abs iflz > <))
 
-(define* (make-task #:key (name #f) (creature (sims-creature)) (scene 'ground) (max-steps 2500)
+(define*/checked-also (make-task #:key (name #f) (creature (sims-creature)) (scene 'ground) (max-steps 2500)
                     (constraints 'all) (constraints-fail #f) (gravity -9.81) (target #f) (trace '())
                     (friction 1.0) (motor-gain 20.0) (motor-fmax 50.0) (solver 'auto) (start-height #f)
                     (operators default-operator-names) (withheld '()) (fitness #f)
                     (style-points unset) (phase gritz-phase) (settings '()) #:allow-other-keys #:rest rest)
+  setting-keywords
   "A simulation task: CREATURE in SCENE ('ground, 'beam or a make-scene description) for at
 most MAX-STEPS steps with
 the #:constraints (see docs/scheme.md: 'all, 'none or a list such as '(max-height (forward .
@@ -478,9 +483,10 @@ constant (0: inputs only). With a #:name the task is also registered."
 
 (define unchanged (list 'unchanged))
 
-(define* (task-with task #:key (name unchanged) (creature unchanged) (scene unchanged)
+(define*/checked-also (task-with task #:key (name unchanged) (creature unchanged) (scene unchanged)
                     (constraints unchanged) (operators unchanged) (withheld unchanged) (fitness unchanged) (style-points unchanged)
                     (phase unchanged) (settings '()) #:allow-other-keys #:rest rest)
+  setting-keywords
   "A new task: TASK with the given fields changed (same keywords as make-task: every task
 setting, task-setting-names, is one), e.g. (task-with walk-task #:max-steps 500). The name is kept unless #:name is given; a derived task
 is not registered (register-task! it under a new name if a checkpointed run must find it)."

@@ -391,7 +391,10 @@
               ("random-controller" ,(lambda () (random-controller task #:seed)) "#:max-size")
               ("record" ,(lambda () (record (random-controller task) task "x.mp4" #:fps)) "#:width")
               ("snapshot" ,(lambda () (snapshot (random-controller task) task "x.png" #:step)) "#:height")
-              ("view" ,(lambda () (view (random-controller task) task #:label)) "#:wait")))
+              ("view" ,(lambda () (view (random-controller task) task #:label)) "#:wait")
+              ;; make-task and task-with also take every task setting as a keyword
+              ("make-task" ,(lambda () (make-task #:friction)) "#:max-steps")
+              ("task-with" ,(lambda () (task-with task #:name)) "#:beam-height")))
   (test-assert "the checked procedures keep their documentation and keywords"
     (and (string-contains (procedure-documentation evolve) "#:pop")
          (assq #:pop (assq-ref ((@ (ice-9 session) procedure-arguments) evolve) 'keyword))
