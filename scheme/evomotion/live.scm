@@ -190,12 +190,16 @@ as evolve; #:progress defaults to #f here (run-status tells the progress). Steer
 run-pause!, run-edit!, run-inject!, run-continue!, run-stop!; (run-wait R) gives evolve's
 result. SIGINT is left to the REPL: use run-stop!."
   (launch 'start-evolve
-          (lambda () (apply evolve task (if (keyword-present? #:progress args) args (append args '(#:progress #f)))))))
+          (lambda () (apply evolve task (if (or (keyword-present? #:progress args) (odd? (length args))) ; odd: a keyword without its value, for evolve to name
+                                args
+                                (append args '(#:progress #f)))))))
 
 (define (start-resume dir . args)
   "Start (resume DIR ARGS ...) on a thread of its own, as start-evolve does for evolve."
   (launch 'start-resume
-          (lambda () (apply resume dir (if (keyword-present? #:progress args) args (append args '(#:progress #f)))))))
+          (lambda () (apply resume dir (if (or (keyword-present? #:progress args) (odd? (length args))) ; odd: a keyword without its value, for resume to name
+                                args
+                                (append args '(#:progress #f)))))))
 
 (define (run-state r)
   "The state of live run R: running, paused, finished or failed."

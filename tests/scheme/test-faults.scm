@@ -395,6 +395,14 @@
               ;; make-task and task-with also take every task setting as a keyword
               ("make-task" ,(lambda () (make-task #:friction)) "#:max-steps")
               ("task-with" ,(lambda () (task-with task #:name)) "#:beam-height")))
+  ;; The live runs pass their keywords on to evolve and resume, which list theirs; the error
+  ;; is the live run's.
+  (for-each (lambda (case)
+              (test-assert (car case)
+                (let ((c (condition-of (cadr case))))
+                  (and (usage-error-saying? c "has no value" (caddr case)) (equal? (car case) (cadr c))))))
+            `(("start-evolve" ,(lambda () (start-evolve task #:pop)) "#:generations")
+              ("start-resume" ,(lambda () (start-resume "x" #:generations)) "#:threads")))
   (test-assert "the checked procedures keep their documentation and keywords"
     (and (string-contains (procedure-documentation evolve) "#:pop")
          (assq #:pop (assq-ref ((@ (ice-9 session) procedure-arguments) evolve) 'keyword))
