@@ -14,6 +14,7 @@
 #include "sim/binding.hpp"
 #include "sim/constraints.hpp"
 #include "sim/ode_world.hpp"
+#include "sim/recording.hpp"
 #include "sim/sim.hpp"
 #include "sim/timing.hpp"
 
@@ -118,6 +119,25 @@ class Episode {
   ExitReason health() const;
   void emit_frame(int step);
 
+  // The run, one concern a function (Episode::run calls them in this order each step).
+  using Clock = std::chrono::steady_clock;
+  /// What the endings and constraints compare against, fixed for the run, and the budget.
+  struct RunLimits {
+    const dReal* root = nullptr;       ///< the root's position (ODE's, live)
+    double last_check[3] = {0, 0, 0};  ///< the root at the last inactivity check
+    double floor_y = 0, standing_height = 0, inactivity_min_move = 0;
+    bool budget = false;               ///< EpisodeDef::wall_seconds applies
+    Clock::time_point deadline{};
+  };
+  RunLimits run_limits() const;
+  ExitReason stop_requested(const RunLimits& lim) const;
+  void sense(int k, Recorder& rec);
+  bool think(StepTiming* timing);
+  void record_traces(Recorder& rec) const;
+  void act(int k);
+  bool advance(StepTiming* timing);
+  ExitReason check_rules(int steps, bool ground, RunLimits& lim) const;
+
   const WorldDef& wd_;
   const CreatureDef& cd_;
   const SceneDef& sd_;
@@ -159,6 +179,7 @@ class Episode {
   bool nonfoot_touched_ = false;          // a non-foot body touched the environment this step
   unsigned long quickstep_rng_ = kQuickStepSeed;  // this episode's dRand state (QuickStep)
   bool quick_ = false;                    // step with dWorldQuickStep
+  bool clip_ = false;                     // a reference clip: each step's pose error is recorded
 };
 
 void Episode::build_world() {
@@ -573,183 +594,183 @@ BuildReport Episode::report() const {
   return r;
 }
 
+// The wall-clock budget and Ctrl-C (docs/reliability.md): Interrupted or OutOfTime once the
+// run must stop, else Completed. Checked before every step.
+ExitReason Episode::stop_requested(const RunLimits& lim) const {
+  if (episode_interrupt_requested()) return ExitReason::Interrupted;
+  if (lim.budget && Clock::now() > lim.deadline) return ExitReason::OutOfTime;
+  return ExitReason::Completed;
+}
+
+// Sense: the sensors before step k, and with a reference clip the step's pose error.
+void Episode::sense(int k, Recorder& rec) {
+  read_sensors(k);
+  if (!clip_) return;
+  const size_t ndof = dofs_.size();
+  double e = 0.0;
+  for (size_t d = 0; d < ndof; ++d) e += std::fabs(dof_angle(d) - cd_.reference.angle(static_cast<int>(d), k * wd_.step));
+  rec.pose_error(e / static_cast<double>(ndof));
+}
+
+// Think: one compiled genome per DOF, its value read as radians, gives the DOF's output and
+// target angle. False if an output is bad (EpisodeDef::fail_on_saturated_output).
+bool Episode::think(StepTiming* timing) {
+  const Clock::time_point genome_start = timing ? Clock::now() : Clock::time_point{};
+  bool bad = false;
+  for (size_t d = 0; d < dofs_.size(); ++d) {
+    double v = programs_[d].eval(inputs_.data());
+    if (!std::isfinite(v)) {
+      if (ed_.fail_on_saturated_output) bad = true;
+      v = 0.0;
+    } else if (ed_.fail_on_saturated_output && std::fabs(v) >= ed_.output_limit) {
+      bad = true;
+    }
+    outputs_[d] = v;
+    targets_[d] = target_angle(v, dofs_[d].lo, dofs_[d].hi, cd_.stop_margin);
+  }
+  if (timing) timing->genome_seconds += std::chrono::duration<double>(Clock::now() - genome_start).count();
+  return !bad;
+}
+
+// The traced channels' values of this step (EpisodeDef::trace), read after think.
+void Episode::record_traces(Recorder& rec) const {
+  const dReal* rr = dBodyGetRotation(bodies_[static_cast<size_t>(cd_.root)].get());
+  for (size_t c = 0; c < channels_.size(); ++c) {
+    const Channel& ch = channels_[c];
+    double v = 0.0;
+    switch (ch.kind) {
+      case ChannelKind::Input: v = inputs_[static_cast<size_t>(ch.index)]; break;
+      case ChannelKind::Output: v = outputs_[static_cast<size_t>(ch.index)]; break;
+      case ChannelKind::Target: v = targets_[static_cast<size_t>(ch.index)]; break;
+      case ChannelKind::Up: v = rr[5]; break;
+      case ChannelKind::Forward: v = rr[10]; break;
+    }
+    rec.trace(c, v);
+  }
+}
+
+// Act: each motor's velocity toward its target, bounded by FMax (set at build), and the
+// push of step k, if any (EpisodeDef::push_at).
+void Episode::act(int k) {
+  const double gain = cd_.motor_gain;
+  for (size_t d = 0; d < dofs_.size(); ++d) {
+    const DofLink& l = dofs_[d];
+    const double vel = gain * (targets_[d] - dof_angle(d));
+    if (l.hinge)
+      dJointSetHingeParam(l.joint, dParamVel, vel);
+    else
+      dJointSetUniversalParam(l.joint, l.axis == 0 ? dParamVel : dParamVel2, vel);
+  }
+  if (ed_.push_force > 0) {
+    const Vec3 f = ed_.push_at(k, wd_.step);
+    if (f.x != 0.0 || f.z != 0.0) dBodyAddForce(bodies_[static_cast<size_t>(cd_.root)].get(), f.x, f.y, f.z);
+  }
+}
+
+// Collide (the creature against the environment, and itself if asked), then step the world.
+// False if an ODE internal error (OdeFault) interrupted the step: that ends the run like a
+// non-finite state, and this world is discarded afterwards and never stepped again.
+bool Episode::advance(StepTiming* timing) {
+  try {
+    dJointGroupEmpty(contact_group_.get());
+    std::fill(touched_.begin(), touched_.end(), 0);
+    nonfoot_touched_ = false;
+    collide_environment();
+    if (wd_.self_collision) dSpaceCollide(creature_space_.get(), this, &Episode::near_self);
+    if (timing) {
+      const Clock::time_point t0 = Clock::now();
+      step_world(wd_.step);
+      timing->world_step_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
+      ++timing->steps;
+    } else {
+      step_world(wd_.step);
+    }
+  } catch (const OdeFault&) {
+    faulted_ = true;
+    return false;
+  }
+  return true;
+}
+
+// After a healthy step (`steps` taken, `ground`: some body touched the ground plane): the
+// scene's endings, then the hard constraints. Completed if the run goes on.
+ExitReason Episode::check_rules(int steps, bool ground, RunLimits& lim) const {
+  const ExitReason e = check_endings(lim.root, ground);
+  if (e != ExitReason::Completed) return e;
+  const dReal* rr = dBodyGetRotation(bodies_[static_cast<size_t>(cd_.root)].get());
+  const ConstraintView view{steps, lim.root, lim.floor_y, lim.standing_height, lim.inactivity_min_move,
+                            nonfoot_touched_, rr[10], rr[5]};
+  return check_constraints(ed_, view, lim.last_check);
+}
+
+Episode::RunLimits Episode::run_limits() const {
+  RunLimits lim;
+  lim.root = dBodyGetPosition(bodies_[static_cast<size_t>(cd_.root)].get());
+  for (int a = 0; a < 3; ++a) lim.last_check[a] = lim.root[a];
+  lim.floor_y = sd_.creature_offset.y;
+  lim.standing_height = cd_.standing_height();
+  lim.inactivity_min_move = ed_.inactivity_min_move_lengths > 0 ? ed_.inactivity_min_move_lengths * cd_.body_length()
+                                                                : ed_.inactivity_min_move;
+  lim.budget = ed_.wall_seconds > 0;
+  if (lim.budget)
+    lim.deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(ed_.wall_seconds));
+  return lim;
+}
+
+// One episode: before each step the budget, then sense, think, record the traces, act and
+// advance; after it the health guard, the record and the frame, then the endings and the
+// constraints. The first of these that ends the run sets its exit reason.
 RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
-  using Clock = std::chrono::steady_clock;
   const Clock::time_point loop_start = timing ? Clock::now() : Clock::time_point{};
   programs_.reserve(ctl.genomes.size());
   for (const evo::Genome& g : ctl.genomes) programs_.emplace_back(g);
-  RunRecord rec;
-  rec.ground_contacts.assign(cd_.bodies.size(), 0);
-  rec.traces.reserve(ed_.trace.size());
-  for (const std::string& n : ed_.trace) {
-    rec.traces.push_back({n, {}});
-    rec.traces.back().values.reserve(static_cast<size_t>(ed_.max_steps));
-  }
   dBodyID root = bodies_[static_cast<size_t>(cd_.root)].get();
   const dReal* rp = dBodyGetPosition(root);
   const dReal* rr = dBodyGetRotation(root);
-  rec.start_pos = rec.final_pos = rec.max_pos = rec.min_pos = {rp[0], rp[1], rp[2]};
-  rec.min_forward = rr[10];
-  rec.min_up = rr[5];
-  auto target_distance = [&](const dReal* p) {
-    const double dx = p[0] - sd_.target.x, dy = p[1] - sd_.target.y, dz = p[2] - sd_.target.z;
-    return std::sqrt(dx * dx + dy * dy + dz * dz);
-  };
-  if (sd_.has_target) rec.final_target_distance = rec.min_target_distance = target_distance(rp);
-
+  Recorder rec(cd_, sd_, ed_, wd_.step, rp, rr);
+  clip_ = cd_.reference.frames > 0 && !dofs_.empty();
   uint64_t h = hash_state(0xcbf29ce484222325ull);
   if (sink_) {
     sink_->begin(cd_, sd_);
     emit_frame(0);
   }
-  double last_check[3] = {rp[0], rp[1], rp[2]};
-  const double floor_y = sd_.creature_offset.y;
-  const double standing_height = cd_.standing_height();
-  const double inactivity_min_move = ed_.inactivity_min_move_lengths > 0
-                                         ? ed_.inactivity_min_move_lengths * cd_.body_length()
-                                         : ed_.inactivity_min_move;
-  const double dt = wd_.step;
-  const double gain = cd_.motor_gain, margin = cd_.stop_margin;
-  const size_t ndof = dofs_.size();
+  RunLimits lim = run_limits();
   ExitReason exit = ExitReason::Completed;
   bool failed = false;
-  double energy = 0.0;
-  const bool clip = cd_.reference.frames > 0 && ndof > 0;
-  double pose_error = 0.0;
-  long pose_terms = 0;
-
-  // Ctrl-C and the wall-clock budget, checked before every step (docs/reliability.md).
-  const bool budget = ed_.wall_seconds > 0;
-  const Clock::time_point deadline =
-      budget ? Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(ed_.wall_seconds))
-             : Clock::time_point{};
   for (int k = 0; k < ed_.max_steps; ++k) {
-    if (episode_interrupt_requested() || (budget && Clock::now() > deadline)) {
-      exit = episode_interrupt_requested() ? ExitReason::Interrupted : ExitReason::OutOfTime;
+    exit = stop_requested(lim);
+    if (exit != ExitReason::Completed) {
       failed = true;
       break;
     }
-    read_sensors(k);
-    if (clip) {
-      double e = 0.0;
-      for (size_t d = 0; d < ndof; ++d) e += std::fabs(dof_angle(d) - cd_.reference.angle(static_cast<int>(d), k * dt));
-      pose_error += e / static_cast<double>(ndof);
-      ++pose_terms;
-    }
-    // Controller: one compiled genome per DOF, value read as radians.
-    const Clock::time_point genome_start = timing ? Clock::now() : Clock::time_point{};
-    bool bad = false;
-    for (size_t d = 0; d < ndof; ++d) {
-      double v = programs_[d].eval(inputs_.data());
-      if (!std::isfinite(v)) {
-        if (ed_.fail_on_saturated_output) bad = true;
-        v = 0.0;
-      } else if (ed_.fail_on_saturated_output && std::fabs(v) >= ed_.output_limit) {
-        bad = true;
-      }
-      outputs_[d] = v;
-      targets_[d] = target_angle(v, dofs_[d].lo, dofs_[d].hi, margin);
-    }
-    if (timing) timing->genome_seconds += std::chrono::duration<double>(Clock::now() - genome_start).count();
-    if (bad) {
+    sense(k, rec);
+    if (!think(timing)) {
       exit = ExitReason::BadOutput;
       failed = true;
       break;
     }
-    for (size_t c = 0; c < channels_.size(); ++c) {
-      const Channel& ch = channels_[c];
-      double v = 0.0;
-      switch (ch.kind) {
-        case ChannelKind::Input: v = inputs_[static_cast<size_t>(ch.index)]; break;
-        case ChannelKind::Output: v = outputs_[static_cast<size_t>(ch.index)]; break;
-        case ChannelKind::Target: v = targets_[static_cast<size_t>(ch.index)]; break;
-        case ChannelKind::Up: v = rr[5]; break;
-        case ChannelKind::Forward: v = rr[10]; break;
-      }
-      rec.traces[c].values.push_back(v);
-    }
-    // Motors: velocity toward the target, bounded by FMax (set at build).
-    for (size_t d = 0; d < ndof; ++d) {
-      const DofLink& l = dofs_[d];
-      const double vel = gain * (targets_[d] - dof_angle(d));
-      if (l.hinge)
-        dJointSetHingeParam(l.joint, dParamVel, vel);
-      else
-        dJointSetUniversalParam(l.joint, l.axis == 0 ? dParamVel : dParamVel2, vel);
-    }
-    if (ed_.push_force > 0) {
-      const Vec3 f = ed_.push_at(k, dt);
-      if (f.x != 0.0 || f.z != 0.0) dBodyAddForce(root, f.x, f.y, f.z);
-    }
-    // Collide: creature against environment (and itself if asked), then step.
-    // An ODE internal error (OdeFault) ends the run like a non-finite state;
-    // this world is discarded afterwards and never stepped again.
-    bool fault = false;
-    try {
-      dJointGroupEmpty(contact_group_.get());
-      std::fill(touched_.begin(), touched_.end(), 0);
-      nonfoot_touched_ = false;
-      collide_environment();
-      if (wd_.self_collision) dSpaceCollide(creature_space_.get(), this, &Episode::near_self);
-      if (timing) {
-        const Clock::time_point t0 = Clock::now();
-        step_world(dt);
-        timing->world_step_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-        ++timing->steps;
-      } else {
-        step_world(dt);
-      }
-    } catch (const OdeFault&) {
-      fault = faulted_ = true;
-    }
-    rec.steps = k + 1;
-
-    const ExitReason hr = fault ? ExitReason::NonFinite : health();
-    if (hr != ExitReason::Completed) {
-      exit = hr;
+    record_traces(rec);
+    act(k);
+    const bool stepped = advance(timing);
+    rec.stepped(k + 1);
+    exit = stepped ? health() : ExitReason::NonFinite;
+    if (exit != ExitReason::Completed) {
       failed = true;
       break;
     }
     h = hash_state(h);
-    energy += joint_energy() * dt;
-    rec.final_pos = {rp[0], rp[1], rp[2]};
-    rec.max_pos = {std::max(rec.max_pos.x, rp[0]), std::max(rec.max_pos.y, rp[1]), std::max(rec.max_pos.z, rp[2])};
-    rec.min_pos = {std::min(rec.min_pos.x, rp[0]), std::min(rec.min_pos.y, rp[1]), std::min(rec.min_pos.z, rp[2])};
-    const double forward = rr[10], up = rr[5];
-    rec.min_forward = std::min(rec.min_forward, forward);
-    rec.min_up = std::min(rec.min_up, up);
-    if (sd_.has_target) {
-      rec.final_target_distance = target_distance(rp);
-      rec.min_target_distance = std::min(rec.min_target_distance, rec.final_target_distance);
-    }
-    bool ground = false;
-    for (size_t i = 0; i < touched_.size(); ++i)
-      if (touched_[i]) {
-        ++rec.ground_contacts[i];
-        ground = true;
-      }
+    const bool ground = rec.after_step(rp, rr, touched_, joint_energy() * wd_.step);
     if (sink_) emit_frame(k + 1);
-    const ConstraintView view{k + 1, rp, floor_y, standing_height, inactivity_min_move, nonfoot_touched_,
-                              forward, up};
-    ExitReason cr = check_endings(rp, ground);
-    if (cr == ExitReason::Completed) cr = check_constraints(ed_, view, last_check);
-    if (cr != ExitReason::Completed) {
-      exit = cr;
+    exit = check_rules(k + 1, ground, lim);
+    if (exit != ExitReason::Completed) {
       failed = ed_.constraints_fail;
       break;
     }
   }
   if (timing) timing->total_seconds += std::chrono::duration<double>(Clock::now() - loop_start).count();
-  rec.exit = exit;
-  rec.failed = failed;
-  rec.energy = energy;
-  if (clip) {
-    rec.pose_error = pose_terms > 0 ? pose_error / static_cast<double>(pose_terms) : 0.0;
-    rec.reference_final_pos = cd_.reference.root_at(rec.steps * dt);
-  }
-  rec.trajectory_hash = h;
-  if (sink_) sink_->end(rec);
-  return rec;
+  RunRecord out = rec.finish(exit, failed, h);
+  if (sink_) sink_->end(out);
+  return out;
 }
 
 // The checks between definitions that no single validate() can make.

@@ -1,0 +1,53 @@
+// Internal to sim/: the run record as an episode fills it, step by step.
+// Never included outside sim/*.cpp.
+#pragma once
+
+#include <cstddef>
+#include <cstdint>
+#include <vector>
+
+#include "sim/sim.hpp"
+
+namespace evo::sim::detail {
+
+/// Fills one RunRecord from what the episode hands it: the root's state at the start and
+/// after every step, each step's contacts, energy, pose error and trace values. It reads no
+/// ODE state itself, and nothing it does in a step allocates (the traces are reserved for
+/// EpisodeDef::max_steps values).
+class Recorder {
+ public:
+  /// Starts the record of an episode of creature `c` in scene `s` under `e`, stepped by `dt`
+  /// seconds: the root at `root` (position) with rotation `rot` (ODE's 3x4 row-major matrix)
+  /// before the first step.
+  Recorder(const CreatureDef& c, const SceneDef& s, const EpisodeDef& e, double dt, const double* root,
+           const double* rot);
+
+  /// One step's mean |joint angle - the reference clip's angle| over the DOFs.
+  void pose_error(double mean) {
+    pose_error_ += mean;
+    ++pose_terms_;
+  }
+  /// Appends `v` to the trace of channel `c` (EpisodeDef::trace order).
+  void trace(size_t c, double v) { rec_.traces[c].values.push_back(v); }
+  /// `steps` steps have been taken (counted before the health guard looks at the last one).
+  void stepped(int steps) { rec_.steps = steps; }
+  /// After a healthy step: the root's position and rotation, which bodies touched the
+  /// ground plane (one flag per body) and the joints' energy over the step. Returns true if
+  /// some body touched the ground plane.
+  bool after_step(const double* root, const double* rot, const std::vector<unsigned char>& touched, double energy);
+  /// The finished record: why the run ended, whether that is a failure, the trajectory hash.
+  RunRecord finish(ExitReason exit, bool failed, uint64_t hash);
+
+ private:
+  double target_distance(const double* p) const;
+
+  const CreatureDef& cd_;
+  const SceneDef& sd_;
+  const double dt_;
+  RunRecord rec_;
+  double energy_ = 0.0;
+  double pose_error_ = 0.0;
+  long pose_terms_ = 0;
+};
+
+}  // namespace evo::sim::detail
