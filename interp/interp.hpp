@@ -101,7 +101,7 @@ class Rng {
 /// Every primitive the interpreter knows, one per row of EVO_PRIMITIVES
 /// (interp/primitive_table.hpp), in the table's order. Semantics are in docs/interp.md.
 enum class Op : uint8_t {
-#define EVO_OP_ENUMERATOR(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE) NAME,
+#define EVO_OP_ENUMERATOR(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE, CFORM, SCHEME) NAME,
   EVO_PRIMITIVES(EVO_OP_ENUMERATOR)
 #undef EVO_OP_ENUMERATOR
   Count_ ///< number of primitives; not a primitive
@@ -112,11 +112,14 @@ inline constexpr double kDivEpsilon = 1e-9;
 /// Every intermediate and final value is clamped to [-kValueLimit, kValueLimit].
 inline constexpr double kValueLimit = 1e12;
 
-/// A registry entry: a primitive's name, arity and opcode.
+/// A registry entry: a primitive's name, arity and opcode, and its forms in the languages a
+/// controller is translated to (interp/primitive_table.hpp's C and SCHEME columns).
 struct Primitive {
-  Op op;             ///< opcode
-  std::string name;  ///< canonical name as read and printed, e.g. "iflz"
-  int arity;         ///< number of arguments, 1..3
+  Op op;                    ///< opcode
+  std::string name;         ///< canonical name as read and printed, e.g. "iflz"
+  int arity;                ///< number of arguments, 1..3
+  std::string c_form;       ///< C99 text: A, B, C the arguments, P the prefix, e.g. "P_div(A, B)"
+  std::string scheme_form;  ///< Scheme expression of a, b, c, e.g. "(if (< a 0.0) b c)"
 };
 
 /// The registry of all built-in primitives, indexed by Op.
@@ -124,7 +127,7 @@ const std::vector<Primitive>& primitives();
 namespace detail {
 /// Every primitive's arity, indexed by Op.
 inline constexpr int kArity[] = {
-#define EVO_OP_ARITY(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE) ARITY,
+#define EVO_OP_ARITY(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE, CFORM, SCHEME) ARITY,
     EVO_PRIMITIVES(EVO_OP_ARITY)
 #undef EVO_OP_ARITY
 };

@@ -11,10 +11,29 @@ namespace {
 
 using detail::clamp_value;
 
+/// True if the C form `f` of a primitive of `arity` arguments names each of its arguments
+/// (A, B, C) and no other: checked at compile time for every row.
+constexpr bool c_form_fits(const char* f, int arity) {
+  bool seen[3] = {false, false, false};
+  for (; *f; ++f)
+    if (*f >= 'A' && *f <= 'C') {
+      if (*f - 'A' >= arity) return false;
+      seen[*f - 'A'] = true;
+    }
+  for (int i = 0; i < arity; ++i)
+    if (!seen[i]) return false;
+  return true;
+}
+#define EVO_FORMS_GIVEN(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE, CFORM, SCHEME)                       \
+  static_assert(c_form_fits(CFORM, ARITY), "primitive " TEXT ": its C form must use A, B, C for its arguments"); \
+  static_assert(sizeof(SCHEME) > 1, "primitive " TEXT " needs its Scheme form");
+EVO_PRIMITIVES(EVO_FORMS_GIVEN)
+#undef EVO_FORMS_GIVEN
+
 /// Builds the registry, indexed by Op: one entry per row of the primitive table.
 std::vector<Primitive> make_registry() {
   return {
-#define EVO_REGISTRY_ENTRY(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE) {Op::NAME, TEXT, ARITY},
+#define EVO_REGISTRY_ENTRY(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE, CFORM, SCHEME) {Op::NAME, TEXT, ARITY, CFORM, SCHEME},
       EVO_PRIMITIVES(EVO_REGISTRY_ENTRY)
 #undef EVO_REGISTRY_ENTRY
   };
@@ -60,7 +79,7 @@ bool find_primitive(std::string_view name, Op* out) {
 
 double apply(Op op, const double* args) {
   switch (op) {
-#define EVO_APPLY_CASE(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE) \
+#define EVO_APPLY_CASE(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE, CFORM, SCHEME) \
   case Op::NAME: {                                                          \
     EVO_ARGS_##ARITY;                                                       \
     return REF;                                                             \

@@ -215,11 +215,11 @@ double Program::eval(const double* in) const {
   goto* kTable[ip->code]
   // Order: the Op values' stack handlers, the two pushes, then the fused codes of the binary
   // primitives in Op order, RC RI LC LI each, then the jumps.
-#define EVO_STACK_LABEL(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE) &&NAME##_s,
+#define EVO_STACK_LABEL(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE, CFORM, SCHEME) &&NAME##_s,
 #define EVO_FUSED_LABELS_1(NAME)
 #define EVO_FUSED_LABELS_2(NAME) &&NAME##_rc, &&NAME##_ri, &&NAME##_lc, &&NAME##_li,
 #define EVO_FUSED_LABELS_3(NAME)
-#define EVO_FUSED_LABELS(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE) EVO_FUSED_LABELS_##ARITY(NAME)
+#define EVO_FUSED_LABELS(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE, CFORM, SCHEME) EVO_FUSED_LABELS_##ARITY(NAME)
   static const void* const kTable[] = {
       EVO_PRIMITIVES(EVO_STACK_LABEL)
       &&push_const, &&push_input,
@@ -280,7 +280,7 @@ double Program::eval(const double* in) const {
     tos = FAST;                                                       \
     EVO_NEXT;                                                         \
   }
-#define EVO_HANDLERS(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE) EVO_HANDLERS_##ARITY(NAME, FAST)
+#define EVO_HANDLERS(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE, CFORM, SCHEME) EVO_HANDLERS_##ARITY(NAME, FAST)
       EVO_AT(push_const, kPushConst) {
         *sp++ = tos;
         tos = ip->value;
@@ -410,7 +410,7 @@ void Program::eval_rows(const double* in, size_t stride, size_t n, double* out) 
     t -= 2;                                                                                        \
     break;                                                                                         \
   }
-#define EVO_ROWS(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE) EVO_ROWS_##ARITY(NAME, PACKED)
+#define EVO_ROWS(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE, CFORM, SCHEME) EVO_ROWS_##ARITY(NAME, PACKED)
       switch (ins.code) {
         case kPushConst: {
           double* const x = base + t * kBlock;

@@ -227,7 +227,7 @@ bool rewrite_neg(Pass& p, size_t first, Item* c) {
 /// The RULE of `op` applied to the node whose arguments are `c`.
 bool rewrite(Op op, Pass& p, size_t first, Item* c) {
   switch (op) {
-#define EVO_RULE_CASE(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE) \
+#define EVO_RULE_CASE(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE, CFORM, SCHEME) \
   case Op::NAME: return RULE(p, first, c);
     EVO_PRIMITIVES(EVO_RULE_CASE)
 #undef EVO_RULE_CASE
@@ -241,7 +241,7 @@ bool never_negative(Op op, const Pass& p, const Item* c) {
   const bool n0 = c[0].never_negative, n1 = c[1].never_negative, n2 = c[2].never_negative;
   const auto same = [&](int i, int j) { return p.same(c[i], c[j]); };
   switch (op) {
-#define EVO_SIGN_CASE(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE) \
+#define EVO_SIGN_CASE(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE, CFORM, SCHEME) \
   case Op::NAME: return NONNEG;
     EVO_PRIMITIVES(EVO_SIGN_CASE)
 #undef EVO_SIGN_CASE

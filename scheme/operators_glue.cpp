@@ -103,6 +103,20 @@ SCM prim_known() {
   });
 }
 
+/// (%primitive-forms): per primitive, (NAME ARITY C-FORM SCHEME-FORM), from the primitive
+/// table's rows (interp/primitive_table.hpp), for (evomotion codegen).
+SCM prim_forms() {
+  return guarded("primitive-forms", [&] {
+    SCM out = SCM_EOL;
+    const std::vector<Primitive>& all = primitives();
+    for (auto p = all.rbegin(); p != all.rend(); ++p)
+      out = scm_cons(scm_list_4(scm_from_utf8_symbol(p->name.c_str()), scm_from_int(p->arity),
+                                scm_from_utf8_string(p->c_form.c_str()), scm_from_utf8_string(p->scheme_form.c_str())),
+                     out);
+    return out;
+  });
+}
+
 }  // namespace
 
 bool is_operator_set(SCM x) { return is_instance(x, g_type); }
@@ -133,6 +147,7 @@ void init_operators_glue() {
   define_primitive("%operator-set-summary", prim_summary);
   define_primitive("%operator-set=?", prim_equal);
   define_primitive("%known-operators", prim_known);
+  define_primitive("%primitive-forms", prim_forms);
 }
 
 }  // namespace evo::guile

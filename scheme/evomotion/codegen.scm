@@ -4,12 +4,11 @@
 ;;; "Champions as code").
 ;;;
 ;;; Both are made from the genome's nodes (%genome-nodes: constants as flonums, so no value
-;;; passes through text) and follow interp/primitive_table.hpp's definitions exactly: inputs that are
-;;; not finite count as 0, inputs and constants are clamped to [-1e12, 1e12], + - * and the
-;;; quotient are clamped, (/ a b) is 1 when |b| < 1e-9, (min a b) is b < a ? b : a,
-;;; (max a b) is a < b ? b : a, (iflz c a b) is c < 0 ? a : b, > and < give 1 or 0; abs, neg,
-;;; sin, cos and tanh are not clamped (their argument already is, and sin, cos and tanh are
-;;; bounded).
+;;; passes through text). Each primitive's arity, C form and Scheme form come from its row of
+;;; interp/primitive_table.hpp (%primitive-forms), the one place a primitive is defined; this
+;;; module only supplies the helpers those forms call (the value clamp, the protected
+;;; quotient, min and max) and the input rule: inputs that are not finite count as 0, inputs
+;;; and constants are clamped to [-1e12, 1e12].
 (define-module (evomotion codegen)
   #:use-module (evomotion primitives)
   #:use-module (evomotion errors)
@@ -35,11 +34,14 @@ of the nodes' subtrees before it."
            (list 1 "genome" genome) (list genome)))
   (%genome-nodes genome))
 
-(define arities
-  '((+ . 2) (- . 2) (* . 2) (/ . 2) (abs . 1) (iflz . 3) (> . 2) (< . 2) (sin . 1) (cos . 1)
-    (min . 2) (max . 2) (neg . 1) (tanh . 1)))
+(define forms
+  ;; Per primitive, from the primitive table: (NAME ARITY C-FORM SCHEME-FORM).
+  (%primitive-forms))
 
-(define (arity-of op) (assq-ref arities op))
+(define (form-of subr op)
+  (or (assq op forms) (raise-usage-error subr "unknown primitive ~s" op)))
+
+(define (arity-of subr op) (cadr (form-of subr op)))
 
 (define (check-controller subr controller)
   (unless (controller? controller)
@@ -83,24 +85,18 @@ static inline double ~:*~a_max(double a, double b) { return a < b ? b : a; }
 " prefix))
 
 (define (c-expression prefix op args)
-  "The C expression of primitive OP applied to the C expressions ARGS."
-  (define (a i) (list-ref args i))
-  (case op
-    ((+) (format #f "~a_clamp(~a + ~a)" prefix (a 0) (a 1)))
-    ((-) (format #f "~a_clamp(~a - ~a)" prefix (a 0) (a 1)))
-    ((*) (format #f "~a_clamp(~a * ~a)" prefix (a 0) (a 1)))
-    ((/) (format #f "~a_div(~a, ~a)" prefix (a 0) (a 1)))
-    ((abs) (format #f "fabs(~a)" (a 0)))
-    ((iflz) (format #f "~a < 0.0 ? ~a : ~a" (a 0) (a 1) (a 2)))
-    ((>) (format #f "~a > ~a ? 1.0 : 0.0" (a 0) (a 1)))
-    ((<) (format #f "~a < ~a ? 1.0 : 0.0" (a 0) (a 1)))
-    ((sin) (format #f "sin(~a)" (a 0)))
-    ((cos) (format #f "cos(~a)" (a 0)))
-    ((min) (format #f "~a_min(~a, ~a)" prefix (a 0) (a 1)))
-    ((max) (format #f "~a_max(~a, ~a)" prefix (a 0) (a 1)))
-    ((neg) (format #f "-~a" (a 0)))
-    ((tanh) (format #f "tanh(~a)" (a 0)))
-    (else (raise-usage-error "controller->c" "unknown primitive ~s" op))))
+  "The C expression of primitive OP applied to the C expressions ARGS: its table form with P
+replaced by PREFIX and A, B, C by the arguments."
+  (let ((form (caddr (form-of "controller->c" op))))
+    (string-concatenate
+     (map (lambda (ch)
+            (case ch
+              ((#\P) prefix)
+              ((#\A) (list-ref args 0))
+              ((#\B) (list-ref args 1))
+              ((#\C) (list-ref args 2))
+              (else (string ch))))
+          (string->list form)))))
 
 (define (c-genome-body port prefix nodes out-index)
   "Write the statements computing NODES (postfix) into outputs[OUT-INDEX]: one local per
@@ -112,7 +108,7 @@ operation, operands being locals, input reads or constants."
           (cond ((real? n) (loop (cdr nodes) (cons (c-double (sanitized n)) stack) k))
                 ((pair? n) (loop (cdr nodes) (cons (format #f "~a_in(inputs[~a])" prefix (cdr n)) stack) k))
                 (else
-                 (let* ((arity (arity-of n))
+                 (let* ((arity (arity-of "controller->c" n))
                         (args (reverse (take stack arity)))
                         (name (format #f "v~a" k)))
                    (format port "    const double ~a = ~a;~%" name (c-expression prefix n args))
@@ -184,27 +180,27 @@ defined. Returns FILE."
 
 ;;; Scheme procedures
 
+(define (clamp v)
+  "V clamped to [-1e12, 1e12] (the table's Scheme forms call it)."
+  (cond ((< v (- value-limit)) (- value-limit)) ((> v value-limit) value-limit) (else v)))
+
+(define here (current-module))
+
+(define scheme-procedures
+  ;; Per primitive, its Scheme form as a procedure of its arguments' values: (NAME . PROC).
+  (map (lambda (row)
+         (let ((params (list-head '(a b c) (cadr row))))
+           (cons (car row) (eval `(lambda ,params ,(call-with-input-string (cadddr row) read)) here))))
+       forms))
+
 (define (scheme-op op args)
   "The closure computing primitive OP over the closures ARGS (each of the input vector)."
-  (define (clamp v) (cond ((< v (- value-limit)) (- value-limit)) ((> v value-limit) value-limit) (else v)))
-  (define (arg i) (list-ref args i))
-  (case op
-    ((+) (let ((a (arg 0)) (b (arg 1))) (lambda (in) (clamp (+ (a in) (b in))))))
-    ((-) (let ((a (arg 0)) (b (arg 1))) (lambda (in) (clamp (- (a in) (b in))))))
-    ((*) (let ((a (arg 0)) (b (arg 1))) (lambda (in) (clamp (* (a in) (b in))))))
-    ((/) (let ((a (arg 0)) (b (arg 1)))
-           (lambda (in) (let ((x (a in)) (y (b in))) (if (< (abs y) div-epsilon) 1.0 (clamp (/ x y)))))))
-    ((abs) (let ((a (arg 0))) (lambda (in) (abs (a in)))))
-    ((iflz) (let ((c (arg 0)) (a (arg 1)) (b (arg 2))) (lambda (in) (if (< (c in) 0.0) (a in) (b in)))))
-    ((>) (let ((a (arg 0)) (b (arg 1))) (lambda (in) (if (> (a in) (b in)) 1.0 0.0))))
-    ((<) (let ((a (arg 0)) (b (arg 1))) (lambda (in) (if (< (a in) (b in)) 1.0 0.0))))
-    ((sin) (let ((a (arg 0))) (lambda (in) (sin (a in)))))
-    ((cos) (let ((a (arg 0))) (lambda (in) (cos (a in)))))
-    ((min) (let ((a (arg 0)) (b (arg 1))) (lambda (in) (let ((x (a in)) (y (b in))) (if (< y x) y x)))))
-    ((max) (let ((a (arg 0)) (b (arg 1))) (lambda (in) (let ((x (a in)) (y (b in))) (if (< x y) y x)))))
-    ((neg) (let ((a (arg 0))) (lambda (in) (- (a in)))))
-    ((tanh) (let ((a (arg 0))) (lambda (in) (tanh (a in)))))
-    (else (raise-usage-error "controller->procedure" "unknown primitive ~s" op))))
+  (let ((f (cdr (or (assq op scheme-procedures)
+                    (raise-usage-error "controller->procedure" "unknown primitive ~s" op)))))
+    (case (length args)
+      ((1) (let ((a (car args))) (lambda (in) (f (a in)))))
+      ((2) (let ((a (car args)) (b (cadr args))) (lambda (in) (f (a in) (b in)))))
+      (else (let ((a (car args)) (b (cadr args)) (c (caddr args))) (lambda (in) (f (a in) (b in) (c in))))))))
 
 (define (genome-closure nodes)
   "The closure of the input vector computing the genome whose postfix nodes are NODES."
@@ -215,7 +211,7 @@ defined. Returns FILE."
           (cond ((real? n) (let ((v (sanitized n))) (loop (cdr nodes) (cons (lambda (in) v) stack))))
                 ((pair? n) (let ((slot (cdr n))) (loop (cdr nodes) (cons (lambda (in) (vector-ref in slot)) stack))))
                 (else
-                 (let ((arity (arity-of n)))
+                 (let ((arity (arity-of "controller->procedure" n)))
                    (loop (cdr nodes) (cons (scheme-op n (reverse (take stack arity))) (drop stack arity))))))))))
 
 (define (controller->procedure controller)
