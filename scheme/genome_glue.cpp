@@ -355,6 +355,15 @@ SCM prim_equal(SCM a, SCM b) {
   return scm_from_bool(x.genome == y.genome && x.ops->inputs == y.ops->inputs);
 }
 
+/// random-genome's #:method, one row per method.
+enum class GrowMethod { Grow, Full, Ramped };
+const SymbolName<GrowMethod> kGrowMethods[] = {
+    {GrowMethod::Grow, "grow"}, {GrowMethod::Full, "full"}, {GrowMethod::Ramped, "ramped"}};
+
+/// genome-mutate's #:kind, one row per kind.
+enum class MutationKind { Point, Subtree };
+const SymbolName<MutationKind> kMutationKinds[] = {{MutationKind::Point, "point"}, {MutationKind::Subtree, "subtree"}};
+
 /// (%random-genome OPS SEED METHOD LIMIT-TYPE LIMIT INDEX)
 SCM prim_random(SCM ops, SCM seed, SCM method, SCM limit_type, SCM limit, SCM index) {
   const char* subr = "random-genome";
@@ -365,18 +374,20 @@ SCM prim_random(SCM ops, SCM seed, SCM method, SCM limit_type, SCM limit, SCM in
   require(is_int_in(limit, 1, 1 << 20), limit, 5, subr, "positive exact integer");
   require(scm_is_false(index) || is_u64(index), index, 6, subr, "#f or non-negative exact integer");
   return guarded(subr, [&] {
+    GrowMethod how;
+    if (!value_of(kGrowMethods, to_string(method), &how))
+      throw UsageError("#:method must be " + symbols_of(kGrowMethods) + ", not " + to_string(method));
     const SharedOps& set = operator_set_of(ops);
-    Rng rng = experiment_rng(seed);
     const LimitType type = to_limit_type(limit_type);
     const int n = to_int(limit);
-    const std::string how = to_string(method);
-    if (how == "grow") return wrap_genome(grow(rng, *set, type, n), set);
-    if (how == "full") return wrap_genome(full(rng, *set, type, n), set);
-    if (how == "ramped") {
-      const size_t i = scm_is_false(index) ? static_cast<size_t>(rng.below(1u << 20)) : static_cast<size_t>(to_u64(index));
-      return wrap_genome(ramped(rng, *set, type, std::min(2, n), n, i), set);
+    Rng rng = experiment_rng(seed);
+    switch (how) {
+      case GrowMethod::Grow: return wrap_genome(grow(rng, *set, type, n), set);
+      case GrowMethod::Full: return wrap_genome(full(rng, *set, type, n), set);
+      case GrowMethod::Ramped: break;
     }
-    throw UsageError("#:method must be grow, full or ramped, not " + how);
+    const size_t i = scm_is_false(index) ? static_cast<size_t>(rng.below(1u << 20)) : static_cast<size_t>(to_u64(index));
+    return wrap_genome(ramped(rng, *set, type, std::min(2, n), n, i), set);
   });
 }
 
@@ -405,12 +416,13 @@ SCM prim_mutate(SCM g, SCM seed, SCM kind, SCM max_subtree) {
   require(scm_is_symbol(kind), kind, 3, subr, "symbol");
   require(is_int_in(max_subtree, 1, 1 << 20), max_subtree, 4, subr, "positive exact integer");
   return guarded(subr, [&] {
+    MutationKind how;
+    if (!value_of(kMutationKinds, to_string(kind), &how))
+      throw UsageError("#:kind must be " + symbols_of(kMutationKinds) + ", not " + to_string(kind));
     const GenomeBox& box = genome_of(g);
     Rng rng = experiment_rng(seed);
-    const std::string how = to_string(kind);
-    if (how == "point") return wrap_genome(point_mutation(rng, box.genome, *box.ops), box.ops);
-    if (how == "subtree") return wrap_genome(subtree_mutation(rng, box.genome, *box.ops, to_int(max_subtree)), box.ops);
-    throw UsageError("#:kind must be point or subtree, not " + how);
+    if (how == MutationKind::Point) return wrap_genome(point_mutation(rng, box.genome, *box.ops), box.ops);
+    return wrap_genome(subtree_mutation(rng, box.genome, *box.ops, to_int(max_subtree)), box.ops);
   });
 }
 

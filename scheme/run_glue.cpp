@@ -18,6 +18,7 @@
 #include <cmath>
 #include <csignal>
 #include <exception>
+#include <iterator>
 #include <memory>
 
 namespace evo::guile {
@@ -131,6 +132,70 @@ double real_field(const std::string& key, SCM v) { return finite_real("make-run-
 /// A #(x y z) or (x y z) of finite reals from a fields value; throws UsageError otherwise.
 sim::Vec3 vec3_field(const std::string& key, SCM v) { return finite_vec3("make-run-record: " + key, v); }
 
+/// The fields %make-run-record reads, each spelled once in kRunFields.
+enum class RunField {
+  Steps, ExitReason, Failed, StartPosition, FinalPosition, MaxPosition, MinPosition, MinForward, MinUp,
+  Energy, GroundContacts, FinalTargetDistance, MinTargetDistance, MaxSteps, BodyHeight, SceneOffset,
+};
+const SymbolName<RunField> kRunFields[] = {
+    {RunField::Steps, "steps"},
+    {RunField::ExitReason, "exit-reason"},
+    {RunField::Failed, "failed"},
+    {RunField::StartPosition, "start-position"},
+    {RunField::FinalPosition, "final-position"},
+    {RunField::MaxPosition, "max-position"},
+    {RunField::MinPosition, "min-position"},
+    {RunField::MinForward, "min-forward"},
+    {RunField::MinUp, "min-up"},
+    {RunField::Energy, "energy"},
+    {RunField::GroundContacts, "ground-contacts"},
+    {RunField::FinalTargetDistance, "final-target-distance"},
+    {RunField::MinTargetDistance, "min-target-distance"},
+    {RunField::MaxSteps, "max-steps"},
+    {RunField::BodyHeight, "body-height"},
+    {RunField::SceneOffset, "scene-offset"},
+};
+static_assert(std::size(kRunFields) == static_cast<size_t>(RunField::SceneOffset) + 1, "a run field needs a row");
+
+/// Sets field `f` (spelled `key`) of `b` from `v`; throws UsageError for a bad value.
+void set_run_field(RunBox& b, RunField f, const std::string& key, SCM v) {
+  sim::RunRecord& r = b.record;
+  switch (f) {
+    case RunField::Steps:
+      if (!is_int_in(v, 0, 1 << 30)) throw UsageError("make-run-record: steps must be a non-negative integer");
+      r.steps = scm_to_int(v);
+      return;
+    case RunField::ExitReason:
+      if (!is_name(v) || !sim::find_exit_reason(to_string(v), &r.exit))
+        throw UsageError("make-run-record: unknown exit-reason");
+      return;
+    case RunField::Failed: r.failed = scm_is_true(v); return;
+    case RunField::StartPosition: r.start_pos = vec3_field(key, v); return;
+    case RunField::FinalPosition: r.final_pos = vec3_field(key, v); return;
+    case RunField::MaxPosition: r.max_pos = vec3_field(key, v); return;
+    case RunField::MinPosition: r.min_pos = vec3_field(key, v); return;
+    case RunField::MinForward: r.min_forward = real_field(key, v); return;
+    case RunField::MinUp: r.min_up = real_field(key, v); return;
+    case RunField::Energy: r.energy = real_field(key, v); return;
+    case RunField::GroundContacts:
+      if (!is_list_of(v, [](SCM x) { return scm_is_exact_integer(x) != 0; }))
+        throw UsageError("make-run-record: ground-contacts must be a list of integers");
+      for (SCM c = v; scm_is_pair(c); c = SCM_CDR(c)) {
+        if (!is_int_in(SCM_CAR(c), 0, 1 << 30)) throw UsageError("make-run-record: bad ground-contacts count");
+        r.ground_contacts.push_back(scm_to_int(SCM_CAR(c)));
+      }
+      return;
+    case RunField::FinalTargetDistance: r.final_target_distance = real_field(key, v); return;
+    case RunField::MinTargetDistance: r.min_target_distance = real_field(key, v); return;
+    case RunField::MaxSteps:
+      if (!is_int_in(v, 1, 1 << 30)) throw UsageError("make-run-record: max-steps must be a positive integer");
+      b.max_steps = scm_to_int(v);
+      return;
+    case RunField::BodyHeight: b.body_height = real_field(key, v); return;
+    case RunField::SceneOffset: b.offset = vec3_field(key, v); return;
+  }
+}
+
 /// (%make-run-record FIELDS): a run record built from an alist, for tests and experiments.
 /// Unlisted fields keep RunRecord's defaults; max-steps defaults to 2500 and body-height to 2
 /// (the walk task's).
@@ -142,50 +207,10 @@ SCM prim_make_run(SCM fields) {
     b.body_height = 2.0;
     for (SCM f = fields; scm_is_pair(f); f = SCM_CDR(f)) {
       const std::string key = to_string(SCM_CAR(SCM_CAR(f)));
-      SCM v = SCM_CDR(SCM_CAR(f));
-      if (key == "steps") {
-        if (!is_int_in(v, 0, 1 << 30)) throw UsageError("make-run-record: steps must be a non-negative integer");
-        b.record.steps = scm_to_int(v);
-      } else if (key == "exit-reason") {
-        if (!is_name(v) || !sim::find_exit_reason(to_string(v), &b.record.exit))
-          throw UsageError("make-run-record: unknown exit-reason");
-      } else if (key == "failed") {
-        b.record.failed = scm_is_true(v);
-      } else if (key == "start-position") {
-        b.record.start_pos = vec3_field(key, v);
-      } else if (key == "final-position") {
-        b.record.final_pos = vec3_field(key, v);
-      } else if (key == "max-position") {
-        b.record.max_pos = vec3_field(key, v);
-      } else if (key == "min-position") {
-        b.record.min_pos = vec3_field(key, v);
-      } else if (key == "min-forward") {
-        b.record.min_forward = real_field(key, v);
-      } else if (key == "min-up") {
-        b.record.min_up = real_field(key, v);
-      } else if (key == "energy") {
-        b.record.energy = real_field(key, v);
-      } else if (key == "ground-contacts") {
-        if (!is_list_of(v, [](SCM x) { return scm_is_exact_integer(x) != 0; }))
-          throw UsageError("make-run-record: ground-contacts must be a list of integers");
-        for (SCM c = v; scm_is_pair(c); c = SCM_CDR(c)) {
-          if (!is_int_in(SCM_CAR(c), 0, 1 << 30)) throw UsageError("make-run-record: bad ground-contacts count");
-          b.record.ground_contacts.push_back(scm_to_int(SCM_CAR(c)));
-        }
-      } else if (key == "final-target-distance") {
-        b.record.final_target_distance = real_field(key, v);
-      } else if (key == "min-target-distance") {
-        b.record.min_target_distance = real_field(key, v);
-      } else if (key == "max-steps") {
-        if (!is_int_in(v, 1, 1 << 30)) throw UsageError("make-run-record: max-steps must be a positive integer");
-        b.max_steps = scm_to_int(v);
-      } else if (key == "body-height") {
-        b.body_height = real_field(key, v);
-      } else if (key == "scene-offset") {
-        b.offset = vec3_field(key, v);
-      } else {
-        throw UsageError("make-run-record: unknown field " + key);
-      }
+      RunField field;
+      if (!value_of(kRunFields, key, &field))
+        throw UsageError("make-run-record: unknown field " + key + " (known: " + symbols_of(kRunFields) + ")");
+      set_run_field(b, field, key, SCM_CDR(SCM_CAR(f)));
     }
     return wrap_run(std::move(b));
   });

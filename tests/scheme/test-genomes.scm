@@ -119,7 +119,10 @@
     (and-map (lambda (s) (<= (genome-depth (random-genome xy #:seed s #:method 'ramped #:limit 5)) 5))
              (iota 50)))
   (test-equal "bad method" 'evomotion-usage-error
-    (car (condition-of (lambda () (random-genome xy #:method 'bushy))))))
+    (car (condition-of (lambda () (random-genome xy #:method 'bushy)))))
+  (let ((c (condition-of (lambda () (random-genome xy #:method 'bushy)))))
+    (test-equal "a bad method names random-genome" "random-genome" (cadr c))
+    (test-assert "and the methods" (string-contains (apply format #f (caddr c) (cadddr c)) "grow, full or ramped, not bushy"))))
 
 (test-group "variation"
   (let ((a (string->genome "(+ (* x 2) (abs (pos y root)))" xy))
@@ -138,6 +141,10 @@
         (not (and-map (lambda (s) (genome=? a (genome-mutate a #:seed s #:kind 'point))) (iota 5)))))
     (test-assert "subtree mutation gives a genome"
       (genome? (genome-mutate a #:seed 2 #:kind 'subtree #:max-subtree 5)))
+    (let ((c (condition-of (lambda () (genome-mutate a #:kind 'swap)))))
+      (test-equal "a bad kind is a usage error of genome-mutate" '(evomotion-usage-error "genome-mutate")
+        (list (car c) (cadr c)))
+      (test-assert "naming the kinds" (string-contains (apply format #f (caddr c) (cadddr c)) "point or subtree, not swap")))
     (test-equal "different input names cannot cross" 'evomotion-usage-error
       (car (condition-of (lambda () (genome-crossover a (string->genome "time") #:seed 1)))))))
 
