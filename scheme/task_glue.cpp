@@ -177,6 +177,20 @@ struct TaskSetting {
 
 using sim::TaskDef;
 
+/// A setting that is #f (the constraint is off) or a real (it is on, with that value): the
+/// episode's flag `On` and its value `Value`.
+template <bool sim::EpisodeDef::*On, double sim::EpisodeDef::*Value>
+struct OptionalReal {
+  static void apply(TaskDef& t, const std::string& key, SCM v) {
+    t.episode.*On = scm_is_true(v);
+    if (t.episode.*On) t.episode.*Value = real_setting(key, v);
+  }
+  static SCM read(const TaskDef& t) { return t.episode.*On ? scm_from_double(t.episode.*Value) : SCM_BOOL_F; }
+};
+using MaxHeightSetting = OptionalReal<&sim::EpisodeDef::max_height_on, &sim::EpisodeDef::max_height_factor>;
+using ForwardSetting = OptionalReal<&sim::EpisodeDef::forward_on, &sim::EpisodeDef::forward_min>;
+using HorizontalSetting = OptionalReal<&sim::EpisodeDef::horizontal_on, &sim::EpisodeDef::horizontal_min>;
+
 const TaskSetting kTaskSettings[] = {
     {"max-steps", "an integer in [1, 1e8]: the episode length in steps",
      [](TaskDef& t, const std::string& k, SCM v) { t.episode.max_steps = int_setting(k, v, 1, 100000000); },
@@ -243,13 +257,7 @@ const TaskSetting kTaskSettings[] = {
      },
      [](const TaskDef& t) { return t.scene.has_start_height ? scm_from_double(t.scene.start_height) : SCM_BOOL_F; }},
     {"max-height", "#f or a FACTOR of the standing height the root must stay under",
-     [](TaskDef& t, const std::string& k, SCM v) {
-       t.episode.max_height_on = scm_is_true(v);
-       if (t.episode.max_height_on) t.episode.max_height_factor = real_setting(k, v);
-     },
-     [](const TaskDef& t) {
-       return t.episode.max_height_on ? scm_from_double(t.episode.max_height_factor) : SCM_BOOL_F;
-     }},
+     MaxHeightSetting::apply, MaxHeightSetting::read},
     {"inactivity", "#f, (PERIOD MIN-MOVE) in metres or (PERIOD MIN-MOVE body-lengths)",
      [](TaskDef& t, const std::string& key, SCM v) {
        sim::EpisodeDef& e = t.episode;
@@ -279,19 +287,9 @@ const TaskSetting kTaskSettings[] = {
                   : scm_list_2(scm_from_int(e.inactivity_period), scm_from_double(e.inactivity_min_move));
      }},
     {"forward", "#f or the least (body Z . world Z) allowed",
-     [](TaskDef& t, const std::string& k, SCM v) {
-       t.episode.forward_on = scm_is_true(v);
-       if (t.episode.forward_on) t.episode.forward_min = real_setting(k, v);
-     },
-     [](const TaskDef& t) { return t.episode.forward_on ? scm_from_double(t.episode.forward_min) : SCM_BOOL_F; }},
+     ForwardSetting::apply, ForwardSetting::read},
     {"horizontal", "#f or the least (body Y . world Y) allowed",
-     [](TaskDef& t, const std::string& k, SCM v) {
-       t.episode.horizontal_on = scm_is_true(v);
-       if (t.episode.horizontal_on) t.episode.horizontal_min = real_setting(k, v);
-     },
-     [](const TaskDef& t) {
-       return t.episode.horizontal_on ? scm_from_double(t.episode.horizontal_min) : SCM_BOOL_F;
-     }},
+     HorizontalSetting::apply, HorizontalSetting::read},
     {"ground-contact", "#t or #f: the scene's touch endings are in force (the beam scene's: touching the plane)",
      [](TaskDef& t, const std::string&, SCM v) { t.episode.ground_contact_on = scm_is_true(v); },
      [](const TaskDef& t) { return scm_from_bool(t.episode.ground_contact_on); }},

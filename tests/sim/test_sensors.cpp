@@ -18,6 +18,18 @@ CreatureDef toe_rig() {
   return bvh_to_creature_file(std::string(EVO_TEST_DATA) + "/toe-rig.bvh", std::string(EVO_TEST_DATA) + "/toe-rig.limits");
 }
 
+// The walk task on the toe rig with its balance sensors, on QuickStep, for `steps` steps and
+// without the inactivity constraint.
+TaskDef balance_sensing_task(int steps) {
+  TaskDef t = walk_task();
+  t.creature = toe_rig();
+  t.creature.balance_sensors = true;
+  t.world.solver = WorldDef::Solver::QuickStep;
+  t.episode.max_steps = steps;
+  t.episode.inactivity_on = false;
+  return t;
+}
+
 const Trace& trace(const RunRecord& r, const std::string& name) {
   for (const Trace& t : r.traces)
     if (t.name == name) return t;
@@ -70,13 +82,8 @@ TEST_CASE("sensors: balance entries follow the thesis's, one per foot and axis",
 }
 
 TEST_CASE("sensors: balance readings of a standing figure", "[sim][sensors]") {
-  TaskDef t = walk_task();
-  t.creature = toe_rig();
-  t.creature.balance_sensors = true;
-  t.world.solver = WorldDef::Solver::QuickStep;
+  TaskDef t = balance_sensing_task(40);
   t.world.mu = 1.0;
-  t.episode.max_steps = 40;
-  t.episode.inactivity_on = false;
   const std::string lfoot = t.creature.bodies[static_cast<size_t>(t.creature.feet[0])].name;
   const std::string root = t.creature.bodies[static_cast<size_t>(t.creature.root)].name;
   t.episode.trace = {"(contact " + lfoot + ")", "(pitch " + root + ")", "(roll " + root + ")", "(com y)",
@@ -105,12 +112,7 @@ TEST_CASE("sensors: balance readings of a standing figure", "[sim][sensors]") {
 }
 
 TEST_CASE("sensors: a genome reading a balance input changes the run", "[sim][sensors]") {
-  TaskDef t = walk_task();
-  t.creature = toe_rig();
-  t.creature.balance_sensors = true;
-  t.world.solver = WorldDef::Solver::QuickStep;
-  t.episode.max_steps = 60;
-  t.episode.inactivity_on = false;
+  TaskDef t = balance_sensing_task(60);
   std::vector<std::string> texts(t.creature.dofs.size(), "0");
   const std::vector<std::string> zeros = texts;
   texts[0] = "(* 20 (com-vel z))";
