@@ -88,6 +88,9 @@ set(EVO_SCHEME_SOURCES
   evomotion/controllers.scm
   evomotion/runs.scm
   evomotion/fitness.scm
+  evomotion/creatures.scm
+  evomotion/scenes.scm
+  evomotion/breeding.scm
   evomotion/tasks.scm
   evomotion/checkpoints.scm
   evomotion/statistics.scm

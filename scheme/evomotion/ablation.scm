@@ -19,6 +19,7 @@
   #:use-module (evomotion runs)
   #:use-module (evomotion fitness)
   #:use-module (evomotion tasks)
+  #:use-module (evomotion creatures)
   #:use-module (srfi srfi-1)
   #:use-module (srfi srfi-11)
   #:use-module (ice-9 format)

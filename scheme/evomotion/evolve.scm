@@ -27,6 +27,7 @@
   #:use-module (evomotion controllers)
   #:use-module (evomotion genomes)
   #:use-module (evomotion tasks)
+  #:use-module (evomotion breeding)
   #:use-module (evomotion checkpoints)
   #:use-module (evomotion edits)
   #:use-module (evomotion lineage)

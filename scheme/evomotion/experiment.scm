@@ -11,6 +11,7 @@
   #:use-module (evomotion operators)
   #:use-module (evomotion controllers)
   #:use-module (evomotion tasks)
+  #:use-module (evomotion breeding)
   #:use-module (evomotion checkpoints)
   #:use-module (evomotion evolve)
   #:use-module (ice-9 format)

@@ -1,4 +1,6 @@
-;;; (evomotion tasks): creatures, tasks, and running a controller on a task.
+;;; (evomotion tasks): tasks, and running a controller on a task. A task is built over a
+;;; creature ((evomotion creatures)) and a scene ((evomotion scenes)); the breeding options
+;;; evolve takes are (evomotion breeding).
 ;;;
 ;;; A task is an immutable value: a simulator definition (world, creature, scene, episode
 ;;; length and constraints: a <task-def>) plus what evolution needs on the Scheme side: the
@@ -17,22 +19,13 @@
   #:use-module (evomotion controllers)
   #:use-module (evomotion runs)
   #:use-module (evomotion fitness)
+  #:use-module (evomotion creatures)
+  #:use-module (evomotion scenes)
+  #:use-module (evomotion breeding)
   #:use-module (srfi srfi-1)
   #:use-module (srfi srfi-9)
   #:use-module (srfi srfi-9 gnu)
-  #:use-module ((oop goops) #:select (define-method))
-  #:export (sims-creature
-            bvh->creature
-            creature?
-            creature-name
-            creature-dofs
-            creature-bodies
-            creature-mass
-            creature-height
-            creature-length
-            creature-feet
-            creature-stance-problem
-            task?
+  #:export (task?
             make-task
             make-expression-task
             task-with
@@ -52,17 +45,11 @@
             task-setting-doc
             task-scene
             task-max-steps
-            make-scene
-            scene-box
-            touch-ending
-            pass-ending
-            steps-scene
             walk-task
             balance-task
             thesis-walk-task
             thesis-balance-task
             thesis-beam-width
-            thesis-breeding
             stand-task
             stand-fitness
             track-task
@@ -76,72 +63,7 @@
             registered-tasks
             simulate
             export-bvh
-            random-controller
-            breed-option-names
-            breed-option-default
-            breed-option-doc
-            evolution-options)
-  #:re-export (<creature>))
-
-;;; Creatures
-
-(define (sims-creature)
-  "Karl Sims' five-box creature (thesis 4.0.6.1): a body and two two-segment arms, six DOFs."
-  (%sims-creature))
-
-(define*/checked (bvh->creature file #:key (limits #f) (name #f) (strength 1.0))
-  "A creature built from the hierarchy of the BVH FILE: one box per BVH joint (flat boxes on
-the ground for the feet), one hinge or universal joint per non-root joint, each joint's torque
-limit #:strength times the largest gravity torque it carries (docs/bvh.md). #:limits names a
-joint-limits sidecar file (ranges, (strength JOINT N) and (feet JOINT...) entries); #:name the
-creature (default: the file's stem). The creature is registered by name, so .gp files naming
-it can be read."
-  (%bvh->creature file limits name strength))
-
-(define (creature? obj)
-  "True if OBJ is a creature."
-  (%creature? obj))
-
-(define (creature-name creature)
-  "The name of CREATURE, a symbol (what .gp files write in (creature NAME))."
-  (%creature-name creature))
-
-(define (creature-dofs creature)
-  "The degrees of freedom of CREATURE, as symbols in controller order."
-  (%creature-dofs creature))
-
-(define (creature-bodies creature)
-  "The body names of CREATURE, as symbols, root first."
-  (%creature-bodies creature))
-
-(define (creature-mass creature)
-  "The total mass of CREATURE."
-  (%creature-mass creature))
-
-(define (creature-height creature)
-  "The standing height of CREATURE: its rest pose's highest box corner minus its lowest (2 for
-the Sims creature, whose root box is the whole height: appendix A's characterHeight). The
-max-height and fallen constraints and the height style point use it."
-  (%creature-height creature))
-
-(define (creature-length creature)
-  "The body length of CREATURE: the largest extent of its rest pose (5.2 m for the Sims
-creature's arm span, the height for a standing humanoid). Distances in body lengths use it."
-  (%creature-length creature))
-
-(define (creature-feet creature)
-  "The bodies CREATURE stands on, as symbols ('() for the Sims creature)."
-  (%creature-feet creature))
-
-(define (creature-stance-problem creature)
-  "#f if CREATURE's rest pose can stand (its centre of mass over the support area of its feet),
-else why not, a string: \"no feet\" or where the centre of mass lies (docs/bvh.md, \"Rigs that
-cannot stand\")."
-  (%creature-stance-problem creature))
-
-(define-method (write (creature <creature>) port)
-  "Write CREATURE as #<creature NAME, N DOFs>."
-  (format port "#<creature ~a, ~a DOFs>" (%creature-name creature) (length (%creature-dofs creature))))
+            random-controller))
 
 ;;; Tasks
 
@@ -227,74 +149,6 @@ of SUBR naming the valid ones."
 (define (trace-names trace)
   "TRACE's channel names as strings (inputs such as (pos y root) written out)."
   (if (list? trace) (map (lambda (t) (if (pair? t) (input->string t) t)) trace) trace))
-
-;;; Scenes
-
-(define (real-vector? v n)
-  "True for a vector of N reals."
-  (and (vector? v) (= (vector-length v) n) (every real? (vector->list v))))
-
-(define*/checked (scene-box tag size position #:key (orientation #f))
-  "A static box of a scene: TAG (a symbol endings and settings name it by; not ground), SIZE
-#(SX SY SZ) its full extents, POSITION #(X Y Z) its centre, #:orientation #(W X Y Z) a
-rotation (default: axis-aligned). A clause of make-scene's #:boxes."
-  (require-argument "scene-box" (and (symbol? tag) (not (eq? tag 'ground))) "the tag must be a symbol other than ground" tag)
-  (require-argument "scene-box" (real-vector? size 3) "the size must be #(SX SY SZ)" size)
-  (require-argument "scene-box" (real-vector? position 3) "the position must be #(X Y Z)" position)
-  (require-argument "scene-box" (or (not orientation) (real-vector? orientation 4))
-                    "#:orientation must be #f or #(W X Y Z)" orientation)
-  (if orientation (list 'box tag size position orientation) (list 'box tag size position)))
-
-(define (touch-ending tag exit)
-  "An ending: a creature body touching a geom tagged TAG (ground: the plane) ends the run
-with the exit reason EXIT (a symbol, e.g. ground-contact), while the task's ground-contact
-setting is #t."
-  (require-argument "touch-ending" (symbol? tag) "the tag must be a symbol" tag)
-  (require-argument "touch-ending" (symbol? exit) "the exit must be an exit reason's name" exit)
-  (list 'touch tag exit))
-
-(define (pass-ending point normal exit)
-  "An ending: the root passing the plane through POINT #(X Y Z) with normal NORMAL (towards
-the side that ends the run) ends it with the exit reason EXIT (e.g. crossed, as the beam's
-far end does: a success)."
-  (require-argument "pass-ending" (real-vector? point 3) "the point must be #(X Y Z)" point)
-  (require-argument "pass-ending" (real-vector? normal 3) "the normal must be #(NX NY NZ)" normal)
-  (require-argument "pass-ending" (symbol? exit) "the exit must be an exit reason's name" exit)
-  (list 'pass point normal exit))
-
-(define*/checked (make-scene name #:key (floor #f) (boxes '()) (endings '()))
-  "A scene description for make-task's #:scene: the ground plane plus #:boxes (scene-box
-values), the #:endings (touch-ending and pass-ending values) checked in order after every
-step, and with #:floor H the creature placed with its lowest point at height H (the top of
-what it starts on), else as its definition stands. NAME is a symbol other than ground and
-beam. The simulator checks the description when a task uses it (docs/scheme.md, \"Scenes\")."
-  (unless (and (symbol? name) (not (memq name '(ground beam))))
-    (raise-usage-error "make-scene" "the name must be a symbol other than ground and beam, not ~s" name))
-  (unless (or (not floor) (real? floor))
-    (raise-usage-error "make-scene" "#:floor must be #f or a height, not ~s" floor))
-  (unless (and (list? boxes) (every (lambda (b) (and (pair? b) (eq? (car b) 'box))) boxes))
-    (raise-usage-error "make-scene" "#:boxes must be a list of scene-box values, not ~s" boxes))
-  (unless (and (list? endings) (every (lambda (e) (and (pair? e) (memq (car e) '(touch pass)))) endings))
-    (raise-usage-error "make-scene" "#:endings must be a list of touch-ending and pass-ending values, not ~s" endings))
-  `(,name ,@(if floor `((floor ,floor)) '()) ,@boxes ,@endings))
-
-(define*/checked (steps-scene #:key (count 5) (rise 0.1) (run 1.0) (width 6.0) (start 1.0))
-  "A flight of #:count steps up along +Z, each #:rise high and #:run deep, #:width wide, the
-first at z = #:start: boxes tagged step, stacked so step k's top is k x rise high. The run
-ends as crossed when the root passes the top step's far edge. The creature starts on the
-ground before the first step. A scene made of boxes alone (examples/steps.scm builds another)."
-  (require-argument "steps-scene" (and (exact-integer? count) (<= 1 count 1000)) "#:count must be an integer in [1, 1000]" count)
-  (for-each (lambda (name value)
-              (require-argument "steps-scene" (and (real? value) (> value 0)) (format #f "#:~a must be a real > 0" name) value))
-            '(rise run width) (list rise run width))
-  (require-argument "steps-scene" (real? start) "#:start must be a real" start)
-  (make-scene 'steps
-              #:boxes (map (lambda (k)
-                             (let ((h (* (+ k 1) rise)))
-                               (scene-box 'step (vector width h run)
-                                          (vector 0.0 (/ h 2) (+ start (* k run) (/ run 2))))))
-                           (iota count))
-              #:endings (list (pass-ending (vector 0.0 0.0 (+ start (* count run))) #(0.0 0.0 1.0) 'crossed))))
 
 (define (task-max-steps task)
   "The episode length of TASK in simulation steps."
@@ -695,54 +549,6 @@ docs/bvh.md for importing into Blender and Houdini."
   (if (eq? stride unset)
       (%export-bvh controller (task-def task) file 1 (if (eq? fps unset) 30 fps))
       (%export-bvh controller (task-def task) file stride 0)))
-
-(define breed-option-table
-  ;; ((KEY DEFAULT KEYWORD? DOC) ...): the one table of breeding options (population_glue.cpp),
-  ;; DEFAULT read from the C++ BreedOptions{}.
-  (%breed-option-table))
-
-(define thesis-breeding
-  ;; The thesis's breeding as evolve keywords, for (evolve T #:breeding thesis-breeding);
-  ;; docs/evolution.md, "The thesis's breeding", gives the source of each.
-  '((tournament . 10) (crossover . 0.9) (mutation . 0.1) (mutation-scope . child)
-    (limit . size) (max-size . 200) (buffer-of . current) (oversize . koza-child)
-    (elitism . 1) (selection . tournament)))
-
-(set-object-property! thesis-breeding 'documentation
-  "thesis-breeding: the thesis's breeding as an alist of evolve keywords, for
-(evolve thesis-walk-task #:breeding thesis-breeding): tournaments of 10 and crossover 0.9
-(5.3.2), mutation 0.1 (5.3.2, appendix D) per child of crossover, one genome
-(#:mutation-scope 'child; 4.0.4.4), a size limit of 200 nodes per genome (5.3.2, appendix D)
-with the 10% buffer a share of the current size (#:buffer-of 'current; 4.0.4.4), Koza's
-oversize policy, the whole child replaced by a copy of its parent (#:oversize 'koza-child;
-5.5), one elite. The thesis ran its final tests with \"samples of each type\" (5.5): the other
-sample is #:oversize 'regenerate, given beside #:breeding.")
-
-(define (breed-option-names)
-  "The keys of the breeding options evolve takes as keywords and records in a run's settings,
-in table order."
-  (map car (filter caddr breed-option-table)))
-
-(define (breed-option-default key)
-  "The default of the breeding option KEY (a symbol), from the simulator's BreedOptions."
-  (let ((row (assq key breed-option-table)))
-    (unless row
-      (raise-usage-error "breed-option-default" "unknown breeding option ~s; known: ~a" key
-                         (string-join (map (lambda (r) (symbol->string (car r))) breed-option-table) " ")))
-    (cadr row)))
-
-(define (breed-option-doc key)
-  "What the breeding option KEY accepts, a string; #f for an unknown key."
-  (let ((row (assq key breed-option-table)))
-    (and row (cadddr row))))
-
-(define (evolution-options . keywords)
-  "The breeding options alist for the evolve KEYWORDS (#:KEY VALUE ...; the others are
-ignored): every option of breed-option-names in table order, the value given or the default."
-  (map (lambda (key)
-         (let ((given (memq (symbol->keyword key) keywords)))
-           (cons key (if (and given (pair? (cdr given))) (cadr given) (breed-option-default key)))))
-       (breed-option-names)))
 
 (define*/checked (random-controller task #:key (seed 0) (index 0) (limit (breed-option-default 'limit))
                             (max-size (breed-option-default 'max-size))

@@ -431,6 +431,7 @@
 ;;; keyword errors) is a failure. Run in a scratch directory: some calls may write files.
 (test-group "bad arguments to every public procedure name a public procedure"
   (let* ((modules '((evomotion genomes) (evomotion operators) (evomotion controllers) (evomotion tasks)
+                    (evomotion creatures) (evomotion scenes) (evomotion breeding)
                     (evomotion runs) (evomotion fitness) (evomotion evolve) (evomotion checkpoints)
                     (evomotion errors) (evomotion experiment) (evomotion viewer) (evomotion lineage)
                     (evomotion codegen) (evomotion report) (evomotion ablation) (evomotion edits) (evomotion live)))

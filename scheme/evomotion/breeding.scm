@@ -1,0 +1,61 @@
+;;; (evomotion breeding): the breeding options evolve takes as keywords and records in a
+;;; run's settings, from the simulator's one table of them (kBreedOptions in
+;;; scheme/population_glue.cpp, defaults read from the C++ BreedOptions{}), and the thesis's
+;;; breeding as such options (docs/evolution.md).
+(define-module (evomotion breeding)
+  #:use-module (evomotion primitives)
+  #:use-module (evomotion errors)
+  #:use-module (srfi srfi-1)
+  #:export (thesis-breeding
+            breed-option-names
+            breed-option-default
+            breed-option-doc
+            evolution-options))
+
+(define breed-option-table
+  ;; ((KEY DEFAULT KEYWORD? DOC) ...): the one table of breeding options (population_glue.cpp),
+  ;; DEFAULT read from the C++ BreedOptions{}.
+  (%breed-option-table))
+
+(define thesis-breeding
+  ;; The thesis's breeding as evolve keywords, for (evolve T #:breeding thesis-breeding);
+  ;; docs/evolution.md, "The thesis's breeding", gives the source of each.
+  '((tournament . 10) (crossover . 0.9) (mutation . 0.1) (mutation-scope . child)
+    (limit . size) (max-size . 200) (buffer-of . current) (oversize . koza-child)
+    (elitism . 1) (selection . tournament)))
+
+(set-object-property! thesis-breeding 'documentation
+  "thesis-breeding: the thesis's breeding as an alist of evolve keywords, for
+(evolve thesis-walk-task #:breeding thesis-breeding): tournaments of 10 and crossover 0.9
+(5.3.2), mutation 0.1 (5.3.2, appendix D) per child of crossover, one genome
+(#:mutation-scope 'child; 4.0.4.4), a size limit of 200 nodes per genome (5.3.2, appendix D)
+with the 10% buffer a share of the current size (#:buffer-of 'current; 4.0.4.4), Koza's
+oversize policy, the whole child replaced by a copy of its parent (#:oversize 'koza-child;
+5.5), one elite. The thesis ran its final tests with \"samples of each type\" (5.5): the other
+sample is #:oversize 'regenerate, given beside #:breeding.")
+
+(define (breed-option-names)
+  "The keys of the breeding options evolve takes as keywords and records in a run's settings,
+in table order."
+  (map car (filter caddr breed-option-table)))
+
+(define (breed-option-default key)
+  "The default of the breeding option KEY (a symbol), from the simulator's BreedOptions."
+  (let ((row (assq key breed-option-table)))
+    (unless row
+      (raise-usage-error "breed-option-default" "unknown breeding option ~s; known: ~a" key
+                         (string-join (map (lambda (r) (symbol->string (car r))) breed-option-table) " ")))
+    (cadr row)))
+
+(define (breed-option-doc key)
+  "What the breeding option KEY accepts, a string; #f for an unknown key."
+  (let ((row (assq key breed-option-table)))
+    (and row (cadddr row))))
+
+(define (evolution-options . keywords)
+  "The breeding options alist for the evolve KEYWORDS (#:KEY VALUE ...; the others are
+ignored): every option of breed-option-names in table order, the value given or the default."
+  (map (lambda (key)
+         (let ((given (memq (symbol->keyword key) keywords)))
+           (cons key (if (and given (pair? (cdr given))) (cadr given) (breed-option-default key)))))
+       (breed-option-names)))

@@ -1,0 +1,78 @@
+;;; (evomotion creatures): the figures a task simulates. A creature is the simulator's
+;;; definition (a <creature>: bodies, joints, DOFs, feet), either Karl Sims' five-box creature
+;;; or one built from a BVH file (docs/bvh.md); it is registered by name, so .gp files naming it
+;;; can be read. Tasks (evomotion tasks) take one as #:creature.
+(define-module (evomotion creatures)
+  #:use-module (evomotion primitives)
+  #:use-module (evomotion errors)
+  #:use-module ((oop goops) #:select (define-method))
+  #:export (sims-creature
+            bvh->creature
+            creature?
+            creature-name
+            creature-dofs
+            creature-bodies
+            creature-mass
+            creature-height
+            creature-length
+            creature-feet
+            creature-stance-problem)
+  #:re-export (<creature>))
+
+(define (sims-creature)
+  "Karl Sims' five-box creature (thesis 4.0.6.1): a body and two two-segment arms, six DOFs."
+  (%sims-creature))
+
+(define*/checked (bvh->creature file #:key (limits #f) (name #f) (strength 1.0))
+  "A creature built from the hierarchy of the BVH FILE: one box per BVH joint (flat boxes on
+the ground for the feet), one hinge or universal joint per non-root joint, each joint's torque
+limit #:strength times the largest gravity torque it carries (docs/bvh.md). #:limits names a
+joint-limits sidecar file (ranges, (strength JOINT N) and (feet JOINT...) entries); #:name the
+creature (default: the file's stem). The creature is registered by name, so .gp files naming
+it can be read."
+  (%bvh->creature file limits name strength))
+
+(define (creature? obj)
+  "True if OBJ is a creature."
+  (%creature? obj))
+
+(define (creature-name creature)
+  "The name of CREATURE, a symbol (what .gp files write in (creature NAME))."
+  (%creature-name creature))
+
+(define (creature-dofs creature)
+  "The degrees of freedom of CREATURE, as symbols in controller order."
+  (%creature-dofs creature))
+
+(define (creature-bodies creature)
+  "The body names of CREATURE, as symbols, root first."
+  (%creature-bodies creature))
+
+(define (creature-mass creature)
+  "The total mass of CREATURE."
+  (%creature-mass creature))
+
+(define (creature-height creature)
+  "The standing height of CREATURE: its rest pose's highest box corner minus its lowest (2 for
+the Sims creature, whose root box is the whole height: appendix A's characterHeight). The
+max-height and fallen constraints and the height style point use it."
+  (%creature-height creature))
+
+(define (creature-length creature)
+  "The body length of CREATURE: the largest extent of its rest pose (5.2 m for the Sims
+creature's arm span, the height for a standing humanoid). Distances in body lengths use it."
+  (%creature-length creature))
+
+(define (creature-feet creature)
+  "The bodies CREATURE stands on, as symbols ('() for the Sims creature)."
+  (%creature-feet creature))
+
+(define (creature-stance-problem creature)
+  "#f if CREATURE's rest pose can stand (its centre of mass over the support area of its feet),
+else why not, a string: \"no feet\" or where the centre of mass lies (docs/bvh.md, \"Rigs that
+cannot stand\")."
+  (%creature-stance-problem creature))
+
+(define-method (write (creature <creature>) port)
+  "Write CREATURE as #<creature NAME, N DOFs>."
+  (format port "#<creature ~a, ~a DOFs>" (%creature-name creature) (length (%creature-dofs creature))))
