@@ -162,21 +162,7 @@ struct MpiBackend::State {
           moved = true;
         }
     traffic.root_seconds += std::chrono::duration<double>(Clock::now() - t0).count();
-    if (local_busy) {
-      try {
-        if (local->wait(0) == local_count) {
-          std::fill_n(final_flags.begin() + static_cast<long>(local_first), local_count, uint8_t{1});
-          local_busy = false;
-          done += local_count;
-          moved = true;
-        }
-      } catch (const std::exception& e) {
-        local_busy = false;
-        for (size_t i = local_first; i < local_first + local_count; ++i) errors[i] = std::string("rank 0: ") + e.what();
-        done += local_count;
-        moved = true;
-      }
-    }
+    if (local_busy && wait_local(0)) moved = true;
     if (active && local && !local_busy && next < jobs.size()) {
       local_first = next;
       local_count = std::min(chunk_size(slots()) * options.root_threads, jobs.size() - next);
@@ -187,6 +173,44 @@ struct MpiBackend::State {
       moved = true;
     }
     return moved;
+  }
+
+  /// Waits up to `timeout_ms` for rank 0's own chunk (0: only looks); true once it has ended,
+  /// its records (or its error) then counted in.
+  bool wait_local(long timeout_ms) {
+    try {
+      if (local->wait(timeout_ms) < local_count) return false;
+      std::fill_n(final_flags.begin() + static_cast<long>(local_first), local_count, uint8_t{1});
+    } catch (const std::exception& e) {
+      for (size_t i = local_first; i < local_first + local_count; ++i) errors[i] = std::string("rank 0: ") + e.what();
+    }
+    local_busy = false;
+    done += local_count;
+    return true;
+  }
+
+  /// The pause between two rounds of the exchange when nothing happened: it grows from 50 us
+  /// to 2 ms while nothing arrives and starts again at 50 us once something does. It is kept
+  /// across wait() calls (the glue calls wait in 5 ms slices). 2 ms is far below a chunk (at
+  /// least one episode, 10-30 ms on the five-box creature) and every worker holds a second
+  /// chunk while it runs one, so a worker never waits for it; the pauses keep the
+  /// coordinating thread from taking CPU from the episodes on a machine whose cores all run
+  /// them (bench/cluster-run: it used 0.5 s of CPU in a 15 s run polling at most every 0.5 ms).
+  std::chrono::microseconds idle{50};
+  static constexpr std::chrono::microseconds kIdleMin{50}, kIdleMax{2000};
+
+  /// Pauses `idle` (at most until `deadline`): on rank 0's own chunk when one runs, so that
+  /// its end is seen at once; then lets the pause grow.
+  void pause(Clock::time_point deadline) {
+    auto d = std::min<Clock::duration>(idle, std::max<Clock::duration>(deadline - Clock::now(), Clock::duration::zero()));
+    const long ms = static_cast<long>(std::chrono::duration_cast<std::chrono::milliseconds>(d).count());
+    if (local_busy && ms >= 1) {
+      std::lock_guard<std::mutex> mpi_lock(mpi);
+      wait_local(ms);
+    } else if (d > Clock::duration::zero()) {
+      std::this_thread::sleep_for(d);
+    }
+    idle = std::min(idle * 2, kIdleMax);
   }
 
   void end_batch(std::unique_lock<std::mutex>& lk) {
@@ -275,7 +299,6 @@ size_t MpiBackend::wait(long timeout_ms) {
   std::unique_lock<std::mutex> lk(s.m);
   if (!s.active) return s.done;
   const auto deadline = Clock::now() + std::chrono::milliseconds(std::max(0L, timeout_ms));
-  auto idle = std::chrono::microseconds(10);
   for (;;) {
     bool moved;
     {
@@ -284,12 +307,10 @@ size_t MpiBackend::wait(long timeout_ms) {
     }
     if (s.done >= s.jobs.size()) break;
     if (Clock::now() >= deadline) return s.done;
-    if (moved) {
-      idle = std::chrono::microseconds(10);
-    } else {
-      std::this_thread::sleep_for(idle);
-      idle = std::min(idle * 2, std::chrono::microseconds(500));
-    }
+    if (moved)
+      s.idle = State::kIdleMin;
+    else
+      s.pause(deadline);
   }
   const size_t n = s.done;
   std::string first_error;
