@@ -1,9 +1,11 @@
-;;; bench/cluster-run.scm: one timed evolution (the thesis's run by default: thesis-walk-task,
-;;; population 500, 50 generations) through evolve, on whatever backend the executable has:
+;;; bench/cluster-run.scm: one timed evolution (the thesis's run by default: thesis-walk-task
+;;; with thesis-breeding, population 500, 50 generations, a checkpoint every generation when
+;;; --checkpoint DIR is given, as the thesis kept a backup of every generation) through evolve, on whatever backend the executable has:
 ;;; the thread backend, or the MPI backend under mpirun (docs/cluster.md). Run by
 ;;; bench/cluster-run, which runs it both ways, interleaved, and models larger clusters:
 ;;;
 ;;;   build/bin/evomotion bench/cluster-run.scm [--pop N] [--generations N] [--threads N] [--seed N]
+;;;       [--checkpoint DIR]
 ;;;
 ;;; Prints `name: value unit` lines. rank0_serial_seconds is the wall time during which no
 ;;; episode can run: breeding, statistics, checkpoints, the glue of %evaluate before a
@@ -18,7 +20,8 @@
 
 (define options
   (getopt-long (command-line)
-               '((pop (value #t)) (generations (value #t)) (threads (value #t)) (seed (value #t)))))
+               '((pop (value #t)) (generations (value #t)) (threads (value #t)) (seed (value #t))
+                 (checkpoint (value #t)))))
 (define (number-option name default)
   "The numeric command-line option NAME, or DEFAULT."
   (let ((v (option-ref options name #f))) (if v (string->number v) default)))
@@ -29,8 +32,10 @@
 (%profile-start!)
 (define start (now))
 (define result
-  (evolve thesis-walk-task #:pop (number-option 'pop 500) #:generations (number-option 'generations 50)
-          #:seed (number-option 'seed 1) #:threads (number-option 'threads 2) #:progress #f))
+  (evolve thesis-walk-task #:breeding thesis-breeding
+          #:pop (number-option 'pop 500) #:generations (number-option 'generations 50)
+          #:seed (number-option 'seed 1) #:threads (number-option 'threads 2) #:progress #f
+          #:checkpoint (option-ref options 'checkpoint #f) #:overwrite #t))
 (define wall (- (now) start))
 (%profile-stop!)
 (define p (%profile))
@@ -41,6 +46,7 @@
 
 (figure "wall_time" (format #f "~,2f" wall) "s")
 (figure "generations" (+ 1 (result-generation result)) "generations")
+(figure "checkpoints" (if (option-ref options 'checkpoint #f) "every-generation" "none") "")
 (figure "evaluations" (p-ref 'evaluated) "evals")
 (figure "simulated_episodes" simulated "episodes")
 (figure "episodes_per_second" (format #f "~,2f" (/ simulated wall)) "episodes/s")

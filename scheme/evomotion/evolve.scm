@@ -13,7 +13,8 @@
 ;;;      generation and individual (the previous checkpoint stays intact); a value that is not
 ;;;      a finite real counts as the worst (-inf.0), is reported, and is never the best.
 ;;;   3. statistics, a progress line on (current-output-port), the #:on-generation hook;
-;;;   4. the checkpoint, if #:checkpoint DIR;
+;;;   4. the checkpoint, if #:checkpoint DIR, written by a thread of its own while the next
+;;;      generation is bred and evaluated (start-checkpoint!, below);
 ;;;   5. breeding into the next generation (streams named by seed, generation and index).
 ;;; Ctrl-C (SIGINT) during evolve sets a flag, checked between chunks of evaluations and
 ;;; between generations: the run stops cleanly at that boundary, keeping the last checkpoint.
@@ -39,6 +40,7 @@
   #:use-module (srfi srfi-9)
   #:use-module (srfi srfi-11)
   #:use-module (ice-9 format)
+  #:use-module (ice-9 threads)
   #:export (evolve
             resume
             interrupt-evolution)
@@ -121,8 +123,8 @@ names its best: breed-options, with #:limit 'dynamic's size limit set from that 
 
 (define-record-type <loop>
   ;; What one call of the loop keeps fixed: the task, where and how it reports, the lineage
-  ;; table it fills.
-  (make-loop task checkpoint-dir keep threads on-generation progress? view lineage)
+  ;; table it fills; and the checkpoint being written, if one is.
+  (%make-loop task checkpoint-dir keep threads on-generation progress? view lineage writer)
   loop?
   (task loop-task)                      ; the task evolved
   (checkpoint-dir loop-checkpoint-dir)  ; #:checkpoint DIR, or #f
@@ -131,7 +133,49 @@ names its best: breed-options, with #:limit 'dynamic's size limit set from that 
   (on-generation loop-on-generation)    ; #:on-generation, or #f
   (progress? loop-progress?)            ; #t: progress lines
   (view loop-view)                      ; (VIEW BEST TASK G FITNESS TERMS), or #f (#:view)
-  (lineage loop-lineage))               ; the run's lineage table
+  (lineage loop-lineage)                ; the run's lineage table
+  (writer loop-writer set-loop-writer!)) ; the thread writing the last checkpoint, or #f
+
+(define (make-loop task checkpoint-dir keep threads on-generation progress? view lineage)
+  (%make-loop task checkpoint-dir keep threads on-generation progress? view lineage #f))
+
+;;; The checkpoint of a generation is written by a thread of its own while the next generation
+;;; is bred and its episodes run, so that rank 0's serial work per generation does not include
+;;; it (docs/cluster.md, "Overlap"). Everything it writes is fixed when it starts (the
+;;; population, fitness and history are not changed afterwards; the lineage records are taken
+;;; before it starts), so the file is the one a write in place would give. There is at most one
+;;; writer: the loop waits for it before starting the next, before it returns and when it is
+;;; left by an error. write-checkpoint writes to a temporary name and renames, so a run killed
+;;; while the writer runs keeps the previous checkpoint complete, and resumes from it to the
+;;; same result.
+
+(define (start-checkpoint! lp thunk)
+  "Wait for LP's previous checkpoint, then write the next one by calling THUNK in a new thread."
+  (await-checkpoint! lp)
+  (set-loop-writer! lp (call-with-new-thread
+                        (lambda ()
+                          (with-exception-handler (lambda (e) (vector e)) (lambda () (thunk) #f) #:unwind? #t)))))
+
+(define* (await-checkpoint! lp #:optional (raise? #t))
+  "Wait for LP's checkpoint writer, if any; if it failed, raise its error (RAISE? true) or
+report it on the error port (the loop is being left by another error)."
+  (let ((t (loop-writer lp)))
+    (when t
+      (set-loop-writer! lp #f)
+      (let ((failure (join-thread t)))
+        (when failure
+          (if raise?
+              (raise-exception (vector-ref failure 0))
+              (format (current-error-port) "evomotion: writing the last checkpoint failed too: ~a~%"
+                      (condition-message-of (vector-ref failure 0)))))))))
+
+(define (condition-message-of e)
+  "A one-line text for the exception E."
+  (call-with-output-string
+    (lambda (port)
+      (if (and (exception-with-message? e) (exception-with-irritants? e))
+          (apply format port (exception-message e) (exception-irritants e))
+          (write e port)))))
 
 (define-record-type <scored>
   ;; One scored generation: what the result of a run ending there is made of.
@@ -175,48 +219,58 @@ loop LP says; the first INITIAL individuals of generation 0 are seeds."
          (lineage (loop-lineage lp))
          (begun (get-internal-real-time)))
     (let ((live (current-live-hook))) (when live (live 'start task (position-settings start) first)))
-    (let next ((at start))
-      (let* ((g (position-generation at))
-             (settings (position-settings at))
-             (clock (get-internal-real-time))
-             (pop (inject-at task settings g (position-population at))) ; edits: controllers injected at g
-             (scorer (make-scorer (task-at task settings g) g generations (vector-length pop)))
-             (records (evaluate-population task evaluator pop bar scorer)))
-        (if (not records)
-            (finish lp settings (position-last at) (position-history at) #f #t)
-            (let-values (((fitness terms phase invalid) (scorer-results scorer records g)))
-              (let* ((entry (with-edits (generation-entry g pop fitness terms phase invalid (position-limit at) records)
-                                        settings g pop))
-                     (history (append (position-history at) (list entry)))
-                     (best (assq-ref entry 'best-index))
-                     (_ (lineage-add! lineage g (position-origins at) fitness initial
-                                      (injected-slots settings g (vector-length pop))))
-                     (scored (make-scored g pop fitness (vector-ref records best) entry)))
-                (when (loop-progress? lp)
-                  (progress-line entry history
-                                 (/ (- (get-internal-real-time) clock) 1.0 internal-time-units-per-second) out
-                                 generations (eta g first generations begun)))
-                (when (loop-view lp)
-                  ((loop-view lp) (best-controller pop fitness entry task settings lineage) task
-                   g (assq-ref entry 'best) (assq-ref entry 'terms)))
-                (let* ((hook (and (loop-on-generation lp) ((loop-on-generation lp) entry)))
-                       (live ((or (current-live-hook) (lambda args '())) 'generation g pop fitness entry))
-                       (settings (if (pair? live) (settings-with-edits settings (map (lambda (e) (cons (+ g 1) e)) live))
-                                     settings)))
-                  (when (loop-checkpoint-dir lp)
-                    (write-checkpoint (loop-checkpoint-dir lp) #:task-name (task-name task)
-                                      #:task-settings (task-settings task) #:settings settings
-                                      #:generation g #:fitness fitness #:history history
-                                      #:population pop #:keep (loop-keep lp) #:lineage (lineage-records lineage)))
-                  (cond ((>= (+ g 1) generations) (finish lp settings scored history #t #f))
-                        ((%interrupted?) (finish lp settings scored history #f #t))
-                        ((or (eq? hook 'stop) (eq? live 'stop)) (finish lp settings scored history #f #f))
-                        (else
-                         (let ((options (generation-breed-options (settings-at settings (+ g 1)) pop entry)))
-                           (call-with-values (lambda () (%breed seed g pop fitness options))
-                             (lambda (children counts origins)
-                               (next (make-position (+ g 1) children (assq-ref options 'max-size) history
-                                                    settings origins scored)))))))))))))))
+    (dynamic-wind
+      (lambda () #t)
+      (lambda () (loop-generations lp task generations seed evaluator out bar lineage begun first initial start))
+      (lambda () (await-checkpoint! lp #f)))))  ; left by an error: the checkpoint is complete
+
+(define (loop-generations lp task generations seed evaluator out bar lineage begun first initial start)
+  "run-loop's generations, from position START."
+  (let next ((at start))
+    (let* ((g (position-generation at))
+           (settings (position-settings at))
+           (clock (get-internal-real-time))
+           (pop (inject-at task settings g (position-population at))) ; edits: controllers injected at g
+           (scorer (make-scorer (task-at task settings g) g generations (vector-length pop)))
+           (records (evaluate-population task evaluator pop bar scorer)))
+      (if (not records)
+          (finish lp settings (position-last at) (position-history at) #f #t)
+          (let-values (((fitness terms phase invalid) (scorer-results scorer records g)))
+            (let* ((entry (with-edits (generation-entry g pop fitness terms phase invalid (position-limit at) records)
+                                      settings g pop))
+                   (history (append (position-history at) (list entry)))
+                   (best (assq-ref entry 'best-index))
+                   (_ (lineage-add! lineage g (position-origins at) fitness initial
+                                    (injected-slots settings g (vector-length pop))))
+                   (scored (make-scored g pop fitness (vector-ref records best) entry)))
+              (when (loop-progress? lp)
+                (progress-line entry history
+                               (/ (- (get-internal-real-time) clock) 1.0 internal-time-units-per-second) out
+                               generations (eta g first generations begun)))
+              (when (loop-view lp)
+                ((loop-view lp) (best-controller pop fitness entry task settings lineage) task
+                 g (assq-ref entry 'best) (assq-ref entry 'terms)))
+              (let* ((hook (and (loop-on-generation lp) ((loop-on-generation lp) entry)))
+                     (live ((or (current-live-hook) (lambda args '())) 'generation g pop fitness entry))
+                     (settings (if (pair? live) (settings-with-edits settings (map (lambda (e) (cons (+ g 1) e)) live))
+                                   settings)))
+                (when (loop-checkpoint-dir lp)
+                  (let ((ancestry (lineage-records lineage)))
+                    (start-checkpoint!
+                     lp (lambda ()
+                          (write-checkpoint (loop-checkpoint-dir lp) #:task-name (task-name task)
+                                            #:task-settings (task-settings task) #:settings settings
+                                            #:generation g #:fitness fitness #:history history
+                                            #:population pop #:keep (loop-keep lp) #:lineage ancestry)))))
+                (cond ((>= (+ g 1) generations) (finish lp settings scored history #t #f))
+                      ((%interrupted?) (finish lp settings scored history #f #t))
+                      ((or (eq? hook 'stop) (eq? live 'stop)) (finish lp settings scored history #f #f))
+                      (else
+                       (let ((options (generation-breed-options (settings-at settings (+ g 1)) pop entry)))
+                         (call-with-values (lambda () (%breed seed g pop fitness options))
+                           (lambda (children counts origins)
+                             (next (make-position (+ g 1) children (assq-ref options 'max-size) history
+                                                  settings origins scored))))))))))))))
 
 
 (define (injected-slots settings g n)
@@ -243,6 +297,7 @@ otherwise."
 (define (finish lp settings scored history complete? interrupted?)
   "The result of a run of loop LP whose last scored generation is SCORED, or #f when nothing
 was evaluated."
+  (await-checkpoint! lp)
   (when interrupted?
     ;; On its own line: the in-generation bar (or the terminal's ^C) may be on this one.
     (when (false-if-exception (isatty? (current-output-port))) (newline))

@@ -151,6 +151,23 @@
     (test-equal "an empty directory" 'evomotion-usage-error
       (car (condition-of (lambda () (resume (temp-file "nothing"))))))))
 
+(test-group "a checkpoint is written while the next generation runs"
+  ;; The #:on-generation hook of generation 0 puts a plain file where the checkpoint directory
+  ;; was: the write of checkpoint 0 (in its own thread) fails, and evolve raises that error
+  ;; (when it starts the next write or returns), naming the file; nothing is lost silently.
+  (let* ((dir (temp-file "unwritable"))
+         (c (condition-of
+             (lambda ()
+               (run #:generations 3 #:checkpoint dir
+                    #:on-generation (lambda (e)
+                                      (when (= (assq-ref e 'generation) 0)
+                                        (rename-file dir (string-append dir ".moved"))
+                                        (call-with-output-file dir (lambda (p) (display "x" p))))
+                                      #f))))))
+    (test-equal "an evomotion-error" 'evomotion-error (and c (car c)))
+    (test-assert "naming the checkpoint it could not write"
+      (and c (string-contains (format #f "~a" (cdr c)) "checkpoint-000000.scm")))))
+
 (test-group "interrupts"
   (let* ((dir (temp-file "interrupted"))
          (out (quiet (lambda ()
