@@ -41,33 +41,35 @@ void Genome::validate(const OperatorSet& ops) const {
   st.reserve(64);
   for (size_t i = 0; i < nodes.size(); ++i) {
     const Node& n = nodes[i];
-    const std::string at = "genome node " + std::to_string(i) + ": ";
+    // The message prefix is built only for an error: validate runs on every controller of
+    // every generation, and a string per node was most of its cost.
+    const auto at = [i] { return "genome node " + std::to_string(i) + ": "; };
     uint64_t len = 1;
     switch (n.kind) {
       case NodeKind::Const:
         if (!std::isfinite(n.value) || std::fabs(n.value) > kValueLimit)
-          throw UsageError(at + "constant outside [-1e12, 1e12]");
+          throw UsageError(at() + "constant outside [-1e12, 1e12]");
         break;
       case NodeKind::Input:
         if (n.slot >= ops.inputs.size())
-          throw UsageError(at + "input slot " + std::to_string(n.slot) + " outside the " +
+          throw UsageError(at() + "input slot " + std::to_string(n.slot) + " outside the " +
                            std::to_string(ops.inputs.size()) + " inputs");
         break;
       case NodeKind::Apply: {
-        if (static_cast<size_t>(n.op) >= static_cast<size_t>(Op::Count_)) throw UsageError(at + "invalid opcode");
+        if (static_cast<size_t>(n.op) >= static_cast<size_t>(Op::Count_)) throw UsageError(at() + "invalid opcode");
         const int k = primitive(n.op).arity;
         if (st.size() < static_cast<size_t>(k))
-          throw UsageError(at + "'" + primitive(n.op).name + "' needs " + std::to_string(k) + " arguments");
+          throw UsageError(at() + "'" + primitive(n.op).name + "' needs " + std::to_string(k) + " arguments");
         for (int j = 0; j < k; ++j) {
           len += st.back();
           st.pop_back();
         }
         break;
       }
-      default: throw UsageError(at + "invalid node kind");
+      default: throw UsageError(at() + "invalid node kind");
     }
     if (n.length != len)
-      throw UsageError(at + "length " + std::to_string(n.length) + " but subtree has " + std::to_string(len) + " nodes");
+      throw UsageError(at() + "length " + std::to_string(n.length) + " but subtree has " + std::to_string(len) + " nodes");
     st.push_back(static_cast<uint32_t>(len));
   }
   if (st.size() != 1) throw UsageError("genome has " + std::to_string(st.size()) + " roots");

@@ -137,7 +137,13 @@ std::vector<RunRecord> PopulationEvaluator::finish() {
     bool present = false;
     for (size_t j = next.size(); j-- > 0 && next[j].first == hashes_[i] && !present;)
       present = next[j].second.controller == c;
-    if (!present) next.push_back({hashes_[i], Entry{c, out[i]}});
+    if (present) continue;
+    // A controller found in the old cache moves from there (the old cache is dropped below):
+    // only new controllers are copied, so a generation of elites and clones copies little.
+    if (cached_[i] >= 0)
+      next.push_back({hashes_[i], Entry{std::move(cache_[static_cast<size_t>(cached_[i])].second.controller), out[i]}});
+    else
+      next.push_back({hashes_[i], Entry{c, out[i]}});
   }
   cache_ = std::move(next);
   stats_.cached = cache_.size();
