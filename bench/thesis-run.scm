@@ -8,7 +8,10 @@
 ;;; --task walk runs the tuned walk-task instead, whose walkers survive longer and so cost more
 ;;; steps: docs/tuning.md; --task stand runs stand-task), --bvh FILE puts the BVH figure FILE
 ;;; (with the limits sidecar --limits) in the task instead of the Sims creature, population 500, 50 generations,
-;;; tournament 10, crossover 0.9, mutation 0.1, size limit 200, 2 simulation threads. Prints
+;;; 2 simulation threads; the thesis task breeds with thesis-breeding (tournament 10, crossover
+;;; 0.9, mutation 0.1 per crossover child, size limit 200 with the 10% buffer of the current
+;;; size, Koza's whole-child oversize policy: docs/evolution.md), the others with evolve's
+;;; defaults (the same tournament, crossover, mutation rate and size limit, 'mixed oversize). Prints
 ;;; `name: value unit` lines. Shares of time are of the run's 2-core capacity (threads x wall):
 ;;; the workers' time split into dWorldStep, genome evaluation, the rest of the step loop and the
 ;;; episode set-up; the Guile thread's time into breeding, the cache and glue of %evaluate and
@@ -100,7 +103,7 @@ larger than its whole (or negative) is a bug in the measurement, reported on std
 (set! last-mark start)
 (define result
   (evolve task #:pop pop #:generations generations #:seed seed #:threads threads
-          #:tournament 10 #:crossover 0.9 #:mutation 0.1 #:limit 'size #:max-size 200
+          #:breeding (if (eq? base-task thesis-walk-task) thesis-breeding '())
           #:progress #f
           #:on-generation (lambda (entry)
                             (let ((t (now)))
