@@ -20,24 +20,46 @@ PopulationEvaluator::~PopulationEvaluator() { cancel(); }
 
 void PopulationEvaluator::begin(std::span<const evo::Controller* const> population) {
   if (active_) throw evo::UsageError("PopulationEvaluator::begin: a call is in progress");
-  check_batch(task_, population);
   const size_t n = population.size();
-  population_.assign(population.begin(), population.end());
-  hashes_.resize(n);
-  cached_.assign(n, -1);
-  job_of_.assign(n, -1);
-  jobs_.clear();
-  std::unordered_multimap<uint64_t, size_t> pending;  // hash -> job index
+  for (size_t i = 0; i < n; ++i)
+    if (!population[i]) throw evo::UsageError("evaluate: job " + std::to_string(i) + " has no controller");
+  // The cache first: a controller found there was checked against this task (the evaluator's
+  // task never changes) when it entered it, so only the others are checked (check_batch's
+  // rule and message, in index order, before any state changes). Checking every controller
+  // of every generation again was a tenth of this call's serial time.
+  std::vector<long> cached(n, -1);
+  std::vector<uint64_t> hashes(n);
   auto by_hash = [](const std::pair<uint64_t, Entry>& e, uint64_t h) { return e.first < h; };
   for (size_t i = 0; i < n; ++i) {
-    const evo::Controller& c = *population_[i];
-    const uint64_t h = hashes_[i] = hash(c);
+    const evo::Controller& c = *population[i];
+    const uint64_t h = hashes[i] = hash(c);
     for (auto it = std::lower_bound(cache_.begin(), cache_.end(), h, by_hash); it != cache_.end() && it->first == h;
          ++it)
       if (it->second.controller == c) {
-        cached_[i] = it - cache_.begin();
+        cached[i] = it - cache_.begin();
         break;
       }
+  }
+  {
+    const ControllerChecker checker(task_.creature);
+    for (size_t i = 0; i < n; ++i) {
+      if (cached[i] >= 0 || (i > 0 && population[i] == population[i - 1])) continue;
+      try {
+        checker.check(*population[i]);
+      } catch (const evo::UsageError& e) {
+        throw evo::UsageError("evaluate: controller " + std::to_string(i) + ": " + e.what());
+      }
+    }
+  }
+  population_.assign(population.begin(), population.end());
+  hashes_ = std::move(hashes);
+  cached_ = std::move(cached);
+  job_of_.assign(n, -1);
+  jobs_.clear();
+  std::unordered_multimap<uint64_t, size_t> pending;  // hash -> job index
+  for (size_t i = 0; i < n; ++i) {
+    const evo::Controller& c = *population_[i];
+    const uint64_t h = hashes_[i];
     if (cached_[i] >= 0) {
       ++stats_.cache_hits;
       continue;

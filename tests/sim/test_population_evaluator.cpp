@@ -290,3 +290,36 @@ TEST_CASE("population evaluator: refuses a null backend and an invalid task", "[
   bad.world.step = -1.0;
   CHECK_THROWS_AS(PopulationEvaluator(bad, std::make_shared<SerialBackend>()), evo::UsageError);
 }
+
+TEST_CASE("population evaluator: an unfit controller is refused by its index before any work, the cache kept",
+          "[sim][evaluation]") {
+  const TaskDef t = short_task();
+  const std::vector<evo::Controller> pop = population(t.creature, 3, 51);
+  auto serial = std::make_shared<SerialBackend>();
+  PopulationEvaluator pe(t, serial);
+  pe.evaluate(std::span<const evo::Controller>(pop));
+  // Cached individuals (0 and 2, found in the cache and not checked again) around one whose
+  // DOF is misspelt: the error names index 1 and the DOF, as check_batch names them.
+  evo::Controller unfit = population(t.creature, 1, 52)[0];
+  unfit.dofs[0] += "-typo";
+  const std::vector<evo::Controller> mixed = {pop[0], unfit, pop[2]};
+  const size_t episodes = serial->episodes, batches = serial->batches;
+  try {
+    pe.evaluate(std::span<const evo::Controller>(mixed));
+    FAIL("an unfit controller was accepted");
+  } catch (const evo::UsageError& e) {
+    const std::string what = e.what();
+    CHECK(what.find("evaluate: controller 1: ") == 0);
+    CHECK(what.find("unknown DOF " + unfit.dofs[0]) != std::string::npos);
+  }
+  CHECK(serial->episodes == episodes);  // nothing ran
+  CHECK(serial->batches == batches);    // nothing started
+  const size_t hits = pe.stats().cache_hits;
+  pe.evaluate(std::span<const evo::Controller>(pop));
+  CHECK(serial->episodes == episodes);  // the cache of the last good call is intact
+  CHECK(pe.stats().cache_hits == hits + 3);
+  // A controller that fails and is also not cached is refused in a fresh evaluator too.
+  PopulationEvaluator fresh(t, serial);
+  CHECK_THROWS_WITH(fresh.evaluate(std::span<const evo::Controller>(mixed)),
+                    Catch::Matchers::StartsWith("evaluate: controller 1: "));
+}
