@@ -126,6 +126,60 @@ set(EVO_DOC_DIR "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DOCDIR}")
 set(EVO_EXAMPLES_DIR "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_DOCDIR}/examples")
 configure_file(evomotion/config.scm.in ${CMAKE_CURRENT_BINARY_DIR}/install/evomotion/config.scm @ONLY)
 
+# Compiled modules (docs/scheme.md, "Compiled modules"): every module but (evomotion config)
+# (generated twice, and kept interpreted so that no compiled module can carry one tree's
+# paths into another) compiled to bytecode by the executable itself, into build/scheme-ccache/
+# (found beside build/scheme/) and installed into lib/guile/3.0/site-ccache/. One command
+# compiles them all when any module changes: a module's macros may come from another one.
+# Not in the sanitizer and fuzzer builds, which run the modules interpreted.
+set(EVO_COMPILE_SCHEME_DEFAULT ON)
+if(EVO_SANITIZE OR EVO_FUZZ)
+  set(EVO_COMPILE_SCHEME_DEFAULT OFF)
+endif()
+option(EVO_COMPILE_SCHEME "Compile the (evomotion) Scheme modules to bytecode at build time" ${EVO_COMPILE_SCHEME_DEFAULT})
+set(EVO_INSTALL_CCACHE_DIR "lib/guile/${GUILE_EFFECTIVE_VERSION}/site-ccache" CACHE PATH
+    "Where cmake --install puts the compiled (evomotion) modules (relative: to the prefix)")
+if(IS_ABSOLUTE "${EVO_INSTALL_CCACHE_DIR}")
+  set(EVO_ABS_CCACHE_DIR "${EVO_INSTALL_CCACHE_DIR}")
+else()
+  set(EVO_ABS_CCACHE_DIR "${CMAKE_INSTALL_PREFIX}/${EVO_INSTALL_CCACHE_DIR}")
+endif()
+file(RELATIVE_PATH EVO_BIN_TO_CCACHE "${CMAKE_INSTALL_PREFIX}/${CMAKE_INSTALL_BINDIR}" "${EVO_ABS_CCACHE_DIR}")
+target_compile_definitions(evomotion PRIVATE
+  EVO_BIN_TO_BUILD_CCACHE="../scheme-ccache"
+  EVO_BIN_TO_INSTALLED_CCACHE="${EVO_BIN_TO_CCACHE}")
+if(EVO_COMPILE_SCHEME)
+  set(EVO_COMPILED_MODULES)
+  set(EVO_COMPILED_OUTPUTS)
+  set(EVO_COMPILED_INPUTS)
+  foreach(src ${EVO_SCHEME_SOURCES})
+    if(src MATCHES "[.]scm$")
+      string(REGEX REPLACE "[.]scm$" ".go" go "${src}")
+      list(APPEND EVO_COMPILED_MODULES "${src}")
+      list(APPEND EVO_COMPILED_OUTPUTS "${CMAKE_BINARY_DIR}/scheme-ccache/${go}")
+      list(APPEND EVO_COMPILED_INPUTS "${CMAKE_BINARY_DIR}/scheme/${src}")
+    endif()
+  endforeach()
+  add_custom_command(
+    OUTPUT ${EVO_COMPILED_OUTPUTS}
+    COMMAND ${CMAKE_COMMAND} -E env GUILE_AUTO_COMPILE=0 $<TARGET_FILE:evomotion>
+            ${CMAKE_SOURCE_DIR}/tools/compile-modules.scm ${CMAKE_BINARY_DIR}/scheme
+            ${CMAKE_BINARY_DIR}/scheme-ccache ${EVO_COMPILED_MODULES}
+    DEPENDS ${EVO_COMPILED_INPUTS} ${CMAKE_BINARY_DIR}/scheme/evomotion/config.scm
+            ${CMAKE_SOURCE_DIR}/tools/compile-modules.scm
+    COMMENT "Compiling the (evomotion) Scheme modules"
+    VERBATIM)
+  # The executable runs the compiler, so it is built first; its own changes do not recompile
+  # the modules (they name the primitives, which are looked up when they run).
+  add_custom_target(evomotion-modules ALL DEPENDS ${EVO_COMPILED_OUTPUTS})
+  add_dependencies(evomotion-modules evomotion)
+  foreach(src ${EVO_COMPILED_MODULES})
+    string(REGEX REPLACE "[.]scm$" ".go" go "${src}")
+    get_filename_component(godir "${go}" DIRECTORY)
+    install(FILES ${CMAKE_BINARY_DIR}/scheme-ccache/${go} DESTINATION ${EVO_INSTALL_CCACHE_DIR}/${godir})
+  endforeach()
+endif()
+
 install(TARGETS evomotion RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 install(TARGETS guile-evomotion LIBRARY DESTINATION ${EVO_INSTALL_EXTENSION_DIR})
 install(FILES evomotion.scm DESTINATION ${EVO_INSTALL_SITE_DIR})

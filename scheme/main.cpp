@@ -18,6 +18,8 @@
 
 #include <cstdlib>
 #include <cstring>
+#include <dirent.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 namespace {
@@ -71,6 +73,51 @@ std::string own_module_dir() {
   return "";
 }
 
+/// True if every module source under `own` (evomotion.scm and evomotion/*.scm) has a compiled
+/// form under `compiled` at least as new. Guile loads a stale .go's source instead, with a note
+/// on stderr per module; a tree copied without its timestamps (cp -r) would get them all, so
+/// then the modules are left to run interpreted, quietly.
+bool compiled_fresh(const std::string& own, const std::string& compiled) {
+  auto mtime = [](const std::string& path, struct timespec* t) {
+    struct stat st {};
+    if (stat(path.c_str(), &st) != 0) return false;
+    *t = st.st_mtim;
+    return true;
+  };
+  auto older = [](const struct timespec& a, const struct timespec& b) {
+    return a.tv_sec < b.tv_sec || (a.tv_sec == b.tv_sec && a.tv_nsec < b.tv_nsec);
+  };
+  std::vector<std::string> modules = {"evomotion"};
+  if (DIR* d = opendir((own + "/evomotion").c_str())) {
+    while (const dirent* e = readdir(d)) {
+      const std::string name = e->d_name;
+      if (name.size() > 4 && name.compare(name.size() - 4, 4, ".scm") == 0 && name != "config.scm")
+        modules.push_back("evomotion/" + name.substr(0, name.size() - 4));
+    }
+    closedir(d);
+  }
+  for (const std::string& m : modules) {
+    struct timespec source {}, go {};
+    if (!mtime(own + "/" + m + ".scm", &source)) continue;
+    if (!mtime(compiled + "/" + m + ".go", &go) || older(go, source)) return false;
+  }
+  return true;
+}
+
+/// Puts the compiled modules that belong to the module directory `own` (build/scheme-ccache
+/// beside build/scheme, or the prefix's lib/guile/3.0/site-ccache) first on
+/// %load-compiled-path, if they were built (EVO_COMPILE_SCHEME). Guile then loads a module's
+/// .go in place of its source when the .go is the newer (docs/scheme.md, "Compiled modules").
+void add_compiled_dir(const std::string& own) {
+  const std::string bin = executable_dir();
+  const bool build_tree = own == bin + "/" + EVO_BIN_TO_BUILD_SCHEME;
+  const std::string dir = bin + "/" + (build_tree ? EVO_BIN_TO_BUILD_CCACHE : EVO_BIN_TO_INSTALLED_CCACHE);
+  if (access((dir + "/evomotion/main.go").c_str(), R_OK) != 0) return;
+  if (!compiled_fresh(own, dir)) return;
+  SCM compiled = scm_c_lookup("%load-compiled-path");
+  scm_variable_set_x(compiled, scm_cons(scm_from_utf8_string(dir.c_str()), scm_variable_ref(compiled)));
+}
+
 /// Puts this executable's modules first on %load-path (or, when they are not beside it, the
 /// configured install directory last). Returns the directories searched, for the message when
 /// the modules are missing.
@@ -86,6 +133,7 @@ std::vector<std::string> set_load_path() {
   const std::string own = own_module_dir();
   if (!own.empty()) {
     dirs = scm_cons(scm_from_utf8_string(own.c_str()), dirs);
+    add_compiled_dir(own);
   } else {
     dirs = scm_append(scm_list_2(dirs, scm_list_1(scm_from_utf8_string(EVO_INSTALLED_SCHEME_DIR))));
   }

@@ -41,6 +41,7 @@
   #:use-module (srfi srfi-11)
   #:use-module (ice-9 format)
   #:use-module (ice-9 threads)
+  #:use-module (ice-9 exceptions)
   #:export (evolve
             resume
             interrupt-evolution)

@@ -21,11 +21,21 @@ if(EVO_SANITIZE)
   list(APPEND EVO_SCHEME_TEST_ENV "LD_PRELOAD=${EVO_LIBASAN} ${EVO_LIBSTDCXX}" ASAN_OPTIONS=detect_leaks=0)
 endif()
 
+# With compiled modules (EVO_COMPILE_SCHEME) the plain guile loads them too (-C), as
+# docs/scheme.md tells users; the sanitizer build runs them interpreted.
+set(EVO_GUILE_COMPILED_ARGS)
+if(EVO_COMPILE_SCHEME)
+  set(EVO_GUILE_COMPILED_ARGS -C ${CMAKE_BINARY_DIR}/scheme-ccache)
+  list(APPEND EVO_SCHEME_TEST_ENV EVO_COMPILED_MODULES=1)
+else()
+  list(APPEND EVO_SCHEME_TEST_ENV EVO_COMPILED_MODULES=0)
+endif()
+
 file(GLOB EVO_SCHEME_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/test-*.scm)
 foreach(test ${EVO_SCHEME_TESTS})
   get_filename_component(name ${test} NAME_WE)
   add_test(NAME "scheme: ${name}"
-           COMMAND ${GUILE_EXECUTABLE} -L ${CMAKE_BINARY_DIR}/scheme -L ${CMAKE_CURRENT_SOURCE_DIR} ${test}
+           COMMAND ${GUILE_EXECUTABLE} -L ${CMAKE_BINARY_DIR}/scheme ${EVO_GUILE_COMPILED_ARGS} -L ${CMAKE_CURRENT_SOURCE_DIR} ${test}
            WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
   set_tests_properties("scheme: ${name}" PROPERTIES ENVIRONMENT "${EVO_SCHEME_TEST_ENV}")
 endforeach()

@@ -23,6 +23,17 @@
     (call-with-output-file file (lambda (port) (display text port)))
     file))
 
+(test-group "the modules run compiled where the build compiled them (EVO_COMPILE_SCHEME)"
+  ;; A compiled procedure's code carries its own name in the .go's debug info; an interpreted
+  ;; one's code is the evaluator's (no name). EVO_COMPILED_MODULES says which the build made.
+  (let ((r (evomotion "-c" (string-append
+                            "(use-modules (system vm program) (system vm debug))"
+                            "(let ((info (find-program-debug-info (program-code (@@ (evomotion statistics) generation-entry)))))"
+                            "  (write (and info (program-debug-info-name info))))"))))
+    (test-equal (if (equal? (getenv "EVO_COMPILED_MODULES") "1") '(0 . "generation-entry") '(0 . "#f")) r))
+  (test-assert "and with nothing on stderr"
+    (string-null? (cdr (evomotion-stderr "-c" "(display 1)")))))
+
 (test-group "-c"
   (test-equal '(0 . "(+ 1 2)")
     (evomotion "-c" "(display (genome->string (string->genome \"(+ 1 2)\")))"))
