@@ -34,8 +34,9 @@
 //           for the argument expressions and P for the generated file's prefix, whose helpers
 //           P_clamp, P_div, P_min and P_max codegen writes (they are REF's clamp_value, the
 //           protected quotient, min and max). Bit for bit REF under IEEE doubles.
-//   SCHEME  the Scheme form (controller->procedure): REF as a Scheme expression of a, b and c,
-//           calling clamp and div-epsilon, which (evomotion codegen) defines. Bit for bit REF.
+//   SCHEME  the Scheme form (controller->procedure): REF as a Scheme expression of a, b and c
+//           made of numbers, (if T X Y) and calls of procedures (evomotion codegen) sees (the
+//           standard ones and its clamp; div-epsilon is a variable). Bit for bit REF.
 //
 // docs/ARCHITECTURE.md ("interp") says how to add a primitive.
 #pragma once

@@ -184,23 +184,46 @@ defined. Returns FILE."
   "V clamped to [-1e12, 1e12] (the table's Scheme forms call it)."
   (cond ((< v (- value-limit)) (- value-limit)) ((> v value-limit) value-limit) (else v)))
 
-(define here (current-module))
+(define here (resolve-module '(evomotion codegen)))
 
-(define scheme-procedures
-  ;; Per primitive, its Scheme form as a procedure of its arguments' values: (NAME . PROC).
-  (map (lambda (row)
-         (let ((params (list-head '(a b c) (cadr row))))
-           (cons (car row) (eval `(lambda ,params ,(call-with-input-string (cadddr row) read)) here))))
-       forms))
+(define scheme-forms
+  ;; Per primitive, its Scheme form read once: (NAME . FORM).
+  (map (lambda (row) (cons (car row) (call-with-input-string (cadddr row) read))) forms))
+
+(define (form->closure form args)
+  "The closure of the input vector computing the table's Scheme FORM, whose a, b and c are
+the closures ARGS: (if T X Y) evaluates one branch, (F E ...) applies the procedure F of this
+module's scope (clamp, +, sin, ...), any other symbol is that variable's value (div-epsilon)."
+  (cond ((number? form) (lambda (in) form))
+        ((memq form '(a b c)) (list-ref args (- 3 (length (memq form '(a b c))))))
+        ((symbol? form) (let ((v (module-ref here form))) (lambda (in) v)))
+        ((eq? (car form) 'if)
+         (let ((t (form->closure (cadr form) args))
+               (x (form->closure (caddr form) args))
+               (y (form->closure (cadddr form) args)))
+           (lambda (in) (if (t in) (x in) (y in)))))
+        (else
+         (let ((f (module-ref here (car form)))
+               (xs (map (lambda (e) (form->closure e args)) (cdr form))))
+           (case (length xs)
+             ((1) (let ((x (car xs))) (lambda (in) (f (x in)))))
+             ((2) (let ((x (car xs)) (y (cadr xs))) (lambda (in) (f (x in) (y in)))))
+             (else (lambda (in) (apply f (map (lambda (x) (x in)) xs)))))))))
+
+;; Every form's names are bound here, or the module does not load.
+(for-each (lambda (row)
+            (let check ((form (cdr row)))
+              (cond ((pair? form)
+                     (unless (eq? (car form) 'if) (module-ref here (car form)))
+                     (for-each check (cdr form)))
+                    ((and (symbol? form) (not (memq form '(a b c)))) (module-ref here form)))))
+          scheme-forms)
 
 (define (scheme-op op args)
   "The closure computing primitive OP over the closures ARGS (each of the input vector)."
-  (let ((f (cdr (or (assq op scheme-procedures)
-                    (raise-usage-error "controller->procedure" "unknown primitive ~s" op)))))
-    (case (length args)
-      ((1) (let ((a (car args))) (lambda (in) (f (a in)))))
-      ((2) (let ((a (car args)) (b (cadr args))) (lambda (in) (f (a in) (b in)))))
-      (else (let ((a (car args)) (b (cadr args)) (c (caddr args))) (lambda (in) (f (a in) (b in) (c in))))))))
+  (form->closure (cdr (or (assq op scheme-forms)
+                          (raise-usage-error "controller->procedure" "unknown primitive ~s" op)))
+                 args))
 
 (define (genome-closure nodes)
   "The closure of the input vector computing the genome whose postfix nodes are NODES."
