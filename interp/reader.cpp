@@ -8,6 +8,7 @@
 #include <charconv>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <system_error>
 
 namespace evo {
@@ -209,11 +210,45 @@ ReadResult read_all(std::string_view text, const ReadOptions& opt) {
   bool indent_found = false;
   std::vector<int> open_max_column;
   int last_token_line = 0;
+  // Arity: a list headed by a primitive's name (sin, +, iflz, ...) that receives more arguments
+  // than the primitive takes has most likely swallowed what follows it because its ")" is
+  // missing right after its last argument; on one line, where the layout says nothing, this is
+  // the likely place. open_arity[i] is the arity of open[i]'s head (-1: not a primitive, or no
+  // head yet), open_item_end[i] where open[i]'s last item ended. Each list that goes past its
+  // arity is remembered once, at its first argument too many; they are only used when a "("
+  // stays open (a balanced text's wrong arities are datum_to_genome's errors).
+  struct Overrun {
+    Pos form;       // the list's "("
+    std::string op; // its head
+    int arity = 0;
+    Pos after;      // where its last admitted argument ends: the likely place of the ")"
+    Pos extra;      // where its first argument too many starts
+  };
+  std::vector<Overrun> overruns;
+  std::vector<int> open_arity;
+  std::vector<Pos> open_item_end;
   auto emit = [&](Datum&& d) {
-    if (open.empty())
+    if (open.empty()) {
       out.data.push_back(std::move(d));
-    else
-      open.back().items.push_back(std::move(d));
+      return;
+    }
+    Datum& list = open.back();
+    if (list.items.empty()) {
+      Op op;
+      if (d.kind == Datum::Kind::Symbol && find_primitive(d.text, &op)) open_arity.back() = primitive(op).arity;
+    } else if (open_arity.back() >= 0 && list.items.size() == static_cast<size_t>(open_arity.back()) + 1) {
+      Overrun o;
+      o.form.line = list.line;
+      o.form.column = list.column;
+      o.op = list.items[0].text;
+      o.arity = open_arity.back();
+      o.after = open_item_end.back();
+      o.extra.line = d.line;
+      o.extra.column = d.column;
+      overruns.push_back(std::move(o));
+    }
+    list.items.push_back(std::move(d));
+    open_item_end.back() = s.pos();
   };
   while (!s.done()) {
     unsigned char c = s.peek();
@@ -240,6 +275,8 @@ ReadResult read_all(std::string_view text, const ReadOptions& opt) {
       d.line = at.line;
       d.column = at.column;
       open_max_column.push_back(open.empty() ? at.column : std::max(open_max_column.back(), at.column));
+      open_arity.push_back(-1);
+      open_item_end.push_back(at);
       open.push_back(std::move(d));
       s.advance();
     } else if (c == ')') {
@@ -248,6 +285,8 @@ ReadResult read_all(std::string_view text, const ReadOptions& opt) {
       Datum d = std::move(open.back());
       open.pop_back();
       open_max_column.pop_back();
+      open_arity.pop_back();
+      open_item_end.pop_back();
       s.advance();
       emit(std::move(d));
     } else {
@@ -268,6 +307,43 @@ ReadResult read_all(std::string_view text, const ReadOptions& opt) {
         suspect_head = atom;
       }
       emit(make_atom(s, atom, at));
+    }
+  }
+  if (!open.empty()) {
+    // Where the other rules place the missing ")" (the form at `from`, open up to `until`), a
+    // list inside that form that goes past its arity before `until` is the more precise place;
+    // of several, the one whose argument too many comes first.
+    const bool by_section = !suspect_head.empty();
+    Pos from, until;
+    if (by_section) {
+      from = suspect_open;
+      until = suspect_section;
+    } else if (indent_found) {
+      from = indent_open;
+      until = indent_line;
+    } else {
+      from.line = std::numeric_limits<int>::min();
+      until.line = std::numeric_limits<int>::max();
+    }
+    auto before = [](const Pos& a, const Pos& b) { return a.line < b.line || (a.line == b.line && a.column < b.column); };
+    const Overrun* best = nullptr;
+    for (const Overrun& o : overruns)
+      if (!before(o.form, from) && before(o.extra, until) && (!best || before(o.extra, best->extra))) best = &o;
+    if (best) {
+      static const char* const kOrdinal[] = {"1st", "2nd", "3rd", "4th"};
+      const std::string where =
+          by_section ? "; a form is still open where (" + suspect_head + " starts at line " +
+                           std::to_string(suspect_section.line) + ", column " + std::to_string(suspect_section.column)
+          : indent_found ? "; a form is still open at line " + std::to_string(indent_line.line) + ", column " +
+                               std::to_string(indent_line.column) + ", where a form starts indented no further than it"
+                         : "; a list is still open at the end of the input";
+      s.fail(best->after, "unclosed \"(\": expected \")\" after the " + std::to_string(best->arity) + " argument" +
+                              (best->arity == 1 ? "" : "s") + " of " + best->op + ": " + best->op + " takes " +
+                              std::to_string(best->arity) + ", but the (" + best->op + " opened at line " +
+                              std::to_string(best->form.line) + ", column " + std::to_string(best->form.column) +
+                              " goes on to a " + kOrdinal[std::min(best->arity, 3)] + " argument at line " +
+                              std::to_string(best->extra.line) + ", column " + std::to_string(best->extra.column) +
+                              where);
     }
   }
   if (!open.empty() && !suspect_head.empty()) {

@@ -283,9 +283,32 @@ TEST_CASE("controller file errors carry file, line and column", "[controller_fil
     check_error(file_error("(controller\n  (creature stick)\n  (operators + abs)\n  (dof hip (+ 1 (abs time)\n"
                            "  (dof knee 2))\n"),
                 4, 12, "still open where (dof starts at line 5, column 3");
+    // Inside the form still open there, a list past its operator's arity is the closer place:
+    // (abs time 1) should have been (abs time) 1.
+    check_error(file_error("(controller\n  (creature stick)\n  (operators + abs)\n  (dof hip (+ (abs time 1))\n"
+                           "  (dof knee 2))\n"),
+                4, 24, "expected \")\" after the 1 argument of abs: abs takes 1, but the (abs opened at line 4, column "
+                       "15 goes on to a 2nd argument at line 4, column 25; a form is still open where (dof starts at "
+                       "line 5, column 3");
     // The last section missing its ")": nothing starts inside it; the innermost open form.
     check_error(file_error("(controller\n  (creature stick)\n  (operators + abs)\n  (dof hip 1)\n  (meta (note x)\n)"),
                 1, 1, "unclosed");
+  }
+  SECTION("a whole controller on one line missing a \")\"") {
+    // (dof hip (+ (abs time) 1)) with abs's ")" missing: (dof knee starts inside (dof hip; the
+    // ")" belongs after abs's one argument.
+    const std::string line = "(controller (creature stick) (operators + abs) (dof hip (+ (abs time 1)) (dof knee 2))";
+    auto e = file_error(line, "walker.gp");
+    check_error(e, 1, static_cast<int>(line.find(" 1))")) + 1,
+                "after the 1 argument of abs: abs takes 1, but the (abs opened at line 1, column " +
+                    std::to_string(line.find("(abs") + 1));
+    CHECK_THAT(e.message(), Catch::Contains("a form is still open where (dof starts at line 1, column " +
+                                            std::to_string(line.find("(dof knee") + 1)));
+    CHECK(e.file() == "walker.gp");
+    CHECK_THAT(std::string(e.what()), Catch::StartsWith("walker.gp:1:"));
+    // Without a list past its arity, the form still open where (dof knee starts, as on several lines.
+    const std::string end = "(controller (creature stick) (operators + abs) (dof hip (+ (abs time) 1) (dof knee 2))";
+    check_error(file_error(end), 1, static_cast<int>(end.find("(dof hip") + 1), "still open where (dof starts");
   }
   SECTION("reader errors keep the file name") {
     auto e = file_error("(controller (creature stick)\n  (operators abs)", "walker.gp");

@@ -195,6 +195,57 @@ TEST_CASE("unbalanced parentheses", "[reader][errors]") {
   check_error(genome_error("(+ time 1))"), 1, 11, "unexpected \")\"");
 }
 
+/// The 1-based column of the first `needle` in the one-line `text`, plus `plus`.
+int column_of(std::string_view text, std::string_view needle, int plus = 0) {
+  const size_t at = text.find(needle);
+  REQUIRE(at != std::string_view::npos);
+  return static_cast<int>(at) + 1 + plus;
+}
+
+TEST_CASE("a missing \")\" on one line: the list that goes past its operator's arity", "[reader][errors]") {
+  // (sin (pos x root)) 0.5 written without the first ")": sin swallows the 0.5 and + stays open.
+  const std::string one = "(+ (sin (pos x root) 0.5)";
+  auto e = data_error(one);
+  check_error(e, 1, column_of(one, " 0.5"), "expected \")\" after the 1 argument of sin: sin takes 1, but the (sin "
+                                           "opened at line 1, column 4 goes on to a 2nd argument at line 1, column 22");
+  CHECK_THAT(e.message(), Catch::Contains("a list is still open at the end of the input"));
+  // Through read_genome (the operator set plays no part: the text does not balance).
+  check_error(genome_error(one), 1, 21, "after the 1 argument of sin");
+  // Arity 2 and 3; of several lists past their arity, the one whose argument too many comes first.
+  const std::string two = "(iflz time (- time 1 2) 3 4";
+  check_error(data_error(two), 1, column_of(two, " 2)"), "after the 2 arguments of -: - takes 2, but the (- opened at "
+                                                          "line 1, column 12 goes on to a 3rd argument");
+  const std::string three = "(* (iflz time 1 2 3) (abs time 4)";
+  check_error(data_error(three), 1, column_of(three, " 3)"), "after the 3 arguments of iflz: iflz takes 3, but the "
+                                                              "(iflz opened at line 1, column 4 goes on to a 4th");
+  // Embedded text keeps its first line and column.
+  ReadOptions at_5_10;
+  at_5_10.first_line = 5;
+  at_5_10.first_column = 10;
+  check_error(data_error(one, at_5_10), 5, 30, "the (sin opened at line 5, column 13");
+  // A list that does not go past its arity: the innermost list open at the end, as before (here
+  // the ")" really is missing at the end).
+  check_error(data_error("(dof x body (+ (sin (pos x root)) 0.5)"), 1, 1,
+              "unclosed \"(\" opened at line 1, column 1: expected \")\" before end of input");
+  // Heads that are not primitives have no arity.
+  check_error(data_error("(a (b 1 2 3) (c"), 1, 14, "unclosed \"(\" opened at line 1, column 14");
+  // A balanced text with a wrong arity is the genome reader's error, at the list.
+  check_error(genome_error("(+ (abs time 1) 2)"), 1, 4, "abs expects 1 argument, got 2");
+}
+
+TEST_CASE("a missing \")\" over several lines: the layout first, then the arity inside it", "[reader][errors]") {
+  // The cases the layout rule placed keep their place and message: the argument too many is
+  // on the line that contradicts the layout, so no list went past its arity before it.
+  check_error(genome_error("(+ (* time\n      (abs time)\n   (- time 1))"), 1, 4,
+              "unclosed \"(\": the form opened here is still open at line 3, column 4, where a form starts indented "
+              "no further than this one");
+  check_error(data_error("(a (b\n     (c 1)\n   (d 2))"), 1, 4, "still open at line 3, column 4");
+  // Inside the form the layout points at, a list past its arity earlier on is the closer place.
+  auto e = genome_error("(+ (* (abs time 2)\n      time\n   (- time 1))");
+  check_error(e, 1, 16, "after the 1 argument of abs");
+  CHECK_THAT(e.message(), Catch::Contains("a form is still open at line 3, column 4, where a form starts indented"));
+}
+
 TEST_CASE("unknown operators list the set", "[reader][errors]") {
   auto e = genome_error("(+ time (foo 1 2))");
   check_error(e, 1, 10, "unknown operator foo");

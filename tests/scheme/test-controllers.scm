@@ -169,6 +169,20 @@
     (test-equal 3 (parse-error-line c))
     (test-equal "at the operator *" 11 (parse-error-column c))
     (test-assert (string-contains (parse-error-what c) "*")))
+  ;; A controller written on one line whose (abs time) lacks its ")": the error is at the place
+  ;; of the ")" (after abs's one argument), not at the (controller form.
+  (let* ((file (temp-file "one-line.gp"))
+         (text "(controller (creature sims) (operators + abs) (dof a (+ (abs time 1)) (dof b 2))")
+         (_ (call-with-output-file file (lambda (p) (display text p))))
+         (c (condition-of (lambda () (read-controller file #:inputs '(time))))))
+    (test-equal 'evomotion-parse-error (car c))
+    (test-equal file (parse-error-file c))
+    (test-equal 1 (parse-error-line c))
+    (test-equal "after abs's argument" (+ 1 (string-contains text " 1))")) (parse-error-column c))
+    (test-assert "naming abs and its arity" (string-contains (parse-error-what c) "after the 1 argument of abs: abs takes 1")))
+  (test-equal "a one-line genome: after sin's argument" '(1 21)
+    (let ((c (condition-of (lambda () (string->genome "(+ (sin (pos x root) 0.5)")))))
+      (list (parse-error-line c) (parse-error-column c))))
   (test-equal "missing file" 'evomotion-error
     (car (condition-of (lambda () (read-controller "/nonexistent/x.gp"))))))
 
