@@ -461,6 +461,9 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, 
   for (size_t b = 0; b < c.bodies.size(); ++b)
     if (foot[b]) c.feet.push_back(static_cast<int>(b));
   place_on_ground(c, opt.lift);
+  // The hierarchy as read, for BvhWriter to write the figure in the file's own skeleton.
+  c.source_skeleton.joints = skel.joints;
+  c.source_scale = pose.scale;
   validate(c);
   return c;
 }

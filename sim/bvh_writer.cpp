@@ -3,7 +3,8 @@
 // Conventions (docs/sim.md): ROOT = the creature's root body at its centre, with
 // Xposition Yposition Zposition and three rotations; every other body a JOINT at
 // the anchor of the joint that attaches it, with three rotations; an End Site on
-// every leaf at the far end of its box; Y up, metres, angles in degrees.
+// every leaf at the far end of its box; Y up, metres, angles in degrees. A creature built
+// from BVH is written in its source file's hierarchy instead (docs/bvh.md, "Export").
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -130,6 +131,88 @@ BvhWriter::BvhWriter(std::string path, BvhWriteOptions options) : path_(std::mov
   (void)bvh_euler_to_quat(opt_.rotation_order, zero);  // UsageError for a bad order
 }
 
+void BvhWriter::begin_source(const CreatureDef& c) {
+  // The creature was built from this hierarchy (validate(CreatureDef): joint i is body i,
+  // parents first), so it is written as it was read; frame() fills its channels.
+  const BvhSkeleton& src = c.source_skeleton;
+  const size_t n = src.joints.size();
+  if (n != c.bodies.size() || c.root != 0)
+    throw evo::UsageError("BvhWriter: the creature's source skeleton must have one joint per body, the root first");
+  skel_.joints = src.joints;
+  scale_ = c.source_scale;
+  const BodyDef& root = c.bodies[0];
+  root_pivot_ = {root.source_origin.x - root.position.x, root.source_origin.y - root.position.y,
+                 root.source_origin.z - root.position.z};
+  for (size_t i = 0; i < n; ++i) {
+    const BvhJoint& j = src.joints[i];
+    const BodyDef& b = c.bodies[i];
+    if (j.name != b.source_name || j.parent != b.parent || (i > 0 && (j.parent < 0 || j.parent >= static_cast<int>(i))))
+      throw evo::UsageError("BvhWriter: the creature's source skeleton does not match its bodies at joint '" + j.name + "'");
+    order_.push_back(static_cast<int>(i));
+    parent_body_.push_back(j.parent);
+    rest_.push_back(b.orientation);
+    // The Euler order: the joint's rotation channels in file order, then the axes it has no
+    // channel for (which stay 0).
+    std::string order;
+    for (BvhChannel ch : j.channels)
+      if (bvh_is_rotation(ch)) order += static_cast<char>('X' + bvh_channel_axis(ch));
+    for (char a : std::string("XYZ"))
+      if (order.find(a) == std::string::npos) order += a;
+    source_order_.push_back(order);
+    // The axes written from the simulation: every rotation channel of the root (a free body);
+    // a joint's actuated axes (its DOFs). The others keep their rest value, 0.
+    unsigned char moved = 0;
+    if (i == 0) {
+      for (BvhChannel ch : j.channels)
+        if (bvh_is_rotation(ch)) moved |= static_cast<unsigned char>(1u << bvh_channel_axis(ch));
+    } else {
+      for (const DofDef& d : c.dofs) {
+        const JointDef& jd = c.joints[static_cast<size_t>(d.joint)];
+        if (jd.body2 != static_cast<int>(i)) continue;
+        const std::string& label = jd.axis_label[d.axis];
+        if (label == "x" || label == "y" || label == "z") moved |= static_cast<unsigned char>(1u << (label[0] - 'x'));
+      }
+    }
+    source_moved_.push_back(moved);
+  }
+}
+
+void BvhWriter::frame_source(std::span<const BodyTransform> bodies) {
+  const size_t n = order_.size();
+  std::vector<Quat> posed(n);  // each joint's rotation since the rest pose, as the file poses it
+  for (size_t i = 0; i < n; ++i) {
+    const BvhJoint& j = skel_.joints[i];
+    const Quat w = qmul(bodies[i].orientation, conj(rest_[i]));
+    const int p = parent_body_[i];
+    const Quat local = p < 0 ? w : qmul(conj(posed[static_cast<size_t>(p)]), w);
+    const std::string& order = source_order_[i];
+    double deg[3];
+    bvh_quat_to_euler(local, order, deg);
+    for (int k = 0; k < 3; ++k)
+      if (!(source_moved_[i] & (1u << (order[static_cast<size_t>(k)] - 'X')))) deg[k] = 0.0;
+    const Quat kept = bvh_euler_to_quat(order, deg);
+    posed[i] = p < 0 ? kept : qmul(posed[static_cast<size_t>(p)], kept);
+    // The root joint's position: the root body's centre plus its rest offset to the joint, turned.
+    Vec3 root_at{};
+    if (p < 0) {
+      const Vec3 r = rotate(w, root_pivot_);
+      root_at = {(bodies[i].position.x + r.x) / scale_, (bodies[i].position.y + r.y) / scale_,
+                 (bodies[i].position.z + r.z) / scale_};
+    }
+    for (BvhChannel ch : j.channels) {
+      const int a = bvh_channel_axis(ch);
+      if (bvh_is_rotation(ch)) {
+        skel_.motion.push_back(deg[order.find(static_cast<char>('X' + a))]);
+      } else {
+        // The root's position in file units; another joint's position channel keeps its
+        // OFFSET (its rest value).
+        const Vec3& v = p < 0 ? root_at : j.offset;
+        skel_.motion.push_back(a == 0 ? v.x : a == 1 ? v.y : v.z);
+      }
+    }
+  }
+}
+
 void BvhWriter::begin(const CreatureDef& c, const SceneDef& /*scene*/) {
   const int nb = static_cast<int>(c.bodies.size());
   if (nb == 0 || c.root < 0 || c.root >= nb || c.bodies[static_cast<size_t>(c.root)].parent != -1)
@@ -139,8 +222,16 @@ void BvhWriter::begin(const CreatureDef& c, const SceneDef& /*scene*/) {
   order_.clear();
   parent_body_.clear();
   rest_.clear();
+  source_order_.clear();
+  source_moved_.clear();
   step_length_ = opt_.step;
   last_step_ = -1;
+  source_ = !c.source_skeleton.joints.empty();
+  if (source_) {
+    begin_source(c);
+    begun_ = true;
+    return;
+  }
   std::vector<BvhChannel> rot;
   for (char a : opt_.rotation_order)
     rot.push_back(a == 'X' || a == 'x' ? BvhChannel::Xrotation : a == 'Y' || a == 'y' ? BvhChannel::Yrotation : BvhChannel::Zrotation);
@@ -235,7 +326,8 @@ void BvhWriter::frame(int step, double time, std::span<const BodyTransform> bodi
   }
   if (step % opt_.stride != 0) return;
   const size_t row = skel_.motion.size();
-  for (size_t k = 0; k < order_.size(); ++k) {
+  if (source_) frame_source(bodies);
+  for (size_t k = 0; k < (source_ ? 0 : order_.size()); ++k) {
     const int b = order_[k];
     const BodyTransform& t = bodies[static_cast<size_t>(b)];
     const Quat w = qmul(t.orientation, conj(rest_[static_cast<size_t>(b)]));

@@ -345,6 +345,30 @@ void validate(const CreatureDef& c) {
     for (double a : r.angles) require(in(a, -2 * kPi, 2 * kPi), at + "angles must be finite radians in [-2 pi, 2 pi]");
     for (const Vec3& p : r.root) require(within(p, 1e4), at + "root positions must be finite and within 1e4");
   }
+  const BvhSkeleton& src = c.source_skeleton;
+  if (src.joints.empty()) {
+    require(c.source_scale == 0.0, "source_scale must be 0 without a source skeleton");
+  } else {
+    // The BVH hierarchy the creature was built from: joint i is body i (BvhWriter relies on it).
+    require(src.joints.size() == c.bodies.size(), "source skeleton: needs one joint per body (" +
+                                                      std::to_string(nb) + "), has " + std::to_string(src.joints.size()));
+    require(c.root == 0, "source skeleton: the root body must be body 0, the BVH ROOT");
+    require(in(c.source_scale, 1e-9, 1e9), "source skeleton: source_scale must be in [1e-9, 1e9] metres per unit");
+    require(src.frames == 0 && src.motion.empty(), "source skeleton: holds the hierarchy only, no motion");
+    for (int i = 0; i < nb; ++i) {
+      const BvhJoint& j = src.joints[static_cast<size_t>(i)];
+      const std::string at = "source skeleton joint " + std::to_string(i) + " '" + j.name + "': ";
+      require(j.name == c.bodies[static_cast<size_t>(i)].source_name, at + "must be body " + std::to_string(i) +
+                                                                          "'s source_name '" +
+                                                                          c.bodies[static_cast<size_t>(i)].source_name + "'");
+      require(j.parent == c.bodies[static_cast<size_t>(i)].parent && j.parent < i, at + "parent must be the body's parent");
+      require(within(j.offset, 1e12) && (!j.has_end_site || within(j.end_site, 1e12)), at + "offsets must be finite");
+      require(j.channels.size() <= 6, at + "at most 6 channels");
+      for (BvhChannel ch : j.channels) require(ch <= BvhChannel::Zrotation, at + "unknown channel");
+      for (size_t a = 0; a < j.channels.size(); ++a)
+        for (size_t b = 0; b < a; ++b) require(j.channels[a] != j.channels[b], at + "a channel is repeated");
+    }
+  }
 }
 
 // The derivation of every number below is in docs/sim.md ("The Sims creature").

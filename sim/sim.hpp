@@ -119,6 +119,46 @@ struct OdeMessageCounts {
 OdeMessageCounts ode_message_counts();
 
 // ---------------------------------------------------------------------------
+// BVH skeletons (the data; reading, writing and creatures from BVH: "BVH import and export")
+// ---------------------------------------------------------------------------
+
+/// A BVH channel.
+enum class BvhChannel : uint8_t { Xposition, Yposition, Zposition, Xrotation, Yrotation, Zrotation };
+
+/// The channel's name as written in a BVH file, e.g. "Zrotation".
+std::string_view bvh_channel_name(BvhChannel c);
+/// True for Xrotation, Yrotation and Zrotation.
+bool bvh_is_rotation(BvhChannel c);
+/// The axis of a channel: 0 for X, 1 for Y, 2 for Z.
+int bvh_channel_axis(BvhChannel c);
+
+/// One ROOT or JOINT of a BVH hierarchy.
+struct BvhJoint {
+  std::string name;                  ///< as written after ROOT/JOINT (inner spaces kept as single spaces)
+  int parent = -1;                   ///< index of the parent joint, -1 for the root
+  Vec3 offset;                       ///< OFFSET: position relative to the parent joint (file units)
+  std::vector<BvhChannel> channels;  ///< CHANNELS in file order
+  bool has_end_site = false;         ///< whether an End Site block is present
+  Vec3 end_site;                     ///< the End Site's OFFSET (valid if has_end_site)
+  int line = 0;                      ///< 1-based line of the ROOT/JOINT keyword
+};
+
+/// A BVH file: hierarchy (joints in file order, parents before children) and motion.
+struct BvhSkeleton {
+  std::vector<BvhJoint> joints;  ///< joints[0] is the ROOT
+  int frames = 0;                ///< "Frames:" (equal to the rows present)
+  double frame_time = 0.0;       ///< "Frame Time:" in seconds (> 0)
+  std::vector<double> motion;    ///< frames * channel_count() values, row-major, in channel order
+
+  /// Total number of channels over all joints (values per motion row).
+  int channel_count() const;
+  /// Index of the joint named `name`, or -1.
+  int joint_index(std::string_view name) const;
+  /// Indices of the children of joint `j`, in file order.
+  std::vector<int> children(int j) const;
+};
+
+// ---------------------------------------------------------------------------
 // Creatures
 // ---------------------------------------------------------------------------
 
@@ -244,6 +284,12 @@ struct CreatureDef {
   bool balance_sensors = false;
   /// A reference clip (frames > 0) adds "phase" and "(ref L J)" per DOF after the others.
   ReferenceClip reference;
+  /// The hierarchy of the BVH file the creature was built from (bvh_to_creature): joint i,
+  /// body i, with its name, OFFSET in file units, CHANNELS and End Site; no motion. BvhWriter
+  /// writes this hierarchy (docs/bvh.md, "Export"). Empty for every other creature.
+  BvhSkeleton source_skeleton;
+  /// Metres per file unit of source_skeleton (0.01 for a file in centimetres); 0 without one.
+  double source_scale = 0.0;
 
   /// The DOF names in order (what a Controller must list).
   std::vector<std::string> dof_names() const;
@@ -820,41 +866,8 @@ class PopulationEvaluator {
 // ---------------------------------------------------------------------------
 // Rules, file subset and the limits sidecar format: docs/sim.md, "BVH import and export".
 
-/// A BVH channel.
-enum class BvhChannel : uint8_t { Xposition, Yposition, Zposition, Xrotation, Yrotation, Zrotation };
-
-/// The channel's name as written in a BVH file, e.g. "Zrotation".
-std::string_view bvh_channel_name(BvhChannel c);
-/// True for Xrotation, Yrotation and Zrotation.
-bool bvh_is_rotation(BvhChannel c);
-/// The axis of a channel: 0 for X, 1 for Y, 2 for Z.
-int bvh_channel_axis(BvhChannel c);
-
-/// One ROOT or JOINT of a BVH hierarchy.
-struct BvhJoint {
-  std::string name;                  ///< as written after ROOT/JOINT (inner spaces kept as single spaces)
-  int parent = -1;                   ///< index of the parent joint, -1 for the root
-  Vec3 offset;                       ///< OFFSET: position relative to the parent joint (file units)
-  std::vector<BvhChannel> channels;  ///< CHANNELS in file order
-  bool has_end_site = false;         ///< whether an End Site block is present
-  Vec3 end_site;                     ///< the End Site's OFFSET (valid if has_end_site)
-  int line = 0;                      ///< 1-based line of the ROOT/JOINT keyword
-};
-
-/// A BVH file: hierarchy (joints in file order, parents before children) and motion.
-struct BvhSkeleton {
-  std::vector<BvhJoint> joints;  ///< joints[0] is the ROOT
-  int frames = 0;                ///< "Frames:" (equal to the rows present)
-  double frame_time = 0.0;       ///< "Frame Time:" in seconds (> 0)
-  std::vector<double> motion;    ///< frames * channel_count() values, row-major, in channel order
-
-  /// Total number of channels over all joints (values per motion row).
-  int channel_count() const;
-  /// Index of the joint named `name`, or -1.
-  int joint_index(std::string_view name) const;
-  /// Indices of the children of joint `j`, in file order.
-  std::vector<int> children(int j) const;
-};
+// The BVH data types (BvhChannel, BvhJoint, BvhSkeleton) are above, before the creatures,
+// which keep the hierarchy they were built from (CreatureDef::source_skeleton).
 
 /// Reads BVH text. Throws evo::ParseError with `file`, line and column for:
 /// an empty file, unknown keywords, missing or unbalanced braces, bad or
@@ -994,7 +1007,12 @@ struct BvhWriteOptions {
 /// creature's root body, at its centre) with Xposition Yposition Zposition and
 /// three rotations, every other body a JOINT at its joint anchor with three
 /// rotations, an End Site on every leaf, Y up, metres. Rotations are each
-/// body's rotation since the initial pose relative to its parent's. Non-finite
+/// body's rotation since the initial pose relative to its parent's. A creature
+/// built from BVH (CreatureDef::source_skeleton) is written in that file's own
+/// hierarchy instead: its joint names, OFFSETs, channels and End Sites, the
+/// root joint's position in file units, each joint's rotation in its own
+/// channel order, axes without a DOF at 0 (rotation_order is not used; docs/bvh.md,
+/// "Export"). Non-finite
 /// values throw std::runtime_error at frame() or end(), and no file is written.
 /// The file is written with evo::write_file_atomic (never partial).
 class BvhWriter : public FrameSink {
@@ -1013,6 +1031,11 @@ class BvhWriter : public FrameSink {
   const std::string& text() const { return text_; }
 
  private:
+  /// begin() for a creature with a source_skeleton: that hierarchy, its channels and orders.
+  void begin_source(const CreatureDef& creature);
+  /// frame() for a creature with a source_skeleton: appends one row in the file's channels.
+  void frame_source(std::span<const BodyTransform> bodies);
+
   std::string path_;             ///< output file ("" for memory only)
   BvhWriteOptions opt_;          ///< stride, rotation order, step
   BvhSkeleton skel_;             ///< hierarchy from begin(), motion from frame()
@@ -1020,6 +1043,11 @@ class BvhWriter : public FrameSink {
   std::vector<int> order_;       ///< BVH joint index -> body index (depth-first from the root)
   std::vector<int> parent_body_; ///< per BVH joint: the parent's body index, -1 for the root
   std::vector<Quat> rest_;       ///< per body: its initial orientation
+  bool source_ = false;          ///< writing the creature's source_skeleton (a BVH creature)
+  std::vector<std::string> source_order_;   ///< source mode, per joint: Euler order (its rotation channels, then the rest)
+  std::vector<unsigned char> source_moved_; ///< source mode, per joint: axes written from the run (bit 0 X, 1 Y, 2 Z)
+  Vec3 root_pivot_;              ///< source mode: the root joint minus the root body's centre, initial pose (m)
+  double scale_ = 1.0;           ///< source mode: metres per file unit
   double step_length_ = 0.0;     ///< simulation step (s), from options or the first frame after step 0
   int last_step_ = -1;           ///< the last step received (steps must increase)
   bool begun_ = false;           ///< begin() has run

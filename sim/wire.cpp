@@ -24,7 +24,9 @@ static_assert(sizeof(BodyDef) == 216, "BodyDef changed: list the new field in wi
 static_assert(sizeof(JointDef) == 232, "JointDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(DofDef) == 40, "DofDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(ReferenceClip) == 96, "ReferenceClip changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(CreatureDef) == 272, "CreatureDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(BvhJoint) == 128, "BvhJoint changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(BvhSkeleton) == 64, "BvhSkeleton changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(CreatureDef) == 344, "CreatureDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneBox) == 112, "SceneBox changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneEnding) == 96, "SceneEnding changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneDef) == 160, "SceneDef changed: list the new field in wire.cpp's fields()");
@@ -38,6 +40,8 @@ template <class A> void fields(A& a, BodyDef& b);
 template <class A> void fields(A& a, JointDef& j);
 template <class A> void fields(A& a, DofDef& d);
 template <class A> void fields(A& a, ReferenceClip& r);
+template <class A> void fields(A& a, BvhJoint& j);
+template <class A> void fields(A& a, BvhSkeleton& s);
 template <class A> void fields(A& a, CreatureDef& c);
 template <class A> void fields(A& a, SceneBox& b);
 template <class A> void fields(A& a, SceneEnding& e);
@@ -183,9 +187,17 @@ void fields(A& a, ReferenceClip& r) {
   a(r.name), a(r.frame_time), a(r.frames), a(r.angles), a(r.root);
 }
 template <class A>
+void fields(A& a, BvhJoint& j) {
+  a(j.name), a(j.parent), a(j.offset), a(j.channels), a(j.has_end_site), a(j.end_site), a(j.line);
+}
+template <class A>
+void fields(A& a, BvhSkeleton& s) {
+  a(s.joints), a(s.frames), a(s.frame_time), a(s.motion);
+}
+template <class A>
 void fields(A& a, CreatureDef& c) {
   a(c.name), a(c.bodies), a(c.joints), a(c.dofs), a(c.root), a(c.motor_gain), a(c.motor_fmax), a(c.stop_margin);
-  a(c.stop_fudge), a(c.feet), a(c.balance_sensors), a(c.reference);
+  a(c.stop_fudge), a(c.feet), a(c.balance_sensors), a(c.reference), a(c.source_skeleton), a(c.source_scale);
 }
 template <class A>
 void fields(A& a, SceneBox& b) {

@@ -120,38 +120,210 @@ TEST_CASE("an exported run reads back with the creature's hierarchy and exact fr
   CHECK(assimp_accepts(path, &have));
 }
 
-TEST_CASE("BVH -> creature -> BVH keeps the hierarchy", "[sim][bvh]") {
-  TempDir dir;
-  const BvhSkeleton src = read_bvh_file(kMocap);
-  TaskDef t = walk_task();
-  t.creature = bvh_to_creature_file(kMocap, kMocapLimits);
-  t.episode.max_steps = 30;
-  t.episode.max_height_on = false;
-  const std::string path = dir.file("walk.bvh");
-  const RunRecord r = export_bvh(t, controller_for(t.creature, "0"), path);
-  const BvhSkeleton s = read_bvh_file(path);
-  REQUIRE(s.joints.size() == src.joints.size());
-  CHECK(s.frames == r.steps + 1);
-  for (size_t i = 0; i < s.joints.size(); ++i) {
-    INFO(src.joints[i].name);
-    std::string lower = src.joints[i].name;
-    for (char& ch : lower) ch = static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-    CHECK(s.joints[i].name == lower);
-    CHECK(s.joints[i].parent == src.joints[i].parent);
-    CHECK(s.joints[i].has_end_site == src.joints[i].has_end_site);
-    if (i > 0 && src.joints[i].parent != 0) {  // the root joint moves to the centre of the hips box
-      CHECK(s.joints[i].offset.x == Approx(src.joints[i].offset.x * 0.01).margin(1e-9));
-      CHECK(s.joints[i].offset.y == Approx(src.joints[i].offset.y * 0.01).margin(1e-9));
-      CHECK(s.joints[i].offset.z == Approx(src.joints[i].offset.z * 0.01).margin(1e-9));
+namespace {
+
+// Frames of a run as the episode gave them, passed on to a BvhWriter.
+struct Tee : FrameSink {
+  explicit Tee(BvhWriter& writer) : w(writer) {}
+  void begin(const CreatureDef& c, const SceneDef& scene) override { w.begin(c, scene); }
+  void frame(int step, double time, std::span<const BodyTransform> bodies) override {
+    frames.emplace_back(bodies.begin(), bodies.end());
+    w.frame(step, time, bodies);
+  }
+  void end(const RunRecord& r) override { w.end(r); }
+  BvhWriter& w;
+  std::vector<std::vector<BodyTransform>> frames;
+};
+
+Vec3 rotated(const Quat& q, Vec3 v) {
+  const Quat r = qmul(qmul(q, Quat{0, v.x, v.y, v.z}), Quat{q.w, -q.x, -q.y, -q.z});
+  return {r.x, r.y, r.z};
+}
+
+// Each joint's position (file units) and rotation since the rest pose in frame f of a BVH
+// file, by forward kinematics with the file's own channels: a position channel replaces that
+// component of the OFFSET, rotations compose in channel order about the parent's axes.
+std::vector<Vec3> joint_positions(const BvhSkeleton& s, int f, std::vector<Quat>* rotations = nullptr) {
+  const size_t n = s.joints.size();
+  std::vector<Vec3> at(n);
+  std::vector<Quat> world(n);
+  const double* v = &s.motion[static_cast<size_t>(f) * static_cast<size_t>(s.channel_count())];
+  for (size_t i = 0; i < n; ++i) {
+    const BvhJoint& j = s.joints[i];
+    Vec3 offset = j.offset;
+    Quat local;
+    for (BvhChannel ch : j.channels) {
+      const double x = *v++;
+      const int a = bvh_channel_axis(ch);
+      if (bvh_is_rotation(ch)) local = qmul(local, axis_angle({a == 0 ? 1.0 : 0, a == 1 ? 1.0 : 0, a == 2 ? 1.0 : 0}, x * kPi / 180));
+      else (a == 0 ? offset.x : a == 1 ? offset.y : offset.z) = x;
     }
-    if (src.joints[i].has_end_site) {
-      CHECK(s.joints[i].end_site.x == Approx(src.joints[i].end_site.x * 0.01).margin(1e-9));
-      CHECK(s.joints[i].end_site.y == Approx(src.joints[i].end_site.y * 0.01).margin(1e-9));
-      CHECK(s.joints[i].end_site.z == Approx(src.joints[i].end_site.z * 0.01).margin(1e-9));
+    if (j.parent < 0) {
+      at[i] = offset;
+      world[i] = local;
+    } else {
+      const size_t p = static_cast<size_t>(j.parent);
+      const Vec3 o = rotated(world[p], offset);
+      at[i] = {at[p].x + o.x, at[p].y + o.y, at[p].z + o.z};
+      world[i] = qmul(world[p], local);
     }
   }
+  if (rotations) *rotations = world;
+  return at;
+}
+
+// The angle between two rotations (degrees).
+double angle_between(const Quat& a, const Quat& b) {
+  const double d = std::min(1.0, std::fabs(a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z));
+  return 2 * std::acos(d) * 180 / kPi;
+}
+
+// Body i's rotation since the initial pose in frame f.
+Quat simulated_turn(const CreatureDef& c, const std::vector<BodyTransform>& f, size_t i) {
+  const Quat& r = c.bodies[i].orientation;
+  return qmul(f[i].orientation, Quat{r.w, -r.x, -r.y, -r.z});
+}
+
+// Where body i carries the point p of the initial pose (m), in frame f.
+Vec3 carried(const CreatureDef& c, const std::vector<BodyTransform>& f, size_t i, Vec3 p) {
+  const BodyDef& b = c.bodies[i];
+  const Vec3 o = rotated(simulated_turn(c, f, i), {p.x - b.position.x, p.y - b.position.y, p.z - b.position.z});
+  return {f[i].position.x + o.x, f[i].position.y + o.y, f[i].position.z + o.z};
+}
+
+// Where the simulation has joint i of a BVH creature (m): its body's pivot, carried by the body.
+Vec3 simulated_joint(const CreatureDef& c, const std::vector<BodyTransform>& f, size_t i) {
+  return carried(c, f, i, c.bodies[i].source_origin);
+}
+
+Vec3 mul3(Vec3 a, double k) { return {a.x * k, a.y * k, a.z * k}; }
+double distance(Vec3 a, Vec3 b) { return std::sqrt((a.x - b.x) * (a.x - b.x) + (a.y - b.y) * (a.y - b.y) + (a.z - b.z) * (a.z - b.z)); }
+
+/// What check_source_export measured.
+struct ExportErrors {
+  double rotation = 0;    ///< largest angle between a joint's rotation in the file and its body's (degrees)
+  double position = 0;    ///< largest distance between a joint in the file and in the simulation (m)
+  double separation = 0;  ///< largest gap the simulation leaves at a joint between parent and child (m)
+};
+
+// Exports `genome` on every DOF of the creature built from `bvh` and checks the file against
+// the source: the same hierarchy exactly, frame 0 the rest pose at the simulated root joint
+// (file units), and in every frame each joint's rotation within `degrees` of its body's and
+// its position within `metres` of where the simulation has it, beyond the gap the simulation
+// itself leaves at that joint (ODE's joints are soft: a rigid BVH skeleton cannot show it).
+ExportErrors check_source_export(const std::string& bvh, const std::string& limits, const char* genome, int steps,
+                                 double degrees, double metres) {
+  TempDir dir;
+  const BvhSkeleton src = read_bvh_file(bvh);
+  TaskDef t = walk_task();
+  t.creature = bvh_to_creature_file(bvh, limits);
+  t.episode.max_steps = steps;
+  t.episode.max_height_on = false;
+  t.episode.inactivity_on = false;
+  const CreatureDef& c = t.creature;
+  REQUIRE(c.source_skeleton.joints.size() == src.joints.size());
+  const std::string path = dir.file("export.bvh");
+  BvhWriteOptions o;
+  o.step = t.world.step;
+  BvhWriter w(path, o);
+  Tee tee(w);
+  const RunRecord r = run_episode(t, controller_for(c, genome), &tee);
+  const BvhSkeleton s = read_bvh_file(path);
+  // The hierarchy as in the source, to the bit.
+  REQUIRE(s.joints.size() == src.joints.size());
+  for (size_t i = 0; i < s.joints.size(); ++i) {
+    INFO(src.joints[i].name);
+    CHECK(s.joints[i].name == src.joints[i].name);
+    CHECK(s.joints[i].parent == src.joints[i].parent);
+    CHECK(s.joints[i].offset == src.joints[i].offset);
+    CHECK(s.joints[i].channels == src.joints[i].channels);
+    CHECK(s.joints[i].has_end_site == src.joints[i].has_end_site);
+    if (src.joints[i].has_end_site) CHECK(s.joints[i].end_site == src.joints[i].end_site);
+  }
+  CHECK(s.channel_count() == src.channel_count());
+  CHECK(s.frames == r.steps + 1);
+  REQUIRE(static_cast<int>(tee.frames.size()) == s.frames);
+  // Frame 0: the root joint where the simulation has it, in file units; no rotation anywhere.
+  const double scale = c.source_scale;
+  const Vec3 root = simulated_joint(c, tee.frames[0], 0);
+  CHECK(s.motion[0] * scale == Approx(root.x).margin(1e-9));
+  CHECK(s.motion[1] * scale == Approx(root.y).margin(1e-9));
+  CHECK(s.motion[2] * scale == Approx(root.z).margin(1e-9));
+  size_t k = 0;
+  for (const BvhJoint& j : s.joints)
+    for (BvhChannel ch : j.channels) {
+      if (bvh_is_rotation(ch)) CHECK(s.motion[k] == Approx(0).margin(1e-6));
+      ++k;
+    }
+  // Every frame: the file's joints turned and placed as the simulated bodies are.
+  ExportErrors e;
+  for (int f = 0; f < s.frames; ++f) {
+    const std::vector<BodyTransform>& sim = tee.frames[static_cast<size_t>(f)];
+    std::vector<Quat> turn;
+    const std::vector<Vec3> at = joint_positions(s, f, &turn);
+    for (size_t i = 0; i < at.size(); ++i) {
+      e.rotation = std::max(e.rotation, angle_between(turn[i], simulated_turn(c, sim, i)));
+      const Vec3 here = simulated_joint(c, sim, i);
+      double gap = 0;
+      if (i > 0) {
+        gap = distance(here, carried(c, sim, static_cast<size_t>(c.bodies[i].parent), c.bodies[i].source_origin));
+        e.separation = std::max(e.separation, gap);
+      }
+      e.position = std::max(e.position, distance(mul3(at[i], scale), here));
+    }
+  }
+  CHECK(e.rotation <= degrees);
+  CHECK(e.position <= metres + 4 * e.separation);
   bool have = false;
   CHECK(assimp_accepts(path, &have));
+  return e;
+}
+
+}  // namespace
+
+TEST_CASE("a BVH creature exports in its source's hierarchy: centimetres, ZXY channels", "[sim][bvh]") {
+  // The mocap walk: centimetres, Zrotation Xrotation Yrotation on every joint, the ROOT at the hips.
+  // At rest the file is the simulation to 0.01 degrees; moving, a joint the creature does not
+  // actuate (LeftCollar, locked) sags against its soft stops by up to 0.5 degrees, which the
+  // file leaves at rest (docs/bvh.md, "Export").
+  check_source_export(kMocap, kMocapLimits, "0", 60, 0.01, 1e-3);
+  check_source_export(kMocap, kMocapLimits, "(* 0.5 time)", 60, 1, 2e-3);
+}
+
+TEST_CASE("a BVH creature exports in its source's hierarchy: metres, XYZ channels, toes", "[sim][bvh]") {
+  // The toe rig: metres, Xrotation Yrotation Zrotation, the ROOT at the chest with an OFFSET.
+  const std::string rig = std::string(EVO_TEST_DATA) + "/toe-rig.bvh";
+  const std::string limits = std::string(EVO_TEST_DATA) + "/toe-rig.limits";
+  check_source_export(rig, limits, "0", 60, 0.01, 1e-3);
+  check_source_export(rig, limits, "(* 0.5 time)", 60, 1, 2e-3);
+}
+
+TEST_CASE("a BVH creature's export: axes without a DOF stay at their rest value", "[sim][bvh]") {
+  // The toe rig's L_Shin has only (x 0 120): its Yrotation and Zrotation are written 0 exactly,
+  // as are every channel of a joint the creature does not actuate.
+  const std::string rig = std::string(EVO_TEST_DATA) + "/toe-rig.bvh";
+  TaskDef t = walk_task();
+  t.creature = bvh_to_creature_file(rig, std::string(EVO_TEST_DATA) + "/toe-rig.limits");
+  t.episode.max_steps = 40;
+  t.episode.max_height_on = false;
+  BvhWriter w("");
+  run_episode(t, controller_for(t.creature, "(iflz (- time 0.1) 0.5 -0.5)"), &w);
+  const BvhSkeleton& s = w.skeleton();
+  const int shin = s.joint_index("L_Shin");
+  REQUIRE(shin > 0);
+  int first = 0;
+  for (int i = 0; i < shin; ++i) first += static_cast<int>(s.joints[static_cast<size_t>(i)].channels.size());
+  const size_t width = static_cast<size_t>(s.channel_count());
+  double x_moved = 0;
+  for (int f = 0; f < s.frames; ++f) {
+    const double* row = &s.motion[static_cast<size_t>(f) * width + static_cast<size_t>(first)];
+    x_moved = std::max(x_moved, std::fabs(row[0]));  // Xrotation, the DOF
+    CHECK(row[1] == 0.0);                             // Yrotation
+    CHECK(row[2] == 0.0);                             // Zrotation
+  }
+  CHECK(x_moved > 1.0);  // the knee did move (degrees)
+  // The five-box creature has no source skeleton: its own hierarchy, as before.
+  CHECK(sims_creature().source_skeleton.joints.empty());
 }
 
 TEST_CASE("write_bvh and read_bvh round-trip exactly", "[sim][bvh]") {
