@@ -84,6 +84,12 @@ if(EVO_BLENDER)
            COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender-bvh.sh $<TARGET_FILE:evomotion>)
   set_tests_properties("blender: export-bvh at 30 and 24 fps imports with the scene rate and one frame per BVH frame"
                        PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+  # A BVH creature's export next to its source clip (tests/scheme/blender-bvh-source.sh).
+  add_test(NAME "blender: a BVH creature's export-bvh imports next to its source clip with the source's bones and rest pose"
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender-bvh-source.sh $<TARGET_FILE:evomotion> ${EVO_SHARED_DATA_DIR}
+                   ${CMAKE_SOURCE_DIR}/tests/data)
+  set_tests_properties("blender: a BVH creature's export-bvh imports next to its source clip with the source's bones and rest pose"
+                       PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 endif()
 # The run report in a real browser (docs/scheme.md, "The run report"): test-report.scm leaves
 # report-run/report.html here; headless Chromium (Debian's chromium, driven by playwright-core
