@@ -4,7 +4,8 @@
 // Xposition Yposition Zposition and three rotations; every other body a JOINT at
 // the anchor of the joint that attaches it, with three rotations; an End Site on
 // every leaf at the far end of its box; Y up, metres, angles in degrees. A creature built
-// from BVH is written in its source file's hierarchy instead (docs/bvh.md, "Export").
+// from BVH is written in its source file's hierarchy instead (docs/bvh.md, "Export in the
+// source's skeleton").
 #include <algorithm>
 #include <charconv>
 #include <cmath>
@@ -202,12 +203,12 @@ void BvhWriter::frame_source(std::span<const BodyTransform> bodies) {
     for (BvhChannel ch : j.channels) {
       const int a = bvh_channel_axis(ch);
       if (bvh_is_rotation(ch)) {
-        skel_.motion.push_back(deg[order.find(static_cast<char>('X' + a))]);
+        skel_.motion.push_back(deg[order.find(static_cast<char>('X' + a))] + 0.0);  // + 0.0: no "-0"
       } else {
         // The root's position in file units; another joint's position channel keeps its
         // OFFSET (its rest value).
         const Vec3& v = p < 0 ? root_at : j.offset;
-        skel_.motion.push_back(a == 0 ? v.x : a == 1 ? v.y : v.z);
+        skel_.motion.push_back((a == 0 ? v.x : a == 1 ? v.y : v.z) + 0.0);
       }
     }
   }

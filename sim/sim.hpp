@@ -286,7 +286,8 @@ struct CreatureDef {
   ReferenceClip reference;
   /// The hierarchy of the BVH file the creature was built from (bvh_to_creature): joint i,
   /// body i, with its name, OFFSET in file units, CHANNELS and End Site; no motion. BvhWriter
-  /// writes this hierarchy (docs/bvh.md, "Export"). Empty for every other creature.
+  /// writes this hierarchy (docs/bvh.md, "Export in the source's skeleton"). Empty for every
+  /// other creature.
   BvhSkeleton source_skeleton;
   /// Metres per file unit of source_skeleton (0.01 for a file in centimetres); 0 without one.
   double source_scale = 0.0;
@@ -1012,7 +1013,7 @@ struct BvhWriteOptions {
 /// hierarchy instead: its joint names, OFFSETs, channels and End Sites, the
 /// root joint's position in file units, each joint's rotation in its own
 /// channel order, axes without a DOF at 0 (rotation_order is not used; docs/bvh.md,
-/// "Export"). Non-finite
+/// "Export in the source's skeleton"). Non-finite
 /// values throw std::runtime_error at frame() or end(), and no file is written.
 /// The file is written with evo::write_file_atomic (never partial).
 class BvhWriter : public FrameSink {

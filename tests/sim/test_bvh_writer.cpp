@@ -285,7 +285,7 @@ TEST_CASE("a BVH creature exports in its source's hierarchy: centimetres, ZXY ch
   // The mocap walk: centimetres, Zrotation Xrotation Yrotation on every joint, the ROOT at the hips.
   // At rest the file is the simulation to 0.01 degrees; moving, a joint the creature does not
   // actuate (LeftCollar, locked) sags against its soft stops by up to 0.5 degrees, which the
-  // file leaves at rest (docs/bvh.md, "Export").
+  // file leaves at rest (docs/bvh.md, "Export in the source's skeleton").
   check_source_export(kMocap, kMocapLimits, "0", 60, 0.01, 1e-3);
   check_source_export(kMocap, kMocapLimits, "(* 0.5 time)", 60, 1, 2e-3);
 }
