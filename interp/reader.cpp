@@ -188,8 +188,11 @@ Datum make_atom(const Scanner& s, std::string_view text, const Pos& at) {
   return d;
 }
 
-/// The iterative reader behind read_data.
-ReadResult read_all(std::string_view text, const ReadOptions& opt) {
+/// The iterative reader behind read_data. With `arities`, it also notes the lists that go past
+/// their operator's arity, for the unclosed-"(" message; a read that ends with a list open is
+/// read again with them (so a text that reads pays nothing for the notes).
+ReadResult read_all(const std::string_view whole, const ReadOptions& opt, bool arities = false) {
+  std::string_view text = whole;
   // A UTF-8 byte order mark at the start is accepted and skipped (as BVH and XML readers do);
   // the first character after it is at the first line and column.
   if (text.substr(0, 3) == "\xEF\xBB\xBF") text.remove_prefix(3);
@@ -233,6 +236,10 @@ ReadResult read_all(std::string_view text, const ReadOptions& opt) {
       return;
     }
     Datum& list = open.back();
+    if (!arities) {
+      list.items.push_back(std::move(d));
+      return;
+    }
     if (list.items.empty()) {
       Op op;
       if (d.kind == Datum::Kind::Symbol && find_primitive(d.text, &op)) open_arity.back() = primitive(op).arity;
@@ -275,8 +282,10 @@ ReadResult read_all(std::string_view text, const ReadOptions& opt) {
       d.line = at.line;
       d.column = at.column;
       open_max_column.push_back(open.empty() ? at.column : std::max(open_max_column.back(), at.column));
-      open_arity.push_back(-1);
-      open_item_end.push_back(at);
+      if (arities) {
+        open_arity.push_back(-1);
+        open_item_end.push_back(at);
+      }
       open.push_back(std::move(d));
       s.advance();
     } else if (c == ')') {
@@ -285,8 +294,10 @@ ReadResult read_all(std::string_view text, const ReadOptions& opt) {
       Datum d = std::move(open.back());
       open.pop_back();
       open_max_column.pop_back();
-      open_arity.pop_back();
-      open_item_end.pop_back();
+      if (arities) {
+        open_arity.pop_back();
+        open_item_end.pop_back();
+      }
       s.advance();
       emit(std::move(d));
     } else {
@@ -309,6 +320,7 @@ ReadResult read_all(std::string_view text, const ReadOptions& opt) {
       emit(make_atom(s, atom, at));
     }
   }
+  if (!open.empty() && !arities) return read_all(whole, opt, true);  // throws, with the arities
   if (!open.empty()) {
     // Where the other rules place the missing ")" (the form at `from`, open up to `until`), a
     // list inside that form that goes past its arity before `until` is the more precise place;

@@ -223,6 +223,8 @@ TEST_CASE("a missing \")\" on one line: the list that goes past its operator's a
   at_5_10.first_line = 5;
   at_5_10.first_column = 10;
   check_error(data_error(one, at_5_10), 5, 30, "the (sin opened at line 5, column 13");
+  // After a byte order mark (skipped: the "(" is at column 1).
+  check_error(data_error("\xEF\xBB\xBF(+ (sin time 1)"), 1, 13, "after the 1 argument of sin");
   // A list that does not go past its arity: the innermost list open at the end, as before (here
   // the ")" really is missing at the end).
   check_error(data_error("(dof x body (+ (sin (pos x root)) 0.5)"), 1, 1,
