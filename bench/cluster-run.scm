@@ -16,7 +16,7 @@
 ;;; time %evaluate waits): on a machine whose cores all run episodes it also counts the time
 ;;; rank 0's thread waits for a core while the episodes it started run.
 (use-modules (evomotion) (ice-9 getopt-long) (ice-9 format)
-             ((evomotion primitives) #:select (%profile-start! %profile-stop! %profile)))
+             ((evomotion primitives) #:select (%profile-start! %profile-stop! %profile %profile-batches)))
 
 (define options
   (getopt-long (command-line)
@@ -66,3 +66,55 @@
 (figure "episodes_on_workers" (inexact->exact (round (p-ref 'backend-jobs-remote))) "episodes")
 (figure "episodes_on_rank0" (inexact->exact (round (p-ref 'backend-jobs-local))) "episodes")
 (figure "best_fitness" (format #f "~,6f" (result-best-fitness result)) "")
+
+;;; The schedule of the run's own episodes on P evaluating slots, for the model of larger
+;;; clusters (bench/cluster-run). Each generation's episodes, in the order they were handed
+;;; out (%profile-batches), cost A + B x steps seconds (A: an episode's set-up and teardown, B:
+;;; a step, both as measured here), and are handed out as the MPI backend does: a free slot
+;;; takes the next chunk of clamp(remaining / (4 P), 1, 16) episodes (cluster/mpi_backend.cpp;
+;;; the backend's two chunks in flight per worker are taken to hide the exchange's latency).
+;;; A generation ends when its last episode does: the schedule is the sum of those ends.
+;;; REPEAT > 1 models a population REPEAT times as large, each generation's episodes handed out
+;;; REPEAT times over.
+(define batches (%profile-batches))
+(define steps-total (p-ref 'steps))
+(define episodes-total (p-ref 'episodes))
+(define step-seconds (if (zero? steps-total) 0 (/ (p-ref 'worker-step-loop-seconds) steps-total)))
+(define episode-overhead
+  (if (zero? episodes-total) 0 (/ (- (p-ref 'worker-episode-seconds) (p-ref 'worker-step-loop-seconds)) episodes-total)))
+
+(define (makespan costs slots)
+  "When the last of COSTS (a vector of seconds, in hand-out order) ends on SLOTS slots."
+  (let ((free (make-vector slots 0.0)) (n (vector-length costs)))
+    (let loop ((next 0))
+      (if (>= next n)
+          (apply max (vector->list free))
+          (let* ((slot (let pick ((k 1) (best 0))
+                         (cond ((= k slots) best)
+                               ((< (vector-ref free k) (vector-ref free best)) (pick (+ k 1) k))
+                               (else (pick (+ k 1) best)))))
+                 (chunk (max 1 (min 16 (quotient (- n next) (* 4 slots)))))
+                 (end (min n (+ next chunk))))
+            (let add ((j next) (t (vector-ref free slot)))
+              (if (< j end)
+                  (add (+ j 1) (+ t (vector-ref costs j)))
+                  (vector-set! free slot t)))
+            (loop end))))))
+
+(define (schedule slots repeat)
+  "The summed generation ends of the run's episodes on SLOTS slots, each generation REPEAT times over."
+  (apply + (map (lambda (batch)
+                  (let* ((n (vector-length batch))
+                         (costs (make-vector (* n repeat) 0.0)))
+                    (do ((k 0 (+ k 1))) ((= k (* n repeat)))
+                      (vector-set! costs k (+ episode-overhead (* step-seconds (vector-ref batch (remainder k n))))))
+                    (if (zero? n) 0 (makespan costs slots))))
+                batches)))
+
+(figure "episode_overhead_ms" (format #f "~,4f" (* 1000 episode-overhead)) "ms")
+(figure "step_us" (format #f "~,3f" (* 1e6 step-seconds)) "us")
+(figure "schedule_batches" (length batches) "generations")
+(for-each (lambda (slots)
+            (figure (format #f "schedule_seconds_~a_slots" slots) (format #f "~,4f" (schedule slots 1)) "s")
+            (figure (format #f "schedule_seconds_~a_slots_pop_x10" slots) (format #f "~,4f" (schedule slots 10)) "s"))
+          '(1 16 64 256))

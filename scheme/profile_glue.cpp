@@ -70,6 +70,18 @@ SCM prim_profile() {
   return out;
 }
 
+/// (%profile-batches): per %evaluate call profiled, oldest first, a vector of the steps of
+/// each episode it simulated, in the order its jobs were handed to the backend.
+SCM prim_profile_batches() {
+  SCM out = SCM_EOL;
+  for (auto it = g_profile.batch_steps.rbegin(); it != g_profile.batch_steps.rend(); ++it) {
+    SCM v = scm_c_make_vector(it->size(), SCM_BOOL_F);
+    for (size_t j = 0; j < it->size(); ++j) scm_c_vector_set_x(v, j, scm_from_int((*it)[j]));
+    out = scm_cons(v, out);
+  }
+  return out;
+}
+
 }  // namespace
 
 Profile* active_profile() { return g_profiling ? &g_profile : nullptr; }
@@ -84,6 +96,7 @@ void init_profile_glue() {
   define_primitive("%profile-start!", prim_profile_start);
   define_primitive("%profile-stop!", prim_profile_stop);
   define_primitive("%profile", prim_profile);
+  define_primitive("%profile-batches", prim_profile_batches);
 }
 
 }  // namespace evo::guile

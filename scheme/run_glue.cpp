@@ -374,8 +374,11 @@ SCM prim_evaluate(SCM ev, SCM controllers, SCM progress, SCM ready) {
     // `interrupted`): those records must not enter the cache. The guard abandons the call.
     if (g_interrupted.load()) return SCM_BOOL_F;
     guard.armed = false;
+    const std::vector<size_t> job_individuals = prof ? pe.job_individuals() : std::vector<size_t>{};
     std::vector<sim::RunRecord> records = pe.finish();
     if (prof) {
+      std::vector<int>& steps = prof->batch_steps.emplace_back();
+      for (size_t i : job_individuals) steps.push_back(records[i].steps);
       const sim::EvaluationStats after = pe.stats();
       prof->evaluated += n;
       prof->simulated += after.simulated - before.simulated;

@@ -113,6 +113,9 @@ struct Profile {
   /// The backend's own counters after the last %evaluate (EvaluationBackend::counters, e.g.
   /// the MPI backend's bytes and rank-0 seconds, cumulative over the backend's life).
   std::vector<std::pair<std::string, double>> backend;
+  /// Per %evaluate call, the steps of each episode it simulated, in the order its jobs were
+  /// handed to the backend: the trace bench/cluster-run schedules onto modelled clusters.
+  std::vector<std::vector<int>> batch_steps;
 };
 
 /// The counters being gathered, or null when no profile is running.

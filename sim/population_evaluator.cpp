@@ -119,6 +119,16 @@ size_t PopulationEvaluator::ready() {
   return ready_;
 }
 
+std::vector<size_t> PopulationEvaluator::job_individuals() const {
+  if (!active_) throw evo::UsageError("PopulationEvaluator::job_individuals: no call in progress");
+  // Jobs are numbered in order of first appearance: job j's individual is the first with it.
+  std::vector<size_t> out;
+  out.reserve(jobs_.size());
+  for (size_t i = 0; i < population_.size(); ++i)
+    if (cached_[i] < 0 && job_of_[i] == static_cast<long>(out.size())) out.push_back(i);
+  return out;
+}
+
 const RunRecord& PopulationEvaluator::record(size_t i) const {
   if (!active_ || i >= ready_) throw evo::UsageError("PopulationEvaluator::record: individual " + std::to_string(i) + " is not ready");
   return cached_[i] >= 0 ? cache_[static_cast<size_t>(cached_[i])].second.record : records_[static_cast<size_t>(job_of_[i])];

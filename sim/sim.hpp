@@ -819,6 +819,9 @@ class PopulationEvaluator {
   void begin(std::span<const evo::Controller* const> population);
   /// The number of episodes this call simulates (its distinct, uncached controllers).
   size_t jobs() const { return jobs_.size(); }
+  /// For each job of the call in progress, in the order the backend is given them, the
+  /// individual whose controller it runs (the first of equal ones). For profiles (bench/).
+  std::vector<size_t> job_individuals() const;
   /// The backend's wait: jobs finished so far (rethrows a job's error once all are done).
   size_t wait(long timeout_ms);
   /// The number of leading individuals of the call whose records are known (cached, or their

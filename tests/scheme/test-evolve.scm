@@ -304,6 +304,24 @@
       (test-equal "an error in READY comes out as itself" 'ready-test (car c))
       (test-assert "and the evaluator still works afterwards" (vector? (%evaluate ev pop #f))))))
 
+(test-group "the profile's trace of episodes, in the order they were handed out"
+  ;; thesis-walk-task's early exits give these episodes different lengths (300 200 300 200)
+  (let* ((task (task-with thesis-walk-task #:max-steps 300))
+         (ev (%make-evaluator (task-def task) 2))
+         (old (list->vector (map (lambda (i) (random-controller task #:seed 5 #:index i)) (iota 3))))
+         (fresh (map (lambda (i) (random-controller task #:seed 12 #:index i)) (iota 4)))
+         ;; a cached one first, then new ones with a clone of the second between them
+         (pop (list->vector (append (list (vector-ref old 2)) fresh (list (cadr fresh))))))
+    (%evaluate ev old #f)
+    (%profile-start!)
+    (let ((records (%evaluate ev pop #f)))
+      (%profile-stop!)
+      (test-equal "one batch, the steps of its 4 simulated episodes in population order"
+        (list (list->vector (map (lambda (i) (run-steps (vector-ref records i))) '(1 2 3 4))))
+        (%profile-batches))
+      (test-equal "which differ" '(300 200 300 200) (vector->list (car (%profile-batches))))
+      (test-equal "a new profile forgets it" '() (begin (%profile-start!) (%profile-stop!) (%profile-batches))))))
+
 (test-group "output files"
   (let* ((dir (temp-file "out"))
          (r (car (quiet (lambda () (evolve task #:pop 16 #:generations 2 #:seed 2 #:threads 1 #:out dir))))))
