@@ -20,6 +20,9 @@
   #:use-module (ice-9 textual-ports)
   #:use-module (ice-9 regex)
   #:use-module ((ice-9 ftw) #:select (scandir))
+  #:use-module (ice-9 threads)
+  #:use-module (ice-9 exceptions)
+  #:use-module (srfi srfi-9)
   #:use-module (srfi srfi-1)
   #:export (checkpoint-version
             write-checkpoint
@@ -30,9 +33,99 @@
             ensure-directory
             check-checkpoint-directory
             claim-checkpoint-directory
-            call-with-checkpoint-lock))
+            call-with-checkpoint-lock
+            make-checkpoint-writer
+            checkpoint-writer-start!
+            checkpoint-writer-await!
+            checkpoint-writer-close!))
 
 (define checkpoint-version 1)
+
+;;; The background writer: evolve writes each generation's checkpoint in a thread of its own
+;;; while the next generation is bred and its episodes run, so that rank 0's serial work per
+;;; generation does not include it (docs/cluster.md, "Overlap"). One thread serves a whole run
+;;; (starting a Guile thread per checkpoint cost milliseconds a generation at population 500);
+;;; it writes one checkpoint at a time: starting the next waits for the last. A failed write
+;;; is kept and raised by the next start or await.
+
+(define-record-type <checkpoint-writer>
+  (%make-checkpoint-writer mutex ready thread job busy? failure closed?)
+  checkpoint-writer?
+  (mutex writer-mutex)
+  (ready writer-ready)                      ; signalled when a job is given, ends, or on close
+  (thread writer-thread set-writer-thread!) ; started with the first job
+  (job writer-job set-writer-job!)          ; the thunk to run next, or #f
+  (busy? writer-busy? set-writer-busy!)     ; a job was given and has not ended
+  (failure writer-failure set-writer-failure!) ; #f, or the exception of the last job, boxed
+  (closed? writer-closed? set-writer-closed!))
+
+(define (make-checkpoint-writer)
+  "A background writer with no thread yet (checkpoint-writer-start! starts it)."
+  (%make-checkpoint-writer (make-mutex) (make-condition-variable) #f #f #f #f #f))
+
+(define (writer-loop w)
+  "The writer thread of W: run each job given, until W is closed."
+  (let next ()
+    (let ((job (with-mutex (writer-mutex w)
+                 (let wait ()
+                   (cond ((writer-job w) => (lambda (job) (set-writer-job! w #f) job))
+                         ((writer-closed? w) #f)
+                         (else (wait-condition-variable (writer-ready w) (writer-mutex w)) (wait)))))))
+      (when job
+        (let ((failure (with-exception-handler (lambda (e) (vector e)) (lambda () (job) #f) #:unwind? #t)))
+          (with-mutex (writer-mutex w)
+            (set-writer-failure! w failure)
+            (set-writer-busy! w #f)
+            (broadcast-condition-variable (writer-ready w))))
+        (next)))))
+
+(define (exception-text e)
+  "A one-line text for the exception E, as the REPL prints it after the procedure name."
+  (string-trim-right
+   (call-with-output-string
+     (lambda (port)
+       (if (exception? e)
+           (print-exception port #f (exception-kind e) (exception-args e))
+           (write e port))))))
+
+(define* (checkpoint-writer-await! w #:optional (raise? #t))
+  "Wait until W's job, if any, has ended. If it failed, raise its error (RAISE? true) or report
+it on the error port (the caller is being left by another error)."
+  (require-argument "checkpoint-writer-await!" (checkpoint-writer? w) "the first argument must be a checkpoint writer" w)
+  (let ((failure (with-mutex (writer-mutex w)
+                   (let wait ()
+                     (when (writer-busy? w)
+                       (wait-condition-variable (writer-ready w) (writer-mutex w))
+                       (wait)))
+                   (let ((f (writer-failure w))) (set-writer-failure! w #f) f))))
+    (when failure
+      (if raise?
+          (raise-exception (vector-ref failure 0))
+          (format (current-error-port) "evomotion: writing the last checkpoint failed too: ~a~%"
+                  (exception-text (vector-ref failure 0)))))))
+
+(define (checkpoint-writer-start! w thunk)
+  "Wait for W's last job (raising its error, if it failed), then have W's thread call THUNK."
+  (require-argument "checkpoint-writer-start!" (checkpoint-writer? w) "the first argument must be a checkpoint writer" w)
+  (require-argument "checkpoint-writer-start!" (procedure? thunk) "the second argument must be a procedure" thunk)
+  (checkpoint-writer-await! w)
+  (with-mutex (writer-mutex w)
+    (when (writer-closed? w) (raise-usage-error "checkpoint-writer-start!" "the writer is closed"))
+    (set-writer-job! w thunk)
+    (set-writer-busy! w #t)
+    (unless (writer-thread w)
+      (set-writer-thread! w (call-with-new-thread (lambda () (writer-loop w)))))
+    (broadcast-condition-variable (writer-ready w))))
+
+(define (checkpoint-writer-close! w)
+  "Wait for W's last job without raising (see checkpoint-writer-await!), then end W's thread."
+  (require-argument "checkpoint-writer-close!" (checkpoint-writer? w) "the first argument must be a checkpoint writer" w)
+  (checkpoint-writer-await! w #f)
+  (let ((t (with-mutex (writer-mutex w)
+             (set-writer-closed! w #t)
+             (broadcast-condition-variable (writer-ready w))
+             (writer-thread w))))
+    (when t (join-thread t))))
 
 (define (ensure-directory dir)
   "Create DIR and its missing parents."

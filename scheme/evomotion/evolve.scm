@@ -14,7 +14,7 @@
 ;;;      a finite real counts as the worst (-inf.0), is reported, and is never the best.
 ;;;   3. statistics, a progress line on (current-output-port), the #:on-generation hook;
 ;;;   4. the checkpoint, if #:checkpoint DIR, written by a thread of its own while the next
-;;;      generation is bred and evaluated (start-checkpoint!, below);
+;;;      generation is bred and evaluated (checkpoint-writer-start!, (evomotion checkpoints));
 ;;;   5. breeding into the next generation (streams named by seed, generation and index).
 ;;; Ctrl-C (SIGINT) during evolve sets a flag, checked between chunks of evaluations and
 ;;; between generations: the run stops cleanly at that boundary, keeping the last checkpoint.
@@ -136,48 +136,10 @@ names its best: breed-options, with #:limit 'dynamic's size limit set from that 
   (progress? loop-progress?)            ; #t: progress lines
   (view loop-view)                      ; (VIEW BEST TASK G FITNESS TERMS), or #f (#:view)
   (lineage loop-lineage)                ; the run's lineage table
-  (writer loop-writer set-loop-writer!)) ; the thread writing the last checkpoint, or #f
+  (writer loop-writer))                 ; the background writer of its checkpoints
 
 (define (make-loop task checkpoint-dir keep threads on-generation progress? view lineage)
-  (%make-loop task checkpoint-dir keep threads on-generation progress? view lineage #f))
-
-;;; The checkpoint of a generation is written by a thread of its own while the next generation
-;;; is bred and its episodes run, so that rank 0's serial work per generation does not include
-;;; it (docs/cluster.md, "Overlap"). Everything it writes is fixed when it starts (the
-;;; population, fitness and history are not changed afterwards; the lineage records are taken
-;;; before it starts), so the file is the one a write in place would give. There is at most one
-;;; writer: the loop waits for it before starting the next, before it returns and when it is
-;;; left by an error. write-checkpoint writes to a temporary name and renames, so a run killed
-;;; while the writer runs keeps the previous checkpoint complete, and resumes from it to the
-;;; same result.
-
-(define (start-checkpoint! lp thunk)
-  "Wait for LP's previous checkpoint, then write the next one by calling THUNK in a new thread."
-  (await-checkpoint! lp)
-  (set-loop-writer! lp (call-with-new-thread
-                        (lambda ()
-                          (with-exception-handler (lambda (e) (vector e)) (lambda () (thunk) #f) #:unwind? #t)))))
-
-(define* (await-checkpoint! lp #:optional (raise? #t))
-  "Wait for LP's checkpoint writer, if any; if it failed, raise its error (RAISE? true) or
-report it on the error port (the loop is being left by another error)."
-  (let ((t (loop-writer lp)))
-    (when t
-      (set-loop-writer! lp #f)
-      (let ((failure (join-thread t)))
-        (when failure
-          (if raise?
-              (raise-exception (vector-ref failure 0))
-              (format (current-error-port) "evomotion: writing the last checkpoint failed too: ~a~%"
-                      (condition-message-of (vector-ref failure 0)))))))))
-
-(define (condition-message-of e)
-  "A one-line text for the exception E."
-  (call-with-output-string
-    (lambda (port)
-      (if (and (exception-with-message? e) (exception-with-irritants? e))
-          (apply format port (exception-message e) (exception-irritants e))
-          (write e port)))))
+  (%make-loop task checkpoint-dir keep threads on-generation progress? view lineage (make-checkpoint-writer)))
 
 (define-record-type <scored>
   ;; One scored generation: what the result of a run ending there is made of.
@@ -224,7 +186,8 @@ loop LP says; the first INITIAL individuals of generation 0 are seeds."
     (dynamic-wind
       (lambda () #t)
       (lambda () (loop-generations lp task generations seed evaluator out bar lineage begun first initial start))
-      (lambda () (await-checkpoint! lp #f)))))  ; left by an error: the checkpoint is complete
+      ;; left by an error too: the checkpoint being written is complete first
+      (lambda () (checkpoint-writer-close! (loop-writer lp))))))
 
 (define (loop-generations lp task generations seed evaluator out bar lineage begun first initial start)
   "run-loop's generations, from position START."
@@ -258,8 +221,8 @@ loop LP says; the first INITIAL individuals of generation 0 are seeds."
                                    settings)))
                 (when (loop-checkpoint-dir lp)
                   (let ((ancestry (lineage-records lineage)))
-                    (start-checkpoint!
-                     lp (lambda ()
+                    (checkpoint-writer-start!
+                     (loop-writer lp) (lambda ()
                           (write-checkpoint (loop-checkpoint-dir lp) #:task-name (task-name task)
                                             #:task-settings (task-settings task) #:settings settings
                                             #:generation g #:fitness fitness #:history history
@@ -299,7 +262,7 @@ otherwise."
 (define (finish lp settings scored history complete? interrupted?)
   "The result of a run of loop LP whose last scored generation is SCORED, or #f when nothing
 was evaluated."
-  (await-checkpoint! lp)
+  (checkpoint-writer-await! (loop-writer lp))
   (when interrupted?
     ;; On its own line: the in-generation bar (or the terminal's ^C) may be on this one.
     (when (false-if-exception (isatty? (current-output-port))) (newline))

@@ -1,6 +1,6 @@
 ;;; evolve: determinism, checkpoints and resume, fitness errors and NaN, seeds, interrupts,
 ;;; output files, expression tasks.
-(use-modules (srfi srfi-64) (srfi srfi-1) (ice-9 textual-ports) (ice-9 binary-ports) (evomotion) (evomotion primitives) (harness))
+(use-modules (srfi srfi-64) (srfi srfi-1) (ice-9 textual-ports) (ice-9 binary-ports) (evomotion) (evomotion primitives) (harness) (ice-9 threads))
 
 (test-begin "evolve")
 
@@ -167,6 +167,27 @@
     (test-equal "an evomotion-error" 'evomotion-error (and c (car c)))
     (test-assert "naming the checkpoint it could not write"
       (and c (string-contains (format #f "~a" (cdr c)) "checkpoint-000000.scm")))))
+
+(test-group "the background checkpoint writer"
+  (let* ((w ((@ (evomotion checkpoints) make-checkpoint-writer)))
+         (start! (@ (evomotion checkpoints) checkpoint-writer-start!))
+         (await! (@ (evomotion checkpoints) checkpoint-writer-await!))
+         (close! (@ (evomotion checkpoints) checkpoint-writer-close!))
+         (threads '()))
+    (start! w (lambda () (usleep 20000) (set! threads (cons (current-thread) threads))))
+    (start! w (lambda () (set! threads (cons (current-thread) threads))))  ; waits for the first
+    (await! w)
+    (test-assert "both jobs ran, on one thread that is not the caller's"
+      (and (= 2 (length threads)) (eq? (car threads) (cadr threads)) (not (eq? (car threads) (current-thread)))))
+    (start! w (lambda () (throw 'writer-test 1)))
+    (test-equal "a job's error is raised by the next await" 'writer-test (car (condition-of (lambda () (await! w)))))
+    (test-assert "and only once" (begin (await! w) #t))
+    (start! w (lambda () (error "disk full")))
+    (let ((text (call-with-output-string (lambda (port) (with-error-to-port port (lambda () (close! w)))))))
+      (test-assert "closing reports a failed job on the error port instead of raising"
+        (string-contains text "disk full")))
+    (test-equal "a closed writer refuses a job rather than hang" 'evomotion-usage-error
+      (car (condition-of (lambda () (start! w (lambda () #t))))))))
 
 (test-group "interrupts"
   (let* ((dir (temp-file "interrupted"))
