@@ -75,7 +75,8 @@
 ;;; the backend's two chunks in flight per worker are taken to hide the exchange's latency).
 ;;; A generation ends when its last episode does: the schedule is the sum of those ends.
 ;;; REPEAT > 1 models a population REPEAT times as large, each generation's episodes handed out
-;;; REPEAT times over.
+;;; REPEAT times over. LONGEST-FIRST? hands each generation's episodes out longest first: the
+;;; bound for any ordering by predicted length, since it knows the lengths before they run.
 (define batches (%profile-batches))
 (define steps-total (p-ref 'steps))
 (define episodes-total (p-ref 'episodes))
@@ -101,13 +102,15 @@
                   (vector-set! free slot t)))
             (loop end))))))
 
-(define (schedule slots repeat)
-  "The summed generation ends of the run's episodes on SLOTS slots, each generation REPEAT times over."
+(define* (schedule slots repeat #:optional longest-first?)
+  "The summed generation ends of the run's episodes on SLOTS slots, each generation REPEAT times
+over (longest first if LONGEST-FIRST?)."
   (apply + (map (lambda (batch)
                   (let* ((n (vector-length batch))
                          (costs (make-vector (* n repeat) 0.0)))
                     (do ((k 0 (+ k 1))) ((= k (* n repeat)))
                       (vector-set! costs k (+ episode-overhead (* step-seconds (vector-ref batch (remainder k n))))))
+                    (when longest-first? (sort! costs >))
                     (if (zero? n) 0 (makespan costs slots))))
                 batches)))
 
@@ -116,5 +119,6 @@
 (figure "schedule_batches" (length batches) "generations")
 (for-each (lambda (slots)
             (figure (format #f "schedule_seconds_~a_slots" slots) (format #f "~,4f" (schedule slots 1)) "s")
-            (figure (format #f "schedule_seconds_~a_slots_pop_x10" slots) (format #f "~,4f" (schedule slots 10)) "s"))
+            (figure (format #f "schedule_seconds_~a_slots_pop_x10" slots) (format #f "~,4f" (schedule slots 10)) "s")
+            (figure (format #f "schedule_seconds_~a_slots_longest_first" slots) (format #f "~,4f" (schedule slots 1 #t)) "s"))
           '(1 16 64 256))
