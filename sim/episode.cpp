@@ -26,17 +26,12 @@ using namespace detail;
 
 constexpr int kMaxContacts = 16;
 
-// dWorldQuickStep reorders its constraint rows with ODE's one process-wide generator
-// (dRandInt, state read and set by dRandGetSeed/dRandSetSeed). Every QuickStep in the process
-// runs under this lock with its own episode's generator state swapped in and saved back, so a
-// run's reordering depends only on its own steps: the same record at any thread count.
-std::mutex& quickstep_lock() {
-  static std::mutex m;
-  return m;
-}
+// dWorldQuickStep reorders its constraint rows with dRandInt. Every episode keeps its own
+// generator state (detail::quickstep, sim/quickstep_random.cpp), so that a run's reordering
+// depends only on its own steps: the same record at any thread count.
 
 // The generator state every episode starts from (ODE's own initial seed is 0).
-constexpr unsigned long kQuickStepSeed = 0;
+constexpr uint32_t kQuickStepSeed = 0;
 
 // A cheap, deterministic 64-bit mix of one word into a hash.
 inline uint64_t mix(uint64_t h, uint64_t bits) {
@@ -177,7 +172,7 @@ class Episode {
   std::vector<int> contacts_per_pair_;    // per body: contact points against the environment
   int self_contacts_per_pair_ = 4;        // creature against creature (self_collision)
   bool nonfoot_touched_ = false;          // a non-foot body touched the environment this step
-  unsigned long quickstep_rng_ = kQuickStepSeed;  // this episode's dRand state (QuickStep)
+  uint32_t quickstep_rng_ = kQuickStepSeed;  // this episode's dRand state (QuickStep)
   bool quick_ = false;                    // step with dWorldQuickStep
   bool clip_ = false;                     // a reference clip: each step's pose error is recorded
 };
@@ -227,11 +222,7 @@ void Episode::step_world(double dt) {
     dWorldStep(world_.get(), dt);
     return;
   }
-  // The lock is released if an OdeFault unwinds out of the step; the world is then discarded.
-  std::lock_guard<std::mutex> hold(quickstep_lock());
-  dRandSetSeed(quickstep_rng_);
-  dWorldQuickStep(world_.get(), dt);
-  quickstep_rng_ = dRandGetSeed();
+  quickstep(world_.get(), dt, quickstep_rng_);
 }
 
 void Episode::build_creature() {

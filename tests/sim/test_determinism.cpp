@@ -111,8 +111,8 @@ TEST_CASE("the evaluator is reusable, handles empty input and rethrows job error
 }
 
 TEST_CASE("QuickStep humanoid records are bit-identical for 1, 2 and 3 threads", "[sim][determinism][humanoid]") {
-  // dWorldQuickStep reorders rows with ODE's process-wide generator; each episode starts it
-  // from the same state and swaps its own state in and out under a process-wide lock.
+  // dWorldQuickStep reorders rows with dRandInt; each episode starts its own generator from the
+  // same state and draws from it alone (sim/quickstep_random.cpp), without a lock.
   TaskDef t = walk_task();
   t.creature = bvh_to_creature_file(std::string(EVO_SHARED_DATA) + "/mocapbank-walk.bvh",
                                     std::string(EVO_TEST_DATA) + "/mocapbank-walk.limits");
