@@ -25,6 +25,8 @@
 //   evals_per_sec_1thread_N, evals_per_sec_2threads_N, efficiency_2threads_N (= e2 / (2 e1))
 //   calibration_efficiency_2threads_N  the busy loop's efficiency in the same repetition
 //   efficiency_vs_calibration_N   efficiency_2threads / calibration of the same repetition
+//   efficiency_2threads_quickstep_lock_N  the 2-thread pass again with every QuickStep under the
+//                                 process-wide lock (sim::set_quickstep_lock), over the same e1
 // With --creature FILE (a BVH rig and its limits sidecar) the same figures are printed for
 // that figure, prefixed creature_, and its ratios to the five-box creature of the same
 // repetition (creature_over_box_*). The calibration (best-of-3 rounds' spread) is printed
@@ -134,7 +136,7 @@ struct Subject {
   long other_records = 0;     ///< passes (1 or 2 workers) whose records differ from the first pass's
   bool steps_agree = true;    ///< timed and untimed passes simulated the same steps
   Spread us_per_step, cpu_us_per_step, loop_us_timed, world_us, outside, genome, timed_over_untimed;
-  Spread eps1, eps2, efficiency, calibration, vs_calibration;
+  Spread eps1, eps2, efficiency, efficiency_locked, calibration, vs_calibration;
   std::string name(const std::string& figure) const { return prefix + figure + "_" + std::to_string(nodes); }
 };
 
@@ -219,6 +221,14 @@ void measure(Subject& s, Workers& w, int rep) {
     if (combined_hash(r) != s.hash) ++s.other_records;
   }
   const double efficiency = eps[1] / (2.0 * eps[0]);
+  // The same 2 threads with every QuickStep under the process-wide lock (sim::set_quickstep_lock):
+  // what the per-thread generator gains; nothing for dWorldStep figures such as the box.
+  evo::sim::set_quickstep_lock(true);
+  const auto tl = Clock::now();
+  if (combined_hash(w.two.evaluate(s.task, s.controllers)) != s.hash) ++s.other_records;
+  const double eps_locked = double(s.controllers.size()) / seconds_since(tl);
+  evo::sim::set_quickstep_lock(false);
+  s.efficiency_locked.add(eps_locked / (2.0 * eps[0]));
   const double calib = calibration_round(calibration_iterations / 2, 11 + static_cast<uint64_t>(rep));
   s.eps1.add(eps[0]);
   s.eps2.add(eps[1]);
@@ -242,6 +252,7 @@ void print_subject(const Subject& s) {
   evo::bench::print_spread(s.name("evals_per_sec_1thread"), s.eps1, "evals/s", 1);
   evo::bench::print_spread(s.name("evals_per_sec_2threads"), s.eps2, "evals/s", 1);
   evo::bench::print_spread(s.name("efficiency_2threads"), s.efficiency, "%", 1, 100.0);
+  evo::bench::print_spread(s.name("efficiency_2threads_quickstep_lock"), s.efficiency_locked, "%", 1, 100.0);
   evo::bench::print_spread(s.name("calibration_efficiency_2threads"), s.calibration, "%", 1, 100.0);
   evo::bench::print_spread(s.name("efficiency_vs_calibration"), s.vs_calibration, "%", 1, 100.0);
   evo::bench::print_count(s.name("passes_with_other_records"), s.other_records, "passes");
@@ -268,6 +279,9 @@ Spread ratio(const Spread& a, const Spread& b) {
 evo::sim::TaskDef bench_task(const evo::sim::CreatureDef* creature, int steps) {
   evo::sim::TaskDef task = evo::sim::walk_task();
   if (creature) task.creature = *creature;
+  // The solver the Scheme tasks use (#:solver 'auto): dWorldStep for the five-box creature,
+  // QuickStep for a large figure (docs/sim.md, "Solver choice").
+  task.world.solver = evo::sim::WorldDef::Solver::Auto;
   task.episode.max_steps = steps;
   task.episode.max_height_on = false;
   task.episode.inactivity_on = false;

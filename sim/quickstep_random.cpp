@@ -27,6 +27,7 @@
 #include <mutex>
 
 #include "sim/ode_world.hpp"
+#include "sim/sim.hpp"
 
 namespace evo::sim::detail {
 namespace {
@@ -95,6 +96,8 @@ void quickstep(dWorldID world, double dt, uint32_t& state) {
 }
 
 }  // namespace evo::sim::detail
+
+void evo::sim::set_quickstep_lock(bool on) { detail::force_quickstep_lock(on); }
 
 /// ODE's dRandInt (ode/misc.h): a draw in 0..n-1 from the calling thread's episode generator
 /// (see the top of this file). Replaces libode's definition for the whole process.

@@ -118,6 +118,12 @@ struct OdeMessageCounts {
 /// The message counts so far (initialises ODE on the calling thread if needed).
 OdeMessageCounts ode_message_counts();
 
+/// For benchmarks and tests: true makes every dWorldQuickStep of the process run under one
+/// process-wide lock, as all did before QuickStep's reordering draws became per thread
+/// (docs/sim.md, "Determinism"); records are the same either way, only the overlap of threads
+/// changes. False (the default) lets them overlap.
+void set_quickstep_lock(bool on);
+
 // ---------------------------------------------------------------------------
 // BVH skeletons (the data; reading, writing and creatures from BVH: "BVH import and export")
 // ---------------------------------------------------------------------------
