@@ -1,5 +1,5 @@
 // Internal to sim/: ODE initialisation and RAII ownership of ODE handles.
-// Never included outside sim/*.cpp.
+// Never included outside sim/*.cpp (and tests/sim/test_quickstep_random.cpp, which tests a detail).
 #pragma once
 
 #include <ode/ode.h>
