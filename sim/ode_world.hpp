@@ -29,23 +29,6 @@ void ensure_ode_thread();
 /// ODE's own generator and map (sim/quickstep_random.cpp, which defines dRandInt with it).
 uint32_t quickstep_draw(uint32_t& state, int n);
 
-/// While it lives, the dRandInt draws of the calling thread (those of its dWorldQuickStep
-/// calls) advance `*state` instead of any shared word. Nests.
-class QuickStepRandom {
- public:
-  /// Draws of this thread use `state` (not null) from now on.
-  explicit QuickStepRandom(uint32_t* state);
-  /// Back to the state before.
-  ~QuickStepRandom();
-  /// Not copyable: one scope, one state.
-  QuickStepRandom(const QuickStepRandom&) = delete;
-  /// Not copyable.
-  QuickStepRandom& operator=(const QuickStepRandom&) = delete;
-
- private:
-  uint32_t* previous_;
-};
-
 /// dWorldQuickStep(world, dt) with the row-reordering draws from the episode's generator
 /// `state`, which it advances: the same draws at any thread count and whatever else the process
 /// steps. Lock-free once this process's dRandInt has been seen serving libode; until then (or
@@ -53,11 +36,8 @@ class QuickStepRandom {
 /// swapped into libode's generator (sim/quickstep_random.cpp).
 void quickstep(dWorldID world, double dt, uint32_t& state);
 
-/// True once QuickSteps run without the lock (and not force_quickstep_lock(true)).
+/// True once QuickSteps run without the lock (and not sim::set_quickstep_lock(true)).
 bool quickstep_random_per_thread();
-
-/// For tests: true makes every QuickStep take the lock (quickstep_random_per_thread() false).
-void force_quickstep_lock(bool on);
 
 /// Deleters for each ODE handle kind.
 struct WorldDeleter { void operator()(dxWorld* w) const { dWorldDestroy(w); } };

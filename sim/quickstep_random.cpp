@@ -43,6 +43,19 @@ uint32_t next_word(uint32_t& state) {
   return state;
 }
 
+/// While it lives, the dRandInt draws of the calling thread (those of its dWorldQuickStep
+/// calls) advance `*state` instead of any shared word. Nests.
+class QuickStepRandom {
+ public:
+  explicit QuickStepRandom(uint32_t* state) : previous_(t_state) { t_state = state; }
+  ~QuickStepRandom() { t_state = previous_; }
+  QuickStepRandom(const QuickStepRandom&) = delete;
+  QuickStepRandom& operator=(const QuickStepRandom&) = delete;
+
+ private:
+  uint32_t* previous_;
+};
+
 }  // namespace
 
 uint32_t quickstep_draw(uint32_t& state, int n) {
@@ -56,10 +69,6 @@ uint32_t quickstep_draw(uint32_t& state, int n) {
   return ((r & ((1u << bits) - 1u)) * un) >> bits;
 }
 
-QuickStepRandom::QuickStepRandom(uint32_t* state) : previous_(t_state) { t_state = state; }
-
-QuickStepRandom::~QuickStepRandom() { t_state = previous_; }
-
 namespace {
 std::atomic<bool> g_per_thread{false};  // a draw of this file's dRandInt was seen
 
@@ -72,8 +81,6 @@ std::mutex& quickstep_lock() {
 bool quickstep_random_per_thread() {
   return g_per_thread.load(std::memory_order_acquire) && !g_force_lock.load(std::memory_order_relaxed);
 }
-
-void force_quickstep_lock(bool on) { g_force_lock.store(on, std::memory_order_relaxed); }
 
 void quickstep(dWorldID world, double dt, uint32_t& state) {
   if (quickstep_random_per_thread()) {
@@ -97,7 +104,9 @@ void quickstep(dWorldID world, double dt, uint32_t& state) {
 
 }  // namespace evo::sim::detail
 
-void evo::sim::set_quickstep_lock(bool on) { detail::force_quickstep_lock(on); }
+void evo::sim::set_quickstep_lock(bool on) {
+  evo::sim::detail::g_force_lock.store(on, std::memory_order_relaxed);
+}
 
 /// ODE's dRandInt (ode/misc.h): a draw in 0..n-1 from the calling thread's episode generator
 /// (see the top of this file). Replaces libode's definition for the whole process.

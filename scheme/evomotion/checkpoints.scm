@@ -44,7 +44,7 @@
 ;;; The background writer: evolve writes each generation's checkpoint in a thread of its own
 ;;; while the next generation is bred and its episodes run, so that rank 0's serial work per
 ;;; generation does not include it (docs/cluster.md, "Overlap"). One thread serves a whole run
-;;; (starting a Guile thread per checkpoint cost milliseconds a generation at population 500);
+;;; (rather than starting a Guile thread per checkpoint);
 ;;; it writes one checkpoint at a time: starting the next waits for the last. A failed write
 ;;; is kept and raised by the next start or await.
 
@@ -79,15 +79,6 @@
             (broadcast-condition-variable (writer-ready w))))
         (next)))))
 
-(define (exception-text e)
-  "A one-line text for the exception E, as the REPL prints it after the procedure name."
-  (string-trim-right
-   (call-with-output-string
-     (lambda (port)
-       (if (exception? e)
-           (print-exception port #f (exception-kind e) (exception-args e))
-           (write e port))))))
-
 (define* (checkpoint-writer-await! w #:optional (raise? #t))
   "Wait until W's job, if any, has ended. If it failed, raise its error (RAISE? true) or report
 it on the error port (the caller is being left by another error)."
@@ -102,7 +93,7 @@ it on the error port (the caller is being left by another error)."
       (if raise?
           (raise-exception (vector-ref failure 0))
           (format (current-error-port) "evomotion: writing the last checkpoint failed too: ~a~%"
-                  (exception-text (vector-ref failure 0)))))))
+                  (condition-text (vector-ref failure 0)))))))
 
 (define (checkpoint-writer-start! w thunk)
   "Wait for W's last job (raising its error, if it failed), then have W's thread call THUNK."
@@ -421,10 +412,7 @@ every controller's DOFs equal to DOFS when given."
           (loop header (cons (catch #t
                                (lambda () (controller-reader (substring text start (ftell port))))
                                (lambda (key . args)
-                                 (fail "controller ~a: ~a" (length controllers)
-                                       (string-trim-right
-                                        (call-with-output-string
-                                          (lambda (p) (print-exception p #f key args)))))))
+                                 (fail "controller ~a: ~a" (length controllers) (condition-text (cons key args)))))
                              controllers)))
          ((eq? (car form) 'checksum)
           (let ((sum (%text-checksum (substring text 0 start))))

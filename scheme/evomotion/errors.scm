@@ -16,6 +16,7 @@
             evomotion-parse-error?
             evomotion-usage-error?
             evomotion-error-message
+            condition-text
             parse-error-file
             parse-error-line
             parse-error-column
@@ -66,6 +67,16 @@ e.g. \"genome:1:4: unknown operator foo; known operators: ...\"."
     (unless (and (evomotion-error? obj) (= (length args) 4))
       (error "evomotion-error-message: not an evomotion condition:" obj))
     (apply format #f (cadr args) (or (caddr args) '()))))
+
+(define (condition-text obj)
+  "A one-line text for any condition OBJ (an exception object or a (KEY . ARGS) list), as the
+REPL prints it after the procedure name; anything else is written."
+  (call-with-values (lambda () (condition-parts obj))
+    (lambda (key args)
+      (string-trim-right
+       (call-with-output-string
+         (lambda (port)
+           (if key (print-exception port #f key args) (write obj port))))))))
 
 (define (parse-data obj)
   "The (FILE LINE COLUMN WHAT) data of a parse error OBJ."

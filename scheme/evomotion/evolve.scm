@@ -575,8 +575,7 @@ the newest one's edits."
                                                      (lambda (text) (%string->controller text (task-operators t) file))
                                                      #:dofs (task-dofs t))))
                           (lambda (key . args)
-                            (let ((why (string-trim-right (call-with-output-string
-                                                            (lambda (port) (print-exception port #f key args))))))
+                            (let ((why (condition-text (cons key args))))
                               (format #t "resume: cannot use ~a: ~a~%" file why)
                               (set! reasons (cons why reasons)))
                             #f)))))

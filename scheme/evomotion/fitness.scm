@@ -13,6 +13,7 @@
 ;;; balance-task use, are the same terms with one fix (docs/tuning.md): the height term is a
 ;;; penalty only, never a bonus.
 (define-module (evomotion fitness)
+  #:use-module ((evomotion errors) #:select (condition-text))
   #:use-module (evomotion primitives)
   #:use-module (evomotion runs)
   #:use-module ((srfi srfi-1) #:select (find))
@@ -123,7 +124,7 @@ SUBR saying so, \"the fitness function failed on WHAT: MESSAGE\" (exit stays exi
       (when (eq? key 'quit) (apply throw key args))
       (throw 'evomotion-error subr "~A"
              (list (format #f "the fitness function failed on ~a: ~a" what
-                           (string-trim-right (call-with-output-string (lambda (port) (print-exception port #f key args))))))
+                           (condition-text (cons key args))))
              #f))))
 
 (define (sort-fitness values)

@@ -39,11 +39,10 @@ fitness function or style point raises during evolve."
 
 (define (raise-fitness-error generation index key args)
   "Raise the evomotion-error for an error (KEY . ARGS) in the fitness of INDEX."
-  (let ((what (call-with-output-string
-                (lambda (port) (print-exception port #f key args)))))
+  (let ((what (condition-text (cons key args))))
     (throw 'evomotion-error "evolve" "~A"
            (list (format #f "the fitness function failed on individual ~a of generation ~a: ~a"
-                         index generation (string-trim-right what)))
+                         index generation what))
            (list 'fitness-error generation index key args))))
 
 ;;; A generation's records are scored as they arrive (%evaluate's READY procedure), in index

@@ -26,7 +26,12 @@
 (test-group "readable messages"
   (let* ((c (condition-of (lambda () (string->genome "(+ 1 (foo 2))"))))
          (text (call-with-output-string (lambda (port) (print-exception port #f (car c) (cdr c))))))
-    (test-assert text (string-prefix? "In procedure string->genome: genome:1:7: unknown operator foo" text))))
+    (test-assert text (string-prefix? "In procedure string->genome: genome:1:7: unknown operator foo" text))
+    (test-equal "condition-text of (KEY . ARGS) is the printed text, one line" (string-trim-right text)
+      (condition-text c))
+    (test-equal "condition-text of the exception object is the same" (string-trim-right text)
+      (guard (e (#t (condition-text e))) (string->genome "(+ 1 (foo 2))")))
+    (test-equal "condition-text writes anything else" "(1 \"a\")" (condition-text '(1 "a")))))
 
 (test-group "wrong argument types"
   (define (key-of thunk) (car (or (condition-of thunk) '(none))))

@@ -65,12 +65,12 @@ TEST_CASE("libode's QuickStep draws from the episode's own generator, so records
   // In this build libode's call binds to sim/'s dRandInt (seen at the first QuickStep that
   // draws): QuickSteps of different threads overlap from then on.
   CHECK(detail::quickstep_random_per_thread());
-  detail::force_quickstep_lock(true);
+  evo::sim::set_quickstep_lock(true);
   CHECK_FALSE(detail::quickstep_random_per_thread());
   const unsigned long before = dRandGetSeed();
   std::vector<RunRecord> locked;
   for (const auto& c : pop) locked.push_back(run_episode(t, c));
-  detail::force_quickstep_lock(false);
+  evo::sim::set_quickstep_lock(false);
   for (size_t i = 0; i < pop.size(); ++i) {
     INFO("controller " << i);
     CHECK(per_thread[i] == locked[i]);
