@@ -1,18 +1,24 @@
 // bench-humanoid: the step cost of a BVH humanoid beside the five-box creature, and what each
 // solver choice costs in accuracy (docs/sim.md, "Solver choice").
 //
-//   bench-humanoid [BVH [LIMITS]] [--steps N] [--rounds N]
+//   bench-humanoid [BVH [LIMITS]] [--steps N] [--rounds N] [--quick ITER:W:CFM:NONFOOT]...
+//                  [--push-fractions F,F...]
 //
 // BVH defaults to ../shared/data/mocapbank-walk.bvh and LIMITS to
 // tests/data/mocapbank-walk.limits (run it from the repository root). For each solver
 // configuration (dWorldStep; dWorldQuickStep with 20, 50 and 100 iterations; with 4 contact
-// points per pair for feet and 4, 2 or 1 for the other bodies) it prints, one `name: value unit`
+// points per pair for feet and 4, 2 or 1 for the other bodies; or, with one or more --quick,
+// only the QuickStep configurations given: iterations, SOR w, world CFM and non-foot contact
+// points, named quickITER_wW_cfmCFM_nfNONFOOT, and `--quick step` for dWorldStep) it prints, one `name: value unit`
 // line each:
 //   us_per_step_CONFIG      wall time per step of the all-zero controller standing (best of rounds)
 //   cpu_us_per_step_CONFIG  the same in the thread's CPU time (steadier on a busy machine)
 //   stand_root_drop_CONFIG  the root's start height minus its final height after the run (m)
 //   stand_exit_CONFIG       1 if the stand ran all its steps without falling (fallen: root below 0.4 of the standing height or a non-foot body on the ground)
 //   drop_settle_CONFIG      the root height after a 0.3 m drop, holding the rest pose (m)
+//   push_steps_CONFIG_F     steps stood (of the run's) under pushes of F x the figure's weight on
+//                           the root, 0.2 s every 2 s, seeded directions (push seed 1), for each
+//                           F of --push-fractions (default 0.25,0.4), and whether it fell
 //   cpu_us_per_step_fallen_CONFIG  CPU time per step of that passive fall (mostly lying down)
 //   fall_energy_gain_CONFIG the largest rise of mechanical energy (potential + translational
 //                           kinetic, from finite differences of the frames) over its start
@@ -69,6 +75,8 @@ struct Config {
   WorldDef::Solver solver;
   int iterations;
   int nonfoot;
+  double w = 1.3;
+  double cfm = 1e-5;
 };
 
 TaskDef stand_task(const CreatureDef& c, const Config& k) {
@@ -78,6 +86,8 @@ TaskDef stand_task(const CreatureDef& c, const Config& k) {
   t.world.solver = k.solver;
   t.world.quickstep_iterations = k.iterations;
   t.world.nonfoot_contacts_per_pair = k.nonfoot;
+  t.world.quickstep_w = k.w;
+  t.world.cfm = k.cfm;
   t.episode.max_height_on = false;
   t.episode.inactivity_on = false;
   t.episode.forward_on = false;
@@ -90,13 +100,52 @@ TaskDef stand_task(const CreatureDef& c, const Config& k) {
 int main(int argc, char** argv) {
   std::string bvh = "../shared/data/mocapbank-walk.bvh", limits = "tests/data/mocapbank-walk.limits";
   int steps = 2500, rounds = 3, positional = 0;
+  std::vector<Config> quick;
+  std::vector<double> push_fractions = {0.25, 0.4};
   for (int i = 1; i < argc; ++i) {
     if (!std::strcmp(argv[i], "--steps") && i + 1 < argc) steps = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--push-fractions") && i + 1 < argc) {
+      push_fractions.clear();
+      std::string list = argv[++i];
+      size_t at = 0;
+      while (at <= list.size()) {
+        const size_t comma = std::min(list.find(',', at), list.size());
+        char* end = nullptr;
+        const std::string item = list.substr(at, comma - at);
+        const double f = std::strtod(item.c_str(), &end);
+        if (item.empty() || *end != 0 || !(f > 0 && f <= 10)) {
+          std::fprintf(stderr, "bench-humanoid: --push-fractions expects numbers in (0, 10] separated by commas, got '%s'\n",
+                       list.c_str());
+          return 2;
+        }
+        push_fractions.push_back(f);
+        at = comma + 1;
+      }
+    } else if (!std::strcmp(argv[i], "--quick") && i + 1 < argc) {
+      Config k{"", WorldDef::Solver::QuickStep, 0, 0};
+      char tail = 0;
+      if (!std::strcmp(argv[i + 1], "step")) {  // dWorldStep, the exact solver, beside them
+        ++i;
+        quick.push_back({"step", WorldDef::Solver::Step, 100, 0});
+        continue;
+      }
+      if (std::sscanf(argv[++i], "%d:%lf:%lf:%d%c", &k.iterations, &k.w, &k.cfm, &k.nonfoot, &tail) != 4 ||
+          k.iterations < 1 || k.iterations > 1000 || !(k.w > 0 && k.w < 2) || !(k.cfm > 0 && k.cfm <= 1) ||
+          k.nonfoot < 0 || k.nonfoot > 4) {
+        std::fprintf(stderr, "bench-humanoid: --quick expects ITER:W:CFM:NONFOOT (1..1000, (0,2), (0,1], 0..4), got '%s'\n",
+                     argv[i]);
+        return 2;
+      }
+      char name[96];
+      std::snprintf(name, sizeof name, "quick%d_w%g_cfm%g_nf%d", k.iterations, k.w, k.cfm, k.nonfoot);
+      k.name = name;
+      quick.push_back(k);
+    }
     else if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc) rounds = std::atoi(argv[++i]);
     else if (positional == 0) bvh = argv[i], ++positional;
     else if (positional == 1) limits = argv[i], ++positional;
     else {
-      std::fprintf(stderr, "usage: bench-humanoid [BVH [LIMITS]] [--steps N] [--rounds N]\n");
+      std::fprintf(stderr, "usage: bench-humanoid [BVH [LIMITS]] [--steps N] [--rounds N] [--quick ITER:W:CFM:NONFOOT]...\n");
       return 2;
     }
   }
@@ -125,7 +174,7 @@ int main(int argc, char** argv) {
   std::printf("us_per_step_sims: %.2f us\n", sims_us);
   std::printf("cpu_us_per_step_sims: %.2f us\n", sims_cpu);
 
-  const std::vector<Config> configs = {
+  const std::vector<Config> defaults = {
       {"step", WorldDef::Solver::Step, 100, 0},
       {"quick20", WorldDef::Solver::QuickStep, 20, 0},
       {"quick50", WorldDef::Solver::QuickStep, 50, 0},
@@ -133,6 +182,7 @@ int main(int argc, char** argv) {
       {"quick100_nonfoot2", WorldDef::Solver::QuickStep, 100, 2},
       {"quick100_nonfoot1", WorldDef::Solver::QuickStep, 100, 1},
   };
+  const std::vector<Config>& configs = quick.empty() ? defaults : quick;
   double mass = 0;
   for (const BodyDef& b : human.bodies) mass += b.density * b.size.x * b.size.y * b.size.z;
   for (const Config& k : configs) {
@@ -166,6 +216,22 @@ int main(int argc, char** argv) {
     d.scene.creature_offset.y = 0.3;
     const RunRecord dr = run_episode(d, zero);
     std::printf("drop_settle_%s: %.4f m (rest %.4f)\n", k.name.c_str(), dr.final_pos.y, rec.start_pos.y);
+
+    // Pushes: fractions of the figure's weight, as stand-task gives them.
+    for (double f : push_fractions) {
+      TaskDef u = stand_task(human, k);
+      u.episode.max_steps = steps;
+      u.episode.fallen_on = true;
+      u.episode.fallen_fraction = 0.4;
+      u.episode.fallen_contact_on = true;
+      u.episode.push_force = f * mass * 9.81;
+      u.episode.push_interval = 2.0;
+      u.episode.push_duration = 0.2;
+      u.episode.push_seed = 1;
+      const RunRecord ur = run_episode(u, zero);
+      std::printf("push_steps_%s_%g: %d steps (%s, %.0f N)\n", k.name.c_str(), f, ur.steps,
+                  std::string(exit_reason_name(ur.exit)).c_str(), u.episode.push_force);
+    }
 
     // Passive fall: motors off, 300 steps; mechanical energy from the frames.
     TaskDef p = stand_task(human, k);

@@ -95,7 +95,7 @@ struct WorldDef {
   /// Whether a run of `c` uses dWorldQuickStep under this solver setting.
   bool uses_quickstep(const CreatureDef& c) const;
   Solver solver = Solver::Step;         ///< the stepper (thesis: dWorldStep)
-  int quickstep_iterations = 100;       ///< dWorldSetQuickStepNumIterations (1..1000), QuickStep only
+  int quickstep_iterations = 60;        ///< dWorldSetQuickStepNumIterations (1..1000), QuickStep only (docs/sim.md, "Solver choice")
   double quickstep_w = 1.3;             ///< dWorldSetQuickStepW, SOR over-relaxation (0, 2), QuickStep only
   /// Contact points per pair for bodies that are not feet (CreatureDef::feet); 0: max_contacts_per_pair.
   /// A shin lying on the ground needs fewer points than a foot standing flat.

@@ -366,7 +366,7 @@ TEST_CASE("a rig in metres with XYZ channels, a chest root and toes stands on fo
   const JointDef& knee = c.joints[static_cast<size_t>(c.joint_index("l_shin"))];
   CHECK(knee.type == JointType::Hinge);
   CHECK(knee.axis_label[0] == "x");
-  // It stands with the all-zero controller (Auto: QuickStep with 100 iterations; friction 1).
+  // It stands with the all-zero controller (Auto: QuickStep with 60 iterations; friction 1).
   TaskDef t = walk_task();
   t.creature = c;
   t.world.solver = WorldDef::Solver::Auto;

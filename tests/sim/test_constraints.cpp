@@ -219,7 +219,7 @@ namespace {
 const std::string kMocap = std::string(EVO_SHARED_DATA) + "/mocapbank-walk.bvh";
 const std::string kMocapLimits = std::string(EVO_TEST_DATA) + "/mocapbank-walk.limits";
 
-/// The mocap humanoid on the ground: Auto (QuickStep, 100 iterations), friction 1 (the Scheme
+/// The mocap humanoid on the ground: Auto (QuickStep, 60 iterations), friction 1 (the Scheme
 /// tasks' default).
 TaskDef humanoid_task() {
   TaskDef t = walk_task();
