@@ -69,6 +69,7 @@
             (format (current-error-port) "evomotion seed ~a: best error ~,6f solved ~a mean size ~,1f~%"
                     seed (- (result-best-fitness r)) (if solved-this-run "yes" "no")
                     (assq-ref (last (result-history r)) 'mean-size))
+            (force-output (current-error-port))  ; block-buffered when stderr is a file
             (loop (+ seed 1) (if solved-this-run (+ count 1) count)))))))
 (define seconds (/ (- (get-internal-real-time) start) 1.0 internal-time-units-per-second))
 (format #t "evomotion_runs: ~a runs~%" runs)

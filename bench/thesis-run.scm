@@ -112,7 +112,9 @@ larger than its whole (or negative) is a bug in the measurement, reported on std
                               (format (current-error-port) "gen ~a best ~,4f mean size ~,1f distinct ~a ~,2fs~%"
                                       (assq-ref entry 'generation) (assq-ref entry 'best)
                                       (assq-ref entry 'mean-size) (assq-ref entry 'distinct)
-                                      (car generation-seconds)))
+                                      (car generation-seconds))
+                              ;; stderr to a file is block-buffered: show each line as it comes
+                              (force-output (current-error-port)))
                             #f)))
 (define wall (- (now) start))
 (%profile-stop!)
