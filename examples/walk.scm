@@ -4,7 +4,10 @@
 ;;;
 ;;;   build/bin/evomotion examples/walk.scm [--pop N] [--generations N] [--seed N]
 ;;;                                         [--max-steps N] [--threads N] [--out DIR]
+;;;                                         [--bvh FILE [--limits FILE]]
 ;;;
+;;; With --bvh the figure is that BVH file's (bvh->creature, with the limits sidecar if given)
+;;; instead of the Sims creature, on the same task (its scales: docs/sim.md, "Scales of a figure").
 ;;; The defaults are small, so that `make run' finishes in well under two minutes on two
 ;;; cores; the thesis's own run is --pop 500 --generations 50. Writes DIR/best.gp, best.bvh,
 ;;; stats.tsv and DIR/checkpoints/ (resume it with (resume "DIR/checkpoints")).
@@ -13,7 +16,8 @@
 (define options
   (getopt-long (command-line)
                '((pop (value #t)) (generations (value #t)) (seed (value #t))
-                 (max-steps (value #t)) (threads (value #t)) (out (value #t)))))
+                 (max-steps (value #t)) (threads (value #t)) (out (value #t))
+                 (bvh (value #t)) (limits (value #t)))))
 
 (define (number-option name default)
   (let ((v (option-ref options name #f)))
@@ -21,7 +25,15 @@
 
 (define out (option-ref options 'out "out/walk"))
 
-(define task (task-with walk-task #:max-steps (number-option 'max-steps 2500)))
+(define bvh (option-ref options 'bvh #f))
+(when (and (option-ref options 'limits #f) (not bvh))
+  (format (current-error-port) "walk.scm: --limits needs --bvh FILE~%")
+  (exit 2))
+(define task
+  (if bvh
+      (task-with walk-task #:max-steps (number-option 'max-steps 2500)
+                 #:creature (bvh->creature bvh #:limits (option-ref options 'limits #f)))
+      (task-with walk-task #:max-steps (number-option 'max-steps 2500))))
 
 (define result
   (evolve task
@@ -39,6 +51,7 @@
   (exit 130))
 
 (let ((run (result-best-run result)))
-  (format #t "best fitness ~,4f: ~a steps, ended ~a, final position ~a~%"
-          (result-best-fitness result) (run-steps run) (run-exit-reason run) (run-final-position run)))
+  (format #t "best fitness ~,4f: ~a steps, ended ~a, final position ~a, replay hash ~a~%"
+          (result-best-fitness result) (run-steps run) (run-exit-reason run) (run-final-position run)
+          (run-trajectory-hash run)))
 (format #t "wrote ~a/best.gp, ~a/best.bvh and ~a/stats.tsv~%" out out out)

@@ -1,7 +1,6 @@
-// The episode runner: builds one ODE world from the definitions, drives the
-// creature with the controller, checks constraints and the health guard, and
-// fills the run record. All mutable physics state lives in an Episode object
-// on the stack of run_episode.
+// The episode runner: drives the creature with the controller, checks constraints and the
+// health guard, and fills the run record. All mutable physics state lives in an Episode object
+// (sim/episode.hpp) on the stack of run_episode; building its world is sim/episode_build.cpp.
 #include <atomic>
 #include <array>
 #include <chrono>
@@ -13,25 +12,15 @@
 
 #include "sim/binding.hpp"
 #include "sim/constraints.hpp"
+#include "sim/episode.hpp"
 #include "sim/ode_world.hpp"
 #include "sim/recording.hpp"
 #include "sim/sim.hpp"
 #include "sim/timing.hpp"
 
-namespace evo::sim {
+namespace evo::sim::detail {
 
 namespace {
-
-using namespace detail;
-
-constexpr int kMaxContacts = 16;
-
-// dWorldQuickStep reorders its constraint rows with dRandInt. Every episode keeps its own
-// generator state (detail::quickstep, sim/quickstep_random.cpp), so that a run's reordering
-// depends only on its own steps: the same record at any thread count.
-
-// The generator state every episode starts from (ODE's own initial seed is 0).
-constexpr uint32_t kQuickStepSeed = 0;
 
 // A cheap, deterministic 64-bit mix of one word into a hash.
 inline uint64_t mix(uint64_t h, uint64_t bits) {
@@ -40,182 +29,7 @@ inline uint64_t mix(uint64_t h, uint64_t bits) {
   return h ^ (h >> 29);
 }
 
-// How one DOF reaches ODE.
-struct DofLink {
-  dJointID joint;
-  bool hinge;
-  int axis;          // 0 or 1
-  int joint_index;   // index into the per-joint angle array
-  double lo, hi;     // stops
-};
-
-class Episode {
- public:
-  Episode(const WorldDef& w, const CreatureDef& c, const SceneDef& s, const EpisodeDef& e, FrameSink* sink)
-      : wd_(w), cd_(c), sd_(s), ed_(e), sink_(sink) {
-    build_world();
-    build_creature();
-    build_scene();
-    sensors_ = c.sensors();
-    std::vector<std::string> names;
-    names.reserve(sensors_.size());
-    for (const Sensor& s : sensors_) {
-      names.push_back(s.name);
-      if (s.kind >= SensorKind::FootContact && s.kind <= SensorKind::ComVelocity) balance_ = true;
-    }
-    inputs_.assign(sensors_.size(), 0.0);
-    outputs_.assign(c.dofs.size(), 0.0);
-    targets_.assign(c.dofs.size(), 0.0);
-    channels_ = resolve_trace(c, names, e.trace);
-    touched_.assign(c.bodies.size(), 0);
-    transforms_.resize(c.bodies.size());
-  }
-
-  /// Runs the episode with `ctl` (already checked against the creature).
-  ~Episode() {
-    // After an OdeFault the self-threaded implementation still lists the
-    // interrupted job and asserts if freed: leak that one small object.
-    if (faulted_) (void)threading_.release();
-  }
-  Episode(const Episode&) = delete;
-  Episode& operator=(const Episode&) = delete;
-
-  RunRecord run(const evo::Controller& ctl, StepTiming* timing);
-  /// Reads back what ODE holds.
-  BuildReport report() const;
-  /// Poses every body at `q` (one orientation per body) and appends each DOF's angle to `out`.
-  void pose_angles(const Quat* q, std::vector<double>& out) {
-    for (size_t i = 0; i < bodies_.size(); ++i) {
-      const dQuaternion d = {q[i].w, q[i].x, q[i].y, q[i].z};
-      dBodySetQuaternion(bodies_[i].get(), d);
-    }
-    read_sensors(0);
-    for (size_t d = 0; d < dofs_.size(); ++d) out.push_back(dof_angle(d));
-  }
-
- private:
-  void build_world();
-  void build_creature();
-  void build_scene();
-  void collide_environment();
-  static void near_self(void* data, dGeomID a, dGeomID b);
-  /// Adds the contact joints of geoms a and b; true if they touch.
-  bool add_contacts(dGeomID a, dGeomID b);
-  ExitReason check_endings(const dReal* root, bool ground_touched) const;
-  void step_world(double dt);
-  void read_sensors(int step);
-  void balance_state(double com[3], double com_vel[3], double sup[3], double sup_vel[3]) const;
-  /// The current angle of DOF d (read by read_sensors).
-  double dof_angle(size_t d) const {
-    return joint_angles_[2 * static_cast<size_t>(dofs_[d].joint_index) + static_cast<size_t>(dofs_[d].axis)];
-  }
-  double joint_energy() const;
-  uint64_t hash_state(uint64_t h) const;
-  ExitReason health() const;
-  void emit_frame(int step);
-
-  // The run, one concern a function (Episode::run calls them in this order each step).
-  using Clock = std::chrono::steady_clock;
-  /// What the endings and constraints compare against, fixed for the run, and the budget.
-  struct RunLimits {
-    const dReal* root = nullptr;       ///< the root's position (ODE's, live)
-    double last_check[3] = {0, 0, 0};  ///< the root at the last inactivity check
-    double floor_y = 0, standing_height = 0, inactivity_min_move = 0;
-    bool budget = false;               ///< EpisodeDef::wall_seconds applies
-    Clock::time_point deadline{};
-  };
-  RunLimits run_limits() const;
-  ExitReason stop_requested(const RunLimits& lim) const;
-  void sense(int k, Recorder& rec);
-  bool think(StepTiming* timing);
-  void record_traces(Recorder& rec) const;
-  void act(int k);
-  bool advance(StepTiming* timing);
-  ExitReason check_rules(int steps, bool ground, RunLimits& lim) const;
-
-  const WorldDef& wd_;
-  const CreatureDef& cd_;
-  const SceneDef& sd_;
-  const EpisodeDef& ed_;
-  FrameSink* sink_;
-
-  // Owned ODE handles; destroyed in reverse order: geoms, spaces, joints,
-  // bodies, contact group, world, threading implementation.
-  Threading threading_;
-  World world_;
-  JointGroup contact_group_;
-  std::vector<Body> bodies_;
-  std::vector<Joint> joints_;
-  Space creature_space_;
-  Space env_space_;
-  std::vector<Geom> geoms_;
-  Geom plane_;
-  std::vector<Geom> boxes_;               // SceneDef::boxes, in order
-
-  std::vector<dJointFeedback> feedback_;  // one per joint, stable addresses
-  std::vector<DofLink> dofs_;
-  std::vector<evo::Program> programs_;
-  std::vector<Sensor> sensors_;           // CreatureDef::sensors(): what each input slot reads
-  bool balance_ = false;                  // some sensor needs the centre of mass and support
-  std::vector<double> inputs_, outputs_, targets_;
-  std::vector<double> joint_angles_;      // 2 per joint
-  std::vector<unsigned char> driven_;     // 2 per joint: the axis is a DOF
-  std::vector<Channel> channels_;
-  std::vector<unsigned char> touched_;    // per body: touched the plane this step
-  std::vector<BodyTransform> transforms_;
-  std::array<dContact, kMaxContacts> contacts_{};
-  dSurfaceParameters surface_{};
-  std::vector<std::array<dReal, 6>> box_aabbs_;  // per scene box (static)
-  std::vector<unsigned char> box_touched_;       // per scene box: touched by the creature this step
-  std::vector<std::vector<size_t>> ending_boxes_;  // per Touch ending: the boxes carrying its tag
-  bool faulted_ = false;  // an OdeFault interrupted a step
-  std::vector<int> contacts_per_pair_;    // per body: contact points against the environment
-  int self_contacts_per_pair_ = 4;        // creature against creature (self_collision)
-  bool nonfoot_touched_ = false;          // a non-foot body touched the environment this step
-  uint32_t quickstep_rng_ = kQuickStepSeed;  // this episode's dRand state (QuickStep)
-  bool quick_ = false;                    // step with dWorldQuickStep
-  bool clip_ = false;                     // a reference clip: each step's pose error is recorded
-};
-
-void Episode::build_world() {
-  threading_.reset(dThreadingAllocateSelfThreadedImplementation());
-  world_.reset(dWorldCreate());
-  dWorldID w = world_.get();
-  dWorldSetStepThreadingImplementation(w, dThreadingImplementationGetFunctions(threading_.get()), threading_.get());
-  dWorldSetGravity(w, wd_.gravity.x, wd_.gravity.y, wd_.gravity.z);
-  dWorldSetLinearDamping(w, wd_.linear_damping);
-  dWorldSetAngularDamping(w, wd_.angular_damping);
-  dWorldSetMaxAngularSpeed(w, wd_.max_angular_speed);
-  dWorldSetContactMaxCorrectingVel(w, wd_.contact_max_correcting_vel);
-  dWorldSetContactSurfaceLayer(w, wd_.contact_surface_layer);
-  dWorldSetCFM(w, wd_.cfm);
-  dWorldSetERP(w, wd_.erp);
-  dWorldSetAutoDisableFlag(w, 0);
-  quick_ = wd_.uses_quickstep(cd_);
-  if (quick_) {
-    dWorldSetQuickStepNumIterations(w, wd_.quickstep_iterations);
-    dWorldSetQuickStepW(w, wd_.quickstep_w);
-  }
-  contact_group_.reset(dJointGroupCreate(0));
-  creature_space_.reset(dSimpleSpaceCreate(nullptr));
-  env_space_.reset(dSimpleSpaceCreate(nullptr));
-  dSpaceSetCleanup(creature_space_.get(), 0);
-  dSpaceSetCleanup(env_space_.get(), 0);
-
-  surface_.mode = dContactBounce;
-  if (wd_.soft_cfm_on) surface_.mode |= dContactSoftCFM;
-  if (wd_.soft_erp_on) surface_.mode |= dContactSoftERP;
-  surface_.mu = wd_.mu < 0 ? dInfinity : wd_.mu;
-  surface_.mu2 = wd_.mu2;
-  surface_.bounce = wd_.bounce;
-  surface_.bounce_vel = wd_.bounce_vel;
-  surface_.soft_cfm = wd_.soft_cfm;
-  surface_.soft_erp = wd_.soft_erp;
-  self_contacts_per_pair_ = wd_.max_contacts_per_pair;
-  const int others = wd_.nonfoot_contacts_per_pair > 0 ? wd_.nonfoot_contacts_per_pair : wd_.max_contacts_per_pair;
-  contacts_per_pair_.assign(cd_.bodies.size(), others);
-  for (int f : cd_.feet) contacts_per_pair_[static_cast<size_t>(f)] = wd_.max_contacts_per_pair;
-}
+}  // namespace
 
 void Episode::step_world(double dt) {
   if (!quick_) {
@@ -223,103 +37,6 @@ void Episode::step_world(double dt) {
     return;
   }
   quickstep(world_.get(), dt, quickstep_rng_);
-}
-
-void Episode::build_creature() {
-  dWorldID w = world_.get();
-  Vec3 off = sd_.creature_offset;
-  // A drop start (SceneDef::start_height) lifts every body so that the root starts that high.
-  if (sd_.has_start_height) off.y += sd_.start_height - cd_.bodies.at(static_cast<size_t>(cd_.root)).position.y;
-  bodies_.reserve(cd_.bodies.size());
-  geoms_.reserve(cd_.bodies.size());
-  for (size_t i = 0; i < cd_.bodies.size(); ++i) {
-    const BodyDef& bd = cd_.bodies[i];
-    bodies_.emplace_back(dBodyCreate(w));
-    dBodyID b = bodies_.back().get();
-    dMass m;
-    dMassSetBox(&m, bd.density, bd.size.x, bd.size.y, bd.size.z);
-    dBodySetMass(b, &m);
-    dBodySetPosition(b, bd.position.x + off.x, bd.position.y + off.y, bd.position.z + off.z);
-    const dQuaternion q = {bd.orientation.w, bd.orientation.x, bd.orientation.y, bd.orientation.z};
-    dBodySetQuaternion(b, q);
-    geoms_.emplace_back(dCreateBox(creature_space_.get(), bd.size.x, bd.size.y, bd.size.z));
-    dGeomSetBody(geoms_.back().get(), b);
-    // Creature geoms carry 1 + body index; environment geoms carry null.
-    dGeomSetData(geoms_.back().get(), reinterpret_cast<void*>(static_cast<uintptr_t>(i + 1)));
-  }
-  feedback_.assign(cd_.joints.size(), dJointFeedback{});
-  joint_angles_.assign(2 * cd_.joints.size(), 0.0);
-  joints_.reserve(cd_.joints.size());
-  for (size_t i = 0; i < cd_.joints.size(); ++i) {
-    const JointDef& jd = cd_.joints[i];
-    const bool hinge = jd.type == JointType::Hinge;
-    joints_.emplace_back(hinge ? dJointCreateHinge(w, nullptr) : dJointCreateUniversal(w, nullptr));
-    dJointID j = joints_.back().get();
-    dJointAttach(j, bodies_[static_cast<size_t>(jd.body1)].get(), bodies_[static_cast<size_t>(jd.body2)].get());
-    const Vec3 a{jd.anchor.x + off.x, jd.anchor.y + off.y, jd.anchor.z + off.z};
-    if (hinge) {
-      dJointSetHingeAnchor(j, a.x, a.y, a.z);
-      dJointSetHingeAxis(j, jd.axis[0].x, jd.axis[0].y, jd.axis[0].z);
-      dJointSetHingeParam(j, dParamLoStop, jd.lo[0]);
-      dJointSetHingeParam(j, dParamHiStop, jd.hi[0]);
-      dJointSetHingeParam(j, dParamFMax, cd_.joint_fmax(static_cast<int>(i), 0));
-      dJointSetHingeParam(j, dParamVel, 0.0);
-      if (cd_.stop_fudge != 1.0) dJointSetHingeParam(j, dParamFudgeFactor, cd_.stop_fudge);
-    } else {
-      dJointSetUniversalAnchor(j, a.x, a.y, a.z);
-      dJointSetUniversalAxis1(j, jd.axis[0].x, jd.axis[0].y, jd.axis[0].z);
-      dJointSetUniversalAxis2(j, jd.axis[1].x, jd.axis[1].y, jd.axis[1].z);
-      dJointSetUniversalParam(j, dParamLoStop, jd.lo[0]);
-      dJointSetUniversalParam(j, dParamHiStop, jd.hi[0]);
-      dJointSetUniversalParam(j, dParamLoStop2, jd.lo[1]);
-      dJointSetUniversalParam(j, dParamHiStop2, jd.hi[1]);
-      dJointSetUniversalParam(j, dParamFMax, cd_.joint_fmax(static_cast<int>(i), 0));
-      dJointSetUniversalParam(j, dParamFMax2, cd_.joint_fmax(static_cast<int>(i), 1));
-      dJointSetUniversalParam(j, dParamVel, 0.0);
-      dJointSetUniversalParam(j, dParamVel2, 0.0);
-      if (cd_.stop_fudge != 1.0) {
-        dJointSetUniversalParam(j, dParamFudgeFactor, cd_.stop_fudge);
-        dJointSetUniversalParam(j, dParamFudgeFactor2, cd_.stop_fudge);
-      }
-    }
-    dJointSetFeedback(j, &feedback_[i]);
-  }
-  dofs_.reserve(cd_.dofs.size());
-  driven_.assign(2 * cd_.joints.size(), 0);
-  for (const DofDef& d : cd_.dofs) {
-    driven_[2 * static_cast<size_t>(d.joint) + static_cast<size_t>(d.axis)] = 1;
-    const JointDef& jd = cd_.joints[static_cast<size_t>(d.joint)];
-    dofs_.push_back({joints_[static_cast<size_t>(d.joint)].get(), jd.type == JointType::Hinge, d.axis, d.joint,
-                     jd.lo[d.axis], jd.hi[d.axis]});
-  }
-}
-
-void Episode::build_scene() {
-  plane_.reset(dCreatePlane(env_space_.get(), 0, 1, 0, 0));
-  dGeomSetData(plane_.get(), nullptr);
-  boxes_.reserve(sd_.boxes.size());
-  box_aabbs_.resize(sd_.boxes.size());
-  box_touched_.assign(sd_.boxes.size(), 0);
-  for (size_t i = 0; i < sd_.boxes.size(); ++i) {
-    const SceneBox& b = sd_.boxes[i];
-    boxes_.emplace_back(dCreateBox(env_space_.get(), b.size.x, b.size.y, b.size.z));
-    dGeomID g = boxes_.back().get();
-    dGeomSetPosition(g, b.position.x, b.position.y, b.position.z);
-    const Quat& q = b.orientation;
-    if (q != Quat{}) {
-      const dQuaternion dq = {q.w, q.x, q.y, q.z};
-      dGeomSetQuaternion(g, dq);
-    }
-    dGeomSetData(g, nullptr);
-    dGeomGetAABB(g, box_aabbs_[i].data());
-  }
-  for (const SceneEnding& e : sd_.endings) {
-    std::vector<size_t> tagged;
-    if (e.kind == SceneEnding::Kind::Touch)
-      for (size_t i = 0; i < sd_.boxes.size(); ++i)
-        if (sd_.boxes[i].tag == e.tag) tagged.push_back(i);
-    ending_boxes_.push_back(std::move(tagged));
-  }
 }
 
 bool Episode::add_contacts(dGeomID a, dGeomID b) {
@@ -540,53 +257,6 @@ void Episode::emit_frame(int step) {
   sink_->frame(step, step * wd_.step, transforms_);
 }
 
-BuildReport Episode::report() const {
-  BuildReport r;
-  for (size_t i = 0; i < bodies_.size(); ++i) {
-    dMass m;
-    dBodyGetMass(bodies_[i].get(), &m);
-    const dReal* p = dBodyGetPosition(bodies_[i].get());
-    dVector3 len;
-    dGeomBoxGetLengths(geoms_[i].get(), len);
-    r.bodies.push_back({cd_.bodies[i].name, m.mass, {p[0], p[1], p[2]}, {len[0], len[1], len[2]}});
-  }
-  for (size_t i = 0; i < joints_.size(); ++i) {
-    dJointID j = joints_[i].get();
-    BuildReport::Joint o{};
-    o.name = cd_.joints[i].name;
-    dVector3 a, x1, x2 = {0, 0, 0, 0};
-    if (dJointGetType(j) == dJointTypeHinge) {
-      o.type = JointType::Hinge;
-      dJointGetHingeAnchor(j, a);
-      dJointGetHingeAxis(j, x1);
-      o.lo[0] = dJointGetHingeParam(j, dParamLoStop);
-      o.hi[0] = dJointGetHingeParam(j, dParamHiStop);
-      o.fmax[0] = dJointGetHingeParam(j, dParamFMax);
-      o.angle[0] = dJointGetHingeAngle(j);
-    } else {
-      o.type = JointType::Universal;
-      dJointGetUniversalAnchor(j, a);
-      dJointGetUniversalAxis1(j, x1);
-      dJointGetUniversalAxis2(j, x2);
-      o.lo[0] = dJointGetUniversalParam(j, dParamLoStop);
-      o.hi[0] = dJointGetUniversalParam(j, dParamHiStop);
-      o.lo[1] = dJointGetUniversalParam(j, dParamLoStop2);
-      o.hi[1] = dJointGetUniversalParam(j, dParamHiStop2);
-      o.fmax[0] = dJointGetUniversalParam(j, dParamFMax);
-      o.fmax[1] = dJointGetUniversalParam(j, dParamFMax2);
-      dJointGetUniversalAngles(j, &o.angle[0], &o.angle[1]);
-    }
-    o.anchor = {a[0], a[1], a[2]};
-    o.axis[0] = {x1[0], x1[1], x1[2]};
-    o.axis[1] = {x2[0], x2[1], x2[2]};
-    r.joints.push_back(o);
-  }
-  r.environment_geoms = dSpaceGetNumGeoms(env_space_.get());
-  return r;
-}
-
-// The wall-clock budget and Ctrl-C (docs/reliability.md): Interrupted or OutOfTime once the
-// run must stop, else Completed. Checked before every step.
 ExitReason Episode::stop_requested(const RunLimits& lim) const {
   if (episode_interrupt_requested()) return ExitReason::Interrupted;
   if (lim.budget && Clock::now() > lim.deadline) return ExitReason::OutOfTime;
@@ -763,6 +433,14 @@ RunRecord Episode::run(const evo::Controller& ctl, StepTiming* timing) {
   if (sink_) sink_->end(out);
   return out;
 }
+
+}  // namespace evo::sim::detail
+
+namespace evo::sim {
+
+using namespace detail;
+
+namespace {
 
 // The checks between definitions that no single validate() can make.
 void check_fit(const CreatureDef& c, const EpisodeDef& e) {
