@@ -54,4 +54,20 @@
     (test-equal "its fitness metadata is the replay's score at generation 14 of 15"
       (meta-of c 'fitness) (fitness-at wave-task run 14 15))))
 
+(load (gallery-file "stand-task.scm"))
+
+(test-group "the standing humanoid (humanoid-stand-task, seed 1, 40 x 8)"
+  (let* ((c (read-controller (gallery-file "stand.gp")))
+         (run (check-replay "stand.gp" humanoid-stand-task 11938412970709457922 1.4136758306348864))
+         (hold (make-controller (map (lambda (dof) (cons dof (string->genome "0" (task-operators humanoid-stand-task))))
+                                     (task-dofs humanoid-stand-task))
+                                #:creature (task-creature-name humanoid-stand-task)))
+         (held (simulate hold humanoid-stand-task)))
+    (test-eq "it stands the whole 22.5 s under the pushes" 'completed (run-exit-reason run))
+    (test-equal 2500 (run-steps run))
+    (test-eq "holding the rest pose instead, the figure falls under the same pushes" 'fallen (run-exit-reason held))
+    (test-assert "within 3 s" (< (run-steps held) 334))
+    (test-equal "its fitness metadata is the replay's score at generation 7 of 8"
+      (meta-of c 'fitness) (fitness-at humanoid-stand-task run 7 8))))
+
 (test-exit "gallery")
