@@ -33,6 +33,7 @@
 #include <cstdlib>
 #include <cstring>
 #include <ctime>
+#include <exception>
 #include <string>
 #include <vector>
 
@@ -142,10 +143,11 @@ int main(int argc, char** argv) {
       quick.push_back(k);
     }
     else if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc) rounds = std::atoi(argv[++i]);
-    else if (positional == 0) bvh = argv[i], ++positional;
-    else if (positional == 1) limits = argv[i], ++positional;
+    else if (argv[i][0] != '-' && positional == 0) bvh = argv[i], ++positional;
+    else if (argv[i][0] != '-' && positional == 1) limits = argv[i], ++positional;
     else {
-      std::fprintf(stderr, "usage: bench-humanoid [BVH [LIMITS]] [--steps N] [--rounds N] [--quick ITER:W:CFM:NONFOOT]...\n");
+      std::fprintf(stderr, "bench-humanoid: unexpected argument (an unknown option, one missing its value, or a third file): %s\n", argv[i]);
+      std::fprintf(stderr, "usage: bench-humanoid [BVH [LIMITS]] [--steps N] [--rounds N] [--quick ITER:W:CFM:NONFOOT | --quick step]... [--push-fractions F,F...]\n");
       return 2;
     }
   }
@@ -153,7 +155,13 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "bench-humanoid: --steps and --rounds must be positive\n");
     return 2;
   }
-  const CreatureDef human = bvh_to_creature_file(bvh, limits);
+  CreatureDef human;
+  try {
+    human = bvh_to_creature_file(bvh, limits);
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "bench-humanoid: %s\n", e.what());
+    return 2;
+  }
   const evo::Controller zero = zero_controller(human);
 
   // The five-box creature with the same controller kind, constraints off.
@@ -219,11 +227,7 @@ int main(int argc, char** argv) {
 
     // Pushes: fractions of the figure's weight, as stand-task gives them.
     for (double f : push_fractions) {
-      TaskDef u = stand_task(human, k);
-      u.episode.max_steps = steps;
-      u.episode.fallen_on = true;
-      u.episode.fallen_fraction = 0.4;
-      u.episode.fallen_contact_on = true;
+      TaskDef u = t;  // the stand above, pushed
       u.episode.push_force = f * mass * 9.81;
       u.episode.push_interval = 2.0;
       u.episode.push_duration = 0.2;
