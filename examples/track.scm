@@ -1,6 +1,8 @@
 ;;; examples/track.scm: a figure follows its BVH clip (track-task, docs/scheme.md "Standing
 ;;; and tracking"). Generation 0 is seeded with the open-loop controller that plays the clip
-;;; ((ref AXIS JOINT) on every DOF); evolution adds feedback. The best run is exported as BVH
+;;; ((ref AXIS JOINT) on every DOF), which follows closely but cannot balance, and with the one
+;;; that holds the initial pose (every genome 0), which stands but does not follow; evolution
+;;; mixes and extends them. The best run is exported as BVH
 ;;; for the clip's skeleton, to lay next to the source clip in Blender.
 ;;;
 ;;;   build/bin/evomotion examples/track.scm --bvh FILE [--limits FILE] [--seconds S] [--pop N]
@@ -36,6 +38,11 @@
                         (task-dofs task))
                    #:creature (task-creature-name task)))
 
+;; Holding the initial pose: every genome 0. It does not follow the clip, but it stands.
+(define hold
+  (make-controller (map (lambda (dof) (cons dof (string->genome "0" (task-operators task)))) (task-dofs task))
+                   #:creature (task-creature-name task)))
+
 (define open-loop (simulate player task))
 (format #t "open loop: ~,2f s of ~,2f, ended ~a, mean joint error ~,4f rad~%"
         (* 0.009 (run-steps open-loop)) (* 0.009 (run-max-steps open-loop)) (run-exit-reason open-loop)
@@ -47,7 +54,7 @@
           #:generations (number-option 'generations 10)
           #:seed (number-option 'seed 1)
           #:threads (number-option 'threads 0)
-          #:seeds (list player)
+          #:seeds (list player hold)
           #:checkpoint (string-append out "/checkpoints")
           #:out out))
 

@@ -485,12 +485,15 @@ SCM prim_bvh_creature(SCM file, SCM limits, SCM name, SCM strength) {
   });
 }
 
-/// (%creature-with-clip CR FILE): CR with the BVH clip FILE as its reference clip (the "phase"
-/// and "(ref L J)" sensors), named CR's name + "+" + the file's stem and registered.
-SCM prim_creature_with_clip(SCM c, SCM file) {
+/// (%creature-with-clip CR FILE START?): CR with the BVH clip FILE as its reference clip (the
+/// "phase" and "(ref L J)" sensors), named CR's name + "+" + the file's stem and registered;
+/// its episodes start in the clip's first frame if START? is true, else in the initial pose.
+SCM prim_creature_with_clip(SCM c, SCM file, SCM start) {
   const char* subr = "track-task";
   require(is_creature(c), c, 1, subr, "creature");
   require(scm_is_string(file), file, 2, subr, "string");
+  require(scm_is_bool(start), start, 3, subr, "boolean");
+  const bool from_clip = scm_is_true(start);
   return guarded(subr, [&] {
     sim::CreatureDef def = creature_of(c).def;
     const std::string path = to_string(file);
@@ -499,7 +502,11 @@ SCM prim_creature_with_clip(SCM c, SCM file) {
     for (char& ch : stem)
       if (ch == ' ' || ch == '\t' || ch == '(' || ch == ')' || ch == ';' || ch == '"') ch = '_';
     def.reference = sim::reference_clip(def, clip, stem);
-    def.name += "+" + stem;
+    if (!from_clip) {
+      def.reference.start_position.clear();
+      def.reference.start_orientation.clear();
+    }
+    def.name += "+" + stem + (from_clip ? "" : "@rest");
     sim::validate(def);
     register_creature(def);
     return wrap_creature(std::move(def));

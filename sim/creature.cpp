@@ -345,6 +345,17 @@ void validate(const CreatureDef& c) {
     for (double a : r.angles) require(in(a, -2 * kPi, 2 * kPi), at + "angles must be finite radians in [-2 pi, 2 pi]");
     for (const Vec3& p : r.root) require(within(p, 1e4), at + "root positions must be finite and within 1e4");
   }
+  if (!r.start_position.empty() || !r.start_orientation.empty()) {
+    const std::string at = "reference clip '" + r.name + "': ";
+    require(r.frames > 0, at + "a start pose needs a clip");
+    require(r.start_position.size() == c.bodies.size() && r.start_orientation.size() == c.bodies.size(),
+            at + "the start pose needs one position and one orientation per body");
+    for (const Vec3& p : r.start_position) require(within(p, 1e4), at + "start positions must be finite and within 1e4");
+    for (const Quat& q : r.start_orientation)
+      require(std::isfinite(q.w) && std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) &&
+                  std::fabs(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z - 1.0) < 1e-6,
+              at + "start orientations must be unit quaternions");
+  }
   const BvhSkeleton& src = c.source_skeleton;
   if (src.joints.empty()) {
     require(c.source_scale == 0.0, "source_scale must be 0 without a source skeleton");

@@ -110,6 +110,16 @@ void Episode::build_creature() {
     }
     dJointSetFeedback(j, &feedback_[i]);
   }
+  // A reference clip's start pose: the joints were set in the initial pose, so from here their
+  // angles read the start pose's (ReferenceClip::start_position).
+  const ReferenceClip& ref = cd_.reference;
+  for (size_t i = 0; i < ref.start_position.size(); ++i) {
+    const Vec3& p = ref.start_position[i];
+    const Quat& o = ref.start_orientation[i];
+    dBodySetPosition(bodies_[i].get(), p.x + off.x, p.y + off.y, p.z + off.z);
+    const dQuaternion q = {o.w, o.x, o.y, o.z};
+    dBodySetQuaternion(bodies_[i].get(), q);
+  }
   dofs_.reserve(cd_.dofs.size());
   driven_.assign(2 * cd_.joints.size(), 0);
   for (const DofDef& d : cd_.dofs) {

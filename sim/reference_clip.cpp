@@ -1,6 +1,7 @@
 // Reference clips: a BVH clip of a creature's own skeleton, turned into the creature's DOF
 // angles frame by frame (what its sensors would read posed as in the clip) and its root path.
 // Rules: docs/sim.md, "Reference clips".
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -25,6 +26,81 @@ Vec3 rotate(const Quat& q, Vec3 v) {
 Quat qmul(const Quat& a, const Quat& b) {
   return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
           a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+}
+
+// The start pose of ReferenceClip: the first frame as the creature's joints can take it.
+// `turn` is the root body's rotation in the frame (from its initial orientation), `angles`
+// the frame's DOF angles. Each joint turns its child about its axes (world, initial pose) by
+// minus the angle (ODE's sign: a positive angle turns body1 right-handed relative to body2),
+// axis 1 (on the parent) outside axis 2 (on the child); the anchor rides on the parent.
+void start_pose(const CreatureDef& c, const Quat& turn, const double* angles, ReferenceClip& out) {
+  const size_t nb = c.bodies.size();
+  std::vector<int> joint_of(nb, -1);
+  for (size_t j = 0; j < c.joints.size(); ++j) joint_of[static_cast<size_t>(c.joints[j].body2)] = static_cast<int>(j);
+  std::vector<double> theta(2 * c.joints.size(), 0.0);
+  for (size_t d = 0; d < c.dofs.size(); ++d) {
+    const DofDef& dof = c.dofs[d];
+    const JointDef& j = c.joints[static_cast<size_t>(dof.joint)];
+    const double lo = j.lo[dof.axis] + c.stop_margin, hi = j.hi[dof.axis] - c.stop_margin;
+    theta[2 * static_cast<size_t>(dof.joint) + static_cast<size_t>(dof.axis)] =
+        lo > hi ? 0.5 * (lo + hi) : std::min(hi, std::max(lo, angles[d]));
+  }
+  std::vector<Quat> turned(nb);  // each body's rotation from its initial orientation
+  std::vector<Vec3> centre(nb);
+  out.start_position.assign(nb, Vec3{});
+  out.start_orientation.assign(nb, Quat{});
+  std::vector<char> done(nb, 0);
+  // Bodies in an order where a parent comes before its children (validate() holds a tree).
+  std::vector<size_t> order;
+  order.push_back(static_cast<size_t>(c.root));
+  for (size_t k = 0; k < order.size(); ++k)
+    for (size_t i = 0; i < nb; ++i)
+      if (c.bodies[i].parent == static_cast<int>(order[k]) && static_cast<int>(i) != c.root) order.push_back(i);
+  for (size_t i : order) {
+    const BodyDef& b = c.bodies[i];
+    if (static_cast<int>(i) == c.root) {
+      turned[i] = turn;
+      centre[i] = b.position;
+    } else {
+      const size_t p = static_cast<size_t>(b.parent);
+      const BodyDef& pb = c.bodies[p];
+      const int ji = joint_of[i];
+      Quat local;
+      Vec3 pivot = b.position;  // a body without a joint rides on its parent
+      if (ji >= 0) {
+        const JointDef& j = c.joints[static_cast<size_t>(ji)];
+        pivot = j.anchor;
+        local = axis_angle(j.axis[0], -theta[2 * static_cast<size_t>(ji)]);
+        if (j.type == JointType::Universal) local = qmul(local, axis_angle(j.axis[1], -theta[2 * static_cast<size_t>(ji) + 1]));
+      }
+      turned[i] = qmul(turned[p], local);
+      const Vec3 at = add(centre[p], rotate(turned[p], sub(pivot, pb.position)));
+      centre[i] = add(at, rotate(turned[i], sub(b.position, pivot)));
+    }
+    done[i] = 1;
+  }
+  // Lift (or lower) the figure so that its lowest box corner is where the initial pose's is.
+  auto lowest = [&](bool posed) {
+    double low = 1e300;
+    for (size_t i = 0; i < nb; ++i) {
+      const BodyDef& b = c.bodies[i];
+      const Quat q = posed ? qmul(turned[i], b.orientation) : b.orientation;
+      const Vec3 o = posed ? centre[i] : b.position;
+      for (int k = 0; k < 8; ++k) {
+        const Vec3 h{(k & 1 ? 0.5 : -0.5) * b.size.x, (k & 2 ? 0.5 : -0.5) * b.size.y, (k & 4 ? 0.5 : -0.5) * b.size.z};
+        low = std::min(low, add(o, rotate(q, h)).y);
+      }
+    }
+    return low;
+  };
+  const double lift = lowest(false) - lowest(true);
+  for (size_t i = 0; i < nb; ++i) {
+    if (!done[i]) throw evo::UsageError("reference clip '" + out.name + "': body '" + c.bodies[i].name + "' is not in the root's tree");
+    out.start_position[i] = add(centre[i], Vec3{0.0, lift, 0.0});
+    Quat q = qmul(turned[i], c.bodies[i].orientation);
+    const double n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+    out.start_orientation[i] = {q.w / n, q.x / n, q.y / n, q.z / n};
+  }
 }
 
 std::string join(const std::vector<std::string>& v) {
@@ -82,6 +158,7 @@ ReferenceClip reference_clip(const CreatureDef& c, const BvhSkeleton& clip, cons
   for (size_t i = 1; i < nb; ++i) first[i] = first[i - 1] + static_cast<int>(clip.joints[i - 1].channels.size());
   std::vector<Quat> poses(static_cast<size_t>(clip.frames) * nb);
   std::vector<Vec3> root_joint(static_cast<size_t>(clip.frames));
+  Quat first_turn;  // the root's rotation in frame 0
   for (int f = 0; f < clip.frames; ++f) {
     const double* row = &clip.motion[static_cast<size_t>(f) * static_cast<size_t>(nch)];
     std::vector<Quat> world(nb);
@@ -111,6 +188,7 @@ ReferenceClip reference_clip(const CreatureDef& c, const BvhSkeleton& clip, cons
       }
       world[i] = j.parent < 0 ? local : qmul(world[static_cast<size_t>(j.parent)], local);
       if (i == 0) root_joint[static_cast<size_t>(f)] = mul(pos, scale);
+      if (f == 0 && static_cast<int>(i) == c.root) first_turn = world[i];
       poses[static_cast<size_t>(f) * nb + i] = qmul(world[i], c.bodies[i].orientation);
     }
     // The root body's centre: its joint's path plus its rest offset from the joint, turned.
@@ -130,6 +208,7 @@ ReferenceClip reference_clip(const CreatureDef& c, const BvhSkeleton& clip, cons
   for (const Vec3& p : root_joint) out.root.push_back(add(r.position, sub(p, start)));
   for (double& a : out.angles)
     if (!std::isfinite(a)) throw evo::UsageError(at + "a pose gives a non-finite joint angle");
+  start_pose(c, first_turn, out.angles.data(), out);
   return out;
 }
 

@@ -253,6 +253,12 @@ struct ReferenceClip {
   int frames = 0;              ///< number of frames (0: no clip)
   std::vector<double> angles;  ///< frames x DOFs, row-major: each DOF's ODE joint angle in each frame (radians)
   std::vector<Vec3> root;      ///< per frame: the root body's centre (world, the creature's own placement)
+  /// Where an episode of a creature with this clip starts: per body, its centre (world, before
+  /// the scene's offset), the clip's first frame as the creature's joints can take it
+  /// (reference_clip(); docs/sim.md, "Reference clips"). Empty: the initial pose.
+  std::vector<Vec3> start_position;
+  /// Per body, its orientation (world) in that start; empty exactly when start_position is.
+  std::vector<Quat> start_orientation;
   /// The clip's length in seconds (frames x frame_time).
   double duration() const { return frames * frame_time; }
   /// Time t as a fraction of the clip, in [0, 1): the clip loops.
@@ -996,7 +1002,12 @@ CreatureDef bvh_to_creature_file(const std::string& bvh_path, const std::string&
 /// (bvh_to_creature): per frame, the angle each DOF's joint reads with every body turned as in
 /// the frame (its sensors' "(angle L J)" values), and the root body's path, starting where the
 /// creature stands (the clip's displacement since its first frame, in metres at the creature's
-/// scale). The clip loops after its last frame (ReferenceClip::angle). Throws evo::UsageError
+/// scale). The clip loops after its last frame (ReferenceClip::angle). Its start pose is the
+/// first frame as the creature's joints can take it: each DOF at the frame's angle clamped
+/// inside the stops (CreatureDef::stop_margin), the root body turned as in the frame, the
+/// figure lifted so that its lowest box corner is as high as in the initial pose (a track
+/// task starts there; clear start_position and start_orientation to start in the initial
+/// pose). Throws evo::UsageError
 /// naming the joints if the clip's skeleton differs (joints missing, extra, or with another
 /// parent or order), or if the creature was not built from BVH.
 ReferenceClip reference_clip(const CreatureDef& c, const BvhSkeleton& clip, const std::string& name);

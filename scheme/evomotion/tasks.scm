@@ -54,6 +54,8 @@
             stand-fitness
             track-task
             track-fitness
+            track-progress
+            track-root-error
             track-style-points
             creature-clip-seconds
             default-operator-names
@@ -444,25 +446,39 @@ travel over the same time (horizontal X and Z); 1 when the clip does not travel.
               (* cz (- (vector-ref final 2) (vector-ref start 2))))
            (* len len)))))
 
+(define (track-root-error run)
+  "The horizontal distance in metres (X and Z) between where RUN's root ended and where the
+clip's root ended over the same time, both relative to the start."
+  (let ((final (run-final-position run))
+        (ref (run-reference-final-position run)))
+    (sqrt (+ (expt (- (vector-ref final 0) (vector-ref ref 0)) 2)
+             (expt (- (vector-ref final 2) (vector-ref ref 2)) 2)))))
+
 (define (track-fitness run phase)
   "track-task's fitness, in [0, 4]: the fraction of the episode survived (not falling) times
-the sum of a pose term, 2 (1 - E / 0.5) for a mean joint error E (run-pose-error, radians)
-clamped to [0, 2], and a progress term, 2 times the root's travel along the clip's as a
-fraction of the clip's over the same time, clamped to [0, 2] (docs/scheme.md, \"Tracking a
-clip\"). 0 for a failed run. PHASE is not used."
+the sum of a pose term, 2 exp(-E / 0.5) for a mean joint error E (run-pose-error, radians),
+and a root term, 2 (1 - D / S) clamped to [0, 2], for D the root's distance from where the
+clip's root ended (track-root-error) and S the clip's travel over the same time or half the
+figure's standing height, whichever is larger (docs/scheme.md, \"Tracking a clip\"). 0 for
+a failed run. PHASE is not used."
   (if (run-failed? run)
       0
-      (let ((survived (/ (exact->inexact (run-steps run)) (run-max-steps run)))
-            (pose (* 2.0 (max 0.0 (min 1.0 (- 1.0 (/ (run-pose-error run) 0.5))))))
-            (progress (* 2.0 (max 0.0 (min 1.0 (track-progress run))))))
-        (* survived (+ pose progress)))))
+      (let* ((survived (/ (exact->inexact (run-steps run)) (run-max-steps run)))
+             (start (run-start-position run))
+             (ref (run-reference-final-position run))
+             (travel (sqrt (+ (expt (- (vector-ref ref 0) (vector-ref start 0)) 2)
+                              (expt (- (vector-ref ref 2) (vector-ref start 2)) 2))))
+             (scale (max travel (* 0.5 (run-body-height run))))
+             (pose (* 2.0 (exp (- (/ (run-pose-error run) 0.5)))))
+             (root (* 2.0 (max 0.0 (- 1.0 (/ (track-root-error run) scale))))))
+        (* survived (+ pose root)))))
 
 (define track-style-points
   ;; track-task's style points: default-terms' failed, direction and early-exit penalties.
   (map (lambda (name) (cons name (lambda (run) (assq-ref (default-terms run) name))))
        '(failed direction early-exit)))
 
-(define*/checked (track-task clip #:key (creature #f) (limits #f) (seconds #f) (balance #t)
+(define*/checked (track-task clip #:key (creature #f) (limits #f) (seconds #f) (balance #t) (start 'clip)
                      (operators default-operator-names) (fitness track-fitness)
                      (style-points track-style-points) (phase gritz-phase) (settings '()))
   "A task to follow the BVH CLIP (a file) with a simulated figure: #:creature (default
@@ -470,13 +486,17 @@ clip\"). 0 for a failed run. PHASE is not used."
 the joints that differ). The creature gets the clip as its reference: the inputs \"phase\" and
 (ref AXIS JOINT) for every DOF give the clip's angles at the current time (a genome
 (ref z leftknee) plays the clip open loop), plus the balance sensors unless #:balance is #f.
+The figure starts in the clip's first frame as its joints can take it (#:start 'clip, the
+default; docs/sim.md, \"Reference clips\") or in its initial pose (#:start 'rest).
 The episode lasts #:seconds (default the clip's length, at most 22.5 s); constraints
 max-height, horizontal and fallen (the root below 0.4 of the standing height or 0.8 of the
 clip's lowest root height, whichever is lower; with the contact clause for a figure with feet); fitness track-fitness, style points track-style-points."
   (unless (string? clip) (raise-usage-error "track-task" "CLIP must be a BVH file name, not ~s" clip))
+  (unless (memq start '(clip rest))
+    (raise-usage-error "track-task" "#:start must be clip or rest, not ~s" start))
   (let* ((figure (or creature (bvh->creature clip #:limits limits)))
          (_ (unless (creature? figure) (raise-usage-error "track-task" "#:creature must be a creature, not ~s" figure)))
-         (tracked (%creature-with-clip figure clip))
+         (tracked (%creature-with-clip figure clip (eq? start 'clip)))
          (length-s (%creature-clip-seconds tracked))
          (secs (or seconds (min length-s 22.5)))
          (_ (unless (and (real? secs) (> secs 0))

@@ -415,10 +415,35 @@
            (run (simulate play track)))
       (test-equal "the open-loop player stands through the (still) clip" 56 (run-steps run))
       (test-assert "its pose error is small" (< (run-pose-error run) 0.05))
-      (test-assert "track-fitness rewards it" (> (track-fitness run 1) 3.0)))
+      (test-assert "track-fitness rewards it" (> (track-fitness run 1) 3.0))
+      (test-assert "its root stays where the clip's does" (< (track-root-error run) 0.05))
+      (test-approximate "track-fitness is the documented sum"
+        (* (/ (run-steps run) (run-max-steps run))
+           (+ (* 2 (exp (- (/ (run-pose-error run) 0.5))))
+              (* 2 (max 0 (- 1 (/ (track-root-error run) (* 0.5 (run-body-height run))))))))
+        (track-fitness run 1) 1e-12))
+    (let ((c (condition-of (lambda () (track-task clip #:limits (data-file "toe-rig.limits") #:start 'upright)))))
+      (test-equal "#:start must be clip or rest" 'evomotion-usage-error (car c))
+      (test-assert "names track-task" (string-contains (format #f "~a" c) "track-task")))
     (let ((c (condition-of (lambda () (track-task (data-file "thesis-sims.bvh")
                                                   #:creature (bvh->creature clip #:limits (data-file "toe-rig.limits")))))))
       (test-equal "a clip of another skeleton" 'evomotion-usage-error (car c))
       (test-assert "names the joints" (string-contains (format #f "~a" c) "L_Shin")))))
+
+(test-group "track-task starts in the clip's first frame (the shared mocap walk)"
+  (let* ((clip (string-append (getenv "EVO_SHARED_DATA") "/mocapbank-walk.bvh"))
+         (limits (data-file "mocapbank-walk.limits"))
+         (hold (lambda (task)
+                 (make-controller (map (lambda (d) (cons d (string->genome "0" (task-operators task))))
+                                       (task-dofs task))
+                                  #:creature (task-creature-name task))))
+         (error-after-one-step
+          (lambda (start)
+            (let ((task (track-task clip #:limits limits #:seconds 0.009 #:start start)))
+              (run-pose-error (simulate (hold task) task))))))
+    ;; The rest pose is 0.49 rad (mean per DOF) from the clip's first frame; the start pose is
+    ;; that frame within the stop margins.
+    (test-assert "#:start 'clip begins on the clip" (< (error-after-one-step 'clip) 0.02))
+    (test-assert "#:start 'rest begins in the rest pose" (> (error-after-one-step 'rest) 0.4))))
 
 (test-exit "tasks")

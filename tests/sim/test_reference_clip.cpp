@@ -123,3 +123,74 @@ TEST_CASE("reference clip: a clip of another skeleton is refused naming the join
   bad.reference.angles.pop_back();
   CHECK_THROWS_AS(validate(bad), evo::UsageError);
 }
+
+TEST_CASE("reference clip: an episode starts in the clip's first frame as the joints can take it", "[sim][reference]") {
+  TaskDef t = walk_task();
+  t.creature = toe_rig();
+  BvhSkeleton clip = toe_skeleton();
+  double* f0 = clip.motion.data();  // frame 0
+  f0[channel(clip, "L_Shin", 0)] = 30.0;
+  f0[channel(clip, "L_Thigh", 0)] = -40.0;  // a universal joint: both axes
+  f0[channel(clip, "L_Thigh", 2)] = 10.0;
+  f0[channel(clip, "L_Arm", 2)] = 60.0;
+  f0[channel(clip, "R_Shin", 0)] = 170.0;  // past the knee's stop: the start is clamped inside it
+  f0[channel(clip, "Torso", 1)] = 20.0;    // the root turns
+  t.creature.reference = reference_clip(t.creature, clip, "start");
+  const ReferenceClip& r = t.creature.reference;
+  REQUIRE(r.start_position.size() == t.creature.bodies.size());
+  REQUIRE(r.start_orientation.size() == t.creature.bodies.size());
+  validate(t.creature);
+  t.world.solver = WorldDef::Solver::QuickStep;
+  t.episode.max_steps = 2;
+  t.episode.inactivity_on = false;
+  for (const DofDef& d : t.creature.dofs) {
+    const JointDef& j = t.creature.joints[static_cast<size_t>(d.joint)];
+    t.episode.trace.push_back("(angle " + j.axis_label[d.axis] + " " + j.name + ")");
+  }
+  const RunRecord run = run_episode(t, sim_test::constant_controller(t.creature, 0.0));
+  const CreatureDef& c = t.creature;
+  int clamped = 0;
+  for (size_t d = 0; d < c.dofs.size(); ++d) {
+    const JointDef& j = c.joints[static_cast<size_t>(c.dofs[d].joint)];
+    const int ax = c.dofs[d].axis;
+    const double want = std::min(j.hi[ax] - c.stop_margin, std::max(j.lo[ax] + c.stop_margin, r.angles[d]));
+    INFO("dof " << c.dofs[d].name << ": clip " << r.angles[d]);
+    CHECK(run.traces[d].values[0] == Approx(want).margin(1e-6));  // what the sensor reads at the start
+    if (std::fabs(want - r.angles[d]) > 0.1) ++clamped;  // more than the stop margin (a rest angle at a stop)
+  }
+  CHECK(clamped == 1);  // the right knee, 170 degrees
+  CHECK(std::fabs(r.angles[static_cast<size_t>(c.dof_index("l_shin-x"))]) == Approx(30.0 * 3.14159265358979323846 / 180));
+  // The figure is lifted so that its lowest box corner is where the initial pose's is.
+  auto lowest = [&](bool start) {
+    double low = 1e300;
+    for (size_t i = 0; i < c.bodies.size(); ++i) {
+      const BodyDef& b = c.bodies[i];
+      const Quat q = start ? r.start_orientation[i] : b.orientation;
+      const Vec3 o = start ? r.start_position[i] : b.position;
+      for (int k = 0; k < 8; ++k) {
+        const double h[3] = {(k & 1 ? 0.5 : -0.5) * b.size.x, (k & 2 ? 0.5 : -0.5) * b.size.y,
+                             (k & 4 ? 0.5 : -0.5) * b.size.z};
+        // y of q * h * q^-1
+        const double vx = h[0], vy = h[1], vz = h[2];
+        const double tx = 2 * (q.y * vz - q.z * vy), ty = 2 * (q.z * vx - q.x * vz), tz = 2 * (q.x * vy - q.y * vx);
+        low = std::min(low, o.y + vy + q.w * ty + (q.z * tx - q.x * tz));
+      }
+    }
+    return low;
+  };
+  CHECK(lowest(true) == Approx(lowest(false)).margin(1e-9));
+  CHECK(r.start_position[static_cast<size_t>(c.root)].y != c.bodies[static_cast<size_t>(c.root)].position.y);
+  // Cleared, the episode starts in the initial pose again: every angle reads 0.
+  TaskDef rest = t;
+  rest.creature.reference.start_position.clear();
+  rest.creature.reference.start_orientation.clear();
+  const RunRecord held = run_episode(rest, sim_test::constant_controller(rest.creature, 0.0));
+  for (const Trace& tr : held.traces) CHECK(tr.values[0] == Approx(0.0).margin(1e-9));
+  // The start travels on the wire; a start pose of the wrong size does not validate.
+  std::string bytes;
+  encode(bytes, t);
+  CHECK(run_episode(decode_task(bytes), sim_test::constant_controller(t.creature, 0.0)) == run);
+  CreatureDef bad = t.creature;
+  bad.reference.start_orientation.pop_back();
+  CHECK_THROWS_WITH(validate(bad), Contains("one position and one orientation per body"));
+}
