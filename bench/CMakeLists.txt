@@ -6,13 +6,14 @@ if(TARGET evo_sim)
   add_executable(bench-sim bench_sim.cpp)
   target_link_libraries(bench-sim PRIVATE evo_sim Threads::Threads)
 endif()
-if(TARGET evo_sim AND EXISTS ${CMAKE_CURRENT_SOURCE_DIR}/humanoid.cpp)
-  add_executable(bench-humanoid humanoid.cpp)
+if(TARGET evo_sim)
+  add_executable(bench-humanoid bench_humanoid.cpp)
   target_link_libraries(bench-humanoid PRIVATE evo_sim)
 endif()
 # The one test of the benchmarks: they run and print well-formed lines (never a timing check).
-if(EVO_BUILD_TESTS AND TARGET bench-sim)
+if(EVO_BUILD_TESTS AND TARGET bench-sim AND TARGET bench-humanoid)
   add_test(NAME "bench: programs print well-formed name: value unit lines"
            COMMAND bash ${CMAKE_SOURCE_DIR}/tests/bench/test_bench_output.sh
-                   $<TARGET_FILE:bench-interp> $<TARGET_FILE:bench-sim>)
+                   $<TARGET_FILE:bench-interp> $<TARGET_FILE:bench-sim> $<TARGET_FILE:bench-humanoid>
+                   ${CMAKE_SOURCE_DIR}/tests/data)
 endif()

@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# tests/bench/test_bench_output.sh BENCH-INTERP BENCH-SIM: the benchmark programs run on a tiny
+# tests/bench/test_bench_output.sh BENCH-INTERP BENCH-SIM BENCH-HUMANOID DATA: the benchmark programs run on a tiny
 # workload and print only well-formed `name: value unit` lines; every spread has its four lines
 # with min <= median <= max and the repetition count asked for; a bad option is refused with
 # status 2 and a message naming it. Checks the output's form, never a timing.
 set -euo pipefail
-interp=$1 sim=$2
+interp=$1 sim=$2 humanoid=$3 data=$4
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
 # check NAME REPS: checks the output in $out of program NAME run with REPS repetitions.
@@ -64,4 +64,17 @@ set +e
 set -e
 [ "$status" -eq 2 ] || fail "bench-sim --creature MISSING exited with $status, not 2"
 grep -q "missing.bvh" "$dir/err" || fail "bench-sim --creature MISSING: the message does not name the file: $(cat "$dir/err")"
+# bench-humanoid on the hand-made toe rig: every line, the solver options' and the pushes'
+# included, is a `name: value unit` line.
+"$humanoid" "$data/toe-rig.bvh" "$data/toe-rig.limits" --steps 5 --rounds 1 --quick 40:1.3:1e-5:1 --quick step \
+    --push-fractions 0.2,0.33 >"$out" 2>"$dir/err" || fail "bench-humanoid exited with $?: $(cat "$dir/err")"
+awk '!/^[a-z][a-z0-9_]*: -?[0-9][^ ]* [^ ]+$/ { printf "FAIL: bench-humanoid: not a `name: value unit` line: %s\n", $0; bad = 1 }
+     END { if (NR < 20) { printf "FAIL: bench-humanoid printed only %d lines\n", NR; bad = 1 }; exit bad }' "$out" ||
+  fail "bench-humanoid output is malformed (above)"
+grep -q '^push_force_quick40_w1p3_cfm1em05_nf1_0p33: [0-9]* N$' "$out" || fail "bench-humanoid: no push_force line for 0.33"
+set +e
+"$humanoid" --nonsense >"$out" 2>"$dir/err"; status=$?
+set -e
+[ "$status" -eq 2 ] || fail "bench-humanoid --nonsense exited with $status, not 2"
+grep -q -- "--nonsense" "$dir/err" || fail "bench-humanoid --nonsense: the message does not name it: $(cat "$dir/err")"
 echo "bench output well-formed"

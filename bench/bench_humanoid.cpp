@@ -96,6 +96,16 @@ TaskDef stand_task(const CreatureDef& c, const Config& k) {
   return t;
 }
 
+// A number as part of a figure's name (which takes [a-z0-9_] only): "1.3" is "1p3", "1e-05"
+// is "1em05".
+std::string number_name(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%g", v);
+  std::string out;
+  for (const char* c = b; *c; ++c) out += *c == '.' ? std::string("p") : *c == '-' ? std::string("m") : *c == '+' ? std::string() : std::string(1, *c);
+  return out;
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -137,9 +147,8 @@ int main(int argc, char** argv) {
                      argv[i]);
         return 2;
       }
-      char name[96];
-      std::snprintf(name, sizeof name, "quick%d_w%g_cfm%g_nf%d", k.iterations, k.w, k.cfm, k.nonfoot);
-      k.name = name;
+      k.name = "quick" + std::to_string(k.iterations) + "_w" + number_name(k.w) + "_cfm" + number_name(k.cfm) + "_nf" +
+               std::to_string(k.nonfoot);
       quick.push_back(k);
     }
     else if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc) rounds = std::atoi(argv[++i]);
@@ -215,15 +224,16 @@ int main(int argc, char** argv) {
     std::printf("ratio_humanoid_sims_%s: %.1f x\n", k.name.c_str(), us / sims_us);
     std::printf("cpu_ratio_humanoid_sims_%s: %.1f x\n", k.name.c_str(), cpu / sims_cpu);
     std::printf("stand_root_drop_%s: %.4f m\n", k.name.c_str(), rec.start_pos.y - rec.final_pos.y);
-    std::printf("stand_exit_%s: %d (%s after %d steps)\n", k.name.c_str(), rec.exit == ExitReason::Completed ? 1 : 0,
-                std::string(exit_reason_name(rec.exit)).c_str(), rec.steps);
+    std::printf("stand_completed_%s: %d flag\n", k.name.c_str(), rec.exit == ExitReason::Completed ? 1 : 0);
+    std::printf("stand_steps_%s: %d steps\n", k.name.c_str(), rec.steps);
 
     // Drop: 0.3 m above the ground, holding the rest pose, 300 steps.
     TaskDef d = stand_task(human, k);
     d.episode.max_steps = 300;
     d.scene.creature_offset.y = 0.3;
     const RunRecord dr = run_episode(d, zero);
-    std::printf("drop_settle_%s: %.4f m (rest %.4f)\n", k.name.c_str(), dr.final_pos.y, rec.start_pos.y);
+    std::printf("drop_settle_%s: %.4f m\n", k.name.c_str(), dr.final_pos.y);
+    std::printf("rest_root_height_%s: %.4f m\n", k.name.c_str(), rec.start_pos.y);
 
     // Pushes: fractions of the figure's weight, as stand-task gives them.
     for (double f : push_fractions) {
@@ -233,8 +243,10 @@ int main(int argc, char** argv) {
       u.episode.push_duration = 0.2;
       u.episode.push_seed = 1;
       const RunRecord ur = run_episode(u, zero);
-      std::printf("push_steps_%s_%g: %d steps (%s, %.0f N)\n", k.name.c_str(), f, ur.steps,
-                  std::string(exit_reason_name(ur.exit)).c_str(), u.episode.push_force);
+      std::printf("push_steps_%s_%s: %d steps\n", k.name.c_str(), number_name(f).c_str(), ur.steps);
+      std::printf("push_completed_%s_%s: %d flag\n", k.name.c_str(), number_name(f).c_str(),
+                  ur.exit == ExitReason::Completed ? 1 : 0);
+      std::printf("push_force_%s_%s: %.0f N\n", k.name.c_str(), number_name(f).c_str(), u.episode.push_force);
     }
 
     // Passive fall: motors off, 300 steps; mechanical energy from the frames.
@@ -246,8 +258,9 @@ int main(int argc, char** argv) {
     {
       const double c0 = thread_seconds();
       const RunRecord pr = run_episode(p, zero, &sink);
-      std::printf("cpu_us_per_step_fallen_%s: %.2f us (lying on the ground after a passive fall, %d steps)\n",
-                  k.name.c_str(), (thread_seconds() - c0) * 1e6 / pr.steps, pr.steps);
+      // Lying on the ground after a passive fall.
+      std::printf("cpu_us_per_step_fallen_%s: %.2f us\n", k.name.c_str(), (thread_seconds() - c0) * 1e6 / pr.steps);
+      std::printf("fallen_steps_%s: %d steps\n", k.name.c_str(), pr.steps);
     }
     const double dt = p.world.step;
     auto energy = [&](size_t f) {
@@ -265,8 +278,8 @@ int main(int argc, char** argv) {
     double gain = 0;
     for (size_t f = 2; f + 1 < sink.frames.size(); ++f) gain = std::max(gain, energy(f) - e0);
     const double scale = mass * 9.81 * human.standing_height();
-    std::printf("fall_energy_gain_%s: %.4f of m g h (final %.3f)\n", k.name.c_str(), gain / scale,
-                (energy(sink.frames.size() - 2) - e0) / scale);
+    std::printf("fall_energy_gain_%s: %.4f mgh\n", k.name.c_str(), gain / scale);
+    std::printf("fall_energy_final_%s: %.3f mgh\n", k.name.c_str(), (energy(sink.frames.size() - 2) - e0) / scale);
     std::fflush(stdout);
   }
   return 0;
