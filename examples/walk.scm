@@ -4,10 +4,14 @@
 ;;;
 ;;;   build/bin/evomotion examples/walk.scm [--pop N] [--generations N] [--seed N]
 ;;;                                         [--max-steps N] [--threads N] [--out DIR]
-;;;                                         [--bvh FILE [--limits FILE]]
+;;;                                         [--bvh FILE [--limits FILE] [--fallen F|off]]
 ;;;
 ;;; With --bvh the figure is that BVH file's (bvh->creature, with the limits sidecar if given)
-;;; instead of the Sims creature, on the same task (its scales: docs/sim.md, "Scales of a figure").
+;;; instead of the Sims creature, on the same task (its scales: docs/sim.md, "Scales of a figure"),
+;;; plus the fallen exit walk-task leaves off: the run ends when the root drops below F (default
+;;; 0.4) of the standing height or, for a figure with feet, a body other than a foot touches the
+;;; ground, so that a figure cannot crawl or lie its way to a score (--fallen off: walk-task as
+;;; it is).
 ;;; The defaults are small, so that `make run' finishes in well under two minutes on two
 ;;; cores; the thesis's own run is --pop 500 --generations 50. Writes DIR/best.gp, best.bvh,
 ;;; stats.tsv and DIR/checkpoints/ (resume it with (resume "DIR/checkpoints")).
@@ -17,7 +21,7 @@
   (getopt-long (command-line)
                '((pop (value #t)) (generations (value #t)) (seed (value #t))
                  (max-steps (value #t)) (threads (value #t)) (out (value #t))
-                 (bvh (value #t)) (limits (value #t)))))
+                 (bvh (value #t)) (limits (value #t)) (fallen (value #t)))))
 
 (define (number-option name default)
   (let ((v (option-ref options name #f)))
@@ -29,10 +33,24 @@
 (when (and (option-ref options 'limits #f) (not bvh))
   (format (current-error-port) "walk.scm: --limits needs --bvh FILE~%")
   (exit 2))
+(when (and (option-ref options 'fallen #f) (not bvh))
+  (format (current-error-port) "walk.scm: --fallen needs --bvh FILE~%")
+  (exit 2))
+(define fallen
+  (let ((v (option-ref options 'fallen "0.4")))
+    (cond ((string=? v "off") #f)
+          ((let ((f (string->number v))) (and f (real? f) (> f 0) (<= f 1) f)) => (lambda (f) f))
+          (else (format (current-error-port) "walk.scm: --fallen expects a fraction in (0, 1] or off, not ~s~%" v)
+                (exit 2)))))
 (define task
   (if bvh
-      (task-with walk-task #:max-steps (number-option 'max-steps 2500)
-                 #:creature (bvh->creature bvh #:limits (option-ref options 'limits #f)))
+      (let ((figure (bvh->creature bvh #:limits (option-ref options 'limits #f))))
+        (task-with walk-task #:max-steps (number-option 'max-steps 2500) #:creature figure
+                   #:settings (if fallen
+                                  (if (null? (creature-feet figure))
+                                      `((fallen . ,fallen))
+                                      `((fallen ,fallen contact)))
+                                  '())))
       (task-with walk-task #:max-steps (number-option 'max-steps 2500))))
 
 (define result

@@ -177,7 +177,6 @@ part of 'all."
   (cond ((eq? constraints 'all)
          (append constraint-defaults (map (lambda (c) (cons (car c) #f)) extra-constraint-defaults)))
         ((eq? constraints 'none) (map (lambda (c) (cons (car c) #f)) known))
-        ((eq? constraints 'none) (map (lambda (c) (cons (car c) #f)) constraint-defaults))
         ((list? constraints)
          (let ((given (map (lambda (item)
                              (let ((name (if (pair? item) (car item) item)))
