@@ -1,8 +1,8 @@
 ;;; examples/track.scm: a figure follows its BVH clip (track-task, docs/scheme.md "Standing
 ;;; and tracking"). Generation 0 is seeded with the open-loop controller that plays the clip
-;;; ((ref AXIS JOINT) on every DOF), which follows closely but cannot balance, and with the one
-;;; that holds the initial pose (every genome 0), which stands but does not follow; evolution
-;;; mixes and extends them. The best run is exported as BVH
+;;; ((ref AXIS JOINT) on every DOF), which follows closely but cannot balance, the same with room
+;;; for feedback ((+ (ref AXIS JOINT) 0)), and the one that holds the initial pose (every genome
+;;; 0), which stands but does not follow; evolution mixes and extends them. The best run is exported as BVH
 ;;; for the clip's skeleton, to lay next to the source clip in Blender.
 ;;;
 ;;;   build/bin/evomotion examples/track.scm --bvh FILE [--limits FILE] [--seconds S] [--pop N]
@@ -38,6 +38,15 @@
                         (task-dofs task))
                    #:creature (task-creature-name task)))
 
+;; The player with room for feedback: (+ (ref AXIS JOINT) 0) on every DOF, so that crossover and
+;; mutation can replace the 0 with a correction and keep the clip.
+(define player+
+  (make-controller (map (lambda (dof)
+                          (cons dof (string->genome (format #f "(+ ~a 0)" (input->string (ref-input dof)))
+                                                    (task-operators task))))
+                        (task-dofs task))
+                   #:creature (task-creature-name task)))
+
 ;; Holding the initial pose: every genome 0. It does not follow the clip, but it stands.
 (define hold
   (make-controller (map (lambda (dof) (cons dof (string->genome "0" (task-operators task)))) (task-dofs task))
@@ -47,6 +56,10 @@
 (format #t "open loop: ~,2f s of ~,2f, ended ~a, mean joint error ~,4f rad~%"
         (* 0.009 (run-steps open-loop)) (* 0.009 (run-max-steps open-loop)) (run-exit-reason open-loop)
         (run-pose-error open-loop))
+(let ((still (simulate hold task)))
+  (format #t "holding still: ~,2f s of ~,2f, ended ~a, mean joint error ~,4f rad~%"
+          (* 0.009 (run-steps still)) (* 0.009 (run-max-steps still)) (run-exit-reason still)
+          (run-pose-error still)))
 
 (define result
   (evolve task
@@ -54,7 +67,7 @@
           #:generations (number-option 'generations 10)
           #:seed (number-option 'seed 1)
           #:threads (number-option 'threads 0)
-          #:seeds (list player hold)
+          #:seeds (list player player+ hold)
           #:checkpoint (string-append out "/checkpoints")
           #:out out))
 
@@ -63,7 +76,7 @@
   (exit 130))
 
 (let ((run (result-best-run result)))
-  (format #t "best fitness ~,4f: ~,2f s of ~,2f, ended ~a, mean joint error ~,4f rad, travel ~a (clip ~a), replay hash ~a~%"
+  (format #t "best fitness ~,4f: ~,2f s of ~,2f, ended ~a, mean joint error ~,4f rad, root ~,3f m from the clip's, travel ~,1f% of the clip's along its direction, final position ~a (clip ~a), replay hash ~a~%"
           (result-best-fitness result) (* 0.009 (run-steps run)) (* 0.009 (run-max-steps run))
-          (run-exit-reason run) (run-pose-error run) (run-final-position run)
-          (run-reference-final-position run) (run-trajectory-hash run)))
+          (run-exit-reason run) (run-pose-error run) (track-root-error run) (* 100 (track-progress run))
+          (run-final-position run) (run-reference-final-position run) (run-trajectory-hash run)))
