@@ -6,7 +6,9 @@
 ;;; for the clip's skeleton, to lay next to the source clip in Blender.
 ;;;
 ;;;   build/bin/evomotion examples/track.scm --bvh FILE [--limits FILE] [--seconds S] [--pop N]
-;;;                       [--generations N] [--seed N] [--threads N] [--out DIR]
+;;;                       [--generations N] [--seed N] [--threads N] [--out DIR] [--start clip|rest]
+;;;
+;;; --start: where the figure starts, the clip's first frame (the default) or its initial pose.
 ;;;
 ;;; E.g. --bvh ../shared/data/mocapbank-walk.bvh --limits tests/data/mocapbank-walk.limits.
 (use-modules (evomotion) (ice-9 getopt-long) (ice-9 format) (srfi srfi-1))
@@ -14,7 +16,8 @@
 (define options
   (getopt-long (command-line)
                '((bvh (value #t)) (limits (value #t)) (seconds (value #t)) (pop (value #t))
-                 (generations (value #t)) (seed (value #t)) (threads (value #t)) (out (value #t)))))
+                 (generations (value #t)) (seed (value #t)) (threads (value #t)) (out (value #t))
+                 (start (value #t)))))
 
 (define (number-option name default)
   (let ((v (option-ref options name #f)))
@@ -25,7 +28,12 @@
   (format (current-error-port) "track.scm: --bvh FILE is required~%")
   (exit 2))
 (define out (option-ref options 'out "out/track"))
-(define task (track-task bvh #:limits (option-ref options 'limits #f) #:seconds (number-option 'seconds #f)))
+(define start (string->symbol (option-ref options 'start "clip")))
+(unless (memq start '(clip rest))
+  (format (current-error-port) "track.scm: --start expects clip or rest, not ~a~%" start)
+  (exit 2))
+(define task (track-task bvh #:limits (option-ref options 'limits #f) #:seconds (number-option 'seconds #f)
+                         #:start start))
 
 ;; The open-loop player: every DOF's genome is its (ref AXIS JOINT) input.
 (define (ref-input dof)
