@@ -26,6 +26,28 @@
                                          (lambda () (set! r (resume (string-append out "/checkpoints")))))
                                        r)))))
 
+;; walk.scm --bvh adds the fallen exit (with the contact clause: the toe rig has feet) unless
+;; --fallen off; its value is checked before any work.
+(for-each
+ (lambda (fallen want)
+   (let* ((out (temp-file "walk-bvh"))
+          (r (apply example "walk.scm" "--bvh" (data-file "toe-rig.bvh") "--limits" (data-file "toe-rig.limits")
+                    "--pop" "6" "--generations" "1" "--max-steps" "60" "--threads" "1" "--out" out
+                    (if fallen (list "--fallen" fallen) '()))))
+     (test-equal (format #f "walk.scm --bvh --fallen ~a succeeds" fallen) 0 (car r))
+     ;; The controller's metadata records the settings that differ from walk-task's.
+     (let ((text (call-with-input-file (string-append out "/best.gp") get-string-all)))
+       (if want
+           (test-assert (format #f "walk.scm --bvh --fallen ~a: the run's fallen setting is ~a" fallen want)
+             (string-contains text want))
+           (test-assert "walk.scm --bvh --fallen off: walk-task's own (no fallen exit)"
+             (and (string-contains text "(task-settings") (not (string-contains text "(fallen"))))))))
+ '(#f "0.5" "off")
+ '("(fallen (list 0.4 contact))" "(fallen (list 0.5 contact))" #f))
+(let ((r (example "walk.scm" "--bvh" (data-file "toe-rig.bvh") "--fallen" "2")))
+  (test-equal "walk.scm --fallen 2 is refused" 2 (car r))
+  (test-assert "naming the option" (string-contains (cdr r) "--fallen expects a fraction")))
+
 (for-each
  (lambda (name extra)
    (let* ((out (temp-file name))
