@@ -1,5 +1,5 @@
 ;;; examples/stand.scm: a BVH figure learns to stay upright for 22.5 s while seeded random
-;;; pushes hit its root (stand-task, docs/scheme.md "Standing and tracking").
+;;; pushes hit its root (stand-task, docs/scheme.md "Tasks").
 ;;;
 ;;;   build/bin/evomotion examples/stand.scm --bvh FILE [--limits FILE] [--push N] [--interval S]
 ;;;                       [--push-seed N] [--pop N] [--generations N] [--seed N] [--max-steps N]

@@ -1,5 +1,5 @@
-;;; examples/track.scm: a figure follows its BVH clip (track-task, docs/scheme.md "Standing
-;;; and tracking"). Generation 0 is seeded with the open-loop controller that plays the clip
+;;; examples/track.scm: a figure follows its BVH clip (track-task, docs/scheme.md "Tasks").
+;;; Generation 0 is seeded with the open-loop controller that plays the clip
 ;;; ((ref AXIS JOINT) on every DOF), which follows closely but cannot balance, the same with room
 ;;; for feedback ((+ (ref AXIS JOINT) 0)), and the one that holds the initial pose (every genome
 ;;; 0), which stands but does not follow; evolution mixes and extends them. The best run is exported as BVH

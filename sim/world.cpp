@@ -77,7 +77,8 @@ const bool g_print_messages = std::getenv("EVO_ODE_MESSAGES") != nullptr;
 
 // ODE calls this for non-fatal messages, e.g. "LCP internal error, s <= 0", which dWorldStep's
 // Dantzig solver reports for a degenerate pivot with finite friction and then carries on. They
-// are counted, not printed (docs/sim.md, "ODE messages"), unless EVO_ODE_MESSAGES is set.
+// are counted, not printed (docs/tuning.md, the LCP note at the end of "Measurements"),
+// unless EVO_ODE_MESSAGES is set.
 void ode_message(int errnum, const char* msg, va_list ap) {
   ++t_messages;
   g_messages.fetch_add(1, std::memory_order_relaxed);

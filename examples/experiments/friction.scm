@@ -1,5 +1,5 @@
 ;;; examples/experiments/friction.scm: how far a hand-written gait travels under the thesis's
-;;; physics (docs/tuning.md, "Friction").
+;;; physics (docs/tuning.md, "Measurements").
 ;;;
 ;;;   build/bin/evomotion examples/experiments/friction.scm
 ;;;

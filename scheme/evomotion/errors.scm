@@ -111,7 +111,7 @@ MESSAGE formatted by `format' with ARGS."
   (throw 'evomotion-usage-error subr "~A" (list (apply format #f message args)) #f))
 
 ;;; Argument checks for the public procedures: they name the procedure, the bad value and what
-;;; is accepted (docs/scheme.md, "Errors").
+;;; is accepted (docs/scheme.md, "Conditions").
 
 (define keyword-cache (make-weak-key-hash-table))
 

@@ -408,7 +408,7 @@ with status 130. #:view #t shows each generation's best in the live viewer windo
 run goes on; closing the window does not stop the run. #:edits is a list of run edits
 ((GENERATION KEY VALUE) ...), as a live run records them (run-edits; docs/laboratory.md, \"Live
 runs\"), applied at their generations: the replay of a run steered live."
-  ;; Every argument is checked before any work (docs/scheme.md, "Errors").
+  ;; Every argument is checked before any work (docs/scheme.md, "Conditions").
   (check-keywords "evolve" evolve keywords)
   (require-argument "evolve" (task? task) "the first argument must be a task" task)
   (check-breeding "evolve" breeding)

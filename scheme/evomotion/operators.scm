@@ -87,7 +87,7 @@ e.g. (creature-inputs 'sims). An unknown name raises an evomotion-usage-error."
 (define thesis-operators (%thesis-operators (%creature-inputs "sims")))
 
 ;; evomotion's default operator set, walk-task's and balance-task's: the thesis's plus sin and
-;; cos (docs/tuning.md, "Operators"), constants in [-5, 5], over the Sims creature's inputs.
+;; cos (docs/tuning.md, its first table), constants in [-5, 5], over the Sims creature's inputs.
 (define default-operators
   (operator-set '(+ - * / abs iflz > < sin cos) #:inputs (%creature-inputs "sims")))
 

@@ -255,7 +255,7 @@ another task."
 (define default-operator-names
   ;; The primitives of make-task's default operator set: the thesis's (appendix E) plus sin
   ;; and cos, which give evolution an oscillator of the time input in one node
-  ;; (docs/tuning.md, "Operators").
+  ;; (docs/tuning.md, its first table).
   '(+ - * / abs iflz > < sin cos))
 
 (define thesis-operator-names
@@ -458,7 +458,7 @@ clip's root ended over the same time, both relative to the start."
 the sum of a pose term, 2 exp(-E / 0.5) for a mean joint error E (run-pose-error, radians),
 and a root term, 2 (1 - D / S) clamped to [0, 2], for D the root's distance from where the
 clip's root ended (track-root-error) and S the clip's travel over the same time or half the
-figure's standing height, whichever is larger (docs/scheme.md, \"Tracking a clip\"). 0 for
+figure's standing height, whichever is larger (docs/scheme.md, \"Tasks\"). 0 for
 a failed run. PHASE is not used."
   (if (run-failed? run)
       0
