@@ -102,7 +102,11 @@ std::string number_name(double v) {
   char b[32];
   std::snprintf(b, sizeof b, "%g", v);
   std::string out;
-  for (const char* c = b; *c; ++c) out += *c == '.' ? std::string("p") : *c == '-' ? std::string("m") : *c == '+' ? std::string() : std::string(1, *c);
+  for (const char* c = b; *c; ++c) {
+    if (*c == '.') out += 'p';
+    else if (*c == '-') out += 'm';
+    else if (*c != '+') out += *c;
+  }
   return out;
 }
 

@@ -37,9 +37,10 @@
   (format (current-error-port) "walk.scm: --fallen needs --bvh FILE~%")
   (exit 2))
 (define fallen
-  (let ((v (option-ref options 'fallen "0.4")))
+  (let* ((v (option-ref options 'fallen "0.4"))
+         (f (string->number v)))
     (cond ((string=? v "off") #f)
-          ((let ((f (string->number v))) (and f (real? f) (> f 0) (<= f 1) f)) => (lambda (f) f))
+          ((and f (real? f) (> f 0) (<= f 1)) f)
           (else (format (current-error-port) "walk.scm: --fallen expects a fraction in (0, 1] or off, not ~s~%" v)
                 (exit 2)))))
 (define task

@@ -38,4 +38,8 @@ std::vector<Channel> resolve_trace(const CreatureDef& c, const std::vector<std::
 /// dofs.size() angles per pose. Builds one ODE world (sim/episode.cpp).
 std::vector<double> posed_dof_angles(const CreatureDef& c, std::span<const Quat> orientations);
 
+/// The lowest Y of any corner of body `b`'s box with its centre at `centre` and turned to
+/// `orientation` (world); defined in sim/creature.cpp.
+double lowest_corner(const BodyDef& b, Vec3 centre, const Quat& orientation);
+
 }  // namespace evo::sim::detail

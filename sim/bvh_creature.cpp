@@ -8,6 +8,7 @@
 #include <set>
 #include <string>
 
+#include "sim/binding.hpp"
 #include "sim/sim.hpp"
 
 namespace evo::sim {
@@ -56,12 +57,6 @@ Quat along(Vec3 d) {
   X = mul(X, 1.0 / norm(X));
   Vec3 Z = cross(X, d);
   return matrix_quat(X, d, Z);
-}
-
-Vec3 rotate(const Quat& q, Vec3 v) {
-  const Vec3 u{q.x, q.y, q.z};
-  const Vec3 t = mul(cross(u, v), 2.0);
-  return add(add(v, mul(t, q.w)), cross(u, t));
 }
 
 // Creature names: lower case; whitespace, parentheses, ';' and '"' become '_'.
@@ -423,12 +418,7 @@ void set_motor_strength(CreatureDef& c, const std::vector<unsigned char>& foot,
 /// the origin).
 void place_on_ground(CreatureDef& c, double lift) {
   double lowest = INFINITY;
-  for (const BodyDef& b : c.bodies)
-    for (int corner = 0; corner < 8; ++corner) {
-      const Vec3 h{(corner & 1 ? 0.5 : -0.5) * b.size.x, (corner & 2 ? 0.5 : -0.5) * b.size.y,
-                   (corner & 4 ? 0.5 : -0.5) * b.size.z};
-      lowest = std::min(lowest, add(b.position, rotate(b.orientation, h)).y);
-    }
+  for (const BodyDef& b : c.bodies) lowest = std::min(lowest, detail::lowest_corner(b, b.position, b.orientation));
   const Vec3 shift{0, lift - lowest, 0};
   for (BodyDef& b : c.bodies) {
     b.position = add(b.position, shift);

@@ -8,6 +8,7 @@
 #include <utility>
 #include <vector>
 
+#include "sim/binding.hpp"
 #include "sim/checks.hpp"
 #include "sim/sim.hpp"
 
@@ -160,6 +161,20 @@ void rest_bounds(const CreatureDef& c, Vec3* lo, Vec3* hi) {
 }
 
 }  // namespace
+
+namespace detail {
+
+double lowest_corner(const BodyDef& b, Vec3 centre, const Quat& orientation) {
+  double low = INFINITY;
+  for (int corner = 0; corner < 8; ++corner) {
+    const Vec3 h{(corner & 1 ? 0.5 : -0.5) * b.size.x, (corner & 2 ? 0.5 : -0.5) * b.size.y,
+                 (corner & 4 ? 0.5 : -0.5) * b.size.z};
+    low = std::min(low, centre.y + rotate(orientation, h).y);
+  }
+  return low;
+}
+
+}  // namespace detail
 
 double CreatureDef::standing_height() const {
   Vec3 lo, hi;

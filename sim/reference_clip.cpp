@@ -41,9 +41,9 @@ void start_pose(const CreatureDef& c, const Quat& turn, const double* angles, Re
   for (size_t d = 0; d < c.dofs.size(); ++d) {
     const DofDef& dof = c.dofs[d];
     const JointDef& j = c.joints[static_cast<size_t>(dof.joint)];
-    const double lo = j.lo[dof.axis] + c.stop_margin, hi = j.hi[dof.axis] - c.stop_margin;
+    // The motors' own clamp: inside the stops by stop_margin.
     theta[2 * static_cast<size_t>(dof.joint) + static_cast<size_t>(dof.axis)] =
-        lo > hi ? 0.5 * (lo + hi) : std::min(hi, std::max(lo, angles[d]));
+        detail::target_angle(angles[d], j.lo[dof.axis], j.hi[dof.axis], c.stop_margin);
   }
   std::vector<Quat> turned(nb);  // each body's rotation from its initial orientation
   std::vector<Vec3> centre(nb);
@@ -81,15 +81,11 @@ void start_pose(const CreatureDef& c, const Quat& turn, const double* angles, Re
   }
   // Lift (or lower) the figure so that its lowest box corner is where the initial pose's is.
   auto lowest = [&](bool posed) {
-    double low = 1e300;
+    double low = INFINITY;
     for (size_t i = 0; i < nb; ++i) {
       const BodyDef& b = c.bodies[i];
-      const Quat q = posed ? qmul(turned[i], b.orientation) : b.orientation;
-      const Vec3 o = posed ? centre[i] : b.position;
-      for (int k = 0; k < 8; ++k) {
-        const Vec3 h{(k & 1 ? 0.5 : -0.5) * b.size.x, (k & 2 ? 0.5 : -0.5) * b.size.y, (k & 4 ? 0.5 : -0.5) * b.size.z};
-        low = std::min(low, add(o, rotate(q, h)).y);
-      }
+      low = std::min(low, posed ? detail::lowest_corner(b, centre[i], qmul(turned[i], b.orientation))
+                                : detail::lowest_corner(b, b.position, b.orientation));
     }
     return low;
   };

@@ -430,20 +430,26 @@ minimum over the run of the root's up axis dotted with world Y, when positive (s
   "The length in seconds of CREATURE's reference clip (a track-task's creature), or #f."
   (%creature-clip-seconds creature))
 
+(define (clip-displacement run)
+  "The clip's root displacement over RUN's time, horizontal: (DX . DZ) in metres."
+  (let ((start (run-start-position run))
+        (ref (run-reference-final-position run)))
+    (cons (- (vector-ref ref 0) (vector-ref start 0)) (- (vector-ref ref 2) (vector-ref start 2)))))
+
 (define (track-progress run)
   "The root's travel over RUN along the clip's travel direction, as a fraction of the clip's
 travel over the same time (horizontal X and Z); 1 when the clip does not travel."
   (let* ((start (run-start-position run))
          (final (run-final-position run))
-         (ref (run-reference-final-position run))
-         (cx (- (vector-ref ref 0) (vector-ref start 0)))
-         (cz (- (vector-ref ref 2) (vector-ref start 2)))
-         (len (sqrt (+ (* cx cx) (* cz cz)))))
-    (if (< len 1e-6)
+         (clip (clip-displacement run))
+         (cx (car clip))
+         (cz (cdr clip))
+         (len2 (+ (* cx cx) (* cz cz))))
+    (if (< len2 1e-12)
         1.0
         (/ (+ (* cx (- (vector-ref final 0) (vector-ref start 0)))
               (* cz (- (vector-ref final 2) (vector-ref start 2))))
-           (* len len)))))
+           len2))))
 
 (define (track-root-error run)
   "The horizontal distance in metres (X and Z) between where RUN's root ended and where the
@@ -463,10 +469,8 @@ a failed run. PHASE is not used."
   (if (run-failed? run)
       0
       (let* ((survived (/ (exact->inexact (run-steps run)) (run-max-steps run)))
-             (start (run-start-position run))
-             (ref (run-reference-final-position run))
-             (travel (sqrt (+ (expt (- (vector-ref ref 0) (vector-ref start 0)) 2)
-                              (expt (- (vector-ref ref 2) (vector-ref start 2)) 2))))
+             (clip (clip-displacement run))
+             (travel (sqrt (+ (* (car clip) (car clip)) (* (cdr clip) (cdr clip)))))
              (scale (max travel (* 0.5 (run-body-height run))))
              (pose (* 2.0 (exp (- (/ (run-pose-error run) 0.5)))))
              (root (* 2.0 (max 0.0 (- 1.0 (/ (track-root-error run) scale))))))
