@@ -1,8 +1,9 @@
 ;;; examples/track.scm: a figure follows its BVH clip (track-task, docs/scheme.md "Tasks").
 ;;; Generation 0 is seeded with the open-loop controller that plays the clip
 ;;; ((ref AXIS JOINT) on every DOF), which follows closely but cannot balance, the same with room
-;;; for feedback ((+ (ref AXIS JOINT) 0)), and the one that holds the initial pose (every genome
-;;; 0), which stands but does not follow; evolution mixes and extends them. The best run is exported as BVH
+;;; for feedback ((+ (ref AXIS JOINT) 0)), the player with hand-written balance feedback on the
+;;; hips and ankles (below), and the one that holds the initial pose (every genome 0), which
+;;; stands but does not follow; evolution mixes and extends them. The best run is exported as BVH
 ;;; for the clip's skeleton, to lay next to the source clip in Blender.
 ;;;
 ;;;   build/bin/evomotion examples/track.scm --bvh FILE [--limits FILE] [--seconds S] [--pop N]
@@ -55,6 +56,34 @@
                         (task-dofs task))
                    #:creature (task-creature-name task)))
 
+;; The player with hand-written balance feedback, for the joints whose names say hip, thigh or
+;; upleg (x: the torso's pitch against the clip's; z: the centre of mass's sideways offset and the
+;; roll against the clip's) and ankle or foot (x: the centre of mass's offset and velocity along
+;; +Z). On the shared mocap clip it stands 4.5 s against the player's 0.9 (docs/experiments.md).
+(define (named? dof . words)
+  (let ((s (string-downcase (symbol->string dof))))
+    (any (lambda (w) (string-contains s w)) words)))
+(define (axis? dof a) (string-suffix? (string-append "-" a) (symbol->string dof)))
+(define root-name  ; the root body, from the clip's (ref pitch ROOT) input
+  (caddr (find (lambda (input) (and (pair? input) (eq? (car input) 'ref) (eq? (cadr input) 'pitch)))
+               (operator-set-inputs (task-operators task)))))
+(define balance
+  (make-controller
+   (map (lambda (dof)
+          (let ((ref (input->string (ref-input dof))))
+            (cons dof
+                  (string->genome
+                   (cond ((and (named? dof "ankle" "foot") (axis? dof "x"))
+                          (format #f "(+ ~a (+ (* 3 (com z)) (com-vel z)))" ref))
+                         ((and (named? dof "hip" "thigh" "upleg") (axis? dof "x"))
+                          (format #f "(+ ~a (- (pitch ~a) (ref pitch ~a)))" ref root-name root-name))
+                         ((and (named? dof "hip" "thigh" "upleg") (axis? dof "z"))
+                          (format #f "(+ ~a (+ (* 3 (com x)) (- (roll ~a) (ref roll ~a))))" ref root-name root-name))
+                         (else ref))
+                   (task-operators task)))))
+        (task-dofs task))
+   #:creature (task-creature-name task)))
+
 ;; Holding the initial pose: every genome 0. It does not follow the clip, but it stands.
 (define hold
   (make-controller (map (lambda (dof) (cons dof (string->genome "0" (task-operators task)))) (task-dofs task))
@@ -68,6 +97,10 @@
   (format #t "holding still: ~,2f s of ~,2f, ended ~a, mean joint error ~,4f rad~%"
           (* 0.009 (run-steps still)) (* 0.009 (run-max-steps still)) (run-exit-reason still)
           (run-pose-error still)))
+(let ((fed (simulate balance task)))
+  (format #t "with balance feedback: ~,2f s of ~,2f, ended ~a, mean joint error ~,4f rad~%"
+          (* 0.009 (run-steps fed)) (* 0.009 (run-max-steps fed)) (run-exit-reason fed)
+          (run-pose-error fed)))
 
 (define result
   (evolve task
@@ -75,7 +108,7 @@
           #:generations (number-option 'generations 10)
           #:seed (number-option 'seed 1)
           #:threads (number-option 'threads 0)
-          #:seeds (list player player+ hold)
+          #:seeds (list player player+ balance hold)
           #:checkpoint (string-append out "/checkpoints")
           #:out out))
 
@@ -84,7 +117,7 @@
   (exit 130))
 
 (let ((run (result-best-run result)))
-  (format #t "best fitness ~,4f: ~,2f s of ~,2f, ended ~a, mean joint error ~,4f rad, root ~,3f m from the clip's, travel ~,1f% of the clip's along its direction, final position ~a (clip ~a), replay hash ~a~%"
+  (format #t "best fitness ~,4f: ~,2f s of ~,2f, ended ~a, mean joint error ~,4f rad, root ~,3f m from the clip's on average and ~,3f m at the end, travel ~,1f% of the clip's along its direction, final position ~a (clip ~a), replay hash ~a~%"
           (result-best-fitness result) (* 0.009 (run-steps run)) (* 0.009 (run-max-steps run))
-          (run-exit-reason run) (run-pose-error run) (track-root-error run) (* 100 (track-progress run))
+          (run-exit-reason run) (run-pose-error run) (run-root-error run) (track-root-error run) (* 100 (track-progress run))
           (run-final-position run) (run-reference-final-position run) (run-trajectory-hash run)))

@@ -87,6 +87,7 @@ SCM get_final_target(const RunBox& b) { return scm_from_double(b.record.final_ta
 SCM get_min_target(const RunBox& b) { return scm_from_double(b.record.min_target_distance); }
 SCM get_hash(const RunBox& b) { return scm_from_uint64(b.record.trajectory_hash); }
 SCM get_pose_error(const RunBox& b) { return scm_from_double(b.record.pose_error); }
+SCM get_root_error(const RunBox& b) { return scm_from_double(b.record.root_error); }
 SCM get_reference_final(const RunBox& b) { return vec3_to_scm(b.record.reference_final_pos); }
 SCM get_max_steps(const RunBox& b) { return scm_from_int(b.max_steps); }
 SCM get_body_height(const RunBox& b) { return scm_from_double(b.body_height); }
@@ -542,6 +543,7 @@ void init_run_glue() {
   define_primitive("%run-min-target-distance", run_accessor<get_min_target>);
   define_primitive("%run-trajectory-hash", run_accessor<get_hash>);
   define_primitive("%run-pose-error", run_accessor<get_pose_error>);
+  define_primitive("%run-root-error", run_accessor<get_root_error>);
   define_primitive("%run-reference-final-position", run_accessor<get_reference_final>);
   define_primitive("%run-max-steps", run_accessor<get_max_steps>);
   define_primitive("%run-body-height", run_accessor<get_body_height>);

@@ -531,6 +531,29 @@ SCM prim_creature_clip_lowest_root(SCM c) {
   return scm_from_double(low);
 }
 
+/// (%creature-clip-lowest-up CR): the smallest Y component of the root body's up axis over CR's
+/// reference clip (what the horizontal constraint reads), or #f without a clip.
+SCM prim_creature_clip_lowest_up(SCM c) {
+  require(is_creature(c), c, 1, "creature-clip-lowest-up", "creature");
+  const sim::ReferenceClip& r = creature_of(c).def.reference;
+  if (r.frames <= 0) return SCM_BOOL_F;
+  double low = 1.0;
+  for (const sim::Vec3& u : r.root_up) low = std::min(low, u.y);
+  return scm_from_double(low);
+}
+
+/// (%creature-clip-grounded CR): the names of the bodies other than feet that CR's reference
+/// clip puts on the floor (ReferenceClip::grounded), as symbols; '() without a clip.
+SCM prim_creature_clip_grounded(SCM c) {
+  require(is_creature(c), c, 1, "creature-clip-grounded", "creature");
+  return guarded("creature-clip-grounded", [&] {
+    const sim::CreatureDef& d = creature_of(c).def;
+    std::vector<std::string> names;
+    for (int b : d.reference.grounded) names.push_back(d.bodies[static_cast<size_t>(b)].name);
+    return make_symbol_list(names);
+  });
+}
+
 /// (%creature? X)
 SCM prim_creature_p(SCM x) { return scm_from_bool(is_creature(x)); }
 
@@ -653,6 +676,8 @@ void init_task_glue() {
   define_primitive("%bvh->creature", prim_bvh_creature);
   define_primitive("%creature-with-clip", prim_creature_with_clip);
   define_primitive("%creature-clip-seconds", prim_creature_clip_seconds);
+  define_primitive("%creature-clip-grounded", prim_creature_clip_grounded);
+  define_primitive("%creature-clip-lowest-up", prim_creature_clip_lowest_up);
   define_primitive("%creature-clip-lowest-root", prim_creature_clip_lowest_root);
   define_primitive("%creature?", prim_creature_p);
   define_primitive("%creature-name", prim_creature_name);

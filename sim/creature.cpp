@@ -47,7 +47,7 @@ std::vector<std::string> CreatureDef::dof_names() const {
 
 std::vector<Sensor> CreatureDef::sensors() const {
   std::vector<Sensor> out;
-  out.reserve(1 + 3 * bodies.size() + dofs.size() * (reference.frames > 0 ? 2 : 1) + feet.size() + 12);
+  out.reserve(1 + 3 * bodies.size() + dofs.size() * (reference.frames > 0 ? 2 : 1) + feet.size() + 17);
   static constexpr const char* kAxis[3] = {"x", "y", "z"};
   out.push_back({SensorKind::Time, 0, 0, "time"});
   for (size_t b = 0; b < bodies.size(); ++b)
@@ -73,6 +73,10 @@ std::vector<Sensor> CreatureDef::sensors() const {
     out.push_back({SensorKind::Phase, 0, 0, "phase"});
     for (size_t d = 0; d < dofs.size(); ++d)
       out.push_back({SensorKind::Reference, static_cast<int>(d), 0, "(ref " + dof_label(d)});
+    const std::string& r = bodies.at(static_cast<size_t>(root)).name;
+    for (int a = 0; a < 3; ++a) out.push_back({SensorKind::RefPosition, 0, a, std::string("(ref pos ") + kAxis[a] + " " + r + ")"});
+    out.push_back({SensorKind::RefPitch, 0, 0, "(ref pitch " + r + ")"});
+    out.push_back({SensorKind::RefRoll, 0, 0, "(ref roll " + r + ")"});
   }
   return out;
 }
@@ -127,6 +131,15 @@ Vec3 ReferenceClip::root_at(double t) const {
   const int f = static_cast<int>(x);
   const double w = x - f;
   const Vec3 a = root[static_cast<size_t>(f)], b = root[static_cast<size_t>(f) + 1];
+  return {a.x + w * (b.x - a.x), a.y + w * (b.y - a.y), a.z + w * (b.z - a.z)};
+}
+
+Vec3 ReferenceClip::root_up_at(double t) const {
+  if (frames <= 0) return {0.0, 1.0, 0.0};
+  int f0, f1;
+  double w;
+  clip_position(*this, t, &f0, &f1, &w);
+  const Vec3 a = root_up[static_cast<size_t>(f0)], b = root_up[static_cast<size_t>(f1)];
   return {a.x + w * (b.x - a.x), a.y + w * (b.y - a.y), a.z + w * (b.z - a.z)};
 }
 
@@ -242,6 +255,8 @@ std::string stance_problem(const CreatureDef& c) {
 }
 
 bool CreatureDef::is_foot(int b) const { return std::find(feet.begin(), feet.end(), b) != feet.end(); }
+
+bool ReferenceClip::is_grounded(int b) const { return std::find(grounded.begin(), grounded.end(), b) != grounded.end(); }
 
 double CreatureDef::total_mass() const {
   double m = 0.0;
@@ -359,6 +374,10 @@ void validate(const CreatureDef& c) {
     require(r.root.size() == static_cast<size_t>(r.frames), at + "needs one root position per frame");
     for (double a : r.angles) require(in(a, -2 * kPi, 2 * kPi), at + "angles must be finite radians in [-2 pi, 2 pi]");
     for (const Vec3& p : r.root) require(within(p, 1e4), at + "root positions must be finite and within 1e4");
+    require(r.root_up.size() == static_cast<size_t>(r.frames), at + "needs one root up axis per frame");
+    for (const Vec3& u : r.root_up)
+      require(within(u, 1.0 + 1e-6) && std::fabs(u.x * u.x + u.y * u.y + u.z * u.z - 1.0) < 1e-6,
+              at + "root up axes must be unit vectors");
   }
   if (!r.start_position.empty() || !r.start_orientation.empty()) {
     const std::string at = "reference clip '" + r.name + "': ";
@@ -370,6 +389,14 @@ void validate(const CreatureDef& c) {
       require(std::isfinite(q.w) && std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) &&
                   std::fabs(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z - 1.0) < 1e-6,
               at + "start orientations must be unit quaternions");
+  }
+  for (size_t i = 0; i < r.grounded.size(); ++i) {
+    const int b = r.grounded[i];
+    const std::string at = "reference clip '" + r.name + "': grounded body " + std::to_string(i) + ": ";
+    require(r.frames > 0, at + "needs a clip");
+    require(b >= 0 && b < nb, at + "body index " + std::to_string(b) + " out of range");
+    require(i == 0 || r.grounded[i - 1] < b, at + "grounded bodies must be distinct indices in ascending order");
+    require(!c.is_foot(b), at + "body '" + c.bodies[static_cast<size_t>(b)].name + "' is a foot");
   }
   const BvhSkeleton& src = c.source_skeleton;
   if (src.joints.empty()) {

@@ -59,7 +59,8 @@ bool Episode::add_contacts(dGeomID a, dGeomID b) {
     const uintptr_t tag = reinterpret_cast<uintptr_t>(dGeomGetData(a == plane_.get() ? b : a));
     if (tag > 0) touched_[tag - 1] = 1;
   }
-  if (env && ta > 0 && !cd_.is_foot(static_cast<int>(ta - 1))) nonfoot_touched_ = true;
+  if (env && ta > 0 && !cd_.is_foot(static_cast<int>(ta - 1)) && !cd_.reference.is_grounded(static_cast<int>(ta - 1)))
+    nonfoot_touched_ = true;
   return true;
 }
 
@@ -171,6 +172,22 @@ void Episode::read_sensors(int step) {
       case SensorKind::ComVelocity: in[i] = com_vel[s.axis] - sup_vel[s.axis]; break;
       case SensorKind::Phase: in[i] = cd_.reference.phase(t); break;
       case SensorKind::Reference: in[i] = cd_.reference.angle(s.index, t); break;
+      case SensorKind::RefPosition: {
+        const Vec3 p = cd_.reference.root_at(t);
+        const Vec3& o = sd_.creature_offset;  // the clip's path is in the creature's own placement
+        in[i] = s.axis == 0 ? p.x + o.x : s.axis == 1 ? p.y + o.y : p.z + o.z;
+        break;
+      }
+      case SensorKind::RefPitch: {
+        const Vec3 u = cd_.reference.root_up_at(t);
+        in[i] = std::atan2(u.z, u.y);
+        break;
+      }
+      case SensorKind::RefRoll: {
+        const Vec3 u = cd_.reference.root_up_at(t);
+        in[i] = std::atan2(u.x, u.y);
+        break;
+      }
     }
   }
 }
@@ -270,7 +287,11 @@ void Episode::sense(int k, Recorder& rec) {
   const size_t ndof = dofs_.size();
   double e = 0.0;
   for (size_t d = 0; d < ndof; ++d) e += std::fabs(dof_angle(d) - cd_.reference.angle(static_cast<int>(d), k * wd_.step));
-  rec.pose_error(e / static_cast<double>(ndof));
+  const dReal* p = dBodyGetPosition(bodies_[static_cast<size_t>(cd_.root)].get());
+  const Vec3 q = cd_.reference.root_at(k * wd_.step);
+  const Vec3& o = sd_.creature_offset;
+  const double dx = p[0] - (q.x + o.x), dy = p[1] - (q.y + o.y), dz = p[2] - (q.z + o.z);
+  rec.pose_error(e / static_cast<double>(ndof), std::sqrt(dx * dx + dy * dy + dz * dz));
 }
 
 // Think: one compiled genome per DOF, its value read as radians, gives the DOF's output and

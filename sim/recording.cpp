@@ -55,6 +55,7 @@ RunRecord Recorder::finish(ExitReason exit, bool failed, uint64_t hash) {
   rec_.energy = energy_;
   if (cd_.reference.frames > 0 && !cd_.dofs.empty()) {
     rec_.pose_error = pose_terms_ > 0 ? pose_error_ / static_cast<double>(pose_terms_) : 0.0;
+    rec_.root_error = pose_terms_ > 0 ? root_error_ / static_cast<double>(pose_terms_) : 0.0;
     rec_.reference_final_pos = cd_.reference.root_at(rec_.steps * dt_);
   }
   rec_.trajectory_hash = hash;

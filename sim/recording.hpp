@@ -22,9 +22,11 @@ class Recorder {
   Recorder(const CreatureDef& c, const SceneDef& s, const EpisodeDef& e, double dt, const double* root,
            const double* rot);
 
-  /// One step's mean |joint angle - the reference clip's angle| over the DOFs.
-  void pose_error(double mean) {
+  /// One step's mean |joint angle - the reference clip's angle| over the DOFs, and the root's
+  /// distance from the clip's.
+  void pose_error(double mean, double root_distance) {
     pose_error_ += mean;
+    root_error_ += root_distance;
     ++pose_terms_;
   }
   /// Appends `v` to the trace of channel `c` (EpisodeDef::trace order).
@@ -47,6 +49,7 @@ class Recorder {
   RunRecord rec_;
   double energy_ = 0.0;
   double pose_error_ = 0.0;
+  double root_error_ = 0.0;
   long pose_terms_ = 0;
 };
 

@@ -99,6 +99,11 @@ void start_pose(const CreatureDef& c, const Quat& turn, const double* angles, Re
   }
 }
 
+// How near the floor (metres) a body's lowest box corner must come for the clip to count as
+// putting it on the ground (ReferenceClip::grounded): a kneeling shin's corner is at or below
+// the floor, a hand held 10 cm above it is not.
+constexpr double kGroundedMargin = 0.03;
+
 std::string join(const std::vector<std::string>& v) {
   std::string s;
   for (const std::string& x : v) s += (s.empty() ? "" : ", ") + x;
@@ -154,6 +159,10 @@ ReferenceClip reference_clip(const CreatureDef& c, const BvhSkeleton& clip, cons
   for (size_t i = 1; i < nb; ++i) first[i] = first[i - 1] + static_cast<int>(clip.joints[i - 1].channels.size());
   std::vector<Quat> poses(static_cast<size_t>(clip.frames) * nb);
   std::vector<Vec3> root_joint(static_cast<size_t>(clip.frames));
+  // Per body, the lowest box corner over the clip (the clip's own coordinates), for grounded.
+  std::vector<double> lowest(nb, INFINITY);
+  std::vector<Vec3> joint_at(nb);
+  std::vector<Vec3> root_up(static_cast<size_t>(clip.frames));
   Quat first_turn;  // the root's rotation in frame 0
   for (int f = 0; f < clip.frames; ++f) {
     const double* row = &clip.motion[static_cast<size_t>(f) * static_cast<size_t>(nch)];
@@ -187,6 +196,19 @@ ReferenceClip reference_clip(const CreatureDef& c, const BvhSkeleton& clip, cons
       if (f == 0 && static_cast<int>(i) == c.root) first_turn = world[i];
       poses[static_cast<size_t>(f) * nb + i] = qmul(world[i], c.bodies[i].orientation);
     }
+    // The bodies where the clip puts them: each joint rides on its parent's, each box on its
+    // joint, turned as in the frame (body i is the clip's joint i, checked above).
+    for (size_t i = 0; i < nb; ++i) {
+      const BodyDef& b = c.bodies[i];
+      const int p = clip.joints[i].parent;
+      joint_at[i] = p < 0 ? root_joint[static_cast<size_t>(f)]
+                          : add(joint_at[static_cast<size_t>(p)],
+                                rotate(world[static_cast<size_t>(p)],
+                                       sub(b.source_origin, c.bodies[static_cast<size_t>(p)].source_origin)));
+      const Vec3 centre = add(joint_at[i], rotate(world[i], sub(b.position, b.source_origin)));
+      lowest[i] = std::min(lowest[i], detail::lowest_corner(b, centre, poses[static_cast<size_t>(f) * nb + i]));
+    }
+    root_up[static_cast<size_t>(f)] = rotate(poses[static_cast<size_t>(f) * nb + static_cast<size_t>(c.root)], Vec3{0.0, 1.0, 0.0});
     // The root body's centre: its joint's path plus its rest offset from the joint, turned.
     const BodyDef& r = c.bodies[static_cast<size_t>(c.root)];
     root_joint[static_cast<size_t>(f)] = add(root_joint[static_cast<size_t>(f)],
@@ -202,9 +224,18 @@ ReferenceClip reference_clip(const CreatureDef& c, const BvhSkeleton& clip, cons
   const Vec3 start = root_joint[0];
   out.root.reserve(root_joint.size());
   for (const Vec3& p : root_joint) out.root.push_back(add(r.position, sub(p, start)));
+  out.root_up = root_up;
   for (double& a : out.angles)
     if (!std::isfinite(a)) throw evo::UsageError(at + "a pose gives a non-finite joint angle");
   start_pose(c, first_turn, out.angles.data(), out);
+  // Grounded: a body other than a foot whose lowest corner comes within kGroundedMargin of the
+  // floor, the lowest any foot's corner reaches in the clip (mocap floors are level).
+  if (!c.feet.empty()) {
+    double floor = INFINITY;
+    for (int ft : c.feet) floor = std::min(floor, lowest[static_cast<size_t>(ft)]);
+    for (size_t i = 0; i < nb; ++i)
+      if (!c.is_foot(static_cast<int>(i)) && lowest[i] < floor + kGroundedMargin) out.grounded.push_back(static_cast<int>(i));
+  }
   return out;
 }
 

@@ -235,13 +235,16 @@ enum class SensorKind : uint8_t {
   ComVelocity,  ///< "(com-vel AXIS)": centre-of-mass velocity minus the support feet's (m/s)
   Phase,        ///< "phase": time / duration of the reference clip, modulo 1
   Reference,    ///< "(ref LABEL JOINT)": the reference clip's angle of a DOF at the current time (radians)
+  RefPosition,  ///< "(ref pos AXIS ROOT)": the reference clip's root centre at the current time (m, world, as Position)
+  RefPitch,     ///< "(ref pitch ROOT)": the reference clip's root pitch at the current time (radians, as Pitch)
+  RefRoll,      ///< "(ref roll ROOT)": the reference clip's root roll at the current time (radians, as Roll)
 };
 
 /// One entry of a creature's sensor list: what it reads and its input name.
 struct Sensor {
   SensorKind kind = SensorKind::Time;  ///< what it reads
   int index = 0;                       ///< body (Position, FootContact), DOF (Angle, Reference); else 0
-  int axis = 0;                        ///< 0 x, 1 y, 2 z (Position, Velocity, ComOffset, ComVelocity); else 0
+  int axis = 0;                        ///< 0 x, 1 y, 2 z (Position, Velocity, ComOffset, ComVelocity, RefPosition); else 0
   std::string name;                    ///< the input name in canonical text, e.g. "(pos y root)"
 };
 
@@ -259,6 +262,16 @@ struct ReferenceClip {
   std::vector<Vec3> start_position;
   /// Per body, its orientation (world) in that start; empty exactly when start_position is.
   std::vector<Quat> start_orientation;
+  /// Per frame: the root body's Y axis (world) posed as in the clip, what its up-axis sensors
+  /// and the horizontal constraint would read; the "(ref pitch ROOT)" and "(ref roll ROOT)"
+  /// inputs read it.
+  std::vector<Vec3> root_up;
+  /// Bodies other than feet that the clip itself puts on the floor (indices, ascending): a
+  /// kneel's shin, a hand on the ground. The fallen constraint's contact clause lets them
+  /// touch down (docs/sim.md, "Reference clips").
+  std::vector<int> grounded;
+  /// Whether body `b` is in `grounded`.
+  bool is_grounded(int b) const;
   /// The clip's length in seconds (frames x frame_time).
   double duration() const { return frames * frame_time; }
   /// Time t as a fraction of the clip, in [0, 1): the clip loops.
@@ -267,6 +280,8 @@ struct ReferenceClip {
   double angle(int dof, double t) const;
   /// The root's position at time t (linear between frames; clamped to the clip's last frame).
   Vec3 root_at(double t) const;
+  /// The root body's up axis at time t: linear between frames, looping as angle() does.
+  Vec3 root_up_at(double t) const;
 };
 
 /// A creature: bodies, joints, ordered DOFs and motor settings.
@@ -580,6 +595,10 @@ struct RunRecord {
   /// |joint angle - the clip's angle| (radians), each step's sensors against the clip at that
   /// step's time; 0 without a clip.
   double pose_error = 0.0;
+  /// With a reference clip: the mean over the same steps of the distance (m) between the root
+  /// body's centre and the clip's root at that step's time (ReferenceClip::root_at, placed as
+  /// the creature is); 0 without a clip.
+  double root_error = 0.0;
   /// With a reference clip: the clip's root position at the run's end time
   /// (ReferenceClip::root_at(steps x step)), to set against final_pos; else (0, 0, 0).
   Vec3 reference_final_pos;

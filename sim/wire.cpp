@@ -23,15 +23,15 @@ static_assert(sizeof(WorldDef) == 168, "WorldDef changed: list the new field in 
 static_assert(sizeof(BodyDef) == 216, "BodyDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(JointDef) == 232, "JointDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(DofDef) == 40, "DofDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(ReferenceClip) == 144, "ReferenceClip changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(ReferenceClip) == 192, "ReferenceClip changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(BvhJoint) == 128, "BvhJoint changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(BvhSkeleton) == 64, "BvhSkeleton changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(CreatureDef) == 392, "CreatureDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(CreatureDef) == 440, "CreatureDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneBox) == 112, "SceneBox changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneEnding) == 96, "SceneEnding changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneDef) == 160, "SceneDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(EpisodeDef) == 200, "EpisodeDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(RunRecord) == 232, "RunRecord changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(RunRecord) == 240, "RunRecord changed: list the new field in wire.cpp's fields()");
 #endif
 
 // The field lists (defined below, after the two archives that walk them).
@@ -184,7 +184,7 @@ void fields(A& a, DofDef& d) {
 }
 template <class A>
 void fields(A& a, ReferenceClip& r) {
-  a(r.name), a(r.frame_time), a(r.frames), a(r.angles), a(r.root), a(r.start_position), a(r.start_orientation);
+  a(r.name), a(r.frame_time), a(r.frames), a(r.angles), a(r.root), a(r.start_position), a(r.start_orientation), a(r.root_up), a(r.grounded);
 }
 template <class A>
 void fields(A& a, BvhJoint& j) {
@@ -233,7 +233,7 @@ template <class A>
 void fields(A& a, RunRecord& r) {
   a(r.steps), a(r.exit), a(r.failed), a(r.start_pos), a(r.final_pos), a(r.max_pos), a(r.min_pos);
   a(r.min_forward), a(r.min_up), a(r.energy), a(r.ground_contacts), a(r.final_target_distance);
-  a(r.min_target_distance), a(r.trajectory_hash), a(r.traces), a(r.pose_error), a(r.reference_final_pos);
+  a(r.min_target_distance), a(r.trajectory_hash), a(r.traces), a(r.pose_error), a(r.root_error), a(r.reference_final_pos);
 }
 template <class A>
 void fields(A& a, evo::Node& n) {

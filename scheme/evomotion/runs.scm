@@ -25,6 +25,7 @@
             run-min-target-distance
             run-trajectory-hash
             run-pose-error
+            run-root-error
             run-reference-final-position
             run-trace
             run-trace-names
@@ -97,6 +98,12 @@ in joules."
   "On a task whose creature has a reference clip (track-task): the mean over steps and DOFs
 of |joint angle - the clip's angle at that time|, in radians; 0 without a clip."
   (begin (check-run "run-pose-error" run) (%run-pose-error run)))
+
+(define (run-root-error run)
+  "On a task whose creature has a reference clip (track-task): the mean over the same steps as
+run-pose-error of the distance in metres between the root body's centre and the clip's root at
+that time (height included); 0 without a clip."
+  (begin (check-run "run-root-error" run) (%run-root-error run)))
 
 (define (run-reference-final-position run)
   "On a task whose creature has a reference clip: the clip's root position at the run's end

@@ -58,6 +58,7 @@
             track-root-error
             track-style-points
             creature-clip-seconds
+            creature-clip-grounded
             default-operator-names
             thesis-operator-names
             register-task!
@@ -430,6 +431,12 @@ minimum over the run of the root's up axis dotted with world Y, when positive (s
   "The length in seconds of CREATURE's reference clip (a track-task's creature), or #f."
   (%creature-clip-seconds creature))
 
+(define (creature-clip-grounded creature)
+  "The bodies other than feet (symbols) that CREATURE's reference clip puts on the floor, such
+as a kneel's shin; the fallen constraint's contact clause lets them touch down. '() without a
+clip or without feet."
+  (%creature-clip-grounded creature))
+
 (define (clip-displacement run)
   "The clip's root displacement over RUN's time, horizontal: (DX . DZ) in metres."
   (let ((start (run-start-position run))
@@ -462,10 +469,10 @@ clip's root ended over the same time, both relative to the start."
 (define (track-fitness run phase)
   "track-task's fitness, in [0, 4]: the fraction of the episode survived (not falling) times
 the sum of a pose term, 2 exp(-E / 0.5) for a mean joint error E (run-pose-error, radians),
-and a root term, 2 (1 - D / S) clamped to [0, 2], for D the root's distance from where the
-clip's root ended (track-root-error) and S the clip's travel over the same time or half the
-figure's standing height, whichever is larger (docs/scheme.md, \"Tasks\"). 0 for
-a failed run. PHASE is not used."
+and a root term, 2 (1 - D / S) clamped to [0, 2], for D the root's mean distance from the
+clip's root along the way, height included (run-root-error), and S the clip's travel over the
+same time or half the figure's standing height, whichever is larger (docs/scheme.md,
+\"Tasks\"). 0 for a failed run. PHASE is not used."
   (if (run-failed? run)
       0
       (let* ((survived (/ (exact->inexact (run-steps run)) (run-max-steps run)))
@@ -473,7 +480,7 @@ a failed run. PHASE is not used."
              (travel (sqrt (+ (* (car clip) (car clip)) (* (cdr clip) (cdr clip)))))
              (scale (max travel (* 0.5 (run-body-height run))))
              (pose (* 2.0 (exp (- (/ (run-pose-error run) 0.5)))))
-             (root (* 2.0 (max 0.0 (- 1.0 (/ (track-root-error run) scale))))))
+             (root (* 2.0 (max 0.0 (- 1.0 (/ (run-root-error run) scale))))))
         (* survived (+ pose root)))))
 
 (define track-style-points
@@ -492,8 +499,11 @@ the joints that differ). The creature gets the clip as its reference: the inputs
 The figure starts in the clip's first frame as its joints can take it (#:start 'clip, the
 default; docs/sim.md, \"Reference clips\") or in its initial pose (#:start 'rest).
 The episode lasts #:seconds (default the clip's length, at most 22.5 s); constraints
-max-height, horizontal and fallen (the root below 0.4 of the standing height or 0.8 of the
-clip's lowest root height, whichever is lower; with the contact clause for a figure with feet); fitness track-fitness, style points track-style-points."
+max-height, horizontal (the root's up axis below 0.3 or half the clip's lowest, whichever is
+lower) and fallen (the root below 0.4 of the standing height or 0.8 of the clip's lowest root
+height, whichever is lower; with the contact clause for a figure with feet, which lets the
+bodies the clip itself puts on the floor touch down: creature-clip-grounded); fitness
+track-fitness, style points track-style-points."
   (unless (string? clip) (raise-usage-error "track-task" "CLIP must be a BVH file name, not ~s" clip))
   (unless (memq start '(clip rest))
     (raise-usage-error "track-task" "#:start must be clip or rest, not ~s" start))
@@ -508,8 +518,11 @@ clip's lowest root height, whichever is lower; with the contact clause for a fig
          ;; A clip may crouch: the root counts as fallen below 0.4 of the standing height or
          ;; 0.8 of the clip's own lowest root height, whichever is lower.
          (fraction (min 0.4 (* 0.8 (/ (%creature-clip-lowest-root tracked) (creature-height tracked)))))
-         (fallen (if (null? (%creature-feet tracked)) `(fallen . ,fraction) `(fallen ,fraction contact))))
-    (make-task #:creature tracked #:max-steps steps #:constraints `(max-height horizontal ,fallen)
+         (fallen (if (null? (%creature-feet tracked)) `(fallen . ,fraction) `(fallen ,fraction contact)))
+         ;; A clip may bend over: the root counts as tipped over (horizontal) below 0.3 or half
+         ;; the clip's own lowest up axis, whichever is lower.
+         (horizontal `(horizontal . ,(min 0.3 (* 0.5 (%creature-clip-lowest-up tracked))))))
+    (make-task #:creature tracked #:max-steps steps #:constraints `(max-height ,horizontal ,fallen)
                #:operators operators #:fitness fitness #:style-points style-points #:phase phase
                #:settings (append `((balance-sensors . ,(and balance #t))) settings))))
 

@@ -420,8 +420,14 @@
       (test-approximate "track-fitness is the documented sum"
         (* (/ (run-steps run) (run-max-steps run))
            (+ (* 2 (exp (- (/ (run-pose-error run) 0.5))))
-              (* 2 (max 0 (- 1 (/ (track-root-error run) (* 0.5 (run-body-height run))))))))
-        (track-fitness run 1) 1e-12))
+              (* 2 (max 0 (- 1 (/ (run-root-error run) (* 0.5 (run-body-height run))))))))
+        (track-fitness run 1) 1e-12)
+      (test-assert "its root follows the clip's along the way" (< (run-root-error run) 0.05))
+      (test-assert "the root error is not the pose error" (not (= (run-root-error run) (run-pose-error run)))))
+    (test-assert "the clip's root pitch, roll and position are inputs"
+      (every (lambda (i) (member i inputs)) '((ref pitch torso) (ref roll torso) (ref pos y torso))))
+    (test-equal "a standing clip grounds nothing" '() (creature-clip-grounded (task-creature track)))
+    (test-equal "nor does it lower the horizontal threshold" 0.3 (assq-ref (task-settings track) 'horizontal))
     (let ((c (condition-of (lambda () (track-task clip #:limits (data-file "toe-rig.limits") #:start 'upright)))))
       (test-equal "#:start must be clip or rest" 'evomotion-usage-error (car c))
       (test-assert "names track-task" (string-contains (format #f "~a" c) "track-task")))
@@ -444,6 +450,14 @@
     ;; The rest pose is 0.49 rad (mean per DOF) from the clip's first frame; the start pose is
     ;; that frame within the stop margins.
     (test-assert "#:start 'clip begins on the clip" (< (error-after-one-step 'clip) 0.02))
-    (test-assert "#:start 'rest begins in the rest pose" (> (error-after-one-step 'rest) 0.4))))
+    (test-assert "#:start 'rest begins in the rest pose" (> (error-after-one-step 'rest) 0.4))
+    ;; The clip kneels on its right knee from about 4.3 s to 11.7 s, bent forward (the hips'
+    ;; up axis down to 0.37 of vertical): neither is a fall of the figure that follows it.
+    (let ((task (track-task clip #:limits limits #:seconds 1)))
+      (test-equal "the kneel's thigh and shin are grounded" '(righthip rightknee)
+        (creature-clip-grounded (task-creature task)))
+      (test-assert "horizontal: below half the clip's lowest up axis"
+        (let ((h (assq-ref (task-settings task) 'horizontal)))
+          (and (< 0.15 h 0.2) (< h 0.3)))))))
 
 (test-exit "tasks")

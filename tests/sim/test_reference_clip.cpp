@@ -75,7 +75,9 @@ TEST_CASE("reference clip: the ref sensors read the clip; a genome (ref ...) pla
   t.creature.reference = reference_clip(t.creature, clip, "bent");
   const std::vector<std::string> in = t.creature.inputs();
   const size_t nbase = 1 + 3 * t.creature.bodies.size() + t.creature.dofs.size();
-  REQUIRE(in.size() == nbase + 1 + t.creature.dofs.size());
+  REQUIRE(in.size() == nbase + 1 + t.creature.dofs.size() + 5);  // + (ref pos x|y|z ROOT), (ref pitch|roll ROOT)
+  CHECK(in[nbase + 1 + t.creature.dofs.size()] == "(ref pos x torso)");
+  CHECK(in.back() == "(ref roll torso)");
   CHECK(in[nbase] == "phase");
   CHECK(in[nbase + 1 + static_cast<size_t>(t.creature.dof_index("l_shin-x"))] == "(ref x l_shin)");
   t.world.solver = WorldDef::Solver::QuickStep;
@@ -193,4 +195,127 @@ TEST_CASE("reference clip: an episode starts in the clip's first frame as the jo
   CreatureDef bad = t.creature;
   bad.reference.start_orientation.pop_back();
   CHECK_THROWS_WITH(validate(bad), Contains("one position and one orientation per body"));
+}
+
+namespace {
+
+// The channel index of the root's translation along `axis`.
+int root_channel(const BvhSkeleton& s, int axis) {
+  const std::vector<BvhChannel>& ch = s.joints[0].channels;
+  for (size_t k = 0; k < ch.size(); ++k)
+    if (!bvh_is_rotation(ch[k]) && bvh_channel_axis(ch[k]) == axis) return static_cast<int>(k);
+  FAIL("no root translation channel");
+  return -1;
+}
+
+}  // namespace
+
+TEST_CASE("reference clip: the root's pose in the clip, the ref root inputs and the root error", "[sim][reference]") {
+  TaskDef t = walk_task();
+  t.creature = toe_rig();
+  t.creature.balance_sensors = true;
+  BvhSkeleton clip = toe_skeleton();
+  const int nch = clip.channel_count();
+  clip.motion[static_cast<size_t>(channel(clip, "Torso", 0))] = 20.0;        // frame 0: the root leans 20 degrees
+  clip.motion[static_cast<size_t>(nch + channel(clip, "Torso", 2))] = -30.0;  // frame 1: it rolls instead
+  clip.motion[static_cast<size_t>(nch + root_channel(clip, 1))] = -0.2;      // and drops 0.2 m
+  clip.frame_time = 1.0;
+  t.creature.reference = reference_clip(t.creature, clip, "lean");
+  const ReferenceClip& r = t.creature.reference;
+  REQUIRE(r.root_up.size() == 2);
+  const double deg = 3.14159265358979323846 / 180;
+  // The root's up axis as posed: X rotation 20 degrees tips +Y toward +Z, Z rotation -30 toward +X.
+  CHECK(r.root_up[0].x == Approx(0.0).margin(1e-12));
+  CHECK(r.root_up[0].y == Approx(std::cos(20 * deg)).epsilon(1e-12));
+  CHECK(r.root_up[0].z == Approx(std::sin(20 * deg)).epsilon(1e-12));
+  CHECK(r.root_up[1].x == Approx(std::sin(30 * deg)).epsilon(1e-12));
+  CHECK(r.root_up[1].y == Approx(std::cos(30 * deg)).epsilon(1e-12));
+  CHECK(r.root_up_at(0.5).x == Approx(0.5 * std::sin(30 * deg)).epsilon(1e-12));  // linear between frames
+  t.world.solver = WorldDef::Solver::QuickStep;
+  t.episode.max_steps = 3;
+  t.episode.inactivity_on = false;
+  t.episode.horizontal_on = false;
+  t.episode.trace = {"(pitch torso)", "(ref pitch torso)", "(roll torso)", "(ref roll torso)", "(ref pos y torso)",
+                     "(pos y torso)"};
+  const RunRecord run = run_episode(t, sim_test::constant_controller(t.creature, 0.0));
+  // The episode starts in the clip's first frame, so the root's own sensors read the clip's.
+  CHECK(run.traces[0].values[0] == Approx(20 * deg).epsilon(1e-9));
+  CHECK(run.traces[1].values[0] == Approx(20 * deg).epsilon(1e-12));
+  CHECK(run.traces[2].values[0] == Approx(0.0).margin(1e-9));
+  CHECK(run.traces[3].values[0] == Approx(0.0).margin(1e-12));
+  // (ref pos y ROOT): the clip's root path, placed where the creature stands in the scene.
+  const double start_y = r.root[0].y;
+  CHECK(r.root[1].y < start_y - 0.15);  // the root joint drops 0.2 m; the body's centre also rolls about it
+  for (int k = 0; k < 3; ++k) {
+    INFO("step " << k);
+    const double at = r.root_at(k * t.world.step).y;
+    CHECK(run.traces[4].values[static_cast<size_t>(k)] - at == Approx(run.traces[4].values[0] - start_y).margin(1e-12));
+    CHECK(at < start_y + 1e-12);
+  }
+  // The root error: the mean over the steps of the root's distance from the clip's root; here
+  // the start pose is lifted from the rest pose's root height, so it is not 0, and it is the
+  // distance the traces give.
+  double sum = 0.0;
+  for (int k = 0; k < 3; ++k) sum += std::fabs(run.traces[5].values[static_cast<size_t>(k)] - run.traces[4].values[static_cast<size_t>(k)]);
+  CHECK(run.root_error > 0.0);
+  CHECK(run.root_error >= sum / 3 - 1e-12);  // height alone is part of the distance
+  TaskDef plain = t;
+  plain.creature.reference = {};
+  plain.episode.trace = {};
+  CHECK(run_episode(plain, sim_test::constant_controller(plain.creature, 0.0)).root_error == 0.0);
+  // A root up axis that is not a unit vector, or missing, does not validate.
+  CreatureDef bad = t.creature;
+  bad.reference.root_up[1] = {0.0, 2.0, 0.0};
+  CHECK_THROWS_WITH(validate(bad), Contains("root up axes must be unit vectors"));
+  bad.reference.root_up.pop_back();
+  CHECK_THROWS_WITH(validate(bad), Contains("one root up axis per frame"));
+}
+
+TEST_CASE("reference clip: bodies the clip puts on the floor may touch it under the fallen contact clause", "[sim][reference]") {
+  const CreatureDef c = toe_rig();
+  // A standing clip grounds nothing.
+  CHECK(reference_clip(c, toe_skeleton(), "rest").grounded.empty());
+  // A clip whose first frame stands on its head (the root turned upside down and lowered until
+  // the neck's end, 0.46 m above the root joint, is 1.31 m below where it stands, at the floor
+  // the standing frame's feet give) grounds the neck, and not the feet or the arms in the air.
+  BvhSkeleton clip = toe_skeleton();
+  clip.motion[static_cast<size_t>(channel(clip, "Torso", 0))] = 180.0;
+  clip.motion[static_cast<size_t>(root_channel(clip, 1))] = -0.85;
+  const ReferenceClip r = reference_clip(c, clip, "headstand");
+  std::vector<std::string> grounded;
+  for (int b : r.grounded) grounded.push_back(c.bodies[static_cast<size_t>(b)].name);
+  CHECK(grounded == std::vector<std::string>{"neck"});
+  // An episode that starts there: with every non-foot body grounded, the headstand is not a
+  // fall; with none, the contact clause ends the run at once.
+  TaskDef t = walk_task();
+  t.creature = c;
+  t.creature.reference = r;
+  t.creature.reference.grounded.clear();
+  for (int b = 0; b < static_cast<int>(c.bodies.size()); ++b)
+    if (!c.is_foot(b)) t.creature.reference.grounded.push_back(b);
+  validate(t.creature);
+  t.world.solver = WorldDef::Solver::QuickStep;
+  t.episode.max_steps = 30;
+  t.episode.inactivity_on = t.episode.horizontal_on = t.episode.forward_on = false;
+  t.episode.fallen_on = t.episode.fallen_contact_on = true;
+  t.episode.fallen_fraction = 0.01;  // the root clause stays out of the way: only contact counts
+  const RunRecord lying = run_episode(t, sim_test::constant_controller(t.creature, 0.0));
+  CHECK(lying.exit == ExitReason::Completed);
+  CHECK(lying.steps == 30);
+  TaskDef strict = t;
+  strict.creature.reference.grounded.clear();
+  const RunRecord fell = run_episode(strict, sim_test::constant_controller(strict.creature, 0.0));
+  CHECK(fell.exit == ExitReason::Fallen);
+  CHECK(fell.steps < 5);
+  // Grounded travels on the wire; a foot, an index out of range or a repeat does not validate.
+  std::string bytes;
+  encode(bytes, t);
+  CHECK(run_episode(decode_task(bytes), sim_test::constant_controller(t.creature, 0.0)) == lying);
+  CreatureDef bad = t.creature;
+  bad.reference.grounded = {c.feet[0]};
+  CHECK_THROWS_WITH(validate(bad), Contains("is a foot"));
+  bad.reference.grounded = {static_cast<int>(c.bodies.size())};
+  CHECK_THROWS_WITH(validate(bad), Contains("out of range"));
+  bad.reference.grounded = {c.root, c.root};
+  CHECK_THROWS_WITH(validate(bad), Contains("ascending"));
 }
