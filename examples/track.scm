@@ -67,6 +67,9 @@
 (define root-name  ; the root body, from the clip's (ref pitch ROOT) input
   (caddr (find (lambda (input) (and (pair? input) (eq? (car input) 'ref) (eq? (cadr input) 'pitch)))
                (operator-set-inputs (task-operators task)))))
+(define (feedback-dof? dof)
+  (or (and (named? dof "ankle" "foot") (axis? dof "x"))
+      (and (named? dof "hip" "thigh" "upleg") (or (axis? dof "x") (axis? dof "z")))))
 (define balance
   (make-controller
    (map (lambda (dof)
@@ -98,8 +101,8 @@
           (* 0.009 (run-steps still)) (* 0.009 (run-max-steps still)) (run-exit-reason still)
           (run-pose-error still)))
 (let ((fed (simulate balance task)))
-  (format #t "with balance feedback: ~,2f s of ~,2f, ended ~a, mean joint error ~,4f rad~%"
-          (* 0.009 (run-steps fed)) (* 0.009 (run-max-steps fed)) (run-exit-reason fed)
+  (format #t "with balance feedback on ~a DOFs (~{~a~^ ~}): ~,2f s of ~,2f, ended ~a, mean joint error ~,4f rad~%"
+          (count feedback-dof? (task-dofs task)) (filter feedback-dof? (task-dofs task)) (* 0.009 (run-steps fed)) (* 0.009 (run-max-steps fed)) (run-exit-reason fed)
           (run-pose-error fed)))
 
 (define result

@@ -55,7 +55,11 @@
                     "--pop" "6" "--generations" "1" "--threads" "1" "--out" out extra)))
      (test-equal (string-append name " succeeds") 0 (car r))
      (test-assert (string-append name " writes its best controller") (file-exists? (string-append out "/best.gp")))
-     (test-assert (string-append name " reports a replay hash") (string-contains (cdr r) "replay hash"))))
+     (test-assert (string-append name " reports a replay hash") (string-contains (cdr r) "replay hash"))
+     (when (string=? name "track.scm")
+       ;; The balance-feedback seed finds the toe rig's hips (thighs) and feet by name.
+       (test-assert "track.scm: balance feedback on the thighs' x and z and the feet's x"
+         (string-contains (cdr r) "with balance feedback on 6 DOFs (l_thigh-x l_thigh-z l_foot-x r_thigh-x r_thigh-z r_foot-x)")))))
  '("stand.scm" "track.scm")
  '(("--max-steps" "60") ("--seconds" "0.5")))
 
