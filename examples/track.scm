@@ -92,6 +92,18 @@
   (make-controller (map (lambda (dof) (cons dof (string->genome "0" (task-operators task)))) (task-dofs task))
                    #:creature (task-creature-name task)))
 
+(let ((outside (creature-clip-outside-stops (task-creature task))))
+  (if (null? outside)
+      (format #t "the clip lies inside the joint stops~%")
+      (format #t "the clip leaves the joint stops on ~a DOFs (the figure cannot follow it there; widen --limits):~%~{~a~%~}"
+              (length outside)
+              (map (lambda (row)
+                     (apply (lambda (dof share mn mx lo hi)
+                              (format #f "  ~a: ~,0f% of frames, the clip ~,1f..~,1f deg, the stops ~,1f..~,1f"
+                                      dof (* 100 share) (* 57.29578 mn) (* 57.29578 mx) (* 57.29578 lo) (* 57.29578 hi)))
+                            row))
+                   outside))))
+
 (define open-loop (simulate player task))
 (format #t "open loop: ~,2f s of ~,2f, ended ~a, mean joint error ~,4f rad~%"
         (* 0.009 (run-steps open-loop)) (* 0.009 (run-max-steps open-loop)) (run-exit-reason open-loop)

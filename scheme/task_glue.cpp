@@ -542,6 +542,38 @@ SCM prim_creature_clip_lowest_up(SCM c) {
   return scm_from_double(low);
 }
 
+/// (%creature-clip-outside-stops CR): for each DOF whose reference-clip angle leaves its
+/// joint's stops in some frame, (DOF SHARE MIN MAX LO HI): the share of frames outside, the
+/// clip's extremes and the stops (radians), in DOF order; '() without a clip.
+SCM prim_creature_clip_outside_stops(SCM c) {
+  require(is_creature(c), c, 1, "creature-clip-outside-stops", "creature");
+  return guarded("creature-clip-outside-stops", [&] {
+    const sim::CreatureDef& d = creature_of(c).def;
+    const sim::ReferenceClip& r = d.reference;
+    SCM out = SCM_EOL;
+    const size_t n = d.dofs.size();
+    for (size_t k = n; k-- > 0;) {
+      const sim::DofDef& dof = d.dofs[k];
+      const sim::JointDef& j = d.joints[static_cast<size_t>(dof.joint)];
+      const double lo = j.lo[dof.axis], hi = j.hi[dof.axis];
+      int outside = 0;
+      double mn = INFINITY, mx = -INFINITY;
+      for (int f = 0; f < r.frames; ++f) {
+        const double a = r.angles[static_cast<size_t>(f) * n + k];
+        mn = std::min(mn, a);
+        mx = std::max(mx, a);
+        if (a < lo || a > hi) ++outside;
+      }
+      if (outside > 0)
+        out = scm_cons(scm_list_n(make_symbol(dof.name), scm_from_double(static_cast<double>(outside) / r.frames),
+                                  scm_from_double(mn), scm_from_double(mx), scm_from_double(lo), scm_from_double(hi),
+                                  SCM_UNDEFINED),
+                       out);
+    }
+    return out;
+  });
+}
+
 /// (%creature-clip-grounded CR): the names of the bodies other than feet that CR's reference
 /// clip puts on the floor (ReferenceClip::grounded), as symbols; '() without a clip.
 SCM prim_creature_clip_grounded(SCM c) {
@@ -677,6 +709,7 @@ void init_task_glue() {
   define_primitive("%creature-with-clip", prim_creature_with_clip);
   define_primitive("%creature-clip-seconds", prim_creature_clip_seconds);
   define_primitive("%creature-clip-grounded", prim_creature_clip_grounded);
+  define_primitive("%creature-clip-outside-stops", prim_creature_clip_outside_stops);
   define_primitive("%creature-clip-lowest-up", prim_creature_clip_lowest_up);
   define_primitive("%creature-clip-lowest-root", prim_creature_clip_lowest_root);
   define_primitive("%creature?", prim_creature_p);

@@ -59,6 +59,7 @@
             track-style-points
             creature-clip-seconds
             creature-clip-grounded
+            creature-clip-outside-stops
             default-operator-names
             thesis-operator-names
             register-task!
@@ -436,6 +437,14 @@ minimum over the run of the root's up axis dotted with world Y, when positive (s
 as a kneel's shin; the fallen constraint's contact clause lets them touch down. '() without a
 clip or without feet."
   (%creature-clip-grounded creature))
+
+(define (creature-clip-outside-stops creature)
+  "The DOFs whose angle in CREATURE's reference clip leaves the joint's stops in some frame, as
+a list of (DOF SHARE MIN MAX LO HI): the share of the clip's frames outside the stops, the
+clip's smallest and largest angle and the stops, in radians. A DOF listed cannot follow the
+clip there (its targets are clamped inside the stops); widen the limits file to follow it.
+'() when the whole clip lies inside the stops, or without a clip."
+  (%creature-clip-outside-stops creature))
 
 (define (clip-displacement run)
   "The clip's root displacement over RUN's time, horizontal: (DX . DZ) in metres."

@@ -427,6 +427,7 @@
     (test-assert "the clip's root pitch, roll and position are inputs"
       (every (lambda (i) (member i inputs)) '((ref pitch torso) (ref roll torso) (ref pos y torso))))
     (test-equal "a standing clip grounds nothing" '() (creature-clip-grounded (task-creature track)))
+    (test-equal "nor leaves the stops" '() (creature-clip-outside-stops (task-creature track)))
     (test-equal "nor does it lower the horizontal threshold" 0.3 (assq-ref (task-settings track) 'horizontal))
     (let ((c (condition-of (lambda () (track-task clip #:limits (data-file "toe-rig.limits") #:start 'upright)))))
       (test-equal "#:start must be clip or rest" 'evomotion-usage-error (car c))
@@ -456,6 +457,15 @@
     (let ((task (track-task clip #:limits limits #:seconds 1)))
       (test-equal "the kneel's thigh and shin are grounded" '(righthip rightknee)
         (creature-clip-grounded (task-creature task)))
+      ;; The walking limits clip the kneel: the left hip flexes to -143 degrees against a stop at
+      ;; -90, in about half the frames; the limits made for tracking hold the whole clip.
+      (let ((hip (assq 'lefthip-x (creature-clip-outside-stops (task-creature task)))))
+        (test-assert "the walking limits: the left hip leaves its stop in about half the frames"
+          (and hip (< 0.4 (list-ref hip 1) 0.6) (< (list-ref hip 2) -2.4)
+               (< (abs (- (list-ref hip 4) (* -90 (/ 3.141592653589793 180)))) 1e-9))))
+      (test-equal "the tracking limits hold the whole clip" '()
+        (creature-clip-outside-stops
+         (task-creature (track-task clip #:limits (data-file "mocapbank-walk-track.limits") #:seconds 1))))
       (test-assert "horizontal: below half the clip's lowest up axis"
         (let ((h (assq-ref (task-settings task) 'horizontal)))
           (and (< 0.15 h 0.2) (< h 0.3)))))))
