@@ -11,7 +11,8 @@
 ;;;
 ;;; --start: where the figure starts, the clip's first frame (the default) or its initial pose.
 ;;;
-;;; E.g. --bvh ../shared/data/mocapbank-walk.bvh --limits tests/data/mocapbank-walk.limits.
+;;; E.g. --bvh ../shared/data/mocapbank-walk.bvh --limits tests/data/mocapbank-walk-track.limits (the
+;;; walking limits, tests/data/mocapbank-walk.limits, clip the clip's kneel: the script lists where).
 (use-modules (evomotion) (ice-9 getopt-long) (ice-9 format) (srfi srfi-1))
 
 (define options

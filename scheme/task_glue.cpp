@@ -318,6 +318,18 @@ const TaskSetting kTaskSettings[] = {
               : e.fallen_contact_on ? scm_list_2(scm_from_double(e.fallen_fraction), scm_from_utf8_symbol("contact"))
                                     : scm_from_double(e.fallen_fraction);
      }},
+    {"off-clip", "#f or the largest distance in metres, in (0, 1e4], of the root from the reference clip's root",
+     [](TaskDef& t, const std::string& key, SCM v) {
+       sim::EpisodeDef& e = t.episode;
+       e.off_clip_on = scm_is_true(v);
+       if (!e.off_clip_on) return;
+       const double d = real_setting(key, v);
+       if (!(d > 0 && d <= 1e4)) throw UsageError("task setting off-clip must be #f or a distance in (0, 1e4] metres");
+       e.off_clip_distance = d;
+     },
+     [](const TaskDef& t) {
+       return t.episode.off_clip_on ? scm_from_double(t.episode.off_clip_distance) : SCM_BOOL_F;
+     }},
     {"friction", "#f (infinite, appendix F's dInfinity) or a number >= 0",
      [](TaskDef& t, const std::string& k, SCM v) {
        // A number must be a real friction coefficient, so a negative one is refused rather
@@ -669,6 +681,9 @@ SCM prim_task_with(SCM def, SCM settings) {
     if (t.episode.fallen_on && t.episode.fallen_contact_on && t.creature.feet.empty())
       throw UsageError("the fallen setting's contact clause needs a creature with feet; " + t.creature.name +
                        " has none (use a FRACTION alone)");
+    if (t.episode.off_clip_on && t.creature.reference.frames == 0)
+      throw UsageError("the off-clip setting needs a creature with a reference clip (a track-task's); " +
+                       t.creature.name + " has none");
     return wrap_task_def(std::move(t));
   });
 }

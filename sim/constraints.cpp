@@ -45,6 +45,8 @@ void validate(const EpisodeDef& e) {
           "inactivity_min_move_lengths must be >= 0");
   require(std::isfinite(e.fallen_fraction) && e.fallen_fraction > 0 && e.fallen_fraction <= 1,
           "fallen_fraction must be in (0, 1]");
+  require(std::isfinite(e.off_clip_distance) && e.off_clip_distance > 0 && e.off_clip_distance <= 1e4,
+          "off_clip_distance must be in (0, 1e4]");
   require(std::isfinite(e.forward_min) && e.forward_min >= -1 && e.forward_min <= 1, "forward_min must be in [-1, 1]");
   require(std::isfinite(e.horizontal_min) && e.horizontal_min >= -1 && e.horizontal_min <= 1,
           "horizontal_min must be in [-1, 1]");
@@ -68,6 +70,7 @@ ExitReason check_constraints(const EpisodeDef& e, const ConstraintView& s, doubl
   if (e.fallen_on && (s.root[1] - s.floor_y < e.fallen_fraction * s.standing_height ||
                       (e.fallen_contact_on && s.nonfoot_touched)))
     return ExitReason::Fallen;
+  if (e.off_clip_on && s.clip_distance > e.off_clip_distance) return ExitReason::OffClip;
   if (e.inactivity_on && s.steps % e.inactivity_period == 0) {
     const double dx = s.root[0] - last_check[0], dy = s.root[1] - last_check[1], dz = s.root[2] - last_check[2];
     last_check[0] = s.root[0];

@@ -36,10 +36,11 @@ struct ConstraintView {
   bool nonfoot_touched; ///< a body not among CreatureDef::feet touched the plane or a scene box in this step
   double forward;       ///< body Z axis . world Z
   double up;            ///< body Y axis . world Y
+  double clip_distance; ///< the root's distance from the reference clip's root (0 without a clip)
 };
 
 /// Checks the hard constraints in a fixed order (max height, backwards, horizontal,
-/// fallen, inactivity), after the scene's endings (SceneDef::endings), which the episode
+/// fallen, off-clip, inactivity), after the scene's endings (SceneDef::endings), which the episode
 /// checks first. `last_check` is the root position at the
 /// previous inactivity check and is updated at each check. Returns Completed if
 /// the run goes on.

@@ -380,8 +380,15 @@ ExitReason Episode::check_rules(int steps, bool ground, RunLimits& lim) const {
   const ExitReason e = check_endings(lim.root, ground);
   if (e != ExitReason::Completed) return e;
   const dReal* rr = dBodyGetRotation(bodies_[static_cast<size_t>(cd_.root)].get());
+  double clip_distance = 0.0;
+  if (ed_.off_clip_on) {
+    const Vec3 q = cd_.reference.root_at(steps * wd_.step);
+    const Vec3& o = sd_.creature_offset;
+    const double dx = lim.root[0] - (q.x + o.x), dy = lim.root[1] - (q.y + o.y), dz = lim.root[2] - (q.z + o.z);
+    clip_distance = std::sqrt(dx * dx + dy * dy + dz * dz);
+  }
   const ConstraintView view{steps, lim.root, lim.floor_y, lim.standing_height, lim.inactivity_min_move,
-                            nonfoot_touched_, rr[10], rr[5]};
+                            nonfoot_touched_, rr[10], rr[5], clip_distance};
   return check_constraints(ed_, view, lim.last_check);
 }
 
@@ -468,6 +475,9 @@ void check_fit(const CreatureDef& c, const EpisodeDef& e) {
   if (e.fallen_on && e.fallen_contact_on && c.feet.empty())
     throw evo::UsageError("EpisodeDef: the fallen constraint's contact clause needs a creature with feet; '" +
                           c.name + "' has none (CreatureDef::feet is empty)");
+  if (e.off_clip_on && c.reference.frames == 0)
+    throw evo::UsageError("EpisodeDef: the off-clip constraint needs a creature with a reference clip; '" + c.name +
+                          "' has none (CreatureDef::reference is empty)");
 }
 
 }  // namespace

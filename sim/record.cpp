@@ -16,7 +16,7 @@ struct ExitName {
   ExitReason reason;
   std::string_view name;
 };
-constexpr std::array<ExitName, 14> kExitNames = {{
+constexpr std::array<ExitName, 15> kExitNames = {{
     {ExitReason::Completed, "completed"},
     {ExitReason::MaxHeight, "max-height"},
     {ExitReason::Inactive, "inactive"},
@@ -31,6 +31,7 @@ constexpr std::array<ExitName, 14> kExitNames = {{
     {ExitReason::OutOfTime, "out-of-time"},
     {ExitReason::Interrupted, "interrupted"},
     {ExitReason::Fallen, "fallen"},
+    {ExitReason::OffClip, "off-clip"},
 }};
 
 constexpr bool in_enum_order() {
@@ -39,7 +40,7 @@ constexpr bool in_enum_order() {
   return true;
 }
 static_assert(in_enum_order(), "kExitNames lists every exit reason once, in enum order");
-static_assert(static_cast<size_t>(ExitReason::Fallen) + 1 == kExitNames.size(), "a new exit reason needs a row");
+static_assert(static_cast<size_t>(ExitReason::OffClip) + 1 == kExitNames.size(), "a new exit reason needs a row");
 
 constexpr std::array<ExitReason, kExitNames.size()> reasons() {
   std::array<ExitReason, kExitNames.size()> out{};

@@ -477,6 +477,10 @@ struct EpisodeDef {
   bool fallen_on = false;             ///< end if root Y - floor < fallen_fraction * standing height
   double fallen_fraction = 0.4;       ///< fraction of CreatureDef::standing_height() (0, 1]
   bool fallen_contact_on = false;     ///< with fallen_on: also end if a non-foot body touches the plane or beam
+  /// End if the root is farther than off_clip_distance (m, 3-D) from the reference clip's root
+  /// at the same time (CreatureDef::reference; run_episode refuses it without a clip).
+  bool off_clip_on = false;
+  double off_clip_distance = 0.5;     ///< metres, in (0, 1e4]
 
   bool forward_on = true;             ///< end if (body Z axis . world Z) < forward_min
   double forward_min = 0.2;           ///< thesis: 0.2 (allows sideways, not backwards)
@@ -556,11 +560,12 @@ enum class ExitReason : uint8_t {
   OutOfTime,      ///< the episode outran EpisodeDef::wall_seconds (failed; depends on the machine)
   Interrupted,    ///< set_episode_interrupt(true) stopped it (failed; Ctrl-C: the record is discarded)
   Fallen,         ///< root below fallen_fraction of standing height, or a non-foot body touched down
+  OffClip,        ///< the root strayed farther than off_clip_distance from the reference clip's root
 };
 
 /// Canonical name: "completed", "max-height", "inactive", "backwards",
 /// "horizontal", "ground-contact", "bad-output", "non-finite", "out-of-bounds", "too-fast",
-/// "crossed", "out-of-time", "interrupted", "fallen".
+/// "crossed", "out-of-time", "interrupted", "fallen", "off-clip".
 std::string_view exit_reason_name(ExitReason r);
 /// Inverse of exit_reason_name; returns false if unknown.
 bool find_exit_reason(std::string_view name, ExitReason* out);

@@ -30,7 +30,7 @@ static_assert(sizeof(CreatureDef) == 440, "CreatureDef changed: list the new fie
 static_assert(sizeof(SceneBox) == 112, "SceneBox changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneEnding) == 96, "SceneEnding changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneDef) == 160, "SceneDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(EpisodeDef) == 200, "EpisodeDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(EpisodeDef) == 216, "EpisodeDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(RunRecord) == 240, "RunRecord changed: list the new field in wire.cpp's fields()");
 #endif
 
@@ -216,7 +216,7 @@ template <class A>
 void fields(A& a, EpisodeDef& e) {
   a(e.max_steps), a(e.max_height_on), a(e.max_height_factor), a(e.inactivity_on), a(e.inactivity_period);
   a(e.inactivity_min_move), a(e.inactivity_min_move_lengths), a(e.fallen_on), a(e.fallen_fraction),
-  a(e.fallen_contact_on), a(e.forward_on), a(e.forward_min), a(e.horizontal_on), a(e.horizontal_min);
+  a(e.fallen_contact_on), a(e.off_clip_on), a(e.off_clip_distance), a(e.forward_on), a(e.forward_min), a(e.horizontal_on), a(e.horizontal_min);
   a(e.ground_contact_on), a(e.constraints_fail), a(e.wall_seconds), a(e.max_abs_position), a(e.max_linear_speed);
   a(e.max_angular_speed), a(e.fail_on_saturated_output), a(e.output_limit), a(e.trace);
   a(e.push_force), a(e.push_interval), a(e.push_duration), a(e.push_seed);

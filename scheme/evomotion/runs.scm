@@ -162,7 +162,8 @@ beam, #(0 0 0) on the ground."
 (define exit-reasons
   ;; Every exit reason, in the simulator's order.
   '(completed max-height inactive backwards horizontal ground-contact
-              bad-output non-finite out-of-bounds too-fast crossed out-of-time interrupted fallen))
+              bad-output non-finite out-of-bounds too-fast crossed out-of-time interrupted fallen
+              off-clip))
 
 (define*/checked (make-run-record #:key steps exit-reason (failed #f) start-position final-position
                           max-position min-position min-forward min-up energy ground-contacts

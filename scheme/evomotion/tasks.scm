@@ -166,15 +166,16 @@ of SUBR naming the valid ones."
 
 (define extra-constraint-defaults
   ;; evomotion's own constraints: on only when named, never by 'all (the thesis's tasks keep
-  ;; exactly the thesis's constraints). fallen: the root below 0.4 of the standing height.
-  '((fallen . 0.4)))
+  ;; exactly the thesis's constraints). fallen: the root below 0.4 of the standing height;
+  ;; off-clip: the root farther than 0.5 m from the reference clip's (a track-task's creature).
+  '((fallen . 0.4) (off-clip . 0.5)))
 
 (define (constraint-settings constraints)
   "The settings alist for #:constraints: 'all (every constraint of thesis 5.2 at its thesis
 threshold), 'none, or a list whose items are a constraint name (max-height inactivity forward
-horizontal ground-contact fallen) or (NAME . THRESHOLD), e.g. '(max-height (forward . 0.5)
-(inactivity 50 0.01) (fallen 0.5 contact)); constraints not listed are off. fallen is never
-part of 'all."
+horizontal ground-contact fallen off-clip) or (NAME . THRESHOLD), e.g. '(max-height (forward . 0.5)
+(inactivity 50 0.01) (fallen 0.5 contact)); constraints not listed are off. fallen and
+off-clip are never part of 'all."
   (define known (append constraint-defaults extra-constraint-defaults))
   (cond ((eq? constraints 'all)
          (append constraint-defaults (map (lambda (c) (cons (car c) #f)) extra-constraint-defaults)))
@@ -497,7 +498,7 @@ same time or half the figure's standing height, whichever is larger (docs/scheme
   (map (lambda (name) (cons name (lambda (run) (assq-ref (default-terms run) name))))
        '(failed direction early-exit)))
 
-(define*/checked (track-task clip #:key (creature #f) (limits #f) (seconds #f) (balance #t) (start 'clip)
+(define*/checked (track-task clip #:key (creature #f) (limits #f) (seconds #f) (balance #t) (start 'clip) (off-clip 0.3)
                      (operators default-operator-names) (fitness track-fitness)
                      (style-points track-style-points) (phase gritz-phase) (settings '()))
   "A task to follow the BVH CLIP (a file) with a simulated figure: #:creature (default
@@ -509,13 +510,17 @@ The figure starts in the clip's first frame as its joints can take it (#:start '
 default; docs/sim.md, \"Reference clips\") or in its initial pose (#:start 'rest).
 The episode lasts #:seconds (default the clip's length, at most 22.5 s); constraints
 max-height, horizontal (the root's up axis below 0.3 or half the clip's lowest, whichever is
-lower) and fallen (the root below 0.4 of the standing height or 0.8 of the clip's lowest root
+lower), off-clip (the root farther from the clip's root than #:off-clip, default 0.3, times the
+standing height; #f: off) and fallen (the root below 0.4 of the standing height or 0.8 of the clip's lowest root
 height, whichever is lower; with the contact clause for a figure with feet, which lets the
 bodies the clip itself puts on the floor touch down: creature-clip-grounded); fitness
 track-fitness, style points track-style-points."
   (unless (string? clip) (raise-usage-error "track-task" "CLIP must be a BVH file name, not ~s" clip))
   (unless (memq start '(clip rest))
     (raise-usage-error "track-task" "#:start must be clip or rest, not ~s" start))
+  (unless (or (not off-clip) (and (real? off-clip) (> off-clip 0) (<= off-clip 10)))
+    (raise-usage-error "track-task" "#:off-clip must be #f or a fraction of the standing height in (0, 10], not ~s"
+                       off-clip))
   (let* ((figure (or creature (bvh->creature clip #:limits limits)))
          (_ (unless (creature? figure) (raise-usage-error "track-task" "#:creature must be a creature, not ~s" figure)))
          (tracked (%creature-with-clip figure clip (eq? start 'clip)))
@@ -531,7 +536,9 @@ track-fitness, style points track-style-points."
          ;; A clip may bend over: the root counts as tipped over (horizontal) below 0.3 or half
          ;; the clip's own lowest up axis, whichever is lower.
          (horizontal `(horizontal . ,(min 0.3 (* 0.5 (%creature-clip-lowest-up tracked))))))
-    (make-task #:creature tracked #:max-steps steps #:constraints `(max-height ,horizontal ,fallen)
+    (make-task #:creature tracked #:max-steps steps
+               #:constraints `(max-height ,horizontal ,fallen
+                               ,@(if off-clip `((off-clip . ,(* off-clip (creature-height tracked)))) '()))
                #:operators operators #:fitness fitness #:style-points style-points #:phase phase
                #:settings (append `((balance-sensors . ,(and balance #t))) settings))))
 

@@ -428,6 +428,17 @@
       (every (lambda (i) (member i inputs)) '((ref pitch torso) (ref roll torso) (ref pos y torso))))
     (test-equal "a standing clip grounds nothing" '() (creature-clip-grounded (task-creature track)))
     (test-equal "nor leaves the stops" '() (creature-clip-outside-stops (task-creature track)))
+    (test-approximate "off-clip: 0.3 of the standing height by default"
+      (* 0.3 (creature-height (task-creature track))) (assq-ref (task-settings track) 'off-clip) 1e-12)
+    (test-equal "#:off-clip #f turns it off" #f
+      (assq-ref (task-settings (track-task clip #:limits (data-file "toe-rig.limits") #:off-clip #f)) 'off-clip))
+    (let ((c (condition-of (lambda () (track-task clip #:limits (data-file "toe-rig.limits") #:off-clip -1)))))
+      (test-equal "a bad #:off-clip" 'evomotion-usage-error (car c))
+      (test-assert "is track-task's error" (string-contains (format #f "~a" c) "track-task")))
+    (let ((c (condition-of (lambda () (task-with walk-task #:settings '((off-clip . 0.5)))))))
+      (test-equal "off-clip without a clip" 'evomotion-usage-error (car c))
+      (test-assert "says it needs a reference clip" (string-contains (format #f "~a" c) "reference clip")))
+    (test-assert "off-clip is an exit reason" (memq 'off-clip exit-reasons))
     (test-equal "nor does it lower the horizontal threshold" 0.3 (assq-ref (task-settings track) 'horizontal))
     (let ((c (condition-of (lambda () (track-task clip #:limits (data-file "toe-rig.limits") #:start 'upright)))))
       (test-equal "#:start must be clip or rest" 'evomotion-usage-error (car c))

@@ -319,3 +319,44 @@ TEST_CASE("reference clip: bodies the clip puts on the floor may touch it under 
   bad.reference.grounded = {c.root, c.root};
   CHECK_THROWS_WITH(validate(bad), Contains("ascending"));
 }
+
+TEST_CASE("reference clip: the off-clip constraint ends a run whose root strays from the clip's", "[sim][reference]") {
+  TaskDef t = walk_task();
+  t.creature = toe_rig();
+  BvhSkeleton clip = toe_skeleton();
+  const int nch = clip.channel_count();
+  clip.motion[static_cast<size_t>(nch + root_channel(clip, 0))] = 1.0;  // frame 1: the root 1 m along +X
+  clip.frame_time = 0.5;                                                // at 2 m/s
+  t.creature.reference = reference_clip(t.creature, clip, "away");
+  t.world.solver = WorldDef::Solver::QuickStep;
+  t.episode.max_steps = 200;
+  t.episode.inactivity_on = false;
+  t.episode.off_clip_on = true;
+  t.episode.off_clip_distance = 0.3;
+  // Holding still, the figure stays where it started while the clip's root leaves.
+  const RunRecord run = run_episode(t, sim_test::constant_controller(t.creature, 0.0));
+  CHECK(run.exit == ExitReason::OffClip);
+  CHECK(exit_reason_name(run.exit) == std::string("off-clip"));
+  const ReferenceClip& r = t.creature.reference;
+  const double dt = t.world.step;
+  const double gone = r.root_at(run.steps * dt).x - r.root_at(0.0).x;
+  const double before = r.root_at((run.steps - 1) * dt).x - r.root_at(0.0).x;
+  CHECK(gone > 0.29);   // the distance (3-D) passed 0.3 m as the clip's root went 0.3 m or a little less
+  CHECK(before < 0.31);
+  CHECK(run.steps < 40);  // 0.3 m at 2 m/s is 0.15 s, 17 steps
+  // Off, the same run completes; without a clip, the constraint is refused.
+  TaskDef off = t;
+  off.episode.off_clip_on = false;
+  CHECK(run_episode(off, sim_test::constant_controller(off.creature, 0.0)).exit == ExitReason::Completed);
+  TaskDef none = t;
+  none.creature.reference = {};
+  CHECK_THROWS_WITH(run_episode(none, sim_test::constant_controller(none.creature, 0.0)),
+                    Contains("off-clip constraint needs a creature with a reference clip"));
+  TaskDef bad = t;
+  bad.episode.off_clip_distance = 0.0;
+  CHECK_THROWS_WITH(validate(bad), Contains("off_clip_distance must be in (0, 1e4]"));
+  // It travels on the wire.
+  std::string bytes;
+  encode(bytes, t);
+  CHECK(run_episode(decode_task(bytes), sim_test::constant_controller(t.creature, 0.0)) == run);
+}
