@@ -53,7 +53,7 @@
 
 (define (run-exit-reason run)
   "Why RUN ended, a symbol: completed, max-height, inactive, backwards, horizontal,
-ground-contact, fallen (constraint exits), bad-output, non-finite, out-of-bounds, too-fast (the
+ground-contact, fallen, off-clip (constraint exits), bad-output, non-finite, out-of-bounds, too-fast (the
 health guard, which fails the run), crossed (a beam run whose root passed the beam's far
 end: the task is done), out-of-time (the task's episode-seconds budget ran out; failed, and
 dependent on the machine) or interrupted (Ctrl-C stopped the episode; failed)."
