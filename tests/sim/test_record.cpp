@@ -18,8 +18,9 @@ TEST_CASE("exit reason names are unique and round-trip", "[sim][record]") {
     REQUIRE(find_exit_reason(n, &back));
     CHECK(back == r);
   }
-  CHECK(names.size() == 14);
+  CHECK(names.size() == 15);
   CHECK(exit_reason_name(ExitReason::Fallen) == "fallen");
+  CHECK(exit_reason_name(ExitReason::OffClip) == "off-clip");
   CHECK(exit_reason_name(ExitReason::GroundContact) == "ground-contact");
   CHECK(exit_reason_name(ExitReason::OutOfTime) == "out-of-time");
   CHECK(exit_reason_name(ExitReason::Interrupted) == "interrupted");
