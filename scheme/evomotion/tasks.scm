@@ -498,7 +498,7 @@ same time or half the figure's standing height, whichever is larger (docs/scheme
   (map (lambda (name) (cons name (lambda (run) (assq-ref (default-terms run) name))))
        '(failed direction early-exit)))
 
-(define*/checked (track-task clip #:key (creature #f) (limits #f) (seconds #f) (balance #t) (start 'clip) (off-clip 0.3)
+(define*/checked (track-task clip #:key (creature #f) (limits #f) (seconds #f) (balance #t) (start 'clip) (off-clip 0.15)
                      (operators default-operator-names) (fitness track-fitness)
                      (style-points track-style-points) (phase gritz-phase) (settings '()))
   "A task to follow the BVH CLIP (a file) with a simulated figure: #:creature (default
@@ -510,7 +510,7 @@ The figure starts in the clip's first frame as its joints can take it (#:start '
 default; docs/sim.md, \"Reference clips\") or in its initial pose (#:start 'rest).
 The episode lasts #:seconds (default the clip's length, at most 22.5 s); constraints
 max-height, horizontal (the root's up axis below 0.3 or half the clip's lowest, whichever is
-lower), off-clip (the root farther from the clip's root than #:off-clip, default 0.3, times the
+lower), off-clip (the root farther from the clip's root than #:off-clip, default 0.15, times the
 standing height; #f: off) and fallen (the root below 0.4 of the standing height or 0.8 of the clip's lowest root
 height, whichever is lower; with the contact clause for a figure with feet, which lets the
 bodies the clip itself puts on the floor touch down: creature-clip-grounded); fitness

@@ -428,8 +428,8 @@
       (every (lambda (i) (member i inputs)) '((ref pitch torso) (ref roll torso) (ref pos y torso))))
     (test-equal "a standing clip grounds nothing" '() (creature-clip-grounded (task-creature track)))
     (test-equal "nor leaves the stops" '() (creature-clip-outside-stops (task-creature track)))
-    (test-approximate "off-clip: 0.3 of the standing height by default"
-      (* 0.3 (creature-height (task-creature track))) (assq-ref (task-settings track) 'off-clip) 1e-12)
+    (test-approximate "off-clip: 0.15 of the standing height by default"
+      (* 0.15 (creature-height (task-creature track))) (assq-ref (task-settings track) 'off-clip) 1e-12)
     (test-equal "#:off-clip #f turns it off" #f
       (assq-ref (task-settings (track-task clip #:limits (data-file "toe-rig.limits") #:off-clip #f)) 'off-clip))
     (let ((c (condition-of (lambda () (track-task clip #:limits (data-file "toe-rig.limits") #:off-clip -1)))))
