@@ -280,6 +280,15 @@ ExitReason Episode::stop_requested(const RunLimits& lim) const {
   return ExitReason::Completed;
 }
 
+// The root at `root` against the reference clip's root after `steps` steps (the clip's path
+// is in the creature's own placement: the scene's offset is added).
+double Episode::clip_root_distance(const dReal* root, int steps) const {
+  const Vec3 q = cd_.reference.root_at(steps * wd_.step);
+  const Vec3& o = sd_.creature_offset;
+  const double dx = root[0] - (q.x + o.x), dy = root[1] - (q.y + o.y), dz = root[2] - (q.z + o.z);
+  return std::sqrt(dx * dx + dy * dy + dz * dz);
+}
+
 // Sense: the sensors before step k, and with a reference clip the step's pose error.
 void Episode::sense(int k, Recorder& rec) {
   read_sensors(k);
@@ -287,11 +296,8 @@ void Episode::sense(int k, Recorder& rec) {
   const size_t ndof = dofs_.size();
   double e = 0.0;
   for (size_t d = 0; d < ndof; ++d) e += std::fabs(dof_angle(d) - cd_.reference.angle(static_cast<int>(d), k * wd_.step));
-  const dReal* p = dBodyGetPosition(bodies_[static_cast<size_t>(cd_.root)].get());
-  const Vec3 q = cd_.reference.root_at(k * wd_.step);
-  const Vec3& o = sd_.creature_offset;
-  const double dx = p[0] - (q.x + o.x), dy = p[1] - (q.y + o.y), dz = p[2] - (q.z + o.z);
-  rec.pose_error(e / static_cast<double>(ndof), std::sqrt(dx * dx + dy * dy + dz * dz));
+  rec.pose_error(e / static_cast<double>(ndof),
+                 clip_root_distance(dBodyGetPosition(bodies_[static_cast<size_t>(cd_.root)].get()), k));
 }
 
 // Think: one compiled genome per DOF, its value read as radians, gives the DOF's output and
@@ -380,13 +386,7 @@ ExitReason Episode::check_rules(int steps, bool ground, RunLimits& lim) const {
   const ExitReason e = check_endings(lim.root, ground);
   if (e != ExitReason::Completed) return e;
   const dReal* rr = dBodyGetRotation(bodies_[static_cast<size_t>(cd_.root)].get());
-  double clip_distance = 0.0;
-  if (ed_.off_clip_on) {
-    const Vec3 q = cd_.reference.root_at(steps * wd_.step);
-    const Vec3& o = sd_.creature_offset;
-    const double dx = lim.root[0] - (q.x + o.x), dy = lim.root[1] - (q.y + o.y), dz = lim.root[2] - (q.z + o.z);
-    clip_distance = std::sqrt(dx * dx + dy * dy + dz * dz);
-  }
+  const double clip_distance = ed_.off_clip_on ? clip_root_distance(lim.root, steps) : 0.0;
   const ConstraintView view{steps, lim.root, lim.floor_y, lim.standing_height, lim.inactivity_min_move,
                             nonfoot_touched_, rr[10], rr[5], clip_distance};
   return check_constraints(ed_, view, lim.last_check);

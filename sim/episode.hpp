@@ -114,6 +114,8 @@ class Episode {
   RunLimits run_limits() const;
   ExitReason stop_requested(const RunLimits& lim) const;
   void sense(int k, Recorder& rec);
+  /// The distance (m) of `root` from the reference clip's root after `steps` steps.
+  double clip_root_distance(const dReal* root, int steps) const;
   bool think(StepTiming* timing);
   void record_traces(Recorder& rec) const;
   void act(int k);
