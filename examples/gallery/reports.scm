@@ -8,6 +8,7 @@
 (define here (canonicalize-path (dirname (car (command-line)))))
 (load (string-append here "/wave-task.scm"))
 (load (string-append here "/stand-task.scm"))
+(load (string-append here "/track-task.scm"))
 
 (define out (if (> (length (command-line)) 1) (cadr (command-line)) "docs/gallery"))
 (unless (file-exists? out) (mkdir out))
@@ -19,4 +20,5 @@
      (write-run-report file #:task task #:best (read-controller (string-append here "/" name ".gp"))
                        #:status (string-append "replay of examples/gallery/" name ".gp"))
      (format #t "wrote ~a~%" file)))
- `(("walker" . ,walk-task) ("beam" . ,balance-task) ("wave" . ,wave-task) ("stand" . ,humanoid-stand-task)))
+ `(("walker" . ,walk-task) ("beam" . ,balance-task) ("wave" . ,wave-task) ("stand" . ,humanoid-stand-task)
+   ("track" . ,humanoid-track-task)))

@@ -70,4 +70,20 @@
     (test-equal "its fitness metadata is the replay's score at generation 7 of 8"
       (meta-of c 'fitness) (fitness-at humanoid-stand-task run 7 8))))
 
+(load (gallery-file "track-task.scm"))
+
+(test-group "the tracking humanoid (humanoid-track-task, seed 1, 200 x 40)"
+  (let* ((c (read-controller (gallery-file "track.gp")))
+         (run (check-replay "track.gp" humanoid-track-task 16317194294428269806 -0.10749503358857945)))
+    ;; The off-clip exit would end the run once the root strayed 0.25 m from the clip's root:
+    ;; completing the 10 s means it followed the clip's root, the kneel's drop included.
+    (test-eq "it follows the clip the whole 10 s" 'completed (run-exit-reason run))
+    (test-equal 1111 (run-steps run))
+    (test-assert "its root travels at least 80% of the clip's" (>= (track-progress run) 0.8))
+    (test-assert "its root is within 0.12 m of the clip's on average" (< (run-root-error run) 0.12))
+    (test-assert "its hips go down with the clip's (below 0.5 m at the end)"
+      (< (vector-ref (run-final-position run) 1) 0.5))
+    (test-equal "its fitness metadata is the replay's score at generation 39 of 40"
+      (meta-of c 'fitness) (fitness-at humanoid-track-task run 39 40))))
+
 (test-exit "gallery")
