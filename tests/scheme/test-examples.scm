@@ -63,6 +63,12 @@
  '("stand.scm" "track.scm")
  '(("--max-steps" "60") ("--seconds" "0.5")))
 
+(let ((r (example "gallery/track-trace.scm")))
+  (test-equal "gallery/track-trace.scm succeeds" 0 (car r))
+  (test-assert "and traces the gallery's tracker: its replay hash and its feet on the ground"
+    (and (string-contains (cdr r) "1111 steps, completed") (string-contains (cdr r) "replay hash 16317194294428269806")
+         (string-contains (cdr r) "steps on the ground: leftankle 1104 rightknee 4 rightankle 1105"))))
+
 (let ((r (example "quartic.scm" "--runs" "2" "--pop" "300" "--generations" "20")))
   (test-equal "quartic.scm succeeds" 0 (car r))
   (test-assert "and finds the exact solution" (string-contains (cdr r) "exact solution found in 2 of 2 runs")))
