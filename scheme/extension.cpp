@@ -50,6 +50,7 @@ void init_extension() {
   init_controller_glue();
   init_creature_inputs();
   init_task_glue();
+  init_clip_glue();
   init_run_glue();
   init_population_glue();
   init_xml_glue();

@@ -140,6 +140,8 @@ class ScopedSeconds {
 
 /// Creates the <creature> and <task-def> types (once) and defines their primitives.
 void init_task_glue();
+/// Registers the reference-clip primitives (%creature-with-clip, %creature-clip-...).
+void init_clip_glue();
 /// Creates the <run-record> and <evaluator> types (once) and defines simulation primitives.
 void init_run_glue();
 /// Defines the population primitives: random populations, breeding, .gp text, atomic writes.
