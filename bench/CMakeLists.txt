@@ -10,6 +10,16 @@ if(TARGET evo_sim)
   add_executable(bench-humanoid bench_humanoid.cpp)
   target_link_libraries(bench-humanoid PRIVATE evo_sim)
 endif()
+# bench-mujoco: the humanoid in another engine (docs/sim.md, "Another engine: MuJoCo, measured").
+# Built only where Debian's libmujoco-dev is installed (its CMake package names a missing qhull
+# include directory, so the library and header are found directly).
+find_library(EVO_MUJOCO_LIB mujoco)
+find_path(EVO_MUJOCO_INCLUDE mujoco/mujoco.h)
+if(TARGET evo_sim AND EVO_MUJOCO_LIB AND EVO_MUJOCO_INCLUDE)
+  add_executable(bench-mujoco bench_mujoco.cpp)
+  target_include_directories(bench-mujoco PRIVATE ${EVO_MUJOCO_INCLUDE})
+  target_link_libraries(bench-mujoco PRIVATE evo_sim ${EVO_MUJOCO_LIB})
+endif()
 # The one test of the benchmarks: they run and print well-formed lines (never a timing check).
 if(EVO_BUILD_TESTS AND TARGET bench-sim AND TARGET bench-humanoid)
   add_test(NAME "bench: programs print well-formed name: value unit lines"
