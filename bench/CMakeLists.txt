@@ -10,9 +10,9 @@ if(TARGET evo_sim)
   add_executable(bench-humanoid bench_humanoid.cpp)
   target_link_libraries(bench-humanoid PRIVATE evo_sim)
 endif()
-# bench-mujoco: the humanoid in another engine (docs/sim.md, "Another engine: MuJoCo, measured").
-# Built only where Debian's libmujoco-dev is installed (its CMake package names a missing qhull
-# include directory, so the library and header are found directly).
+# bench-mujoco: the humanoid in another engine (docs/sim.md, "What else was tried for the 150 us target").
+# Built where Debian's libmujoco-dev is installed (tools/install-deps installs it; its CMake
+# package names a missing qhull include directory, so the library and header are found directly).
 find_library(EVO_MUJOCO_LIB mujoco)
 find_path(EVO_MUJOCO_INCLUDE mujoco/mujoco.h)
 if(TARGET evo_sim AND EVO_MUJOCO_LIB AND EVO_MUJOCO_INCLUDE)
@@ -25,5 +25,5 @@ if(EVO_BUILD_TESTS AND TARGET bench-sim AND TARGET bench-humanoid)
   add_test(NAME "bench: programs print well-formed name: value unit lines"
            COMMAND bash ${CMAKE_SOURCE_DIR}/tests/bench/test_bench_output.sh
                    $<TARGET_FILE:bench-interp> $<TARGET_FILE:bench-sim> $<TARGET_FILE:bench-humanoid>
-                   ${CMAKE_SOURCE_DIR}/tests/data)
+                   ${CMAKE_SOURCE_DIR}/tests/data $<$<TARGET_EXISTS:bench-mujoco>:$<TARGET_FILE:bench-mujoco>>)
 endif()

@@ -1,7 +1,8 @@
 // bench-mujoco: would another physics engine meet issue 12's step target? The same BVH
 // humanoid built in MuJoCo (Debian's libmujoco 2.2.2) beside evomotion's ODE step of it and of
-// the five-box creature, in one run (docs/sim.md, "Another engine: MuJoCo, measured"). Built
-// only where libmujoco-dev is installed; no part of evomotion uses MuJoCo.
+// the five-box creature, in one run (docs/sim.md, "What else was tried for the 150 us target").
+// Built where libmujoco-dev is installed (tools/install-deps installs it); no other part of
+// evomotion uses MuJoCo.
 //
 //   bench-mujoco [BVH [LIMITS]] [--steps N] [--rounds N] [--armature A] [--kv K] [--write-xml PREFIX]
 //
@@ -296,7 +297,7 @@ int main(int argc, char** argv) {
 
   // MuJoCo, with each of its integrators that suits a servo: semi-implicit Euler and implicit.
   WorldDef w;
-  std::printf("mujoco_version: %d\n", mj_version());
+  std::printf("mujoco_version: %d.%d.%d release\n", mj_version() / 100, mj_version() / 10 % 10, mj_version() % 10);
   struct Variant {
     const char* tag;
     const char* integrator;
@@ -335,7 +336,7 @@ int main(int argc, char** argv) {
       if (res.cpu_us < best.cpu_us) best = res;
     }
     const char* t = tag.c_str();
-    std::printf("mujoco_dofs_%s: %d\n", t, static_cast<int>(m->nv));
+    std::printf("mujoco_dofs_%s: %d dofs\n", t, static_cast<int>(m->nv));
     std::printf("cpu_us_per_step_mujoco_%s: %.2f us\n", t, best.cpu_us);
     std::printf("cpu_ratio_mujoco_%s_sims: %.1f x\n", t, best.cpu_us / sims_cpu);
     std::printf("cpu_ratio_mujoco_%s_ode_humanoid: %.2f x\n", t, best.cpu_us / ode_cpu);

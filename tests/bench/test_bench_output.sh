@@ -1,10 +1,10 @@
 #!/usr/bin/env bash
-# tests/bench/test_bench_output.sh BENCH-INTERP BENCH-SIM BENCH-HUMANOID DATA: the benchmark programs run on a tiny
+# tests/bench/test_bench_output.sh BENCH-INTERP BENCH-SIM BENCH-HUMANOID DATA [BENCH-MUJOCO]: the benchmark programs run on a tiny
 # workload and print only well-formed `name: value unit` lines; every spread has its four lines
 # with min <= median <= max and the repetition count asked for; a bad option is refused with
 # status 2 and a message naming it. Checks the output's form, never a timing.
 set -euo pipefail
-interp=$1 sim=$2 humanoid=$3 data=$4
+interp=$1 sim=$2 humanoid=$3 data=$4 mujoco=${5:-}
 fail() { echo "FAIL: $*" >&2; exit 1; }
 
 # check NAME REPS: checks the output in $out of program NAME run with REPS repetitions.
@@ -77,4 +77,20 @@ set +e
 set -e
 [ "$status" -eq 2 ] || fail "bench-humanoid --nonsense exited with $status, not 2"
 grep -q -- "--nonsense" "$dir/err" || fail "bench-humanoid --nonsense: the message does not name it: $(cat "$dir/err")"
+# bench-mujoco (built where libmujoco-dev is installed): the same form, and the repeat flags.
+if [ -n "$mujoco" ]; then
+  "$mujoco" "$data/toe-rig.bvh" "$data/toe-rig.limits" --steps 5 --rounds 2 >"$out" 2>"$dir/err" ||
+    fail "bench-mujoco exited with $?: $(cat "$dir/err")"
+  awk '!/^[a-z][a-z0-9_]*: -?[0-9][^ ]* [^ ]+$/ { printf "FAIL: bench-mujoco: not a `name: value unit` line: %s\n", $0; bad = 1 }
+       END { if (NR < 30) { printf "FAIL: bench-mujoco printed only %d lines\n", NR; bad = 1 }; exit bad }' "$out" ||
+    fail "bench-mujoco output is malformed (above)"
+  for v in euler euler_damping implicit; do
+    grep -q "^mujoco_repeat_identical_$v: 1 flag$" "$out" || fail "bench-mujoco: $v did not repeat bit for bit"
+  done
+  set +e
+  "$mujoco" --kv 0 >"$out" 2>"$dir/err"; status=$?
+  set -e
+  [ "$status" -eq 2 ] || fail "bench-mujoco --kv 0 exited with $status, not 2"
+  grep -q -- "--kv" "$dir/err" || fail "bench-mujoco --kv 0: the message does not name it: $(cat "$dir/err")"
+fi
 echo "bench output well-formed"
