@@ -69,6 +69,38 @@
     (and (string-contains (cdr r) "1111 steps, completed") (string-contains (cdr r) "replay hash 16317194294428269806")
          (string-contains (cdr r) "steps on the ground: leftankle 1104 rightknee 4 rightankle 1105"))))
 
+;; walk-clip.scm writes a clip for the figure's own skeleton (the shared mocap file and the toe
+;; rig, whose legs have other names): track-task takes it for the same figure, and the clip's
+;; root goes forward along +Z as the script's stride and period say (one stride per half
+;; period, after the ramp from rest).
+(for-each
+ (lambda (bvh limits leg)
+   (let* ((out (string-append (temp-file "walk-clip") ".bvh"))
+          (r (example "walk-clip.scm" "--bvh" bvh "--out" out "--period" "1" "--stride" "0.3" "--seconds" "4")))
+     (test-equal (string-append "walk-clip.scm succeeds on " (basename bvh)) 0 (car r))
+     (let* ((task (track-task out #:limits limits #:off-clip #f))
+            (hold (make-controller (map (lambda (d) (cons d (string->genome "0" (task-operators task))))
+                                        (task-dofs task))
+                                   #:creature (task-creature-name task)))
+            (run (simulate hold task))
+            (t (* 0.009 (run-steps run)))
+            (speed (/ (* 0.3 leg) 0.5))
+            (want (if (< t 1) (* speed (/ (* t t) 2)) (+ (* speed 0.5) (* speed (- t 1)))))
+            (start (vector-ref (run-start-position run) 2))
+            (moved (- (vector-ref (run-reference-final-position run) 2) start)))
+       (test-equal "the clip is for the same figure" (task-dofs (track-task bvh #:limits limits)) (task-dofs task))
+       (test-assert (format #f "its root goes ~,3f m forward in ~,2f s (the stride's ~,3f)" moved t want)
+         (and (> t 0.5) (< (abs (- moved want)) (* 0.02 want)))))))
+ (list (string-append (getenv "EVO_SHARED_DATA") "/mocapbank-walk.bvh") (data-file "toe-rig.bvh"))
+ (list (data-file "mocapbank-walk.limits") (data-file "toe-rig.limits"))
+ '(0.950156 0.9207))
+(let ((r (example "walk-clip.scm" "--bvh" (data-file "no-feet.bvh") "--out" (temp-file "no-feet-clip"))))
+  (test-equal "walk-clip.scm on a figure without legs fails" 2 (car r))
+  (test-assert "naming the joints it looked for" (string-contains (cdr r) "no joint named lefthip")))
+(let ((r (example "walk-clip.scm" "--bvh" (data-file "toe-rig.bvh") "--out" (temp-file "x") "--stride" "-1")))
+  (test-equal "walk-clip.scm --stride -1 is refused" 2 (car r))
+  (test-assert "naming the option" (string-contains (cdr r) "--stride expects a positive number")))
+
 (let ((r (example "quartic.scm" "--runs" "2" "--pop" "300" "--generations" "20")))
   (test-equal "quartic.scm succeeds" 0 (car r))
   (test-assert "and finds the exact solution" (string-contains (cdr r) "exact solution found in 2 of 2 runs")))
