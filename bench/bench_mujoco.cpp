@@ -5,7 +5,11 @@
 // evomotion uses MuJoCo.
 //
 //   bench-mujoco [BVH [LIMITS]] [--steps N] [--rounds N] [--armature A] [--kv K] [--write-xml PREFIX]
+//                [--option ATTRS] [--geom ATTRS] [--joint ATTRS]
 //
+// --option, --geom and --joint add MJCF attributes to <option> and to every geom's and joint's
+// defaults (e.g. --option 'cone="elliptic"' --geom 'solref="0.05 1"'); --write-xml writes each
+// variant's model to PREFIX.VARIANT.xml.
 // BVH defaults to ../shared/data/mocapbank-walk.bvh and LIMITS to
 // tests/data/mocapbank-walk.limits (run it from the repository root). The MuJoCo figure is the
 // CreatureDef that bvh_to_creature_file makes: the same boxes, densities, rest pose, joint
@@ -56,6 +60,10 @@
 namespace {
 
 using namespace evo::sim;
+
+// --option, --geom, --joint: MJCF attributes added to <option>, and to the defaults of every
+// geom and joint, to try MuJoCo's settings (e.g. --option 'cone="elliptic"').
+std::string extra_option, extra_geom, extra_joint;
 
 double thread_seconds() {
   timespec ts;
@@ -121,8 +129,8 @@ std::string mjcf(const CreatureDef& c, const WorldDef& w, double armature, doubl
     << "  <compiler coordinate=\"global\" angle=\"radian\" inertiafromgeom=\"true\"/>\n"
     << "  <option timestep=\"" << w.step << "\" gravity=\"";
   vec(o, w.gravity);
-  o << "\" integrator=\"" << integrator << "\"/>\n"
-    << "  <default><geom friction=\"1 0.005 0.0001\"/></default>\n"
+  o << "\" integrator=\"" << integrator << "\" " << extra_option << "/>\n"
+    << "  <default><geom friction=\"1 0.005 0.0001\" " << extra_geom << "/><joint " << extra_joint << "/></default>\n"
     << "  <worldbody>\n"
     << "    <geom name=\"floor\" type=\"plane\" size=\"0 0 1\" pos=\"0 0 0\" zaxis=\"0 1 0\" contype=\"2\" conaffinity=\"1\"/>\n";
   write_body(o, c, static_cast<size_t>(c.root), armature, damping ? kv : 0.0, 2);
@@ -219,11 +227,14 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--armature") && has) armature = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--kv") && has) kv = std::atof(argv[++i]);
     else if (!std::strcmp(argv[i], "--write-xml") && has) xml_out = argv[++i];
+    else if (!std::strcmp(argv[i], "--option") && has) extra_option = argv[++i];
+    else if (!std::strcmp(argv[i], "--geom") && has) extra_geom = argv[++i];
+    else if (!std::strcmp(argv[i], "--joint") && has) extra_joint = argv[++i];
     else if (argv[i][0] != '-' && positional == 0) bvh = argv[i], ++positional;
     else if (argv[i][0] != '-' && positional == 1) limits = argv[i], ++positional;
     else {
       std::fprintf(stderr, "bench-mujoco: unexpected argument (an unknown option, one missing its value, or a third file): %s\n", argv[i]);
-      std::fprintf(stderr, "usage: bench-mujoco [BVH [LIMITS]] [--steps N] [--rounds N] [--armature A] [--kv K] [--write-xml F]\n");
+      std::fprintf(stderr, "usage: bench-mujoco [BVH [LIMITS]] [--steps N] [--rounds N] [--armature A] [--kv K] [--write-xml PREFIX] [--option ATTRS] [--geom ATTRS] [--joint ATTRS]\n");
       return 2;
     }
   }
