@@ -104,7 +104,9 @@ void write_body(std::ostringstream& o, const CreatureDef& c, size_t i, double ar
       vec(o, j.anchor);
       o << "\" axis=\"";
       vec(o, j.axis[d.axis]);
-      o << "\" limited=\"true\" range=\"" << j.lo[d.axis] << ' ' << j.hi[d.axis] << "\" armature=\"" << armature
+      // ODE's hinge angle grows as body1 (the parent) turns about the axis against body2, so a
+      // DOF's angle is minus MuJoCo's (the child's turn): the stops are mirrored.
+      o << "\" limited=\"true\" range=\"" << -j.hi[d.axis] << ' ' << -j.lo[d.axis] << "\" armature=\"" << armature
         << "\" damping=\"" << damping_kv * c.joint_fmax(d.joint, d.axis) << "\"/>\n";
     }
   }
