@@ -24,17 +24,20 @@
 //                   integrates implicitly, but which the torque limit then does not bound)
 //   implicit        MuJoCo's implicit integrator, the speed term in the actuator
 // The controller holds the rest pose (every target 0), as bench-humanoid's. It prints, for
-// ENGINE = ode (the humanoid as its tasks run it: Auto, QuickStep with 60 iterations) and
-// mujoco_VARIANT:
+// ENGINE = ode (the humanoid as its tasks run it: Auto, QuickStep with 60 iterations, friction 1
+// as ODE's force limit of 1 N per contact and direction), ode_coulomb (the same with Coulomb
+// friction 1, WorldDef::Friction::Coulomb, as MuJoCo's) and mujoco_VARIANT:
 //   cpu_us_per_step_ode_sims  the five-box creature in ODE (dWorldStep, walk-task): the baseline
-//   cpu_us_per_step_ENGINE    the humanoid standing; cpu_ratio_ENGINE_sims over the baseline,
-//                             and cpu_ratio_mujoco_VARIANT_ode_humanoid over ODE's humanoid
+//   cpu_us_per_step_ENGINE_humanoid (ode, ode_coulomb) and cpu_us_per_step_mujoco_VARIANT
+//                             the humanoid standing; cpu_ratio_ENGINE_sims over the baseline,
+//                             and cpu_ratio_mujoco_VARIANT_ode_humanoid over ODE's (force limit)
 //   stand_completed_ENGINE    1 if, for all the steps, the root stayed above 0.4 of the standing
 //                             height and no body other than a foot touched the floor;
 //                             stand_steps_ENGINE the steps before a fall; stand_root_drop_ENGINE (m)
 //   drop_settle_ENGINE        the root's height 300 steps after a 0.3 m drop (m)
 //   push_steps_ENGINE_F       steps stood under pushes of F x the figure's weight on the root,
-//                             0.2 s every 2 s, push seed 1 (EpisodeDef::push_at), F = 0.26, 0.33
+//                             0.2 s every 2 s, push seed 1 (EpisodeDef::push_at), F = 0.26, 0.33;
+//                             push_slide_ode..._F the root's horizontal travel in that run (m)
 //   stand_diverged_mujoco_VARIANT, drop_diverged_...  1 if MuJoCo found a bad acceleration
 //                             (it then resets the state; the run counts as fallen there)
 //   mujoco_repeat_identical_VARIANT  1 if every round ended in the same state, bit for bit
@@ -255,9 +258,7 @@ int main(int argc, char** argv) {
   // ODE: the five-box creature and the humanoid, as bench-humanoid runs them.
   double mass = 0;
   for (const BodyDef& b : human.bodies) mass += b.density * b.size.x * b.size.y * b.size.z;
-  double sims_cpu = 1e300, ode_cpu = 1e300, ode_drop = 0, ode_drop_settle = 0;
-  std::vector<int> ode_push_steps;
-  bool ode_completed = false;
+  double sims_cpu = 1e300, ode_cpu = 1e300;
   {
     TaskDef t = walk_task();
     t.episode.max_steps = steps;
@@ -269,10 +270,15 @@ int main(int argc, char** argv) {
       sims_cpu = std::min(sims_cpu, (thread_seconds() - c0) * 1e6 / rec.steps);
     }
   }
-  {
+  std::printf("cpu_us_per_step_ode_sims: %.2f us\n", sims_cpu);
+  // The humanoid in ODE, under each friction model (WorldDef::Friction; friction 1): ENGINE is
+  // ode (the force limit every task uses) and ode_coulomb.
+  for (const WorldDef::Friction model : {WorldDef::Friction::ForceLimit, WorldDef::Friction::Coulomb}) {
+    const std::string tag = model == WorldDef::Friction::Coulomb ? "ode_coulomb" : "ode";
     TaskDef t = walk_task();
     t.creature = human;
     t.world.mu = 1.0;
+    t.world.friction = model;
     t.world.solver = WorldDef::Solver::Auto;
     t.episode.max_steps = steps;
     t.episode.max_height_on = t.episode.inactivity_on = t.episode.forward_on = t.episode.horizontal_on = false;
@@ -280,33 +286,36 @@ int main(int argc, char** argv) {
     t.episode.fallen_fraction = 0.4;
     t.episode.fallen_contact_on = true;
     const evo::Controller z = zero_controller(human);
+    double cpu = 1e300, drop = 0;
+    bool completed = false;
     for (int r = 0; r < rounds; ++r) {
       const double c0 = thread_seconds();
       const RunRecord rec = run_episode(t, z);
-      ode_cpu = std::min(ode_cpu, (thread_seconds() - c0) * 1e6 / rec.steps);
-      ode_completed = rec.exit == ExitReason::Completed;
-      ode_drop = human.bodies[static_cast<size_t>(human.root)].position.y - rec.final_pos.y;
+      cpu = std::min(cpu, (thread_seconds() - c0) * 1e6 / rec.steps);
+      completed = rec.exit == ExitReason::Completed;
+      drop = human.bodies[static_cast<size_t>(human.root)].position.y - rec.final_pos.y;
     }
+    if (model == WorldDef::Friction::ForceLimit) ode_cpu = cpu;
     TaskDef d = t;
     d.episode.max_steps = 300;
     d.episode.fallen_on = false;
     d.scene.creature_offset.y = 0.3;
-    ode_drop_settle = run_episode(d, z).final_pos.y;
+    const double settle = run_episode(d, z).final_pos.y;
+    std::printf("cpu_us_per_step_%s_humanoid: %.2f us\n", tag.c_str(), cpu);
+    std::printf("cpu_ratio_%s_sims: %.1f x\n", tag.c_str(), cpu / sims_cpu);
+    std::printf("stand_root_drop_%s: %.4f m\n", tag.c_str(), drop);
+    std::printf("stand_completed_%s: %d flag\n", tag.c_str(), completed ? 1 : 0);
+    std::printf("drop_settle_%s: %.4f m\n", tag.c_str(), settle);
     for (double f : push_fractions) {
       TaskDef u = t;
       u.episode.push_force = f * mass * 9.81;
-      ode_push_steps.push_back(run_episode(u, z).steps);
+      const RunRecord pr = run_episode(u, z);
+      std::printf("push_steps_%s_%s: %d steps\n", tag.c_str(), number_name(f).c_str(), pr.steps);
+      // How far the feet let the figure slide: the root's horizontal travel in that run.
+      std::printf("push_slide_%s_%s: %.3f m\n", tag.c_str(), number_name(f).c_str(),
+                  std::hypot(pr.final_pos.x - pr.start_pos.x, pr.final_pos.z - pr.start_pos.z));
     }
   }
-
-  std::printf("cpu_us_per_step_ode_sims: %.2f us\n", sims_cpu);
-  std::printf("cpu_us_per_step_ode_humanoid: %.2f us\n", ode_cpu);
-  std::printf("cpu_ratio_ode_sims: %.1f x\n", ode_cpu / sims_cpu);
-  std::printf("stand_root_drop_ode: %.4f m\n", ode_drop);
-  std::printf("stand_completed_ode: %d flag\n", ode_completed ? 1 : 0);
-  std::printf("drop_settle_ode: %.4f m\n", ode_drop_settle);
-  for (size_t i = 0; i < push_fractions.size(); ++i)
-    std::printf("push_steps_ode_%s: %d steps\n", number_name(push_fractions[i]).c_str(), ode_push_steps[i]);
 
   // MuJoCo, with each of its integrators that suits a servo: semi-implicit Euler and implicit.
   WorldDef w;

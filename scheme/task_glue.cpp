@@ -30,6 +30,12 @@ int int_setting(const std::string& key, SCM v, int lo, int hi) { return int_in("
 /// A #(x y z) vector or (x y z) list of finite reals; throws UsageError otherwise.
 sim::Vec3 vec3_setting(const std::string& key, SCM v) { return finite_vec3("task setting " + key, v); }
 
+/// The symbols of WorldDef::Friction.
+const SymbolName<sim::WorldDef::Friction> kFrictionNames[] = {
+    {sim::WorldDef::Friction::ForceLimit, "force-limit"},
+    {sim::WorldDef::Friction::Coulomb, "coulomb"},
+};
+
 /// The symbols of WorldDef::Solver (quickstep takes an iteration count: (quickstep N)).
 const SymbolName<sim::WorldDef::Solver> kSolverNames[] = {
     {sim::WorldDef::Solver::Step, "step"},
@@ -332,7 +338,7 @@ const TaskSetting kTaskSettings[] = {
      }},
     {"friction", "#f (infinite, appendix F's dInfinity) or a number >= 0",
      [](TaskDef& t, const std::string& k, SCM v) {
-       // A number must be a real friction coefficient, so a negative one is refused rather
+       // A number must be a real friction bound, so a negative one is refused rather
        // than read as infinite (WorldDef::mu < 0).
        if (scm_is_false(v)) {
          t.world.mu = -1.0;
@@ -343,6 +349,14 @@ const TaskSetting kTaskSettings[] = {
        t.world.mu = mu;
      },
      [](const TaskDef& t) { return t.world.mu < 0 ? SCM_BOOL_F : scm_from_double(t.world.mu); }},
+    {"friction-model", "force-limit (ODE's default: a finite friction bounds each contact by that many newtons) or coulomb (by friction times the contact's normal force) (docs/sim.md, \"Friction\")",
+     [](TaskDef& t, const std::string&, SCM v) {
+       sim::WorldDef::Friction f{};
+       if (!is_name(v) || !value_of(kFrictionNames, to_string(v), &f))
+         throw UsageError("task setting friction-model must be force-limit or coulomb");
+       t.world.friction = f;
+     },
+     [](const TaskDef& t) { return scm_from_utf8_symbol(symbol_of(kFrictionNames, t.world.friction)); }},
     {"motor-gain", "a real: the joint motors' gain",
      [](TaskDef& t, const std::string& k, SCM v) { t.creature.motor_gain = real_setting(k, v); },
      [](const TaskDef& t) { return scm_from_double(t.creature.motor_gain); }},

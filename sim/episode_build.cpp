@@ -40,6 +40,10 @@ void Episode::build_world() {
   if (wd_.soft_cfm_on) surface_.mode |= dContactSoftCFM;
   if (wd_.soft_erp_on) surface_.mode |= dContactSoftERP;
   surface_.mu = wd_.mu < 0 ? dInfinity : wd_.mu;
+  // Coulomb friction: each friction row's bound is mu times its contact's normal force (ODE's
+  // friction pyramid); without the flag ODE bounds it by mu newtons. An infinite mu needs
+  // neither (and its product with a zero normal force would be undefined).
+  if (wd_.mu >= 0 && wd_.friction == WorldDef::Friction::Coulomb) surface_.mode |= dContactApprox1;
   surface_.mu2 = wd_.mu2;
   surface_.bounce = wd_.bounce;
   surface_.bounce_vel = wd_.bounce_vel;

@@ -70,7 +70,7 @@ struct WorldDef {
   // Contact surface (dSurfaceParameters). Appendix F sets the mode to
   // dContactBounce only, so soft_cfm/soft_erp are inert unless the two
   // flags below switch dContactSoftCFM / dContactSoftERP on.
-  double mu = -1.0;                     ///< friction; negative means dInfinity (the default)
+  double mu = -1.0;                     ///< friction bound (see `friction`); negative means dInfinity (the default)
   double mu2 = 0.0;                     ///< second friction (used only with dContactMu2, never set)
   double bounce = 0.05;                 ///< restitution
   double bounce_vel = 0.5;              ///< minimum incoming speed for a bounce (m/s)
@@ -80,6 +80,15 @@ struct WorldDef {
   bool soft_erp_on = false;             ///< add dContactSoftERP to the mode (appendix F: off)
   int max_contacts_per_pair = 4;        ///< contact points generated per geom pair (1..16)
   bool self_collision = false;          ///< also collide creature bodies not joined by a joint
+  /// How a finite `mu` bounds each contact's friction (docs/sim.md, "Friction").
+  enum class Friction : uint8_t {
+    ForceLimit,  ///< ODE's default: at most mu newtons in each friction direction, whatever the
+                 ///< load (every task's friction so far: with mu 1 a 29 kg humanoid standing on
+                 ///< 8 foot contacts is held by at most 8 N, and slides)
+    Coulomb,     ///< at most mu times the contact's normal force in each friction direction
+                 ///< (dContactApprox1, the friction pyramid): Coulomb's law
+  };
+  Friction friction = Friction::ForceLimit;  ///< the model of a finite mu (inert when mu is infinite)
 
   // Solver and contact rows (docs/sim.md, "Solver choice"). The defaults are the thesis's
   // exact solver with max_contacts_per_pair everywhere, so the Sims creature is unchanged.

@@ -166,7 +166,7 @@ void fields(A& a, WorldDef& w) {
   a(w.gravity), a(w.step), a(w.linear_damping), a(w.angular_damping), a(w.max_angular_speed);
   a(w.contact_max_correcting_vel), a(w.contact_surface_layer), a(w.cfm), a(w.erp);
   a(w.mu), a(w.mu2), a(w.bounce), a(w.bounce_vel), a(w.soft_cfm), a(w.soft_erp);
-  a(w.soft_cfm_on), a(w.soft_erp_on), a(w.max_contacts_per_pair), a(w.self_collision);
+  a(w.soft_cfm_on), a(w.soft_erp_on), a(w.max_contacts_per_pair), a(w.self_collision), a(w.friction);
   a(w.solver), a(w.quickstep_iterations), a(w.quickstep_w), a(w.nonfoot_contacts_per_pair);
 }
 template <class A>

@@ -45,6 +45,8 @@ void validate(const WorldDef& w) {
   require(w.max_contacts_per_pair >= 1 && w.max_contacts_per_pair <= 16, "max_contacts_per_pair must be in 1..16");
   require(w.nonfoot_contacts_per_pair >= 0 && w.nonfoot_contacts_per_pair <= 16,
           "nonfoot_contacts_per_pair must be in 0..16 (0: max_contacts_per_pair)");
+  require(w.friction == WorldDef::Friction::ForceLimit || w.friction == WorldDef::Friction::Coulomb,
+          "unknown friction model");
   require(w.solver == WorldDef::Solver::Step || w.solver == WorldDef::Solver::QuickStep ||
               w.solver == WorldDef::Solver::Auto,
           "unknown solver");

@@ -277,11 +277,14 @@ the #:constraints (see docs/scheme.md: 'all, 'none or a list such as '(max-heigh
 0.5))), #:gravity (Y acceleration, or #(X Y Z)), #:target #(X Y Z) or #f, #:trace channel
 names to record; #:start-height #f (the figure starts resting on the floor) or the height in
 metres of the root's centre above the floor at the start, from which the figure drops
-(appendix C's frame 0: 2 for the Sims creature, 1 m above its resting height); #:friction the Coulomb friction of every contact (#f: infinite, appendix
-F's dInfinity), #:motor-gain and #:motor-fmax the creature's joint motors (docs/tuning.md
+(appendix C's frame 0: 2 for the Sims creature, 1 m above its resting height); #:friction the
+friction of every contact (#f: infinite, appendix F's dInfinity): under the default
+#:friction-model 'force-limit, ODE's own, a bound of that many newtons on each contact in each
+friction direction whatever its load; under #:friction-model 'coulomb a coefficient, the bound
+that times the contact's normal force (docs/sim.md, \"Friction\"); #:motor-gain and #:motor-fmax the creature's joint motors (docs/tuning.md
 gives the reasons for the defaults 1.0, 20 and 50; a BVH creature's joints carry their own
 torque limits, docs/bvh.md); #:solver 'step (dWorldStep), '(quickstep ITERATIONS) or 'auto
-(dWorldStep for the Sims creature and other figures of at most 8 joints, QuickStep with 100
+(dWorldStep for the Sims creature and other figures of at most 8 joints, QuickStep with 60
 iterations for larger ones; docs/sim.md, \"Solver choice\"); #:operators an operator set or a list of
 primitive names (the creature's inputs are added); #:withheld the creature inputs evolution
 never draws as terminals (generation and mutation; a genome read from text may still name
@@ -377,8 +380,8 @@ is not registered (register-task! it under a new name if a checkpointed run must
 
 (define walk-task
   ;; Thesis 6.1 with evomotion's tuned defaults (docs/tuning.md): the Sims creature on the
-  ;; ground plane, 2500 steps, every constraint of 5.2, friction 1, motors gain 20 and FMax
-  ;; 50, the thesis's operators plus sin and cos; appendix A's fitness with the height term
+  ;; ground plane, 2500 steps, every constraint of 5.2, friction 1 (ODE's force limit: 1 N per
+  ;; contact and direction), motors gain 20 and FMax 50, the thesis's operators plus sin and cos; appendix A's fitness with the height term
   ;; a penalty only (default-style-points), phased in by gritz-phase.
   (make-task #:name 'walk-task))
 
@@ -547,7 +550,8 @@ track-fitness, style points track-style-points."
  (lambda (entry) (set-object-property! (car entry) 'documentation (cdr entry)))
  `((,walk-task . "walk-task: thesis 6.1 with evomotion's tuned defaults (docs/tuning.md): the Sims
 creature on the ground plane for 2500 steps (0.009 s each), every constraint of thesis 5.2,
-friction 1, motors gain 20 and FMax 50, the thesis's operators plus sin and cos. Fitness:
+friction 1 (ODE's force limit: at most 1 N per contact and friction direction; docs/sim.md,
+\"Friction\"), motors gain 20 and FMax 50, the thesis's operators plus sin and cos. Fitness:
 thesis-base-fitness (final +Z distance mapped from [0, 20] m to [0, 4]) plus the phase
 (gritz-phase) times default-style-points. Derive variants with task-with, e.g.
 (task-with walk-task #:max-steps 1000).")

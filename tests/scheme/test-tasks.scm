@@ -211,6 +211,18 @@
   (test-equal "zero friction is allowed" 0.0 (assq-ref (task-settings (task-with walk-task #:friction 0)) 'friction))
   (test-equal "a non-number friction is refused" 'evomotion-usage-error
     (car (condition-of (lambda () (task-with walk-task #:friction 'sticky)))))
+  ;; The friction model: ODE's force limit by default (every task's), Coulomb on request.
+  (test-equal "walk-task's friction is ODE's force limit" 'force-limit (assq-ref (task-settings walk-task) 'friction-model))
+  (let ((coulomb (task-with walk-task #:friction-model 'coulomb)))
+    (test-equal 'coulomb (assq-ref (task-settings coulomb) 'friction-model))
+    (test-assert "and the model changes the motion"
+      (let ((c (make-controller (map (lambda (d) (cons d (string->genome "(* 0.7 (sin (* 8 time)))")))
+                                     (task-dofs walk-task)))))
+        (not (= (run-trajectory-hash (simulate c (task-with walk-task #:max-steps 300)))
+                (run-trajectory-hash (simulate c (task-with coulomb #:max-steps 300))))))))
+  (let ((c (condition-of (lambda () (task-with walk-task #:friction-model 'sticky)))))
+    (test-equal "an unknown friction model is refused" 'evomotion-usage-error (car c))
+    (test-assert "naming the choices" (string-contains (format #f "~a" c) "force-limit or coulomb")))
   ;; The same constant controller on the same task: friction and motors change the motion.
   (let* ((c (make-controller (map (lambda (d) (cons d (string->genome "(* 0.7 (sin (* 8 time)))")))
                                   (creature-dofs (sims-creature)))))

@@ -28,6 +28,7 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 TEST_CASE("wire: a task round-trips to the same bytes and the same runs", "[sim][wire]") {
   TaskDef t = beam_task();
   t.world.mu = 0.7;
+  t.world.friction = WorldDef::Friction::Coulomb;
   t.world.gravity = {0.0, -0.0, 0.0};  // the sign of zero survives
   t.episode.trace = {"(pos z root)", "(target right-elbow)"};
   t.episode.max_steps = 200;
@@ -35,6 +36,7 @@ TEST_CASE("wire: a task round-trips to the same bytes and the same runs", "[sim]
   const TaskDef back = decode_task(b);
   CHECK(bytes_of(back) == b);
   CHECK(same_bits(back.world.gravity.y, -0.0));
+  CHECK(back.world.friction == WorldDef::Friction::Coulomb);
   CHECK(back.creature.dof_names() == t.creature.dof_names());
   CHECK(back.episode.trace == t.episode.trace);
   const evo::Controller c = sim_test::gait(t.creature, 7, -0.5, 3.14, false);
