@@ -69,6 +69,20 @@
     (and (string-contains (cdr r) "1111 steps, completed") (string-contains (cdr r) "replay hash 16317194294428269806")
          (string-contains (cdr r) "steps on the ground: leftankle 1104 rightknee 4 rightankle 1105"))))
 
+;; gallery/friction.scm: the gallery's controllers were evolved under ODE's force-limit
+;; friction (1 N per contact and direction); under Coulomb friction 1 the walker and the
+;; standing humanoid lose what they had: the walker its 20 m, the stander its feet (it had slid
+;; 13 m under the pushes).
+(let ((r (example "gallery/friction.scm")))
+  (test-equal "gallery/friction.scm succeeds" 0 (car r))
+  (for-each (lambda (line) (test-assert line (string-contains (cdr r) line)))
+            '("walker, force-limit: 2500 of 2500 steps, completed, root travel 20.891 m"
+              "walker, coulomb: 300 of 2500 steps, inactive, root travel 0.403 m"
+              "stand, force-limit: 2500 of 2500 steps, completed, root travel 13.087 m"
+              "stand, coulomb: 381 of 2500 steps, fallen"
+              "track, force-limit: 1111 of 1111 steps, completed"
+              "track, coulomb: 469 of 1111 steps, off-clip")))
+
 ;; walk-clip.scm writes a clip for the figure's own skeleton (the shared mocap file and the toe
 ;; rig, whose legs have other names): track-task takes it for the same figure, and the clip's
 ;; root goes forward along +Z as the script's stride and period say (one stride per half
