@@ -3,8 +3,11 @@
 ;;;
 ;;;   build/bin/evomotion examples/stand.scm --bvh FILE [--limits FILE] [--push N] [--interval S]
 ;;;                       [--push-seed N] [--pop N] [--generations N] [--seed N] [--max-steps N]
-;;;                       [--threads N] [--out DIR]
+;;;                       [--threads N] [--out DIR] [--friction-model force-limit|coulomb]
 ;;;
+;;; --friction-model: how the task's friction 1 bounds each contact (docs/sim.md, "Friction"):
+;;; force-limit (the default, as every task: 1 N per contact and direction, on which a pushed
+;;; figure slides) or coulomb (1 times the contact's load, on which its feet hold).
 ;;; E.g. --bvh ../shared/data/mocapbank-walk.bvh --limits tests/data/mocapbank-walk.limits.
 ;;; Generation 0 is seeded with the controller that holds the rest pose. Writes DIR/best.gp, best.bvh, stats.tsv and DIR/checkpoints/.
 (use-modules (evomotion) (ice-9 getopt-long) (ice-9 format))
@@ -13,7 +16,7 @@
   (getopt-long (command-line)
                '((bvh (value #t)) (limits (value #t)) (push (value #t)) (interval (value #t))
                  (push-seed (value #t)) (pop (value #t)) (generations (value #t)) (seed (value #t))
-                 (max-steps (value #t)) (threads (value #t)) (out (value #t)))))
+                 (max-steps (value #t)) (threads (value #t)) (out (value #t)) (friction-model (value #t)))))
 
 (define (number-option name default)
   (let ((v (option-ref options name #f)))
@@ -24,10 +27,14 @@
   (format (current-error-port) "stand.scm: --bvh FILE is required~%")
   (exit 2))
 (define out (option-ref options 'out "out/stand"))
+(define friction-model (string->symbol (option-ref options 'friction-model "force-limit")))
+(unless (memq friction-model '(force-limit coulomb))
+  (format (current-error-port) "stand.scm: --friction-model expects force-limit or coulomb, not ~a~%" friction-model)
+  (exit 2))
 (define figure (bvh->creature bvh #:limits (option-ref options 'limits #f)))
 
 (define task
-  (task-with stand-task #:creature figure #:max-steps (number-option 'max-steps 2500)
+  (task-with stand-task #:creature figure #:max-steps (number-option 'max-steps 2500) #:friction-model friction-model
              #:settings `((pushes ,(number-option 'push 40.0) ,(number-option 'interval 2.0))
                           (push-seed . ,(number-option 'push-seed 1)))))
 

@@ -69,6 +69,17 @@
     (and (string-contains (cdr r) "1111 steps, completed") (string-contains (cdr r) "replay hash 16317194294428269806")
          (string-contains (cdr r) "steps on the ground: leftankle 1104 rightknee 4 rightankle 1105"))))
 
+(let ((r (example "stand.scm" "--bvh" (data-file "toe-rig.bvh") "--friction-model" "ice")))
+  (test-equal "stand.scm --friction-model ice is refused" 2 (car r))
+  (test-assert "naming the option" (string-contains (cdr r) "--friction-model expects force-limit or coulomb")))
+(let* ((out (temp-file "stand-coulomb"))
+       (r (example "stand.scm" "--bvh" (data-file "toe-rig.bvh") "--limits" (data-file "toe-rig.limits")
+                   "--friction-model" "coulomb" "--pop" "4" "--generations" "1" "--max-steps" "60"
+                   "--threads" "1" "--out" out)))
+  (test-equal "stand.scm --friction-model coulomb succeeds" 0 (car r))
+  (test-assert "and its controller records the friction model"
+    (string-contains (call-with-input-file (string-append out "/best.gp") get-string-all) "(friction-model coulomb)")))
+
 ;; gallery/friction.scm: the gallery's controllers were evolved under ODE's force-limit
 ;; friction (1 N per contact and direction); under Coulomb friction 1 the walker and the
 ;; standing humanoid lose what they had: the walker its 20 m, the stander its feet (it had slid
