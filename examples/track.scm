@@ -8,8 +8,11 @@
 ;;;
 ;;;   build/bin/evomotion examples/track.scm --bvh FILE [--limits FILE] [--seconds S] [--pop N]
 ;;;                       [--generations N] [--seed N] [--threads N] [--out DIR] [--start clip|rest]
+;;;                       [--friction-model force-limit|coulomb]
 ;;;
 ;;; --start: where the figure starts, the clip's first frame (the default) or its initial pose.
+;;; --friction-model: force-limit (the default, as every task: friction 1 is at most 1 N per
+;;; contact and direction, on which feet slide) or coulomb (docs/sim.md, "Friction").
 ;;;
 ;;; E.g. --bvh ../shared/data/mocapbank-walk.bvh --limits tests/data/mocapbank-walk-track.limits (the
 ;;; walking limits, tests/data/mocapbank-walk.limits, clip the clip's kneel: the script lists where).
@@ -19,7 +22,7 @@
   (getopt-long (command-line)
                '((bvh (value #t)) (limits (value #t)) (seconds (value #t)) (pop (value #t))
                  (generations (value #t)) (seed (value #t)) (threads (value #t)) (out (value #t))
-                 (start (value #t)))))
+                 (start (value #t)) (friction-model (value #t)))))
 
 (define (number-option name default)
   (let ((v (option-ref options name #f)))
@@ -34,8 +37,12 @@
 (unless (memq start '(clip rest))
   (format (current-error-port) "track.scm: --start expects clip or rest, not ~a~%" start)
   (exit 2))
+(define friction-model (string->symbol (option-ref options 'friction-model "force-limit")))
+(unless (memq friction-model '(force-limit coulomb))
+  (format (current-error-port) "track.scm: --friction-model expects force-limit or coulomb, not ~a~%" friction-model)
+  (exit 2))
 (define task (track-task bvh #:limits (option-ref options 'limits #f) #:seconds (number-option 'seconds #f)
-                         #:start start))
+                         #:start start #:settings `((friction-model . ,friction-model))))
 
 ;; The open-loop player: every DOF's genome is its (ref AXIS JOINT) input.
 (define (ref-input dof)
