@@ -5,7 +5,10 @@
 ;;;   build/bin/evomotion examples/walk.scm [--pop N] [--generations N] [--seed N]
 ;;;                                         [--max-steps N] [--threads N] [--out DIR]
 ;;;                                         [--bvh FILE [--limits FILE] [--fallen F|off]]
+;;;                                         [--friction-model force-limit|coulomb]
 ;;;
+;;; --friction-model: force-limit (walk-task's: its friction 1 is at most 1 N per contact and
+;;; direction, on which contacts slip easily) or coulomb (docs/sim.md, "Friction").
 ;;; With --bvh the figure is that BVH file's (bvh->creature, with the limits sidecar if given)
 ;;; instead of the Sims creature, on the same task (its scales: docs/sim.md, "Scales of a figure"),
 ;;; plus the fallen exit walk-task leaves off: the run ends when the root drops below F (default
@@ -21,7 +24,7 @@
   (getopt-long (command-line)
                '((pop (value #t)) (generations (value #t)) (seed (value #t))
                  (max-steps (value #t)) (threads (value #t)) (out (value #t))
-                 (bvh (value #t)) (limits (value #t)) (fallen (value #t)))))
+                 (bvh (value #t)) (limits (value #t)) (fallen (value #t)) (friction-model (value #t)))))
 
 (define (number-option name default)
   (let ((v (option-ref options name #f)))
@@ -43,16 +46,20 @@
           ((and f (real? f) (> f 0) (<= f 1)) f)
           (else (format (current-error-port) "walk.scm: --fallen expects a fraction in (0, 1] or off, not ~s~%" v)
                 (exit 2)))))
+(define friction-model (string->symbol (option-ref options 'friction-model "force-limit")))
+(unless (memq friction-model '(force-limit coulomb))
+  (format (current-error-port) "walk.scm: --friction-model expects force-limit or coulomb, not ~a~%" friction-model)
+  (exit 2))
 (define task
   (if bvh
       (let ((figure (bvh->creature bvh #:limits (option-ref options 'limits #f))))
-        (task-with walk-task #:max-steps (number-option 'max-steps 2500) #:creature figure
+        (task-with walk-task #:max-steps (number-option 'max-steps 2500) #:creature figure #:friction-model friction-model
                    #:settings (if fallen
                                   (if (null? (creature-feet figure))
                                       `((fallen . ,fallen))
                                       `((fallen ,fallen contact)))
                                   '())))
-      (task-with walk-task #:max-steps (number-option 'max-steps 2500))))
+      (task-with walk-task #:max-steps (number-option 'max-steps 2500) #:friction-model friction-model)))
 
 (define result
   (evolve task

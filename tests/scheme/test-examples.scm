@@ -69,6 +69,9 @@
     (and (string-contains (cdr r) "1111 steps, completed") (string-contains (cdr r) "replay hash 16317194294428269806")
          (string-contains (cdr r) "steps on the ground: leftankle 1104 rightknee 4 rightankle 1105"))))
 
+(let ((r (example "walk.scm" "--friction-model" "ice")))
+  (test-equal "walk.scm --friction-model ice is refused" 2 (car r))
+  (test-assert "naming the option" (string-contains (cdr r) "--friction-model expects force-limit or coulomb")))
 (let ((r (example "track.scm" "--bvh" (data-file "toe-rig.bvh") "--friction-model" "ice")))
   (test-equal "track.scm --friction-model ice is refused" 2 (car r))
   (test-assert "naming the option" (string-contains (cdr r) "--friction-model expects force-limit or coulomb")))
