@@ -92,8 +92,11 @@ TEST_CASE("thread backend: ready() is a growing prefix of final records while th
   backend.start(t, jobs, out.data());
   size_t ready = 0, checked = 0, seen_partial = 0;
   for (size_t done = 0; done < jobs.size();) {
-    done = backend.wait(1);
+    // ready() first, then the finished count: jobs finish between the two reads, so the
+    // count read second is at least the one ready() saw (read the other way round, a job
+    // finishing in between made ready() exceed it under a loaded ASan run).
     const size_t now = backend.ready();
+    done = backend.wait(1);
     CHECK(now >= ready);  // never goes back
     CHECK(now <= done);   // only finished jobs
     ready = now;
