@@ -39,25 +39,15 @@
 
 #include "interp/interp.hpp"
 #include "sim/sim.hpp"
+#include "bench_support.hpp"
 
 namespace {
 
 using namespace evo::sim;
+using bench::number_name;
+using bench::thread_seconds;
+using bench::zero_controller;
 using Clock = std::chrono::steady_clock;
-
-/// CPU time of the calling thread (s): less sensitive to a busy machine than wall time.
-double thread_seconds() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-evo::Controller zero_controller(const CreatureDef& c) {
-  evo::Controller out;
-  out.dofs = c.dof_names();
-  for (size_t i = 0; i < out.dofs.size(); ++i) out.genomes.push_back(evo::constant_genome(0.0));
-  return out;
-}
 
 /// Records every body's position per frame.
 struct Positions : FrameSink {
@@ -94,20 +84,6 @@ TaskDef stand_task(const CreatureDef& c, const Config& k) {
   t.episode.forward_on = false;
   t.episode.horizontal_on = false;
   return t;
-}
-
-// A number as part of a figure's name (which takes [a-z0-9_] only): "1.3" is "1p3", "1e-05"
-// is "1em05".
-std::string number_name(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  std::string out;
-  for (const char* c = b; *c; ++c) {
-    if (*c == '.') out += 'p';
-    else if (*c == '-') out += 'm';
-    else if (*c != '+') out += *c;
-  }
-  return out;
 }
 
 }  // namespace

@@ -59,27 +59,18 @@
 
 #include "interp/interp.hpp"
 #include "sim/sim.hpp"
+#include "bench_support.hpp"
 
 namespace {
 
 using namespace evo::sim;
+using bench::number_name;
+using bench::thread_seconds;
+using bench::zero_controller;
 
 // --option, --geom, --joint: MJCF attributes added to <option>, and to the defaults of every
 // geom and joint, to try MuJoCo's settings (e.g. --option 'cone="elliptic"').
 std::string extra_option, extra_geom, extra_joint;
-
-double thread_seconds() {
-  timespec ts;
-  clock_gettime(CLOCK_THREAD_CPUTIME_ID, &ts);
-  return static_cast<double>(ts.tv_sec) + 1e-9 * static_cast<double>(ts.tv_nsec);
-}
-
-evo::Controller zero_controller(const CreatureDef& c) {
-  evo::Controller out;
-  out.dofs = c.dof_names();
-  for (size_t i = 0; i < out.dofs.size(); ++i) out.genomes.push_back(evo::constant_genome(0.0));
-  return out;
-}
 
 // MJCF names take the creature's names as they are; an index keeps them unique.
 std::string body_name(size_t i) {
@@ -206,15 +197,6 @@ MjResult run_mujoco(const mjModel* m, const CreatureDef& c, int steps, double li
   r.qpos.assign(d->qpos, d->qpos + m->nq);
   mj_deleteData(d);
   return r;
-}
-
-/// A number as part of a figure's name: "0.26" is "0p26".
-std::string number_name(double v) {
-  char b[32];
-  std::snprintf(b, sizeof b, "%g", v);
-  std::string out;
-  for (const char* c = b; *c; ++c) out += *c == '.' ? 'p' : (*c == '-' ? 'm' : *c);
-  return out;
 }
 
 }  // namespace
