@@ -6,8 +6,9 @@
 ;;;                       [--threads N] [--out DIR] [--friction-model force-limit|coulomb]
 ;;;
 ;;; --friction-model: how the task's friction 1 bounds each contact (docs/sim.md, "Friction"):
-;;; force-limit (the default, as every task: 1 N per contact and direction, on which a pushed
-;;; figure slides) or coulomb (1 times the contact's load, on which its feet hold).
+;;; coulomb (the default, stand-task's: 1 times the contact's load, on which its feet hold) or
+;;; force-limit (ODE's own, walk-task's: 1 N per contact and direction, on which a pushed
+;;; figure slides; the gallery's first standing humanoid was evolved on it).
 ;;; E.g. --bvh ../shared/data/mocapbank-walk.bvh --limits tests/data/mocapbank-walk.limits.
 ;;; Generation 0 is seeded with the controller that holds the rest pose. Writes DIR/best.gp, best.bvh, stats.tsv and DIR/checkpoints/.
 (use-modules (evomotion) (ice-9 getopt-long) (ice-9 format))
@@ -27,7 +28,7 @@
   (format (current-error-port) "stand.scm: --bvh FILE is required~%")
   (exit 2))
 (define out (option-ref options 'out "out/stand"))
-(define friction-model (string->symbol (option-ref options 'friction-model "force-limit")))
+(define friction-model (string->symbol (option-ref options 'friction-model "coulomb")))
 (unless (memq friction-model '(force-limit coulomb))
   (format (current-error-port) "stand.scm: --friction-model expects force-limit or coulomb, not ~a~%" friction-model)
   (exit 2))

@@ -11,8 +11,9 @@
 ;;;                       [--friction-model force-limit|coulomb]
 ;;;
 ;;; --start: where the figure starts, the clip's first frame (the default) or its initial pose.
-;;; --friction-model: force-limit (the default, as every task: friction 1 is at most 1 N per
-;;; contact and direction, on which feet slide) or coulomb (docs/sim.md, "Friction").
+;;; --friction-model: coulomb (the default, track-task's: friction 1 times the contact's load)
+;;; or force-limit (ODE's own, walk-task's: at most 1 N per contact and direction, on which feet
+;;; slide; docs/sim.md, "Friction").
 ;;;
 ;;; E.g. --bvh ../shared/data/mocapbank-walk.bvh --limits tests/data/mocapbank-walk-track.limits (the
 ;;; walking limits, tests/data/mocapbank-walk.limits, clip the clip's kneel: the script lists where).
@@ -37,7 +38,7 @@
 (unless (memq start '(clip rest))
   (format (current-error-port) "track.scm: --start expects clip or rest, not ~a~%" start)
   (exit 2))
-(define friction-model (string->symbol (option-ref options 'friction-model "force-limit")))
+(define friction-model (string->symbol (option-ref options 'friction-model "coulomb")))
 (unless (memq friction-model '(force-limit coulomb))
   (format (current-error-port) "track.scm: --friction-model expects force-limit or coulomb, not ~a~%" friction-model)
   (exit 2))

@@ -1,8 +1,9 @@
 ;;; examples/gallery/friction.scm: replays the gallery's walker, standing humanoid and tracking
 ;;; humanoid on their tasks under each friction model (docs/sim.md, "Friction"): ODE's force
-;;; limit, which they were evolved under (friction 1: at most 1 N per contact and friction
-;;; direction), and Coulomb friction 1 (task setting friction-model). For each: the steps it
-;;; lasts, how it ends, how far its root travels over the ground, and the replay hash.
+;;; limit (friction 1: at most 1 N per contact and friction direction), which the walker was
+;;; evolved under (walk-task's), and Coulomb friction 1 (task setting friction-model), which the
+;;; humanoids were evolved under (stand-task's and track-task's). For each: the steps it lasts,
+;;; how it ends, how far its root travels over the ground, and the replay hash.
 ;;;
 ;;;   build/bin/evomotion examples/gallery/friction.scm
 (use-modules (evomotion) (ice-9 format))

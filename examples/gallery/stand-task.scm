@@ -1,6 +1,7 @@
 ;;; examples/gallery/stand-task.scm: the task of the gallery's standing humanoid
-;;; (docs/gallery.md): stand-task on the mocap walk's figure, pushed on the root with 100 N
-;;; (about a third of its weight) for 0.2 s every 2 s, in directions drawn from push seed 1.
+;;; (docs/gallery.md): stand-task on the mocap walk's figure, pushed on the root with 60 N
+;;; (about a fifth of its weight) for 0.2 s every 2 s, in directions drawn from push seed 1,
+;;; on stand-task's Coulomb friction 1.
 ;;; Loaded by anything that replays examples/gallery/stand.gp:
 ;;;
 ;;;   (load "examples/gallery/stand-task.scm")
@@ -8,7 +9,7 @@
 ;;;
 ;;; The BVH file is ../shared/data/mocapbank-walk.bvh beside the checkout (or the directory
 ;;; named by EVO_SHARED_DATA); its limits are tests/data/mocapbank-walk.limits. The same task
-;;; is what examples/stand.scm builds with --push 100 (its other options at their defaults).
+;;; is what examples/stand.scm builds with --push 60 (its other options at their defaults).
 (use-modules (evomotion))
 
 (define checkout-root
@@ -24,4 +25,4 @@
              #:creature (bvh->creature mocap-walk-bvh
                                        #:limits (string-append checkout-root "/tests/data/mocapbank-walk.limits"))
              #:max-steps 2500
-             #:settings '((pushes 100.0 2.0) (push-seed . 1))))
+             #:settings '((pushes 60.0 2.0) (push-seed . 1))))

@@ -1,6 +1,7 @@
 ;;; examples/gallery/track-task.scm: the task of the gallery's tracking humanoid
 ;;; (docs/gallery.md): track-task on the mocap clip's own figure, for the clip's first 10 s,
-;;; with the limits that hold the whole clip (tests/data/mocapbank-walk-track.limits).
+;;; with the limits that hold the whole clip (tests/data/mocapbank-walk-track.limits), on
+;;; track-task's Coulomb friction 1.
 ;;; Loaded by anything that replays examples/gallery/track.gp:
 ;;;
 ;;;   (load "examples/gallery/track-task.scm")

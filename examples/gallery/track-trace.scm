@@ -3,9 +3,11 @@
 ;;; clip's, then the steps each body spent on the ground. The figures of docs/gallery.md and
 ;;; docs/experiments.md ("Humanoid standing and tracking") about how a tracker moves come from it.
 ;;;
-;;;   build/bin/evomotion examples/gallery/track-trace.scm [CONTROLLER.gp]
+;;;   build/bin/evomotion examples/gallery/track-trace.scm [CONTROLLER.gp [FRICTION-MODEL]]
 ;;;
-;;; CONTROLLER defaults to examples/gallery/track.gp.
+;;; CONTROLLER defaults to examples/gallery/track.gp, FRICTION-MODEL to track-task's coulomb;
+;;; force-limit replays the trackers evolved before track-task took Coulomb friction
+;;; (docs/experiments.md, "Humanoid standing and tracking").
 (use-modules (evomotion) (ice-9 format) (srfi srfi-1))
 
 (define here (dirname (canonicalize-path (car (command-line)))))
@@ -15,7 +17,12 @@
 (define channels
   '("(pos y hips)" "(ref pos y hips)" "(pitch hips)" "(ref pitch hips)" "(roll hips)" "(ref roll hips)"
     "(angle x rightknee)" "(ref x rightknee)" "(angle x lefthip)" "(ref x lefthip)"))
-(define run (simulate (read-controller file) (task-with humanoid-track-task #:trace channels)))
+(define friction-model (string->symbol (if (> (length (command-line)) 2) (caddr (command-line)) "coulomb")))
+(unless (memq friction-model '(force-limit coulomb))
+  (format (current-error-port) "track-trace.scm: FRICTION-MODEL must be force-limit or coulomb, not ~a~%" friction-model)
+  (exit 2))
+(define run (simulate (read-controller file)
+                      (task-with humanoid-track-task #:trace channels #:friction-model friction-model)))
 
 (format #t "~a: ~a steps, ~a; mean joint error ~,4f rad, mean root distance ~,4f m, replay hash ~a~%"
         file (run-steps run) (run-exit-reason run) (run-pose-error run) (run-root-error run)

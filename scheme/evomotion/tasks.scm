@@ -427,10 +427,13 @@ minimum over the run of the root's up axis dotted with world Y, when positive (s
   ;; direction drawn from push-seed hits the root for 0.2 s (settings pushes and push-seed);
   ;; the balance sensors are on; inactivity and forward are off (standing still is the goal,
   ;; and a push may turn the figure), fallen (root below 0.4 of the standing height) and
-  ;; horizontal end a fall. For a BVH figure: (task-with stand-task #:creature HUMANOID); add
-  ;; #:settings '((fallen 0.4 contact)) to count a knee or hand on the ground as a fall.
+  ;; horizontal end a fall. Friction is Coulomb, coefficient 1 (friction-model coulomb: a
+  ;; foot holds by its load, docs/sim.md, "Friction"), not walk-task's 1 N force limit, on
+  ;; which a humanoid slides. For a BVH figure: (task-with stand-task #:creature HUMANOID);
+  ;; add #:settings '((fallen 0.4 contact)) to count a knee or hand on the ground as a fall.
   (make-task #:name 'stand-task #:constraints '(max-height horizontal fallen) #:fitness stand-fitness
-             #:style-points '() #:settings '((balance-sensors . #t) (pushes 40.0 2.0 0.2) (push-seed . 1))))
+             #:style-points '() #:friction-model 'coulomb
+             #:settings '((balance-sensors . #t) (pushes 40.0 2.0 0.2) (push-seed . 1))))
 
 (define (creature-clip-seconds creature)
   "The length in seconds of CREATURE's reference clip (a track-task's creature), or #f."
@@ -517,7 +520,9 @@ lower), off-clip (the root farther from the clip's root than #:off-clip, default
 standing height; #f: off) and fallen (the root below 0.4 of the standing height or 0.8 of the clip's lowest root
 height, whichever is lower; with the contact clause for a figure with feet, which lets the
 bodies the clip itself puts on the floor touch down: creature-clip-grounded); fitness
-track-fitness, style points track-style-points."
+track-fitness, style points track-style-points. Friction is Coulomb, coefficient 1, as in
+stand-task (setting friction-model; #:settings '((friction-model . force-limit)) for ODE's
+force limit)."
   (unless (string? clip) (raise-usage-error "track-task" "CLIP must be a BVH file name, not ~s" clip))
   (unless (memq start '(clip rest))
     (raise-usage-error "track-task" "#:start must be clip or rest, not ~s" start))
@@ -543,7 +548,7 @@ track-fitness, style points track-style-points."
                #:constraints `(max-height ,horizontal ,fallen
                                ,@(if off-clip `((off-clip . ,(* off-clip (creature-height tracked)))) '()))
                #:operators operators #:fitness fitness #:style-points style-points #:phase phase
-               #:settings (append `((balance-sensors . ,(and balance #t))) settings))))
+               #:settings (append `((balance-sensors . ,(and balance #t)) (friction-model . coulomb)) settings))))
 
 ;; Docstrings for the values above, for ,describe and object-documentation.
 (for-each

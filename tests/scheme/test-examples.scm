@@ -17,6 +17,8 @@
   (test-assert "one progress line per generation" (string-contains (cdr r) "gen   1"))
   (for-each (lambda (f) (test-assert (string-append "walk.scm writes " f) (file-exists? (string-append out "/" f))))
             '("best.gp" "best.bvh" "stats.tsv" "checkpoints/checkpoint-000001.scm"))
+  (test-assert "the Sims creature keeps walk-task's force-limit friction"
+    (not (string-contains (call-with-input-file (string-append out "/best.gp") get-string-all) "(friction-model")))
   (test-equal "best.gp reads back as a Sims controller" 'sims
     (controller-creature (read-controller (string-append out "/best.gp"))))
   (test-equal "its checkpoints resume to the same best"
@@ -37,6 +39,8 @@
      (test-equal (format #f "walk.scm --bvh --fallen ~a succeeds" fallen) 0 (car r))
      ;; The controller's metadata records the settings that differ from walk-task's.
      (let ((text (call-with-input-file (string-append out "/best.gp") get-string-all)))
+       (test-assert (format #f "walk.scm --bvh --fallen ~a: Coulomb friction for a BVH figure" fallen)
+         (string-contains text "(friction-model coulomb)"))
        (if want
            (test-assert (format #f "walk.scm --bvh --fallen ~a: the run's fallen setting is ~a" fallen want)
              (string-contains text want))
@@ -56,6 +60,13 @@
      (test-equal (string-append name " succeeds") 0 (car r))
      (test-assert (string-append name " writes its best controller") (file-exists? (string-append out "/best.gp")))
      (test-assert (string-append name " reports a replay hash") (string-contains (cdr r) "replay hash"))
+     ;; The metadata records a registered task's settings that differ from its own (stand-task,
+     ;; whose model is coulomb) and every setting of an unregistered one (track-task's).
+     (let ((text (call-with-input-file (string-append out "/best.gp") get-string-all)))
+       (test-assert (string-append name ": the task's Coulomb friction by default")
+         (if (string=? name "stand.scm")
+             (and (string-contains text "(task-settings") (not (string-contains text "(friction-model")))
+             (string-contains text "(friction-model coulomb)"))))
      (when (string=? name "track.scm")
        ;; The balance-feedback seed finds the toe rig's hips (thighs) and feet by name.
        (test-assert "track.scm: balance feedback on the thighs' x and z and the feet's x"
@@ -66,8 +77,15 @@
 (let ((r (example "gallery/track-trace.scm")))
   (test-equal "gallery/track-trace.scm succeeds" 0 (car r))
   (test-assert "and traces the gallery's tracker: its replay hash and its feet on the ground"
-    (and (string-contains (cdr r) "1111 steps, completed") (string-contains (cdr r) "replay hash 16317194294428269806")
-         (string-contains (cdr r) "steps on the ground: leftankle 1104 rightknee 4 rightankle 1105"))))
+    (and (string-contains (cdr r) "1111 steps, completed") (string-contains (cdr r) "replay hash 16566213676410321765")
+         (string-contains (cdr r) "steps on the ground: leftankle 1062 rightankle 1106"))))
+(let ((r (example "gallery/track-trace.scm" (string-append examples-dir "/gallery/track.gp") "force-limit")))
+  (test-equal "gallery/track-trace.scm CONTROLLER force-limit succeeds" 0 (car r))
+  (test-assert "and replays on ODE's force limit, where the gallery's tracker loses the clip"
+    (string-contains (cdr r) "59 steps, off-clip")))
+(let ((r (example "gallery/track-trace.scm" (string-append examples-dir "/gallery/track.gp") "ice")))
+  (test-equal "gallery/track-trace.scm with an unknown friction model is refused" 2 (car r))
+  (test-assert "naming what it expects" (string-contains (cdr r) "FRICTION-MODEL must be force-limit or coulomb")))
 
 (let ((r (example "walk.scm" "--friction-model" "ice")))
   (test-equal "walk.scm --friction-model ice is refused" 2 (car r))
@@ -78,27 +96,26 @@
 (let ((r (example "stand.scm" "--bvh" (data-file "toe-rig.bvh") "--friction-model" "ice")))
   (test-equal "stand.scm --friction-model ice is refused" 2 (car r))
   (test-assert "naming the option" (string-contains (cdr r) "--friction-model expects force-limit or coulomb")))
-(let* ((out (temp-file "stand-coulomb"))
+(let* ((out (temp-file "stand-force-limit"))
        (r (example "stand.scm" "--bvh" (data-file "toe-rig.bvh") "--limits" (data-file "toe-rig.limits")
-                   "--friction-model" "coulomb" "--pop" "4" "--generations" "1" "--max-steps" "60"
+                   "--friction-model" "force-limit" "--pop" "4" "--generations" "1" "--max-steps" "60"
                    "--threads" "1" "--out" out)))
-  (test-equal "stand.scm --friction-model coulomb succeeds" 0 (car r))
-  (test-assert "and its controller records the friction model"
-    (string-contains (call-with-input-file (string-append out "/best.gp") get-string-all) "(friction-model coulomb)")))
+  (test-equal "stand.scm --friction-model force-limit succeeds" 0 (car r))
+  (test-assert "and its controller records the friction model, which is not stand-task's"
+    (string-contains (call-with-input-file (string-append out "/best.gp") get-string-all) "(friction-model force-limit)")))
 
-;; gallery/friction.scm: the gallery's controllers were evolved under ODE's force-limit
-;; friction (1 N per contact and direction); under Coulomb friction 1 the walker and the
-;; standing humanoid lose what they had: the walker its 20 m, the stander its feet (it had slid
-;; 13 m under the pushes).
+;; gallery/friction.scm: the gallery's walker was evolved under ODE's force-limit friction (1 N
+;; per contact and direction) and loses its 20 m under Coulomb friction 1; its humanoids were
+;; evolved under Coulomb friction (stand-task's and track-task's) and fall on the force limit.
 (let ((r (example "gallery/friction.scm")))
   (test-equal "gallery/friction.scm succeeds" 0 (car r))
   (for-each (lambda (line) (test-assert line (string-contains (cdr r) line)))
             '("walker, force-limit: 2500 of 2500 steps, completed, root travel 20.891 m"
               "walker, coulomb: 300 of 2500 steps, inactive, root travel 0.403 m"
-              "stand, force-limit: 2500 of 2500 steps, completed, root travel 13.087 m"
-              "stand, coulomb: 381 of 2500 steps, fallen"
-              "track, force-limit: 1111 of 1111 steps, completed"
-              "track, coulomb: 469 of 1111 steps, off-clip")))
+              "stand, force-limit: 905 of 2500 steps, fallen"
+              "stand, coulomb: 2500 of 2500 steps, completed, root travel 0.066 m"
+              "track, force-limit: 59 of 1111 steps, off-clip"
+              "track, coulomb: 1111 of 1111 steps, completed")))
 
 ;; walk-clip.scm writes a clip for the figure's own skeleton (the shared mocap file and the toe
 ;; rig, whose legs have other names): track-task takes it for the same figure, and the clip's

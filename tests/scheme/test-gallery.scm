@@ -58,7 +58,7 @@
 
 (test-group "the standing humanoid (humanoid-stand-task, seed 1, 40 x 8)"
   (let* ((c (read-controller (gallery-file "stand.gp")))
-         (run (check-replay "stand.gp" humanoid-stand-task 11938412970709457922 1.4136758306348864))
+         (run (check-replay "stand.gp" humanoid-stand-task 11208614369226663795 -0.019083121954565817))
          (hold (make-controller (map (lambda (dof) (cons dof (string->genome "0" (task-operators humanoid-stand-task))))
                                      (task-dofs humanoid-stand-task))
                                 #:creature (task-creature-name humanoid-stand-task)))
@@ -66,24 +66,30 @@
     (test-eq "it stands the whole 22.5 s under the pushes" 'completed (run-exit-reason run))
     (test-equal 2500 (run-steps run))
     (test-eq "holding the rest pose instead, the figure falls under the same pushes" 'fallen (run-exit-reason held))
-    (test-assert "within 3 s" (< (run-steps held) 334))
+    (test-assert "within 3.5 s" (< (run-steps held) 389))
+    (test-eq "on Coulomb friction, stand-task's" 'coulomb (assq-ref (task-settings humanoid-stand-task) 'friction-model))
+    (test-assert "its feet hold: the root ends within 0.1 m of its start, horizontally"
+      (let ((a (run-start-position run)) (b (run-final-position run)))
+        (< (sqrt (+ (expt (- (vector-ref b 0) (vector-ref a 0)) 2) (expt (- (vector-ref b 2) (vector-ref a 2)) 2))) 0.1)))
     (test-equal "its fitness metadata is the replay's score at generation 7 of 8"
       (meta-of c 'fitness) (fitness-at humanoid-stand-task run 7 8))))
 
 (load (gallery-file "track-task.scm"))
 
-(test-group "the tracking humanoid (humanoid-track-task, seed 1, 200 x 40)"
+(test-group "the tracking humanoid (humanoid-track-task, seed 1, 500 x 60)"
   (let* ((c (read-controller (gallery-file "track.gp")))
-         (run (check-replay "track.gp" humanoid-track-task 16317194294428269806 -0.10749503358857945)))
+         (run (check-replay "track.gp" humanoid-track-task 16566213676410321765 -0.1940399671797408)))
     ;; The off-clip exit would end the run once the root strayed 0.25 m from the clip's root:
     ;; completing the 10 s means it followed the clip's root, the kneel's drop included.
     (test-eq "it follows the clip the whole 10 s" 'completed (run-exit-reason run))
     (test-equal 1111 (run-steps run))
+    (test-eq "on Coulomb friction, track-task's" 'coulomb (assq-ref (task-settings humanoid-track-task) 'friction-model))
     (test-assert "its root travels at least 80% of the clip's" (>= (track-progress run) 0.8))
-    (test-assert "its root is within 0.12 m of the clip's on average" (< (run-root-error run) 0.12))
-    (test-assert "its hips go down with the clip's (below 0.5 m at the end)"
-      (< (vector-ref (run-final-position run) 1) 0.5))
-    (test-equal "its fitness metadata is the replay's score at generation 39 of 40"
-      (meta-of c 'fitness) (fitness-at humanoid-track-task run 39 40))))
+    (test-assert "its root is within 0.16 m of the clip's on average" (< (run-root-error run) 0.16))
+    (test-assert "its mean joint error is below 0.25 rad" (< (run-pose-error run) 0.25))
+    (test-assert "its hips go down with the clip's (below 0.65 m at the end, from 0.97)"
+      (< (vector-ref (run-final-position run) 1) 0.65))
+    (test-equal "its fitness metadata is the replay's score at generation 59 of 60"
+      (meta-of c 'fitness) (fitness-at humanoid-track-task run 59 60))))
 
 (test-exit "gallery")

@@ -392,6 +392,8 @@
     (test-equal "walk-task keeps the thesis's 22 terminals" 22 (length (operator-set-inputs (task-operators walk-task))))
     (test-equal "stand-task offers the balance sensors" #t (assq-ref (task-settings stand-task) 'balance-sensors))
     (test-equal '(40.0 2.0 0.2) (assq-ref (task-settings stand-task) 'pushes))
+    (test-eq "stand-task's friction is Coulomb" 'coulomb (assq-ref (task-settings stand-task) 'friction-model))
+    (test-eq "the figure keeps stand-task's friction" 'coulomb (assq-ref (task-settings stand) 'friction-model))
     (test-assert "the balance sensors carry over to the new figure" (member '(contact l_foot) inputs))
     (test-assert (member '(com-vel z) inputs))
     (test-assert (member '(pitch torso) inputs))
@@ -414,6 +416,11 @@
          (ops (task-operators track))
          (inputs (operator-set-inputs ops)))
     (test-equal 56 (task-max-steps track))
+    (test-eq "track-task's friction is Coulomb" 'coulomb (assq-ref (task-settings track) 'friction-model))
+    (test-eq "#:settings can set it back" 'force-limit
+      (assq-ref (task-settings (track-task clip #:limits (data-file "toe-rig.limits") #:seconds 0.5
+                                           #:settings '((friction-model . force-limit))))
+                'friction-model))
     (test-assert "the clip's phase is an input" (memq 'phase inputs))
     (test-assert "so are its angles" (member '(ref x l_shin) inputs))
     (test-approximate 0.08 (creature-clip-seconds (task-creature track)) 1e-12)
