@@ -247,6 +247,11 @@ TEST_CASE("a BVH figure is not ended by max-height: it counts in the figure's st
 
 TEST_CASE("the all-zero controller keeps the mocap humanoid standing in its rest pose for 22.5 s", "[sim][constraints][humanoid]") {
   TaskDef t = humanoid_task();
+  // Under either friction model: ODE's force limit (walk-task's) and Coulomb friction, which
+  // stand-task and track-task use.
+  const WorldDef::Friction model = GENERATE(WorldDef::Friction::ForceLimit, WorldDef::Friction::Coulomb);
+  t.world.friction = model;
+  INFO("friction model " << static_cast<int>(model));
   t.episode.inactivity_on = false;  // standing still is the point here
   t.episode.fallen_on = true;
   t.episode.fallen_contact_on = true;  // only the feet may touch the ground
