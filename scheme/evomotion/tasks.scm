@@ -575,8 +575,9 @@ on a thin beam 0.6 m wide (thesis-beam-width; the width is evomotion's, the thes
 width; evomotion's choice, thesis 6.2 says only \"thin\").")
    (,stand-task . "stand-task: stay upright for 22.5 s (2500 steps) while a 40 N push hits the root for 0.2 s
 every 2 s, in a direction drawn from push-seed (settings pushes (NEWTONS INTERVAL DURATION)
-and push-seed). Balance sensors on; constraints max-height, horizontal and fallen. Fitness:
-stand-fitness. Use (task-with stand-task #:creature HUMANOID) for a BVH figure.")
+and push-seed). Balance sensors on; constraints max-height, horizontal and fallen; Coulomb
+friction 1 (friction-model coulomb: a foot holds by its load; docs/sim.md, \"Friction\").
+Fitness: stand-fitness. Use (task-with stand-task #:creature HUMANOID) for a BVH figure.")
    (,default-operator-names . "default-operator-names: the primitives of make-task's default operator set,
 appendix E's plus sin and cos.")
    (,thesis-operator-names . "thesis-operator-names: appendix E's primitives, as the thesis ran them.")))
