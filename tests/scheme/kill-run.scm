@@ -2,8 +2,11 @@
 ;;; executable:
 ;;;
 ;;;   evomotion tests/scheme/kill-run.scm --dir DIR [--pop N] [--generations N]
-;;;                                       [--max-steps N] [--seed N] [--threads N]
+;;;                                       [--max-steps N] [--seed N] [--threads N] [--pace MS]
 ;;;
+;;; --pace MS sleeps MS milliseconds in each generation's #:on-generation hook, so that a kill
+;;; timed from a checkpoint's appearance lands while the run goes on, however fast the machine
+;;; (tools/mpi-test); it changes nothing in the results.
 ;;; A small walk-task evolution with checkpoints in DIR/checkpoints and its best.gp, best.bvh
 ;;; and stats.tsv in DIR/out. If DIR/checkpoints holds a checkpoint it resumes from it (as a
 ;;; user would after a crash); otherwise (a first start, or a kill before the first checkpoint
@@ -14,12 +17,21 @@
 (define options
   (getopt-long (command-line)
                '((dir (value #t) (required? #t)) (pop (value #t)) (generations (value #t))
-                 (max-steps (value #t)) (seed (value #t)) (threads (value #t)))))
+                 (max-steps (value #t)) (seed (value #t)) (threads (value #t)) (pace (value #t)))))
 
 (define (number-option name default)
   "The numeric command-line option NAME, or DEFAULT when it is absent."
   (let ((v (option-ref options name #f)))
     (if v (string->number v) default)))
+
+(define pace-ms (number-option 'pace 0))
+(unless (and (integer? pace-ms) (exact? pace-ms) (<= 0 pace-ms 10000))
+  (format (current-error-port) "kill-run: --pace expects milliseconds in 0..10000, not ~a~%" (option-ref options 'pace #f))
+  (exit 2))
+(define (pace entry)
+  "The #:on-generation hook: sleep PACE-MS milliseconds; never stops the run."
+  (usleep (* 1000 pace-ms))
+  #f)
 
 (define dir (option-ref options 'dir #f))
 (define checkpoints (string-append dir "/checkpoints"))
@@ -37,10 +49,12 @@
                   #:seed (number-option 'seed 1)
                   #:threads (number-option 'threads 0)
                   #:checkpoint checkpoints
+                  #:on-generation (and (> pace-ms 0) pace)
                   #:out out))
         (begin
           (format #t "kill-run: resume from ~a~%" (basename (car existing)))
           (force-output)
-          (resume checkpoints #:threads (number-option 'threads 0) #:out out)))))
+          (resume checkpoints #:threads (number-option 'threads 0) #:out out
+                  #:on-generation (and (> pace-ms 0) pace))))))
 
 (format #t "kill-run: done, best fitness ~,6f~%" (result-best-fitness result))
