@@ -65,6 +65,7 @@
                write-result
                replay
                controller-task
+               stored-task-settings
                fitness-error?
                fitness-error-generation
                fitness-error-index))
@@ -636,7 +637,8 @@ checkpoint FILE) records."
 
 (define (resolve-task given header)
   "The task to resume with: GIVEN, or the one registered under the checkpoint's task name, with
-the checkpoint's task settings applied."
+the checkpoint's task settings applied (stored-task-settings: a checkpoint that does not
+record its friction model ran on force-limit)."
   (let* ((name (assq-ref header 'task))
          (base (or given (and (symbol? name) (find-task name))
                    (raise-usage-error "resume"
@@ -644,7 +646,7 @@ the checkpoint's task settings applied."
                                       name (string-join (map symbol->string (sort (registered-tasks) (lambda (a b) (string<? (symbol->string a) (symbol->string b))))) " ")
                                       name))))
     (if (task-def base)
-        (task-with base #:settings (or (assq-ref header 'task-settings) '()))
+        (task-with base #:settings (stored-task-settings (or (assq-ref header 'task-settings) '())))
         base)))
 
 (define (rescore-final task settings g pop fitness history lineage)

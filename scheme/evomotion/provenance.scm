@@ -15,7 +15,8 @@
   #:use-module (srfi srfi-11)
   #:export (best-controller
             controller-task
-            replay))
+            replay
+            stored-task-settings))
 
 (define* (best-controller population fitness entry task settings #:optional (lineage #f))
   "The best controller of a generation (history ENTRY names it), with its provenance metadata
@@ -46,12 +47,31 @@ and false, a vector as (vector X ...), a list of trace channel strings as (trace
         ((and (pair? datum) (eq? (car datum) 'list)) (cdr datum))
         (else datum)))
 
+(define recorded-always
+  ;; Settings written to a best.gp's metadata even when the registered task has the same
+  ;; value: their defaults have changed once, so a file must say which it ran under.
+  '(friction-model))
+
+(define (stored-task-settings settings)
+  "The task SETTINGS alist read back from a best.gp's (task-settings ...) metadata or a
+checkpoint's header, with what a file written before a setting was recorded ran under:
+friction-model force-limit when it is absent (stand-task and track-task took Coulomb friction
+on 2026-12-18; every file written since records the model). Returns a new alist."
+  (require-argument "stored-task-settings" (and (list? settings) (every pair? settings))
+                    "the argument must be an alist of task settings" settings)
+  (if (assq 'friction-model settings)
+      settings
+      (append settings '((friction-model . force-limit)))))
+
 (define (settings-meta task)
   "TASK's simulator settings that differ from those of the task registered under its name (all
-of them if none is), as (task-settings (KEY ENCODED) ...) metadata, or '()."
+of them if none is), and always those of recorded-always, as (task-settings (KEY ENCODED) ...)
+metadata, or '()."
   (let* ((base (and (task-name task) (find-task (task-name task))))
          (base-settings (if (and base (task-def base)) (task-settings base) '()))
-         (changed (filter (lambda (e) (not (equal? (assq (car e) base-settings) e))) (task-settings task))))
+         (changed (filter (lambda (e) (or (memq (car e) recorded-always)
+                                          (not (equal? (assq (car e) base-settings) e))))
+                          (task-settings task))))
     (if (null? changed)
         '()
         `((task-settings . ,(map (lambda (e) (list (car e) (encode-setting (cdr e)))) changed))))))
@@ -71,8 +91,9 @@ score the run as evolve did, then MORE."
 
 (define*/checked (controller-task controller #:key (task #f) (who "controller-task"))
   "The task CONTROLLER (e.g. read from a best.gp) was evolved on: #:task, else the task
-registered under its (task NAME) metadata, with its (task-settings ...) applied. A name that
-is not registered is a usage error (WHO names the procedure)."
+registered under its (task NAME) metadata, with its (task-settings ...) applied (through
+stored-task-settings: a file that does not record its friction model ran on force-limit). A
+name that is not registered is a usage error (WHO names the procedure)."
   (require-argument who (controller? controller) "the first argument must be a controller" controller)
   (require-argument who (or (not task) (task? task)) "#:task must be #f or a task" task)
   (let* ((meta (controller-meta controller))
@@ -80,8 +101,11 @@ is not registered is a usage error (WHO names the procedure)."
          (base (or task (and name (find-task name))
                    (raise-usage-error who "the controller names the task ~a, which is not registered; register-task! it or pass #:task"
                                       name)))
-         (changes (map (lambda (item) (cons (car item) (decode-setting (cadr item))))
-                       (or (assq-ref meta 'task-settings) '()))))
+         (written (map (lambda (item) (cons (car item) (decode-setting (cadr item))))
+                       (or (assq-ref meta 'task-settings) '())))
+         ;; A file evolve wrote (it names its task or its settings) ran under what it records,
+         ;; and a setting it does not record under the value of its time (stored-task-settings).
+         (changes (if (or (assq 'task meta) (assq 'task-settings meta)) (stored-task-settings written) written)))
     (if (and (pair? changes) (task-def base)) (task-with base #:settings changes) base)))
 
 (define*/checked (replay file #:key (task #f))

@@ -381,8 +381,9 @@
          (r (car (quiet (lambda () (evolve variant #:pop 10 #:generations 3 #:seed 2 #:threads 1 #:out dir)))))
          (meta (controller-meta (read-controller (string-append dir "/best.gp")))))
     (test-equal "the file records the phase of its generation" (gritz-phase 2 3) (assq-ref meta 'phase))
-    (test-equal "and the settings that differ from walk-task's"
-      '((max-steps 250) (friction 0.8) (trace (trace time (pos y root)))) (assq-ref meta 'task-settings))
+    (test-equal "and the settings that differ from walk-task's, and always the friction model"
+      '((max-steps 250) (friction 0.8) (friction-model force-limit) (trace (trace time (pos y root))))
+      (assq-ref meta 'task-settings))
     (call-with-values (lambda () (replay (string-append dir "/best.gp")))
       (lambda (fitness run)
         (test-eqv "replay gives the stored fitness exactly" (result-best-fitness r) fitness)
@@ -394,6 +395,43 @@
       (let ((file (temp-file "unregistered.gp")))
         (write-controller (result-best r) file #:meta '((task . no-such-task)))
         (car (condition-of (lambda () (replay file))))))))
+
+(test-group "files that do not record their friction model ran on force-limit"
+  ;; stand-task and track-task took Coulomb friction on 2026-12-18; a best.gp or checkpoint
+  ;; written before then records no friction-model and must replay as it ran.
+  (let* ((c (random-controller stand-task #:seed 1))
+         (with-meta (lambda (meta)  ; C written with META as a best.gp would be, and read back
+                      (let ((file (temp-file "friction.gp")))
+                        (write-controller c file #:meta meta)
+                        (read-controller file))))
+         (model (lambda (meta)
+                  (assq-ref (task-settings (controller-task (with-meta meta))) 'friction-model))))
+    (test-eq "stand-task's own model is coulomb" 'coulomb (assq-ref (task-settings stand-task) 'friction-model))
+    (test-eq "a file naming stand-task, no settings: force-limit" 'force-limit (model '((task . stand-task))))
+    (test-eq "with other settings but no model: force-limit" 'force-limit
+      (model '((task . stand-task) (task-settings (max-steps 100)))))
+    (test-eq "a file recording coulomb: coulomb" 'coulomb
+      (model '((task . stand-task) (task-settings (friction-model coulomb)))))
+    (test-eq "a controller without metadata takes the task as it is" 'coulomb
+      (assq-ref (task-settings (controller-task (with-meta '()) #:task stand-task)) 'friction-model))
+    (test-equal "stored-task-settings fills in only what is absent"
+      '((max-steps . 100) (friction-model . force-limit)) (stored-task-settings '((max-steps . 100))))
+    (test-equal '((friction-model . coulomb)) (stored-task-settings '((friction-model . coulomb)))))
+  (let ((resolve (@@ (evomotion evolve) resolve-task)))
+    (test-eq "a checkpoint without the model resumes on force-limit" 'force-limit
+      (assq-ref (task-settings (resolve #f '((task . stand-task) (task-settings (max-steps . 100))))) 'friction-model))
+    (test-eq "one with it, on what it records" 'coulomb
+      (assq-ref (task-settings (resolve #f '((task . stand-task) (task-settings (friction-model . coulomb)))))
+                'friction-model)))
+  (let* ((dir (temp-file "friction-record"))
+         (r (quiet (lambda () (evolve (task-with stand-task #:max-steps 30) #:pop 4 #:generations 1 #:seed 1
+                                      #:threads 1 #:out dir))))
+         (meta (controller-meta (read-controller (string-append dir "/best.gp")))))
+    (test-equal "evolve records stand-task's model though it is the task's own"
+      '(friction-model coulomb) (assq 'friction-model (assq-ref meta 'task-settings)))
+    (call-with-values (lambda () (replay (string-append dir "/best.gp")))
+      (lambda (fitness run)
+        (test-eqv "and the file replays to its fitness" (assq-ref meta 'fitness) fitness)))))
 
 (test-group "expression tasks"
   (let* ((points '(-1.0 -0.5 0.0 0.5 1.0))

@@ -17,8 +17,8 @@
   (test-assert "one progress line per generation" (string-contains (cdr r) "gen   1"))
   (for-each (lambda (f) (test-assert (string-append "walk.scm writes " f) (file-exists? (string-append out "/" f))))
             '("best.gp" "best.bvh" "stats.tsv" "checkpoints/checkpoint-000001.scm"))
-  (test-assert "the Sims creature keeps walk-task's force-limit friction"
-    (not (string-contains (call-with-input-file (string-append out "/best.gp") get-string-all) "(friction-model")))
+  (test-assert "the Sims creature keeps walk-task's force-limit friction, which its file records"
+    (string-contains (call-with-input-file (string-append out "/best.gp") get-string-all) "(friction-model force-limit)"))
   (test-equal "best.gp reads back as a Sims controller" 'sims
     (controller-creature (read-controller (string-append out "/best.gp"))))
   (test-equal "its checkpoints resume to the same best"
@@ -60,13 +60,10 @@
      (test-equal (string-append name " succeeds") 0 (car r))
      (test-assert (string-append name " writes its best controller") (file-exists? (string-append out "/best.gp")))
      (test-assert (string-append name " reports a replay hash") (string-contains (cdr r) "replay hash"))
-     ;; The metadata records a registered task's settings that differ from its own (stand-task,
-     ;; whose model is coulomb) and every setting of an unregistered one (track-task's).
-     (let ((text (call-with-input-file (string-append out "/best.gp") get-string-all)))
-       (test-assert (string-append name ": the task's Coulomb friction by default")
-         (if (string=? name "stand.scm")
-             (and (string-contains text "(task-settings") (not (string-contains text "(friction-model")))
-             (string-contains text "(friction-model coulomb)"))))
+     ;; The metadata always records the friction model (provenance.scm, recorded-always).
+     (test-assert (string-append name ": the task's Coulomb friction by default")
+       (string-contains (call-with-input-file (string-append out "/best.gp") get-string-all)
+                        "(friction-model coulomb)"))
      (when (string=? name "track.scm")
        ;; The balance-feedback seed finds the toe rig's hips (thighs) and feet by name.
        (test-assert "track.scm: balance feedback on the thighs' x and z and the feet's x"
