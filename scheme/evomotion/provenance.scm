@@ -49,8 +49,9 @@ and false, a vector as (vector X ...), a list of trace channel strings as (trace
 
 (define recorded-always
   ;; Settings written to a best.gp's metadata even when the registered task has the same
-  ;; value: their defaults have changed once, so a file must say which it ran under.
-  '(friction-model))
+  ;; value, since their defaults have changed once, each with the value a file that does not
+  ;; record it ran under (stored-task-settings).
+  '((friction-model . force-limit)))
 
 (define (stored-task-settings settings)
   "The task SETTINGS alist read back from a best.gp's (task-settings ...) metadata or a
@@ -59,9 +60,7 @@ friction-model force-limit when it is absent (stand-task and track-task took Cou
 on 2026-12-18; every file written since records the model). Returns a new alist."
   (require-argument "stored-task-settings" (and (list? settings) (every pair? settings))
                     "the argument must be an alist of task settings" settings)
-  (if (assq 'friction-model settings)
-      settings
-      (append settings '((friction-model . force-limit)))))
+  (append settings (remove (lambda (entry) (assq (car entry) settings)) recorded-always)))
 
 (define (settings-meta task)
   "TASK's simulator settings that differ from those of the task registered under its name (all
@@ -69,7 +68,7 @@ of them if none is), and always those of recorded-always, as (task-settings (KEY
 metadata, or '()."
   (let* ((base (and (task-name task) (find-task (task-name task))))
          (base-settings (if (and base (task-def base)) (task-settings base) '()))
-         (changed (filter (lambda (e) (or (memq (car e) recorded-always)
+         (changed (filter (lambda (e) (or (assq (car e) recorded-always)
                                           (not (equal? (assq (car e) base-settings) e))))
                           (task-settings task))))
     (if (null? changed)
