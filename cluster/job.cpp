@@ -3,6 +3,7 @@
 // the message printed when the launcher ends rank 0 because another rank died.
 #include <mpi.h>
 #include <ode/ode.h>
+#include <time.h>
 #include <unistd.h>
 
 #include <csignal>
@@ -42,6 +43,12 @@ extern "C" void on_terminate(int sig) {
     if (w <= 0) break;
     off += w;
   }
+  // mpirun forwards a rank's stderr from a pipe, and once the rank is gone it may exit before
+  // reading what is left there (the likely way a CI run lost this message, 2026-12-18). 200 ms
+  // more give it time to read the message (nanosleep is async-signal-safe; mpirun's SIGKILL comes
+  // later than that).
+  const timespec linger{0, 200 * 1000 * 1000};
+  nanosleep(&linger, nullptr);
   std::signal(sig, SIG_DFL);
   std::raise(sig);
 }
