@@ -55,7 +55,9 @@ void ControllerChecker::check(const evo::Controller& c) const {
 namespace detail {
 
 std::vector<Channel> resolve_trace(const CreatureDef& c, const std::vector<std::string>& inputs,
-                                   const std::vector<std::string>& names) {
+                                   const std::vector<std::string>& names, bool simbicon) {
+  static constexpr const char* kTorque[3] = {"torso", "swing-hip", "stance-hip"};
+  static constexpr const char* kAxis[3] = {"x", "y", "z"};
   std::vector<Channel> out;
   out.reserve(names.size());
   for (const std::string& n : names) {
@@ -82,9 +84,15 @@ std::vector<Channel> resolve_trace(const CreatureDef& c, const std::vector<std::
       out.push_back({ChannelKind::Forward, 0});
       found = true;
     }
+    for (int k = 0; k < 9 && simbicon && !found; ++k)
+      if (n == std::string("(torque ") + kTorque[k / 3] + " " + kAxis[k % 3] + ")") {
+        out.push_back({ChannelKind::Torque, k});
+        found = true;
+      }
     if (!found)
       throw evo::UsageError("EpisodeDef::trace: unknown channel '" + n +
-                            "' (an input name, (output DOF), (target DOF), (up ROOT) or (forward ROOT))");
+                            "' (an input name, (output DOF), (target DOF), (up ROOT), (forward ROOT), or under the "
+                            "SIMBICON control mode (torque torso|swing-hip|stance-hip x|y|z))");
   }
   return out;
 }

@@ -21,17 +21,19 @@ inline double target_angle(double value, double lo, double hi, double margin) {
 }
 
 /// What a trace channel reads.
-enum class ChannelKind : unsigned char { Input, Output, Target, Up, Forward };
+enum class ChannelKind : unsigned char { Input, Output, Target, Up, Forward, Torque };
 
 /// A resolved trace channel.
 struct Channel {
   ChannelKind kind;
-  int index;  ///< input slot (Input) or DOF index (Output, Target)
+  int index;  ///< input slot (Input), DOF index (Output, Target), or 0..8 (Torque: torso, swing hip, stance hip; x y z)
 };
 
-/// Resolves EpisodeDef::trace names; throws evo::UsageError on an unknown one.
+/// Resolves EpisodeDef::trace names; throws evo::UsageError on an unknown one. `simbicon`: the
+/// run is under EpisodeDef::Control::Simbicon, whose torques "(torque torso|swing-hip|stance-hip
+/// x|y|z)" may then be traced.
 std::vector<Channel> resolve_trace(const CreatureDef& c, const std::vector<std::string>& inputs,
-                                   const std::vector<std::string>& names);
+                                   const std::vector<std::string>& names, bool simbicon = false);
 
 /// Each DOF's joint angle, as run_episode's sensors read it, with the creature's bodies
 /// turned to `orientations` (bodies.size() per pose, poses one after another): one row of

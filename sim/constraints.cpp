@@ -59,6 +59,15 @@ void validate(const EpisodeDef& e) {
           "max_angular_speed must be in (0, 1e6]");
   require(e.output_limit > 0 && !std::isnan(e.output_limit), "output_limit must be positive");
   require(std::isfinite(e.wall_seconds) && e.wall_seconds >= 0, "wall_seconds must be finite and >= 0");
+  require(e.gait_first_stance == -1 || e.gait_first_stance == 1, "gait_first_stance must be -1 (left) or 1 (right)");
+  require(std::isfinite(e.gait_dwell) && e.gait_dwell >= 0 && e.gait_dwell <= 100, "gait_dwell must be in [0, 100] s");
+  require(std::isfinite(e.gait_timeout) && e.gait_timeout > e.gait_dwell && e.gait_timeout <= 1000,
+          "gait_timeout must be longer than gait_dwell and at most 1000 s");
+  require(e.control == EpisodeDef::Control::Joint || e.control == EpisodeDef::Control::Simbicon, "unknown control mode");
+  require(std::isfinite(e.simbicon_torso_kp) && e.simbicon_torso_kp >= 0 && e.simbicon_torso_kp <= 1e6,
+          "simbicon_torso_kp must be in [0, 1e6]");
+  require(std::isfinite(e.simbicon_torso_kd) && e.simbicon_torso_kd >= 0 && e.simbicon_torso_kd <= 1e6,
+          "simbicon_torso_kd must be in [0, 1e6]");
 }
 
 namespace detail {

@@ -36,7 +36,51 @@ Quat axis_angle(Vec3 axis, double radians) {
   return Quat{std::cos(radians / 2.0), axis.x * s, axis.y * s, axis.z * s};
 }
 
-std::string_view joint_type_name(JointType t) { return t == JointType::Hinge ? "hinge" : "universal"; }
+std::string_view joint_type_name(JointType t) {
+  switch (t) {
+    case JointType::Hinge: return "hinge";
+    case JointType::Universal: return "universal";
+    case JointType::Ball: return "ball";
+    case JointType::Fixed: return "fixed";
+  }
+  return "?";
+}
+
+std::string_view shape_name(Shape s) { return s == Shape::Box ? "box" : s == Shape::Capsule ? "capsule" : "sphere"; }
+
+bool find_shape(std::string_view name, Shape* out) {
+  for (Shape s : {Shape::Box, Shape::Capsule, Shape::Sphere})
+    if (shape_name(s) == name) {
+      *out = s;
+      return true;
+    }
+  return false;
+}
+
+std::string_view motor_name(Motor m) { return m == Motor::Velocity ? "velocity" : "pd"; }
+
+double BodyDef::volume() const {
+  switch (shape) {
+    case Shape::Box: return size.x * size.y * size.z;
+    case Shape::Capsule: {
+      const double r = 0.5 * size.x, l = size.y - size.x;  // the cylinder between the caps
+      return kPi * r * r * (l + 4.0 * r / 3.0);
+    }
+    case Shape::Sphere: {
+      const double r = 0.5 * size.x;
+      return 4.0 / 3.0 * kPi * r * r * r;
+    }
+  }
+  return 0.0;
+}
+
+// A box's mass is computed as ODE's dMassSetBox does (density times the three extents, in that
+// order), so that BuildReport and every sum of masses agree with the built world bit for bit.
+double BodyDef::body_mass() const {
+  if (mass > 0.0) return mass;
+  if (shape == Shape::Box) return density * size.x * size.y * size.z;
+  return density * volume();
+}
 
 std::vector<std::string> CreatureDef::dof_names() const {
   std::vector<std::string> out;
@@ -63,11 +107,27 @@ std::vector<Sensor> CreatureDef::sensors() const {
   if (balance_sensors) {
     const std::string& r = bodies.at(static_cast<size_t>(root)).name;
     for (int f : feet) out.push_back({SensorKind::FootContact, f, 0, "(contact " + bodies.at(static_cast<size_t>(f)).name + ")"});
-    out.push_back({SensorKind::Pitch, 0, 0, "(pitch " + r + ")"});
-    out.push_back({SensorKind::Roll, 0, 0, "(roll " + r + ")"});
+    out.push_back({SensorKind::Pitch, root, 0, "(pitch " + r + ")"});
+    out.push_back({SensorKind::Roll, root, 0, "(roll " + r + ")"});
     for (int a = 0; a < 3; ++a) out.push_back({SensorKind::Velocity, 0, a, std::string("(vel ") + kAxis[a] + " " + r + ")"});
     for (int a = 0; a < 3; ++a) out.push_back({SensorKind::ComOffset, 0, a, std::string("(com ") + kAxis[a] + ")"});
     for (int a = 0; a < 3; ++a) out.push_back({SensorKind::ComVelocity, 0, a, std::string("(com-vel ") + kAxis[a] + ")"});
+  }
+  if (gait_sensors) {
+    out.push_back({SensorKind::Stance, 0, 0, "(stance)"});
+    out.push_back({SensorKind::StateTime, 0, 0, "(state-time)"});
+    for (size_t b = 0; b < bodies.size(); ++b) {
+      const std::string& n = bodies[b].name;
+      const int i = static_cast<int>(b);
+      if (!(balance_sensors && i == root)) {  // the balance sensors already give the root's
+        out.push_back({SensorKind::Pitch, i, 0, "(pitch " + n + ")"});
+        out.push_back({SensorKind::Roll, i, 0, "(roll " + n + ")"});
+      }
+      out.push_back({SensorKind::Yaw, i, 0, "(yaw " + n + ")"});
+    }
+    for (int a : {0, 2}) out.push_back({SensorKind::ComStance, 0, a, std::string("(com-stance ") + kAxis[a] + ")"});
+    for (int a : {0, 2})
+      out.push_back({SensorKind::ComStanceVelocity, 0, a, std::string("(com-stance-vel ") + kAxis[a] + ")"});
   }
   if (reference.frames > 0) {
     out.push_back({SensorKind::Phase, 0, 0, "phase"});
@@ -211,7 +271,7 @@ std::string stance_problem(const CreatureDef& c) {
   // The centre of mass, and every foot box corner seen from above (x, z).
   double m = 0, cx = 0, cz = 0;
   for (const BodyDef& b : c.bodies) {
-    const double mb = b.density * b.size.x * b.size.y * b.size.z;
+    const double mb = b.body_mass();
     m += mb;
     cx += mb * b.position.x;
     cz += mb * b.position.z;
@@ -260,8 +320,30 @@ bool ReferenceClip::is_grounded(int b) const { return std::find(grounded.begin()
 
 double CreatureDef::total_mass() const {
   double m = 0.0;
-  for (const BodyDef& b : bodies) m += b.density * b.size.x * b.size.y * b.size.z;
+  for (const BodyDef& b : bodies) m += b.body_mass();
   return m;
+}
+
+double CreatureDef::joint_kp(int joint) const {
+  const double k = joints.at(static_cast<size_t>(joint)).kp;
+  return k > 0.0 ? k : pd_kp;
+}
+
+double CreatureDef::joint_kd(int joint) const {
+  const double k = joints.at(static_cast<size_t>(joint)).kd;
+  return k > 0.0 ? k : pd_kd;
+}
+
+int CreatureDef::left_foot() const {
+  if (feet.size() != 2) return -1;
+  const int a = feet[0], b = feet[1];
+  return bodies.at(static_cast<size_t>(a)).position.x >= bodies.at(static_cast<size_t>(b)).position.x ? a : b;
+}
+
+int CreatureDef::right_foot() const {
+  if (feet.size() != 2) return -1;
+  const int l = left_foot();
+  return l == feet[0] ? feet[1] : feet[0];
 }
 
 int CreatureDef::body_index(std::string_view n) const {
@@ -306,6 +388,9 @@ void validate(const CreatureDef& c) {
   require(in(c.motor_fmax, 0.0, 1e6), "motor_fmax must be in [0, 1e6]");
   require(std::isfinite(c.stop_margin) && c.stop_margin >= 0.0 && c.stop_margin < 0.5, "stop_margin must be in [0, 0.5)");
   require(in(c.stop_fudge, 0.0, 1.0), "stop_fudge must be in [0, 1]");
+  require(c.motor == Motor::Velocity || c.motor == Motor::PD, "unknown motor model");
+  require(in(c.pd_kp, 0.0, 1e6), "pd_kp must be in [0, 1e6]");
+  require(in(c.pd_kd, 1e-6, 1e6), "pd_kd must be in [1e-6, 1e6] (the PD servo's damping is implicit: 1 / kd is its CFM)");
   std::set<std::string> names;
   for (int i = 0; i < nb; ++i) {
     const BodyDef& b = c.bodies[static_cast<size_t>(i)];
@@ -314,8 +399,15 @@ void validate(const CreatureDef& c) {
     require(names.insert(b.name).second, at + "duplicate body name");
     require(in(b.size.x, 0.01, 1000) && in(b.size.y, 0.01, 1000) && in(b.size.z, 0.01, 1000),
             at + "size must be within [0.01, 1000] on each axis");
+    require(b.shape == Shape::Box || b.shape == Shape::Capsule || b.shape == Shape::Sphere, at + "unknown shape");
+    if (b.shape == Shape::Capsule)
+      require(b.size.x == b.size.z && b.size.y >= b.size.x,
+              at + "a capsule's size must be (diameter, total length >= diameter, diameter)");
+    if (b.shape == Shape::Sphere)
+      require(b.size.x == b.size.y && b.size.y == b.size.z, at + "a sphere's size must be its diameter three times");
     require(in(b.density, 1e-3, 1e3), at + "density must be within [1e-3, 1e3]");
-    require(in(b.density * b.size.x * b.size.y * b.size.z, 1e-6, 1e9), at + "mass must be within [1e-6, 1e9]");
+    require(b.mass == 0.0 || in(b.mass, 1e-6, 1e9), at + "mass must be 0 (density x volume) or within [1e-6, 1e9] kg");
+    require(in(b.body_mass(), 1e-6, 1e9), at + "mass must be within [1e-6, 1e9]");
     require(within(b.position, 1e4), at + "position must be finite and within 1e4 of the origin");
     require(!b.has_tip || within(b.tip, 1e4), at + "tip must be finite and within 1e4 of the origin");
     const Quat& q = b.orientation;
@@ -343,9 +435,21 @@ void validate(const CreatureDef& c) {
       require(std::isnan(j.fmax[a]) ? false : (j.fmax[a] < 0.0 || in(j.fmax[a], 0.0, 1e6)),
               ax + "fmax must be negative (the creature's motor_fmax) or in [0, 1e6]");
     }
+    require(j.type == JointType::Hinge || j.type == JointType::Universal || j.type == JointType::Ball ||
+                j.type == JointType::Fixed,
+            at + "unknown joint type");
     if (j.type == JointType::Universal)
       require(std::fabs(dot(j.axis[0], j.axis[1])) <= 1e-9 * norm(j.axis[0]) * norm(j.axis[1]),
               at + "universal axes must be perpendicular");
+    if (j.type == JointType::Ball) {
+      // Euler mode: axis 0 on body1 and axis 2 on body2 perpendicular at rest; the middle angle
+      // (axis 1) must stay inside (-pi/2, pi/2), where the Euler angles are defined.
+      require(std::fabs(dot(j.axis[0], j.axis[2])) <= 1e-9 * norm(j.axis[0]) * norm(j.axis[2]),
+              at + "a ball joint's axes 1 and 3 must be perpendicular");
+      require(j.lo[1] > -kPi / 2 && j.hi[1] < kPi / 2, at + "a ball joint's axis 2 stops must lie inside (-pi/2, pi/2)");
+    }
+    require(std::isfinite(j.kp) && j.kp >= 0.0 && j.kp <= 1e6, at + "kp must be in [0, 1e6] (0: the creature's pd_kp)");
+    require(std::isfinite(j.kd) && j.kd >= 0.0 && j.kd <= 1e6, at + "kd must be in [0, 1e6] (0: the creature's pd_kd)");
   }
   names.clear();
   std::set<std::pair<int, int>> used;
@@ -363,6 +467,8 @@ void validate(const CreatureDef& c) {
     require(f >= 0 && f < nb, "foot " + std::to_string(i) + ": body index " + std::to_string(f) + " out of range");
     require(i == 0 || c.feet[i - 1] < f, "feet must be distinct body indices in ascending order");
   }
+  if (c.gait_sensors)
+    require(c.feet.size() == 2, "the gait sensors need exactly two feet, has " + std::to_string(c.feet.size()));
   const ReferenceClip& r = c.reference;
   if (r.frames != 0 || !r.angles.empty() || !r.root.empty()) {
     const std::string at = "reference clip '" + r.name + "': ";

@@ -57,11 +57,26 @@ struct BvhSkeleton {
 // Creatures
 // ---------------------------------------------------------------------------
 
-/// One rigid box of a creature.
+/// The solid of a body: its collision geom, and what its mass and inertia are computed from.
+enum class Shape : uint8_t {
+  Box,      ///< a box of extents BodyDef::size (dCreateBox)
+  Capsule,  ///< a capsule along the body's local Y: diameter size.x (= size.z), total length
+            ///< size.y including both caps (dCreateCapsule, turned from ODE's Z onto Y)
+  Sphere,   ///< a sphere of diameter size.x (= size.y = size.z) (dCreateSphere)
+};
+
+/// Canonical name of a shape: "box", "capsule" or "sphere".
+std::string_view shape_name(Shape s);
+/// Inverse of shape_name; false if unknown.
+bool find_shape(std::string_view name, Shape* out);
+
+/// One rigid body of a creature.
 struct BodyDef {
   std::string name;              ///< unique name, used in sensor names, e.g. "left-forearm"
-  Vec3 size{1.0, 1.0, 1.0};      ///< full box extents along the body's x, y, z (m)
-  double density = 1.0;          ///< mass per unit volume; mass = density * size.x * size.y * size.z
+  /// The solid's bounding extents along the body's x, y, z (m): a box's extents; a capsule's
+  /// diameter, total length and diameter; a sphere's diameter three times (see `shape`).
+  Vec3 size{1.0, 1.0, 1.0};
+  double density = 1.0;          ///< mass per unit volume, used when `mass` is 0
   Vec3 position;                 ///< initial centre in world coordinates (before the scene's offset)
   Quat orientation;              ///< initial orientation in world coordinates
   int parent = -1;               ///< index of the parent body in the hierarchy, -1 for the root
@@ -71,16 +86,34 @@ struct BodyDef {
   /// Site of a foot, whose box is flat. BvhWriter writes it as the End Site of a leaf.
   bool has_tip = false;
   Vec3 tip;                      ///< valid if has_tip
+  Shape shape = Shape::Box;      ///< the solid (box, capsule or sphere)
+  /// Mass (kg), or 0: density x the solid's volume (a box: size.x * size.y * size.z).
+  double mass = 0.0;
+  /// The solid's volume (m^3).
+  double volume() const;
+  /// The body's mass: `mass`, or density x volume().
+  double body_mass() const;
 };
 
-/// Joint kinds. Ball joints are never used (thesis 4.0.6: their limits misbehave).
+/// Joint kinds.
 enum class JointType : uint8_t {
   Hinge,      ///< one axis (dJointCreateHinge)
   Universal,  ///< two perpendicular axes (dJointCreateUniversal)
+  /// Three axes: a ball joint (dJointCreateBall) with an angular motor in Euler mode
+  /// (dJointCreateAMotor, dAMotorEuler) that reads the three angles and carries the stops and
+  /// motors of each. Axis 0 is fixed to body1, axis 2 to body2, axis 1 is perpendicular to
+  /// both; axis 1's angle must stay inside (-pi/2, pi/2), so its stops do (docs/sim.md,
+  /// "Ball joints"). The thesis avoided ball joints because their limits misbehaved (4.0.6);
+  /// ODE's Euler-mode motor is what gives them per-axis stops.
+  Ball,
+  Fixed,      ///< no axes: the child is welded to the parent (dJointCreateFixed)
 };
 
-/// Canonical name of a joint type: "hinge" or "universal".
+/// Canonical name of a joint type: "hinge", "universal", "ball" or "fixed".
 std::string_view joint_type_name(JointType t);
+
+/// The most axes a joint has (a ball joint's three).
+inline constexpr int kMaxJointAxes = 3;
 
 /// A joint between a parent body (body1) and a child body (body2). Anchor and
 /// axes are world coordinates in the initial pose. Angles are ODE's: 0 in the
@@ -88,26 +121,33 @@ std::string_view joint_type_name(JointType t);
 /// about the axis (so the child turns left-handed about the axis relative to the parent).
 struct JointDef {
   std::string name;                  ///< unique name, used in sensor names, e.g. "left-shoulder"
-  JointType type = JointType::Hinge; ///< hinge or universal
+  JointType type = JointType::Hinge; ///< hinge, universal, ball or fixed
   int body1 = -1;                    ///< parent body index
   int body2 = -1;                    ///< child body index
   Vec3 anchor;                       ///< joint centre (world, initial pose)
-  Vec3 axis[2] = {{0, 1, 0}, {0, 0, 1}};  ///< axis 1 (fixed to body1) and axis 2 (fixed to body2; universal only)
-  std::string axis_label[2] = {"y", "z"}; ///< names of the axes in sensor names: "(angle z left-shoulder)"
-  double lo[2] = {-0.5, -0.5};       ///< lower stop per axis (radians, >= -pi)
-  double hi[2] = {0.5, 0.5};         ///< upper stop per axis (radians, <= pi)
+  /// Axis 0 (fixed to body1), axis 1 (fixed to body2 for a universal joint; for a ball joint
+  /// the middle Euler axis, perpendicular to both) and axis 2 (a ball joint's, fixed to body2).
+  Vec3 axis[kMaxJointAxes] = {{0, 1, 0}, {0, 0, 1}, {1, 0, 0}};
+  std::string axis_label[kMaxJointAxes] = {"y", "z", "x"}; ///< names of the axes in sensor names: "(angle z left-shoulder)"
+  double lo[kMaxJointAxes] = {-0.5, -0.5, -0.5};  ///< lower stop per axis (radians, >= -pi)
+  double hi[kMaxJointAxes] = {0.5, 0.5, 0.5};     ///< upper stop per axis (radians, <= pi)
   /// Motor torque limit per axis (N m, dParamFMax); negative: CreatureDef::motor_fmax.
   /// BVH creatures set it from the load the joint carries (docs/bvh.md, "Motor strength").
-  double fmax[2] = {-1.0, -1.0};
-  /// Number of axes: 1 for a hinge, 2 for a universal joint.
-  int axes() const { return type == JointType::Hinge ? 1 : 2; }
+  double fmax[kMaxJointAxes] = {-1.0, -1.0, -1.0};
+  /// Under CreatureDef::Motor::PD: the servo's stiffness (N m / rad) and damping (N m s / rad),
+  /// the same on every axis; 0 for either: CreatureDef::pd_kp / pd_kd.
+  double kp = 0.0, kd = 0.0;
+  /// Number of axes: 1 for a hinge, 2 for a universal joint, 3 for a ball joint, 0 fixed.
+  int axes() const {
+    return type == JointType::Hinge ? 1 : type == JointType::Universal ? 2 : type == JointType::Ball ? 3 : 0;
+  }
 };
 
 /// One actuated degree of freedom: one axis of one joint, driven by one genome.
 struct DofDef {
   std::string name;  ///< unique name, the controller's DOF name, e.g. "left-shoulder-z"
   int joint = -1;    ///< joint index
-  int axis = 0;      ///< which axis of the joint: 0, or 1 for a universal joint's second axis
+  int axis = 0;      ///< which axis of the joint: 0 .. axes() - 1
 };
 
 /// What one sensor input reads (docs/sim.md, "Sensors"). Each kind is one case of the
@@ -117,8 +157,8 @@ enum class SensorKind : uint8_t {
   Position,     ///< "(pos AXIS BODY)": a body centre's world coordinate (m)
   Angle,        ///< "(angle LABEL JOINT)": a DOF's joint angle (radians, ODE's)
   FootContact,  ///< "(contact FOOT)": 1 if the foot touched the ground in the last step, else 0
-  Pitch,        ///< "(pitch ROOT)": lean of the root's up axis toward world +Z (radians)
-  Roll,         ///< "(roll ROOT)": lean of the root's up axis toward world +X (radians)
+  Pitch,        ///< "(pitch B)": lean of body B's up axis (its local Y) toward world +Z (radians)
+  Roll,         ///< "(roll B)": lean of body B's up axis toward world +X (radians)
   Velocity,     ///< "(vel AXIS ROOT)": the root's linear velocity (m/s)
   ComOffset,    ///< "(com AXIS)": centre of mass minus the support point (m)
   ComVelocity,  ///< "(com-vel AXIS)": centre-of-mass velocity minus the support feet's (m/s)
@@ -127,12 +167,17 @@ enum class SensorKind : uint8_t {
   RefPosition,  ///< "(ref pos AXIS ROOT)": the reference clip's root centre at the current time (m, world, as Position)
   RefPitch,     ///< "(ref pitch ROOT)": the reference clip's root pitch at the current time (radians, as Pitch)
   RefRoll,      ///< "(ref roll ROOT)": the reference clip's root roll at the current time (radians, as Roll)
+  Stance,       ///< "(stance)": the latched stance foot, -1 left or +1 right (docs/sim.md, "Gait sensors")
+  StateTime,    ///< "(state-time)": seconds since the stance last changed (or since the start)
+  Yaw,          ///< "(yaw B)": heading of body B's forward axis (local Z) about world Y, 0 along +Z, positive toward +X (radians)
+  ComStance,    ///< "(com-stance x|z)": centre of mass minus the stance ankle, in the heading frame (x left, z forward; m)
+  ComStanceVelocity,  ///< "(com-stance-vel x|z)": the centre of mass's velocity in the heading frame (m/s)
 };
 
 /// One entry of a creature's sensor list: what it reads and its input name.
 struct Sensor {
   SensorKind kind = SensorKind::Time;  ///< what it reads
-  int index = 0;                       ///< body (Position, FootContact), DOF (Angle, Reference); else 0
+  int index = 0;                       ///< body (Position, FootContact, Pitch, Roll, Yaw), DOF (Angle, Reference); else 0
   int axis = 0;                        ///< 0 x, 1 y, 2 z (Position, Velocity, ComOffset, ComVelocity, RefPosition); else 0
   std::string name;                    ///< the input name in canonical text, e.g. "(pos y root)"
 };
@@ -173,11 +218,26 @@ struct ReferenceClip {
   Vec3 root_up_at(double t) const;
 };
 
+/// How a DOF's target angle becomes joint torque (docs/sim.md, "Motors").
+enum class Motor : uint8_t {
+  /// ODE's velocity motor: dParamVel = motor_gain x (target - angle), at most the joint's FMax
+  /// (the thesis's creatures and BVH figures).
+  Velocity,
+  /// A PD servo, tau = kp (target - angle) - kd rate, at most the joint's FMax, with the
+  /// damping implicit: ODE's motor row with dParamVel = (kp / kd) (target - angle) and a
+  /// constraint force mixing of 1 / kd, so that the torque is kd times the gap between that
+  /// velocity and the joint's rate at the end of the step (stable for any kd and step).
+  PD,
+};
+
+/// Canonical name of a motor model: "velocity" or "pd".
+std::string_view motor_name(Motor m);
+
 /// A creature: bodies, joints, ordered DOFs and motor settings.
 /// Motor law (docs/sim.md): each step the DOF's genome value v is read as a
 /// target angle in radians, clamped to [lo + stop_margin, hi - stop_margin];
-/// the joint's velocity motor gets dParamVel = motor_gain * (target - angle),
-/// bounded by dParamFMax = motor_fmax.
+/// under Motor::Velocity the joint's velocity motor gets dParamVel = motor_gain *
+/// (target - angle), bounded by dParamFMax = motor_fmax; under Motor::PD see Motor.
 struct CreatureDef {
   std::string name = "creature";   ///< name used by controller files: (creature NAME)
   std::vector<BodyDef> bodies;     ///< bodies; the hierarchy is given by BodyDef::parent
@@ -187,6 +247,9 @@ struct CreatureDef {
   double motor_gain = 10.0;        ///< velocity motor gain (1/s): speed per radian of error
   double motor_fmax = 20.0;        ///< velocity motor torque limit (N m), dParamFMax, for joints without their own
   double stop_margin = 0.01;       ///< targets stay this far (radians) inside the stops
+  Motor motor = Motor::Velocity;   ///< how targets become torques
+  double pd_kp = 300.0;            ///< Motor::PD stiffness (N m / rad) of joints without their own kp
+  double pd_kd = 30.0;             ///< Motor::PD damping (N m s / rad) of joints without their own kd
   /// dParamFudgeFactor of every joint axis, in [0, 1]: how much of the excess force ODE applies
   /// for one step when a motor drives a joint away from a stop (ODE's default 1, the Sims
   /// creature's). BVH creatures use 0.1: their rest pose often sits at a stop (straight knees).
@@ -198,6 +261,11 @@ struct CreatureDef {
   /// root pitch and roll, root velocity, centre of mass offset and velocity relative to the
   /// support feet. Off by default: the thesis tasks keep exactly the thesis's terminals.
   bool balance_sensors = false;
+  /// Offer the gait sensors after those (docs/sim.md, "Gait sensors"): the latched stance foot
+  /// and the time since it last changed, every body's world-frame pitch, roll and yaw, the
+  /// heading, and the centre of mass and its velocity against the stance ankle in the heading
+  /// frame. Needs exactly two feet (the left one: the foot of larger rest X).
+  bool gait_sensors = false;
   /// A reference clip (frames > 0) adds "phase" and "(ref L J)" per DOF after the others.
   ReferenceClip reference;
   /// The hierarchy of the BVH file the creature was built from (bvh_to_creature): joint i,
@@ -233,8 +301,17 @@ struct CreatureDef {
   double joint_fmax(int joint, int axis) const;
   /// Whether body `b` is listed in `feet`.
   bool is_foot(int b) const;
-  /// Total mass: sum of density * volume.
+  /// Total mass: the sum of every body's mass (BodyDef::body_mass).
   double total_mass() const;
+  /// Under Motor::PD, joint `joint`'s stiffness: its own kp, else pd_kp.
+  double joint_kp(int joint) const;
+  /// Under Motor::PD, joint `joint`'s damping: its own kd, else pd_kd.
+  double joint_kd(int joint) const;
+  /// With two feet: the left foot's body index (the foot of larger rest X: the figure faces
+  /// +Z with Y up, so its left is +X), else -1.
+  int left_foot() const;
+  /// With two feet: the right foot's body index, else -1.
+  int right_foot() const;
   /// Index of a body by name, or -1.
   int body_index(std::string_view name) const;
   /// Index of a joint by name, or -1.

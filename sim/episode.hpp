@@ -29,11 +29,31 @@ constexpr uint32_t kQuickStepSeed = 0;
 
 // How one DOF reaches ODE.
 struct DofLink {
-  dJointID joint;
-  bool hinge;
-  int axis;          // 0 or 1
+  dJointID joint;    // the joint carrying its motor: the hinge, the universal joint, a ball's AMotor
+  JointType type;    // the JointDef's type (never Fixed)
+  int axis;          // 0 .. 2
   int joint_index;   // index into the per-joint angle array
   double lo, hi;     // stops
+  double kp, kd;     // Motor::PD gains (0 under Motor::Velocity)
+};
+
+// A ball joint's Euler frame, as its AMotor holds it (ODE's dxJointAMotor: axis 0 fixed to
+// body1, axis 2 to body2, and the reference vectors set at rest), in the bodies' own frames:
+// the episode computes the three angles from the bodies' current rotations itself, because
+// ODE's dJointGetAMotorAngle answers the angles cached at the start of the last step.
+struct EulerFrame {
+  Vec3 axis0, axis2;  // axis 0 in body1's frame, axis 2 in body2's
+  Vec3 ref1, ref2;    // axis 2 at rest in body1's frame, axis 0 at rest in body2's
+};
+
+// The SIMBICON control mode's figure (EpisodeDef::Control::Simbicon): the two hips and, for
+// each, its DOFs about the lateral (pitch), vertical (twist) and forward (roll) axes.
+struct SimbiconLegs {
+  int hip[2] = {-1, -1};        // joint index: [0] left, [1] right
+  int thigh[2] = {-1, -1};      // the hip's child body
+  int pitch_dof[2] = {-1, -1};  // DOF about the lateral axis
+  int roll_dof[2] = {-1, -1};   // DOF about the forward axis
+  double torque[9] = {};        // the last step's torques: torso xyz, swing hip xyz, stance hip xyz (N m)
 };
 
 class Episode {
@@ -48,13 +68,26 @@ class Episode {
     names.reserve(sensors_.size());
     for (const Sensor& s : sensors_) {
       names.push_back(s.name);
-      if (s.kind >= SensorKind::FootContact && s.kind <= SensorKind::ComVelocity) balance_ = true;
+      if ((s.kind >= SensorKind::FootContact && s.kind <= SensorKind::ComVelocity) || s.kind == SensorKind::ComStance ||
+          s.kind == SensorKind::ComStanceVelocity)
+        balance_ = true;
     }
     inputs_.assign(sensors_.size(), 0.0);
     outputs_.assign(c.dofs.size(), 0.0);
     targets_.assign(c.dofs.size(), 0.0);
-    channels_ = resolve_trace(c, names, e.trace);
+    channels_ = resolve_trace(c, names, e.trace, e.control == EpisodeDef::Control::Simbicon);
     touched_.assign(c.bodies.size(), 0);
+    env_touched_.assign(c.bodies.size(), 0);
+    if (c.gait_sensors) {
+      gait_ = true;
+      stance_ = e.gait_first_stance;
+      foot_[0] = c.left_foot();
+      foot_[1] = c.right_foot();
+      for (size_t j = 0; j < c.joints.size(); ++j)
+        for (int f = 0; f < 2; ++f)
+          if (c.joints[j].body2 == foot_[f]) ankle_[f] = static_cast<int>(j);
+    }
+    if (e.control == EpisodeDef::Control::Simbicon) find_simbicon_legs();
     transforms_.resize(c.bodies.size());
   }
 
@@ -94,9 +127,21 @@ class Episode {
   void balance_state(double com[3], double com_vel[3], double sup[3], double sup_vel[3]) const;
   /// The current angle of DOF d (read by read_sensors).
   double dof_angle(size_t d) const {
-    return joint_angles_[2 * static_cast<size_t>(dofs_[d].joint_index) + static_cast<size_t>(dofs_[d].axis)];
+    return joint_angles_[kMaxJointAxes * static_cast<size_t>(dofs_[d].joint_index) + static_cast<size_t>(dofs_[d].axis)];
   }
   double joint_energy() const;
+  /// A ball joint's three Euler angles from the bodies' current rotations (EulerFrame).
+  void euler_angles(size_t j, double out[3]) const;
+  /// The gait latch before step k (EpisodeDef::gait_*): flips the stance on a touchdown of
+  /// the swing foot after the dwell, or at the timeout.
+  void update_gait(int k);
+  /// The stance foot's ankle (the anchor of its joint to its parent; the foot's centre if it
+  /// has none), world coordinates.
+  void stance_ankle(double out[3]) const;
+  /// SIMBICON's torques for this step (EpisodeDef::Control::Simbicon), from the outputs.
+  void simbicon_torques();
+  /// Finds the hips for the SIMBICON mode; UsageError if the figure has none.
+  void find_simbicon_legs();
   uint64_t hash_state(uint64_t h) const;
   ExitReason health() const;
   void emit_frame(int step);
@@ -135,6 +180,8 @@ class Episode {
   JointGroup contact_group_;
   std::vector<Body> bodies_;
   std::vector<Joint> joints_;
+  std::vector<Joint> amotors_;            // per joint: a ball joint's angular motor, else null
+  std::vector<EulerFrame> euler_;         // per joint: a ball joint's Euler frame
   Space creature_space_;
   Space env_space_;
   std::vector<Geom> geoms_;
@@ -147,10 +194,11 @@ class Episode {
   std::vector<Sensor> sensors_;           // CreatureDef::sensors(): what each input slot reads
   bool balance_ = false;                  // some sensor needs the centre of mass and support
   std::vector<double> inputs_, outputs_, targets_;
-  std::vector<double> joint_angles_;      // 2 per joint
-  std::vector<unsigned char> driven_;     // 2 per joint: the axis is a DOF
+  std::vector<double> joint_angles_;      // kMaxJointAxes per joint
+  std::vector<unsigned char> driven_;     // kMaxJointAxes per joint: the axis is a DOF
   std::vector<Channel> channels_;
   std::vector<unsigned char> touched_;    // per body: touched the plane this step
+  std::vector<unsigned char> env_touched_;  // per body: touched the plane or a scene box this step
   std::vector<BodyTransform> transforms_;
   std::array<dContact, kMaxContacts> contacts_{};
   dSurfaceParameters surface_{};
@@ -164,6 +212,14 @@ class Episode {
   uint32_t quickstep_rng_ = kQuickStepSeed;  // this episode's dRand state (QuickStep)
   bool quick_ = false;                    // step with dWorldQuickStep
   bool clip_ = false;                     // a reference clip: each step's pose error is recorded
+  // Gait state (CreatureDef::gait_sensors): the latched stance foot and when it last flipped.
+  bool gait_ = false;
+  int stance_ = 1;                        // -1 left, +1 right
+  int stance_since_ = 0;                  // the step at which the stance last flipped
+  int foot_[2] = {-1, -1};                // body index: [0] left, [1] right
+  int ankle_[2] = {-1, -1};               // joint index of each foot's joint to its parent
+  bool simbicon_ = false;                 // EpisodeDef::Control::Simbicon
+  SimbiconLegs legs_;
 };
 
 }  // namespace evo::sim::detail

@@ -238,6 +238,30 @@ struct EpisodeDef {
   /// (the genome value), "(target DOF)" (the clamped target angle), or
   /// "(up root)" / "(forward root)" (the two dot products). Unknown: UsageError.
   std::vector<std::string> trace;
+
+  // Gait state (docs/sim.md, "Gait sensors"): with CreatureDef::gait_sensors the stance foot is
+  // latched. It starts as gait_first_stance and flips to the other foot when that foot touches
+  // the ground after the stance has lasted gait_dwell seconds, or when it has lasted
+  // gait_timeout seconds (SIMBICON's state switch, Yin et al. 2007, with its dT as the dwell).
+  int gait_first_stance = 1;          ///< the stance foot at the start: -1 left, +1 right
+  double gait_dwell = 0.2;            ///< seconds before a touchdown of the swing foot flips the stance
+  double gait_timeout = 1.0;          ///< seconds after which the stance flips anyway (> gait_dwell)
+
+  /// How the genomes' outputs drive the figure (docs/sim.md, "Control modes").
+  enum class Control : uint8_t {
+    Joint,     ///< every DOF's genome gives its joint's target angle (the default)
+    /// SIMBICON's (Yin et al. 2007): needs the gait sensors and a figure whose root has two
+    /// hips (ball joints) leading to its two feet. The swing hip's first two DOF genomes give
+    /// the swing thigh's world-frame pitch and roll targets, the stance hip's the root's (the
+    /// torso's); the swing thigh and the root are driven by world-frame PD torques (the hip's
+    /// kp and kd; simbicon_torso_kp/kd for the root), and the stance hip takes
+    /// tau_stance = -tau_torso - tau_swing. Each hip's third DOF and every other DOF stay in
+    /// joint space.
+    Simbicon,
+  };
+  Control control = Control::Joint;   ///< the control mode
+  double simbicon_torso_kp = 1000.0;  ///< Control::Simbicon: the root's world-frame stiffness (N m / rad)
+  double simbicon_torso_kd = 100.0;   ///< Control::Simbicon: the root's world-frame damping (N m s / rad)
 };
 
 /// Throws evo::UsageError if a threshold is non-finite or out of range.

@@ -125,17 +125,17 @@ struct BuildReport {
     std::string name;  ///< BodyDef::name
     double mass;       ///< dBodyGetMass
     Vec3 position;     ///< dBodyGetPosition (scene offset applied)
-    Vec3 size;         ///< dGeomBoxGetLengths
+    Vec3 size;         ///< dGeomBoxGetLengths (a capsule's or sphere's BodyDef::size)
   };
   /// One joint as built.
   struct Joint {
     std::string name;    ///< JointDef::name
     JointType type;      ///< from dJointGetType
     Vec3 anchor;         ///< dJointGet*Anchor
-    Vec3 axis[2];        ///< dJointGet*Axis / Axis1, Axis2 (world)
-    double lo[2], hi[2]; ///< dParamLoStop/HiStop (and 2)
-    double fmax[2];      ///< dParamFMax (and 2)
-    double angle[2];     ///< current angles (0 in the initial pose)
+    Vec3 axis[kMaxJointAxes];  ///< dJointGet*Axis / Axis1, Axis2 / dJointGetAMotorAxis (world)
+    double lo[kMaxJointAxes], hi[kMaxJointAxes];  ///< dParamLoStop/HiStop (and 2, 3)
+    double fmax[kMaxJointAxes];  ///< dParamFMax (and 2, 3)
+    double angle[kMaxJointAxes]; ///< current angles (0 in the initial pose)
   };
   std::vector<Body> bodies;    ///< in CreatureDef order
   std::vector<Joint> joints;   ///< in CreatureDef order

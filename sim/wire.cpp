@@ -20,17 +20,17 @@ static_assert(sizeof(double) == 8 && sizeof(Vec3) == 24 && sizeof(Quat) == 32, "
 // A new field in one of these structs must be added to its fields() list below:
 // these sizes are the tripwire.
 static_assert(sizeof(WorldDef) == 168, "WorldDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(BodyDef) == 216, "BodyDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(JointDef) == 232, "JointDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(BodyDef) == 232, "BodyDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(JointDef) == 328, "JointDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(DofDef) == 40, "DofDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(ReferenceClip) == 192, "ReferenceClip changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(BvhJoint) == 128, "BvhJoint changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(BvhSkeleton) == 64, "BvhSkeleton changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(CreatureDef) == 440, "CreatureDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(CreatureDef) == 464, "CreatureDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneBox) == 112, "SceneBox changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneEnding) == 96, "SceneEnding changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneDef) == 224, "SceneDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(EpisodeDef) == 216, "EpisodeDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(EpisodeDef) == 264, "EpisodeDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(RunRecord) == 288, "RunRecord changed: list the new field in wire.cpp's fields()");
 #endif
 
@@ -172,11 +172,12 @@ void fields(A& a, WorldDef& w) {
 template <class A>
 void fields(A& a, BodyDef& b) {
   a(b.name), a(b.size), a(b.density), a(b.position), a(b.orientation), a(b.parent), a(b.source_name);
-  a(b.source_origin), a(b.has_tip), a(b.tip);
+  a(b.source_origin), a(b.has_tip), a(b.tip), a(b.shape), a(b.mass);
 }
 template <class A>
 void fields(A& a, JointDef& j) {
   a(j.name), a(j.type), a(j.body1), a(j.body2), a(j.anchor), a(j.axis), a(j.axis_label), a(j.lo), a(j.hi), a(j.fmax);
+  a(j.kp), a(j.kd);
 }
 template <class A>
 void fields(A& a, DofDef& d) {
@@ -198,6 +199,7 @@ template <class A>
 void fields(A& a, CreatureDef& c) {
   a(c.name), a(c.bodies), a(c.joints), a(c.dofs), a(c.root), a(c.motor_gain), a(c.motor_fmax), a(c.stop_margin);
   a(c.stop_fudge), a(c.feet), a(c.balance_sensors), a(c.reference), a(c.source_skeleton), a(c.source_scale);
+  a(c.motor), a(c.pd_kp), a(c.pd_kd), a(c.gait_sensors);
 }
 template <class A>
 void fields(A& a, SceneBox& b) {
@@ -221,6 +223,7 @@ void fields(A& a, EpisodeDef& e) {
   a(e.ground_contact_on), a(e.constraints_fail), a(e.wall_seconds), a(e.max_abs_position), a(e.max_linear_speed);
   a(e.max_angular_speed), a(e.fail_on_saturated_output), a(e.output_limit), a(e.trace);
   a(e.push_force), a(e.push_interval), a(e.push_duration), a(e.push_seed);
+  a(e.gait_first_stance), a(e.gait_dwell), a(e.gait_timeout), a(e.control), a(e.simbicon_torso_kp), a(e.simbicon_torso_kd);
 }
 template <class A>
 void fields(A& a, TaskDef& t) {
