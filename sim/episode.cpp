@@ -232,18 +232,20 @@ void Episode::find_simbicon_legs() {
       throw evo::UsageError(what + "DOFs about the lateral (X) and forward (Z) axes at the " + side + " hip '" +
                             cd_.joints[static_cast<size_t>(hip)].name + "'");
     // Those two axes are driven by torques of the mode's own: their motors stay off.
-    for (int dof : {legs_.pitch_dof[f], legs_.roll_dof[f]}) {
-      const DofLink& l = dofs_[static_cast<size_t>(dof)];
-      const int p = dParamFMax + dParamGroup * l.axis;
-      if (l.type == JointType::Ball)
-        dJointSetAMotorParam(l.joint, p, 0.0);
-      else if (l.type == JointType::Universal)
-        dJointSetUniversalParam(l.joint, p, 0.0);
-      else
-        dJointSetHingeParam(l.joint, dParamFMax, 0.0);
-    }
+    for (int dof : {legs_.pitch_dof[f], legs_.roll_dof[f]}) set_dof_fmax(dof, 0.0);
   }
   simbicon_ = true;
+}
+
+void Episode::set_dof_fmax(int dof, double fmax) {
+  const DofLink& l = dofs_[static_cast<size_t>(dof)];
+  const int p = dParamFMax + dParamGroup * l.axis;
+  if (l.type == JointType::Ball)
+    dJointSetAMotorParam(l.joint, p, fmax);
+  else if (l.type == JointType::Universal)
+    dJointSetUniversalParam(l.joint, p, fmax);
+  else
+    dJointSetHingeParam(l.joint, dParamFMax, fmax);
 }
 
 namespace {
@@ -286,11 +288,17 @@ void Episode::simbicon_torques() {
                   world_target(outputs_[static_cast<size_t>(legs_.roll_dof[sw])]), cd_.joint_kp(hsw), cd_.joint_kd(hsw)),
       cd_.joint_fmax(hsw, 0));
   const Vec3 stance = clamp_norm({-torso.x - swing.x, -torso.y - swing.y, -torso.z - swing.z}, cd_.joint_fmax(hst, 0));
-  dBodyAddTorque(thigh_sw, swing.x, swing.y, swing.z);
-  dBodyAddTorque(thigh_st, stance.x, stance.y, stance.z);
-  dBodyAddTorque(root, -swing.x - stance.x, -swing.y - stance.y, -swing.z - stance.z);
   const double t[9] = {torso.x, torso.y, torso.z, swing.x, swing.y, swing.z, stance.x, stance.y, stance.z};
   std::copy(t, t + 9, legs_.torque);
+}
+
+// The torques simbicon_torques() computed for this step, on the thighs and (their sum, reversed) the root.
+void Episode::apply_simbicon_torques() {
+  const int st = stance_ < 0 ? 0 : 1, sw = 1 - st;
+  const double* t = legs_.torque;
+  dBodyAddTorque(bodies_[static_cast<size_t>(legs_.thigh[sw])].get(), t[3], t[4], t[5]);
+  dBodyAddTorque(bodies_[static_cast<size_t>(legs_.thigh[st])].get(), t[6], t[7], t[8]);
+  dBodyAddTorque(bodies_[static_cast<size_t>(cd_.root)].get(), -t[3] - t[6], -t[4] - t[7], -t[5] - t[8]);
 }
 
 // One pass over the sensor list (CreatureDef::sensors()), one case per kind.
@@ -513,6 +521,7 @@ bool Episode::think(StepTiming* timing) {
     outputs_[d] = v;
     targets_[d] = target_angle(v, dofs_[d].lo, dofs_[d].hi, cd_.stop_margin);
   }
+  if (simbicon_) simbicon_torques();
   if (timing) timing->genome_seconds += std::chrono::duration<double>(Clock::now() - genome_start).count();
   return !bad;
 }
@@ -551,7 +560,7 @@ void Episode::act(int k) {
       case JointType::Fixed: break;
     }
   }
-  if (simbicon_) simbicon_torques();
+  if (simbicon_) apply_simbicon_torques();
   if (ed_.push_force > 0) {
     const Vec3 f = ed_.push_at(k, wd_.step);
     if (f.x != 0.0 || f.z != 0.0) dBodyAddForce(bodies_[static_cast<size_t>(cd_.root)].get(), f.x, f.y, f.z);

@@ -138,8 +138,12 @@ class Episode {
   /// The stance foot's ankle (the anchor of its joint to its parent; the foot's centre if it
   /// has none), world coordinates.
   void stance_ankle(double out[3]) const;
-  /// SIMBICON's torques for this step (EpisodeDef::Control::Simbicon), from the outputs.
+  /// SIMBICON's torques for this step (EpisodeDef::Control::Simbicon), from the outputs (think).
   void simbicon_torques();
+  /// Adds them to the bodies (act).
+  void apply_simbicon_torques();
+  /// Sets the motor torque limit of DOF `dof`'s axis.
+  void set_dof_fmax(int dof, double fmax);
   /// Finds the hips for the SIMBICON mode; UsageError if the figure has none.
   void find_simbicon_legs();
   uint64_t hash_state(uint64_t h) const;

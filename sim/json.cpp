@@ -74,7 +74,7 @@ class Parser {
   }
 
   Json value(int depth) {
-    if (depth > kMaxDepth) fail("JSON nested deeper than " + std::to_string(kMaxDepth) + " levels");
+    if (depth >= kMaxDepth) fail("JSON nested deeper than " + std::to_string(kMaxDepth) + " levels");
     Json v;
     v.line = line_;
     v.column = column_;

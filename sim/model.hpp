@@ -251,12 +251,14 @@ struct EpisodeDef {
   enum class Control : uint8_t {
     Joint,     ///< every DOF's genome gives its joint's target angle (the default)
     /// SIMBICON's (Yin et al. 2007): needs the gait sensors and a figure whose root has two
-    /// hips (ball joints) leading to its two feet. The swing hip's first two DOF genomes give
-    /// the swing thigh's world-frame pitch and roll targets, the stance hip's the root's (the
-    /// torso's); the swing thigh and the root are driven by world-frame PD torques (the hip's
-    /// kp and kd; simbicon_torso_kp/kd for the root), and the stance hip takes
-    /// tau_stance = -tau_torso - tau_swing. Each hip's third DOF and every other DOF stay in
-    /// joint space.
+    /// hips leading to its two feet, each with DOFs about the lateral (X) and forward (Z)
+    /// axes. The swing hip's X and Z genomes give the swing thigh's world-frame pitch and roll
+    /// targets (the sensors' (pitch B) and (roll B)); the stance hip's give the root's (the
+    /// torso's). The swing thigh and the root are driven by world-frame PD torques (the hip's
+    /// kp and kd; simbicon_torso_kp/kd for the root), and the stance hip takes tau_stance =
+    /// -tau_torso - tau_swing (each hip's torque at most its FMax in norm), so that the hips'
+    /// torques on the root add up to tau_torso. Every other DOF, the hips' twists among them
+    /// (which steer: docs/sim.md, "Control modes"), stays in joint space.
     Simbicon,
   };
   Control control = Control::Joint;   ///< the control mode

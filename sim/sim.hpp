@@ -7,7 +7,8 @@
 // no GL. See docs/sim.md for the derivations, thresholds and determinism rules.
 //
 // The definitions are in parts this header includes: sim/vec.hpp (Vec3, Quat),
-// sim/creature.hpp (bodies, joints, DOFs, sensors, clips, CreatureDef), sim/model.hpp
+// sim/creature.hpp (bodies, joints, DOFs, sensors, clips, CreatureDef), sim/deepmimic.hpp
+// (DeepMimic's character files), sim/model.hpp
 // (WorldDef, SceneDef, EpisodeDef, TaskDef) and sim/record.hpp (exit reasons, RunRecord).
 // This file is the engine's API: frames, running, evaluation, the wire form, BVH I/O.
 #pragma once
@@ -24,6 +25,7 @@
 
 #include "interp/interp.hpp"
 #include "sim/creature.hpp"
+#include "sim/deepmimic.hpp"
 #include "sim/model.hpp"
 #include "sim/record.hpp"
 #include "sim/vec.hpp"

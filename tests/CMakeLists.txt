@@ -9,6 +9,7 @@ add_library(evo_test_main STATIC test_main.cpp)
 target_link_libraries(evo_test_main PUBLIC Catch2::Catch2)
 target_compile_definitions(evo_test_main PUBLIC
   EVO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
+  EVO_DATA="${CMAKE_SOURCE_DIR}/data"
   EVO_SHARED_DATA="${EVO_SHARED_DATA_DIR}")
 
 file(GLOB EVO_TEST_INTERP CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/interp/*.cpp)
