@@ -563,6 +563,27 @@ SCM prim_bvh_creature(SCM file, SCM limits, SCM name, SCM strength) {
   });
 }
 
+/// (%deepmimic->creature FILE GAINS-FILE-OR-#f NAME-OR-#f GAIT?): reads a DeepMimic character
+/// file (and a controller file's PD gains), with the gait sensors if GAIT?, and registers the
+/// creature by name.
+SCM prim_deepmimic_creature(SCM file, SCM gains, SCM name, SCM gait) {
+  const char* subr = "deepmimic->creature";
+  require(scm_is_string(file), file, 1, subr, "string");
+  require(scm_is_false(gains) || scm_is_string(gains), gains, 2, subr, "string or #f");
+  require(scm_is_false(name) || is_name(name), name, 3, subr, "name or #f");
+  require(scm_is_bool(gait), gait, 4, subr, "#t or #f");
+  return guarded(subr, [&] {
+    sim::DeepMimicOptions opt;
+    if (!scm_is_false(gains)) opt.gains = sim::read_deepmimic_gains_file(to_string(gains));
+    if (!scm_is_false(name)) opt.name = to_string(name);
+    sim::CreatureDef def = sim::read_deepmimic_character_file(to_string(file), opt);
+    def.gait_sensors = scm_is_true(gait);
+    sim::validate(def);
+    register_creature(def);
+    return wrap_creature(std::move(def));
+  });
+}
+
 /// (%creature? X)
 SCM prim_creature_p(SCM x) { return scm_from_bool(is_creature(x)); }
 
@@ -686,6 +707,7 @@ void init_task_glue() {
   define_foreign_type(g_task_type, "task-def", {"box"}, delete_box<TaskDefBox>);
   define_primitive("%sims-creature", prim_sims_creature);
   define_primitive("%bvh->creature", prim_bvh_creature);
+  define_primitive("%deepmimic->creature", prim_deepmimic_creature);
   define_primitive("%creature?", prim_creature_p);
   define_primitive("%creature-name", prim_creature_name);
   define_primitive("%creature-dofs", prim_creature_dofs);

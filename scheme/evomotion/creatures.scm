@@ -6,8 +6,12 @@
   #:use-module (evomotion primitives)
   #:use-module (evomotion errors)
   #:use-module ((oop goops) #:select (define-method))
+  #:use-module ((evomotion config) #:select (%evomotion-data-dir))
   #:export (sims-creature
             bvh->creature
+            deepmimic->creature
+            deepmimic-humanoid
+            evomotion-data-file
             creature?
             creature-name
             creature-dofs
@@ -31,6 +35,36 @@ joint-limits sidecar file (ranges, (strength JOINT N) and (feet JOINT...) entrie
 creature (default: the file's stem). The creature is registered by name, so .gp files naming
 it can be read."
   (%bvh->creature file limits name strength))
+
+(define*/checked (deepmimic->creature file #:key (gains #f) (name #f) (gait-sensors #f))
+  "A creature built from the DeepMimic character FILE (JSON; docs/deepmimic.md): one sphere,
+capsule or box body per joint with the file's masses, ball joints for its spherical joints (3
+DOFs: NAME-x, NAME-y, NAME-z), hinges for its revolute ones, fixed joints for its fixed ones, the
+file's limits and torque limits, the PD motor model with the gains of the DeepMimic controller
+file #:gains (its PDControllers; default none: every joint 300/30), turned to face +Z. With
+#:gait-sensors #t (a figure with two feet) it offers the gait sensors (docs/sim.md, \"Gait
+sensors\"). #:name names it (default: the file's stem). The creature is registered by name, so
+.gp files naming it can be read."
+  (unless (boolean? gait-sensors)
+    (raise-usage-error "deepmimic->creature" "#:gait-sensors must be #t or #f, not ~s" gait-sensors))
+  (%deepmimic->creature file gains name gait-sensors))
+
+(define (evomotion-data-file name)
+  "The path of NAME (e.g. \"deepmimic/humanoid3d.txt\") in the data evomotion ships: the source
+tree's data/ for a build tree, share/evomotion once installed; an error naming the path if it is
+not there."
+  (unless (string? name) (raise-usage-error "evomotion-data-file" "NAME must be a string, not ~s" name))
+  (let ((path (string-append %evomotion-data-dir "/" name)))
+    (unless (file-exists? path)
+      (raise-usage-error "evomotion-data-file" "~a is not among evomotion's data (~a)" name %evomotion-data-dir))
+    path))
+
+(define (deepmimic-humanoid)
+  "DeepMimic's humanoid (Peng et al. 2018), as evomotion ships it: data/deepmimic/humanoid3d.txt
+with the PD gains of humanoid3d_ctrl.txt and the gait sensors, named humanoid3d (15 bodies,
+28 DOFs, 45 kg, 1.62 m)."
+  (deepmimic->creature (evomotion-data-file "deepmimic/humanoid3d.txt")
+                       #:gains (evomotion-data-file "deepmimic/humanoid3d_ctrl.txt") #:gait-sensors #t))
 
 (define (creature? obj)
   "True if OBJ is a creature."
