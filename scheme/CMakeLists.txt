@@ -115,6 +115,7 @@ set(EVO_SCHEME_SOURCES
   evomotion/archive-report.scm
   evomotion/archive-files.scm
   evomotion/map-elites.scm
+  evomotion/humanoid.scm
   evomotion/archive.js
   evomotion/main.scm)
 foreach(src ${EVO_SCHEME_SOURCES})

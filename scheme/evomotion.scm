@@ -39,4 +39,5 @@
    (evomotion descriptors)
    (evomotion archive)
    (evomotion archive-files)
-   (evomotion map-elites)))
+   (evomotion map-elites)
+   (evomotion humanoid)))

@@ -91,6 +91,8 @@ SCM get_root_error(const RunBox& b) { return scm_from_double(b.record.root_error
 SCM get_reference_final(const RunBox& b) { return vec3_to_scm(b.record.reference_final_pos); }
 SCM get_max_steps(const RunBox& b) { return scm_from_int(b.max_steps); }
 SCM get_body_height(const RunBox& b) { return scm_from_double(b.body_height); }
+SCM get_max_heading(const RunBox& b) { return scm_from_double(b.record.max_heading); }
+SCM get_touchdowns(const RunBox& b) { return scm_from_int(b.record.touchdowns); }
 SCM get_landing_step(const RunBox& b) { return b.record.landing_step > 0 ? scm_from_int(b.record.landing_step) : SCM_BOOL_F; }
 SCM get_max_y_after_landing(const RunBox& b) {
   return b.record.landing_step > 0 ? scm_from_double(b.record.max_y_after_landing) : SCM_BOOL_F;
@@ -145,7 +147,7 @@ sim::Vec3 vec3_field(const std::string& key, SCM v) { return finite_vec3("make-r
 enum class RunField {
   Steps, ExitReason, Failed, StartPosition, FinalPosition, MaxPosition, MinPosition, MinForward, MinUp,
   Energy, GroundContacts, FinalTargetDistance, MinTargetDistance, MaxSteps, BodyHeight, SceneOffset,
-  MeanPosition, HeadingChange, Step, LandingStep, MaxYAfterLanding, ScoreBy,
+  MeanPosition, HeadingChange, Step, LandingStep, MaxYAfterLanding, ScoreBy, MaxHeading, Touchdowns,
 };
 const SymbolName<RunField> kRunFields[] = {
     {RunField::Steps, "steps"},
@@ -170,8 +172,10 @@ const SymbolName<RunField> kRunFields[] = {
     {RunField::LandingStep, "landing-step"},
     {RunField::MaxYAfterLanding, "max-y-after-landing"},
     {RunField::ScoreBy, "score-by"},
+    {RunField::MaxHeading, "max-heading"},
+    {RunField::Touchdowns, "touchdowns"},
 };
-static_assert(std::size(kRunFields) == static_cast<size_t>(RunField::ScoreBy) + 1, "a run field needs a row");
+static_assert(std::size(kRunFields) == static_cast<size_t>(RunField::Touchdowns) + 1, "a run field needs a row");
 
 /// Sets field `f` (spelled `key`) of `b` from `v`; throws UsageError for a bad value.
 void set_run_field(RunBox& b, RunField f, const std::string& key, SCM v) {
@@ -220,6 +224,11 @@ void set_run_field(RunBox& b, RunField f, const std::string& key, SCM v) {
       r.landing_step = scm_to_int(v);
       return;
     case RunField::MaxYAfterLanding: r.max_y_after_landing = real_field(key, v); return;
+    case RunField::MaxHeading: r.max_heading = real_field(key, v); return;
+    case RunField::Touchdowns:
+      if (!is_int_in(v, 0, 1 << 30)) throw UsageError("make-run-record: touchdowns must be a non-negative integer");
+      r.touchdowns = scm_to_int(v);
+      return;
     case RunField::ScoreBy: {
       const std::string s = is_name(v) ? to_string(v) : "";
       if (s != "final-z" && s != "target") throw UsageError("make-run-record: score-by must be final-z or target");
@@ -586,6 +595,8 @@ void init_run_glue() {
   define_primitive("%run-heading-change", run_accessor<get_heading_change>);
   define_primitive("%run-scene-offset", run_accessor<get_offset>);
   define_primitive("%run-landing-step", run_accessor<get_landing_step>);
+  define_primitive("%run-max-heading", run_accessor<get_max_heading>);
+  define_primitive("%run-touchdowns", run_accessor<get_touchdowns>);
   define_primitive("%run-max-y-after-landing", run_accessor<get_max_y_after_landing>);
   define_primitive("%run-score-by", run_accessor<get_score_by>);
   define_primitive("%run-trace-names", run_accessor<get_trace_names>);

@@ -495,6 +495,38 @@ const TaskSetting kTaskSettings[] = {
        t.episode.push_seed = static_cast<uint64_t>(scm_to_int(v));
      },
      [](const TaskDef& t) { return scm_from_uint64(t.episode.push_seed); }},
+    {"gait", "(DWELL TIMEOUT FIRST): the gait latch's dwell and timeout in seconds and the first stance foot, left or right (docs/sim.md, \"Gait sensors\")",
+     [](TaskDef& t, const std::string& k, SCM v) {
+       if (scm_ilength(v) != 3 || !is_name(SCM_CADDR(v)))
+         throw UsageError("task setting gait must be (DWELL TIMEOUT FIRST), FIRST left or right");
+       const std::string first = to_string(SCM_CADDR(v));
+       if (first != "left" && first != "right") throw UsageError("task setting gait: FIRST must be left or right, not " + first);
+       t.episode.gait_dwell = real_setting(k, SCM_CAR(v));
+       t.episode.gait_timeout = real_setting(k, SCM_CADR(v));
+       t.episode.gait_first_stance = first == "left" ? -1 : 1;
+     },
+     [](const TaskDef& t) {
+       return scm_list_3(scm_from_double(t.episode.gait_dwell), scm_from_double(t.episode.gait_timeout),
+                         scm_from_utf8_symbol(t.episode.gait_first_stance < 0 ? "left" : "right"));
+     }},
+    {"control", "joint or simbicon: how the genomes drive the figure (docs/sim.md, \"Control modes\")",
+     [](TaskDef& t, const std::string&, SCM v) {
+       const std::string c = is_name(v) ? to_string(v) : "";
+       if (c != "joint" && c != "simbicon") throw UsageError("task setting control must be joint or simbicon");
+       t.episode.control = c == "joint" ? sim::EpisodeDef::Control::Joint : sim::EpisodeDef::Control::Simbicon;
+     },
+     [](const TaskDef& t) {
+       return scm_from_utf8_symbol(t.episode.control == sim::EpisodeDef::Control::Joint ? "joint" : "simbicon");
+     }},
+    {"simbicon-torso-gains", "(KP KD): the SIMBICON mode's torso gains, N m/rad and N m s/rad (docs/sim.md, \"Control modes\")",
+     [](TaskDef& t, const std::string& k, SCM v) {
+       if (scm_ilength(v) != 2) throw UsageError("task setting simbicon-torso-gains must be (KP KD)");
+       t.episode.simbicon_torso_kp = real_setting(k, SCM_CAR(v));
+       t.episode.simbicon_torso_kd = real_setting(k, SCM_CADR(v));
+     },
+     [](const TaskDef& t) {
+       return scm_list_2(scm_from_double(t.episode.simbicon_torso_kp), scm_from_double(t.episode.simbicon_torso_kd));
+     }},
 };
 
 /// The keys of kTaskSettings, space-separated, for error messages.

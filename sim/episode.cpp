@@ -195,13 +195,15 @@ void Episode::stance_ankle(double out[3]) const {
 
 // SIMBICON's switch (Yin et al. 2007), with the dwell as its dT: the swing foot's touchdown
 // (in the step just taken, on the plane or a scene box) after the dwell, or the timeout.
-void Episode::update_gait(int k) {
+void Episode::update_gait(int k, Recorder& rec) {
   if (!gait_) return;
   const double t = (k - stance_since_) * wd_.step;
   const int swing = foot_[stance_ < 0 ? 1 : 0];
-  if ((t >= ed_.gait_dwell && env_touched_[static_cast<size_t>(swing)]) || t >= ed_.gait_timeout) {
+  const bool touchdown = t >= ed_.gait_dwell && env_touched_[static_cast<size_t>(swing)];
+  if (touchdown || t >= ed_.gait_timeout) {
     stance_ = -stance_;
     stance_since_ = k;
+    if (touchdown) rec.touchdown();
   }
 }
 
@@ -495,7 +497,7 @@ double Episode::clip_root_distance(const dReal* root, int steps) const {
 
 // Sense: the sensors before step k, and with a reference clip the step's pose error.
 void Episode::sense(int k, Recorder& rec) {
-  update_gait(k);
+  update_gait(k, rec);
   read_sensors(k);
   if (!clip_) return;
   const size_t ndof = dofs_.size();

@@ -134,7 +134,7 @@ class Episode {
   void euler_angles(size_t j, double out[3]) const;
   /// The gait latch before step k (EpisodeDef::gait_*): flips the stance on a touchdown of
   /// the swing foot after the dwell, or at the timeout.
-  void update_gait(int k);
+  void update_gait(int k, Recorder& rec);
   /// The stance foot's ankle (the anchor of its joint to its parent; the foot's centre if it
   /// has none), world coordinates.
   void stance_ankle(double out[3]) const;

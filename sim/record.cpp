@@ -87,7 +87,8 @@ bool RunRecord::operator==(const RunRecord& o) const {
          ground_contacts == o.ground_contacts && same_bits(final_target_distance, o.final_target_distance) &&
          same_bits(min_target_distance, o.min_target_distance) && trajectory_hash == o.trajectory_hash &&
          traces == o.traces && same_bits(pose_error, o.pose_error) && same_bits(root_error, o.root_error) && reference_final_pos == o.reference_final_pos &&
-         landing_step == o.landing_step && same_bits(max_y_after_landing, o.max_y_after_landing);
+         landing_step == o.landing_step && same_bits(max_y_after_landing, o.max_y_after_landing) &&
+         same_bits(max_heading, o.max_heading) && touchdowns == o.touchdowns;
 }
 
 }  // namespace evo::sim

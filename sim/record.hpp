@@ -94,6 +94,13 @@ struct RunRecord {
   /// the figure rose once it had landed (a vault, 6.2); 0 when landing_step is 0. Unlike
   /// max_pos.y it does not see the drop start's height.
   double max_y_after_landing = 0.0;
+  /// The largest |heading| of the root over the run (radians; the heading_change's heading,
+  /// atan2(forward.x, forward.z), over the steps that have one): how far it ever turned from +Z.
+  double max_heading = 0.0;
+  /// With the gait sensors (CreatureDef::gait_sensors): how many times the stance flipped on a
+  /// touchdown of the swing foot (EpisodeDef::gait_dwell; flips at the timeout do not count);
+  /// 0 without.
+  int touchdowns = 0;
   /// Bitwise equality of every field.
   bool operator==(const RunRecord& o) const;
   /// Some field differs in its bits.

@@ -33,6 +33,7 @@ void Recorder::turn(const double* rot) {
   const double fx = rot[2], fz = rot[10];
   if (fx * fx + fz * fz < 0.01) return;  // within 0.1 of vertical: no heading this step
   const double h = std::atan2(fx, fz);
+  if (std::fabs(h) > rec_.max_heading) rec_.max_heading = std::fabs(h);
   if (heading_known_) {
     double d = h - heading_;
     if (d > kPi) d -= 2 * kPi;

@@ -48,6 +48,8 @@ class Recorder {
       rec_.max_y_after_landing = root[1];
     }
   }
+  /// The stance flipped on a touchdown (RunRecord::touchdowns).
+  void touchdown() { ++rec_.touchdowns; }
   /// The finished record: why the run ended, whether that is a failure, the trajectory hash.
   RunRecord finish(ExitReason exit, bool failed, uint64_t hash);
 

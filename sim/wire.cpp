@@ -31,7 +31,7 @@ static_assert(sizeof(SceneBox) == 112, "SceneBox changed: list the new field in 
 static_assert(sizeof(SceneEnding) == 96, "SceneEnding changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneDef) == 224, "SceneDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(EpisodeDef) == 264, "EpisodeDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(RunRecord) == 288, "RunRecord changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(RunRecord) == 304, "RunRecord changed: list the new field in wire.cpp's fields()");
 #endif
 
 // The field lists (defined below, after the two archives that walk them).
@@ -239,7 +239,7 @@ void fields(A& a, RunRecord& r) {
   a(r.heading_change);
   a(r.min_forward), a(r.min_up), a(r.energy), a(r.ground_contacts), a(r.final_target_distance);
   a(r.min_target_distance), a(r.trajectory_hash), a(r.traces), a(r.pose_error), a(r.root_error), a(r.reference_final_pos);
-  a(r.landing_step), a(r.max_y_after_landing);
+  a(r.landing_step), a(r.max_y_after_landing), a(r.max_heading), a(r.touchdowns);
 }
 template <class A>
 void fields(A& a, evo::Node& n) {

@@ -22,6 +22,8 @@
             run-min-forward
             run-min-up
             run-landing-step
+            run-max-heading
+            run-touchdowns
             run-max-y-after-landing
             run-score-by
             run-energy
@@ -181,6 +183,16 @@ beam, #(0 0 0) on the ground."
 (its landing: the end of a drop start's fall; the beam's top), or #f if nothing was touched."
   (begin (check-run "run-landing-step" run) (%run-landing-step run)))
 
+(define (run-max-heading run)
+  "The largest |heading| of RUN's root over the run, in radians: how far its forward axis ever
+turned from +Z about the vertical (atan2(forward.x, forward.z), over the steps that have one)."
+  (begin (check-run "run-max-heading" run) (%run-max-heading run)))
+
+(define (run-touchdowns run)
+  "How many times RUN's stance flipped on a touchdown of the swing foot (the gait sensors' latch,
+docs/sim.md, \"Gait sensors\"; flips at the timeout do not count); 0 for a figure without them."
+  (begin (check-run "run-touchdowns" run) (%run-touchdowns run)))
+
 (define (run-max-y-after-landing run)
   "The root's highest Y (world) from its landing step to the end, or #f if it never landed:
 how high the figure rose once it had landed (a vault, thesis 6.2), which the drop start's
@@ -206,7 +218,7 @@ root's final distance to the task's target; the task setting score-by)."
                           max-position min-position min-forward min-up energy ground-contacts
                           final-target-distance min-target-distance max-steps body-height
                           scene-offset mean-position heading-change step landing-step max-y-after-landing
-                          score-by)
+                          score-by max-heading touchdowns)
   "A run record made by hand, for testing fitness functions and descriptors: every field not
 given keeps the simulator's default (0 steps, completed, not failed, positions #(0 0 0),
 min-forward and min-up 1, energy 0, heading-change 0, no landing, score-by final-z), with
@@ -224,7 +236,8 @@ Positions are #(X Y Z) vectors or (X Y Z) lists."
              (max-steps . ,max-steps) (body-height . ,body-height)
              (scene-offset . ,scene-offset) (mean-position . ,mean-position)
              (heading-change . ,heading-change) (step . ,step) (landing-step . ,landing-step)
-             (max-y-after-landing . ,max-y-after-landing) (score-by . ,score-by)))))
+             (max-y-after-landing . ,max-y-after-landing) (score-by . ,score-by)
+             (max-heading . ,max-heading) (touchdowns . ,touchdowns)))))
 
 (define-method (write (run <run-record>) port)
   "Write RUN as #<run-record STEPS EXIT-REASON FINAL-POSITION>."

@@ -77,6 +77,7 @@ TEST_CASE("gait: the stance flips on the swing foot's touchdown after the dwell"
   REQUIRE(r.steps == 140);
   CHECK(r.traces[0].values[0] == 1.0);  // gait_first_stance: right
   CHECK(changes(r) == std::vector<int>{26, 52, 78, 104, 130});
+  CHECK(r.touchdowns == 5);
   CHECK(r.traces[0].values[26] == -1.0);
   CHECK(r.traces[1].values[25] == Approx(0.05));
   CHECK(r.traces[1].values[26] == 0.0);
@@ -97,6 +98,7 @@ TEST_CASE("gait: with the feet in the air the stance flips at the timeout", "[si
   e.trace = {"(stance)"};
   const RunRecord r = run_episode(w, c, s, e, zeros(c));
   CHECK(changes(r) == std::vector<int>{51, 102});
+  CHECK(r.touchdowns == 0);  // timeouts are not touchdowns
 }
 
 TEST_CASE("gait: world-frame angles and the centre of mass in the heading frame on posed figures", "[sim][gait]") {
@@ -117,6 +119,7 @@ TEST_CASE("gait: world-frame angles and the centre of mass in the heading frame 
   const CreatureDef t = turned(0.6, c);
   const RunRecord r1 = run_episode(world(), t, ground_scene(), e, zeros(t));
   CHECK(r1.traces[0].values[0] == Approx(0.6).epsilon(1e-12));
+  CHECK(r1.max_heading >= 0.6 - 1e-12);
   CHECK(r1.traces[3].values[0] == Approx(0.6).epsilon(1e-12));
   CHECK(r1.traces[1].values[0] == Approx(0.0).margin(1e-12));
   CHECK(r1.traces[2].values[0] == Approx(0.0).margin(1e-12));

@@ -1,0 +1,62 @@
+;;; (evomotion humanoid): walking tasks for DeepMimic's humanoid (docs/humanoid.md).
+;;;
+;;; humanoid-walk-task walks the humanoid (deepmimic-humanoid: 15 bodies, 28 DOFs, 45 kg) on
+;;; the ground plane under Coulomb friction 1 for 20 s, with the gait sensors and SIMBICON's
+;;; control mode (docs/sim.md, "Gait sensors" and "Control modes"). Its fitness rewards
+;;; travel along +Z, and penalises sideways drift and falls.
+(define-module (evomotion humanoid)
+  #:use-module (evomotion creatures)
+  #:use-module (evomotion errors)
+  #:use-module ((evomotion operators) #:select (creature-inputs))
+  #:use-module (evomotion runs)
+  #:use-module (evomotion tasks)
+  #:export (humanoid-walk-fitness
+            humanoid-walk-task
+            humanoid-gait-inputs
+            humanoid-walk-summary))
+
+(define (humanoid-walk-fitness run phase)
+  "humanoid-walk-task's fitness: the root's travel along +Z in metres, less its sideways
+drift (the absolute change of X), plus 5 times the fraction of the episode it stayed up; 0
+for a failed run. PHASE is not used."
+  (if (run-failed? run)
+      0
+      (let ((start (run-start-position run))
+            (final (run-final-position run)))
+        (+ (- (vector-ref final 2) (vector-ref start 2))
+           (- (abs (- (vector-ref final 0) (vector-ref start 0))))
+           (* 5.0 (/ (exact->inexact (run-steps run)) (run-max-steps run)))))))
+
+(define humanoid-gait-inputs
+  ;; The inputs of the gait sensors a walking controller needs (docs/sim.md, "Gait sensors"):
+  ;; the stance, the time in it, the centre of mass against the stance ankle and its
+  ;; velocity, the root's lean and heading, and the thighs' leans. humanoid-walk-task draws
+  ;; only these as terminals (with the time); every input stays readable.
+  '(time (stance) (state-time) (com-stance x) (com-stance z) (com-stance-vel x) (com-stance-vel z)
+    (pitch root) (roll root) (yaw root) (pitch right_hip) (roll right_hip) (pitch left_hip) (roll left_hip)
+    (pos x root)))
+
+(define humanoid-walk-task
+  ;; DeepMimic's humanoid for 20 s (10,000 steps of 2 ms) on the ground plane, Coulomb friction
+  ;; 1, exact steps (dWorldStep), the gait latch (dwell 0.2 s, timeout 1 s) and the SIMBICON
+  ;; control mode; constraints horizontal and fallen (the root below 0.4 of the standing height,
+  ;; or a body other than a foot on the ground); fitness humanoid-walk-fitness.
+  (let* ((figure (deepmimic-humanoid))
+         (withheld (filter (lambda (in) (not (member in humanoid-gait-inputs))) (creature-inputs figure))))
+    (make-task #:name 'humanoid-walk-task #:creature figure #:max-steps 10000 #:step 0.002 #:solver 'step
+               #:constraints '(horizontal (fallen 0.4 contact)) #:fitness humanoid-walk-fitness
+               #:style-points '() #:withheld withheld
+               #:settings '((gait 0.2 1.0 right) (control . simbicon)))))
+
+(define (humanoid-walk-summary run)
+  "What the walking targets of docs/humanoid.md read from RUN, as an alist: seconds (simulated),
+fell (#t if the run ended early on a constraint), forward and drift (metres along +Z and
+sideways), touchdowns, and max-heading (degrees)."
+  (let* ((start (run-start-position run))
+         (final (run-final-position run)))
+    `((seconds . ,(* (run-steps run) (run-step run)))
+      (fell . ,(not (eq? (run-exit-reason run) 'completed)))
+      (forward . ,(- (vector-ref final 2) (vector-ref start 2)))
+      (drift . ,(abs (- (vector-ref final 0) (vector-ref start 0))))
+      (touchdowns . ,(run-touchdowns run))
+      (max-heading . ,(* 180 (/ (run-max-heading run) 3.141592653589793))))))
