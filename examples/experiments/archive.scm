@@ -4,11 +4,12 @@
 ;;;   build/bin/evomotion examples/experiments/archive.scm --task walk|balance [--seed N]
 ;;;       [--evaluations N] [--batch N] [--cells N] [--kind grid|cvt]
 ;;;       [--descriptors feet|feet-height|height-turn] [--beam-width W]
-;;;       [--friction-model coulomb|force-limit] [--threads N] --out DIR
+;;;       [--friction-model coulomb|force-limit] [--tournament K] [--threads N] --out DIR
 ;;;
 ;;; --descriptors: feet, the duty factors of the two forearms (the share of the run each touched
 ;;; the ground: which arm the creature walks on, and how much); feet-height, those and the
-;;; root's mean height; height-turn, the mean height and the turning rate. Checkpoints in
+;;; root's mean height; height-turn, the mean height and the turning rate. --tournament K: parents
+;;; are the fittest of K elites drawn uniformly (default 1: uniform, MAP-Elites' own). Checkpoints in
 ;;; DIR/checkpoints (a killed run continues with (resume-archive "DIR/checkpoints")); writes the
 ;;; archive's files into DIR (archive.scm, best.gp, cells/, stats.tsv, heatmap.svg, report.html)
 ;;; and DIR/summary.scm: the wall time with the load average before and after, coverage,
@@ -20,7 +21,7 @@
   (getopt-long (command-line)
                '((task (value #t)) (seed (value #t)) (evaluations (value #t)) (batch (value #t))
                  (cells (value #t)) (kind (value #t)) (descriptors (value #t)) (beam-width (value #t))
-                 (friction-model (value #t)) (threads (value #t)) (out (value #t) (required? #t)))))
+                 (friction-model (value #t)) (tournament (value #t)) (threads (value #t)) (out (value #t) (required? #t)))))
 (define (number-option name default)
   (let ((v (option-ref options name #f))) (if v (string->number v) default)))
 (define (symbol-option name default)
@@ -55,7 +56,7 @@
 (define a
   (evolve-archive task #:descriptors descriptors #:kind (symbol-option 'kind 'grid) #:cells (number-option 'cells 10)
                   #:evaluations (number-option 'evaluations 25000) #:batch (number-option 'batch 100)
-                  #:seed seed #:threads (number-option 'threads 0)
+                  #:seed seed #:threads (number-option 'threads 0) #:tournament (number-option 'tournament 1)
                   #:checkpoint (string-append out "/checkpoints") #:out out))
 (define seconds (/ (- (get-internal-real-time) start) 1.0 internal-time-units-per-second))
 
@@ -65,6 +66,7 @@
 (define summary
   `((task . ,task-name) (seed . ,seed) (evaluations . ,(archive-evaluations a))
     (descriptors . ,(map descriptor-spec descriptors)) (kind . ,(archive-kind a)) (shape . ,(archive-shape a))
+    (tournament . ,(number-option 'tournament 1))
     (friction-model . ,(assq-ref (task-settings task) 'friction-model))
     ,@(if (eq? task-name 'balance) `((beam-width . ,(assq-ref (task-settings task) 'beam-width))) '())
     (wall-seconds . ,seconds) (load-before . ,load-before) (load-after . ,(load-average))

@@ -9,7 +9,8 @@
 ;;; The run is a sequence of batches of #:batch evaluations. Evaluation i < #:init is one of
 ;;; the #:seeds or, after them, individual i of evolve's generation 0 for the same seed (stream
 ;;; (seed, 0, i, Init)); every later one is a child bred from the elites of the archive as the
-;;; batch began: parents drawn uniformly (tournaments of one), then evolve's crossover,
+;;; batch began: parents drawn uniformly (tournaments of one; #:tournament K > 1 takes the
+;;; fittest of K elites drawn uniformly, a score-biased selector), then evolve's crossover,
 ;;; mutation and size limits, each pair of children from stream (seed, KEY, slot, Breed) with
 ;;; KEY = batch x 65536 + the round of breeding. Runs are evaluated by the same backends as
 ;;; evolve's (threads, or the MPI ranks of a cluster job) and scored on the Guile thread with
@@ -49,8 +50,9 @@
   (remove (lambda (k) (memq k '(selection tournament elitism))) (breed-option-names)))
 
 (define (breeding-options settings)
-  "The breeding options alist %breed takes for the run SETTINGS: uniform parent choice."
-  `((selection . tournament) (tournament . 1) (elitism . 0)
+  "The breeding options alist %breed takes for the run SETTINGS: parents by tournaments of
+the settings' size among the elites (1, uniform, unless recorded), no elitism."
+  `((selection . tournament) (tournament . ,(or (assq-ref settings 'tournament) 1)) (elitism . 0)
     ,@(filter (lambda (e) (memq (car e) archive-breeding-keys)) settings)))
 
 (define (scoring-task task phase)
@@ -270,7 +272,7 @@ fittest first) or an evolve result (its last population); each must fit TASK."
 (define (exact-in? x lo hi) (and (exact-integer? x) (>= x lo) (or (not hi) (<= x hi))))
 
 (define*/checked (evolve-archive task #:key (descriptors #f) (kind 'grid) (cells 10) (evaluations 25000)
-                                 (batch 100) (init #f) (seed 1) (threads 0) (phase 1.0) (qd-offset 0.0)
+                                 (batch 100) (init #f) (seed 1) (threads 0) (phase 1.0) (qd-offset 0.0) (tournament 1)
                                  (breeding '()) (seeds '()) (checkpoint #f) (keep 3) (overwrite #f)
                                  (out #f) (progress #t) (on-batch #f) (cvt-samples #f))
   "MAP-Elites: fill an archive of TASK's controllers over #:descriptors (a list of descriptors,
@@ -282,8 +284,8 @@ default 50 per centroid). #:evaluations runs in all (default 25000, evolve's 500
 batches of #:batch (100); the first #:init (default: the batch size or 10% of the runs, the
 larger) are the #:seeds (a list of controllers, an archive, or a result of evolve: its
 population) and random individuals, the rest children of the archive's elites (uniform
-parents; evolve's crossover, mutation and limits, #:breeding an alist of those options, such
-as '((crossover . 0.5) (mutation . 0.3))). Fitness is the task's with its style points at
+parents, or the fittest of #:tournament elites drawn uniformly; evolve's crossover, mutation
+and limits, #:breeding an alist of those options, such as '((crossover . 0.5) (mutation . 0.3))). Fitness is the task's with its style points at
 #:phase (default 1.0, the whole of them); #:qd-offset the fitness that counts 0 in the
 QD-score. #:threads, #:checkpoint DIR, #:keep, #:overwrite, #:out DIR and #:progress as in
 evolve; #:on-batch is called with each batch's history entry, 'stop ends the run. Ctrl-C stops
@@ -301,6 +303,7 @@ it after the batch, keeping the checkpoint; (resume-archive DIR) continues it."
   (require-argument "evolve-archive" (exact-in? seed 0 (- (expt 2 64) 1)) "#:seed must be an integer in [0, 2^64)" seed)
   (require-argument "evolve-archive" (exact-in? threads 0 1024) "#:threads must be an integer in [0, 1024] (0: one per core)" threads)
   (require-argument "evolve-archive" (and (real? phase) (<= 0 phase 1)) "#:phase must be a real in [0, 1]" phase)
+  (require-argument "evolve-archive" (exact-in? tournament 1 1000000) "#:tournament must be a positive integer (1: uniform parents)" tournament)
   (require-argument "evolve-archive" (and (list? breeding) (every pair? breeding)
                                           (every (lambda (e) (memq (car e) archive-breeding-keys)) breeding))
                     (format #f "#:breeding must be an alist over ~a" archive-breeding-keys) breeding)
@@ -320,7 +323,9 @@ it after the batch, keeping the checkpoint; (resume-archive DIR) continues it."
                                 #:centroids (and (eq? kind 'cvt) cvt-samples
                                                  (cvt-centroids cells (length descriptors) seed #:samples cvt-samples))))
          (settings `((seed . ,seed) (evaluations . ,evaluations) (batch . ,batch) (init . ,(max init (length seeds)))
-                     (phase . ,(exact->inexact phase)) ,@options))
+                     (phase . ,(exact->inexact phase))
+                     ,@(if (= tournament 1) '() `((tournament . ,tournament)))   ; recorded when not uniform
+                     ,@options))
          (st (make-state archive settings seeds)))
     (%breed seed 0 (vector (random-controller task #:seed seed)) #(0.0) (breeding-options settings)) ; checks the options now
     (timed-run "evolve-archive" st task checkpoint overwrite keep threads progress on-batch out)))

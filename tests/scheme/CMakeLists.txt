@@ -55,6 +55,12 @@ add_test(NAME "kill test: 5 SIGKILLs and resumes end exactly as the uninterrupte
          COMMAND bash ${CMAKE_SOURCE_DIR}/tools/kill-test $<TARGET_FILE:evomotion>)
 set_tests_properties("kill test: 5 SIGKILLs and resumes end exactly as the uninterrupted run"
                      PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+# The same for MAP-Elites (tools/archive-kill-test, docs/archive.md): evolve-archive SIGKILLed
+# after two checkpoints and resumed each time ends with the uninterrupted run's archive.scm.
+add_test(NAME "archive kill test: 2 SIGKILLs and resumes end with the uninterrupted archive"
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tools/archive-kill-test $<TARGET_FILE:evomotion>)
+set_tests_properties("archive kill test: 2 SIGKILLs and resumes end with the uninterrupted archive"
+                     PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
 
 # The Scheme boundary leak check (tools/leak-check): 1,000 errors of each kind both ways under
 # valgrind --leak-check=full, suppressions in tests/valgrind.supp. valgrind needs the

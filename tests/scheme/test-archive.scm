@@ -102,7 +102,12 @@
                    (call-with-values (lambda () (score (task-fitness task) (task-style-points task) r 1.0))
                      (lambda (f terms) f)))))
          (archive-elites one)))
-  (test-assert "a CVT archive runs" (> (archive-filled (run #:kind 'cvt #:cells 8)) 0)))
+  (test-assert "a CVT archive runs" (> (archive-filled (run #:kind 'cvt #:cells 8)) 0))
+  (let ((t3 (quiet (lambda () (evolve-archive task #:descriptors feet #:cells 5 #:evaluations 120 #:batch 20 #:init 40
+                                              #:seed 7 #:threads 1 #:tournament 3)))))
+    (test-equal "#:tournament 3 is recorded" 3 (assq-ref (archive-settings t3) 'tournament))
+    (test-assert "uniform parents record none" (not (assq 'tournament (archive-settings one))))
+    (test-assert "and it breeds other children" (not (equal? (text-of one) (text-of t3))))))
 
 (test-group "descriptor errors name the descriptor"
   (for-each
