@@ -3,6 +3,7 @@ project(evomotion VERSION 0.1.0 LANGUAGES C CXX)
 
 # Layers and what they may link (enforced by the targets below):
 #   interp  - the standard library only
+#   opt     - Eigen (CMA-ES) and the standard library only
 #   sim     - interp + ODE
 #   cluster - sim + MPI
 #   gltf    - sim + TinyGLTF
@@ -57,6 +58,8 @@ if(EVO_FUZZ)
   return()
 endif()
 add_subdirectory(cluster)
+# Numerical optimisation (evo_opt: CMA-ES over Eigen), below the scheme layer's tune.
+add_subdirectory(opt)
 # glTF export (evo_gltf: sim + TinyGLTF), below the scheme layer that offers it.
 if(EXISTS ${CMAKE_SOURCE_DIR}/gltf/CMakeLists.txt)
   add_subdirectory(gltf)

@@ -60,6 +60,8 @@ enum class Purpose : uint32_t {
   Breed = 2,      ///< selection and variation of one child
   Regenerate = 3, ///< fresh genomes for oversized children
   Experiment = 4, ///< anything a user or test asks for
+  Tune = 5,       ///< constant tuning: the normal draws of one CMA-ES candidate (seed, iteration, candidate)
+  TuneSeed = 6,   ///< constant tuning within a run: the tune seed of one generation (run seed, generation, 0)
 };
 
 /// The one engine type: xoshiro256** seeded through SplitMix64.
@@ -479,6 +481,22 @@ Controller mutate(Rng& rng, const Controller& c, const OperatorSet& ops, double 
 Controller mutate(Rng& rng, Controller&& c, const OperatorSet& ops, double rate,
                   double subtree_share = 0.5, int max_subtree = 15, size_t* mutations = nullptr,
                   size_t* subtree = nullptr);
+
+// ---------------------------------------------------------------------------
+// Constants (the numbers constant tuning changes: docs/tuning-constants.md)
+// ---------------------------------------------------------------------------
+
+/// The number of constant nodes over all of `c`'s genomes.
+size_t constant_count(const Controller& c);
+/// The value of every constant node of `c`, in the constant order: DOF by DOF in `c.dofs`'s
+/// order and, within a genome, in postfix array order, which is the order the constants appear
+/// in the genome's printed text, left to right.
+std::vector<double> controller_constants(const Controller& c);
+/// `c` with its constants replaced by `values`, in the constant order: the structure (nodes,
+/// kinds, operators, slots, lengths) is unchanged. Throws UsageError unless `values` has
+/// constant_count(c) entries, each finite and of magnitude at most kValueLimit (what a .gp
+/// file holds), or if `c` has another number of genomes than DOFs.
+Controller with_constants(const Controller& c, const std::vector<double>& values);
 
 // ---------------------------------------------------------------------------
 // Breeding

@@ -42,7 +42,7 @@ add_library(evo_scheme_glue OBJECT
   extension.cpp
   ${EVO_SCHEME_GLUE})
 set_target_properties(evo_scheme_glue PROPERTIES POSITION_INDEPENDENT_CODE ON)
-target_link_libraries(evo_scheme_glue PUBLIC evo_interp evo_sim evo_gltf evo_xml PkgConfig::GUILE)
+target_link_libraries(evo_scheme_glue PUBLIC evo_interp evo_sim evo_gltf evo_xml evo_opt PkgConfig::GUILE)
 # The run report inlines three.js (build/three.min.js, examples/js/loaders/GLTFLoader.js,
 # examples/js/controls/OrbitControls.js) from Debian's libjs-three; $EVOMOTION_THREE_DIR
 # overrides the directory at run time (gltf_glue.cpp, docs/scheme.md).
@@ -99,6 +99,7 @@ set(EVO_SCHEME_SOURCES
   evomotion/progress.scm
   evomotion/provenance.scm
   evomotion/result.scm
+  evomotion/tune.scm
   evomotion/evolve.scm
   evomotion/experiment.scm
   evomotion/viewer.scm

@@ -326,6 +326,58 @@ SCM prim_equal(SCM a, SCM b) {
   return scm_from_bool(x.controller == y.controller && x.creature == y.creature && same_operator_set(*x.ops, *y.ops));
 }
 
+/// (%controller-constants C): a vector of C's constants, in the constant order
+/// (controller_constants: DOF by DOF, then as they appear in each genome's text).
+SCM prim_constants(SCM c) {
+  require(is_controller(c), c, 1, "controller-constants", "controller");
+  return guarded("controller-constants", [&] {
+    const std::vector<double> values = controller_constants(controller_of(c).controller);
+    SCM out = scm_c_make_vector(values.size(), SCM_BOOL_F);
+    for (size_t i = 0; i < values.size(); ++i) scm_c_vector_set_x(out, i, scm_from_double(values[i]));
+    return out;
+  });
+}
+
+/// (%controller-with-constants C VALUES): C with its constants replaced by VALUES (a list or
+/// vector of reals, in the constant order); its metadata but a fitness (scored for the old
+/// constants) kept.
+SCM prim_with_constants(SCM c, SCM values) {
+  const char* subr = "controller-with-constants";
+  require(is_controller(c), c, 1, subr, "controller");
+  require(is_real_sequence(values), values, 2, subr, "list or vector of reals");
+  return guarded(subr, [&] {
+    ControllerBox box = controller_of(c);
+    box.controller = with_constants(box.controller, to_doubles(values));
+    std::erase_if(box.meta, [](const std::pair<std::string, std::string>& e) { return e.first == "fitness"; });
+    return wrap_controller(std::move(box));
+  });
+}
+
+/// (%controllers-with-constants C CANDIDATES): a vector of controllers, one per entry of the
+/// vector CANDIDATES (each a list or vector of reals): C's structure with those constants, no
+/// metadata, all in one store (wrap_controllers), as a population.
+SCM prim_many_with_constants(SCM c, SCM candidates) {
+  const char* subr = "controllers-with-constants";
+  require(is_controller(c), c, 1, subr, "controller");
+  require(scm_is_vector(candidates), candidates, 2, subr, "vector of lists or vectors of reals");
+  const size_t n = scm_c_vector_length(candidates);
+  for (size_t i = 0; i < n; ++i)
+    require(is_real_sequence(scm_c_vector_ref(candidates, i)), candidates, 2, subr, "vector of lists or vectors of reals");
+  return guarded(subr, [&] {
+    const ControllerBox& base = controller_of(c);
+    std::vector<ControllerBox> boxes;
+    boxes.reserve(n);
+    for (size_t i = 0; i < n; ++i) {
+      ControllerBox box;
+      box.controller = with_constants(base.controller, to_doubles(scm_c_vector_ref(candidates, i)));
+      box.ops = base.ops;
+      box.creature = base.creature;
+      boxes.push_back(std::move(box));
+    }
+    return wrap_controllers(std::move(boxes));
+  });
+}
+
 }  // namespace
 
 bool is_controller(SCM x) { return is_instance(x, g_type); }
@@ -370,6 +422,9 @@ void init_controller_glue() {
   define_primitive("%controller-creature", prim_creature);
   define_primitive("%controller-operators", prim_operators);
   define_primitive("%controller=?", prim_equal);
+  define_primitive("%controller-constants", prim_constants);
+  define_primitive("%controller-with-constants", prim_with_constants);
+  define_primitive("%controllers-with-constants", prim_many_with_constants);
 }
 
 }  // namespace evo::guile

@@ -28,6 +28,7 @@
    (evomotion breeding)
    (evomotion tasks)
    (evomotion checkpoints)
+   (evomotion tune)
    (evomotion evolve)
    (evomotion experiment)
    (evomotion viewer)

@@ -119,6 +119,8 @@ void init_genome_glue();
 void init_controller_glue();
 /// Defines the creature-input primitives (%creature-inputs, %known-creatures).
 void init_creature_inputs();
+/// Creates the <cmaes> type (once) and defines the constant-tuning primitives (tune_glue.cpp).
+void init_tune_glue();
 
 /// The symbols of interp's LimitType (genome limits: #:limit, #:limit-type).
 inline constexpr SymbolName<LimitType> kLimitNames[] = {{LimitType::Size, "size"}, {LimitType::Depth, "depth"}};

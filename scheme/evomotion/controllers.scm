@@ -19,6 +19,8 @@
             controller-eval-rows
             controller-abs-error
             controller-set-genome
+            controller-constants
+            controller-with-constants
             controller-dofs
             controller-meta
             controller-hash
@@ -110,6 +112,25 @@ minus it is Koza's standardised fitness:
 names and only its primitives. The metadata is kept except the fitness, which was scored for
 the old genome."
   (%controller-set-genome controller dof genome))
+
+;;; The constant order: DOF by DOF (controller-dofs's order) and, within a genome, in postfix
+;;; order, which is the order the constants appear in the genome's text, left to right
+;;; (docs/tuning-constants.md). Constant tuning (tune) reads and writes them in this order.
+
+(define (controller-constants controller)
+  "The numeric constants of CONTROLLER's genomes, a list of reals in the constant order: DOF by
+DOF, in controller-dofs's order, and within a genome as they appear in its text, left to
+right. A constant that occurs twice in the text is two entries."
+  (require-argument "controller-constants" (controller? controller) "the argument must be a controller" controller)
+  (vector->list (%controller-constants controller)))
+
+(define (controller-with-constants controller values)
+  "A new controller: CONTROLLER with its constants replaced by VALUES (a list or vector of
+reals, one per constant, in controller-constants's order), its structure unchanged. Each value
+must be finite and at most 1e12 in magnitude (what a .gp file holds). The metadata is kept
+except the fitness, which was scored for the old constants."
+  (require-argument "controller-with-constants" (controller? controller) "the first argument must be a controller" controller)
+  (%controller-with-constants controller values))
 
 (define (controller-dofs controller)
   "The DOF names of CONTROLLER, as symbols, in order."

@@ -37,6 +37,7 @@
   #:use-module (evomotion scoring)
   #:use-module (evomotion progress)
   #:use-module (evomotion provenance)
+  #:use-module (evomotion tune)
   #:use-module (srfi srfi-1)
   #:use-module (srfi srfi-9)
   #:use-module (srfi srfi-11)
@@ -80,9 +81,9 @@ hook or another thread."
   (%raise-interrupt))
 
 (define setting-keys
-  ;; A run's settings: pop, generations, seed, the breeding options (one table, in C++) and
-  ;; dynamic-min.
-  `(pop generations seed ,@(breed-option-names) dynamic-min))
+  ;; A run's settings: pop, generations, seed, the breeding options (one table, in C++),
+  ;; dynamic-min, and tune-every and tune-evaluations (recorded only when #:tune-every is given).
+  `(pop generations seed ,@(breed-option-names) dynamic-min tune-every tune-evaluations))
 
 (define breeding-keys
   ;; The evolve keywords a #:breeding preset may set (thesis-breeding): the breeding options
@@ -117,12 +118,6 @@ names its best: breed-options, with #:limit 'dynamic's size limit set from that 
         options)))
 
 ;;; The loop
-
-(define (evaluate-population task evaluator population progress scorer)
-  "The records of POPULATION (a vector), or #f if interrupted; SCORER scores them as they arrive."
-  (if (task-def task)
-      (%evaluate evaluator population progress (lambda (start end records) (scorer 'feed start end records)))
-      (list->vector (map (task-evaluate task) (vector->list population)))))
 
 (define-record-type <loop>
   ;; What one call of the loop keeps fixed: the task, where and how it reports, the lineage
@@ -202,9 +197,10 @@ loop LP says; the first INITIAL individuals of generation 0 are seeds."
       (if (not records)
           (finish lp settings (position-last at) (position-history at) #f #t)
           (let-values (((fitness terms phase invalid) (scorer-results scorer records g)))
-            (let* ((entry (with-edits (generation-entry g pop fitness terms phase invalid (position-limit at) records
-                                                        (position-origins at))
-                                      settings g pop))
+            (let* ((entry (tune-entry (with-edits (generation-entry g pop fitness terms phase invalid (position-limit at) records
+                                                              (position-origins at))
+                                                  settings g pop)
+                                      (position-origins at)))
                    (history (append (position-history at) (list entry)))
                    (best (assq-ref entry 'best-index))
                    (_ (lineage-add! lineage g (position-origins at) fitness initial
@@ -236,8 +232,76 @@ loop LP says; the first INITIAL individuals of generation 0 are seeds."
                        (let ((options (generation-breed-options (settings-at settings (+ g 1)) pop entry)))
                          (call-with-values (lambda () (%breed seed g pop fitness options))
                            (lambda (children counts origins)
-                             (next (make-position (+ g 1) children (assq-ref options 'max-size) history
-                                                  settings origins scored))))))))))))))
+                             (let ((tuned (tune-into task settings g pop entry children origins (loop-threads lp)
+                                                     (loop-progress? lp))))
+                               (if (not tuned)
+                                   (finish lp settings scored history #f #t)
+                                   (next (make-position (+ g 1) (car tuned) (assq-ref options 'max-size) history
+                                                        settings (cdr tuned) scored))))))))))))))))
+
+;;; Constant tuning between generations (#:tune-every K; docs/tuning-constants.md): the best of
+;;; generation G, when G + 1 is a multiple of K, is tuned (tune-search) and replaces slot 0 of
+;;; generation G + 1 (the first elite's, a copy of that best when #:elitism >= 1). The tune is
+;;; a pure function of the population, the run's seed and G: its seed is (%tune-seed SEED G),
+;;; its phase generation G + 1's, so a resumed run repeats it exactly.
+
+;; tune's search without its interrupt handling (the loop's own) and without the metadata of
+;; a tuned controller (a population member carries none).
+(define tune-search (@@ (evomotion tune) tune-search))
+
+(define (tune-into task settings g pop entry children origins threads progress?)
+  "(CHILDREN . ORIGINS), the population bred from generation G (POP, whose history ENTRY names
+its best) and what %breed said of it, with the tune of #:tune-every in slot 0 when it is due
+after G; #f if Ctrl-C (or interrupt-evolution) stopped the tune. Slot 0's origin becomes
+#(tuned BEST -1 0 0 0 0 REPORT), REPORT the alist tune-entry adds to the history entry of
+generation G + 1 (lineage-add! reads the first seven fields)."
+  (let ((k (assq-ref settings 'tune-every)))
+    (if (not (and k (zero? (modulo (+ g 1) k))))
+        (cons children origins)
+        (let* ((best-index (assq-ref entry 'best-index))
+               (best (vector-ref pop best-index))
+               (t (task-at task settings (+ g 1)))
+               (n (length (controller-constants best)))
+               (budget (assq-ref settings 'tune-evaluations))
+               (lam (and (> n 0) (assq-ref (cmaes-parameters n) 'lambda))))
+          (cond ((not lam)
+                 (when progress? (format #t "tune after generation ~a: the best has no constants: not tuned~%" g))
+                 (cons children origins))
+                ((< budget (+ 1 lam))
+                 (when progress?
+                   (format #t "tune after generation ~a: ~a evaluations cannot tune the best's ~a constants (at least ~a): not tuned~%"
+                           g budget n (+ 1 lam)))
+                 (cons children origins))
+                (else
+                 (let-values (((tuned record)
+                               (tune-search best t #:evaluations budget #:seed (%tune-seed (assq-ref settings 'seed) g)
+                                            #:sigma 0.2 #:sigma-scale 'relative #:sigma-floor 0.1 #:popsize 0
+                                            #:bounds #f #:target #f #:stagnation #t
+                                            #:phase ((task-phase t) (+ g 1) (assq-ref settings 'generations))
+                                            #:threads threads #:progress #f)))
+                   (cond ((eq? (tuning-stop record) 'interrupted) #f)
+                         (else
+                          (when progress?
+                            (format #t "tune after generation ~a: ~a constants, ~a -> ~a in ~a evaluations (~a)~%"
+                                    g n (tuning-start-fitness record) (tuning-fitness record)
+                                    (tuning-evaluations record) (tuning-stop record)))
+                          (let ((v (vector-copy children)) (os (vector-copy origins)))
+                            (vector-set! v 0 tuned)
+                            (vector-set! os 0 (vector 'tuned best-index -1 0 0 0 0
+                                                      `((from . ,(tuning-start-fitness record))
+                                                        (to . ,(tuning-fitness record))
+                                                        (constants . ,n)
+                                                        (evaluations . ,(tuning-evaluations record))
+                                                        (stop . ,(tuning-stop record)))))
+                            (cons v os)))))))))))
+
+(define (tune-entry entry origins)
+  "ENTRY with (tune (from . F) (to . F) (constants . N) (evaluations . N) (stop . WHY)) added
+when slot 0 of the population ORIGINS describes holds a tuned controller (tune-into)."
+  (let ((o (and origins (vector-ref origins 0))))
+    (if (and o (= (vector-length o) 8) (eq? (vector-ref o 0) 'tuned))
+        (append entry `((tune . ,(vector-ref o 7))))
+        entry)))
 
 
 (define (call-on-generation hook entry population)
@@ -391,7 +455,8 @@ SEEDS .. POP-1, individual i drawn from the stream (seed, 0, i, Init)."
                  (crossover-dofs (breed-option-default 'crossover-dofs))
                  (crossover-point (breed-option-default 'crossover-point)) (breeding '())
                  (seeds '()) (checkpoint #f) (keep 3) (on-generation #f) (out #f) (progress #t)
-                 (view #f) (overwrite #f) (edits '()) #:allow-other-keys #:rest keywords)
+                 (view #f) (overwrite #f) (edits '()) (tune-every #f) (tune-evaluations 200)
+                 #:allow-other-keys #:rest keywords)
   "Evolve controllers for TASK and return a result (result-best, result-best-fitness,
 result-history, ...). #:pop individuals (default 500) for #:generations generations
 (default 50) from #:seed (1); #:threads simulation workers (0, the default: one per core;
@@ -422,7 +487,10 @@ the REPL evolve returns the result so far (result-interrupted?), in a script the
 with status 130. #:view #t shows each generation's best in the live viewer window (show-now) while the
 run goes on; closing the window does not stop the run. #:edits is a list of run edits
 ((GENERATION KEY VALUE) ...), as a live run records them (run-edits; docs/laboratory.md, \"Live
-runs\"), applied at their generations: the replay of a run steered live."
+runs\"), applied at their generations: the replay of a run steered live. #:tune-every K tunes
+the constants of the best of every K-th generation by CMA-ES (tune, at most #:tune-evaluations
+200 evaluations each, scored at the next generation's phase) and puts the tuned controller in
+slot 0 of the next generation, the first elite's (docs/tuning-constants.md)."
   ;; Every argument is checked before any work (docs/scheme.md, "Conditions").
   (check-keywords "evolve" evolve keywords)
   (require-argument "evolve" (task? task) "the first argument must be a task" task)
@@ -452,6 +520,10 @@ runs\"), applied at their generations: the replay of a run steered live."
   (check-task-name "evolve" task)
   (check-seeds task seeds)
   (check-edits "evolve" edits)
+  (require-argument "evolve" (or (not tune-every) (exact-in? tune-every 1 #f))
+                    "#:tune-every must be #f or a positive integer (generations between tunes)" tune-every)
+  (require-argument "evolve" (exact-in? tune-evaluations 3 #f)
+                    "#:tune-evaluations must be an integer >= 3 (evaluations per tune)" tune-evaluations)
   (let ((settings (settings-with-edits `((pop . ,pop) (generations . ,generations) (seed . ,seed)
                     ,@(remove (lambda (entry)
                                 ;; the options added for the thesis preset are recorded only when not
@@ -465,7 +537,9 @@ runs\"), applied at their generations: the replay of a run steered live."
                                                  #:init-min init-min #:init-max init-max
                                                  #:mutation-scope mutation-scope #:buffer-of buffer-of
                                                  #:crossover-dofs crossover-dofs #:crossover-point crossover-point))
-                    ,@(if (eq? limit 'dynamic) `((dynamic-min . ,dynamic-min)) '()))
+                    ,@(if (eq? limit 'dynamic) `((dynamic-min . ,dynamic-min)) '())
+                    ;; recorded only when given, so the settings of other runs read as before
+                    ,@(if tune-every `((tune-every . ,tune-every) (tune-evaluations . ,tune-evaluations)) '()))
                                        edits)))
     (let* ((start (get-internal-real-time))
            (result (with-checkpoint-directory checkpoint "evolve"
@@ -635,10 +709,14 @@ the newest one's edits."
                          (let ((options (generation-breed-options (settings-at settings (+ g 1)) pop (last history))))
                            (call-with-values (lambda () (%breed (assq-ref settings 'seed) g pop fitness options))
                              (lambda (next counts origins)
-                               (run-loop (make-loop t dir keep threads on-generation progress
-                                                    (view-hook view t) lineage)
-                                         (make-position (+ g 1) next (assq-ref options 'max-size) history
-                                                        settings origins #f))))))))))
+                               ;; An interrupted tune leaves the population as bred: the run's
+                               ;; first evaluation then stops at once (a fresh evaluator caches nothing).
+                               (let ((tuned (or (tune-into t settings g pop (last history) next origins threads progress)
+                                                (cons next origins))))
+                                 (run-loop (make-loop t dir keep threads on-generation progress
+                                                      (view-hook view t) lineage)
+                                           (make-position (+ g 1) (car tuned) (assq-ref options 'max-size) history
+                                                          settings (cdr tuned) #f)))))))))))
             (when out (write-result result out #:seconds (seconds-since start) #:threads (thread-count threads)))
             result)))))
 

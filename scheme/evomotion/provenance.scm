@@ -14,6 +14,7 @@
   #:use-module (srfi srfi-1)
   #:use-module (srfi srfi-11)
   #:export (best-controller
+            task-meta
             controller-task
             replay
             stored-task-settings
@@ -85,9 +86,14 @@ score the run as evolve did, then MORE."
       (generation . ,(assq-ref entry 'generation))
       (phase . ,(assq-ref entry 'phase))
       (seed . ,(assq-ref settings 'seed))
-      ,@(if (task-name task) `((task . ,(task-name task))) '())
-      ,@(if (task-def task) (settings-meta task) '())
+      ,@(task-meta task)
       ,@more)))
+
+(define (task-meta task)
+  "The metadata that names TASK for controller-task and replay: (task NAME), when it has a
+name, and the (task-settings ...) of settings-meta."
+  `(,@(if (task-name task) `((task . ,(task-name task))) '())
+    ,@(if (task-def task) (settings-meta task) '())))
 
 (define*/checked (controller-task controller #:key (task #f) (who "controller-task"))
   "The task CONTROLLER (e.g. read from a best.gp) was evolved on: #:task, else the task

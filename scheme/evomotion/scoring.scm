@@ -1,7 +1,9 @@
-;;; (evomotion scoring): a generation's fitness, scored on the Guile thread from its run
-;;; records as they arrive, and the fitness error that names the generation and individual
-;;; whose fitness failed. (evomotion evolve) re-exports the public names.
+;;; (evomotion scoring): a generation's evaluation and fitness, scored on the Guile thread from
+;;; its run records as they arrive, and the fitness error that names the generation and
+;;; individual whose fitness failed. (evomotion evolve) re-exports the public names; evolve
+;;; and tune (evomotion tune) both evaluate and score through here.
 (define-module (evomotion scoring)
+  #:use-module (evomotion primitives)
   #:use-module (evomotion errors)
   #:use-module (evomotion fitness)
   #:use-module (evomotion tasks)
@@ -9,7 +11,8 @@
   #:use-module (srfi srfi-1)
   #:use-module (srfi srfi-11)
   #:use-module (ice-9 format)
-  #:export (make-scorer
+  #:export (evaluate-population
+            make-scorer
             scorer-results
             fitness-error?
             fitness-error-generation
@@ -50,11 +53,21 @@ fitness function or style point raises during evolve."
 ;;; and then score the whole population after the last record (docs/cluster.md, "Overlap").
 ;;; The scores are the same either way; only the moment they are computed moves.
 
-(define (make-scorer task generation generations n)
+(define (evaluate-population task evaluator population progress scorer)
+  "The records of POPULATION (a vector), or #f if interrupted; SCORER scores them as they
+arrive. A simulation task runs them on EVALUATOR (%make-evaluator) with PROGRESS (#f or a
+procedure (DONE TOTAL)); an expression task evaluates them here (task-evaluate)."
+  (if (task-def task)
+      (%evaluate evaluator population progress (lambda (start end records) (scorer 'feed start end records)))
+      (list->vector (map (task-evaluate task) (vector->list population)))))
+
+(define* (make-scorer task generation generations n #:key (phase #f) (fail #f))
   "A scorer of the N records of GENERATION on TASK: a procedure (START END RECORDS) that scores
-entries START..END-1 of the vector RECORDS, in order. A fitness that raises is a fitness
-error naming the individual; one that is not a finite real is kept for scorer-results."
-  (let* ((phase ((task-phase task) generation generations))
+entries START..END-1 of the vector RECORDS, in order, at the task's phase for GENERATION of
+GENERATIONS, or at #:phase when given. A fitness that raises is a fitness error naming the
+individual (or, with #:fail, a procedure (INDEX KEY ARGS), whatever it raises); one that is
+not a finite real is kept for scorer-results."
+  (let* ((phase (or phase ((task-phase task) generation generations)))
          (fitness (make-vector n -inf.0))
          (terms (make-vector n '()))
          (invalid '())
@@ -74,7 +87,8 @@ error naming the individual; one that is not a finite real is kept for scorer-re
                 (if (valid-fitness? f)
                     (vector-set! fitness i (exact->inexact f))
                     (set! invalid (cons (cons i f) invalid))))))
-          (lambda (key . args) (raise-fitness-error generation current key args)))
+          (lambda (key . args)
+            (if fail (fail current key args) (raise-fitness-error generation current key args))))
         (set! scored end)))
     (lambda (what . args)
       (case what
