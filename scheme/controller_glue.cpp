@@ -5,6 +5,7 @@
 #include "scheme/sim_glue.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <optional>
 #include <set>
 
@@ -355,7 +356,9 @@ SCM prim_with_constants(SCM c, SCM values) {
 
 /// (%controllers-with-constants C CANDIDATES): a vector of controllers, one per entry of the
 /// vector CANDIDATES (each a list or vector of reals): C's structure with those constants, no
-/// metadata, all in one store (wrap_controllers), as a population.
+/// metadata, all in one store (wrap_controllers), as a population. A finite value beyond
+/// +-kValueLimit is clamped to it, which changes no evaluation (every value a genome computes
+/// is clamped there: interp.hpp): a search's candidate never fails to become a controller.
 SCM prim_many_with_constants(SCM c, SCM candidates) {
   const char* subr = "controllers-with-constants";
   require(is_controller(c), c, 1, subr, "controller");
@@ -369,7 +372,10 @@ SCM prim_many_with_constants(SCM c, SCM candidates) {
     boxes.reserve(n);
     for (size_t i = 0; i < n; ++i) {
       ControllerBox box;
-      box.controller = with_constants(base.controller, to_doubles(scm_c_vector_ref(candidates, i)));
+      std::vector<double> values = to_doubles(scm_c_vector_ref(candidates, i));
+      for (double& v : values)
+        if (std::isfinite(v)) v = std::clamp(v, -kValueLimit, kValueLimit);
+      box.controller = with_constants(base.controller, values);
       box.ops = base.ops;
       box.creature = base.creature;
       boxes.push_back(std::move(box));

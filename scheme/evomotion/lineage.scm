@@ -3,7 +3,7 @@
 ;;; A lineage record is a vector #(GENERATION INDEX OPERATOR PARENT-A PARENT-B POINT SUBTREE
 ;;; KOZA REGENERATED FITNESS): individual INDEX of GENERATION was made by OPERATOR (elite,
 ;;; reproduction, crossover from breeding; random, seed or injected in generation 0 or by an
-;;; edit) from individuals PARENT-A and PARENT-B of GENERATION - 1 (-1: none; a crossover
+;;; edit; tuned by evolve #:tune-every, from the best) from individuals PARENT-A and PARENT-B of GENERATION - 1 (-1: none; a crossover
 ;;; child carries PARENT-A's genomes with material from PARENT-B), then had POINT and SUBTREE
 ;;; of its DOF genomes mutated and KOZA and REGENERATED oversized ones replaced (thesis 5.5),
 ;;; and scored FITNESS. interp/breed.cpp reports the origins without drawing anything, so
@@ -207,7 +207,7 @@ generation, identified by its generation and index metadata)."
 
 (define operator-colours
   '((elite . "#000000") (reproduction . "#59a14f") (crossover . "#4e79a7") (random . "#bab0ac")
-    (seed . "#e15759") (injected . "#f28e2b")))
+    (seed . "#e15759") (injected . "#f28e2b") (tuned . "#b07aa1")))
 
 (define*/checked (plot-lineage c file #:key (checkpoint #f) (width 800) (height 500) (title #f))
   "Draw the ancestry of controller C (as lineage gives it, with the same #:checkpoint) to FILE

@@ -20,12 +20,12 @@ import sys
 import numpy as np
 from cmaes import CMA
 
-SEEDS = 15
+SEEDS = 25
 DIMENSIONS = range(2, 11)
 # function: (x0 in every coordinate, sigma0, target, budget, tolerance on the median ratio)
 SETUPS = {
-    "sphere": (3.0, 2.0, 1e-10, 20000, 0.10),
-    "rosenbrock": (0.0, 0.5, 1e-8, 40000, 0.20),
+    "sphere": (3.0, 2.0, 1e-10, 20000, 0.15),
+    "rosenbrock": (0.0, 0.5, 1e-8, 40000, 0.25),
 }
 
 

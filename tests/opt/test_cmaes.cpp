@@ -202,7 +202,7 @@ TEST_CASE("bounds: every candidate lies within them", "[opt][cmaes]") {
   for (double m : es.mean()) CHECK(m < 0.05);
 }
 
-TEST_CASE("infinite values rank last, ties by index; stops", "[opt][cmaes]") {
+TEST_CASE("infinite values rank last, ties rank by index, and a search stops", "[opt][cmaes]") {
   Cmaes es(start(2, 0.0, 1.0));
   Streams streams(1, 0, es.population_size());
   es.ask([&](size_t k) { return streams(k); });

@@ -61,6 +61,12 @@ add_test(NAME "archive kill test: 2 SIGKILLs and resumes end with the uninterrup
          COMMAND bash ${CMAKE_SOURCE_DIR}/tools/archive-kill-test $<TARGET_FILE:evomotion>)
 set_tests_properties("archive kill test: 2 SIGKILLs and resumes end with the uninterrupted archive"
                      PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+# The same with constant tuning between generations (evolve #:tune-every 2, 60 evaluations a
+# tune; docs/tuning-constants.md): kills land in the tunes too. About 20 s.
+add_test(NAME "kill test: with #:tune-every, 5 SIGKILLs and resumes end exactly as the uninterrupted run"
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tools/kill-test $<TARGET_FILE:evomotion> 7)
+set_tests_properties("kill test: with #:tune-every, 5 SIGKILLs and resumes end exactly as the uninterrupted run"
+                     PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;KILL_TUNE_EVERY=2")
 
 # The Scheme boundary leak check (tools/leak-check): 1,000 errors of each kind both ways under
 # valgrind --leak-check=full, suppressions in tests/valgrind.supp. valgrind needs the

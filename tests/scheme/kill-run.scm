@@ -3,7 +3,10 @@
 ;;;
 ;;;   evomotion tests/scheme/kill-run.scm --dir DIR [--pop N] [--generations N]
 ;;;                                       [--max-steps N] [--seed N] [--threads N] [--pace MS]
+;;;                                       [--tune-every K]
 ;;;
+;;; --tune-every K runs evolve #:tune-every K #:tune-evaluations 60 (docs/tuning-constants.md),
+;;; so that kills land in the tunes between generations too.
 ;;; --pace MS sleeps MS milliseconds in each generation's #:on-generation hook, so that a kill
 ;;; timed from a checkpoint's appearance lands while the run goes on, however fast the machine
 ;;; (tools/mpi-test); it changes nothing in the results.
@@ -17,7 +20,8 @@
 (define options
   (getopt-long (command-line)
                '((dir (value #t) (required? #t)) (pop (value #t)) (generations (value #t))
-                 (max-steps (value #t)) (seed (value #t)) (threads (value #t)) (pace (value #t)))))
+                 (max-steps (value #t)) (seed (value #t)) (threads (value #t)) (pace (value #t))
+                 (tune-every (value #t)))))
 
 (define (number-option name default)
   "The numeric command-line option NAME, or DEFAULT when it is absent."
@@ -50,6 +54,7 @@
                   #:threads (number-option 'threads 0)
                   #:checkpoint checkpoints
                   #:on-generation (and (> pace-ms 0) pace)
+                  #:tune-every (number-option 'tune-every #f) #:tune-evaluations 60
                   #:out out))
         (begin
           (format #t "kill-run: resume from ~a~%" (basename (car existing)))
