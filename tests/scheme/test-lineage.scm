@@ -104,8 +104,8 @@
       (let ((file (temp-file "lineage.svg")))
         (test-equal file (plot-lineage best file #:checkpoint dir))
         (let ((svg (call-with-input-file file get-string-all)))
-          (test-equal "one dot per ancestor, and the legend's six"
-            (+ (length full) 6) (length (filter (lambda (l) (string-prefix? "<circle" l)) (string-split svg #\newline))))))
+          (test-equal "one dot per ancestor, and the legend's seven"
+            (+ (length full) 7) (length (filter (lambda (l) (string-prefix? "<circle" l)) (string-split svg #\newline))))))
       (test-assert (string-prefix? "<svg" (call-with-input-file (plot-lineage best (temp-file "main.svg")) get-string-all))))))
 
 (test-group "resume keeps the lineage"
