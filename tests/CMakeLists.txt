@@ -26,7 +26,7 @@ endif()
 
 # opt: CMA-ES (test-opt), and its comparison with Debian's python3-cmaes on the sphere and
 # Rosenbrock (tests/opt/compare-cmaes.py, through test-cmaes-driver; docs/tuning-constants.md,
-# "Checked against python3-cmaes"). About 40 s.
+# "Checked against python3-cmaes"). About a minute on a loaded machine.
 file(GLOB EVO_TEST_OPT CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/opt/test_*.cpp)
 add_executable(test-opt ${EVO_TEST_OPT})
 target_link_libraries(test-opt PRIVATE evo_opt evo_interp evo_test_main)
@@ -34,9 +34,10 @@ catch_discover_tests(test-opt DISCOVERY_MODE PRE_TEST TEST_PREFIX "opt: ")
 add_executable(test-cmaes-driver opt/cmaes_driver.cpp)
 target_link_libraries(test-cmaes-driver PRIVATE evo_opt evo_interp)
 # Debian's python3, whose dist-packages hold python3-cmaes (a python3 earlier on PATH, such as
-# a pyenv shim, would not see it).
+# a pyenv shim, would not see it). Not under the sanitizers: the comparison is statistics on
+# the same C++ that test-opt runs there, and its minute is mostly the Python side's.
 find_program(EVO_DEBIAN_PYTHON3 python3 PATHS /usr/bin NO_DEFAULT_PATH)
-if(EVO_DEBIAN_PYTHON3)
+if(EVO_DEBIAN_PYTHON3 AND NOT EVO_SANITIZE)
   add_test(NAME "opt: CMA-ES agrees with python3-cmaes on the sphere and Rosenbrock, dimensions 2 to 10"
            COMMAND ${EVO_DEBIAN_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/opt/compare-cmaes.py $<TARGET_FILE:test-cmaes-driver>)
   set_tests_properties("opt: CMA-ES agrees with python3-cmaes on the sphere and Rosenbrock, dimensions 2 to 10"
