@@ -95,14 +95,15 @@ form for anything but (evomotion-run 1) followed by (KEY VALUE) forms."
   "The history that stats.tsv FILE (write-stats) records, oldest first: one alist per row with
 the columns as keys (generation best mean median mean-size distinct invalid phase best-size
 best-introns limit oversized, then distance body-lengths steps for simulation tasks), the style-point
-columns after them collected under 'terms, and a live run's edits column under 'edits. Raises
+columns after them collected under 'terms, a live run's edits column under 'edits, and the
+tune column of evolve #:tune-every under 'tune. Raises
 an evomotion-parse-error naming the line and column of a bad header or value."
   (let* ((text (call-with-input-file file get-string-all #:encoding "UTF-8"))
          (lines (filter (lambda (l) (not (string-null? l))) (string-split text #\newline))))
     (when (null? lines) (parse-fail "read-stats" file 1 1 "empty; expected a header line"))
     (let* ((header (map string->symbol (string-split (car lines) #\tab)))
            (known '(generation best mean median mean-size distinct invalid phase best-size best-introns limit
-                    oversized distance body-lengths steps edits))
+                    oversized distance body-lengths steps edits tune))
            (terms (filter (lambda (c) (not (memq c known))) header)))
       (unless (and (pair? header) (eq? (car header) 'generation))
         (parse-fail "read-stats" file 1 1 "expected a header starting with generation"))
@@ -119,7 +120,7 @@ an evomotion-parse-error naming the line and column of a bad header or value."
                             (let ((v (catch #t (lambda () (with-input-from-string (car fs) read))
                                        (lambda _ (parse-fail "read-stats" file n col "unreadable value ~s" (car fs))))))
                               (unless (or (number? v) (symbol? v)
-                                          (and (list? v) (eq? (list-ref header (- (length header) (length fs))) 'edits)))
+                                          (and (list? v) (memq (list-ref header (- (length header) (length fs))) '(edits tune))))
                                 (parse-fail "read-stats" file n col "expected a number, not ~s" (car fs)))
                               (fields-loop (cdr fs) (+ col 1 (string-length (car fs))) (cons v out))))))
                      (row (map cons header columns)))

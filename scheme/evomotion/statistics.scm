@@ -106,17 +106,22 @@ best controller's nodes that genome-simplify removes), limit (the size or depth 
 generation was bred under), oversized (its children whose oversized genomes the oversize
 policy repaired: under 'koza-child each is a copy of a parent; 0 for generation 0); for simulation tasks distance (the best's displacement along +Z
 in metres), body-lengths (that over the root body's height) and steps (the best's run
-length); then one column per style-point term of the best individual (its raw penalty).
+length); then one column per style-point term of the best individual (its raw penalty); then,
+when any generation has them, edits (a live run's) and tune (the constant tuning of evolve
+#:tune-every whose controller joined that generation: ((from . F) (to . F) ...), or ()).
 read-stats (evomotion report) reads it back."
   (require-argument "history->tsv" (and (list? history) (every history-entry? history))
                     "the history must be a list of history entries (result-history)" history)
   (let* ((term-names (if (null? history) '() (map car (assq-ref (car history) 'terms))))
          (edits? (any (lambda (entry) (assq 'edits entry)) history)) ; runs edited live (evomotion edits)
+         (tune? (any (lambda (entry) (assq 'tune entry)) history))   ; evolve #:tune-every
          (columns (append base-columns
                           (filter (lambda (c) (and (pair? history) (assq c (car history)))) run-columns))))
     (call-with-output-string
       (lambda (port)
-        (display (string-join (map symbol->string (append columns term-names (if edits? '(edits) '()))) "\t") port)
+        (display (string-join (map symbol->string (append columns term-names (if edits? '(edits) '()) (if tune? '(tune) '())))
+                              "\t")
+                 port)
         (newline port)
         (for-each
          (lambda (entry)
@@ -124,7 +129,8 @@ read-stats (evomotion report) reads it back."
                      (map (lambda (v) (call-with-output-string (lambda (p) (write v p))))
                           (append (map (lambda (c) (assq-ref entry c)) columns)
                                   (map (lambda (t) (or (assq-ref (assq-ref entry 'terms) t) 0)) term-names)
-                                  (if edits? (list (or (assq-ref entry 'edits) '())) '())))
+                                  (if edits? (list (or (assq-ref entry 'edits) '())) '())
+                                  (if tune? (list (or (assq-ref entry 'tune) '())) '())))
                      "\t")
                     port)
            (newline port))

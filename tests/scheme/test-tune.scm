@@ -235,7 +235,12 @@
       (test-assert "the generation's best is at least the tuned one (slot 0)" (>= (assq-ref (list-ref history 2) 'best) (assq-ref t 'to))))
     (test-assert "the settings record it" (equal? '(2 40) (list (assq-ref (result-settings straight) 'tune-every)
                                                                   (assq-ref (result-settings straight) 'tune-evaluations))))
-    (test-assert "threads 1 and 2 give the same run" (same-result? straight (evolve-tuned #:threads 2))))
+    (test-assert "threads 1 and 2 give the same run" (same-result? straight (evolve-tuned #:threads 2)))
+    (let ((file (temp-file "stats.tsv")))
+      (write-stats history file)
+      (test-equal "stats.tsv has a tune column, which read-stats reads back"
+        (map (lambda (e) (or (assq-ref e 'tune) '())) history)
+        (map (lambda (row) (assq-ref row 'tune)) (read-stats file)))))
   (let ((plain (car (car (quiet (lambda () (evolve task #:pop 20 #:generations 6 #:seed 4 #:threads 1)))))))
     (test-assert "without #:tune-every the run has no tune and other settings"
       (and (not (any (lambda (e) (assq 'tune e)) (result-history plain)))
