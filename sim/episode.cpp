@@ -278,7 +278,6 @@ void Episode::simbicon_torques() {
   const int st = stance_ < 0 ? 0 : 1, sw = 1 - st;
   dBodyID root = bodies_[static_cast<size_t>(cd_.root)].get();
   dBodyID thigh_sw = bodies_[static_cast<size_t>(legs_.thigh[sw])].get();
-  dBodyID thigh_st = bodies_[static_cast<size_t>(legs_.thigh[st])].get();
   const Vec3 torso = lean_torque(dBodyGetRotation(root), dBodyGetAngularVel(root),
                                  world_target(outputs_[static_cast<size_t>(legs_.pitch_dof[st])]),
                                  world_target(outputs_[static_cast<size_t>(legs_.roll_dof[st])]), ed_.simbicon_torso_kp,

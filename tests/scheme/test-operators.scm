@@ -27,8 +27,9 @@
     (test-assert (member '(angle y left-elbow) in))
     (test-assert (member '(angle z right-shoulder) in))
     (test-assert (not (member '(angle z left-elbow) in))))
-  ;; stand-task's creature, the Sims creature with the balance sensors, registers itself.
-  (test-equal '(sims sims+balance) (known-creatures))
+  ;; stand-task's creature, the Sims creature with the balance sensors, registers itself, and so
+  ;; does humanoid-walk-task's, DeepMimic's humanoid.
+  (test-equal '(humanoid3d sims sims+balance) (known-creatures))
   (test-equal 'evomotion-usage-error (car (condition-of (lambda () (creature-inputs 'octopus))))))
 
 (test-group "unknown operator names"
