@@ -1,16 +1,18 @@
 ;;; examples/gallery/simbicon.scm: SIMBICON (Yin, Loken and van de Panne 2007) written as an
 ;;; evomotion controller for DeepMimic's humanoid, and the search that tuned its gains.
 ;;;
-;;;   evomotion examples/gallery/simbicon.scm --write FILE [--params table1|tuned]
-;;;       writes the controller of a parameter set as a .gp file that replays by itself
-;;;       (its task, humanoid-walk-task, and fitness in its metadata);
+;;;   evomotion examples/gallery/simbicon.scm --write FILE [--params table1|tuned | --values "V ..."]
+;;;       writes the controller of a parameter set (or of the 20 values of a --search line, in
+;;;       parameter-names' order) as a .gp file that replays by itself (its task,
+;;;       humanoid-walk-task, and fitness in its metadata);
 ;;;   evomotion examples/gallery/simbicon.scm --check FILE
 ;;;       replays FILE without and with pushes (100 N for 0.2 s every 2 s) and prints what
 ;;;       humanoid-walk-summary reads from each run;
-;;;   evomotion examples/gallery/simbicon.scm --search ITERATIONS [--from table1|tuned]
-;;;       [--seed S] [--threads N] [--sigma S]
+;;;   evomotion examples/gallery/simbicon.scm --search ITERATIONS [--from table1|tuned |
+;;;       --values "V ..."] [--seed S] [--threads N] [--sigma S] [--push-seeds "1 ..."]
 ;;;       a (1+8) evolution strategy over the 20 parameters below, each candidate scored by
-;;;       the worse of its walk without and with pushes; prints one line per iteration.
+;;;       the worst of its walk without pushes and with the pushes of each push seed (default
+;;;       1); prints one line per iteration.
 ;;;
 ;;; The controller is SIMBICON's state machine in the genome language (docs/humanoid.md): each
 ;;; leg's genomes switch on (stance) (the right leg swings while (stance) < 0) and on the
@@ -33,17 +35,19 @@
 ;; hip angles in the paper's sign, flexion positive), with the coronal terms, heading gains
 ;; and kst, which the paper has no entry for, at neutral values.
 (define table1
-  '((dT . 0.3) (cd . 0.0) (cv . 0.2) (tor . 0.0)
+  '((dT . 0.3) (cd . 0.0) (cv . 0.2) (cd1 . 2.2) (cv1 . 0.0) (tor . 0.0)
     (swh0 . 0.4) (swk0 . -1.1) (swa0 . 0.2) (stk0 . -0.05) (sta0 . 0.2)
     (swh1 . -0.7) (swk1 . -0.05) (swa1 . 0.2) (stk1 . -0.1) (sta1 . 0.2)
     (cdl . 0.0) (cvl . 0.2) (hipl . 0.0) (kx . 0.0) (kyaw . 1.0) (kst . 1.0)))
 
 ;; The parameters the search of docs/humanoid.md ended on.
+;; The parameters the search of docs/humanoid.md ended on (examples/gallery/simbicon.gp):
+;; docs/data/humanoid/search-1.log, iteration 25, as printed (three decimals).
 (define tuned
-  '((dT . 0.165) (cd . 0.395) (cv . 0.076) (tor . -0.101)
-    (swh0 . 0.44) (swk0 . -0.9) (swa0 . 0.114) (stk0 . 0.131) (sta0 . 0.049)
-    (swh1 . 0.076) (swk1 . -0.033) (swa1 . 0.16) (stk1 . 0.192) (sta1 . 0.209)
-    (cdl . -0.289) (cvl . 0.3) (hipl . -0.041) (kx . 0.075) (kyaw . 0.992) (kst . 0.877)))
+  '((dT . 0.149) (cd . 0.478) (cv . 0.096) (tor . 0.040)
+    (swh0 . 0.431) (swk0 . -1.077) (swa0 . 0.272) (stk0 . 0.020) (sta0 . 0.051)
+    (swh1 . 0.090) (swk1 . -0.015) (swa1 . 0.340) (stk1 . 0.131) (sta1 . 0.238)
+    (cdl . -0.273) (cvl . 0.426) (hipl . -0.064) (kx . 0.198) (kyaw . 1.034) (kst . 0.702)))
 
 (define (parameter-set name)
   (case name ((table1) table1) ((tuned) tuned)
@@ -65,9 +69,13 @@
     (cond
      ((not joint) "0")
      ((string=? joint "hip-x")
-      (side (format #f "(- 0 (+ ~a (+ (* ~a (com-stance z)) (* ~a (com-stance-vel z)))))"
-                    (phase 'swh0 'swh1) (v 'cd) (v 'cv))
-            (v 'tor)))
+      (let* ((fb (lambda (cd cv) (format #f "(+ (* ~a (com-stance z)) (* ~a (com-stance-vel z)))" (v cd) (v cv))))
+             ;; cd1 and cv1, when given, are state 1's feedback gains (Table 1 has one pair a state)
+             (feedback (if (assq 'cd1 p)
+                           (format #f "(iflz (- (state-time) ~a) ~a ~a)" (v 'dT) (fb 'cd 'cv) (fb 'cd1 'cv1))
+                           (fb 'cd 'cv))))
+        (side (format #f "(- 0 (+ ~a ~a))" (phase 'swh0 'swh1) feedback)
+              (v 'tor))))
      ((string=? joint "hip-z")
       (side (format #f "(+ ~a (- 0 (+ (* ~a (com-stance x)) (* ~a (com-stance-vel x)))))"
                     (num (if right (assq-ref p 'hipl) (- (assq-ref p 'hipl)))) (v 'cdl) (v 'cvl))
@@ -94,7 +102,7 @@
 
 ;;; The search: (1+8)-ES with a 1/5th-style step size rule (x1.3 on success, x0.85 otherwise),
 ;;; each candidate the parent plus N(0, sigma^2) per parameter (dT's at 0.3 sigma, dT kept in
-;;; [0.1, 0.6]). Score: the worse of the unpushed and the pushed walk, each
+;;; [0.1, 0.6]). Score: the worst of the unpushed walk and the pushed ones, each
 ;;; min(forward, 16) + 3 seconds - 2 max(0, drift - 0.3) - 5 max(0, heading - 11.5 deg)
 ;;; + 10 if completed + 0.2 min(touchdowns, 40).
 (define (walk-score run)
@@ -110,7 +118,7 @@
   (let ((ev (%make-evaluator (task-def task) threads)))
     (vector->list (%evaluate ev (list->vector controllers) #f (lambda (start end records) #t)))))
 
-(define (search from iterations seed threads sigma0)
+(define (search from iterations seed threads sigma0 push-seeds)
   (define rng (seed->random-state seed))
   (define (candidate parent sigma)
     (map (lambda (kv)
@@ -119,9 +127,10 @@
          parent))
   (define (scores params)
     (let* ((cs (map (lambda (p) (simbicon-controller humanoid-walk-task p)) params))
-           (a (evaluate-all humanoid-walk-task cs threads))
-           (b (evaluate-all pushed-task cs threads)))
-      (map (lambda (x y) (min (walk-score x) (walk-score y))) a b)))
+           (runs (map (lambda (t) (evaluate-all t cs threads))
+                      (cons humanoid-walk-task
+                            (map (lambda (ps) (task-with pushed-task #:push-seed ps)) push-seeds)))))
+      (apply map (lambda rs (apply min (map walk-score rs))) runs)))
   (let loop ((it 0) (best from) (best-score (car (scores (list from)))) (sigma sigma0))
     (format #t "iteration ~a sigma ~,3f score ~,2f |~{ ~,3f~}~%" it sigma best-score (map cdr best))
     (force-output)
@@ -141,8 +150,12 @@
   (cond
    ((member "--write" args)
     (let* ((file (option args "--write" #f))
-           (pset (string->symbol (option args "--params" "tuned")))
-           (p (parameter-set pset))
+           (values-text (option args "--values" #f))
+           (pset (if values-text 'values (string->symbol (option args "--params" "tuned"))))
+           (p (if values-text
+                  ;; the 20 numbers of a search line, in parameter-names' order
+                  (map cons parameter-names (map string->number (string-tokenize values-text)))
+                  (parameter-set pset)))
            (c (simbicon-controller humanoid-walk-task p))
            (run (simulate c humanoid-walk-task)))
       (write-controller c file
@@ -157,12 +170,16 @@
       (display (summary-line "no pushes" (simulate c humanoid-walk-task))) (newline)
       (display (summary-line "100 N pushes" (simulate c pushed-task))) (newline)))
    ((member "--search" args)
-    (let ((best (search (parameter-set (string->symbol (option args "--from" "table1")))
+    (let ((best (search (let ((v (option args "--values" #f)))
+                          (if v
+                              (map cons parameter-names (map string->number (string-tokenize v)))
+                              (parameter-set (string->symbol (option args "--from" "table1")))))
                         (string->number (option args "--search" "10"))
                         (string->number (option args "--seed" "1"))
                         (string->number (option args "--threads" "2"))
-                        (string->number (option args "--sigma" "0.15")))))
+                        (string->number (option args "--sigma" "0.15"))
+                        (map string->number (string-tokenize (option args "--push-seeds" "1"))))))
       (format #t "best: ~s~%" best)))
-   (else (display "usage: simbicon.scm --write FILE [--params table1|tuned] | --check FILE | --search N [--from P] [--seed S] [--threads N] [--sigma S]\n"))))
+   (else (display "usage: simbicon.scm --write FILE [--params table1|tuned | --values \"V ...\"] | --check FILE | --search N [--from P | --values \"V ...\"] [--seed S] [--threads N] [--sigma S] [--push-seeds \"S ...\"]\n"))))
 
 (main (command-line))

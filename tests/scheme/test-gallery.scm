@@ -95,4 +95,14 @@
     (test-equal "its fitness metadata is the replay's score at generation 59 of 60"
       (meta-of c 'fitness) (fitness-at humanoid-track-task run 59 60))))
 
+(test-group "SIMBICON on DeepMimic's humanoid (humanoid-walk-task, written by hand, gains searched)"
+  ;; test-humanoid.scm checks the walking targets, unpushed and pushed; here the replay.
+  (let* ((c (read-controller (gallery-file "simbicon.gp")))
+         (run (check-replay "simbicon.gp" humanoid-walk-task 654475917618672259 18.915717129725454)))
+    (test-eq 'completed (run-exit-reason run))
+    (test-equal "its fitness metadata is the replay's score" (meta-of c 'fitness)
+      (humanoid-walk-fitness run 1.0))
+    (test-equal "replay gives the same fitness" (meta-of c 'fitness)
+      (call-with-values (lambda () (replay (gallery-file "simbicon.gp"))) (lambda (f r) f)))))
+
 (test-exit "gallery")

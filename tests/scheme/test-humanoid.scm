@@ -1,0 +1,71 @@
+;;; The walking humanoid (docs/humanoid.md): DeepMimic's figure as (deepmimic-humanoid) builds
+;;; it, humanoid-walk-task's settings, the reader's errors through deepmimic->creature, and
+;;; SIMBICON written in the genome language (examples/gallery/simbicon.gp) walking on it: 20 s
+;;; without a fall, at least 10 m forward, at least 30 touchdowns, at most 1 m of drift and 15
+;;; degrees of heading, and surviving 100 N pushes for 0.2 s every 2 s.
+(use-modules (srfi srfi-64) (srfi srfi-1) (evomotion) (harness))
+
+(test-begin "humanoid")
+
+(define gallery
+  ;; tests/data -> the source tree's examples/gallery
+  (string-append (dirname (dirname (or (getenv "EVO_TEST_DATA") "tests/data"))) "/examples/gallery"))
+
+(test-group "DeepMimic's humanoid"
+  (let ((h (deepmimic-humanoid)))
+    (test-eq 'humanoid3d (creature-name h))
+    (test-equal 15 (length (creature-bodies h)))
+    (test-equal "28 DOFs: 8 ball joints of 3, 4 hinges" 28 (length (creature-dofs h)))
+    (test-assert "45 kg" (< (abs (- (creature-mass h) 45.0)) 1e-9))
+    (test-assert "1.62 m tall" (< 1.6 (creature-height h) 1.64))
+    (test-equal '(right_ankle left_ankle) (creature-feet h))
+    (test-assert "the hips are ball joints: yaw, pitch and roll"
+      (every (lambda (d) (member d (creature-dofs h))) '(right_hip-x right_hip-y right_hip-z left_hip-x left_hip-y left_hip-z)))
+    (test-assert "the gait sensors are inputs"
+      (every (lambda (in) (member in (creature-inputs h)))
+             '((stance) (state-time) (com-stance x) (com-stance z) (com-stance-vel x) (com-stance-vel z)
+               (pitch root) (roll root) (yaw root) (pitch right_hip) (roll left_hip))))))
+
+(test-group "humanoid-walk-task"
+  (let ((s (task-settings humanoid-walk-task)))
+    (test-equal 10000 (assq-ref s 'max-steps))
+    (test-equal 0.002 (assq-ref s 'step))
+    (test-eq 'coulomb (assq-ref s 'friction-model))
+    (test-equal 1.0 (assq-ref s 'friction))
+    (test-eq 'simbicon (assq-ref s 'control))
+    (test-eq 'humanoid3d (task-creature-name humanoid-walk-task))))
+
+(test-group "deepmimic->creature's errors"
+  (let ((c (condition-of (lambda () (deepmimic->creature "/nonexistent/humanoid.txt")))))
+    (test-eq 'evomotion-error (car c))
+    (test-equal "deepmimic->creature" (cadr c)))
+  (let ((file (temp-file "bad-character.txt")))
+    (call-with-output-file file
+      (lambda (p) (display "{\"Skeleton\": {\"Joints\": [\n  {\"ID\": 0, \"Name\": \"root\", }\n]}}\n" p)))
+    (let ((c (condition-of (lambda () (deepmimic->creature file)))))
+      (test-eq 'evomotion-parse-error (car c))
+      (test-equal "deepmimic->creature" (cadr c))
+      (test-equal "the file, line and column of the brace after the stray comma" (list file 2 29)
+        (list-head (list-ref c 4) 3)))))
+
+(define simbicon (read-controller (string-append gallery "/simbicon.gp")))
+(define pushed (task-with humanoid-walk-task #:pushes '(100.0 2.0 0.2)))
+
+(define (check-walk label run)
+  (let ((s (humanoid-walk-summary run)))
+    (test-eq (string-append label ": 20 s without a fall") 'completed (run-exit-reason run))
+    (test-assert (string-append label ": at least 10 m forward") (>= (assq-ref s 'forward) 10.0))
+    (test-assert (string-append label ": at least 30 touchdowns") (>= (assq-ref s 'touchdowns) 30))
+    (test-assert (string-append label ": at most 1 m of sideways drift") (<= (assq-ref s 'drift) 1.0))
+    (test-assert (string-append label ": heading within 15 degrees") (<= (assq-ref s 'max-heading) 15.0))))
+
+(test-group "SIMBICON walks (examples/gallery/simbicon.gp)"
+  (let ((run (simulate simbicon humanoid-walk-task)))
+    (check-walk "unpushed" run)
+    (test-equal "its fitness metadata is the replay's" (assq-ref (controller-meta simbicon) 'fitness)
+      (humanoid-walk-fitness run 1.0))))
+
+(test-group "SIMBICON walks under 100 N pushes every 2 s"
+  (check-walk "pushed" (simulate simbicon pushed)))
+
+(test-exit "humanoid")
