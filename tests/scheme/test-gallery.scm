@@ -105,4 +105,14 @@
     (test-equal "replay gives the same fitness" (meta-of c 'fitness)
       (call-with-values (lambda () (replay (gallery-file "simbicon.gp"))) (lambda (f r) f)))))
 
+(test-group "SIMBICON evolved under pushes (humanoid-walk-task with pushes, seed 1, 50 x 10)"
+  (let* ((c (read-controller (gallery-file "simbicon-evolved.gp")))
+         (task (controller-task c))
+         (run (simulate c task)))
+    (test-equal "simbicon-evolved.gp: trajectory hash" 14036113312411927478 (run-trajectory-hash run))
+    (test-eq "it walks the 20 s under the pushes" 'completed (run-exit-reason run))
+    (test-assert "further than the SIMBICON it was seeded with (19.19 m)"
+      (> (vector-ref (run-final-position run) 2) 24.0))
+    (test-equal "its fitness metadata is the replay's score" (meta-of c 'fitness) (humanoid-walk-fitness run 1.0))))
+
 (test-exit "gallery")
