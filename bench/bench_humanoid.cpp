@@ -2,7 +2,12 @@
 // solver choice costs in accuracy (docs/sim.md, "Solver choice").
 //
 //   bench-humanoid [BVH [LIMITS]] [--steps N] [--rounds N] [--quick ITER:W:CFM:NONFOOT]...
-//                  [--push-fractions F,F...]
+//                  [--push-fractions F,F...] [--deepmimic CHARACTER [--gains CONTROLLER]]
+//
+// --deepmimic measures a DeepMimic character file's figure instead of the BVH one (its ball
+// joints, PD motors and explicit masses; --gains its controller file's PD gains, as
+// (deepmimic-humanoid) builds data/deepmimic/humanoid3d.txt with humanoid3d_ctrl.txt), in
+// humanoid-walk-task's world: 2 ms steps and Coulomb friction 1.
 //
 // BVH defaults to ../shared/data/mocapbank-walk.bvh and LIMITS to
 // tests/data/mocapbank-walk.limits (run it from the repository root). For each solver
@@ -74,6 +79,10 @@ TaskDef stand_task(const CreatureDef& c, const Config& k) {
   TaskDef t = walk_task();
   t.creature = c;
   t.world.mu = 1.0;
+  if (c.motor == Motor::PD) {  // a DeepMimic figure: humanoid-walk-task's world (2 ms, Coulomb friction)
+    t.world.step = 0.002;
+    t.world.friction = WorldDef::Friction::Coulomb;
+  }
   t.world.solver = k.solver;
   t.world.quickstep_iterations = k.iterations;
   t.world.nonfoot_contacts_per_pair = k.nonfoot;
@@ -90,6 +99,8 @@ TaskDef stand_task(const CreatureDef& c, const Config& k) {
 
 int main(int argc, char** argv) {
   std::string bvh = "../shared/data/mocapbank-walk.bvh", limits = "tests/data/mocapbank-walk.limits";
+  const char* deepmimic = nullptr;  // --deepmimic CHARACTER
+  const char* gains = nullptr;      // --gains CONTROLLER
   int steps = 2500, rounds = 3, positional = 0;
   std::vector<Config> quick;
   std::vector<double> push_fractions = {0.25, 0.4};
@@ -132,6 +143,8 @@ int main(int argc, char** argv) {
       quick.push_back(k);
     }
     else if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc) rounds = std::atoi(argv[++i]);
+    else if (!std::strcmp(argv[i], "--deepmimic") && i + 1 < argc) deepmimic = argv[++i];
+    else if (!std::strcmp(argv[i], "--gains") && i + 1 < argc) gains = argv[++i];
     else if (argv[i][0] != '-' && positional == 0) bvh = argv[i], ++positional;
     else if (argv[i][0] != '-' && positional == 1) limits = argv[i], ++positional;
     else {
@@ -146,7 +159,17 @@ int main(int argc, char** argv) {
   }
   CreatureDef human;
   try {
-    human = bvh_to_creature_file(bvh, limits);
+    if (deepmimic) {
+      DeepMimicOptions o;
+      if (gains) o.gains = read_deepmimic_gains_file(gains);
+      human = read_deepmimic_character_file(deepmimic, o);
+    } else {
+      if (gains) {
+        std::fprintf(stderr, "bench-humanoid: --gains needs --deepmimic\n");
+        return 2;
+      }
+      human = bvh_to_creature_file(bvh, limits);
+    }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench-humanoid: %s\n", e.what());
     return 2;
@@ -181,7 +204,7 @@ int main(int argc, char** argv) {
   };
   const std::vector<Config>& configs = quick.empty() ? defaults : quick;
   double mass = 0;
-  for (const BodyDef& b : human.bodies) mass += b.density * b.size.x * b.size.y * b.size.z;
+  for (const BodyDef& b : human.bodies) mass += b.mass > 0 ? b.mass : b.density * b.size.x * b.size.y * b.size.z;
   for (const Config& k : configs) {
     TaskDef t = stand_task(human, k);
     t.episode.max_steps = steps;
