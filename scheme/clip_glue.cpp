@@ -16,7 +16,20 @@
 namespace evo::guile {
 namespace {
 
-/// (%creature-with-clip CR FILE START?): CR with the BVH clip FILE as its reference clip (the
+/// A DeepMimic motion file is JSON: its first character other than white space is "{"; a BVH
+/// file starts with HIERARCHY.
+bool is_deepmimic_motion(const std::string& text) {
+  const size_t at = text.find_first_not_of(" \t\r\n");
+  return at != std::string::npos && text[at] == '{';
+}
+
+/// (%clip-format FILE): 'deepmimic for a DeepMimic motion file, else 'bvh.
+SCM prim_clip_format(SCM file) {
+  require(scm_is_string(file), file, 1, "track-task", "string");
+  return guarded("track-task", [&] { return make_symbol(is_deepmimic_motion(read_file(to_string(file))) ? "deepmimic" : "bvh"); });
+}
+
+/// (%creature-with-clip CR FILE START?): CR with the BVH clip or DeepMimic motion FILE as its reference clip (the
 /// "phase" and "(ref L J)" sensors), named CR's name + "+" + the file's stem and registered;
 /// its episodes start in the clip's first frame if START? is true, else in the initial pose.
 SCM prim_creature_with_clip(SCM c, SCM file, SCM start) {
@@ -28,11 +41,15 @@ SCM prim_creature_with_clip(SCM c, SCM file, SCM start) {
   return guarded(subr, [&] {
     sim::CreatureDef def = creature_of(c).def;
     const std::string path = to_string(file);
-    const sim::BvhSkeleton clip = sim::read_bvh_file(path);
     std::string stem = std::filesystem::path(path).stem().string();
     for (char& ch : stem)
       if (ch == ' ' || ch == '\t' || ch == '(' || ch == ')' || ch == ';' || ch == '"') ch = '_';
-    def.reference = sim::reference_clip(def, clip, stem);
+    const std::string text = read_file(path);
+    if (is_deepmimic_motion(text)) {
+      def.reference = sim::read_deepmimic_motion(text, def, path, stem);
+    } else {
+      def.reference = sim::reference_clip(def, sim::read_bvh(text, path), stem);
+    }
     if (!from_clip) {
       def.reference.start_position.clear();
       def.reference.start_orientation.clear();
@@ -121,6 +138,7 @@ SCM prim_creature_clip_grounded(SCM c) {
 
 void init_clip_glue() {
   define_primitive("%creature-with-clip", prim_creature_with_clip);
+  define_primitive("%clip-format", prim_clip_format);
   define_primitive("%creature-clip-seconds", prim_creature_clip_seconds);
   define_primitive("%creature-clip-grounded", prim_creature_clip_grounded);
   define_primitive("%creature-clip-outside-stops", prim_creature_clip_outside_stops);

@@ -43,6 +43,23 @@ SCM prim_export_gltf(SCM c, SCM def, SCM file, SCM fps) {
   });
 }
 
+/// (%export-clip-gltf DEF FILE FPS): DEF's reference clip played as it is (sim::play_clip) and
+/// written to FILE (.glb or .gltf) as %export-gltf writes a run; returns the record.
+SCM prim_export_clip_gltf(SCM def, SCM file, SCM fps) {
+  require(is_task_def(def), def, 1, "export-gltf", "task definition");
+  require(scm_is_string(file), file, 2, "export-gltf", "file name ending in .glb or .gltf");
+  require(is_fps(fps), fps, 3, "export-gltf", "frame rate in [1, 1000]");
+  return guarded("export-gltf", [&] {
+    const sim::TaskDef& task = task_def_of(def).def;
+    const std::string path = to_string(file);
+    gltf::GltfWriteOptions o;
+    o.fps = to_double(fps);
+    o.binary = gltf::gltf_binary_for_path(path, "export-gltf");
+    gltf::GltfWriter w(path, o);
+    return wrap_run(run_box(task, sim::play_clip(task, &w)));
+  });
+}
+
 /// (%gltf-base64 C DEF FPS): (BASE64 . RUN): the GLB of a replay of C, base64-encoded, and
 /// the run record. Nothing is written.
 SCM prim_gltf_base64(SCM c, SCM def, SCM fps) {
@@ -121,6 +138,7 @@ SCM prim_three_js_dir() {
 
 void init_gltf_glue() {
   define_primitive("%export-gltf", prim_export_gltf);
+  define_primitive("%export-clip-gltf", prim_export_clip_gltf);
   define_primitive("%gltf-base64", prim_gltf_base64);
   define_primitive("%base64-file", prim_base64_file);
   define_primitive("%series-svg", prim_series_svg);

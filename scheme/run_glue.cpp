@@ -290,6 +290,26 @@ SCM prim_export_bvh(SCM c, SCM def, SCM file, SCM stride, SCM fps) {
   });
 }
 
+/// (%export-clip-bvh DEF FILE STRIDE FPS): DEF's reference clip played as it is (sim::play_clip)
+/// and written to FILE as BVH, as %export-bvh writes a run; returns the record.
+SCM prim_export_clip_bvh(SCM def, SCM file, SCM stride, SCM fps) {
+  require(is_task_def(def), def, 1, "export-bvh", "task definition");
+  require(scm_is_string(file), file, 2, "export-bvh", "string");
+  require(is_int_in(stride, 1, 1000000), stride, 3, "export-bvh", "positive integer");
+  require(is_real(fps) && scm_to_double(fps) >= 0 && scm_to_double(fps) <= 10000, fps, 4, "export-bvh",
+          "frame rate in (0, 10000], or 0 for the stride");
+  require(scm_to_double(fps) == 0 || scm_to_int(stride) == 1, fps, 4, "export-bvh", "either #:fps or #:stride, not both");
+  return guarded("export-bvh", [&] {
+    const sim::TaskDef& task = task_def_of(def).def;
+    sim::BvhWriteOptions opt;
+    opt.stride = to_int(stride);
+    opt.fps = to_double(fps);
+    opt.step = task.world.step;
+    sim::BvhWriter w(to_string(file), opt);
+    return wrap_run(run_box(task, sim::play_clip(task, &w)));
+  });
+}
+
 /// (%make-evaluator DEF THREADS): THREADS 0 means one per core (or, under MPI, see docs/cluster.md).
 SCM prim_make_evaluator(SCM def, SCM threads) {
   require(is_task_def(def), def, 1, "make-evaluator", "task definition");
@@ -606,6 +626,7 @@ void init_run_glue() {
   define_primitive("%make-run-record", prim_make_run);
   define_primitive("%simulate", prim_simulate);
   define_primitive<1>("%export-bvh", prim_export_bvh);
+  define_primitive("%export-clip-bvh", prim_export_clip_bvh);
   define_primitive("%make-evaluator", prim_make_evaluator);
   define_primitive<1>("%evaluate", prim_evaluate);
   define_primitive("%evaluator-stats", prim_evaluator_stats);

@@ -509,14 +509,18 @@ const TaskSetting kTaskSettings[] = {
        return scm_list_3(scm_from_double(t.episode.gait_dwell), scm_from_double(t.episode.gait_timeout),
                          scm_from_utf8_symbol(t.episode.gait_first_stance < 0 ? "left" : "right"));
      }},
-    {"control", "joint or simbicon: how the genomes drive the figure (docs/sim.md, \"Control modes\")",
+    {"control", "joint, simbicon or residual: how the genomes drive the figure (docs/sim.md, \"Control modes\")",
      [](TaskDef& t, const std::string&, SCM v) {
+       using C = sim::EpisodeDef::Control;
        const std::string c = is_name(v) ? to_string(v) : "";
-       if (c != "joint" && c != "simbicon") throw UsageError("task setting control must be joint or simbicon");
-       t.episode.control = c == "joint" ? sim::EpisodeDef::Control::Joint : sim::EpisodeDef::Control::Simbicon;
+       if (c != "joint" && c != "simbicon" && c != "residual")
+         throw UsageError("task setting control must be joint, simbicon or residual");
+       t.episode.control = c == "joint" ? C::Joint : c == "simbicon" ? C::Simbicon : C::Residual;
      },
      [](const TaskDef& t) {
-       return scm_from_utf8_symbol(t.episode.control == sim::EpisodeDef::Control::Joint ? "joint" : "simbicon");
+       using C = sim::EpisodeDef::Control;
+       const C c = t.episode.control;
+       return scm_from_utf8_symbol(c == C::Joint ? "joint" : c == C::Simbicon ? "simbicon" : "residual");
      }},
     {"simbicon-torso-gains", "(KP KD): the SIMBICON mode's torso gains, N m/rad and N m s/rad (docs/sim.md, \"Control modes\")",
      [](TaskDef& t, const std::string& k, SCM v) {
@@ -699,6 +703,9 @@ SCM prim_task_with(SCM def, SCM settings) {
     if (t.episode.fallen_on && t.episode.fallen_contact_on && t.creature.feet.empty())
       throw UsageError("the fallen setting's contact clause needs a creature with feet; " + t.creature.name +
                        " has none (use a FRACTION alone)");
+    if (t.episode.control == sim::EpisodeDef::Control::Residual && t.creature.reference.frames == 0)
+      throw UsageError("the residual control mode needs a creature with a reference clip (a track-task's); " +
+                       t.creature.name + " has none");
     if (t.episode.off_clip_on && t.creature.reference.frames == 0)
       throw UsageError("the off-clip setting needs a creature with a reference clip (a track-task's); " +
                        t.creature.name + " has none");

@@ -40,6 +40,24 @@ std::vector<Channel> resolve_trace(const CreatureDef& c, const std::vector<std::
 /// dofs.size() angles per pose. Builds one ODE world (sim/episode.cpp).
 std::vector<double> posed_dof_angles(const CreatureDef& c, std::span<const Quat> orientations);
 
+/// The figure posed by joint angles: each body's centre and orientation (world, before the
+/// scene's offset) with the root body's centre at `root_centre`, turned by `root_turn` from its
+/// initial orientation, and DOF d at angles[d] (ODE's angle, what the sensors read). Each joint
+/// turns its child by minus each axis's angle about that axis (world, initial pose), axis 0
+/// outermost: a hinge R(a0, -t0), a universal joint R(a0, -t0) R(a1, -t1), a ball joint
+/// R(a0, -t0) R(a1, -t1) R(a2, -t2), the pose whose Euler angles ODE's motor reads back as
+/// (t0, t1, t2) (tests/sim/test_deepmimic_motion.cpp). Axes without a DOF stay at 0. `clamp`:
+/// each angle first taken inside its stops as the motors' targets are (target_angle). The
+/// orientations are unit up to rounding (not renormalised).
+void pose_bodies(const CreatureDef& c, Vec3 root_centre, const Quat& root_turn, const double* angles, bool clamp,
+                 std::vector<Vec3>& centre, std::vector<Quat>& orientation);
+
+/// Sets clip.start_position and start_orientation to the clip's pose at time t (angle(),
+/// root_at(), root_turn_at()) as the creature's joints can take it (clamped inside the stops),
+/// lifted so that its lowest box corner is as high as the initial pose's (docs/sim.md,
+/// "Reference clips"). `clip` is c's reference clip or one made for c.
+void start_at(const CreatureDef& c, ReferenceClip& clip, double t);
+
 /// The lowest Y of any corner of body `b`'s box with its centre at `centre` and turned to
 /// `orientation` (world); defined in sim/creature.cpp.
 double lowest_corner(const BodyDef& b, Vec3 centre, const Quat& orientation);

@@ -63,7 +63,9 @@ void validate(const EpisodeDef& e) {
   require(std::isfinite(e.gait_dwell) && e.gait_dwell >= 0 && e.gait_dwell <= 100, "gait_dwell must be in [0, 100] s");
   require(std::isfinite(e.gait_timeout) && e.gait_timeout > e.gait_dwell && e.gait_timeout <= 1000,
           "gait_timeout must be longer than gait_dwell and at most 1000 s");
-  require(e.control == EpisodeDef::Control::Joint || e.control == EpisodeDef::Control::Simbicon, "unknown control mode");
+  require(e.control == EpisodeDef::Control::Joint || e.control == EpisodeDef::Control::Simbicon ||
+              e.control == EpisodeDef::Control::Residual,
+          "unknown control mode");
   require(std::isfinite(e.simbicon_torso_kp) && e.simbicon_torso_kp >= 0 && e.simbicon_torso_kp <= 1e6,
           "simbicon_torso_kp must be in [0, 1e6]");
   require(std::isfinite(e.simbicon_torso_kd) && e.simbicon_torso_kd >= 0 && e.simbicon_torso_kd <= 1e6,

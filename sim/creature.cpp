@@ -157,10 +157,12 @@ void clip_position(const ReferenceClip& c, double t, int* f0, int* f1, double* w
   if (!(u >= 0)) u = u < 0 ? u + d : 0.0;
   const double x = u / c.frame_time;
   int f = static_cast<int>(x);
-  if (f >= c.frames) f = c.frames - 1;
+  // A wrapping cycle's last frame ends it (time d is frame frames - 1, the next cycle's 0).
+  const int last = c.wrap && c.frames > 1 ? c.frames - 2 : c.frames - 1;
+  if (f > last) f = last;
   *f0 = f;
   *f1 = f + 1 < c.frames ? f + 1 : 0;
-  *w = x - f;
+  *w = std::min(1.0, x - f);
 }
 
 }  // namespace
@@ -186,6 +188,17 @@ double ReferenceClip::angle(int dof, double t) const {
 
 Vec3 ReferenceClip::root_at(double t) const {
   if (frames <= 0) return {};
+  if (wrap && frames > 1) {
+    const double d = duration();
+    const double cycles = std::floor(t / d);
+    int f0, f1;
+    double w;
+    clip_position(*this, t, &f0, &f1, &w);
+    const Vec3 a = root[static_cast<size_t>(f0)], b = root[static_cast<size_t>(f1)];
+    const Vec3 step{root.back().x - root.front().x, root.back().y - root.front().y, root.back().z - root.front().z};
+    return {a.x + w * (b.x - a.x) + cycles * step.x, a.y + w * (b.y - a.y) + cycles * step.y,
+            a.z + w * (b.z - a.z) + cycles * step.z};
+  }
   const double x = std::max(0.0, t / frame_time);
   if (x >= frames - 1) return root.back();
   const int f = static_cast<int>(x);
@@ -201,6 +214,20 @@ Vec3 ReferenceClip::root_up_at(double t) const {
   clip_position(*this, t, &f0, &f1, &w);
   const Vec3 a = root_up[static_cast<size_t>(f0)], b = root_up[static_cast<size_t>(f1)];
   return {a.x + w * (b.x - a.x), a.y + w * (b.y - a.y), a.z + w * (b.z - a.z)};
+}
+
+Quat ReferenceClip::root_turn_at(double t) const {
+  if (frames <= 0 || root_turn.size() != static_cast<size_t>(frames)) return {};
+  int f0, f1;
+  double w;
+  clip_position(*this, t, &f0, &f1, &w);
+  const Quat a = root_turn[static_cast<size_t>(f0)];
+  if (w == 0.0) return a;
+  Quat b = root_turn[static_cast<size_t>(f1)];
+  if (a.w * b.w + a.x * b.x + a.y * b.y + a.z * b.z < 0) b = {-b.w, -b.x, -b.y, -b.z};  // the short way
+  const Quat q{a.w + w * (b.w - a.w), a.x + w * (b.x - a.x), a.y + w * (b.y - a.y), a.z + w * (b.z - a.z)};
+  const double n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+  return {q.w / n, q.x / n, q.y / n, q.z / n};
 }
 
 double CreatureDef::body_height() const { return bodies.at(static_cast<size_t>(root)).size.y; }
@@ -484,6 +511,13 @@ void validate(const CreatureDef& c) {
     for (const Vec3& u : r.root_up)
       require(within(u, 1.0 + 1e-6) && std::fabs(u.x * u.x + u.y * u.y + u.z * u.z - 1.0) < 1e-6,
               at + "root up axes must be unit vectors");
+    require(r.root_turn.empty() || r.root_turn.size() == static_cast<size_t>(r.frames),
+            at + "needs no root turns or one per frame");
+    for (const Quat& q : r.root_turn)
+      require(std::isfinite(q.w) && std::isfinite(q.x) && std::isfinite(q.y) && std::isfinite(q.z) &&
+                  std::fabs(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z - 1.0) < 1e-6,
+              at + "root turns must be unit quaternions");
+    require(!r.wrap || r.frames >= 2, at + "a wrapping clip needs at least two frames");
   }
   if (!r.start_position.empty() || !r.start_orientation.empty()) {
     const std::string at = "reference clip '" + r.name + "': ";

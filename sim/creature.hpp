@@ -200,20 +200,34 @@ struct ReferenceClip {
   /// and the horizontal constraint would read; the "(ref pitch ROOT)" and "(ref roll ROOT)"
   /// inputs read it.
   std::vector<Vec3> root_up;
+  /// Per frame: the root body's rotation from its initial orientation (world), as the clip
+  /// turns it; with `root` and `angles` it poses the whole figure (detail::pose_bodies). Empty
+  /// for a clip made before it was recorded (then starts and exports need the first frame).
+  std::vector<Quat> root_turn;
+  /// A cycle whose last frame is its first one cycle on (DeepMimic's "Loop": "wrap"): the clip
+  /// lasts (frames - 1) x frame_time, time goes on from frame 0 after the last frame, and
+  /// root_at carries the root forward by root.back() - root.front() each cycle (DeepMimic's
+  /// cKinCharacter::CalcCycleRootDelta). False: the clip lasts frames x frame_time, loops
+  /// from its last frame to its first, and root_at stops at the last frame.
+  bool wrap = false;
   /// Bodies other than feet that the clip itself puts on the floor (indices, ascending): a
   /// kneel's shin, a hand on the ground. The fallen constraint's contact clause lets them
   /// touch down (docs/sim.md, "Reference clips").
   std::vector<int> grounded;
   /// Whether body `b` is in `grounded`.
   bool is_grounded(int b) const;
-  /// The clip's length in seconds (frames x frame_time).
-  double duration() const { return frames * frame_time; }
+  /// The clip's length in seconds: frames x frame_time, or (frames - 1) x frame_time with `wrap`.
+  double duration() const { return (wrap && frames > 1 ? frames - 1 : frames) * frame_time; }
   /// Time t as a fraction of the clip, in [0, 1): the clip loops.
   double phase(double t) const;
   /// DOF `dof`'s angle at time t: linear between frames, looping after the last.
   double angle(int dof, double t) const;
-  /// The root's position at time t (linear between frames; clamped to the clip's last frame).
+  /// The root's position at time t (linear between frames; clamped to the clip's last frame,
+  /// or with `wrap` carried forward cycle after cycle).
   Vec3 root_at(double t) const;
+  /// The root body's rotation from its initial orientation at time t (normalised linear blend
+  /// between frames, looping as angle() does); the identity without root_turn.
+  Quat root_turn_at(double t) const;
   /// The root body's up axis at time t: linear between frames, looping as angle() does.
   Vec3 root_up_at(double t) const;
 };

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "sim/binding.hpp"
 #include "sim/json.hpp"
 #include "sim/sim.hpp"
 
@@ -276,6 +277,168 @@ CreatureDef read_deepmimic_character(std::string_view source, const std::string&
 CreatureDef read_deepmimic_character_file(const std::string& path, DeepMimicOptions options) {
   if (options.name == "deepmimic") options.name = std::filesystem::path(path).stem().string();
   return read_deepmimic_character(evo::read_file(path), path, options);
+}
+
+namespace {
+
+Quat qmul(const Quat& a, const Quat& b) {
+  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+}
+Vec3 add(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
+Vec3 sub(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+Vec3 rotate(const Quat& q, Vec3 v) {
+  const Vec3 u{q.x, q.y, q.z};
+  auto cross = [](Vec3 a, Vec3 b) { return Vec3{a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; };
+  const Vec3 c = cross(u, v);
+  const Vec3 t{2 * c.x, 2 * c.y, 2 * c.z};
+  const Vec3 d = cross(u, t);
+  return {v.x + q.w * t.x + d.x, v.y + q.w * t.y + d.y, v.z + q.w * t.z + d.z};
+}
+
+// Checks that `c` has the shape read_deepmimic_character gives: body 0 the root, joint k
+// between body k + 1 and its parent.
+void require_deepmimic_figure(const CreatureDef& c, const std::string& subr) {
+  auto fail = [&](const std::string& why) {
+    throw evo::UsageError(subr + ": creature '" + c.name + "' is not a DeepMimic figure (" + why + ")");
+  };
+  if (c.bodies.empty() || c.root != 0 || c.bodies[0].parent != -1) fail("body 0 must be the root");
+  if (c.joints.size() + 1 != c.bodies.size()) fail("it needs one joint per body but the root");
+  for (size_t k = 0; k < c.joints.size(); ++k) {
+    const JointDef& j = c.joints[k];
+    if (j.body2 != static_cast<int>(k) + 1 || j.body1 != c.bodies[k + 1].parent)
+      fail("joint '" + j.name + "' must join body " + std::to_string(k + 1) + " to its parent");
+    if (j.type == JointType::Universal) fail("joint '" + j.name + "' is universal");
+  }
+  for (const BodyDef& b : c.bodies)
+    if (b.orientation != Quat{}) fail("body '" + b.name + "' rests turned");
+}
+
+}  // namespace
+
+int deepmimic_frame_width(const CreatureDef& c) {
+  int w = 1 + 3 + 4;
+  for (const JointDef& j : c.joints) w += j.type == JointType::Ball ? 4 : j.type == JointType::Hinge ? 1 : 0;
+  return w;
+}
+
+ReferenceClip read_deepmimic_motion(std::string_view source, const CreatureDef& c, const std::string& file,
+                                    const std::string& name) {
+  require_deepmimic_figure(c, "read_deepmimic_motion");
+  validate(c);
+  const Json doc = detail::parse_json(source, file);
+  require_object(file, doc, "a DeepMimic motion file");
+  bool wrap = false;
+  if (const Json* loop = doc.find("Loop")) {
+    if (loop->type != Json::Type::String || (loop->string != "wrap" && loop->string != "none"))
+      fail_at(file, *loop, "\"Loop\" must be \"wrap\" or \"none\"");
+    wrap = loop->string == "wrap";
+  }
+  const Json& frames = array(file, doc, "Frames", "the motion file");
+  const size_t nf = frames.items.size();
+  if (nf == 0) fail_at(file, frames, "\"Frames\" must list at least one frame");
+  if (wrap && nf < 2) fail_at(file, frames, "a \"wrap\" clip needs at least two frames (its last ends the cycle)");
+  const int width = deepmimic_frame_width(c);
+  const size_t nb = c.bodies.size();
+  std::vector<Quat> poses(nf * nb);
+  std::vector<Vec3> root_joint(nf);
+  double frame_time = 0.0;
+  for (size_t f = 0; f < nf; ++f) {
+    const Json& row = frames.items[f];
+    const std::string where = "frame " + std::to_string(f);
+    if (row.type != Json::Type::Array) fail_at(file, row, where + " must be an array, not " + Json::type_name(row.type));
+    if (row.items.size() != static_cast<size_t>(width))
+      fail_at(file, row, where + " has " + std::to_string(row.items.size()) + " values; figure '" + c.name + "' needs " +
+                             std::to_string(width) +
+                             " (duration, root position x y z, root quaternion w x y z, then per joint a spherical "
+                             "joint's quaternion w x y z or a revolute joint's angle)");
+    for (const Json& v : row.items)
+      if (v.type != Json::Type::Number) fail_at(file, v, where + ": expected a number, not " + Json::type_name(v.type));
+    const double duration = row.items[0].number;
+    if (f + 1 < nf || nf == 1) {
+      if (!(duration >= 1e-4 && duration <= 10.0))
+        fail_at(file, row.items[0], where + ": the duration must be in [1e-4, 10] s, not " + std::to_string(duration));
+      if (f == 0) frame_time = duration;
+      else if (std::fabs(duration - frame_time) > 1e-6)
+        fail_at(file, row.items[0], where + ": the duration " + std::to_string(duration) +
+                                        " s differs from frame 0's " + std::to_string(frame_time) +
+                                        " s (evomotion's clips have one frame time)");
+    }
+    size_t k = 1;
+    const Vec3 p{row.items[1].number, row.items[2].number, row.items[3].number};
+    if (std::fabs(p.x) > 1e4 || std::fabs(p.y) > 1e4 || std::fabs(p.z) > 1e4)
+      fail_at(file, row.items[1], where + ": the root position must be within 1e4 m");
+    root_joint[f] = turn(p);
+    k = 4;
+    auto quat = [&](const std::string& what) {
+      const Json& at = row.items[k];
+      const double w = row.items[k].number, x = row.items[k + 1].number, y = row.items[k + 2].number,
+                   z = row.items[k + 3].number;
+      k += 4;
+      const double n = std::sqrt(w * w + x * x + y * y + z * z);
+      if (!(std::fabs(n - 1.0) <= 0.01))
+        fail_at(file, at, where + ": " + what + " has norm " + std::to_string(n) +
+                              "; expected a unit quaternion w x y z (norms within 0.01 of 1 are normalised)");
+      const Vec3 v = turn({x / n, y / n, z / n});
+      return Quat{w / n, v.x, v.y, v.z};
+    };
+    Quat* world = &poses[f * nb];
+    world[0] = quat("the root quaternion");
+    for (size_t j = 0; j < c.joints.size(); ++j) {
+      const JointDef& jd = c.joints[j];
+      Quat local;
+      if (jd.type == JointType::Ball) {
+        local = quat("joint '" + jd.name + "''s quaternion");
+      } else if (jd.type == JointType::Hinge) {
+        // DeepMimic turns a revolute joint about its Z, evomotion's -X.
+        local = axis_angle(turn({0.0, 0.0, 1.0}), row.items[k].number);
+        ++k;
+      }
+      world[j + 1] = qmul(world[static_cast<size_t>(c.bodies[j + 1].parent)], local);
+    }
+  }
+  // Each body's orientation is its rotation from the rest pose: DeepMimic's bodies rest unturned.
+
+  ReferenceClip out;
+  out.name = name;
+  out.frame_time = frame_time;
+  out.frames = static_cast<int>(nf);
+  out.wrap = wrap;
+  out.angles = detail::posed_dof_angles(c, poses);
+  for (double a : out.angles)
+    if (!std::isfinite(a)) throw evo::UsageError("read_deepmimic_motion: '" + file + "': a pose gives a non-finite joint angle");
+  // The bodies where the frames put them: each joint rides on its parent, each body on its joint.
+  const BodyDef& r = c.bodies[0];
+  std::vector<double> lowest(nb, INFINITY);
+  std::vector<Vec3> joint_at(nb), centres(nf);
+  for (size_t f = 0; f < nf; ++f) {
+    const Quat* world = &poses[f * nb];
+    for (size_t i = 0; i < nb; ++i) {
+      const BodyDef& b = c.bodies[i];
+      joint_at[i] = b.parent < 0 ? root_joint[f]
+                                 : add(joint_at[static_cast<size_t>(b.parent)],
+                                       rotate(world[b.parent], sub(b.source_origin, c.bodies[static_cast<size_t>(b.parent)].source_origin)));
+      const Vec3 centre = add(joint_at[i], rotate(world[i], sub(b.position, b.source_origin)));
+      if (i == 0) centres[f] = centre;
+      lowest[i] = std::min(lowest[i], detail::lowest_corner(b, centre, world[i]));
+    }
+    out.root_up.push_back(rotate(world[0], Vec3{0.0, 1.0, 0.0}));
+    out.root_turn.push_back(world[0]);
+  }
+  const Vec3 shift{r.position.x - centres[0].x, 0.0, r.position.z - centres[0].z};
+  for (const Vec3& p : centres) out.root.push_back(add(p, shift));
+  if (!c.feet.empty()) {
+    double floor = INFINITY;
+    for (int ft : c.feet) floor = std::min(floor, lowest[static_cast<size_t>(ft)]);
+    for (size_t i = 0; i < nb; ++i)
+      if (!c.is_foot(static_cast<int>(i)) && lowest[i] < floor + 0.03) out.grounded.push_back(static_cast<int>(i));
+  }
+  detail::start_at(c, out, 0.0);
+  return out;
+}
+
+ReferenceClip read_deepmimic_motion_file(const std::string& path, const CreatureDef& c) {
+  return read_deepmimic_motion(evo::read_file(path), c, path, std::filesystem::path(path).stem().string());
 }
 
 }  // namespace evo::sim

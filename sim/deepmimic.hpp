@@ -67,4 +67,38 @@ CreatureDef read_deepmimic_character(std::string_view text, const std::string& f
 /// name); the name defaults to the file's stem when options.name is "deepmimic".
 CreatureDef read_deepmimic_character_file(const std::string& path, DeepMimicOptions options = {});
 
+/// Reads a DeepMimic motion file (JSON: {"Loop": "wrap" or "none", "Frames": [[...], ...]})
+/// into a reference clip for `c`, the creature read_deepmimic_character built from the
+/// character file the motion was made for (body i is the file's joint i). Each frame is
+/// [duration, root position x y z, root quaternion w x y z, then per joint after the root in
+/// the character file's order: a spherical joint's quaternion w x y z (its rotation relative to
+/// its parent), a revolute joint's angle, nothing for a fixed joint]; the shipped humanoid's
+/// frames have 44 values. Turned into evomotion's frame as the character is (a vector (x, y, z)
+/// becomes (-z, y, x), a quaternion's vector part likewise), each frame poses every body, and
+/// the clip keeps, per frame:
+/// - each DOF's angle as run_episode's sensors read that pose (detail::posed_dof_angles: a
+///   revolute joint's angle is the file's; a spherical joint's three are the Euler angles of
+///   ODE's motor, so that detail::pose_bodies of them poses the figure as the file does);
+/// - the root body's centre: the file's root joint carried to the body's centre, shifted
+///   horizontally so that frame 0 lies above where the creature stands, heights as in the file
+///   (DeepMimic's floor is y = 0, as evomotion's); its up axis; its rotation (root_turn);
+/// and the bodies other than feet that the clip puts on the floor, as reference_clip() does.
+/// The frame time is the frames' duration, which must be the same (within 1e-6 s) for every
+/// frame but the last (whose duration DeepMimic ignores). "Loop": "wrap" (ReferenceClip::wrap)
+/// keeps every frame, the last ending the cycle; "none" or no "Loop" keeps them as a BVH clip
+/// is kept (loops from the last frame to the first). Quaternions whose norm is within 0.01 of
+/// 1 are normalised. The start pose is frame 0's as the joints can take it (detail::start_at).
+/// Throws evo::ParseError naming the file, line and column for bad JSON (NaN included), a
+/// missing or mistyped member, an unknown "Loop", no frames, a frame of the wrong width for the
+/// figure (naming the width it needs), a non-number, a duration that is not positive or differs
+/// from the first's, a root position outside 1e4 m, or a quaternion further from unit norm;
+/// evo::UsageError if `c` is not a DeepMimic figure (body i + 1 the child of joint i).
+ReferenceClip read_deepmimic_motion(std::string_view text, const CreatureDef& c, const std::string& file = {},
+                                    const std::string& name = {});
+/// Reads a motion file (read_file + read_deepmimic_motion), the clip named after the file's stem.
+ReferenceClip read_deepmimic_motion_file(const std::string& path, const CreatureDef& c);
+
+/// The number of values in one frame of a DeepMimic motion file for `c` (44 for the humanoid).
+int deepmimic_frame_width(const CreatureDef& c);
+
 }  // namespace evo::sim

@@ -496,6 +496,7 @@ double Episode::clip_root_distance(const dReal* root, int steps) const {
 
 // Sense: the sensors before step k, and with a reference clip the step's pose error.
 void Episode::sense(int k, Recorder& rec) {
+  now_ = k * wd_.step;
   update_gait(k, rec);
   read_sensors(k);
   if (!clip_) return;
@@ -520,6 +521,8 @@ bool Episode::think(StepTiming* timing) {
       bad = true;
     }
     outputs_[d] = v;
+    // Residual control: the clip's angle at this step's time, plus the genome's correction.
+    if (residual_) v += cd_.reference.angle(static_cast<int>(d), now_);
     targets_[d] = target_angle(v, dofs_[d].lo, dofs_[d].hi, cd_.stop_margin);
   }
   if (simbicon_) simbicon_torques();
@@ -693,6 +696,9 @@ void check_fit(const CreatureDef& c, const EpisodeDef& e) {
   if (e.control == EpisodeDef::Control::Simbicon && !c.gait_sensors)
     throw evo::UsageError("EpisodeDef: the SIMBICON control mode needs the gait sensors (CreatureDef::gait_sensors) of '" +
                           c.name + "' for its stance foot");
+  if (e.control == EpisodeDef::Control::Residual && (c.reference.frames == 0 || c.dofs.empty()))
+    throw evo::UsageError("EpisodeDef: the residual control mode needs a creature with a reference clip; '" + c.name +
+                          "' has none (CreatureDef::reference is empty)");
   if (e.off_clip_on && c.reference.frames == 0)
     throw evo::UsageError("EpisodeDef: the off-clip constraint needs a creature with a reference clip; '" + c.name +
                           "' has none (CreatureDef::reference is empty)");

@@ -88,6 +88,7 @@ class Episode {
           if (c.joints[j].body2 == foot_[f]) ankle_[f] = static_cast<int>(j);
     }
     if (e.control == EpisodeDef::Control::Simbicon) find_simbicon_legs();
+    residual_ = e.control == EpisodeDef::Control::Residual && c.reference.frames > 0;
     transforms_.resize(c.bodies.size());
   }
 
@@ -223,6 +224,8 @@ class Episode {
   int foot_[2] = {-1, -1};                // body index: [0] left, [1] right
   int ankle_[2] = {-1, -1};               // joint index of each foot's joint to its parent
   bool simbicon_ = false;                 // EpisodeDef::Control::Simbicon
+  bool residual_ = false;                 // EpisodeDef::Control::Residual
+  double now_ = 0.0;                      // the time of the step being taken (set by sense)
   SimbiconLegs legs_;
 };
 

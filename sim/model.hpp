@@ -260,6 +260,11 @@ struct EpisodeDef {
     /// torques on the root add up to tau_torso. Every other DOF, the hips' twists among them
     /// (which steer: docs/sim.md, "Control modes"), stays in joint space.
     Simbicon,
+    /// Residual control around a reference clip: every DOF's target angle is the clip's angle
+    /// at the step's time (what its "(ref L J)" input reads) plus its genome's output, so the
+    /// reference is a fixed part of the controller that no crossover or mutation can delete,
+    /// and a genome of 0 plays the clip. Needs a creature with a reference clip.
+    Residual,
   };
   Control control = Control::Joint;   ///< the control mode
   double simbicon_torso_kp = 1000.0;  ///< Control::Simbicon: the root's world-frame stiffness (N m / rad)

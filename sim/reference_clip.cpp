@@ -28,27 +28,26 @@ Quat qmul(const Quat& a, const Quat& b) {
           a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
 }
 
-// The start pose of ReferenceClip: the first frame as the creature's joints can take it.
-// `turn` is the root body's rotation in the frame (from its initial orientation), `angles`
-// the frame's DOF angles. Each joint turns its child about its axes (world, initial pose) by
-// minus the angle (ODE's sign: a positive angle turns body1 right-handed relative to body2),
-// axis 1 (on the parent) outside axis 2 (on the child); the anchor rides on the parent.
-void start_pose(const CreatureDef& c, const Quat& turn, const double* angles, ReferenceClip& out) {
+}  // namespace
+
+namespace detail {
+
+void pose_bodies(const CreatureDef& c, Vec3 root_centre, const Quat& turn, const double* angles, bool clamp,
+                 std::vector<Vec3>& centre, std::vector<Quat>& orientation) {
   const size_t nb = c.bodies.size();
   std::vector<int> joint_of(nb, -1);
   for (size_t j = 0; j < c.joints.size(); ++j) joint_of[static_cast<size_t>(c.joints[j].body2)] = static_cast<int>(j);
-  std::vector<double> theta(2 * c.joints.size(), 0.0);
+  std::vector<double> theta(kMaxJointAxes * c.joints.size(), 0.0);
   for (size_t d = 0; d < c.dofs.size(); ++d) {
     const DofDef& dof = c.dofs[d];
     const JointDef& j = c.joints[static_cast<size_t>(dof.joint)];
     // The motors' own clamp: inside the stops by stop_margin.
-    theta[2 * static_cast<size_t>(dof.joint) + static_cast<size_t>(dof.axis)] =
-        detail::target_angle(angles[d], j.lo[dof.axis], j.hi[dof.axis], c.stop_margin);
+    theta[kMaxJointAxes * static_cast<size_t>(dof.joint) + static_cast<size_t>(dof.axis)] =
+        clamp ? target_angle(angles[d], j.lo[dof.axis], j.hi[dof.axis], c.stop_margin) : angles[d];
   }
   std::vector<Quat> turned(nb);  // each body's rotation from its initial orientation
-  std::vector<Vec3> centre(nb);
-  out.start_position.assign(nb, Vec3{});
-  out.start_orientation.assign(nb, Quat{});
+  centre.assign(nb, Vec3{});
+  orientation.assign(nb, Quat{});
   std::vector<char> done(nb, 0);
   // Bodies in an order where a parent comes before its children (validate() holds a tree).
   std::vector<size_t> order;
@@ -60,7 +59,7 @@ void start_pose(const CreatureDef& c, const Quat& turn, const double* angles, Re
     const BodyDef& b = c.bodies[i];
     if (static_cast<int>(i) == c.root) {
       turned[i] = turn;
-      centre[i] = b.position;
+      centre[i] = root_centre;
     } else {
       const size_t p = static_cast<size_t>(b.parent);
       const BodyDef& pb = c.bodies[p];
@@ -69,9 +68,11 @@ void start_pose(const CreatureDef& c, const Quat& turn, const double* angles, Re
       Vec3 pivot = b.position;  // a body without a joint rides on its parent
       if (ji >= 0) {
         const JointDef& j = c.joints[static_cast<size_t>(ji)];
+        const double* t = &theta[kMaxJointAxes * static_cast<size_t>(ji)];
         pivot = j.anchor;
-        local = axis_angle(j.axis[0], -theta[2 * static_cast<size_t>(ji)]);
-        if (j.type == JointType::Universal) local = qmul(local, axis_angle(j.axis[1], -theta[2 * static_cast<size_t>(ji) + 1]));
+        if (j.axes() > 0) local = axis_angle(j.axis[0], -t[0]);
+        if (j.axes() > 1) local = qmul(local, axis_angle(j.axis[1], -t[1]));
+        if (j.axes() > 2) local = qmul(local, axis_angle(j.axis[2], -t[2]));
       }
       turned[i] = qmul(turned[p], local);
       const Vec3 at = add(centre[p], rotate(turned[p], sub(pivot, pb.position)));
@@ -79,25 +80,40 @@ void start_pose(const CreatureDef& c, const Quat& turn, const double* angles, Re
     }
     done[i] = 1;
   }
-  // Lift (or lower) the figure so that its lowest box corner is where the initial pose's is.
-  auto lowest = [&](bool posed) {
-    double low = INFINITY;
-    for (size_t i = 0; i < nb; ++i) {
-      const BodyDef& b = c.bodies[i];
-      low = std::min(low, posed ? detail::lowest_corner(b, centre[i], qmul(turned[i], b.orientation))
-                                : detail::lowest_corner(b, b.position, b.orientation));
-    }
-    return low;
-  };
-  const double lift = lowest(false) - lowest(true);
   for (size_t i = 0; i < nb; ++i) {
-    if (!done[i]) throw evo::UsageError("reference clip '" + out.name + "': body '" + c.bodies[i].name + "' is not in the root's tree");
-    out.start_position[i] = add(centre[i], Vec3{0.0, lift, 0.0});
-    Quat q = qmul(turned[i], c.bodies[i].orientation);
-    const double n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
-    out.start_orientation[i] = {q.w / n, q.x / n, q.y / n, q.z / n};
+    if (!done[i]) throw evo::UsageError("creature '" + c.name + "': body '" + c.bodies[i].name + "' is not in the root's tree");
+    orientation[i] = qmul(turned[i], c.bodies[i].orientation);
   }
 }
+
+void start_at(const CreatureDef& c, ReferenceClip& clip, double t) {
+  if (clip.frames <= 0) throw evo::UsageError("creature '" + c.name + "': a start in the clip needs a reference clip");
+  const size_t n = c.dofs.size();
+  std::vector<double> angles(n);
+  for (size_t d = 0; d < n; ++d) angles[d] = clip.angle(static_cast<int>(d), t);
+  std::vector<Vec3> centre;
+  std::vector<Quat> orientation;
+  pose_bodies(c, clip.root_at(t), clip.root_turn_at(t), angles.data(), true, centre, orientation);
+  // Lift (or lower) the figure so that its lowest box corner is where the initial pose's is.
+  double posed = INFINITY, rest = INFINITY;
+  for (size_t i = 0; i < c.bodies.size(); ++i) {
+    const BodyDef& b = c.bodies[i];
+    posed = std::min(posed, lowest_corner(b, centre[i], orientation[i]));
+    rest = std::min(rest, lowest_corner(b, b.position, b.orientation));
+  }
+  const double lift = rest - posed;
+  for (Vec3& p : centre) p = add(p, Vec3{0.0, lift, 0.0});
+  for (Quat& q : orientation) {
+    const double m = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+    q = {q.w / m, q.x / m, q.y / m, q.z / m};
+  }
+  clip.start_position = std::move(centre);
+  clip.start_orientation = std::move(orientation);
+}
+
+}  // namespace detail
+
+namespace {
 
 // How near the floor (metres) a body's lowest box corner must come for the clip to count as
 // putting it on the ground (ReferenceClip::grounded): a kneeling shin's corner is at or below
@@ -163,7 +179,7 @@ ReferenceClip reference_clip(const CreatureDef& c, const BvhSkeleton& clip, cons
   std::vector<double> lowest(nb, INFINITY);
   std::vector<Vec3> joint_at(nb);
   std::vector<Vec3> root_up(static_cast<size_t>(clip.frames));
-  Quat first_turn;  // the root's rotation in frame 0
+  std::vector<Quat> root_turn(static_cast<size_t>(clip.frames));  // the root's rotation per frame
   for (int f = 0; f < clip.frames; ++f) {
     const double* row = &clip.motion[static_cast<size_t>(f) * static_cast<size_t>(nch)];
     std::vector<Quat> world(nb);
@@ -193,7 +209,7 @@ ReferenceClip reference_clip(const CreatureDef& c, const BvhSkeleton& clip, cons
       }
       world[i] = j.parent < 0 ? local : qmul(world[static_cast<size_t>(j.parent)], local);
       if (i == 0) root_joint[static_cast<size_t>(f)] = mul(pos, scale);
-      if (f == 0 && static_cast<int>(i) == c.root) first_turn = world[i];
+      if (static_cast<int>(i) == c.root) root_turn[static_cast<size_t>(f)] = world[i];
       poses[static_cast<size_t>(f) * nb + i] = qmul(world[i], c.bodies[i].orientation);
     }
     // The bodies where the clip puts them: each joint rides on its parent's, each box on its
@@ -227,7 +243,8 @@ ReferenceClip reference_clip(const CreatureDef& c, const BvhSkeleton& clip, cons
   out.root_up = root_up;
   for (double& a : out.angles)
     if (!std::isfinite(a)) throw evo::UsageError(at + "a pose gives a non-finite joint angle");
-  start_pose(c, first_turn, out.angles.data(), out);
+  out.root_turn = root_turn;
+  detail::start_at(c, out, 0.0);
   // Grounded: a body other than a foot whose lowest corner comes within kGroundedMargin of the
   // floor, the lowest any foot's corner reaches in the clip (mocap floors are level).
   if (!c.feet.empty()) {
@@ -237,6 +254,47 @@ ReferenceClip reference_clip(const CreatureDef& c, const BvhSkeleton& clip, cons
       if (!c.is_foot(static_cast<int>(i)) && lowest[i] < floor + kGroundedMargin) out.grounded.push_back(static_cast<int>(i));
   }
   return out;
+}
+
+RunRecord play_clip(const TaskDef& task, FrameSink* sink) {
+  const CreatureDef& c = task.creature;
+  const ReferenceClip& clip = c.reference;
+  const std::string at = "play_clip: creature '" + c.name + "': ";
+  if (clip.frames <= 0) throw evo::UsageError(at + "has no reference clip");
+  if (clip.root_turn.size() != static_cast<size_t>(clip.frames))
+    throw evo::UsageError(at + "its reference clip '" + clip.name + "' has no root turns");
+  const SceneDef& scene = task.scene;
+  if (scene.has_start_height || scene.has_start_z || scene.has_start_rotation)
+    throw evo::UsageError(at + "scene '" + scene.name + "' moves the creature at its start; a clip plays where it is");
+  validate(c);
+  const size_t nd = c.dofs.size(), nb = c.bodies.size();
+  const Vec3 o = scene.creature_offset;
+  std::vector<double> angles(nd);
+  std::vector<Vec3> centre;
+  std::vector<Quat> orientation;
+  std::vector<BodyTransform> frame(nb);
+  RunRecord rec;
+  rec.steps = task.episode.max_steps;
+  if (sink) sink->begin(c, scene);
+  for (int k = 0; k <= task.episode.max_steps; ++k) {
+    const double t = k * task.world.step;
+    for (size_t d = 0; d < nd; ++d) angles[d] = clip.angle(static_cast<int>(d), t);
+    detail::pose_bodies(c, clip.root_at(t), clip.root_turn_at(t), angles.data(), false, centre, orientation);
+    for (size_t i = 0; i < nb; ++i) {
+      const Quat& q = orientation[i];
+      const double m = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+      frame[i] = {add(centre[i], o), Quat{q.w / m, q.x / m, q.y / m, q.z / m}};
+    }
+    const Vec3 root = frame[static_cast<size_t>(c.root)].position;
+    if (k == 0) rec.start_pos = rec.min_pos = rec.max_pos = root;
+    rec.final_pos = root;
+    rec.min_pos = {std::min(rec.min_pos.x, root.x), std::min(rec.min_pos.y, root.y), std::min(rec.min_pos.z, root.z)};
+    rec.max_pos = {std::max(rec.max_pos.x, root.x), std::max(rec.max_pos.y, root.y), std::max(rec.max_pos.z, root.z)};
+    if (sink) sink->frame(k, t, frame);
+  }
+  rec.reference_final_pos = clip.root_at(rec.steps * task.world.step);
+  if (sink) sink->end(rec);
+  return rec;
 }
 
 }  // namespace evo::sim

@@ -477,6 +477,16 @@ CreatureDef bvh_to_creature_file(const std::string& bvh_path, const std::string&
 /// parent or order), or if the creature was not built from BVH.
 ReferenceClip reference_clip(const CreatureDef& c, const BvhSkeleton& clip, const std::string& name);
 
+/// Plays the reference clip of `task`'s creature into `sink` without simulating: the frames a
+/// run of task.episode.max_steps steps gives (step k at time k x task.world.step, k = 0 ..
+/// max_steps), each body where the clip puts it at that time (ReferenceClip::angle, root_at and
+/// root_turn_at through detail::pose_bodies, not clamped to the stops: the clip as it is, its
+/// root path carried forward if it wraps), plus the scene's creature_offset. The record has
+/// max_steps steps, the root's start and final positions, and the clip's final root; its
+/// trajectory hash is 0. Throws evo::UsageError without a clip or without root turns, and for
+/// a scene that drops, moves or turns the creature at its start.
+RunRecord play_clip(const TaskDef& task, FrameSink* sink);
+
 /// BVH export settings.
 struct BvhWriteOptions {
   int stride = 1;                  ///< write frames 0, k, 2k, ... (k >= 1); Frame Time = k * step

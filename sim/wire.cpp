@@ -23,10 +23,10 @@ static_assert(sizeof(WorldDef) == 168, "WorldDef changed: list the new field in 
 static_assert(sizeof(BodyDef) == 232, "BodyDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(JointDef) == 328, "JointDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(DofDef) == 40, "DofDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(ReferenceClip) == 192, "ReferenceClip changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(ReferenceClip) == 224, "ReferenceClip changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(BvhJoint) == 128, "BvhJoint changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(BvhSkeleton) == 64, "BvhSkeleton changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(CreatureDef) == 464, "CreatureDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(CreatureDef) == 496, "CreatureDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneBox) == 112, "SceneBox changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneEnding) == 96, "SceneEnding changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneDef) == 224, "SceneDef changed: list the new field in wire.cpp's fields()");
@@ -186,6 +186,7 @@ void fields(A& a, DofDef& d) {
 template <class A>
 void fields(A& a, ReferenceClip& r) {
   a(r.name), a(r.frame_time), a(r.frames), a(r.angles), a(r.root), a(r.start_position), a(r.start_orientation), a(r.root_up), a(r.grounded);
+  a(r.root_turn), a(r.wrap);
 }
 template <class A>
 void fields(A& a, BvhJoint& j) {

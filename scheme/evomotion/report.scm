@@ -36,14 +36,18 @@
 .glb, JSON with the buffer embedded if it ends in .gltf. One joint node per body at the body's
 pivot (BVH figures: named and placed as the BVH's joints; they form a skin), a box mesh node
 per body (named as the body), one animation keyed #:fps times a second (1 to 1000), metres, Y
-up (docs/gltf.md). Returns the run record."
+up (docs/gltf.md). Returns the run record. CONTROLLER 'clip writes TASK's reference clip
+instead (a track-task's: the clip played as it is, no simulation, for #:max-steps steps;
+docs/deepmimic.md, \"Exports\"), to lay beside a tracker's motion."
   (unless (and (task? task) (task-def task))
     (raise-usage-error "export-gltf" "needs a simulation task, not ~s" task))
   (unless (string? file)
     (raise-usage-error "export-gltf" "the file must be a string ending in .glb or .gltf, not ~s" file))
   (unless (and (real? fps) (not (nan? fps)) (<= 1 fps 1000))
     (raise-usage-error "export-gltf" "#:fps must be a real in [1, 1000], not ~s" fps))
-  (%export-gltf controller (task-def task) file (exact->inexact fps)))
+  (if (eq? controller 'clip)
+      (%export-clip-gltf (task-def task) file (exact->inexact fps))
+      (%export-gltf controller (task-def task) file (exact->inexact fps))))
 
 ;;; Files of a finished run
 

@@ -514,11 +514,15 @@ same time or half the figure's standing height, whichever is larger (docs/scheme
        '(failed direction early-exit)))
 
 (define*/checked (track-task clip #:key (creature #f) (limits #f) (seconds #f) (balance #t) (start 'clip) (off-clip 0.15)
+                     (residual #f)
                      (operators default-operator-names) (fitness track-fitness)
                      (style-points track-style-points) (phase gritz-phase) (settings '()))
-  "A task to follow the BVH CLIP (a file) with a simulated figure: #:creature (default
-(bvh->creature CLIP #:limits LIMITS)) must have the clip's skeleton (else a usage error names
-the joints that differ). The creature gets the clip as its reference: the inputs \"phase\" and
+  "A task to follow CLIP (a file) with a simulated figure. CLIP is a BVH file or a DeepMimic
+motion file (JSON, such as (evomotion-data-file \"deepmimic/humanoid3d_walk.txt\");
+docs/deepmimic.md, \"Motion files\"). For BVH, #:creature (default (bvh->creature CLIP
+#:limits LIMITS)) must have the clip's skeleton (else a usage error names the joints that
+differ); for a DeepMimic motion, #:creature (default (deepmimic-humanoid)) must be the figure
+of the character file it was made for, whose frames must have that figure's width. The creature gets the clip as its reference: the inputs \"phase\" and
 (ref AXIS JOINT) for every DOF give the clip's angles at the current time (a genome
 (ref z leftknee) plays the clip open loop), plus the balance sensors unless #:balance is #f.
 The figure starts in the clip's first frame as its joints can take it (#:start 'clip, the
@@ -529,16 +533,24 @@ lower), off-clip (the root farther from the clip's root than #:off-clip, default
 standing height; #f: off) and fallen (the root below 0.4 of the standing height or 0.8 of the clip's lowest root
 height, whichever is lower; with the contact clause for a figure with feet, which lets the
 bodies the clip itself puts on the floor touch down: creature-clip-grounded); fitness
-track-fitness, style points track-style-points. Friction is Coulomb, coefficient 1, as in
+track-fitness, style points track-style-points. #:residual #t sets the control mode residual
+(setting control; docs/sim.md, \"Control modes\"): each DOF's target is the clip's angle plus
+its genome's output, the reference outside the genome where no crossover or mutation can delete
+it, so an all-zero controller plays the clip (seed evolve with one: #:seeds). Friction is Coulomb, coefficient 1, as in
 every task (setting friction-model; #:settings '((friction-model . force-limit)) for ODE's
 force limit)."
-  (unless (string? clip) (raise-usage-error "track-task" "CLIP must be a BVH file name, not ~s" clip))
+  (unless (string? clip) (raise-usage-error "track-task" "CLIP must be a BVH or DeepMimic motion file name, not ~s" clip))
+  (unless (boolean? residual)
+    (raise-usage-error "track-task" "#:residual must be #t or #f, not ~s" residual))
   (unless (memq start '(clip rest))
     (raise-usage-error "track-task" "#:start must be clip or rest, not ~s" start))
   (unless (or (not off-clip) (and (real? off-clip) (> off-clip 0) (<= off-clip 10)))
     (raise-usage-error "track-task" "#:off-clip must be #f or a fraction of the standing height in (0, 10], not ~s"
                        off-clip))
-  (let* ((figure (or creature (bvh->creature clip #:limits limits)))
+  (let* ((figure (or creature
+                     (if (eq? (%clip-format clip) 'deepmimic)
+                         (deepmimic-humanoid)
+                         (bvh->creature clip #:limits limits))))
          (_ (unless (creature? figure) (raise-usage-error "track-task" "#:creature must be a creature, not ~s" figure)))
          (tracked (%creature-with-clip figure clip (eq? start 'clip)))
          (length-s (%creature-clip-seconds tracked))
@@ -557,7 +569,9 @@ force limit)."
                #:constraints `(max-height ,horizontal ,fallen
                                ,@(if off-clip `((off-clip . ,(* off-clip (creature-height tracked)))) '()))
                #:operators operators #:fitness fitness #:style-points style-points #:phase phase
-               #:settings (append `((balance-sensors . ,(and balance #t))) settings))))
+               #:settings (append `((balance-sensors . ,(and balance #t)))
+                                  (if residual '((control . residual)) '())
+                                  settings))))
 
 ;; Docstrings for the values above, for ,describe and object-documentation.
 (for-each
@@ -612,7 +626,9 @@ and task give a bitwise-identical record."
 (default 30, a rate Blender and Houdini scenes use: frame k is the simulation step nearest to
 time k/fps; steps are 0.009 s), or, with #:stride N instead, every N-th simulation step
 (Frame Time N x 0.009 s; #:stride 1 writes every step). Returns the run record. See
-docs/bvh.md for importing into Blender and Houdini."
+docs/bvh.md for importing into Blender and Houdini. CONTROLLER 'clip writes TASK's reference
+clip instead (a track-task's: the clip played as it is, no simulation, for the task's steps;
+docs/deepmimic.md, \"Exports\"), in the same skeleton as a tracker's export."
   (check-simulation-task task "export-bvh")
   (when (and (not (eq? fps unset)) (not (eq? stride unset)))
     (raise-usage-error "export-bvh" "give #:fps or #:stride, not both (#:fps ~s, #:stride ~s)" fps stride))
@@ -620,9 +636,12 @@ docs/bvh.md for importing into Blender and Houdini."
     (raise-usage-error "export-bvh" "#:fps must be a frame rate in (0, 10000], not ~s" fps))
   (unless (or (eq? stride unset) (and (exact-integer? stride) (>= stride 1)))
     (raise-usage-error "export-bvh" "#:stride must be a positive integer, not ~s" stride))
-  (if (eq? stride unset)
-      (%export-bvh controller (task-def task) file 1 (if (eq? fps unset) 30 fps))
-      (%export-bvh controller (task-def task) file stride 0)))
+  (let ((export (if (eq? controller 'clip)
+                    (lambda (def file stride fps) (%export-clip-bvh def file stride fps))
+                    (lambda (def file stride fps) (%export-bvh controller def file stride fps)))))
+    (if (eq? stride unset)
+        (export (task-def task) file 1 (if (eq? fps unset) 30 fps))
+        (export (task-def task) file stride 0))))
 
 (define*/checked (random-controller task #:key (seed 0) (index 0) (limit (breed-option-default 'limit))
                             (max-size (breed-option-default 'max-size))

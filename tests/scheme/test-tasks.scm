@@ -560,4 +560,42 @@
         (let ((h (assq-ref (task-settings task) 'horizontal)))
           (and (< 0.15 h 0.2) (< h 0.3)))))))
 
+;; DeepMimic's walk as a reference clip (issue 32): the humanoid takes its angles, the clip's
+;; root loops forward, an open-loop player starts on the clip, both exports write the clip.
+(test-group "track-task follows a DeepMimic motion file"
+  (let* ((walk (evomotion-data-file "deepmimic/humanoid3d_walk.txt"))
+         (task (track-task walk #:seconds 0.09))
+         (figure (task-creature task))
+         (ops (task-operators task))
+         (inputs (operator-set-inputs ops)))
+    (test-equal "the default figure is DeepMimic's humanoid, named for the clip"
+      'humanoid3d+humanoid3d_walk (task-creature-name task))
+    (test-approximate "the clip lasts its 38 intervals" (* 38 0.033332) (creature-clip-seconds figure) 1e-9)
+    (test-assert "its angles are inputs" (member '(ref x right_knee) inputs))
+    (test-equal "the walk puts nothing but the feet on the floor" '() (creature-clip-grounded figure))
+    (let* ((play (make-controller
+                  (map (lambda (d)
+                         (let* ((s (symbol->string d))
+                                (cut (string-rindex s #\-)))
+                           (cons d (string->genome (format #f "(ref ~a ~a)" (substring s (+ cut 1)) (substring s 0 cut)) ops))))
+                       (task-dofs task))
+                  #:creature (task-creature-name task)))
+           (run (simulate play task)))
+      (test-equal "the open-loop player lasts the 0.09 s" 10 (run-steps run))
+      (test-assert "starting on the clip, it stays near it" (< (run-pose-error run) 0.05))
+      (let ((bvh (temp-file "walk-clip.bvh"))
+            (glb (temp-file "walk-clip.glb")))
+        (let ((clip-run (export-bvh 'clip task bvh #:stride 1)))
+          (test-equal "export-bvh 'clip writes the task's steps" 10 (run-steps clip-run))
+          (test-assert "the file is BVH" (string-prefix? "HIERARCHY" (call-with-input-file bvh get-string-all))))
+        (export-gltf 'clip task glb)
+        (test-assert "export-gltf 'clip writes a GLB" (string=? "glTF" (call-with-input-file glb (lambda (p) (get-string-n p 4))))))))
+  (let ((c (condition-of (lambda () (track-task (data-file "deepmimic-bad-width.txt"))))))
+    (test-equal "a frame of the wrong width" 'evomotion-parse-error (car c))
+    (test-assert "names the width it needs" (string-contains (format #f "~a" c) "needs 44")))
+  (let ((c (condition-of (lambda () (track-task (evomotion-data-file "deepmimic/humanoid3d_walk.txt")
+                                                #:creature (sims-creature))))))
+    (test-equal "a figure that is not DeepMimic's" 'evomotion-usage-error (car c))
+    (test-assert "says so" (string-contains (format #f "~a" c) "not a DeepMimic figure"))))
+
 (test-exit "tasks")
