@@ -388,6 +388,19 @@ const TaskSetting kTaskSettings[] = {
      [](const TaskDef& t) {
        return t.episode.off_clip_on ? scm_from_double(t.episode.off_clip_distance) : SCM_BOOL_F;
      }},
+    {"clip-start", "the reference clip's time at the start, seconds in [0, 1e6]: the figure starts in the clip's pose there (reference state initialisation)",
+     [](TaskDef& t, const std::string& key, SCM v) {
+       const double s = real_setting(key, v);
+       if (!(s >= 0 && s <= 1e6)) throw UsageError("task setting clip-start must be a time in [0, 1e6] seconds");
+       t.episode.clip_start = s;
+     },
+     [](const TaskDef& t) { return scm_from_double(t.episode.clip_start); }},
+    {"clip-velocities", "#t or #f: start with the reference clip's velocities at clip-start, not at rest",
+     [](TaskDef& t, const std::string&, SCM v) {
+       if (!scm_is_bool(v)) throw UsageError("task setting clip-velocities must be #t or #f");
+       t.episode.clip_velocities = scm_is_true(v);
+     },
+     [](const TaskDef& t) { return scm_from_bool(t.episode.clip_velocities); }},
     {"friction", "#f (infinite, appendix F's dInfinity) or a number >= 0",
      [](TaskDef& t, const std::string& k, SCM v) {
        // A number must be a real friction bound, so a negative one is refused rather
@@ -703,6 +716,9 @@ SCM prim_task_with(SCM def, SCM settings) {
     if (t.episode.fallen_on && t.episode.fallen_contact_on && t.creature.feet.empty())
       throw UsageError("the fallen setting's contact clause needs a creature with feet; " + t.creature.name +
                        " has none (use a FRACTION alone)");
+    if ((t.episode.clip_start != 0.0 || t.episode.clip_velocities) && t.creature.reference.frames == 0)
+      throw UsageError("the clip-start and clip-velocities settings need a creature with a reference clip (a track-task's); " +
+                       t.creature.name + " has none");
     if (t.episode.control == sim::EpisodeDef::Control::Residual && t.creature.reference.frames == 0)
       throw UsageError("the residual control mode needs a creature with a reference clip (a track-task's); " +
                        t.creature.name + " has none");

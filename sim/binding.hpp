@@ -52,6 +52,15 @@ std::vector<double> posed_dof_angles(const CreatureDef& c, std::span<const Quat>
 void pose_bodies(const CreatureDef& c, Vec3 root_centre, const Quat& root_turn, const double* angles, bool clamp,
                  std::vector<Vec3>& centre, std::vector<Quat>& orientation);
 
+/// The clip's state at time t for a start there: each body's centre and orientation in the
+/// clip's pose at t (ReferenceClip::angle, root_at, root_turn_at) as the creature's joints can
+/// take it (clamped inside the stops), lifted so that its lowest box corner is as high as the
+/// initial pose's; and, if asked for, each body's linear and angular velocity (world, m/s and
+/// rad/s) in the clip as it is (not clamped), by central differences over +-1 ms (forward at
+/// t < 1 ms).
+void start_state(const CreatureDef& c, const ReferenceClip& clip, double t, std::vector<Vec3>& position,
+                 std::vector<Quat>& orientation, std::vector<Vec3>* linear, std::vector<Vec3>* angular);
+
 /// Sets clip.start_position and start_orientation to the clip's pose at time t (angle(),
 /// root_at(), root_turn_at()) as the creature's joints can take it (clamped inside the stops),
 /// lifted so that its lowest box corner is as high as the initial pose's (docs/sim.md,

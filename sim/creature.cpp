@@ -190,12 +190,14 @@ Vec3 ReferenceClip::root_at(double t) const {
   if (frames <= 0) return {};
   if (wrap && frames > 1) {
     const double d = duration();
-    const double cycles = std::floor(t / d);
+    double u = std::fmod(t, d);  // as clip_position takes it, so that the cycle count agrees
+    if (!(u >= 0)) u = u < 0 ? u + d : 0.0;
+    const double cycles = std::round((t - u) / d);
     int f0, f1;
     double w;
     clip_position(*this, t, &f0, &f1, &w);
     const Vec3 a = root[static_cast<size_t>(f0)], b = root[static_cast<size_t>(f1)];
-    const Vec3 step{root.back().x - root.front().x, root.back().y - root.front().y, root.back().z - root.front().z};
+    const Vec3& step = cycle_shift;
     return {a.x + w * (b.x - a.x) + cycles * step.x, a.y + w * (b.y - a.y) + cycles * step.y,
             a.z + w * (b.z - a.z) + cycles * step.z};
   }
@@ -518,6 +520,7 @@ void validate(const CreatureDef& c) {
                   std::fabs(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z - 1.0) < 1e-6,
               at + "root turns must be unit quaternions");
     require(!r.wrap || r.frames >= 2, at + "a wrapping clip needs at least two frames");
+    require(within(r.cycle_shift, 1e4), at + "the cycle shift must be finite and within 1e4");
   }
   if (!r.start_position.empty() || !r.start_orientation.empty()) {
     const std::string at = "reference clip '" + r.name + "': ";

@@ -206,10 +206,12 @@ struct ReferenceClip {
   std::vector<Quat> root_turn;
   /// A cycle whose last frame is its first one cycle on (DeepMimic's "Loop": "wrap"): the clip
   /// lasts (frames - 1) x frame_time, time goes on from frame 0 after the last frame, and
-  /// root_at carries the root forward by root.back() - root.front() each cycle (DeepMimic's
-  /// cKinCharacter::CalcCycleRootDelta). False: the clip lasts frames x frame_time, loops
-  /// from its last frame to its first, and root_at stops at the last frame.
+  /// root_at carries the root forward by cycle_shift each cycle. False: the clip lasts frames
+  /// x frame_time, loops from its last frame to its first, and root_at stops at the last frame.
   bool wrap = false;
+  /// With `wrap`: how far the root moves per cycle (m, world; DeepMimic's
+  /// cKinCharacter::CalcCycleRootDelta, the root joint's last position minus its first).
+  Vec3 cycle_shift;
   /// Bodies other than feet that the clip itself puts on the floor (indices, ascending): a
   /// kneel's shin, a hand on the ground. The fallen constraint's contact clause lets them
   /// touch down (docs/sim.md, "Reference clips").

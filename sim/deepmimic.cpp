@@ -404,6 +404,7 @@ ReferenceClip read_deepmimic_motion(std::string_view source, const CreatureDef& 
   out.frame_time = frame_time;
   out.frames = static_cast<int>(nf);
   out.wrap = wrap;
+  if (wrap) out.cycle_shift = sub(root_joint.back(), root_joint.front());
   out.angles = detail::posed_dof_angles(c, poses);
   for (double a : out.angles)
     if (!std::isfinite(a)) throw evo::UsageError("read_deepmimic_motion: '" + file + "': a pose gives a non-finite joint angle");

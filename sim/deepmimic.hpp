@@ -85,7 +85,8 @@ CreatureDef read_deepmimic_character_file(const std::string& path, DeepMimicOpti
 /// and the bodies other than feet that the clip puts on the floor, as reference_clip() does.
 /// The frame time is the frames' duration, which must be the same (within 1e-6 s) for every
 /// frame but the last (whose duration DeepMimic ignores). "Loop": "wrap" (ReferenceClip::wrap)
-/// keeps every frame, the last ending the cycle; "none" or no "Loop" keeps them as a BVH clip
+/// keeps every frame, the last ending the cycle, and carries the root forward each cycle by the
+/// root joint's last position minus its first (cycle_shift, as DeepMimic does); "none" or no "Loop" keeps them as a BVH clip
 /// is kept (loops from the last frame to the first). Quaternions whose norm is within 0.01 of
 /// 1 are normalised. The start pose is frame 0's as the joints can take it (detail::start_at).
 /// Throws evo::ParseError naming the file, line and column for bad JSON (NaN included), a

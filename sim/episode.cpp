@@ -360,21 +360,21 @@ void Episode::read_sensors(int step) {
       case SensorKind::Velocity: in[i] = dBodyGetLinearVel(root)[s.axis]; break;
       case SensorKind::ComOffset: in[i] = com[s.axis] - sup[s.axis]; break;
       case SensorKind::ComVelocity: in[i] = com_vel[s.axis] - sup_vel[s.axis]; break;
-      case SensorKind::Phase: in[i] = cd_.reference.phase(t); break;
-      case SensorKind::Reference: in[i] = cd_.reference.angle(s.index, t); break;
+      case SensorKind::Phase: in[i] = cd_.reference.phase(t + ed_.clip_start); break;
+      case SensorKind::Reference: in[i] = cd_.reference.angle(s.index, t + ed_.clip_start); break;
       case SensorKind::RefPosition: {
-        const Vec3 p = cd_.reference.root_at(t);
+        const Vec3 p = cd_.reference.root_at(t + ed_.clip_start);
         const Vec3& o = sd_.creature_offset;  // the clip's path is in the creature's own placement
         in[i] = s.axis == 0 ? p.x + o.x : s.axis == 1 ? p.y + o.y : p.z + o.z;
         break;
       }
       case SensorKind::RefPitch: {
-        const Vec3 u = cd_.reference.root_up_at(t);
+        const Vec3 u = cd_.reference.root_up_at(t + ed_.clip_start);
         in[i] = std::atan2(u.z, u.y);
         break;
       }
       case SensorKind::RefRoll: {
-        const Vec3 u = cd_.reference.root_up_at(t);
+        const Vec3 u = cd_.reference.root_up_at(t + ed_.clip_start);
         in[i] = std::atan2(u.x, u.y);
         break;
       }
@@ -488,7 +488,7 @@ ExitReason Episode::stop_requested(const RunLimits& lim) const {
 // The root at `root` against the reference clip's root after `steps` steps (the clip's path
 // is in the creature's own placement: the scene's offset is added).
 double Episode::clip_root_distance(const dReal* root, int steps) const {
-  const Vec3 q = cd_.reference.root_at(steps * wd_.step);
+  const Vec3 q = cd_.reference.root_at(steps * wd_.step + ed_.clip_start);
   const Vec3& o = sd_.creature_offset;
   const double dx = root[0] - (q.x + o.x), dy = root[1] - (q.y + o.y), dz = root[2] - (q.z + o.z);
   return std::sqrt(dx * dx + dy * dy + dz * dz);
@@ -496,13 +496,13 @@ double Episode::clip_root_distance(const dReal* root, int steps) const {
 
 // Sense: the sensors before step k, and with a reference clip the step's pose error.
 void Episode::sense(int k, Recorder& rec) {
-  now_ = k * wd_.step;
+  now_ = k * wd_.step + ed_.clip_start;
   update_gait(k, rec);
   read_sensors(k);
   if (!clip_) return;
   const size_t ndof = dofs_.size();
   double e = 0.0;
-  for (size_t d = 0; d < ndof; ++d) e += std::fabs(dof_angle(d) - cd_.reference.angle(static_cast<int>(d), k * wd_.step));
+  for (size_t d = 0; d < ndof; ++d) e += std::fabs(dof_angle(d) - cd_.reference.angle(static_cast<int>(d), k * wd_.step + ed_.clip_start));
   rec.pose_error(e / static_cast<double>(ndof),
                  clip_root_distance(dBodyGetPosition(bodies_[static_cast<size_t>(cd_.root)].get()), k));
 }
@@ -696,6 +696,9 @@ void check_fit(const CreatureDef& c, const EpisodeDef& e) {
   if (e.control == EpisodeDef::Control::Simbicon && !c.gait_sensors)
     throw evo::UsageError("EpisodeDef: the SIMBICON control mode needs the gait sensors (CreatureDef::gait_sensors) of '" +
                           c.name + "' for its stance foot");
+  if ((e.clip_start != 0.0 || e.clip_velocities) && c.reference.frames == 0)
+    throw evo::UsageError("EpisodeDef: a start in the clip (clip_start, clip_velocities) needs a creature with a "
+                          "reference clip; '" + c.name + "' has none (CreatureDef::reference is empty)");
   if (e.control == EpisodeDef::Control::Residual && (c.reference.frames == 0 || c.dofs.empty()))
     throw evo::UsageError("EpisodeDef: the residual control mode needs a creature with a reference clip; '" + c.name +
                           "' has none (CreatureDef::reference is empty)");

@@ -225,7 +225,7 @@ class Episode {
   int ankle_[2] = {-1, -1};               // joint index of each foot's joint to its parent
   bool simbicon_ = false;                 // EpisodeDef::Control::Simbicon
   bool residual_ = false;                 // EpisodeDef::Control::Residual
-  double now_ = 0.0;                      // the time of the step being taken (set by sense)
+  double now_ = 0.0;                      // the clip's time at the step being taken (set by sense)
   SimbiconLegs legs_;
 };
 

@@ -239,13 +239,28 @@ void Episode::build_creature() {
   }
   // A reference clip's start pose: the joints were set in the initial pose, so from here their
   // angles read the start pose's (ReferenceClip::start_position).
+  // A start elsewhere in the clip (EpisodeDef::clip_start, reference state initialisation) or
+  // with the clip's velocities: the clip's state at that time (detail::start_state).
   const ReferenceClip& ref = cd_.reference;
-  for (size_t i = 0; i < ref.start_position.size(); ++i) {
-    const Vec3 p = point(ref.start_position[i]);
-    const Quat o = orientation(ref.start_orientation[i]);
+  const bool moved = !ref.start_position.empty() && (ed_.clip_start != 0.0 || ed_.clip_velocities);
+  std::vector<Vec3> start_position, linear, angular;
+  std::vector<Quat> start_orientation;
+  if (moved)
+    start_state(cd_, ref, ed_.clip_start, start_position, start_orientation, ed_.clip_velocities ? &linear : nullptr,
+                ed_.clip_velocities ? &angular : nullptr);
+  const std::vector<Vec3>& sp = moved ? start_position : ref.start_position;
+  const std::vector<Quat>& so = moved ? start_orientation : ref.start_orientation;
+  for (size_t i = 0; i < sp.size(); ++i) {
+    const Vec3 p = point(sp[i]);
+    const Quat o = orientation(so[i]);
     dBodySetPosition(bodies_[i].get(), p.x + off.x, p.y + off.y, p.z + off.z);
     const dQuaternion q = {o.w, o.x, o.y, o.z};
     dBodySetQuaternion(bodies_[i].get(), q);
+    if (!linear.empty()) {
+      const Vec3 v = axis(linear[i]), w = axis(angular[i]);
+      dBodySetLinearVel(bodies_[i].get(), v.x, v.y, v.z);
+      dBodySetAngularVel(bodies_[i].get(), w.x, w.y, w.z);
+    }
   }
   dofs_.reserve(cd_.dofs.size());
   driven_.assign(kMaxJointAxes * nj, 0);

@@ -200,6 +200,16 @@ struct EpisodeDef {
   /// at the same time (CreatureDef::reference; run_episode refuses it without a clip).
   bool off_clip_on = false;
   double off_clip_distance = 0.5;     ///< metres, in (0, 1e4]
+  /// Reference state initialisation (DeepMimic's, Peng et al. 2018): the reference clip's time
+  /// at step 0 (s, in [0, 1e6]). Every read of the clip (phase, the (ref ...) inputs, residual
+  /// targets, the pose and root errors, off-clip, RunRecord::reference_final_pos) is at
+  /// clip_start + the step's time, and a creature whose clip has a start pose
+  /// (ReferenceClip::start_position) starts in the clip's pose at clip_start as its joints can
+  /// take it (detail::start_state). 0: the clip's own start pose.
+  double clip_start = 0.0;
+  /// With a start pose in the clip: start every body with the clip's linear and angular
+  /// velocity at clip_start (central differences of the clip's pose over +-1 ms), not at rest.
+  bool clip_velocities = false;
 
   bool forward_on = true;             ///< end if (body Z axis . world Z) < forward_min
   double forward_min = 0.2;           ///< thesis: 0.2 (allows sideways, not backwards)

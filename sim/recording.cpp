@@ -14,7 +14,7 @@ constexpr double kPi = 3.14159265358979323846;
 
 Recorder::Recorder(const CreatureDef& c, const SceneDef& s, const EpisodeDef& e, double dt, const double* root,
                    const double* rot)
-    : cd_(c), sd_(s), dt_(dt) {
+    : cd_(c), sd_(s), dt_(dt), clip_start_(e.clip_start) {
   rec_.ground_contacts.assign(c.bodies.size(), 0);
   rec_.traces.reserve(e.trace.size());
   for (const std::string& n : e.trace) {
@@ -84,7 +84,7 @@ RunRecord Recorder::finish(ExitReason exit, bool failed, uint64_t hash) {
   if (cd_.reference.frames > 0 && !cd_.dofs.empty()) {
     rec_.pose_error = pose_terms_ > 0 ? pose_error_ / static_cast<double>(pose_terms_) : 0.0;
     rec_.root_error = pose_terms_ > 0 ? root_error_ / static_cast<double>(pose_terms_) : 0.0;
-    rec_.reference_final_pos = cd_.reference.root_at(rec_.steps * dt_);
+    rec_.reference_final_pos = cd_.reference.root_at(rec_.steps * dt_ + clip_start_);
   }
   rec_.trajectory_hash = hash;
   return std::move(rec_);

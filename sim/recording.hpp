@@ -59,6 +59,7 @@ class Recorder {
   const CreatureDef& cd_;
   const SceneDef& sd_;
   const double dt_;
+  const double clip_start_;  // EpisodeDef::clip_start: the clip's time at step 0
   RunRecord rec_;
   double energy_ = 0.0;
   double pose_error_ = 0.0;

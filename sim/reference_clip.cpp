@@ -86,14 +86,27 @@ void pose_bodies(const CreatureDef& c, Vec3 root_centre, const Quat& turn, const
   }
 }
 
-void start_at(const CreatureDef& c, ReferenceClip& clip, double t) {
-  if (clip.frames <= 0) throw evo::UsageError("creature '" + c.name + "': a start in the clip needs a reference clip");
+namespace {
+
+// The clip's pose at time t: every DOF at the clip's angle (clamped inside the stops or not).
+void clip_pose(const CreatureDef& c, const ReferenceClip& clip, double t, bool clamp, std::vector<Vec3>& centre,
+               std::vector<Quat>& orientation) {
   const size_t n = c.dofs.size();
   std::vector<double> angles(n);
   for (size_t d = 0; d < n; ++d) angles[d] = clip.angle(static_cast<int>(d), t);
+  pose_bodies(c, clip.root_at(t), clip.root_turn_at(t), angles.data(), clamp, centre, orientation);
+}
+
+// The clip's time step for velocities (s): central differences over +-kVelocityStep.
+constexpr double kVelocityStep = 1e-3;
+
+}  // namespace
+
+void start_state(const CreatureDef& c, const ReferenceClip& clip, double t, std::vector<Vec3>& position,
+                 std::vector<Quat>& orientation, std::vector<Vec3>* linear, std::vector<Vec3>* angular) {
+  if (clip.frames <= 0) throw evo::UsageError("creature '" + c.name + "': a start in the clip needs a reference clip");
   std::vector<Vec3> centre;
-  std::vector<Quat> orientation;
-  pose_bodies(c, clip.root_at(t), clip.root_turn_at(t), angles.data(), true, centre, orientation);
+  clip_pose(c, clip, t, true, centre, orientation);
   // Lift (or lower) the figure so that its lowest box corner is where the initial pose's is.
   double posed = INFINITY, rest = INFINITY;
   for (size_t i = 0; i < c.bodies.size(); ++i) {
@@ -107,7 +120,39 @@ void start_at(const CreatureDef& c, ReferenceClip& clip, double t) {
     const double m = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
     q = {q.w / m, q.x / m, q.y / m, q.z / m};
   }
-  clip.start_position = std::move(centre);
+  position = std::move(centre);
+  if (!linear && !angular) return;
+  // Velocities: the clip as it is (not clamped), by central differences (one-sided at t < h).
+  const double h = kVelocityStep;
+  const double t0 = t >= h ? t - h : t, t1 = t + h;
+  std::vector<Vec3> c0, c1;
+  std::vector<Quat> q0, q1;
+  clip_pose(c, clip, t0, false, c0, q0);
+  clip_pose(c, clip, t1, false, c1, q1);
+  const double dt = t1 - t0;
+  const size_t nb = c.bodies.size();
+  if (linear) {
+    linear->assign(nb, Vec3{});
+    for (size_t i = 0; i < nb; ++i) (*linear)[i] = mul(sub(c1[i], c0[i]), 1.0 / dt);
+  }
+  if (angular) {
+    angular->assign(nb, Vec3{});
+    for (size_t i = 0; i < nb; ++i) {
+      // The world-frame turn from q0 to q1: q1 = d q0, d = q1 conj(q0).
+      Quat d = qmul(q1[i], Quat{q0[i].w, -q0[i].x, -q0[i].y, -q0[i].z});
+      if (d.w < 0) d = {-d.w, -d.x, -d.y, -d.z};
+      const double s = std::sqrt(d.x * d.x + d.y * d.y + d.z * d.z);
+      const double angle = 2.0 * std::atan2(s, d.w);
+      (*angular)[i] = s > 0 ? mul(Vec3{d.x, d.y, d.z}, angle / (s * dt)) : Vec3{};
+    }
+  }
+}
+
+void start_at(const CreatureDef& c, ReferenceClip& clip, double t) {
+  std::vector<Vec3> position;
+  std::vector<Quat> orientation;
+  start_state(c, clip, t, position, orientation, nullptr, nullptr);
+  clip.start_position = std::move(position);
   clip.start_orientation = std::move(orientation);
 }
 

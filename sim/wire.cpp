@@ -23,14 +23,14 @@ static_assert(sizeof(WorldDef) == 168, "WorldDef changed: list the new field in 
 static_assert(sizeof(BodyDef) == 232, "BodyDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(JointDef) == 328, "JointDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(DofDef) == 40, "DofDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(ReferenceClip) == 224, "ReferenceClip changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(ReferenceClip) == 248, "ReferenceClip changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(BvhJoint) == 128, "BvhJoint changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(BvhSkeleton) == 64, "BvhSkeleton changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(CreatureDef) == 496, "CreatureDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(CreatureDef) == 520, "CreatureDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneBox) == 112, "SceneBox changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneEnding) == 96, "SceneEnding changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(SceneDef) == 224, "SceneDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(EpisodeDef) == 264, "EpisodeDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(EpisodeDef) == 272, "EpisodeDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(RunRecord) == 304, "RunRecord changed: list the new field in wire.cpp's fields()");
 #endif
 
@@ -186,7 +186,7 @@ void fields(A& a, DofDef& d) {
 template <class A>
 void fields(A& a, ReferenceClip& r) {
   a(r.name), a(r.frame_time), a(r.frames), a(r.angles), a(r.root), a(r.start_position), a(r.start_orientation), a(r.root_up), a(r.grounded);
-  a(r.root_turn), a(r.wrap);
+  a(r.root_turn), a(r.wrap), a(r.cycle_shift);
 }
 template <class A>
 void fields(A& a, BvhJoint& j) {
@@ -225,6 +225,7 @@ void fields(A& a, EpisodeDef& e) {
   a(e.max_angular_speed), a(e.fail_on_saturated_output), a(e.output_limit), a(e.trace);
   a(e.push_force), a(e.push_interval), a(e.push_duration), a(e.push_seed);
   a(e.gait_first_stance), a(e.gait_dwell), a(e.gait_timeout), a(e.control), a(e.simbicon_torso_kp), a(e.simbicon_torso_kd);
+  a(e.clip_start), a(e.clip_velocities);
 }
 template <class A>
 void fields(A& a, TaskDef& t) {

@@ -582,6 +582,24 @@
                   #:creature (task-creature-name task)))
            (run (simulate play task)))
       (test-equal "the open-loop player lasts the 0.09 s" 10 (run-steps run))
+      ;; Residual control: the all-zero controller is that player, the reference outside the genomes.
+      (let* ((residual (track-task walk #:seconds 0.09 #:residual #t))
+             (zero (make-controller (map (lambda (d) (cons d (string->genome "0" ops))) (task-dofs task))
+                                    #:creature (task-creature-name task))))
+        (test-eq "#:residual #t sets the control mode" 'residual (assq-ref (task-settings residual) 'control))
+        (test-equal "the zero correction plays the clip" (run-trajectory-hash run)
+          (run-trajectory-hash (simulate zero residual)))
+        ;; A start elsewhere in the clip, with its velocities: another run, the same each time.
+        (let ((later (task-with residual #:clip-start 0.5 #:clip-velocities #t)))
+          (test-approximate 0.5 (assq-ref (task-settings later) 'clip-start) 1e-12)
+          (test-assert "starts elsewhere" (not (= (run-trajectory-hash (simulate zero later))
+                                                   (run-trajectory-hash (simulate zero residual)))))
+          (test-equal "deterministically" (run-trajectory-hash (simulate zero later))
+            (run-trajectory-hash (simulate zero later)))))
+      (test-equal "residual control needs a clip" 'evomotion-usage-error
+        (car (condition-of (lambda () (task-with walk-task #:control 'residual)))))
+      (test-equal "so does a start in the clip" 'evomotion-usage-error
+        (car (condition-of (lambda () (task-with walk-task #:clip-start 1.0)))))
       (test-assert "starting on the clip, it stays near it" (< (run-pose-error run) 0.05))
       (let ((bvh (temp-file "walk-clip.bvh"))
             (glb (temp-file "walk-clip.glb")))

@@ -108,7 +108,8 @@ TEST_CASE("deepmimic motion: the shipped walk and run as reference clips", "[sim
   const size_t knee = static_cast<size_t>(c.dof_index("right_knee-x"));
   CHECK(walk.angles[knee] == Approx(-0.249116).epsilon(1e-9));
   // The walk goes forward, along evomotion's +Z (DeepMimic's +X): 1.23859 m in one cycle.
-  CHECK(walk.root.back().z - walk.root.front().z == Approx(1.23859).epsilon(1e-9));
+  // (the pelvis centre rides 0.07 m above the root joint, turned with it: 1.2396 m)
+  CHECK(walk.root.back().z - walk.root.front().z == Approx(1.23859).margin(0.002));
   CHECK(std::fabs(walk.root.back().x - walk.root.front().x) < 0.05);
   // Frame 0 stands above the creature's rest root, at the file's height (the pelvis joint
   // 0.847532 m up, the pelvis sphere's centre 0.07 m above it, leaning a little).
@@ -126,7 +127,7 @@ TEST_CASE("deepmimic motion: the shipped walk and run as reference clips", "[sim
   const ReferenceClip run = read_deepmimic_motion_file(kDir + "/humanoid3d_run.txt", c);
   CHECK(run.frames == 25);
   CHECK(run.wrap);
-  CHECK(run.root.back().z - run.root.front().z == Approx(2.84544).epsilon(1e-9));
+  CHECK(run.cycle_shift.z == Approx(2.84544).epsilon(1e-12));
   // The creature takes the clip and validates with it.
   CreatureDef with = c;
   with.reference = run;
@@ -169,8 +170,10 @@ TEST_CASE("deepmimic motion: a wrapping clip carries its root forward cycle afte
   const CreatureDef& c = humanoid();
   const ReferenceClip walk = read_deepmimic_motion_file(kDir + "/humanoid3d_walk.txt", c);
   const double d = walk.duration();
-  const Vec3 step{walk.root.back().x - walk.root.front().x, walk.root.back().y - walk.root.front().y,
-                  walk.root.back().z - walk.root.front().z};
+  // DeepMimic's cycle delta: the root joint's last position minus its first.
+  CHECK(walk.cycle_shift.z == Approx(1.23859).epsilon(1e-12));
+  CHECK(walk.cycle_shift.x == Approx(0.0).margin(1e-12));
+  const Vec3 step = walk.cycle_shift;
   for (double t : {0.0, 0.01, 0.4, 1.0, d - 1e-6}) {
     for (int cycle : {1, 3, 15}) {
       const Vec3 a = walk.root_at(t), b = walk.root_at(t + cycle * d);
@@ -186,6 +189,8 @@ TEST_CASE("deepmimic motion: a wrapping clip carries its root forward cycle afte
   for (size_t k = 0; k < nd; ++k)
     CHECK(walk.angle(static_cast<int>(k), d - 1e-9) == Approx(walk.angles[38 * nd + k]).margin(1e-6));
   CHECK(walk.root_at(d - 1e-9).z == Approx(walk.root.back().z).margin(1e-6));
+  // and at the cycle's end the root is frame 0's carried one cycle on.
+  CHECK(walk.root_at(d).z == Approx(walk.root.front().z + step.z).margin(1e-9));
   // 20 s of walking: 15.79 cycles, 19.56 m.
   CHECK(walk.root_at(20.0).z - walk.root_at(0.0).z == Approx(19.56).margin(0.05));
 
@@ -351,4 +356,72 @@ TEST_CASE("deepmimic motion: play_clip poses the figure as the clip does, cycle 
   // Without a clip, an error.
   t.creature.reference = ReferenceClip{};
   CHECK_THROWS_AS(play_clip(t, &sink), evo::UsageError);
+}
+
+namespace {
+
+struct RootPath : FrameSink {
+  std::vector<Vec3> root;
+  void begin(const CreatureDef&, const SceneDef&) override {}
+  void frame(int, double, std::span<const BodyTransform> b) override { root.push_back(b[0].position); }
+  void end(const RunRecord&) override {}
+};
+
+}  // namespace
+
+TEST_CASE("deepmimic motion: starts drawn from the clip, with its pose and velocities", "[sim][deepmimic]") {
+  TaskDef t = walk_task(20, EpisodeDef::Control::Residual);
+  const ReferenceClip& clip = t.creature.reference;
+  const CreatureDef& c = t.creature;
+  const evo::Controller zero = controller(c, [](size_t) { return std::string("0"); });
+  const double t0 = 0.61;  // mid-stride, between frames 18 and 19
+  t.episode.clip_start = t0;
+  t.episode.trace = {"(ref x right_knee)", "(angle x right_knee)", "phase"};
+  const size_t knee = static_cast<size_t>(c.dof_index("right_knee-x"));
+  // The clip's inputs are read at clip_start + the run's time; the figure starts in that pose.
+  const RunRecord r = run_episode(t, zero);
+  REQUIRE(r.steps == 20);
+  CHECK(r.traces[0].values[0] == clip.angle(static_cast<int>(knee), t0));
+  CHECK(r.traces[2].values[0] == Approx(clip.phase(t0)).margin(1e-12));
+  CHECK(r.traces[1].values[0] == Approx(clip.angle(static_cast<int>(knee), t0)).margin(1e-6));
+  CHECK(r.reference_final_pos.z == Approx(clip.root_at(t0 + 20 * t.world.step).z).margin(1e-12));
+  // The start pose is the clip's there (as its joints take it), on the floor.
+  std::vector<Vec3> p, lin, ang;
+  std::vector<Quat> q;
+  detail::start_state(c, clip, t0, p, q, &lin, &ang);
+  const std::vector<double> read = detail::posed_dof_angles(c, q);
+  for (size_t d = 0; d < read.size(); ++d) {
+    const JointDef& j = c.joints[static_cast<size_t>(c.dofs[d].joint)];
+    const double want = detail::target_angle(clip.angle(static_cast<int>(d), t0), j.lo[c.dofs[d].axis], j.hi[c.dofs[d].axis], c.stop_margin);
+    CHECK(read[d] == Approx(want).margin(1e-9));
+  }
+  CHECK(p[0].z == Approx(clip.root_at(t0).z).margin(1e-12));
+  // The velocities are the clip's: the root's over the next 10 ms of the clip.
+  const Vec3 a = clip.root_at(t0 - 0.005), b = clip.root_at(t0 + 0.005);
+  CHECK(lin[0].z == Approx((b.z - a.z) / 0.01).margin(0.01));
+  CHECK(lin[0].z > 0.8);  // the walk's pelvis goes forward at about 1 m/s
+  // With the clip's velocities the figure moves on in its first step as the clip does; at rest it does not.
+  RootPath still, moving;
+  TaskDef one = t;
+  one.episode.max_steps = 1;
+  one.episode.trace.clear();
+  run_episode(one, zero, &still);
+  one.episode.clip_velocities = true;
+  run_episode(one, zero, &moving);
+  const double step = clip.root_at(t0 + t.world.step).z - clip.root_at(t0).z;
+  CHECK(step > 0.007);
+  CHECK(std::fabs(moving.root[1].z - moving.root[0].z - step) < 0.002);
+  CHECK(std::fabs(still.root[1].z - still.root[0].z) < 0.002);
+  // Deterministic: the same start, the same run; another start, another run.
+  t.episode.clip_velocities = true;
+  t.episode.trace.clear();
+  const RunRecord x = run_episode(t, zero), y = run_episode(t, zero);
+  CHECK(x == y);
+  t.episode.clip_start = 0.2;
+  CHECK(run_episode(t, zero).trajectory_hash != x.trajectory_hash);
+  // A start in the clip needs a clip.
+  TaskDef bare = one;
+  bare.creature.reference = ReferenceClip{};
+  bare.episode.control = EpisodeDef::Control::Joint;
+  CHECK_THROWS_WITH(run_episode(bare, zero), Contains("needs a creature with a reference clip"));
 }
