@@ -569,7 +569,7 @@
          (ops (task-operators task))
          (inputs (operator-set-inputs ops)))
     (test-equal "the default figure is DeepMimic's humanoid, named for the clip"
-      'humanoid3d+humanoid3d_walk (task-creature-name task))
+      'humanoid3d+humanoid3d_walk+balance (task-creature-name task))
     (test-approximate "the clip lasts its 38 intervals" (* 38 0.033332) (creature-clip-seconds figure) 1e-9)
     (test-assert "its angles are inputs" (member '(ref x right_knee) inputs))
     (test-equal "the walk puts nothing but the feet on the floor" '() (creature-clip-grounded figure))
