@@ -406,7 +406,8 @@ floor the figure starts over)."
          (let ((have (seeds-of name)))
            (unless (null? have)
              (let ((each (lambda (f) (map f have))))
-               (format #t "| ~a | ~a | ~,3f | ~,2f | ~a | ~,3f | ~a | ~a | ~{~,3f~^, ~} |~%" name (length have)
+               (format #t "| ~a | ~a | ~,3f | ~,2f | ~a | ~,3f | ~a | ~a | ~{~,3f~^, ~} |~%" name
+                       (string-join (map number->string have) ", ")
                        (median (each (lambda (s) (best name s 'fitness))))
                        (median (each (lambda (s) (best name s 'final-z))))
                        (count-text (median (each (lambda (s) (stat name s (last-generation name s) 'distinct)))))
@@ -437,7 +438,7 @@ floor the figure starts over)."
                       (format #t "| ~a | ~,3f | ~,3f | ~,1f | ~,1f | ~,1f | ~,1f |~%" g (list-ref km g) (list-ref rm g)
                               (list-ref kd g) (list-ref rd g) (list-ref ko g) (list-ref ro g))))
                   '(0 1 2 3 5 10 15 20 25 30 35 40 45 49))
-        (format #t "~%(means over seeds ~a; \"copies\" and \"regenerated\" are the oversized children of each generation)~%"
+        (format #t "~%(means over seeds ~{~a~^, ~}; \"copies\" and \"regenerated\" are the oversized children of each generation)~%"
                 (lset-intersection = (seeds-of 'koza) (seeds-of 'regenerate)))
         (for-each (lambda (seed)
                     (let* ((a (column 'koza seed 'mean)) (b (column 'regenerate seed 'mean))
@@ -452,14 +453,14 @@ floor the figure starts over)."
 (define (sweep-table)
   (with-output-to-string
     (lambda ()
-      (format #t "| N | best fitness | best's final Z (m) | distinct in the last generation, of 500 | mean fitness, last generation | moved > 2 m | best fitness, seeds ~a |~%"
-              (string-join (map number->string seeds) ", "))
-      (format #t "|---|---|---|---|---|---|---|~%")
+      (format #t "| N | seeds | best fitness | best's final Z (m) | distinct in the last generation, of 500 | mean fitness, last generation | moved > 2 m | best fitness by seed |~%")
+      (format #t "|---|---|---|---|---|---|---|---|~%")
       (for-each
        (lambda (name n)
          (let ((have (seeds-of name)))
            (unless (null? have)
-             (format #t "| ~a | ~,3f | ~,2f | ~a | ~,3f | ~a | ~{~,3f~^, ~} |~%" n
+             (format #t "| ~a | ~a | ~,3f | ~,2f | ~a | ~,3f | ~a | ~{~,3f~^, ~} |~%" n
+                     (string-join (map number->string have) ", ")
                      (median (map (lambda (s) (best name s 'fitness)) have))
                      (median (map (lambda (s) (best name s 'final-z)) have))
                      (count-text (median (map (lambda (s) (stat name s (last-generation name s) 'distinct)) have)))
@@ -531,9 +532,23 @@ floor the figure starts over)."
           (seeds-of name)))
        '(beam beam-loose)))))
 
+(define (coverage-table)
+  "Which seeds of each experiment have run data: the rows that ran on the preset as it is now."
+  (with-output-to-string
+    (lambda ()
+      (format #t "| experiment | thesis | seeds run | not yet run, of seeds ~a |~%"
+              (string-join (map number->string seeds) ", "))
+      (format #t "|---|---|---|---|~%")
+      (for-each (lambda (e)
+                  (let* ((have (seeds-of (car e))) (missing (lset-difference = seeds have))
+                         (text (lambda (l) (if (null? l) "none" (string-join (map number->string l) ", ")))))
+                    (format #t "| `~a` | ~a | ~a | ~a |~%" (car e) (cadr e) (text have) (text missing))))
+                experiments))))
+
 (define tables
   ;; (NAME . THUNK): the blocks docs/experiments.md takes from this script.
-  `((rows . ,(lambda () (rows-table '(koza regenerate fail fewer-checks beam beam-loose))))
+  `((coverage . ,coverage-table)
+    (rows . ,(lambda () (rows-table '(koza regenerate fail fewer-checks beam beam-loose))))
     (medians . ,(lambda () (medians-table '(koza regenerate fail fewer-checks beam beam-loose koza-all))))
     (figure-5-1 . ,figure-5-1-table)
     (sweep-rows . ,(lambda () (rows-table '(gens-20 gens-30 gens-40 koza gens-60))))
@@ -588,7 +603,7 @@ floor the figure starts over)."
     (when (> n 0)
       (plot-series (string-append dir "/fig-5-1-thesis-preset.svg") (iota n)
                    `(("koza: mean fitness" . ,(take km n)) ("regenerate: mean fitness" . ,(take rm n)))
-                   #:title (format #f "Figure 5.1 on the thesis preset: average fitness per generation, mean of seeds ~a"
+                   #:title (format #f "Figure 5.1 on the thesis preset: average fitness per generation, mean of seeds ~{~a~^, ~}"
                                    (lset-intersection = (seeds-of 'koza) (seeds-of 'regenerate)))
                    #:y-label "average fitness")
       (plot-series (string-append dir "/fig-5-1-thesis-preset-distinct.svg") (iota n)

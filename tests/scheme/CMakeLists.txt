@@ -47,6 +47,20 @@ add_test(NAME "scheme: test-genomes (in evomotion)"
 set_tests_properties("scheme: test-genomes (in evomotion)" PROPERTIES
   ENVIRONMENT "${EVO_SCHEME_TEST_ENV};GUILE_LOAD_PATH=${CMAKE_CURRENT_SOURCE_DIR}")
 
+# docs/experiments.md's thesis tables against the run data committed in docs/data/thesis: the
+# report makes every marked block again from that data alone (each best.gp replayed and checked
+# against its recorded fitness) and fails naming any block that differs. Not under the
+# sanitizers: it replays every run of the section.
+if(NOT EVO_SANITIZE)
+  add_test(NAME "docs: experiments.md's thesis tables are the ones docs/data/thesis gives"
+           COMMAND $<TARGET_FILE:evomotion> ${CMAKE_SOURCE_DIR}/examples/experiments/thesis.scm
+                   --data ${CMAKE_SOURCE_DIR}/docs/data/thesis --report
+                   --doc ${CMAKE_SOURCE_DIR}/docs/experiments.md --check
+           WORKING_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR})
+  set_tests_properties("docs: experiments.md's thesis tables are the ones docs/data/thesis gives"
+                       PROPERTIES TIMEOUT 600)
+endif()
+
 # The kill test (tools/kill-test, docs/reliability.md): the evomotion executable SIGKILLed at 5
 # seeded moments of a checkpointed run (one in the middle of a checkpoint write) and resumed
 # after each; best.gp, best.bvh, stats.tsv and the last checkpoint must equal the uninterrupted
