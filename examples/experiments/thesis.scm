@@ -496,7 +496,7 @@ floor the figure starts over)."
          (let ((rows (append-map (lambda (s) (or (assq-ref (summary-of name s) 'static-oversized) '()))
                                  (seeds-of name))))
            (unless (null? rows)
-             (format #t "| ~a (~a seeds) | 0-48 | ~{~,1f~^ | ~} |~%" label (length (seeds-of name))
+             (format #t "| ~a (~a seed~:p) | 0-48 | ~{~,1f~^ | ~} |~%" label (length (seeds-of name))
                      (map (lambda (r) (exact->inexact (mean (map (lambda (row) (assoc-ref (cdr row) (car r))) rows))))
                           crossover-readings)))))
        '(koza koza-all) '("`koza` runs" "`koza-all` runs")))))
