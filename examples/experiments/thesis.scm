@@ -417,17 +417,22 @@ floor the figure starts over)."
                        (each (lambda (s) (best name s 'fitness))))))))
        names))))
 
-(define (series name key)
-  "KEY per generation, the mean over NAME's seeds (as far as every seed goes)."
-  (let* ((have (seeds-of name)) (cols (map (lambda (s) (column name s key)) have)))
+(define (series name key have)
+  "KEY per generation, the mean over NAME's seeds HAVE (as far as every one goes)."
+  (let* ((cols (map (lambda (s) (column name s key)) have)))
     (if (null? cols) '()
         (let ((n (apply min (map length cols))))
           (map (lambda (g) (exact->inexact (mean (map (lambda (c) (list-ref c g)) cols)))) (iota n))))))
 
+(define (figure-5-1-seeds)
+  "The seeds both koza and regenerate have run: Figure 5.1 compares the two on the same seeds."
+  (lset-intersection = (seeds-of 'koza) (seeds-of 'regenerate)))
+
 (define (figure-5-1-table)
-  (let* ((km (series 'koza 'mean)) (rm (series 'regenerate 'mean))
-         (kd (series 'koza 'distinct)) (rd (series 'regenerate 'distinct))
-         (ko (series 'koza 'oversized)) (ro (series 'regenerate 'oversized))
+  (let* ((both (figure-5-1-seeds))
+         (km (series 'koza 'mean both)) (rm (series 'regenerate 'mean both))
+         (kd (series 'koza 'distinct both)) (rd (series 'regenerate 'distinct both))
+         (ko (series 'koza 'oversized both)) (ro (series 'regenerate 'oversized both))
          (n (min (length km) (length rm))))
     (with-output-to-string
       (lambda ()
@@ -439,7 +444,7 @@ floor the figure starts over)."
                               (list-ref kd g) (list-ref rd g) (list-ref ko g) (list-ref ro g))))
                   '(0 1 2 3 5 10 15 20 25 30 35 40 45 49))
         (format #t "~%(means over seeds ~{~a~^, ~}; \"copies\" and \"regenerated\" are the oversized children of each generation)~%"
-                (lset-intersection = (seeds-of 'koza) (seeds-of 'regenerate)))
+                both)
         (for-each (lambda (seed)
                     (let* ((a (column 'koza seed 'mean)) (b (column 'regenerate seed 'mean))
                            (differ (filter (lambda (g) (not (= (list-ref a g) (list-ref b g))))
@@ -447,7 +452,7 @@ floor the figure starts over)."
                       (format #t "~%Seed ~a: the two runs' mean fitness ~a." seed
                               (if (null? differ) "is the same in every generation (no child was ever oversized)"
                                   (format #f "first differs at generation ~a" (car differ))))))
-                  (lset-intersection = (seeds-of 'koza) (seeds-of 'regenerate)))
+                  both)
         (newline)))))
 
 (define (sweep-table)
@@ -597,14 +602,15 @@ floor the figure starts over)."
         (else (format #f "~,1f days" (/ seconds 86400)))))
 
 (define (plots dir)
-  (let* ((km (series 'koza 'mean)) (rm (series 'regenerate 'mean))
-         (kd (series 'koza 'distinct)) (rd (series 'regenerate 'distinct))
+  (let* ((both (figure-5-1-seeds))
+         (km (series 'koza 'mean both)) (rm (series 'regenerate 'mean both))
+         (kd (series 'koza 'distinct both)) (rd (series 'regenerate 'distinct both))
          (n (min (length km) (length rm))))
     (when (> n 0)
       (plot-series (string-append dir "/fig-5-1-thesis-preset.svg") (iota n)
                    `(("koza: mean fitness" . ,(take km n)) ("regenerate: mean fitness" . ,(take rm n)))
                    #:title (format #f "Figure 5.1 on the thesis preset: average fitness per generation, mean of seeds ~{~a~^, ~}"
-                                   (lset-intersection = (seeds-of 'koza) (seeds-of 'regenerate)))
+                                   both)
                    #:y-label "average fitness")
       (plot-series (string-append dir "/fig-5-1-thesis-preset-distinct.svg") (iota n)
                    `(("koza" . ,(take kd n)) ("regenerate" . ,(take rd n)))
