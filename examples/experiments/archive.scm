@@ -5,12 +5,15 @@
 ;;;       [--evaluations N] [--batch N] [--cells N] [--kind grid|cvt]
 ;;;       [--descriptors feet|feet-height|height-turn] [--beam-width W]
 ;;;       [--friction-model coulomb|force-limit] [--tournament K] [--threads N] --out DIR
+;;;   build/bin/evomotion examples/experiments/archive.scm --resume [--threads N] --out DIR
 ;;;
 ;;; --descriptors: feet, the duty factors of the two forearms (the share of the run each touched
 ;;; the ground: which arm the creature walks on, and how much); feet-height, those and the
 ;;; root's mean height; height-turn, the mean height and the turning rate. --tournament K: parents
 ;;; are the fittest of K elites drawn uniformly (default 1: uniform, MAP-Elites' own). Checkpoints in
-;;; DIR/checkpoints (a killed run continues with (resume-archive "DIR/checkpoints")); writes the
+;;; DIR/checkpoints: --resume continues a killed run from them (resume-archive, with the task,
+;;; descriptors and settings its checkpoint records; the other options are then ignored but
+;;; --threads) and writes the same files; its wall-seconds are the resumed part's. Writes the
 ;;; archive's files into DIR (archive.scm, best.gp, cells/, stats.tsv, heatmap.svg, report.html)
 ;;; and DIR/summary.scm: the wall time with the load average before and after, coverage,
 ;;; QD-score, the best elite (fitness, distance, replay hash) and the cells whose controller
@@ -21,7 +24,8 @@
   (getopt-long (command-line)
                '((task (value #t)) (seed (value #t)) (evaluations (value #t)) (batch (value #t))
                  (cells (value #t)) (kind (value #t)) (descriptors (value #t)) (beam-width (value #t))
-                 (friction-model (value #t)) (tournament (value #t)) (threads (value #t)) (out (value #t) (required? #t)))))
+                 (friction-model (value #t)) (tournament (value #t)) (threads (value #t)) (resume)
+                 (out (value #t) (required? #t)))))
 (define (number-option name default)
   (let ((v (option-ref options name #f))) (if v (string->number v) default)))
 (define (symbol-option name default)
@@ -48,25 +52,36 @@
     (else (error "unknown --descriptors (feet, feet-height or height-turn):" preset))))
 (define out (option-ref options 'out #f))
 (define seed (number-option 'seed 1))
+(define tournament (number-option 'tournament 1))
 (define (load-average)
   (call-with-input-file "/proc/loadavg" (lambda (port) (list (read port) (read port) (read port)))))
 (define load-before (load-average))
 
 (define start (get-internal-real-time))
+(define resumed? (option-ref options 'resume #f))
 (define a
-  (evolve-archive task #:descriptors descriptors #:kind (symbol-option 'kind 'grid) #:cells (number-option 'cells 10)
+  (if resumed?
+      (resume-archive (string-append out "/checkpoints") #:threads (number-option 'threads 0) #:out out)
+      (evolve-archive task #:descriptors descriptors #:kind (symbol-option 'kind 'grid) #:cells (number-option 'cells 10)
                   #:evaluations (number-option 'evaluations 25000) #:batch (number-option 'batch 100)
-                  #:seed seed #:threads (number-option 'threads 0) #:tournament (number-option 'tournament 1)
-                  #:checkpoint (string-append out "/checkpoints") #:out out))
+                  #:seed seed #:threads (number-option 'threads 0) #:tournament tournament
+                  #:checkpoint (string-append out "/checkpoints") #:out out)))
 (define seconds (/ (- (get-internal-real-time) start) 1.0 internal-time-units-per-second))
 
+(when resumed?                          ; the run's own task, seed and tournament, not the options'
+  (let ((t (archive-task a)) (settings (archive-settings a)))
+    (set! task t)
+    (set! task-name (let ((name ((@ (evomotion) task-name) t)))
+                      (case name ((walk-task) 'walk) ((balance-task) 'balance) (else name))))
+    (set! seed (assq-ref settings 'seed))
+    (set! tournament (or (assq-ref settings 'tournament) 1))))
 (define best (archive-best a))
 (define far (filter (lambda (e) (> (or (elite-distance e) 0) 10)) (archive-elites a)))
 (define crossed (filter (lambda (e) (eq? (assq-ref (elite-stats e) 'exit) 'crossed)) (archive-elites a)))
 (define summary
   `((task . ,task-name) (seed . ,seed) (evaluations . ,(archive-evaluations a))
     (descriptors . ,(map descriptor-spec descriptors)) (kind . ,(archive-kind a)) (shape . ,(archive-shape a))
-    (tournament . ,(number-option 'tournament 1))
+    (tournament . ,tournament) ,@(if resumed? '((resumed . #t)) '())
     (friction-model . ,(assq-ref (task-settings task) 'friction-model))
     ,@(if (eq? task-name 'balance) `((beam-width . ,(assq-ref (task-settings task) 'beam-width))) '())
     (wall-seconds . ,seconds) (load-before . ,load-before) (load-after . ,(load-average))

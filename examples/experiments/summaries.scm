@@ -56,5 +56,5 @@
    me)
   (format #t "~%Median best +Z of these ~a archives: ~,2f m; median cells over 10 m: ~a; median coverage ~,1f%.~%"
           (length me) (median (map (lambda (s) (or (ref s 'best-distance) 0)) me))
-          (median (map (lambda (s) (ref s 'cells-over-10-m)) me))
+          (exact->inexact (median (map (lambda (s) (ref s 'cells-over-10-m)) me)))
           (* 100 (median (map (lambda (s) (ref s 'coverage)) me)))))

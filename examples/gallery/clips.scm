@@ -4,7 +4,7 @@
 ;;;
 ;;;   xvfb-run -a build/bin/evomotion examples/gallery/clips.scm OUT-DIR [NAME...]
 ;;;
-;;; NAME is walker, beam, wave or gait-a .. gait-d (default: every one); OUT-DIR is
+;;; NAME is walker, beam or wave (default: every one); OUT-DIR is
 ;;; docs/img/gallery for the gallery's own.
 (use-modules (evomotion) (srfi srfi-1))
 
@@ -12,14 +12,11 @@
 (load (string-append here "/wave-task.scm"))
 
 (define clips
-  ;; (NAME TASK GIF-FPS LABEL)
-  `(("walker" ,walk-task 8 "walk-task seed 5, Coulomb friction")
-    ("beam" ,balance-task 8 "balance-task, Coulomb friction")
-    ("wave" ,wave-task 10 "wave-task seed 1, Coulomb friction")
-    ("gait-a" ,walk-task 8 "MAP-Elites walk-task, gait A")
-    ("gait-b" ,walk-task 8 "MAP-Elites walk-task, gait B")
-    ("gait-c" ,walk-task 8 "MAP-Elites walk-task, gait C")
-    ("gait-d" ,walk-task 8 "MAP-Elites walk-task, gait D")))
+  ;; (NAME TASK GIF-FPS LABEL): the labels of docs/gallery.md's GIFs. The three files were
+  ;; evolved on the force limit and record no friction model, so they replay on it.
+  `(("walker" ,walk-task 8 "walk-task seed 1")
+    ("beam" ,balance-task 8 "balance-task seed 1")
+    ("wave" ,wave-task 10 "wave-task seed 1")))
 
 (define args (cdr (command-line)))
 (when (null? args)

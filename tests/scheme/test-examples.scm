@@ -176,4 +176,37 @@
   (test-assert "run.scm records the described scene"
     (string-contains (call-with-input-file (string-append out "/run.scm") get-string-all) "steps-and-gap")))
 
+;; The MAP-Elites experiment scripts of docs/experiments.md ("Issue 33"), at a tiny size:
+;; archive.scm writes its summary, --resume continues from the run's checkpoints (here a
+;; finished run: the same archive.scm) and records the run's own seed and tournament, not the
+;; options' defaults; summaries.scm tabulates both kinds of run; population-archive.scm puts an
+;; evolve run's last population into an archive over the same cells.
+(let* ((out (temp-file "archive"))
+       (r (example "experiments/archive.scm" "--task" "walk" "--seed" "3" "--tournament" "2" "--evaluations" "200"
+                   "--threads" "2" "--out" out))
+       (archive-text (lambda () (call-with-input-file (string-append out "/archive.scm") get-string-all)))
+       (summary (lambda () (call-with-input-file (string-append out "/summary.scm") read))))
+  (test-equal "experiments/archive.scm succeeds" 0 (car r))
+  (test-equal "its summary counts the evaluations" 200 (assq-ref (summary) 'evaluations))
+  (let ((before (archive-text))
+        (resumed (example "experiments/archive.scm" "--resume" "--threads" "1" "--out" out)))
+    (test-equal "archive.scm --resume succeeds" 0 (car resumed))
+    (test-equal "and ends with the same archive" before (archive-text))
+    (test-equal "its summary has the run's seed" 3 (assq-ref (summary) 'seed))
+    (test-equal "and the run's tournament" 2 (assq-ref (summary) 'tournament))
+    (test-eq "and says it was resumed" #t (assq-ref (summary) 'resumed)))
+  (let* ((ga (temp-file "run"))
+         (g (example "experiments/run.scm" "--task" "walk" "--seed" "1" "--pop" "8" "--generations" "2"
+                     "--threads" "2" "--out" ga))
+         (pa (temp-file "population-archive"))
+         (p (example "experiments/population-archive.scm" "--run" ga "--out" pa "--threads" "2"))
+         (t (example "experiments/summaries.scm" ga out)))
+    (test-equal "experiments/run.scm succeeds" 0 (car g))
+    (test-equal "experiments/population-archive.scm succeeds" 0 (car p))
+    (test-equal "and offers the last population of 8" 8
+      (assq-ref (call-with-input-file (string-append pa "/summary.scm") read) 'population))
+    (test-equal "experiments/summaries.scm succeeds" 0 (car t))
+    (test-assert "with a row for the evolve run" (string-contains (cdr t) (string-append "| " (basename ga) " | 1 | 8 x 2 |")))
+    (test-assert "and one for the archive" (string-contains (cdr t) (string-append "| " (basename out) " | 3 | 200 |")))))
+
 (test-exit "examples")
