@@ -33,35 +33,22 @@ bool fitter(double x, double y) {
 /// True if an individual with fitness `f` may be an elite: neither NaN nor -inf.
 bool elite_eligible(double f) { return !std::isnan(f) && f != -std::numeric_limits<double>::infinity(); }
 
-/// Throws UsageError unless `p` is a probability.
-void require_probability(double p, const char* name) {
-  if (!(p >= 0.0 && p <= 1.0)) throw UsageError(std::string("breed: ") + name + " must be in [0, 1]");
-}
-
-/// Throws UsageError on any inconsistent breed() argument.
+/// Throws UsageError "breed: ..." on any inconsistent breed() argument.
 void validate(const std::vector<const Controller*>& pop, const std::vector<double>& fitness, const BreedOptions& opt) {
   if (pop.empty()) throw UsageError("breed: empty population");
   if (fitness.size() != pop.size())
     throw UsageError("breed: " + std::to_string(fitness.size()) + " fitness values for " +
                      std::to_string(pop.size()) + " individuals");
-  if (opt.tournament < 1) throw UsageError("breed: tournament size must be >= 1");
-  require_probability(opt.crossover_rate, "crossover_rate");
-  require_probability(opt.mutation_rate, "mutation_rate");
-  require_probability(opt.subtree_mutation_share, "subtree_mutation_share");
-  require_probability(opt.regenerate_share, "regenerate_share");
-  if (opt.elitism < 0 || static_cast<size_t>(opt.elitism) > pop.size())
-    throw UsageError("breed: elitism must be in [0, population size]");
-  if (opt.limits.max < 1) throw UsageError("breed: limits.max must be >= 1");
-  if (!(opt.limits.buffer >= 0.0) || !std::isfinite(opt.limits.buffer))
-    throw UsageError("breed: limits.buffer must be finite and >= 0");
-  if (opt.init_min < 1 || opt.init_max < opt.init_min)
-    throw UsageError("breed: need 1 <= init_min <= init_max");
+  try {
+    validate(opt);
+  } catch (const UsageError& e) {
+    throw UsageError(std::string("breed: ") + e.what());
+  }
+  if (static_cast<size_t>(opt.elitism) > pop.size()) throw UsageError("breed: elitism must be in [0, population size]");
   const size_t dofs = pop.front() ? pop.front()->dofs.size() : 0;
-  if (opt.crossover_dofs < 0 || static_cast<size_t>(opt.crossover_dofs) > dofs)
+  if (static_cast<size_t>(opt.crossover_dofs) > dofs)
     throw UsageError("breed: crossover_dofs must be 0 (every DOF) or in [1, " + std::to_string(dofs) +
                      "] (the DOFs), not " + std::to_string(opt.crossover_dofs));
-  if (opt.crossover_point != CrossoverPoint::Koza && opt.crossover_point != CrossoverPoint::Uniform)
-    throw UsageError("breed: unknown crossover_point");
   for (const Controller* p : pop) {
     if (!p) throw UsageError("breed: null individual");
     const Controller& c = *p;
@@ -170,6 +157,33 @@ void breed_unit(uint64_t seed, uint64_t generation, size_t slot, size_t count, c
 }
 
 }  // namespace
+
+/// The largest tournament, elitism and genome limit accepted (2^20).
+constexpr int kMaxBreedCount = 1 << 20;
+
+void validate(const BreedOptions& o) {
+  auto require = [](bool ok, const std::string& what) {
+    if (!ok) throw UsageError(what);
+  };
+  auto share = [&](double p, const char* name) { require(p >= 0.0 && p <= 1.0, std::string(name) + " must be in [0, 1]"); };
+  require(o.tournament >= 1 && o.tournament <= kMaxBreedCount, "tournament must be in [1, 1048576]");
+  share(o.crossover_rate, "crossover (crossover_rate)");
+  share(o.mutation_rate, "mutation (mutation_rate)");
+  share(o.subtree_mutation_share, "subtree-mutation-share");
+  share(o.regenerate_share, "regenerate-share");
+  require(o.elitism >= 0 && o.elitism <= kMaxBreedCount, "elitism must be in [0, 1048576]");
+  require(o.limits.max >= 1 && o.limits.max <= kMaxBreedCount, "max-size (limits.max) must be in [1, 1048576]");
+  require(o.limits.type != LimitType::Depth || o.limits.max <= kMaxGenomeDepth,
+          "max-size of a depth limit must be at most " + std::to_string(kMaxGenomeDepth) +
+              " (the deepest genome a .gp file holds)");
+  require(std::isfinite(o.limits.buffer) && o.limits.buffer >= 0.0, "buffer (limits.buffer) must be finite and >= 0");
+  require(o.init_min >= 1 && o.init_min <= 100, "init-min must be in [1, 100]");
+  require(o.init_max >= o.init_min && o.init_max <= 100, "init-max must be in [init-min, 100]");
+  require(o.crossover_dofs >= 0 && o.crossover_dofs <= kMaxBreedCount,
+          "crossover-dofs must be all (0) or in [1, 1048576] (at most the DOFs, checked when breeding)");
+  require(o.crossover_point == CrossoverPoint::Koza || o.crossover_point == CrossoverPoint::Uniform,
+          "unknown crossover-point");
+}
 
 size_t best_index(const std::vector<double>& fitness) {
   if (fitness.empty()) throw UsageError("best_index: no fitness values");

@@ -13,55 +13,12 @@ namespace {
   throw ParseError(file, d.line, d.column, message);
 }
 
-/// Canonical text of a number datum: an integer written with digits only keeps every digit
-/// (leading zeros dropped; the sign kept, "-0" included), so that a seed such as 2^64 - 1 in the metadata reads back
-/// exactly; any other number is format_number's shortest text.
-std::string number_text(const Datum& d) {
-  std::string_view t = d.text;
-  const bool negative = !t.empty() && t.front() == '-';
-  if (!t.empty() && (t.front() == '-' || t.front() == '+')) t.remove_prefix(1);
-  if (t.empty() || t.find_first_not_of("0123456789") != std::string_view::npos) return format_number(d.number);
-  const size_t first = t.find_first_not_of('0');
-  if (first == std::string_view::npos) return negative ? "-0" : "0";  // "-0" reads as -0.0: keep its sign
-  return (negative ? "-" : "") + std::string(t.substr(first));
-}
-
-/// Canonical text of a datum: single spaces, numbers via number_text. Iterative.
-std::string datum_text(const Datum& root) {
-  std::string out;
-  struct Item {
-    const Datum* d;  // nullptr: a pending ")"
-    bool space;
-  };
-  std::vector<Item> stack{{&root, false}};
-  while (!stack.empty()) {
-    Item it = stack.back();
-    stack.pop_back();
-    if (!it.d) {
-      out += ')';
-      continue;
-    }
-    if (it.space) out += ' ';
-    const Datum& d = *it.d;
-    if (d.kind == Datum::Kind::Number) {
-      out += number_text(d);
-    } else if (d.kind == Datum::Kind::Symbol) {
-      out += d.text;
-    } else {
-      out += '(';
-      stack.push_back({nullptr, false});
-      for (size_t i = d.items.size(); i-- > 0;) stack.push_back({&d.items[i], i > 0});
-    }
-  }
-  return out;
-}
-
 /// Canonical text of items [from, end) of a list, joined by single spaces.
 std::string items_text(const Datum& list, size_t from) {
   std::string r;
   for (size_t i = from; i < list.items.size(); ++i) {
     if (i > from) r += ' ';
-    r += datum_text(list.items[i]);
+    r += print_datum(list.items[i]);
   }
   return r;
 }
@@ -86,18 +43,9 @@ std::string all_primitive_names() {
   return r;
 }
 
-/// Names a datum for messages.
-std::string describe(const Datum& d) {
-  switch (d.kind) {
-    case Datum::Kind::List: return "a list";
-    case Datum::Kind::Number: return "the number " + d.text;
-    default: return "the symbol " + d.text;
-  }
-}
-
 /// Requires `d` to be a symbol and returns its text.
 const std::string& expect_symbol(const std::string& file, const Datum& d, const std::string& what) {
-  if (d.kind != Datum::Kind::Symbol) fail_at(file, d, "expected " + what + ", found " + describe(d));
+  if (d.kind != Datum::Kind::Symbol) fail_at(file, d, "expected " + what + ", found " + describe_datum(d));
   return d.text;
 }
 
@@ -117,9 +65,9 @@ const Datum& controller_form(const std::string& file, const std::vector<Datum>& 
   const Datum& top = data[0];
   if (top.kind != Datum::Kind::List || top.items.empty() || top.items[0].kind != Datum::Kind::Symbol ||
       top.items[0].text != "controller")
-    fail_at(file, top, "expected a (controller ...) form, found " + describe(top));
+    fail_at(file, top, "expected a (controller ...) form, found " + describe_datum(top));
   if (data.size() > 1)
-    fail_at(file, data[1], "trailing data after the controller form: expected end of input, found " + describe(data[1]));
+    fail_at(file, data[1], "trailing data after the controller form: expected end of input, found " + describe_datum(data[1]));
   return top;
 }
 
@@ -145,7 +93,7 @@ void read_constants(const std::string& file, const Datum& form, ControllerFile& 
   if (nargs != 2) fail_at(file, form, "(constants LO HI) takes two numbers, got " + std::to_string(nargs));
   for (size_t k = 1; k <= 2; ++k) {
     const Datum& d = form.items[k];
-    if (d.kind != Datum::Kind::Number) fail_at(file, d, "expected a number, found " + describe(d));
+    if (d.kind != Datum::Kind::Number) fail_at(file, d, "expected a number, found " + describe_datum(d));
     if (!(std::fabs(d.number) <= kValueLimit))
       fail_at(file, d, "constant bound " + d.text + " is outside [-" + format_number(kValueLimit) + ", " +
                            format_number(kValueLimit) + "]");
@@ -162,13 +110,8 @@ void read_meta(const std::string& file, const Datum& form, ControllerFile& f) {
   for (size_t k = 1; k < form.items.size(); ++k) {
     const Datum& e = form.items[k];
     if (e.kind != Datum::Kind::List || e.items.empty() || e.items[0].kind != Datum::Kind::Symbol)
-      fail_at(file, e, "expected a meta entry (KEY VALUE...), found " + describe(e));
-    std::string value = items_text(e, 1);
-    // write_controller_file refuses a '"' in a value (its text would not read back as
-    // written), so the reader refuses it too: whatever reads must write.
-    if (value.find('"') != std::string::npos)
-      fail_at(file, e, "meta " + e.items[0].text + ": a value cannot hold '\"'; use plain symbols and numbers");
-    f.meta.emplace_back(e.items[0].text, std::move(value));
+      fail_at(file, e, "expected a meta entry (KEY VALUE...), found " + describe_datum(e));
+    f.meta.emplace_back(e.items[0].text, items_text(e, 1));
   }
 }
 
@@ -213,7 +156,7 @@ ControllerFile read_controller_file(std::string_view text, const InputResolver& 
   for (size_t i = 1; i < top.items.size(); ++i) {
     const Datum& form = top.items[i];
     if (form.kind != Datum::Kind::List || form.items.empty() || form.items[0].kind != Datum::Kind::Symbol)
-      fail_at(file, form, "expected a form such as (creature NAME) or (dof NAME GENOME), found " + describe(form));
+      fail_at(file, form, "expected a form such as (creature NAME) or (dof NAME GENOME), found " + describe_datum(form));
     const std::string& head = form.items[0].text;
     if (head == "creature") {
       read_once(file, creature_form, form, head);
@@ -255,10 +198,16 @@ ControllerFile read_controller_file(std::string_view text, const InputResolver& 
 
 std::string canonical_meta_value(const std::string& key, const std::string& value) {
   if (!is_symbol_text(key)) throw UsageError("write_controller_file: bad meta key \"" + key + "\"");
-  // A ';' would start a comment: the rest of the value would silently not be read back.
-  if (value.find(';') != std::string::npos || value.find('"') != std::string::npos)
-    throw UsageError("write_controller_file: meta " + key + " value \"" + value +
-                     "\" holds a ';' or '\"', which a .gp file cannot hold; use plain symbols and numbers");
+  // A ';' outside a string would start a comment: the rest of the value would silently not be
+  // read back.
+  bool in_string = false;
+  for (size_t i = 0; i < value.size(); ++i) {
+    if (in_string && value[i] == '\\') ++i;
+    else if (value[i] == '"') in_string = !in_string;
+    else if (!in_string && value[i] == ';')
+      throw UsageError("write_controller_file: meta " + key + " value \"" + value +
+                       "\" holds a ';', which would start a comment in a .gp file; write it in a string");
+  }
   try {
     Datum wrapper;
     wrapper.kind = Datum::Kind::List;

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -254,22 +255,64 @@ struct ReadOptions {
 /// oversized (Limits::admits), so every file a run writes reads back.
 inline constexpr int kMaxGenomeDepth = 998;
 
-/// A generic S-expression datum with its source position.
+/// A generic S-expression datum with its source position: the value language of genomes,
+/// `.gp` files, their metadata and the definition specs (sim/spec.hpp). Its written form is
+/// Scheme's for the same kinds, so Guile's `read` and `write` agree with read_data and
+/// print_datum: numbers, symbols, lists, strings "..." and vectors #(...). Booleans are the
+/// symbols #t and #f.
 struct Datum {
-  enum class Kind : uint8_t { List, Symbol, Number };
+  enum class Kind : uint8_t {
+    List,    ///< (ITEM ...)
+    Symbol,  ///< a name; #t and #f are the booleans
+    Number,  ///< a finite double
+    String,  ///< "TEXT" (escapes \\ \" \n \t \r)
+    Vector,  ///< #(ITEM ...)
+  };
   Kind kind = Kind::Symbol;
-  std::string text;            ///< Symbol: the name; Number: the literal as written
+  std::string text;            ///< Symbol: the name; Number: the literal as written; String: its characters
   double number = 0.0;         ///< Number: the value (finite)
-  std::vector<Datum> items;    ///< List: the elements
+  std::vector<Datum> items;    ///< List and Vector: the elements
   int line = 0;                ///< 1-based line where the datum starts
   int column = 0;              ///< 1-based column where the datum starts
+
+  /// A symbol.
+  static Datum symbol(std::string name);
+  /// #t or #f.
+  static Datum boolean(bool b);
+  /// A real number: text as format_number, with ".0" added to an integral value ("20.0"),
+  /// so that a host that keeps exact integers apart (Scheme) reads it back as a real. Throws
+  /// UsageError for a non-finite value.
+  static Datum real(double v);
+  /// An integer, its text every digit.
+  static Datum integer(long long v);
+  /// A string.
+  static Datum string(std::string chars);
+  /// A list of `items`.
+  static Datum list(std::vector<Datum> items);
+  /// A vector of `items`.
+  static Datum vector(std::vector<Datum> items);
+
+  /// True for the symbol `name`.
+  bool is_symbol(std::string_view name) const { return kind == Kind::Symbol && text == name; }
+  /// True for #t or #f.
+  bool is_boolean() const { return is_symbol("#t") || is_symbol("#f"); }
+  /// True for a Number whose literal is an integer (digits with an optional sign).
+  bool is_integer_literal() const;
 };
 
-/// Reads every datum in `text` (numbers, symbols, lists, `;` comments).
-/// Throws ParseError on unbalanced parentheses, bad numbers, non-finite
-/// numbers, invalid UTF-8 or nesting deeper than `opt.max_depth`. Never
+/// Reads every datum in `text` (numbers, symbols, strings, lists, vectors, `;` comments).
+/// Throws ParseError on unbalanced parentheses, bad numbers, non-finite numbers, unclosed
+/// strings or unknown escapes, invalid UTF-8 or nesting deeper than `opt.max_depth`. Never
 /// recurses on the input's nesting.
 std::vector<Datum> read_data(std::string_view text, const ReadOptions& opt = {});
+
+/// The canonical text of a datum: items joined by single spaces, an integer literal with
+/// every digit (leading zeros dropped, "-0" kept), any other number format_number's shortest
+/// text, strings with \\ \" \n \t \r escaped. read_data of it gives the datum back (numbers
+/// bit for bit). Iterative: never recurses on the nesting.
+std::string print_datum(const Datum& d);
+/// A short description of a datum's kind and text for messages ("the symbol foo", "a list").
+std::string describe_datum(const Datum& d);
 
 /// Converts one datum into a genome over `ops`. Throws ParseError (positioned
 /// at the datum) on unknown operators or inputs, wrong arity, or constants
@@ -523,12 +566,65 @@ struct BreedOptions {
   int init_max = 6;
 };
 
+/// Throws UsageError naming the option unless every field of `o` is in its range (tournament
+/// and elitism in [0, 2^20] (tournament >= 1), rates and shares in [0, 1], limits.max in
+/// [1, 2^20] and at most kMaxGenomeDepth for a depth limit, limits.buffer finite and >= 0,
+/// 1 <= init_min <= init_max <= 100): the one validation of breeding options, which
+/// apply_breed_option and breed() call.
+void validate(const BreedOptions& o);
+
 /// How a child of breed() was made.
 enum class BreedOp : uint8_t {
   Elite,         ///< copied unchanged: one of the best
   Reproduction,  ///< a copy of a selected parent (then possibly mutated)
   Crossover,     ///< homologous crossover of two selected parents (then possibly mutated)
 };
+
+/// One row of an enum's name table: a value and the symbol hosts and files spell it with.
+/// Each enum named outside C++ has one such table (as MuJoCo's mj*STRING arrays).
+template <class E>
+struct EnumName {
+  E value;           ///< the enum value
+  const char* name;  ///< its symbol
+};
+
+/// The names of the breeding enums.
+inline constexpr EnumName<LimitType> kLimitTypeNames[] = {{LimitType::Size, "size"}, {LimitType::Depth, "depth"}};
+inline constexpr EnumName<Selection> kSelectionNames[] = {{Selection::Tournament, "tournament"},
+                                                          {Selection::Roulette, "roulette"}};
+inline constexpr EnumName<OversizePolicy> kOversizeNames[] = {{OversizePolicy::Koza, "koza"},
+                                                              {OversizePolicy::Regenerate, "regenerate"},
+                                                              {OversizePolicy::Mixed, "mixed"},
+                                                              {OversizePolicy::KozaChild, "koza-child"}};
+inline constexpr EnumName<MutationScope> kMutationScopeNames[] = {{MutationScope::Genome, "genome"},
+                                                                  {MutationScope::Child, "child"}};
+inline constexpr EnumName<BufferOf> kBufferOfNames[] = {{BufferOf::Limit, "limit"}, {BufferOf::Current, "current"}};
+inline constexpr EnumName<CrossoverPoint> kCrossoverPointNames[] = {{CrossoverPoint::Koza, "koza"},
+                                                                    {CrossoverPoint::Uniform, "uniform"}};
+inline constexpr EnumName<BreedOp> kBreedOpNames[] = {
+    {BreedOp::Elite, "elite"}, {BreedOp::Reproduction, "reproduction"}, {BreedOp::Crossover, "crossover"}};
+
+/// One breeding option: a row of the options table (interp/breed_spec.cpp), the one place an
+/// option is defined. Its key is the symbol of an options alist and the keyword of the Scheme
+/// side's evolve; its datum is what a run's settings and checkpoints record.
+struct BreedOption {
+  const char* key;  ///< the option's name
+  bool keyword;     ///< an evolve keyword, recorded in a run's settings (else set only through options alists)
+  const char* doc;  ///< the values it accepts and what they do
+  /// Sets the field from `value`; throws UsageError on a datum of the wrong shape (ranges
+  /// are validate(BreedOptions)'s).
+  void (*read)(BreedOptions& o, const Datum& value);
+  /// Its value (of BreedOptions{}: its default).
+  Datum (*write)(const BreedOptions& o);
+};
+
+/// The options table, in its order.
+std::span<const BreedOption> breed_options();
+/// The row of `key`, or nullptr.
+const BreedOption* find_breed_option(std::string_view key);
+/// Applies one option: throws UsageError "breeding option KEY ..." for an unknown key or a
+/// malformed value. Ranges are checked once the options are all applied: validate(o).
+void apply_breed_option(BreedOptions& o, std::string_view key, const Datum& value);
 
 /// Where one child of breed() came from: its operator, its parents (indices into the parent
 /// population) and what changed it afterwards. Recording it draws nothing.

@@ -15,6 +15,133 @@ std::string format_number(double v) {
   return std::string(buf, r.ptr);
 }
 
+Datum Datum::symbol(std::string name) {
+  Datum d;
+  d.kind = Kind::Symbol;
+  d.text = std::move(name);
+  return d;
+}
+
+Datum Datum::boolean(bool b) { return symbol(b ? "#t" : "#f"); }
+
+Datum Datum::real(double v) {
+  Datum d;
+  d.kind = Kind::Number;
+  d.number = v;
+  d.text = format_number(v);
+  if (d.text.find_first_not_of("-0123456789") == std::string::npos) d.text += ".0";
+  return d;
+}
+
+Datum Datum::integer(long long v) {
+  Datum d;
+  d.kind = Kind::Number;
+  d.number = static_cast<double>(v);
+  d.text = std::to_string(v);
+  return d;
+}
+
+Datum Datum::string(std::string chars) {
+  Datum d;
+  d.kind = Kind::String;
+  d.text = std::move(chars);
+  return d;
+}
+
+Datum Datum::list(std::vector<Datum> items) {
+  Datum d;
+  d.kind = Kind::List;
+  d.items = std::move(items);
+  return d;
+}
+
+Datum Datum::vector(std::vector<Datum> items) {
+  Datum d = list(std::move(items));
+  d.kind = Kind::Vector;
+  return d;
+}
+
+bool Datum::is_integer_literal() const {
+  if (kind != Kind::Number) return false;
+  std::string_view t = text;
+  if (!t.empty() && (t.front() == '-' || t.front() == '+')) t.remove_prefix(1);
+  return !t.empty() && t.find_first_not_of("0123456789") == std::string_view::npos;
+}
+
+namespace {
+
+/// Canonical text of a number datum: an integer written with digits only keeps every digit
+/// (leading zeros dropped; the sign kept, "-0" included), so that a seed such as 2^64 - 1 in
+/// the metadata reads back exactly; any other number is format_number's shortest text.
+std::string number_text(const Datum& d) {
+  if (!d.is_integer_literal()) return format_number(d.number);
+  std::string_view t = d.text;
+  const bool negative = t.front() == '-';
+  if (t.front() == '-' || t.front() == '+') t.remove_prefix(1);
+  const size_t first = t.find_first_not_of('0');
+  if (first == std::string_view::npos) return negative ? "-0" : "0";  // "-0" reads as -0.0: keep its sign
+  return (negative ? "-" : "") + std::string(t.substr(first));
+}
+
+/// A string datum's written form, with its escapes.
+std::string string_text(const std::string& chars) {
+  std::string out = "\"";
+  for (char c : chars) {
+    switch (c) {
+      case '"': out += "\\\""; break;
+      case '\\': out += "\\\\"; break;
+      case '\n': out += "\\n"; break;
+      case '\t': out += "\\t"; break;
+      case '\r': out += "\\r"; break;
+      default: out += c;
+    }
+  }
+  return out + '"';
+}
+
+}  // namespace
+
+std::string print_datum(const Datum& root) {
+  std::string out;
+  struct Item {
+    const Datum* d;  // nullptr: a pending ")"
+    bool space;
+  };
+  std::vector<Item> stack{{&root, false}};
+  while (!stack.empty()) {
+    Item it = stack.back();
+    stack.pop_back();
+    if (!it.d) {
+      out += ')';
+      continue;
+    }
+    if (it.space) out += ' ';
+    const Datum& d = *it.d;
+    switch (d.kind) {
+      case Datum::Kind::Number: out += number_text(d); break;
+      case Datum::Kind::Symbol: out += d.text; break;
+      case Datum::Kind::String: out += string_text(d.text); break;
+      case Datum::Kind::List:
+      case Datum::Kind::Vector:
+        out += d.kind == Datum::Kind::Vector ? "#(" : "(";
+        stack.push_back({nullptr, false});
+        for (size_t i = d.items.size(); i-- > 0;) stack.push_back({&d.items[i], i > 0});
+        break;
+    }
+  }
+  return out;
+}
+
+std::string describe_datum(const Datum& d) {
+  switch (d.kind) {
+    case Datum::Kind::List: return "a list";
+    case Datum::Kind::Vector: return "a vector";
+    case Datum::Kind::Number: return "the number " + d.text;
+    case Datum::Kind::String: return "the string " + string_text(d.text);
+    default: return "the symbol " + d.text;
+  }
+}
+
 std::string print_genome(const Genome& g, const OperatorSet& ops) {
   if (g.nodes.empty()) throw UsageError("print_genome: empty genome");
   std::string out;

@@ -25,7 +25,7 @@ struct Pos {
 bool is_space(unsigned char c) { return c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '\f' || c == '\v'; }
 
 /// True for bytes that end an atom.
-bool is_delimiter(unsigned char c) { return is_space(c) || c == '(' || c == ')' || c == ';'; }
+bool is_delimiter(unsigned char c) { return is_space(c) || c == '(' || c == ')' || c == ';' || c == '"'; }
 
 /// True for the ASCII control characters the reader rejects (all but whitespace).
 bool is_bad_control(unsigned char c) { return (c < 0x20 && !is_space(c)) || c == 0x7f; }
@@ -75,6 +75,10 @@ class Scanner {
   bool done() const { return pos_.offset >= text_.size(); }
   /// The current byte (only when !done()).
   unsigned char peek() const { return static_cast<unsigned char>(text_[pos_.offset]); }
+  /// The byte after the current one, or 0 at the end.
+  unsigned char peek_next() const {
+    return pos_.offset + 1 < text_.size() ? static_cast<unsigned char>(text_[pos_.offset + 1]) : 0;
+  }
   /// The current position.
   const Pos& pos() const { return pos_; }
   /// The text between two offsets.
@@ -188,6 +192,35 @@ Datum make_atom(const Scanner& s, std::string_view text, const Pos& at) {
   return d;
 }
 
+/// Reads the string literal starting at the '"' at `at` (escapes \\ \" \n \t \r).
+Datum read_string(Scanner& s, const Pos& at) {
+  Datum d;
+  d.kind = Datum::Kind::String;
+  d.line = at.line;
+  d.column = at.column;
+  s.advance();
+  for (;;) {
+    if (s.done()) s.fail(at, "unclosed string: expected a closing \" before end of input");
+    const unsigned char c = s.peek();
+    const Pos here = s.pos();
+    if (c == '"') {
+      s.advance();
+      return d;
+    }
+    if (c == '\\') {
+      s.advance();
+      const unsigned char e = s.done() ? 0 : s.peek();
+      const char* escaped = e == '\\' ? "\\" : e == '"' ? "\"" : e == 'n' ? "\n" : e == 't' ? "\t" : e == 'r' ? "\r" : nullptr;
+      if (!escaped) s.fail(here, "unknown escape in a string: expected \\\\, \\\", \\n, \\t or \\r");
+      d.text += escaped;
+      s.advance();
+      continue;
+    }
+    s.advance();  // validates UTF-8 and control characters
+    d.text += s.slice(here.offset, s.pos().offset);
+  }
+}
+
 /// The iterative reader behind read_data. With `arities`, it also notes the lists that go past
 /// their operator's arity, for the unclosed-"(" message; a read that ends with a list open is
 /// read again with them (so a text that reads pays nothing for the notes).
@@ -264,7 +297,10 @@ ReadResult read_all(const std::string_view whole, const ReadOptions& opt, bool a
       s.advance();
     } else if (c == ';') {
       while (!s.done() && s.peek() != '\n') s.advance();
-    } else if (c == '(') {
+    } else if (c == '"') {
+      last_token_line = at.line;
+      emit(read_string(s, at));
+    } else if (c == '(' || (c == '#' && s.peek_next() == '(')) {
       if (static_cast<long>(open.size()) >= static_cast<long>(opt.max_depth))
         s.fail(at, "nesting deeper than the limit of " + std::to_string(opt.max_depth) + " levels");
       if (!indent_found && at.line != last_token_line && !open.empty() && open_max_column.back() >= at.column) {
@@ -278,9 +314,10 @@ ReadResult read_all(const std::string_view whole, const ReadOptions& opt, bool a
       }
       last_token_line = at.line;
       Datum d;
-      d.kind = Datum::Kind::List;
+      d.kind = c == '#' ? Datum::Kind::Vector : Datum::Kind::List;
       d.line = at.line;
       d.column = at.column;
+      if (c == '#') s.advance();
       open_max_column.push_back(open.empty() ? at.column : std::max(open_max_column.back(), at.column));
       if (arities) {
         open_arity.push_back(-1);
@@ -412,7 +449,7 @@ std::string flat_list_text(const Datum& d) {
   std::string r = "(";
   for (size_t i = 0; i < d.items.size(); ++i) {
     const Datum& it = d.items[i];
-    if (it.kind == Datum::Kind::List) return {};
+    if (it.kind != Datum::Kind::Number && it.kind != Datum::Kind::Symbol) return {};
     if (i) r += ' ';
     r += it.kind == Datum::Kind::Number ? format_number(it.number) : it.text;
   }
@@ -469,6 +506,8 @@ Genome datum_to_genome(const Datum& root, const OperatorSet& ops, const std::str
       std::string hint = is_nonfinite_spelling(d.text) ? " (non-finite numbers are not allowed)" : "";
       fail(d, "unknown input " + d.text + hint + "; known inputs: " + list_inputs(ops, ""));
     }
+    if (d.kind != Datum::Kind::List)
+      fail(d, "expected an operator application, a number or an input, found " + describe_datum(d));
     // A list.
     if (d.items.empty()) fail(d, "empty list: expected an operator application or an input");
     const Datum& head = d.items[0];

@@ -84,6 +84,71 @@ int int_in(const std::string& label, SCM v, int lo, int hi) {
   return scm_to_int(v);
 }
 
+namespace {
+
+evo::Datum to_datum_at(const std::string& label, SCM v, int depth) {
+  auto refuse = [&](const std::string& what) -> void {
+    throw UsageError(label + " must be " + what + ", not " + to_string(scm_object_to_string(v, SCM_UNDEFINED)));
+  };
+  if (depth > 1000) refuse("nested at most 1000 levels deep");
+  if (scm_is_exact_integer(v)) {
+    evo::Datum d = evo::Datum::integer(0);
+    d.text = to_string(scm_number_to_string(v, scm_from_int(10)));
+    d.number = scm_to_double(v);
+    if (!std::isfinite(d.number)) refuse("an integer of at most 308 digits");
+    return d;
+  }
+  if (scm_is_real(v)) {
+    const double x = scm_to_double(v);
+    if (!std::isfinite(x)) refuse("a finite number");
+    return evo::Datum::real(x);
+  }
+  if (scm_is_bool(v)) return evo::Datum::boolean(scm_is_true(v));
+  if (scm_is_symbol(v)) return evo::Datum::symbol(to_string(v));
+  if (scm_is_string(v)) return evo::Datum::string(to_string(v));
+  if (scm_is_vector(v)) {
+    std::vector<evo::Datum> items;
+    const size_t n = scm_c_vector_length(v);
+    for (size_t i = 0; i < n; ++i) items.push_back(to_datum_at(label, scm_c_vector_ref(v, i), depth + 1));
+    return evo::Datum::vector(std::move(items));
+  }
+  if (scm_is_null(v) || (scm_is_pair(v) && scm_ilength(v) >= 0)) {
+    std::vector<evo::Datum> items;
+    for (SCM r = v; scm_is_pair(r); r = SCM_CDR(r)) items.push_back(to_datum_at(label, SCM_CAR(r), depth + 1));
+    return evo::Datum::list(std::move(items));
+  }
+  refuse("a number, symbol, boolean, string, list or vector");
+  return {};
+}
+
+}  // namespace
+
+evo::Datum to_datum(const std::string& label, SCM v) { return to_datum_at(label, v, 0); }
+
+SCM datum_to_scm(const evo::Datum& d) {
+  switch (d.kind) {
+    case evo::Datum::Kind::Number:
+      if (d.is_integer_literal()) {
+        SCM n = scm_c_locale_stringn_to_number(d.text.data(), d.text.size(), 10);
+        if (scm_is_true(n)) return n;
+      }
+      return scm_from_double(d.number);
+    case evo::Datum::Kind::Symbol:
+      if (d.is_boolean()) return scm_from_bool(d.text == "#t");
+      return make_symbol(d.text);
+    case evo::Datum::Kind::String: return make_string(d.text);
+    case evo::Datum::Kind::Vector: {
+      SCM out = scm_c_make_vector(d.items.size(), SCM_BOOL_F);
+      for (size_t i = 0; i < d.items.size(); ++i) scm_c_vector_set_x(out, i, datum_to_scm(d.items[i]));
+      return out;
+    }
+    case evo::Datum::Kind::List: break;
+  }
+  SCM out = SCM_EOL;
+  for (size_t i = d.items.size(); i-- > 0;) out = scm_cons(datum_to_scm(d.items[i]), out);
+  return out;
+}
+
 SCM make_string_list(const std::vector<std::string>& names) {
   SCM out = SCM_EOL;
   for (auto it = names.rbegin(); it != names.rend(); ++it) out = scm_cons(make_string(*it), out);

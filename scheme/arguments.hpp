@@ -15,6 +15,8 @@
 #include <string_view>
 #include <vector>
 
+#include "interp/interp.hpp"
+
 namespace evo::guile {
 
 /// True for a string or a symbol.
@@ -61,14 +63,23 @@ SCM make_string_list(const std::vector<std::string>& names);
 /// The list of Scheme symbols for `names`. Never raises.
 SCM make_symbol_list(const std::vector<std::string>& names);
 
-/// One row of an enum's symbol table: a value and the symbol Scheme spells it with. Each
-/// enum the glue reads or writes has one such table (as MuJoCo's mj*STRING arrays and
-/// guile-ssh's symbol mappings), so a value is named in one place.
+/// The one converter between Scheme values and interp's Datum (the value language of the
+/// definition specs, sim/spec.hpp, and of .gp files): exact integers, finite reals (an exact
+/// fraction as its nearest double), symbols, #t and #f, strings, proper lists and vectors.
+/// Throws UsageError "LABEL must be ..." for any other value (a non-finite number, a pair
+/// that is not a list, a procedure) or nesting deeper than 1000 levels; call it inside a
+/// guarded body.
+evo::Datum to_datum(const std::string& label, SCM v);
+/// The Scheme value of a datum: an integer literal as an exact integer, any other number as
+/// a real, #t and #f as booleans, and each other kind as its Scheme kind. Never raises but
+/// for lack of memory.
+SCM datum_to_scm(const evo::Datum& d);
+
+/// One row of an enum's symbol table: interp's EnumName (a value and the symbol Scheme spells
+/// it with). Each enum the glue reads or writes has one such table, in the layer that owns the
+/// enum (interp's kLimitTypeNames, ...; the glue's own enums here), so a value is named once.
 template <class E>
-struct SymbolName {
-  E value;           ///< the enum value
-  const char* name;  ///< its symbol
-};
+using SymbolName = evo::EnumName<E>;
 
 /// The symbol of `v` in `table`, or "" if absent.
 template <class E, size_t N>

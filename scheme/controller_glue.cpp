@@ -300,6 +300,34 @@ SCM prim_meta(SCM c) {
   });
 }
 
+/// True if a .gp file's text can hold the symbol `s` and Guile's `read` gives it back: no
+/// spaces, parentheses, ';', quotes, '#' (but #t and #f), '|' or '\\', and not like a number.
+bool meta_symbol_reads_back(const std::string& s) {
+  if (s == "#t" || s == "#f") return true;
+  if (s.empty() || s.find_first_of(" \t\n\r\f\v()\";'`,#|\\") != std::string::npos) return false;
+  size_t i = 0;
+  while (i < s.size() && (s[i] == '+' || s[i] == '-' || s[i] == '.')) ++i;
+  return !(i < s.size() && s[i] >= '0' && s[i] <= '9') && s != ".";
+}
+
+/// Throws UsageError for the first symbol in `d` that meta_symbol_reads_back refuses.
+void check_meta_symbols(const Datum& d) {
+  if (d.kind == Datum::Kind::Symbol && !meta_symbol_reads_back(d.text))
+    throw UsageError("the metadata symbol named \"" + d.text +
+                     "\" cannot be written to a .gp file and read back (no spaces, parentheses, ';', quotes or '#')");
+  for (const Datum& x : d.items) check_meta_symbols(x);
+}
+
+/// (%datum->text VALUE): the canonical .gp text of a metadata value (print_datum of the value
+/// as a Datum): numbers, symbols, booleans, strings, lists and vectors.
+SCM prim_datum_text(SCM v) {
+  return guarded("controller-with-meta", [&] {
+    const Datum d = to_datum("a metadata value", v);
+    check_meta_symbols(d);
+    return make_string(print_datum(d));
+  });
+}
+
 /// (%controller-hash C)
 SCM prim_hash(SCM c) {
   require(is_controller(c), c, 1, "controller-hash", "controller");
@@ -431,6 +459,7 @@ void init_controller_glue() {
   define_primitive("%controller-constants", prim_constants);
   define_primitive("%controller-with-constants", prim_with_constants);
   define_primitive("%controllers-with-constants", prim_many_with_constants);
+  define_primitive("%datum->text", prim_datum_text);
 }
 
 }  // namespace evo::guile

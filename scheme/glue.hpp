@@ -123,6 +123,6 @@ void init_creature_inputs();
 void init_tune_glue();
 
 /// The symbols of interp's LimitType (genome limits: #:limit, #:limit-type).
-inline constexpr SymbolName<LimitType> kLimitNames[] = {{LimitType::Size, "size"}, {LimitType::Depth, "depth"}};
+inline constexpr const auto& kLimitNames = kLimitTypeNames;
 
 }  // namespace evo::guile

@@ -19,141 +19,20 @@
 namespace evo::guile {
 namespace {
 
-/// An option value as a finite real; throws UsageError otherwise.
-double real_option(const std::string& key, SCM v) { return finite_real("#:" + key, v); }
-
-/// An option value as an int in [lo, hi]; throws UsageError otherwise.
-int int_option(const std::string& key, SCM v, int lo, int hi) { return int_in("#:" + key, v, lo, hi); }
-
-/// A probability option.
-double share_option(const std::string& key, SCM v) {
-  const double d = real_option(key, v);
-  if (d < 0.0 || d > 1.0) throw UsageError("#:" + key + " must be in [0, 1]");
-  return d;
-}
-
-/// The symbols of the breeding enums (one table each).
-const SymbolName<OversizePolicy> kOversizeNames[] = {
-    {OversizePolicy::Koza, "koza"},
-    {OversizePolicy::Regenerate, "regenerate"},
-    {OversizePolicy::Mixed, "mixed"},
-    {OversizePolicy::KozaChild, "koza-child"}};
-const SymbolName<MutationScope> kMutationScopeNames[] = {{MutationScope::Genome, "genome"}, {MutationScope::Child, "child"}};
-const SymbolName<BufferOf> kBufferOfNames[] = {{BufferOf::Limit, "limit"}, {BufferOf::Current, "current"}};
-const SymbolName<CrossoverPoint> kCrossoverPointNames[] = {{CrossoverPoint::Koza, "koza"},
-                                                           {CrossoverPoint::Uniform, "uniform"}};
-const SymbolName<Selection> kSelectionNames[] = {{Selection::Tournament, "tournament"}, {Selection::Roulette, "roulette"}};
-const SymbolName<BreedOp> kBreedOpNames[] = {
-    {BreedOp::Elite, "elite"}, {BreedOp::Reproduction, "reproduction"}, {BreedOp::Crossover, "crossover"}};
-
-/// An enum option named by a symbol of `table`; throws UsageError otherwise.
-template <class E, size_t N>
-E enum_option(const std::string& key, SCM v, const SymbolName<E> (&table)[N]) {
-  E out{};
-  if (!is_name(v) || !value_of(table, to_string(v), &out)) throw UsageError("#:" + key + " must be " + symbols_of(table));
-  return out;
-}
-
-/// One breeding option: its key, whether evolve takes it as a keyword (and records it in a
-/// run's settings), what it accepts, how it sets BreedOptions and how it reads back (the
-/// default: read from BreedOptions{}). The table below is the one place an option is defined:
-/// breed_options, (%breed-option-table), evolution-options and evolve's defaults come from it.
-struct BreedOption {
-  const char* key;  ///< the symbol in an options alist and evolve's keyword
-  bool keyword;     ///< an evolve keyword, recorded in the run's settings
-  const char* doc;  ///< the values it accepts and what they do
-  void (*apply)(BreedOptions& o, const std::string& key, SCM v);  ///< throws UsageError on a bad value
-  SCM (*read)(const BreedOptions& o);                             ///< its value
-};
-
-const BreedOption kBreedOptions[] = {
-    {"tournament", true, "tournament size, an integer >= 1",
-     [](BreedOptions& o, const std::string& k, SCM v) { o.tournament = int_option(k, v, 1, 1 << 20); },
-     [](const BreedOptions& o) { return scm_from_int(o.tournament); }},
-    {"crossover", true, "the chance a child comes from crossover (else reproduction), in [0, 1]",
-     [](BreedOptions& o, const std::string& k, SCM v) { o.crossover_rate = share_option(k, v); },
-     [](const BreedOptions& o) { return scm_from_double(o.crossover_rate); }},
-    {"mutation", true, "the chance, per child DOF genome, of mutation, in [0, 1]",
-     [](BreedOptions& o, const std::string& k, SCM v) { o.mutation_rate = share_option(k, v); },
-     [](const BreedOptions& o) { return scm_from_double(o.mutation_rate); }},
-    {"limit", true, "size or depth: what max-size limits",
-     [](BreedOptions& o, const std::string& k, SCM v) { o.limits.type = enum_option(k, v, kLimitNames); },
-     [](const BreedOptions& o) { return scm_from_utf8_symbol(symbol_of(kLimitNames, o.limits.type)); }},
-    {"max-size", true, "the genome limit, nodes or levels, an integer >= 1",
-     [](BreedOptions& o, const std::string& k, SCM v) { o.limits.max = int_option(k, v, 1, 1 << 20); },
-     [](const BreedOptions& o) { return scm_from_int(o.limits.max); }},
-    {"oversize", true,
-     "koza, regenerate, mixed (an oversized child genome is repaired: docs/evolution.md) or koza-child (the whole "
-     "child is replaced by a copy of its parent, thesis 5.5)",
-     [](BreedOptions& o, const std::string& k, SCM v) { o.oversize = enum_option(k, v, kOversizeNames); },
-     [](const BreedOptions& o) { return scm_from_utf8_symbol(symbol_of(kOversizeNames, o.oversize)); }},
-    {"elitism", true, "the best individuals copied unchanged, an integer >= 0",
-     [](BreedOptions& o, const std::string& k, SCM v) { o.elitism = int_option(k, v, 0, 1 << 20); },
-     [](const BreedOptions& o) { return scm_from_int(o.elitism); }},
-    {"selection", true, "tournament or roulette",
-     [](BreedOptions& o, const std::string& k, SCM v) { o.selection = enum_option(k, v, kSelectionNames); },
-     [](const BreedOptions& o) { return scm_from_utf8_symbol(symbol_of(kSelectionNames, o.selection)); }},
-    {"init-min", true, "the least depth of generation 0's and regenerated genomes, in [1, 100]",
-     [](BreedOptions& o, const std::string& k, SCM v) { o.init_min = int_option(k, v, 1, 100); },
-     [](const BreedOptions& o) { return scm_from_int(o.init_min); }},
-    {"init-max", true, "the greatest depth of generation 0's and regenerated genomes, in [1, 100]",
-     [](BreedOptions& o, const std::string& k, SCM v) { o.init_max = int_option(k, v, 1, 100); },
-     [](const BreedOptions& o) { return scm_from_int(o.init_max); }},
-    {"mutation-scope", true,
-     "genome (the mutation chance applies to each DOF genome of every child) or child (to each crossover child, "
-     "one genome drawn: the thesis preset)",
-     [](BreedOptions& o, const std::string& k, SCM v) { o.mutation_scope = enum_option(k, v, kMutationScopeNames); },
-     [](const BreedOptions& o) { return scm_from_utf8_symbol(symbol_of(kMutationScopeNames, o.mutation_scope)); }},
-    {"buffer-of", true, "limit (the buffer is a share of max-size) or current (of the parent genome's size, 4.0.4.4)",
-     [](BreedOptions& o, const std::string& k, SCM v) { o.limits.buffer_of = enum_option(k, v, kBufferOfNames); },
-     [](const BreedOptions& o) { return scm_from_utf8_symbol(symbol_of(kBufferOfNames, o.limits.buffer_of)); }},
-    {"crossover-dofs", true,
-     "all (every DOF genome of a pair is crossed) or k, an integer >= 1 and at most the DOFs: k DOF genomes, drawn "
-     "uniformly from the pair's breeding stream, are crossed and the others copied",
-     [](BreedOptions& o, const std::string& k, SCM v) {
-       if (scm_is_symbol(v) && to_string(v) == "all")
-         o.crossover_dofs = 0;
-       else if (is_int_in(v, 1, 1 << 20))
-         o.crossover_dofs = int_option(k, v, 1, 1 << 20);
-       else
-         throw UsageError("#:" + k + " must be all or a positive integer (the DOF genomes crossed)");
-     },
-     [](const BreedOptions& o) {
-       return o.crossover_dofs == 0 ? scm_from_utf8_symbol("all") : scm_from_int(o.crossover_dofs);
-     }},
-    {"crossover-point", true,
-     "koza (a function node with chance 0.9, else a terminal: Koza 1992) or uniform (any node: thesis 3.0.3.2's "
-     "\"a random element\"): where crossover cuts each crossed genome",
-     [](BreedOptions& o, const std::string& k, SCM v) { o.crossover_point = enum_option(k, v, kCrossoverPointNames); },
-     [](const BreedOptions& o) { return scm_from_utf8_symbol(symbol_of(kCrossoverPointNames, o.crossover_point)); }},
-    {"subtree-mutation-share", false, "the share of mutations that are subtree (else point), in [0, 1]",
-     [](BreedOptions& o, const std::string& k, SCM v) { o.subtree_mutation_share = share_option(k, v); },
-     [](const BreedOptions& o) { return scm_from_double(o.subtree_mutation_share); }},
-    {"buffer", false, "the share by which children may exceed max-size (thesis 4.0.4.4)",
-     [](BreedOptions& o, const std::string& k, SCM v) { o.limits.buffer = real_option(k, v); },
-     [](const BreedOptions& o) { return scm_from_double(o.limits.buffer); }},
-    {"regenerate-share", false, "mixed: the share of oversized genomes regenerated (else Koza), in [0, 1]",
-     [](BreedOptions& o, const std::string& k, SCM v) { o.regenerate_share = share_option(k, v); },
-     [](const BreedOptions& o) { return scm_from_double(o.regenerate_share); }},
-};
-
-/// BreedOptions from an alist of (KEY . VALUE), keys as kBreedOptions'.
+/// BreedOptions from an alist of (KEY . VALUE), keys as interp's options table, each value
+/// converted to a Datum by the one converter; validated once all are applied (one validation,
+/// validate(BreedOptions)).
 BreedOptions breed_options(SCM alist) {
   BreedOptions o;
   for (SCM s = alist; scm_is_pair(s); s = SCM_CDR(s)) {
     const std::string key = to_string(SCM_CAR(SCM_CAR(s)));
-    SCM v = SCM_CDR(SCM_CAR(s));
-    const BreedOption* row = nullptr;
-    for (const BreedOption& r : kBreedOptions)
-      if (key == r.key) row = &r;
-    if (!row) {
-      std::string known;
-      for (const BreedOption& r : kBreedOptions) known += (known.empty() ? "" : " ") + std::string(r.key);
-      throw UsageError("unknown breeding option " + key + "; known: " + known);
-    }
-    row->apply(o, key, v);
+    apply_breed_option(o, key, to_datum("breeding option " + key, SCM_CDR(SCM_CAR(s))));
   }
-  if (o.init_min > o.init_max) throw UsageError("#:init-min must not exceed #:init-max");
+  try {
+    validate(o);
+  } catch (const UsageError& e) {
+    throw UsageError(std::string("breeding options: ") + e.what());
+  }
   return o;
 }
 
@@ -163,9 +42,10 @@ SCM prim_breed_option_table() {
   return guarded("breed-option-table", [&] {
     const BreedOptions defaults;
     SCM out = SCM_EOL;
-    for (size_t i = std::size(kBreedOptions); i-- > 0;) {
-      const BreedOption& r = kBreedOptions[i];
-      out = scm_cons(scm_list_4(scm_from_utf8_symbol(r.key), r.read(defaults), scm_from_bool(r.keyword),
+    const auto rows = evo::breed_options();
+    for (size_t i = rows.size(); i-- > 0;) {
+      const BreedOption& r = rows[i];
+      out = scm_cons(scm_list_4(scm_from_utf8_symbol(r.key), datum_to_scm(r.write(defaults)), scm_from_bool(r.keyword),
                                 scm_from_utf8_string(r.doc)),
                      out);
     }

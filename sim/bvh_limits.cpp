@@ -57,7 +57,7 @@ JointLimits read_joint_limits(std::string_view text, const std::string& file) {
       read_range(file, f, 1, &out.default_lo, &out.default_hi);
       have_default = true;
     } else if (is_list_headed(f, "joint")) {
-      if (f.items.size() < 2 || f.items[1].kind == Datum::Kind::List)
+      if (f.items.size() < 2 || f.items[1].kind == Datum::Kind::List || f.items[1].kind == Datum::Kind::Vector)
         fail(file, f, "expected (joint NAME (AXIS LO HI)...)");
       JointLimits::Joint j;
       j.name = f.items[1].text;
@@ -82,7 +82,7 @@ JointLimits read_joint_limits(std::string_view text, const std::string& file) {
       }
       out.joints.push_back(std::move(j));
     } else if (is_list_headed(f, "strength")) {
-      if (f.items.size() != 3 || f.items[1].kind == Datum::Kind::List)
+      if (f.items.size() != 3 || f.items[1].kind == Datum::Kind::List || f.items[1].kind == Datum::Kind::Vector)
         fail(file, f, "expected (strength NAME NEWTON-METRES)");
       JointLimits::Strength st;
       st.name = f.items[1].text;
@@ -102,7 +102,7 @@ JointLimits read_joint_limits(std::string_view text, const std::string& file) {
       out.feet_column = f.column;
       for (size_t k = 1; k < f.items.size(); ++k) {
         const Datum& n = f.items[k];
-        if (n.kind == Datum::Kind::List || n.kind == Datum::Kind::Number) fail(file, n, "expected a joint name in (feet NAME...)");
+        if (n.kind == Datum::Kind::List || n.kind == Datum::Kind::Vector || n.kind == Datum::Kind::Number) fail(file, n, "expected a joint name in (feet NAME...)");
         for (const std::string& seen : out.feet)
           if (seen == n.text) fail(file, n, "foot " + n.text + " listed twice");
         out.feet.push_back(n.text);

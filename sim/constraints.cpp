@@ -37,7 +37,8 @@ void validate(const EpisodeDef& e) {
           "push_interval must be in (0, 1e4] s");
   require(std::isfinite(e.push_duration) && e.push_duration > 0 && e.push_duration < e.push_interval,
           "push_duration must be positive and shorter than push_interval");
-  require(e.max_steps >= 0 && e.max_steps <= 100000000, "max_steps must be in [0, 1e8]");
+  require(e.max_steps >= 1 && e.max_steps <= 100000000, "max_steps must be in [1, 1e8]");
+  require(e.push_seed <= 2147483647u, "push_seed must be in [0, 2147483647]");
   require(std::isfinite(e.max_height_factor) && e.max_height_factor > 0, "max_height_factor must be positive");
   require(e.inactivity_period >= 1, "inactivity_period must be >= 1");
   require(std::isfinite(e.inactivity_min_move) && e.inactivity_min_move >= 0, "inactivity_min_move must be >= 0");

@@ -737,6 +737,18 @@ void validate(const TaskDef& t) {
   validate(t.creature);
   validate(t.scene);
   validate(t.episode);
+  if (t.episode.fallen_on && t.episode.fallen_contact_on && t.creature.feet.empty())
+    throw UsageError("TaskDef: the fallen constraint's contact clause needs a creature with feet; " + t.creature.name +
+                     " has none (use a FRACTION alone)");
+  if (t.episode.off_clip_on && t.creature.reference.frames == 0)
+    throw UsageError("TaskDef: the off-clip constraint needs a creature with a reference clip (a track-task's); " +
+                     t.creature.name + " has none");
+  if ((t.episode.clip_start != 0.0 || t.episode.clip_velocities) && t.creature.reference.frames == 0)
+    throw UsageError("TaskDef: the clip-start and clip-velocities settings need a creature with a reference clip (a "
+                     "track-task's); " + t.creature.name + " has none");
+  if (t.episode.control == EpisodeDef::Control::Residual && t.creature.reference.frames == 0)
+    throw UsageError("TaskDef: the residual control mode needs a creature with a reference clip (a track-task's); " +
+                     t.creature.name + " has none");
 }
 
 RunRecord run_episode_timed(const TaskDef& t, const evo::Controller& controller, StepTiming* timing,

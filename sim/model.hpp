@@ -292,7 +292,9 @@ struct TaskDef {
   EpisodeDef episode;    ///< length, constraints, guard
 };
 
-/// Throws evo::UsageError unless the task's world, creature, scene and episode each validate.
+/// Throws evo::UsageError unless the task's world, creature, scene and episode each validate
+/// and agree: the fallen constraint's contact clause needs a creature with feet, the off-clip
+/// constraint one with a reference clip.
 void validate(const TaskDef& t);
 
 /// The Sims creature walking on the ground plane with all defaults.

@@ -5,6 +5,7 @@
 
 #include "sim/checks.hpp"
 #include "sim/sim.hpp"
+#include "sim/spec_values.hpp"
 
 namespace evo::sim {
 
@@ -116,6 +117,125 @@ void validate(const SceneDef& s) {
               "a pass ending's normal must be finite and not zero");
     }
   }
+}
+
+
+// ---------------------------------------------------------------------------
+// Scenes as data (sim/spec.hpp): boxes and endings as datums, scene descriptions
+// ---------------------------------------------------------------------------
+
+namespace detail {
+
+/// A scene box's datum in descriptions and definitions: (box TAG #(SX SY SZ) #(X Y Z) #(W X Y Z)),
+/// the orientation left out when `short_form` and it is the identity.
+Datum box_datum(const SceneBox& b, bool short_form) {
+  std::vector<Datum> items{Datum::symbol("box"), name_datum(b.tag), vec3_datum(b.size), vec3_datum(b.position)};
+  if (!short_form || b.orientation != Quat{}) items.push_back(quat_datum(b.orientation));
+  return Datum::list(std::move(items));
+}
+
+const char* const kBoxForm = "(box TAG #(SX SY SZ) #(X Y Z) [#(W X Y Z)])";
+
+/// The box of a box datum; a given orientation is normalized when `normalize`.
+SceneBox box_of(const Datum& v, bool normalize) {
+  if (v.kind != Datum::Kind::List || (v.items.size() != 4 && v.items.size() != 5) || !v.items[0].is_symbol("box"))
+    expected(kBoxForm);
+  SceneBox b;
+  b.tag = name_of(v.items[1]);
+  b.size = vec3_of(v.items[2]);
+  b.position = vec3_of(v.items[3]);
+  if (v.items.size() == 5) {
+    Quat q = quat_of(v.items[4]);
+    if (normalize) {
+      const double n = std::sqrt(q.w * q.w + q.x * q.x + q.y * q.y + q.z * q.z);
+      if (!std::isfinite(n) || n == 0) expected("a finite, non-zero quaternion #(W X Y Z) in " + std::string(kBoxForm));
+      q = {q.w / n, q.x / n, q.y / n, q.z / n};
+    }
+    b.orientation = q;
+  }
+  return b;
+}
+
+/// An ending's whole datum in a definition: (KIND TAG #(POINT) #(NORMAL) EXIT).
+Datum ending_datum(const SceneEnding& e) {
+  return Datum::list({Datum::symbol(std::string(name_in(kEndingNames, e.kind))), Datum::string(e.tag),
+                      vec3_datum(e.point), vec3_datum(e.normal), exit_datum(e.exit)});
+}
+
+SceneEnding ending_of(const Datum& v) {
+  if (v.kind != Datum::Kind::List || v.items.size() != 5) expected("(KIND TAG #(POINT) #(NORMAL) EXIT)");
+  SceneEnding e;
+  e.kind = enum_of(kEndingNames, v.items[0]);
+  e.tag = name_of(v.items[1]);
+  e.point = vec3_of(v.items[2]);
+  e.normal = vec3_of(v.items[3]);
+  e.exit = exit_of(v.items[4]);
+  return e;
+}
+
+}  // namespace detail
+
+using namespace detail;
+
+const char* const kSceneClauses =
+    "(floor HEIGHT), (box TAG #(SX SY SZ) #(X Y Z) [#(W X Y Z)]), (touch TAG EXIT) or (pass #(X Y Z) #(NX NY NZ) EXIT)";
+
+
+SceneDef scene_from_description(const Datum& v, const CreatureDef& c) {
+  if (v.kind != Datum::Kind::List || v.items.empty() || v.items[0].kind == Datum::Kind::List)
+    expected("ground, beam or a scene description (NAME CLAUSE ...)");
+  SceneDef s;
+  s.name = name_of(v.items[0]);
+  if (s.name == "ground" || s.name == "beam")
+    throw UsageError("must not name a described scene ground or beam: those are the built-in scenes");
+  auto end_exit = [](const Datum& e) {
+    ExitReason r = exit_of(e);
+    if (r == ExitReason::Completed) expected("an exit reason's name other than completed in an ending");
+    return r;
+  };
+  for (size_t i = 1; i < v.items.size(); ++i) {
+    const Datum& cl = v.items[i];
+    const size_t n = cl.kind == Datum::Kind::List ? cl.items.size() : 0;
+    const std::string head = n >= 1 && cl.items[0].kind == Datum::Kind::Symbol ? cl.items[0].text : "";
+    if (head == "floor" && n == 2) {
+      s.floor_height = real_of(cl.items[1]);
+      s.rest_on_floor = true;
+    } else if (head == "box" && (n == 4 || n == 5)) {
+      s.boxes.push_back(box_of(cl, true));
+    } else if (head == "touch" && n == 3) {
+      SceneEnding e;
+      e.kind = SceneEnding::Kind::Touch;
+      e.tag = name_of(cl.items[1]);
+      e.exit = end_exit(cl.items[2]);
+      s.endings.push_back(e);
+    } else if (head == "pass" && n == 4) {
+      SceneEnding e;
+      e.kind = SceneEnding::Kind::Pass;
+      e.tag.clear();
+      e.point = vec3_of(cl.items[1]);
+      e.normal = vec3_of(cl.items[2]);
+      e.exit = end_exit(cl.items[3]);
+      s.endings.push_back(e);
+    } else {
+      expected(std::string("a list of clauses ") + kSceneClauses);
+    }
+  }
+  place_creature(s, c);
+  return s;
+}
+
+
+Datum scene_description(const SceneDef& s) {
+  std::vector<Datum> out{name_datum(s.name)};
+  if (s.rest_on_floor) out.push_back(Datum::list({Datum::symbol("floor"), Datum::real(s.floor_height)}));
+  for (const SceneBox& b : s.boxes) out.push_back(box_datum(b, true));
+  for (const SceneEnding& e : s.endings) {
+    Datum kind = Datum::symbol(std::string(name_in(kEndingNames, e.kind)));
+    out.push_back(e.kind == SceneEnding::Kind::Touch
+                      ? Datum::list({kind, name_datum(e.tag), exit_datum(e.exit)})
+                      : Datum::list({kind, vec3_datum(e.point), vec3_datum(e.normal), exit_datum(e.exit)}));
+  }
+  return Datum::list(std::move(out));
 }
 
 TaskDef walk_task() {

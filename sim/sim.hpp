@@ -8,8 +8,9 @@
 //
 // The definitions are in parts this header includes: sim/vec.hpp (Vec3, Quat),
 // sim/creature.hpp (bodies, joints, DOFs, sensors, clips, CreatureDef), sim/deepmimic.hpp
-// (DeepMimic's character files), sim/model.hpp
-// (WorldDef, SceneDef, EpisodeDef, TaskDef) and sim/record.hpp (exit reasons, RunRecord).
+// (DeepMimic's character files), sim/model.hpp (WorldDef, SceneDef, EpisodeDef, TaskDef),
+// sim/record.hpp (exit reasons, RunRecord) and sim/spec.hpp (the definitions as data: every
+// field a row with its Datum form, the task settings).
 // This file is the engine's API: frames, running, evaluation, the wire form, BVH I/O.
 #pragma once
 
@@ -28,6 +29,7 @@
 #include "sim/deepmimic.hpp"
 #include "sim/model.hpp"
 #include "sim/record.hpp"
+#include "sim/spec.hpp"
 #include "sim/vec.hpp"
 
 namespace evo::sim {

@@ -1,25 +1,34 @@
 // The wire format: tasks, controllers and run records as bytes, for backends whose episodes
-// run in another process (MPI ranks). Each struct's fields are listed once, in `fields()`,
-// and the same list drives the encoder and the decoder, so the two cannot disagree; a
-// static_assert on each struct's size stops the build when a field is added without being
-// listed here. Numbers travel as their bit patterns (little-endian hosts only: the golden
-// hashes are per machine kind anyway), so a decoded value is bit-identical to the original.
+// run in another process (MPI ranks). A task's world, scene and episode travel as the datums
+// of their definition tables (sim/spec.hpp: every field a row), in a binary form of Datum; the
+// creature's and the records' fields are listed once, in `fields()`, and the same list drives
+// the encoder and the decoder, so the two cannot disagree; a static_assert on each struct's
+// size stops the build when a field is added without being listed (here, or in spec.cpp's
+// tables). Numbers travel as their bit patterns (little-endian hosts only: the golden hashes
+// are per machine kind anyway), so a decoded value is bit-identical to the original.
+#include <cmath>
+#include <cstdlib>
 #include <cstring>
 #include <string>
 #include <type_traits>
 #include <vector>
 
 #include "sim/sim.hpp"
+#include "sim/spec.hpp"
 
 namespace evo::sim {
 namespace {
 
 static_assert(sizeof(double) == 8 && sizeof(Vec3) == 24 && sizeof(Quat) == 32, "plain value types");
 
+// The kind bytes of a datum on the wire, and the deepest datum a message may hold.
+constexpr uint8_t kDatumReal = 0, kDatumInteger = 1, kDatumSymbol = 2, kDatumString = 3, kDatumList = 4,
+                  kDatumVector = 5;
+constexpr int kMaxDatumDepth = 64;
+
 #if defined(__x86_64__) && defined(__GLIBCXX__)
 // A new field in one of these structs must be added to its fields() list below:
 // these sizes are the tripwire.
-static_assert(sizeof(WorldDef) == 168, "WorldDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(BodyDef) == 232, "BodyDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(JointDef) == 328, "JointDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(DofDef) == 40, "DofDef changed: list the new field in wire.cpp's fields()");
@@ -27,15 +36,10 @@ static_assert(sizeof(ReferenceClip) == 248, "ReferenceClip changed: list the new
 static_assert(sizeof(BvhJoint) == 128, "BvhJoint changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(BvhSkeleton) == 64, "BvhSkeleton changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(CreatureDef) == 520, "CreatureDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(SceneBox) == 112, "SceneBox changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(SceneEnding) == 96, "SceneEnding changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(SceneDef) == 224, "SceneDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(EpisodeDef) == 272, "EpisodeDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(RunRecord) == 304, "RunRecord changed: list the new field in wire.cpp's fields()");
 #endif
 
 // The field lists (defined below, after the two archives that walk them).
-template <class A> void fields(A& a, WorldDef& w);
 template <class A> void fields(A& a, BodyDef& b);
 template <class A> void fields(A& a, JointDef& j);
 template <class A> void fields(A& a, DofDef& d);
@@ -43,11 +47,6 @@ template <class A> void fields(A& a, ReferenceClip& r);
 template <class A> void fields(A& a, BvhJoint& j);
 template <class A> void fields(A& a, BvhSkeleton& s);
 template <class A> void fields(A& a, CreatureDef& c);
-template <class A> void fields(A& a, SceneBox& b);
-template <class A> void fields(A& a, SceneEnding& e);
-template <class A> void fields(A& a, SceneDef& s);
-template <class A> void fields(A& a, EpisodeDef& e);
-template <class A> void fields(A& a, TaskDef& t);
 template <class A> void fields(A& a, Trace& t);
 template <class A> void fields(A& a, RunRecord& r);
 template <class A> void fields(A& a, evo::Node& n);
@@ -90,6 +89,33 @@ struct Writer {
     raw(static_cast<uint64_t>(v.size()));
     for (const T& x : v) (*this)(x);
   }
+  /// A datum: a kind byte (kDatum*), then a number's bits, an integer's or a name's text, or
+  /// a list's count and items.
+  void operator()(const Datum& d) {
+    switch (d.kind) {
+      case Datum::Kind::Number:
+        if (d.is_integer_literal()) {
+          raw(kDatumInteger);
+          (*this)(d.text);
+        } else {
+          raw(kDatumReal);
+          raw(d.number);
+        }
+        return;
+      case Datum::Kind::Symbol: raw(kDatumSymbol); return (*this)(d.text);
+      case Datum::Kind::String: raw(kDatumString); return (*this)(d.text);
+      case Datum::Kind::List: raw(kDatumList); break;
+      case Datum::Kind::Vector: raw(kDatumVector); break;
+    }
+    (*this)(d.items);
+  }
+  /// A task: the world, scene and episode as their definitions' datums (sim/spec.hpp).
+  void operator()(const TaskDef& t) {
+    (*this)(world_datum(t.world));
+    (*this)(t.creature);
+    (*this)(scene_datum(t.scene));
+    (*this)(episode_datum(t.episode));
+  }
   template <class T, std::enable_if_t<std::is_class_v<T>, int> = 0>
   void operator()(const T& v) {
     fields(*this, const_cast<T&>(v));  // fields() only reads through a Writer
@@ -105,7 +131,8 @@ struct Reader {
   std::string_view in;
   size_t at = 0;
   const char* what;
-  [[noreturn]] void fail(const char* why) const {
+  int depth = 0;
+  [[noreturn]] void fail(const std::string& why) const {
     throw evo::UsageError(std::string("decode ") + what + ": " + why + " at byte " + std::to_string(at));
   }
   template <class T>
@@ -149,6 +176,45 @@ struct Reader {
     v.assign(n, T{});
     for (T& x : v) (*this)(x);
   }
+  void operator()(Datum& d) {
+    if (++depth > kMaxDatumDepth) fail("datum nested too deeply");
+    switch (raw<uint8_t>()) {
+      case kDatumReal:
+        d.kind = Datum::Kind::Number;
+        d.number = raw<double>();
+        if (!std::isfinite(d.number)) fail("non-finite number");
+        d.text.clear();
+        break;
+      case kDatumInteger:
+        d.kind = Datum::Kind::Number;
+        (*this)(d.text);
+        if (!d.is_integer_literal()) fail("bad integer");
+        d.number = std::strtod(d.text.c_str(), nullptr);
+        break;
+      case kDatumSymbol: d.kind = Datum::Kind::Symbol; (*this)(d.text); break;
+      case kDatumString: d.kind = Datum::Kind::String; (*this)(d.text); break;
+      case kDatumList: d.kind = Datum::Kind::List; (*this)(d.items); break;
+      case kDatumVector: d.kind = Datum::Kind::Vector; (*this)(d.items); break;
+      default: fail("bad datum kind");
+    }
+    --depth;
+  }
+  void operator()(TaskDef& t) {
+    // The definitions' own errors (an unknown key, a malformed value) are the message's.
+    auto definition = [&](auto from_datum) {
+      Datum d;
+      (*this)(d);
+      try {
+        return from_datum(d);
+      } catch (const evo::UsageError& e) {
+        fail(e.what());
+      }
+    };
+    t.world = definition(world_from_datum);
+    (*this)(t.creature);
+    t.scene = definition(scene_from_datum);
+    t.episode = definition(episode_from_datum);
+  }
   template <class T, std::enable_if_t<std::is_class_v<T>, int> = 0>
   void operator()(T& v) {
     fields(*this, v);
@@ -161,14 +227,6 @@ struct Reader {
 
 // The field lists: every field of every struct, in one order for both directions.
 
-template <class A>
-void fields(A& a, WorldDef& w) {
-  a(w.gravity), a(w.step), a(w.linear_damping), a(w.angular_damping), a(w.max_angular_speed);
-  a(w.contact_max_correcting_vel), a(w.contact_surface_layer), a(w.cfm), a(w.erp);
-  a(w.mu), a(w.mu2), a(w.bounce), a(w.bounce_vel), a(w.soft_cfm), a(w.soft_erp);
-  a(w.soft_cfm_on), a(w.soft_erp_on), a(w.max_contacts_per_pair), a(w.self_collision), a(w.friction);
-  a(w.solver), a(w.quickstep_iterations), a(w.quickstep_w), a(w.nonfoot_contacts_per_pair);
-}
 template <class A>
 void fields(A& a, BodyDef& b) {
   a(b.name), a(b.size), a(b.density), a(b.position), a(b.orientation), a(b.parent), a(b.source_name);
@@ -201,35 +259,6 @@ void fields(A& a, CreatureDef& c) {
   a(c.name), a(c.bodies), a(c.joints), a(c.dofs), a(c.root), a(c.motor_gain), a(c.motor_fmax), a(c.stop_margin);
   a(c.stop_fudge), a(c.feet), a(c.balance_sensors), a(c.reference), a(c.source_skeleton), a(c.source_scale);
   a(c.motor), a(c.pd_kp), a(c.pd_kd), a(c.gait_sensors);
-}
-template <class A>
-void fields(A& a, SceneBox& b) {
-  a(b.tag), a(b.size), a(b.position), a(b.orientation);
-}
-template <class A>
-void fields(A& a, SceneEnding& e) {
-  a(e.kind), a(e.tag), a(e.point), a(e.normal), a(e.exit);
-}
-template <class A>
-void fields(A& a, SceneDef& s) {
-  a(s.name), a(s.creature_offset), a(s.floor_height), a(s.rest_on_floor), a(s.boxes), a(s.endings);
-  a(s.has_target), a(s.target), a(s.has_start_height), a(s.start_height), a(s.has_start_z), a(s.start_z);
-  a(s.has_start_rotation), a(s.start_rotation), a(s.score_by_target);
-}
-template <class A>
-void fields(A& a, EpisodeDef& e) {
-  a(e.max_steps), a(e.max_height_on), a(e.max_height_factor), a(e.inactivity_on), a(e.inactivity_period);
-  a(e.inactivity_min_move), a(e.inactivity_min_move_lengths), a(e.fallen_on), a(e.fallen_fraction),
-  a(e.fallen_contact_on), a(e.off_clip_on), a(e.off_clip_distance), a(e.forward_on), a(e.forward_min), a(e.horizontal_on), a(e.horizontal_min);
-  a(e.ground_contact_on), a(e.constraints_fail), a(e.wall_seconds), a(e.max_abs_position), a(e.max_linear_speed);
-  a(e.max_angular_speed), a(e.fail_on_saturated_output), a(e.output_limit), a(e.trace);
-  a(e.push_force), a(e.push_interval), a(e.push_duration), a(e.push_seed);
-  a(e.gait_first_stance), a(e.gait_dwell), a(e.gait_timeout), a(e.control), a(e.simbicon_torso_kp), a(e.simbicon_torso_kd);
-  a(e.clip_start), a(e.clip_velocities);
-}
-template <class A>
-void fields(A& a, TaskDef& t) {
-  a(t.world), a(t.creature), a(t.scene), a(t.episode);
 }
 template <class A>
 void fields(A& a, Trace& t) {

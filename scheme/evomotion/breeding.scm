@@ -1,7 +1,7 @@
 ;;; (evomotion breeding): the breeding options evolve takes as keywords and records in a
-;;; run's settings, from the simulator's one table of them (kBreedOptions in
-;;; scheme/population_glue.cpp, defaults read from the C++ BreedOptions{}), and the thesis's
-;;; breeding as such options (docs/evolution.md).
+;;; run's settings, from interp's one table of them (breed_options() in interp/breed_spec.cpp,
+;;; defaults read from the C++ BreedOptions{}), and the thesis's breeding as such options
+;;; (docs/evolution.md).
 (define-module (evomotion breeding)
   #:use-module (evomotion primitives)
   #:use-module (evomotion errors)
@@ -13,7 +13,7 @@
             evolution-options))
 
 (define breed-option-table
-  ;; ((KEY DEFAULT KEYWORD? DOC) ...): the one table of breeding options (population_glue.cpp),
+  ;; ((KEY DEFAULT KEYWORD? DOC) ...): the one table of breeding options (interp/breed_spec.cpp),
   ;; DEFAULT read from the C++ BreedOptions{}.
   (%breed-option-table))
 

@@ -10,25 +10,11 @@
             controller-with-meta))
 
 (define (meta-datum->text subr datum)
-  "The .gp text of one metadata datum (a number, a symbol or a list of them)."
-  (cond ((and (number? datum) (exact? datum) (not (integer? datum)))
-         (meta-datum->text subr (exact->inexact datum)))
-        ((and (real? datum) (not (nan? datum)) (not (inf? datum)))
-         (call-with-output-string (lambda (port) (write datum port))))
-        ((symbol? datum)
-         ;; Only a symbol that `write' prints as its own name, without .gp delimiters or
-         ;; quotes, reads back as itself from the file (walk;v2 would be cut at the ';').
-         (let ((text (symbol->string datum)))
-           (unless (and (not (string-null? text))
-                        (string=? text (call-with-output-string (lambda (port) (write datum port))))
-                        (not (string-any (lambda (c) (memv c '(#\; #\( #\) #\" #\' #\` #\, #\#))) text)))
-             (raise-usage-error subr "the metadata symbol named ~s cannot be written to a .gp file and read back (no spaces, parentheses, ';', quotes or '#')"
-                                text))
-           text))
-        ((list? datum)
-         (string-append "(" (string-join (map (lambda (d) (meta-datum->text subr d)) datum) " ") ")"))
-        (else (raise-usage-error subr "metadata values must be finite numbers, symbols or lists of them, not ~s"
-                                 datum))))
+  "The canonical .gp text of one metadata datum (a number, symbol, boolean, string, or a list
+or vector of them): print_datum of the datum the one converter makes of it."
+  (catch 'evomotion-usage-error
+    (lambda () (%datum->text datum))
+    (lambda condition (raise-usage-error subr "~a" (evomotion-error-message condition)))))
 
 (define (meta->texts subr alist)
   "ALIST as the ((KEY-STRING . VALUE-TEXT) ...) pairs the primitives take."

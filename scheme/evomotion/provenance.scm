@@ -29,25 +29,22 @@
                                        (lineage-meta lineage (assq-ref entry 'generation) (assq-ref entry 'best-index))
                                        '()))))
 
-(define (encode-setting value)
-  "A task setting VALUE as .gp metadata data (numbers, symbols, lists): #t and #f as true
-and false, a vector as (vector X ...), a list of trace channel strings as (trace DATUM ...)."
-  (cond ((eq? value #t) 'true)
-        ((eq? value #f) 'false)
-        ((vector? value) (cons 'vector (vector->list value)))
-        ((and (pair? value) (every string? value))
-         (cons 'trace (map (lambda (s) (with-input-from-string s read)) value)))
-        ((list? value) (cons 'list value))
-        (else value)))
-
-(define (decode-setting datum)
-  "The task setting encode-setting wrote as DATUM."
+(define (legacy-setting datum)
+  "A task setting as files written before the spec's datum form (no (meta-format 2) entry)
+wrote it: true and false for #t and #f, (vector X ...) for a vector, (list X ...) for a list,
+(trace DATUM ...) for a list of trace channel names. Read only: files now hold the value the
+spec prints (the datum of sim/spec.cpp's row, which Guile reads as it is)."
   (cond ((eq? datum 'true) #t)
         ((eq? datum 'false) #f)
         ((and (pair? datum) (eq? (car datum) 'vector)) (list->vector (cdr datum)))
         ((and (pair? datum) (eq? (car datum) 'trace)) (map input->string (cdr datum)))
         ((and (pair? datum) (eq? (car datum) 'list)) (cdr datum))
         (else datum)))
+
+(define meta-format
+  ;; The format of the metadata evolve writes: 2, task settings as the spec prints them
+  ;; (recorded as (meta-format 2)); a file without the entry is of format 1 (legacy-setting).
+  2)
 
 (define recorded-always
   ;; Settings written to a best.gp's metadata even when the registered task has the same
@@ -75,7 +72,7 @@ metadata, or '()."
                           (task-settings task))))
     (if (null? changed)
         '()
-        `((task-settings . ,(map (lambda (e) (list (car e) (encode-setting (cdr e)))) changed))))))
+        `((task-settings . ,(map (lambda (e) (list (car e) (cdr e))) changed))))))
 
 (define* (best-meta entry task settings #:optional (more '()))
   "The metadata of the best of the generation of history ENTRY: (fitness F) (generation G)
@@ -90,9 +87,10 @@ score the run as evolve did, then MORE."
       ,@more)))
 
 (define (task-meta task)
-  "The metadata that names TASK for controller-task and replay: (task NAME), when it has a
-name, and the (task-settings ...) of settings-meta."
-  `(,@(if (task-name task) `((task . ,(task-name task))) '())
+  "The metadata that names TASK for controller-task and replay: (meta-format 2), (task NAME),
+when it has a name, and the (task-settings ...) of settings-meta."
+  `((meta-format . ,meta-format)
+    ,@(if (task-name task) `((task . ,(task-name task))) '())
     ,@(if (task-def task) (settings-meta task) '())))
 
 (define*/checked (controller-task controller #:key (task #f) (who "controller-task"))
@@ -107,7 +105,8 @@ name that is not registered is a usage error (WHO names the procedure)."
          (base (or task (and name (find-task name))
                    (raise-usage-error who "the controller names the task ~a, which is not registered; register-task! it or pass #:task"
                                       name)))
-         (written (map (lambda (item) (cons (car item) (decode-setting (cadr item))))
+         (decode (if (assq 'meta-format meta) identity legacy-setting))
+         (written (map (lambda (item) (cons (car item) (decode (cadr item))))
                        (or (assq-ref meta 'task-settings) '())))
          ;; A file evolve wrote (it names its task or its settings) ran under what it records,
          ;; and a setting it does not record under the value of its time (stored-task-settings).

@@ -108,7 +108,7 @@
   (if (task-def task) (%task-def-settings (task-def task)) '()))
 
 (define task-setting-table
-  ;; ((KEY DOC REPORTED?) ...): the simulator's one table of task settings (task_glue.cpp).
+  ;; ((KEY DOC REPORTED?) ...): the simulator's one table of task settings (sim/spec.cpp).
   (%task-setting-table))
 
 (define (task-setting-names)

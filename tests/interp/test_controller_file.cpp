@@ -466,11 +466,22 @@ TEST_CASE("metadata zeros keep their sign through a write and a read", "[control
   }
 }
 
-TEST_CASE("a meta value holding a double quote is refused when read, as it is when written",
+TEST_CASE("a meta value holding a string reads and writes back; an unclosed one is refused",
           "[controller_file][faults]") {
   // The fuzzer's find (tests/corpus/controller-file/fuzz-045463c89e3c): the reader accepted a
-  // '"' token in a meta value that write_controller_file then refused.
+  // '"' token in a meta value that write_controller_file then refused. A '"' now starts a
+  // string, so that one is an unclosed string, refused where it starts.
   const ParseError e = file_error("(controller (creature stick) (operators + -)\n  (meta (note a \" b))\n  (dof a time))\n");
   CHECK(e.line() == 2);
-  CHECK(std::string(e.what()).find("cannot hold") != std::string::npos);
+  CHECK(e.column() == 17);
+  CHECK(std::string(e.what()).find("unclosed string") != std::string::npos);
+  // Strings, with ';', parentheses and escapes, and vectors read and write back.
+  ControllerFile f = read_controller_file(
+      "(controller (creature stick) (operators + -) (dof a time)\n"
+      "  (meta (note \"a; (b) \\\"c\\\"\\n\" #(1 2.50 x) #t)))\n",
+      resolve);
+  REQUIRE(f.meta.size() == 1);
+  CHECK(f.meta[0].second == "\"a; (b) \\\"c\\\"\\n\" #(1 2.5 x) #t");
+  const OperatorSet ops = file_operator_set(f, resolve("stick"));
+  CHECK(read_controller_file(write_controller_file(f, ops), resolve).meta == f.meta);
 }

@@ -36,8 +36,16 @@
       (test-equal 0.25 (assq-ref (controller-meta back) 'note))
       (test-equal "other entries kept" '(12 40) (assq-ref (controller-meta back) 'parents))
       (test-equal "text is canonical" (controller->string back) (call-with-input-file file get-string-all))))
-  (test-equal "unwritable meta value" 'evomotion-usage-error
-    (car (condition-of (lambda () (write-controller walker (temp-file "x.gp") #:meta '((name . "str")))))))
+  (let ((file (temp-file "strings.gp")))
+    (write-controller walker file #:meta '((name . "a; (b) \"c\"") (v . #(1 2.5 x)) (flag . #t)))
+    (let ((meta (controller-meta (read-controller file))))
+      (test-equal "a string reads back" "a; (b) \"c\"" (assq-ref meta 'name))
+      (test-equal "a vector reads back" #(1 2.5 x) (assq-ref meta 'v))
+      (test-equal "a boolean reads back" #t (assq-ref meta 'flag))))
+  (test-equal "unwritable meta value: not finite" 'evomotion-usage-error
+    (car (condition-of (lambda () (write-controller walker (temp-file "x.gp") #:meta `((name . ,(/ 1. 0.))))))))
+  (test-equal "unwritable meta value: a symbol that does not read back" 'evomotion-usage-error
+    (car (condition-of (lambda () (write-controller walker (temp-file "x.gp") #:meta `((name . ,(string->symbol "a b"))))))))
   (test-equal "unwritable directory" 'evomotion-error
     (car (condition-of (lambda () (write-controller walker "/nonexistent-dir/x.gp"))))))
 
@@ -271,6 +279,7 @@
                      '((fitness . 1e-7) (phase . -0.0) (seed . 18446744073709551615))
                      '((fitness . 123456789.125) (note . 1/3) (task . walk))
                      '((task-settings (friction 0.8) (gravity (vector 0 -9.81 0)) (trace (pos y root))))
+                     '((task-settings (gravity #(0 -9.81 0)) (trace ("(pos y root)")) (constraints-fail #t)))
                      '((parents 1 2) (big . 1e300) (tiny . 5e-324))
                      '())))
     (for-each
@@ -285,6 +294,6 @@
          (test-assert (format #f "~s: the same controller" meta) (controller=? round-trip direct))))
      metas)
     (test-equal "an unwritable value is refused as by the writer" 'evomotion-usage-error
-      (car (condition-of (lambda () (with-meta "test" walker '((name . "str")))))))))
+      (car (condition-of (lambda () (with-meta "test" walker `((name . ,(string->symbol "a b"))))))))))
 
 (test-exit "controllers")

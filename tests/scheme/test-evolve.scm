@@ -443,7 +443,7 @@
          (meta (controller-meta (read-controller (string-append dir "/best.gp")))))
     (test-equal "the file records the phase of its generation" (gritz-phase 2 3) (assq-ref meta 'phase))
     (test-equal "and the settings that differ from walk-task's, and always the friction model"
-      '((max-steps 250) (friction 0.8) (friction-model coulomb) (trace (trace time (pos y root))))
+      '((max-steps 250) (friction 0.8) (friction-model coulomb) (trace ("time" "(pos y root)")))
       (assq-ref meta 'task-settings))
     (call-with-values (lambda () (replay (string-append dir "/best.gp")))
       (lambda (fitness run)

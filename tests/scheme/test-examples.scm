@@ -47,7 +47,7 @@
            (test-assert "walk.scm --bvh --fallen off: walk-task's own (no fallen exit)"
              (and (string-contains text "(task-settings") (not (string-contains text "(fallen"))))))))
  '(#f "0.5" "off")
- '("(fallen (list 0.4 contact))" "(fallen (list 0.5 contact))" #f))
+ '("(fallen (0.4 contact))" "(fallen (0.5 contact))" #f))
 (let ((r (example "walk.scm" "--bvh" (data-file "toe-rig.bvh") "--fallen" "2")))
   (test-equal "walk.scm --fallen 2 is refused" 2 (car r))
   (test-assert "naming the option" (string-contains (cdr r) "--fallen expects a fraction")))
