@@ -8,6 +8,7 @@
 #include "scheme/boundary.hpp"
 #include "scheme/glue.hpp"
 #include "scheme/sim_glue.hpp"
+#include "sim/creature_spec.hpp"
 #include "sim/spec.hpp"
 
 #include <algorithm>
@@ -82,6 +83,46 @@ SCM prim_deepmimic_creature(SCM file, SCM gains, SCM name, SCM gait) {
     sim::CreatureDef def = sim::read_deepmimic_character_file(to_string(file), opt);
     def.gait_sensors = scm_is_true(gait);
     sim::validate(def);
+    register_creature(def);
+    return wrap_creature(std::move(def));
+  });
+}
+
+/// (%write-creature CREATURE FILE): writes the creature form (sim::creature_text) atomically.
+SCM prim_write_creature(SCM creature, SCM file) {
+  const char* subr = "write-creature";
+  require(is_creature(creature), creature, 1, subr, "creature");
+  require(scm_is_string(file), file, 2, subr, "string");
+  return guarded(subr, [&] {
+    sim::write_creature_file(creature_of(creature).def, to_string(file));
+    return SCM_UNSPECIFIED;
+  });
+}
+
+/// (%read-creature FILE): the creature of a creature-form file, registered by name.
+SCM prim_read_creature(SCM file) {
+  const char* subr = "read-creature";
+  require(scm_is_string(file), file, 1, subr, "string");
+  return guarded(subr, [&] {
+    sim::CreatureDef def = sim::read_creature_file(to_string(file));
+    register_creature(def);
+    return wrap_creature(std::move(def));
+  });
+}
+
+/// (%creature->string CREATURE): the creature form's text.
+SCM prim_creature_string(SCM creature) {
+  const char* subr = "creature->string";
+  require(is_creature(creature), creature, 1, subr, "creature");
+  return guarded(subr, [&] { return scm_from_utf8_string(sim::creature_text(creature_of(creature).def).c_str()); });
+}
+
+/// (%string->creature TEXT): the creature of a creature form's text, registered by name.
+SCM prim_string_creature(SCM text) {
+  const char* subr = "string->creature";
+  require(scm_is_string(text), text, 1, subr, "string");
+  return guarded(subr, [&] {
+    sim::CreatureDef def = sim::read_creature(to_string(text));
     register_creature(def);
     return wrap_creature(std::move(def));
   });
@@ -224,6 +265,10 @@ void init_task_glue() {
   define_primitive("%sims-creature", prim_sims_creature);
   define_primitive("%bvh->creature", prim_bvh_creature);
   define_primitive("%deepmimic->creature", prim_deepmimic_creature);
+  define_primitive("%write-creature", prim_write_creature);
+  define_primitive("%read-creature", prim_read_creature);
+  define_primitive("%creature->string", prim_creature_string);
+  define_primitive("%string->creature", prim_string_creature);
   define_primitive("%creature?", prim_creature_p);
   define_primitive("%creature-name", prim_creature_name);
   define_primitive("%creature-dofs", prim_creature_dofs);

@@ -11,6 +11,10 @@
             bvh->creature
             deepmimic->creature
             deepmimic-humanoid
+            write-creature
+            read-creature
+            creature->string
+            string->creature
             evomotion-data-file
             creature?
             creature-name
@@ -48,6 +52,29 @@ sensors\"). #:name names it (default: the file's stem). The creature is register
   (unless (boolean? gait-sensors)
     (raise-usage-error "deepmimic->creature" "#:gait-sensors must be #t or #f, not ~s" gait-sensors))
   (%deepmimic->creature file gains name gait-sensors))
+
+(define (write-creature creature file)
+  "Write CREATURE to FILE in the creature form (docs/sim.md, \"The creature form\"): (creature
+NAME (body ...) ... (joint ...) ... (dof ...) ... ROW ...), a row per field of the definition,
+numbers printed so they read back bit for bit; atomically (a temporary file, then a rename).
+read-creature reads it back as the same creature: the same run, bit for bit."
+  (%write-creature creature file))
+
+(define (read-creature file)
+  "The creature of FILE, in the creature form write-creature writes (or written by hand: a row
+left out takes the definition's default), validated, and registered by name, so .gp files
+naming it can be read. Errors: evomotion-parse-error naming the file, line and column of what is
+wrong and what was expected there."
+  (%read-creature file))
+
+(define (creature->string creature)
+  "The creature form of CREATURE, as write-creature writes it, as a string."
+  (%creature->string creature))
+
+(define (string->creature text)
+  "The creature of the creature form TEXT (as read-creature, with no file name), registered by
+name."
+  (%string->creature text))
 
 (define (evomotion-data-file name)
   "The path of NAME (e.g. \"deepmimic/humanoid3d.txt\") in the data evomotion ships: the source

@@ -616,4 +616,72 @@
     (test-equal "a figure that is not DeepMimic's" 'evomotion-usage-error (car c))
     (test-assert "says so" (string-contains (format #f "~a" c) "not a DeepMimic figure"))))
 
+;; The creature form (docs/sim.md, "The creature form"): a figure written and read back is the
+;; same creature, text for text, and runs the same run, hash for hash.
+(test-group "the creature form"
+  (define (same-run? a b)
+    ;; A random controller of A's DOFs, simulated on A and on B: the same trajectory.
+    (let* ((ta (make-task #:creature a #:max-steps 120))
+           (tb (make-task #:creature b #:max-steps 120))
+           (c (random-controller ta #:seed 3)))
+      (= (run-trajectory-hash (simulate c ta)) (run-trajectory-hash (simulate c tb)))))
+  (for-each
+   (lambda (entry)
+     (let* ((label (car entry))
+            (figure (cdr entry))
+            (file (temp-file (string-append label ".creature")))
+            (_ (write-creature figure file))
+            (back (read-creature file)))
+       (test-equal (string-append label ": the same name") (creature-name figure) (creature-name back))
+       (test-equal (string-append label ": written again, the same text")
+         (creature->string figure) (creature->string back))
+       (test-equal (string-append label ": the text is the file's")
+         (creature->string figure) (call-with-input-file file get-string-all))
+       (test-equal (string-append label ": the same DOFs") (creature-dofs figure) (creature-dofs back))
+       (test-assert (string-append label ": the same run hash") (same-run? figure back))))
+   `(("sims" . ,(sims-creature))
+     ("bvh" . ,(bvh->creature (data-file "thesis-sims.bvh") #:limits (data-file "thesis-sims.limits")
+                              #:name 'thesis-bvh-form))
+     ("deepmimic" . ,(deepmimic-humanoid))))
+  (test-assert "a changed creature runs differently (the hash sees the form)"
+    ;; The root's density, changed in the text (renamed, so that the registry's sims stays the
+    ;; Sims creature).
+    (let* ((text (creature->string (sims-creature)))
+           (at (string-contains text "(density "))
+           (heavier (string->creature
+                     (string-append "(creature sims-heavier" (substring text (string-length "(creature sims") at)
+                                    "(density 3.0)" (substring text (+ 1 (string-index text #\) at)))))))
+      (and (equal? (creature-dofs heavier) (creature-dofs (sims-creature)))
+           (not (same-run? (sims-creature) heavier)))))
+  (test-assert "read-creature registers the creature by name"
+    (let ((file (temp-file "renamed.creature"))
+          (text (creature->string (sims-creature))))
+      (call-with-output-file file
+        (lambda (p) (display (string-append "(creature sims-copy" (substring text (string-length "(creature sims"))) p)))
+      (read-creature file)
+      (memq 'sims-copy (known-creatures))))
+  (let* ((file (temp-file "bad.creature"))
+         (_ (call-with-output-file file
+              (lambda (p) (display "(creature bad\n  (body root (shape box 1 1 1))\n  (body arm (parent hand) (shape box 1 1 1)))\n" p))))
+         (c (condition-of (lambda () (read-creature file)))))
+    (test-equal "an unknown parent: a parse error" 'evomotion-parse-error (car c))
+    (test-equal "naming the file" file (parse-error-file c))
+    (test-equal "the line" 3 (parse-error-line c))
+    (test-equal "the column of the name" 21 (parse-error-column c))
+    (test-assert "and what was expected" (string-contains (parse-error-what c) "no body named hand")))
+  (let ((c (condition-of (lambda () (string->creature "(creature bad\n  (body root (shape cube 1 1 1)))")))))
+    (test-equal "an unknown shape, at its name" '(2 21) (list (parse-error-line c) (parse-error-column c)))
+    (test-assert "saying what a shape may be" (string-contains (parse-error-what c) "box, capsule or sphere")))
+  (let* ((text "(creature bad (body root (shape box 1 1 1) (size 2)))")
+         (c (condition-of (lambda () (string->creature text)))))
+    (test-equal "an unknown row" 'evomotion-parse-error (car c))
+    (test-equal "at the row" (+ 1 (string-contains text "(size")) (parse-error-column c))
+    (test-assert "listing the rows" (string-contains (parse-error-what c) "(parent ...)")))
+  (let ((c (condition-of (lambda () (string->creature "(creature bad (body root (shape box 1 -1 1)))")))))
+    (test-equal "a creature validate refuses: a parse error too" 'evomotion-parse-error (car c))
+    (test-assert "with validate's reason" (string-contains (parse-error-what c) "size")))
+  (test-equal "write-creature names itself" "write-creature"
+    (cadr (condition-of (lambda () (write-creature 'sims "/tmp/x")))))
+  (test-equal "a missing file" 'evomotion-error (car (condition-of (lambda () (read-creature "/nonexistent/x.creature"))))))
+
 (test-exit "tasks")

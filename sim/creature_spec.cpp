@@ -1,0 +1,773 @@
+// The creature form (sim/creature_spec.hpp, docs/sim.md "The creature form"): CreatureDef, BodyDef,
+// JointDef, DofDef, ReferenceClip and BvhSkeleton as one S-expression, every field a row of
+// the tables below. Adding a field to one of those structs: add its row here (the size
+// static_asserts stop the build otherwise); its range goes into validate(CreatureDef).
+#include <algorithm>
+#include <cmath>
+#include <cstring>
+#include <set>
+#include <string>
+
+#include "sim/creature_spec.hpp"
+
+#include "sim/sim.hpp"
+#include "sim/spec_values.hpp"
+
+namespace evo::sim {
+namespace {
+
+using namespace detail;
+
+#if defined(__x86_64__) && defined(__GLIBCXX__)
+// A new field in one of these structs must be given a row below: these sizes are the tripwire
+// (the same as sim/wire.cpp's).
+static_assert(sizeof(BodyDef) == 232, "BodyDef changed: give the new field a row in sim/creature_spec.cpp");
+static_assert(sizeof(JointDef) == 328, "JointDef changed: give the new field a row in sim/creature_spec.cpp");
+static_assert(sizeof(DofDef) == 40, "DofDef changed: give the new field a row in sim/creature_spec.cpp");
+static_assert(sizeof(ReferenceClip) == 248, "ReferenceClip changed: give the new field a row in sim/creature_spec.cpp");
+static_assert(sizeof(BvhJoint) == 128, "BvhJoint changed: give the new field a row in sim/creature_spec.cpp");
+static_assert(sizeof(BvhSkeleton) == 64, "BvhSkeleton changed: give the new field a row in sim/creature_spec.cpp");
+static_assert(sizeof(CreatureDef) == 520, "CreatureDef changed: give the new field a row in sim/creature_spec.cpp");
+#endif
+
+constexpr EnumName<Shape> kShapeNames[] = {{Shape::Box, "box"}, {Shape::Capsule, "capsule"}, {Shape::Sphere, "sphere"}};
+constexpr EnumName<JointType> kJointTypeNames[] = {
+    {JointType::Hinge, "hinge"}, {JointType::Universal, "universal"}, {JointType::Ball, "ball"}, {JointType::Fixed, "fixed"}};
+constexpr EnumName<Motor> kMotorNames[] = {{Motor::Velocity, "velocity"}, {Motor::PD, "pd"}};
+constexpr EnumName<BvhChannel> kChannelNames[] = {
+    {BvhChannel::Xposition, "Xposition"}, {BvhChannel::Yposition, "Yposition"}, {BvhChannel::Zposition, "Zposition"},
+    {BvhChannel::Xrotation, "Xrotation"}, {BvhChannel::Yrotation, "Yrotation"}, {BvhChannel::Zrotation, "Zrotation"}};
+
+// ---------------------------------------------------------------------------
+// Reading: every error a ParseError at the datum that is wrong
+// ---------------------------------------------------------------------------
+
+/// What a row reads against: the file (for errors) and the creature's body and joint names,
+/// collected before any row is read (a body may name a parent defined after it).
+struct Context {
+  std::string file;
+  std::vector<std::string> bodies, joints;
+};
+
+[[noreturn]] void fail(const Context& cx, const Datum& at, const std::string& what) {
+  throw ParseError(cx.file, at.line, at.column, what);
+}
+
+/// Item `i` of the row (KEY ARG ...); `form` says what the row must look like.
+const Datum& arg(const Context& cx, const Datum& row, size_t i, const char* form) {
+  if (i >= row.items.size()) fail(cx, row, std::string("expected ") + form + ", found " + print_datum(row));
+  return row.items[i];
+}
+
+/// The row must have exactly `n` items (its key and n - 1 arguments).
+void arity(const Context& cx, const Datum& row, size_t n, const char* form) {
+  if (row.items.size() != n) fail(cx, row, std::string("expected ") + form + ", found " + print_datum(row));
+}
+
+/// Runs a detail:: value reader (UsageError "must be ...") on `d`, as a ParseError at `d`.
+template <class F>
+auto at(const Context& cx, const Datum& d, const char* what, F read) -> decltype(read(d)) {
+  try {
+    return read(d);
+  } catch (const UsageError& e) {
+    fail(cx, d, std::string(what) + " " + e.what() + ", not " + print_datum(d));
+  }
+}
+
+double real_at(const Context& cx, const Datum& row, size_t i, const char* form) {
+  return at(cx, arg(cx, row, i, form), form, real_of);
+}
+int int_at(const Context& cx, const Datum& row, size_t i, const char* form) {
+  return at(cx, arg(cx, row, i, form), form, int_of);
+}
+std::string name_at(const Context& cx, const Datum& row, size_t i, const char* form) {
+  return at(cx, arg(cx, row, i, form), form, name_of);
+}
+Vec3 vec3_at(const Context& cx, const Datum& row, size_t i, const char* form) {
+  return {real_at(cx, row, i, form), real_at(cx, row, i + 1, form), real_at(cx, row, i + 2, form)};
+}
+template <class E, size_t N>
+E enum_at(const Context& cx, const Datum& row, size_t i, const EnumName<E> (&table)[N], const char* form) {
+  const Datum& d = arg(cx, row, i, form);
+  return at(cx, d, form, [&](const Datum& v) { return enum_of(table, v); });
+}
+/// The index of the body (or joint) a name names.
+int index_at(const Context& cx, const Datum& row, size_t i, const std::vector<std::string>& names, const char* kind,
+             const char* form) {
+  const Datum& d = arg(cx, row, i, form);
+  const std::string n = at(cx, d, form, name_of);
+  const auto it = std::find(names.begin(), names.end(), n);
+  if (it == names.end()) fail(cx, d, std::string(form) + ": no " + kind + " named " + n);
+  return static_cast<int>(it - names.begin());
+}
+/// The numbers of the row's arguments, all of them.
+std::vector<double> reals_after_key(const Context& cx, const Datum& row, const char* form) {
+  std::vector<double> out;
+  for (size_t i = 1; i < row.items.size(); ++i) out.push_back(real_at(cx, row, i, form));
+  return out;
+}
+std::vector<Vec3> vec3s_after_key(const Context& cx, const Datum& row, const char* form) {
+  if ((row.items.size() - 1) % 3 != 0) fail(cx, row, std::string("expected ") + form + ": a multiple of 3 numbers");
+  std::vector<Vec3> out;
+  for (size_t i = 1; i < row.items.size(); i += 3) out.push_back(vec3_at(cx, row, i, form));
+  return out;
+}
+
+// ---------------------------------------------------------------------------
+// Writing
+// ---------------------------------------------------------------------------
+
+Datum sym(std::string_view s) { return Datum::symbol(std::string(s)); }
+Datum real(double v) { return Datum::real(v); }
+template <class E, size_t N>
+Datum enum_datum(const EnumName<E> (&table)[N], E v) { return sym(name_in(table, v)); }
+/// (KEY ITEM ...)
+Datum row(const char* key, std::vector<Datum> items) {
+  items.insert(items.begin(), sym(key));
+  return Datum::list(std::move(items));
+}
+void push_vec3(std::vector<Datum>& out, const Vec3& v) {
+  out.push_back(real(v.x)), out.push_back(real(v.y)), out.push_back(real(v.z));
+}
+
+// ---------------------------------------------------------------------------
+// The tables: a row per field (or per group of fields read together)
+// ---------------------------------------------------------------------------
+
+/// One row of a part's form (KEY ARG ...). `write` appends the part's rows of this key (none
+/// for a field at a default the form leaves out, several for a repeated row); `read` reads one.
+template <class T>
+struct PartRow {
+  const char* key;
+  const char* doc;
+  bool repeats;  ///< the row may occur more than once (a joint's axes)
+  void (*read)(T& part, const Datum& row, const Context& cx, int& count);
+  void (*write)(const T& part, const CreatureDef& c, std::vector<Datum>& out);
+};
+
+const PartRow<BodyDef> kBodyRows[] = {
+    {"parent", "(parent BODY|#f): the parent in the hierarchy (#f: none)", false,
+     [](BodyDef& b, const Datum& r, const Context& cx, int&) {
+       arity(cx, r, 2, "(parent BODY|#f)");
+       b.parent = is_false(r.items[1]) ? -1 : index_at(cx, r, 1, cx.bodies, "body", "(parent BODY|#f)");
+     },
+     [](const BodyDef& b, const CreatureDef& c, std::vector<Datum>& out) {
+       out.push_back(row("parent", {b.parent < 0 ? Datum::boolean(false) : name_datum(c.bodies[b.parent].name)}));
+     }},
+    {"shape", "(shape box X Y Z | capsule DIAMETER LENGTH | sphere DIAMETER): the solid and its extents (m)", false,
+     [](BodyDef& b, const Datum& r, const Context& cx, int&) {
+       const char* form = "(shape box X Y Z | capsule DIAMETER LENGTH | sphere DIAMETER)";
+       b.shape = enum_at(cx, r, 1, kShapeNames, form);
+       if (b.shape == Shape::Box) {
+         arity(cx, r, 5, "(shape box X Y Z)");
+         b.size = vec3_at(cx, r, 2, form);
+       } else if (b.shape == Shape::Capsule) {
+         arity(cx, r, 4, "(shape capsule DIAMETER LENGTH)");
+         const double d = real_at(cx, r, 2, form);
+         b.size = {d, real_at(cx, r, 3, form), d};
+       } else {
+         arity(cx, r, 3, "(shape sphere DIAMETER)");
+         const double d = real_at(cx, r, 2, form);
+         b.size = {d, d, d};
+       }
+     },
+     [](const BodyDef& b, const CreatureDef&, std::vector<Datum>& out) {
+       std::vector<Datum> items{enum_datum(kShapeNames, b.shape)};
+       if (b.shape == Shape::Box) push_vec3(items, b.size);
+       else items.push_back(real(b.size.x));
+       if (b.shape == Shape::Capsule) items.push_back(real(b.size.y));
+       out.push_back(row("shape", std::move(items)));
+     }},
+    {"density", "(density D): mass per unit volume, used when mass is 0", false,
+     [](BodyDef& b, const Datum& r, const Context& cx, int&) {
+       arity(cx, r, 2, "(density D)");
+       b.density = real_at(cx, r, 1, "(density D)");
+     },
+     [](const BodyDef& b, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("density", {real(b.density)})); }},
+    {"mass", "(mass KG): the body's mass (left out: 0, density x volume)", false,
+     [](BodyDef& b, const Datum& r, const Context& cx, int&) {
+       arity(cx, r, 2, "(mass KG)");
+       b.mass = real_at(cx, r, 1, "(mass KG)");
+     },
+     [](const BodyDef& b, const CreatureDef&, std::vector<Datum>& out) {
+       if (b.mass != 0.0 || std::signbit(b.mass)) out.push_back(row("mass", {real(b.mass)}));
+     }},
+    {"position", "(position X Y Z): the initial centre (world)", false,
+     [](BodyDef& b, const Datum& r, const Context& cx, int&) {
+       arity(cx, r, 4, "(position X Y Z)");
+       b.position = vec3_at(cx, r, 1, "(position X Y Z)");
+     },
+     [](const BodyDef& b, const CreatureDef&, std::vector<Datum>& out) {
+       std::vector<Datum> items;
+       push_vec3(items, b.position);
+       out.push_back(row("position", std::move(items)));
+     }},
+    {"orientation", "(orientation W X Y Z): the initial orientation (world), a unit quaternion", false,
+     [](BodyDef& b, const Datum& r, const Context& cx, int&) {
+       const char* form = "(orientation W X Y Z)";
+       arity(cx, r, 5, form);
+       b.orientation = {real_at(cx, r, 1, form), real_at(cx, r, 2, form), real_at(cx, r, 3, form), real_at(cx, r, 4, form)};
+     },
+     [](const BodyDef& b, const CreatureDef&, std::vector<Datum>& out) {
+       const Quat& q = b.orientation;
+       out.push_back(row("orientation", {real(q.w), real(q.x), real(q.y), real(q.z)}));
+     }},
+    {"source-name", "(source-name NAME): the name in the file the body came from (a BVH or DeepMimic joint)", false,
+     [](BodyDef& b, const Datum& r, const Context& cx, int&) {
+       arity(cx, r, 2, "(source-name NAME)");
+       b.source_name = name_at(cx, r, 1, "(source-name NAME)");
+     },
+     [](const BodyDef& b, const CreatureDef&, std::vector<Datum>& out) {
+       if (!b.source_name.empty()) out.push_back(row("source-name", {name_datum(b.source_name)}));
+     }},
+    {"source-origin", "(source-origin X Y Z): that joint's initial position, where exports pivot the body", false,
+     [](BodyDef& b, const Datum& r, const Context& cx, int&) {
+       arity(cx, r, 4, "(source-origin X Y Z)");
+       b.source_origin = vec3_at(cx, r, 1, "(source-origin X Y Z)");
+     },
+     [](const BodyDef& b, const CreatureDef&, std::vector<Datum>& out) {
+       if (b.source_origin == Vec3{} && !std::signbit(b.source_origin.x) && !std::signbit(b.source_origin.y) &&
+           !std::signbit(b.source_origin.z))
+         return;
+       std::vector<Datum> items;
+       push_vec3(items, b.source_origin);
+       out.push_back(row("source-origin", std::move(items)));
+     }},
+    {"tip", "(tip X Y Z): the end of the body's bone (a BVH End Site; left out: none)", false,
+     [](BodyDef& b, const Datum& r, const Context& cx, int&) {
+       arity(cx, r, 4, "(tip X Y Z)");
+       b.has_tip = true;
+       b.tip = vec3_at(cx, r, 1, "(tip X Y Z)");
+     },
+     [](const BodyDef& b, const CreatureDef&, std::vector<Datum>& out) {
+       if (!b.has_tip) return;
+       std::vector<Datum> items;
+       push_vec3(items, b.tip);
+       out.push_back(row("tip", std::move(items)));
+     }},
+};
+
+const PartRow<JointDef> kJointRows[] = {
+    {"type", "(type hinge|universal|ball|fixed)", false,
+     [](JointDef& j, const Datum& r, const Context& cx, int&) {
+       arity(cx, r, 2, "(type hinge|universal|ball|fixed)");
+       j.type = enum_at(cx, r, 1, kJointTypeNames, "(type hinge|universal|ball|fixed)");
+     },
+     [](const JointDef& j, const CreatureDef&, std::vector<Datum>& out) {
+       out.push_back(row("type", {enum_datum(kJointTypeNames, j.type)}));
+     }},
+    {"bodies", "(bodies PARENT CHILD): the bodies it joins", false,
+     [](JointDef& j, const Datum& r, const Context& cx, int&) {
+       arity(cx, r, 3, "(bodies PARENT CHILD)");
+       j.body1 = index_at(cx, r, 1, cx.bodies, "body", "(bodies PARENT CHILD)");
+       j.body2 = index_at(cx, r, 2, cx.bodies, "body", "(bodies PARENT CHILD)");
+     },
+     [](const JointDef& j, const CreatureDef& c, std::vector<Datum>& out) {
+       auto name = [&](int b) { return b >= 0 && b < static_cast<int>(c.bodies.size()) ? name_datum(c.bodies[b].name) : Datum::integer(b); };
+       out.push_back(row("bodies", {name(j.body1), name(j.body2)}));
+     }},
+    {"anchor", "(anchor X Y Z): the joint's centre (world, initial pose)", false,
+     [](JointDef& j, const Datum& r, const Context& cx, int&) {
+       arity(cx, r, 4, "(anchor X Y Z)");
+       j.anchor = vec3_at(cx, r, 1, "(anchor X Y Z)");
+     },
+     [](const JointDef& j, const CreatureDef&, std::vector<Datum>& out) {
+       std::vector<Datum> items;
+       push_vec3(items, j.anchor);
+       out.push_back(row("anchor", std::move(items)));
+     }},
+    {"axis",
+     "(axis LABEL X Y Z LO HI FMAX): one axis, in order (at most 3): its label in sensor names, direction, stops "
+     "(radians) and torque limit (negative: the creature's motor-fmax). Axes a joint type does not use are written "
+     "only when not JointDef's defaults",
+     true,
+     [](JointDef& j, const Datum& r, const Context& cx, int& count) {
+       const char* form = "(axis LABEL X Y Z LO HI FMAX)";
+       if (count >= kMaxJointAxes) fail(cx, r, "a joint has at most 3 axes");
+       arity(cx, r, 8, form);
+       const int a = count++;
+       j.axis_label[a] = name_at(cx, r, 1, form);
+       j.axis[a] = vec3_at(cx, r, 2, form);
+       j.lo[a] = real_at(cx, r, 5, form);
+       j.hi[a] = real_at(cx, r, 6, form);
+       j.fmax[a] = real_at(cx, r, 7, form);
+     },
+     [](const JointDef& j, const CreatureDef&, std::vector<Datum>& out) {
+       const JointDef def{};
+       int n = j.axes();
+       for (int a = n; a < kMaxJointAxes; ++a)
+         if (!(j.axis[a] == def.axis[a]) || j.axis_label[a] != def.axis_label[a] || j.lo[a] != def.lo[a] ||
+             j.hi[a] != def.hi[a] || j.fmax[a] != def.fmax[a])
+           n = a + 1;
+       for (int a = 0; a < n; ++a) {
+         std::vector<Datum> items{name_datum(j.axis_label[a])};
+         push_vec3(items, j.axis[a]);
+         items.push_back(real(j.lo[a])), items.push_back(real(j.hi[a])), items.push_back(real(j.fmax[a]));
+         out.push_back(row("axis", std::move(items)));
+       }
+     }},
+    {"gains", "(gains KP KD): the PD servo's stiffness and damping (0: the creature's pd-gains)", false,
+     [](JointDef& j, const Datum& r, const Context& cx, int&) {
+       arity(cx, r, 3, "(gains KP KD)");
+       j.kp = real_at(cx, r, 1, "(gains KP KD)");
+       j.kd = real_at(cx, r, 2, "(gains KP KD)");
+     },
+     [](const JointDef& j, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("gains", {real(j.kp), real(j.kd)})); }},
+};
+
+const PartRow<ReferenceClip> kReferenceRows[] = {
+    {"name", "(name NAME): where the clip came from", false,
+     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) {
+       arity(cx, d, 2, "(name NAME)");
+       r.name = name_at(cx, d, 1, "(name NAME)");
+     },
+     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("name", {Datum::string(r.name)})); }},
+    {"frame-time", "(frame-time SECONDS)", false,
+     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) {
+       arity(cx, d, 2, "(frame-time SECONDS)");
+       r.frame_time = real_at(cx, d, 1, "(frame-time SECONDS)");
+     },
+     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("frame-time", {real(r.frame_time)})); }},
+    {"frames", "(frames N)", false,
+     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) {
+       arity(cx, d, 2, "(frames N)");
+       r.frames = int_at(cx, d, 1, "(frames N)");
+     },
+     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("frames", {Datum::integer(r.frames)})); }},
+    {"angles", "(angles A ...): frames x DOFs joint angles (radians), frame by frame", false,
+     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) { r.angles = reals_after_key(cx, d, "(angles A ...)"); },
+     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) {
+       std::vector<Datum> items;
+       for (double a : r.angles) items.push_back(real(a));
+       out.push_back(row("angles", std::move(items)));
+     }},
+    {"root", "(root X Y Z ...): per frame, the root body's centre", false,
+     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) { r.root = vec3s_after_key(cx, d, "(root X Y Z ...)"); },
+     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) {
+       std::vector<Datum> items;
+       for (const Vec3& v : r.root) push_vec3(items, v);
+       out.push_back(row("root", std::move(items)));
+     }},
+    {"start-position", "(start-position X Y Z ...): per body, its centre in the clip's first frame", false,
+     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) {
+       r.start_position = vec3s_after_key(cx, d, "(start-position X Y Z ...)");
+     },
+     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) {
+       std::vector<Datum> items;
+       for (const Vec3& v : r.start_position) push_vec3(items, v);
+       out.push_back(row("start-position", std::move(items)));
+     }},
+    {"start-orientation", "(start-orientation W X Y Z ...): per body, its orientation in the first frame", false,
+     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) {
+       const std::vector<double> q = reals_after_key(cx, d, "(start-orientation W X Y Z ...)");
+       if (q.size() % 4 != 0) fail(cx, d, "expected (start-orientation W X Y Z ...): a multiple of 4 numbers");
+       r.start_orientation.clear();
+       for (size_t i = 0; i < q.size(); i += 4) r.start_orientation.push_back({q[i], q[i + 1], q[i + 2], q[i + 3]});
+     },
+     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) {
+       std::vector<Datum> items;
+       for (const Quat& q : r.start_orientation)
+         items.push_back(real(q.w)), items.push_back(real(q.x)), items.push_back(real(q.y)), items.push_back(real(q.z));
+       out.push_back(row("start-orientation", std::move(items)));
+     }},
+    {"root-up", "(root-up X Y Z ...): per frame, the root's up vector", false,
+     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) { r.root_up = vec3s_after_key(cx, d, "(root-up X Y Z ...)"); },
+     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) {
+       std::vector<Datum> items;
+       for (const Vec3& v : r.root_up) push_vec3(items, v);
+       out.push_back(row("root-up", std::move(items)));
+     }},
+    {"root-turn", "(root-turn W X Y Z ...): per frame, the root body's rotation from its initial orientation", false,
+     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) {
+       const std::vector<double> q = reals_after_key(cx, d, "(root-turn W X Y Z ...)");
+       if (q.size() % 4 != 0) fail(cx, d, "expected (root-turn W X Y Z ...): a multiple of 4 numbers");
+       r.root_turn.clear();
+       for (size_t i = 0; i < q.size(); i += 4) r.root_turn.push_back({q[i], q[i + 1], q[i + 2], q[i + 3]});
+     },
+     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) {
+       std::vector<Datum> items;
+       for (const Quat& q : r.root_turn)
+         items.push_back(real(q.w)), items.push_back(real(q.x)), items.push_back(real(q.y)), items.push_back(real(q.z));
+       out.push_back(row("root-turn", std::move(items)));
+     }},
+    {"wrap", "(wrap #t|#f): the last frame is the first one cycle on (DeepMimic's Loop wrap)", false,
+     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) {
+       arity(cx, d, 2, "(wrap #t|#f)");
+       r.wrap = at(cx, d.items[1], "(wrap #t|#f)", bool_of);
+     },
+     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("wrap", {Datum::boolean(r.wrap)})); }},
+    {"cycle-shift", "(cycle-shift X Y Z): with wrap, how far the root moves per cycle (m)", false,
+     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) {
+       arity(cx, d, 4, "(cycle-shift X Y Z)");
+       r.cycle_shift = vec3_at(cx, d, 1, "(cycle-shift X Y Z)");
+     },
+     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) {
+       std::vector<Datum> items;
+       push_vec3(items, r.cycle_shift);
+       out.push_back(row("cycle-shift", std::move(items)));
+     }},
+    {"grounded", "(grounded N ...): per body and frame, whether it is on the ground (0 or 1)", false,
+     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) {
+       r.grounded.clear();
+       for (size_t i = 1; i < d.items.size(); ++i) r.grounded.push_back(int_at(cx, d, i, "(grounded N ...)"));
+     },
+     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) {
+       std::vector<Datum> items;
+       for (int g : r.grounded) items.push_back(Datum::integer(g));
+       out.push_back(row("grounded", std::move(items)));
+     }},
+};
+
+/// A BVH joint: (joint NAME PARENT-INDEX (offset X Y Z) (channels C ...) [(end-site X Y Z)] (line N)).
+BvhJoint bvh_joint_of(const Datum& d, const Context& cx) {
+  const char* form = "(joint NAME PARENT-INDEX (offset X Y Z) (channels C ...) [(end-site X Y Z)] (line N))";
+  BvhJoint j;
+  j.name = name_at(cx, d, 1, form);
+  j.parent = int_at(cx, d, 2, form);
+  for (size_t i = 3; i < d.items.size(); ++i) {
+    const Datum& r = d.items[i];
+    const std::string key = r.kind == Datum::Kind::List && !r.items.empty() ? r.items[0].text : "";
+    if (key == "offset") arity(cx, r, 4, "(offset X Y Z)"), j.offset = vec3_at(cx, r, 1, "(offset X Y Z)");
+    else if (key == "end-site") arity(cx, r, 4, "(end-site X Y Z)"), j.has_end_site = true, j.end_site = vec3_at(cx, r, 1, "(end-site X Y Z)");
+    else if (key == "line") arity(cx, r, 2, "(line N)"), j.line = int_at(cx, r, 1, "(line N)");
+    else if (key == "channels") {
+      for (size_t k = 1; k < r.items.size(); ++k) j.channels.push_back(enum_at(cx, r, k, kChannelNames, "(channels C ...)"));
+    } else fail(cx, r, std::string("expected ") + form + ", found " + print_datum(r));
+  }
+  return j;
+}
+
+Datum bvh_joint_datum(const BvhJoint& j) {
+  std::vector<Datum> off, ch, items{name_datum(j.name), Datum::integer(j.parent)};
+  push_vec3(off, j.offset);
+  items.push_back(row("offset", std::move(off)));
+  for (BvhChannel c : j.channels) ch.push_back(enum_datum(kChannelNames, c));
+  items.push_back(row("channels", std::move(ch)));
+  if (j.has_end_site) {
+    std::vector<Datum> e;
+    push_vec3(e, j.end_site);
+    items.push_back(row("end-site", std::move(e)));
+  }
+  items.push_back(row("line", {Datum::integer(j.line)}));
+  return row("joint", std::move(items));
+}
+
+const PartRow<BvhSkeleton> kSkeletonRows[] = {
+    {"frames", "(frames N)", false,
+     [](BvhSkeleton& s, const Datum& d, const Context& cx, int&) {
+       arity(cx, d, 2, "(frames N)");
+       s.frames = int_at(cx, d, 1, "(frames N)");
+     },
+     [](const BvhSkeleton& s, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("frames", {Datum::integer(s.frames)})); }},
+    {"frame-time", "(frame-time SECONDS)", false,
+     [](BvhSkeleton& s, const Datum& d, const Context& cx, int&) {
+       arity(cx, d, 2, "(frame-time SECONDS)");
+       s.frame_time = real_at(cx, d, 1, "(frame-time SECONDS)");
+     },
+     [](const BvhSkeleton& s, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("frame-time", {real(s.frame_time)})); }},
+    {"joint", "(joint NAME PARENT-INDEX (offset X Y Z) (channels C ...) [(end-site X Y Z)] (line N)), in file order", true,
+     [](BvhSkeleton& s, const Datum& d, const Context& cx, int&) { s.joints.push_back(bvh_joint_of(d, cx)); },
+     [](const BvhSkeleton& s, const CreatureDef&, std::vector<Datum>& out) {
+       for (const BvhJoint& j : s.joints) out.push_back(bvh_joint_datum(j));
+     }},
+    {"motion", "(motion V ...): frames x channels values, row-major", false,
+     [](BvhSkeleton& s, const Datum& d, const Context& cx, int&) { s.motion = reals_after_key(cx, d, "(motion V ...)"); },
+     [](const BvhSkeleton& s, const CreatureDef&, std::vector<Datum>& out) {
+       std::vector<Datum> items;
+       for (double v : s.motion) items.push_back(real(v));
+       out.push_back(row("motion", std::move(items)));
+     }},
+};
+
+/// Reads the rows of a part (FORM HEAD... ROW ...) from item `first` on.
+template <class T, size_t N>
+void read_rows(T& part, const PartRow<T> (&rows)[N], const Datum& d, size_t first, const Context& cx, const char* form) {
+  std::set<std::string> seen;
+  int count = 0;
+  for (size_t i = first; i < d.items.size(); ++i) {
+    const Datum& r = d.items[i];
+    const PartRow<T>* found = nullptr;
+    if (r.kind == Datum::Kind::List && !r.items.empty() && r.items[0].kind == Datum::Kind::Symbol)
+      for (const PartRow<T>& row : rows)
+        if (r.items[0].text == row.key) found = &row;
+    if (!found) {
+      std::string keys;
+      for (const PartRow<T>& row : rows) keys += std::string(keys.empty() ? "" : ", ") + "(" + row.key + " ...)";
+      fail(cx, r, std::string("expected a row of ") + form + ": " + keys + "; found " + print_datum(r).substr(0, 60));
+    }
+    if (!found->repeats && !seen.insert(found->key).second) fail(cx, r, std::string("(") + found->key + " ...) given twice");
+    found->read(part, r, cx, count);
+  }
+}
+
+template <class T, size_t N>
+void write_rows(const T& part, const PartRow<T> (&rows)[N], const CreatureDef& c, std::vector<Datum>& out) {
+  for (const PartRow<T>& r : rows) r.write(part, c, out);
+}
+
+/// (dof NAME JOINT LABEL): LABEL one of the joint's axis labels (or the axis's index when
+/// two of its axes share a label).
+DofDef dof_of(const Datum& d, const Context& cx, const CreatureDef& c) {
+  const char* form = "(dof NAME JOINT LABEL)";
+  arity(cx, d, 4, form);
+  DofDef f;
+  f.name = name_at(cx, d, 1, form);
+  f.joint = index_at(cx, d, 2, cx.joints, "joint", form);
+  const Datum& a = d.items[3];
+  if (a.kind == Datum::Kind::Number) {
+    f.axis = int_at(cx, d, 3, form);
+    return f;
+  }
+  const std::string label = name_at(cx, d, 3, form);
+  const JointDef& j = c.joints[f.joint];
+  for (int k = 0; k < kMaxJointAxes; ++k)
+    if (j.axis_label[k] == label) {
+      f.axis = k;
+      return f;
+    }
+  fail(cx, a, std::string(form) + ": joint " + j.name + " has no axis labelled " + label);
+}
+
+Datum dof_datum(const DofDef& f, const CreatureDef& c) {
+  const bool known = f.joint >= 0 && f.joint < static_cast<int>(c.joints.size()) && f.axis >= 0 && f.axis < kMaxJointAxes;
+  Datum axis = Datum::integer(f.axis);
+  if (known) {
+    const JointDef& j = c.joints[f.joint];
+    int first = -1;
+    for (int k = 0; k < kMaxJointAxes && first < 0; ++k)
+      if (j.axis_label[k] == j.axis_label[f.axis]) first = k;
+    if (first == f.axis) axis = name_datum(j.axis_label[f.axis]);
+  }
+  return row("dof", {name_datum(f.name), known ? name_datum(c.joints[f.joint].name) : Datum::integer(f.joint), axis});
+}
+
+/// The creature's own rows (those of its parts, body, joint and dof, are forms of their own).
+const PartRow<CreatureDef> kCreatureRows[] = {
+    {"body", "(body NAME ROW ...): one body, in order (the rows of kBodyRows)", true,
+     [](CreatureDef& c, const Datum& d, const Context& cx, int&) {
+       BodyDef b;
+       b.name = name_at(cx, d, 1, "(body NAME ROW ...)");
+       read_rows(b, kBodyRows, d, 2, cx, "(body NAME ...)");
+       c.bodies.push_back(std::move(b));
+     },
+     [](const CreatureDef& c, const CreatureDef&, std::vector<Datum>& out) {
+       for (const BodyDef& b : c.bodies) {
+         std::vector<Datum> items{name_datum(b.name)};
+         write_rows(b, kBodyRows, c, items);
+         out.push_back(row("body", std::move(items)));
+       }
+     }},
+    {"joint", "(joint NAME ROW ...): one joint, in order (the rows of kJointRows)", true,
+     [](CreatureDef& c, const Datum& d, const Context& cx, int&) {
+       JointDef j;
+       j.name = name_at(cx, d, 1, "(joint NAME ROW ...)");
+       read_rows(j, kJointRows, d, 2, cx, "(joint NAME ...)");
+       c.joints.push_back(std::move(j));
+     },
+     [](const CreatureDef& c, const CreatureDef&, std::vector<Datum>& out) {
+       for (const JointDef& j : c.joints) {
+         std::vector<Datum> items{name_datum(j.name)};
+         write_rows(j, kJointRows, c, items);
+         out.push_back(row("joint", std::move(items)));
+       }
+     }},
+    {"dof", "(dof NAME JOINT LABEL): one actuated DOF, in controller order", true,
+     [](CreatureDef& c, const Datum& d, const Context& cx, int&) { c.dofs.push_back(dof_of(d, cx, c)); },
+     [](const CreatureDef& c, const CreatureDef&, std::vector<Datum>& out) {
+       for (const DofDef& f : c.dofs) out.push_back(dof_datum(f, c));
+     }},
+    {"root", "(root BODY): the body constraints and records follow", false,
+     [](CreatureDef& c, const Datum& d, const Context& cx, int&) {
+       arity(cx, d, 2, "(root BODY)");
+       c.root = index_at(cx, d, 1, cx.bodies, "body", "(root BODY)");
+     },
+     [](const CreatureDef& c, const CreatureDef&, std::vector<Datum>& out) {
+       out.push_back(row("root", {c.root >= 0 && c.root < static_cast<int>(c.bodies.size()) ? name_datum(c.bodies[c.root].name)
+                                                                                          : Datum::integer(c.root)}));
+     }},
+    {"feet", "(feet BODY ...): the bodies it stands on", false,
+     [](CreatureDef& c, const Datum& d, const Context& cx, int&) {
+       c.feet.clear();
+       for (size_t i = 1; i < d.items.size(); ++i) c.feet.push_back(index_at(cx, d, i, cx.bodies, "body", "(feet BODY ...)"));
+     },
+     [](const CreatureDef& c, const CreatureDef&, std::vector<Datum>& out) {
+       std::vector<Datum> items;
+       for (int f : c.feet) items.push_back(f >= 0 && f < static_cast<int>(c.bodies.size()) ? name_datum(c.bodies[f].name) : Datum::integer(f));
+       out.push_back(row("feet", std::move(items)));
+     }},
+    {"motor", "(motor velocity|pd): how targets become torques", false,
+     [](CreatureDef& c, const Datum& d, const Context& cx, int&) {
+       arity(cx, d, 2, "(motor velocity|pd)");
+       c.motor = enum_at(cx, d, 1, kMotorNames, "(motor velocity|pd)");
+     },
+     [](const CreatureDef& c, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("motor", {enum_datum(kMotorNames, c.motor)})); }},
+    {"motor-gain", "(motor-gain GAIN): the velocity motor's gain (1/s)", false,
+     [](CreatureDef& c, const Datum& d, const Context& cx, int&) {
+       arity(cx, d, 2, "(motor-gain GAIN)");
+       c.motor_gain = real_at(cx, d, 1, "(motor-gain GAIN)");
+     },
+     [](const CreatureDef& c, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("motor-gain", {real(c.motor_gain)})); }},
+    {"motor-fmax", "(motor-fmax FMAX): the torque limit (N m) of axes without their own", false,
+     [](CreatureDef& c, const Datum& d, const Context& cx, int&) {
+       arity(cx, d, 2, "(motor-fmax FMAX)");
+       c.motor_fmax = real_at(cx, d, 1, "(motor-fmax FMAX)");
+     },
+     [](const CreatureDef& c, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("motor-fmax", {real(c.motor_fmax)})); }},
+    {"pd-gains", "(pd-gains KP KD): the PD motor's gains of joints without their own", false,
+     [](CreatureDef& c, const Datum& d, const Context& cx, int&) {
+       arity(cx, d, 3, "(pd-gains KP KD)");
+       c.pd_kp = real_at(cx, d, 1, "(pd-gains KP KD)");
+       c.pd_kd = real_at(cx, d, 2, "(pd-gains KP KD)");
+     },
+     [](const CreatureDef& c, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("pd-gains", {real(c.pd_kp), real(c.pd_kd)})); }},
+    {"stop-margin", "(stop-margin RADIANS): targets stay this far inside the stops", false,
+     [](CreatureDef& c, const Datum& d, const Context& cx, int&) {
+       arity(cx, d, 2, "(stop-margin RADIANS)");
+       c.stop_margin = real_at(cx, d, 1, "(stop-margin RADIANS)");
+     },
+     [](const CreatureDef& c, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("stop-margin", {real(c.stop_margin)})); }},
+    {"stop-fudge", "(stop-fudge F): dParamFudgeFactor of the joints' stops", false,
+     [](CreatureDef& c, const Datum& d, const Context& cx, int&) {
+       arity(cx, d, 2, "(stop-fudge F)");
+       c.stop_fudge = real_at(cx, d, 1, "(stop-fudge F)");
+     },
+     [](const CreatureDef& c, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("stop-fudge", {real(c.stop_fudge)})); }},
+    {"sensors", "(sensors GROUP ...): the sensor groups offered besides the joint angles: balance, gait", false,
+     [](CreatureDef& c, const Datum& d, const Context& cx, int&) {
+       c.balance_sensors = c.gait_sensors = false;
+       for (size_t i = 1; i < d.items.size(); ++i) {
+         const Datum& g = d.items[i];
+         if (g.is_symbol("balance")) c.balance_sensors = true;
+         else if (g.is_symbol("gait")) c.gait_sensors = true;
+         else fail(cx, g, "expected (sensors GROUP ...), each GROUP balance or gait, found " + print_datum(g));
+       }
+     },
+     [](const CreatureDef& c, const CreatureDef&, std::vector<Datum>& out) {
+       std::vector<Datum> items;
+       if (c.balance_sensors) items.push_back(sym("balance"));
+       if (c.gait_sensors) items.push_back(sym("gait"));
+       out.push_back(row("sensors", std::move(items)));
+     }},
+    {"reference", "(reference ROW ...): the reference clip (a BVH figure's motion as joint angles; left out: none)", false,
+     [](CreatureDef& c, const Datum& d, const Context& cx, int&) { read_rows(c.reference, kReferenceRows, d, 1, cx, "(reference ...)"); },
+     [](const CreatureDef& c, const CreatureDef& whole, std::vector<Datum>& out) {
+       const ReferenceClip& r = c.reference;
+       if (r.name.empty() && r.frame_time == 0.0 && r.frames == 0 && r.angles.empty() && r.root.empty() &&
+           r.start_position.empty() && r.start_orientation.empty() && r.root_up.empty() && r.grounded.empty() &&
+           r.root_turn.empty() && !r.wrap && r.cycle_shift == Vec3{})
+         return;
+       std::vector<Datum> items;
+       write_rows(r, kReferenceRows, whole, items);
+       out.push_back(row("reference", std::move(items)));
+     }},
+    {"source-skeleton", "(source-skeleton ROW ...): the BVH skeleton the figure was built from (left out: none)", false,
+     [](CreatureDef& c, const Datum& d, const Context& cx, int&) {
+       read_rows(c.source_skeleton, kSkeletonRows, d, 1, cx, "(source-skeleton ...)");
+     },
+     [](const CreatureDef& c, const CreatureDef& whole, std::vector<Datum>& out) {
+       const BvhSkeleton& s = c.source_skeleton;
+       if (s.joints.empty() && s.frames == 0 && s.frame_time == 0.0 && s.motion.empty()) return;
+       std::vector<Datum> items;
+       write_rows(s, kSkeletonRows, whole, items);
+       out.push_back(row("source-skeleton", std::move(items)));
+     }},
+    {"source-scale", "(source-scale S): metres per unit of the source file (left out: 0, none)", false,
+     [](CreatureDef& c, const Datum& d, const Context& cx, int&) {
+       arity(cx, d, 2, "(source-scale S)");
+       c.source_scale = real_at(cx, d, 1, "(source-scale S)");
+     },
+     [](const CreatureDef& c, const CreatureDef&, std::vector<Datum>& out) {
+       if (c.source_scale != 0.0 || std::signbit(c.source_scale)) out.push_back(row("source-scale", {real(c.source_scale)}));
+     }},
+};
+
+/// Collects the names of the (KEY NAME ...) rows of `d` with key `key`.
+std::vector<std::string> names_of_rows(const Datum& d, const char* key, const Context& cx) {
+  std::vector<std::string> out;
+  for (size_t i = 2; i < d.items.size(); ++i) {
+    const Datum& r = d.items[i];
+    if (r.kind == Datum::Kind::List && !r.items.empty() && r.items[0].is_symbol(key)) {
+      const std::string form = std::string("(") + key + " NAME ...)";
+      const std::string n = name_at(cx, r, 1, form.c_str());
+      if (std::find(out.begin(), out.end(), n) != out.end()) fail(cx, r.items[1], std::string("a second ") + key + " named " + n);
+      out.push_back(n);
+    }
+  }
+  return out;
+}
+
+/// The pretty text of a datum: a list longer than a line puts each list item on a line of its
+/// own, indented; everything else as print_datum.
+void pretty(const Datum& d, int indent, std::string& out) {
+  const std::string flat = print_datum(d);
+  if (d.kind != Datum::Kind::List || static_cast<size_t>(indent) + flat.size() <= 100) {
+    out += flat;
+    return;
+  }
+  out += '(';
+  bool first = true;
+  for (const Datum& x : d.items) {
+    if (x.kind == Datum::Kind::List && !first) {
+      out += '\n';
+      out.append(indent + 2, ' ');
+      pretty(x, indent + 2, out);
+    } else {
+      if (!first) out += ' ';
+      out += print_datum(x);
+    }
+    first = false;
+  }
+  out += ')';
+}
+
+}  // namespace
+
+Datum creature_datum(const CreatureDef& c) {
+  std::vector<Datum> items{name_datum(c.name)};
+  write_rows(c, kCreatureRows, c, items);
+  return row("creature", std::move(items));
+}
+
+CreatureDef creature_from_datum(const Datum& d, const std::string& file) {
+  Context cx{file, {}, {}};
+  if (d.kind != Datum::Kind::List || d.items.empty() || !d.items[0].is_symbol("creature"))
+    fail(cx, d, "expected (creature NAME ROW ...), found " + print_datum(d).substr(0, 60));
+  CreatureDef c;
+  c.name = name_at(cx, d, 1, "(creature NAME ROW ...)");
+  cx.bodies = names_of_rows(d, "body", cx);
+  cx.joints = names_of_rows(d, "joint", cx);
+  read_rows(c, kCreatureRows, d, 2, cx, "(creature NAME ...)");
+  try {
+    validate(c);
+  } catch (const UsageError& e) {
+    fail(cx, d, std::string("creature ") + c.name + ": " + e.what());
+  }
+  return c;
+}
+
+std::string creature_text(const CreatureDef& c) {
+  std::string out;
+  pretty(creature_datum(c), 0, out);
+  return out + "\n";
+}
+
+CreatureDef read_creature(std::string_view text, const std::string& file) {
+  ReadOptions opt;
+  opt.file = file;
+  const std::vector<Datum> data = read_data(text, opt);
+  if (data.size() != 1) {
+    const Context cx{file, {}, {}};
+    if (data.empty()) throw ParseError(file, 1, 1, "expected (creature NAME ROW ...), found nothing");
+    fail(cx, data[1], "expected one (creature NAME ROW ...) form, found more after it");
+  }
+  return creature_from_datum(data[0], file);
+}
+
+CreatureDef read_creature_file(const std::string& path) { return read_creature(read_file(path), path); }
+
+void write_creature_file(const CreatureDef& c, const std::string& path) {
+  validate(c);
+  write_file_atomic(path, creature_text(c));
+}
+
+}  // namespace evo::sim
