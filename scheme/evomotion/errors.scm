@@ -128,14 +128,16 @@ MESSAGE formatted by `format' with ARGS."
   "Raise a usage error of SUBR unless REST, the #:rest list of the define* procedure PROC
 (declared with #:allow-other-keys), is KEYWORD VALUE pairs of PROC's own keywords or of the
 keywords ALSO: an unknown keyword is named with the list of valid ones."
+  ;; Called on every call of a define*/checked procedure (controller-abs-error once per
+  ;; individual): the list of valid keywords is made only for an error message.
   (let* ((own (if (null? rest) '() (procedure-keywords proc)))
-         (valid (append own (filter (lambda (k) (not (memq k own))) (if (null? rest) '() also))))
-         (listed (lambda () (string-join (map (lambda (k) (format #f "~s" k)) valid) " "))))
+         (valid (lambda () (append own (filter (lambda (k) (not (memq k own))) also))))
+         (listed (lambda () (string-join (map (lambda (k) (format #f "~s" k)) (valid)) " "))))
     (let loop ((rest rest))
       (cond ((null? rest) #t)
             ((not (keyword? (car rest)))
              (raise-usage-error subr "expected #:KEYWORD VALUE arguments after the required ones, found ~s" (car rest)))
-            ((not (memq (car rest) valid))
+            ((not (or (memq (car rest) own) (memq (car rest) also)))
              (raise-usage-error subr "unknown keyword ~s; the keywords of ~a are ~a" (car rest) subr (listed)))
             ((null? (cdr rest))
              (raise-usage-error subr "keyword ~s has no value; the keywords of ~a are ~a, each followed by its value"

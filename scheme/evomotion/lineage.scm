@@ -50,13 +50,16 @@
 (define (record-fitness r) (check-record "record-fitness" r) (vector-ref r 9))
 
 (define-record-type <lineage-table>
-  (%make-lineage-table generations)
+  (%make-lineage-table generations pruned?)
   lineage-table?
-  (generations table-generations set-table-generations!))  ; ((G . HASH INDEX->RECORD) ...), newest first
+  (generations table-generations set-table-generations!)  ; ((G . HASH INDEX->RECORD) ...), newest first
+  ;; #t when GENERATIONS is known to be what prune makes of it (every record older than the
+  ;; newest generation an ancestor of it, no gap): lineage-add! then prunes incrementally.
+  (pruned? table-pruned? set-table-pruned!))
 
 (define (make-lineage-table)
   "An empty lineage table."
-  (%make-lineage-table '()))
+  (%make-lineage-table '() #t))
 
 (define (lineage-add! table generation origins fitness initial injected)
   "Add GENERATION's records to TABLE and drop every record that is no ancestor of it. ORIGINS
@@ -72,24 +75,45 @@ slots an edit filled."
                                  (vector-ref o 4) (vector-ref o 5) (vector-ref o 6) (vector-ref fitness i)))
                       (else (vector generation i (if (< i initial) 'seed 'random) -1 -1 0 0 0 0 (vector-ref fitness i))))))
         (hashv-set! h i r)))
-    (set-table-generations! table (prune (cons (cons generation h) (table-generations table))))))
+    (set-table-generations! table ((if (table-pruned? table) prune-onto prune)
+                                   (cons (cons generation h) (table-generations table))))
+    (set-table-pruned! table #t)))
 
-(define (prune generations)
-  "GENERATIONS (newest first) with only the records reachable from the newest one's."
+(define (parents-in older live)
+  "A new hash table of the records of OLDER (index -> record) that are parents of a record of
+LIVE (index -> record). A parent of -1 (none) is in no table."
+  (let ((kept (make-hash-table)))
+    (hash-for-each (lambda (i r)
+                     (let ((a (hashv-ref older (vector-ref r 3) #f)) (b (hashv-ref older (vector-ref r 4) #f)))
+                       (when a (hashv-set! kept (vector-ref r 3) a))
+                       (when b (hashv-set! kept (vector-ref r 4) b))))
+                   live)
+    kept))
+
+(define (table-size h) (hash-count (const #t) h))
+
+(define* (prune generations #:optional (tail-pruned? #f))
+  "GENERATIONS (newest first) with only the records reachable from the newest one's. When
+TAIL-PRUNED?, (cdr GENERATIONS) is itself what prune makes of it (prune-onto)."
   (if (null? generations)
       '()
       (let loop ((rest (cdr generations)) (live (cdar generations)) (acc (list (car generations))))
         (if (or (null? rest) (not (= (caar rest) (- (car (car acc)) 1))))
             (reverse acc)
             (let* ((older (cdar rest))
-                   (kept (make-hash-table)))
-              (hash-for-each (lambda (i r)
-                               (for-each (lambda (p) (let ((pr (hashv-ref older p #f))) (when pr (hashv-set! kept p pr))))
-                                         (record-parents r)))
-                             live)
-              (if (zero? (hash-count (const #t) kept))
-                  (reverse acc)
-                  (loop (cdr rest) kept (cons (cons (caar rest) kept) acc))))))))
+                   (kept (parents-in older live))
+                   (n (table-size kept)))
+              (cond ((zero? n) (reverse acc))
+                    ;; KEPT is a subset of OLDER; all of it, and the rest already pruned: every
+                    ;; older generation keeps what it has (the same records the walk would keep).
+                    ((and tail-pruned? (= n (table-size older))) (append (reverse acc) rest))
+                    (else (loop (cdr rest) kept (cons (cons (caar rest) kept) acc)))))))))
+
+(define (prune-onto generations)
+  "prune of GENERATIONS whose (cdr GENERATIONS) a prune made: the same records, found by
+walking back only until a generation keeps all of its records (the ancestors of a generation
+are a subset of those of the one before it, so older generations are unchanged from there)."
+  (prune generations #t))
 
 (define (lineage-records table)
   "Every record TABLE keeps, oldest generation first, by index within a generation."
@@ -116,6 +140,7 @@ slots an edit filled."
                   (hashv-set! (hashv-ref by-gen (record-generation r)) (record-index r) r)))
               records)
     (set-table-generations! table (sort (hash-map->list cons by-gen) (lambda (a b) (> (car a) (car b)))))
+    (set-table-pruned! table #f)  ; records from elsewhere: the next lineage-add! prunes them all
     table))
 
 (define (table-ref table g i)

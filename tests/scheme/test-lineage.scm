@@ -137,4 +137,46 @@
   (test-equal 'evomotion-usage-error
     (car (condition-of (lambda () (plot-lineage (result-best result) (temp-file "x.svg") #:width 10))))))
 
+;; lineage-add! prunes incrementally (it walks back only until a generation keeps all its
+;; records); it must keep exactly what the full walk over every generation keeps, also after a
+;; table read back from records (data->lineage-table), whose next add walks all the way.
+(test-group "incremental pruning keeps what the full walk keeps"
+  (let* ((prune (@@ (evomotion lineage) prune))
+         (state (seed->random-state 7))
+         (n 30)
+         (table (make-lineage-table))
+         (all '()))                     ; every generation's records, newest first, unpruned
+    (define (origins g)
+      ;; parents from a pool that narrows and widens, so ancestries coalesce at varying depths
+      (let ((pool (+ 1 (random (if (even? (quotient g 7)) 4 n) state))))
+        (list->vector
+         (map (lambda (i)
+                (let ((a (random pool state)))
+                  (if (zero? (random 3 state))
+                      (vector 'reproduction a -1 0 0 0 0)
+                      (vector 'crossover a (random n state) 1 0 0 0))))
+              (iota n)))))
+    (define (add! t g o)
+      (lineage-add! t g o (make-vector n (exact->inexact g)) 0 '()))
+    (define (full-walk)
+      (append-map (lambda (gen)
+                    (sort (hash-map->list (lambda (i r) r) (cdr gen))
+                          (lambda (a b) (< (record-index a) (record-index b)))))
+                  (reverse (prune all))))
+    (define (remember! g o)
+      (let ((h (make-hash-table)))
+        (for-each (lambda (r) (when (= (record-generation r) g) (hashv-set! h (record-index r) r)))
+                  (lineage-records table))
+        (set! all (cons (cons g h) all))))
+    (add! table 0 #f)
+    (remember! 0 #f)
+    (do ((g 1 (+ g 1))) ((> g 40))
+      (let ((o (origins g)))
+        (when (= g 20) (set! table (data->lineage-table (lineage-records table))))
+        (add! table g o)
+        (remember! g o)
+        (test-equal (format #f "generation ~a" g) (full-walk) (lineage-records table))))
+    (test-assert "the ancestry was pruned at some depth"
+      (< (lineage-record-count table) (* 41 n)))))
+
 (test-exit "lineage")
