@@ -22,6 +22,7 @@
   #:use-module (evomotion checkpoints)
   #:use-module (srfi srfi-1)
   #:use-module (srfi srfi-9)
+  #:use-module (srfi srfi-11)
   #:use-module (ice-9 format)
   #:export (make-lineage-table
             lineage-table?
@@ -52,7 +53,10 @@
 (define-record-type <lineage-table>
   (%make-lineage-table generations pruned?)
   lineage-table?
-  (generations table-generations set-table-generations!)  ; ((G . HASH INDEX->RECORD) ...), newest first
+  ;; ((G . RECORDS) ...), newest first; RECORDS a vector whose slot I holds the record of
+  ;; individual I or #f (the generations lineage-add! makes), or a hash table INDEX -> RECORD
+  ;; (those data->lineage-table reads, whose indices may be anything)
+  (generations table-generations set-table-generations!)
   ;; #t when GENERATIONS is known to be what prune makes of it (every record older than the
   ;; newest generation an ancestor of it, no gap): lineage-add! then prunes incrementally.
   (pruned? table-pruned? set-table-pruned!))
@@ -67,30 +71,62 @@ is the vector %breed returned for this generation (#f for a first generation, wh
 INITIAL individuals are seeds and the rest random), FITNESS its fitness vector, INJECTED the
 slots an edit filled."
   (let* ((n (vector-length fitness))
-         (h (make-hash-table n)))
+         (h (make-vector n #f)))
     (do ((i 0 (+ i 1))) ((= i n))
       (let* ((o (and origins (vector-ref origins i)))
              (r (cond ((memv i injected) (vector generation i 'injected -1 -1 0 0 0 0 (vector-ref fitness i)))
                       (o (vector generation i (vector-ref o 0) (vector-ref o 1) (vector-ref o 2) (vector-ref o 3)
                                  (vector-ref o 4) (vector-ref o 5) (vector-ref o 6) (vector-ref fitness i)))
                       (else (vector generation i (if (< i initial) 'seed 'random) -1 -1 0 0 0 0 (vector-ref fitness i))))))
-        (hashv-set! h i r)))
+        (vector-set! h i r)))
     (set-table-generations! table ((if (table-pruned? table) prune-onto prune)
                                    (cons (cons generation h) (table-generations table))))
     (set-table-pruned! table #t)))
 
-(define (parents-in older live)
-  "A new hash table of the records of OLDER (index -> record) that are parents of a record of
-LIVE (index -> record). A parent of -1 (none) is in no table."
-  (let ((kept (make-hash-table)))
-    (hash-for-each (lambda (i r)
-                     (let ((a (hashv-ref older (vector-ref r 3) #f)) (b (hashv-ref older (vector-ref r 4) #f)))
-                       (when a (hashv-set! kept (vector-ref r 3) a))
-                       (when b (hashv-set! kept (vector-ref r 4) b))))
-                   live)
-    kept))
+(define (gen-ref records i)
+  "The record of individual I in a generation's RECORDS (a vector or a hash table), or #f."
+  (if (vector? records)
+      (and (exact-integer? i) (>= i 0) (< i (vector-length records)) (vector-ref records i))
+      (hashv-ref records i #f)))
 
-(define (table-size h) (hash-count (const #t) h))
+(define (gen-for-each proc records)
+  "Call PROC on each record of a generation's RECORDS."
+  (if (vector? records)
+      (let ((n (vector-length records)))
+        (do ((i 0 (+ i 1))) ((= i n)) (let ((r (vector-ref records i))) (when r (proc r)))))
+      (hash-for-each (lambda (i r) (proc r)) records)))
+
+(define (gen-records records)
+  "The records of a generation's RECORDS by index."
+  (if (vector? records)
+      (filter identity (vector->list records))
+      (sort (hash-map->list (lambda (i r) r) records) (lambda (a b) (< (record-index a) (record-index b))))))
+
+(define (table-size records)
+  "The number of records in a generation's RECORDS."
+  (if (vector? records)
+      (let ((n (vector-length records)))
+        (let loop ((i 0) (k 0)) (if (= i n) k (loop (+ i 1) (if (vector-ref records i) (+ k 1) k)))))
+      (hash-count (const #t) records)))
+
+(define (parents-in older live)
+  "Two values: the records of generation OLDER (its RECORDS) that are parents of a record of
+LIVE, as OLDER is kept (a vector or a hash table), and their number. A parent of -1 (none) is
+in no generation."
+  (let ((n 0))
+    (if (vector? older)
+        (let ((kept (make-vector (vector-length older) #f)))
+          (define (keep! p)
+            (let ((pr (gen-ref older p)))
+              (when (and pr (not (vector-ref kept p))) (vector-set! kept p pr) (set! n (+ n 1)))))
+          (gen-for-each (lambda (r) (keep! (vector-ref r 3)) (keep! (vector-ref r 4))) live)
+          (values kept n))
+        (let ((kept (make-hash-table)))
+          (define (keep! p)
+            (let ((pr (hashv-ref older p #f)))
+              (when (and pr (not (hashv-ref kept p #f))) (hashv-set! kept p pr) (set! n (+ n 1)))))
+          (gen-for-each (lambda (r) (keep! (vector-ref r 3)) (keep! (vector-ref r 4))) live)
+          (values kept n)))))
 
 (define* (prune generations #:optional (tail-pruned? #f))
   "GENERATIONS (newest first) with only the records reachable from the newest one's. When
@@ -100,9 +136,8 @@ TAIL-PRUNED?, (cdr GENERATIONS) is itself what prune makes of it (prune-onto)."
       (let loop ((rest (cdr generations)) (live (cdar generations)) (acc (list (car generations))))
         (if (or (null? rest) (not (= (caar rest) (- (car (car acc)) 1))))
             (reverse acc)
-            (let* ((older (cdar rest))
-                   (kept (parents-in older live))
-                   (n (table-size kept)))
+            (let*-values (((older) (cdar rest))
+                          ((kept n) (parents-in older live)))
               (cond ((zero? n) (reverse acc))
                     ;; KEPT is a subset of OLDER; all of it, and the rest already pruned: every
                     ;; older generation keeps what it has (the same records the walk would keep).
@@ -118,14 +153,12 @@ are a subset of those of the one before it, so older generations are unchanged f
 (define (lineage-records table)
   "Every record TABLE keeps, oldest generation first, by index within a generation."
   (require-argument "lineage-records" (lineage-table? table) "the argument must be a lineage table" table)
-  (append-map (lambda (g)
-                (sort (hash-map->list (lambda (i r) r) (cdr g)) (lambda (a b) (< (record-index a) (record-index b)))))
-              (reverse (table-generations table))))
+  (append-map (lambda (g) (gen-records (cdr g))) (reverse (table-generations table))))
 
 (define (lineage-record-count table)
   "The number of records TABLE keeps."
   (require-argument "lineage-record-count" (lineage-table? table) "the argument must be a lineage table" table)
-  (apply + (map (lambda (g) (hash-count (const #t) (cdr g))) (table-generations table))))
+  (apply + (map (lambda (g) (table-size (cdr g))) (table-generations table))))
 
 (define (data->lineage-table records)
   "A lineage table of RECORDS (as lineage-records gives them, or a checkpoint's lineage form)."
@@ -145,7 +178,7 @@ are a subset of those of the one before it, so older generations are unchanged f
 
 (define (table-ref table g i)
   (let ((entry (assv g (table-generations table))))
-    (and entry (hashv-ref (cdr entry) i #f))))
+    (and entry (gen-ref (cdr entry) i))))
 
 (define (lineage-main-line table g i)
   "The records of individual I of generation G and its first parents back as far as TABLE
