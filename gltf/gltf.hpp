@@ -38,9 +38,9 @@ struct GltfFrame {
 ///   the bodies are, named as the body's source (the BVH joint name, "LeftKnee") or else the
 ///   attaching joint's name ("left-shoulder"; the root: the creature's name); together they
 ///   form skin 0 (inverse bind matrices of the initial pose), ready to bind a mesh to;
-/// - per body, a child node of its joint node named as the body, holding the box mesh (its
-///   size, the viewer's colour: the root blue, other bodies yellow), so its world transform
-///   is the body's;
+/// - per body, a child node of its joint node named as the body, holding the mesh of its
+///   solid (sim::shape_mesh of its shape and size: a box, a capsule or a sphere; the viewer's
+///   colour: the root blue, other bodies yellow), so its world transform is the body's;
 /// - one animation ("motion") with a translation and a rotation channel (LINEAR) per joint
 ///   node, keyed at k / fps for every k with k / fps within the run.
 /// Metres, Y up, right-handed, as glTF requires (the simulator's own frame). A pose between

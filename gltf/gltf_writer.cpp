@@ -3,7 +3,8 @@
 // The model is built with TinyGLTF's data structures and serialised by TinyGLTF (its JSON
 // writer and GLB container); this file only lays out nodes, meshes, accessors and the
 // animation. Joint node i stands at body i's pivot with the identity rotation in the initial
-// pose; its child mesh node carries the body's box with the body's initial orientation, so
+// pose; its child mesh node carries the body's solid (a box, capsule or sphere mesh from
+// sim::shape_mesh) with the body's initial orientation, so
 // mesh node world = joint node world * constant = the body's world transform.
 #include <tiny_gltf.h>
 
@@ -131,29 +132,13 @@ struct Builder {
     return static_cast<int>(m.materials.size() - 1);
   }
 
-  // A box mesh of full extents `size`, centred on its node's origin, 4 vertices per face.
-  int box(const std::string& name, Vec3 size, int material) {
-    std::vector<float> pos, nrm;
-    std::vector<uint16_t> idx;
-    const double h[3] = {size.x / 2, size.y / 2, size.z / 2};
-    for (int a = 0; a < 3; ++a)
-      for (int s : {1, -1}) {
-        const int u = (a + 1) % 3, w = (a + 2) % 3;
-        const double corner[4][2] = {{-1, -1}, {1, -1}, {1, 1}, {-1, 1}};
-        const auto base = static_cast<uint16_t>(pos.size() / 3);
-        for (int k = 0; k < 4; ++k) {
-          const int c = s > 0 ? k : 3 - k;  // counter-clockwise seen from outside
-          double p[3];
-          p[a] = s * h[a];
-          p[u] = corner[c][0] * h[u];
-          p[w] = corner[c][1] * h[w];
-          for (int i = 0; i < 3; ++i) {
-            pos.push_back(static_cast<float>(p[i]));
-            nrm.push_back(static_cast<float>(i == a ? s : 0));
-          }
-        }
-        for (int t : {0, 1, 2, 0, 2, 3}) idx.push_back(static_cast<uint16_t>(base + t));
-      }
+  // A mesh of the solid `shape` of bounding extents `size` (sim::shape_mesh), centred on its
+  // node's origin.
+  int mesh(const std::string& name, sim::Shape shape, Vec3 size, int material) {
+    const sim::ShapeMesh sm = sim::shape_mesh(shape, size);
+    const std::vector<float>& pos = sm.position;
+    const std::vector<float>& nrm = sm.normal;
+    const std::vector<uint16_t>& idx = sm.index;
     tinygltf::Primitive prim;
     prim.attributes["POSITION"] = floats(pos, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, true);
     prim.attributes["NORMAL"] = floats(nrm, TINYGLTF_TYPE_VEC3, TINYGLTF_TARGET_ARRAY_BUFFER, false);
@@ -329,7 +314,7 @@ void GltfWriter::end(const sim::RunRecord& /*record*/) {
     mn.name = b.name;
     mn.translation = vec(sub(Vec3{}, pivot_offset[i]));
     mn.rotation = rot(normalised(rest[i].orientation));
-    mn.mesh = bld.box(b.name, b.size, static_cast<int>(i) == c.root ? mat_root : mat_body);
+    mn.mesh = bld.mesh(b.name, b.shape, b.size, static_cast<int>(i) == c.root ? mat_root : mat_body);
   }
 
   // The skin: every joint node, bound in the initial pose (world = translation to the pivot).
@@ -413,7 +398,7 @@ void GltfWriter::end(const sim::RunRecord& /*record*/) {
       node.name = b.tag;
       node.translation = vec(b.position);
       if (b.orientation != sim::Quat{}) node.rotation = rot(normalised(b.orientation));
-      node.mesh = bld.box(b.tag, b.size, wood);
+      node.mesh = bld.mesh(b.tag, sim::Shape::Box, b.size, wood);
       m.nodes.push_back(node);
       sc.nodes.push_back(static_cast<int>(m.nodes.size() - 1));
     }
@@ -422,7 +407,7 @@ void GltfWriter::end(const sim::RunRecord& /*record*/) {
     tinygltf::Node target;
     target.name = "target";
     target.translation = vec(scene_.target);
-    target.mesh = bld.box("target", {0.18, 0.18, 0.18}, bld.material("target", 0.85, 0.15, 0.12));
+    target.mesh = bld.mesh("target", sim::Shape::Box, {0.18, 0.18, 0.18}, bld.material("target", 0.85, 0.15, 0.12));
     m.nodes.push_back(target);
     sc.nodes.push_back(static_cast<int>(m.nodes.size() - 1));
   }

@@ -70,6 +70,31 @@ std::string_view shape_name(Shape s);
 /// Inverse of shape_name; false if unknown.
 bool find_shape(std::string_view name, Shape* out);
 
+/// A triangle mesh of a solid, for the drawers (the viewer, the glTF export): the surface
+/// ODE collides, in the body's own frame (centred on its origin, a capsule along Y).
+struct ShapeMesh {
+  std::vector<float> position;  ///< x y z per vertex (m)
+  std::vector<float> normal;    ///< the unit outward surface normal per vertex
+  std::vector<uint16_t> index;  ///< three vertex indices per triangle, counter-clockwise seen from outside
+  /// Number of vertices.
+  size_t vertices() const { return position.size() / 3; }
+};
+
+/// The most segments shape_mesh takes (its indices are 16-bit).
+inline constexpr int kMaxShapeSegments = 64;
+
+/// The mesh of `shape` with bounding extents `size` (BodyDef::size's meaning):
+/// - a box: 24 vertices, 4 per face with the face's normal, two triangles a face (the flat
+///   faces of the solid, drawn as before capsules and spheres existed);
+/// - a sphere of diameter size.x, or a capsule (diameter size.x, total length size.y along Y):
+///   a latitude-longitude mesh with `segments` vertices around each ring and segments / 4 rings
+///   from each pole to the equator, its normals the smooth surface's (a capsule's cylinder
+///   the ring's horizontal normals between the two hemispheres' equators, at y = +-(size.y -
+///   size.x) / 2); a capsule whose length equals its diameter is the sphere.
+/// Throws evo::UsageError for `segments` outside [8, kMaxShapeSegments] or not a multiple of 4,
+/// or a size that is not finite and positive.
+ShapeMesh shape_mesh(Shape shape, Vec3 size, int segments = 24);
+
 /// One rigid body of a creature.
 struct BodyDef {
   std::string name;              ///< unique name, used in sensor names, e.g. "left-forearm"

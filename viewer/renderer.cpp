@@ -1,6 +1,7 @@
-// viewer/renderer.cpp: draws one frame of a Recording with fixed-function OpenGL: lit boxes
-// for the bodies, the ground grid and the scene's boxes, the target, the root's trail and the text
-// overlay (stb_easy_font quads). GL 1.x/2.1 only, so Mesa's llvmpipe runs it anywhere.
+// viewer/renderer.cpp: draws one frame of a Recording with fixed-function OpenGL: the bodies'
+// lit solids (boxes, and capsules and spheres as smooth meshes from sim::shape_mesh), the
+// ground grid and the scene's boxes, the target, the root's trail and the text overlay
+// (stb_easy_font quads). GL 1.x/2.1 only, so Mesa's llvmpipe runs it anywhere.
 #include "viewer/viewer.hpp"
 
 #include <GL/gl.h>
@@ -37,6 +38,23 @@ void box(double sx, double sy, double sz) {
   glNormal3f(0, 0, 1), glVertex3f(-x, -y, z), glVertex3f(x, -y, z), glVertex3f(x, y, z), glVertex3f(-x, y, z);
   glNormal3f(0, 0, -1), glVertex3f(-x, -y, -z), glVertex3f(-x, y, -z), glVertex3f(x, y, -z), glVertex3f(x, -y, -z);
   glEnd();
+}
+
+/// A triangle mesh (sim::shape_mesh) with its per-vertex normals: smooth shading of a capsule
+/// or sphere.
+void mesh(const sim::ShapeMesh& m) {
+  glBegin(GL_TRIANGLES);
+  for (uint16_t i : m.index) {
+    glNormal3fv(&m.normal[3 * static_cast<size_t>(i)]);
+    glVertex3fv(&m.position[3 * static_cast<size_t>(i)]);
+  }
+  glEnd();
+}
+
+/// A body's solid: a box as box() draws it, a capsule or sphere as its mesh.
+void solid(const sim::BodyDef& b) {
+  if (b.shape == sim::Shape::Box) box(b.size.x, b.size.y, b.size.z);
+  else mesh(sim::shape_mesh(b.shape, b.size, 32));
 }
 
 /// Sets up one directional light plus ambient, with glColor as the material.
@@ -129,7 +147,8 @@ void trail(const Recording& rec, int frame) {
   glLineWidth(1.0f);
 }
 
-/// The creature's boxes: the root blue, other bodies a lighter tone.
+/// The creature's bodies, each its solid (box, capsule or sphere): the root blue, other bodies
+/// a lighter tone.
 void bodies(const Recording& rec, int frame) {
   glEnable(GL_LIGHTING);
   const auto& poses = rec.frames[frame];
@@ -139,8 +158,7 @@ void bodies(const Recording& rec, int frame) {
     glPushMatrix();
     const Mat4 m = pose_matrix(poses[b]);
     glMultMatrixf(m.data());
-    const sim::Vec3& s = rec.creature.bodies[b].size;
-    box(s.x, s.y, s.z);
+    solid(rec.creature.bodies[b]);
     glPopMatrix();
   }
 }

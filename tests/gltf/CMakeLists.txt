@@ -10,6 +10,7 @@ target_include_directories(gltf-fixture PRIVATE ${CMAKE_SOURCE_DIR}/tests)
 target_link_libraries(gltf-fixture PRIVATE evo_gltf)
 target_compile_definitions(gltf-fixture PRIVATE
   EVO_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
+  EVO_DATA="${CMAKE_SOURCE_DIR}/data"
   EVO_SHARED_DATA="${EVO_SHARED_DATA_DIR}")
 
 # The outside readers, on the files gltf-fixture writes into build/tests/gltf/files (fixture
@@ -18,9 +19,9 @@ target_compile_definitions(gltf-fixture PRIVATE
 # npm ci into build/js). A missing blender, node or npm fails the test, never skips it:
 # tools/install-deps installs them.
 set(EVO_GLTF_FILES ${CMAKE_CURRENT_BINARY_DIR}/files)
-add_test(NAME "gltf files: gltf-fixture writes the Sims, beam and mocap runs"
+add_test(NAME "gltf files: gltf-fixture writes the Sims, beam, mocap and DeepMimic humanoid runs"
          COMMAND gltf-fixture ${EVO_GLTF_FILES})
-set_tests_properties("gltf files: gltf-fixture writes the Sims, beam and mocap runs" PROPERTIES FIXTURES_SETUP gltf-files)
+set_tests_properties("gltf files: gltf-fixture writes the Sims, beam, mocap and DeepMimic humanoid runs" PROPERTIES FIXTURES_SETUP gltf-files)
 
 add_test(NAME "js tools: npm ci installs gltf-validator and playwright-core into the build tree"
          COMMAND bash ${CMAKE_SOURCE_DIR}/tests/js/install ${CMAKE_BINARY_DIR}/js)
@@ -28,7 +29,7 @@ set_tests_properties("js tools: npm ci installs gltf-validator and playwright-co
                      PROPERTIES FIXTURES_SETUP js-tools TIMEOUT 300 RESOURCE_LOCK js-tools)
 
 add_test(NAME "gltf blender: Blender's importer reads every file; bones as named, body poses within 1e-4"
-         COMMAND bash -c "command -v blender > /dev/null || { echo 'blender not found: tools/install-deps installs it' >&2; exit 1; }; exec blender -b --factory-startup -noaudio --python-exit-code 1 -P \"$0\" -- \"$1/sims.glb\" \"$1/sims\" \"$1/beam.gltf\" \"$1/beam\" \"$1/mocap.glb\" \"$1/mocap\" \"$1/mocap.gltf\" \"$1/mocap\""
+         COMMAND bash -c "command -v blender > /dev/null || { echo 'blender not found: tools/install-deps installs it' >&2; exit 1; }; exec blender -b --factory-startup -noaudio --python-exit-code 1 -P \"$0\" -- \"$1/sims.glb\" \"$1/sims\" \"$1/beam.gltf\" \"$1/beam\" \"$1/mocap.glb\" \"$1/mocap\" \"$1/mocap.gltf\" \"$1/mocap\" \"$1/humanoid.glb\" \"$1/humanoid\""
                  ${CMAKE_CURRENT_SOURCE_DIR}/blender_check.py ${EVO_GLTF_FILES})
 set_tests_properties("gltf blender: Blender's importer reads every file; bones as named, body poses within 1e-4"
                      PROPERTIES FIXTURES_REQUIRED gltf-files TIMEOUT 120)

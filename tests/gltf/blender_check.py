@@ -5,7 +5,8 @@
 # joint names in STEM.joints (the skin's joints); and compares, at every frame STEM.tsv lists (gltf-fixture's output: frame, time, body, x y z, w x y z), the world
 # transform Blender gives the object named as the body with the simulation's pose, within
 # 1e-4 (positions in metres, rotations as the largest quaternion component difference up to
-# sign). Blender is Z up: its (x, y, z) is glTF's (x, -z, y). Exits 1 on any mismatch, a
+# sign); and that each body's mesh object has the vertex count STEM.meshes gives (its box,
+# capsule or sphere). Blender is Z up: its (x, y, z) is glTF's (x, -z, y). Exits 1 on any mismatch, a
 # missing object or an import failure (an exception: --python-exit-code 1).
 import sys
 
@@ -38,6 +39,19 @@ def check(path, stem):
     bones = sorted(b.name for b in armatures[0].data.bones)
     if bones != sorted(joints):
         raise SystemExit("blender_check: %s: the armature's bones are %s, expected %s" % (path, bones, sorted(joints)))
+    # Each body's solid: the mesh object named as the body has its shape_mesh's vertices (a
+    # capsule or sphere is not imported as a box).
+    meshes = 0
+    with open(stem + ".meshes") as f:
+        for line in f:
+            meshes += 1
+            body, shape, count = line.rstrip("\n").split("\t")
+            obj = bpy.data.objects.get(body)
+            if obj is None or obj.type != "MESH":
+                raise SystemExit("blender_check: %s: no mesh object named %r" % (path, body))
+            if len(obj.data.vertices) != int(count):
+                raise SystemExit("blender_check: %s: body %s (%s) has %d vertices, expected %s" %
+                                 (path, body, shape, len(obj.data.vertices), count))
     rows = []
     with open(expected) as f:
         for line in f:
@@ -67,8 +81,8 @@ def check(path, stem):
             if dp > 1e-4 or dq > 1e-4 or max(abs(s - 1) for s in scale) > 1e-4:
                 raise SystemExit("blender_check: %s frame %d body %s: Blender has position %s rotation %s scale %s, "
                                  "the simulation %s %s" % (path, frame, body, tuple(gp), tuple(gr), tuple(scale), p, q))
-    print("blender_check: %s: %d bones as named; %d bodies at frames %s match within 1e-4 (worst position %.2e m, quaternion %.2e)"
-          % (path, len(bones), len({r[1] for r in rows}), frames, worst_p, worst_q))
+    print("blender_check: %s: %d bones as named; %d meshes of their solids' vertex counts; %d bodies at frames %s match within 1e-4 (worst position %.2e m, quaternion %.2e)"
+          % (path, len(bones), meshes, len({r[1] for r in rows}), frames, worst_p, worst_q))
     return {o.name: o.type for o in bpy.data.objects}
 
 

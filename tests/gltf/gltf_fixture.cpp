@@ -8,6 +8,8 @@
 //                    frame, time, body name, x y z (position), w x y z (quaternion);
 //   OUTDIR/NAME.joints  the joint node names expected, one a line (mocap: the BVH file's own
 //                       joint names, read here from the file).
+//   OUTDIR/NAME.meshes  per body: its name, shape and the vertex count of its mesh
+//                       (sim::shape_mesh), one a line, tab-separated.
 //   OUTDIR/broken/sims-truncated.glb  sims.glb cut in half, which the validator must reject.
 // Exits 1 with a message if the shared data is missing: the tests must not skip silently.
 #include <cmath>
@@ -42,6 +44,9 @@ void write_case(const std::string& dir, const std::string& name, const TaskDef& 
                 const std::vector<std::string>& joints) {
   std::ofstream j(dir + "/" + name + ".joints");
   for (const std::string& n : joints) j << n << '\n';
+  std::ofstream ms(dir + "/" + name + ".meshes");
+  for (const BodyDef& b : t.creature.bodies)
+    ms << b.name << '\t' << shape_name(b.shape) << '\t' << shape_mesh(b.shape, b.size).vertices() << '\n';
   evo::gltf::export_gltf(t, k, dir + "/" + name + ".glb");
   evo::gltf::export_gltf(t, k, dir + "/" + name + ".gltf");
   Recorder rec;
@@ -109,6 +114,23 @@ int main(int argc, char** argv) {
     std::vector<std::string> bvh_joints;
     for (const BvhJoint& j : read_bvh_file(bvh).joints) bvh_joints.push_back(j.name);
     write_case(dir, "mocap", mocap, sim_test::controller(mocap.creature, genomes), bvh_joints);
+
+    // DeepMimic's humanoid: capsules, spheres and box feet on ball joints, a sine on every DOF.
+    DeepMimicOptions dm;
+    dm.gains = read_deepmimic_gains_file(std::string(EVO_DATA) + "/deepmimic/humanoid3d_ctrl.txt");
+    TaskDef humanoid = walk_task();
+    humanoid.creature = read_deepmimic_character_file(std::string(EVO_DATA) + "/deepmimic/humanoid3d.txt", dm);
+    humanoid.episode.max_steps = 300;
+    humanoid.episode.max_height_on = false;
+    humanoid.episode.inactivity_on = false;
+    humanoid.episode.forward_on = false;
+    humanoid.episode.horizontal_on = false;
+    genomes.clear();
+    for (size_t i = 0; i < humanoid.creature.dofs.size(); ++i)
+      genomes.push_back(i % 2 ? "(* 0.4 (sin (* 5 time)))" : "(* 0.3 (cos (* 4 time)))");
+    std::vector<std::string> humanoid_joints;  // the file's joint names (the bodies' sources)
+    for (const BodyDef& b : humanoid.creature.bodies) humanoid_joints.push_back(b.source_name);
+    write_case(dir, "humanoid", humanoid, sim_test::controller(humanoid.creature, genomes), humanoid_joints);
   } catch (const std::exception& e) {
     std::cerr << "gltf-fixture: " << e.what() << '\n';
     return 1;

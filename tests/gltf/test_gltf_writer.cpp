@@ -313,6 +313,85 @@ TEST_CASE("a BVH figure's joint nodes carry the BVH names at the BVH joints", "[
   }
 }
 
+namespace {
+
+// DeepMimic's humanoid (capsules, spheres and box feet, ball joints) walking on the ground
+// with a sine on every DOF.
+TaskDef humanoid_run(int steps) {
+  const std::string dir = std::string(EVO_DATA) + "/deepmimic";
+  DeepMimicOptions o;
+  o.gains = read_deepmimic_gains_file(dir + "/humanoid3d_ctrl.txt");
+  TaskDef t = short_walk(steps);
+  t.creature = read_deepmimic_character_file(dir + "/humanoid3d.txt", o);
+  t.episode.max_height_on = false;
+  return t;
+}
+
+evo::Controller sines(const CreatureDef& c) {
+  std::vector<std::string> g;
+  for (size_t i = 0; i < c.dofs.size(); ++i) g.push_back(i % 2 ? "(* 0.4 (sin (* 5 time)))" : "(* 0.3 (cos (* 4 time)))");
+  return sim_test::controller(c, g);
+}
+
+// The node named `name` that holds a mesh (DeepMimic's joint and body share their names).
+int mesh_node_named(const tinygltf::Model& m, const std::string& name) {
+  for (size_t i = 0; i < m.nodes.size(); ++i)
+    if (m.nodes[i].name == name && m.nodes[i].mesh >= 0) return static_cast<int>(i);
+  return -1;
+}
+
+}  // namespace
+
+TEST_CASE("DeepMimic's humanoid exports its capsules, spheres and boxes as their meshes, posed as simulated", "[gltf]") {
+  const TaskDef t = humanoid_run(300);
+  GltfWriter w("", {});
+  Recorder rec;
+  Tee tee;
+  tee.sinks = {&w, &rec};
+  const RunRecord r = run_episode(t, sines(t.creature), &tee);
+  REQUIRE(r.steps == 300);
+  const tinygltf::Model m = load(w.bytes(), true);
+  const size_t nb = t.creature.bodies.size();
+  REQUIRE(nb == 15);
+  REQUIRE(m.nodes.size() == 2 * nb);
+  int capsules = 0, spheres = 0, boxes = 0;
+  for (const BodyDef& b : t.creature.bodies) {
+    const int i = mesh_node_named(m, b.name);
+    INFO(b.name << " " << shape_name(b.shape));
+    REQUIRE(i >= 0);
+    const tinygltf::Primitive& prim = m.meshes[static_cast<size_t>(m.nodes[static_cast<size_t>(i)].mesh)].primitives.at(0);
+    const ShapeMesh expect = shape_mesh(b.shape, b.size);
+    const std::vector<float> pos = floats(m, prim.attributes.at("POSITION"));
+    const std::vector<float> nrm = floats(m, prim.attributes.at("NORMAL"));
+    CHECK(pos == expect.position);
+    CHECK(nrm == expect.normal);
+    REQUIRE(prim.indices >= 0);
+    CHECK(m.accessors[static_cast<size_t>(prim.indices)].count == expect.index.size());
+    // Bounds: the solid's bounding extents (a capsule's and a sphere's diameter across).
+    const tinygltf::Accessor& pa = m.accessors[static_cast<size_t>(prim.attributes.at("POSITION"))];
+    CHECK(pa.maxValues[0] == Approx(b.size.x / 2));
+    CHECK(pa.maxValues[1] == Approx(b.size.y / 2));
+    CHECK(pa.minValues[1] == Approx(-b.size.y / 2));
+    CHECK(pa.maxValues[2] == Approx(b.size.z / 2));
+    capsules += b.shape == Shape::Capsule, spheres += b.shape == Shape::Sphere, boxes += b.shape == Shape::Box;
+    if (b.shape != Shape::Box) CHECK(expect.vertices() > 24);
+  }
+  CHECK(capsules >= 8);
+  CHECK(spheres >= 3);
+  CHECK(boxes == 2);  // the feet
+  // Every mesh node's world transform is the body's at the keys that fall on a step.
+  const std::vector<float> times = floats(m, m.animations.at(0).samplers.at(0).input);
+  REQUIRE(times.size() == 82);  // 0 .. 81 / 30 s = 2.7 s, step 300
+  for (size_t k = 0; k < times.size(); k += 27) {
+    const std::vector<BodyTransform> world = node_worlds(m, k);
+    const size_t step = static_cast<size_t>(std::lround(static_cast<double>(k) / 30 / 0.009));
+    for (size_t b = 0; b < nb; ++b) {
+      INFO("key " << k << " body " << t.creature.bodies[b].name);
+      CHECK(pose_error(world[static_cast<size_t>(mesh_node_named(m, t.creature.bodies[b].name))], rec.frames[step][b]) < 2e-6);
+    }
+  }
+}
+
 TEST_CASE("the beam scene adds the beam as a static box, and an option turns it off", "[gltf]") {
   TaskDef t = beam_task();
   t.episode.max_steps = 30;

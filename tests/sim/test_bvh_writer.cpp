@@ -1,6 +1,7 @@
 // BVH export: hierarchy and motion conventions, round trips, stride, non-finite refusal, assimp.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <filesystem>
@@ -11,6 +12,7 @@
 #include <vector>
 
 #include "sim/sim.hpp"
+#include "sim_test_support.hpp"
 
 using namespace evo::sim;
 namespace fs = std::filesystem;
@@ -404,6 +406,106 @@ TEST_CASE("rotations are each body's rotation relative to its parent, in ZXY ord
   CHECK(w2.skeleton().motion[3] == Approx(30).margin(1e-12));  // the root's Yrotation, first of three
   CHECK(w2.skeleton().motion[8] == Approx(20).margin(1e-12));  // the left upper arm's Zrotation, last of three
   CHECK_THROWS_AS(BvhWriter("", BvhWriteOptions{1, "XYQ"}), evo::UsageError);
+}
+
+namespace {
+
+// Records every frame a run sends.
+struct Recorder : FrameSink {
+  std::vector<std::vector<BodyTransform>> frames;
+  void begin(const CreatureDef&, const SceneDef&) override {}
+  void frame(int, double, std::span<const BodyTransform> b) override { frames.emplace_back(b.begin(), b.end()); }
+  void end(const RunRecord&) override {}
+};
+
+}  // namespace
+
+TEST_CASE("DeepMimic's humanoid exports each joint, ball joints too, as 3 rotation channels that give back its poses", "[sim][bvh]") {
+  TempDir dir;
+  const std::string dm = std::string(EVO_DATA) + "/deepmimic";
+  DeepMimicOptions o;
+  o.gains = read_deepmimic_gains_file(dm + "/humanoid3d_ctrl.txt");
+  TaskDef t = walk_task();
+  t.creature = read_deepmimic_character_file(dm + "/humanoid3d.txt", o);
+  t.episode.max_steps = 200;
+  t.episode.inactivity_on = false;
+  t.episode.max_height_on = false;
+  t.episode.forward_on = false;
+  t.episode.horizontal_on = false;
+  const CreatureDef& c = t.creature;
+  // A sine on every DOF, each axis of each ball joint its own phase.
+  std::vector<std::string> genomes;
+  for (size_t i = 0; i < c.dofs.size(); ++i)
+    genomes.push_back("(* 0.35 (sin (+ (* 6 time) " + std::to_string(0.7 * double(i)) + ")))");
+  const evo::Controller k = sim_test::controller(c, genomes);
+  const std::string path = dir.file("humanoid.bvh");
+  const RunRecord r = export_bvh(t, k, path);
+  REQUIRE(r.steps == 200);
+  Recorder rec;
+  CHECK(run_episode(t, k, &rec) == r);
+  const BvhSkeleton s = read_bvh_file(path);
+  REQUIRE(s.joints.size() == c.bodies.size());
+  REQUIRE(s.frames == 201);
+  REQUIRE(rec.frames.size() == 201);
+  std::vector<int> body_of(s.joints.size());
+  for (size_t j = 0; j < s.joints.size(); ++j) {
+    body_of[j] = c.body_index(s.joints[j].name);
+    REQUIRE(body_of[j] >= 0);
+    CHECK(s.joints[j].channels.size() == (s.joints[j].parent < 0 ? 6u : 3u));
+  }
+  // Forward kinematics of the file's Euler angles gives every body's turn from its rest
+  // orientation (12 significant digits written).
+  const size_t width = static_cast<size_t>(s.channel_count());
+  double worst = 0;
+  for (size_t f = 0; f < 201; f += 10) {
+    std::vector<Quat> world(s.joints.size());
+    size_t col = 0;
+    for (size_t j = 0; j < s.joints.size(); ++j) {
+      const BvhJoint& bj = s.joints[j];
+      if (bj.parent < 0) col += 3;
+      const Quat local = bvh_euler_to_quat("ZXY", &s.motion[f * width + col]);
+      col += 3;
+      world[j] = bj.parent < 0 ? local : qmul(world[static_cast<size_t>(bj.parent)], local);
+      const BodyDef& b = c.bodies[static_cast<size_t>(body_of[j])];
+      const Quat& q = rec.frames[f][static_cast<size_t>(body_of[j])].orientation;
+      const Quat want = qmul(q, Quat{b.orientation.w, -b.orientation.x, -b.orientation.y, -b.orientation.z});
+      const Quat& g = world[j];
+      const double same = std::max({std::fabs(g.w - want.w), std::fabs(g.x - want.x), std::fabs(g.y - want.y), std::fabs(g.z - want.z)});
+      const double flip = std::max({std::fabs(g.w + want.w), std::fabs(g.x + want.x), std::fabs(g.y + want.y), std::fabs(g.z + want.z)});
+      worst = std::max(worst, std::min(same, flip));  // the largest quaternion component difference
+    }
+  }
+  INFO("worst quaternion component difference " << worst);
+  CHECK(worst < 1e-9);
+  // Ball joints turn about all three of their channels' axes; a hinge (the knees, elbows)
+  // about the lateral X only: its Z and Y channels stay within the joint's error of 0.
+  int balls = 0, hinges = 0;
+  size_t col = 3;
+  for (size_t j = 0; j < s.joints.size(); ++j, col += 3) {
+    if (s.joints[j].parent < 0) continue;
+    const int b = body_of[j];
+    const JointDef* jd = nullptr;
+    for (const JointDef& x : c.joints)
+      if (x.body2 == b) jd = &x;
+    REQUIRE(jd != nullptr);
+    double lo[3] = {1e9, 1e9, 1e9}, hi[3] = {-1e9, -1e9, -1e9};
+    for (size_t f = 0; f < 201; ++f)
+      for (int a = 0; a < 3; ++a) {
+        lo[a] = std::min(lo[a], s.motion[f * width + col + a]);
+        hi[a] = std::max(hi[a], s.motion[f * width + col + a]);
+      }
+    INFO(s.joints[j].name << " Z " << lo[0] << ".." << hi[0] << " X " << lo[1] << ".." << hi[1] << " Y " << lo[2] << ".." << hi[2]);
+    if (jd->type == JointType::Ball) {
+      ++balls;
+      for (int a = 0; a < 3; ++a) CHECK(hi[a] - lo[a] > 2.0);  // degrees
+    } else if (jd->type == JointType::Hinge) {
+      ++hinges;
+      CHECK(hi[1] - lo[1] > 2.0);
+      for (int a : {0, 2}) CHECK(std::max(std::fabs(lo[a]), std::fabs(hi[a])) < 0.5);
+    }
+  }
+  CHECK(balls == 8);   // chest, neck, shoulders, hips, ankles
+  CHECK(hinges == 4);  // elbows, knees
 }
 
 TEST_CASE("fps writes frame k as the step nearest to time k / fps, with Frame Time 1 / fps", "[sim][bvh]") {

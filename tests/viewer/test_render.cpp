@@ -174,3 +174,69 @@ TEST_CASE("the beam scene and a target are drawn", "[viewer]") {
   const auto t = with.at(int(px), int(py));
   CHECK(int(t[0]) > int(t[1]) + 60);  // red
 }
+
+TEST_CASE("DeepMimic's humanoid is drawn as its capsules and spheres, inside the boxes that bound them", "[viewer]") {
+  const std::string dir = std::string(EVO_DATA) + "/deepmimic";
+  evo::sim::DeepMimicOptions o;
+  o.gains = evo::sim::read_deepmimic_gains_file(dir + "/humanoid3d_ctrl.txt");
+  evo::sim::TaskDef task = viewer_test::short_walk(10);
+  task.creature = evo::sim::read_deepmimic_character_file(dir + "/humanoid3d.txt", o);
+  int round = 0;
+  for (const auto& b : task.creature.bodies) round += b.shape != evo::sim::Shape::Box;
+  REQUIRE(round >= 10);  // the humanoid's capsules and spheres (its feet are boxes)
+  const Recording rec = replay(task, sim_test::constant_controller(task.creature, 0.0));
+  // The same frame with every solid drawn as its bounding box (how the viewer drew it before
+  // capsules and spheres).
+  Recording boxes = rec;
+  for (auto& b : boxes.creature.bodies) b.shape = evo::sim::Shape::Box;
+  Camera cam = framing_camera(rec, 10);
+  cam.yaw = 0.6;  // three-quarter view: the capsules' rounded ends show against the box corners
+  const int w = 320, h = 480;
+  RenderOptions no_trail = plain(true);
+  no_trail.trail = false;
+  RenderOptions empty = plain(false);
+  empty.trail = false;
+  const Image solid = render_image(rec, 10, cam, w, h, no_trail);
+  const Image box = render_image(boxes, 10, cam, w, h, no_trail);
+  const Image none = render_image(rec, 10, cam, w, h, empty);
+  // Coverage: the pixels a body changes from the empty scene.
+  size_t in_solid = 0, in_box = 0, solid_outside_box = 0, differ = 0;
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const bool s = pixel_distance(solid.at(x, y), none.at(x, y)) > 0;
+      const bool b = pixel_distance(box.at(x, y), none.at(x, y)) > 0;
+      in_solid += s, in_box += b, solid_outside_box += s && !b;
+      differ += pixel_distance(solid.at(x, y), box.at(x, y)) > 30;
+    }
+  INFO("capsule coverage " << in_solid << " box coverage " << in_box << " outside " << solid_outside_box);
+  REQUIRE(in_solid > size_t(w * h / 50));  // the figure is in view
+  // A rounded solid covers clearly less than its bounding box, and (up to rasterised edges)
+  // nothing outside it: the figure is not drawn as boxes, nor anywhere else.
+  CHECK(double(in_solid) < 0.9 * double(in_box));
+  CHECK(double(solid_outside_box) < 0.01 * double(in_solid));
+  CHECK(differ > size_t(in_box / 10));
+  // The head, a sphere, is drawn at its centre but not at its bounding box's top corners.
+  const int head = task.creature.body_index("neck");
+  REQUIRE(head >= 0);
+  const evo::sim::BodyTransform& p = rec.frames[10][static_cast<size_t>(head)];
+  double px = 0, py = 0;
+  REQUIRE(cam.project(p.position, w, h, &px, &py));
+  CHECK(pixel_distance(solid.at(int(px), int(py)), none.at(int(px), int(py))) > 60);
+  const evo::sim::Quat& q = p.orientation;
+  const auto rotate = [&q](evo::sim::Vec3 v) {  // q v q*
+    const double tx = 2 * (q.y * v.z - q.z * v.y), ty = 2 * (q.z * v.x - q.x * v.z), tz = 2 * (q.x * v.y - q.y * v.x);
+    return evo::sim::Vec3{v.x + q.w * tx + (q.y * tz - q.z * ty), v.y + q.w * ty + (q.z * tx - q.x * tz),
+                          v.z + q.w * tz + (q.x * ty - q.y * tx)};
+  };
+  const double r = task.creature.bodies[static_cast<size_t>(head)].size.x / 2;
+  int corners_box_only = 0;
+  for (double sx : {-1.0, 1.0})
+    for (double sz : {-1.0, 1.0}) {
+      const evo::sim::Vec3 d = rotate({sx * r * 0.95, r * 0.95, sz * r * 0.95});
+      REQUIRE(cam.project({p.position.x + d.x, p.position.y + d.y, p.position.z + d.z}, w, h, &px, &py));
+      const bool in_b = pixel_distance(box.at(int(px), int(py)), none.at(int(px), int(py))) > 0;
+      const bool in_s = pixel_distance(solid.at(int(px), int(py)), none.at(int(px), int(py))) > 0;
+      corners_box_only += in_b && !in_s;
+    }
+  CHECK(corners_box_only >= 2);
+}
