@@ -4,6 +4,7 @@
 #include <cctype>
 #include <cmath>
 #include <filesystem>
+#include <initializer_list>
 #include <numbers>
 #include <set>
 #include <string>
@@ -16,6 +17,8 @@ namespace evo::sim {
 namespace {
 
 constexpr double kPi = std::numbers::pi;
+/// A ball joint's middle stops lie within +-this (radians; 89.4 degrees), inside (-pi/2, pi/2).
+constexpr double kBallMiddleLimit = 1.56;
 
 Vec3 add(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
 Vec3 sub(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
@@ -85,6 +88,14 @@ void check_input(const BvhSkeleton& skel, const BvhCreatureOptions& opt) {
     throw evo::UsageError(
         "bvh_to_creature: options must be finite, scale >= 0, thickness, density and foot width positive, "
         "foot tolerance, heel ratio and strength >= 0");
+  if (opt.mass_rule != BvhMassRule::Volume && opt.mass_rule != BvhMassRule::DeLeva)
+    throw evo::UsageError("bvh_to_creature: unknown mass rule");
+  if (opt.torque_rule != BvhTorqueRule::Load && opt.torque_rule != BvhTorqueRule::PerKg)
+    throw evo::UsageError("bvh_to_creature: unknown torque rule");
+  if (!(std::isfinite(opt.body_mass) && opt.body_mass >= 0 && opt.body_mass <= 1e6))
+    throw evo::UsageError("bvh_to_creature: body mass must be in [0, 1e6] kg (0: the volume rule's total)");
+  if (opt.body_mass > 0 && opt.mass_rule == BvhMassRule::Volume)
+    throw evo::UsageError("bvh_to_creature: a body mass is given only with the de Leva mass rule");
   for (int i = 1; i < n; ++i)
     if (skel.joints[static_cast<size_t>(i)].parent < 0 || skel.joints[static_cast<size_t>(i)].parent >= i)
       throw evo::UsageError("bvh_to_creature: joints must be in file order with parents first");
@@ -294,7 +305,8 @@ BodyDef segment_body(const BvhSkeleton& skel, int i, const RestPose& pose, const
 
 /// Appends the joint of non-root joint i of `skel` and its DOFs (its free rotation channels,
 /// at most two) to `c`.
-void add_joint(CreatureDef& c, const BvhSkeleton& skel, const JointLimits& limits, int i, const RestPose& pose) {
+void add_joint(CreatureDef& c, const BvhSkeleton& skel, const JointLimits& limits, int i, const RestPose& pose,
+               bool ball_joints) {
   const std::vector<Vec3>& P = pose.at;
   const BvhJoint& bj = skel.joints[static_cast<size_t>(i)];
   const JointLimits::Joint* lj = limits.find(bj.name);
@@ -325,6 +337,45 @@ void add_joint(CreatureDef& c, const BvhSkeleton& skel, const JointLimits& limit
     if (hi > lo) free.push_back({a, lo, hi, order});
     ++order;
   }
+  JointDef jd;
+  jd.name = creature_name(bj.name);
+  jd.body1 = bj.parent;
+  jd.body2 = i;
+  jd.anchor = P[static_cast<size_t>(i)];
+  if (ball_joints && free.size() == 3) {
+    // A ball joint in Euler mode on the three channels in file order: axis 0 (on the parent)
+    // against the first channel's axis, axis 2 (on the child) against the last, so that
+    // their ODE angles are the BVH angles; the middle axis is ODE's axis 2 x axis 0, which is
+    // against the middle channel's axis for the orders XZY, YXZ, ZYX and along it for XYZ,
+    // YZX, ZXY: there the middle DOF reads minus the BVH angle and its stops are the range
+    // negated. The middle stops are cut to (-kBallMiddleLimit, kBallMiddleLimit), inside
+    // the Euler angles' domain (docs/bvh.md, "Ball joints").
+    jd.type = JointType::Ball;
+    jd.axis[0] = neg_axis(free[0].axis);
+    jd.axis[2] = neg_axis(free[2].axis);
+    jd.axis[1] = cross(jd.axis[2], jd.axis[0]);
+    const double sign = -dot(jd.axis[1], {free[1].axis == 0 ? 1.0 : 0.0, free[1].axis == 1 ? 1.0 : 0.0,
+                                          free[1].axis == 2 ? 1.0 : 0.0});
+    for (int k = 0; k < 3; ++k) {
+      const Free& f = free[static_cast<size_t>(k)];
+      jd.axis_label[k] = kAxisName[f.axis];
+      double lo = f.lo * kPi / 180.0, hi = f.hi * kPi / 180.0;
+      if (k == 1) {
+        if (sign < 0) std::swap(lo, hi), lo = -lo, hi = -hi;
+        lo = std::max(lo, -kBallMiddleLimit), hi = std::min(hi, kBallMiddleLimit);
+        if (!(hi - lo > 2 * c.stop_margin))
+          throw evo::UsageError("bvh_to_creature: joint '" + bj.name + "': the middle channel (" +
+                                std::string(1, static_cast<char>('X' + f.axis)) +
+                                "rotation) of a ball joint needs a range overlapping (-89.4, 89.4) degrees");
+      }
+      jd.lo[k] = lo;
+      jd.hi[k] = hi;
+    }
+    const int ji = static_cast<int>(c.joints.size());
+    c.joints.push_back(jd);
+    for (int k = 0; k < 3; ++k) c.dofs.push_back({jd.name + "-" + kAxisName[free[static_cast<size_t>(k)].axis], ji, k});
+    return;
+  }
   // Three free channels: keep the two widest (ties: the earlier channel), in channel order.
   if (free.size() > 2) {
     std::vector<Free> by_width = free;
@@ -334,11 +385,6 @@ void add_joint(CreatureDef& c, const BvhSkeleton& skel, const JointLimits& limit
     std::sort(by_width.begin(), by_width.end(), [](const Free& a, const Free& b) { return a.order < b.order; });
     free = by_width;
   }
-  JointDef jd;
-  jd.name = creature_name(bj.name);
-  jd.body1 = bj.parent;
-  jd.body2 = i;
-  jd.anchor = P[static_cast<size_t>(i)];
   // ODE's angle is body1's rotation relative to body2 about the axis: the axis
   // points against the BVH channel axis so that ODE's angle is the BVH angle.
   if (free.empty()) {
@@ -379,7 +425,8 @@ void add_joint(CreatureDef& c, const BvhSkeleton& skel, const JointLimits& limit
 /// a foot, also the rest of the figure balanced on that foot (docs/bvh.md, "Motor strength");
 /// the sidecar's strength where it gives one.
 void set_motor_strength(CreatureDef& c, const std::vector<unsigned char>& foot,
-                        const std::vector<double>& strength_override, const BvhCreatureOptions& opt) {
+                        const std::vector<double>& strength_override, const std::vector<SegmentClass>& cls,
+                        const BvhCreatureOptions& opt) {
   constexpr double kG = 9.81;  // WorldDef's default gravity
   const size_t nb = c.bodies.size();
   std::vector<double> mass(nb);
@@ -387,7 +434,7 @@ void set_motor_strength(CreatureDef& c, const std::vector<unsigned char>& foot,
   Vec3 moment_all{};
   for (size_t b = 0; b < nb; ++b) {
     const BodyDef& bd = c.bodies[b];
-    mass[b] = bd.density * bd.size.x * bd.size.y * bd.size.z;
+    mass[b] = bd.mass > 0 ? bd.mass : bd.density * bd.size.x * bd.size.y * bd.size.z;
     total += mass[b];
     moment_all = add(moment_all, mul(bd.position, mass[b]));
   }
@@ -408,9 +455,48 @@ void set_motor_strength(CreatureDef& c, const std::vector<unsigned char>& foot,
     const double m_rest = total - m_sub;
     if (has_foot && m_rest > 0)
       load = std::max(load, m_rest * norm(sub(mul(sub(moment_all, moment), 1.0 / m_rest), jd.anchor)));
+    const double rule =
+        opt.torque_rule == BvhTorqueRule::PerKg
+            ? opt.strength * (kSegmentClassTable[static_cast<size_t>(cls[static_cast<size_t>(child)])].deepmimic_torque /
+                              kDeepMimicBodyMass) * total
+            : opt.strength * kG * load;
     const double override_fmax = strength_override[static_cast<size_t>(child)];
-    const double f = override_fmax >= 0 ? override_fmax : std::min(1e6, opt.strength * kG * load);
+    const double f = override_fmax >= 0 ? override_fmax : std::min(1e6, rule);
     jd.fmax[0] = jd.fmax[1] = f;
+    if (jd.type == JointType::Ball) jd.fmax[2] = f;
+  }
+}
+
+/// Sets every body's mass by de Leva's fractions (BvhCreatureOptions::mass_rule): each
+/// connected run of one mass class (the clavicles count as trunk) takes its class's
+/// percentage, the percentages scaled to 100 over the runs present, of the body mass (the
+/// volume rule's total when opt.body_mass is 0), shared among the run's boxes by volume.
+void set_de_leva_masses(CreatureDef& c, const std::vector<SegmentClass>& cls, const BvhCreatureOptions& opt) {
+  const size_t nb = c.bodies.size();
+  const auto mass_class = [&](size_t b) { return cls[b] == SegmentClass::Clavicle ? SegmentClass::Trunk : cls[b]; };
+  double volume_total = 0;
+  for (const BodyDef& b : c.bodies) volume_total += b.density * b.size.x * b.size.y * b.size.z;
+  const double body_mass = opt.body_mass > 0 ? opt.body_mass : volume_total;
+  // Runs: a body starts one unless its parent is of its mass class (parents come first).
+  std::vector<size_t> run(nb);
+  std::vector<double> run_volume, run_percent;
+  for (size_t b = 0; b < nb; ++b) {
+    const int p = c.bodies[b].parent;
+    if (p >= 0 && mass_class(static_cast<size_t>(p)) == mass_class(b)) {
+      run[b] = run[static_cast<size_t>(p)];
+    } else {
+      run[b] = run_volume.size();
+      run_volume.push_back(0.0);
+      run_percent.push_back(kSegmentClassTable[static_cast<size_t>(mass_class(b))].mass_percent);
+    }
+    run_volume[run[b]] += c.bodies[b].size.x * c.bodies[b].size.y * c.bodies[b].size.z;
+  }
+  double percent_total = 0;
+  for (double p : run_percent) percent_total += p;
+  for (size_t b = 0; b < nb; ++b) {
+    const BodyDef& bd = c.bodies[b];
+    const double share = bd.size.x * bd.size.y * bd.size.z / run_volume[run[b]];
+    c.bodies[b].mass = body_mass * run_percent[run[b]] / percent_total * share;
   }
 }
 
@@ -430,6 +516,73 @@ void place_on_ground(CreatureDef& c, double lift) {
 
 }  // namespace
 
+const SegmentClassRow kSegmentClassTable[kSegmentClasses] = {
+    {SegmentClass::Trunk, 43.46, 200.0},    {SegmentClass::Clavicle, 0.0, 100.0},
+    {SegmentClass::Head, 6.94, 50.0},       {SegmentClass::UpperArm, 2.71, 100.0},
+    {SegmentClass::Forearm, 1.62, 60.0},    {SegmentClass::Hand, 0.61, 60.0},
+    {SegmentClass::Thigh, 14.16, 200.0},    {SegmentClass::Shank, 4.33, 150.0},
+    {SegmentClass::Foot, 1.37, 90.0},
+};
+
+std::string_view segment_class_name(SegmentClass c) {
+  switch (c) {
+    case SegmentClass::Trunk: return "trunk";
+    case SegmentClass::Clavicle: return "clavicle";
+    case SegmentClass::Head: return "head";
+    case SegmentClass::UpperArm: return "upper-arm";
+    case SegmentClass::Forearm: return "forearm";
+    case SegmentClass::Hand: return "hand";
+    case SegmentClass::Thigh: return "thigh";
+    case SegmentClass::Shank: return "shank";
+    case SegmentClass::Foot: return "foot";
+  }
+  return "?";
+}
+
+std::vector<SegmentClass> bvh_segment_classes(const BvhSkeleton& skel) {
+  const size_t n = skel.joints.size();
+  std::vector<std::string> lower(n);
+  for (size_t i = 0; i < n; ++i)
+    for (char ch : skel.joints[i].name) lower[i] += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
+  const auto has = [&](size_t i, std::initializer_list<const char*> words) {
+    for (const char* w : words)
+      if (lower[i].find(w) != std::string::npos) return true;
+    return false;
+  };
+  // An "arm" below joint i that is not a forearm (Mixamo's LeftShoulder -> LeftArm).
+  const auto arm_below = [&](size_t i) {
+    for (size_t k = i + 1; k < n; ++k) {
+      int a = skel.joints[k].parent;
+      while (a >= 0 && static_cast<size_t>(a) != i) a = skel.joints[static_cast<size_t>(a)].parent;
+      if (a >= 0 && lower[k].find("arm") != std::string::npos && lower[k].find("forearm") == std::string::npos &&
+          lower[k].find("lowerarm") == std::string::npos)
+        return true;
+    }
+    return false;
+  };
+  std::vector<SegmentClass> out(n, SegmentClass::Trunk);
+  for (size_t i = 1; i < n; ++i) {
+    SegmentClass c;
+    const bool hip = lower[i].find("hip") != std::string::npos && lower[i].find("hips") == std::string::npos;
+    if (has(i, {"toe", "foot", "ankle", "heel"})) c = SegmentClass::Foot;
+    else if (has(i, {"upleg", "thigh"}) || hip) c = SegmentClass::Thigh;
+    else if (has(i, {"knee", "shin", "calf", "leg"})) c = SegmentClass::Shank;
+    else if (has(i, {"hand", "wrist", "finger", "thumb", "index", "middle", "ring", "pinky"})) c = SegmentClass::Hand;
+    else if (has(i, {"forearm", "elbow", "lowerarm"})) c = SegmentClass::Forearm;
+    else if (has(i, {"collar", "clavicle"})) c = SegmentClass::Clavicle;
+    else if (has(i, {"shoulder"})) c = arm_below(i) ? SegmentClass::Clavicle : SegmentClass::UpperArm;
+    else if (has(i, {"arm"})) c = SegmentClass::UpperArm;
+    else if (has(i, {"head", "neck", "skull", "jaw"})) c = SegmentClass::Head;
+    else {
+      // Unmatched: the parent's class below a limb or the head (an end part), else the trunk.
+      const SegmentClass pc = out[static_cast<size_t>(skel.joints[i].parent)];
+      c = pc == SegmentClass::Clavicle ? SegmentClass::Trunk : pc;
+    }
+    out[i] = c;
+  }
+  return out;
+}
+
 CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, const BvhCreatureOptions& opt) {
   check_input(skel, opt);
   const int n = static_cast<int>(skel.joints.size());
@@ -446,8 +599,10 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, 
   c.motor_gain = 20.0; // evomotion's tuned gain (docs/tuning.md); at 10 a standing figure sways over
   for (int i = 0; i < n; ++i)
     c.bodies.push_back(segment_body(skel, i, pose, ends[static_cast<size_t>(i)], foot, opt));
-  for (int i = 1; i < n; ++i) add_joint(c, skel, limits, i, pose);
-  set_motor_strength(c, foot, strength_override, opt);
+  for (int i = 1; i < n; ++i) add_joint(c, skel, limits, i, pose, opt.ball_joints);
+  const std::vector<SegmentClass> cls = bvh_segment_classes(skel);
+  if (opt.mass_rule == BvhMassRule::DeLeva) set_de_leva_masses(c, cls, opt);
+  set_motor_strength(c, foot, strength_override, cls, opt);
   for (size_t b = 0; b < c.bodies.size(); ++b)
     if (foot[b]) c.feet.push_back(static_cast<int>(b));
   place_on_ground(c, opt.lift);

@@ -432,6 +432,58 @@ JointLimits read_joint_limits(std::string_view text, const std::string& file = {
 /// Reads a limits sidecar file.
 JointLimits read_joint_limits_file(const std::string& path);
 
+/// The body segment a BVH joint moves, as the anthropometric rules class it (docs/bvh.md,
+/// "Mass and strength rules"): matched by the joint's name, else by its place in the tree.
+enum class SegmentClass : uint8_t {
+  Trunk,     ///< the root (pelvis), spine and chest segments, and anything not matched below
+  Clavicle,  ///< a collar bone ("collar", "clavicle"; a "shoulder" with an "arm" below it)
+  Head,      ///< head and neck
+  UpperArm,  ///< "shoulder" (with no "arm" below it), "arm", "upperarm"
+  Forearm,   ///< "forearm", "elbow", "lowerarm"
+  Hand,      ///< "hand", "wrist" and the fingers
+  Thigh,     ///< "hip" (not "hips"), "upleg", "thigh"
+  Shank,     ///< "knee", "shin", "calf", "leg"
+  Foot,      ///< "ankle", "foot", "heel", "toe"
+};
+/// Number of SegmentClass values.
+inline constexpr int kSegmentClasses = 9;
+/// "trunk", "clavicle", "head", "upper-arm", "forearm", "hand", "thigh", "shank", "foot".
+std::string_view segment_class_name(SegmentClass c);
+
+/// One row of the anthropometric table (docs/bvh.md, "Mass and strength rules").
+struct SegmentClassRow {
+  SegmentClass cls;
+  /// de Leva (1996), Table 4, males: the segment's mass as a percentage of body mass (the
+  /// trunk's 43.46 includes the clavicles, the head's 6.94 the neck; clavicles have 0 of
+  /// their own). Per segment: a figure has two thighs, each 14.16.
+  double mass_percent;
+  /// DeepMimic's humanoid3d.txt TorqueLim (N m) of the joint moving this segment, on its
+  /// 45 kg figure: the torque rule's anchor (a wrist is fixed there: the elbow's 60; a
+  /// clavicle the shoulder's 100). The rule's N m per kg is this / 45.
+  double deepmimic_torque;
+};
+/// The table, one row per SegmentClass in enum order.
+extern const SegmentClassRow kSegmentClassTable[kSegmentClasses];
+/// DeepMimic's humanoid's body mass (kg), the torque table's denominator.
+inline constexpr double kDeepMimicBodyMass = 45.0;
+
+/// The class of each joint's segment (by joint index): by name (lower-cased, the first rule
+/// of SegmentClass's list that matches, toes and hands before legs and arms), else its
+/// parent's class if that is not the trunk (a finger under a hand), else the trunk; the root
+/// is the trunk.
+std::vector<SegmentClass> bvh_segment_classes(const BvhSkeleton& skeleton);
+
+/// How bvh_to_creature sets the bodies' masses.
+enum class BvhMassRule : uint8_t {
+  Volume,  ///< density x box volume (the default, and every creature before the option)
+  DeLeva,  ///< de Leva's segment fractions of BvhCreatureOptions::body_mass
+};
+/// How bvh_to_creature sets the motors' torque limits.
+enum class BvhTorqueRule : uint8_t {
+  Load,   ///< strength x the largest gravity torque the joint carries (the default)
+  PerKg,  ///< strength x the segment class's DeepMimic torque per kg x the figure's mass
+};
+
 /// How bvh_to_creature builds boxes (docs/sim.md, "BVH import and export").
 struct BvhCreatureOptions {
   std::string name = "bvh";      ///< CreatureDef::name
@@ -448,13 +500,28 @@ struct BvhCreatureOptions {
   /// Motor torque limit of each joint = strength x the largest gravity torque it can carry
   /// (docs/bvh.md, "Motor strength"); sidecar (strength NAME N) entries override it.
   double strength = 1.0;
+  /// The masses: the volume rule, or de Leva's fractions (docs/bvh.md, "Mass and strength
+  /// rules"): each connected run of segments of one class (a thigh; a hand with its fingers;
+  /// the trunk with its clavicles) gets its class's percentage of body_mass, shared among its
+  /// boxes by volume; percentages are scaled to sum to 100 over the runs the figure has.
+  BvhMassRule mass_rule = BvhMassRule::Volume;
+  /// Body mass (kg) under BvhMassRule::DeLeva; 0: the volume rule's total, so only the
+  /// distribution changes. Must be 0 under BvhMassRule::Volume.
+  double body_mass = 0.0;
+  /// The torque limits: the load rule (`strength` x gravity torque) or the per-kg rule.
+  BvhTorqueRule torque_rule = BvhTorqueRule::Load;
+  /// A joint with three free rotation channels becomes a ball joint with three DOFs (hip yaw
+  /// and ankle roll too) instead of a universal joint on the two widest (docs/bvh.md, "Ball
+  /// joints").
+  bool ball_joints = false;
 };
 
 /// Builds a creature from a skeleton: one box per BVH joint (the segment the
 /// joint moves; feet are flat boxes on the ground, CreatureDef::feet lists them;
-/// each joint's torque limit follows its load), one ODE joint per non-root BVH joint on its rotation channels
+/// each joint's torque limit follows its load, or its class with BvhTorqueRule::PerKg), one
+/// ODE joint per non-root BVH joint on its rotation channels
 /// (1 free channel: hinge; 2 or 3: universal on the two widest, ties to the
-/// earlier channel), named from lower-cased BVH names ("lefthip", DOF
+/// earlier channel; 3 with BvhCreatureOptions::ball_joints: a ball joint), named from lower-cased BVH names ("lefthip", DOF
 /// "lefthip-z"). Throws evo::ParseError (at the sidecar's line) for a limits
 /// entry naming an unknown joint, the root, or an axis the joint has no channel
 /// for; evo::UsageError if the result does not validate.

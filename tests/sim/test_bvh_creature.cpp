@@ -3,12 +3,17 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
+#include <map>
 #include <numbers>
 #include <string>
 
+#include "sim/binding.hpp"
 #include "sim/sim.hpp"
+#include "sim_test_support.hpp"
 
 using namespace evo::sim;
+using Catch::Matchers::Contains;
 
 namespace {
 
@@ -399,4 +404,384 @@ TEST_CASE("a rig that cannot stand is flagged, and runs without a crash", "[sim]
   CHECK(stance_problem(m).empty());
   const CreatureDef one = bvh_to_creature(read_bvh_file(kMocap), read_joint_limits("(limits (feet LeftAnkle))"));
   CHECK_THAT(stance_problem(one), Catch::Contains("outside the support area"));
+}
+
+namespace {
+
+Quat qmul(const Quat& a, const Quat& b) {
+  return {a.w * b.w - a.x * b.x - a.y * b.y - a.z * b.z, a.w * b.x + a.x * b.w + a.y * b.z - a.z * b.y,
+          a.w * b.y - a.x * b.z + a.y * b.w + a.z * b.x, a.w * b.z + a.x * b.y - a.y * b.x + a.z * b.w};
+}
+
+// The mass of the bodies whose segment class is `k`, and the figure's.
+double class_mass(const CreatureDef& c, const BvhSkeleton& s, SegmentClass k) {
+  const std::vector<SegmentClass> cls = bvh_segment_classes(s);
+  double m = 0;
+  for (size_t b = 0; b < c.bodies.size(); ++b) m += cls[b] == k ? c.bodies[b].body_mass() : 0.0;
+  return m;
+}
+
+// A Mixamo-style hierarchy (Spine chain, LeftShoulder as the clavicle above LeftArm, a finger,
+// a toe, and a prop with a name no rule matches under the hand).
+const char* kMixamoLike = R"(HIERARCHY
+ROOT Hips
+{
+ OFFSET 0 100 0
+ CHANNELS 6 Xposition Yposition Zposition Zrotation Xrotation Yrotation
+ JOINT Spine
+ {
+  OFFSET 0 10 0
+  CHANNELS 3 Zrotation Xrotation Yrotation
+  JOINT Spine1
+  {
+   OFFSET 0 15 0
+   CHANNELS 3 Zrotation Xrotation Yrotation
+   JOINT Neck
+   {
+    OFFSET 0 25 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT Head
+    {
+     OFFSET 0 10 0
+     CHANNELS 3 Zrotation Xrotation Yrotation
+     End Site
+     {
+      OFFSET 0 20 0
+     }
+    }
+   }
+   JOINT LeftShoulder
+   {
+    OFFSET 5 22 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT LeftArm
+    {
+     OFFSET 12 0 0
+     CHANNELS 3 Zrotation Xrotation Yrotation
+     JOINT LeftForeArm
+     {
+      OFFSET 28 0 0
+      CHANNELS 3 Zrotation Xrotation Yrotation
+      JOINT LeftHand
+      {
+       OFFSET 25 0 0
+       CHANNELS 3 Zrotation Xrotation Yrotation
+       JOINT LeftHandIndex1
+       {
+        OFFSET 8 0 0
+        CHANNELS 3 Zrotation Xrotation Yrotation
+        End Site
+        {
+         OFFSET 4 0 0
+        }
+       }
+       JOINT Prop
+       {
+        OFFSET 4 -3 0
+        CHANNELS 3 Zrotation Xrotation Yrotation
+        End Site
+        {
+         OFFSET 0 -5 0
+        }
+       }
+      }
+     }
+    }
+   }
+  }
+ }
+ JOINT LeftUpLeg
+ {
+  OFFSET 9 -5 0
+  CHANNELS 3 Zrotation Xrotation Yrotation
+  JOINT LeftLeg
+  {
+   OFFSET 0 -45 0
+   CHANNELS 3 Zrotation Xrotation Yrotation
+   JOINT LeftFoot
+   {
+    OFFSET 0 -42 0
+    CHANNELS 3 Zrotation Xrotation Yrotation
+    JOINT LeftToeBase
+    {
+     OFFSET 0 -6 12
+     CHANNELS 3 Zrotation Xrotation Yrotation
+     End Site
+     {
+      OFFSET 0 0 6
+     }
+    }
+   }
+  }
+ }
+}
+MOTION
+Frames: 1
+Frame Time: 0.0333333
+0 100 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0 0
+)";
+
+}  // namespace
+
+TEST_CASE("segment classes: the mocap walk's and a Mixamo-style rig's segments by name and place", "[sim][bvh][humanoid]") {
+  const BvhSkeleton s = read_bvh_file(kMocap);
+  const std::vector<SegmentClass> cls = bvh_segment_classes(s);
+  REQUIRE(cls.size() == 19);
+  const std::map<std::string, std::string> want = {
+      {"Hips", "trunk"},          {"Chest", "trunk"},           {"Chest2", "trunk"},       {"LeftCollar", "clavicle"},
+      {"LeftShoulder", "upper-arm"}, {"LeftElbow", "forearm"},  {"LeftWrist", "hand"},     {"RightCollar", "clavicle"},
+      {"RightShoulder", "upper-arm"}, {"RightElbow", "forearm"}, {"RightWrist", "hand"},   {"Neck", "head"},
+      {"Head", "head"},           {"LeftHip", "thigh"},         {"LeftKnee", "shank"},     {"LeftAnkle", "foot"},
+      {"RightHip", "thigh"},      {"RightKnee", "shank"},       {"RightAnkle", "foot"}};
+  for (size_t i = 0; i < s.joints.size(); ++i) {
+    INFO(s.joints[i].name);
+    CHECK(std::string(segment_class_name(cls[i])) == want.at(s.joints[i].name));
+  }
+  const BvhSkeleton m = read_bvh(kMixamoLike, "mixamo-like.bvh");
+  const std::vector<SegmentClass> mc = bvh_segment_classes(m);
+  const std::map<std::string, std::string> mwant = {
+      {"Hips", "trunk"},      {"Spine", "trunk"},          {"Spine1", "trunk"},    {"Neck", "head"},
+      {"Head", "head"},       {"LeftShoulder", "clavicle"}, {"LeftArm", "upper-arm"}, {"LeftForeArm", "forearm"},
+      {"LeftHand", "hand"},   {"LeftHandIndex1", "hand"},  {"Prop", "hand"},       {"LeftUpLeg", "thigh"},
+      {"LeftLeg", "shank"},   {"LeftFoot", "foot"},        {"LeftToeBase", "foot"}};
+  REQUIRE(mc.size() == mwant.size());
+  for (size_t i = 0; i < m.joints.size(); ++i) {
+    INFO(m.joints[i].name);
+    CHECK(std::string(segment_class_name(mc[i])) == mwant.at(m.joints[i].name));
+  }
+  // The table: de Leva's percentages add up to 100 over a figure with two of each limb part.
+  double sum = 0;
+  for (const SegmentClassRow& r : kSegmentClassTable) {
+    const bool paired = r.cls != SegmentClass::Trunk && r.cls != SegmentClass::Head;
+    sum += (paired ? 2 : 1) * r.mass_percent;
+  }
+  CHECK(sum == Approx(100.0).epsilon(1e-12));
+  for (int k = 0; k < kSegmentClasses; ++k) CHECK(static_cast<int>(kSegmentClassTable[k].cls) == k);
+}
+
+TEST_CASE("de Leva's masses: the mocap walk's segments by their fractions, the volume rule untouched", "[sim][bvh][humanoid]") {
+  const BvhSkeleton s = read_bvh_file(kMocap);
+  const JointLimits limits = read_joint_limits_file(kMocapLimits);
+  const CreatureDef vol = bvh_to_creature(s, limits);
+  for (const BodyDef& b : vol.bodies) CHECK(b.mass == 0.0);  // the volume rule, as before the option
+  const double legs_vol = class_mass(vol, s, SegmentClass::Thigh) + class_mass(vol, s, SegmentClass::Shank) +
+                          class_mass(vol, s, SegmentClass::Foot);
+  INFO("volume rule: " << vol.total_mass() << " kg, legs " << legs_vol << " kg");
+  CHECK(legs_vol / vol.total_mass() > 0.7);  // the box rule's leg-heavy figure (docs/bvh.md)
+  BvhCreatureOptions o;
+  o.mass_rule = BvhMassRule::DeLeva;
+  const CreatureDef dl = bvh_to_creature(s, limits, o);
+  CHECK(dl.total_mass() == Approx(vol.total_mass()).epsilon(1e-12));  // body_mass 0: the same total
+  o.body_mass = 70.0;
+  const CreatureDef c = bvh_to_creature(s, limits, o);
+  CHECK(c.total_mass() == Approx(70.0).epsilon(1e-12));
+  const double M = 70.0;
+  CHECK(class_mass(c, s, SegmentClass::Trunk) + class_mass(c, s, SegmentClass::Clavicle) == Approx(0.4346 * M));
+  CHECK(class_mass(c, s, SegmentClass::Head) == Approx(0.0694 * M));
+  CHECK(class_mass(c, s, SegmentClass::Thigh) == Approx(2 * 0.1416 * M));
+  CHECK(class_mass(c, s, SegmentClass::Shank) == Approx(2 * 0.0433 * M));
+  CHECK(class_mass(c, s, SegmentClass::Foot) == Approx(2 * 0.0137 * M));
+  CHECK(class_mass(c, s, SegmentClass::UpperArm) == Approx(2 * 0.0271 * M));
+  CHECK(class_mass(c, s, SegmentClass::Forearm) == Approx(2 * 0.0162 * M));
+  CHECK(class_mass(c, s, SegmentClass::Hand) == Approx(2 * 0.0061 * M));
+  CHECK(c.bodies[static_cast<size_t>(c.body_index("lefthip"))].mass == Approx(0.1416 * M));
+  // The trunk's share goes by box volume among hips, chest, chest2 and the collars.
+  const BodyDef& chest = c.bodies[static_cast<size_t>(c.body_index("chest"))];
+  const BodyDef& hips = c.bodies[0];
+  CHECK(chest.mass / hips.mass == Approx(chest.volume() / hips.volume()).epsilon(1e-12));
+  // ODE builds them as given; the boxes, joints and DOFs are the volume rule's.
+  const BuildReport r = inspect_build(WorldDef{}, c, ground_scene());
+  for (size_t i = 0; i < c.bodies.size(); ++i) CHECK(r.bodies[i].mass == Approx(c.bodies[i].mass).epsilon(1e-12));
+  CHECK(c.dof_names() == vol.dof_names());
+  for (size_t i = 0; i < c.bodies.size(); ++i) CHECK(c.bodies[i].size == vol.bodies[i].size);
+  // A one-sided rig (one arm, one leg): its runs' percentages are scaled up to fill 100.
+  const CreatureDef m = bvh_to_creature(read_bvh(kMixamoLike), JointLimits{}, o);
+  CHECK(m.total_mass() == Approx(70.0).epsilon(1e-12));
+  // The hand run (LeftHand, its finger and the prop) is one: 0.61 of the scaled percentages.
+  const BvhSkeleton ms = read_bvh(kMixamoLike);
+  double pct = 43.46 + 6.94 + 2.71 + 1.62 + 0.61 + 14.16 + 4.33 + 1.37;  // one arm, one leg
+  CHECK(class_mass(m, ms, SegmentClass::Hand) == Approx(0.61 / pct * 70.0).epsilon(1e-12));
+  // Refusals.
+  BvhCreatureOptions bad;
+  bad.body_mass = 70.0;  // only with the de Leva rule
+  CHECK_THROWS_WITH(bvh_to_creature(s, limits, bad), Contains("de Leva"));
+  bad.mass_rule = BvhMassRule::DeLeva;
+  for (double v : {-1.0, std::numeric_limits<double>::quiet_NaN(), 2e6}) {
+    bad.body_mass = v;
+    CHECK_THROWS_WITH(bvh_to_creature(s, limits, bad), Contains("body mass"));
+  }
+}
+
+TEST_CASE("torque per kg: DeepMimic's TorqueLim over its 45 kg, by segment class", "[sim][bvh][humanoid]") {
+  // The anchor: the table's torques are DeepMimic's humanoid's TorqueLim, its mass 45 kg.
+  const CreatureDef dm = read_deepmimic_character_file(std::string(EVO_DATA) + "/deepmimic/humanoid3d.txt");
+  CHECK(dm.total_mass() == Approx(kDeepMimicBodyMass).epsilon(1e-12));
+  const std::map<std::string, SegmentClass> dm_class = {
+      {"chest", SegmentClass::Trunk},          {"neck", SegmentClass::Head},
+      {"right_hip", SegmentClass::Thigh},      {"right_knee", SegmentClass::Shank},
+      {"right_ankle", SegmentClass::Foot},     {"right_shoulder", SegmentClass::UpperArm},
+      {"right_elbow", SegmentClass::Forearm},  {"left_hip", SegmentClass::Thigh}};
+  for (const auto& [name, k] : dm_class) {
+    INFO(name);
+    CHECK(dm.joints[static_cast<size_t>(dm.joint_index(name))].fmax[0] == kSegmentClassTable[static_cast<size_t>(k)].deepmimic_torque);
+  }
+  const BvhSkeleton s = read_bvh_file(kMocap);
+  const JointLimits limits = read_joint_limits_file(kMocapLimits);
+  BvhCreatureOptions o;
+  o.torque_rule = BvhTorqueRule::PerKg;
+  const CreatureDef c = bvh_to_creature(s, limits, o);
+  const double M = c.total_mass();
+  auto fmax = [&](const CreatureDef& k, const char* j) { return k.joints[static_cast<size_t>(k.joint_index(j))].fmax[0]; };
+  CHECK(fmax(c, "lefthip") == Approx(200.0 / 45 * M));
+  CHECK(fmax(c, "leftknee") == Approx(150.0 / 45 * M));
+  CHECK(fmax(c, "leftankle") == Approx(90.0 / 45 * M));
+  CHECK(fmax(c, "chest") == Approx(200.0 / 45 * M));
+  CHECK(fmax(c, "neck") == Approx(50.0 / 45 * M));
+  CHECK(fmax(c, "leftshoulder") == Approx(100.0 / 45 * M));
+  CHECK(fmax(c, "leftelbow") == Approx(60.0 / 45 * M));
+  CHECK(fmax(c, "leftwrist") == Approx(60.0 / 45 * M));
+  // With de Leva's masses at 70 kg, twice the strength, and a sidecar override that wins.
+  o.mass_rule = BvhMassRule::DeLeva;
+  o.body_mass = 70.0;
+  o.strength = 2.0;
+  const CreatureDef d = bvh_to_creature(s, read_joint_limits("(limits (strength LeftKnee 123.5))"), o);
+  CHECK(fmax(d, "lefthip") == Approx(2 * 200.0 / 45 * 70.0));
+  CHECK(fmax(d, "leftknee") == 123.5);
+  // The default is the load rule, unchanged.
+  const CreatureDef load = bvh_to_creature(s, limits);
+  CHECK(fmax(load, "lefthip") != Approx(fmax(c, "lefthip")));
+}
+
+TEST_CASE("ball joints: three free channels become three DOFs reading the BVH angles", "[sim][bvh][humanoid]") {
+  const BvhSkeleton s = read_bvh_file(kMocap);
+  const JointLimits limits = read_joint_limits(
+      "(limits (joint LeftHip (z -10 30) (x -90 30) (y -45 45)) (joint LeftKnee (x 0 120)) (joint LeftAnkle (x -30 30) (z -20 20)))");
+  // Without the option: the two widest, as before.
+  const CreatureDef two = bvh_to_creature(s, limits);
+  CHECK(two.joints[static_cast<size_t>(two.joint_index("lefthip"))].type == JointType::Universal);
+  BvhCreatureOptions o;
+  o.ball_joints = true;
+  const CreatureDef c = bvh_to_creature(s, limits, o);
+  REQUIRE_NOTHROW(validate(c));
+  const JointDef& hip = c.joints[static_cast<size_t>(c.joint_index("lefthip"))];
+  REQUIRE(hip.type == JointType::Ball);
+  CHECK(c.dof_index("lefthip-z") >= 0);
+  CHECK(c.dof_index("lefthip-x") >= 0);
+  CHECK(c.dof_index("lefthip-y") >= 0);  // hip yaw
+  CHECK(hip.axis[0] == Vec3{0, 0, -1});  // against Zrotation
+  CHECK(hip.axis[2] == Vec3{0, -1, 0});  // against Yrotation
+  CHECK(hip.axis[1] == Vec3{1, 0, 0});   // ODE's axis 2 x axis 0: along Xrotation (ZXY is cyclic)
+  // The middle DOF reads minus the BVH angle: its stops are the range negated.
+  CHECK(hip.lo[1] == Approx(-30 * kRad));
+  CHECK(hip.hi[1] == Approx(90 * kRad));
+  CHECK(hip.lo[2] == Approx(-45 * kRad));
+  CHECK(hip.hi[2] == Approx(45 * kRad));
+  CHECK(hip.fmax[2] == hip.fmax[0]);
+  CHECK(c.joints[static_cast<size_t>(c.joint_index("leftknee"))].type == JointType::Hinge);
+  CHECK(c.joints[static_cast<size_t>(c.joint_index("leftankle"))].type == JointType::Universal);
+  // Every joint with three free channels (the 15 unlisted ones at the default range, and the
+  // left hip) is a ball joint, one DOF more than its universal joint.
+  int balls = 0;
+  for (const JointDef& j : c.joints) balls += j.type == JointType::Ball;
+  CHECK(balls == 16);
+  CHECK(c.dofs.size() == two.dofs.size() + 16);
+  // Posed: the left leg turned by BVH angles Z 10, X -20, Y 15 (R = Rz Rx Ry) at the hip.
+  const Quat R = qmul(qmul(axis_angle({0, 0, 1}, 10 * kRad), axis_angle({1, 0, 0}, -20 * kRad)), axis_angle({0, 1, 0}, 15 * kRad));
+  std::vector<Quat> q;
+  for (const BodyDef& b : c.bodies) q.push_back(b.orientation);
+  for (const char* leg : {"lefthip", "leftknee", "leftankle"}) {
+    const size_t b = static_cast<size_t>(c.body_index(leg));
+    q[b] = qmul(R, c.bodies[b].orientation);
+  }
+  const std::vector<double> a = detail::posed_dof_angles(c, q);
+  CHECK(a[static_cast<size_t>(c.dof_index("lefthip-z"))] == Approx(10 * kRad).epsilon(1e-9));
+  CHECK(a[static_cast<size_t>(c.dof_index("lefthip-x"))] == Approx(20 * kRad).epsilon(1e-9));  // minus -20
+  CHECK(a[static_cast<size_t>(c.dof_index("lefthip-y"))] == Approx(15 * kRad).epsilon(1e-9));
+  CHECK(a[static_cast<size_t>(c.dof_index("leftknee-x"))] == Approx(0).margin(1e-9));
+  // An acyclic order (XZY) keeps the middle angle's sign: the ball joint on a hand-made rig.
+  const char* xzy = R"(HIERARCHY
+ROOT Hips
+{
+ OFFSET 0 0 0
+ CHANNELS 6 Xposition Yposition Zposition Xrotation Zrotation Yrotation
+ JOINT LeftHip
+ {
+  OFFSET 10 -5 0
+  CHANNELS 3 Xrotation Zrotation Yrotation
+  End Site
+  {
+   OFFSET 0 -40 0
+  }
+ }
+}
+MOTION
+Frames: 1
+Frame Time: 0.1
+0 0 0 0 0 0 0 0 0
+)";
+  const CreatureDef x = bvh_to_creature(read_bvh(xzy), read_joint_limits("(limits (default -40 40))"), o);
+  const JointDef& xh = x.joints[0];
+  REQUIRE(xh.type == JointType::Ball);
+  CHECK(xh.axis[1] == Vec3{0, 0, -1});  // against Zrotation
+  const Quat Rx = qmul(qmul(axis_angle({1, 0, 0}, 12 * kRad), axis_angle({0, 0, 1}, -25 * kRad)), axis_angle({0, 1, 0}, 30 * kRad));
+  const std::vector<double> xa = detail::posed_dof_angles(x, std::vector<Quat>{x.bodies[0].orientation, qmul(Rx, x.bodies[1].orientation)});
+  CHECK(xa[0] == Approx(12 * kRad).epsilon(1e-9));
+  CHECK(xa[1] == Approx(-25 * kRad).epsilon(1e-9));
+  CHECK(xa[2] == Approx(30 * kRad).epsilon(1e-9));
+  // A middle range outside the Euler angles' domain is refused; one across it is cut to 89.4.
+  CHECK_THROWS_WITH(bvh_to_creature(read_bvh(xzy), read_joint_limits("(limits (joint LeftHip (x -10 10) (z 95 120) (y -5 5)))"), o),
+                    Contains("LeftHip") && Contains("middle"));
+  const CreatureDef wide = bvh_to_creature(read_bvh(xzy), read_joint_limits("(limits (default -170 170))"), o);
+  CHECK(wide.joints[0].hi[1] == 1.56);
+  CHECK(wide.joints[0].lo[1] == -1.56);
+}
+
+TEST_CASE("ball joints: the mocap figure stands, replays, tracks from its clip's start and exports its yaw", "[sim][bvh][humanoid]") {
+  const BvhSkeleton s = read_bvh_file(kMocap);
+  BvhCreatureOptions o;
+  o.ball_joints = true;
+  const CreatureDef c = bvh_to_creature(s, read_joint_limits(
+      "(limits (default -30 30) (joint LeftHip (z -10 30) (x -90 30) (y -30 30)) (joint RightHip (z -30 10) (x -90 30) (y -30 30)))"), o);
+  CHECK(c.joints[static_cast<size_t>(c.joint_index("righthip"))].type == JointType::Ball);
+  // The clip's start pose: every DOF at its clamped first-frame angle, read back the same.
+  const ReferenceClip clip = reference_clip(c, s, "walk");
+  REQUIRE(clip.start_orientation.size() == c.bodies.size());
+  const std::vector<double> back = detail::posed_dof_angles(c, clip.start_orientation);
+  for (size_t d = 0; d < c.dofs.size(); ++d) {
+    const JointDef& j = c.joints[static_cast<size_t>(c.dofs[d].joint)];
+    const int ax = c.dofs[d].axis;
+    INFO(c.dofs[d].name);
+    CHECK(back[d] == Approx(detail::target_angle(clip.angles[d], j.lo[ax], j.hi[ax], c.stop_margin)).margin(1e-9));
+  }
+  // A run: a yaw sine on the right hip, exported in the source skeleton: its Yrotation moves.
+  TaskDef t = walk_task();
+  t.creature = c;
+  t.episode.max_steps = 150;
+  t.episode.inactivity_on = false;
+  t.episode.forward_on = false;
+  t.episode.horizontal_on = false;
+  t.episode.max_height_on = false;
+  std::vector<std::string> g(c.dofs.size(), "0");
+  g[static_cast<size_t>(c.dof_index("righthip-y"))] = "(* 0.4 (sin (* 8 time)))";
+  const evo::Controller k = sim_test::controller(c, g);
+  const RunRecord r1 = run_episode(t, k);
+  CHECK(r1.steps == 150);
+  CHECK(run_episode(t, k) == r1);
+  BvhWriter w("");
+  run_episode(t, k, &w);
+  const BvhSkeleton& out = w.skeleton();
+  const int rh = out.joint_index("RightHip");
+  REQUIRE(rh > 0);
+  size_t col = 0;
+  for (int j = 0; j < rh; ++j) col += out.joints[static_cast<size_t>(j)].channels.size();
+  size_t ych = 0;
+  for (size_t k2 = 0; k2 < out.joints[static_cast<size_t>(rh)].channels.size(); ++k2)
+    if (out.joints[static_cast<size_t>(rh)].channels[k2] == BvhChannel::Yrotation) ych = k2;
+  double lo = 1e9, hi = -1e9;
+  const size_t width = static_cast<size_t>(out.channel_count());
+  for (int f = 0; f < out.frames; ++f) {
+    const double v = out.motion[static_cast<size_t>(f) * width + col + ych];
+    lo = std::min(lo, v), hi = std::max(hi, v);
+  }
+  CHECK(hi - lo > 10.0);  // degrees of hip yaw
 }
