@@ -40,9 +40,10 @@ SCM prim_task_setting_table() {
 /// (%sims-creature)
 SCM prim_sims_creature() { return guarded("sims-creature", [&] { return wrap_creature(sim::sims_creature()); }); }
 
-/// (%bvh->creature FILE LIMITS-FILE-OR-#f NAME-OR-#f STRENGTH): reads a BVH hierarchy (and
-/// limits) and registers the creature by name.
-SCM prim_bvh_creature(SCM file, SCM limits, SCM name, SCM strength) {
+/// (%bvh->creature FILE LIMITS-FILE-OR-#f NAME-OR-#f STRENGTH BALL-JOINTS? MASS BODY-MASS
+/// TORQUE): reads a BVH hierarchy (and limits) and registers the creature by name. MASS is
+/// volume or de-leva, TORQUE load or per-kg (docs/bvh.md, "Mass and strength rules").
+SCM prim_bvh_creature(SCM file, SCM limits, SCM name, SCM strength, SCM ball, SCM mass, SCM body_mass, SCM torque) {
   const char* subr = "bvh->creature";
   require(scm_is_string(file), file, 1, subr, "string");
   require(scm_is_false(limits) || scm_is_string(limits), limits, 2, subr, "string or #f");
@@ -50,9 +51,21 @@ SCM prim_bvh_creature(SCM file, SCM limits, SCM name, SCM strength) {
   require(scm_is_real(strength) && std::isfinite(scm_to_double(strength)) && scm_to_double(strength) >= 0 &&
               scm_to_double(strength) <= 1e3,
           strength, 4, subr, "real number in [0, 1000]");
+  require(scm_is_bool(ball), ball, 5, subr, "boolean (#:ball-joints)");
+  const bool de_leva = scm_is_eq(mass, scm_from_utf8_symbol("de-leva"));
+  require(de_leva || scm_is_eq(mass, scm_from_utf8_symbol("volume")), mass, 6, subr, "volume or de-leva (#:mass)");
+  require(scm_is_real(body_mass) && std::isfinite(scm_to_double(body_mass)) && scm_to_double(body_mass) >= 0 &&
+              scm_to_double(body_mass) <= 1e6 && (de_leva || scm_to_double(body_mass) == 0),
+          body_mass, 7, subr, "real number in [0, 1e6] kg, and 0 unless #:mass is de-leva (#:body-mass)");
+  const bool per_kg = scm_is_eq(torque, scm_from_utf8_symbol("per-kg"));
+  require(per_kg || scm_is_eq(torque, scm_from_utf8_symbol("load")), torque, 8, subr, "load or per-kg (#:torque)");
   return guarded(subr, [&] {
     sim::BvhCreatureOptions opt;
     opt.strength = scm_to_double(strength);
+    opt.ball_joints = scm_is_true(ball);
+    opt.mass_rule = de_leva ? sim::BvhMassRule::DeLeva : sim::BvhMassRule::Volume;
+    opt.body_mass = scm_to_double(body_mass);
+    opt.torque_rule = per_kg ? sim::BvhTorqueRule::PerKg : sim::BvhTorqueRule::Load;
     sim::CreatureDef def;
     if (scm_is_false(name)) {
       def = sim::bvh_to_creature_file(to_string(file), scm_is_false(limits) ? "" : to_string(limits), opt);

@@ -31,14 +31,19 @@
   "Karl Sims' five-box creature (thesis 4.0.6.1): a body and two two-segment arms, six DOFs."
   (%sims-creature))
 
-(define*/checked (bvh->creature file #:key (limits #f) (name #f) (strength 1.0))
+(define*/checked (bvh->creature file #:key (limits #f) (name #f) (strength 1.0) (ball-joints #f)
+                                (mass 'volume) (body-mass 0) (torque 'load))
   "A creature built from the hierarchy of the BVH FILE: one box per BVH joint (flat boxes on
 the ground for the feet), one hinge or universal joint per non-root joint, each joint's torque
 limit #:strength times the largest gravity torque it carries (docs/bvh.md). #:limits names a
 joint-limits sidecar file (ranges, (strength JOINT N) and (feet JOINT...) entries); #:name the
-creature (default: the file's stem). The creature is registered by name, so .gp files naming
-it can be read."
-  (%bvh->creature file limits name strength))
+creature (default: the file's stem). #:ball-joints #t makes a joint with three free rotation
+channels a ball joint with three DOFs. #:mass 'de-leva shares #:body-mass kg (0: the volume
+rule's total) by de Leva's segment fractions instead of by box volume; #:torque 'per-kg gives
+each joint #:strength times its segment class's DeepMimic torque per kg of the figure's mass
+(docs/bvh.md, \"Mass and strength rules\"). The creature is registered by name, so .gp files
+naming it can be read."
+  (%bvh->creature file limits name strength ball-joints mass body-mass torque))
 
 (define*/checked (deepmimic->creature file #:key (gains #f) (name #f) (gait-sensors #f))
   "A creature built from the DeepMimic character FILE (JSON; docs/deepmimic.md): one sphere,

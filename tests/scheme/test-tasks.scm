@@ -73,6 +73,19 @@
     (test-equal "no feet" (creature-stance-problem (bvh->creature (data-file "no-feet.bvh"))))
     (test-equal "a negative strength" 'wrong-type-arg
       (car (condition-of (lambda () (bvh->creature (data-file "toe-rig.bvh") #:strength -1)))))
+    ;; Ball joints, de Leva's masses and torque per kg (docs/bvh.md, "Mass and strength rules").
+    (let ((two (bvh->creature (data-file "toe-rig.bvh") #:name 'toe-two))
+          (ball (bvh->creature (data-file "toe-rig.bvh") #:name 'toe-ball #:ball-joints #t
+                               #:mass 'de-leva #:body-mass 70 #:torque 'per-kg)))
+      (test-equal "three DOFs per three-channel joint, not two"
+        (* 3/2 (length (creature-dofs two))) (length (creature-dofs ball)))
+      (test-assert "hip yaw" (memq 'l_thigh-y (creature-dofs ball)))
+      (test-approximate "de Leva's masses of 70 kg" 70.0 (creature-mass ball) 1e-9))
+    (for-each
+     (lambda (args)
+       (test-equal (format #f "bvh->creature refuses ~s" args) 'wrong-type-arg
+         (car (condition-of (lambda () (apply bvh->creature (data-file "toe-rig.bvh") args))))))
+     '((#:mass cubes) (#:body-mass 70) (#:mass de-leva #:body-mass -1) (#:torque strong) (#:ball-joints 1)))
     (let ((t (task-with walk-task #:creature toe #:constraints '(horizontal (fallen 0.4 contact)))))
       (test-equal '(0.4 contact) (assq-ref (task-settings t) 'fallen))
       (test-equal "auto: QuickStep for a figure of 14 joints" 'auto (assq-ref (task-settings t) 'solver)))
