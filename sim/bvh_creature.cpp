@@ -354,6 +354,7 @@ void add_joint(CreatureDef& c, const BvhSkeleton& skel, const JointLimits& limit
     jd.axis[0] = neg_axis(free[0].axis);
     jd.axis[2] = neg_axis(free[2].axis);
     jd.axis[1] = cross(jd.axis[2], jd.axis[0]);
+    jd.axis[1] = {jd.axis[1].x + 0.0, jd.axis[1].y + 0.0, jd.axis[1].z + 0.0};  // no negative zeros
     const double sign = -dot(jd.axis[1], {free[1].axis == 0 ? 1.0 : 0.0, free[1].axis == 1 ? 1.0 : 0.0,
                                           free[1].axis == 2 ? 1.0 : 0.0});
     for (int k = 0; k < 3; ++k) {

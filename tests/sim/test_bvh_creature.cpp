@@ -673,7 +673,7 @@ TEST_CASE("ball joints: three free channels become three DOFs reading the BVH an
   CHECK(hip.axis[1] == Vec3{1, 0, 0});   // ODE's axis 2 x axis 0: along Xrotation (ZXY is cyclic)
   // The middle DOF reads minus the BVH angle: its stops are the range negated.
   CHECK(hip.lo[1] == Approx(-30 * kRad));
-  CHECK(hip.hi[1] == Approx(90 * kRad));
+  CHECK(hip.hi[1] == 1.56);  // 90 degrees, cut to 89.4 inside the Euler angles' domain
   CHECK(hip.lo[2] == Approx(-45 * kRad));
   CHECK(hip.hi[2] == Approx(45 * kRad));
   CHECK(hip.fmax[2] == hip.fmax[0]);
@@ -753,9 +753,11 @@ TEST_CASE("ball joints: the mocap figure stands, replays, tracks from its clip's
     INFO(c.dofs[d].name);
     CHECK(back[d] == Approx(detail::target_angle(clip.angles[d], j.lo[ax], j.hi[ax], c.stop_margin)).margin(1e-9));
   }
-  // A run: a yaw sine on the right hip, exported in the source skeleton: its Yrotation moves.
+  // A run: a yaw sine on the right hip, exported in the source skeleton: its Yrotation moves
+  // (without gravity: a planted foot's friction would hold the leg's yaw).
   TaskDef t = walk_task();
   t.creature = c;
+  t.world.gravity = {0, 0, 0};
   t.episode.max_steps = 150;
   t.episode.inactivity_on = false;
   t.episode.forward_on = false;
