@@ -100,7 +100,7 @@ class Parser {
         space();
         if (at_ >= s_.size()) fail("expected a value for the key \"" + key + "\", found the end of the file");
         Json item = value(depth + 1);
-        v.members.emplace_back(std::move(key), std::move(item));
+        v.members.push_back(JsonMember{std::move(key), std::move(item)});
         space();
         if (at_ < s_.size() && s_[at_] == ',') {
           advance();

@@ -11,6 +11,8 @@
 
 namespace evo::sim::detail {
 
+struct JsonMember;
+
 /// One JSON value and where it starts.
 struct Json {
   enum class Type : unsigned char { Null, Bool, Number, String, Array, Object };
@@ -19,13 +21,20 @@ struct Json {
   double number = 0.0;      ///< Number (finite: the reader refuses overflow)
   std::string string;       ///< String (UTF-8, escapes decoded)
   std::vector<Json> items;  ///< Array elements in order
-  std::vector<std::pair<std::string, Json>> members;  ///< Object members in file order (keys unique)
+  std::vector<JsonMember> members;  ///< Object members in file order (keys unique)
   int line = 0, column = 0; ///< 1-based position of the value's first character
 
   /// The member named `key` of an object, or nullptr (also for a value that is not an object).
   const Json* find(std::string_view key) const;
   /// The name of a type, for messages: "null", "a boolean", "a number", "a string", "an array", "an object".
   static const char* type_name(Type t);
+};
+
+/// One member of a JSON object: its key and value (a struct, not a std::pair, since a pair
+/// needs Json complete where Json declares its members).
+struct JsonMember {
+  std::string first;   ///< the key
+  Json second;         ///< the value
 };
 
 /// Parses a whole JSON text (RFC 8259: one value, whitespace around it). Throws evo::ParseError
