@@ -47,14 +47,32 @@
   var sun = new THREE.DirectionalLight(0xffffff, 0.6);
   sun.position.set(3, 10, 4);
   scene.add(sun);
-  // The floor: the viewer's ground colour with a 1 m grid (the beam scene's beam is in the glTF).
+  // The floor: 1 m squares in two shades of the viewer's ground colour with a darker line at
+  // each edge, drawn as a texture (triangles) rather than a GridHelper, whose 1-pixel lines
+  // SwiftShader (headless Chromium) did not draw over 400 x 400 m. The texture is 2 x 2
+  // squares of 64 texels each, mipmapped (sharp near the camera, an even shade far away).
+  var squares = document.createElement('canvas');
+  squares.width = 128;
+  squares.height = 128;
+  var sq = squares.getContext('2d');
+  sq.fillStyle = '#a3ad9f';
+  sq.fillRect(0, 0, 128, 128);
+  sq.fillStyle = '#8e9888';
+  sq.fillRect(0, 0, 64, 64);
+  sq.fillRect(64, 64, 64, 64);
+  sq.fillStyle = '#6d7968';
+  [0, 63, 64, 127].forEach(function (k) { sq.fillRect(k, 0, 1, 128); sq.fillRect(0, k, 128, 1); });
+  var floorTexture = new THREE.CanvasTexture(squares);
+  floorTexture.wrapS = floorTexture.wrapT = THREE.RepeatWrapping;
+  floorTexture.repeat.set(200, 200);
+  floorTexture.minFilter = THREE.LinearMipmapLinearFilter;
+  floorTexture.encoding = THREE.sRGBEncoding;
+  floorTexture.anisotropy = renderer.capabilities.getMaxAnisotropy();
   var floor = new THREE.Mesh(new THREE.PlaneBufferGeometry(400, 400),
-                             new THREE.MeshLambertMaterial({ color: new THREE.Color(0x9ea89a).convertSRGBToLinear() }));
+                             new THREE.MeshLambertMaterial({ map: floorTexture }));
   floor.rotation.x = -Math.PI / 2;
   scene.add(floor);
-  var grid = new THREE.GridHelper(400, 400, 0x4a5548, 0x6d7968);
-  grid.position.y = 0.01;
-  scene.add(grid);
+  state.floorSquare = 1;  // metres: what the caption under the view says
   var camera = new THREE.PerspectiveCamera(40, 16 / 9, 0.05, 500);
   var controls = new THREE.OrbitControls(camera, canvas);
   controls.enableDamping = false;
@@ -152,6 +170,14 @@
                                 new THREE.LineBasicMaterial({ color: 0x1f3a93 }));
       scene.add(line);
       shown.push(line);
+      // The start: a red ring (0.35 to 0.5 m) on the floor around the root's first position.
+      var mark = new THREE.Mesh(new THREE.RingBufferGeometry(0.35, 0.5, 48),
+                                new THREE.MeshBasicMaterial({ color: 0xd0312d }));
+      mark.rotation.x = -Math.PI / 2;
+      mark.position.set(track.values[0], trailY - 0.002, track.values[2]);
+      scene.add(mark);
+      shown.push(mark);
+      state.start = [track.values[0], track.values[2]];
     }
     mixer.setTime(0);
     gltf.scene.updateMatrixWorld(true);

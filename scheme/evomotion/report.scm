@@ -231,7 +231,8 @@ history), read up to its first controller."
    "<input id=\"scrub\" type=\"range\" min=\"0\" max=\"1\" step=\"0.01\" value=\"0\" disabled aria-label=\"time\">"
    "<span id=\"clock\">0.00 s</span>"
    "<label>speed <select id=\"speed\"><option value=\"0.25\">0.25x</option><option value=\"0.5\">0.5x</option>"
-   "<option value=\"1\" selected>1x</option><option value=\"2\">2x</option></select></label></div>"))
+   "<option value=\"1\" selected>1x</option><option value=\"2\">2x</option></select></label></div>"
+   "<p class=\"note\" id=\"floor-note\">The floor's squares are 1 m; the red ring marks where the root started.</p>"))
 
 (define (column history key)
   "The values of KEY over HISTORY, as reals (+nan.0 where absent or not finite)."

@@ -9,10 +9,13 @@
 //   - while playing, two screenshots a second apart differ (the figure moves);
 //   - after Pause, two screenshots half a second apart are identical, and scrubbing to the
 //     middle shows that time;
+//   - scrubbed back to 0 s, the floor covers at least 20% of the canvas and shows its 1 m
+//     squares (edges between floor-coloured neighbours), and the red start ring is in view;
 //   - for an archive report (window.evomotionArchive, docs/archive.md): a click on the heat
 //     map's cell of the second fittest elite loads that cell's motion (a second load, ready
 //     again, the caption naming it) and the canvas still shows the figure.
-// Saves SHOT-PREFIX-1.png and SHOT-PREFIX-2.png (the two playing screenshots of the canvas)
+// Saves SHOT-PREFIX-1.png and SHOT-PREFIX-2.png (the two playing screenshots of the canvas) and
+// SHOT-PREFIX-start.png (at 0 s)
 // for a person to look at. Prints one line per check; exits 1 on the first failure.
 'use strict';
 const fs = require('fs');
@@ -56,6 +59,41 @@ async function stats(page, png, background) {
       colours.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
     }
     return { pixels: d.length / 4, off, colours: colours.size, blue, yellow };
+  }, [png.toString('base64'), background]);
+}
+
+// The floor in a PNG: among horizontally adjacent pixel pairs that are both floor-coloured
+// (grey-green: channels within 45 of each other, not the background), the share whose
+// brightness differs by more than 12 (the edges between its 1 m squares; a plain lit plane
+// changes by 1 or 2 from one pixel to the next); and the start marker's red pixels.
+async function floorStats(page, png, background) {
+  return page.evaluate(async ([b64, bg]) => {
+    const img = new Image();
+    img.src = 'data:image/png;base64,' + b64;
+    await img.decode();
+    const c = document.createElement('canvas');
+    c.width = img.width;
+    c.height = img.height;
+    const g = c.getContext('2d');
+    g.drawImage(img, 0, 0);
+    const d = g.getImageData(0, 0, c.width, c.height).data;
+    const floorish = (i) => Math.abs(d[i] - d[i + 1]) < 45 && Math.abs(d[i + 1] - d[i + 2]) < 45 &&
+      Math.abs(d[i] - d[i + 2]) < 45 &&
+      Math.abs(d[i] - bg[0]) + Math.abs(d[i + 1] - bg[1]) + Math.abs(d[i + 2] - bg[2]) > 24;
+    let pairs = 0, edges = 0, red = 0, floor = 0;
+    for (let y = 0; y < c.height; ++y)
+      for (let x = 0; x < c.width; ++x) {
+        const i = 4 * (y * c.width + x);
+        if (d[i] > d[i + 1] + 70 && d[i] > d[i + 2] + 70) red++;
+        if (!floorish(i)) continue;
+        floor++;
+        if (x + 1 < c.width && floorish(i + 4)) {
+          pairs++;
+          const l = (k) => d[k] + d[k + 1] + d[k + 2];
+          if (Math.abs(l(i) - l(i + 4)) > 36) edges++;
+        }
+      }
+    return { pixels: d.length / 4, floor, pairs, edges, red };
   }, [png.toString('base64'), background]);
 }
 
@@ -140,6 +178,21 @@ async function differing(page, a, b) {
     const clock = await page.textContent('#clock');
     console.log(`${at()} scrubbed to ${t.toFixed(3)} s: clock "${clock}"`);
     if (Math.abs(t - mid) > state.duration / Math.max(state.frames - 1, 1) + 1e-6) fail('scrubbing did not move the time');
+    // The floor and the start: scrubbed back to 0 s, the figure stands over the red start ring
+    // on a floor of visible 1 m squares, and the page says what they are.
+    await page.locator('#scrub').fill('0');
+    await page.waitForTimeout(300);
+    const start = await canvas.screenshot();
+    fs.writeFileSync(prefix + '-start.png', start);
+    const f = await floorStats(page, start, background);
+    console.log(`${at()} at 0 s: floor ${(100 * f.floor / f.pixels).toFixed(1)}% of the canvas, ` +
+                `${(100 * f.edges / Math.max(f.pairs, 1)).toFixed(2)}% of its neighbouring pixels across a square's edge, ` +
+                `${f.red} red pixels (the start)`);
+    if (f.floor < 0.2 * f.pixels) fail('the floor covers less than 20% of the canvas');
+    if (f.edges < 0.01 * f.pairs) fail('the floor shows no squares');
+    if (f.red < 0.0005 * f.pixels) fail('the start is not marked');
+    const note = await page.textContent('#floor-note');
+    if (!/1 m/.test(note) || !/start/.test(note)) fail('the page does not say what the floor squares and the red ring are');
     if (await page.evaluate(() => !!window.evomotionArchive)) {
       const cell = await page.evaluate(() => {
         const rows = document.querySelectorAll('tr.playable');
