@@ -96,6 +96,7 @@ set(EVO_SCHEME_SOURCES
   evomotion/statistics.scm
   evomotion/scoring.scm
   evomotion/plots.scm
+  evomotion/compare.scm
   evomotion/progress.scm
   evomotion/provenance.scm
   evomotion/result.scm

@@ -35,6 +35,7 @@
    (evomotion codegen)
    (evomotion ablation)
    (evomotion report)
+   (evomotion compare)
    (evomotion live)
    (evomotion lineage)
    (evomotion descriptors)

@@ -10,6 +10,9 @@
 ;;;   evomotion --config FILE.xml --out DIR [--resume | --overwrite] [--pop N] [--generations N]
 ;;;             [--threads N] [--seed N] [--view] [--xml-backups]     the thesis experiment (4.0.9)
 ;;;   evomotion --report DIR       write DIR/report.html for the finished run in DIR
+;;;   evomotion --resume DIR [--out OUT] [--generations N] [--threads N] [--load FILE.scm]...
+;;;                                continue the run checkpointed in DIR (or DIR/checkpoints)
+;;;   evomotion --compare DIR... [--every N]   a table of finished runs over seeds
 ;;;   evomotion --help | --version
 ;;; An uncaught error in a script, -c or piped input prints its message on stderr and exits
 ;;; with status 1; Ctrl-C during evolve ends the program after the checkpoint with status 130.
@@ -49,6 +52,19 @@ Evolve motion controllers by genetic programming, scripted from Guile.
                        population as appendix B XML beside its checkpoint
   --report DIR         write DIR/report.html, the run report, for the finished run
                        whose #:out directory is DIR (stats.tsv, best.gp, run.scm)
+  --resume DIR [--out OUT] [--generations N] [--threads N] [--load FILE.scm]...
+                       continue any run from its newest usable checkpoint, exactly as
+                       if it had not stopped: DIR is the checkpoint directory or a run
+                       directory holding checkpoints/ (the examples' layout, whose
+                       results are then written to DIR unless --out says where);
+                       --generations extends the run to N generations, --threads sets
+                       the simulation threads (0: one per core); --load loads a script
+                       first that registers the run's task (register-task!) when it is
+                       not a built-in one
+  --compare DIR... [--every N]
+                       print a table of finished runs (their #:out directories): each
+                       run's seed and best, then median, quartiles, min, max, mean and
+                       sd over the runs, and the best's median every N generations
   -h, --help           show this help and exit
   -v, --version        show the version and exit
 
@@ -60,6 +76,8 @@ Examples:
   evomotion " %evomotion-examples-dir "/walk.scm
   evomotion --view run/best.gp
   evomotion --plot run-a run-b --out runs.svg
+  evomotion --resume out/walk --generations 30
+  evomotion --compare out/seed-1 out/seed-2 out/seed-3
   evomotion --config " %evomotion-examples-dir "/thesis-config.xml --out run --pop 60 --generations 10
 
 Tutorial: " (doc-path "tutorial.md") "
@@ -344,6 +362,85 @@ string (the error message) when it is not such an integer."
                            #:file (assoc-ref (cdr parsed) "--out"))))
                 (format #t "wrote ~a~%" file))))))))
 
+(define (run-compare args)
+  "--compare DIR... [--every N]: print the table of compare-runs."
+  (let ((parsed (parse-options args '() '("--every")))
+        (usage-line "usage: --compare DIR... [--every N]"))
+    (cond ((string? parsed) (fail-usage "~a; ~a" parsed usage-line))
+          ((null? (car parsed)) (fail-usage usage-line))
+          ((string? (count-option (cdr parsed) "--every" 1)) (fail-usage "~a" (count-option (cdr parsed) "--every" 1)))
+          (else
+           (run-reporting-errors
+            (lambda ()
+              ((evomotion-ref '(evomotion) 'compare-runs) (car parsed)
+               #:every (count-option (cdr parsed) "--every" 1))))))))
+
+(define (checkpoint-directory? dir)
+  "Whether DIR holds checkpoint files (checkpoint-NNNNNN.scm)."
+  (and (file-exists? dir) (eq? 'directory (stat:type (stat dir)))
+       (let ((d (opendir dir)))
+         (let loop ()
+           (let ((e (readdir d)))
+             (cond ((eof-object? e) (closedir d) #f)
+                   ((and (string-prefix? "checkpoint-" e) (string-suffix? ".scm" e)) (closedir d) #t)
+                   (else (loop))))))))
+
+(define (run-resume args)
+  "--resume DIR [--out OUT] [--generations N] [--threads N] [--load FILE.scm]...: resume the run
+checkpointed in DIR or DIR/checkpoints."
+  (let* ((usage-line "usage: --resume DIR [--out OUT] [--generations N] [--threads N] [--load FILE.scm]...")
+         ;; --load may repeat: take its values out before the other options are parsed.
+         (loads (let loop ((a args) (acc '()))
+                  (cond ((null? a) (reverse acc))
+                        ((string=? (car a) "--load")
+                         (if (null? (cdr a)) 'missing (loop (cddr a) (cons (cadr a) acc))))
+                        (else (loop (cdr a) acc)))))
+         (rest (let loop ((a args) (acc '()))
+                 (cond ((null? a) (reverse acc))
+                       ((and (string=? (car a) "--load") (pair? (cdr a))) (loop (cddr a) acc))
+                       (else (loop (cdr a) (cons (car a) acc))))))
+         (parsed (parse-options rest '() '("--out" "--generations" "--threads"))))
+    (cond ((eq? loads 'missing) (fail-usage "--load needs a file; ~a" usage-line))
+          ((string? parsed) (fail-usage "~a; ~a" parsed usage-line))
+          ((not (= (length (car parsed)) 1)) (fail-usage usage-line))
+          ((string? (count-option (cdr parsed) "--generations" 1))
+           (fail-usage "~a" (count-option (cdr parsed) "--generations" 1)))
+          ((string? (count-option (cdr parsed) "--threads" 0))
+           (fail-usage "~a" (count-option (cdr parsed) "--threads" 0)))
+          ((find (lambda (f) (not (and (file-exists? f) (eq? 'regular (stat:type (stat f)))))) loads)
+           => (lambda (f) (fail-usage "--load ~a: no such file" f)))
+          (else
+           (let* ((given (caar parsed))
+                  (nested (string-append given "/checkpoints"))
+                  (dir (cond ((checkpoint-directory? given) given)
+                             ((checkpoint-directory? nested) nested)
+                             (else #f)))
+                  (out (or (assoc-ref (cdr parsed) "--out") (and dir (string=? dir nested) given))))
+             (if (not dir)
+                 (fail-usage "~a holds no checkpoint files (checkpoint-NNNNNN.scm), nor does ~a: nothing to resume"
+                             given nested)
+                 (run-reporting-errors
+                  (lambda ()
+                    (save-module-excursion
+                     (lambda ()
+                       (set-current-module (user-module))
+                       (for-each primitive-load loads)))
+                    (format #t "resuming the run checkpointed in ~a~a~%" dir
+                            (if out (format #f "; its results go to ~a" out) " (no --out: results are not written)"))
+                    (force-output)
+                    (let* ((result ((evomotion-ref '(evomotion) 'resume) dir
+                                    #:out out
+                                    #:generations (count-option (cdr parsed) "--generations" 1)
+                                    #:threads (or (count-option (cdr parsed) "--threads" 0) 0)))
+                           ;; The result's fields (its accessors are macros: evaluated in (evomotion)).
+                           (fields ((eval '(lambda (r) (list (result-interrupted? r) (result-generation r)
+                                                             (result-best-fitness r)))
+                                          (user-module))
+                                    result)))
+                      (format #t "~a at generation ~a, best fitness ~a~a~%"
+                              (if (car fields) "interrupted" "resumed") (cadr fields) (caddr fields)
+                              (if out (format #f "; wrote ~a/best.gp and ~a/report.html" out out) "")))))))))))
+
 (define (main command-line)
   "Run the mode COMMAND-LINE (the program name, then the arguments) asks for; return the exit
 status."
@@ -362,6 +459,8 @@ status."
      ((string=? (car args) "--config") (run-config args))
      ((string=? (car args) "--view") (run-view (cdr args)))
      ((string=? (car args) "--plot") (run-plot (cdr args)))
+     ((string=? (car args) "--resume") (run-resume (cdr args)))
+     ((string=? (car args) "--compare") (run-compare (cdr args)))
      ((string=? (car args) "--report")
       (if (= (length args) 2)
           (run-reporting-errors
