@@ -116,17 +116,6 @@ SCM prim_series_svg(SCM xs, SCM series, SCM title, SCM x_label, SCM y_label, SCM
   });
 }
 
-/// (%root-body-length DEF): the largest extent of the root body's box (m): the "body length"
-/// of docs/experiments.md.
-SCM prim_root_body_length(SCM def) {
-  require(is_task_def(def), def, 1, "root-body-length", "task definition");
-  return guarded("root-body-length", [&] {
-    const sim::CreatureDef& c = task_def_of(def).def.creature;
-    const sim::Vec3 s = c.bodies.at(static_cast<size_t>(c.root)).size;
-    return scm_from_double(std::max({s.x, s.y, s.z}));
-  });
-}
-
 /// (%three-js-dir): where three.js is read from: $EVOMOTION_THREE_DIR, else the directory
 /// found when evomotion was built (Debian's libjs-three: /usr/share/javascript/three).
 SCM prim_three_js_dir() {
@@ -142,7 +131,6 @@ void init_gltf_glue() {
   define_primitive("%gltf-base64", prim_gltf_base64);
   define_primitive("%base64-file", prim_base64_file);
   define_primitive("%series-svg", prim_series_svg);
-  define_primitive("%root-body-length", prim_root_body_length);
   define_primitive("%three-js-dir", prim_three_js_dir);
 }
 

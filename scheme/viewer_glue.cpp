@@ -36,15 +36,17 @@ namespace {
 /// True for a (NAME . REAL) pair.
 bool is_term(SCM x) { return scm_is_pair(x) && is_name(SCM_CAR(x)) && is_real(SCM_CDR(x)); }
 
-/// True for a caption list (TASK GENERATION FITNESS TERMS LABEL): TASK and LABEL strings,
-/// GENERATION an integer or #f, FITNESS a real or #f, TERMS a list of (NAME . REAL).
+/// True for a caption list (TASK GENERATION FITNESS TERMS LABEL NOTE): TASK, LABEL and NOTE
+/// strings, GENERATION an integer or #f, FITNESS a real or #f, TERMS a list of (NAME . REAL);
+/// NOTE is shown after the fitness ("" hides it).
 bool is_caption(SCM x) {
-  if (scm_ilength(x) != 5) return false;
+  if (scm_ilength(x) != 6) return false;
   SCM task = scm_list_ref(x, scm_from_int(0)), gen = scm_list_ref(x, scm_from_int(1));
   SCM fit = scm_list_ref(x, scm_from_int(2)), terms = scm_list_ref(x, scm_from_int(3));
-  SCM label = scm_list_ref(x, scm_from_int(4));
+  SCM label = scm_list_ref(x, scm_from_int(4)), note = scm_list_ref(x, scm_from_int(5));
   return scm_is_string(task) && (scm_is_false(gen) || is_int_in(gen, -1, 1 << 30)) &&
-         (scm_is_false(fit) || is_real(fit)) && is_list_of(terms, is_term) && scm_is_string(label);
+         (scm_is_false(fit) || is_real(fit)) && is_list_of(terms, is_term) && scm_is_string(label) &&
+         scm_is_string(note);
 }
 
 /// True for a <controller>, as a plain function for is_list_of.
@@ -76,6 +78,7 @@ viewer::Caption caption_of(SCM x) {
   for (SCM t = scm_list_ref(x, scm_from_int(3)); scm_is_pair(t); t = SCM_CDR(t))
     c.terms.emplace_back(to_string(SCM_CAR(SCM_CAR(t))), to_double(SCM_CDR(SCM_CAR(t))));
   c.label = to_string(scm_list_ref(x, scm_from_int(4)));
+  c.fitness_note = to_string(scm_list_ref(x, scm_from_int(5)));
   return c;
 }
 #else

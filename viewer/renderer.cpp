@@ -250,6 +250,7 @@ std::vector<std::string> overlay_lines(const Caption& c, const Recording& rec, i
   if (!head.empty()) lines.push_back(head);
   if (c.has_fitness) {
     std::string f = "fitness " + fixed(c.fitness, 4);
+    if (!c.fitness_note.empty()) f += " (" + c.fitness_note + ")";
     if (!c.terms.empty()) {
       f += "   style points:";
       for (const auto& [name, value] : c.terms) f += " " + name + " " + fixed(value, 3);

@@ -127,6 +127,8 @@ struct Caption {
   bool has_fitness = false;                           ///< whether `fitness` is shown
   double fitness = 0.0;                               ///< the fitness
   std::vector<std::pair<std::string, double>> terms;  ///< style-point terms (name, raw penalty)
+  std::string fitness_note;                           ///< shown after the fitness in brackets ("" hides it),
+                                                      ///< e.g. "phase 0.707": the phase it was scored at
   std::string label;                                  ///< free text, e.g. "best 2 of 5"
 };
 

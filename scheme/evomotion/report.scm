@@ -275,9 +275,10 @@ HISTORY (the default) it is a replay report of BEST alone: no curves, no run sta
           (let* ((a (run-start-position run)) (b (run-final-position run))
                  (dx (- (vector-ref b 0) (vector-ref a 0))) (dz (- (vector-ref b 2) (vector-ref a 2)))
                  (d (sqrt (+ (* dx dx) (* dz dz))))
-                 (len (%root-body-length (task-def task))))
-            `(("distance along +z" . ,(format #f "~,3f m = ~,2f body lengths (~,3f m: the root box's largest extent)"
-                                               dz (/ dz len) len))
+                 ;; The body length of stats.tsv and the progress line: the standing height.
+                 (len (run-body-height run)))
+            `(("distance along +z" . ,(format #f "~,3f m = ~,2f body lengths (~,3f m: the figure's standing height, as in stats.tsv)"
+                                               dz (if (zero? len) 0.0 (/ dz len)) len))
               ("horizontal distance" . ,(format #f "~,3f m from start to end, in any direction" d))
               ("run" . ,(html (format #f "~a steps, ended: ~a~a" (run-steps run) (run-exit-reason run)
                                       (if (run-failed? run) " (failed)" ""))))))))

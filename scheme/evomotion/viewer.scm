@@ -54,21 +54,29 @@
   (cond ((not x) "") ((symbol? x) (symbol->string x)) ((string? x) x)
         (else (call-with-output-string (lambda (p) (display x p))))))
 
-(define* (caption controller task #:key generation fitness terms (label "") (phase 1.0))
-  "The caption list (TASK GENERATION FITNESS TERMS LABEL) the primitives take. Without
+(define* (caption controller task #:key generation fitness terms (label "") (phase #f))
+  "The caption list (TASK GENERATION FITNESS TERMS LABEL NOTE) the primitives take. Without
 #:fitness, the fitness and style-point terms are computed by running CONTROLLER on TASK and
-scoring the run with the task's fitness at PHASE (1.0: style points in full)."
-  (let-values (((f t) (if fitness
-                          (values fitness (or terms '()))
-                          (score-named "view" "the controller shown (for its caption)"
-                                       (task-fitness task) (task-style-points task) (simulate controller task)
-                                       phase))))
-    (let ((g (or generation (meta-ref controller 'generation))))
-      (list (name->string (task-name task))
-            (and (exact-integer? g) (>= g 0) g)
-            (and (real? f) f)
-            (filter (lambda (p) (and (pair? p) (real? (cdr p)))) t)
-            (name->string label)))))
+scoring the run with the task's fitness at PHASE: by default the phase the controller's
+metadata records (evolve writes the phase its generation was scored at, so the overlay shows
+the fitness the log, the report and best.gp show), else 1.0 (style points in full); NOTE then
+says which phase (\"phase 0.707\"), and the overlay shows it beside the fitness."
+  (let* ((recorded (meta-ref controller 'phase))
+         (phase (cond (phase phase)
+                      ((and (real? recorded) (<= 0 recorded 1)) recorded)
+                      (else 1.0))))
+    (let-values (((f t) (if fitness
+                            (values fitness (or terms '()))
+                            (score-named "view" "the controller shown (for its caption)"
+                                         (task-fitness task) (task-style-points task) (simulate controller task)
+                                         phase))))
+      (let ((g (or generation (meta-ref controller 'generation))))
+        (list (name->string (task-name task))
+              (and (exact-integer? g) (>= g 0) g)
+              (and (real? f) f)
+              (filter (lambda (p) (and (pair? p) (real? (cdr p)))) t)
+              (name->string label)
+              (if fitness "" (format #f "phase ~,3f" phase)))))))
 
 (define (check-task task subr)
   "Raise a usage error unless TASK is a simulation task."

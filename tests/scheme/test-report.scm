@@ -83,6 +83,19 @@
          (z (- (vector-ref (run-final-position r) 2) (vector-ref (run-start-position r) 2))))
     (test-assert "the distance in metres and body lengths (2 m)"
       (string-contains report (format #f "~,3f m = ~,2f body lengths" z (/ z 2)))))
+  ;; A humanoid's body length is its standing height, as stats.tsv and the progress line have
+  ;; it (not its root box).
+  (let* ((h (task-with humanoid-walk-task #:max-steps 40))
+         (dir (temp-file "humanoid-report"))
+         (res (quietly (lambda () (evolve h #:pop 2 #:generations 1 #:seed 1 #:threads 1 #:progress #f #:out dir))))
+         (text (slurp (string-append dir "/report.html")))
+         (height (run-body-height (result-best-run res)))
+         (entry (car (read-stats (string-append dir "/stats.tsv")))))
+    (test-assert "the DeepMimic humanoid's standing height is over 1 m" (> height 1.0))
+    (test-assert "the report divides by the standing height, as stats.tsv does"
+      (string-contains text (format #f "(~,3f m: the figure's standing height" height)))
+    (test-equal "stats.tsv's body-lengths is that distance over the same height"
+                (/ (assq-ref entry 'distance) height) (assq-ref entry 'body-lengths)))
   (test-assert "wall time and threads" (and (string-contains report "wall time") (string-contains report "<th>threads</th><td>1</td>")))
   (test-assert "the fitness, style-point, size and diversity plots"
     (every (lambda (s) (string-contains report s)) '(">fitness<" "style points" "genome size" "diversity")))

@@ -45,6 +45,25 @@
     (test-raises "a non-finite x" 'evomotion-usage-error
                  (plot-series file '(0 1 +inf.0) '(("a" 1 2 3))))))
 
+(test-group "the overlay's caption"
+  ;; An evolved best records the phase its generation was scored at: the overlay scores it
+  ;; there, so it shows the fitness the log, the report and best.gp show, and says the phase.
+  (let* ((task (task-with walk-task #:max-steps 150))
+         (r (let ((v #f)) (with-output-to-string
+                            (lambda () (set! v (evolve task #:pop 6 #:generations 3 #:seed 3 #:threads 1 #:progress #f))))
+              v))
+         (best (result-best r))
+         (phase (assq-ref (controller-meta best) 'phase))
+         (caption (@@ (evomotion viewer) caption))
+         (c (caption best task)))
+    (test-assert "the best of generation 2 records a phase below 1" (and (real? phase) (< 0 phase 1)))
+    (test-equal "the caption's fitness is the run's best fitness" (result-best-fitness r) (list-ref c 2))
+    (test-equal "and its note names that phase" (format #f "phase ~,3f" phase) (list-ref c 5))
+    (test-equal "a controller without a phase is scored at phase 1, and says so" "phase 1.000"
+                (list-ref (caption (random-controller task #:seed 4) task) 5))
+    (test-equal "#:phase gives another" "phase 0.250" (list-ref (caption best task #:phase 0.25) 5))
+    (test-equal "a given #:fitness has no note" "" (list-ref (caption best task #:fitness 1.5) 5))))
+
 (test-group "no display"
   (let ((display (getenv "DISPLAY"))
         (task (task-with walk-task #:max-steps 20)))
