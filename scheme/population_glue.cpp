@@ -16,6 +16,9 @@
 #include <limits>
 #include <unordered_set>
 
+#include <sys/ioctl.h>
+#include <unistd.h>
+
 namespace evo::guile {
 namespace {
 
@@ -181,6 +184,16 @@ SCM prim_controller_size(SCM c) {
   return scm_from_size_t(n);
 }
 
+/// (%terminal-columns FD): the width in columns of the terminal on file descriptor FD, or #f
+/// when FD is not a terminal or the terminal does not say (TIOCGWINSZ).
+SCM prim_terminal_columns(SCM fd) {
+  require(is_int_in(fd, 0, 1 << 20), fd, 1, "terminal-columns", "file descriptor");
+  struct winsize w {};
+  const int n = scm_to_int(fd);
+  if (!isatty(n) || ioctl(n, TIOCGWINSZ, &w) != 0 || w.ws_col == 0) return SCM_BOOL_F;
+  return scm_from_int(w.ws_col);
+}
+
 /// (%write-file-atomic PATH TEXT)
 SCM prim_write_file_atomic(SCM path, SCM text) {
   require(scm_is_string(path), path, 1, "write-file-atomic", "string");
@@ -295,6 +308,7 @@ void init_population_glue() {
   define_primitive("%string->controller", prim_string_controller);
   define_primitive("%controller-size", prim_controller_size);
   define_primitive("%write-file-atomic", prim_write_file_atomic);
+  define_primitive("%terminal-columns", prim_terminal_columns);
   define_primitive("%text-checksum", prim_text_checksum);
   define_primitive("%operator-set-with-constant-share", prim_with_share);
   define_primitive("%operator-set-with-terminals", prim_with_terminals);

@@ -161,6 +161,19 @@ SCM prim_snapshot(SCM c, SCM def, SCM file, SCM width, SCM height, SCM step, SCM
   });
 }
 
+/// (%require-display): raises the viewer's no-display error (naming record) unless the
+/// environment names a display, so record can refuse before it says it is encoding.
+SCM prim_require_display() {
+  return guarded("record", [&]() -> SCM {
+#ifdef EVO_WITH_VIEWER
+    viewer::require_display();
+#else
+    no_viewer();
+#endif
+    return SCM_UNSPECIFIED;
+  });
+}
+
 /// (%record C DEF FILE WIDTH HEIGHT FPS CAPTION PROGRESS): write a clip through ffmpeg; returns
 /// the run. PROGRESS is #f or a procedure (DONE TOTAL) of frames, called on this thread.
 SCM prim_record(SCM c, SCM def, SCM file, SCM width, SCM height, SCM fps, SCM caption, SCM progress) {
@@ -285,6 +298,7 @@ void init_viewer_glue() {
   define_primitive("%view-status", prim_view_status);
   define_primitive("%snapshot", prim_snapshot);
   define_primitive("%record", prim_record);
+  define_primitive("%require-display", prim_require_display);
   define_primitive("%plot-history", prim_plot_history);
   define_primitive("%plot-series", prim_plot_series);
   define_primitive("%sparkline", prim_sparkline);

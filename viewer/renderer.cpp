@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <cstring>
 
 #include "stb_easy_font.h"
 
@@ -202,6 +203,8 @@ void overlay(const std::vector<std::string>& lines, int width, int height, float
 std::string fixed(double v, int digits) {
   char buf[64];
   std::snprintf(buf, sizeof buf, "%.*f", digits, v);
+  // -0.0, or a negative that rounds to zero, shows as 0.000 (no "-0.000").
+  if (buf[0] == '-' && std::strspn(buf + 1, "0.") == std::strlen(buf + 1)) return std::string(buf + 1);
   return buf;
 }
 

@@ -4,6 +4,8 @@
 ;;; (evomotion viewer) installs: the loop calls it, it knows nothing of GL.
 (define-module (evomotion progress)
   #:use-module (evomotion plots)
+  #:use-module (evomotion primitives)
+  #:use-module (srfi srfi-1)
   #:use-module (ice-9 format)
   #:export (progress-bar
             eta
@@ -71,20 +73,49 @@ did not (so the style points' phase, which grew, lowered it), else \"\"."
         (format #f "  (fell: style points phase in, phase ~,2f)" (assq-ref entry 'phase))
         "")))
 
-(define (progress-line entry history seconds port generations eta)
+(define (terminal-columns port)
+  "The width of the terminal PORT writes to, or #f when it is not a terminal (a log file or
+a pipe keeps whole lines)."
+  (false-if-exception
+   (and (isatty? port) (%terminal-columns (fileno port)))))
+
+(define (fit-segments segments width)
+  "The text of SEGMENTS, a list of (PRIORITY . TEXT) in display order, joined; when WIDTH is a
+number, the segments of lowest priority (the largest PRIORITY first, the later one among
+equals) are left out until the line is at most WIDTH - 1 columns (a line that fills the
+terminal's last column wraps on some terminals). Priority 0 is never left out."
+  (define (joined segs) (string-concatenate (map cdr segs)))
+  (let loop ((segs segments))
+    (if (or (not width) (<= (string-length (joined segs)) (- width 1)))
+        (joined segs)
+        (let* ((worst (fold (lambda (s best) (if (and (> (car s) 0) (or (not best) (>= (car s) (car best)))) s best))
+                            #f segs)))
+          (if worst (loop (delete worst segs eq?)) (joined segs))))))
+
+(define* (progress-line entry history seconds port generations eta #:key (width (terminal-columns port)))
   "Print the progress line of one generation of GENERATIONS: the best's phased fitness, its
 distance (m and body lengths) and steps, the mean, size and distinct count, the time and the
 estimated time left (ETA seconds, or #f), a note when the style points lowered the best, and
-a sparkline of the best fitness."
-  (format port "gen ~3d/~a  best ~9,4f~a  mean ~9,4f  size ~6,1f  distinct ~4d~a  ~,2fs~a~a  ~a~%"
-          (assq-ref entry 'generation) generations (assq-ref entry 'best)
-          (if (assq-ref entry 'distance)
-              (format #f "  ~,2f m (~,1f body lengths) ~a steps" (assq-ref entry 'distance)
-                      (assq-ref entry 'body-lengths) (assq-ref entry 'steps))
-              "")
-          (assq-ref entry 'mean)
-          (assq-ref entry 'mean-size) (assq-ref entry 'distinct)
-          (if (zero? (assq-ref entry 'invalid)) "" (format #f "  invalid ~a" (assq-ref entry 'invalid)))
-          seconds (if eta (format #f "  ~a left" (duration eta)) "")
-          (style-points-note entry history) (best-sparkline history port))
+a sparkline of the best fitness. On a terminal the line fits its width (#:width; #f: no
+limit): the sparkline goes first, then the distinct count, the size, the mean, the note, the
+body lengths and steps, the time; the generation and the best stay."
+  (define (seg p fmt . args) (cons p (apply format #f fmt args)))
+  (let* ((distance (assq-ref entry 'distance))
+         (segments
+          (list (seg 0 "gen ~3d/~a" (assq-ref entry 'generation) generations)
+                (seg 0 "  best ~9,4f" (assq-ref entry 'best))
+                (if distance (seg 2 "  ~,2f m" distance) (cons 9 ""))
+                (if distance
+                    (seg 5 " (~,1f body lengths) ~a steps" (assq-ref entry 'body-lengths) (assq-ref entry 'steps))
+                    (cons 9 ""))
+                (seg 6 "  mean ~9,4f" (assq-ref entry 'mean))
+                (seg 7 "  size ~6,1f" (assq-ref entry 'mean-size))
+                (seg 8 "  distinct ~4d" (assq-ref entry 'distinct))
+                (if (zero? (assq-ref entry 'invalid)) (cons 9 "") (seg 3 "  invalid ~a" (assq-ref entry 'invalid)))
+                (seg 4 "  ~,2fs" seconds)
+                (if eta (seg 3 "  ~a left" (duration eta)) (cons 9 ""))
+                (let ((note (style-points-note entry history))) (cons (if (string-null? note) 9 5) note))
+                (seg 10 "  ~a" (best-sparkline history port)))))
+    (display (fit-segments segments width) port)
+    (newline port))
   (force-output port))

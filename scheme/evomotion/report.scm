@@ -168,8 +168,10 @@ history), read up to its first controller."
 (define (number-text v)
   "A short text for a setting or statistic value."
   (cond ((and (real? v) (inexact? v) (or (nan? v) (inf? v))) (if (nan? v) "nan" (if (> v 0) "+inf" "-inf")))
-        ((and (real? v) (inexact? v)) (let ((s (format #f "~,4f" v)))
-                                        (string-trim-right (string-trim-right s #\0) #\.)))
+        ((and (real? v) (inexact? v)) (let* ((s (format #f "~,4f" v))
+                                             (s (string-trim-right (string-trim-right s #\0) #\.)))
+                                        ;; -0.0, or a negative that rounds to it: no "-0".
+                                        (if (string=? s "-0") "0" s)))
         ((string? v) v)
         (else (call-with-output-string (lambda (p) (write v p))))))
 
@@ -286,8 +288,9 @@ HISTORY (the default) it is a replay report of BEST alone: no curves, no run sta
       (string-concatenate
        (map (lambda (dof)
               (let* ((g (controller-genome best dof)) (s (genome-simplify g)))
-                (format #f "<div class=\"dof\">~a <span class=\"note\">(~a nodes, simplified from ~a)</span></div><pre>~a</pre>"
-                        (html dof) (genome-size s) (genome-size g) (html (genome->string s)))))
+                (format #f "<div class=\"dof\">~a <span class=\"note\">(~a node~a, simplified from ~a)</span></div><pre>~a</pre>"
+                        (html dof) (genome-size s) (if (= 1 (genome-size s)) "" "s") (genome-size g)
+                        (html (genome->string s)))))
             (controller-dofs best))))
     (define (plots)
       (string-append

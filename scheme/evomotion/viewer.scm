@@ -182,7 +182,7 @@ the picture has no text. Returns the run record. Works without a screen under xv
   (%snapshot controller (task-def task) file width height step
              (if overlay
                  (caption controller task #:generation generation #:fitness fitness #:terms terms #:label label)
-                 (list "" #f #f '() ""))))
+                 (list "" #f #f '() "" ""))))
 
 (define*/checked (record controller task file #:key (width 1280) (height 720) (fps 30) generation fitness terms
                  (label "") (overlay #t) (progress #t))
@@ -203,6 +203,7 @@ under xvfb-run -a."
          (report (cond ((procedure? progress) progress)
                        (talk? (frame-bar port))
                        (else #f))))
+    (%require-display)   ; no "encoding" line before the no-display error
     (when talk?
       (format port "record: replaying and encoding ~a (~ax~a, ~a fps)...~%" file width height fps)
       (force-output port))
@@ -210,7 +211,7 @@ under xvfb-run -a."
                         (if overlay
                             (caption controller task #:generation generation #:fitness fitness #:terms terms
                                      #:label label)
-                            (list "" #f #f '() ""))
+                            (list "" #f #f '() "" ""))
                         report)))
       (when talk?
         (format port "record: wrote ~a: ~,1f s of motion (~a steps) in ~,1f s~%" file

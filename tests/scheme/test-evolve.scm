@@ -560,6 +560,33 @@
                  (= n (string-length spark))))
              lines '(1 2 3)))
     (test-assert "without a display, #:view warns and the run still completes"
-      (string-contains (car q) "no viewer"))))
+      (string-contains (car q) "no viewer")))
+  ;; On a terminal the line fits its width, dropping the sparkline, counts and mean first.
+  (let* ((line (@@ (evomotion progress) progress-line))
+         (entry '((generation . 7) (best . 0.48341234) (distance . 12.25) (body-lengths . 6.1) (steps . 2500)
+                  (mean . 0.1) (mean-size . 41.5) (distinct . 480) (invalid . 0) (phase . 0.5)))
+         (history (map (lambda (g) `((generation . ,g) (best . ,(* 0.05 g)) (phase . 0.5) (distance . 1.0)))
+                       (iota 20)))
+         (history (append history (list entry)))
+         (text (lambda (width)
+                 (string-trim-right (call-with-output-string
+                                     (lambda (p) (set-port-encoding! p "UTF-8")
+                                       (line entry history 1.5 p 50 3723 #:width width)))))))
+    (test-assert "with no width the whole line: distance, steps, mean, size, distinct, time left, sparkline"
+      (let ((t (text #f)))
+        (and (> (string-length t) 120)
+             (every (lambda (s) (string-contains t s))
+                    '("gen   7/50" "best    0.4834" "12.25 m (6.1 body lengths) 2500 steps" "mean" "size"
+                      "distinct" "1.50s" "1h02m left")))))
+    (test-assert "80 columns: at most 79 characters, generation, best, distance, time left kept"
+      (let ((t (text 80)))
+        (and (<= (string-length t) 79)
+             (every (lambda (s) (string-contains t s)) '("gen   7/50" "best    0.4834" "12.25 m" "1h02m left"))
+             (not (string-contains t "distinct")))))
+    (test-assert "40 columns: the generation and the best at least"
+      (let ((t (text 40)))
+        (and (<= (string-length t) 39) (string-contains t "gen   7/50") (string-contains t "best    0.4834"))))
+    (test-equal "a log file (not a terminal) has no width" #f ((@@ (evomotion progress) terminal-columns)
+                                                                (open-output-file "/dev/null")))))
 
 (test-exit "evolve")

@@ -96,6 +96,14 @@
       (string-contains text (format #f "(~,3f m: the figure's standing height" height)))
     (test-equal "stats.tsv's body-lengths is that distance over the same height"
                 (/ (assq-ref entry 'distance) height) (assq-ref entry 'body-lengths)))
+  (for-each (lambda (dof)
+              (let* ((g (controller-genome (result-best result) dof)) (n (genome-size (genome-simplify g))))
+                (test-assert (format #f "~a: its size, ~a node~a" dof n (if (= n 1) "" "s"))
+                  (string-contains report (format #f "(~a node~a, simplified from ~a)" n (if (= n 1) "" "s")
+                                                  (genome-size g))))))
+            (controller-dofs (result-best result)))
+  (test-equal "no negative zero in the report's numbers" '("0" "0" "-0.0012" "2.5")
+              (map (@@ (evomotion report) number-text) '(-0.0 -0.00001 -0.00123 2.5)))
   (test-assert "wall time and threads" (and (string-contains report "wall time") (string-contains report "<th>threads</th><td>1</td>")))
   (test-assert "the fitness, style-point, size and diversity plots"
     (every (lambda (s) (string-contains report s)) '(">fitness<" "style points" "genome size" "diversity")))

@@ -77,6 +77,8 @@
             (and (string-contains (apply format #f message args) "DISPLAY is not set") #t))))
       (test-raises "snapshot too" 'evomotion-error (snapshot c task "never.png"))
       (test-raises "record too" 'evomotion-error (record c task "never.mp4"))
+      (test-equal "record says nothing of encoding before that error" ""
+        (with-output-to-string (lambda () (catch #t (lambda () (record c task "never.mp4")) (lambda _ #f)))))
       (test-equal "show-now returns #f instead" #f
         (let ((shown #t))
           (with-error-to-string (lambda () (set! shown (show-now c task))))

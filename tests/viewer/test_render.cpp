@@ -124,6 +124,9 @@ TEST_CASE("the overlay draws text in the top-left corner", "[viewer]") {
   CHECK(lines[1] == "fitness 1.2500   style points: height -0.500");
   CHECK(lines[2] == "step 50 / 50   t 0.45 s");
   CHECK(lines[3] == "exit completed");
+  with.caption.terms = {{"early-exit", -0.0}, {"direction", -0.0001}};
+  CHECK(overlay_lines(with.caption, rec, 50)[1] == "fitness 1.2500   style points: early-exit 0.000 direction 0.000");
+  with.caption.terms = {{"height", -0.5}};
   with.caption.fitness_note = "phase 0.707";
   CHECK(overlay_lines(with.caption, rec, 50)[1] == "fitness 1.2500 (phase 0.707)   style points: height -0.500");
 }
