@@ -27,3 +27,18 @@ if(EVO_BUILD_TESTS AND TARGET bench-sim AND TARGET bench-humanoid)
                    $<TARGET_FILE:bench-interp> $<TARGET_FILE:bench-sim> $<TARGET_FILE:bench-humanoid>
                    ${CMAKE_SOURCE_DIR}/tests/data $<$<TARGET_EXISTS:bench-mujoco>:$<TARGET_FILE:bench-mujoco>>)
 endif()
+# The instruction-count guard (issue 39): the quartic run and a thesis generation's serial work
+# may not grow more than 10% over bench/counts-baseline. Counts, not times: load does not move
+# them. Only in a Release build with compiled modules, as the baseline was taken; not in the
+# sanitizer build (valgrind under ASan would count the instrumentation).
+if(EVO_BUILD_TESTS)
+  add_test(NAME "bench: guard-compare passes within the limit and fails over it, naming the figure"
+           COMMAND bash ${CMAKE_SOURCE_DIR}/tests/bench/test_guard_compare.sh ${CMAKE_SOURCE_DIR}/bench/guard-compare)
+endif()
+if(EVO_BUILD_TESTS AND NOT EVO_SANITIZE AND TARGET evomotion AND CMAKE_BUILD_TYPE STREQUAL "Release" AND EVO_COMPILE_SCHEME)
+  add_test(NAME "bench: the quartic run and a thesis generation's serial work within 10% of bench/counts-baseline (instructions)"
+           COMMAND bash ${CMAKE_SOURCE_DIR}/bench/counts --build ${CMAKE_BINARY_DIR} --guard ${CMAKE_SOURCE_DIR}/bench/counts-baseline)
+  set_tests_properties("bench: the quartic run and a thesis generation's serial work within 10% of bench/counts-baseline (instructions)"
+                       PROPERTIES TIMEOUT 900)
+endif()
+
