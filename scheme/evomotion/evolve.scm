@@ -209,7 +209,9 @@ loop LP says; the first INITIAL individuals of generation 0 are seeds."
               (when (loop-progress? lp)
                 (progress-line entry history
                                (/ (- (get-internal-real-time) clock) 1.0 internal-time-units-per-second) out
-                               generations (eta g first generations begun)))
+                               generations (eta g first generations begun)
+                               #:summary (let ((summarise (task-summary task)))
+                                           (and summarise (summarise (vector-ref records best))))))
               (when (loop-view lp)
                 ((loop-view lp) (best-controller pop fitness entry task settings lineage) task
                  g (assq-ref entry 'best) (assq-ref entry 'terms)))

@@ -92,11 +92,13 @@ terminal's last column wraps on some terminals). Priority 0 is never left out."
                             #f segs)))
           (if worst (loop (delete worst segs eq?)) (joined segs))))))
 
-(define* (progress-line entry history seconds port generations eta #:key (width (terminal-columns port)))
+(define* (progress-line entry history seconds port generations eta #:key (width (terminal-columns port))
+                        (summary #f))
   "Print the progress line of one generation of GENERATIONS: the best's phased fitness, its
 distance (m and body lengths) and steps, the mean, size and distinct count, the time and the
 estimated time left (ETA seconds, or #f), a note when the style points lowered the best, and
-a sparkline of the best fitness. On a terminal the line fits its width (#:width; #f: no
+a sparkline of the best fitness. #:summary, a string (the task's summary of the best run:
+make-task #:summary), replaces the distance and steps. On a terminal the line fits its width (#:width; #f: no
 limit): the sparkline goes first, then the distinct count, the size, the mean, the note, the
 body lengths and steps, the time; the generation and the best stay."
   (define (seg p fmt . args) (cons p (apply format #f fmt args)))
@@ -104,8 +106,10 @@ body lengths and steps, the time; the generation and the best stay."
          (segments
           (list (seg 0 "gen ~3d/~a" (assq-ref entry 'generation) generations)
                 (seg 0 "  best ~9,4f" (assq-ref entry 'best))
-                (if distance (seg 2 "  ~,2f m" distance) (cons 9 ""))
-                (if distance
+                (cond (summary (seg 2 "  ~a" summary))
+                      (distance (seg 2 "  ~,2f m" distance))
+                      (else (cons 9 "")))
+                (if (and distance (not summary))
                     (seg 5 " (~,1f body lengths) ~a steps" (assq-ref entry 'body-lengths) (assq-ref entry 'steps))
                     (cons 9 ""))
                 (seg 6 "  mean ~9,4f" (assq-ref entry 'mean))

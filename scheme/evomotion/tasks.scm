@@ -40,6 +40,8 @@
             task-style-points
             task-phase
             task-evaluate
+            task-summary
+            stand-summary
             task-settings
             task-setting-names
             task-setting-doc
@@ -73,7 +75,7 @@
 ;;; Tasks
 
 (define-record-type <task>
-  (%make-task name kind def creature-name dofs operators fitness style-points phase evaluate)
+  (%make-task name kind def creature-name dofs operators fitness style-points phase evaluate summary)
   task?
   (name task-name)                  ; a symbol, or #f
   (kind task-kind)                  ; 'simulation or 'expression
@@ -84,7 +86,8 @@
   (fitness task-fitness)            ; (lambda (run phase) ...)
   (style-points task-style-points)  ; ((NAME . (lambda (run) ...)) ...)
   (phase task-phase)                ; (lambda (generation generations) ...)
-  (evaluate task-evaluate))         ; expression tasks: (lambda (controller) record)
+  (evaluate task-evaluate)          ; expression tasks: (lambda (controller) record)
+  (summary task-summary))           ; #f, or (lambda (run) TEXT): what the progress line shows of the best
 
 (set-record-type-printer! <task>
   (lambda (task port)
@@ -277,7 +280,7 @@ another task."
                     (constraints 'all) (constraints-fail #f) (gravity -9.81) (target #f) (trace '())
                     (friction 1.0) (friction-model 'coulomb) (motor-gain 20.0) (motor-fmax 50.0) (solver 'auto) (start-height #f)
                     (operators default-operator-names) (withheld '()) (fitness #f)
-                    (style-points unset) (phase gritz-phase) (settings '()) #:allow-other-keys #:rest rest)
+                    (style-points unset) (phase gritz-phase) (summary #f) (settings '()) #:allow-other-keys #:rest rest)
   setting-keywords
   "A simulation task: CREATURE in SCENE ('ground, 'beam or a make-scene description) for at
 most MAX-STEPS steps with
@@ -301,12 +304,17 @@ them), e.g. '(time) for the thesis's terminals, positions and angles only (4.0.4
 default thesis-base-fitness; #:style-points ((NAME . (lambda (run) PENALTY)) ...), added to
 the fitness times the phase: default-style-points when #:fitness is not given, none ('())
 with a #:fitness of your own (pass #:style-points default-style-points to keep them);
-#:phase (lambda (generation generations) ...), default gritz-phase. #:settings is a raw
+#:phase (lambda (generation generations) ...), default gritz-phase. #:summary #f (the default:
+the best's distance, in metres and body lengths, and its steps) or (lambda (run) TEXT), what
+evolve's progress line shows of each generation's best run, for a task that does not score
+distance (stand-task: stand-summary). #:settings is a raw
 settings alist applied last (keys as task-settings). Every other task setting is a keyword
 too (task-setting-names, e.g. #:beam-height 0.5 or #:episode-seconds 10), applied after
 #:constraints. With a #:name the task is also registered; the built-in names (walk-task,
 balance-task, thesis-walk-task, thesis-balance-task) are refused."
   (define extra (keyword-settings "make-task" make-task rest))
+  (unless (or (not summary) (procedure? summary))
+    (raise-usage-error "make-task" "#:summary must be #f or a procedure (lambda (run) TEXT), not ~s" summary))
   (when (and name (memq name builtin-task-names) (find-task name))
     (raise-usage-error "make-task" "~a is a built-in task and cannot be replaced; choose another #:name (or derive a task with (task-with ~a ...))"
                        name name))
@@ -331,7 +339,7 @@ balance-task, thesis-walk-task, thesis-balance-task) are refused."
          (inputs (%creature-inputs cr))
          (task (%make-task name 'simulation def (%creature-name cr) (%creature-dofs cr)
                            (task-operator-set operators inputs "make-task" withheld)
-                           fitness style-points phase #f)))
+                           fitness style-points phase #f summary)))
     (when name (register-task! task))
     task))
 
@@ -348,7 +356,7 @@ constant (0: inputs only). With a #:name the task is also registered."
   (let* ((ops (%operator-set-with-constant-share
                (operator-set operators #:constants constants #:inputs inputs) constant-share))
          (task (%make-task name 'expression #f 'expression dofs ops fitness style-points phase
-                           (lambda (controller) controller))))
+                           (lambda (controller) controller) #f)))
     (when name (register-task! task))
     task))
 
@@ -356,7 +364,7 @@ constant (0: inputs only). With a #:name the task is also registered."
 
 (define*/checked-also (task-with task #:key (name unchanged) (creature unchanged) (scene unchanged)
                     (constraints unchanged) (operators unchanged) (withheld unchanged) (fitness unchanged) (style-points unchanged)
-                    (phase unchanged) (settings '()) #:allow-other-keys #:rest rest)
+                    (phase unchanged) (summary unchanged) (settings '()) #:allow-other-keys #:rest rest)
   setting-keywords
   "A new task: TASK with the given fields changed (same keywords as make-task: every task
 setting, task-setting-names, is one), e.g. (task-with walk-task #:max-steps 500). The name is kept unless #:name is given; a derived task
@@ -364,11 +372,13 @@ is not registered (register-task! it under a new name if a checkpointed run must
   (define (pick value old) (if (eq? value unchanged) old value))
   (define extra (keyword-settings "task-with" task-with rest))
   (unless (task? task) (raise-usage-error "task-with" "the first argument must be a task, not ~s" task))
+  (unless (or (eq? summary unchanged) (not summary) (procedure? summary))
+    (raise-usage-error "task-with" "#:summary must be #f or a procedure (lambda (run) TEXT), not ~s" summary))
   (if (eq? (task-kind task) 'expression)
       (%make-task (pick name (task-name task)) 'expression #f 'expression (task-dofs task)
                   (task-operators task) (pick fitness (task-fitness task))
                   (pick style-points (task-style-points task)) (pick phase (task-phase task))
-                  (task-evaluate task))
+                  (task-evaluate task) #f)
       (let* ((def (task-def task))
              (def (if (eq? creature unchanged) def (%task-def-with def `((creature . ,creature)))))
              (def (if (eq? scene unchanged) def (%task-def-with def `((scene . ,scene)))))
@@ -386,7 +396,7 @@ is not registered (register-task! it under a new name if a checkpointed run must
                                                    (operator-set-withheld (task-operators task)))
                                            withheld))
                     (pick fitness (task-fitness task)) (pick style-points (task-style-points task))
-                    (pick phase (task-phase task)) #f))))
+                    (pick phase (task-phase task)) #f (pick summary (task-summary task))))))
 
 (define walk-task
   ;; Thesis 6.1 with evomotion's tuned defaults (docs/tuning.md): the Sims creature on the
@@ -432,6 +442,14 @@ minimum over the run of the root's up axis dotted with world Y, when positive (s
       (+ (* 4.0 (/ (exact->inexact (run-steps run)) (run-max-steps run)))
          (max 0.0 (run-min-up run)))))
 
+(define (stand-summary run)
+  "stand-task's progress text for RUN: how long the figure stayed up and its worst
+uprightness, what stand-fitness scores (\"up 2500/2500 steps, min up 0.97\"), or the exit of a
+failed run."
+  (if (run-failed? run)
+      (format #f "failed: ~a after ~a steps" (run-exit-reason run) (run-steps run))
+      (format #f "up ~a/~a steps, min up ~,2f" (run-steps run) (run-max-steps run) (run-min-up run))))
+
 (define stand-task
   ;; Stay upright for 22.5 s (2500 steps) under pushes: every 2 s a 40 N horizontal push in a
   ;; direction drawn from push-seed hits the root for 0.2 s (settings pushes and push-seed);
@@ -441,7 +459,7 @@ minimum over the run of the root's up axis dotted with world Y, when positive (s
   ;; holds by its load, docs/sim.md, "Friction"; on the 1 N force limit a humanoid slides). For a BVH figure: (task-with stand-task #:creature HUMANOID);
   ;; add #:settings '((fallen 0.4 contact)) to count a knee or hand on the ground as a fall.
   (make-task #:name 'stand-task #:constraints '(max-height horizontal fallen) #:fitness stand-fitness
-             #:style-points '()
+             #:style-points '() #:summary stand-summary
              #:settings '((balance-sensors . #t) (pushes 40.0 2.0 0.2) (push-seed . 1))))
 
 (define (creature-clip-seconds creature)

@@ -586,7 +586,30 @@
     (test-assert "40 columns: the generation and the best at least"
       (let ((t (text 40)))
         (and (<= (string-length t) 39) (string-contains t "gen   7/50") (string-contains t "best    0.4834"))))
+    (test-assert "#:summary replaces the distance and steps"
+      (let ((t (string-trim-right (call-with-output-string
+                                   (lambda (p) (line entry history 1.5 p 50 #f #:width #f #:summary "up 7/9 steps"))))))
+        (and (string-contains t "best    0.4834  up 7/9 steps  mean") (not (string-contains t "body lengths")))))
     (test-equal "a log file (not a terminal) has no width" #f ((@@ (evomotion progress) terminal-columns)
                                                                 (open-output-file "/dev/null")))))
+
+(test-group "a task's summary in the progress line"
+  (let* ((t (task-with stand-task #:max-steps 60))
+         (text (with-output-to-string (lambda () (evolve t #:pop 4 #:generations 2 #:seed 1 #:threads 1))))
+         (lines (filter (lambda (l) (string-prefix? "gen " l)) (string-split text #\newline))))
+    (test-equal "stand-task: two progress lines" 2 (length lines))
+    (test-assert "each says how long the best stayed up, what stand-fitness scores, not its distance"
+      (every (lambda (l) (and (or (string-contains l "/60 steps, min up") (string-contains l "failed: "))
+                              (not (string-contains l "body lengths"))))
+             lines))
+    (let* ((r (simulate (random-controller t #:seed 2) t)))
+      (test-equal "stand-summary: the steps up of max-steps and the worst uprightness (or the failure)"
+                  (if (run-failed? r)
+                      (format #f "failed: ~a after ~a steps" (run-exit-reason r) (run-steps r))
+                      (format #f "up ~a/60 steps, min up ~,2f" (run-steps r) (run-min-up r)))
+                  (stand-summary r))))
+  (test-raises "make-task #:summary must be a procedure" 'evomotion-usage-error (make-task #:summary 5))
+  (test-raises "task-with too" 'evomotion-usage-error (task-with walk-task #:summary "x"))
+  (test-assert "task-with keeps a task's summary" (eq? stand-summary (task-summary (task-with stand-task #:max-steps 10)))))
 
 (test-exit "evolve")
