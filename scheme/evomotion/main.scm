@@ -198,6 +198,39 @@ list is closed. Lines and columns count from 1, as Guile's messages do."
   (format #f "evomotion ~a: (evomotion) is loaded. Tutorial: ~a; ,describe PROC for help; ,q to quit."
           %evomotion-version (doc-path "tutorial.md")))
 
+(define (keyword-completions)
+  "The keywords a user types at the REPL, as strings \"#:NAME\", sorted: those of every
+procedure (evomotion) exports and the task settings (every one a keyword of make-task and
+task-with)."
+  (let* ((interface (resolve-interface '(evomotion)))
+         (procs (filter procedure?
+                        (module-map (lambda (name variable)
+                                      (and (variable-bound? variable) (variable-ref variable)))
+                                    interface)))
+         (keys (append (append-map (lambda (p) (or (false-if-exception (procedure-keywords* p)) '())) procs)
+                       (map symbol->keyword ((evomotion-ref '(evomotion) 'task-setting-names))))))
+    (sort (delete-duplicates (map (lambda (k) (string-append "#:" (symbol->string (keyword->symbol k)))) keys))
+          string<?)))
+
+(define (procedure-keywords* p)
+  "The keywords of procedure P (evomotion's procedure-keywords)."
+  ((evomotion-ref '(evomotion) 'procedure-keywords) p))
+
+(define (completion-function fallback)
+  "A readline completion function (TEXT CONTINUE?): a TEXT starting with #: completes from
+keyword-completions (computed at the first such completion), anything else as FALLBACK
+(Guile's apropos completion of bound names) does."
+  (let ((keywords #f) (pending '()) (ours? #f))
+    (lambda (text continue?)
+      (unless continue?
+        (set! ours? (string-prefix? "#:" text))
+        (when ours?
+          (unless keywords (set! keywords (keyword-completions)))
+          (set! pending (filter (lambda (k) (string-prefix? text k)) keywords))))
+      (if ours?
+          (and (pair? pending) (let ((k (car pending))) (set! pending (cdr pending)) k))
+          (fallback text continue?)))))
+
 (define (run-repl)
   "Start the REPL in (guile-user), with readline, when stdin is a terminal; otherwise evaluate
 the input like a script (no banner, no prompts; an error stops it with status 1)."
@@ -216,7 +249,14 @@ the input like a script (no banner, no prompts; an error stops it with status 1)
         ;; (Guile's own "Enter `,help' for help." follows it). Ctrl-C interrupts the expression
         ;; being evaluated; ,q or Ctrl-D quits.
         (module-set! (resolve-module '(system repl common)) '*version* (greeting))
-        (let ((status ((module-ref (resolve-interface '(ice-9 top-repl)) 'top-repl))))
+        ;; Tab completes keywords too (#:ge -> #:generations), names as Guile does.
+        (let* ((readline (false-if-exception (resolve-interface '(ice-9 readline))))
+               (top-repl (module-ref (resolve-interface '(ice-9 top-repl)) 'top-repl))
+               (status (if readline
+                           ((module-ref readline 'with-readline-completion-function)
+                            (completion-function (module-ref readline 'apropos-completion-function))
+                            top-repl)
+                           (top-repl))))
           (if (integer? status) status 0)))))
 
 (define (run-piped-input)

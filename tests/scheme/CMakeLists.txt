@@ -47,6 +47,13 @@ add_test(NAME "scheme: test-genomes (in evomotion)"
 set_tests_properties("scheme: test-genomes (in evomotion)" PROPERTIES
   ENVIRONMENT "${EVO_SCHEME_TEST_ENV};GUILE_LOAD_PATH=${CMAKE_CURRENT_SOURCE_DIR}")
 
+# The REPL on a pseudo-terminal: Tab completes keywords and names (tests/scheme/repl-complete.py).
+find_program(EVO_PYTHON3 python3 REQUIRED)
+add_test(NAME "scheme: the REPL's Tab completes keywords (#:tournam) and names, on a pseudo-terminal"
+         COMMAND ${EVO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/repl-complete.py $<TARGET_FILE:evomotion>)
+set_tests_properties("scheme: the REPL's Tab completes keywords (#:tournam) and names, on a pseudo-terminal"
+                     PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
+
 # docs/experiments.md's thesis tables against the run data committed in docs/data/thesis: the
 # report makes every marked block again from that data alone (each best.gp replayed and checked
 # against its recorded fitness) and fails naming any block that differs. Not under the
