@@ -15,8 +15,12 @@
 namespace evo::gltf {
 
 /// glTF export settings.
+/// The lowest frame rate the writer takes (a frame every 1000 s): the run report samples a very
+/// long run this sparsely to bound what it embeds (export-gltf itself takes [1, 1000]).
+inline constexpr double kMinGltfFps = 0.001;
+
 struct GltfWriteOptions {
-  double fps = 30.0;          ///< animation frames per second, in [1, 1000]; frame k is at time k / fps
+  double fps = 30.0;          ///< animation frames per second, in [kMinGltfFps, 1000]; frame k is at time k / fps
   bool binary = true;         ///< .glb (true) or .gltf text with its buffer embedded as a data: URI
   bool scene_geometry = true; ///< also write the beam of a beam scene and the target as static boxes
   std::string animation;      ///< the animation's name (empty: "motion")
@@ -51,7 +55,7 @@ struct GltfFrame {
 class GltfWriter : public sim::FrameSink {
  public:
   /// Writes to `path` at end(); an empty path keeps the bytes in memory only. UsageError for
-  /// fps outside [1, 1000].
+  /// fps outside [kMinGltfFps, 1000].
   explicit GltfWriter(std::string path, GltfWriteOptions options = {});
   /// Builds the node hierarchy from the creature (UsageError unless its bodies form a tree).
   void begin(const sim::CreatureDef& creature, const sim::SceneDef& scene) override;

@@ -172,8 +172,8 @@ bool gltf_binary_for_path(const std::string& path, const std::string& who) {
 }
 
 GltfWriter::GltfWriter(std::string path, GltfWriteOptions options) : path_(std::move(path)), opt_(std::move(options)) {
-  if (!(std::isfinite(opt_.fps) && opt_.fps >= 1 && opt_.fps <= 1000))
-    throw evo::UsageError("GltfWriter: fps must be in [1, 1000]");
+  if (!(std::isfinite(opt_.fps) && opt_.fps >= kMinGltfFps && opt_.fps <= 1000))
+    throw evo::UsageError("GltfWriter: fps must be in [0.001, 1000]");
 }
 
 void GltfWriter::begin(const sim::CreatureDef& c, const sim::SceneDef& scene) {

@@ -60,12 +60,15 @@ SCM prim_export_clip_gltf(SCM def, SCM file, SCM fps) {
   });
 }
 
+/// True for a real in [gltf::kMinGltfFps, 1000]: a frame rate the run report may sample at.
+bool is_report_fps(SCM x) { return is_real(x) && to_double(x) >= gltf::kMinGltfFps && to_double(x) <= 1000; }
+
 /// (%gltf-base64 C DEF FPS): (BASE64 . RUN): the GLB of a replay of C, base64-encoded, and
 /// the run record. Nothing is written.
 SCM prim_gltf_base64(SCM c, SCM def, SCM fps) {
   require(is_controller(c), c, 1, "gltf-base64", "controller");
   require(is_task_def(def), def, 2, "gltf-base64", "task definition");
-  require(is_fps(fps), fps, 3, "gltf-base64", "frame rate in [1, 1000]");
+  require(is_report_fps(fps), fps, 3, "gltf-base64", "frame rate in [0.001, 1000]");
   return guarded("gltf-base64", [&] {
     const sim::TaskDef& task = task_def_of(def).def;
     check_fits(task, controller_of(c));

@@ -98,6 +98,19 @@ SCM prim_random_controllers(SCM seed, SCM first, SCM count, SCM dofs, SCM ops, S
   });
 }
 
+/// (%check-breed-options OPTIONS): #t if the alist OPTIONS (as %breed takes them) converts and
+/// passes validate(BreedOptions); else the usage error breeding would raise ("breeding
+/// options: ..."), before any breeding. The one check of the ranges evolve's options and run
+/// edits must keep.
+SCM prim_check_breed_options(SCM options) {
+  const char* subr = "check-breed-options";
+  require(is_list_of(options, is_symbol_entry), options, 1, subr, "alist of options");
+  return guarded(subr, [&] {
+    breed_options(options);
+    return SCM_BOOL_T;
+  });
+}
+
 /// (%breed SEED GENERATION POP FITNESS OPTIONS): two values, the next population (a vector)
 /// and the breeding counts as an alist. FITNESS is a vector of reals (NaN and -inf worst).
 SCM prim_breed(SCM seed, SCM generation, SCM pop, SCM fitness, SCM options) {
@@ -204,6 +217,14 @@ SCM prim_write_file_atomic(SCM path, SCM text) {
   });
 }
 
+/// (%read-file PATH): the text of PATH as every evomotion reader reads a file (read_file: a
+/// regular file of at most 256 MiB, a FIFO or device refused at once, naming PATH), decoded as
+/// UTF-8. Errors are evomotion-errors of read-file; read-text-file names the public procedure.
+SCM prim_read_file(SCM path) {
+  require(scm_is_string(path), path, 1, "read-file", "string");
+  return guarded("read-file", [&] { return make_string(read_file(to_string(path))); });
+}
+
 /// (%text-checksum TEXT): the FNV-1a 64 hash of TEXT's UTF-8 bytes as 16 hex digits (the
 /// checksum a checkpoint carries of its own text).
 SCM prim_text_checksum(SCM text) {
@@ -305,10 +326,12 @@ void init_population_glue() {
   define_primitive("%random-controllers", prim_random_controllers);
   define_primitive("%breed-option-table", prim_breed_option_table);
   define_primitive("%breed", prim_breed);
+  define_primitive("%check-breed-options", prim_check_breed_options);
   define_primitive("%string->controller", prim_string_controller);
   define_primitive("%controller-size", prim_controller_size);
   define_primitive("%write-file-atomic", prim_write_file_atomic);
   define_primitive("%terminal-columns", prim_terminal_columns);
+  define_primitive("%read-file", prim_read_file);
   define_primitive("%text-checksum", prim_text_checksum);
   define_primitive("%operator-set-with-constant-share", prim_with_share);
   define_primitive("%operator-set-with-terminals", prim_with_terminals);

@@ -53,13 +53,32 @@ struct Panel {
   double py(double y) const { return top + height - (y - y0) / (y1 - y0) * height; }
 };
 
-/// The finite range of several series, widened when flat and padded by 5 percent.
+/// True for a value a plot draws: finite and within +-kPlotLimit (beyond it the span of a
+/// range overflows to infinity and every coordinate becomes nan).
+bool plottable(double v) { return std::isfinite(v) && std::fabs(v) <= kPlotLimit; }
+
+/// The number of finite values beyond +-kPlotLimit in `v`: drawn as gaps and stated.
+size_t beyond_limit(std::span<const double> v) {
+  return static_cast<size_t>(std::count_if(v.begin(), v.end(), [](double y) { return std::isfinite(y) && !plottable(y); }));
+}
+
+/// The note a plot carries when it left out finite values beyond +-kPlotLimit, at (x, y).
+std::string beyond_note(size_t dropped, double x, double y) {
+  if (dropped == 0) return "";
+  char limit[32];
+  std::snprintf(limit, sizeof limit, "%g", kPlotLimit);
+  return "<text class=\"beyond-limit\" x=\"" + num(x) + "\" y=\"" + num(y) + "\" text-anchor=\"end\" fill=\"#d62728\">" +
+         std::to_string(dropped) + (dropped == 1 ? " value" : " values") + " beyond \u00b1" + limit +
+         " not drawn</text>\n";
+}
+
+/// The plottable range of several series, widened when flat and padded by 5 percent.
 void finite_range(const std::vector<std::vector<double>>& series, double* lo, double* hi) {
   *lo = std::numeric_limits<double>::infinity();
   *hi = -*lo;
   for (const auto& s : series)
     for (double v : s)
-      if (std::isfinite(v)) *lo = std::min(*lo, v), *hi = std::max(*hi, v);
+      if (plottable(v)) *lo = std::min(*lo, v), *hi = std::max(*hi, v);
   if (!std::isfinite(*lo)) *lo = 0.0, *hi = 1.0;
   if (*hi - *lo < 1e-12) *lo -= 0.5, *hi += 0.5;
   const double pad = 0.05 * (*hi - *lo);
@@ -91,7 +110,7 @@ void axes(std::ostringstream& out, const Panel& p, const std::string& ylabel, bo
       << "</text>\n";
 }
 
-/// The values `v` over `x` (one x per value) as polylines (a non-finite value breaks the line), with
+/// The values `v` over `x` (one x per value) as polylines (a value not plottable breaks the line), with
 /// a dot per point when there are 60 or fewer. `dash` is empty or a stroke-dasharray attribute.
 void series(std::ostringstream& out, const Panel& p, std::span<const double> x, std::span<const double> v,
             const char* colour, const char* dash) {
@@ -103,7 +122,7 @@ void series(std::ostringstream& out, const Panel& p, std::span<const double> x, 
     points.clear();
   };
   for (size_t i = 0; i < v.size(); ++i) {
-    if (!std::isfinite(v[i])) {
+    if (!plottable(v[i])) {
       flush();
       continue;
     }
@@ -154,6 +173,8 @@ std::string history_svg(std::span<const HistoryPoint> history, int width, int he
   series(out, fit, gens, mean, "#ff7f0e", " stroke-dasharray=\"6 3\"");
   series(out, fit, gens, best, "#1f77b4", "");
   series(out, sz, gens, size, "#7f4fbf", "");
+  out << beyond_note(beyond_limit(best) + beyond_limit(mean) + beyond_limit(median), left + fit.width - 6, top + 14)
+      << beyond_note(beyond_limit(size), left + sz.width - 6, sz.top + 14);
   const char* names[] = {"best", "mean", "median"};
   const char* colours[] = {"#1f77b4", "#ff7f0e", "#2ca02c"};
   for (int i = 0; i < 3; ++i) {
@@ -184,7 +205,7 @@ std::string series_svg(std::span<const double> x, std::span<const Series> series
   if (o.width < 200 || o.height < 150) throw UsageError("plot-series: the size must be at least 200 x 150");
   bool whole = true;
   for (double v : x) {
-    if (!std::isfinite(v)) throw UsageError("plot-series: the x values must be finite");
+    if (!plottable(v)) throw UsageError("plot-series: the x values must be finite and within +-1e100");
     whole = whole && v == std::floor(v);
   }
 
@@ -217,6 +238,9 @@ std::string series_svg(std::span<const double> x, std::span<const Series> series
       << escape(o.x_label) << "</text>\n";
   for (size_t i = series_list.size(); i-- > 0;)  // the first series drawn last, on top
     series(out, p, x, series_list[i].y, colours[i], dashes[i]);
+  size_t dropped = 0;
+  for (const Series& s : series_list) dropped += beyond_limit(s.y);
+  out << beyond_note(dropped, left + p.width - 6, top + 14);
 
   // The legend: one row per series in the panel's top left corner, on a translucent box
   // about as wide as the longest label.

@@ -21,6 +21,11 @@ struct HistoryPoint {
   double mean_size = 0.0;  ///< mean genome size (nodes per controller)
 };
 
+/// The largest magnitude a plot draws (1e100). A finite value beyond it is left out like a
+/// non-finite one (a gap in its line) and the plot says how many were, in a text of class
+/// "beyond-limit" ("3 values beyond ±1e+100 not drawn"); the range of +-1e308 would overflow.
+inline constexpr double kPlotLimit = 1e100;
+
 /// An SVG document (width x height pixels) with two panels over the generations: best, mean
 /// and median fitness on top, mean genome size below, with axes, ticks and a legend.
 /// Non-finite values leave gaps. Throws evo::UsageError for an empty history or a size
@@ -53,7 +58,7 @@ inline constexpr size_t max_series = 8;
 /// An SVG document with one panel: each series as a line over `x` (each with its own colour
 /// and dash pattern), axes, ticks and a legend naming every label. Non-finite y values leave
 /// gaps. Throws evo::UsageError ("plot-series: ...") for no series, more than max_series,
-/// an empty or non-finite `x`, a series whose length differs from `x`, or a size below
+/// an empty `x` or one with a value not finite or beyond +-kPlotLimit, a series whose length differs from `x`, or a size below
 /// 200 x 150.
 std::string series_svg(std::span<const double> x, std::span<const Series> series,
                        const SeriesPlotOptions& o = {});

@@ -10,7 +10,8 @@
             breed-option-names
             breed-option-default
             breed-option-doc
-            evolution-options))
+            evolution-options
+            check-breeding-options))
 
 (define breed-option-table
   ;; ((KEY DEFAULT KEYWORD? DOC) ...): the one table of breeding options (interp/breed_spec.cpp),
@@ -61,3 +62,20 @@ ignored): every option of breed-option-names in table order, the value given or 
          (let ((given (memq (symbol->keyword key) keywords)))
            (cons key (if (and given (pair? (cdr given))) (cadr given) (breed-option-default key)))))
        (breed-option-names)))
+
+(define (check-breeding-options subr settings what)
+  "Raise a usage error of SUBR unless the breeding options of the evolve SETTINGS alist (the
+keys of breed-option-names; a 'dynamic limit is a size limit) pass the check %breed makes
+(interp's validate(BreedOptions), one place for evolve's options and every run edit), before
+any work. WHAT says where the settings come from (\"\" for evolve's own keywords, or the
+edits in effect)."
+  (require-argument "check-breeding-options" (string? subr) "the first argument must be a procedure name (a string)" subr)
+  (require-argument "check-breeding-options" (and (list? settings) (every (lambda (e) (and (pair? e) (symbol? (car e)))) settings))
+                    "the second argument must be a settings alist" settings)
+  (require-argument "check-breeding-options" (string? what) "the third argument must be a string" what)
+  (let ((options (map (lambda (entry) (if (equal? entry '(limit . dynamic)) '(limit . size) entry))
+                      (filter (lambda (entry) (memq (car entry) (breed-option-names))) settings))))
+    (catch 'evomotion-usage-error
+      (lambda () (%check-breed-options options))
+      (lambda (key who fmt args data)
+        (raise-usage-error subr "~a~a" what (apply format #f fmt (or args '())))))))

@@ -153,11 +153,20 @@ it on the error port (the caller is being left by another error)."
                              (directory-entries dir))
                  (lambda (a b) (> (car a) (car b)))))))
 
+(define (process-state pid)
+  "The state letter of process PID (field 3 of /proc/PID/stat: R, S, Z, ...), or #f."
+  (false-if-exception
+   (let ((text (call-with-input-file (format #f "/proc/~a/stat" pid) get-string-all)))
+     (string-ref (string-trim (substring text (+ 1 (string-rindex text #\))))) 0))))
+
 (define (process-alive? pid)
-  "True if a process PID exists (signal 0 reaches it, or it exists but is not ours)."
-  (catch 'system-error
-    (lambda () (kill pid 0) #t)
-    (lambda args (= (system-error-errno args) EPERM))))
+  "True if a process PID exists (signal 0 reaches it, or it exists but is not ours) and is not
+a zombie (a process that has exited and not been reaped holds nothing: its files and locks are
+closed)."
+  (and (catch 'system-error
+         (lambda () (kill pid 0) #t)
+         (lambda args (= (system-error-errno args) EPERM)))
+       (not (memv (process-state pid) '(#\Z #\X)))))
 
 (define stale-temporary-rx (make-regexp "^checkpoint-[0-9]+\\.scm\\.tmp\\.([0-9]+)\\.[0-9]+$"))
 
@@ -205,31 +214,68 @@ non-empty path that is a directory or does not exist yet."
        (let ((now (process-start-time (car owner))))
          (or (not now) (not (cadr owner)) (string=? now (cadr owner))))))
 
+(define (lock-text-of port)
+  "The text of the lock file open on PORT, from its start."
+  (seek port 0 SEEK_SET)
+  (get-string-all port))
+
+(define (same-file? port path)
+  "True if PATH names the file open on PORT (the same device and inode)."
+  (let ((a (stat port)) (b (false-if-exception (stat path))))
+    (and b (= (stat:dev a) (stat:dev b)) (= (stat:ino a) (stat:ino b)))))
+
 (define (acquire-lock dir subr)
-  "Take DIR's lock for this process; raise a usage error of SUBR naming the holder if another
-live process holds it. A lock left by a process that is gone (killed) is taken over."
+  "Take DIR's lock for this process and return it (for release-lock); raise a usage error of
+SUBR naming the holder if another live process holds it. Atomic: the lock is an exclusive
+flock on DIR/evomotion.lock, held while the port stays open (the kernel drops it when the
+process ends, however), so of two runs started together exactly one has it. Under it the
+file's text (PID and start time) is checked too: a live process named there other than this
+one (a run of an evomotion without flock) holds it; a dead or zombie one's lock is taken over.
+The holder writes its own PID and start time."
   (let ((path (string-append dir "/" lock-name))
         (text (format #f "~a ~a~%" (getpid) (or (process-start-time (getpid)) ""))))
+    (define (in-use owner)
+      (raise-usage-error subr "~a is in use: the run of process ~a holds its lock ~a; wait for it to end, or choose another directory"
+                         dir (if owner (car owner) "(unknown)") path))
     (let loop ((attempt 0))
       (let ((port (catch 'system-error
-                    (lambda () (open path (logior O_WRONLY O_CREAT O_EXCL)))
+                    (lambda () (open path (logior O_RDWR O_CREAT O_CLOEXEC) #o644))
                     (lambda args
-                      (unless (= (system-error-errno args) EEXIST) (apply throw args))
-                      #f))))
-        (if port
-            (begin (display text port) (close-port port) path)
-            (let ((owner (lock-owner (or (false-if-exception (call-with-input-file path get-string-all)) ""))))
-              (cond ((lock-held? owner)
-                     (raise-usage-error subr "~a is in use: the run of process ~a holds its lock ~a; wait for it to end, or choose another directory"
-                                        dir (car owner) path))
-                    ((>= attempt 3) (raise-usage-error subr "cannot take the lock ~a" path))
-                    (else (false-if-exception (delete-file path)) (loop (+ attempt 1))))))))))
+                      (raise-usage-error subr "cannot take the lock ~a: ~a" path
+                                         (strerror (system-error-errno args)))))))
+        (if (not (catch 'system-error
+                   (lambda () (flock port (logior LOCK_EX LOCK_NB)) #t)
+                   (lambda args
+                     (unless (memv (system-error-errno args) (list EWOULDBLOCK EAGAIN))
+                       (close-port port)
+                       (raise-usage-error subr "cannot take the lock ~a: ~a" path (strerror (system-error-errno args))))
+                     #f)))
+            (let ((owner (lock-owner (or (false-if-exception (lock-text-of port)) ""))))
+              (close-port port)
+              (in-use owner))
+            (cond
+             ((not (same-file? port path))
+              ;; the holder before us deleted (released) the file between our open and flock
+              (close-port port)
+              (if (>= attempt 20) (raise-usage-error subr "cannot take the lock ~a" path) (loop (+ attempt 1))))
+             (else
+              (let ((owner (lock-owner (or (false-if-exception (lock-text-of port)) ""))))
+                (when (and (lock-held? owner) (not (= (car owner) (getpid))))
+                  (close-port port)
+                  (in-use owner))
+                (truncate-file port 0)
+                (seek port 0 SEEK_SET)
+                (display text port)
+                (force-output port)
+                (cons path port)))))))))
 
-(define (release-lock path)
-  "Delete the lock file PATH if this process holds it."
-  (let ((owner (lock-owner (or (false-if-exception (call-with-input-file path get-string-all)) ""))))
-    (when (and owner (= (car owner) (getpid)))
-      (false-if-exception (delete-file path)))))
+(define (release-lock lock)
+  "Release LOCK (acquire-lock's): delete its file while still holding the flock (so that a
+process waiting on the old file sees it gone and opens a new one), then close it."
+  (let ((path (car lock)) (port (cdr lock)))
+    (unless (port-closed? port)
+      (when (same-file? port path) (false-if-exception (delete-file path)))
+      (close-port port))))
 
 (define (call-with-checkpoint-lock dir subr thunk)
   "Call THUNK holding the lock of the checkpoint directory DIR (created if missing); SUBR names
@@ -237,11 +283,11 @@ the public procedure in the error when another live run holds it. The lock is re
 however THUNK exits; re-entering THUNK's extent afterwards (a continuation captured inside)
 is a usage error, as the run would write unlocked and release a lock no longer its own."
   (ensure-directory dir)
-  (let ((path (acquire-lock dir subr)))
+  (let ((lock (acquire-lock dir subr)))
     (dynamic-wind ((@@ (evomotion errors) reentry-guard) subr) thunk
                   (lambda ()
                     (hash-remove! superseded dir)   ; a claim lasts for one run only
-                    (release-lock path)))))
+                    (release-lock lock)))))
 
 ;; Directories whose checkpoints the user asked to replace (#:overwrite #t): DIR -> the files,
 ;; deleted by the first write-checkpoint of the new run, so that until the new run has a

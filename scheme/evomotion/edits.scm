@@ -23,11 +23,13 @@
   #:use-module (evomotion controllers)
   #:use-module (evomotion fitness)
   #:use-module (evomotion tasks)
+  #:use-module (evomotion breeding)
   #:use-module (srfi srfi-1)
   #:export (edit-keys
             register-fitness!
             find-fitness
             check-edit
+            check-edited-settings
             settings-edits
             settings-with-edits
             settings-at
@@ -86,6 +88,30 @@ alist); raise a usage error in SUBR otherwise."
     ((inject)
      (unless (string? value) (fail "an injected controller must be given as its .gp text, not ~s" value)))
     (else (fail "unknown edit ~s; known: ~s" key edit-keys))))
+
+(define (check-edited-settings subr settings)
+  "Raise a usage error of SUBR unless the breeding options SETTINGS give, at generation 0 and
+at every generation an edit of SETTINGS takes effect, pass the check breeding makes
+(check-breeding-options), and that no generation is given more injected controllers than its
+population: an edit is refused before it is applied or recorded, not found by %breed when
+its generation is bred (a #:tournament of 2000000 once killed the run and every resume of
+it)."
+  (require-argument "check-edited-settings" (string? subr) "the first argument must be a procedure name (a string)" subr)
+  (require-argument "check-edited-settings" (and (list? settings) (every (lambda (e) (and (pair? e) (symbol? (car e)))) settings)
+                                                 (list? (settings-edits settings))
+                                                 (every (lambda (e) (and (list? e) (= (length e) 3) (exact-integer? (car e))))
+                                                        (settings-edits settings)))
+                    "the second argument must be a settings alist with (edits (GENERATION KEY VALUE) ...)" settings)
+  (for-each (lambda (g)
+              (check-breeding-options subr (settings-at settings g)
+                                      (if (= g 0) ""
+                                          (format #f "the edits taking effect at generation ~a: " g)))
+              (let ((k (count (lambda (e) (eq? (car e) 'inject)) (edits-at settings g)))
+                    (pop (assq-ref settings 'pop)))
+                (when (and (exact-integer? pop) (> k pop))
+                  (raise-usage-error subr "~a controllers injected at generation ~a, more than its population of ~a (each takes a slot of its own)"
+                                     k g pop))))
+            (delete-duplicates (cons 0 (map car (settings-edits settings))))))
 
 (define (settings-edits settings)
   "The edits recorded in SETTINGS, oldest first."

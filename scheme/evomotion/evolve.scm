@@ -344,10 +344,11 @@ was evaluated."
     (when (false-if-exception (isatty? (current-output-port))) (newline))
     (format #t "interrupted: stopped~a~a~%"
             (if scored (format #f " after generation ~a" (scored-generation scored)) " before the first generation finished")
-            (if (loop-checkpoint-dir lp)
-                (format #f "; checkpoints kept in ~a (continue with (resume ~s))" (loop-checkpoint-dir lp)
-                        (loop-checkpoint-dir lp))
-                ""))
+            (let ((dir (loop-checkpoint-dir lp)))
+              (cond ((not dir) "")
+                    ;; before the first checkpoint (Ctrl-C in generation 0) there is nothing to keep
+                    ((null? (checkpoint-files dir)) (format #f "; no checkpoint was written in ~a (nothing to resume)" dir))
+                    (else (format #f "; checkpoints kept in ~a (continue with (resume ~s))" dir dir)))))
     ;; Ctrl-C outside a REPL (a script, -c, piped input, --config) ends the program here, after
     ;; the checkpoint, with the shell's status for SIGINT; in the REPL (and for
     ;; interrupt-evolution) evolve returns the interrupted result.
@@ -543,6 +544,8 @@ slot 0 of the next generation, the first elite's (docs/tuning-constants.md)."
                     ;; recorded only when given, so the settings of other runs read as before
                     ,@(if tune-every `((tune-every . ,tune-every) (tune-evaluations . ,tune-evaluations)) '()))
                                        edits)))
+    (check-edited-settings "evolve" settings)
+    (check-out-directory "evolve" out)    ; last: it creates the directory
     (let* ((start (get-internal-real-time))
            (result (with-checkpoint-directory checkpoint "evolve"
                      (lambda ()
@@ -630,7 +633,22 @@ is out of range."
   (need (exact-in? keep 1 #f) "#:keep must be an integer >= 1 (the newest checkpoints kept)" keep)
   (need (boolean? view) "#:view must be #t or #f" view))
 
-;; The deepest genome a .gp file holds (interp's kMaxGenomeDepth).
+(define (check-out-directory subr out)
+  "Raise a usage error of SUBR unless the #:out directory OUT (when given) can be written: it is
+created if missing and a file is written into it (atomically) and deleted, before the run, so
+that a run is never lost at its end for want of a place to put its result."
+  (when out
+    (when (and (file-exists? out) (not (file-is-directory? out)))
+      (raise-usage-error subr "#:out ~s exists and is not a directory" out))
+    (catch #t
+      (lambda ()
+        (ensure-directory out)
+        (let ((probe (format #f "~a/.evomotion-write-check.~a" out (getpid))))
+          (%write-file-atomic probe "")
+          (delete-file probe)))
+      (lambda (key . args)
+        (raise-usage-error subr "#:out ~s cannot be written (~a); checked before the run so that its result is not lost at the end"
+                           out (condition-text (cons key args)))))))
 
 ;; The deepest genome a .gp file holds (interp's kMaxGenomeDepth).
 (define %max-genome-depth 998)
@@ -659,6 +677,7 @@ the newest one's edits."
     (raise-usage-error "resume" "the checkpoint directory ~s does not exist" dir))
   (when (null? (checkpoint-files dir))
     (raise-usage-error "resume" "~s holds no checkpoint files (checkpoint-NNNNNN.scm): nothing to resume" dir))
+  (check-out-directory "resume" out)    ; last: it creates the directory
   (call-with-checkpoint-lock dir "resume"
     (lambda () (resume-locked dir task threads on-generation out progress keep generations view edits))))
 
@@ -729,7 +748,9 @@ checkpoint FILE) records."
   (let ((own (settings-edits settings)))
     (unless (and (<= (length own) (length edits)) (equal? own (list-head edits (length own))))
       (raise-usage-error "resume" "#:edits must begin with the edits checkpoint ~a records: ~s" file own))
-    (settings-with-edits (alist-delete 'edits settings) edits)))
+    (let ((s (settings-with-edits (alist-delete 'edits settings) edits)))
+      (check-edited-settings "resume" s)
+      s)))
 
 (define (read-checkpoint-header file)
   "The task name and task settings of checkpoint FILE (read from its first forms)."

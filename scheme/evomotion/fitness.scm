@@ -13,7 +13,7 @@
 ;;; balance-task use, are the same terms with one fix (docs/tuning.md): the height term is a
 ;;; penalty only, never a bonus.
 (define-module (evomotion fitness)
-  #:use-module ((evomotion errors) #:select (condition-text))
+  #:use-module ((evomotion errors) #:select (condition-text raise-usage-error))
   #:use-module (evomotion primitives)
   #:use-module (evomotion runs)
   #:use-module ((srfi srfi-1) #:select (find))
@@ -45,6 +45,10 @@ almost 1 in the last. 1 when GENERATIONS is 0."
     (throw 'wrong-type-arg "gritz-phase" "Wrong type argument in position ~A (expecting ~A): ~S"
            (list (if (real? generation) 2 1) "real" (if (real? generation) generations generation))
            (list generation generations)))
+  (unless (and (not (nan? generation)) (not (inf? generation)) (>= generation 0))
+    (raise-usage-error "gritz-phase" "the generation must be a finite real >= 0 (counting from 0), not ~s" generation))
+  (when (or (nan? generations) (inf? generations))
+    (raise-usage-error "gritz-phase" "the generations must be a finite real, not ~s" generations))
   (if (<= generations 0)
       1.0
       (sqrt (exact->inexact (/ generation generations)))))

@@ -160,12 +160,38 @@ are a subset of those of the one before it, so older generations are unchanged f
   (require-argument "lineage-record-count" (lineage-table? table) "the argument must be a lineage table" table)
   (apply + (map (lambda (g) (table-size (cdr g))) (table-generations table))))
 
-(define (data->lineage-table records)
-  "A lineage table of RECORDS (as lineage-records gives them, or a checkpoint's lineage form)."
-  (require-argument "data->lineage-table"
+(define (record-problem r)
+  "#f if R (a vector or list of 10 fields) has the types of a lineage record, else what is wrong."
+  (let ((v (if (vector? r) r (list->vector r))))
+    (define (count? x lo) (and (exact-integer? x) (>= x lo)))
+    (cond ((not (count? (vector-ref v 0) 0)) "its generation is not an integer >= 0")
+          ((not (count? (vector-ref v 1) 0)) "its index is not an integer >= 0")
+          ((not (symbol? (vector-ref v 2))) "its operator is not a symbol")
+          ((not (and (count? (vector-ref v 3) -1) (count? (vector-ref v 4) -1))) "its parents are not integers >= -1")
+          ((not (every (lambda (k) (count? (vector-ref v k) 0)) '(5 6 7 8)))
+           "its mutation and replacement counts are not integers >= 0")
+          ((not (or (real? (vector-ref v 9)) (eq? (vector-ref v 9) 'none))) "its fitness is not a real (or none)")
+          (else #f))))
+
+(define (check-records subr records)
+  "Raise a usage error of SUBR unless RECORDS is a list of lineage records (vectors or lists of
+10 fields of the right types), naming the first bad one and what is wrong with it."
+  (require-argument subr
                     (and (list? records)
                          (every (lambda (r) (or (lineage-record? r) (and (list? r) (= (length r) 10)))) records))
                     "the argument must be a list of lineage records (vectors or lists of 10 fields)" records)
+  (for-each (lambda (r)
+              (let ((why (record-problem r)))
+                (when why (raise-usage-error subr "bad lineage record ~s: ~a" r why))))
+            records))
+
+(define (data->lineage-table records)
+  "A lineage table of RECORDS (as lineage-records gives them, or a checkpoint's lineage form)."
+  (records->table "data->lineage-table" records))
+
+(define (records->table subr records)
+  "data->lineage-table, its errors naming SUBR (the public procedure given the records)."
+  (check-records subr records)
   (let ((table (make-lineage-table)) (by-gen (make-hash-table)))
     (for-each (lambda (r)
                 (let ((r (if (vector? r) r (list->vector r))))
@@ -234,13 +260,17 @@ generation, identified by its generation and index metadata)."
                (_ (when (null? files) (raise-usage-error "lineage" "no checkpoint in ~a" checkpoint)))
                (records (checkpoint-lineage (car files))))
           (unless records (raise-usage-error "lineage" "~a holds no lineage" (car files)))
-          (let ((ancestry (lineage-ancestry (data->lineage-table records) g i)))
+          (let ((ancestry (lineage-ancestry (records->table "lineage" records) g i)))
             (when (null? ancestry)
               (raise-usage-error "lineage" "individual ~a of generation ~a is not in the lineage of ~a" i g (car files)))
             ancestry)))
       (let ((data (meta-ref c 'lineage)))
         (unless (and (list? data) (every list? data))
           (raise-usage-error "lineage" "the controller carries no lineage metadata (only champions evolve writes do)"))
+        (check-records "lineage" (filter (lambda (l) (= (length l) 10)) data))
+        (unless (every (lambda (l) (= (length l) 10)) data)
+          (raise-usage-error "lineage" "the controller's lineage metadata holds a record that has not 10 fields: ~s"
+                             (find (lambda (l) (not (= (length l) 10))) data)))
         ;; .gp text prints a whole-number double as an integer: the fitness comes back inexact
         (map (lambda (l) (let ((v (list->vector l)))
                            (when (and (real? (record-fitness v)) (exact? (record-fitness v)))
@@ -263,6 +293,15 @@ generation, identified by its generation and index metadata)."
   (string-concatenate
    (map (lambda (c) (case c ((#\<) "&lt;") ((#\>) "&gt;") ((#\&) "&amp;") (else (string c)))) (string->list s))))
 
+(define plot-limit
+  ;; The largest fitness magnitude plot-lineage draws to scale, as the C++ plots
+  ;; (viewer/plot.hpp, kPlotLimit): the span of +-1e308 overflows and every coordinate is nan.
+  1e100)
+
+(define (plottable? f)
+  "True for a fitness plot-lineage draws to scale: a real, finite, within +-plot-limit."
+  (and (real? f) (not (nan? f)) (<= (abs f) plot-limit)))
+
 (define operator-colours
   '((elite . "#000000") (reproduction . "#59a14f") (crossover . "#4e79a7") (random . "#bab0ac")
     (seed . "#e15759") (injected . "#f28e2b") (tuned . "#b07aa1")))
@@ -277,10 +316,11 @@ a line to each parent (dashed to a crossover's donor), C's main line in bold. Re
   (unless (and (integer? width) (integer? height) (>= width 200) (>= height 150))
     (raise-usage-error "plot-lineage" "#:width and #:height must be integers of at least 200 and 150"))
   (let* ((records (lineage c #:checkpoint checkpoint))
-         (table (data->lineage-table records))
+         (table (records->table "plot-lineage" records))
          (me (car records))
          (main (lineage-main-line table (record-generation me) (record-index me)))
-         (finite (filter (lambda (f) (and (real? f) (not (inf? f)) (not (nan? f)))) (map record-fitness records)))
+         (finite (filter plottable? (map record-fitness records)))
+         (off-scale (- (length records) (length finite)))
          (flo (if (null? finite) 0.0 (apply min finite)))
          (fhi (if (null? finite) 1.0 (apply max finite)))
          (fhi (if (= fhi flo) (+ flo 1.0) fhi))
@@ -289,9 +329,11 @@ a line to each parent (dashed to a crossover's donor), C's main line in bold. Re
          (left 60) (right 20) (top 40) (bottom 50)
          (pw (- width left right)) (ph (- height top bottom))
          (x (lambda (g) (+ left (* pw (/ (- g glo) (- ghi glo))))))
-         (y (lambda (f) (if (and (real? f) (not (inf? f)) (not (nan? f)))
-                            (+ top (* ph (/ (- fhi f) (- fhi flo))))
-                            (+ top ph))))
+         ;; A fitness not plottable is drawn on an edge (above the limit: the top; below it, NaN
+         ;; or not a number: the bottom), and counted in the note.
+         (y (lambda (f) (cond ((plottable? f) (+ top (* ph (/ (- fhi f) (- fhi flo)))))
+                              ((and (real? f) (> f 0)) top)
+                              (else (+ top ph)))))
          (pos (lambda (r) (cons (x (record-generation r)) (y (record-fitness r)))))
          (svg
           (call-with-output-string
@@ -339,6 +381,9 @@ a line to each parent (dashed to a crossover's donor), C's main line in bold. Re
                             (format port "<circle cx=\"~a\" cy=\"~a\" r=\"4\" fill=\"~a\"/><text x=\"~a\" y=\"~a\">~a</text>~%"
                                     lx (+ top 8) (cdr entry) (+ lx 8) (+ top 12) (car entry))))
                         operator-colours (iota (length operator-colours)))
+              (when (> off-scale 0)
+                (format port "<text class=\"beyond-limit\" x=\"~a\" y=\"~a\" text-anchor=\"end\" fill=\"#d62728\">~a ~a with a fitness beyond \u00b11e+100 or not finite, drawn on the top or bottom edge</text>~%"
+                        (+ left pw) (- height 28) off-scale (if (= off-scale 1) "ancestor" "ancestors")))
               (format port "</svg>~%")))))
     (%write-file-atomic file svg)
     file))

@@ -30,6 +30,7 @@
   #:use-module (srfi srfi-9 gnu)
   #:use-module (ice-9 threads)
   #:use-module (ice-9 format)
+  #:use-module (ice-9 textual-ports)
   #:re-export (register-fitness!)
   #:export (start-evolve
             start-resume
@@ -60,6 +61,8 @@
   (condition live-condition)
   (subr live-subr)
   (thread live-thread set-live-thread!)
+  (runner live-runner set-live-runner!)       ; the thread running it (set by that thread)
+  (settings live-settings set-live-settings!) ; the run's settings, once begun (for run-edit!)
   (state run-state* set-state!)               ; starting running paused finished failed
   (task live-task set-live-task!)
   (generations live-generations set-live-generations!)
@@ -105,6 +108,7 @@
            (set-live-task! r task)
            (set-live-generations! r (assq-ref settings 'generations))
            (set-live-edits! r (settings-edits settings))
+           (set-live-settings! r settings)
            (set-state! r 'running)
            (notify! r))))
       ((generation)
@@ -153,9 +157,12 @@ it has begun, or raise the error that stopped it before (with SUBR as its proced
     (set-live-task! r #f)
     (set-live-result! r #f)
     (set-live-error! r #f)
+    (set-live-runner! r #f)
+    (set-live-settings! r #f)
     (set-live-thread! r
       (call-with-new-thread
        (lambda ()
+         (locked r (set-live-runner! r (current-thread)))
          (catch #t
            (lambda ()
              (let ((result (parameterize ((current-live-hook (hook r))) (thunk))))
@@ -233,18 +240,27 @@ pending (edits queued for the next boundary)."
 
 (define (active? r) (memq (run-state* r) '(starting running paused)))
 
+(define (own-thread? r)
+  "True when called on the thread running live run R (in its #:on-generation hook, say), which
+cannot wait for its own run."
+  (eq? (current-thread) (locked r (live-runner r))))
+
 (define (run-pause! r)
   "Ask live run R to pause at its next generation boundary (after a generation is scored,
 before its checkpoint) and wait until it has: returns the generation it paused after, or #f
-if the run ended first. Edits made while paused take effect at the next generation."
+if the run ended first. Edits made while paused take effect at the next generation. Called on
+the run's own thread (from its #:on-generation hook) it cannot wait: it asks, returns #t at
+once, and the run pauses at the boundary of the generation the hook was called for."
   (check-run "run-pause!" r)
   (locked r
-    (if (not (active? r))
-        #f
+    (cond
+     ((not (active? r)) #f)
+     ((eq? (current-thread) (live-runner r)) (set-live-pause! r #t) #t)
+     (else
         (begin
           (set-live-pause! r #t)
           (let loop () (when (memq (run-state* r) '(starting running)) (wait! r) (loop)))
-          (and (eq? (run-state* r) 'paused) (live-generation r))))))
+          (and (eq? (run-state* r) 'paused) (live-generation r)))))))
 
 (define (run-continue! r)
   "Let the paused live run R go on (the edits queued while it was paused are taken now).
@@ -258,17 +274,23 @@ Returns R."
 
 (define*/checked (run-stop! r #:key (wait #t))
   "Stop live run R at its next generation boundary (its checkpoint of that generation is
-written) and, with #:wait #t (the default), wait for it and return its result (see run-wait)."
+written) and, with #:wait #t (the default), wait for it and return its result (see run-wait).
+Called on the run's own thread (from its #:on-generation hook) it cannot wait: it asks and
+returns R at once, whatever #:wait says; the run stops at the boundary of the generation the
+hook was called for."
   (check-run "run-stop!" r)
   (locked r
     (set-live-stop! r #t)
     (notify! r))
-  (if wait (run-wait r) r))
+  (if (and wait (not (own-thread? r))) (run-wait r) r))
 
 (define (run-wait r)
   "Wait for live run R to end and return its result: the value evolve (or resume) returns. If
-the run ended with an error, raise that error here."
+the run ended with an error, raise that error here. Refused on the run's own thread (its
+#:on-generation hook), which would wait for itself."
   (check-run "run-wait" r)
+  (when (own-thread? r)
+    (raise-usage-error "run-wait" "called on the run's own thread (its #:on-generation hook), which would wait for itself forever; use run-stop! or run-pause! there (they take effect at this generation's boundary)"))
   (join-thread (live-thread r))
   (let ((e (locked r (live-error r))))
     (if e (apply throw e) (locked r (live-result r)))))
@@ -294,8 +316,22 @@ it takes effect at (run-edits). Returns the queued edits."
                            (list mutation crossover tournament fitness style-points phase))))
     (when (null? edits) (raise-usage-error "run-edit!" "nothing to change: give at least one of #:mutation #:crossover #:tournament #:fitness #:style-points #:phase"))
     (for-each (lambda (e) (check-edit "run-edit!" (car e) (cadr e))) edits)
+    (check-live-edits r edits)
     (queue! "run-edit!" r edits)
     edits))
+
+(define* (check-live-edits r edits #:optional (subr "run-edit!"))
+  "Raise a usage error of SUBR unless the breeding options live run R would breed with,
+its settings with the edits recorded and queued and then EDITS ((KEY VALUE) ...), pass the
+check evolve makes of its own options (check-edited-settings): a bad edit is refused here,
+before it is queued or recorded; nor more controllers injected than the population holds."
+  (let* ((now (locked r (list (live-settings r) (live-edits r) (reverse (live-pending r)))))
+         (settings (car now)) (recorded (cadr now)) (pending (caddr now)))
+    (when settings
+      (let* ((later (+ 1 (fold (lambda (e m) (max m (car e))) (or (live-generations r) 0) recorded)))
+             (all (settings-with-edits (alist-delete 'edits settings)
+                                       (append recorded (map (lambda (e) (cons later e)) (append pending edits))))))
+        (check-edited-settings subr all)))))
 
 (define (run-inject! r . controllers)
   "Put CONTROLLERS into live run R's next generation, in its last slots (the first controller
@@ -311,7 +347,9 @@ DOFs and operator set). Returns the number queued."
                 (unless (operator-set=? (controller-operators c) (task-operators task))
                   (raise-usage-error "run-inject!" "the controller's operator set differs from the task's")))
               controllers)
-    (queue! "run-inject!" r (map (lambda (c) (list 'inject (controller->string c #:meta '()))) controllers))
+    (let ((edits (map (lambda (c) (list 'inject (controller->string c #:meta '()))) controllers)))
+      (check-live-edits r edits "run-inject!")
+      (queue! "run-inject!" r edits))
     (length controllers)))
 
 (define (run-edits r)
@@ -359,6 +397,7 @@ the first)."
 
 (define (checkpoint-edits dir)
   "The run edits recorded in the newest checkpoint of DIR."
+  (check-checkpoint-directory dir "checkpoint-edits" "the run directory")
   (let ((files (checkpoint-files dir)))
     (when (null? files) (raise-usage-error "checkpoint-edits" "no checkpoint in ~a" dir))
     (settings-edits (checkpoint-ref (read-checkpoint-header-only (car files)) 'settings))))
@@ -373,33 +412,69 @@ the first)."
               acc
               (loop (if (pair? form) (cons (cons (car form) (and (pair? (cdr form)) (cadr form))) acc) acc))))))))
 
+(define (same-directory? a b)
+  "True if the paths A and B name one directory (the same device and inode), however spelled."
+  (let ((sa (false-if-exception (stat a))) (sb (false-if-exception (stat b))))
+    (and sa sb (= (stat:dev sa) (stat:dev sb)) (= (stat:ino sa) (stat:ino sb)))))
+
+(define (scratch-directory)
+  "A new, empty directory of this process under $TMPDIR (or /tmp), created here."
+  (let loop ((tries 0))
+    (let ((dir (string-append (or (getenv "TMPDIR") "/tmp") "/evomotion-replay-" (number->string (getpid)) "-"
+                              (number->string (random 1000000000 (random-state-from-platform))))))
+      (if (catch 'system-error (lambda () (mkdir dir #o700) #t)
+            (lambda args (if (and (= (system-error-errno args) EEXIST) (< tries 100)) #f (apply throw args))))
+          dir
+          (loop (+ tries 1))))))
+
+(define (remove-scratch dir)
+  "Delete the scratch directory DIR of scratch-directory and the checkpoints in it."
+  (for-each (lambda (f) (false-if-exception (delete-file f))) (checkpoint-files dir))
+  (false-if-exception (rmdir dir)))
+
 (define*/checked (replay-run dir #:key (task #f) (threads 0) (checkpoint #f) (out #f) (progress #f) (keep 3))
   "Replay the run checkpointed in DIR from its oldest checkpoint, applying the edits its newest
 checkpoint records: for a run steered live, the same end as the live run, bit for bit. Keep
 every checkpoint (evolve #:keep) to replay from generation 0 (or call evolve with the run's
-settings, #:seeds and #:edits). The replay's own checkpoints go to #:checkpoint (a fresh
-directory, required to differ from DIR) or nowhere. Returns the result."
+settings, #:seeds and #:edits). The replay's own checkpoints go to #:checkpoint or nowhere:
+a directory other than DIR (compared by device and inode, however spelled) that holds no
+checkpoints, locked as evolve locks its own. Returns the result."
+  (check-checkpoint-directory dir "replay-run" "the run directory")
+  (when checkpoint (check-checkpoint-directory checkpoint "replay-run" "#:checkpoint"))
   (let ((files (checkpoint-files dir)))
     (when (null? files) (raise-usage-error "replay-run" "no checkpoint in ~a" dir))
-    (when (and checkpoint (equal? checkpoint dir))
-      (raise-usage-error "replay-run" "#:checkpoint must differ from the replayed directory ~a" dir))
+    (when (and checkpoint (same-directory? checkpoint dir))
+      (raise-usage-error "replay-run" "#:checkpoint ~s is the replayed directory ~s itself; give a directory of its own for the replay's checkpoints"
+                         checkpoint dir))
     (let* ((edits (checkpoint-edits dir))
            (oldest (last files))
-           (scratch (or checkpoint (string-append (or (getenv "TMPDIR") "/tmp") "/evomotion-replay-"
-                                                  (number->string (getpid)) "-"
-                                                  (number->string (random 1000000000 (random-state-from-platform))))))
-           (_ (begin (ensure-directory scratch)
-                     (copy-file oldest (string-append scratch "/" (basename oldest)))))
-           (result (resume scratch #:task task #:threads threads #:out out #:progress progress #:keep keep
-                           #:edits edits)))
-      (unless checkpoint
-        (for-each delete-file (checkpoint-files scratch))
-        (false-if-exception (rmdir scratch)))
-      result)))
+           (scratch (or checkpoint (scratch-directory))))
+      (when checkpoint
+        ;; The rule and the lock of evolve: never into a directory holding a run's checkpoints.
+        (call-with-checkpoint-lock checkpoint "replay-run"
+          (lambda ()
+            (let ((existing (checkpoint-files checkpoint)))
+              (unless (null? existing)
+                (raise-usage-error "replay-run" "#:checkpoint ~s already holds the checkpoints of a run (~a file~:p, newest ~a); choose another directory"
+                                   checkpoint (length existing) (basename (car existing)))))
+            (copy-checkpoint oldest checkpoint))))
+      (unless checkpoint (copy-checkpoint oldest scratch))
+      (let ((result (dynamic-wind
+                      (lambda () #t)
+                      (lambda () (resume scratch #:task task #:threads threads #:out out #:progress progress #:keep keep
+                                         #:edits edits))
+                      (lambda () (unless checkpoint (remove-scratch scratch))))))
+        result))))
+
+(define (copy-checkpoint file dir)
+  "Copy checkpoint FILE into DIR under its own name, atomically (a temporary, then a rename)."
+  (%write-file-atomic (string-append dir "/" (basename file))
+                      (call-with-input-file file (lambda (port) (get-string-all port)) #:encoding "UTF-8")))
 
 (define (checkpoint-generation file)
-  "The generation of checkpoint FILE, from its name."
-  (string->number (substring (basename file) 11 17)))
+  "The generation of checkpoint FILE, from its name, as the checkpoint sorter parses it (any
+number of digits: generation 1,000,000 is checkpoint-1000000.scm)."
+  ((@@ (evomotion checkpoints) checkpoint-generation) (basename file)))
 
 (define*/checked (replay-individual dir generation index #:key (task #f) (threads 0))
   "Individual INDEX of GENERATION of the run checkpointed in DIR, bit for bit: taken from that
@@ -407,6 +482,7 @@ generation's checkpoint if DIR still holds it, else recomputed by resuming the n
 checkpoint (in a scratch directory) with the edits of DIR's newest checkpoint and stopping
 after GENERATION. Carries (generation G) (index I) metadata: an ancestor named by its lineage
 record, to simulate, view or record."
+  (check-checkpoint-directory dir "replay-individual" "the run directory")
   (unless (and (integer? generation) (exact? generation) (>= generation 0)
                (integer? index) (exact? index) (>= index 0))
     (raise-usage-error "replay-individual" "the generation and index must be exact non-negative integers, not ~s ~s"
@@ -424,16 +500,15 @@ record, to simulate, view or record."
                                                  (assq-ref header 'task)))))
                   (checkpoint-ref (read-checkpoint file (lambda (text) (%string->controller text (task-operators t) file)))
                                   'population))
-                (let ((scratch (string-append (or (getenv "TMPDIR") "/tmp") "/evomotion-replay-"
-                                              (number->string (getpid)) "-"
-                                              (number->string (random 1000000000 (random-state-from-platform))))))
-                  (ensure-directory scratch)
-                  (copy-file file (string-append scratch "/" (basename file)))
-                  (let ((r (resume scratch #:task task #:threads threads #:progress #f #:keep 1
-                                   #:edits (checkpoint-edits dir)
-                                   #:on-generation (lambda (e) (and (= (assq-ref e 'generation) generation) 'stop)))))
-                    (for-each delete-file (checkpoint-files scratch))
-                    (false-if-exception (rmdir scratch))
+                (let ((scratch (scratch-directory)))
+                  (copy-checkpoint file scratch)
+                  (let ((r (dynamic-wind
+                             (lambda () #t)
+                             (lambda ()
+                               (resume scratch #:task task #:threads threads #:progress #f #:keep 1
+                                       #:edits (checkpoint-edits dir)
+                                       #:on-generation (lambda (e) (and (= (assq-ref e 'generation) generation) 'stop))))
+                             (lambda () (remove-scratch scratch)))))
                     (unless (eqv? (result-generation r) generation)
                       (raise-usage-error "replay-individual" "the run ended at generation ~a, before ~a"
                                          (result-generation r) generation))

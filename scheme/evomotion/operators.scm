@@ -36,7 +36,13 @@ a string already in canonical form."
 (define (string->input text)
   "The input name (a symbol or a list) whose canonical text is TEXT."
   (require-argument "string->input" (string? text) "the argument must be a string" text)
-  (call-with-input-string text read))
+  (let* ((port (open-input-string text))
+         (datum (catch #t (lambda () (read port)) (lambda args #f)))
+         (rest (and datum (catch #t (lambda () (read port)) (lambda args #f)))))
+    (unless (and (or (symbol? datum) (and (pair? datum) (list? datum))) (eof-object? rest))
+      (raise-usage-error "string->input" "~s is not the text of one input name (a symbol such as time, or a list such as (pos y root))"
+                         text))
+    datum))
 
 (define*/checked (operator-set names #:key (constants '(-5 5)) (inputs '()))
   "An operator set of the primitives NAMES (symbols, e.g. '(+ - * / abs iflz > <)), with

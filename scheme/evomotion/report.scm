@@ -57,6 +57,14 @@ docs/deepmimic.md, \"Exports\"), to lay beside a tracker's motion."
     (throw 'evomotion-parse-error subr "~A" (list (format #f "~a:~a:~a: ~a" file line column what))
            (list file line column what))))
 
+(define (read-guarded subr file)
+  "The text of FILE as every evomotion reader reads it (%read-file: a regular file within the
+size limit; a FIFO or device is refused at once, naming FILE), errors naming SUBR."
+  (require-argument subr (string? file) "the file must be a file name (a string)" file)
+  (catch 'evomotion-error
+    (lambda () (%read-file file))
+    (lambda (key who fmt args data) (throw key subr fmt args data))))
+
 (define run-info-version 1)
 
 (define (write-run-info file entries)
@@ -76,7 +84,7 @@ of the alist ENTRIES, atomically."
 (define (read-run-info file)
   "The entries of run file FILE as an alist. Raises an evomotion-parse-error at the offending
 form for anything but (evomotion-run 1) followed by (KEY VALUE) forms."
-  (call-with-input-file file
+  (call-with-input-string (read-guarded "read-run-info" file)
     (lambda (port)
       (let loop ((acc '()) (first? #t))
         (let* ((line (+ 1 (port-line port))) (column (+ 1 (port-column port)))
@@ -92,8 +100,7 @@ form for anything but (evomotion-run 1) followed by (KEY VALUE) forms."
                  (loop acc #f))
                 ((and (list? form) (= (length form) 2) (symbol? (car form)))
                  (loop (cons (cons (car form) (cadr form)) acc) #f))
-                (else (parse-fail "report-run" file (+ 1 (port-line port)) 1 "expected (KEY VALUE), not ~s" form))))))
-    #:encoding "UTF-8"))
+                (else (parse-fail "report-run" file (+ 1 (port-line port)) 1 "expected (KEY VALUE), not ~s" form))))))))
 
 (define (read-stats file)
   "The history that stats.tsv FILE (write-stats) records, oldest first: one alist per row with
@@ -102,7 +109,7 @@ best-introns limit oversized, then distance body-lengths steps for simulation ta
 columns after them collected under 'terms, a live run's edits column under 'edits, and the
 tune column of evolve #:tune-every under 'tune. Raises
 an evomotion-parse-error naming the line and column of a bad header or value."
-  (let* ((text (call-with-input-file file get-string-all #:encoding "UTF-8"))
+  (let* ((text (read-guarded "read-stats" file))
          (lines (filter (lambda (l) (not (string-null? l))) (string-split text #\newline))))
     (when (null? lines) (parse-fail "read-stats" file 1 1 "empty; expected a header line"))
     (let* ((header (map string->symbol (string-split (car lines) #\tab)))
@@ -132,22 +139,6 @@ an evomotion-parse-error naming the line and column of a bad header or value."
                       (cons (append (filter (lambda (e) (memq (car e) known)) row)
                                     (list (cons 'terms (filter (lambda (e) (memq (car e) terms)) row))))
                             acc)))))))))
-
-(define (checkpoint-header file)
-  "The header forms of checkpoint FILE as an alist (task, task-settings, settings, generation,
-history), read up to its first controller."
-  (call-with-input-file file
-    (lambda (port)
-      (let loop ((acc '()))
-        (let ((form (read port)))
-          (if (or (eof-object? form) (and (pair? form) (eq? (car form) 'controller)))
-              acc
-              (loop (if (pair? form)
-                        (cons (cons (car form) (if (eq? (car form) 'history) (cdr form)
-                                                   (and (pair? (cdr form)) (cadr form))))
-                              acc)
-                        acc))))))
-    #:encoding "UTF-8"))
 
 ;;; HTML
 
@@ -249,20 +240,41 @@ history), read up to its first controller."
           ((> m 0) (format #f "~a min ~4,1f s" m r))
           (else (format #f "~,1f s" r)))))
 
+(define max-report-frames
+  ;; The most frames of motion a run report embeds (5 minutes at 30 fps, about 2 MB of glTF for
+  ;; the Sims figure): a longer run is sampled more sparsely (report-fps), and says so.
+  9000)
+
+(define (task-duration task)
+  "The longest run of simulation TASK in seconds (max-steps times the step), or #f."
+  (let ((steps (assq-ref (task-settings task) 'max-steps)) (dt (assq-ref (task-settings task) 'step)))
+    (and (real? steps) (real? dt) (exact->inexact (* steps dt)))))
+
+(define (report-fps task fps)
+  "The frame rate a report samples TASK's motion at: FPS, or lower (down to one frame in 1000 s)
+when a run of the task's full length would need more than max-report-frames frames."
+  (let ((duration (task-duration task)))
+    (if (and duration (> (* duration fps) max-report-frames))
+        (max 0.001 (/ max-report-frames duration))
+        fps)))
+
 (define*/checked (write-run-report file #:key task (settings '()) (history '()) best (seconds #f) (threads #f)
                            (status #f) (fps 30))
   "Write the run report FILE (HTML, one self-contained file): TASK (a task) evolved with the
 evolve SETTINGS alist, its HISTORY (one alist per generation, as in result-history or
 read-stats), its BEST controller, the wall time SECONDS and THREADS (#f: not recorded) and the
 STATUS text (complete, interrupted, ...). For a simulation task the best controller is
-replayed once for its distance and its motion (glTF at #:fps, inlined with three.js). With no
+replayed once for its distance and its motion (glTF at #:fps, inlined with three.js; sampled
+more sparsely, and saying so, when the task's longest run would exceed max-report-frames, 9000
+frames: a report of a run of 2e6 steps stays a few MB). With no
 HISTORY (the default) it is a replay report of BEST alone: no curves, no run statistics."
   (unless (task? task) (raise-usage-error "write-run-report" "#:task must be a task, not ~s" task))
   (unless (and (list? history) (every pair? history))
     (raise-usage-error "write-run-report" "#:history must be a list of generation entries (alists)"))
   (unless (controller? best) (raise-usage-error "write-run-report" "#:best must be a controller, not ~s" best))
   (let* ((sim? (task-def task))
-         (motion (and sim? (%gltf-base64 best (task-def task) (exact->inexact fps))))
+         (sampled (and sim? (report-fps task fps)))
+         (motion (and sim? (%gltf-base64 best (task-def task) (exact->inexact sampled))))
          (run (and motion (cdr motion)))
          (scripts (and sim? (three-scripts)))
          (last-entry (if (pair? history) (last history) '()))
@@ -330,6 +342,12 @@ HISTORY (the default) it is a replay report of BEST alone: no curves, no run sta
                  (if scripts
                      (motion-view-html)
                      "<p class=\"note\">No 3D view: three.js (Debian's libjs-three) was not found when this report was written.</p>")
+                 (if (< sampled fps)
+                     (format #f "<p class=\"note\" id=\"motion-sampled\">The motion is sampled at ~a frames per second, not ~a, so that the report embeds at most ~a frames of this task's ~a s (~a steps of ~a s).</p>"
+                             (html (number-text (exact->inexact sampled))) (html (number-text fps)) max-report-frames
+                             (html (number-text (task-duration task)))
+                             (html (assq-ref (task-settings task) 'max-steps)) (html (assq-ref (task-settings task) 'step)))
+                     "")
                  (table (distance-rows)))
                 "")
             "\n<h2>Run</h2><div class=\"cols\">"
@@ -362,10 +380,30 @@ HISTORY (the default) it is a replay report of BEST alone: no curves, no run sta
 
 ;;; --report DIR
 
-(define (newest-checkpoint dir)
-  "The newest checkpoint file in DIR/checkpoints or DIR, or #f."
-  (let ((in (lambda (d) (and (file-exists? d) (file-is-directory? d) (let ((f (checkpoint-files d))) (and (pair? f) (car f)))))))
-    (or (in (string-append dir "/checkpoints")) (in dir))))
+(define (newest-checkpoint-header dir)
+  "The header of the newest complete checkpoint in DIR/checkpoints or DIR (its checksum and
+(end N) checked, as resume checks them), or '(): a damaged or truncated newest one is passed
+over, with a line saying so, for the one before."
+  (let* ((in (lambda (d) (if (and (file-exists? d) (file-is-directory? d)) (checkpoint-files d) '())))
+         (files (let ((a (in (string-append dir "/checkpoints")))) (if (pair? a) a (in dir)))))
+    (let loop ((files files))
+      (if (null? files)
+          '()
+          (let ((forms (catch #t
+                         (lambda () (read-checkpoint-forms (car files) (lambda (text) text) "report-run"))
+                         (lambda (key . args)
+                           (format #t "report-run: cannot use ~a: ~a~%" (car files) (condition-text (cons key args)))
+                           #f))))
+            (if forms (car forms) (loop (cdr files))))))))
+
+(define (check-run-info file info)
+  "Raise an evomotion-parse-error naming FILE (run.scm) unless its recorded seconds and threads
+are what write-result writes: #f, or a finite real >= 0 and a positive integer."
+  (let ((seconds (assq-ref info 'seconds)) (threads (assq-ref info 'threads)))
+    (unless (or (not seconds) (and (real? seconds) (not (nan? seconds)) (not (inf? seconds)) (>= seconds 0)))
+      (parse-fail "report-run" file 1 1 "(seconds ~s): expected #f or a finite number of seconds >= 0" seconds))
+    (unless (or (not threads) (and (exact-integer? threads) (> threads 0)))
+      (parse-fail "report-run" file 1 1 "(threads ~s): expected #f or a positive integer" threads))))
 
 (define*/checked (report-run dir #:key (task #f) (file #f))
   "Write DIR/report.html (or #:file) for the finished run whose #:out directory is DIR: from
@@ -378,8 +416,9 @@ a task no one registered). Returns the file written."
               (unless (file-exists? (string-append dir "/" f))
                 (raise-usage-error "report-run" "~a/~a is missing: not the #:out directory of a finished run" dir f)))
             '("stats.tsv" "best.gp"))
-  (let* ((info (let ((f (string-append dir "/run.scm"))) (if (file-exists? f) (read-run-info f) '())))
-         (cp (let ((f (newest-checkpoint dir))) (if f (checkpoint-header f) '())))
+  (let* ((info (let ((f (string-append dir "/run.scm")))
+                 (if (file-exists? f) (let ((i (read-run-info f))) (check-run-info f i) i) '())))
+         (cp (if (every (lambda (k) (assq k info)) '(task task-settings settings)) '() (newest-checkpoint-header dir)))
          (lookup (lambda (key) (cond ((assq key info) => cdr) ((assq key cp) => cdr) (else #f))))
          (best (read-controller (string-append dir "/best.gp")))
          (name (or (lookup 'task) (assq-ref (controller-meta best) 'task)))

@@ -61,13 +61,26 @@ procedure (DONE TOTAL)); an expression task evaluates them here (task-evaluate).
       (%evaluate evaluator population progress (lambda (start end records) (scorer 'feed start end records)))
       (list->vector (map (task-evaluate task) (vector->list population)))))
 
+(define (task-phase-at task generation generations)
+  "The phase TASK's phase procedure gives GENERATION of GENERATIONS, refused when it is produced
+unless a finite real (an evomotion-error of evolve naming the procedure, the value and the
+generation): it is recorded in the history, stats.tsv and the best's metadata, which must
+read back."
+  (let* ((proc (task-phase task)) (p (proc generation generations)))
+    (unless (and (real? p) (not (nan? p)) (not (inf? p)))
+      (throw 'evomotion-error "evolve" "~A"
+             (list (format #f "the task's phase procedure ~a gave ~s for generation ~a of ~a; a phase must be a finite real"
+                           (or (procedure-name proc) "(anonymous)") p generation generations))
+             (list 'phase-error generation p)))
+    p))
+
 (define* (make-scorer task generation generations n #:key (phase #f) (fail #f))
   "A scorer of the N records of GENERATION on TASK: a procedure (START END RECORDS) that scores
 entries START..END-1 of the vector RECORDS, in order, at the task's phase for GENERATION of
 GENERATIONS, or at #:phase when given. A fitness that raises is a fitness error naming the
 individual (or, with #:fail, a procedure (INDEX KEY ARGS), whatever it raises); one that is
 not a finite real is kept for scorer-results."
-  (let* ((phase (or phase ((task-phase task) generation generations)))
+  (let* ((phase (or phase (task-phase-at task generation generations)))
          (fitness (make-vector n -inf.0))
          (terms (make-vector n '()))
          (invalid '())
