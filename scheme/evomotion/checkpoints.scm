@@ -11,8 +11,9 @@
 ;;;   (end N)                     ; N controllers: a truncated file is detected
 ;;; Files are written atomically (temporary file, fsync, rename); the newest KEEP are kept, and
 ;;; temporaries left by a writer killed before its rename are deleted at the next write, once
-;;; the process that wrote them is gone. A run holds DIR/evomotion.lock (its PID) while it
-;;; runs: a second run on the same directory is refused (docs/scheme.md, "Checkpoints").
+;;; the process that wrote them is gone. A run holds DIR/evomotion.lock (an exclusive flock on
+;;; it, the file holding its PID and start time) while it runs: a second run on the same
+;;; directory is refused (docs/scheme.md, "Checkpoints").
 (define-module (evomotion checkpoints)
   #:use-module (evomotion primitives)
   #:use-module (evomotion errors)

@@ -438,7 +438,9 @@ checkpoint records: for a run steered live, the same end as the live run, bit fo
 every checkpoint (evolve #:keep) to replay from generation 0 (or call evolve with the run's
 settings, #:seeds and #:edits). The replay's own checkpoints go to #:checkpoint or nowhere:
 a directory other than DIR (compared by device and inode, however spelled) that holds no
-checkpoints, locked as evolve locks its own. Returns the result."
+checkpoints, locked as evolve locks its own; a replay that fails before writing a checkpoint
+of its own leaves it empty again. #:out is checked before anything is copied. Returns the
+result."
   (check-checkpoint-directory dir "replay-run" "the run directory")
   (when checkpoint (check-checkpoint-directory checkpoint "replay-run" "#:checkpoint"))
   (let ((files (checkpoint-files dir)))
@@ -446,6 +448,9 @@ checkpoints, locked as evolve locks its own. Returns the result."
     (when (and checkpoint (same-directory? checkpoint dir))
       (raise-usage-error "replay-run" "#:checkpoint ~s is the replayed directory ~s itself; give a directory of its own for the replay's checkpoints"
                          checkpoint dir))
+    ;; resume checks its arguments too, but only after the copy below: a bad #:out would
+    ;; leave #:checkpoint holding a checkpoint, and a second try refused
+    ((@@ (evomotion evolve) check-out-directory) "replay-run" out)
     (let* ((edits (checkpoint-edits dir))
            (oldest (last files))
            (scratch (or checkpoint (scratch-directory))))
@@ -459,11 +464,21 @@ checkpoints, locked as evolve locks its own. Returns the result."
                                    checkpoint (length existing) (basename (car existing)))))
             (copy-checkpoint oldest checkpoint))))
       (unless checkpoint (copy-checkpoint oldest scratch))
-      (let ((result (dynamic-wind
-                      (lambda () #t)
-                      (lambda () (resume scratch #:task task #:threads threads #:out out #:progress progress #:keep keep
-                                         #:edits edits))
-                      (lambda () (unless checkpoint (remove-scratch scratch))))))
+      (let* ((copy (string-append scratch "/" (basename oldest)))
+             (done #f)
+             (result (dynamic-wind
+                       (lambda () #t)
+                       (lambda ()
+                         (let ((r (resume scratch #:task task #:threads threads #:out out #:progress progress
+                                          #:keep keep #:edits edits)))
+                           (set! done #t)
+                           r))
+                       (lambda ()
+                         (cond ((not checkpoint) (remove-scratch scratch))
+                               ;; a replay that failed before its first checkpoint of its own
+                               ;; leaves #:checkpoint as it found it (empty), for another try
+                               ((and (not done) (equal? (checkpoint-files checkpoint) (list copy)))
+                                (false-if-exception (delete-file copy))))))))
         result))))
 
 (define (copy-checkpoint file dir)

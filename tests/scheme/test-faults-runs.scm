@@ -77,6 +77,14 @@
           (usage-error-of? (condition-of (lambda () (quiet (lambda () (replay-run d #:checkpoint fresh))))) "replay-run" "in use"))
         (test-equal "nothing was copied into it" '() (checkpoint-files fresh)))
       (kill (string->number sleeper) SIGTERM))
+    (let ((fresh (temp-file "fresh-failing")) (file (temp-file "not-a-dir")))
+      (write-text file "x")
+      (test-assert "a bad #:out is refused before anything is copied"
+        (usage-error-of? (condition-of (lambda () (quiet (lambda () (replay-run d #:checkpoint fresh #:out file))))) "replay-run" "#:out"))
+      (test-assert "a replay failing before its first checkpoint leaves #:checkpoint empty"
+        (and (evomotion-error? (condition-of (lambda () (quiet (lambda () (replay-run d #:checkpoint fresh #:task 'no-task))))))
+             (null? (checkpoint-files fresh))))
+      (test-assert "so it can be tried again" (result? (car (quiet (lambda () (replay-run d #:checkpoint fresh)))))))
     (let ((fresh (temp-file "fresh")))
       (test-assert "a fresh directory is replayed into"
         (result? (car (quiet (lambda () (replay-run d #:checkpoint fresh))))))
