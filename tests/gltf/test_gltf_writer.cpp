@@ -414,10 +414,17 @@ TEST_CASE("glTF export refuses bad names, frame rates and poses and writes nothi
                     Catch::Contains("export-gltf") && Catch::Contains(".glb") && Catch::Contains("w.bvh"));
   CHECK(evo::gltf::gltf_binary_for_path("a/B.GLB"));
   CHECK_FALSE(evo::gltf::gltf_binary_for_path("x.gltf"));
-  for (double fps : {0.0, 0.5, 1001.0, std::numeric_limits<double>::quiet_NaN()}) {
+  for (double fps : {0.0, 0.0005, 1001.0, std::numeric_limits<double>::quiet_NaN()}) {
     GltfWriteOptions o;
     o.fps = fps;
     CHECK_THROWS_AS(GltfWriter("", o), evo::UsageError);
+  }
+  {
+    // Below 1 fps down to kMinGltfFps: the run report samples a very long run this sparsely
+    // (export-gltf itself still takes [1, 1000], checked in Scheme).
+    GltfWriteOptions o;
+    o.fps = evo::gltf::kMinGltfFps;
+    CHECK_NOTHROW(GltfWriter("", o));
   }
   // A non-finite pose: runtime_error at frame(), and end() is never reached, so no file.
   GltfWriter w(dir.file("bad.glb"));
