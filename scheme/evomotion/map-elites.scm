@@ -328,6 +328,7 @@ it after the batch, keeping the checkpoint; (resume-archive DIR) continues it."
                      ,@options))
          (st (make-state archive settings seeds)))
     (%breed seed 0 (vector (random-controller task #:seed seed)) #(0.0) (breeding-options settings)) ; checks the options now
+    ((@@ (evomotion evolve) check-out-directory) "evolve-archive" out) ; last: it creates the directory
     (timed-run "evolve-archive" st task checkpoint overwrite keep threads progress on-batch out)))
 
 (define (timed-run subr st task checkpoint overwrite keep threads progress on-batch out)
@@ -364,6 +365,7 @@ shortens) the run."
   (require-argument "resume-archive" (or (not on-batch) (procedure? on-batch)) "#:on-batch must be #f or a procedure" on-batch)
   (unless (and (file-exists? dir) (pair? (checkpoint-files dir)))
     (raise-usage-error "resume-archive" "~s holds no checkpoint files (checkpoint-NNNNNN.scm): nothing to resume" dir))
+  ((@@ (evomotion evolve) check-out-directory) "resume-archive" out)  ; before any work
   (call-with-checkpoint-lock dir "resume-archive"
     (lambda ()
       (let loop ((files (checkpoint-files dir)) (reasons '()))

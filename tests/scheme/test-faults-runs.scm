@@ -271,7 +271,22 @@
     (let ((dir (temp-file "out-resume")))
       (quiet (lambda () (tiny #:checkpoint dir)))
       (test-assert "resume #:out is checked too"
-        (usage-error-of? (condition-of (lambda () (resume dir #:out (string-append file "/sub") #:progress #f))) "resume" "#:out")))))
+        (usage-error-of? (condition-of (lambda () (resume dir #:out (string-append file "/sub") #:progress #f))) "resume" "#:out")))
+    (let* ((scored 0)
+           (dx (make-descriptor 'x (lambda (run) (set! scored (+ scored 1)) (vector-ref (run-final-position run) 0))
+                                #:range '(0 . 1)))
+           (dir (temp-file "out-archive")))
+      (test-assert "so is evolve-archive's"
+        (usage-error-of? (condition-of (lambda () (evolve-archive task #:descriptors (list dx) #:cells 4 #:evaluations 20 #:batch 10
+                                                                  #:threads 1 #:progress #f #:out file)))
+                         "evolve-archive" "#:out"))
+      (test-equal "before any evaluation" 0 scored)
+      (quiet (lambda () (evolve-archive task #:descriptors (list dx) #:cells 4 #:evaluations 20 #:batch 10 #:threads 1
+                                        #:progress #f #:checkpoint dir)))
+      (test-assert "and resume-archive's"
+        (usage-error-of? (condition-of (lambda () (resume-archive dir #:descriptors (list dx) #:evaluations 40 #:progress #f
+                                                                  #:out (string-append file "/sub"))))
+                         "resume-archive" "#:out")))))
 
 ;;; Item 14: +-1e308 gave nan coordinates in plot-series, the report's curves and plot-lineage.
 (define nan-coordinate (make-regexp "[\"', ][-+]?nan"))
