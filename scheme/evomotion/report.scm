@@ -396,14 +396,38 @@ over, with a line saying so, for the one before."
                            #f))))
             (if forms (car forms) (loop (cdr files))))))))
 
+(define (run-info-position file key)
+  "(LINE . COLUMN), 1-based, of the form (KEY ...) in the run file FILE, or (1 . 1)."
+  (define (skip-blank port)
+    ;; Whitespace and ; comments, so the position taken is the form's own "(".
+    (let ((c (peek-char port)))
+      (cond ((eof-object? c) #t)
+            ((char-whitespace? c) (read-char port) (skip-blank port))
+            ((char=? c #\;) (let line () (let ((d (read-char port))) (unless (or (eof-object? d) (char=? d #\newline)) (line))))
+                             (skip-blank port))
+            (else #t))))
+  (or (false-if-exception
+       (call-with-input-string (read-guarded "read-run-info" file)
+         (lambda (port)
+           (let loop ()
+             (skip-blank port)
+             (let* ((line (+ 1 (port-line port))) (column (+ 1 (port-column port))) (form (read port)))
+               (cond ((eof-object? form) #f)
+                     ((and (pair? form) (eq? (car form) key)) (cons line column))
+                     (else (loop))))))))
+      '(1 . 1)))
+
 (define (check-run-info file info)
-  "Raise an evomotion-parse-error naming FILE (run.scm) unless its recorded seconds and threads
-are what write-result writes: #f, or a finite real >= 0 and a positive integer."
+  "Raise an evomotion-parse-error at the form in FILE (run.scm) unless its recorded seconds and
+threads are what write-result writes: #f, or a finite real >= 0 and a positive integer."
+  (define (fail key fmt value)
+    (let ((at (run-info-position file key)))
+      (parse-fail "report-run" file (car at) (cdr at) fmt value)))
   (let ((seconds (assq-ref info 'seconds)) (threads (assq-ref info 'threads)))
     (unless (or (not seconds) (and (real? seconds) (not (nan? seconds)) (not (inf? seconds)) (>= seconds 0)))
-      (parse-fail "report-run" file 1 1 "(seconds ~s): expected #f or a finite number of seconds >= 0" seconds))
+      (fail 'seconds "(seconds ~s): expected #f or a finite number of seconds >= 0" seconds))
     (unless (or (not threads) (and (exact-integer? threads) (> threads 0)))
-      (parse-fail "report-run" file 1 1 "(threads ~s): expected #f or a positive integer" threads))))
+      (fail 'threads "(threads ~s): expected #f or a positive integer" threads))))
 
 (define*/checked (report-run dir #:key (task #f) (file #f))
   "Write DIR/report.html (or #:file) for the finished run whose #:out directory is DIR: from

@@ -343,6 +343,16 @@
                 (test-assert (format #f "report-run with (seconds ~a) in run.scm names report-run, the file and seconds" bad)
                   (error-saying? (condition-of (lambda () (report-run out))) 'evomotion-parse-error "report-run" run.scm "seconds")))
               '("\"x\"" "+inf.0" "+nan.0"))
+    ;; The error is at the (seconds ...) form: line 3 of what write-run-info writes (a comment,
+    ;; then (evomotion-run 1)), column 1; with two blank lines and a comment before it, line 6.
+    (let ((line-of (lambda (t)
+                     (write-text run.scm t)
+                     (let ((c (condition-of (lambda () (report-run out)))))
+                       (and c (eq? (car c) 'evomotion-parse-error) (list-ref (list-ref c 4) 1))))))
+      (test-equal "the error names the line of the (seconds ...) form" 3
+                  (line-of (regexp-substitute #f (string-match "\\(seconds [^)]*\\)" text) 'pre "(seconds -1)" 'post)))
+      (test-equal "past blank lines and comments" 6
+                  (line-of (regexp-substitute #f (string-match "\\(seconds [^)]*\\)" text) 'pre "\n\n;; edited\n(seconds -1)" 'post))))
     (delete-file run.scm)
     (let* ((files (checkpoint-files (string-append out "/checkpoints"))))
       (truncate-file (car files) 100)
