@@ -9,8 +9,8 @@
 // (deepmimic-humanoid) builds data/deepmimic/humanoid3d.txt with humanoid3d_ctrl.txt), in
 // humanoid-walk-task's world: 2 ms steps and Coulomb friction 1.
 //
-// BVH defaults to ../shared/data/mocapbank-walk.bvh and LIMITS to
-// tests/data/mocapbank-walk.limits (run it from the repository root). For each solver
+// BVH defaults to data/mocap/mocapbank-walk.bvh and LIMITS to
+// data/mocap/mocapbank-walk.limits (run it from the repository root). For each solver
 // configuration (dWorldStep; dWorldQuickStep with 20, 50 and 100 iterations; with 4 contact
 // points per pair for feet and 4, 2 or 1 for the other bodies; or, with one or more --quick,
 // only the QuickStep configurations given: iterations, SOR w, world CFM and non-foot contact
@@ -98,7 +98,7 @@ TaskDef stand_task(const CreatureDef& c, const Config& k) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  std::string bvh = "../shared/data/mocapbank-walk.bvh", limits = "tests/data/mocapbank-walk.limits";
+  std::string bvh = "data/mocap/mocapbank-walk.bvh", limits = "data/mocap/mocapbank-walk.limits";
   const char* deepmimic = nullptr;  // --deepmimic CHARACTER
   const char* gains = nullptr;      // --gains CONTROLLER
   int steps = 2500, rounds = 3, positional = 0;

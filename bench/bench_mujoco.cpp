@@ -10,8 +10,8 @@
 // --option, --geom and --joint add MJCF attributes to <option> and to every geom's and joint's
 // defaults (e.g. --option 'cone="elliptic"' --geom 'solref="0.05 1"'); --write-xml writes each
 // variant's model to PREFIX.VARIANT.xml.
-// BVH defaults to ../shared/data/mocapbank-walk.bvh and LIMITS to
-// tests/data/mocapbank-walk.limits (run it from the repository root). The MuJoCo figure is the
+// BVH defaults to data/mocap/mocapbank-walk.bvh and LIMITS to
+// data/mocap/mocapbank-walk.limits (run it from the repository root). The MuJoCo figure is the
 // CreatureDef that bvh_to_creature_file makes: the same boxes, densities, rest pose, joint
 // anchors, axes and stops (one hinge per DOF; locked axes are rigid), a free root, the floor
 // with friction 1, no contact between bodies (as evomotion's self_collision off), the same
@@ -203,7 +203,7 @@ MjResult run_mujoco(const mjModel* m, const CreatureDef& c, int steps, double li
 
 int main(int argc, char** argv) {
   mju_user_warning = [](const char*) {};  // divergence is reported by the flags above
-  std::string bvh = "../shared/data/mocapbank-walk.bvh", limits = "tests/data/mocapbank-walk.limits", xml_out;
+  std::string bvh = "data/mocap/mocapbank-walk.bvh", limits = "data/mocap/mocapbank-walk.limits", xml_out;
   int steps = 2250, rounds = 3, positional = 0;
   double armature = 0.01, kv = 2.0;
   const std::vector<double> push_fractions = {0.26, 0.33};

@@ -1,39 +1,39 @@
 ;;; examples/batch.scm: a scripted sweep over seeds and tournament sizes (selection pressure,
 ;;; thesis 4.0.3) that writes a results table, out/batch/results.tsv, one row per run.
 ;;;
-;;;   build/bin/evomotion examples/batch.scm [--pop N] [--generations N] [--seeds N] [--out DIR]
+;;;   build/bin/evomotion examples/batch.scm [--pop N] [--generations N] [--seeds N]
+;;;                       [--out DIR] [--overwrite | --resume] [--help]
+;;;
+;;; Each run writes its files and checkpoints into DIR/tTOURNAMENT-sSEED/; --resume continues
+;;; every run of an interrupted sweep (a finished one ends at once), --overwrite starts afresh.
 ;;;
 ;;; (An earlier version swept the oversize policies of thesis 5.5 at evolve's default size
 ;;; limit of 200 nodes per genome; no child of these short runs outgrows it, so the policy
 ;;; never acted and every row was the same. The tournament size acts on every child.)
-(use-modules (evomotion) (ice-9 getopt-long) (ice-9 format) (srfi srfi-1))
+(use-modules (evomotion) (ice-9 format) (srfi srfi-1))
 
 (define options
-  (getopt-long (command-line)
-               '((pop (value #t)) (generations (value #t)) (seeds (value #t)) (out (value #t)))))
-(define (number-option name default)
-  (let ((v (option-ref options name #f))) (if v (string->number v) default)))
-(define out (option-ref options 'out "out/batch"))
+  (script-options "batch.scm" "A sweep over seeds and tournament sizes into a results table."
+                  '((pop "N" count 60 "population size")
+                    (generations "N" count 5 "generations")
+                    (seeds "N" count 3 "seeds per tournament size (1 .. N)"))
+                  #:out "out/batch"))
+(define out (script-out options))
 (define task (task-with walk-task #:max-steps 1000))
 
 (define rows
   (append-map
    (lambda (tournament)
      (map (lambda (seed)
-            (let* ((r (evolve task #:pop (number-option 'pop 60) #:generations (number-option 'generations 5)
-                              #:seed seed #:tournament tournament #:progress #f))
-                   (last (begin
-                           ;; Ctrl-C from the REPL: a truncated run is not a result (outside it
-                           ;; the program has already exited with status 130).
-                           (when (result-interrupted? r)
-                             (format #t "interrupted; results.tsv not written~%")
-                             (exit 130))
-                           (car (last-pair (result-history r))))))
+            (let* ((r (script-evolve options task #:name (format #f "t~a-s~a" tournament seed)
+                                     #:pop (script-option options 'pop) #:generations (script-option options 'generations)
+                                     #:seed seed #:tournament tournament #:progress #f))
+                   (last (car (last-pair (result-history r)))))
               (format #t "tournament ~a seed ~a: best ~,4f (~,2f m)~%" tournament seed (result-best-fitness r)
                       (assq-ref last 'distance))
               (list tournament seed (result-best-fitness r) (assq-ref last 'distance) (assq-ref last 'mean)
                     (assq-ref last 'mean-size) (assq-ref last 'distinct))))
-          (iota (number-option 'seeds 3) 1)))
+          (iota (script-option options 'seeds) 1)))
    '(2 5 10)))
 
 (ensure-directory out)

@@ -5,14 +5,16 @@
 ;;; energy, and keeping the arms off the ground. Each term of the best individual is logged
 ;;; per generation (result-history, stats.tsv).
 ;;;
-;;;   build/bin/evomotion examples/custom-fitness.scm [--pop N] [--generations N] [--out DIR]
-(use-modules (evomotion) (ice-9 getopt-long) (ice-9 format))
+;;;   build/bin/evomotion examples/custom-fitness.scm [--pop N] [--generations N]
+;;;                       [--out DIR] [--overwrite | --resume] [--help]
+(use-modules (evomotion) (ice-9 format))
 
 (define options
-  (getopt-long (command-line) '((pop (value #t)) (generations (value #t)) (out (value #t)))))
-(define (number-option name default)
-  (let ((v (option-ref options name #f))) (if v (string->number v) default)))
-(define out (option-ref options 'out "out/custom-fitness"))
+  (script-options "custom-fitness.scm" "A fitness written in Scheme, with its own style points."
+                  '((pop "N" count 150 "population size")
+                    (generations "N" count 10 "generations"))
+                  #:out "out/custom-fitness"))
+(define out (script-out options))
 
 (define (distance run phase)
   "Metres moved along +Z; a failed run scores 0."
@@ -31,14 +33,8 @@
   (make-task #:name 'custom-walk #:max-steps 1500 #:fitness distance #:style-points style-points))
 
 (define result
-  (evolve task #:pop (number-option 'pop 150) #:generations (number-option 'generations 10)
-          #:out out))
-
-;; Ctrl-C: outside the REPL the program has already exited (status 130) after the checkpoint;
-;; loaded from the REPL, evolve returns the run so far, which is not a result to report.
-(when (result-interrupted? result)
-  (format #t "interrupted after generation ~a; not reporting a truncated run~%" (result-generation result))
-  (exit 130))
+  (script-evolve options task #:pop (script-option options 'pop) #:generations (script-option options 'generations)))
 
 (format #t "best: ~,4f; its style points in the last generation: ~a~%"
         (result-best-fitness result) (result-best-terms result))
+(script-wrote out)

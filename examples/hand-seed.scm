@@ -1,18 +1,21 @@
 ;;; examples/hand-seed.scm: read an evolved controller, edit one genome by hand, save it, and
 ;;; seed a new run with the edited controller.
 ;;;
-;;;   build/bin/evomotion examples/hand-seed.scm [--pop N] [--generations N] [--out DIR]
-(use-modules (evomotion) (ice-9 getopt-long) (ice-9 format))
+;;;   build/bin/evomotion examples/hand-seed.scm [--pop N] [--generations N]
+;;;                       [--out DIR] [--overwrite | --resume] [--help]
+;;; --resume continues the seeded run (the short first run is repeated: it is not checkpointed).
+(use-modules (evomotion) (ice-9 format))
 
 (define options
-  (getopt-long (command-line) '((pop (value #t)) (generations (value #t)) (out (value #t)))))
-(define (number-option name default)
-  (let ((v (option-ref options name #f))) (if v (string->number v) default)))
-(define out (option-ref options 'out "out/hand-seed"))
+  (script-options "hand-seed.scm" "Edit an evolved controller by hand and seed a new run with it."
+                  '((pop "N" count 100 "population size")
+                    (generations "N" count 8 "generations of the seeded run"))
+                  #:out "out/hand-seed"))
+(define out (script-out options))
 (define task (task-with walk-task #:max-steps 1500))
 
 ;; A short run gives a controller to start from (or read one: (read-controller "best.gp")).
-(define first-run (evolve task #:pop (number-option 'pop 100) #:generations 3 #:seed 7 #:progress #f))
+(define first-run (evolve task #:pop (script-option options 'pop) #:generations 3 #:seed 7 #:progress #f))
 (unless (result-best first-run)   ; interrupted (in the REPL) before generation 0 finished
   (format #t "interrupted before the first run had a best; stopping~%")
   (exit 130))
@@ -30,9 +33,6 @@
 
 ;; Seed a new run: the read-back file enters generation 0 next to random individuals.
 (define result
-  (evolve task #:pop (number-option 'pop 100) #:generations (number-option 'generations 8)
-          #:seeds (list (read-controller (string-append out "/seed.gp"))) #:out out))
-(when (result-interrupted? result)
-  (format #t "interrupted; not reporting a truncated run~%")
-  (exit 130))
+  (script-evolve options task #:pop (script-option options 'pop) #:generations (script-option options 'generations)
+                 #:seeds (list (read-controller (string-append out "/seed.gp")))))
 (format #t "seeded run's best: ~,4f~%" (result-best-fitness result))

@@ -7,12 +7,17 @@
 ;;; reports how many found the exact solution (every error below 1e-9).
 ;;;
 ;;;   build/bin/evomotion examples/quartic.scm [--runs N] [--pop N] [--generations N]
-(use-modules (evomotion) (ice-9 getopt-long) (ice-9 format))
+;;;                       [--out DIR] [--overwrite | --resume] [--help]
+;;; Run K writes its files and checkpoints into DIR/seed-K/ (default out/quartic); --resume and
+;;; --overwrite as in walk.scm.
+(use-modules (evomotion) (ice-9 format))
 
 (define options
-  (getopt-long (command-line) '((runs (value #t)) (pop (value #t)) (generations (value #t)))))
-(define (number-option name default)
-  (let ((v (option-ref options name #f))) (if v (string->number v) default)))
+  (script-options "quartic.scm" "Koza's symbolic regression of x^4 + x^3 + x^2 + x, over several seeds."
+                  '((runs "N" count 5 "runs (seeds 1 .. N)")
+                    (pop "N" count 500 "population size")
+                    (generations "N" count 30 "generations at most (a run stops once exact)"))
+                  #:out "out/quartic"))
 
 (define points (map (lambda (i) (- (* 2.0 (/ i 19)) 1)) (iota 20)))
 (define (target x) (+ (* x x x x) (* x x x) (* x x) x))
@@ -28,13 +33,14 @@
 
 (define (solved? result) (< (- (result-best-fitness result)) 1e-9))
 
-(define runs (number-option 'runs 5))
+(define runs (script-option options 'runs))
 (define solved
   (let loop ((seed 1) (count 0))
     (if (> seed runs)
         count
-        (let ((r (evolve quartic #:pop (number-option 'pop 500) #:generations (number-option 'generations 30)
-                         #:seed seed #:max-size 60 #:init-max 5 #:progress #f
+        (let ((r (script-evolve options quartic #:name (format #f "seed-~a" seed)
+                                #:pop (script-option options 'pop) #:generations (script-option options 'generations)
+                                #:seed seed #:max-size 60 #:init-max 5 #:progress #f
                          #:on-generation (lambda (entry) (and (> (assq-ref entry 'best) -1e-9) 'stop)))))
           (format #t "seed ~a: error ~,6f after ~a generations: ~a~%" seed (- (result-best-fitness r))
                   (+ 1 (result-generation r))

@@ -4,16 +4,18 @@
 ;;; ground-contact, and the root passing the walkway's far end ends it as crossed.
 ;;;
 ;;;   build/bin/evomotion examples/steps.scm [--pop N] [--generations N] [--seed N]
-;;;                                          [--max-steps N] [--out DIR]
-(use-modules (evomotion) (ice-9 getopt-long) (ice-9 format) (srfi srfi-1))
+;;;                                          [--max-steps N]
+;;;                                          [--out DIR] [--overwrite | --resume] [--help]
+(use-modules (evomotion) (ice-9 format) (srfi srfi-1))
 
 (define options
-  (getopt-long (command-line)
-               '((pop (value #t)) (generations (value #t)) (seed (value #t))
-                 (max-steps (value #t)) (out (value #t)))))
-(define (number-option name default)
-  (let ((v (option-ref options name #f))) (if v (string->number v) default)))
-(define out (option-ref options 'out "out/steps"))
+  (script-options "steps.scm" "A scene of boxes: up four steps and over a gap."
+                  '((pop "N" count 200 "population size")
+                    (generations "N" count 15 "generations")
+                    (seed "N" natural 1 "the run's seed")
+                    (max-steps "N" count 2500 "simulation steps per episode"))
+                  #:out "out/steps"))
+(define out (script-out options))
 
 ;; A landing 10 cm high that the creature starts on (#:floor: its lowest point on the
 ;; landing's top), four steps up, each 10 cm higher and 1 m deep, then a walkway at the top
@@ -33,15 +35,11 @@
                               (pass-ending #(0.0 0.0 11.6) #(0.0 0.0 1.0) 'crossed))))
 
 (define task
-  (make-task #:name 'steps-task #:scene scene #:max-steps (number-option 'max-steps 2500)))
+  (make-task #:name 'steps-task #:scene scene #:max-steps (script-option options 'max-steps)))
 
 (define result
-  (evolve task #:pop (number-option 'pop 200) #:generations (number-option 'generations 15)
-          #:seed (number-option 'seed 1) #:out out))
-
-(when (result-interrupted? result)
-  (format #t "interrupted after generation ~a; not reporting a truncated run~%" (result-generation result))
-  (exit 130))
+  (script-evolve options task #:pop (script-option options 'pop) #:generations (script-option options 'generations)
+                 #:seed (script-option options 'seed)))
 
 (let ((run (result-best-run result)))
   (format #t "best fitness ~,4f: moved ~,3f m along +Z and ~,3f m up in ~a steps (~a)~%"
@@ -49,3 +47,4 @@
           (- (vector-ref (run-final-position run) 2) (vector-ref (run-start-position run) 2))
           (- (vector-ref (run-final-position run) 1) (vector-ref (run-start-position run) 1))
           (run-steps run) (run-exit-reason run)))
+(script-wrote out)

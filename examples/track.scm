@@ -6,43 +6,42 @@
 ;;; stands but does not follow; evolution mixes and extends them. The best run is exported as BVH
 ;;; for the clip's skeleton, to lay next to the source clip in Blender.
 ;;;
-;;;   build/bin/evomotion examples/track.scm --bvh FILE [--limits FILE] [--seconds S] [--pop N]
-;;;                       [--generations N] [--seed N] [--threads N] [--out DIR] [--start clip|rest]
-;;;                       [--friction-model force-limit|coulomb]
+;;;   build/bin/evomotion examples/track.scm [--bvh FILE [--limits FILE]] [--seconds S] [--pop N]
+;;;                       [--generations N] [--seed N] [--threads N] [--start clip|rest]
+;;;                       [--friction-model force-limit|coulomb] [--out DIR] [--overwrite | --resume]
+;;;                       [--help]
 ;;;
 ;;; --start: where the figure starts, the clip's first frame (the default) or its initial pose.
 ;;; --friction-model: coulomb (the default, track-task's: friction 1 times the contact's load)
 ;;; or force-limit (ODE's own, walk-task's: at most 1 N per contact and direction, on which feet
 ;;; slide; docs/sim.md, "Friction").
 ;;;
-;;; E.g. --bvh ../shared/data/mocapbank-walk.bvh --limits tests/data/mocapbank-walk-track.limits (the
-;;; walking limits, tests/data/mocapbank-walk.limits, clip the clip's kneel: the script lists where).
-(use-modules (evomotion) (ice-9 getopt-long) (ice-9 format) (srfi srfi-1))
+;;; Without --bvh the clip is the mocap walk that evomotion ships, with (unless --limits names
+;;; others) the limits that hold all of it: data/mocap/mocapbank-walk.bvh and
+;;; mocapbank-walk-track.limits (share/evomotion/mocap once installed). The walking limits,
+;;; mocapbank-walk.limits, clip the clip's kneel: the script lists where.
+(use-modules (evomotion) (ice-9 format) (srfi srfi-1))
 
 (define options
-  (getopt-long (command-line)
-               '((bvh (value #t)) (limits (value #t)) (seconds (value #t)) (pop (value #t))
-                 (generations (value #t)) (seed (value #t)) (threads (value #t)) (out (value #t))
-                 (start (value #t)) (friction-model (value #t)))))
+  (script-options "track.scm" "A figure learns to follow its BVH clip (track-task)."
+                  '((bvh "FILE" string #f "the clip (default: the mocap walk evomotion ships)")
+                    (limits "FILE" string #f "its limits sidecar (default with the shipped clip: mocapbank-walk-track.limits)")
+                    (seconds "S" positive #f "follow the clip's first S seconds (default: all of it)")
+                    (pop "N" count 100 "population size")
+                    (generations "N" count 10 "generations")
+                    (seed "N" natural 1 "the run's seed")
+                    (threads "N" natural 0 "simulation threads (0: one per core)")
+                    (start "WHERE" (clip rest) clip "start at the clip's first frame or in the rest pose")
+                    (friction-model "MODEL" (force-limit coulomb) coulomb "how friction 1 bounds each contact"))
+                  #:out "out/track"))
 
-(define (number-option name default)
-  (let ((v (option-ref options name #f)))
-    (if v (string->number v) default)))
-
-(define bvh (option-ref options 'bvh #f))
-(unless bvh
-  (format (current-error-port) "track.scm: --bvh FILE is required~%")
-  (exit 2))
-(define out (option-ref options 'out "out/track"))
-(define start (string->symbol (option-ref options 'start "clip")))
-(unless (memq start '(clip rest))
-  (format (current-error-port) "track.scm: --start expects clip or rest, not ~a~%" start)
-  (exit 2))
-(define friction-model (string->symbol (option-ref options 'friction-model "coulomb")))
-(unless (memq friction-model '(force-limit coulomb))
-  (format (current-error-port) "track.scm: --friction-model expects force-limit or coulomb, not ~a~%" friction-model)
-  (exit 2))
-(define task (track-task bvh #:limits (option-ref options 'limits #f) #:seconds (number-option 'seconds #f)
+(define bvh (or (script-option options 'bvh) (evomotion-data-file "mocap/mocapbank-walk.bvh")))
+(define limits (or (script-option options 'limits)
+                   (and (not (script-option options 'bvh)) (evomotion-data-file "mocap/mocapbank-walk-track.limits"))))
+(define out (script-out options))
+(define start (script-option options 'start))
+(define friction-model (script-option options 'friction-model))
+(define task (track-task bvh #:limits limits #:seconds (script-option options 'seconds)
                          #:start start #:settings `((friction-model . ,friction-model))))
 
 ;; The open-loop player: every DOF's genome is its (ref AXIS JOINT) input.
@@ -127,21 +126,16 @@
           (run-pose-error fed)))
 
 (define result
-  (evolve task
-          #:pop (number-option 'pop 100)
-          #:generations (number-option 'generations 10)
-          #:seed (number-option 'seed 1)
-          #:threads (number-option 'threads 0)
-          #:seeds (list player player+ balance hold)
-          #:checkpoint (string-append out "/checkpoints")
-          #:out out))
-
-(when (result-interrupted? result)
-  (format #t "interrupted after generation ~a; not reporting a truncated run~%" (result-generation result))
-  (exit 130))
+  (script-evolve options task
+                 #:pop (script-option options 'pop)
+                 #:generations (script-option options 'generations)
+                 #:seed (script-option options 'seed)
+                 #:threads (script-option options 'threads)
+                 #:seeds (list player player+ balance hold)))
 
 (let ((run (result-best-run result)))
   (format #t "best fitness ~,4f: ~,2f s of ~,2f, ended ~a, mean joint error ~,4f rad, root ~,3f m from the clip's on average and ~,3f m at the end, travel ~,1f% of the clip's along its direction, final position ~a (clip ~a), replay hash ~a~%"
           (result-best-fitness result) (* 0.009 (run-steps run)) (* 0.009 (run-max-steps run))
           (run-exit-reason run) (run-pose-error run) (run-root-error run) (track-root-error run) (* 100 (track-progress run))
           (run-final-position run) (run-reference-final-position run) (run-trajectory-hash run)))
+(script-wrote out)

@@ -2,7 +2,7 @@
 ;;; (track-task, examples/track.scm) where no motion capture of a walk is at hand.
 ;;;
 ;;;   build/bin/evomotion examples/walk-clip.scm --bvh FILE --out CLIP.bvh [--period S]
-;;;                       [--stride F] [--seconds S] [--sway F] [--knee DEG] [--ramp S]
+;;;                       [--stride F] [--seconds S] [--sway F] [--knee DEG] [--ramp S] [--help]
 ;;;
 ;;; The clip keeps FILE's hierarchy (joints, offsets, channels: the figure is the same) and
 ;;; replaces its motion with a gait made by hand: each leg's hip swings in the sagittal plane,
@@ -24,32 +24,29 @@
 ;;; hip), Knee, Leg or Shin (the knee), Ankle or Foot (the ankle), and the same with Right, R_
 ;;; or R; a file without them gets an error naming what was looked for. Signs follow FILE's convention: the figure faces +Z, Y is up,
 ;;; its left is +X, and a positive X rotation swings a thigh back (the shared mocap file's).
-(use-modules (ice-9 getopt-long) (ice-9 format) (ice-9 rdelim) (ice-9 regex) (srfi srfi-1))
+(use-modules ((evomotion script) #:select (script-options script-option script-fail))
+             (ice-9 format) (ice-9 rdelim) (ice-9 regex) (srfi srfi-1))
 
 (define options
-  (getopt-long (command-line)
-               '((bvh (value #t)) (out (value #t)) (period (value #t)) (stride (value #t))
-                 (seconds (value #t)) (sway (value #t)) (knee (value #t)) (ramp (value #t)))))
+  (script-options "walk-clip.scm" "Write a walking clip made by hand for a BVH figure's own skeleton."
+                  '((bvh "FILE" string #f "the figure (required)")
+                    (out "CLIP.bvh" string #f "the clip to write (required)")
+                    (period "S" positive 1.2 "seconds per gait cycle (two steps)")
+                    (stride "F" positive 0.25 "step length as a share of the leg's length")
+                    (seconds "S" positive 12 "the clip's length")
+                    (sway "F" positive 0.025 "the root's sideways sway as a share of the leg's length")
+                    (knee "DEG" positive 35 "the swing knee's largest bend, degrees")
+                    (ramp "S" positive #f "seconds from rest to the full gait (default: one period)"))))
 
-(define (fail fmt . args)
-  (apply format (current-error-port) (string-append "walk-clip.scm: " fmt "~%") args)
-  (exit 2))
-
-(define (positive-option name default)
-  (let* ((v (option-ref options name #f))
-         (n (if v (string->number v) default)))
-    (unless (and n (real? n) (> n 0))
-      (fail "--~a expects a positive number, not ~s" name v))
-    n))
-
-(define bvh (or (option-ref options 'bvh #f) (fail "--bvh FILE is required")))
-(define out (or (option-ref options 'out #f) (fail "--out CLIP.bvh is required")))
-(define period (positive-option 'period 1.2))
-(define stride (positive-option 'stride 0.25))
-(define seconds (positive-option 'seconds 12))
-(define sway (positive-option 'sway 0.025))
-(define knee-max (positive-option 'knee 35))
-(define ramp (positive-option 'ramp period))
+(define (fail fmt . args) (apply script-fail options fmt args))
+(define bvh (or (script-option options 'bvh) (fail "--bvh FILE is required")))
+(define out (or (script-option options 'out) (fail "--out CLIP.bvh is required")))
+(define period (script-option options 'period))
+(define stride (script-option options 'stride))
+(define seconds (script-option options 'seconds))
+(define sway (script-option options 'sway))
+(define knee-max (script-option options 'knee))
+(define ramp (or (script-option options 'ramp) period))
 (define frame-time 1/30)
 
 ;; The hierarchy: its text up to MOTION, the joints in file order with their channels, and each

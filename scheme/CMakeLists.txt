@@ -118,6 +118,7 @@ set(EVO_SCHEME_SOURCES
   evomotion/archive-files.scm
   evomotion/map-elites.scm
   evomotion/humanoid.scm
+  evomotion/script.scm
   evomotion/archive.js
   evomotion/main.scm)
 foreach(src ${EVO_SCHEME_SOURCES})

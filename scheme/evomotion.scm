@@ -42,4 +42,5 @@
    (evomotion archive)
    (evomotion archive-files)
    (evomotion map-elites)
-   (evomotion humanoid)))
+   (evomotion humanoid)
+   (evomotion script)))

@@ -2,15 +2,15 @@
 find_package(Catch2 REQUIRED)
 include(Catch)
 
-# The shared data directory (the mocap walk): beside the checkout by default; a git worktree
-# elsewhere points it at the real one with -DEVO_SHARED_DATA_DIR=...
-set(EVO_SHARED_DATA_DIR "${CMAKE_SOURCE_DIR}/../shared/data" CACHE PATH "shared test data (mocapbank-walk.bvh)")
+# The mocap walk and its limits ship in data/mocap (data/mocap/README.md); the DeepMimic files
+# in data/deepmimic.
+set(EVO_MOCAP_DATA_DIR "${CMAKE_SOURCE_DIR}/data/mocap")
 add_library(evo_test_main STATIC test_main.cpp)
 target_link_libraries(evo_test_main PUBLIC Catch2::Catch2)
 target_compile_definitions(evo_test_main PUBLIC
   EVO_TEST_DATA="${CMAKE_CURRENT_SOURCE_DIR}/data"
   EVO_DATA="${CMAKE_SOURCE_DIR}/data"
-  EVO_SHARED_DATA="${EVO_SHARED_DATA_DIR}")
+  EVO_MOCAP_DATA="${EVO_MOCAP_DATA_DIR}")
 
 file(GLOB EVO_TEST_INTERP CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/interp/*.cpp)
 add_executable(test-interp ${EVO_TEST_INTERP})

@@ -7,22 +7,17 @@
 ;;;   (load "examples/gallery/stand-task.scm")
 ;;;   (simulate (read-controller "examples/gallery/stand.gp") humanoid-stand-task)
 ;;;
-;;; The BVH file is ../shared/data/mocapbank-walk.bvh beside the checkout (or the directory
-;;; named by EVO_SHARED_DATA); its limits are tests/data/mocapbank-walk.limits. The same task
-;;; is what examples/stand.scm builds with --push 60 (its other options at their defaults).
+;;; The clip and its limits (data/mocap/mocapbank-walk.bvh and mocapbank-walk.limits) are
+;;; evomotion's own data (share/evomotion/mocap once installed; evomotion-data-file finds them
+;;; either way). The same task is what examples/stand.scm builds with --push 60 (its other
+;;; options, the clip and limits among them, at their defaults).
 (use-modules (evomotion))
 
-(define checkout-root
-  ;; the checkout: this file is examples/gallery/stand-task.scm in it
-  (dirname (dirname (dirname (canonicalize-path (current-filename))))))
-
-(define mocap-walk-bvh
-  (string-append (or (getenv "EVO_SHARED_DATA") (string-append (dirname checkout-root) "/shared/data"))
-                 "/mocapbank-walk.bvh"))
+(define mocap-walk-bvh (evomotion-data-file "mocap/mocapbank-walk.bvh"))
 
 (define humanoid-stand-task
   (task-with stand-task
              #:creature (bvh->creature mocap-walk-bvh
-                                       #:limits (string-append checkout-root "/tests/data/mocapbank-walk.limits"))
+                                       #:limits (evomotion-data-file "mocap/mocapbank-walk.limits"))
              #:max-steps 2500
              #:settings '((pushes 60.0 2.0) (push-seed . 1))))

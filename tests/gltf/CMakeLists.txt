@@ -11,7 +11,7 @@ target_link_libraries(gltf-fixture PRIVATE evo_gltf)
 target_compile_definitions(gltf-fixture PRIVATE
   EVO_TEST_DATA="${CMAKE_SOURCE_DIR}/tests/data"
   EVO_DATA="${CMAKE_SOURCE_DIR}/data"
-  EVO_SHARED_DATA="${EVO_SHARED_DATA_DIR}")
+  EVO_MOCAP_DATA="${CMAKE_SOURCE_DIR}/data/mocap")
 
 # The outside readers, on the files gltf-fixture writes into build/tests/gltf/files (fixture
 # "gltf-files"): Blender's own importer (tests/gltf/blender_check.py) and the Khronos glTF

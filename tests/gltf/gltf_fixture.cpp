@@ -1,7 +1,7 @@
 // gltf-fixture OUTDIR: writes the files the outside-reader tests of docs/gltf.md check.
 //
 // For each case NAME (sims: the Sims creature walking with an arm gait; beam: the same gait on
-// the balance beam; mocap: the mocap walk's BVH figure, when the shared data is there):
+// the balance beam; mocap: the mocap walk's BVH figure, data/mocap):
 //   OUTDIR/NAME.glb and OUTDIR/NAME.gltf  export_gltf of the run at 30 fps;
 //   OUTDIR/NAME.tsv  the simulation's own body poses, recorded by a separate replay, at every
 //                    keyframe that falls on a simulation step (frame k = step * 0.009 * 30):
@@ -11,7 +11,7 @@
 //   OUTDIR/NAME.meshes  per body: its name, shape and the vertex count of its mesh
 //                       (sim::shape_mesh), one a line, tab-separated.
 //   OUTDIR/broken/sims-truncated.glb  sims.glb cut in half, which the validator must reject.
-// Exits 1 with a message if the shared data is missing: the tests must not skip silently.
+// Exits 1 with a message if data/mocap is missing: the tests must not skip silently.
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -95,14 +95,13 @@ int main(int argc, char** argv) {
     beam.episode.inactivity_on = false;
     write_case(dir, "beam", beam, sim_test::gait(beam.creature, 7, -0.5, 3.14159, true), sims_joints);
 
-    const char* shared = std::getenv("EVO_SHARED_DATA");  // overrides the build's path (a worktree elsewhere)
-    const std::string bvh = std::string(shared && *shared ? shared : EVO_SHARED_DATA) + "/mocapbank-walk.bvh";
+    const std::string bvh = std::string(EVO_MOCAP_DATA) + "/mocapbank-walk.bvh";
     if (!std::filesystem::exists(bvh)) {
-      std::cerr << "gltf-fixture: " << bvh << " is missing (the shared data); cannot test the BVH rig\n";
+      std::cerr << "gltf-fixture: " << bvh << " is missing (data/mocap); cannot test the BVH rig\n";
       return 1;
     }
     TaskDef mocap = walk_task();
-    mocap.creature = bvh_to_creature_file(bvh, std::string(EVO_TEST_DATA) + "/mocapbank-walk.limits");
+    mocap.creature = bvh_to_creature_file(bvh, std::string(EVO_MOCAP_DATA) + "/mocapbank-walk.limits");
     mocap.episode.max_steps = 300;
     mocap.episode.max_height_on = false;
     mocap.episode.inactivity_on = false;

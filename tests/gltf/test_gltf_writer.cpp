@@ -24,10 +24,7 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string shared_data() {
-  const char* env = std::getenv("EVO_SHARED_DATA");  // overrides the build's path (a worktree elsewhere)
-  return env && *env ? env : EVO_SHARED_DATA;
-}
+std::string shared_data() { return EVO_MOCAP_DATA; }  // data/mocap
 
 struct TempDir {
   fs::path path;
@@ -286,7 +283,7 @@ TEST_CASE("a BVH figure's joint nodes carry the BVH names at the BVH joints", "[
   REQUIRE(fs::exists(bvh));
   const BvhSkeleton skel = read_bvh_file(bvh);
   TaskDef t = walk_task();
-  t.creature = bvh_to_creature_file(bvh, std::string(EVO_TEST_DATA) + "/mocapbank-walk.limits");
+  t.creature = bvh_to_creature_file(bvh, std::string(EVO_MOCAP_DATA) + "/mocapbank-walk.limits");
   t.episode.max_steps = 20;
   t.episode.max_height_on = false;
   const evo::Controller k = sim_test::constant_controller(t.creature, 0.0);

@@ -7,7 +7,7 @@ find_program(GUILE_EXECUTABLE NAMES guile-3.0 guile REQUIRED)
 set(EVO_SCHEME_TEST_ENV
   GUILE_AUTO_COMPILE=0
   EVO_TEST_DATA=${CMAKE_SOURCE_DIR}/tests/data
-  EVO_SHARED_DATA=${EVO_SHARED_DATA_DIR}
+  EVO_MOCAP_DATA=${EVO_MOCAP_DATA_DIR}
   EVOMOTION_BIN=$<TARGET_FILE:evomotion>
   EVO_CC=${CMAKE_C_COMPILER})
 if(EVO_SANITIZE)
@@ -130,7 +130,7 @@ if(EVO_BLENDER)
                        PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")
   # A BVH creature's export next to its source clip (tests/scheme/blender-bvh-source.sh).
   add_test(NAME "blender: a BVH creature's export-bvh imports next to its source clip with the source's bones and rest pose"
-           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender-bvh-source.sh $<TARGET_FILE:evomotion> ${EVO_SHARED_DATA_DIR}
+           COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/blender-bvh-source.sh $<TARGET_FILE:evomotion> ${EVO_MOCAP_DATA_DIR}
                    ${CMAKE_SOURCE_DIR}/tests/data)
   set_tests_properties("blender: a BVH creature's export-bvh imports next to its source clip with the source's bones and rest pose"
                        PROPERTIES TIMEOUT 300 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0")

@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# tests/scheme/blender-bvh-source.sh EVOMOTION SHARED-DATA TEST-DATA: docs/bvh.md's recipe for
+# tests/scheme/blender-bvh-source.sh EVOMOTION MOCAP-DATA TEST-DATA: docs/bvh.md's recipe for
 # laying an export next to its source clip, run. export-bvh of the mocap walk's creature and of
 # the toe rig's (all-zero controllers) import into Debian's Blender (with the documented 'rU'
 # work-around) in one scene with their source clips: each export's armature has the source's
@@ -16,7 +16,7 @@ export GUILE_AUTO_COMPILE=0
            (still (make-controller (map (lambda (d) (cons d (string->genome \"0\" (task-operators t))))
                                         (creature-dofs figure)))))
       (export-bvh still t out)))
-  (export \"$shared/mocapbank-walk.bvh\" \"$data/mocapbank-walk.limits\" \"$tmp/walk-export.bvh\")
+  (export \"$shared/mocapbank-walk.bvh\" \"$shared/mocapbank-walk.limits\" \"$tmp/walk-export.bvh\")
   (export \"$data/toe-rig.bvh\" \"$data/toe-rig.limits\" \"$tmp/toe-export.bvh\")"
 out=$(blender -b --factory-startup -noaudio --python-expr "
 import builtins, bpy

@@ -67,9 +67,34 @@ if command -v man > /dev/null; then
   MANPATH="$p/share/man" man -w evomotion > /dev/null 2>&1 || fail "man evomotion does not find the page under $p/share/man"
 fi
 
+# The data the docs and examples use is installed: the mocap clip and its limits, beside the
+# DeepMimic files, found through evomotion-data-file; the installed gallery tasks replay their
+# controllers (the hashes of tests/scheme/test-gallery.scm), and the installed stand.scm runs
+# on its default figure, from a directory with no checkout near it.
+for f in mocap/mocapbank-walk.bvh mocap/mocapbank-walk.limits mocap/mocapbank-walk-track.limits mocap/LICENSE \
+         deepmimic/humanoid3d.txt deepmimic/LICENSE; do
+  [ -f "$p/share/evomotion/$f" ] || fail "share/evomotion/$f is not installed"
+done
+examples=$(dirname "$walk")
+replay() {  # EXE EXAMPLES NAME: prints the replay hash and exit of gallery/NAME.gp on its task
+  "$1" -c "(load \"$2/gallery/$3-task.scm\")
+    (define r (simulate (read-controller \"$2/gallery/$3.gp\") humanoid-$3-task))
+    (format #t \"~a ~a~%\" (run-trajectory-hash r) (run-exit-reason r))"
+}
+got=$(replay "$p/bin/evomotion" "$examples" track 2>&1) || fail "the installed track-task.scm: $got"
+[ "$got" = "16566213676410321765 completed" ] || fail "the installed track.gp replays as $got"
+got=$(replay "$p/bin/evomotion" "$examples" stand 2>&1) || fail "the installed stand-task.scm: $got"
+[ "$got" = "11208614369226663795 completed" ] || fail "the installed stand.gp replays as $got"
+got=$("$p/bin/evomotion" "$examples/stand.scm" --pop 4 --generations 1 --max-steps 40 --threads 1 \
+        --out "$tmp/elsewhere/stand" 2>&1) || fail "the installed stand.scm without --bvh: $got"
+[ -f "$tmp/elsewhere/stand/best.gp" ] || fail "the installed stand.scm wrote no best.gp: $got"
+grep -q "mocapbank-walk" "$tmp/elsewhere/stand/best.gp" || fail "stand.scm's default figure is not the mocap walk's"
+
 # 2. The prefix, moved.
 mv "$p" "$tmp/moved"
 check_executable "$tmp/moved/bin/evomotion" "$tmp/moved"
+got=$(replay "$tmp/moved/bin/evomotion" "${examples/$p/$tmp/moved}" track 2>&1) || fail "the moved track-task.scm: $got"
+[ "$got" = "16566213676410321765 completed" ] || fail "the moved track.gp replays as $got"
 check_guile "${site/$p/$tmp/moved}" "${ext/$p/$tmp/moved}"
 
 # 3. A copied build tree.

@@ -136,8 +136,8 @@
        (test-equal "the clip is for the same figure" (task-dofs (track-task bvh #:limits limits)) (task-dofs task))
        (test-assert (format #f "its root goes ~,3f m forward in ~,2f s (the stride's ~,3f)" moved t want)
          (and (> t 0.5) (< (abs (- moved want)) (* 0.02 want)))))))
- (list (string-append (getenv "EVO_SHARED_DATA") "/mocapbank-walk.bvh") (data-file "toe-rig.bvh"))
- (list (data-file "mocapbank-walk.limits") (data-file "toe-rig.limits"))
+ (list (evomotion-data-file "mocap/mocapbank-walk.bvh") (data-file "toe-rig.bvh"))
+ (list (evomotion-data-file "mocap/mocapbank-walk.limits") (data-file "toe-rig.limits"))
  '(0.950156 0.9207))
 (let ((r (example "walk-clip.scm" "--bvh" (data-file "no-feet.bvh") "--out" (temp-file "no-feet-clip"))))
   (test-equal "walk-clip.scm on a figure without legs fails" 2 (car r))
@@ -146,7 +146,7 @@
   (test-equal "walk-clip.scm --stride -1 is refused" 2 (car r))
   (test-assert "naming the option" (string-contains (cdr r) "--stride expects a positive number")))
 
-(let ((r (example "quartic.scm" "--runs" "2" "--pop" "300" "--generations" "20")))
+(let ((r (example "quartic.scm" "--runs" "2" "--pop" "300" "--generations" "20" "--out" (temp-file "quartic"))))
   (test-equal "quartic.scm succeeds" 0 (car r))
   (test-assert "and finds the exact solution" (string-contains (cdr r) "exact solution found in 2 of 2 runs")))
 
@@ -208,5 +208,93 @@
     (test-equal "experiments/summaries.scm succeeds" 0 (car t))
     (test-assert "with a row for the evolve run" (string-contains (cdr t) (string-append "| " (basename ga) " | 1 | 8 x 2 |")))
     (test-assert "and one for the archive" (string-contains (cdr t) (string-append "| " (basename out) " | 3 | 200 |")))))
+
+;; The shared command line ((evomotion script), docs/scheme.md "Example scripts"): every
+;; evolving example takes --help, --out, --overwrite and --resume the same way.
+(define (file-text f) (call-with-input-file f get-string-all))
+(define (stats-lines dir)
+  (filter (lambda (line) (and (not (string-null? line)) (char-numeric? (string-ref line 0))))
+          (string-split (file-text (string-append dir "/stats.tsv")) #\newline)))
+(define (stats-rows dir) (length (stats-lines dir)))
+(for-each
+ (lambda (name)
+   (let ((r (example name "--help")))
+     (test-equal (string-append name " --help exits 0") 0 (car r))
+     (test-assert (string-append name " --help lists the run options and the defaults")
+       (and (string-contains (cdr r) (string-append "usage: evomotion " name))
+            (string-contains (cdr r) "--out DIR") (string-contains (cdr r) "--overwrite")
+            (string-contains (cdr r) "--resume") (string-contains (cdr r) "(default out/")))))
+ '("walk.scm" "stand.scm" "track.scm" "balance.scm" "steps.scm" "custom-fitness.scm" "hand-seed.scm"
+   "batch.scm" "quartic.scm"))
+(let ((r (example "walk-clip.scm" "--help")))
+  (test-equal "walk-clip.scm --help exits 0" 0 (car r))
+  (test-assert "and lists its own options, not the run options"
+    (and (string-contains (cdr r) "--stride F") (not (string-contains (cdr r) "--resume")))))
+(for-each
+ (lambda (args want)
+   (let ((r (apply example "walk.scm" args)))
+     (test-equal (format #f "walk.scm ~a exits 2" args) 2 (car r))
+     (test-assert (format #f "walk.scm ~a says ~s" args want) (string-contains (cdr r) want))))
+ '(("--pop" "abc") ("--generations" "0") ("--bogus") ("--pop") ("--seed" "1" "--seed" "2") ("stray")
+   ("--resume" "--overwrite") ("--overwrite=yes"))
+ '("walk.scm: --pop expects a positive integer, not \"abc\"" "--generations expects a positive integer, not \"0\""
+   "walk.scm: no option --bogus" "--pop needs a value" "--seed is given twice" "unexpected argument \"stray\""
+   "give one" "--overwrite takes no value"))
+;; A second run into the same --out: refused with the ways on; --resume continues it to
+;; --generations, keeping the generations it had; --overwrite starts again; --resume with
+;; nothing to continue is refused.
+(let* ((out (temp-file "walk-again"))
+       (tiny '("--pop" "8" "--max-steps" "100" "--threads" "2"))
+       (run (lambda args (apply example "walk.scm" (append tiny (list "--out" out) args))))
+       (first (run "--generations" "2")))
+  (test-equal "walk.scm: a first run" 0 (car first))
+  (test-assert "ends naming its files and the report to open"
+    (string-contains (cdr first) (string-append "wrote " out "/: report.html, best.gp")))
+  (test-assert "and the report to open" (string-contains (cdr first) (string-append "open " out "/report.html in a browser")))
+  (let ((again (run "--generations" "2")))
+    (test-equal "walk.scm: a second run into the same --out is refused" 2 (car again))
+    (test-assert "naming the run there and the ways on"
+      (and (string-contains (cdr again) (string-append out "/checkpoints already holds a run"))
+           (string-contains (cdr again) "--resume continues it, --overwrite replaces it"))))
+  (let* ((before (stats-lines out))
+         (resumed (run "--resume" "--generations" "3")))
+    (test-equal "walk.scm --resume --generations 3 continues it" 0 (car resumed))
+    (test-equal "to generation 3" 3 (stats-rows out))
+    (test-equal "keeping the generations it had" before (list-head (stats-lines out) 2)))
+  (let ((over (run "--overwrite" "--generations" "1")))
+    (test-equal "walk.scm --overwrite starts again" 0 (car over))
+    (test-equal "its one generation replaces the run" 1 (stats-rows out))))
+(let ((r (example "walk.scm" "--resume" "--out" (temp-file "nothing"))))
+  (test-equal "walk.scm --resume with no run in --out is refused" 2 (car r))
+  (test-assert "saying there is nothing to continue" (string-contains (cdr r) "holds no checkpoints to continue")))
+;; batch.scm --resume: every run of the sweep continues from its own directory.
+(let* ((out (temp-file "batch-resume"))
+       (r1 (example "batch.scm" "--pop" "6" "--generations" "1" "--seeds" "1" "--out" out))
+       (r2 (example "batch.scm" "--pop" "6" "--generations" "2" "--seeds" "1" "--out" out "--resume")))
+  (test-equal "batch.scm: a sweep" 0 (car r1))
+  (test-equal "batch.scm --resume --generations 2" 0 (car r2))
+  (test-equal "continues each run in its own directory" 2 (stats-rows (string-append out "/t5-s1"))))
+;; make run (tools/run-main): a second run starts again (--overwrite), unless told --resume.
+(let* ((root (temp-file "run-main"))
+       (bin (dirname (dirname (evomotion-binary)))))
+  (mkdir root)
+  (mkdir (string-append root "/tools"))
+  (copy-file (string-append examples-dir "/../tools/run-main") (string-append root "/tools/run-main"))
+  (symlink examples-dir (string-append root "/examples"))
+  (symlink bin (string-append root "/build"))
+  (let* ((go (lambda args
+               (run-command (string-join (append (list "bash" (string-append root "/tools/run-main") "build"
+                                                       "--pop" "6" "--max-steps" "80" "--threads" "2")
+                                                 args '("2>&1"))
+                                         " "))))
+         (r1 (go "--generations" "2"))
+         (r2 (go "--generations" "1"))
+         (rows-2 (stats-rows (string-append root "/out/walk")))
+         (r3 (go "--resume" "--generations" "3")))
+    (test-equal "tools/run-main: a first run" 0 (car r1))
+    (test-equal "a second run starts again" 0 (car r2))
+    (test-equal "and replaces out/walk" 1 rows-2)
+    (test-equal "run-main --resume --generations 3" 0 (car r3))
+    (test-equal "continues it" 3 (stats-rows (string-append root "/out/walk")))))
 
 (test-exit "examples")

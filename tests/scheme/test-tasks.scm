@@ -541,8 +541,8 @@
       (test-assert "names the joints" (string-contains (format #f "~a" c) "L_Shin")))))
 
 (test-group "track-task starts in the clip's first frame (the shared mocap walk)"
-  (let* ((clip (string-append (getenv "EVO_SHARED_DATA") "/mocapbank-walk.bvh"))
-         (limits (data-file "mocapbank-walk.limits"))
+  (let* ((clip (evomotion-data-file "mocap/mocapbank-walk.bvh"))
+         (limits (evomotion-data-file "mocap/mocapbank-walk.limits"))
          (hold (lambda (task)
                  (make-controller (map (lambda (d) (cons d (string->genome "0" (task-operators task))))
                                        (task-dofs task))
@@ -568,7 +568,7 @@
                (< (abs (- (list-ref hip 4) (* -90 (/ 3.141592653589793 180)))) 1e-9))))
       (test-equal "the tracking limits hold the whole clip" '()
         (creature-clip-outside-stops
-         (task-creature (track-task clip #:limits (data-file "mocapbank-walk-track.limits") #:seconds 1))))
+         (task-creature (track-task clip #:limits (evomotion-data-file "mocap/mocapbank-walk-track.limits") #:seconds 1))))
       (test-assert "horizontal: below half the clip's lowest up axis"
         (let ((h (assq-ref (task-settings task) 'horizontal)))
           (and (< 0.15 h 0.2) (< h 0.3)))))))

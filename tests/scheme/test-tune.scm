@@ -197,7 +197,7 @@
       (every (lambda (v w) (< (abs (- v w)) 1e-5)) (controller-constants (car out)) '(2.5 1.25)))))
 
 (test-group "tune: a humanoid of many DOFs and constants"
-  (let* ((t (track-task (string-append (getenv "EVO_SHARED_DATA") "/mocapbank-walk.bvh") #:seconds 0.25))
+  (let* ((t (track-task (evomotion-data-file "mocap/mocapbank-walk.bvh") #:seconds 0.25))
          (c (random-controller t #:seed 2 #:init-min 3 #:init-max 3))
          (n (length (controller-constants c)))
          (out (car (quiet (lambda () (tune c t #:evaluations 60 #:seed 1 #:threads 2))))))

@@ -17,8 +17,8 @@ using Catch::Matchers::Contains;
 
 namespace {
 
-const std::string kMocap = std::string(EVO_SHARED_DATA) + "/mocapbank-walk.bvh";
-const std::string kMocapLimits = std::string(EVO_TEST_DATA) + "/mocapbank-walk.limits";
+const std::string kMocap = std::string(EVO_MOCAP_DATA) + "/mocapbank-walk.bvh";
+const std::string kMocapLimits = std::string(EVO_MOCAP_DATA) + "/mocapbank-walk.limits";
 const std::string kThesis = std::string(EVO_TEST_DATA) + "/thesis-sims.bvh";
 const std::string kThesisLimits = std::string(EVO_TEST_DATA) + "/thesis-sims.limits";
 constexpr double kRad = std::numbers::pi / 180.0;

@@ -14,7 +14,7 @@ using namespace evo::sim;
 
 namespace {
 
-const std::string kMocap = std::string(EVO_SHARED_DATA) + "/mocapbank-walk.bvh";
+const std::string kMocap = std::string(EVO_MOCAP_DATA) + "/mocapbank-walk.bvh";
 const std::string kThesis = std::string(EVO_TEST_DATA) + "/thesis-sims.bvh";
 
 // A small valid file; line numbers are used by the error tests below.

@@ -19,8 +19,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-const std::string kMocap = std::string(EVO_SHARED_DATA) + "/mocapbank-walk.bvh";
-const std::string kMocapLimits = std::string(EVO_TEST_DATA) + "/mocapbank-walk.limits";
+const std::string kMocap = std::string(EVO_MOCAP_DATA) + "/mocapbank-walk.bvh";
+const std::string kMocapLimits = std::string(EVO_MOCAP_DATA) + "/mocapbank-walk.limits";
 const std::string kThesis = std::string(EVO_TEST_DATA) + "/thesis-sims.bvh";
 constexpr double kPi = std::numbers::pi;
 

@@ -216,8 +216,8 @@ TEST_CASE("balance beam: passing the far end ends the run as crossed, not failed
 
 namespace {
 
-const std::string kMocap = std::string(EVO_SHARED_DATA) + "/mocapbank-walk.bvh";
-const std::string kMocapLimits = std::string(EVO_TEST_DATA) + "/mocapbank-walk.limits";
+const std::string kMocap = std::string(EVO_MOCAP_DATA) + "/mocapbank-walk.bvh";
+const std::string kMocapLimits = std::string(EVO_MOCAP_DATA) + "/mocapbank-walk.limits";
 
 /// The mocap humanoid on the ground: Auto (QuickStep, 60 iterations), friction 1 (the Scheme
 /// tasks' default).

@@ -90,10 +90,10 @@ TEST_CASE("creature form: BVH figures round-trip, with their clip and skeleton",
   const CreatureDef thesis = bvh_to_creature_file(kData + "/thesis-sims.bvh", kData + "/thesis-sims.limits");
   REQUIRE(!thesis.source_skeleton.joints.empty());
   check_round_trip(thesis);
-  // The shared mocap walk's humanoid, with its clip as the reference (as track-task gives it)
+  // The mocap walk (data/mocap)'s humanoid, with its clip as the reference (as track-task gives it)
   // and the balance sensors.
-  const std::string mocap = std::string(EVO_SHARED_DATA) + "/mocapbank-walk.bvh";
-  CreatureDef walker = bvh_to_creature_file(mocap, kData + "/mocapbank-walk.limits");
+  const std::string mocap = std::string(EVO_MOCAP_DATA) + "/mocapbank-walk.bvh";
+  CreatureDef walker = bvh_to_creature_file(mocap, std::string(EVO_MOCAP_DATA) + "/mocapbank-walk.limits");
   walker.reference = reference_clip(walker, read_bvh_file(mocap), "mocapbank-walk");
   walker.balance_sensors = true;
   REQUIRE(walker.reference.frames > 0);

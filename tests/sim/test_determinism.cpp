@@ -114,8 +114,8 @@ TEST_CASE("QuickStep humanoid records are bit-identical for 1, 2 and 3 threads",
   // dWorldQuickStep reorders rows with dRandInt; each episode starts its own generator from the
   // same state and draws from it alone (sim/quickstep_random.cpp), without a lock.
   TaskDef t = walk_task();
-  t.creature = bvh_to_creature_file(std::string(EVO_SHARED_DATA) + "/mocapbank-walk.bvh",
-                                    std::string(EVO_TEST_DATA) + "/mocapbank-walk.limits");
+  t.creature = bvh_to_creature_file(std::string(EVO_MOCAP_DATA) + "/mocapbank-walk.bvh",
+                                    std::string(EVO_MOCAP_DATA) + "/mocapbank-walk.limits");
   t.world.solver = WorldDef::Solver::QuickStep;
   t.world.mu = 1.0;
   t.episode.max_steps = 100;

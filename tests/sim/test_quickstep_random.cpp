@@ -47,8 +47,8 @@ TEST_CASE("quickstep_draw is libode's dRandInt, draw for draw", "[sim][quickstep
 
 TEST_CASE("libode's QuickStep draws from the episode's own generator, so records match the lock's", "[sim][quickstep][humanoid]") {
   TaskDef t = walk_task();
-  t.creature = bvh_to_creature_file(std::string(EVO_SHARED_DATA) + "/mocapbank-walk.bvh",
-                                    std::string(EVO_TEST_DATA) + "/mocapbank-walk.limits");
+  t.creature = bvh_to_creature_file(std::string(EVO_MOCAP_DATA) + "/mocapbank-walk.bvh",
+                                    std::string(EVO_MOCAP_DATA) + "/mocapbank-walk.limits");
   t.world.solver = WorldDef::Solver::QuickStep;
   t.episode.max_steps = 60;
   t.episode.max_height_on = t.episode.inactivity_on = t.episode.forward_on = t.episode.horizontal_on = false;

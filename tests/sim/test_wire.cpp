@@ -106,8 +106,8 @@ TEST_CASE("wire: a BVH humanoid task on QuickStep round-trips and replays the sa
   // Everything a worker rank needs of a humanoid: feet, per-joint FMax, stop fudge, tips, the
   // solver settings and the fallen constraint must arrive, or its records would differ.
   TaskDef t = walk_task();
-  t.creature = bvh_to_creature_file(std::string(EVO_SHARED_DATA) + "/mocapbank-walk.bvh",
-                                    std::string(EVO_TEST_DATA) + "/mocapbank-walk.limits");
+  t.creature = bvh_to_creature_file(std::string(EVO_MOCAP_DATA) + "/mocapbank-walk.bvh",
+                                    std::string(EVO_MOCAP_DATA) + "/mocapbank-walk.limits");
   t.world.solver = WorldDef::Solver::QuickStep;
   t.world.mu = 1.0;
   t.episode.max_steps = 60;
