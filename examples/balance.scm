@@ -32,4 +32,3 @@
           (result-best-fitness result)
           (- (vector-ref (run-final-position run) 2) (vector-ref (run-start-position run) 2))
           (run-steps run) (run-exit-reason run)))
-(script-wrote out)

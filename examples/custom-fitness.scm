@@ -37,4 +37,3 @@
 
 (format #t "best: ~,4f; its style points in the last generation: ~a~%"
         (result-best-fitness result) (result-best-terms result))
-(script-wrote out)

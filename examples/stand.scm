@@ -71,4 +71,3 @@
   (format #t "best fitness ~,4f: stood ~,2f s of ~,2f, ended ~a, replay hash ~a~%"
           (result-best-fitness result) (* 0.009 (run-steps run)) (* 0.009 (run-max-steps run))
           (run-exit-reason run) (run-trajectory-hash run)))
-(script-wrote out)

@@ -47,4 +47,3 @@
           (- (vector-ref (run-final-position run) 2) (vector-ref (run-start-position run) 2))
           (- (vector-ref (run-final-position run) 1) (vector-ref (run-start-position run) 1))
           (run-steps run) (run-exit-reason run)))
-(script-wrote out)

@@ -138,4 +138,3 @@
           (result-best-fitness result) (* 0.009 (run-steps run)) (* 0.009 (run-max-steps run))
           (run-exit-reason run) (run-pose-error run) (run-root-error run) (track-root-error run) (* 100 (track-progress run))
           (run-final-position run) (run-reference-final-position run) (run-trajectory-hash run)))
-(script-wrote out)

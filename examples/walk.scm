@@ -73,4 +73,3 @@
   (format #t "best fitness ~,4f: ~a steps, ended ~a, final position ~a, replay hash ~a~%"
           (result-best-fitness result) (run-steps run) (run-exit-reason run) (run-final-position run)
           (run-trajectory-hash run)))
-(script-wrote out)

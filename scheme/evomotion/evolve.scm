@@ -64,6 +64,7 @@
                history->tsv
                write-stats
                write-result
+               print-written
                replay
                controller-task
                stored-task-settings
@@ -557,7 +558,9 @@ slot 0 of the next generation, the first elite's (docs/tuning-constants.md)."
                                     (make-position 0 (initial-population task settings seeds) max-size '()
                                                    settings #f #f)
                                     (min pop (length seeds)))))))))
-      (when out (write-result result out #:seconds (seconds-since start) #:threads (thread-count threads)))
+      (when out
+        (write-result result out #:seconds (seconds-since start) #:threads (thread-count threads))
+        (when progress (print-written out)))
       result))))
 
 (define (with-checkpoint-directory dir subr thunk)
@@ -738,7 +741,9 @@ the newest one's edits."
                                                       (view-hook view t) lineage)
                                            (make-position (+ g 1) (car tuned) (assq-ref options 'max-size) history
                                                           settings (cdr tuned) #f)))))))))))
-            (when out (write-result result out #:seconds (seconds-since start) #:threads (thread-count threads)))
+            (when out
+              (write-result result out #:seconds (seconds-since start) #:threads (thread-count threads))
+              (when progress (print-written out)))
             result)))))
 
 (define (resume-edits file settings edits)

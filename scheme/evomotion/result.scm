@@ -26,7 +26,8 @@
             result-interrupted?
             result-task
             result-settings
-            write-result))
+            write-result
+            print-written))
 
 (define-record-type <result>
   (make-result task settings generation population fitness history best best-fitness best-run
@@ -79,3 +80,13 @@ time, THREADS, task and settings) and report.html (the run report, docs/scheme.m
       (write-run-report (string-append dir "/report.html") #:task (result-task result)
                         #:settings (result-settings result) #:history (result-history result)
                         #:best (result-best result) #:seconds seconds #:threads threads #:status status))))
+
+(define* (print-written dir #:optional (port (current-output-port)))
+  "Print on PORT the line that says what write-result wrote into DIR and what to open: the
+files found there, report.html first (\"wrote out/walk/: report.html, best.gp, ...; open
+out/walk/report.html in a browser\"). evolve and resume print it after #:out with #:progress #t."
+  (let* ((files (filter (lambda (f) (file-exists? (string-append dir "/" f)))
+                        '("report.html" "best.gp" "best.bvh" "best.glb" "stats.tsv" "fitness.svg" "run.scm")))
+         (report? (member "report.html" files)))
+    (format port "wrote ~a/: ~{~a~^, ~}~@[; open ~a in a browser~]~%" dir files
+            (and report? (string-append dir "/report.html")))))

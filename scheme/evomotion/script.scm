@@ -26,8 +26,7 @@
             script-option-given?
             script-out
             script-fail
-            script-evolve
-            script-wrote))
+            script-evolve))
 
 ;; A parsed command line: the script's name, its declarations (the run options included) and
 ;; the values given, an alist from option name to its converted value.
@@ -222,11 +221,3 @@ a script)."
       (exit 130))
     result))
 
-(define (script-wrote out)
-  "Print the line that says what a run wrote into OUT and what to open: the files of evolve's
-#:out found there, report.html first."
-  (let* ((files (filter (lambda (f) (file-exists? (string-append out "/" f)))
-                        '("report.html" "best.gp" "best.bvh" "best.glb" "stats.tsv" "fitness.svg" "run.scm")))
-         (report? (member "report.html" files)))
-    (format #t "wrote ~a/: ~{~a~^, ~}~@[; open ~a in a browser~]~%" out files
-            (and report? (string-append out "/report.html")))))

@@ -30,6 +30,17 @@
 (define dirs (map car runs))
 (define bests (map (lambda (r) (result-best-fitness (cdr r))) runs))
 
+(test-group "evolve #:out says what it wrote"
+  (let* ((dir (temp-file "said"))
+         (text (with-output-to-string (lambda () (evolve task #:pop 4 #:generations 1 #:seed 1 #:threads 1 #:out dir)))))
+    (test-assert "the last line names the files, report.html first, and the report to open"
+      (string-suffix? (format #f "wrote ~a/: report.html, best.gp, best.bvh, best.glb, stats.tsv, fitness.svg, run.scm; open ~a/report.html in a browser~%"
+                              dir dir)
+                      text))
+    (test-equal "with #:progress #f nothing is printed" ""
+                (with-output-to-string (lambda () (evolve task #:pop 4 #:generations 1 #:seed 1 #:threads 1
+                                                          #:progress #f #:out (temp-file "silent")))))))
+
 (test-group "compare-runs"
   (let* ((text #f)
          (table (let ((v #f)) (set! text (with-output-to-string (lambda () (set! v (compare-runs dirs))))) v))
