@@ -119,6 +119,8 @@ set(EVO_SCHEME_SOURCES
   evomotion/map-elites.scm
   evomotion/humanoid.scm
   evomotion/script.scm
+  evomotion/evaluation.scm
+  evomotion/repl.scm
   evomotion/archive.js
   evomotion/main.scm)
 foreach(src ${EVO_SCHEME_SOURCES})

@@ -43,4 +43,5 @@
    (evomotion archive-files)
    (evomotion map-elites)
    (evomotion humanoid)
+   (evomotion evaluation)
    (evomotion script)))

@@ -340,26 +340,31 @@ reads them)."
                        (write-form `(end ,(vector-length controllers)) port))))))
 
 (define* (checkpoint-text task-name task-settings settings generation fitness history population
-                          #:optional (lineage #f))
+                          #:optional (lineage #f) (champion #f))
   "The complete text of a checkpoint, with its checksum and (end N) forms; LINEAGE, the run's
-lineage records (evomotion lineage), if any, as a (lineage (RECORD ...)) form."
+lineage records (evomotion lineage), if any, as a (lineage (RECORD ...)) form; CHAMPION, the
+run's hall of fame (KEY GENERATION CONTROLLER-TEXT), if any, as a (champion ...) form."
   (checkpoint-text-of ";;; evomotion checkpoint (docs/scheme.md, \"Checkpoint format\")"
                       `((evomotion-checkpoint ,checkpoint-version) (task ,task-name)
                         (task-settings ,task-settings) (settings ,settings) (generation ,generation)
-                        (fitness ,fitness) (history ,@history)
+                        (fitness ,fitness)
+                        ;; before the history: its controller text is a string, which must not
+                        ;; come between the history and the first controller form
+                        ,@(if champion `((champion ,champion)) '())
+                        (history ,@history)
                         ,@(if lineage `((lineage ,lineage)) '()))
                       population))
 
 (define* (write-checkpoint dir #:key task-name task-settings settings generation fitness history
-                           population (keep 3) (lineage #f))
+                           population (keep 3) (lineage #f) (champion #f))
   "Write the checkpoint of GENERATION into DIR atomically, then delete the checkpoints the user
 asked to replace (claim-checkpoint-directory), all but the newest KEEP (an integer >= 1), and
 temporaries of writers that are gone. POPULATION is a vector of controllers, FITNESS a vector
 of reals, LINEAGE the run's lineage records (evomotion lineage), written as a
-(lineage (RECORD ...)) form."
+(lineage (RECORD ...)) form, CHAMPION the hall of fame's (KEY GENERATION CONTROLLER-TEXT)."
   (write-checkpoint-text dir generation
                          (checkpoint-text task-name task-settings settings generation fitness history
-                                          population lineage)
+                                          population lineage champion)
                          #:keep keep))
 
 (define* (write-checkpoint-text dir number text #:key (keep 3))

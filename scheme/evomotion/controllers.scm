@@ -50,12 +50,16 @@ from the creature name (a symbol) to such a list. #:creature, a creature (sims-c
 bvh->creature; registered or not), gives the inputs instead, and the file's DOFs are checked
 against that creature's. The DOFs are checked, too, when the file names a registered creature:
 an unknown, missing or out-of-order DOF is an evomotion-parse-error at its place in the file.
-Bad text raises an evomotion-parse-error with the file, line and column."
+Bad text raises an evomotion-parse-error with the file, line and column. A file evolve wrote
+records its fitness with a hash of the genomes it scored, (genomes-hash H): if the genomes no
+longer match it (edited by hand), read-controller warns and drops the stale fitness."
   (require-argument "read-controller" (or (not creature) (%creature? creature))
                     "#:creature must be #f or a creature (sims-creature, bvh->creature)" creature)
   (when (and creature inputs)
     (raise-usage-error "read-controller" "give #:inputs or #:creature, not both (#:creature gives the inputs)"))
-  (%read-controller file
+  (check-recorded-fitness
+   file
+   (%read-controller file
                     (cond (creature (map input->string (%creature-inputs creature)))
                           ((not inputs) #f)
                           ((procedure? inputs)
@@ -70,7 +74,24 @@ Bad text raises an evomotion-parse-error with the file, line and column."
                           (else (throw 'wrong-type-arg "read-controller"
                                        "Wrong type argument in position ~A (expecting ~A): ~S"
                                        (list "#:inputs" "list or procedure" inputs) (list inputs))))
-                    (and creature (%creature-dofs creature))))
+                    (and creature (%creature-dofs creature)))))
+
+(define (check-recorded-fitness file controller)
+  "CONTROLLER, read from FILE; if its metadata records the (fitness F) evolve scored for it
+with the (genomes-hash H) of the genomes it scored, and its genomes now hash otherwise (the
+file was edited), a warning saying so on the warning port and the controller without the
+stale fitness (as controller-set-genome drops it)."
+  (let* ((meta (%controller-meta controller))
+         (hash (assoc "genomes-hash" meta))
+         (fitness (assoc "fitness" meta)))
+    (if (and hash fitness (not (equal? (cdr hash) (number->string (%controller-hash controller)))))
+        (begin
+          (format (current-warning-port)
+                  "read-controller: ~a: its genomes are not those its recorded fitness ~a was scored for (edited since evolve wrote it?); that fitness is dropped: (evaluate C) scores them~%"
+                  file (cdr fitness))
+          (%controller-with-meta controller
+                                 (filter (lambda (e) (not (member (car e) '("fitness" "genomes-hash")))) meta)))
+        controller)))
 
 (define*/checked (write-controller controller file #:key (meta '()))
   "Write CONTROLLER to FILE as canonical .gp text, atomically (a temporary file, fsync'd and

@@ -26,7 +26,8 @@
             procedure-keywords
             define*/checked
             define*/checked-also
-            require-argument))
+            require-argument
+            define-checked-accessors))
 
 (define evomotion-error-keys
   ;; The three condition keys, most specific first.
@@ -144,12 +145,42 @@ keywords ALSO: an unknown keyword is named with the list of valid ones."
                                 (car rest) subr (listed)))
             (else (loop (cddr rest)))))))
 
-(define* (checked-procedure subr doc inner #:optional (also (lambda () '())))
+(define (form->text x)
+  "The text of the expression X as it would be written: (quote X) as 'X."
+  (cond ((and (pair? x) (eq? (car x) 'quote) (pair? (cdr x)) (null? (cddr x)))
+         (string-append "'" (form->text (cadr x))))
+        ((and (pair? x) (list? x)) (format #f "(~a)" (string-join (map form->text x) " ")))
+        (else (format #f "~s" x))))
+
+(define (usage-line subr formals)
+  "The line (SUBR REQUIRED ... [OPTIONAL] ... #:KEY DEFAULT ...) of the define* FORMALS (a datum:
+the formals as written), each keyword with its default expression as written (#f when it has
+none), for the docstring."
+  (let loop ((fs formals) (section 'required) (parts '()))
+    (if (or (not (pair? fs)) (eq? (car fs) #:rest))
+        (string-append "(" (string-join (cons subr (reverse parts)) " ") ")")
+        (let ((f (car fs)))
+          (cond
+           ((eq? f #:allow-other-keys) (loop (cdr fs) section parts))
+           ((eq? f #:optional) (loop (cdr fs) 'optional parts))
+           ((eq? f #:key) (loop (cdr fs) 'key parts))
+           (else
+            (let ((name (if (pair? f) (car f) f)) (default (and (pair? f) (pair? (cdr f)) (cadr f))))
+              (loop (cdr fs) section
+                    (cons (case section
+                            ((required) (string-upcase (symbol->string name)))
+                            ((optional) (format #f "[~a]" (string-upcase (symbol->string name))))
+                            (else (format #f "#:~a ~a" name (form->text default))))
+                          parts)))))))))
+
+(define* (checked-procedure subr doc inner #:optional (also (lambda () '())) (formals #f))
   "The public procedure SUBR (a string): INNER, a lambda* with #:key arguments, behind a check of
 the keyword part of each call (check-keywords) made before INNER is entered, so that boot-9's
 own keyword errors (\"Keyword argument has no value\", \"Unrecognized keyword\", which name no
 procedure or only \"eval\") never arise. DOC, SUBR as its name and INNER's argument list are
-the procedure's properties (,describe, procedure-arguments)."
+the procedure's properties (,describe, procedure-arguments); FORMALS, the define* formals as
+written, add the usage line with every keyword's default to the docstring and are the
+procedure's evomotion-formals property (how (evomotion repl) prints it)."
   (let* ((arguments (procedure-arguments inner))
          (required (length (or (assq-ref arguments 'required) '())))
          (optional (length (or (assq-ref arguments 'optional) '())))
@@ -164,7 +195,11 @@ the procedure's properties (,describe, procedure-arguments)."
                  (apply inner args))))
     (set-procedure-property! inner 'name (string->symbol subr))
     (set-procedure-property! proc 'name (string->symbol subr))
-    (set-procedure-property! proc 'documentation doc)
+    (set-procedure-property! proc 'documentation
+                             (if formals
+                                 (string-append doc "\n\nUsage: " (usage-line subr formals))
+                                 doc))
+    (when formals (set-procedure-property! proc 'evomotion-formals formals))
     (set-procedure-property! proc 'arglist
                              (list (or (assq-ref arguments 'required) '()) (or (assq-ref arguments 'optional) '())
                                    (or (assq-ref arguments 'keyword) '()) #f #f))
@@ -176,7 +211,8 @@ the procedure's properties (,describe, procedure-arguments)."
   ;; make-task and task-with, every task setting is a keyword; the body takes them from #:rest).
   (syntax-rules ()
     ((_ (name formal ...) also doc body ...)
-     (define name (checked-procedure (symbol->string 'name) doc (lambda* (formal ...) body ...) also)))))
+     (define name (checked-procedure (symbol->string 'name) doc (lambda* (formal ...) body ...) also
+                                     '(formal ...))))))
 
 (define-syntax define*/checked
   ;; (define*/checked (NAME REQUIRED ... #:key KEY ...) DOCSTRING BODY ...): define* whose
@@ -186,7 +222,8 @@ the procedure's properties (,describe, procedure-arguments)."
   ;; keyword" or "Keyword argument has no value" of no procedure.
   (syntax-rules ()
     ((_ (name formal ...) doc body ...)
-     (define name (checked-procedure (symbol->string 'name) doc (lambda* (formal ...) body ...))))))
+     (define name (checked-procedure (symbol->string 'name) doc (lambda* (formal ...) body ...)
+                                     (lambda () '()) '(formal ...))))))
 
 (define (reentry-guard subr)
   "A before-thunk for dynamic-wind that lets its extent be entered once: entering it again (a
@@ -199,6 +236,19 @@ context, before anything of the finished run runs again."
         (raise-usage-error subr "re-entering a continuation captured inside ~a after it returned is not supported (that run has ended and released its checkpoint directory): return a value or raise an exception instead"
                            subr))
       (set! entered #t))))
+
+;; (define-checked-accessors PREDICATE WHAT (NAME INNER DOC) ...): each NAME a documented
+;; procedure of one argument that raises a usage error of NAME ("the argument must be WHAT")
+;; unless PREDICATE holds, then returns (INNER ARG): a record's public accessors over the
+;; define-record-type ones, which are macros without a docstring (,describe gives #f).
+(define-syntax-rule (define-checked-accessors pred what (name inner doc) ...)
+  (begin
+    (define (name obj)
+      doc
+      (unless (pred obj)
+        (raise-usage-error (symbol->string 'name) "the argument must be ~a, not ~s" what obj))
+      (inner obj))
+    ...))
 
 (define (require-argument subr ok? what value)
   "Raise a usage error of SUBR, \"WHAT, not VALUE\", unless OK? is true; WHAT names the argument

@@ -53,6 +53,8 @@
                result-best-fitness
                result-best-run
                result-best-terms
+               result-best-ever
+               result-best-ever-fitness
                result-history
                result-population
                result-fitness
@@ -123,7 +125,7 @@ names its best: breed-options, with #:limit 'dynamic's size limit set from that 
 (define-record-type <loop>
   ;; What one call of the loop keeps fixed: the task, where and how it reports, the lineage
   ;; table it fills; and the checkpoint being written, if one is.
-  (%make-loop task checkpoint-dir keep threads on-generation progress? view lineage writer)
+  (%make-loop task checkpoint-dir keep threads on-generation progress? view lineage writer champion)
   loop?
   (task loop-task)                      ; the task evolved
   (checkpoint-dir loop-checkpoint-dir)  ; #:checkpoint DIR, or #f
@@ -133,10 +135,37 @@ names its best: breed-options, with #:limit 'dynamic's size limit set from that 
   (progress? loop-progress?)            ; #t: progress lines
   (view loop-view)                      ; (VIEW BEST TASK G FITNESS TERMS), or #f (#:view)
   (lineage loop-lineage)                ; the run's lineage table
-  (writer loop-writer))                 ; the background writer of its checkpoints
+  (writer loop-writer)                  ; the background writer of its checkpoints
+  (champion loop-champion set-loop-champion!)) ; the hall of fame: #f or (KEY GENERATION CONTROLLER)
 
-(define (make-loop task checkpoint-dir keep threads on-generation progress? view lineage)
-  (%make-loop task checkpoint-dir keep threads on-generation progress? view lineage (make-checkpoint-writer)))
+(define* (make-loop task checkpoint-dir keep threads on-generation progress? view lineage #:optional (champion #f))
+  (%make-loop task checkpoint-dir keep threads on-generation progress? view lineage (make-checkpoint-writer)
+              champion))
+
+;;; The hall of fame (result-best-ever): the best of the generations' bests, compared at full
+;;; style points (phase 1), since an earlier generation's fitness, scored at a lower phase, is
+;;; not comparable with a later one's; a key only the generation's best has (its terms are kept).
+
+(define (champion-key entry)
+  "The fitness the best of history ENTRY would have at phase 1, or #f for an invalid one."
+  (let ((f (assq-ref entry 'best)) (p (assq-ref entry 'phase)) (terms (or (assq-ref entry 'terms) '())))
+    (and (valid-fitness? f) (real? p) (every (lambda (t) (real? (cdr t))) terms)
+         (exact->inexact (+ f (* (- 1 p) (apply + (map cdr terms))))))))
+
+(define (update-champion! lp g entry pop fitness task settings lineage)
+  "Make the best of generation G (history ENTRY) LP's champion if its phase-1 fitness beats it."
+  (let ((key (champion-key entry)) (champ (loop-champion lp)))
+    (when (and key (or (not champ) (> key (car champ))))
+      (set-loop-champion! lp (list key g (best-controller pop fitness entry task settings lineage))))))
+
+(define (champion->datum champ)
+  "The checkpoint form's value of a champion: (KEY GENERATION CONTROLLER-TEXT)."
+  (and champ (list (car champ) (cadr champ) (controller->string (caddr champ)))))
+
+(define (datum->champion datum task file)
+  "The champion of a checkpoint's (champion ...) form, or #f (none, or a checkpoint without one)."
+  (and (list? datum) (= (length datum) 3) (real? (car datum)) (string? (caddr datum))
+       (list (car datum) (cadr datum) (%string->controller (caddr datum) (task-operators task) file))))
 
 (define-record-type <scored>
   ;; One scored generation: what the result of a run ending there is made of.
@@ -206,7 +235,8 @@ loop LP says; the first INITIAL individuals of generation 0 are seeds."
                    (best (assq-ref entry 'best-index))
                    (_ (lineage-add! lineage g (position-origins at) fitness initial
                                     (injected-slots settings g (vector-length pop))))
-                   (scored (make-scored g pop fitness (vector-ref records best) entry)))
+                   (scored (make-scored g pop fitness (vector-ref records best) entry))
+                   (_ (update-champion! lp g entry pop fitness task settings lineage)))
               (when (loop-progress? lp)
                 (progress-line entry history
                                (/ (- (get-internal-real-time) clock) 1.0 internal-time-units-per-second) out
@@ -221,13 +251,15 @@ loop LP says; the first INITIAL individuals of generation 0 are seeds."
                      (settings (if (pair? live) (settings-with-edits settings (map (lambda (e) (cons (+ g 1) e)) live))
                                    settings)))
                 (when (loop-checkpoint-dir lp)
-                  (let ((ancestry (lineage-records lineage)))
+                  (let ((ancestry (lineage-records lineage))
+                        (champion (champion->datum (loop-champion lp))))
                     (checkpoint-writer-start!
                      (loop-writer lp) (lambda ()
                           (write-checkpoint (loop-checkpoint-dir lp) #:task-name (task-name task)
                                             #:task-settings (task-settings task) #:settings settings
                                             #:generation g #:fitness fitness #:history history
-                                            #:population pop #:keep (loop-keep lp) #:lineage ancestry)))))
+                                            #:population pop #:keep (loop-keep lp) #:lineage ancestry
+                                            #:champion champion)))))
                 (cond ((>= (+ g 1) generations) (finish lp settings scored history #t #f))
                       ((%interrupted?) (finish lp settings scored history #f #t))
                       ((or (eq? hook 'stop) (eq? live 'stop)) (finish lp settings scored history #f #f))
@@ -358,12 +390,14 @@ was evaluated."
       (exit 130)))
   (let ((task (loop-task lp)))
     (if (not scored)
-        (make-result task settings #f #f #f history #f #f #f '() #f interrupted?)
+        (make-result task settings #f #f #f history #f #f #f '() #f interrupted? #f #f)
         (let ((pop (scored-population scored)) (fitness (scored-fitness scored)) (entry (scored-entry scored)))
           (make-result task settings (scored-generation scored) pop fitness history
                        (best-controller pop fitness entry task settings (loop-lineage lp))
                        (assq-ref entry 'best) (scored-best-run scored) (assq-ref entry 'terms)
-                       complete? interrupted?)))))
+                       complete? interrupted?
+                       (let ((champ (loop-champion lp))) (and champ (caddr champ)))
+                       (let ((champ (loop-champion lp))) (and champ (car champ))))))))
 
 (define (with-interrupts thunk)
   "Call THUNK with SIGINT caught as a flag (restored afterwards). A live run (start-evolve)
@@ -725,11 +759,12 @@ the newest one's edits."
                  (history (checkpoint-ref cp 'history))
                  (start (get-internal-real-time))
                  (lineage (data->lineage-table (or (checkpoint-ref cp 'lineage) '())))
+                 (champion (datum->champion (checkpoint-ref cp 'champion) t file))
                  (result
                   (with-interrupts
                    (lambda ()
                      (if (>= (+ g 1) (assq-ref settings 'generations))
-                         (rescore-final t settings g pop fitness history lineage)
+                         (rescore-final t settings g pop fitness history lineage champion)
                          (let ((options (generation-breed-options (settings-at settings (+ g 1)) pop (last history))))
                            (call-with-values (lambda () (%breed (assq-ref settings 'seed) g pop fitness options))
                              (lambda (next counts origins)
@@ -738,7 +773,7 @@ the newest one's edits."
                                (let ((tuned (or (tune-into t settings g pop (last history) next origins threads progress)
                                                 (cons next origins))))
                                  (run-loop (make-loop t dir keep threads on-generation progress
-                                                      (view-hook view t) lineage)
+                                                      (view-hook view t) lineage champion)
                                            (make-position (+ g 1) (car tuned) (assq-ref options 'max-size) history
                                                           settings (cdr tuned) #f)))))))))))
             (when out
@@ -782,12 +817,13 @@ record its friction model ran on force-limit)."
         (task-with base #:settings (stored-task-settings (or (assq-ref header 'task-settings) '())))
         base)))
 
-(define (rescore-final task settings g pop fitness history lineage)
-  "The result of a run that had already finished at checkpoint generation G."
+(define (rescore-final task settings g pop fitness history lineage champion)
+  "The result of a run that had already finished at checkpoint generation G (CHAMPION: its hall
+of fame)."
   (let* ((entry (last history))
          (best (vector-ref pop (assq-ref entry 'best-index)))
          (run (if (task-def task) (simulate best task) ((task-evaluate task) best))))
-    (finish (make-loop task #f 3 0 #f #f #f lineage) settings (make-scored g pop fitness run entry) history #t #f)))
+    (finish (make-loop task #f 3 0 #f #f #f lineage champion) settings (make-scored g pop fitness run entry) history #t #f)))
 
 ;;; Timing
 

@@ -42,13 +42,22 @@
   (and (vector? r) (= (vector-length r) 10)))
 (define (check-record subr r)
   (require-argument subr (lineage-record? r) "the argument must be a lineage record (a vector of 10 fields, as lineage gives them)" r))
-(define (record-generation r) (check-record "record-generation" r) (vector-ref r 0))
-(define (record-index r) (check-record "record-index" r) (vector-ref r 1))
-(define (record-operator r) (check-record "record-operator" r) (vector-ref r 2))
+(define (record-generation r)
+  "The generation of lineage record R."
+  (check-record "record-generation" r) (vector-ref r 0))
+(define (record-index r)
+  "The index in its generation of the individual of lineage record R."
+  (check-record "record-index" r) (vector-ref r 1))
+(define (record-operator r)
+  "How the individual of lineage record R was made, a symbol: random, seed, injected, elite, reproduction, crossover or tuned."
+  (check-record "record-operator" r) (vector-ref r 2))
 (define (record-parents r)
+  "The indices, in the generation before, of the parents of lineage record R's individual ('() for none)."
   (check-record "record-parents" r)
   (filter (lambda (p) (>= p 0)) (list (vector-ref r 3) (vector-ref r 4))))
-(define (record-fitness r) (check-record "record-fitness" r) (vector-ref r 9))
+(define (record-fitness r)
+  "The fitness of lineage record R's individual, as its generation scored it."
+  (check-record "record-fitness" r) (vector-ref r 9))
 
 (define-record-type <lineage-table>
   (%make-lineage-table generations pruned?)

@@ -195,7 +195,7 @@ list is closed. Lines and columns count from 1, as Guile's messages do."
 
 (define (greeting)
   "The REPL's one-line greeting."
-  (format #f "evomotion ~a: (evomotion) is loaded. Tutorial: ~a; ,describe PROC for help; ,q to quit."
+  (format #f "evomotion ~a: (evomotion) is loaded. Tutorial: ~a; ,evomotion lists the entry points, ,describe PROC shows one; ,q to quit."
           %evomotion-version (doc-path "tutorial.md")))
 
 (define (keyword-completions)
@@ -243,6 +243,9 @@ the input like a script (no banner, no prompts; an error stops it with status 1)
           (lambda (key . args)
             (format (current-error-port) "evomotion: no readline (~a); plain input~%" key)))
         (set-current-module user)
+        ;; evomotion errors printed without an error level, ,q asking, ,evomotion, procedures
+        ;; printed with their arguments (docs/scheme.md, "The REPL").
+        ((module-ref (resolve-interface '(evomotion repl)) 'install-evomotion-repl!))
         ;; One line saying what is loaded and where the tutorial is, in place of Guile's
         ;; banner: (system repl repl) has repl-welcome inlined, but the banner text it shows
         ;; is the variable *version* of (system repl common), read when the REPL starts

@@ -23,11 +23,15 @@
 (define* (best-controller population fitness entry task settings #:optional (lineage #f))
   "The best controller of a generation (history ENTRY names it), with its provenance metadata
 (best-meta), and its index and main line when LINEAGE, the run's lineage table, is given."
-  (controller-with-meta "evolve" (vector-ref population (assq-ref entry 'best-index))
-                        (best-meta entry task settings
-                                   (if lineage
-                                       (lineage-meta lineage (assq-ref entry 'generation) (assq-ref entry 'best-index))
-                                       '()))))
+  (let ((c (vector-ref population (assq-ref entry 'best-index))))
+    (controller-with-meta "evolve" c
+                          (best-meta entry task settings
+                                     (append (if lineage
+                                                 (lineage-meta lineage (assq-ref entry 'generation) (assq-ref entry 'best-index))
+                                                 '())
+                                             ;; read-controller compares it: a file edited since
+                                             ;; is said to have a stale fitness
+                                             `((genomes-hash . ,(controller-hash c))))))))
 
 (define (legacy-setting datum)
   "A task setting as files written before the spec's datum form (no (meta-format 2) entry)

@@ -76,18 +76,39 @@
 
 (define-record-type <task>
   (%make-task name kind def creature-name dofs operators fitness style-points phase evaluate summary)
-  task?
-  (name task-name)                  ; a symbol, or #f
-  (kind task-kind)                  ; 'simulation or 'expression
-  (def task-def)                    ; a <task-def>, or #f for an expression task
-  (creature-name task-creature-name); a symbol
-  (dofs task-dofs)                  ; symbols
-  (operators task-operators)        ; an <operator-set> over the creature's inputs
-  (fitness task-fitness)            ; (lambda (run phase) ...)
-  (style-points task-style-points)  ; ((NAME . (lambda (run) ...)) ...)
-  (phase task-phase)                ; (lambda (generation generations) ...)
-  (evaluate task-evaluate)          ; expression tasks: (lambda (controller) record)
-  (summary task-summary))           ; #f, or (lambda (run) TEXT): what the progress line shows of the best
+  %task?
+  (name %task-name)                  ; a symbol, or #f
+  (kind %task-kind)                  ; 'simulation or 'expression
+  (def %task-def)                    ; a <task-def>, or #f for an expression task
+  (creature-name %task-creature-name); a symbol
+  (dofs %task-dofs)                  ; symbols
+  (operators %task-operators)        ; an <operator-set> over the creature's inputs
+  (fitness %task-fitness)            ; (lambda (run phase) ...)
+  (style-points %task-style-points)  ; ((NAME . (lambda (run) ...)) ...)
+  (phase %task-phase)                ; (lambda (generation generations) ...)
+  (evaluate %task-evaluate)          ; expression tasks: (lambda (controller) record)
+  (summary %task-summary))           ; #f, or (lambda (run) TEXT): what the progress line shows of the best
+
+;; The public accessors are procedures with docstrings (,describe) that name themselves in a
+;; usage error; define-record-type's are macros without either.
+(define (task? obj)
+  "True if OBJ is a task (walk-task, make-task, task-with, ...)."
+  (%task? obj))
+
+(define-checked-accessors task? "a task"
+  (task-name %task-name "(task-name TASK): its name, a symbol (walk-task), or #f.")
+  (task-kind %task-kind "(task-kind TASK): 'simulation or 'expression.")
+  (task-def %task-def "(task-def TASK): the simulation's definition (world, scene, episode, creature), or #f for an expression task.")
+  (task-creature-name %task-creature-name "(task-creature-name TASK): the name of its creature, a symbol.")
+  (task-dofs %task-dofs "(task-dofs TASK): its creature's DOF names, the genomes a controller has, in order.")
+  (task-operators %task-operators "(task-operators TASK): its operator set (primitives and input names).")
+  (task-fitness %task-fitness
+   "(task-fitness TASK): its fitness procedure, (lambda (RUN PHASE) ...); (evaluate C TASK) scores a controller with it and the style points.")
+  (task-style-points %task-style-points
+   "(task-style-points TASK): its style points, ((NAME . (lambda (RUN) PENALTY)) ...), weighted by the phase.")
+  (task-phase %task-phase "(task-phase TASK): its phase procedure, (lambda (GENERATION GENERATIONS) ...), gritz-phase by default.")
+  (task-evaluate %task-evaluate "(task-evaluate TASK): an expression task's (lambda (CONTROLLER) VALUE); #f for a simulation task.")
+  (task-summary %task-summary "(task-summary TASK): #f, or (lambda (RUN) TEXT), what evolve's progress line shows of each generation's best run."))
 
 (set-record-type-printer! <task>
   (lambda (task port)

@@ -257,7 +257,8 @@ stops at the next evaluation boundary, with stop 'interrupted."
 
 (define tune-meta-keys
   ;; The metadata tune writes; a tuned controller's other metadata is its starting one's.
-  '("fitness" "phase" "task" "task-settings" "tune-seed" "tune-evaluations" "tune-start-fitness"))
+  '("fitness" "phase" "task" "task-settings" "tune-seed" "tune-evaluations" "tune-start-fitness"
+    "genomes-hash"))
 
 (define*/checked (tune controller task #:key (evaluations 1000) (seed 1) (sigma 0.2) (sigma-scale 'relative)
                  (sigma-floor 0.1) (popsize 0) (bounds #f) (target #f) (stagnation #t) (phase 1.0) (threads 0)
@@ -314,5 +315,6 @@ per iteration. Ctrl-C stops at the next evaluation boundary and returns the best
                (tune-evaluations . ,(tuning-evaluations record))
                ,@(if (valid-fitness? (tuning-start-fitness record))
                      `((tune-start-fitness . ,(tuning-start-fitness record)))
-                     '())))
+                     '())
+               (genomes-hash . ,(controller-hash best))))   ; the genomes its fitness is of
             record)))

@@ -112,6 +112,15 @@ if(NOT EVO_SANITIZE)
                        PROPERTIES TIMEOUT 300)
 endif()
 
+# evomotion's REPL in a pseudo-terminal (tests/scheme/repl-test.py; docs/scheme.md, "The REPL").
+find_program(EVO_PYTHON3 python3)
+if(EVO_PYTHON3)
+  add_test(NAME "repl: evomotion errors at the prompt, error levels, ,q asking, ,evomotion, procedures with arguments"
+           COMMAND ${EVO_PYTHON3} ${CMAKE_CURRENT_SOURCE_DIR}/repl-test.py $<TARGET_FILE:evomotion>)
+  set_tests_properties("repl: evomotion errors at the prompt, error levels, ,q asking, ,evomotion, procedures with arguments"
+                       PROPERTIES TIMEOUT 300 ENVIRONMENT "GUILE_AUTO_COMPILE=0;ASAN_OPTIONS=detect_leaks=0")
+endif()
+
 # The viewer at exit, evomotion --view and record's progress (tests/scheme/view-exit.sh), under a virtual X server.
 find_program(EVO_XVFB_RUN_SCHEME xvfb-run)
 if(EVO_XVFB_RUN_SCHEME AND TARGET evo_viewer)

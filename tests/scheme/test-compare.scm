@@ -34,7 +34,7 @@
   (let* ((dir (temp-file "said"))
          (text (with-output-to-string (lambda () (evolve task #:pop 4 #:generations 1 #:seed 1 #:threads 1 #:out dir)))))
     (test-assert "the last line names the files, report.html first, and the report to open"
-      (string-suffix? (format #f "wrote ~a/: report.html, best.gp, best.bvh, best.glb, stats.tsv, fitness.svg, run.scm; open ~a/report.html in a browser~%"
+      (string-suffix? (format #f "wrote ~a/: report.html, best.gp, best-ever.gp, best.bvh, best.glb, stats.tsv, fitness.svg, run.scm; open ~a/report.html in a browser~%"
                               dir dir)
                       text))
     (test-equal "with #:progress #f nothing is printed" ""
