@@ -32,9 +32,11 @@ struct Place {
 /// std::runtime_error if MPI cannot be initialised.
 Place init(int* argc, char*** argv);
 
-/// The identity every rank compares at start: the program version, the wire format, the
-/// source commit, the compiler and ODE's configuration. Mismatched binaries could give other
-/// records, so a worker whose identity differs from rank 0's is refused.
+/// The identity every rank states at start: the program version, the wire format, the source
+/// commit with a dirty flag and a digest of the uncommitted changes (as of the build), the
+/// compiler and ODE's configuration. Mismatched binaries could give other records, so a worker
+/// whose identity differs from rank 0's is refused; so is one whose answer to rank 0's nonce,
+/// computed over its own executable file, differs (docs/cluster.md, "The handshake").
 std::string build_identity();
 
 /// How the ranks share the work (from the environment: docs/cluster.md).
@@ -42,6 +44,12 @@ struct Options {
   unsigned worker_threads = 1;  ///< threads per worker rank (EVO_MPI_WORKER_THREADS, 1..1024)
   unsigned root_threads = 0;    ///< rank 0's own evaluating threads (EVO_MPI_ROOT_THREADS, 0..1024)
   unsigned chunk = 0;           ///< jobs per message (EVO_MPI_CHUNK, 0: automatic)
+  /// Seconds any wait for another rank may last (EVO_MPI_TIMEOUT, 1..86400, default 60): a
+  /// worker's handshake, a worker holding chunks that sends nothing (no record and no alive
+  /// message, which a busy worker sends every second), the end of the job's traffic at
+  /// stop(), and a worker's wait for rank 0's challenge and verdict. Past it the job ends
+  /// with a message naming the rank.
+  unsigned timeout_seconds = 60;
 };
 
 /// Options from the environment; throws std::runtime_error naming a malformed variable.
@@ -69,7 +77,8 @@ struct Traffic {
 class MpiBackend : public sim::EvaluationBackend {
  public:
   /// Performs the handshake with every worker rank (refusing mismatched builds: the job is
-  /// aborted with a message naming the rank and both identities).
+  /// aborted with a message naming the rank and both identities; a rank silent for
+  /// Options::timeout_seconds ends the job naming it).
   MpiBackend(Place place, Options options);
   /// Tells the workers to stop (they exit) if stop() was not called.
   ~MpiBackend() override;

@@ -14,12 +14,23 @@
 #include <string>
 
 #include "cluster/cluster.hpp"
+#include "cluster/protocol.hpp"
+#include "cluster/sha256.hpp"
+#include "cluster/source_identity.h"  // EVO_SOURCE_COMMIT, EVO_SOURCE_STATE (written at each build)
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <thread>
 
 #ifndef EVO_VERSION
 #define EVO_VERSION "unknown"
 #endif
 #ifndef EVO_SOURCE_COMMIT
 #define EVO_SOURCE_COMMIT "unknown"
+#endif
+#ifndef EVO_SOURCE_STATE
+#define EVO_SOURCE_STATE "unknown"
 #endif
 
 namespace evo::cluster {
@@ -92,8 +103,8 @@ std::string build_identity() {
   char ode[512] = {0};
   dGetConfiguration();  // ensures the string exists (no initialisation needed)
   std::snprintf(ode, sizeof ode, "%s", dGetConfiguration());
-  std::string id = std::string("evomotion ") + EVO_VERSION + " wire 1 commit " + EVO_SOURCE_COMMIT +
-                   " compiler " + __VERSION__ + " ode [" + ode + "]";
+  std::string id = std::string("evomotion ") + EVO_VERSION + " wire 2 commit " + EVO_SOURCE_COMMIT + " " +
+                   EVO_SOURCE_STATE + " compiler " + __VERSION__ + " ode [" + ode + "]";
   id += " sizes " + std::to_string(sizeof(sim::TaskDef)) + "/" + std::to_string(sizeof(sim::RunRecord)) + "/" +
         std::to_string(sizeof(evo::Node));
   return id;
@@ -104,8 +115,63 @@ Options options_from_environment() {
   o.worker_threads = env_count("EVO_MPI_WORKER_THREADS", 1, 1, 1024);
   o.root_threads = env_count("EVO_MPI_ROOT_THREADS", 0, 0, 1024);
   o.chunk = env_count("EVO_MPI_CHUNK", 0, 0, 1 << 20);
+  o.timeout_seconds = env_count("EVO_MPI_TIMEOUT", 60, 1, 86400);
   return o;
 }
+
+namespace detail {
+
+void abort_job(const std::string& message, int code) {
+  int rank = 0;
+  MPI_Comm_rank(MPI_COMM_WORLD, &rank);
+  std::fprintf(stderr, "evomotion: %s\n", message.c_str());
+  if (rank == 0 && g_message_len > 0) std::fputs(g_message + 1, stderr);  // the checkpoint to resume from
+  std::fflush(stderr);
+  MPI_Abort(MPI_COMM_WORLD, code);
+  std::_Exit(code);  // MPI_Abort does not return; if it did, end anyway
+}
+
+std::string file_digest(const char* path) {
+  Sha256 file;
+  bool readable = false;
+  if (std::FILE* f = std::fopen(path, "rb")) {
+    char buf[1 << 16];
+    size_t n;
+    while ((n = std::fread(buf, 1, sizeof buf, f)) > 0) file.update(buf, n);
+    readable = !std::ferror(f);
+    std::fclose(f);
+  }
+  std::string digest = file.digest();
+  if (readable) return digest;
+  file.update("unreadable");
+  return file.digest();
+}
+
+std::string handshake_answer(std::string_view nonce, const std::string& identity, const std::string& executable_digest) {
+  Sha256 h;
+  h.update(nonce);
+  std::string framed;
+  put_bytes(framed, identity);  // length-prefixed: the nonce, identity and file digest cannot run together
+  h.update(framed);
+  h.update(executable_digest);
+  return h.digest();
+}
+
+bool probe_for(int source, int tag, double seconds, MPI_Status& st) {
+  using Clock = std::chrono::steady_clock;
+  const auto deadline = Clock::now() + std::chrono::duration_cast<Clock::duration>(std::chrono::duration<double>(seconds));
+  auto idle = std::chrono::microseconds(20);
+  for (;;) {
+    int flag = 0;
+    MPI_Iprobe(source, tag, MPI_COMM_WORLD, &flag, &st);
+    if (flag) return true;
+    if (Clock::now() >= deadline) return false;
+    std::this_thread::sleep_for(idle);
+    idle = std::min(idle * 2, std::chrono::microseconds(2000));
+  }
+}
+
+}  // namespace detail
 
 std::shared_ptr<MpiBackend> current() { return backend_slot(); }
 

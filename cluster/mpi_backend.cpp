@@ -10,7 +10,9 @@
 #include <chrono>
 #include <condition_variable>
 #include <cstdio>
+#include <deque>
 #include <list>
+#include <random>
 #include <mutex>
 #include <stdexcept>
 #include <thread>
@@ -39,6 +41,13 @@ struct MpiBackend::State {
   // Per worker rank (index = rank; 0 unused).
   std::vector<int> in_flight;
   std::vector<uint64_t> worker_task;  // task version each worker holds (0: none)
+  /// A chunk sent and not answered yet: a worker answers its chunks in order, so its next
+  /// result message must name exactly the front one.
+  struct Outstanding {
+    uint64_t batch, first, count;
+  };
+  std::vector<std::deque<Outstanding>> outstanding;
+  std::vector<Clock::time_point> last_heard;  // when each worker's last message (or first chunk) came
 
   // The task: its wire form, versioned by content.
   std::string task_bytes;
@@ -60,6 +69,7 @@ struct MpiBackend::State {
   struct Send {
     MPI_Request request;
     std::string buffer;
+    int dest;
   };
   std::list<Send> sends;  // Isends in progress (their buffers must live until complete)
   std::string recv_buf, scratch;
@@ -70,7 +80,7 @@ struct MpiBackend::State {
   void isend(std::string buffer, int dest, int tag) {
     traffic.bytes_sent += buffer.size();
     ++traffic.messages;
-    sends.push_back(Send{MPI_REQUEST_NULL, std::move(buffer)});
+    sends.push_back(Send{MPI_REQUEST_NULL, std::move(buffer), dest});
     Send& s = sends.back();
     MPI_Isend(s.buffer.data(), static_cast<int>(s.buffer.size()), MPI_BYTE, dest, tag, MPI_COMM_WORLD, &s.request);
   }
@@ -113,32 +123,90 @@ struct MpiBackend::State {
       put_bytes(msg, scratch);
     }
     isend(std::move(msg), w, kChunk);
+    if (in_flight[w] == 0) last_heard[w] = Clock::now();  // its silence is counted from here
     ++in_flight[w];
+    outstanding[w].push_back(Outstanding{batch, next, n});
     traffic.jobs_remote += n;
     next += n;
   }
 
-  /// Receives one result message announced by `st`; true if it belonged to this batch.
-  void take_result(const MPI_Status& st) {
-    receive(st, recv_buf);
-    traffic.bytes_received += recv_buf.size();
-    ++traffic.messages;
-    --in_flight[st.MPI_SOURCE];
-    Cursor c{recv_buf};
-    const uint64_t b = c.u64();
-    const uint64_t first = c.u64();
-    const uint64_t count = c.u64();
-    if (b != batch || !active) return;  // a cancelled batch's records: dropped
-    for (uint64_t i = first; i < first + count; ++i) {
-      const uint8_t ok = c.u8();
-      std::string_view bytes = c.bytes();
-      if (ok) {
-        out[i] = sim::decode_run_record(bytes);
-        final_flags[i] = 1;
-      } else
-        errors[i] = std::string(bytes);
+  /// Ends the job: rank `w` sent a message that does not fit the conversation.
+  [[noreturn]] void malformed(int w, int tag, const std::string& what) {
+    abort_job("rank " + std::to_string(w) + " sent a malformed message (tag " + std::to_string(tag) + "): " + what +
+                  "; ending the job (is it running this build of evomotion?)",
+              4);
+  }
+
+  /// Receives one message of a worker announced by `st` (a result or an alive message).
+  /// Every field is checked: the sender is a worker, a result names exactly the chunk that
+  /// worker was sent next (batch, first job, count), each job's flag is 0 or 1, its length fits
+  /// the message, its record decodes, and nothing follows the last job. Anything else ends
+  /// the job naming the rank. Records of a cancelled batch are checked and dropped.
+  void take_message(const MPI_Status& st) {
+    const int w = st.MPI_SOURCE;
+    if (w < 1 || w > workers()) abort_job("a message from rank " + std::to_string(w) + ", which is not a worker", 4);
+    try {
+      receive(st, recv_buf, st.MPI_TAG == kResult ? -1 : 0);
+    } catch (const std::exception& e) {
+      malformed(w, st.MPI_TAG, e.what());
     }
-    done += count;
+    traffic.bytes_received += recv_buf.size();
+    last_heard[w] = Clock::now();
+    if (st.MPI_TAG == kAlive) return;  // not counted in traffic.messages
+    ++traffic.messages;
+    if (st.MPI_TAG != kResult) malformed(w, st.MPI_TAG, "a worker sends only results and alive messages");
+    try {
+      Cursor c{recv_buf};
+      const uint64_t b = c.u64();
+      const uint64_t first = c.u64();
+      const uint64_t count = c.u64();
+      if (outstanding[w].empty())
+        malformed(w, st.MPI_TAG, "a result for batch " + std::to_string(b) + " jobs " + std::to_string(first) + "+" +
+                                     std::to_string(count) + ", but it holds no chunk");
+      const Outstanding o = outstanding[w].front();
+      if (b != o.batch || first != o.first || count != o.count)
+        malformed(w, st.MPI_TAG, "a result for batch " + std::to_string(b) + " jobs " + std::to_string(first) + "+" +
+                                     std::to_string(count) + ", but its next chunk is batch " +
+                                     std::to_string(o.batch) + " jobs " + std::to_string(o.first) + "+" +
+                                     std::to_string(o.count));
+      const bool live = b == batch && active;
+      if (live && (first > jobs.size() || count > jobs.size() - first))
+        malformed(w, st.MPI_TAG, "jobs " + std::to_string(first) + "+" + std::to_string(count) + " outside the batch of " +
+                                     std::to_string(jobs.size()));
+      for (uint64_t i = first; i < first + count; ++i) {
+        const uint8_t ok = c.u8();
+        std::string_view bytes = c.bytes();
+        if (ok > 1) malformed(w, st.MPI_TAG, "job " + std::to_string(i) + " has the flag " + std::to_string(ok));
+        if (ok) {
+          sim::RunRecord r = sim::decode_run_record(bytes);
+          if (live) {
+            out[i] = std::move(r);
+            final_flags[i] = 1;
+          }
+        } else if (live) {
+          errors[i] = std::string(bytes.substr(0, 4096));
+        }
+      }
+      c.end();
+      outstanding[w].pop_front();
+      --in_flight[w];
+      if (live) done += count;  // a cancelled batch's records: dropped
+    } catch (const std::exception& e) {
+      malformed(w, st.MPI_TAG, e.what());
+    }
+  }
+
+  /// Ends the job if a worker holding chunks has sent nothing for the timeout.
+  void check_silence() {
+    const auto now = Clock::now();
+    for (int w = 1; w <= workers(); ++w)
+      if (in_flight[w] > 0 && now - last_heard[w] > std::chrono::seconds(options.timeout_seconds))
+        abort_job("rank " + std::to_string(w) + " has sent nothing for " + std::to_string(options.timeout_seconds) +
+                      " s while holding " + std::to_string(in_flight[w]) +
+                      (in_flight[w] == 1 ? " chunk" : " chunks") +
+                      " of episodes (a busy worker says it is alive every second; EVO_MPI_TIMEOUT sets the "
+                      "limit): it is hung or gone; ending the job",
+                  5);
   }
 
   /// One round of the exchange; true if anything happened. Only the MPI side (sends,
@@ -150,11 +218,13 @@ struct MpiBackend::State {
     for (;;) {
       int flag = 0;
       MPI_Status st;
-      MPI_Iprobe(MPI_ANY_SOURCE, kResult, MPI_COMM_WORLD, &flag, &st);
+      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
       if (!flag) break;
-      take_result(st);
-      moved = true;
+      const bool alive = st.MPI_TAG == kAlive;
+      take_message(st);
+      if (!alive) moved = true;
     }
+    check_silence();
     if (active)
       for (int w = 1; w <= workers() && next < jobs.size(); ++w)
         while (in_flight[w] < 2 && next < jobs.size()) {
@@ -231,24 +301,57 @@ MpiBackend::MpiBackend(Place place, Options options) : state_(std::make_unique<S
   if (options.root_threads > 0) s.local = std::make_unique<sim::ThreadBackend>(options.root_threads);
   s.in_flight.assign(static_cast<size_t>(place.size), 0);
   s.worker_task.assign(static_cast<size_t>(place.size), 0);
+  s.outstanding.assign(static_cast<size_t>(place.size), {});
+  s.last_heard.assign(static_cast<size_t>(place.size), Clock::now());
+  // The handshake (docs/cluster.md, "The handshake"): each worker gets a fresh nonce and must
+  // answer with its identity and SHA-256(nonce, identity, digest of its own executable file).
+  // The identity says what a refused build is; the answer, which a worker can compute only from
+  // the bytes of rank 0's executable, is what admits it, so echoing the identity rank 0 prints
+  // is not enough. Answers are never printed.
   const std::string mine = build_identity();
-  std::string theirs;
+  const std::string my_exe = file_digest("/proc/self/exe");
+  std::random_device entropy;
+  std::vector<std::string> nonces(static_cast<size_t>(place.size));
   std::lock_guard<std::mutex> lk(s.mpi);
   for (int w = 1; w < place.size; ++w) {
+    std::string& nonce = nonces[static_cast<size_t>(w)];
+    while (nonce.size() < kNonceBytes) {
+      const unsigned v = entropy();
+      nonce.append(reinterpret_cast<const char*>(&v), std::min(sizeof v, kNonceBytes - nonce.size()));
+    }
+    send(nonce, w, kChallenge);
+  }
+  std::string hello;
+  for (int w = 1; w < place.size; ++w) {
     MPI_Status st;
-    MPI_Probe(w, kHello, MPI_COMM_WORLD, &st);
-    receive(st, theirs);
-    const bool ok = theirs == mine;
+    if (!probe_for(w, kHello, options.timeout_seconds, st))
+      abort_job("rank " + std::to_string(w) + " sent no handshake within " + std::to_string(options.timeout_seconds) +
+                    " s (EVO_MPI_TIMEOUT); every rank must run this evomotion executable",
+                3);
+    std::string theirs, answer;
+    try {
+      receive(st, hello, kMaxHelloBytes);
+      Cursor c{hello};
+      theirs = std::string(c.bytes());
+      answer = std::string(c.raw(kAnswerBytes));
+      c.end();
+    } catch (const std::exception& e) {
+      s.malformed(w, kHello, e.what());
+    }
+    const bool same_identity = theirs == mine;
+    const bool ok = same_identity && answer == handshake_answer(nonces[static_cast<size_t>(w)], mine, my_exe);
     std::string verdict(1, ok ? 1 : 0);
     if (!ok) verdict += "rank 0 runs another build";
     send(verdict, w, kVerdict);
     if (!ok) {
-      std::fprintf(stderr,
-                   "evomotion: rank %d runs another build of evomotion than rank 0; every rank must run the same "
-                   "binary (results would differ).\n  rank 0: %s\n  rank %d: %s\n",
-                   w, mine.c_str(), w, theirs.c_str());
-      std::fflush(stderr);
-      MPI_Abort(MPI_COMM_WORLD, 3);
+      std::string text = "rank " + std::to_string(w) + " runs another build of evomotion than rank 0; every rank must "
+                         "run the same binary (results would differ).";
+      if (same_identity)
+        text += "\n  It states rank 0's identity, but its answer to rank 0's challenge, computed over its own "
+                "executable file, is not rank 0's: its executable differs.\n  both: " + mine;
+      else
+        text += "\n  rank 0: " + mine + "\n  rank " + std::to_string(w) + ": " + theirs;
+      abort_job(text, 3);
     }
   }
 }
@@ -375,14 +478,29 @@ void MpiBackend::stop() {
   if (finalized) return;
   std::lock_guard<std::mutex> mpi(s.mpi);
   // Drain what cancelled batches left out, so no worker is blocked sending a record nobody
-  // receives, then tell every worker to stop.
+  // receives, then tell every worker to stop. Each wait is bounded (EVO_MPI_TIMEOUT).
   for (int w = 1; w <= s.workers(); ++w)
     while (s.in_flight[w] > 0) {
       MPI_Status st;
-      MPI_Probe(w, kResult, MPI_COMM_WORLD, &st);
-      s.take_result(st);
+      if (!probe_for(w, MPI_ANY_TAG, s.options.timeout_seconds, st))
+        abort_job("rank " + std::to_string(w) + " sent nothing for " + std::to_string(s.options.timeout_seconds) +
+                      " s (EVO_MPI_TIMEOUT) at the end of the job while holding " + std::to_string(s.in_flight[w]) +
+                      " chunks: it is hung or gone",
+                  5);
+      s.take_message(st);
     }
-  for (auto& snd : s.sends) MPI_Wait(&snd.request, MPI_STATUS_IGNORE);
+  const auto deadline = Clock::now() + std::chrono::seconds(s.options.timeout_seconds);
+  for (auto& snd : s.sends)
+    for (;;) {
+      int flag = 0;
+      MPI_Test(&snd.request, &flag, MPI_STATUS_IGNORE);
+      if (flag) break;
+      if (Clock::now() >= deadline)
+        abort_job("rank " + std::to_string(snd.dest) + " did not take a message for " +
+                      std::to_string(s.options.timeout_seconds) + " s (EVO_MPI_TIMEOUT) at the end of the job",
+                  5);
+      std::this_thread::sleep_for(std::chrono::microseconds(200));
+    }
   s.sends.clear();
   const std::string empty;
   for (int w = 1; w <= s.workers(); ++w) send(empty, w, kStop);

@@ -64,10 +64,10 @@ if(TARGET evo_cluster AND TARGET evomotion)
   add_executable(test-cluster-impostor cluster/impostor.cpp)
   target_link_libraries(test-cluster-impostor PRIVATE evo_cluster)
   if(NOT EVO_SANITIZE)
-    add_test(NAME "cluster: the same evolution at 1-4 ranks, a killed worker resumed, a foreign build refused"
+    add_test(NAME "cluster: the same evolution at 1-4 ranks, a killed worker resumed, foreign and malformed workers refused"
              COMMAND bash ${CMAKE_SOURCE_DIR}/tools/mpi-test $<TARGET_FILE:evomotion>
                      $<TARGET_FILE:test-cluster-impostor>)
-    set_tests_properties("cluster: the same evolution at 1-4 ranks, a killed worker resumed, a foreign build refused"
+    set_tests_properties("cluster: the same evolution at 1-4 ranks, a killed worker resumed, foreign and malformed workers refused"
                          PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE
                          ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   endif()
