@@ -17,6 +17,7 @@
   #:use-module (evomotion controllers)
   #:use-module (srfi srfi-1)
   #:use-module (ice-9 format)
+  #:use-module (rnrs bytevectors)
   #:export (controller->c
             controller->c-string
             controller->procedure
@@ -56,11 +57,83 @@ of the nodes' subtrees before it."
        (not (char-numeric? (string-ref s 0)))
        (string-every (lambda (c) (or (char=? c #\_) (and (char<? c #\x80) (or (char-alphabetic? c) (char-numeric? c))))) s)))
 
-(define (comment-text s)
-  "S safe inside a C block comment."
-  (let loop ((s s))
-    (let ((i (string-contains s "*/")))
-      (if i (loop (string-append (substring s 0 (+ i 1)) " " (substring s (+ i 1)))) s))))
+(define (c-name-literal s)
+  "S as an escaped C string literal, for the generated file's comments: a name is never written
+raw there. Printable ASCII stays, except \\, \", *, / and ?, which are escaped as \\ and \"
+or in octal like every other byte (non-ASCII names as their UTF-8 bytes). So the literal holds
+no */ or /* (the comment cannot be closed or nested), no trigraph, no raw newline, and no
+backslash before a line end (no line splice: a \\ is always followed by the rest of its escape)."
+  (call-with-output-string
+    (lambda (port)
+      (write-char #\" port)
+      (for-each (lambda (b)
+                  (cond ((= b 92) (display "\\\\" port))
+                        ((= b 34) (display "\\\"" port))
+                        ((and (>= b 32) (< b 127) (not (memv b '(42 47 63)))) (write-char (integer->char b) port))
+                        (else (format port "\\~3,'0o" b))))
+                (bytevector->u8-list (string->utf8 s)))
+      (write-char #\" port))))
+
+;; The names #:name may not take: C's keywords (C89 to C23), the identifiers of the C
+;; library headers a program calling the function is likely to include (<math.h>, all of whose
+;; functions are reserved with external linkage, with their f and l variants; <stdlib.h>,
+;; <stdio.h>, <string.h>, <stdint.h>, <ctype.h>, <errno.h>, <assert.h>, <stddef.h>) and main.
+(define c-keywords
+  '("auto" "break" "case" "char" "const" "continue" "default" "do" "double" "else" "enum" "extern"
+    "float" "for" "goto" "if" "inline" "int" "long" "register" "restrict" "return" "short" "signed"
+    "sizeof" "static" "struct" "switch" "typedef" "union" "unsigned" "void" "volatile" "while"
+    "alignas" "alignof" "bool" "constexpr" "false" "nullptr" "static_assert" "thread_local" "true"
+    "typeof" "typeof_unqual" "asm" "fortran"))
+
+(define c-math-functions
+  ;; each also with an f and an l suffix
+  '("acos" "asin" "atan" "atan2" "cos" "sin" "tan" "acosh" "asinh" "atanh" "cosh" "sinh" "tanh"
+    "exp" "exp2" "expm1" "frexp" "ilogb" "ldexp" "log" "log10" "log1p" "log2" "logb" "modf"
+    "scalbn" "scalbln" "cbrt" "fabs" "hypot" "pow" "sqrt" "erf" "erfc" "lgamma" "tgamma" "ceil"
+    "floor" "nearbyint" "rint" "lrint" "llrint" "round" "lround" "llround" "trunc" "fmod"
+    "remainder" "remquo" "copysign" "nan" "nextafter" "nexttoward" "fdim" "fmax" "fmin" "fma"
+    "gamma" "j0" "j1" "jn" "y0" "y1" "yn" "exp10" "pow10" "sincos" "significand" "drem" "finite"
+    "isinf" "isnan" "scalb"))
+
+(define c-library-names
+  (append
+   '("main"
+     ;; <math.h> macros and types
+     "isfinite" "isnormal" "fpclassify" "signbit" "isgreater" "isgreaterequal" "isless"
+     "islessequal" "islessgreater" "isunordered" "math_errhandling" "float_t" "double_t"
+     "HUGE_VAL" "HUGE_VALF" "HUGE_VALL" "INFINITY" "NAN"
+     ;; <stdlib.h>
+     "abs" "labs" "llabs" "div" "ldiv" "lldiv" "atof" "atoi" "atol" "atoll" "strtod" "strtof"
+     "strtold" "strtol" "strtoll" "strtoul" "strtoull" "rand" "srand" "calloc" "free" "malloc"
+     "realloc" "aligned_alloc" "abort" "atexit" "at_quick_exit" "exit" "_Exit" "quick_exit"
+     "getenv" "system" "bsearch" "qsort" "mblen" "mbtowc" "wctomb" "mbstowcs" "wcstombs"
+     "div_t" "ldiv_t" "lldiv_t" "size_t" "wchar_t" "NULL" "EXIT_FAILURE" "EXIT_SUCCESS"
+     "RAND_MAX" "MB_CUR_MAX"
+     ;; <stdio.h>
+     "printf" "fprintf" "sprintf" "snprintf" "scanf" "fscanf" "sscanf" "vprintf" "vfprintf"
+     "vsprintf" "vsnprintf" "vscanf" "vfscanf" "vsscanf" "fopen" "freopen" "fclose" "fflush"
+     "fread" "fwrite" "fgetc" "fgets" "fputc" "fputs" "getc" "getchar" "gets" "putc" "putchar"
+     "puts" "ungetc" "fseek" "ftell" "rewind" "fgetpos" "fsetpos" "clearerr" "feof" "ferror"
+     "perror" "remove" "rename" "tmpfile" "tmpnam" "setbuf" "setvbuf" "stdin" "stdout" "stderr"
+     "FILE" "EOF" "fpos_t" "BUFSIZ"
+     ;; <string.h>
+     "memcpy" "memmove" "memset" "memcmp" "memchr" "strcpy" "strncpy" "strcat" "strncat"
+     "strcmp" "strncmp" "strcoll" "strxfrm" "strchr" "strrchr" "strspn" "strcspn" "strpbrk"
+     "strstr" "strtok" "strlen" "strerror"
+     ;; <stdint.h>, <stddef.h>, <errno.h>, <assert.h>, <ctype.h>
+     "int8_t" "int16_t" "int32_t" "int64_t" "uint8_t" "uint16_t" "uint32_t" "uint64_t"
+     "intptr_t" "uintptr_t" "intmax_t" "uintmax_t" "ptrdiff_t" "offsetof" "max_align_t"
+     "errno" "assert" "isalnum" "isalpha" "isblank" "iscntrl" "isdigit" "isgraph" "islower"
+     "isprint" "ispunct" "isspace" "isupper" "isxdigit" "tolower" "toupper")
+   (append-map (lambda (f) (list f (string-append f "f") (string-append f "l"))) c-math-functions)))
+
+(define (c-name-clash name)
+  "Why NAME cannot name a generated function (a string), or #f: a C keyword, an identifier
+reserved to the implementation (a leading _), or a C library name."
+  (cond ((member name c-keywords) "it is a C keyword")
+        ((string-prefix? "_" name) "identifiers beginning with _ are reserved to the C implementation")
+        ((member name c-library-names) "it is a name of the C library (<math.h>, <stdlib.h>, <stdio.h>, ...) or main")
+        (else #f)))
 
 (define (c-double x)
   "The C literal of the flonum X: Guile prints the shortest text that reads back to X, which
@@ -76,8 +149,12 @@ is also a valid C double literal; negative values in parentheses."
         (else x)))
 
 (define (c-helpers prefix)
-  "The static helper functions of a generated file, named PREFIX_*."
-  (format #f "static inline double ~a_clamp(double v) { return v < -1e12 ? -1e12 : (v > 1e12 ? 1e12 : v); }
+  "The static helper functions of a generated file, named PREFIX_*. PREFIX_k passes a constant
+through a volatile, so the compiler cannot fold an operator over constants: gcc evaluates
+tanh (sin, cos) of a constant at compile time correctly rounded, where glibc's tanh, which
+genome-eval calls, may be 1 ulp off (issue 35)."
+  (format #f "static inline double ~a_k(double x) { volatile double v = x; return v; }
+static inline double ~:*~a_clamp(double v) { return v < -1e12 ? -1e12 : (v > 1e12 ? 1e12 : v); }
 static inline double ~:*~a_in(double x) { return isfinite(x) ? ~:*~a_clamp(x) : 0.0; }
 static inline double ~:*~a_div(double a, double b) { return fabs(b) < 1e-9 ? 1.0 : ~:*~a_clamp(a / b); }
 static inline double ~:*~a_min(double a, double b) { return b < a ? b : a; }
@@ -105,7 +182,7 @@ operation, operands being locals, input reads or constants."
     (if (null? nodes)
         (format port "    outputs[~a] = ~a;~%" out-index (car stack))
         (let ((n (car nodes)))
-          (cond ((real? n) (loop (cdr nodes) (cons (c-double (sanitized n)) stack) k))
+          (cond ((real? n) (loop (cdr nodes) (cons (format #f "~a_k(~a)" prefix (c-double (sanitized n))) stack) k))
                 ((pair? n) (loop (cdr nodes) (cons (format #f "~a_in(inputs[~a])" prefix (cdr n)) stack) k))
                 (else
                  (let* ((arity (arity-of "controller->c" n))
@@ -120,6 +197,9 @@ operation, operands being locals, input reads or constants."
   (let ((name (if (symbol? name) (symbol->string name) name)))
     (unless (c-identifier? name)
       (raise-usage-error "controller->c" "#:name must be a C identifier (letters, digits and _, not starting with a digit), not ~s" name))
+    (let ((why (c-name-clash name)))
+      (when why
+        (raise-usage-error "controller->c" "#:name ~s cannot name the generated function: ~a" name why)))
     (let* ((dofs (controller-dofs controller))
            (ops (controller-operators controller))
            (inputs (map input->string (operator-set-inputs ops)))
@@ -135,11 +215,11 @@ operation, operands being locals, input reads or constants."
  * without -ffast-math, with -ffp-contract=off and SSE2 doubles (no x87 excess precision),
  * and with the same libm for sin, cos and tanh.
  *
- * inputs:~%" (comment-text name) (comment-text (symbol->string (controller-creature controller)))
+ * inputs:~%" name (c-name-literal (symbol->string (controller-creature controller)))
                   name (length inputs) (length dofs))
-          (for-each (lambda (i in) (format port " *   [~a] ~a~%" i (comment-text in))) (iota (length inputs)) inputs)
+          (for-each (lambda (i in) (format port " *   [~a] ~a~%" i (c-name-literal in))) (iota (length inputs)) inputs)
           (format port " * outputs:~%")
-          (for-each (lambda (i d) (format port " *   [~a] ~a~%" i (comment-text (symbol->string d)))) (iota (length dofs)) dofs)
+          (for-each (lambda (i d) (format port " *   [~a] ~a~%" i (c-name-literal (symbol->string d)))) (iota (length dofs)) dofs)
           (format port " */
 #include <math.h>
 
@@ -158,7 +238,7 @@ operation, operands being locals, input reads or constants."
           (format port "~%void ~a(const double *inputs, double *outputs) {~%  (void)inputs; /* genomes that read no input */~%" name)
           (for-each (lambda (i dof)
                       (let ((nodes (genome-nodes (controller-genome controller dof))))
-                        (format port "  { /* ~a: ~a nodes */~%" (comment-text (symbol->string dof)) (length nodes))
+                        (format port "  { /* ~a: ~a nodes */~%" (c-name-literal (symbol->string dof)) (length nodes))
                         (c-genome-body port name nodes i)
                         (format port "  }~%")))
                     (iota (length dofs)) dofs)

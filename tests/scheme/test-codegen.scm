@@ -154,8 +154,8 @@ the system compiler as evomotion is built (-ffp-contract=off), as bit patterns."
     (test-equal 22 n)
     (check-equal "walker" walker (random-rows 200 n))
     (let ((text (controller->c-string walker #:name "walker")))
-      (test-assert "the file names its inputs" (string-contains text "[1] (pos x root)"))
-      (test-assert "and its outputs" (string-contains text "[5] right-elbow"))
+      (test-assert "the file names its inputs" (string-contains text "[1] \"(pos x root)\""))
+      (test-assert "and its outputs" (string-contains text "[5] \"right-elbow\""))
       (test-assert "and its counts" (string-contains text "#define WALKER_INPUT_COUNT 22"))
       (test-assert "includes nothing but math.h"
         (equal? '("#include <math.h>")
@@ -165,6 +165,67 @@ the system compiler as evomotion is built (-ffp-contract=off), as bit patterns."
   (check-equal "constant" (make-controller `((k . ,(string->genome "(+ 2 (/ 1 0))" (operator-set '(+ /)))))
                                            #:creature 'expression)
                '(())))
+
+;; Issue 35, item 10: gcc folds sin, cos and tanh of a constant at compile time, correctly
+;; rounded, where glibc's tanh (which genome-eval calls) is 1 ulp off for some arguments: the
+;; generated file passes constants through a volatile so nothing folds. Controllers whose
+;; genomes read no input are all constants.
+(define constant-ops (operator-set '(sin cos tanh + - * / neg abs) #:constants '(-5 5) #:inputs '()))
+
+(test-group "transcendental operators on constants"
+  (check-equal "tanh-of-constant"
+               (make-controller `((k . ,(string->genome "(tanh 0.8414709848078965)" constant-ops))
+                                  (s . ,(string->genome "(tanh (sin 1))" constant-ops))
+                                  (c . ,(string->genome "(cos (tanh (* 3 0.7)))" constant-ops)))
+                                #:creature 'expression)
+               '(()))
+  (for-each (lambda (k)
+              (check-equal (format #f "constants-~a" k)
+                           (make-controller (map (lambda (i) (cons (string->symbol (format #f "c~a" i))
+                                                                   (random-genome constant-ops #:seed (+ (* 100 k) i)
+                                                                                  #:method 'ramped #:limit 5
+                                                                                  #:limit-type 'depth)))
+                                                 (iota 60))
+                                            #:creature 'expression)
+                           '(())))
+            (iota 8)))
+
+;; Issue 35, items 15 and 17: #:name is a C identifier the C library and the language leave
+;; free; names (DOFs, inputs, creature) reach the file only as escaped string literals, so no
+;; name closes or nests a comment.
+(test-group "names"
+  (for-each (lambda (bad)
+              (let ((c (condition-of (lambda () (controller->c-string walker #:name bad)))))
+                (test-equal (string-append "#:name " bad " is refused") 'evomotion-usage-error (car c))
+                (test-equal "by controller->c" "controller->c" (cadr c))))
+            '("main" "int" "sin" "isfinite" "tanhf" "_walker" "__x" "malloc" "printf" "static" "bool" "FILE"))
+  (test-assert "an ordinary name is taken" (string? (controller->c-string walker #:name "walker_2")))
+  (let* ((names '("a*/b" "/*c" "d??/" "h*" "/i" "j*/*/k" "??="))
+         (c (make-controller (map (lambda (n i) (cons (string->symbol n) (string->genome (format #f "(+ x ~a)" i) all-ops)))
+                                  names (iota (length names)))
+                             #:creature 'expression))
+         (text (controller->c-string c)))
+    (check-equal "hostile-names" c (random-rows 20 4))
+    (test-assert "the names are escaped literals" (string-contains text "[0] \"a\\052\\057b\""))
+    (test-assert "no name is raw in a comment" (not (string-contains text "a*/b"))))
+  ;; names make-controller refuses (the name rule) are escaped all the same
+  (let ((literal (@@ (evomotion codegen) c-name-literal)))
+    (for-each (lambda (name)
+                (let ((l (literal name)))
+                  (test-assert (format #f "~s: no comment end or start, line end or trigraph" name)
+                    (not (or (string-contains l "*/") (string-contains l "/*") (string-index l #\newline)
+                             (string-index l #\return) (string-contains l "??"))))
+                  (test-assert (format #f "~s: every backslash begins an escape" name)
+                    (let loop ((i 0))
+                      (let ((j (string-index l #\\ i)))
+                        (or (not j)
+                            (and (< (+ j 1) (string-length l))
+                                 (memv (string-ref l (+ j 1)) '(#\\ #\" #\0 #\1 #\2 #\3))
+                                 (loop (+ j 2)))))))))
+              (list (string #\x #\* #\\ #\newline #\/ #\space #\i #\n #\t) "e\\" "f\"g"
+                    (string #\tab #\x1b #\x7f) "\u00e9*/"))
+    (test-equal "a splice attempt as its escapes" "\"x\\052\\\\\\012\\057\""
+      (literal (string #\x #\* #\\ #\newline #\/)))))
 
 (test-group "errors"
   (test-equal 'wrong-type-arg (car (condition-of (lambda () (controller->c 42 "x.c")))))
