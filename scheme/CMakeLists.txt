@@ -82,6 +82,7 @@ set(EVO_SCHEME_SOURCES
   evomotion.scm
   evomotion/primitives.scm
   evomotion/errors.scm
+  evomotion/markup.scm
   evomotion/operators.scm
   evomotion/genomes.scm
   evomotion/metadata.scm

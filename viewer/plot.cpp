@@ -22,15 +22,24 @@ std::string num(double v) {
   return s == "-0" ? "0" : s;
 }
 
-/// Text with &, < and > escaped for XML.
+/// Text safe in XML element content and quoted attributes: &, <, >, " and ' as character
+/// references; the bytes XML 1.0 cannot hold (C0 controls other than tab, newline and carriage
+/// return) and U+FFFE/U+FFFF as U+FFFD. The same rule as (evomotion markup)'s markup.
 std::string escape(const std::string& text) {
   std::string out;
-  for (char c : text) {
+  for (size_t i = 0; i < text.size(); ++i) {
+    const unsigned char c = static_cast<unsigned char>(text[i]);
     if (c == '&') out += "&amp;";
     else if (c == '<') out += "&lt;";
     else if (c == '>') out += "&gt;";
     else if (c == '"') out += "&quot;";
-    else out += c;
+    else if (c == '\'') out += "&#39;";
+    else if (c < 0x20 && c != '\t' && c != '\n' && c != '\r') out += "\xEF\xBF\xBD";
+    else if (c == 0xEF && i + 2 < text.size() && static_cast<unsigned char>(text[i + 1]) == 0xBF &&
+             (static_cast<unsigned char>(text[i + 2]) == 0xBE || static_cast<unsigned char>(text[i + 2]) == 0xBF)) {
+      out += "\xEF\xBF\xBD";
+      i += 2;
+    } else out += static_cast<char>(c);
   }
   return out;
 }

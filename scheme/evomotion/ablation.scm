@@ -20,6 +20,7 @@
   #:use-module (evomotion fitness)
   #:use-module (evomotion tasks)
   #:use-module (evomotion creatures)
+  #:use-module (evomotion markup)
   #:use-module (srfi srfi-1)
   #:use-module (srfi srfi-11)
   #:use-module (ice-9 format)
@@ -165,11 +166,6 @@ first value; a first row for the original controller."
   "SHARE (0 to 1) as a whole-number percentage."
   (inexact->exact (round (* 100 share))))
 
-(define (xml-escape s)
-  (string-concatenate
-   (map (lambda (c) (case c ((#\<) "&lt;") ((#\>) "&gt;") ((#\&) "&amp;") ((#\") "&quot;") (else (string c))))
-        (string->list s))))
-
 (define*/checked (plot-ablation a file #:key (measure 'distance) (width 800) (height 420) (title #f))
   "Write a grouped bar chart of ablation A to FILE as SVG (atomically): per DOF, three bars
 (rest angle, mean value, first value) of #:measure ('distance or 'fitness), with the original
@@ -202,7 +198,7 @@ controller's value as a dashed line, and each DOF's intron share under its name.
                       width height width height)
               (format port "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>~%")
               (format port "<text x=\"~a\" y=\"20\" font-size=\"14\">~a</text>~%" left
-                      (xml-escape (or title (format #f "per-DOF ablation: ~a (dashed: the controller, ~,2f)" measure base))))
+                      (markup (or title (format #f "per-DOF ablation: ~a (dashed: the controller, ~,2f)" measure base))))
               ;; axis and ticks
               (format port "<line x1=\"~a\" y1=\"~a\" x2=\"~a\" y2=\"~a\" stroke=\"black\"/>~%" left top left (+ top plot-h))
               (for-each (lambda (k)
@@ -219,10 +215,10 @@ controller's value as a dashed line, and each DOF's intron share under its name.
                       (let* ((v (assq-ref (assq-ref d m) measure))
                              (y1 (min (y v) (y 0.0))) (h (abs (- (y v) (y 0.0)))))
                         (format port "<rect x=\"~,1f\" y=\"~,1f\" width=\"~,1f\" height=\"~,1f\" fill=\"~a\"><title>~a ~a: ~,3f</title></rect>~%"
-                                (+ x0 (* j bar-w)) y1 (* 0.9 bar-w) h colour (assq-ref d 'dof) m v)))
+                                (+ x0 (* j bar-w)) y1 (* 0.9 bar-w) h colour (markup (assq-ref d 'dof)) (markup m) v)))
                     ablation-modes (iota 3) colours)
                    (format port "<text x=\"~,1f\" y=\"~a\" text-anchor=\"middle\">~a</text>~%"
-                           (+ x0 (* 1.5 bar-w)) (+ top plot-h 16) (xml-escape (symbol->string (assq-ref d 'dof))))
+                           (+ x0 (* 1.5 bar-w)) (+ top plot-h 16) (markup (symbol->string (assq-ref d 'dof))))
                    (format port "<text x=\"~,1f\" y=\"~a\" text-anchor=\"middle\" fill=\"#555\">introns ~a%</text>~%"
                            (+ x0 (* 1.5 bar-w)) (+ top plot-h 32) (percent (assq-ref d 'intron-share)))))
                dofs (iota (length dofs)))
@@ -231,7 +227,7 @@ controller's value as a dashed line, and each DOF's intron share under its name.
               (for-each (lambda (label colour k)
                           (let ((x (+ left (* k 130))))
                             (format port "<rect x=\"~a\" y=\"~a\" width=\"12\" height=\"12\" fill=\"~a\"/>~%" x (- height 20) colour)
-                            (format port "<text x=\"~a\" y=\"~a\">~a</text>~%" (+ x 16) (- height 10) label)))
+                            (format port "<text x=\"~a\" y=\"~a\">~a</text>~%" (+ x 16) (- height 10) (markup label))))
                         labels colours (iota 3))
               (format port "</svg>~%")))))
     (%write-file-atomic file svg)

@@ -11,6 +11,7 @@
   #:use-module (evomotion report)
   #:use-module (evomotion descriptors)
   #:use-module (evomotion archive)
+  #:use-module (evomotion markup)
   #:use-module (srfi srfi-1)
   #:use-module (srfi srfi-43)
   #:use-module (ice-9 format)
@@ -54,10 +55,7 @@
                             (archive-descriptors a) (vector->list (elite-features e)))
                        ", ")))
 
-(define (xml text)
-  (let ((s (if (string? text) text (format #f "~a" text))))
-    (string-concatenate (map (lambda (c) (case c ((#\&) "&amp;") ((#\<) "&lt;") ((#\>) "&gt;") ((#\") "&quot;") (else (string c))))
-                             (string->list s)))))
+(define xml markup)
 
 ;;; The heat map
 
@@ -158,12 +156,12 @@ played in the 3D view when its cell or its table row is clicked."
     (define (plot series title y)
       (string-append "<div class=\"plot\">" (%series-svg evals series title "evaluations" y 720 320) "</div>"))
     (define (row e)
-      (format #f "<tr data-cell=\"~a\"~a><td>~a</td><td>~,4f</td><td>~a</td>~a<td>~a</td><td>~a</td></tr>"
-              (elite-cell e) (if (assv (elite-cell e) glb) " class=\"playable\"" "")
-              (elite-cell e) (elite-fitness e)
-              (let ((d (elite-distance e))) (if d (format #f "~,2f" d) "-"))
-              (string-concatenate (map (lambda (v) (format #f "<td>~,3f</td>" v)) (vector->list (elite-features e))))
-              (html (or (assq-ref (elite-stats e) 'exit) "-")) (elite-evaluation e)))
+      (format #f "<tr data-cell=\"~a\"~a><td>~a</td><td>~a</td><td>~a</td>~a<td>~a</td><td>~a</td></tr>"
+              (html (elite-cell e)) (if (assv (elite-cell e) glb) " class=\"playable\"" "")
+              (html (elite-cell e)) (html (format #f "~,4f" (elite-fitness e)))
+              (html (let ((d (elite-distance e))) (if d (format #f "~,2f" d) "-")))
+              (string-concatenate (map (lambda (v) (format #f "<td>~a</td>" (html (format #f "~,3f" v)))) (vector->list (elite-features e))))
+              (html (or (assq-ref (elite-stats e) 'exit) "-")) (html (elite-evaluation e))))
     (let ((page
            (string-append
             "<!DOCTYPE html>\n<html lang=\"en\"><head><meta charset=\"utf-8\">"
@@ -171,11 +169,13 @@ played in the 3D view when its cell or its table row is clicked."
             "<title>evomotion archive: " (html label) "</title><style>" (read-text (data-file "report.css"))
             " .heatmap [data-cell], tr.playable { cursor: pointer; } tr.current td { background: #ffe9a8; }</style></head>\n<body>\n"
             "<h1>" (html label) ": MAP-Elites archive</h1>"
-            (format #f "<p class=\"lead\">~a of ~a cells filled after ~a evaluations; QD-score ~,3f; best fitness ~a</p>\n"
-                    (archive-filled a) (archive-size a) (archive-evaluations a) (archive-qd-score a)
-                    (if best (format #f "~,4f (cell ~a~a)" (elite-fitness best) (elite-cell best)
-                                     (let ((d (elite-distance best))) (if d (format #f ", ~,2f m" d) "")))
-                        "-"))
+            "<p class=\"lead\">"
+            (html (format #f "~a of ~a cells filled after ~a evaluations; QD-score ~,3f; best fitness ~a"
+                          (archive-filled a) (archive-size a) (archive-evaluations a) (archive-qd-score a)
+                          (if best (format #f "~,4f (cell ~a~a)" (elite-fitness best) (elite-cell best)
+                                           (let ((d (elite-distance best))) (if d (format #f ", ~,2f m" d) "")))
+                              "-")))
+            "</p>\n"
             "<div class=\"cols\"><div>" (archive-heatmap-svg a)
             "<p class=\"note\">Click a cell (or a row below) to play its controller.</p></div><div>"
             (if (and sim? scripts)

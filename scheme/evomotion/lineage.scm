@@ -20,6 +20,7 @@
   #:use-module (evomotion errors)
   #:use-module (evomotion controllers)
   #:use-module (evomotion checkpoints)
+  #:use-module (evomotion markup)
   #:use-module (srfi srfi-1)
   #:use-module (srfi srfi-9)
   #:use-module (srfi srfi-11)
@@ -298,10 +299,6 @@ generation, identified by its generation and index metadata)."
                 ((and (pair? form) (eq? (car form) 'controller)) #f)
                 (else (loop))))))))
 
-(define (xml-escape s)
-  (string-concatenate
-   (map (lambda (c) (case c ((#\<) "&lt;") ((#\>) "&gt;") ((#\&) "&amp;") (else (string c)))) (string->list s))))
-
 (define plot-limit
   ;; The largest fitness magnitude plot-lineage draws to scale, as the C++ plots
   ;; (viewer/plot.hpp, kPlotLimit): the span of +-1e308 overflows and every coordinate is nan.
@@ -350,7 +347,7 @@ a line to each parent (dashed to a crossover's donor), C's main line in bold. Re
               (format port "<svg xmlns=\"http://www.w3.org/2000/svg\" width=\"~a\" height=\"~a\" viewBox=\"0 0 ~a ~a\" font-family=\"sans-serif\" font-size=\"12\">~%" width height width height)
               (format port "<rect width=\"100%\" height=\"100%\" fill=\"white\"/>~%")
               (format port "<text x=\"~a\" y=\"20\" font-size=\"14\">~a</text>~%" left
-                      (xml-escape (or title (format #f "lineage of individual ~a of generation ~a (~a ancestors)"
+                      (markup (or title (format #f "lineage of individual ~a of generation ~a (~a ancestors)"
                                                     (record-index me) (record-generation me) (- (length records) 1)))))
               (format port "<line x1=\"~a\" y1=\"~a\" x2=\"~a\" y2=\"~a\" stroke=\"black\"/>~%" left (+ top ph) (+ left pw) (+ top ph))
               (format port "<line x1=\"~a\" y1=\"~a\" x2=\"~a\" y2=\"~a\" stroke=\"black\"/>~%" left top left (+ top ph))
@@ -383,12 +380,13 @@ a line to each parent (dashed to a crossover's donor), C's main line in bold. Re
                  (let ((p (pos r)))
                    (format port "<circle cx=\"~,1f\" cy=\"~,1f\" r=\"2.5\" fill=\"~a\"><title>generation ~a individual ~a: ~a, fitness ~a</title></circle>~%"
                            (car p) (cdr p) (or (assq-ref operator-colours (record-operator r)) "#888")
-                           (record-generation r) (record-index r) (record-operator r) (record-fitness r))))
+                           (markup (record-generation r)) (markup (record-index r)) (markup (record-operator r))
+                           (markup (record-fitness r)))))
                records)
               (for-each (lambda (entry k)
                           (let ((lx (+ left 10 (* k 110))))
                             (format port "<circle cx=\"~a\" cy=\"~a\" r=\"4\" fill=\"~a\"/><text x=\"~a\" y=\"~a\">~a</text>~%"
-                                    lx (+ top 8) (cdr entry) (+ lx 8) (+ top 12) (car entry))))
+                                    lx (+ top 8) (cdr entry) (+ lx 8) (+ top 12) (markup (car entry)))))
                         operator-colours (iota (length operator-colours)))
               (when (> off-scale 0)
                 (format port "<text class=\"beyond-limit\" x=\"~a\" y=\"~a\" text-anchor=\"end\" fill=\"#d62728\">~a ~a with a fitness beyond \u00b11e+100 or not finite, drawn on the top or bottom edge</text>~%"

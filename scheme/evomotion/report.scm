@@ -19,6 +19,7 @@
   #:use-module (evomotion runs)
   #:use-module (evomotion tasks)
   #:use-module (evomotion checkpoints)
+  #:use-module (evomotion markup)
   #:use-module (srfi srfi-1)
   #:use-module (ice-9 textual-ports)
   #:use-module (ice-9 format)
@@ -142,19 +143,9 @@ an evomotion-parse-error naming the line and column of a bad header or value."
 
 ;;; HTML
 
-(define (html text)
-  "TEXT (any object, displayed) with &, <, > and \" escaped for HTML."
-  (let ((s (if (string? text) text (call-with-output-string (lambda (p) (display text p))))))
-    (call-with-output-string
-      (lambda (port)
-        (string-for-each (lambda (c)
-                           (case c
-                             ((#\&) (display "&amp;" port))
-                             ((#\<) (display "&lt;" port))
-                             ((#\>) (display "&gt;" port))
-                             ((#\") (display "&quot;" port))
-                             (else (write-char c port))))
-                         s)))))
+(define html
+  ;; TEXT (any object, displayed) escaped for HTML ((evomotion markup)).
+  markup)
 
 (define (number-text v)
   "A short text for a setting or statistic value."

@@ -165,3 +165,13 @@ add_test(NAME "archive report browser: a click on a heat map cell plays its cont
 set_tests_properties("archive report browser: a click on a heat map cell plays its controller"
                      PROPERTIES FIXTURES_REQUIRED "archive-files;js-tools" TIMEOUT 180
                                 ENVIRONMENT "NODE_PATH=${CMAKE_BINARY_DIR}/js/node_modules")
+# No injected script runs (issue 35, item 16; docs/reliability.md, "Injection"): test-markup.scm
+# leaves markup-run/ here, the SVG and HTML outputs of hostile text; headless Chromium opens
+# each from disk (tests/js/check-no-script.js) and checks that no script ran and the text shows.
+set_tests_properties("scheme: test-markup" PROPERTIES FIXTURES_SETUP markup-files)
+add_test(NAME "markup browser: headless Chromium runs no script of hostile text in any SVG or HTML output"
+         COMMAND bash -c "command -v node > /dev/null || { echo 'node not found' >&2; exit 1; }; exec node \"$0\" \"$1\""
+                 ${CMAKE_SOURCE_DIR}/tests/js/check-no-script.js ${CMAKE_CURRENT_BINARY_DIR}/markup-run)
+set_tests_properties("markup browser: headless Chromium runs no script of hostile text in any SVG or HTML output"
+                     PROPERTIES FIXTURES_REQUIRED "markup-files;js-tools" TIMEOUT 180
+                                ENVIRONMENT "NODE_PATH=${CMAKE_BINARY_DIR}/js/node_modules")
