@@ -33,6 +33,55 @@ bool is_symbol_text(const std::string& s) {
   }
 }
 
+}  // namespace
+
+const char* const kNameRule =
+    "non-empty, without spaces, control characters, parentheses, quotes, ';', ',', '#', '|' or '\\', and not a number";
+
+bool is_name_text(std::string_view name) {
+  if (name.empty()) return false;
+  for (char ch : name) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c < 0x21 || c == 0x7f) return false;
+    switch (c) {
+      case '(': case ')': case '"': case ';': case '\'': case '`': case ',': case '#': case '|': case '\\':
+        return false;
+      default:
+        break;
+    }
+  }
+  size_t i = 0;
+  while (i < name.size() && (name[i] == '+' || name[i] == '-' || name[i] == '.')) ++i;
+  if (i < name.size() && name[i] >= '0' && name[i] <= '9') return false;
+  if (name == ".") return false;
+  return is_symbol_text(std::string(name));
+}
+
+std::string quoted_name(std::string_view name) {
+  std::string out = "\"";
+  for (char ch : name) {
+    const auto c = static_cast<unsigned char>(ch);
+    if (c == '"' || c == '\\') {
+      out += '\\';
+      out += ch;
+    } else if (c == '\n') {
+      out += "\\n";
+    } else if (c == '\t') {
+      out += "\\t";
+    } else if (c < 0x20 || c == 0x7f) {
+      static const char hex[] = "0123456789abcdef";
+      out += "\\x";
+      out += hex[c >> 4];
+      out += hex[c & 15];
+    } else {
+      out += ch;
+    }
+  }
+  return out + "\"";
+}
+
+namespace {
+
 /// All primitive names, space separated.
 std::string all_primitive_names() {
   std::string r;
@@ -224,7 +273,8 @@ OperatorSet file_operator_set(const ControllerFile& f, std::vector<std::string> 
 
 std::string write_controller_file(const ControllerFile& f, const OperatorSet& ops) {
   const Controller& c = f.controller;
-  if (!is_symbol_text(f.creature)) throw UsageError("write_controller_file: bad creature name \"" + f.creature + "\"");
+  if (!is_name_text(f.creature))
+    throw UsageError("write_controller_file: bad creature name " + quoted_name(f.creature) + " (a name must be " + kNameRule + ")");
   if (f.operators.empty()) throw UsageError("write_controller_file: no operators");
   if (c.dofs.empty()) throw UsageError("write_controller_file: no DOFs");
   if (c.dofs.size() != c.genomes.size())
@@ -241,7 +291,8 @@ std::string write_controller_file(const ControllerFile& f, const OperatorSet& op
   std::unordered_set<std::string_view> seen;
   seen.reserve(c.dofs.size());
   for (size_t i = 0; i < c.dofs.size(); ++i) {
-    if (!is_symbol_text(c.dofs[i])) throw UsageError("write_controller_file: bad DOF name \"" + c.dofs[i] + "\"");
+    if (!is_name_text(c.dofs[i]))
+      throw UsageError("write_controller_file: bad DOF name " + quoted_name(c.dofs[i]) + " (a name must be " + kNameRule + ")");
     if (!seen.insert(c.dofs[i]).second) throw UsageError("write_controller_file: duplicate DOF " + c.dofs[i]);
     // Refuse what the reader would refuse: the file must read back.
     const int depth = c.genomes[i].depth();

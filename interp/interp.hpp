@@ -717,6 +717,19 @@ std::string canonical_meta_value(const std::string& key, const std::string& valu
 /// Writes canonical .gp text; read_controller_file(write_controller_file(f)) == f.
 std::string write_controller_file(const ControllerFile& f, const OperatorSet& ops);
 
+/// The one rule for the names a .gp file, a checkpoint and a sensor name hold (DOF, body,
+/// joint and creature names): true if `name` is non-empty, has no byte below 0x21 (spaces and
+/// control characters) or 0x7f, none of ( ) " ; ' ` , # | \, does not read as a number, and
+/// reads back (in .gp text and in Scheme's reader) as exactly one symbol with the same text.
+/// Every layer that takes such a name checks it where it enters (sim's validate of a
+/// creature, the glue's make-controller and make-expression-task, the XML controller reader).
+bool is_name_text(std::string_view name);
+/// What is_name_text refuses, for error messages: "non-empty, without spaces, ...".
+extern const char* const kNameRule;
+/// `name` quoted for an error message: in double quotes, with control characters, '"' and '\'
+/// escaped (\n, \x01, ...), so a refused name cannot garble the terminal it is printed on.
+std::string quoted_name(std::string_view name);
+
 // ---------------------------------------------------------------------------
 // Files
 // ---------------------------------------------------------------------------

@@ -67,12 +67,19 @@ void require_compatible(const GenomeBox& g, const OperatorSet& ops, const std::s
                        ", which is not in the controller's operator set");
 }
 
+/// The list of `names`, space separated.
+std::string joined(const std::vector<std::string>& names) {
+  std::string s;
+  for (const std::string& n : names) s += (s.empty() ? "" : " ") + n;
+  return s;
+}
+
 /// (%make-controller DOFS GENOMES CREATURE META)
 SCM prim_make(SCM dofs, SCM genomes, SCM creature, SCM meta) {
   const char* subr = "make-controller";
   require(is_list_of(dofs, is_name), dofs, 1, subr, "list of DOF names");
   require(is_list_of(genomes, is_genome), genomes, 2, subr, "list of genomes");
-  require(is_name(creature), creature, 3, subr, "creature name");
+  require(scm_is_false(creature) || is_name(creature), creature, 3, subr, "#f or creature name");
   require(is_list_of(meta, is_meta_entry), meta, 4, subr, "list of (KEY . TEXT) pairs");
   return guarded(subr, [&] {
     ControllerBox box;
@@ -93,11 +100,39 @@ SCM prim_make(SCM dofs, SCM genomes, SCM creature, SCM meta) {
     if (box.controller.genomes.size() != box.controller.dofs.size())
       throw UsageError(std::to_string(box.controller.dofs.size()) + " DOF names but " +
                        std::to_string(box.controller.genomes.size()) + " genomes");
-    box.creature = to_string(creature);
+    for (const auto& d : box.controller.dofs)
+      if (!is_name_text(d))
+        throw UsageError("DOF " + quoted_name(d) + " cannot be written to a .gp file and read back (a name must be " +
+                         kNameRule + ")");
+    if (scm_is_false(creature)) {
+      // No #:creature: the registered creature with exactly these DOFs ('sims first).
+      std::vector<std::string> known = known_creatures();
+      std::stable_partition(known.begin(), known.end(), [](const std::string& n) { return n == "sims"; });
+      for (const std::string& n : known)
+        if (registered_creature(n).dof_names() == box.controller.dofs) {
+          box.creature = n;
+          break;
+        }
+      if (box.creature.empty())
+        throw UsageError("no registered creature has the DOFs " + joined(box.controller.dofs) +
+                         "; give #:creature (the creature's name, or 'expression for a controller of any DOFs)");
+    } else {
+      box.creature = to_string(creature);
+    }
     // Refuse at the start a controller naming a creature the registry does not know: its .gp
     // file would name an unknown creature ('expression, the marker of expression tasks, whose
     // files are read with #:inputs, is accepted).
     if (box.creature != "expression") (void)creature_inputs(box.creature);  // throws if unknown
+    // Refuse what its .gp file could not hold or read back (issue 35): a DOF name outside the
+    // one name rule, and for a registered creature other DOFs than the creature's, in its order
+    // (read-controller checks a file's DOFs against its creature).
+    if (box.creature != "expression") {
+      const std::vector<std::string> want = registered_creature(box.creature).dof_names();
+      if (box.controller.dofs != want)
+        throw UsageError("a controller of creature " + box.creature + " has its DOFs, in its order (" + joined(want) +
+                         "), not " + joined(box.controller.dofs) +
+                         "; its .gp file would not read back (make one of other DOFs with #:creature 'expression)");
+    }
     box.meta = to_meta(meta);
     return wrap_controller(std::move(box));
   });
@@ -106,12 +141,6 @@ SCM prim_make(SCM dofs, SCM genomes, SCM creature, SCM meta) {
 /// (%read-controller FILE RESOLVER DOFS): RESOLVER is #f (the creature registry), a list of input
 /// names, or a procedure from a creature name (a symbol) to a list of input names; DOFS is #f
 /// (check against the registered creature the file names, if any) or the DOF names to check.
-/// The list of `names`, space separated.
-std::string joined(const std::vector<std::string>& names) {
-  std::string s;
-  for (const std::string& n : names) s += (s.empty() ? "" : " ") + n;
-  return s;
-}
 
 /// Throws a ParseError, positioned in `file`, unless the controller's DOFs are exactly the
 /// creature's, in its order: an unknown or repeated-out-of-order DOF at its name, a missing one
@@ -439,7 +468,24 @@ SCM wrap_controller(ControllerBox box) {
   return scm_c_vector_ref(wrap_controllers(std::move(one)), 0);
 }
 
+/// (%check-expression-names DOFS INPUTS): raises a usage error of make-expression-task naming
+/// the first DOF or input name (symbols or strings) outside the one name rule (is_name_text).
+SCM prim_check_expression_names(SCM dofs, SCM inputs) {
+  const char* subr = "make-expression-task";
+  require(is_list_of(dofs, is_name), dofs, 1, subr, "list of DOF names");
+  require(is_list_of(inputs, is_name), inputs, 2, subr, "list of input names");
+  return guarded(subr, [&] {
+    for (const auto& [what, names] : {std::pair{"the DOF", dofs}, std::pair{"the input", inputs}})
+      for (const std::string& n : to_strings(names))
+        if (!is_name_text(n))
+          throw UsageError(std::string(what) + " " + quoted_name(n) +
+                           " cannot be written to a .gp file and read back (a name must be " + kNameRule + ")");
+    return SCM_UNSPECIFIED;
+  });
+}
+
 void init_controller_glue() {
+  define_primitive("%check-expression-names", prim_check_expression_names);
   define_foreign_type(g_type, "controller", {"box", "store"}, nullptr);
   define_foreign_type(g_store_type, "controller-store", {"boxes"}, delete_box<ControllerStore>, false);
   define_primitive("%make-controller", prim_make);

@@ -395,13 +395,9 @@ int CreatureDef::dof_index(std::string_view n) const {
 
 namespace {
 
-// Names appear inside S-expression sensor names: no spaces, parentheses or ';'.
-bool good_name(const std::string& s) {
-  if (s.empty()) return false;
-  for (char c : s)
-    if (c == ' ' || c == '\t' || c == '\n' || c == '\r' || c == '(' || c == ')' || c == ';' || c == '"') return false;
-  return true;
-}
+// Names appear in .gp files, checkpoints and inside S-expression sensor names: interp's one
+// name rule (is_name_text).
+bool good_name(const std::string& s) { return evo::is_name_text(s); }
 
 }  // namespace
 
@@ -423,8 +419,8 @@ void validate(const CreatureDef& c) {
   std::set<std::string> names;
   for (int i = 0; i < nb; ++i) {
     const BodyDef& b = c.bodies[static_cast<size_t>(i)];
-    const std::string at = "body " + std::to_string(i) + " '" + b.name + "': ";
-    require(good_name(b.name), at + "name must be non-empty without spaces, parentheses, ';' or '\"'");
+    const std::string at = "body " + std::to_string(i) + " " + evo::quoted_name(b.name) + ": ";
+    require(good_name(b.name), at + "a name must be " + evo::kNameRule);
     require(names.insert(b.name).second, at + "duplicate body name");
     require(in(b.size.x, 0.01, 1000) && in(b.size.y, 0.01, 1000) && in(b.size.z, 0.01, 1000),
             at + "size must be within [0.01, 1000] on each axis");
@@ -448,8 +444,8 @@ void validate(const CreatureDef& c) {
   const int nj = static_cast<int>(c.joints.size());
   for (int i = 0; i < nj; ++i) {
     const JointDef& j = c.joints[static_cast<size_t>(i)];
-    const std::string at = "joint " + std::to_string(i) + " '" + j.name + "': ";
-    require(good_name(j.name), at + "name must be non-empty without spaces, parentheses, ';' or '\"'");
+    const std::string at = "joint " + std::to_string(i) + " " + evo::quoted_name(j.name) + ": ";
+    require(good_name(j.name), at + "a name must be " + evo::kNameRule);
     require(names.insert(j.name).second, at + "duplicate joint name");
     require(j.body1 >= 0 && j.body1 < nb && j.body2 >= 0 && j.body2 < nb && j.body1 != j.body2,
             at + "body indices out of range or equal");
@@ -484,8 +480,8 @@ void validate(const CreatureDef& c) {
   std::set<std::pair<int, int>> used;
   for (size_t i = 0; i < c.dofs.size(); ++i) {
     const DofDef& d = c.dofs[i];
-    const std::string at = "dof " + std::to_string(i) + " '" + d.name + "': ";
-    require(good_name(d.name), at + "name must be non-empty without spaces, parentheses, ';' or '\"'");
+    const std::string at = "dof " + std::to_string(i) + " " + evo::quoted_name(d.name) + ": ";
+    require(good_name(d.name), at + "a name must be " + evo::kNameRule);
     require(names.insert(d.name).second, at + "duplicate DOF name");
     require(d.joint >= 0 && d.joint < nj, at + "joint index out of range");
     require(d.axis >= 0 && d.axis < c.joints[static_cast<size_t>(d.joint)].axes(), at + "axis index out of range");

@@ -275,6 +275,9 @@ class ControllerReader {
     if (const char* a = e->Attribute("dof")) {
       const std::string d(detail::trim(a));
       if (d.empty()) fail(e->GetLineNum(), "GENOME: empty dof attribute");
+      if (!is_name_text(d))
+        fail(e->GetLineNum(), "GENOME: the dof attribute " + quoted_name(d) +
+                                  " cannot be a DOF name (a name must be " + kNameRule + ")");
       return d;
     }
     if (index < cr_.dofs.size()) return cr_.dofs[index];

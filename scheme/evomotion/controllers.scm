@@ -30,9 +30,13 @@
             controller=?)
   #:re-export (<controller>))
 
-(define*/checked (make-controller dofs+genomes #:key (creature 'sims) (meta '()))
+(define*/checked (make-controller dofs+genomes #:key (creature #f) (meta '()))
   "A controller from an alist ((DOF-NAME . GENOME) ...), DOF names being symbols, for the
-creature named #:creature, with metadata #:meta. All genomes must share one operator set."
+creature named #:creature, with metadata #:meta. All genomes must share one operator set.
+Each DOF name must be one a .gp file can hold (docs/gp-format.md, \"The name rule\"); for a
+registered creature the DOFs must be exactly its DOFs, in its order ('expression takes any).
+Without #:creature it is the registered creature with these DOFs ('sims first), and an error
+when none has them."
   (unless (and (list? dofs+genomes) (and-map pair? dofs+genomes))
     (throw 'wrong-type-arg "make-controller" "Wrong type argument in position ~A (expecting ~A): ~S"
            (list 1 "alist ((DOF . GENOME) ...)" dofs+genomes) (list dofs+genomes)))

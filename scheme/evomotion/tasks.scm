@@ -374,6 +374,8 @@ names, #:constants the constant range and #:constant-share the chance that a ter
 constant (0: inputs only). With a #:name the task is also registered."
   (unless (procedure? fitness)
     (raise-usage-error "make-expression-task" "#:fitness must be a procedure (lambda (controller phase) ...)"))
+  ;; names its controllers' .gp files must hold (issue 35)
+  (%check-expression-names dofs inputs)
   (let* ((ops (%operator-set-with-constant-share
                (operator-set operators #:constants constants #:inputs inputs) constant-share))
          (task (%make-task name 'expression #f 'expression dofs ops fitness style-points phase

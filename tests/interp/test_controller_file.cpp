@@ -174,6 +174,34 @@ TEST_CASE("write_controller_file canonicalises meta values and rejects bad ones"
   CHECK_THROWS_AS(write_controller_file(f, ops), UsageError);
 }
 
+// Issue 35, item 12: the one name rule every layer applies to DOF, body and creature names.
+TEST_CASE("is_name_text: the names a .gp file and Scheme's reader hold as one symbol", "[controller_file]") {
+  for (const char* good : {"f", "left-shoulder-z", "Hips", "a/b", "*x*", "<y>", "mixamorig:Hips", "x.y", "+", "-", "...",
+                           "caf\xc3\xa9"})
+    CHECK(is_name_text(good));
+  for (const std::string bad : {std::string(""), std::string("a(b"), std::string("a)"), std::string("a b"), std::string("a\tb"),
+                                std::string("a\nb"), std::string("a;b"), std::string("a\"b"), std::string("a'b"),
+                                std::string("a`b"), std::string("a,b"), std::string("#t"), std::string("a#b"),
+                                std::string("a|b"), std::string("a\\b"), std::string("a\x01b"), std::string("a\x7f"),
+                                std::string("1"), std::string("-1.5"), std::string(".5"), std::string("1e3"), std::string("."),
+                                std::string("a\0b", 3)})
+    CHECK_FALSE(is_name_text(bad));
+  CHECK(quoted_name("a\x1b[31m\"\\\n") == "\"a\\x1b[31m\\\"\\\\\\n\"");
+}
+
+TEST_CASE("write_controller_file refuses a DOF or creature name outside the name rule", "[controller_file]") {
+  ControllerFile f = read_controller_file(kSmall, resolve);
+  OperatorSet ops = file_operator_set(f, resolve("stick"));
+  for (const char* bad : {"a(b", "a'b", "x*\\\n/"}) {
+    ControllerFile g = f;
+    g.controller.dofs[0] = bad;
+    CHECK_THROWS_AS(write_controller_file(g, ops), UsageError);
+    g = f;
+    g.creature = bad;
+    CHECK_THROWS_AS(write_controller_file(g, ops), UsageError);
+  }
+}
+
 TEST_CASE("hand-edited file with comments, tabs and CRLF", "[controller_file]") {
   std::string text =
       "; edited by hand\r\n"

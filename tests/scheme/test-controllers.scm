@@ -52,7 +52,7 @@
 (test-group "make and set"
   (let* ((a (string->genome "(+ time 1)"))
          (b (string->genome "(abs (pos x root))"))
-         (c (make-controller `((hip . ,a) (knee . ,b)) #:meta '((seed . 3)))))
+         (c (make-controller `((hip . ,a) (knee . ,b)) #:creature 'expression #:meta '((seed . 3)))))
     (test-equal '(hip knee) (controller-dofs c))
     (test-assert (genome=? b (controller-genome c 'knee)))
     (test-equal '((seed . 3)) (controller-meta c))
@@ -71,7 +71,7 @@
   (let* ((ops (operator-set '(+ - * /) #:inputs '(x y)))
          (f (string->genome "(+ (* x 2) (/ y x))" ops))
          (g (string->genome "(- (* x x) (* y 3))" ops))
-         (c (make-controller `((f . ,f) (g . ,g))))
+         (c (make-controller `((f . ,f) (g . ,g)) #:creature 'expression))
          (rows '((2 -3) (0 5) (-1.5 0.25) (1e300 -1e300))))
     (test-equal "bit for bit genome-eval-rows of controller-genome, per DOF"
       (list (genome-eval-rows f rows) (genome-eval-rows g rows))

@@ -335,7 +335,7 @@
         (and (string-contains m "uses (sin)") (string-contains m "(+ - * / abs iflz > < sin cos)")
              (string-contains m "the task's (+ - * / abs iflz)")))))
   (test-equal "a seed for another creature" 'evomotion-usage-error
-    (car (condition-of (lambda () (run #:seeds (list (make-controller `((hip . ,(string->genome "1")))))))))))
+    (car (condition-of (lambda () (run #:seeds (list (make-controller `((hip . ,(string->genome "1"))) #:creature 'expression))))))))
 
 (test-group "cache"
   (let ((ev (%make-evaluator (task-def task) 2))

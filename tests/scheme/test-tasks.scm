@@ -142,7 +142,7 @@
     (test-equal #f (run-trace run "(pos x root)")))
   (test-equal "a controller for another creature" 'evomotion-usage-error
     (car (condition-of (lambda ()
-                         (simulate (make-controller `((hip . ,(string->genome "1")))) walk-task))))))
+                         (simulate (make-controller `((hip . ,(string->genome "1"))) #:creature 'expression) walk-task))))))
 
 (test-group "balance task"
   (let ((run (simulate (random-controller balance-task #:seed 2) (task-with balance-task #:max-steps 200))))

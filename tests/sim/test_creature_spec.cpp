@@ -158,7 +158,7 @@ TEST_CASE("creature form: errors name the line, column and what was expected", "
              Contains("1:39: expected a row of (body NAME ...): (parent ...), (shape ...)"));
   CHECK(message_of("(creature x (body a) (body a))") == "1:28: a second body named a");
   CHECK_THAT(message_of("(creature x (body a (shape box 1 1 1)) (joint j (bodies a a)))"),
-             Contains("1:1: creature x: ") && Contains("joint 0 'j': body indices out of range or equal"));
+             Contains("1:1: creature x: ") && Contains("joint 0 \"j\": body indices out of range or equal"));
   CHECK(message_of("(controller)") == "1:1: expected (creature NAME ROW ...), found (controller)");
   CHECK(message_of("") == "1:1: expected (creature NAME ROW ...), found nothing");
   CHECK(message_of("(creature x (body a)) (creature y (body a))") ==

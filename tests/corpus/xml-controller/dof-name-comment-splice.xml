@@ -1,0 +1,43 @@
+<?xml version="1.0" encoding="UTF-8"?>
+<CONTROLLER-FILE>
+        <CONTROLLER>
+                <Size>6</Size>
+                <GENOME dof="x *\&#10;/ int injected; /*">
+                         <NODE>
+                                 <Type>BINARY</Type>
+                                 <Parent>NULL</Parent>
+                                 <Function>*</Function>
+                                 <LeftChild>
+                                         <NODE>
+                                                  <Type>UNARY</Type>
+                                                  <Parent>BINARY</Parent>
+                                                  <Function>ABS</Function>
+                                                  <Child>
+                                                          <NODE>
+                                                                  <Type>VARIABLE</Type>
+                                                                  <Parent>UNARY</Parent>
+                                                                  <Function>POSITION</Function>
+                                                                  <Axis>1</Axis>
+                                                                  <Joint>0</Joint>
+                                                          </NODE>
+                                                  </Child>
+                                         </NODE>
+                                 </LeftChild>
+                                 <RightChild>
+                                         <NODE>
+                                                  <Type>UNARY</Type>
+                                                  <Parent>BINARY</Parent>
+                                                  <Function>ABS</Function>
+                                                  <Child>
+                                                          <NODE>
+                                                                  <Type>TERMINAL</Type>
+                                                                  <Parent>UNARY</Parent>
+                                                                   <Value>1</Value>
+                                                          </NODE>
+                                                  </Child>
+                                         </NODE>
+                                 </RightChild>
+                         </NODE>
+                </GENOME>
+        </CONTROLLER>
+</CONTROLLER-FILE>
