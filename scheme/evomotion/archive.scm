@@ -67,14 +67,33 @@
 ;;; Elites
 
 (define-record-type <elite>
-  (make-elite cell controller fitness features evaluation stats)
-  elite?
-  (cell elite-cell)              ; the cell's index
-  (controller elite-controller)  ; the controller (no metadata)
-  (fitness elite-fitness)        ; its fitness, a finite real
-  (features elite-features)      ; its descriptor values, a vector of reals
-  (evaluation elite-evaluation)  ; the evaluation (0, 1, ...) of the run that found it
-  (stats elite-stats))           ; its run: ((distance . Z) (final-position . #(X Y Z)) (steps . N) (exit . E) (hash . H)), '() without a simulation
+  (%make-elite cell controller fitness features evaluation stats)
+  %elite?
+  (cell %elite-cell)  ; the cell's index
+  (controller %elite-controller)  ; the controller (no metadata)
+  (fitness %elite-fitness)  ; its fitness, a finite real
+  (features %elite-features)  ; its descriptor values, a vector of reals
+  (evaluation %elite-evaluation)  ; the evaluation (0, 1, ...) of the run that found it
+  (stats %elite-stats))  ; its run: ((distance . Z) (final-position . #(X Y Z)) (steps . N) (exit . E) (hash . H)), '() without a simulation
+
+(define (make-elite cell controller fitness features evaluation stats)
+  "An elite: the controller CONTROLLER (no metadata) holding cell CELL (its index) of an archive
+with FITNESS (a finite real), its descriptor values FEATURES (a vector of reals), found by
+evaluation EVALUATION (0, 1, ...), and STATS, its run's ((distance . Z) (final-position . #(X Y
+Z)) (steps . N) (exit . E) (hash . H)), '() without a simulation."
+  (%make-elite cell controller fitness features evaluation stats))
+
+(define (elite? obj)
+  "True if OBJ is an elite, a cell's best of an archive."
+  (%elite? obj))
+
+(define-checked-accessors elite? "an elite (of an archive)"
+  (elite-cell %elite-cell "(elite-cell ELITE): the cell's index.")
+  (elite-controller %elite-controller "(elite-controller ELITE): the controller (no metadata).")
+  (elite-fitness %elite-fitness "(elite-fitness ELITE): its fitness, a finite real.")
+  (elite-features %elite-features "(elite-features ELITE): its descriptor values, a vector of reals.")
+  (elite-evaluation %elite-evaluation "(elite-evaluation ELITE): the evaluation (0, 1, ...) of the run that found it.")
+  (elite-stats %elite-stats "(elite-stats ELITE): its run: ((distance . Z) (final-position . #(X Y Z)) (steps . N) (exit . E) (hash . H)), '() without a simulation."))
 
 (set-record-type-printer! <elite>
   (lambda (e port)
@@ -88,14 +107,26 @@
 
 (define-record-type <archive>
   (%make-archive kind descriptors shape centroids cells qd-offset info)
-  archive?
-  (kind archive-kind)                ; grid or cvt
-  (descriptors archive-descriptors)  ; a list of descriptors
-  (shape archive-shape)              ; grid: the bins per descriptor, a list; cvt: (K)
-  (centroids archive-centroids)      ; cvt: a vector of K vectors in the unit cube; grid: #f
-  (cells archive-cells)              ; a vector of elites and #f, one per cell
-  (qd-offset archive-qd-offset)      ; the fitness that counts 0 in the QD-score
+  %archive?
+  (kind %archive-kind)  ; grid or cvt
+  (descriptors %archive-descriptors)  ; a list of descriptors
+  (shape %archive-shape)  ; grid: the bins per descriptor, a list; cvt: (K)
+  (centroids %archive-centroids)  ; cvt: a vector of K vectors in the unit cube; grid: #f
+  (cells %archive-cells)  ; a vector of elites and #f, one per cell
+  (qd-offset %archive-qd-offset)  ; the fitness that counts 0 in the QD-score
   (info archive-info set-archive-info!)) ; the run that fills it: an alist (archive-run-ref)
+
+(define (archive? obj)
+  "True if OBJ is a MAP-Elites archive."
+  (%archive? obj))
+
+(define-checked-accessors archive? "an archive"
+  (archive-kind %archive-kind "(archive-kind ARCHIVE): grid or cvt.")
+  (archive-descriptors %archive-descriptors "(archive-descriptors ARCHIVE): a list of descriptors.")
+  (archive-shape %archive-shape "(archive-shape ARCHIVE): grid: the bins per descriptor, a list; cvt: (K).")
+  (archive-centroids %archive-centroids "(archive-centroids ARCHIVE): cvt: a vector of K vectors in the unit cube; grid: #f.")
+  (archive-cells %archive-cells "(archive-cells ARCHIVE): a vector of elites and #f, one per cell.")
+  (archive-qd-offset %archive-qd-offset "(archive-qd-offset ARCHIVE): the fitness that counts 0 in the QD-score."))
 
 (define (archive-run-ref a key)
   "What archive A's run recorded under KEY (task settings history evaluations status seconds

@@ -39,13 +39,23 @@
 
 (define-record-type <descriptor>
   (%make-descriptor name spec procedure lo hi doc)
-  descriptor?
-  (name descriptor-name)            ; a symbol, for messages and column names
-  (spec descriptor-spec)            ; what a checkpoint records: NAME or (NAME ARG ...)
-  (procedure descriptor-procedure)  ; (lambda (run) REAL)
+  %descriptor?
+  (name %descriptor-name)  ; a symbol, for messages and column names
+  (spec %descriptor-spec)  ; what a checkpoint records: NAME or (NAME ARG ...)
+  (procedure %descriptor-procedure)  ; (lambda (run) REAL)
   (lo descriptor-lo)
   (hi descriptor-hi)
-  (doc descriptor-doc))             ; what it measures, in its unit
+  (doc %descriptor-doc))  ; what it measures, in its unit
+
+(define (descriptor? obj)
+  "True if OBJ is a behaviour descriptor."
+  (%descriptor? obj))
+
+(define-checked-accessors descriptor? "a behaviour descriptor"
+  (descriptor-name %descriptor-name "(descriptor-name DESCRIPTOR): a symbol, for messages and column names.")
+  (descriptor-spec %descriptor-spec "(descriptor-spec DESCRIPTOR): what a checkpoint records: NAME or (NAME ARG ...).")
+  (descriptor-procedure %descriptor-procedure "(descriptor-procedure DESCRIPTOR): (lambda (run) REAL).")
+  (descriptor-doc %descriptor-doc "(descriptor-doc DESCRIPTOR): what it measures, in its unit."))
 
 (set-record-type-printer! <descriptor>
   (lambda (d port)

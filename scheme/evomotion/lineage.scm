@@ -62,7 +62,7 @@
 
 (define-record-type <lineage-table>
   (%make-lineage-table generations pruned?)
-  lineage-table?
+  %lineage-table?
   ;; ((G . RECORDS) ...), newest first; RECORDS a vector whose slot I holds the record of
   ;; individual I or #f (the generations lineage-add! makes), or a hash table INDEX -> RECORD
   ;; (those data->lineage-table reads, whose indices may be anything)
@@ -70,6 +70,10 @@
   ;; #t when GENERATIONS is known to be what prune makes of it (every record older than the
   ;; newest generation an ancestor of it, no gap): lineage-add! then prunes incrementally.
   (pruned? table-pruned? set-table-pruned!))
+
+(define (lineage-table? obj)
+  "True if OBJ is a lineage table (of a run)."
+  (%lineage-table? obj))
 
 (define (make-lineage-table)
   "An empty lineage table."

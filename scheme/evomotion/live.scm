@@ -56,7 +56,7 @@
 
 (define-record-type <live-run>
   (make-live-run mutex condition subr)
-  live-run?
+  %live-run?
   (mutex live-mutex)
   (condition live-condition)
   (subr live-subr)
@@ -78,6 +78,10 @@
   (times live-times set-live-times!)          ; internal real time of each boundary, newest first
   (result live-result set-live-result!)
   (error live-error set-live-error!))
+
+(define (live-run? obj)
+  "True if OBJ is a live run (of run-start)."
+  (%live-run? obj))
 
 (set-record-type-printer! <live-run>
   (lambda (r port)

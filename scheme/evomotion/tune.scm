@@ -51,19 +51,37 @@
   ;; The record of one search.
   (make-tuning start-fitness fitness history evaluations iterations sigma mean stop seed popsize
                dimension phase)
-  tuning?
-  (start-fitness tuning-start-fitness)  ; the starting controller's fitness
-  (fitness tuning-fitness)              ; the returned controller's fitness (>= start-fitness)
-  (history tuning-history)              ; the best fitness of each iteration, oldest first
-  (evaluations tuning-evaluations)      ; fitness evaluations made, the starting one included
-  (iterations tuning-iterations)        ; CMA-ES iterations told
-  (sigma tuning-sigma)                  ; the final step size sigma
-  (mean tuning-mean)                    ; the final mean, a list of constants
-  (stop tuning-stop)                    ; why it stopped: a symbol (docs/tuning-constants.md)
-  (seed tuning-seed)                    ; the seed of its streams
-  (popsize tuning-popsize)              ; lambda
-  (dimension tuning-dimension)          ; the number of constants tuned
-  (phase tuning-phase))                 ; the phase its fitness was scored at
+  %tuning?
+  (start-fitness %tuning-start-fitness)  ; the starting controller's fitness
+  (fitness %tuning-fitness)  ; the returned controller's fitness (>= start-fitness)
+  (history %tuning-history)  ; the best fitness of each iteration, oldest first
+  (evaluations %tuning-evaluations)  ; fitness evaluations made, the starting one included
+  (iterations %tuning-iterations)  ; CMA-ES iterations told
+  (sigma %tuning-sigma)  ; the final step size sigma
+  (mean %tuning-mean)  ; the final mean, a list of constants
+  (stop %tuning-stop)  ; why it stopped: a symbol (docs/tuning-constants.md)
+  (seed %tuning-seed)  ; the seed of its streams
+  (popsize %tuning-popsize)  ; lambda
+  (dimension %tuning-dimension)  ; the number of constants tuned
+  (phase %tuning-phase))  ; the phase its fitness was scored at
+
+(define (tuning? obj)
+  "True if OBJ is a tuning record, what tune returns beside its controller."
+  (%tuning? obj))
+
+(define-checked-accessors tuning? "a tuning record (of tune)"
+  (tuning-start-fitness %tuning-start-fitness "(tuning-start-fitness TUNING): the starting controller's fitness.")
+  (tuning-fitness %tuning-fitness "(tuning-fitness TUNING): the returned controller's fitness (>= start-fitness).")
+  (tuning-history %tuning-history "(tuning-history TUNING): the best fitness of each iteration, oldest first.")
+  (tuning-evaluations %tuning-evaluations "(tuning-evaluations TUNING): fitness evaluations made, the starting one included.")
+  (tuning-iterations %tuning-iterations "(tuning-iterations TUNING): CMA-ES iterations told.")
+  (tuning-sigma %tuning-sigma "(tuning-sigma TUNING): the final step size sigma.")
+  (tuning-mean %tuning-mean "(tuning-mean TUNING): the final mean, a list of constants.")
+  (tuning-stop %tuning-stop "(tuning-stop TUNING): why it stopped: a symbol (docs/tuning-constants.md).")
+  (tuning-seed %tuning-seed "(tuning-seed TUNING): the seed of its streams.")
+  (tuning-popsize %tuning-popsize "(tuning-popsize TUNING): its population size lambda.")
+  (tuning-dimension %tuning-dimension "(tuning-dimension TUNING): the number of constants tuned.")
+  (tuning-phase %tuning-phase "(tuning-phase TUNING): the phase its fitness was scored at."))
 
 (define (tuning->alist t)
   "The fields of tuning record T as an alist, in the record's order."
