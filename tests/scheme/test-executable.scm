@@ -109,9 +109,9 @@
               '("--view FILE.gp" "--plot DIR" "--pop N" "--generations N" "--threads N" "--seed N"))))
 
 (test-group "the REPL on a terminal greets with one line naming the tutorial"
-  ;; script(1) gives evomotion a pseudo-terminal; ,q ends the REPL.
+  ;; script(1) gives evomotion a pseudo-terminal; ,q and y (the REPL asks first) end it.
   (when (zero? (system "command -v script > /dev/null"))
-    (let ((r (run-command (string-append "printf ',q\\n' | script -qec " (quote-arg (quote-arg (evomotion-binary)))
+    (let ((r (run-command (string-append "printf ',q\\ny\\n' | script -qec " (quote-arg (quote-arg (evomotion-binary)))
                                          " /dev/null"))))
       (test-equal "exits 0" 0 (car r))
       (test-assert "(evomotion) is loaded" (string-contains (cdr r) "(evomotion) is loaded"))
