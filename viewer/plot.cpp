@@ -251,15 +251,39 @@ std::string series_svg(std::span<const double> x, std::span<const Series> series
   for (const Series& s : series_list) dropped += beyond_limit(s.y);
   out << beyond_note(dropped, left + p.width - 6, top + 14);
 
-  // The legend: one row per series in the panel's top left corner, on a translucent box
-  // about as wide as the longest label.
+  // The legend: one row per series on a translucent box about as wide as the longest label,
+  // in the corner of the panel that the curves cross least (top left, top right, bottom left,
+  // bottom right, the first of the least crossed; top right only when no note of values not
+  // drawn is there): each segment between drawn points is sampled 16 times and the samples
+  // within 4 pixels of a corner's box counted.
   size_t longest = 0;
   for (const Series& s : series_list) longest = std::max(longest, s.label.size());
-  const double row = 16, lx = left + 8, ly = top + 8;
-  out << "<rect x=\"" << num(lx) << "\" y=\"" << num(ly) << "\" width=\""
-      << num(34 + 7.0 * static_cast<double>(std::min<size_t>(longest, 60))) << "\" height=\""
-      << num(row * static_cast<double>(series_list.size()) + 6) << "\" fill=\"white\" fill-opacity=\"0.8\""
-      << " stroke=\"#ccc\"/>\n";
+  const double row = 16;
+  const double box_w = 34 + 7.0 * static_cast<double>(std::min<size_t>(longest, 60));
+  const double box_h = row * static_cast<double>(series_list.size()) + 6;
+  const double corners[4][2] = {{left + 8, top + 8},
+                                {left + p.width - 8 - box_w, top + 8},
+                                {left + 8, top + p.height - 8 - box_h},
+                                {left + p.width - 8 - box_w, top + p.height - 8 - box_h}};
+  size_t crossed[4] = {0, 0, 0, 0};
+  for (const Series& s : series_list)
+    for (size_t k = 0; k + 1 < x.size(); ++k) {
+      if (!plottable(s.y[k]) || !plottable(s.y[k + 1])) continue;
+      const double ax = p.px(x[k]), ay = p.py(s.y[k]), bx = p.px(x[k + 1]), by = p.py(s.y[k + 1]);
+      for (int t = 0; t <= 16; ++t) {
+        const double qx = ax + (bx - ax) * t / 16.0, qy = ay + (by - ay) * t / 16.0;
+        for (int c = 0; c < 4; ++c)
+          crossed[c] += qx >= corners[c][0] - 4 && qx <= corners[c][0] + box_w + 4 && qy >= corners[c][1] - 4 &&
+                        qy <= corners[c][1] + box_h + 4;
+      }
+    }
+  if (dropped > 0) crossed[1] = std::numeric_limits<size_t>::max();  // the note's corner
+  int best = 0;
+  for (int c = 1; c < 4; ++c)
+    if (crossed[c] < crossed[best]) best = c;
+  const double lx = corners[best][0], ly = corners[best][1];
+  out << "<rect x=\"" << num(lx) << "\" y=\"" << num(ly) << "\" width=\"" << num(box_w) << "\" height=\""
+      << num(box_h) << "\" fill=\"white\" fill-opacity=\"0.8\" stroke=\"#ccc\"/>\n";
   for (size_t i = 0; i < series_list.size(); ++i) {
     const double rx = lx + 6, ry = ly + row * static_cast<double>(i + 1);
     out << "<line x1=\"" << num(rx) << "\" x2=\"" << num(rx + 18) << "\" y1=\"" << num(ry - 4) << "\" y2=\""

@@ -119,6 +119,23 @@ TEST_CASE("the series SVG draws one line per series and names every label in the
   CHECK(count(svg, "stroke-dasharray") == 14);  // seven dashed series, each line and legend
 }
 
+TEST_CASE("the series legend goes to the corner the curves cross least", "[plot]") {
+  // The x attribute of the legend's box, the last <rect x=" in the SVG.
+  auto legend_x = [](const std::string& svg) {
+    const size_t at = svg.rfind("<rect x=\"");
+    REQUIRE(at != std::string::npos);
+    return std::stod(svg.substr(at + 9));
+  };
+  const auto x = xs(20);
+  std::vector<Series> rising = {{"rising", {}}}, falling = {{"falling", {}}};
+  for (double v : x) rising[0].y.push_back(v), falling[0].y.push_back(-v);
+  SeriesPlotOptions o;  // 800 wide: the panel spans x 70 to 780
+  // A rising line leaves the top left free: the legend stays there, at the panel's left + 8.
+  CHECK(legend_x(series_svg(x, rising, o)) == Approx(78));
+  // A falling one starts in the top left: the legend moves right, clear of it.
+  CHECK(legend_x(series_svg(x, falling, o)) > 400);
+}
+
 TEST_CASE("a NaN splits a series line in two", "[plot]") {
   const auto x = xs(6);
   std::vector<Series> s = {{"a", {1, 2, std::nan(""), 4, 5, 6}}, {"b", {6, 5, 4, 3, 2, 1}}};
