@@ -100,7 +100,7 @@ or find-descriptor's, each with the recorded range."
     (map (lambda (d s) (descriptor-with-range d (cons (cadr s) (caddr s)))) ds specs)))
 
 (define* (read-archive-file file #:key (task #f) (descriptors #f) (who "read-archive"))
-  "Read the archive text FILE: a pair (TASK . ARCHIVE). The task is #:task or the registered one
+  "(read-archive-file FILE #:task #:descriptors #:who): Read the archive text FILE: a pair (TASK . ARCHIVE). The task is #:task or the registered one
 the file names, with its recorded settings; the descriptors #:descriptors or those its specs
 name (find-descriptor). A file that is not a complete, consistent archive text is an
 evomotion-error of WHO naming it; an unknown task or descriptor a usage error."
@@ -214,7 +214,7 @@ values and the evaluation that found it."
          (archive-history a)))))
 
 (define* (write-archive a dir #:key (threads #f))
-  "Write archive A's #:out files into DIR (see the module comment)."
+  "(write-archive A DIR #:threads): Write archive A's #:out files into DIR (see the module comment)."
   (require-argument "write-archive" (archive? a) "the first argument must be an archive" a)
   (require-argument "write-archive" (and (string? dir) (not (string-null? dir))) "the second argument must be a directory name" dir)
   (let ((task (archive-task a)))

@@ -357,7 +357,7 @@ run's hall of fame (KEY GENERATION CONTROLLER-TEXT), if any, as a (champion ...)
 
 (define* (write-checkpoint dir #:key task-name task-settings settings generation fitness history
                            population (keep 3) (lineage #f) (champion #f))
-  "Write the checkpoint of GENERATION into DIR atomically, then delete the checkpoints the user
+  "(write-checkpoint DIR #:task-name #:task-settings #:settings #:generation #:fitness #:history #:population #:keep #:lineage #:champion): Write the checkpoint of GENERATION into DIR atomically, then delete the checkpoints the user
 asked to replace (claim-checkpoint-directory), all but the newest KEEP (an integer >= 1), and
 temporaries of writers that are gone. POPULATION is a vector of controllers, FITNESS a vector
 of reals, LINEAGE the run's lineage records (evomotion lineage), written as a
@@ -368,7 +368,7 @@ of reals, LINEAGE the run's lineage records (evomotion lineage), written as a
                          #:keep keep))
 
 (define* (write-checkpoint-text dir number text #:key (keep 3))
-  "Write TEXT (a checkpoint's, checkpoint-text-of) atomically as DIR/checkpoint-NUMBER.scm, then
+  "(write-checkpoint-text DIR NUMBER TEXT #:keep): Write TEXT (a checkpoint's, checkpoint-text-of) atomically as DIR/checkpoint-NUMBER.scm, then
 delete the checkpoints the user asked to replace (claim-checkpoint-directory), all but the
 newest KEEP (an integer >= 1), and temporaries of writers that are gone. NUMBER is evolve's
 generation or evolve-archive's batch."
@@ -459,7 +459,7 @@ its settings, generation, fitness and history, and every controller's DOFs equal
   (* 256 1024 1024))
 
 (define* (read-checkpoint file controller-reader #:key (dofs #f))
-  "Read checkpoint FILE: an alist of its header forms ((task . NAME) (settings . ALIST) ...)
+  "(read-checkpoint FILE CONTROLLER-READER #:dofs): Read checkpoint FILE: an alist of its header forms ((task . NAME) (settings . ALIST) ...)
 with (population . VECTOR), the controllers read by (CONTROLLER-READER TEXT) from each
 controller form's exact text. Raises an evomotion-error naming FILE if it is not a complete,
 consistent checkpoint of a known version: a regular file whose checksum (when it has one)

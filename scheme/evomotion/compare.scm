@@ -115,7 +115,7 @@ that generation, over the runs that reached it."
     (for-each (lambda (d) (format port "  ~a: ~{~s~^, ~}~%" (car d) (cdr d))) differing)))
 
 (define* (compare-runs dirs #:key (port (current-output-port)) (every #f))
-  "Compare the finished runs whose #:out directories are the list DIRS (each with stats.tsv;
+  "(compare-runs DIRS #:port #:every): Compare the finished runs whose #:out directories are the list DIRS (each with stats.tsv;
 run.scm, when present, gives the seed and settings): print the table on PORT (#f: print
 nothing) and return it as an alist: runs (each run's dir seed task settings generations best
 distance), best and distance (their spread over the runs: n median q1 q3 min max mean sd;

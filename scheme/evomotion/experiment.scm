@@ -124,7 +124,7 @@ refused, naming the differences."
 
 (define* (run-config-experiment file out #:key (resume? #f) (threads 0) (overwrite? #f) (pop #f)
                                 (generations #f) (seed #f) (view #f) (xml-backups #f))
-  "Run the experiment of the appendix D config FILE into the directory OUT (see the module
+  "(run-config-experiment FILE OUT #:resume? #:overwrite? #:threads #:pop #:generations #:seed #:view #:xml-backups): Run the experiment of the appendix D config FILE into the directory OUT (see the module
 comment); returns the result. #:pop and #:generations, when given, override the config's
 population and generations, #:seed the seed (default 1); #:threads as in evolve; #:view #t
 shows each generation's best in the live viewer (--view); #:xml-backups #t writes each

@@ -82,7 +82,7 @@
             (cond ((result-interrupted? r) " interrupted") ((result-complete? r) "") (else " stopped")))))
 
 (define* (write-result result dir #:key (seconds #f) (threads #f))
-  "Write RESULT's best.gp, best-ever.gp (result-best-ever, when it has one), best.bvh (30 fps)
+  "(write-result RESULT DIR #:seconds #:threads): Write RESULT's best.gp, best-ever.gp (result-best-ever, when it has one), best.bvh (30 fps)
 and best.glb (simulation tasks), stats.tsv,
 fitness.svg and fitness.png (plot-run, from the stats.tsv read back) into DIR, then run.scm (SECONDS of wall
 time, THREADS, task and settings) and report.html (the run report, docs/scheme.md)."

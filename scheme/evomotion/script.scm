@@ -76,7 +76,7 @@ one of them, as a symbol), or a pair (EXPECTS . CONVERT) of the script's own."
                        spec)))
 
 (define* (script-options name summary specs #:key (out #f) (args #f))
-  "Parse the script NAME's command line (ARGS, default (cdr (command-line))) against SPECS, a list
+  "(script-options NAME SUMMARY SPECS #:out #:args): Parse the script NAME's command line (ARGS, default (cdr (command-line))) against SPECS, a list
 of (OPTION METAVAR KIND DEFAULT DOC): OPTION a symbol (--OPTION on the command line, also
 --OPTION=VALUE), METAVAR the value's name in --help (#f for a flag), KIND flag, string, count
 (a positive integer), natural (an integer >= 0), integer, real, positive (a positive number), a
