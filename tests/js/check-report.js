@@ -58,28 +58,14 @@ async function stats(page, png, background) {
       if (Math.abs(d[i] - bg[0]) + Math.abs(d[i + 1] - bg[1]) + Math.abs(d[i + 2] - bg[2]) > 24) off++;
       colours.add((d[i] << 16) | (d[i + 1] << 8) | d[i + 2]);
     }
-    return { pixels: d.length / 4, off, colours: colours.size, blue, yellow };
-  }, [png.toString('base64'), background]);
-}
-
-// The floor in a PNG: among horizontally adjacent pixel pairs that are both floor-coloured
-// (grey-green: channels within 45 of each other, not the background), the share whose
-// brightness differs by more than 12 (the edges between its 1 m squares; a plain lit plane
-// changes by 1 or 2 from one pixel to the next); and the start marker's red pixels.
-async function floorStats(page, png, background) {
-  return page.evaluate(async ([b64, bg]) => {
-    const img = new Image();
-    img.src = 'data:image/png;base64,' + b64;
-    await img.decode();
-    const c = document.createElement('canvas');
-    c.width = img.width;
-    c.height = img.height;
-    const g = c.getContext('2d');
-    g.drawImage(img, 0, 0);
-    const d = g.getImageData(0, 0, c.width, c.height).data;
+    // The floor: among horizontally adjacent pixel pairs that are both floor-coloured
+    // (grey-green: channels within 45 of each other, not the background), those whose
+    // brightness differs by more than 36 (the edges between its 1 m squares; a plain lit plane
+    // changes by 1 or 2 from one pixel to the next); and the start marker's red pixels.
     const floorish = (i) => Math.abs(d[i] - d[i + 1]) < 45 && Math.abs(d[i + 1] - d[i + 2]) < 45 &&
       Math.abs(d[i] - d[i + 2]) < 45 &&
       Math.abs(d[i] - bg[0]) + Math.abs(d[i + 1] - bg[1]) + Math.abs(d[i + 2] - bg[2]) > 24;
+    const l = (k) => d[k] + d[k + 1] + d[k + 2];
     let pairs = 0, edges = 0, red = 0, floor = 0;
     for (let y = 0; y < c.height; ++y)
       for (let x = 0; x < c.width; ++x) {
@@ -89,11 +75,10 @@ async function floorStats(page, png, background) {
         floor++;
         if (x + 1 < c.width && floorish(i + 4)) {
           pairs++;
-          const l = (k) => d[k] + d[k + 1] + d[k + 2];
           if (Math.abs(l(i) - l(i + 4)) > 36) edges++;
         }
       }
-    return { pixels: d.length / 4, floor, pairs, edges, red };
+    return { pixels: d.length / 4, off, colours: colours.size, blue, yellow, floor, pairs, edges, red };
   }, [png.toString('base64'), background]);
 }
 
@@ -184,7 +169,7 @@ async function differing(page, a, b) {
     await page.waitForTimeout(300);
     const start = await canvas.screenshot();
     fs.writeFileSync(prefix + '-start.png', start);
-    const f = await floorStats(page, start, background);
+    const f = await stats(page, start, background);
     console.log(`${at()} at 0 s: floor ${(100 * f.floor / f.pixels).toFixed(1)}% of the canvas, ` +
                 `${(100 * f.edges / Math.max(f.pairs, 1)).toFixed(2)}% of its neighbouring pixels across a square's edge, ` +
                 `${f.red} red pixels (the start)`);
