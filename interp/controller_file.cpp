@@ -177,6 +177,9 @@ struct DofForms {
     if (nargs != 2) fail_at(file, form, "(dof NAME GENOME) takes a name and a genome, got " + std::to_string(nargs) + " item(s)");
     const Datum& name_d = form.items[1];
     const std::string& name = expect_symbol(file, name_d, "a DOF name");
+    // The writer's name rule, so that every file that reads writes back (the fuzz oracle).
+    if (!is_name_text(name))
+      fail_at(file, name_d, "bad DOF name " + quoted_name(name) + " (a name must be " + kNameRule + ")");
     // A hash of the names seen: linear in the DOF count (40,000 DOFs read in well under a second).
     auto [seen, fresh] = index.emplace(name, names.size());
     if (!fresh)
@@ -212,6 +215,9 @@ ControllerFile read_controller_file(std::string_view text, const InputResolver& 
       if (form.items.size() != 2)
         fail_at(file, form, "(creature NAME) takes one name, got " + std::to_string(form.items.size() - 1));
       f.creature = expect_symbol(file, form.items[1], "a creature name");
+      if (!is_name_text(f.creature))
+        fail_at(file, form.items[1],
+                "bad creature name " + quoted_name(f.creature) + " (a name must be " + kNameRule + ")");
     } else if (head == "operators") {
       read_once(file, operators_form, form, head);
       read_operators(file, form, f);

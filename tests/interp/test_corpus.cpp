@@ -98,7 +98,20 @@ TEST_CASE("controller-file corpus: every file gives its expected outcome", "[cor
   const std::vector<corpus::Case> cases = corpus::cases("controller-file");
   REQUIRE(cases.size() >= 10);
   for (const corpus::Case& c : cases) {
-    DYNAMIC_SECTION(c.name) { corpus::check(c, [&] { read_controller_file(c.text, resolve, named(c.path)); }); }
+    DYNAMIC_SECTION(c.name) {
+      corpus::check(c, [&] {
+        // A file that reads must write back to text that reads to the same contents: the
+        // fuzz target's oracle (tests/fuzz/fuzz_controller_file.cpp), so that every input a
+        // fuzzer kept here is checked the way the fuzzer checked it.
+        const ControllerFile f = read_controller_file(c.text, resolve, named(c.path));
+        const std::string written = write_controller_file(f, file_operator_set(f, resolve(f.creature)));
+        const ControllerFile back = read_controller_file(written, resolve);
+        CHECK(back.creature == f.creature);
+        CHECK(back.operators == f.operators);
+        CHECK(back.controller == f.controller);
+        CHECK(back.meta == f.meta);
+      });
+    }
   }
 }
 

@@ -1,0 +1,4 @@
+(controller
+  (creature sims)
+  (operators + -)
+  (dof left-shoulder-y# time))
