@@ -173,6 +173,9 @@ void inner_main(void*, int argc, char** argv) {
   }
   scm_set_program_arguments(argc, argv, nullptr);
   SCM status = scm_c_catch(SCM_BOOL_T, run_main, nullptr, report_fatal, nullptr, nullptr, nullptr);
+  // Every Scheme port's buffer is written before exit(), here on the Guile thread, rather than
+  // left to Guile's own exit-time cleanup: the last lines and an error message must not be lost.
+  scm_flush_all_ports();
   // The viewer's thread stops before exit(): after (view ...) it may still be drawing, and
   // exit() destroys Mesa's and LLVM's statics (docs/viewer.md, "At exit").
   evomotion_stop_viewer();

@@ -113,6 +113,7 @@ an unclosed \"(\" in it is then pointed at as in a script file."
             (print-exception port #f key args)
             (let ((hint (and (eq? key 'read-error) (unclosed-hint args text))))
               (when hint (format port "evomotion: ~a~%" hint)))
+            (force-output port)
             1)))))
 
 (define* (unclosed-hint args #:optional (text #f))
