@@ -4,7 +4,7 @@
 ;;;
 ;;;   xvfb-run -a build/bin/evomotion examples/gallery/clips.scm OUT-DIR [NAME...]
 ;;;
-;;; NAME is walker, beam or wave (default: every one); OUT-DIR is
+;;; NAME is walker, walker-coulomb, beam or wave (default: every one); OUT-DIR is
 ;;; docs/img/gallery for the gallery's own.
 (use-modules (evomotion) (srfi srfi-1))
 
@@ -12,9 +12,11 @@
 (load (string-append here "/wave-task.scm"))
 
 (define clips
-  ;; (NAME TASK GIF-FPS LABEL): the labels of docs/gallery.md's GIFs. The three files were
-  ;; evolved on the force limit and record no friction model, so they replay on it.
+  ;; (NAME TASK GIF-FPS LABEL): the labels of docs/gallery.md's GIFs. walker, beam and wave
+  ;; were evolved on the force limit and record no friction model, so they replay on it;
+  ;; walker-coulomb records Coulomb friction.
   `(("walker" ,walk-task 8 "walk-task seed 1")
+    ("walker-coulomb" ,walk-task 8 "walk-task seed 5, Coulomb friction")
     ("beam" ,balance-task 8 "balance-task seed 1")
     ("wave" ,wave-task 10 "wave-task seed 1")))
 

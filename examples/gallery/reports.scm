@@ -23,5 +23,5 @@
      (write-run-report file #:task task #:best best
                        #:status (string-append "replay of examples/gallery/" name ".gp"))
      (format #t "wrote ~a~%" file)))
- `(("walker" . ,walk-task) ("beam" . ,balance-task) ("wave" . ,wave-task) ("stand" . ,humanoid-stand-task)
+ `(("walker" . ,walk-task) ("walker-coulomb" . ,walk-task) ("beam" . ,balance-task) ("wave" . ,wave-task) ("stand" . ,humanoid-stand-task)
    ("track" . ,humanoid-track-task)))

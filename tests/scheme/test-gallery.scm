@@ -38,6 +38,16 @@
     (test-equal "its fitness metadata is the replay's score at generation 49 of 50"
       (meta-of c 'fitness) (fitness-at walk-task run 49 50))))
 
+(test-group "the walker under Coulomb friction (walk-task, seed 5, 500 x 50)"
+  (let* ((c (read-controller (gallery-file "walker-coulomb.gp")))
+         (run (check-replay "walker-coulomb.gp" walk-task 12464277792148566127 21.49921671667868)))
+    (test-equal "its file records Coulomb friction" 'coulomb
+      (assq-ref (task-settings (controller-task c #:task walk-task)) 'friction-model))
+    (test-eq 'completed (run-exit-reason run))
+    (test-assert "it walks more than 10 body lengths (20 m) along +Z" (> (vector-ref (run-final-position run) 2) 20))
+    (test-equal "its fitness metadata is the replay's score at generation 49 of 50"
+      (meta-of c 'fitness) (fitness-at walk-task run 49 50))))
+
 (test-group "the beam crossing (balance-task, seed 1, 500 x 50)"
   (let* ((c (read-controller (gallery-file "beam.gp")))
          (run (check-replay "beam.gp" balance-task 735396530371389211 10.001972988097833)))
