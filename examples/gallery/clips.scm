@@ -12,13 +12,13 @@
 (load (string-append here "/wave-task.scm"))
 
 (define clips
-  ;; (NAME TASK GIF-FPS LABEL): the labels of docs/gallery.md's GIFs. walker, beam and wave
-  ;; were evolved on the force limit and record no friction model, so they replay on it;
-  ;; walker-coulomb records Coulomb friction.
+  ;; (NAME TASK GIF-FPS LABEL): the labels of docs/gallery.md's GIFs. walker and beam were
+  ;; evolved on the force limit and record no friction model, so they replay on it;
+  ;; walker-coulomb and wave (evolved again on 2026-12-25) record Coulomb friction.
   `(("walker" ,walk-task 8 "walk-task seed 1")
     ("walker-coulomb" ,walk-task 8 "walk-task seed 5, Coulomb friction")
     ("beam" ,balance-task 8 "balance-task seed 1")
-    ("wave" ,wave-task 10 "wave-task seed 1")))
+    ("wave" ,wave-task 10 "wave-task seed 1, Coulomb friction")))
 
 (define args (cdr (command-line)))
 (when (null? args)

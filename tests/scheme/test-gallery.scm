@@ -58,11 +58,13 @@
 
 (load (gallery-file "wave-task.scm"))
 
-(test-group "the wave (wave-task, seed 1, 200 x 15)"
+(test-group "the wave (wave-task, seed 1, 200 x 15, Coulomb friction)"
   (let* ((c (read-controller (gallery-file "wave.gp")))
-         (run (check-replay "wave.gp" wave-task 2322949708112081651 -0.4734029441410642)))
+         (run (check-replay "wave.gp" wave-task 14499118473736371406 -0.24452324062055752)))
+    (test-equal "its file records Coulomb friction" 'coulomb
+      (assq-ref (task-settings (controller-task c #:task wave-task)) 'friction-model))
     (test-eq 'completed (run-exit-reason run))
-    (test-assert "the hand travels more than 20 m up and down" (> (hand-travel run) 20))
+    (test-assert "the hand travels more than 40 m up and down" (> (hand-travel run) 40))
     (test-assert "the body stays within half a metre" (< (drift run) 0.5))
     (test-equal "its fitness metadata is the replay's score at generation 14 of 15"
       (meta-of c 'fitness) (fitness-at wave-task run 14 15))))
