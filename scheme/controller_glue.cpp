@@ -3,6 +3,7 @@
 #include "scheme/boundary.hpp"
 #include "scheme/glue.hpp"
 #include "scheme/sim_glue.hpp"
+#include "sim/creature_spec.hpp"
 
 #include <algorithm>
 #include <cmath>
@@ -198,6 +199,28 @@ void check_file_dofs(const std::string& file, std::string_view text, const Contr
     }
 }
 
+/// The (creature ...) datum of a .gp text's (meta ... (creature-form (creature ...))) entry,
+/// or none (none there, or text the controller reader will refuse with its own error).
+std::optional<Datum> file_creature_form(std::string_view text, const std::string& file) {
+  std::vector<Datum> data;
+  ReadOptions opt;
+  opt.file = file;
+  try {
+    data = read_data(text, opt);
+  } catch (const ParseError&) {
+    return std::nullopt;
+  }
+  if (data.empty() || data[0].kind != Datum::Kind::List) return std::nullopt;
+  for (const Datum& form : data[0].items) {
+    if (form.kind != Datum::Kind::List || form.items.empty() || !form.items[0].is_symbol("meta")) continue;
+    for (const Datum& e : form.items)
+      if (e.kind == Datum::Kind::List && e.items.size() == 2 && e.items[0].is_symbol("creature-form") &&
+          e.items[1].kind == Datum::Kind::List)
+        return e.items[1];
+  }
+  return std::nullopt;
+}
+
 SCM prim_read(SCM path, SCM resolver, SCM dofs) {
   const char* subr = "read-controller";
   require(scm_is_string(path), path, 1, subr, "string");
@@ -206,9 +229,29 @@ SCM prim_read(SCM path, SCM resolver, SCM dofs) {
   require(scm_is_false(dofs) || is_list_of(dofs, is_name), dofs, 3, subr, "#f or list of DOF names");
   return guarded(subr, [&](Frame& frame) {
     const std::string file = to_string(path);
+    const std::string text = read_file(file);
     std::optional<std::vector<std::string>> resolved;  // the resolver runs once; its answer is reused
     InputResolver inputs_for = [&](const std::string& creature) {
       if (scm_is_false(resolver)) {
+        const std::vector<std::string> known = known_creatures();
+        if (std::find(known.begin(), known.end(), creature) == known.end()) {
+          // A file that carries its figure, (meta ... (creature-form (creature NAME ...))),
+          // stands alone: the figure is registered from it (docs/sim.md, "Files that stand alone").
+          if (const std::optional<Datum> form = file_creature_form(text, file)) {
+            sim::CreatureDef def = sim::creature_from_datum(*form, file);
+            if (def.name != creature)
+              throw ParseError(file, form->line, form->column,
+                               "the file's creature-form is creature " + def.name + ", but its (creature NAME) is " + creature);
+            register_creature(def);
+          } else {
+            std::string names;
+            for (const auto& n : known) names += (names.empty() ? "" : " ") + n;
+            throw UsageError("known creatures: " + names +
+                             "; the file does not carry its figure (no (creature-form ...) in its meta: written before "
+                             "2026-12-25 or by hand): build the figure first (bvh->creature, deepmimic->creature, "
+                             "read-creature) or pass #:creature");
+          }
+        }
         resolved = creature_inputs(creature);
       } else if (!is_procedure(resolver)) {
         resolved = to_strings(resolver);
@@ -222,7 +265,6 @@ SCM prim_read(SCM path, SCM resolver, SCM dofs) {
     };
     ReadOptions opt;
     opt.file = file;
-    const std::string text = read_file(file);
     ControllerFile f = read_controller_file(text, inputs_for, opt);
     check_file_dofs(file, text, f,
                     scm_is_false(dofs) ? std::nullopt : std::optional<std::vector<std::string>>(to_strings(dofs)));

@@ -340,13 +340,17 @@ reads them)."
                        (write-form `(end ,(vector-length controllers)) port))))))
 
 (define* (checkpoint-text task-name task-settings settings generation fitness history population
-                          #:optional (lineage #f) (champion #f))
+                          #:optional (lineage #f) (champion #f) (creature-form #f))
   "The complete text of a checkpoint, with its checksum and (end N) forms; LINEAGE, the run's
 lineage records (evomotion lineage), if any, as a (lineage (RECORD ...)) form; CHAMPION, the
-run's hall of fame (KEY GENERATION CONTROLLER-TEXT), if any, as a (champion ...) form."
+run's hall of fame (KEY GENERATION CONTROLLER-TEXT), if any, as a (champion ...) form;
+CREATURE-FORM, the task's figure as creature form text, if any, as a (creature-form \"TEXT\")
+form (a string: Guile's reader would read its -0 as exact 0)."
   (checkpoint-text-of ";;; evomotion checkpoint (docs/scheme.md, \"Checkpoint format\")"
                       `((evomotion-checkpoint ,checkpoint-version) (task ,task-name)
-                        (task-settings ,task-settings) (settings ,settings) (generation ,generation)
+                        (task-settings ,task-settings)
+                        ,@(if creature-form `((creature-form ,creature-form)) '())
+                        (settings ,settings) (generation ,generation)
                         (fitness ,fitness)
                         ;; before the history: its controller text is a string, which must not
                         ;; come between the history and the first controller form
@@ -356,15 +360,16 @@ run's hall of fame (KEY GENERATION CONTROLLER-TEXT), if any, as a (champion ...)
                       population))
 
 (define* (write-checkpoint dir #:key task-name task-settings settings generation fitness history
-                           population (keep 3) (lineage #f) (champion #f))
-  "(write-checkpoint DIR #:task-name #:task-settings #:settings #:generation #:fitness #:history #:population #:keep #:lineage #:champion): Write the checkpoint of GENERATION into DIR atomically, then delete the checkpoints the user
+                           population (keep 3) (lineage #f) (champion #f) (creature-form #f))
+  "(write-checkpoint DIR #:task-name #:task-settings #:settings #:generation #:fitness #:history #:population #:keep #:lineage #:champion #:creature-form): Write the checkpoint of GENERATION into DIR atomically, then delete the checkpoints the user
 asked to replace (claim-checkpoint-directory), all but the newest KEEP (an integer >= 1), and
 temporaries of writers that are gone. POPULATION is a vector of controllers, FITNESS a vector
 of reals, LINEAGE the run's lineage records (evomotion lineage), written as a
-(lineage (RECORD ...)) form, CHAMPION the hall of fame's (KEY GENERATION CONTROLLER-TEXT)."
+(lineage (RECORD ...)) form, CHAMPION the hall of fame's (KEY GENERATION CONTROLLER-TEXT),
+CREATURE-FORM the task's figure (creature form text, figure-text), or #f for none."
   (write-checkpoint-text dir generation
                          (checkpoint-text task-name task-settings settings generation fitness history
-                                          population lineage champion)
+                                          population lineage champion creature-form)
                          #:keep keep))
 
 (define* (write-checkpoint-text dir number text #:key (keep 3))

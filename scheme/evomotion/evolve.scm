@@ -252,11 +252,13 @@ loop LP says; the first INITIAL individuals of generation 0 are seeds."
                                    settings)))
                 (when (loop-checkpoint-dir lp)
                   (let ((ancestry (lineage-records lineage))
-                        (champion (champion->datum (loop-champion lp))))
+                        (champion (champion->datum (loop-champion lp)))
+                        (figure (figure-text task)))
                     (checkpoint-writer-start!
                      (loop-writer lp) (lambda ()
                           (write-checkpoint (loop-checkpoint-dir lp) #:task-name (task-name task)
-                                            #:task-settings (task-settings task) #:settings settings
+                                            #:task-settings (task-settings task) #:creature-form figure
+                                            #:settings settings
                                             #:generation g #:fitness fitness #:history history
                                             #:population pop #:keep (loop-keep lp) #:lineage ancestry
                                             #:champion champion)))))
@@ -814,7 +816,9 @@ record its friction model ran on force-limit)."
                                       name (string-join (map symbol->string (sort (registered-tasks) (lambda (a b) (string<? (symbol->string a) (symbol->string b))))) " ")
                                       name))))
     (if (task-def base)
-        (task-with base #:settings (stored-task-settings (or (assq-ref header 'task-settings) '())))
+        ;; a checkpoint that carries its figure (creature-form "TEXT") runs on it
+        (task-with (task-with-figure base (let ((text (assq-ref header 'creature-form))) (and (string? text) text)))
+                   #:settings (stored-task-settings (or (assq-ref header 'task-settings) '())))
         base)))
 
 (define (rescore-final task settings g pop fitness history lineage champion)

@@ -4,10 +4,21 @@
 (define-module (evomotion metadata)
   #:use-module (evomotion primitives)
   #:use-module (evomotion errors)
-  #:export (meta->texts
+  #:use-module (srfi srfi-9)
+  #:export (meta-text
+            meta-text?
+            meta-text-text
+            meta->texts
             text->meta-value
             merge-meta
             controller-with-meta))
+
+(define-record-type <meta-text>
+  ;; A metadata value given as its .gp text, written as it is: a creature form, whose numbers
+  ;; only the C++ printer and reader carry bit for bit (Guile reads -0 as exact 0).
+  (meta-text text)
+  meta-text?
+  (text meta-text-text))
 
 (define (meta-datum->text subr datum)
   "The canonical .gp text of one metadata datum (a number, symbol, boolean, string, or a list
@@ -24,9 +35,11 @@ or vector of them): print_datum of the datum the one converter makes of it."
          (let ((key (car entry)) (value (cdr entry)))
            (unless (symbol? key) (raise-usage-error subr "metadata keys must be symbols, not ~s" key))
            (cons (symbol->string key)
-                 (if (list? value)
-                     (string-join (map (lambda (d) (meta-datum->text subr d)) value) " ")
-                     (meta-datum->text subr value)))))
+                 (cond
+                  ((meta-text? value) (meta-text-text value))
+                  ((list? value)
+                   (string-join (map (lambda (d) (meta-datum->text subr d)) value) " "))
+                  (else (meta-datum->text subr value))))))
        alist))
 
 (define (text->meta-value text)

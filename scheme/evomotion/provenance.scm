@@ -9,6 +9,8 @@
   #:use-module (evomotion metadata)
   #:use-module (evomotion fitness)
   #:use-module (evomotion tasks)
+  #:use-module (evomotion creatures)
+  #:use-module (evomotion primitives)
   #:use-module (evomotion lineage)
   #:use-module (evomotion statistics)
   #:use-module (srfi srfi-1)
@@ -18,7 +20,10 @@
             controller-task
             replay
             stored-task-settings
-            settings-meta))
+            settings-meta
+            figure-text
+            task-with-figure
+            controller-figure-text))
 
 (define* (best-controller population fitness entry task settings #:optional (lineage #f))
   "The best controller of a generation (history ENTRY names it), with its provenance metadata
@@ -92,30 +97,88 @@ score the run as evolve did, then MORE."
 
 (define (task-meta task)
   "The metadata that names TASK for controller-task and replay: (meta-format 2), (task NAME),
-when it has a name, and the (task-settings ...) of settings-meta."
+when it has a name, the (task-settings ...) of settings-meta, and the figure, (creature-form
+(creature NAME ...)), unless it is one every process knows (figure-text)."
   `((meta-format . ,meta-format)
     ,@(if (task-name task) `((task . ,(task-name task))) '())
-    ,@(if (task-def task) (settings-meta task) '())))
+    ,@(if (task-def task) (settings-meta task) '())
+    ,@(let ((text (figure-text task))) (if text `((creature-form . ,(meta-text text))) '()))))
+
+;;; The figure a file carries (docs/sim.md, "Files that stand alone")
+
+(define known-figures
+  ;; The creatures every process registers at its start (the Sims creature, and with the
+  ;; balance sensors for stand-task): a file over one of them need not carry it.
+  '(sims sims+balance))
+
+(define creature-texts
+  ;; task definition -> the creature form text of its creature (computed once per task)
+  (make-weak-key-hash-table))
+
+(define (creature-text-of task)
+  "The creature form text of the simulation task TASK's creature (creature->string), kept per
+task definition."
+  (let ((def (task-def task)))
+    (or (hashq-ref creature-texts def)
+        (let ((text (creature->string (task-creature task))))
+          (hashq-set! creature-texts def text)
+          text))))
+
+(define (figure-text task)
+  "The creature form text of TASK's figure, which evolve records in a best.gp's metadata and a
+checkpoint's header so that the file stands alone; #f for an expression task and for a figure
+every process knows (the Sims creature, with or without the balance sensors)."
+  (and (task-def task)
+       (not (memq (task-creature-name task) known-figures))
+       (creature-text-of task)))
+
+(define (controller-figure-text controller)
+  "The creature form text CONTROLLER's metadata carries, (creature-form (creature ...)), or #f."
+  (assoc-ref (%controller-meta controller) "creature-form"))
+
+(define (task-with-figure task text)
+  "TASK over the creature of the creature form TEXT (registered by name, as string->creature
+does), or TASK itself when TEXT is #f, TASK is an expression task or its creature is that one
+already. The name, fitness and settings of TASK are kept."
+  (if (not (and text (task-def task)))
+      task
+      (let ((creature (string->creature text)))
+        (if (string=? (creature->string creature) (creature-text-of task))
+            task
+            (task-with task #:creature creature)))))
 
 (define*/checked (controller-task controller #:key (task #f) (who "controller-task"))
   "The task CONTROLLER (e.g. read from a best.gp) was evolved on: #:task, else the task
-registered under its (task NAME) metadata, with its (task-settings ...) applied (through
-stored-task-settings: a file that does not record its friction model ran on force-limit). A
-name that is not registered is a usage error (WHO names the procedure)."
+registered under its (task NAME) metadata, over the figure its (creature-form ...) metadata
+carries, if any (docs/sim.md, \"Files that stand alone\"), with its (task-settings ...) applied
+(through stored-task-settings: a file that does not record its friction model ran on
+force-limit). A name that is not registered, no name and no #:task, or (without #:task) a task
+whose DOFs are not the controller's are usage errors (#:who names the procedure in them)."
   (require-argument who (controller? controller) "the first argument must be a controller" controller)
   (require-argument who (or (not task) (task? task)) "#:task must be #f or a task" task)
   (let* ((meta (controller-meta controller))
          (name (assq-ref meta 'task))
          (base (or task (and name (find-task name))
-                   (raise-usage-error who "the controller names the task ~a, which is not registered; register-task! it or pass #:task"
-                                      name)))
+                   (if name
+                       (raise-usage-error who "the controller names the task ~a, which is not registered; register-task! it (load the script that defines it) or pass #:task"
+                                          name)
+                       (raise-usage-error who "the controller records no task (its task had no name, as track-task's); pass #:task, a task over its creature ~a"
+                                          (controller-creature controller)))))
+         ;; A file that carries its figure runs on it (a task-with variant of NAME over a BVH
+         ;; or DeepMimic figure); a file that does not runs on the task's own.
+         (base (task-with-figure base (controller-figure-text controller)))
          (decode (if (assq 'meta-format meta) identity legacy-setting))
          (written (map (lambda (item) (cons (car item) (decode (cadr item))))
                        (or (assq-ref meta 'task-settings) '())))
          ;; A file evolve wrote (it names its task or its settings) ran under what it records,
          ;; and a setting it does not record under the value of its time (stored-task-settings).
          (changes (if (or (assq 'task meta) (assq 'task-settings meta)) (stored-task-settings written) written)))
-    (if (and (pair? changes) (task-def base)) (task-with base #:settings changes) base)))
+    (let ((t (if (and (pair? changes) (task-def base)) (task-with base #:settings changes) base)))
+      (when (and (task-def t) (not task) (not (equal? (controller-dofs controller) (task-dofs t))))
+        (raise-usage-error who "the controller is for creature ~a, but its task ~a is over ~a and the file does not carry its figure (no (creature-form ...) in its meta); pass #:task, a task over ~a"
+                           (controller-creature controller) (or (task-name t) "(unnamed)") (task-creature-name t)
+                           (controller-creature controller)))
+      t)))
 
 (define*/checked (replay file #:key (task #f))
   "Rebuild the task a best.gp FILE (written by evolve's #:out or write-result) was evolved on

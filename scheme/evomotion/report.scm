@@ -19,6 +19,7 @@
   #:use-module (evomotion runs)
   #:use-module (evomotion tasks)
   #:use-module (evomotion checkpoints)
+  #:use-module ((evomotion provenance) #:select (task-with-figure controller-figure-text))
   #:use-module (evomotion markup)
   #:use-module (srfi srfi-1)
   #:use-module (ice-9 textual-ports)
@@ -438,9 +439,11 @@ a task no one registered). Returns the file written."
          (best (read-controller (string-append dir "/best.gp")))
          (name (or (lookup 'task) (assq-ref (controller-meta best) 'task)))
          (base (or task
-                   (and name (find-task name))
-                   (raise-usage-error "report-run" "the run's task ~a is not registered; register-task! it or pass #:task"
-                                      (or name "(unnamed)"))))
+                   (and name (find-task name) (task-with-figure (find-task name) (controller-figure-text best)))
+                   (if name
+                       (raise-usage-error "report-run" "the run's task ~a is not registered; register-task! it (load the script that defines it) or pass #:task"
+                                          name)
+                       (raise-usage-error "report-run" "the run records no task name (its task was unnamed); pass #:task"))))
          (t (if (and (not task) (task-def base) (lookup 'task-settings))
                 (task-with base #:settings (lookup 'task-settings))
                 base))

@@ -1,0 +1,119 @@
+;;; Files that stand alone (docs/sim.md, "Files that stand alone"; issue 34, step 4): a .gp
+;;; file or checkpoint over a figure other than the Sims creature carries it as its creature
+;;; form, so read-controller, replay, report-run and resume work on it in a fresh process, with
+;;; no script run first and no #:task. Files without it read as before, and where the figure
+;;; is missing the error says so and how to give it.
+(use-modules (srfi srfi-64) (srfi srfi-1) (srfi srfi-11) (ice-9 textual-ports) (ice-9 regex)
+             (evomotion) (harness))
+
+(test-begin "standalone")
+
+(define gallery
+  ;; tests/data -> the source tree's examples/gallery
+  (string-append (dirname (dirname (or (getenv "EVO_TEST_DATA") "tests/data"))) "/examples/gallery"))
+(define stand-gp (string-append gallery "/stand.gp"))
+
+(define (file-text file) (call-with-input-file file get-string-all))
+(define (write-text file text) (call-with-output-file file (lambda (port) (display text port))))
+
+(define (run-script text)
+  "Run TEXT as a script in a fresh evomotion process: (EXIT-STATUS . OUTPUT), stderr included."
+  (let ((file (temp-file "script.scm")))
+    (write-text file text)
+    (run-command (string-append (evomotion-binary) " " file " 2>&1"))))
+
+;; Before anything here builds a figure: this process knows only the Sims creature.
+(test-group "the gallery's standing humanoid in a fresh process"
+  (test-assert "the mocap figure is not registered yet"
+    (not (memq 'mocapbank-walk+balance (known-creatures))))
+  (let* ((c (read-controller stand-gp))
+         (t (controller-task c)))
+    (test-eq "read-controller gives its creature" 'mocapbank-walk+balance (controller-creature c))
+    (test-eq "controller-task: stand-task" 'stand-task (task-name t))
+    (test-eq "over the file's figure" 'mocapbank-walk+balance (task-creature-name t))
+    (test-equal "with its DOFs" (controller-dofs c) (task-dofs t))
+    (let-values (((f run) (replay stand-gp)))
+      (test-equal "replay: the gallery's trajectory hash" 11208614369226663795 (run-trajectory-hash run))
+      (test-equal "and the file's fitness" (assq-ref (controller-meta c) 'fitness) f))))
+
+(test-group "a file without its figure reads as before, and says what is missing"
+  (let* ((old (temp-file "old-stand.gp"))
+         (text (regexp-substitute/global #f "\n    \\(creature-form [^\n]*\\)\\)\\)\n" (file-text stand-gp)
+                                         'pre "))\n" 'post)))
+    (test-assert "the copy has no creature form" (not (string-contains text "creature-form")))
+    (write-text old text)
+    (let ((r (run-script (format #f "(use-modules (evomotion)) (read-controller ~s)" old))))
+      (test-assert "read-controller fails in a fresh process" (not (zero? (car r))))
+      (test-assert "naming the creature" (string-contains (cdr r) "mocapbank-walk+balance"))
+      (test-assert "saying the file does not carry its figure" (string-contains (cdr r) "does not carry its figure"))
+      (test-assert "and how to give it" (string-contains (cdr r) "#:creature")))
+    (test-assert "with the figure known it reads as before: the same controller"
+      (controller=? (read-controller stand-gp) (read-controller old)))
+    (test-equal "its metadata is the file's own"
+      (alist-delete 'creature-form (controller-meta (read-controller stand-gp)))
+      (controller-meta (read-controller old)))))
+
+(define figure
+  (bvh->creature (evomotion-data-file "mocap/mocapbank-walk.bvh")
+                 #:limits (evomotion-data-file "mocap/mocapbank-walk.limits")))
+(define task (task-with walk-task #:creature figure #:max-steps 40))
+
+(test-group "files over the Sims creature carry no figure"
+  (let ((dir (temp-file "sims")))
+    (evolve (task-with walk-task #:max-steps 40) #:pop 4 #:generations 1 #:seed 2
+            #:checkpoint (string-append dir "/cp") #:out (string-append dir "/out") #:progress #f)
+    (test-assert "best.gp" (not (string-contains (file-text (string-append dir "/out/best.gp")) "creature-form")))
+    (test-assert "checkpoint" (not (string-contains (file-text (string-append dir "/cp/checkpoint-000000.scm")) "creature-form")))))
+
+(test-group "a run over a BVH figure, resumed and reported in a fresh process"
+  (let* ((dir (temp-file "bvh"))
+         (cp (string-append dir "/cp"))
+         (out (string-append dir "/out")))
+    (evolve task #:pop 6 #:generations 3 #:seed 3 #:checkpoint cp #:out out #:progress #f)
+    ;; cut back to generation 1, as if interrupted there
+    (delete-file (string-append cp "/checkpoint-000002.scm"))
+    (test-assert "the checkpoint carries the figure"
+      (string-contains (file-text (string-append cp "/checkpoint-000001.scm")) "(creature-form \"(creature mocapbank-walk"))
+    (test-assert "best.gp carries the figure"
+      (string-contains (file-text (string-append dir "/out/best.gp")) "(creature-form (creature mocapbank-walk"))
+    (let ((r (run-script
+              (format #f "(use-modules (evomotion))
+(resume ~s #:out ~s #:progress #f)
+(call-with-values (lambda () (replay ~s)) (lambda (f run) (format #t \"replay ~~a~~%\" f)))
+(report-run ~s)
+(display \"done\") (newline)"
+                      cp (string-append dir "/resumed") (string-append out "/best.gp") out))))
+      (test-equal "resume, replay and report-run work with no script run first" 0 (car r))
+      (test-assert "to the end" (string-contains (cdr r) "done"))
+      (test-assert "replay gives best.gp's fitness"
+        (string-contains (cdr r) (format #f "replay ~a" (assq-ref (controller-meta (read-controller (string-append dir "/out/best.gp"))) 'fitness))))
+      (test-equal "the resumed run ends as the uninterrupted one: stats.tsv"
+        (file-text (string-append out "/stats.tsv")) (file-text (string-append dir "/resumed/stats.tsv")))
+      (test-equal "and best.gp"
+        (file-text (string-append out "/best.gp")) (file-text (string-append dir "/resumed/best.gp"))))
+    (let ((r (run-command (string-append (evomotion-binary) " --report " dir "/out 2>&1"))))
+      (test-equal "evomotion --report DIR" 0 (car r)))
+    (let ((r (run-command (string-append (evomotion-binary) " --resume " cp " --generations 3 2>&1"))))
+      (test-equal "evomotion --resume DIR" 0 (car r)))))
+
+(test-group "a checkpoint without its figure resumes as before with #:task"
+  (let* ((dir (temp-file "old-cp"))
+         (cp (string-append dir "/cp")))
+    (evolve task #:pop 6 #:generations 2 #:seed 3 #:checkpoint cp #:progress #f)
+    (for-each (lambda (file)
+                (let ((text (file-text file)))
+                  ;; drop the header form (as a checkpoint written before it was recorded);
+                  ;; the checksum is then recomputed as the writer computes it
+                  (let* ((body (substring text 0 (string-contains text "(checksum ")))
+                         (body (regexp-substitute/global #f "\n\\(creature-form \"[^\n]*\"\\)\n" body 'pre "\n" 'post))
+                         (tail (substring text (string-contains text "(end "))))
+                    (write-text file (string-append body (format #f "(checksum ~s)\n" ((@ (evomotion primitives) %text-checksum) body)) tail)))))
+              (checkpoint-files cp))
+    (test-assert "the copy's header has no creature form"
+      (not (string-contains (file-text (car (checkpoint-files cp))) "\n(creature-form ")))
+    (let ((r (run-script (format #f "(use-modules (evomotion)) (resume ~s #:generations 3 #:progress #f)" cp))))
+      (test-assert "resume fails in a fresh process" (not (zero? (car r)))))
+    (test-assert "with #:task it resumes"
+      (result? (resume cp #:task task #:generations 3 #:progress #f)))))
+
+(test-exit "standalone")
