@@ -340,16 +340,20 @@ reads them)."
                        (write-form `(end ,(vector-length controllers)) port))))))
 
 (define* (checkpoint-text task-name task-settings settings generation fitness history population
-                          #:optional (lineage #f) (champion #f) (creature-form #f))
+                          #:optional (lineage #f) (champion #f) (creature-form #f) (operators #f) (out #f))
   "The complete text of a checkpoint, with its checksum and (end N) forms; LINEAGE, the run's
 lineage records (evomotion lineage), if any, as a (lineage (RECORD ...)) form; CHAMPION, the
 run's hall of fame (KEY GENERATION CONTROLLER-TEXT), if any, as a (champion ...) form;
 CREATURE-FORM, the task's figure as creature form text, if any, as a (creature-form \"TEXT\")
-form (a string: Guile's reader would read its -0 as exact 0)."
+form (a string: Guile's reader would read its -0 as exact 0); OPERATORS, the task's operator
+names, if any, as an (operators (NAME ...)) form; OUT, the run's #:out directory as the run
+records it, if any, as an (out \"DIR\") form."
   (checkpoint-text-of ";;; evomotion checkpoint (docs/scheme.md, \"Checkpoint format\")"
                       `((evomotion-checkpoint ,checkpoint-version) (task ,task-name)
                         (task-settings ,task-settings)
                         ,@(if creature-form `((creature-form ,creature-form)) '())
+                        ,@(if operators `((operators ,operators)) '())
+                        ,@(if out `((out ,out)) '())
                         (settings ,settings) (generation ,generation)
                         (fitness ,fitness)
                         ;; before the history: its controller text is a string, which must not
@@ -360,16 +364,18 @@ form (a string: Guile's reader would read its -0 as exact 0)."
                       population))
 
 (define* (write-checkpoint dir #:key task-name task-settings settings generation fitness history
-                           population (keep 3) (lineage #f) (champion #f) (creature-form #f))
-  "(write-checkpoint DIR #:task-name #:task-settings #:settings #:generation #:fitness #:history #:population #:keep #:lineage #:champion #:creature-form): Write the checkpoint of GENERATION into DIR atomically, then delete the checkpoints the user
+                           population (keep 3) (lineage #f) (champion #f) (creature-form #f) (operators #f) (out #f))
+  "(write-checkpoint DIR #:task-name #:task-settings #:settings #:generation #:fitness #:history #:population #:keep #:lineage #:champion #:creature-form #:operators #:out): Write the checkpoint of GENERATION into DIR atomically, then delete the checkpoints the user
 asked to replace (claim-checkpoint-directory), all but the newest KEEP (an integer >= 1), and
 temporaries of writers that are gone. POPULATION is a vector of controllers, FITNESS a vector
 of reals, LINEAGE the run's lineage records (evomotion lineage), written as a
 (lineage (RECORD ...)) form, CHAMPION the hall of fame's (KEY GENERATION CONTROLLER-TEXT),
-CREATURE-FORM the task's figure (creature form text, figure-text), or #f for none."
+CREATURE-FORM the task's figure (creature form text, figure-text), or #f for none, OPERATORS
+the task's operator names (or #f), OUT the run's #:out as resume finds it (\"..\": the parent of
+DIR; or #f)."
   (write-checkpoint-text dir generation
                          (checkpoint-text task-name task-settings settings generation fitness history
-                                          population lineage champion creature-form)
+                                          population lineage champion creature-form operators out)
                          #:keep keep))
 
 (define* (write-checkpoint-text dir number text #:key (keep 3))

@@ -125,7 +125,7 @@ names its best: breed-options, with #:limit 'dynamic's size limit set from that 
 (define-record-type <loop>
   ;; What one call of the loop keeps fixed: the task, where and how it reports, the lineage
   ;; table it fills; and the checkpoint being written, if one is.
-  (%make-loop task checkpoint-dir keep threads on-generation progress? view lineage writer champion)
+  (%make-loop task checkpoint-dir keep threads on-generation progress? view lineage writer champion out)
   loop?
   (task loop-task)                      ; the task evolved
   (checkpoint-dir loop-checkpoint-dir)  ; #:checkpoint DIR, or #f
@@ -136,11 +136,40 @@ names its best: breed-options, with #:limit 'dynamic's size limit set from that 
   (view loop-view)                      ; (VIEW BEST TASK G FITNESS TERMS), or #f (#:view)
   (lineage loop-lineage)                ; the run's lineage table
   (writer loop-writer)                  ; the background writer of its checkpoints
-  (champion loop-champion set-loop-champion!)) ; the hall of fame: #f or (KEY GENERATION CONTROLLER)
+  (champion loop-champion set-loop-champion!) ; the hall of fame: #f or (KEY GENERATION CONTROLLER)
+  (out loop-out))                       ; #:out DIR, or #f: recorded in each checkpoint
 
-(define* (make-loop task checkpoint-dir keep threads on-generation progress? view lineage #:optional (champion #f))
+(define* (make-loop task checkpoint-dir keep threads on-generation progress? view lineage #:optional (champion #f) (out #f))
   (%make-loop task checkpoint-dir keep threads on-generation progress? view lineage (make-checkpoint-writer)
-              champion))
+              champion out))
+
+(define (full-path path)
+  "PATH made absolute, symbolic links resolved when it exists."
+  (or (false-if-exception (canonicalize-path path))
+      (if (absolute-file-name? path) path (string-append (getcwd) "/" path))))
+
+(define (relative-path from to)
+  "The path of directory TO relative to directory FROM (both absolute): \"..\" for FROM's
+parent, \"../out\" for a sibling, \".\" for FROM itself."
+  (let loop ((a (filter (lambda (c) (not (string-null? c))) (string-split from #\/)))
+             (b (filter (lambda (c) (not (string-null? c))) (string-split to #\/))))
+    (if (and (pair? a) (pair? b) (string=? (car a) (car b)))
+        (loop (cdr a) (cdr b))
+        (let ((parts (append (map (lambda (x) "..") a) b)))
+          (if (null? parts) "." (string-join parts "/"))))))
+
+(define (recorded-out out checkpoint-dir)
+  "What a checkpoint in CHECKPOINT-DIR records of the run's #:out OUT: its path relative to
+CHECKPOINT-DIR (\"..\" for a script's OUT/checkpoints), so that a run folder moved elsewhere
+(or a run and its rerun in other folders) records the same; #f when there is no OUT."
+  (and out (relative-path (full-path checkpoint-dir) (full-path out))))
+
+(define (out-of-checkpoint header dir)
+  "The #:out directory checkpoint HEADER records, relative to DIR, the checkpoint directory
+it is resumed from; #f when it records none."
+  (let ((recorded (assq-ref header 'out)))
+    (and (string? recorded) (not (string-null? recorded))
+         (if (absolute-file-name? recorded) recorded (string-append dir "/" recorded)))))
 
 ;;; The hall of fame (result-best-ever): the best of the generations' bests, compared at full
 ;;; style points (phase 1), since an earlier generation's fitness, scored at a lower phase, is
@@ -253,12 +282,14 @@ loop LP says; the first INITIAL individuals of generation 0 are seeds."
                 (when (loop-checkpoint-dir lp)
                   (let ((ancestry (lineage-records lineage))
                         (champion (champion->datum (loop-champion lp)))
-                        (figure (figure-text task)))
+                        (figure (figure-text task))
+                        (ops (and (task-def task) (operator-set-names (task-operators task))))
+                        (out (recorded-out (loop-out lp) (loop-checkpoint-dir lp))))
                     (checkpoint-writer-start!
                      (loop-writer lp) (lambda ()
                           (write-checkpoint (loop-checkpoint-dir lp) #:task-name (task-name task)
                                             #:task-settings (task-settings task) #:creature-form figure
-                                            #:settings settings
+                                            #:operators ops #:out out #:settings settings
                                             #:generation g #:fitness fitness #:history history
                                             #:population pop #:keep (loop-keep lp) #:lineage ancestry
                                             #:champion champion)))))
@@ -590,7 +621,7 @@ slot 0 of the next generation, the first elite's (docs/tuning-constants.md)."
                        (with-interrupts
                         (lambda ()
                           (run-loop (make-loop task checkpoint keep threads on-generation progress
-                                               (view-hook view task) (make-lineage-table))
+                                               (view-hook view task) (make-lineage-table) #f out)
                                     (make-position 0 (initial-population task settings seeds) max-size '()
                                                    settings #f #f)
                                     (min pop (length seeds)))))))))
@@ -694,14 +725,19 @@ that a run is never lost at its end for want of a place to put its result."
 
 ;;; resume
 
-(define*/checked (resume dir #:key (task #f) (threads 0) (on-generation #f) (out #f) (progress #t) (keep 3)
+(define recorded (list 'recorded))  ; resume's #:out default: the directory the checkpoint records
+
+(define*/checked (resume dir #:key (task #f) (threads 0) (on-generation #f) (out recorded) (progress #t) (keep 3)
                  (generations #f) (view #f) (edits #f) #:allow-other-keys #:rest keywords)
   "Continue the run checkpointed in DIR and return its result, exactly as the uninterrupted run
 would have ended. The task is the one registered under the name the checkpoint records
 (walk-task, balance-task, or any registered with register-task!), with the checkpoint's task
 settings applied; #:task gives it explicitly instead. If the newest checkpoint cannot be read
 or is inconsistent, resume says why and uses the previous one. #:generations (a positive
-integer) extends (or shortens) the run. #:view #t as in evolve. The run locks DIR while it
+integer) extends (or shortens) the run. #:view #t as in evolve. #:out DIR writes the result
+files there as evolve's #:out does; by default they go to the run's own #:out, which the
+checkpoint records (nowhere for a checkpoint that records none), and #:out #f writes none.
+#:threads, #:on-generation, #:progress and #:keep are as in evolve. The run locks DIR while it
 runs. #:edits, a list of run edits whose start is the checkpoint's own (the edits of a later
 checkpoint of the same run, say), replaces them: replay-run resumes the oldest checkpoint with
 the newest one's edits."
@@ -709,14 +745,14 @@ the newest one's edits."
   (when edits (check-edits "resume" edits))
   (check-checkpoint-directory dir "resume" "the checkpoint directory")
   (require-argument "resume" (or (not task) (task? task)) "#:task must be #f or a task" task)
-  (check-run-arguments "resume" threads on-generation out progress keep view)
+  (check-run-arguments "resume" threads on-generation (and (not (eq? out recorded)) out) progress keep view)
   (require-argument "resume" (or (not generations) (exact-in? generations 1 #f))
                     "#:generations must be #f (the checkpoint's) or a positive integer" generations)
   (unless (file-exists? dir)
     (raise-usage-error "resume" "the checkpoint directory ~s does not exist" dir))
   (when (null? (checkpoint-files dir))
     (raise-usage-error "resume" "~s holds no checkpoint files (checkpoint-NNNNNN.scm): nothing to resume" dir))
-  (check-out-directory "resume" out)    ; last: it creates the directory
+  (unless (eq? out recorded) (check-out-directory "resume" out))    ; last: it creates the directory
   (call-with-checkpoint-lock dir "resume"
     (lambda () (resume-locked dir task threads on-generation out progress keep generations view edits))))
 
@@ -750,6 +786,12 @@ the newest one's edits."
             (loop (cdr files) reasons))
           (let* ((t (car header))
                  (cp (cdr header))
+                 ;; the run's own #:out, recorded in the checkpoint, unless #:out was given
+                 (out (if (eq? out recorded)
+                          (let ((o (out-of-checkpoint peek dir)))
+                            (when o (check-out-directory "resume" o))
+                            o)
+                          out))
                  (settings (let ((s (checkpoint-ref cp 'settings)))
                              (if generations
                                  (cons (cons 'generations generations) (alist-delete 'generations s))
@@ -775,7 +817,7 @@ the newest one's edits."
                                (let ((tuned (or (tune-into t settings g pop (last history) next origins threads progress)
                                                 (cons next origins))))
                                  (run-loop (make-loop t dir keep threads on-generation progress
-                                                      (view-hook view t) lineage champion)
+                                                      (view-hook view t) lineage champion out)
                                            (make-position (+ g 1) (car tuned) (assq-ref options 'max-size) history
                                                           settings (cdr tuned) #f)))))))))))
             (when out
@@ -816,9 +858,16 @@ record its friction model ran on force-limit)."
                                       name (string-join (map symbol->string (sort (registered-tasks) (lambda (a b) (string<? (symbol->string a) (symbol->string b))))) " ")
                                       name))))
     (if (task-def base)
-        ;; a checkpoint that carries its figure (creature-form "TEXT") runs on it
-        (task-with (task-with-figure base (let ((text (assq-ref header 'creature-form))) (and (string? text) text)))
-                   #:settings (stored-task-settings (or (assq-ref header 'task-settings) '())))
+        ;; a checkpoint that carries its figure (creature-form "TEXT") runs on it, and one that
+        ;; records its operators (operators NAME ...) on those (a config run's, a task-with
+        ;; #:operators variant's)
+        (let* ((t (task-with-figure base (let ((text (assq-ref header 'creature-form))) (and (string? text) text))))
+               (ops (assq-ref header 'operators))
+               (t (if (and (list? ops) (pair? ops) (every symbol? ops)
+                           (not (equal? ops (operator-set-names (task-operators t)))))
+                      (task-with t #:operators ops)
+                      t)))
+          (task-with t #:settings (stored-task-settings (or (assq-ref header 'task-settings) '()))))
         base)))
 
 (define (rescore-final task settings g pop fitness history lineage champion)

@@ -53,9 +53,16 @@ max-steps, registered as 'config-task."
                          #:gravity (assq-ref config 'gravity) #:max-steps (assq-ref config 'max-steps))))
     (register-task! task)))
 
+;; config-task is registered from the start, so that (resume "DIR/checkpoints") of a --config
+;; run finds it in any process: thesis-walk-task under that name. The checkpoint's operators,
+;; gravity and max-steps (its (operators ...) and task settings) make it the config's task.
+(register-task! (task-with thesis-walk-task #:name 'config-task))
+
 (define (config-differences config header)
   "The settings in which the appendix D CONFIG differs from a checkpoint's HEADER, as strings
-\"NAME CONFIG-VALUE (checkpoint: VALUE)\"."
+\"NAME CONFIG-VALUE (checkpoint: VALUE)\". The population and generations are not compared:
+--pop and --generations override the config's at a run's start, and the run keeps its own
+(resume's #:generations extends it)."
   (let ((settings (or (assq-ref header 'settings) '()))
         (task-settings (or (assq-ref header 'task-settings) '())))
     (define (differ name new old)
@@ -64,8 +71,8 @@ max-steps, registered as 'config-task."
     (append
      (append-map (lambda (key setting)
                    (differ key (assq-ref config key) (assq-ref settings setting)))
-                 '(population generations tournament crossover mutation limit max-size)
-                 '(pop generations tournament crossover mutation limit max-size))
+                 '(tournament crossover mutation limit max-size)
+                 '(tournament crossover mutation limit max-size))
      (differ 'max-steps (assq-ref config 'max-steps) (assq-ref task-settings 'max-steps))
      (let ((g (assq-ref task-settings 'gravity)))
        (differ 'gravity (assq-ref config 'gravity)
@@ -130,8 +137,9 @@ population and generations, #:seed the seed (default 1); #:threads as in evolve;
 shows each generation's best in the live viewer (--view); #:xml-backups #t writes each
 generation's population as appendix B XML beside the checkpoints (--xml-backups). Without
 RESUME?, OUT/checkpoints must hold no checkpoints (unless OVERWRITE?, --overwrite); with it,
-the config must have the checkpointed run's settings, and only #:generations and #:threads
-apply (they extend the run and set the workers)."
+the config must have the checkpointed run's settings but its population and generations (the
+run keeps its own), and only #:generations and #:threads apply (they extend the run and set
+the workers)."
   (let* ((base (read-thesis-config file))
          (config (append (if pop `((population . ,pop)) '())
                          (if generations `((generations . ,generations)) '())
@@ -139,14 +147,18 @@ apply (they extend the run and set the workers)."
          (task (config->task config))
          (checkpoints (string-append out "/checkpoints")))
     (if resume?
+        ;; the run's own population and generations stand (a run started with --generations 2
+        ;; resumes, and --generations 5 extends it)
         (check-config-resume file base checkpoints)
         (unless (or overwrite? (null? (checkpoint-files checkpoints)))
           (raise-usage-error "--config" "~a already holds the checkpoints of a run: add --resume to continue it, --overwrite to replace it, or choose another --out directory"
                              checkpoints)))
     (for-each (lambda (w) (format #t "warning: ~a~%" w)) (assq-ref config 'warnings))
-    (format #t "config ~a: population ~a, ~a generations, operators ~a, ~a steps~%" file
-            (assq-ref config 'population) (assq-ref config 'generations) (assq-ref config 'operators)
-            (assq-ref config 'max-steps))
+    (let ((run (and resume? (assq-ref (checkpoint-header (car (checkpoint-files checkpoints))) 'settings))))
+      (format #t "config ~a: population ~a, ~a generations, operators ~a, ~a steps~%" file
+              (if run (assq-ref run 'pop) (assq-ref config 'population))
+              (if (and run (not generations)) (assq-ref run 'generations) (assq-ref config 'generations))
+              (assq-ref config 'operators) (assq-ref config 'max-steps)))
     (let ((result (if resume?
                       (resume checkpoints #:task task #:threads threads #:out out #:generations generations
                               #:view view #:on-generation (and xml-backups (xml-backup-hook checkpoints)))

@@ -524,7 +524,7 @@ record, to simulate, view or record."
                   (let ((r (dynamic-wind
                              (lambda () #t)
                              (lambda ()
-                               (resume scratch #:task task #:threads threads #:progress #f #:keep 1
+                               (resume scratch #:task task #:threads threads #:progress #f #:keep 1 #:out #f
                                        #:edits (checkpoint-edits dir)
                                        #:on-generation (lambda (e) (and (= (assq-ref e 'generation) generation) 'stop))))
                              (lambda () (remove-scratch scratch)))))

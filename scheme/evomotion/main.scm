@@ -470,12 +470,14 @@ checkpointed in DIR or DIR/checkpoints."
                        (set-current-module (user-module))
                        (for-each primitive-load loads)))
                     (format #t "resuming the run checkpointed in ~a~a~%" dir
-                            (if out (format #f "; its results go to ~a" out) " (no --out: results are not written)"))
+                            (if out (format #f "; its results go to ~a" out)
+                                " (no --out: results go to the run's own #:out, if its checkpoint records one)"))
                     (force-output)
-                    (let* ((result ((evomotion-ref '(evomotion) 'resume) dir
-                                    #:out out
+                    (let* ((result (apply (evomotion-ref '(evomotion) 'resume) dir
+                                    (append (if out (list #:out out) '())
+                                     (list
                                     #:generations (count-option (cdr parsed) "--generations" 1)
-                                    #:threads (or (count-option (cdr parsed) "--threads" 0) 0)))
+                                    #:threads (or (count-option (cdr parsed) "--threads" 0) 0)))))
                            ;; The result's fields (its accessors are macros: evaluated in (evomotion)).
                            (fields ((eval '(lambda (r) (list (result-interrupted? r) (result-generation r)
                                                              (result-best-fitness r)))

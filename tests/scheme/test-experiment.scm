@@ -1,5 +1,5 @@
 ;;; The thesis's XML formats from Scheme and `evomotion --config FILE.xml --out DIR'.
-(use-modules (srfi srfi-64) (evomotion) (harness))
+(use-modules (srfi srfi-64) (srfi srfi-1) (evomotion) (harness))
 
 (test-begin "experiment")
 
@@ -46,6 +46,37 @@
       (test-equal "the config's own tournament wins" 2 (assq-ref settings 'tournament)))
     (let ((again (run-command (string-append (evomotion-binary) " --config " config-file " --out " out " --resume 2>&1"))))
       (test-equal "--resume of a finished run" 0 (car again))))
+  (let* ((out (temp-file "config-short"))
+         (run (lambda (extra) (run-command (string-append (evomotion-binary) " --config " config-file " --out " out extra " 2>&1")))))
+    (test-equal "a run started with --generations 2" 0 (car (run " --generations 2")))
+    (let ((r (run " --resume")))
+      (test-equal "resumes with --resume alone (its own 2 generations; it used to be refused: generations 5 (checkpoint: 2))"
+        0 (car r))
+      (test-assert "and says the run's generations" (string-contains (cdr r) "population 10, 2 generations")))
+    (let ((r (run " --resume --generations 4")))
+      (test-equal "a larger --generations extends it" 0 (car r))
+      (test-assert "to generation 3" (file-exists? (string-append out "/checkpoints/checkpoint-000003.scm")))
+      (test-equal "stats.tsv has its 4 generations" 5
+        (length (filter (lambda (l) (not (string-null? l)))
+                        (string-split (call-with-input-file (string-append out "/stats.tsv") (@ (ice-9 textual-ports) get-string-all)) #\newline))))))
+  (test-group "resume of a --config run from Scheme, in a fresh process"
+    (let* ((full (temp-file "config-full"))
+           (cut (temp-file "config-cut")))
+      (test-equal 0 (car (run-command (string-append (evomotion-binary) " --config " config-file " --out " full " 2>&1"))))
+      (mkdir cut)
+      (copy-file (string-append full "/checkpoints/checkpoint-000002.scm") (string-append cut "/checkpoint-000002.scm"))
+      (let* ((script (temp-file "resume-config.scm"))
+             (r (begin
+                  (call-with-output-file script
+                    (lambda (port)
+                      (write `(begin (use-modules (evomotion))
+                                     (resume ,cut #:out ,(string-append cut "/out") #:progress #f))
+                             port)))
+                  (run-command (string-append (evomotion-binary) " " script " 2>&1")))))
+        (test-equal "(resume DIR) finds config-task (it said: config-task is not registered)" 0 (car r))
+        (test-equal "and ends as the uninterrupted run"
+          (call-with-input-file (string-append full "/stats.tsv") (@ (ice-9 textual-ports) get-string-all))
+          (call-with-input-file (string-append cut "/out/stats.tsv") (@ (ice-9 textual-ports) get-string-all))))))
   (test-equal "missing --out" 2
     (car (run-command (string-append (evomotion-binary) " --config " config-file " 2>/dev/null")))))
 

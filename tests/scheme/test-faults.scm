@@ -289,7 +289,10 @@
     (mkdir out)
     (tiny #:checkpoint checkpoints)
     (let ((c (condition-of (lambda () (quiet (lambda () (run-config-experiment config out #:resume? #t)))))))
-      (test-assert "naming the differences" (usage-error-saying? c "differs" "population 10 (checkpoint: 6)" "max-steps 2500 (checkpoint: 20)")))
+      ;; not the population: like the generations, a run keeps its own (--pop and --generations
+      ;; override the config's at the start, and --resume takes neither from it)
+      (test-assert "naming the differences" (usage-error-saying? c "differs" "max-steps 2500 (checkpoint: 20)"))
+      (test-assert "but not the population" (not (usage-error-saying? c "population"))))
     (test-assert "without --resume the directory is not reused"
       (usage-error-saying? (condition-of (lambda () (quiet (lambda () (run-config-experiment config out)))))
                            "--resume" "--overwrite"))))

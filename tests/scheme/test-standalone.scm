@@ -116,4 +116,40 @@
     (test-assert "with #:task it resumes"
       (result? (resume cp #:task task #:generations 3 #:progress #f)))))
 
+(test-group "a resumed run writes its own #:out folder, which the checkpoint records"
+  (let* ((out (temp-file "script-run"))
+         (cp (string-append out "/checkpoints"))
+         (saved (lambda (name) (file-text (string-append out "/" name))))
+         (task (task-with walk-task #:max-steps 40 #:operators '(+ - * / sin))))
+    (evolve task #:pop 6 #:generations 3 #:seed 4 #:checkpoint cp #:out out #:progress #f)
+    (let ((best (saved "best.gp")) (stats (saved "stats.tsv")))
+      (test-assert "the checkpoint records the task's operators"
+        (string-contains (file-text (string-append cp "/checkpoint-000001.scm")) "\n(operators (+ - * / sin))\n"))
+      (test-assert "and its #:out, relative to itself"
+        (string-contains (file-text (string-append cp "/checkpoint-000001.scm")) "\n(out \"..\")\n"))
+      ;; as if interrupted after generation 1: its result files not written yet
+      (delete-file (string-append cp "/checkpoint-000002.scm"))
+      (for-each (lambda (f) (delete-file (string-append out "/" f))) '("best.gp" "stats.tsv" "report.html"))
+      (let* ((moved (temp-file "moved"))
+             (copy (string-append moved "/checkpoints")))
+        (mkdir moved)
+        (mkdir copy)
+        (copy-file (string-append cp "/checkpoint-000001.scm") (string-append copy "/checkpoint-000001.scm"))
+        (let ((r (run-script (format #f "(use-modules (evomotion)) (resume ~s #:progress #f)" copy))))
+          (test-equal "a copy of the run folder resumes" 0 (car r))
+          (test-assert "writing its results in the copy (the checkpoint records #:out relative to itself)"
+            (and (file-exists? (string-append moved "/best.gp"))
+                 (string=? best (file-text (string-append moved "/best.gp")))))
+          (test-assert "not into the original run's folder"
+            (not (file-exists? (string-append out "/best.gp"))))))
+      (let ((r (run-script (format #f "(use-modules (evomotion)) (resume ~s #:progress #f)" cp))))
+        (test-equal "(resume DIR), as the Ctrl-C hint prints it, in a fresh process" 0 (car r))
+        (for-each (lambda (f) (test-assert (string-append "writes " f) (file-exists? (string-append out "/" f))))
+                  '("best.gp" "stats.tsv" "report.html"))
+        (test-equal "best.gp as the uninterrupted run's (a task-with #:operators variant of walk-task)" best (saved "best.gp"))
+        (test-equal "stats.tsv as the uninterrupted run's" stats (saved "stats.tsv"))))
+    (delete-file (string-append out "/best.gp"))
+    (test-assert "#:out #f writes none"
+      (and (result? (resume cp #:out #f #:progress #f)) (not (file-exists? (string-append out "/best.gp")))))))
+
 (test-exit "standalone")
