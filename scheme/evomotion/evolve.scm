@@ -725,9 +725,7 @@ that a run is never lost at its end for want of a place to put its result."
 
 ;;; resume
 
-(define recorded (list 'recorded))  ; resume's #:out default: the directory the checkpoint records
-
-(define*/checked (resume dir #:key (task #f) (threads 0) (on-generation #f) (out recorded) (progress #t) (keep 3)
+(define*/checked (resume dir #:key (task #f) (threads 0) (on-generation #f) (out 'recorded) (progress #t) (keep 3)
                  (generations #f) (view #f) (edits #f) #:allow-other-keys #:rest keywords)
   "Continue the run checkpointed in DIR and return its result, exactly as the uninterrupted run
 would have ended. The task is the one registered under the name the checkpoint records
@@ -735,8 +733,9 @@ would have ended. The task is the one registered under the name the checkpoint r
 settings applied; #:task gives it explicitly instead. If the newest checkpoint cannot be read
 or is inconsistent, resume says why and uses the previous one. #:generations (a positive
 integer) extends (or shortens) the run. #:view #t as in evolve. #:out DIR writes the result
-files there as evolve's #:out does; by default they go to the run's own #:out, which the
-checkpoint records (nowhere for a checkpoint that records none), and #:out #f writes none.
+files there as evolve's #:out does; #:out 'recorded, the default, writes them to the run's own
+#:out, which the checkpoint records (nowhere for a checkpoint that records none), and #:out #f
+writes none.
 #:threads, #:on-generation, #:progress and #:keep are as in evolve. The run locks DIR while it
 runs. #:edits, a list of run edits whose start is the checkpoint's own (the edits of a later
 checkpoint of the same run, say), replaces them: replay-run resumes the oldest checkpoint with
@@ -745,14 +744,14 @@ the newest one's edits."
   (when edits (check-edits "resume" edits))
   (check-checkpoint-directory dir "resume" "the checkpoint directory")
   (require-argument "resume" (or (not task) (task? task)) "#:task must be #f or a task" task)
-  (check-run-arguments "resume" threads on-generation (and (not (eq? out recorded)) out) progress keep view)
+  (check-run-arguments "resume" threads on-generation (and (not (eq? out 'recorded)) out) progress keep view)
   (require-argument "resume" (or (not generations) (exact-in? generations 1 #f))
                     "#:generations must be #f (the checkpoint's) or a positive integer" generations)
   (unless (file-exists? dir)
     (raise-usage-error "resume" "the checkpoint directory ~s does not exist" dir))
   (when (null? (checkpoint-files dir))
     (raise-usage-error "resume" "~s holds no checkpoint files (checkpoint-NNNNNN.scm): nothing to resume" dir))
-  (unless (eq? out recorded) (check-out-directory "resume" out))    ; last: it creates the directory
+  (unless (eq? out 'recorded) (check-out-directory "resume" out))    ; last: it creates the directory
   (call-with-checkpoint-lock dir "resume"
     (lambda () (resume-locked dir task threads on-generation out progress keep generations view edits))))
 
@@ -787,7 +786,7 @@ the newest one's edits."
           (let* ((t (car header))
                  (cp (cdr header))
                  ;; the run's own #:out, recorded in the checkpoint, unless #:out was given
-                 (out (if (eq? out recorded)
+                 (out (if (eq? out 'recorded)
                           (let ((o (out-of-checkpoint peek dir)))
                             (when o (check-out-directory "resume" o))
                             o)

@@ -117,7 +117,7 @@
     (test-equal "every keyword of a checked procedure is named in its docstring" '() unnamed))
   (test-assert "resume's docstring ends with its usage, every keyword with its default"
     (string-contains (procedure-documentation resume)
-                     "Usage: (resume DIR #:task #f #:threads 0 #:on-generation #f #:out #f #:progress #t #:keep 3"))
+                     "Usage: (resume DIR #:task #f #:threads 0 #:on-generation #f #:out 'recorded #:progress #t #:keep 3"))
   (test-assert "an optional argument shows in brackets"
     (string-contains (procedure-documentation evaluate) "Usage: (evaluate CONTROLLER [TASK] #:phase #f)")))
 
