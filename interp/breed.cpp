@@ -8,6 +8,8 @@
 // child in slot c draws from Rng::stream(seed, generation, c * dofs + d, Purpose::Regenerate).
 // No unit reads another unit's draws, so the result is a pure function of
 // (seed, generation, pop, fitness, ops, opt): independent of thread count and order.
+// The island model (opt.islands > 1) breeds each island this way with a seed of its own,
+// Rng::stream(seed, 0, island, Purpose::Island).next(), after the migration (breed_islands).
 #include "interp/interp.hpp"
 
 #include <algorithm>
@@ -45,6 +47,19 @@ void validate(const std::vector<const Controller*>& pop, const std::vector<doubl
     throw UsageError(std::string("breed: ") + e.what());
   }
   if (static_cast<size_t>(opt.elitism) > pop.size()) throw UsageError("breed: elitism must be in [0, population size]");
+  if (opt.islands > 1) {
+    const size_t islands = static_cast<size_t>(opt.islands);
+    if (pop.size() % islands != 0)
+      throw UsageError("breed: the population (" + std::to_string(pop.size()) + ") must be a multiple of islands (" +
+                       std::to_string(islands) + ")");
+    const size_t m = pop.size() / islands;
+    if (static_cast<size_t>(opt.migrants) > m)
+      throw UsageError("breed: migrants (" + std::to_string(opt.migrants) + ") must be at most the island population (" +
+                       std::to_string(m) + ")");
+    if (static_cast<size_t>(opt.elitism) > m)
+      throw UsageError("breed: elitism (" + std::to_string(opt.elitism) + ") must be at most the island population (" +
+                       std::to_string(m) + ")");
+  }
   const size_t dofs = pop.front() ? pop.front()->dofs.size() : 0;
   if (static_cast<size_t>(opt.crossover_dofs) > dofs)
     throw UsageError("breed: crossover_dofs must be 0 (every DOF) or in [1, " + std::to_string(dofs) +
@@ -183,6 +198,12 @@ void validate(const BreedOptions& o) {
           "crossover-dofs must be all (0) or in [1, 1048576] (at most the DOFs, checked when breeding)");
   require(o.crossover_point == CrossoverPoint::Koza || o.crossover_point == CrossoverPoint::Uniform,
           "unknown crossover-point");
+  require(o.islands >= 1 && o.islands <= kMaxBreedCount, "islands must be in [1, 1048576]");
+  require(o.migrants >= 0 && o.migrants <= kMaxBreedCount,
+          "migrants must be in [0, 1048576] (at most the island population, checked when breeding)");
+  require(o.migration_every >= 1 && o.migration_every <= kMaxBreedCount, "migration-every must be in [1, 1048576]");
+  require(o.topology == Topology::Ring || o.topology == Topology::Random || o.topology == Topology::Full,
+          "unknown topology");
 }
 
 size_t best_index(const std::vector<double>& fitness) {
@@ -264,6 +285,108 @@ size_t roulette_select(Rng& rng, const std::vector<double>& fitness) {
   return pool[rng.below(pool.size())];
 }
 
+std::vector<std::vector<size_t>> migration_sources(uint64_t seed, uint64_t generation, size_t islands,
+                                                  Topology topology) {
+  std::vector<std::vector<size_t>> from(islands);
+  if (islands < 2) return from;
+  switch (topology) {
+    case Topology::Ring:
+      for (size_t j = 0; j < islands; ++j) from[j] = {(j + islands - 1) % islands};
+      break;
+    case Topology::Random: {
+      // A ring in a random order: a Fisher-Yates shuffle of the islands, each receiving from its predecessor.
+      std::vector<size_t> order(islands);
+      std::iota(order.begin(), order.end(), size_t{0});
+      Rng rng = Rng::stream(seed, generation, 0, Purpose::Migrate);
+      for (size_t i = islands - 1; i > 0; --i) std::swap(order[i], order[static_cast<size_t>(rng.below(i + 1))]);
+      for (size_t i = 0; i < islands; ++i) from[order[i]] = {order[(i + islands - 1) % islands]};
+      break;
+    }
+    case Topology::Full:
+      for (size_t j = 0; j < islands; ++j)
+        for (size_t s = 0; s < islands; ++s)
+          if (s != j) from[j].push_back(s);
+      break;
+  }
+  return from;
+}
+
+namespace {
+
+/// The island model's breeding (breed()'s doc comment): migration, then each island bred apart.
+std::vector<Controller> breed_islands(uint64_t seed, uint64_t generation, const std::vector<const Controller*>& pop,
+                                      const std::vector<double>& fitness, const OperatorSet& ops,
+                                      const BreedOptions& opt, BreedStats* stats) {
+  const size_t islands = static_cast<size_t>(opt.islands);
+  const size_t m = pop.size() / islands;
+  const size_t k = static_cast<size_t>(opt.migrants);
+  // members[j][i]: the index in `pop` of slot i of island j's parents (an immigrant: its source's).
+  std::vector<std::vector<size_t>> members(islands, std::vector<size_t>(m));
+  for (size_t j = 0; j < islands; ++j)
+    for (size_t i = 0; i < m; ++i) members[j][i] = j * m + i;
+  // Best first, ties by lower index (NaN last).
+  auto best_first = [&](std::vector<size_t>& v) {
+    std::stable_sort(v.begin(), v.end(), [&](size_t x, size_t y) { return fitter(fitness[x], fitness[y]); });
+  };
+  if (k > 0 && (generation + 1) % static_cast<uint64_t>(opt.migration_every) == 0) {
+    const std::vector<std::vector<size_t>> from = migration_sources(seed, generation, islands, opt.topology);
+    std::vector<std::vector<size_t>> emigrants(islands);  // each island's best k, chosen before any replacement
+    for (size_t j = 0; j < islands; ++j) {
+      std::vector<size_t> v = members[j];
+      best_first(v);
+      emigrants[j].assign(v.begin(), v.begin() + static_cast<std::ptrdiff_t>(k));
+    }
+    for (size_t j = 0; j < islands; ++j) {
+      std::vector<size_t> in;
+      for (size_t s : from[j]) in.insert(in.end(), emigrants[s].begin(), emigrants[s].end());
+      best_first(in);  // full: the best k of all the others together
+      in.resize(std::min(in.size(), k));
+      // The worst slots, worst first: ties by higher index (the elites copied to an island's first slots stay).
+      std::vector<size_t> slots(m);
+      std::iota(slots.begin(), slots.end(), size_t{0});
+      std::stable_sort(slots.begin(), slots.end(), [&](size_t x, size_t y) {
+        const double fx = fitness[members[j][x]], fy = fitness[members[j][y]];
+        if (fitter(fy, fx)) return true;
+        if (fitter(fx, fy)) return false;
+        return x > y;
+      });
+      for (size_t r = 0; r < in.size(); ++r) members[j][slots[r]] = in[r];
+    }
+  }
+  BreedOptions one = opt;
+  one.islands = 1;
+  std::vector<Controller> out(pop.size());
+  BreedStats total;
+  total.origins.resize(pop.size());
+  for (size_t j = 0; j < islands; ++j) {
+    std::vector<const Controller*> parents(m);
+    std::vector<double> f(m);
+    for (size_t i = 0; i < m; ++i) {
+      parents[i] = pop[members[j][i]];
+      f[i] = fitness[members[j][i]];
+    }
+    const uint64_t island_seed = Rng::stream(seed, 0, j, Purpose::Island).next();
+    BreedStats st;
+    std::vector<Controller> children = breed_from(island_seed, generation, parents, f, ops, one, &st);
+    for (size_t i = 0; i < m; ++i) {
+      out[j * m + i] = std::move(children[i]);
+      Origin o = st.origins[i];
+      for (int64_t& p : o.parents)
+        if (p >= 0) p = static_cast<int64_t>(members[j][static_cast<size_t>(p)]);
+      total.origins[j * m + i] = o;
+    }
+    total.crossovers += st.crossovers;
+    total.reproductions += st.reproductions;
+    total.mutations += st.mutations;
+    total.oversize_koza += st.oversize_koza;
+    total.oversize_regenerated += st.oversize_regenerated;
+  }
+  if (stats) *stats = std::move(total);
+  return out;
+}
+
+}  // namespace
+
 std::vector<Controller> breed(uint64_t seed, uint64_t generation, const std::vector<Controller>& pop,
                               const std::vector<double>& fitness, const OperatorSet& ops, const BreedOptions& opt,
                               BreedStats* stats) {
@@ -276,6 +399,7 @@ std::vector<Controller> breed_from(uint64_t seed, uint64_t generation, const std
                               const std::vector<double>& fitness, const OperatorSet& ops, const BreedOptions& opt,
                               BreedStats* stats) {
   validate(pop, fitness, opt);
+  if (opt.islands > 1) return breed_islands(seed, generation, pop, fitness, ops, opt, stats);
   const size_t n = pop.size();
   std::vector<Controller> out(n);
   BreedStats st;

@@ -99,6 +99,26 @@ const BreedOption kBreedOptions[] = {
      "\"a random element\"): where crossover cuts each crossed genome",
      [](BreedOptions& o, const Datum& v) { o.crossover_point = enum_of(kCrossoverPointNames, v); },
      [](const BreedOptions& o) { return enum_datum(kCrossoverPointNames, o.crossover_point); }},
+    {"islands", true,
+     "the island model: the population is this many equal islands (of pop / islands individuals each), bred apart "
+     "with migration between them, an integer >= 1 (1: one population)",
+     [](BreedOptions& o, const Datum& v) { o.islands = int_of(v); },
+     [](const BreedOptions& o) { return Datum::integer(o.islands); }},
+    {"migrants", true,
+     "islands > 1: the best individuals each island receives at a migration (replacing its worst), an integer in "
+     "[0, the island population]",
+     [](BreedOptions& o, const Datum& v) { o.migrants = int_of(v); },
+     [](const BreedOptions& o) { return Datum::integer(o.migrants); }},
+    {"migration-every", true,
+     "islands > 1: the generations between migrations, an integer >= 1 (a migration before breeding from "
+     "generation g when g + 1 is a multiple)",
+     [](BreedOptions& o, const Datum& v) { o.migration_every = int_of(v); },
+     [](const BreedOptions& o) { return Datum::integer(o.migration_every); }},
+    {"topology", true,
+     "islands > 1: ring (island j receives from j - 1), random (from its predecessor on a ring in an order drawn "
+     "from the run's seed at each migration) or full (the best of all the other islands together)",
+     [](BreedOptions& o, const Datum& v) { o.topology = enum_of(kTopologyNames, v); },
+     [](const BreedOptions& o) { return enum_datum(kTopologyNames, o.topology); }},
     {"subtree-mutation-share", false, "the share of mutations that are subtree (else point), in [0, 1]",
      [](BreedOptions& o, const Datum& v) { o.subtree_mutation_share = real_of(v); },
      [](const BreedOptions& o) { return Datum::real(o.subtree_mutation_share); }},

@@ -63,6 +63,8 @@ enum class Purpose : uint32_t {
   Experiment = 4, ///< anything a user or test asks for
   Tune = 5,       ///< constant tuning: the normal draws of one CMA-ES candidate (seed, iteration, candidate)
   TuneSeed = 6,   ///< constant tuning within a run: the tune seed of one generation (run seed, generation, 0)
+  Island = 7,     ///< the island model: island j breeds with the seed of the stream (run seed, 0, j, Island)
+  Migrate = 8,    ///< the island model: the random topology of the migration after generation g (run seed, g, 0, Migrate)
 };
 
 /// The one engine type: xoshiro256** seeded through SplitMix64.
@@ -548,6 +550,11 @@ Controller with_constants(const Controller& c, const std::vector<double>& values
 /// How parents are chosen.
 enum class Selection : uint8_t { Tournament, Roulette };
 
+/// Where the island model's migrants go (BreedOptions::topology): island j receives from
+/// island j - 1 (ring), from its predecessor on a ring in an order drawn anew at each migration
+/// (random), or the best of all the other islands together (full). See docs/evolution.md.
+enum class Topology : uint8_t { Ring, Random, Full };
+
 /// Settings of one breeding step. Defaults follow the thesis (5.3.2).
 struct BreedOptions {
   Selection selection = Selection::Tournament;
@@ -564,6 +571,10 @@ struct BreedOptions {
   double regenerate_share = 0.5;    ///< Mixed: share handled by Regenerate
   int init_min = 2;                 ///< Regenerate: ramp bounds for fresh genomes (depth)
   int init_max = 6;
+  int islands = 1;                  ///< the island model: the population is this many equal islands, bred apart
+  int migrants = 5;                 ///< islands > 1: the best individuals each island receives at a migration
+  int migration_every = 5;          ///< islands > 1: a migration before breeding from generation g when g + 1 is a multiple
+  Topology topology = Topology::Ring; ///< islands > 1: which islands an island's migrants come from
 };
 
 /// Throws UsageError naming the option unless every field of `o` is in its range (tournament
@@ -601,6 +612,8 @@ inline constexpr EnumName<MutationScope> kMutationScopeNames[] = {{MutationScope
 inline constexpr EnumName<BufferOf> kBufferOfNames[] = {{BufferOf::Limit, "limit"}, {BufferOf::Current, "current"}};
 inline constexpr EnumName<CrossoverPoint> kCrossoverPointNames[] = {{CrossoverPoint::Koza, "koza"},
                                                                     {CrossoverPoint::Uniform, "uniform"}};
+inline constexpr EnumName<Topology> kTopologyNames[] = {
+    {Topology::Ring, "ring"}, {Topology::Random, "random"}, {Topology::Full, "full"}};
 inline constexpr EnumName<BreedOp> kBreedOpNames[] = {
     {BreedOp::Elite, "elite"}, {BreedOp::Reproduction, "reproduction"}, {BreedOp::Crossover, "crossover"}};
 
@@ -651,6 +664,14 @@ struct BreedStats {
 /// slot is i, draw from stream i; regenerated genomes from their own Regenerate streams.
 /// See docs/evolution.md.)
 /// Higher fitness is better; NaN and -inf rank worst and are never chosen as elite.
+/// With opt.islands = N > 1 the population is N islands of n / N consecutive individuals
+/// (n must be a multiple of N, opt.migrants at most n / N, opt.elitism at most n / N): when
+/// opt.migrants > 0 and generation + 1 is a multiple of opt.migration_every, each island's worst
+/// opt.migrants are first replaced by copies of the best of its source islands (opt.topology;
+/// every island's emigrants are chosen before any is replaced); then island j is bred as a
+/// population of its own from the seed Rng::stream(seed, 0, j, Purpose::Island).next(), its
+/// children in its own slots. Origins are indices into `pop` (an immigrant's: its source's
+/// slot). migration_sources gives the topology.
 std::vector<Controller> breed(uint64_t seed, uint64_t generation, const std::vector<Controller>& pop,
                               const std::vector<double>& fitness, const OperatorSet& ops,
                               const BreedOptions& opt, BreedStats* stats = nullptr);
@@ -659,6 +680,9 @@ std::vector<Controller> breed(uint64_t seed, uint64_t generation, const std::vec
 std::vector<Controller> breed_from(uint64_t seed, uint64_t generation, const std::vector<const Controller*>& pop,
                               const std::vector<double>& fitness, const OperatorSet& ops,
                               const BreedOptions& opt, BreedStats* stats = nullptr);
+/// The islands each of `islands` islands receives migrants from at the migration after
+/// `generation` (opt.topology; Random draws from Rng::stream(seed, generation, 0, Purpose::Migrate)).
+std::vector<std::vector<size_t>> migration_sources(uint64_t seed, uint64_t generation, size_t islands, Topology topology);
 /// Tournament selection: index of the best of `size` uniform draws (NaN worst).
 size_t tournament_select(Rng& rng, const std::vector<double>& fitness, int size);
 /// Roulette selection over fitness shifted to be non-negative (NaN weight 0).

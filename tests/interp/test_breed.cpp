@@ -4,6 +4,7 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <set>
 #include <string>
 #include <vector>
 
@@ -710,4 +711,150 @@ TEST_CASE("crossover granularity: all DOFs by default, k drawn from the pair's s
     CHECK(bred[3] == c1);
     CHECK(bred[4] == c2);
   }
+}
+
+// ---------------------------------------------------------------------------
+// The island model (BreedOptions::islands; docs/evolution.md, "Islands")
+
+TEST_CASE("islands: migration sources of each topology", "[breed][islands]") {
+  using Sources = std::vector<std::vector<size_t>>;
+  CHECK(migration_sources(1, 0, 4, Topology::Ring) == Sources{{3}, {0}, {1}, {2}});
+  CHECK(migration_sources(1, 0, 3, Topology::Full) == Sources{{1, 2}, {0, 2}, {0, 1}});
+  CHECK(migration_sources(1, 0, 1, Topology::Ring) == Sources{{}});
+  // Random: a ring in a drawn order: one source each, never itself, every island sending once;
+  // a pure function of (seed, generation), and not the same ring at every migration.
+  std::set<Sources> seen;
+  for (uint64_t g = 0; g < 20; ++g) {
+    const Sources s = migration_sources(7, g, 5, Topology::Random);
+    CHECK(s == migration_sources(7, g, 5, Topology::Random));
+    std::set<size_t> senders;
+    for (size_t j = 0; j < 5; ++j) {
+      REQUIRE(s[j].size() == 1);
+      CHECK(s[j][0] != j);
+      senders.insert(s[j][0]);
+    }
+    CHECK(senders.size() == 5);
+    seen.insert(s);
+  }
+  CHECK(seen.size() > 3);
+}
+
+TEST_CASE("islands: each island bred apart from a seed of its own, without migration", "[breed][islands]") {
+  const OperatorSet ops = test_ops();
+  const Limits limits{LimitType::Size, 60, 0.1};
+  const auto pop = population(24, ops, limits);
+  const auto f = spread_fitness(24);
+  BreedOptions opt;
+  opt.limits = limits;
+  opt.tournament = 3;
+  opt.elitism = 1;
+  opt.islands = 3;
+  opt.migrants = 2;
+  opt.migration_every = 4;  // generation 1: 2 is not a multiple of 4, no migration
+  BreedStats st;
+  const auto bred = breed(9, 1, pop, f, ops, opt, &st);
+  REQUIRE(bred == breed(9, 1, pop, f, ops, opt));
+  REQUIRE(bred.size() == 24);
+  BreedOptions one = opt;
+  one.islands = 1;
+  for (size_t j = 0; j < 3; ++j) {
+    const std::vector<Controller> island(pop.begin() + static_cast<std::ptrdiff_t>(j * 8),
+                                         pop.begin() + static_cast<std::ptrdiff_t>(j * 8 + 8));
+    const std::vector<double> fi(f.begin() + static_cast<std::ptrdiff_t>(j * 8),
+                                 f.begin() + static_cast<std::ptrdiff_t>(j * 8 + 8));
+    BreedStats sj;
+    const auto alone = breed(Rng::stream(9, 0, j, Purpose::Island).next(), 1, island, fi, ops, one, &sj);
+    for (size_t i = 0; i < 8; ++i) {
+      CHECK(bred[j * 8 + i] == alone[i]);
+      for (int p = 0; p < 2; ++p) {
+        const int64_t local = sj.origins[i].parents[p];
+        CHECK(st.origins[j * 8 + i].parents[p] == (local < 0 ? -1 : local + static_cast<int64_t>(j * 8)));
+      }
+    }
+  }
+  // islands 1 is the single population, whatever the migration settings
+  BreedOptions single = opt;
+  single.islands = 1;
+  BreedOptions plain;
+  plain.limits = limits;
+  plain.tournament = 3;
+  CHECK(breed(9, 1, pop, f, ops, single) == breed(9, 1, pop, f, ops, plain));
+}
+
+TEST_CASE("islands: migration copies each source's best over the destination's worst", "[breed][islands]") {
+  const OperatorSet ops = test_ops();
+  const Limits limits{LimitType::Size, 60, 0.1};
+  const auto pop = population(12, ops, limits, 3);
+  // island 0: slots 0-5, fitness 0..5 (best slot 5); island 1: slots 6-11, fitness 10..15 (best 11, 10).
+  std::vector<double> f = {0, 1, 2, 3, 4, 5, 10, 11, 12, 13, 14, 15};
+  f[1] = -kInf;  // island 0's worst slots: 1 (-inf), then 0
+  BreedOptions opt;
+  opt.limits = limits;
+  opt.islands = 2;
+  opt.migrants = 2;
+  opt.migration_every = 3;
+  opt.elitism = 6;  // every child an elite: each island's parents, best first
+  BreedStats st;
+  const auto bred = breed(4, 2, pop, f, ops, opt, &st);  // 2 + 1 = 3: a migration
+  // Island 0 (receiving from island 1, ring): 11, 10, then its own 5, 4, 3, 2 (0 and 1 replaced).
+  const std::vector<int64_t> want0 = {11, 10, 5, 4, 3, 2};
+  // Island 1 (receiving from island 0): its own 11..8 then island 0's 5 and 4 over its 6 and 7.
+  const std::vector<int64_t> want1 = {11, 10, 9, 8, 5, 4};
+  for (size_t i = 0; i < 6; ++i) {
+    CHECK(st.origins[i].op == BreedOp::Elite);
+    CHECK(st.origins[i].parents[0] == want0[i]);
+    CHECK(bred[i] == pop[static_cast<size_t>(want0[i])]);
+    CHECK(st.origins[6 + i].parents[0] == want1[i]);
+    CHECK(bred[6 + i] == pop[static_cast<size_t>(want1[i])]);
+  }
+  // The generation before (1 + 1 = 2): no migration.
+  BreedStats before;
+  breed(4, 1, pop, f, ops, opt, &before);
+  for (size_t i = 0; i < 12; ++i) CHECK(before.origins[i].parents[0] / 6 == static_cast<int64_t>(i / 6));
+  // Full topology over three islands: the best 2 of the two others together.
+  const auto pop3 = population(9, ops, limits, 5);
+  const std::vector<double> f3 = {0, 1, 2, 30, 31, 32, 20, 21, 22};
+  BreedOptions full = opt;
+  full.islands = 3;
+  full.elitism = 3;
+  full.migrants = 2;
+  full.topology = Topology::Full;
+  BreedStats s3;
+  breed(4, 2, pop3, f3, ops, full, &s3);
+  CHECK(std::vector<int64_t>{s3.origins[0].parents[0], s3.origins[1].parents[0], s3.origins[2].parents[0]} ==
+        std::vector<int64_t>{5, 4, 2});  // island 0: 5 and 4 from island 1 over its 0 and 1
+  CHECK(std::vector<int64_t>{s3.origins[6].parents[0], s3.origins[7].parents[0], s3.origins[8].parents[0]} ==
+        std::vector<int64_t>{5, 4, 8});  // island 2: 5 and 4 from island 1 over its 6 and 7
+}
+
+TEST_CASE("islands: bad settings are refused with what is accepted", "[breed][islands][faults]") {
+  const OperatorSet ops = test_ops();
+  const Limits limits{LimitType::Size, 60, 0.1};
+  const auto pop = population(12, ops, limits);
+  const auto f = spread_fitness(12);
+  auto message = [&](const BreedOptions& o) -> std::string {
+    try {
+      breed(1, 0, pop, f, ops, o);
+    } catch (const UsageError& e) {
+      return e.what();
+    }
+    return "";
+  };
+  BreedOptions o;
+  o.limits = limits;
+  o.islands = 0;
+  CHECK(message(o) == "breed: islands must be in [1, 1048576]");
+  o.islands = 5;
+  CHECK(message(o) == "breed: the population (12) must be a multiple of islands (5)");
+  o.islands = 4;
+  o.migrants = 4;
+  CHECK(message(o) == "breed: migrants (4) must be at most the island population (3)");
+  o.migrants = 3;
+  o.elitism = 4;
+  CHECK(message(o) == "breed: elitism (4) must be at most the island population (3)");
+  o.elitism = 1;
+  o.migration_every = 0;
+  CHECK(message(o) == "breed: migration-every must be in [1, 1048576]");
+  o.migration_every = 1;
+  CHECK(message(o).empty());
 }

@@ -43,7 +43,7 @@ TEST_CASE("breed options: one row per option, the defaults BreedOptions{}'s", "[
     r.read(o, one(print_datum(r.write(defaults))));
     CHECK(print_datum(r.write(o)) == print_datum(r.write(defaults)));
   }
-  CHECK(keys.size() == 17);
+  CHECK(keys.size() == 21);
   CHECK(find_breed_option("no-such") == nullptr);
   validate(defaults);
 }
@@ -56,6 +56,10 @@ TEST_CASE("breed options: values by shape, ranges by validate", "[breed][options
   CHECK(with("crossover", "1").crossover_rate == 1.0);
   CHECK(message_of("tournament", "3.5") == "breeding option tournament must be an integer");
   CHECK(message_of("selection", "best") == "breeding option selection must be tournament or roulette");
+  CHECK(with("islands", "4").islands == 4);
+  CHECK(with("topology", "full").topology == Topology::Full);
+  CHECK(message_of("topology", "star") == "breeding option topology must be ring, random or full");
+  CHECK(message_of("islands", "0") == "islands must be in [1, 1048576]");
   CHECK(message_of("tournament", "0") == "tournament must be in [1, 1048576]");
   CHECK(message_of("mutation", "1.5") == "mutation (mutation_rate) must be in [0, 1]");
   CHECK(message_of("init-max", "101") == "init-max must be in [init-min, 100]");
