@@ -32,6 +32,7 @@
                     (seed "N" natural 1 "the run's seed")
                     (max-steps "N" count 2500 "simulation steps per episode")
                     (threads "N" natural 0 "simulation threads (0: one per core)")
+                    (islands "N" count 1 "islands of pop / N individuals, migrating every 5 generations (docs/evolution.md)")
                     (bvh "FILE" string #f "a BVH figure instead of the Sims creature")
                     (limits "FILE" string #f "the BVH figure's limits sidecar (with --bvh)")
                     (fallen "F|off" ("a fraction in (0, 1] or off"
@@ -67,7 +68,8 @@
                  #:pop (script-option options 'pop)
                  #:generations (script-option options 'generations)
                  #:seed (script-option options 'seed)
-                 #:threads (script-option options 'threads)))
+                 #:threads (script-option options 'threads)
+                 #:islands (script-option options 'islands)))
 
 (let ((run (result-best-run result)))
   (format #t "best fitness ~,4f: ~a steps, ended ~a, final position ~a, replay hash ~a~%"

@@ -256,10 +256,11 @@ loop LP says; the first INITIAL individuals of generation 0 are seeds."
       (if (not records)
           (finish lp settings (position-last at) (position-history at) #f #t)
           (let-values (((fitness terms phase invalid) (scorer-results scorer records g)))
-            (let* ((entry (tune-entry (with-edits (generation-entry g pop fitness terms phase invalid (position-limit at) records
-                                                              (position-origins at))
-                                                  settings g pop)
-                                      (position-origins at)))
+            (let* ((entry (with-islands (tune-entry (with-edits (generation-entry g pop fitness terms phase invalid (position-limit at) records
+                                                                          (position-origins at))
+                                                              settings g pop)
+                                                  (position-origins at))
+                                      settings fitness))
                    (history (append (position-history at) (list entry)))
                    (best (assq-ref entry 'best-index))
                    (_ (lineage-add! lineage g (position-origins at) fitness initial
@@ -371,6 +372,22 @@ when slot 0 of the population ORIGINS describes holds a tuned controller (tune-i
         (append entry `((tune . ,(vector-ref o 7))))
         entry)))
 
+
+(define (with-islands entry settings fitness)
+  "The history ENTRY with (island-best F ...) and (island-mean F ...) added, each island's best
+and mean valid fitness in island order (-inf.0 and 0.0 for an island with none), when SETTINGS
+run the island model (#:islands > 1); ENTRY itself otherwise."
+  (let ((islands (or (assq-ref settings 'islands) 1)))
+    (if (= islands 1)
+        entry
+        (let* ((size (quotient (vector-length fitness) islands))
+               (valid (map (lambda (j)
+                             (filter valid-fitness? (map (lambda (i) (vector-ref fitness (+ (* j size) i))) (iota size))))
+                           (iota islands))))
+          (append entry
+                  `((island-best . ,(map (lambda (v) (if (null? v) -inf.0 (exact->inexact (apply max v)))) valid))
+                    (island-mean . ,(map (lambda (v) (if (null? v) 0.0 (exact->inexact (/ (apply + v) (length v)))))
+                                         valid))))))))
 
 (define (call-on-generation hook entry population)
   "Call the #:on-generation HOOK with the history ENTRY, and with the generation's POPULATION
@@ -524,7 +541,10 @@ SEEDS .. POP-1, individual i drawn from the stream (seed, 0, i, Init)."
                  (dynamic-min 20) (mutation-scope (breed-option-default 'mutation-scope))
                  (buffer-of (breed-option-default 'buffer-of))
                  (crossover-dofs (breed-option-default 'crossover-dofs))
-                 (crossover-point (breed-option-default 'crossover-point)) (breeding '())
+                 (crossover-point (breed-option-default 'crossover-point))
+                 (islands (breed-option-default 'islands)) (migrants (breed-option-default 'migrants))
+                 (migration-every (breed-option-default 'migration-every))
+                 (topology (breed-option-default 'topology)) (breeding '())
                  (seeds '()) (checkpoint #f) (keep 3) (on-generation #f) (out #f) (progress #t)
                  (view #f) (overwrite #f) (edits '()) (tune-every #f) (tune-evaluations 200)
                  #:allow-other-keys #:rest keywords)
@@ -544,6 +564,13 @@ buffer a share of the limit (#:buffer-of 'limit) or of the current size ('curren
 #:crossover-dofs 'all (every DOF genome of a pair crossed, the default) or k: k of them, drawn
 from the pair's breeding stream; #:crossover-point 'koza (Koza's 90/10 internal-node bias, the
 default) or 'uniform (any node, 3.0.3.2's \"a random element\");
+#:islands N (default 1, one population) splits the #:pop individuals into N equal islands
+(N must divide #:pop), each bred apart with #:elitism and tournaments of its own; after every
+#:migration-every 5 generations each island's worst #:migrants 5 are replaced by the best of
+its source islands, by #:topology 'ring (island j receives from j - 1), 'random (a ring in an
+order drawn from #:seed at each migration) or 'full (the best of all the others); the result
+depends on N, never on threads or ranks, and stats.tsv gains island-best and island-mean
+(docs/evolution.md, \"Islands\");
 #:breeding an alist of these keywords' values, such as thesis-breeding, for those not given
 (evolve thesis-walk-task #:breeding thesis-breeding); generation 0 by ramped
 half-and-half over depths #:init-min 2 .. #:init-max 6, after the controllers in #:seeds.
@@ -567,7 +594,8 @@ slot 0 of the next generation, the first elite's (docs/tuning-constants.md)."
   (require-argument "evolve" (task? task) "the first argument must be a task" task)
   (check-breeding "evolve" breeding)
   (let-values (((tournament crossover mutation mutation-scope limit max-size buffer-of oversize elitism
-                            selection init-min init-max dynamic-min crossover-dofs crossover-point)
+                            selection init-min init-max dynamic-min crossover-dofs crossover-point
+                            islands migrants migration-every topology)
                 (apply values
                        (map (lambda (key value)
                               ;; a keyword given to evolve wins over the #:breeding preset
@@ -575,16 +603,18 @@ slot 0 of the next generation, the first elite's (docs/tuning-constants.md)."
                                   value
                                   (assq-ref breeding key)))
                             '(tournament crossover mutation mutation-scope limit max-size buffer-of oversize elitism
-                              selection init-min init-max dynamic-min crossover-dofs crossover-point)
+                              selection init-min init-max dynamic-min crossover-dofs crossover-point
+                              islands migrants migration-every topology)
                             (list tournament crossover mutation mutation-scope limit max-size buffer-of
                                   oversize elitism selection init-min init-max dynamic-min crossover-dofs
-                                  crossover-point)))))
+                                  crossover-point islands migrants migration-every topology)))))
   (check-evolve-arguments pop generations seed tournament crossover mutation limit max-size oversize
                           elitism selection init-min init-max dynamic-min)
   (require-argument "evolve" (memq mutation-scope '(genome child)) "#:mutation-scope must be 'genome or 'child"
                     mutation-scope)
   (require-argument "evolve" (memq buffer-of '(limit current)) "#:buffer-of must be 'limit or 'current" buffer-of)
   (check-crossover-arguments task crossover-dofs crossover-point)
+  (check-island-arguments pop elitism islands migrants migration-every topology)
   (check-run-arguments "evolve" threads on-generation out progress keep view)
   (require-argument "evolve" (boolean? overwrite) "#:overwrite must be #t or #f" overwrite)
   (when checkpoint (check-checkpoint-directory checkpoint "evolve" "#:checkpoint"))
@@ -602,12 +632,18 @@ slot 0 of the next generation, the first elite's (docs/tuning-constants.md)."
                                 ;; checkpoints) read as before they existed
                                 (and (memq (car entry) '(mutation-scope buffer-of crossover-dofs crossover-point))
                                      (equal? (cdr entry) (breed-option-default (car entry)))))
+                              (remove (lambda (entry)
+                                        ;; the island model's options are recorded only for an island
+                                        ;; run, so a single population's settings read as before
+                                        (and (= islands 1) (memq (car entry) island-keys)))
                               (evolution-options #:tournament tournament #:crossover crossover #:mutation mutation
                                                  #:limit limit #:max-size max-size #:oversize oversize
                                                  #:elitism elitism #:selection selection
                                                  #:init-min init-min #:init-max init-max
                                                  #:mutation-scope mutation-scope #:buffer-of buffer-of
-                                                 #:crossover-dofs crossover-dofs #:crossover-point crossover-point))
+                                                 #:crossover-dofs crossover-dofs #:crossover-point crossover-point
+                                                 #:islands islands #:migrants migrants
+                                                 #:migration-every migration-every #:topology topology)))
                     ,@(if (eq? limit 'dynamic) `((dynamic-min . ,dynamic-min)) '())
                     ;; recorded only when given, so the settings of other runs read as before
                     ,@(if tune-every `((tune-every . ,tune-every) (tune-evaluations . ,tune-evaluations)) '()))
@@ -679,6 +715,32 @@ first breeding setting out of range."
   (need (exact-in? init-max init-min %max-genome-depth)
         (format #f "#:init-max must be an integer in [#:init-min ~a, ~a]" init-min %max-genome-depth) init-max)
   (need (exact-in? dynamic-min 1 #f) "#:dynamic-min must be a positive integer" dynamic-min))
+
+(define island-keys
+  ;; The island model's breeding options (docs/evolution.md, "Islands").
+  '(islands migrants migration-every topology))
+
+(define (check-island-arguments pop elitism islands migrants migration-every topology)
+  "Raise a usage error of evolve, naming the keyword, the value and what is accepted, for the
+first island-model setting out of range: #:islands a positive integer dividing #:pop, #:migrants
+(a non-negative integer) and #:elitism at most the island population when #:islands > 1, #:migration-every a positive integer, #:topology
+'ring, 'random or 'full."
+  (define (need ok? what value) (require-argument "evolve" ok? what value))
+  (need (exact-in? islands 1 #f) "#:islands must be a positive integer (1: one population)" islands)
+  (need (zero? (modulo pop islands))
+        (format #f "#:islands must divide #:pop ~a (the islands are equal: pop / islands individuals each)" pop)
+        islands)
+  (let ((size (quotient pop islands)))
+    (need (exact-in? migrants 0 (and (> islands 1) size))
+          (format #f "#:migrants must be an integer in [0, ~a] (the island population, #:pop ~a / #:islands ~a)"
+                  size pop islands)
+          migrants)
+    (when (> islands 1)
+      (need (<= elitism size)
+            (format #f "#:elitism must be at most the island population ~a (#:pop ~a / #:islands ~a)" size pop islands)
+            elitism)))
+  (need (exact-in? migration-every 1 #f) "#:migration-every must be a positive integer (generations)" migration-every)
+  (need (memq topology '(ring random full)) "#:topology must be 'ring, 'random or 'full" topology))
 
 (define (check-crossover-arguments task crossover-dofs crossover-point)
   "Raise a usage error of evolve unless #:crossover-dofs is 'all or an integer in [1, the

@@ -46,8 +46,9 @@
 (define archive-breeding-keys
   ;; The breeding options evolve-archive takes (#:breeding): evolve's, but selection, the
   ;; tournament size and elitism, which MAP-Elites fixes (uniform parents, no elites: the
-  ;; archive keeps them).
-  (remove (lambda (k) (memq k '(selection tournament elitism))) (breed-option-names)))
+  ;; archive keeps them), and the island model's options (one archive, no islands).
+  (remove (lambda (k) (memq k '(selection tournament elitism islands migrants migration-every topology)))
+          (breed-option-names)))
 
 (define (breeding-options settings)
   "The breeding options alist %breed takes for the run SETTINGS: parents by tournaments of

@@ -108,15 +108,15 @@ form for anything but (evomotion-run 1) followed by (KEY VALUE) forms."
   "The history that stats.tsv FILE (write-stats) records, oldest first: one alist per row with
 the columns as keys (generation best mean median mean-size distinct invalid phase best-size
 best-introns limit oversized, then distance body-lengths steps for simulation tasks), the style-point
-columns after them collected under 'terms, a live run's edits column under 'edits, and the
-tune column of evolve #:tune-every under 'tune. Raises
+columns after them collected under 'terms, an island run's island-best and island-mean (lists,
+one value per island), a live run's edits column under 'edits, and the tune column of evolve #:tune-every under 'tune. Raises
 an evomotion-parse-error naming the line and column of a bad header or value."
   (let* ((text (read-guarded "read-stats" file))
          (lines (filter (lambda (l) (not (string-null? l))) (string-split text #\newline))))
     (when (null? lines) (parse-fail "read-stats" file 1 1 "empty; expected a header line"))
     (let* ((header (map string->symbol (string-split (car lines) #\tab)))
            (known '(generation best mean median mean-size distinct invalid phase best-size best-introns limit
-                    oversized distance body-lengths steps edits tune))
+                    oversized distance body-lengths steps island-best island-mean edits tune))
            (terms (filter (lambda (c) (not (memq c known))) header)))
       (unless (and (pair? header) (eq? (car header) 'generation))
         (parse-fail "read-stats" file 1 1 "expected a header starting with generation"))
@@ -133,7 +133,7 @@ an evomotion-parse-error naming the line and column of a bad header or value."
                             (let ((v (catch #t (lambda () (with-input-from-string (car fs) read))
                                        (lambda _ (parse-fail "read-stats" file n col "unreadable value ~s" (car fs))))))
                               (unless (or (number? v) (symbol? v)
-                                          (and (list? v) (memq (list-ref header (- (length header) (length fs))) '(edits tune))))
+                                          (and (list? v) (memq (list-ref header (- (length header) (length fs))) '(island-best island-mean edits tune))))
                                 (parse-fail "read-stats" file n col "expected a number, not ~s" (car fs)))
                               (fields-loop (cdr fs) (+ col 1 (string-length (car fs))) (cons v out))))))
                      (row (map cons header columns)))
@@ -164,6 +164,21 @@ an evomotion-parse-error naming the line and column of a bad header or value."
                  (string-concatenate
                   (map (lambda (r) (format #f "<tr><th>~a</th><td>~a</td></tr>" (html (car r)) (cdr r))) rows))
                  "</table>"))
+
+(define (island-html entry)
+  "The island model's table of the history ENTRY (the last generation's): each island's best and
+mean fitness (evolve #:islands); \"\" for a single population."
+  (let ((bests (and (pair? entry) (assq-ref entry 'island-best)))
+        (means (and (pair? entry) (assq-ref entry 'island-mean))))
+    (if (not (and (list? bests) (list? means) (= (length bests) (length means))))
+        ""
+        (string-append
+         (format #f "<div id=\"islands\"><h3>islands (generation ~a)</h3>" (html (assq-ref entry 'generation)))
+         (table (map (lambda (j b m)
+                       (cons (format #f "island ~a" j)
+                             (html (format #f "best ~a, mean ~a" (number-text b) (number-text m)))))
+                     (iota (length bests)) bests means))
+         "</div>"))))
 
 (define (settings-rows alist)
   "Table rows for a settings alist, values as text."
@@ -354,6 +369,7 @@ HISTORY (the default) it is a replay report of BEST alone: no curves, no run sta
                      ("best found in generation" . ,(html (or (assq-ref meta 'generation) (assq-ref last-entry 'generation) "-")))
                      ("evomotion" . ,(html %evomotion-version))))
             (if (null? settings) "" (string-append "<div><h3>evolve settings</h3>" (table (settings-rows settings)) "</div>"))
+            (island-html last-entry)
             (if (null? (task-settings task)) ""
                 (string-append "<div><h3>task settings</h3>" (table (settings-rows (task-settings task))) "</div>"))
             "</div>\n" (if (pair? history) (string-append "<h2>Curves</h2>" (plots)) "")

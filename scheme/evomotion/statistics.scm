@@ -107,7 +107,8 @@ generation was bred under), oversized (its children whose oversized genomes the 
 policy repaired: under 'koza-child each is a copy of a parent; 0 for generation 0); for simulation tasks distance (the best's displacement along +Z
 in metres), body-lengths (that over the root body's height) and steps (the best's run
 length); then one column per style-point term of the best individual (its raw penalty); then,
-when any generation has them, edits (a live run's) and tune (the constant tuning of evolve
+for an island run (evolve #:islands > 1), island-best and island-mean (each island's best and
+mean valid fitness, a list in island order); then, when any generation has them, edits (a live run's) and tune (the constant tuning of evolve
 #:tune-every whose controller joined that generation: ((from . F) (to . F) ...), or ()).
 read-stats (evomotion report) reads it back."
   (require-argument "history->tsv" (and (list? history) (every history-entry? history))
@@ -115,11 +116,13 @@ read-stats (evomotion report) reads it back."
   (let* ((term-names (if (null? history) '() (map car (assq-ref (car history) 'terms))))
          (edits? (any (lambda (entry) (assq 'edits entry)) history)) ; runs edited live (evomotion edits)
          (tune? (any (lambda (entry) (assq 'tune entry)) history))   ; evolve #:tune-every
+         (islands? (any (lambda (entry) (assq 'island-best entry)) history)) ; evolve #:islands > 1
          (columns (append base-columns
                           (filter (lambda (c) (and (pair? history) (assq c (car history)))) run-columns))))
     (call-with-output-string
       (lambda (port)
-        (display (string-join (map symbol->string (append columns term-names (if edits? '(edits) '()) (if tune? '(tune) '())))
+        (display (string-join (map symbol->string (append columns term-names (if islands? '(island-best island-mean) '())
+                                                          (if edits? '(edits) '()) (if tune? '(tune) '())))
                               "\t")
                  port)
         (newline port)
@@ -129,6 +132,9 @@ read-stats (evomotion report) reads it back."
                      (map (lambda (v) (call-with-output-string (lambda (p) (write v p))))
                           (append (map (lambda (c) (assq-ref entry c)) columns)
                                   (map (lambda (t) (or (assq-ref (assq-ref entry 'terms) t) 0)) term-names)
+                                  (if islands? (list (or (assq-ref entry 'island-best) '())
+                                                     (or (assq-ref entry 'island-mean) '()))
+                                      '())
                                   (if edits? (list (or (assq-ref entry 'edits) '())) '())
                                   (if tune? (list (or (assq-ref entry 'tune) '())) '())))
                      "\t")

@@ -88,6 +88,13 @@ add_test(NAME "kill test: with #:tune-every, 5 SIGKILLs and resumes end exactly 
          COMMAND bash ${CMAKE_SOURCE_DIR}/tools/kill-test $<TARGET_FILE:evomotion> 7)
 set_tests_properties("kill test: with #:tune-every, 5 SIGKILLs and resumes end exactly as the uninterrupted run"
                      PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;KILL_TUNE_EVERY=2")
+# The same for the island model (evolve #:islands 4, migration every 2 generations along a
+# random ring; docs/evolution.md, "Islands"): every island is in the checkpoints, kills land
+# around migrations. About 15 s.
+add_test(NAME "kill test: with #:islands 4, 5 SIGKILLs and resumes end exactly as the uninterrupted run"
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tools/kill-test $<TARGET_FILE:evomotion> 9)
+set_tests_properties("kill test: with #:islands 4, 5 SIGKILLs and resumes end exactly as the uninterrupted run"
+                     PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;KILL_ISLANDS=4")
 
 # The Scheme boundary leak check (tools/leak-check): 1,000 errors of each kind both ways under
 # valgrind --leak-check=full, suppressions in tests/valgrind.supp. valgrind needs the
