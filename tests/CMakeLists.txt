@@ -70,6 +70,14 @@ if(TARGET evo_cluster AND TARGET evomotion)
     set_tests_properties("cluster: the same evolution at 1-4 ranks, a killed worker resumed, foreign and malformed workers refused"
                          PROPERTIES TIMEOUT 900 RUN_SERIAL TRUE
                          ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
+    # The Slurm recipe (tools/slurm/evomotion.sbatch, docs/cluster.md): it parses (bash -n), and
+    # its command line under mpirun -np 2, SIGTERMed mid-run as at a time limit and submitted
+    # again, resumes and ends with the uninterrupted job's files (tools/slurm-test).
+    add_test(NAME "cluster: the Slurm batch script parses, and its job ended at a time limit resumes exactly"
+             COMMAND bash ${CMAKE_SOURCE_DIR}/tools/slurm-test $<TARGET_FILE:evomotion>)
+    set_tests_properties("cluster: the Slurm batch script parses, and its job ended at a time limit resumes exactly"
+                         PROPERTIES TIMEOUT 600 RUN_SERIAL TRUE
+                         ENVIRONMENT "OMPI_ALLOW_RUN_AS_ROOT=1;OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1")
   endif()
 endif()
 
