@@ -5,7 +5,10 @@
 ;;; bench/cluster-run, which runs it both ways, interleaved, and models larger clusters:
 ;;;
 ;;;   build/bin/evomotion bench/cluster-run.scm [--pop N] [--generations N] [--threads N] [--seed N]
-;;;       [--checkpoint DIR]
+;;;       [--checkpoint DIR] [--islands N]
+;;;
+;;; --islands N runs the island model (evolve #:islands N, docs/evolution.md) and adds the
+;;; model of its asynchronous variant (islands_async below).
 ;;;
 ;;; Prints `name: value unit` lines. rank0_serial_seconds is the wall time during which no
 ;;; episode can run: breeding, statistics, checkpoints, the glue of %evaluate before a
@@ -15,13 +18,13 @@
 ;;; scoring_overlapped). rank0_outside_wait_seconds is the older, larger figure (wall minus the
 ;;; time %evaluate waits): on a machine whose cores all run episodes it also counts the time
 ;;; rank 0's thread waits for a core while the episodes it started run.
-(use-modules (evomotion) (ice-9 getopt-long) (ice-9 format)
+(use-modules (evomotion) (ice-9 getopt-long) (ice-9 format) (srfi srfi-1)
              ((evomotion primitives) #:select (%profile-start! %profile-stop! %profile %profile-batches)))
 
 (define options
   (getopt-long (command-line)
                '((pop (value #t)) (generations (value #t)) (threads (value #t)) (seed (value #t))
-                 (checkpoint (value #t)))))
+                 (checkpoint (value #t)) (islands (value #t)))))
 (define (number-option name default)
   "The numeric command-line option NAME, or DEFAULT."
   (let ((v (option-ref options name #f))) (if v (string->number v) default)))
@@ -35,7 +38,8 @@
   (evolve thesis-walk-task #:breeding thesis-breeding
           #:pop (number-option 'pop 500) #:generations (number-option 'generations 50)
           #:seed (number-option 'seed 1) #:threads (number-option 'threads 2) #:progress #f
-          #:checkpoint (option-ref options 'checkpoint #f) #:overwrite #t))
+          #:checkpoint (option-ref options 'checkpoint #f) #:overwrite #t
+          #:islands (number-option 'islands 1)))
 (define wall (- (now) start))
 (%profile-stop!)
 (define p (%profile))
@@ -122,3 +126,87 @@ over (longest first if LONGEST-FIRST?)."
             (figure (format #f "schedule_seconds_~a_slots_pop_x10" slots) (format #f "~,4f" (schedule slots 10)) "s")
             (figure (format #f "schedule_seconds_~a_slots_longest_first" slots) (format #f "~,4f" (schedule slots 1 #t)) "s"))
           '(1 16 64 256))
+
+;;; The island model (--islands N > 1). As built, every island's episodes of a generation go out
+;;; as one batch, so its schedule is the one above (schedule_seconds_P_slots). The figures
+;;; below model the variant not built: island j breeds its next generation as soon as its own
+;;; episodes are in (its share of rank 0's serial work, S / (generations x N), after its last
+;;; episode), while the other islands' episodes keep the slots busy. Each generation's batch is
+;;; cut into N equal consecutive parts, island j's the j-th (the misses are handed out in
+;;; individual order and island j holds consecutive individuals; the cached few make the cut
+;;; approximate). A free slot takes a chunk, clamp(remaining / (4 P), 1, 16), of the ready
+;;; island furthest behind (lowest generation, then lowest index); with none ready it waits for
+;;; the next island to become ready. The result is the time the last island ends.
+(define islands (number-option 'islands 1))
+(define serial-seconds (- wall (p-ref 'running-seconds)))
+
+(define (island-parts batch n)
+  "BATCH's costs cut into N consecutive parts (vectors of seconds)."
+  (let ((len (vector-length batch)))
+    (map (lambda (j)
+           (let* ((from (quotient (* j len) n)) (to (quotient (* (+ j 1) len) n)) (v (make-vector (- to from) 0.0)))
+             (do ((k from (+ k 1))) ((= k to) v)
+               (vector-set! v (- k from) (+ episode-overhead (* step-seconds (vector-ref batch k)))))))
+         (iota n))))
+
+(define (schedule-islands-async slots n delay)
+  "The makespan of the asynchronous island model on SLOTS slots (N islands, DELAY seconds of
+serial work between an island's generations)."
+  (let* ((gens (list->vector (map (lambda (b) (list->vector (island-parts b n))) batches)))
+         (g-count (vector-length gens))
+         (free (make-vector slots 0.0))
+         (gen (make-vector n 0))          ; island j's current generation
+         (next (make-vector n 0))         ; its next episode to hand out
+         (ready (make-vector n 0.0))      ; when its current generation's episodes can start
+         (last-end (make-vector n 0.0)))  ; the latest end of its current generation's episodes
+    (define (part j) (vector-ref (vector-ref gens (vector-ref gen j)) j))
+    (define (active? j) (< (vector-ref gen j) g-count))
+    (define (advance! j)
+      ;; island j's generation is all handed out: its next is ready DELAY after its last episode
+      (let loop ()
+        (when (and (active? j) (>= (vector-ref next j) (vector-length (part j))))
+          (vector-set! ready j (+ (max (vector-ref ready j) (vector-ref last-end j)) delay))
+          (vector-set! gen j (+ (vector-ref gen j) 1))
+          (vector-set! next j 0)
+          (loop))))
+    (do ((j 0 (+ j 1))) ((= j n)) (advance! j))
+    (let loop ()
+      (let* ((slot (let pick ((k 1) (best 0))
+                     (cond ((= k slots) best)
+                           ((< (vector-ref free k) (vector-ref free best)) (pick (+ k 1) k))
+                           (else (pick (+ k 1) best)))))
+             (t (vector-ref free slot))
+             (actives (filter active? (iota n))))
+        (if (null? actives)
+            (apply max (vector->list ready))
+            (let* ((ready-now (filter (lambda (j) (<= (vector-ref ready j) t)) actives))
+                   (behind (lambda (js) (fold (lambda (j best) (if (or (not best) (< (vector-ref gen j) (vector-ref gen best))) j best))
+                                              #f js))))
+              (if (null? ready-now)
+                  (begin (vector-set! free slot (apply min (map (lambda (j) (vector-ref ready j)) actives))) (loop))
+                  (let* ((j (behind ready-now))
+                         (costs (part j))
+                         (remaining (- (vector-length costs) (vector-ref next j)))
+                         (chunk (max 1 (min 16 (quotient remaining (* 4 slots)))))
+                         (end-index (+ (vector-ref next j) chunk)))
+                    (let add ((k (vector-ref next j)) (time t))
+                      (if (< k end-index)
+                          (add (+ k 1) (+ time (vector-ref costs k)))
+                          (begin (vector-set! free slot time)
+                                 (vector-set! last-end j (max (vector-ref last-end j) time)))))
+                    (vector-set! next j end-index)
+                    (advance! j)
+                    (loop)))))))))
+
+(when (> islands 1)
+  (let* ((t1 (+ serial-seconds (schedule 1 1))))
+    (figure "islands" islands "islands")
+    (for-each (lambda (slots)
+                (let ((sync (+ serial-seconds (schedule slots 1)))
+                      (async (schedule-islands-async slots islands
+                                                     (/ serial-seconds (max 1 (length batches)) islands))))
+                  (figure (format #f "model_efficiency_~a_slots" slots) (format #f "~,1f" (/ (* 100 t1) (* slots sync))) "%")
+                  (figure (format #f "schedule_seconds_~a_slots_islands_async" slots) (format #f "~,4f" async) "s")
+                  (figure (format #f "model_efficiency_~a_slots_islands_async" slots)
+                          (format #f "~,1f" (/ (* 100 t1) (* slots async))) "%")))
+              '(16 64 256 1024))))
