@@ -107,6 +107,17 @@ SCM get_trace_names(const RunBox& b) {
   for (auto it = b.record.traces.rbegin(); it != b.record.traces.rend(); ++it) out = scm_cons(make_string(it->name), out);
   return out;
 }
+/// The record of each start (sim::RunRecord::starts), each with the run's task facts: a list,
+/// empty for a run of one start.
+SCM get_starts(const RunBox& b) {
+  SCM out = SCM_EOL;
+  for (auto it = b.record.starts.rbegin(); it != b.record.starts.rend(); ++it) {
+    RunBox one = b;
+    one.record = *it;
+    out = scm_cons(wrap_run(std::move(one)), out);
+  }
+  return out;
+}
 
 /// (%run-trace RUN NAME): the values of channel NAME as a vector, or #f if not recorded.
 SCM prim_run_trace(SCM run, SCM name) {
@@ -620,6 +631,7 @@ void init_run_glue() {
   define_primitive("%run-max-y-after-landing", run_accessor<get_max_y_after_landing>);
   define_primitive("%run-score-by", run_accessor<get_score_by>);
   define_primitive("%run-trace-names", run_accessor<get_trace_names>);
+  define_primitive("%run-starts", run_accessor<get_starts>);
   define_primitive("%run-trace", prim_run_trace);
   define_primitive("%run?", prim_run_p);
   define_primitive("%run=?", prim_run_equal);

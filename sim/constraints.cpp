@@ -49,6 +49,7 @@ void validate(const EpisodeDef& e) {
   require(std::isfinite(e.off_clip_distance) && e.off_clip_distance > 0 && e.off_clip_distance <= 1e4,
           "off_clip_distance must be in (0, 1e4]");
   require(std::isfinite(e.clip_start) && e.clip_start >= 0 && e.clip_start <= 1e6, "clip_start must be in [0, 1e6] s");
+  require(e.starts >= 1 && e.starts <= 1000, "starts must be in [1, 1000]");
   require(std::isfinite(e.forward_min) && e.forward_min >= -1 && e.forward_min <= 1, "forward_min must be in [-1, 1]");
   require(std::isfinite(e.horizontal_min) && e.horizontal_min >= -1 && e.horizontal_min <= 1,
           "horizontal_min must be in [-1, 1]");

@@ -705,6 +705,29 @@ void check_fit(const CreatureDef& c, const EpisodeDef& e) {
   if (e.off_clip_on && c.reference.frames == 0)
     throw evo::UsageError("EpisodeDef: the off-clip constraint needs a creature with a reference clip; '" + c.name +
                           "' has none (CreatureDef::reference is empty)");
+  if (e.starts > 1 && c.reference.frames == 0)
+    throw evo::UsageError("EpisodeDef: several starts (starts > 1) need a creature with a reference clip; '" + c.name +
+                          "' has none (CreatureDef::reference is empty)");
+}
+
+// EpisodeDef::starts: the episode once per start k, its clip time at step 0 clip_start + k x
+// the clip's length / starts; the sink (if any) sees the first start only. With one start,
+// the episode itself.
+template <class Run>
+RunRecord run_starts(const CreatureDef& c, const EpisodeDef& e, Run&& run) {
+  if (e.starts <= 1) return run(e, true);
+  std::vector<RunRecord> all;
+  all.reserve(static_cast<size_t>(e.starts));
+  const double length = c.reference.duration();
+  for (int k = 0; k < e.starts; ++k) {
+    EpisodeDef at = e;
+    at.starts = 1;
+    at.clip_start = e.clip_start + length * static_cast<double>(k) / static_cast<double>(e.starts);
+    all.push_back(run(at, k == 0));
+  }
+  RunRecord r = all.front();
+  r.starts = std::move(all);
+  return r;
 }
 
 }  // namespace
@@ -728,8 +751,10 @@ RunRecord run_episode(const WorldDef& world, const CreatureDef& creature, const 
   check_fit(creature, episode);
   check_controller(creature, controller);
   ensure_ode_thread();
-  Episode ep(world, creature, scene, episode, sink);
-  return ep.run(controller, nullptr);
+  return run_starts(creature, episode, [&](const EpisodeDef& e, bool first) {
+    Episode ep(world, creature, scene, e, first ? sink : nullptr);
+    return ep.run(controller, nullptr);
+  });
 }
 
 void validate(const TaskDef& t) {
@@ -749,6 +774,9 @@ void validate(const TaskDef& t) {
   if (t.episode.control == EpisodeDef::Control::Residual && t.creature.reference.frames == 0)
     throw UsageError("TaskDef: the residual control mode needs a creature with a reference clip (a track-task's); " +
                      t.creature.name + " has none");
+  if (t.episode.starts > 1 && t.creature.reference.frames == 0)
+    throw UsageError("TaskDef: the starts setting (> 1) needs a creature with a reference clip (a track-task's); " +
+                     t.creature.name + " has none");
 }
 
 RunRecord run_episode_timed(const TaskDef& t, const evo::Controller& controller, StepTiming* timing,
@@ -757,8 +785,10 @@ RunRecord run_episode_timed(const TaskDef& t, const evo::Controller& controller,
   check_fit(t.creature, t.episode);
   check_controller(t.creature, controller);
   ensure_ode_thread();
-  Episode ep(t.world, t.creature, t.scene, t.episode, sink);
-  return ep.run(controller, timing);
+  return run_starts(t.creature, t.episode, [&](const EpisodeDef& e, bool first) {
+    Episode ep(t.world, t.creature, t.scene, e, first ? sink : nullptr);
+    return ep.run(controller, timing);
+  });
 }
 
 BuildReport inspect_build(const WorldDef& world, const CreatureDef& creature, const SceneDef& scene) {

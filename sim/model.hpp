@@ -210,6 +210,12 @@ struct EpisodeDef {
   /// With a start pose in the clip: start every body with the clip's linear and angular
   /// velocity at clip_start (central differences of the clip's pose over +-1 ms), not at rest.
   bool clip_velocities = false;
+  /// Starts per evaluation (the task setting starts, in [1, 1000]; > 1 needs a reference
+  /// clip): run_episode runs the episode once per start k = 0..starts-1, the clip's time at
+  /// step 0 being clip_start + k x ReferenceClip::duration() / starts (evenly spaced over one
+  /// length of the clip, the first at clip_start), each with clip_velocities as set, and
+  /// returns the first start's record with every start's record in RunRecord::starts.
+  int starts = 1;
 
   bool forward_on = true;             ///< end if (body Z axis . world Z) < forward_min
   double forward_min = 0.2;           ///< thesis: 0.2 (allows sideways, not backwards)

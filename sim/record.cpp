@@ -88,7 +88,7 @@ bool RunRecord::operator==(const RunRecord& o) const {
          same_bits(min_target_distance, o.min_target_distance) && trajectory_hash == o.trajectory_hash &&
          traces == o.traces && same_bits(pose_error, o.pose_error) && same_bits(root_error, o.root_error) && reference_final_pos == o.reference_final_pos &&
          landing_step == o.landing_step && same_bits(max_y_after_landing, o.max_y_after_landing) &&
-         same_bits(max_heading, o.max_heading) && touchdowns == o.touchdowns;
+         same_bits(max_heading, o.max_heading) && touchdowns == o.touchdowns && starts == o.starts;
 }
 
 }  // namespace evo::sim

@@ -101,6 +101,10 @@ struct RunRecord {
   /// touchdown of the swing foot (EpisodeDef::gait_dwell; flips at the timeout do not count);
   /// 0 without.
   int touchdowns = 0;
+  /// With EpisodeDef::starts > 1: the record of each start, in order (the first is the record
+  /// itself, whose other fields are its copy); empty with one start. Scheme scores such a record
+  /// as the mean over its starts (docs/sim.md, "Reference clips").
+  std::vector<RunRecord> starts;
   /// Bitwise equality of every field.
   bool operator==(const RunRecord& o) const;
   /// Some field differs in its bits.

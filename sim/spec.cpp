@@ -27,7 +27,7 @@ static_assert(sizeof(WorldDef) == 168, "WorldDef changed: give the new field a r
 static_assert(sizeof(SceneBox) == 112, "SceneBox changed: give the new field a place in sim/spec.cpp's box datum");
 static_assert(sizeof(SceneEnding) == 96, "SceneEnding changed: give the new field a place in sim/spec.cpp's ending datum");
 static_assert(sizeof(SceneDef) == 224, "SceneDef changed: give the new field a row in sim/spec.cpp");
-static_assert(sizeof(EpisodeDef) == 272, "EpisodeDef changed: give the new field a row in sim/spec.cpp");
+static_assert(sizeof(EpisodeDef) == 280, "EpisodeDef changed: give the new field a row in sim/spec.cpp");
 #endif
 
 // ---------------------------------------------------------------------------
@@ -114,6 +114,7 @@ const FieldRow<EpisodeDef> kEpisodeRows[] = {
     field<&EpisodeDef::off_clip_distance>("off-clip-distance", "metres from the reference clip's root"),
     field<&EpisodeDef::clip_start>("clip-start", "the reference clip's time at step 0 (s)"),
     field<&EpisodeDef::clip_velocities>("clip-velocities", "start with the clip's velocities at clip-start"),
+    field<&EpisodeDef::starts>("starts", "starts per evaluation, evenly spaced over the clip"),
     field<&EpisodeDef::forward_on>("forward-on", "the forward constraint is on"),
     field<&EpisodeDef::forward_min>("forward-min", "the least (body Z . world Z)"),
     field<&EpisodeDef::horizontal_on>("horizontal-on", "the horizontal constraint is on"),
@@ -365,6 +366,10 @@ const TaskSetting kTaskSettings[] = {
         "(reference state initialisation)"),
     setting<&TaskDef::episode, &EpisodeDef::clip_velocities>(
         "clip-velocities", "#t or #f: start with the reference clip's velocities at clip-start, not at rest"),
+    setting<&TaskDef::episode, &EpisodeDef::starts>(
+        "starts",
+        "an integer in [1, 1000]: each evaluation runs this many starts, clip-start plus k/starts of the clip's "
+        "length (k = 0 .. starts-1), and fitness is their mean"),
     {"friction", "#f (infinite, appendix F's dInfinity) or a number >= 0",
      [](TaskDef& t, const Datum& v) {
        // A number is a real friction bound, so a negative one is refused rather than read as

@@ -36,7 +36,7 @@ static_assert(sizeof(ReferenceClip) == 248, "ReferenceClip changed: list the new
 static_assert(sizeof(BvhJoint) == 128, "BvhJoint changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(BvhSkeleton) == 64, "BvhSkeleton changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(CreatureDef) == 520, "CreatureDef changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(RunRecord) == 304, "RunRecord changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(RunRecord) == 328, "RunRecord changed: list the new field in wire.cpp's fields()");
 #endif
 
 // The field lists (defined below, after the two archives that walk them).
@@ -270,7 +270,7 @@ void fields(A& a, RunRecord& r) {
   a(r.heading_change);
   a(r.min_forward), a(r.min_up), a(r.energy), a(r.ground_contacts), a(r.final_target_distance);
   a(r.min_target_distance), a(r.trajectory_hash), a(r.traces), a(r.pose_error), a(r.root_error), a(r.reference_final_pos);
-  a(r.landing_step), a(r.max_y_after_landing), a(r.max_heading), a(r.touchdowns);
+  a(r.landing_step), a(r.max_y_after_landing), a(r.max_heading), a(r.touchdowns), a(r.starts);
 }
 template <class A>
 void fields(A& a, evo::Node& n) {

@@ -17,6 +17,7 @@
   #:use-module (evomotion primitives)
   #:use-module (evomotion runs)
   #:use-module ((srfi srfi-1) #:select (find))
+  #:use-module ((srfi srfi-11) #:select (let-values))
   #:export (map-range
             gritz-phase
             constant-phase
@@ -110,7 +111,25 @@ sum of the thesis-terms of RUN. A failed run scores -5 * PHASE."
   "Scores RUN: returns two values, (FITNESS RUN PHASE) plus PHASE times the sum of the style
 points' penalties, and the alist ((NAME . PENALTY) ...) of the raw (unphased) penalties.
 A fitness or penalty that is not a real number is returned as it is (evolve counts it as
-the worst), never added to: whatever the style points, a non-number stays a non-number."
+the worst), never added to: whatever the style points, a non-number stays a non-number.
+A run of several starts (the task setting starts, run-starts) scores the mean over its starts
+of each start's score, and each penalty is the mean of the starts' (the first start's
+non-number, if some start has one)."
+  (let ((starts (%run-starts run)))
+    (if (null? starts)
+        (score-start fitness style-points run phase)
+        (let loop ((rest starts) (sum 0) (sums #f))
+          (if (null? rest)
+              (let ((k (length starts)))
+                (values (/ sum k) (map (lambda (term) (cons (car term) (/ (cdr term) k))) (or sums '()))))
+              (let-values (((f terms) (score-start fitness style-points (car rest) phase)))
+                (if (real? f)
+                    (loop (cdr rest) (+ sum f)
+                          (if sums (map (lambda (a b) (cons (car a) (+ (cdr a) (cdr b)))) sums terms) terms))
+                    (values f terms))))))))
+
+(define (score-start fitness style-points run phase)
+  "score of one start's RUN."
   (let ((base (fitness run phase)))
     (if (or (null? style-points) (not (real? base)))
         (values base '())

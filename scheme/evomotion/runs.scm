@@ -36,6 +36,7 @@
             run-reference-final-position
             run-trace
             run-trace-names
+            run-starts
             run-max-steps
             run-body-height
             run-step
@@ -148,6 +149,12 @@ setting), else #f. CHANNEL is a name such as \"(pos y root)\", '(pos y root), 't
 (define (run-trace-names run)
   "The channel names RUN recorded, as strings."
   (begin (check-run "run-trace-names" run) (%run-trace-names run)))
+
+(define (run-starts run)
+  "The run record of each start of RUN, in order, for a task with the setting starts K > 1
+(K records, the first RUN's own copy: RUN's other accessors read that first start); the empty
+list for a run of one start. Scoring averages over them (score, docs/scheme.md)."
+  (begin (check-run "run-starts" run) (%run-starts run)))
 
 (define (run-max-steps run)
   "The max-steps setting of the task RUN ran on (appendix A's MaxSimSteps)."

@@ -555,7 +555,7 @@ same time or half the figure's standing height, whichever is larger (docs/scheme
        '(failed direction early-exit)))
 
 (define*/checked (track-task clip #:key (creature #f) (limits #f) (seconds #f) (balance #t) (start 'clip) (off-clip 0.15)
-                     (residual #f)
+                     (residual #f) (starts 1)
                      (operators default-operator-names) (fitness track-fitness)
                      (style-points track-style-points) (phase gritz-phase) (settings '()))
   "A task to follow CLIP (a file) with a simulated figure. CLIP is a BVH file or a DeepMimic
@@ -577,12 +577,21 @@ bodies the clip itself puts on the floor touch down: creature-clip-grounded); fi
 track-fitness, style points track-style-points. #:residual #t sets the control mode residual
 (setting control; docs/sim.md, \"Control modes\"): each DOF's target is the clip's angle plus
 its genome's output, the reference outside the genome where no crossover or mutation can delete
-it, so an all-zero controller plays the clip (seed evolve with one: #:seeds). Friction is Coulomb, coefficient 1, as in
+it, so an all-zero controller plays the clip (seed evolve with one: #:seeds). #:starts K (an
+exact integer in [1, 1000], default 1; setting starts) scores each controller from K starts
+evenly spaced over the clip, at clip-start plus k/K of its length (k = 0 .. K-1; with
+clip-velocities as set, e.g. #:settings '((clip-velocities . #t)) for DeepMimic's reference
+state initialisation), its fitness the mean of the K starts' fitness. #:operators,
+#:fitness, #:style-points, #:phase and #:settings are make-task's (defaults
+default-operator-names, track-fitness, track-style-points, gritz-phase and '(); settings:
+task-setting-names). Friction is Coulomb, coefficient 1, as in
 every task (setting friction-model; #:settings '((friction-model . force-limit)) for ODE's
 force limit)."
   (unless (string? clip) (raise-usage-error "track-task" "CLIP must be a BVH or DeepMimic motion file name, not ~s" clip))
   (unless (boolean? residual)
     (raise-usage-error "track-task" "#:residual must be #t or #f, not ~s" residual))
+  (unless (and (exact-integer? starts) (>= starts 1) (<= starts 1000))
+    (raise-usage-error "track-task" "#:starts must be an exact integer in [1, 1000], not ~s" starts))
   (unless (memq start '(clip rest))
     (raise-usage-error "track-task" "#:start must be clip or rest, not ~s" start))
   (unless (or (not off-clip) (and (real? off-clip) (> off-clip 0) (<= off-clip 10)))
@@ -612,6 +621,7 @@ force limit)."
                #:operators operators #:fitness fitness #:style-points style-points #:phase phase
                #:settings (append `((balance-sensors . ,(and balance #t)))
                                   (if residual '((control . residual)) '())
+                                  (if (= starts 1) '() `((starts . ,starts)))
                                   settings))))
 
 ;; Docstrings for the values above, for ,describe and object-documentation.

@@ -698,4 +698,59 @@
     (cadr (condition-of (lambda () (write-creature 'sims "/tmp/x")))))
   (test-equal "a missing file" 'evomotion-error (car (condition-of (lambda () (read-creature "/nonexistent/x.creature"))))))
 
+;; #:starts K (issue 32): each evaluation runs K starts evenly spaced over the clip, each the run
+;; a single start at that clip time gives, and scores the mean; the same on any thread count,
+;; after a resume, and in a replay of the written best.gp.
+(test-group "track-task #:starts"
+  (let* ((walk (evomotion-data-file "deepmimic/humanoid3d_walk.txt"))
+         (one (track-task walk #:seconds 0.2 #:residual #t #:settings '((clip-velocities . #t))))
+         (task (track-task walk #:seconds 0.2 #:residual #t #:starts 3 #:settings '((clip-velocities . #t))))
+         (len (creature-clip-seconds (task-creature task)))
+         (ops (task-operators task))
+         (zero (make-controller (map (lambda (d) (cons d (string->genome "0" ops))) (task-dofs task))
+                                #:creature (task-creature-name task)))
+         (run (simulate zero task))
+         (starts (run-starts run)))
+    (test-eqv "the setting" 3 (assq-ref (task-settings task) 'starts))
+    (test-equal "one start has no start records" '() (run-starts (simulate zero one)))
+    (test-eqv "three start records" 3 (length starts))
+    (test-equal "the record is its first start's"
+      (list (run-trajectory-hash (car starts)) (run-steps (car starts)) (run-pose-error (car starts)))
+      (list (run-trajectory-hash run) (run-steps run) (run-pose-error run)))
+    (test-equal "start k is the run from clip-start k/3 of the clip"
+      (map (lambda (k) (run-trajectory-hash (simulate zero (task-with one #:clip-start (/ (* len k) 3))))) '(0 1 2))
+      (map run-trajectory-hash starts))
+    (let ((mean (/ (apply + (map (lambda (r) (track-fitness r 1.0)) starts)) 3))
+          (e (evaluate zero task #:phase 1.0)))
+      (test-assert "the starts differ" (not (apply = (map (lambda (r) (track-fitness r 1.0)) starts))))
+      (test-approximate "fitness is the mean over the starts (no style points at work)"
+        mean (- (assq-ref e 'fitness) (* 1.0 (apply + (map cdr (assq-ref e 'terms))))) 1e-12))
+    (let* ((quiet (lambda (thunk) (let ((v #f)) (with-output-to-string (lambda () (set! v (thunk)))) v)))
+           (go (lambda* (threads #:key (checkpoint #f) (stop #f) (out #f))
+                 (quiet (lambda () (evolve task #:pop 6 #:generations 3 #:seed 5 #:threads threads #:seeds (list zero)
+                                           #:checkpoint checkpoint #:out out
+                                           #:on-generation (and stop (lambda (e) (and (= (assq-ref e 'generation) 1) 'stop))))))))
+           (dir (temp-file "starts-out"))
+           (a (go 1 #:out dir))
+           (b (go 2))
+           (cp (temp-file "starts-checkpoints")))
+      (go 2 #:checkpoint cp #:stop #t)
+      (let ((resumed (quiet (lambda () (resume cp #:task task #:threads 1)))))
+        (test-equal "the same on 1 and 2 threads" (result-history a) (result-history b))
+        (test-equal "and after a resume" (result-history a) (result-history resumed))
+        (test-equal "the same best" (controller->string (result-best a)) (controller->string (result-best resumed))))
+      (test-eq "a replay of best.gp gives its recorded fitness" #t
+        (assq-ref (evaluate (string-append dir "/best.gp") task) 'recorded-matches))))
+  (for-each
+   (lambda (k)
+     (let ((c (condition-of (lambda () (track-task "/nonexistent/clip.txt" #:starts k)))))
+       (test-equal (format #f "#:starts ~s is refused before the clip is read" k)
+         '(evomotion-usage-error "track-task") (list (car c) (cadr c)))))
+   '(0 -2 1.5 2.0 x))
+  (for-each
+   (lambda (k)
+     (let ((c (condition-of (lambda () (task-with walk-task #:starts k)))))
+       (test-equal (format #f "task-with #:starts ~s" k) '(evomotion-usage-error "task-with") (list (car c) (cadr c)))))
+   '(0 -1 1.5 1001 2)))
+
 (test-exit "tasks")

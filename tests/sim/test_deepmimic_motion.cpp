@@ -425,3 +425,39 @@ TEST_CASE("deepmimic motion: starts drawn from the clip, with its pose and veloc
   bare.episode.control = EpisodeDef::Control::Joint;
   CHECK_THROWS_WITH(run_episode(bare, zero), Contains("needs a creature with a reference clip"));
 }
+
+TEST_CASE("deepmimic motion: several starts per evaluation (EpisodeDef::starts)", "[sim][deepmimic]") {
+  TaskDef t = walk_task(15, EpisodeDef::Control::Residual);
+  const CreatureDef& c = t.creature;
+  const evo::Controller zero = controller(c, [](size_t) { return std::string("0"); });
+  t.episode.clip_velocities = true;
+  t.episode.clip_start = 0.1;
+  TaskDef one = t;
+  t.episode.starts = 4;
+  RootPath seen;
+  const RunRecord r = run_episode(t, zero, &seen);
+  REQUIRE(r.starts.size() == 4);
+  // Start k is the run of one start at clip_start + k x the clip's length / 4, the first the record itself.
+  for (int k = 0; k < 4; ++k) {
+    INFO("start " << k);
+    one.episode.clip_start = 0.1 + c.reference.duration() * k / 4.0;
+    CHECK(r.starts[static_cast<size_t>(k)] == run_episode(one, zero));
+  }
+  CHECK(r.trajectory_hash == r.starts[0].trajectory_hash);
+  CHECK(r.pose_error == r.starts[0].pose_error);
+  CHECK(r.starts[1].trajectory_hash != r.starts[0].trajectory_hash);
+  // A sink sees the first start only.
+  CHECK(seen.root.size() == static_cast<size_t>(r.steps) + 1);
+  // The run and its task cross the wire whole.
+  CHECK(decode_run_record([&] { std::string b; encode(b, r); return b; }()) == r);
+  CHECK(decode_task([&] { std::string b; encode(b, t); return b; }()).episode.starts == 4);
+  // Ranges and the clip are checked.
+  t.episode.starts = 0;
+  CHECK_THROWS_WITH(run_episode(t, zero), Contains("starts must be in [1, 1000]"));
+  t.episode.starts = 2;
+  t.creature.reference = ReferenceClip{};
+  t.episode.control = EpisodeDef::Control::Joint;
+  t.episode.clip_velocities = false;
+  t.episode.clip_start = 0;
+  CHECK_THROWS_WITH(run_episode(t, zero), Contains("need a creature with a reference clip"));
+}
