@@ -115,7 +115,7 @@ the worst), never added to: whatever the style points, a non-number stays a non-
 A run of several starts (the task setting starts, run-starts) scores the mean over its starts
 of each start's score, and each penalty is the mean of the starts' (the first start's
 non-number, if some start has one)."
-  (let ((starts (%run-starts run)))
+  (let ((starts (if (%run? run) (%run-starts run) '())))  ; an expression task's RUN is no run record
     (if (null? starts)
         (score-start fitness style-points run phase)
         (let loop ((rest starts) (sum 0) (sums #f))

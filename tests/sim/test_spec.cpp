@@ -60,7 +60,7 @@ TEST_CASE("spec: each definition's rows have distinct keys and docs", "[sim][spe
   };
   CHECK(check(world_rows()) == 24);
   CHECK(check(scene_rows()) == 15);
-  CHECK(check(episode_rows()) == 37);
+  CHECK(check(episode_rows()) == 38);
 }
 
 TEST_CASE("spec: a definition's datum reads back bit for bit, through its text too", "[sim][spec]") {
