@@ -232,8 +232,8 @@ SCM prim_task_with(SCM def, SCM settings) {
     }
     sim::apply_settings(t, values);
     // A controller file names the creature: the registry gives back its inputs (balance
-    // sensors included, named NAME+balance).
-    if (t.creature.balance_sensors) register_creature(t.creature);
+    // sensors included, named NAME+balance; the clip's velocities, NAME+refvel).
+    if (t.creature.balance_sensors || t.creature.reference_velocities) register_creature(t.creature);
     return wrap_task_def(std::move(t));
   });
 }

@@ -137,6 +137,9 @@ std::vector<Sensor> CreatureDef::sensors() const {
     for (int a = 0; a < 3; ++a) out.push_back({SensorKind::RefPosition, 0, a, std::string("(ref pos ") + kAxis[a] + " " + r + ")"});
     out.push_back({SensorKind::RefPitch, 0, 0, "(ref pitch " + r + ")"});
     out.push_back({SensorKind::RefRoll, 0, 0, "(ref roll " + r + ")"});
+    if (reference_velocities)
+      for (size_t d = 0; d < dofs.size(); ++d)
+        out.push_back({SensorKind::RefVelocity, static_cast<int>(d), 0, std::string("(ref-vel ").append(dof_label(d))});
   }
   return out;
 }
@@ -184,6 +187,17 @@ double ReferenceClip::angle(int dof, double t) const {
   const double a = angles[static_cast<size_t>(f0) * n + static_cast<size_t>(dof)];
   const double b = angles[static_cast<size_t>(f1) * n + static_cast<size_t>(dof)];
   return a + w * (b - a);
+}
+
+double ReferenceClip::angle_rate(int dof, double t) const {
+  if (frames <= 0) return 0.0;
+  const size_t n = angles.size() / static_cast<size_t>(frames);
+  int f0, f1;
+  double w;
+  clip_position(*this, t, &f0, &f1, &w);
+  const double a = angles[static_cast<size_t>(f0) * n + static_cast<size_t>(dof)];
+  const double b = angles[static_cast<size_t>(f1) * n + static_cast<size_t>(dof)];
+  return (b - a) / frame_time;
 }
 
 Vec3 ReferenceClip::root_at(double t) const {

@@ -197,6 +197,7 @@ enum class SensorKind : uint8_t {
   Yaw,          ///< "(yaw B)": heading of body B's forward axis (local Z) about world Y, 0 along +Z, positive toward +X (radians)
   ComStance,    ///< "(com-stance x|z)": centre of mass minus the stance ankle, in the heading frame (x left, z forward; m)
   ComStanceVelocity,  ///< "(com-stance-vel x|z)": the centre of mass's velocity in the heading frame (m/s)
+  RefVelocity,  ///< "(ref-vel LABEL JOINT)": the reference clip's joint velocity of a DOF at the current time (rad/s)
 };
 
 /// One entry of a creature's sensor list: what it reads and its input name.
@@ -249,6 +250,10 @@ struct ReferenceClip {
   double phase(double t) const;
   /// DOF `dof`'s angle at time t: linear between frames, looping after the last.
   double angle(int dof, double t) const;
+  /// DOF `dof`'s velocity at time t (rad/s): the slope of angle() there, (next frame - this
+  /// frame) / frame_time of the frame interval holding t (at a frame's time, the interval it
+  /// starts); 0 without frames.
+  double angle_rate(int dof, double t) const;
   /// The root's position at time t (linear between frames; clamped to the clip's last frame,
   /// or with `wrap` carried forward cycle after cycle).
   Vec3 root_at(double t) const;
@@ -307,6 +312,10 @@ struct CreatureDef {
   /// heading, and the centre of mass and its velocity against the stance ankle in the heading
   /// frame. Needs exactly two feet (the left one: the foot of larger rest X).
   bool gait_sensors = false;
+  /// With a reference clip: also offer "(ref-vel L J)" per DOF after the clip's other inputs,
+  /// the clip's joint velocity (ReferenceClip::angle_rate). Off by default (the task setting
+  /// ref-velocities; the creature is then named NAME+refvel).
+  bool reference_velocities = false;
   /// A reference clip (frames > 0) adds "phase" and "(ref L J)" per DOF after the others.
   ReferenceClip reference;
   /// The hierarchy of the BVH file the creature was built from (bvh_to_creature): joint i,

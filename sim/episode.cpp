@@ -362,6 +362,7 @@ void Episode::read_sensors(int step) {
       case SensorKind::ComVelocity: in[i] = com_vel[s.axis] - sup_vel[s.axis]; break;
       case SensorKind::Phase: in[i] = cd_.reference.phase(t + ed_.clip_start); break;
       case SensorKind::Reference: in[i] = cd_.reference.angle(s.index, t + ed_.clip_start); break;
+      case SensorKind::RefVelocity: in[i] = cd_.reference.angle_rate(s.index, t + ed_.clip_start); break;
       case SensorKind::RefPosition: {
         const Vec3 p = cd_.reference.root_at(t + ed_.clip_start);
         const Vec3& o = sd_.creature_offset;  // the clip's path is in the creature's own placement
@@ -773,6 +774,9 @@ void validate(const TaskDef& t) {
                      "track-task's); " + t.creature.name + " has none");
   if (t.episode.control == EpisodeDef::Control::Residual && t.creature.reference.frames == 0)
     throw UsageError("TaskDef: the residual control mode needs a creature with a reference clip (a track-task's); " +
+                     t.creature.name + " has none");
+  if (t.creature.reference_velocities && t.creature.reference.frames == 0)
+    throw UsageError("TaskDef: the ref-velocities setting needs a creature with a reference clip (a track-task's); " +
                      t.creature.name + " has none");
   if (t.episode.starts > 1 && t.creature.reference.frames == 0)
     throw UsageError("TaskDef: the starts setting (> 1) needs a creature with a reference clip (a track-task's); " +

@@ -258,7 +258,7 @@ template <class A>
 void fields(A& a, CreatureDef& c) {
   a(c.name), a(c.bodies), a(c.joints), a(c.dofs), a(c.root), a(c.motor_gain), a(c.motor_fmax), a(c.stop_margin);
   a(c.stop_fudge), a(c.feet), a(c.balance_sensors), a(c.reference), a(c.source_skeleton), a(c.source_scale);
-  a(c.motor), a(c.pd_kp), a(c.pd_kd), a(c.gait_sensors);
+  a(c.motor), a(c.pd_kp), a(c.pd_kd), a(c.gait_sensors), a(c.reference_velocities);
 }
 template <class A>
 void fields(A& a, Trace& t) {

@@ -555,7 +555,7 @@ same time or half the figure's standing height, whichever is larger (docs/scheme
        '(failed direction early-exit)))
 
 (define*/checked (track-task clip #:key (creature #f) (limits #f) (seconds #f) (balance #t) (start 'clip) (off-clip 0.15)
-                     (residual #f) (starts 1)
+                     (residual #f) (starts 1) (ref-vel #f)
                      (operators default-operator-names) (fitness track-fitness)
                      (style-points track-style-points) (phase gritz-phase) (settings '()))
   "A task to follow CLIP (a file) with a simulated figure. CLIP is a BVH file or a DeepMimic
@@ -565,7 +565,9 @@ docs/deepmimic.md, \"Motion files\"). For BVH, #:creature (default (bvh->creatur
 differ); for a DeepMimic motion, #:creature (default (deepmimic-humanoid)) must be the figure
 of the character file it was made for, whose frames must have that figure's width. The creature gets the clip as its reference: the inputs \"phase\" and
 (ref AXIS JOINT) for every DOF give the clip's angles at the current time (a genome
-(ref z leftknee) plays the clip open loop), plus the balance sensors unless #:balance is #f.
+(ref z leftknee) plays the clip open loop), plus the balance sensors unless #:balance is #f;
+#:ref-vel #t (setting ref-velocities) adds (ref-vel AXIS JOINT) for every DOF, the clip's joint
+velocity at the current time in rad/s (the creature then named NAME+refvel).
 The figure starts in the clip's first frame as its joints can take it (#:start 'clip, the
 default; docs/sim.md, \"Reference clips\") or in its initial pose (#:start 'rest).
 The episode lasts #:seconds (default the clip's length, at most 22.5 s); constraints
@@ -588,6 +590,8 @@ task-setting-names). Friction is Coulomb, coefficient 1, as in
 every task (setting friction-model; #:settings '((friction-model . force-limit)) for ODE's
 force limit)."
   (unless (string? clip) (raise-usage-error "track-task" "CLIP must be a BVH or DeepMimic motion file name, not ~s" clip))
+  (unless (boolean? ref-vel)
+    (raise-usage-error "track-task" "#:ref-vel must be #t or #f, not ~s" ref-vel))
   (unless (boolean? residual)
     (raise-usage-error "track-task" "#:residual must be #t or #f, not ~s" residual))
   (unless (and (exact-integer? starts) (>= starts 1) (<= starts 1000))
@@ -622,6 +626,7 @@ force limit)."
                #:settings (append `((balance-sensors . ,(and balance #t)))
                                   (if residual '((control . residual)) '())
                                   (if (= starts 1) '() `((starts . ,starts)))
+                                  (if ref-vel '((ref-velocities . #t)) '())
                                   settings))))
 
 ;; Docstrings for the values above, for ,describe and object-documentation.

@@ -753,4 +753,29 @@
        (test-equal (format #f "task-with #:starts ~s" k) '(evomotion-usage-error "task-with") (list (car c) (cadr c)))))
    '(0 -1 1.5 1001 2)))
 
+;; (ref-vel AXIS JOINT) inputs (issue 32): opt-in, the clip's joint velocities.
+(test-group "track-task #:ref-vel"
+  (let* ((walk (evomotion-data-file "deepmimic/humanoid3d_walk.txt"))
+         (plain (track-task walk #:seconds 0.1))
+         (task (track-task walk #:seconds 0.1 #:ref-vel #t #:residual #t))
+         (inputs (operator-set-inputs (task-operators task))))
+    (test-assert "off by default" (not (member '(ref-vel x right_knee) (operator-set-inputs (task-operators plain)))))
+    (test-assert "one per DOF with #:ref-vel #t" (member '(ref-vel x right_knee) inputs))
+    (test-eqv (+ (length (operator-set-inputs (task-operators plain))) (length (task-dofs task))) (length inputs))
+    (test-eq "the setting" #t (assq-ref (task-settings task) 'ref-velocities))
+    (test-equal "the creature is named for it" 'humanoid3d+humanoid3d_walk+balance+refvel (task-creature-name task))
+    (let* ((c (make-controller (map (lambda (d) (cons d (string->genome "(* 0.01 (ref-vel x right_knee))" (task-operators task))))
+                                    (task-dofs task))
+                               #:creature (task-creature-name task)))
+           (file (temp-file "refvel.gp")))
+      (test-eqv "a controller reading them runs" 11 (run-steps (simulate c task)))
+      (write-controller c file)
+      (test-equal "and reads back over the named creature" (controller->string c) (controller->string (read-controller file))))
+    (test-equal "task-with turns it off again" 'humanoid3d+humanoid3d_walk+balance
+      (task-creature-name (task-with task #:ref-velocities #f)))
+    (test-equal "balance off keeps it" 'humanoid3d+humanoid3d_walk+refvel
+      (task-creature-name (task-with task #:balance-sensors #f)))
+    (test-raises "it needs a clip" 'evomotion-usage-error (task-with walk-task #:ref-velocities #t))
+    (test-raises "#:ref-vel must be a boolean" 'evomotion-usage-error (track-task walk #:ref-vel 1))))
+
 (test-exit "tasks")

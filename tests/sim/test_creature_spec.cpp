@@ -164,7 +164,7 @@ TEST_CASE("creature form: errors name the line, column and what was expected", "
   CHECK(message_of("(creature x (body a)) (creature y (body a))") ==
         "1:23: expected one (creature NAME ROW ...) form, found more after it");
   CHECK(message_of("(creature x (body a) (sensors balance sight))") ==
-        "1:39: expected (sensors GROUP ...), each GROUP balance or gait, found sight");
+        "1:39: expected (sensors GROUP ...), each GROUP balance, gait or ref-vel, found sight");
   // A reader error keeps the file and position.
   try {
     read_creature("(creature x (body a", "f.creature");

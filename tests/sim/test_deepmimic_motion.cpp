@@ -4,6 +4,7 @@
 // clear errors for bad files.
 #include <catch2/catch.hpp>
 
+#include <algorithm>
 #include <cmath>
 #include <string>
 #include <vector>
@@ -424,6 +425,49 @@ TEST_CASE("deepmimic motion: starts drawn from the clip, with its pose and veloc
   bare.creature.reference = ReferenceClip{};
   bare.episode.control = EpisodeDef::Control::Joint;
   CHECK_THROWS_WITH(run_episode(bare, zero), Contains("needs a creature with a reference clip"));
+}
+
+TEST_CASE("deepmimic motion: the (ref-vel ...) inputs read the clip's joint velocities", "[sim][deepmimic][sensors]") {
+  TaskDef t = walk_task(30, EpisodeDef::Control::Residual);
+  const CreatureDef plain = t.creature;
+  CreatureDef& c = t.creature;
+  const ReferenceClip& clip = c.reference;
+  const std::vector<std::string> before = c.inputs();
+  CHECK(std::find(before.begin(), before.end(), "(ref-vel x right_knee)") == before.end());
+  c.reference_velocities = true;
+  const std::vector<std::string> with = c.inputs();
+  REQUIRE(with.size() == before.size() + c.dofs.size());
+  CHECK(std::equal(before.begin(), before.end(), with.begin()));  // after every other input
+  CHECK(with[before.size()] == "(ref-vel " + c.joints[static_cast<size_t>(c.dofs[0].joint)].axis_label[c.dofs[0].axis] +
+                                   " " + c.joints[static_cast<size_t>(c.dofs[0].joint)].name + ")");
+  // Against central differences of the clip's angles, inside frame intervals (the rate is the
+  // slope of the clip's interpolation, constant within an interval).
+  const int knee = c.dof_index("right_knee-x"), hip = c.dof_index("left_hip-z");
+  for (double time : {0.01, 0.25, 0.61, 1.2, 1.3, 2.0}) {
+    for (int d : {knee, hip}) {
+      INFO("t " << time << " dof " << d);
+      const double h = 1e-6;
+      CHECK(clip.angle_rate(d, time) == Approx((clip.angle(d, time + h) - clip.angle(d, time - h)) / (2 * h)).margin(1e-5));
+    }
+  }
+  CHECK(std::fabs(clip.angle_rate(knee, 0.61)) > 0.1);  // mid-stride the knee moves
+  // Read by the episode at clip_start + the run's time, as (ref ...) is.
+  const evo::Controller zero = controller(c, [](size_t) { return std::string("0"); });
+  t.episode.clip_start = 0.3;
+  t.episode.trace = {"(ref-vel x right_knee)", "time"};
+  const RunRecord r = run_episode(t, zero);
+  REQUIRE(r.traces[0].values.size() == r.traces[1].values.size());
+  for (size_t k = 0; k < r.traces[0].values.size(); ++k)
+    CHECK(r.traces[0].values[k] == clip.angle_rate(knee, r.traces[1].values[k] + 0.3));
+  // A controller reading them runs; without the flag the name is unknown.
+  const evo::Controller reader = controller(c, [](size_t) { return std::string("(* 0.01 (ref-vel x right_knee))"); });
+  CHECK(run_episode(t, reader).steps == 30);
+  // Off by default; the flag needs a clip.
+  CHECK(!plain.reference_velocities);
+  TaskDef bare = t;
+  bare.creature.reference = ReferenceClip{};
+  bare.episode = EpisodeDef{};
+  CHECK_THROWS_WITH(validate(bare), Contains("ref-velocities setting needs a creature with a reference clip"));
 }
 
 TEST_CASE("deepmimic motion: several starts per evaluation (EpisodeDef::starts)", "[sim][deepmimic]") {
