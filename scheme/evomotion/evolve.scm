@@ -509,12 +509,18 @@ the task's, check-seeds): its genomes unchanged, its operator set the task's."
 
 (define (initial-population task settings seeds)
   "Generation 0: the SEEDS (re-read over the task's operator set), then random individuals
-SEEDS .. POP-1, individual i drawn from the stream (seed, 0, i, Init)."
+SEEDS .. POP-1, individual i drawn from the stream (seed, 0, i, Init). Under residual control
+(the task setting control residual, track-task #:residual #t) each random genome T is drawn
+within the limits less 3 nodes (2 levels) and wrapped as (* 0.1 (sin T)): corrections within
+0.1 rad of the clip, near zero."
   (let* ((n (assq-ref settings 'pop))
          (k (min n (length seeds)))
-         (random (%random-controllers (assq-ref settings 'seed) k (- n k) (task-dofs task)
-                                      (task-operators task) (task-creature-name task)
-                                      (breed-options settings))))
+         (draw (if (and (task-def task) (eq? (assq-ref (task-settings task) 'control) 'residual))
+                   %random-residual-controllers
+                   %random-controllers))
+         (random (draw (assq-ref settings 'seed) k (- n k) (task-dofs task)
+                       (task-operators task) (task-creature-name task)
+                       (breed-options settings))))
     (list->vector
      (append (map (lambda (c) (%controller-with-meta (over-task-operators c task) '()))
                   (take seeds k))

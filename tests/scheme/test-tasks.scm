@@ -778,4 +778,28 @@
     (test-raises "it needs a clip" 'evomotion-usage-error (task-with walk-task #:ref-velocities #t))
     (test-raises "#:ref-vel must be a boolean" 'evomotion-usage-error (track-task walk #:ref-vel 1))))
 
+;; Generation 0 of a residual task (issue 32): corrections near zero, (* 0.1 (sin TREE)).
+(test-group "a residual task's generation 0"
+  (let* ((walk (evomotion-data-file "deepmimic/humanoid3d_walk.txt"))
+         (quiet (lambda (thunk) (let ((v #f)) (with-output-to-string (lambda () (set! v (thunk)))) v)))
+         (gen0 (lambda (task) (result-population (quiet (lambda () (evolve task #:pop 4 #:generations 1 #:seed 2 #:threads 1))))))
+         (residual (track-task walk #:seconds 0.05 #:residual #t))
+         (pop (gen0 residual))
+         (genomes (append-map (lambda (c) (map (lambda (d) (genome->string (controller-genome c d))) (controller-dofs c)))
+                              (vector->list pop))))
+    (test-assert "every genome is (* 0.1 (sin TREE))" (every (lambda (g) (string-prefix? "(* 0.1 (sin " g)) genomes))
+    (test-assert "within the size limit" (every (lambda (c) (every (lambda (d) (<= (genome-size (controller-genome c d)) 200))
+                                                                  (controller-dofs c)))
+                                                (vector->list pop)))
+    (let* ((traced (task-with residual #:trace (map (lambda (d) (format #f "(output ~a)" d)) (task-dofs residual))))
+           (r (simulate (vector-ref pop 0) traced)))
+      (test-assert "its corrections stay within 0.1 rad"
+        (every (lambda (d) (every (lambda (v) (<= (abs v) 0.1)) (vector->list (run-trace r (format #f "(output ~a)" d)))))
+               (task-dofs residual))))
+    (test-assert "a task under joint control draws trees as before"
+      (not (every (lambda (c) (string-prefix? "(* 0.1 (sin " (genome->string (controller-genome c (car (controller-dofs c))))))
+                  (vector->list (gen0 (track-task walk #:seconds 0.05))))))
+    (test-raises "an operator set without sin is refused" 'evomotion-usage-error
+      (gen0 (track-task walk #:seconds 0.05 #:residual #t #:operators '(+ - * /))))))
+
 (test-exit "tasks")
