@@ -68,10 +68,32 @@ SCM wrap_population(std::vector<Controller>& cs, const SharedOps& ops, const std
   return wrap_controllers(std::move(boxes));
 }
 
-/// (%random-controllers SEED FIRST COUNT DOFS OPS CREATURE OPTIONS): individuals FIRST ..
-/// FIRST+COUNT-1 of generation 0, each from Rng::stream(SEED, 0, i, Init), by ramped
-/// half-and-half over depths [init-min, init-max] within the limits.
-SCM prim_random_controllers(SCM seed, SCM first, SCM count, SCM dofs, SCM ops, SCM creature, SCM options) {
+/// The scale of a residual generation 0's corrections (radians): (* 0.1 (sin TREE)).
+constexpr double kResidualScale = 0.1;
+
+/// Wraps genome T as (* kResidualScale (sin T)), in postfix: 0.1, T, sin, *.
+void wrap_residual(Genome& g) {
+  const uint32_t len = static_cast<uint32_t>(g.nodes.size());
+  Node scale;
+  scale.kind = NodeKind::Const;
+  scale.value = kResidualScale;
+  Node sine;
+  sine.kind = NodeKind::Apply;
+  sine.op = Op::Sin;
+  sine.length = len + 1;
+  Node times;
+  times.kind = NodeKind::Apply;
+  times.op = Op::Mul;
+  times.length = len + 3;
+  g.nodes.insert(g.nodes.begin(), scale);
+  g.nodes.push_back(sine);
+  g.nodes.push_back(times);
+}
+
+/// The body of %random-controllers and %random-residual-controllers (their arguments, checked
+/// here under random-controllers' name); RESIDUAL wraps every genome (wrap_residual), drawn
+/// within the limits less the wrapper's nodes or levels.
+SCM random_population(SCM seed, SCM first, SCM count, SCM dofs, SCM ops, SCM creature, SCM options, bool residual) {
   const char* subr = "random-controllers";
   require(is_u64(seed), seed, 1, subr, "non-negative integer");
   require(is_int_in(first, 0, 1 << 30), first, 2, subr, "index");
@@ -86,20 +108,38 @@ SCM prim_random_controllers(SCM seed, SCM first, SCM count, SCM dofs, SCM ops, S
     const BreedOptions o = breed_options(options);
     const std::vector<std::string> names = to_strings(dofs);
     const SharedOps& set = operator_set_of(ops);
+    Limits limits = o.limits;
+    int min_depth = o.init_min, max_depth = o.init_max;
+    if (residual) {
+      if (!set->has(Op::Mul) || !set->has(Op::Sin))
+        throw UsageError("a residual task's generation 0 wraps each tree as (* 0.1 (sin TREE)): its operator set needs * and sin");
+      limits.max -= limits.type == LimitType::Size ? 3 : 2;
+      if (limits.max < 1)
+        throw UsageError("a residual task's generation 0 wraps each tree as (* 0.1 (sin TREE)): the size limit leaves it no room");
+      if (limits.type == LimitType::Depth) max_depth = std::min(max_depth, limits.max);
+      min_depth = std::min(min_depth, max_depth);
+    }
     std::vector<Controller> cs;
     const int n = to_int(count);
     const size_t from = static_cast<size_t>(to_int(first));
     for (int k = 0; k < n; ++k) {
       const size_t i = from + static_cast<size_t>(k);
       Rng rng = Rng::stream(to_u64(seed), 0, i, Purpose::Init);
-      cs.push_back(random_controller(rng, names, *set, o.limits, i, o.init_min, o.init_max));
+      Controller c = random_controller(rng, names, *set, limits, i, min_depth, max_depth);
+      if (residual)
+        for (Genome& g : c.genomes) wrap_residual(g);
+      cs.push_back(std::move(c));
     }
     return wrap_population(cs, set, to_string(creature));
   });
 }
 
-/// The scale of a residual generation 0's corrections (radians): (* 0.1 (sin TREE)).
-constexpr double kResidualScale = 0.1;
+/// (%random-controllers SEED FIRST COUNT DOFS OPS CREATURE OPTIONS): individuals FIRST ..
+/// FIRST+COUNT-1 of generation 0, each from Rng::stream(SEED, 0, i, Init), by ramped
+/// half-and-half over depths [init-min, init-max] within the limits.
+SCM prim_random_controllers(SCM seed, SCM first, SCM count, SCM dofs, SCM ops, SCM creature, SCM options) {
+  return random_population(seed, first, count, dofs, ops, creature, options, false);
+}
 
 /// (%random-residual-controllers SEED FIRST COUNT DOFS OPS CREATURE OPTIONS): as
 /// %random-controllers, for a task under residual control: each DOF's genome is a random tree
@@ -107,56 +147,7 @@ constexpr double kResidualScale = 0.1;
 /// wrapper's 3 nodes (size limit) or 2 levels (depth limit), then wrapped as (* 0.1 (sin T)),
 /// a correction within 0.1 rad of the clip's angle. OPS must hold * and sin (UsageError).
 SCM prim_random_residual_controllers(SCM seed, SCM first, SCM count, SCM dofs, SCM ops, SCM creature, SCM options) {
-  const char* subr = "random-controllers";
-  require(is_u64(seed), seed, 1, subr, "non-negative integer");
-  require(is_int_in(first, 0, 1 << 30), first, 2, subr, "index");
-  require(is_int_in(count, 0, 1 << 24), count, 3, subr, "count");
-  require(is_list_of(dofs, is_name), dofs, 4, subr, "list of DOF names");
-  require(is_operator_set(ops), ops, 5, subr, "operator-set");
-  require(is_name(creature), creature, 6, subr, "creature name");
-  require(is_list_of(options, is_symbol_entry), options, 7, subr, "alist of options");
-  return guarded(subr, [&] {
-    Profile* prof = active_profile();
-    const ScopedSeconds timer(prof ? &prof->breed_seconds : nullptr);
-    const BreedOptions o = breed_options(options);
-    const std::vector<std::string> names = to_strings(dofs);
-    const SharedOps& set = operator_set_of(ops);
-    if (!set->has(Op::Mul) || !set->has(Op::Sin))
-      throw UsageError("a residual task's generation 0 wraps each tree as (* 0.1 (sin TREE)): its operator set needs * and sin");
-    Limits inner = o.limits;
-    inner.max -= inner.type == LimitType::Size ? 3 : 2;
-    if (inner.max < 1)
-      throw UsageError("a residual task's generation 0 wraps each tree as (* 0.1 (sin TREE)): the size limit leaves it no room");
-    const int max_depth = inner.type == LimitType::Depth ? std::min(o.init_max, inner.max) : o.init_max;
-    const int min_depth = std::min(o.init_min, max_depth);
-    std::vector<Controller> cs;
-    const int n = to_int(count);
-    const size_t from = static_cast<size_t>(to_int(first));
-    for (int k = 0; k < n; ++k) {
-      const size_t i = from + static_cast<size_t>(k);
-      Rng rng = Rng::stream(to_u64(seed), 0, i, Purpose::Init);
-      Controller c = random_controller(rng, names, *set, inner, i, min_depth, max_depth);
-      for (Genome& g : c.genomes) {
-        const uint32_t len = static_cast<uint32_t>(g.nodes.size());
-        Node scale;
-        scale.kind = NodeKind::Const;
-        scale.value = kResidualScale;
-        Node sine;
-        sine.kind = NodeKind::Apply;
-        sine.op = Op::Sin;
-        sine.length = len + 1;
-        Node times;
-        times.kind = NodeKind::Apply;
-        times.op = Op::Mul;
-        times.length = len + 3;
-        g.nodes.insert(g.nodes.begin(), scale);  // postfix: 0.1, T, sin, *
-        g.nodes.push_back(sine);
-        g.nodes.push_back(times);
-      }
-      cs.push_back(std::move(c));
-    }
-    return wrap_population(cs, set, to_string(creature));
-  });
+  return random_population(seed, first, count, dofs, ops, creature, options, true);
 }
 
 /// (%check-breed-options OPTIONS): #t if the alist OPTIONS (as %breed takes them) converts and

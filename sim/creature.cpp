@@ -178,25 +178,28 @@ double ReferenceClip::phase(double t) const {
   return u >= 1.0 ? 0.0 : u;
 }
 
-double ReferenceClip::angle(int dof, double t) const {
-  if (frames <= 0) return 0.0;
-  const size_t n = angles.size() / static_cast<size_t>(frames);
+/// DOF's angles at the two frames around time T of clip C (*a, *b) and the weight of the second.
+static double clip_angles(const ReferenceClip& c, int dof, double t, double* a, double* b) {
+  const size_t n = c.angles.size() / static_cast<size_t>(c.frames);
   int f0, f1;
   double w;
-  clip_position(*this, t, &f0, &f1, &w);
-  const double a = angles[static_cast<size_t>(f0) * n + static_cast<size_t>(dof)];
-  const double b = angles[static_cast<size_t>(f1) * n + static_cast<size_t>(dof)];
+  clip_position(c, t, &f0, &f1, &w);
+  *a = c.angles[static_cast<size_t>(f0) * n + static_cast<size_t>(dof)];
+  *b = c.angles[static_cast<size_t>(f1) * n + static_cast<size_t>(dof)];
+  return w;
+}
+
+double ReferenceClip::angle(int dof, double t) const {
+  if (frames <= 0) return 0.0;
+  double a, b;
+  const double w = clip_angles(*this, dof, t, &a, &b);
   return a + w * (b - a);
 }
 
 double ReferenceClip::angle_rate(int dof, double t) const {
   if (frames <= 0) return 0.0;
-  const size_t n = angles.size() / static_cast<size_t>(frames);
-  int f0, f1;
-  double w;
-  clip_position(*this, t, &f0, &f1, &w);
-  const double a = angles[static_cast<size_t>(f0) * n + static_cast<size_t>(dof)];
-  const double b = angles[static_cast<size_t>(f1) * n + static_cast<size_t>(dof)];
+  double a, b;
+  clip_angles(*this, dof, t, &a, &b);
   return (b - a) / frame_time;
 }
 
