@@ -1,6 +1,7 @@
 // Controller files (.gp): one (controller ...) form. See docs/gp-format.md.
 #include "interp/interp.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <unordered_map>
 #include <unordered_set>
@@ -195,12 +196,22 @@ struct DofForms {
 }  // namespace
 
 ControllerFile read_controller_file(std::string_view text, const InputResolver& inputs_for, const ReadOptions& opt) {
+  if (!inputs_for) throw UsageError("read_controller_file: no InputResolver given");
+  return read_controller_file(
+      text, FigureInputResolver([&](const std::string& creature, const std::optional<std::vector<std::string>>&) {
+        return inputs_for(creature);
+      }),
+      opt);
+}
+
+ControllerFile read_controller_file(std::string_view text, const FigureInputResolver& inputs_for, const ReadOptions& opt) {
   const std::string& file = opt.file;
   const std::vector<Datum> data = read_data(text, opt);
   const Datum& top = controller_form(file, data, opt);
 
   ControllerFile f;
   const Datum* creature_form = nullptr;
+  const Datum* sensors_form = nullptr;
   const Datum* operators_form = nullptr;
   const Datum* constants_form = nullptr;
   const Datum* meta_form = nullptr;
@@ -218,6 +229,18 @@ ControllerFile read_controller_file(std::string_view text, const InputResolver& 
       if (!is_name_text(f.creature))
         fail_at(file, form.items[1],
                 "bad creature name " + quoted_name(f.creature) + " (a name must be " + kNameRule + ")");
+    } else if (head == "sensors") {
+      read_once(file, sensors_form, form, head);
+      std::vector<std::string> groups;
+      for (size_t k = 1; k < form.items.size(); ++k) {
+        const std::string g = expect_symbol(file, form.items[k], "a sensor group name");
+        if (!is_name_text(g))
+          fail_at(file, form.items[k], "bad sensor group name " + quoted_name(g) + " (a name must be " + kNameRule + ")");
+        if (std::find(groups.begin(), groups.end(), g) != groups.end())
+          fail_at(file, form.items[k], "sensor group " + g + " is given twice");
+        groups.push_back(g);
+      }
+      f.sensors = std::move(groups);
     } else if (head == "operators") {
       read_once(file, operators_form, form, head);
       read_operators(file, form, f);
@@ -231,7 +254,7 @@ ControllerFile read_controller_file(std::string_view text, const InputResolver& 
       read_meta(file, form, f);
     } else {
       fail_at(file, form.items[0],
-              "unknown form (" + head + " ...); expected creature, operators, constants, dof or meta");
+              "unknown form (" + head + " ...); expected creature, sensors, operators, constants, dof or meta");
     }
   }
 
@@ -242,8 +265,9 @@ ControllerFile read_controller_file(std::string_view text, const InputResolver& 
 
   std::vector<std::string> inputs;
   try {
-    inputs = inputs_for(f.creature);
+    inputs = inputs_for(f.creature, f.sensors);
   } catch (const UsageError& e) {
+    if (sensors_form) fail_at(file, *sensors_form, "creature " + f.creature + " with these sensors: " + e.what());
     fail_at(file, creature_form->items[1], "unknown creature " + f.creature + ": " + e.what());
   }
   OperatorSet ops = file_operator_set(f, std::move(inputs));
@@ -286,7 +310,19 @@ std::string write_controller_file(const ControllerFile& f, const OperatorSet& op
   if (c.dofs.size() != c.genomes.size())
     throw UsageError("write_controller_file: " + std::to_string(c.dofs.size()) + " DOF names but " +
                      std::to_string(c.genomes.size()) + " genomes");
-  std::string out = "(controller\n  (creature " + f.creature + ")\n  (operators";
+  std::string out = "(controller\n  (creature " + f.creature + ")";
+  if (f.sensors) {
+    out += "\n  (sensors";
+    std::unordered_set<std::string_view> groups;
+    for (const std::string& g : *f.sensors) {
+      if (!is_name_text(g))
+        throw UsageError("write_controller_file: bad sensor group name " + quoted_name(g) + " (a name must be " + kNameRule + ")");
+      if (!groups.insert(g).second) throw UsageError("write_controller_file: duplicate sensor group " + g);
+      out += " " + g;
+    }
+    out += ")";
+  }
+  out += "\n  (operators";
   for (const auto& name : f.operators) {
     Op op;
     if (!find_primitive(name, &op)) throw UsageError("write_controller_file: unknown operator " + name);

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <functional>
+#include <optional>
 #include <span>
 #include <stdexcept>
 #include <string>
@@ -716,6 +717,10 @@ SimplifyResult simplify(const Genome& g);
 ///     (meta (fitness 3.21) (generation 42) (seed 7)))
 struct ControllerFile {
   std::string creature;                 ///< (creature NAME)
+  /// (sensors GROUP ...), optional: the sensor groups the controller's inputs include (the
+  /// host's names: balance, gait, ref-vel), written when they are not its creature's own.
+  /// Absent (nullopt): the creature's own inputs.
+  std::optional<std::vector<std::string>> sensors;
   std::vector<std::string> operators;   ///< (operators NAME...), primitive names
   double const_min = -5.0;              ///< (constants LO HI), optional
   double const_max = 5.0;
@@ -726,10 +731,17 @@ struct ControllerFile {
 
 /// Maps a creature name to its input slot names; throws UsageError if unknown.
 using InputResolver = std::function<std::vector<std::string>(const std::string& creature)>;
+/// Maps a creature name and the file's (sensors GROUP ...), if any, to its input slot names;
+/// throws UsageError if unknown.
+using FigureInputResolver = std::function<std::vector<std::string>(
+    const std::string& creature, const std::optional<std::vector<std::string>>& sensors)>;
 
 /// Reads a .gp file's text. Errors (ParseError) carry file, line and column:
 /// missing or repeated forms, unknown forms, duplicate DOFs, bad genomes.
 ControllerFile read_controller_file(std::string_view text, const InputResolver& inputs_for,
+                                    const ReadOptions& opt = {});
+/// The same, resolving the inputs from the creature and its (sensors GROUP ...).
+ControllerFile read_controller_file(std::string_view text, const FigureInputResolver& inputs_for,
                                     const ReadOptions& opt = {});
 /// The operator set a controller file declares, with `inputs` as slots.
 OperatorSet file_operator_set(const ControllerFile& f, std::vector<std::string> inputs);

@@ -50,6 +50,7 @@ size_t dof_index(const Controller& c, const std::string& dof) {
 ControllerFile file_of(const ControllerBox& box) {
   ControllerFile f;
   f.creature = box.creature;
+  if (box.creature != "expression") f.sensors = sensors_for_inputs(box.creature, box.ops->inputs);
   for (Op op : box.ops->ops) f.operators.push_back(primitive(op).name);
   f.const_min = box.ops->const_min;
   f.const_max = box.ops->const_max;
@@ -118,7 +119,7 @@ SCM prim_make(SCM dofs, SCM genomes, SCM creature, SCM meta) {
         throw UsageError("no registered creature has the DOFs " + joined(box.controller.dofs) +
                          "; give #:creature (the creature's name, or 'expression for a controller of any DOFs)");
     } else {
-      box.creature = to_string(creature);
+      box.creature = figure_name(to_string(creature));  // an old NAME+balance: NAME
     }
     // Refuse at the start a controller naming a creature the registry does not know: its .gp
     // file would name an unknown creature ('expression, the marker of expression tasks, whose
@@ -154,8 +155,7 @@ void check_file_dofs(const std::string& file, std::string_view text, const Contr
   if (given) {
     want = *given;
   } else {
-    const std::vector<std::string> known = known_creatures();
-    if (std::find(known.begin(), known.end(), f.creature) == known.end()) return;
+    if (!is_known_creature(f.creature)) return;
     want = registered_creature(f.creature).dof_names();
   }
   const std::vector<std::string>& have = f.controller.dofs;
@@ -231,19 +231,26 @@ SCM prim_read(SCM path, SCM resolver, SCM dofs) {
     const std::string file = to_string(path);
     const std::string text = read_file(file);
     std::optional<std::vector<std::string>> resolved;  // the resolver runs once; its answer is reused
-    InputResolver inputs_for = [&](const std::string& creature) {
+    FigureInputResolver inputs_for = [&](const std::string& creature, const std::optional<std::vector<std::string>>& sensors) {
       if (scm_is_false(resolver)) {
-        const std::vector<std::string> known = known_creatures();
-        if (std::find(known.begin(), known.end(), creature) == known.end()) {
-          // A file that carries its figure, (meta ... (creature-form (creature NAME ...))),
-          // stands alone: the figure is registered from it (docs/sim.md, "Files that stand alone").
-          if (const std::optional<Datum> form = file_creature_form(text, file)) {
-            sim::CreatureDef def = sim::creature_from_datum(*form, file);
-            if (def.name != creature)
-              throw ParseError(file, form->line, form->column,
-                               "the file's creature-form is creature " + def.name + ", but its (creature NAME) is " + creature);
-            register_creature(def);
+        // The file's figure, (meta ... (creature-form (creature NAME ...))), if it carries one:
+        // it was written with the sensor groups the controller reads.
+        const bool known = is_known_creature(creature);
+        const std::optional<Datum> form = known && sensors ? std::nullopt : file_creature_form(text, file);
+        std::optional<sim::CreatureDef> carried;
+        if (form) {
+          carried = figure_of(sim::creature_from_datum(*form, file));
+          if (carried->name != sim::legacy_figure_name(creature, nullptr))
+            throw ParseError(file, form->line, form->column,
+                             "the file's creature-form is creature " + carried->name + ", but its (creature NAME) is " + creature);
+        }
+        if (!known) {
+          // A file that carries its figure stands alone: the figure is registered from it
+          // (docs/sim.md, "Files that stand alone").
+          if (carried) {
+            register_creature(*carried);
           } else {
+            const std::vector<std::string> known = known_creatures();
             std::string names;
             for (const auto& n : known) names += (names.empty() ? "" : " ") + n;
             throw UsageError("known creatures: " + names +
@@ -252,7 +259,11 @@ SCM prim_read(SCM path, SCM resolver, SCM dofs) {
                              "read-creature) or pass #:creature");
           }
         }
-        resolved = creature_inputs(creature);
+        // Its sensor groups: the (sensors ...) form; else those of the figure it carries (a file
+        // of before the form); else the figure's own (an old NAME+balance: NAME's and balance).
+        if (sensors) resolved = figure_inputs(creature, sensors);
+        else if (carried) resolved = figure_inputs(creature, sim::sensor_group_names(*carried));
+        else resolved = creature_inputs(creature);
       } else if (!is_procedure(resolver)) {
         resolved = to_strings(resolver);
       } else {
@@ -271,7 +282,7 @@ SCM prim_read(SCM path, SCM resolver, SCM dofs) {
     ControllerBox box;
     box.ops = std::make_shared<const OperatorSet>(file_operator_set(f, resolved.value_or(std::vector<std::string>{})));
     box.controller = std::move(f.controller);
-    box.creature = std::move(f.creature);
+    box.creature = figure_name(f.creature);
     box.meta = std::move(f.meta);
     return wrap_controller(std::move(box));
   });

@@ -235,7 +235,7 @@ SCM prim_string_controller(SCM text, SCM ops, SCM file) {
     ControllerBox box;
     box.controller = std::move(f.controller);
     box.ops = set;
-    box.creature = std::move(f.creature);
+    box.creature = figure_name(f.creature);  // an old checkpoint's NAME+balance: NAME
     box.meta = std::move(f.meta);
     return wrap_controller(std::move(box));
   });

@@ -12,6 +12,7 @@
 #include "sim/timing.hpp"
 
 #include <functional>
+#include <optional>
 #include <utility>
 #include <vector>
 #include <memory>
@@ -76,10 +77,27 @@ RunBox run_box(const sim::TaskDef& task, sim::RunRecord record);
 
 /// Makes `def` known to creature_inputs() and known_creatures() under its name, so .gp files
 /// naming it can be read (the built-in "sims" is always known). A later definition with the
-/// same name replaces the earlier one.
+/// same name replaces the earlier one. The registry holds the figure: figure_of(def) without
+/// the sensor groups that are task settings (balance, ref-vel).
 void register_creature(const sim::CreatureDef& def);
-/// The registered creature named `name`; throws UsageError listing the known names.
+/// The registered creature named `name` (an old NAME+balance or NAME+refvel name: NAME's, with
+/// those groups on; sim::legacy_figure_name); throws UsageError listing the known names.
 sim::CreatureDef registered_creature(const std::string& name);
+/// Whether registered_creature(name) finds one.
+bool is_known_creature(const std::string& name);
+/// The name of the figure `name` stands for: an old NAME+balance's NAME when NAME is
+/// registered, else `name`.
+std::string figure_name(const std::string& name);
+/// `def` under its figure's name: an old creature form named NAME+balance (or +refvel) that
+/// offers those groups is NAME's (docs/sim.md, "Sensors").
+sim::CreatureDef figure_of(sim::CreatureDef def);
+/// The inputs of the registered creature `name` with exactly the sensor groups `sensors`
+/// (a controller file's (sensors GROUP ...)), or its own without; throws UsageError.
+std::vector<std::string> figure_inputs(const std::string& name, const std::optional<std::vector<std::string>>& sensors);
+/// The sensor groups a controller over the registered creature `name` with the input names
+/// `inputs` reads, for its file's (sensors GROUP ...): none when they are the figure's own
+/// (or `name` is unknown, or no set of groups gives them).
+std::optional<std::vector<std::string>> sensors_for_inputs(const std::string& name, const std::vector<std::string>& inputs);
 
 /// Makes the backend a new <evaluator> runs its episodes on, given evolve's #:threads.
 using BackendFactory = std::function<std::shared_ptr<sim::EvaluationBackend>(unsigned threads)>;

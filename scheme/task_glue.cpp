@@ -117,7 +117,7 @@ SCM prim_read_creature(SCM file) {
   const char* subr = "read-creature";
   require(scm_is_string(file), file, 1, subr, "string");
   return guarded(subr, [&] {
-    sim::CreatureDef def = sim::read_creature_file(to_string(file));
+    sim::CreatureDef def = figure_of(sim::read_creature_file(to_string(file)));
     register_creature(def);
     return wrap_creature(std::move(def));
   });
@@ -135,7 +135,7 @@ SCM prim_string_creature(SCM text) {
   const char* subr = "string->creature";
   require(scm_is_string(text), text, 1, subr, "string");
   return guarded(subr, [&] {
-    sim::CreatureDef def = sim::read_creature(to_string(text));
+    sim::CreatureDef def = figure_of(sim::read_creature(to_string(text)));
     register_creature(def);
     return wrap_creature(std::move(def));
   });
@@ -231,9 +231,6 @@ SCM prim_task_with(SCM def, SCM settings) {
       }
     }
     sim::apply_settings(t, values);
-    // A controller file names the creature: the registry gives back its inputs (balance
-    // sensors included, named NAME+balance; the clip's velocities, NAME+refvel).
-    if (t.creature.balance_sensors || t.creature.reference_velocities) register_creature(t.creature);
     return wrap_task_def(std::move(t));
   });
 }

@@ -89,6 +89,55 @@ std::vector<std::string> CreatureDef::dof_names() const {
   return out;
 }
 
+namespace {
+
+constexpr SensorGroup kSensorGroups[] = {
+    {"balance", &CreatureDef::balance_sensors, true},
+    {"gait", &CreatureDef::gait_sensors, false},
+    {"ref-vel", &CreatureDef::reference_velocities, true},
+};
+
+/// The name parts legacy_figure_name strips, with their groups.
+constexpr std::pair<std::string_view, std::string_view> kLegacySuffixes[] = {{"+balance", "balance"},
+                                                                             {"+refvel", "ref-vel"}};
+
+}  // namespace
+
+std::span<const SensorGroup> sensor_groups() { return kSensorGroups; }
+
+std::vector<std::string> sensor_group_names(const CreatureDef& c) {
+  std::vector<std::string> out;
+  for (const SensorGroup& g : kSensorGroups)
+    if (c.*g.flag) out.emplace_back(g.name);
+  return out;
+}
+
+void set_sensor_groups(CreatureDef& c, std::span<const std::string> names) {
+  std::string known;
+  for (const SensorGroup& g : kSensorGroups) known += (known.empty() ? "" : ", ") + std::string(g.name);
+  std::set<std::string_view> seen;
+  for (const std::string& n : names) {
+    const auto it = std::find_if(std::begin(kSensorGroups), std::end(kSensorGroups),
+                                 [&](const SensorGroup& g) { return g.name == n; });
+    if (it == std::end(kSensorGroups))
+      throw UsageError("unknown sensor group " + quoted_name(n) + "; the groups are " + known);
+    if (!seen.insert(it->name).second) throw UsageError("sensor group " + n + " is given twice");
+  }
+  for (const SensorGroup& g : kSensorGroups) c.*g.flag = seen.count(g.name) > 0;
+}
+
+std::string legacy_figure_name(std::string_view name, std::vector<std::string>* groups) {
+  std::string out(name);
+  for (const auto& [suffix, group] : kLegacySuffixes)
+    for (size_t p = out.find(suffix); p != std::string::npos; p = out.find(suffix, p + 1))
+      if (p > 0 && (p + suffix.size() == out.size() || out[p + suffix.size()] == '+')) {
+        out.erase(p, suffix.size());
+        if (groups) groups->emplace_back(group);
+        break;
+      }
+  return out;
+}
+
 std::vector<Sensor> CreatureDef::sensors() const {
   std::vector<Sensor> out;
   out.reserve(1 + 3 * bodies.size() + dofs.size() * (reference.frames > 0 ? 2 : 1) + feet.size() + 17);

@@ -314,7 +314,7 @@ struct CreatureDef {
   bool gait_sensors = false;
   /// With a reference clip: also offer "(ref-vel L J)" per DOF after the clip's other inputs,
   /// the clip's joint velocity (ReferenceClip::angle_rate). Off by default (the task setting
-  /// ref-velocities; the creature is then named NAME+refvel).
+  /// ref-velocities).
   bool reference_velocities = false;
   /// A reference clip (frames > 0) adds "phase" and "(ref L J)" per DOF after the others.
   ReferenceClip reference;
@@ -369,6 +369,30 @@ struct CreatureDef {
   /// Index of a DOF by name, or -1.
   int dof_index(std::string_view name) const;
 };
+
+/// A sensor group: inputs a creature offers besides time, body positions and joint angles
+/// (docs/sim.md, "Sensors"), under the name that the creature form's (sensors GROUP ...) row
+/// and a controller file's (sensors GROUP ...) form use. A `task` group is a task setting
+/// (`setting`: balance-sensors, ref-velocities): a task switches it on over any figure, and
+/// the figure keeps its own name.
+struct SensorGroup {
+  std::string_view name;    ///< balance, gait or ref-vel
+  bool CreatureDef::*flag;  ///< the flag that switches it on
+  bool task;                ///< a task setting (true) or chosen with the figure (gait)
+};
+/// The sensor groups, in input order: balance, gait, ref-vel.
+std::span<const SensorGroup> sensor_groups();
+/// The names of the groups `c` offers, in sensor_groups() order.
+std::vector<std::string> sensor_group_names(const CreatureDef& c);
+/// Switches on exactly the groups named in `names` (every other one off); throws
+/// evo::UsageError naming the known groups for an unknown or repeated name.
+void set_sensor_groups(CreatureDef& c, std::span<const std::string> names);
+/// Before the sensors were task settings, a task with the balance sensors renamed its creature
+/// NAME+balance, and with the clip's velocities NAME+refvel (.gp files, checkpoints and
+/// creature forms of then name it so). The figure such a name stands for: `name` without its
+/// "+balance" and "+refvel" parts (after its first character, at the end or before another
+/// '+' part), each part's group appended to `*groups`; `name` itself if it has neither.
+std::string legacy_figure_name(std::string_view name, std::vector<std::string>* groups);
 
 /// Throws evo::UsageError naming the problem if `c` is inconsistent (indices,
 /// names, stops outside [-pi, pi] or crossed, a universal joint's axes not

@@ -634,20 +634,24 @@ const PartRow<CreatureDef> kCreatureRows[] = {
      [](const CreatureDef& c, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("stop-fudge", {real(c.stop_fudge)})); }},
     {"sensors", "(sensors GROUP ...): the sensor groups offered besides the joint angles: balance, gait, ref-vel (with a reference clip)", false,
      [](CreatureDef& c, const Datum& d, const Context& cx, int&) {
-       c.balance_sensors = c.gait_sensors = c.reference_velocities = false;
+       std::vector<std::string> names;
        for (size_t i = 1; i < d.items.size(); ++i) {
          const Datum& g = d.items[i];
-         if (g.is_symbol("balance")) c.balance_sensors = true;
-         else if (g.is_symbol("gait")) c.gait_sensors = true;
-         else if (g.is_symbol("ref-vel")) c.reference_velocities = true;
-         else fail(cx, g, "expected (sensors GROUP ...), each GROUP balance, gait or ref-vel, found " + print_datum(g));
+         const auto groups = sensor_groups();
+         if (g.kind != Datum::Kind::Symbol ||
+             std::none_of(groups.begin(), groups.end(), [&](const SensorGroup& s) { return s.name == g.text; }))
+           fail(cx, g, "expected (sensors GROUP ...), each GROUP balance, gait or ref-vel, found " + print_datum(g));
+         names.push_back(g.text);
+       }
+       try {
+         set_sensor_groups(c, names);
+       } catch (const UsageError& e) {
+         fail(cx, d, std::string("(sensors GROUP ...): ") + e.what());
        }
      },
      [](const CreatureDef& c, const CreatureDef&, std::vector<Datum>& out) {
        std::vector<Datum> items;
-       if (c.balance_sensors) items.push_back(sym("balance"));
-       if (c.gait_sensors) items.push_back(sym("gait"));
-       if (c.reference_velocities) items.push_back(sym("ref-vel"));
+       for (const std::string& n : sensor_group_names(c)) items.push_back(sym(n));
        out.push_back(row("sensors", std::move(items)));
      }},
     {"reference", "(reference ROW ...): the reference clip (a BVH figure's motion as joint angles; left out: none)", false,

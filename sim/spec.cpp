@@ -205,34 +205,6 @@ double beam_width_of(const SceneDef& s) {
   return b ? b->size.x : kBeamWidth;
 }
 
-/// The suffixes a creature's name carries while it offers the balance sensors or the clip's
-/// joint velocities: a controller file names the creature, and the host's registry must give
-/// back the same input list.
-constexpr std::string_view kBalanceSuffix = "+balance";
-constexpr std::string_view kRefVelSuffix = "+refvel";
-
-/// Switches a sensor group's `flag` on or off, adding or removing `suffix` as a part of `name`
-/// (after its first character, at the end or before another '+' part).
-void set_named_group(std::string& name, bool& flag, std::string_view suffix, bool on) {
-  size_t at = std::string::npos;
-  for (size_t p = name.find(suffix); p != std::string::npos; p = name.find(suffix, p + 1))
-    if (p > 0 && (p + suffix.size() == name.size() || name[p + suffix.size()] == '+')) {
-      at = p;
-      break;
-    }
-  flag = on;
-  if (on && at == std::string::npos) name += suffix;
-  if (!on && at != std::string::npos) name.erase(at, suffix.size());
-}
-
-/// Switches the balance sensors of `c` on or off, naming it accordingly.
-void set_balance_sensors(CreatureDef& c, bool on) { set_named_group(c.name, c.balance_sensors, kBalanceSuffix, on); }
-
-/// Switches the (ref-vel ...) inputs of `c` on or off, naming it accordingly.
-void set_reference_velocities(CreatureDef& c, bool on) {
-  set_named_group(c.name, c.reference_velocities, kRefVelSuffix, on);
-}
-
 const TaskSetting kTaskSettings[] = {
     setting<&TaskDef::episode, &EpisodeDef::max_steps>("max-steps", "an integer in [1, 1e8]: the episode length in steps"),
     {"gravity", "a real (Y acceleration) or #(X Y Z), m/s^2",
@@ -459,12 +431,13 @@ const TaskSetting kTaskSettings[] = {
     setting<&TaskDef::world, &WorldDef::nonfoot_contacts_per_pair>(
         "nonfoot-contacts", "an integer in [0, 16]: contact points per pair for non-foot bodies (0: as feet)"),
     {"balance-sensors",
-     "#t or #f: the creature offers the balance inputs (foot contacts, root pitch and roll, velocities, centre of mass)",
-     [](TaskDef& t, const Datum& v) { set_balance_sensors(t.creature, bool_of(v)); },
+     "#t or #f: the creature offers the balance inputs (foot contacts, root pitch and roll, velocities, centre of mass); "
+     "it keeps its name",
+     [](TaskDef& t, const Datum& v) { t.creature.balance_sensors = bool_of(v); },
      [](const TaskDef& t) { return Datum::boolean(t.creature.balance_sensors); }},
     {"ref-velocities",
      "#t or #f: a creature with a reference clip also offers (ref-vel AXIS JOINT), the clip's joint velocities",
-     [](TaskDef& t, const Datum& v) { set_reference_velocities(t.creature, bool_of(v)); },
+     [](TaskDef& t, const Datum& v) { t.creature.reference_velocities = bool_of(v); },
      [](const TaskDef& t) { return Datum::boolean(t.creature.reference_velocities); }},
     {"pushes", "#f or (NEWTONS INTERVAL-SECONDS [DURATION-SECONDS]): seeded pushes on the root (docs/sim.md, \"Pushes\")",
      [](TaskDef& t, const Datum& v) {
@@ -611,8 +584,8 @@ std::vector<std::pair<std::string, Datum>> settings_of(const TaskDef& t) {
 void set_creature(TaskDef& t, CreatureDef c) {
   const bool balance = t.creature.balance_sensors, velocities = t.creature.reference_velocities;
   t.creature = std::move(c);
-  if (balance && !t.creature.balance_sensors) set_balance_sensors(t.creature, true);
-  if (velocities && !t.creature.reference_velocities) set_reference_velocities(t.creature, true);
+  t.creature.balance_sensors = t.creature.balance_sensors || balance;
+  t.creature.reference_velocities = t.creature.reference_velocities || velocities;
   place_creature(t.scene, t.creature);
 }
 

@@ -107,9 +107,10 @@ when it has a name, the (task-settings ...) of settings-meta, and the figure, (c
 ;;; The figure a file carries (docs/sim.md, "Files that stand alone")
 
 (define known-figures
-  ;; The creatures every process registers at its start (the Sims creature, and with the
-  ;; balance sensors for stand-task): a file over one of them need not carry it.
-  '(sims sims+balance))
+  ;; The creatures every process registers at its start (the Sims creature, with or without
+  ;; stand-task's balance sensors, which are a task setting): a file over one of them need not
+  ;; carry it.
+  '(sims))
 
 (define creature-texts
   ;; task definition -> the creature form text of its creature (computed once per task)

@@ -567,7 +567,7 @@ of the character file it was made for, whose frames must have that figure's widt
 (ref AXIS JOINT) for every DOF give the clip's angles at the current time (a genome
 (ref z leftknee) plays the clip open loop), plus the balance sensors unless #:balance is #f;
 #:ref-vel #t (setting ref-velocities) adds (ref-vel AXIS JOINT) for every DOF, the clip's joint
-velocity at the current time in rad/s (the creature then named NAME+refvel).
+velocity at the current time in rad/s (the creature keeps its name).
 The figure starts in the clip's first frame as its joints can take it (#:start 'clip, the
 default; docs/sim.md, \"Reference clips\") or in its initial pose (#:start 'rest).
 The episode lasts #:seconds (default the clip's length, at most 22.5 s); constraints

@@ -103,6 +103,54 @@ TEST_CASE("read_controller_file reads every form", "[controller_file]") {
   CHECK(ops.const_max == 3.5);
 }
 
+TEST_CASE("(sensors GROUP ...) names the sensor groups for the resolver and writes back", "[controller_file]") {
+  // A resolver in the host's manner: "stick" offers "time", and "(pitch root)" with balance.
+  std::optional<std::vector<std::string>> seen;
+  FigureInputResolver figure = [&](const std::string& creature, const std::optional<std::vector<std::string>>& sensors) {
+    if (creature != "stick") throw UsageError("unknown creature '" + creature + "'");
+    seen = sensors;
+    std::vector<std::string> in{"time"};
+    if (sensors) {
+      for (const std::string& g : *sensors)
+        if (g == "balance") in.push_back("(pitch root)");
+        else throw UsageError("unknown sensor group " + g);
+    }
+    return in;
+  };
+  const std::string text =
+      "(controller\n  (creature stick)\n  (sensors balance)\n  (operators + -)\n  (constants -5 5)\n"
+      "  (dof a (pitch root)))\n";
+  const ControllerFile f = read_controller_file(text, figure);
+  REQUIRE(f.sensors.has_value());
+  CHECK(*f.sensors == std::vector<std::string>{"balance"});
+  CHECK(seen == f.sensors);
+  const OperatorSet ops = file_operator_set(f, {"time", "(pitch root)"});
+  CHECK(write_controller_file(f, ops) == text);
+  // Without the form the resolver hears none, and the writer writes none.
+  ControllerFile plain = read_controller_file("(controller (creature stick) (operators + -) (dof a time))", figure);
+  CHECK_FALSE(plain.sensors.has_value());
+  CHECK_FALSE(seen.has_value());
+  CHECK(write_controller_file(plain, file_operator_set(plain, {"time"})).find("sensors") == std::string::npos);
+  // Errors: at the form (the resolver's words), a repeated group, a second form.
+  ReadOptions opt;
+  opt.file = "s.gp";
+  try {
+    read_controller_file("(controller (creature stick)\n (sensors gait) (operators +) (dof a time))", figure, opt);
+    FAIL("expected a ParseError");
+  } catch (const ParseError& e) {
+    CHECK(e.line() == 2);
+    CHECK(e.column() == 2);
+    CHECK_THAT(e.message(), Catch::Contains("unknown sensor group gait"));
+  }
+  check_error(file_error("(controller (creature sims) (sensors balance balance) (operators +) (dof a time))"), 1, 46,
+              "sensor group balance is given twice");
+  check_error(file_error("(controller (creature sims) (sensors) (sensors) (operators +) (dof a time))"), 1, 39,
+              "sensors");
+  ControllerFile twice = plain;
+  twice.sensors = std::vector<std::string>{"balance", "balance"};
+  CHECK_THROWS_AS(write_controller_file(twice, file_operator_set(plain, {"time"})), UsageError);
+}
+
 TEST_CASE("constants default to -5..5 and forms may come in any order", "[controller_file]") {
   ControllerFile f = read_controller_file("(controller (dof a (abs time)) (operators abs) (creature stick))", resolve);
   CHECK(f.const_min == -5.0);
@@ -232,7 +280,7 @@ TEST_CASE("controller file errors carry file, line and column", "[controller_fil
   SECTION("unknown form") {
     auto e = file_error("(controller\n  (creature stick)\n  (operator + abs)\n  (dof hip 1))");
     check_error(e, 3, 4, "unknown form (operator ...)");
-    CHECK_THAT(e.message(), Catch::Contains("creature, operators, constants, dof or meta"));
+    CHECK_THAT(e.message(), Catch::Contains("creature, sensors, operators, constants, dof or meta"));
     CHECK(e.file() == "bad.gp");
     CHECK_THAT(std::string(e.what()), Catch::StartsWith("bad.gp:3:4: "));
     check_error(file_error("(controller (creature stick) (operators abs) 7 (dof a 1))"), 1, 46, "expected a form");

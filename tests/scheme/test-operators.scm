@@ -27,9 +27,9 @@
     (test-assert (member '(angle y left-elbow) in))
     (test-assert (member '(angle z right-shoulder) in))
     (test-assert (not (member '(angle z left-elbow) in))))
-  ;; stand-task's creature, the Sims creature with the balance sensors, registers itself, and so
-  ;; does humanoid-walk-task's, DeepMimic's humanoid.
-  (test-equal '(humanoid3d sims sims+balance) (known-creatures))
+  ;; The Sims creature is built in and humanoid-walk-task registers DeepMimic's humanoid;
+  ;; stand-task's balance sensors are a task setting and register no creature of their own.
+  (test-equal '(humanoid3d sims) (known-creatures))
   (test-equal 'evomotion-usage-error (car (condition-of (lambda () (creature-inputs 'octopus))))))
 
 (test-group "unknown operator names"

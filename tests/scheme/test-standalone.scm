@@ -13,6 +13,8 @@
   (string-append (dirname (dirname (or (getenv "EVO_TEST_DATA") "tests/data"))) "/examples/gallery"))
 (define stand-gp (string-append gallery "/stand.gp"))
 
+(define (task-inputs t) (creature-inputs (task-creature t)))
+(define (controller-inputs c) (operator-set-inputs (controller-operators c)))
 (define (file-text file) (call-with-input-file file get-string-all))
 (define (write-text file text) (call-with-output-file file (lambda (port) (display text port))))
 
@@ -25,12 +27,16 @@
 ;; Before anything here builds a figure: this process knows only the Sims creature.
 (test-group "the gallery's standing humanoid in a fresh process"
   (test-assert "the mocap figure is not registered yet"
-    (not (memq 'mocapbank-walk+balance (known-creatures))))
+    (not (memq 'mocapbank-walk (known-creatures))))
   (let* ((c (read-controller stand-gp))
          (t (controller-task c)))
-    (test-eq "read-controller gives its creature" 'mocapbank-walk+balance (controller-creature c))
+    ;; The file names its creature mocapbank-walk+balance, as tasks with the balance sensors
+    ;; named their figure before the sensors were a task setting: it reads as the figure's own.
+    (test-eq "read-controller gives its figure, under the figure's own name" 'mocapbank-walk (controller-creature c))
     (test-eq "controller-task: stand-task" 'stand-task (task-name t))
-    (test-eq "over the file's figure" 'mocapbank-walk+balance (task-creature-name t))
+    (test-eq "over the file's figure" 'mocapbank-walk (task-creature-name t))
+    (test-assert "with the balance sensors" (assq-ref (task-settings t) 'balance-sensors))
+    (test-equal "the controller reads the task's inputs" (task-inputs t) (controller-inputs c))
     (test-equal "with its DOFs" (controller-dofs c) (task-dofs t))
     (let-values (((f run) (replay stand-gp)))
       (test-equal "replay: the gallery's trajectory hash" 11208614369226663795 (run-trajectory-hash run))
@@ -57,6 +63,102 @@
   (bvh->creature (evomotion-data-file "mocap/mocapbank-walk.bvh")
                  #:limits (evomotion-data-file "mocap/mocapbank-walk.limits")))
 (define task (task-with walk-task #:creature figure #:max-steps 40))
+(define walk-task-over-figure (task-with walk-task #:creature figure))
+
+(define (first-checkpoint-text cp) (file-text (car (checkpoint-files cp))))
+
+(define (old-style text figure)
+  "TEXT as evomotion wrote it before the sensors were a task setting: the balance sensors'
+creature named FIGURE+balance, with no (sensors ...) form (in a checkpoint, whose forms are
+strings, a line break is written \\n)."
+  (let* ((text (regexp-substitute/global #f (format #f "\\(creature ~a\\)(\n|\\\\n)  \\(sensors balance\\)" figure) text
+                                         'pre (format #f "(creature ~a+balance)" figure) 'post))
+         (text (regexp-substitute/global #f (format #f "\\(creature ~a( |\n|\\\\n)" figure) text
+                                         'pre (format #f "(creature ~a+balance" figure) 1 'post)))
+    text))
+
+(define (rewrite-checkpoint file edit)
+  "Rewrite checkpoint FILE's body with EDIT, its checksum recomputed as the writer computes it."
+  (let* ((text (file-text file))
+         (body (edit (substring text 0 (string-contains text "(checksum "))))
+         (tail (substring text (string-contains text "(end "))))
+    (write-text file (string-append body (format #f "(checksum ~s)\n" ((@ (evomotion primitives) %text-checksum) body)) tail))))
+
+(test-group "the balance sensors are a task setting: the creature keeps its name"
+  (test-eq "stand-task's creature is the Sims creature, named sims" 'sims (task-creature-name stand-task))
+  (test-assert "with the balance inputs" (member '(pitch root) (task-inputs stand-task)))
+  (test-assert "which walk-task, over the same figure, does not offer" (not (member '(pitch root) (task-inputs walk-task))))
+  (test-assert "the task printer shows the figure's name"
+    (string-contains (format #f "~a" stand-task) "stand-task sims"))
+  (let ((on (task-with walk-task #:creature figure #:balance-sensors #t)))
+    (test-eq "a BVH figure under balance-sensors keeps its name" 'mocapbank-walk (task-creature-name on))
+    (test-assert "and offers the balance inputs" (member '(pitch hips) (task-inputs on)))
+    (test-eq "switched off again: the same name" 'mocapbank-walk
+      (task-creature-name (task-with on #:balance-sensors #f)))
+    (test-equal "the registry's figure is the figure alone: its own inputs"
+      (task-inputs walk-task-over-figure) (creature-inputs 'mocapbank-walk)))
+  (let* ((dir (temp-file "stand-bvh"))
+         (cp (string-append dir "/cp"))
+         (out (string-append dir "/out"))
+         (stand (task-with stand-task #:creature figure #:max-steps 40))
+         (best (string-append out "/best.gp")))
+    (evolve stand #:pop 6 #:generations 3 #:seed 5 #:checkpoint cp #:out out #:progress #f)
+    (test-assert "best.gp names the figure and the sensor groups it reads"
+      (string-contains (file-text best) "(creature mocapbank-walk)\n  (sensors balance)\n"))
+    (test-assert "and records the figure, named as it is"
+      (string-contains (file-text best) "(creature-form (creature mocapbank-walk "))
+    (test-assert "so do the checkpoint's controllers"
+      (string-contains (first-checkpoint-text cp) "(creature mocapbank-walk)\n  (sensors balance)\n"))
+    (test-assert "read back here, the same controller, over the task's inputs"
+      (let ((c (read-controller best)))
+        (and (eq? 'mocapbank-walk (controller-creature c)) (equal? (task-inputs stand) (controller-inputs c)))))
+    (let ((r (run-script (format #f "(use-modules (evomotion))
+(define c (read-controller ~s))
+(format #t \"creature ~~a~~%\" (controller-creature c))
+(call-with-values (lambda () (replay ~s)) (lambda (f run) (format #t \"replay ~~a~~%\" f)))" best best))))
+      (test-equal "in a fresh process best.gp reads and replays" 0 (car r))
+      (test-assert "as the figure's own creature" (string-contains (cdr r) "creature mocapbank-walk\n"))
+      (test-assert "to its recorded fitness"
+        (string-contains (cdr r) (format #f "replay ~a" (assq-ref (controller-meta (read-controller best)) 'fitness)))))
+    (let ((old (temp-file "old-style.gp")))
+      (write-text old (old-style (file-text best) "mocapbank-walk"))
+      (test-assert "an old-style copy names mocapbank-walk+balance" (string-contains (file-text old) "(creature mocapbank-walk+balance)"))
+      (test-assert "and reads as the same controller" (controller=? (read-controller best) (read-controller old)))
+      (let ((r (run-script (format #f "(use-modules (evomotion))
+(call-with-values (lambda () (replay ~s)) (lambda (f run) (format #t \"replay ~~a~~%\" f)))" old))))
+        (test-assert "which replays to the recorded fitness in a fresh process"
+          (and (zero? (car r))
+               (string-contains (cdr r) (format #f "replay ~a" (assq-ref (controller-meta (read-controller best)) 'fitness)))))))
+    ;; an old-style checkpoint of generation 1 (creature mocapbank-walk+balance everywhere)
+    (delete-file (string-append cp "/checkpoint-000002.scm"))
+    (for-each (lambda (file) (rewrite-checkpoint file (lambda (body) (old-style body "mocapbank-walk"))))
+              (checkpoint-files cp))
+    (test-assert "the old-style checkpoint names mocapbank-walk+balance"
+      (and (string-contains (first-checkpoint-text cp) "(creature mocapbank-walk+balance)")
+           (string-contains (first-checkpoint-text cp) "(creature-form \"(creature mocapbank-walk+balance\\n")
+           (not (string-contains (first-checkpoint-text cp) "(creature mocapbank-walk)"))))
+    (let ((r (run-script (format #f "(use-modules (evomotion)) (resume ~s #:out ~s #:progress #f)"
+                                 cp (string-append dir "/resumed")))))
+      (test-equal "resumes in a fresh process" 0 (car r))
+      (test-equal "to the uninterrupted run's stats.tsv"
+        (file-text (string-append out "/stats.tsv")) (file-text (string-append dir "/resumed/stats.tsv")))
+      (test-equal "and best.gp, written under the figure's name"
+        (file-text best) (file-text (string-append dir "/resumed/best.gp"))))))
+
+(test-group "an old-style Sims file, sims+balance, reads and replays"
+  (let* ((dir (temp-file "sims-stand"))
+         (out (string-append dir "/out"))
+         (best (string-append out "/best.gp"))
+         (old (string-append dir "/old.gp")))
+    (evolve (task-with stand-task #:max-steps 40) #:pop 4 #:generations 1 #:seed 6 #:out out #:progress #f)
+    (test-assert "best.gp: (creature sims) and (sensors balance)"
+      (string-contains (file-text best) "(creature sims)\n  (sensors balance)\n"))
+    (write-text old (old-style (file-text best) "sims"))
+    (test-assert "the old-style copy" (string-contains (file-text old) "(creature sims+balance)\n  (operators"))
+    (test-assert "reads as the same controller" (controller=? (read-controller best) (read-controller old)))
+    (test-equal "and replays to the same fitness"
+      (call-with-values (lambda () (replay best)) (lambda (f run) f))
+      (call-with-values (lambda () (replay old)) (lambda (f run) f)))))
 
 (test-group "files over the Sims creature carry no figure"
   (let ((dir (temp-file "sims")))

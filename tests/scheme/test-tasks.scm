@@ -1,5 +1,5 @@
 ;;; Creatures, tasks, simulate, export-bvh, random-controller.
-(use-modules (srfi srfi-64) (srfi srfi-1) (ice-9 textual-ports) (evomotion) (evomotion primitives) (harness))
+(use-modules (srfi srfi-64) (srfi srfi-1) (ice-9 textual-ports) (ice-9 regex) (evomotion) (evomotion primitives) (harness))
 
 (test-begin "tasks")
 
@@ -471,8 +471,10 @@
     (test-assert "the balance sensors carry over to the new figure" (member '(contact l_foot) inputs))
     (test-assert (member '(com-vel z) inputs))
     (test-assert (member '(pitch torso) inputs))
-    (test-equal "the figure is renamed for its input list" 'toe-rig+balance (task-creature-name stand))
-    (test-equal "and registered under that name" inputs (creature-inputs 'toe-rig+balance))
+    (test-equal "the figure keeps its name (the sensors are a task setting)" 'toe-rig (task-creature-name stand))
+    (test-equal "the registry holds the figure alone" (creature-inputs (task-creature (task-with walk-task #:creature (task-creature stand) #:balance-sensors #f)))
+      (creature-inputs 'toe-rig))
+    (test-equal "an old-style name, toe-rig+balance, still gives the inputs" inputs (creature-inputs 'toe-rig+balance))
     (let* ((still (make-controller (map (lambda (d) (cons d (string->genome "0" (task-operators stand))))
                                         (task-dofs stand))))
            (pushed (simulate still stand))
@@ -583,7 +585,7 @@
          (ops (task-operators task))
          (inputs (operator-set-inputs ops)))
     (test-equal "the default figure is DeepMimic's humanoid, named for the clip"
-      'humanoid3d+humanoid3d_walk+balance (task-creature-name task))
+      'humanoid3d+humanoid3d_walk (task-creature-name task))
     (test-approximate "the clip lasts its 38 intervals" (* 38 0.033332) (creature-clip-seconds figure) 1e-9)
     (test-assert "its angles are inputs" (member '(ref x right_knee) inputs))
     (test-equal "the walk puts nothing but the feet on the floor" '() (creature-clip-grounded figure))
@@ -763,18 +765,30 @@
     (test-assert "one per DOF with #:ref-vel #t" (member '(ref-vel x right_knee) inputs))
     (test-eqv (+ (length (operator-set-inputs (task-operators plain))) (length (task-dofs task))) (length inputs))
     (test-eq "the setting" #t (assq-ref (task-settings task) 'ref-velocities))
-    (test-equal "the creature is named for it" 'humanoid3d+humanoid3d_walk+balance+refvel (task-creature-name task))
+    (test-equal "the creature keeps its name" 'humanoid3d+humanoid3d_walk (task-creature-name task))
     (let* ((c (make-controller (map (lambda (d) (cons d (string->genome "(* 0.01 (ref-vel x right_knee))" (task-operators task))))
                                     (task-dofs task))
                                #:creature (task-creature-name task)))
            (file (temp-file "refvel.gp")))
       (test-eqv "a controller reading them runs" 11 (run-steps (simulate c task)))
       (write-controller c file)
-      (test-equal "and reads back over the named creature" (controller->string c) (controller->string (read-controller file))))
-    (test-equal "task-with turns it off again" 'humanoid3d+humanoid3d_walk+balance
-      (task-creature-name (task-with task #:ref-velocities #f)))
-    (test-equal "balance off keeps it" 'humanoid3d+humanoid3d_walk+refvel
-      (task-creature-name (task-with task #:balance-sensors #f)))
+      (test-assert "its file names the sensor groups it reads"
+        (string-contains (controller->string c) "(creature humanoid3d+humanoid3d_walk)\n  (sensors balance gait ref-vel)\n"))
+      (test-equal "and reads back over the named creature" (controller->string c) (controller->string (read-controller file)))
+      (let ((old (temp-file "refvel-old.gp")))
+        ;; as written before the sensors were task settings
+        (call-with-output-file old
+          (lambda (port)
+            (display (regexp-substitute/global #f "\\(creature humanoid3d\\+humanoid3d_walk\\)\n  \\(sensors balance gait ref-vel\\)"
+                                               (controller->string c)
+                                               'pre "(creature humanoid3d+humanoid3d_walk+balance+refvel)" 'post)
+                     port)))
+        (test-assert "an old file naming humanoid3d+humanoid3d_walk+balance+refvel reads as the same controller"
+          (controller=? c (read-controller old)))))
+    (test-equal "task-with turns it off again" (operator-set-inputs (task-operators plain))
+      (operator-set-inputs (task-operators (task-with task #:ref-velocities #f))))
+    (let ((off (operator-set-inputs (task-operators (task-with task #:balance-sensors #f)))))
+      (test-assert "balance off keeps it" (and (member '(ref-vel x right_knee) off) (not (member '(com-vel z) off)))))
     (test-raises "it needs a clip" 'evomotion-usage-error (task-with walk-task #:ref-velocities #t))
     (test-raises "#:ref-vel must be a boolean" 'evomotion-usage-error (track-task walk #:ref-vel 1))))
 
