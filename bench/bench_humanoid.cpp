@@ -3,6 +3,10 @@
 //
 //   bench-humanoid [BVH [LIMITS]] [--steps N] [--rounds N] [--quick ITER:W:CFM:NONFOOT]...
 //                  [--push-fractions F,F...] [--deepmimic CHARACTER [--gains CONTROLLER]]
+//                  [--fold PATTERN,PATTERN...]
+//
+// --fold folds the BVH joints the glob patterns match into their parents (bvh->creature's
+// #:fold, docs/bvh.md "Folding joints"); an empty LIMITS ("") means no sidecar.
 //
 // --deepmimic measures a DeepMimic character file's figure instead of the BVH one (its ball
 // joints, PD motors and explicit masses; --gains its controller file's PD gains, as
@@ -101,6 +105,7 @@ int main(int argc, char** argv) {
   std::string bvh = "data/mocap/mocapbank-walk.bvh", limits = "data/mocap/mocapbank-walk.limits";
   const char* deepmimic = nullptr;  // --deepmimic CHARACTER
   const char* gains = nullptr;      // --gains CONTROLLER
+  std::vector<std::string> fold;    // --fold PATTERN,...
   int steps = 2500, rounds = 3, positional = 0;
   std::vector<Config> quick;
   std::vector<double> push_fractions = {0.25, 0.4};
@@ -145,6 +150,14 @@ int main(int argc, char** argv) {
     else if (!std::strcmp(argv[i], "--rounds") && i + 1 < argc) rounds = std::atoi(argv[++i]);
     else if (!std::strcmp(argv[i], "--deepmimic") && i + 1 < argc) deepmimic = argv[++i];
     else if (!std::strcmp(argv[i], "--gains") && i + 1 < argc) gains = argv[++i];
+    else if (!std::strcmp(argv[i], "--fold") && i + 1 < argc) {
+      const std::string list = argv[++i];
+      for (size_t a = 0; a <= list.size();) {
+        const size_t b = std::min(list.find(',', a), list.size());
+        fold.push_back(list.substr(a, b - a));
+        a = b + 1;
+      }
+    }
     else if (argv[i][0] != '-' && positional == 0) bvh = argv[i], ++positional;
     else if (argv[i][0] != '-' && positional == 1) limits = argv[i], ++positional;
     else {
@@ -159,6 +172,10 @@ int main(int argc, char** argv) {
   }
   CreatureDef human;
   try {
+    if (deepmimic && !fold.empty()) {
+      std::fprintf(stderr, "bench-humanoid: --fold is for a BVH figure, not --deepmimic\n");
+      return 2;
+    }
     if (deepmimic) {
       DeepMimicOptions o;
       if (gains) o.gains = read_deepmimic_gains_file(gains);
@@ -168,7 +185,9 @@ int main(int argc, char** argv) {
         std::fprintf(stderr, "bench-humanoid: --gains needs --deepmimic\n");
         return 2;
       }
-      human = bvh_to_creature_file(bvh, limits);
+      BvhCreatureOptions o;
+      o.fold = fold;
+      human = bvh_to_creature_file(bvh, limits, o);
     }
   } catch (const std::exception& e) {
     std::fprintf(stderr, "bench-humanoid: %s\n", e.what());

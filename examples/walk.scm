@@ -16,7 +16,12 @@
 ;;; plus the fallen exit walk-task leaves off: the run ends when the root drops below F (default
 ;;; 0.4) of the standing height or, for a figure with feet, a body other than a foot touches the
 ;;; ground, so that a figure cannot crawl or lie its way to a score (--fallen off: walk-task as
-;;; it is).
+;;; it is). With --bvh the figure also has the balance sensors (foot contacts, the root's lean
+;;; and velocity, the centre of mass against the feet) and, if it has two feet, the gait sensors
+;;; ((stance), (state-time), every body's (pitch B) (roll B) (yaw B), (com-stance x|z),
+;;; (com-stance-vel x|z): docs/sim.md, "Gait sensors"), all of them terminals evolution draws.
+;;; A figure with other than two feet (the toe rig's four) gets the balance sensors only, and
+;;; the script says so.
 ;;; The defaults are small, so that `make run' finishes in well under two minutes on two
 ;;; cores; the thesis's own run is --pop 500 --generations 50. Writes DIR (default out/walk):
 ;;; best.gp, best.bvh, report.html, stats.tsv, ... and DIR/checkpoints/. Run again with the same
@@ -54,13 +59,21 @@
 (define friction-model (script-option options 'friction-model))
 (define task
   (if bvh
-      (let ((figure (bvh->creature bvh #:limits (script-option options 'limits))))
+      (let* ((limits (script-option options 'limits))
+             (feet (creature-feet (bvh->creature bvh #:limits limits)))
+             ;; The gait sensors need two feet (docs/sim.md, "Gait sensors").
+             (gait? (= (length feet) 2))
+             (figure (bvh->creature bvh #:limits limits #:gait-sensors gait?)))
+        (unless gait?
+          (format #t "walk.scm: ~a has ~a feet ~a, the gait sensors need two: balance sensors only~%"
+                  (creature-name figure) (length feet) feet))
         (task-with walk-task #:max-steps (script-option options 'max-steps) #:creature figure #:friction-model friction-model
-                   #:settings (if fallen
-                                  (if (null? (creature-feet figure))
-                                      `((fallen . ,fallen))
-                                      `((fallen ,fallen contact)))
-                                  '())))
+                   #:settings `((balance-sensors . #t)
+                                ,@(if fallen
+                                      (if (null? feet)
+                                          `((fallen . ,fallen))
+                                          `((fallen ,fallen contact)))
+                                      '()))))
       (task-with walk-task #:max-steps (script-option options 'max-steps) #:friction-model friction-model)))
 
 (define result

@@ -41,9 +41,12 @@ SCM prim_task_setting_table() {
 SCM prim_sims_creature() { return guarded("sims-creature", [&] { return wrap_creature(sim::sims_creature()); }); }
 
 /// (%bvh->creature FILE LIMITS-FILE-OR-#f NAME-OR-#f STRENGTH BALL-JOINTS? MASS BODY-MASS
-/// TORQUE): reads a BVH hierarchy (and limits) and registers the creature by name. MASS is
-/// volume or de-leva, TORQUE load or per-kg (docs/bvh.md, "Mass and strength rules").
-SCM prim_bvh_creature(SCM file, SCM limits, SCM name, SCM strength, SCM ball, SCM mass, SCM body_mass, SCM torque) {
+/// TORQUE FOLD GAIT?): reads a BVH hierarchy (and limits) and registers the creature by name. MASS is
+/// volume or de-leva, TORQUE load or per-kg (docs/bvh.md, "Mass and strength rules"), FOLD a
+/// list of glob patterns of joints to fold into their parents ("Folding joints"), GAIT? the
+/// gait sensors (docs/sim.md, "Gait sensors").
+SCM prim_bvh_creature(SCM file, SCM limits, SCM name, SCM strength, SCM ball, SCM mass, SCM body_mass, SCM torque,
+                      SCM fold, SCM gait) {
   const char* subr = "bvh->creature";
   require(scm_is_string(file), file, 1, subr, "string");
   require(scm_is_false(limits) || scm_is_string(limits), limits, 2, subr, "string or #f");
@@ -59,6 +62,10 @@ SCM prim_bvh_creature(SCM file, SCM limits, SCM name, SCM strength, SCM ball, SC
           body_mass, 7, subr, "real number in [0, 1e6] kg, and 0 unless #:mass is de-leva (#:body-mass)");
   const bool per_kg = scm_is_eq(torque, scm_from_utf8_symbol("per-kg"));
   require(per_kg || scm_is_eq(torque, scm_from_utf8_symbol("load")), torque, 8, subr, "load or per-kg (#:torque)");
+  bool fold_ok = scm_is_true(scm_list_p(fold));
+  for (SCM p = fold; fold_ok && scm_is_pair(p); p = scm_cdr(p)) fold_ok = scm_is_string(scm_car(p));
+  require(fold_ok, fold, 9, subr, "list of joint name patterns (strings) (#:fold)");
+  require(scm_is_bool(gait), gait, 10, subr, "boolean (#:gait-sensors)");
   return guarded(subr, [&] {
     sim::BvhCreatureOptions opt;
     opt.strength = scm_to_double(strength);
@@ -66,6 +73,7 @@ SCM prim_bvh_creature(SCM file, SCM limits, SCM name, SCM strength, SCM ball, SC
     opt.mass_rule = de_leva ? sim::BvhMassRule::DeLeva : sim::BvhMassRule::Volume;
     opt.body_mass = scm_to_double(body_mass);
     opt.torque_rule = per_kg ? sim::BvhTorqueRule::PerKg : sim::BvhTorqueRule::Load;
+    for (SCM p = fold; scm_is_pair(p); p = scm_cdr(p)) opt.fold.push_back(to_string(scm_car(p)));
     sim::CreatureDef def;
     if (scm_is_false(name)) {
       def = sim::bvh_to_creature_file(to_string(file), scm_is_false(limits) ? "" : to_string(limits), opt);
@@ -74,6 +82,7 @@ SCM prim_bvh_creature(SCM file, SCM limits, SCM name, SCM strength, SCM ball, SC
       def = sim::bvh_to_creature_file(to_string(file), scm_is_false(limits) ? "" : to_string(limits), opt);
       def.name = opt.name;
     }
+    def.gait_sensors = scm_is_true(gait);
     sim::validate(def);
     register_creature(def);
     return wrap_creature(std::move(def));

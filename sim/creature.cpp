@@ -627,6 +627,12 @@ void validate(const CreatureDef& c) {
         for (size_t b = 0; b < a; ++b) require(j.channels[a] != j.channels[b], at + "a channel is repeated");
     }
   }
+  require(c.folded_joints.empty() || !src.joints.empty(), "folded joints need a source skeleton");
+  for (size_t i = 0; i < c.folded_joints.size(); ++i) {
+    const std::string& f = c.folded_joints[i];
+    require(!f.empty() && src.joint_index(f) < 0, "folded joint '" + f + "' must be a name not in the source skeleton");
+    for (size_t k = 0; k < i; ++k) require(c.folded_joints[k] != f, "folded joint '" + f + "' is listed twice");
+  }
 }
 
 // The derivation of every number below is in docs/sim.md ("The Sims creature").

@@ -325,6 +325,11 @@ struct CreatureDef {
   BvhSkeleton source_skeleton;
   /// Metres per file unit of source_skeleton (0.01 for a file in centimetres); 0 without one.
   double source_scale = 0.0;
+  /// The joints of the BVH file that bvh_to_creature folded into their parents
+  /// (BvhCreatureOptions::fold), in file order: source_skeleton is the file's hierarchy without
+  /// them, and reference_clip folds a clip of the file's full skeleton the same way. Empty for
+  /// a figure with nothing folded.
+  std::vector<std::string> folded_joints;
 
   /// The DOF names in order (what a Controller must list).
   std::vector<std::string> dof_names() const;

@@ -27,7 +27,7 @@ static_assert(sizeof(DofDef) == 40, "DofDef changed: give the new field a row in
 static_assert(sizeof(ReferenceClip) == 248, "ReferenceClip changed: give the new field a row in sim/creature_spec.cpp");
 static_assert(sizeof(BvhJoint) == 128, "BvhJoint changed: give the new field a row in sim/creature_spec.cpp");
 static_assert(sizeof(BvhSkeleton) == 64, "BvhSkeleton changed: give the new field a row in sim/creature_spec.cpp");
-static_assert(sizeof(CreatureDef) == 520, "CreatureDef changed: give the new field a row in sim/creature_spec.cpp");
+static_assert(sizeof(CreatureDef) == 544, "CreatureDef changed: give the new field a row in sim/creature_spec.cpp");
 #endif
 
 constexpr EnumName<Shape> kShapeNames[] = {{Shape::Box, "box"}, {Shape::Capsule, "capsule"}, {Shape::Sphere, "sphere"}};
@@ -684,6 +684,17 @@ const PartRow<CreatureDef> kCreatureRows[] = {
      },
      [](const CreatureDef& c, const CreatureDef&, std::vector<Datum>& out) {
        if (c.source_scale != 0.0 || std::signbit(c.source_scale)) out.push_back(row("source-scale", {real(c.source_scale)}));
+     }},
+    {"folded", "(folded JOINT ...): the BVH joints folded into their parents (left out: none)", false,
+     [](CreatureDef& c, const Datum& d, const Context& cx, int&) {
+       c.folded_joints.clear();
+       for (size_t i = 1; i < d.items.size(); ++i) c.folded_joints.push_back(name_at(cx, d, i, "(folded JOINT ...)"));
+     },
+     [](const CreatureDef& c, const CreatureDef&, std::vector<Datum>& out) {
+       if (c.folded_joints.empty()) return;
+       std::vector<Datum> items;
+       for (const std::string& f : c.folded_joints) items.push_back(Datum::string(f));
+       out.push_back(row("folded", std::move(items)));
      }},
 };
 

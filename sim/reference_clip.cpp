@@ -173,9 +173,19 @@ std::string join(const std::vector<std::string>& v) {
 
 }  // namespace
 
-ReferenceClip reference_clip(const CreatureDef& c, const BvhSkeleton& clip, const std::string& name) {
+ReferenceClip reference_clip(const CreatureDef& c, const BvhSkeleton& source_clip, const std::string& name) {
   const std::string at = "reference clip '" + name + "' for creature '" + c.name + "': ";
   validate(c);
+  // A figure with folded joints (bvh_to_creature's fold): the clip without them, as the
+  // figure's source skeleton is the file's hierarchy without them (docs/bvh.md, "Folding joints").
+  BvhSkeleton folded_clip;
+  if (!c.folded_joints.empty()) {
+    std::vector<std::string> present;
+    for (const std::string& f : c.folded_joints)
+      if (source_clip.joint_index(f) > 0) present.push_back(f);
+    folded_clip = fold_bvh_skeleton(source_clip, present, "reference_clip");
+  }
+  const BvhSkeleton& clip = c.folded_joints.empty() ? source_clip : folded_clip;
   for (const BodyDef& b : c.bodies)
     if (b.source_name.empty())
       throw evo::UsageError(at + "the creature was not built from a BVH skeleton (body '" + b.name + "' has no source joint)");

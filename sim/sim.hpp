@@ -514,6 +514,13 @@ struct BvhCreatureOptions {
   /// and ankle roll too) instead of a universal joint on the two widest (docs/bvh.md, "Ball
   /// joints").
   bool ball_joints = false;
+  /// Joints to fold into their parents (docs/bvh.md, "Folding joints"): glob patterns on the
+  /// BVH joint names (`*` any run of characters, `?` one character, `[abc]`, `[a-z]`, `[!a]`
+  /// one of a set, `\\` quotes the next character; case-sensitive, matching the whole name).
+  /// A joint any pattern matches loses its body, joint and DOFs: its segment's box, with its
+  /// mass, becomes rigidly part of the nearest unfolded ancestor's body (fixed at the rest
+  /// pose), and its children hang from that body. Empty: nothing folded.
+  std::vector<std::string> fold;
 };
 
 /// Builds a creature from a skeleton: one box per BVH joint (the segment the
@@ -531,6 +538,24 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skeleton, const JointLimits& limi
 /// An empty `limits_path` means no sidecar (defaults everywhere).
 CreatureDef bvh_to_creature_file(const std::string& bvh_path, const std::string& limits_path,
                                  BvhCreatureOptions options = {});
+
+/// Whether the glob `pattern` (BvhCreatureOptions::fold's syntax) matches the whole of `name`.
+/// Throws evo::UsageError naming `who` for a bad pattern (empty, an unclosed `[`, an empty
+/// set, a trailing `\\`).
+bool bvh_glob_match(std::string_view pattern, std::string_view name, std::string_view who = "bvh_to_creature");
+/// The joints of `skeleton` the fold patterns match, in file order. Throws evo::UsageError
+/// naming `who` for a bad pattern, a pattern that matches no joint, or one that matches the
+/// ROOT (which cannot be folded).
+std::vector<std::string> bvh_fold_matches(const BvhSkeleton& skeleton, const std::vector<std::string>& patterns,
+                                          std::string_view who = "bvh_to_creature");
+/// `skeleton` without the joints named in `folded` (exact names, none the ROOT): each one's
+/// children take its parent, their OFFSETs the sum along the removed path (the rest pose), and
+/// its channels leave every motion row, so each remaining joint keeps its own channels'
+/// values. A remaining joint left with no children and no End Site gets one at its single
+/// folded child's OFFSET, if it had one child. Throws evo::UsageError naming `who` if a name
+/// is not a joint of the skeleton, or is the ROOT.
+BvhSkeleton fold_bvh_skeleton(const BvhSkeleton& skeleton, const std::vector<std::string>& folded,
+                              std::string_view who = "fold_bvh_skeleton");
 
 /// The reference clip of `clip` for `c`, a creature built from the same skeleton
 /// (bvh_to_creature): per frame, the angle each DOF's joint reads with every body turned as in

@@ -35,7 +35,7 @@ static_assert(sizeof(DofDef) == 40, "DofDef changed: list the new field in wire.
 static_assert(sizeof(ReferenceClip) == 248, "ReferenceClip changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(BvhJoint) == 128, "BvhJoint changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(BvhSkeleton) == 64, "BvhSkeleton changed: list the new field in wire.cpp's fields()");
-static_assert(sizeof(CreatureDef) == 520, "CreatureDef changed: list the new field in wire.cpp's fields()");
+static_assert(sizeof(CreatureDef) == 544, "CreatureDef changed: list the new field in wire.cpp's fields()");
 static_assert(sizeof(RunRecord) == 328, "RunRecord changed: list the new field in wire.cpp's fields()");
 #endif
 
@@ -259,6 +259,7 @@ void fields(A& a, CreatureDef& c) {
   a(c.name), a(c.bodies), a(c.joints), a(c.dofs), a(c.root), a(c.motor_gain), a(c.motor_fmax), a(c.stop_margin);
   a(c.stop_fudge), a(c.feet), a(c.balance_sensors), a(c.reference), a(c.source_skeleton), a(c.source_scale);
   a(c.motor), a(c.pd_kp), a(c.pd_kd), a(c.gait_sensors), a(c.reference_velocities);
+  a(c.folded_joints);
 }
 template <class A>
 void fields(A& a, Trace& t) {

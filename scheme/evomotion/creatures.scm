@@ -32,7 +32,7 @@
   (%sims-creature))
 
 (define*/checked (bvh->creature file #:key (limits #f) (name #f) (strength 1.0) (ball-joints #f)
-                                (mass 'volume) (body-mass 0) (torque 'load))
+                                (mass 'volume) (body-mass 0) (torque 'load) (fold '()) (gait-sensors #f))
   "A creature built from the hierarchy of the BVH FILE: one box per BVH joint (flat boxes on
 the ground for the feet), one hinge or universal joint per non-root joint, each joint's torque
 limit #:strength times the largest gravity torque it carries (docs/bvh.md). #:limits names a
@@ -41,9 +41,14 @@ creature (default: the file's stem). #:ball-joints #t makes a joint with three f
 channels a ball joint with three DOFs. #:mass 'de-leva shares #:body-mass kg (0: the volume
 rule's total) by de Leva's segment fractions instead of by box volume; #:torque 'per-kg gives
 each joint #:strength times its segment class's DeepMimic torque per kg of the figure's mass
-(docs/bvh.md, \"Mass and strength rules\"). The creature is registered by name, so .gp files
-naming it can be read."
-  (%bvh->creature file limits name strength ball-joints mass body-mass torque))
+(docs/bvh.md, \"Mass and strength rules\"). #:fold is a list of glob patterns on the BVH's
+joint names (* ? [a-z], case-sensitive; e.g. '(\"*Hand?*\" \"*_End\")): each joint matched is
+folded into its parent, its box and mass rigidly part of the parent's body at the rest pose and
+its channels no DOFs (docs/bvh.md, \"Folding joints\"); a pattern matching no joint, or the
+ROOT, is an error. #:gait-sensors #t (a figure with two feet) offers the gait sensors
+(docs/sim.md, \"Gait sensors\"). The creature is registered by name, so .gp files naming it can
+be read."
+  (%bvh->creature file limits name strength ball-joints mass body-mass torque fold gait-sensors))
 
 (define*/checked (deepmimic->creature file #:key (gains #f) (name #f) (gait-sensors #f))
   "A creature built from the DeepMimic character FILE (JSON; docs/deepmimic.md): one sphere,

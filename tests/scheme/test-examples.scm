@@ -37,6 +37,8 @@
                     "--pop" "6" "--generations" "1" "--max-steps" "60" "--threads" "1" "--out" out
                     (if fallen (list "--fallen" fallen) '()))))
      (test-equal (format #f "walk.scm --bvh --fallen ~a succeeds" fallen) 0 (car r))
+     (test-assert (format #f "walk.scm --bvh --fallen ~a: the toe rig's four feet, no gait sensors" fallen)
+       (string-contains (cdr r) "has 4 feet (l_foot l_toe r_foot r_toe), the gait sensors need two: balance sensors only"))
      ;; The controller's metadata records the settings that differ from walk-task's.
      (let ((text (call-with-input-file (string-append out "/best.gp") get-string-all)))
        (test-assert (format #f "walk.scm --bvh --fallen ~a: Coulomb friction for a BVH figure" fallen)
@@ -48,6 +50,21 @@
              (and (string-contains text "(task-settings") (not (string-contains text "(fallen"))))))))
  '(#f "0.5" "off")
  '("(fallen (0.4 contact))" "(fallen (0.5 contact))" #f))
+;; walk.scm --bvh gives a figure with two feet the balance and the gait sensors (issue 31): the
+;; task rebuilt from its best.gp offers them and evolution draws them as terminals.
+(let* ((out (temp-file "walk-gait"))
+       (r (example "walk.scm" "--bvh" (evomotion-data-file "mocap/mocapbank-walk.bvh")
+                   "--limits" (evomotion-data-file "mocap/mocapbank-walk.limits")
+                   "--pop" "6" "--generations" "1" "--max-steps" "60" "--threads" "1" "--out" out)))
+  (test-equal "walk.scm --bvh (the mocap walk) succeeds" 0 (car r))
+  (let* ((task (controller-task (read-controller (string-append out "/best.gp"))))
+         (inputs (creature-inputs (task-creature task)))
+         (terminals (operator-set-inputs (task-operators task))))
+    (for-each (lambda (in)
+                (test-assert (format #f "walk.scm --bvh: the task offers and draws ~a" in)
+                  (and (member in inputs) (member in terminals))))
+              '((contact leftankle) (pitch hips) (com x) (com-vel z) (stance) (state-time) (pitch lefthip)
+                (roll lefthip) (yaw hips) (com-stance x) (com-stance z) (com-stance-vel x) (com-stance-vel z)))))
 (let ((r (example "walk.scm" "--bvh" (data-file "toe-rig.bvh") "--fallen" "2")))
   (test-equal "walk.scm --fallen 2 is refused" 2 (car r))
   (test-assert "naming the option" (string-contains (cdr r) "--fallen expects a fraction")))

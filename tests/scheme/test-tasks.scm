@@ -85,7 +85,34 @@
      (lambda (args)
        (test-equal (format #f "bvh->creature refuses ~s" args) 'wrong-type-arg
          (car (condition-of (lambda () (apply bvh->creature (data-file "toe-rig.bvh") args))))))
-     '((#:mass cubes) (#:body-mass 70) (#:mass de-leva #:body-mass -1) (#:torque strong) (#:ball-joints 1)))
+     '((#:mass cubes) (#:body-mass 70) (#:mass de-leva #:body-mass -1) (#:torque strong) (#:ball-joints 1)
+       (#:fold "l_toe") (#:fold ("l_toe" 1)) (#:gait-sensors 1)))
+    ;; Folding joints into their parents (docs/bvh.md, "Folding joints"): the synthetic
+    ;; Mixamo-style rig's fingers, end joints and toe bases go, 65 bodies become 20.
+    (let ((whole (bvh->creature (data-file "mixamo-rig.bvh") #:name 'mixamo-whole))
+          (folded (bvh->creature (data-file "mixamo-rig.bvh") #:name 'mixamo-folded
+                                 #:fold '("*Hand?*" "*_End" "*ToeBase") #:gait-sensors #t)))
+      (test-equal 65 (length (creature-bodies whole)))
+      (test-equal 20 (length (creature-bodies folded)))
+      (test-equal "the folded rig's DOFs are the unfolded rig's on the joints that stay"
+        (filter (lambda (d) (memq (string->symbol (car (string-split (symbol->string d) #\-)))
+                                  (creature-bodies folded)))
+                (creature-dofs whole))
+        (creature-dofs folded))
+      (test-equal 38 (length (creature-dofs folded)))
+      (test-equal '(leftfoot rightfoot) (creature-feet folded))
+      (test-approximate "the folded rig keeps the whole rig's mass" (creature-mass whole) (creature-mass folded) 1e-9)
+      (test-assert "two feet: the gait sensors" (member '(stance) (creature-inputs folded))))
+    (for-each
+     (lambda (fold want)
+       (let ((c (condition-of (lambda () (bvh->creature (data-file "mixamo-rig.bvh") #:fold fold)))))
+         (test-assert (format #f "bvh->creature #:fold ~s: ~a" fold want)
+           (and (string-contains (format #f "~a" c) "bvh->creature") (string-contains (format #f "~a" c) want)))))
+     '(("Hips") ("*Hand?*" "LeftToe") ("Left[Hand"))
+     '("matches the ROOT 'Hips'" "fold pattern \"LeftToe\" matches no joint" "bad joint name pattern"))
+    (test-assert "the gait sensors need two feet (the toe rig has four)"
+      (string-contains (format #f "~a" (condition-of (lambda () (bvh->creature (data-file "toe-rig.bvh") #:gait-sensors #t))))
+                       "two feet"))
     (let ((t (task-with walk-task #:creature toe #:constraints '(horizontal (fallen 0.4 contact)))))
       (test-equal '(0.4 contact) (assq-ref (task-settings t) 'fallen))
       (test-equal "auto: QuickStep for a figure of 14 joints" 'auto (assq-ref (task-settings t) 'solver)))
