@@ -102,7 +102,17 @@
       (test-equal 38 (length (creature-dofs folded)))
       (test-equal '(leftfoot rightfoot) (creature-feet folded))
       (test-approximate "the folded rig keeps the whole rig's mass" (creature-mass whole) (creature-mass folded) 1e-9)
-      (test-assert "two feet: the gait sensors" (member '(stance) (creature-inputs folded))))
+      (test-assert "two feet: the gait sensors" (member '(stance) (creature-inputs folded)))
+      ;; It tracks the full file's clip, and exports in the folded hierarchy, which reads back.
+      (let* ((track (track-task (data-file "mixamo-rig.bvh") #:creature folded))
+             (play (make-controller (map (lambda (d) (cons d (string->genome "0" (task-operators track))))
+                                         (creature-dofs (task-creature track)))))
+             (file (temp-file "mixamo-folded.bvh"))
+             (run (export-bvh play track file))
+             (back (bvh->creature file #:name 'mixamo-folded-back)))
+        (test-equal "a track task of the folded figure runs the clip's 10 frames" 37 (run-steps run))
+        (test-equal "the export has the folded hierarchy" (creature-bodies folded) (creature-bodies back))
+        (test-equal (creature-dofs folded) (creature-dofs back))))
     (for-each
      (lambda (fold want)
        (let ((c (condition-of (lambda () (bvh->creature (data-file "mixamo-rig.bvh") #:fold fold)))))
