@@ -60,10 +60,14 @@
 (define task
   (if bvh
       (let* ((limits (script-option options 'limits))
-             (feet (creature-feet (bvh->creature bvh #:limits limits)))
-             ;; The gait sensors need two feet (docs/sim.md, "Gait sensors").
-             (gait? (= (length feet) 2))
-             (figure (bvh->creature bvh #:limits limits #:gait-sensors gait?)))
+             ;; The gait sensors need two feet (docs/sim.md, "Gait sensors"): without them the
+             ;; first call is an error, and the figure is built without the gait sensors.
+             (with-gait (catch 'evomotion-usage-error
+                          (lambda () (bvh->creature bvh #:limits limits #:gait-sensors #t))
+                          (lambda _ #f)))
+             (gait? (and with-gait #t))
+             (figure (or with-gait (bvh->creature bvh #:limits limits)))
+             (feet (creature-feet figure)))
         (unless gait?
           (format #t "walk.scm: ~a has ~a feet ~a, the gait sensors need two: balance sensors only~%"
                   (creature-name figure) (length feet) feet))
