@@ -42,47 +42,47 @@ Datum enum_datum(const EnumName<E> (&table)[N], E v) {
 }
 
 const BreedOption kBreedOptions[] = {
-    {"tournament", true, "tournament size, an integer >= 1",
+    {"tournament", BreedOption::Recorded::Always, "tournament size, an integer >= 1",
      [](BreedOptions& o, const Datum& v) { o.tournament = int_of(v); },
      [](const BreedOptions& o) { return Datum::integer(o.tournament); }},
-    {"crossover", true, "the chance a child comes from crossover (else reproduction), in [0, 1]",
+    {"crossover", BreedOption::Recorded::Always, "the chance a child comes from crossover (else reproduction), in [0, 1]",
      [](BreedOptions& o, const Datum& v) { o.crossover_rate = real_of(v); },
      [](const BreedOptions& o) { return Datum::real(o.crossover_rate); }},
-    {"mutation", true, "the chance, per child DOF genome, of mutation, in [0, 1]",
+    {"mutation", BreedOption::Recorded::Always, "the chance, per child DOF genome, of mutation, in [0, 1]",
      [](BreedOptions& o, const Datum& v) { o.mutation_rate = real_of(v); },
      [](const BreedOptions& o) { return Datum::real(o.mutation_rate); }},
-    {"limit", true, "size or depth: what max-size limits",
+    {"limit", BreedOption::Recorded::Always, "size or depth: what max-size limits",
      [](BreedOptions& o, const Datum& v) { o.limits.type = enum_of(kLimitTypeNames, v); },
      [](const BreedOptions& o) { return enum_datum(kLimitTypeNames, o.limits.type); }},
-    {"max-size", true, "the genome limit, nodes or levels, an integer >= 1",
+    {"max-size", BreedOption::Recorded::Always, "the genome limit, nodes or levels, an integer >= 1",
      [](BreedOptions& o, const Datum& v) { o.limits.max = int_of(v); },
      [](const BreedOptions& o) { return Datum::integer(o.limits.max); }},
-    {"oversize", true,
+    {"oversize", BreedOption::Recorded::Always,
      "koza, regenerate, mixed (an oversized child genome is repaired: docs/evolution.md) or koza-child (the whole "
      "child is replaced by a copy of its parent, thesis 5.5)",
      [](BreedOptions& o, const Datum& v) { o.oversize = enum_of(kOversizeNames, v); },
      [](const BreedOptions& o) { return enum_datum(kOversizeNames, o.oversize); }},
-    {"elitism", true, "the best individuals copied unchanged, an integer >= 0",
+    {"elitism", BreedOption::Recorded::Always, "the best individuals copied unchanged, an integer >= 0",
      [](BreedOptions& o, const Datum& v) { o.elitism = int_of(v); },
      [](const BreedOptions& o) { return Datum::integer(o.elitism); }},
-    {"selection", true, "tournament or roulette",
+    {"selection", BreedOption::Recorded::Always, "tournament or roulette",
      [](BreedOptions& o, const Datum& v) { o.selection = enum_of(kSelectionNames, v); },
      [](const BreedOptions& o) { return enum_datum(kSelectionNames, o.selection); }},
-    {"init-min", true, "the least depth of generation 0's and regenerated genomes, in [1, 100]",
+    {"init-min", BreedOption::Recorded::Always, "the least depth of generation 0's and regenerated genomes, in [1, 100]",
      [](BreedOptions& o, const Datum& v) { o.init_min = int_of(v); },
      [](const BreedOptions& o) { return Datum::integer(o.init_min); }},
-    {"init-max", true, "the greatest depth of generation 0's and regenerated genomes, in [init-min, 100]",
+    {"init-max", BreedOption::Recorded::Always, "the greatest depth of generation 0's and regenerated genomes, in [init-min, 100]",
      [](BreedOptions& o, const Datum& v) { o.init_max = int_of(v); },
      [](const BreedOptions& o) { return Datum::integer(o.init_max); }},
-    {"mutation-scope", true,
+    {"mutation-scope", BreedOption::Recorded::WhenChanged,
      "genome (the mutation chance applies to each DOF genome of every child) or child (to each crossover child, "
      "one genome drawn: the thesis preset)",
      [](BreedOptions& o, const Datum& v) { o.mutation_scope = enum_of(kMutationScopeNames, v); },
      [](const BreedOptions& o) { return enum_datum(kMutationScopeNames, o.mutation_scope); }},
-    {"buffer-of", true, "limit (the buffer is a share of max-size) or current (of the parent genome's size, 4.0.4.4)",
+    {"buffer-of", BreedOption::Recorded::WhenChanged, "limit (the buffer is a share of max-size) or current (of the parent genome's size, 4.0.4.4)",
      [](BreedOptions& o, const Datum& v) { o.limits.buffer_of = enum_of(kBufferOfNames, v); },
      [](const BreedOptions& o) { return enum_datum(kBufferOfNames, o.limits.buffer_of); }},
-    {"crossover-dofs", true,
+    {"crossover-dofs", BreedOption::Recorded::WhenChanged,
      "all (every DOF genome of a pair is crossed) or k, an integer >= 1 and at most the DOFs: k DOF genomes, drawn "
      "uniformly from the pair's breeding stream, are crossed and the others copied",
      [](BreedOptions& o, const Datum& v) {
@@ -94,38 +94,38 @@ const BreedOption kBreedOptions[] = {
        o.crossover_dofs = int_of(v);
      },
      [](const BreedOptions& o) { return o.crossover_dofs == 0 ? Datum::symbol("all") : Datum::integer(o.crossover_dofs); }},
-    {"crossover-point", true,
+    {"crossover-point", BreedOption::Recorded::WhenChanged,
      "koza (a function node with chance 0.9, else a terminal: Koza 1992) or uniform (any node: thesis 3.0.3.2's "
      "\"a random element\"): where crossover cuts each crossed genome",
      [](BreedOptions& o, const Datum& v) { o.crossover_point = enum_of(kCrossoverPointNames, v); },
      [](const BreedOptions& o) { return enum_datum(kCrossoverPointNames, o.crossover_point); }},
-    {"islands", true,
+    {"islands", BreedOption::Recorded::WithIslands,
      "the island model: the population is this many equal islands (of pop / islands individuals each), bred apart "
      "with migration between them, an integer >= 1 (1: one population)",
      [](BreedOptions& o, const Datum& v) { o.islands = int_of(v); },
      [](const BreedOptions& o) { return Datum::integer(o.islands); }},
-    {"migrants", true,
+    {"migrants", BreedOption::Recorded::WithIslands,
      "islands > 1: the best individuals each island receives at a migration (replacing its worst), an integer in "
      "[0, the island population]",
      [](BreedOptions& o, const Datum& v) { o.migrants = int_of(v); },
      [](const BreedOptions& o) { return Datum::integer(o.migrants); }},
-    {"migration-every", true,
+    {"migration-every", BreedOption::Recorded::WithIslands,
      "islands > 1: the generations between migrations, an integer >= 1 (a migration before breeding from "
      "generation g when g + 1 is a multiple)",
      [](BreedOptions& o, const Datum& v) { o.migration_every = int_of(v); },
      [](const BreedOptions& o) { return Datum::integer(o.migration_every); }},
-    {"topology", true,
+    {"topology", BreedOption::Recorded::WithIslands,
      "islands > 1: ring (island j receives from j - 1), random (from its predecessor on a ring in an order drawn "
      "from the run's seed at each migration) or full (the best of all the other islands together)",
      [](BreedOptions& o, const Datum& v) { o.topology = enum_of(kTopologyNames, v); },
      [](const BreedOptions& o) { return enum_datum(kTopologyNames, o.topology); }},
-    {"subtree-mutation-share", false, "the share of mutations that are subtree (else point), in [0, 1]",
+    {"subtree-mutation-share", BreedOption::Recorded::Never, "the share of mutations that are subtree (else point), in [0, 1]",
      [](BreedOptions& o, const Datum& v) { o.subtree_mutation_share = real_of(v); },
      [](const BreedOptions& o) { return Datum::real(o.subtree_mutation_share); }},
-    {"buffer", false, "the share by which children may exceed max-size (thesis 4.0.4.4), >= 0",
+    {"buffer", BreedOption::Recorded::Never, "the share by which children may exceed max-size (thesis 4.0.4.4), >= 0",
      [](BreedOptions& o, const Datum& v) { o.limits.buffer = real_of(v); },
      [](const BreedOptions& o) { return Datum::real(o.limits.buffer); }},
-    {"regenerate-share", false, "mixed: the share of oversized genomes regenerated (else Koza), in [0, 1]",
+    {"regenerate-share", BreedOption::Recorded::Never, "mixed: the share of oversized genomes regenerated (else Koza), in [0, 1]",
      [](BreedOptions& o, const Datum& v) { o.regenerate_share = real_of(v); },
      [](const BreedOptions& o) { return Datum::real(o.regenerate_share); }},
 };
@@ -150,7 +150,7 @@ void apply_breed_option(BreedOptions& o, std::string_view key, const Datum& valu
   try {
     row->read(o, value);
   } catch (const UsageError& e) {
-    throw UsageError("breeding option " + std::string(key) + " " + e.what());
+    throw UsageError("breeding option " + std::string(key) + " " + e.what() + ", not " + print_datum(value));
   }
 }
 

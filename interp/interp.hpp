@@ -622,9 +622,17 @@ inline constexpr EnumName<BreedOp> kBreedOpNames[] = {
 /// option is defined. Its key is the symbol of an options alist and the keyword of the Scheme
 /// side's evolve; its datum is what a run's settings and checkpoints record.
 struct BreedOption {
-  const char* key;  ///< the option's name
-  bool keyword;     ///< an evolve keyword, recorded in a run's settings (else set only through options alists)
-  const char* doc;  ///< the values it accepts and what they do
+  /// Whether the option is an evolve keyword and when a run's settings record it.
+  enum class Recorded {
+    Always,       ///< an evolve keyword, always recorded
+    WhenChanged,  ///< an evolve keyword added since runs were first recorded: recorded when not its default,
+                  ///< so that older settings and checkpoints read as before
+    WithIslands,  ///< an evolve keyword of the island model: recorded for a run of more than one island
+    Never,        ///< not an evolve keyword: set only through options alists
+  };
+  const char* key;    ///< the option's name
+  Recorded recorded;  ///< evolve keyword? recorded when?
+  const char* doc;    ///< the values it accepts and what they do
   /// Sets the field from `value`; throws UsageError on a datum of the wrong shape (ranges
   /// are validate(BreedOptions)'s).
   void (*read)(BreedOptions& o, const Datum& value);

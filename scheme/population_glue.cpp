@@ -39,8 +39,8 @@ BreedOptions breed_options(SCM alist) {
   return o;
 }
 
-/// (%breed-option-table): ((KEY DEFAULT KEYWORD? DOC) ...) in table order, DEFAULT from
-/// BreedOptions{}.
+/// (%breed-option-table): ((KEY DEFAULT RECORDED DOC) ...) in table order, DEFAULT from
+/// BreedOptions{}, RECORDED always, when-changed, with-islands or never (BreedOption::Recorded).
 SCM prim_breed_option_table() {
   return guarded("breed-option-table", [&] {
     const BreedOptions defaults;
@@ -48,7 +48,11 @@ SCM prim_breed_option_table() {
     const auto rows = evo::breed_options();
     for (size_t i = rows.size(); i-- > 0;) {
       const BreedOption& r = rows[i];
-      out = scm_cons(scm_list_4(scm_from_utf8_symbol(r.key), datum_to_scm(r.write(defaults)), scm_from_bool(r.keyword),
+      const char* recorded = r.recorded == BreedOption::Recorded::Always        ? "always"
+                             : r.recorded == BreedOption::Recorded::WhenChanged ? "when-changed"
+                             : r.recorded == BreedOption::Recorded::WithIslands ? "with-islands"
+                                                                                : "never";
+      out = scm_cons(scm_list_4(scm_from_utf8_symbol(r.key), datum_to_scm(r.write(defaults)), scm_from_utf8_symbol(recorded),
                                 scm_from_utf8_string(r.doc)),
                      out);
     }

@@ -10,12 +10,15 @@
             breed-option-names
             breed-option-default
             breed-option-doc
+            breed-option-recorded
+            recorded-breed-options
             evolution-options
             check-breeding-options))
 
 (define breed-option-table
-  ;; ((KEY DEFAULT KEYWORD? DOC) ...): the one table of breeding options (interp/breed_spec.cpp),
-  ;; DEFAULT read from the C++ BreedOptions{}.
+  ;; ((KEY DEFAULT RECORDED DOC) ...): the one table of breeding options (interp/breed_spec.cpp),
+  ;; DEFAULT read from the C++ BreedOptions{}, RECORDED always, when-changed, with-islands or
+  ;; never (BreedOption::Recorded: when a run's settings record it; never: not an evolve keyword).
   (%breed-option-table))
 
 (define thesis-breeding
@@ -40,7 +43,7 @@ sample is #:oversize 'regenerate, given beside #:breeding.")
 (define (breed-option-names)
   "The keys of the breeding options evolve takes as keywords and records in a run's settings,
 in table order."
-  (map car (filter caddr breed-option-table)))
+  (map car (filter (lambda (row) (not (eq? (caddr row) 'never))) breed-option-table)))
 
 (define (breed-option-default key)
   "The default of the breeding option KEY (a symbol), from the simulator's BreedOptions."
@@ -49,6 +52,29 @@ in table order."
       (raise-usage-error "breed-option-default" "unknown breeding option ~s; known: ~a" key
                          (string-join (map (lambda (r) (symbol->string (car r))) breed-option-table) " ")))
     (cadr row)))
+
+(define (breed-option-recorded key)
+  "When a run's settings record the breeding option KEY (a symbol): always, when-changed (only
+when not its default: an option added since runs were first recorded, so older settings and
+checkpoints read as before), with-islands (only for a run of more than one island) or never
+(not an evolve keyword); #f for an unknown key."
+  (let ((row (assq key breed-option-table)))
+    (and row (caddr row))))
+
+(define (recorded-breed-options options)
+  "The entries of the breeding OPTIONS alist (evolution-options' form, in table order) that a
+run's settings record, by breed-option-recorded."
+  (require-argument "recorded-breed-options"
+                    (and (list? options) (every (lambda (e) (and (pair? e) (symbol? (car e)))) options))
+                    "the argument must be a breeding options alist ((KEY . VALUE) ...)" options)
+  (let ((islands (or (assq-ref options 'islands) (breed-option-default 'islands))))
+    (filter (lambda (entry)
+              (case (breed-option-recorded (car entry))
+                ((always) #t)
+                ((when-changed) (not (equal? (cdr entry) (breed-option-default (car entry)))))
+                ((with-islands) (not (eqv? islands 1)))
+                (else #f)))
+            options)))
 
 (define (breed-option-doc key)
   "What the breeding option KEY accepts, a string; #f for an unknown key."

@@ -72,12 +72,9 @@ alist); raise a usage error in SUBR otherwise."
   "Raise a usage error in SUBR unless (KEY VALUE) is a valid edit."
   (define (fail fmt . args) (apply raise-usage-error subr fmt args))
   (case key
-    ((mutation crossover)
-     (unless (and (real? value) (not (nan? value)) (<= 0 value 1))
-       (fail "#:~a must be a rate in [0, 1], not ~s" key value)))
-    ((tournament)
-     (unless (and (integer? value) (exact? value) (>= value 1))
-       (fail "#:tournament must be a positive exact integer, not ~s" value)))
+    ((mutation crossover tournament)
+     ;; breeding options: the table's one validation (interp's validate(BreedOptions))
+     (check-breeding-options subr (list (cons key value)) (format #f "#:~a ~s: " key value)))
     ((fitness style-points)
      (unless (symbol? value)
        (fail "#:~a must be the name of a value registered with register-fitness! (or 'task), not ~s" key value))

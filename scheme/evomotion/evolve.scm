@@ -537,23 +537,14 @@ within the limits less 3 nodes (2 levels) and wrapped as (* 0.1 (sin T)): correc
                                 entry))
             breeding))
 
-(define*/checked (evolve task #:key (pop 500) (generations 50) (seed 1) (threads 0)
-                 ;; The breeding options' defaults come from C++'s BreedOptions (one table).
-                 (tournament (breed-option-default 'tournament)) (crossover (breed-option-default 'crossover))
-                 (mutation (breed-option-default 'mutation)) (limit (breed-option-default 'limit))
-                 (max-size (breed-option-default 'max-size)) (oversize (breed-option-default 'oversize))
-                 (elitism (breed-option-default 'elitism)) (selection (breed-option-default 'selection))
-                 (init-min (breed-option-default 'init-min)) (init-max (breed-option-default 'init-max))
-                 (dynamic-min 20) (mutation-scope (breed-option-default 'mutation-scope))
-                 (buffer-of (breed-option-default 'buffer-of))
-                 (crossover-dofs (breed-option-default 'crossover-dofs))
-                 (crossover-point (breed-option-default 'crossover-point))
-                 (islands (breed-option-default 'islands)) (migrants (breed-option-default 'migrants))
-                 (migration-every (breed-option-default 'migration-every))
-                 (topology (breed-option-default 'topology)) (breeding '())
+(define*/checked-also (evolve task #:key (pop 500) (generations 50) (seed 1) (threads 0)
+                 ;; Besides these, every breeding option of the one table (interp/breed_spec.cpp:
+                 ;; breed-option-names, defaults from C++'s BreedOptions) is a keyword.
+                 (dynamic-min 20) (breeding '())
                  (seeds '()) (checkpoint #f) (keep 3) (on-generation #f) (out #f) (progress #t)
                  (view #f) (overwrite #f) (edits '()) (tune-every #f) (tune-evaluations 200)
                  #:allow-other-keys #:rest keywords)
+  (lambda () (map symbol->keyword (breed-option-names)))
   "Evolve controllers for TASK and return a result (result-best, result-best-fitness,
 result-history, ...). #:pop individuals (default 500) for #:generations generations
 (default 50) from #:seed (1); #:threads simulation workers (0, the default: one per core;
@@ -596,31 +587,24 @@ the constants of the best of every K-th generation by CMA-ES (tune, at most #:tu
 200 evaluations each, scored at the next generation's phase) and puts the tuned controller in
 slot 0 of the next generation, the first elite's (docs/tuning-constants.md)."
   ;; Every argument is checked before any work (docs/scheme.md, "Conditions").
-  (check-keywords "evolve" evolve keywords)
   (require-argument "evolve" (task? task) "the first argument must be a task" task)
   (check-breeding "evolve" breeding)
-  (let-values (((tournament crossover mutation mutation-scope limit max-size buffer-of oversize elitism
-                            selection init-min init-max dynamic-min crossover-dofs crossover-point
-                            islands migrants migration-every topology)
-                (apply values
-                       (map (lambda (key value)
-                              ;; a keyword given to evolve wins over the #:breeding preset
-                              (if (or (memq (symbol->keyword key) keywords) (not (assq key breeding)))
-                                  value
-                                  (assq-ref breeding key)))
-                            '(tournament crossover mutation mutation-scope limit max-size buffer-of oversize elitism
-                              selection init-min init-max dynamic-min crossover-dofs crossover-point
-                              islands migrants migration-every topology)
-                            (list tournament crossover mutation mutation-scope limit max-size buffer-of
-                                  oversize elitism selection init-min init-max dynamic-min crossover-dofs
-                                  crossover-point islands migrants migration-every topology)))))
-  (check-evolve-arguments pop generations seed tournament crossover mutation limit max-size oversize
-                          elitism selection init-min init-max dynamic-min)
-  (require-argument "evolve" (memq mutation-scope '(genome child)) "#:mutation-scope must be 'genome or 'child"
-                    mutation-scope)
-  (require-argument "evolve" (memq buffer-of '(limit current)) "#:buffer-of must be 'limit or 'current" buffer-of)
-  (check-crossover-arguments task crossover-dofs crossover-point)
-  (check-island-arguments pop elitism islands migrants migration-every topology)
+  (let* ((given (lambda (key)
+                  ;; a keyword given to evolve wins over the #:breeding preset, which wins over
+                  ;; the default
+                  (let loop ((rest keywords))
+                    (cond ((or (null? rest) (null? (cdr rest))) (assq key breeding))
+                          ((eq? (car rest) (symbol->keyword key)) (cons key (cadr rest)))
+                          (else (loop (cddr rest)))))))
+         (options (map (lambda (key) (or (given key) (cons key (breed-option-default key)))) (breed-option-names)))
+         (dynamic-min (let ((entry (given 'dynamic-min))) (if entry (cdr entry) dynamic-min)))
+         (option (lambda (key) (assq-ref options key)))
+         (limit (option 'limit)))
+  (check-evolve-arguments pop generations seed dynamic-min)
+  ;; the table's one validation (interp's validate(BreedOptions)), then what relates an option
+  ;; to the population or the task
+  (check-breeding-options "evolve" options "")
+  (check-option-relations task pop options)
   (check-run-arguments "evolve" threads on-generation out progress keep view)
   (require-argument "evolve" (boolean? overwrite) "#:overwrite must be #t or #f" overwrite)
   (when checkpoint (check-checkpoint-directory checkpoint "evolve" "#:checkpoint"))
@@ -632,24 +616,8 @@ slot 0 of the next generation, the first elite's (docs/tuning-constants.md)."
   (require-argument "evolve" (exact-in? tune-evaluations 3 #f)
                     "#:tune-evaluations must be an integer >= 3 (evaluations per tune)" tune-evaluations)
   (let ((settings (settings-with-edits `((pop . ,pop) (generations . ,generations) (seed . ,seed)
-                    ,@(remove (lambda (entry)
-                                ;; the options added for the thesis preset are recorded only when not
-                                ;; the default, so the settings of other runs (and their
-                                ;; checkpoints) read as before they existed
-                                (and (memq (car entry) '(mutation-scope buffer-of crossover-dofs crossover-point))
-                                     (equal? (cdr entry) (breed-option-default (car entry)))))
-                              (remove (lambda (entry)
-                                        ;; the island model's options are recorded only for an island
-                                        ;; run, so a single population's settings read as before
-                                        (and (= islands 1) (memq (car entry) island-keys)))
-                              (evolution-options #:tournament tournament #:crossover crossover #:mutation mutation
-                                                 #:limit limit #:max-size max-size #:oversize oversize
-                                                 #:elitism elitism #:selection selection
-                                                 #:init-min init-min #:init-max init-max
-                                                 #:mutation-scope mutation-scope #:buffer-of buffer-of
-                                                 #:crossover-dofs crossover-dofs #:crossover-point crossover-point
-                                                 #:islands islands #:migrants migrants
-                                                 #:migration-every migration-every #:topology topology)))
+                    ;; each option as the table says a run records it (breed-option-recorded)
+                    ,@(recorded-breed-options options)
                     ,@(if (eq? limit 'dynamic) `((dynamic-min . ,dynamic-min)) '())
                     ;; recorded only when given, so the settings of other runs read as before
                     ,@(if tune-every `((tune-every . ,tune-every) (tune-evaluations . ,tune-evaluations)) '()))
@@ -664,7 +632,7 @@ slot 0 of the next generation, the first elite's (docs/tuning-constants.md)."
                         (lambda ()
                           (run-loop (make-loop task checkpoint keep threads on-generation progress
                                                (view-hook view task) (make-lineage-table) #f out)
-                                    (make-position 0 (initial-population task settings seeds) max-size '()
+                                    (make-position 0 (initial-population task settings seeds) (option 'max-size) '()
                                                    settings #f #f)
                                     (min pop (length seeds)))))))))
       (when out
@@ -695,68 +663,43 @@ file and a checkpoint (a plain symbol: no spaces, parentheses, ';' or quotes)."
   "True for an exact integer in [LO, HI] (HI #f: no upper bound)."
   (and (exact-integer? x) (>= x lo) (or (not hi) (<= x hi))))
 
-(define (check-evolve-arguments pop generations seed tournament crossover mutation limit max-size
-                                oversize elitism selection init-min init-max dynamic-min)
+(define (check-evolve-arguments pop generations seed dynamic-min)
   "Raise a usage error of evolve, naming the keyword, the value and what is accepted, for the
-first breeding setting out of range."
+first of evolve's own settings out of range (the breeding options are the table's:
+check-breeding-options)."
   (define (need ok? what value) (require-argument "evolve" ok? what value))
   (need (exact-in? pop 1 #f) "#:pop must be a positive integer" pop)
   (need (exact-in? generations 1 #f) "#:generations must be a positive integer" generations)
   (need (exact-in? seed 0 (- (expt 2 64) 1)) "#:seed must be an integer in [0, 2^64)" seed)
-  (need (exact-in? tournament 1 #f) "#:tournament must be a positive integer" tournament)
-  (need (and (real? crossover) (<= 0 crossover 1)) "#:crossover must be a rate in [0, 1]" crossover)
-  (need (and (real? mutation) (<= 0 mutation 1)) "#:mutation must be a rate in [0, 1]" mutation)
-  (need (memq limit '(size depth dynamic)) "#:limit must be 'size, 'depth or 'dynamic" limit)
-  (need (exact-in? max-size 1 #f) "#:max-size must be a positive integer" max-size)
-  (need (or (not (eq? limit 'depth)) (<= max-size %max-genome-depth))
-        (format #f "#:max-size of a depth limit must be at most ~a (the deepest genome a .gp file holds)"
-                %max-genome-depth)
-        max-size)
-  (need (memq oversize '(koza-child koza regenerate mixed))
-        "#:oversize must be 'koza-child, 'koza, 'regenerate or 'mixed" oversize)
-  (need (exact-in? elitism 0 pop) (format #f "#:elitism must be an integer in [0, #:pop ~a]" pop) elitism)
-  (need (memq selection '(tournament roulette)) "#:selection must be 'tournament or 'roulette" selection)
-  (need (exact-in? init-min 1 %max-genome-depth)
-        (format #f "#:init-min must be an integer in [1, ~a]" %max-genome-depth) init-min)
-  (need (exact-in? init-max init-min %max-genome-depth)
-        (format #f "#:init-max must be an integer in [#:init-min ~a, ~a]" init-min %max-genome-depth) init-max)
   (need (exact-in? dynamic-min 1 #f) "#:dynamic-min must be a positive integer" dynamic-min))
 
-(define island-keys
-  ;; The island model's breeding options (docs/evolution.md, "Islands").
-  '(islands migrants migration-every topology))
-
-(define (check-island-arguments pop elitism islands migrants migration-every topology)
-  "Raise a usage error of evolve, naming the keyword, the value and what is accepted, for the
-first island-model setting out of range: #:islands a positive integer dividing #:pop, #:migrants
-(a non-negative integer) and #:elitism at most the island population when #:islands > 1, #:migration-every a positive integer, #:topology
-'ring, 'random or 'full."
+(define (check-option-relations task pop options)
+  "Raise a usage error of evolve for the first breeding option of OPTIONS (already checked by
+the table's validation) out of range for the population #:pop POP or TASK: #:elitism at most
+#:pop (at most the island population with #:islands > 1), #:islands dividing #:pop, #:migrants
+at most the island population, #:crossover-dofs at most the task's DOFs."
   (define (need ok? what value) (require-argument "evolve" ok? what value))
-  (need (exact-in? islands 1 #f) "#:islands must be a positive integer (1: one population)" islands)
-  (need (zero? (modulo pop islands))
-        (format #f "#:islands must divide #:pop ~a (the islands are equal: pop / islands individuals each)" pop)
-        islands)
-  (let ((size (quotient pop islands)))
-    (need (exact-in? migrants 0 (and (> islands 1) size))
-          (format #f "#:migrants must be an integer in [0, ~a] (the island population, #:pop ~a / #:islands ~a)"
-                  size pop islands)
-          migrants)
-    (when (> islands 1)
-      (need (<= elitism size)
-            (format #f "#:elitism must be at most the island population ~a (#:pop ~a / #:islands ~a)" size pop islands)
-            elitism)))
-  (need (exact-in? migration-every 1 #f) "#:migration-every must be a positive integer (generations)" migration-every)
-  (need (memq topology '(ring random full)) "#:topology must be 'ring, 'random or 'full" topology))
-
-(define (check-crossover-arguments task crossover-dofs crossover-point)
-  "Raise a usage error of evolve unless #:crossover-dofs is 'all or an integer in [1, the
-TASK's DOFs] and #:crossover-point is 'koza or 'uniform."
-  (let ((dofs (length (task-dofs task))))
-    (require-argument "evolve" (or (eq? crossover-dofs 'all) (exact-in? crossover-dofs 1 dofs))
-                      (format #f "#:crossover-dofs must be 'all or an integer in [1, ~a] (the task's DOFs)" dofs)
-                      crossover-dofs))
-  (require-argument "evolve" (memq crossover-point '(koza uniform)) "#:crossover-point must be 'koza or 'uniform"
-                    crossover-point))
+  (let* ((option (lambda (key) (assq-ref options key)))
+         (elitism (option 'elitism))
+         (islands (option 'islands))
+         (dofs (length (task-dofs task)))
+         (crossover-dofs (option 'crossover-dofs)))
+    (need (<= elitism pop) (format #f "#:elitism must be an integer in [0, #:pop ~a]" pop) elitism)
+    (need (zero? (modulo pop islands))
+          (format #f "#:islands must divide #:pop ~a (the islands are equal: pop / islands individuals each)" pop)
+          islands)
+    (let ((size (quotient pop islands)))
+      (when (> islands 1)
+        (need (<= (option 'migrants) size)
+              (format #f "#:migrants must be an integer in [0, ~a] (the island population, #:pop ~a / #:islands ~a)"
+                      size pop islands)
+              (option 'migrants))
+        (need (<= elitism size)
+              (format #f "#:elitism must be at most the island population ~a (#:pop ~a / #:islands ~a)" size pop islands)
+              elitism)))
+    (need (or (eq? crossover-dofs 'all) (<= crossover-dofs dofs))
+          (format #f "#:crossover-dofs must be 'all or an integer in [1, ~a] (the task's DOFs)" dofs)
+          crossover-dofs)))
 
 (define (check-run-arguments subr threads on-generation out progress keep view)
   "Raise a usage error of SUBR for the first of the run keywords evolve and resume share that

@@ -201,15 +201,16 @@ list is closed. Lines and columns count from 1, as Guile's messages do."
 
 (define (keyword-completions)
   "The keywords a user types at the REPL, as strings \"#:NAME\", sorted: those of every
-procedure (evomotion) exports and the task settings (every one a keyword of make-task and
-task-with)."
+procedure (evomotion) exports, the task settings (every one a keyword of make-task and
+task-with) and the breeding options (every one a keyword of evolve)."
   (let* ((interface (resolve-interface '(evomotion)))
          (procs (filter procedure?
                         (module-map (lambda (name variable)
                                       (and (variable-bound? variable) (variable-ref variable)))
                                     interface)))
          (keys (append (append-map (lambda (p) (or (false-if-exception (procedure-keywords* p)) '())) procs)
-                       (map symbol->keyword ((evomotion-ref '(evomotion) 'task-setting-names))))))
+                       (map symbol->keyword ((evomotion-ref '(evomotion) 'task-setting-names)))
+                       (map symbol->keyword ((evomotion-ref '(evomotion) 'breed-option-names))))))
     (sort (delete-duplicates (map (lambda (k) (string-append "#:" (symbol->string (keyword->symbol k)))) keys))
           string<?)))
 

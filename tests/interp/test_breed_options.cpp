@@ -54,11 +54,11 @@ TEST_CASE("breed options: values by shape, ranges by validate", "[breed][options
   CHECK(with("oversize", "koza-child").oversize == OversizePolicy::KozaChild);
   CHECK(with("buffer-of", "current").limits.buffer_of == BufferOf::Current);
   CHECK(with("crossover", "1").crossover_rate == 1.0);
-  CHECK(message_of("tournament", "3.5") == "breeding option tournament must be an integer");
-  CHECK(message_of("selection", "best") == "breeding option selection must be tournament or roulette");
+  CHECK(message_of("tournament", "3.5") == "breeding option tournament must be an integer, not 3.5");
+  CHECK(message_of("selection", "best") == "breeding option selection must be tournament or roulette, not best");
   CHECK(with("islands", "4").islands == 4);
   CHECK(with("topology", "full").topology == Topology::Full);
-  CHECK(message_of("topology", "star") == "breeding option topology must be ring, random or full");
+  CHECK(message_of("topology", "star") == "breeding option topology must be ring, random or full, not star");
   CHECK(message_of("islands", "0") == "islands must be in [1, 1048576]");
   CHECK(message_of("tournament", "0") == "tournament must be in [1, 1048576]");
   CHECK(message_of("mutation", "1.5") == "mutation (mutation_rate) must be in [0, 1]");

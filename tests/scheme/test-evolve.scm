@@ -179,6 +179,44 @@
     (string-contains (condition-text (condition-of (lambda () (evolve task #:pop 4 #:generations 1 #:crossover-dofs 9))))
                      "[1, 6]")))
 
+(test-group "evolve takes the breeding options from the table"
+  (let ((defaults (car (quiet (lambda () (evolve task #:pop 6 #:generations 1 #:threads 1 #:progress #f)))))
+        (given (car (quiet (lambda ()
+                             (apply evolve task #:pop 6 #:generations 1 #:threads 1 #:progress #f
+                                    (append-map (lambda (k) (list (symbol->keyword k) (breed-option-default k)))
+                                                (breed-option-names))))))))
+    (test-assert "every option of the table is a keyword; each at its default is the default run"
+      (same-result? defaults given))
+    (test-equal "and records the same settings" (result-settings defaults) (result-settings given))
+    (test-equal "a run's settings record the options the table says, in its order"
+      (filter (lambda (k) (memq (breed-option-recorded k) '(always))) (breed-option-names))
+      (filter (lambda (k) (memq k (breed-option-names))) (map car (result-settings defaults)))))
+  (let ((r (car (quiet (lambda () (evolve task #:pop 6 #:generations 1 #:threads 1 #:progress #f
+                                          #:mutation-scope 'child #:islands 2 #:migrants 1))))))
+    (test-equal "a when-changed option not at its default is recorded" 'child (assq-ref (result-settings r) 'mutation-scope))
+    (test-equal "and the island options with #:islands 2" '(2 1 5 ring)
+      (map (lambda (k) (assq-ref (result-settings r) k)) '(islands migrants migration-every topology))))
+  (let ((m (condition-text (condition-of (lambda () (evolve task #:no-such-option 1))))))
+    (test-assert "an unknown keyword lists evolve's own and the table's"
+      (every (lambda (k) (string-contains m (format #f "~s" (symbol->keyword k))))
+             (cons 'pop (breed-option-names)))))
+  (let ((c (condition-of (lambda () (evolve task #:pop 4 #:generations 1 #:init-max 101)))))
+    (test-equal "a range is the table's, checked once: #:init-max 101 is refused by evolve"
+      '(evomotion-usage-error "evolve") (list (car c) (cadr c)))
+    (test-assert "saying what it accepts (the table's [init-min, 100], not 998)"
+      (string-contains (condition-text c) "init-max must be in [init-min, 100]")))
+  (test-assert "a value of the wrong shape is named with what was given"
+    (string-contains (condition-text (condition-of (lambda () (evolve task #:pop 4 #:generations 1 #:tournament 3.5))))
+                     "breeding option tournament must be an integer, not 3.5"))
+  (test-assert "a #:breeding preset's value is checked the same way"
+    (string-contains (condition-text (condition-of (lambda () (evolve task #:pop 4 #:breeding '((tournament . 0))))))
+                     "tournament must be in [1, 1048576]"))
+  (test-equal "a keyword wins over #:breeding's value, which wins over the default" '(3 5 0.9)
+    (let ((settings (result-settings (car (quiet (lambda () (evolve task #:pop 6 #:generations 1 #:threads 1 #:progress #f
+                                                                    #:tournament 3
+                                                                    #:breeding '((tournament . 5) (elitism . 5)))))))))
+      (map (lambda (k) (assq-ref settings k)) '(tournament elitism crossover)))))
+
 (test-group "#:on-generation with the population"
   (let* ((sizes '())
          (r (run #:on-generation (lambda (entry population)

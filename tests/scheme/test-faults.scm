@@ -67,13 +67,13 @@
   (test-assert "resume too" (usage-error-saying? (condition-of (lambda () (resume "x" #:gens 2))) "resume" "#:gens" "#:generations"))
   (test-assert "a stray value" (usage-error-saying? (condition-of (lambda () (evolve task 60))) "60"))
   (test-assert "#:pop \"60\" shows the value" (usage-error-saying? (condition-of (lambda () (evolve task #:pop "60"))) "#:pop" "\"60\""))
-  (test-assert "#:oversize 'foo names evolve" (usage-error-saying? (condition-of (lambda () (tiny #:oversize 'foo))) "#:oversize" "foo"))
+  (test-assert "#:oversize 'foo names evolve" (usage-error-saying? (condition-of (lambda () (tiny #:oversize 'foo))) "breeding option oversize must be" "foo"))
   (test-equal "in procedure evolve" "evolve" (cadr (condition-of (lambda () (tiny #:oversize 'foo)))))
   (test-assert "#:seeds given one controller" (usage-error-saying? (condition-of (lambda () (tiny #:seeds (random-controller task)))) "#:seeds"))
   (test-assert "#:elitism above #:pop" (usage-error-saying? (condition-of (lambda () (tiny #:elitism 7))) "#:elitism"))
   (test-assert "#:seed -1" (usage-error-saying? (condition-of (lambda () (tiny #:seed -1))) "#:seed"))
   (test-assert "a depth limit a .gp file cannot hold"
-    (usage-error-saying? (condition-of (lambda () (tiny #:limit 'depth #:max-size 100000))) "#:max-size" "998"))
+    (usage-error-saying? (condition-of (lambda () (tiny #:limit 'depth #:max-size 100000))) "max-size of a depth limit" "998"))
   (test-assert "random-controller of a symbol names itself"
     (usage-error-saying? (condition-of (lambda () (random-controller 'walk-task))) "task"))
   (test-equal "in procedure random-controller" "random-controller" (cadr (condition-of (lambda () (random-controller 'walk-task))))))

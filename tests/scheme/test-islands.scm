@@ -104,12 +104,14 @@
                   (and c (list (car c) (cadr c))))
                 (test-assert (format #f "~s: the message says ~s" (car case) (cadr case))
                   (and c (string-contains (apply format #f (caddr c) (cadddr c)) (cadr case))))))
-            '(((#:islands 0) "#:islands must be a positive integer")
+            ;; the table's one validation (interp's validate(BreedOptions)), and what relates
+            ;; an option to the population
+            '(((#:islands 0) "breeding options: islands must be in [1, 1048576]")
               ((#:islands 5) "#:islands must divide #:pop 12")
               ((#:islands 4 #:migrants 4) "#:migrants must be an integer in [0, 3] (the island population")
               ((#:islands 4 #:migrants 1 #:elitism 4) "#:elitism must be at most the island population 3")
-              ((#:islands 2 #:topology star) "#:topology must be 'ring, 'random or 'full")
-              ((#:islands 2 #:migration-every 0) "#:migration-every must be a positive integer")))
+              ((#:islands 2 #:topology star) "breeding option topology must be ring, random or full, not star")
+              ((#:islands 2 #:migration-every 0) "breeding options: migration-every must be in [1, 1048576]")))
   (test-assert "the docstring names every island keyword"
     (every (lambda (k) (string-contains (procedure-documentation evolve) k))
            '("#:islands" "#:migrants" "#:migration-every" "#:topology"))))

@@ -119,6 +119,10 @@
   (let ((r (apply start-evolve task (append '(#:generations 40) settings))))
     (run-pause! r)
     (test-equal 'evomotion-usage-error (car (condition-of (lambda () (run-edit! r #:mutation 2)))))
+    (let ((c (condition-of (lambda () (run-edit! r #:tournament 2.5)))))
+      (test-equal "a breeding option's edit is checked by the table, naming run-edit!" "run-edit!" (cadr c))
+      (test-assert "and what the option accepts"
+        (string-contains (condition-text c) "breeding option tournament must be an integer, not 2.5")))
     (test-equal 'evomotion-usage-error (car (condition-of (lambda () (run-edit! r #:fitness 'not-registered)))))
     (test-equal 'evomotion-usage-error (car (condition-of (lambda () (run-edit! r)))))
     (test-equal 'evomotion-usage-error (car (condition-of (lambda () (run-inject! r 'walker)))))
