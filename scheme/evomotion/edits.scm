@@ -68,13 +68,14 @@ alist); raise a usage error in SUBR otherwise."
            (raise-usage-error subr "~s is registered as a fitness procedure, not style points" name))
           (else value))))
 
-(define (check-edit subr key value)
-  "Raise a usage error in SUBR unless (KEY VALUE) is a valid edit."
+(define* (check-edit subr key value #:optional (where ""))
+  "Raise a usage error in SUBR unless (KEY VALUE) is a valid edit; WHERE starts the message of
+a breeding option's (\"the edit at generation G: \")."
   (define (fail fmt . args) (apply raise-usage-error subr fmt args))
   (case key
     ((mutation crossover tournament)
      ;; breeding options: the table's one validation (interp's validate(BreedOptions))
-     (check-breeding-options subr (list (cons key value)) (format #f "#:~a ~s: " key value)))
+     (check-breeding-options subr (list (cons key value)) (format #f "~a#:~a ~s: " where key value)))
     ((fitness style-points)
      (unless (symbol? value)
        (fail "#:~a must be the name of a value registered with register-fitness! (or 'task), not ~s" key value))

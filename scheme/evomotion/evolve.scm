@@ -504,7 +504,7 @@ the task's, check-seeds): its genomes unchanged, its operator set the task's."
   (for-each (lambda (e)
               (unless (and (list? e) (= (length e) 3) (integer? (car e)) (exact? (car e)) (>= (car e) 0))
                 (raise-usage-error subr "an edit must be (GENERATION KEY VALUE) with GENERATION >= 0, not ~s" e))
-              (check-edit subr (cadr e) (caddr e)))
+              (check-edit subr (cadr e) (caddr e) (format #f "the edit at generation ~a: " (car e))))
             edits))
 
 (define (initial-population task settings seeds)
