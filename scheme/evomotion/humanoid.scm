@@ -4,6 +4,10 @@
 ;;; the ground plane under Coulomb friction 1 for 20 s, with the gait sensors and SIMBICON's
 ;;; control mode (docs/sim.md, "Gait sensors" and "Control modes"). Its fitness rewards
 ;;; travel along +Z, and penalises sideways drift and falls.
+;;;
+;;; humanoid-track-walk-task follows DeepMimic's walk clip with the same figure for 20 s, the
+;;; clip looped, under SIMBICON's control mode (docs/humanoid.md, "Tracking the walk");
+;;; humanoid-track-pushed-task is its first 10 s under 100 N pushes.
 (define-module (evomotion humanoid)
   #:use-module (evomotion creatures)
   #:use-module (evomotion errors)
@@ -13,7 +17,11 @@
   #:export (humanoid-walk-fitness
             humanoid-walk-task
             humanoid-gait-inputs
-            humanoid-walk-summary))
+            humanoid-walk-summary
+            humanoid-track-fitness
+            humanoid-track-walk-task
+            humanoid-track-pushed-task
+            humanoid-track-summary))
 
 (define (humanoid-walk-fitness run phase)
   "humanoid-walk-task's fitness: the root's travel along +Z in metres, less its sideways
@@ -60,3 +68,46 @@ sideways), touchdowns, and max-heading (degrees)."
       (drift . ,(abs (- (vector-ref final 0) (vector-ref start 0))))
       (touchdowns . ,(run-touchdowns run))
       (max-heading . ,(* 180 (/ (run-max-heading run) 3.141592653589793))))))
+
+(define (humanoid-track-fitness run phase)
+  "The tracking tasks' fitness (humanoid-track-walk-task, humanoid-track-pushed-task): S (3 +
+exp(-E / 0.15) + exp(-D / 0.25)) for S the fraction of the episode the figure stayed up, E
+its mean joint error against the clip (run-pose-error, radians) and D its root's mean
+distance from the clip's root (run-root-error, metres); 0 for a failed run. Staying up
+counts most; 0.15 rad and 0.25 m, the scales of the two exponentials, are the tracking
+targets of docs/humanoid.md. PHASE is not used."
+  (if (run-failed? run)
+      0
+      (let ((s (/ (exact->inexact (run-steps run)) (run-max-steps run))))
+        (* s (+ 3 (exp (- (/ (run-pose-error run) 0.15))) (exp (- (/ (run-root-error run) 0.25))))))))
+
+(define humanoid-track-walk-task
+  ;; track-task of DeepMimic's walk clip (humanoid3d_walk, looped) for 20 s: 4000 exact steps
+  ;; (dWorldStep) of 5 ms, from the clip's first frame with its velocities, the gait latch and
+  ;; the SIMBICON control mode as humanoid-walk-task's; no off-clip ending (track-task's
+  ;; max-height, horizontal and fallen remain); fitness humanoid-track-fitness.
+  (register-task!
+   (task-with (track-task (evomotion-data-file "deepmimic/humanoid3d_walk.txt") #:seconds 20 #:off-clip #f
+                          #:fitness humanoid-track-fitness #:style-points '()
+                          #:settings '((gait 0.2 1.0 right) (control . simbicon) (step . 0.005)
+                                       (max-steps . 4000) (solver . step) (clip-velocities . #t)))
+              #:name 'humanoid-track-walk-task)))
+
+(define humanoid-track-pushed-task
+  ;; humanoid-track-walk-task's first 10 s (2000 steps) under pushes of 100 N for 0.2 s every
+  ;; 2 s (stand-task's pushes, push seed 1).
+  (register-task! (task-with humanoid-track-walk-task #:name 'humanoid-track-pushed-task
+                             #:pushes '(100.0 2.0 0.2) #:max-steps 2000)))
+
+(define (humanoid-track-summary run)
+  "What the tracking targets of docs/humanoid.md read from RUN, as an alist: seconds
+(simulated), fell (#t if the run ended early on a constraint), pose-error (run-pose-error,
+radians), root-error (run-root-error, metres) and travel (the root's travel along +Z over the
+clip's root's in the same time, both from the root's start)."
+  (let ((start (run-start-position run)) (final (run-final-position run))
+        (ref (run-reference-final-position run)))
+    `((seconds . ,(* (run-steps run) (run-step run)))
+      (fell . ,(not (eq? (run-exit-reason run) 'completed)))
+      (pose-error . ,(run-pose-error run))
+      (root-error . ,(run-root-error run))
+      (travel . ,(/ (- (vector-ref final 2) (vector-ref start 2)) (- (vector-ref ref 2) (vector-ref start 2)))))))
