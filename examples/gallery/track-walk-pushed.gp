@@ -1,5 +1,6 @@
 (controller
-  (creature humanoid3d+humanoid3d_walk+balance)
+  (creature humanoid3d+humanoid3d_walk)
+  (sensors balance gait)
   (operators + - * / abs iflz > < sin cos)
   (constants -5 5)
   (dof chest-x (ref x chest))

@@ -117,6 +117,32 @@
     (test-equal "replay gives the same fitness" (meta-of c 'fitness)
       (call-with-values (lambda () (replay (gallery-file "simbicon.gp"))) (lambda (f r) f)))))
 
+(test-group "Tracking DeepMimic's walk (humanoid-track-walk-task, from SIMBICON, tuned by CMA-ES, seed 1)"
+  ;; docs/humanoid.md, "Tracking the walk": the targets of issue 32 on the replay itself.
+  (let* ((c (read-controller (gallery-file "track-walk.gp")))
+         (run (check-replay "track-walk.gp" humanoid-track-walk-task 18064257741462827207 19.46899255647708))
+         (summary (humanoid-track-summary run)))
+    (test-equal "the file names the clip it tracks" "deepmimic/humanoid3d_walk.txt" (meta-of c 'clip))
+    (test-eq "it follows the looped clip the whole 20 s" #f (assq-ref summary 'fell))
+    (test-assert "20 s simulated" (>= (assq-ref summary 'seconds) 19.999))
+    (test-assert "mean joint error at most 0.15 rad" (<= (assq-ref summary 'pose-error) 0.15))
+    (test-assert "the root within 0.25 m of the clip's on average" (<= (assq-ref summary 'root-error) 0.25))
+    (test-assert "80-120% of the clip's travel" (<= 0.8 (assq-ref summary 'travel) 1.2))
+    (test-equal "its fitness metadata is the replay's score" (meta-of c 'fitness) (humanoid-track-fitness run 1.0))
+    (test-equal "replay gives the same fitness" (meta-of c 'fitness)
+      (call-with-values (lambda () (replay (gallery-file "track-walk.gp"))) (lambda (f r) f)))))
+
+(test-group "Tracking the walk under 100 N pushes (humanoid-track-pushed-task, seed 1)"
+  (let* ((c (read-controller (gallery-file "track-walk-pushed.gp")))
+         (run (simulate c (controller-task c #:task humanoid-track-pushed-task)))
+         (summary (humanoid-track-summary run)))
+    (test-equal "track-walk-pushed.gp: trajectory hash" 16957425458446731353 (run-trajectory-hash run))
+    (test-eq "it follows the clip the whole 10 s under the pushes" #f (assq-ref summary 'fell))
+    (test-assert "mean joint error at most 0.15 rad" (<= (assq-ref summary 'pose-error) 0.15))
+    (test-assert "the root within 0.25 m of the clip's on average" (<= (assq-ref summary 'root-error) 0.25))
+    (test-assert "80-120% of the clip's travel" (<= 0.8 (assq-ref summary 'travel) 1.2))
+    (test-equal "its fitness metadata is the replay's score" (meta-of c 'fitness) (humanoid-track-fitness run 1.0))))
+
 (test-group "SIMBICON evolved under pushes (humanoid-walk-task with pushes, seed 1, 50 x 10)"
   (let* ((c (read-controller (gallery-file "simbicon-evolved.gp")))
          (task (controller-task c))

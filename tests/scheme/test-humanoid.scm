@@ -35,6 +35,41 @@
     (test-eq 'simbicon (assq-ref s 'control))
     (test-eq 'humanoid3d (task-creature-name humanoid-walk-task))))
 
+(test-group "humanoid-track-walk-task and humanoid-track-pushed-task"
+  (let ((s (task-settings humanoid-track-walk-task))
+        (p (task-settings humanoid-track-pushed-task)))
+    (test-equal 4000 (assq-ref s 'max-steps))
+    (test-equal 0.005 (assq-ref s 'step))
+    (test-eq 'step (assq-ref s 'solver))
+    (test-eq 'simbicon (assq-ref s 'control))
+    (test-eq #t (assq-ref s 'clip-velocities))
+    (test-eq 'coulomb (assq-ref s 'friction-model))
+    (test-assert "the reference is DeepMimic's walk: its first frame's right knee, -0.249116 rad"
+      (let ((trace (run-trace (simulate (read-controller (string-append gallery "/track-walk.gp"))
+                                        (task-with humanoid-track-walk-task #:max-steps 2 #:trace '("(ref x right_knee)")))
+                              "(ref x right_knee)")))
+        (< (abs (- (vector-ref trace 0) -0.249116)) 1e-9)))
+    (test-equal "the pushed task: the first 10 s" 2000 (assq-ref p 'max-steps))
+    (test-equal "under 100 N for 0.2 s every 2 s" '(100.0 2.0 0.2) (assq-ref p 'pushes))
+    (test-assert "both registered under their names"
+      (and (eq? (find-task 'humanoid-track-walk-task) humanoid-track-walk-task)
+           (eq? (find-task 'humanoid-track-pushed-task) humanoid-track-pushed-task))))
+  ;; humanoid-track-fitness is S (3 + exp(-E/0.15) + exp(-D/0.25)), on a run that falls early:
+  ;; the all-zero controller (every target 0) on the tracking task.
+  (let* ((task humanoid-track-walk-task)
+         (zero (make-controller (map (lambda (d) (cons d (string->genome "0" (task-operators task)))) (task-dofs task))
+                                #:creature (task-creature-name task)))
+         (run (simulate zero task))
+         (s (/ (exact->inexact (run-steps run)) (run-max-steps run)))
+         (summary (humanoid-track-summary run)))
+    (test-assert "the all-zero controller falls before the 20 s" (assq-ref summary 'fell))
+    (test-assert "humanoid-track-fitness: the formula on the run's own figures"
+      (< (abs (- (humanoid-track-fitness run 1.0)
+                 (* s (+ 3 (exp (- (/ (run-pose-error run) 0.15))) (exp (- (/ (run-root-error run) 0.25)))))))
+         1e-12))
+    (test-equal "humanoid-track-summary: seconds simulated" (* (run-steps run) (run-step run)) (assq-ref summary 'seconds))
+    (test-equal "humanoid-track-summary: pose-error" (run-pose-error run) (assq-ref summary 'pose-error))))
+
 (test-group "deepmimic->creature's errors"
   (let ((c (condition-of (lambda () (deepmimic->creature "/nonexistent/humanoid.txt")))))
     (test-eq 'evomotion-error (car c))
