@@ -27,9 +27,10 @@
     (test-assert (member '(angle y left-elbow) in))
     (test-assert (member '(angle z right-shoulder) in))
     (test-assert (not (member '(angle z left-elbow) in))))
-  ;; The Sims creature is built in and humanoid-walk-task registers DeepMimic's humanoid;
-  ;; stand-task's balance sensors are a task setting and register no creature of their own.
-  (test-equal '(humanoid3d sims) (known-creatures))
+  ;; The Sims creature is built in, humanoid-walk-task registers DeepMimic's humanoid and
+  ;; humanoid-track-walk-task the humanoid with its walk clip; stand-task's balance sensors are
+  ;; a task setting and register no creature of their own.
+  (test-equal '(humanoid3d humanoid3d+humanoid3d_walk sims) (known-creatures))
   (test-equal 'evomotion-usage-error (car (condition-of (lambda () (creature-inputs 'octopus))))))
 
 (test-group "unknown operator names"
