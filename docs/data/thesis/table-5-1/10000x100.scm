@@ -1,0 +1,1 @@
+((pop . 10000) (generations . 100) (measured . 1) (max-steps . 4445) (marks (0 960.386737674 517.5400000000001)) (episodes-simulated . 10000) (steps . 44436668) (full-length . 9997) (threads . 2) (load-mean . 12.2) (load-max . 12.2) (cpu-model . "AMD EPYC"))

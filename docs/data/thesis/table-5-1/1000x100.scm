@@ -1,0 +1,1 @@
+((pop . 1000) (generations . 100) (measured . 2) (max-steps . 4445) (marks (0 107.909877929 52.57999999999993) (1 188.31169468 99.12)) (episodes-simulated . 1893) (steps . 8414385) (full-length . 1893) (threads . 2) (load-mean . 9.415) (load-max . 10.08) (cpu-model . "AMD EPYC"))
