@@ -7,7 +7,8 @@
 ;;;
 ;;; humanoid-track-walk-task follows DeepMimic's walk clip with the same figure for 20 s, the
 ;;; clip looped, under SIMBICON's control mode (docs/humanoid.md, "Tracking the walk");
-;;; humanoid-track-pushed-task is its first 10 s under 100 N pushes.
+;;; humanoid-track-pushed-task is its first 10 s under 100 N pushes; humanoid-track-run-task
+;;; follows the run clip for 10 s (docs/humanoid.md, "Tracking the run").
 (define-module (evomotion humanoid)
   #:use-module (evomotion creatures)
   #:use-module (evomotion errors)
@@ -21,6 +22,7 @@
             humanoid-track-fitness
             humanoid-track-walk-task
             humanoid-track-pushed-task
+            humanoid-track-run-task
             humanoid-track-summary))
 
 (define (humanoid-walk-fitness run phase)
@@ -98,6 +100,18 @@ targets of docs/humanoid.md. PHASE is not used."
   ;; 2 s (stand-task's pushes, push seed 1).
   (register-task! (task-with humanoid-track-walk-task #:name 'humanoid-track-pushed-task
                              #:pushes '(100.0 2.0 0.2) #:max-steps 2000)))
+
+(define humanoid-track-run-task
+  ;; track-task of DeepMimic's run clip (humanoid3d_run, looped: 0.8 s cycles, 3.56 m/s) for
+  ;; 10 s: 2000 exact steps of 5 ms from the clip's first frame with its velocities, the SIMBICON
+  ;; control mode, and the gait latch with a 0.1 s dwell (a running stance is shorter than the
+  ;; walking latch's 0.2 s); no off-clip ending; fitness humanoid-track-fitness.
+  (register-task!
+   (task-with (track-task (evomotion-data-file "deepmimic/humanoid3d_run.txt") #:seconds 10 #:off-clip #f
+                          #:fitness humanoid-track-fitness #:style-points '()
+                          #:settings '((gait 0.1 1.0 right) (control . simbicon) (step . 0.005)
+                                       (max-steps . 2000) (solver . step) (clip-velocities . #t)))
+              #:name 'humanoid-track-run-task)))
 
 (define (humanoid-track-summary run)
   "What the tracking targets of docs/humanoid.md read from RUN, as an alist: seconds

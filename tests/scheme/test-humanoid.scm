@@ -54,6 +54,17 @@
     (test-assert "both registered under their names"
       (and (eq? (find-task 'humanoid-track-walk-task) humanoid-track-walk-task)
            (eq? (find-task 'humanoid-track-pushed-task) humanoid-track-pushed-task))))
+  (let ((r (task-settings humanoid-track-run-task)))
+    (test-equal "the run task: 10 s of 5 ms exact steps" '(2000 0.005 step)
+      (list (assq-ref r 'max-steps) (assq-ref r 'step) (assq-ref r 'solver)))
+    (test-equal "the run task: SIMBICON's control, the clip's velocities, a 0.1 s dwell" '(simbicon #t (0.1 1.0 right))
+      (list (assq-ref r 'control) (assq-ref r 'clip-velocities) (assq-ref r 'gait)))
+    (test-assert "the run task's reference is DeepMimic's run: its first frame's right knee, -0.8142740 rad"
+      (let ((trace (run-trace (simulate (read-controller (string-append gallery "/track-walk.gp"))
+                                        (task-with humanoid-track-run-task #:max-steps 2 #:trace '("(ref x right_knee)")))
+                              "(ref x right_knee)")))
+        (< (abs (- (vector-ref trace 0) -0.814274)) 1e-9)))
+    (test-eq "registered under its name" humanoid-track-run-task (find-task 'humanoid-track-run-task)))
   ;; humanoid-track-fitness is S (3 + exp(-E/0.15) + exp(-D/0.25)), on a run that falls early:
   ;; the all-zero controller (every target 0) on the tracking task.
   (let* ((task humanoid-track-walk-task)
