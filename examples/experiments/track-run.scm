@@ -6,20 +6,19 @@
 ;;;       [--from FILE] [--threads N]
 ;;;
 ;;; The run clip is 3.6 times as fast as the walk (3.56 m/s against 0.98) and has a flight
-;;; phase; the walk tracker falls after 0.64 s of it. A fitness that scores only the root's
-;;; distance from the clip's (humanoid-track-fitness) gives CMA-ES nothing to climb while the
-;;; figure lags metres behind, so the stages go from staying up, to speed, to following the
-;;; clip's root. Each stage tunes the constants of the one before (tune: CMA-ES, structure
-;;; fixed) on humanoid-track-run-task (10 s), under the fitness named:
+;;; phase; the walk tracker falls after 0.53 s of it. A fitness that scores the root's distance
+;;; from the clip's (humanoid-track-fitness) gives CMA-ES nothing to climb once the figure lags
+;;; metres behind, so after the first stage the stages score speed. Each stage tunes the
+;;; constants of the one before (tune: CMA-ES, structure fixed) on humanoid-track-run-task
+;;; (10 s), under the fitness named:
 ;;;   1. 'up: humanoid-track-fitness, 400 evaluations, step size 0.2 (relative), seed S;
-;;;   2-8. 'speed-K: S (3 + exp(-E / 0.15) + 2 min(1, travel)), for S the share of the 10 s
+;;;   2-9. 'speed-K: S (3 + exp(-E / 0.15) + 2 min(1, travel)), for S the share of the 10 s
 ;;;      stayed up, E the mean joint error and travel the root's over the clip's: 600
-;;;      evaluations each, 0.15, seeds S + 1 ... S + 7;
-;;;   9-12. 'root-K: S (3 + exp(-E / 0.15) + exp(-D / R)) for R = 1.0, 0.5, 0.25, 0.25 m (the
-;;;      last two are humanoid-track-fitness itself), D the root's mean distance from the
-;;;      clip's: 600 evaluations each, 0.1, seeds S + 10 ... S + 13.
-;;; Writes DIR/run.gp (the last stage's best, tuned on humanoid-track-run-task, which its
-;;; metadata names, so that replay scores it again) and
+;;;      evaluations each, 0.15, seeds S + 1 ... S + 8.
+;;; (Found by probes on 2026-12-25, docs/humanoid.md "Tracking the run": three more speed
+;;; stages, and stages adding 2 exp(-D / 0.5) for the root's mean distance D from the clip's,
+;;; found nothing better than stage 9 for seed 1.)
+;;; Writes DIR/run.gp (the last stage's best, with the clip in its metadata) and
 ;;; DIR/summary.scm: each stage's evaluations, fitness, wall and CPU seconds and load, and
 ;;; humanoid-track-summary of run.gp with its fitness and trajectory hash. Deterministic: the
 ;;; files depend on S and --from only, never on --threads.
@@ -49,12 +48,6 @@
       0
       (* (survived run) (+ 3 (exp (- (/ (run-pose-error run) 0.15)))
                            (* 2.0 (min 1.0 (assq-ref (humanoid-track-summary run) 'travel)))))))
-(define (root-fitness scale)
-  (lambda (run phase)
-    (if (run-failed? run)
-        0
-        (* (survived run) (+ 3 (exp (- (/ (run-pose-error run) 0.15))) (exp (- (/ (run-root-error run) scale))))))))
-
 (define (over-task c)
   "C's genomes over the run task's creature and operators."
   (make-controller
@@ -89,30 +82,27 @@
 
 (define stages
   ;; (name fitness evaluations sigma seed-offset): see the header
-  `((up #f 400 0.2 0)
-    ,@(map (lambda (k) `(,(symbol-append 'speed- (string->symbol (number->string k))) speed 600 0.15 ,k)) (iota 7 1))
-    ,@(map (lambda (k scale) `(,(symbol-append 'root- (string->symbol (number->string k))) ,scale 600 0.1 ,(+ 9 k)))
-           (iota 4 1) '(1.0 0.5 0.25 0.25))))
-
-(define (stage-task fitness)
-  (cond ((not fitness) run-task)
-        ((eq? fitness 'speed) (task-with run-task #:fitness speed-fitness))
-        ((= fitness 0.25) run-task)
-        (else (task-with run-task #:fitness (root-fitness fitness)))))
+  `((up ,run-task 400 0.2 0)
+    ,@(map (lambda (k) `(,(symbol-append 'speed- (string->symbol (number->string k)))
+                          ,(task-with run-task #:fitness speed-fitness) 600 0.15 ,k))
+           (iota 8 1))))
 
 (define-values (final entries)
   (let loop ((c (over-task (read-controller from))) (left stages) (entries '()))
     (if (null? left)
         (values c (reverse entries))
         (let ((s (car left)))
-          (let-values (((best entry) (apply (lambda (name fitness evaluations sigma offset)
-                                              (stage name c (stage-task fitness) evaluations sigma (+ seed offset)))
+          (let-values (((best entry) (apply (lambda (name task evaluations sigma offset)
+                                              (stage name c task evaluations sigma (+ seed offset)))
                                             s)))
             (loop best (cdr left) (cons entry entries)))))))
 
 (define final-run (simulate final run-task))
-(define clip-meta '((clip . "deepmimic/humanoid3d_run.txt")))
-(write-controller final (string-append out "/run.gp") #:meta clip-meta)
+;; The last stage scored speed; the file records humanoid-track-run-task's own fitness, so
+;; that replay, which scores it on that task, gives the same number.
+(write-controller final (string-append out "/run.gp")
+                  #:meta `((clip . "deepmimic/humanoid3d_run.txt") (task . humanoid-track-run-task)
+                           (fitness . ,(humanoid-track-fitness final-run 1.0)) (phase . 1)))
 (define summary
   `((seed . ,seed) (from . ,from) (stages ,@entries)
     (run.gp ,@(humanoid-track-summary final-run)

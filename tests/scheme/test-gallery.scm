@@ -143,6 +143,19 @@
     (test-assert "80-120% of the clip's travel" (<= 0.8 (assq-ref summary 'travel) 1.2))
     (test-equal "its fitness metadata is the replay's score" (meta-of c 'fitness) (humanoid-track-fitness run 1.0))))
 
+(test-group "Tracking DeepMimic's run (humanoid-track-run-task, from the walk tracker, tuned by CMA-ES, seed 1)"
+  ;; docs/humanoid.md, "Tracking the run": 10 s of the run clip, 80-120% of its travel.
+  (let* ((c (read-controller (gallery-file "track-run.gp")))
+         (run (check-replay "track-run.gp" humanoid-track-run-task 2570669881184648096 32.13684660149569))
+         (summary (humanoid-track-summary run)))
+    (test-equal "the file names the clip it tracks" "deepmimic/humanoid3d_run.txt" (meta-of c 'clip))
+    (test-eq "it follows the looped run clip the whole 10 s" #f (assq-ref summary 'fell))
+    (test-assert "10 s simulated" (>= (assq-ref summary 'seconds) 9.999))
+    (test-assert "80-120% of the clip's travel" (<= 0.8 (assq-ref summary 'travel) 1.2))
+    (test-equal "its fitness metadata is the replay's score" (meta-of c 'fitness) (humanoid-track-fitness run 1.0))
+    (test-equal "replay gives the same fitness" (meta-of c 'fitness)
+      (call-with-values (lambda () (replay (gallery-file "track-run.gp"))) (lambda (f r) f)))))
+
 (test-group "SIMBICON evolved under pushes (humanoid-walk-task with pushes, seed 1, 50 x 10)"
   (let* ((c (read-controller (gallery-file "simbicon-evolved.gp")))
          (task (controller-task c))
