@@ -19,20 +19,21 @@ bool Node::operator==(const Node& o) const {
 }
 
 int Genome::depth() const {
-  // Postfix walk with a stack of subtree depths: no recursion.
-  std::vector<int> st;
-  st.reserve(64);
+  // Postfix walk with a stack of subtree depths: no recursion. The stack is one buffer per
+  // thread, reused: breeding measures every child under a depth limit, and a fresh vector
+  // per call was a malloc and a free each time.
+  thread_local std::vector<int> buffer;
+  if (buffer.size() < nodes.size()) buffer.resize(std::max<size_t>(nodes.size(), 64));
+  int* const st = buffer.data();
+  size_t top = 0;  // entries in use
   for (const Node& n : nodes) {
     const int k = n.arity();
-    if (st.size() < static_cast<size_t>(k)) throw UsageError("Genome::depth: inconsistent genome (arity underflow)");
+    if (top < static_cast<size_t>(k)) throw UsageError("Genome::depth: inconsistent genome (arity underflow)");
     int d = 0;
-    for (int j = 0; j < k; ++j) {
-      d = std::max(d, st.back());
-      st.pop_back();
-    }
-    st.push_back(d + 1);
+    for (int j = 0; j < k; ++j) d = std::max(d, st[--top]);
+    st[top++] = d + 1;
   }
-  return st.empty() ? 0 : st.back();
+  return top == 0 ? 0 : st[top - 1];
 }
 
 void Genome::validate(const OperatorSet& ops) const {

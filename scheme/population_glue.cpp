@@ -202,11 +202,19 @@ SCM prim_breed(SCM seed, SCM generation, SCM pop, SCM fitness, SCM options) {
     // Lineage: one #(OP PARENT-A PARENT-B POINT SUBTREE KOZA REGENERATED) per child, OP elite,
     // reproduction or crossover, a missing parent -1.
 
+    // Each op's symbol is interned once per call, not once per child.
+    SCM op_symbols[std::size(kBreedOpNames)];
+    for (size_t k = 0; k < std::size(kBreedOpNames); ++k) op_symbols[k] = scm_from_utf8_symbol(kBreedOpNames[k].name);
+    auto op_symbol = [&](BreedOp op) {
+      for (size_t k = 0; k < std::size(kBreedOpNames); ++k)
+        if (kBreedOpNames[k].value == op) return op_symbols[k];
+      return scm_from_utf8_symbol("");
+    };
     SCM origins = scm_c_make_vector(n, SCM_BOOL_F);
     for (size_t i = 0; i < n; ++i) {
       const Origin& o = stats.origins[i];
       SCM v = scm_c_make_vector(7, SCM_BOOL_F);
-      scm_c_vector_set_x(v, 0, scm_from_utf8_symbol(symbol_of(kBreedOpNames, o.op)));
+      scm_c_vector_set_x(v, 0, op_symbol(o.op));
       scm_c_vector_set_x(v, 1, scm_from_int64(o.parents[0]));
       scm_c_vector_set_x(v, 2, scm_from_int64(o.parents[1]));
       scm_c_vector_set_x(v, 3, scm_from_uint32(o.point_mutations));

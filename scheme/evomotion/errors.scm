@@ -173,6 +173,34 @@ none), for the docstring."
                             (else (format #f "#:~a ~a" name (form->text default))))
                           parts)))))))))
 
+;; The argument lists of the define*/checked procedures come from their formals as written
+;; (formals->arguments), not from procedure-arguments: that reads each compiled procedure's
+;; debug information, and for the module's 60-odd public procedures it was about a quarter of
+;; the instructions of loading (evomotion) (bench/README.md, "The GP loop's Scheme glue").
+(define (formals->arguments formals)
+  "The alist procedure-arguments gives for a lambda* with the define* FORMALS (a datum):
+required, optional, keyword (each keyword with its local slot: after the procedure itself,
+the required and optional arguments and the rest argument), allow-other-keys? and rest."
+  (let loop ((fs formals) (section 'required) (req '()) (opt '()) (keys '()) (other? #f) (rest #f))
+    (cond
+     ((or (null? fs) (symbol? fs))     ; a dotted tail is a rest argument
+      (let* ((rest (if (symbol? fs) fs rest))
+             (first (+ 1 (length req) (length opt) (if rest 1 0))))
+        `((required . ,(reverse req)) (optional . ,(reverse opt))
+          (keyword . ,(let number ((ks (reverse keys)) (i first))
+                        (if (null? ks) '() (cons (cons (car ks) i) (number (cdr ks) (+ i 1))))))
+          (allow-other-keys? . ,other?) (rest . ,rest))))
+     ((eq? (car fs) #:optional) (loop (cdr fs) 'optional req opt keys other? rest))
+     ((eq? (car fs) #:key) (loop (cdr fs) 'key req opt keys other? rest))
+     ((eq? (car fs) #:allow-other-keys) (loop (cdr fs) section req opt keys #t rest))
+     ((eq? (car fs) #:rest) (loop (cddr fs) section req opt keys other? (cadr fs)))
+     (else
+      (let ((name (if (pair? (car fs)) (caar fs) (car fs))))
+        (case section
+          ((required) (loop (cdr fs) section (cons name req) opt keys other? rest))
+          ((optional) (loop (cdr fs) section req (cons name opt) keys other? rest))
+          (else (loop (cdr fs) section req opt (cons (symbol->keyword name) keys) other? rest))))))))
+
 (define* (checked-procedure subr doc inner #:optional (also (lambda () '())) (formals #f))
   "The public procedure SUBR (a string): INNER, a lambda* with #:key arguments, behind a check of
 the keyword part of each call (check-keywords) made before INNER is entered, so that boot-9's
@@ -181,7 +209,7 @@ procedure or only \"eval\") never arise. DOC, SUBR as its name and INNER's argum
 the procedure's properties (,describe, procedure-arguments); FORMALS, the define* formals as
 written, add the usage line with every keyword's default to the docstring and are the
 procedure's evomotion-formals property (how (evomotion repl) prints it)."
-  (let* ((arguments (procedure-arguments inner))
+  (let* ((arguments (if formals (formals->arguments formals) (procedure-arguments inner)))
          (required (length (or (assq-ref arguments 'required) '())))
          (optional (length (or (assq-ref arguments 'optional) '())))
          (proc (lambda args
