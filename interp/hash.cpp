@@ -3,6 +3,8 @@
 // 64-bit FNV-1a over a fixed little-endian byte encoding of each node, so the
 // value depends only on structure (never on pointers, padding or the host's
 // byte order) and is the same on every run and machine.
+#include <algorithm>
+#include <array>
 #include <bit>
 
 #include "interp/interp.hpp"
@@ -14,12 +16,25 @@ namespace {
 constexpr uint64_t kFnvOffset = 0xcbf29ce484222325ULL;  ///< FNV-1a 64 offset basis
 constexpr uint64_t kFnvPrime = 0x100000001b3ULL;        ///< FNV-1a 64 prime
 
-/// Feeds `bytes` little-endian bytes of `v` into the FNV-1a state `h`.
+/// kFnvPrime^k for k = 0..8 (mod 2^64).
+constexpr auto kPrimePowers = [] {
+  std::array<uint64_t, 9> p{};
+  p[0] = 1;
+  for (size_t k = 1; k < p.size(); ++k) p[k] = p[k - 1] * kFnvPrime;
+  return p;
+}();
+
+/// Feeds `bytes` little-endian bytes of `v` into the FNV-1a state `h`. A zero byte's step
+/// (h ^= 0; h *= prime) is a multiplication alone, so the zero bytes above v's highest set
+/// byte are one multiplication by a power of the prime: the same value in fewer dependent
+/// multiplications (a node's 4-byte length is mostly one significant byte).
 void feed(uint64_t& h, uint64_t v, int bytes) {
-  for (int i = 0; i < bytes; ++i) {
+  const int significant = std::min(bytes, static_cast<int>((std::bit_width(v) + 7) / 8));
+  for (int i = 0; i < significant; ++i) {
     h ^= (v >> (8 * i)) & 0xff;
     h *= kFnvPrime;
   }
+  if (significant < bytes) h *= kPrimePowers[static_cast<size_t>(bytes - significant)];
 }
 
 /// Feeds one node: kind, the field that matters for the kind, and length.

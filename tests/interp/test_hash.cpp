@@ -2,6 +2,7 @@
 #include <catch2/catch.hpp>
 
 #include <algorithm>
+#include <bit>
 #include <cmath>
 #include <set>
 
@@ -98,4 +99,54 @@ TEST_CASE("controller hash covers DOF names and genomes", "[interp][hash]") {
   e1.genomes = e2.genomes = {constant_genome(1.0), constant_genome(1.0)};
   CHECK(hash(e1) != hash(e2));
   CHECK(hash(Controller{}) != hash(c));
+}
+
+namespace {
+/// The hash as first defined, one FNV-1a step per byte of the node encoding (kind, the
+/// kind's field, length), for the test below: the faster feed must give the same values.
+uint64_t reference_hash(const Genome& g) {
+  uint64_t h = 0xcbf29ce484222325ULL;
+  auto feed = [&h](uint64_t v, int bytes) {
+    for (int i = 0; i < bytes; ++i) {
+      h ^= (v >> (8 * i)) & 0xff;
+      h *= 0x100000001b3ULL;
+    }
+  };
+  feed(g.nodes.size(), 8);
+  for (const Node& n : g.nodes) {
+    feed(static_cast<uint64_t>(n.kind), 1);
+    switch (n.kind) {
+      case NodeKind::Const: feed(std::bit_cast<uint64_t>(n.value), 8); break;
+      case NodeKind::Input: feed(n.slot, 2); break;
+      case NodeKind::Apply: feed(static_cast<uint64_t>(n.op), 1); break;
+    }
+    feed(n.length, 4);
+  }
+  return h;
+}
+}  // namespace
+
+TEST_CASE("the hash is the byte-by-byte FNV-1a of the node encoding", "[interp][hash]") {
+  CHECK(hash(sample()) == reference_hash(sample()));
+  CHECK(hash(constant_genome(0.0)) == reference_hash(constant_genome(0.0)));
+  CHECK(hash(constant_genome(-0.0)) == reference_hash(constant_genome(-0.0)));
+  // Slots of one and two bytes, lengths of one to three bytes, zero bytes in the middle.
+  Genome wide = make({I(0), I(256), A(Op::Add)});
+  CHECK(hash(wide) == reference_hash(wide));
+  const OperatorSet ops = thesis_operators({"a", "b", "c"});
+  Rng rng(77);
+  for (int i = 0; i < 300; ++i) {
+    const Genome g = ramped(rng, ops, LimitType::Depth, 2, 12, static_cast<size_t>(i));
+    REQUIRE(hash(g) == reference_hash(g));
+  }
+  // A chain (+ ... (+ (+ in0 in1) in1) ...) of 70001 nodes: lengths of one, two and three
+  // significant bytes (the root's past 65535), some with zero bytes below the highest.
+  std::vector<Node> chain = {I(0)};
+  while (chain.size() < 70000) {
+    chain.push_back(I(1));
+    chain.push_back(A(Op::Add));
+  }
+  const Genome big = make(chain);
+  CHECK(big.nodes.back().length > 65535);
+  CHECK(hash(big) == reference_hash(big));
 }
