@@ -212,6 +212,14 @@ procedure's evomotion-formals property (how (evomotion repl) prints it)."
   (let* ((arguments (if formals (formals->arguments formals) (procedure-arguments inner)))
          (required (length (or (assq-ref arguments 'required) '())))
          (optional (length (or (assq-ref arguments 'optional) '())))
+         (own (map car (or (assq-ref arguments 'keyword) '())))
+         (own-pairs? (lambda (rest)
+                       ;; True when REST is KEYWORD VALUE pairs of INNER's own keywords: what
+                       ;; check-keywords accepts without consulting ALSO (one call per call
+                       ;; of the procedure, controller-abs-error's once per individual).
+                       (let loop ((rest rest))
+                         (or (null? rest)
+                             (and (memq (car rest) own) (pair? (cdr rest)) (loop (cddr rest)))))))
          (proc (lambda args
                  ;; The keyword part starts after the required arguments and the optional
                  ;; ones given (those before the first keyword).
@@ -219,6 +227,7 @@ procedure's evomotion-formals property (how (evomotion repl) prints it)."
                    (cond ((null? rest) #t)
                          ((< k required) (skip (cdr rest) (+ k 1)))
                          ((and (< k (+ required optional)) (not (keyword? (car rest)))) (skip (cdr rest) (+ k 1)))
+                         ((own-pairs? rest) #t)
                          (else (check-keywords subr inner rest (also)))))
                  (apply inner args))))
     (set-procedure-property! inner 'name (string->symbol subr))
