@@ -206,6 +206,15 @@ SCM eval_rows(const Genome& genome, size_t slots, SCM rows, size_t n) {
 
 /// The genome of DOF `dof` (a checked name) in `box`; throws UsageError naming the known DOFs.
 const Genome& dof_genome(const ControllerBox& box, SCM dof) {
+  // A symbol is first compared by identity with each DOF's interned name, which finds an
+  // existing symbol without allocating (controller-abs-error asks once per individual, and
+  // the name's copy as a std::string was a tenth of its glue); an uninterned symbol or a
+  // string takes the comparison by text below.
+  if (scm_is_symbol(dof))
+    for (size_t i = 0; i < box.controller.dofs.size(); ++i) {
+      const std::string& d = box.controller.dofs[i];
+      if (scm_is_eq(dof, scm_from_utf8_symboln(d.data(), d.size()))) return box.controller.genomes[i];
+    }
   const std::string name = to_string(dof);
   const auto& dofs = box.controller.dofs;
   for (size_t i = 0; i < dofs.size(); ++i)

@@ -67,11 +67,20 @@ oversized genomes the oversize policy repaired: under 'koza-child, the copies of
       (count (lambda (o) (or (> (vector-ref o 5) 0) (> (vector-ref o 6) 0))) (vector->list origins))
       0))
 
+(define (valid-values fitness)
+  "The valid entries of the vector FITNESS, in order: (filter valid-fitness? (vector->list
+FITNESS)) without core filter's call from C into Scheme per entry."
+  (let loop ((i (- (vector-length fitness) 1)) (acc '()))
+    (if (< i 0)
+        acc
+        (let ((f (vector-ref fitness i)))
+          (loop (- i 1) (if (valid-fitness? f) (cons f acc) acc))))))
+
 (define* (generation-entry generation population fitness terms phase invalid limit records #:optional origins)
   "The history entry of one generation, bred under the size or depth LIMIT; RECORDS are the
 generation's run records (the best's distance and steps are kept); ORIGINS what %breed said of
 its children (#f: none were bred), of which the entry counts the oversized."
-  (let* ((valid (sort-fitness (filter valid-fitness? (vector->list fitness))))
+  (let* ((valid (sort-fitness (valid-values fitness)))
          (n (length valid))
          (best (best-index fitness))
          (sizes (map %controller-size (vector->list population))))
