@@ -3,7 +3,6 @@
 // 64-bit FNV-1a over a fixed little-endian byte encoding of each node, so the
 // value depends only on structure (never on pointers, padding or the host's
 // byte order) and is the same on every run and machine.
-#include <algorithm>
 #include <array>
 #include <bit>
 
@@ -25,16 +24,18 @@ constexpr auto kPrimePowers = [] {
 }();
 
 /// Feeds `bytes` little-endian bytes of `v` into the FNV-1a state `h`. A zero byte's step
-/// (h ^= 0; h *= prime) is a multiplication alone, so the zero bytes above v's highest set
-/// byte are one multiplication by a power of the prime: the same value in fewer dependent
-/// multiplications (a node's 4-byte length is mostly one significant byte).
+/// (h ^= 0; h *= prime) is a multiplication alone, so a value below 256 is one step,
+/// (h ^ v) * prime^bytes: the same state in one multiplication where the byte loop makes
+/// `bytes` dependent ones (a node's 4-byte length and 2-byte slot are mostly one byte).
 void feed(uint64_t& h, uint64_t v, int bytes) {
-  const int significant = std::min(bytes, static_cast<int>((std::bit_width(v) + 7) / 8));
-  for (int i = 0; i < significant; ++i) {
+  if (v < 256) {
+    h = (h ^ v) * kPrimePowers[static_cast<size_t>(bytes)];
+    return;
+  }
+  for (int i = 0; i < bytes; ++i) {
     h ^= (v >> (8 * i)) & 0xff;
     h *= kFnvPrime;
   }
-  if (significant < bytes) h *= kPrimePowers[static_cast<size_t>(bytes - significant)];
 }
 
 /// Feeds one node: kind, the field that matters for the kind, and length.
