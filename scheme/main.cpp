@@ -191,14 +191,14 @@ int main(int argc, char** argv) {
   // Modules run interpreted unless the user asks for auto-compilation: no compiler chatter on
   // stderr and no cache writes in the home directory for a command-line tool.
   setenv("GUILE_AUTO_COMPILE", "0", 0);
-  // The collector's defaults, unless the user set them (bench/README.md, "The GP loop's Scheme
-  // glue"): loading (evomotion) leaves about 3 MB of live Scheme heap, which every collection
-  // marks, and a run adds little (genomes live in the C++ heap). From Guile's small initial
-  // heap a run collects every few MB it allocates; a 16 MiB heap from the start collects a
-  // third as often (larger heaps cost more in first-touch page faults than they save). One
-  // marker: the heap is too small for a second marker thread to shorten a collection by
-  // much, and on a quiet machine that thread's waiting for work was about a sixth of the CPU
-  // time of the quartic benchmark; the cores are for the episode worker threads.
+  // The collector's defaults, unless the user set them (bench/README.md, "Where the quartic's
+  // CPU time went"): loading (evomotion) leaves 3-4 MB of live Scheme heap, which every
+  // collection marks, and a run adds little (genomes live in the C++ heap). From Guile's
+  // small initial heap the quartic benchmark collected about twice as often as from a 16 MiB
+  // one (larger heaps cost more in first-touch page faults than they save). One marker: the
+  // heap is too small for a second marker thread to shorten a collection by much, that
+  // thread's CPU time is on top of the collection's, and the cores are for the episode
+  // worker threads.
   setenv("GC_INITIAL_HEAP_SIZE", "16M", 0);
   setenv("GC_MARKERS", "1", 0);
   // The user's locale for text (so ports are UTF-8 where the terminal is), but C numbers:
