@@ -102,6 +102,12 @@ set(EVO_SCHEME_SOURCES
   evomotion/provenance.scm
   evomotion/result.scm
   evomotion/tune.scm
+  evomotion/run-state.scm
+  evomotion/observers.scm
+  evomotion/tune-between.scm
+  evomotion/generations.scm
+  evomotion/run-arguments.scm
+  evomotion/resume.scm
   evomotion/evolve.scm
   evomotion/experiment.scm
   evomotion/viewer.scm

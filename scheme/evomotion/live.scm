@@ -454,7 +454,7 @@ result."
                          checkpoint dir))
     ;; resume checks its arguments too, but only after the copy below: a bad #:out would
     ;; leave #:checkpoint holding a checkpoint, and a second try refused
-    ((@@ (evomotion evolve) check-out-directory) "replay-run" out)
+    ((@ (evomotion run-arguments) check-out-directory) "replay-run" out)
     (let* ((edits (checkpoint-edits dir))
            (oldest (last files))
            (scratch (or checkpoint (scratch-directory))))

@@ -366,7 +366,7 @@ shortens) the run."
   (require-argument "resume-archive" (or (not on-batch) (procedure? on-batch)) "#:on-batch must be #f or a procedure" on-batch)
   (unless (and (file-exists? dir) (pair? (checkpoint-files dir)))
     (raise-usage-error "resume-archive" "~s holds no checkpoint files (checkpoint-NNNNNN.scm): nothing to resume" dir))
-  ((@@ (evomotion evolve) check-out-directory) "resume-archive" out)  ; before any work
+  ((@ (evomotion run-arguments) check-out-directory) "resume-archive" out)  ; before any work
   (call-with-checkpoint-lock dir "resume-archive"
     (lambda ()
       (let loop ((files (checkpoint-files dir)) (reasons '()))

@@ -516,7 +516,7 @@
     (test-equal "stored-task-settings fills in only what is absent"
       '((max-steps . 100) (friction-model . force-limit)) (stored-task-settings '((max-steps . 100))))
     (test-equal '((friction-model . coulomb)) (stored-task-settings '((friction-model . coulomb)))))
-  (let ((resolve (@@ (evomotion evolve) resolve-task)))
+  (let ((resolve (@@ (evomotion resume) resolve-task)))
     (test-eq "a checkpoint without the model resumes on force-limit" 'force-limit
       (assq-ref (task-settings (resolve #f '((task . stand-task) (task-settings (max-steps . 100))))) 'friction-model))
     (test-eq "one with it, on what it records" 'coulomb
