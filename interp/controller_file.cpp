@@ -83,16 +83,6 @@ std::string quoted_name(std::string_view name) {
 
 namespace {
 
-/// All primitive names, space separated.
-std::string all_primitive_names() {
-  std::string r;
-  for (const auto& p : primitives()) {
-    if (!r.empty()) r += ' ';
-    r += p.name;
-  }
-  return r;
-}
-
 /// Requires `d` to be a symbol and returns its text.
 const std::string& expect_symbol(const std::string& file, const Datum& d, const std::string& what) {
   if (d.kind != Datum::Kind::Symbol) fail_at(file, d, "expected " + what + ", found " + describe_datum(d));
@@ -130,7 +120,7 @@ void read_operators(const std::string& file, const Datum& form, ControllerFile& 
     const std::string& name = expect_symbol(file, d, "an operator name");
     Op op;
     if (!find_primitive(name, &op))
-      fail_at(file, d, "unknown operator " + name + "; known operators: " + all_primitive_names());
+      fail_at(file, d, "unknown operator " + name + "; known operators: " + primitive_names_text());
     for (const auto& seen : f.operators)
       if (seen == name) fail_at(file, d, "operator " + name + " listed twice");
     f.operators.push_back(name);

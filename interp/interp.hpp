@@ -130,6 +130,9 @@ struct Primitive {
 
 /// The registry of all built-in primitives, indexed by Op.
 const std::vector<Primitive>& primitives();
+
+/// Every built-in primitive's name, in registry order, space separated (for error messages).
+std::string primitive_names_text();
 namespace detail {
 /// Every primitive's arity, indexed by Op.
 inline constexpr int kArity[] = {

@@ -39,21 +39,20 @@ std::vector<Primitive> make_registry() {
   };
 }
 
-/// All known primitive names, space separated, for error messages.
-std::string known_names() {
+}  // namespace
+
+const std::vector<Primitive>& primitives() {
+  static const std::vector<Primitive> registry = make_registry();  // immutable after construction
+  return registry;
+}
+
+std::string primitive_names_text() {
   std::string s;
   for (const Primitive& p : primitives()) {
     if (!s.empty()) s += ' ';
     s += p.name;
   }
   return s;
-}
-
-}  // namespace
-
-const std::vector<Primitive>& primitives() {
-  static const std::vector<Primitive> registry = make_registry();  // immutable after construction
-  return registry;
 }
 
 const Primitive& primitive(Op op) {
@@ -125,7 +124,7 @@ OperatorSet make_operator_set(const std::vector<std::string>& names, std::vector
   for (const std::string& name : names) {
     Op op;
     if (!find_primitive(name, &op))
-      throw UsageError("unknown primitive '" + name + "'; known primitives: " + known_names());
+      throw UsageError("unknown primitive '" + name + "'; known primitives: " + primitive_names_text());
     if (!set.has(op)) set.ops.push_back(op);  // a repeated name is accepted once
   }
   set.inputs = std::move(inputs);

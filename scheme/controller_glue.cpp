@@ -288,17 +288,21 @@ SCM prim_read(SCM path, SCM resolver, SCM dofs) {
   });
 }
 
+/// The canonical .gp text of controller C with META as its metadata (both checked), which
+/// %controller->string returns and %write-controller writes.
+std::string gp_text(SCM c, SCM meta) {
+  const ControllerBox& box = controller_of(c);
+  ControllerFile f = file_of(box);
+  f.meta = to_meta(meta);
+  return write_controller_file(f, *box.ops);
+}
+
 /// (%controller->string C META): the canonical .gp text, with META as its metadata.
 SCM prim_to_string(SCM c, SCM meta) {
   const char* subr = "controller->string";
   require(is_controller(c), c, 1, subr, "controller");
   require(is_list_of(meta, is_meta_entry), meta, 2, subr, "list of (KEY . TEXT) pairs");
-  return guarded(subr, [&] {
-    const ControllerBox& box = controller_of(c);
-    ControllerFile f = file_of(box);
-    f.meta = to_meta(meta);
-    return make_string(write_controller_file(f, *box.ops));
-  });
+  return guarded(subr, [&] { return make_string(gp_text(c, meta)); });
 }
 
 /// (%write-controller C FILE META): writes the .gp file atomically.
@@ -308,10 +312,7 @@ SCM prim_write(SCM c, SCM path, SCM meta) {
   require(scm_is_string(path), path, 2, subr, "string");
   require(is_list_of(meta, is_meta_entry), meta, 3, subr, "list of (KEY . TEXT) pairs");
   return guarded(subr, [&] {
-    const ControllerBox& box = controller_of(c);
-    ControllerFile f = file_of(box);
-    f.meta = to_meta(meta);
-    write_file_atomic(to_string(path), write_controller_file(f, *box.ops));
+    write_file_atomic(to_string(path), gp_text(c, meta));
     return SCM_UNSPECIFIED;
   });
 }

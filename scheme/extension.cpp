@@ -56,6 +56,7 @@ void init_extension() {
   init_xml_glue();
   init_profile_glue();
   init_gltf_glue();
+  init_plot_glue();
   init_tune_glue();
   define_primitive("%evomotion-extension-version", prim_version);
 }

@@ -1,5 +1,5 @@
 // scheme/gltf_glue.cpp: glTF export and the run report's C++ helpers: %export-gltf,
-// %gltf-base64, %base64-file, %series-svg and %three-js-dir.
+// %gltf-base64, %base64-file and %three-js-dir.
 //
 // Boundary (boundary.hpp): arguments are type-checked before any C++ object exists; bodies run
 // under guarded(), so a C++ exception becomes a Scheme error naming the public procedure.
@@ -8,10 +8,6 @@
 #include "scheme/boundary.hpp"
 #include "scheme/glue.hpp"
 #include "scheme/sim_glue.hpp"
-
-#ifdef EVO_WITH_PLOT
-#include "viewer/plot.hpp"
-#endif
 
 #include <algorithm>
 #include <cstdlib>
@@ -87,38 +83,6 @@ SCM prim_base64_file(SCM file) {
   return guarded("base64-file", [&] { return make_string(gltf::base64(read_file(to_string(file)))); });
 }
 
-/// True for a (LABEL . REALS) pair.
-bool is_series(SCM x) { return scm_is_pair(x) && scm_is_string(SCM_CAR(x)) && is_real_sequence(SCM_CDR(x)); }
-
-/// (%series-svg XS SERIES TITLE X-LABEL Y-LABEL WIDTH HEIGHT): the SVG text of plot-series's
-/// plot (viewer::series_svg), for inlining.
-SCM prim_series_svg(SCM xs, SCM series, SCM title, SCM x_label, SCM y_label, SCM width, SCM height) {
-  require(is_real_sequence(xs), xs, 1, "series-svg", "list or vector of reals");
-  require(is_list_of(series, is_series), series, 2, "series-svg", "list of (label . reals)");
-  require(scm_is_string(title), title, 3, "series-svg", "title string");
-  require(scm_is_string(x_label), x_label, 4, "series-svg", "x label string");
-  require(scm_is_string(y_label), y_label, 5, "series-svg", "y label string");
-  require(is_int_in(width, 1, 100000), width, 6, "series-svg", "width");
-  require(is_int_in(height, 1, 100000), height, 7, "series-svg", "height");
-  return guarded("series-svg", [&] {
-#ifdef EVO_WITH_PLOT
-    std::vector<viewer::Series> lines;
-    for (SCM s = series; scm_is_pair(s); s = SCM_CDR(s))
-      lines.push_back({to_string(SCM_CAAR(s)), to_doubles(SCM_CDAR(s))});
-    viewer::SeriesPlotOptions o;
-    o.width = to_int(width);
-    o.height = to_int(height);
-    o.title = to_string(title);
-    o.x_label = to_string(x_label);
-    o.y_label = to_string(y_label);
-    return make_string(viewer::series_svg(to_doubles(xs), lines, o));
-#else
-    throw UsageError("this evomotion was built without evo_plot");
-    return SCM_UNSPECIFIED;
-#endif
-  });
-}
-
 /// (%three-js-dir): where three.js is read from: $EVOMOTION_THREE_DIR, else the directory
 /// found when evomotion was built (Debian's libjs-three: /usr/share/javascript/three).
 SCM prim_three_js_dir() {
@@ -133,7 +97,6 @@ void init_gltf_glue() {
   define_primitive("%export-clip-gltf", prim_export_clip_gltf);
   define_primitive("%gltf-base64", prim_gltf_base64);
   define_primitive("%base64-file", prim_base64_file);
-  define_primitive("%series-svg", prim_series_svg);
   define_primitive("%three-js-dir", prim_three_js_dir);
 }
 

@@ -172,5 +172,8 @@ void init_xml_glue();
 void init_profile_glue();
 /// Defines the glTF export and run report primitives (gltf_glue.cpp).
 void init_gltf_glue();
+/// Defines %series-svg, the SVG text of a series plot (viewer_glue.cpp, beside %plot-series,
+/// whose plot it is; defined with the extension, not with the viewer's primitives).
+void init_plot_glue();
 
 }  // namespace evo::guile

@@ -233,6 +233,51 @@ SCM prim_plot_history(SCM file, SCM gens, SCM best, SCM mean, SCM median, SCM si
   });
 }
 
+#ifdef EVO_WITH_PLOT
+/// The lines and options of a series plot (%plot-series, %series-svg), from arguments
+/// already checked.
+struct SeriesPlot {
+  std::vector<viewer::Series> lines;
+  viewer::SeriesPlotOptions options;
+};
+
+SeriesPlot series_plot(SCM series, SCM title, SCM x_label, SCM y_label, SCM width, SCM height) {
+  SeriesPlot p;
+  for (SCM s = series; scm_is_pair(s); s = SCM_CDR(s))
+    p.lines.push_back({to_string(SCM_CAAR(s)), to_doubles(SCM_CDAR(s))});
+  p.options.width = to_int(width);
+  p.options.height = to_int(height);
+  p.options.title = to_string(title);
+  p.options.x_label = to_string(x_label);
+  p.options.y_label = to_string(y_label);
+  return p;
+}
+#endif
+
+/// True for a (LABEL . REALS) pair with a string LABEL (%series-svg's series).
+bool is_string_series(SCM x) { return scm_is_pair(x) && scm_is_string(SCM_CAR(x)) && is_real_sequence(SCM_CDR(x)); }
+
+/// (%series-svg XS SERIES TITLE X-LABEL Y-LABEL WIDTH HEIGHT): the SVG text of plot-series's
+/// plot (viewer::series_svg), for inlining.
+SCM prim_series_svg(SCM xs, SCM series, SCM title, SCM x_label, SCM y_label, SCM width, SCM height) {
+  require(is_real_sequence(xs), xs, 1, "series-svg", "list or vector of reals");
+  require(is_list_of(series, is_string_series), series, 2, "series-svg", "list of (label . reals)");
+  require(scm_is_string(title), title, 3, "series-svg", "title string");
+  require(scm_is_string(x_label), x_label, 4, "series-svg", "x label string");
+  require(scm_is_string(y_label), y_label, 5, "series-svg", "y label string");
+  require(is_int_in(width, 1, 100000), width, 6, "series-svg", "width");
+  require(is_int_in(height, 1, 100000), height, 7, "series-svg", "height");
+  return guarded("series-svg", [&] {
+#ifdef EVO_WITH_PLOT
+    const SeriesPlot p = series_plot(series, title, x_label, y_label, width, height);
+    return make_string(viewer::series_svg(to_doubles(xs), p.lines, p.options));
+#else
+    throw UsageError("this evomotion was built without evo_plot");
+    return SCM_UNSPECIFIED;
+#endif
+  });
+}
+
 /// (%plot-series FILE XS SERIES TITLE X-LABEL Y-LABEL WIDTH HEIGHT): the SVG line plot of
 /// SERIES, a list of (LABEL . YS). Only the types are checked here: the counts, the lengths,
 /// the size and finite x values are checked by viewer::series_svg (usage errors).
@@ -247,16 +292,8 @@ SCM prim_plot_series(SCM file, SCM xs, SCM series, SCM title, SCM x_label, SCM y
   require(is_int_in(height, 1, 100000), height, 8, "plot-series", "height");
   return guarded("plot-series", [&] {
 #ifdef EVO_WITH_PLOT
-    std::vector<viewer::Series> lines;
-    for (SCM s = series; scm_is_pair(s); s = SCM_CDR(s))
-      lines.push_back({to_string(SCM_CAAR(s)), to_doubles(SCM_CDAR(s))});
-    viewer::SeriesPlotOptions o;
-    o.width = to_int(width);
-    o.height = to_int(height);
-    o.title = to_string(title);
-    o.x_label = to_string(x_label);
-    o.y_label = to_string(y_label);
-    viewer::plot_series(to_string(file), to_doubles(xs), lines, o);
+    const SeriesPlot p = series_plot(series, title, x_label, y_label, width, height);
+    viewer::plot_series(to_string(file), to_doubles(xs), p.lines, p.options);
     return SCM_UNSPECIFIED;
 #else
     throw UsageError("this evomotion was built without evo_plot");
@@ -290,6 +327,8 @@ const bool g_registered = [] {
 }();
 
 }  // namespace
+
+void init_plot_glue() { define_primitive("%series-svg", prim_series_svg); }
 
 void init_viewer_glue() {
   (void)g_registered;

@@ -249,11 +249,7 @@ class ConfigReader {
 
 ThesisConfig read_thesis_config(std::string_view text, const std::string& file) {
   tinyxml2::XMLDocument doc;
-  detail::parse_document(doc, text, file);
-  const XMLElement* root = doc.RootElement();
-  if (std::string_view(root->Name()) != "GENETIC-CONFIG-FILE")
-    throw ParseError(file, root->GetLineNum(), 1,
-                     std::string("expected the root element <GENETIC-CONFIG-FILE>, got <") + root->Name() + ">");
+  const XMLElement* root = detail::parse_document(doc, text, file, "GENETIC-CONFIG-FILE");
   ThesisConfig cfg;
   ConfigReader r(file, cfg);
   const int at = root->GetLineNum();

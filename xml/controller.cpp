@@ -498,11 +498,7 @@ void write_controller_xml_file(const std::string& path, const Controller& c, con
 ControllerXmlFile read_controllers_xml(std::string_view text, const std::string& file, const OperatorSet& ops,
                                        const XmlCreature& creature) {
   tinyxml2::XMLDocument doc;
-  detail::parse_document(doc, text, file);
-  const XMLElement* root = doc.RootElement();
-  if (std::string_view(root->Name()) != "CONTROLLER-FILE")
-    throw ParseError(file, root->GetLineNum(), 1,
-                     std::string("expected the root element <CONTROLLER-FILE>, got <") + root->Name() + ">");
+  const XMLElement* root = detail::parse_document(doc, text, file, "CONTROLLER-FILE");
   ControllerXmlFile out;
   ControllerReader r(file, ops, creature, out.warnings);
   for (const XMLElement* e = root->FirstChildElement(); e; e = e->NextSiblingElement()) {

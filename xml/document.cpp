@@ -191,7 +191,8 @@ void check_attribute_counts(std::string_view t, const std::string& file) {
 
 }  // namespace
 
-void parse_document(tinyxml2::XMLDocument& doc, std::string_view text, const std::string& file) {
+const tinyxml2::XMLElement* parse_document(tinyxml2::XMLDocument& doc, std::string_view text, const std::string& file,
+                                           std::string_view root_name) {
   check_attribute_counts(text, file);
   const tinyxml2::XMLError e = doc.Parse(text.data(), text.size());
   if (e != tinyxml2::XML_SUCCESS) {
@@ -215,6 +216,10 @@ void parse_document(tinyxml2::XMLDocument& doc, std::string_view text, const std
     throw ParseError(file, extra->GetLineNum(), 1,
                      std::string("malformed XML: a second root element <") + extra->Name() + "> after <" +
                          root->Name() + ">");
+  if (std::string_view(root->Name()) != root_name)
+    throw ParseError(file, root->GetLineNum(), 1,
+                     "expected the root element <" + std::string(root_name) + ">, got <" + root->Name() + ">");
+  return root;
 }
 
 std::string_view trim(std::string_view s) {

@@ -148,10 +148,13 @@ Controller read_controller_xml_file(const std::string& path, const OperatorSet& 
 
 namespace detail {
 
-/// Parses `text` into `doc`. Throws ParseError at tinyxml2's error line on malformed XML,
-/// nesting deeper than kMaxElementDepth, or a document without exactly one root element; a
-/// mismatched end tag is located exactly (line and column) by a scan of the raw text.
-void parse_document(tinyxml2::XMLDocument& doc, std::string_view text, const std::string& file);
+/// Parses `text` into `doc` and returns its root element, which must be <`root_name`>.
+/// Throws ParseError at tinyxml2's error line on malformed XML, nesting deeper than
+/// kMaxElementDepth, a document without exactly one root element, or one whose root has
+/// another name; a mismatched end tag is located exactly (line and column) by a scan of the
+/// raw text.
+const tinyxml2::XMLElement* parse_document(tinyxml2::XMLDocument& doc, std::string_view text, const std::string& file,
+                                           std::string_view root_name);
 /// `s` without leading and trailing spaces, tabs, CRs and LFs.
 std::string_view trim(std::string_view s);
 /// The text of a leaf element (its text children joined, comments skipped), trimmed; *line

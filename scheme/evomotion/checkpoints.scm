@@ -539,7 +539,8 @@ checksum (when it has one) matches its text and whose (end N) counts its control
 
 (define (checkpoint-header file)
   "The header forms of checkpoint FILE, ((KEY . VALUE) ...) up to its first controller, read
-without the population (for comparing settings before a resume)."
+without the population and unchecked (its checksum is read-checkpoint's): what resume peeks at
+(the task and its settings) before reading a checkpoint whole, and what a config run compares."
   (unless (false-if-exception (eq? (stat:type (stat file)) 'regular))
     (throw 'evomotion-error "resume" "~A" (list (format #f "~a: not a regular file" file)) #f))
   (call-with-input-file file

@@ -404,17 +404,7 @@ the first)."
   (check-checkpoint-directory dir "checkpoint-edits" "the run directory")
   (let ((files (checkpoint-files dir)))
     (when (null? files) (raise-usage-error "checkpoint-edits" "no checkpoint in ~a" dir))
-    (settings-edits (checkpoint-ref (read-checkpoint-header-only (car files)) 'settings))))
-
-(define (read-checkpoint-header-only file)
-  "The header forms of checkpoint FILE up to its first controller, as an alist."
-  (call-with-input-file file
-    (lambda (port)
-      (let loop ((acc '()))
-        (let ((form (read port)))
-          (if (or (eof-object? form) (and (pair? form) (eq? (car form) 'controller)))
-              acc
-              (loop (if (pair? form) (cons (cons (car form) (and (pair? (cdr form)) (cadr form))) acc) acc))))))))
+    (settings-edits (checkpoint-ref (checkpoint-header (car files)) 'settings))))
 
 (define (same-directory? a b)
   "True if the paths A and B name one directory (the same device and inode), however spelled."
@@ -513,7 +503,7 @@ record, to simulate, view or record."
     (let* ((file (car older))
            (population
             (if (= (checkpoint-generation file) generation)
-                (let* ((header (read-checkpoint-header-only file))
+                (let* ((header (checkpoint-header file))
                        (t (or task (find-task (assq-ref header 'task))
                               (raise-usage-error "replay-individual" "the task ~a is not registered; pass #:task"
                                                  (assq-ref header 'task)))))

@@ -328,8 +328,13 @@ it after the batch, keeping the checkpoint; (resume-archive DIR) continues it."
                      ,@(if (= tournament 1) '() `((tournament . ,tournament)))   ; recorded when not uniform
                      ,@options))
          (st (make-state archive settings seeds)))
-    (%breed seed 0 (vector (random-controller task #:seed seed)) #(0.0) (breeding-options settings)) ; checks the options now
-    ((@@ (evomotion evolve) check-out-directory) "evolve-archive" out) ; last: it creates the directory
+    ;; the table's one validation (interp's validate(BreedOptions)), as evolve's; MAP-Elites has
+    ;; no generations for a #:limit 'dynamic to follow
+    (require-argument "evolve-archive" (not (eq? (assq-ref settings 'limit) 'dynamic))
+                      "#:breeding's limit must be 'size or 'depth (a 'dynamic limit follows generations, which MAP-Elites has not)"
+                      (assq-ref settings 'limit))
+    (check-breeding-options "evolve-archive" (breeding-options settings) "#:breeding: ")
+    ((@ (evomotion run-arguments) check-out-directory) "evolve-archive" out) ; last: it creates the directory
     (timed-run "evolve-archive" st task checkpoint overwrite keep threads progress on-batch out)))
 
 (define (timed-run subr st task checkpoint overwrite keep threads progress on-batch out)
