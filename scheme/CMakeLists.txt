@@ -92,6 +92,7 @@ set(EVO_SCHEME_SOURCES
   evomotion/creatures.scm
   evomotion/scenes.scm
   evomotion/breeding.scm
+  evomotion/task-record.scm
   evomotion/tasks.scm
   evomotion/checkpoints.scm
   evomotion/statistics.scm

@@ -52,6 +52,7 @@ void init_extension() {
   init_task_glue();
   init_clip_glue();
   init_run_glue();
+  init_evaluator_glue();
   init_population_glue();
   init_xml_glue();
   init_profile_glue();

@@ -162,8 +162,12 @@ class ScopedSeconds {
 void init_task_glue();
 /// Registers the reference-clip primitives (%creature-with-clip, %creature-clip-...).
 void init_clip_glue();
-/// Creates the <run-record> and <evaluator> types (once) and defines simulation primitives.
+/// Creates the <run-record> type (once) and defines the simulation primitives.
 void init_run_glue();
+/// Defines the <evaluator> type and its primitives (%make-evaluator, %evaluate,
+/// %evaluator-stats), Ctrl-C's flag (%catch-interrupts, %interrupted?, ...) and
+/// %checkpoint-written (evaluator_glue.cpp).
+void init_evaluator_glue();
 /// Defines the population primitives: random populations, breeding, .gp text, atomic writes.
 void init_population_glue();
 /// Defines the XML primitives: the appendix D config, appendix B controllers.

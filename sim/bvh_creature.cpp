@@ -1,5 +1,7 @@
 // Creatures from BVH skeletons: a box per segment, a hinge or universal joint per
 // non-root joint on its rotation channels, limits from the sidecar. Rules: docs/sim.md.
+// Folding joints and the glob patterns that name them: sim/bvh_fold.cpp; the segment classes
+// (de Leva's table): sim/bvh_segments.cpp.
 #include <algorithm>
 #include <cctype>
 #include <cmath>
@@ -10,22 +12,19 @@
 #include <string>
 
 #include "sim/binding.hpp"
+#include "sim/bvh_geometry.hpp"
 #include "sim/sim.hpp"
 
 namespace evo::sim {
 
 namespace {
 
+using namespace detail::bvh_geometry;
+
 constexpr double kPi = std::numbers::pi;
 /// A ball joint's middle stops lie within +-this (radians; 89.4 degrees), inside (-pi/2, pi/2).
 constexpr double kBallMiddleLimit = 1.56;
 
-Vec3 add(Vec3 a, Vec3 b) { return {a.x + b.x, a.y + b.y, a.z + b.z}; }
-Vec3 sub(Vec3 a, Vec3 b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-Vec3 mul(Vec3 a, double s) { return {a.x * s, a.y * s, a.z * s}; }
-double dot(Vec3 a, Vec3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
-double norm(Vec3 a) { return std::sqrt(dot(a, a)); }
-Vec3 cross(Vec3 a, Vec3 b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
 // Minus the unit vector of axis a (0 x, 1 y, 2 z), without negative zeros.
 Vec3 neg_axis(int a) { return {a == 0 ? -1.0 : 0.0, a == 1 ? -1.0 : 0.0, a == 2 ? -1.0 : 0.0}; }
 
@@ -75,162 +74,6 @@ std::string creature_name(const std::string& bvh) {
 
 const char* kAxisName[3] = {"x", "y", "z"};
 
-// q v q^-1 and q^-1 v q for a unit quaternion q.
-Vec3 qrot(const Quat& q, Vec3 v) {
-  const Vec3 u{q.x, q.y, q.z};
-  const Vec3 t = mul(cross(u, v), 2.0);
-  return add(add(v, mul(t, q.w)), cross(u, t));
-}
-Vec3 qrot_inv(const Quat& q, Vec3 v) { return qrot(Quat{q.w, -q.x, -q.y, -q.z}, v); }
-
-/// Folds the bodies marked in `folded` into their nearest unfolded ancestors (docs/bvh.md,
-/// "Folding joints"): each such ancestor's box becomes the box, in its own frame, around its
-/// box's and its folded parts' corners, its mass the sum of theirs; a folded foot makes it a
-/// foot. The folded bodies' joints and DOFs go; their children's joints hang from the ancestor.
-/// Body i is BVH joint i, joint k the BVH joint k + 1 (bvh_to_creature's order).
-void fold_bodies(CreatureDef& c, const std::vector<unsigned char>& folded, std::vector<unsigned char>& foot) {
-  const size_t n = c.bodies.size();
-  std::vector<int> owner(n);
-  for (size_t i = 0; i < n; ++i)
-    owner[i] = folded[i] ? owner[static_cast<size_t>(c.bodies[i].parent)] : static_cast<int>(i);
-  // Every body's box corners in its owner's frame.
-  std::vector<Vec3> lo(n, Vec3{INFINITY, INFINITY, INFINITY}), hi(n, Vec3{-INFINITY, -INFINITY, -INFINITY});
-  std::vector<double> mass(n, 0.0);
-  std::vector<unsigned char> took(n, 0);
-  for (size_t i = 0; i < n; ++i) {
-    const BodyDef& b = c.bodies[i];
-    const size_t o = static_cast<size_t>(owner[i]);
-    const BodyDef& ob = c.bodies[o];
-    for (int k = 0; k < 8; ++k) {
-      const Vec3 corner{(k & 1 ? 0.5 : -0.5) * b.size.x, (k & 2 ? 0.5 : -0.5) * b.size.y, (k & 4 ? 0.5 : -0.5) * b.size.z};
-      const Vec3 p = qrot_inv(ob.orientation, sub(add(b.position, qrot(b.orientation, corner)), ob.position));
-      lo[o] = {std::min(lo[o].x, p.x), std::min(lo[o].y, p.y), std::min(lo[o].z, p.z)};
-      hi[o] = {std::max(hi[o].x, p.x), std::max(hi[o].y, p.y), std::max(hi[o].z, p.z)};
-    }
-    mass[o] += b.body_mass();
-    if (foot[i]) foot[o] = 1;
-    if (folded[i]) took[o] = 1;
-  }
-  std::vector<int> index(n, -1);
-  std::vector<BodyDef> bodies;
-  std::vector<unsigned char> kept_foot;
-  for (size_t i = 0; i < n; ++i) {
-    if (folded[i]) continue;
-    index[i] = static_cast<int>(bodies.size());
-    BodyDef b = c.bodies[i];
-    if (b.parent >= 0) b.parent = index[static_cast<size_t>(owner[static_cast<size_t>(b.parent)])];
-    if (took[i]) {  // the box around its own box and its folded parts'
-      b.size = sub(hi[i], lo[i]);
-      b.position = add(b.position, qrot(b.orientation, mul(add(lo[i], hi[i]), 0.5)));
-      b.mass = mass[i];
-    }
-    bodies.push_back(std::move(b));
-    kept_foot.push_back(foot[i]);
-  }
-  std::vector<int> joint_index(c.joints.size(), -1);
-  std::vector<JointDef> joints;
-  for (size_t k = 0; k < c.joints.size(); ++k) {
-    JointDef j = c.joints[k];
-    if (folded[static_cast<size_t>(j.body2)]) continue;
-    joint_index[k] = static_cast<int>(joints.size());
-    j.body1 = index[static_cast<size_t>(owner[static_cast<size_t>(j.body1)])];
-    j.body2 = index[static_cast<size_t>(j.body2)];
-    joints.push_back(std::move(j));
-  }
-  std::vector<DofDef> dofs;
-  for (DofDef d : c.dofs) {
-    if (joint_index[static_cast<size_t>(d.joint)] < 0) continue;
-    d.joint = joint_index[static_cast<size_t>(d.joint)];
-    dofs.push_back(std::move(d));
-  }
-  c.bodies = std::move(bodies);
-  c.joints = std::move(joints);
-  c.dofs = std::move(dofs);
-  foot = std::move(kept_foot);
-}
-
-/// A bad glob pattern (bvh_glob_match reports it as a UsageError).
-struct GlobError {
-  std::string what;
-};
-
-// Whether the set starting at pattern[p] == '[' matches ch; sets `end` past its ']'.
-bool glob_set(std::string_view pat, size_t p, char ch, size_t& end) {
-  size_t i = p + 1;
-  bool negate = false;
-  if (i < pat.size() && (pat[i] == '!' || pat[i] == '^')) negate = true, ++i;
-  bool match = false, any = false;
-  while (i < pat.size() && (pat[i] != ']' || !any)) {
-    char a = pat[i];
-    if (a == '\\') {
-      if (++i >= pat.size()) throw GlobError{"a '\\' at the end"};
-      a = pat[i];
-    }
-    char b = a;
-    if (i + 2 < pat.size() && pat[i + 1] == '-' && pat[i + 2] != ']') {
-      b = pat[i + 2];
-      i += 2;
-      if (b == '\\') {
-        if (++i >= pat.size()) throw GlobError{"a '\\' at the end"};
-        b = pat[i];
-      }
-      if (b < a) throw GlobError{std::string("the range ") + a + "-" + b + " is reversed"};
-    }
-    match = match || (ch >= a && ch <= b);
-    any = true;
-    ++i;
-  }
-  if (i >= pat.size()) throw GlobError{"a '[' without its ']'"};
-  end = i + 1;
-  return match != negate;
-}
-
-// Checks the whole pattern's syntax (so an error does not depend on the name tried).
-void glob_check(std::string_view pat) {
-  if (pat.empty()) throw GlobError{"an empty pattern"};
-  for (size_t p = 0; p < pat.size();) {
-    if (pat[p] == '[') {
-      size_t end = p;
-      glob_set(pat, p, 'a', end);
-      p = end;
-    } else if (pat[p] == '\\') {
-      if (p + 1 >= pat.size()) throw GlobError{"a '\\' at the end"};
-      p += 2;
-    } else {
-      ++p;
-    }
-  }
-}
-
-// Iterative glob match with one backtrack point per '*' (the classic two-pointer scheme).
-bool glob_run(std::string_view pat, std::string_view s) {
-  size_t p = 0, i = 0, star_p = std::string_view::npos, star_i = 0;
-  while (i < s.size()) {
-    if (p < pat.size() && pat[p] == '*') {
-      star_p = ++p;
-      star_i = i;
-      continue;
-    }
-    if (p < pat.size()) {
-      bool ok = false;
-      size_t next = p + 1;
-      if (pat[p] == '?') ok = true;
-      else if (pat[p] == '[') ok = glob_set(pat, p, s[i], next);
-      else if (pat[p] == '\\') ok = pat[p + 1] == s[i], next = p + 2;
-      else ok = pat[p] == s[i];
-      if (ok) {
-        p = next;
-        ++i;
-        continue;
-      }
-    }
-    if (star_p == std::string_view::npos) return false;
-    p = star_p;
-    i = ++star_i;
-  }
-  while (p < pat.size() && pat[p] == '*') ++p;
-  return p == pat.size();
-}
 
 /// Throws UsageError unless the skeleton has joints, in file order with parents first, and the
 /// options are in range.
@@ -674,73 +517,6 @@ void place_on_ground(CreatureDef& c, double lift) {
 
 }  // namespace
 
-const SegmentClassRow kSegmentClassTable[kSegmentClasses] = {
-    {SegmentClass::Trunk, 43.46, 200.0},    {SegmentClass::Clavicle, 0.0, 100.0},
-    {SegmentClass::Head, 6.94, 50.0},       {SegmentClass::UpperArm, 2.71, 100.0},
-    {SegmentClass::Forearm, 1.62, 60.0},    {SegmentClass::Hand, 0.61, 60.0},
-    {SegmentClass::Thigh, 14.16, 200.0},    {SegmentClass::Shank, 4.33, 150.0},
-    {SegmentClass::Foot, 1.37, 90.0},
-};
-
-std::string_view segment_class_name(SegmentClass c) {
-  switch (c) {
-    case SegmentClass::Trunk: return "trunk";
-    case SegmentClass::Clavicle: return "clavicle";
-    case SegmentClass::Head: return "head";
-    case SegmentClass::UpperArm: return "upper-arm";
-    case SegmentClass::Forearm: return "forearm";
-    case SegmentClass::Hand: return "hand";
-    case SegmentClass::Thigh: return "thigh";
-    case SegmentClass::Shank: return "shank";
-    case SegmentClass::Foot: return "foot";
-  }
-  return "?";
-}
-
-std::vector<SegmentClass> bvh_segment_classes(const BvhSkeleton& skel) {
-  const size_t n = skel.joints.size();
-  std::vector<std::string> lower(n);
-  for (size_t i = 0; i < n; ++i)
-    for (char ch : skel.joints[i].name) lower[i] += static_cast<char>(std::tolower(static_cast<unsigned char>(ch)));
-  const auto has = [&](size_t i, std::initializer_list<const char*> words) {
-    for (const char* w : words)
-      if (lower[i].find(w) != std::string::npos) return true;
-    return false;
-  };
-  // An "arm" below joint i that is not a forearm (Mixamo's LeftShoulder -> LeftArm).
-  const auto arm_below = [&](size_t i) {
-    for (size_t k = i + 1; k < n; ++k) {
-      int a = skel.joints[k].parent;
-      while (a >= 0 && static_cast<size_t>(a) != i) a = skel.joints[static_cast<size_t>(a)].parent;
-      if (a >= 0 && lower[k].find("arm") != std::string::npos && lower[k].find("forearm") == std::string::npos &&
-          lower[k].find("lowerarm") == std::string::npos)
-        return true;
-    }
-    return false;
-  };
-  std::vector<SegmentClass> out(n, SegmentClass::Trunk);
-  for (size_t i = 1; i < n; ++i) {
-    SegmentClass c;
-    const bool hip = lower[i].find("hip") != std::string::npos && lower[i].find("hips") == std::string::npos;
-    if (has(i, {"toe", "foot", "ankle", "heel"})) c = SegmentClass::Foot;
-    else if (has(i, {"upleg", "thigh"}) || hip) c = SegmentClass::Thigh;
-    else if (has(i, {"knee", "shin", "calf", "leg"})) c = SegmentClass::Shank;
-    else if (has(i, {"hand", "wrist", "finger", "thumb", "index", "middle", "ring", "pinky"})) c = SegmentClass::Hand;
-    else if (has(i, {"forearm", "elbow", "lowerarm"})) c = SegmentClass::Forearm;
-    else if (has(i, {"collar", "clavicle"})) c = SegmentClass::Clavicle;
-    else if (has(i, {"shoulder"})) c = arm_below(i) ? SegmentClass::Clavicle : SegmentClass::UpperArm;
-    else if (has(i, {"arm"})) c = SegmentClass::UpperArm;
-    else if (has(i, {"head", "neck", "skull", "jaw"})) c = SegmentClass::Head;
-    else {
-      // Unmatched: the parent's class below a limb or the head (an end part), else the trunk.
-      const SegmentClass pc = out[static_cast<size_t>(skel.joints[i].parent)];
-      c = pc == SegmentClass::Clavicle ? SegmentClass::Trunk : pc;
-    }
-    out[i] = c;
-  }
-  return out;
-}
-
 CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, const BvhCreatureOptions& opt) {
   check_input(skel, opt);
   const int n = static_cast<int>(skel.joints.size());
@@ -766,7 +542,7 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, 
   if (!folded.empty()) {
     std::vector<unsigned char> mark(static_cast<size_t>(n), 0);
     for (const std::string& f : folded) mark[static_cast<size_t>(skel.joint_index(f))] = 1;
-    fold_bodies(c, mark, foot_kept);
+    detail::fold_bodies(c, mark, foot_kept);
   }
   for (size_t b = 0; b < c.bodies.size(); ++b)
     if (foot_kept[b]) c.feet.push_back(static_cast<int>(b));
@@ -784,103 +560,6 @@ CreatureDef bvh_to_creature(const BvhSkeleton& skel, const JointLimits& limits, 
   c.source_scale = pose.scale;
   validate(c);
   return c;
-}
-
-bool bvh_glob_match(std::string_view pattern, std::string_view name, std::string_view who) {
-  try {
-    glob_check(pattern);
-    return glob_run(pattern, name);
-  } catch (const GlobError& e) {
-    throw evo::UsageError(std::string(who) + ": bad joint name pattern \"" + std::string(pattern) + "\" (" + e.what +
-                          "; a glob: * any characters, ? one, [abc] [a-z] [!a] a set, \\ quotes)");
-  }
-}
-
-std::vector<std::string> bvh_fold_matches(const BvhSkeleton& skel, const std::vector<std::string>& patterns,
-                                          std::string_view who) {
-  std::vector<unsigned char> hit(skel.joints.size(), 0);
-  for (const std::string& pat : patterns) {
-    bool any = false;
-    for (size_t i = 0; i < skel.joints.size(); ++i) {
-      if (!bvh_glob_match(pat, skel.joints[i].name, who)) continue;
-      if (i == 0)
-        throw evo::UsageError(std::string(who) + ": fold pattern \"" + pat + "\" matches the ROOT '" + skel.joints[0].name +
-                              "', which cannot be folded (it has no parent)");
-      hit[i] = 1;
-      any = true;
-    }
-    if (!any)
-      throw evo::UsageError(std::string(who) + ": fold pattern \"" + pat + "\" matches no joint of the BVH (" +
-                            std::to_string(skel.joints.size()) + " joints, names are case-sensitive)");
-  }
-  std::vector<std::string> out;
-  for (size_t i = 0; i < skel.joints.size(); ++i)
-    if (hit[i]) out.push_back(skel.joints[i].name);
-  return out;
-}
-
-BvhSkeleton fold_bvh_skeleton(const BvhSkeleton& skel, const std::vector<std::string>& folded, std::string_view who) {
-  const size_t n = skel.joints.size();
-  std::vector<unsigned char> gone(n, 0);
-  for (const std::string& f : folded) {
-    const int k = skel.joint_index(f);
-    if (k < 0) throw evo::UsageError(std::string(who) + ": no joint '" + f + "' to fold in the BVH skeleton");
-    if (k == 0) throw evo::UsageError(std::string(who) + ": '" + f + "' is the ROOT, which cannot be folded");
-    gone[static_cast<size_t>(k)] = 1;
-  }
-  for (size_t i = 1; i < n; ++i)
-    if (skel.joints[i].parent < 0 || static_cast<size_t>(skel.joints[i].parent) >= i)
-      throw evo::UsageError(std::string(who) + ": joints must be in file order with parents first");
-  std::vector<int> index(n, -1);
-  std::vector<Vec3> to_owner(n);  // each joint's offset from its nearest kept ancestor-or-self
-  std::vector<int> owner(n);
-  BvhSkeleton out;
-  out.frame_time = skel.frame_time;
-  out.frames = skel.frames;
-  for (size_t i = 0; i < n; ++i) {
-    const BvhJoint& j = skel.joints[i];
-    Vec3 off = j.offset;
-    int p = j.parent;
-    if (p >= 0 && gone[static_cast<size_t>(p)]) {
-      off = add(to_owner[static_cast<size_t>(p)], off);
-      p = owner[static_cast<size_t>(p)];
-    }
-    if (gone[i]) {
-      to_owner[i] = off;
-      owner[i] = p;
-      continue;
-    }
-    owner[i] = static_cast<int>(i);
-    index[i] = static_cast<int>(out.joints.size());
-    BvhJoint k = j;
-    k.offset = off;
-    k.parent = p < 0 ? -1 : index[static_cast<size_t>(p)];
-    out.joints.push_back(std::move(k));
-  }
-  // A kept joint whose children were all folded: an End Site at its one folded child.
-  for (size_t i = 0; i < n; ++i) {
-    if (gone[i]) continue;
-    BvhJoint& k = out.joints[static_cast<size_t>(index[i])];
-    if (k.has_end_site) continue;
-    const std::vector<int> kids = skel.children(static_cast<int>(i));
-    bool kept_child = false;
-    for (int c : kids) kept_child = kept_child || !gone[static_cast<size_t>(c)];
-    if (!kept_child && kids.size() == 1) {
-      k.has_end_site = true;
-      k.end_site = skel.joints[static_cast<size_t>(kids[0])].offset;
-    }
-  }
-  if (!skel.motion.empty()) {
-    size_t width = 0;
-    std::vector<unsigned char> keep;
-    for (size_t i = 0; i < n; ++i)
-      for (size_t ch = 0; ch < skel.joints[i].channels.size(); ++ch) keep.push_back(!gone[i]), ++width;
-    const size_t rows = skel.motion.size() / std::max<size_t>(width, 1);
-    for (size_t r = 0; r < rows; ++r)
-      for (size_t v = 0; v < width; ++v)
-        if (keep[v]) out.motion.push_back(skel.motion[r * width + v]);
-  }
-  return out;
 }
 
 CreatureDef bvh_to_creature_file(const std::string& bvh_path, const std::string& limits_path,

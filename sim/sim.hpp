@@ -11,7 +11,8 @@
 // (DeepMimic's character files), sim/model.hpp (WorldDef, SceneDef, EpisodeDef, TaskDef),
 // sim/record.hpp (exit reasons, RunRecord) and sim/spec.hpp (the definitions as data: every
 // field a row with its Datum form, the task settings).
-// This file is the engine's API: frames, running, evaluation, the wire form, BVH I/O.
+// This file is the engine's API: frames, running, the wire form, BVH I/O; evaluation (the
+// backends and the population evaluator) is sim/evaluation.hpp, which it includes.
 #pragma once
 
 #include <chrono>
@@ -148,201 +149,6 @@ struct BuildReport {
 
 /// Builds the world for (world, creature, scene) without stepping it and reports what ODE holds.
 BuildReport inspect_build(const WorldDef& world, const CreatureDef& creature, const SceneDef& scene);
-
-// ---------------------------------------------------------------------------
-// Evaluation: backends, and the population evaluator over them
-// ---------------------------------------------------------------------------
-// docs/ARCHITECTURE.md, "Evaluation". A backend runs batches of (task, controller) jobs
-// wherever its episodes run (threads of this process, MPI ranks); the population evaluator
-// adds the evaluation policy every driver shares: equal controllers simulated once, records
-// of the previous call reused. Records are a pure function of (task, controller), so neither
-// the backend, its parallelism nor the order of jobs changes them.
-
-/// Wall-clock split of a backend's work (sim/timing.hpp, which defines it): for benchmarks,
-/// never part of a RunRecord.
-struct EvaluatorTiming;
-
-/// Throws evo::UsageError if the task's definitions do not validate, or (naming the job's
-/// index) if a job is null or its controller does not fit the creature.
-void check_batch(const TaskDef& task, std::span<const evo::Controller* const> jobs);
-
-/// Where episodes run (in the style of Operon's EvaluatorBase and Box2D's task callbacks).
-/// A batch is started, then waited for in slices, so that a caller can poll for interrupts
-/// and report progress while it runs; one batch at a time. Implementations: ThreadBackend
-/// here, the MPI backend in cluster/.
-class EvaluationBackend {
- public:
-  /// Backends are used through pointers to this base.
-  virtual ~EvaluationBackend() = default;
-  /// What it is, for progress lines and profiles: "2 threads", "4 ranks (3 workers x 1 thread)".
-  virtual std::string describe() const = 0;
-  /// How many episodes it runs at once (threads, or ranks times threads).
-  virtual unsigned parallelism() const = 0;
-  /// Starts a batch: out[i] becomes the record of *jobs[i]. The task, the controllers and
-  /// `out` must stay alive and unchanged until wait() has returned jobs.size() or cancel()
-  /// has returned. The jobs must have passed check_batch. UsageError if a batch is running.
-  virtual void start(const TaskDef& task, std::span<const evo::Controller* const> jobs, RunRecord* out) = 0;
-  /// Waits at most `timeout_ms` milliseconds (0: only looks) and returns the number of jobs
-  /// of the batch finished so far. Once every job has finished the batch is over: an
-  /// exception a job threw is rethrown then (the lowest index wins).
-  virtual size_t wait(long timeout_ms) = 0;
-  /// The number of leading jobs of the current batch that finished without error: out[i] for
-  /// i below it is final and may be read while the batch still runs (from the thread that
-  /// calls wait). It never decreases during a batch and is at most wait(0). A backend that
-  /// does not track it returns 0, and records are then known only once wait() returned all.
-  virtual size_t ready() const { return 0; }
-  /// Abandons the current batch: hands out no more of its jobs and returns once none runs.
-  /// Its records are then unspecified. A no-op without a batch.
-  virtual void cancel() = 0;
-  /// Switches wall-clock timing of episodes on or off and clears what timing() holds.
-  /// Records are the same either way. Not during a batch.
-  virtual void set_timing(bool on) = 0;
-  /// What was measured since set_timing(true).
-  virtual EvaluatorTiming timing() const = 0;
-  /// Backend-specific counters as (name, value) pairs, e.g. the MPI backend's bytes sent and
-  /// received (docs/cluster.md); none by default.
-  virtual std::vector<std::pair<std::string, double>> counters() const { return {}; }
-
-  /// Runs a whole batch: check_batch, start, wait until every job is done.
-  std::vector<RunRecord> evaluate(const TaskDef& task, std::span<const evo::Controller* const> jobs);
-  /// Same, on controllers by value.
-  std::vector<RunRecord> evaluate(const TaskDef& task, std::span<const evo::Controller> controllers);
-};
-
-/// A pool of worker threads in this process. Each worker owns its ODE thread data; each
-/// episode its own world and threading implementation. Jobs are handed out one at a time by
-/// an atomic counter and each record goes to its job's slot.
-class ThreadBackend : public EvaluationBackend {
- public:
-  /// Starts `threads` workers (0: std::thread::hardware_concurrency(), at least 1).
-  explicit ThreadBackend(unsigned threads = 0);
-  /// Abandons any batch, stops and joins the workers.
-  ~ThreadBackend() override;
-  /// Not copyable: it owns threads.
-  ThreadBackend(const ThreadBackend&) = delete;
-  /// Not copyable: it owns threads.
-  ThreadBackend& operator=(const ThreadBackend&) = delete;
-  /// Number of worker threads.
-  unsigned threads() const;
-  /// "N thread(s)".
-  std::string describe() const override;
-  /// threads().
-  unsigned parallelism() const override;
-  /// See EvaluationBackend::start.
-  void start(const TaskDef& task, std::span<const evo::Controller* const> jobs, RunRecord* out) override;
-  /// See EvaluationBackend::wait.
-  size_t wait(long timeout_ms) override;
-  /// The leading jobs finished without error (EvaluationBackend::ready).
-  size_t ready() const override;
-  /// See EvaluationBackend::cancel.
-  void cancel() override;
-  /// See EvaluationBackend::set_timing.
-  void set_timing(bool on) override;
-  /// Summed over the workers.
-  EvaluatorTiming timing() const override;
-  using EvaluationBackend::evaluate;
-
- private:
-  struct Pool;                 // workers, job queue and synchronisation (thread_backend.cpp)
-  std::unique_ptr<Pool> pool_; // the pool
-};
-
-/// Appends the wire form of a task to `out` (for backends whose episodes run in another
-/// process). Every field travels as its bit pattern: decoding gives a bit-identical value.
-void encode(std::string& out, const TaskDef& task);
-/// Appends the wire form of a controller (its DOF names and flat postfix genomes).
-void encode(std::string& out, const evo::Controller& controller);
-/// Appends the wire form of a run record.
-void encode(std::string& out, const RunRecord& record);
-/// Decodes a whole task (UsageError if truncated, malformed, or the task does not validate).
-TaskDef decode_task(std::string_view bytes);
-/// Decodes a whole controller (UsageError if truncated or malformed).
-evo::Controller decode_controller(std::string_view bytes);
-/// Decodes a whole run record (UsageError if truncated or malformed).
-RunRecord decode_run_record(std::string_view bytes);
-
-/// What a PopulationEvaluator has done over its life.
-struct EvaluationStats {
-  size_t evaluated = 0;       ///< individuals asked for
-  size_t cache_hits = 0;      ///< answered by a record of the previous call
-  size_t duplicate_hits = 0;  ///< answered by an equal controller earlier in the same call
-  size_t simulated = 0;       ///< episodes run on the backend
-  size_t cached = 0;          ///< records held now for the next call
-  /// Wall seconds from the start of each call's jobs until wait() saw the last one finish:
-  /// the time episodes could run. What a driver spends outside it is serial (docs/cluster.md).
-  double running_seconds = 0.0;
-};
-
-/// The evaluation policy of an evolution over a backend: one task; in each call, controllers
-/// equal to one of the previous call (elites and clones recur one generation later: found by
-/// hash, verified by equality) or to an earlier one of the same call are not simulated again.
-/// Only the previous call's records are kept (all 25,000 records of a 500 x 50 run would
-/// cost about 700 MB). A call is begin(), wait() in slices, finish(); evaluate() does all three.
-class PopulationEvaluator {
- public:
-  /// Evaluates on `task` (validated here: UsageError) through `backend` (not null).
-  PopulationEvaluator(TaskDef task, std::shared_ptr<EvaluationBackend> backend);
-  /// Abandons a call in progress.
-  ~PopulationEvaluator();
-  /// Not copyable: a call in progress points into it.
-  PopulationEvaluator(const PopulationEvaluator&) = delete;
-  /// Not copyable.
-  PopulationEvaluator& operator=(const PopulationEvaluator&) = delete;
-  /// The task every run uses.
-  const TaskDef& task() const { return task_; }
-  /// The backend.
-  EvaluationBackend& backend() { return *backend_; }
-  /// Checks the population (UsageError naming the index), resolves each individual to a
-  /// cached record, an earlier equal individual or a new job, and starts the jobs. The
-  /// controllers must stay alive and unchanged until finish() or cancel().
-  void begin(std::span<const evo::Controller* const> population);
-  /// The number of episodes this call simulates (its distinct, uncached controllers).
-  size_t jobs() const { return jobs_.size(); }
-  /// For each job of the call in progress, in the order the backend is given them, the
-  /// individual whose controller it runs (the first of equal ones). For profiles (bench/).
-  std::vector<size_t> job_individuals() const;
-  /// The backend's wait: jobs finished so far (rethrows a job's error once all are done).
-  size_t wait(long timeout_ms);
-  /// The number of leading individuals of the call whose records are known (cached, or their
-  /// job finished: EvaluationBackend::ready), so that a caller can score them while the rest
-  /// run. Equals the population size once wait() returned jobs(). Never decreases.
-  size_t ready();
-  /// The record of individual `i` < ready() of the call in progress: the one finish() returns.
-  const RunRecord& record(size_t i) const;
-  /// Abandons the call (the cache stays the previous call's).
-  void cancel();
-  /// After wait() returned jobs(): one record per individual of begin()'s population; the
-  /// cache becomes this call's records.
-  std::vector<RunRecord> finish();
-  /// begin, wait until done, finish.
-  std::vector<RunRecord> evaluate(std::span<const evo::Controller* const> population);
-  /// Same, on controllers by value.
-  std::vector<RunRecord> evaluate(std::span<const evo::Controller> population);
-  /// Counters so far.
-  EvaluationStats stats() const;
-
- private:
-  void stop_clock();          // adds the running call's time to stats_.running_seconds
-  struct Entry {              // one cached run
-    evo::Controller controller;
-    RunRecord record;
-  };
-  TaskDef task_;
-  std::shared_ptr<EvaluationBackend> backend_;
-  std::vector<std::pair<uint64_t, Entry>> cache_;    // sorted by hash: the previous call's records
-  // The call in progress.
-  bool active_ = false;
-  std::vector<const evo::Controller*> population_;
-  std::vector<uint64_t> hashes_;                     // per individual
-  std::vector<long> cached_;                         // per individual: index into cache_, or -1
-  std::vector<long> job_of_;                         // per individual: job index, or -1
-  std::vector<const evo::Controller*> jobs_;         // distinct uncached controllers
-  std::vector<RunRecord> records_;                   // one per job
-  size_t ready_ = 0;                                 // individuals known to ready()
-  std::chrono::steady_clock::time_point started_;    // when the call's jobs were started
-  bool running_ = false;                             // jobs started and not all seen finished
-  EvaluationStats stats_;
-};
 
 // ---------------------------------------------------------------------------
 // BVH import and export (sim/bvh_reader.cpp, sim/bvh_writer.cpp)
@@ -649,3 +455,6 @@ RunRecord export_bvh(const TaskDef& task, const evo::Controller& controller, con
                      const BvhWriteOptions& options = {});
 
 }  // namespace evo::sim
+
+// Evaluation (backends, the population evaluator) is a part of this API of its own.
+#include "sim/evaluation.hpp"
