@@ -94,6 +94,7 @@ set(EVO_SCHEME_SOURCES
   evomotion/breeding.scm
   evomotion/task-record.scm
   evomotion/tasks.scm
+  evomotion/task-run.scm
   evomotion/checkpoints.scm
   evomotion/statistics.scm
   evomotion/scoring.scm

@@ -20,6 +20,7 @@
   #:use-module (evomotion controllers)
   #:use-module (evomotion genomes)
   #:use-module (evomotion tasks)
+  #:use-module (evomotion task-run)
   #:use-module (evomotion breeding)
   #:use-module (evomotion checkpoints)
   #:use-module (evomotion edits)
@@ -77,7 +78,7 @@ size or depth LIMIT with ORIGINS (what %breed said of it; #f for generation 0), 
 evaluated yet, after the HISTORY entries so far, to the last generation of SETTINGS; the first
 INITIAL individuals of generation 0 are seeds."
   (let* ((task (run-state-task run))
-         (evaluator (and (task-def task) (%make-evaluator (task-def task) (run-state-threads run))))
+         (evaluator (task-evaluator task (run-state-threads run)))
          (out (current-output-port)))
     (run-state-started! run evaluator out (and (run-state-progress? run) (progress-bar out))
                         (get-internal-real-time) g settings)

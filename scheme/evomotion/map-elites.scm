@@ -26,6 +26,7 @@
   #:use-module (evomotion controllers)
   #:use-module (evomotion runs)
   #:use-module (evomotion tasks)
+  #:use-module (evomotion task-run)
   #:use-module (evomotion breeding)
   #:use-module (evomotion checkpoints)
   #:use-module (evomotion scoring)
@@ -114,9 +115,7 @@ round gives one child per elite), the round's generation key BATCH x 65536 + ROU
 
 (define (evaluate task evaluator pop scorer)
   "The run records of POP (#f if interrupted), scored by SCORER as they arrive."
-  (if (task-def task)
-      (%evaluate evaluator pop #f (lambda (start end records) (scorer 'feed start end records)))
-      (list->vector (map (task-evaluate task) (vector->list pop)))))
+  (task-run-population task evaluator pop #f (lambda (start end records) (scorer 'feed start end records))))
 
 (define (run-batch st task evaluator batch)
   "Evaluate BATCH of run state ST and offer its candidates to the archive: #f if interrupted,
@@ -205,7 +204,7 @@ with its status set. BASE-TASK is the task as the user gave it (checkpoints name
   (let* ((settings (state-settings st))
          (task (scoring-task base-task (assq-ref settings 'phase)))
          (total (assq-ref settings 'evaluations))
-         (evaluator (and (task-def task) (%make-evaluator (task-def task) threads)))
+         (evaluator (task-evaluator task threads))
          (writer (make-checkpoint-writer)))
     (dynamic-wind
       (lambda () #t)

@@ -6,6 +6,7 @@
   #:use-module (evomotion errors)
   #:use-module (evomotion operators)
   #:use-module (evomotion tasks)
+  #:use-module (evomotion task-run)
   #:use-module (evomotion checkpoints)
   #:use-module (evomotion edits)
   #:use-module (evomotion lineage)
@@ -168,7 +169,7 @@ record its friction model ran on force-limit)."
 of fame)."
   (let* ((entry (last history))
          (best (vector-ref pop (assq-ref entry 'best-index)))
-         (run (if (task-def task) (simulate best task) ((task-evaluate task) best))))
+         (run (task-run task best)))
     (let ((state (make-run-state task #:lineage lineage #:champion champion))
           (records (make-vector (vector-length pop) #f)))  ; the best's alone is kept
       (vector-set! records (assq-ref entry 'best-index) run)

@@ -7,6 +7,7 @@
   #:use-module (evomotion errors)
   #:use-module (evomotion fitness)
   #:use-module (evomotion tasks)
+  #:use-module (evomotion task-run)
   #:use-module (evomotion statistics)
   #:use-module (srfi srfi-1)
   #:use-module (srfi srfi-11)
@@ -56,10 +57,9 @@ fitness function or style point raises during evolve."
 (define (evaluate-population task evaluator population progress scorer)
   "The records of POPULATION (a vector), or #f if interrupted; SCORER scores them as they
 arrive. A simulation task runs them on EVALUATOR (%make-evaluator) with PROGRESS (#f or a
-procedure (DONE TOTAL)); an expression task evaluates them here (task-evaluate)."
-  (if (task-def task)
-      (%evaluate evaluator population progress (lambda (start end records) (scorer 'feed start end records)))
-      (list->vector (map (task-evaluate task) (vector->list population)))))
+procedure (DONE TOTAL)); an expression task evaluates them here (task-run-population)."
+  (task-run-population task evaluator population progress
+                       (lambda (start end records) (scorer 'feed start end records))))
 
 (define (task-phase-at task generation generations)
   "The phase TASK's phase procedure gives GENERATION of GENERATIONS, refused when it is produced

@@ -22,6 +22,7 @@
   #:use-module (evomotion controllers)
   #:use-module (evomotion metadata)
   #:use-module (evomotion tasks)
+  #:use-module (evomotion task-run)
   #:use-module (evomotion statistics)
   #:use-module (evomotion scoring)
   #:use-module (evomotion provenance)
@@ -229,7 +230,7 @@ stops at the next evaluation boundary, with stop 'interrupted."
     (let* ((n (length constants))
            (window (cond ((eq? stagnation #t) (default-stagnation n lam)) ((not stagnation) #f) (else stagnation)))
            (max-iterations (quotient (- evaluations 1) lam))
-           (ev (or evaluator (and (task-def task) (%make-evaluator (task-def task) threads))))
+           (ev (or evaluator (task-evaluator task threads)))
            (bare (%controller-with-meta controller '()))
            (es (%make-cmaes (list->vector constants) (exact->inexact sigma)
                             (list->vector (initial-scales constants sigma-scale sigma-floor)) popsize
