@@ -1,13 +1,16 @@
 // The creature form (sim/creature_spec.hpp, docs/sim.md "The creature form"): CreatureDef, BodyDef,
 // JointDef, DofDef, ReferenceClip and BvhSkeleton as one S-expression, every field a row of
-// the tables below. Adding a field to one of those structs: add its row here (the size
-// static_asserts stop the build otherwise); its range goes into validate(CreatureDef).
+// the tables below (the reference clip's and the source skeleton's: sim/creature_spec_clip.cpp,
+// over the readers and writers of sim/creature_form.hpp). Adding a field to one of those
+// structs: add its row (the size static_asserts stop the build otherwise); its range goes into
+// validate(CreatureDef).
 #include <algorithm>
 #include <cmath>
 #include <cstring>
 #include <set>
 #include <string>
 
+#include "sim/creature_form.hpp"
 #include "sim/creature_spec.hpp"
 
 #include "sim/sim.hpp"
@@ -17,6 +20,7 @@ namespace evo::sim {
 namespace {
 
 using namespace detail;
+using namespace detail::form;
 
 #if defined(__x86_64__) && defined(__GLIBCXX__)
 // A new field in one of these structs must be given a row below: these sizes are the tripwire
@@ -24,126 +28,15 @@ using namespace detail;
 static_assert(sizeof(BodyDef) == 232, "BodyDef changed: give the new field a row in sim/creature_spec.cpp");
 static_assert(sizeof(JointDef) == 328, "JointDef changed: give the new field a row in sim/creature_spec.cpp");
 static_assert(sizeof(DofDef) == 40, "DofDef changed: give the new field a row in sim/creature_spec.cpp");
-static_assert(sizeof(ReferenceClip) == 248, "ReferenceClip changed: give the new field a row in sim/creature_spec.cpp");
-static_assert(sizeof(BvhJoint) == 128, "BvhJoint changed: give the new field a row in sim/creature_spec.cpp");
-static_assert(sizeof(BvhSkeleton) == 64, "BvhSkeleton changed: give the new field a row in sim/creature_spec.cpp");
+static_assert(sizeof(ReferenceClip) == 248, "ReferenceClip changed: give the new field a row in sim/creature_spec_clip.cpp");
+static_assert(sizeof(BvhJoint) == 128, "BvhJoint changed: give the new field a row in sim/creature_spec_clip.cpp");
+static_assert(sizeof(BvhSkeleton) == 64, "BvhSkeleton changed: give the new field a row in sim/creature_spec_clip.cpp");
 static_assert(sizeof(CreatureDef) == 544, "CreatureDef changed: give the new field a row in sim/creature_spec.cpp");
 #endif
-
-constexpr EnumName<Shape> kShapeNames[] = {{Shape::Box, "box"}, {Shape::Capsule, "capsule"}, {Shape::Sphere, "sphere"}};
-constexpr EnumName<JointType> kJointTypeNames[] = {
-    {JointType::Hinge, "hinge"}, {JointType::Universal, "universal"}, {JointType::Ball, "ball"}, {JointType::Fixed, "fixed"}};
-constexpr EnumName<Motor> kMotorNames[] = {{Motor::Velocity, "velocity"}, {Motor::PD, "pd"}};
-constexpr EnumName<BvhChannel> kChannelNames[] = {
-    {BvhChannel::Xposition, "Xposition"}, {BvhChannel::Yposition, "Yposition"}, {BvhChannel::Zposition, "Zposition"},
-    {BvhChannel::Xrotation, "Xrotation"}, {BvhChannel::Yrotation, "Yrotation"}, {BvhChannel::Zrotation, "Zrotation"}};
-
-// ---------------------------------------------------------------------------
-// Reading: every error a ParseError at the datum that is wrong
-// ---------------------------------------------------------------------------
-
-/// What a row reads against: the file (for errors) and the creature's body and joint names,
-/// collected before any row is read (a body may name a parent defined after it).
-struct Context {
-  std::string file;
-  std::vector<std::string> bodies, joints;
-};
-
-[[noreturn]] void fail(const Context& cx, const Datum& at, const std::string& what) {
-  throw ParseError(cx.file, at.line, at.column, what);
-}
-
-/// Item `i` of the row (KEY ARG ...); `form` says what the row must look like.
-const Datum& arg(const Context& cx, const Datum& row, size_t i, const char* form) {
-  if (i >= row.items.size()) fail(cx, row, std::string("expected ") + form + ", found " + print_datum(row));
-  return row.items[i];
-}
-
-/// The row must have exactly `n` items (its key and n - 1 arguments).
-void arity(const Context& cx, const Datum& row, size_t n, const char* form) {
-  if (row.items.size() != n) fail(cx, row, std::string("expected ") + form + ", found " + print_datum(row));
-}
-
-/// Runs a detail:: value reader (UsageError "must be ...") on `d`, as a ParseError at `d`.
-template <class F>
-auto at(const Context& cx, const Datum& d, const char* what, F read) -> decltype(read(d)) {
-  try {
-    return read(d);
-  } catch (const UsageError& e) {
-    fail(cx, d, std::string(what) + " " + e.what() + ", not " + print_datum(d));
-  }
-}
-
-double real_at(const Context& cx, const Datum& row, size_t i, const char* form) {
-  return at(cx, arg(cx, row, i, form), form, real_of);
-}
-int int_at(const Context& cx, const Datum& row, size_t i, const char* form) {
-  return at(cx, arg(cx, row, i, form), form, int_of);
-}
-std::string name_at(const Context& cx, const Datum& row, size_t i, const char* form) {
-  return at(cx, arg(cx, row, i, form), form, name_of);
-}
-Vec3 vec3_at(const Context& cx, const Datum& row, size_t i, const char* form) {
-  return {real_at(cx, row, i, form), real_at(cx, row, i + 1, form), real_at(cx, row, i + 2, form)};
-}
-template <class E, size_t N>
-E enum_at(const Context& cx, const Datum& row, size_t i, const EnumName<E> (&table)[N], const char* form) {
-  const Datum& d = arg(cx, row, i, form);
-  return at(cx, d, form, [&](const Datum& v) { return enum_of(table, v); });
-}
-/// The index of the body (or joint) a name names.
-int index_at(const Context& cx, const Datum& row, size_t i, const std::vector<std::string>& names, const char* kind,
-             const char* form) {
-  const Datum& d = arg(cx, row, i, form);
-  const std::string n = at(cx, d, form, name_of);
-  const auto it = std::find(names.begin(), names.end(), n);
-  if (it == names.end()) fail(cx, d, std::string(form) + ": no " + kind + " named " + n);
-  return static_cast<int>(it - names.begin());
-}
-/// The numbers of the row's arguments, all of them.
-std::vector<double> reals_after_key(const Context& cx, const Datum& row, const char* form) {
-  std::vector<double> out;
-  for (size_t i = 1; i < row.items.size(); ++i) out.push_back(real_at(cx, row, i, form));
-  return out;
-}
-std::vector<Vec3> vec3s_after_key(const Context& cx, const Datum& row, const char* form) {
-  if ((row.items.size() - 1) % 3 != 0) fail(cx, row, std::string("expected ") + form + ": a multiple of 3 numbers");
-  std::vector<Vec3> out;
-  for (size_t i = 1; i < row.items.size(); i += 3) out.push_back(vec3_at(cx, row, i, form));
-  return out;
-}
-
-// ---------------------------------------------------------------------------
-// Writing
-// ---------------------------------------------------------------------------
-
-Datum sym(std::string_view s) { return Datum::symbol(std::string(s)); }
-Datum real(double v) { return Datum::real(v); }
-template <class E, size_t N>
-Datum enum_datum(const EnumName<E> (&table)[N], E v) { return sym(name_in(table, v)); }
-/// (KEY ITEM ...)
-Datum row(const char* key, std::vector<Datum> items) {
-  items.insert(items.begin(), sym(key));
-  return Datum::list(std::move(items));
-}
-void push_vec3(std::vector<Datum>& out, const Vec3& v) {
-  out.push_back(real(v.x)), out.push_back(real(v.y)), out.push_back(real(v.z));
-}
 
 // ---------------------------------------------------------------------------
 // The tables: a row per field (or per group of fields read together)
 // ---------------------------------------------------------------------------
-
-/// One row of a part's form (KEY ARG ...). `write` appends the part's rows of this key (none
-/// for a field at a default the form leaves out, several for a repeated row); `read` reads one.
-template <class T>
-struct PartRow {
-  const char* key;
-  const char* doc;
-  bool repeats;  ///< the row may occur more than once (a joint's axes)
-  void (*read)(T& part, const Datum& row, const Context& cx, int& count);
-  void (*write)(const T& part, const CreatureDef& c, std::vector<Datum>& out);
-};
 
 const PartRow<BodyDef> kBodyRows[] = {
     {"parent", "(parent BODY|#f): the parent in the hierarchy (#f: none)", false,
@@ -315,196 +208,6 @@ const PartRow<JointDef> kJointRows[] = {
      [](const JointDef& j, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("gains", {real(j.kp), real(j.kd)})); }},
 };
 
-const PartRow<ReferenceClip> kReferenceRows[] = {
-    {"name", "(name NAME): where the clip came from", false,
-     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) {
-       arity(cx, d, 2, "(name NAME)");
-       r.name = name_at(cx, d, 1, "(name NAME)");
-     },
-     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("name", {Datum::string(r.name)})); }},
-    {"frame-time", "(frame-time SECONDS)", false,
-     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) {
-       arity(cx, d, 2, "(frame-time SECONDS)");
-       r.frame_time = real_at(cx, d, 1, "(frame-time SECONDS)");
-     },
-     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("frame-time", {real(r.frame_time)})); }},
-    {"frames", "(frames N)", false,
-     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) {
-       arity(cx, d, 2, "(frames N)");
-       r.frames = int_at(cx, d, 1, "(frames N)");
-     },
-     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("frames", {Datum::integer(r.frames)})); }},
-    {"angles", "(angles A ...): frames x DOFs joint angles (radians), frame by frame", false,
-     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) { r.angles = reals_after_key(cx, d, "(angles A ...)"); },
-     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) {
-       std::vector<Datum> items;
-       for (double a : r.angles) items.push_back(real(a));
-       out.push_back(row("angles", std::move(items)));
-     }},
-    {"root", "(root X Y Z ...): per frame, the root body's centre", false,
-     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) { r.root = vec3s_after_key(cx, d, "(root X Y Z ...)"); },
-     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) {
-       std::vector<Datum> items;
-       for (const Vec3& v : r.root) push_vec3(items, v);
-       out.push_back(row("root", std::move(items)));
-     }},
-    {"start-position", "(start-position X Y Z ...): per body, its centre in the clip's first frame", false,
-     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) {
-       r.start_position = vec3s_after_key(cx, d, "(start-position X Y Z ...)");
-     },
-     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) {
-       std::vector<Datum> items;
-       for (const Vec3& v : r.start_position) push_vec3(items, v);
-       out.push_back(row("start-position", std::move(items)));
-     }},
-    {"start-orientation", "(start-orientation W X Y Z ...): per body, its orientation in the first frame", false,
-     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) {
-       const std::vector<double> q = reals_after_key(cx, d, "(start-orientation W X Y Z ...)");
-       if (q.size() % 4 != 0) fail(cx, d, "expected (start-orientation W X Y Z ...): a multiple of 4 numbers");
-       r.start_orientation.clear();
-       for (size_t i = 0; i < q.size(); i += 4) r.start_orientation.push_back({q[i], q[i + 1], q[i + 2], q[i + 3]});
-     },
-     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) {
-       std::vector<Datum> items;
-       for (const Quat& q : r.start_orientation)
-         items.push_back(real(q.w)), items.push_back(real(q.x)), items.push_back(real(q.y)), items.push_back(real(q.z));
-       out.push_back(row("start-orientation", std::move(items)));
-     }},
-    {"root-up", "(root-up X Y Z ...): per frame, the root's up vector", false,
-     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) { r.root_up = vec3s_after_key(cx, d, "(root-up X Y Z ...)"); },
-     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) {
-       std::vector<Datum> items;
-       for (const Vec3& v : r.root_up) push_vec3(items, v);
-       out.push_back(row("root-up", std::move(items)));
-     }},
-    {"root-turn", "(root-turn W X Y Z ...): per frame, the root body's rotation from its initial orientation", false,
-     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) {
-       const std::vector<double> q = reals_after_key(cx, d, "(root-turn W X Y Z ...)");
-       if (q.size() % 4 != 0) fail(cx, d, "expected (root-turn W X Y Z ...): a multiple of 4 numbers");
-       r.root_turn.clear();
-       for (size_t i = 0; i < q.size(); i += 4) r.root_turn.push_back({q[i], q[i + 1], q[i + 2], q[i + 3]});
-     },
-     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) {
-       std::vector<Datum> items;
-       for (const Quat& q : r.root_turn)
-         items.push_back(real(q.w)), items.push_back(real(q.x)), items.push_back(real(q.y)), items.push_back(real(q.z));
-       out.push_back(row("root-turn", std::move(items)));
-     }},
-    {"wrap", "(wrap #t|#f): the last frame is the first one cycle on (DeepMimic's Loop wrap)", false,
-     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) {
-       arity(cx, d, 2, "(wrap #t|#f)");
-       r.wrap = at(cx, d.items[1], "(wrap #t|#f)", bool_of);
-     },
-     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("wrap", {Datum::boolean(r.wrap)})); }},
-    {"cycle-shift", "(cycle-shift X Y Z): with wrap, how far the root moves per cycle (m)", false,
-     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) {
-       arity(cx, d, 4, "(cycle-shift X Y Z)");
-       r.cycle_shift = vec3_at(cx, d, 1, "(cycle-shift X Y Z)");
-     },
-     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) {
-       std::vector<Datum> items;
-       push_vec3(items, r.cycle_shift);
-       out.push_back(row("cycle-shift", std::move(items)));
-     }},
-    {"grounded", "(grounded N ...): per body and frame, whether it is on the ground (0 or 1)", false,
-     [](ReferenceClip& r, const Datum& d, const Context& cx, int&) {
-       r.grounded.clear();
-       for (size_t i = 1; i < d.items.size(); ++i) r.grounded.push_back(int_at(cx, d, i, "(grounded N ...)"));
-     },
-     [](const ReferenceClip& r, const CreatureDef&, std::vector<Datum>& out) {
-       std::vector<Datum> items;
-       for (int g : r.grounded) items.push_back(Datum::integer(g));
-       out.push_back(row("grounded", std::move(items)));
-     }},
-};
-
-/// A BVH joint: (joint NAME PARENT-INDEX (offset X Y Z) (channels C ...) [(end-site X Y Z)] (line N)).
-BvhJoint bvh_joint_of(const Datum& d, const Context& cx) {
-  const char* form = "(joint NAME PARENT-INDEX (offset X Y Z) (channels C ...) [(end-site X Y Z)] (line N))";
-  BvhJoint j;
-  j.name = name_at(cx, d, 1, form);
-  j.parent = int_at(cx, d, 2, form);
-  for (size_t i = 3; i < d.items.size(); ++i) {
-    const Datum& r = d.items[i];
-    const std::string key = r.kind == Datum::Kind::List && !r.items.empty() ? r.items[0].text : "";
-    if (key == "offset") arity(cx, r, 4, "(offset X Y Z)"), j.offset = vec3_at(cx, r, 1, "(offset X Y Z)");
-    else if (key == "end-site") arity(cx, r, 4, "(end-site X Y Z)"), j.has_end_site = true, j.end_site = vec3_at(cx, r, 1, "(end-site X Y Z)");
-    else if (key == "line") arity(cx, r, 2, "(line N)"), j.line = int_at(cx, r, 1, "(line N)");
-    else if (key == "channels") {
-      for (size_t k = 1; k < r.items.size(); ++k) j.channels.push_back(enum_at(cx, r, k, kChannelNames, "(channels C ...)"));
-    } else fail(cx, r, std::string("expected ") + form + ", found " + print_datum(r));
-  }
-  return j;
-}
-
-Datum bvh_joint_datum(const BvhJoint& j) {
-  std::vector<Datum> off, ch, items{name_datum(j.name), Datum::integer(j.parent)};
-  push_vec3(off, j.offset);
-  items.push_back(row("offset", std::move(off)));
-  for (BvhChannel c : j.channels) ch.push_back(enum_datum(kChannelNames, c));
-  items.push_back(row("channels", std::move(ch)));
-  if (j.has_end_site) {
-    std::vector<Datum> e;
-    push_vec3(e, j.end_site);
-    items.push_back(row("end-site", std::move(e)));
-  }
-  items.push_back(row("line", {Datum::integer(j.line)}));
-  return row("joint", std::move(items));
-}
-
-const PartRow<BvhSkeleton> kSkeletonRows[] = {
-    {"frames", "(frames N)", false,
-     [](BvhSkeleton& s, const Datum& d, const Context& cx, int&) {
-       arity(cx, d, 2, "(frames N)");
-       s.frames = int_at(cx, d, 1, "(frames N)");
-     },
-     [](const BvhSkeleton& s, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("frames", {Datum::integer(s.frames)})); }},
-    {"frame-time", "(frame-time SECONDS)", false,
-     [](BvhSkeleton& s, const Datum& d, const Context& cx, int&) {
-       arity(cx, d, 2, "(frame-time SECONDS)");
-       s.frame_time = real_at(cx, d, 1, "(frame-time SECONDS)");
-     },
-     [](const BvhSkeleton& s, const CreatureDef&, std::vector<Datum>& out) { out.push_back(row("frame-time", {real(s.frame_time)})); }},
-    {"joint", "(joint NAME PARENT-INDEX (offset X Y Z) (channels C ...) [(end-site X Y Z)] (line N)), in file order", true,
-     [](BvhSkeleton& s, const Datum& d, const Context& cx, int&) { s.joints.push_back(bvh_joint_of(d, cx)); },
-     [](const BvhSkeleton& s, const CreatureDef&, std::vector<Datum>& out) {
-       for (const BvhJoint& j : s.joints) out.push_back(bvh_joint_datum(j));
-     }},
-    {"motion", "(motion V ...): frames x channels values, row-major", false,
-     [](BvhSkeleton& s, const Datum& d, const Context& cx, int&) { s.motion = reals_after_key(cx, d, "(motion V ...)"); },
-     [](const BvhSkeleton& s, const CreatureDef&, std::vector<Datum>& out) {
-       std::vector<Datum> items;
-       for (double v : s.motion) items.push_back(real(v));
-       out.push_back(row("motion", std::move(items)));
-     }},
-};
-
-/// Reads the rows of a part (FORM HEAD... ROW ...) from item `first` on.
-template <class T, size_t N>
-void read_rows(T& part, const PartRow<T> (&rows)[N], const Datum& d, size_t first, const Context& cx, const char* form) {
-  std::set<std::string> seen;
-  int count = 0;
-  for (size_t i = first; i < d.items.size(); ++i) {
-    const Datum& r = d.items[i];
-    const PartRow<T>* found = nullptr;
-    if (r.kind == Datum::Kind::List && !r.items.empty() && r.items[0].kind == Datum::Kind::Symbol)
-      for (const PartRow<T>& row : rows)
-        if (r.items[0].text == row.key) found = &row;
-    if (!found) {
-      std::string keys;
-      for (const PartRow<T>& row : rows) keys += std::string(keys.empty() ? "" : ", ") + "(" + row.key + " ...)";
-      fail(cx, r, std::string("expected a row of ") + form + ": " + keys + "; found " + print_datum(r).substr(0, 60));
-    }
-    if (!found->repeats && !seen.insert(found->key).second) fail(cx, r, std::string("(") + found->key + " ...) given twice");
-    found->read(part, r, cx, count);
-  }
-}
-
-template <class T, size_t N>
-void write_rows(const T& part, const PartRow<T> (&rows)[N], const CreatureDef& c, std::vector<Datum>& out) {
-  for (const PartRow<T>& r : rows) r.write(part, c, out);
-}
-
 /// (dof NAME JOINT LABEL): LABEL one of the joint's axis labels (or the axis's index when
 /// two of its axes share a label).
 DofDef dof_of(const Datum& d, const Context& cx, const CreatureDef& c) {
@@ -655,7 +358,7 @@ const PartRow<CreatureDef> kCreatureRows[] = {
        out.push_back(row("sensors", std::move(items)));
      }},
     {"reference", "(reference ROW ...): the reference clip (a BVH figure's motion as joint angles; left out: none)", false,
-     [](CreatureDef& c, const Datum& d, const Context& cx, int&) { read_rows(c.reference, kReferenceRows, d, 1, cx, "(reference ...)"); },
+     [](CreatureDef& c, const Datum& d, const Context& cx, int&) { read_reference(c.reference, d, 1, cx); },
      [](const CreatureDef& c, const CreatureDef& whole, std::vector<Datum>& out) {
        const ReferenceClip& r = c.reference;
        if (r.name.empty() && r.frame_time == 0.0 && r.frames == 0 && r.angles.empty() && r.root.empty() &&
@@ -663,18 +366,18 @@ const PartRow<CreatureDef> kCreatureRows[] = {
            r.root_turn.empty() && !r.wrap && r.cycle_shift == Vec3{})
          return;
        std::vector<Datum> items;
-       write_rows(r, kReferenceRows, whole, items);
+       write_reference(r, whole, items);
        out.push_back(row("reference", std::move(items)));
      }},
     {"source-skeleton", "(source-skeleton ROW ...): the BVH skeleton the figure was built from (left out: none)", false,
      [](CreatureDef& c, const Datum& d, const Context& cx, int&) {
-       read_rows(c.source_skeleton, kSkeletonRows, d, 1, cx, "(source-skeleton ...)");
+       read_source_skeleton(c.source_skeleton, d, 1, cx);
      },
      [](const CreatureDef& c, const CreatureDef& whole, std::vector<Datum>& out) {
        const BvhSkeleton& s = c.source_skeleton;
        if (s.joints.empty() && s.frames == 0 && s.frame_time == 0.0 && s.motion.empty()) return;
        std::vector<Datum> items;
-       write_rows(s, kSkeletonRows, whole, items);
+       write_source_skeleton(s, whole, items);
        out.push_back(row("source-skeleton", std::move(items)));
      }},
     {"source-scale", "(source-scale S): metres per unit of the source file (left out: 0, none)", false,
