@@ -130,6 +130,9 @@ struct Primitive {
 
 /// The registry of all built-in primitives, indexed by Op.
 const std::vector<Primitive>& primitives();
+
+/// Every built-in primitive's name, in registry order, space separated (for error messages).
+std::string primitive_names_text();
 namespace detail {
 /// Every primitive's arity, indexed by Op.
 inline constexpr int kArity[] = {
@@ -545,161 +548,6 @@ std::vector<double> controller_constants(const Controller& c);
 Controller with_constants(const Controller& c, const std::vector<double>& values);
 
 // ---------------------------------------------------------------------------
-// Breeding
-// ---------------------------------------------------------------------------
-
-/// How parents are chosen.
-enum class Selection : uint8_t { Tournament, Roulette };
-
-/// Where the island model's migrants go (BreedOptions::topology): island j receives from
-/// island j - 1 (ring), from its predecessor on a ring in an order drawn anew at each migration
-/// (random), or the best of all the other islands together (full). See docs/evolution.md.
-enum class Topology : uint8_t { Ring, Random, Full };
-
-/// Settings of one breeding step. Defaults follow the thesis (5.3.2).
-struct BreedOptions {
-  Selection selection = Selection::Tournament;
-  int tournament = 10;              ///< tournament size
-  double crossover_rate = 0.9;      ///< chance a child comes from crossover (else reproduction)
-  int crossover_dofs = 0;           ///< DOF genomes crossed per crossover: 0 every DOF, else k in [1, DOFs], drawn
-  CrossoverPoint crossover_point = CrossoverPoint::Koza;  ///< how each crossed genome's cut point is chosen
-  double mutation_rate = 0.1;       ///< chance of mutation, per child DOF genome or per child (mutation_scope)
-  MutationScope mutation_scope = MutationScope::Genome; ///< what mutation_rate applies to
-  double subtree_mutation_share = 0.5; ///< share of mutations that are subtree (else point)
-  int elitism = 1;                  ///< best individuals copied unchanged
-  Limits limits;                    ///< size/depth limit with buffer
-  OversizePolicy oversize = OversizePolicy::Mixed;
-  double regenerate_share = 0.5;    ///< Mixed: share handled by Regenerate
-  int init_min = 2;                 ///< Regenerate: ramp bounds for fresh genomes (depth)
-  int init_max = 6;
-  int islands = 1;                  ///< the island model: the population is this many equal islands, bred apart
-  int migrants = 5;                 ///< islands > 1: the best individuals each island receives at a migration
-  int migration_every = 5;          ///< islands > 1: a migration before breeding from generation g when g + 1 is a multiple
-  Topology topology = Topology::Ring; ///< islands > 1: which islands an island's migrants come from
-};
-
-/// Throws UsageError naming the option unless every field of `o` is in its range (tournament
-/// and elitism in [0, 2^20] (tournament >= 1), rates and shares in [0, 1], limits.max in
-/// [1, 2^20] and at most kMaxGenomeDepth for a depth limit, limits.buffer finite and >= 0,
-/// 1 <= init_min <= init_max <= 100): the one validation of breeding options, which
-/// apply_breed_option and breed() call.
-void validate(const BreedOptions& o);
-
-/// How a child of breed() was made.
-enum class BreedOp : uint8_t {
-  Elite,         ///< copied unchanged: one of the best
-  Reproduction,  ///< a copy of a selected parent (then possibly mutated)
-  Crossover,     ///< homologous crossover of two selected parents (then possibly mutated)
-};
-
-/// One row of an enum's name table: a value and the symbol hosts and files spell it with.
-/// Each enum named outside C++ has one such table (as MuJoCo's mj*STRING arrays).
-template <class E>
-struct EnumName {
-  E value;           ///< the enum value
-  const char* name;  ///< its symbol
-};
-
-/// The names of the breeding enums.
-inline constexpr EnumName<LimitType> kLimitTypeNames[] = {{LimitType::Size, "size"}, {LimitType::Depth, "depth"}};
-inline constexpr EnumName<Selection> kSelectionNames[] = {{Selection::Tournament, "tournament"},
-                                                          {Selection::Roulette, "roulette"}};
-inline constexpr EnumName<OversizePolicy> kOversizeNames[] = {{OversizePolicy::Koza, "koza"},
-                                                              {OversizePolicy::Regenerate, "regenerate"},
-                                                              {OversizePolicy::Mixed, "mixed"},
-                                                              {OversizePolicy::KozaChild, "koza-child"}};
-inline constexpr EnumName<MutationScope> kMutationScopeNames[] = {{MutationScope::Genome, "genome"},
-                                                                  {MutationScope::Child, "child"}};
-inline constexpr EnumName<BufferOf> kBufferOfNames[] = {{BufferOf::Limit, "limit"}, {BufferOf::Current, "current"}};
-inline constexpr EnumName<CrossoverPoint> kCrossoverPointNames[] = {{CrossoverPoint::Koza, "koza"},
-                                                                    {CrossoverPoint::Uniform, "uniform"}};
-inline constexpr EnumName<Topology> kTopologyNames[] = {
-    {Topology::Ring, "ring"}, {Topology::Random, "random"}, {Topology::Full, "full"}};
-inline constexpr EnumName<BreedOp> kBreedOpNames[] = {
-    {BreedOp::Elite, "elite"}, {BreedOp::Reproduction, "reproduction"}, {BreedOp::Crossover, "crossover"}};
-
-/// One breeding option: a row of the options table (interp/breed_spec.cpp), the one place an
-/// option is defined. Its key is the symbol of an options alist and the keyword of the Scheme
-/// side's evolve; its datum is what a run's settings and checkpoints record.
-struct BreedOption {
-  /// Whether the option is an evolve keyword and when a run's settings record it.
-  enum class Recorded {
-    Always,       ///< an evolve keyword, always recorded
-    WhenChanged,  ///< an evolve keyword added since runs were first recorded: recorded when not its default,
-                  ///< so that older settings and checkpoints read as before
-    WithIslands,  ///< an evolve keyword of the island model: recorded for a run of more than one island
-    Never,        ///< not an evolve keyword: set only through options alists
-  };
-  const char* key;    ///< the option's name
-  Recorded recorded;  ///< evolve keyword? recorded when?
-  const char* doc;    ///< the values it accepts and what they do
-  /// Sets the field from `value`; throws UsageError on a datum of the wrong shape (ranges
-  /// are validate(BreedOptions)'s).
-  void (*read)(BreedOptions& o, const Datum& value);
-  /// Its value (of BreedOptions{}: its default).
-  Datum (*write)(const BreedOptions& o);
-};
-
-/// The options table, in its order.
-std::span<const BreedOption> breed_options();
-/// The row of `key`, or nullptr.
-const BreedOption* find_breed_option(std::string_view key);
-/// Applies one option: throws UsageError "breeding option KEY ..." for an unknown key or a
-/// malformed value. Ranges are checked once the options are all applied: validate(o).
-void apply_breed_option(BreedOptions& o, std::string_view key, const Datum& value);
-
-/// Where one child of breed() came from: its operator, its parents (indices into the parent
-/// population) and what changed it afterwards. Recording it draws nothing.
-struct Origin {
-  BreedOp op = BreedOp::Reproduction;
-  int64_t parents[2] = {-1, -1};  ///< Crossover: the parent it carries (first) and the donor; else parents[0] only
-  uint32_t point_mutations = 0;   ///< DOF genomes point-mutated
-  uint32_t subtree_mutations = 0; ///< DOF genomes subtree-mutated
-  uint32_t koza = 0;              ///< oversized DOF genomes restored from parents[0] (Koza; KozaChild: the whole child was)
-  uint32_t regenerated = 0;       ///< oversized DOF genomes replaced by fresh ones
-};
-
-/// Counts of what a breed step did, for statistics, and where each child came from.
-struct BreedStats {
-  size_t crossovers = 0, reproductions = 0, mutations = 0;
-  size_t oversize_koza = 0, oversize_regenerated = 0;
-  std::vector<Origin> origins;  ///< one per child, in population order (lineage)
-};
-
-/// One generation of breeding: returns the next population of the same size.
-/// Child i draws only from Rng::stream(seed, generation, i, Purpose::Breed),
-/// so the result is independent of thread count or evaluation order.
-/// (Slots after the elites are bred in fixed pairs: both children of a pair, whose first
-/// slot is i, draw from stream i; regenerated genomes from their own Regenerate streams.
-/// See docs/evolution.md.)
-/// Higher fitness is better; NaN and -inf rank worst and are never chosen as elite.
-/// With opt.islands = N > 1 the population is N islands of n / N consecutive individuals
-/// (n must be a multiple of N, opt.migrants at most n / N, opt.elitism at most n / N): when
-/// opt.migrants > 0 and generation + 1 is a multiple of opt.migration_every, each island's worst
-/// opt.migrants are first replaced by copies of the best of its source islands (opt.topology;
-/// every island's emigrants are chosen before any is replaced); then island j is bred as a
-/// population of its own from the seed Rng::stream(seed, 0, j, Purpose::Island).next(), its
-/// children in its own slots. Origins are indices into `pop` (an immigrant's: its source's
-/// slot). migration_sources gives the topology.
-std::vector<Controller> breed(uint64_t seed, uint64_t generation, const std::vector<Controller>& pop,
-                              const std::vector<double>& fitness, const OperatorSet& ops,
-                              const BreedOptions& opt, BreedStats* stats = nullptr);
-/// breed() over parents held elsewhere (`pop[i]` is individual i, never null): no copy of
-/// the population is made. The same result as breed() for the same individuals.
-std::vector<Controller> breed_from(uint64_t seed, uint64_t generation, const std::vector<const Controller*>& pop,
-                              const std::vector<double>& fitness, const OperatorSet& ops,
-                              const BreedOptions& opt, BreedStats* stats = nullptr);
-/// The islands each of `islands` islands receives migrants from at the migration after
-/// `generation` (opt.topology; Random draws from Rng::stream(seed, generation, 0, Purpose::Migrate)).
-std::vector<std::vector<size_t>> migration_sources(uint64_t seed, uint64_t generation, size_t islands, Topology topology);
-/// Tournament selection: index of the best of `size` uniform draws (NaN worst).
-size_t tournament_select(Rng& rng, const std::vector<double>& fitness, int size);
-/// Roulette selection over fitness shifted to be non-negative (NaN weight 0).
-size_t roulette_select(Rng& rng, const std::vector<double>& fitness);
-/// Index of the best fitness (NaN worst); 0 for all-NaN.
-size_t best_index(const std::vector<double>& fitness);
-
-// ---------------------------------------------------------------------------
 // Simplifier
 // ---------------------------------------------------------------------------
 
@@ -714,65 +562,6 @@ struct SimplifyResult {
 /// (abs (abs x)), iflz with a constant condition, and the like. The result
 /// evaluates to exactly the same value as `g` on every input.
 SimplifyResult simplify(const Genome& g);
-
-// ---------------------------------------------------------------------------
-// Controller files (.gp)
-// ---------------------------------------------------------------------------
-
-/// A controller file's contents: see docs/gp-format.md. Example:
-///   (controller (creature sims) (operators + - * / abs iflz > <) (constants -5 5)
-///     (dof left-shoulder-z (* (abs (pos y root)) 2))
-///     (meta (fitness 3.21) (generation 42) (seed 7)))
-struct ControllerFile {
-  std::string creature;                 ///< (creature NAME)
-  /// (sensors GROUP ...), optional: the sensor groups the controller's inputs include (the
-  /// host's names: balance, gait, ref-vel), written when they are not its creature's own.
-  /// Absent (nullopt): the creature's own inputs.
-  std::optional<std::vector<std::string>> sensors;
-  std::vector<std::string> operators;   ///< (operators NAME...), primitive names
-  double const_min = -5.0;              ///< (constants LO HI), optional
-  double const_max = 5.0;
-  Controller controller;                ///< the (dof NAME GENOME) forms, in order
-  /// (meta (KEY VALUE...)...): keys in order, values as canonical datum text.
-  std::vector<std::pair<std::string, std::string>> meta;
-};
-
-/// Maps a creature name to its input slot names; throws UsageError if unknown.
-using InputResolver = std::function<std::vector<std::string>(const std::string& creature)>;
-/// Maps a creature name and the file's (sensors GROUP ...), if any, to its input slot names;
-/// throws UsageError if unknown.
-using FigureInputResolver = std::function<std::vector<std::string>(
-    const std::string& creature, const std::optional<std::vector<std::string>>& sensors)>;
-
-/// Reads a .gp file's text. Errors (ParseError) carry file, line and column:
-/// missing or repeated forms, unknown forms, duplicate DOFs, bad genomes.
-ControllerFile read_controller_file(std::string_view text, const InputResolver& inputs_for,
-                                    const ReadOptions& opt = {});
-/// The same, resolving the inputs from the creature and its (sensors GROUP ...).
-ControllerFile read_controller_file(std::string_view text, const FigureInputResolver& inputs_for,
-                                    const ReadOptions& opt = {});
-/// The operator set a controller file declares, with `inputs` as slots.
-OperatorSet file_operator_set(const ControllerFile& f, std::vector<std::string> inputs);
-/// The canonical text of the metadata value `value` of `key`, as write_controller_file writes
-/// it and read_controller_file reads it back; throws UsageError for a key that is not a plain
-/// symbol or a value a .gp file cannot hold (a ';' or '"', unreadable text).
-std::string canonical_meta_value(const std::string& key, const std::string& value);
-
-/// Writes canonical .gp text; read_controller_file(write_controller_file(f)) == f.
-std::string write_controller_file(const ControllerFile& f, const OperatorSet& ops);
-
-/// The one rule for the names a .gp file, a checkpoint and a sensor name hold (DOF, body,
-/// joint and creature names): true if `name` is non-empty, has no byte below 0x21 (spaces and
-/// control characters) or 0x7f, none of ( ) " ; ' ` , # | \, does not read as a number, and
-/// reads back (in .gp text and in Scheme's reader) as exactly one symbol with the same text.
-/// Every layer that takes such a name checks it where it enters (sim's validate of a
-/// creature, the glue's make-controller and make-expression-task, the XML controller reader).
-bool is_name_text(std::string_view name);
-/// What is_name_text refuses, for error messages: "non-empty, without spaces, ...".
-extern const char* const kNameRule;
-/// `name` quoted for an error message: in double quotes, with control characters, '"' and '\'
-/// escaped (\n, \x01, ...), so a refused name cannot garble the terminal it is printed on.
-std::string quoted_name(std::string_view name);
 
 // ---------------------------------------------------------------------------
 // Files
@@ -790,3 +579,8 @@ inline constexpr size_t kMaxReadFileBytes = size_t{256} << 20;
 std::string read_file(const std::string& path);
 
 }  // namespace evo
+
+// Parts of this contract of their own: breeding (BreedOptions, breed, the options' table) and
+// controller files (.gp: ControllerFile, read_controller_file, write_controller_file, names).
+#include "interp/breed.hpp"
+#include "interp/controller_file.hpp"

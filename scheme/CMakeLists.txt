@@ -92,7 +92,9 @@ set(EVO_SCHEME_SOURCES
   evomotion/creatures.scm
   evomotion/scenes.scm
   evomotion/breeding.scm
+  evomotion/task-record.scm
   evomotion/tasks.scm
+  evomotion/task-run.scm
   evomotion/checkpoints.scm
   evomotion/statistics.scm
   evomotion/scoring.scm
@@ -102,6 +104,12 @@ set(EVO_SCHEME_SOURCES
   evomotion/provenance.scm
   evomotion/result.scm
   evomotion/tune.scm
+  evomotion/run-state.scm
+  evomotion/observers.scm
+  evomotion/tune-between.scm
+  evomotion/generations.scm
+  evomotion/run-arguments.scm
+  evomotion/resume.scm
   evomotion/evolve.scm
   evomotion/experiment.scm
   evomotion/viewer.scm

@@ -52,10 +52,12 @@ void init_extension() {
   init_task_glue();
   init_clip_glue();
   init_run_glue();
+  init_evaluator_glue();
   init_population_glue();
   init_xml_glue();
   init_profile_glue();
   init_gltf_glue();
+  init_plot_glue();
   init_tune_glue();
   define_primitive("%evomotion-extension-version", prim_version);
 }

@@ -26,6 +26,7 @@
   #:use-module (evomotion controllers)
   #:use-module (evomotion runs)
   #:use-module (evomotion tasks)
+  #:use-module (evomotion task-run)
   #:use-module (evomotion breeding)
   #:use-module (evomotion checkpoints)
   #:use-module (evomotion scoring)
@@ -114,9 +115,7 @@ round gives one child per elite), the round's generation key BATCH x 65536 + ROU
 
 (define (evaluate task evaluator pop scorer)
   "The run records of POP (#f if interrupted), scored by SCORER as they arrive."
-  (if (task-def task)
-      (%evaluate evaluator pop #f (lambda (start end records) (scorer 'feed start end records)))
-      (list->vector (map (task-evaluate task) (vector->list pop)))))
+  (task-run-population task evaluator pop #f (lambda (start end records) (scorer 'feed start end records))))
 
 (define (run-batch st task evaluator batch)
   "Evaluate BATCH of run state ST and offer its candidates to the archive: #f if interrupted,
@@ -205,7 +204,7 @@ with its status set. BASE-TASK is the task as the user gave it (checkpoints name
   (let* ((settings (state-settings st))
          (task (scoring-task base-task (assq-ref settings 'phase)))
          (total (assq-ref settings 'evaluations))
-         (evaluator (and (task-def task) (%make-evaluator (task-def task) threads)))
+         (evaluator (task-evaluator task threads))
          (writer (make-checkpoint-writer)))
     (dynamic-wind
       (lambda () #t)
@@ -328,8 +327,13 @@ it after the batch, keeping the checkpoint; (resume-archive DIR) continues it."
                      ,@(if (= tournament 1) '() `((tournament . ,tournament)))   ; recorded when not uniform
                      ,@options))
          (st (make-state archive settings seeds)))
-    (%breed seed 0 (vector (random-controller task #:seed seed)) #(0.0) (breeding-options settings)) ; checks the options now
-    ((@@ (evomotion evolve) check-out-directory) "evolve-archive" out) ; last: it creates the directory
+    ;; the table's one validation (interp's validate(BreedOptions)), as evolve's; MAP-Elites has
+    ;; no generations for a #:limit 'dynamic to follow
+    (require-argument "evolve-archive" (not (eq? (assq-ref settings 'limit) 'dynamic))
+                      "#:breeding's limit must be 'size or 'depth (a 'dynamic limit follows generations, which MAP-Elites has not)"
+                      (assq-ref settings 'limit))
+    (check-breeding-options "evolve-archive" (breeding-options settings) "#:breeding: ")
+    ((@ (evomotion run-arguments) check-out-directory) "evolve-archive" out) ; last: it creates the directory
     (timed-run "evolve-archive" st task checkpoint overwrite keep threads progress on-batch out)))
 
 (define (timed-run subr st task checkpoint overwrite keep threads progress on-batch out)
@@ -366,7 +370,7 @@ shortens) the run."
   (require-argument "resume-archive" (or (not on-batch) (procedure? on-batch)) "#:on-batch must be #f or a procedure" on-batch)
   (unless (and (file-exists? dir) (pair? (checkpoint-files dir)))
     (raise-usage-error "resume-archive" "~s holds no checkpoint files (checkpoint-NNNNNN.scm): nothing to resume" dir))
-  ((@@ (evomotion evolve) check-out-directory) "resume-archive" out)  ; before any work
+  ((@ (evomotion run-arguments) check-out-directory) "resume-archive" out)  ; before any work
   (call-with-checkpoint-lock dir "resume-archive"
     (lambda ()
       (let loop ((files (checkpoint-files dir)) (reasons '()))
