@@ -28,9 +28,10 @@
     (test-assert (member '(angle z right-shoulder) in))
     (test-assert (not (member '(angle z left-elbow) in))))
   ;; The Sims creature is built in, humanoid-walk-task registers DeepMimic's humanoid and
-  ;; humanoid-track-walk-task the humanoid with its walk clip; stand-task's balance sensors are
-  ;; a task setting and register no creature of their own.
-  (test-equal '(humanoid3d humanoid3d+humanoid3d_walk sims) (known-creatures))
+  ;; humanoid-track-walk-task and humanoid-track-run-task the humanoid with its walk and run
+  ;; clips; stand-task's balance sensors are a task setting and register no creature of
+  ;; their own.
+  (test-equal '(humanoid3d humanoid3d+humanoid3d_run humanoid3d+humanoid3d_walk sims) (known-creatures))
   (test-equal 'evomotion-usage-error (car (condition-of (lambda () (creature-inputs 'octopus))))))
 
 (test-group "unknown operator names"
