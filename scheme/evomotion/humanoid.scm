@@ -83,17 +83,24 @@ targets of docs/humanoid.md. PHASE is not used."
       (let ((s (/ (exact->inexact (run-steps run)) (run-max-steps run))))
         (* s (+ 3 (exp (- (/ (run-pose-error run) 0.15))) (exp (- (/ (run-root-error run) 0.25))))))))
 
-(define humanoid-track-walk-task
-  ;; track-task of DeepMimic's walk clip (humanoid3d_walk, looped) for 20 s: 4000 exact steps
-  ;; (dWorldStep) of 5 ms, from the clip's first frame with its velocities, the gait latch and
-  ;; the SIMBICON control mode as humanoid-walk-task's; no off-clip ending (track-task's
-  ;; max-height, horizontal and fallen remain); fitness humanoid-track-fitness.
+(define (clip-tracking-task clip seconds dwell name)
+  ;; track-task of DeepMimic's CLIP (a file under data/deepmimic) for SECONDS: exact steps
+  ;; (dWorldStep) of 5 ms, from the clip's first frame with its velocities, the gait latch (its
+  ;; dwell DWELL seconds, timeout 1 s) and the SIMBICON control mode of humanoid-walk-task; no
+  ;; off-clip ending (track-task's max-height, horizontal and fallen remain); fitness
+  ;; humanoid-track-fitness; registered as NAME.
   (register-task!
-   (task-with (track-task (evomotion-data-file "deepmimic/humanoid3d_walk.txt") #:seconds 20 #:off-clip #f
+   (task-with (track-task (evomotion-data-file clip) #:seconds seconds #:off-clip #f
                           #:fitness humanoid-track-fitness #:style-points '()
-                          #:settings '((gait 0.2 1.0 right) (control . simbicon) (step . 0.005)
-                                       (max-steps . 4000) (solver . step) (clip-velocities . #t)))
-              #:name 'humanoid-track-walk-task)))
+                          #:settings `((gait ,dwell 1.0 right) (control . simbicon) (step . 0.005)
+                                       (max-steps . ,(inexact->exact (round (/ seconds 0.005))))
+                                       (solver . step) (clip-velocities . #t)))
+              #:name name)))
+
+(define humanoid-track-walk-task
+  ;; DeepMimic's walk clip (humanoid3d_walk, looped) for 20 s (4000 steps), dwell 0.2 s as
+  ;; humanoid-walk-task's.
+  (clip-tracking-task "deepmimic/humanoid3d_walk.txt" 20 0.2 'humanoid-track-walk-task))
 
 (define humanoid-track-pushed-task
   ;; humanoid-track-walk-task's first 10 s (2000 steps) under pushes of 100 N for 0.2 s every
@@ -102,16 +109,9 @@ targets of docs/humanoid.md. PHASE is not used."
                              #:pushes '(100.0 2.0 0.2) #:max-steps 2000)))
 
 (define humanoid-track-run-task
-  ;; track-task of DeepMimic's run clip (humanoid3d_run, looped: 0.8 s cycles, 3.56 m/s) for
-  ;; 10 s: 2000 exact steps of 5 ms from the clip's first frame with its velocities, the SIMBICON
-  ;; control mode, and the gait latch with a 0.1 s dwell (a running stance is shorter than the
-  ;; walking latch's 0.2 s); no off-clip ending; fitness humanoid-track-fitness.
-  (register-task!
-   (task-with (track-task (evomotion-data-file "deepmimic/humanoid3d_run.txt") #:seconds 10 #:off-clip #f
-                          #:fitness humanoid-track-fitness #:style-points '()
-                          #:settings '((gait 0.1 1.0 right) (control . simbicon) (step . 0.005)
-                                       (max-steps . 2000) (solver . step) (clip-velocities . #t)))
-              #:name 'humanoid-track-run-task)))
+  ;; DeepMimic's run clip (humanoid3d_run, looped: 0.8 s cycles, 3.56 m/s) for 10 s (2000
+  ;; steps), dwell 0.1 s (a running stance is shorter than the walking latch's 0.2 s).
+  (clip-tracking-task "deepmimic/humanoid3d_run.txt" 10 0.1 'humanoid-track-run-task))
 
 (define (humanoid-track-summary run)
   "What the tracking targets of docs/humanoid.md read from RUN, as an alist: seconds
