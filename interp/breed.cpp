@@ -60,10 +60,15 @@ void validate(const std::vector<const Controller*>& pop, const std::vector<doubl
       throw UsageError("breed: elitism (" + std::to_string(opt.elitism) + ") must be at most the island population (" +
                        std::to_string(m) + ")");
   }
-  const size_t dofs = pop.front() ? pop.front()->dofs.size() : 0;
+  size_t dofs = pop.front() ? pop.front()->dofs.size() : 0;
+  if (opt.mirror && pop.front()) {
+    const std::vector<unsigned char> varied = mirror_varied_dofs(pop.front()->dofs);
+    dofs = static_cast<size_t>(std::count(varied.begin(), varied.end(), 1));
+  }
   if (static_cast<size_t>(opt.crossover_dofs) > dofs)
-    throw UsageError("breed: crossover_dofs must be 0 (every DOF) or in [1, " + std::to_string(dofs) +
-                     "] (the DOFs), not " + std::to_string(opt.crossover_dofs));
+    throw UsageError("breed: crossover_dofs must be 0 (every DOF) or in [1, " + std::to_string(dofs) + "] (the DOFs" +
+                     (opt.mirror ? " breeding varies under mirror" : "") + "), not " +
+                     std::to_string(opt.crossover_dofs));
   for (const Controller* p : pop) {
     if (!p) throw UsageError("breed: null individual");
     const Controller& c = *p;
@@ -83,7 +88,7 @@ size_t select(Rng& rng, const std::vector<double>& fitness, const BreedOptions& 
 /// Breeds the unit of `count` (1 or 2) slots starting at `slot` into out[slot...].
 void breed_unit(uint64_t seed, uint64_t generation, size_t slot, size_t count, const std::vector<const Controller*>& pop,
                 const std::vector<double>& fitness, const OperatorSet& ops, const BreedOptions& opt,
-                std::vector<Controller>& out, BreedStats& st) {
+                std::vector<Controller>& out, BreedStats& st, const std::vector<unsigned char>* varied) {
   Rng rng = Rng::stream(seed, generation, slot, Purpose::Breed);
   Controller children[2];
   const Controller* parents[2] = {nullptr, nullptr};
@@ -91,7 +96,7 @@ void breed_unit(uint64_t seed, uint64_t generation, size_t slot, size_t count, c
   if (rng.chance(opt.crossover_rate)) {
     const size_t a = select(rng, fitness, opt);
     const size_t b = select(rng, fitness, opt);
-    auto kids = crossover(rng, *pop[a], *pop[b], static_cast<size_t>(opt.crossover_dofs), opt.crossover_point);
+    auto kids = crossover(rng, *pop[a], *pop[b], static_cast<size_t>(opt.crossover_dofs), opt.crossover_point, varied);
     children[0] = std::move(kids.first);
     children[1] = std::move(kids.second);
     parents[0] = pop[a];
@@ -116,10 +121,18 @@ void breed_unit(uint64_t seed, uint64_t generation, size_t slot, size_t count, c
     Controller child = std::move(children[k]);
     if (opt.mutation_scope == MutationScope::Genome) {
       child = mutate(rng, std::move(child), ops, opt.mutation_rate, opt.subtree_mutation_share, kBreedMaxSubtree,
-                     &mutated, &subtree);
+                     &mutated, &subtree, varied);
     } else if (origin[k].op == BreedOp::Crossover && rng.chance(opt.mutation_rate)) {
-      // MutationScope::Child: one DOF genome of a crossover child, drawn uniformly.
-      Genome& g = child.genomes[static_cast<size_t>(rng.below(dofs))];
+      // MutationScope::Child: one DOF genome of a crossover child, drawn uniformly (of the
+      // varied ones under mirror).
+      size_t pick = static_cast<size_t>(rng.below(varied ? static_cast<uint64_t>(std::count(varied->begin(), varied->end(), 1)) : dofs));
+      if (varied)
+        for (size_t d = 0;; ++d)
+          if ((*varied)[d] && pick-- == 0) {
+            pick = d;
+            break;
+          }
+      Genome& g = child.genomes[pick];
       const bool whole_subtree = rng.chance(opt.subtree_mutation_share);
       g = whole_subtree ? subtree_mutation(rng, g, ops, kBreedMaxSubtree) : point_mutation(rng, g, ops);
       mutated = 1;
@@ -417,8 +430,11 @@ std::vector<Controller> breed_from(uint64_t seed, uint64_t generation, const std
     st.origins[e].parents[0] = static_cast<int64_t>(order[e]);
   }
 
+  // Under mirror the left twins are copied, never varied: the run loop rewrites them.
+  const std::vector<unsigned char> varied = opt.mirror ? mirror_varied_dofs(pop.front()->dofs) : std::vector<unsigned char>();
   for (size_t slot = elites; slot < n; slot += 2)
-    breed_unit(seed, generation, slot, std::min<size_t>(2, n - slot), pop, fitness, ops, opt, out, st);
+    breed_unit(seed, generation, slot, std::min<size_t>(2, n - slot), pop, fitness, ops, opt, out, st,
+               opt.mirror ? &varied : nullptr);
   if (stats) *stats = std::move(st);
   return out;
 }

@@ -39,6 +39,11 @@ struct BreedOptions {
   int migrants = 5;                 ///< islands > 1: the best individuals each island receives at a migration
   int migration_every = 5;          ///< islands > 1: a migration before breeding from generation g when g + 1 is a multiple
   Topology topology = Topology::Ring; ///< islands > 1: which islands an island's migrants come from
+  /// Left-right mirror symmetry (docs/evolution.md, "Mirror symmetry"): the DOFs that
+  /// mirror_varied_dofs flags 0 (a "left" name with a "right" twin) are neither crossed nor
+  /// mutated, but copied from the first parent; the run loop then rewrites each as its twin's
+  /// mirror image ((evomotion mirror)).
+  bool mirror = false;
 };
 
 /// Throws UsageError naming the option unless every field of `o` is in its range (tournament

@@ -119,6 +119,14 @@ const BreedOption kBreedOptions[] = {
      "from the run's seed at each migration) or full (the best of all the other islands together)",
      [](BreedOptions& o, const Datum& v) { o.topology = enum_of(kTopologyNames, v); },
      [](const BreedOptions& o) { return enum_datum(kTopologyNames, o.topology); }},
+    {"mirror", BreedOption::Recorded::WhenChanged,
+     "#t or #f: left-right mirror symmetry (each left DOF with a right twin is not bred but rewritten as its twin's "
+     "mirror image: docs/evolution.md, \"Mirror symmetry\")",
+     [](BreedOptions& o, const Datum& v) {
+       if (!v.is_symbol("#t") && !v.is_symbol("#f")) expected("#t or #f");
+       o.mirror = v.is_symbol("#t");
+     },
+     [](const BreedOptions& o) { return Datum::boolean(o.mirror); }},
     {"subtree-mutation-share", BreedOption::Recorded::Never, "the share of mutations that are subtree (else point), in [0, 1]",
      [](BreedOptions& o, const Datum& v) { o.subtree_mutation_share = real_of(v); },
      [](const BreedOptions& o) { return Datum::real(o.subtree_mutation_share); }},

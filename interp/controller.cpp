@@ -101,13 +101,27 @@ std::pair<Controller, Controller> crossover(Rng& rng, const Controller& a, const
 }
 
 std::pair<Controller, Controller> crossover(Rng& rng, const Controller& a, const Controller& b, size_t k,
-                                            CrossoverPoint point) {
+                                            CrossoverPoint point, const std::vector<unsigned char>* varied) {
   require_shape(a, "crossover");
   require_shape(b, "crossover");
   if (a.dofs != b.dofs) throw UsageError("crossover: controllers have different DOF lists");
   const size_t n = a.genomes.size();
   std::vector<unsigned char> crossed(n, 1);
-  if (k > 0 && k < n) {
+  if (varied) {
+    if (varied->size() != n) throw UsageError("crossover: the varied flags must be one per DOF");
+    std::vector<size_t> idx;
+    for (size_t d = 0; d < n; ++d)
+      if ((*varied)[d]) idx.push_back(d);
+    crossed = *varied;
+    const size_t m = idx.size();
+    if (k > 0 && k < m) {
+      std::fill(crossed.begin(), crossed.end(), 0);
+      for (size_t i = 0; i < k; ++i) {
+        std::swap(idx[i], idx[i + static_cast<size_t>(rng.below(m - i))]);
+        crossed[idx[i]] = 1;
+      }
+    }
+  } else if (k > 0 && k < n) {
     // k distinct DOFs, uniformly: the first k places of a partial Fisher-Yates shuffle.
     std::vector<size_t> idx(n);
     for (size_t d = 0; d < n; ++d) idx[d] = d;
@@ -142,13 +156,16 @@ Controller mutate(Rng& rng, const Controller& c, const OperatorSet& ops, double 
 }
 
 Controller mutate(Rng& rng, Controller&& c, const OperatorSet& ops, double rate, double subtree_share,
-                  int max_subtree, size_t* mutations, size_t* subtree) {
+                  int max_subtree, size_t* mutations, size_t* subtree, const std::vector<unsigned char>* varied) {
   require_shape(c, "mutate");
   if (!(rate >= 0.0 && rate <= 1.0)) throw UsageError("mutate: rate must be in [0, 1]");
   if (!(subtree_share >= 0.0 && subtree_share <= 1.0))
     throw UsageError("mutate: subtree_share must be in [0, 1]");
   Controller out = std::move(c);
-  for (Genome& g : out.genomes) {
+  if (varied && varied->size() != out.genomes.size()) throw UsageError("mutate: the varied flags must be one per DOF");
+  for (size_t d = 0; d < out.genomes.size(); ++d) {
+    Genome& g = out.genomes[d];
+    if (varied && !(*varied)[d]) continue;
     if (!rng.chance(rate)) continue;
     const bool whole_subtree = rng.chance(subtree_share);
     g = whole_subtree ? subtree_mutation(rng, g, ops, max_subtree) : point_mutation(rng, g, ops);
@@ -156,6 +173,34 @@ Controller mutate(Rng& rng, Controller&& c, const OperatorSet& ops, double rate,
     if (subtree && whole_subtree) ++*subtree;
   }
   return out;
+}
+
+std::vector<unsigned char> mirror_varied_dofs(const std::vector<std::string>& dofs) {
+  auto twin = [](const std::string& name) {
+    std::string out;
+    for (size_t i = 0; i < name.size();) {
+      if (name.compare(i, 4, "left") == 0) {
+        out += "right";
+        i += 4;
+      } else if (name.compare(i, 5, "right") == 0) {
+        out += "left";
+        i += 5;
+      } else {
+        out += name[i++];
+      }
+    }
+    return out;
+  };
+  std::vector<unsigned char> varied(dofs.size(), 1);
+  bool any = false;
+  for (size_t d = 0; d < dofs.size(); ++d) {
+    if (dofs[d].find("left") == std::string::npos) continue;
+    if (std::find(dofs.begin(), dofs.end(), twin(dofs[d])) == dofs.end()) continue;
+    varied[d] = 0;
+    any = true;
+  }
+  if (!any) throw UsageError("mirror: no DOF name holds \"left\" with a \"right\" twin among the DOFs");
+  return varied;
 }
 
 }  // namespace evo

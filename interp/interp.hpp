@@ -516,9 +516,11 @@ std::pair<Controller, Controller> crossover(Rng& rng, const Controller& a, const
 /// same draws and result as crossover(rng, a, b, 0.9)); otherwise k distinct DOFs are drawn
 /// uniformly from `rng` first (a partial Fisher-Yates shuffle of the DOF indices: k draws), then
 /// crossed in DOF order, cut points by `point`. An uncrossed DOF keeps `a`'s genome in `first`
-/// and `b`'s in `second`. Throws UsageError as the overload above.
+/// and `b`'s in `second`. With `varied` (one flag per DOF), only DOFs whose flag is set are
+/// drawn or crossed (k at most their count; k = 0 crosses all of them), the others copied:
+/// BreedOptions::mirror. Throws UsageError as the overload above.
 std::pair<Controller, Controller> crossover(Rng& rng, const Controller& a, const Controller& b, size_t k,
-                                            CrossoverPoint point);
+                                            CrossoverPoint point, const std::vector<unsigned char>* varied = nullptr);
 /// Mutates each DOF genome independently with probability `rate`: subtree mutation (at most
 /// `max_subtree` new nodes) with probability `subtree_share`, else point mutation. Adds the
 /// number of mutated genomes to *mutations, and of subtree-mutated ones to *subtree, when given.
@@ -526,10 +528,15 @@ Controller mutate(Rng& rng, const Controller& c, const OperatorSet& ops, double 
                   double subtree_share = 0.5, int max_subtree = 15, size_t* mutations = nullptr,
                   size_t* subtree = nullptr);
 /// The same on a controller given up by the caller: mutated in place and returned, without
-/// the copy (the same draws and result as the overload above).
+/// the copy (the same draws and result as the overload above). With `varied` (one flag per
+/// DOF), a DOF whose flag is clear is skipped without a draw (BreedOptions::mirror).
 Controller mutate(Rng& rng, Controller&& c, const OperatorSet& ops, double rate,
                   double subtree_share = 0.5, int max_subtree = 15, size_t* mutations = nullptr,
-                  size_t* subtree = nullptr);
+                  size_t* subtree = nullptr, const std::vector<unsigned char>* varied = nullptr);
+/// One flag per DOF of `dofs`: 0 for a DOF that BreedOptions::mirror leaves to the run loop (a
+/// name holding "left" whose twin, the name with "left" and "right" exchanged, is also a DOF),
+/// 1 for every other. Throws UsageError when no DOF has such a twin.
+std::vector<unsigned char> mirror_varied_dofs(const std::vector<std::string>& dofs);
 
 // ---------------------------------------------------------------------------
 // Constants (the numbers constant tuning changes: docs/tuning-constants.md)

@@ -43,5 +43,6 @@
    (evomotion archive-files)
    (evomotion map-elites)
    (evomotion humanoid)
+   (evomotion mirror)
    (evomotion evaluation)
    (evomotion script)))

@@ -2,13 +2,16 @@
 ;;;
 ;;;   build/bin/evomotion examples/experiments/humanoid.scm [--seed N] [--pop N]
 ;;;       [--generations N] [--threads N] [--from FILE] [--pushes] [--crossover-dofs K]
-;;;       --out DIR
+;;;       [--mirror] [--step H] --out DIR
 ;;;
 ;;; Evolves humanoid-walk-task (DeepMimic's humanoid, 20 s, Coulomb friction 1, the gait
 ;;; inputs and the SIMBICON control mode) from scratch, or with --from FILE seeded with that
 ;;; controller (examples/gallery/simbicon.gp), under 100 N pushes for 0.2 s every 2 s with
 ;;; --pushes; --crossover-dofs K crosses K of a pair's 28 DOF genomes (default 1: crossing all
-;;; of them at once breaks a walking structure). Checkpoints in DIR/checkpoints (a killed run
+;;; of them at once breaks a walking structure); --mirror evolves mirror-symmetric controllers
+;;; (evolve #:mirror #t: each left DOF is its right twin's mirror image, docs/evolution.md);
+;;; --step H runs the task at H seconds a step (20 s: 20 / H steps; default 0.002, the
+;;; task's own). Checkpoints in DIR/checkpoints (a killed run
 ;;; continues with (resume "DIR/checkpoints")); writes DIR/best.gp, DIR/stats.tsv and
 ;;; DIR/summary.scm: the wall time and load, and what humanoid-walk-summary reads from the
 ;;; best's walk without and with pushes (seconds, fell, forward, drift, touchdowns, heading)
@@ -18,7 +21,7 @@
 (define options
   (getopt-long (command-line)
                '((seed (value #t)) (pop (value #t)) (generations (value #t)) (threads (value #t))
-                 (from (value #t)) (pushes) (crossover-dofs (value #t))
+                 (from (value #t)) (pushes) (crossover-dofs (value #t)) (mirror) (step (value #t))
                  (out (value #t) (required? #t)))))
 (define (number-option name default)
   (let ((v (option-ref options name #f)))
@@ -26,8 +29,13 @@
         (or (string->number v) (error (format #f "humanoid.scm: --~a: not a number: ~a" name v)))
         default)))
 
-(define pushed-task (task-with humanoid-walk-task #:pushes '(100.0 2.0 0.2)))
-(define task (if (option-ref options 'pushes #f) pushed-task humanoid-walk-task))
+(define step (number-option 'step 0.002))
+(define walk-task
+  (if (= step 0.002)
+      humanoid-walk-task
+      (task-with humanoid-walk-task #:step step #:max-steps (inexact->exact (round (/ 20.0 step))))))
+(define pushed-task (task-with walk-task #:pushes '(100.0 2.0 0.2)))
+(define task (if (option-ref options 'pushes #f) pushed-task walk-task))
 (define from (let ((f (option-ref options 'from #f))) (and f (read-controller f))))
 (define out (option-ref options 'out #f))
 (define seed (number-option 'seed 1))
@@ -42,7 +50,7 @@
                     (energy . ,(run-energy run))
                     (fitness . ,(humanoid-walk-fitness run 1.0))
                     (trajectory-hash . ,(run-trajectory-hash run)))))
-       '(unpushed pushed) (list humanoid-walk-task pushed-task)))
+       '(unpushed pushed) (list walk-task pushed-task)))
 
 (define load-before (load-average))
 (define start (get-internal-real-time))
@@ -50,6 +58,7 @@
   (evolve task #:pop (number-option 'pop 500) #:generations (number-option 'generations 50)
           #:seed seed #:threads (number-option 'threads 0)
           #:crossover-dofs (number-option 'crossover-dofs 1)
+          #:mirror (option-ref options 'mirror #f)
           #:seeds (if from (list from) '())
           #:checkpoint (string-append out "/checkpoints") #:out out))
 (define seconds (/ (- (get-internal-real-time) start) 1.0 internal-time-units-per-second))
@@ -58,6 +67,7 @@
   `((seed . ,seed) (pop . ,(number-option 'pop 500)) (generations . ,(number-option 'generations 50))
     (pushes . ,(and (option-ref options 'pushes #f) #t))
     (crossover-dofs . ,(number-option 'crossover-dofs 1))
+    (mirror . ,(option-ref options 'mirror #f)) (step . ,step)
     (from . ,(option-ref options 'from #f))
     (wall-seconds . ,seconds) (load-before . ,load-before) (load-after . ,(load-average))
     (best-fitness . ,(result-best-fitness result))

@@ -32,6 +32,7 @@
   #:use-module (evomotion provenance)
   #:use-module (evomotion run-state)
   #:use-module (evomotion tune-between)
+  #:use-module (evomotion mirror)
   #:use-module (srfi srfi-1)
   #:use-module (srfi srfi-11)
   #:use-module (ice-9 format)
@@ -96,7 +97,8 @@ INITIAL individuals of generation 0 are seeds."
     (let next ((g first-g) (pop0 first-population) (limit first-limit) (history0 first-history)
                (settings first-settings) (origins first-origins) (scored? #f))
       (let* ((clock (get-internal-real-time))
-             (pop (inject-at task settings g pop0)) ; edits: controllers injected at g
+             ;; edits: controllers injected at g; #:mirror: the left twins rewritten
+             (pop (mirror-population settings (inject-at task settings g pop0)))
              (scorer (make-scorer (task-at task settings g) g generations (vector-length pop)))
              (records (evaluate-population task (run-state-evaluator run) pop (run-state-bar run) scorer)))
         (if (not records)
@@ -128,6 +130,13 @@ INITIAL individuals of generation 0 are seeds."
                                      (finish-run run settings history #t #f #t)
                                      (next (+ g 1) (car tuned) (assq-ref options 'max-size) history
                                            settings (cdr tuned) #t))))))))))))))))
+
+(define (mirror-population settings pop)
+  "POP with every controller mirrored (mirror-controller: each left DOF its right twin's mirror
+image) when SETTINGS have #:mirror #t; POP itself otherwise."
+  (if (assq-ref settings 'mirror)
+      (list->vector (map mirror-controller (vector->list pop)))
+      pop))
 
 ;;; The history entry's additions
 
