@@ -43,7 +43,7 @@ TEST_CASE("breed options: one row per option, the defaults BreedOptions{}'s", "[
     r.read(o, one(print_datum(r.write(defaults))));
     CHECK(print_datum(r.write(o)) == print_datum(r.write(defaults)));
   }
-  CHECK(keys.size() == 21);
+  CHECK(keys.size() == 22);
   CHECK(find_breed_option("no-such") == nullptr);
   validate(defaults);
 }
@@ -59,6 +59,8 @@ TEST_CASE("breed options: values by shape, ranges by validate", "[breed][options
   CHECK(with("islands", "4").islands == 4);
   CHECK(with("topology", "full").topology == Topology::Full);
   CHECK(message_of("topology", "star") == "breeding option topology must be ring, random or full, not star");
+  CHECK(with("mirror", "#t").mirror);
+  CHECK(message_of("mirror", "1") == "breeding option mirror must be #t or #f, not 1");
   CHECK(message_of("islands", "0") == "islands must be in [1, 1048576]");
   CHECK(message_of("tournament", "0") == "tournament must be in [1, 1048576]");
   CHECK(message_of("mutation", "1.5") == "mutation (mutation_rate) must be in [0, 1]");
