@@ -2,7 +2,7 @@
 ;;;
 ;;;   build/bin/evomotion examples/experiments/humanoid.scm [--seed N] [--pop N]
 ;;;       [--generations N] [--threads N] [--from FILE] [--pushes] [--crossover-dofs K]
-;;;       [--mirror] [--step H] --out DIR
+;;;       [--mirror] [--step H] [--fitness walk|steady] --out DIR
 ;;;
 ;;; Evolves humanoid-walk-task (DeepMimic's humanoid, 20 s, Coulomb friction 1, the gait
 ;;; inputs and the SIMBICON control mode) from scratch, or with --from FILE seeded with that
@@ -11,7 +11,8 @@
 ;;; of them at once breaks a walking structure); --mirror evolves mirror-symmetric controllers
 ;;; (evolve #:mirror #t: each left DOF is its right twin's mirror image, docs/evolution.md);
 ;;; --step H runs the task at H seconds a step (20 s: 20 / H steps; default 0.002, the
-;;; task's own). Checkpoints in DIR/checkpoints (a killed run
+;;; task's own); --fitness steady runs humanoid-steady-walk-task instead (5 ms steps, scored by
+;;; humanoid-steady-walk-fitness: docs/humanoid.md, "From scratch"). Checkpoints in DIR/checkpoints (a killed run
 ;;; continues with (resume "DIR/checkpoints")); writes DIR/best.gp, DIR/stats.tsv and
 ;;; DIR/summary.scm: the wall time and load, and what humanoid-walk-summary reads from the
 ;;; best's walk without and with pushes (seconds, fell, forward, drift, touchdowns, heading)
@@ -21,7 +22,7 @@
 (define options
   (getopt-long (command-line)
                '((seed (value #t)) (pop (value #t)) (generations (value #t)) (threads (value #t))
-                 (from (value #t)) (pushes) (crossover-dofs (value #t)) (mirror) (step (value #t))
+                 (from (value #t)) (pushes) (crossover-dofs (value #t)) (mirror) (step (value #t)) (fitness (value #t))
                  (out (value #t) (required? #t)))))
 (define (number-option name default)
   (let ((v (option-ref options name #f)))
@@ -30,10 +31,15 @@
         default)))
 
 (define step (number-option 'step 0.002))
+(define fitness-name (string->symbol (option-ref options 'fitness "walk")))
+(unless (memq fitness-name '(walk steady))
+  (error (format #f "humanoid.scm: --fitness: walk or steady, not ~a" fitness-name)))
+(when (and (eq? fitness-name 'steady) (option-ref options 'step #f))
+  (error "humanoid.scm: --fitness steady runs humanoid-steady-walk-task, whose step is 5 ms: no --step"))
 (define walk-task
-  (if (= step 0.002)
-      humanoid-walk-task
-      (task-with humanoid-walk-task #:step step #:max-steps (inexact->exact (round (/ 20.0 step))))))
+  (cond ((eq? fitness-name 'steady) humanoid-steady-walk-task)
+        ((= step 0.002) humanoid-walk-task)
+        (else (task-with humanoid-walk-task #:step step #:max-steps (inexact->exact (round (/ 20.0 step)))))))
 (define pushed-task (task-with walk-task #:pushes '(100.0 2.0 0.2)))
 (define task (if (option-ref options 'pushes #f) pushed-task walk-task))
 (define from (let ((f (option-ref options 'from #f))) (and f (read-controller f))))
@@ -49,6 +55,7 @@
            `(,label ,@(humanoid-walk-summary run)
                     (energy . ,(run-energy run))
                     (fitness . ,(humanoid-walk-fitness run 1.0))
+                    (steady-fitness . ,(humanoid-steady-walk-fitness run 1.0))
                     (trajectory-hash . ,(run-trajectory-hash run)))))
        '(unpushed pushed) (list walk-task pushed-task)))
 
@@ -67,7 +74,7 @@
   `((seed . ,seed) (pop . ,(number-option 'pop 500)) (generations . ,(number-option 'generations 50))
     (pushes . ,(and (option-ref options 'pushes #f) #t))
     (crossover-dofs . ,(number-option 'crossover-dofs 1))
-    (mirror . ,(option-ref options 'mirror #f)) (step . ,step)
+    (mirror . ,(option-ref options 'mirror #f)) (step . ,step) (fitness . ,fitness-name)
     (from . ,(option-ref options 'from #f))
     (wall-seconds . ,seconds) (load-before . ,load-before) (load-after . ,(load-average))
     (best-fitness . ,(result-best-fitness result))

@@ -16,6 +16,8 @@
   #:use-module (evomotion runs)
   #:use-module (evomotion tasks)
   #:export (humanoid-walk-fitness
+            humanoid-steady-walk-fitness
+            humanoid-steady-walk-task
             humanoid-walk-task
             humanoid-gait-inputs
             humanoid-walk-summary
@@ -37,6 +39,22 @@ for a failed run. PHASE is not used."
            (- (abs (- (vector-ref final 0) (vector-ref start 0))))
            (* 5.0 (/ (exact->inexact (run-steps run)) (run-max-steps run)))))))
 
+(define (humanoid-steady-walk-fitness run phase)
+  "A walking fitness without a reward for standing still: 5 S (1 + max(0, F) - D), at least 0,
+with S the fraction of the episode the figure stayed up, F its travel along +Z and D its
+sideways drift (metres); 0 for a failed run. Standing the whole episode scores 5, as under
+humanoid-walk-fitness, but each metre forward is worth 5 S: travel pays only while the figure
+stays up, and a lunge that falls early pays little. PHASE is not used (docs/humanoid.md,
+\"From scratch\")."
+  (if (run-failed? run)
+      0
+      (let* ((start (run-start-position run))
+             (final (run-final-position run))
+             (forward (- (vector-ref final 2) (vector-ref start 2)))
+             (drift (abs (- (vector-ref final 0) (vector-ref start 0))))
+             (up (/ (exact->inexact (run-steps run)) (run-max-steps run))))
+        (* 5.0 up (max 0.0 (- (+ 1.0 (max 0.0 forward)) drift))))))
+
 (define humanoid-gait-inputs
   ;; The inputs of the gait sensors a walking controller needs (docs/sim.md, "Gait sensors"):
   ;; the stance, the time in it, the centre of mass against the stance ankle and its
@@ -57,6 +75,13 @@ for a failed run. PHASE is not used."
                #:constraints '(horizontal (fallen 0.4 contact)) #:fitness humanoid-walk-fitness
                #:style-points '() #:withheld withheld
                #:settings '((gait 0.2 1.0 right) (control . simbicon)))))
+
+(define humanoid-steady-walk-task
+  ;; humanoid-walk-task at a 5 ms step (20 s: 4000 exact steps; SIMBICON walks the same at 5 ms,
+  ;; docs/humanoid.md) scored by humanoid-steady-walk-fitness: the task of the from-scratch
+  ;; runs with #:mirror (docs/humanoid.md, "From scratch").
+  (register-task! (task-with humanoid-walk-task #:name 'humanoid-steady-walk-task #:step 0.005 #:max-steps 4000
+                             #:fitness humanoid-steady-walk-fitness)))
 
 (define (humanoid-walk-summary run)
   "What the walking targets of docs/humanoid.md read from RUN, as an alist: seconds (simulated),
