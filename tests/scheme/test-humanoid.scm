@@ -114,4 +114,22 @@
 (test-group "SIMBICON walks under 100 N pushes every 2 s"
   (check-walk "pushed" (simulate simbicon pushed)))
 
+(test-group "humanoid-steady-walk-task and its fitness"
+  (let ((s (task-settings humanoid-steady-walk-task)))
+    (test-equal "5 ms steps" 0.005 (assq-ref s 'step))
+    (test-equal "20 s" 4000 (assq-ref s 'max-steps))
+    (test-eq 'simbicon (assq-ref s 'control))
+    (test-eq "registered for replay" humanoid-steady-walk-task (find-task 'humanoid-steady-walk-task)))
+  (let* ((walk (simulate simbicon humanoid-steady-walk-task))
+         (w (humanoid-walk-summary walk))
+         (zero (simulate (controller-with-constants simbicon (map (lambda (c) 0.0) (controller-constants simbicon)))
+                         (task-with humanoid-steady-walk-task #:max-steps 400)))
+         (f (lambda (run) (humanoid-steady-walk-fitness run 1.0))))
+    (test-assert "SIMBICON walks the 20 s at 5 ms" (and (eq? (run-exit-reason walk) 'completed) (>= (assq-ref w 'forward) 10.0)))
+    (test-assert "a walk of F m up the whole run scores 5 (1 + F - drift)"
+      (< (abs (- (f walk) (* 5 (+ 1 (assq-ref w 'forward) (- (assq-ref w 'drift)))))) 1e-9))
+    (test-assert "standing still (the SIMBICON structure with zero constants) scores about 5"
+      (let ((v (f zero))) (and (> v 4.5) (< v 5.5))))
+    (test-assert "a walk scores far more than standing" (> (f walk) (* 10 (f zero))))))
+
 (test-exit "humanoid")
