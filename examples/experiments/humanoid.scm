@@ -2,7 +2,7 @@
 ;;;
 ;;;   build/bin/evomotion examples/experiments/humanoid.scm [--seed N] [--pop N]
 ;;;       [--generations N] [--threads N] [--from FILE] [--pushes] [--crossover-dofs K]
-;;;       [--mirror] [--step H] [--fitness walk|steady] --out DIR
+;;;       [--mirror] [--step H] [--fitness walk|steady] [--resume] --out DIR
 ;;;
 ;;; Evolves humanoid-walk-task (DeepMimic's humanoid, 20 s, Coulomb friction 1, the gait
 ;;; inputs and the SIMBICON control mode) from scratch, or with --from FILE seeded with that
@@ -12,7 +12,9 @@
 ;;; (evolve #:mirror #t: each left DOF is its right twin's mirror image, docs/evolution.md);
 ;;; --step H runs the task at H seconds a step (20 s: 20 / H steps; default 0.002, the
 ;;; task's own); --fitness steady runs humanoid-steady-walk-task instead (5 ms steps, scored by
-;;; humanoid-steady-walk-fitness: docs/humanoid.md, "From scratch"). Checkpoints in DIR/checkpoints (a killed run
+;;; humanoid-steady-walk-fitness: docs/humanoid.md, "From scratch"); --resume continues the run
+;;; in DIR (killed, or run with fewer --generations) to --generations, with the same other
+;;; options (they name the task the summary replays on). Checkpoints in DIR/checkpoints (a killed run
 ;;; continues with (resume "DIR/checkpoints")); writes DIR/best.gp, DIR/stats.tsv and
 ;;; DIR/summary.scm: the wall time and load, and what humanoid-walk-summary reads from the
 ;;; best's walk without and with pushes (seconds, fell, forward, drift, touchdowns, heading)
@@ -22,7 +24,7 @@
 (define options
   (getopt-long (command-line)
                '((seed (value #t)) (pop (value #t)) (generations (value #t)) (threads (value #t))
-                 (from (value #t)) (pushes) (crossover-dofs (value #t)) (mirror) (step (value #t)) (fitness (value #t))
+                 (from (value #t)) (pushes) (crossover-dofs (value #t)) (mirror) (step (value #t)) (fitness (value #t)) (resume)
                  (out (value #t) (required? #t)))))
 (define (number-option name default)
   (let ((v (option-ref options name #f)))
@@ -62,12 +64,17 @@
 (define load-before (load-average))
 (define start (get-internal-real-time))
 (define result
+  (if (option-ref options 'resume #f)
+      ;; continue a killed run, or one of fewer generations, to --generations: the same
+      ;; generations as one uninterrupted run (docs/scheme.md, "resume")
+      (resume (string-append out "/checkpoints") #:generations (number-option 'generations 50)
+              #:threads (number-option 'threads 0))
   (evolve task #:pop (number-option 'pop 500) #:generations (number-option 'generations 50)
           #:seed seed #:threads (number-option 'threads 0)
           #:crossover-dofs (number-option 'crossover-dofs 1)
           #:mirror (option-ref options 'mirror #f)
           #:seeds (if from (list from) '())
-          #:checkpoint (string-append out "/checkpoints") #:out out))
+          #:checkpoint (string-append out "/checkpoints") #:out out)))
 (define seconds (/ (- (get-internal-real-time) start) 1.0 internal-time-units-per-second))
 
 (define summary
@@ -75,7 +82,7 @@
     (pushes . ,(and (option-ref options 'pushes #f) #t))
     (crossover-dofs . ,(number-option 'crossover-dofs 1))
     (mirror . ,(option-ref options 'mirror #f)) (step . ,step) (fitness . ,fitness-name)
-    (from . ,(option-ref options 'from #f))
+    (from . ,(option-ref options 'from #f)) (resumed . ,(option-ref options 'resume #f))
     (wall-seconds . ,seconds) (load-before . ,load-before) (load-after . ,(load-average))
     (best-fitness . ,(result-best-fitness result))
     (best . ,(walk-summary (result-best result)))
