@@ -81,7 +81,7 @@
   `((seed . ,seed) (pop . ,(number-option 'pop 500)) (generations . ,(number-option 'generations 50))
     (pushes . ,(and (option-ref options 'pushes #f) #t))
     (crossover-dofs . ,(number-option 'crossover-dofs 1))
-    (mirror . ,(option-ref options 'mirror #f)) (step . ,step) (fitness . ,fitness-name)
+    (mirror . ,(option-ref options 'mirror #f)) (step . ,(assq-ref (task-settings walk-task) (quote step))) (fitness . ,fitness-name)
     (from . ,(option-ref options 'from #f)) (resumed . ,(option-ref options 'resume #f))
     (wall-seconds . ,seconds) (load-before . ,load-before) (load-after . ,(load-average))
     (best-fitness . ,(result-best-fitness result))
