@@ -1,11 +1,13 @@
 ;;; examples/gallery/humanoid-clips.scm: the walking humanoid's gallery clips (docs/gallery.md,
 ;;; docs/humanoid.md): SIMBICON's walk, the same under 100 N pushes, the walk evolved from
-;;; it, the trackers of DeepMimic's walk clip, unpushed and pushed, and of its run clip, each replayed from its .gp file and written with record (a 640 x 360 mp4 at 30 fps and
+;;; it, the walk evolved from scratch, the trackers of DeepMimic's walk clip, unpushed and pushed,
+;;; and of its run clip, each replayed from its .gp file and written with record (a 640 x 360 mp4 at 30 fps and
 ;;; a 320 x 180 GIF at 10 fps) and export-gltf (a .glb of the figure and its motion).
 ;;;
 ;;;   xvfb-run -a build/bin/evomotion examples/gallery/humanoid-clips.scm OUT-DIR [NAME...]
 ;;;
-;;; NAME is simbicon, simbicon-pushed, simbicon-evolved, track-walk, track-walk-pushed or track-run
+;;; NAME is simbicon, simbicon-pushed, simbicon-evolved, scratch-walk, track-walk, track-walk-pushed
+;;; or track-run
 ;;; (default: every one); OUT-DIR is
 ;;; docs/img/gallery for the gallery's own.
 (use-modules (evomotion) (srfi srfi-1))
@@ -18,6 +20,7 @@
   `(("simbicon" "simbicon.gp" ,humanoid-walk-task "SIMBICON, DeepMimic humanoid, Coulomb friction")
     ("simbicon-pushed" "simbicon.gp" ,pushed "SIMBICON under 100 N pushes every 2 s")
     ("simbicon-evolved" "simbicon-evolved.gp" ,pushed "SIMBICON evolved 50 x 10 under pushes")
+    ("scratch-walk" "scratch-walk.gp" ,humanoid-steady-walk-task "Evolved from scratch, mirror, 500 x 50, seed 1")
     ("track-walk" "track-walk.gp" ,humanoid-track-walk-task "Tracking DeepMimic's walk clip, 20 s")
     ("track-walk-pushed" "track-walk-pushed.gp" ,humanoid-track-pushed-task "Tracking the walk under 100 N pushes")
     ("track-run" "track-run.gp" ,humanoid-track-run-task "Tracking DeepMimic's run clip, 10 s")))

@@ -226,6 +226,32 @@
     (test-assert "with a row for the evolve run" (string-contains (cdr t) (string-append "| " (basename ga) " | 1 | 8 x 2 |")))
     (test-assert "and one for the archive" (string-contains (cdr t) (string-append "| " (basename out) " | 3 | 200 |")))))
 
+;; The humanoid from-scratch runs of docs/humanoid.md ("From scratch"), at a tiny size:
+;; humanoid.scm --mirror --fitness steady for 2 generations, then --resume to 3, equal to a
+;; run of 3 (the best and its summary), and humanoid-summaries.scm's row for it.
+(let* ((a (temp-file "humanoid-2")) (b (temp-file "humanoid-3"))
+       (args (lambda (gens out . more)
+               (append (list "experiments/humanoid.scm" "--pop" "6" "--generations" gens "--seed" "2" "--threads" "2"
+                             "--mirror" "--fitness" "steady" "--out" out)
+                       more)))
+       (r2 (apply example (args "2" a)))
+       (r3 (apply example (args "3" a "--resume")))
+       (one (apply example (args "3" b)))
+       (summary (lambda (dir) (call-with-input-file (string-append dir "/summary.scm") read)))
+       (t (example "experiments/humanoid-summaries.scm" a b)))
+  (test-equal "experiments/humanoid.scm --mirror --fitness steady succeeds" 0 (car r2))
+  (test-equal "and --resume to 3 generations" 0 (car r3))
+  (test-equal "as does one run of 3" 0 (car one))
+  (test-equal "the resumed run's best is the uninterrupted run's"
+    (call-with-input-file (string-append b "/best.gp") get-string-all)
+    (call-with-input-file (string-append a "/best.gp") get-string-all))
+  (test-equal "so is its walk" (assq-ref (summary b) 'best) (assq-ref (summary a) 'best))
+  (test-equal "the summary records the steady task's 5 ms step" 0.005 (assq-ref (summary a) 'step))
+  (test-eq "and the mirror" #t (assq-ref (summary a) 'mirror))
+  (test-equal "experiments/humanoid-summaries.scm succeeds" 0 (car t))
+  (test-assert "with a row per run" (string-contains (cdr t) (string-append "| " (basename b) " | 2 | 6 x 3 |")))
+  (test-assert "and the count of walking runs" (string-contains (cdr t) "of 2 runs walk at least 10 m")))
+
 ;; The shared command line ((evomotion script), docs/scheme.md "Example scripts"): every
 ;; evolving example takes --help, --out, --overwrite and --resume the same way.
 (define (file-text f) (call-with-input-file f get-string-all))
