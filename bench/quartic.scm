@@ -36,6 +36,10 @@
 (define fitness
   ;; Compiled here (scripts are interpreted; evomotion's modules are compiled with
   ;; GUILE_AUTO_COMPILE=1, which bench/vs-deap sets): DEAP's fitness is Python bytecode too.
+  ;; At optimization level 1 Guile's baseline compiler turns it straight into bytecode
+  ;; without loading the optimizing (CPS) compiler, which at the default level cost each
+  ;; process about 165 M instructions (0.04 s of CPU) for this one lambda; the bytecode's
+  ;; arithmetic is the same (the same results; bench/README.md, "vs-deap").
   ;; controller-abs-error sums |value - target| over the cases in order, bit for bit the
   ;; Scheme loop (+ sum (abs (- v t))) from 0.0, and counts the hits (error <= 0.01).
   (compile
@@ -47,7 +51,7 @@
           ;; (- 0.0 error), not (- error): generic negation makes -0.0 of a perfect 0.0,
           ;; where the former Scheme loop's unboxed negation gave 0.0 - sum = 0.0.
           (- 0.0 error))))
-   #:env (current-module)))
+   #:env (current-module) #:optimization-level 1))
 
 (define quartic
   (make-expression-task #:inputs '(x) #:dofs '(f) #:operators '(+ - * /) #:constant-share 0

@@ -19,19 +19,36 @@ bool Node::operator==(const Node& o) const {
 }
 
 int Genome::depth() const {
-  // Postfix walk with a stack of subtree depths: no recursion. The stack is one buffer per
-  // thread, reused: breeding measures every child under a depth limit, and a fresh vector
-  // per call was a malloc and a free each time.
-  thread_local std::vector<int> buffer;
-  if (buffer.size() < nodes.size()) buffer.resize(std::max<size_t>(nodes.size(), 64));
-  int* const st = buffer.data();
+  // Postfix walk with a stack of subtree depths: no recursion. Genomes of up to kLocal nodes
+  // (nearly all) use a stack on the C stack; larger ones one buffer per thread, reused
+  // (breeding measures every child under a depth limit). The common arities have their own
+  // cases: this runs once per child of every generation.
+  constexpr size_t kLocal = 512;
+  int local[kLocal];
+  int* st = local;
+  if (nodes.size() > kLocal) {
+    thread_local std::vector<int> buffer;
+    if (buffer.size() < nodes.size()) buffer.resize(nodes.size());
+    st = buffer.data();
+  }
   size_t top = 0;  // entries in use
   for (const Node& n : nodes) {
     const int k = n.arity();
     if (top < static_cast<size_t>(k)) throw UsageError("Genome::depth: inconsistent genome (arity underflow)");
-    int d = 0;
-    for (int j = 0; j < k; ++j) d = std::max(d, st[--top]);
-    st[top++] = d + 1;
+    switch (k) {
+      case 0: st[top++] = 1; break;
+      case 1: ++st[top - 1]; break;
+      case 2: {
+        const int b = st[--top];
+        st[top - 1] = std::max(st[top - 1], b) + 1;
+        break;
+      }
+      default: {
+        int d = 0;
+        for (int j = 0; j < k; ++j) d = std::max(d, st[--top]);
+        st[top++] = d + 1;
+      }
+    }
   }
   return top == 0 ? 0 : st[top - 1];
 }
