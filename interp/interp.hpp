@@ -378,6 +378,12 @@ class Program {
   };
   /// compile() without the clean-up on a throw.
   void compile_into(const Genome& g);
+  /// eval_rows' work on one block of rows (interp/program_block.inc), with SSE2 (two rows an
+  /// instruction) or AVX (four; interp/program_avx.cpp): false for an instruction it cannot run.
+  static bool run_block_sse2(const Instr* code, size_t ncode, const double* cols, double* base, size_t mm);
+  static bool run_block_avx(const Instr* code, size_t ncode, const double* cols, double* base, size_t mm);
+  /// True if run_block_avx is built and the processor runs it (AVX).
+  static bool avx_rows();
   std::vector<Instr> code_;
   std::vector<Seg> segs_;  // compile()'s scratch: the pending subtrees
   mutable std::vector<double> stack_;

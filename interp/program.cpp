@@ -9,6 +9,7 @@
 
 #include "interp/interp.hpp"
 #include "interp/primitive_forms.hpp"
+#include "interp/program_codes.hpp"
 
 namespace evo {
 
@@ -35,48 +36,7 @@ double eval_node(const Genome& g, size_t i, const double* inputs) {
   return apply(n.op, args);
 }
 
-// Instruction codes of the compiled program. Codes below kOpCount are the
-// primitives (Op values) working on the stack; the rest are pushes and fused
-// "binary op with a terminal operand" instructions, which halve the dispatch
-// count: R = the terminal is the right operand, L = the left one; C = constant
-// (in Instr::value, already sanitised), I = input slot (in Instr::arg).
-constexpr uint8_t kOpCount = static_cast<uint8_t>(Op::Count_);
-constexpr uint8_t kPushConst = kOpCount;
-constexpr uint8_t kPushInput = kOpCount + 1;
-constexpr uint8_t kFusedBase = kOpCount + 2;
-/// Number of binary primitives (each has four fused codes).
-constexpr int kBinaryCount = [] {
-  int n = 0;
-  for (int k : kArity) n += k == 2;
-  return n;
-}();
-/// Fused variant offsets within a binary op's block of four codes.
-enum Variant : uint8_t { RC = 0, RI = 1, LC = 2, LI = 3 };
-
-/// Control flow for lazy iflz: pop the condition, skip `arg` instructions if it is not negative.
-constexpr uint8_t kJumpIfNotNeg = kFusedBase + 4 * kBinaryCount;
-/// Control flow for lazy iflz: skip `arg` instructions.
-constexpr uint8_t kJump = kJumpIfNotNeg + 1;
-/// An iflz whose two branches together compile to at least this many
-/// instructions is evaluated lazily (only the chosen branch runs); smaller
-/// ones use the branch-free select over both values.
-constexpr size_t kLazyIflz = 6;
-
-/// Each opcode's index among the binary primitives (in Op order), or -1 if it is not binary.
-constexpr std::array<int, kOpCount> kBinaryIndex = [] {
-  std::array<int, kOpCount> index{};
-  int n = 0;
-  for (size_t i = 0; i < index.size(); ++i) index[i] = kArity[i] == 2 ? n++ : -1;
-  return index;
-}();
-
-/// Index of `op` among the binary primitives, or -1 if it is not binary.
-constexpr int binary_index(Op op) {
-  return static_cast<size_t>(op) < kBinaryIndex.size() ? kBinaryIndex[static_cast<size_t>(op)] : -1;
-}
-
-/// The fused code of binary op number `b` (binary_index) and a variant.
-constexpr uint8_t fused(int b, Variant v) { return static_cast<uint8_t>(kFusedBase + 4 * b + v); }
+using namespace detail::program_codes;
 
 }  // namespace
 
@@ -316,6 +276,22 @@ double Program::eval(const double* in) const {
 #undef EVO_NEXT
 }
 
+#if defined(__SSE2__)
+#define EVO_BLOCK_FN run_block_sse2
+#define EVO_PD __m128d
+#define EVO_LANES 2
+#define EVO_LOADU _mm_loadu_pd
+#define EVO_STOREU _mm_storeu_pd
+#define EVO_SET1 _mm_set1_pd
+#include "interp/program_block.inc"
+#undef EVO_BLOCK_FN
+#undef EVO_PD
+#undef EVO_LANES
+#undef EVO_LOADU
+#undef EVO_STOREU
+#undef EVO_SET1
+#endif
+
 void Program::eval_rows(const double* in, size_t stride, size_t n, double* out) const {
   if (code_.empty()) {
     std::fill(out, out + n, 0.0);
@@ -330,10 +306,12 @@ void Program::eval_rows(const double* in, size_t stride, size_t n, double* out) 
   }
   // Rows go in blocks of kBlock: first the sanitised input columns of the block (one column
   // per slot used, padded with zeros to the block size), then every stack slot holds one
-  // block of rows, `t` counting the live slots. Each instruction is applied to the whole
-  // block two rows at a time with the packed forms of eval()'s expressions; the padding rows
-  // compute harmless finite values that are never copied out.
-  constexpr size_t kBlock = 32;
+  // block of rows. Each instruction is applied to the whole block, two rows at a time with
+  // the packed SSE2 forms of eval()'s expressions, or four with their AVX forms where the
+  // processor has AVX (interp/program_avx.cpp): the same operations on each row either way.
+  constexpr size_t kBlock = kRowBlock;
+  static const bool avx = avx_rows();
+  const size_t lanes = avx ? 4 : 2;
   size_t slots = 0;
   for (const Instr& ins : code_) {
     const bool reads = ins.code == kPushInput || (ins.code >= kFusedBase && ins.code < kJumpIfNotNeg &&
@@ -351,89 +329,10 @@ void Program::eval_rows(const double* in, size_t stride, size_t n, double* out) 
       for (size_t r = 0; r < m; ++r) col[r] = fast_sanitize(rows[r * stride + k]);
       std::fill(col + m, col + kBlock, 0.0);
     }
-    const size_t mm = (m + 1) & ~size_t{1};  // rows computed: m rounded up to a pair
-    size_t t = 0;
-    for (const Instr& ins : code_) {
-      double* const top = t > 0 ? base + (t - 1) * kBlock : base;  // the top slot (unused when t == 0)
-      const double* const col = cols + static_cast<size_t>(ins.arg) * kBlock;  // only read by input codes
-      // The cases of one primitive, by arity, with its PACKED expression of a, b, c: the stack
-      // form, and for a binary primitive the four fused forms.
-#define EVO_ROWS_1(NAME, PACKED)                                                                   \
-  case static_cast<uint8_t>(Op::NAME):                                                             \
-    for (size_t r = 0; r < mm; r += 2) {                                                           \
-      const __m128d a = _mm_loadu_pd(top + r);                                                     \
-      _mm_storeu_pd(top + r, PACKED);                                                              \
-    }                                                                                              \
-    break;
-#define EVO_ROWS_2(NAME, PACKED)                                                                   \
-  case static_cast<uint8_t>(Op::NAME): {                                                           \
-    double* const x = top - kBlock;                                                                \
-    for (size_t r = 0; r < mm; r += 2) {                                                           \
-      const __m128d a = _mm_loadu_pd(x + r), b = _mm_loadu_pd(top + r);                            \
-      _mm_storeu_pd(x + r, PACKED);                                                                \
-    }                                                                                              \
-    --t;                                                                                           \
-    break;                                                                                         \
-  }                                                                                                \
-  case fused(binary_index(Op::NAME), RC):                                                          \
-    for (size_t r = 0; r < mm; r += 2) {                                                           \
-      const __m128d a = _mm_loadu_pd(top + r), b = _mm_set1_pd(ins.value);                         \
-      _mm_storeu_pd(top + r, PACKED);                                                              \
-    }                                                                                              \
-    break;                                                                                         \
-  case fused(binary_index(Op::NAME), RI):                                                          \
-    for (size_t r = 0; r < mm; r += 2) {                                                           \
-      const __m128d a = _mm_loadu_pd(top + r), b = _mm_loadu_pd(col + r);                          \
-      _mm_storeu_pd(top + r, PACKED);                                                              \
-    }                                                                                              \
-    break;                                                                                         \
-  case fused(binary_index(Op::NAME), LC):                                                          \
-    for (size_t r = 0; r < mm; r += 2) {                                                           \
-      const __m128d a = _mm_set1_pd(ins.value), b = _mm_loadu_pd(top + r);                         \
-      _mm_storeu_pd(top + r, PACKED);                                                              \
-    }                                                                                              \
-    break;                                                                                         \
-  case fused(binary_index(Op::NAME), LI):                                                          \
-    for (size_t r = 0; r < mm; r += 2) {                                                           \
-      const __m128d a = _mm_loadu_pd(col + r), b = _mm_loadu_pd(top + r);                          \
-      _mm_storeu_pd(top + r, PACKED);                                                              \
-    }                                                                                              \
-    break;
-#define EVO_ROWS_3(NAME, PACKED)                                                                   \
-  case static_cast<uint8_t>(Op::NAME): {                                                           \
-    double* const x = top - 2 * kBlock;                                                            \
-    const double* const y = top - kBlock;                                                          \
-    for (size_t r = 0; r < mm; r += 2) {                                                           \
-      const __m128d a = _mm_loadu_pd(x + r), b = _mm_loadu_pd(y + r), c = _mm_loadu_pd(top + r);   \
-      _mm_storeu_pd(x + r, PACKED);                                                                \
-    }                                                                                              \
-    t -= 2;                                                                                        \
-    break;                                                                                         \
-  }
-#define EVO_ROWS(NAME, TEXT, ARITY, REF, FAST, PACKED, NONNEG, RULE, CFORM, SCHEME) EVO_ROWS_##ARITY(NAME, PACKED)
-      switch (ins.code) {
-        case kPushConst: {
-          double* const x = base + t * kBlock;
-          for (size_t r = 0; r < mm; ++r) x[r] = ins.value;
-          ++t;
-          break;
-        }
-        case kPushInput: {
-          double* const x = base + t * kBlock;
-          std::copy(col, col + mm, x);
-          ++t;
-          break;
-        }
-        EVO_PRIMITIVES(EVO_ROWS)
-        default:
-          // Only the jumps of a lazy iflz are left, and those programs take eval() above.
-          throw UsageError("Program::eval_rows: unexpected instruction");
-      }
-#undef EVO_ROWS
-#undef EVO_ROWS_1
-#undef EVO_ROWS_2
-#undef EVO_ROWS_3
-    }
+    const size_t mm = (m + lanes - 1) / lanes * lanes;  // rows computed: m rounded up to the lanes
+    const bool ran = avx ? run_block_avx(code_.data(), code_.size(), cols, base, mm)
+                         : run_block_sse2(code_.data(), code_.size(), cols, base, mm);
+    if (!ran) throw UsageError("Program::eval_rows: unexpected instruction");
     std::copy(base, base + m, out + first);
   }
 #endif
