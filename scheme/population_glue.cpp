@@ -368,6 +368,35 @@ SCM prim_sort_fitness(SCM values) {
   });
 }
 
+/// (%fitness-mean-median FITNESS): three values over the valid entries of the vector FITNESS
+/// (finite reals): their number N, their mean and their median, each exactly what
+/// generation-entry computed from (sort-fitness VALID): the sum in ascending order from the
+/// smallest, (/ SUM N), the middle value or (/ (+ A B) 2) of the two middle ones; or #f when
+/// some valid entry is not a flonum (the caller computes them in Scheme) or none is valid.
+SCM prim_fitness_mean_median(SCM fitness) {
+  require(scm_is_vector(fitness), fitness, 1, "fitness-mean-median", "vector");
+  return guarded("fitness-mean-median", [&] {
+    thread_local std::vector<double> v;  // reused: once per generation
+    v.clear();
+    const size_t n = scm_c_vector_length(fitness);
+    for (size_t i = 0; i < n; ++i) {
+      SCM f = scm_c_vector_ref(fitness, i);
+      if (SCM_REALP(f)) {
+        if (std::isfinite(SCM_REAL_VALUE(f))) v.push_back(SCM_REAL_VALUE(f));
+      } else if (scm_is_real(f)) {
+        return SCM_BOOL_F;  // an exact or other real: Scheme's arithmetic
+      }
+    }
+    if (v.empty()) return SCM_BOOL_F;
+    std::stable_sort(v.begin(), v.end());  // as %sort-fitness
+    double sum = v[0];
+    for (size_t i = 1; i < v.size(); ++i) sum += v[i];
+    const size_t k = v.size();
+    const double median = k % 2 ? v[k / 2] : (v[k / 2 - 1] + v[k / 2]) / 2.0;
+    return scm_values(scm_list_3(scm_from_size_t(k), scm_from_double(sum / static_cast<double>(k)), scm_from_double(median)));
+  });
+}
+
 /// (%controllers-distinct-count POP): the number of distinct controller hashes in the vector POP.
 SCM prim_distinct_count(SCM pop) {
   const char* subr = "controllers-distinct-count";
@@ -387,6 +416,7 @@ SCM prim_distinct_count(SCM pop) {
 void init_population_glue() {
   define_primitive("%sort-fitness", prim_sort_fitness);
   define_primitive("%controllers-distinct-count", prim_distinct_count);
+  define_primitive("%fitness-mean-median", prim_fitness_mean_median);
   define_primitive("%random-controllers", prim_random_controllers);
   define_primitive("%random-residual-controllers", prim_random_residual_controllers);
   define_primitive("%breed-option-table", prim_breed_option_table);

@@ -8,6 +8,7 @@
   #:use-module (evomotion runs)
   #:use-module (evomotion fitness)
   #:use-module (srfi srfi-1)
+  #:use-module (srfi srfi-11)
   #:export (valid-fitness?
             best-index
             generation-entry
@@ -64,8 +65,30 @@ record)."
   "The children in ORIGINS (the vector %breed returned, or #f for a first generation) whose
 oversized genomes the oversize policy repaired: under 'koza-child, the copies of a parent."
   (if origins
-      (count (lambda (o) (or (> (vector-ref o 5) 0) (> (vector-ref o 6) 0))) (vector->list origins))
+      (let loop ((i 0) (k 0))
+        (if (= i (vector-length origins))
+            k
+            (let ((o (vector-ref origins i)))
+              (loop (+ i 1) (if (or (> (vector-ref o 5) 0) (> (vector-ref o 6) 0)) (+ k 1) k)))))
       0))
+
+(define (total-size population)
+  "The node count of the controllers of the vector POPULATION, summed."
+  (let loop ((i 0) (total 0))
+    (if (= i (vector-length population))
+        total
+        (loop (+ i 1) (+ total (%controller-size (vector-ref population i)))))))
+
+(define (mean-median fitness)
+  "Three values: the number of valid entries of the vector FITNESS, their mean and their
+median (0.0 and 0.0 when none is valid): in C++ (%fitness-mean-median) when the valid entries
+are flonums, the same values as the sorted list's sum, quotient and middle in Scheme."
+  (call-with-values (lambda () (%fitness-mean-median fitness))
+    (case-lambda
+      ((n mean median) (values n mean median))
+      ((none)
+       (let* ((valid (sort-fitness (valid-values fitness))) (n (length valid)))
+         (values n (if (zero? n) 0.0 (/ (apply + valid) n)) (exact->inexact (median valid))))))))
 
 (define (valid-values fitness)
   "The valid entries of the vector FITNESS, in order: (filter valid-fitness? (vector->list
@@ -80,15 +103,13 @@ FITNESS)) without core filter's call from C into Scheme per entry."
   "The history entry of one generation, bred under the size or depth LIMIT; RECORDS are the
 generation's run records (the best's distance and steps are kept); ORIGINS what %breed said of
 its children (#f: none were bred), of which the entry counts the oversized."
-  (let* ((valid (sort-fitness (valid-values fitness)))
-         (n (length valid))
-         (best (best-index fitness))
-         (sizes (map %controller-size (vector->list population))))
+  (let*-values (((n mean median) (mean-median fitness))
+                ((best) (best-index fitness)))
     `((generation . ,generation)
       (best . ,(if (zero? n) -inf.0 (vector-ref fitness best)))
-      (mean . ,(if (zero? n) 0.0 (/ (apply + valid) n)))
-      (median . ,(exact->inexact (median valid)))
-      (mean-size . ,(exact->inexact (/ (apply + sizes) (length sizes))))
+      (mean . ,mean)
+      (median . ,median)
+      (mean-size . ,(exact->inexact (/ (total-size population) (vector-length population))))
       (distinct . ,(distinct-count population))
       (invalid . ,invalid)
       (phase . ,(exact->inexact phase))

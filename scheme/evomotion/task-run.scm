@@ -28,4 +28,7 @@ each index range on to FEED, (FEED START END RECORDS), as it arrives; an express
 evaluates them here (task-evaluate), and FEED is not called."
   (if (task-def task)
       (%evaluate evaluator population progress feed)
-      (list->vector (map (task-evaluate task) (vector->list population)))))
+      (let* ((evaluate (task-evaluate task)) (n (vector-length population)) (runs (make-vector n #f)))
+        ;; in index order, as (map evaluate (vector->list population)) called it, without the lists
+        (do ((i 0 (+ i 1))) ((= i n) runs)
+          (vector-set! runs i (evaluate (vector-ref population i)))))))
