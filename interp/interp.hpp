@@ -389,6 +389,7 @@ class Program {
   mutable std::vector<double> stack_;
   mutable std::vector<double> rows_;  // eval_rows' scratch: one block of rows per stack slot
   bool jumps_ = false;                // the code holds a lazy iflz's jumps
+  size_t slots_ = 0;                  // input slots the code reads (the highest read + 1)
 };
 
 // ---------------------------------------------------------------------------

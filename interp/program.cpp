@@ -52,6 +52,7 @@ void Program::compile(const Genome& g) {
     code_.clear();
     stack_.clear();
     jumps_ = false;
+    slots_ = 0;
     throw;
   }
 }
@@ -143,8 +144,12 @@ void Program::compile_into(const Genome& g) {
   if (segs.size() > 1) throw UsageError("Program: genome has more than one root");
   // Stack size: the largest number of live values; the register-cached top
   // means memory holds at most (depth) entries (the bottom one is scratch).
-  size_t depth = 0, max_depth = 1;
+  // In the same pass, the input slots the code reads (eval_rows packs one column for each).
+  size_t depth = 0, max_depth = 1, slots = 0;
   for (const Instr& i : code_) {
+    const bool reads = i.code == kPushInput || (i.code >= kFusedBase && i.code < kJumpIfNotNeg &&
+                                                ((i.code - kFusedBase) % 4 == RI || (i.code - kFusedBase) % 4 == LI));
+    if (reads) slots = std::max<size_t>(slots, i.arg + 1);
     if (i.code == kPushConst || i.code == kPushInput) {
       ++depth;
     } else if (i.code == kJumpIfNotNeg || i.code == kJump) {
@@ -157,6 +162,7 @@ void Program::compile_into(const Genome& g) {
     max_depth = std::max(max_depth, depth);
   }
   stack_.assign(max_depth + 1, 0.0);
+  slots_ = slots;
 }
 
 double Program::eval(const double* in) const {
@@ -305,31 +311,26 @@ void Program::eval_rows(const double* in, size_t stride, size_t n, double* out) 
 #if defined(__SSE2__)
   }
   // Rows go in blocks of kBlock: first the sanitised input columns of the block (one column
-  // per slot used, padded with zeros to the block size), then every stack slot holds one
+  // per slot used, its padding rows zeros), then every stack slot holds one
   // block of rows. Each instruction is applied to the whole block, two rows at a time with
   // the packed SSE2 forms of eval()'s expressions, or four with their AVX forms where the
   // processor has AVX (interp/program_avx.cpp): the same operations on each row either way.
   constexpr size_t kBlock = kRowBlock;
   static const bool avx = avx_rows();
   const size_t lanes = avx ? 4 : 2;
-  size_t slots = 0;
-  for (const Instr& ins : code_) {
-    const bool reads = ins.code == kPushInput || (ins.code >= kFusedBase && ins.code < kJumpIfNotNeg &&
-                                                  ((ins.code - kFusedBase) % 4 == RI || (ins.code - kFusedBase) % 4 == LI));
-    if (reads) slots = std::max<size_t>(slots, ins.arg + 1);
-  }
+  const size_t slots = slots_;
   rows_.resize((slots + stack_.size() + 1) * kBlock);
   double* const cols = rows_.data();
   double* const base = cols + slots * kBlock;
   for (size_t first = 0; first < n; first += kBlock) {
     const size_t m = std::min(kBlock, n - first);
     const double* const rows = in + first * stride;
+    const size_t mm = (m + lanes - 1) / lanes * lanes;  // rows computed: m rounded up to the lanes
     for (size_t k = 0; k < slots; ++k) {
       double* const col = cols + k * kBlock;
       for (size_t r = 0; r < m; ++r) col[r] = fast_sanitize(rows[r * stride + k]);
-      std::fill(col + m, col + kBlock, 0.0);
+      for (size_t r = m; r < mm; ++r) col[r] = 0.0;  // the padding rows read zeros
     }
-    const size_t mm = (m + lanes - 1) / lanes * lanes;  // rows computed: m rounded up to the lanes
     const bool ran = avx ? run_block_avx(code_.data(), code_.size(), cols, base, mm)
                          : run_block_sse2(code_.data(), code_.size(), cols, base, mm);
     if (!ran) throw UsageError("Program::eval_rows: unexpected instruction");
