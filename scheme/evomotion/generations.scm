@@ -46,8 +46,9 @@
 (define (breed-options settings)
   "The breeding options alist of SETTINGS, as the primitives take them: #:limit 'dynamic is
 a size limit at #:max-size (generation 0; see generation-breed-options for the others)."
-  (map (lambda (entry) (if (equal? entry '(limit . dynamic)) '(limit . size) entry))
-       (filter (lambda (entry) (memq (car entry) (breed-option-names))) settings)))
+  (let ((names (breed-option-names)))   ; once, not once per entry of SETTINGS
+    (map (lambda (entry) (if (equal? entry '(limit . dynamic)) '(limit . size) entry))
+         (filter (lambda (entry) (memq (car entry) names)) settings))))
 
 (define (largest-genome-size controller)
   "The node count of CONTROLLER's largest genome."
