@@ -220,16 +220,40 @@ procedure's evomotion-formals property (how (evomotion repl) prints it)."
                        (let loop ((rest rest))
                          (or (null? rest)
                              (and (memq (car rest) own) (pair? (cdr rest)) (loop (cddr rest)))))))
-         (proc (lambda args
-                 ;; The keyword part starts after the required arguments and the optional
-                 ;; ones given (those before the first keyword).
-                 (let skip ((rest args) (k 0))
-                   (cond ((null? rest) #t)
-                         ((< k required) (skip (cdr rest) (+ k 1)))
-                         ((and (< k (+ required optional)) (not (keyword? (car rest)))) (skip (cdr rest) (+ k 1)))
-                         ((own-pairs? rest) #t)
-                         (else (check-keywords subr inner rest (also)))))
-                 (apply inner args))))
+         (general (lambda (args)
+                    ;; The keyword part starts after the required arguments and the optional
+                    ;; ones given (those before the first keyword).
+                    (let skip ((rest args) (k 0))
+                      (cond ((null? rest) #t)
+                            ((< k required) (skip (cdr rest) (+ k 1)))
+                            ((and (< k (+ required optional)) (not (keyword? (car rest)))) (skip (cdr rest) (+ k 1)))
+                            ((own-pairs? rest) #t)
+                            (else (check-keywords subr inner rest (also)))))
+                    (apply inner args)))
+         ;; A call of up to 6 arguments that general would pass to INNER unchanged (no
+         ;; optional arguments, the required ones, then KEYWORD VALUE pairs of INNER's own
+         ;; keywords) calls INNER directly: no rest list and no apply (controller-abs-error is
+         ;; called once per individual). Any other call takes general, as before.
+         (fixed? (zero? optional))
+         (own? (lambda (k) (memq k own)))
+         (proc (case-lambda
+                 (() (general '()))
+                 ((a) (if (and fixed? (= required 1)) (inner a) (general (list a))))
+                 ((a b) (if (and fixed? (or (= required 2) (and (= required 0) (own? a))))
+                            (inner a b) (general (list a b))))
+                 ((a b c) (if (and fixed? (or (= required 3) (and (= required 1) (own? b))))
+                              (inner a b c) (general (list a b c))))
+                 ((a b c d) (if (and fixed? (or (= required 4) (and (= required 2) (own? c))
+                                                (and (= required 0) (own? a) (own? c))))
+                                (inner a b c d) (general (list a b c d))))
+                 ((a b c d e) (if (and fixed? (or (= required 5) (and (= required 3) (own? d))
+                                                  (and (= required 1) (own? b) (own? d))))
+                                  (inner a b c d e) (general (list a b c d e))))
+                 ((a b c d e f) (if (and fixed? (or (= required 6) (and (= required 4) (own? e))
+                                                    (and (= required 2) (own? c) (own? e))
+                                                    (and (= required 0) (own? a) (own? c) (own? e))))
+                                    (inner a b c d e f) (general (list a b c d e f))))
+                 (args (general args)))))
     (set-procedure-property! inner 'name (string->symbol subr))
     (set-procedure-property! proc 'name (string->symbol subr))
     (set-procedure-property! proc 'documentation
