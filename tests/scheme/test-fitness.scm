@@ -142,4 +142,32 @@
   (test-equal "an infinity is a wrong-type-arg" 'wrong-type-arg
     (car (condition-of (lambda () (sort-fitness (list 1.0 -inf.0)))))))
 
+(test-group "generation statistics: mean and median as the sorted list's"
+  ;; generation-entry's mean and median come from %fitness-mean-median (C++) when the valid
+  ;; values are flonums: the same values as the Scheme computation over (sort-fitness VALID),
+  ;; the ascending sum from the smallest over N and the middle value or the mean of the two.
+  (define mean-median (@@ (evomotion statistics) mean-median))
+  (define (by-scheme fitness)
+    (let* ((valid (sort-fitness (filter (lambda (f) (and (real? f) (not (nan? f)) (not (inf? f))))
+                                        (vector->list fitness))))
+           (n (length valid)))
+      (list n (if (zero? n) 0.0 (/ (apply + valid) n))
+            (exact->inexact
+             (cond ((zero? n) 0.0)
+                   ((odd? n) (list-ref valid (quotient n 2)))
+                   (else (/ (+ (list-ref valid (- (quotient n 2) 1)) (list-ref valid (quotient n 2))) 2)))))))
+  (define (both fitness) (call-with-values (lambda () (mean-median fitness)) list))
+  (let ((cases (list (vector 0.1 0.2 0.3 1e16 -1e16 0.7)
+                     (vector -inf.0 -0.0 0.0 -3.5 +nan.0 2.25 -inf.0)
+                     (vector 1e-300 -1e300 3.0)
+                     (vector -inf.0 -inf.0)
+                     (vector)
+                     (list->vector (map (lambda (i) (/ (- (* i 7919) 5000) 37.0)) (iota 501))))))
+    (for-each (lambda (fitness)
+                (let ((got (both fitness)) (want (by-scheme fitness)))
+                  (test-assert (format #f "~a" fitness)
+                    (and (= (car got) (car want))
+                         (eqv? (cadr got) (cadr want)) (eqv? (caddr got) (caddr want))))))
+              cases)))
+
 (test-exit "fitness")
