@@ -156,6 +156,20 @@
     (test-equal "replay gives the same fitness" (meta-of c 'fitness)
       (call-with-values (lambda () (replay (gallery-file "track-run.gp"))) (lambda (f r) f)))))
 
+(test-group "The humanoid walk evolved from scratch (humanoid-steady-walk-task, #:mirror, seed 1, 500 x 50)"
+  ;; docs/humanoid.md, "From scratch": issue 31's target, 10 m in 20 s without a fall.
+  (let* ((c (read-controller (gallery-file "scratch-walk.gp")))
+         (run (check-replay "scratch-walk.gp" humanoid-steady-walk-task 3928172404849833450 15.861051130548532))
+         (summary (humanoid-walk-summary run)))
+    (test-eq "it walks the 20 s without a fall" 'completed (run-exit-reason run))
+    (test-assert "at least 10 m forward" (>= (assq-ref summary 'forward) 10.0))
+    (test-assert "at least 30 touchdowns" (>= (assq-ref summary 'touchdowns) 30))
+    (test-assert "at most 1 m of drift, heading within 15 degrees"
+      (and (<= (assq-ref summary 'drift) 1.0) (<= (assq-ref summary 'max-heading) 15.0)))
+    (test-assert "it is mirror-symmetric" (controller=? c (mirror-controller c)))
+    (test-equal "replay gives its recorded fitness" (meta-of c 'fitness)
+      (call-with-values (lambda () (replay (gallery-file "scratch-walk.gp"))) (lambda (f r) f)))))
+
 (test-group "SIMBICON evolved under pushes (humanoid-walk-task with pushes, seed 1, 50 x 10)"
   (let* ((c (read-controller (gallery-file "simbicon-evolved.gp")))
          (task (controller-task c))
