@@ -96,6 +96,8 @@ class MpiBackend : public sim::EvaluationBackend {
   size_t wait(long timeout_ms) override;
   /// The leading jobs whose records are in (sim::EvaluationBackend::ready).
   size_t ready() const override;
+  /// Job i's record is in (sim::EvaluationBackend::finished).
+  bool finished(size_t i) const override;
   /// Stops handing out jobs; records still arriving for the batch are discarded.
   void cancel() override;
   /// Timing of rank 0's own threads only (workers' episodes are not timed).

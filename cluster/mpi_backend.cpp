@@ -435,6 +435,12 @@ size_t MpiBackend::ready() const {
   return s.prefix;
 }
 
+bool MpiBackend::finished(size_t i) const {
+  State& s = *state_;
+  std::lock_guard<std::mutex> lk(s.m);
+  return i < s.final_flags.size() && s.final_flags[i];
+}
+
 void MpiBackend::cancel() {
   State& s = *state_;
   std::unique_lock<std::mutex> lk(s.m);

@@ -204,6 +204,8 @@ void validate(const BreedOptions& o) {
   require(o.migration_every >= 1 && o.migration_every <= kMaxBreedCount, "migration-every must be in [1, 1048576]");
   require(o.topology == Topology::Ring || o.topology == Topology::Random || o.topology == Topology::Full,
           "unknown topology");
+  require(o.in_flight >= 0 && o.in_flight <= kMaxBreedCount, "in-flight must be in [0, 1048576] (0: the evaluator's slots)");
+  require(o.arrival == Arrival::Any || o.arrival == Arrival::InOrder, "unknown arrival");
 }
 
 size_t best_index(const std::vector<double>& fitness) {
@@ -421,6 +423,31 @@ std::vector<Controller> breed_from(uint64_t seed, uint64_t generation, const std
     breed_unit(seed, generation, slot, std::min<size_t>(2, n - slot), pop, fitness, ops, opt, out, st);
   if (stats) *stats = std::move(st);
   return out;
+}
+
+Controller breed_child(uint64_t seed, uint64_t t, const std::vector<const Controller*>& pop,
+                       const std::vector<double>& fitness, const OperatorSet& ops, const BreedOptions& opt,
+                       Origin* origin) {
+  BreedOptions one = opt;
+  one.elitism = 0;
+  one.islands = 1;
+  validate(pop, fitness, one);
+  const uint64_t base = Rng::stream(seed, 0, 0, Purpose::Steady).next();
+  std::vector<Controller> out(1);
+  BreedStats st;
+  st.origins.resize(1);
+  breed_unit(base, t, 0, 1, pop, fitness, ops, one, out, st);
+  if (origin) *origin = st.origins[0];
+  return std::move(out[0]);
+}
+
+size_t steady_replacement(const std::vector<double>& fitness, double f) {
+  if (fitness.empty()) throw UsageError("steady_replacement: no fitness values");
+  size_t worst = fitness.size() - 1;
+  for (size_t i = fitness.size() - 1; i-- > 0;)
+    if (fitter(fitness[worst], fitness[i])) worst = i;
+  if (std::isnan(f) || fitter(fitness[worst], f)) return static_cast<size_t>(-1);
+  return worst;
 }
 
 }  // namespace evo

@@ -19,6 +19,12 @@ enum class Selection : uint8_t { Tournament, Roulette };
 /// (random), or the best of all the other islands together (full). See docs/evolution.md.
 enum class Topology : uint8_t { Ring, Random, Full };
 
+/// In which order the children of an asynchronous steady-state run (BreedOptions::steady_state)
+/// enter the population: as their evaluations return (any: the order depends on the machine and
+/// is recorded, so that the run can be replayed), or in the order they were bred (in-order: a
+/// fixed order, the same on any machine). See docs/evolution.md, "Asynchronous steady state".
+enum class Arrival : uint8_t { Any, InOrder };
+
 /// Settings of one breeding step. Defaults follow the thesis (5.3.2).
 struct BreedOptions {
   Selection selection = Selection::Tournament;
@@ -39,6 +45,9 @@ struct BreedOptions {
   int migrants = 5;                 ///< islands > 1: the best individuals each island receives at a migration
   int migration_every = 5;          ///< islands > 1: a migration before breeding from generation g when g + 1 is a multiple
   Topology topology = Topology::Ring; ///< islands > 1: which islands an island's migrants come from
+  bool steady_state = false;        ///< asynchronous steady state: one child bred per returning evaluation (evolve's loop)
+  int in_flight = 0;                ///< steady_state: evaluations kept in flight (0: evolve takes the evaluator's slots)
+  Arrival arrival = Arrival::Any;   ///< steady_state: the order children enter the population
 };
 
 /// Throws UsageError naming the option unless every field of `o` is in its range (tournament
@@ -78,6 +87,7 @@ inline constexpr EnumName<CrossoverPoint> kCrossoverPointNames[] = {{CrossoverPo
                                                                     {CrossoverPoint::Uniform, "uniform"}};
 inline constexpr EnumName<Topology> kTopologyNames[] = {
     {Topology::Ring, "ring"}, {Topology::Random, "random"}, {Topology::Full, "full"}};
+inline constexpr EnumName<Arrival> kArrivalNames[] = {{Arrival::Any, "any"}, {Arrival::InOrder, "in-order"}};
 inline constexpr EnumName<BreedOp> kBreedOpNames[] = {
     {BreedOp::Elite, "elite"}, {BreedOp::Reproduction, "reproduction"}, {BreedOp::Crossover, "crossover"}};
 
@@ -155,6 +165,19 @@ std::vector<Controller> breed_from(uint64_t seed, uint64_t generation, const std
 /// The islands each of `islands` islands receives migrants from at the migration after
 /// `generation` (opt.topology; Random draws from Rng::stream(seed, generation, 0, Purpose::Migrate)).
 std::vector<std::vector<size_t>> migration_sources(uint64_t seed, uint64_t generation, size_t islands, Topology topology);
+/// One child of an asynchronous steady-state run (docs/evolution.md, "Asynchronous steady
+/// state"): child `t` of the run draws only from Rng::stream(s, t, 0, Purpose::Breed) (and its
+/// Regenerate streams, keyed (t, 0, DOF)), s = Rng::stream(seed, 0, 0, Purpose::Steady).next(),
+/// with breed()'s unit of one slot: crossover (first child kept) or reproduction, mutation,
+/// limits, oversize policy. Selection is over the whole of `pop`; elitism and islands do not
+/// apply (validate(opt) is still run, and the population checked as breed() checks it).
+Controller breed_child(uint64_t seed, uint64_t t, const std::vector<const Controller*>& pop,
+                       const std::vector<double>& fitness, const OperatorSet& ops, const BreedOptions& opt,
+                       Origin* origin = nullptr);
+/// The slot a steady-state child of fitness `f` replaces in a population of `fitness`: the
+/// worst (NaN, then -inf, then the lowest; ties to the higher slot), or npos if `f` is worse
+/// than it (the child does not enter). NaN children never enter.
+size_t steady_replacement(const std::vector<double>& fitness, double f);
 /// Tournament selection: index of the best of `size` uniform draws (NaN worst).
 size_t tournament_select(Rng& rng, const std::vector<double>& fitness, int size);
 /// Roulette selection over fitness shifted to be non-negative (NaN weight 0).

@@ -119,6 +119,24 @@ const BreedOption kBreedOptions[] = {
      "from the run's seed at each migration) or full (the best of all the other islands together)",
      [](BreedOptions& o, const Datum& v) { o.topology = enum_of(kTopologyNames, v); },
      [](const BreedOptions& o) { return enum_datum(kTopologyNames, o.topology); }},
+    {"steady-state", BreedOption::Recorded::WhenChanged,
+     "#t: asynchronous steady state (a child bred and sent as soon as any evaluation returns, entering the "
+     "population in place of its worst; every pop arrivals a generation: docs/evolution.md), #f: generational",
+     [](BreedOptions& o, const Datum& v) {
+       if (!v.is_boolean()) expected("#t or #f");
+       o.steady_state = v.is_symbol("#t");
+     },
+     [](const BreedOptions& o) { return Datum::boolean(o.steady_state); }},
+    {"in-flight", BreedOption::Recorded::WhenChanged,
+     "steady-state: the evaluations kept in flight, an integer >= 0 (0: the evaluator's slots, recorded as that "
+     "number when the run starts)",
+     [](BreedOptions& o, const Datum& v) { o.in_flight = int_of(v); },
+     [](const BreedOptions& o) { return Datum::integer(o.in_flight); }},
+    {"arrival", BreedOption::Recorded::WhenChanged,
+     "steady-state: any (children enter as their evaluations return, the order recorded for replay) or in-order "
+     "(in the order they were bred: the same on any machine)",
+     [](BreedOptions& o, const Datum& v) { o.arrival = enum_of(kArrivalNames, v); },
+     [](const BreedOptions& o) { return enum_datum(kArrivalNames, o.arrival); }},
     {"subtree-mutation-share", BreedOption::Recorded::Never, "the share of mutations that are subtree (else point), in [0, 1]",
      [](BreedOptions& o, const Datum& v) { o.subtree_mutation_share = real_of(v); },
      [](const BreedOptions& o) { return Datum::real(o.subtree_mutation_share); }},

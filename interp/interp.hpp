@@ -66,6 +66,7 @@ enum class Purpose : uint32_t {
   TuneSeed = 6,   ///< constant tuning within a run: the tune seed of one generation (run seed, generation, 0)
   Island = 7,     ///< the island model: island j breeds with the seed of the stream (run seed, 0, j, Island)
   Migrate = 8,    ///< the island model: the random topology of the migration after generation g (run seed, g, 0, Migrate)
+  Steady = 9,     ///< asynchronous steady state: the seed of its children's streams (run seed, 0, 0, Steady)
 };
 
 /// The one engine type: xoshiro256** seeded through SplitMix64.

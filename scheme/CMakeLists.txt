@@ -107,6 +107,7 @@ set(EVO_SCHEME_SOURCES
   evomotion/run-state.scm
   evomotion/observers.scm
   evomotion/tune-between.scm
+  evomotion/steady-state.scm
   evomotion/generations.scm
   evomotion/run-arguments.scm
   evomotion/resume.scm

@@ -50,11 +50,45 @@ extern "C" void on_sigint(int) {
 /// The C++ value behind a Scheme <evaluator>: the population evaluator (task, backend, the
 /// previous call's records).
 struct EvaluatorBox {
+  std::shared_ptr<sim::EvaluationBackend> backend;  ///< where episodes run (a stream shares it)
   sim::PopulationEvaluator evaluator;  ///< the evaluation policy over the backend
-  /// Evaluates `t` on `backend`.
-  EvaluatorBox(sim::TaskDef t, std::shared_ptr<sim::EvaluationBackend> backend)
-      : evaluator(std::move(t), std::move(backend)) {}
+  /// Evaluates `t` on `b`.
+  EvaluatorBox(sim::TaskDef t, std::shared_ptr<sim::EvaluationBackend> b) : backend(b), evaluator(std::move(t), b) {}
 };
+
+SCM g_stream_type = SCM_BOOL_F;
+
+/// The C++ value behind a Scheme <stream>: evaluations kept in flight one by one (the
+/// asynchronous steady state), over an evaluator's backend.
+struct StreamBox {
+  sim::StreamEvaluator stream;  ///< the jobs in flight
+  /// Streams `t` on `backend`.
+  StreamBox(sim::TaskDef t, std::shared_ptr<sim::EvaluationBackend> backend) : stream(std::move(t), std::move(backend)) {}
+};
+
+bool is_stream(SCM x) { return is_instance(x, g_stream_type); }
+StreamBox& stream_of(SCM x) { return *static_cast<StreamBox*>(scm_foreign_object_ref(x, 0)); }
+
+/// Runs `f` outside Guile mode (scm_without_guile), rethrowing its exception back in Guile mode.
+template <class F>
+void without_guile(F&& f) {
+  struct Call {
+    F* f;
+    std::exception_ptr error;
+  } call{&f, nullptr};
+  scm_without_guile(
+      [](void* data) -> void* {
+        auto* c = static_cast<Call*>(data);
+        try {
+          (*c->f)();
+        } catch (...) {
+          c->error = std::current_exception();
+        }
+        return nullptr;
+      },
+      &call);
+  if (call.error) std::rethrow_exception(call.error);
+}
 
 
 bool is_evaluator(SCM x) { return is_instance(x, g_evaluator_type); }
@@ -208,6 +242,76 @@ SCM prim_evaluate(SCM ev, SCM controllers, SCM progress, SCM ready) {
   });
 }
 
+/// (%make-stream EV): a <stream> over evaluator EV's task and backend (evaluations one by one).
+SCM prim_make_stream(SCM ev) {
+  require(is_evaluator(ev), ev, 1, "make-stream", "evaluator");
+  return guarded("make-stream", [&] {
+    EvaluatorBox& box = evaluator_of(ev);
+    auto* s = new StreamBox(box.evaluator.task(), box.backend);
+    return scm_make_foreign_object_1(g_stream_type, s);
+  });
+}
+
+/// (%stream-submit! S ID CONTROLLER): queues CONTROLLER as job ID (a non-negative integer).
+SCM prim_stream_submit(SCM s, SCM id, SCM controller) {
+  const char* subr = "stream-submit!";
+  require(is_stream(s), s, 1, subr, "stream");
+  require(is_u64(id), id, 2, subr, "non-negative integer");
+  require(is_controller(controller), controller, 3, subr, "controller");
+  return guarded(subr, [&] {
+    sim::StreamEvaluator& st = stream_of(s).stream;
+    const ControllerBox& c = controller_of(controller);
+    check_fits(st.task(), c);
+    Controller copy = c.controller;
+    const uint64_t n = to_u64(id);
+    without_guile([&] { st.submit(n, std::move(copy)); });
+    return SCM_UNSPECIFIED;
+  });
+}
+
+/// (%stream-wait S): the ids of S's jobs finished since the last call, in the order seen,
+/// after waiting at most 100 ms with Guile mode released (returning as soon as one is in); ()
+/// when none came; #f if SIGINT arrived (the jobs in flight are then abandoned).
+SCM prim_stream_wait(SCM s) {
+  require(is_stream(s), s, 1, "stream-wait", "stream");
+  return guarded("stream-wait", [&] {
+    sim::StreamEvaluator& st = stream_of(s).stream;
+    if (g_interrupted.load()) {
+      without_guile([&] { st.cancel(); });
+      return SCM_BOOL_F;
+    }
+    std::vector<uint64_t> ids;
+    without_guile([&] { ids = st.wait(kSliceMs); });
+    if (g_interrupted.load()) {
+      without_guile([&] { st.cancel(); });
+      return SCM_BOOL_F;
+    }
+    SCM out = SCM_EOL;
+    for (auto it = ids.rbegin(); it != ids.rend(); ++it) out = scm_cons(scm_from_uint64(*it), out);
+    return out;
+  });
+}
+
+/// (%stream-take! S ID): the run record of S's finished job ID.
+SCM prim_stream_take(SCM s, SCM id) {
+  require(is_stream(s), s, 1, "stream-take!", "stream");
+  require(is_u64(id), id, 2, "stream-take!", "non-negative integer");
+  return guarded("stream-take!", [&] {
+    sim::StreamEvaluator& st = stream_of(s).stream;
+    return wrap_run(run_box(st.task(), st.take(to_u64(id))));
+  });
+}
+
+/// (%stream-cancel! S): abandons every job of S in flight.
+SCM prim_stream_cancel(SCM s) {
+  require(is_stream(s), s, 1, "stream-cancel!", "stream");
+  return guarded("stream-cancel!", [&] {
+    sim::StreamEvaluator& st = stream_of(s).stream;
+    without_guile([&] { st.cancel(); });
+    return SCM_UNSPECIFIED;
+  });
+}
+
 /// (%evaluator-stats EV): ((hits . N) (simulated . N) (threads . N) (cached . N) (backend . TEXT)
 /// COUNTER ...), the COUNTERs being the backend's own (NAME . NUMBER) pairs.
 SCM prim_evaluator_stats(SCM ev) {
@@ -301,6 +405,12 @@ void init_evaluator_glue() {
   define_primitive("%make-evaluator", prim_make_evaluator);
   define_primitive<1>("%evaluate", prim_evaluate);
   define_primitive("%evaluator-stats", prim_evaluator_stats);
+  define_foreign_type(g_stream_type, "stream", {"box"}, delete_box<StreamBox>, false);
+  define_primitive("%make-stream", prim_make_stream);
+  define_primitive("%stream-submit!", prim_stream_submit);
+  define_primitive("%stream-wait", prim_stream_wait);
+  define_primitive("%stream-take!", prim_stream_take);
+  define_primitive("%stream-cancel!", prim_stream_cancel);
   define_primitive("%checkpoint-written", prim_checkpoint_written);
   define_primitive("%catch-interrupts", prim_catch_interrupts);
   define_primitive("%interrupted?", prim_interrupted);

@@ -227,6 +227,50 @@ SCM prim_breed(SCM seed, SCM generation, SCM pop, SCM fitness, SCM options) {
   });
 }
 
+/// (%breed-child SEED T POP FITNESS OPTIONS): child T of an asynchronous steady-state run
+/// (interp's breed_child) bred from the vector POP with the vector FITNESS.
+SCM prim_breed_child(SCM seed, SCM t, SCM pop, SCM fitness, SCM options) {
+  const char* subr = "breed-child";
+  require(is_u64(seed), seed, 1, subr, "non-negative integer");
+  require(is_u64(t), t, 2, subr, "non-negative integer");
+  require(scm_is_vector(pop) && scm_c_vector_length(pop) > 0, pop, 3, subr, "non-empty vector of controllers");
+  const size_t n = scm_c_vector_length(pop);
+  for (size_t i = 0; i < n; ++i) require(is_controller(scm_c_vector_ref(pop, i)), pop, 3, subr, "vector of controllers");
+  require(scm_is_vector(fitness) && scm_c_vector_length(fitness) == n && is_real_sequence(fitness), fitness, 4, subr,
+          "vector of reals, one per individual");
+  require(is_list_of(options, is_symbol_entry), options, 5, subr, "alist of options");
+  return guarded(subr, [&] {
+    Profile* prof = active_profile();
+    const ScopedSeconds timer(prof ? &prof->breed_seconds : nullptr);
+    const BreedOptions o = breed_options(options);
+    const ControllerBox& first = controller_of(scm_c_vector_ref(pop, 0));
+    std::vector<const Controller*> parents(n);
+    for (size_t i = 0; i < n; ++i) {
+      const ControllerBox& b = controller_of(scm_c_vector_ref(pop, i));
+      if (b.ops != first.ops && !same_operator_set(*b.ops, *first.ops))
+        throw UsageError("individual " + std::to_string(i) + " has another operator set than individual 0");
+      parents[i] = &b.controller;
+    }
+    std::vector<Controller> child;
+    child.push_back(breed_child(to_u64(seed), to_u64(t), parents, to_doubles(fitness), *first.ops, o));
+    return scm_c_vector_ref(wrap_population(child, first.ops, first.creature), 0);
+  });
+}
+
+/// (%steady-replacement FITNESS F): the slot of the vector FITNESS a steady-state child of
+/// fitness F replaces (interp's steady_replacement: the worst, ties to the higher slot), or #f
+/// when F is worse than every individual.
+SCM prim_steady_replacement(SCM fitness, SCM f) {
+  const char* subr = "steady-replacement";
+  require(scm_is_vector(fitness) && scm_c_vector_length(fitness) > 0 && is_real_sequence(fitness), fitness, 1, subr,
+          "non-empty vector of reals");
+  require(scm_is_real(f), f, 2, subr, "real");
+  return guarded(subr, [&] {
+    const size_t slot = steady_replacement(to_doubles(fitness), scm_to_double(f));
+    return slot == static_cast<size_t>(-1) ? SCM_BOOL_F : scm_from_size_t(slot);
+  });
+}
+
 /// (%string->controller TEXT OPS FILE): a controller from .gp text, over the operator set OPS
 /// (the text's operators and constants must agree with it). FILE names the text in errors.
 SCM prim_string_controller(SCM text, SCM ops, SCM file) {
@@ -391,6 +435,8 @@ void init_population_glue() {
   define_primitive("%random-residual-controllers", prim_random_residual_controllers);
   define_primitive("%breed-option-table", prim_breed_option_table);
   define_primitive("%breed", prim_breed);
+  define_primitive("%breed-child", prim_breed_child);
+  define_primitive("%steady-replacement", prim_steady_replacement);
   define_primitive("%check-breed-options", prim_check_breed_options);
   define_primitive("%string->controller", prim_string_controller);
   define_primitive("%controller-size", prim_controller_size);

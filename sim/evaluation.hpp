@@ -50,6 +50,10 @@ class EvaluationBackend {
   /// calls wait). It never decreases during a batch and is at most wait(0). A backend that
   /// does not track it returns 0, and records are then known only once wait() returned all.
   virtual size_t ready() const { return 0; }
+  /// Whether job `i` of the current batch finished without error: out[i] is then final and may
+  /// be read while the batch still runs (from the thread that calls wait), whatever the jobs
+  /// before it do. By default, i < ready(). For StreamEvaluator.
+  virtual bool finished(size_t i) const { return i < ready(); }
   /// Abandons the current batch: hands out no more of its jobs and returns once none runs.
   /// Its records are then unspecified. A no-op without a batch.
   virtual void cancel() = 0;
@@ -93,6 +97,8 @@ class ThreadBackend : public EvaluationBackend {
   size_t wait(long timeout_ms) override;
   /// The leading jobs finished without error (EvaluationBackend::ready).
   size_t ready() const override;
+  /// Job i finished without error (EvaluationBackend::finished).
+  bool finished(size_t i) const override;
   /// See EvaluationBackend::cancel.
   void cancel() override;
   /// See EvaluationBackend::set_timing.
@@ -201,6 +207,61 @@ class PopulationEvaluator {
   std::chrono::steady_clock::time_point started_;    // when the call's jobs were started
   bool running_ = false;                             // jobs started and not all seen finished
   EvaluationStats stats_;
+};
+
+/// Evaluations kept in flight one by one, for an asynchronous steady-state run (docs/evolution.md,
+/// "Asynchronous steady state"): submit() a controller under an id of the caller's; wait()
+/// reports the ids whose records have come in since the last call, in the order it saw them;
+/// take() hands a record over. No cache and no folding of equal controllers. Over any backend:
+/// the jobs submitted while a batch runs start as the backend's next batch the moment the
+/// running one ends (a backend runs one batch at a time and a batch cannot grow), and records
+/// are seen as each job finishes (EvaluationBackend::finished), not at the end of its batch
+/// (sim/stream_evaluator.cpp).
+class StreamEvaluator {
+ public:
+  /// Evaluates on `task` (validated here: UsageError) through `backend` (not null).
+  StreamEvaluator(TaskDef task, std::shared_ptr<EvaluationBackend> backend);
+  /// Abandons what is in flight.
+  ~StreamEvaluator();
+  /// Not copyable: a batch in progress points into it.
+  StreamEvaluator(const StreamEvaluator&) = delete;
+  /// Not copyable.
+  StreamEvaluator& operator=(const StreamEvaluator&) = delete;
+  /// The task every run uses.
+  const TaskDef& task() const { return task_; }
+  /// Queues `controller` as job `id` (UsageError if it does not fit the task, or `id` is in
+  /// flight or finished and not taken). It starts at once if no batch runs, else with the next.
+  void submit(uint64_t id, evo::Controller controller);
+  /// Drives the evaluation for at most `timeout_ms` (0: only looks) and returns the ids that
+  /// finished since the last call, in the order seen (ties in one look: submission order);
+  /// returns as soon as there is one. Rethrows a job's error (the backend's batch is then over).
+  std::vector<uint64_t> wait(long timeout_ms);
+  /// The record of finished id `id` (UsageError if it is not finished or was taken).
+  RunRecord take(uint64_t id);
+  /// Jobs submitted and not taken.
+  size_t in_flight() const { return in_flight_; }
+  /// Abandons every job in flight (finished ones not taken included).
+  void cancel();
+  /// Episodes started on the backend so far.
+  size_t simulated() const { return simulated_; }
+
+ private:
+  void start_batch();  // the queued jobs as the backend's next batch
+  void collect(bool all);  // finished jobs of the running batch into done_
+  TaskDef task_;
+  std::shared_ptr<EvaluationBackend> backend_;
+  std::vector<std::pair<uint64_t, std::unique_ptr<evo::Controller>>> queued_;  // not started yet
+  // The running batch.
+  bool running_ = false;
+  std::vector<uint64_t> batch_ids_;
+  std::vector<std::unique_ptr<evo::Controller>> batch_controllers_;
+  std::vector<const evo::Controller*> batch_jobs_;
+  std::vector<RunRecord> batch_out_;
+  std::vector<uint8_t> seen_;                        // per job of the batch: collected
+  std::vector<std::pair<uint64_t, RunRecord>> done_; // finished, not taken
+  std::vector<uint64_t> fresh_;                      // finished since the last wait()
+  size_t in_flight_ = 0;
+  size_t simulated_ = 0;
 };
 
 }  // namespace evo::sim

@@ -225,6 +225,11 @@ size_t ThreadBackend::ready() const {
   return p.prefix;
 }
 
+bool ThreadBackend::finished(size_t i) const {
+  const Pool& p = *pool_;
+  return i < p.batch_size && p.final_flags[i].load(std::memory_order_acquire);
+}
+
 void ThreadBackend::cancel() {
   std::unique_lock<std::mutex> lk(pool_->m);
   if (!pool_->active) return;

@@ -340,14 +340,16 @@ reads them)."
                        (write-form `(end ,(vector-length controllers)) port))))))
 
 (define* (checkpoint-text task-name task-settings settings generation fitness history population
-                          #:optional (lineage #f) (champion #f) (creature-form #f) (operators #f) (out #f))
+                          #:optional (lineage #f) (champion #f) (creature-form #f) (operators #f) (out #f)
+                          (steady #f))
   "The complete text of a checkpoint, with its checksum and (end N) forms; LINEAGE, the run's
 lineage records (evomotion lineage), if any, as a (lineage (RECORD ...)) form; CHAMPION, the
 run's hall of fame (KEY GENERATION CONTROLLER-TEXT), if any, as a (champion ...) form;
 CREATURE-FORM, the task's figure as creature form text, if any, as a (creature-form \"TEXT\")
 form (a string: Guile's reader would read its -0 as exact 0); OPERATORS, the task's operator
 names, if any, as an (operators (NAME ...)) form; OUT, the run's #:out directory as the run
-records it, if any, as an (out \"DIR\") form."
+records it, if any, as an (out \"DIR\") form; STEADY, a steady-state run's bred count, children in
+flight and arrivals (evomotion steady-state), if any, as a (steady ...) form."
   (checkpoint-text-of ";;; evomotion checkpoint (docs/scheme.md, \"Checkpoint format\")"
                       `((evomotion-checkpoint ,checkpoint-version) (task ,task-name)
                         (task-settings ,task-settings)
@@ -359,12 +361,14 @@ records it, if any, as an (out \"DIR\") form."
                         ;; before the history: its controller text is a string, which must not
                         ;; come between the history and the first controller form
                         ,@(if champion `((champion ,champion)) '())
+                        ,@(if steady `((steady ,steady)) '())
                         (history ,@history)
                         ,@(if lineage `((lineage ,lineage)) '()))
                       population))
 
 (define* (write-checkpoint dir #:key task-name task-settings settings generation fitness history
-                           population (keep 3) (lineage #f) (champion #f) (creature-form #f) (operators #f) (out #f))
+                           population (keep 3) (lineage #f) (champion #f) (creature-form #f) (operators #f) (out #f)
+                           (steady #f))
   "(write-checkpoint DIR #:task-name #:task-settings #:settings #:generation #:fitness #:history #:population #:keep #:lineage #:champion #:creature-form #:operators #:out): Write the checkpoint of GENERATION into DIR atomically, then delete the checkpoints the user
 asked to replace (claim-checkpoint-directory), all but the newest KEEP (an integer >= 1), and
 temporaries of writers that are gone. POPULATION is a vector of controllers, FITNESS a vector
@@ -375,7 +379,7 @@ the task's operator names (or #f), OUT the run's #:out as resume finds it (\"..\
 DIR; or #f)."
   (write-checkpoint-text dir generation
                          (checkpoint-text task-name task-settings settings generation fitness history
-                                          population lineage champion creature-form operators out)
+                                          population lineage champion creature-form operators out steady)
                          #:keep keep))
 
 (define* (write-checkpoint-text dir number text #:key (keep 3))

@@ -29,6 +29,7 @@
   #:use-module (evomotion generations)
   #:use-module (evomotion run-arguments)
   #:use-module (evomotion resume)
+  #:use-module (evomotion steady-state)
   #:export (evolve
             interrupt-evolution)
   #:re-export (resume
@@ -72,6 +73,7 @@ hook or another thread."
                  (dynamic-min 20) (breeding '())
                  (seeds '()) (checkpoint #f) (keep 3) (on-generation #f) (out #f) (progress #t)
                  (view #f) (overwrite #f) (edits '()) (tune-every #f) (tune-evaluations 200)
+                 (arrivals #f)
                  #:allow-other-keys #:rest keywords)
   (lambda () (map symbol->keyword (breed-option-names)))
   "Evolve controllers for TASK and return a result (result-best, result-best-fitness,
@@ -97,6 +99,14 @@ its source islands, by #:topology 'ring (island j receives from j - 1), 'random 
 order drawn from #:seed at each migration) or 'full (the best of all the others); the result
 depends on N, never on threads or ranks, and stats.tsv gains island-best and island-mean
 (docs/evolution.md, \"Islands\");
+#:steady-state #t runs the asynchronous steady state instead of generations: after generation
+0, #:in-flight K children (0, the default: the evaluator's slots) are kept in evaluation, and
+each one that returns replaces the population's worst unless it is worse, and one more child is
+bred and sent; every #:pop arrivals count as a generation (stats, checkpoints); #:arrival 'any
+(the default) takes children as they return, recording the order in the checkpoints and in
+#:out's arrivals.scm, 'in-order in the order they were bred (the same on any machine); #:arrivals
+LOG (a list of child ids or an arrivals.scm file) replays a run's order (docs/evolution.md,
+\"Asynchronous steady state\");
 #:breeding an alist of these keywords' values, such as thesis-breeding, for those not given
 (evolve thesis-walk-task #:breeding thesis-breeding); generation 0 by ramped
 half-and-half over depths #:init-min 2 .. #:init-max 6, after the controllers in #:seeds.
@@ -134,6 +144,8 @@ slot 0 of the next generation, the first elite's (docs/tuning-constants.md)."
   ;; to the population or the task
   (check-breeding-options "evolve" options "")
   (check-option-relations task pop options)
+  (check-steady-state options tune-every edits arrivals)
+  (when arrivals (read-arrival-log "evolve" arrivals))
   (check-run-arguments "evolve" threads on-generation out progress keep view)
   (require-argument "evolve" (boolean? overwrite) "#:overwrite must be #t or #f" overwrite)
   (when checkpoint (check-checkpoint-directory checkpoint "evolve" "#:checkpoint"))
@@ -159,11 +171,12 @@ slot 0 of the next generation, the first elite's (docs/tuning-constants.md)."
                        (when checkpoint (claim-checkpoint-directory checkpoint "evolve" overwrite))
                        (with-interrupts
                         (lambda ()
-                          (run-loop (make-run task #:checkpoint-dir checkpoint #:keep keep #:threads threads
+                          (parameterize ((current-arrival-log (and arrivals (read-arrival-log "evolve" arrivals))))
+                           (run-loop (make-run task #:checkpoint-dir checkpoint #:keep keep #:threads threads
                                               #:on-generation on-generation #:progress? progress #:view? view
                                               #:lineage (make-lineage-table) #:out out)
                                     0 (initial-population task settings seeds) (option 'max-size) '() settings #f
-                                    (min pop (length seeds)))))))))
+                                    (min pop (length seeds))))))))))
       (when out
         (write-result result out #:seconds (seconds-since start) #:threads (thread-count threads))
         (when progress (print-written out)))

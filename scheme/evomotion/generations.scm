@@ -32,6 +32,7 @@
   #:use-module (evomotion provenance)
   #:use-module (evomotion run-state)
   #:use-module (evomotion tune-between)
+  #:use-module (evomotion steady-state)
   #:use-module (srfi srfi-1)
   #:use-module (srfi srfi-11)
   #:use-module (ice-9 format)
@@ -72,20 +73,35 @@ names its best: breed-options, with #:limit 'dynamic's size limit set from that 
 
 ;;; The loop
 
-(define* (run-loop run g population limit history settings origins #:optional (initial 0))
+(define* (run-loop run g population limit history settings origins #:optional (initial 0) #:key (steady #f))
   "Evolve RUN (a run state not started) from generation G, whose POPULATION, bred under the
 size or depth LIMIT with ORIGINS (what %breed said of it; #f for generation 0), is not
 evaluated yet, after the HISTORY entries so far, to the last generation of SETTINGS; the first
-INITIAL individuals of generation 0 are seeds."
+INITIAL individuals of generation 0 are seeds. With STEADY, (RECORDS FITNESS SAVED) of a
+steady-state checkpoint of generation G (POPULATION's records, its fitness and the
+checkpoint's (steady ...) datum), the steady state continues after G instead."
   (let* ((task (run-state-task run))
          (evaluator (task-evaluator task (run-state-threads run)))
+         (settings (resolve-in-flight settings evaluator))
          (out (current-output-port)))
     (run-state-started! run evaluator out (and (run-state-progress? run) (progress-bar out))
                         (get-internal-real-time) g settings)
     (observe! run 'start)
     (dynamic-wind
       (lambda () #t)
-      (lambda () (loop-generations run g population limit history settings origins initial))
+      (lambda ()
+        (if steady
+            ;; resume: the checkpoint's population evaluated again (records are a pure function
+            ;; of controller and task), for the rescoring at each generation's phase
+            (let ((records (or (car steady) (task-run-population task evaluator population #f (lambda args #t))))
+                  (fitness (cadr steady)))
+              (if (not records)
+                  (finish-run run settings history #f #f #t)
+                  (begin
+                    (run-state-scored! run g population fitness records (last history) history settings
+                                       (get-internal-real-time))
+                    (run-steady run g population records history settings (caddr steady) finish-run))))
+            (loop-generations run g population limit history settings origins initial)))
       ;; left by an error too: the checkpoint being written is complete first
       (lambda () (observe! run 'unwind)))))
 
@@ -118,6 +134,8 @@ INITIAL individuals of generation 0 are seeds."
                   (cond ((>= (+ g 1) generations) (finish-run run settings history #t #t #f))
                         ((%interrupted?) (finish-run run settings history #t #f #t))
                         ((run-state-stop? run) (finish-run run settings history #t #f #f))
+                        ((steady-state-settings? settings)
+                         (run-steady run g pop records history settings #f finish-run))
                         (else
                          (let ((options (generation-breed-options (settings-at settings (+ g 1)) pop entry)))
                            (call-with-values (lambda () (%breed seed g pop fitness options))

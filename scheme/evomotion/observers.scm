@@ -150,6 +150,7 @@ own (checkpoint-writer-start!) while the next generation is bred and evaluated; 
                (keep (run-state-keep run))
                (ancestry (lineage-records (run-state-lineage run)))
                (champion (champion->datum (run-state-champion run)))
+               (steady (run-state-steady run))
                (figure (figure-text task))
                (ops (and (task-def task) (operator-set-names (task-operators task))))
                (out (recorded-out (run-state-out run) dir)))
@@ -160,6 +161,6 @@ own (checkpoint-writer-start!) while the next generation is bred and evaluated; 
                                       #:operators ops #:out out #:settings settings
                                       #:generation g #:fitness fitness #:history history
                                       #:population pop #:keep keep #:lineage ancestry
-                                      #:champion champion)))))
+                                      #:champion champion #:steady steady)))))
       'end (lambda (run) (checkpoint-writer-await! writer))
       'unwind (lambda (run) (checkpoint-writer-close! writer)))))

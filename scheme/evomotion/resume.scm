@@ -15,6 +15,7 @@
   #:use-module (evomotion run-state)
   #:use-module (evomotion observers)
   #:use-module (evomotion generations)
+  #:use-module (evomotion steady-state)
   #:use-module (evomotion tune-between)
   #:use-module (evomotion run-arguments)
   #:use-module (srfi srfi-1)
@@ -104,8 +105,17 @@ the newest one's edits."
                  (result
                   (with-interrupts
                    (lambda ()
-                     (if (>= (+ g 1) (assq-ref settings 'generations))
-                         (rescore-final t settings g pop fitness history lineage champion)
+                     (cond
+                      ((>= (+ g 1) (assq-ref settings 'generations))
+                       (rescore-final t settings g pop fitness history lineage champion))
+                      ((steady-state-settings? settings)
+                       ;; the children in flight at the checkpoint are sent again, in id order
+                       (run-loop (make-run t #:checkpoint-dir dir #:keep keep #:threads threads
+                                           #:on-generation on-generation #:progress? progress
+                                           #:view? view #:lineage lineage #:champion champion #:out out)
+                                 g pop (assq-ref settings 'max-size) history settings #f 0
+                                 #:steady (list #f fitness (checkpoint-ref cp 'steady))))
+                      (else
                          (let ((options (generation-breed-options (settings-at settings (+ g 1)) pop (last history))))
                            (call-with-values (lambda () (%breed (assq-ref settings 'seed) g pop fitness options))
                              (lambda (next counts origins)
@@ -117,7 +127,7 @@ the newest one's edits."
                                                      #:on-generation on-generation #:progress? progress
                                                      #:view? view #:lineage lineage #:champion champion #:out out)
                                            (+ g 1) (car tuned) (assq-ref options 'max-size) history
-                                           settings (cdr tuned)))))))))))
+                                           settings (cdr tuned))))))))))))
             (when out
               (write-result result out #:seconds (seconds-since start) #:threads (thread-count threads))
               (when progress (print-written out)))

@@ -17,6 +17,7 @@
   #:export (exact-in?
             check-evolve-arguments
             check-option-relations
+            check-steady-state
             check-run-arguments
             check-out-directory
             check-seeds
@@ -74,6 +75,21 @@ at most the island population, #:crossover-dofs at most the task's DOFs."
     (need (or (eq? crossover-dofs 'all) (<= crossover-dofs dofs))
           (format #f "#:crossover-dofs must be 'all or an integer in [1, ~a] (the task's DOFs)" dofs)
           crossover-dofs)))
+
+(define (check-steady-state options tune-every edits arrivals)
+  "Raise a usage error of evolve if the breeding OPTIONS ask for the asynchronous steady state
+(#:steady-state #t) together with what it does not combine with (#:islands > 1, #:limit
+'dynamic, #:tune-every, #:edits), or #:arrivals is given without it."
+  (define (need ok? what value) (require-argument "evolve" ok? what value))
+  (if (eq? (assq-ref options 'steady-state) #t)
+      (begin
+        (need (eqv? (assq-ref options 'islands) 1)
+              "#:steady-state #t runs one population: #:islands must be 1" (assq-ref options 'islands))
+        (need (not (eq? (assq-ref options 'limit) 'dynamic))
+              "#:steady-state #t takes a fixed limit: #:limit must be 'size or 'depth" (assq-ref options 'limit))
+        (need (not tune-every) "#:steady-state #t does not combine with #:tune-every" tune-every)
+        (need (null? edits) "#:steady-state #t does not combine with #:edits" edits))
+      (need (not arrivals) "#:arrivals (an arrival log) needs #:steady-state #t" arrivals)))
 
 (define (check-run-arguments subr threads on-generation out progress keep view)
   "Raise a usage error of SUBR for the first of the run keywords evolve and resume share that

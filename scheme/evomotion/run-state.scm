@@ -57,6 +57,8 @@
             run-state-started!
             run-state-stop!
             run-state-stop?
+            run-state-steady
+            set-run-state-steady!
             run-state-generations
             update-champion!
             champion->datum
@@ -74,7 +76,7 @@
 (define-record-type <run-state>
   (%make-run-state task checkpoint-dir keep threads progress? lineage out observers champion
                    evaluator port bar begun first
-                   generation population fitness records entry history settings clock stop?)
+                   generation population fitness records entry history settings clock stop? steady)
   run-state?
   ;; fixed for one call of the loop
   (task run-state-task)                         ; the task evolved
@@ -102,13 +104,15 @@
   (history run-state-history set-run-state-history!)          ; the entries so far, oldest first
   (settings run-state-settings set-run-state-settings!)       ; the run's settings, edits so far
   (clock run-state-clock set-run-state-clock!)                ; when its evaluation began
-  (stop? run-state-stop? set-run-state-stop?!))               ; an observer asked to stop
+  (stop? run-state-stop? set-run-state-stop?!)                ; an observer asked to stop
+  ;; a steady-state run: its checkpoints' (steady ...) datum (evomotion steady-state), or #f
+  (steady run-state-steady set-run-state-steady!))
 
 (define* (make-run-state task #:key (checkpoint-dir #f) (keep 3) (threads 0) (progress? #f)
                          lineage (observers '()) (champion #f) (out #f))
   "The state of a run of TASK not started yet."
   (%make-run-state task checkpoint-dir keep threads progress? lineage out observers champion
-                   #f #f #f #f #f  #f #f #f #f #f '() #f #f #f))
+                   #f #f #f #f #f  #f #f #f #f #f '() #f #f #f #f))
 
 (define (run-state-started! run evaluator port bar begun first settings)
   "Record in RUN how its loop starts: the EVALUATOR, the progress PORT and BAR, the time BEGUN,

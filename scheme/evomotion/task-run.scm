@@ -6,9 +6,15 @@
 (define-module (evomotion task-run)
   #:use-module (evomotion primitives)
   #:use-module (evomotion tasks)
+  #:use-module (srfi srfi-1)
   #:export (task-run
             task-evaluator
-            task-run-population))
+            task-run-population
+            task-stream
+            task-stream-submit!
+            task-stream-wait
+            task-stream-take!
+            task-stream-cancel!))
 
 (define (task-run task controller)
   "CONTROLLER's run on TASK: a simulation task's run record (simulate), an expression task's
@@ -29,3 +35,44 @@ evaluates them here (task-evaluate), and FEED is not called."
   (if (task-def task)
       (%evaluate evaluator population progress feed)
       (list->vector (map (task-evaluate task) (vector->list population)))))
+
+;;; Streams: evaluations one by one, for the asynchronous steady state (evomotion
+;;; steady-state). A simulation task's stream is a <stream> over the evaluator's backend
+;;; (%make-stream); an expression task's evaluates each controller when it is submitted, so its
+;;; children arrive in the order they were submitted.
+
+(define (task-stream task evaluator)
+  "A stream of TASK's evaluations on EVALUATOR (task-evaluator)."
+  (if (task-def task) (%make-stream evaluator) (vector 'expression task '() '())))
+
+(define (task-stream-submit! stream id controller)
+  "Send CONTROLLER as job ID."
+  (if (vector? stream)
+      (begin
+        (vector-set! stream 2 (cons (cons id ((task-evaluate (vector-ref stream 1)) controller)) (vector-ref stream 2)))
+        (vector-set! stream 3 (cons id (vector-ref stream 3))))
+      (%stream-submit! stream id controller)))
+
+(define (task-stream-wait stream)
+  "The ids finished since the last call, in the order seen (waiting at most 100 ms), or #f if
+interrupted."
+  (if (vector? stream)
+      (and (not (%interrupted?))
+           (let ((ids (reverse (vector-ref stream 3))))
+             (vector-set! stream 3 '())
+             ids))
+      (%stream-wait stream)))
+
+(define (task-stream-take! stream id)
+  "The run (or value) of finished job ID."
+  (if (vector? stream)
+      (let ((e (assv id (vector-ref stream 2))))
+        (vector-set! stream 2 (alist-delete id (vector-ref stream 2) eqv?))
+        (cdr e))
+      (%stream-take! stream id)))
+
+(define (task-stream-cancel! stream)
+  "Abandon every job in flight."
+  (if (vector? stream)
+      (begin (vector-set! stream 2 '()) (vector-set! stream 3 '()))
+      (%stream-cancel! stream)))
