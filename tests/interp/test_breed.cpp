@@ -858,3 +858,43 @@ TEST_CASE("islands: bad settings are refused with what is accepted", "[breed][is
   o.migration_every = 1;
   CHECK(message(o).empty());
 }
+
+TEST_CASE("steady state: breed_child is a pure function of (seed, t, population, fitness, options)", "[breed][steady]") {
+  const OperatorSet ops = test_ops();
+  Limits limits;
+  limits.max = 30;
+  const std::vector<Controller> pop = population(20, ops, limits);
+  std::vector<const Controller*> view;
+  for (const Controller& c : pop) view.push_back(&c);
+  const std::vector<double> f = spread_fitness(20);
+  BreedOptions opt;
+  opt.limits = limits;
+  opt.tournament = 3;
+  opt.elitism = 5;  // ignored: a steady-state child is never an elite
+  const Controller a = breed_child(4, 17, view, f, ops, opt);
+  CHECK(a == breed_child(4, 17, view, f, ops, opt));
+  std::set<uint64_t> distinct;
+  for (uint64_t t = 0; t < 30; ++t) distinct.insert(hash(breed_child(4, t, view, f, ops, opt)));
+  CHECK(distinct.size() > 20);  // children of other t differ (a few reproductions may repeat a parent)
+  CHECK_FALSE(a == breed_child(5, 17, view, f, ops, opt));
+  // Not a stream of generational breeding: child t is not slot 0's child of generation t.
+  BreedOptions no_elite = opt;
+  no_elite.elitism = 0;
+  CHECK_FALSE(a == breed(4, 17, pop, f, ops, no_elite)[0]);
+  Origin o;
+  breed_child(4, 17, view, f, ops, opt, &o);
+  CHECK(o.op != BreedOp::Elite);
+  CHECK(o.parents[0] >= 0);
+  CHECK_THROWS_AS(breed_child(4, 0, view, std::vector<double>(19, 0.0), ops, opt), UsageError);
+}
+
+TEST_CASE("steady state: a child replaces the worst unless it is worse", "[breed][steady]") {
+  CHECK(steady_replacement({3.0, 1.0, 2.0}, 1.5) == 1);
+  CHECK(steady_replacement({3.0, 1.0, 2.0}, 1.0) == 1);  // equal to the worst: enters
+  CHECK(steady_replacement({3.0, 1.0, 2.0}, 0.5) == static_cast<size_t>(-1));
+  CHECK(steady_replacement({1.0, 3.0, 1.0}, 2.0) == 2);  // ties: the higher slot
+  CHECK(steady_replacement({1.0, kNaN, -kInf}, -kInf) == 1);  // NaN is the worst
+  CHECK(steady_replacement({1.0, -kInf, 2.0}, -kInf) == 1);
+  CHECK(steady_replacement({1.0, 2.0}, kNaN) == static_cast<size_t>(-1));  // a NaN child never enters
+  CHECK_THROWS_AS(steady_replacement({}, 1.0), UsageError);
+}

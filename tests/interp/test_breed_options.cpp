@@ -43,7 +43,7 @@ TEST_CASE("breed options: one row per option, the defaults BreedOptions{}'s", "[
     r.read(o, one(print_datum(r.write(defaults))));
     CHECK(print_datum(r.write(o)) == print_datum(r.write(defaults)));
   }
-  CHECK(keys.size() == 21);
+  CHECK(keys.size() == 24);
   CHECK(find_breed_option("no-such") == nullptr);
   validate(defaults);
 }
@@ -60,6 +60,12 @@ TEST_CASE("breed options: values by shape, ranges by validate", "[breed][options
   CHECK(with("topology", "full").topology == Topology::Full);
   CHECK(message_of("topology", "star") == "breeding option topology must be ring, random or full, not star");
   CHECK(message_of("islands", "0") == "islands must be in [1, 1048576]");
+  CHECK(with("steady-state", "#t").steady_state);
+  CHECK(with("in-flight", "64").in_flight == 64);
+  CHECK(with("arrival", "in-order").arrival == Arrival::InOrder);
+  CHECK(message_of("steady-state", "1") == "breeding option steady-state must be #t or #f, not 1");
+  CHECK(message_of("arrival", "late") == "breeding option arrival must be any or in-order, not late");
+  CHECK(message_of("in-flight", "-1") == "in-flight must be in [0, 1048576] (0: the evaluator's slots)");
   CHECK(message_of("tournament", "0") == "tournament must be in [1, 1048576]");
   CHECK(message_of("mutation", "1.5") == "mutation (mutation_rate) must be in [0, 1]");
   CHECK(message_of("init-max", "101") == "init-max must be in [init-min, 100]");

@@ -96,6 +96,14 @@ add_test(NAME "kill test: with #:islands 4, 5 SIGKILLs and resumes end exactly a
 set_tests_properties("kill test: with #:islands 4, 5 SIGKILLs and resumes end exactly as the uninterrupted run"
                      PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;KILL_ISLANDS=4")
 
+# The same for the asynchronous steady state in its fixed order (evolve #:steady-state #t
+# #:in-flight 6 #:arrival 'in-order; docs/evolution.md, "Asynchronous steady state"): kills land
+# with children in flight, which resume sends again.
+add_test(NAME "kill test: with #:steady-state in order, 5 SIGKILLs and resumes end exactly as the uninterrupted run"
+         COMMAND bash ${CMAKE_SOURCE_DIR}/tools/kill-test $<TARGET_FILE:evomotion> 11)
+set_tests_properties("kill test: with #:steady-state in order, 5 SIGKILLs and resumes end exactly as the uninterrupted run"
+                     PROPERTIES TIMEOUT 600 ENVIRONMENT "ASAN_OPTIONS=detect_leaks=0;KILL_STEADY=6")
+
 # The Scheme boundary leak check (tools/leak-check): 1,000 errors of each kind both ways under
 # valgrind --leak-check=full, suppressions in tests/valgrind.supp. valgrind needs the
 # uninstrumented executable, so the normal tree only. About 45 s.

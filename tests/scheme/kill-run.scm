@@ -3,12 +3,15 @@
 ;;;
 ;;;   evomotion tests/scheme/kill-run.scm --dir DIR [--pop N] [--generations N]
 ;;;                                       [--max-steps N] [--seed N] [--threads N] [--pace MS]
-;;;                                       [--tune-every K] [--islands N]
+;;;                                       [--tune-every K] [--islands N] [--steady K]
 ;;;
 ;;; --tune-every K runs evolve #:tune-every K #:tune-evaluations 60 (docs/tuning-constants.md),
 ;;; so that kills land in the tunes between generations too.
 ;;; --islands N runs the island model (evolve #:islands N #:migrants 2 #:migration-every 2
 ;;; #:topology 'random; docs/evolution.md, "Islands"), so that kills land around migrations.
+;;; --steady K runs the asynchronous steady state in its fixed order (evolve #:steady-state #t
+;;; #:in-flight K #:arrival 'in-order; docs/evolution.md, "Asynchronous steady state"), so that
+;;; kills land with children in flight and resume must send them again.
 ;;; --pace MS sleeps MS milliseconds in each generation's #:on-generation hook, so that a kill
 ;;; timed from a checkpoint's appearance lands while the run goes on, however fast the machine
 ;;; (tools/mpi-test); it changes nothing in the results.
@@ -23,7 +26,7 @@
   (getopt-long (command-line)
                '((dir (value #t) (required? #t)) (pop (value #t)) (generations (value #t))
                  (max-steps (value #t)) (seed (value #t)) (threads (value #t)) (pace (value #t))
-                 (tune-every (value #t)) (islands (value #t)))))
+                 (tune-every (value #t)) (islands (value #t)) (steady (value #t)))))
 
 (define (number-option name default)
   "The numeric command-line option NAME, or DEFAULT when it is absent."
@@ -58,6 +61,8 @@
                   #:on-generation (and (> pace-ms 0) pace)
                   #:tune-every (number-option 'tune-every #f) #:tune-evaluations 60
                   #:islands (number-option 'islands 1) #:migrants 2 #:migration-every 2 #:topology 'random
+                  #:steady-state (and (number-option 'steady #f) #t) #:in-flight (number-option 'steady 0)
+                  #:arrival (if (number-option 'steady #f) 'in-order 'any)
                   #:out out))
         (begin
           (format #t "kill-run: resume from ~a~%" (basename (car existing)))
