@@ -5,8 +5,10 @@
 ;;; bench/cluster-run, which runs it both ways, interleaved, and models larger clusters:
 ;;;
 ;;;   build/bin/evomotion bench/cluster-run.scm [--pop N] [--generations N] [--threads N] [--seed N]
-;;;       [--checkpoint DIR] [--islands N]
+;;;       [--checkpoint DIR] [--islands N] [--steady-state K]
 ;;;
+;;; --steady-state K runs the asynchronous steady state (evolve #:steady-state #t #:in-flight K,
+;;; 0: the evaluator's slots; docs/evolution.md) and adds its model (steady_state below).
 ;;; --islands N runs the island model (evolve #:islands N, docs/evolution.md) and adds the
 ;;; model of its asynchronous variant (islands_async below).
 ;;;
@@ -24,7 +26,7 @@
 (define options
   (getopt-long (command-line)
                '((pop (value #t)) (generations (value #t)) (threads (value #t)) (seed (value #t))
-                 (checkpoint (value #t)) (islands (value #t)))))
+                 (checkpoint (value #t)) (islands (value #t)) (steady-state (value #t)))))
 (define (number-option name default)
   "The numeric command-line option NAME, or DEFAULT."
   (let ((v (option-ref options name #f))) (if v (string->number v) default)))
@@ -39,7 +41,8 @@
           #:pop (number-option 'pop 500) #:generations (number-option 'generations 50)
           #:seed (number-option 'seed 1) #:threads (number-option 'threads 2) #:progress #f
           #:checkpoint (option-ref options 'checkpoint #f) #:overwrite #t
-          #:islands (number-option 'islands 1)))
+          #:islands (number-option 'islands 1)
+          #:steady-state (and (number-option 'steady-state #f) #t) #:in-flight (number-option 'steady-state 0)))
 (define wall (- (now) start))
 (%profile-stop!)
 (define p (%profile))
@@ -209,4 +212,97 @@ serial work between an island's generations)."
                   (figure (format #f "schedule_seconds_~a_slots_islands_async" slots) (format #f "~,4f" async) "s")
                   (figure (format #f "model_efficiency_~a_slots_islands_async" slots)
                           (format #f "~,1f" (/ (* 100 t1) (* slots async))) "%")))
+              '(16 64 256 1024))))
+
+;;; The asynchronous steady state (--steady-state K). %profile-batches then holds generation 0's
+;;; batch and the stream's episodes in the order they were taken. On P slots with K in flight:
+;;; generation 0 is one batch (its makespan, as above); then child i is ready when rank 0 has
+;;; handled the arrival that bred it (the first K at once), rank 0 handling arrivals one at a
+;;; time, in the order they end, S seconds each (its serial work per individual, measured here:
+;;; wall time outside every wait for episodes, over the evaluations); a ready child starts on
+;;; the first free slot. The run's own episodes, costed as above, in the order they were taken.
+(define steady-k (number-option 'steady-state #f))
+
+(define (heap-push! h x)
+  "Push X into the min-heap H, a pair (COUNT . VECTOR)."
+  (let* ((n (car h)) (v (cdr h)))
+    (when (= n (vector-length v))
+      (let ((w (make-vector (* 2 (max 1 n)) 0.0)))
+        (vector-move-left! v 0 n w 0)
+        (set-cdr! h w)))
+    (let ((v (cdr h)))
+      (let up ((i n))
+        (let ((parent (quotient (- i 1) 2)))
+          (if (and (> i 0) (< x (vector-ref v parent)))
+              (begin (vector-set! v i (vector-ref v parent)) (up parent))
+              (vector-set! v i x))))
+      (set-car! h (+ n 1)))))
+
+(define (heap-pop! h)
+  "Remove and return the least element of the min-heap H."
+  (let* ((v (cdr h)) (n (- (car h) 1)) (top (vector-ref v 0)) (x (vector-ref v n)))
+    (set-car! h n)
+    (let down ((i 0))
+      (let* ((l (+ (* 2 i) 1)) (r (+ l 1))
+             (c (cond ((>= l n) #f) ((and (< r n) (< (vector-ref v r) (vector-ref v l))) r) (else l))))
+        (if (and c (< (vector-ref v c) x))
+            (begin (vector-set! v i (vector-ref v c)) (down c))
+            (when (< i (max n 1)) (vector-set! v i x)))))
+    top))
+
+(define (schedule-steady slots k serial)
+  "The modelled wall time of the steady-state run on SLOTS slots with K in flight."
+  (let* ((gen0 (car batches))
+         (costs (list->vector (map (lambda (steps) (+ episode-overhead (* step-seconds steps)))
+                                   (vector->list (cadr batches)))))
+         (n (vector-length gen0))
+         (m-total (vector-length costs))
+         (t0 (+ (makespan (list->vector (map (lambda (steps) (+ episode-overhead (* step-seconds steps)))
+                                             (vector->list gen0)))
+                          slots)
+                (* n serial)))
+         (free (cons 0 (make-vector 16 0.0)))
+         (ends (cons 0 (make-vector 16 0.0)))
+         (ready (make-vector m-total t0))
+         (rank0 t0))
+    (do ((i 0 (+ i 1))) ((= i slots)) (heap-push! free t0))
+    (let loop ((i 0) (m 0))
+      (cond
+       ((< i m-total)
+        (if (or (< i k) (> m (- i k)))
+            ;; child i is ready: it starts on the first free slot
+            (let* ((start (max (vector-ref ready i) (heap-pop! free))) (end (+ start (vector-ref costs i))))
+              (heap-push! free end)
+              (heap-push! ends end)
+              (loop (+ i 1) m))
+            ;; rank 0 handles the next arrival, which breeds child m + k
+            (let ((e (heap-pop! ends)))
+              (set! rank0 (+ (max rank0 e) serial))
+              (when (< (+ m k) m-total) (vector-set! ready (+ m k) rank0))
+              (loop i (+ m 1)))))
+       ((> (car ends) 0)
+        (set! rank0 (+ (max rank0 (heap-pop! ends)) serial))
+        (loop i (+ m 1)))
+       (else rank0)))))
+
+(when steady-k
+  (let* ((k-run (assq-ref (result-settings result) 'in-flight))
+         (evaluations (max 1 (p-ref 'evaluated)))
+         (serial (/ (- wall (p-ref 'simulate-seconds)) evaluations))
+         (episodes (apply + (map (lambda (b) (apply + (map (lambda (steps) (+ episode-overhead (* step-seconds steps)))
+                                                            (vector->list b))))
+                                 batches)))
+         (t1 (+ (* serial evaluations) episodes)))
+    (figure "steady_state_in_flight" k-run "children")
+    (figure "steady_state_episodes_taken" (vector-length (cadr batches)) "episodes")
+    (figure "rank0_serial_us_per_individual" (format #f "~,1f" (* 1e6 serial)) "us")
+    (for-each (lambda (slots)
+                (for-each (lambda (factor)
+                            (let ((t (schedule-steady slots (* factor slots) serial)))
+                              (figure (format #f "model_efficiency_~a_slots_steady_state_in_flight_~ax" slots factor)
+                                      (format #f "~,1f" (/ (* 100 t1) (* slots t))) "%")))
+                          '(1 2))
+                (let ((t (schedule-steady slots (* 2 slots) 0.0)))
+                  (figure (format #f "model_efficiency_~a_slots_steady_state_no_serial" slots)
+                          (format #f "~,1f" (/ (* 100 t1) (* slots t))) "%")))
               '(16 64 256 1024))))

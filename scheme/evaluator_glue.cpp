@@ -62,6 +62,7 @@ SCM g_stream_type = SCM_BOOL_F;
 /// asynchronous steady state), over an evaluator's backend.
 struct StreamBox {
   sim::StreamEvaluator stream;  ///< the jobs in flight
+  long profile_batch = -1;      ///< under a profile: its batch_steps entry the stream's episodes go to
   /// Streams `t` on `backend`.
   StreamBox(sim::TaskDef t, std::shared_ptr<sim::EvaluationBackend> backend) : stream(std::move(t), std::move(backend)) {}
 };
@@ -248,6 +249,11 @@ SCM prim_make_stream(SCM ev) {
   return guarded("make-stream", [&] {
     EvaluatorBox& box = evaluator_of(ev);
     auto* s = new StreamBox(box.evaluator.task(), box.backend);
+    if (Profile* prof = active_profile()) {
+      // bench/cluster-run's trace: the stream's episodes, in the order they are taken, as one batch
+      prof->batch_steps.emplace_back();
+      s->profile_batch = static_cast<long>(prof->batch_steps.size()) - 1;
+    }
     return scm_make_foreign_object_1(g_stream_type, s);
   });
 }
@@ -281,7 +287,11 @@ SCM prim_stream_wait(SCM s) {
       return SCM_BOOL_F;
     }
     std::vector<uint64_t> ids;
-    without_guile([&] { ids = st.wait(kSliceMs); });
+    {
+      Profile* prof = active_profile();
+      const ScopedSeconds timer(prof ? &prof->simulate_seconds : nullptr);
+      without_guile([&] { ids = st.wait(kSliceMs); });
+    }
     if (g_interrupted.load()) {
       without_guile([&] { st.cancel(); });
       return SCM_BOOL_F;
@@ -297,8 +307,15 @@ SCM prim_stream_take(SCM s, SCM id) {
   require(is_stream(s), s, 1, "stream-take!", "stream");
   require(is_u64(id), id, 2, "stream-take!", "non-negative integer");
   return guarded("stream-take!", [&] {
-    sim::StreamEvaluator& st = stream_of(s).stream;
-    return wrap_run(run_box(st.task(), st.take(to_u64(id))));
+    StreamBox& box = stream_of(s);
+    sim::RunRecord r = box.stream.take(to_u64(id));
+    Profile* prof = active_profile();
+    if (prof && box.profile_batch >= 0 && static_cast<size_t>(box.profile_batch) < prof->batch_steps.size()) {
+      prof->batch_steps[static_cast<size_t>(box.profile_batch)].push_back(r.steps);
+      ++prof->evaluated;
+      ++prof->simulated;
+    }
+    return wrap_run(run_box(box.stream.task(), std::move(r)));
   });
 }
 
