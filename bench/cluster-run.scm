@@ -304,5 +304,5 @@ serial work between an island's generations)."
                           '(1 2))
                 (let ((t (schedule-steady slots (* 2 slots) 0.0)))
                   (figure (format #f "model_efficiency_~a_slots_steady_state_no_serial" slots)
-                          (format #f "~,1f" (/ (* 100 t1) (* slots t))) "%")))
+                          (format #f "~,1f" (/ (* 100 episodes) (* slots t))) "%")))
               '(16 64 256 1024))))

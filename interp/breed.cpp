@@ -431,7 +431,27 @@ Controller breed_child(uint64_t seed, uint64_t t, const std::vector<const Contro
   BreedOptions one = opt;
   one.elitism = 0;
   one.islands = 1;
-  validate(pop, fitness, one);
+  // breed()'s checks, but one controller's DOF names only: a child is bred per evaluation, and
+  // comparing every individual's names each time was most of its cost. The others must have as
+  // many DOFs and genomes (what breeding indexes); a wrong name gives a child the task refuses.
+  if (pop.empty()) throw UsageError("breed: empty population");
+  if (fitness.size() != pop.size())
+    throw UsageError("breed: " + std::to_string(fitness.size()) + " fitness values for " + std::to_string(pop.size()) +
+                     " individuals");
+  try {
+    validate(one);
+  } catch (const UsageError& e) {
+    throw UsageError(std::string("breed: ") + e.what());
+  }
+  validate(std::vector<const Controller*>{pop.front()}, std::vector<double>{fitness.front()}, one);
+  const size_t dofs = pop.front()->dofs.size();
+  for (const Controller* p : pop) {
+    if (!p) throw UsageError("breed: null individual");
+    if (p->dofs.size() != dofs || p->genomes.size() != dofs)
+      throw UsageError("breed: individuals have different DOF lists");
+    for (const Genome& g : p->genomes)
+      if (g.nodes.empty()) throw UsageError("breed: empty genome");
+  }
   const uint64_t base = Rng::stream(seed, 0, 0, Purpose::Steady).next();
   std::vector<Controller> out(1);
   BreedStats st;

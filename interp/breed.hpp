@@ -170,7 +170,9 @@ std::vector<std::vector<size_t>> migration_sources(uint64_t seed, uint64_t gener
 /// Regenerate streams, keyed (t, 0, DOF)), s = Rng::stream(seed, 0, 0, Purpose::Steady).next(),
 /// with breed()'s unit of one slot: crossover (first child kept) or reproduction, mutation,
 /// limits, oversize policy. Selection is over the whole of `pop`; elitism and islands do not
-/// apply (validate(opt) is still run, and the population checked as breed() checks it).
+/// apply (validate(opt) is still run, and the population checked as breed() checks it, but for
+/// the DOF names: only their count is compared with pop[0]'s, so that a child per evaluation
+/// costs no comparison of every individual's names).
 Controller breed_child(uint64_t seed, uint64_t t, const std::vector<const Controller*>& pop,
                        const std::vector<double>& fitness, const OperatorSet& ops, const BreedOptions& opt,
                        Origin* origin = nullptr);

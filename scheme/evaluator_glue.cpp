@@ -64,7 +64,8 @@ struct StreamBox {
   sim::StreamEvaluator stream;  ///< the jobs in flight
   long profile_batch = -1;      ///< under a profile: its batch_steps entry the stream's episodes go to
   /// Streams `t` on `backend`.
-  StreamBox(sim::TaskDef t, std::shared_ptr<sim::EvaluationBackend> backend) : stream(std::move(t), std::move(backend)) {}
+  StreamBox(sim::TaskDef t, std::shared_ptr<sim::EvaluationBackend> backend, size_t capacity)
+      : stream(std::move(t), std::move(backend), capacity) {}
 };
 
 bool is_stream(SCM x) { return is_instance(x, g_stream_type); }
@@ -243,12 +244,17 @@ SCM prim_evaluate(SCM ev, SCM controllers, SCM progress, SCM ready) {
   });
 }
 
-/// (%make-stream EV): a <stream> over evaluator EV's task and backend (evaluations one by one).
-SCM prim_make_stream(SCM ev) {
+/// (%make-stream EV CAPACITY): a <stream> over evaluator EV's task and backend (evaluations one
+/// by one), of at most CAPACITY jobs over its life (sim::StreamEvaluator: one open batch on a
+/// backend that has them).
+SCM prim_make_stream(SCM ev, SCM capacity) {
   require(is_evaluator(ev), ev, 1, "make-stream", "evaluator");
+  require(is_int_in(capacity, 1, 1 << 30), capacity, 2, "make-stream", "capacity (1..2^30)");
   return guarded("make-stream", [&] {
     EvaluatorBox& box = evaluator_of(ev);
-    auto* s = new StreamBox(box.evaluator.task(), box.backend);
+    StreamBox* s = nullptr;
+    const size_t cap = static_cast<size_t>(to_int(capacity));
+    without_guile([&] { s = new StreamBox(box.evaluator.task(), box.backend, cap); });
     if (Profile* prof = active_profile()) {
       // bench/cluster-run's trace: the stream's episodes, in the order they are taken, as one batch
       prof->batch_steps.emplace_back();

@@ -54,6 +54,21 @@ class EvaluationBackend {
   /// be read while the batch still runs (from the thread that calls wait), whatever the jobs
   /// before it do. By default, i < ready(). For StreamEvaluator.
   virtual bool finished(size_t i) const { return i < ready(); }
+  /// Starts an open batch, one that grows: jobs[i] and out[i] for i below `capacity` are the
+  /// caller's arrays, and only the first `count` jobs are handed out until extend() says more
+  /// are set. wait() returns the jobs finished so far and never ends an open batch (nor
+  /// rethrows its errors: a job that threw is never finished()); cancel() ends it. Returns
+  /// false, starting nothing, if the backend has no open batches (the default): StreamEvaluator
+  /// then runs consecutive batches.
+  virtual bool start_open(const TaskDef& task, const evo::Controller* const* jobs, RunRecord* out, size_t count,
+                          size_t capacity) {
+    (void)task, (void)jobs, (void)out, (void)count, (void)capacity;
+    return false;
+  }
+  /// The open batch's first `count` jobs are set (count at most its capacity, never less than before).
+  virtual void extend(size_t count) { (void)count; }
+  /// Whether job i of an open batch threw (its error is then lost; the record is not final).
+  virtual bool failed(size_t i) const { (void)i; return false; }
   /// Abandons the current batch: hands out no more of its jobs and returns once none runs.
   /// Its records are then unspecified. A no-op without a batch.
   virtual void cancel() = 0;
@@ -99,6 +114,13 @@ class ThreadBackend : public EvaluationBackend {
   size_t ready() const override;
   /// Job i finished without error (EvaluationBackend::finished).
   bool finished(size_t i) const override;
+  /// An open batch (EvaluationBackend::start_open): idle workers wait for extend().
+  bool start_open(const TaskDef& task, const evo::Controller* const* jobs, RunRecord* out, size_t count,
+                  size_t capacity) override;
+  /// See EvaluationBackend::extend.
+  void extend(size_t count) override;
+  /// See EvaluationBackend::failed.
+  bool failed(size_t i) const override;
   /// See EvaluationBackend::cancel.
   void cancel() override;
   /// See EvaluationBackend::set_timing.
@@ -219,8 +241,11 @@ class PopulationEvaluator {
 /// (sim/stream_evaluator.cpp).
 class StreamEvaluator {
  public:
-  /// Evaluates on `task` (validated here: UsageError) through `backend` (not null).
-  StreamEvaluator(TaskDef task, std::shared_ptr<EvaluationBackend> backend);
+  /// Evaluates on `task` (validated here: UsageError) through `backend` (not null). With a
+  /// `capacity` > 0 and a backend that has open batches (EvaluationBackend::start_open), every
+  /// job runs in one open batch and starts as soon as a slot is free: at most `capacity` jobs
+  /// over the stream's life (submit refuses more).
+  StreamEvaluator(TaskDef task, std::shared_ptr<EvaluationBackend> backend, size_t capacity = 0);
   /// Abandons what is in flight.
   ~StreamEvaluator();
   /// Not copyable: a batch in progress points into it.
@@ -248,6 +273,16 @@ class StreamEvaluator {
  private:
   void start_batch();  // the queued jobs as the backend's next batch
   void collect(bool all);  // finished jobs of the running batch into done_
+  void collect_open();     // finished jobs of the open batch into done_
+  // The open batch (capacity_ > 0 and the backend has them).
+  size_t capacity_ = 0;
+  bool open_ = false;                                // start_open succeeded
+  size_t count_ = 0;                                 // jobs set
+  std::vector<uint64_t> open_ids_;
+  std::vector<std::unique_ptr<evo::Controller>> open_controllers_;
+  std::vector<const evo::Controller*> open_jobs_;
+  std::vector<RunRecord> open_out_;
+  std::vector<size_t> open_pending_;                 // indices not finished yet
   TaskDef task_;
   std::shared_ptr<EvaluationBackend> backend_;
   std::vector<std::pair<uint64_t, std::unique_ptr<evo::Controller>>> queued_;  // not started yet

@@ -85,23 +85,38 @@ struct ThreadBackend::Pool {
   size_t batch_size = 0;  // jobs of the last batch started (kept after it closes)
   size_t prefix = 0;
 
+  // An open batch (start_open): jobs are handed out under `m` up to `count`, which extend()
+  // raises; idle workers wait on `wake` until it does or the batch is cancelled.
+  bool open = false;
+  std::unique_ptr<std::atomic<uint8_t>[]> failed_flags;  // open batch: 1 if job i threw
+
   bool timed = false;       // set_timing: time every episode into `timing`
   EvaluatorTiming timing;   // summed over workers, under m
 
   void work() {
     detail::ensure_ode_thread();
     uint64_t seen = 0;
+    bool open_batch = false;  // the batch joined is open (read under m)
     for (;;) {
       {
         std::unique_lock<std::mutex> lk(m);
         wake.wait(lk, [&] { return stop || batch != seen; });
         if (stop) break;
         seen = batch;
+        open_batch = open;
       }
       EvaluatorTiming mine;
       for (;;) {
-        const size_t i = next.fetch_add(1, std::memory_order_relaxed);
-        if (i >= count) break;
+        size_t i;
+        if (open_batch) {
+          std::unique_lock<std::mutex> lk(m);
+          wake.wait(lk, [&] { return stop || !open || next.load(std::memory_order_relaxed) < count; });
+          if (stop || !open) break;
+          i = next.fetch_add(1, std::memory_order_relaxed);
+        } else {
+          i = next.fetch_add(1, std::memory_order_relaxed);
+          if (i >= count) break;
+        }
         try {
           if (timed) {
             const auto t0 = std::chrono::steady_clock::now();
@@ -113,7 +128,14 @@ struct ThreadBackend::Pool {
           }
           final_flags[i].store(1, std::memory_order_release);
         } catch (...) {
-          errors[i] = std::current_exception();
+          if (open_batch)
+            failed_flags[i].store(1, std::memory_order_release);
+          else
+            errors[i] = std::current_exception();
+        }
+        if (open_batch) {
+          finished.fetch_add(1, std::memory_order_acq_rel);
+          continue;
         }
         if (finished.fetch_add(1, std::memory_order_acq_rel) + 1 == count) {
           std::lock_guard<std::mutex> lk(m);
@@ -174,6 +196,53 @@ EvaluatorTiming ThreadBackend::timing() const {
   return pool_->timing;
 }
 
+bool ThreadBackend::start_open(const TaskDef& task, const evo::Controller* const* jobs, RunRecord* out, size_t count,
+                              size_t capacity) {
+  std::unique_lock<std::mutex> lk(pool_->m);
+  if (pool_->active) throw evo::UsageError("ThreadBackend::start_open: a batch is already running");
+  if (!jobs || !out || capacity == 0 || count > capacity)
+    throw evo::UsageError("ThreadBackend::start_open: no arrays, or count above capacity");
+  pool_->active = true;
+  pool_->open = true;
+  pool_->task = &task;
+  pool_->jobs = jobs;
+  pool_->count = count;
+  pool_->out = out;
+  pool_->errors.clear();
+  pool_->final_flags = std::make_unique<std::atomic<uint8_t>[]>(capacity);
+  pool_->failed_flags = std::make_unique<std::atomic<uint8_t>[]>(capacity);
+  for (size_t i = 0; i < capacity; ++i) {
+    pool_->final_flags[i].store(0, std::memory_order_relaxed);
+    pool_->failed_flags[i].store(0, std::memory_order_relaxed);
+  }
+  pool_->flags_size = capacity;
+  pool_->batch_size = capacity;
+  pool_->prefix = 0;
+  pool_->next.store(0, std::memory_order_relaxed);
+  pool_->finished.store(0, std::memory_order_relaxed);
+  pool_->running = static_cast<unsigned>(pool_->workers.size());
+  ++pool_->batch;
+  lk.unlock();
+  pool_->wake.notify_all();
+  return true;
+}
+
+void ThreadBackend::extend(size_t count) {
+  {
+    std::lock_guard<std::mutex> lk(pool_->m);
+    if (!pool_->active || !pool_->open) throw evo::UsageError("ThreadBackend::extend: no open batch");
+    if (count < pool_->count || count > pool_->flags_size)
+      throw evo::UsageError("ThreadBackend::extend: count below the jobs set or above the capacity");
+    pool_->count = count;
+  }
+  pool_->wake.notify_all();
+}
+
+bool ThreadBackend::failed(size_t i) const {
+  const Pool& p = *pool_;
+  return p.open && i < p.flags_size && p.failed_flags[i].load(std::memory_order_acquire);
+}
+
 void ThreadBackend::start(const TaskDef& task, std::span<const evo::Controller* const> jobs, RunRecord* out) {
   std::unique_lock<std::mutex> lk(pool_->m);
   if (pool_->active) throw evo::UsageError("ThreadBackend::start: a batch is already running");
@@ -204,6 +273,17 @@ void ThreadBackend::start(const TaskDef& task, std::span<const evo::Controller* 
 size_t ThreadBackend::wait(long timeout_ms) {
   std::unique_lock<std::mutex> lk(pool_->m);
   if (!pool_->active) return pool_->finished.load(std::memory_order_acquire);
+  if (pool_->open) {
+    if (timeout_ms > 0) {
+      const size_t before = pool_->finished.load(std::memory_order_acquire);
+      lk.unlock();
+      // Workers of an open batch do not signal each job: look every millisecond.
+      const auto until = std::chrono::steady_clock::now() + std::chrono::milliseconds(timeout_ms);
+      while (pool_->finished.load(std::memory_order_acquire) == before && std::chrono::steady_clock::now() < until)
+        std::this_thread::sleep_for(std::chrono::microseconds(500));
+    }
+    return pool_->finished.load(std::memory_order_acquire);
+  }
   const size_t count = pool_->count;
   auto all_done = [&] { return pool_->finished.load(std::memory_order_acquire) >= count; };
   if (timeout_ms > 0) pool_->done.wait_for(lk, std::chrono::milliseconds(timeout_ms), all_done);
@@ -234,6 +314,10 @@ void ThreadBackend::cancel() {
   std::unique_lock<std::mutex> lk(pool_->m);
   if (!pool_->active) return;
   pool_->next.store(pool_->count, std::memory_order_relaxed);
+  if (pool_->open) {
+    pool_->open = false;  // idle workers leave the batch
+    pool_->wake.notify_all();
+  }
   pool_->close(lk);
   pool_->errors.clear();
 }

@@ -95,11 +95,12 @@ checkpointed, in the asynchronous steady state of SETTINGS, from SAVED (the chec
          (pop (vector-copy pop0))
          (records (vector-copy records0))
          (fitness #f) (terms #f) (phase #f)
-         (stream (task-stream task (run-state-evaluator run)))
          (in-flight (make-hash-table))
          (bred (if saved (assq-ref saved 'bred) 0))
          (arrivals (if saved (reverse (assq-ref saved 'arrivals)) '())) ; newest first
          (j (length arrivals))
+         ;; every child still to arrive goes through it: those in flight at the checkpoint, the rest
+         (stream (task-stream task (run-state-evaluator run) (max 1 (- budget j))))
          (ready '())
          (log (let ((l (current-arrival-log))) (and l (if (> j (length l)) '() (drop l j)))))
          (bar (run-state-bar run)))

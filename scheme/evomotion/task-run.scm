@@ -41,9 +41,9 @@ evaluates them here (task-evaluate), and FEED is not called."
 ;;; (%make-stream); an expression task's evaluates each controller when it is submitted, so its
 ;;; children arrive in the order they were submitted.
 
-(define (task-stream task evaluator)
-  "A stream of TASK's evaluations on EVALUATOR (task-evaluator)."
-  (if (task-def task) (%make-stream evaluator) (vector 'expression task '() '())))
+(define (task-stream task evaluator capacity)
+  "A stream of at most CAPACITY of TASK's evaluations on EVALUATOR (task-evaluator)."
+  (if (task-def task) (%make-stream evaluator capacity) (vector 'expression task '() '())))
 
 (define (task-stream-submit! stream id controller)
   "Send CONTROLLER as job ID."

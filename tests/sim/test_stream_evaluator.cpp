@@ -52,7 +52,9 @@ TEST_CASE("stream evaluator: ids come back with the records of a batch", "[strea
   const std::vector<evo::Controller> pop = controllers(task.creature, 12);
   auto backend = std::make_shared<ThreadBackend>(2);
   const std::vector<RunRecord> batch = backend->evaluate(task, std::span<const evo::Controller>(pop));
-  StreamEvaluator s(task, backend);
+  // capacity 0: consecutive batches; 12: the thread backend's open batch
+  const size_t capacity = GENERATE(size_t{0}, size_t{12});
+  StreamEvaluator s(task, backend, capacity);
   std::vector<uint64_t> seen;
   // Submitted in three waves, the later ones while earlier jobs still run; ids of our own.
   for (size_t i = 0; i < 4; ++i) s.submit(100 + i, pop[i]);
@@ -70,7 +72,7 @@ TEST_CASE("stream evaluator: ids come back with the records of a batch", "[strea
 TEST_CASE("stream evaluator: a record can be taken while others still run", "[stream][evaluation]") {
   const TaskDef task = short_task();
   const std::vector<evo::Controller> pop = controllers(task.creature, 6);
-  StreamEvaluator s(task, std::make_shared<ThreadBackend>(2));
+  StreamEvaluator s(task, std::make_shared<ThreadBackend>(2), GENERATE(size_t{0}, size_t{7}));
   std::vector<uint64_t> seen;
   for (size_t i = 0; i < 6; ++i) s.submit(i, pop[i]);
   wait_for(s, seen.empty() ? 0 : seen.front(), seen);
@@ -98,4 +100,34 @@ TEST_CASE("stream evaluator: misuse is refused", "[stream][evaluation][faults]")
   wrong.genomes.pop_back();
   CHECK_THROWS_AS(s.submit(2, wrong), evo::UsageError);
   CHECK_THROWS_AS(StreamEvaluator(task, nullptr), evo::UsageError);
+  // An open batch holds at most its capacity.
+  StreamEvaluator open(task, std::make_shared<ThreadBackend>(1), 1);
+  open.submit(1, pop[0]);
+  CHECK_THROWS_WITH(open.submit(2, pop[1]), Catch::Contains("capacity of 1 jobs is used up"));
+  CHECK_THROWS_WITH(open.submit(1, pop[1]), Catch::Contains("job 1 is already in flight"));
+}
+
+TEST_CASE("thread backend: an open batch hands out jobs as extend() sets them", "[stream][evaluation]") {
+  const TaskDef task = short_task();
+  const std::vector<evo::Controller> pop = controllers(task.creature, 5);
+  ThreadBackend b(2);
+  std::vector<const evo::Controller*> jobs(5, nullptr);
+  std::vector<RunRecord> out(5);
+  REQUIRE(b.start_open(task, jobs.data(), out.data(), 0, 5));
+  CHECK_THROWS_AS(b.start(task, std::span<const evo::Controller* const>(jobs.data(), 0), out.data()), evo::UsageError);
+  for (size_t i = 0; i < 5; ++i) {
+    jobs[i] = &pop[i];
+    b.extend(i + 1);
+  }
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(60);
+  while (b.wait(50) < 5) REQUIRE(std::chrono::steady_clock::now() < deadline);
+  for (size_t i = 0; i < 5; ++i) {
+    CHECK(b.finished(i));
+    CHECK_FALSE(b.failed(i));
+    CHECK(out[i] == run_episode(task, pop[i]));
+  }
+  CHECK_THROWS_AS(b.extend(6), evo::UsageError);  // above the capacity
+  b.cancel();
+  // A plain batch runs after it as before.
+  CHECK(b.evaluate(task, std::span<const evo::Controller>(pop)).size() == 5);
 }
