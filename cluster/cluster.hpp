@@ -98,6 +98,14 @@ class MpiBackend : public sim::EvaluationBackend {
   size_t ready() const override;
   /// Job i's record is in (sim::EvaluationBackend::finished).
   bool finished(size_t i) const override;
+  /// An open batch (sim::EvaluationBackend::start_open): its jobs go out in chunks as extend()
+  /// sets them, to any worker holding fewer than two chunks. Waits for another batch to end first.
+  bool start_open(const sim::TaskDef& task, const evo::Controller* const* jobs, sim::RunRecord* out, size_t count,
+                  size_t capacity) override;
+  /// See sim::EvaluationBackend::extend: the new jobs are handed out at once.
+  void extend(size_t count) override;
+  /// See sim::EvaluationBackend::failed.
+  bool failed(size_t i) const override;
   /// Stops handing out jobs; records still arriving for the batch are discarded.
   void cancel() override;
   /// Timing of rank 0's own threads only (workers' episodes are not timed).

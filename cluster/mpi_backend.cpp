@@ -65,6 +65,8 @@ struct MpiBackend::State {
   size_t prefix = 0;                 // leading jobs known final (ready())
   bool local_busy = false;
   size_t local_first = 0, local_count = 0;
+  bool open = false;                  // an open batch (start_open): `jobs` grows by extend()
+  const evo::Controller* const* open_jobs = nullptr;
 
   struct Send {
     MPI_Request request;
@@ -285,6 +287,7 @@ struct MpiBackend::State {
 
   void end_batch(std::unique_lock<std::mutex>& lk) {
     active = false;
+    open = false;
     task = nullptr;
     jobs = {};
     out = nullptr;
@@ -397,18 +400,73 @@ void MpiBackend::start(const sim::TaskDef& task, std::span<const evo::Controller
   s.pump();  // hand out the first chunks at once
 }
 
+bool MpiBackend::start_open(const sim::TaskDef& task, const evo::Controller* const* jobs, sim::RunRecord* out,
+                            size_t count, size_t capacity) {
+  State& s = *state_;
+  std::unique_lock<std::mutex> lk(s.m);
+  s.free.wait(lk, [&] { return !s.active; });
+  if (s.stopped) throw evo::UsageError("MpiBackend::start_open: the workers have been stopped");
+  if (!jobs || !out || capacity == 0 || count > capacity)
+    throw evo::UsageError("MpiBackend::start_open: no arrays, or count above capacity");
+  std::string bytes;
+  sim::encode(bytes, task);
+  if (bytes != s.task_bytes) {
+    s.task_bytes = std::move(bytes);
+    ++s.task_version;
+  }
+  if (s.workers() == 0 && !s.local) s.local = std::make_unique<sim::ThreadBackend>(1);
+  s.final_flags.assign(capacity, 0);
+  s.errors.assign(capacity, std::string());
+  s.prefix = 0;
+  s.active = true;
+  s.open = true;
+  ++s.batch;
+  s.task = &task;
+  s.open_jobs = jobs;
+  s.jobs = std::span<const evo::Controller* const>(jobs, count);
+  s.out = out;
+  s.next = 0;
+  s.done = 0;
+  std::lock_guard<std::mutex> mpi(s.mpi);
+  s.pump();
+  return true;
+}
+
+void MpiBackend::extend(size_t count) {
+  State& s = *state_;
+  std::unique_lock<std::mutex> lk(s.m);
+  if (!s.active || !s.open) throw evo::UsageError("MpiBackend::extend: no open batch");
+  if (count < s.jobs.size() || count > s.final_flags.size())
+    throw evo::UsageError("MpiBackend::extend: count below the jobs set or above the capacity");
+  s.jobs = std::span<const evo::Controller* const>(s.open_jobs, count);
+  std::lock_guard<std::mutex> mpi(s.mpi);
+  s.pump();  // the new jobs go out at once to any worker with room
+}
+
+bool MpiBackend::failed(size_t i) const {
+  State& s = *state_;
+  std::lock_guard<std::mutex> lk(s.m);
+  return s.open && i < s.errors.size() && !s.errors[i].empty();
+}
+
 size_t MpiBackend::wait(long timeout_ms) {
   State& s = *state_;
   std::unique_lock<std::mutex> lk(s.m);
   if (!s.active) return s.done;
   const auto deadline = Clock::now() + std::chrono::milliseconds(std::max(0L, timeout_ms));
+  const size_t before = s.done;
   for (;;) {
     bool moved;
     {
       std::lock_guard<std::mutex> mpi(s.mpi);
       moved = s.pump();
     }
-    if (s.done >= s.jobs.size()) break;
+    // An open batch never ends here: it returns once a record has come in, or at the deadline.
+    if (s.open) {
+      if (s.done > before || Clock::now() >= deadline) return s.done;
+    } else if (s.done >= s.jobs.size()) {
+      break;
+    }
     if (Clock::now() >= deadline) return s.done;
     if (moved)
       s.idle = State::kIdleMin;
