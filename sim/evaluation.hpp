@@ -234,11 +234,11 @@ class PopulationEvaluator {
 /// Evaluations kept in flight one by one, for an asynchronous steady-state run (docs/evolution.md,
 /// "Asynchronous steady state"): submit() a controller under an id of the caller's; wait()
 /// reports the ids whose records have come in since the last call, in the order it saw them;
-/// take() hands a record over. No cache and no folding of equal controllers. Over any backend:
-/// the jobs submitted while a batch runs start as the backend's next batch the moment the
-/// running one ends (a backend runs one batch at a time and a batch cannot grow), and records
-/// are seen as each job finishes (EvaluationBackend::finished), not at the end of its batch
-/// (sim/stream_evaluator.cpp).
+/// take() hands a record over. No cache and no folding of equal controllers. With a capacity,
+/// on a backend with open batches (the thread and MPI backends), every job joins one open batch;
+/// otherwise the jobs submitted while a batch runs start as the backend's next batch the moment
+/// the running one ends. Records are seen as each job finishes (EvaluationBackend::finished),
+/// not at the end of its batch (sim/stream_evaluator.cpp).
 class StreamEvaluator {
  public:
   /// Evaluates on `task` (validated here: UsageError) through `backend` (not null). With a

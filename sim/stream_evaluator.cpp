@@ -3,7 +3,7 @@
 // batch cannot grow, so the jobs submitted while a batch runs wait for it to end and then start
 // together as the next one; each record is seen as its own job finishes
 // (EvaluationBackend::finished), so the caller breeds and submits the next child at once. With
-// a capacity and a backend that has open batches (the thread backend), every job instead joins
+// a capacity and a backend that has open batches (the thread and MPI backends), every job joins
 // one open batch and starts as soon as a slot is free.
 #include <algorithm>
 #include <chrono>
