@@ -417,16 +417,17 @@
 
 (test-group "breeding options: one table, defaults from C++"
   (test-equal '(tournament crossover mutation limit max-size oversize elitism selection init-min init-max
-                mutation-scope buffer-of crossover-dofs crossover-point islands migrants migration-every topology)
+                mutation-scope buffer-of crossover-dofs crossover-point islands migrants migration-every topology
+                steady-state in-flight arrival)
     (breed-option-names))
-  (test-equal '(10 0.9 0.1 size 200 mixed 1 tournament 2 6 genome limit all koza 1 5 5 ring)
+  (test-equal '(10 0.9 0.1 size 200 mixed 1 tournament 2 6 genome limit all koza 1 5 5 ring #f 0 any)
     (map breed-option-default (breed-option-names)))
   (test-assert (string? (breed-option-doc 'buffer)))
   (test-equal "evolution-options: defaults, then what is given, in table order"
     '((tournament . 3) (crossover . 0.9) (mutation . 0.1) (limit . depth) (max-size . 200) (oversize . mixed)
       (elitism . 1) (selection . tournament) (init-min . 2) (init-max . 6) (mutation-scope . genome)
       (buffer-of . limit) (crossover-dofs . all) (crossover-point . koza) (islands . 1) (migrants . 5)
-      (migration-every . 5) (topology . ring))
+      (migration-every . 5) (topology . ring) (steady-state . #f) (in-flight . 0) (arrival . any))
     (evolution-options #:limit 'depth #:tournament 3 #:pop 7))
   (test-equal "an unknown option names the procedure" "breed-option-default"
     (cadr (condition-of (lambda () (breed-option-default 'no-such-option))))))
