@@ -99,6 +99,27 @@
     (test-assert "the machine's order, stopped and resumed: its arrivals.scm (the whole run's) replays it"
       (same-files? resumed replay outputs))))
 
+(test-group "interrupt-evolution stops a steady-state run at its generation's end"
+  (let ((r (quiet (lambda () (evolve task #:pop 16 #:generations 6 #:seed 7 #:threads 2 #:tournament 3 #:steady-state #t
+                                     #:on-generation (lambda (e) (when (= (assq-ref e 'generation) 2) (interrupt-evolution)) #f))))))
+    (test-assert "interrupted" (result-interrupted? r))
+    (test-equal "after generation 2" 2 (result-generation r))
+    (test-equal "with its history" 3 (length (result-history r)))))
+
+(test-group "an expression task: children arrive as they are sent"
+  (let* ((points '(-1.0 -0.5 0.0 0.5 1.0))
+         (square (make-expression-task #:inputs '(x) #:operators '(+ - *) #:constant-share 0
+                                       #:fitness (lambda (c phase)
+                                                   (- (apply + (map (lambda (x) (abs (- (genome-eval (controller-genome c 'f) (list x))
+                                                                                        (* x x))))
+                                                                    points))))))
+         (out (temp-file "steady-expression"))
+         (r (quiet (lambda () (evolve square #:pop 100 #:generations 10 #:seed 1 #:max-size 30 #:steady-state #t
+                                      #:out out)))))
+    (test-assert "finds x^2 exactly" (= 0 (result-best-fitness r)))
+    (test-equal "in-flight 0 is 1 for an expression task (no evaluator)" 1 (assq-ref (result-settings r) 'in-flight))
+    (test-equal "the order is the order bred" (iota 900) (arrivals-of out))))
+
 (test-group "a generational run is unchanged"
   (let ((r (quiet (lambda () (evolve task #:pop 12 #:generations 2 #:seed 5 #:threads 1)))))
     (test-assert "its settings record none of the steady state's options"
