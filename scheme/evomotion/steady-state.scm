@@ -138,8 +138,13 @@ checkpointed, in the asynchronous steady state of SETTINGS, from SAVED (the chec
               (begin (set! ready (delete want ready))
                      (when log (set! log (cdr log)))
                      want)
-              (let ((got (task-stream-wait stream)))
-                (and got (begin (set! ready (append ready got)) (loop))))))))
+              (begin
+                (when (zero? (hash-count (const #t) in-flight))
+                  ;; nothing can arrive: a budget and an arrival count that disagree
+                  (throw 'evomotion-error "evolve" "~A"
+                         (list (format #f "no child in flight at arrival ~a of ~a" j budget)) #f))
+                (let ((got (task-stream-wait stream)))
+                  (and got (begin (set! ready (append ready got)) (loop)))))))))
     (define (score-child id record g)
       (let ((scorer (make-scorer task g generations 1 #:phase phase
                                  #:fail (lambda (i key args) (raise-child-error g id key args)))))
