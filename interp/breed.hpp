@@ -45,6 +45,11 @@ struct BreedOptions {
   int migrants = 5;                 ///< islands > 1: the best individuals each island receives at a migration
   int migration_every = 5;          ///< islands > 1: a migration before breeding from generation g when g + 1 is a multiple
   Topology topology = Topology::Ring; ///< islands > 1: which islands an island's migrants come from
+  /// Left-right mirror symmetry (docs/evolution.md, "Mirror symmetry"): the DOFs that
+  /// mirror_varied_dofs flags 0 (a "left" name with a "right" twin) are neither crossed nor
+  /// mutated, but copied from the first parent; the run loop then rewrites each as its twin's
+  /// mirror image ((evomotion mirror)).
+  bool mirror = false;
   bool steady_state = false;        ///< asynchronous steady state: one child bred per returning evaluation (evolve's loop)
   int in_flight = 0;                ///< steady_state: evaluations kept in flight (0: evolve takes the evaluator's slots)
   Arrival arrival = Arrival::Any;   ///< steady_state: the order children enter the population

@@ -142,6 +142,7 @@
               ((#:steady-state #t #:islands 2) "#:steady-state #t runs one population: #:islands must be 1")
               ((#:steady-state #t #:limit dynamic) "#:steady-state #t takes a fixed limit")
               ((#:steady-state #t #:tune-every 2) "#:steady-state #t does not combine with #:tune-every")
+              ((#:steady-state #t #:mirror #t) "#:steady-state #t does not combine with #:mirror #t")
               ((#:arrivals (0 1 2)) "#:arrivals (an arrival log) needs #:steady-state #t")
               ((#:steady-state #t #:arrivals (0 -1)) "#:arrivals must be a list of child ids")))
   (let ((c (condition-of (lambda () (quiet (lambda () (evolve task #:pop 12 #:generations 2 #:threads 1 #:steady-state #t
