@@ -217,6 +217,8 @@ void validate(const BreedOptions& o) {
   require(o.migration_every >= 1 && o.migration_every <= kMaxBreedCount, "migration-every must be in [1, 1048576]");
   require(o.topology == Topology::Ring || o.topology == Topology::Random || o.topology == Topology::Full,
           "unknown topology");
+  require(o.in_flight >= 0 && o.in_flight <= kMaxBreedCount, "in-flight must be in [0, 1048576] (0: the evaluator's slots)");
+  require(o.arrival == Arrival::Any || o.arrival == Arrival::InOrder, "unknown arrival");
 }
 
 size_t best_index(const std::vector<double>& fitness) {
@@ -437,6 +439,53 @@ std::vector<Controller> breed_from(uint64_t seed, uint64_t generation, const std
                opt.mirror ? &varied : nullptr);
   if (stats) *stats = std::move(st);
   return out;
+}
+
+Controller breed_child(uint64_t seed, uint64_t t, const std::vector<const Controller*>& pop,
+                       const std::vector<double>& fitness, const OperatorSet& ops, const BreedOptions& opt,
+                       Origin* origin) {
+  BreedOptions one = opt;
+  one.elitism = 0;
+  one.islands = 1;
+  // breed()'s checks, but one controller's DOF names only: a child is bred per evaluation, and
+  // comparing every individual's names each time was most of its cost. The others must have as
+  // many DOFs and genomes (what breeding indexes); a wrong name gives a child the task refuses.
+  if (pop.empty()) throw UsageError("breed: empty population");
+  if (fitness.size() != pop.size())
+    throw UsageError("breed: " + std::to_string(fitness.size()) + " fitness values for " + std::to_string(pop.size()) +
+                     " individuals");
+  try {
+    validate(one);
+  } catch (const UsageError& e) {
+    throw UsageError(std::string("breed: ") + e.what());
+  }
+  validate(std::vector<const Controller*>{pop.front()}, std::vector<double>{fitness.front()}, one);
+  const size_t dofs = pop.front()->dofs.size();
+  for (const Controller* p : pop) {
+    if (!p) throw UsageError("breed: null individual");
+    if (p->dofs.size() != dofs || p->genomes.size() != dofs)
+      throw UsageError("breed: individuals have different DOF lists");
+    for (const Genome& g : p->genomes)
+      if (g.nodes.empty()) throw UsageError("breed: empty genome");
+  }
+  const uint64_t base = Rng::stream(seed, 0, 0, Purpose::Steady).next();
+  std::vector<Controller> out(1);
+  BreedStats st;
+  st.origins.resize(1);
+  // Under mirror (which evolve does not combine with the steady state) the left twins are copied.
+  const std::vector<unsigned char> varied = one.mirror ? mirror_varied_dofs(pop.front()->dofs) : std::vector<unsigned char>();
+  breed_unit(base, t, 0, 1, pop, fitness, ops, one, out, st, one.mirror ? &varied : nullptr);
+  if (origin) *origin = st.origins[0];
+  return std::move(out[0]);
+}
+
+size_t steady_replacement(const std::vector<double>& fitness, double f) {
+  if (fitness.empty()) throw UsageError("steady_replacement: no fitness values");
+  size_t worst = fitness.size() - 1;
+  for (size_t i = fitness.size() - 1; i-- > 0;)
+    if (fitter(fitness[worst], fitness[i])) worst = i;
+  if (std::isnan(f) || fitter(fitness[worst], f)) return static_cast<size_t>(-1);
+  return worst;
 }
 
 }  // namespace evo

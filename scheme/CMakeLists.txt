@@ -108,6 +108,7 @@ set(EVO_SCHEME_SOURCES
   evomotion/observers.scm
   evomotion/tune-between.scm
   evomotion/mirror.scm
+  evomotion/steady-state.scm
   evomotion/generations.scm
   evomotion/run-arguments.scm
   evomotion/resume.scm

@@ -50,6 +50,25 @@ class EvaluationBackend {
   /// calls wait). It never decreases during a batch and is at most wait(0). A backend that
   /// does not track it returns 0, and records are then known only once wait() returned all.
   virtual size_t ready() const { return 0; }
+  /// Whether job `i` of the current batch finished without error: out[i] is then final and may
+  /// be read while the batch still runs (from the thread that calls wait), whatever the jobs
+  /// before it do. By default, i < ready(). For StreamEvaluator.
+  virtual bool finished(size_t i) const { return i < ready(); }
+  /// Starts an open batch, one that grows: jobs[i] and out[i] for i below `capacity` are the
+  /// caller's arrays, and only the first `count` jobs are handed out until extend() says more
+  /// are set. wait() returns the jobs finished so far and never ends an open batch (nor
+  /// rethrows its errors: a job that threw is never finished()); cancel() ends it. Returns
+  /// false, starting nothing, if the backend has no open batches (the default): StreamEvaluator
+  /// then runs consecutive batches.
+  virtual bool start_open(const TaskDef& task, const evo::Controller* const* jobs, RunRecord* out, size_t count,
+                          size_t capacity) {
+    (void)task, (void)jobs, (void)out, (void)count, (void)capacity;
+    return false;
+  }
+  /// The open batch's first `count` jobs are set (count at most its capacity, never less than before).
+  virtual void extend(size_t count) { (void)count; }
+  /// Whether job i of an open batch threw (its error is then lost; the record is not final).
+  virtual bool failed(size_t i) const { (void)i; return false; }
   /// Abandons the current batch: hands out no more of its jobs and returns once none runs.
   /// Its records are then unspecified. A no-op without a batch.
   virtual void cancel() = 0;
@@ -93,6 +112,15 @@ class ThreadBackend : public EvaluationBackend {
   size_t wait(long timeout_ms) override;
   /// The leading jobs finished without error (EvaluationBackend::ready).
   size_t ready() const override;
+  /// Job i finished without error (EvaluationBackend::finished).
+  bool finished(size_t i) const override;
+  /// An open batch (EvaluationBackend::start_open): idle workers wait for extend().
+  bool start_open(const TaskDef& task, const evo::Controller* const* jobs, RunRecord* out, size_t count,
+                  size_t capacity) override;
+  /// See EvaluationBackend::extend.
+  void extend(size_t count) override;
+  /// See EvaluationBackend::failed.
+  bool failed(size_t i) const override;
   /// See EvaluationBackend::cancel.
   void cancel() override;
   /// See EvaluationBackend::set_timing.
@@ -201,6 +229,74 @@ class PopulationEvaluator {
   std::chrono::steady_clock::time_point started_;    // when the call's jobs were started
   bool running_ = false;                             // jobs started and not all seen finished
   EvaluationStats stats_;
+};
+
+/// Evaluations kept in flight one by one, for an asynchronous steady-state run (docs/evolution.md,
+/// "Asynchronous steady state"): submit() a controller under an id of the caller's; wait()
+/// reports the ids whose records have come in since the last call, in the order it saw them;
+/// take() hands a record over. No cache and no folding of equal controllers. With a capacity,
+/// on a backend with open batches (the thread and MPI backends), every job joins one open batch;
+/// otherwise the jobs submitted while a batch runs start as the backend's next batch the moment
+/// the running one ends. Records are seen as each job finishes (EvaluationBackend::finished),
+/// not at the end of its batch (sim/stream_evaluator.cpp).
+class StreamEvaluator {
+ public:
+  /// Evaluates on `task` (validated here: UsageError) through `backend` (not null). With a
+  /// `capacity` > 0 and a backend that has open batches (EvaluationBackend::start_open), every
+  /// job runs in one open batch and starts as soon as a slot is free: at most `capacity` jobs
+  /// over the stream's life (submit refuses more).
+  StreamEvaluator(TaskDef task, std::shared_ptr<EvaluationBackend> backend, size_t capacity = 0);
+  /// Abandons what is in flight.
+  ~StreamEvaluator();
+  /// Not copyable: a batch in progress points into it.
+  StreamEvaluator(const StreamEvaluator&) = delete;
+  /// Not copyable.
+  StreamEvaluator& operator=(const StreamEvaluator&) = delete;
+  /// The task every run uses.
+  const TaskDef& task() const { return task_; }
+  /// Queues `controller` as job `id` (UsageError if it does not fit the task, or `id` is in
+  /// flight or finished and not taken). It starts at once if no batch runs, else with the next.
+  void submit(uint64_t id, evo::Controller controller);
+  /// Drives the evaluation for at most `timeout_ms` (0: only looks) and returns the ids that
+  /// finished since the last call, in the order seen (ties in one look: submission order);
+  /// returns as soon as there is one. Rethrows a job's error (the backend's batch is then over).
+  std::vector<uint64_t> wait(long timeout_ms);
+  /// The record of finished id `id` (UsageError if it is not finished or was taken).
+  RunRecord take(uint64_t id);
+  /// Jobs submitted and not taken.
+  size_t in_flight() const { return in_flight_; }
+  /// Abandons every job in flight (finished ones not taken included).
+  void cancel();
+  /// Episodes started on the backend so far.
+  size_t simulated() const { return simulated_; }
+
+ private:
+  void start_batch();  // the queued jobs as the backend's next batch
+  void collect(bool all);  // finished jobs of the running batch into done_
+  void collect_open();     // finished jobs of the open batch into done_
+  // The open batch (capacity_ > 0 and the backend has them).
+  size_t capacity_ = 0;
+  bool open_ = false;                                // start_open succeeded
+  size_t count_ = 0;                                 // jobs set
+  std::vector<uint64_t> open_ids_;
+  std::vector<std::unique_ptr<evo::Controller>> open_controllers_;
+  std::vector<const evo::Controller*> open_jobs_;
+  std::vector<RunRecord> open_out_;
+  std::vector<size_t> open_pending_;                 // indices not finished yet
+  TaskDef task_;
+  std::shared_ptr<EvaluationBackend> backend_;
+  std::vector<std::pair<uint64_t, std::unique_ptr<evo::Controller>>> queued_;  // not started yet
+  // The running batch.
+  bool running_ = false;
+  std::vector<uint64_t> batch_ids_;
+  std::vector<std::unique_ptr<evo::Controller>> batch_controllers_;
+  std::vector<const evo::Controller*> batch_jobs_;
+  std::vector<RunRecord> batch_out_;
+  std::vector<uint8_t> seen_;                        // per job of the batch: collected
+  std::vector<std::pair<uint64_t, RunRecord>> done_; // finished, not taken
+  std::vector<uint64_t> fresh_;                      // finished since the last wait()
+  size_t in_flight_ = 0;
+  size_t simulated_ = 0;
 };
 
 }  // namespace evo::sim
