@@ -254,4 +254,17 @@ strings, a line break is written \\n)."
     (test-assert "#:out #f writes none"
       (and (result? (resume cp #:out #f #:progress #f)) (not (file-exists? (string-append out "/best.gp")))))))
 
+(test-group "every humanoid .gp of the gallery replays to its recorded fitness in a fresh process"
+  ;; issue 31, part 6: (replay FILE) with no script run first and no #:task.
+  (for-each
+   (lambda (name)
+     (let* ((file (string-append gallery "/" name))
+            (r (run-script (format #f "(use-modules (evomotion)) (call-with-values (lambda () (replay ~s)) (lambda (f run) (write f)))"
+                                   file))))
+       (test-equal (string-append name ": replay exits 0") 0 (car r))
+       (test-equal (string-append name ": the file's fitness")
+         (assq-ref (controller-meta (read-controller file)) 'fitness)
+         (catch #t (lambda () (call-with-input-string (cdr r) read)) (lambda args (cdr r))))))
+   '("simbicon.gp" "simbicon-evolved.gp" "scratch-walk.gp" "track-walk.gp" "track-walk-pushed.gp" "track-run.gp")))
+
 (test-exit "standalone")
