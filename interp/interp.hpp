@@ -541,9 +541,8 @@ Controller mutate(Rng& rng, const Controller& c, const OperatorSet& ops, double 
 Controller mutate(Rng& rng, Controller&& c, const OperatorSet& ops, double rate,
                   double subtree_share = 0.5, int max_subtree = 15, size_t* mutations = nullptr,
                   size_t* subtree = nullptr, const std::vector<unsigned char>* varied = nullptr);
-/// One flag per DOF of `dofs`: 0 for a DOF that BreedOptions::mirror leaves to the run loop (a
-/// name holding "left" whose twin, the name with "left" and "right" exchanged, is also a DOF),
-/// 1 for every other. Throws UsageError when no DOF has such a twin.
+/// One flag per DOF: 0 for a name holding "left" whose twin (left/right exchanged) is also a DOF,
+/// which BreedOptions::mirror leaves to the run loop; 1 for the others. UsageError if none.
 std::vector<unsigned char> mirror_varied_dofs(const std::vector<std::string>& dofs);
 
 // ---------------------------------------------------------------------------
