@@ -369,14 +369,15 @@ flight and arrivals (evomotion steady-state), if any, as a (steady ...) form."
 (define* (write-checkpoint dir #:key task-name task-settings settings generation fitness history
                            population (keep 3) (lineage #f) (champion #f) (creature-form #f) (operators #f) (out #f)
                            (steady #f))
-  "(write-checkpoint DIR #:task-name #:task-settings #:settings #:generation #:fitness #:history #:population #:keep #:lineage #:champion #:creature-form #:operators #:out): Write the checkpoint of GENERATION into DIR atomically, then delete the checkpoints the user
+  "(write-checkpoint DIR #:task-name #:task-settings #:settings #:generation #:fitness #:history #:population #:keep #:lineage #:champion #:creature-form #:operators #:out #:steady): Write the checkpoint of GENERATION into DIR atomically, then delete the checkpoints the user
 asked to replace (claim-checkpoint-directory), all but the newest KEEP (an integer >= 1), and
 temporaries of writers that are gone. POPULATION is a vector of controllers, FITNESS a vector
 of reals, LINEAGE the run's lineage records (evomotion lineage), written as a
 (lineage (RECORD ...)) form, CHAMPION the hall of fame's (KEY GENERATION CONTROLLER-TEXT),
 CREATURE-FORM the task's figure (creature form text, figure-text), or #f for none, OPERATORS
 the task's operator names (or #f), OUT the run's #:out as resume finds it (\"..\": the parent of
-DIR; or #f)."
+DIR; or #f), STEADY the asynchronous steady state's (steady ...) form (evomotion steady-state),
+or #f for a generational run."
   (write-checkpoint-text dir generation
                          (checkpoint-text task-name task-settings settings generation fitness history
                                           population lineage champion creature-form operators out steady)
